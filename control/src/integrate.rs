@@ -149,7 +149,8 @@ impl DormandPrince {
         DormandPrince { relative_tolerance: tolerance, absolute_tolerance: tolerance, max_step: 0.1, min_step: 1e-12 }
     }
 
-    fn validate<const N: usize>(&self) -> Result<(), IntegrateError<N>> {
+    /// Checks the settings; the error names the first invalid one.
+    pub fn validate<const N: usize>(&self) -> Result<(), IntegrateError<N>> {
         for (name, value) in [("relative_tolerance", self.relative_tolerance), ("absolute_tolerance", self.absolute_tolerance)] {
             if !(value.is_finite() && value > 0.0 && value < 1.0) {
                 return Err(IntegrateError::InvalidSetting { name, value, accepted: "in (0, 1)" });

@@ -1,0 +1,79 @@
+//! `wip`: simulate the paper's controllers.
+//!
+//! ```text
+//! wip simulate <fig3|fig4|fig7|FILE.toml> --out DIR
+//! ```
+//!
+//! Exit codes: 0 on success, 2 on bad input (an unknown scenario or key, a
+//! malformed file, a value out of range, an unwritable `--out`) or a failed
+//! run (divergence, with its time and state). Nothing is written unless every
+//! run succeeds.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use wip_control::output::{check_writable, write_outputs};
+use wip_control::run::run_scenario;
+use wip_control::scenario::resolve;
+
+const USAGE: &str = "usage: wip simulate <fig3|fig4|fig7|FILE.toml> --out DIR";
+
+fn main() -> ExitCode {
+    match run(std::env::args().skip(1).collect()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(arguments: Vec<String>) -> Result<(), String> {
+    let mut arguments = arguments.into_iter();
+    match arguments.next().as_deref() {
+        Some("simulate") => {}
+        Some("-h" | "--help") => {
+            println!("{USAGE}");
+            return Ok(());
+        }
+        Some(other) => return Err(format!("unknown command `{other}`: accepted commands are `simulate`\n{USAGE}")),
+        None => return Err(format!("no command given\n{USAGE}")),
+    }
+    let mut scenario = None;
+    let mut out = None;
+    while let Some(argument) = arguments.next() {
+        match argument.as_str() {
+            "--out" => {
+                let dir = arguments.next().ok_or_else(|| format!("`--out` needs a directory\n{USAGE}"))?;
+                out = Some(PathBuf::from(dir));
+            }
+            flag if flag.starts_with('-') => return Err(format!("unknown flag `{flag}`: accepted flags are `--out DIR`\n{USAGE}")),
+            name if scenario.is_none() => scenario = Some(name.to_string()),
+            extra => return Err(format!("unexpected argument `{extra}`: give one scenario\n{USAGE}")),
+        }
+    }
+    let scenario = scenario.ok_or_else(|| format!("no scenario given\n{USAGE}"))?;
+    let out = out.ok_or_else(|| format!("`--out DIR` is required\n{USAGE}"))?;
+    let scenario = resolve(&scenario).map_err(|e| e.to_string())?;
+    check_writable(&out).map_err(|e| e.to_string())?;
+    let results = run_scenario(&scenario).map_err(|(name, e)| format!("run `{name}`: {e}"))?;
+    let written = write_outputs(&out, &scenario, &results).map_err(|e| e.to_string())?;
+    for result in &results {
+        let m = &result.metrics;
+        let mut line = format!(
+            "{}: final v = {:.4} m/s, θ = {:.4} rad, max |α| = {:.2}°",
+            m.name,
+            m.final_state["v"],
+            m.final_state["theta"],
+            m.max_abs_alpha_rad.to_degrees()
+        );
+        if let Some(p) = &m.position {
+            line += &format!(", ρ(end) = {:.4} m (peak {:.4} m at {:.2} s), V(end)/V(0) = {:.4}", p.rho_final, p.rho_peak, p.rho_peak_time_s, p.lyapunov_ratio);
+        }
+        println!("{line}");
+    }
+    for path in written {
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}

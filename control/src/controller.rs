@@ -1,0 +1,108 @@
+//! What every controller of this crate shares: the sampled-controller trait
+//! that the simulator calls, its output, and its errors.
+
+use core::fmt;
+
+use wip_dynamics::{State, Torques};
+
+/// What a controller hands the simulator at a sample instant: the torques to
+/// hold until the next sample (zero-order hold) and, for the plots, the pitch
+/// reference α_r it is tracking.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ControlOutput {
+    /// (τ_r, τ_l), N m.
+    pub torques: Torques,
+    /// The reference pitch α_r that the lower level tracks, rad.
+    pub pitch_reference: f64,
+}
+
+/// A controller sampled at a fixed period: the simulator calls
+/// [`SampledController::update`] once per sample with the measured state and
+/// holds the torques until the next call.
+pub trait SampledController {
+    /// The control at `time` (s) for the measured `state`; `period` (s) is the
+    /// time until the next sample, over which any internal state advances.
+    fn update(&mut self, time: f64, state: &State, period: f64) -> Result<ControlOutput, ControlError>;
+}
+
+/// A setting or a state that a controller cannot work with.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ControlError {
+    /// A gain, limit or set-point outside its accepted range.
+    InvalidSetting {
+        /// Which setting.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// The accepted range, in words.
+        accepted: &'static str,
+    },
+    /// The pitch left the range the controller is defined on.
+    PitchOutOfRange {
+        /// The time, s.
+        time: f64,
+        /// The pitch α, rad.
+        pitch: f64,
+        /// The accepted range, in words.
+        accepted: &'static str,
+    },
+    /// The inverse feedback map gave non-finite torques.
+    NonFiniteTorques {
+        /// The time, s.
+        time: f64,
+    },
+}
+
+impl fmt::Display for ControlError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ControlError::InvalidSetting { name, value, accepted } => {
+                write!(f, "invalid controller setting `{name}` = {value}: accepted values are {accepted}")
+            }
+            ControlError::PitchOutOfRange { time, pitch, accepted } => {
+                write!(f, "the pitch α = {pitch} rad at t = {time} s is outside the accepted range {accepted}")
+            }
+            ControlError::NonFiniteTorques { time } => {
+                write!(f, "the inverse feedback map gave non-finite torques at t = {time} s")
+            }
+        }
+    }
+}
+
+impl std::error::Error for ControlError {}
+
+/// Checks that `value` is finite and strictly positive.
+pub(crate) fn positive(name: &'static str, value: f64) -> Result<(), ControlError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(ControlError::InvalidSetting { name, value, accepted: "finite and > 0" })
+    }
+}
+
+/// Checks that `value` is finite and not negative.
+pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<(), ControlError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(ControlError::InvalidSetting { name, value, accepted: "finite and >= 0" })
+    }
+}
+
+/// Checks that `value` is finite.
+pub(crate) fn finite(name: &'static str, value: f64) -> Result<(), ControlError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(ControlError::InvalidSetting { name, value, accepted: "finite" })
+    }
+}
+
+/// Checks that a pitch limit lies in (0, π/2).
+pub(crate) fn pitch_limit(name: &'static str, value: f64) -> Result<(), ControlError> {
+    if value.is_finite() && value > 0.0 && value < core::f64::consts::FRAC_PI_2 {
+        Ok(())
+    } else {
+        Err(ControlError::InvalidSetting { name, value, accepted: "in (0, π/2) rad" })
+    }
+}

@@ -1,0 +1,269 @@
+//! The files a scenario writes: `DIR/<run>.csv` per run, `DIR/<scenario>.png`
+//! with the panels of the paper's figure, and `DIR/summary.json`. All are
+//! written to hidden temporary files first and renamed into place only when
+//! every one of them is complete, `summary.json` last; on a failure the
+//! temporary files are removed, so no partial file is left looking complete.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use plotters::prelude::*;
+use serde::Serialize;
+
+use crate::position::polar;
+use crate::run::{Metrics, RunResult};
+use crate::scenario::{ControllerSpec, Scenario};
+
+/// The CSV header of every run.
+pub const CSV_HEADER: &str = "t,x_o,y_o,theta,alpha,alpha_dot,v,theta_dot,tau_r,tau_l,alpha_r";
+
+/// An output that could not be written.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct OutputError {
+    /// What failed, naming the path.
+    pub message: String,
+}
+
+impl std::fmt::Display for OutputError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for OutputError {}
+
+/// Creates `dir` if needed and checks that files can be created in it.
+pub fn check_writable(dir: &Path) -> Result<(), OutputError> {
+    let fail = |e: std::io::Error| OutputError { message: format!("cannot write to --out `{}`: {e}", dir.display()) };
+    std::fs::create_dir_all(dir).map_err(fail)?;
+    let probe = dir.join(".wip-write-probe");
+    std::fs::write(&probe, b"").map_err(fail)?;
+    std::fs::remove_file(&probe).map_err(fail)
+}
+
+/// A run's samples as CSV with [`CSV_HEADER`]; numbers in Rust's shortest
+/// round-trip form.
+#[must_use]
+pub fn csv(result: &RunResult) -> String {
+    let mut text = String::with_capacity(result.samples.len() * 160);
+    text.push_str(CSV_HEADER);
+    text.push('\n');
+    for s in &result.samples {
+        let x = &s.state;
+        let _ = writeln!(
+            text,
+            "{},{},{},{},{},{},{},{},{},{},{}",
+            s.time, x[0], x[1], x[2], x[3], x[4], x[5], x[6], s.torques[0], s.torques[1], s.pitch_reference
+        );
+    }
+    text
+}
+
+#[derive(Serialize)]
+struct Summary<'a> {
+    scenario: &'a str,
+    title: &'a str,
+    runs: Vec<&'a Metrics>,
+}
+
+/// `summary.json`: the scenario's name and each run's [`Metrics`].
+#[must_use]
+pub fn summary_json(scenario: &Scenario, results: &[RunResult]) -> String {
+    let summary = Summary { scenario: &scenario.name, title: &scenario.title, runs: results.iter().map(|r| &r.metrics).collect() };
+    let mut text = serde_json::to_string_pretty(&summary).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+    text.push('\n');
+    text
+}
+
+/// Writes every output of a scenario into `dir`; returns the paths written.
+pub fn write_outputs(dir: &Path, scenario: &Scenario, results: &[RunResult]) -> Result<Vec<PathBuf>, OutputError> {
+    check_writable(dir)?;
+    let mut pending: Vec<(PathBuf, PathBuf)> = Vec::new();
+    let outcome = (|| {
+        for result in results {
+            let (temporary, path) = paths(dir, &result.run.name, "csv");
+            write_file(&temporary, csv(result).as_bytes())?;
+            pending.push((temporary, path));
+        }
+        let (temporary, path) = paths(dir, &scenario.name, "png");
+        pending.push((temporary.clone(), path));
+        draw_figure(&temporary, scenario, results)?;
+        let (temporary, path) = paths(dir, "summary", "json");
+        write_file(&temporary, summary_json(scenario, results).as_bytes())?;
+        pending.push((temporary, path));
+        Ok(())
+    })();
+    if let Err(error) = outcome {
+        remove_all(&pending);
+        return Err(error);
+    }
+    let mut written = Vec::new();
+    for (index, (temporary, path)) in pending.iter().enumerate() {
+        if let Err(e) = std::fs::rename(temporary, path) {
+            remove_all(&pending[index..]);
+            return Err(OutputError { message: format!("cannot move `{}` into place: {e}", path.display()) });
+        }
+        written.push(path.clone());
+    }
+    Ok(written)
+}
+
+fn paths(dir: &Path, stem: &str, extension: &str) -> (PathBuf, PathBuf) {
+    // The temporary keeps the extension: the bitmap backend picks its encoder by it.
+    (dir.join(format!(".{stem}.partial.{extension}")), dir.join(format!("{stem}.{extension}")))
+}
+
+fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    std::fs::write(path, bytes).map_err(|e| OutputError { message: format!("cannot write `{}`: {e}", path.display()) })
+}
+
+fn remove_all(pending: &[(PathBuf, PathBuf)]) {
+    for (temporary, _) in pending {
+        let _ = std::fs::remove_file(temporary);
+    }
+}
+
+/// DejaVu Sans (Bitstream Vera licence, `assets/DejaVuSans-LICENSE.txt`),
+/// bundled so that the figures need no system font libraries.
+static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+
+fn register_font() -> Result<(), OutputError> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok = *REGISTERED.get_or_init(|| plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).is_ok());
+    if ok {
+        Ok(())
+    } else {
+        Err(OutputError { message: "the bundled font could not be loaded".into() })
+    }
+}
+
+const RUN_COLORS: [RGBColor; 4] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(148, 103, 189)];
+
+/// A curve of a panel.
+struct Curve {
+    label: String,
+    color: RGBColor,
+    width: u32,
+    points: Vec<(f64, f64)>,
+}
+
+fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (low, high) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+    if !low.is_finite() || !high.is_finite() {
+        return (-1.0, 1.0);
+    }
+    let span = high - low;
+    let pad = if span > 1e-12 { 0.05 * span } else { 0.1 * high.abs().max(1e-3) };
+    (low - pad, high + pad)
+}
+
+type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+
+fn panel(area: &Area<'_>, caption: &str, x_label: &str, y_label: &str, curves: &[Curve]) -> Result<(), OutputError> {
+    let fail = |e: String| OutputError { message: format!("cannot draw the panel `{caption}`: {e}") };
+    let (x0, x1) = bounds(curves.iter().flat_map(|c| c.points.iter().map(|p| p.0)));
+    let (y0, y1) = bounds(curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)));
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|e| fail(e.to_string()))?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .label_style(("sans-serif", 15))
+        .axis_desc_style(("sans-serif", 17))
+        .draw()
+        .map_err(|e| fail(e.to_string()))?;
+    for curve in curves {
+        let color = curve.color;
+        chart
+            .draw_series(LineSeries::new(curve.points.iter().copied(), color.stroke_width(curve.width)))
+            .map_err(|e| fail(e.to_string()))?
+            .label(curve.label.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(3)));
+    }
+    chart
+        .configure_series_labels()
+        .label_font(("sans-serif", 15))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(|e| fail(e.to_string()))?;
+    Ok(())
+}
+
+fn series(result: &RunResult, value: impl Fn(&crate::simulate::Sample) -> f64) -> Vec<(f64, f64)> {
+    result.samples.iter().map(|s| (s.time, value(s))).collect()
+}
+
+fn lighter(color: RGBColor) -> RGBColor {
+    let mix = |c: u8| ((u16::from(c) + 2 * 230) / 3) as u8;
+    RGBColor(mix(color.0), mix(color.1), mix(color.2))
+}
+
+/// Draws the scenario's figure: for velocity runs v, θ, α with α_r, and the
+/// torques (Figs. 3–4); for position runs the path of O, θ, α with α_r, v, ρ
+/// and V of (65) (Fig. 7, whose second panel of the second row is ρ).
+fn draw_figure(path: &Path, scenario: &Scenario, results: &[RunResult]) -> Result<(), OutputError> {
+    register_font()?;
+    let fail = |e: String| OutputError { message: format!("cannot draw `{}`: {e}", path.display()) };
+    let position = results.iter().any(|r| matches!(r.run.controller, ControllerSpec::Position { .. }));
+    let size = if position { (1800, 1050) } else { (1500, 1050) };
+    let root = BitMapBackend::new(path, size).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
+    let root = root.titled(&scenario.title, ("sans-serif", 28)).map_err(|e| fail(e.to_string()))?;
+    let color = |i: usize| RUN_COLORS[i % RUN_COLORS.len()];
+    let per_run = |label: &str, value: &dyn Fn(&crate::simulate::Sample) -> f64| -> Vec<Curve> {
+        results
+            .iter()
+            .enumerate()
+            .map(|(i, r)| Curve { label: format!("{}{label}", r.run.label), color: color(i), width: 2, points: series(r, value) })
+            .collect()
+    };
+    let mut pitch = Vec::new();
+    for (i, r) in results.iter().enumerate() {
+        pitch.push(Curve { label: format!("{} α_r", r.run.label), color: lighter(color(i)), width: 4, points: series(r, |s| s.pitch_reference.to_degrees()) });
+        pitch.push(Curve { label: format!("{} α", r.run.label), color: color(i), width: 2, points: series(r, |s| s.state[3].to_degrees()) });
+    }
+    if position {
+        let areas = root.split_evenly((2, 3));
+        let path_curves: Vec<Curve> = results
+            .iter()
+            .enumerate()
+            .map(|(i, r)| Curve { label: r.run.label.clone(), color: color(i), width: 2, points: r.samples.iter().map(|s| (s.state[0], s.state[1])).collect() })
+            .collect();
+        panel(&areas[0], "path of O", "x_o (m)", "y_o (m)", &path_curves)?;
+        panel(&areas[1], "heading θ", "t (s)", "θ (rad)", &per_run("", &|s| s.state[2]))?;
+        panel(&areas[2], "pitch α and reference α_r", "t (s)", "degrees", &pitch)?;
+        panel(&areas[3], "heading speed v", "t (s)", "v (m/s)", &per_run("", &|s| s.state[5]))?;
+        panel(&areas[4], "distance ρ to the origin", "t (s)", "ρ (m)", &per_run("", &|s| polar(&s.state).0))?;
+        let lyapunov: Vec<Curve> = results
+            .iter()
+            .enumerate()
+            .filter_map(|(i, r)| {
+                let values = r.lyapunov.as_ref()?;
+                let points = r.samples.iter().zip(values).map(|(s, v)| (s.time, *v)).collect();
+                Some(Curve { label: r.run.label.clone(), color: color(i), width: 2, points })
+            })
+            .collect();
+        panel(&areas[5], "Lyapunov function V of (65)", "t (s)", "V (m²/s²)", &lyapunov)?;
+    } else {
+        let areas = root.split_evenly((2, 2));
+        panel(&areas[0], "heading speed v", "t (s)", "v (m/s)", &per_run("", &|s| s.state[5]))?;
+        panel(&areas[1], "heading θ", "t (s)", "θ (rad)", &per_run("", &|s| s.state[2]))?;
+        panel(&areas[2], "pitch α and reference α_r", "t (s)", "degrees", &pitch)?;
+        let mut torques = Vec::new();
+        for (i, r) in results.iter().enumerate() {
+            torques.push(Curve { label: format!("{} τ_r", r.run.label), color: color(i), width: 2, points: series(r, |s| s.torques[0]) });
+            torques.push(Curve { label: format!("{} τ_l", r.run.label), color: lighter(color(i)), width: 2, points: series(r, |s| s.torques[1]) });
+        }
+        panel(&areas[3], "motor torques", "t (s)", "N m", &torques)?;
+    }
+    root.present().map_err(|e| fail(e.to_string()))
+}

@@ -1,0 +1,267 @@
+//! The position controller of Section VI: it drives the axle's midpoint O to the
+//! origin. In the polar coordinates (59)–(60) of O, a higher level sets the yaw
+//! input w₁ by (62) and the pitch reference α_r by solving (63) on the monotone
+//! f_ss(α, θ̇) of (61), with V_Σ of (74); a lower level (79) tracks α_r.
+
+use wip_dynamics::{f_ss, torques_from_w, Params, State};
+
+use crate::controller::{finite, non_negative, pitch_limit, positive, ControlError, ControlOutput, SampledController};
+
+/// The gains of (62), (63), (74) and (79), and the pitch-rate threshold ε.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PositionGains {
+    /// k_a of (79): pitch stiffness, 1/s².
+    pub k_a: f64,
+    /// k_av of (79): pitch damping, 1/s.
+    pub k_av: f64,
+    /// k_w of (62): yaw damping, 1/s.
+    pub k_w: f64,
+    /// Nominal k_v of (63): speed damping, 1/s; reduced at an instant when the
+    /// nominal value makes (63) infeasible (Section VI-B).
+    pub k_v: f64,
+    /// k_Σ of (74), 1/s² (V_Σ is in m²/s²).
+    pub k_sigma: f64,
+    /// σ of (74), > 1, dimensionless.
+    pub sigma: f64,
+    /// ε of Section VI-D: the higher level runs only when |α̇| ≤ ε, rad/s.
+    pub epsilon: f64,
+}
+
+impl PositionGains {
+    /// Table II's gains (k_a = 828.42, k_av = 46.05, k_w = 0.2, nominal
+    /// k_v = 0.6, ε = 0.001 rad/s) with the k_Σ and σ of (74), which the paper
+    /// leaves open.
+    #[must_use]
+    pub fn table_ii(k_sigma: f64, sigma: f64) -> PositionGains {
+        PositionGains { k_a: 828.42, k_av: 46.05, k_w: 0.2, k_v: 0.6, k_sigma, sigma, epsilon: 0.001 }
+    }
+
+    /// Checks every gain; the error names the first invalid one.
+    pub fn validate(&self) -> Result<(), ControlError> {
+        positive("k_a", self.k_a)?;
+        positive("k_av", self.k_av)?;
+        positive("k_w", self.k_w)?;
+        non_negative("k_v", self.k_v)?;
+        positive("k_sigma", self.k_sigma)?;
+        if !(self.sigma.is_finite() && self.sigma > 1.0) {
+            return Err(ControlError::InvalidSetting { name: "sigma", value: self.sigma, accepted: "finite and > 1" });
+        }
+        positive("epsilon", self.epsilon)
+    }
+}
+
+/// Ξ_m / (k_Σ ρ_m) of (78): the largest |(3ξ² + 2σξ − 1)/(σ + ξ)²| over
+/// ξ ∈ [−1, 1]. Its derivative vanishes only at ξ_m = −(σ² + 1)/(2σ), and
+/// |ξ_m| > 1 for every σ > 1, so the maximum is at an end: at ξ = −1 it is
+/// 2/(σ − 1), at ξ = 1 it is 2/(σ + 1). For σ = 2, Ξ_m = 2ρ_m as the paper says.
+#[must_use]
+pub fn radial_factor_bound(sigma: f64) -> f64 {
+    2.0 / (sigma - 1.0)
+}
+
+/// The largest k_Σ for which (63) has a solution |α_r| ≤ α_max at v = 0 and
+/// θ̇ = 0 whenever ρ ≤ ρ_m: Ξ_m ≤ f_max, i.e. k_Σ ≤ f_max / (ρ_m · 2/(σ − 1)),
+/// with f_max = f_ss(α_max, 0).
+///
+/// The paper prints "K_Σ ≥ f_max/Ξ_m", which contradicts its purpose: Ξ_m
+/// grows with k_Σ, so feasibility bounds k_Σ from above.
+#[must_use]
+pub fn largest_feasible_k_sigma(params: &Params, pitch_max: f64, sigma: f64, rho_max: f64) -> f64 {
+    f_ss(params, pitch_max, 0.0) / (rho_max * radial_factor_bound(sigma))
+}
+
+/// The polar coordinates (ρ, φ) of O (59): ρ = |O|, φ its polar angle, so that
+/// ρ̇ = v cos(θ − φ) and φ̇ = v sin(θ − φ)/ρ as in (60). φ = 0 at ρ = 0.
+#[must_use]
+pub fn polar(state: &State) -> (f64, f64) {
+    let rho = state[0].hypot(state[1]);
+    let phi = if rho > 0.0 { state[1].atan2(state[0]) } else { 0.0 };
+    (rho, phi)
+}
+
+/// ρ, sin(θ − φ) and ξ = cos(θ − φ) from x_o, y_o and θ without computing φ:
+/// cos(θ − φ) = (x_o cos θ + y_o sin θ)/ρ and sin(θ − φ) = (x_o sin θ − y_o cos θ)/ρ.
+fn relative_heading(state: &State) -> (f64, f64, f64) {
+    let (x, y) = (state[0], state[1]);
+    let rho = (x * x + y * y).sqrt();
+    let (sin_theta, cos_theta) = state[2].sin_cos();
+    if rho > 0.0 {
+        (rho, (x * sin_theta - y * cos_theta) / rho, (x * cos_theta + y * sin_theta) / rho)
+    } else {
+        (0.0, sin_theta, cos_theta)
+    }
+}
+
+/// Counts of the higher level's decisions over a run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PositionStatistics {
+    /// Samples at which the higher level ran (|α̇| ≤ ε).
+    pub updates: usize,
+    /// Samples at which it held its last output (|α̇| > ε).
+    pub holds: usize,
+    /// Updates at which the nominal k_v was reduced to keep |α_r| ≤ α_max.
+    pub reduced_k_v: usize,
+    /// Updates at which even k_v = 0 was infeasible (ρ > ρ_m) and α_r was
+    /// saturated at ±α_max.
+    pub saturated: usize,
+}
+
+/// The two-level position controller of Section VI.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PositionController {
+    params: Params,
+    gains: PositionGains,
+    pitch_max: f64,
+    yaw_input: f64,
+    pitch_reference: f64,
+    statistics: PositionStatistics,
+    started: bool,
+}
+
+impl PositionController {
+    /// The controller; α_max must lie in (0, π/2).
+    pub fn new(params: Params, gains: PositionGains, pitch_max: f64) -> Result<PositionController, ControlError> {
+        params.validate().map_err(|e| ControlError::InvalidSetting { name: e.field, value: e.value, accepted: e.accepted })?;
+        gains.validate()?;
+        pitch_limit("alpha_max", pitch_max)?;
+        Ok(PositionController {
+            params,
+            gains,
+            pitch_max,
+            yaw_input: 0.0,
+            pitch_reference: 0.0,
+            statistics: PositionStatistics::default(),
+            started: false,
+        })
+    }
+
+    /// The counts of the higher level's decisions so far.
+    #[must_use]
+    pub fn statistics(&self) -> PositionStatistics {
+        self.statistics
+    }
+
+    /// V_Σ of (74): k_Σ ρ² / (σ + cos(θ − φ)), m²/s².
+    #[must_use]
+    pub fn potential(&self, state: &State) -> f64 {
+        let (rho, _, xi) = relative_heading(state);
+        self.gains.k_sigma * rho * rho / (self.gains.sigma + xi)
+    }
+
+    /// V of (65): V_Σ + v²/2 + θ̇²/2.
+    #[must_use]
+    pub fn lyapunov(&self, state: &State) -> f64 {
+        self.potential(state) + state[5] * state[5] / 2.0 + state[6] * state[6] / 2.0
+    }
+
+    /// The higher level: w₁ of (62) and the right-hand side of (63) without its
+    /// −k_v v term, in closed form ((75), (76)):
+    /// ∂V_Σ/∂θ = k_Σ ρ² sin(θ−φ)/(σ+ξ)², and
+    /// ∂V_Σ/∂ρ cos(θ−φ) + ∂V_Σ/∂φ sin(θ−φ)/ρ = k_Σ ρ (3ξ² + 2σξ − 1)/(σ+ξ)², ξ = cos(θ−φ).
+    fn potential_terms(&self, state: &State) -> (f64, f64) {
+        let (rho, sin_relative, xi) = relative_heading(state);
+        let (k, sigma) = (self.gains.k_sigma, self.gains.sigma);
+        let denominator = (sigma + xi) * (sigma + xi);
+        let d_theta = k * rho * rho * sin_relative / denominator; // (75)
+        let radial = k * rho * (3.0 * xi * xi + 2.0 * sigma * xi - 1.0) / denominator; // (76)
+        (d_theta, radial)
+    }
+
+    /// Solves (63) for α_r with the feasibility rule of Section VI-B, given the
+    /// potential's radial term of (76); counts reductions of k_v and saturations.
+    fn pitch_reference_for(&mut self, state: &State, radial: f64) -> f64 {
+        let (speed, yaw_rate) = (state[5], state[6]);
+        let demand = -radial; // (63) at k_v = 0.
+        let limit = f_ss(&self.params, self.pitch_max, yaw_rate).abs();
+        let nominal = demand - self.gains.k_v * speed;
+        let target = if nominal.abs() <= limit {
+            nominal
+        } else if demand.abs() <= limit {
+            // The largest k_v in [0, nominal] with |demand − k_v v| ≤ limit: the
+            // limit of the paper's iterative reduction of k_v.
+            self.statistics.reduced_k_v += 1;
+            let k_v = if speed > 0.0 { (demand + limit) / speed } else { (demand - limit) / speed };
+            demand - k_v.clamp(0.0, self.gains.k_v) * speed
+        } else {
+            self.statistics.saturated += 1;
+            return self.pitch_max.copysign(demand);
+        };
+        solve_monotone(|a| f_ss(&self.params, a, yaw_rate) - target, -self.pitch_max, self.pitch_max, self.pitch_reference)
+    }
+}
+
+/// The root of an increasing function on [low, high], or (to within 1e-13)
+/// the nearer end when the root lies outside: secant steps from `guess`, kept inside a bracket
+/// that shrinks with every evaluation, with bisection whenever a secant step
+/// would leave it. From the last sample's α_r it takes three to five
+/// evaluations.
+fn solve_monotone(f: impl Fn(f64) -> f64, low: f64, high: f64, guess: f64) -> f64 {
+    let (mut a, mut b) = (low, high);
+    let mut x0 = guess.clamp(low, high);
+    let mut f0 = f(x0);
+    if f0 == 0.0 {
+        return x0;
+    }
+    if f0 < 0.0 { a = x0 } else { b = x0 }
+    let mut x1 = if f0 < 0.0 { (x0 + 1e-4).min(high) } else { (x0 - 1e-4).max(low) };
+    for _ in 0..200 {
+        let f1 = f(x1);
+        if f1 == 0.0 {
+            return x1;
+        }
+        if f1 < 0.0 { a = a.max(x1) } else { b = b.min(x1) }
+        let secant = if f1 != f0 { x1 - f1 * (x1 - x0) / (f1 - f0) } else { f64::NAN };
+        let next = if secant > a && secant < b { secant } else { (a + b) / 2.0 };
+        if (next - x1).abs() < 1e-13 || b - a < 1e-13 {
+            return next;
+        }
+        (x0, f0, x1) = (x1, f1, next);
+    }
+    (a + b) / 2.0
+}
+
+impl SampledController for PositionController {
+    fn update(&mut self, time: f64, state: &State, _period: f64) -> Result<ControlOutput, ControlError> {
+        let (pitch, pitch_rate, yaw_rate) = (state[3], state[4], state[6]);
+        if !(pitch.abs() < core::f64::consts::FRAC_PI_2) {
+            return Err(ControlError::PitchOutOfRange { time, pitch, accepted: "(−π/2, π/2) rad" });
+        }
+        for (name, value) in [("x_o", state[0]), ("y_o", state[1]), ("theta", state[2])] {
+            finite(name, value)?;
+        }
+        // Section VI-D: the higher level runs only when |α̇| ≤ ε (the OCR lost
+        // the dot; Table II gives ε in rad/s) and holds its output otherwise.
+        if !self.started || pitch_rate.abs() <= self.gains.epsilon {
+            let (d_theta, radial) = self.potential_terms(state);
+            self.yaw_input = -d_theta - self.gains.k_w * yaw_rate; // (62)
+            self.pitch_reference = self.pitch_reference_for(state, radial); // (63)
+            self.statistics.updates += 1;
+            self.started = true;
+        } else {
+            self.statistics.holds += 1;
+        }
+        // (79), with the pitch rate in the damping term (the OCR lost its dot).
+        let w2 = -self.gains.k_av * pitch_rate - self.gains.k_a * (pitch - self.pitch_reference);
+        let torques = torques_from_w(&self.params, state, &nalgebra::SVector::<f64, 2>::new(self.yaw_input, w2));
+        if !torques.iter().all(|t| t.is_finite()) {
+            return Err(ControlError::NonFiniteTorques { time });
+        }
+        Ok(ControlOutput { torques, pitch_reference: self.pitch_reference })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::solve_monotone;
+
+    #[test]
+    fn solve_monotone_finds_the_root_or_the_nearer_end() {
+        let f = |x: f64| x * x * x + x - 0.5;
+        for guess in [-1.0, 0.0, 0.3, 1.0] {
+            let root = solve_monotone(f, -1.0, 1.0, guess);
+            assert!(f(root).abs() < 1e-12, "guess {guess}: f({root}) = {}", f(root));
+        }
+        assert!((solve_monotone(|x| x - 5.0, -1.0, 1.0, 0.0) - 1.0).abs() < 1e-12);
+        assert!((solve_monotone(|x| x + 5.0, -1.0, 1.0, 0.0) + 1.0).abs() < 1e-12);
+    }
+}

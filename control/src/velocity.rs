@@ -1,0 +1,183 @@
+//! The velocity controller of Section V: a lower level (50) that tracks the
+//! heading θ_d and a pitch reference α_r through the linearized inputs of
+//! (43)–(44), and a higher level (54) that moves α_r, the "gas pedal", until
+//! the speed the vehicle settles to reaches v_d, inside the barrier of (51).
+
+use wip_dynamics::{f_ss, g1_pitch_and_speed, torques_from_w, Params, State};
+
+use crate::controller::{finite, non_negative, pitch_limit, positive, ControlError, ControlOutput, SampledController};
+
+/// The gains of (50) and (54) and the slowdown factor of Section V-B.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VelocityGains {
+    /// k_q of (50): heading stiffness, 1/s² (w₁ per rad of heading error).
+    pub k_q: f64,
+    /// k_qv of (50): heading damping, 1/s (w₁ per rad/s of yaw rate).
+    pub k_qv: f64,
+    /// k_a of (50): pitch stiffness, 1/s² (w₂ per rad of pitch error).
+    pub k_a: f64,
+    /// k_av of (50): pitch damping, 1/s (w₂ per rad/s of pitch rate).
+    pub k_av: f64,
+    /// k_r of (54): decay of α_r, rad s/m (α̇_r per m/s² of f_ss).
+    pub k_r: f64,
+    /// k_v of (51), (54): weight of the speed error, 1/(m/s)² per rad⁴ scale.
+    pub k_v: f64,
+    /// k̂ of Section V-B: the right-hand side of (54) is multiplied by
+    /// exp(−k̂ |α̇|), so k̂ is in s/rad (Table I) and multiplies the pitch rate.
+    pub k_hat: f64,
+}
+
+impl VelocityGains {
+    /// The gains of Table I for the pitch limit α_m (rad): k_q = 100,
+    /// k_qv = 5 (the OCR prints the first row as "k_av"), k_a = 1000, k_av = 50,
+    /// k_r = 20, k_v = 10/α_m⁴, k̂ = 100.
+    #[must_use]
+    pub fn table_i(pitch_limit: f64) -> VelocityGains {
+        VelocityGains { k_q: 100.0, k_qv: 5.0, k_a: 1000.0, k_av: 50.0, k_r: 20.0, k_v: 10.0 / pitch_limit.powi(4), k_hat: 100.0 }
+    }
+
+    /// Checks every gain; the error names the first invalid one.
+    pub fn validate(&self) -> Result<(), ControlError> {
+        positive("k_q", self.k_q)?;
+        positive("k_qv", self.k_qv)?;
+        positive("k_a", self.k_a)?;
+        positive("k_av", self.k_av)?;
+        positive("k_r", self.k_r)?;
+        non_negative("k_v", self.k_v)?;
+        non_negative("k_hat", self.k_hat)
+    }
+}
+
+/// The set-points of Section V: the heading speed v_d and the heading θ_d.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VelocityTarget {
+    /// v_d, m/s.
+    pub speed: f64,
+    /// θ_d, rad.
+    pub heading: f64,
+}
+
+/// The two-level velocity controller of Section V.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VelocityController {
+    params: Params,
+    gains: VelocityGains,
+    pitch_limit: f64,
+    target: VelocityTarget,
+    pitch_reference: f64,
+}
+
+/// Below this |α_r| (rad), f_ss(α_r)/α_r is taken at this value instead: f_ss is
+/// odd and smooth, so the ratio's relative error is of order 1e-12.
+const SMALL_PITCH: f64 = 1e-6;
+
+/// The longest RK4 sub-step that advances α_r within a sample period, s. The
+/// law's stiffness is about k_r f_ss'(0) (133/s for c_z = 3R), so 1 ms keeps
+/// hλ near 0.13.
+const REFERENCE_SUBSTEP: f64 = 1e-3;
+
+impl VelocityController {
+    /// The controller with α_r(t₀) = α(t₀), which must lie in A_s = {|α| < α_m}
+    /// (note 1 of Section V).
+    pub fn new(
+        params: Params,
+        gains: VelocityGains,
+        pitch_limit_rad: f64,
+        target: VelocityTarget,
+        initial_state: &State,
+    ) -> Result<VelocityController, ControlError> {
+        params.validate().map_err(|e| ControlError::InvalidSetting { name: e.field, value: e.value, accepted: e.accepted })?;
+        gains.validate()?;
+        pitch_limit("alpha_m", pitch_limit_rad)?;
+        finite("v_d", target.speed)?;
+        finite("theta_d", target.heading)?;
+        let pitch = initial_state[3];
+        if !(pitch.abs() < pitch_limit_rad) {
+            return Err(ControlError::PitchOutOfRange { time: 0.0, pitch, accepted: "|α(t₀)| < α_m (A_s of Section V)" });
+        }
+        Ok(VelocityController { params, gains, pitch_limit: pitch_limit_rad, target, pitch_reference: pitch })
+    }
+
+    /// The current pitch reference α_r, rad.
+    #[must_use]
+    pub fn pitch_reference(&self) -> f64 {
+        self.pitch_reference
+    }
+
+    /// v_ss: the heading speed the vehicle settles to once the pitch rate is
+    /// zero. By (46), z₇ = g₁[5] v − g₁[6] α̇ does not depend on w₂, so when
+    /// α̇ → 0 at the present pitch, v → z₇ / g₁[5] = v − (g₁[6]/g₁[5]) α̇.
+    #[must_use]
+    pub fn settled_speed(&self, state: &State) -> f64 {
+        let (g1_pitch, g1_speed) = g1_pitch_and_speed(&self.params, state[3]);
+        state[5] - g1_speed / g1_pitch * state[4]
+    }
+
+    /// f_ss(α_r)/α_r, with the limit (56) at α_r = 0.
+    fn steady_slope(&self, pitch_reference: f64) -> f64 {
+        let at = if pitch_reference.abs() < SMALL_PITCH { SMALL_PITCH } else { pitch_reference };
+        f_ss(&self.params, at, 0.0) / at
+    }
+
+    /// dα_r/dt of (54), multiplied by exp(−k̂ |α̇|):
+    /// α̇_r = e^{−k̂|α̇|} (−k_r f_ss(α_r) − k_v (α_m² − α_r²)² (v_ss − v_d) f_ss(α_r)/α_r).
+    #[must_use]
+    pub fn pitch_reference_rate(&self, pitch_reference: f64, settled_speed: f64, pitch_rate: f64) -> f64 {
+        let g = &self.gains;
+        let slope = self.steady_slope(pitch_reference);
+        let barrier = self.pitch_limit * self.pitch_limit - pitch_reference * pitch_reference;
+        let rate = -g.k_r * slope * pitch_reference - g.k_v * barrier * barrier * (settled_speed - self.target.speed) * slope;
+        (-g.k_hat * pitch_rate.abs()).exp() * rate
+    }
+
+    /// V_Σ of (51) at the given α_r and v_ss.
+    #[must_use]
+    pub fn lyapunov(&self, pitch_reference: f64, settled_speed: f64) -> f64 {
+        let barrier = self.pitch_limit * self.pitch_limit - pitch_reference * pitch_reference;
+        1.0 / (2.0 * barrier) + self.gains.k_v * (settled_speed - self.target.speed).powi(2) / 2.0
+    }
+
+    /// Advances α_r over `period` by RK4 with the measured v_ss and α̇ held.
+    /// A sub-step that would leave A_s (which the exact flow never does, by the
+    /// barrier of (51)) is halved until it stays inside.
+    fn advance_reference(&mut self, settled_speed: f64, pitch_rate: f64, period: f64) {
+        let substeps = (period / REFERENCE_SUBSTEP).ceil().max(1.0);
+        let h = period / substeps;
+        let rate = |a: f64| self.pitch_reference_rate(a, settled_speed, pitch_rate);
+        let mut a = self.pitch_reference;
+        for _ in 0..substeps as usize {
+            let k1 = rate(a);
+            let k2 = rate(a + h / 2.0 * k1);
+            let k3 = rate(a + h / 2.0 * k2);
+            let k4 = rate(a + h * k3);
+            let mut step = h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+            while !((a + step).abs() < self.pitch_limit) || !step.is_finite() {
+                step = if step.is_finite() { step / 2.0 } else { 0.0 };
+            }
+            a += step;
+        }
+        self.pitch_reference = a;
+    }
+}
+
+impl SampledController for VelocityController {
+    fn update(&mut self, time: f64, state: &State, period: f64) -> Result<ControlOutput, ControlError> {
+        let (theta, pitch, pitch_rate, yaw_rate) = (state[2], state[3], state[4], state[6]);
+        if !(pitch.abs() < core::f64::consts::FRAC_PI_2) {
+            return Err(ControlError::PitchOutOfRange { time, pitch, accepted: "(−π/2, π/2) rad" });
+        }
+        let g = &self.gains;
+        let pitch_reference = self.pitch_reference;
+        // (50): the lower level on the linear subsystems (43)–(44).
+        let w1 = -g.k_qv * yaw_rate - g.k_q * (theta - self.target.heading);
+        let w2 = -g.k_av * pitch_rate - g.k_a * (pitch - pitch_reference);
+        let torques = torques_from_w(&self.params, state, &nalgebra::SVector::<f64, 2>::new(w1, w2));
+        if !torques.iter().all(|t| t.is_finite()) {
+            return Err(ControlError::NonFiniteTorques { time });
+        }
+        // (54): the higher level, with v_ss of (46).
+        let settled_speed = self.settled_speed(state);
+        self.advance_reference(settled_speed, pitch_rate, period);
+        Ok(ControlOutput { torques, pitch_reference })
+    }
+}

@@ -1,0 +1,154 @@
+//! The closed loops of the paper's figures, simulated on the full model, and the
+//! pieces of the controllers they rest on.
+
+use std::f64::consts::PI;
+
+use nalgebra::SVector;
+use wip_control::position::{polar, radial_factor_bound, largest_feasible_k_sigma};
+use wip_control::run::{run, run_scenario, RunResult};
+use wip_control::scenario::{fig3, fig4, fig7, ControllerSpec};
+use wip_control::simulate::Integrator;
+use wip_control::integrate::DormandPrince;
+use wip_control::velocity::{VelocityController, VelocityGains, VelocityTarget};
+use wip_dynamics::{f_ss, state_derivative, torques_from_w, Params, State};
+
+fn pitch_limit(result: &RunResult) -> f64 {
+    match result.run.controller {
+        ControllerSpec::Velocity { alpha_m, .. } => alpha_m,
+        ControllerSpec::Position { alpha_max, .. } => alpha_max,
+    }
+}
+
+#[test]
+fn fig3_stops_and_holds_the_heading_from_20_s_for_both_c_z() {
+    let results = run_scenario(&fig3()).unwrap();
+    assert_eq!(results.len(), 2);
+    for result in &results {
+        let limit = pitch_limit(result);
+        let mut worst_speed: f64 = 0.0;
+        let mut worst_heading: f64 = 0.0;
+        for sample in &result.samples {
+            assert!(sample.state[3].abs() < limit, "{}: |α| = {} at t = {}", result.run.name, sample.state[3], sample.time);
+            assert!(sample.pitch_reference.abs() < limit, "{}: |α_r| = {} at t = {}", result.run.name, sample.pitch_reference, sample.time);
+            if sample.time >= 20.0 {
+                worst_speed = worst_speed.max(sample.state[5].abs());
+                worst_heading = worst_heading.max((sample.state[2] - PI / 6.0).abs());
+            }
+        }
+        println!("{}: from 20 s, max |v| = {worst_speed:e} m/s, max |θ − π/6| = {worst_heading:e} rad", result.run.name);
+        assert!(worst_speed < 0.05, "{}: max |v| = {worst_speed}", result.run.name);
+        assert!(worst_heading < 0.01, "{}: max |θ − π/6| = {worst_heading}", result.run.name);
+    }
+}
+
+#[test]
+fn fig4_holds_7_m_s_over_the_last_10_s_for_both_alpha_m() {
+    for result in run_scenario(&fig4()).unwrap() {
+        let limit = pitch_limit(&result);
+        let horizon = result.run.simulation.horizon;
+        let mut worst: f64 = 0.0;
+        for sample in &result.samples {
+            assert!(sample.state[3].abs() < limit, "{}: |α| = {} at t = {}", result.run.name, sample.state[3], sample.time);
+            if sample.time >= horizon - 10.0 {
+                worst = worst.max((sample.state[5] - 7.0).abs());
+            }
+        }
+        println!("{}: over the last 10 s, max |v − 7| = {worst:e} m/s; max |α| = {:.2}°", result.run.name, result.metrics.max_abs_alpha_rad.to_degrees());
+        assert!(worst < 0.1, "{}: max |v − 7| = {worst}", result.run.name);
+    }
+}
+
+#[test]
+fn fig7_approaches_the_origin_within_5_degrees_of_pitch() {
+    let result = run(&fig7().runs[0]).unwrap();
+    let alpha_max = pitch_limit(&result);
+    let max_alpha = result.metrics.max_abs_alpha_rad;
+    assert!(max_alpha <= alpha_max, "max |α| = {max_alpha} rad exceeds α_max = {alpha_max}");
+    let rho: Vec<f64> = result.samples.iter().map(|s| polar(&s.state).0).collect();
+    let position = result.metrics.position.as_ref().unwrap();
+    let peak = rho.iter().position(|r| *r == position.rho_peak).unwrap();
+    // Falling after the early peak: never more than 1 µm above an earlier value.
+    for i in peak + 1..rho.len() {
+        assert!(rho[i] <= rho[i - 1] + 1e-6, "ρ rises at t = {}: {} → {}", result.samples[i].time, rho[i - 1], rho[i]);
+    }
+    let lyapunov = result.lyapunov.as_ref().unwrap();
+    let ratio = lyapunov[lyapunov.len() - 1] / lyapunov[0];
+    println!(
+        "fig7: max |α| = {:.3}°, ρ peak {:.4} m at {:.2} s, ρ(35 s) = {:.4} m, V(35 s)/V(0) = {ratio:.4}",
+        max_alpha.to_degrees(),
+        position.rho_peak,
+        position.rho_peak_time_s,
+        rho[rho.len() - 1]
+    );
+    assert!(result.samples[peak].time < 5.0, "the peak of ρ is not early: {} s", result.samples[peak].time);
+    assert!(rho[rho.len() - 1] < 0.45, "ρ(35 s) = {}", rho[rho.len() - 1]);
+    assert!(ratio < 0.03, "V(35 s)/V(0) = {ratio}");
+}
+
+#[test]
+fn fig7_does_not_depend_on_the_integrator() {
+    let rk4 = fig7().runs.remove(0);
+    let mut adaptive = rk4.clone();
+    adaptive.simulation.integrator = Integrator::DormandPrince(DormandPrince::with_tolerance(1e-10));
+    let (a, b) = (run(&rk4).unwrap(), run(&adaptive).unwrap());
+    let difference = (a.samples.last().unwrap().state - b.samples.last().unwrap().state).norm();
+    println!("fig7 final states, RK4 (5 ms) against Dormand–Prince (1e-10): |Δx| = {difference:e}");
+    assert!(difference < 1e-6, "|Δx| = {difference}");
+    let mut coarse = rk4.clone();
+    coarse.simulation.integrator = Integrator::Rk4 { step: 1.0 };
+    coarse.simulation.sample_period = 0.5;
+    // A mutation: a much coarser loop does change the result, so the comparison can fail.
+    let c = run(&coarse).map(|r| r.samples.last().unwrap().state);
+    assert!(c.map_or(true, |x| (x - a.samples.last().unwrap().state).norm() > 1e-6));
+}
+
+#[test]
+fn settled_speed_of_eq_46_does_not_depend_on_w2() {
+    // v_ss = v − (g₁[6]/g₁[5]) α̇ is z₇/g₁[5] of (46); along the dynamics its rate
+    // must not depend on w₂, which only the α system of (44) feels.
+    let mut params = Params::table_i();
+    params.c_z = 3.0 * params.r;
+    let state = State::from([0.3, -0.2, 0.4, 0.15, 0.7, 1.2, 0.3]);
+    let alpha_m = PI / 9.0;
+    let controller = VelocityController::new(params, VelocityGains::table_i(alpha_m), alpha_m, VelocityTarget { speed: 0.0, heading: 0.0 }, &State::zeros()).unwrap();
+    let rate = |w2: f64| {
+        let u = torques_from_w(&params, &state, &SVector::<f64, 2>::new(0.5, w2));
+        let dx = state_derivative(&params, &state, &u);
+        let h = 1e-6;
+        (controller.settled_speed(&(state + dx * h)) - controller.settled_speed(&(state - dx * h))) / (2.0 * h)
+    };
+    let (low, high) = (rate(-50.0), rate(50.0));
+    println!("d v_ss/dt at w₂ = −50: {low}, at w₂ = +50: {high}");
+    assert!((low - high).abs() < 1e-5 * low.abs().max(1.0), "{low} vs {high}");
+    // The measured speed v does depend on w₂: the test can tell the two apart.
+    let speed_rate = |w2: f64| {
+        let u = torques_from_w(&params, &state, &SVector::<f64, 2>::new(0.5, w2));
+        state_derivative(&params, &state, &u)[5]
+    };
+    assert!((speed_rate(-50.0) - speed_rate(50.0)).abs() > 1.0);
+}
+
+#[test]
+fn radial_factor_bound_of_eq_78_is_the_maximum_over_xi() {
+    for sigma in [1.1, 1.5, 2.0, 3.0, 10.0] {
+        let scanned = (0..=20000)
+            .map(|i| -1.0 + 2.0 * f64::from(i) / 20000.0)
+            .map(|xi: f64| ((3.0 * xi * xi + 2.0 * sigma * xi - 1.0) / ((sigma + xi) * (sigma + xi))).abs())
+            .fold(0.0, f64::max);
+        assert!((scanned - radial_factor_bound(sigma)).abs() < 1e-12, "σ = {sigma}: scan {scanned}, bound {}", radial_factor_bound(sigma));
+    }
+    // The paper's example: σ = 2 gives Ξ_m = 2 ρ_m.
+    assert_eq!(radial_factor_bound(2.0), 2.0);
+}
+
+#[test]
+fn largest_feasible_k_sigma_makes_eq_63_just_feasible_at_rho_max() {
+    let mut params = Params::table_i();
+    params.c_z = 2.0 * params.r;
+    let (alpha_max, sigma, rho_max) = (PI / 36.0, 2.0, 2.75);
+    let k_sigma = largest_feasible_k_sigma(&params, alpha_max, sigma, rho_max);
+    // At ρ = ρ_m, ξ = −1, v = θ̇ = 0, (63) asks for exactly f_ss(α_max, 0).
+    let demand = k_sigma * rho_max * radial_factor_bound(sigma);
+    assert!((demand - f_ss(&params, alpha_max, 0.0)).abs() < 1e-12);
+    println!("k_Σ = {k_sigma} for ρ_m = {rho_max} m, σ = {sigma}, α_max = 5°, c_z = 2R");
+}
