@@ -405,6 +405,21 @@ impl Expr {
         Expr::from_poly(self.rational.denominator.clone())
     }
 
+    /// Whether every coefficient of the canonical numerator has one sign, every
+    /// coefficient of the canonical denominator has one sign, and the two agree:
+    /// then the expression is positive wherever every variable in it is
+    /// positive (a sufficient certificate, not a necessary one).
+    pub fn is_positive_for_positive_variables(&self) -> bool {
+        let sign = |p: &Poly| -> Option<bool> {
+            let negative = p.coefficients.first()?.is_negative();
+            p.coefficients.iter().all(|c| c.is_negative() == negative).then_some(negative)
+        };
+        match (sign(&self.rational.numerator), sign(&self.rational.denominator)) {
+            (Some(n), Some(d)) => n == d,
+            _ => false,
+        }
+    }
+
     /// Whether the expression contains the named variable.
     pub fn depends_on(&self, name: &str) -> bool {
         match VariableMap::get().index(name) {

@@ -85,9 +85,12 @@ pub fn derive_feedback(model: &DerivedModel) -> Result<Feedback, DeriveError> {
     let difference = (&model.g_alpha * &var("v_2")?).checked_div(&rb)?;
     let tau_r_of_v = &half * &(&sum + &difference);
     let tau_l_of_v = &half * &(&sum - &difference);
-    let on_w = |e: &Expr| e.substitute(&[("v_1", &v1_of_w), ("v_2", &v2_of_w)]);
-    let tau_r_of_w = on_w(&tau_r_of_v)?;
-    let tau_l_of_w = on_w(&tau_l_of_v)?;
+    // The same map composed with (33)–(34) by arithmetic (substituting into the
+    // canonical form is much slower for the general model).
+    let sum_of_w = &model.d_alpha * &v1_of_w;
+    let difference_of_w = (&model.g_alpha * &v2_of_w).checked_div(&rb)?;
+    let tau_r_of_w = &half * &(&sum_of_w + &difference_of_w);
+    let tau_l_of_w = &half * &(&sum_of_w - &difference_of_w);
 
     // (48) with w₂ = 0 and α̇ = 0: v̇ = (g₁[5] f₂[2] − g₁[6] f₂[1]) / g₁[5].
     let zero = Expr::zero();
