@@ -211,3 +211,132 @@ fn mutation_of_a_bracket_changes_the_rank() {
     mutated.set(5, 0, parallel);
     assert_eq!(wip_verify::section3::exact_rank(&[&g1, &mutated], &point).unwrap(), 1);
 }
+
+#[test]
+fn eq_13_input_affine_form() {
+    assert_verdict("eq13.g", Verdict::Matches);
+    assert_verdict("eq13.f1", Verdict::Matches);
+    // Printed "M S v" (the dot over S lost): only M Ṡ ν of (11) gives the drift.
+    assert_verdict("eq13.f2", Verdict::Ocr);
+}
+
+#[test]
+fn eq_15_f1() {
+    assert_verdict("eq15.f1", Verdict::Ocr);
+}
+
+#[test]
+fn eq_32_chains_after_the_feedback_23() {
+    assert_verdict("eq32.chains", Verdict::Matches);
+}
+
+#[test]
+fn eq_33_34_feedback_to_w() {
+    assert_verdict("eq33_34.feedback", Verdict::Matches);
+}
+
+#[test]
+fn eq_35_fields_and_eq_36_drift() {
+    assert_verdict("eq35.g1_bar", Verdict::Matches);
+    assert_verdict("eq35.g2_bar", Verdict::Matches);
+    assert_verdict("eq36.f_bar", Verdict::Matches);
+}
+
+#[test]
+fn eq_37_to_41_internal_coordinates() {
+    assert_verdict("eq37_41.annihilated", Verdict::Matches);
+    assert_verdict("eq38_39.gradient", Verdict::Matches);
+    assert_verdict("eq40.integrability", Verdict::Matches);
+}
+
+#[test]
+fn eq_42_jacobian_determinant_is_minus_g1_5() {
+    assert_verdict("eq42.jacobian_det", Verdict::Matches);
+    assert!(check("eq42.jacobian_det").derived.contains("-1*M_b*R*c_z*cos(alpha)"));
+}
+
+#[test]
+fn eq_43_44_45_transformed_dynamics() {
+    for id in ["eq43.z1", "eq43.z2", "eq44.z3", "eq44.z4", "eq45.z5", "eq45.z6", "eq45.z7", "IV.internal_dynamics"] {
+        assert_verdict(id, Verdict::Matches);
+    }
+}
+
+#[test]
+fn eq_46_47_48_speed_and_its_rate() {
+    assert_verdict("eq46.speed", Verdict::Matches);
+    assert_verdict("eq47.gamma", Verdict::Matches);
+    assert_verdict("eq48.speed_rate", Verdict::Matches);
+}
+
+#[test]
+fn eq_49_and_eq_61_steady_acceleration() {
+    assert_verdict("eq49.f_ss", Verdict::Matches);
+    assert_verdict("eq61.f_ss", Verdict::Matches);
+    assert_verdict("V.f_ss_closed_form", Verdict::Matches);
+}
+
+#[test]
+fn f_ss_is_odd_and_increasing_for_positive_c_z() {
+    assert_verdict("V.f_ss_odd", Verdict::Matches);
+    // Increasing for every c_z > 0 (so c_z = R, 3R); not monotonic for some negative c_z of Fig. 2.
+    assert_verdict("V.f_ss_monotone", Verdict::Differs);
+    assert_verdict("VI.f_ss_range_grows", Verdict::Differs);
+}
+
+#[test]
+fn eq_55_sign_and_eq_56_limit() {
+    assert_verdict("eq55.sign", Verdict::MatchesUnderConvention);
+    assert_verdict("eq56.limit", Verdict::Matches);
+}
+
+#[test]
+fn signs_of_g1_5_and_g1_6_hold_under_a_condition_on_c_z() {
+    assert_verdict("V.g1_5_positive", Verdict::Differs);
+    assert_verdict("V.g1_6_negative", Verdict::Differs);
+    assert!(check("V.g1_5_positive").required);
+}
+
+#[test]
+fn mutation_a_perturbed_g1_5_breaks_the_feedback_33_34() {
+    let _guard = symbolica_lock();
+    let model = derive(Variant::Paper).expect("the paper model derives");
+    let mut feedback = derive_feedback(&model).expect("the feedback maps derive");
+    // One term of g1[5] doubled: M_b R c_z cos(alpha) appears twice.
+    feedback.g1_5 = &feedback.g1_5 + &Expr::parse("M_b*R*c_z*cos(alpha)").unwrap();
+    let checks = wip_verify::section4::checks(&model, &feedback).expect("the checks run");
+    let feedback_check = checks.iter().find(|c| c.id == "eq33_34.feedback").unwrap();
+    assert_eq!(feedback_check.verdict, Verdict::Fails, "{feedback_check:#?}");
+    let section_5 = wip_verify::section5::checks(&model, &feedback).expect("the checks run");
+    let steady = section_5.iter().find(|c| c.id == "eq49.f_ss").unwrap();
+    assert_eq!(steady.verdict, Verdict::Fails, "{steady:#?}");
+}
+
+#[test]
+fn mutation_the_positivity_certificate_rejects_a_negative_coefficient() {
+    let _guard = symbolica_lock();
+    assert!(Expr::parse("M_b*R + 2*I_wa").unwrap().is_positive_for_positive_variables());
+    assert!(!Expr::parse("M_b*R - 2*I_wa").unwrap().is_positive_for_positive_variables());
+    assert!(Expr::parse("-(M_b*R + I_wa)/(-R)").unwrap().is_positive_for_positive_variables());
+    assert!(!Expr::zero().is_positive_for_positive_variables());
+}
+
+#[test]
+fn general_model_keeps_the_structural_claims_of_sections_iii_and_iv() {
+    let _guard = symbolica_lock();
+    let general = derive(Variant::General).expect("the general model derives");
+    let checks = wip_verify::general::checks(&general).expect("the checks run");
+    for c in &checks {
+        println!("{} {:?}", c.id, c.verdict);
+    }
+    let verdict = |id: &str| checks.iter().find(|c| c.id == id).unwrap_or_else(|| panic!("no check `{id}`")).verdict;
+    // Section III: the patterns, dimensions, strong accessibility and the integers r_i, K_j.
+    for id in ["eq24_25.fields", "III.g1_g2", "III.dim_G0", "eq28.f_g1", "eq28.f_g2", "eq28.g1_f_g1", "eq28.dim_G1", "III.closure", "III.strong_accessibility", "eq31.r", "III.K", "IV.relative_degrees"] {
+        assert_eq!(verdict(&format!("general.{id}")), Verdict::Matches, "{id}");
+    }
+    // Section IV: the linearization and the coordinates of (41)-(42) carry over.
+    for id in ["eq33_34.feedback", "eq35.g2_bar", "eq36.f_bar", "eq37_41.annihilated", "eq42.jacobian_det", "eq45.z7", "IV.internal_dynamics"] {
+        assert_eq!(verdict(&format!("general.{id}")), Verdict::Matches, "{id}");
+    }
+    assert_eq!(verdict("general.eq22.max_relative_degree"), Verdict::Differs);
+}

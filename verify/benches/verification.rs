@@ -1,5 +1,6 @@
-//! The whole verification (every check of `wip_verify::verify_model`, the
-//! derivation excluded and included), release build.
+//! The whole verification (every check of `wip_verify::verify_models`: the
+//! paper model and the general model's Section III–IV checks; the derivation
+//! excluded and included), release build.
 //!
 //! Run with `cargo bench -p wip-verify --bench verification`. Symbolica's
 //! restricted mode allows one thread: criterion runs the routine on one thread.
@@ -13,8 +14,9 @@ fn verification(c: &mut Criterion) {
     group.sample_size(10);
     let model = derive(Variant::Paper).expect("the paper model derives");
     let feedback = derive_feedback(&model).expect("the feedback maps derive");
+    let general = derive(Variant::General).expect("the general model derives");
     group.bench_function("checks", |b| {
-        b.iter(|| wip_verify::verify_model(std::hint::black_box(&model), &feedback).expect("every check runs"))
+        b.iter(|| wip_verify::verify_models(std::hint::black_box(&model), &feedback, &general).expect("every check runs"))
     });
     group.bench_function("derive_and_checks", |b| b.iter(|| wip_verify::verify().expect("every check runs")));
     group.finish();

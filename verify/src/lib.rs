@@ -3,18 +3,25 @@
 //! - [`paper`]: the expressions transcribed as printed, keyed by equation.
 //! - [`check`]: `Check` and its `Verdict` (matches, matches-under-convention,
 //!   differs, ocr, fails); `compare` decides a verdict exactly.
-//! - [`section2`]: (2), (3), (6)–(8), (80)–(89).
+//! - [`section2`]: (2), (3), (6)–(8), (13), (15), (80)–(89).
 //! - [`section3`]: (23)–(31): brackets, zero patterns, exact ranks, r_i, K_j,
 //!   relative degrees.
+//! - [`section4`]: (32)–(45): the feedback to (w₁, w₂), the coordinates φ_i,
+//!   z = T(x) and the Jacobian's determinant, the transformed dynamics.
+//! - [`section5`]: (46)–(49), (55), (56), (61), the signs of g₁[5], g₁[6].
+//! - [`general`]: the Section III–IV checks on the general model (c_x, I_xz).
 //! - [`prerequisites`]: the exact checks `cargo xtask regenerate` runs first.
 //! - [`report`]: `verification.json` and `VERIFICATION.md`.
 
 pub mod check;
+pub mod general;
 pub mod paper;
 pub mod prerequisites;
 pub mod report;
 pub mod section2;
 pub mod section3;
+pub mod section4;
+pub mod section5;
 
 use wip_derive::feedback::{derive_feedback, Feedback};
 use wip_derive::{derive, DerivedModel, Variant};
@@ -43,12 +50,23 @@ pub fn verify_model(model: &DerivedModel, feedback: &Feedback) -> Result<Verific
     let mut checks = section2::checks(model).map_err(|e| format!("Section II checks cannot run: {e}"))?;
     let (lie_checks, lie) = section3::checks(model, feedback).map_err(|e| format!("Section III checks cannot run: {e}"))?;
     checks.extend(lie_checks);
+    checks.extend(section4::checks(model, feedback).map_err(|e| format!("Section IV checks cannot run: {e}"))?);
+    checks.extend(section5::checks(model, feedback).map_err(|e| format!("Section V-VI checks cannot run: {e}"))?);
     Ok(Verification { checks, lie })
 }
 
-/// Derives the paper model, then runs every check.
+/// Runs every check on the paper model and its feedback maps, then the Section
+/// III–IV checks on the general model (ids `general.*`, never required).
+pub fn verify_models(paper: &DerivedModel, feedback: &Feedback, general: &DerivedModel) -> Result<Verification, String> {
+    let mut verification = verify_model(paper, feedback)?;
+    verification.checks.extend(general::checks(general)?);
+    Ok(verification)
+}
+
+/// Derives both models, then runs every check.
 pub fn verify() -> Result<Verification, String> {
     let model = derive(Variant::Paper).map_err(|e| format!("deriving the paper model: {e}"))?;
     let feedback = derive_feedback(&model).map_err(|e| format!("deriving the feedback maps: {e}"))?;
-    verify_model(&model, &feedback)
+    let general = derive(Variant::General).map_err(|e| format!("deriving the general model: {e}"))?;
+    verify_models(&model, &feedback, &general)
 }

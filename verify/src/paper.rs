@@ -105,3 +105,12 @@ pub fn with_symbols(text: &str, symbols: &[(&str, &str)]) -> String {
     flush(&mut word, &mut out);
     out
 }
+
+/// (56): lim_{α_r → 0} f_ss(α_r)/α_r.
+pub const EQ_56_LIMIT: &str = "M_b*R*c_z*g/(M_b*R^2 + 2*M_w*R^2 + c_z*R*M_b + 2*I_wa)";
+
+/// (15): f₁(x) as the OCR prints it, "(cos(θ)v − sin(θ)v − θ − α)ᵀ": the dots
+/// over θ and α are lost and the minus signs are the column separators.
+pub const EQ_15_F1_OCR: [&str; 4] = ["cos(theta)*v", "sin(theta)*v", "theta", "alpha"];
+/// The reading of (15): (v cos θ, v sin θ, θ̇, α̇)ᵀ.
+pub const EQ_15_F1_READING: [&str; 4] = ["cos(theta)*v", "sin(theta)*v", "theta_dot", "alpha_dot"];

@@ -113,6 +113,9 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
         .required(),
     );
 
+    // (13): the input-affine form, and (15): f₁.
+    out.extend(input_affine_form(model)?);
+
     // (80): D_α, with the sign convention of the definition.
     let d_printed = transcribed("eq80", EQ_80_D_ALPHA)?;
     let block = model.reduced_mass_matrix.select(&[0, 1], &[0, 1]).determinant();
@@ -325,6 +328,104 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
         Some(&transcribed("eq89", &full(EQ_89_F2_3))?),
         f2_3,
         vec![],
+    ));
+    Ok(out)
+}
+
+fn column(m: &Matrix, rows: std::ops::Range<usize>) -> Vec<Expr> {
+    rows.map(|i| m.get(i, 0).clone()).collect()
+}
+
+fn show(entries: &[Expr]) -> String {
+    format!("({})", entries.iter().map(Expr::canonical_string).collect::<Vec<_>>().join(", "))
+}
+
+fn same(a: &[Expr], b: &[Expr]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.equals(y))
+}
+
+/// A vector claim: matches as printed, or under the stated reading (`ocr`), or fails.
+fn vector_check(id: &str, equation: &str, claim: &str, printed_text: &str, printed: Option<&[Expr]>, derived: &[Expr], reading: Option<(&str, &[Expr])>) -> Check {
+    let mut check = statement(id, equation, claim, printed_text, show(derived), printed.is_some_and(|p| same(p, derived)), "exact");
+    if check.verdict == Verdict::Fails {
+        if let Some((description, value)) = reading {
+            if same(value, derived) {
+                check.verdict = Verdict::Ocr;
+                check.correction = Some(description.to_string());
+            }
+        }
+    }
+    check
+}
+
+/// (13) and (15): g = (0; (SᵀMS)⁻¹SᵀE), f = (S_r ν; −(SᵀMS)⁻¹Sᵀ(M Ṡ ν + V)), f₁ = S_r ν.
+fn input_affine_form(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let s = &model.null_space;
+    let nu = Matrix::column(vec![Expr::var("alpha_dot")?, Expr::var("v")?, Expr::var("theta_dot")?]);
+    let mass = &model.mass_matrix;
+    let reduced_mass = &model.reduced_mass_matrix;
+
+    // g of (13).
+    let g_lower = reduced_mass.solve(&model.reduced_input_matrix)?;
+    let g_derived = model.input_fields.select(&[4, 5, 6], &[0, 1]);
+    let upper_zero = model.input_fields.select(&[0, 1, 2, 3], &[0, 1]).is_zero();
+    out.push(statement(
+        "eq13.g",
+        "13",
+        "g(x) = (0_{4x2}; (S^T M S)^{-1} S^T E)",
+        "(0; (S^T M S)^-1 S^T E)",
+        format!("rows 1-4 zero: {upper_zero}"),
+        upper_zero && g_lower.equals(&g_derived),
+        "exact",
+    ));
+
+    // f of (13): the upper part S_r ν, and the lower part as printed ("M S v") and as read (M Ṡ ν of (11)).
+    let s_nu = s.mul(&nu);
+    let upper = column(&s_nu, 0..4);
+    let drift_upper = column(&model.drift, 0..4);
+    out.push(vector_check("eq13.f1", "13", "the upper part of f(x) is S_r v", "S_r v", Some(&upper), &drift_upper, None));
+    let velocity_terms = model.velocity_terms.try_map(|e| model.on_constraints(e))?;
+    let lower = |inner: &Matrix| -> Result<Vec<Expr>, AlgebraError> {
+        let rhs = s.transpose().mul(&inner.add(&velocity_terms));
+        Ok(column(&reduced_mass.solve(&rhs)?.map(|e| -e), 0..3))
+    };
+    let as_printed = lower(&mass.mul(&s_nu))?;
+    // Ṡ along q̇ = S ν: Σ_j ∂S/∂q_j q̇_j.
+    let mut s_dot = Matrix::zeros(s.rows(), s.columns());
+    for i in 0..s.rows() {
+        for k in 0..s.columns() {
+            let mut sum = Expr::zero();
+            for (j, q) in wip_derive::model::COORDINATES.iter().enumerate() {
+                sum = &sum + &(&s.get(i, k).partial(q)? * s_nu.get(j, 0));
+            }
+            s_dot.set(i, k, sum);
+        }
+    }
+    let as_read = lower(&mass.mul(&s_dot.mul(&nu)))?;
+    let drift_lower = column(&model.drift, 4..7);
+    out.push(vector_check(
+        "eq13.f2",
+        "13",
+        "the lower part of f(x) is -(S^T M S)^{-1} S^T (M S v + V)",
+        "-(S^T M S)^-1 S^T (M S v + V(q_r, q_r'))",
+        Some(&as_printed),
+        &drift_lower,
+        Some(("M S v reads M S' v, as in (11): the dot over S is lost (with M S v the lower part is wrong)", &as_read)),
+    ));
+
+    // (15): f₁ as the OCR prints it, and as read.
+    let parse_all = |texts: &[&str]| -> Option<Vec<Expr>> { texts.iter().map(|t| Expr::parse(t).ok()).collect() };
+    let printed_15 = parse_all(&EQ_15_F1_OCR);
+    let reading_15 = parse_all(&EQ_15_F1_READING).unwrap_or_default();
+    out.push(vector_check(
+        "eq15.f1",
+        "15",
+        "f1(x) = (v cos(theta), v sin(theta), theta', alpha')^T",
+        "(cos(theta)v - sin(theta)v - theta - alpha)^T",
+        printed_15.as_deref(),
+        &drift_upper,
+        Some(("the dots of theta' and alpha' are lost and the minus signs are column separators: (v cos(theta), v sin(theta), theta', alpha')", &reading_15)),
     ));
     Ok(out)
 }

@@ -60,6 +60,9 @@ pub fn rational_point() -> Result<Vec<(&'static str, Expr)>, AlgebraError> {
         ("I_wa", r(1563, 10000)?),
         ("I_wd", r(781, 10000)?),
         ("g", r(981, 100)?),
+        // The general model's offset and product of inertia (absent from the paper model).
+        ("c_x", r(1, 20)?),
+        ("I_xz", r(1, 10)?),
         ("x_o", r(1, 3)?),
         ("y_o", r(2, 7)?),
         // t = 1/2: sin = 2t/(1+t²) = 4/5, cos = (1−t²)/(1+t²) = 3/5.

@@ -261,7 +261,8 @@ pub fn generate() -> Result<Generation, String> {
     let feedback = derive_feedback(&model).map_err(|e| format!("deriving the feedback maps: {e}"))?;
     let checks = wip_verify::prerequisites::verify_for_codegen(&model, &feedback)
         .map_err(|e| format!("verification failed, nothing was written: {e}"))?;
-    let verification = wip_verify::verify_model(&model, &feedback).map_err(|e| format!("{e}; nothing was written"))?;
+    let general = derive(Variant::General).map_err(|e| format!("deriving the general model: {e}"))?;
+    let verification = wip_verify::verify_models(&model, &feedback, &general).map_err(|e| format!("{e}; nothing was written"))?;
     require_verified(&verification)?;
 
     let mut kernel_tokens = Vec::new();

@@ -1,0 +1,41 @@
+//! The general model (c_x ≠ 0, I_xz ≠ 0): which claims of Sections III and IV
+//! still hold. The same exact checks run on it; the transcriptions of the
+//! paper-model expressions (26)–(27) are left out, since the general g₁[5] and
+//! g₁[6] gain the terms −M_b R c_x sin α and M_b R (R c_x sin α − c_x²).
+
+use wip_derive::feedback::derive_feedback;
+use wip_derive::DerivedModel;
+
+use crate::check::{statement, Check};
+
+/// The checks of Sections III–IV that are not transcriptions of paper-model
+/// expressions, run on the general model; ids and claims are prefixed.
+pub fn checks(general: &DerivedModel) -> Result<Vec<Check>, String> {
+    let feedback = match derive_feedback(general) {
+        Ok(feedback) => feedback,
+        Err(e) => {
+            return Ok(vec![statement(
+                "general.eq24_25.fields",
+                "24",
+                "general model: the feedback (23) gives the fields (24)-(25)",
+                "(24)-(25)",
+                format!("it does not: {e}"),
+                false,
+                "exact",
+            )])
+        }
+    };
+    let (section_3, _) = crate::section3::checks(general, &feedback).map_err(|e| format!("Section III checks on the general model cannot run: {e}"))?;
+    let section_4 = crate::section4::checks(general, &feedback).map_err(|e| format!("Section IV checks on the general model cannot run: {e}"))?;
+    Ok(section_3
+        .into_iter()
+        .chain(section_4)
+        .filter(|c| c.id != "eq26.g1_5" && c.id != "eq27.g1_6")
+        .map(|mut c| {
+            c.id = format!("general.{}", c.id);
+            c.claim = format!("general model (c_x, I_xz free): {}", c.claim);
+            c.required = false;
+            c
+        })
+        .collect())
+}

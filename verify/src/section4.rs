@@ -1,0 +1,255 @@
+//! Section IV: the partial feedback linearization. The closed loop after (23)
+//! in the inputs (v₁, v₂) (32), the feedback (33)–(34) to (w₁, w₂), the new
+//! fields (35) and drift (36), the conditions (37)–(40) on the coordinates φ_i
+//! and the choice (41), the coordinate change z = T(x) of (42) with the
+//! determinant of its Jacobian in closed form, and the transformed dynamics
+//! (43)–(45) component by component. Every check is an exact identity.
+//!
+//! The printed right-hand sides are written in terms of g₁[5], g₁[6], f₂[i] and
+//! their derivatives; each is built here from the derived g₁[5], g₁[6], f₂ with
+//! the printed structure, and compared with what the derivation gives.
+
+use wip_derive::feedback::Feedback;
+use wip_derive::model::STATE;
+use wip_derive::{AlgebraError, DerivedModel, Expr, Matrix};
+
+use crate::check::{statement, Check};
+use crate::section3::feedback_fields;
+
+/// The closed loop ẋ after the feedback (33)–(34) as a function of x and (w₁, w₂).
+pub fn closed_loop_in_w(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Expr>, AlgebraError> {
+    let (g1, g2) = feedback_fields(feedback);
+    Ok((0..7)
+        .map(|i| &(model.drift.get(i, 0) + &(g1.get(i, 0) * &feedback.v1_of_w)) + &(g2.get(i, 0) * &feedback.v2_of_w))
+        .collect())
+}
+
+/// φ₃ of (41): −x₅ g₁[6] + x₆ g₁[5].
+pub fn phi_3(feedback: &Feedback) -> Result<Expr, AlgebraError> {
+    Ok(&(&Expr::var("v")? * &feedback.g1_5) - &(&Expr::var("alpha_dot")? * &feedback.g1_6))
+}
+
+/// The Jacobian dT/dx of z = T(x) = (x₃, x₇, x₄, x₅, x₁, x₂, φ₃) of (42). The
+/// angles x₃ = θ and x₄ = α are coordinates, not polynomial variables, so their
+/// rows are the unit rows; the last row is the gradient of φ₃.
+pub fn coordinate_change_jacobian(feedback: &Feedback) -> Result<Matrix, AlgebraError> {
+    let unit = |k: usize| (0..7).map(|j| if j == k { Expr::one() } else { Expr::zero() }).collect::<Vec<_>>();
+    Ok(Matrix::from_rows(vec![unit(2), unit(6), unit(3), unit(4), unit(0), unit(1), gradient(&phi_3(feedback)?)?]))
+}
+
+fn dot(a: &[Expr], b: &[Expr]) -> Expr {
+    a.iter().zip(b).fold(Expr::zero(), |sum, (x, y)| &sum + &(x * y))
+}
+
+fn gradient(e: &Expr) -> Result<Vec<Expr>, AlgebraError> {
+    STATE.iter().map(|name| e.partial(name)).collect()
+}
+
+fn all_equal(pairs: &[(&Expr, &Expr)]) -> bool {
+    pairs.iter().all(|(a, b)| a.equals(b))
+}
+
+fn show(entries: &[Expr]) -> String {
+    format!("({})", entries.iter().map(Expr::canonical_string).collect::<Vec<_>>().join(", "))
+}
+
+/// Every check of Section IV.
+pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let var = Expr::var;
+    let f = &model.drift;
+    let (f2_1, f2_2, f2_3) = (f.get(4, 0), f.get(5, 0), f.get(6, 0));
+    let (g1_5, g1_6) = (&feedback.g1_5, &feedback.g1_6);
+    let (g1, g2) = feedback_fields(feedback);
+    let (v1, v2, w1, w2) = (var("v_1")?, var("v_2")?, var("w_1")?, var("w_2")?);
+    let zero = Expr::zero();
+    let one = Expr::one();
+
+    // (32): the θ and α chains in the inputs v of (23).
+    let in_v: Vec<Expr> = (0..7).map(|i| &(f.get(i, 0) + &(g1.get(i, 0) * &v1)) + &(g2.get(i, 0) * &v2)).collect();
+    let printed_32 = [
+        (&in_v[2], var("theta_dot")?),
+        (&in_v[6], f2_3 + &v2),
+        (&in_v[3], var("alpha_dot")?),
+        (&in_v[4], f2_1 + &(g1_5 * &v1)),
+    ];
+    out.push(statement(
+        "eq32.chains",
+        "32",
+        "after (23): x3' = x7, x7' = f2[3] + v2, x4' = x5, x5' = f2[1] + g1[5] v1",
+        "x3' = x7, x7' = f2[3] + v2; x4' = x5, x5' = f2[1] + g1[5] v1",
+        show(&[in_v[2].clone(), in_v[6].clone(), in_v[3].clone(), in_v[4].clone()]),
+        printed_32.iter().all(|(d, p)| d.equals(p)),
+        "exact",
+    ));
+
+    // (33)–(34): the inverse maps of wip-derive satisfy the printed feedback.
+    let w1_of = f2_3 + &feedback.v2_of_w;
+    let w2_of = f2_1 + &(g1_5 * &feedback.v1_of_w);
+    out.push(
+        statement(
+            "eq33_34.feedback",
+            "33",
+            "w1 = f2[3] + v2 and w2 = f2[1] + g1[5] v1, inverted by the generated maps",
+            "w1 = f2[3] + v2, w2 = f2[1] + g1[5] v1",
+            format!("f2[3] + v2(w) = {}, f2[1] + g1[5] v1(w) = {}", w1_of.canonical_string(), w2_of.canonical_string()),
+            w1_of.equals(&w1) && w2_of.equals(&w2),
+            "exact",
+        )
+        .required(),
+    );
+
+    // (35)–(36): the fields and drift in the inputs w.
+    let in_w = closed_loop_in_w(model, feedback)?;
+    let by_w1: Vec<Expr> = in_w.iter().map(|e| e.partial("w_1")).collect::<Result<_, _>>()?;
+    let by_w2: Vec<Expr> = in_w.iter().map(|e| e.partial("w_2")).collect::<Result<_, _>>()?;
+    let drift: Vec<Expr> = in_w.iter().map(|e| e.substitute(&[("w_1", &zero), ("w_2", &zero)])).collect::<Result<_, _>>()?;
+    let ratio = g1_6.checked_div(g1_5)?;
+    let printed_g1_bar = vec![zero.clone(), zero.clone(), zero.clone(), zero.clone(), zero.clone(), zero.clone(), one.clone()];
+    let printed_g2_bar = vec![zero.clone(), zero.clone(), zero.clone(), zero.clone(), one.clone(), ratio.clone(), zero.clone()];
+    let affine = in_w.iter().zip(&drift).zip(by_w1.iter().zip(&by_w2)).all(|((e, d), (a, b))| e.equals(&(&(d + &(a * &w1)) + &(b * &w2))));
+    out.push(statement(
+        "eq35.g1_bar",
+        "35",
+        "after (33)-(34), g1_bar = (0 0 0 0 0 0 1)",
+        "(0 0 0 0 0 0 1)",
+        show(&by_w1),
+        affine && by_w1.iter().zip(&printed_g1_bar).all(|(a, b)| a.equals(b)),
+        "exact",
+    ));
+    out.push(statement(
+        "eq35.g2_bar",
+        "35",
+        "after (33)-(34), g2_bar = (0 0 0 0 1 g1[6]/g1[5] 0)",
+        "(0 0 0 0 1 g1[6]/g1[5] 0)",
+        show(&by_w2),
+        affine && by_w2.iter().zip(&printed_g2_bar).all(|(a, b)| a.equals(b)),
+        "exact",
+    ));
+    let printed_36 = vec![
+        &var("v")? * &Expr::cos("theta")?,
+        &var("v")? * &Expr::sin("theta")?,
+        var("theta_dot")?,
+        var("alpha_dot")?,
+        zero.clone(),
+        f2_2 - &(&ratio * f2_1),
+        zero.clone(),
+    ];
+    out.push(statement(
+        "eq36.f_bar",
+        "36",
+        "the drift after (33)-(34): (x6 cos x3, x6 sin x3, x7, x5, 0, f2[2] - (g1[6]/g1[5]) f2[1], 0)",
+        "(x6 cos(x3), x6 sin(x3), x7, x5, 0, f2[2] - (g1[6]/g1[5]) f2[1], 0)",
+        show(&drift),
+        drift.iter().zip(&printed_36).all(|(a, b)| a.equals(b)),
+        "exact",
+    ));
+
+    // (37)–(41): the coordinates φ₁ = x₁, φ₂ = x₂, φ₃ are annihilated by G_m.
+    let phi3 = phi_3(feedback)?;
+    let mut annihilated = true;
+    let mut products = Vec::new();
+    for phi in [var("x_o")?, var("y_o")?, phi3.clone()] {
+        let grad = gradient(&phi)?;
+        for field in [&printed_g1_bar, &printed_g2_bar] {
+            let p = dot(&grad, field);
+            annihilated &= p.is_zero();
+            products.push(p);
+        }
+    }
+    out.push(
+        statement(
+            "eq37_41.annihilated",
+            "37",
+            "grad(phi_i) G_m = 0 for phi1 = x1, phi2 = x2, phi3 = -x5 g1[6] + x6 g1[5] (41)",
+            "grad(phi_i) G_m = 0, i = 1, 2, 3",
+            format!("grad(phi_i) . (g1_bar, g2_bar) = {}", show(&products)),
+            annihilated,
+            "exact",
+        )
+        .required(),
+    );
+    let grad3 = gradient(&phi3)?;
+    let printed_39 = [(&grad3[6], &zero), (&grad3[4], &(-g1_6)), (&grad3[5], g1_5)];
+    out.push(statement(
+        "eq38_39.gradient",
+        "39",
+        "grad(phi3): a7 = 0, a5 = -lambda g1[6], a6 = lambda g1[5] with lambda = 1 (38)-(39)",
+        "a7 = 0, a5 = -g1[6], a6 = g1[5]",
+        format!("a5 = {}, a6 = {}, a7 = {}", grad3[4].canonical_string(), grad3[5].canonical_string(), grad3[6].canonical_string()),
+        all_equal(&printed_39),
+        "exact",
+    ));
+    let (a4, a5, a6) = (&grad3[3], &grad3[4], &grad3[5]);
+    let integrability = [
+        (&a4.partial("alpha_dot")?, &a5.partial("alpha")?),
+        (&a5.partial("alpha")?, &(-&g1_6.partial("alpha")?)),
+        (&a4.partial("v")?, &a6.partial("alpha")?),
+        (&a6.partial("alpha")?, &g1_5.partial("alpha")?),
+    ];
+    out.push(statement(
+        "eq40.integrability",
+        "40",
+        "da4/dx5 = da5/dx4 = -lambda dg1[6]/dx4 and da4/dx6 = da6/dx4 = lambda dg1[5]/dx4 (lambda = 1)",
+        "(40)",
+        format!("da4/dx5 = {}, da4/dx6 = {}", integrability[0].0.canonical_string(), integrability[2].0.canonical_string()),
+        all_equal(&integrability),
+        "exact",
+    ));
+
+    // (42): the Jacobian of T and its determinant in closed form.
+    let jacobian_t = coordinate_change_jacobian(feedback)?;
+    let determinant = jacobian_t.determinant();
+    out.push(
+        statement(
+            "eq42.jacobian_det",
+            "42",
+            "T of (42) is a diffeomorphism on alpha in (-pi/2, pi/2): det dT/dx = -g1[5], nonzero wherever g1[5] > 0 (see V.g1_5_positive)",
+            "T nonsingular",
+            format!("det dT/dx = {}", determinant.canonical_string()),
+            determinant.equals(&(-g1_5)),
+            "exact",
+        )
+        .required(),
+    );
+
+    // (43)–(45): ż = (dT/dx) ẋ with ẋ of (35)–(36), component by component.
+    let z_dot: Vec<Expr> = (0..7)
+        .map(|i| (0..7).fold(Expr::zero(), |sum, j| &sum + &(jacobian_t.get(i, j) * &in_w[j])))
+        .collect();
+    // The printed right-hand sides in z, rewritten in x with z of (42).
+    let speed_of_z = (&phi3 + &(g1_6 * &var("alpha_dot")?)).checked_div(g1_5)?; // (z7 + g1[6] z4)/g1[5]
+    let alpha_dot = var("alpha_dot")?;
+    let printed_z7 = &(&alpha_dot * &(&(-&(&alpha_dot * &g1_6.partial("alpha")?)) + &(&g1_5.partial("alpha")? * &speed_of_z)))
+        + &(g1_5 * &(f2_2 - &(f2_1 * &ratio)));
+    let printed: Vec<(&str, &str, &str, Expr)> = vec![
+        ("eq43.z1", "43", "z1' = z2", var("theta_dot")?),
+        ("eq43.z2", "43", "z2' = w1", w1.clone()),
+        ("eq44.z3", "44", "z3' = z4", alpha_dot.clone()),
+        ("eq44.z4", "44", "z4' = w2", w2.clone()),
+        ("eq45.z5", "45", "z5' = ((z7 + g1[6] z4)/g1[5]) cos(z1)", &speed_of_z * &Expr::cos("theta")?),
+        ("eq45.z6", "45", "z6' = ((z7 + g1[6] z4)/g1[5]) sin(z1)", &speed_of_z * &Expr::sin("theta")?),
+        (
+            "eq45.z7",
+            "45",
+            "z7' = z4 (-z4 dg1[6]/dz3 + dg1[5]/dz3 (z7 + g1[6] z4)/g1[5]) + g1[5] (f2[2] - f2[1] g1[6]/g1[5])",
+            printed_z7,
+        ),
+    ];
+    for (i, (id, equation, text, expected)) in printed.into_iter().enumerate() {
+        let holds = z_dot[i].equals(&expected);
+        let check = statement(id, equation, &format!("the transformed dynamics: {text}"), text, z_dot[i].canonical_string(), holds, "exact");
+        out.push(if i < 4 { check.required() } else { check });
+    }
+    let inputs_absent = z_dot[4..].iter().all(|e| !e.depends_on("w_1") && !e.depends_on("w_2"));
+    out.push(statement(
+        "IV.internal_dynamics",
+        "IV",
+        "the inputs are absent from the last three equations of (45): they are the internal dynamics",
+        "z5', z6', z7' free of w1, w2",
+        format!("z5', z6', z7' depend on w: {}", !inputs_absent),
+        inputs_absent,
+        "exact",
+    ));
+    Ok(out)
+}

@@ -1,0 +1,316 @@
+//! Sections V and VI: the signs of g₁[5] and g₁[6] on the operating range and
+//! the exact condition on c_z for each, the speed (46), Γ of (47), the speed's
+//! rate (48), f_ss of (49) and (61) in closed form, its oddness and
+//! monotonicity, the sign property (55) and the limit (56).
+//!
+//! A sign on α ∈ (−π/2, π/2) is proven exactly: the expression is shown to be
+//! affine in cos α (and free of sin α), so on cos α ∈ (0, 1] its sign is
+//! decided at the two ends, and each end is a polynomial in the parameters
+//! whose coefficients are all positive (so it is positive for every positive
+//! set of parameters), or the condition on c_z is stated.
+
+use wip_derive::feedback::Feedback;
+use wip_derive::{AlgebraError, DerivedModel, Expr};
+
+use crate::check::{compare, statement, transcribed, Check, Verdict};
+use crate::paper::EQ_56_LIMIT;
+use crate::section2::row_parts;
+use crate::section4::{closed_loop_in_w, phi_3};
+
+/// Whether `e` is free of sin α and affine in cos α; returns its values at
+/// cos α = 0 and cos α = 1 if so.
+fn affine_in_cos_alpha(e: &Expr) -> Result<Option<(Expr, Expr)>, AlgebraError> {
+    if e.depends_on("sin_alpha") || !e.partial("cos_alpha")?.partial("cos_alpha")?.is_zero() {
+        return Ok(None);
+    }
+    let at = |c: i64| e.substitute(&[("cos_alpha", &Expr::int(c))]);
+    Ok(Some((at(0)?, at(1)?)))
+}
+
+/// Whether `e` is positive for every positive value of every variable, with
+/// c_z of either sign (c_z is a signed offset: Fig. 2 draws negative values).
+fn positive_for_either_sign_of_c_z(e: &Expr) -> Result<bool, AlgebraError> {
+    let flipped = e.substitute(&[("c_z", &-&Expr::var("c_z")?)])?;
+    Ok(e.is_positive_for_positive_variables() && flipped.is_positive_for_positive_variables())
+}
+
+/// A sign claim on α ∈ (−π/2, π/2) for an expression affine in cos α: it must
+/// be positive at cos α = 0 for all parameters, and its value at cos α = 1 must
+/// be `expected_at_one`. If that value is positive for either sign of c_z the
+/// claim matches; otherwise it holds exactly under `condition` (`differs`).
+fn sign_check(id: &str, equation: &str, claim: &str, printed: &str, e: &Expr, condition: &str, expected_at_one: &Expr) -> Result<Check, AlgebraError> {
+    let ends = affine_in_cos_alpha(e)?;
+    let (holds, derived) = match &ends {
+        Some((at_zero, at_one)) => (
+            positive_for_either_sign_of_c_z(at_zero)? && at_one.equals(expected_at_one),
+            format!(
+                "affine in cos(alpha); {} at cos(alpha) = 0 (positive for all parameters), {} at cos(alpha) = 1",
+                at_zero.canonical_string(),
+                at_one.canonical_string()
+            ),
+        ),
+        None => (false, format!("not affine in cos(alpha): {}", e.canonical_string())),
+    };
+    let unconditional = match &ends {
+        Some((_, at_one)) => positive_for_either_sign_of_c_z(at_one)?,
+        None => false,
+    };
+    let mut check = statement(id, equation, claim, printed, derived, holds, "exact-sign");
+    if holds && !unconditional {
+        check.verdict = Verdict::Differs;
+        check.correction = Some(condition.to_string());
+    }
+    Ok(check)
+}
+
+/// Every check of Sections V and VI.
+pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let var = Expr::var;
+    let parse = |text: &str| Expr::parse(text);
+    let (g1_5, g1_6) = (&feedback.g1_5, &feedback.g1_6);
+    let f = &model.drift;
+    let (f2_1, f2_2) = (f.get(4, 0), f.get(5, 0));
+    let zero = Expr::zero();
+
+    // g₁[5] > 0 and g₁[6] < 0 on the operating range (Section IV after (36), note 2 of Section V).
+    out.push(
+        sign_check(
+            "V.g1_5_positive",
+            "V",
+            "g1[5] > 0 for alpha in (-pi/2, pi/2), 'unconditionally' (Section IV after (36); note 2 of Section V)",
+            "g1[5] > 0 unconditionally",
+            g1_5,
+            "holds exactly when M_b R (R + c_z) + 2 M_w R^2 + 2 I_wa > 0, i.e. c_z > -R - 2 (M_w R^2 + I_wa)/(M_b R) \
+             (-1.43 R for Table I); in particular for every c_z >= -R, not for every c_z",
+            &parse("M_b*R*(R + c_z) + 2*M_w*R^2 + 2*I_wa")?,
+        )?
+        .required(),
+    );
+    out.push(
+        sign_check(
+            "V.g1_6_negative",
+            "V",
+            "g1[6] < 0 for alpha in (-pi/2, pi/2) (note 2 of Section V)",
+            "g1[6] < 0",
+            &(-g1_6),
+            "holds exactly when I_yy + M_b c_z (c_z + R) > 0: for every c_z >= 0 or c_z <= -R, and for every c_z when \
+             I_yy > M_b R^2 / 4 (Table I: 1.8229 > 0.5469, so for every c_z there)",
+            &parse("R*(I_yy + M_b*c_z*(c_z + R))")?,
+        )?,
+    );
+
+    // (46): v from z₇ = φ₃ and z₄ = α̇.
+    let alpha_dot = var("alpha_dot")?;
+    let phi3 = phi_3(feedback)?;
+    let speed = (&phi3 + &(g1_6 * &alpha_dot)).checked_div(g1_5)?;
+    out.push(
+        statement(
+            "eq46.speed",
+            "46",
+            "v = (z7 + g1[6] z4)/g1[5]",
+            "v = (z7 + g1[6] z4)/g1[5]",
+            speed.canonical_string(),
+            speed.equals(&var("v")?),
+            "exact",
+        )
+        .required(),
+    );
+
+    // (47): Γ ≡ ż₇ + α̇² ∂g₁[6]/∂α = (v α̇) ∂g₁[5]/∂α + g₁[5] f₂[2] − g₁[6] f₂[1].
+    let in_w = closed_loop_in_w(model, feedback)?;
+    let grad: Vec<Expr> = wip_derive::model::STATE.iter().map(|n| phi3.partial(n)).collect::<Result<_, _>>()?;
+    let z7_dot = grad.iter().zip(&in_w).fold(Expr::zero(), |s, (a, b)| &s + &(a * b));
+    let gamma = &z7_dot + &(&alpha_dot.pow(2) * &g1_6.partial("alpha")?);
+    let printed_gamma = &(&(&var("v")? * &alpha_dot) * &g1_5.partial("alpha")?) + &(&(g1_5 * f2_2) - &(g1_6 * f2_1));
+    out.push(statement(
+        "eq47.gamma",
+        "47",
+        "Gamma = z7' + alpha_dot^2 dg1[6]/dalpha = (v alpha_dot) dg1[5]/dalpha + g1[5] f2[2] - g1[6] f2[1]",
+        "(v alpha_dot) dg1[5]/dalpha + g1[5] f2[2] - g1[6] f2[1]",
+        gamma.canonical_string(),
+        gamma.equals(&printed_gamma),
+        "exact",
+    ));
+
+    // (48): both lines for v̇ against the derived closed loop.
+    let w2 = var("w_2")?;
+    let line_1 = &(&(&gamma + &(g1_6 * &w2))).checked_div(g1_5)? - &(&(&var("v")? * &alpha_dot) * &g1_5.partial("alpha")?).checked_div(g1_5)?;
+    let line_2 = (&(&(g1_5 * f2_2) - &(f2_1 * g1_6)) + &(g1_6 * &w2)).checked_div(g1_5)?;
+    out.push(
+        statement(
+            "eq48.speed_rate",
+            "48",
+            "v' = (Gamma + g1[6] w2)/g1[5] - (v alpha_dot)/g1[5] dg1[5]/dalpha = (g1[5] f2[2] - f2[1] g1[6] + g1[6] w2)/g1[5]",
+            "(48), both lines",
+            in_w[5].canonical_string(),
+            in_w[5].equals(&line_1) && in_w[5].equals(&line_2),
+            "exact",
+        )
+        .required(),
+    );
+
+    // (49) and (61): f_ss from the underbraced parts of (87)–(88), derived.
+    let (Some(row_1), Some(row_2)) = (row_parts(f2_1)?, row_parts(f2_2)?) else {
+        out.push(statement("eq49.f_ss", "49", "f2 rows split into the underbraced parts", "(87)-(88)", "they do not".into(), false, "exact"));
+        return Ok(out);
+    };
+    let ratio = g1_6.checked_div(g1_5)?;
+    let steady = feedback.f_ss.substitute(&[("theta_dot", &zero)])?;
+    let printed_49 = (&(g1_5 * &row_2.at_rest) - &(&row_1.at_rest * g1_6)).checked_div(g1_5)?;
+    out.push(
+        statement(
+            "eq49.f_ss",
+            "49",
+            "f_ss(alpha) = (g1[5] f22^alpha - f21^alpha g1[6])/g1[5], with the underbraced parts of (87)-(88) as derived",
+            "(g1[5] f22^alpha - f21^alpha g1[6])/g1[5]",
+            steady.canonical_string(),
+            steady.equals(&printed_49),
+            "exact",
+        )
+        .required(),
+    );
+    let printed_61 = &(&row_2.at_rest + &row_2.theta_dot_squared) - &(&(&row_1.at_rest + &row_1.theta_dot_squared) * &ratio);
+    out.push(
+        statement(
+            "eq61.f_ss",
+            "61",
+            "f_ss(alpha, theta_dot) = (f22^alpha + f22^theta_dot) - (f21^alpha + f21^theta_dot) g1[6]/g1[5], parts as derived",
+            "(f22^alpha + f22^theta_dot) - (f21^alpha + f21^theta_dot) g1[6]/g1[5]",
+            feedback.f_ss.canonical_string(),
+            feedback.f_ss.equals(&printed_61),
+            "exact",
+        )
+        .required(),
+    );
+
+    // f_ss in closed form: −M_b c_z R g sin α / g₁[5], whose derivative in α is
+    // −M_b c_z R g ((M_b R² + 2 M_w R² + 2 I_wa) cos α + M_b c_z R)/g₁[5]².
+    let closed = (&parse("M_b*c_z*R*g")? * &Expr::sin("alpha")?).checked_div(g1_5)?;
+    let (sign, closed) = if steady.equals(&closed) { (1, closed) } else { (-1, -&closed) };
+    out.push(statement(
+        "V.f_ss_closed_form",
+        "49",
+        "f_ss(alpha) in closed form (derived, not printed)",
+        "(not printed)",
+        steady.canonical_string(),
+        steady.equals(&closed),
+        "exact",
+    ));
+    let odd = |e: &Expr| -> Result<bool, AlgebraError> { Ok(e.substitute(&[("sin_alpha", &-&Expr::sin("alpha")?)])?.equals(&-e)) };
+    out.push(statement(
+        "V.f_ss_odd",
+        "V",
+        "f_ss(alpha) is odd on (-pi/2, pi/2), and f_ss(alpha, theta_dot) of (61) stays odd in alpha (Section VI-A)",
+        "odd",
+        format!("f_ss(-alpha) = -f_ss(alpha): {}; f_ss(-alpha, theta_dot) = -f_ss(alpha, theta_dot): {}", odd(&steady)?, odd(&feedback.f_ss)?),
+        odd(&steady)? && odd(&feedback.f_ss)?,
+        "exact",
+    ));
+    let slope = steady.partial("alpha")?;
+    let slope_numerator = &slope * &g1_5.pow(2);
+    let k1 = parse("M_b*R^2 + 2*M_w*R^2 + 2*I_wa")?;
+    let expected_numerator = &(&Expr::int(sign) * &parse("M_b*c_z*R*g")?) * &(&(&k1 * &Expr::cos("alpha")?) + &parse("M_b*c_z*R")?);
+    let increasing = sign == 1 && slope_numerator.equals(&expected_numerator) && expected_numerator.is_positive_for_positive_variables();
+    let mut monotone = statement(
+        "V.f_ss_monotone",
+        "V",
+        "f_ss(alpha) is monotonic on (-pi/2, pi/2) (for c_z = R and 3R of Table I; Fig. 2)",
+        "monotonic",
+        format!("df_ss/dalpha * g1[5]^2 = {}", slope_numerator.canonical_string()),
+        increasing,
+        "exact-sign",
+    );
+    if increasing {
+        monotone.correction = Some(
+            "strictly increasing for every c_z > 0 (so for c_z = R and 3R): the slope's numerator M_b c_z R g \
+             (K cos(alpha) + M_b c_z R), K = M_b R^2 + 2 M_w R^2 + 2 I_wa, has positive coefficients; for \
+             -K/(M_b R) < c_z < 0 (Fig. 2's dotted curves, -1.43 R for Table I) the slope changes sign where \
+             cos(alpha) = M_b |c_z| R / K, so those curves are not monotonic on the whole range"
+                .into(),
+        );
+        monotone.verdict = Verdict::Differs;
+    }
+    out.push(monotone);
+
+    // (55) and (56): f_ss = sin α · h(cos α) with h > 0 for c_z > 0, and h(1) is the limit.
+    let per_sine = steady.checked_div(&Expr::sin("alpha")?)?;
+    let free_of_sine = !per_sine.depends_on("sin_alpha");
+    let mut sign_55 = statement(
+        "eq55.sign",
+        "55",
+        "alpha_r f_ss(alpha_r) > 0 for alpha_r != 0",
+        "alpha_r f_ss(alpha_r) > 0",
+        format!("f_ss = sin(alpha) h(cos alpha), h = {}", per_sine.canonical_string()),
+        free_of_sine && per_sine.is_positive_for_positive_variables(),
+        "exact-sign",
+    );
+    if sign_55.verdict == Verdict::Matches {
+        sign_55.verdict = Verdict::MatchesUnderConvention;
+        sign_55.correction = Some(
+            "for c_z > 0 (the centre of mass above the axle, as in Table I): h > 0 has positive coefficients. \
+             For c_z < 0 the sign reverses (alpha_r f_ss < 0), and oddness alone, which the paper cites, does not imply (55)"
+                .into(),
+        );
+    }
+    out.push(sign_55);
+    let limit = per_sine.substitute(&[("cos_alpha", &Expr::one())])?;
+    let printed_56 = transcribed("eq56", EQ_56_LIMIT)?;
+    out.push(compare(
+        "eq56.limit",
+        "56",
+        "lim f_ss(alpha_r)/alpha_r as alpha_r -> 0",
+        EQ_56_LIMIT,
+        free_of_sine.then_some(&printed_56),
+        &limit,
+        vec![],
+    ));
+
+    // Section VI-A: the range of f_ss grows with |θ̇|: f_ss(α, θ̇) − f_ss(α, 0) =
+    // θ̇² sin α · N(cos α)/g₁[5], and N must be positive on the range.
+    let theta_term = (&feedback.f_ss - &steady).checked_div(&var("theta_dot")?.pow(2))?.checked_div(&Expr::sin("alpha")?)?;
+    let numerator = &theta_term * g1_5;
+    let ends = if theta_term.depends_on("theta_dot") { None } else { affine_in_cos_alpha(&numerator)? };
+    let mut table_i_at_2r = crate::section3::rational_point()?;
+    for (name, value) in table_i_at_2r.iter_mut() {
+        if *name == "c_z" {
+            *value = Expr::ratio(1, 2)?;
+        }
+    }
+    let (holds, derived) = match &ends {
+        Some((at_zero, at_one)) => {
+            let at_table = crate::section3::at_point(at_one, &table_i_at_2r)?;
+            (
+                at_zero.is_positive_for_positive_variables()
+                    && at_one.equals(&parse("R*(I_xx - I_zz + M_b*c_z*(c_z + R))")?)
+                    && at_table.is_positive_for_positive_variables(),
+                format!(
+                    "f_ss(alpha, theta_dot) - f_ss(alpha, 0) = theta_dot^2 sin(alpha) N(cos alpha)/g1[5], N affine: {} at cos(alpha) = 0, {} at cos(alpha) = 1 ({} for Table I with c_z = 2R)",
+                    at_zero.canonical_string(),
+                    at_one.canonical_string(),
+                    at_table.canonical_string()
+                ),
+            )
+        }
+        None => (false, format!("the theta_dot part is not theta_dot^2 sin(alpha) N(cos alpha)/g1[5]: {}", theta_term.canonical_string())),
+    };
+    let mut grows = statement(
+        "VI.f_ss_range_grows",
+        "VI",
+        "f_ss(alpha_r, theta_dot) increases in range as |theta_dot| increases (Fig. 6)",
+        "increases in range",
+        derived,
+        holds,
+        "exact-sign",
+    );
+    if holds {
+        grows.verdict = Verdict::Differs;
+        grows.correction = Some(
+            "holds (for c_z > 0) exactly when I_xx - I_zz + M_b c_z (c_z + R) > 0; Table I has I_xx > I_zz, so it holds \
+             there for every c_z > 0, but not for every body (a body with I_zz > I_xx + M_b c_z (c_z + R) loses range)"
+                .into(),
+        );
+    }
+    out.push(grows);
+    Ok(out)
+}
