@@ -154,11 +154,12 @@ impl PositionController {
         self.potential(state) + state[5] * state[5] / 2.0 + state[6] * state[6] / 2.0
     }
 
-    /// The higher level: w₁ of (62) and the right-hand side of (63) without its
-    /// −k_v v term, in closed form ((75), (76)):
+    /// The potential's terms of the higher level, in closed form ((75), (76)):
+    /// (∂V_Σ/∂θ, and the right-hand side of (63) without its −k_v v term, negated):
     /// ∂V_Σ/∂θ = k_Σ ρ² sin(θ−φ)/(σ+ξ)², and
     /// ∂V_Σ/∂ρ cos(θ−φ) + ∂V_Σ/∂φ sin(θ−φ)/ρ = k_Σ ρ (3ξ² + 2σξ − 1)/(σ+ξ)², ξ = cos(θ−φ).
-    fn potential_terms(&self, state: &State) -> (f64, f64) {
+    #[must_use]
+    pub fn potential_terms(&self, state: &State) -> (f64, f64) {
         let (rho, sin_relative, xi) = relative_heading(state);
         let (k, sigma) = (self.gains.k_sigma, self.gains.sigma);
         let denominator = (sigma + xi) * (sigma + xi);

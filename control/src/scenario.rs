@@ -31,6 +31,8 @@ pub const POSITION_SAMPLE_RATE: f64 = 200.0;
 
 /// ρ_m of Section VI-B for the built-in Fig. 7 run, as a multiple of ρ(t₀). The
 /// paper asks for ρ_m > ρ(t) for all t; the run's early peak is 1.04 ρ(t₀).
+/// ρ(35 s) is 0.424 m, 0.400 m and 0.379 m for ρ_m = 2.5, 2.75 and 3.0 m: a
+/// smaller k_Σ is not slower here, the approach is limited by the heading.
 pub const RHO_MAX_FACTOR: f64 = 1.1;
 
 /// σ of (74) for the built-in Fig. 7 run: the paper's own example value.

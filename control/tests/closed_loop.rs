@@ -152,3 +152,27 @@ fn largest_feasible_k_sigma_makes_eq_63_just_feasible_at_rho_max() {
     assert!((demand - f_ss(&params, alpha_max, 0.0)).abs() < 1e-12);
     println!("k_Σ = {k_sigma} for ρ_m = {rho_max} m, σ = {sigma}, α_max = 5°, c_z = 2R");
 }
+
+#[test]
+fn eq_75_and_eq_76_closed_forms_match_derivatives_of_eq_74() {
+    // ∂V_Σ/∂θ at fixed O, and ∂V_Σ/∂ρ cos(θ−φ) + ∂V_Σ/∂φ sin(θ−φ)/ρ, which is the
+    // derivative of V_Σ along the heading (ρ̇ and φ̇ of (60) per unit v).
+    let params = Params::table_i();
+    let controller = wip_control::position::PositionController::new(params, wip_control::position::PositionGains::table_ii(0.3, 2.0), PI / 36.0).unwrap();
+    for state in [State::from([1.2, -2.0, 0.3, 0.0, 0.0, 0.0, 0.0]), State::from([-0.4, 0.7, 2.5, 0.0, 0.0, 0.0, 0.0])] {
+        let (d_theta, radial) = controller.potential_terms(&state);
+        let h = 1e-6;
+        let shifted = |dx: f64, dy: f64, dtheta: f64| {
+            let mut s = state;
+            s[0] += dx;
+            s[1] += dy;
+            s[2] += dtheta;
+            controller.potential(&s)
+        };
+        let numeric_theta = (shifted(0.0, 0.0, h) - shifted(0.0, 0.0, -h)) / (2.0 * h);
+        let (c, s) = (state[2].cos(), state[2].sin());
+        let numeric_radial = (shifted(h * c, h * s, 0.0) - shifted(-h * c, -h * s, 0.0)) / (2.0 * h);
+        assert!((d_theta - numeric_theta).abs() < 1e-8, "(75): {d_theta} vs {numeric_theta}");
+        assert!((radial - numeric_radial).abs() < 1e-8, "(76): {radial} vs {numeric_radial}");
+    }
+}

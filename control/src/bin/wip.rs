@@ -9,6 +9,7 @@
 //! run (divergence, with its time and state). Nothing is written unless every
 //! run succeeds.
 
+use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -33,7 +34,7 @@ fn run(arguments: Vec<String>) -> Result<(), String> {
     match arguments.next().as_deref() {
         Some("simulate") => {}
         Some("-h" | "--help") => {
-            println!("{USAGE}");
+            let _ = writeln!(std::io::stdout(), "{USAGE}");
             return Ok(());
         }
         Some(other) => return Err(format!("unknown command `{other}`: accepted commands are `simulate`\n{USAGE}")),
@@ -58,6 +59,8 @@ fn run(arguments: Vec<String>) -> Result<(), String> {
     check_writable(&out).map_err(|e| e.to_string())?;
     let results = run_scenario(&scenario).map_err(|(name, e)| format!("run `{name}`: {e}"))?;
     let written = write_outputs(&out, &scenario, &results).map_err(|e| e.to_string())?;
+    // The report goes to stdout; a closed pipe (`wip … | head -1`) is not an error.
+    let mut stdout = std::io::stdout().lock();
     for result in &results {
         let m = &result.metrics;
         let mut line = format!(
@@ -70,10 +73,10 @@ fn run(arguments: Vec<String>) -> Result<(), String> {
         if let Some(p) = &m.position {
             line += &format!(", ρ(end) = {:.4} m (peak {:.4} m at {:.2} s), V(end)/V(0) = {:.4}", p.rho_final, p.rho_peak, p.rho_peak_time_s, p.lyapunov_ratio);
         }
-        println!("{line}");
+        let _ = writeln!(stdout, "{line}");
     }
     for path in written {
-        println!("wrote {}", path.display());
+        let _ = writeln!(stdout, "wrote {}", path.display());
     }
     Ok(())
 }
