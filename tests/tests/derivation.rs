@@ -304,3 +304,14 @@ fn numeric_cross_check_of_the_pitch_acceleration_at_a_point() {
     let expected = (-mb * mb * r * r * cz - 2.0 * iwa * mb * cz - 2.0 * mw * r * r * mb * cz) * g * a.sin() / d;
     assert!((f2_1 - expected).abs() <= 1e-12 * expected.abs(), "{f2_1} vs {expected}");
 }
+
+#[test]
+fn substitution_that_zeroes_a_denominator_is_an_error_not_a_panic() {
+    let _guard = symbolica_lock();
+    let e = Expr::parse("1/(1 - cos(alpha))").unwrap();
+    let one = Expr::one();
+    assert_eq!(e.substitute(&[("cos_alpha", &one)]), Err(wip_derive::AlgebraError::DivisionByZero));
+    // Away from the pole the substitution still works.
+    let half = Expr::ratio(1, 2).unwrap();
+    assert!(e.substitute(&[("cos_alpha", &half)]).unwrap().equals(&Expr::int(2)));
+}
