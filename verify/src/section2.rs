@@ -233,7 +233,7 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
     let full = |text: &str| with_symbols(&with_symbols(text, &symbols), &symbols);
     // (85): H̄ is the θ̇² coefficient of f₂[1] times D_α / sin 2α.
     let sin_2alpha = parse("sin(2*alpha)")?;
-    let h_derived = (&(&parts_1.theta_dot_squared * &model.d_alpha).checked_div(&parse("theta_dot^2")?)?).checked_div(&sin_2alpha)?;
+    let h_derived = (&parts_1.theta_dot_squared * &model.d_alpha).checked_div(&parse("theta_dot^2")?)?.checked_div(&sin_2alpha)?;
     out.push(compare(
         "eq85.H_bar",
         "85",

@@ -135,7 +135,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
 
     // (48): both lines for v̇ against the derived closed loop.
     let w2 = var("w_2")?;
-    let line_1 = &(&(&gamma + &(g1_6 * &w2))).checked_div(g1_5)? - &(&(&var("v")? * &alpha_dot) * &g1_5.partial("alpha")?).checked_div(g1_5)?;
+    let line_1 = &(&gamma + &(g1_6 * &w2)).checked_div(g1_5)? - &(&(&var("v")? * &alpha_dot) * &g1_5.partial("alpha")?).checked_div(g1_5)?;
     let line_2 = (&(&(g1_5 * f2_2) - &(f2_1 * g1_6)) + &(g1_6 * &w2)).checked_div(g1_5)?;
     out.push(
         statement(
