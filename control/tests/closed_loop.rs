@@ -176,3 +176,30 @@ fn eq_75_and_eq_76_closed_forms_match_derivatives_of_eq_74() {
         assert!((radial - numeric_radial).abs() < 1e-8, "(76): {radial} vs {numeric_radial}");
     }
 }
+
+#[test]
+fn eq_54_makes_the_rate_of_eq_51_equal_eq_57() {
+    // Without the slowdown factor (k̂ = 0), (54) substituted in (53) gives (57):
+    // α_r α̇_r/(α_m² − α_r²)² + k_v (v_ss − v_d) f_ss(α_r) = −k_r α_r f_ss(α_r)/(α_m² − α_r²)².
+    let mut params = Params::table_i();
+    params.c_z = 3.0 * params.r;
+    let alpha_m = PI / 9.0;
+    let mut gains = VelocityGains::table_i(alpha_m);
+    gains.k_hat = 0.0;
+    let target = VelocityTarget { speed: 0.7, heading: 0.0 };
+    let controller = VelocityController::new(params, gains, alpha_m, target, &State::zeros()).unwrap();
+    for (alpha_r, settled_speed) in [(0.1, 1.5), (-0.25, -0.3), (0.3, 0.7), (1e-9, 2.0)] {
+        let rate = controller.pitch_reference_rate(alpha_r, settled_speed, 0.3);
+        let barrier = alpha_m * alpha_m - alpha_r * alpha_r;
+        let f = f_ss(&params, alpha_r, 0.0);
+        let lyapunov_rate = alpha_r * rate / (barrier * barrier) + gains.k_v * (settled_speed - target.speed) * f; // (53)
+        let printed_57 = -gains.k_r * alpha_r * f / (barrier * barrier);
+        let scale = (alpha_r * rate / (barrier * barrier)).abs().max(printed_57.abs()).max(1e-300);
+        assert!((lyapunov_rate - printed_57).abs() <= 1e-9 * scale, "α_r = {alpha_r}: {lyapunov_rate} vs {printed_57}");
+        assert!(printed_57 <= 0.0);
+    }
+    // With the slowdown factor the rate shrinks by exp(−k̂|α̇|) and keeps its sign.
+    let slowed = VelocityController::new(params, VelocityGains::table_i(alpha_m), alpha_m, target, &State::zeros()).unwrap();
+    let (fast, slow) = (controller.pitch_reference_rate(0.1, 1.5, 0.03), slowed.pitch_reference_rate(0.1, 1.5, 0.03));
+    assert!((slow - fast * (-100.0f64 * 0.03).exp()).abs() < 1e-12 * fast.abs());
+}
