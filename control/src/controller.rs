@@ -3,7 +3,7 @@
 
 use core::fmt;
 
-use wip_dynamics::{State, Torques};
+use wip_dynamics::{ParamError, State, Torques};
 
 /// What a controller hands the simulator at a sample instant: the torques to
 /// hold until the next sample (zero-order hold) and, for the plots, the pitch
@@ -70,6 +70,22 @@ impl fmt::Display for ControlError {
 }
 
 impl std::error::Error for ControlError {}
+
+impl From<ParamError> for ControlError {
+    fn from(e: ParamError) -> ControlError {
+        ControlError::InvalidSetting { name: e.field, value: e.value, accepted: e.accepted }
+    }
+}
+
+/// Checks that the measured pitch lies in the range every controller here is
+/// defined on, (−π/2, π/2).
+pub(crate) fn pitch_in_range(time: f64, pitch: f64) -> Result<(), ControlError> {
+    if pitch.abs() < core::f64::consts::FRAC_PI_2 {
+        Ok(())
+    } else {
+        Err(ControlError::PitchOutOfRange { time, pitch, accepted: "(−π/2, π/2) rad" })
+    }
+}
 
 /// Checks that `value` is finite and strictly positive.
 pub(crate) fn positive(name: &'static str, value: f64) -> Result<(), ControlError> {

@@ -5,7 +5,7 @@
 
 use wip_dynamics::{f_ss, torques_from_w, Params, State};
 
-use crate::controller::{finite, non_negative, pitch_limit, positive, ControlError, ControlOutput, SampledController};
+use crate::controller::{finite, non_negative, pitch_in_range, pitch_limit, positive, ControlError, ControlOutput, SampledController};
 
 /// The gains of (62), (63), (74) and (79), and the pitch-rate threshold ε.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -115,13 +115,12 @@ pub struct PositionController {
     yaw_input: f64,
     pitch_reference: f64,
     statistics: PositionStatistics,
-    started: bool,
 }
 
 impl PositionController {
     /// The controller; α_max must lie in (0, π/2).
     pub fn new(params: Params, gains: PositionGains, pitch_max: f64) -> Result<PositionController, ControlError> {
-        params.validate().map_err(|e| ControlError::InvalidSetting { name: e.field, value: e.value, accepted: e.accepted })?;
+        params.validate()?;
         gains.validate()?;
         pitch_limit("alpha_max", pitch_max)?;
         Ok(PositionController {
@@ -131,7 +130,6 @@ impl PositionController {
             yaw_input: 0.0,
             pitch_reference: 0.0,
             statistics: PositionStatistics::default(),
-            started: false,
         })
     }
 
@@ -224,20 +222,18 @@ fn solve_monotone(f: impl Fn(f64) -> f64, low: f64, high: f64, guess: f64) -> f6
 impl SampledController for PositionController {
     fn update(&mut self, time: f64, state: &State, _period: f64) -> Result<ControlOutput, ControlError> {
         let (pitch, pitch_rate, yaw_rate) = (state[3], state[4], state[6]);
-        if !(pitch.abs() < core::f64::consts::FRAC_PI_2) {
-            return Err(ControlError::PitchOutOfRange { time, pitch, accepted: "(−π/2, π/2) rad" });
-        }
+        pitch_in_range(time, pitch)?;
         for (name, value) in [("x_o", state[0]), ("y_o", state[1]), ("theta", state[2])] {
             finite(name, value)?;
         }
         // Section VI-D: the higher level runs only when |α̇| ≤ ε (the OCR lost
-        // the dot; Table II gives ε in rad/s) and holds its output otherwise.
-        if !self.started || pitch_rate.abs() <= self.gains.epsilon {
+        // the dot; Table II gives ε in rad/s) and holds its output otherwise;
+        // it always runs at the first sample, which has nothing to hold.
+        if self.statistics.updates == 0 || pitch_rate.abs() <= self.gains.epsilon {
             let (d_theta, radial) = self.potential_terms(state);
             self.yaw_input = -d_theta - self.gains.k_w * yaw_rate; // (62)
             self.pitch_reference = self.pitch_reference_for(state, radial); // (63)
             self.statistics.updates += 1;
-            self.started = true;
         } else {
             self.statistics.holds += 1;
         }

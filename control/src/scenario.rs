@@ -112,27 +112,29 @@ fn default_simulation(params: Params, horizon: f64, rate: f64) -> Simulation {
     Simulation { params, sample_period: 1.0 / rate, horizon, integrator: Integrator::Rk4 { step: 1.0 / rate } }
 }
 
+/// A velocity-controller run with Table I's gains for `alpha_m`.
+fn velocity_run(name: &str, label: &str, params: Params, horizon: f64, initial: State, alpha_m: f64, target: VelocityTarget) -> Run {
+    Run {
+        name: name.to_string(),
+        label: label.to_string(),
+        simulation: default_simulation(params, horizon, VELOCITY_SAMPLE_RATE),
+        initial,
+        controller: ControllerSpec::Velocity { gains: VelocityGains::table_i(alpha_m), alpha_m, target },
+    }
+}
+
 /// Fig. 3: a stop command v_d = 0, θ_d = π/6 from v = 1 m/s, α = π/18, with
 /// α_m = π/9, for c_z = R and c_z = 3R; 30 s.
 #[must_use]
 pub fn fig3() -> Scenario {
-    let alpha_m = PI / 9.0;
+    let target = VelocityTarget { speed: 0.0, heading: PI / 6.0 };
+    let initial = State::from([0.0, 0.0, 0.0, PI / 18.0, 0.0, 1.0, 0.0]);
     let runs = [("fig3-cz-R", "c_z = R", 1.0), ("fig3-cz-3R", "c_z = 3R", 3.0)]
         .into_iter()
         .map(|(name, label, multiple)| {
             let mut params = Params::table_i();
             params.c_z = multiple * params.r;
-            Run {
-                name: name.to_string(),
-                label: label.to_string(),
-                simulation: default_simulation(params, 30.0, VELOCITY_SAMPLE_RATE),
-                initial: State::from([0.0, 0.0, 0.0, PI / 18.0, 0.0, 1.0, 0.0]),
-                controller: ControllerSpec::Velocity {
-                    gains: VelocityGains::table_i(alpha_m),
-                    alpha_m,
-                    target: VelocityTarget { speed: 0.0, heading: PI / 6.0 },
-                },
-            }
+            velocity_run(name, label, params, 30.0, initial, PI / 9.0, target)
         })
         .collect();
     Scenario { name: "fig3".into(), title: "Fig. 3: stop command v_d = 0, θ_d = π/6, α_m = 20°".into(), runs }
@@ -143,19 +145,10 @@ pub fn fig3() -> Scenario {
 /// the first value of Table I (the one of `Params::table_i`).
 #[must_use]
 pub fn fig4() -> Scenario {
+    let target = VelocityTarget { speed: 7.0, heading: PI / 6.0 };
     let runs = [("fig4-am-20", "α_m = 20°", PI / 9.0), ("fig4-am-45", "α_m = 45°", PI / 4.0)]
         .into_iter()
-        .map(|(name, label, alpha_m)| Run {
-            name: name.to_string(),
-            label: label.to_string(),
-            simulation: default_simulation(Params::table_i(), 60.0, VELOCITY_SAMPLE_RATE),
-            initial: State::zeros(),
-            controller: ControllerSpec::Velocity {
-                gains: VelocityGains::table_i(alpha_m),
-                alpha_m,
-                target: VelocityTarget { speed: 7.0, heading: PI / 6.0 },
-            },
-        })
+        .map(|(name, label, alpha_m)| velocity_run(name, label, Params::table_i(), 60.0, State::zeros(), alpha_m, target))
         .collect();
     Scenario { name: "fig4".into(), title: "Fig. 4: step command v_d = 7 m/s, θ_d = π/6".into(), runs }
 }

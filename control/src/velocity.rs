@@ -5,7 +5,7 @@
 
 use wip_dynamics::{f_ss, g1_pitch_and_speed, torques_from_w, Params, State};
 
-use crate::controller::{finite, non_negative, pitch_limit, positive, ControlError, ControlOutput, SampledController};
+use crate::controller::{finite, non_negative, pitch_in_range, pitch_limit, positive, ControlError, ControlOutput, SampledController};
 
 /// The gains of (50) and (54) and the slowdown factor of Section V-B.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -86,7 +86,7 @@ impl VelocityController {
         target: VelocityTarget,
         initial_state: &State,
     ) -> Result<VelocityController, ControlError> {
-        params.validate().map_err(|e| ControlError::InvalidSetting { name: e.field, value: e.value, accepted: e.accepted })?;
+        params.validate()?;
         gains.validate()?;
         pitch_limit("alpha_m", pitch_limit_rad)?;
         finite("v_d", target.speed)?;
@@ -130,13 +130,6 @@ impl VelocityController {
         (-g.k_hat * pitch_rate.abs()).exp() * rate
     }
 
-    /// V_Σ of (51) at the given α_r and v_ss.
-    #[must_use]
-    pub fn lyapunov(&self, pitch_reference: f64, settled_speed: f64) -> f64 {
-        let barrier = self.pitch_limit * self.pitch_limit - pitch_reference * pitch_reference;
-        1.0 / (2.0 * barrier) + self.gains.k_v * (settled_speed - self.target.speed).powi(2) / 2.0
-    }
-
     /// Advances α_r over `period` by RK4 with the measured v_ss and α̇ held.
     /// A sub-step that would leave A_s (which the exact flow never does, by the
     /// barrier of (51)) is halved until it stays inside.
@@ -163,9 +156,7 @@ impl VelocityController {
 impl SampledController for VelocityController {
     fn update(&mut self, time: f64, state: &State, period: f64) -> Result<ControlOutput, ControlError> {
         let (theta, pitch, pitch_rate, yaw_rate) = (state[2], state[3], state[4], state[6]);
-        if !(pitch.abs() < core::f64::consts::FRAC_PI_2) {
-            return Err(ControlError::PitchOutOfRange { time, pitch, accepted: "(−π/2, π/2) rad" });
-        }
+        pitch_in_range(time, pitch)?;
         let g = &self.gains;
         let pitch_reference = self.pitch_reference;
         // (50): the lower level on the linear subsystems (43)–(44).

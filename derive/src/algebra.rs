@@ -475,8 +475,8 @@ impl Expr {
         // Numerator and denominator are substituted apart, the denominator first:
         // a substitution that makes it zero is an error here, instead of an
         // infinity that the conversion back to a rational function cannot take.
-        let apply = |p: &Poly| -> Result<Expr, AlgebraError> {
-            let atom = Expr::from_poly(p.clone()).rational.to_expression();
+        let apply = |part: Expr| -> Result<Expr, AlgebraError> {
+            let atom = part.rational.to_expression();
             let replaced = atom.replace_map(|term, _context, out| {
                 if let Some(s) = term.get_symbol() {
                     if let Some((_, value)) = by_symbol.iter().find(|(t, _)| *t == s) {
@@ -486,11 +486,11 @@ impl Expr {
             });
             convert_internal(replaced.as_view())
         };
-        let denominator = apply(&self.rational.denominator)?;
+        let denominator = apply(self.denominator())?;
         if denominator.is_zero() {
             return Err(AlgebraError::DivisionByZero);
         }
-        apply(&self.rational.numerator)?.checked_div(&denominator)
+        apply(self.numerator())?.checked_div(&denominator)
     }
 
     /// The expression as a Symbolica atom, with `sin_a` and `cos_a` written as

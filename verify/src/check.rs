@@ -140,3 +140,8 @@ impl Check {
         self
     }
 }
+
+/// A vector of expressions in canonical form, `(e1, e2, …)`, for a check's text.
+pub fn show_vector(entries: &[Expr]) -> String {
+    format!("({})", entries.iter().map(Expr::canonical_string).collect::<Vec<_>>().join(", "))
+}

@@ -5,7 +5,7 @@ use wip_derive::printed::{compare_energies, Comparison};
 use wip_derive::proofs::{constraint_times_null_space, energy_balance_residual};
 use wip_derive::{AlgebraError, DerivedModel, Expr, Matrix};
 
-use crate::check::{compare, statement, transcribed, Alternative, Check, Verdict};
+use crate::check::{compare, show_vector, statement, transcribed, Alternative, Check, Verdict};
 use crate::paper::*;
 
 fn parse(text: &str) -> Result<Expr, AlgebraError> {
@@ -336,17 +336,13 @@ fn column(m: &Matrix, rows: std::ops::Range<usize>) -> Vec<Expr> {
     rows.map(|i| m.get(i, 0).clone()).collect()
 }
 
-fn show(entries: &[Expr]) -> String {
-    format!("({})", entries.iter().map(Expr::canonical_string).collect::<Vec<_>>().join(", "))
-}
-
 fn same(a: &[Expr], b: &[Expr]) -> bool {
     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.equals(y))
 }
 
 /// A vector claim: matches as printed, or under the stated reading (`ocr`), or fails.
 fn vector_check(id: &str, equation: &str, claim: &str, printed_text: &str, printed: Option<&[Expr]>, derived: &[Expr], reading: Option<(&str, &[Expr])>) -> Check {
-    let mut check = statement(id, equation, claim, printed_text, show(derived), printed.is_some_and(|p| same(p, derived)), "exact");
+    let mut check = statement(id, equation, claim, printed_text, show_vector(derived), printed.is_some_and(|p| same(p, derived)), "exact");
     if check.verdict == Verdict::Fails {
         if let Some((description, value)) = reading {
             if same(value, derived) {

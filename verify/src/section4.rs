@@ -13,7 +13,7 @@ use wip_derive::feedback::Feedback;
 use wip_derive::model::STATE;
 use wip_derive::{AlgebraError, DerivedModel, Expr, Matrix};
 
-use crate::check::{statement, Check};
+use crate::check::{show_vector, statement, Check};
 use crate::section3::feedback_fields;
 
 /// The closed loop ẋ after the feedback (33)–(34) as a function of x and (w₁, w₂).
@@ -37,20 +37,18 @@ pub fn coordinate_change_jacobian(feedback: &Feedback) -> Result<Matrix, Algebra
     Ok(Matrix::from_rows(vec![unit(2), unit(6), unit(3), unit(4), unit(0), unit(1), gradient(&phi_3(feedback)?)?]))
 }
 
-fn dot(a: &[Expr], b: &[Expr]) -> Expr {
+/// Σ aᵢ bᵢ.
+pub(crate) fn dot(a: &[Expr], b: &[Expr]) -> Expr {
     a.iter().zip(b).fold(Expr::zero(), |sum, (x, y)| &sum + &(x * y))
 }
 
-fn gradient(e: &Expr) -> Result<Vec<Expr>, AlgebraError> {
+/// The gradient of `e` with respect to the state x of (12).
+pub(crate) fn gradient(e: &Expr) -> Result<Vec<Expr>, AlgebraError> {
     STATE.iter().map(|name| e.partial(name)).collect()
 }
 
 fn all_equal(pairs: &[(&Expr, &Expr)]) -> bool {
     pairs.iter().all(|(a, b)| a.equals(b))
-}
-
-fn show(entries: &[Expr]) -> String {
-    format!("({})", entries.iter().map(Expr::canonical_string).collect::<Vec<_>>().join(", "))
 }
 
 /// Every check of Section IV.
@@ -78,7 +76,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         "32",
         "after (23): x3' = x7, x7' = f2[3] + v2, x4' = x5, x5' = f2[1] + g1[5] v1",
         "x3' = x7, x7' = f2[3] + v2; x4' = x5, x5' = f2[1] + g1[5] v1",
-        show(&[in_v[2].clone(), in_v[6].clone(), in_v[3].clone(), in_v[4].clone()]),
+        show_vector(&[in_v[2].clone(), in_v[6].clone(), in_v[3].clone(), in_v[4].clone()]),
         printed_32.iter().all(|(d, p)| d.equals(p)),
         "exact",
     ));
@@ -113,7 +111,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         "35",
         "after (33)-(34), g1_bar = (0 0 0 0 0 0 1)",
         "(0 0 0 0 0 0 1)",
-        show(&by_w1),
+        show_vector(&by_w1),
         affine && by_w1.iter().zip(&printed_g1_bar).all(|(a, b)| a.equals(b)),
         "exact",
     ));
@@ -122,7 +120,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         "35",
         "after (33)-(34), g2_bar = (0 0 0 0 1 g1[6]/g1[5] 0)",
         "(0 0 0 0 1 g1[6]/g1[5] 0)",
-        show(&by_w2),
+        show_vector(&by_w2),
         affine && by_w2.iter().zip(&printed_g2_bar).all(|(a, b)| a.equals(b)),
         "exact",
     ));
@@ -140,7 +138,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         "36",
         "the drift after (33)-(34): (x6 cos x3, x6 sin x3, x7, x5, 0, f2[2] - (g1[6]/g1[5]) f2[1], 0)",
         "(x6 cos(x3), x6 sin(x3), x7, x5, 0, f2[2] - (g1[6]/g1[5]) f2[1], 0)",
-        show(&drift),
+        show_vector(&drift),
         drift.iter().zip(&printed_36).all(|(a, b)| a.equals(b)),
         "exact",
     ));
@@ -163,7 +161,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             "37",
             "grad(phi_i) G_m = 0 for phi1 = x1, phi2 = x2, phi3 = -x5 g1[6] + x6 g1[5] (41)",
             "grad(phi_i) G_m = 0, i = 1, 2, 3",
-            format!("grad(phi_i) . (g1_bar, g2_bar) = {}", show(&products)),
+            format!("grad(phi_i) . (g1_bar, g2_bar) = {}", show_vector(&products)),
             annihilated,
             "exact",
         )

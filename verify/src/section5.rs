@@ -15,7 +15,7 @@ use wip_derive::{AlgebraError, DerivedModel, Expr};
 use crate::check::{compare, statement, transcribed, Check, Verdict};
 use crate::paper::EQ_56_LIMIT;
 use crate::section2::row_parts;
-use crate::section4::{closed_loop_in_w, phi_3};
+use crate::section4::{closed_loop_in_w, dot, gradient, phi_3};
 
 /// Whether `e` is free of sin α and affine in cos α; returns its values at
 /// cos α = 0 and cos α = 1 if so.
@@ -119,8 +119,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
 
     // (47): Γ ≡ ż₇ + α̇² ∂g₁[6]/∂α = (v α̇) ∂g₁[5]/∂α + g₁[5] f₂[2] − g₁[6] f₂[1].
     let in_w = closed_loop_in_w(model, feedback)?;
-    let grad: Vec<Expr> = wip_derive::model::STATE.iter().map(|n| phi3.partial(n)).collect::<Result<_, _>>()?;
-    let z7_dot = grad.iter().zip(&in_w).fold(Expr::zero(), |s, (a, b)| &s + &(a * b));
+    let z7_dot = dot(&gradient(&phi3)?, &in_w);
     let gamma = &z7_dot + &(&alpha_dot.pow(2) * &g1_6.partial("alpha")?);
     let printed_gamma = &(&(&var("v")? * &alpha_dot) * &g1_5.partial("alpha")?) + &(&(g1_5 * f2_2) - &(g1_6 * f2_1));
     out.push(statement(
@@ -184,10 +183,9 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         .required(),
     );
 
-    // f_ss in closed form: −M_b c_z R g sin α / g₁[5], whose derivative in α is
-    // −M_b c_z R g ((M_b R² + 2 M_w R² + 2 I_wa) cos α + M_b c_z R)/g₁[5]².
+    // f_ss in closed form: M_b c_z R g sin α / g₁[5], whose derivative in α is
+    // M_b c_z R g ((M_b R² + 2 M_w R² + 2 I_wa) cos α + M_b c_z R)/g₁[5]².
     let closed = (&parse("M_b*c_z*R*g")? * &Expr::sin("alpha")?).checked_div(g1_5)?;
-    let (sign, closed) = if steady.equals(&closed) { (1, closed) } else { (-1, -&closed) };
     out.push(statement(
         "V.f_ss_closed_form",
         "49",
@@ -198,20 +196,21 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         "exact",
     ));
     let odd = |e: &Expr| -> Result<bool, AlgebraError> { Ok(e.substitute(&[("sin_alpha", &-&Expr::sin("alpha")?)])?.equals(&-e)) };
+    let (steady_odd, full_odd) = (odd(&steady)?, odd(&feedback.f_ss)?);
     out.push(statement(
         "V.f_ss_odd",
         "V",
         "f_ss(alpha) is odd on (-pi/2, pi/2), and f_ss(alpha, theta_dot) of (61) stays odd in alpha (Section VI-A)",
         "odd",
-        format!("f_ss(-alpha) = -f_ss(alpha): {}; f_ss(-alpha, theta_dot) = -f_ss(alpha, theta_dot): {}", odd(&steady)?, odd(&feedback.f_ss)?),
-        odd(&steady)? && odd(&feedback.f_ss)?,
+        format!("f_ss(-alpha) = -f_ss(alpha): {steady_odd}; f_ss(-alpha, theta_dot) = -f_ss(alpha, theta_dot): {full_odd}"),
+        steady_odd && full_odd,
         "exact",
     ));
     let slope = steady.partial("alpha")?;
     let slope_numerator = &slope * &g1_5.pow(2);
     let k1 = parse("M_b*R^2 + 2*M_w*R^2 + 2*I_wa")?;
-    let expected_numerator = &(&Expr::int(sign) * &parse("M_b*c_z*R*g")?) * &(&(&k1 * &Expr::cos("alpha")?) + &parse("M_b*c_z*R")?);
-    let increasing = sign == 1 && slope_numerator.equals(&expected_numerator) && expected_numerator.is_positive_for_positive_variables();
+    let expected_numerator = &parse("M_b*c_z*R*g")? * &(&(&k1 * &Expr::cos("alpha")?) + &parse("M_b*c_z*R")?);
+    let increasing = slope_numerator.equals(&expected_numerator) && expected_numerator.is_positive_for_positive_variables();
     let mut monotone = statement(
         "V.f_ss_monotone",
         "V",
