@@ -679,6 +679,33 @@ pub fn torques_from_v(
     let t55 = t45 * t54;
     [t46, t55]
 }
+/// `[ω_r, ω_l]`: each wheel's rate relative to the body about the axle, φ̇ − α̇, as a function of the state: the coefficients of τ_r and τ_l in the motors' power Eᵀ S ν. A torque acting between the body and a wheel (a motor's, or axle friction's) has exactly this power per N m.
+///
+/// Operations: 4 additions, 4 multiplications, 1 divisions, 2 negations.
+#[inline]
+#[must_use]
+pub fn axle_rates(
+    p: &Params,
+    _sin_alpha: f64,
+    _cos_alpha: f64,
+    alpha_dot: f64,
+    v: f64,
+    theta_dot: f64,
+) -> [f64; 2] {
+    let r = p.r;
+    let b = p.b;
+    let t0 = 1.0 / r;
+    let t1 = r * alpha_dot;
+    let t2 = -t1;
+    let t3 = b * theta_dot;
+    let t4 = v + t2 + t3;
+    let t5 = t0 * t4;
+    let t6 = t1 + t3;
+    let t7 = -t6;
+    let t8 = v + t7;
+    let t9 = t0 * t8;
+    [t5, t9]
+}
 /// The total energy T + U of the state, with the potential energy measured from the ground.
 ///
 /// Operations: 16 additions, 34 multiplications, 1 divisions, 2 negations.

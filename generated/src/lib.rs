@@ -213,6 +213,16 @@ pub fn torques_from_w(p: &Params, x: &State, w: &SVector<f64, 2>) -> Torques {
     let v = kernels::v_from_w(p, sin_alpha, cos_alpha, x[4], x[5], x[6], w[0], w[1]);
     Torques::from(kernels::torques_from_v(p, sin_alpha, cos_alpha, v[0], v[1]))
 }
+/// (ω_r, ω_l): each wheel's rate relative to the body, φ̇ − α̇, rad/s.
+///
+/// The motors' power is τ · ω, so a torque that acts between the
+/// body and a wheel about the axle (a motor's, or axle friction's)
+/// enters (13) through g(x) exactly as the motor torques do.
+#[must_use]
+pub fn axle_rates(p: &Params, x: &State) -> Torques {
+    let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+    Torques::from(kernels::axle_rates(p, sin_alpha, cos_alpha, x[4], x[5], x[6]))
+}
 /// The total energy of the state, J, with the potential energy measured
 /// from the ground (the wheels' centres at height R).
 #[must_use]

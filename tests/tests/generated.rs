@@ -123,6 +123,11 @@ fn generated_functions_equal_symbolica_evaluation_at_1000_random_points() {
         worst.compare("tau_r(w)", tau[0], evaluate(&feedback.tau_r_of_w, &at));
         worst.compare("tau_l(w)", tau[1], evaluate(&feedback.tau_l_of_w, &at));
         worst.compare("total_energy", wip_dynamics::total_energy(&p, &x), evaluate(&model.total_energy_of_state, &at));
+        let rates = wip_dynamics::axle_rates(&p, &x);
+        for (j, input) in ["tau_r", "tau_l"].iter().enumerate() {
+            let reference = evaluate(&model.motor_power_of_state.partial(input).unwrap(), &at);
+            worst.compare(&format!("axle_rates[{j}]"), rates[j], reference);
+        }
     }
     println!("largest relative difference over 1000 points: {:e} ({})", worst.relative, worst.what);
     assert!(worst.relative <= 1e-12, "largest relative difference {:e} at {}", worst.relative, worst.what);
@@ -283,6 +288,10 @@ proptest! {
         let right_wheel = (v + p.b * theta_dot) / p.r;
         let left_wheel = (v - p.b * theta_dot) / p.r;
         let power = tau_r * (right_wheel - alpha_dot) + tau_l * (left_wheel - alpha_dot);
+        // The generated axle rates are these relative wheel rates.
+        let rates = wip_dynamics::axle_rates(&p, &x);
+        prop_assert!((rates[0] - (right_wheel - alpha_dot)).abs() <= 1e-12 * (1.0 + rates[0].abs()));
+        prop_assert!((rates[1] - (left_wheel - alpha_dot)).abs() <= 1e-12 * (1.0 + rates[1].abs()));
         // Central differences: truncation O(h²), rounding about 1e-16 |E| / h.
         let scale = 1.0 + power.abs() + wip_dynamics::total_energy(&p, &x).abs();
         prop_assert!((rate - power).abs() <= 1e-6 * scale, "dE/dt {} vs power {}", rate, power);

@@ -135,6 +135,15 @@ fn kernel_specs(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<KernelS
             outputs: vec![feedback.tau_r_of_v.clone(), feedback.tau_l_of_v.clone()],
         },
         KernelSpec {
+            name: "axle_rates",
+            doc: "`[ω_r, ω_l]`: each wheel's rate relative to the body about the axle, φ̇ − α̇, as a function of the state: the coefficients of τ_r and τ_l in the motors' power Eᵀ S ν. A torque acting between the body and a wheel (a motor's, or axle friction's) has exactly this power per N m.",
+            arguments: STATE_RATES,
+            outputs: ["tau_r", "tau_l"]
+                .iter()
+                .map(|input| model.motor_power_of_state.partial(input).map_err(|e| e.to_string()))
+                .collect::<Result<_, _>>()?,
+        },
+        KernelSpec {
             name: "total_energy",
             doc: "The total energy T + U of the state, with the potential energy measured from the ground.",
             arguments: STATE_RATES,
