@@ -1,13 +1,16 @@
-//! What every controller of this crate shares: the sampled-controller trait
-//! that the simulator calls, its output, and its errors.
+//! What every controller of this crate shares: the sampled-controller trait,
+//! its output, its errors, and the checks of settings and measurements.
 
 use core::fmt;
 
 use wip_dynamics::{ParamError, State, Torques};
 
-/// What a controller hands the simulator at a sample instant: the torques to
-/// hold until the next sample (zero-order hold) and, for the plots, the pitch
-/// reference α_r it is tracking.
+/// The names of the state's components, in order: x = [x_o, y_o, θ, α, α̇, v, θ̇].
+pub const STATE_NAMES: [&str; 7] = ["x_o", "y_o", "theta", "alpha", "alpha_dot", "v", "theta_dot"];
+
+/// What a controller returns at a sample instant: the torques to hold until
+/// the next sample (zero-order hold) and, for the plots, the pitch reference
+/// α_r it is tracking.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ControlOutput {
     /// (τ_r, τ_l), N m.
@@ -16,19 +19,21 @@ pub struct ControlOutput {
     pub pitch_reference: f64,
 }
 
-/// A controller sampled at a fixed period: the simulator calls
+/// A controller sampled at a fixed period. A robot (or the simulator) calls
 /// [`SampledController::update`] once per sample with the measured state and
-/// holds the torques until the next call.
+/// holds the torques until the next call. Every implementation here does a
+/// bounded amount of work per call and never allocates.
 pub trait SampledController {
-    /// The control at `time` (s) for the measured `state`; `period` (s) is the
-    /// time until the next sample, over which any internal state advances.
-    fn update(&mut self, time: f64, state: &State, period: f64) -> Result<ControlOutput, ControlError>;
+    /// The control at `time` (s) for `measurement`, the seven states
+    /// [x_o, y_o, θ, α, α̇, v, θ̇] as the robot estimates them; `period` (s) is
+    /// the time until the next sample, over which any internal state advances.
+    fn update(&mut self, time: f64, measurement: &State, period: f64) -> Result<ControlOutput, ControlError>;
 }
 
-/// A setting or a state that a controller cannot work with.
+/// A setting, a measurement or a result that a controller cannot work with.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ControlError {
-    /// A gain, limit or set-point outside its accepted range.
+    /// A gain, limit, set-point or period outside its accepted range.
     InvalidSetting {
         /// Which setting.
         name: &'static str,
@@ -36,6 +41,15 @@ pub enum ControlError {
         value: f64,
         /// The accepted range, in words.
         accepted: &'static str,
+    },
+    /// A component of the measurement is not finite.
+    NonFiniteMeasurement {
+        /// The time, s.
+        time: f64,
+        /// Which component (a name of [`STATE_NAMES`]).
+        name: &'static str,
+        /// Its value.
+        value: f64,
     },
     /// The pitch left the range the controller is defined on.
     PitchOutOfRange {
@@ -59,6 +73,9 @@ impl fmt::Display for ControlError {
             ControlError::InvalidSetting { name, value, accepted } => {
                 write!(f, "invalid controller setting `{name}` = {value}: accepted values are {accepted}")
             }
+            ControlError::NonFiniteMeasurement { time, name, value } => {
+                write!(f, "the measured `{name}` = {value} at t = {time} s is not finite")
+            }
             ControlError::PitchOutOfRange { time, pitch, accepted } => {
                 write!(f, "the pitch α = {pitch} rad at t = {time} s is outside the accepted range {accepted}")
             }
@@ -69,7 +86,7 @@ impl fmt::Display for ControlError {
     }
 }
 
-impl std::error::Error for ControlError {}
+impl core::error::Error for ControlError {}
 
 impl From<ParamError> for ControlError {
     fn from(e: ParamError) -> ControlError {
@@ -77,13 +94,28 @@ impl From<ParamError> for ControlError {
     }
 }
 
-/// Checks that the measured pitch lies in the range every controller here is
-/// defined on, (−π/2, π/2).
-pub(crate) fn pitch_in_range(time: f64, pitch: f64) -> Result<(), ControlError> {
+/// Checks a measurement: every component finite and the pitch in the range
+/// every controller here is defined on, (−π/2, π/2).
+pub fn check_measurement(time: f64, measurement: &State) -> Result<(), ControlError> {
+    for (name, value) in STATE_NAMES.iter().zip(measurement.iter()) {
+        if !value.is_finite() {
+            return Err(ControlError::NonFiniteMeasurement { time, name, value: *value });
+        }
+    }
+    let pitch = measurement[3];
     if pitch.abs() < core::f64::consts::FRAC_PI_2 {
         Ok(())
     } else {
         Err(ControlError::PitchOutOfRange { time, pitch, accepted: "(−π/2, π/2) rad" })
+    }
+}
+
+/// Checks a sample period: finite and > 0 s.
+pub(crate) fn check_period(period: f64) -> Result<(), ControlError> {
+    if period.is_finite() && period > 0.0 {
+        Ok(())
+    } else {
+        Err(ControlError::InvalidSetting { name: "period", value: period, accepted: "finite and > 0 s" })
     }
 }
 

@@ -5,7 +5,8 @@
 
 use wip_dynamics::{f_ss, torques_from_w, Params, State};
 
-use crate::controller::{finite, non_negative, pitch_in_range, pitch_limit, positive, ControlError, ControlOutput, SampledController};
+use crate::controller::{check_measurement, check_period, non_negative, pitch_limit, positive, ControlError, ControlOutput, SampledController};
+use crate::math;
 
 /// The gains of (62), (63), (74) and (79), and the pitch-rate threshold ε.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -74,8 +75,8 @@ pub fn largest_feasible_k_sigma(params: &Params, pitch_max: f64, sigma: f64, rho
 /// ρ̇ = v cos(θ − φ) and φ̇ = v sin(θ − φ)/ρ as in (60). φ = 0 at ρ = 0.
 #[must_use]
 pub fn polar(state: &State) -> (f64, f64) {
-    let rho = state[0].hypot(state[1]);
-    let phi = if rho > 0.0 { state[1].atan2(state[0]) } else { 0.0 };
+    let rho = math::hypot(state[0], state[1]);
+    let phi = if rho > 0.0 { math::atan2(state[1], state[0]) } else { 0.0 };
     (rho, phi)
 }
 
@@ -83,8 +84,8 @@ pub fn polar(state: &State) -> (f64, f64) {
 /// cos(θ − φ) = (x_o cos θ + y_o sin θ)/ρ and sin(θ − φ) = (x_o sin θ − y_o cos θ)/ρ.
 fn relative_heading(state: &State) -> (f64, f64, f64) {
     let (x, y) = (state[0], state[1]);
-    let rho = (x * x + y * y).sqrt();
-    let (sin_theta, cos_theta) = state[2].sin_cos();
+    let rho = math::sqrt(x * x + y * y);
+    let (sin_theta, cos_theta) = math::sin_cos(state[2]);
     if rho > 0.0 {
         (rho, (x * sin_theta - y * cos_theta) / rho, (x * cos_theta + y * sin_theta) / rho)
     } else {
@@ -104,7 +105,20 @@ pub struct PositionStatistics {
     /// Updates at which even k_v = 0 was infeasible (ρ > ρ_m) and α_r was
     /// saturated at ±α_max.
     pub saturated: usize,
+    /// Root solves of (63) that reached the iteration cap
+    /// ([`MAX_SOLVER_ITERATIONS`]); each returned the midpoint of its last
+    /// bracket, which still contains the root.
+    pub solver_cap_reached: usize,
+    /// The most function evaluations one root solve took.
+    pub max_solver_evaluations: usize,
 }
+
+/// The most secant or bisection steps of one root solve of (63). Bisection
+/// alone halves the bracket [−α_max, α_max] (at most π rad wide) below the
+/// 1e-13 rad tolerance in 45 steps, and a secant step is taken only inside the
+/// bracket, which shrinks at every step, so 60 steps are never needed on a
+/// monotone f_ss; the cap bounds the work of one update all the same.
+pub const MAX_SOLVER_ITERATIONS: usize = 60;
 
 /// The two-level position controller of Section VI.
 #[derive(Clone, Debug, PartialEq)]
@@ -185,47 +199,71 @@ impl PositionController {
             self.statistics.saturated += 1;
             return self.pitch_max.copysign(demand);
         };
-        solve_monotone(|a| f_ss(&self.params, a, yaw_rate) - target, -self.pitch_max, self.pitch_max, self.pitch_reference)
+        let solution = solve_monotone(|a| f_ss(&self.params, a, yaw_rate) - target, -self.pitch_max, self.pitch_max, self.pitch_reference);
+        if !solution.converged {
+            self.statistics.solver_cap_reached += 1;
+        }
+        self.statistics.max_solver_evaluations = self.statistics.max_solver_evaluations.max(solution.evaluations);
+        solution.root
     }
+}
+
+/// The result of [`solve_monotone`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Solution {
+    /// The root, or the midpoint of the last bracket at the cap.
+    root: f64,
+    /// How many times the function was evaluated.
+    evaluations: usize,
+    /// False when the iteration cap was reached.
+    converged: bool,
 }
 
 /// The root of an increasing function on [low, high], or (to within 1e-13)
 /// the nearer end when the root lies outside: secant steps from `guess`, kept inside a bracket
 /// that shrinks with every evaluation, with bisection whenever a secant step
-/// would leave it. From the last sample's α_r it takes three to five
-/// evaluations.
-fn solve_monotone(f: impl Fn(f64) -> f64, low: f64, high: f64, guess: f64) -> f64 {
+/// would leave it, at most [`MAX_SOLVER_ITERATIONS`] steps. From the last
+/// sample's α_r it takes three to five evaluations.
+fn solve_monotone(f: impl Fn(f64) -> f64, low: f64, high: f64, guess: f64) -> Solution {
+    let done = |root: f64, evaluations: usize| Solution { root, evaluations, converged: true };
     let (mut a, mut b) = (low, high);
     let mut x0 = guess.clamp(low, high);
     let mut f0 = f(x0);
     if f0 == 0.0 {
-        return x0;
+        return done(x0, 1);
     }
-    if f0 < 0.0 { a = x0 } else { b = x0 }
+    if f0 < 0.0 {
+        a = x0
+    } else {
+        b = x0
+    }
     let mut x1 = if f0 < 0.0 { (x0 + 1e-4).min(high) } else { (x0 - 1e-4).max(low) };
-    for _ in 0..200 {
+    for iteration in 0..MAX_SOLVER_ITERATIONS {
         let f1 = f(x1);
+        let evaluations = iteration + 2;
         if f1 == 0.0 {
-            return x1;
+            return done(x1, evaluations);
         }
-        if f1 < 0.0 { a = a.max(x1) } else { b = b.min(x1) }
+        if f1 < 0.0 {
+            a = a.max(x1)
+        } else {
+            b = b.min(x1)
+        }
         let secant = if f1 != f0 { x1 - f1 * (x1 - x0) / (f1 - f0) } else { f64::NAN };
         let next = if secant > a && secant < b { secant } else { (a + b) / 2.0 };
         if (next - x1).abs() < 1e-13 || b - a < 1e-13 {
-            return next;
+            return done(next, evaluations);
         }
         (x0, f0, x1) = (x1, f1, next);
     }
-    (a + b) / 2.0
+    Solution { root: (a + b) / 2.0, evaluations: MAX_SOLVER_ITERATIONS + 1, converged: false }
 }
 
 impl SampledController for PositionController {
-    fn update(&mut self, time: f64, state: &State, _period: f64) -> Result<ControlOutput, ControlError> {
+    fn update(&mut self, time: f64, state: &State, period: f64) -> Result<ControlOutput, ControlError> {
+        check_measurement(time, state)?;
+        check_period(period)?;
         let (pitch, pitch_rate, yaw_rate) = (state[3], state[4], state[6]);
-        pitch_in_range(time, pitch)?;
-        for (name, value) in [("x_o", state[0]), ("y_o", state[1]), ("theta", state[2])] {
-            finite(name, value)?;
-        }
         // Section VI-D: the higher level runs only when |α̇| ≤ ε (the OCR lost
         // the dot; Table II gives ε in rad/s) and holds its output otherwise;
         // it always runs at the first sample, which has nothing to hold.
@@ -255,10 +293,23 @@ mod tests {
     fn solve_monotone_finds_the_root_or_the_nearer_end() {
         let f = |x: f64| x * x * x + x - 0.5;
         for guess in [-1.0, 0.0, 0.3, 1.0] {
-            let root = solve_monotone(f, -1.0, 1.0, guess);
-            assert!(f(root).abs() < 1e-12, "guess {guess}: f({root}) = {}", f(root));
+            let solution = solve_monotone(f, -1.0, 1.0, guess);
+            assert!(solution.converged && solution.evaluations <= 12, "guess {guess}: {solution:?}");
+            assert!(f(solution.root).abs() < 1e-12, "guess {guess}: f({}) = {}", solution.root, f(solution.root));
         }
-        assert!((solve_monotone(|x| x - 5.0, -1.0, 1.0, 0.0) - 1.0).abs() < 1e-12);
-        assert!((solve_monotone(|x| x + 5.0, -1.0, 1.0, 0.0) + 1.0).abs() < 1e-12);
+        assert!((solve_monotone(|x| x - 5.0, -1.0, 1.0, 0.0).root - 1.0).abs() < 1e-12);
+        assert!((solve_monotone(|x| x + 5.0, -1.0, 1.0, 0.0).root + 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn solve_monotone_stops_at_the_cap_and_says_so() {
+        // A step function has no root a secant can find: bisection alone
+        // narrows the bracket, and a function that is never zero and jumps at an
+        // irrational point keeps it from meeting the tolerance early.
+        let jump = core::f64::consts::FRAC_1_SQRT_2 / 3.0;
+        let solution = solve_monotone(|x| if x < jump { -1.0 } else { 1.0 }, -1e6, 1e6, 0.0);
+        assert!(!solution.converged, "{solution:?}");
+        assert_eq!(solution.evaluations, super::MAX_SOLVER_ITERATIONS + 1);
+        assert!((solution.root - jump).abs() < 1e-6, "{solution:?}");
     }
 }

@@ -5,7 +5,10 @@
 
 use wip_dynamics::{f_ss, g1_pitch_and_speed, torques_from_w, Params, State};
 
-use crate::controller::{finite, non_negative, pitch_in_range, pitch_limit, positive, ControlError, ControlOutput, SampledController};
+use crate::controller::{
+    check_measurement, check_period, finite, non_negative, pitch_limit, positive, ControlError, ControlOutput, SampledController,
+};
+use crate::math;
 
 /// The gains of (50) and (54) and the slowdown factor of Section V-B.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -33,7 +36,7 @@ impl VelocityGains {
     /// k_r = 20, k_v = 10/α_m⁴, k̂ = 100.
     #[must_use]
     pub fn table_i(pitch_limit: f64) -> VelocityGains {
-        VelocityGains { k_q: 100.0, k_qv: 5.0, k_a: 1000.0, k_av: 50.0, k_r: 20.0, k_v: 10.0 / pitch_limit.powi(4), k_hat: 100.0 }
+        VelocityGains { k_q: 100.0, k_qv: 5.0, k_a: 1000.0, k_av: 50.0, k_r: 20.0, k_v: 10.0 / math::powi(pitch_limit, 4), k_hat: 100.0 }
     }
 
     /// Checks every gain; the error names the first invalid one.
@@ -75,6 +78,15 @@ const SMALL_PITCH: f64 = 1e-6;
 /// law's stiffness is about k_r f_ss'(0) (133/s for c_z = 3R), so 1 ms keeps
 /// hλ near 0.13.
 const REFERENCE_SUBSTEP: f64 = 1e-3;
+
+/// The most RK4 sub-steps per update: 1000 sub-steps of 1 ms cover a period
+/// of 1 s (a longer period takes longer sub-steps); this bounds the work of
+/// one update.
+const MAX_REFERENCE_SUBSTEPS: usize = 1000;
+
+/// The most halvings of a sub-step that would leave A_s; after them the
+/// sub-step is dropped (α_r is held), which keeps α_r inside A_s.
+const MAX_HALVINGS: usize = 64;
 
 impl VelocityController {
     /// The controller with α_r(t₀) = α(t₀), which must lie in A_s = {|α| < α_m}
@@ -127,25 +139,29 @@ impl VelocityController {
         let slope = self.steady_slope(pitch_reference);
         let barrier = self.pitch_limit * self.pitch_limit - pitch_reference * pitch_reference;
         let rate = -g.k_r * slope * pitch_reference - g.k_v * barrier * barrier * (settled_speed - self.target.speed) * slope;
-        (-g.k_hat * pitch_rate.abs()).exp() * rate
+        math::exp(-g.k_hat * pitch_rate.abs()) * rate
     }
 
-    /// Advances α_r over `period` by RK4 with the measured v_ss and α̇ held.
-    /// A sub-step that would leave A_s (which the exact flow never does, by the
-    /// barrier of (51)) is halved until it stays inside.
+    /// Advances α_r over `period` by RK4 with the measured v_ss and α̇ held, in
+    /// at most [`MAX_REFERENCE_SUBSTEPS`] equal sub-steps of about 1 ms. A
+    /// sub-step that would leave A_s (which the exact flow never does, by the
+    /// barrier of (51)) is halved, at most [`MAX_HALVINGS`] times, and
+    /// dropped if it still would.
     fn advance_reference(&mut self, settled_speed: f64, pitch_rate: f64, period: f64) {
-        let substeps = (period / REFERENCE_SUBSTEP).ceil().max(1.0);
-        let h = period / substeps;
+        let substeps = (math::ceil(period / REFERENCE_SUBSTEP) as usize).clamp(1, MAX_REFERENCE_SUBSTEPS);
+        let h = period / substeps as f64;
         let rate = |a: f64| self.pitch_reference_rate(a, settled_speed, pitch_rate);
         let mut a = self.pitch_reference;
-        for _ in 0..substeps as usize {
+        for _ in 0..substeps {
             let k1 = rate(a);
             let k2 = rate(a + h / 2.0 * k1);
             let k3 = rate(a + h / 2.0 * k2);
             let k4 = rate(a + h * k3);
             let mut step = h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+            let mut halvings = 0;
             while !((a + step).abs() < self.pitch_limit) || !step.is_finite() {
-                step = if step.is_finite() { step / 2.0 } else { 0.0 };
+                halvings += 1;
+                step = if step.is_finite() && halvings <= MAX_HALVINGS { step / 2.0 } else { 0.0 };
             }
             a += step;
         }
@@ -155,8 +171,9 @@ impl VelocityController {
 
 impl SampledController for VelocityController {
     fn update(&mut self, time: f64, state: &State, period: f64) -> Result<ControlOutput, ControlError> {
+        check_measurement(time, state)?;
+        check_period(period)?;
         let (theta, pitch, pitch_rate, yaw_rate) = (state[2], state[3], state[4], state[6]);
-        pitch_in_range(time, pitch)?;
         let g = &self.gains;
         let pitch_reference = self.pitch_reference;
         // (50): the lower level on the linear subsystems (43)–(44).

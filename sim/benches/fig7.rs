@@ -3,9 +3,9 @@
 //! c_z = 3R at the built-in 1 kHz, in one criterion run.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use wip_control::run::run;
-use wip_control::scenario::{fig3, fig7};
-use wip_control::simulate::Integrator;
+use wip_sim::run::run;
+use wip_sim::scenario::{fig3, fig7};
+use wip_sim::simulate::Integrator;
 
 fn closed_loop(c: &mut Criterion) {
     let fig7 = fig7().runs.remove(0);

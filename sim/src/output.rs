@@ -11,9 +11,9 @@ use std::sync::OnceLock;
 use plotters::prelude::*;
 use serde::Serialize;
 
-use crate::position::polar;
 use crate::run::{Metrics, RunResult};
 use crate::scenario::{ControllerSpec, Scenario};
+use crate::trace::Quantity;
 
 /// The CSV header of every run.
 pub const CSV_HEADER: &str = "t,x_o,y_o,theta,alpha,alpha_dot,v,theta_dot,tau_r,tau_l,alpha_r";
@@ -76,27 +76,29 @@ pub fn summary_json(scenario: &Scenario, results: &[RunResult]) -> String {
     text
 }
 
-/// Writes every output of a scenario into `dir`; returns the paths written.
-pub fn write_outputs(dir: &Path, scenario: &Scenario, results: &[RunResult]) -> Result<Vec<PathBuf>, OutputError> {
+/// Writes one file at the path it is given (a hidden temporary).
+pub type Writer<'a> = Box<dyn FnOnce(&Path) -> Result<(), OutputError> + 'a>;
+
+/// The bytes of a file, as a [`Writer`].
+#[must_use]
+pub fn bytes_writer<'a>(bytes: Vec<u8>) -> Writer<'a> {
+    Box::new(move |path: &Path| write_file(path, &bytes))
+}
+
+/// Writes `files` (name, writer) into `dir` atomically as a set: each to a
+/// hidden temporary first, then all renamed into place in order, the last
+/// one last. On any failure the temporaries are removed and no file of the
+/// set is left looking complete. Returns the paths written.
+pub fn write_files_atomically(dir: &Path, files: Vec<(String, Writer<'_>)>) -> Result<Vec<PathBuf>, OutputError> {
     check_writable(dir)?;
     let mut pending: Vec<(PathBuf, PathBuf)> = Vec::new();
-    let outcome = (|| {
-        for result in results {
-            let (temporary, path) = paths(dir, &result.run.name, "csv");
-            write_file(&temporary, csv(result).as_bytes())?;
-            pending.push((temporary, path));
-        }
-        let (temporary, path) = paths(dir, &scenario.name, "png");
+    for (name, writer) in files {
+        let (temporary, path) = paths(dir, &name);
         pending.push((temporary.clone(), path));
-        draw_figure(&temporary, scenario, results)?;
-        let (temporary, path) = paths(dir, "summary", "json");
-        write_file(&temporary, summary_json(scenario, results).as_bytes())?;
-        pending.push((temporary, path));
-        Ok(())
-    })();
-    if let Err(error) = outcome {
-        remove_all(&pending);
-        return Err(error);
+        if let Err(error) = writer(&temporary) {
+            remove_all(&pending);
+            return Err(error);
+        }
     }
     let mut written = Vec::new();
     for (index, (temporary, path)) in pending.iter().enumerate() {
@@ -109,9 +111,23 @@ pub fn write_outputs(dir: &Path, scenario: &Scenario, results: &[RunResult]) -> 
     Ok(written)
 }
 
-fn paths(dir: &Path, stem: &str, extension: &str) -> (PathBuf, PathBuf) {
+/// Writes every output of a scenario into `dir` (the CSVs, the figure, then
+/// `summary.json`); returns the paths written.
+pub fn write_outputs(dir: &Path, scenario: &Scenario, results: &[RunResult]) -> Result<Vec<PathBuf>, OutputError> {
+    let mut files: Vec<(String, Writer<'_>)> = Vec::new();
+    for result in results {
+        files.push((format!("{}.csv", result.run.name), bytes_writer(csv(result).into_bytes())));
+    }
+    files.push((format!("{}.png", scenario.name), Box::new(|path: &Path| draw_figure(path, scenario, results))));
+    files.push(("summary.json".to_string(), bytes_writer(summary_json(scenario, results).into_bytes())));
+    write_files_atomically(dir, files)
+}
+
+/// The hidden temporary and the final path of a file named `name` in `dir`.
+fn paths(dir: &Path, name: &str) -> (PathBuf, PathBuf) {
     // The temporary keeps the extension: the bitmap backend picks its encoder by it.
-    (dir.join(format!(".{stem}.partial.{extension}")), dir.join(format!("{stem}.{extension}")))
+    let (stem, extension) = name.rsplit_once('.').unwrap_or((name, "tmp"));
+    (dir.join(format!(".{stem}.partial.{extension}")), dir.join(name))
 }
 
 fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
@@ -128,7 +144,8 @@ fn remove_all(pending: &[(PathBuf, PathBuf)]) {
 /// bundled so that the figures need no system font libraries.
 static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 
-fn register_font() -> Result<(), OutputError> {
+/// Registers the bundled font once per process.
+pub fn register_font() -> Result<(), OutputError> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     let ok = *REGISTERED.get_or_init(|| plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).is_ok());
     if ok {
@@ -138,14 +155,19 @@ fn register_font() -> Result<(), OutputError> {
     }
 }
 
-const RUN_COLORS: [RGBColor; 4] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(148, 103, 189)];
+/// The colours of successive runs or controllers.
+pub const RUN_COLORS: [RGBColor; 4] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(148, 103, 189)];
 
-/// A curve of a panel.
-struct Curve {
-    label: String,
-    color: RGBColor,
-    width: u32,
-    points: Vec<(f64, f64)>,
+/// A curve of a panel: a line, or markers where `width` is 0.
+pub struct Curve {
+    /// Its legend.
+    pub label: String,
+    /// Its colour.
+    pub color: RGBColor,
+    /// The line width, px; 0 draws a small disc at each point instead.
+    pub width: u32,
+    /// The points.
+    pub points: Vec<(f64, f64)>,
 }
 
 fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
@@ -158,9 +180,11 @@ fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (low - pad, high + pad)
 }
 
-type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+/// A panel of a figure.
+pub type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
 
-fn panel(area: &Area<'_>, caption: &str, x_label: &str, y_label: &str, curves: &[Curve]) -> Result<(), OutputError> {
+/// Draws `curves` in `area` with a caption, axis labels and a legend.
+pub fn panel(area: &Area<'_>, caption: &str, x_label: &str, y_label: &str, curves: &[Curve]) -> Result<(), OutputError> {
     let fail = |e: String| OutputError { message: format!("cannot draw the panel `{caption}`: {e}") };
     let (x0, x1) = bounds(curves.iter().flat_map(|c| c.points.iter().map(|p| p.0)));
     let (y0, y1) = bounds(curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)));
@@ -181,11 +205,14 @@ fn panel(area: &Area<'_>, caption: &str, x_label: &str, y_label: &str, curves: &
         .map_err(|e| fail(e.to_string()))?;
     for curve in curves {
         let color = curve.color;
-        chart
-            .draw_series(LineSeries::new(curve.points.iter().copied(), color.stroke_width(curve.width)))
-            .map_err(|e| fail(e.to_string()))?
-            .label(curve.label.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(3)));
+        let series = if curve.width == 0 {
+            chart.draw_series(curve.points.iter().map(|p| Circle::new(*p, 2, color.filled()))).map_err(|e| fail(e.to_string()))?
+        } else {
+            chart
+                .draw_series(LineSeries::new(curve.points.iter().copied(), color.stroke_width(curve.width)))
+                .map_err(|e| fail(e.to_string()))?
+        };
+        series.label(curve.label.clone()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(3)));
     }
     chart
         .configure_series_labels()
@@ -198,16 +225,19 @@ fn panel(area: &Area<'_>, caption: &str, x_label: &str, y_label: &str, curves: &
     Ok(())
 }
 
-fn series(result: &RunResult, value: impl Fn(&crate::simulate::Sample) -> f64) -> Vec<(f64, f64)> {
-    result.samples.iter().map(|s| (s.time, value(s))).collect()
+fn series(result: &RunResult, quantity: Quantity) -> Vec<(f64, f64)> {
+    result.traces.points(quantity)
 }
 
-fn lighter(color: RGBColor) -> RGBColor {
+/// A lighter shade of `color`.
+#[must_use]
+pub fn lighter(color: RGBColor) -> RGBColor {
     let mix = |c: u8| ((u16::from(c) + 2 * 230) / 3) as u8;
     RGBColor(mix(color.0), mix(color.1), mix(color.2))
 }
 
-/// Draws the scenario's figure: for velocity runs v, θ, α with α_r, and the
+/// Draws the scenario's figure from the runs' traces (every sample, at the
+/// figure's resolution): for velocity runs v, θ, α with α_r, and the
 /// torques (Figs. 3–4); for position runs the path of O, θ, α with α_r, v, ρ
 /// and V of (65) (Fig. 7, whose second panel of the second row is ρ).
 fn draw_figure(path: &Path, scenario: &Scenario, results: &[RunResult]) -> Result<(), OutputError> {
@@ -219,7 +249,7 @@ fn draw_figure(path: &Path, scenario: &Scenario, results: &[RunResult]) -> Resul
     root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
     let root = root.titled(&scenario.title, ("sans-serif", 28)).map_err(|e| fail(e.to_string()))?;
     let color = |i: usize| RUN_COLORS[i % RUN_COLORS.len()];
-    let per_run = |label: &str, value: &dyn Fn(&crate::simulate::Sample) -> f64| -> Vec<Curve> {
+    let per_run = |label: &str, value: Quantity| -> Vec<Curve> {
         results
             .iter()
             .enumerate()
@@ -228,40 +258,37 @@ fn draw_figure(path: &Path, scenario: &Scenario, results: &[RunResult]) -> Resul
     };
     let mut pitch = Vec::new();
     for (i, r) in results.iter().enumerate() {
-        pitch.push(Curve { label: format!("{} α_r", r.run.label), color: lighter(color(i)), width: 4, points: series(r, |s| s.pitch_reference.to_degrees()) });
-        pitch.push(Curve { label: format!("{} α", r.run.label), color: color(i), width: 2, points: series(r, |s| s.state[3].to_degrees()) });
+        pitch.push(Curve { label: format!("{} α_r", r.run.label), color: lighter(color(i)), width: 4, points: series(r, Quantity::PitchReference) });
+        pitch.push(Curve { label: format!("{} α", r.run.label), color: color(i), width: 2, points: series(r, Quantity::Pitch) });
     }
     if position {
         let areas = root.split_evenly((2, 3));
         let path_curves: Vec<Curve> = results
             .iter()
             .enumerate()
-            .map(|(i, r)| Curve { label: r.run.label.clone(), color: color(i), width: 2, points: r.samples.iter().map(|s| (s.state[0], s.state[1])).collect() })
+            .map(|(i, r)| Curve { label: r.run.label.clone(), color: color(i), width: 2, points: r.traces.path().to_vec() })
             .collect();
         panel(&areas[0], "path of O", "x_o (m)", "y_o (m)", &path_curves)?;
-        panel(&areas[1], "heading θ", "t (s)", "θ (rad)", &per_run("", &|s| s.state[2]))?;
+        panel(&areas[1], "heading θ", "t (s)", "θ (rad)", &per_run("", Quantity::Heading))?;
         panel(&areas[2], "pitch α and reference α_r", "t (s)", "degrees", &pitch)?;
-        panel(&areas[3], "heading speed v", "t (s)", "v (m/s)", &per_run("", &|s| s.state[5]))?;
-        panel(&areas[4], "distance ρ to the origin", "t (s)", "ρ (m)", &per_run("", &|s| polar(&s.state).0))?;
+        panel(&areas[3], "heading speed v", "t (s)", "v (m/s)", &per_run("", Quantity::Speed))?;
+        panel(&areas[4], "distance ρ to the origin", "t (s)", "ρ (m)", &per_run("", Quantity::Distance))?;
         let lyapunov: Vec<Curve> = results
             .iter()
             .enumerate()
-            .filter_map(|(i, r)| {
-                let values = r.lyapunov.as_ref()?;
-                let points = r.samples.iter().zip(values).map(|(s, v)| (s.time, *v)).collect();
-                Some(Curve { label: r.run.label.clone(), color: color(i), width: 2, points })
-            })
+            .filter(|(_, r)| r.lyapunov.is_some())
+            .map(|(i, r)| Curve { label: r.run.label.clone(), color: color(i), width: 2, points: series(r, Quantity::Lyapunov) })
             .collect();
         panel(&areas[5], "Lyapunov function V of (65)", "t (s)", "V (m²/s²)", &lyapunov)?;
     } else {
         let areas = root.split_evenly((2, 2));
-        panel(&areas[0], "heading speed v", "t (s)", "v (m/s)", &per_run("", &|s| s.state[5]))?;
-        panel(&areas[1], "heading θ", "t (s)", "θ (rad)", &per_run("", &|s| s.state[2]))?;
+        panel(&areas[0], "heading speed v", "t (s)", "v (m/s)", &per_run("", Quantity::Speed))?;
+        panel(&areas[1], "heading θ", "t (s)", "θ (rad)", &per_run("", Quantity::Heading))?;
         panel(&areas[2], "pitch α and reference α_r", "t (s)", "degrees", &pitch)?;
         let mut torques = Vec::new();
         for (i, r) in results.iter().enumerate() {
-            torques.push(Curve { label: format!("{} τ_r", r.run.label), color: color(i), width: 2, points: series(r, |s| s.torques[0]) });
-            torques.push(Curve { label: format!("{} τ_l", r.run.label), color: lighter(color(i)), width: 2, points: series(r, |s| s.torques[1]) });
+            torques.push(Curve { label: format!("{} τ_r", r.run.label), color: color(i), width: 2, points: series(r, Quantity::TorqueRight) });
+            torques.push(Curve { label: format!("{} τ_l", r.run.label), color: lighter(color(i)), width: 2, points: series(r, Quantity::TorqueLeft) });
         }
         panel(&areas[3], "motor torques", "t (s)", "N m", &torques)?;
     }

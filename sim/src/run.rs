@@ -1,29 +1,37 @@
-//! Running a scenario: each run's closed loop and its metrics (final state,
-//! max |α|, settling times, and for the position controller ρ and the
-//! Lyapunov function (65)).
+//! Running a scenario: each run's closed loop behind its safety layer, and its
+//! metrics (final state, max |α|, max |τ|, control effort, settling times, the
+//! safety layer's counts, and for the position controller ρ and the Lyapunov
+//! function (65)). Metrics are computed from every sample, whatever the
+//! output rate.
 
 use serde::Serialize;
+use wip_control::position::{polar, PositionController, PositionStatistics};
+use wip_control::safety::{SafetyLayer, SafetyLimits};
+use wip_control::velocity::VelocityController;
 use wip_dynamics::State;
 
-use crate::position::{polar, PositionController, PositionStatistics};
+use crate::plant::{Imperfections, PARAMETER_NAMES};
 use crate::scenario::{ControllerSpec, Run, Scenario};
 use crate::simulate::{Sample, SimulationError, STATE_NAMES};
-use crate::velocity::VelocityController;
+use crate::trace::Traces;
 
 /// The band of |v − v_d| for the speed settling time, m/s.
 pub const SPEED_BAND: f64 = 0.05;
 /// The band of |θ − θ_d| for the heading settling time, rad.
 pub const HEADING_BAND: f64 = 0.01;
 
-/// A run that completed, with its samples and metrics.
+/// A run that completed (to the horizon, or to a fault of the safety layer),
+/// with its kept samples and metrics.
 #[derive(Clone, Debug)]
 pub struct RunResult {
     /// The run.
     pub run: Run,
-    /// One sample per controller instant, and the final state at the horizon.
+    /// The samples kept at the output rate, and the last one.
     pub samples: Vec<Sample>,
-    /// The Lyapunov function (65) at each sample (position runs only).
+    /// The Lyapunov function (65) at each kept sample (position runs only).
     pub lyapunov: Option<Vec<f64>>,
+    /// The figure's curves, from every sample.
+    pub traces: Traces,
     /// The metrics written to `summary.json`.
     pub metrics: Metrics,
 }
@@ -37,9 +45,13 @@ pub struct Metrics {
     pub controller: &'static str,
     /// Simulated time, s.
     pub horizon_s: f64,
+    /// When the run ended, s: the horizon, or the time of the fault.
+    pub end_time_s: f64,
     /// Controller sample period, s.
     pub sample_period_s: f64,
-    /// The state at the horizon, by name.
+    /// The rate of the CSV rows, Hz.
+    pub output_rate_hz: f64,
+    /// The state at the end, by name.
     pub final_state: std::collections::BTreeMap<&'static str, f64>,
     /// max |α| over the run, rad.
     pub max_abs_alpha_rad: f64,
@@ -47,12 +59,91 @@ pub struct Metrics {
     pub max_abs_alpha_reference_rad: f64,
     /// The pitch limit α_m (velocity) or α_max (position), rad.
     pub pitch_limit_rad: f64,
+    /// The largest torque the motors applied to either wheel, N m.
+    pub max_abs_torque_nm: f64,
+    /// ∫ (τ_r² + τ_l²) dt of the applied torques, N² m² s.
+    pub control_effort: f64,
+    /// Samples at which the safety layer saturated a torque.
+    pub saturated_samples: u64,
+    /// Faults latched by the safety layer (a fault ends the run).
+    pub faults: u64,
+    /// The fault, in words, if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fault: Option<String>,
+    /// The safety layer's limits.
+    pub safety: SafetySettings,
+    /// The plant's imperfections.
+    pub imperfections: ImperfectionSettings,
     /// Velocity runs.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub velocity: Option<VelocityMetrics>,
     /// Position runs.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub position: Option<PositionMetrics>,
+}
+
+/// The safety layer's limits as written to `summary.json` (null = none).
+#[derive(Clone, Debug, Serialize)]
+pub struct SafetySettings {
+    /// τ_max per wheel, N m.
+    pub torque_limit_nm: Option<f64>,
+    /// The tilt trip, rad.
+    pub tilt_limit_rad: f64,
+}
+
+/// The plant's imperfections as written to `summary.json` (null = none).
+#[derive(Clone, Debug, Serialize)]
+pub struct ImperfectionSettings {
+    /// Whether every imperfection is off.
+    pub all_off: bool,
+    /// The motors' limit per wheel, N m.
+    pub motor_torque_limit_nm: Option<f64>,
+    /// Measurement noise standard deviations by state.
+    pub noise_std_dev: std::collections::BTreeMap<&'static str, f64>,
+    /// The pitch-rate bias, rad/s.
+    pub pitch_rate_bias_rad_s: f64,
+    /// The noise generator's seed.
+    pub seed: u64,
+    /// Measurement delay, samples.
+    pub measurement_delay_samples: usize,
+    /// Computation delay, s.
+    pub computation_delay_s: f64,
+    /// Viscous axle friction, N m s/rad.
+    pub friction_viscous: f64,
+    /// Coulomb axle friction, N m.
+    pub friction_coulomb: f64,
+    /// The Coulomb term's smoothing rate, rad/s.
+    pub friction_coulomb_rate: f64,
+    /// The plant's parameters as factors of the controller's, by field.
+    pub plant_scale: std::collections::BTreeMap<&'static str, f64>,
+}
+
+fn finite_or_none(value: f64) -> Option<f64> {
+    value.is_finite().then_some(value)
+}
+
+impl SafetySettings {
+    fn of(limits: &SafetyLimits) -> SafetySettings {
+        SafetySettings { torque_limit_nm: finite_or_none(limits.torque_limit), tilt_limit_rad: limits.tilt_limit }
+    }
+}
+
+impl ImperfectionSettings {
+    fn of(i: &Imperfections) -> ImperfectionSettings {
+        ImperfectionSettings {
+            all_off: i.is_off(),
+            motor_torque_limit_nm: finite_or_none(i.motor_torque_limit),
+            noise_std_dev: STATE_NAMES.iter().copied().zip(i.noise.std_dev).collect(),
+            pitch_rate_bias_rad_s: i.noise.pitch_rate_bias,
+            seed: i.noise.seed,
+            measurement_delay_samples: i.measurement_delay_samples,
+            computation_delay_s: i.computation_delay,
+            friction_viscous: i.friction.viscous,
+            friction_coulomb: i.friction.coulomb,
+            friction_coulomb_rate: i.friction.coulomb_rate,
+            plant_scale: PARAMETER_NAMES.iter().copied().zip(i.plant_scale).collect(),
+        }
+    }
 }
 
 /// Metrics of a velocity run.
@@ -77,25 +168,25 @@ pub struct VelocityMetrics {
 pub struct PositionMetrics {
     /// ρ(t₀), m.
     pub rho_initial: f64,
-    /// The largest ρ, m, and when, s.
+    /// The largest ρ, m.
     pub rho_peak: f64,
     /// The time of the peak, s.
     pub rho_peak_time_s: f64,
-    /// ρ at the horizon, m.
+    /// ρ at the end, m.
     pub rho_final: f64,
     /// V of (65) at t₀.
     pub lyapunov_initial: f64,
-    /// V of (65) at the horizon.
+    /// V of (65) at the end.
     pub lyapunov_final: f64,
     /// lyapunov_final / lyapunov_initial.
     pub lyapunov_ratio: f64,
-    /// k_Σ, σ and ρ_m of (74), (78).
+    /// k_Σ of (74).
     pub k_sigma: f64,
     /// σ of (74).
     pub sigma: f64,
     /// ρ_m of (78), m.
     pub rho_max: f64,
-    /// The higher level's decisions.
+    /// Samples at which the higher level ran.
     pub higher_level_updates: usize,
     /// Samples at which the higher level held its output (|α̇| > ε).
     pub higher_level_holds: usize,
@@ -103,23 +194,54 @@ pub struct PositionMetrics {
     pub reduced_k_v: usize,
     /// Updates at which α_r was saturated at ±α_max.
     pub saturated: usize,
+    /// Root solves of (63) that reached the iteration cap.
+    pub solver_cap_reached: usize,
+    /// The most function evaluations of one root solve.
+    pub max_solver_evaluations: usize,
 }
 
-/// The earliest sample time after which `within` holds for every later sample.
-fn settling_time(samples: &[Sample], within: impl Fn(&Sample) -> bool) -> Option<f64> {
-    let mut settled = None;
-    for sample in samples.iter().rev() {
-        if within(sample) {
-            settled = Some(sample.time);
-        } else {
-            break;
+/// The earliest time after which a condition holds at every later sample,
+/// computed one sample at a time.
+#[derive(Clone, Copy, Debug, Default)]
+struct Settling {
+    since: Option<f64>,
+}
+
+impl Settling {
+    fn observe(&mut self, time: f64, within: bool) {
+        if !within {
+            self.since = None;
+        } else if self.since.is_none() {
+            self.since = Some(time);
         }
     }
-    settled
 }
 
-fn max_abs(samples: &[Sample], value: impl Fn(&Sample) -> f64) -> f64 {
-    samples.iter().map(|s| value(s).abs()).fold(0.0, f64::max)
+/// What every run measures over all its samples.
+#[derive(Clone, Copy, Debug)]
+struct Extremes {
+    max_abs_alpha: f64,
+    max_abs_alpha_reference: f64,
+    max_abs_torque: f64,
+    effort: f64,
+    previous_time: Option<(f64, f64)>,
+}
+
+impl Extremes {
+    fn new() -> Extremes {
+        Extremes { max_abs_alpha: 0.0, max_abs_alpha_reference: 0.0, max_abs_torque: 0.0, effort: 0.0, previous_time: None }
+    }
+
+    fn observe(&mut self, s: &Sample) {
+        self.max_abs_alpha = self.max_abs_alpha.max(s.state[3].abs());
+        self.max_abs_alpha_reference = self.max_abs_alpha_reference.max(s.pitch_reference.abs());
+        // The torque held over [t_prev, t] is the previous sample's.
+        if let Some((time, squared)) = self.previous_time {
+            self.effort += squared * (s.time - time);
+        }
+        self.max_abs_torque = self.max_abs_torque.max(s.torques[0].abs()).max(s.torques[1].abs());
+        self.previous_time = Some((s.time, s.torques.norm_squared()));
+    }
 }
 
 fn named_state(state: &State) -> std::collections::BTreeMap<&'static str, f64> {
@@ -128,36 +250,67 @@ fn named_state(state: &State) -> std::collections::BTreeMap<&'static str, f64> {
 
 /// Runs one closed loop.
 pub fn run(run: &Run) -> Result<RunResult, SimulationError> {
+    run_observed(run, true, |_| {})
+}
+
+/// Runs one closed loop; `observe` sees every sample too. Without
+/// `with_traces` the figure's traces stay empty (a study needs none).
+pub fn run_observed(run: &Run, with_traces: bool, mut observe: impl FnMut(&Sample)) -> Result<RunResult, SimulationError> {
     let simulation = &run.simulation;
-    let (samples, lyapunov, velocity, position, controller, pitch_limit) = match run.controller {
+    let mut extremes = Extremes::new();
+    let mut traces = Traces::new(if with_traces { simulation.horizon } else { 0.0 });
+    let (trajectory, lyapunov, velocity, position, controller, pitch_limit) = match run.controller {
         ControllerSpec::Velocity { gains, alpha_m, target } => {
-            let mut controller = VelocityController::new(simulation.params, gains, alpha_m, target, &run.initial)?;
-            let samples = simulation.run(&mut controller, run.initial)?;
+            let controller = VelocityController::new(simulation.params, gains, alpha_m, target, &run.initial)?;
+            let mut safe = SafetyLayer::new(controller, run.safety)?;
+            let (mut speed, mut heading) = (Settling::default(), Settling::default());
+            let trajectory = simulation.run(&mut safe, run.initial, |s| {
+                extremes.observe(s);
+                observe(s);
+                if with_traces {
+                    traces.observe(s, f64::NAN);
+                }
+                speed.observe(s.time, (s.state[5] - target.speed).abs() <= SPEED_BAND);
+                heading.observe(s.time, (s.state[2] - target.heading).abs() <= HEADING_BAND);
+            })?;
             let metrics = VelocityMetrics {
                 speed_target: target.speed,
                 heading_target: target.heading,
-                speed_settling_time_s: settling_time(&samples, |s| (s.state[5] - target.speed).abs() <= SPEED_BAND),
+                speed_settling_time_s: speed.since,
                 speed_band: SPEED_BAND,
-                heading_settling_time_s: settling_time(&samples, |s| (s.state[2] - target.heading).abs() <= HEADING_BAND),
+                heading_settling_time_s: heading.since,
                 heading_band: HEADING_BAND,
             };
-            (samples, None, Some(metrics), None, "velocity", alpha_m)
+            (trajectory, None, Some(metrics), None, "velocity", alpha_m)
         }
         ControllerSpec::Position { gains, alpha_max, rho_max } => {
-            let mut controller = PositionController::new(simulation.params, gains, alpha_max)?;
-            let samples = simulation.run(&mut controller, run.initial)?;
-            let lyapunov: Vec<f64> = samples.iter().map(|s| controller.lyapunov(&s.state)).collect();
-            let rho: Vec<f64> = samples.iter().map(|s| polar(&s.state).0).collect();
-            let (peak_index, rho_peak) =
-                rho.iter().copied().enumerate().fold((0, f64::NEG_INFINITY), |best, (i, r)| if r > best.1 { (i, r) } else { best });
-            let PositionStatistics { updates, holds, reduced_k_v, saturated } = controller.statistics();
+            let controller = PositionController::new(simulation.params, gains, alpha_max)?;
+            // V of (65) depends on the gains and the state only.
+            let potential = controller.clone();
+            let mut safe = SafetyLayer::new(controller, run.safety)?;
+            let (mut rho_peak, mut rho_peak_time) = (f64::NEG_INFINITY, 0.0);
+            let trajectory = simulation.run(&mut safe, run.initial, |s| {
+                extremes.observe(s);
+                observe(s);
+                if with_traces {
+                    traces.observe(s, potential.lyapunov(&s.state));
+                }
+                let rho = polar(&s.state).0;
+                if rho > rho_peak {
+                    (rho_peak, rho_peak_time) = (rho, s.time);
+                }
+            })?;
+            let lyapunov: Vec<f64> = trajectory.samples.iter().map(|s| potential.lyapunov(&s.state)).collect();
+            let PositionStatistics { updates, holds, reduced_k_v, saturated, solver_cap_reached, max_solver_evaluations } =
+                safe.controller().statistics();
             let first = lyapunov[0];
             let last = lyapunov[lyapunov.len() - 1];
+            let samples = &trajectory.samples;
             let metrics = PositionMetrics {
-                rho_initial: rho[0],
+                rho_initial: polar(&samples[0].state).0,
                 rho_peak,
-                rho_peak_time_s: samples[peak_index].time,
-                rho_final: rho[rho.len() - 1],
+                rho_peak_time_s: rho_peak_time,
+                rho_final: polar(&samples[samples.len() - 1].state).0,
                 lyapunov_initial: first,
                 lyapunov_final: last,
                 lyapunov_ratio: last / first,
@@ -168,24 +321,36 @@ pub fn run(run: &Run) -> Result<RunResult, SimulationError> {
                 higher_level_holds: holds,
                 reduced_k_v,
                 saturated,
+                solver_cap_reached,
+                max_solver_evaluations,
             };
-            (samples, Some(lyapunov), None, Some(metrics), "position", alpha_max)
+            (trajectory, Some(lyapunov), None, Some(metrics), "position", alpha_max)
         }
     };
+    let samples = trajectory.samples;
     let last = samples[samples.len() - 1];
     let metrics = Metrics {
         name: run.name.clone(),
         controller,
         horizon_s: simulation.horizon,
-        sample_period_s: samples.get(1).map_or(simulation.sample_period, |s| s.time - samples[0].time),
+        end_time_s: last.time,
+        sample_period_s: simulation.horizon / simulation.sample_count() as f64,
+        output_rate_hz: simulation.sample_count() as f64 / simulation.horizon / simulation.output_stride as f64,
         final_state: named_state(&last.state),
-        max_abs_alpha_rad: max_abs(&samples, |s| s.state[3]),
-        max_abs_alpha_reference_rad: max_abs(&samples, |s| s.pitch_reference),
+        max_abs_alpha_rad: extremes.max_abs_alpha,
+        max_abs_alpha_reference_rad: extremes.max_abs_alpha_reference,
         pitch_limit_rad: pitch_limit,
+        max_abs_torque_nm: extremes.max_abs_torque,
+        control_effort: extremes.effort,
+        saturated_samples: trajectory.safety.saturated_samples,
+        faults: trajectory.safety.faults,
+        fault: trajectory.fault.map(|f| f.to_string()),
+        safety: SafetySettings::of(&run.safety),
+        imperfections: ImperfectionSettings::of(&simulation.imperfections),
         velocity,
         position,
     };
-    Ok(RunResult { run: run.clone(), samples, lyapunov, metrics })
+    Ok(RunResult { run: run.clone(), samples, lyapunov, traces, metrics })
 }
 
 /// Runs every run of a scenario; the first failure stops it, naming the run.

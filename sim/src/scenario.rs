@@ -4,15 +4,19 @@
 
 use core::f64::consts::PI;
 use core::fmt;
+use std::collections::BTreeMap;
 use std::path::Path;
 
 use serde::Deserialize;
 use wip_dynamics::{Params, State};
 
+use wip_control::position::{largest_feasible_k_sigma, PositionGains};
+use wip_control::safety::SafetyLimits;
+use wip_control::velocity::{VelocityGains, VelocityTarget};
+
 use crate::integrate::DormandPrince;
-use crate::position::{largest_feasible_k_sigma, PositionGains};
-use crate::simulate::{Integrator, Simulation};
-use crate::velocity::{VelocityGains, VelocityTarget};
+use crate::plant::{parameter_fields, Friction, Imperfections, Noise, PARAMETER_NAMES};
+use crate::simulate::{Integrator, Simulation, MAX_MEASUREMENT_DELAY, STATE_NAMES};
 
 /// The names of the built-in scenarios.
 pub const BUILT_IN: [&str; 3] = ["fig3", "fig4", "fig7"];
@@ -37,6 +41,20 @@ pub const RHO_MAX_FACTOR: f64 = 1.1;
 
 /// σ of (74) for the built-in Fig. 7 run: the paper's own example value.
 pub const DEFAULT_SIGMA: f64 = 2.0;
+
+/// The default rate of the CSV rows (and of the plotted points), Hz, where the
+/// sample rate is higher: 200 points per second draw the figures' curves as
+/// smoothly as 1000 (the fastest motion, the pitch loop, has a period of about
+/// 0.2 s), and a 60 s run writes 3 MB instead of 15 MB.
+pub const DEFAULT_OUTPUT_RATE: f64 = 200.0;
+
+/// The most bytes of CSV one scenario may write; a run over it is refused
+/// before it starts.
+pub const OUTPUT_BUDGET_BYTES: u64 = 512 * 1024 * 1024;
+
+/// The longest CSV row: 11 numbers of at most 24 characters each and their
+/// separators.
+pub const MAX_ROW_BYTES: u64 = 11 * 25;
 
 /// Which controller a run uses, with its settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -74,6 +92,8 @@ pub struct Run {
     pub initial: State,
     /// The controller.
     pub controller: ControllerSpec,
+    /// The safety layer's limits (off in the paper's figures).
+    pub safety: SafetyLimits,
 }
 
 /// A named set of runs drawn in one figure.
@@ -107,9 +127,73 @@ fn error(message: impl Into<String>) -> ScenarioError {
     ScenarioError { message: message.into() }
 }
 
-/// A simulation at `rate` Hz with one RK4 step per sample.
+/// The stride of the kept samples for an output rate at a sample rate: every
+/// `round(sample_rate / output_rate)`-th sample, at least every one.
+#[must_use]
+pub fn output_stride(sample_rate: f64, output_rate: f64) -> usize {
+    (sample_rate / output_rate).round().max(1.0) as usize
+}
+
+/// A simulation at `rate` Hz with one RK4 step per sample, writing at most
+/// [`DEFAULT_OUTPUT_RATE`] rows per second.
 fn default_simulation(params: Params, horizon: f64, rate: f64) -> Simulation {
-    Simulation { params, sample_period: 1.0 / rate, horizon, integrator: Integrator::Rk4 { step: 1.0 / rate } }
+    let mut simulation = Simulation::new(params, 1.0 / rate, horizon, Integrator::Rk4 { step: 1.0 / rate });
+    simulation.output_stride = output_stride(rate, DEFAULT_OUTPUT_RATE.min(rate));
+    simulation
+}
+
+impl Scenario {
+    /// The estimated size of its CSV output, bytes: the kept rows at the
+    /// longest row.
+    #[must_use]
+    pub fn estimated_output_bytes(&self) -> u64 {
+        self.runs
+            .iter()
+            .map(|run| {
+                let rows = run.simulation.sample_count().div_ceil(run.simulation.output_stride) as u64 + 2;
+                rows * MAX_ROW_BYTES
+            })
+            .sum()
+    }
+
+    /// Refuses a scenario whose output would exceed [`OUTPUT_BUDGET_BYTES`],
+    /// naming the estimate and the budget.
+    pub fn check_output_budget(&self) -> Result<(), ScenarioError> {
+        let estimate = self.estimated_output_bytes();
+        if estimate > OUTPUT_BUDGET_BYTES {
+            return Err(error(format!(
+                "the output of `{}` would be about {} MB of CSV, over the budget of {} MB: lower `output_rate` (or --output-rate HZ), the horizon or the sample rate",
+                self.name,
+                estimate / 1_000_000,
+                OUTPUT_BUDGET_BYTES / 1_000_000
+            )));
+        }
+        Ok(())
+    }
+
+    /// Sets the output rate of every run, Hz; it must lie in (0, sample rate].
+    pub fn set_output_rate(&mut self, output_rate: f64) -> Result<(), ScenarioError> {
+        for run in &mut self.runs {
+            let rate = 1.0 / run.simulation.sample_period;
+            check_range("output_rate", output_rate, output_rate > 0.0 && output_rate <= rate * (1.0 + 1e-12), "in (0, sample_rate] Hz")?;
+            run.simulation.output_stride = output_stride(rate, output_rate);
+        }
+        Ok(())
+    }
+
+    /// Applies the safety limits and the imperfections of an overlay to every run.
+    pub fn apply(&mut self, overlay: &Overlay) -> Result<(), ScenarioError> {
+        for run in &mut self.runs {
+            if let Some(safety) = overlay.safety {
+                run.safety = safety;
+            }
+            if let Some(imperfections) = overlay.imperfections {
+                run.simulation.imperfections = imperfections;
+            }
+            run.simulation.validate().map_err(|e| error(format!("run `{}`: {e}", run.name)))?;
+        }
+        Ok(())
+    }
 }
 
 /// A velocity-controller run with Table I's gains for `alpha_m`.
@@ -120,6 +204,7 @@ fn velocity_run(name: &str, label: &str, params: Params, horizon: f64, initial: 
         simulation: default_simulation(params, horizon, VELOCITY_SAMPLE_RATE),
         initial,
         controller: ControllerSpec::Velocity { gains: VelocityGains::table_i(alpha_m), alpha_m, target },
+        safety: SafetyLimits::OFF,
     }
 }
 
@@ -179,6 +264,7 @@ pub fn fig7() -> Scenario {
             alpha_max,
             rho_max,
         },
+        safety: SafetyLimits::OFF,
     };
     Scenario { name: "fig7".into(), title: "Fig. 7: position stabilization to the origin".into(), runs: vec![run] }
 }
@@ -219,27 +305,189 @@ struct ScenarioFile {
     controller: String,
     horizon: f64,
     sample_rate: Option<f64>,
-    params: Option<ParamsFile>,
+    output_rate: Option<f64>,
+    params: Option<BTreeMap<String, f64>>,
     initial: Option<InitialFile>,
     velocity: Option<VelocityFile>,
     position: Option<PositionFile>,
     integrator: Option<IntegratorFile>,
+    safety: Option<SafetyFile>,
+    imperfections: Option<ImperfectionsFile>,
 }
 
-#[derive(Deserialize, Default)]
+/// A file of `[safety]` and `[imperfections]` tables only, applied to every
+/// run of a scenario (`wip simulate fig3 --imperfections FILE`).
+#[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct ParamsFile {
-    m_b: Option<f64>,
-    m_w: Option<f64>,
-    r: Option<f64>,
-    c_z: Option<f64>,
-    b: Option<f64>,
-    i_xx: Option<f64>,
-    i_yy: Option<f64>,
-    i_zz: Option<f64>,
-    i_wa: Option<f64>,
-    i_wd: Option<f64>,
-    g: Option<f64>,
+struct OverlayFile {
+    safety: Option<SafetyFile>,
+    imperfections: Option<ImperfectionsFile>,
+    robustness: Option<RobustnessFile>,
+}
+
+/// The `[robustness]` table of an overlay file (read by `wip robustness`;
+/// `wip simulate` ignores it).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RobustnessFile {
+    initial_spread: Option<BTreeMap<String, f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SafetyFile {
+    torque_limit: Option<f64>,
+    tilt_limit: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ImperfectionsFile {
+    motor_torque_limit: Option<f64>,
+    seed: Option<u64>,
+    pitch_rate_bias: Option<f64>,
+    measurement_delay: Option<toml::Value>,
+    computation_delay: Option<f64>,
+    noise: Option<BTreeMap<String, f64>>,
+    friction: Option<FrictionFile>,
+    plant_scale: Option<BTreeMap<String, f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FrictionFile {
+    viscous: Option<f64>,
+    coulomb: Option<f64>,
+    coulomb_rate: Option<f64>,
+}
+
+/// The safety limits and imperfections of an overlay file.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Overlay {
+    /// The `[safety]` table, if given.
+    pub safety: Option<SafetyLimits>,
+    /// The `[imperfections]` table, if given.
+    pub imperfections: Option<Imperfections>,
+    /// `[robustness] initial_spread`: half-widths of a uniform spread of the
+    /// initial state, per state (zero where not given).
+    pub initial_spread: [f64; 7],
+}
+
+/// Reads an overlay file (`[safety]` and `[imperfections]` only).
+pub fn overlay_from_file(path: &Path) -> Result<Overlay, ScenarioError> {
+    let shown = path.display();
+    let text = std::fs::read_to_string(path).map_err(|e| error(format!("cannot read imperfections file `{shown}`: {e}")))?;
+    let file: OverlayFile =
+        toml::from_str(&text).map_err(|e| error(format!("{shown}: malformed imperfections file: {}", e.to_string().trim_end())))?;
+    let safety = file.safety.map(parse_safety).transpose().map_err(|e| error(format!("{shown}: {}", e.message)))?;
+    let imperfections = file.imperfections.map(parse_imperfections).transpose().map_err(|e| error(format!("{shown}: {}", e.message)))?;
+    let mut initial_spread = [0.0; 7];
+    if let Some(table) = file.robustness.and_then(|r| r.initial_spread) {
+        let [x_o, y_o, theta, alpha, alpha_dot, v, theta_dot] = &mut initial_spread;
+        let fields = STATE_NAMES.into_iter().zip([x_o, y_o, theta, alpha, alpha_dot, v, theta_dot]);
+        set_by_name("robustness.initial_spread", &table, fields, &STATE_NAMES).map_err(|e| error(format!("{shown}: {}", e.message)))?;
+        for (name, value) in STATE_NAMES.iter().zip(initial_spread) {
+            check_range(&format!("robustness.initial_spread.{name}"), value, value >= 0.0, "finite and >= 0 (the state's unit)")
+                .map_err(|e| error(format!("{shown}: {}", e.message)))?;
+        }
+    }
+    Ok(Overlay { safety, imperfections, initial_spread })
+}
+
+/// Sets `fields` from a TOML table keyed by their names; an unknown key is an error.
+fn set_by_name<'a>(
+    table: &str,
+    values: &BTreeMap<String, f64>,
+    fields: impl IntoIterator<Item = (&'static str, &'a mut f64)>,
+    accepted: &[&str],
+) -> Result<(), ScenarioError> {
+    let mut fields: Vec<(&'static str, &'a mut f64)> = fields.into_iter().collect();
+    for (key, value) in values {
+        match fields.iter_mut().find(|(name, _)| name == key) {
+            Some((_, field)) => **field = *value,
+            None => {
+                return Err(error(format!("unknown key `{table}.{key}`: accepted keys are {}", accepted.join(", "))));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn parse_safety(file: SafetyFile) -> Result<SafetyLimits, ScenarioError> {
+    let mut limits = SafetyLimits::OFF;
+    if let Some(limit) = file.torque_limit {
+        if !(limit > 0.0) {
+            return Err(error(format!("invalid value `safety.torque_limit` = {limit}: accepted values are > 0 N m (inf for none)")));
+        }
+        limits.torque_limit = limit;
+    }
+    if let Some(limit) = file.tilt_limit {
+        limits.tilt_limit = check_range("safety.tilt_limit", limit, limit > 0.0 && limit <= PI / 2.0, "in (0, π/2] rad")?;
+    }
+    Ok(limits)
+}
+
+fn parse_imperfections(file: ImperfectionsFile) -> Result<Imperfections, ScenarioError> {
+    let mut imperfections = Imperfections::default();
+    if let Some(limit) = file.motor_torque_limit {
+        if !(limit > 0.0) {
+            return Err(error(format!(
+                "invalid value `imperfections.motor_torque_limit` = {limit}: accepted values are > 0 N m (inf for none)"
+            )));
+        }
+        imperfections.motor_torque_limit = limit;
+    }
+    let mut noise = Noise { seed: file.seed.unwrap_or(0), ..Noise::default() };
+    if let Some(bias) = file.pitch_rate_bias {
+        noise.pitch_rate_bias = check_range("imperfections.pitch_rate_bias", bias, true, "finite (rad/s)")?;
+    }
+    if let Some(table) = &file.noise {
+        let [x_o, y_o, theta, alpha, alpha_dot, v, theta_dot] = &mut noise.std_dev;
+        let fields = STATE_NAMES.into_iter().zip([x_o, y_o, theta, alpha, alpha_dot, v, theta_dot]);
+        set_by_name("imperfections.noise", table, fields, &STATE_NAMES)?;
+        for (name, value) in STATE_NAMES.iter().zip(noise.std_dev) {
+            check_range(&format!("imperfections.noise.{name}"), value, value >= 0.0, "finite and >= 0 (the state's unit)")?;
+        }
+    }
+    imperfections.noise = noise;
+    if let Some(delay) = &file.measurement_delay {
+        let value = match delay {
+            toml::Value::Integer(k) => *k as f64,
+            toml::Value::Float(k) => *k,
+            other => {
+                return Err(error(format!(
+                    "invalid value `imperfections.measurement_delay` = {other:?}: accepted values are a whole number of samples in [0, {MAX_MEASUREMENT_DELAY}]"
+                )))
+            }
+        };
+        if !(value >= 0.0 && value <= MAX_MEASUREMENT_DELAY as f64 && value.fract() == 0.0) {
+            return Err(error(format!(
+                "invalid value `imperfections.measurement_delay` = {value}: accepted values are a whole number of samples in [0, {MAX_MEASUREMENT_DELAY}]"
+            )));
+        }
+        imperfections.measurement_delay_samples = value as usize;
+    }
+    if let Some(delay) = file.computation_delay {
+        imperfections.computation_delay = check_range("imperfections.computation_delay", delay, delay >= 0.0, "in [0, 1/sample_rate) s")?;
+    }
+    if let Some(f) = file.friction {
+        let friction = Friction {
+            viscous: f.viscous.unwrap_or(0.0),
+            coulomb: f.coulomb.unwrap_or(0.0),
+            coulomb_rate: f.coulomb_rate.unwrap_or(0.1),
+        };
+        check_range("imperfections.friction.viscous", friction.viscous, friction.viscous >= 0.0, "finite and >= 0 N m s/rad")?;
+        check_range("imperfections.friction.coulomb", friction.coulomb, friction.coulomb >= 0.0, "finite and >= 0 N m")?;
+        check_range("imperfections.friction.coulomb_rate", friction.coulomb_rate, friction.coulomb_rate > 0.0, "finite and > 0 rad/s")?;
+        imperfections.friction = friction;
+    }
+    if let Some(table) = &file.plant_scale {
+        set_by_name("imperfections.plant_scale", table, PARAMETER_NAMES.into_iter().zip(imperfections.plant_scale.iter_mut()), &PARAMETER_NAMES)?;
+        for (name, value) in PARAMETER_NAMES.iter().zip(imperfections.plant_scale) {
+            check_range(&format!("imperfections.plant_scale.{name}"), value, value > 0.0, "finite and > 0 (a factor)")?;
+        }
+    }
+    Ok(imperfections)
 }
 
 #[derive(Deserialize, Default)]
@@ -320,23 +568,8 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
     let rate = check_range("sample_rate", rate, (1.0..=1e6).contains(&rate), "in [1, 1e6] Hz")?;
 
     let mut params = Params::table_i();
-    let p = file.params.unwrap_or_default();
-    for (field, value) in [
-        (&mut params.m_b, p.m_b),
-        (&mut params.m_w, p.m_w),
-        (&mut params.r, p.r),
-        (&mut params.c_z, p.c_z),
-        (&mut params.b, p.b),
-        (&mut params.i_xx, p.i_xx),
-        (&mut params.i_yy, p.i_yy),
-        (&mut params.i_zz, p.i_zz),
-        (&mut params.i_wa, p.i_wa),
-        (&mut params.i_wd, p.i_wd),
-        (&mut params.g, p.g),
-    ] {
-        if let Some(value) = value {
-            *field = value;
-        }
+    if let Some(table) = &file.params {
+        set_by_name("params", table, parameter_fields(&mut params), &PARAMETER_NAMES)?;
     }
     params.validate().map_err(|e| error(format!("params: {e}")))?;
 
@@ -362,7 +595,7 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
         i.v.unwrap_or(0.0),
         i.theta_dot.unwrap_or(0.0),
     ]);
-    for (index, key) in crate::simulate::STATE_NAMES.iter().enumerate() {
+    for (index, key) in STATE_NAMES.iter().enumerate() {
         check_range(&format!("initial.{key}"), initial[index], true, "finite")?;
     }
     check_range("initial.alpha", initial[3], initial[3].abs() < PI / 2.0, "|α(t₀)| < π/2 rad")?;
@@ -392,7 +625,15 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
             }
         },
     };
-    let simulation = Simulation { params, sample_period: 1.0 / rate, horizon, integrator };
+    let mut simulation = Simulation::new(params, 1.0 / rate, horizon, integrator);
+    let output_rate = file.output_rate.unwrap_or(DEFAULT_OUTPUT_RATE.min(rate));
+    check_range("output_rate", output_rate, output_rate > 0.0 && output_rate <= rate, "in (0, sample_rate] Hz")?;
+    simulation.output_stride = output_stride(rate, output_rate);
+    let safety = file.safety.map(parse_safety).transpose()?.unwrap_or(SafetyLimits::OFF);
+    if let Some(imperfections) = file.imperfections {
+        simulation.imperfections = parse_imperfections(imperfections)?;
+    }
+    simulation.validate().map_err(|e| error(e.to_string()))?;
 
     let controller = match file.controller.as_str() {
         "velocity" => {
@@ -445,6 +686,6 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
             return Err(error(format!("invalid value `controller` = {other:?}: accepted values are \"velocity\" and \"position\"")))
         }
     };
-    let run = Run { name: name.clone(), label: name.clone(), simulation, initial, controller };
+    let run = Run { name: name.clone(), label: name.clone(), simulation, initial, controller, safety };
     Ok(Scenario { name: name.clone(), title: name, runs: vec![run] })
 }

@@ -1,13 +1,22 @@
-//! The closed-loop simulator: the full 7-state model (`state_derivative` of
-//! `wip-dynamics`) under a [`SampledController`] sampled at a fixed period with
-//! zero-order hold, integrated by fixed-step RK4 or adaptive Dormand–Prince.
+//! The closed-loop simulator: the plant of [`crate::plant`] (the full 7-state
+//! model of `wip-dynamics`, with its imperfections) under a controller behind
+//! its [`SafetyLayer`], sampled at a fixed period with zero-order hold and
+//! integrated by fixed-step RK4 or adaptive Dormand–Prince.
 
 use core::fmt;
+use std::collections::VecDeque;
 
-use wip_dynamics::{state_derivative, Params, State, Torques};
+use rand_chacha::rand_core::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+use wip_control::controller::{ControlError, SampledController};
+use wip_control::safety::{Fault, SafetyCounts, SafetyLayer};
+use wip_dynamics::{Params, State, Torques};
 
-use crate::controller::{ControlError, SampledController};
 use crate::integrate::{rk4, DormandPrince, IntegrateError};
+use crate::plant::{Imperfections, Plant};
+
+pub use wip_control::controller::STATE_NAMES;
 
 /// How the model is integrated between two samples.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -26,7 +35,8 @@ pub enum Integrator {
 /// The settings of one closed-loop simulation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Simulation {
-    /// The robot.
+    /// The robot as the controller knows it (the plant is these parameters
+    /// scaled by `imperfections.plant_scale`).
     pub params: Params,
     /// The controller's sample period, s.
     pub sample_period: f64,
@@ -34,6 +44,11 @@ pub struct Simulation {
     pub horizon: f64,
     /// The integrator.
     pub integrator: Integrator,
+    /// The plant's imperfections (all off by default).
+    pub imperfections: Imperfections,
+    /// Every how many samples one is kept in the returned trajectory (≥ 1);
+    /// the final state is always kept. Observers see every sample.
+    pub output_stride: usize,
 }
 
 /// The closed loop at one sample instant.
@@ -41,12 +56,27 @@ pub struct Simulation {
 pub struct Sample {
     /// Time, s.
     pub time: f64,
-    /// The state x = [x_o, y_o, θ, α, α̇, v, θ̇].
+    /// The true state x = [x_o, y_o, θ, α, α̇, v, θ̇].
     pub state: State,
-    /// The torques held from this instant to the next, N m.
+    /// The torques the motors apply from this instant (after the
+    /// computation delay, if any) to the next, N m.
     pub torques: Torques,
-    /// The pitch reference α_r, rad.
+    /// The pitch reference α_r, rad (0 before the first measurement arrives).
     pub pitch_reference: f64,
+    /// Whether the safety layer saturated the command at this sample.
+    pub saturated: bool,
+}
+
+/// How a run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trajectory {
+    /// Every `output_stride`-th sample and the last one (at the horizon, or
+    /// at the fault).
+    pub samples: Vec<Sample>,
+    /// The fault that ended the run early, with its time, if any.
+    pub fault: Option<Fault>,
+    /// The safety layer's counts at the end.
+    pub safety: SafetyCounts,
 }
 
 /// A simulation that could not complete.
@@ -54,14 +84,14 @@ pub struct Sample {
 pub enum SimulationError {
     /// A simulation setting outside its accepted range.
     InvalidSetting {
-        /// Which setting.
-        name: &'static str,
+        /// Which setting (its TOML key where it has one).
+        name: String,
         /// Its value.
         value: f64,
         /// The accepted range, in words.
         accepted: &'static str,
     },
-    /// The controller refused the state or its settings.
+    /// The controller refused its settings.
     Control(ControlError),
     /// The state stopped being finite, or the body fell (|α| ≥ π/2).
     Diverged {
@@ -98,50 +128,145 @@ impl From<ControlError> for SimulationError {
     }
 }
 
+/// The longest measurement delay accepted, in samples.
+pub const MAX_MEASUREMENT_DELAY: usize = 1000;
+
+fn invalid(name: impl Into<String>, value: f64, accepted: &'static str) -> SimulationError {
+    SimulationError::InvalidSetting { name: name.into(), value, accepted }
+}
+
 impl Simulation {
+    /// A simulation with every imperfection off and every sample kept.
+    #[must_use]
+    pub fn new(params: Params, sample_period: f64, horizon: f64, integrator: Integrator) -> Simulation {
+        Simulation { params, sample_period, horizon, integrator, imperfections: Imperfections::default(), output_stride: 1 }
+    }
+
+    /// The number of samples of a run.
+    #[must_use]
+    pub fn sample_count(&self) -> usize {
+        (self.horizon / self.sample_period).round().max(1.0) as usize
+    }
+
+    /// The plant: the parameters with the mismatch applied, the motors, friction.
+    #[must_use]
+    pub fn plant(&self) -> Plant {
+        let i = &self.imperfections;
+        Plant { params: i.plant_params(&self.params), motor_torque_limit: i.motor_torque_limit, friction: i.friction }
+    }
+
     /// Checks the settings; the error names the first invalid one.
     pub fn validate(&self) -> Result<(), SimulationError> {
-        self.params
-            .validate()
-            .map_err(|e| SimulationError::InvalidSetting { name: e.field, value: e.value, accepted: e.accepted })?;
-        if !(self.sample_period.is_finite() && self.sample_period > 0.0 && self.sample_period <= 1.0) {
-            return Err(SimulationError::InvalidSetting {
-                name: "sample_period",
-                value: self.sample_period,
-                accepted: "in (0, 1] s",
-            });
+        let from_param = |e: wip_dynamics::ParamError| invalid(e.field, e.value, e.accepted);
+        self.params.validate().map_err(from_param)?;
+        if !(self.sample_period > 0.0 && self.sample_period <= 1.0) {
+            return Err(invalid("sample_period", self.sample_period, "in (0, 1] s"));
         }
-        if !(self.horizon.is_finite() && self.horizon > 0.0 && self.horizon <= 1e5) {
-            return Err(SimulationError::InvalidSetting { name: "horizon", value: self.horizon, accepted: "in (0, 1e5] s" });
+        if !(self.horizon > 0.0 && self.horizon <= 1e5) {
+            return Err(invalid("horizon", self.horizon, "in (0, 1e5] s"));
         }
-        match self.integrator {
-            Integrator::Rk4 { step } if !(step.is_finite() && step > 0.0) => {
-                Err(SimulationError::InvalidSetting { name: "step", value: step, accepted: "finite and > 0 s" })
+        if self.output_stride == 0 {
+            return Err(invalid("output_stride", 0.0, "a whole number >= 1"));
+        }
+        let i = &self.imperfections;
+        if !(i.motor_torque_limit > 0.0) {
+            return Err(invalid("imperfections.motor_torque_limit", i.motor_torque_limit, "> 0 N m (inf for none)"));
+        }
+        for (name, value) in STATE_NAMES.iter().zip(i.noise.std_dev) {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(invalid(format!("imperfections.noise.{name}"), value, "finite and >= 0"));
             }
+        }
+        if !i.noise.pitch_rate_bias.is_finite() {
+            return Err(invalid("imperfections.pitch_rate_bias", i.noise.pitch_rate_bias, "finite (rad/s)"));
+        }
+        if i.measurement_delay_samples > MAX_MEASUREMENT_DELAY {
+            return Err(invalid("imperfections.measurement_delay", i.measurement_delay_samples as f64, "a whole number of samples in [0, 1000]"));
+        }
+        if !(i.computation_delay >= 0.0 && i.computation_delay < self.sample_period) {
+            return Err(invalid("imperfections.computation_delay", i.computation_delay, "in [0, sample period) s"));
+        }
+        let f = &i.friction;
+        if !(f.viscous.is_finite() && f.viscous >= 0.0) {
+            return Err(invalid("imperfections.friction.viscous", f.viscous, "finite and >= 0 N m s/rad"));
+        }
+        if !(f.coulomb.is_finite() && f.coulomb >= 0.0) {
+            return Err(invalid("imperfections.friction.coulomb", f.coulomb, "finite and >= 0 N m"));
+        }
+        if f.coulomb > 0.0 && !(f.coulomb_rate.is_finite() && f.coulomb_rate > 0.0) {
+            return Err(invalid("imperfections.friction.coulomb_rate", f.coulomb_rate, "finite and > 0 rad/s"));
+        }
+        for (name, scale) in crate::plant::PARAMETER_NAMES.iter().zip(i.plant_scale) {
+            if !(scale.is_finite() && scale > 0.0) {
+                return Err(invalid(format!("imperfections.plant_scale.{name}"), scale, "finite and > 0"));
+            }
+        }
+        self.plant().params.validate().map_err(from_param)?;
+        match self.integrator {
+            Integrator::Rk4 { step } if !(step.is_finite() && step > 0.0) => Err(invalid("step", step, "finite and > 0 s")),
             Integrator::DormandPrince(dp) => dp.validate::<7>().map_err(|error| integration_error(error, &State::zeros())),
             Integrator::Rk4 { .. } => Ok(()),
         }
     }
 
-    /// Runs the closed loop from `initial` over the horizon and returns one
-    /// [`Sample`] per sample instant plus the final state at the horizon.
-    pub fn run(&self, controller: &mut impl SampledController, initial: State) -> Result<Vec<Sample>, SimulationError> {
+    /// Runs the closed loop from `initial` over the horizon. `observe` sees
+    /// every sample, in order; the trajectory keeps every `output_stride`-th
+    /// one and the last. A fault of the safety layer ends the run there (the
+    /// motors are off; the robot is down).
+    pub fn run<C: SampledController>(
+        &self,
+        controller: &mut SafetyLayer<C>,
+        initial: State,
+        mut observe: impl FnMut(&Sample),
+    ) -> Result<Trajectory, SimulationError> {
         self.validate()?;
         if let Some(bad) = initial.iter().position(|v| !v.is_finite()) {
-            return Err(SimulationError::InvalidSetting { name: STATE_NAMES[bad], value: initial[bad], accepted: "finite" });
+            return Err(invalid(STATE_NAMES[bad], initial[bad], "finite"));
         }
         if !(initial[3].abs() < core::f64::consts::FRAC_PI_2) {
-            return Err(SimulationError::InvalidSetting { name: "alpha", value: initial[3], accepted: "|α(t₀)| < π/2 rad" });
+            return Err(invalid("alpha", initial[3], "|α(t₀)| < π/2 rad"));
         }
-        let samples_count = (self.horizon / self.sample_period).round().max(1.0) as usize;
-        let period = self.horizon / samples_count as f64;
-        let mut samples = Vec::with_capacity(samples_count + 1);
+        let plant = self.plant();
+        let imperfections = &self.imperfections;
+        let mut sensor = Sensor::new(imperfections)?;
+        let count = self.sample_count();
+        let period = self.horizon / count as f64;
+        let delay = imperfections.measurement_delay_samples;
+        let mut pending: VecDeque<State> = VecDeque::with_capacity(delay + 1);
+        let mut samples = Vec::with_capacity(count / self.output_stride + 2);
+        let mut keep = |sample: Sample, last: bool, samples: &mut Vec<Sample>, index: usize| {
+            observe(&sample);
+            if last || index.is_multiple_of(self.output_stride) {
+                samples.push(sample);
+            }
+        };
         let mut state = initial;
-        for index in 0..samples_count {
+        let mut applied = Torques::zeros();
+        for index in 0..count {
             let time = index as f64 * period;
-            let output = controller.update(time, &state, period)?;
-            samples.push(Sample { time, state, torques: output.torques, pitch_reference: output.pitch_reference });
-            state = self.hold(&state, &output.torques, time, period)?;
+            pending.push_back(sensor.measure(&state));
+            let (command, pitch_reference, saturated) = if pending.len() > delay {
+                let measurement = pending.pop_front().unwrap_or(state);
+                let output = controller.update(time, &measurement, period);
+                if output.faulted {
+                    let sample = Sample { time, state, torques: Torques::zeros(), pitch_reference: 0.0, saturated: false };
+                    keep(sample, true, &mut samples, index);
+                    return Ok(Trajectory { samples, fault: controller.fault().cloned(), safety: controller.counts() });
+                }
+                (output.torques, output.pitch_reference, output.saturated)
+            } else {
+                (Torques::zeros(), 0.0, false)
+            };
+            let motor = plant.applied(&command);
+            keep(Sample { time, state, torques: motor, pitch_reference, saturated }, false, &mut samples, index);
+            let delay_time = imperfections.computation_delay;
+            if delay_time > 0.0 {
+                state = self.hold(&plant, &state, &applied, time, delay_time)?;
+                state = self.hold(&plant, &state, &motor, time + delay_time, period - delay_time)?;
+            } else {
+                state = self.hold(&plant, &state, &motor, time, period)?;
+            }
+            applied = motor;
             if !(state[3].abs() < core::f64::consts::FRAC_PI_2) {
                 return Err(SimulationError::Diverged {
                     time: time + period,
@@ -151,23 +276,64 @@ impl Simulation {
             }
         }
         let last = samples.last().map_or((Torques::zeros(), 0.0), |s| (s.torques, s.pitch_reference));
-        samples.push(Sample { time: self.horizon, state, torques: last.0, pitch_reference: last.1 });
-        Ok(samples)
+        let end = Sample { time: self.horizon, state, torques: last.0, pitch_reference: last.1, saturated: false };
+        keep(end, true, &mut samples, count);
+        Ok(Trajectory { samples, fault: None, safety: controller.counts() })
     }
 
-    /// Integrates the model over one sample period with the torques held.
-    fn hold(&self, state: &State, torques: &Torques, time: f64, period: f64) -> Result<State, SimulationError> {
-        let params = self.params;
+    /// Integrates the plant over `duration` with the motor torques held.
+    fn hold(&self, plant: &Plant, state: &State, torques: &Torques, time: f64, duration: f64) -> Result<State, SimulationError> {
+        let plant = *plant;
         let held = *torques;
-        let mut rhs = move |_: f64, x: &State| state_derivative(&params, x, &held);
+        let mut rhs = move |_: f64, x: &State| plant.derivative(x, &held);
         let result = match self.integrator {
             Integrator::Rk4 { step } => {
-                let steps = (period / step).ceil().max(1.0);
-                rk4(&mut rhs, time, *state, time + period, period / steps)
+                let steps = (duration / step).ceil().max(1.0);
+                rk4(&mut rhs, time, *state, time + duration, duration / steps)
             }
-            Integrator::DormandPrince(dp) => dp.integrate(&mut rhs, time, *state, time + period).map(|(x, _)| x),
+            Integrator::DormandPrince(dp) => dp.integrate(&mut rhs, time, *state, time + duration).map(|(x, _)| x),
         };
         result.map_err(|error| integration_error(error, state))
+    }
+}
+
+/// The sensor: the true state plus noise and bias, from a seeded generator.
+struct Sensor {
+    generator: ChaCha8Rng,
+    normals: [Option<Normal<f64>>; 7],
+    bias: f64,
+    exact: bool,
+}
+
+impl Sensor {
+    fn new(imperfections: &Imperfections) -> Result<Sensor, SimulationError> {
+        let noise = &imperfections.noise;
+        let mut normals = [None; 7];
+        for (slot, (name, std_dev)) in normals.iter_mut().zip(STATE_NAMES.iter().zip(noise.std_dev)) {
+            if std_dev > 0.0 {
+                *slot = Some(Normal::new(0.0, std_dev).map_err(|_| invalid(format!("imperfections.noise.{name}"), std_dev, "finite and >= 0"))?);
+            }
+        }
+        Ok(Sensor {
+            generator: ChaCha8Rng::seed_from_u64(noise.seed),
+            normals,
+            bias: noise.pitch_rate_bias,
+            exact: noise.is_off(),
+        })
+    }
+
+    fn measure(&mut self, state: &State) -> State {
+        if self.exact {
+            return *state;
+        }
+        let mut measured = *state;
+        for (value, normal) in measured.iter_mut().zip(&self.normals) {
+            if let Some(normal) = normal {
+                *value += normal.sample(&mut self.generator);
+            }
+        }
+        measured[4] += self.bias;
+        measured
     }
 }
 
@@ -175,7 +341,7 @@ impl Simulation {
 /// start of the interval, reported when the integrator gives none.
 fn integration_error(error: IntegrateError<7>, state: &State) -> SimulationError {
     match error {
-        IntegrateError::InvalidSetting { name, value, accepted } => SimulationError::InvalidSetting { name, value, accepted },
+        IntegrateError::InvalidSetting { name, value, accepted } => invalid(name, value, accepted),
         IntegrateError::Diverged { time, state } => {
             SimulationError::Diverged { time, state, reason: "the state stopped being finite".to_string() }
         }
@@ -184,6 +350,3 @@ fn integration_error(error: IntegrateError<7>, state: &State) -> SimulationError
         }
     }
 }
-
-/// The names of the state's components, in order.
-pub const STATE_NAMES: [&str; 7] = ["x_o", "y_o", "theta", "alpha", "alpha_dot", "v", "theta_dot"];

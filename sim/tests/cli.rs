@@ -2,28 +2,9 @@
 //! and exit code 2 with a message naming the value for every kind of bad input,
 //! with nothing written.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
-use std::sync::atomic::{AtomicUsize, Ordering};
+mod common;
 
-fn scratch(name: &str) -> PathBuf {
-    static COUNTER: AtomicUsize = AtomicUsize::new(0);
-    let dir = std::env::temp_dir().join(format!("wip-cli-{}-{}-{name}", std::process::id(), COUNTER.fetch_add(1, Ordering::SeqCst)));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn wip(arguments: &[&str]) -> (i32, String, String) {
-    let output = Command::new(env!("CARGO_BIN_EXE_wip")).args(arguments).output().unwrap();
-    (output.status.code().unwrap_or(-1), String::from_utf8_lossy(&output.stdout).into_owned(), String::from_utf8_lossy(&output.stderr).into_owned())
-}
-
-fn files(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir).map_or(Vec::new(), |entries| entries.map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect());
-    names.sort();
-    names
-}
+use common::{files, scratch, wip};
 
 /// Runs a TOML scenario into a fresh directory; returns the exit code, stderr and the files left.
 fn run_toml(name: &str, toml: &str) -> (i32, String, Vec<String>) {
@@ -89,7 +70,15 @@ fn unknown_scenario_exits_2_and_lists_the_accepted_ones() {
 
 #[test]
 fn bad_flags_exit_2() {
-    for arguments in [vec!["simulate", "fig3"], vec!["simulate", "fig3", "--out"], vec!["simulate", "fig3", "--fast", "--out", "x"], vec!["run"], vec![]] {
+    for arguments in [
+        vec!["simulate", "fig3"],
+        vec!["simulate", "fig3", "--out"],
+        vec!["simulate", "fig3", "--fast", "--out", "x"],
+        vec!["simulate", "fig3", "--out", "x", "--output-rate"],
+        vec!["simulate", "fig3", "--out", "x", "--imperfections"],
+        vec!["run"],
+        vec![],
+    ] {
         let (code, _, stderr) = wip(&arguments);
         assert_eq!(code, 2, "{arguments:?}: {stderr}");
         assert!(stderr.contains("usage: wip simulate"), "{arguments:?}: {stderr}");
@@ -153,4 +142,106 @@ fn the_documented_example_scenario_runs() {
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("example: final v = 2.0000 m/s"), "{stdout}");
     assert_eq!(files(&out), ["example.csv", "example.png", "summary.json"]);
+}
+
+#[test]
+fn bad_imperfections_exit_2_naming_the_key_and_range() {
+    let cases: [(&str, &str, &[&str]); 9] = [
+        ("torque", "[safety]\ntorque_limit = -5.0\n", &["safety.torque_limit", "-5", "> 0"]),
+        ("tilt", "[safety]\ntilt_limit = 2.0\n", &["safety.tilt_limit", "(0, π/2]"]),
+        ("motor", "[imperfections]\nmotor_torque_limit = 0.0\n", &["imperfections.motor_torque_limit", "> 0"]),
+        ("noise", "[imperfections.noise]\nalpha = -0.1\n", &["imperfections.noise.alpha", "-0.1", ">= 0"]),
+        ("noise-key", "[imperfections.noise]\npitch = 0.1\n", &["imperfections.noise.pitch", "alpha_dot"]),
+        ("delay", "[imperfections]\nmeasurement_delay = 1.5\n", &["imperfections.measurement_delay", "1.5", "whole number"]),
+        ("negative-delay", "[imperfections]\nmeasurement_delay = -1\n", &["imperfections.measurement_delay", "whole number"]),
+        ("unknown", "[imperfections]\nbacklash = 0.1\n", &["unknown field `backlash`"]),
+        ("compute", "[imperfections]\ncomputation_delay = 0.002\n", &["imperfections.computation_delay", "0.002", "sample period"]),
+    ];
+    for (name, table, needles) in cases {
+        let (code, stderr, files) = run_toml(name, &format!("{STOP}{table}"));
+        assert_eq!(code, 2, "{name}: {stderr}");
+        for needle in needles {
+            assert!(stderr.contains(needle), "{name}: `{needle}` not in: {stderr}");
+        }
+        assert!(files.is_empty(), "{name}: left {files:?}");
+    }
+}
+
+#[test]
+fn an_output_over_the_budget_is_refused_before_it_starts() {
+    // 1e5 s at 1 MHz would write terabytes: refused at once, with the estimate.
+    let toml = STOP.replace("horizon = 2.0", "horizon = 100000.0\nsample_rate = 1000000.0\noutput_rate = 1000000.0");
+    let started = std::time::Instant::now();
+    let (code, stderr, files) = run_toml("huge", &toml);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("MB of CSV") && stderr.contains("budget") && stderr.contains("output_rate"), "{stderr}");
+    assert!(files.is_empty(), "left {files:?}");
+    assert!(started.elapsed().as_secs() < 60, "the refusal came only after running");
+    // An output rate above the sample rate is refused too.
+    let (code, stderr, _) = run_toml("fast", &STOP.replace("horizon = 2.0", "horizon = 2.0\noutput_rate = 5000.0"));
+    assert_eq!(code, 2);
+    assert!(stderr.contains("output_rate") && stderr.contains("(0, sample_rate]"), "{stderr}");
+}
+
+#[test]
+fn the_output_rate_sets_the_csv_rows_and_the_flag_overrides_it() {
+    let dir = scratch("rate");
+    let file = dir.join("stop.toml");
+    std::fs::write(&file, STOP).unwrap();
+    for (flag, rows) in [(None, 401), (Some("50"), 101), (Some("1000"), 2001)] {
+        let out = dir.join(format!("out-{}", flag.unwrap_or("default")));
+        let mut arguments = vec!["simulate", file.to_str().unwrap(), "--out", out.to_str().unwrap()];
+        if let Some(rate) = flag {
+            arguments.extend(["--output-rate", rate]);
+        }
+        let (code, _, stderr) = wip(&arguments);
+        assert_eq!(code, 0, "{stderr}");
+        let csv = std::fs::read_to_string(out.join("stop.csv")).unwrap();
+        assert_eq!(csv.lines().count(), rows + 1, "{flag:?}: header and {rows} rows");
+    }
+    let (code, _, stderr) = wip(&["simulate", "fig3", "--out", dir.join("x").to_str().unwrap(), "--output-rate", "fast"]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("--output-rate") && stderr.contains("fast"), "{stderr}");
+}
+
+#[test]
+fn the_imperfections_flag_applies_to_a_built_in_figure_and_is_reported() {
+    let realistic = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/realistic.toml");
+    let out = scratch("realistic");
+    let (code, stdout, stderr) = wip(&["simulate", "fig7", "--out", out.to_str().unwrap(), "--imperfections", realistic]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("fig7:"), "{stdout}");
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let run = &summary["runs"][0];
+    assert_eq!(run["imperfections"]["all_off"], false);
+    assert_eq!(run["imperfections"]["measurement_delay_samples"], 1);
+    assert!(run["imperfections"]["pitch_rate_bias_rad_s"].as_f64().unwrap() > 0.0);
+    assert!(run["safety"]["torque_limit_nm"].as_f64().unwrap() > 0.0);
+    assert!(run["max_abs_torque_nm"].as_f64().unwrap() <= run["safety"]["torque_limit_nm"].as_f64().unwrap());
+    assert!(run["saturated_samples"].is_u64() && run["faults"].is_u64());
+    // Without the flag every imperfection is off.
+    let plain = scratch("plain");
+    let (code, _, _) = wip(&["simulate", "fig7", "--out", plain.to_str().unwrap()]);
+    assert_eq!(code, 0);
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(plain.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["runs"][0]["imperfections"]["all_off"], true);
+    assert!(summary["runs"][0]["safety"]["torque_limit_nm"].is_null());
+    // A bad overlay file is refused, naming it.
+    let bad = plain.join("bad.toml");
+    std::fs::write(&bad, "[imperfections]\nseed = 1\nfriction = 3\n").unwrap();
+    let out = scratch("bad-overlay");
+    let (code, _, stderr) = wip(&["simulate", "fig7", "--out", out.to_str().unwrap(), "--imperfections", bad.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("bad.toml"), "{stderr}");
+    assert!(files(&out).is_empty());
+}
+
+#[test]
+fn the_documented_scenario_with_every_imperfection_on_runs() {
+    let example = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/imperfect.toml");
+    let out = scratch("imperfect");
+    let (code, stdout, stderr) = wip(&["simulate", example, "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("imperfect:"), "{stdout}");
+    assert_eq!(files(&out), ["imperfect.csv", "imperfect.png", "summary.json"]);
 }

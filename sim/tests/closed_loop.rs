@@ -5,10 +5,10 @@ use std::f64::consts::PI;
 
 use nalgebra::SVector;
 use wip_control::position::{polar, radial_factor_bound, largest_feasible_k_sigma};
-use wip_control::run::{run, run_scenario, RunResult};
-use wip_control::scenario::{fig3, fig4, fig7, ControllerSpec};
-use wip_control::simulate::Integrator;
-use wip_control::integrate::DormandPrince;
+use wip_sim::run::{run, run_scenario, RunResult};
+use wip_sim::scenario::{fig3, fig4, fig7, ControllerSpec};
+use wip_sim::simulate::Integrator;
+use wip_sim::integrate::DormandPrince;
 use wip_control::velocity::{VelocityController, VelocityGains, VelocityTarget};
 use wip_dynamics::{f_ss, state_derivative, torques_from_w, Params, State};
 
@@ -21,7 +21,9 @@ fn pitch_limit(result: &RunResult) -> f64 {
 
 #[test]
 fn fig3_stops_and_holds_the_heading_from_20_s_for_both_c_z() {
-    let results = run_scenario(&fig3()).unwrap();
+    let mut scenario = fig3();
+    scenario.set_output_rate(1000.0).unwrap();
+    let results = run_scenario(&scenario).unwrap();
     assert_eq!(results.len(), 2);
     for result in &results {
         let limit = pitch_limit(result);
@@ -43,7 +45,9 @@ fn fig3_stops_and_holds_the_heading_from_20_s_for_both_c_z() {
 
 #[test]
 fn fig4_holds_7_m_s_over_the_last_10_s_for_both_alpha_m() {
-    for result in run_scenario(&fig4()).unwrap() {
+    let mut scenario = fig4();
+    scenario.set_output_rate(1000.0).unwrap();
+    for result in run_scenario(&scenario).unwrap() {
         let limit = pitch_limit(&result);
         let horizon = result.run.simulation.horizon;
         let mut worst: f64 = 0.0;

@@ -2,7 +2,7 @@
 //! conservation at zero torque, and errors on bad settings and divergence.
 
 use nalgebra::SVector;
-use wip_control::integrate::{rk4, DormandPrince, IntegrateError};
+use wip_sim::integrate::{rk4, DormandPrince, IntegrateError};
 use wip_dynamics::{state_derivative, total_energy, Params, State};
 
 fn free_motion() -> impl FnMut(f64, &State) -> State {

@@ -1,23 +1,29 @@
 //! `wip`: simulate the paper's controllers.
 //!
 //! ```text
-//! wip simulate <fig3|fig4|fig7|FILE.toml> --out DIR
+//! wip simulate <fig3|fig4|fig7|FILE.toml> --out DIR [--output-rate HZ] [--imperfections FILE]
 //! ```
+
 //!
-//! Exit codes: 0 on success, 2 on bad input (an unknown scenario or key, a
-//! malformed file, a value out of range, an unwritable `--out`) or a failed
-//! run (divergence, with its time and state). Nothing is written unless every
-//! run succeeds.
+//! `--output-rate HZ` sets the rate of the CSV rows (default: the scenario's,
+//! at most 200 Hz); `--imperfections FILE` applies the `[safety]` and
+//! `[imperfections]` tables of a TOML file to every run.
+//!
+//! Exit codes: 0 on success (a run that the safety layer stopped with a fault
+//! succeeds: the fault is reported), 2 on bad input (an unknown scenario or
+//! key, a malformed file, a value out of range, an unwritable `--out`, an
+//! output over the budget) or a failed run (divergence, with its time and
+//! state). Nothing is written unless every run succeeds.
 
 use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use wip_control::output::{check_writable, write_outputs};
-use wip_control::run::run_scenario;
-use wip_control::scenario::resolve;
+use wip_sim::output::{check_writable, write_outputs};
+use wip_sim::run::run_scenario;
+use wip_sim::scenario::{overlay_from_file, resolve};
 
-const USAGE: &str = "usage: wip simulate <fig3|fig4|fig7|FILE.toml> --out DIR";
+const USAGE: &str = "usage: wip simulate <fig3|fig4|fig7|FILE.toml> --out DIR [--output-rate HZ] [--imperfections FILE]";
 
 fn main() -> ExitCode {
     match run(std::env::args().skip(1).collect()) {
@@ -32,30 +38,60 @@ fn main() -> ExitCode {
 fn run(arguments: Vec<String>) -> Result<(), String> {
     let mut arguments = arguments.into_iter();
     match arguments.next().as_deref() {
-        Some("simulate") => {}
+        Some("simulate") => simulate(arguments),
         Some("-h" | "--help") => {
             let _ = writeln!(std::io::stdout(), "{USAGE}");
-            return Ok(());
+            Ok(())
         }
-        Some(other) => return Err(format!("unknown command `{other}`: accepted commands are `simulate`\n{USAGE}")),
-        None => return Err(format!("no command given\n{USAGE}")),
+        Some(other) => {
+            Err(format!("unknown command `{other}`: accepted commands are `simulate`\n{USAGE}"))
+        }
+        None => Err(format!("no command given\n{USAGE}")),
     }
+}
+
+fn simulate(mut arguments: std::vec::IntoIter<String>) -> Result<(), String> {
     let mut scenario = None;
     let mut out = None;
+    let mut output_rate = None;
+    let mut imperfections = None;
     while let Some(argument) = arguments.next() {
         match argument.as_str() {
             "--out" => {
                 let dir = arguments.next().ok_or_else(|| format!("`--out` needs a directory\n{USAGE}"))?;
                 out = Some(PathBuf::from(dir));
             }
-            flag if flag.starts_with('-') => return Err(format!("unknown flag `{flag}`: accepted flags are `--out DIR`\n{USAGE}")),
+            "--output-rate" => {
+                let value = arguments.next().ok_or_else(|| format!("`--output-rate` needs a rate in Hz\n{USAGE}"))?;
+                let rate: f64 = value
+                    .parse()
+                    .map_err(|_| format!("invalid value `--output-rate` = {value:?}: accepted values are a number in (0, sample_rate] Hz"))?;
+                output_rate = Some(rate);
+            }
+            "--imperfections" => {
+                let file = arguments.next().ok_or_else(|| format!("`--imperfections` needs a TOML file\n{USAGE}"))?;
+                imperfections = Some(PathBuf::from(file));
+            }
+            flag if flag.starts_with('-') => {
+                return Err(format!(
+                    "unknown flag `{flag}`: accepted flags are `--out DIR`, `--output-rate HZ`, `--imperfections FILE`\n{USAGE}"
+                ))
+            }
             name if scenario.is_none() => scenario = Some(name.to_string()),
             extra => return Err(format!("unexpected argument `{extra}`: give one scenario\n{USAGE}")),
         }
     }
     let scenario = scenario.ok_or_else(|| format!("no scenario given\n{USAGE}"))?;
     let out = out.ok_or_else(|| format!("`--out DIR` is required\n{USAGE}"))?;
-    let scenario = resolve(&scenario).map_err(|e| e.to_string())?;
+    let mut scenario = resolve(&scenario).map_err(|e| e.to_string())?;
+    if let Some(file) = imperfections {
+        let overlay = overlay_from_file(&file).map_err(|e| e.to_string())?;
+        scenario.apply(&overlay).map_err(|e| e.to_string())?;
+    }
+    if let Some(rate) = output_rate {
+        scenario.set_output_rate(rate).map_err(|e| e.to_string())?;
+    }
+    scenario.check_output_budget().map_err(|e| e.to_string())?;
     check_writable(&out).map_err(|e| e.to_string())?;
     let results = run_scenario(&scenario).map_err(|(name, e)| format!("run `{name}`: {e}"))?;
     let written = write_outputs(&out, &scenario, &results).map_err(|e| e.to_string())?;
@@ -70,6 +106,15 @@ fn run(arguments: Vec<String>) -> Result<(), String> {
             m.final_state["theta"],
             m.max_abs_alpha_rad.to_degrees()
         );
+        if m.max_abs_torque_nm > 0.0 {
+            line += &format!(", max |τ| = {:.2} N m", m.max_abs_torque_nm);
+        }
+        if m.saturated_samples > 0 {
+            line += &format!(", {} saturated samples", m.saturated_samples);
+        }
+        if let Some(fault) = &m.fault {
+            line += &format!(", stopped at t = {:.3} s by the safety layer: {fault}", m.end_time_s);
+        }
         if let Some(p) = &m.position {
             line += &format!(", ρ(end) = {:.4} m (peak {:.4} m at {:.2} s), V(end)/V(0) = {:.4}", p.rho_final, p.rho_peak, p.rho_peak_time_s, p.lyapunov_ratio);
         }

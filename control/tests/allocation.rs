@@ -1,0 +1,118 @@
+//! Every controller of the crate, behind its safety layer, runs a whole
+//! closed loop without one heap allocation in `update`: a counting global
+//! allocator sees every allocation of this test binary.
+//!
+//! The plant is integrated here by a small RK4 on `wip-dynamics` (the
+//! simulator lives in `wip-sim`), at the built-in rates of Figs. 3 and 7.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::f64::consts::PI;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use wip_control::controller::SampledController;
+use wip_control::position::{largest_feasible_k_sigma, PositionController, PositionGains};
+use wip_control::safety::{SafetyLayer, SafetyLimits};
+use wip_control::velocity::{VelocityController, VelocityGains, VelocityTarget};
+use wip_dynamics::{state_derivative, Params, State, Torques};
+
+/// Counts allocations and reallocations, then defers to the system allocator.
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: every call is forwarded unchanged to `System`, which upholds the
+// `GlobalAlloc` contract; the counter has no effect on the memory handed out.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: forwarded with the caller's layout.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: forwarded with the caller's layout.
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn realloc(&self, pointer: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: forwarded with the caller's pointer, layout and size.
+        unsafe { System.realloc(pointer, layout, new_size) }
+    }
+    unsafe fn dealloc(&self, pointer: *mut u8, layout: Layout) {
+        // SAFETY: forwarded with the caller's pointer and layout.
+        unsafe { System.dealloc(pointer, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn rk4(params: &Params, x: &State, u: &Torques, h: f64) -> State {
+    let f = |x: &State| state_derivative(params, x, u);
+    let k1 = f(x);
+    let k2 = f(&(x + k1 * (h / 2.0)));
+    let k3 = f(&(x + k2 * (h / 2.0)));
+    let k4 = f(&(x + k3 * h));
+    x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
+}
+
+/// Runs `controller` for `samples` samples of `period` from `initial`;
+/// returns the allocations counted inside `update` and the samples run.
+fn allocations_in_updates<C: SampledController>(
+    params: &Params,
+    controller: &mut SafetyLayer<C>,
+    initial: State,
+    period: f64,
+    samples: usize,
+) -> (usize, usize) {
+    let mut state = initial;
+    let mut inside = 0;
+    for index in 0..samples {
+        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        let output = controller.update(index as f64 * period, &state, period);
+        inside += ALLOCATIONS.load(Ordering::SeqCst) - before;
+        assert!(!output.faulted, "sample {index}: {:?}", controller.fault());
+        state = rk4(params, &state, &output.torques, period);
+    }
+    (inside, samples)
+}
+
+#[test]
+fn no_controller_allocates_in_update() {
+    // The velocity controller of Fig. 3 (c_z = 3R) for 5 s at 1 kHz, with a
+    // torque limit that saturates its first samples.
+    let mut params = Params::table_i();
+    params.c_z = 3.0 * params.r;
+    let alpha_m = PI / 9.0;
+    let initial = State::from([0.0, 0.0, 0.0, PI / 18.0, 0.0, 1.0, 0.0]);
+    let velocity = VelocityController::new(
+        params,
+        VelocityGains::table_i(alpha_m),
+        alpha_m,
+        VelocityTarget { speed: 0.0, heading: PI / 6.0 },
+        &initial,
+    )
+    .unwrap();
+    let mut safe = SafetyLayer::new(velocity, SafetyLimits { torque_limit: 40.0, tilt_limit: 0.6 }).unwrap();
+    let (count, samples) = allocations_in_updates(&params, &mut safe, initial, 1e-3, 5000);
+    println!("velocity controller: {count} allocations in {samples} updates; {} saturated", safe.counts().saturated_samples);
+    assert_eq!(count, 0);
+
+    // The position controller of Fig. 7 for 10 s at 200 Hz.
+    let mut params = Params::table_i();
+    params.c_z = 2.0 * params.r;
+    let alpha_max = PI / 36.0;
+    let (rho, phi) = (2.5, -PI / 3.0);
+    let initial = State::from([rho * phi.cos(), rho * phi.sin(), 0.0, 0.0, 0.0, 0.25, 0.1]);
+    let gains = PositionGains::table_ii(largest_feasible_k_sigma(&params, alpha_max, 2.0, 1.1 * rho), 2.0);
+    let position = PositionController::new(params, gains, alpha_max).unwrap();
+    let mut safe = SafetyLayer::new(position, SafetyLimits::OFF).unwrap();
+    let (count, samples) = allocations_in_updates(&params, &mut safe, initial, 5e-3, 2000);
+    println!("position controller: {count} allocations in {samples} updates");
+    assert_eq!(count, 0);
+
+    // The counter works: an allocation between two readings is seen.
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let boxed = std::hint::black_box(Box::new(samples));
+    assert!(ALLOCATIONS.load(Ordering::SeqCst) > before, "the counting allocator saw no allocation of {boxed}");
+}
