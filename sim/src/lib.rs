@@ -12,6 +12,7 @@
 //! - [`run`]: running a scenario and its metrics.
 //! - [`trace`]: the figures' curves at the figures' resolution.
 //! - [`output`]: CSV, PNG and `summary.json`, written atomically.
+//! - [`robustness`]: the Monte Carlo study of `wip robustness`.
 
 // Range checks are written `!(x < limit)` on purpose: they reject NaN too.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -19,6 +20,7 @@
 pub mod integrate;
 pub mod output;
 pub mod plant;
+pub mod robustness;
 pub mod run;
 pub mod scenario;
 pub mod simulate;

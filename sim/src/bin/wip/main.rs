@@ -1,9 +1,16 @@
-//! `wip`: simulate the paper's controllers.
+//! `wip`: simulate the paper's controllers, and study their robustness.
 //!
 //! ```text
 //! wip simulate <fig3|fig4|fig7|FILE.toml> --out DIR [--output-rate HZ] [--imperfections FILE]
+//! wip robustness <fig3|fig4|fig7|FILE.toml> --trials N --seed S --out DIR
+//!     [--threads T] [--levels 0,5,10,20,30] [--shard k/n] [--imperfections FILE]
+//! wip robustness-merge DIR... --out DIR
 //! ```
-
+//!
+//! `wip robustness` is described in `wip_sim::robustness`; with `--shard k/n`
+//! it runs the k-th of n slices of the trials and writes its rows and a
+//! manifest, which `wip robustness-merge` combines into exactly the files of
+//! an unsharded run.
 //!
 //! `--output-rate HZ` sets the rate of the CSV rows (default: the scenario's,
 //! at most 200 Hz); `--imperfections FILE` applies the `[safety]` and
@@ -23,7 +30,11 @@ use wip_sim::output::{check_writable, write_outputs};
 use wip_sim::run::run_scenario;
 use wip_sim::scenario::{overlay_from_file, resolve};
 
-const USAGE: &str = "usage: wip simulate <fig3|fig4|fig7|FILE.toml> --out DIR [--output-rate HZ] [--imperfections FILE]";
+mod robustness;
+
+const USAGE: &str = "usage: wip simulate <fig3|fig4|fig7|FILE.toml> --out DIR [--output-rate HZ] [--imperfections FILE]
+       wip robustness <fig3|fig4|fig7|FILE.toml> --trials N --seed S --out DIR [--threads T] [--levels 0,5,10,20,30] [--shard k/n] [--imperfections FILE]
+       wip robustness-merge DIR... --out DIR";
 
 fn main() -> ExitCode {
     match run(std::env::args().skip(1).collect()) {
@@ -39,12 +50,14 @@ fn run(arguments: Vec<String>) -> Result<(), String> {
     let mut arguments = arguments.into_iter();
     match arguments.next().as_deref() {
         Some("simulate") => simulate(arguments),
+        Some("robustness") => robustness::study(arguments.collect()),
+        Some("robustness-merge") => robustness::merge(arguments.collect()),
         Some("-h" | "--help") => {
             let _ = writeln!(std::io::stdout(), "{USAGE}");
             Ok(())
         }
         Some(other) => {
-            Err(format!("unknown command `{other}`: accepted commands are `simulate`\n{USAGE}"))
+            Err(format!("unknown command `{other}`: accepted commands are `simulate`, `robustness`, `robustness-merge`\n{USAGE}"))
         }
         None => Err(format!("no command given\n{USAGE}")),
     }
