@@ -282,7 +282,11 @@ impl Study {
                     rho_final,
                 ];
                 match &m.fault {
-                    Some(fault) => (false, format!("fault: {fault}")),
+                    Some(fault) => {
+                        // The run ended at the fault: the claim's metric was never measured.
+                        metrics[0] = f64::NAN;
+                        (false, format!("fault: {fault}"))
+                    }
                     None => judge.verdict(rho_final),
                 }
             }
