@@ -6,7 +6,15 @@ use core::fmt;
 use wip_dynamics::{ParamError, State, Torques};
 
 /// The names of the state's components, in order: x = [x_o, y_o, θ, α, α̇, v, θ̇].
-pub const STATE_NAMES: [&str; 7] = ["x_o", "y_o", "theta", "alpha", "alpha_dot", "v", "theta_dot"];
+pub const STATE_NAMES: [&str; 7] = [
+    "x_o",
+    "y_o",
+    "theta",
+    "alpha",
+    "alpha_dot",
+    "v",
+    "theta_dot",
+];
 
 /// What a controller returns at a sample instant: the torques to hold until
 /// the next sample (zero-order hold) and, for the plots, the pitch reference
@@ -27,7 +35,12 @@ pub trait SampledController {
     /// The control at `time` (s) for `measurement`, the seven states
     /// [x_o, y_o, θ, α, α̇, v, θ̇] as the robot estimates them; `period` (s) is
     /// the time until the next sample, over which any internal state advances.
-    fn update(&mut self, time: f64, measurement: &State, period: f64) -> Result<ControlOutput, ControlError>;
+    fn update(
+        &mut self,
+        time: f64,
+        measurement: &State,
+        period: f64,
+    ) -> Result<ControlOutput, ControlError>;
 }
 
 /// A setting, a measurement or a result that a controller cannot work with.
@@ -70,17 +83,34 @@ pub enum ControlError {
 impl fmt::Display for ControlError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ControlError::InvalidSetting { name, value, accepted } => {
-                write!(f, "invalid controller setting `{name}` = {value}: accepted values are {accepted}")
+            ControlError::InvalidSetting {
+                name,
+                value,
+                accepted,
+            } => {
+                write!(
+                    f,
+                    "invalid controller setting `{name}` = {value}: accepted values are {accepted}"
+                )
             }
             ControlError::NonFiniteMeasurement { time, name, value } => {
-                write!(f, "the measured `{name}` = {value} at t = {time} s is not finite")
+                write!(
+                    f,
+                    "the measured `{name}` = {value} at t = {time} s is not finite"
+                )
             }
-            ControlError::PitchOutOfRange { time, pitch, accepted } => {
+            ControlError::PitchOutOfRange {
+                time,
+                pitch,
+                accepted,
+            } => {
                 write!(f, "the pitch α = {pitch} rad at t = {time} s is outside the accepted range {accepted}")
             }
             ControlError::NonFiniteTorques { time } => {
-                write!(f, "the inverse feedback map gave non-finite torques at t = {time} s")
+                write!(
+                    f,
+                    "the inverse feedback map gave non-finite torques at t = {time} s"
+                )
             }
         }
     }
@@ -90,7 +120,11 @@ impl core::error::Error for ControlError {}
 
 impl From<ParamError> for ControlError {
     fn from(e: ParamError) -> ControlError {
-        ControlError::InvalidSetting { name: e.field, value: e.value, accepted: e.accepted }
+        ControlError::InvalidSetting {
+            name: e.field,
+            value: e.value,
+            accepted: e.accepted,
+        }
     }
 }
 
@@ -99,14 +133,22 @@ impl From<ParamError> for ControlError {
 pub fn check_measurement(time: f64, measurement: &State) -> Result<(), ControlError> {
     for (name, value) in STATE_NAMES.iter().zip(measurement.iter()) {
         if !value.is_finite() {
-            return Err(ControlError::NonFiniteMeasurement { time, name, value: *value });
+            return Err(ControlError::NonFiniteMeasurement {
+                time,
+                name,
+                value: *value,
+            });
         }
     }
     let pitch = measurement[3];
     if pitch.abs() < core::f64::consts::FRAC_PI_2 {
         Ok(())
     } else {
-        Err(ControlError::PitchOutOfRange { time, pitch, accepted: "(−π/2, π/2) rad" })
+        Err(ControlError::PitchOutOfRange {
+            time,
+            pitch,
+            accepted: "(−π/2, π/2) rad",
+        })
     }
 }
 
@@ -115,7 +157,11 @@ pub(crate) fn check_period(period: f64) -> Result<(), ControlError> {
     if period.is_finite() && period > 0.0 {
         Ok(())
     } else {
-        Err(ControlError::InvalidSetting { name: "period", value: period, accepted: "finite and > 0 s" })
+        Err(ControlError::InvalidSetting {
+            name: "period",
+            value: period,
+            accepted: "finite and > 0 s",
+        })
     }
 }
 
@@ -124,7 +170,11 @@ pub(crate) fn positive(name: &'static str, value: f64) -> Result<(), ControlErro
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(ControlError::InvalidSetting { name, value, accepted: "finite and > 0" })
+        Err(ControlError::InvalidSetting {
+            name,
+            value,
+            accepted: "finite and > 0",
+        })
     }
 }
 
@@ -133,7 +183,11 @@ pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<(), Control
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
-        Err(ControlError::InvalidSetting { name, value, accepted: "finite and >= 0" })
+        Err(ControlError::InvalidSetting {
+            name,
+            value,
+            accepted: "finite and >= 0",
+        })
     }
 }
 
@@ -142,7 +196,11 @@ pub(crate) fn finite(name: &'static str, value: f64) -> Result<(), ControlError>
     if value.is_finite() {
         Ok(())
     } else {
-        Err(ControlError::InvalidSetting { name, value, accepted: "finite" })
+        Err(ControlError::InvalidSetting {
+            name,
+            value,
+            accepted: "finite",
+        })
     }
 }
 
@@ -151,6 +209,10 @@ pub(crate) fn pitch_limit(name: &'static str, value: f64) -> Result<(), ControlE
     if value.is_finite() && value > 0.0 && value < core::f64::consts::FRAC_PI_2 {
         Ok(())
     } else {
-        Err(ControlError::InvalidSetting { name, value, accepted: "in (0, π/2) rad" })
+        Err(ControlError::InvalidSetting {
+            name,
+            value,
+            accepted: "in (0, π/2) rad",
+        })
     }
 }

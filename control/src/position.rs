@@ -5,7 +5,10 @@
 
 use wip_dynamics::{f_ss, torques_from_w, Params, State};
 
-use crate::controller::{check_measurement, check_period, non_negative, pitch_limit, positive, ControlError, ControlOutput, SampledController};
+use crate::controller::{
+    check_measurement, check_period, non_negative, pitch_limit, positive, ControlError,
+    ControlOutput, SampledController,
+};
 use crate::math;
 
 /// The gains of (62), (63), (74) and (79), and the pitch-rate threshold ε.
@@ -34,7 +37,15 @@ impl PositionGains {
     /// leaves open.
     #[must_use]
     pub fn table_ii(k_sigma: f64, sigma: f64) -> PositionGains {
-        PositionGains { k_a: 828.42, k_av: 46.05, k_w: 0.2, k_v: 0.6, k_sigma, sigma, epsilon: 0.001 }
+        PositionGains {
+            k_a: 828.42,
+            k_av: 46.05,
+            k_w: 0.2,
+            k_v: 0.6,
+            k_sigma,
+            sigma,
+            epsilon: 0.001,
+        }
     }
 
     /// Checks every gain; the error names the first invalid one.
@@ -45,7 +56,11 @@ impl PositionGains {
         non_negative("k_v", self.k_v)?;
         positive("k_sigma", self.k_sigma)?;
         if !(self.sigma.is_finite() && self.sigma > 1.0) {
-            return Err(ControlError::InvalidSetting { name: "sigma", value: self.sigma, accepted: "finite and > 1" });
+            return Err(ControlError::InvalidSetting {
+                name: "sigma",
+                value: self.sigma,
+                accepted: "finite and > 1",
+            });
         }
         positive("epsilon", self.epsilon)
     }
@@ -76,7 +91,11 @@ pub fn largest_feasible_k_sigma(params: &Params, pitch_max: f64, sigma: f64, rho
 #[must_use]
 pub fn polar(state: &State) -> (f64, f64) {
     let rho = math::hypot(state[0], state[1]);
-    let phi = if rho > 0.0 { math::atan2(state[1], state[0]) } else { 0.0 };
+    let phi = if rho > 0.0 {
+        math::atan2(state[1], state[0])
+    } else {
+        0.0
+    };
     (rho, phi)
 }
 
@@ -87,7 +106,11 @@ fn relative_heading(state: &State) -> (f64, f64, f64) {
     let rho = math::sqrt(x * x + y * y);
     let (sin_theta, cos_theta) = math::sin_cos(state[2]);
     if rho > 0.0 {
-        (rho, (x * sin_theta - y * cos_theta) / rho, (x * cos_theta + y * sin_theta) / rho)
+        (
+            rho,
+            (x * sin_theta - y * cos_theta) / rho,
+            (x * cos_theta + y * sin_theta) / rho,
+        )
     } else {
         (0.0, sin_theta, cos_theta)
     }
@@ -133,7 +156,11 @@ pub struct PositionController {
 
 impl PositionController {
     /// The controller; α_max must lie in (0, π/2).
-    pub fn new(params: Params, gains: PositionGains, pitch_max: f64) -> Result<PositionController, ControlError> {
+    pub fn new(
+        params: Params,
+        gains: PositionGains,
+        pitch_max: f64,
+    ) -> Result<PositionController, ControlError> {
         params.validate()?;
         gains.validate()?;
         pitch_limit("alpha_max", pitch_max)?;
@@ -193,17 +220,29 @@ impl PositionController {
             // The largest k_v in [0, nominal] with |demand − k_v v| ≤ limit: the
             // limit of the paper's iterative reduction of k_v.
             self.statistics.reduced_k_v += 1;
-            let k_v = if speed > 0.0 { (demand + limit) / speed } else { (demand - limit) / speed };
+            let k_v = if speed > 0.0 {
+                (demand + limit) / speed
+            } else {
+                (demand - limit) / speed
+            };
             demand - k_v.clamp(0.0, self.gains.k_v) * speed
         } else {
             self.statistics.saturated += 1;
             return self.pitch_max.copysign(demand);
         };
-        let solution = solve_monotone(|a| f_ss(&self.params, a, yaw_rate) - target, -self.pitch_max, self.pitch_max, self.pitch_reference);
+        let solution = solve_monotone(
+            |a| f_ss(&self.params, a, yaw_rate) - target,
+            -self.pitch_max,
+            self.pitch_max,
+            self.pitch_reference,
+        );
         if !solution.converged {
             self.statistics.solver_cap_reached += 1;
         }
-        self.statistics.max_solver_evaluations = self.statistics.max_solver_evaluations.max(solution.evaluations);
+        self.statistics.max_solver_evaluations = self
+            .statistics
+            .max_solver_evaluations
+            .max(solution.evaluations);
         solution.root
     }
 }
@@ -225,7 +264,11 @@ struct Solution {
 /// would leave it, at most [`MAX_SOLVER_ITERATIONS`] steps. From the last
 /// sample's α_r it takes three to five evaluations.
 fn solve_monotone(f: impl Fn(f64) -> f64, low: f64, high: f64, guess: f64) -> Solution {
-    let done = |root: f64, evaluations: usize| Solution { root, evaluations, converged: true };
+    let done = |root: f64, evaluations: usize| Solution {
+        root,
+        evaluations,
+        converged: true,
+    };
     let (mut a, mut b) = (low, high);
     let mut x0 = guess.clamp(low, high);
     let mut f0 = f(x0);
@@ -237,7 +280,11 @@ fn solve_monotone(f: impl Fn(f64) -> f64, low: f64, high: f64, guess: f64) -> So
     } else {
         b = x0
     }
-    let mut x1 = if f0 < 0.0 { (x0 + 1e-4).min(high) } else { (x0 - 1e-4).max(low) };
+    let mut x1 = if f0 < 0.0 {
+        (x0 + 1e-4).min(high)
+    } else {
+        (x0 - 1e-4).max(low)
+    };
     for iteration in 0..MAX_SOLVER_ITERATIONS {
         let f1 = f(x1);
         let evaluations = iteration + 2;
@@ -249,18 +296,35 @@ fn solve_monotone(f: impl Fn(f64) -> f64, low: f64, high: f64, guess: f64) -> So
         } else {
             b = b.min(x1)
         }
-        let secant = if f1 != f0 { x1 - f1 * (x1 - x0) / (f1 - f0) } else { f64::NAN };
-        let next = if secant > a && secant < b { secant } else { (a + b) / 2.0 };
+        let secant = if f1 != f0 {
+            x1 - f1 * (x1 - x0) / (f1 - f0)
+        } else {
+            f64::NAN
+        };
+        let next = if secant > a && secant < b {
+            secant
+        } else {
+            (a + b) / 2.0
+        };
         if (next - x1).abs() < 1e-13 || b - a < 1e-13 {
             return done(next, evaluations);
         }
         (x0, f0, x1) = (x1, f1, next);
     }
-    Solution { root: (a + b) / 2.0, evaluations: MAX_SOLVER_ITERATIONS + 1, converged: false }
+    Solution {
+        root: (a + b) / 2.0,
+        evaluations: MAX_SOLVER_ITERATIONS + 1,
+        converged: false,
+    }
 }
 
 impl SampledController for PositionController {
-    fn update(&mut self, time: f64, state: &State, period: f64) -> Result<ControlOutput, ControlError> {
+    fn update(
+        &mut self,
+        time: f64,
+        state: &State,
+        period: f64,
+    ) -> Result<ControlOutput, ControlError> {
         check_measurement(time, state)?;
         check_period(period)?;
         let (pitch, pitch_rate, yaw_rate) = (state[3], state[4], state[6]);
@@ -277,11 +341,18 @@ impl SampledController for PositionController {
         }
         // (79), with the pitch rate in the damping term (the OCR lost its dot).
         let w2 = -self.gains.k_av * pitch_rate - self.gains.k_a * (pitch - self.pitch_reference);
-        let torques = torques_from_w(&self.params, state, &nalgebra::SVector::<f64, 2>::new(self.yaw_input, w2));
+        let torques = torques_from_w(
+            &self.params,
+            state,
+            &nalgebra::SVector::<f64, 2>::new(self.yaw_input, w2),
+        );
         if !torques.iter().all(|t| t.is_finite()) {
             return Err(ControlError::NonFiniteTorques { time });
         }
-        Ok(ControlOutput { torques, pitch_reference: self.pitch_reference })
+        Ok(ControlOutput {
+            torques,
+            pitch_reference: self.pitch_reference,
+        })
     }
 }
 
@@ -294,8 +365,16 @@ mod tests {
         let f = |x: f64| x * x * x + x - 0.5;
         for guess in [-1.0, 0.0, 0.3, 1.0] {
             let solution = solve_monotone(f, -1.0, 1.0, guess);
-            assert!(solution.converged && solution.evaluations <= 12, "guess {guess}: {solution:?}");
-            assert!(f(solution.root).abs() < 1e-12, "guess {guess}: f({}) = {}", solution.root, f(solution.root));
+            assert!(
+                solution.converged && solution.evaluations <= 12,
+                "guess {guess}: {solution:?}"
+            );
+            assert!(
+                f(solution.root).abs() < 1e-12,
+                "guess {guess}: f({}) = {}",
+                solution.root,
+                f(solution.root)
+            );
         }
         assert!((solve_monotone(|x| x - 5.0, -1.0, 1.0, 0.0).root - 1.0).abs() < 1e-12);
         assert!((solve_monotone(|x| x + 5.0, -1.0, 1.0, 0.0).root + 1.0).abs() < 1e-12);

@@ -22,7 +22,10 @@ pub struct SafetyLimits {
 
 impl SafetyLimits {
     /// No saturation and no tilt trip short of a fall: the paper's setting.
-    pub const OFF: SafetyLimits = SafetyLimits { torque_limit: f64::INFINITY, tilt_limit: FRAC_PI_2 };
+    pub const OFF: SafetyLimits = SafetyLimits {
+        torque_limit: f64::INFINITY,
+        tilt_limit: FRAC_PI_2,
+    };
 
     /// Checks both limits; the error names the first invalid one.
     pub fn validate(&self) -> Result<(), ControlError> {
@@ -34,7 +37,11 @@ impl SafetyLimits {
             });
         }
         if !(self.tilt_limit > 0.0 && self.tilt_limit <= FRAC_PI_2) {
-            return Err(ControlError::InvalidSetting { name: "tilt_limit", value: self.tilt_limit, accepted: "in (0, π/2] rad" });
+            return Err(ControlError::InvalidSetting {
+                name: "tilt_limit",
+                value: self.tilt_limit,
+                accepted: "in (0, π/2] rad",
+            });
         }
         Ok(())
     }
@@ -67,7 +74,11 @@ impl fmt::Display for Fault {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Fault::Tilt { time, pitch, limit } => {
-                write!(f, "tilt trip at t = {time} s: |α| = {} rad exceeds the limit {limit} rad", pitch.abs())
+                write!(
+                    f,
+                    "tilt trip at t = {time} s: |α| = {} rad exceeds the limit {limit} rad",
+                    pitch.abs()
+                )
             }
             Fault::Controller(error) => write!(f, "controller fault: {error}"),
         }
@@ -115,7 +126,12 @@ impl<C: SampledController> SafetyLayer<C> {
     /// The controller behind `limits`.
     pub fn new(controller: C, limits: SafetyLimits) -> Result<SafetyLayer<C>, ControlError> {
         limits.validate()?;
-        Ok(SafetyLayer { controller, limits, fault: None, counts: SafetyCounts::default() })
+        Ok(SafetyLayer {
+            controller,
+            limits,
+            fault: None,
+            counts: SafetyCounts::default(),
+        })
     }
 
     /// One sample: the torques for `measurement` (the seven states as the
@@ -135,16 +151,33 @@ impl<C: SampledController> SafetyLayer<C> {
             }
         }
         self.counts.faulted_samples += 1;
-        SafeOutput { torques: Torques::zeros(), pitch_reference: 0.0, saturated: false, faulted: true }
+        SafeOutput {
+            torques: Torques::zeros(),
+            pitch_reference: 0.0,
+            saturated: false,
+            faulted: true,
+        }
     }
 
-    fn checked_update(&mut self, time: f64, measurement: &State, period: f64) -> Result<SafeOutput, Fault> {
+    fn checked_update(
+        &mut self,
+        time: f64,
+        measurement: &State,
+        period: f64,
+    ) -> Result<SafeOutput, Fault> {
         check_measurement(time, measurement).map_err(Fault::Controller)?;
         let pitch = measurement[3];
         if pitch.abs() > self.limits.tilt_limit {
-            return Err(Fault::Tilt { time, pitch, limit: self.limits.tilt_limit });
+            return Err(Fault::Tilt {
+                time,
+                pitch,
+                limit: self.limits.tilt_limit,
+            });
         }
-        let output = self.controller.update(time, measurement, period).map_err(Fault::Controller)?;
+        let output = self
+            .controller
+            .update(time, measurement, period)
+            .map_err(Fault::Controller)?;
         if !output.torques.iter().all(|t| t.is_finite()) {
             return Err(Fault::Controller(ControlError::NonFiniteTorques { time }));
         }
@@ -154,7 +187,12 @@ impl<C: SampledController> SafetyLayer<C> {
         if saturated {
             self.counts.saturated_samples += 1;
         }
-        Ok(SafeOutput { torques, pitch_reference: output.pitch_reference, saturated, faulted: false })
+        Ok(SafeOutput {
+            torques,
+            pitch_reference: output.pitch_reference,
+            saturated,
+            faulted: false,
+        })
     }
 
     /// The latched fault, if any.

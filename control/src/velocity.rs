@@ -6,7 +6,8 @@
 use wip_dynamics::{f_ss, g1_pitch_and_speed, torques_from_w, Params, State};
 
 use crate::controller::{
-    check_measurement, check_period, finite, non_negative, pitch_limit, positive, ControlError, ControlOutput, SampledController,
+    check_measurement, check_period, finite, non_negative, pitch_limit, positive, ControlError,
+    ControlOutput, SampledController,
 };
 use crate::math;
 
@@ -36,7 +37,15 @@ impl VelocityGains {
     /// k_r = 20, k_v = 10/α_m⁴, k̂ = 100.
     #[must_use]
     pub fn table_i(pitch_limit: f64) -> VelocityGains {
-        VelocityGains { k_q: 100.0, k_qv: 5.0, k_a: 1000.0, k_av: 50.0, k_r: 20.0, k_v: 10.0 / math::powi(pitch_limit, 4), k_hat: 100.0 }
+        VelocityGains {
+            k_q: 100.0,
+            k_qv: 5.0,
+            k_a: 1000.0,
+            k_av: 50.0,
+            k_r: 20.0,
+            k_v: 10.0 / math::powi(pitch_limit, 4),
+            k_hat: 100.0,
+        }
     }
 
     /// Checks every gain; the error names the first invalid one.
@@ -105,9 +114,19 @@ impl VelocityController {
         finite("theta_d", target.heading)?;
         let pitch = initial_state[3];
         if !(pitch.abs() < pitch_limit_rad) {
-            return Err(ControlError::PitchOutOfRange { time: 0.0, pitch, accepted: "|α(t₀)| < α_m (A_s of Section V)" });
+            return Err(ControlError::PitchOutOfRange {
+                time: 0.0,
+                pitch,
+                accepted: "|α(t₀)| < α_m (A_s of Section V)",
+            });
         }
-        Ok(VelocityController { params, gains, pitch_limit: pitch_limit_rad, target, pitch_reference: pitch })
+        Ok(VelocityController {
+            params,
+            gains,
+            pitch_limit: pitch_limit_rad,
+            target,
+            pitch_reference: pitch,
+        })
     }
 
     /// The current pitch reference α_r, rad.
@@ -127,18 +146,28 @@ impl VelocityController {
 
     /// f_ss(α_r)/α_r, with the limit (56) at α_r = 0.
     fn steady_slope(&self, pitch_reference: f64) -> f64 {
-        let at = if pitch_reference.abs() < SMALL_PITCH { SMALL_PITCH } else { pitch_reference };
+        let at = if pitch_reference.abs() < SMALL_PITCH {
+            SMALL_PITCH
+        } else {
+            pitch_reference
+        };
         f_ss(&self.params, at, 0.0) / at
     }
 
     /// dα_r/dt of (54), multiplied by exp(−k̂ |α̇|):
     /// α̇_r = e^{−k̂|α̇|} (−k_r f_ss(α_r) − k_v (α_m² − α_r²)² (v_ss − v_d) f_ss(α_r)/α_r).
     #[must_use]
-    pub fn pitch_reference_rate(&self, pitch_reference: f64, settled_speed: f64, pitch_rate: f64) -> f64 {
+    pub fn pitch_reference_rate(
+        &self,
+        pitch_reference: f64,
+        settled_speed: f64,
+        pitch_rate: f64,
+    ) -> f64 {
         let g = &self.gains;
         let slope = self.steady_slope(pitch_reference);
         let barrier = self.pitch_limit * self.pitch_limit - pitch_reference * pitch_reference;
-        let rate = -g.k_r * slope * pitch_reference - g.k_v * barrier * barrier * (settled_speed - self.target.speed) * slope;
+        let rate = -g.k_r * slope * pitch_reference
+            - g.k_v * barrier * barrier * (settled_speed - self.target.speed) * slope;
         math::exp(-g.k_hat * pitch_rate.abs()) * rate
     }
 
@@ -148,7 +177,8 @@ impl VelocityController {
     /// barrier of (51)) is halved, at most [`MAX_HALVINGS`] times, and
     /// dropped if it still would.
     fn advance_reference(&mut self, settled_speed: f64, pitch_rate: f64, period: f64) {
-        let substeps = (math::ceil(period / REFERENCE_SUBSTEP) as usize).clamp(1, MAX_REFERENCE_SUBSTEPS);
+        let substeps =
+            (math::ceil(period / REFERENCE_SUBSTEP) as usize).clamp(1, MAX_REFERENCE_SUBSTEPS);
         let h = period / substeps as f64;
         let rate = |a: f64| self.pitch_reference_rate(a, settled_speed, pitch_rate);
         let mut a = self.pitch_reference;
@@ -161,7 +191,11 @@ impl VelocityController {
             let mut halvings = 0;
             while !((a + step).abs() < self.pitch_limit) || !step.is_finite() {
                 halvings += 1;
-                step = if step.is_finite() && halvings <= MAX_HALVINGS { step / 2.0 } else { 0.0 };
+                step = if step.is_finite() && halvings <= MAX_HALVINGS {
+                    step / 2.0
+                } else {
+                    0.0
+                };
             }
             a += step;
         }
@@ -170,7 +204,12 @@ impl VelocityController {
 }
 
 impl SampledController for VelocityController {
-    fn update(&mut self, time: f64, state: &State, period: f64) -> Result<ControlOutput, ControlError> {
+    fn update(
+        &mut self,
+        time: f64,
+        state: &State,
+        period: f64,
+    ) -> Result<ControlOutput, ControlError> {
         check_measurement(time, state)?;
         check_period(period)?;
         let (theta, pitch, pitch_rate, yaw_rate) = (state[2], state[3], state[4], state[6]);
@@ -179,13 +218,20 @@ impl SampledController for VelocityController {
         // (50): the lower level on the linear subsystems (43)–(44).
         let w1 = -g.k_qv * yaw_rate - g.k_q * (theta - self.target.heading);
         let w2 = -g.k_av * pitch_rate - g.k_a * (pitch - pitch_reference);
-        let torques = torques_from_w(&self.params, state, &nalgebra::SVector::<f64, 2>::new(w1, w2));
+        let torques = torques_from_w(
+            &self.params,
+            state,
+            &nalgebra::SVector::<f64, 2>::new(w1, w2),
+        );
         if !torques.iter().all(|t| t.is_finite()) {
             return Err(ControlError::NonFiniteTorques { time });
         }
         // (54): the higher level, with v_ss of (46).
         let settled_speed = self.settled_speed(state);
         self.advance_reference(settled_speed, pitch_rate, period);
-        Ok(ControlOutput { torques, pitch_reference })
+        Ok(ControlOutput {
+            torques,
+            pitch_reference,
+        })
     }
 }

@@ -89,13 +89,26 @@ fn no_controller_allocates_in_update() {
         params,
         VelocityGains::table_i(alpha_m),
         alpha_m,
-        VelocityTarget { speed: 0.0, heading: PI / 6.0 },
+        VelocityTarget {
+            speed: 0.0,
+            heading: PI / 6.0,
+        },
         &initial,
     )
     .unwrap();
-    let mut safe = SafetyLayer::new(velocity, SafetyLimits { torque_limit: 40.0, tilt_limit: 0.6 }).unwrap();
+    let mut safe = SafetyLayer::new(
+        velocity,
+        SafetyLimits {
+            torque_limit: 40.0,
+            tilt_limit: 0.6,
+        },
+    )
+    .unwrap();
     let (count, samples) = allocations_in_updates(&params, &mut safe, initial, 1e-3, 5000);
-    println!("velocity controller: {count} allocations in {samples} updates; {} saturated", safe.counts().saturated_samples);
+    println!(
+        "velocity controller: {count} allocations in {samples} updates; {} saturated",
+        safe.counts().saturated_samples
+    );
     assert_eq!(count, 0);
 
     // The position controller of Fig. 7 for 10 s at 200 Hz.
@@ -104,7 +117,10 @@ fn no_controller_allocates_in_update() {
     let alpha_max = PI / 36.0;
     let (rho, phi) = (2.5, -PI / 3.0);
     let initial = State::from([rho * phi.cos(), rho * phi.sin(), 0.0, 0.0, 0.0, 0.25, 0.1]);
-    let gains = PositionGains::table_ii(largest_feasible_k_sigma(&params, alpha_max, 2.0, 1.1 * rho), 2.0);
+    let gains = PositionGains::table_ii(
+        largest_feasible_k_sigma(&params, alpha_max, 2.0, 1.1 * rho),
+        2.0,
+    );
     let position = PositionController::new(params, gains, alpha_max).unwrap();
     let mut safe = SafetyLayer::new(position, SafetyLimits::OFF).unwrap();
     let (count, samples) = allocations_in_updates(&params, &mut safe, initial, 5e-3, 2000);
@@ -114,5 +130,8 @@ fn no_controller_allocates_in_update() {
     // The counter works: an allocation between two readings is seen.
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     let boxed = std::hint::black_box(Box::new(samples));
-    assert!(ALLOCATIONS.load(Ordering::SeqCst) > before, "the counting allocator saw no allocation of {boxed}");
+    assert!(
+        ALLOCATIONS.load(Ordering::SeqCst) > before,
+        "the counting allocator saw no allocation of {boxed}"
+    );
 }

@@ -412,9 +412,15 @@ impl Expr {
     pub fn is_positive_for_positive_variables(&self) -> bool {
         let sign = |p: &Poly| -> Option<bool> {
             let negative = p.coefficients.first()?.is_negative();
-            p.coefficients.iter().all(|c| c.is_negative() == negative).then_some(negative)
+            p.coefficients
+                .iter()
+                .all(|c| c.is_negative() == negative)
+                .then_some(negative)
         };
-        match (sign(&self.rational.numerator), sign(&self.rational.denominator)) {
+        match (
+            sign(&self.rational.numerator),
+            sign(&self.rational.denominator),
+        ) {
             (Some(n), Some(d)) => n == d,
             _ => false,
         }
@@ -531,7 +537,10 @@ impl Expr {
     /// LaTeX of the canonical form, with the paper's symbols (`\\alpha`,
     /// `\\dot{\\theta}`, `I_{xx}`, ...).
     pub fn to_latex(&self) -> String {
-        latex_symbols(&format!("{}", self.to_atom().printer(PrintOptions::latex())))
+        latex_symbols(&format!(
+            "{}",
+            self.to_atom().printer(PrintOptions::latex())
+        ))
     }
 
     /// A readable one-line form (Symbolica's default printer), for people.
@@ -541,7 +550,10 @@ impl Expr {
 
     /// Number of terms in the numerator and denominator.
     pub fn size(&self) -> (usize, usize) {
-        (self.rational.numerator.nterms(), self.rational.denominator.nterms())
+        (
+            self.rational.numerator.nterms(),
+            self.rational.denominator.nterms(),
+        )
     }
 
     /// Evaluates in floating point, with values given by variable name. Angles
@@ -633,7 +645,9 @@ fn convert(view: AtomView<'_>) -> Result<Expr, AlgebraError> {
     let map = VariableMap::get();
     match view {
         AtomView::Num(_) => {
-            let r = view.to_owned().to_rational_polynomial(&Q, &Z, &map.variables);
+            let r = view
+                .to_owned()
+                .to_rational_polynomial(&Q, &Z, &map.variables);
             Ok(Expr::from_rational(r))
         }
         AtomView::Var(_) => {
@@ -651,7 +665,9 @@ fn convert(view: AtomView<'_>) -> Result<Expr, AlgebraError> {
             let is_sin = head == Symbol::SIN;
             let is_cos = head == Symbol::COS;
             if (!is_sin && !is_cos) || f.get_nargs() != 1 {
-                return Err(AlgebraError::UnsupportedFunction(view.to_owned().to_string()));
+                return Err(AlgebraError::UnsupportedFunction(
+                    view.to_owned().to_string(),
+                ));
             }
             let argument = f.iter().next().expect("one argument");
             let (k, angle) = integer_multiple_of_angle(argument)
@@ -699,10 +715,14 @@ fn convert_internal(view: AtomView<'_>) -> Result<Expr, AlgebraError> {
     let map = VariableMap::get();
     for s in view.get_all_symbols(false) {
         if map.index(s.get_stripped_name()).is_none() {
-            return Err(AlgebraError::UnknownSymbol(s.get_stripped_name().to_string()));
+            return Err(AlgebraError::UnknownSymbol(
+                s.get_stripped_name().to_string(),
+            ));
         }
     }
-    let r = view.to_owned().to_rational_polynomial(&Q, &Z, &map.variables);
+    let r = view
+        .to_owned()
+        .to_rational_polynomial(&Q, &Z, &map.variables);
     Ok(Expr::from_rational(r))
 }
 
@@ -720,7 +740,6 @@ macro_rules! binary_operator {
 binary_operator!(Add, add, +);
 binary_operator!(Sub, sub, -);
 binary_operator!(Mul, mul, *);
-
 
 impl std::ops::Neg for &Expr {
     type Output = Expr;

@@ -13,7 +13,7 @@
 
 use crate::algebra::{AlgebraError, Expr};
 use crate::matrix::Matrix;
-use crate::model::{DerivedModel, DeriveError};
+use crate::model::{DeriveError, DerivedModel};
 
 /// The helper expressions of the feedback linearization.
 #[derive(Clone, Debug)]
@@ -51,8 +51,12 @@ pub fn derive_feedback(model: &DerivedModel) -> Result<Feedback, DeriveError> {
     let rb = &var("R")? * &var("b")?;
     let v1_scale = &half * &model.d_alpha;
     let v2_scale = (&half * &model.g_alpha).checked_div(&rb)?;
-    let new_g1: Vec<Expr> = (0..7).map(|i| &v1_scale * &(g.get(i, 0) + g.get(i, 1))).collect();
-    let new_g2: Vec<Expr> = (0..7).map(|i| &v2_scale * &(g.get(i, 0) - g.get(i, 1))).collect();
+    let new_g1: Vec<Expr> = (0..7)
+        .map(|i| &v1_scale * &(g.get(i, 0) + g.get(i, 1)))
+        .collect();
+    let new_g2: Vec<Expr> = (0..7)
+        .map(|i| &v2_scale * &(g.get(i, 0) - g.get(i, 1)))
+        .collect();
     // (24)–(25): g₁ = (0,0,0,0,g₁[5],g₁[6],0), g₂ = e₇.
     for i in [0, 1, 2, 3, 6] {
         if !new_g1[i].is_zero() {
@@ -95,7 +99,9 @@ pub fn derive_feedback(model: &DerivedModel) -> Result<Feedback, DeriveError> {
     // (48) with w₂ = 0 and α̇ = 0: v̇ = (g₁[5] f₂[2] − g₁[6] f₂[1]) / g₁[5].
     let zero = Expr::zero();
     let steady = &(&g1_5 * f2_2) - &(&g1_6 * f2_1);
-    let f_ss = steady.checked_div(&g1_5)?.substitute(&[("alpha_dot", &zero)])?;
+    let f_ss = steady
+        .checked_div(&g1_5)?
+        .substitute(&[("alpha_dot", &zero)])?;
 
     Ok(Feedback {
         g1_5,
@@ -112,8 +118,14 @@ pub fn derive_feedback(model: &DerivedModel) -> Result<Feedback, DeriveError> {
 
 /// The residuals `θ̈ − w₁` and `α̈ − w₂` under the torques of the composed
 /// inverse feedback map; both are zero exactly when the map linearizes (43)–(44).
-pub fn linearization_residuals(model: &DerivedModel, feedback: &Feedback) -> Result<(Expr, Expr), AlgebraError> {
-    let torques = Matrix::column(vec![feedback.tau_r_of_w.clone(), feedback.tau_l_of_w.clone()]);
+pub fn linearization_residuals(
+    model: &DerivedModel,
+    feedback: &Feedback,
+) -> Result<(Expr, Expr), AlgebraError> {
+    let torques = Matrix::column(vec![
+        feedback.tau_r_of_w.clone(),
+        feedback.tau_l_of_w.clone(),
+    ]);
     let accelerations = model.input_fields.mul(&torques).add(&model.drift);
     let yaw = accelerations.get(6, 0) - &var("w_1")?;
     let pitch = accelerations.get(4, 0) - &var("w_2")?;
@@ -124,10 +136,14 @@ pub fn linearization_residuals(model: &DerivedModel, feedback: &Feedback) -> Res
 pub fn prove_linearization(model: &DerivedModel, feedback: &Feedback) -> Result<(), DeriveError> {
     let (yaw, pitch) = linearization_residuals(model, feedback)?;
     if !yaw.is_zero() {
-        return Err(DeriveError::PropertyFails(format!("theta'' - w1 = {yaw}, not zero")));
+        return Err(DeriveError::PropertyFails(format!(
+            "theta'' - w1 = {yaw}, not zero"
+        )));
     }
     if !pitch.is_zero() {
-        return Err(DeriveError::PropertyFails(format!("alpha'' - w2 = {pitch}, not zero")));
+        return Err(DeriveError::PropertyFails(format!(
+            "alpha'' - w2 = {pitch}, not zero"
+        )));
     }
     Ok(())
 }

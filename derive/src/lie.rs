@@ -19,7 +19,11 @@ pub fn jacobian(field: &Matrix, coordinates: &[&str]) -> Result<Matrix, AlgebraE
 }
 
 /// The Lie derivative `L_f h = ∇h · f` of a function along a vector field.
-pub fn lie_derivative(function: &Expr, field: &Matrix, coordinates: &[&str]) -> Result<Expr, AlgebraError> {
+pub fn lie_derivative(
+    function: &Expr,
+    field: &Matrix,
+    coordinates: &[&str],
+) -> Result<Expr, AlgebraError> {
     let mut sum = Expr::zero();
     for (j, x) in coordinates.iter().enumerate() {
         let component = field.get(j, 0);

@@ -99,13 +99,17 @@ impl Matrix {
     /// The entrywise sum.
     pub fn add(&self, other: &Matrix) -> Matrix {
         assert_eq!((self.rows, self.columns), (other.rows, other.columns));
-        Matrix::from_fn(self.rows, self.columns, |i, j| self.get(i, j) + other.get(i, j))
+        Matrix::from_fn(self.rows, self.columns, |i, j| {
+            self.get(i, j) + other.get(i, j)
+        })
     }
 
     /// The entrywise difference.
     pub fn sub(&self, other: &Matrix) -> Matrix {
         assert_eq!((self.rows, self.columns), (other.rows, other.columns));
-        Matrix::from_fn(self.rows, self.columns, |i, j| self.get(i, j) - other.get(i, j))
+        Matrix::from_fn(self.rows, self.columns, |i, j| {
+            self.get(i, j) - other.get(i, j)
+        })
     }
 
     /// Applies a function to every entry.
@@ -114,7 +118,10 @@ impl Matrix {
     }
 
     /// Applies a fallible function to every entry.
-    pub fn try_map(&self, f: impl Fn(&Expr) -> Result<Expr, AlgebraError>) -> Result<Matrix, AlgebraError> {
+    pub fn try_map(
+        &self,
+        f: impl Fn(&Expr) -> Result<Expr, AlgebraError>,
+    ) -> Result<Matrix, AlgebraError> {
         let entries = self.entries.iter().map(f).collect::<Result<Vec<_>, _>>()?;
         Ok(Matrix {
             rows: self.rows,
@@ -125,7 +132,9 @@ impl Matrix {
 
     /// The submatrix of the given rows and columns.
     pub fn select(&self, rows: &[usize], columns: &[usize]) -> Matrix {
-        Matrix::from_fn(rows.len(), columns.len(), |i, j| self.get(rows[i], columns[j]).clone())
+        Matrix::from_fn(rows.len(), columns.len(), |i, j| {
+            self.get(rows[i], columns[j]).clone()
+        })
     }
 
     /// Whether every entry is exactly zero.
@@ -146,13 +155,20 @@ impl Matrix {
     /// Exact entrywise equality.
     pub fn equals(&self, other: &Matrix) -> bool {
         (self.rows, self.columns) == (other.rows, other.columns)
-            && self.entries.iter().zip(&other.entries).all(|(a, b)| a.equals(b))
+            && self
+                .entries
+                .iter()
+                .zip(&other.entries)
+                .all(|(a, b)| a.equals(b))
     }
 
     /// The determinant, by cofactor expansion along the first row (exact, for
     /// the small matrices of this model).
     pub fn determinant(&self) -> Expr {
-        assert_eq!(self.rows, self.columns, "determinant of a non-square matrix");
+        assert_eq!(
+            self.rows, self.columns,
+            "determinant of a non-square matrix"
+        );
         match self.rows {
             0 => Expr::one(),
             1 => self.get(0, 0).clone(),
@@ -168,7 +184,11 @@ impl Matrix {
                     let columns: Vec<usize> = (0..n).filter(|&c| c != j).collect();
                     let minor = self.select(&rows, &columns).determinant();
                     let term = a * &minor;
-                    sum = if j % 2 == 0 { &sum + &term } else { &sum - &term };
+                    sum = if j % 2 == 0 {
+                        &sum + &term
+                    } else {
+                        &sum - &term
+                    };
                 }
                 sum
             }
@@ -186,7 +206,9 @@ impl Matrix {
         for column in 0..n {
             let pivot_row = (column..n)
                 .find(|&r| !a.get(r, column).is_zero())
-                .ok_or_else(|| AlgebraError::SingularSystem(format!("no pivot in column {column}")))?;
+                .ok_or_else(|| {
+                    AlgebraError::SingularSystem(format!("no pivot in column {column}"))
+                })?;
             if pivot_row != column {
                 for j in 0..n {
                     let t = a.get(column, j).clone();

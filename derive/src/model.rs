@@ -21,7 +21,15 @@ use crate::matrix::Matrix;
 pub const COORDINATES: [&str; 6] = ["x_o", "y_o", "theta", "alpha", "phi_r", "phi_l"];
 
 /// The state x of (12): `[x_o, y_o, θ, α, α̇, v, θ̇]`.
-pub const STATE: [&str; 7] = ["x_o", "y_o", "theta", "alpha", "alpha_dot", "v", "theta_dot"];
+pub const STATE: [&str; 7] = [
+    "x_o",
+    "y_o",
+    "theta",
+    "alpha",
+    "alpha_dot",
+    "v",
+    "theta_dot",
+];
 
 /// The reduced velocities ν of (10): `[α̇, v, θ̇]`.
 pub const REDUCED_VELOCITIES: [&str; 3] = ["alpha_dot", "v", "theta_dot"];
@@ -141,8 +149,15 @@ fn time_derivative_matrix(m: &Matrix) -> Result<Matrix, AlgebraError> {
 /// the vector of the skew-symmetric matrix `Rᵀ Ṙ`.
 fn angular_velocity_in_frame(rotation: &Matrix) -> Result<Matrix, DeriveError> {
     let w = rotation.transpose().mul(&time_derivative_matrix(rotation)?);
-    require(w.add(&w.transpose()).is_zero(), "R^T dR/dt is skew-symmetric")?;
-    Ok(Matrix::column(vec![w.get(2, 1).clone(), w.get(0, 2).clone(), w.get(1, 0).clone()]))
+    require(
+        w.add(&w.transpose()).is_zero(),
+        "R^T dR/dt is skew-symmetric",
+    )?;
+    Ok(Matrix::column(vec![
+        w.get(2, 1).clone(),
+        w.get(0, 2).clone(),
+        w.get(1, 0).clone(),
+    ]))
 }
 
 fn dot(a: &Matrix, b: &Matrix) -> Expr {
@@ -164,7 +179,11 @@ fn scale(m: &Matrix, k: &Expr) -> Matrix {
 }
 
 fn unit(i: usize) -> Matrix {
-    Matrix::column((0..3).map(|j| if i == j { Expr::one() } else { Expr::zero() }).collect())
+    Matrix::column(
+        (0..3)
+            .map(|j| if i == j { Expr::one() } else { Expr::zero() })
+            .collect(),
+    )
 }
 
 /// The energies of the model, each a function of q and q̇.
@@ -369,10 +388,14 @@ pub fn derive_with_energies(
     let yaw = rotation_about_z("theta")?;
     let body_orientation = yaw.mul(&rotation_about_y("alpha")?);
     let body_angular_velocity = angular_velocity_in_frame(&body_orientation)?;
-    let center_of_mass = position_of_o()?.add(&body_orientation.mul(&body_center_of_mass_offset(variant)?));
+    let center_of_mass =
+        position_of_o()?.add(&body_orientation.mul(&body_center_of_mass_offset(variant)?));
     let body_center_of_mass_velocity = time_derivative_matrix(&center_of_mass)?;
     let body_rotational = &half
-        * &dot(&body_angular_velocity, &body_inertia(variant)?.mul(&body_angular_velocity));
+        * &dot(
+            &body_angular_velocity,
+            &body_inertia(variant)?.mul(&body_angular_velocity),
+        );
     let body_translational = &(&half * &var("M_b")?)
         * &dot(&body_center_of_mass_velocity, &body_center_of_mass_velocity);
     let body_potential = &(&var("M_b")? * &var("g")?) * center_of_mass.get(2, 0);
@@ -396,8 +419,19 @@ pub fn derive_with_energies(
     let y_v = yaw.mul(&unit(1));
     let body_spatial_angular_velocity = body_orientation.mul(&body_angular_velocity);
     let motor_power = &(&var("tau_r")?
-        * &dot(&y_v, &right.spatial_angular_velocity.sub(&body_spatial_angular_velocity)))
-        + &(&var("tau_l")? * &dot(&y_v, &left.spatial_angular_velocity.sub(&body_spatial_angular_velocity)));
+        * &dot(
+            &y_v,
+            &right
+                .spatial_angular_velocity
+                .sub(&body_spatial_angular_velocity),
+        ))
+        + &(&var("tau_l")?
+            * &dot(
+                &y_v,
+                &left
+                    .spatial_angular_velocity
+                    .sub(&body_spatial_angular_velocity),
+            ));
 
     // Euler–Lagrange: d/dt ∂L/∂q̇ − ∂L/∂q = M q̈ + V.
     let lagrangian = energies.lagrangian();
@@ -447,9 +481,15 @@ pub fn derive_with_energies(
     let x_v = yaw.mul(&unit(0));
     let lateral_right = dot(&y_v, &right.contact_velocity);
     let lateral_left = dot(&y_v, &left.contact_velocity);
-    require(lateral_right.equals(&lateral_left), "both wheels give one lateral constraint")?;
+    require(
+        lateral_right.equals(&lateral_left),
+        "both wheels give one lateral constraint",
+    )?;
     let vertical = dot(&unit(2), &right.contact_velocity);
-    require(vertical.is_zero(), "the contact points do not move vertically")?;
+    require(
+        vertical.is_zero(),
+        "the contact points do not move vertically",
+    )?;
     let constraints = [
         lateral_right,
         dot(&x_v, &right.contact_velocity),
@@ -481,11 +521,19 @@ pub fn derive_with_energies(
     let reduced_input_matrix = s_transpose.mul(&input_matrix);
     let null_space_rate = time_derivative_matrix(&null_space)?.try_map(on_constraints)?;
     let velocity_terms_on_constraints = velocity_terms.try_map(on_constraints)?;
-    let reduced_velocity_terms = s_transpose
-        .mul(&mass_matrix.mul(&null_space_rate).mul(&nu).add(&velocity_terms_on_constraints));
+    let reduced_velocity_terms = s_transpose.mul(
+        &mass_matrix
+            .mul(&null_space_rate)
+            .mul(&nu)
+            .add(&velocity_terms_on_constraints),
+    );
     for name in ["x_o", "y_o", "theta", "phi_r", "phi_l"] {
         require(
-            reduced_mass_matrix.entries().iter().all(|e| !e.depends_on(&format!("sin_{name}")) && !e.depends_on(&format!("cos_{name}")) && !e.depends_on(name)),
+            reduced_mass_matrix.entries().iter().all(|e| {
+                !e.depends_on(&format!("sin_{name}"))
+                    && !e.depends_on(&format!("cos_{name}"))
+                    && !e.depends_on(name)
+            }),
             &format!("S^T M S does not depend on {name}"),
         )?;
     }

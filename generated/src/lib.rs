@@ -11,6 +11,8 @@
 //! (`--no-default-features`).
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
+#![cfg_attr(rustfmt, rustfmt_skip)]
+#[rustfmt::skip]
 pub mod kernels;
 use core::fmt;
 use nalgebra::{SMatrix, SVector};

@@ -13,9 +13,15 @@ fn closed_loop(c: &mut Criterion) {
     fig7_fast.simulation.sample_period = 1e-3;
     fig7_fast.simulation.integrator = Integrator::Rk4 { step: 1e-3 };
     let fig3 = fig3().runs.remove(1);
-    c.bench_function("fig7 35 s at 200 Hz", |b| b.iter(|| run(black_box(&fig7)).map(|r| r.samples.len())));
-    c.bench_function("fig7 35 s at 1 kHz", |b| b.iter(|| run(black_box(&fig7_fast)).map(|r| r.samples.len())));
-    c.bench_function("fig3 c_z = 3R 30 s at 1 kHz", |b| b.iter(|| run(black_box(&fig3)).map(|r| r.samples.len())));
+    c.bench_function("fig7 35 s at 200 Hz", |b| {
+        b.iter(|| run(black_box(&fig7)).map(|r| r.samples.len()))
+    });
+    c.bench_function("fig7 35 s at 1 kHz", |b| {
+        b.iter(|| run(black_box(&fig7_fast)).map(|r| r.samples.len()))
+    });
+    c.bench_function("fig3 c_z = 3R 30 s at 1 kHz", |b| {
+        b.iter(|| run(black_box(&fig3)).map(|r| r.samples.len()))
+    });
 }
 
 criterion_group!(benches, closed_loop);

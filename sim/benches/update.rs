@@ -6,31 +6,72 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use wip_control::controller::SampledController;
 use wip_control::position::PositionController;
 use wip_control::safety::{SafetyLayer, SafetyLimits};
-use wip_sim::scenario::{fig3, fig7, ControllerSpec};
 use wip_control::velocity::VelocityController;
+use wip_sim::scenario::{fig3, fig7, ControllerSpec};
 
 fn update(c: &mut Criterion) {
     let fig3 = fig3().runs.remove(1);
     let fig7 = fig7().runs.remove(0);
-    let ControllerSpec::Velocity { gains, alpha_m, target } = fig3.controller else { unreachable!("fig3 is a velocity run") };
-    let ControllerSpec::Position { gains: position_gains, alpha_max, .. } = fig7.controller else { unreachable!("fig7 is a position run") };
-    let mut velocity = VelocityController::new(fig3.simulation.params, gains, alpha_m, target, &fig3.initial).unwrap();
-    let mut position = PositionController::new(fig7.simulation.params, position_gains, alpha_max).unwrap();
-    let limits = SafetyLimits { torque_limit: 40.0, tilt_limit: 0.7 };
+    let ControllerSpec::Velocity {
+        gains,
+        alpha_m,
+        target,
+    } = fig3.controller
+    else {
+        unreachable!("fig3 is a velocity run")
+    };
+    let ControllerSpec::Position {
+        gains: position_gains,
+        alpha_max,
+        ..
+    } = fig7.controller
+    else {
+        unreachable!("fig7 is a position run")
+    };
+    let mut velocity = VelocityController::new(
+        fig3.simulation.params,
+        gains,
+        alpha_m,
+        target,
+        &fig3.initial,
+    )
+    .unwrap();
+    let mut position =
+        PositionController::new(fig7.simulation.params, position_gains, alpha_max).unwrap();
+    let limits = SafetyLimits {
+        torque_limit: 40.0,
+        tilt_limit: 0.7,
+    };
     let mut safe_velocity = SafetyLayer::new(velocity.clone(), limits).unwrap();
     let mut safe_position = SafetyLayer::new(position.clone(), limits).unwrap();
     let (velocity_state, position_state) = (fig3.initial, fig7.initial);
     c.bench_function("velocity update (fig3, 1 kHz)", |b| {
-        b.iter(|| velocity.update(0.0, black_box(&velocity_state), 1e-3).map(|o| o.torques))
+        b.iter(|| {
+            velocity
+                .update(0.0, black_box(&velocity_state), 1e-3)
+                .map(|o| o.torques)
+        })
     });
     c.bench_function("position update (fig7, 200 Hz)", |b| {
-        b.iter(|| position.update(0.0, black_box(&position_state), 5e-3).map(|o| o.torques))
+        b.iter(|| {
+            position
+                .update(0.0, black_box(&position_state), 5e-3)
+                .map(|o| o.torques)
+        })
     });
     c.bench_function("velocity update behind the safety layer", |b| {
-        b.iter(|| safe_velocity.update(0.0, black_box(&velocity_state), 1e-3).torques)
+        b.iter(|| {
+            safe_velocity
+                .update(0.0, black_box(&velocity_state), 1e-3)
+                .torques
+        })
     });
     c.bench_function("position update behind the safety layer", |b| {
-        b.iter(|| safe_position.update(0.0, black_box(&position_state), 5e-3).torques)
+        b.iter(|| {
+            safe_position
+                .update(0.0, black_box(&position_state), 5e-3)
+                .torques
+        })
     });
 }
 

@@ -40,11 +40,22 @@ pub enum IntegrateError<const N: usize> {
 impl<const N: usize> fmt::Display for IntegrateError<N> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            IntegrateError::InvalidSetting { name, value, accepted } => {
-                write!(f, "invalid integrator setting `{name}` = {value}: accepted values are {accepted}")
+            IntegrateError::InvalidSetting {
+                name,
+                value,
+                accepted,
+            } => {
+                write!(
+                    f,
+                    "invalid integrator setting `{name}` = {value}: accepted values are {accepted}"
+                )
             }
             IntegrateError::Diverged { time, state } => {
-                write!(f, "the state diverged at t = {time} s; last finite state {:?}", state.as_slice())
+                write!(
+                    f,
+                    "the state diverged at t = {time} s; last finite state {:?}",
+                    state.as_slice()
+                )
             }
             IntegrateError::StepTooSmall { time, step } => {
                 write!(f, "the adaptive step fell to {step:e} s at t = {time} s")
@@ -83,7 +94,11 @@ pub fn rk4<const N: usize>(
     step: f64,
 ) -> Result<SVector<f64, N>, IntegrateError<N>> {
     if !(step.is_finite() && step > 0.0) {
-        return Err(IntegrateError::InvalidSetting { name: "step", value: step, accepted: "finite and > 0 s" });
+        return Err(IntegrateError::InvalidSetting {
+            name: "step",
+            value: step,
+            accepted: "finite and > 0 s",
+        });
     }
     let mut time = start;
     let mut x = state;
@@ -128,10 +143,28 @@ const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0]
 const A2: [f64; 1] = [1.0 / 5.0];
 const A3: [f64; 2] = [3.0 / 40.0, 9.0 / 40.0];
 const A4: [f64; 3] = [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0];
-const A5: [f64; 4] = [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0];
-const A6: [f64; 5] = [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0];
+const A5: [f64; 4] = [
+    19372.0 / 6561.0,
+    -25360.0 / 2187.0,
+    64448.0 / 6561.0,
+    -212.0 / 729.0,
+];
+const A6: [f64; 5] = [
+    9017.0 / 3168.0,
+    -355.0 / 33.0,
+    46732.0 / 5247.0,
+    49.0 / 176.0,
+    -5103.0 / 18656.0,
+];
 /// The fifth-order weights (also the seventh stage's coefficients).
-const B: [f64; 6] = [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0];
+const B: [f64; 6] = [
+    35.0 / 384.0,
+    0.0,
+    500.0 / 1113.0,
+    125.0 / 192.0,
+    -2187.0 / 6784.0,
+    11.0 / 84.0,
+];
 /// The fifth-order weights minus the fourth-order ones (the error estimate).
 const E: [f64; 7] = [
     71.0 / 57600.0,
@@ -146,21 +179,41 @@ const E: [f64; 7] = [
 impl DormandPrince {
     /// The integrator with both tolerances equal.
     pub fn with_tolerance(tolerance: f64) -> DormandPrince {
-        DormandPrince { relative_tolerance: tolerance, absolute_tolerance: tolerance, max_step: 0.1, min_step: 1e-12 }
+        DormandPrince {
+            relative_tolerance: tolerance,
+            absolute_tolerance: tolerance,
+            max_step: 0.1,
+            min_step: 1e-12,
+        }
     }
 
     /// Checks the settings; the error names the first invalid one.
     pub fn validate<const N: usize>(&self) -> Result<(), IntegrateError<N>> {
-        for (name, value) in [("relative_tolerance", self.relative_tolerance), ("absolute_tolerance", self.absolute_tolerance)] {
+        for (name, value) in [
+            ("relative_tolerance", self.relative_tolerance),
+            ("absolute_tolerance", self.absolute_tolerance),
+        ] {
             if !(value.is_finite() && value > 0.0 && value < 1.0) {
-                return Err(IntegrateError::InvalidSetting { name, value, accepted: "in (0, 1)" });
+                return Err(IntegrateError::InvalidSetting {
+                    name,
+                    value,
+                    accepted: "in (0, 1)",
+                });
             }
         }
         if !(self.max_step.is_finite() && self.max_step > 0.0) {
-            return Err(IntegrateError::InvalidSetting { name: "max_step", value: self.max_step, accepted: "finite and > 0 s" });
+            return Err(IntegrateError::InvalidSetting {
+                name: "max_step",
+                value: self.max_step,
+                accepted: "finite and > 0 s",
+            });
         }
         if !(self.min_step.is_finite() && self.min_step > 0.0 && self.min_step <= self.max_step) {
-            return Err(IntegrateError::InvalidSetting { name: "min_step", value: self.min_step, accepted: "finite, > 0 s and <= max_step" });
+            return Err(IntegrateError::InvalidSetting {
+                name: "min_step",
+                value: self.min_step,
+                accepted: "finite, > 0 s and <= max_step",
+            });
         }
         Ok(())
     }
@@ -187,16 +240,27 @@ impl DormandPrince {
             let h = step.min(end - time);
             let k2 = rhs(time + C[1] * h, &(x + k1 * (h * A2[0])));
             let k3 = rhs(time + C[2] * h, &(x + (k1 * A3[0] + k2 * A3[1]) * h));
-            let k4 = rhs(time + C[3] * h, &(x + (k1 * A4[0] + k2 * A4[1] + k3 * A4[2]) * h));
-            let k5 = rhs(time + C[4] * h, &(x + (k1 * A5[0] + k2 * A5[1] + k3 * A5[2] + k4 * A5[3]) * h));
-            let k6 = rhs(time + C[5] * h, &(x + (k1 * A6[0] + k2 * A6[1] + k3 * A6[2] + k4 * A6[3] + k5 * A6[4]) * h));
+            let k4 = rhs(
+                time + C[3] * h,
+                &(x + (k1 * A4[0] + k2 * A4[1] + k3 * A4[2]) * h),
+            );
+            let k5 = rhs(
+                time + C[4] * h,
+                &(x + (k1 * A5[0] + k2 * A5[1] + k3 * A5[2] + k4 * A5[3]) * h),
+            );
+            let k6 = rhs(
+                time + C[5] * h,
+                &(x + (k1 * A6[0] + k2 * A6[1] + k3 * A6[2] + k4 * A6[3] + k5 * A6[4]) * h),
+            );
             let next = x + (k1 * B[0] + k3 * B[2] + k4 * B[3] + k5 * B[4] + k6 * B[5]) * h;
             let k7 = rhs(time + h, &next);
             stats.evaluations += 6;
-            let error_vector = (k1 * E[0] + k3 * E[2] + k4 * E[3] + k5 * E[4] + k6 * E[5] + k7 * E[6]) * h;
+            let error_vector =
+                (k1 * E[0] + k3 * E[2] + k4 * E[3] + k5 * E[4] + k6 * E[5] + k7 * E[6]) * h;
             let mut sum = 0.0;
             for i in 0..N {
-                let scale = self.absolute_tolerance + self.relative_tolerance * x[i].abs().max(next[i].abs());
+                let scale = self.absolute_tolerance
+                    + self.relative_tolerance * x[i].abs().max(next[i].abs());
                 sum += (error_vector[i] / scale).powi(2);
             }
             let error = (sum / N as f64).sqrt();
@@ -208,7 +272,11 @@ impl DormandPrince {
                 step = h * 0.2;
                 continue;
             }
-            let factor = if error == 0.0 { 5.0 } else { (0.9 * error.powf(-0.2)).clamp(0.2, 5.0) };
+            let factor = if error == 0.0 {
+                5.0
+            } else {
+                (0.9 * error.powf(-0.2)).clamp(0.2, 5.0)
+            };
             if error <= 1.0 {
                 time = if end - time <= h { end } else { time + h };
                 x = next;

@@ -35,7 +35,9 @@ impl std::error::Error for OutputError {}
 
 /// Creates `dir` if needed and checks that files can be created in it.
 pub fn check_writable(dir: &Path) -> Result<(), OutputError> {
-    let fail = |e: std::io::Error| OutputError { message: format!("cannot write to --out `{}`: {e}", dir.display()) };
+    let fail = |e: std::io::Error| OutputError {
+        message: format!("cannot write to --out `{}`: {e}", dir.display()),
+    };
     std::fs::create_dir_all(dir).map_err(fail)?;
     let probe = dir.join(".wip-write-probe");
     std::fs::write(&probe, b"").map_err(fail)?;
@@ -54,7 +56,17 @@ pub fn csv(result: &RunResult) -> String {
         let _ = writeln!(
             text,
             "{},{},{},{},{},{},{},{},{},{},{}",
-            s.time, x[0], x[1], x[2], x[3], x[4], x[5], x[6], s.torques[0], s.torques[1], s.pitch_reference
+            s.time,
+            x[0],
+            x[1],
+            x[2],
+            x[3],
+            x[4],
+            x[5],
+            x[6],
+            s.torques[0],
+            s.torques[1],
+            s.pitch_reference
         );
     }
     text
@@ -70,8 +82,13 @@ struct Summary<'a> {
 /// `summary.json`: the scenario's name and each run's [`Metrics`].
 #[must_use]
 pub fn summary_json(scenario: &Scenario, results: &[RunResult]) -> String {
-    let summary = Summary { scenario: &scenario.name, title: &scenario.title, runs: results.iter().map(|r| &r.metrics).collect() };
-    let mut text = serde_json::to_string_pretty(&summary).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+    let summary = Summary {
+        scenario: &scenario.name,
+        title: &scenario.title,
+        runs: results.iter().map(|r| &r.metrics).collect(),
+    };
+    let mut text = serde_json::to_string_pretty(&summary)
+        .unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
     text.push('\n');
     text
 }
@@ -89,7 +106,10 @@ pub fn bytes_writer<'a>(bytes: Vec<u8>) -> Writer<'a> {
 /// hidden temporary first, then all renamed into place in order, the last
 /// one last. On any failure the temporaries are removed and no file of the
 /// set is left looking complete. Returns the paths written.
-pub fn write_files_atomically(dir: &Path, files: Vec<(String, Writer<'_>)>) -> Result<Vec<PathBuf>, OutputError> {
+pub fn write_files_atomically(
+    dir: &Path,
+    files: Vec<(String, Writer<'_>)>,
+) -> Result<Vec<PathBuf>, OutputError> {
     check_writable(dir)?;
     let mut pending: Vec<(PathBuf, PathBuf)> = Vec::new();
     for (name, writer) in files {
@@ -104,7 +124,9 @@ pub fn write_files_atomically(dir: &Path, files: Vec<(String, Writer<'_>)>) -> R
     for (index, (temporary, path)) in pending.iter().enumerate() {
         if let Err(e) = std::fs::rename(temporary, path) {
             remove_all(&pending[index..]);
-            return Err(OutputError { message: format!("cannot move `{}` into place: {e}", path.display()) });
+            return Err(OutputError {
+                message: format!("cannot move `{}` into place: {e}", path.display()),
+            });
         }
         written.push(path.clone());
     }
@@ -113,13 +135,26 @@ pub fn write_files_atomically(dir: &Path, files: Vec<(String, Writer<'_>)>) -> R
 
 /// Writes every output of a scenario into `dir` (the CSVs, the figure, then
 /// `summary.json`); returns the paths written.
-pub fn write_outputs(dir: &Path, scenario: &Scenario, results: &[RunResult]) -> Result<Vec<PathBuf>, OutputError> {
+pub fn write_outputs(
+    dir: &Path,
+    scenario: &Scenario,
+    results: &[RunResult],
+) -> Result<Vec<PathBuf>, OutputError> {
     let mut files: Vec<(String, Writer<'_>)> = Vec::new();
     for result in results {
-        files.push((format!("{}.csv", result.run.name), bytes_writer(csv(result).into_bytes())));
+        files.push((
+            format!("{}.csv", result.run.name),
+            bytes_writer(csv(result).into_bytes()),
+        ));
     }
-    files.push((format!("{}.png", scenario.name), Box::new(|path: &Path| draw_figure(path, scenario, results))));
-    files.push(("summary.json".to_string(), bytes_writer(summary_json(scenario, results).into_bytes())));
+    files.push((
+        format!("{}.png", scenario.name),
+        Box::new(|path: &Path| draw_figure(path, scenario, results)),
+    ));
+    files.push((
+        "summary.json".to_string(),
+        bytes_writer(summary_json(scenario, results).into_bytes()),
+    ));
     write_files_atomically(dir, files)
 }
 
@@ -127,11 +162,16 @@ pub fn write_outputs(dir: &Path, scenario: &Scenario, results: &[RunResult]) -> 
 fn paths(dir: &Path, name: &str) -> (PathBuf, PathBuf) {
     // The temporary keeps the extension: the bitmap backend picks its encoder by it.
     let (stem, extension) = name.rsplit_once('.').unwrap_or((name, "tmp"));
-    (dir.join(format!(".{stem}.partial.{extension}")), dir.join(name))
+    (
+        dir.join(format!(".{stem}.partial.{extension}")),
+        dir.join(name),
+    )
 }
 
 fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
-    std::fs::write(path, bytes).map_err(|e| OutputError { message: format!("cannot write `{}`: {e}", path.display()) })
+    std::fs::write(path, bytes).map_err(|e| OutputError {
+        message: format!("cannot write `{}`: {e}", path.display()),
+    })
 }
 
 fn remove_all(pending: &[(PathBuf, PathBuf)]) {
@@ -147,16 +187,25 @@ static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 /// Registers the bundled font once per process.
 pub fn register_font() -> Result<(), OutputError> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
-    let ok = *REGISTERED.get_or_init(|| plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).is_ok());
+    let ok = *REGISTERED.get_or_init(|| {
+        plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).is_ok()
+    });
     if ok {
         Ok(())
     } else {
-        Err(OutputError { message: "the bundled font could not be loaded".into() })
+        Err(OutputError {
+            message: "the bundled font could not be loaded".into(),
+        })
     }
 }
 
 /// The colours of successive runs or controllers.
-pub const RUN_COLORS: [RGBColor; 4] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(148, 103, 189)];
+pub const RUN_COLORS: [RGBColor; 4] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+];
 
 /// A curve of a panel: a line, or markers where `width` is 0.
 pub struct Curve {
@@ -171,12 +220,18 @@ pub struct Curve {
 }
 
 fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (low, high) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+    let (low, high) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+        (l.min(v), h.max(v))
+    });
     if !low.is_finite() || !high.is_finite() {
         return (-1.0, 1.0);
     }
     let span = high - low;
-    let pad = if span > 1e-12 { 0.05 * span } else { 0.1 * high.abs().max(1e-3) };
+    let pad = if span > 1e-12 {
+        0.05 * span
+    } else {
+        0.1 * high.abs().max(1e-3)
+    };
     (low - pad, high + pad)
 }
 
@@ -184,8 +239,16 @@ fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
 pub type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
 
 /// Draws `curves` in `area` with a caption, axis labels and a legend.
-pub fn panel(area: &Area<'_>, caption: &str, x_label: &str, y_label: &str, curves: &[Curve]) -> Result<(), OutputError> {
-    let fail = |e: String| OutputError { message: format!("cannot draw the panel `{caption}`: {e}") };
+pub fn panel(
+    area: &Area<'_>,
+    caption: &str,
+    x_label: &str,
+    y_label: &str,
+    curves: &[Curve],
+) -> Result<(), OutputError> {
+    let fail = |e: String| OutputError {
+        message: format!("cannot draw the panel `{caption}`: {e}"),
+    };
     let (x0, x1) = bounds(curves.iter().flat_map(|c| c.points.iter().map(|p| p.0)));
     let (y0, y1) = bounds(curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)));
     let mut chart = ChartBuilder::on(area)
@@ -206,13 +269,25 @@ pub fn panel(area: &Area<'_>, caption: &str, x_label: &str, y_label: &str, curve
     for curve in curves {
         let color = curve.color;
         let series = if curve.width == 0 {
-            chart.draw_series(curve.points.iter().map(|p| Circle::new(*p, 2, color.filled()))).map_err(|e| fail(e.to_string()))?
+            chart
+                .draw_series(
+                    curve
+                        .points
+                        .iter()
+                        .map(|p| Circle::new(*p, 2, color.filled())),
+                )
+                .map_err(|e| fail(e.to_string()))?
         } else {
             chart
-                .draw_series(LineSeries::new(curve.points.iter().copied(), color.stroke_width(curve.width)))
+                .draw_series(LineSeries::new(
+                    curve.points.iter().copied(),
+                    color.stroke_width(curve.width),
+                ))
                 .map_err(|e| fail(e.to_string()))?
         };
-        series.label(curve.label.clone()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(3)));
+        series.label(curve.label.clone()).legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(3))
+        });
     }
     chart
         .configure_series_labels()
@@ -242,53 +317,142 @@ pub fn lighter(color: RGBColor) -> RGBColor {
 /// and V of (65) (Fig. 7, whose second panel of the second row is ρ).
 fn draw_figure(path: &Path, scenario: &Scenario, results: &[RunResult]) -> Result<(), OutputError> {
     register_font()?;
-    let fail = |e: String| OutputError { message: format!("cannot draw `{}`: {e}", path.display()) };
-    let position = results.iter().any(|r| matches!(r.run.controller, ControllerSpec::Position { .. }));
+    let fail = |e: String| OutputError {
+        message: format!("cannot draw `{}`: {e}", path.display()),
+    };
+    let position = results
+        .iter()
+        .any(|r| matches!(r.run.controller, ControllerSpec::Position { .. }));
     let size = if position { (1800, 1050) } else { (1500, 1050) };
     let root = BitMapBackend::new(path, size).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
-    let root = root.titled(&scenario.title, ("sans-serif", 28)).map_err(|e| fail(e.to_string()))?;
+    let root = root
+        .titled(&scenario.title, ("sans-serif", 28))
+        .map_err(|e| fail(e.to_string()))?;
     let color = |i: usize| RUN_COLORS[i % RUN_COLORS.len()];
     let per_run = |label: &str, value: Quantity| -> Vec<Curve> {
         results
             .iter()
             .enumerate()
-            .map(|(i, r)| Curve { label: format!("{}{label}", r.run.label), color: color(i), width: 2, points: series(r, value) })
+            .map(|(i, r)| Curve {
+                label: format!("{}{label}", r.run.label),
+                color: color(i),
+                width: 2,
+                points: series(r, value),
+            })
             .collect()
     };
     let mut pitch = Vec::new();
     for (i, r) in results.iter().enumerate() {
-        pitch.push(Curve { label: format!("{} α_r", r.run.label), color: lighter(color(i)), width: 4, points: series(r, Quantity::PitchReference) });
-        pitch.push(Curve { label: format!("{} α", r.run.label), color: color(i), width: 2, points: series(r, Quantity::Pitch) });
+        pitch.push(Curve {
+            label: format!("{} α_r", r.run.label),
+            color: lighter(color(i)),
+            width: 4,
+            points: series(r, Quantity::PitchReference),
+        });
+        pitch.push(Curve {
+            label: format!("{} α", r.run.label),
+            color: color(i),
+            width: 2,
+            points: series(r, Quantity::Pitch),
+        });
     }
     if position {
         let areas = root.split_evenly((2, 3));
         let path_curves: Vec<Curve> = results
             .iter()
             .enumerate()
-            .map(|(i, r)| Curve { label: r.run.label.clone(), color: color(i), width: 2, points: r.traces.path().to_vec() })
+            .map(|(i, r)| Curve {
+                label: r.run.label.clone(),
+                color: color(i),
+                width: 2,
+                points: r.traces.path().to_vec(),
+            })
             .collect();
         panel(&areas[0], "path of O", "x_o (m)", "y_o (m)", &path_curves)?;
-        panel(&areas[1], "heading θ", "t (s)", "θ (rad)", &per_run("", Quantity::Heading))?;
-        panel(&areas[2], "pitch α and reference α_r", "t (s)", "degrees", &pitch)?;
-        panel(&areas[3], "heading speed v", "t (s)", "v (m/s)", &per_run("", Quantity::Speed))?;
-        panel(&areas[4], "distance ρ to the origin", "t (s)", "ρ (m)", &per_run("", Quantity::Distance))?;
+        panel(
+            &areas[1],
+            "heading θ",
+            "t (s)",
+            "θ (rad)",
+            &per_run("", Quantity::Heading),
+        )?;
+        panel(
+            &areas[2],
+            "pitch α and reference α_r",
+            "t (s)",
+            "degrees",
+            &pitch,
+        )?;
+        panel(
+            &areas[3],
+            "heading speed v",
+            "t (s)",
+            "v (m/s)",
+            &per_run("", Quantity::Speed),
+        )?;
+        panel(
+            &areas[4],
+            "distance ρ to the origin",
+            "t (s)",
+            "ρ (m)",
+            &per_run("", Quantity::Distance),
+        )?;
         let lyapunov: Vec<Curve> = results
             .iter()
             .enumerate()
             .filter(|(_, r)| r.lyapunov.is_some())
-            .map(|(i, r)| Curve { label: r.run.label.clone(), color: color(i), width: 2, points: series(r, Quantity::Lyapunov) })
+            .map(|(i, r)| Curve {
+                label: r.run.label.clone(),
+                color: color(i),
+                width: 2,
+                points: series(r, Quantity::Lyapunov),
+            })
             .collect();
-        panel(&areas[5], "Lyapunov function V of (65)", "t (s)", "V (m²/s²)", &lyapunov)?;
+        panel(
+            &areas[5],
+            "Lyapunov function V of (65)",
+            "t (s)",
+            "V (m²/s²)",
+            &lyapunov,
+        )?;
     } else {
         let areas = root.split_evenly((2, 2));
-        panel(&areas[0], "heading speed v", "t (s)", "v (m/s)", &per_run("", Quantity::Speed))?;
-        panel(&areas[1], "heading θ", "t (s)", "θ (rad)", &per_run("", Quantity::Heading))?;
-        panel(&areas[2], "pitch α and reference α_r", "t (s)", "degrees", &pitch)?;
+        panel(
+            &areas[0],
+            "heading speed v",
+            "t (s)",
+            "v (m/s)",
+            &per_run("", Quantity::Speed),
+        )?;
+        panel(
+            &areas[1],
+            "heading θ",
+            "t (s)",
+            "θ (rad)",
+            &per_run("", Quantity::Heading),
+        )?;
+        panel(
+            &areas[2],
+            "pitch α and reference α_r",
+            "t (s)",
+            "degrees",
+            &pitch,
+        )?;
         let mut torques = Vec::new();
         for (i, r) in results.iter().enumerate() {
-            torques.push(Curve { label: format!("{} τ_r", r.run.label), color: color(i), width: 2, points: series(r, Quantity::TorqueRight) });
-            torques.push(Curve { label: format!("{} τ_l", r.run.label), color: lighter(color(i)), width: 2, points: series(r, Quantity::TorqueLeft) });
+            torques.push(Curve {
+                label: format!("{} τ_r", r.run.label),
+                color: color(i),
+                width: 2,
+                points: series(r, Quantity::TorqueRight),
+            });
+            torques.push(Curve {
+                label: format!("{} τ_l", r.run.label),
+                color: lighter(color(i)),
+                width: 2,
+                points: series(r, Quantity::TorqueLeft),
+            });
         }
         panel(&areas[3], "motor torques", "t (s)", "N m", &torques)?;
     }

@@ -50,7 +50,11 @@ impl Friction {
     /// The friction torque for the relative wheel rate ω, N m.
     #[must_use]
     pub fn torque(&self, rate: f64) -> f64 {
-        let coulomb = if self.coulomb == 0.0 { 0.0 } else { self.coulomb * (rate / self.coulomb_rate).tanh() };
+        let coulomb = if self.coulomb == 0.0 {
+            0.0
+        } else {
+            self.coulomb * (rate / self.coulomb_rate).tanh()
+        };
         -self.viscous * rate - coulomb
     }
 }
@@ -107,11 +111,25 @@ impl Default for Imperfections {
 }
 
 /// The fields of [`Params`], in the order of [`Imperfections::plant_scale`].
-pub const PARAMETER_NAMES: [&str; 11] = ["m_b", "m_w", "r", "c_z", "b", "i_xx", "i_yy", "i_zz", "i_wa", "i_wd", "g"];
+pub const PARAMETER_NAMES: [&str; 11] = [
+    "m_b", "m_w", "r", "c_z", "b", "i_xx", "i_yy", "i_zz", "i_wa", "i_wd", "g",
+];
 
 /// The fields of `params` by name, in the order of [`PARAMETER_NAMES`].
 pub fn parameter_fields(params: &mut Params) -> [(&'static str, &mut f64); 11] {
-    let Params { m_b, m_w, r, c_z, b, i_xx, i_yy, i_zz, i_wa, i_wd, g } = params;
+    let Params {
+        m_b,
+        m_w,
+        r,
+        c_z,
+        b,
+        i_xx,
+        i_yy,
+        i_zz,
+        i_wa,
+        i_wd,
+        g,
+    } = params;
     let fields = [m_b, m_w, r, c_z, b, i_xx, i_yy, i_zz, i_wa, i_wd, g];
     let mut names = PARAMETER_NAMES.into_iter();
     fields.map(|field| (names.next().unwrap_or("?"), field))
@@ -128,7 +146,10 @@ impl Imperfections {
     #[must_use]
     pub fn plant_params(&self, params: &Params) -> Params {
         let mut plant = *params;
-        for ((_, field), scale) in parameter_fields(&mut plant).into_iter().zip(self.plant_scale) {
+        for ((_, field), scale) in parameter_fields(&mut plant)
+            .into_iter()
+            .zip(self.plant_scale)
+        {
             *field *= scale;
         }
         plant
@@ -166,7 +187,11 @@ impl Plant {
         if self.friction.is_off() {
             state_derivative(&self.params, state, applied)
         } else {
-            state_derivative(&self.params, state, &(applied + self.friction_torques(state)))
+            state_derivative(
+                &self.params,
+                state,
+                &(applied + self.friction_torques(state)),
+            )
         }
     }
 }

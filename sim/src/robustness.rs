@@ -101,10 +101,17 @@ pub fn criterion_for(scenario: &str, run: &Run) -> Criterion {
             speed_band: 0.05,
             heading_band: 0.01,
         },
-        ("fig4", ControllerSpec::Velocity { target, .. }) => {
-            Criterion::Velocity { speed: target.speed, heading: None, from: horizon - 10.0, speed_band: 0.1, heading_band: 0.0 }
-        }
-        ("fig7", ControllerSpec::Position { alpha_max, .. }) => Criterion::Position { rho_bound: 0.45, pitch_bound: *alpha_max },
+        ("fig4", ControllerSpec::Velocity { target, .. }) => Criterion::Velocity {
+            speed: target.speed,
+            heading: None,
+            from: horizon - 10.0,
+            speed_band: 0.1,
+            heading_band: 0.0,
+        },
+        ("fig7", ControllerSpec::Position { alpha_max, .. }) => Criterion::Position {
+            rho_bound: 0.45,
+            pitch_bound: *alpha_max,
+        },
         (_, ControllerSpec::Velocity { target, .. }) => Criterion::Velocity {
             speed: target.speed,
             heading: Some(target.heading),
@@ -112,9 +119,10 @@ pub fn criterion_for(scenario: &str, run: &Run) -> Criterion {
             speed_band: 0.05,
             heading_band: 0.01,
         },
-        (_, ControllerSpec::Position { alpha_max, .. }) => {
-            Criterion::Position { rho_bound: 0.2 * polar(&run.initial).0, pitch_bound: *alpha_max }
-        }
+        (_, ControllerSpec::Position { alpha_max, .. }) => Criterion::Position {
+            rho_bound: 0.2 * polar(&run.initial).0,
+            pitch_bound: *alpha_max,
+        },
     }
 }
 
@@ -202,7 +210,10 @@ fn mix(state: u64, value: u64) -> u64 {
 /// The seed of a trial: from the study's seed and the trial's identity only.
 #[must_use]
 pub fn trial_seed(seed: u64, id: TrialId) -> u64 {
-    mix(mix(mix(seed, id.setup as u64 + 1), id.level as u64 + 1), id.trial as u64 + 1)
+    mix(
+        mix(mix(seed, id.setup as u64 + 1), id.level as u64 + 1),
+        id.trial as u64 + 1,
+    )
 }
 
 /// A uniform number in [−1, 1).
@@ -214,11 +225,16 @@ impl Study {
     /// Every trial, in the study's order: setup, then level, then trial.
     #[must_use]
     pub fn trial_ids(&self) -> Vec<TrialId> {
-        let mut ids = Vec::with_capacity(self.scenario.runs.len() * self.levels.len() * self.trials);
+        let mut ids =
+            Vec::with_capacity(self.scenario.runs.len() * self.levels.len() * self.trials);
         for setup in 0..self.scenario.runs.len() {
             for level in 0..self.levels.len() {
                 for trial in 0..self.trials {
-                    ids.push(TrialId { setup, level, trial });
+                    ids.push(TrialId {
+                        setup,
+                        level,
+                        trial,
+                    });
                 }
             }
         }
@@ -306,13 +322,25 @@ impl Study {
 
 /// A reason fit for a CSV field: no commas, quotes or line breaks.
 fn csv_safe(text: &str) -> String {
-    text.chars().map(|c| if c == ',' || c == '"' || c == '\n' || c == '\r' { ';' } else { c }).collect()
+    text.chars()
+        .map(|c| {
+            if c == ',' || c == '"' || c == '\n' || c == '\r' {
+                ';'
+            } else {
+                c
+            }
+        })
+        .collect()
 }
 
 fn failure_reason(error: &SimulationError) -> String {
     match error {
-        SimulationError::Diverged { time, reason, .. } if reason.contains("fell") => format!("fell: at t = {time} s"),
-        SimulationError::Diverged { time, reason, .. } => format!("diverged: {reason} at t = {time} s"),
+        SimulationError::Diverged { time, reason, .. } if reason.contains("fell") => {
+            format!("fell: at t = {time} s")
+        }
+        SimulationError::Diverged { time, reason, .. } => {
+            format!("diverged: {reason} at t = {time} s")
+        }
         SimulationError::Control(e) => format!("controller error: {e}"),
         SimulationError::InvalidSetting { .. } => format!("invalid trial: {error}"),
     }
@@ -328,12 +356,23 @@ struct Judge {
 
 impl Judge {
     fn new(criterion: &Criterion) -> Judge {
-        Judge { criterion: criterion.clone(), worst_speed: 0.0, worst_heading: 0.0, max_abs_pitch: 0.0 }
+        Judge {
+            criterion: criterion.clone(),
+            worst_speed: 0.0,
+            worst_heading: 0.0,
+            max_abs_pitch: 0.0,
+        }
     }
 
     fn observe(&mut self, sample: &crate::simulate::Sample) {
         self.max_abs_pitch = self.max_abs_pitch.max(sample.state[3].abs());
-        if let Criterion::Velocity { speed, heading, from, .. } = self.criterion {
+        if let Criterion::Velocity {
+            speed,
+            heading,
+            from,
+            ..
+        } = self.criterion
+        {
             if sample.time >= from - 1e-9 {
                 self.worst_speed = self.worst_speed.max((sample.state[5] - speed).abs());
                 if let Some(heading) = heading {
@@ -352,20 +391,44 @@ impl Judge {
 
     fn verdict(&self, rho_final: f64) -> (bool, String) {
         match self.criterion {
-            Criterion::Velocity { speed_band, heading_band, heading, from, .. } => {
+            Criterion::Velocity {
+                speed_band,
+                heading_band,
+                heading,
+                from,
+                ..
+            } => {
                 if self.worst_speed > speed_band {
-                    (false, format!("criterion: |v - v_d| reached {} m/s after {from} s", self.worst_speed))
+                    (
+                        false,
+                        format!(
+                            "criterion: |v - v_d| reached {} m/s after {from} s",
+                            self.worst_speed
+                        ),
+                    )
                 } else if heading.is_some() && self.worst_heading > heading_band {
-                    (false, format!("criterion: |theta - theta_d| reached {} rad after {from} s", self.worst_heading))
+                    (
+                        false,
+                        format!(
+                            "criterion: |theta - theta_d| reached {} rad after {from} s",
+                            self.worst_heading
+                        ),
+                    )
                 } else {
                     (true, String::new())
                 }
             }
-            Criterion::Position { rho_bound, pitch_bound } => {
+            Criterion::Position {
+                rho_bound,
+                pitch_bound,
+            } => {
                 if !(rho_final <= rho_bound) {
                     (false, format!("criterion: rho at the end is {rho_final} m"))
                 } else if self.max_abs_pitch > pitch_bound {
-                    (false, format!("criterion: |alpha| reached {} rad", self.max_abs_pitch))
+                    (
+                        false,
+                        format!("criterion: |alpha| reached {} rad", self.max_abs_pitch),
+                    )
                 } else {
                     (true, String::new())
                 }
@@ -418,9 +481,20 @@ impl Study {
     /// The study's header.
     #[must_use]
     pub fn header(&self) -> Header {
-        let criteria: BTreeMap<String, String> =
-            self.scenario.runs.iter().map(|r| (r.name.clone(), criterion_for(&self.scenario.name, r).describe())).collect();
-        let main = self.scenario.runs.first().map_or("", |r| main_metric_name(&criterion_for(&self.scenario.name, r)));
+        let criteria: BTreeMap<String, String> = self
+            .scenario
+            .runs
+            .iter()
+            .map(|r| {
+                (
+                    r.name.clone(),
+                    criterion_for(&self.scenario.name, r).describe(),
+                )
+            })
+            .collect();
+        let main = self.scenario.runs.first().map_or("", |r| {
+            main_metric_name(&criterion_for(&self.scenario.name, r))
+        });
         Header {
             scenario: self.scenario.name.clone(),
             seed: self.seed,
@@ -438,7 +512,10 @@ impl Study {
 fn describe_overlay(overlay: &Overlay, spread: &[f64; 7]) -> String {
     let mut parts = Vec::new();
     if let Some(safety) = overlay.safety {
-        parts.push(format!("safety: torque_limit {} N m, tilt_limit {} rad", safety.torque_limit, safety.tilt_limit));
+        parts.push(format!(
+            "safety: torque_limit {} N m, tilt_limit {} rad",
+            safety.torque_limit, safety.tilt_limit
+        ));
     }
     if let Some(i) = overlay.imperfections {
         parts.push(format!(
@@ -467,7 +544,10 @@ fn describe_overlay(overlay: &Overlay, spread: &[f64; 7]) -> String {
 /// The header line of `robustness.csv`.
 #[must_use]
 pub fn csv_header() -> String {
-    format!("controller,level,trial,seed,success,reason,setup,{}", METRICS.join(","))
+    format!(
+        "controller,level,trial,seed,success,reason,setup,{}",
+        METRICS.join(",")
+    )
 }
 
 /// One row of `robustness.csv`; numbers in Rust's shortest round-trip form,
@@ -490,20 +570,34 @@ pub fn csv_row(row: &TrialRow) -> String {
 pub type StudyError = OutputError;
 
 fn study_error(message: impl Into<String>) -> StudyError {
-    OutputError { message: message.into() }
+    OutputError {
+        message: message.into(),
+    }
 }
 
 /// Parses a row of `robustness.csv` written by [`csv_row`] for `header`.
 pub fn parse_row(line: &str, header: &Header) -> Result<TrialRow, StudyError> {
     let fields: Vec<&str> = line.split(',').collect();
     if fields.len() != 7 + METRIC_COUNT {
-        return Err(study_error(format!("a row has {} fields, not {}: {line}", fields.len(), 7 + METRIC_COUNT)));
+        return Err(study_error(format!(
+            "a row has {} fields, not {}: {line}",
+            fields.len(),
+            7 + METRIC_COUNT
+        )));
     }
     let bad = |what: &str| study_error(format!("a row has an invalid {what}: {line}"));
     let level: f64 = fields[1].parse().map_err(|_| bad("level"))?;
-    let level_index = header.levels.iter().position(|l| *l == level).ok_or_else(|| bad("level"))?;
+    let level_index = header
+        .levels
+        .iter()
+        .position(|l| *l == level)
+        .ok_or_else(|| bad("level"))?;
     let trial: usize = fields[2].parse().map_err(|_| bad("trial"))?;
-    let setup = header.setups.iter().position(|s| s == fields[6]).ok_or_else(|| bad("setup"))?;
+    let setup = header
+        .setups
+        .iter()
+        .position(|s| s == fields[6])
+        .ok_or_else(|| bad("setup"))?;
     if trial >= header.trials_per_cell {
         return Err(bad("trial"));
     }
@@ -512,7 +606,11 @@ pub fn parse_row(line: &str, header: &Header) -> Result<TrialRow, StudyError> {
         *slot = text.parse().map_err(|_| bad("metric"))?;
     }
     Ok(TrialRow {
-        id: TrialId { setup, level: level_index, trial },
+        id: TrialId {
+            setup,
+            level: level_index,
+            trial,
+        },
         controller: fields[0].to_string(),
         setup: fields[6].to_string(),
         level,
@@ -540,7 +638,10 @@ fn spread(values: impl Iterator<Item = f64>) -> Spread {
         n if n % 2 == 1 => Some(finite[n / 2]),
         n => Some((finite[n / 2 - 1] + finite[n / 2]) / 2.0),
     };
-    Spread { median, worst: finite.last().copied() }
+    Spread {
+        median,
+        worst: finite.last().copied(),
+    }
 }
 
 /// One cell of `robustness.json`.
@@ -573,23 +674,41 @@ pub fn cells(header: &Header, rows: &[TrialRow]) -> Vec<Cell> {
     for controller in &header.controllers {
         for setup in &header.setups {
             for level in &header.levels {
-                let members: Vec<&TrialRow> =
-                    rows.iter().filter(|r| &r.controller == controller && &r.setup == setup && r.level == *level).collect();
+                let members: Vec<&TrialRow> = rows
+                    .iter()
+                    .filter(|r| {
+                        &r.controller == controller && &r.setup == setup && r.level == *level
+                    })
+                    .collect();
                 let successes = members.iter().filter(|r| r.success).count();
                 let (low, high) = wilson_interval(successes, members.len());
                 let mut failures = BTreeMap::new();
                 for row in members.iter().filter(|r| !r.success) {
-                    let kind = row.reason.split(':').next().unwrap_or("").trim().to_string();
+                    let kind = row
+                        .reason
+                        .split(':')
+                        .next()
+                        .unwrap_or("")
+                        .trim()
+                        .to_string();
                     *failures.entry(kind).or_insert(0) += 1;
                 }
-                let metrics = METRICS.iter().enumerate().map(|(i, name)| (*name, spread(members.iter().map(|r| r.metrics[i])))).collect();
+                let metrics = METRICS
+                    .iter()
+                    .enumerate()
+                    .map(|(i, name)| (*name, spread(members.iter().map(|r| r.metrics[i]))))
+                    .collect();
                 cells.push(Cell {
                     controller: controller.clone(),
                     setup: setup.clone(),
                     level: *level,
                     trials: members.len(),
                     successes,
-                    success_rate: if members.is_empty() { 0.0 } else { successes as f64 / members.len() as f64 },
+                    success_rate: if members.is_empty() {
+                        0.0
+                    } else {
+                        successes as f64 / members.len() as f64
+                    },
                     ci95: [low, high],
                     failures,
                     metrics,
@@ -610,8 +729,12 @@ struct Report<'a> {
 /// `robustness.json`.
 #[must_use]
 pub fn report_json(header: &Header, rows: &[TrialRow]) -> String {
-    let report = Report { header, cells: cells(header, rows) };
-    let mut text = serde_json::to_string_pretty(&report).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+    let report = Report {
+        header,
+        cells: cells(header, rows),
+    };
+    let mut text =
+        serde_json::to_string_pretty(&report).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
     text.push('\n');
     text
 }
@@ -646,9 +769,14 @@ impl Shard {
 
     /// Parses `k/n` with 1 ≤ k ≤ n.
     pub fn parse(text: &str) -> Result<Shard, StudyError> {
-        let invalid = || study_error(format!("invalid value `--shard` = {text:?}: accepted values are k/n with whole numbers 1 <= k <= n"));
+        let invalid = || {
+            study_error(format!("invalid value `--shard` = {text:?}: accepted values are k/n with whole numbers 1 <= k <= n"))
+        };
         let (k, n) = text.split_once('/').ok_or_else(invalid)?;
-        let (index, count): (usize, usize) = (k.trim().parse().map_err(|_| invalid())?, n.trim().parse().map_err(|_| invalid())?);
+        let (index, count): (usize, usize) = (
+            k.trim().parse().map_err(|_| invalid())?,
+            n.trim().parse().map_err(|_| invalid())?,
+        );
         if index == 0 || index > count {
             return Err(invalid());
         }
@@ -669,10 +797,20 @@ impl Study {
     /// Runs the trials of `shard` on `threads` threads (rayon); the rows come
     /// back in the study's order, identical for every thread count. `None`
     /// when `progress.stop` asked to stop.
-    pub fn run(&self, shard: Shard, threads: usize, progress: Progress<'_>) -> Result<Option<Vec<TrialRow>>, StudyError> {
+    pub fn run(
+        &self,
+        shard: Shard,
+        threads: usize,
+        progress: Progress<'_>,
+    ) -> Result<Option<Vec<TrialRow>>, StudyError> {
         use rayon::prelude::*;
-        let ids: Vec<TrialId> =
-            self.trial_ids().into_iter().enumerate().filter(|(i, _)| i % shard.count == shard.index - 1).map(|(_, id)| id).collect();
+        let ids: Vec<TrialId> = self
+            .trial_ids()
+            .into_iter()
+            .enumerate()
+            .filter(|(i, _)| i % shard.count == shard.index - 1)
+            .map(|(_, id)| id)
+            .collect();
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
@@ -696,7 +834,9 @@ impl Study {
     #[must_use]
     pub fn shard_size(&self, shard: Shard) -> usize {
         let total = self.scenario.runs.len() * self.levels.len() * self.trials;
-        (0..total).filter(|i| i % shard.count == shard.index - 1).count()
+        (0..total)
+            .filter(|i| i % shard.count == shard.index - 1)
+            .count()
     }
 }
 
@@ -722,24 +862,52 @@ pub const SHARD_FILE: &str = "robustness-shard.json";
 
 /// Writes a whole study's files into `dir`, atomically: `robustness.csv`,
 /// `robustness.png`, then `robustness.json`.
-pub fn write_study(dir: &std::path::Path, header: &Header, rows: &[TrialRow]) -> Result<Vec<std::path::PathBuf>, StudyError> {
+pub fn write_study(
+    dir: &std::path::Path,
+    header: &Header,
+    rows: &[TrialRow],
+) -> Result<Vec<std::path::PathBuf>, StudyError> {
     use crate::output::{bytes_writer, write_files_atomically, Writer};
     let files: Vec<(String, Writer<'_>)> = vec![
-        (CSV_FILE.to_string(), bytes_writer(rows_csv(rows).into_bytes())),
-        (PNG_FILE.to_string(), Box::new(|path: &std::path::Path| draw_study(path, header, rows))),
-        (JSON_FILE.to_string(), bytes_writer(report_json(header, rows).into_bytes())),
+        (
+            CSV_FILE.to_string(),
+            bytes_writer(rows_csv(rows).into_bytes()),
+        ),
+        (
+            PNG_FILE.to_string(),
+            Box::new(|path: &std::path::Path| draw_study(path, header, rows)),
+        ),
+        (
+            JSON_FILE.to_string(),
+            bytes_writer(report_json(header, rows).into_bytes()),
+        ),
     ];
     write_files_atomically(dir, files)
 }
 
 /// Writes one shard's files into `dir`, atomically: its rows and its manifest.
-pub fn write_shard(dir: &std::path::Path, header: &Header, shard: Shard, rows: &[TrialRow]) -> Result<Vec<std::path::PathBuf>, StudyError> {
+pub fn write_shard(
+    dir: &std::path::Path,
+    header: &Header,
+    shard: Shard,
+    rows: &[TrialRow],
+) -> Result<Vec<std::path::PathBuf>, StudyError> {
     use crate::output::{bytes_writer, write_files_atomically, Writer};
-    let manifest = ShardManifest { header: header.clone(), shard, rows: rows.len() };
-    let mut json = serde_json::to_string_pretty(&manifest).map_err(|e| study_error(e.to_string()))?;
+    let manifest = ShardManifest {
+        header: header.clone(),
+        shard,
+        rows: rows.len(),
+    };
+    let mut json =
+        serde_json::to_string_pretty(&manifest).map_err(|e| study_error(e.to_string()))?;
     json.push('\n');
-    let files: Vec<(String, Writer<'_>)> =
-        vec![(CSV_FILE.to_string(), bytes_writer(rows_csv(rows).into_bytes())), (SHARD_FILE.to_string(), bytes_writer(json.into_bytes()))];
+    let files: Vec<(String, Writer<'_>)> = vec![
+        (
+            CSV_FILE.to_string(),
+            bytes_writer(rows_csv(rows).into_bytes()),
+        ),
+        (SHARD_FILE.to_string(), bytes_writer(json.into_bytes())),
+    ];
     write_files_atomically(dir, files)
 }
 
@@ -752,10 +920,19 @@ pub fn read_shards(dirs: &[std::path::PathBuf]) -> Result<(Header, Vec<TrialRow>
     let mut rows = Vec::new();
     for dir in dirs {
         let manifest_path = dir.join(SHARD_FILE);
-        let text = std::fs::read_to_string(&manifest_path)
-            .map_err(|e| study_error(format!("cannot read `{}`: {e} (is `{}` the --out of a `--shard k/n` run?)", manifest_path.display(), dir.display())))?;
-        let manifest: ShardManifest =
-            serde_json::from_str(&text).map_err(|e| study_error(format!("`{}` is not a shard manifest: {e}", manifest_path.display())))?;
+        let text = std::fs::read_to_string(&manifest_path).map_err(|e| {
+            study_error(format!(
+                "cannot read `{}`: {e} (is `{}` the --out of a `--shard k/n` run?)",
+                manifest_path.display(),
+                dir.display()
+            ))
+        })?;
+        let manifest: ShardManifest = serde_json::from_str(&text).map_err(|e| {
+            study_error(format!(
+                "`{}` is not a shard manifest: {e}",
+                manifest_path.display()
+            ))
+        })?;
         match &header {
             None => header = Some(manifest.header.clone()),
             Some(h) if *h != manifest.header => {
@@ -774,67 +951,150 @@ pub fn read_shards(dirs: &[std::path::PathBuf]) -> Result<(Header, Vec<TrialRow>
         seen.push(manifest.shard);
         let h = header.as_ref().ok_or_else(|| study_error("no shard"))?;
         let csv_path = dir.join(CSV_FILE);
-        let text = std::fs::read_to_string(&csv_path).map_err(|e| study_error(format!("cannot read `{}`: {e}", csv_path.display())))?;
+        let text = std::fs::read_to_string(&csv_path)
+            .map_err(|e| study_error(format!("cannot read `{}`: {e}", csv_path.display())))?;
         let mut lines = text.lines();
         if lines.next() != Some(csv_header().as_str()) {
-            return Err(study_error(format!("`{}` does not start with the header of robustness.csv", csv_path.display())));
+            return Err(study_error(format!(
+                "`{}` does not start with the header of robustness.csv",
+                csv_path.display()
+            )));
         }
         let before = rows.len();
         for line in lines {
-            rows.push(parse_row(line, h).map_err(|e| study_error(format!("{}: {}", csv_path.display(), e.message)))?);
+            rows.push(
+                parse_row(line, h)
+                    .map_err(|e| study_error(format!("{}: {}", csv_path.display(), e.message)))?,
+            );
         }
         if rows.len() - before != manifest.rows {
-            return Err(study_error(format!("`{}` holds {} rows, its manifest says {}", csv_path.display(), rows.len() - before, manifest.rows)));
+            return Err(study_error(format!(
+                "`{}` holds {} rows, its manifest says {}",
+                csv_path.display(),
+                rows.len() - before,
+                manifest.rows
+            )));
         }
     }
     let header = header.ok_or_else(|| study_error("no shard directory given"))?;
     let count = seen.first().map_or(0, |s| s.count);
     if seen.len() != count {
-        let missing: Vec<String> = (1..=count).filter(|k| !seen.iter().any(|s| s.index == *k)).map(|k| format!("{k}/{count}")).collect();
-        return Err(study_error(format!("shards missing: {}", missing.join(", "))));
+        let missing: Vec<String> = (1..=count)
+            .filter(|k| !seen.iter().any(|s| s.index == *k))
+            .map(|k| format!("{k}/{count}"))
+            .collect();
+        return Err(study_error(format!(
+            "shards missing: {}",
+            missing.join(", ")
+        )));
     }
     Ok((header, rows))
 }
 
 /// The study's figure: the success rate against δ per controller and setup,
 /// with its Wilson interval, and the main metric of every trial.
-fn draw_study(path: &std::path::Path, header: &Header, rows: &[TrialRow]) -> Result<(), OutputError> {
+fn draw_study(
+    path: &std::path::Path,
+    header: &Header,
+    rows: &[TrialRow],
+) -> Result<(), OutputError> {
     use plotters::prelude::*;
 
     use crate::output::{lighter, panel, register_font, Curve, RUN_COLORS};
     register_font()?;
-    let fail = |e: String| OutputError { message: format!("cannot draw `{}`: {e}", path.display()) };
+    let fail = |e: String| OutputError {
+        message: format!("cannot draw `{}`: {e}", path.display()),
+    };
     let root = BitMapBackend::new(path, (1600, 700)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
-    let title = format!("Robustness: {} ({} trials per cell, conditions: {})", header.scenario, header.trials_per_cell, if header.conditions == "none" { "ideal" } else { "imperfect" });
-    let root = root.titled(&title, ("sans-serif", 26)).map_err(|e| fail(e.to_string()))?;
+    let title = format!(
+        "Robustness: {} ({} trials per cell, conditions: {})",
+        header.scenario,
+        header.trials_per_cell,
+        if header.conditions == "none" {
+            "ideal"
+        } else {
+            "imperfect"
+        }
+    );
+    let root = root
+        .titled(&title, ("sans-serif", 26))
+        .map_err(|e| fail(e.to_string()))?;
     let areas = root.split_evenly((1, 2));
     let cells = cells(header, rows);
     let mut rates = Vec::new();
     let mut spread = Vec::new();
-    let groups: Vec<(String, String)> =
-        header.controllers.iter().flat_map(|c| header.setups.iter().map(move |s| (c.clone(), s.clone()))).collect();
-    let step = header.levels.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min).min(10.0);
+    let groups: Vec<(String, String)> = header
+        .controllers
+        .iter()
+        .flat_map(|c| header.setups.iter().map(move |s| (c.clone(), s.clone())))
+        .collect();
+    let step = header
+        .levels
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::INFINITY, f64::min)
+        .min(10.0);
     let width = if step.is_finite() { step * 0.6 } else { 1.0 };
     for (g, (controller, setup)) in groups.iter().enumerate() {
         let color = RUN_COLORS[g % RUN_COLORS.len()];
-        let mine: Vec<&Cell> = cells.iter().filter(|c| &c.controller == controller && &c.setup == setup).collect();
+        let mine: Vec<&Cell> = cells
+            .iter()
+            .filter(|c| &c.controller == controller && &c.setup == setup)
+            .collect();
         let label = format!("{controller} {setup}");
-        rates.push(Curve { label: label.clone(), color, width: 3, points: mine.iter().map(|c| (c.level, c.success_rate)).collect() });
-        rates.push(Curve { label: format!("{label} 95 % low"), color: lighter(color), width: 1, points: mine.iter().map(|c| (c.level, c.ci95[0])).collect() });
-        rates.push(Curve { label: format!("{label} 95 % high"), color: lighter(color), width: 1, points: mine.iter().map(|c| (c.level, c.ci95[1])).collect() });
+        rates.push(Curve {
+            label: label.clone(),
+            color,
+            width: 3,
+            points: mine.iter().map(|c| (c.level, c.success_rate)).collect(),
+        });
+        rates.push(Curve {
+            label: format!("{label} 95 % low"),
+            color: lighter(color),
+            width: 1,
+            points: mine.iter().map(|c| (c.level, c.ci95[0])).collect(),
+        });
+        rates.push(Curve {
+            label: format!("{label} 95 % high"),
+            color: lighter(color),
+            width: 1,
+            points: mine.iter().map(|c| (c.level, c.ci95[1])).collect(),
+        });
         let offset = (g as f64 + 0.5) / groups.len() as f64 - 0.5;
         let points = rows
             .iter()
-            .filter(|r| &r.controller == controller && &r.setup == setup && r.metrics[0].is_finite())
+            .filter(|r| {
+                &r.controller == controller && &r.setup == setup && r.metrics[0].is_finite()
+            })
             .map(|r| {
                 let jitter = (r.id.trial as f64 + 0.5) / header.trials_per_cell as f64 - 0.5;
-                (r.level + width * (offset + jitter / groups.len() as f64), r.metrics[0].max(1e-15).log10())
+                (
+                    r.level + width * (offset + jitter / groups.len() as f64),
+                    r.metrics[0].max(1e-15).log10(),
+                )
             })
             .collect();
-        spread.push(Curve { label, color, width: 0, points });
+        spread.push(Curve {
+            label,
+            color,
+            width: 0,
+            points,
+        });
     }
-    panel(&areas[0], "success rate with its Wilson 95 % interval", "uncertainty δ (%)", "success rate", &rates)?;
-    panel(&areas[1], &format!("log10 of the main metric: {}", header.main_metric), "uncertainty δ (%), trials spread", "log10", &spread)?;
+    panel(
+        &areas[0],
+        "success rate with its Wilson 95 % interval",
+        "uncertainty δ (%)",
+        "success rate",
+        &rates,
+    )?;
+    panel(
+        &areas[1],
+        &format!("log10 of the main metric: {}", header.main_metric),
+        "uncertainty δ (%), trials spread",
+        "log10",
+        &spread,
+    )?;
     root.present().map_err(|e| fail(e.to_string()))
 }

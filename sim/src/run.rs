@@ -124,7 +124,10 @@ fn finite_or_none(value: f64) -> Option<f64> {
 
 impl SafetySettings {
     fn of(limits: &SafetyLimits) -> SafetySettings {
-        SafetySettings { torque_limit_nm: finite_or_none(limits.torque_limit), tilt_limit_rad: limits.tilt_limit }
+        SafetySettings {
+            torque_limit_nm: finite_or_none(limits.torque_limit),
+            tilt_limit_rad: limits.tilt_limit,
+        }
     }
 }
 
@@ -229,7 +232,13 @@ struct Extremes {
 
 impl Extremes {
     fn new() -> Extremes {
-        Extremes { max_abs_alpha: 0.0, max_abs_alpha_reference: 0.0, max_abs_torque: 0.0, effort: 0.0, previous_time: None }
+        Extremes {
+            max_abs_alpha: 0.0,
+            max_abs_alpha_reference: 0.0,
+            max_abs_torque: 0.0,
+            effort: 0.0,
+            previous_time: None,
+        }
     }
 
     fn observe(&mut self, s: &Sample) {
@@ -239,13 +248,20 @@ impl Extremes {
         if let Some((time, squared)) = self.previous_time {
             self.effort += squared * (s.time - time);
         }
-        self.max_abs_torque = self.max_abs_torque.max(s.torques[0].abs()).max(s.torques[1].abs());
+        self.max_abs_torque = self
+            .max_abs_torque
+            .max(s.torques[0].abs())
+            .max(s.torques[1].abs());
         self.previous_time = Some((s.time, s.torques.norm_squared()));
     }
 }
 
 fn named_state(state: &State) -> std::collections::BTreeMap<&'static str, f64> {
-    STATE_NAMES.iter().enumerate().map(|(i, name)| (*name, state[i])).collect()
+    STATE_NAMES
+        .iter()
+        .enumerate()
+        .map(|(i, name)| (*name, state[i]))
+        .collect()
 }
 
 /// Runs one closed loop.
@@ -255,13 +271,22 @@ pub fn run(run: &Run) -> Result<RunResult, SimulationError> {
 
 /// Runs one closed loop; `observe` sees every sample too. Without
 /// `with_traces` the figure's traces stay empty (a study needs none).
-pub fn run_observed(run: &Run, with_traces: bool, mut observe: impl FnMut(&Sample)) -> Result<RunResult, SimulationError> {
+pub fn run_observed(
+    run: &Run,
+    with_traces: bool,
+    mut observe: impl FnMut(&Sample),
+) -> Result<RunResult, SimulationError> {
     let simulation = &run.simulation;
     let mut extremes = Extremes::new();
     let mut traces = Traces::new(if with_traces { simulation.horizon } else { 0.0 });
     let (trajectory, lyapunov, velocity, position, controller, pitch_limit) = match run.controller {
-        ControllerSpec::Velocity { gains, alpha_m, target } => {
-            let controller = VelocityController::new(simulation.params, gains, alpha_m, target, &run.initial)?;
+        ControllerSpec::Velocity {
+            gains,
+            alpha_m,
+            target,
+        } => {
+            let controller =
+                VelocityController::new(simulation.params, gains, alpha_m, target, &run.initial)?;
             let mut safe = SafetyLayer::new(controller, run.safety)?;
             let (mut speed, mut heading) = (Settling::default(), Settling::default());
             let trajectory = simulation.run(&mut safe, run.initial, |s| {
@@ -283,7 +308,11 @@ pub fn run_observed(run: &Run, with_traces: bool, mut observe: impl FnMut(&Sampl
             };
             (trajectory, None, Some(metrics), None, "velocity", alpha_m)
         }
-        ControllerSpec::Position { gains, alpha_max, rho_max } => {
+        ControllerSpec::Position {
+            gains,
+            alpha_max,
+            rho_max,
+        } => {
             let controller = PositionController::new(simulation.params, gains, alpha_max)?;
             // V of (65) depends on the gains and the state only.
             let potential = controller.clone();
@@ -300,9 +329,19 @@ pub fn run_observed(run: &Run, with_traces: bool, mut observe: impl FnMut(&Sampl
                     (rho_peak, rho_peak_time) = (rho, s.time);
                 }
             })?;
-            let lyapunov: Vec<f64> = trajectory.samples.iter().map(|s| potential.lyapunov(&s.state)).collect();
-            let PositionStatistics { updates, holds, reduced_k_v, saturated, solver_cap_reached, max_solver_evaluations } =
-                safe.controller().statistics();
+            let lyapunov: Vec<f64> = trajectory
+                .samples
+                .iter()
+                .map(|s| potential.lyapunov(&s.state))
+                .collect();
+            let PositionStatistics {
+                updates,
+                holds,
+                reduced_k_v,
+                saturated,
+                solver_cap_reached,
+                max_solver_evaluations,
+            } = safe.controller().statistics();
             let first = lyapunov[0];
             let last = lyapunov[lyapunov.len() - 1];
             let samples = &trajectory.samples;
@@ -324,7 +363,14 @@ pub fn run_observed(run: &Run, with_traces: bool, mut observe: impl FnMut(&Sampl
                 solver_cap_reached,
                 max_solver_evaluations,
             };
-            (trajectory, Some(lyapunov), None, Some(metrics), "position", alpha_max)
+            (
+                trajectory,
+                Some(lyapunov),
+                None,
+                Some(metrics),
+                "position",
+                alpha_max,
+            )
         }
     };
     let samples = trajectory.samples;
@@ -335,7 +381,9 @@ pub fn run_observed(run: &Run, with_traces: bool, mut observe: impl FnMut(&Sampl
         horizon_s: simulation.horizon,
         end_time_s: last.time,
         sample_period_s: simulation.horizon / simulation.sample_count() as f64,
-        output_rate_hz: simulation.sample_count() as f64 / simulation.horizon / simulation.output_stride as f64,
+        output_rate_hz: simulation.sample_count() as f64
+            / simulation.horizon
+            / simulation.output_stride as f64,
         final_state: named_state(&last.state),
         max_abs_alpha_rad: extremes.max_abs_alpha,
         max_abs_alpha_reference_rad: extremes.max_abs_alpha_reference,
@@ -350,10 +398,20 @@ pub fn run_observed(run: &Run, with_traces: bool, mut observe: impl FnMut(&Sampl
         velocity,
         position,
     };
-    Ok(RunResult { run: run.clone(), samples, lyapunov, traces, metrics })
+    Ok(RunResult {
+        run: run.clone(),
+        samples,
+        lyapunov,
+        traces,
+        metrics,
+    })
 }
 
 /// Runs every run of a scenario; the first failure stops it, naming the run.
 pub fn run_scenario(scenario: &Scenario) -> Result<Vec<RunResult>, (String, SimulationError)> {
-    scenario.runs.iter().map(|r| run(r).map_err(|e| (r.name.clone(), e))).collect()
+    scenario
+        .runs
+        .iter()
+        .map(|r| run(r).map_err(|e| (r.name.clone(), e)))
+        .collect()
 }

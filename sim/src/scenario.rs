@@ -124,7 +124,9 @@ impl fmt::Display for ScenarioError {
 impl std::error::Error for ScenarioError {}
 
 fn error(message: impl Into<String>) -> ScenarioError {
-    ScenarioError { message: message.into() }
+    ScenarioError {
+        message: message.into(),
+    }
 }
 
 /// The stride of the kept samples for an output rate at a sample rate: every
@@ -137,7 +139,12 @@ pub fn output_stride(sample_rate: f64, output_rate: f64) -> usize {
 /// A simulation at `rate` Hz with one RK4 step per sample, writing at most
 /// [`DEFAULT_OUTPUT_RATE`] rows per second.
 fn default_simulation(params: Params, horizon: f64, rate: f64) -> Simulation {
-    let mut simulation = Simulation::new(params, 1.0 / rate, horizon, Integrator::Rk4 { step: 1.0 / rate });
+    let mut simulation = Simulation::new(
+        params,
+        1.0 / rate,
+        horizon,
+        Integrator::Rk4 { step: 1.0 / rate },
+    );
     simulation.output_stride = output_stride(rate, DEFAULT_OUTPUT_RATE.min(rate));
     simulation
 }
@@ -150,7 +157,11 @@ impl Scenario {
         self.runs
             .iter()
             .map(|run| {
-                let rows = run.simulation.sample_count().div_ceil(run.simulation.output_stride) as u64 + 2;
+                let rows = run
+                    .simulation
+                    .sample_count()
+                    .div_ceil(run.simulation.output_stride) as u64
+                    + 2;
                 rows * MAX_ROW_BYTES
             })
             .sum()
@@ -175,7 +186,12 @@ impl Scenario {
     pub fn set_output_rate(&mut self, output_rate: f64) -> Result<(), ScenarioError> {
         for run in &mut self.runs {
             let rate = 1.0 / run.simulation.sample_period;
-            check_range("output_rate", output_rate, output_rate > 0.0 && output_rate <= rate * (1.0 + 1e-12), "in (0, sample_rate] Hz")?;
+            check_range(
+                "output_rate",
+                output_rate,
+                output_rate > 0.0 && output_rate <= rate * (1.0 + 1e-12),
+                "in (0, sample_rate] Hz",
+            )?;
             run.simulation.output_stride = output_stride(rate, output_rate);
         }
         Ok(())
@@ -190,20 +206,34 @@ impl Scenario {
             if let Some(imperfections) = overlay.imperfections {
                 run.simulation.imperfections = imperfections;
             }
-            run.simulation.validate().map_err(|e| error(format!("run `{}`: {e}", run.name)))?;
+            run.simulation
+                .validate()
+                .map_err(|e| error(format!("run `{}`: {e}", run.name)))?;
         }
         Ok(())
     }
 }
 
 /// A velocity-controller run with Table I's gains for `alpha_m`.
-fn velocity_run(name: &str, label: &str, params: Params, horizon: f64, initial: State, alpha_m: f64, target: VelocityTarget) -> Run {
+fn velocity_run(
+    name: &str,
+    label: &str,
+    params: Params,
+    horizon: f64,
+    initial: State,
+    alpha_m: f64,
+    target: VelocityTarget,
+) -> Run {
     Run {
         name: name.to_string(),
         label: label.to_string(),
         simulation: default_simulation(params, horizon, VELOCITY_SAMPLE_RATE),
         initial,
-        controller: ControllerSpec::Velocity { gains: VelocityGains::table_i(alpha_m), alpha_m, target },
+        controller: ControllerSpec::Velocity {
+            gains: VelocityGains::table_i(alpha_m),
+            alpha_m,
+            target,
+        },
         safety: SafetyLimits::OFF,
     }
 }
@@ -212,17 +242,27 @@ fn velocity_run(name: &str, label: &str, params: Params, horizon: f64, initial: 
 /// α_m = π/9, for c_z = R and c_z = 3R; 30 s.
 #[must_use]
 pub fn fig3() -> Scenario {
-    let target = VelocityTarget { speed: 0.0, heading: PI / 6.0 };
+    let target = VelocityTarget {
+        speed: 0.0,
+        heading: PI / 6.0,
+    };
     let initial = State::from([0.0, 0.0, 0.0, PI / 18.0, 0.0, 1.0, 0.0]);
-    let runs = [("fig3-cz-R", "c_z = R", 1.0), ("fig3-cz-3R", "c_z = 3R", 3.0)]
-        .into_iter()
-        .map(|(name, label, multiple)| {
-            let mut params = Params::table_i();
-            params.c_z = multiple * params.r;
-            velocity_run(name, label, params, 30.0, initial, PI / 9.0, target)
-        })
-        .collect();
-    Scenario { name: "fig3".into(), title: "Fig. 3: stop command v_d = 0, θ_d = π/6, α_m = 20°".into(), runs }
+    let runs = [
+        ("fig3-cz-R", "c_z = R", 1.0),
+        ("fig3-cz-3R", "c_z = 3R", 3.0),
+    ]
+    .into_iter()
+    .map(|(name, label, multiple)| {
+        let mut params = Params::table_i();
+        params.c_z = multiple * params.r;
+        velocity_run(name, label, params, 30.0, initial, PI / 9.0, target)
+    })
+    .collect();
+    Scenario {
+        name: "fig3".into(),
+        title: "Fig. 3: stop command v_d = 0, θ_d = π/6, α_m = 20°".into(),
+        runs,
+    }
 }
 
 /// Fig. 4: a step command v_d = 7 m/s, θ_d = π/6 from rest, for α_m = π/9 and
@@ -230,19 +270,42 @@ pub fn fig3() -> Scenario {
 /// the first value of Table I (the one of `Params::table_i`).
 #[must_use]
 pub fn fig4() -> Scenario {
-    let target = VelocityTarget { speed: 7.0, heading: PI / 6.0 };
-    let runs = [("fig4-am-20", "α_m = 20°", PI / 9.0), ("fig4-am-45", "α_m = 45°", PI / 4.0)]
-        .into_iter()
-        .map(|(name, label, alpha_m)| velocity_run(name, label, Params::table_i(), 60.0, State::zeros(), alpha_m, target))
-        .collect();
-    Scenario { name: "fig4".into(), title: "Fig. 4: step command v_d = 7 m/s, θ_d = π/6".into(), runs }
+    let target = VelocityTarget {
+        speed: 7.0,
+        heading: PI / 6.0,
+    };
+    let runs = [
+        ("fig4-am-20", "α_m = 20°", PI / 9.0),
+        ("fig4-am-45", "α_m = 45°", PI / 4.0),
+    ]
+    .into_iter()
+    .map(|(name, label, alpha_m)| {
+        velocity_run(
+            name,
+            label,
+            Params::table_i(),
+            60.0,
+            State::zeros(),
+            alpha_m,
+            target,
+        )
+    })
+    .collect();
+    Scenario {
+        name: "fig4".into(),
+        title: "Fig. 4: step command v_d = 7 m/s, θ_d = π/6".into(),
+        runs,
+    }
 }
 
 /// The position gains for a run: Table II, σ = 2 and the largest k_Σ that keeps
 /// (63) feasible for ρ ≤ ρ_m (see [`largest_feasible_k_sigma`]).
 #[must_use]
 pub fn position_gains(params: &Params, alpha_max: f64, sigma: f64, rho_max: f64) -> PositionGains {
-    PositionGains::table_ii(largest_feasible_k_sigma(params, alpha_max, sigma, rho_max), sigma)
+    PositionGains::table_ii(
+        largest_feasible_k_sigma(params, alpha_max, sigma, rho_max),
+        sigma,
+    )
 }
 
 /// Fig. 7: position stabilization from ρ = 2.5 m, φ = −π/3, θ = 0, θ̇ = 0.1 rad/s,
@@ -266,7 +329,11 @@ pub fn fig7() -> Scenario {
         },
         safety: SafetyLimits::OFF,
     };
-    Scenario { name: "fig7".into(), title: "Fig. 7: position stabilization to the origin".into(), runs: vec![run] }
+    Scenario {
+        name: "fig7".into(),
+        title: "Fig. 7: position stabilization to the origin".into(),
+        runs: vec![run],
+    }
 }
 
 /// The built-in scenario of that name, or an error listing the accepted names.
@@ -291,8 +358,12 @@ pub fn resolve(argument: &str) -> Result<Scenario, ScenarioError> {
     if path.extension().and_then(|e| e.to_str()) != Some("toml") {
         return built_in(argument);
     }
-    let text = std::fs::read_to_string(path).map_err(|e| error(format!("cannot read scenario file `{argument}`: {e}")))?;
-    let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("scenario");
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| error(format!("cannot read scenario file `{argument}`: {e}")))?;
+    let stem = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("scenario");
     from_toml(&text, stem).map_err(|e| error(format!("{argument}: {}", e.message)))
 }
 
@@ -376,22 +447,47 @@ pub struct Overlay {
 /// Reads an overlay file (`[safety]` and `[imperfections]` only).
 pub fn overlay_from_file(path: &Path) -> Result<Overlay, ScenarioError> {
     let shown = path.display();
-    let text = std::fs::read_to_string(path).map_err(|e| error(format!("cannot read imperfections file `{shown}`: {e}")))?;
-    let file: OverlayFile =
-        toml::from_str(&text).map_err(|e| error(format!("{shown}: malformed imperfections file: {}", e.to_string().trim_end())))?;
-    let safety = file.safety.map(parse_safety).transpose().map_err(|e| error(format!("{shown}: {}", e.message)))?;
-    let imperfections = file.imperfections.map(parse_imperfections).transpose().map_err(|e| error(format!("{shown}: {}", e.message)))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| error(format!("cannot read imperfections file `{shown}`: {e}")))?;
+    let file: OverlayFile = toml::from_str(&text).map_err(|e| {
+        error(format!(
+            "{shown}: malformed imperfections file: {}",
+            e.to_string().trim_end()
+        ))
+    })?;
+    let safety = file
+        .safety
+        .map(parse_safety)
+        .transpose()
+        .map_err(|e| error(format!("{shown}: {}", e.message)))?;
+    let imperfections = file
+        .imperfections
+        .map(parse_imperfections)
+        .transpose()
+        .map_err(|e| error(format!("{shown}: {}", e.message)))?;
     let mut initial_spread = [0.0; 7];
     if let Some(table) = file.robustness.and_then(|r| r.initial_spread) {
         let [x_o, y_o, theta, alpha, alpha_dot, v, theta_dot] = &mut initial_spread;
-        let fields = STATE_NAMES.into_iter().zip([x_o, y_o, theta, alpha, alpha_dot, v, theta_dot]);
-        set_by_name("robustness.initial_spread", &table, fields, &STATE_NAMES).map_err(|e| error(format!("{shown}: {}", e.message)))?;
+        let fields = STATE_NAMES
+            .into_iter()
+            .zip([x_o, y_o, theta, alpha, alpha_dot, v, theta_dot]);
+        set_by_name("robustness.initial_spread", &table, fields, &STATE_NAMES)
+            .map_err(|e| error(format!("{shown}: {}", e.message)))?;
         for (name, value) in STATE_NAMES.iter().zip(initial_spread) {
-            check_range(&format!("robustness.initial_spread.{name}"), value, value >= 0.0, "finite and >= 0 (the state's unit)")
-                .map_err(|e| error(format!("{shown}: {}", e.message)))?;
+            check_range(
+                &format!("robustness.initial_spread.{name}"),
+                value,
+                value >= 0.0,
+                "finite and >= 0 (the state's unit)",
+            )
+            .map_err(|e| error(format!("{shown}: {}", e.message)))?;
         }
     }
-    Ok(Overlay { safety, imperfections, initial_spread })
+    Ok(Overlay {
+        safety,
+        imperfections,
+        initial_spread,
+    })
 }
 
 /// Sets `fields` from a TOML table keyed by their names; an unknown key is an error.
@@ -406,7 +502,10 @@ fn set_by_name<'a>(
         match fields.iter_mut().find(|(name, _)| name == key) {
             Some((_, field)) => **field = *value,
             None => {
-                return Err(error(format!("unknown key `{table}.{key}`: accepted keys are {}", accepted.join(", "))));
+                return Err(error(format!(
+                    "unknown key `{table}.{key}`: accepted keys are {}",
+                    accepted.join(", ")
+                )));
             }
         }
     }
@@ -422,7 +521,12 @@ fn parse_safety(file: SafetyFile) -> Result<SafetyLimits, ScenarioError> {
         limits.torque_limit = limit;
     }
     if let Some(limit) = file.tilt_limit {
-        limits.tilt_limit = check_range("safety.tilt_limit", limit, limit > 0.0 && limit <= PI / 2.0, "in (0, π/2] rad")?;
+        limits.tilt_limit = check_range(
+            "safety.tilt_limit",
+            limit,
+            limit > 0.0 && limit <= PI / 2.0,
+            "in (0, π/2] rad",
+        )?;
     }
     Ok(limits)
 }
@@ -437,16 +541,31 @@ fn parse_imperfections(file: ImperfectionsFile) -> Result<Imperfections, Scenari
         }
         imperfections.motor_torque_limit = limit;
     }
-    let mut noise = Noise { seed: file.seed.unwrap_or(0), ..Noise::default() };
+    let mut noise = Noise {
+        seed: file.seed.unwrap_or(0),
+        ..Noise::default()
+    };
     if let Some(bias) = file.pitch_rate_bias {
-        noise.pitch_rate_bias = check_range("imperfections.pitch_rate_bias", bias, true, "finite (rad/s)")?;
+        noise.pitch_rate_bias = check_range(
+            "imperfections.pitch_rate_bias",
+            bias,
+            true,
+            "finite (rad/s)",
+        )?;
     }
     if let Some(table) = &file.noise {
         let [x_o, y_o, theta, alpha, alpha_dot, v, theta_dot] = &mut noise.std_dev;
-        let fields = STATE_NAMES.into_iter().zip([x_o, y_o, theta, alpha, alpha_dot, v, theta_dot]);
+        let fields = STATE_NAMES
+            .into_iter()
+            .zip([x_o, y_o, theta, alpha, alpha_dot, v, theta_dot]);
         set_by_name("imperfections.noise", table, fields, &STATE_NAMES)?;
         for (name, value) in STATE_NAMES.iter().zip(noise.std_dev) {
-            check_range(&format!("imperfections.noise.{name}"), value, value >= 0.0, "finite and >= 0 (the state's unit)")?;
+            check_range(
+                &format!("imperfections.noise.{name}"),
+                value,
+                value >= 0.0,
+                "finite and >= 0 (the state's unit)",
+            )?;
         }
     }
     imperfections.noise = noise;
@@ -468,7 +587,12 @@ fn parse_imperfections(file: ImperfectionsFile) -> Result<Imperfections, Scenari
         imperfections.measurement_delay_samples = value as usize;
     }
     if let Some(delay) = file.computation_delay {
-        imperfections.computation_delay = check_range("imperfections.computation_delay", delay, delay >= 0.0, "in [0, 1/sample_rate) s")?;
+        imperfections.computation_delay = check_range(
+            "imperfections.computation_delay",
+            delay,
+            delay >= 0.0,
+            "in [0, 1/sample_rate) s",
+        )?;
     }
     if let Some(f) = file.friction {
         let friction = Friction {
@@ -476,15 +600,42 @@ fn parse_imperfections(file: ImperfectionsFile) -> Result<Imperfections, Scenari
             coulomb: f.coulomb.unwrap_or(0.0),
             coulomb_rate: f.coulomb_rate.unwrap_or(0.1),
         };
-        check_range("imperfections.friction.viscous", friction.viscous, friction.viscous >= 0.0, "finite and >= 0 N m s/rad")?;
-        check_range("imperfections.friction.coulomb", friction.coulomb, friction.coulomb >= 0.0, "finite and >= 0 N m")?;
-        check_range("imperfections.friction.coulomb_rate", friction.coulomb_rate, friction.coulomb_rate > 0.0, "finite and > 0 rad/s")?;
+        check_range(
+            "imperfections.friction.viscous",
+            friction.viscous,
+            friction.viscous >= 0.0,
+            "finite and >= 0 N m s/rad",
+        )?;
+        check_range(
+            "imperfections.friction.coulomb",
+            friction.coulomb,
+            friction.coulomb >= 0.0,
+            "finite and >= 0 N m",
+        )?;
+        check_range(
+            "imperfections.friction.coulomb_rate",
+            friction.coulomb_rate,
+            friction.coulomb_rate > 0.0,
+            "finite and > 0 rad/s",
+        )?;
         imperfections.friction = friction;
     }
     if let Some(table) = &file.plant_scale {
-        set_by_name("imperfections.plant_scale", table, PARAMETER_NAMES.into_iter().zip(imperfections.plant_scale.iter_mut()), &PARAMETER_NAMES)?;
+        set_by_name(
+            "imperfections.plant_scale",
+            table,
+            PARAMETER_NAMES
+                .into_iter()
+                .zip(imperfections.plant_scale.iter_mut()),
+            &PARAMETER_NAMES,
+        )?;
         for (name, value) in PARAMETER_NAMES.iter().zip(imperfections.plant_scale) {
-            check_range(&format!("imperfections.plant_scale.{name}"), value, value > 0.0, "finite and > 0 (a factor)")?;
+            check_range(
+                &format!("imperfections.plant_scale.{name}"),
+                value,
+                value > 0.0,
+                "finite and > 0 (a factor)",
+            )?;
         }
     }
     Ok(imperfections)
@@ -545,37 +696,72 @@ fn check_range(name: &str, value: f64, ok: bool, accepted: &str) -> Result<f64, 
     if ok && value.is_finite() {
         Ok(value)
     } else {
-        Err(error(format!("invalid value `{name}` = {value}: accepted values are {accepted}")))
+        Err(error(format!(
+            "invalid value `{name}` = {value}: accepted values are {accepted}"
+        )))
     }
 }
 
 fn check_pitch_limit(name: &str, value: f64) -> Result<f64, ScenarioError> {
-    check_range(name, value, value > 0.0 && value < PI / 2.0, "in (0, π/2) rad")
+    check_range(
+        name,
+        value,
+        value > 0.0 && value < PI / 2.0,
+        "in (0, π/2) rad",
+    )
 }
 
 /// A scenario from TOML text; `default_name` names it when the file has no `name`.
 pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioError> {
-    let file: ScenarioFile = toml::from_str(text).map_err(|e| error(format!("malformed scenario: {}", e.to_string().trim_end())))?;
+    let file: ScenarioFile = toml::from_str(text)
+        .map_err(|e| error(format!("malformed scenario: {}", e.to_string().trim_end())))?;
     let name = file.name.unwrap_or_else(|| default_name.to_string());
-    if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') {
+    if name.is_empty()
+        || !name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+    {
         return Err(error(format!(
             "invalid value `name` = {name:?}: accepted values are non-empty and made of ASCII letters, digits, `-` and `_`"
         )));
     }
-    let horizon = check_range("horizon", file.horizon, file.horizon > 0.0 && file.horizon <= 1e5, "in (0, 1e5] s")?;
-    let default_rate = if file.controller == "position" { POSITION_SAMPLE_RATE } else { VELOCITY_SAMPLE_RATE };
+    let horizon = check_range(
+        "horizon",
+        file.horizon,
+        file.horizon > 0.0 && file.horizon <= 1e5,
+        "in (0, 1e5] s",
+    )?;
+    let default_rate = if file.controller == "position" {
+        POSITION_SAMPLE_RATE
+    } else {
+        VELOCITY_SAMPLE_RATE
+    };
     let rate = file.sample_rate.unwrap_or(default_rate);
-    let rate = check_range("sample_rate", rate, (1.0..=1e6).contains(&rate), "in [1, 1e6] Hz")?;
+    let rate = check_range(
+        "sample_rate",
+        rate,
+        (1.0..=1e6).contains(&rate),
+        "in [1, 1e6] Hz",
+    )?;
 
     let mut params = Params::table_i();
     if let Some(table) = &file.params {
-        set_by_name("params", table, parameter_fields(&mut params), &PARAMETER_NAMES)?;
+        set_by_name(
+            "params",
+            table,
+            parameter_fields(&mut params),
+            &PARAMETER_NAMES,
+        )?;
     }
-    params.validate().map_err(|e| error(format!("params: {e}")))?;
+    params
+        .validate()
+        .map_err(|e| error(format!("params: {e}")))?;
 
     let i = file.initial.unwrap_or_default();
     if (i.rho.is_some() || i.phi.is_some()) && (i.x_o.is_some() || i.y_o.is_some()) {
-        return Err(error("initial: give the position of O either as x_o, y_o or as rho, phi, not both"));
+        return Err(error(
+            "initial: give the position of O either as x_o, y_o or as rho, phi, not both",
+        ));
     }
     let (x_o, y_o) = match (i.rho, i.phi) {
         (None, None) => (i.x_o.unwrap_or(0.0), i.y_o.unwrap_or(0.0)),
@@ -598,7 +784,12 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
     for (index, key) in STATE_NAMES.iter().enumerate() {
         check_range(&format!("initial.{key}"), initial[index], true, "finite")?;
     }
-    check_range("initial.alpha", initial[3], initial[3].abs() < PI / 2.0, "|α(t₀)| < π/2 rad")?;
+    check_range(
+        "initial.alpha",
+        initial[3],
+        initial[3].abs() < PI / 2.0,
+        "|α(t₀)| < π/2 rad",
+    )?;
 
     let integrator = match file.integrator {
         None => Integrator::Rk4 { step: 1.0 / rate },
@@ -627,9 +818,18 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
     };
     let mut simulation = Simulation::new(params, 1.0 / rate, horizon, integrator);
     let output_rate = file.output_rate.unwrap_or(DEFAULT_OUTPUT_RATE.min(rate));
-    check_range("output_rate", output_rate, output_rate > 0.0 && output_rate <= rate, "in (0, sample_rate] Hz")?;
+    check_range(
+        "output_rate",
+        output_rate,
+        output_rate > 0.0 && output_rate <= rate,
+        "in (0, sample_rate] Hz",
+    )?;
     simulation.output_stride = output_stride(rate, output_rate);
-    let safety = file.safety.map(parse_safety).transpose()?.unwrap_or(SafetyLimits::OFF);
+    let safety = file
+        .safety
+        .map(parse_safety)
+        .transpose()?
+        .unwrap_or(SafetyLimits::OFF);
     if let Some(imperfections) = file.imperfections {
         simulation.imperfections = parse_imperfections(imperfections)?;
     }
@@ -686,6 +886,17 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
             return Err(error(format!("invalid value `controller` = {other:?}: accepted values are \"velocity\" and \"position\"")))
         }
     };
-    let run = Run { name: name.clone(), label: name.clone(), simulation, initial, controller, safety };
-    Ok(Scenario { name: name.clone(), title: name, runs: vec![run] })
+    let run = Run {
+        name: name.clone(),
+        label: name.clone(),
+        simulation,
+        initial,
+        controller,
+        safety,
+    };
+    Ok(Scenario {
+        name: name.clone(),
+        title: name,
+        runs: vec![run],
+    })
 }

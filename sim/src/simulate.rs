@@ -132,14 +132,30 @@ impl From<ControlError> for SimulationError {
 pub const MAX_MEASUREMENT_DELAY: usize = 1000;
 
 fn invalid(name: impl Into<String>, value: f64, accepted: &'static str) -> SimulationError {
-    SimulationError::InvalidSetting { name: name.into(), value, accepted }
+    SimulationError::InvalidSetting {
+        name: name.into(),
+        value,
+        accepted,
+    }
 }
 
 impl Simulation {
     /// A simulation with every imperfection off and every sample kept.
     #[must_use]
-    pub fn new(params: Params, sample_period: f64, horizon: f64, integrator: Integrator) -> Simulation {
-        Simulation { params, sample_period, horizon, integrator, imperfections: Imperfections::default(), output_stride: 1 }
+    pub fn new(
+        params: Params,
+        sample_period: f64,
+        horizon: f64,
+        integrator: Integrator,
+    ) -> Simulation {
+        Simulation {
+            params,
+            sample_period,
+            horizon,
+            integrator,
+            imperfections: Imperfections::default(),
+            output_stride: 1,
+        }
     }
 
     /// The number of samples of a run.
@@ -152,7 +168,11 @@ impl Simulation {
     #[must_use]
     pub fn plant(&self) -> Plant {
         let i = &self.imperfections;
-        Plant { params: i.plant_params(&self.params), motor_torque_limit: i.motor_torque_limit, friction: i.friction }
+        Plant {
+            params: i.plant_params(&self.params),
+            motor_torque_limit: i.motor_torque_limit,
+            friction: i.friction,
+        }
     }
 
     /// Checks the settings; the error names the first invalid one.
@@ -170,41 +190,81 @@ impl Simulation {
         }
         let i = &self.imperfections;
         if !(i.motor_torque_limit > 0.0) {
-            return Err(invalid("imperfections.motor_torque_limit", i.motor_torque_limit, "> 0 N m (inf for none)"));
+            return Err(invalid(
+                "imperfections.motor_torque_limit",
+                i.motor_torque_limit,
+                "> 0 N m (inf for none)",
+            ));
         }
         for (name, value) in STATE_NAMES.iter().zip(i.noise.std_dev) {
             if !(value.is_finite() && value >= 0.0) {
-                return Err(invalid(format!("imperfections.noise.{name}"), value, "finite and >= 0"));
+                return Err(invalid(
+                    format!("imperfections.noise.{name}"),
+                    value,
+                    "finite and >= 0",
+                ));
             }
         }
         if !i.noise.pitch_rate_bias.is_finite() {
-            return Err(invalid("imperfections.pitch_rate_bias", i.noise.pitch_rate_bias, "finite (rad/s)"));
+            return Err(invalid(
+                "imperfections.pitch_rate_bias",
+                i.noise.pitch_rate_bias,
+                "finite (rad/s)",
+            ));
         }
         if i.measurement_delay_samples > MAX_MEASUREMENT_DELAY {
-            return Err(invalid("imperfections.measurement_delay", i.measurement_delay_samples as f64, "a whole number of samples in [0, 1000]"));
+            return Err(invalid(
+                "imperfections.measurement_delay",
+                i.measurement_delay_samples as f64,
+                "a whole number of samples in [0, 1000]",
+            ));
         }
         if !(i.computation_delay >= 0.0 && i.computation_delay < self.sample_period) {
-            return Err(invalid("imperfections.computation_delay", i.computation_delay, "in [0, sample period) s"));
+            return Err(invalid(
+                "imperfections.computation_delay",
+                i.computation_delay,
+                "in [0, sample period) s",
+            ));
         }
         let f = &i.friction;
         if !(f.viscous.is_finite() && f.viscous >= 0.0) {
-            return Err(invalid("imperfections.friction.viscous", f.viscous, "finite and >= 0 N m s/rad"));
+            return Err(invalid(
+                "imperfections.friction.viscous",
+                f.viscous,
+                "finite and >= 0 N m s/rad",
+            ));
         }
         if !(f.coulomb.is_finite() && f.coulomb >= 0.0) {
-            return Err(invalid("imperfections.friction.coulomb", f.coulomb, "finite and >= 0 N m"));
+            return Err(invalid(
+                "imperfections.friction.coulomb",
+                f.coulomb,
+                "finite and >= 0 N m",
+            ));
         }
         if f.coulomb > 0.0 && !(f.coulomb_rate.is_finite() && f.coulomb_rate > 0.0) {
-            return Err(invalid("imperfections.friction.coulomb_rate", f.coulomb_rate, "finite and > 0 rad/s"));
+            return Err(invalid(
+                "imperfections.friction.coulomb_rate",
+                f.coulomb_rate,
+                "finite and > 0 rad/s",
+            ));
         }
         for (name, scale) in crate::plant::PARAMETER_NAMES.iter().zip(i.plant_scale) {
             if !(scale.is_finite() && scale > 0.0) {
-                return Err(invalid(format!("imperfections.plant_scale.{name}"), scale, "finite and > 0"));
+                return Err(invalid(
+                    format!("imperfections.plant_scale.{name}"),
+                    scale,
+                    "finite and > 0",
+                ));
             }
         }
         self.plant().params.validate().map_err(from_param)?;
         match self.integrator {
-            Integrator::Rk4 { step } if !(step.is_finite() && step > 0.0) => Err(invalid("step", step, "finite and > 0 s")),
-            Integrator::DormandPrince(dp) => dp.validate::<7>().map_err(|error| integration_error(error, &State::zeros())),
+            Integrator::Rk4 { step } if !(step.is_finite() && step > 0.0) => {
+                Err(invalid("step", step, "finite and > 0 s"))
+            }
+            Integrator::DormandPrince(dp) => dp
+                .validate::<7>()
+                .map_err(|error| integration_error(error, &State::zeros())),
             Integrator::Rk4 { .. } => Ok(()),
         }
     }
@@ -249,20 +309,47 @@ impl Simulation {
                 let measurement = pending.pop_front().unwrap_or(state);
                 let output = controller.update(time, &measurement, period);
                 if output.faulted {
-                    let sample = Sample { time, state, torques: Torques::zeros(), pitch_reference: 0.0, saturated: false };
+                    let sample = Sample {
+                        time,
+                        state,
+                        torques: Torques::zeros(),
+                        pitch_reference: 0.0,
+                        saturated: false,
+                    };
                     keep(sample, true, &mut samples, index);
-                    return Ok(Trajectory { samples, fault: controller.fault().cloned(), safety: controller.counts() });
+                    return Ok(Trajectory {
+                        samples,
+                        fault: controller.fault().cloned(),
+                        safety: controller.counts(),
+                    });
                 }
                 (output.torques, output.pitch_reference, output.saturated)
             } else {
                 (Torques::zeros(), 0.0, false)
             };
             let motor = plant.applied(&command);
-            keep(Sample { time, state, torques: motor, pitch_reference, saturated }, false, &mut samples, index);
+            keep(
+                Sample {
+                    time,
+                    state,
+                    torques: motor,
+                    pitch_reference,
+                    saturated,
+                },
+                false,
+                &mut samples,
+                index,
+            );
             let delay_time = imperfections.computation_delay;
             if delay_time > 0.0 {
                 state = self.hold(&plant, &state, &applied, time, delay_time)?;
-                state = self.hold(&plant, &state, &motor, time + delay_time, period - delay_time)?;
+                state = self.hold(
+                    &plant,
+                    &state,
+                    &motor,
+                    time + delay_time,
+                    period - delay_time,
+                )?;
             } else {
                 state = self.hold(&plant, &state, &motor, time, period)?;
             }
@@ -275,14 +362,33 @@ impl Simulation {
                 });
             }
         }
-        let last = samples.last().map_or((Torques::zeros(), 0.0), |s| (s.torques, s.pitch_reference));
-        let end = Sample { time: self.horizon, state, torques: last.0, pitch_reference: last.1, saturated: false };
+        let last = samples
+            .last()
+            .map_or((Torques::zeros(), 0.0), |s| (s.torques, s.pitch_reference));
+        let end = Sample {
+            time: self.horizon,
+            state,
+            torques: last.0,
+            pitch_reference: last.1,
+            saturated: false,
+        };
         keep(end, true, &mut samples, count);
-        Ok(Trajectory { samples, fault: None, safety: controller.counts() })
+        Ok(Trajectory {
+            samples,
+            fault: None,
+            safety: controller.counts(),
+        })
     }
 
     /// Integrates the plant over `duration` with the motor torques held.
-    fn hold(&self, plant: &Plant, state: &State, torques: &Torques, time: f64, duration: f64) -> Result<State, SimulationError> {
+    fn hold(
+        &self,
+        plant: &Plant,
+        state: &State,
+        torques: &Torques,
+        time: f64,
+        duration: f64,
+    ) -> Result<State, SimulationError> {
         let plant = *plant;
         let held = *torques;
         let mut rhs = move |_: f64, x: &State| plant.derivative(x, &held);
@@ -291,7 +397,9 @@ impl Simulation {
                 let steps = (duration / step).ceil().max(1.0);
                 rk4(&mut rhs, time, *state, time + duration, duration / steps)
             }
-            Integrator::DormandPrince(dp) => dp.integrate(&mut rhs, time, *state, time + duration).map(|(x, _)| x),
+            Integrator::DormandPrince(dp) => dp
+                .integrate(&mut rhs, time, *state, time + duration)
+                .map(|(x, _)| x),
         };
         result.map_err(|error| integration_error(error, state))
     }
@@ -309,9 +417,18 @@ impl Sensor {
     fn new(imperfections: &Imperfections) -> Result<Sensor, SimulationError> {
         let noise = &imperfections.noise;
         let mut normals = [None; 7];
-        for (slot, (name, std_dev)) in normals.iter_mut().zip(STATE_NAMES.iter().zip(noise.std_dev)) {
+        for (slot, (name, std_dev)) in normals
+            .iter_mut()
+            .zip(STATE_NAMES.iter().zip(noise.std_dev))
+        {
             if std_dev > 0.0 {
-                *slot = Some(Normal::new(0.0, std_dev).map_err(|_| invalid(format!("imperfections.noise.{name}"), std_dev, "finite and >= 0"))?);
+                *slot = Some(Normal::new(0.0, std_dev).map_err(|_| {
+                    invalid(
+                        format!("imperfections.noise.{name}"),
+                        std_dev,
+                        "finite and >= 0",
+                    )
+                })?);
             }
         }
         Ok(Sensor {
@@ -341,12 +458,20 @@ impl Sensor {
 /// start of the interval, reported when the integrator gives none.
 fn integration_error(error: IntegrateError<7>, state: &State) -> SimulationError {
     match error {
-        IntegrateError::InvalidSetting { name, value, accepted } => invalid(name, value, accepted),
-        IntegrateError::Diverged { time, state } => {
-            SimulationError::Diverged { time, state, reason: "the state stopped being finite".to_string() }
-        }
-        IntegrateError::StepTooSmall { time, step } => {
-            SimulationError::Diverged { time, state: *state, reason: format!("the adaptive step fell to {step:e} s") }
-        }
+        IntegrateError::InvalidSetting {
+            name,
+            value,
+            accepted,
+        } => invalid(name, value, accepted),
+        IntegrateError::Diverged { time, state } => SimulationError::Diverged {
+            time,
+            state,
+            reason: "the state stopped being finite".to_string(),
+        },
+        IntegrateError::StepTooSmall { time, step } => SimulationError::Diverged {
+            time,
+            state: *state,
+            reason: format!("the adaptive step fell to {step:e} s"),
+        },
     }
 }

@@ -87,7 +87,12 @@ impl Traces {
     #[must_use]
     pub fn new(horizon: f64) -> Traces {
         let buckets = if horizon > 0.0 { BUCKETS } else { 0 };
-        Traces { horizon, buckets: vec![[None; QUANTITIES]; buckets], path: Vec::with_capacity(buckets + 1), last_path_bucket: None }
+        Traces {
+            horizon,
+            buckets: vec![[None; QUANTITIES]; buckets],
+            path: Vec::with_capacity(buckets + 1),
+            last_path_bucket: None,
+        }
     }
 
     /// Adds a sample; `lyapunov` is V of (65) at it (NaN where there is none).
@@ -105,7 +110,12 @@ impl Traces {
             let point = (sample.time, value);
             let slot = &mut self.buckets[bucket][quantity.index()];
             match slot {
-                None => *slot = Some(Extremes { low: point, high: point }),
+                None => {
+                    *slot = Some(Extremes {
+                        low: point,
+                        high: point,
+                    })
+                }
                 Some(extremes) => {
                     if value < extremes.low.1 {
                         extremes.low = point;

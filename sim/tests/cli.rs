@@ -12,7 +12,12 @@ fn run_toml(name: &str, toml: &str) -> (i32, String, Vec<String>) {
     let file = dir.join(format!("{name}.toml"));
     std::fs::write(&file, toml).unwrap();
     let out = dir.join("out");
-    let (code, _, stderr) = wip(&["simulate", file.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let (code, _, stderr) = wip(&[
+        "simulate",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     (code, stderr, files(&out))
 }
 
@@ -37,11 +42,19 @@ fn fig7_writes_csv_png_and_summary() {
     assert_eq!(files(&out), ["fig7.csv", "fig7.png", "summary.json"]);
     let csv = std::fs::read_to_string(out.join("fig7.csv")).unwrap();
     let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some("t,x_o,y_o,theta,alpha,alpha_dot,v,theta_dot,tau_r,tau_l,alpha_r"));
-    assert_eq!(lines.count(), 7001, "7000 samples at 200 Hz and the final state");
+    assert_eq!(
+        lines.next(),
+        Some("t,x_o,y_o,theta,alpha,alpha_dot,v,theta_dot,tau_r,tau_l,alpha_r")
+    );
+    assert_eq!(
+        lines.count(),
+        7001,
+        "7000 samples at 200 Hz and the final state"
+    );
     let png = std::fs::read(out.join("fig7.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
-    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let run = &summary["runs"][0];
     assert_eq!(run["name"], "fig7");
     let rho = run["position"]["rho_final"].as_f64().unwrap();
@@ -52,7 +65,10 @@ fn fig7_writes_csv_png_and_summary() {
 
 #[test]
 fn a_toml_scenario_runs_with_either_integrator() {
-    for integrator in ["", "[integrator]\nmethod = \"dormand-prince\"\ntolerance = 1e-8\n"] {
+    for integrator in [
+        "",
+        "[integrator]\nmethod = \"dormand-prince\"\ntolerance = 1e-8\n",
+    ] {
         let (code, stderr, files) = run_toml("stop", &format!("{STOP}{integrator}"));
         assert_eq!(code, 0, "{stderr}");
         assert_eq!(files, ["stop.csv", "stop.png", "summary.json"]);
@@ -64,7 +80,10 @@ fn unknown_scenario_exits_2_and_lists_the_accepted_ones() {
     let out = scratch("unknown");
     let (code, _, stderr) = wip(&["simulate", "fig9", "--out", out.to_str().unwrap()]);
     assert_eq!(code, 2);
-    assert!(stderr.contains("unknown scenario `fig9`") && stderr.contains("fig3, fig4, fig7"), "{stderr}");
+    assert!(
+        stderr.contains("unknown scenario `fig9`") && stderr.contains("fig3, fig4, fig7"),
+        "{stderr}"
+    );
     assert!(files(&out).is_empty());
 }
 
@@ -81,7 +100,10 @@ fn bad_flags_exit_2() {
     ] {
         let (code, _, stderr) = wip(&arguments);
         assert_eq!(code, 2, "{arguments:?}: {stderr}");
-        assert!(stderr.contains("usage: wip simulate"), "{arguments:?}: {stderr}");
+        assert!(
+            stderr.contains("usage: wip simulate"),
+            "{arguments:?}: {stderr}"
+        );
     }
 }
 
@@ -106,7 +128,10 @@ fn bad_toml_values_exit_2_naming_the_value_and_range() {
         let (code, stderr, files) = run_toml(name, &toml);
         assert_eq!(code, 2, "{name}: {stderr}");
         for needle in needles {
-            assert!(stderr.contains(needle), "{name}: `{needle}` not in: {stderr}");
+            assert!(
+                stderr.contains(needle),
+                "{name}: `{needle}` not in: {stderr}"
+            );
         }
         assert!(files.is_empty(), "{name}: left {files:?}");
     }
@@ -116,10 +141,15 @@ fn bad_toml_values_exit_2_naming_the_value_and_range() {
 fn a_diverging_run_exits_2_with_time_and_state_and_writes_nothing() {
     // A pitch loop far too stiff for a 20 Hz sample rate: the sampled loop is
     // unstable and the body falls.
-    let toml = STOP.replace("alpha_m = 0.3", "alpha_m = 0.3\nk_a = 100000.0").replace("horizon = 2.0", "horizon = 5.0\nsample_rate = 20.0");
+    let toml = STOP
+        .replace("alpha_m = 0.3", "alpha_m = 0.3\nk_a = 100000.0")
+        .replace("horizon = 2.0", "horizon = 5.0\nsample_rate = 20.0");
     let (code, stderr, files) = run_toml("falls", &toml);
     assert_eq!(code, 2, "{stderr}");
-    assert!(stderr.contains("diverged at t = ") && stderr.contains("state [x_o, y_o, θ, α, α̇, v, θ̇]"), "{stderr}");
+    assert!(
+        stderr.contains("diverged at t = ") && stderr.contains("state [x_o, y_o, θ, α, α̇, v, θ̇]"),
+        "{stderr}"
+    );
     assert!(files.is_empty(), "left {files:?}");
 }
 
@@ -131,7 +161,10 @@ fn an_unwritable_out_exits_2() {
     let out = blocker.join("out");
     let (code, _, stderr) = wip(&["simulate", "fig7", "--out", out.to_str().unwrap()]);
     assert_eq!(code, 2);
-    assert!(stderr.contains("cannot write to --out") && stderr.contains("a-file"), "{stderr}");
+    assert!(
+        stderr.contains("cannot write to --out") && stderr.contains("a-file"),
+        "{stderr}"
+    );
 }
 
 #[test]
@@ -147,21 +180,60 @@ fn the_documented_example_scenario_runs() {
 #[test]
 fn bad_imperfections_exit_2_naming_the_key_and_range() {
     let cases: [(&str, &str, &[&str]); 9] = [
-        ("torque", "[safety]\ntorque_limit = -5.0\n", &["safety.torque_limit", "-5", "> 0"]),
-        ("tilt", "[safety]\ntilt_limit = 2.0\n", &["safety.tilt_limit", "(0, π/2]"]),
-        ("motor", "[imperfections]\nmotor_torque_limit = 0.0\n", &["imperfections.motor_torque_limit", "> 0"]),
-        ("noise", "[imperfections.noise]\nalpha = -0.1\n", &["imperfections.noise.alpha", "-0.1", ">= 0"]),
-        ("noise-key", "[imperfections.noise]\npitch = 0.1\n", &["imperfections.noise.pitch", "alpha_dot"]),
-        ("delay", "[imperfections]\nmeasurement_delay = 1.5\n", &["imperfections.measurement_delay", "1.5", "whole number"]),
-        ("negative-delay", "[imperfections]\nmeasurement_delay = -1\n", &["imperfections.measurement_delay", "whole number"]),
-        ("unknown", "[imperfections]\nbacklash = 0.1\n", &["unknown field `backlash`"]),
-        ("compute", "[imperfections]\ncomputation_delay = 0.002\n", &["imperfections.computation_delay", "0.002", "sample period"]),
+        (
+            "torque",
+            "[safety]\ntorque_limit = -5.0\n",
+            &["safety.torque_limit", "-5", "> 0"],
+        ),
+        (
+            "tilt",
+            "[safety]\ntilt_limit = 2.0\n",
+            &["safety.tilt_limit", "(0, π/2]"],
+        ),
+        (
+            "motor",
+            "[imperfections]\nmotor_torque_limit = 0.0\n",
+            &["imperfections.motor_torque_limit", "> 0"],
+        ),
+        (
+            "noise",
+            "[imperfections.noise]\nalpha = -0.1\n",
+            &["imperfections.noise.alpha", "-0.1", ">= 0"],
+        ),
+        (
+            "noise-key",
+            "[imperfections.noise]\npitch = 0.1\n",
+            &["imperfections.noise.pitch", "alpha_dot"],
+        ),
+        (
+            "delay",
+            "[imperfections]\nmeasurement_delay = 1.5\n",
+            &["imperfections.measurement_delay", "1.5", "whole number"],
+        ),
+        (
+            "negative-delay",
+            "[imperfections]\nmeasurement_delay = -1\n",
+            &["imperfections.measurement_delay", "whole number"],
+        ),
+        (
+            "unknown",
+            "[imperfections]\nbacklash = 0.1\n",
+            &["unknown field `backlash`"],
+        ),
+        (
+            "compute",
+            "[imperfections]\ncomputation_delay = 0.002\n",
+            &["imperfections.computation_delay", "0.002", "sample period"],
+        ),
     ];
     for (name, table, needles) in cases {
         let (code, stderr, files) = run_toml(name, &format!("{STOP}{table}"));
         assert_eq!(code, 2, "{name}: {stderr}");
         for needle in needles {
-            assert!(stderr.contains(needle), "{name}: `{needle}` not in: {stderr}");
+            assert!(
+                stderr.contains(needle),
+                "{name}: `{needle}` not in: {stderr}"
+            );
         }
         assert!(files.is_empty(), "{name}: left {files:?}");
     }
@@ -170,17 +242,32 @@ fn bad_imperfections_exit_2_naming_the_key_and_range() {
 #[test]
 fn an_output_over_the_budget_is_refused_before_it_starts() {
     // 1e5 s at 1 MHz would write terabytes: refused at once, with the estimate.
-    let toml = STOP.replace("horizon = 2.0", "horizon = 100000.0\nsample_rate = 1000000.0\noutput_rate = 1000000.0");
+    let toml = STOP.replace(
+        "horizon = 2.0",
+        "horizon = 100000.0\nsample_rate = 1000000.0\noutput_rate = 1000000.0",
+    );
     let started = std::time::Instant::now();
     let (code, stderr, files) = run_toml("huge", &toml);
     assert_eq!(code, 2, "{stderr}");
-    assert!(stderr.contains("MB of CSV") && stderr.contains("budget") && stderr.contains("output_rate"), "{stderr}");
+    assert!(
+        stderr.contains("MB of CSV") && stderr.contains("budget") && stderr.contains("output_rate"),
+        "{stderr}"
+    );
     assert!(files.is_empty(), "left {files:?}");
-    assert!(started.elapsed().as_secs() < 60, "the refusal came only after running");
+    assert!(
+        started.elapsed().as_secs() < 60,
+        "the refusal came only after running"
+    );
     // An output rate above the sample rate is refused too.
-    let (code, stderr, _) = run_toml("fast", &STOP.replace("horizon = 2.0", "horizon = 2.0\noutput_rate = 5000.0"));
+    let (code, stderr, _) = run_toml(
+        "fast",
+        &STOP.replace("horizon = 2.0", "horizon = 2.0\noutput_rate = 5000.0"),
+    );
     assert_eq!(code, 2);
-    assert!(stderr.contains("output_rate") && stderr.contains("(0, sample_rate]"), "{stderr}");
+    assert!(
+        stderr.contains("output_rate") && stderr.contains("(0, sample_rate]"),
+        "{stderr}"
+    );
 }
 
 #[test]
@@ -190,47 +277,91 @@ fn the_output_rate_sets_the_csv_rows_and_the_flag_overrides_it() {
     std::fs::write(&file, STOP).unwrap();
     for (flag, rows) in [(None, 401), (Some("50"), 101), (Some("1000"), 2001)] {
         let out = dir.join(format!("out-{}", flag.unwrap_or("default")));
-        let mut arguments = vec!["simulate", file.to_str().unwrap(), "--out", out.to_str().unwrap()];
+        let mut arguments = vec![
+            "simulate",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ];
         if let Some(rate) = flag {
             arguments.extend(["--output-rate", rate]);
         }
         let (code, _, stderr) = wip(&arguments);
         assert_eq!(code, 0, "{stderr}");
         let csv = std::fs::read_to_string(out.join("stop.csv")).unwrap();
-        assert_eq!(csv.lines().count(), rows + 1, "{flag:?}: header and {rows} rows");
+        assert_eq!(
+            csv.lines().count(),
+            rows + 1,
+            "{flag:?}: header and {rows} rows"
+        );
     }
-    let (code, _, stderr) = wip(&["simulate", "fig3", "--out", dir.join("x").to_str().unwrap(), "--output-rate", "fast"]);
+    let (code, _, stderr) = wip(&[
+        "simulate",
+        "fig3",
+        "--out",
+        dir.join("x").to_str().unwrap(),
+        "--output-rate",
+        "fast",
+    ]);
     assert_eq!(code, 2);
-    assert!(stderr.contains("--output-rate") && stderr.contains("fast"), "{stderr}");
+    assert!(
+        stderr.contains("--output-rate") && stderr.contains("fast"),
+        "{stderr}"
+    );
 }
 
 #[test]
 fn the_imperfections_flag_applies_to_a_built_in_figure_and_is_reported() {
     let realistic = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/realistic.toml");
     let out = scratch("realistic");
-    let (code, stdout, stderr) = wip(&["simulate", "fig7", "--out", out.to_str().unwrap(), "--imperfections", realistic]);
+    let (code, stdout, stderr) = wip(&[
+        "simulate",
+        "fig7",
+        "--out",
+        out.to_str().unwrap(),
+        "--imperfections",
+        realistic,
+    ]);
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("fig7:"), "{stdout}");
-    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let run = &summary["runs"][0];
     assert_eq!(run["imperfections"]["all_off"], false);
     assert_eq!(run["imperfections"]["measurement_delay_samples"], 1);
-    assert!(run["imperfections"]["pitch_rate_bias_rad_s"].as_f64().unwrap() > 0.0);
+    assert!(
+        run["imperfections"]["pitch_rate_bias_rad_s"]
+            .as_f64()
+            .unwrap()
+            > 0.0
+    );
     assert!(run["safety"]["torque_limit_nm"].as_f64().unwrap() > 0.0);
-    assert!(run["max_abs_torque_nm"].as_f64().unwrap() <= run["safety"]["torque_limit_nm"].as_f64().unwrap());
+    assert!(
+        run["max_abs_torque_nm"].as_f64().unwrap()
+            <= run["safety"]["torque_limit_nm"].as_f64().unwrap()
+    );
     assert!(run["saturated_samples"].is_u64() && run["faults"].is_u64());
     // Without the flag every imperfection is off.
     let plain = scratch("plain");
     let (code, _, _) = wip(&["simulate", "fig7", "--out", plain.to_str().unwrap()]);
     assert_eq!(code, 0);
-    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(plain.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(plain.join("summary.json")).unwrap())
+            .unwrap();
     assert_eq!(summary["runs"][0]["imperfections"]["all_off"], true);
     assert!(summary["runs"][0]["safety"]["torque_limit_nm"].is_null());
     // A bad overlay file is refused, naming it.
     let bad = plain.join("bad.toml");
     std::fs::write(&bad, "[imperfections]\nseed = 1\nfriction = 3\n").unwrap();
     let out = scratch("bad-overlay");
-    let (code, _, stderr) = wip(&["simulate", "fig7", "--out", out.to_str().unwrap(), "--imperfections", bad.to_str().unwrap()]);
+    let (code, _, stderr) = wip(&[
+        "simulate",
+        "fig7",
+        "--out",
+        out.to_str().unwrap(),
+        "--imperfections",
+        bad.to_str().unwrap(),
+    ]);
     assert_eq!(code, 2);
     assert!(stderr.contains("bad.toml"), "{stderr}");
     assert!(files(&out).is_empty());
@@ -243,5 +374,8 @@ fn the_documented_scenario_with_every_imperfection_on_runs() {
     let (code, stdout, stderr) = wip(&["simulate", example, "--out", out.to_str().unwrap()]);
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("imperfect:"), "{stdout}");
-    assert_eq!(files(&out), ["imperfect.csv", "imperfect.png", "summary.json"]);
+    assert_eq!(
+        files(&out),
+        ["imperfect.csv", "imperfect.png", "summary.json"]
+    );
 }

@@ -4,13 +4,13 @@
 use std::f64::consts::PI;
 
 use nalgebra::SVector;
-use wip_control::position::{polar, radial_factor_bound, largest_feasible_k_sigma};
+use wip_control::position::{largest_feasible_k_sigma, polar, radial_factor_bound};
+use wip_control::velocity::{VelocityController, VelocityGains, VelocityTarget};
+use wip_dynamics::{f_ss, state_derivative, torques_from_w, Params, State};
+use wip_sim::integrate::DormandPrince;
 use wip_sim::run::{run, run_scenario, RunResult};
 use wip_sim::scenario::{fig3, fig4, fig7, ControllerSpec};
 use wip_sim::simulate::Integrator;
-use wip_sim::integrate::DormandPrince;
-use wip_control::velocity::{VelocityController, VelocityGains, VelocityTarget};
-use wip_dynamics::{f_ss, state_derivative, torques_from_w, Params, State};
 
 fn pitch_limit(result: &RunResult) -> f64 {
     match result.run.controller {
@@ -30,16 +30,39 @@ fn fig3_stops_and_holds_the_heading_from_20_s_for_both_c_z() {
         let mut worst_speed: f64 = 0.0;
         let mut worst_heading: f64 = 0.0;
         for sample in &result.samples {
-            assert!(sample.state[3].abs() < limit, "{}: |α| = {} at t = {}", result.run.name, sample.state[3], sample.time);
-            assert!(sample.pitch_reference.abs() < limit, "{}: |α_r| = {} at t = {}", result.run.name, sample.pitch_reference, sample.time);
+            assert!(
+                sample.state[3].abs() < limit,
+                "{}: |α| = {} at t = {}",
+                result.run.name,
+                sample.state[3],
+                sample.time
+            );
+            assert!(
+                sample.pitch_reference.abs() < limit,
+                "{}: |α_r| = {} at t = {}",
+                result.run.name,
+                sample.pitch_reference,
+                sample.time
+            );
             if sample.time >= 20.0 {
                 worst_speed = worst_speed.max(sample.state[5].abs());
                 worst_heading = worst_heading.max((sample.state[2] - PI / 6.0).abs());
             }
         }
-        println!("{}: from 20 s, max |v| = {worst_speed:e} m/s, max |θ − π/6| = {worst_heading:e} rad", result.run.name);
-        assert!(worst_speed < 0.05, "{}: max |v| = {worst_speed}", result.run.name);
-        assert!(worst_heading < 0.01, "{}: max |θ − π/6| = {worst_heading}", result.run.name);
+        println!(
+            "{}: from 20 s, max |v| = {worst_speed:e} m/s, max |θ − π/6| = {worst_heading:e} rad",
+            result.run.name
+        );
+        assert!(
+            worst_speed < 0.05,
+            "{}: max |v| = {worst_speed}",
+            result.run.name
+        );
+        assert!(
+            worst_heading < 0.01,
+            "{}: max |θ − π/6| = {worst_heading}",
+            result.run.name
+        );
     }
 }
 
@@ -52,12 +75,22 @@ fn fig4_holds_7_m_s_over_the_last_10_s_for_both_alpha_m() {
         let horizon = result.run.simulation.horizon;
         let mut worst: f64 = 0.0;
         for sample in &result.samples {
-            assert!(sample.state[3].abs() < limit, "{}: |α| = {} at t = {}", result.run.name, sample.state[3], sample.time);
+            assert!(
+                sample.state[3].abs() < limit,
+                "{}: |α| = {} at t = {}",
+                result.run.name,
+                sample.state[3],
+                sample.time
+            );
             if sample.time >= horizon - 10.0 {
                 worst = worst.max((sample.state[5] - 7.0).abs());
             }
         }
-        println!("{}: over the last 10 s, max |v − 7| = {worst:e} m/s; max |α| = {:.2}°", result.run.name, result.metrics.max_abs_alpha_rad.to_degrees());
+        println!(
+            "{}: over the last 10 s, max |v − 7| = {worst:e} m/s; max |α| = {:.2}°",
+            result.run.name,
+            result.metrics.max_abs_alpha_rad.to_degrees()
+        );
         assert!(worst < 0.1, "{}: max |v − 7| = {worst}", result.run.name);
     }
 }
@@ -67,13 +100,22 @@ fn fig7_approaches_the_origin_within_5_degrees_of_pitch() {
     let result = run(&fig7().runs[0]).unwrap();
     let alpha_max = pitch_limit(&result);
     let max_alpha = result.metrics.max_abs_alpha_rad;
-    assert!(max_alpha <= alpha_max, "max |α| = {max_alpha} rad exceeds α_max = {alpha_max}");
+    assert!(
+        max_alpha <= alpha_max,
+        "max |α| = {max_alpha} rad exceeds α_max = {alpha_max}"
+    );
     let rho: Vec<f64> = result.samples.iter().map(|s| polar(&s.state).0).collect();
     let position = result.metrics.position.as_ref().unwrap();
     let peak = rho.iter().position(|r| *r == position.rho_peak).unwrap();
     // Falling after the early peak: never more than 1 µm above an earlier value.
     for i in peak + 1..rho.len() {
-        assert!(rho[i] <= rho[i - 1] + 1e-6, "ρ rises at t = {}: {} → {}", result.samples[i].time, rho[i - 1], rho[i]);
+        assert!(
+            rho[i] <= rho[i - 1] + 1e-6,
+            "ρ rises at t = {}: {} → {}",
+            result.samples[i].time,
+            rho[i - 1],
+            rho[i]
+        );
     }
     let lyapunov = result.lyapunov.as_ref().unwrap();
     let ratio = lyapunov[lyapunov.len() - 1] / lyapunov[0];
@@ -84,8 +126,16 @@ fn fig7_approaches_the_origin_within_5_degrees_of_pitch() {
         position.rho_peak_time_s,
         rho[rho.len() - 1]
     );
-    assert!(result.samples[peak].time < 5.0, "the peak of ρ is not early: {} s", result.samples[peak].time);
-    assert!(rho[rho.len() - 1] < 0.45, "ρ(35 s) = {}", rho[rho.len() - 1]);
+    assert!(
+        result.samples[peak].time < 5.0,
+        "the peak of ρ is not early: {} s",
+        result.samples[peak].time
+    );
+    assert!(
+        rho[rho.len() - 1] < 0.45,
+        "ρ(35 s) = {}",
+        rho[rho.len() - 1]
+    );
     assert!(ratio < 0.03, "V(35 s)/V(0) = {ratio}");
 }
 
@@ -93,7 +143,8 @@ fn fig7_approaches_the_origin_within_5_degrees_of_pitch() {
 fn fig7_does_not_depend_on_the_integrator() {
     let rk4 = fig7().runs.remove(0);
     let mut adaptive = rk4.clone();
-    adaptive.simulation.integrator = Integrator::DormandPrince(DormandPrince::with_tolerance(1e-10));
+    adaptive.simulation.integrator =
+        Integrator::DormandPrince(DormandPrince::with_tolerance(1e-10));
     let (a, b) = (run(&rk4).unwrap(), run(&adaptive).unwrap());
     let difference = (a.samples.last().unwrap().state - b.samples.last().unwrap().state).norm();
     println!("fig7 final states, RK4 (5 ms) against Dormand–Prince (1e-10): |Δx| = {difference:e}");
@@ -103,7 +154,10 @@ fn fig7_does_not_depend_on_the_integrator() {
     coarse.simulation.sample_period = 0.5;
     // A mutation: a much coarser loop does change the result, so the comparison can fail.
     let c = run(&coarse).map(|r| r.samples.last().unwrap().state);
-    assert!(c.map_or(true, |x| (x - a.samples.last().unwrap().state).norm() > 1e-6));
+    assert!(
+        c.map_or(true, |x| (x - a.samples.last().unwrap().state).norm()
+            > 1e-6)
+    );
 }
 
 #[test]
@@ -114,16 +168,30 @@ fn settled_speed_of_eq_46_does_not_depend_on_w2() {
     params.c_z = 3.0 * params.r;
     let state = State::from([0.3, -0.2, 0.4, 0.15, 0.7, 1.2, 0.3]);
     let alpha_m = PI / 9.0;
-    let controller = VelocityController::new(params, VelocityGains::table_i(alpha_m), alpha_m, VelocityTarget { speed: 0.0, heading: 0.0 }, &State::zeros()).unwrap();
+    let controller = VelocityController::new(
+        params,
+        VelocityGains::table_i(alpha_m),
+        alpha_m,
+        VelocityTarget {
+            speed: 0.0,
+            heading: 0.0,
+        },
+        &State::zeros(),
+    )
+    .unwrap();
     let rate = |w2: f64| {
         let u = torques_from_w(&params, &state, &SVector::<f64, 2>::new(0.5, w2));
         let dx = state_derivative(&params, &state, &u);
         let h = 1e-6;
-        (controller.settled_speed(&(state + dx * h)) - controller.settled_speed(&(state - dx * h))) / (2.0 * h)
+        (controller.settled_speed(&(state + dx * h)) - controller.settled_speed(&(state - dx * h)))
+            / (2.0 * h)
     };
     let (low, high) = (rate(-50.0), rate(50.0));
     println!("d v_ss/dt at w₂ = −50: {low}, at w₂ = +50: {high}");
-    assert!((low - high).abs() < 1e-5 * low.abs().max(1.0), "{low} vs {high}");
+    assert!(
+        (low - high).abs() < 1e-5 * low.abs().max(1.0),
+        "{low} vs {high}"
+    );
     // The measured speed v does depend on w₂: the test can tell the two apart.
     let speed_rate = |w2: f64| {
         let u = torques_from_w(&params, &state, &SVector::<f64, 2>::new(0.5, w2));
@@ -137,9 +205,15 @@ fn radial_factor_bound_of_eq_78_is_the_maximum_over_xi() {
     for sigma in [1.1, 1.5, 2.0, 3.0, 10.0] {
         let scanned = (0..=20000)
             .map(|i| -1.0 + 2.0 * f64::from(i) / 20000.0)
-            .map(|xi: f64| ((3.0 * xi * xi + 2.0 * sigma * xi - 1.0) / ((sigma + xi) * (sigma + xi))).abs())
+            .map(|xi: f64| {
+                ((3.0 * xi * xi + 2.0 * sigma * xi - 1.0) / ((sigma + xi) * (sigma + xi))).abs()
+            })
             .fold(0.0, f64::max);
-        assert!((scanned - radial_factor_bound(sigma)).abs() < 1e-12, "σ = {sigma}: scan {scanned}, bound {}", radial_factor_bound(sigma));
+        assert!(
+            (scanned - radial_factor_bound(sigma)).abs() < 1e-12,
+            "σ = {sigma}: scan {scanned}, bound {}",
+            radial_factor_bound(sigma)
+        );
     }
     // The paper's example: σ = 2 gives Ξ_m = 2 ρ_m.
     assert_eq!(radial_factor_bound(2.0), 2.0);
@@ -162,8 +236,16 @@ fn eq_75_and_eq_76_closed_forms_match_derivatives_of_eq_74() {
     // ∂V_Σ/∂θ at fixed O, and ∂V_Σ/∂ρ cos(θ−φ) + ∂V_Σ/∂φ sin(θ−φ)/ρ, which is the
     // derivative of V_Σ along the heading (ρ̇ and φ̇ of (60) per unit v).
     let params = Params::table_i();
-    let controller = wip_control::position::PositionController::new(params, wip_control::position::PositionGains::table_ii(0.3, 2.0), PI / 36.0).unwrap();
-    for state in [State::from([1.2, -2.0, 0.3, 0.0, 0.0, 0.0, 0.0]), State::from([-0.4, 0.7, 2.5, 0.0, 0.0, 0.0, 0.0])] {
+    let controller = wip_control::position::PositionController::new(
+        params,
+        wip_control::position::PositionGains::table_ii(0.3, 2.0),
+        PI / 36.0,
+    )
+    .unwrap();
+    for state in [
+        State::from([1.2, -2.0, 0.3, 0.0, 0.0, 0.0, 0.0]),
+        State::from([-0.4, 0.7, 2.5, 0.0, 0.0, 0.0, 0.0]),
+    ] {
         let (d_theta, radial) = controller.potential_terms(&state);
         let h = 1e-6;
         let shifted = |dx: f64, dy: f64, dtheta: f64| {
@@ -175,9 +257,16 @@ fn eq_75_and_eq_76_closed_forms_match_derivatives_of_eq_74() {
         };
         let numeric_theta = (shifted(0.0, 0.0, h) - shifted(0.0, 0.0, -h)) / (2.0 * h);
         let (c, s) = (state[2].cos(), state[2].sin());
-        let numeric_radial = (shifted(h * c, h * s, 0.0) - shifted(-h * c, -h * s, 0.0)) / (2.0 * h);
-        assert!((d_theta - numeric_theta).abs() < 1e-8, "(75): {d_theta} vs {numeric_theta}");
-        assert!((radial - numeric_radial).abs() < 1e-8, "(76): {radial} vs {numeric_radial}");
+        let numeric_radial =
+            (shifted(h * c, h * s, 0.0) - shifted(-h * c, -h * s, 0.0)) / (2.0 * h);
+        assert!(
+            (d_theta - numeric_theta).abs() < 1e-8,
+            "(75): {d_theta} vs {numeric_theta}"
+        );
+        assert!(
+            (radial - numeric_radial).abs() < 1e-8,
+            "(76): {radial} vs {numeric_radial}"
+        );
     }
 }
 
@@ -190,20 +279,41 @@ fn eq_54_makes_the_rate_of_eq_51_equal_eq_57() {
     let alpha_m = PI / 9.0;
     let mut gains = VelocityGains::table_i(alpha_m);
     gains.k_hat = 0.0;
-    let target = VelocityTarget { speed: 0.7, heading: 0.0 };
-    let controller = VelocityController::new(params, gains, alpha_m, target, &State::zeros()).unwrap();
+    let target = VelocityTarget {
+        speed: 0.7,
+        heading: 0.0,
+    };
+    let controller =
+        VelocityController::new(params, gains, alpha_m, target, &State::zeros()).unwrap();
     for (alpha_r, settled_speed) in [(0.1, 1.5), (-0.25, -0.3), (0.3, 0.7), (1e-9, 2.0)] {
         let rate = controller.pitch_reference_rate(alpha_r, settled_speed, 0.3);
         let barrier = alpha_m * alpha_m - alpha_r * alpha_r;
         let f = f_ss(&params, alpha_r, 0.0);
-        let lyapunov_rate = alpha_r * rate / (barrier * barrier) + gains.k_v * (settled_speed - target.speed) * f; // (53)
+        let lyapunov_rate =
+            alpha_r * rate / (barrier * barrier) + gains.k_v * (settled_speed - target.speed) * f; // (53)
         let printed_57 = -gains.k_r * alpha_r * f / (barrier * barrier);
-        let scale = (alpha_r * rate / (barrier * barrier)).abs().max(printed_57.abs()).max(1e-300);
-        assert!((lyapunov_rate - printed_57).abs() <= 1e-9 * scale, "α_r = {alpha_r}: {lyapunov_rate} vs {printed_57}");
+        let scale = (alpha_r * rate / (barrier * barrier))
+            .abs()
+            .max(printed_57.abs())
+            .max(1e-300);
+        assert!(
+            (lyapunov_rate - printed_57).abs() <= 1e-9 * scale,
+            "α_r = {alpha_r}: {lyapunov_rate} vs {printed_57}"
+        );
         assert!(printed_57 <= 0.0);
     }
     // With the slowdown factor the rate shrinks by exp(−k̂|α̇|) and keeps its sign.
-    let slowed = VelocityController::new(params, VelocityGains::table_i(alpha_m), alpha_m, target, &State::zeros()).unwrap();
-    let (fast, slow) = (controller.pitch_reference_rate(0.1, 1.5, 0.03), slowed.pitch_reference_rate(0.1, 1.5, 0.03));
+    let slowed = VelocityController::new(
+        params,
+        VelocityGains::table_i(alpha_m),
+        alpha_m,
+        target,
+        &State::zeros(),
+    )
+    .unwrap();
+    let (fast, slow) = (
+        controller.pitch_reference_rate(0.1, 1.5, 0.03),
+        slowed.pitch_reference_rate(0.1, 1.5, 0.03),
+    );
     assert!((slow - fast * (-100.0f64 * 0.03).exp()).abs() < 1e-12 * fast.abs());
 }

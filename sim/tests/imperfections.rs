@@ -21,7 +21,11 @@ fn stop_run(horizon: f64) -> Run {
 }
 
 fn max_abs_torque(result: &RunResult) -> f64 {
-    result.samples.iter().flat_map(|s| [s.torques[0].abs(), s.torques[1].abs()]).fold(0.0, f64::max)
+    result
+        .samples
+        .iter()
+        .flat_map(|s| [s.torques[0].abs(), s.torques[1].abs()])
+        .fold(0.0, f64::max)
 }
 
 fn final_state(result: &RunResult) -> State {
@@ -33,9 +37,16 @@ fn a_safety_torque_limit_below_the_paper_peak_changes_the_run_and_is_never_excee
     let free = run(&stop_run(3.0)).unwrap();
     let peak = max_abs_torque(&free);
     let mut limited = stop_run(3.0);
-    limited.safety = SafetyLimits { torque_limit: 40.0, tilt_limit: PI / 2.0 };
+    limited.safety = SafetyLimits {
+        torque_limit: 40.0,
+        tilt_limit: PI / 2.0,
+    };
     let limited = run(&limited).unwrap();
-    println!("paper peak |τ| = {peak:.2} N m; limited peak {:.2}, {} saturated samples", max_abs_torque(&limited), limited.metrics.saturated_samples);
+    println!(
+        "paper peak |τ| = {peak:.2} N m; limited peak {:.2}, {} saturated samples",
+        max_abs_torque(&limited),
+        limited.metrics.saturated_samples
+    );
     assert!(peak > 40.0);
     assert!(max_abs_torque(&limited) <= 40.0);
     assert!(limited.metrics.saturated_samples > 0);
@@ -56,8 +67,11 @@ fn a_motor_torque_limit_clips_what_the_plant_receives() {
 
 fn noisy_run(seed: u64) -> State {
     let mut noisy = stop_run(2.0);
-    noisy.simulation.imperfections.noise =
-        Noise { std_dev: [0.001, 0.001, 0.001, 0.0017, 0.002, 0.02, 0.02], pitch_rate_bias: 0.0, seed };
+    noisy.simulation.imperfections.noise = Noise {
+        std_dev: [0.001, 0.001, 0.001, 0.0017, 0.002, 0.02, 0.02],
+        pitch_rate_bias: 0.0,
+        seed,
+    };
     final_state(&run(&noisy).unwrap())
 }
 
@@ -77,20 +91,44 @@ struct Recorder {
 }
 
 impl SampledController for Recorder {
-    fn update(&mut self, _time: f64, measurement: &State, _period: f64) -> Result<ControlOutput, ControlError> {
+    fn update(
+        &mut self,
+        _time: f64,
+        measurement: &State,
+        _period: f64,
+    ) -> Result<ControlOutput, ControlError> {
         self.measurements.push(*measurement);
-        Ok(ControlOutput { torques: self.torques, pitch_reference: 0.0 })
+        Ok(ControlOutput {
+            torques: self.torques,
+            pitch_reference: 0.0,
+        })
     }
 }
 
-fn recorded(simulation: &Simulation, initial: State, torques: Torques) -> (Vec<Sample>, Vec<State>) {
-    let mut safe = SafetyLayer::new(Recorder { torques, measurements: Vec::new() }, SafetyLimits::OFF).unwrap();
+fn recorded(
+    simulation: &Simulation,
+    initial: State,
+    torques: Torques,
+) -> (Vec<Sample>, Vec<State>) {
+    let mut safe = SafetyLayer::new(
+        Recorder {
+            torques,
+            measurements: Vec::new(),
+        },
+        SafetyLimits::OFF,
+    )
+    .unwrap();
     let trajectory = simulation.run(&mut safe, initial, |_| {}).unwrap();
     (trajectory.samples, safe.controller().measurements.clone())
 }
 
 fn short_simulation(samples: usize) -> Simulation {
-    let mut simulation = Simulation::new(Params::table_i(), 1e-3, samples as f64 * 1e-3, Integrator::Rk4 { step: 1e-3 });
+    let mut simulation = Simulation::new(
+        Params::table_i(),
+        1e-3,
+        samples as f64 * 1e-3,
+        Integrator::Rk4 { step: 1e-3 },
+    );
     simulation.output_stride = 1;
     simulation
 }
@@ -104,7 +142,11 @@ fn a_pitch_rate_bias_offsets_the_measured_pitch_rate_only() {
     for (sample, measured) in samples.iter().zip(&measurements) {
         let difference = measured - sample.state;
         assert_eq!(difference[4], 0.0087);
-        assert_eq!(difference.iter().filter(|d| **d != 0.0).count(), 1, "{difference}");
+        assert_eq!(
+            difference.iter().filter(|d| **d != 0.0).count(),
+            1,
+            "{difference}"
+        );
     }
 }
 
@@ -117,7 +159,12 @@ fn a_delay_of_k_samples_shifts_the_first_torque_by_k_periods() {
         delayed.simulation.imperfections.measurement_delay_samples = k;
         let delayed = run(&delayed).unwrap();
         for sample in &delayed.samples[..k] {
-            assert_eq!(sample.torques, Torques::zeros(), "no measurement has arrived at t = {}", sample.time);
+            assert_eq!(
+                sample.torques,
+                Torques::zeros(),
+                "no measurement has arrived at t = {}",
+                sample.time
+            );
         }
         // The first torque is the one computed from the initial measurement, k periods late.
         assert_eq!(delayed.samples[k].torques, prompt.samples[0].torques);
@@ -127,10 +174,19 @@ fn a_delay_of_k_samples_shifts_the_first_torque_by_k_periods() {
     // And the controller sees the measurement of k samples earlier.
     let mut simulation = short_simulation(10);
     simulation.imperfections.measurement_delay_samples = 2;
-    let (samples, measurements) = recorded(&simulation, State::from([0.0, 0.0, 0.0, 0.02, 0.0, 0.5, 0.0]), Torques::new(1.0, 1.0));
+    let (samples, measurements) = recorded(
+        &simulation,
+        State::from([0.0, 0.0, 0.0, 0.02, 0.0, 0.5, 0.0]),
+        Torques::new(1.0, 1.0),
+    );
     assert_eq!(measurements.len(), 8);
     for (i, measured) in measurements.iter().enumerate() {
-        assert_eq!(*measured, samples[i].state, "update {} saw sample {i}", i + 2);
+        assert_eq!(
+            *measured,
+            samples[i].state,
+            "update {} saw sample {i}",
+            i + 2
+        );
     }
 }
 
@@ -156,8 +212,16 @@ fn a_computation_delay_holds_the_previous_torque_for_its_duration() {
 #[test]
 fn friction_dissipates_energy_at_the_rate_its_model_says() {
     let params = Params::table_i();
-    let friction = Friction { viscous: 0.05, coulomb: 0.3, coulomb_rate: 0.05 };
-    let plant = Plant { params, motor_torque_limit: f64::INFINITY, friction };
+    let friction = Friction {
+        viscous: 0.05,
+        coulomb: 0.3,
+        coulomb_rate: 0.05,
+    };
+    let plant = Plant {
+        params,
+        motor_torque_limit: f64::INFINITY,
+        friction,
+    };
     for state in [
         State::from([0.0, 0.0, 0.3, 0.1, 0.4, 1.2, -0.3]),
         State::from([1.0, 2.0, -1.0, -0.2, -0.7, -0.5, 0.8]),
@@ -166,32 +230,61 @@ fn friction_dissipates_energy_at_the_rate_its_model_says() {
         // dE/dt along the plant with the motors off, by a central difference.
         let derivative = plant.derivative(&state, &Torques::zeros());
         let h = 1e-6;
-        let rate = (total_energy(&params, &(state + derivative * h)) - total_energy(&params, &(state - derivative * h))) / (2.0 * h);
+        let rate = (total_energy(&params, &(state + derivative * h))
+            - total_energy(&params, &(state - derivative * h)))
+            / (2.0 * h);
         let rates = axle_rates(&params, &state);
-        let model = (0..2).map(|j| friction.torque(rates[j]) * rates[j]).sum::<f64>();
+        let model = (0..2)
+            .map(|j| friction.torque(rates[j]) * rates[j])
+            .sum::<f64>();
         println!("ω = {rates:?}: dE/dt = {rate:e} W, Σ τ_f ω = {model:e} W");
         assert!(model < 0.0);
-        assert!((rate - model).abs() <= 1e-6 * (1.0 + model.abs()), "{rate} vs {model}");
+        assert!(
+            (rate - model).abs() <= 1e-6 * (1.0 + model.abs()),
+            "{rate} vs {model}"
+        );
     }
     // Without friction the same plant conserves energy: the check can fail.
-    let frictionless = Plant { friction: Friction::default(), ..plant };
+    let frictionless = Plant {
+        friction: Friction::default(),
+        ..plant
+    };
     let state = State::from([0.0, 0.0, 0.3, 0.1, 0.4, 1.2, -0.3]);
     let derivative = frictionless.derivative(&state, &Torques::zeros());
     let h = 1e-6;
-    let rate = (total_energy(&params, &(state + derivative * h)) - total_energy(&params, &(state - derivative * h))) / (2.0 * h);
+    let rate = (total_energy(&params, &(state + derivative * h))
+        - total_energy(&params, &(state - derivative * h)))
+        / (2.0 * h);
     assert!(rate.abs() < 1e-6, "{rate}");
 }
 
 #[test]
 fn friction_in_a_run_removes_the_energy_its_model_integrates_to() {
     let mut simulation = short_simulation(500);
-    simulation.imperfections.friction = Friction { viscous: 0.5, coulomb: 1.0, coulomb_rate: 0.05 };
+    simulation.imperfections.friction = Friction {
+        viscous: 0.5,
+        coulomb: 1.0,
+        coulomb_rate: 0.05,
+    };
     let plant = simulation.plant();
     let initial = State::from([0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.5]);
-    let mut safe = SafetyLayer::new(Recorder { torques: Torques::zeros(), measurements: Vec::new() }, SafetyLimits::OFF).unwrap();
+    let mut safe = SafetyLayer::new(
+        Recorder {
+            torques: Torques::zeros(),
+            measurements: Vec::new(),
+        },
+        SafetyLimits::OFF,
+    )
+    .unwrap();
     let mut power = Vec::new();
     let trajectory = simulation
-        .run(&mut safe, initial, |s| power.push(plant.friction_torques(&s.state).dot(&axle_rates(&plant.params, &s.state))))
+        .run(&mut safe, initial, |s| {
+            power.push(
+                plant
+                    .friction_torques(&s.state)
+                    .dot(&axle_rates(&plant.params, &s.state)),
+            )
+        })
         .unwrap();
     let last = trajectory.samples.last().unwrap().state;
     let lost = total_energy(&plant.params, &last) - total_energy(&plant.params, &initial);
@@ -199,7 +292,10 @@ fn friction_in_a_run_removes_the_energy_its_model_integrates_to() {
     let integral: f64 = power.windows(2).map(|w| (w[0] + w[1]) / 2.0 * 1e-3).sum();
     println!("energy change {lost:e} J, integrated friction power {integral:e} J");
     assert!(lost < -0.01);
-    assert!((lost - integral).abs() <= 1e-4 * lost.abs(), "{lost} vs {integral}");
+    assert!(
+        (lost - integral).abs() <= 1e-4 * lost.abs(),
+        "{lost} vs {integral}"
+    );
 }
 
 #[test]
@@ -221,9 +317,21 @@ fn model_mismatch_scales_the_plant_and_changes_the_run() {
 fn a_tilt_trip_ends_the_run_with_a_latched_fault() {
     // Fig. 3 starts at α = 10°; a trip at 5° fires at the first sample.
     let mut tripped = stop_run(1.0);
-    tripped.safety = SafetyLimits { torque_limit: f64::INFINITY, tilt_limit: 5f64.to_radians() };
+    tripped.safety = SafetyLimits {
+        torque_limit: f64::INFINITY,
+        tilt_limit: 5f64.to_radians(),
+    };
     let result = run(&tripped).unwrap();
     assert_eq!(result.metrics.faults, 1);
     assert_eq!(result.metrics.end_time_s, 0.0);
-    assert!(result.metrics.fault.as_deref().unwrap_or("").contains("tilt trip"), "{:?}", result.metrics.fault);
+    assert!(
+        result
+            .metrics
+            .fault
+            .as_deref()
+            .unwrap_or("")
+            .contains("tilt trip"),
+        "{:?}",
+        result.metrics.fault
+    );
 }

@@ -2,8 +2,8 @@
 //! conservation at zero torque, and errors on bad settings and divergence.
 
 use nalgebra::SVector;
-use wip_sim::integrate::{rk4, DormandPrince, IntegrateError};
 use wip_dynamics::{state_derivative, total_energy, Params, State};
+use wip_sim::integrate::{rk4, DormandPrince, IntegrateError};
 
 fn free_motion() -> impl FnMut(f64, &State) -> State {
     let p = Params::table_i();
@@ -20,7 +20,9 @@ fn tumbling_start() -> State {
 fn adaptive_integrator_conserves_energy_at_zero_torque() {
     let p = Params::table_i();
     let x0 = tumbling_start();
-    let (x1, stats) = DormandPrince::with_tolerance(1e-10).integrate(&mut free_motion(), 0.0, x0, 10.0).unwrap();
+    let (x1, stats) = DormandPrince::with_tolerance(1e-10)
+        .integrate(&mut free_motion(), 0.0, x0, 10.0)
+        .unwrap();
     let drift = (total_energy(&p, &x1) - total_energy(&p, &x0)).abs() / total_energy(&p, &x0).abs();
     println!("relative energy drift over 10 s at tolerance 1e-10: {drift:e} ({stats:?})");
     assert!(drift < 1e-8, "relative energy drift {drift:e}");
@@ -40,9 +42,18 @@ fn rk4_and_dormand_prince_reach_their_orders_on_an_oscillator() {
     };
     let ratio = error(0.02, &mut oscillator) / error(0.01, &mut oscillator);
     println!("RK4 error ratio when halving the step: {ratio}");
-    assert!((15.0..17.0).contains(&ratio), "ratio {ratio}, expected about 16");
-    let (end, stats) = DormandPrince::with_tolerance(1e-10).integrate(&mut oscillator, 0.0, start, 2.0).unwrap();
-    assert!((end - exact).norm() < 1e-8, "error {:e} ({stats:?})", (end - exact).norm());
+    assert!(
+        (15.0..17.0).contains(&ratio),
+        "ratio {ratio}, expected about 16"
+    );
+    let (end, stats) = DormandPrince::with_tolerance(1e-10)
+        .integrate(&mut oscillator, 0.0, start, 2.0)
+        .unwrap();
+    assert!(
+        (end - exact).norm() < 1e-8,
+        "error {:e} ({stats:?})",
+        (end - exact).norm()
+    );
 }
 
 #[test]
@@ -63,10 +74,21 @@ fn divergence_reports_time_and_state() {
     let start = SVector::<f64, 1>::new(1.0);
     let error = rk4(&mut blow_up, 0.0, start, 2.0, 0.01).unwrap_err();
     match &error {
-        IntegrateError::Diverged { time, state } => assert!(*time > 0.5 && *time < 2.0 && state[0].is_finite(), "{error}"),
+        IntegrateError::Diverged { time, state } => assert!(
+            *time > 0.5 && *time < 2.0 && state[0].is_finite(),
+            "{error}"
+        ),
         other => panic!("{other:?}"),
     }
-    let adaptive = DormandPrince::with_tolerance(1e-8).integrate(&mut blow_up, 0.0, start, 2.0).unwrap_err();
-    assert!(matches!(adaptive, IntegrateError::StepTooSmall { .. } | IntegrateError::Diverged { .. }), "{adaptive:?}");
+    let adaptive = DormandPrince::with_tolerance(1e-8)
+        .integrate(&mut blow_up, 0.0, start, 2.0)
+        .unwrap_err();
+    assert!(
+        matches!(
+            adaptive,
+            IntegrateError::StepTooSmall { .. } | IntegrateError::Diverged { .. }
+        ),
+        "{adaptive:?}"
+    );
     assert!(adaptive.to_string().contains("t = "), "{adaptive}");
 }

@@ -18,7 +18,18 @@ fn read(dir: &Path, name: &str) -> Vec<u8> {
 fn outputs_are_byte_identical_for_1_and_2_threads_and_for_3_merged_shards() {
     let root = scratch("identical");
     let study = |out: &Path, extra: &[&str]| {
-        let mut arguments = vec!["robustness", "fig7", "--trials", "4", "--seed", "11", "--levels", "0,20", "--out", out.to_str().unwrap()];
+        let mut arguments = vec![
+            "robustness",
+            "fig7",
+            "--trials",
+            "4",
+            "--seed",
+            "11",
+            "--levels",
+            "0,20",
+            "--out",
+            out.to_str().unwrap(),
+        ];
         arguments.extend_from_slice(extra);
         let (code, stdout, stderr) = wip(&arguments);
         assert_eq!(code, 0, "{extra:?}: {stderr}");
@@ -30,10 +41,18 @@ fn outputs_are_byte_identical_for_1_and_2_threads_and_for_3_merged_shards() {
     let names = ["robustness.csv", "robustness.json", "robustness.png"];
     assert_eq!(files(&one), names);
     for name in names {
-        assert_eq!(read(&one, name), read(&two, name), "{name} differs between 1 and 2 threads");
+        assert_eq!(
+            read(&one, name),
+            read(&two, name),
+            "{name} differs between 1 and 2 threads"
+        );
     }
     let csv = String::from_utf8(read(&one, "robustness.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 8, "a header and 4 trials at each of 2 levels");
+    assert_eq!(
+        csv.lines().count(),
+        1 + 8,
+        "a header and 4 trials at each of 2 levels"
+    );
     assert!(csv.starts_with("controller,level,trial,seed,success,reason,"));
     let mut shards = Vec::new();
     for k in 1..=3 {
@@ -52,17 +71,37 @@ fn outputs_are_byte_identical_for_1_and_2_threads_and_for_3_merged_shards() {
     let (code, _, stderr) = wip(&arguments);
     assert_eq!(code, 0, "{stderr}");
     for name in names {
-        assert_eq!(read(&one, name), read(&merged, name), "{name} differs between the unsharded run and the merged shards");
+        assert_eq!(
+            read(&one, name),
+            read(&merged, name),
+            "{name} differs between the unsharded run and the merged shards"
+        );
     }
     // A different seed gives a different study: the comparison can fail.
     let other = root.join("other");
-    let (code, _, _) = wip(&["robustness", "fig7", "--trials", "4", "--seed", "12", "--levels", "0,20", "--out", other.to_str().unwrap()]);
+    let (code, _, _) = wip(&[
+        "robustness",
+        "fig7",
+        "--trials",
+        "4",
+        "--seed",
+        "12",
+        "--levels",
+        "0,20",
+        "--out",
+        other.to_str().unwrap(),
+    ]);
     assert_eq!(code, 0);
     assert_ne!(read(&one, "robustness.csv"), read(&other, "robustness.csv"));
     // A missing shard is refused, and nothing is written.
     let incomplete = root.join("incomplete");
-    let (code, _, stderr) =
-        wip(&["robustness-merge", shards[0].to_str().unwrap(), shards[2].to_str().unwrap(), "--out", incomplete.to_str().unwrap()]);
+    let (code, _, stderr) = wip(&[
+        "robustness-merge",
+        shards[0].to_str().unwrap(),
+        shards[2].to_str().unwrap(),
+        "--out",
+        incomplete.to_str().unwrap(),
+    ]);
     assert_eq!(code, 2);
     assert!(stderr.contains("shards missing: 2/3"), "{stderr}");
     assert!(files(&incomplete).is_empty());
@@ -81,10 +120,23 @@ fn at_zero_uncertainty_every_trial_of_the_paper_controllers_succeeds() {
             overlay: Overlay::default(),
             initial_spread: [0.0; 7],
         };
-        let rows = study.run(Shard::ALL, 2, Progress { tick: &tick, stop: &never }).unwrap().unwrap();
+        let rows = study
+            .run(
+                Shard::ALL,
+                2,
+                Progress {
+                    tick: &tick,
+                    stop: &never,
+                },
+            )
+            .unwrap()
+            .unwrap();
         assert_eq!(rows.len(), study.scenario.runs.len());
         for row in rows {
-            println!("{name} {}: success {} {} main metric {:e}", row.setup, row.success, row.reason, row.metrics[0]);
+            println!(
+                "{name} {}: success {} {} main metric {:e}",
+                row.setup, row.success, row.reason, row.metrics[0]
+            );
             assert!(row.success, "{name} {}: {}", row.setup, row.reason);
         }
     }
@@ -102,7 +154,17 @@ fn a_large_uncertainty_makes_trials_fail_with_a_reason() {
         overlay: Overlay::default(),
         initial_spread: [0.0; 7],
     };
-    let rows = study.run(Shard::ALL, 2, Progress { tick: &tick, stop: &never }).unwrap().unwrap();
+    let rows = study
+        .run(
+            Shard::ALL,
+            2,
+            Progress {
+                tick: &tick,
+                stop: &never,
+            },
+        )
+        .unwrap()
+        .unwrap();
     let failed: Vec<_> = rows.iter().filter(|r| !r.success).collect();
     assert!(!failed.is_empty(), "±60 % on every parameter never failed");
     assert!(failed.iter().all(|r| !r.reason.is_empty()));
@@ -114,10 +176,18 @@ fn a_large_uncertainty_makes_trials_fail_with_a_reason() {
 #[test]
 fn wilson_interval_matches_its_formula_at_known_points() {
     // Values computed separately (Python, the same closed form, z = 1.959964).
-    let cases = [((0, 10), (0.0, 0.277_533)), ((10, 10), (0.722_467, 1.0)), ((5, 10), (0.236_593, 0.763_407)), ((500, 500), (0.992_376, 1.0))];
+    let cases = [
+        ((0, 10), (0.0, 0.277_533)),
+        ((10, 10), (0.722_467, 1.0)),
+        ((5, 10), (0.236_593, 0.763_407)),
+        ((500, 500), (0.992_376, 1.0)),
+    ];
     for ((successes, trials), (low, high)) in cases {
         let (l, h) = wilson_interval(successes, trials);
-        assert!((l - low).abs() < 1e-6 && (h - high).abs() < 1e-6, "{successes}/{trials}: [{l}, {h}]");
+        assert!(
+            (l - low).abs() < 1e-6 && (h - high).abs() < 1e-6,
+            "{successes}/{trials}: [{l}, {h}]"
+        );
     }
 }
 
@@ -130,24 +200,144 @@ fn bad_study_input_exits_2_naming_the_value_and_writes_nothing() {
     let out = root.join("out");
     let out = out.to_str().unwrap();
     let cases: Vec<(Vec<&str>, &[&str])> = vec![
-        (vec!["robustness", "fig7", "--trials", "0", "--seed", "1", "--out", out], &["--trials", "0", "from 1"]),
-        (vec!["robustness", "fig9", "--trials", "2", "--seed", "1", "--out", out], &["unknown scenario `fig9`"]),
-        (vec!["robustness", "fig7", "--trials", "2", "--seed", "1", "--levels", "0,100", "--out", out], &["100", "[0, 100)"]),
-        (vec!["robustness", "fig7", "--trials", "2", "--seed", "1", "--levels", "-5", "--out", out], &["-5", "[0, 100)"]),
-        (vec!["robustness", "fig7", "--trials", "2", "--seed", "1", "--shard", "4/3", "--out", out], &["--shard", "4/3", "1 <= k <= n"]),
-        (vec!["robustness", "fig7", "--trials", "2", "--seed", "x", "--out", out], &["--seed", "\"x\""]),
-        (vec!["robustness", "fig7", "--trials", "2", "--out", out], &["--seed S"]),
-        (vec!["robustness", "fig7", "--trials", "2", "--seed", "1", "--controller", "lqr", "--out", out], &["unknown flag `--controller`"]),
-        (vec!["robustness", "fig7", "--trials", "2", "--seed", "1", "--out", unwritable.to_str().unwrap()], &["cannot write to --out"]),
-        (vec!["robustness-merge", "--out", out], &["no shard directories"]),
-        (vec!["robustness-merge", root.to_str().unwrap(), "--out", out], &["robustness-shard.json"]),
+        (
+            vec![
+                "robustness",
+                "fig7",
+                "--trials",
+                "0",
+                "--seed",
+                "1",
+                "--out",
+                out,
+            ],
+            &["--trials", "0", "from 1"],
+        ),
+        (
+            vec![
+                "robustness",
+                "fig9",
+                "--trials",
+                "2",
+                "--seed",
+                "1",
+                "--out",
+                out,
+            ],
+            &["unknown scenario `fig9`"],
+        ),
+        (
+            vec![
+                "robustness",
+                "fig7",
+                "--trials",
+                "2",
+                "--seed",
+                "1",
+                "--levels",
+                "0,100",
+                "--out",
+                out,
+            ],
+            &["100", "[0, 100)"],
+        ),
+        (
+            vec![
+                "robustness",
+                "fig7",
+                "--trials",
+                "2",
+                "--seed",
+                "1",
+                "--levels",
+                "-5",
+                "--out",
+                out,
+            ],
+            &["-5", "[0, 100)"],
+        ),
+        (
+            vec![
+                "robustness",
+                "fig7",
+                "--trials",
+                "2",
+                "--seed",
+                "1",
+                "--shard",
+                "4/3",
+                "--out",
+                out,
+            ],
+            &["--shard", "4/3", "1 <= k <= n"],
+        ),
+        (
+            vec![
+                "robustness",
+                "fig7",
+                "--trials",
+                "2",
+                "--seed",
+                "x",
+                "--out",
+                out,
+            ],
+            &["--seed", "\"x\""],
+        ),
+        (
+            vec!["robustness", "fig7", "--trials", "2", "--out", out],
+            &["--seed S"],
+        ),
+        (
+            vec![
+                "robustness",
+                "fig7",
+                "--trials",
+                "2",
+                "--seed",
+                "1",
+                "--controller",
+                "lqr",
+                "--out",
+                out,
+            ],
+            &["unknown flag `--controller`"],
+        ),
+        (
+            vec![
+                "robustness",
+                "fig7",
+                "--trials",
+                "2",
+                "--seed",
+                "1",
+                "--out",
+                unwritable.to_str().unwrap(),
+            ],
+            &["cannot write to --out"],
+        ),
+        (
+            vec!["robustness-merge", "--out", out],
+            &["no shard directories"],
+        ),
+        (
+            vec!["robustness-merge", root.to_str().unwrap(), "--out", out],
+            &["robustness-shard.json"],
+        ),
     ];
     for (arguments, needles) in cases {
         let (code, _, stderr) = wip(&arguments);
         assert_eq!(code, 2, "{arguments:?}: {stderr}");
         for needle in needles {
-            assert!(stderr.contains(needle), "{arguments:?}: `{needle}` not in: {stderr}");
+            assert!(
+                stderr.contains(needle),
+                "{arguments:?}: `{needle}` not in: {stderr}"
+            );
         }
-        assert!(files(Path::new(out)).is_empty(), "{arguments:?} wrote {:?}", files(Path::new(out)));
+        assert!(
+            files(Path::new(out)).is_empty(),
+            "{arguments:?} wrote {:?}",
+            files(Path::new(out))
+        );
     }
 }

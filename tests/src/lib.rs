@@ -18,5 +18,7 @@ static SYMBOLICA: Mutex<()> = Mutex::new(());
 pub fn symbolica_lock() -> MutexGuard<'static, ()> {
     // A test that panicked while holding the lock leaves no Symbolica state
     // behind that later tests depend on, so a poisoned lock is still usable.
-    SYMBOLICA.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+    SYMBOLICA
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner())
 }

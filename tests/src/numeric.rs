@@ -26,26 +26,46 @@ pub struct HyperDual {
 impl HyperDual {
     /// A constant.
     pub fn constant(re: f64) -> HyperDual {
-        HyperDual { re, e1: 0.0, e2: 0.0, e12: 0.0 }
+        HyperDual {
+            re,
+            e1: 0.0,
+            e2: 0.0,
+            e12: 0.0,
+        }
     }
 
     /// The sine.
     pub fn sin(self) -> HyperDual {
         let (s, c) = self.re.sin_cos();
-        HyperDual { re: s, e1: c * self.e1, e2: c * self.e2, e12: c * self.e12 - s * self.e1 * self.e2 }
+        HyperDual {
+            re: s,
+            e1: c * self.e1,
+            e2: c * self.e2,
+            e12: c * self.e12 - s * self.e1 * self.e2,
+        }
     }
 
     /// The cosine.
     pub fn cos(self) -> HyperDual {
         let (s, c) = self.re.sin_cos();
-        HyperDual { re: c, e1: -s * self.e1, e2: -s * self.e2, e12: -s * self.e12 - c * self.e1 * self.e2 }
+        HyperDual {
+            re: c,
+            e1: -s * self.e1,
+            e2: -s * self.e2,
+            e12: -s * self.e12 - c * self.e1 * self.e2,
+        }
     }
 }
 
 impl Add for HyperDual {
     type Output = HyperDual;
     fn add(self, o: HyperDual) -> HyperDual {
-        HyperDual { re: self.re + o.re, e1: self.e1 + o.e1, e2: self.e2 + o.e2, e12: self.e12 + o.e12 }
+        HyperDual {
+            re: self.re + o.re,
+            e1: self.e1 + o.e1,
+            e2: self.e2 + o.e2,
+            e12: self.e12 + o.e12,
+        }
     }
 }
 
@@ -59,7 +79,12 @@ impl Sub for HyperDual {
 impl Neg for HyperDual {
     type Output = HyperDual;
     fn neg(self) -> HyperDual {
-        HyperDual { re: -self.re, e1: -self.e1, e2: -self.e2, e12: -self.e12 }
+        HyperDual {
+            re: -self.re,
+            e1: -self.e1,
+            e2: -self.e2,
+            e12: -self.e12,
+        }
     }
 }
 
@@ -86,7 +111,11 @@ fn dot(a: &V3, b: &V3) -> HyperDual {
 }
 
 fn cross(a: &V3, b: &V3) -> V3 {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 fn add3(a: &V3, b: &V3) -> V3 {
@@ -117,7 +146,11 @@ pub fn lagrangian(p: &Params, q: &[HyperDual; 6], rate: &[HyperDual; 6]) -> Hype
     let center_velocity = add3(&origin_velocity, &cross(&body_omega, &offset));
     // The body's inertia is diagonal in its own frame: project ω on its axes.
     let body_x: V3 = [ca * ct, ca * st, -sa];
-    let omega_body = [dot(&body_omega, &body_x), dot(&body_omega, &y_v), dot(&body_omega, &body_z)];
+    let omega_body = [
+        dot(&body_omega, &body_x),
+        dot(&body_omega, &y_v),
+        dot(&body_omega, &body_z),
+    ];
     let half = k(0.5);
     let body_kinetic = half * k(p.m_b) * dot(&center_velocity, &center_velocity)
         + half
@@ -144,7 +177,11 @@ fn lift(values: &[f64; 6]) -> [HyperDual; 6] {
 }
 
 /// M(q) = ∂²L/∂q̇² and V(q, q̇) = (∂²L/∂q̇∂q) q̇ − ∂L/∂q of (5), numerically.
-pub fn mass_matrix_and_velocity_terms(p: &Params, q: &[f64; 6], rate: &[f64; 6]) -> (SMatrix<f64, 6, 6>, SVector<f64, 6>) {
+pub fn mass_matrix_and_velocity_terms(
+    p: &Params,
+    q: &[f64; 6],
+    rate: &[f64; 6],
+) -> (SMatrix<f64, 6, 6>, SVector<f64, 6>) {
     let mut mass = SMatrix::<f64, 6, 6>::zeros();
     let mut velocity_terms = SVector::<f64, 6>::zeros();
     for i in 0..6 {
@@ -174,7 +211,11 @@ pub fn mass_matrix_and_velocity_terms(p: &Params, q: &[f64; 6], rate: &[f64; 6])
 /// The state derivative of (13) from the numeric Lagrangian: q̇ = S ν with
 /// ν = (α̇, v, θ̇), then Sᵀ M S ν̇ = Sᵀ E τ − Sᵀ (M Ṡ ν + V) (11), solved by LU.
 /// Returns `None` when Sᵀ M S is singular.
-pub fn state_derivative(p: &Params, x: &SVector<f64, 7>, torques: &SVector<f64, 2>) -> Option<SVector<f64, 7>> {
+pub fn state_derivative(
+    p: &Params,
+    x: &SVector<f64, 7>,
+    torques: &SVector<f64, 2>,
+) -> Option<SVector<f64, 7>> {
     let (theta, alpha_dot, v, theta_dot) = (x[2], x[4], x[5], x[6]);
     let (st, ct) = theta.sin_cos();
     // No slip: ẋ_o = v cos θ, ẏ_o = v sin θ, and each wheel rolls: R φ̇ = v ± b θ̇.
@@ -205,5 +246,7 @@ pub fn state_derivative(p: &Params, x: &SVector<f64, 7>, torques: &SVector<f64, 
     let reduced_mass = s.transpose() * mass * s;
     let right = s.transpose() * (e * torques - (mass * s_rate_nu + velocity_terms));
     let nu_dot = reduced_mass.lu().solve(&right)?;
-    Some(SVector::<f64, 7>::from([rate[0], rate[1], rate[2], rate[3], nu_dot[0], nu_dot[1], nu_dot[2]]))
+    Some(SVector::<f64, 7>::from([
+        rate[0], rate[1], rate[2], rate[3], nu_dot[0], nu_dot[1], nu_dot[2],
+    ]))
 }

@@ -35,7 +35,9 @@ pub fn f2_and_g(p: &Params, x: &State) -> ([f64; 3], [[f64; 2]; 3]) {
     let g_6 = -(r * (m_b * alpha.cos() * c_z * r + i_yy + m_b * c_z * c_z)) / d_alpha;
     let g_7 = r * b / g_alpha;
     // (85)
-    let h_bar = 0.5 * m_b * r2 * i_zz + i_wa * i_zz - m_w * r2 * i_xx - i_wa * i_xx
+    let h_bar = 0.5 * m_b * r2 * i_zz + i_wa * i_zz
+        - m_w * r2 * i_xx
+        - i_wa * i_xx
         - m_b * c_z * c_z * m_w * r2
         - m_b * c_z * c_z * i_wa
         - 0.5 * m_b * r2 * i_xx
@@ -49,14 +51,23 @@ pub fn f2_and_g(p: &Params, x: &State) -> ([f64; 3], [[f64; 2]; 3]) {
     // (87), corrected.
     let f2_1 = (2.0 * alpha).sin() * theta_dot * theta_dot * h_bar / d_alpha
         + 0.5 * m_b * m_b * c_z * c_z * r2 * (2.0 * alpha).sin() * alpha_dot * alpha_dot / d_alpha
-        + 0.5 * (-2.0 * m_b * m_b * r2 * c_z - 4.0 * i_wa * m_b * c_z - 4.0 * m_w * r2 * m_b * c_z) * g * alpha.sin()
+        + 0.5
+            * (-2.0 * m_b * m_b * r2 * c_z - 4.0 * i_wa * m_b * c_z - 4.0 * m_w * r2 * m_b * c_z)
+            * g
+            * alpha.sin()
             / d_alpha;
     // (88), corrected.
     let f2_2 = k_alpha * theta_dot * theta_dot
         + 0.5 * m_b * m_b * c_z * c_z * r2 * g * (2.0 * alpha).sin() / d_alpha
-        - (m_b * r2 * c_z * i_yy + m_b * m_b * r2 * c_z.powi(3)) * alpha.sin() * alpha_dot * alpha_dot / d_alpha;
+        - (m_b * r2 * c_z * i_yy + m_b * m_b * r2 * c_z.powi(3))
+            * alpha.sin()
+            * alpha_dot
+            * alpha_dot
+            / d_alpha;
     // (89)
-    let f2_3 = (-(i_xx - i_zz) * r2 - m_b * c_z * c_z * r2) * (2.0 * alpha).sin() * alpha_dot * theta_dot / g_alpha
-        - alpha.sin() * r2 * m_b * c_z * v * theta_dot / g_alpha;
+    let f2_3 =
+        (-(i_xx - i_zz) * r2 - m_b * c_z * c_z * r2) * (2.0 * alpha).sin() * alpha_dot * theta_dot
+            / g_alpha
+            - alpha.sin() * r2 * m_b * c_z * v * theta_dot / g_alpha;
     ([f2_1, f2_2, f2_3], [[g_5, g_5], [g_6, g_6], [g_7, -g_7]])
 }

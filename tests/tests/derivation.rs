@@ -2,7 +2,9 @@
 //! and the physics identities, each with a mutation that the check must catch.
 
 use wip_derive::printed::{compare_energies, Comparison};
-use wip_derive::proofs::{constraint_times_null_space, energy_balance_residual, rate_along_dynamics};
+use wip_derive::proofs::{
+    constraint_times_null_space, energy_balance_residual, rate_along_dynamics,
+};
 use wip_derive::{derive, derive_with_energies, DerivedModel, Expr, Matrix, Variant};
 use wip_tests::symbolica_lock;
 
@@ -11,7 +13,11 @@ fn parse(text: &str) -> Expr {
 }
 
 fn parse_matrix(rows: &[&[&str]]) -> Matrix {
-    Matrix::from_rows(rows.iter().map(|r| r.iter().map(|t| parse(t)).collect()).collect())
+    Matrix::from_rows(
+        rows.iter()
+            .map(|r| r.iter().map(|t| parse(t)).collect())
+            .collect(),
+    )
 }
 
 fn paper() -> DerivedModel {
@@ -54,9 +60,20 @@ fn canonical_form_rejects_expressions_outside_its_class() {
 fn eq_6_input_matrix_matches_printed() {
     let _guard = symbolica_lock();
     // (6), as printed.
-    let printed = parse_matrix(&[&["0", "0"], &["0", "0"], &["0", "0"], &["-1", "-1"], &["1", "0"], &["0", "1"]]);
+    let printed = parse_matrix(&[
+        &["0", "0"],
+        &["0", "0"],
+        &["0", "0"],
+        &["-1", "-1"],
+        &["1", "0"],
+        &["0", "1"],
+    ]);
     for model in [paper(), general()] {
-        assert!(model.input_matrix.equals(&printed), "{:?}", model.input_matrix);
+        assert!(
+            model.input_matrix.equals(&printed),
+            "{:?}",
+            model.input_matrix
+        );
     }
 }
 
@@ -117,8 +134,15 @@ fn eq_80_d_alpha_matches_printed_with_sign_convention() {
     );
     let model = paper();
     // The convention: D_α = −R² det of the (α̇, v) block of Sᵀ M S.
-    assert!(model.d_alpha.equals(&printed), "derived D_alpha = {}", model.d_alpha);
-    let block_determinant = model.reduced_mass_matrix.select(&[0, 1], &[0, 1]).determinant();
+    assert!(
+        model.d_alpha.equals(&printed),
+        "derived D_alpha = {}",
+        model.d_alpha
+    );
+    let block_determinant = model
+        .reduced_mass_matrix
+        .select(&[0, 1], &[0, 1])
+        .determinant();
     assert!((&(&parse("-R^2") * &block_determinant) - &printed).is_zero());
     // The opposite sign does not match.
     assert!(!(&(&parse("R^2") * &block_determinant) - &printed).is_zero());
@@ -133,7 +157,11 @@ fn eq_81_g_alpha_matches_printed() {
     );
     let model = paper();
     // The convention: G_α = R² (Sᵀ M S)_{θ̇θ̇}.
-    assert!(model.g_alpha.equals(&printed), "derived G_alpha = {}", model.g_alpha);
+    assert!(
+        model.g_alpha.equals(&printed),
+        "derived G_alpha = {}",
+        model.g_alpha
+    );
 }
 
 #[test]
@@ -154,7 +182,12 @@ fn energy_balance_holds_exactly_in_both_models() {
     let _guard = symbolica_lock();
     for model in [paper(), general()] {
         let residual = energy_balance_residual(&model).unwrap();
-        assert!(residual.is_zero(), "{}: dE/dt - P = {}", model.variant, residual);
+        assert!(
+            residual.is_zero(),
+            "{}: dE/dt - P = {}",
+            model.variant,
+            residual
+        );
     }
 }
 
@@ -192,7 +225,9 @@ fn energy_is_conserved_without_torque() {
     let _guard = symbolica_lock();
     let model = paper();
     let rate = rate_along_dynamics(&model, &model.total_energy_of_state).unwrap();
-    let unforced = rate.substitute(&[("tau_r", &Expr::zero()), ("tau_l", &Expr::zero())]).unwrap();
+    let unforced = rate
+        .substitute(&[("tau_r", &Expr::zero()), ("tau_l", &Expr::zero())])
+        .unwrap();
     assert!(unforced.is_zero());
 }
 
@@ -209,7 +244,10 @@ fn eq_2_and_eq_3_differences_are_recorded() {
             .comparison
             .clone()
     };
-    assert!(matches!(verdict("potential energy of the body"), Comparison::MatchesUnderConvention(_)));
+    assert!(matches!(
+        verdict("potential energy of the body"),
+        Comparison::MatchesUnderConvention(_)
+    ));
     match verdict("rotational kinetic energy of the wheels") {
         Comparison::Differs { correction } => assert!(correction.contains("I_wd")),
         other => panic!("(3) rotational should differ, got {other:?}"),
@@ -248,8 +286,14 @@ fn general_model_specialises_to_the_paper_model() {
     let zero = Expr::zero();
     let specialise = |e: &Expr| e.substitute(&[("c_x", &zero), ("I_xz", &zero)]).unwrap();
     assert!(general.drift.map(specialise).equals(&paper.drift));
-    assert!(general.input_fields.map(specialise).equals(&paper.input_fields));
-    assert!(general.mass_matrix.map(specialise).equals(&paper.mass_matrix));
+    assert!(general
+        .input_fields
+        .map(specialise)
+        .equals(&paper.input_fields));
+    assert!(general
+        .mass_matrix
+        .map(specialise)
+        .equals(&paper.mass_matrix));
     // And the general model really is more general.
     assert!(!general.drift.equals(&paper.drift));
 }
@@ -286,9 +330,22 @@ fn numeric_cross_check_of_the_pitch_acceleration_at_a_point() {
     let _guard = symbolica_lock();
     let model = paper();
     let values: std::collections::BTreeMap<String, f64> = [
-        ("M_b", 35.0), ("M_w", 5.0), ("R", 0.25), ("b", 0.2), ("c_z", 0.25), ("I_xx", 2.1073),
-        ("I_yy", 1.8229), ("I_zz", 0.6490), ("I_wa", 0.1563), ("I_wd", 0.0781), ("g", 9.81),
-        ("theta", 0.3), ("alpha", 0.2), ("alpha_dot", 0.0), ("v", 0.0), ("theta_dot", 0.0),
+        ("M_b", 35.0),
+        ("M_w", 5.0),
+        ("R", 0.25),
+        ("b", 0.2),
+        ("c_z", 0.25),
+        ("I_xx", 2.1073),
+        ("I_yy", 1.8229),
+        ("I_zz", 0.6490),
+        ("I_wa", 0.1563),
+        ("I_wd", 0.0781),
+        ("g", 9.81),
+        ("theta", 0.3),
+        ("alpha", 0.2),
+        ("alpha_dot", 0.0),
+        ("v", 0.0),
+        ("theta_dot", 0.0),
     ]
     .into_iter()
     .map(|(k, v)| (k.to_string(), v))
@@ -301,8 +358,13 @@ fn numeric_cross_check_of_the_pitch_acceleration_at_a_point() {
         + ((-mb * mb - 2.0 * mw * mb) * cz * cz - 2.0 * iyy * mw - iyy * mb) * r * r
         - 2.0 * mb * cz * cz * iwa
         - 2.0 * iyy * iwa;
-    let expected = (-mb * mb * r * r * cz - 2.0 * iwa * mb * cz - 2.0 * mw * r * r * mb * cz) * g * a.sin() / d;
-    assert!((f2_1 - expected).abs() <= 1e-12 * expected.abs(), "{f2_1} vs {expected}");
+    let expected =
+        (-mb * mb * r * r * cz - 2.0 * iwa * mb * cz - 2.0 * mw * r * r * mb * cz) * g * a.sin()
+            / d;
+    assert!(
+        (f2_1 - expected).abs() <= 1e-12 * expected.abs(),
+        "{f2_1} vs {expected}"
+    );
 }
 
 #[test]
@@ -310,8 +372,14 @@ fn substitution_that_zeroes_a_denominator_is_an_error_not_a_panic() {
     let _guard = symbolica_lock();
     let e = Expr::parse("1/(1 - cos(alpha))").unwrap();
     let one = Expr::one();
-    assert_eq!(e.substitute(&[("cos_alpha", &one)]), Err(wip_derive::AlgebraError::DivisionByZero));
+    assert_eq!(
+        e.substitute(&[("cos_alpha", &one)]),
+        Err(wip_derive::AlgebraError::DivisionByZero)
+    );
     // Away from the pole the substitution still works.
     let half = Expr::ratio(1, 2).unwrap();
-    assert!(e.substitute(&[("cos_alpha", &half)]).unwrap().equals(&Expr::int(2)));
+    assert!(e
+        .substitute(&[("cos_alpha", &half)])
+        .unwrap()
+        .equals(&Expr::int(2)));
 }

@@ -14,8 +14,12 @@ fn eq_26_and_eq_27_follow_from_the_feedback_of_eq_23() {
     let model = derive(Variant::Paper).unwrap();
     let feedback = derive_feedback(&model).unwrap();
     // (26) and (27), as printed (x₄ = α).
-    assert!(feedback.g1_5.equals(&parse("M_b*R^2 + 2*M_w*R^2 + 2*I_wa + M_b*cos(alpha)*c_z*R")));
-    assert!(feedback.g1_6.equals(&parse("-R*(M_b*cos(alpha)*c_z*R + I_yy + M_b*c_z^2)")));
+    assert!(feedback.g1_5.equals(&parse(
+        "M_b*R^2 + 2*M_w*R^2 + 2*I_wa + M_b*cos(alpha)*c_z*R"
+    )));
+    assert!(feedback
+        .g1_6
+        .equals(&parse("-R*(M_b*cos(alpha)*c_z*R + I_yy + M_b*c_z^2)")));
 }
 
 #[test]
@@ -46,8 +50,14 @@ fn eq_61_f_ss_is_odd_in_alpha_and_reduces_to_eq_49_without_yaw_rate() {
     let at_rest = f_ss.substitute(&[("theta_dot", &zero)]).unwrap();
     let slope = at_rest.partial("alpha").unwrap();
     let values: std::collections::BTreeMap<String, f64> = [
-        ("M_b", 35.0), ("M_w", 5.0), ("R", 0.25), ("c_z", 0.75), ("I_yy", 1.8229),
-        ("I_wa", 0.1563), ("g", 9.81), ("alpha", 0.0),
+        ("M_b", 35.0),
+        ("M_w", 5.0),
+        ("R", 0.25),
+        ("c_z", 0.75),
+        ("I_yy", 1.8229),
+        ("I_wa", 0.1563),
+        ("g", 9.81),
+        ("alpha", 0.0),
     ]
     .into_iter()
     .map(|(k, v)| (k.to_string(), v))

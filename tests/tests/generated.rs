@@ -52,12 +52,19 @@ struct WorstCase {
 
 impl WorstCase {
     fn new() -> WorstCase {
-        WorstCase { relative: 0.0, what: String::new() }
+        WorstCase {
+            relative: 0.0,
+            what: String::new(),
+        }
     }
 
     fn compare(&mut self, what: &str, generated: f64, reference: f64) {
         let relative = (generated - reference).abs() / reference.abs().max(f64::MIN_POSITIVE);
-        let relative = if generated == reference { 0.0 } else { relative };
+        let relative = if generated == reference {
+            0.0
+        } else {
+            relative
+        };
         if !(relative <= self.relative) {
             self.relative = relative;
             self.what = format!("{what}: generated {generated:e}, Symbolica {reference:e}");
@@ -66,7 +73,8 @@ impl WorstCase {
 }
 
 fn evaluate(e: &Expr, values: &BTreeMap<String, f64>) -> f64 {
-    e.evaluate(values).unwrap_or_else(|error| panic!("cannot evaluate: {error}"))
+    e.evaluate(values)
+        .unwrap_or_else(|error| panic!("cannot evaluate: {error}"))
 }
 
 fn derived() -> (DerivedModel, Feedback) {
@@ -86,15 +94,32 @@ fn generated_functions_equal_symbolica_evaluation_at_1000_random_points() {
         let x = sampler.state();
         let u = SVector::<f64, 2>::new(sampler.uniform(-20.0, 20.0), sampler.uniform(-20.0, 20.0));
         let w = SVector::<f64, 2>::new(sampler.uniform(-10.0, 10.0), sampler.uniform(-10.0, 10.0));
-        let at = values(&p, &x, &[("tau_r", u[0]), ("tau_l", u[1]), ("w_1", w[0]), ("w_2", w[1])]);
+        let at = values(
+            &p,
+            &x,
+            &[
+                ("tau_r", u[0]),
+                ("tau_l", u[1]),
+                ("w_1", w[0]),
+                ("w_2", w[1]),
+            ],
+        );
 
         let (f2, g) = wip_dynamics::f2_and_g(&p, &x);
         assert_eq!(f2, wip_dynamics::f2(&p, &x));
         assert_eq!(g, wip_dynamics::g(&p, &x));
         for i in 0..3 {
-            worst.compare(&format!("f2[{}]", i + 1), f2[i], evaluate(model.drift.get(4 + i, 0), &at));
+            worst.compare(
+                &format!("f2[{}]", i + 1),
+                f2[i],
+                evaluate(model.drift.get(4 + i, 0), &at),
+            );
             for j in 0..2 {
-                worst.compare(&format!("g[{}][{}]", i + 5, j + 1), g[(i, j)], evaluate(model.input_fields.get(4 + i, j), &at));
+                worst.compare(
+                    &format!("g[{}][{}]", i + 5, j + 1),
+                    g[(i, j)],
+                    evaluate(model.input_fields.get(4 + i, j), &at),
+                );
             }
         }
         let derivative = wip_dynamics::state_derivative(&p, &x, &u);
@@ -103,15 +128,31 @@ fn generated_functions_equal_symbolica_evaluation_at_1000_random_points() {
             for j in 0..2 {
                 reference += evaluate(model.input_fields.get(i, j), &at) * u[j];
             }
-            worst.compare(&format!("state_derivative[{}]", i + 1), derivative[i], reference);
+            worst.compare(
+                &format!("state_derivative[{}]", i + 1),
+                derivative[i],
+                reference,
+            );
         }
         let alpha = x[3];
-        worst.compare("d_alpha", wip_dynamics::d_alpha(&p, alpha), evaluate(&model.d_alpha, &at));
-        worst.compare("g_alpha", wip_dynamics::g_alpha(&p, alpha), evaluate(&model.g_alpha, &at));
+        worst.compare(
+            "d_alpha",
+            wip_dynamics::d_alpha(&p, alpha),
+            evaluate(&model.d_alpha, &at),
+        );
+        worst.compare(
+            "g_alpha",
+            wip_dynamics::g_alpha(&p, alpha),
+            evaluate(&model.g_alpha, &at),
+        );
         let (g1_5, g1_6) = wip_dynamics::g1_pitch_and_speed(&p, alpha);
         worst.compare("g1_5", g1_5, evaluate(&feedback.g1_5, &at));
         worst.compare("g1_6", g1_6, evaluate(&feedback.g1_6, &at));
-        worst.compare("f_ss", wip_dynamics::f_ss(&p, alpha, x[6]), evaluate(&feedback.f_ss, &at));
+        worst.compare(
+            "f_ss",
+            wip_dynamics::f_ss(&p, alpha, x[6]),
+            evaluate(&feedback.f_ss, &at),
+        );
         let v = wip_dynamics::v_from_w(&p, &x, &w);
         worst.compare("v_1", v[0], evaluate(&feedback.v1_of_w, &at));
         worst.compare("v_2", v[1], evaluate(&feedback.v2_of_w, &at));
@@ -122,15 +163,27 @@ fn generated_functions_equal_symbolica_evaluation_at_1000_random_points() {
         let tau = wip_dynamics::torques_from_w(&p, &x, &w);
         worst.compare("tau_r(w)", tau[0], evaluate(&feedback.tau_r_of_w, &at));
         worst.compare("tau_l(w)", tau[1], evaluate(&feedback.tau_l_of_w, &at));
-        worst.compare("total_energy", wip_dynamics::total_energy(&p, &x), evaluate(&model.total_energy_of_state, &at));
+        worst.compare(
+            "total_energy",
+            wip_dynamics::total_energy(&p, &x),
+            evaluate(&model.total_energy_of_state, &at),
+        );
         let rates = wip_dynamics::axle_rates(&p, &x);
         for (j, input) in ["tau_r", "tau_l"].iter().enumerate() {
             let reference = evaluate(&model.motor_power_of_state.partial(input).unwrap(), &at);
             worst.compare(&format!("axle_rates[{j}]"), rates[j], reference);
         }
     }
-    println!("largest relative difference over 1000 points: {:e} ({})", worst.relative, worst.what);
-    assert!(worst.relative <= 1e-12, "largest relative difference {:e} at {}", worst.relative, worst.what);
+    println!(
+        "largest relative difference over 1000 points: {:e} ({})",
+        worst.relative, worst.what
+    );
+    assert!(
+        worst.relative <= 1e-12,
+        "largest relative difference {:e} at {}",
+        worst.relative,
+        worst.what
+    );
 }
 
 /// The relative difference of two vectors, against the larger norm.
@@ -162,7 +215,10 @@ fn the_numeric_lagrangian_check_catches_a_wrong_inertia() {
     let p = sampler.params();
     let x = sampler.state();
     let u = SVector::<f64, 2>::new(3.0, -1.0);
-    let wrong = Params { i_yy: p.i_yy * 1.01, ..p };
+    let wrong = Params {
+        i_yy: p.i_yy * 1.01,
+        ..p
+    };
     let generated = wip_dynamics::state_derivative(&p, &x, &u);
     let independent = numeric::state_derivative(&wrong, &x, &u).unwrap();
     assert!(relative_difference(&generated, &independent) > 1e-6);
@@ -186,14 +242,21 @@ fn validate_rejects_each_invalid_field_by_name() {
         ("g", |p| &mut p.g),
     ];
     for (name, field) in fields {
-        let bad_values: &[f64] = if name == "g" { &[-1.0, f64::NAN, f64::INFINITY] } else { &[0.0, -1.0, f64::NAN, f64::INFINITY] };
+        let bad_values: &[f64] = if name == "g" {
+            &[-1.0, f64::NAN, f64::INFINITY]
+        } else {
+            &[0.0, -1.0, f64::NAN, f64::INFINITY]
+        };
         for &bad in bad_values {
             let mut p = valid;
             *field(&mut p) = bad;
             let error = p.validate().expect_err(name);
             assert_eq!(error.field, name);
             let message = error.to_string();
-            assert!(message.contains(&format!("`{name}`")) && message.contains("accepted"), "{message}");
+            assert!(
+                message.contains(&format!("`{name}`")) && message.contains("accepted"),
+                "{message}"
+            );
         }
     }
     // Zero gravity is a valid (if unusual) setting.
@@ -206,26 +269,36 @@ fn arbitrary_params() -> impl Strategy<Value = Params> {
         (factor(), factor(), factor(), factor(), factor(), factor()),
         (factor(), factor(), factor(), factor(), 0.0f64..30.0),
     )
-        .prop_map(|((m_b, m_w, r, c_z, b, i_xx), (i_yy, i_zz, i_wa, i_wd, g))| {
-            let t = Params::table_i();
-            Params {
-                m_b: t.m_b * m_b,
-                m_w: t.m_w * m_w,
-                r: t.r * r,
-                c_z: t.c_z * c_z,
-                b: t.b * b,
-                i_xx: t.i_xx * i_xx,
-                i_yy: t.i_yy * i_yy,
-                i_zz: t.i_zz * i_zz,
-                i_wa: t.i_wa * i_wa,
-                i_wd: t.i_wd * i_wd,
-                g,
-            }
-        })
+        .prop_map(
+            |((m_b, m_w, r, c_z, b, i_xx), (i_yy, i_zz, i_wa, i_wd, g))| {
+                let t = Params::table_i();
+                Params {
+                    m_b: t.m_b * m_b,
+                    m_w: t.m_w * m_w,
+                    r: t.r * r,
+                    c_z: t.c_z * c_z,
+                    b: t.b * b,
+                    i_xx: t.i_xx * i_xx,
+                    i_yy: t.i_yy * i_yy,
+                    i_zz: t.i_zz * i_zz,
+                    i_wa: t.i_wa * i_wa,
+                    i_wd: t.i_wd * i_wd,
+                    g,
+                }
+            },
+        )
 }
 
 fn arbitrary_state() -> impl Strategy<Value = State> {
-    (-5.0f64..5.0, -5.0f64..5.0, -3.2f64..3.2, -1.55f64..1.55, -5.0f64..5.0, -10.0f64..10.0, -5.0f64..5.0)
+    (
+        -5.0f64..5.0,
+        -5.0f64..5.0,
+        -3.2f64..3.2,
+        -1.55f64..1.55,
+        -5.0f64..5.0,
+        -10.0f64..10.0,
+        -5.0f64..5.0,
+    )
         .prop_map(|(a, b, c, d, e, f, g)| State::from([a, b, c, d, e, f, g]))
 }
 

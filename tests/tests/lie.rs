@@ -29,15 +29,23 @@ fn input_fields_commute_after_the_feedback_of_eq_23() {
     let half = Expr::ratio(1, 2).unwrap();
     let rb = Expr::parse("R*b").unwrap();
     let new_g1 = g1.add(&g2).map(|e| &(&half * &model.d_alpha) * e);
-    let new_g2 = g1.sub(&g2).map(|e| &(&half * &model.g_alpha.checked_div(&rb).unwrap()) * e);
+    let new_g2 = g1
+        .sub(&g2)
+        .map(|e| &(&half * &model.g_alpha.checked_div(&rb).unwrap()) * e);
     // (25): the new g₂ is the seventh unit vector.
-    let e7 = Matrix::column((0..7).map(|i| if i == 6 { Expr::one() } else { Expr::zero() }).collect());
+    let e7 = Matrix::column(
+        (0..7)
+            .map(|i| if i == 6 { Expr::one() } else { Expr::zero() })
+            .collect(),
+    );
     assert!(new_g2.equals(&e7), "{:?}", new_g2);
     assert!(lie_bracket(&new_g1, &new_g2, &STATE).unwrap().is_zero());
     // The raw fields commute too: both depend only on α and have no α component.
     assert!(lie_bracket(&g1, &g2, &STATE).unwrap().is_zero());
     // The bracket test is not trivially zero: [f, g₁] is not.
-    assert!(!lie_bracket(&model.drift, &new_g1, &STATE).unwrap().is_zero());
+    assert!(!lie_bracket(&model.drift, &new_g1, &STATE)
+        .unwrap()
+        .is_zero());
 }
 
 #[test]

@@ -32,7 +32,10 @@ fn check(id: &str) -> &'static Check {
 fn assert_verdict(id: &str, verdict: Verdict) {
     let c = check(id);
     assert_eq!(c.verdict, verdict, "{id}: {c:#?}");
-    if matches!(verdict, Verdict::Differs | Verdict::Ocr | Verdict::MatchesUnderConvention) {
+    if matches!(
+        verdict,
+        Verdict::Differs | Verdict::Ocr | Verdict::MatchesUnderConvention
+    ) {
         assert!(c.correction.is_some(), "{id} has no stated correction");
     }
 }
@@ -40,8 +43,15 @@ fn assert_verdict(id: &str, verdict: Verdict) {
 #[test]
 fn eq_2_and_eq_3_energies() {
     assert_verdict("eq2.energy.1", Verdict::MatchesUnderConvention);
-    let differs = verification().checks.iter().filter(|c| c.equation == "3" && c.verdict == Verdict::Differs).count();
-    assert_eq!(differs, 1, "one difference in (3): the rotational wheel energy");
+    let differs = verification()
+        .checks
+        .iter()
+        .filter(|c| c.equation == "3" && c.verdict == Verdict::Differs)
+        .count();
+    assert_eq!(
+        differs, 1,
+        "one difference in (3): the rotational wheel energy"
+    );
 }
 
 #[test]
@@ -150,7 +160,10 @@ fn eq_31_r_and_k_and_the_maximum_relative_degree() {
     assert_verdict("III.K", Verdict::Matches);
     assert_verdict("eq22.max_relative_degree", Verdict::Differs);
     let lie = &verification().lie;
-    assert_eq!((lie.r.clone(), lie.k.clone(), lie.max_relative_degree), (vec![2, 2, 0], vec![2, 2, 0], 4));
+    assert_eq!(
+        (lie.r.clone(), lie.k.clone(), lie.max_relative_degree),
+        (vec![2, 2, 0], vec![2, 2, 0], 4)
+    );
     assert_eq!(lie.paper_formula_relative_degree, 2);
 }
 
@@ -163,7 +176,18 @@ fn section_4_relative_degrees_of_theta_and_alpha() {
 #[test]
 fn no_required_check_fails() {
     assert!(verification().failed_requirements().is_empty());
-    assert!(verification().checks.iter().all(|c| c.verdict != Verdict::Fails), "{:#?}", verification().checks.iter().filter(|c| c.verdict == Verdict::Fails).collect::<Vec<_>>());
+    assert!(
+        verification()
+            .checks
+            .iter()
+            .all(|c| c.verdict != Verdict::Fails),
+        "{:#?}",
+        verification()
+            .checks
+            .iter()
+            .filter(|c| c.verdict == Verdict::Fails)
+            .collect::<Vec<_>>()
+    );
 }
 
 #[test]
@@ -171,13 +195,32 @@ fn mutation_of_a_transcription_changes_the_verdict() {
     let _guard = symbolica_lock();
     let model = derive(Variant::Paper).unwrap();
     // (84) g2[5] with one term perturbed (2 I_wa becomes 3 I_wa): no longer a match.
-    let text = format!("(M_b*R^2 + 2*M_w*R^2 + 3*I_wa + M_b*cos(alpha)*c_z*R)/({})", wip_verify::paper::EQ_80_D_ALPHA);
+    let text = format!(
+        "(M_b*R^2 + 2*M_w*R^2 + 3*I_wa + M_b*cos(alpha)*c_z*R)/({})",
+        wip_verify::paper::EQ_80_D_ALPHA
+    );
     let printed = Expr::parse(&text).unwrap();
-    let c = compare("eq84.g2.5", "84", "mutated", &text, Some(&printed), model.input_fields.get(4, 1), vec![]);
+    let c = compare(
+        "eq84.g2.5",
+        "84",
+        "mutated",
+        &text,
+        Some(&printed),
+        model.input_fields.get(4, 1),
+        vec![],
+    );
     assert_eq!(c.verdict, Verdict::Fails);
     // A wrong correction is not accepted either.
     let wrong = Expr::parse("1").unwrap();
-    let c = compare("eq84.g2.5", "84", "mutated", &text, Some(&printed), model.input_fields.get(4, 1), vec![Alternative::Correction("wrong".into(), wrong)]);
+    let c = compare(
+        "eq84.g2.5",
+        "84",
+        "mutated",
+        &text,
+        Some(&printed),
+        model.input_fields.get(4, 1),
+        vec![Alternative::Correction("wrong".into(), wrong)],
+    );
     assert_eq!(c.verdict, Verdict::Fails);
 }
 
@@ -203,13 +246,21 @@ fn mutation_of_a_bracket_changes_the_rank() {
     let f_g1 = lie_bracket(&model.drift, &g1, &STATE).unwrap();
     let bracket = lie_bracket(&g1, &f_g1, &STATE).unwrap();
     let point = wip_verify::section3::rational_point().unwrap();
-    assert_eq!(wip_verify::section3::exact_rank(&[&g1, &bracket], &point).unwrap(), 2);
+    assert_eq!(
+        wip_verify::section3::exact_rank(&[&g1, &bracket], &point).unwrap(),
+        2
+    );
     // One entry perturbed: gamma6 replaced by gamma5 g1[6] / g1[5] makes the
     // bracket parallel to g1, and the exact rank drops to 1.
     let mut mutated = bracket.clone();
-    let parallel = (bracket.get(4, 0) * &feedback.g1_6).checked_div(&feedback.g1_5).unwrap();
+    let parallel = (bracket.get(4, 0) * &feedback.g1_6)
+        .checked_div(&feedback.g1_5)
+        .unwrap();
     mutated.set(5, 0, parallel);
-    assert_eq!(wip_verify::section3::exact_rank(&[&g1, &mutated], &point).unwrap(), 1);
+    assert_eq!(
+        wip_verify::section3::exact_rank(&[&g1, &mutated], &point).unwrap(),
+        1
+    );
 }
 
 #[test]
@@ -252,12 +303,23 @@ fn eq_37_to_41_internal_coordinates() {
 #[test]
 fn eq_42_jacobian_determinant_is_minus_g1_5() {
     assert_verdict("eq42.jacobian_det", Verdict::Matches);
-    assert!(check("eq42.jacobian_det").derived.contains("-1*M_b*R*c_z*cos(alpha)"));
+    assert!(check("eq42.jacobian_det")
+        .derived
+        .contains("-1*M_b*R*c_z*cos(alpha)"));
 }
 
 #[test]
 fn eq_43_44_45_transformed_dynamics() {
-    for id in ["eq43.z1", "eq43.z2", "eq44.z3", "eq44.z4", "eq45.z5", "eq45.z6", "eq45.z7", "IV.internal_dynamics"] {
+    for id in [
+        "eq43.z1",
+        "eq43.z2",
+        "eq44.z3",
+        "eq44.z4",
+        "eq45.z5",
+        "eq45.z6",
+        "eq45.z7",
+        "IV.internal_dynamics",
+    ] {
         assert_verdict(id, Verdict::Matches);
     }
 }
@@ -306,7 +368,11 @@ fn mutation_a_perturbed_g1_5_breaks_the_feedback_33_34() {
     feedback.g1_5 = &feedback.g1_5 + &Expr::parse("M_b*R*c_z*cos(alpha)").unwrap();
     let checks = wip_verify::section4::checks(&model, &feedback).expect("the checks run");
     let feedback_check = checks.iter().find(|c| c.id == "eq33_34.feedback").unwrap();
-    assert_eq!(feedback_check.verdict, Verdict::Fails, "{feedback_check:#?}");
+    assert_eq!(
+        feedback_check.verdict,
+        Verdict::Fails,
+        "{feedback_check:#?}"
+    );
     let section_5 = wip_verify::section5::checks(&model, &feedback).expect("the checks run");
     let steady = section_5.iter().find(|c| c.id == "eq49.f_ss").unwrap();
     assert_eq!(steady.verdict, Verdict::Fails, "{steady:#?}");
@@ -315,9 +381,15 @@ fn mutation_a_perturbed_g1_5_breaks_the_feedback_33_34() {
 #[test]
 fn mutation_the_positivity_certificate_rejects_a_negative_coefficient() {
     let _guard = symbolica_lock();
-    assert!(Expr::parse("M_b*R + 2*I_wa").unwrap().is_positive_for_positive_variables());
-    assert!(!Expr::parse("M_b*R - 2*I_wa").unwrap().is_positive_for_positive_variables());
-    assert!(Expr::parse("-(M_b*R + I_wa)/(-R)").unwrap().is_positive_for_positive_variables());
+    assert!(Expr::parse("M_b*R + 2*I_wa")
+        .unwrap()
+        .is_positive_for_positive_variables());
+    assert!(!Expr::parse("M_b*R - 2*I_wa")
+        .unwrap()
+        .is_positive_for_positive_variables());
+    assert!(Expr::parse("-(M_b*R + I_wa)/(-R)")
+        .unwrap()
+        .is_positive_for_positive_variables());
     assert!(!Expr::zero().is_positive_for_positive_variables());
 }
 
@@ -329,14 +401,44 @@ fn general_model_keeps_the_structural_claims_of_sections_iii_and_iv() {
     for c in &checks {
         println!("{} {:?}", c.id, c.verdict);
     }
-    let verdict = |id: &str| checks.iter().find(|c| c.id == id).unwrap_or_else(|| panic!("no check `{id}`")).verdict;
+    let verdict = |id: &str| {
+        checks
+            .iter()
+            .find(|c| c.id == id)
+            .unwrap_or_else(|| panic!("no check `{id}`"))
+            .verdict
+    };
     // Section III: the patterns, dimensions, strong accessibility and the integers r_i, K_j.
-    for id in ["eq24_25.fields", "III.g1_g2", "III.dim_G0", "eq28.f_g1", "eq28.f_g2", "eq28.g1_f_g1", "eq28.dim_G1", "III.closure", "III.strong_accessibility", "eq31.r", "III.K", "IV.relative_degrees"] {
+    for id in [
+        "eq24_25.fields",
+        "III.g1_g2",
+        "III.dim_G0",
+        "eq28.f_g1",
+        "eq28.f_g2",
+        "eq28.g1_f_g1",
+        "eq28.dim_G1",
+        "III.closure",
+        "III.strong_accessibility",
+        "eq31.r",
+        "III.K",
+        "IV.relative_degrees",
+    ] {
         assert_eq!(verdict(&format!("general.{id}")), Verdict::Matches, "{id}");
     }
     // Section IV: the linearization and the coordinates of (41)-(42) carry over.
-    for id in ["eq33_34.feedback", "eq35.g2_bar", "eq36.f_bar", "eq37_41.annihilated", "eq42.jacobian_det", "eq45.z7", "IV.internal_dynamics"] {
+    for id in [
+        "eq33_34.feedback",
+        "eq35.g2_bar",
+        "eq36.f_bar",
+        "eq37_41.annihilated",
+        "eq42.jacobian_det",
+        "eq45.z7",
+        "IV.internal_dynamics",
+    ] {
         assert_eq!(verdict(&format!("general.{id}")), Verdict::Matches, "{id}");
     }
-    assert_eq!(verdict("general.eq22.max_relative_degree"), Verdict::Differs);
+    assert_eq!(
+        verdict("general.eq22.max_relative_degree"),
+        Verdict::Differs
+    );
 }

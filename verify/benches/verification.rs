@@ -16,9 +16,14 @@ fn verification(c: &mut Criterion) {
     let feedback = derive_feedback(&model).expect("the feedback maps derive");
     let general = derive(Variant::General).expect("the general model derives");
     group.bench_function("checks", |b| {
-        b.iter(|| wip_verify::verify_models(std::hint::black_box(&model), &feedback, &general).expect("every check runs"))
+        b.iter(|| {
+            wip_verify::verify_models(std::hint::black_box(&model), &feedback, &general)
+                .expect("every check runs")
+        })
     });
-    group.bench_function("derive_and_checks", |b| b.iter(|| wip_verify::verify().expect("every check runs")));
+    group.bench_function("derive_and_checks", |b| {
+        b.iter(|| wip_verify::verify().expect("every check runs"))
+    });
     group.finish();
 }
 

@@ -65,7 +65,9 @@ pub enum Alternative {
 
 /// Parses a transcription; a failure is reported as an error naming it.
 pub fn transcribed(id: &str, text: &str) -> Result<Expr, AlgebraError> {
-    Expr::parse(text).map_err(|e| AlgebraError::UnknownSymbol(format!("transcription of {id} does not parse: {e}")))
+    Expr::parse(text).map_err(|e| {
+        AlgebraError::UnknownSymbol(format!("transcription of {id} does not parse: {e}"))
+    })
 }
 
 /// Decides the verdict of a printed expression against a derived one: exact
@@ -124,7 +126,11 @@ pub fn statement(
         id: id.to_string(),
         equation: equation.to_string(),
         claim: claim.to_string(),
-        verdict: if holds { Verdict::Matches } else { Verdict::Fails },
+        verdict: if holds {
+            Verdict::Matches
+        } else {
+            Verdict::Fails
+        },
         printed: printed.to_string(),
         derived,
         correction: None,
@@ -143,5 +149,12 @@ impl Check {
 
 /// A vector of expressions in canonical form, `(e1, e2, …)`, for a check's text.
 pub fn show_vector(entries: &[Expr]) -> String {
-    format!("({})", entries.iter().map(Expr::canonical_string).collect::<Vec<_>>().join(", "))
+    format!(
+        "({})",
+        entries
+            .iter()
+            .map(Expr::canonical_string)
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
 }

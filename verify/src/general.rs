@@ -25,8 +25,10 @@ pub fn checks(general: &DerivedModel) -> Result<Vec<Check>, String> {
             )])
         }
     };
-    let (section_3, _) = crate::section3::checks(general, &feedback).map_err(|e| format!("Section III checks on the general model cannot run: {e}"))?;
-    let section_4 = crate::section4::checks(general, &feedback).map_err(|e| format!("Section IV checks on the general model cannot run: {e}"))?;
+    let (section_3, _) = crate::section3::checks(general, &feedback)
+        .map_err(|e| format!("Section III checks on the general model cannot run: {e}"))?;
+    let section_4 = crate::section4::checks(general, &feedback)
+        .map_err(|e| format!("Section IV checks on the general model cannot run: {e}"))?;
     Ok(section_3
         .into_iter()
         .chain(section_4)

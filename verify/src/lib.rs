@@ -41,23 +41,38 @@ pub struct Verification {
 impl Verification {
     /// The checks that the generated code or the controllers rely on and that failed.
     pub fn failed_requirements(&self) -> Vec<&Check> {
-        self.checks.iter().filter(|c| c.required && c.verdict == Verdict::Fails).collect()
+        self.checks
+            .iter()
+            .filter(|c| c.required && c.verdict == Verdict::Fails)
+            .collect()
     }
 }
 
 /// Runs every check on a derived paper model and its feedback maps.
 pub fn verify_model(model: &DerivedModel, feedback: &Feedback) -> Result<Verification, String> {
-    let mut checks = section2::checks(model).map_err(|e| format!("Section II checks cannot run: {e}"))?;
-    let (lie_checks, lie) = section3::checks(model, feedback).map_err(|e| format!("Section III checks cannot run: {e}"))?;
+    let mut checks =
+        section2::checks(model).map_err(|e| format!("Section II checks cannot run: {e}"))?;
+    let (lie_checks, lie) = section3::checks(model, feedback)
+        .map_err(|e| format!("Section III checks cannot run: {e}"))?;
     checks.extend(lie_checks);
-    checks.extend(section4::checks(model, feedback).map_err(|e| format!("Section IV checks cannot run: {e}"))?);
-    checks.extend(section5::checks(model, feedback).map_err(|e| format!("Section V-VI checks cannot run: {e}"))?);
+    checks.extend(
+        section4::checks(model, feedback)
+            .map_err(|e| format!("Section IV checks cannot run: {e}"))?,
+    );
+    checks.extend(
+        section5::checks(model, feedback)
+            .map_err(|e| format!("Section V-VI checks cannot run: {e}"))?,
+    );
     Ok(Verification { checks, lie })
 }
 
 /// Runs every check on the paper model and its feedback maps, then the Section
 /// III–IV checks on the general model (ids `general.*`, never required).
-pub fn verify_models(paper: &DerivedModel, feedback: &Feedback, general: &DerivedModel) -> Result<Verification, String> {
+pub fn verify_models(
+    paper: &DerivedModel,
+    feedback: &Feedback,
+    general: &DerivedModel,
+) -> Result<Verification, String> {
     let mut verification = verify_model(paper, feedback)?;
     verification.checks.extend(general::checks(general)?);
     Ok(verification)
@@ -66,7 +81,9 @@ pub fn verify_models(paper: &DerivedModel, feedback: &Feedback, general: &Derive
 /// Derives both models, then runs every check.
 pub fn verify() -> Result<Verification, String> {
     let model = derive(Variant::Paper).map_err(|e| format!("deriving the paper model: {e}"))?;
-    let feedback = derive_feedback(&model).map_err(|e| format!("deriving the feedback maps: {e}"))?;
-    let general = derive(Variant::General).map_err(|e| format!("deriving the general model: {e}"))?;
+    let feedback =
+        derive_feedback(&model).map_err(|e| format!("deriving the feedback maps: {e}"))?;
+    let general =
+        derive(Variant::General).map_err(|e| format!("deriving the general model: {e}"))?;
     verify_models(&model, &feedback, &general)
 }

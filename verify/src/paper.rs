@@ -6,7 +6,14 @@
 //! reading is transcribed.
 
 /// (6): the input matrix E, rows q = [x_o, y_o, θ, α, φ_r, φ_l], columns τ_r, τ_l.
-pub const EQ_6_E: [[&str; 2]; 6] = [["0", "0"], ["0", "0"], ["0", "0"], ["-1", "-1"], ["1", "0"], ["0", "1"]];
+pub const EQ_6_E: [[&str; 2]; 6] = [
+    ["0", "0"],
+    ["0", "0"],
+    ["0", "0"],
+    ["-1", "-1"],
+    ["1", "0"],
+    ["0", "1"],
+];
 
 /// (7): the constraint matrix A.
 pub const EQ_7_A: [[&str; 6]; 3] = [
@@ -61,7 +68,8 @@ pub const EQ_87_F21_THETA_DOT: &str = "sin(2*alpha)*theta_dot^2*H/D";
 /// (87): f₂[1], the α̇² part (its underbrace label is garbled).
 pub const EQ_87_ALPHA_DOT_PART: &str = "1/2*M_b^2*c_z^2*R^2*sin(2*alpha)*alpha_dot^2/D";
 /// (87): f₂[1], the gravity part (labelled f₂₁^α), as printed: no denominator.
-pub const EQ_87_F21_ALPHA: &str = "1/2*(-2*M_b^2*R^2*c_z - 4*I_wa*M_b*c_z - 4*M_w*R^2*M_b*c_z)*g*sin(alpha)";
+pub const EQ_87_F21_ALPHA: &str =
+    "1/2*(-2*M_b^2*R^2*c_z - 4*I_wa*M_b*c_z - 4*M_w*R^2*M_b*c_z)*g*sin(alpha)";
 
 /// (88): f₂[2], the θ̇² part (labelled f₂₂^θ̇), with `K` for K_α.
 pub const EQ_88_F22_THETA_DOT: &str = "K*theta_dot^2";

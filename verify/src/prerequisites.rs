@@ -25,11 +25,17 @@ impl std::fmt::Display for CheckFailure {
 impl std::error::Error for CheckFailure {}
 
 fn fail(check: &'static str, detail: impl Into<String>) -> CheckFailure {
-    CheckFailure { check, detail: detail.into() }
+    CheckFailure {
+        check,
+        detail: detail.into(),
+    }
 }
 
 /// Runs every prerequisite exactly; returns the names of the checks that passed.
-pub fn verify_for_codegen(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<String>, CheckFailure> {
+pub fn verify_for_codegen(
+    model: &DerivedModel,
+    feedback: &Feedback,
+) -> Result<Vec<String>, CheckFailure> {
     let mut passed = Vec::new();
     // (5): the mass matrix is symmetric.
     if !model.mass_matrix.is_symmetric() {
@@ -39,16 +45,26 @@ pub fn verify_for_codegen(model: &DerivedModel, feedback: &Feedback) -> Result<V
     // (11): S^T M S times the accelerations equals S^T E u - S^T (M S' nu + V).
     let accelerations = model.input_fields.select(&[4, 5, 6], &[0, 1]);
     let torques = Matrix::column(vec![var("tau_r")?, var("tau_l")?]);
-    let nu_dot = accelerations.mul(&torques).add(&model.drift.select(&[4, 5, 6], &[0]));
+    let nu_dot = accelerations
+        .mul(&torques)
+        .add(&model.drift.select(&[4, 5, 6], &[0]));
     let lhs = model.reduced_mass_matrix.mul(&nu_dot);
-    let rhs = model.reduced_input_matrix.mul(&torques).sub(&model.reduced_velocity_terms);
+    let rhs = model
+        .reduced_input_matrix
+        .mul(&torques)
+        .sub(&model.reduced_velocity_terms);
     if !lhs.equals(&rhs) {
-        return Err(fail("eq11.reduced_dynamics", "f and g do not solve the reduced dynamics (11)"));
+        return Err(fail(
+            "eq11.reduced_dynamics",
+            "f and g do not solve the reduced dynamics (11)",
+        ));
     }
     passed.push("eq11.reduced_dynamics: f2 + g u solves (11)".to_string());
     // (43)–(44): the composed inverse feedback map linearizes θ and α.
-    prove_linearization(model, feedback).map_err(|e| fail("eq43_44.linearization", e.to_string()))?;
-    passed.push("eq43_44.linearization: theta'' = w1, alpha'' = w2 under torques_from_w".to_string());
+    prove_linearization(model, feedback)
+        .map_err(|e| fail("eq43_44.linearization", e.to_string()))?;
+    passed
+        .push("eq43_44.linearization: theta'' = w1, alpha'' = w2 under torques_from_w".to_string());
     // (26): g1[5] is the denominator of v1 = (w2 - f2[1]) / g1[5]; it must not vanish identically.
     if feedback.g1_5.is_zero() {
         return Err(fail("eq26.g1_5_nonzero", "g1[5] is identically zero"));

@@ -69,9 +69,13 @@ pub fn to_markdown(v: &Verification) -> String {
         count(Verdict::Ocr),
         count(Verdict::Fails)
     ));
-    out.push_str("## Errata\n\n| id | equation | claim | verdict | correction |\n|---|---|---|---|---|\n");
+    out.push_str(
+        "## Errata\n\n| id | equation | claim | verdict | correction |\n|---|---|---|---|---|\n",
+    );
     let is_general = |c: &Check| c.id.starts_with("general.");
-    for c in v.checks.iter().filter(|c| !is_general(c) && matches!(c.verdict, Verdict::Differs | Verdict::Ocr | Verdict::Fails)) {
+    for c in v.checks.iter().filter(|c| {
+        !is_general(c) && matches!(c.verdict, Verdict::Differs | Verdict::Ocr | Verdict::Fails)
+    }) {
         out.push_str(&format!(
             "| `{}` | ({}) | {} | {} | {} |\n",
             c.id,
@@ -91,7 +95,15 @@ pub fn to_markdown(v: &Verification) -> String {
     ));
     let general: Vec<&Check> = v.checks.iter().filter(|c| is_general(c)).collect();
     if !general.is_empty() {
-        let holding = general.iter().filter(|c| matches!(c.verdict, Verdict::Matches | Verdict::MatchesUnderConvention)).count();
+        let holding = general
+            .iter()
+            .filter(|c| {
+                matches!(
+                    c.verdict,
+                    Verdict::Matches | Verdict::MatchesUnderConvention
+                )
+            })
+            .count();
         out.push_str(&format!(
             "## The general model (c_x and I_xz free)\n\nThe {} checks of Sections III–IV that are not transcriptions of paper-model expressions, rerun on the general model (`general.*` below): {} hold as for the paper model",
             general.len(),
@@ -99,7 +111,12 @@ pub fn to_markdown(v: &Verification) -> String {
         ));
         let other: Vec<String> = general
             .iter()
-            .filter(|c| !matches!(c.verdict, Verdict::Matches | Verdict::MatchesUnderConvention))
+            .filter(|c| {
+                !matches!(
+                    c.verdict,
+                    Verdict::Matches | Verdict::MatchesUnderConvention
+                )
+            })
             .map(|c| format!("`{}` {}", c.id, c.verdict.as_str()))
             .collect();
         if other.is_empty() {
@@ -108,9 +125,18 @@ pub fn to_markdown(v: &Verification) -> String {
             out.push_str(&format!("; the others: {}.\n\n", other.join(", ")));
         }
     }
-    out.push_str("## All checks\n\n| id | equation | claim | verdict | method |\n|---|---|---|---|---|\n");
+    out.push_str(
+        "## All checks\n\n| id | equation | claim | verdict | method |\n|---|---|---|---|---|\n",
+    );
     for c in &v.checks {
-        out.push_str(&format!("| `{}` | ({}) | {} | {} | {} |\n", c.id, c.equation, cell(&c.claim), c.verdict.as_str(), c.method));
+        out.push_str(&format!(
+            "| `{}` | ({}) | {} | {} | {} |\n",
+            c.id,
+            c.equation,
+            cell(&c.claim),
+            c.verdict.as_str(),
+            c.method
+        ));
     }
     out
 }

@@ -29,7 +29,9 @@ pub fn row_parts(row: &Expr) -> Result<Option<RowParts>, AlgebraError> {
     let theta_dot = Expr::var("theta_dot")?;
     let alpha_dot = Expr::var("alpha_dot")?;
     let zero = Expr::zero();
-    let coefficient = |rate: &str| -> Result<Expr, AlgebraError> { Ok(&half * &row.partial(rate)?.partial(rate)?) };
+    let coefficient = |rate: &str| -> Result<Expr, AlgebraError> {
+        Ok(&half * &row.partial(rate)?.partial(rate)?)
+    };
     let theta_dot_squared = &coefficient("theta_dot")? * &theta_dot.pow(2);
     let alpha_dot_squared = &coefficient("alpha_dot")? * &alpha_dot.pow(2);
     let at_rest = row.substitute(&[("alpha_dot", &zero), ("theta_dot", &zero)])?;
@@ -41,19 +43,45 @@ pub fn row_parts(row: &Expr) -> Result<Option<RowParts>, AlgebraError> {
     }))
 }
 
-fn matrix_check(id: &str, equation: &str, claim: &str, printed: &[Vec<&str>], derived: &Matrix) -> Result<Check, AlgebraError> {
+fn matrix_check(
+    id: &str,
+    equation: &str,
+    claim: &str,
+    printed: &[Vec<&str>],
+    derived: &Matrix,
+) -> Result<Check, AlgebraError> {
     let rows: Vec<Vec<Expr>> = printed
         .iter()
         .map(|r| r.iter().map(|t| parse(t)).collect::<Result<_, _>>())
         .collect::<Result<_, _>>()?;
     let printed_matrix = Matrix::from_rows(rows);
-    let text = printed.iter().map(|r| format!("[{}]", r.join(", "))).collect::<Vec<_>>().join("; ");
+    let text = printed
+        .iter()
+        .map(|r| format!("[{}]", r.join(", ")))
+        .collect::<Vec<_>>()
+        .join("; ");
     let derived_text = (0..derived.rows())
-        .map(|i| format!("[{}]", (0..derived.columns()).map(|j| derived.get(i, j).canonical_string()).collect::<Vec<_>>().join(", ")))
+        .map(|i| {
+            format!(
+                "[{}]",
+                (0..derived.columns())
+                    .map(|j| derived.get(i, j).canonical_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        })
         .collect::<Vec<_>>()
         .join("; ");
     let holds = printed_matrix.equals(derived);
-    Ok(statement(id, equation, claim, &text, derived_text, holds, "exact"))
+    Ok(statement(
+        id,
+        equation,
+        claim,
+        &text,
+        derived_text,
+        holds,
+        "exact",
+    ))
 }
 
 /// Every check of Section II and the appendix, on the paper model.
@@ -82,11 +110,29 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
 
     // (6)–(8).
     let e: Vec<Vec<&str>> = EQ_6_E.iter().map(|r| r.to_vec()).collect();
-    out.push(matrix_check("eq6.E", "6", "the input matrix E(q)", &e, &model.input_matrix)?);
+    out.push(matrix_check(
+        "eq6.E",
+        "6",
+        "the input matrix E(q)",
+        &e,
+        &model.input_matrix,
+    )?);
     let a: Vec<Vec<&str>> = EQ_7_A.iter().map(|r| r.to_vec()).collect();
-    out.push(matrix_check("eq7.A", "7", "the constraint matrix A(q)", &a, &model.constraint_matrix)?);
+    out.push(matrix_check(
+        "eq7.A",
+        "7",
+        "the constraint matrix A(q)",
+        &a,
+        &model.constraint_matrix,
+    )?);
     let s: Vec<Vec<&str>> = EQ_8_S.iter().map(|r| r.to_vec()).collect();
-    out.push(matrix_check("eq8.S", "8", "the null space S(q) of A(q)", &s, &model.null_space)?);
+    out.push(matrix_check(
+        "eq8.S",
+        "8",
+        "the null space S(q) of A(q)",
+        &s,
+        &model.null_space,
+    )?);
     out.push(
         statement(
             "eq8.A_times_S",
@@ -118,7 +164,10 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
 
     // (80): D_α, with the sign convention of the definition.
     let d_printed = transcribed("eq80", EQ_80_D_ALPHA)?;
-    let block = model.reduced_mass_matrix.select(&[0, 1], &[0, 1]).determinant();
+    let block = model
+        .reduced_mass_matrix
+        .select(&[0, 1], &[0, 1])
+        .determinant();
     let r_squared = parse("R^2")?;
     let raw_d = &r_squared * &block;
     out.push(compare(
@@ -147,7 +196,9 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
 
     // (83)–(84): each entry of g₁ and g₂ (the raw input fields, columns τ_r, τ_l).
     let symbols = [("D", EQ_80_D_ALPHA), ("G", EQ_81_G_ALPHA)];
-    let over = |numerator: &str, denominator: &str| with_symbols(&format!("({numerator})/{denominator}"), &symbols);
+    let over = |numerator: &str, denominator: &str| {
+        with_symbols(&format!("({numerator})/{denominator}"), &symbols)
+    };
     let g = &model.input_fields;
     let corrected_g1_5 = over(EQ_84_G2_5_NUMERATOR, "D");
     out.push(compare(
@@ -233,7 +284,9 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
     let full = |text: &str| with_symbols(&with_symbols(text, &symbols), &symbols);
     // (85): H̄ is the θ̇² coefficient of f₂[1] times D_α / sin 2α.
     let sin_2alpha = parse("sin(2*alpha)")?;
-    let h_derived = (&parts_1.theta_dot_squared * &model.d_alpha).checked_div(&parse("theta_dot^2")?)?.checked_div(&sin_2alpha)?;
+    let h_derived = (&parts_1.theta_dot_squared * &model.d_alpha)
+        .checked_div(&parse("theta_dot^2")?)?
+        .checked_div(&sin_2alpha)?;
     out.push(compare(
         "eq85.H_bar",
         "85",
@@ -244,7 +297,9 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
         vec![],
     ));
     // (86): K_α is the θ̇² coefficient of f₂[2].
-    let k_derived = parts_2.theta_dot_squared.checked_div(&parse("theta_dot^2")?)?;
+    let k_derived = parts_2
+        .theta_dot_squared
+        .checked_div(&parse("theta_dot^2")?)?;
     out.push(compare(
         "eq86.K_alpha",
         "86",
@@ -255,13 +310,45 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
         vec![],
     ));
     let parts = [
-        ("eq87.f21_theta_dot", "87", "f2[1], theta_dot^2 part (f21^theta_dot)", EQ_87_F21_THETA_DOT, &parts_1.theta_dot_squared),
-        ("eq87.alpha_dot", "87", "f2[1], alpha_dot^2 part", EQ_87_ALPHA_DOT_PART, &parts_1.alpha_dot_squared),
-        ("eq88.f22_theta_dot", "88", "f2[2], theta_dot^2 part (f22^theta_dot)", EQ_88_F22_THETA_DOT, &parts_2.theta_dot_squared),
-        ("eq88.f22_alpha", "88", "f2[2], gravity part (f22^alpha)", EQ_88_F22_ALPHA, &parts_2.at_rest),
+        (
+            "eq87.f21_theta_dot",
+            "87",
+            "f2[1], theta_dot^2 part (f21^theta_dot)",
+            EQ_87_F21_THETA_DOT,
+            &parts_1.theta_dot_squared,
+        ),
+        (
+            "eq87.alpha_dot",
+            "87",
+            "f2[1], alpha_dot^2 part",
+            EQ_87_ALPHA_DOT_PART,
+            &parts_1.alpha_dot_squared,
+        ),
+        (
+            "eq88.f22_theta_dot",
+            "88",
+            "f2[2], theta_dot^2 part (f22^theta_dot)",
+            EQ_88_F22_THETA_DOT,
+            &parts_2.theta_dot_squared,
+        ),
+        (
+            "eq88.f22_alpha",
+            "88",
+            "f2[2], gravity part (f22^alpha)",
+            EQ_88_F22_ALPHA,
+            &parts_2.at_rest,
+        ),
     ];
     for (id, equation, claim, text, derived) in parts {
-        out.push(compare(id, equation, claim, text, Some(&transcribed(id, &full(text))?), derived, vec![]));
+        out.push(compare(
+            id,
+            equation,
+            claim,
+            text,
+            Some(&transcribed(id, &full(text))?),
+            derived,
+            vec![],
+        ));
     }
     // (87): the gravity part is printed without its denominator.
     let gravity_corrected = format!("({EQ_87_F21_ALPHA})/D");
@@ -293,7 +380,8 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
     ));
     // Rows as a whole.
     let row_1 = format!("{EQ_87_F21_THETA_DOT} + {EQ_87_ALPHA_DOT_PART} + {EQ_87_F21_ALPHA}");
-    let row_1_corrected = format!("{EQ_87_F21_THETA_DOT} + {EQ_87_ALPHA_DOT_PART} + {gravity_corrected}");
+    let row_1_corrected =
+        format!("{EQ_87_F21_THETA_DOT} + {EQ_87_ALPHA_DOT_PART} + {gravity_corrected}");
     out.push(compare(
         "eq87.row",
         "87",
@@ -341,8 +429,24 @@ fn same(a: &[Expr], b: &[Expr]) -> bool {
 }
 
 /// A vector claim: matches as printed, or under the stated reading (`ocr`), or fails.
-fn vector_check(id: &str, equation: &str, claim: &str, printed_text: &str, printed: Option<&[Expr]>, derived: &[Expr], reading: Option<(&str, &[Expr])>) -> Check {
-    let mut check = statement(id, equation, claim, printed_text, show_vector(derived), printed.is_some_and(|p| same(p, derived)), "exact");
+fn vector_check(
+    id: &str,
+    equation: &str,
+    claim: &str,
+    printed_text: &str,
+    printed: Option<&[Expr]>,
+    derived: &[Expr],
+    reading: Option<(&str, &[Expr])>,
+) -> Check {
+    let mut check = statement(
+        id,
+        equation,
+        claim,
+        printed_text,
+        show_vector(derived),
+        printed.is_some_and(|p| same(p, derived)),
+        "exact",
+    );
     if check.verdict == Verdict::Fails {
         if let Some((description, value)) = reading {
             if same(value, derived) {
@@ -358,7 +462,11 @@ fn vector_check(id: &str, equation: &str, claim: &str, printed_text: &str, print
 fn input_affine_form(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
     let mut out = Vec::new();
     let s = &model.null_space;
-    let nu = Matrix::column(vec![Expr::var("alpha_dot")?, Expr::var("v")?, Expr::var("theta_dot")?]);
+    let nu = Matrix::column(vec![
+        Expr::var("alpha_dot")?,
+        Expr::var("v")?,
+        Expr::var("theta_dot")?,
+    ]);
     let mass = &model.mass_matrix;
     let reduced_mass = &model.reduced_mass_matrix;
 
@@ -380,7 +488,15 @@ fn input_affine_form(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
     let s_nu = s.mul(&nu);
     let upper = column(&s_nu, 0..4);
     let drift_upper = column(&model.drift, 0..4);
-    out.push(vector_check("eq13.f1", "13", "the upper part of f(x) is S_r v", "S_r v", Some(&upper), &drift_upper, None));
+    out.push(vector_check(
+        "eq13.f1",
+        "13",
+        "the upper part of f(x) is S_r v",
+        "S_r v",
+        Some(&upper),
+        &drift_upper,
+        None,
+    ));
     let velocity_terms = model.velocity_terms.try_map(|e| model.on_constraints(e))?;
     let lower = |inner: &Matrix| -> Result<Vec<Expr>, AlgebraError> {
         let rhs = s.transpose().mul(&inner.add(&velocity_terms));
@@ -411,7 +527,9 @@ fn input_affine_form(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
     ));
 
     // (15): f₁ as the OCR prints it, and as read.
-    let parse_all = |texts: &[&str]| -> Option<Vec<Expr>> { texts.iter().map(|t| Expr::parse(t).ok()).collect() };
+    let parse_all = |texts: &[&str]| -> Option<Vec<Expr>> {
+        texts.iter().map(|t| Expr::parse(t).ok()).collect()
+    };
     let printed_15 = parse_all(&EQ_15_F1_OCR);
     let reading_15 = parse_all(&EQ_15_F1_READING).unwrap_or_default();
     out.push(vector_check(

@@ -86,12 +86,19 @@ pub fn at_point(e: &Expr, point: &[(&str, Expr)]) -> Result<Expr, AlgebraError> 
 pub fn exact_rank(columns: &[&Matrix], point: &[(&str, Expr)]) -> Result<usize, AlgebraError> {
     let rows = columns.first().map(|c| c.rows()).unwrap_or(0);
     let mut m: Vec<Vec<Expr>> = (0..rows)
-        .map(|i| columns.iter().map(|c| at_point(c.get(i, 0), point)).collect::<Result<_, _>>())
+        .map(|i| {
+            columns
+                .iter()
+                .map(|c| at_point(c.get(i, 0), point))
+                .collect::<Result<_, _>>()
+        })
         .collect::<Result<_, _>>()?;
     let mut rank = 0;
     let width = columns.len();
     for column in 0..width {
-        let Some(pivot) = (rank..rows).find(|&i| !m[i][column].is_zero()) else { continue };
+        let Some(pivot) = (rank..rows).find(|&i| !m[i][column].is_zero()) else {
+            continue;
+        };
         m.swap(rank, pivot);
         let inverse = m[rank][column].inverse()?;
         for i in 0..rows {
@@ -117,7 +124,10 @@ fn singular_values(columns: &[&Matrix], point: &[(&str, Expr)]) -> Result<Vec<f6
         values.insert(name.to_string(), value.evaluate(&no_variables)?);
     }
     for angle in ["theta", "alpha"] {
-        let (sine, cosine) = (values[&format!("sin_{angle}")], values[&format!("cos_{angle}")]);
+        let (sine, cosine) = (
+            values[&format!("sin_{angle}")],
+            values[&format!("cos_{angle}")],
+        );
         values.remove(&format!("sin_{angle}"));
         values.remove(&format!("cos_{angle}"));
         values.insert(angle.to_string(), sine.atan2(cosine));
@@ -133,11 +143,18 @@ fn singular_values(columns: &[&Matrix], point: &[(&str, Expr)]) -> Result<Vec<f6
 }
 
 fn unit(i: usize) -> Matrix {
-    Matrix::column((0..7).map(|k| if k == i { Expr::one() } else { Expr::zero() }).collect())
+    Matrix::column(
+        (0..7)
+            .map(|k| if k == i { Expr::one() } else { Expr::zero() })
+            .collect(),
+    )
 }
 
 fn pattern(field: &Matrix) -> String {
-    (0..field.rows()).map(|i| if field.get(i, 0).is_zero() { "0" } else { "*" }).collect::<Vec<_>>().join(" ")
+    (0..field.rows())
+        .map(|i| if field.get(i, 0).is_zero() { "0" } else { "*" })
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// The new input fields (24)–(25) after the feedback (23).
@@ -149,7 +166,10 @@ pub fn feedback_fields(feedback: &Feedback) -> (Matrix, Matrix) {
 }
 
 /// Every check of Section III, with the summary for `verification.json`.
-pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<(Vec<Check>, LieSummary), AlgebraError> {
+pub fn checks(
+    model: &DerivedModel,
+    feedback: &Feedback,
+) -> Result<(Vec<Check>, LieSummary), AlgebraError> {
     let mut out = Vec::new();
     let point = rational_point()?;
     let f = &model.drift;
@@ -169,36 +189,110 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<(Vec<Check>, 
         .required(),
     );
     out.push(
-        compare("eq26.g1_5", "26", "g1[5] after the feedback (23)", EQ_26_G1_5, Some(&transcribed("eq26", EQ_26_G1_5)?), &feedback.g1_5, vec![])
-            .required(),
+        compare(
+            "eq26.g1_5",
+            "26",
+            "g1[5] after the feedback (23)",
+            EQ_26_G1_5,
+            Some(&transcribed("eq26", EQ_26_G1_5)?),
+            &feedback.g1_5,
+            vec![],
+        )
+        .required(),
     );
     out.push(
-        compare("eq27.g1_6", "27", "g1[6] after the feedback (23)", EQ_27_G1_6, Some(&transcribed("eq27", EQ_27_G1_6)?), &feedback.g1_6, vec![])
-            .required(),
+        compare(
+            "eq27.g1_6",
+            "27",
+            "g1[6] after the feedback (23)",
+            EQ_27_G1_6,
+            Some(&transcribed("eq27", EQ_27_G1_6)?),
+            &feedback.g1_6,
+            vec![],
+        )
+        .required(),
     );
 
     // [g₁, g₂] = 0 and dim G₀ = 2.
     let g1_g2 = lie_bracket(&g1, &g2, &STATE)?;
-    out.push(statement("III.g1_g2", "III", "[g1, g2] = 0, so G0 is involutive", "[g1, g2] = 0", format!("[g1, g2] pattern {}", pattern(&g1_g2)), g1_g2.is_zero(), "exact").required());
+    out.push(
+        statement(
+            "III.g1_g2",
+            "III",
+            "[g1, g2] = 0, so G0 is involutive",
+            "[g1, g2] = 0",
+            format!("[g1, g2] pattern {}", pattern(&g1_g2)),
+            g1_g2.is_zero(),
+            "exact",
+        )
+        .required(),
+    );
     let dim_g0 = exact_rank(&[&g1, &g2], &point)?;
-    out.push(statement("III.dim_G0", "III", "dim G0 = 2", "2", dim_g0.to_string(), dim_g0 == 2, "exact-rank"));
+    out.push(statement(
+        "III.dim_G0",
+        "III",
+        "dim G0 = 2",
+        "2",
+        dim_g0.to_string(),
+        dim_g0 == 2,
+        "exact-rank",
+    ));
 
     // (28): the brackets and their zero patterns.
     let f_g1 = lie_bracket(f, &g1, &STATE)?;
     let f_g2 = lie_bracket(f, &g2, &STATE)?;
     let g1_f_g1 = lie_bracket(&g1, &f_g1, &STATE)?;
     for (id, claim, printed, field) in [
-        ("eq28.f_g1", "[f, g1] = (a1 a2 0 a4 a5 a6 a7), the a_i nonzero", "* * 0 * * * *", &f_g1),
-        ("eq28.f_g2", "[f, g2] = (0 0 b3 0 b5 b6 b7), the b_j nonzero", "0 0 * 0 * * *", &f_g2),
-        ("eq28.g1_f_g1", "[g1, [f, g1]] = (0 0 0 0 c5 c6 0)", "0 0 0 0 * * 0", &g1_f_g1),
+        (
+            "eq28.f_g1",
+            "[f, g1] = (a1 a2 0 a4 a5 a6 a7), the a_i nonzero",
+            "* * 0 * * * *",
+            &f_g1,
+        ),
+        (
+            "eq28.f_g2",
+            "[f, g2] = (0 0 b3 0 b5 b6 b7), the b_j nonzero",
+            "0 0 * 0 * * *",
+            &f_g2,
+        ),
+        (
+            "eq28.g1_f_g1",
+            "[g1, [f, g1]] = (0 0 0 0 c5 c6 0)",
+            "0 0 0 0 * * 0",
+            &g1_f_g1,
+        ),
     ] {
         let derived = pattern(field);
-        out.push(statement(id, "28", claim, printed, derived.clone(), derived == printed, "exact"));
+        out.push(statement(
+            id,
+            "28",
+            claim,
+            printed,
+            derived.clone(),
+            derived == printed,
+            "exact",
+        ));
     }
     let dim_g1 = exact_rank(&[&g1, &g2, &f_g1, &f_g2], &point)?;
-    out.push(statement("eq28.dim_G1", "28", "dim G1 = dim <g1, g2, [f, g1], [f, g2]> = 4", "4", dim_g1.to_string(), dim_g1 == 4, "exact-rank"));
+    out.push(statement(
+        "eq28.dim_G1",
+        "28",
+        "dim G1 = dim <g1, g2, [f, g1], [f, g2]> = 4",
+        "4",
+        dim_g1.to_string(),
+        dim_g1 == 4,
+        "exact-rank",
+    ));
     let dim_pair = exact_rank(&[&g1, &g1_f_g1], &point)?;
-    out.push(statement("III.dim_g1_bracket", "III", "dim <g1, [g1, [f, g1]]> = 2, so [g1, [f, g1]] is not in G1", "2", dim_pair.to_string(), dim_pair == 2, "exact-rank"));
+    out.push(statement(
+        "III.dim_g1_bracket",
+        "III",
+        "dim <g1, [g1, [f, g1]]> = 2, so [g1, [f, g1]] is not in G1",
+        "2",
+        dim_pair.to_string(),
+        dim_pair == 2,
+        "exact-rank",
+    ));
     let g1_tilde = [&g1, &g2, &f_g1, &f_g2, &g1_f_g1];
     let dim_g1_tilde = exact_rank(&g1_tilde, &point)?;
 
@@ -231,19 +325,64 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<(Vec<Check>, 
     let eta3_eta3_f_g1 = lie_bracket(&eta_3, &eta3_f_g1, &STATE)?;
     let e7 = g2.clone();
     let chain6 = [&eta_3, &eta_5, &eta_6, &e7, &f_g1, &eta3_f_g1];
-    let chain7 = [&eta_3, &eta_5, &eta_6, &e7, &f_g1, &eta3_f_g1, &eta3_eta3_f_g1];
+    let chain7 = [
+        &eta_3,
+        &eta_5,
+        &eta_6,
+        &e7,
+        &f_g1,
+        &eta3_f_g1,
+        &eta3_eta3_f_g1,
+    ];
     let dim6 = exact_rank(&chain6, &point)?;
     let dim7 = exact_rank(&chain7, &point)?;
     let closure_dims = vec![dim_g1, dim_g1_tilde, dim6, dim7];
-    out.push(statement("III.closure", "III", "the chain G1, G1~, +[eta3,[f,g1]], +[eta3,[eta3,[f,g1]]] has dimensions 4, 5, 6, 7", "4 5 6 7", format!("{closure_dims:?}"), closure_dims == vec![4, 5, 6, 7], "exact-rank"));
+    out.push(statement(
+        "III.closure",
+        "III",
+        "the chain G1, G1~, +[eta3,[f,g1]], +[eta3,[eta3,[f,g1]]] has dimensions 4, 5, 6, 7",
+        "4 5 6 7",
+        format!("{closure_dims:?}"),
+        closure_dims == vec![4, 5, 6, 7],
+        "exact-rank",
+    ));
     let strongly_accessible = dim7 == 7;
-    out.push(statement("III.strong_accessibility", "III", "the involutive closure of G1 is R^7, so the system is strongly accessible", "R^7", format!("dimension {dim7}"), strongly_accessible, "exact-rank").required());
+    out.push(
+        statement(
+            "III.strong_accessibility",
+            "III",
+            "the involutive closure of G1 is R^7, so the system is strongly accessible",
+            "R^7",
+            format!("dimension {dim7}"),
+            strongly_accessible,
+            "exact-rank",
+        )
+        .required(),
+    );
 
     // (20)–(22) and (31): Ḡ₀ = G₀ (involutive), Q₁ = G₁, Q₂ ⊇ Ḡ₁ = ℝ⁷.
     let r = vec![dim_g0, dim_g1 - dim_g0, 7 - dim7];
-    let k: Vec<usize> = (1..=3).map(|j| r.iter().filter(|&&ri| ri >= j).count()).collect();
-    out.push(statement("eq31.r", "31", "r0 = 2, r1 = 2, r2 = 0", "2 2 0", format!("{r:?}"), r == vec![2, 2, 0], "exact-rank"));
-    out.push(statement("III.K", "III", "K1 = 2, K2 = 2, K3 = 0", "2 2 0", format!("{k:?}"), k == vec![2, 2, 0], "exact-rank"));
+    let k: Vec<usize> = (1..=3)
+        .map(|j| r.iter().filter(|&&ri| ri >= j).count())
+        .collect();
+    out.push(statement(
+        "eq31.r",
+        "31",
+        "r0 = 2, r1 = 2, r2 = 0",
+        "2 2 0",
+        format!("{r:?}"),
+        r == vec![2, 2, 0],
+        "exact-rank",
+    ));
+    out.push(statement(
+        "III.K",
+        "III",
+        "K1 = 2, K2 = 2, K3 = 0",
+        "2 2 0",
+        format!("{k:?}"),
+        k == vec![2, 2, 0],
+        "exact-rank",
+    ));
     let max_relative_degree: usize = k.iter().sum();
     let paper_formula: usize = r.iter().skip(1).sum();
     let mut degree = statement(
@@ -270,7 +409,10 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<(Vec<Check>, 
         let mut h = f.get(index, 0).clone();
         let mut degree = 1;
         while row[0].is_zero() && row[1].is_zero() && degree < 7 {
-            row = [lie_derivative(&h, &g1, &STATE)?, lie_derivative(&h, &g2, &STATE)?];
+            row = [
+                lie_derivative(&h, &g1, &STATE)?,
+                lie_derivative(&h, &g2, &STATE)?,
+            ];
             h = lie_derivative(&h, f, &STATE)?;
             degree += 1;
         }
@@ -282,9 +424,27 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<(Vec<Check>, 
         relative_degrees.push(degree);
     }
     let decoupling = Matrix::from_rows(decoupling_rows.into_iter().map(|r| r.to_vec()).collect());
-    let columns = [decoupling.select(&[0, 1], &[0]), decoupling.select(&[0, 1], &[1])];
-    let decoupling_rank = if decoupling.rows() == 2 { exact_rank(&[&columns[0], &columns[1]], &point)? } else { 0 };
-    out.push(statement("IV.relative_degrees", "IV", "theta and alpha have relative degree 2 each, decoupling matrix of rank 2 (sum 4)", "2 2, rank 2", format!("{relative_degrees:?}, rank {decoupling_rank}"), relative_degrees == vec![2, 2] && decoupling_rank == 2, "exact-rank").required());
+    let columns = [
+        decoupling.select(&[0, 1], &[0]),
+        decoupling.select(&[0, 1], &[1]),
+    ];
+    let decoupling_rank = if decoupling.rows() == 2 {
+        exact_rank(&[&columns[0], &columns[1]], &point)?
+    } else {
+        0
+    };
+    out.push(
+        statement(
+            "IV.relative_degrees",
+            "IV",
+            "theta and alpha have relative degree 2 each, decoupling matrix of rank 2 (sum 4)",
+            "2 2, rank 2",
+            format!("{relative_degrees:?}, rank {decoupling_rank}"),
+            relative_degrees == vec![2, 2] && decoupling_rank == 2,
+            "exact-rank",
+        )
+        .required(),
+    );
 
     let closure_singular_values = singular_values(&chain7, &point)?;
     Ok((

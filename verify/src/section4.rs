@@ -17,10 +17,16 @@ use crate::check::{show_vector, statement, Check};
 use crate::section3::feedback_fields;
 
 /// The closed loop ẋ after the feedback (33)–(34) as a function of x and (w₁, w₂).
-pub fn closed_loop_in_w(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Expr>, AlgebraError> {
+pub fn closed_loop_in_w(
+    model: &DerivedModel,
+    feedback: &Feedback,
+) -> Result<Vec<Expr>, AlgebraError> {
     let (g1, g2) = feedback_fields(feedback);
     Ok((0..7)
-        .map(|i| &(model.drift.get(i, 0) + &(g1.get(i, 0) * &feedback.v1_of_w)) + &(g2.get(i, 0) * &feedback.v2_of_w))
+        .map(|i| {
+            &(model.drift.get(i, 0) + &(g1.get(i, 0) * &feedback.v1_of_w))
+                + &(g2.get(i, 0) * &feedback.v2_of_w)
+        })
         .collect())
 }
 
@@ -33,13 +39,27 @@ pub fn phi_3(feedback: &Feedback) -> Result<Expr, AlgebraError> {
 /// angles x₃ = θ and x₄ = α are coordinates, not polynomial variables, so their
 /// rows are the unit rows; the last row is the gradient of φ₃.
 pub fn coordinate_change_jacobian(feedback: &Feedback) -> Result<Matrix, AlgebraError> {
-    let unit = |k: usize| (0..7).map(|j| if j == k { Expr::one() } else { Expr::zero() }).collect::<Vec<_>>();
-    Ok(Matrix::from_rows(vec![unit(2), unit(6), unit(3), unit(4), unit(0), unit(1), gradient(&phi_3(feedback)?)?]))
+    let unit = |k: usize| {
+        (0..7)
+            .map(|j| if j == k { Expr::one() } else { Expr::zero() })
+            .collect::<Vec<_>>()
+    };
+    Ok(Matrix::from_rows(vec![
+        unit(2),
+        unit(6),
+        unit(3),
+        unit(4),
+        unit(0),
+        unit(1),
+        gradient(&phi_3(feedback)?)?,
+    ]))
 }
 
 /// Σ aᵢ bᵢ.
 pub(crate) fn dot(a: &[Expr], b: &[Expr]) -> Expr {
-    a.iter().zip(b).fold(Expr::zero(), |sum, (x, y)| &sum + &(x * y))
+    a.iter()
+        .zip(b)
+        .fold(Expr::zero(), |sum, (x, y)| &sum + &(x * y))
 }
 
 /// The gradient of `e` with respect to the state x of (12).
@@ -64,7 +84,9 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     let one = Expr::one();
 
     // (32): the θ and α chains in the inputs v of (23).
-    let in_v: Vec<Expr> = (0..7).map(|i| &(f.get(i, 0) + &(g1.get(i, 0) * &v1)) + &(g2.get(i, 0) * &v2)).collect();
+    let in_v: Vec<Expr> = (0..7)
+        .map(|i| &(f.get(i, 0) + &(g1.get(i, 0) * &v1)) + &(g2.get(i, 0) * &v2))
+        .collect();
     let printed_32 = [
         (&in_v[2], var("theta_dot")?),
         (&in_v[6], f2_3 + &v2),
@@ -76,7 +98,12 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         "32",
         "after (23): x3' = x7, x7' = f2[3] + v2, x4' = x5, x5' = f2[1] + g1[5] v1",
         "x3' = x7, x7' = f2[3] + v2; x4' = x5, x5' = f2[1] + g1[5] v1",
-        show_vector(&[in_v[2].clone(), in_v[6].clone(), in_v[3].clone(), in_v[4].clone()]),
+        show_vector(&[
+            in_v[2].clone(),
+            in_v[6].clone(),
+            in_v[3].clone(),
+            in_v[4].clone(),
+        ]),
         printed_32.iter().all(|(d, p)| d.equals(p)),
         "exact",
     ));
@@ -90,7 +117,11 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             "33",
             "w1 = f2[3] + v2 and w2 = f2[1] + g1[5] v1, inverted by the generated maps",
             "w1 = f2[3] + v2, w2 = f2[1] + g1[5] v1",
-            format!("f2[3] + v2(w) = {}, f2[1] + g1[5] v1(w) = {}", w1_of.canonical_string(), w2_of.canonical_string()),
+            format!(
+                "f2[3] + v2(w) = {}, f2[1] + g1[5] v1(w) = {}",
+                w1_of.canonical_string(),
+                w2_of.canonical_string()
+            ),
             w1_of.equals(&w1) && w2_of.equals(&w2),
             "exact",
         )
@@ -99,13 +130,42 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
 
     // (35)–(36): the fields and drift in the inputs w.
     let in_w = closed_loop_in_w(model, feedback)?;
-    let by_w1: Vec<Expr> = in_w.iter().map(|e| e.partial("w_1")).collect::<Result<_, _>>()?;
-    let by_w2: Vec<Expr> = in_w.iter().map(|e| e.partial("w_2")).collect::<Result<_, _>>()?;
-    let drift: Vec<Expr> = in_w.iter().map(|e| e.substitute(&[("w_1", &zero), ("w_2", &zero)])).collect::<Result<_, _>>()?;
+    let by_w1: Vec<Expr> = in_w
+        .iter()
+        .map(|e| e.partial("w_1"))
+        .collect::<Result<_, _>>()?;
+    let by_w2: Vec<Expr> = in_w
+        .iter()
+        .map(|e| e.partial("w_2"))
+        .collect::<Result<_, _>>()?;
+    let drift: Vec<Expr> = in_w
+        .iter()
+        .map(|e| e.substitute(&[("w_1", &zero), ("w_2", &zero)]))
+        .collect::<Result<_, _>>()?;
     let ratio = g1_6.checked_div(g1_5)?;
-    let printed_g1_bar = vec![zero.clone(), zero.clone(), zero.clone(), zero.clone(), zero.clone(), zero.clone(), one.clone()];
-    let printed_g2_bar = vec![zero.clone(), zero.clone(), zero.clone(), zero.clone(), one.clone(), ratio.clone(), zero.clone()];
-    let affine = in_w.iter().zip(&drift).zip(by_w1.iter().zip(&by_w2)).all(|((e, d), (a, b))| e.equals(&(&(d + &(a * &w1)) + &(b * &w2))));
+    let printed_g1_bar = vec![
+        zero.clone(),
+        zero.clone(),
+        zero.clone(),
+        zero.clone(),
+        zero.clone(),
+        zero.clone(),
+        one.clone(),
+    ];
+    let printed_g2_bar = vec![
+        zero.clone(),
+        zero.clone(),
+        zero.clone(),
+        zero.clone(),
+        one.clone(),
+        ratio.clone(),
+        zero.clone(),
+    ];
+    let affine = in_w
+        .iter()
+        .zip(&drift)
+        .zip(by_w1.iter().zip(&by_w2))
+        .all(|((e, d), (a, b))| e.equals(&(&(d + &(a * &w1)) + &(b * &w2))));
     out.push(statement(
         "eq35.g1_bar",
         "35",
@@ -161,7 +221,10 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             "37",
             "grad(phi_i) G_m = 0 for phi1 = x1, phi2 = x2, phi3 = -x5 g1[6] + x6 g1[5] (41)",
             "grad(phi_i) G_m = 0, i = 1, 2, 3",
-            format!("grad(phi_i) . (g1_bar, g2_bar) = {}", show_vector(&products)),
+            format!(
+                "grad(phi_i) . (g1_bar, g2_bar) = {}",
+                show_vector(&products)
+            ),
             annihilated,
             "exact",
         )
@@ -174,7 +237,12 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         "39",
         "grad(phi3): a7 = 0, a5 = -lambda g1[6], a6 = lambda g1[5] with lambda = 1 (38)-(39)",
         "a7 = 0, a5 = -g1[6], a6 = g1[5]",
-        format!("a5 = {}, a6 = {}, a7 = {}", grad3[4].canonical_string(), grad3[5].canonical_string(), grad3[6].canonical_string()),
+        format!(
+            "a5 = {}, a6 = {}, a7 = {}",
+            grad3[4].canonical_string(),
+            grad3[5].canonical_string(),
+            grad3[6].canonical_string()
+        ),
         all_equal(&printed_39),
         "exact",
     ));
@@ -213,12 +281,18 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
 
     // (43)–(45): ż = (dT/dx) ẋ with ẋ of (35)–(36), component by component.
     let z_dot: Vec<Expr> = (0..7)
-        .map(|i| (0..7).fold(Expr::zero(), |sum, j| &sum + &(jacobian_t.get(i, j) * &in_w[j])))
+        .map(|i| {
+            (0..7).fold(Expr::zero(), |sum, j| {
+                &sum + &(jacobian_t.get(i, j) * &in_w[j])
+            })
+        })
         .collect();
     // The printed right-hand sides in z, rewritten in x with z of (42).
     let speed_of_z = (&phi3 + &(g1_6 * &var("alpha_dot")?)).checked_div(g1_5)?; // (z7 + g1[6] z4)/g1[5]
     let alpha_dot = var("alpha_dot")?;
-    let printed_z7 = &(&alpha_dot * &(&(-&(&alpha_dot * &g1_6.partial("alpha")?)) + &(&g1_5.partial("alpha")? * &speed_of_z)))
+    let printed_z7 = &(&alpha_dot
+        * &(&(-&(&alpha_dot * &g1_6.partial("alpha")?))
+            + &(&g1_5.partial("alpha")? * &speed_of_z)))
         + &(g1_5 * &(f2_2 - &(f2_1 * &ratio)));
     let printed: Vec<(&str, &str, &str, Expr)> = vec![
         ("eq43.z1", "43", "z1' = z2", var("theta_dot")?),
@@ -236,10 +310,20 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     ];
     for (i, (id, equation, text, expected)) in printed.into_iter().enumerate() {
         let holds = z_dot[i].equals(&expected);
-        let check = statement(id, equation, &format!("the transformed dynamics: {text}"), text, z_dot[i].canonical_string(), holds, "exact");
+        let check = statement(
+            id,
+            equation,
+            &format!("the transformed dynamics: {text}"),
+            text,
+            z_dot[i].canonical_string(),
+            holds,
+            "exact",
+        );
         out.push(if i < 4 { check.required() } else { check });
     }
-    let inputs_absent = z_dot[4..].iter().all(|e| !e.depends_on("w_1") && !e.depends_on("w_2"));
+    let inputs_absent = z_dot[4..]
+        .iter()
+        .all(|e| !e.depends_on("w_1") && !e.depends_on("w_2"));
     out.push(statement(
         "IV.internal_dynamics",
         "IV",

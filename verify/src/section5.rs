@@ -38,7 +38,15 @@ fn positive_for_either_sign_of_c_z(e: &Expr) -> Result<bool, AlgebraError> {
 /// be positive at cos α = 0 for all parameters, and its value at cos α = 1 must
 /// be `expected_at_one`. If that value is positive for either sign of c_z the
 /// claim matches; otherwise it holds exactly under `condition` (`differs`).
-fn sign_check(id: &str, equation: &str, claim: &str, printed: &str, e: &Expr, condition: &str, expected_at_one: &Expr) -> Result<Check, AlgebraError> {
+fn sign_check(
+    id: &str,
+    equation: &str,
+    claim: &str,
+    printed: &str,
+    e: &Expr,
+    condition: &str,
+    expected_at_one: &Expr,
+) -> Result<Check, AlgebraError> {
     let ends = affine_in_cos_alpha(e)?;
     let (holds, derived) = match &ends {
         Some((at_zero, at_one)) => (
@@ -121,7 +129,8 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     let in_w = closed_loop_in_w(model, feedback)?;
     let z7_dot = dot(&gradient(&phi3)?, &in_w);
     let gamma = &z7_dot + &(&alpha_dot.pow(2) * &g1_6.partial("alpha")?);
-    let printed_gamma = &(&(&var("v")? * &alpha_dot) * &g1_5.partial("alpha")?) + &(&(g1_5 * f2_2) - &(g1_6 * f2_1));
+    let printed_gamma = &(&(&var("v")? * &alpha_dot) * &g1_5.partial("alpha")?)
+        + &(&(g1_5 * f2_2) - &(g1_6 * f2_1));
     out.push(statement(
         "eq47.gamma",
         "47",
@@ -134,7 +143,8 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
 
     // (48): both lines for v̇ against the derived closed loop.
     let w2 = var("w_2")?;
-    let line_1 = &(&gamma + &(g1_6 * &w2)).checked_div(g1_5)? - &(&(&var("v")? * &alpha_dot) * &g1_5.partial("alpha")?).checked_div(g1_5)?;
+    let line_1 = &(&gamma + &(g1_6 * &w2)).checked_div(g1_5)?
+        - &(&(&var("v")? * &alpha_dot) * &g1_5.partial("alpha")?).checked_div(g1_5)?;
     let line_2 = (&(&(g1_5 * f2_2) - &(f2_1 * g1_6)) + &(g1_6 * &w2)).checked_div(g1_5)?;
     out.push(
         statement(
@@ -151,7 +161,15 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
 
     // (49) and (61): f_ss from the underbraced parts of (87)–(88), derived.
     let (Some(row_1), Some(row_2)) = (row_parts(f2_1)?, row_parts(f2_2)?) else {
-        out.push(statement("eq49.f_ss", "49", "f2 rows split into the underbraced parts", "(87)-(88)", "they do not".into(), false, "exact"));
+        out.push(statement(
+            "eq49.f_ss",
+            "49",
+            "f2 rows split into the underbraced parts",
+            "(87)-(88)",
+            "they do not".into(),
+            false,
+            "exact",
+        ));
         return Ok(out);
     };
     let ratio = g1_6.checked_div(g1_5)?;
@@ -169,7 +187,8 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         )
         .required(),
     );
-    let printed_61 = &(&row_2.at_rest + &row_2.theta_dot_squared) - &(&(&row_1.at_rest + &row_1.theta_dot_squared) * &ratio);
+    let printed_61 = &(&row_2.at_rest + &row_2.theta_dot_squared)
+        - &(&(&row_1.at_rest + &row_1.theta_dot_squared) * &ratio);
     out.push(
         statement(
             "eq61.f_ss",
@@ -195,7 +214,10 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         steady.equals(&closed),
         "exact",
     ));
-    let odd = |e: &Expr| -> Result<bool, AlgebraError> { Ok(e.substitute(&[("sin_alpha", &-&Expr::sin("alpha")?)])?.equals(&-e)) };
+    let odd = |e: &Expr| -> Result<bool, AlgebraError> {
+        Ok(e.substitute(&[("sin_alpha", &-&Expr::sin("alpha")?)])?
+            .equals(&-e))
+    };
     let (steady_odd, full_odd) = (odd(&steady)?, odd(&feedback.f_ss)?);
     out.push(statement(
         "V.f_ss_odd",
@@ -209,14 +231,19 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     let slope = steady.partial("alpha")?;
     let slope_numerator = &slope * &g1_5.pow(2);
     let k1 = parse("M_b*R^2 + 2*M_w*R^2 + 2*I_wa")?;
-    let expected_numerator = &parse("M_b*c_z*R*g")? * &(&(&k1 * &Expr::cos("alpha")?) + &parse("M_b*c_z*R")?);
-    let increasing = slope_numerator.equals(&expected_numerator) && expected_numerator.is_positive_for_positive_variables();
+    let expected_numerator =
+        &parse("M_b*c_z*R*g")? * &(&(&k1 * &Expr::cos("alpha")?) + &parse("M_b*c_z*R")?);
+    let increasing = slope_numerator.equals(&expected_numerator)
+        && expected_numerator.is_positive_for_positive_variables();
     let mut monotone = statement(
         "V.f_ss_monotone",
         "V",
         "f_ss(alpha) is monotonic on (-pi/2, pi/2) (for c_z = R and 3R of Table I; Fig. 2)",
         "monotonic",
-        format!("df_ss/dalpha * g1[5]^2 = {}", slope_numerator.canonical_string()),
+        format!(
+            "df_ss/dalpha * g1[5]^2 = {}",
+            slope_numerator.canonical_string()
+        ),
         increasing,
         "exact-sign",
     );
@@ -240,7 +267,10 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         "55",
         "alpha_r f_ss(alpha_r) > 0 for alpha_r != 0",
         "alpha_r f_ss(alpha_r) > 0",
-        format!("f_ss = sin(alpha) h(cos alpha), h = {}", per_sine.canonical_string()),
+        format!(
+            "f_ss = sin(alpha) h(cos alpha), h = {}",
+            per_sine.canonical_string()
+        ),
         free_of_sine && per_sine.is_positive_for_positive_variables(),
         "exact-sign",
     );
@@ -267,9 +297,15 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
 
     // Section VI-A: the range of f_ss grows with |θ̇|: f_ss(α, θ̇) − f_ss(α, 0) =
     // θ̇² sin α · N(cos α)/g₁[5], and N must be positive on the range.
-    let theta_term = (&feedback.f_ss - &steady).checked_div(&var("theta_dot")?.pow(2))?.checked_div(&Expr::sin("alpha")?)?;
+    let theta_term = (&feedback.f_ss - &steady)
+        .checked_div(&var("theta_dot")?.pow(2))?
+        .checked_div(&Expr::sin("alpha")?)?;
     let numerator = &theta_term * g1_5;
-    let ends = if theta_term.depends_on("theta_dot") { None } else { affine_in_cos_alpha(&numerator)? };
+    let ends = if theta_term.depends_on("theta_dot") {
+        None
+    } else {
+        affine_in_cos_alpha(&numerator)?
+    };
     let mut table_i_at_2r = crate::section3::rational_point()?;
     for (name, value) in table_i_at_2r.iter_mut() {
         if *name == "c_z" {
@@ -291,7 +327,13 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
                 ),
             )
         }
-        None => (false, format!("the theta_dot part is not theta_dot^2 sin(alpha) N(cos alpha)/g1[5]: {}", theta_term.canonical_string())),
+        None => (
+            false,
+            format!(
+                "the theta_dot part is not theta_dot^2 sin(alpha) N(cos alpha)/g1[5]: {}",
+                theta_term.canonical_string()
+            ),
+        ),
     };
     let mut grows = statement(
         "VI.f_ss_range_grows",

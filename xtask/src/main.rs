@@ -125,7 +125,13 @@ fn parse_regenerate_flags(flags: &[String], task: &str) -> Result<codegen::Mode,
 fn print_verification(verification: &wip_verify::Verification) {
     println!("{:<28} {:>5}  {:<25} claim", "check", "eq.", "verdict");
     for c in &verification.checks {
-        println!("{:<28} {:>5}  {:<25} {}", c.id, c.equation, c.verdict.as_str(), c.claim);
+        println!(
+            "{:<28} {:>5}  {:<25} {}",
+            c.id,
+            c.equation,
+            c.verdict.as_str(),
+            c.claim
+        );
         if let Some(correction) = &c.correction {
             println!("{:<36}{:<25} {}", "", "", correction);
         }
@@ -162,11 +168,25 @@ fn task_regenerate(mode: codegen::Mode) -> Result<(), TaskError> {
         let o = kernel.operations;
         println!(
             "  {:<20} {:>2} outputs: {:>4} add {:>4} mul {:>3} div {:>3} neg = {:>4}",
-            kernel.name, kernel.outputs, o.additions, o.multiplications, o.divisions, o.negations, o.total()
+            kernel.name,
+            kernel.outputs,
+            o.additions,
+            o.multiplications,
+            o.divisions,
+            o.negations,
+            o.total()
         );
         total += o;
     }
-    println!("  {:<31} {:>4} add {:>4} mul {:>3} div {:>3} neg = {:>4}", "all kernels", total.additions, total.multiplications, total.divisions, total.negations, total.total());
+    println!(
+        "  {:<31} {:>4} add {:>4} mul {:>3} div {:>3} neg = {:>4}",
+        "all kernels",
+        total.additions,
+        total.multiplications,
+        total.divisions,
+        total.negations,
+        total.total()
+    );
     let root = workspace_root();
     match codegen::ensure_files(&root, &generation.files, mode).map_err(failed)? {
         written if written.is_empty() => println!("generated/ is up to date"),
@@ -201,14 +221,17 @@ fn failed(e: impl std::fmt::Display) -> TaskError {
 fn task_derive(markdown_path: &Path) -> Result<(), TaskError> {
     let mut models = Vec::new();
     for variant in [Variant::Paper, Variant::General] {
-        let model = derive(variant).map_err(|e| failed(format!("deriving the {variant} model: {e}")))?;
+        let model =
+            derive(variant).map_err(|e| failed(format!("deriving the {variant} model: {e}")))?;
         // The derivation's own exact checks, repeated here so the task reports them.
         if !constraint_times_null_space(&model).is_zero() {
             return Err(failed(format!("{variant} model: A S is not zero")));
         }
         let residual = energy_balance_residual(&model).map_err(failed)?;
         if !residual.is_zero() {
-            return Err(failed(format!("{variant} model: dE/dt - P = {residual}, not zero")));
+            return Err(failed(format!(
+                "{variant} model: dE/dt - P = {residual}, not zero"
+            )));
         }
         models.push(model);
     }
@@ -218,7 +241,12 @@ fn task_derive(markdown_path: &Path) -> Result<(), TaskError> {
     let comparisons = compare_energies(&models[0]).map_err(failed)?;
     println!("\nSection II, printed energies against the derivation:");
     for c in &comparisons {
-        println!("  ({}) {}: {}", c.equation, c.claim, describe(&c.comparison));
+        println!(
+            "  ({}) {}: {}",
+            c.equation,
+            c.claim,
+            describe(&c.comparison)
+        );
     }
     let markdown = markdown_report(&models, &comparisons);
     write_atomically(markdown_path, &markdown)?;
@@ -240,15 +268,28 @@ fn print_model(model: &DerivedModel) {
         Variant::General => "general model (c_x, I_xz symbolic)",
     };
     println!("\n=== {title}");
-    println!("state x = [x_o, y_o, theta, alpha, alpha_dot, v, theta_dot], input u = [tau_r, tau_l]");
-    println!("D_alpha = -R^2 det((S^T M S) on (alpha_dot, v)):\n  {}", model.d_alpha.pretty());
-    println!("G_alpha = R^2 (S^T M S)_(theta_dot, theta_dot):\n  {}", model.g_alpha.pretty());
+    println!(
+        "state x = [x_o, y_o, theta, alpha, alpha_dot, v, theta_dot], input u = [tau_r, tau_l]"
+    );
+    println!(
+        "D_alpha = -R^2 det((S^T M S) on (alpha_dot, v)):\n  {}",
+        model.d_alpha.pretty()
+    );
+    println!(
+        "G_alpha = R^2 (S^T M S)_(theta_dot, theta_dot):\n  {}",
+        model.g_alpha.pretty()
+    );
     for i in 0..7 {
         println!("f[{}] = {}", i + 1, model.drift.get(i, 0).pretty());
     }
     for i in 4..7 {
         for j in 0..2 {
-            println!("g[{}][{}] = {}", i + 1, j + 1, model.input_fields.get(i, j).pretty());
+            println!(
+                "g[{}][{}] = {}",
+                i + 1,
+                j + 1,
+                model.input_fields.get(i, j).pretty()
+            );
         }
     }
     print_matrix("M", &model.mass_matrix);
@@ -288,18 +329,29 @@ fn latex_matrix_entries(out: &mut String, name: &str, m: &Matrix) {
     }
 }
 
-fn markdown_report(models: &[DerivedModel], comparisons: &[wip_derive::printed::SectionIiDifference]) -> String {
+fn markdown_report(
+    models: &[DerivedModel],
+    comparisons: &[wip_derive::printed::SectionIiDifference],
+) -> String {
     let mut out = String::new();
     out.push_str("<!-- Generated by `cargo xtask derive`; do not edit by hand. -->\n");
     out.push_str("# The derived model of the wheeled inverted pendulum\n\n");
     out.push_str("Pathak, Franch, Agrawal (IEEE T-RO 2005), Section II, derived with Symbolica.\n");
     out.push_str("State $x = [x_o, y_o, \\theta, \\alpha, \\dot\\alpha, v, \\dot\\theta]$ (12), input $u = [\\tau_r, \\tau_l]$.\n");
     out.push_str("Every entry is in the canonical form of `wip_derive::algebra`.\n\n");
-    out.push_str("Conventions: $D_\\alpha = -R^2 \\det$ of the $(\\dot\\alpha, v)$ block of $S^T M S$ and ");
+    out.push_str(
+        "Conventions: $D_\\alpha = -R^2 \\det$ of the $(\\dot\\alpha, v)$ block of $S^T M S$ and ",
+    );
     out.push_str("$G_\\alpha = R^2 (S^T M S)_{\\dot\\theta\\dot\\theta}$; with these signs they equal (80) and (81).\n\n");
     out.push_str("## Printed energies of Section II against the derivation\n\n| equation | claim | verdict |\n|---|---|---|\n");
     for c in comparisons {
-        let _ = writeln!(out, "| ({}) | {} | {} |", c.equation, c.claim, describe(&c.comparison));
+        let _ = writeln!(
+            out,
+            "| ({}) | {} | {} |",
+            c.equation,
+            c.claim,
+            describe(&c.comparison)
+        );
     }
     for model in models {
         let _ = writeln!(out, "\n## The {} model\n", model.variant);
@@ -349,7 +401,9 @@ mod tests {
     #[test]
     fn unknown_task_is_a_usage_error_naming_it() {
         match run(&strings(&["derivee"])) {
-            Err(TaskError::Usage(message)) => assert!(message.contains("derivee") && message.contains("derive")),
+            Err(TaskError::Usage(message)) => {
+                assert!(message.contains("derivee") && message.contains("derive"))
+            }
             other => panic!("expected a usage error, got {other:?}"),
         }
     }
@@ -362,10 +416,15 @@ mod tests {
     #[test]
     fn derive_rejects_unknown_flags_and_a_missing_path() {
         match parse_derive_flags(&strings(&["--out"])) {
-            Err(TaskError::Usage(message)) => assert!(message.contains("--out") && message.contains("--markdown")),
+            Err(TaskError::Usage(message)) => {
+                assert!(message.contains("--out") && message.contains("--markdown"))
+            }
             other => panic!("expected a usage error, got {other:?}"),
         }
-        assert!(matches!(parse_derive_flags(&strings(&["--markdown"])), Err(TaskError::Usage(_))));
+        assert!(matches!(
+            parse_derive_flags(&strings(&["--markdown"])),
+            Err(TaskError::Usage(_))
+        ));
         let path = parse_derive_flags(&strings(&["--markdown", "x/y.md"])).unwrap();
         assert_eq!(path, PathBuf::from("x/y.md"));
     }
@@ -381,7 +440,10 @@ mod tests {
         // A directory where the file should be cannot be replaced by a file.
         let blocked = dir.join("blocked");
         std::fs::create_dir_all(blocked.join("inner")).unwrap();
-        assert!(matches!(write_atomically(&blocked, "x"), Err(TaskError::Failed(_))));
+        assert!(matches!(
+            write_atomically(&blocked, "x"),
+            Err(TaskError::Failed(_))
+        ));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

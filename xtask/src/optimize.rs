@@ -83,10 +83,16 @@ fn ident(name: &str) -> Ident {
 /// A floating-point literal with a stable spelling (`2.0`, `-0.5`).
 fn float_literal(value: f64) -> Result<TokenStream, String> {
     if !value.is_finite() {
-        return Err(format!("the evaluator produced a non-finite constant {value}"));
+        return Err(format!(
+            "the evaluator produced a non-finite constant {value}"
+        ));
     }
     let literal = Literal::f64_unsuffixed(value.abs());
-    Ok(if value < 0.0 { quote!(-#literal) } else { quote!(#literal) })
+    Ok(if value < 0.0 {
+        quote!(-#literal)
+    } else {
+        quote!(#literal)
+    })
 }
 
 /// `a * b * c` from the factors (at least one).
@@ -118,7 +124,9 @@ pub fn optimize(outputs: &[Expr], inputs: &[String]) -> Result<OptimizedBody, St
     for (index, output) in outputs.iter().enumerate() {
         for name in map.names() {
             if output.depends_on(name) && !inputs.contains(name) {
-                return Err(format!("output {index} depends on `{name}`, which is not an input of its kernel"));
+                return Err(format!(
+                    "output {index} depends on `{name}`, which is not an input of its kernel"
+                ));
             }
         }
     }
@@ -141,7 +149,9 @@ pub fn optimize(outputs: &[Expr], inputs: &[String]) -> Result<OptimizedBody, St
     let evaluator = evaluator.map_coeff(&|c| c.to_real().map(|r| r.to_f64()).unwrap_or(f64::NAN));
     let exported = evaluator.export_instructions();
     if !exported.sub_evaluators.is_empty() {
-        return Err("the evaluator produced sub-evaluators, which the emitter does not support".into());
+        return Err(
+            "the evaluator produced sub-evaluators, which the emitter does not support".into(),
+        );
     }
     let instructions = exported.instructions;
     let constants: Vec<f64> = exported.constants;
@@ -151,7 +161,10 @@ pub fn optimize(outputs: &[Expr], inputs: &[String]) -> Result<OptimizedBody, St
     let mut statements = Vec::new();
     let mut operations = OperationCount::default();
     let mut next_temporary = 0usize;
-    let read = |slot: &Slot, values: &BTreeMap<Slot, TokenStream>, used: &mut Vec<bool>| -> Result<TokenStream, String> {
+    let read = |slot: &Slot,
+                values: &BTreeMap<Slot, TokenStream>,
+                used: &mut Vec<bool>|
+     -> Result<TokenStream, String> {
         match slot {
             Slot::Param(i) => {
                 used[*i] = true;
@@ -221,7 +234,12 @@ pub fn optimize(outputs: &[Expr], inputs: &[String]) -> Result<OptimizedBody, St
                     let magnitude = exponent.unsigned_abs() as usize;
                     let factors = vec![base; magnitude];
                     operations.multiplications += magnitude - 1;
-                    let product = if magnitude == 1 { product_of(&factors) } else { let p = product_of(&factors); quote!((#p)) };
+                    let product = if magnitude == 1 {
+                        product_of(&factors)
+                    } else {
+                        let p = product_of(&factors);
+                        quote!((#p))
+                    };
                     if exponent < 0 {
                         operations.divisions += 1;
                         (destination, quote!(1.0 / #product))
@@ -235,7 +253,11 @@ pub fn optimize(outputs: &[Expr], inputs: &[String]) -> Result<OptimizedBody, St
                 values.insert(*destination, value);
                 continue;
             }
-            other => return Err(format!("the evaluator emitted an instruction the emitter does not support: {other:?}")),
+            other => {
+                return Err(format!(
+                    "the evaluator emitted an instruction the emitter does not support: {other:?}"
+                ))
+            }
         };
         let name = ident(&format!("t{next_temporary}"));
         next_temporary += 1;

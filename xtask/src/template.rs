@@ -41,7 +41,11 @@ pub fn lib_rs() -> TokenStream {
         //! (`--no-default-features`).
         #![cfg_attr(not(feature = "std"), no_std)]
         #![forbid(unsafe_code)]
+        // Emitted code is printed by prettyplease; `cargo fmt` leaves it as
+        // emitted, so that `cargo xtask regenerate --check` stays true.
+        #![cfg_attr(rustfmt, rustfmt_skip)]
 
+        #[rustfmt::skip]
         pub mod kernels;
 
         use core::fmt;

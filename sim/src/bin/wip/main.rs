@@ -126,10 +126,16 @@ fn simulate(mut arguments: std::vec::IntoIter<String>) -> Result<(), String> {
             line += &format!(", {} saturated samples", m.saturated_samples);
         }
         if let Some(fault) = &m.fault {
-            line += &format!(", stopped at t = {:.3} s by the safety layer: {fault}", m.end_time_s);
+            line += &format!(
+                ", stopped at t = {:.3} s by the safety layer: {fault}",
+                m.end_time_s
+            );
         }
         if let Some(p) = &m.position {
-            line += &format!(", ρ(end) = {:.4} m (peak {:.4} m at {:.2} s), V(end)/V(0) = {:.4}", p.rho_final, p.rho_peak, p.rho_peak_time_s, p.lyapunov_ratio);
+            line += &format!(
+                ", ρ(end) = {:.4} m (peak {:.4} m at {:.2} s), V(end)/V(0) = {:.4}",
+                p.rho_final, p.rho_peak, p.rho_peak_time_s, p.lyapunov_ratio
+            );
         }
         let _ = writeln!(stdout, "{line}");
     }

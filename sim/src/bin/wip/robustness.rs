@@ -6,7 +6,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use wip_sim::output::check_writable;
-use wip_sim::robustness::{read_shards, write_shard, write_study, Progress, Shard, Study, DEFAULT_LEVELS};
+use wip_sim::robustness::{
+    read_shards, write_shard, write_study, Progress, Shard, Study, DEFAULT_LEVELS,
+};
 use wip_sim::scenario::{overlay_from_file, resolve, Overlay};
 
 use super::USAGE;
@@ -15,8 +17,14 @@ use super::USAGE;
 /// nothing is written.
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
-fn value(arguments: &mut std::vec::IntoIter<String>, flag: &str, what: &str) -> Result<String, String> {
-    arguments.next().ok_or_else(|| format!("`{flag}` needs {what}\n{USAGE}"))
+fn value(
+    arguments: &mut std::vec::IntoIter<String>,
+    flag: &str,
+    what: &str,
+) -> Result<String, String> {
+    arguments
+        .next()
+        .ok_or_else(|| format!("`{flag}` needs {what}\n{USAGE}"))
 }
 
 fn whole(flag: &str, text: &str, low: u64, high: u64) -> Result<u64, String> {
@@ -31,7 +39,9 @@ fn levels(text: &str) -> Result<Vec<f64>, String> {
     for part in text.split(',') {
         let level: f64 = part.trim().parse().map_err(|_| format!("invalid value `--levels` = {text:?}: accepted values are comma-separated per cents in [0, 100)"))?;
         if !(0.0..100.0).contains(&level) {
-            return Err(format!("invalid level `{part}` in `--levels`: accepted values are per cents in [0, 100)"));
+            return Err(format!(
+                "invalid level `{part}` in `--levels`: accepted values are per cents in [0, 100)"
+            ));
         }
         if levels.contains(&level) {
             return Err(format!("level `{part}` is given twice in `--levels`"));
@@ -44,8 +54,16 @@ fn levels(text: &str) -> Result<Vec<f64>, String> {
 /// `wip robustness <scenario> --trials N --seed S --out DIR …`.
 pub fn study(arguments: Vec<String>) -> Result<(), String> {
     let mut arguments = arguments.into_iter();
-    let (mut scenario, mut trials, mut seed, mut out, mut threads, mut chosen_levels, mut shard, mut overlay_file) =
-        (None, None, None, None, None, None, Shard::ALL, None);
+    let (
+        mut scenario,
+        mut trials,
+        mut seed,
+        mut out,
+        mut threads,
+        mut chosen_levels,
+        mut shard,
+        mut overlay_file,
+    ) = (None, None, None, None, None, None, Shard::ALL, None);
     while let Some(argument) = arguments.next() {
         match argument.as_str() {
             "--trials" => trials = Some(whole("--trials", &value(&mut arguments, "--trials", "a number of trials")?, 1, 10_000_000)? as usize),
@@ -64,7 +82,8 @@ pub fn study(arguments: Vec<String>) -> Result<(), String> {
             extra => return Err(format!("unexpected argument `{extra}`: give one scenario\n{USAGE}")),
         }
     }
-    let scenario = resolve(&scenario.ok_or_else(|| format!("no scenario given\n{USAGE}"))?).map_err(|e| e.to_string())?;
+    let scenario = resolve(&scenario.ok_or_else(|| format!("no scenario given\n{USAGE}"))?)
+        .map_err(|e| e.to_string())?;
     let trials = trials.ok_or_else(|| format!("`--trials N` is required (N from 1)\n{USAGE}"))?;
     let seed = seed.ok_or_else(|| format!("`--seed S` is required\n{USAGE}"))?;
     let out = out.ok_or_else(|| format!("`--out DIR` is required\n{USAGE}"))?;
@@ -72,7 +91,8 @@ pub fn study(arguments: Vec<String>) -> Result<(), String> {
         Some(file) => overlay_from_file(&file).map_err(|e| e.to_string())?,
         None => Overlay::default(),
     };
-    let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
+    let threads =
+        threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
     let study = Study {
         scenario,
         trials,
@@ -89,7 +109,9 @@ pub fn study(arguments: Vec<String>) -> Result<(), String> {
     let total = study.shard_size(shard);
     let bar = if std::io::stderr().is_terminal() {
         let bar = indicatif::ProgressBar::new(total as u64);
-        if let Ok(style) = indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} trials, {elapsed} elapsed, about {eta} left") {
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} trials, {elapsed} elapsed, about {eta} left",
+        ) {
             bar.set_style(style);
         }
         bar
@@ -100,7 +122,16 @@ pub fn study(arguments: Vec<String>) -> Result<(), String> {
     let started = Instant::now();
     let tick = || bar.inc(1);
     let stop = || INTERRUPTED.load(Ordering::SeqCst);
-    let rows = study.run(shard, threads, Progress { tick: &tick, stop: &stop }).map_err(|e| e.to_string())?;
+    let rows = study
+        .run(
+            shard,
+            threads,
+            Progress {
+                tick: &tick,
+                stop: &stop,
+            },
+        )
+        .map_err(|e| e.to_string())?;
     bar.finish_and_clear();
     let Some(rows) = rows else {
         return Err("interrupted: nothing was written".to_string());
@@ -134,8 +165,18 @@ pub fn merge(arguments: Vec<String>) -> Result<(), String> {
     let (mut dirs, mut out) = (Vec::new(), None);
     while let Some(argument) = arguments.next() {
         match argument.as_str() {
-            "--out" => out = Some(PathBuf::from(value(&mut arguments, "--out", "a directory")?)),
-            flag if flag.starts_with('-') => return Err(format!("unknown flag `{flag}`: accepted flags are `--out DIR`\n{USAGE}")),
+            "--out" => {
+                out = Some(PathBuf::from(value(
+                    &mut arguments,
+                    "--out",
+                    "a directory",
+                )?))
+            }
+            flag if flag.starts_with('-') => {
+                return Err(format!(
+                    "unknown flag `{flag}`: accepted flags are `--out DIR`\n{USAGE}"
+                ))
+            }
             dir => dirs.push(PathBuf::from(dir)),
         }
     }
@@ -152,7 +193,11 @@ pub fn merge(arguments: Vec<String>) -> Result<(), String> {
         header.scenario,
         rows.len(),
         dirs.len(),
-        written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+        written
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
     );
     Ok(())
 }
