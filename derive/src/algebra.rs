@@ -264,6 +264,29 @@ fn reduce_angle(p: &Poly, sine: usize, cosine: usize) -> Poly {
     result
 }
 
+/// A polynomial as a sum over monomials of some variables: each entry is the
+/// exponents of those variables, in the order asked for, and its coefficient.
+pub type Split = Vec<(Vec<u16>, Expr)>;
+
+fn split_polynomial(p: &Poly, indices: &[usize]) -> Split {
+    let mut groups: BTreeMap<Vec<u16>, Poly> = BTreeMap::new();
+    for i in 0..p.nterms() {
+        let mut exponents = p.exponents(i).to_vec();
+        let key: Vec<u16> = indices.iter().map(|&k| exponents[k]).collect();
+        for &k in indices {
+            exponents[k] = 0;
+        }
+        groups
+            .entry(key)
+            .or_insert_with(|| p.zero())
+            .append_monomial(p.coefficients[i].clone(), &exponents);
+    }
+    groups
+        .into_iter()
+        .map(|(key, coefficient)| (key, Expr::from_poly(coefficient)))
+        .collect()
+}
+
 /// Replaces `sin → −sin` for one angle.
 fn conjugate_angle(p: &Poly, sine: usize) -> Poly {
     let mut q = p.clone();
@@ -445,6 +468,25 @@ impl Expr {
     /// `self^n` for a non-negative integer `n`.
     pub fn pow(&self, n: u64) -> Expr {
         Expr::from_rational(self.rational.pow(n))
+    }
+
+    /// The numerator and the denominator, each written as a sum over the
+    /// distinct monomials of `variables`: `(exponents of variables, coefficient)`,
+    /// the coefficient a polynomial in the other variables. For code generation:
+    /// the coefficients that depend on the parameters only are computed once.
+    pub fn split_by(&self, variables: &[&str]) -> Result<(Split, Split), AlgebraError> {
+        let map = VariableMap::get();
+        let indices = variables
+            .iter()
+            .map(|name| {
+                map.index(name)
+                    .ok_or_else(|| AlgebraError::UnknownSymbol(name.to_string()))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok((
+            split_polynomial(&self.rational.numerator, &indices),
+            split_polynomial(&self.rational.denominator, &indices),
+        ))
     }
 
     /// The partial derivative with respect to a variable of the map.

@@ -3,6 +3,8 @@
 //!
 //! Equation numbers in this crate refer to that paper.
 //!
+//! - [`description`]: the physical parameters, described once (symbol,
+//!   field, unit, range, Table I value).
 //! - [`algebra`]: the canonical simplifier and exact zero test ([`algebra::Expr`]).
 //! - [`matrix`]: small dense matrices of exact expressions.
 //! - [`model`]: kinematics, energies, Euler–Lagrange, constraints, the reduction
@@ -14,6 +16,7 @@
 //! - [`printed`]: the printed energies (2), (3) compared with the derivation.
 
 pub mod algebra;
+pub mod description;
 pub mod feedback;
 pub mod lie;
 pub mod matrix;

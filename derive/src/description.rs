@@ -1,0 +1,188 @@
+//! The model's physical parameters, described once: the symbol of the
+//! derivation, the field of the emitted `Params`, the unit, a doc line, the
+//! accepted range and the value of Table I.
+//!
+//! The code generator emits both parameter types of `wip-dynamics` (the paper
+//! model's `Params` and the general model's `general::Params`) from this table,
+//! and names the kernels' parameter bindings from it.
+
+/// The values a parameter accepts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Accepted {
+    /// Finite and strictly positive (masses, lengths, principal inertias).
+    Positive,
+    /// Finite and not negative (gravity: a robot in free fall has g = 0).
+    NonNegative,
+    /// Any finite value (an offset or a product of inertia, of either sign).
+    Finite,
+}
+
+impl Accepted {
+    /// The range in words, as error messages print it.
+    pub fn words(self) -> &'static str {
+        match self {
+            Accepted::Positive => "finite and > 0",
+            Accepted::NonNegative => "finite and >= 0",
+            Accepted::Finite => "finite",
+        }
+    }
+}
+
+/// One physical parameter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Parameter {
+    /// The symbol of the derivation (a variable of [`crate::algebra::VariableMap`]).
+    pub symbol: &'static str,
+    /// The field name in the emitted parameter types.
+    pub field: &'static str,
+    /// The SI unit.
+    pub unit: &'static str,
+    /// What it is, as one sentence fragment.
+    pub doc: &'static str,
+    /// The accepted values.
+    pub accepted: Accepted,
+    /// The value of Table I (c_z = R, g = 9.81 m/s²; 0 for the general model's
+    /// extra parameters, which the paper model sets to zero).
+    pub table_i: f64,
+    /// Whether only the general model has it (the paper model has c_x = I_xz = 0).
+    pub general_only: bool,
+}
+
+const fn parameter(
+    symbol: &'static str,
+    field: &'static str,
+    unit: &'static str,
+    doc: &'static str,
+    accepted: Accepted,
+    table_i: f64,
+) -> Parameter {
+    Parameter {
+        symbol,
+        field,
+        unit,
+        doc,
+        accepted,
+        table_i,
+        general_only: false,
+    }
+}
+
+/// Every parameter, in the field order of the emitted types: the paper
+/// model's eleven, then the general model's two.
+pub const PARAMETERS: [Parameter; 13] = [
+    parameter("M_b", "m_b", "kg", "mass of the body", Accepted::Positive, 35.0),
+    parameter("M_w", "m_w", "kg", "mass of each wheel", Accepted::Positive, 5.0),
+    parameter("R", "r", "m", "radius of each wheel", Accepted::Positive, 0.25),
+    parameter(
+        "c_z",
+        "c_z",
+        "m",
+        "distance along the body's z axis from the axle's midpoint O to the body's centre of mass G_b",
+        Accepted::Positive,
+        0.25,
+    ),
+    parameter(
+        "b",
+        "b",
+        "m",
+        "half the distance between the wheels",
+        Accepted::Positive,
+        0.20,
+    ),
+    parameter(
+        "I_xx",
+        "i_xx",
+        "kg m²",
+        "the body's moment of inertia about its x axis through G_b",
+        Accepted::Positive,
+        2.1073,
+    ),
+    parameter(
+        "I_yy",
+        "i_yy",
+        "kg m²",
+        "the body's moment of inertia about its y axis (the pitch axis) through G_b",
+        Accepted::Positive,
+        1.8229,
+    ),
+    parameter(
+        "I_zz",
+        "i_zz",
+        "kg m²",
+        "the body's moment of inertia about its z axis through G_b",
+        Accepted::Positive,
+        0.6490,
+    ),
+    parameter(
+        "I_wa",
+        "i_wa",
+        "kg m²",
+        "each wheel's moment of inertia about its axle",
+        Accepted::Positive,
+        0.1563,
+    ),
+    parameter(
+        "I_wd",
+        "i_wd",
+        "kg m²",
+        "each wheel's moment of inertia about a diameter",
+        Accepted::Positive,
+        0.0781,
+    ),
+    parameter(
+        "g",
+        "g",
+        "m/s²",
+        "gravitational acceleration",
+        Accepted::NonNegative,
+        9.81,
+    ),
+    Parameter {
+        general_only: true,
+        ..parameter(
+            "c_x",
+            "c_x",
+            "m",
+            "distance along the body's x axis (forward) from O to G_b",
+            Accepted::Finite,
+            0.0,
+        )
+    },
+    Parameter {
+        general_only: true,
+        ..parameter(
+            "I_xz",
+            "i_xz",
+            "kg m²",
+            "the body's product of inertia about its x and z axes through G_b (the inertia tensor's off-diagonal entry is −I_xz)",
+            Accepted::Finite,
+            0.0,
+        )
+    },
+];
+
+/// The parameters of the paper model (c_x = I_xz = 0), in field order.
+pub fn paper_parameters() -> impl Iterator<Item = &'static Parameter> {
+    PARAMETERS.iter().filter(|p| !p.general_only)
+}
+
+/// The parameter with this symbol of the derivation, if any.
+pub fn by_symbol(symbol: &str) -> Option<&'static Parameter> {
+    PARAMETERS.iter().find(|p| p.symbol == symbol)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::algebra::PARAMETERS as MAP_PARAMETERS;
+
+    #[test]
+    fn every_parameter_is_a_variable_of_the_map_and_back() {
+        for p in &PARAMETERS {
+            assert!(MAP_PARAMETERS.contains(&p.symbol), "{}", p.symbol);
+        }
+        for symbol in MAP_PARAMETERS {
+            assert!(by_symbol(symbol).is_some(), "{symbol}");
+        }
+    }
+}
