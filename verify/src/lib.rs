@@ -15,6 +15,7 @@
 
 pub mod check;
 pub mod general;
+pub mod linearization;
 pub mod paper;
 pub mod prerequisites;
 pub mod report;
@@ -36,6 +37,8 @@ pub struct Verification {
     pub checks: Vec<Check>,
     /// The Lie-algebraic summary.
     pub lie: LieSummary,
+    /// The linearizations and their controllability.
+    pub linearization: linearization::LinearizationSummary,
 }
 
 impl Verification {
@@ -63,7 +66,13 @@ pub fn verify_model(model: &DerivedModel, feedback: &Feedback) -> Result<Verific
         section5::checks(model, feedback)
             .map_err(|e| format!("Section V-VI checks cannot run: {e}"))?,
     );
-    Ok(Verification { checks, lie })
+    let linearization = linearization::summarize(model)
+        .map_err(|e| format!("the linearization cannot be checked: {e}"))?;
+    Ok(Verification {
+        checks,
+        lie,
+        linearization,
+    })
 }
 
 /// Runs every check on the paper model and its feedback maps, then the Section

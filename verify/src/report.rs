@@ -3,6 +3,7 @@
 use serde_json::{json, Value};
 
 use crate::check::{Check, Verdict};
+use crate::linearization::LinearizationCase;
 use crate::section3::LieSummary;
 use crate::Verification;
 
@@ -35,12 +36,30 @@ fn lie_json(l: &LieSummary) -> Value {
     })
 }
 
+fn linearization_case_json(c: &LinearizationCase) -> Value {
+    json!({
+        "at": c.at,
+        "controllability_rank": c.controllability_rank,
+        "rank_at_table_i": c.rank_at_table_i,
+        "uncontrollable": c.uncontrollable,
+    })
+}
+
+/// What the two ranks mean, next to Section III's accessibility (one text for
+/// both reports).
+pub const LINEARIZATION_MEANING: &str = "Section III shows the nonlinear system strongly accessible (the involutive closure is R^7). Its linearization at rest is not controllable: the lateral position y_o is a first-order invariant (a sideways step needs a turn, a drive and a turn back, a second-order motion), as for every nonholonomic vehicle, so by Brockett's condition no continuous time-invariant state feedback makes the full state at rest asymptotically stable, and a linear regulator at rest can stabilize at most the other six states. Moving straight at v != 0, y_o' = v theta couples the lateral position to the heading and the linearization is controllable (rank 7).";
+
 /// The JSON report, pretty-printed with a final newline (deterministic).
 pub fn to_json(v: &Verification) -> String {
     let value = json!({
         "generated_by": "cargo xtask verify (also run by cargo xtask regenerate); do not edit by hand",
         "checks": v.checks.iter().map(check_json).collect::<Vec<_>>(),
         "lie": lie_json(&v.lie),
+        "linearization": {
+            "upright_rest": linearization_case_json(&v.linearization.upright_rest),
+            "straight_motion": linearization_case_json(&v.linearization.straight_motion),
+            "meaning": LINEARIZATION_MEANING,
+        },
     });
     let mut text = serde_json::to_string_pretty(&value).unwrap_or_default();
     text.push('\n');
@@ -93,6 +112,21 @@ pub fn to_markdown(v: &Verification) -> String {
         l.paper_formula_relative_degree, l.relative_degrees, l.decoupling_rank,
         l.closure_singular_values.iter().map(|s| format!("{s:.3e}")).collect::<Vec<_>>().join(", ")
     ));
+    out.push_str("## Linearization and controllability\n\n");
+    out.push_str("The Jacobians of (13) at each point, exactly; the rank of the Kalman matrix [B, AB, ..., A^6 B] by exact elimination over the rational functions of the parameters (so for all parameters but a proper algebraic subset) and at Table I's values as rationals.\n\n| at | rank | rank at Table I | uncontrollable |\n|---|---|---|---|\n");
+    for c in [
+        &v.linearization.upright_rest,
+        &v.linearization.straight_motion,
+    ] {
+        out.push_str(&format!(
+            "| {} | {} | {} | {} |\n",
+            cell(c.at),
+            c.controllability_rank,
+            c.rank_at_table_i,
+            cell(&c.uncontrollable)
+        ));
+    }
+    out.push_str(&format!("\n{LINEARIZATION_MEANING}\n\n"));
     let general: Vec<&Check> = v.checks.iter().filter(|c| is_general(c)).collect();
     if !general.is_empty() {
         let holding = general

@@ -104,9 +104,9 @@ pub fn exact_rank(columns: &[&Matrix], point: &[(&str, Expr)]) -> Result<usize, 
         for i in 0..rows {
             if i != rank && !m[i][column].is_zero() {
                 let factor = &m[i][column] * &inverse;
-                for j in column..width {
-                    let update = &m[i][j] - &(&factor * &m[rank][j]);
-                    m[i][j] = update;
+                let pivot_row = m[rank].clone();
+                for (entry, pivot_entry) in m[i].iter_mut().zip(&pivot_row).skip(column) {
+                    *entry = &*entry - &(&factor * pivot_entry);
                 }
             }
         }
