@@ -5,25 +5,31 @@
 //! outputs, each with common subexpressions shared across its outputs.
 //!
 //! Every kernel takes the parameters and the sine and cosine of the angles it
-//! needs, so that a caller computes each `sin_cos` once. The functions of the
-//! crate root wrap them with the types of the public API.
+//! needs, so that a caller computes each `sin_cos` once. Each comes in three
+//! forms: `name(p, …)`, and `name_precompute(p)` (the values that depend on
+//! the parameters only) with `name_with(c, …)` (the rest of one call). The
+//! functions of the module above wrap them with the types of the public API.
 #![allow(clippy::all, clippy::pedantic)]
 use crate::Params;
-/// f₂ of (14) (rows 5–7 of f in (13)) and rows 5–7 of g, columns τ_r and τ_l, in one pass.
+/// f₂ of (14): rows 5–7 of the drift f of (13), `[α̈, v̇, θ̈]` at zero torque.
 ///
-/// Returns `[f₂[1], f₂[2], f₂[3], g[5][τ_r], g[5][τ_l], g[6][τ_r], g[6][τ_l], g[7][τ_r], g[7][τ_l]]`.
-///
-/// Operations: 35 additions, 87 multiplications, 2 divisions, 6 negations.
+/// Operations from the parameters: 29 additions, 65 multiplications, 2 divisions, 5 negations (101 in all). With the 11 parameter-only values of [`f2_precompute`] precomputed: 8 additions, 22 multiplications, 2 divisions, 0 negations (32 in all) per call.
 #[inline]
 #[must_use]
-pub fn f2_and_g(
+pub fn f2(
     p: &Params,
     sin_alpha: f64,
     cos_alpha: f64,
     alpha_dot: f64,
     v: f64,
     theta_dot: f64,
-) -> [f64; 9] {
+) -> [f64; 3] {
+    f2_with(&f2_precompute(p), sin_alpha, cos_alpha, alpha_dot, v, theta_dot)
+}
+/// The parameter-only values of [`f2`], for [`f2_with`]: 21 additions, 43 multiplications, 0 divisions, 5 negations (69 in all).
+#[inline]
+#[must_use]
+pub fn f2_precompute(p: &Params) -> [f64; 11] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -35,123 +41,425 @@ pub fn f2_and_g(
     let i_wa = p.i_wa;
     let i_wd = p.i_wd;
     let g = p.g;
-    let t0 = c_z * c_z;
-    let t1 = m_b * t0;
-    let t2 = i_wa * t1;
-    let t3 = i_yy * i_wa;
-    let t4 = t2 + t3;
-    let t5 = -2.0 * t4;
-    let t6 = r * r;
-    let t7 = cos_alpha * cos_alpha;
-    let t8 = -1.0 + t7;
-    let t9 = t1 * t8;
-    let t10 = m_w * -2.0;
-    let t11 = t0 * t10;
-    let t12 = -i_yy;
-    let t13 = t9 + t11 + t12;
-    let t14 = m_b * t13;
-    let t15 = i_yy * t10;
-    let t16 = t14 + t15;
-    let t17 = t6 * t16;
-    let t18 = t5 + t17;
+    let p0 = c_z * g;
+    let p1 = i_wa * -2.0;
+    let p2 = m_b * p0;
+    let p3 = p1 * p2;
+    let p4 = r * r;
+    let p5 = m_w * -2.0;
+    let p6 = p2 * p5;
+    let p7 = m_b * m_b;
+    let p8 = -(p0 * p7);
+    let p9 = p6 + p8;
+    let p10 = p4 * p9;
+    let p11 = p3 + p10;
+    let p12 = i_zz * 2.0;
+    let p13 = i_wa * p12;
+    let p14 = c_z * c_z;
+    let p15 = m_b * p14;
+    let p16 = i_wa * p15;
+    let p17 = i_xx * i_wa;
+    let p18 = p16 + p17;
+    let p19 = -2.0 * p18;
+    let p20 = -i_xx;
+    let p21 = i_zz + p20;
+    let p22 = m_b * p21;
+    let p23 = i_xx + p15;
+    let p24 = -2.0 * p23;
+    let p25 = p12 + p24;
+    let p26 = m_w * p25;
+    let p27 = p22 + p26;
+    let p28 = p4 * p27;
+    let p29 = p13 + p19 + p28;
+    let p30 = p7 * p14;
+    let p31 = p4 * p30;
+    let p32 = i_yy * i_wa;
+    let p33 = p16 + p32;
+    let p34 = -2.0 * p33;
+    let p35 = i_yy + p15;
+    let p36 = p5 * p35;
+    let p37 = m_b * i_yy;
+    let p38 = p30 + p37;
+    let p39 = -p38;
+    let p40 = p36 + p39;
+    let p41 = p4 * p40;
+    let p42 = p34 + p41;
+    let p43 = c_z * p4;
+    let p44 = p39 * p43;
+    let p45 = g * p31;
+    let p46 = -i_zz;
+    let p47 = i_xx + p46;
+    let p48 = m_b * p47;
+    let p49 = p30 + p48;
+    let p50 = p43 * p49;
+    let p51 = m_b * p43;
+    let p52 = i_zz * -2.0;
+    let p53 = 2.0 * p23;
+    let p54 = p52 + p53;
+    let p55 = p4 * p54;
+    let p56 = -p23;
+    let p57 = b * b;
+    let p58 = m_w * p57;
+    let p59 = i_wd + p58;
+    let p60 = -2.0 * p59;
+    let p61 = p56 + p60;
+    let p62 = p4 * p61;
+    let p63 = p1 * p57;
+    let p64 = p62 + p63;
+    let p65 = p15 + p47;
+    let p66 = p4 * p65;
+    let k_0 = p11;
+    let k_1 = p29;
+    let k_2 = p31;
+    let k_3 = p42;
+    let k_4 = p44;
+    let k_5 = p45;
+    let k_6 = p50;
+    let k_7 = p51;
+    let k_8 = p55;
+    let k_9 = p64;
+    let k_10 = p66;
+    [k_2, k_3, k_1, k_0, k_5, k_6, k_4, k_10, k_9, k_8, k_7]
+}
+/// [`f2`] from the values of [`f2_precompute`]: 8 additions, 22 multiplications, 2 divisions, 0 negations (32 in all).
+#[inline]
+#[must_use]
+pub fn f2_with(
+    c: &[f64; 11],
+    sin_alpha: f64,
+    cos_alpha: f64,
+    alpha_dot: f64,
+    v: f64,
+    theta_dot: f64,
+) -> [f64; 3] {
+    let t0 = cos_alpha * cos_alpha;
+    let t1 = c[0] * t0;
+    let t2 = c[1] + t1;
+    let t3 = 1.0 / t2;
+    let t4 = theta_dot * theta_dot;
+    let t5 = c[2] * cos_alpha * t4;
+    let t6 = alpha_dot * alpha_dot;
+    let t7 = c[0] * cos_alpha * t6;
+    let t8 = c[3] + t5 + t7;
+    let t9 = sin_alpha * t3;
+    let t10 = t8 * t9;
+    let t11 = c[4] * cos_alpha;
+    let t12 = c[5] * t0;
+    let t13 = c[6] + t12;
+    let t14 = t4 * t13;
+    let t15 = c[6] * t6;
+    let t16 = t11 + t14 + t15;
+    let t17 = t9 * t16;
+    let t18 = c[7] * t0;
+    let t19 = c[8] + t18;
+    let t20 = 1.0 / t19;
+    let t21 = c[9] * cos_alpha * alpha_dot;
+    let t22 = c[10] * v;
+    let t23 = t21 + t22;
+    let t24 = sin_alpha * theta_dot * t20 * t23;
+    [t10, t17, t24]
+}
+/// Rows 5–7 of g of (13), row by row: `[g[5][τ_r], g[5][τ_l], g[6][τ_r], g[6][τ_l], g[7][τ_r], g[7][τ_l]]`.
+///
+/// Operations from the parameters: 15 additions, 36 multiplications, 2 divisions, 5 negations (58 in all). With the 10 parameter-only values of [`g_precompute`] precomputed: 4 additions, 9 multiplications, 2 divisions, 0 negations (15 in all) per call.
+#[inline]
+#[must_use]
+pub fn g(
+    p: &Params,
+    _sin_alpha: f64,
+    cos_alpha: f64,
+    _alpha_dot: f64,
+    _v: f64,
+    _theta_dot: f64,
+) -> [f64; 6] {
+    g_with(&g_precompute(p), _sin_alpha, cos_alpha, _alpha_dot, _v, _theta_dot)
+}
+/// The parameter-only values of [`g`], for [`g_with`]: 11 additions, 27 multiplications, 0 divisions, 5 negations (43 in all).
+#[inline]
+#[must_use]
+pub fn g_precompute(p: &Params) -> [f64; 10] {
+    let m_b = p.m_b;
+    let m_w = p.m_w;
+    let r = p.r;
+    let c_z = p.c_z;
+    let b = p.b;
+    let i_xx = p.i_xx;
+    let i_yy = p.i_yy;
+    let i_zz = p.i_zz;
+    let i_wa = p.i_wa;
+    let i_wd = p.i_wd;
+    let p0 = i_wa * 2.0;
+    let p1 = r * r;
+    let p2 = m_w * 2.0;
+    let p3 = m_b + p2;
+    let p4 = p1 * p3;
+    let p5 = p0 + p4;
+    let p6 = m_b * c_z;
+    let p7 = r * p6;
+    let p8 = c_z * c_z;
+    let p9 = m_b * p8;
+    let p10 = i_yy + p9;
+    let p11 = -2.0 * p10;
+    let p12 = i_wa * p11;
+    let p13 = m_w * p11;
+    let p14 = m_b * i_yy;
+    let p15 = m_b * m_b;
+    let p16 = p8 * p15;
+    let p17 = p14 + p16;
+    let p18 = -p17;
+    let p19 = p13 + p18;
+    let p20 = p1 * p19;
+    let p21 = p12 + p20;
+    let p22 = p1 * p16;
+    let p23 = -r;
+    let p24 = p10 * p23;
+    let p25 = -(p1 * p6);
+    let p26 = b * p23;
+    let p27 = i_xx + p9;
+    let p28 = -p27;
+    let p29 = b * b;
+    let p30 = m_w * p29;
+    let p31 = i_wd + p30;
+    let p32 = -2.0 * p31;
+    let p33 = p28 + p32;
+    let p34 = p1 * p33;
+    let p35 = i_wa * -2.0 * p29;
+    let p36 = p34 + p35;
+    let p37 = -i_zz;
+    let p38 = p27 + p37;
+    let p39 = p1 * p38;
+    let p40 = r * b;
+    let k_0 = p5;
+    let k_1 = p7;
+    let k_2 = p21;
+    let k_3 = p22;
+    let k_4 = p24;
+    let k_5 = p25;
+    let k_6 = p26;
+    let k_7 = p36;
+    let k_8 = p39;
+    let k_9 = p40;
+    [k_3, k_2, k_1, k_0, k_5, k_4, k_8, k_7, k_6, k_9]
+}
+/// [`g`] from the values of [`g_precompute`]: 4 additions, 9 multiplications, 2 divisions, 0 negations (15 in all).
+#[inline]
+#[must_use]
+pub fn g_with(
+    c: &[f64; 10],
+    _sin_alpha: f64,
+    cos_alpha: f64,
+    _alpha_dot: f64,
+    _v: f64,
+    _theta_dot: f64,
+) -> [f64; 6] {
+    let t0 = cos_alpha * cos_alpha;
+    let t1 = c[0] * t0;
+    let t2 = c[1] + t1;
+    let t3 = 1.0 / t2;
+    let t4 = c[2] * cos_alpha;
+    let t5 = c[3] + t4;
+    let t6 = t3 * t5;
+    let t7 = c[4] * cos_alpha;
+    let t8 = c[5] + t7;
+    let t9 = t3 * t8;
+    let t10 = c[6] * t0;
+    let t11 = c[7] + t10;
+    let t12 = 1.0 / t11;
+    let t13 = c[8] * t12;
+    let t14 = c[9] * t12;
+    [t6, t6, t9, t9, t13, t14]
+}
+/// f₂ of (14) (rows 5–7 of f in (13)) and rows 5–7 of g, columns τ_r and τ_l, in one pass.
+///
+/// Returns `[f₂[1], f₂[2], f₂[3], g[5][τ_r], g[5][τ_l], g[6][τ_r], g[6][τ_l], g[7][τ_r], g[7][τ_l]]`.
+///
+/// Operations from the parameters: 30 additions, 77 multiplications, 2 divisions, 8 negations (117 in all). With the 17 parameter-only values of [`f2_and_g_precompute`] precomputed: 10 additions, 28 multiplications, 2 divisions, 0 negations (40 in all) per call.
+#[inline]
+#[must_use]
+pub fn f2_and_g(
+    p: &Params,
+    sin_alpha: f64,
+    cos_alpha: f64,
+    alpha_dot: f64,
+    v: f64,
+    theta_dot: f64,
+) -> [f64; 9] {
+    f2_and_g_with(&f2_and_g_precompute(p), sin_alpha, cos_alpha, alpha_dot, v, theta_dot)
+}
+/// The parameter-only values of [`f2_and_g`], for [`f2_and_g_with`]: 20 additions, 49 multiplications, 0 divisions, 8 negations (77 in all).
+#[inline]
+#[must_use]
+pub fn f2_and_g_precompute(p: &Params) -> [f64; 17] {
+    let m_b = p.m_b;
+    let m_w = p.m_w;
+    let r = p.r;
+    let c_z = p.c_z;
+    let b = p.b;
+    let i_xx = p.i_xx;
+    let i_yy = p.i_yy;
+    let i_zz = p.i_zz;
+    let i_wa = p.i_wa;
+    let i_wd = p.i_wd;
+    let g = p.g;
+    let p0 = m_b * c_z;
+    let p1 = i_wa * -2.0;
+    let p2 = g * p0;
+    let p3 = p1 * p2;
+    let p4 = r * r;
+    let p5 = m_w * -2.0;
+    let p6 = p2 * p5;
+    let p7 = m_b * m_b;
+    let p8 = -(c_z * g * p7);
+    let p9 = p6 + p8;
+    let p10 = p4 * p9;
+    let p11 = p3 + p10;
+    let p12 = i_zz * 2.0;
+    let p13 = c_z * c_z;
+    let p14 = m_b * p13;
+    let p15 = i_xx + p14;
+    let p16 = -2.0 * p15;
+    let p17 = p12 + p16;
+    let p18 = i_wa * p17;
+    let p19 = -i_xx;
+    let p20 = i_zz + p19;
+    let p21 = m_b * p20;
+    let p22 = m_w * p17;
+    let p23 = p21 + p22;
+    let p24 = p4 * p23;
+    let p25 = p18 + p24;
+    let p26 = p7 * p13;
+    let p27 = p4 * p26;
+    let p28 = i_yy + p14;
+    let p29 = p1 * p28;
+    let p30 = -p28;
+    let p31 = m_b * p30;
+    let p32 = p5 * p28;
+    let p33 = p31 + p32;
+    let p34 = p4 * p33;
+    let p35 = p29 + p34;
+    let p36 = c_z * p13;
+    let p37 = m_b * p36;
+    let p38 = c_z * i_yy;
+    let p39 = p37 + p38;
+    let p40 = m_b * p4;
+    let p41 = -(p39 * p40);
+    let p42 = g * p27;
+    let p43 = -i_zz;
+    let p44 = i_xx + p43;
+    let p45 = c_z * p44;
+    let p46 = p37 + p45;
+    let p47 = p40 * p46;
+    let p48 = p0 * p4;
+    let p49 = i_zz * -2.0;
+    let p50 = 2.0 * p15;
+    let p51 = p49 + p50;
+    let p52 = p4 * p51;
+    let p53 = -p15;
+    let p54 = b * b;
+    let p55 = m_w * p54;
+    let p56 = i_wd + p55;
+    let p57 = -2.0 * p56;
+    let p58 = p53 + p57;
+    let p59 = p4 * p58;
+    let p60 = p1 * p54;
+    let p61 = p59 + p60;
+    let p62 = p14 + p44;
+    let p63 = p4 * p62;
+    let p64 = i_wa * 2.0;
+    let p65 = m_w * 2.0;
+    let p66 = m_b + p65;
+    let p67 = p4 * p66;
+    let p68 = p64 + p67;
+    let p69 = r * p0;
+    let p70 = r * p30;
+    let p71 = -p48;
+    let p72 = r * b;
+    let p73 = -p72;
+    let k_0 = p11;
+    let k_1 = p25;
+    let k_2 = p27;
+    let k_3 = p35;
+    let k_4 = p41;
+    let k_5 = p42;
+    let k_6 = p47;
+    let k_7 = p48;
+    let k_8 = p52;
+    let k_9 = p61;
+    let k_10 = p63;
+    let k_11 = p68;
+    let k_12 = p69;
+    let k_13 = p70;
+    let k_14 = p71;
+    let k_15 = p73;
+    let k_16 = p72;
+    [
+        k_2,
+        k_3,
+        k_1,
+        k_0,
+        k_5,
+        k_4,
+        k_6,
+        k_10,
+        k_9,
+        k_8,
+        k_7,
+        k_12,
+        k_11,
+        k_14,
+        k_13,
+        k_15,
+        k_16,
+    ]
+}
+/// [`f2_and_g`] from the values of [`f2_and_g_precompute`]: 10 additions, 28 multiplications, 2 divisions, 0 negations (40 in all).
+#[inline]
+#[must_use]
+pub fn f2_and_g_with(
+    c: &[f64; 17],
+    sin_alpha: f64,
+    cos_alpha: f64,
+    alpha_dot: f64,
+    v: f64,
+    theta_dot: f64,
+) -> [f64; 9] {
+    let t0 = cos_alpha * cos_alpha;
+    let t1 = c[0] * t0;
+    let t2 = c[1] + t1;
+    let t3 = 1.0 / t2;
+    let t4 = theta_dot * theta_dot;
+    let t5 = c[2] * cos_alpha * t4;
+    let t6 = alpha_dot * alpha_dot;
+    let t7 = c[0] * cos_alpha * t6;
+    let t8 = c[3] + t5 + t7;
+    let t9 = sin_alpha * t3;
+    let t10 = t8 * t9;
+    let t11 = c[4] * cos_alpha;
+    let t12 = t4 + t6;
+    let t13 = c[5] * t12;
+    let t14 = c[6] * t0 * t4;
+    let t15 = t11 + t13 + t14;
+    let t16 = t9 * t15;
+    let t17 = c[7] * t0;
+    let t18 = c[8] + t17;
     let t19 = 1.0 / t18;
-    let t20 = theta_dot * theta_dot;
-    let t21 = sin_alpha * cos_alpha;
-    let t22 = c_z * t20;
-    let t23 = t21 * t22;
-    let t24 = i_wa * t23;
-    let t25 = g * sin_alpha;
-    let t26 = i_wa * t25;
-    let t27 = t24 + t26;
-    let t28 = m_b * c_z;
-    let t29 = -2.0 * t27 * t28;
-    let t30 = i_xx * -2.0;
-    let t31 = i_zz * 2.0;
-    let t32 = t30 + t31;
-    let t33 = t20 * t32;
-    let t34 = t21 * t33;
-    let t35 = i_wa * t34;
-    let t36 = alpha_dot * alpha_dot;
-    let t37 = c_z * t21 * t36;
-    let t38 = -t25;
-    let t39 = t37 + t38;
-    let t40 = t28 * t39;
-    let t41 = m_w * t23;
-    let t42 = m_w * t25;
-    let t43 = t41 + t42;
-    let t44 = c_z * -2.0 * t43;
-    let t45 = -i_xx;
-    let t46 = i_zz + t45;
-    let t47 = t20 * t21 * t46;
-    let t48 = t40 + t44 + t47;
-    let t49 = m_b * t48;
-    let t50 = m_w * t34;
-    let t51 = t49 + t50;
-    let t52 = t6 * t51;
-    let t53 = t29 + t35 + t52;
-    let t54 = t19 * t53;
-    let t55 = t20 + t36;
-    let t56 = -sin_alpha;
-    let t57 = t55 * t56;
-    let t58 = sin_alpha * t20;
-    let t59 = t7 * t58;
-    let t60 = t57 + t59;
-    let t61 = c_z * t60;
-    let t62 = g * t21;
-    let t63 = t61 + t62;
-    let t64 = t1 * t63;
-    let t65 = i_yy * t57;
-    let t66 = -i_zz;
-    let t67 = i_xx + t66;
-    let t68 = t7 * t67;
-    let t69 = t58 * t68;
-    let t70 = t65 + t69;
-    let t71 = c_z * t70;
-    let t72 = t64 + t71;
-    let t73 = m_b * t6 * t19 * t72;
-    let t74 = b * b;
-    let t75 = m_w * t74;
-    let t76 = i_wd + t75;
-    let t77 = -2.0 * t76;
-    let t78 = t9 + t45 + t68 + t77;
-    let t79 = t6 * t78;
-    let t80 = i_wa * -2.0 * t74;
-    let t81 = t79 + t80;
-    let t82 = 1.0 / t81;
-    let t83 = alpha_dot * 2.0;
-    let t84 = theta_dot * t21;
-    let t85 = c_z * t83 * t84;
-    let t86 = sin_alpha * v * theta_dot;
-    let t87 = t85 + t86;
-    let t88 = t28 * t87;
-    let t89 = i_xx * t83;
-    let t90 = i_zz * alpha_dot * -2.0;
-    let t91 = t89 + t90;
-    let t92 = t84 * t91;
-    let t93 = t88 + t92;
-    let t94 = t6 * t82 * t93;
-    let t95 = c_z * cos_alpha;
-    let t96 = m_b * t95;
-    let t97 = m_w * 2.0;
-    let t98 = m_b + t97;
-    let t99 = r * t98;
-    let t100 = t96 + t99;
-    let t101 = r * t100;
-    let t102 = i_wa * 2.0;
-    let t103 = t101 + t102;
-    let t104 = t19 * t103;
-    let t105 = r * t96;
-    let t106 = i_yy + t1 + t105;
-    let t107 = -r;
-    let t108 = t19 * t106 * t107;
-    let t109 = b * t82;
-    let t110 = t107 * t109;
-    let t111 = r * t109;
-    [t54, t73, t94, t104, t104, t108, t108, t110, t111]
+    let t20 = c[9] * cos_alpha * alpha_dot;
+    let t21 = c[10] * v;
+    let t22 = t20 + t21;
+    let t23 = sin_alpha * theta_dot * t19 * t22;
+    let t24 = c[11] * cos_alpha;
+    let t25 = c[12] + t24;
+    let t26 = t3 * t25;
+    let t27 = c[13] * cos_alpha;
+    let t28 = c[14] + t27;
+    let t29 = t3 * t28;
+    let t30 = c[15] * t19;
+    let t31 = c[16] * t19;
+    [t10, t16, t23, t26, t26, t29, t29, t30, t31]
 }
 /// The right-hand side ẋ = f(x) + g(x) u of (13), all seven rows.
 ///
-/// Operations: 41 additions, 91 multiplications, 2 divisions, 8 negations.
+/// Operations from the parameters: 37 additions, 84 multiplications, 2 divisions, 8 negations (131 in all). With the 17 parameter-only values of [`state_derivative_precompute`] precomputed: 17 additions, 35 multiplications, 2 divisions, 0 negations (54 in all) per call.
 #[inline]
 #[must_use]
 pub fn state_derivative(
@@ -166,6 +474,23 @@ pub fn state_derivative(
     tau_r: f64,
     tau_l: f64,
 ) -> [f64; 7] {
+    state_derivative_with(
+        &state_derivative_precompute(p),
+        sin_theta,
+        cos_theta,
+        sin_alpha,
+        cos_alpha,
+        alpha_dot,
+        v,
+        theta_dot,
+        tau_r,
+        tau_l,
+    )
+}
+/// The parameter-only values of [`state_derivative`], for [`state_derivative_with`]: 20 additions, 49 multiplications, 0 divisions, 8 negations (77 in all).
+#[inline]
+#[must_use]
+pub fn state_derivative_precompute(p: &Params) -> [f64; 17] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -177,166 +502,630 @@ pub fn state_derivative(
     let i_wa = p.i_wa;
     let i_wd = p.i_wd;
     let g = p.g;
+    let p0 = i_wa * 2.0;
+    let p1 = r * r;
+    let p2 = m_w * 2.0;
+    let p3 = m_b + p2;
+    let p4 = p1 * p3;
+    let p5 = p0 + p4;
+    let p6 = m_b * c_z;
+    let p7 = r * p6;
+    let p8 = i_wa * -2.0;
+    let p9 = g * p6;
+    let p10 = p8 * p9;
+    let p11 = m_w * -2.0;
+    let p12 = p9 * p11;
+    let p13 = m_b * m_b;
+    let p14 = -(c_z * g * p13);
+    let p15 = p12 + p14;
+    let p16 = p1 * p15;
+    let p17 = p10 + p16;
+    let p18 = i_zz * 2.0;
+    let p19 = c_z * c_z;
+    let p20 = m_b * p19;
+    let p21 = i_xx + p20;
+    let p22 = -2.0 * p21;
+    let p23 = p18 + p22;
+    let p24 = i_wa * p23;
+    let p25 = -i_xx;
+    let p26 = i_zz + p25;
+    let p27 = m_b * p26;
+    let p28 = m_w * p23;
+    let p29 = p27 + p28;
+    let p30 = p1 * p29;
+    let p31 = p24 + p30;
+    let p32 = p13 * p19;
+    let p33 = p1 * p32;
+    let p34 = i_yy + p20;
+    let p35 = p8 * p34;
+    let p36 = -p34;
+    let p37 = m_b * p36;
+    let p38 = p11 * p34;
+    let p39 = p37 + p38;
+    let p40 = p1 * p39;
+    let p41 = p35 + p40;
+    let p42 = r * p36;
+    let p43 = p1 * p6;
+    let p44 = -p43;
+    let p45 = c_z * p19;
+    let p46 = m_b * p45;
+    let p47 = c_z * i_yy;
+    let p48 = p46 + p47;
+    let p49 = m_b * p1;
+    let p50 = -(p48 * p49);
+    let p51 = g * p33;
+    let p52 = -i_zz;
+    let p53 = i_xx + p52;
+    let p54 = c_z * p53;
+    let p55 = p46 + p54;
+    let p56 = p49 * p55;
+    let p57 = r * b;
+    let p58 = -p57;
+    let p59 = i_zz * -2.0;
+    let p60 = 2.0 * p21;
+    let p61 = p59 + p60;
+    let p62 = p1 * p61;
+    let p63 = -p21;
+    let p64 = b * b;
+    let p65 = m_w * p64;
+    let p66 = i_wd + p65;
+    let p67 = -2.0 * p66;
+    let p68 = p63 + p67;
+    let p69 = p1 * p68;
+    let p70 = p8 * p64;
+    let p71 = p69 + p70;
+    let p72 = p20 + p53;
+    let p73 = p1 * p72;
+    let k_0 = p5;
+    let k_1 = p7;
+    let k_2 = p17;
+    let k_3 = p31;
+    let k_4 = p33;
+    let k_5 = p41;
+    let k_6 = p42;
+    let k_7 = p44;
+    let k_8 = p50;
+    let k_9 = p51;
+    let k_10 = p56;
+    let k_11 = p57;
+    let k_12 = p58;
+    let k_13 = p43;
+    let k_14 = p62;
+    let k_15 = p71;
+    let k_16 = p73;
+    [
+        k_4,
+        k_5,
+        k_3,
+        k_2,
+        k_0,
+        k_1,
+        k_9,
+        k_10,
+        k_8,
+        k_7,
+        k_6,
+        k_16,
+        k_15,
+        k_14,
+        k_13,
+        k_12,
+        k_11,
+    ]
+}
+/// [`state_derivative`] from the values of [`state_derivative_precompute`]: 17 additions, 35 multiplications, 2 divisions, 0 negations (54 in all).
+#[inline]
+#[must_use]
+pub fn state_derivative_with(
+    c: &[f64; 17],
+    sin_theta: f64,
+    cos_theta: f64,
+    sin_alpha: f64,
+    cos_alpha: f64,
+    alpha_dot: f64,
+    v: f64,
+    theta_dot: f64,
+    tau_r: f64,
+    tau_l: f64,
+) -> [f64; 7] {
     let t0 = cos_theta * v;
     let t1 = sin_theta * v;
-    let t2 = c_z * c_z;
-    let t3 = m_b * t2;
-    let t4 = i_wa * t3;
-    let t5 = i_yy * i_wa;
-    let t6 = t4 + t5;
-    let t7 = -2.0 * t6;
-    let t8 = r * r;
-    let t9 = cos_alpha * cos_alpha;
-    let t10 = -1.0 + t9;
-    let t11 = t3 * t10;
-    let t12 = m_w * -2.0;
-    let t13 = t2 * t12;
-    let t14 = -i_yy;
-    let t15 = t11 + t13 + t14;
-    let t16 = m_b * t15;
-    let t17 = i_yy * t12;
+    let t2 = cos_alpha * cos_alpha;
+    let t3 = c[0] * t2;
+    let t4 = c[1] + t3;
+    let t5 = 1.0 / t4;
+    let t6 = theta_dot * theta_dot;
+    let t7 = c[2] * cos_alpha * t6;
+    let t8 = alpha_dot * alpha_dot;
+    let t9 = c[0] * cos_alpha * t8;
+    let t10 = c[3] + t7 + t9;
+    let t11 = sin_alpha * t10;
+    let t12 = c[4] * tau_r;
+    let t13 = c[4] * tau_l;
+    let t14 = cos_alpha * tau_r;
+    let t15 = cos_alpha * tau_l;
+    let t16 = t14 + t15;
+    let t17 = c[5] * t16;
+    let t18 = t11 + t12 + t13 + t17;
+    let t19 = t5 * t18;
+    let t20 = c[6] * cos_alpha;
+    let t21 = c[7] * t2;
+    let t22 = c[8] + t21;
+    let t23 = t6 * t22;
+    let t24 = c[8] * t8;
+    let t25 = t20 + t23 + t24;
+    let t26 = sin_alpha * t25;
+    let t27 = c[9] * cos_alpha;
+    let t28 = c[10] + t27;
+    let t29 = tau_r * t28;
+    let t30 = tau_l * t28;
+    let t31 = t26 + t29 + t30;
+    let t32 = t5 * t31;
+    let t33 = c[11] * t2;
+    let t34 = c[12] + t33;
+    let t35 = 1.0 / t34;
+    let t36 = c[13] * cos_alpha * alpha_dot;
+    let t37 = c[14] * v;
+    let t38 = t36 + t37;
+    let t39 = sin_alpha * theta_dot * t38;
+    let t40 = c[15] * tau_r;
+    let t41 = c[16] * tau_l;
+    let t42 = t39 + t40 + t41;
+    let t43 = t35 * t42;
+    [t0, t1, theta_dot, alpha_dot, t19, t32, t43]
+}
+/// The reduced equations (11), Sᵀ M S ν̇ = Sᵀ E τ − Sᵀ(M Ṡ ν + V), ν = [α̇, v, θ̇]: `Sᵀ M S` (3×3, row by row), `Sᵀ(M Ṡ ν + V)` (3) and `Sᵀ E` (3×2, row by row).
+///
+/// Operations from the parameters: 13 additions, 36 multiplications, 2 divisions, 3 negations (54 in all). With the 13 parameter-only values of [`reduced_terms_precompute`] precomputed: 4 additions, 17 multiplications, 0 divisions, 0 negations (21 in all) per call.
+#[inline]
+#[must_use]
+pub fn reduced_terms(
+    p: &Params,
+    sin_alpha: f64,
+    cos_alpha: f64,
+    alpha_dot: f64,
+    v: f64,
+    theta_dot: f64,
+) -> [f64; 18] {
+    reduced_terms_with(
+        &reduced_terms_precompute(p),
+        sin_alpha,
+        cos_alpha,
+        alpha_dot,
+        v,
+        theta_dot,
+    )
+}
+/// The parameter-only values of [`reduced_terms`], for [`reduced_terms_with`]: 9 additions, 19 multiplications, 2 divisions, 3 negations (33 in all).
+#[inline]
+#[must_use]
+pub fn reduced_terms_precompute(p: &Params) -> [f64; 13] {
+    let m_b = p.m_b;
+    let m_w = p.m_w;
+    let r = p.r;
+    let c_z = p.c_z;
+    let b = p.b;
+    let i_xx = p.i_xx;
+    let i_yy = p.i_yy;
+    let i_zz = p.i_zz;
+    let i_wa = p.i_wa;
+    let i_wd = p.i_wd;
+    let g = p.g;
+    let p0 = c_z * c_z;
+    let p1 = m_b * p0;
+    let p2 = i_yy + p1;
+    let p3 = m_b * c_z;
+    let p4 = i_wa * 2.0;
+    let p5 = r * r;
+    let p6 = m_w * 2.0;
+    let p7 = m_b + p6;
+    let p8 = p5 * p7;
+    let p9 = p4 + p8;
+    let p10 = b * b;
+    let p11 = m_w * p10;
+    let p12 = i_wd + p11;
+    let p13 = 2.0 * p12;
+    let p14 = i_xx + p1;
+    let p15 = p13 + p14;
+    let p16 = p5 * p15;
+    let p17 = p4 * p10;
+    let p18 = p16 + p17;
+    let p19 = -p14;
+    let p20 = i_zz + p19;
+    let p21 = p5 * p20;
+    let p22 = -p3;
+    let p23 = g * p22;
+    let p24 = i_zz * -2.0;
+    let p25 = 2.0 * p14;
+    let p26 = p24 + p25;
+    let p27 = -b;
+    let k_0 = p2;
+    let k_1 = p3;
+    let k_2 = p9;
+    let k_3 = p5;
+    let k_4 = p18;
+    let k_5 = p21;
+    let k_6 = p23;
+    let k_7 = p20;
+    let k_8 = p22;
+    let k_9 = p26;
+    let k_10 = r;
+    let k_11 = b;
+    let k_12 = p27;
+    let t1 = 1.0 / k_3;
+    let t2 = k_2 * t1;
+    let t20 = 1.0 / k_10;
+    let t21 = k_11 * t20;
+    let t22 = k_12 * t20;
+    [k_1, k_5, k_4, t1, k_7, k_6, k_8, k_9, k_0, t2, t20, t21, t22]
+}
+/// [`reduced_terms`] from the values of [`reduced_terms_precompute`]: 4 additions, 17 multiplications, 0 divisions, 0 negations (21 in all).
+#[inline]
+#[must_use]
+pub fn reduced_terms_with(
+    c: &[f64; 13],
+    sin_alpha: f64,
+    cos_alpha: f64,
+    alpha_dot: f64,
+    v: f64,
+    theta_dot: f64,
+) -> [f64; 18] {
+    let t0 = c[0] * cos_alpha;
+    let t3 = cos_alpha * cos_alpha;
+    let t4 = c[1] * t3;
+    let t5 = c[2] + t4;
+    let t6 = c[3] * t5;
+    let t7 = theta_dot * theta_dot;
+    let t8 = c[4] * cos_alpha * t7;
+    let t9 = c[5] + t8;
+    let t10 = sin_alpha * t9;
+    let t11 = c[6] * t7;
+    let t12 = alpha_dot * alpha_dot;
+    let t13 = c[6] * t12;
+    let t14 = t11 + t13;
+    let t15 = sin_alpha * t14;
+    let t16 = c[7] * cos_alpha * alpha_dot;
+    let t17 = c[0] * v;
     let t18 = t16 + t17;
-    let t19 = t8 * t18;
-    let t20 = t7 + t19;
-    let t21 = 1.0 / t20;
-    let t22 = theta_dot * theta_dot;
-    let t23 = sin_alpha * cos_alpha;
-    let t24 = c_z * t22;
-    let t25 = t23 * t24;
-    let t26 = i_wa * t25;
-    let t27 = g * sin_alpha;
-    let t28 = i_wa * t27;
-    let t29 = t26 + t28;
-    let t30 = m_b * c_z;
-    let t31 = -2.0 * t29 * t30;
-    let t32 = tau_r + tau_l;
-    let t33 = cos_alpha * t30 * t32;
-    let t34 = alpha_dot * alpha_dot;
-    let t35 = c_z * t23 * t34;
-    let t36 = -t27;
-    let t37 = t35 + t36;
-    let t38 = t30 * t37;
-    let t39 = m_w * t25;
-    let t40 = m_w * t27;
-    let t41 = t39 + t40;
-    let t42 = c_z * -2.0 * t41;
-    let t43 = -i_xx;
-    let t44 = i_zz + t43;
-    let t45 = t22 * t23;
-    let t46 = t44 * t45;
-    let t47 = t32 + t38 + t42 + t46;
-    let t48 = m_b * t47;
-    let t49 = i_xx * -2.0;
-    let t50 = i_zz * 2.0;
-    let t51 = t49 + t50;
-    let t52 = t22 * t51;
-    let t53 = t23 * t52;
-    let t54 = m_w * t53;
-    let t55 = 2.0 * t32;
-    let t56 = m_w * t55;
-    let t57 = t48 + t54 + t56;
-    let t58 = r * t57;
-    let t59 = t33 + t58;
-    let t60 = r * t59;
-    let t61 = i_wa * t53;
-    let t62 = i_wa * t55;
-    let t63 = t31 + t60 + t61 + t62;
-    let t64 = t21 * t63;
-    let t65 = t22 + t34;
-    let t66 = -sin_alpha;
-    let t67 = t65 * t66;
-    let t68 = sin_alpha * t9 * t22;
-    let t69 = t67 + t68;
-    let t70 = c_z * t69;
-    let t71 = g * t23;
-    let t72 = t70 + t71;
-    let t73 = t3 * t72;
-    let t74 = i_yy * t22;
-    let t75 = i_yy * t34;
-    let t76 = t74 + t75;
-    let t77 = t66 * t76;
-    let t78 = -i_zz;
-    let t79 = i_xx + t78;
-    let t80 = t45 * t79;
-    let t81 = -t32;
-    let t82 = t80 + t81;
-    let t83 = cos_alpha * t82;
-    let t84 = t77 + t83;
-    let t85 = c_z * t84;
-    let t86 = t73 + t85;
-    let t87 = m_b * r * t86;
-    let t88 = t3 * t32;
-    let t89 = i_yy * t32;
-    let t90 = t88 + t89;
-    let t91 = -t90;
-    let t92 = t87 + t91;
-    let t93 = r * t21 * t92;
-    let t94 = b * b;
-    let t95 = m_w * t94;
-    let t96 = i_wd + t95;
-    let t97 = -2.0 * t96;
-    let t98 = t9 * t79;
-    let t99 = t11 + t43 + t97 + t98;
-    let t100 = t8 * t99;
-    let t101 = i_wa * -2.0 * t94;
-    let t102 = t100 + t101;
-    let t103 = 1.0 / t102;
-    let t104 = alpha_dot * 2.0;
-    let t105 = theta_dot * t23;
-    let t106 = c_z * t104 * t105;
-    let t107 = sin_alpha * v * theta_dot;
-    let t108 = t106 + t107;
-    let t109 = t30 * t108;
-    let t110 = i_xx * t104;
-    let t111 = i_zz * alpha_dot * -2.0;
-    let t112 = t110 + t111;
-    let t113 = t105 * t112;
-    let t114 = t109 + t113;
-    let t115 = r * t114;
-    let t116 = -(b * tau_r);
-    let t117 = b * tau_l;
-    let t118 = t115 + t116 + t117;
-    let t119 = r * t103 * t118;
-    [t0, t1, theta_dot, alpha_dot, t64, t93, t119]
+    let t19 = sin_alpha * theta_dot * t18;
+    [
+        c[8],
+        t0,
+        0.0,
+        t0,
+        c[9],
+        0.0,
+        0.0,
+        0.0,
+        t6,
+        t10,
+        t15,
+        t19,
+        -1.0,
+        -1.0,
+        c[10],
+        c[10],
+        c[11],
+        c[12],
+    ]
+}
+/// Exact derivatives of the reduced equations (11): ∂(Sᵀ M S)/∂α (3×3, row by row), ∂(Sᵀ(M Ṡ ν + V))/∂x (3×7, row by row) and ∂(Sᵀ E)/∂α (3×2, row by row); Sᵀ M S and Sᵀ E depend on α alone.
+///
+/// Operations from the parameters: 11 additions, 39 multiplications, 0 divisions, 2 negations (52 in all). With the 8 parameter-only values of [`reduced_derivatives_precompute`] precomputed: 6 additions, 28 multiplications, 0 divisions, 0 negations (34 in all) per call.
+#[inline]
+#[must_use]
+pub fn reduced_derivatives(
+    p: &Params,
+    sin_alpha: f64,
+    cos_alpha: f64,
+    alpha_dot: f64,
+    v: f64,
+    theta_dot: f64,
+) -> [f64; 36] {
+    reduced_derivatives_with(
+        &reduced_derivatives_precompute(p),
+        sin_alpha,
+        cos_alpha,
+        alpha_dot,
+        v,
+        theta_dot,
+    )
+}
+/// The parameter-only values of [`reduced_derivatives`], for [`reduced_derivatives_with`]: 5 additions, 11 multiplications, 0 divisions, 2 negations (18 in all).
+#[inline]
+#[must_use]
+pub fn reduced_derivatives_precompute(p: &Params) -> [f64; 8] {
+    let m_b = p.m_b;
+    let c_z = p.c_z;
+    let i_xx = p.i_xx;
+    let i_zz = p.i_zz;
+    let g = p.g;
+    let p0 = m_b * c_z;
+    let p1 = -p0;
+    let p2 = i_zz * -2.0;
+    let p3 = c_z * c_z;
+    let p4 = m_b * p3;
+    let p5 = i_xx + p4;
+    let p6 = 2.0 * p5;
+    let p7 = p2 + p6;
+    let p8 = -i_zz;
+    let p9 = p5 + p8;
+    let p10 = g * p1;
+    let p11 = i_zz * 2.0;
+    let p12 = -2.0 * p5;
+    let p13 = p11 + p12;
+    let p14 = -2.0 * p0;
+    let p15 = i_zz * -4.0;
+    let p16 = 4.0 * p5;
+    let p17 = p15 + p16;
+    let k_0 = p1;
+    let k_1 = p7;
+    let k_2 = p9;
+    let k_3 = p10;
+    let k_4 = p13;
+    let k_5 = p14;
+    let k_6 = p0;
+    let k_7 = p17;
+    [k_0, k_1, k_3, k_4, k_2, k_5, k_7, k_6]
+}
+/// [`reduced_derivatives`] from the values of [`reduced_derivatives_precompute`]: 6 additions, 28 multiplications, 0 divisions, 0 negations (34 in all).
+#[inline]
+#[must_use]
+pub fn reduced_derivatives_with(
+    c: &[f64; 8],
+    sin_alpha: f64,
+    cos_alpha: f64,
+    alpha_dot: f64,
+    v: f64,
+    theta_dot: f64,
+) -> [f64; 36] {
+    let t0 = c[0] * sin_alpha;
+    let t1 = c[1] * cos_alpha;
+    let t2 = sin_alpha * t1;
+    let t3 = c[2] * cos_alpha;
+    let t4 = theta_dot * theta_dot;
+    let t5 = cos_alpha * cos_alpha;
+    let t6 = c[3] * t5;
+    let t7 = c[4] + t6;
+    let t8 = t4 * t7;
+    let t9 = t3 + t8;
+    let t10 = sin_alpha * theta_dot;
+    let t11 = c[3] * cos_alpha * t10;
+    let t12 = c[0] * cos_alpha;
+    let t13 = t4 * t12;
+    let t14 = alpha_dot * alpha_dot;
+    let t15 = t12 * t14;
+    let t16 = t13 + t15;
+    let t17 = c[5] * sin_alpha * alpha_dot;
+    let t18 = c[5] * t10;
+    let t19 = c[6] * cos_alpha * alpha_dot;
+    let t20 = c[7] * v;
+    let t21 = t19 + t20;
+    let t22 = cos_alpha * t21;
+    let t23 = c[3] * alpha_dot;
+    let t24 = t22 + t23;
+    let t25 = theta_dot * t24;
+    let t26 = t1 * t10;
+    let t27 = c[7] * t10;
+    let t28 = alpha_dot * t1;
+    let t29 = t20 + t28;
+    let t30 = sin_alpha * t29;
+    [
+        0.0,
+        t0,
+        0.0,
+        t0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        t2,
+        0.0,
+        0.0,
+        0.0,
+        t9,
+        0.0,
+        0.0,
+        t11,
+        0.0,
+        0.0,
+        0.0,
+        t16,
+        t17,
+        0.0,
+        t18,
+        0.0,
+        0.0,
+        0.0,
+        t25,
+        t26,
+        t27,
+        t30,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ]
+}
+/// Rows 1–4 of ẋ of (13): `[ẋ_o, ẏ_o, θ̇, α̇]` from q̇ = S ν (9).
+///
+/// Operations from the parameters: 0 additions, 2 multiplications, 0 divisions, 0 negations (2 in all). With the 0 parameter-only values of [`kinematics_precompute`] precomputed: 0 additions, 2 multiplications, 0 divisions, 0 negations (2 in all) per call.
+#[inline]
+#[must_use]
+pub fn kinematics(
+    p: &Params,
+    sin_theta: f64,
+    cos_theta: f64,
+    alpha_dot: f64,
+    v: f64,
+    theta_dot: f64,
+) -> [f64; 4] {
+    kinematics_with(
+        &kinematics_precompute(p),
+        sin_theta,
+        cos_theta,
+        alpha_dot,
+        v,
+        theta_dot,
+    )
+}
+/// The parameter-only values of [`kinematics`], for [`kinematics_with`]: 0 additions, 0 multiplications, 0 divisions, 0 negations (0 in all).
+#[inline]
+#[must_use]
+pub fn kinematics_precompute(_p: &Params) -> [f64; 0] {
+    []
+}
+/// [`kinematics`] from the values of [`kinematics_precompute`]: 0 additions, 2 multiplications, 0 divisions, 0 negations (2 in all).
+#[inline]
+#[must_use]
+pub fn kinematics_with(
+    _c: &[f64; 0],
+    sin_theta: f64,
+    cos_theta: f64,
+    alpha_dot: f64,
+    v: f64,
+    theta_dot: f64,
+) -> [f64; 4] {
+    let t0 = cos_theta * v;
+    let t1 = sin_theta * v;
+    [t0, t1, theta_dot, alpha_dot]
+}
+/// ∂[ẋ_o, ẏ_o, θ̇, α̇]/∂x (4×7, row by row).
+///
+/// Operations from the parameters: 0 additions, 2 multiplications, 0 divisions, 1 negations (3 in all). With the 0 parameter-only values of [`kinematics_jacobian_precompute`] precomputed: 0 additions, 2 multiplications, 0 divisions, 1 negations (3 in all) per call.
+#[inline]
+#[must_use]
+pub fn kinematics_jacobian(
+    p: &Params,
+    sin_theta: f64,
+    cos_theta: f64,
+    _alpha_dot: f64,
+    v: f64,
+    _theta_dot: f64,
+) -> [f64; 28] {
+    kinematics_jacobian_with(
+        &kinematics_jacobian_precompute(p),
+        sin_theta,
+        cos_theta,
+        _alpha_dot,
+        v,
+        _theta_dot,
+    )
+}
+/// The parameter-only values of [`kinematics_jacobian`], for [`kinematics_jacobian_with`]: 0 additions, 0 multiplications, 0 divisions, 0 negations (0 in all).
+#[inline]
+#[must_use]
+pub fn kinematics_jacobian_precompute(_p: &Params) -> [f64; 0] {
+    []
+}
+/// [`kinematics_jacobian`] from the values of [`kinematics_jacobian_precompute`]: 0 additions, 2 multiplications, 0 divisions, 1 negations (3 in all).
+#[inline]
+#[must_use]
+pub fn kinematics_jacobian_with(
+    _c: &[f64; 0],
+    sin_theta: f64,
+    cos_theta: f64,
+    _alpha_dot: f64,
+    v: f64,
+    _theta_dot: f64,
+) -> [f64; 28] {
+    let t0 = -(sin_theta * v);
+    let t1 = cos_theta * v;
+    [
+        0.0,
+        0.0,
+        t0,
+        0.0,
+        0.0,
+        cos_theta,
+        0.0,
+        0.0,
+        0.0,
+        t1,
+        0.0,
+        0.0,
+        sin_theta,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+        0.0,
+        0.0,
+    ]
 }
 /// D_α of (80), with the sign convention D_α = −R² det of the (α̇, v) block of SᵀMS.
 ///
-/// Operations: 6 additions, 14 multiplications, 0 divisions, 1 negations.
+/// Operations from the parameters: 6 additions, 17 multiplications, 0 divisions, 2 negations (25 in all). With the 2 parameter-only values of [`d_alpha_precompute`] precomputed: 1 additions, 2 multiplications, 0 divisions, 0 negations (3 in all) per call.
 #[inline]
 #[must_use]
 pub fn d_alpha(p: &Params, _sin_alpha: f64, cos_alpha: f64) -> [f64; 1] {
+    d_alpha_with(&d_alpha_precompute(p), _sin_alpha, cos_alpha)
+}
+/// The parameter-only values of [`d_alpha`], for [`d_alpha_with`]: 5 additions, 15 multiplications, 0 divisions, 2 negations (22 in all).
+#[inline]
+#[must_use]
+pub fn d_alpha_precompute(p: &Params) -> [f64; 2] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
     let c_z = p.c_z;
     let i_yy = p.i_yy;
     let i_wa = p.i_wa;
-    let t0 = r * r;
-    let t1 = c_z * c_z;
-    let t2 = cos_alpha * cos_alpha;
-    let t3 = -1.0 + t2;
-    let t4 = m_b * t1;
-    let t5 = t0 * t3 * t4;
-    let t6 = m_w * -2.0 * t1;
-    let t7 = -i_yy;
-    let t8 = t6 + t7;
-    let t9 = t0 * t8;
-    let t10 = t5 + t9;
-    let t11 = m_b * t10;
-    let t12 = m_w * i_yy * t0;
-    let t13 = i_yy + t4;
-    let t14 = i_wa * t13;
-    let t15 = t12 + t14;
-    let t16 = -2.0 * t15;
-    let t17 = t11 + t16;
-    [t17]
+    let p0 = r * r;
+    let p1 = c_z * c_z;
+    let p2 = p0 * p1;
+    let p3 = -(m_b * p2);
+    let p4 = m_w * -2.0 * p1;
+    let p5 = -i_yy;
+    let p6 = p4 + p5;
+    let p7 = p0 * p6;
+    let p8 = p3 + p7;
+    let p9 = m_b * p8;
+    let p10 = m_w * i_yy * p0;
+    let p11 = m_b * p1;
+    let p12 = i_yy + p11;
+    let p13 = i_wa * p12;
+    let p14 = p10 + p13;
+    let p15 = -2.0 * p14;
+    let p16 = p9 + p15;
+    let p17 = m_b * m_b;
+    let p18 = p2 * p17;
+    let k_0 = p16;
+    let k_1 = p18;
+    [k_1, k_0]
+}
+/// [`d_alpha`] from the values of [`d_alpha_precompute`]: 1 additions, 2 multiplications, 0 divisions, 0 negations (3 in all).
+#[inline]
+#[must_use]
+pub fn d_alpha_with(c: &[f64; 2], _sin_alpha: f64, cos_alpha: f64) -> [f64; 1] {
+    let t0 = cos_alpha * cos_alpha;
+    let t1 = c[0] * t0;
+    let t2 = c[1] + t1;
+    [t2]
 }
 /// G_α of (81): R² times the (θ̇, θ̇) entry of SᵀMS.
 ///
-/// Operations: 6 additions, 11 multiplications, 0 divisions, 1 negations.
+/// Operations from the parameters: 6 additions, 12 multiplications, 0 divisions, 1 negations (19 in all). With the 2 parameter-only values of [`g_alpha_precompute`] precomputed: 1 additions, 2 multiplications, 0 divisions, 0 negations (3 in all) per call.
 #[inline]
 #[must_use]
 pub fn g_alpha(p: &Params, _sin_alpha: f64, cos_alpha: f64) -> [f64; 1] {
+    g_alpha_with(&g_alpha_precompute(p), _sin_alpha, cos_alpha)
+}
+/// The parameter-only values of [`g_alpha`], for [`g_alpha_with`]: 5 additions, 10 multiplications, 0 divisions, 1 negations (16 in all).
+#[inline]
+#[must_use]
+pub fn g_alpha_precompute(p: &Params) -> [f64; 2] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -346,58 +1135,97 @@ pub fn g_alpha(p: &Params, _sin_alpha: f64, cos_alpha: f64) -> [f64; 1] {
     let i_zz = p.i_zz;
     let i_wa = p.i_wa;
     let i_wd = p.i_wd;
-    let t0 = r * r;
-    let t1 = c_z * c_z;
-    let t2 = m_b * t1;
-    let t3 = b * b;
-    let t4 = m_w * t3;
-    let t5 = i_wd + t4;
-    let t6 = 2.0 * t5;
-    let t7 = cos_alpha * cos_alpha;
-    let t8 = i_xx + t2;
-    let t9 = -t8;
-    let t10 = i_zz + t9;
-    let t11 = t7 * t10;
-    let t12 = t6 + t8 + t11;
-    let t13 = t0 * t12;
-    let t14 = i_wa * 2.0 * t3;
-    let t15 = t13 + t14;
-    [t15]
+    let p0 = r * r;
+    let p1 = c_z * c_z;
+    let p2 = m_b * p1;
+    let p3 = b * b;
+    let p4 = m_w * p3;
+    let p5 = i_wd + p4;
+    let p6 = 2.0 * p5;
+    let p7 = i_xx + p2;
+    let p8 = p6 + p7;
+    let p9 = p0 * p8;
+    let p10 = i_wa * 2.0 * p3;
+    let p11 = p9 + p10;
+    let p12 = -p7;
+    let p13 = i_zz + p12;
+    let p14 = p0 * p13;
+    let k_0 = p11;
+    let k_1 = p14;
+    [k_1, k_0]
+}
+/// [`g_alpha`] from the values of [`g_alpha_precompute`]: 1 additions, 2 multiplications, 0 divisions, 0 negations (3 in all).
+#[inline]
+#[must_use]
+pub fn g_alpha_with(c: &[f64; 2], _sin_alpha: f64, cos_alpha: f64) -> [f64; 1] {
+    let t0 = cos_alpha * cos_alpha;
+    let t1 = c[0] * t0;
+    let t2 = c[1] + t1;
+    [t2]
 }
 /// `[g₁[5], g₁[6]]` of (26)–(27): the pitch and speed accelerations per unit v₁ after the feedback (23).
 ///
-/// Operations: 5 additions, 10 multiplications, 0 divisions, 1 negations.
+/// Operations from the parameters: 5 additions, 12 multiplications, 0 divisions, 2 negations (19 in all). With the 4 parameter-only values of [`g1_pitch_and_speed_precompute`] precomputed: 2 additions, 2 multiplications, 0 divisions, 0 negations (4 in all) per call.
 #[inline]
 #[must_use]
 pub fn g1_pitch_and_speed(p: &Params, _sin_alpha: f64, cos_alpha: f64) -> [f64; 2] {
+    g1_pitch_and_speed_with(&g1_pitch_and_speed_precompute(p), _sin_alpha, cos_alpha)
+}
+/// The parameter-only values of [`g1_pitch_and_speed`], for [`g1_pitch_and_speed_with`]: 3 additions, 10 multiplications, 0 divisions, 2 negations (15 in all).
+#[inline]
+#[must_use]
+pub fn g1_pitch_and_speed_precompute(p: &Params) -> [f64; 4] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
     let c_z = p.c_z;
     let i_yy = p.i_yy;
     let i_wa = p.i_wa;
-    let t0 = c_z * cos_alpha;
-    let t1 = m_b * t0;
-    let t2 = m_w * 2.0;
-    let t3 = m_b + t2;
-    let t4 = r * t3;
-    let t5 = t1 + t4;
-    let t6 = r * t5;
-    let t7 = i_wa * 2.0;
-    let t8 = t6 + t7;
-    let t9 = r * t1;
-    let t10 = c_z * c_z;
-    let t11 = m_b * t10;
-    let t12 = i_yy + t9 + t11;
-    let t13 = -(r * t12);
-    [t8, t13]
+    let p0 = i_wa * 2.0;
+    let p1 = r * r;
+    let p2 = m_w * 2.0;
+    let p3 = m_b + p2;
+    let p4 = p1 * p3;
+    let p5 = p0 + p4;
+    let p6 = m_b * c_z;
+    let p7 = r * p6;
+    let p8 = c_z * c_z;
+    let p9 = m_b * p8;
+    let p10 = i_yy + p9;
+    let p11 = -(r * p10);
+    let p12 = -(p1 * p6);
+    let k_0 = p5;
+    let k_1 = p7;
+    let k_2 = p11;
+    let k_3 = p12;
+    [k_1, k_0, k_3, k_2]
+}
+/// [`g1_pitch_and_speed`] from the values of [`g1_pitch_and_speed_precompute`]: 2 additions, 2 multiplications, 0 divisions, 0 negations (4 in all).
+#[inline]
+#[must_use]
+pub fn g1_pitch_and_speed_with(
+    c: &[f64; 4],
+    _sin_alpha: f64,
+    cos_alpha: f64,
+) -> [f64; 2] {
+    let t0 = c[0] * cos_alpha;
+    let t1 = c[1] + t0;
+    let t2 = c[2] * cos_alpha;
+    let t3 = c[3] + t2;
+    [t1, t3]
 }
 /// f_ss(α, θ̇) of (61): the heading acceleration v̇ at α̇ = 0 and w₂ = 0, from (48).
 ///
-/// Operations: 7 additions, 16 multiplications, 1 divisions, 1 negations.
+/// Operations from the parameters: 7 additions, 17 multiplications, 1 divisions, 1 negations (26 in all). With the 5 parameter-only values of [`f_ss_precompute`] precomputed: 3 additions, 6 multiplications, 1 divisions, 0 negations (10 in all) per call.
 #[inline]
 #[must_use]
 pub fn f_ss(p: &Params, sin_alpha: f64, cos_alpha: f64, theta_dot: f64) -> [f64; 1] {
+    f_ss_with(&f_ss_precompute(p), sin_alpha, cos_alpha, theta_dot)
+}
+/// The parameter-only values of [`f_ss`], for [`f_ss_with`]: 4 additions, 11 multiplications, 0 divisions, 1 negations (16 in all).
+#[inline]
+#[must_use]
+pub fn f_ss_precompute(p: &Params) -> [f64; 5] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -406,32 +1234,51 @@ pub fn f_ss(p: &Params, sin_alpha: f64, cos_alpha: f64, theta_dot: f64) -> [f64;
     let i_zz = p.i_zz;
     let i_wa = p.i_wa;
     let g = p.g;
-    let t0 = m_b * c_z;
-    let t1 = cos_alpha * t0;
-    let t2 = m_w * 2.0;
-    let t3 = m_b + t2;
-    let t4 = r * t3;
-    let t5 = t1 + t4;
-    let t6 = r * t5;
-    let t7 = i_wa * 2.0;
-    let t8 = t6 + t7;
-    let t9 = 1.0 / t8;
-    let t10 = theta_dot * theta_dot;
-    let t11 = r * t0 * t10;
-    let t12 = cos_alpha * t10;
-    let t13 = c_z * t12;
-    let t14 = g + t13;
-    let t15 = t0 * t14;
-    let t16 = -i_zz;
-    let t17 = i_xx + t16;
-    let t18 = t12 * t17;
-    let t19 = t11 + t15 + t18;
-    let t20 = r * sin_alpha * t9 * t19;
-    [t20]
+    let p0 = m_b * c_z;
+    let p1 = r * p0;
+    let p2 = g * p1;
+    let p3 = r * r;
+    let p4 = p0 * p3;
+    let p5 = c_z * c_z;
+    let p6 = m_b * p5;
+    let p7 = -i_zz;
+    let p8 = i_xx + p6 + p7;
+    let p9 = r * p8;
+    let p10 = i_wa * 2.0;
+    let p11 = m_w * 2.0;
+    let p12 = m_b + p11;
+    let p13 = p3 * p12;
+    let p14 = p10 + p13;
+    let k_0 = p2;
+    let k_1 = p4;
+    let k_2 = p9;
+    let k_3 = p14;
+    let k_4 = p1;
+    [k_2, k_1, k_0, k_4, k_3]
+}
+/// [`f_ss`] from the values of [`f_ss_precompute`]: 3 additions, 6 multiplications, 1 divisions, 0 negations (10 in all).
+#[inline]
+#[must_use]
+pub fn f_ss_with(
+    c: &[f64; 5],
+    sin_alpha: f64,
+    cos_alpha: f64,
+    theta_dot: f64,
+) -> [f64; 1] {
+    let t0 = theta_dot * theta_dot;
+    let t1 = c[0] * cos_alpha;
+    let t2 = c[1] + t1;
+    let t3 = t0 * t2;
+    let t4 = c[2] + t3;
+    let t5 = c[3] * cos_alpha;
+    let t6 = c[4] + t5;
+    let t7 = 1.0 / t6;
+    let t8 = sin_alpha * t4 * t7;
+    [t8]
 }
 /// `[v₁, v₂]` from the linearized inputs (w₁, w₂), inverting (33)–(34).
 ///
-/// Operations: 46 additions, 111 multiplications, 2 divisions, 3 negations.
+/// Operations from the parameters: 36 additions, 93 multiplications, 2 divisions, 5 negations (136 in all). With the 13 parameter-only values of [`v_from_w_precompute`] precomputed: 11 additions, 23 multiplications, 2 divisions, 0 negations (36 in all) per call.
 #[inline]
 #[must_use]
 pub fn v_from_w(
@@ -444,6 +1291,21 @@ pub fn v_from_w(
     w_1: f64,
     w_2: f64,
 ) -> [f64; 2] {
+    v_from_w_with(
+        &v_from_w_precompute(p),
+        sin_alpha,
+        cos_alpha,
+        alpha_dot,
+        v,
+        theta_dot,
+        w_1,
+        w_2,
+    )
+}
+/// The parameter-only values of [`v_from_w`], for [`v_from_w_with`]: 25 additions, 70 multiplications, 0 divisions, 5 negations (100 in all).
+#[inline]
+#[must_use]
+pub fn v_from_w_precompute(p: &Params) -> [f64; 13] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -455,153 +1317,163 @@ pub fn v_from_w(
     let i_wa = p.i_wa;
     let i_wd = p.i_wd;
     let g = p.g;
-    let t0 = c_z * c_z;
-    let t1 = cos_alpha * cos_alpha;
-    let t2 = 2.0 * t1;
-    let t3 = -4.0 + t2;
-    let t4 = m_b * t3;
-    let t5 = m_w * -8.0;
-    let t6 = t4 + t5;
-    let t7 = m_b * t0;
-    let t8 = i_wa * t7;
-    let t9 = t6 * t8;
-    let t10 = -1.0 + t1;
-    let t11 = m_b * t10;
-    let t12 = m_w * t3;
-    let t13 = t11 + t12;
-    let t14 = m_b * t13;
-    let t15 = m_w * m_w;
-    let t16 = -4.0 * t15;
-    let t17 = t14 + t16;
-    let t18 = t7 * t17;
-    let t19 = -m_b;
-    let t20 = m_w * -4.0;
-    let t21 = t19 + t20;
-    let t22 = m_b * t21;
-    let t23 = t16 + t22;
-    let t24 = i_yy * t23;
-    let t25 = t18 + t24;
-    let t26 = r * t25;
-    let t27 = m_b * cos_alpha;
-    let t28 = -t27;
-    let t29 = cos_alpha * -2.0;
-    let t30 = m_w * t29;
-    let t31 = t28 + t30;
-    let t32 = m_b * i_yy * t31;
-    let t33 = m_b * m_b;
-    let t34 = t10 * t27;
-    let t35 = t30 + t34;
-    let t36 = t0 * t33;
-    let t37 = t35 * t36;
-    let t38 = t32 + t37;
-    let t39 = c_z * t38;
-    let t40 = t26 + t39;
-    let t41 = r * t40;
-    let t42 = m_b * -4.0;
-    let t43 = t5 + t42;
-    let t44 = i_yy * i_wa;
-    let t45 = t43 * t44;
-    let t46 = t9 + t41 + t45;
-    let t47 = r * t46;
-    let t48 = t27 * t44;
-    let t49 = i_wa * cos_alpha * t36;
-    let t50 = t48 + t49;
-    let t51 = c_z * -2.0;
-    let t52 = t50 * t51;
-    let t53 = t47 + t52;
-    let t54 = r * t53;
-    let t55 = i_wa * i_wa;
-    let t56 = t7 * t55;
-    let t57 = i_yy * t55;
-    let t58 = t56 + t57;
-    let t59 = -4.0 * t58;
-    let t60 = t54 + t59;
-    let t61 = 1.0 / t60;
-    let t62 = theta_dot * theta_dot;
-    let t63 = c_z * i_wa * t27 * t62;
-    let t64 = m_b * g;
-    let t65 = i_wa * t64;
-    let t66 = t63 + t65;
-    let t67 = c_z * 2.0 * t66;
-    let t68 = cos_alpha * 2.0;
-    let t69 = i_xx * t68;
-    let t70 = i_zz * t29;
-    let t71 = t69 + t70;
-    let t72 = t62 * t71;
-    let t73 = i_wa * t72;
-    let t74 = t67 + t73;
-    let t75 = sin_alpha * t74;
-    let t76 = w_2 * t8;
-    let t77 = w_2 * t44;
-    let t78 = t76 + t77;
-    let t79 = -2.0 * t78;
-    let t80 = r * r;
-    let t81 = w_2 * t11;
-    let t82 = m_w * w_2 * -2.0;
-    let t83 = t81 + t82;
-    let t84 = t7 * t83;
-    let t85 = w_2 * t19;
-    let t86 = t82 + t85;
-    let t87 = i_yy * t86;
-    let t88 = i_xx * cos_alpha;
-    let t89 = -i_zz;
-    let t90 = cos_alpha * t89;
-    let t91 = t88 + t90;
-    let t92 = m_b * t62 * t91;
-    let t93 = m_w * t72;
-    let t94 = alpha_dot * alpha_dot;
-    let t95 = t28 * t94;
-    let t96 = m_w * t62 * t68;
-    let t97 = t95 + t96;
-    let t98 = m_b * c_z * t97;
-    let t99 = m_w * g * 2.0;
-    let t100 = t64 + t99;
-    let t101 = m_b * t100;
-    let t102 = t98 + t101;
-    let t103 = c_z * t102;
-    let t104 = t92 + t93 + t103;
-    let t105 = sin_alpha * t104;
-    let t106 = t84 + t87 + t105;
-    let t107 = t80 * t106;
-    let t108 = t75 + t79 + t107;
-    let t109 = t61 * t108;
-    let t110 = t7 * t10;
-    let t111 = w_1 * t110;
-    let t112 = alpha_dot * theta_dot * t27 * t51;
-    let t113 = v * theta_dot * t19;
-    let t114 = t112 + t113;
-    let t115 = c_z * t114;
-    let t116 = i_xx * alpha_dot * t29;
-    let t117 = i_zz * alpha_dot * t68;
-    let t118 = t116 + t117;
-    let t119 = theta_dot * t118;
-    let t120 = t115 + t119;
-    let t121 = sin_alpha * t120;
-    let t122 = i_xx * t10;
-    let t123 = t1 * t89;
-    let t124 = b * b;
-    let t125 = m_w * t124;
-    let t126 = i_wd + t125;
-    let t127 = -2.0 * t126;
-    let t128 = t123 + t127;
-    let t129 = t122 + t128;
-    let t130 = w_1 * t129;
-    let t131 = t111 + t121 + t130;
-    let t132 = t80 * t131;
-    let t133 = -2.0 * t124;
-    let t134 = i_wa * t133;
-    let t135 = w_1 * t134;
-    let t136 = t132 + t135;
-    let t137 = t110 + t129;
-    let t138 = t80 * t137;
-    let t139 = t134 + t138;
-    let t140 = 1.0 / t139;
-    let t141 = t136 * t140;
-    [t109, t141]
+    let p0 = c_z * c_z;
+    let p1 = m_b * p0;
+    let p2 = i_yy + p1;
+    let p3 = i_wa * p2;
+    let p4 = -2.0 * p3;
+    let p5 = r * r;
+    let p6 = m_b * p2;
+    let p7 = -p6;
+    let p8 = m_w * p2;
+    let p9 = -2.0 * p8;
+    let p10 = p7 + p9;
+    let p11 = p5 * p10;
+    let p12 = p4 + p11;
+    let p13 = m_b * m_b;
+    let p14 = p0 * p13;
+    let p15 = p5 * p14;
+    let p16 = c_z * g;
+    let p17 = i_wa * 2.0;
+    let p18 = m_b * p16;
+    let p19 = p17 * p18;
+    let p20 = m_w * 2.0;
+    let p21 = p18 * p20;
+    let p22 = p13 * p16;
+    let p23 = p21 + p22;
+    let p24 = p5 * p23;
+    let p25 = p19 + p24;
+    let p26 = i_zz * -2.0;
+    let p27 = i_xx + p1;
+    let p28 = 2.0 * p27;
+    let p29 = p26 + p28;
+    let p30 = i_wa * p29;
+    let p31 = -i_zz;
+    let p32 = i_xx + p31;
+    let p33 = m_b * p32;
+    let p34 = m_w * p29;
+    let p35 = p33 + p34;
+    let p36 = p5 * p35;
+    let p37 = p30 + p36;
+    let p38 = -p5;
+    let p39 = p14 * p38;
+    let p40 = m_b * -4.0 * p3;
+    let p41 = m_w * -8.0 * p3;
+    let p42 = p6 + p8;
+    let p43 = m_w * -4.0 * p42;
+    let p44 = -p13;
+    let p45 = p2 * p44;
+    let p46 = p43 + p45;
+    let p47 = p5 * p46;
+    let p48 = p40 + p41 + p47;
+    let p49 = p5 * p48;
+    let p50 = i_wa * i_wa;
+    let p51 = -4.0 * p2 * p50;
+    let p52 = p49 + p51;
+    let p53 = c_z * p0;
+    let p54 = m_b * p53;
+    let p55 = c_z * i_yy;
+    let p56 = p54 + p55;
+    let p57 = i_wa * -2.0;
+    let p58 = m_b * p56;
+    let p59 = p57 * p58;
+    let p60 = m_w * -2.0 * p58;
+    let p61 = p44 * p56;
+    let p62 = p60 + p61;
+    let p63 = p5 * p62;
+    let p64 = p59 + p63;
+    let p65 = r * p64;
+    let p66 = p14 * p17;
+    let p67 = p14 * p20;
+    let p68 = m_b * p13;
+    let p69 = p0 * p68;
+    let p70 = p67 + p69;
+    let p71 = p5 * p70;
+    let p72 = p66 + p71;
+    let p73 = p5 * p72;
+    let p74 = r * p5;
+    let p75 = p53 * p68 * p74;
+    let p76 = -p27;
+    let p77 = b * b;
+    let p78 = m_w * p77;
+    let p79 = i_wd + p78;
+    let p80 = -2.0 * p79;
+    let p81 = p76 + p80;
+    let p82 = p5 * p81;
+    let p83 = p57 * p77;
+    let p84 = p82 + p83;
+    let p85 = p1 + p32;
+    let p86 = p5 * p85;
+    let p87 = m_b * c_z * p38;
+    let p88 = i_zz * 2.0;
+    let p89 = -2.0 * p27;
+    let p90 = p88 + p89;
+    let p91 = p5 * p90;
+    let k_0 = p12;
+    let k_1 = p15;
+    let k_2 = p25;
+    let k_3 = p37;
+    let k_4 = p39;
+    let k_5 = p52;
+    let k_6 = p65;
+    let k_7 = p73;
+    let k_8 = p75;
+    let k_9 = p84;
+    let k_10 = p86;
+    let k_11 = p87;
+    let k_12 = p91;
+    [k_3, k_4, k_2, k_1, k_0, k_8, k_7, k_6, k_5, k_10, k_9, k_12, k_11]
+}
+/// [`v_from_w`] from the values of [`v_from_w_precompute`]: 11 additions, 23 multiplications, 2 divisions, 0 negations (36 in all).
+#[inline]
+#[must_use]
+pub fn v_from_w_with(
+    c: &[f64; 13],
+    sin_alpha: f64,
+    cos_alpha: f64,
+    alpha_dot: f64,
+    v: f64,
+    theta_dot: f64,
+    w_1: f64,
+    w_2: f64,
+) -> [f64; 2] {
+    let t0 = theta_dot * theta_dot;
+    let t1 = c[0] * t0;
+    let t2 = alpha_dot * alpha_dot;
+    let t3 = c[1] * t2;
+    let t4 = t1 + t3;
+    let t5 = cos_alpha * t4;
+    let t6 = c[2] + t5;
+    let t7 = sin_alpha * t6;
+    let t8 = cos_alpha * cos_alpha;
+    let t9 = c[3] * t8;
+    let t10 = c[4] + t9;
+    let t11 = w_2 * t10;
+    let t12 = t7 + t11;
+    let t13 = c[5] * cos_alpha;
+    let t14 = c[6] + t13;
+    let t15 = cos_alpha * t14;
+    let t16 = c[7] + t15;
+    let t17 = cos_alpha * t16;
+    let t18 = c[8] + t17;
+    let t19 = 1.0 / t18;
+    let t20 = t12 * t19;
+    let t21 = c[9] * t8;
+    let t22 = c[10] + t21;
+    let t23 = 1.0 / t22;
+    let t24 = c[11] * cos_alpha * alpha_dot * theta_dot;
+    let t25 = c[12] * v * theta_dot;
+    let t26 = t24 + t25;
+    let t27 = sin_alpha * t26;
+    let t28 = c[10] * w_1;
+    let t29 = w_1 * t21;
+    let t30 = t27 + t28 + t29;
+    let t31 = t23 * t30;
+    [t20, t31]
 }
 /// `[τ_r, τ_l]` from (v₁, v₂), inverting the feedback (23).
 ///
-/// Operations: 20 additions, 38 multiplications, 2 divisions, 5 negations.
+/// Operations from the parameters: 17 additions, 39 multiplications, 1 divisions, 3 negations (60 in all). With the 7 parameter-only values of [`torques_from_v_precompute`] precomputed: 5 additions, 9 multiplications, 0 divisions, 0 negations (14 in all) per call.
 #[inline]
 #[must_use]
 pub fn torques_from_v(
@@ -611,6 +1483,12 @@ pub fn torques_from_v(
     v_1: f64,
     v_2: f64,
 ) -> [f64; 2] {
+    torques_from_v_with(&torques_from_v_precompute(p), _sin_alpha, cos_alpha, v_1, v_2)
+}
+/// The parameter-only values of [`torques_from_v`], for [`torques_from_v_with`]: 12 additions, 30 multiplications, 1 divisions, 3 negations (46 in all).
+#[inline]
+#[must_use]
+pub fn torques_from_v_precompute(p: &Params) -> [f64; 7] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -621,67 +1499,86 @@ pub fn torques_from_v(
     let i_zz = p.i_zz;
     let i_wa = p.i_wa;
     let i_wd = p.i_wd;
-    let t0 = 1.0 / r;
-    let t1 = 1.0 / b;
-    let t2 = c_z * c_z;
-    let t3 = b * i_wa;
-    let t4 = m_b * t2 * t3;
-    let t5 = i_yy * t3;
-    let t6 = t4 + t5;
-    let t7 = -2.0 * t6;
-    let t8 = r * r;
-    let t9 = -t2;
-    let t10 = cos_alpha * cos_alpha;
-    let t11 = t2 * t10;
-    let t12 = t9 + t11;
-    let t13 = m_b * t12;
-    let t14 = b * t13;
-    let t15 = m_w * -2.0;
-    let t16 = t2 * t15;
-    let t17 = -i_yy;
-    let t18 = t16 + t17;
-    let t19 = b * t18;
-    let t20 = t14 + t19;
-    let t21 = m_b * t20;
-    let t22 = b * i_yy * t15;
-    let t23 = t21 + t22;
-    let t24 = t8 * t23;
-    let t25 = t7 + t24;
-    let t26 = r * v_1 * t25;
-    let t27 = -t11;
-    let t28 = t2 + t27;
-    let t29 = m_b * t28;
-    let t30 = b * b;
-    let t31 = m_w * t30;
-    let t32 = i_wd + t31;
-    let t33 = 2.0 * t32;
-    let t34 = -i_xx;
-    let t35 = i_zz + t34;
-    let t36 = t10 * t35;
-    let t37 = i_xx + t29 + t33 + t36;
-    let t38 = v_2 * t8;
-    let t39 = t37 * t38;
-    let t40 = v_2 * t30;
-    let t41 = i_wa * t40;
-    let t42 = 2.0 * t41;
-    let t43 = t26 + t39 + t42;
-    let t44 = t0 * t1;
-    let t45 = 0.5 * t44;
-    let t46 = t43 * t45;
-    let t47 = -2.0 * t32;
-    let t48 = -i_zz;
-    let t49 = i_xx + t48;
-    let t50 = t10 * t49;
-    let t51 = t13 + t34 + t47 + t50;
-    let t52 = t38 * t51;
-    let t53 = -2.0 * t41;
-    let t54 = t26 + t52 + t53;
-    let t55 = t45 * t54;
-    [t46, t55]
+    let p0 = r * r;
+    let p1 = c_z * c_z;
+    let p2 = m_b * p0 * p1;
+    let p3 = i_wd * p0;
+    let p4 = b * b;
+    let p5 = m_w * p0;
+    let p6 = i_wa + p5;
+    let p7 = p4 * p6;
+    let p8 = p3 + p7;
+    let p9 = 2.0 * p8;
+    let p10 = i_xx * p0;
+    let p11 = p2 + p10;
+    let p12 = p9 + p11;
+    let p13 = r * p0;
+    let p14 = p1 * p13;
+    let p15 = m_b * p14;
+    let p16 = i_yy * p13;
+    let p17 = p15 + p16;
+    let p18 = -p17;
+    let p19 = m_w * p13;
+    let p20 = r * i_wa;
+    let p21 = p19 + p20;
+    let p22 = -2.0 * p1 * p21;
+    let p23 = p18 + p22;
+    let p24 = m_b * p23;
+    let p25 = m_w * p16;
+    let p26 = i_yy * p20;
+    let p27 = p25 + p26;
+    let p28 = -2.0 * p27;
+    let p29 = p24 + p28;
+    let p30 = b * p29;
+    let p31 = -p11;
+    let p32 = i_zz * p0;
+    let p33 = p31 + p32;
+    let p34 = m_b * m_b;
+    let p35 = b * p14 * p34;
+    let p36 = r * b * 2.0;
+    let p37 = -2.0 * p8;
+    let p38 = p31 + p37;
+    let p39 = -p32;
+    let p40 = p11 + p39;
+    let k_0 = p12;
+    let k_1 = p30;
+    let k_2 = p33;
+    let k_3 = p35;
+    let k_4 = p36;
+    let k_5 = p38;
+    let k_6 = p40;
+    let t0 = 1.0 / k_4;
+    [k_3, k_1, k_2, k_0, t0, k_6, k_5]
+}
+/// [`torques_from_v`] from the values of [`torques_from_v_precompute`]: 5 additions, 9 multiplications, 0 divisions, 0 negations (14 in all).
+#[inline]
+#[must_use]
+pub fn torques_from_v_with(
+    c: &[f64; 7],
+    _sin_alpha: f64,
+    cos_alpha: f64,
+    v_1: f64,
+    v_2: f64,
+) -> [f64; 2] {
+    let t1 = cos_alpha * cos_alpha;
+    let t2 = c[0] * t1;
+    let t3 = c[1] + t2;
+    let t4 = v_1 * t3;
+    let t5 = c[2] * t1;
+    let t6 = c[3] + t5;
+    let t7 = v_2 * t6;
+    let t8 = t4 + t7;
+    let t9 = c[4] * t8;
+    let t10 = c[5] * t1;
+    let t11 = c[6] + t10;
+    let t12 = v_2 * t11;
+    let t13 = t4 + t12;
+    let t14 = c[4] * t13;
+    [t9, t14]
 }
 /// `[ω_r, ω_l]`: each wheel's rate relative to the body about the axle, φ̇ − α̇, as a function of the state: the coefficients of τ_r and τ_l in the motors' power Eᵀ S ν. A torque acting between the body and a wheel (a motor's, or axle friction's) has exactly this power per N m.
 ///
-/// Operations: 4 additions, 4 multiplications, 1 divisions, 2 negations.
+/// Operations from the parameters: 3 additions, 5 multiplications, 1 divisions, 2 negations (11 in all). With the 4 parameter-only values of [`axle_rates_precompute`] precomputed: 3 additions, 5 multiplications, 0 divisions, 0 negations (8 in all) per call.
 #[inline]
 #[must_use]
 pub fn axle_rates(
@@ -692,23 +1589,54 @@ pub fn axle_rates(
     v: f64,
     theta_dot: f64,
 ) -> [f64; 2] {
+    axle_rates_with(
+        &axle_rates_precompute(p),
+        _sin_alpha,
+        _cos_alpha,
+        alpha_dot,
+        v,
+        theta_dot,
+    )
+}
+/// The parameter-only values of [`axle_rates`], for [`axle_rates_with`]: 0 additions, 0 multiplications, 1 divisions, 2 negations (3 in all).
+#[inline]
+#[must_use]
+pub fn axle_rates_precompute(p: &Params) -> [f64; 4] {
     let r = p.r;
     let b = p.b;
-    let t0 = 1.0 / r;
-    let t1 = r * alpha_dot;
-    let t2 = -t1;
-    let t3 = b * theta_dot;
-    let t4 = v + t2 + t3;
-    let t5 = t0 * t4;
-    let t6 = t1 + t3;
-    let t7 = -t6;
-    let t8 = v + t7;
-    let t9 = t0 * t8;
-    [t5, t9]
+    let p0 = -r;
+    let p1 = -b;
+    let k_0 = b;
+    let k_1 = p0;
+    let k_2 = r;
+    let k_3 = p1;
+    let t0 = 1.0 / k_2;
+    [k_0, k_1, t0, k_3]
+}
+/// [`axle_rates`] from the values of [`axle_rates_precompute`]: 3 additions, 5 multiplications, 0 divisions, 0 negations (8 in all).
+#[inline]
+#[must_use]
+pub fn axle_rates_with(
+    c: &[f64; 4],
+    _sin_alpha: f64,
+    _cos_alpha: f64,
+    alpha_dot: f64,
+    v: f64,
+    theta_dot: f64,
+) -> [f64; 2] {
+    let t1 = c[0] * theta_dot;
+    let t2 = c[1] * alpha_dot;
+    let t3 = v + t2;
+    let t4 = t1 + t3;
+    let t5 = c[2] * t4;
+    let t6 = c[3] * theta_dot;
+    let t7 = t3 + t6;
+    let t8 = c[2] * t7;
+    [t5, t8]
 }
 /// The total energy T + U of the state, with the potential energy measured from the ground.
 ///
-/// Operations: 16 additions, 34 multiplications, 1 divisions, 2 negations.
+/// Operations from the parameters: 15 additions, 35 multiplications, 1 divisions, 1 negations (52 in all). With the 8 parameter-only values of [`total_energy_precompute`] precomputed: 6 additions, 12 multiplications, 0 divisions, 0 negations (18 in all) per call.
 #[inline]
 #[must_use]
 pub fn total_energy(
@@ -719,6 +1647,19 @@ pub fn total_energy(
     v: f64,
     theta_dot: f64,
 ) -> [f64; 1] {
+    total_energy_with(
+        &total_energy_precompute(p),
+        _sin_alpha,
+        cos_alpha,
+        alpha_dot,
+        v,
+        theta_dot,
+    )
+}
+/// The parameter-only values of [`total_energy`], for [`total_energy_with`]: 9 additions, 23 multiplications, 1 divisions, 1 negations (34 in all).
+#[inline]
+#[must_use]
+pub fn total_energy_precompute(p: &Params) -> [f64; 8] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -730,46 +1671,72 @@ pub fn total_energy(
     let i_wa = p.i_wa;
     let i_wd = p.i_wd;
     let g = p.g;
-    let t0 = r * r;
-    let t1 = 1.0 / t0;
-    let t2 = v * v;
-    let t3 = i_wa * t2;
-    let t4 = b * b;
-    let t5 = theta_dot * theta_dot;
-    let t6 = i_wa * t4 * t5;
-    let t7 = t3 + t6;
-    let t8 = 2.0 * t7;
-    let t9 = alpha_dot * alpha_dot;
-    let t10 = c_z * t9;
-    let t11 = alpha_dot * v;
-    let t12 = g + t11;
-    let t13 = cos_alpha * 2.0 * t12;
-    let t14 = t10 + t13;
-    let t15 = c_z * t14;
-    let t16 = t2 + t15;
-    let t17 = m_b * t16;
-    let t18 = m_w * 2.0 * t2;
-    let t19 = m_b * g * 2.0;
-    let t20 = m_w * g * 4.0;
-    let t21 = t19 + t20;
-    let t22 = r * t21;
-    let t23 = i_yy * t9;
-    let t24 = c_z * c_z;
-    let t25 = cos_alpha * cos_alpha;
-    let t26 = -t25;
-    let t27 = 1.0 + t26;
-    let t28 = m_b * t24 * t27;
-    let t29 = m_w * t4;
-    let t30 = i_wd + t29;
-    let t31 = 2.0 * t30;
-    let t32 = -i_xx;
-    let t33 = i_zz + t32;
-    let t34 = t25 * t33;
-    let t35 = i_xx + t28 + t31 + t34;
-    let t36 = t5 * t35;
-    let t37 = t17 + t18 + t22 + t23 + t36;
-    let t38 = t0 * t37;
-    let t39 = t8 + t38;
-    let t40 = 0.5 * t1 * t39;
-    [t40]
+    let p0 = r * r;
+    let p1 = r * p0;
+    let p2 = m_b * g;
+    let p3 = 2.0 * p2;
+    let p4 = m_w * g * 4.0;
+    let p5 = p3 + p4;
+    let p6 = p1 * p5;
+    let p7 = c_z * c_z;
+    let p8 = m_b * p7;
+    let p9 = b * b;
+    let p10 = m_w * p9;
+    let p11 = i_wd + p10;
+    let p12 = 2.0 * p11;
+    let p13 = i_xx + p8;
+    let p14 = p12 + p13;
+    let p15 = p0 * p14;
+    let p16 = i_wa * 2.0;
+    let p17 = p9 * p16;
+    let p18 = p15 + p17;
+    let p19 = m_w * 2.0;
+    let p20 = m_b + p19;
+    let p21 = p0 * p20;
+    let p22 = p16 + p21;
+    let p23 = i_yy + p8;
+    let p24 = p0 * p23;
+    let p25 = 2.0 * p0;
+    let p26 = c_z * p25;
+    let p27 = p2 * p26;
+    let p28 = m_b * p26;
+    let p29 = -p13;
+    let p30 = i_zz + p29;
+    let p31 = p0 * p30;
+    let k_0 = p6;
+    let k_1 = p18;
+    let k_2 = p22;
+    let k_3 = p24;
+    let k_4 = p27;
+    let k_5 = p28;
+    let k_6 = p31;
+    let k_7 = p25;
+    let t0 = 1.0 / k_7;
+    [k_6, k_4, k_5, k_2, k_1, k_3, k_0, t0]
+}
+/// [`total_energy`] from the values of [`total_energy_precompute`]: 6 additions, 12 multiplications, 0 divisions, 0 negations (18 in all).
+#[inline]
+#[must_use]
+pub fn total_energy_with(
+    c: &[f64; 8],
+    _sin_alpha: f64,
+    cos_alpha: f64,
+    alpha_dot: f64,
+    v: f64,
+    theta_dot: f64,
+) -> [f64; 1] {
+    let t1 = theta_dot * theta_dot;
+    let t2 = c[0] * cos_alpha * t1;
+    let t3 = c[1] + t2;
+    let t4 = cos_alpha * t3;
+    let t5 = c[2] * cos_alpha * alpha_dot;
+    let t6 = c[3] * v;
+    let t7 = t5 + t6;
+    let t8 = v * t7;
+    let t9 = c[4] * t1;
+    let t10 = alpha_dot * alpha_dot;
+    let t11 = c[5] * t10;
+    let t12 = c[6] + t4 + t8 + t9 + t11;
+    let t13 = c[7] * t12;
+    [t13]
 }

@@ -9,11 +9,24 @@
 //! u = [τ_r, τ_l]. Equation numbers refer to the paper. The crate depends on
 //! nalgebra and libm only and builds without `std`
 //! (`--no-default-features`).
+//!
+//! - The free functions (`f2`, `g`, `f2_and_g`, `state_derivative`,
+//!   `jacobians`, `linearize`, the feedback maps, …) take [`Params`].
+//! - [`Model`] has the same functions as methods, with every
+//!   parameter-only subexpression computed once by [`Model::new`]:
+//!   the form for inner loops.
+//! - [`general`]: the same for the general model, whose centre of mass
+//!   may lie ahead of the axle (c_x) and whose body has a product of
+//!   inertia (I_xz).
+//! - [`kernels`]: the optimized kernels behind them, taking sines and
+//!   cosines, each in three forms (`name`, `name_precompute`, `name_with`).
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 #![cfg_attr(rustfmt, rustfmt_skip)]
 #[rustfmt::skip]
 pub mod kernels;
+#[rustfmt::skip]
+pub mod general;
 use core::fmt;
 use nalgebra::{SMatrix, SVector};
 /// The physical parameters of the robot (Section II, Table I). SI units.
@@ -25,7 +38,7 @@ pub struct Params {
     pub m_w: f64,
     /// R: radius of each wheel, m.
     pub r: f64,
-    /// c_z: distance from the axle's midpoint O to the body's centre of mass G_b, m.
+    /// c_z: distance along the body's z axis from the axle's midpoint O to the body's centre of mass G_b, m.
     pub c_z: f64,
     /// b: half the distance between the wheels, m.
     pub b: f64,
@@ -42,10 +55,111 @@ pub struct Params {
     /// g: gravitational acceleration, m/s².
     pub g: f64,
 }
+impl Params {
+    /// The parameters of Table I with c_z = R and g = 9.81 m/s².
+    #[must_use]
+    pub fn table_i() -> Params {
+        Params {
+            m_b: 35.0,
+            m_w: 5.0,
+            r: 0.25,
+            c_z: 0.25,
+            b: 0.2,
+            i_xx: 2.1073,
+            i_yy: 1.8229,
+            i_zz: 0.649,
+            i_wa: 0.1563,
+            i_wd: 0.0781,
+            g: 9.81,
+        }
+    }
+    /// Checks each field's range (masses, lengths and inertias finite and > 0,
+    /// g finite and >= 0); the error names the first invalid field.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        if !(self.m_b.is_finite() && self.m_b > 0.0) {
+            return Err(ParamError {
+                field: "m_b",
+                value: self.m_b,
+                accepted: "finite and > 0",
+            });
+        }
+        if !(self.m_w.is_finite() && self.m_w > 0.0) {
+            return Err(ParamError {
+                field: "m_w",
+                value: self.m_w,
+                accepted: "finite and > 0",
+            });
+        }
+        if !(self.r.is_finite() && self.r > 0.0) {
+            return Err(ParamError {
+                field: "r",
+                value: self.r,
+                accepted: "finite and > 0",
+            });
+        }
+        if !(self.c_z.is_finite() && self.c_z > 0.0) {
+            return Err(ParamError {
+                field: "c_z",
+                value: self.c_z,
+                accepted: "finite and > 0",
+            });
+        }
+        if !(self.b.is_finite() && self.b > 0.0) {
+            return Err(ParamError {
+                field: "b",
+                value: self.b,
+                accepted: "finite and > 0",
+            });
+        }
+        if !(self.i_xx.is_finite() && self.i_xx > 0.0) {
+            return Err(ParamError {
+                field: "i_xx",
+                value: self.i_xx,
+                accepted: "finite and > 0",
+            });
+        }
+        if !(self.i_yy.is_finite() && self.i_yy > 0.0) {
+            return Err(ParamError {
+                field: "i_yy",
+                value: self.i_yy,
+                accepted: "finite and > 0",
+            });
+        }
+        if !(self.i_zz.is_finite() && self.i_zz > 0.0) {
+            return Err(ParamError {
+                field: "i_zz",
+                value: self.i_zz,
+                accepted: "finite and > 0",
+            });
+        }
+        if !(self.i_wa.is_finite() && self.i_wa > 0.0) {
+            return Err(ParamError {
+                field: "i_wa",
+                value: self.i_wa,
+                accepted: "finite and > 0",
+            });
+        }
+        if !(self.i_wd.is_finite() && self.i_wd > 0.0) {
+            return Err(ParamError {
+                field: "i_wd",
+                value: self.i_wd,
+                accepted: "finite and > 0",
+            });
+        }
+        if !(self.g.is_finite() && self.g >= 0.0) {
+            return Err(ParamError {
+                field: "g",
+                value: self.g,
+                accepted: "finite and >= 0",
+            });
+        }
+        Ok(())
+    }
+}
 /// A parameter outside its accepted range.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ParamError {
-    /// The field of [`Params`] that is invalid.
+    /// The field of the parameter type that is invalid.
     pub field: &'static str,
     /// Its value.
     pub value: f64,
@@ -61,78 +175,182 @@ impl fmt::Display for ParamError {
     }
 }
 impl core::error::Error for ParamError {}
-impl Params {
-    /// The parameters of Table I with c_z = R and g = 9.81 m/s².
-    #[must_use]
-    pub fn table_i() -> Params {
-        Params {
-            m_b: 35.0,
-            m_w: 5.0,
-            r: 0.25,
-            c_z: 0.25,
-            b: 0.20,
-            i_xx: 2.1073,
-            i_yy: 1.8229,
-            i_zz: 0.6490,
-            i_wa: 0.1563,
-            i_wd: 0.0781,
-            g: 9.81,
-        }
-    }
-    /// Checks that masses, lengths and inertias are finite and positive and
-    /// that g is finite and not negative; the error names the first invalid field.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        const POSITIVE: &str = "finite and > 0";
-        let positive = [
-            ("m_b", self.m_b),
-            ("m_w", self.m_w),
-            ("r", self.r),
-            ("c_z", self.c_z),
-            ("b", self.b),
-            ("i_xx", self.i_xx),
-            ("i_yy", self.i_yy),
-            ("i_zz", self.i_zz),
-            ("i_wa", self.i_wa),
-            ("i_wd", self.i_wd),
-        ];
-        for (field, value) in positive {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(ParamError {
-                    field,
-                    value,
-                    accepted: POSITIVE,
-                });
-            }
-        }
-        if !(self.g.is_finite() && self.g >= 0.0) {
-            return Err(ParamError {
-                field: "g",
-                value: self.g,
-                accepted: "finite and >= 0",
-            });
-        }
-        Ok(())
-    }
-}
 /// The state x = [x_o, y_o, θ, α, α̇, v, θ̇] of (12): position of O (m), yaw θ
 /// (rad), pitch α (rad), pitch rate (rad/s), heading speed (m/s), yaw rate (rad/s).
 pub type State = SVector<f64, 7>;
 /// The motor torques u = [τ_r, τ_l], N m.
 pub type Torques = SVector<f64, 2>;
+/// The names of the state's entries, in order.
+pub const STATE_NAMES: [&str; 7] = [
+    "x_o",
+    "y_o",
+    "theta",
+    "alpha",
+    "alpha_dot",
+    "v",
+    "theta_dot",
+];
+/// The largest |residual| of a rate that `linearize` accepts as zero, in
+/// the row's SI unit (rad/s, rad/s², m/s²).
+pub const EQUILIBRIUM_TOLERANCE: f64 = 1e-9;
+/// Why `linearize` refused a state and input.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LinearizeError {
+    /// An entry of the state or of the input is not finite.
+    NonFinite {
+        /// The entry's name (`STATE_NAMES`, `tau_r` or `tau_l`).
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The state and input are not an equilibrium.
+    NotAnEquilibrium {
+        /// The state entry whose time derivative is not zero.
+        row: &'static str,
+        /// Its time derivative.
+        residual: f64,
+        /// The tolerance, [`EQUILIBRIUM_TOLERANCE`].
+        tolerance: f64,
+    },
+}
+impl fmt::Display for LinearizeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            LinearizeError::NonFinite { name, value } => {
+                write!(
+                    f, "cannot linearize: `{name}` = {value}: accepted values are finite"
+                )
+            }
+            LinearizeError::NotAnEquilibrium { row, residual, tolerance } => {
+                write!(
+                    f,
+                    "not an equilibrium: d({row})/dt = {residual}, accepted |d({row})/dt| <= {tolerance} (the position x_o, y_o may move)"
+                )
+            }
+        }
+    }
+}
+impl core::error::Error for LinearizeError {}
+pub(crate) fn check_finite(x: &State, u: &Torques) -> Result<(), LinearizeError> {
+    for (name, value) in STATE_NAMES.iter().zip(x.iter()) {
+        if !value.is_finite() {
+            return Err(LinearizeError::NonFinite {
+                name,
+                value: *value,
+            });
+        }
+    }
+    for (name, value) in ["tau_r", "tau_l"].iter().zip(u.iter()) {
+        if !value.is_finite() {
+            return Err(LinearizeError::NonFinite {
+                name,
+                value: *value,
+            });
+        }
+    }
+    Ok(())
+}
+/// Every row of ẋ but the position's is zero within the tolerance.
+pub(crate) fn check_equilibrium(rate: &[f64; 7]) -> Result<(), LinearizeError> {
+    for (row, residual) in STATE_NAMES.iter().zip(rate.iter()).skip(2) {
+        if residual.is_nan() || residual.abs() > EQUILIBRIUM_TOLERANCE {
+            return Err(LinearizeError::NotAnEquilibrium {
+                row,
+                residual: *residual,
+                tolerance: EQUILIBRIUM_TOLERANCE,
+            });
+        }
+    }
+    Ok(())
+}
+/// The reduced equations (11) at a state: M_r ν̇ = B_r τ − h_r.
+pub(crate) struct Reduced {
+    /// M_r = Sᵀ M S, symmetric positive definite.
+    pub(crate) mass: SMatrix<f64, 3, 3>,
+    /// h_r = Sᵀ(M Ṡ ν + V).
+    pub(crate) bias: SVector<f64, 3>,
+    /// B_r = Sᵀ E.
+    pub(crate) input: SMatrix<f64, 3, 2>,
+}
+/// The reduced equations from the `reduced_terms` kernel's outputs.
+pub(crate) fn reduced(o: &[f64; 18]) -> Reduced {
+    Reduced {
+        mass: SMatrix::<f64, 3, 3>::from_fn(|i, j| o[3 * i + j]),
+        bias: SVector::<f64, 3>::new(o[9], o[10], o[11]),
+        input: SMatrix::<f64, 3, 2>::from_fn(|i, j| o[12 + 2 * i + j]),
+    }
+}
+/// M_r⁻¹ rhs, by the adjugate (M_r is symmetric positive definite, the
+/// kinetic energy's matrix, for parameters that pass `Params::validate`;
+/// otherwise the result may be infinite or NaN).
+pub(crate) fn solve<const C: usize>(
+    m: &SMatrix<f64, 3, 3>,
+    rhs: &SMatrix<f64, 3, C>,
+) -> SMatrix<f64, 3, C> {
+    let cofactor = |i: usize, j: usize| {
+        let (r0, r1) = ((i + 1) % 3, (i + 2) % 3);
+        let (c0, c1) = ((j + 1) % 3, (j + 2) % 3);
+        m[(r0, c0)] * m[(r1, c1)] - m[(r0, c1)] * m[(r1, c0)]
+    };
+    let determinant = m[(0, 0)] * cofactor(0, 0) + m[(0, 1)] * cofactor(0, 1)
+        + m[(0, 2)] * cofactor(0, 2);
+    let reciprocal = 1.0 / determinant;
+    let inverse = SMatrix::<f64, 3, 3>::from_fn(|i, j| cofactor(j, i) * reciprocal);
+    inverse * rhs
+}
+/// ẋ of (13) from the kinematic rows and the reduced equations.
+pub(crate) fn rate(kinematics: &[f64; 4], r: &Reduced, u: &Torques) -> State {
+    let acceleration = solve(&r.mass, &(r.input * u - r.bias));
+    State::from_fn(|i, _| if i < 4 { kinematics[i] } else { acceleration[i - 4] })
+}
+/// (∂ẋ/∂x, ∂ẋ/∂u) from the reduced equations and their derivatives:
+/// differentiating M_r ν̇ = B_r τ − h_r by x_j gives
+/// M_r ∂ν̇/∂x_j = ∂B_r/∂x_j τ − ∂h_r/∂x_j − ∂M_r/∂x_j ν̇, where M_r and B_r
+/// depend on α alone; ∂ν̇/∂u = M_r⁻¹ B_r.
+pub(crate) fn assemble_jacobians(
+    r: &Reduced,
+    d: &[f64; 36],
+    kinematics: &[f64; 28],
+    u: &Torques,
+) -> (SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>) {
+    let acceleration = solve(&r.mass, &(r.input * u - r.bias));
+    let mass_by_alpha = SMatrix::<f64, 3, 3>::from_fn(|i, j| d[3 * i + j]);
+    let bias_by_state = SMatrix::<f64, 3, 7>::from_fn(|i, j| d[9 + 7 * i + j]);
+    let input_by_alpha = SMatrix::<f64, 3, 2>::from_fn(|i, j| d[30 + 2 * i + j]);
+    let mut rhs = -bias_by_state;
+    let alpha_terms = input_by_alpha * u - mass_by_alpha * acceleration;
+    for i in 0..3 {
+        rhs[(i, 3)] += alpha_terms[i];
+    }
+    let lower = solve(&r.mass, &rhs);
+    let input = solve(&r.mass, &r.input);
+    (
+        SMatrix::<
+            f64,
+            7,
+            7,
+        >::from_fn(|i, j| if i < 4 { kinematics[7 * i + j] } else { lower[(i - 4, j)] }),
+        SMatrix::<f64, 7, 2>::from_fn(|i, j| if i < 4 { 0.0 } else { input[(i - 4, j)] }),
+    )
+}
 #[inline]
-fn sin_cos(angle: f64) -> (f64, f64) {
+pub(crate) fn sin_cos(angle: f64) -> (f64, f64) {
     #[cfg(feature = "std")] { angle.sin_cos() }
     #[cfg(not(feature = "std"))] { libm::sincos(angle) }
 }
 /// f₂(x): rows 5–7 of the drift f of (13), i.e. [α̈, v̇, θ̈] at zero torque.
 #[must_use]
 pub fn f2(p: &Params, x: &State) -> SVector<f64, 3> {
-    f2_and_g(p, x).0
+    let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+    let o = kernels::f2(p, sin_alpha, cos_alpha, x[4], x[5], x[6]);
+    SVector::<f64, 3>::new(o[0], o[1], o[2])
 }
 /// Rows 5–7 of g(x) of (13); columns τ_r and τ_l.
 #[must_use]
 pub fn g(p: &Params, x: &State) -> SMatrix<f64, 3, 2> {
-    f2_and_g(p, x).1
+    let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+    let o = kernels::g(p, sin_alpha, cos_alpha, x[4], x[5], x[6]);
+    SMatrix::<f64, 3, 2>::new(o[0], o[1], o[2], o[3], o[4], o[5])
 }
 /// f₂(x) and rows 5–7 of g(x) together, sharing one `sin_cos` and every
 /// common subexpression.
@@ -147,7 +365,7 @@ pub fn f2_and_g(p: &Params, x: &State) -> (SVector<f64, 3>, SMatrix<f64, 3, 2>) 
 }
 /// ẋ = f(x) + g(x) u of (13).
 #[must_use]
-pub fn state_derivative(p: &Params, x: &State, u: &SVector<f64, 2>) -> State {
+pub fn state_derivative(p: &Params, x: &State, u: &Torques) -> State {
     let (sin_theta, cos_theta) = sin_cos(x[2]);
     let (sin_alpha, cos_alpha) = sin_cos(x[3]);
     State::from(
@@ -162,6 +380,60 @@ pub fn state_derivative(p: &Params, x: &State, u: &SVector<f64, 2>) -> State {
             x[6],
             u[0],
             u[1],
+        ),
+    )
+}
+/// The exact Jacobians (∂ẋ/∂x, ∂ẋ/∂u) of ẋ = f(x) + g(x) u (13) at (x, u).
+///
+/// The symbolic derivatives of the reduced equations (11) and of the
+/// kinematic rows are emitted as kernels; differentiating M_r ν̇ = B_r τ − h_r
+/// gives M_r ∂ν̇/∂x_j = ∂B_r/∂x_j τ − ∂h_r/∂x_j − ∂M_r/∂x_j ν̇, solved here
+/// (exact up to rounding, no finite differences). ∂ẋ/∂u = g(x).
+#[must_use]
+pub fn jacobians(
+    p: &Params,
+    x: &State,
+    u: &Torques,
+) -> (SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>) {
+    let (sin_theta, cos_theta) = sin_cos(x[2]);
+    let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+    assemble_jacobians(
+        &reduced(&kernels::reduced_terms(p, sin_alpha, cos_alpha, x[4], x[5], x[6])),
+        &kernels::reduced_derivatives(p, sin_alpha, cos_alpha, x[4], x[5], x[6]),
+        &kernels::kinematics_jacobian(p, sin_theta, cos_theta, x[4], x[5], x[6]),
+        u,
+    )
+}
+/// The linearization (A, B) = (∂ẋ/∂x, ∂ẋ/∂u) at an equilibrium (x_eq, u_eq).
+///
+/// The state must be an equilibrium of every row but the position's: θ̇, α̇,
+/// α̈, v̇ and θ̈ within [`EQUILIBRIUM_TOLERANCE`]. The position (x_o, y_o) may
+/// move: f and g do not depend on it, so a straight motion at constant speed
+/// (θ̇ = 0, v ≠ 0) is a relative equilibrium whose linearization is the same
+/// at every point of its path. Otherwise the error names the first row that is
+/// not at rest and its residual.
+pub fn linearize(
+    p: &Params,
+    x_eq: &State,
+    u_eq: &Torques,
+) -> Result<(SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>), LinearizeError> {
+    let (x, u) = (x_eq, u_eq);
+    check_finite(x, u)?;
+    let (sin_theta, cos_theta) = sin_cos(x[2]);
+    let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+    let r = reduced(&kernels::reduced_terms(p, sin_alpha, cos_alpha, x[4], x[5], x[6]));
+    let x_dot = rate(
+        &kernels::kinematics(p, sin_theta, cos_theta, x[4], x[5], x[6]),
+        &r,
+        u,
+    );
+    check_equilibrium(&core::array::from_fn(|i| x_dot[i]))?;
+    Ok(
+        assemble_jacobians(
+            &r,
+            &kernels::reduced_derivatives(p, sin_alpha, cos_alpha, x[4], x[5], x[6]),
+            &kernels::kinematics_jacobian(p, sin_theta, cos_theta, x[4], x[5], x[6]),
+            u,
         ),
     )
 }
@@ -231,4 +503,319 @@ pub fn axle_rates(p: &Params, x: &State) -> Torques {
 pub fn total_energy(p: &Params, x: &State) -> f64 {
     let (sin_alpha, cos_alpha) = sin_cos(x[3]);
     kernels::total_energy(p, sin_alpha, cos_alpha, x[4], x[5], x[6])[0]
+}
+/// The model with every parameter-only subexpression of every kernel
+/// computed once, by [`Model::new`]: the same functions as the free
+/// functions of this module, as methods, with less work per call.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Model {
+    params: Params,
+    f2: [f64; 11],
+    g: [f64; 10],
+    f2_and_g: [f64; 17],
+    state_derivative: [f64; 17],
+    reduced_terms: [f64; 13],
+    reduced_derivatives: [f64; 8],
+    kinematics_jacobian: [f64; 0],
+    kinematics: [f64; 0],
+    d_alpha: [f64; 2],
+    g_alpha: [f64; 2],
+    g1_pitch_and_speed: [f64; 4],
+    f_ss: [f64; 5],
+    v_from_w: [f64; 13],
+    torques_from_v: [f64; 7],
+    axle_rates: [f64; 4],
+    total_energy: [f64; 8],
+}
+impl Model {
+    /// Validates the parameters and precomputes every kernel's
+    /// parameter-only values.
+    pub fn new(p: &Params) -> Result<Model, ParamError> {
+        p.validate()?;
+        Ok(Model {
+            params: *p,
+            f2: kernels::f2_precompute(p),
+            g: kernels::g_precompute(p),
+            f2_and_g: kernels::f2_and_g_precompute(p),
+            state_derivative: kernels::state_derivative_precompute(p),
+            reduced_terms: kernels::reduced_terms_precompute(p),
+            reduced_derivatives: kernels::reduced_derivatives_precompute(p),
+            kinematics_jacobian: kernels::kinematics_jacobian_precompute(p),
+            kinematics: kernels::kinematics_precompute(p),
+            d_alpha: kernels::d_alpha_precompute(p),
+            g_alpha: kernels::g_alpha_precompute(p),
+            g1_pitch_and_speed: kernels::g1_pitch_and_speed_precompute(p),
+            f_ss: kernels::f_ss_precompute(p),
+            v_from_w: kernels::v_from_w_precompute(p),
+            torques_from_v: kernels::torques_from_v_precompute(p),
+            axle_rates: kernels::axle_rates_precompute(p),
+            total_energy: kernels::total_energy_precompute(p),
+        })
+    }
+    /// The parameters the model was built from.
+    #[must_use]
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+    /// [`f2`] with the parameter-only values precomputed.
+    #[must_use]
+    pub fn f2(&self, x: &State) -> SVector<f64, 3> {
+        let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+        let o = kernels::f2_with(&self.f2, sin_alpha, cos_alpha, x[4], x[5], x[6]);
+        SVector::<f64, 3>::new(o[0], o[1], o[2])
+    }
+    /// [`g`] with the parameter-only values precomputed.
+    #[must_use]
+    pub fn g(&self, x: &State) -> SMatrix<f64, 3, 2> {
+        let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+        let o = kernels::g_with(&self.g, sin_alpha, cos_alpha, x[4], x[5], x[6]);
+        SMatrix::<f64, 3, 2>::new(o[0], o[1], o[2], o[3], o[4], o[5])
+    }
+    /// [`f2_and_g`] with the parameter-only values precomputed.
+    #[must_use]
+    pub fn f2_and_g(&self, x: &State) -> (SVector<f64, 3>, SMatrix<f64, 3, 2>) {
+        let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+        let o = kernels::f2_and_g_with(
+            &self.f2_and_g,
+            sin_alpha,
+            cos_alpha,
+            x[4],
+            x[5],
+            x[6],
+        );
+        (
+            SVector::<f64, 3>::new(o[0], o[1], o[2]),
+            SMatrix::<f64, 3, 2>::new(o[3], o[4], o[5], o[6], o[7], o[8]),
+        )
+    }
+    /// [`state_derivative`] with the parameter-only values precomputed.
+    #[must_use]
+    pub fn state_derivative(&self, x: &State, u: &Torques) -> State {
+        let (sin_theta, cos_theta) = sin_cos(x[2]);
+        let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+        State::from(
+            kernels::state_derivative_with(
+                &self.state_derivative,
+                sin_theta,
+                cos_theta,
+                sin_alpha,
+                cos_alpha,
+                x[4],
+                x[5],
+                x[6],
+                u[0],
+                u[1],
+            ),
+        )
+    }
+    /// [`jacobians`] with the parameter-only values precomputed.
+    #[must_use]
+    pub fn jacobians(
+        &self,
+        x: &State,
+        u: &Torques,
+    ) -> (SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>) {
+        let (sin_theta, cos_theta) = sin_cos(x[2]);
+        let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+        assemble_jacobians(
+            &reduced(
+                &kernels::reduced_terms_with(
+                    &self.reduced_terms,
+                    sin_alpha,
+                    cos_alpha,
+                    x[4],
+                    x[5],
+                    x[6],
+                ),
+            ),
+            &kernels::reduced_derivatives_with(
+                &self.reduced_derivatives,
+                sin_alpha,
+                cos_alpha,
+                x[4],
+                x[5],
+                x[6],
+            ),
+            &kernels::kinematics_jacobian_with(
+                &self.kinematics_jacobian,
+                sin_theta,
+                cos_theta,
+                x[4],
+                x[5],
+                x[6],
+            ),
+            u,
+        )
+    }
+    /// [`linearize`] with the parameter-only values precomputed.
+    pub fn linearize(
+        &self,
+        x_eq: &State,
+        u_eq: &Torques,
+    ) -> Result<(SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>), LinearizeError> {
+        let (x, u) = (x_eq, u_eq);
+        check_finite(x, u)?;
+        let (sin_theta, cos_theta) = sin_cos(x[2]);
+        let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+        let r = reduced(
+            &kernels::reduced_terms_with(
+                &self.reduced_terms,
+                sin_alpha,
+                cos_alpha,
+                x[4],
+                x[5],
+                x[6],
+            ),
+        );
+        let x_dot = rate(
+            &kernels::kinematics_with(
+                &self.kinematics,
+                sin_theta,
+                cos_theta,
+                x[4],
+                x[5],
+                x[6],
+            ),
+            &r,
+            u,
+        );
+        check_equilibrium(&core::array::from_fn(|i| x_dot[i]))?;
+        Ok(
+            assemble_jacobians(
+                &r,
+                &kernels::reduced_derivatives_with(
+                    &self.reduced_derivatives,
+                    sin_alpha,
+                    cos_alpha,
+                    x[4],
+                    x[5],
+                    x[6],
+                ),
+                &kernels::kinematics_jacobian_with(
+                    &self.kinematics_jacobian,
+                    sin_theta,
+                    cos_theta,
+                    x[4],
+                    x[5],
+                    x[6],
+                ),
+                u,
+            ),
+        )
+    }
+    /// [`d_alpha`] with the parameter-only values precomputed.
+    #[must_use]
+    pub fn d_alpha(&self, alpha: f64) -> f64 {
+        let (sin_alpha, cos_alpha) = sin_cos(alpha);
+        kernels::d_alpha_with(&self.d_alpha, sin_alpha, cos_alpha)[0]
+    }
+    /// [`g_alpha`] with the parameter-only values precomputed.
+    #[must_use]
+    pub fn g_alpha(&self, alpha: f64) -> f64 {
+        let (sin_alpha, cos_alpha) = sin_cos(alpha);
+        kernels::g_alpha_with(&self.g_alpha, sin_alpha, cos_alpha)[0]
+    }
+    /// [`g1_pitch_and_speed`] with the parameter-only values precomputed.
+    #[must_use]
+    pub fn g1_pitch_and_speed(&self, alpha: f64) -> (f64, f64) {
+        let (sin_alpha, cos_alpha) = sin_cos(alpha);
+        let o = kernels::g1_pitch_and_speed_with(
+            &self.g1_pitch_and_speed,
+            sin_alpha,
+            cos_alpha,
+        );
+        (o[0], o[1])
+    }
+    /// [`f_ss`] with the parameter-only values precomputed.
+    #[must_use]
+    pub fn f_ss(&self, alpha: f64, theta_dot: f64) -> f64 {
+        let (sin_alpha, cos_alpha) = sin_cos(alpha);
+        kernels::f_ss_with(&self.f_ss, sin_alpha, cos_alpha, theta_dot)[0]
+    }
+    /// [`v_from_w`] with the parameter-only values precomputed.
+    #[must_use]
+    pub fn v_from_w(&self, x: &State, w: &SVector<f64, 2>) -> SVector<f64, 2> {
+        let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+        SVector::<
+            f64,
+            2,
+        >::from(
+            kernels::v_from_w_with(
+                &self.v_from_w,
+                sin_alpha,
+                cos_alpha,
+                x[4],
+                x[5],
+                x[6],
+                w[0],
+                w[1],
+            ),
+        )
+    }
+    /// [`torques_from_v`] with the parameter-only values precomputed.
+    #[must_use]
+    pub fn torques_from_v(&self, alpha: f64, v: &SVector<f64, 2>) -> Torques {
+        let (sin_alpha, cos_alpha) = sin_cos(alpha);
+        Torques::from(
+            kernels::torques_from_v_with(
+                &self.torques_from_v,
+                sin_alpha,
+                cos_alpha,
+                v[0],
+                v[1],
+            ),
+        )
+    }
+    /// [`torques_from_w`] with the parameter-only values precomputed.
+    #[must_use]
+    pub fn torques_from_w(&self, x: &State, w: &SVector<f64, 2>) -> Torques {
+        let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+        let v = kernels::v_from_w_with(
+            &self.v_from_w,
+            sin_alpha,
+            cos_alpha,
+            x[4],
+            x[5],
+            x[6],
+            w[0],
+            w[1],
+        );
+        Torques::from(
+            kernels::torques_from_v_with(
+                &self.torques_from_v,
+                sin_alpha,
+                cos_alpha,
+                v[0],
+                v[1],
+            ),
+        )
+    }
+    /// [`axle_rates`] with the parameter-only values precomputed.
+    #[must_use]
+    pub fn axle_rates(&self, x: &State) -> Torques {
+        let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+        Torques::from(
+            kernels::axle_rates_with(
+                &self.axle_rates,
+                sin_alpha,
+                cos_alpha,
+                x[4],
+                x[5],
+                x[6],
+            ),
+        )
+    }
+    /// [`total_energy`] with the parameter-only values precomputed.
+    #[must_use]
+    pub fn total_energy(&self, x: &State) -> f64 {
+        let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+        kernels::total_energy_with(
+            &self.total_energy,
+            sin_alpha,
+            cos_alpha,
+            x[4],
+            x[5],
+            x[6],
+        )[0]
+    }
 }

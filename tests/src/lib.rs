@@ -7,6 +7,7 @@
 //! another. `.cargo/config.toml` also sets `RUST_TEST_THREADS=1`.
 
 pub mod numeric;
+pub mod oracle;
 pub mod sampling;
 pub mod transcription;
 

@@ -2,40 +2,134 @@
 //! Symbolica: the Lagrangian is written as a plain function from rigid-body
 //! kinematics (angular velocities added as vectors, velocities as ω × r), its
 //! derivatives come from hyper-dual numbers (exact second derivatives, no finite
-//! differences), and the reduction (11) is solved with nalgebra.
+//! differences), and the reduction (11) is solved by the adjugate. Everything
+//! is generic over the scalar, so that dual numbers differentiate the whole
+//! derivation once more for the Jacobians; the model is the general one
+//! (c_x, I_xz), of which the paper's is the case c_x = I_xz = 0.
 
-use std::ops::{Add, Mul, Neg, Sub};
+use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use nalgebra::{SMatrix, SVector, Vector3};
+use nalgebra::{SMatrix, SVector};
+use wip_dynamics::general::Params as GeneralParams;
 use wip_dynamics::Params;
+
+/// The numbers the derivation runs on: `f64`, or a dual number over one of
+/// them (so that the whole reduction can be differentiated once more, for the
+/// Jacobians, by forward-mode automatic differentiation).
+pub trait Scalar:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+{
+    /// A constant.
+    fn constant(value: f64) -> Self;
+    /// The sine and the cosine.
+    fn sin_cos(self) -> (Self, Self);
+}
+
+impl Scalar for f64 {
+    fn constant(value: f64) -> f64 {
+        value
+    }
+    fn sin_cos(self) -> (f64, f64) {
+        f64::sin_cos(self)
+    }
+}
+
+/// A dual number `re + eps ε` with ε² = 0 over a scalar: `f(x + ε)` carries
+/// f'(x) in its ε part.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dual<T> {
+    /// The value.
+    pub re: T,
+    /// The derivative.
+    pub eps: T,
+}
+
+impl<T: Scalar> Dual<T> {
+    /// A variable with derivative `eps`.
+    pub fn new(re: T, eps: T) -> Dual<T> {
+        Dual { re, eps }
+    }
+}
+
+impl<T: Scalar> Add for Dual<T> {
+    type Output = Dual<T>;
+    fn add(self, o: Dual<T>) -> Dual<T> {
+        Dual::new(self.re + o.re, self.eps + o.eps)
+    }
+}
+
+impl<T: Scalar> Sub for Dual<T> {
+    type Output = Dual<T>;
+    fn sub(self, o: Dual<T>) -> Dual<T> {
+        Dual::new(self.re - o.re, self.eps - o.eps)
+    }
+}
+
+impl<T: Scalar> Neg for Dual<T> {
+    type Output = Dual<T>;
+    fn neg(self) -> Dual<T> {
+        Dual::new(-self.re, -self.eps)
+    }
+}
+
+impl<T: Scalar> Mul for Dual<T> {
+    type Output = Dual<T>;
+    fn mul(self, o: Dual<T>) -> Dual<T> {
+        Dual::new(self.re * o.re, self.re * o.eps + self.eps * o.re)
+    }
+}
+
+impl<T: Scalar> Div for Dual<T> {
+    type Output = Dual<T>;
+    fn div(self, o: Dual<T>) -> Dual<T> {
+        let re = self.re / o.re;
+        Dual::new(re, (self.eps - re * o.eps) / o.re)
+    }
+}
+
+impl<T: Scalar> Scalar for Dual<T> {
+    fn constant(value: f64) -> Dual<T> {
+        Dual::new(T::constant(value), T::constant(0.0))
+    }
+    fn sin_cos(self) -> (Dual<T>, Dual<T>) {
+        let (s, c) = self.re.sin_cos();
+        (Dual::new(s, c * self.eps), Dual::new(c, -(s * self.eps)))
+    }
+}
 
 /// A hyper-dual number `re + e1 ε₁ + e2 ε₂ + e12 ε₁ε₂` with ε₁² = ε₂² = 0:
 /// the ε₁ε₂ part of f(x + ε₁ a + ε₂ b) is the second derivative aᵀ ∇²f b.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct HyperDual {
+pub struct HyperDual<T = f64> {
     /// The value.
-    pub re: f64,
+    pub re: T,
     /// The ε₁ part (first derivative along the first direction).
-    pub e1: f64,
+    pub e1: T,
     /// The ε₂ part (first derivative along the second direction).
-    pub e2: f64,
+    pub e2: T,
     /// The ε₁ε₂ part (the mixed second derivative).
-    pub e12: f64,
+    pub e12: T,
 }
 
-impl HyperDual {
+impl<T: Scalar> HyperDual<T> {
     /// A constant.
-    pub fn constant(re: f64) -> HyperDual {
+    pub fn constant(re: T) -> HyperDual<T> {
+        let zero = T::constant(0.0);
         HyperDual {
             re,
-            e1: 0.0,
-            e2: 0.0,
-            e12: 0.0,
+            e1: zero,
+            e2: zero,
+            e12: zero,
         }
     }
 
     /// The sine.
-    pub fn sin(self) -> HyperDual {
+    pub fn sin(self) -> HyperDual<T> {
         let (s, c) = self.re.sin_cos();
         HyperDual {
             re: s,
@@ -46,20 +140,20 @@ impl HyperDual {
     }
 
     /// The cosine.
-    pub fn cos(self) -> HyperDual {
+    pub fn cos(self) -> HyperDual<T> {
         let (s, c) = self.re.sin_cos();
         HyperDual {
             re: c,
-            e1: -s * self.e1,
-            e2: -s * self.e2,
-            e12: -s * self.e12 - c * self.e1 * self.e2,
+            e1: -(s * self.e1),
+            e2: -(s * self.e2),
+            e12: -(s * self.e12) - c * self.e1 * self.e2,
         }
     }
 }
 
-impl Add for HyperDual {
-    type Output = HyperDual;
-    fn add(self, o: HyperDual) -> HyperDual {
+impl<T: Scalar> Add for HyperDual<T> {
+    type Output = HyperDual<T>;
+    fn add(self, o: HyperDual<T>) -> HyperDual<T> {
         HyperDual {
             re: self.re + o.re,
             e1: self.e1 + o.e1,
@@ -69,16 +163,16 @@ impl Add for HyperDual {
     }
 }
 
-impl Sub for HyperDual {
-    type Output = HyperDual;
-    fn sub(self, o: HyperDual) -> HyperDual {
+impl<T: Scalar> Sub for HyperDual<T> {
+    type Output = HyperDual<T>;
+    fn sub(self, o: HyperDual<T>) -> HyperDual<T> {
         self + (-o)
     }
 }
 
-impl Neg for HyperDual {
-    type Output = HyperDual;
-    fn neg(self) -> HyperDual {
+impl<T: Scalar> Neg for HyperDual<T> {
+    type Output = HyperDual<T>;
+    fn neg(self) -> HyperDual<T> {
         HyperDual {
             re: -self.re,
             e1: -self.e1,
@@ -88,9 +182,9 @@ impl Neg for HyperDual {
     }
 }
 
-impl Mul for HyperDual {
-    type Output = HyperDual;
-    fn mul(self, o: HyperDual) -> HyperDual {
+impl<T: Scalar> Mul for HyperDual<T> {
+    type Output = HyperDual<T>;
+    fn mul(self, o: HyperDual<T>) -> HyperDual<T> {
         HyperDual {
             re: self.re * o.re,
             e1: self.re * o.e1 + self.e1 * o.re,
@@ -100,17 +194,17 @@ impl Mul for HyperDual {
     }
 }
 
-type V3 = [HyperDual; 3];
+type V3<T> = [HyperDual<T>; 3];
 
-fn k(x: f64) -> HyperDual {
-    HyperDual::constant(x)
+fn k<T: Scalar>(x: f64) -> HyperDual<T> {
+    HyperDual::constant(T::constant(x))
 }
 
-fn dot(a: &V3, b: &V3) -> HyperDual {
+fn dot<T: Scalar>(a: &V3<T>, b: &V3<T>) -> HyperDual<T> {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
-fn cross(a: &V3, b: &V3) -> V3 {
+fn cross<T: Scalar>(a: &V3<T>, b: &V3<T>) -> V3<T> {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
@@ -118,34 +212,40 @@ fn cross(a: &V3, b: &V3) -> V3 {
     ]
 }
 
-fn add3(a: &V3, b: &V3) -> V3 {
+fn add3<T: Scalar>(a: &V3<T>, b: &V3<T>) -> V3<T> {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }
 
-fn scale3(s: HyperDual, a: &V3) -> V3 {
+fn scale3<T: Scalar>(s: HyperDual<T>, a: &V3<T>) -> V3<T> {
     [s * a[0], s * a[1], s * a[2]]
 }
 
-/// The Lagrangian L(q, q̇) with q = [x_o, y_o, θ, α, φ_r, φ_l].
+/// The Lagrangian L(q, q̇) with q = [x_o, y_o, θ, α, φ_r, φ_l], of the general
+/// model (c_x = I_xz = 0 is the paper's).
 ///
 /// Frames: yaw θ about Z, then pitch α about the yawed y axis y_v. The body's
-/// angular velocity is θ̇ Z + α̇ y_v; its centre of mass is at O + c_z (body z
-/// axis), O at height R. The right wheel is at O − b y_v, the left at O + b y_v;
+/// angular velocity is θ̇ Z + α̇ y_v; its centre of mass is at O + c_x x_b + c_z z_b
+/// (body axes), O at height R; its inertia about G_b in its own axes has
+/// −I_xz off the diagonal. The right wheel is at O − b y_v, the left at O + b y_v;
 /// each spins at φ̇ about y_v and turns at θ̇ about Z.
-pub fn lagrangian(p: &Params, q: &[HyperDual; 6], rate: &[HyperDual; 6]) -> HyperDual {
+pub fn lagrangian<T: Scalar>(
+    p: &GeneralParams,
+    q: &[HyperDual<T>; 6],
+    rate: &[HyperDual<T>; 6],
+) -> HyperDual<T> {
     let (theta, alpha) = (q[2], q[3]);
     let (st, ct, sa, ca) = (theta.sin(), theta.cos(), alpha.sin(), alpha.cos());
     let zero = k(0.0);
-    let z_axis: V3 = [zero, zero, k(1.0)];
-    let y_v: V3 = [-st, ct, zero];
-    // The body's z axis after yaw then pitch: R_z(θ) R_y(α) e_z.
-    let body_z: V3 = [sa * ct, sa * st, ca];
-    let origin_velocity: V3 = [rate[0], rate[1], zero];
+    let z_axis: V3<T> = [zero, zero, k(1.0)];
+    let y_v: V3<T> = [-st, ct, zero];
+    // The body's z and x axes after yaw then pitch: R_z(θ) R_y(α) e_z, e_x.
+    let body_z: V3<T> = [sa * ct, sa * st, ca];
+    let body_x: V3<T> = [ca * ct, ca * st, -sa];
+    let origin_velocity: V3<T> = [rate[0], rate[1], zero];
     let body_omega = add3(&scale3(rate[2], &z_axis), &scale3(rate[3], &y_v));
-    let offset = scale3(k(p.c_z), &body_z);
+    let offset = add3(&scale3(k(p.c_x), &body_x), &scale3(k(p.c_z), &body_z));
     let center_velocity = add3(&origin_velocity, &cross(&body_omega, &offset));
-    // The body's inertia is diagonal in its own frame: project ω on its axes.
-    let body_x: V3 = [ca * ct, ca * st, -sa];
+    // Project ω on the body's axes.
     let omega_body = [
         dot(&body_omega, &body_x),
         dot(&body_omega, &y_v),
@@ -156,7 +256,8 @@ pub fn lagrangian(p: &Params, q: &[HyperDual; 6], rate: &[HyperDual; 6]) -> Hype
         + half
             * (k(p.i_xx) * omega_body[0] * omega_body[0]
                 + k(p.i_yy) * omega_body[1] * omega_body[1]
-                + k(p.i_zz) * omega_body[2] * omega_body[2]);
+                + k(p.i_zz) * omega_body[2] * omega_body[2]
+                - k(2.0 * p.i_xz) * omega_body[0] * omega_body[2]);
     let yaw_omega = scale3(rate[2], &z_axis);
     let mut wheels_kinetic = zero;
     for (side, spin_rate) in [(-1.0, rate[4]), (1.0, rate[5])] {
@@ -168,85 +269,194 @@ pub fn lagrangian(p: &Params, q: &[HyperDual; 6], rate: &[HyperDual; 6]) -> Hype
             + half * k(p.i_wa) * spin_rate * spin_rate
             + half * k(p.i_wd) * rate[2] * rate[2];
     }
-    let potential = k(p.m_b * p.g) * (k(p.r) + k(p.c_z) * ca) + k(2.0 * p.m_w * p.g * p.r);
+    let height = k(p.r) + offset[2];
+    let potential = k(p.m_b * p.g) * height + k(2.0 * p.m_w * p.g * p.r);
     body_kinetic + wheels_kinetic - potential
 }
 
-fn lift(values: &[f64; 6]) -> [HyperDual; 6] {
-    values.map(k)
+fn lift<T: Scalar>(values: &[T; 6]) -> [HyperDual<T>; 6] {
+    values.map(HyperDual::constant)
 }
 
 /// M(q) = ∂²L/∂q̇² and V(q, q̇) = (∂²L/∂q̇∂q) q̇ − ∂L/∂q of (5), numerically.
-pub fn mass_matrix_and_velocity_terms(
-    p: &Params,
-    q: &[f64; 6],
-    rate: &[f64; 6],
-) -> (SMatrix<f64, 6, 6>, SVector<f64, 6>) {
-    let mut mass = SMatrix::<f64, 6, 6>::zeros();
-    let mut velocity_terms = SVector::<f64, 6>::zeros();
+pub fn mass_matrix_and_velocity_terms<T: Scalar>(
+    p: &GeneralParams,
+    q: &[T; 6],
+    rate: &[T; 6],
+) -> ([[T; 6]; 6], [T; 6]) {
+    let zero = T::constant(0.0);
+    let one = T::constant(1.0);
+    let mut mass = [[zero; 6]; 6];
+    let mut velocity_terms = [zero; 6];
     for i in 0..6 {
         for j in 0..6 {
             let q_h = lift(q);
             let mut rate_h = lift(rate);
-            rate_h[i].e1 = 1.0;
-            rate_h[j].e2 = 1.0;
-            mass[(i, j)] = lagrangian(p, &q_h, &rate_h).e12;
+            rate_h[i].e1 = one;
+            rate_h[j].e2 = one;
+            mass[i][j] = lagrangian(p, &q_h, &rate_h).e12;
         }
         // Mixed derivative along q̇ (direction e_i in the rates, q̇ in the coordinates).
         let mut q_h = lift(q);
         let mut rate_h = lift(rate);
-        rate_h[i].e1 = 1.0;
+        rate_h[i].e1 = one;
         for (j, coordinate) in q_h.iter_mut().enumerate() {
             coordinate.e2 = rate[j];
         }
         let mixed = lagrangian(p, &q_h, &rate_h).e12;
         let mut q_h = lift(q);
-        q_h[i].e1 = 1.0;
+        q_h[i].e1 = one;
         let gradient = lagrangian(p, &q_h, &lift(rate)).e1;
         velocity_terms[i] = mixed - gradient;
     }
     (mass, velocity_terms)
 }
 
-/// The state derivative of (13) from the numeric Lagrangian: q̇ = S ν with
-/// ν = (α̇, v, θ̇), then Sᵀ M S ν̇ = Sᵀ E τ − Sᵀ (M Ṡ ν + V) (11), solved by LU.
-/// Returns `None` when Sᵀ M S is singular.
+/// Solves a 3×3 system by the adjugate (generic over the scalar, so that
+/// dual numbers pass through); `None` if the determinant is zero.
+fn solve3<T: Scalar>(m: &[[T; 3]; 3], rhs: &[T; 3]) -> [T; 3] {
+    let cofactor = |i: usize, j: usize| {
+        let (r0, r1) = ((i + 1) % 3, (i + 2) % 3);
+        let (c0, c1) = ((j + 1) % 3, (j + 2) % 3);
+        m[r0][c0] * m[r1][c1] - m[r0][c1] * m[r1][c0]
+    };
+    let determinant =
+        m[0][0] * cofactor(0, 0) + m[0][1] * cofactor(0, 1) + m[0][2] * cofactor(0, 2);
+    let mut out = [T::constant(0.0); 3];
+    for (i, entry) in out.iter_mut().enumerate() {
+        let mut sum = T::constant(0.0);
+        for (j, value) in rhs.iter().enumerate() {
+            sum = sum + cofactor(j, i) * *value;
+        }
+        *entry = sum / determinant;
+    }
+    out
+}
+
+/// The state derivative of (13) from the numeric Lagrangian of the general
+/// model: q̇ = S ν with ν = (α̇, v, θ̇), then Sᵀ M S ν̇ = Sᵀ E τ − Sᵀ (M Ṡ ν + V)
+/// (11), solved by the adjugate. Generic over the scalar: with dual numbers it
+/// differentiates itself.
+pub fn general_state_derivative<T: Scalar>(
+    p: &GeneralParams,
+    x: &[T; 7],
+    torques: &[T; 2],
+) -> [T; 7] {
+    let zero = T::constant(0.0);
+    let (theta, alpha_dot, v, theta_dot) = (x[2], x[4], x[5], x[6]);
+    let (st, ct) = theta.sin_cos();
+    // No slip: ẋ_o = v cos θ, ẏ_o = v sin θ, and each wheel rolls: R φ̇ = v ± b θ̇.
+    let inverse_r = T::constant(1.0 / p.r);
+    let b_over_r = T::constant(p.b / p.r);
+    let mut s = [[zero; 3]; 6];
+    s[0][1] = ct;
+    s[1][1] = st;
+    s[2][2] = T::constant(1.0);
+    s[3][0] = T::constant(1.0);
+    s[4][1] = inverse_r;
+    s[4][2] = b_over_r;
+    s[5][1] = inverse_r;
+    s[5][2] = -b_over_r;
+    let nu = [alpha_dot, v, theta_dot];
+    let mut rate = [zero; 6];
+    for (i, row) in s.iter().enumerate() {
+        rate[i] = row[0] * nu[0] + row[1] * nu[1] + row[2] * nu[2];
+    }
+    // Ṡ ν: only the first two rows of S depend on θ.
+    let mut s_rate_nu = [zero; 6];
+    s_rate_nu[0] = -(st * theta_dot * v);
+    s_rate_nu[1] = ct * theta_dot * v;
+    let q = [x[0], x[1], x[2], x[3], zero, zero];
+    let (mass, velocity_terms) = mass_matrix_and_velocity_terms(p, &q, &rate);
+    // The motors act between body and wheel about the axle: power τ (φ̇ − α̇).
+    let generalized_force = [
+        zero,
+        zero,
+        zero,
+        -(torques[0] + torques[1]),
+        torques[0],
+        torques[1],
+    ];
+    let mut force = [zero; 6];
+    for i in 0..6 {
+        let mut inertial = zero;
+        for (j, value) in s_rate_nu.iter().enumerate() {
+            inertial = inertial + mass[i][j] * *value;
+        }
+        force[i] = generalized_force[i] - (inertial + velocity_terms[i]);
+    }
+    let mut reduced_mass = [[zero; 3]; 3];
+    let mut right = [zero; 3];
+    for a in 0..3 {
+        for i in 0..6 {
+            right[a] = right[a] + s[i][a] * force[i];
+            for j in 0..6 {
+                for (c, entry) in reduced_mass[a].iter_mut().enumerate() {
+                    *entry = *entry + s[i][a] * mass[i][j] * s[j][c];
+                }
+            }
+        }
+    }
+    let nu_dot = solve3(&reduced_mass, &right);
+    [
+        rate[0], rate[1], rate[2], rate[3], nu_dot[0], nu_dot[1], nu_dot[2],
+    ]
+}
+
+/// The paper model's state derivative from the numeric Lagrangian; `None` when
+/// the result is not finite (Sᵀ M S singular).
 pub fn state_derivative(
     p: &Params,
     x: &SVector<f64, 7>,
     torques: &SVector<f64, 2>,
 ) -> Option<SVector<f64, 7>> {
-    let (theta, alpha_dot, v, theta_dot) = (x[2], x[4], x[5], x[6]);
-    let (st, ct) = theta.sin_cos();
-    // No slip: ẋ_o = v cos θ, ẏ_o = v sin θ, and each wheel rolls: R φ̇ = v ± b θ̇.
-    let mut s = SMatrix::<f64, 6, 3>::zeros();
-    s[(0, 1)] = ct;
-    s[(1, 1)] = st;
-    s[(2, 2)] = 1.0;
-    s[(3, 0)] = 1.0;
-    s[(4, 1)] = 1.0 / p.r;
-    s[(4, 2)] = p.b / p.r;
-    s[(5, 1)] = 1.0 / p.r;
-    s[(5, 2)] = -p.b / p.r;
-    let nu = Vector3::new(alpha_dot, v, theta_dot);
-    let rate = s * nu;
-    // Ṡ ν: only the first two rows of S depend on θ.
-    let mut s_rate_nu = SVector::<f64, 6>::zeros();
-    s_rate_nu[0] = -st * theta_dot * v;
-    s_rate_nu[1] = ct * theta_dot * v;
-    let q = [x[0], x[1], x[2], x[3], 0.0, 0.0];
-    let rate_array = [rate[0], rate[1], rate[2], rate[3], rate[4], rate[5]];
-    let (mass, velocity_terms) = mass_matrix_and_velocity_terms(p, &q, &rate_array);
-    // The motors act between body and wheel about the axle: power τ (φ̇ − α̇).
-    let mut e = SMatrix::<f64, 6, 2>::zeros();
-    e[(3, 0)] = -1.0;
-    e[(3, 1)] = -1.0;
-    e[(4, 0)] = 1.0;
-    e[(5, 1)] = 1.0;
-    let reduced_mass = s.transpose() * mass * s;
-    let right = s.transpose() * (e * torques - (mass * s_rate_nu + velocity_terms));
-    let nu_dot = reduced_mass.lu().solve(&right)?;
-    Some(SVector::<f64, 7>::from([
-        rate[0], rate[1], rate[2], rate[3], nu_dot[0], nu_dot[1], nu_dot[2],
-    ]))
+    general_state_derivative_checked(&GeneralParams::from(*p), x, torques)
+}
+
+/// The general model's state derivative from the numeric Lagrangian; `None`
+/// when the result is not finite.
+pub fn general_state_derivative_checked(
+    p: &GeneralParams,
+    x: &SVector<f64, 7>,
+    torques: &SVector<f64, 2>,
+) -> Option<SVector<f64, 7>> {
+    let x: [f64; 7] = std::array::from_fn(|i| x[i]);
+    let u = [torques[0], torques[1]];
+    let rate = SVector::<f64, 7>::from(general_state_derivative(p, &x, &u));
+    rate.iter().all(|v| v.is_finite()).then_some(rate)
+}
+
+/// (∂ẋ/∂x, ∂ẋ/∂u) of the numeric model by forward-mode differentiation: the
+/// whole derivation (hyper-dual second derivatives of L, the reduction, the
+/// solve) runs on dual numbers, one direction at a time.
+pub fn general_jacobians(
+    p: &GeneralParams,
+    x: &SVector<f64, 7>,
+    torques: &SVector<f64, 2>,
+) -> (SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>) {
+    let mut by_state = SMatrix::<f64, 7, 7>::zeros();
+    let mut by_input = SMatrix::<f64, 7, 2>::zeros();
+    for direction in 0..9 {
+        let seed = |i: usize| if i == direction { 1.0 } else { 0.0 };
+        let x_d: [Dual<f64>; 7] = std::array::from_fn(|i| Dual::new(x[i], seed(i)));
+        let u_d: [Dual<f64>; 2] = std::array::from_fn(|i| Dual::new(torques[i], seed(7 + i)));
+        let rate = general_state_derivative(p, &x_d, &u_d);
+        for (i, value) in rate.iter().enumerate() {
+            if direction < 7 {
+                by_state[(i, direction)] = value.eps;
+            } else {
+                by_input[(i, direction - 7)] = value.eps;
+            }
+        }
+    }
+    (by_state, by_input)
+}
+
+/// The paper model's Jacobians from the numeric Lagrangian.
+pub fn jacobians(
+    p: &Params,
+    x: &SVector<f64, 7>,
+    torques: &SVector<f64, 2>,
+) -> (SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>) {
+    general_jacobians(&GeneralParams::from(*p), x, torques)
 }

@@ -60,3 +60,18 @@ impl Sampler {
         ])
     }
 }
+
+impl Sampler {
+    /// General-model parameters: [`Sampler::params`] with c_x in ±0.5 c_z and
+    /// I_xz in ±0.5 √(I_xx I_zz) (a positive-definite inertia tensor).
+    pub fn general_params(&mut self) -> wip_dynamics::general::Params {
+        let p = self.params();
+        let c_x = self.uniform(-0.5, 0.5) * p.c_z;
+        let i_xz = self.uniform(-0.5, 0.5) * (p.i_xx * p.i_zz).sqrt();
+        wip_dynamics::general::Params {
+            c_x,
+            i_xz,
+            ..wip_dynamics::general::Params::from(p)
+        }
+    }
+}

@@ -7,74 +7,17 @@ use std::collections::BTreeMap;
 use nalgebra::SVector;
 use proptest::prelude::*;
 use wip_derive::feedback::{derive_feedback, Feedback};
-use wip_derive::{derive, DerivedModel, Expr, Variant};
+use wip_derive::{derive, DerivedModel, Variant};
+use wip_dynamics::general::Params as GeneralParams;
 use wip_dynamics::{Params, State};
 use wip_tests::numeric;
+use wip_tests::oracle::{self, evaluate, WorstCase};
 use wip_tests::sampling::Sampler;
 use wip_tests::symbolica_lock;
 
 /// The values of the model's variables at a parameter set and a state.
 fn values(p: &Params, x: &State, extra: &[(&str, f64)]) -> BTreeMap<String, f64> {
-    let mut values = BTreeMap::new();
-    for (name, value) in [
-        ("M_b", p.m_b),
-        ("M_w", p.m_w),
-        ("R", p.r),
-        ("c_z", p.c_z),
-        ("b", p.b),
-        ("I_xx", p.i_xx),
-        ("I_yy", p.i_yy),
-        ("I_zz", p.i_zz),
-        ("I_wa", p.i_wa),
-        ("I_wd", p.i_wd),
-        ("g", p.g),
-        ("x_o", x[0]),
-        ("y_o", x[1]),
-        ("theta", x[2]),
-        ("alpha", x[3]),
-        ("alpha_dot", x[4]),
-        ("v", x[5]),
-        ("theta_dot", x[6]),
-    ] {
-        values.insert(name.to_string(), value);
-    }
-    for (name, value) in extra {
-        values.insert(name.to_string(), *value);
-    }
-    values
-}
-
-/// Tracks the largest relative difference seen, and where.
-struct WorstCase {
-    relative: f64,
-    what: String,
-}
-
-impl WorstCase {
-    fn new() -> WorstCase {
-        WorstCase {
-            relative: 0.0,
-            what: String::new(),
-        }
-    }
-
-    fn compare(&mut self, what: &str, generated: f64, reference: f64) {
-        let relative = (generated - reference).abs() / reference.abs().max(f64::MIN_POSITIVE);
-        let relative = if generated == reference {
-            0.0
-        } else {
-            relative
-        };
-        if !(relative <= self.relative) {
-            self.relative = relative;
-            self.what = format!("{what}: generated {generated:e}, Symbolica {reference:e}");
-        }
-    }
-}
-
-fn evaluate(e: &Expr, values: &BTreeMap<String, f64>) -> f64 {
-    e.evaluate(values)
-        .unwrap_or_else(|error| panic!("cannot evaluate: {error}"))
+    oracle::values(&GeneralParams::from(*p), x, extra)
 }
 
 fn derived() -> (DerivedModel, Feedback) {
@@ -106,8 +49,22 @@ fn generated_functions_equal_symbolica_evaluation_at_1000_random_points() {
         );
 
         let (f2, g) = wip_dynamics::f2_and_g(&p, &x);
-        assert_eq!(f2, wip_dynamics::f2(&p, &x));
-        assert_eq!(g, wip_dynamics::g(&p, &x));
+        // f2 and g are kernels of their own: each is checked on its own too.
+        let (f2_alone, g_alone) = (wip_dynamics::f2(&p, &x), wip_dynamics::g(&p, &x));
+        for i in 0..3 {
+            worst.compare(
+                &format!("f2 alone [{}]", i + 1),
+                f2_alone[i],
+                evaluate(model.drift.get(4 + i, 0), &at),
+            );
+            for j in 0..2 {
+                worst.compare(
+                    &format!("g alone [{}][{}]", i + 5, j + 1),
+                    g_alone[(i, j)],
+                    evaluate(model.input_fields.get(4 + i, j), &at),
+                );
+            }
+        }
         for i in 0..3 {
             worst.compare(
                 &format!("f2[{}]", i + 1),
@@ -228,7 +185,8 @@ fn the_numeric_lagrangian_check_catches_a_wrong_inertia() {
 fn validate_rejects_each_invalid_field_by_name() {
     let valid = Params::table_i();
     assert_eq!(valid.validate(), Ok(()));
-    let fields: [(&str, fn(&mut Params) -> &mut f64); 11] = [
+    type FieldAccess = fn(&mut Params) -> &mut f64;
+    let fields: [(&str, FieldAccess); 11] = [
         ("m_b", |p| &mut p.m_b),
         ("m_w", |p| &mut p.m_w),
         ("r", |p| &mut p.r),

@@ -10,8 +10,11 @@ use std::path::{Path, PathBuf};
 
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
+use wip_derive::description::{paper_parameters, Parameter, PARAMETERS};
 use wip_derive::feedback::{derive_feedback, Feedback};
-use wip_derive::{derive, DerivedModel, Expr, Variant};
+use wip_derive::lie::jacobian;
+use wip_derive::model::STATE;
+use wip_derive::{derive, DerivedModel, Expr, Matrix, Variant};
 
 use crate::optimize::{optimize, rust_name, OperationCount};
 use crate::template;
@@ -42,10 +45,16 @@ struct KernelSpec {
 
 /// An emitted kernel with its operation count, for the report and the docs.
 pub struct KernelReport {
+    /// The model it belongs to.
+    pub variant: Variant,
     /// The kernel's name.
     pub name: &'static str,
-    /// Its operations.
+    /// Its operations per call once the parameter-only values are precomputed.
     pub operations: OperationCount,
+    /// The operations of the precomputation (the full kernel costs both).
+    pub precompute_operations: OperationCount,
+    /// How many parameter-only values the precomputation stores.
+    pub precomputed: usize,
     /// How many outputs it returns.
     pub outputs: usize,
 }
@@ -63,29 +72,60 @@ pub struct Generation {
 }
 
 const STATE_RATES: &[&str] = &["sin_alpha", "cos_alpha", "alpha_dot", "v", "theta_dot"];
+const STATE_AND_INPUTS: &[&str] = &[
+    "sin_theta",
+    "cos_theta",
+    "sin_alpha",
+    "cos_alpha",
+    "alpha_dot",
+    "v",
+    "theta_dot",
+    "tau_r",
+    "tau_l",
+];
 
-fn kernel_specs(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<KernelSpec>, String> {
-    let f2 = model.f2();
-    let g = model.g_lower();
-    let mut f2_and_g_outputs: Vec<Expr> = (0..3).map(|i| f2.get(i, 0).clone()).collect();
-    for i in 0..3 {
-        for j in 0..2 {
-            f2_and_g_outputs.push(g.get(i, j).clone());
-        }
-    }
-    let mut derivative_outputs = Vec::new();
+/// The right-hand side f(x) + g(x) u of (13) as a column.
+fn state_derivative_column(model: &DerivedModel) -> Result<Matrix, String> {
     let inputs = [
         Expr::var("tau_r").map_err(|e| e.to_string())?,
         Expr::var("tau_l").map_err(|e| e.to_string())?,
     ];
+    let mut entries = Vec::new();
     for i in 0..7 {
         let mut entry = model.drift.get(i, 0).clone();
         for (j, input) in inputs.iter().enumerate() {
             entry = &entry + &(model.input_fields.get(i, j) * input);
         }
-        derivative_outputs.push(entry);
+        entries.push(entry);
     }
+    Ok(Matrix::column(entries))
+}
+
+/// The paper model's dynamics kernels, expanded: f₂, g and ẋ.
+fn dynamics_specs(model: &DerivedModel) -> Result<Vec<KernelSpec>, String> {
+    let f2 = model.f2();
+    let g = model.g_lower();
+    let f2_outputs: Vec<Expr> = (0..3).map(|i| f2.get(i, 0).clone()).collect();
+    let g_outputs: Vec<Expr> = (0..3)
+        .flat_map(|i| (0..2).map(move |j| (i, j)))
+        .map(|(i, j)| g.get(i, j).clone())
+        .collect();
+    let f2_and_g_outputs: Vec<Expr> = f2_outputs.iter().chain(&g_outputs).cloned().collect();
+    let derivative = state_derivative_column(model)?;
+    let derivative_outputs: Vec<Expr> = (0..7).map(|i| derivative.get(i, 0).clone()).collect();
     Ok(vec![
+        KernelSpec {
+            name: "f2",
+            doc: "f₂ of (14): rows 5–7 of the drift f of (13), `[α̈, v̇, θ̈]` at zero torque.",
+            arguments: STATE_RATES,
+            outputs: f2_outputs,
+        },
+        KernelSpec {
+            name: "g",
+            doc: "Rows 5–7 of g of (13), row by row: `[g[5][τ_r], g[5][τ_l], g[6][τ_r], g[6][τ_l], g[7][τ_r], g[7][τ_l]]`.",
+            arguments: STATE_RATES,
+            outputs: g_outputs,
+        },
         KernelSpec {
             name: "f2_and_g",
             doc: "f₂ of (14) (rows 5–7 of f in (13)) and rows 5–7 of g, columns τ_r and τ_l, in one pass.\n\nReturns `[f₂[1], f₂[2], f₂[3], g[5][τ_r], g[5][τ_l], g[6][τ_r], g[6][τ_l], g[7][τ_r], g[7][τ_l]]`.",
@@ -95,9 +135,15 @@ fn kernel_specs(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<KernelS
         KernelSpec {
             name: "state_derivative",
             doc: "The right-hand side ẋ = f(x) + g(x) u of (13), all seven rows.",
-            arguments: &["sin_theta", "cos_theta", "sin_alpha", "cos_alpha", "alpha_dot", "v", "theta_dot", "tau_r", "tau_l"],
+            arguments: STATE_AND_INPUTS,
             outputs: derivative_outputs,
         },
+    ])
+}
+
+/// The kernels of the feedback maps and of the energy, for both models.
+fn map_specs(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<KernelSpec>, String> {
+    Ok(vec![
         KernelSpec {
             name: "d_alpha",
             doc: "D_α of (80), with the sign convention D_α = −R² det of the (α̇, v) block of SᵀMS.",
@@ -152,46 +198,141 @@ fn kernel_specs(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<KernelS
     ])
 }
 
+/// The kernels of the reduced equations (11), Sᵀ M S ν̇ = Sᵀ E τ − Sᵀ(M Ṡ ν + V),
+/// and their exact derivatives, from which the wrappers assemble the Jacobians
+/// at run time (M_r ∂ν̇/∂x_j = ∂B_r/∂x_j τ − ∂h_r/∂x_j − ∂M_r/∂x_j ν̇, with a 3×3
+/// solve). For the paper model this is faster than the expanded Jacobians (715
+/// operations with long dependency chains); for the general model, whose f₂ and
+/// g expanded as rational functions with a denominator free of sin α cost 1419
+/// and 416 operations and whose expanded Jacobians cost 17398 (enough to crash
+/// rustc's debug-info emission), its f₂, g and ẋ are solved the same way.
+fn reduced_specs(model: &DerivedModel) -> Result<Vec<KernelSpec>, String> {
+    let mass = &model.reduced_mass_matrix;
+    let bias = &model.reduced_velocity_terms;
+    let input = &model.reduced_input_matrix;
+    for (what, entries) in [("S^T M S", mass.entries()), ("S^T E", input.entries())] {
+        for entry in entries {
+            for name in ["theta", "alpha_dot", "v", "theta_dot", "x_o", "y_o"] {
+                if entry.depends_on(name) || entry.depends_on(&format!("sin_{name}")) {
+                    return Err(format!(
+                        "{what} depends on `{name}`; the Jacobians' assembly assumes it depends on alpha only"
+                    ));
+                }
+            }
+        }
+    }
+    let reduced_outputs: Vec<Expr> = mass
+        .entries()
+        .iter()
+        .chain(bias.entries())
+        .chain(input.entries())
+        .cloned()
+        .collect();
+    let by_alpha = |m: &Matrix| -> Result<Vec<Expr>, String> {
+        m.entries()
+            .iter()
+            .map(|e| e.partial("alpha").map_err(|e| e.to_string()))
+            .collect()
+    };
+    let bias_by_state = jacobian(bias, &STATE).map_err(|e| e.to_string())?;
+    let mut derivative_outputs = by_alpha(mass)?;
+    derivative_outputs.extend(bias_by_state.entries().iter().cloned());
+    derivative_outputs.extend(by_alpha(input)?);
+    let kinematics = model.drift.select(&[0, 1, 2, 3], &[0]);
+    let kinematics_by_state = jacobian(&kinematics, &STATE).map_err(|e| e.to_string())?;
+    Ok(vec![
+        KernelSpec {
+            name: "reduced_terms",
+            doc: "The reduced equations (11), Sᵀ M S ν̇ = Sᵀ E τ − Sᵀ(M Ṡ ν + V), ν = [α̇, v, θ̇]: `Sᵀ M S` (3×3, row by row), `Sᵀ(M Ṡ ν + V)` (3) and `Sᵀ E` (3×2, row by row).",
+            arguments: STATE_RATES,
+            outputs: reduced_outputs,
+        },
+        KernelSpec {
+            name: "reduced_derivatives",
+            doc: "Exact derivatives of the reduced equations (11): ∂(Sᵀ M S)/∂α (3×3, row by row), ∂(Sᵀ(M Ṡ ν + V))/∂x (3×7, row by row) and ∂(Sᵀ E)/∂α (3×2, row by row); Sᵀ M S and Sᵀ E depend on α alone.",
+            arguments: STATE_RATES,
+            outputs: derivative_outputs,
+        },
+        KernelSpec {
+            name: "kinematics",
+            doc: "Rows 1–4 of ẋ of (13): `[ẋ_o, ẏ_o, θ̇, α̇]` from q̇ = S ν (9).",
+            arguments: &["sin_theta", "cos_theta", "alpha_dot", "v", "theta_dot"],
+            outputs: kinematics.entries().to_vec(),
+        },
+        KernelSpec {
+            name: "kinematics_jacobian",
+            doc: "∂[ẋ_o, ẏ_o, θ̇, α̇]/∂x (4×7, row by row).",
+            arguments: &["sin_theta", "cos_theta", "alpha_dot", "v", "theta_dot"],
+            outputs: kinematics_by_state.entries().to_vec(),
+        },
+    ])
+}
+
+/// The general model's kernels: the reduced equations (see [`reduced_specs`])
+/// and the feedback maps that are small in expanded form.
+fn general_kernel_specs(
+    model: &DerivedModel,
+    feedback: &Feedback,
+) -> Result<Vec<KernelSpec>, String> {
+    let mut specs = reduced_specs(model)?;
+    // The maps that are small in expanded form, as for the paper model; f_ss
+    // and v_from_w contain f₂ and are composed at run time from the solve.
+    let composed = ["f_ss", "v_from_w"];
+    specs.extend(
+        map_specs(model, feedback)?
+            .into_iter()
+            .filter(|spec| !composed.contains(&spec.name)),
+    );
+    Ok(specs)
+}
+
 fn ident(name: &str) -> Ident {
     Ident::new(name, Span::call_site())
 }
 
-/// The parameters of the paper model, as (model name, `Params` field).
-const PARAMETER_FIELDS: &[(&str, &str)] = &[
-    ("M_b", "m_b"),
-    ("M_w", "m_w"),
-    ("R", "r"),
-    ("c_z", "c_z"),
-    ("b", "b"),
-    ("I_xx", "i_xx"),
-    ("I_yy", "i_yy"),
-    ("I_zz", "i_zz"),
-    ("I_wa", "i_wa"),
-    ("I_wd", "i_wd"),
-    ("g", "g"),
-];
+/// The parameters of a model, in field order.
+fn parameters_of(variant: Variant) -> Vec<&'static Parameter> {
+    match variant {
+        Variant::Paper => paper_parameters().collect(),
+        Variant::General => PARAMETERS.iter().collect(),
+    }
+}
 
-fn emit_kernel(spec: &KernelSpec) -> Result<(TokenStream, KernelReport), String> {
-    let mut inputs: Vec<String> = PARAMETER_FIELDS
+fn describe(operations: &OperationCount) -> String {
+    format!(
+        "{} additions, {} multiplications, {} divisions, {} negations ({} in all)",
+        operations.additions,
+        operations.multiplications,
+        operations.divisions,
+        operations.negations,
+        operations.total()
+    )
+}
+
+/// Emits one kernel in its three forms: `name(p, …)` (from the parameters),
+/// `name_precompute(p)` (the parameter-only values) and `name_with(c, …)`
+/// (one call from those values).
+fn emit_kernel(spec: &KernelSpec, variant: Variant) -> Result<(TokenStream, KernelReport), String> {
+    let parameters: Vec<String> = parameters_of(variant)
         .iter()
-        .map(|(m, _)| m.to_string())
+        .map(|p| p.symbol.to_string())
         .collect();
-    inputs.extend(spec.arguments.iter().map(|a| a.to_string()));
-    let body =
-        optimize(&spec.outputs, &inputs).map_err(|e| format!("kernel `{}`: {e}", spec.name))?;
-    let parameter_bindings: Vec<TokenStream> = PARAMETER_FIELDS
+    let arguments: Vec<String> = spec.arguments.iter().map(|a| a.to_string()).collect();
+    let body = optimize(&spec.outputs, &parameters, &arguments)
+        .map_err(|e| format!("kernel `{}` ({variant}): {e}", spec.name))?;
+    let parameter_bindings: Vec<TokenStream> = body
+        .used_parameters
         .iter()
-        .filter(|(model_name, _)| body.used_inputs.iter().any(|u| u == model_name))
-        .map(|(_, field)| {
-            let field = ident(field);
+        .map(|symbol| {
+            let field = ident(&rust_name(symbol));
             quote!(let #field = p.#field;)
         })
         .collect();
-    let arguments: Vec<TokenStream> = spec
+    let argument_list: Vec<TokenStream> = spec
         .arguments
         .iter()
         .map(|a| {
-            let used = body.used_inputs.iter().any(|u| u == a);
+            let used = body.used_arguments.iter().any(|u| u == a);
             let name = if used {
                 ident(&rust_name(a))
             } else {
@@ -200,36 +341,81 @@ fn emit_kernel(spec: &KernelSpec) -> Result<(TokenStream, KernelReport), String>
             quote!(#name: f64)
         })
         .collect();
-    let count = proc_macro2::Literal::usize_unsuffixed(spec.outputs.len());
-    let name = ident(spec.name);
-    let operations = body.operations;
-    let doc = format!(
-        "{}\n\nOperations: {} additions, {} multiplications, {} divisions, {} negations.",
-        spec.doc,
-        operations.additions,
-        operations.multiplications,
-        operations.divisions,
-        operations.negations
-    );
-    let statements = &body.statements;
-    let outputs = &body.outputs;
-    // One attribute per line, so that prettyplease prints `///` comments.
-    let doc_lines: Vec<String> = doc
-        .lines()
-        .map(|line| {
-            if line.is_empty() {
-                String::new()
+    let argument_names: Vec<TokenStream> = spec
+        .arguments
+        .iter()
+        .map(|a| {
+            let used = body.used_arguments.iter().any(|u| u == a);
+            let name = if used {
+                ident(&rust_name(a))
             } else {
-                format!(" {line}")
-            }
+                ident(&format!("_{}", rust_name(a)))
+            };
+            quote!(#name)
         })
         .collect();
+    let count = proc_macro2::Literal::usize_unsuffixed(spec.outputs.len());
+    let stored = proc_macro2::Literal::usize_unsuffixed(body.precomputed.len());
+    let name = ident(spec.name);
+    let precompute = ident(&format!("{}_precompute", spec.name));
+    let with = ident(&format!("{}_with", spec.name));
+    let mut total = body.operations;
+    total += body.precompute_operations;
+    let doc = template::doc_attributes(&format!(
+        "{}\n\nOperations from the parameters: {}. With the {} parameter-only values of [`{}`] precomputed: {} per call.",
+        spec.doc,
+        describe(&total),
+        body.precomputed.len(),
+        precompute,
+        describe(&body.operations),
+    ));
+    let precompute_doc = template::doc_attributes(&format!(
+        "The parameter-only values of [`{}`], for [`{}`]: {}.",
+        spec.name,
+        with,
+        describe(&body.precompute_operations)
+    ));
+    let with_doc = template::doc_attributes(&format!(
+        "[`{}`] from the values of [`{}`]: {}.",
+        spec.name,
+        precompute,
+        describe(&body.operations)
+    ));
+    let c = if body.precomputed.is_empty() {
+        ident("_c")
+    } else {
+        ident("c")
+    };
+    let p = if body.used_parameters.is_empty() {
+        ident("_p")
+    } else {
+        ident("p")
+    };
+    let precompute_statements = &body.precompute_statements;
+    let precomputed = &body.precomputed;
+    let statements = &body.statements;
+    let outputs = &body.outputs;
     let tokens = quote! {
-        #(#[doc = #doc_lines])*
+        #doc
         #[inline]
         #[must_use]
-        pub fn #name(p: &Params, #(#arguments),*) -> [f64; #count] {
+        pub fn #name(p: &Params, #(#argument_list),*) -> [f64; #count] {
+            #with(&#precompute(p), #(#argument_names),*)
+        }
+
+        #precompute_doc
+        #[inline]
+        #[must_use]
+        pub fn #precompute(#p: &Params) -> [f64; #stored] {
             #(#parameter_bindings)*
+            #(#precompute_statements)*
+            [#(#precomputed),*]
+        }
+
+        #with_doc
+        #[inline]
+        #[must_use]
+        pub fn #with(#c: &[f64; #stored], #(#argument_list),*) -> [f64; #count] {
             #(#statements)*
             [#(#outputs),*]
         }
@@ -237,8 +423,11 @@ fn emit_kernel(spec: &KernelSpec) -> Result<(TokenStream, KernelReport), String>
     Ok((
         tokens,
         KernelReport {
+            variant,
             name: spec.name,
-            operations,
+            operations: body.operations,
+            precompute_operations: body.precompute_operations,
+            precomputed: body.precomputed.len(),
             outputs: spec.outputs.len(),
         },
     ))
@@ -260,7 +449,8 @@ fn format_file(tokens: TokenStream, inputs: &str) -> Result<String, String> {
 }
 
 /// The inputs named in every header.
-const INPUTS: &str = "wip-derive's paper model (Variant::Paper: c_x = 0, I_xz = 0) and its feedback maps, verified by wip-verify";
+const PAPER_INPUTS: &str = "wip-derive's paper model (Variant::Paper: c_x = 0, I_xz = 0) and its feedback maps, verified by wip-verify";
+const GENERAL_INPUTS: &str = "wip-derive's general model (Variant::General: c_x, I_xz free) and its feedback maps, verified by wip-verify";
 
 /// Fails, naming the first one, if a check that the generated code or the
 /// controllers rely on failed.
@@ -301,24 +491,67 @@ pub fn generate() -> Result<Generation, String> {
         .map_err(|e| format!("{e}; nothing was written"))?;
     require_verified(&verification)?;
 
-    let mut kernel_tokens = Vec::new();
+    let general_feedback = derive_feedback(&general)
+        .map_err(|e| format!("deriving the general model's feedback maps: {e}"))?;
+
     let mut kernels = Vec::new();
-    for spec in kernel_specs(&model, &feedback)? {
-        let (tokens, report) = emit_kernel(&spec)?;
-        kernel_tokens.push(tokens);
-        kernels.push(report);
+    let mut kernel_files = Vec::new();
+    for (variant, model, feedback) in [
+        (Variant::Paper, &model, &feedback),
+        (Variant::General, &general, &general_feedback),
+    ] {
+        let mut kernel_tokens = Vec::new();
+        let specs = match variant {
+            Variant::Paper => {
+                let mut specs = dynamics_specs(model)?;
+                specs.extend(reduced_specs(model)?);
+                specs.extend(map_specs(model, feedback)?);
+                specs
+            }
+            Variant::General => general_kernel_specs(model, feedback)?,
+        };
+        for spec in specs {
+            let (tokens, report) = emit_kernel(&spec, variant)?;
+            kernel_tokens.push(tokens);
+            kernels.push(report);
+        }
+        let params = match variant {
+            Variant::Paper => quote!(crate::Params),
+            Variant::General => quote!(crate::general::Params),
+        };
+        kernel_files.push(quote! {
+            //! Optimized kernels emitted from the derivation: one function per group of
+            //! outputs, each with common subexpressions shared across its outputs.
+            //!
+            //! Every kernel takes the parameters and the sine and cosine of the angles it
+            //! needs, so that a caller computes each `sin_cos` once. Each comes in three
+            //! forms: `name(p, …)`, and `name_precompute(p)` (the values that depend on
+            //! the parameters only) with `name_with(c, …)` (the rest of one call). The
+            //! functions of the module above wrap them with the types of the public API.
+            #![allow(clippy::all, clippy::pedantic)]
+            use #params;
+            #(#kernel_tokens)*
+        });
     }
-    let kernels_file = quote! {
-        //! Optimized kernels emitted from the derivation: one function per group of
-        //! outputs, each with common subexpressions shared across its outputs.
-        //!
-        //! Every kernel takes the parameters and the sine and cosine of the angles it
-        //! needs, so that a caller computes each `sin_cos` once. The functions of the
-        //! crate root wrap them with the types of the public API.
-        #![allow(clippy::all, clippy::pedantic)]
-        use crate::Params;
-        #(#kernel_tokens)*
+    let precomputed = |variant: Variant| {
+        let reports: Vec<(&'static str, usize)> = kernels
+            .iter()
+            .filter(|k| k.variant == variant)
+            .map(|k| (k.name, k.precomputed))
+            .collect();
+        move |name: &str| {
+            reports
+                .iter()
+                .find(|(n, _)| *n == name)
+                .map(|(_, count)| *count)
+                .unwrap_or(0)
+        }
     };
+    let paper_parameters = parameters_of(Variant::Paper);
+    let general_parameters = parameters_of(Variant::General);
+    let [paper_kernels, general_kernels]: [TokenStream; 2] = kernel_files
+        .try_into()
+        .map_err(|_| "expected one kernel file per model".to_string())?;
     let files = vec![
         GeneratedFile {
             relative_path: "generated/Cargo.toml",
@@ -326,11 +559,25 @@ pub fn generate() -> Result<Generation, String> {
         },
         GeneratedFile {
             relative_path: "generated/src/lib.rs",
-            contents: format_file(template::lib_rs(), INPUTS)?,
+            contents: format_file(
+                template::lib_rs(&paper_parameters, &precomputed(Variant::Paper)),
+                PAPER_INPUTS,
+            )?,
         },
         GeneratedFile {
             relative_path: "generated/src/kernels.rs",
-            contents: format_file(kernels_file, INPUTS)?,
+            contents: format_file(paper_kernels, PAPER_INPUTS)?,
+        },
+        GeneratedFile {
+            relative_path: "generated/src/general/mod.rs",
+            contents: format_file(
+                template::general_rs(&general_parameters, &precomputed(Variant::General)),
+                GENERAL_INPUTS,
+            )?,
+        },
+        GeneratedFile {
+            relative_path: "generated/src/general/kernels.rs",
+            contents: format_file(general_kernels, GENERAL_INPUTS)?,
         },
     ];
     let mut files = files;

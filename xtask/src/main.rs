@@ -25,6 +25,7 @@ use wip_derive::{derive, DerivedModel, Matrix, Variant};
 const USAGE: &str = "usage: cargo xtask derive [--markdown PATH]
        cargo xtask verify [--check]
        cargo xtask regenerate [--check]
+       cargo xtask peer-expressions --out PATH
 
 tasks:
   derive      derive the paper and general models, print f, g, D_alpha, G_alpha, M, V,
@@ -32,7 +33,10 @@ tasks:
   verify      check the paper's claims against the derivation, print a table, and write
               generated/VERIFICATION.md and generated/verification.json (--check: write nothing)
   regenerate  derive, verify, then emit the crate wip-dynamics under generated/;
-              with --check, write nothing and fail if generated/ is stale";
+              with --check, write nothing and fail if generated/ is stale
+  peer-expressions  write the paper model's f and g of (13) as text, one
+              `name = expression` per line, for the SymPy peer of the benchmarks
+              (peers/sympy/sympy_peer.py)";
 
 /// A failure of a task, with the exit code it maps to.
 #[derive(Debug)]
@@ -75,12 +79,23 @@ fn run(arguments: &[String]) -> Result<(), TaskError> {
             let mode = parse_regenerate_flags(rest, "verify")?;
             task_verify(mode)
         }
+        "peer-expressions" => {
+            let path = match rest {
+                [flag, path] if flag == "--out" => PathBuf::from(path),
+                _ => {
+                    return Err(TaskError::Usage(
+                        "`peer-expressions` takes `--out PATH`".into(),
+                    ))
+                }
+            };
+            task_peer_expressions(&path)
+        }
         "-h" | "--help" | "help" => {
             eprintln!("{USAGE}");
             Ok(())
         }
         other => Err(TaskError::Usage(format!(
-            "unknown task `{other}` (accepted: derive, verify, regenerate)"
+            "unknown task `{other}` (accepted: derive, verify, regenerate, peer-expressions)"
         ))),
     }
 }
@@ -155,6 +170,37 @@ fn task_verify(mode: codegen::Mode) -> Result<(), TaskError> {
     Ok(())
 }
 
+/// Writes f and g of the paper model in Symbolica's canonical text (with
+/// `sin(alpha)`, `cos(alpha)` and `^` for powers), for the SymPy peer.
+fn task_peer_expressions(path: &Path) -> Result<(), TaskError> {
+    let model = derive(Variant::Paper).map_err(failed)?;
+    let mut text = String::from(
+        "# The paper model's drift f and input fields g of (13), rows 1-7, written by\n# `cargo xtask peer-expressions`; the input of peers/sympy/sympy_peer.py.\n",
+    );
+    for i in 0..7 {
+        let _ = writeln!(
+            text,
+            "f_{} = {}",
+            i + 1,
+            model.drift.get(i, 0).canonical_string()
+        );
+    }
+    for i in 0..7 {
+        for j in 0..2 {
+            let _ = writeln!(
+                text,
+                "g_{}_{} = {}",
+                i + 1,
+                j + 1,
+                model.input_fields.get(i, j).canonical_string()
+            );
+        }
+    }
+    write_atomically(path, &text)?;
+    eprintln!("wrote {}", path.display());
+    Ok(())
+}
+
 fn task_regenerate(mode: codegen::Mode) -> Result<(), TaskError> {
     let generation = codegen::generate().map_err(failed)?;
     print_verification(&generation.verification);
@@ -162,30 +208,33 @@ fn task_regenerate(mode: codegen::Mode) -> Result<(), TaskError> {
     for check in &generation.checks {
         println!("  ok  {check}");
     }
-    println!("kernels (additions, multiplications, divisions, negations):");
-    let mut total = optimize::OperationCount::default();
+    println!(
+        "kernels: operations (add + mul + div + neg) from the parameters, then per call with the parameter-only values precomputed:"
+    );
+    let mut totals = [optimize::OperationCount::default(); 2];
     for kernel in &generation.kernels {
+        let mut full = kernel.operations;
+        full += kernel.precompute_operations;
         let o = kernel.operations;
         println!(
-            "  {:<20} {:>2} outputs: {:>4} add {:>4} mul {:>3} div {:>3} neg = {:>4}",
+            "  {:<8} {:<20} {:>2} outputs: {:>5} = {:>4} add {:>4} mul {:>3} div {:>3} neg per call ({} precomputed)",
+            kernel.variant.name(),
             kernel.name,
             kernel.outputs,
+            full.total(),
             o.additions,
             o.multiplications,
             o.divisions,
             o.negations,
-            o.total()
+            kernel.precomputed,
         );
-        total += o;
+        totals[0] += full;
+        totals[1] += o;
     }
     println!(
-        "  {:<31} {:>4} add {:>4} mul {:>3} div {:>3} neg = {:>4}",
-        "all kernels",
-        total.additions,
-        total.multiplications,
-        total.divisions,
-        total.negations,
-        total.total()
+        "  all kernels: {} from the parameters, {} per call",
+        totals[0].total(),
+        totals[1].total()
     );
     let root = workspace_root();
     match codegen::ensure_files(&root, &generation.files, mode).map_err(failed)? {

@@ -16,7 +16,9 @@ use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
 use symbolica::atom::{Atom, AtomCore};
 use symbolica::evaluate::{Instruction, OptimizationSettings, Slot};
+use symbolica::symbol;
 use wip_derive::algebra::VariableMap;
+use wip_derive::description::by_symbol;
 use wip_derive::Expr;
 
 /// The operations of an emitted kernel, counted as binary floating-point operations.
@@ -48,31 +50,38 @@ impl std::ops::AddAssign for OperationCount {
     }
 }
 
-/// The optimized body of one kernel.
+/// The optimized body of one kernel, split in two: the values that depend on
+/// the parameters only (computed once, by `…_precompute`) and the work of each
+/// call (which reads those values from the precomputed array `c`).
 pub struct OptimizedBody {
-    /// The `let` statements, in order.
+    /// The `let` statements of the parameter-only values, in order.
+    pub precompute_statements: Vec<TokenStream>,
+    /// The parameter-only values that the per-call statements read, in the
+    /// order of the precomputed array.
+    pub precomputed: Vec<TokenStream>,
+    /// The per-call `let` statements, in order.
     pub statements: Vec<TokenStream>,
-    /// One expression per output, in order (identifiers or literals).
+    /// One expression per output, in order (identifiers, literals or `c[k]`).
     pub outputs: Vec<TokenStream>,
-    /// The names of the inputs the body reads.
-    pub used_inputs: Vec<String>,
-    /// Its operation count.
+    /// The outputs as the precomputation would read them (for outputs that
+    /// depend on the parameters only).
+    pub raw_outputs: Vec<TokenStream>,
+    /// The parameters the precomputation reads.
+    pub used_parameters: Vec<String>,
+    /// The arguments (non-parameter inputs) the per-call statements read.
+    pub used_arguments: Vec<String>,
+    /// The operations of one call with the precomputed values.
     pub operations: OperationCount,
+    /// The operations of the precomputation.
+    pub precompute_operations: OperationCount,
 }
 
 /// The identifier of a variable of the model in the emitted code: parameters
-/// take the field names of `Params`; every other variable keeps its name.
+/// take the field names of the emitted `Params`; every other variable keeps its name.
 pub fn rust_name(variable: &str) -> String {
-    match variable {
-        "M_b" => "m_b".into(),
-        "M_w" => "m_w".into(),
-        "R" => "r".into(),
-        "I_xx" => "i_xx".into(),
-        "I_yy" => "i_yy".into(),
-        "I_zz" => "i_zz".into(),
-        "I_wa" => "i_wa".into(),
-        "I_wd" => "i_wd".into(),
-        other => other.to_string(),
+    match by_symbol(variable) {
+        Some(parameter) => parameter.field.to_string(),
+        None => variable.to_string(),
     }
 }
 
@@ -115,11 +124,113 @@ fn sum_of(terms: &[TokenStream]) -> TokenStream {
     sum
 }
 
-/// Optimizes a list of expressions over the named inputs into Rust statements.
+/// A value of the instruction stream: its tokens and whether it depends on
+/// the parameters only.
+#[derive(Clone)]
+struct Value {
+    tokens: TokenStream,
+    parameter_only: bool,
+    /// A literal constant (never stored in the precomputed array).
+    literal: bool,
+    /// The input it is, if it is one.
+    input: Option<usize>,
+}
+
+/// Where a value is read: in the precomputation (parameter-only values by
+/// name) or in a call (parameter-only values from `c[k]`).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Context {
+    Precompute,
+    Call,
+}
+
+/// The state of the emitter while it walks the instruction stream.
+struct Emitter<'a> {
+    inputs: &'a [String],
+    parameter_count: usize,
+    constants: Vec<f64>,
+    values: BTreeMap<Slot, Value>,
+    used: Vec<bool>,
+    /// The precomputed array: the tokens of each stored value, by position.
+    precomputed: Vec<TokenStream>,
+    /// The position of each stored value, by its tokens' text.
+    precomputed_index: BTreeMap<String, usize>,
+}
+
+impl Emitter<'_> {
+    fn value(&self, slot: &Slot) -> Result<Value, String> {
+        match slot {
+            Slot::Param(i) => {
+                let name = self
+                    .inputs
+                    .get(*i)
+                    .ok_or_else(|| format!("the evaluator refers to a missing input {i}"))?;
+                let name = ident(&rust_name(name));
+                Ok(Value {
+                    tokens: quote!(#name),
+                    parameter_only: *i < self.parameter_count,
+                    literal: false,
+                    input: Some(*i),
+                })
+            }
+            Slot::Const(i) => {
+                Ok(Value {
+                    tokens: float_literal(*self.constants.get(*i).ok_or_else(|| {
+                        format!("the evaluator refers to a missing constant {i}")
+                    })?)?,
+                    parameter_only: true,
+                    literal: true,
+                    input: None,
+                })
+            }
+            other => self
+                .values
+                .get(other)
+                .cloned()
+                .ok_or_else(|| format!("the evaluator reads slot {other:?} before writing it")),
+        }
+    }
+
+    fn is_parameter_only(&self, slot: &Slot) -> Result<bool, String> {
+        Ok(self.value(slot)?.parameter_only)
+    }
+
+    /// The tokens that read `slot` in `context`, recording which inputs are used.
+    fn read(&mut self, slot: &Slot, context: Context) -> Result<TokenStream, String> {
+        let value = self.value(slot)?;
+        if let Some(i) = value.input {
+            // A parameter read in a call is read by the precomputation instead.
+            self.used[i] = true;
+        }
+        if context == Context::Call && value.parameter_only && !value.literal {
+            let key = value.tokens.to_string();
+            let index = match self.precomputed_index.get(&key) {
+                Some(index) => *index,
+                None => {
+                    let index = self.precomputed.len();
+                    self.precomputed.push(value.tokens.clone());
+                    self.precomputed_index.insert(key, index);
+                    index
+                }
+            };
+            let index = Literal::usize_unsuffixed(index);
+            return Ok(quote!(c[#index]));
+        }
+        Ok(value.tokens)
+    }
+}
+
+/// Optimizes a list of expressions over the named parameters and arguments
+/// into Rust statements, with the parameter-only values split off.
 ///
-/// Every variable an expression contains must be among `inputs`; otherwise an
-/// error names it.
-pub fn optimize(outputs: &[Expr], inputs: &[String]) -> Result<OptimizedBody, String> {
+/// Every variable an expression contains must be among the inputs; otherwise
+/// an error names it.
+pub fn optimize(
+    outputs: &[Expr],
+    parameters: &[String],
+    arguments: &[String],
+) -> Result<OptimizedBody, String> {
+    let inputs: Vec<String> = parameters.iter().chain(arguments).cloned().collect();
     let map = VariableMap::get();
     for (index, output) in outputs.iter().enumerate() {
         for name in map.names() {
@@ -130,19 +241,154 @@ pub fn optimize(outputs: &[Expr], inputs: &[String]) -> Result<OptimizedBody, St
             }
         }
     }
-    let parameters: Vec<Atom> = inputs
+    let symbols = model_symbols(&inputs)?;
+    let atoms: Vec<Atom> = outputs.iter().map(|e| e.to_polynomial_atom()).collect();
+    let direct = optimize_atoms(&atoms, &symbols, &inputs, parameters.len(), "t")?;
+    let split = optimize_split(outputs, parameters, arguments)?;
+    // The form with less work per call.
+    Ok(if split.operations.total() < direct.operations.total() {
+        split
+    } else {
+        direct
+    })
+}
+
+fn model_symbols(names: &[String]) -> Result<Vec<Atom>, String> {
+    let map = VariableMap::get();
+    names
         .iter()
         .map(|name| {
             map.symbol(name)
                 .map(Atom::var)
                 .ok_or_else(|| format!("`{name}` is not a variable of the model"))
         })
-        .collect::<Result<_, _>>()?;
-    let atoms: Vec<Atom> = outputs.iter().map(|e| e.to_polynomial_atom()).collect();
+        .collect()
+}
+
+/// The second form: each output's numerator and denominator written as a sum
+/// over monomials of the arguments whose coefficients depend on the
+/// parameters only; the coefficients are optimized together as one
+/// precomputation, and the per-call evaluator sees them as inputs `k_j`, so
+/// that a call is a short polynomial in the arguments.
+fn optimize_split(
+    outputs: &[Expr],
+    parameters: &[String],
+    arguments: &[String],
+) -> Result<OptimizedBody, String> {
+    let argument_names: Vec<&str> = arguments.iter().map(String::as_str).collect();
+    let map = VariableMap::get();
+    let is_constant = |e: &Expr| !map.names().iter().any(|n| e.depends_on(n));
+    let mut coefficients: Vec<Expr> = Vec::new();
+    let mut call_atoms = Vec::new();
+    let argument_symbols = model_symbols(arguments)?;
+    let coefficient_atom = |e: &Expr, coefficients: &mut Vec<Expr>| -> Atom {
+        if is_constant(e) {
+            return e.to_polynomial_atom();
+        }
+        let index = match coefficients.iter().position(|c| c.equals(e)) {
+            Some(index) => index,
+            None => {
+                coefficients.push(e.clone());
+                coefficients.len() - 1
+            }
+        };
+        Atom::var(symbol!(format!("k_{index}").as_str()))
+    };
+    for output in outputs {
+        let (numerator, denominator) = output
+            .split_by(&argument_names)
+            .map_err(|e| e.to_string())?;
+        let mut parts = Vec::new();
+        for terms in [&numerator, &denominator] {
+            let mut summands = Vec::new();
+            for (exponents, coefficient) in terms {
+                let coefficient = coefficient_atom(coefficient, &mut coefficients);
+                let factors = argument_symbols
+                    .iter()
+                    .zip(exponents)
+                    .flat_map(|(symbol, power)| std::iter::repeat_n(symbol, usize::from(*power)));
+                summands.push(factors.fold(coefficient, |product, factor| product * factor));
+            }
+            parts.push(
+                summands
+                    .into_iter()
+                    .fold(Atom::num(0), |sum, summand| sum + summand),
+            );
+        }
+        call_atoms.push(&parts[0] / &parts[1]);
+    }
+    // The coefficients: one precomputation over the parameters.
+    let parameter_symbols = model_symbols(parameters)?;
+    let coefficient_atoms: Vec<Atom> = coefficients
+        .iter()
+        .map(|e| e.to_polynomial_atom())
+        .collect();
+    let precomputation = if coefficient_atoms.is_empty() {
+        None
+    } else {
+        Some(optimize_atoms(
+            &coefficient_atoms,
+            &parameter_symbols,
+            parameters,
+            parameters.len(),
+            "p",
+        )?)
+    };
+    // One call: the arguments and the k_j.
+    let k_names: Vec<String> = (0..coefficients.len()).map(|j| format!("k_{j}")).collect();
+    let mut call_names: Vec<String> = k_names.clone();
+    call_names.extend(arguments.iter().cloned());
+    let mut call_symbols: Vec<Atom> = k_names
+        .iter()
+        .map(|name| Atom::var(symbol!(name.as_str())))
+        .collect();
+    call_symbols.extend(argument_symbols);
+    let call = optimize_atoms(&call_atoms, &call_symbols, &call_names, k_names.len(), "t")?;
+    let mut precompute_statements = Vec::new();
+    let mut precompute_operations = call.precompute_operations;
+    let mut used_parameters = Vec::new();
+    if let Some(precomputation) = &precomputation {
+        precompute_statements.extend(precomputation.precompute_statements.iter().cloned());
+        precompute_operations += precomputation.precompute_operations;
+        used_parameters = precomputation.used_parameters.clone();
+        for (name, value) in k_names.iter().zip(&precomputation.raw_outputs) {
+            if call.used_parameters.contains(name) {
+                let name = ident(name);
+                precompute_statements.push(quote!(let #name = #value;));
+            }
+        }
+    }
+    precompute_statements.extend(call.precompute_statements.iter().cloned());
+    Ok(OptimizedBody {
+        precompute_statements,
+        precomputed: call.precomputed,
+        statements: call.statements,
+        outputs: call.outputs,
+        raw_outputs: call.raw_outputs,
+        used_parameters,
+        used_arguments: call.used_arguments,
+        operations: call.operations,
+        precompute_operations,
+    })
+}
+
+/// Turns Symbolica's instruction stream for `atoms` over `symbols` (named
+/// `names`, the first `parameter_count` of them parameters) into statements;
+/// temporaries are named `{prefix}0`, `{prefix}1`, ….
+fn optimize_atoms(
+    atoms: &[Atom],
+    symbols: &[Atom],
+    names: &[String],
+    parameter_count: usize,
+    prefix: &str,
+) -> Result<OptimizedBody, String> {
+    let inputs = names;
+    let parameters = &names[..parameter_count];
+    let outputs = atoms;
     // One core: Symbolica's restricted mode allows one thread, and one thread
     // makes the Horner search deterministic.
     let settings = OptimizationSettings::default().cores(1);
-    let evaluator = Atom::evaluator_multiple(&atoms, &parameters)
+    let evaluator = Atom::evaluator_multiple(atoms, symbols)
         .optimization_settings(settings)
         .build()
         .map_err(|e| format!("building the evaluator: {e}"))?;
@@ -153,69 +399,85 @@ pub fn optimize(outputs: &[Expr], inputs: &[String]) -> Result<OptimizedBody, St
             "the evaluator produced sub-evaluators, which the emitter does not support".into(),
         );
     }
-    let instructions = exported.instructions;
-    let constants: Vec<f64> = exported.constants;
-
-    let mut values: BTreeMap<Slot, TokenStream> = BTreeMap::new();
-    let mut used = vec![false; inputs.len()];
+    let mut emitter = Emitter {
+        inputs,
+        parameter_count,
+        constants: exported.constants,
+        values: BTreeMap::new(),
+        used: vec![false; inputs.len()],
+        precomputed: Vec::new(),
+        precomputed_index: BTreeMap::new(),
+    };
+    let mut precompute_statements = Vec::new();
     let mut statements = Vec::new();
+    let mut precompute_operations = OperationCount::default();
     let mut operations = OperationCount::default();
     let mut next_temporary = 0usize;
-    let read = |slot: &Slot,
-                values: &BTreeMap<Slot, TokenStream>,
-                used: &mut Vec<bool>|
-     -> Result<TokenStream, String> {
-        match slot {
-            Slot::Param(i) => {
-                used[*i] = true;
-                let name = ident(&rust_name(&inputs[*i]));
-                Ok(quote!(#name))
+    for instruction in &exported.instructions {
+        let arguments: Vec<Slot> = match instruction {
+            Instruction::Add(_, arguments, ..) | Instruction::Mul(_, arguments, ..) => {
+                arguments.to_vec()
             }
-            Slot::Const(i) => float_literal(
-                *constants
-                    .get(*i)
-                    .ok_or_else(|| format!("the evaluator refers to a missing constant {i}"))?,
-            ),
-            other => values
-                .get(other)
-                .cloned()
-                .ok_or_else(|| format!("the evaluator reads slot {other:?} before writing it")),
+            Instruction::Pow(_, base, ..) => vec![*base],
+            Instruction::Assign(destination, source) => {
+                let value = emitter.value(source)?;
+                emitter.values.insert(*destination, value);
+                continue;
+            }
+            other => {
+                return Err(format!(
+                    "the evaluator emitted an instruction the emitter does not support: {other:?}"
+                ))
+            }
+        };
+        let mut parameter_only = true;
+        for argument in &arguments {
+            parameter_only &= emitter.is_parameter_only(argument)?;
         }
-    };
-    let constant_value = |slot: &Slot| -> Option<f64> {
-        match slot {
-            Slot::Const(i) => constants.get(*i).copied(),
-            _ => None,
-        }
-    };
-    for instruction in &instructions {
+        let context = if parameter_only {
+            Context::Precompute
+        } else {
+            Context::Call
+        };
+        let count = if parameter_only {
+            &mut precompute_operations
+        } else {
+            &mut operations
+        };
+        let constant_value = |slot: &Slot, emitter: &Emitter| -> Option<f64> {
+            match slot {
+                Slot::Const(i) => emitter.constants.get(*i).copied(),
+                _ => None,
+            }
+        };
         let (destination, expression) = match instruction {
             Instruction::Add(destination, arguments, ..) => {
                 let terms = arguments
                     .iter()
-                    .map(|a| read(a, &values, &mut used))
+                    .map(|a| emitter.read(a, context))
                     .collect::<Result<Vec<_>, _>>()?;
-                operations.additions += terms.len().saturating_sub(1);
+                count.additions += terms.len().saturating_sub(1);
                 (destination, sum_of(&terms))
             }
             Instruction::Mul(destination, arguments, ..) => {
                 let mut sign_negative = false;
                 let mut factors = Vec::new();
                 for argument in arguments {
-                    match constant_value(argument) {
-                        Some(c) if c == -1.0 => sign_negative = !sign_negative,
-                        Some(c) if c == 1.0 => {}
-                        _ => factors.push(read(argument, &values, &mut used)?),
+                    let constant = constant_value(argument, &emitter);
+                    if constant == Some(-1.0) {
+                        sign_negative = !sign_negative;
+                    } else if constant != Some(1.0) {
+                        factors.push(emitter.read(argument, context)?);
                     }
                 }
                 if factors.is_empty() {
                     factors.push(float_literal(1.0)?);
                 }
-                operations.multiplications += factors.len() - 1;
+                count.multiplications += factors.len() - 1;
                 let single = factors.len() == 1;
                 let product = product_of(&factors);
                 if sign_negative {
-                    operations.negations += 1;
+                    count.negations += 1;
                     if single {
                         (destination, quote!(-#product))
                     } else {
@@ -226,14 +488,14 @@ pub fn optimize(outputs: &[Expr], inputs: &[String]) -> Result<OptimizedBody, St
                 }
             }
             Instruction::Pow(destination, base, exponent, ..) => {
-                let base = read(base, &values, &mut used)?;
+                let base = emitter.read(base, context)?;
                 let exponent = *exponent;
                 if exponent == 0 {
                     (destination, float_literal(1.0)?)
                 } else {
                     let magnitude = exponent.unsigned_abs() as usize;
                     let factors = vec![base; magnitude];
-                    operations.multiplications += magnitude - 1;
+                    count.multiplications += magnitude - 1;
                     let product = if magnitude == 1 {
                         product_of(&factors)
                     } else {
@@ -241,17 +503,12 @@ pub fn optimize(outputs: &[Expr], inputs: &[String]) -> Result<OptimizedBody, St
                         quote!((#p))
                     };
                     if exponent < 0 {
-                        operations.divisions += 1;
+                        count.divisions += 1;
                         (destination, quote!(1.0 / #product))
                     } else {
                         (destination, product)
                     }
                 }
-            }
-            Instruction::Assign(destination, source) => {
-                let value = read(source, &values, &mut used)?;
-                values.insert(*destination, value);
-                continue;
             }
             other => {
                 return Err(format!(
@@ -259,24 +516,45 @@ pub fn optimize(outputs: &[Expr], inputs: &[String]) -> Result<OptimizedBody, St
                 ))
             }
         };
-        let name = ident(&format!("t{next_temporary}"));
+        let name = ident(&format!("{prefix}{next_temporary}"));
         next_temporary += 1;
-        statements.push(quote!(let #name = #expression;));
-        values.insert(*destination, quote!(#name));
+        let statement = quote!(let #name = #expression;);
+        if parameter_only {
+            precompute_statements.push(statement);
+        } else {
+            statements.push(statement);
+        }
+        emitter.values.insert(
+            *destination,
+            Value {
+                tokens: quote!(#name),
+                parameter_only,
+                literal: false,
+                input: None,
+            },
+        );
     }
-    let outputs = (0..outputs.len())
-        .map(|i| read(&Slot::Out(i), &values, &mut used))
+    let raw_outputs = (0..outputs.len())
+        .map(|i| emitter.value(&Slot::Out(i)).map(|v| v.tokens))
         .collect::<Result<Vec<_>, _>>()?;
-    let used_inputs = inputs
-        .iter()
-        .zip(&used)
-        .filter(|(_, u)| **u)
-        .map(|(n, _)| n.clone())
-        .collect();
+    let outputs = (0..outputs.len())
+        .map(|i| emitter.read(&Slot::Out(i), Context::Call))
+        .collect::<Result<Vec<_>, _>>()?;
+    let used_names = |range: std::ops::Range<usize>| -> Vec<String> {
+        range
+            .filter(|i| emitter.used[*i])
+            .map(|i| inputs[i].clone())
+            .collect()
+    };
     Ok(OptimizedBody {
+        used_parameters: used_names(0..parameters.len()),
+        used_arguments: used_names(parameters.len()..inputs.len()),
+        precompute_statements,
+        precomputed: emitter.precomputed.clone(),
         statements,
         outputs,
-        used_inputs,
+        raw_outputs,
         operations,
+        precompute_operations,
     })
 }

@@ -1,8 +1,20 @@
-//! The hand-written parts of `wip-dynamics` (its manifest, the parameter type,
-//! validation and the public wrappers), emitted as tokens beside the kernels.
+//! The hand-written parts of `wip-dynamics` (its manifest, the parameter types
+//! and their validation, the `Model` types and the public wrappers), emitted as
+//! tokens beside the kernels.
+//!
+//! Every public function is written once here, as a body that calls kernels
+//! through a [`KernelCall`]; the emitter instantiates it twice: as a free
+//! function taking `&Params` (the kernel computes its parameter-only values on
+//! every call) and as a method of `Model` (the values were computed once, by
+//! `Model::new`).
 
-use proc_macro2::TokenStream;
+use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
+use wip_derive::description::{Accepted, Parameter};
+
+fn ident(name: &str) -> Ident {
+    Ident::new(name, Span::call_site())
+}
 
 /// `generated/Cargo.toml`.
 pub fn cargo_toml(command: &str) -> String {
@@ -28,8 +40,601 @@ libm.workspace = true
     )
 }
 
+/// Which model a set of wrappers serves.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum Flavor {
+    /// The paper model, at the crate root.
+    Paper,
+    /// The general model (c_x, I_xz), in the module `general`.
+    General,
+}
+
+/// How a wrapper body calls a kernel: `call(kernel, arguments)` returns the
+/// call's tokens.
+pub type KernelCall<'a> = &'a dyn Fn(&str, TokenStream) -> TokenStream;
+
+/// A body and the kernels it calls.
+type GeneralBody = (fn(KernelCall) -> TokenStream, &'static [&'static str]);
+
+/// One public function: its name, doc, inputs after the parameters, return
+/// type and body.
+struct Wrapper {
+    name: &'static str,
+    doc: &'static str,
+    inputs: TokenStream,
+    output: TokenStream,
+    body: fn(KernelCall) -> TokenStream,
+    /// The kernels the body calls (for `Model`'s fields).
+    kernels: &'static [&'static str],
+    /// The general model's body and kernels, where they differ (its dynamics
+    /// are solved from the reduced equations at run time).
+    general: Option<GeneralBody>,
+}
+
+fn k(call: KernelCall, name: &str, arguments: TokenStream) -> TokenStream {
+    call(name, arguments)
+}
+
+fn wrappers() -> Vec<Wrapper> {
+    vec![
+        Wrapper {
+            name: "f2",
+            doc: "f₂(x): rows 5–7 of the drift f of (13), i.e. [α̈, v̇, θ̈] at zero torque.",
+            inputs: quote!(x: &State),
+            output: quote!(SVector<f64, 3>),
+            body: |call| {
+                let o = k(call, "f2", quote!(sin_alpha, cos_alpha, x[4], x[5], x[6]));
+                quote! {
+                    let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+                    let o = #o;
+                    SVector::<f64, 3>::new(o[0], o[1], o[2])
+                }
+            },
+            general: Some((
+                |call| {
+                    let r = k(call, "reduced_terms", quote!(sin_alpha, cos_alpha, x[4], x[5], x[6]));
+                    quote! {
+                        let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+                        let r = reduced(&#r);
+                        solve(&r.mass, &(-r.bias))
+                    }
+                },
+                &["reduced_terms"],
+            )),
+            kernels: &["f2"],
+        },
+        Wrapper {
+            name: "g",
+            doc: "Rows 5–7 of g(x) of (13); columns τ_r and τ_l.",
+            inputs: quote!(x: &State),
+            output: quote!(SMatrix<f64, 3, 2>),
+            body: |call| {
+                let o = k(call, "g", quote!(sin_alpha, cos_alpha, x[4], x[5], x[6]));
+                quote! {
+                    let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+                    let o = #o;
+                    SMatrix::<f64, 3, 2>::new(o[0], o[1], o[2], o[3], o[4], o[5])
+                }
+            },
+            general: Some((
+                |call| {
+                    let r = k(call, "reduced_terms", quote!(sin_alpha, cos_alpha, x[4], x[5], x[6]));
+                    quote! {
+                        let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+                        let r = reduced(&#r);
+                        solve(&r.mass, &r.input)
+                    }
+                },
+                &["reduced_terms"],
+            )),
+            kernels: &["g"],
+        },
+        Wrapper {
+            name: "f2_and_g",
+            doc: "f₂(x) and rows 5–7 of g(x) together, sharing one `sin_cos` and every\ncommon subexpression.",
+            inputs: quote!(x: &State),
+            output: quote!((SVector<f64, 3>, SMatrix<f64, 3, 2>)),
+            body: |call| {
+                let o = k(call, "f2_and_g", quote!(sin_alpha, cos_alpha, x[4], x[5], x[6]));
+                quote! {
+                    let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+                    let o = #o;
+                    (
+                        SVector::<f64, 3>::new(o[0], o[1], o[2]),
+                        SMatrix::<f64, 3, 2>::new(o[3], o[4], o[5], o[6], o[7], o[8]),
+                    )
+                }
+            },
+            general: Some((
+                |call| {
+                    let r = k(call, "reduced_terms", quote!(sin_alpha, cos_alpha, x[4], x[5], x[6]));
+                    quote! {
+                        let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+                        let r = reduced(&#r);
+                        let rhs = SMatrix::<f64, 3, 3>::from_fn(|i, j| if j == 0 { -r.bias[i] } else { r.input[(i, j - 1)] });
+                        let o = solve(&r.mass, &rhs);
+                        (
+                            SVector::<f64, 3>::new(o[(0, 0)], o[(1, 0)], o[(2, 0)]),
+                            SMatrix::<f64, 3, 2>::from_fn(|i, j| o[(i, j + 1)]),
+                        )
+                    }
+                },
+                &["reduced_terms"],
+            )),
+            kernels: &["f2_and_g"],
+        },
+        Wrapper {
+            name: "state_derivative",
+            doc: "ẋ = f(x) + g(x) u of (13).",
+            inputs: quote!(x: &State, u: &Torques),
+            output: quote!(State),
+            body: |call| {
+                let o = k(
+                    call,
+                    "state_derivative",
+                    quote!(sin_theta, cos_theta, sin_alpha, cos_alpha, x[4], x[5], x[6], u[0], u[1]),
+                );
+                quote! {
+                    let (sin_theta, cos_theta) = sin_cos(x[2]);
+                    let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+                    State::from(#o)
+                }
+            },
+            general: Some((
+                |call| {
+                    let r = k(call, "reduced_terms", quote!(sin_alpha, cos_alpha, x[4], x[5], x[6]));
+                    let q = k(call, "kinematics", quote!(sin_theta, cos_theta, x[4], x[5], x[6]));
+                    quote! {
+                        let (sin_theta, cos_theta) = sin_cos(x[2]);
+                        let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+                        rate(&#q, &reduced(&#r), u)
+                    }
+                },
+                &["reduced_terms", "kinematics"],
+            )),
+            kernels: &["state_derivative"],
+        },
+        Wrapper {
+            name: "jacobians",
+            doc: "The exact Jacobians (∂ẋ/∂x, ∂ẋ/∂u) of ẋ = f(x) + g(x) u (13) at (x, u).\n\nThe symbolic derivatives of the reduced equations (11) and of the\nkinematic rows are emitted as kernels; differentiating M_r ν̇ = B_r τ − h_r\ngives M_r ∂ν̇/∂x_j = ∂B_r/∂x_j τ − ∂h_r/∂x_j − ∂M_r/∂x_j ν̇, solved here\n(exact up to rounding, no finite differences). ∂ẋ/∂u = g(x).",
+            inputs: quote!(x: &State, u: &Torques),
+            output: quote!((SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>)),
+            body: |call| {
+                    let r = k(call, "reduced_terms", quote!(sin_alpha, cos_alpha, x[4], x[5], x[6]));
+                    let d = k(call, "reduced_derivatives", quote!(sin_alpha, cos_alpha, x[4], x[5], x[6]));
+                    let q = k(call, "kinematics_jacobian", quote!(sin_theta, cos_theta, x[4], x[5], x[6]));
+                    quote! {
+                        let (sin_theta, cos_theta) = sin_cos(x[2]);
+                        let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+                        assemble_jacobians(&reduced(&#r), &#d, &#q, u)
+                    }
+            },
+            kernels: &["reduced_terms", "reduced_derivatives", "kinematics_jacobian"],
+            general: None,
+        },
+        Wrapper {
+            name: "linearize",
+            doc: "The linearization (A, B) = (∂ẋ/∂x, ∂ẋ/∂u) at an equilibrium (x_eq, u_eq).\n\nThe state must be an equilibrium of every row but the position's: θ̇, α̇,\nα̈, v̇ and θ̈ within [`EQUILIBRIUM_TOLERANCE`]. The position (x_o, y_o) may\nmove: f and g do not depend on it, so a straight motion at constant speed\n(θ̇ = 0, v ≠ 0) is a relative equilibrium whose linearization is the same\nat every point of its path. Otherwise the error names the first row that is\nnot at rest and its residual.",
+            inputs: quote!(x_eq: &State, u_eq: &Torques),
+            output: quote!(Result<(SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>), LinearizeError>),
+            body: |call| {
+                    let r = k(call, "reduced_terms", quote!(sin_alpha, cos_alpha, x[4], x[5], x[6]));
+                    let q = k(call, "kinematics", quote!(sin_theta, cos_theta, x[4], x[5], x[6]));
+                    let d = k(call, "reduced_derivatives", quote!(sin_alpha, cos_alpha, x[4], x[5], x[6]));
+                    let j = k(call, "kinematics_jacobian", quote!(sin_theta, cos_theta, x[4], x[5], x[6]));
+                    quote! {
+                        let (x, u) = (x_eq, u_eq);
+                        check_finite(x, u)?;
+                        let (sin_theta, cos_theta) = sin_cos(x[2]);
+                        let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+                        let r = reduced(&#r);
+                        let x_dot = rate(&#q, &r, u);
+                        check_equilibrium(&core::array::from_fn(|i| x_dot[i]))?;
+                        Ok(assemble_jacobians(&r, &#d, &#j, u))
+                    }
+            },
+            kernels: &["reduced_terms", "kinematics", "reduced_derivatives", "kinematics_jacobian"],
+            general: None,
+        },
+        Wrapper {
+            name: "d_alpha",
+            doc: "D_α(α) of (80).",
+            inputs: quote!(alpha: f64),
+            output: quote!(f64),
+            body: |call| {
+                let o = k(call, "d_alpha", quote!(sin_alpha, cos_alpha));
+                quote! {
+                    let (sin_alpha, cos_alpha) = sin_cos(alpha);
+                    #o[0]
+                }
+            },
+            general: None,
+            kernels: &["d_alpha"],
+        },
+        Wrapper {
+            name: "g_alpha",
+            doc: "G_α(α) of (81).",
+            inputs: quote!(alpha: f64),
+            output: quote!(f64),
+            body: |call| {
+                let o = k(call, "g_alpha", quote!(sin_alpha, cos_alpha));
+                quote! {
+                    let (sin_alpha, cos_alpha) = sin_cos(alpha);
+                    #o[0]
+                }
+            },
+            general: None,
+            kernels: &["g_alpha"],
+        },
+        Wrapper {
+            name: "g1_pitch_and_speed",
+            doc: "(g₁[5], g₁[6]) of (26)–(27) at pitch α: α̈ and v̇ per unit v₁ after (23).",
+            inputs: quote!(alpha: f64),
+            output: quote!((f64, f64)),
+            body: |call| {
+                let o = k(call, "g1_pitch_and_speed", quote!(sin_alpha, cos_alpha));
+                quote! {
+                    let (sin_alpha, cos_alpha) = sin_cos(alpha);
+                    let o = #o;
+                    (o[0], o[1])
+                }
+            },
+            general: None,
+            kernels: &["g1_pitch_and_speed"],
+        },
+        Wrapper {
+            name: "f_ss",
+            doc: "f_ss(α, θ̇) of (61): the steady heading acceleration at pitch α and yaw rate θ̇.",
+            inputs: quote!(alpha: f64, theta_dot: f64),
+            output: quote!(f64),
+            body: |call| {
+                let o = k(call, "f_ss", quote!(sin_alpha, cos_alpha, theta_dot));
+                quote! {
+                    let (sin_alpha, cos_alpha) = sin_cos(alpha);
+                    #o[0]
+                }
+            },
+            general: Some((
+                |call| {
+                    let r = k(call, "reduced_terms", quote!(sin_alpha, cos_alpha, 0.0, 0.0, theta_dot));
+                    let g1 = k(call, "g1_pitch_and_speed", quote!(sin_alpha, cos_alpha));
+                    quote! {
+                        // f_ss does not depend on v (its kernel in expanded form
+                        // takes α and θ̇ only), so v = 0 here.
+                        let (sin_alpha, cos_alpha) = sin_cos(alpha);
+                        let r = reduced(&#r);
+                        let f2 = solve(&r.mass, &(-r.bias));
+                        let g1 = #g1;
+                        (g1[0] * f2[1] - g1[1] * f2[0]) / g1[0]
+                    }
+                },
+                &["reduced_terms", "g1_pitch_and_speed"],
+            )),
+            kernels: &["f_ss"],
+        },
+        Wrapper {
+            name: "v_from_w",
+            doc: "(v₁, v₂) from the linearized inputs w = (w₁, w₂), inverting (33)–(34).",
+            inputs: quote!(x: &State, w: &SVector<f64, 2>),
+            output: quote!(SVector<f64, 2>),
+            body: |call| {
+                let o = k(
+                    call,
+                    "v_from_w",
+                    quote!(sin_alpha, cos_alpha, x[4], x[5], x[6], w[0], w[1]),
+                );
+                quote! {
+                    let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+                    SVector::<f64, 2>::from(#o)
+                }
+            },
+            general: Some((
+                |call| {
+                    let r = k(call, "reduced_terms", quote!(sin_alpha, cos_alpha, x[4], x[5], x[6]));
+                    let g1 = k(call, "g1_pitch_and_speed", quote!(sin_alpha, cos_alpha));
+                    quote! {
+                        let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+                        let r = reduced(&#r);
+                        let f2 = solve(&r.mass, &(-r.bias));
+                        // (34): w₂ = f₂[1] + g₁[5] v₁; (33): w₁ = f₂[3] + v₂.
+                        SVector::<f64, 2>::new((w[1] - f2[0]) / #g1[0], w[0] - f2[2])
+                    }
+                },
+                &["reduced_terms", "g1_pitch_and_speed"],
+            )),
+            kernels: &["v_from_w"],
+        },
+        Wrapper {
+            name: "torques_from_v",
+            doc: "(τ_r, τ_l) from (v₁, v₂) at pitch α, inverting the feedback (23).",
+            inputs: quote!(alpha: f64, v: &SVector<f64, 2>),
+            output: quote!(Torques),
+            body: |call| {
+                let o = k(call, "torques_from_v", quote!(sin_alpha, cos_alpha, v[0], v[1]));
+                quote! {
+                    let (sin_alpha, cos_alpha) = sin_cos(alpha);
+                    Torques::from(#o)
+                }
+            },
+            general: None,
+            kernels: &["torques_from_v"],
+        },
+        Wrapper {
+            name: "torques_from_w",
+            doc: "(τ_r, τ_l) that make θ̈ = w₁ and α̈ = w₂ (43)–(44): (33)–(34), then (23).\n\nTwo kernels in sequence, sharing one `sin_cos`: composing them costs\nfewer operations than the expanded composition.",
+            inputs: quote!(x: &State, w: &SVector<f64, 2>),
+            output: quote!(Torques),
+            body: |call| {
+                let v = k(
+                    call,
+                    "v_from_w",
+                    quote!(sin_alpha, cos_alpha, x[4], x[5], x[6], w[0], w[1]),
+                );
+                let o = k(call, "torques_from_v", quote!(sin_alpha, cos_alpha, v[0], v[1]));
+                quote! {
+                    let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+                    let v = #v;
+                    Torques::from(#o)
+                }
+            },
+            general: Some((
+                |call| {
+                    let r = k(call, "reduced_terms", quote!(sin_alpha, cos_alpha, x[4], x[5], x[6]));
+                    let g1 = k(call, "g1_pitch_and_speed", quote!(sin_alpha, cos_alpha));
+                    let o = k(call, "torques_from_v", quote!(sin_alpha, cos_alpha, v[0], v[1]));
+                    quote! {
+                        let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+                        let r = reduced(&#r);
+                        let f2 = solve(&r.mass, &(-r.bias));
+                        let v = [(w[1] - f2[0]) / #g1[0], w[0] - f2[2]];
+                        Torques::from(#o)
+                    }
+                },
+                &["reduced_terms", "g1_pitch_and_speed", "torques_from_v"],
+            )),
+            kernels: &["v_from_w", "torques_from_v"],
+        },
+        Wrapper {
+            name: "axle_rates",
+            doc: "(ω_r, ω_l): each wheel's rate relative to the body, φ̇ − α̇, rad/s.\n\nThe motors' power is τ · ω, so a torque that acts between the\nbody and a wheel about the axle (a motor's, or axle friction's)\nenters (13) through g(x) exactly as the motor torques do.",
+            inputs: quote!(x: &State),
+            output: quote!(Torques),
+            body: |call| {
+                let o = k(call, "axle_rates", quote!(sin_alpha, cos_alpha, x[4], x[5], x[6]));
+                quote! {
+                    let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+                    Torques::from(#o)
+                }
+            },
+            general: None,
+            kernels: &["axle_rates"],
+        },
+        Wrapper {
+            name: "total_energy",
+            doc: "The total energy of the state, J, with the potential energy measured\nfrom the ground (the wheels' centres at height R).",
+            inputs: quote!(x: &State),
+            output: quote!(f64),
+            body: |call| {
+                let o = k(call, "total_energy", quote!(sin_alpha, cos_alpha, x[4], x[5], x[6]));
+                quote! {
+                    let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+                    #o[0]
+                }
+            },
+            general: None,
+            kernels: &["total_energy"],
+        },
+    ]
+}
+
+/// `#[doc = …]` attributes, one per line, so that prettyplease prints `///`.
+pub fn doc_attributes(doc: &str) -> TokenStream {
+    let lines: Vec<String> = doc
+        .lines()
+        .map(|line| {
+            if line.is_empty() {
+                String::new()
+            } else {
+                format!(" {line}")
+            }
+        })
+        .collect();
+    quote!(#(#[doc = #lines])*)
+}
+
+/// The parameter type `Params` of one model, from the parameter description.
+fn params_type(parameters: &[&Parameter], flavor: Flavor) -> TokenStream {
+    let fields: Vec<TokenStream> = parameters
+        .iter()
+        .map(|p| {
+            let doc = doc_attributes(&format!("{}: {}, {}.", p.symbol, p.doc, p.unit));
+            let field = ident(p.field);
+            quote!(#doc pub #field: f64,)
+        })
+        .collect();
+    let table: Vec<TokenStream> = parameters
+        .iter()
+        .map(|p| {
+            let field = ident(p.field);
+            let value = Literal::f64_unsuffixed(p.table_i);
+            quote!(#field: #value,)
+        })
+        .collect();
+    let checks: Vec<TokenStream> = parameters
+        .iter()
+        .map(|p| {
+            let field = ident(p.field);
+            let name = p.field;
+            let words = p.accepted.words();
+            let accepted = match p.accepted {
+                Accepted::Positive => quote!(self.#field.is_finite() && self.#field > 0.0),
+                Accepted::NonNegative => quote!(self.#field.is_finite() && self.#field >= 0.0),
+                Accepted::Finite => quote!(self.#field.is_finite()),
+            };
+            quote! {
+                if !(#accepted) {
+                    return Err(ParamError { field: #name, value: self.#field, accepted: #words });
+                }
+            }
+        })
+        .collect();
+    let (doc, table_doc, validate_doc, extra) = match flavor {
+        Flavor::Paper => (
+            "The physical parameters of the robot (Section II, Table I). SI units.",
+            "The parameters of Table I with c_z = R and g = 9.81 m/s².",
+            "Checks each field's range (masses, lengths and inertias finite and > 0,\ng finite and >= 0); the error names the first invalid field.",
+            quote!(),
+        ),
+        Flavor::General => (
+            "The physical parameters of the general model: the paper's (Section II,\nTable I) and the centre of mass's forward offset c_x and the product of\ninertia I_xz, which the paper sets to zero. SI units.",
+            "The parameters of Table I with c_z = R, g = 9.81 m/s² and c_x = I_xz = 0\n(the paper model).",
+            "Checks each field's range (masses, lengths and principal inertias finite\nand > 0, g finite and >= 0, c_x and I_xz finite) and that the body's\ninertia tensor is positive definite (I_xz² < I_xx I_zz); the error names\nthe first invalid field.",
+            quote! {
+                if self.i_xz * self.i_xz >= self.i_xx * self.i_zz {
+                    return Err(ParamError {
+                        field: "i_xz",
+                        value: self.i_xz,
+                        accepted: "finite with i_xz^2 < i_xx i_zz (a positive-definite inertia tensor)",
+                    });
+                }
+            },
+        ),
+    };
+    let doc = doc_attributes(doc);
+    let table_doc = doc_attributes(table_doc);
+    let validate_doc = doc_attributes(validate_doc);
+    quote! {
+        #doc
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct Params {
+            #(#fields)*
+        }
+
+        impl Params {
+            #table_doc
+            #[must_use]
+            pub fn table_i() -> Params {
+                Params { #(#table)* }
+            }
+
+            #validate_doc
+            pub fn validate(&self) -> Result<(), ParamError> {
+                #(#checks)*
+                #extra
+                Ok(())
+            }
+        }
+    }
+}
+
+/// The free functions, the `Model` type and its methods of one model.
+///
+/// `precomputed` gives the length of each kernel's precomputed array.
+fn functions_and_model(flavor: Flavor, precomputed: &dyn Fn(&str) -> usize) -> TokenStream {
+    let free_call = |name: &str, arguments: TokenStream| -> TokenStream {
+        let name = ident(name);
+        quote!(kernels::#name(p, #arguments))
+    };
+    let method_call = |name: &str, arguments: TokenStream| -> TokenStream {
+        let field = ident(name);
+        let with = ident(&format!("{name}_with"));
+        quote!(kernels::#with(&self.#field, #arguments))
+    };
+    let mut free = Vec::new();
+    let mut methods = Vec::new();
+    let mut kernel_names: Vec<&str> = Vec::new();
+    for wrapper in wrappers() {
+        let name = ident(wrapper.name);
+        let doc = doc_attributes(wrapper.doc);
+        let inputs = &wrapper.inputs;
+        let output = &wrapper.output;
+        let (body, kernels) = match (flavor, wrapper.general) {
+            (Flavor::General, Some((body, kernels))) => (body, kernels),
+            _ => (wrapper.body, wrapper.kernels),
+        };
+        let free_body = body(&free_call);
+        let method_body = body(&method_call);
+        // A `Result` is `#[must_use]` already.
+        let must_use = if output.to_string().starts_with("Result") {
+            quote!()
+        } else {
+            quote!(#[must_use])
+        };
+        free.push(quote! {
+            #doc
+            #must_use
+            pub fn #name(p: &Params, #inputs) -> #output {
+                #free_body
+            }
+        });
+        let method_doc = doc_attributes(&format!(
+            "[`{}`] with the parameter-only values precomputed.",
+            wrapper.name
+        ));
+        methods.push(quote! {
+            #method_doc
+            #must_use
+            pub fn #name(&self, #inputs) -> #output {
+                #method_body
+            }
+        });
+        for kernel in kernels {
+            if !kernel_names.contains(kernel) {
+                kernel_names.push(kernel);
+            }
+        }
+    }
+    let fields: Vec<TokenStream> = kernel_names
+        .iter()
+        .map(|name| {
+            let field = ident(name);
+            let length = Literal::usize_unsuffixed(precomputed(name));
+            quote!(#field: [f64; #length],)
+        })
+        .collect();
+    let initializers: Vec<TokenStream> = kernel_names
+        .iter()
+        .map(|name| {
+            let field = ident(name);
+            let precompute = ident(&format!("{name}_precompute"));
+            quote!(#field: kernels::#precompute(p),)
+        })
+        .collect();
+    quote! {
+        #(#free)*
+
+        /// The model with every parameter-only subexpression of every kernel
+        /// computed once, by [`Model::new`]: the same functions as the free
+        /// functions of this module, as methods, with less work per call.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct Model {
+            params: Params,
+            #(#fields)*
+        }
+
+        impl Model {
+            /// Validates the parameters and precomputes every kernel's
+            /// parameter-only values.
+            pub fn new(p: &Params) -> Result<Model, ParamError> {
+                p.validate()?;
+                Ok(Model { params: *p, #(#initializers)* })
+            }
+
+            /// The parameters the model was built from.
+            #[must_use]
+            pub fn params(&self) -> &Params {
+                &self.params
+            }
+
+            #(#methods)*
+        }
+    }
+}
+
 /// `generated/src/lib.rs`.
-pub fn lib_rs() -> TokenStream {
+pub fn lib_rs(parameters: &[&Parameter], precomputed: &dyn Fn(&str) -> usize) -> TokenStream {
+    let params = params_type(parameters, Flavor::Paper);
+    let functions = functions_and_model(Flavor::Paper, precomputed);
     quote! {
         //! The dynamics of the wheeled inverted pendulum of Pathak, Franch and
         //! Agrawal (IEEE T-RO 2005), emitted by `cargo xtask regenerate` from the
@@ -39,6 +644,17 @@ pub fn lib_rs() -> TokenStream {
         //! u = [τ_r, τ_l]. Equation numbers refer to the paper. The crate depends on
         //! nalgebra and libm only and builds without `std`
         //! (`--no-default-features`).
+        //!
+        //! - The free functions (`f2`, `g`, `f2_and_g`, `state_derivative`,
+        //!   `jacobians`, `linearize`, the feedback maps, …) take [`Params`].
+        //! - [`Model`] has the same functions as methods, with every
+        //!   parameter-only subexpression computed once by [`Model::new`]:
+        //!   the form for inner loops.
+        //! - [`general`]: the same for the general model, whose centre of mass
+        //!   may lie ahead of the axle (c_x) and whose body has a product of
+        //!   inertia (I_xz).
+        //! - [`kernels`]: the optimized kernels behind them, taking sines and
+        //!   cosines, each in three forms (`name`, `name_precompute`, `name_with`).
         #![cfg_attr(not(feature = "std"), no_std)]
         #![forbid(unsafe_code)]
         // Emitted code is printed by prettyplease; `cargo fmt` leaves it as
@@ -47,41 +663,18 @@ pub fn lib_rs() -> TokenStream {
 
         #[rustfmt::skip]
         pub mod kernels;
+        #[rustfmt::skip]
+        pub mod general;
 
         use core::fmt;
         use nalgebra::{SMatrix, SVector};
 
-        /// The physical parameters of the robot (Section II, Table I). SI units.
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        pub struct Params {
-            /// M_b: mass of the body, kg.
-            pub m_b: f64,
-            /// M_w: mass of each wheel, kg.
-            pub m_w: f64,
-            /// R: radius of each wheel, m.
-            pub r: f64,
-            /// c_z: distance from the axle's midpoint O to the body's centre of mass G_b, m.
-            pub c_z: f64,
-            /// b: half the distance between the wheels, m.
-            pub b: f64,
-            /// I_xx: the body's moment of inertia about its x axis through G_b, kg m².
-            pub i_xx: f64,
-            /// I_yy: the body's moment of inertia about its y axis (the pitch axis) through G_b, kg m².
-            pub i_yy: f64,
-            /// I_zz: the body's moment of inertia about its z axis through G_b, kg m².
-            pub i_zz: f64,
-            /// I_wa: each wheel's moment of inertia about its axle, kg m².
-            pub i_wa: f64,
-            /// I_wd: each wheel's moment of inertia about a diameter, kg m².
-            pub i_wd: f64,
-            /// g: gravitational acceleration, m/s².
-            pub g: f64,
-        }
+        #params
 
         /// A parameter outside its accepted range.
         #[derive(Clone, Copy, Debug, PartialEq)]
         pub struct ParamError {
-            /// The field of [`Params`] that is invalid.
+            /// The field of the parameter type that is invalid.
             pub field: &'static str,
             /// Its value.
             pub value: f64,
@@ -101,53 +694,6 @@ pub fn lib_rs() -> TokenStream {
 
         impl core::error::Error for ParamError {}
 
-        impl Params {
-            /// The parameters of Table I with c_z = R and g = 9.81 m/s².
-            #[must_use]
-            pub fn table_i() -> Params {
-                Params {
-                    m_b: 35.0,
-                    m_w: 5.0,
-                    r: 0.25,
-                    c_z: 0.25,
-                    b: 0.20,
-                    i_xx: 2.1073,
-                    i_yy: 1.8229,
-                    i_zz: 0.6490,
-                    i_wa: 0.1563,
-                    i_wd: 0.0781,
-                    g: 9.81,
-                }
-            }
-
-            /// Checks that masses, lengths and inertias are finite and positive and
-            /// that g is finite and not negative; the error names the first invalid field.
-            pub fn validate(&self) -> Result<(), ParamError> {
-                const POSITIVE: &str = "finite and > 0";
-                let positive = [
-                    ("m_b", self.m_b),
-                    ("m_w", self.m_w),
-                    ("r", self.r),
-                    ("c_z", self.c_z),
-                    ("b", self.b),
-                    ("i_xx", self.i_xx),
-                    ("i_yy", self.i_yy),
-                    ("i_zz", self.i_zz),
-                    ("i_wa", self.i_wa),
-                    ("i_wd", self.i_wd),
-                ];
-                for (field, value) in positive {
-                    if !(value.is_finite() && value > 0.0) {
-                        return Err(ParamError { field, value, accepted: POSITIVE });
-                    }
-                }
-                if !(self.g.is_finite() && self.g >= 0.0) {
-                    return Err(ParamError { field: "g", value: self.g, accepted: "finite and >= 0" });
-                }
-                Ok(())
-            }
-        }
-
         /// The state x = [x_o, y_o, θ, α, α̇, v, θ̇] of (12): position of O (m), yaw θ
         /// (rad), pitch α (rad), pitch rate (rad/s), heading speed (m/s), yaw rate (rad/s).
         pub type State = SVector<f64, 7>;
@@ -155,8 +701,144 @@ pub fn lib_rs() -> TokenStream {
         /// The motor torques u = [τ_r, τ_l], N m.
         pub type Torques = SVector<f64, 2>;
 
+        /// The names of the state's entries, in order.
+        pub const STATE_NAMES: [&str; 7] = ["x_o", "y_o", "theta", "alpha", "alpha_dot", "v", "theta_dot"];
+
+        /// The largest |residual| of a rate that `linearize` accepts as zero, in
+        /// the row's SI unit (rad/s, rad/s², m/s²).
+        pub const EQUILIBRIUM_TOLERANCE: f64 = 1e-9;
+
+        /// Why `linearize` refused a state and input.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub enum LinearizeError {
+            /// An entry of the state or of the input is not finite.
+            NonFinite {
+                /// The entry's name (`STATE_NAMES`, `tau_r` or `tau_l`).
+                name: &'static str,
+                /// Its value.
+                value: f64,
+            },
+            /// The state and input are not an equilibrium.
+            NotAnEquilibrium {
+                /// The state entry whose time derivative is not zero.
+                row: &'static str,
+                /// Its time derivative.
+                residual: f64,
+                /// The tolerance, [`EQUILIBRIUM_TOLERANCE`].
+                tolerance: f64,
+            },
+        }
+
+        impl fmt::Display for LinearizeError {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                match self {
+                    LinearizeError::NonFinite { name, value } => write!(
+                        f,
+                        "cannot linearize: `{name}` = {value}: accepted values are finite"
+                    ),
+                    LinearizeError::NotAnEquilibrium { row, residual, tolerance } => write!(
+                        f,
+                        "not an equilibrium: d({row})/dt = {residual}, accepted |d({row})/dt| <= {tolerance} (the position x_o, y_o may move)"
+                    ),
+                }
+            }
+        }
+
+        impl core::error::Error for LinearizeError {}
+
+        pub(crate) fn check_finite(x: &State, u: &Torques) -> Result<(), LinearizeError> {
+            for (name, value) in STATE_NAMES.iter().zip(x.iter()) {
+                if !value.is_finite() {
+                    return Err(LinearizeError::NonFinite { name, value: *value });
+                }
+            }
+            for (name, value) in ["tau_r", "tau_l"].iter().zip(u.iter()) {
+                if !value.is_finite() {
+                    return Err(LinearizeError::NonFinite { name, value: *value });
+                }
+            }
+            Ok(())
+        }
+
+        /// Every row of ẋ but the position's is zero within the tolerance.
+        pub(crate) fn check_equilibrium(rate: &[f64; 7]) -> Result<(), LinearizeError> {
+            for (row, residual) in STATE_NAMES.iter().zip(rate.iter()).skip(2) {
+                if residual.is_nan() || residual.abs() > EQUILIBRIUM_TOLERANCE {
+                    return Err(LinearizeError::NotAnEquilibrium {
+                        row,
+                        residual: *residual,
+                        tolerance: EQUILIBRIUM_TOLERANCE,
+                    });
+                }
+            }
+            Ok(())
+        }
+
+        /// The reduced equations (11) at a state: M_r ν̇ = B_r τ − h_r.
+        pub(crate) struct Reduced {
+            /// M_r = Sᵀ M S, symmetric positive definite.
+            pub(crate) mass: SMatrix<f64, 3, 3>,
+            /// h_r = Sᵀ(M Ṡ ν + V).
+            pub(crate) bias: SVector<f64, 3>,
+            /// B_r = Sᵀ E.
+            pub(crate) input: SMatrix<f64, 3, 2>,
+        }
+
+        /// The reduced equations from the `reduced_terms` kernel's outputs.
+        pub(crate) fn reduced(o: &[f64; 18]) -> Reduced {
+            Reduced {
+                mass: SMatrix::<f64, 3, 3>::from_fn(|i, j| o[3 * i + j]),
+                bias: SVector::<f64, 3>::new(o[9], o[10], o[11]),
+                input: SMatrix::<f64, 3, 2>::from_fn(|i, j| o[12 + 2 * i + j]),
+            }
+        }
+
+        /// M_r⁻¹ rhs, by the adjugate (M_r is symmetric positive definite, the
+        /// kinetic energy's matrix, for parameters that pass `Params::validate`;
+        /// otherwise the result may be infinite or NaN).
+        pub(crate) fn solve<const C: usize>(m: &SMatrix<f64, 3, 3>, rhs: &SMatrix<f64, 3, C>) -> SMatrix<f64, 3, C> {
+            let cofactor = |i: usize, j: usize| {
+                let (r0, r1) = ((i + 1) % 3, (i + 2) % 3);
+                let (c0, c1) = ((j + 1) % 3, (j + 2) % 3);
+                m[(r0, c0)] * m[(r1, c1)] - m[(r0, c1)] * m[(r1, c0)]
+            };
+            let determinant = m[(0, 0)] * cofactor(0, 0) + m[(0, 1)] * cofactor(0, 1) + m[(0, 2)] * cofactor(0, 2);
+            let reciprocal = 1.0 / determinant;
+            let inverse = SMatrix::<f64, 3, 3>::from_fn(|i, j| cofactor(j, i) * reciprocal);
+            inverse * rhs
+        }
+
+        /// ẋ of (13) from the kinematic rows and the reduced equations.
+        pub(crate) fn rate(kinematics: &[f64; 4], r: &Reduced, u: &Torques) -> State {
+            let acceleration = solve(&r.mass, &(r.input * u - r.bias));
+            State::from_fn(|i, _| if i < 4 { kinematics[i] } else { acceleration[i - 4] })
+        }
+
+        /// (∂ẋ/∂x, ∂ẋ/∂u) from the reduced equations and their derivatives:
+        /// differentiating M_r ν̇ = B_r τ − h_r by x_j gives
+        /// M_r ∂ν̇/∂x_j = ∂B_r/∂x_j τ − ∂h_r/∂x_j − ∂M_r/∂x_j ν̇, where M_r and B_r
+        /// depend on α alone; ∂ν̇/∂u = M_r⁻¹ B_r.
+        pub(crate) fn assemble_jacobians(r: &Reduced, d: &[f64; 36], kinematics: &[f64; 28], u: &Torques) -> (SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>) {
+            let acceleration = solve(&r.mass, &(r.input * u - r.bias));
+            let mass_by_alpha = SMatrix::<f64, 3, 3>::from_fn(|i, j| d[3 * i + j]);
+            let bias_by_state = SMatrix::<f64, 3, 7>::from_fn(|i, j| d[9 + 7 * i + j]);
+            let input_by_alpha = SMatrix::<f64, 3, 2>::from_fn(|i, j| d[30 + 2 * i + j]);
+            let mut rhs = -bias_by_state;
+            let alpha_terms = input_by_alpha * u - mass_by_alpha * acceleration;
+            for i in 0..3 {
+                rhs[(i, 3)] += alpha_terms[i];
+            }
+            let lower = solve(&r.mass, &rhs);
+            let input = solve(&r.mass, &r.input);
+            (
+                SMatrix::<f64, 7, 7>::from_fn(|i, j| if i < 4 { kinematics[7 * i + j] } else { lower[(i - 4, j)] }),
+                SMatrix::<f64, 7, 2>::from_fn(|i, j| if i < 4 { 0.0 } else { input[(i - 4, j)] }),
+            )
+        }
+
+
         #[inline]
-        fn sin_cos(angle: f64) -> (f64, f64) {
+        pub(crate) fn sin_cos(angle: f64) -> (f64, f64) {
             #[cfg(feature = "std")]
             {
                 angle.sin_cos()
@@ -167,111 +849,59 @@ pub fn lib_rs() -> TokenStream {
             }
         }
 
-        /// f₂(x): rows 5–7 of the drift f of (13), i.e. [α̈, v̇, θ̈] at zero torque.
-        #[must_use]
-        pub fn f2(p: &Params, x: &State) -> SVector<f64, 3> {
-            f2_and_g(p, x).0
+        #functions
+    }
+}
+
+/// `generated/src/general/mod.rs`.
+pub fn general_rs(parameters: &[&Parameter], precomputed: &dyn Fn(&str) -> usize) -> TokenStream {
+    let params = params_type(parameters, Flavor::General);
+    let functions = functions_and_model(Flavor::General, precomputed);
+    let paper_fields: Vec<TokenStream> = parameters
+        .iter()
+        .filter(|p| !p.general_only)
+        .map(|p| {
+            let field = ident(p.field);
+            quote!(#field: p.#field,)
+        })
+        .collect();
+    quote! {
+        //! The general model: the body's centre of mass at OG_b = (c_x, 0, c_z) in
+        //! the body frame and a product of inertia I_xz, both zero in the paper.
+        //!
+        //! The same functions as the crate root, derived and verified the same way
+        //! (`general.*` in VERIFICATION.md). What changes: with c_x ≠ 0 the body
+        //! balances at the pitch [`upright_pitch`] (tan α = −c_x/c_z), not at
+        //! α = 0; the feedback (23) and the maps (33)–(34) still linearize θ and α
+        //! exactly (g₁ and g₂ keep the form (24)–(25)), but g₁[5] and g₁[6] gain
+        //! terms in c_x sin α and I_xz, and f_ss (61) is no longer odd in α nor zero
+        //! at α = 0 (it is zero at the upright pitch), so the controllers' use of
+        //! f_ss(0) = 0 does not carry over unchanged.
+        #![cfg_attr(rustfmt, rustfmt_skip)]
+
+        #[rustfmt::skip]
+        pub mod kernels;
+
+        use nalgebra::{SMatrix, SVector};
+
+        use crate::{assemble_jacobians, check_equilibrium, check_finite, rate, reduced, sin_cos, solve, LinearizeError, ParamError, State, Torques};
+
+        #params
+
+        impl From<crate::Params> for Params {
+            /// The paper model's parameters with c_x = I_xz = 0.
+            fn from(p: crate::Params) -> Params {
+                Params { #(#paper_fields)* c_x: 0.0, i_xz: 0.0 }
+            }
         }
 
-        /// Rows 5–7 of g(x) of (13); columns τ_r and τ_l.
+        /// The pitch at which the centre of mass is straight above the axle,
+        /// tan α = −c_x/c_z: the upright equilibrium of the general model.
         #[must_use]
-        pub fn g(p: &Params, x: &State) -> SMatrix<f64, 3, 2> {
-            f2_and_g(p, x).1
+        pub fn upright_pitch(p: &Params) -> f64 {
+            libm::atan2(-p.c_x, p.c_z)
         }
 
-        /// f₂(x) and rows 5–7 of g(x) together, sharing one `sin_cos` and every
-        /// common subexpression.
-        #[must_use]
-        pub fn f2_and_g(p: &Params, x: &State) -> (SVector<f64, 3>, SMatrix<f64, 3, 2>) {
-            let (sin_alpha, cos_alpha) = sin_cos(x[3]);
-            let o = kernels::f2_and_g(p, sin_alpha, cos_alpha, x[4], x[5], x[6]);
-            (
-                SVector::<f64, 3>::new(o[0], o[1], o[2]),
-                SMatrix::<f64, 3, 2>::new(o[3], o[4], o[5], o[6], o[7], o[8]),
-            )
-        }
-
-        /// ẋ = f(x) + g(x) u of (13).
-        #[must_use]
-        pub fn state_derivative(p: &Params, x: &State, u: &SVector<f64, 2>) -> State {
-            let (sin_theta, cos_theta) = sin_cos(x[2]);
-            let (sin_alpha, cos_alpha) = sin_cos(x[3]);
-            State::from(kernels::state_derivative(
-                p, sin_theta, cos_theta, sin_alpha, cos_alpha, x[4], x[5], x[6], u[0], u[1],
-            ))
-        }
-
-        /// D_α(α) of (80).
-        #[must_use]
-        pub fn d_alpha(p: &Params, alpha: f64) -> f64 {
-            let (sin_alpha, cos_alpha) = sin_cos(alpha);
-            kernels::d_alpha(p, sin_alpha, cos_alpha)[0]
-        }
-
-        /// G_α(α) of (81).
-        #[must_use]
-        pub fn g_alpha(p: &Params, alpha: f64) -> f64 {
-            let (sin_alpha, cos_alpha) = sin_cos(alpha);
-            kernels::g_alpha(p, sin_alpha, cos_alpha)[0]
-        }
-
-        /// (g₁[5], g₁[6]) of (26)–(27) at pitch α: α̈ and v̇ per unit v₁ after (23).
-        #[must_use]
-        pub fn g1_pitch_and_speed(p: &Params, alpha: f64) -> (f64, f64) {
-            let (sin_alpha, cos_alpha) = sin_cos(alpha);
-            let o = kernels::g1_pitch_and_speed(p, sin_alpha, cos_alpha);
-            (o[0], o[1])
-        }
-
-        /// f_ss(α, θ̇) of (61): the steady heading acceleration at pitch α and yaw rate θ̇.
-        #[must_use]
-        pub fn f_ss(p: &Params, alpha: f64, theta_dot: f64) -> f64 {
-            let (sin_alpha, cos_alpha) = sin_cos(alpha);
-            kernels::f_ss(p, sin_alpha, cos_alpha, theta_dot)[0]
-        }
-
-        /// (v₁, v₂) from the linearized inputs w = (w₁, w₂), inverting (33)–(34).
-        #[must_use]
-        pub fn v_from_w(p: &Params, x: &State, w: &SVector<f64, 2>) -> SVector<f64, 2> {
-            let (sin_alpha, cos_alpha) = sin_cos(x[3]);
-            SVector::<f64, 2>::from(kernels::v_from_w(p, sin_alpha, cos_alpha, x[4], x[5], x[6], w[0], w[1]))
-        }
-
-        /// (τ_r, τ_l) from (v₁, v₂) at pitch α, inverting the feedback (23).
-        #[must_use]
-        pub fn torques_from_v(p: &Params, alpha: f64, v: &SVector<f64, 2>) -> Torques {
-            let (sin_alpha, cos_alpha) = sin_cos(alpha);
-            Torques::from(kernels::torques_from_v(p, sin_alpha, cos_alpha, v[0], v[1]))
-        }
-
-        /// (τ_r, τ_l) that make θ̈ = w₁ and α̈ = w₂ (43)–(44): (33)–(34), then (23).
-        ///
-        /// Two kernels in sequence, sharing one `sin_cos`: composing them costs
-        /// fewer operations than the expanded composition.
-        #[must_use]
-        pub fn torques_from_w(p: &Params, x: &State, w: &SVector<f64, 2>) -> Torques {
-            let (sin_alpha, cos_alpha) = sin_cos(x[3]);
-            let v = kernels::v_from_w(p, sin_alpha, cos_alpha, x[4], x[5], x[6], w[0], w[1]);
-            Torques::from(kernels::torques_from_v(p, sin_alpha, cos_alpha, v[0], v[1]))
-        }
-
-        /// (ω_r, ω_l): each wheel's rate relative to the body, φ̇ − α̇, rad/s.
-        ///
-        /// The motors' power is τ · ω, so a torque that acts between the
-        /// body and a wheel about the axle (a motor's, or axle friction's)
-        /// enters (13) through g(x) exactly as the motor torques do.
-        #[must_use]
-        pub fn axle_rates(p: &Params, x: &State) -> Torques {
-            let (sin_alpha, cos_alpha) = sin_cos(x[3]);
-            Torques::from(kernels::axle_rates(p, sin_alpha, cos_alpha, x[4], x[5], x[6]))
-        }
-
-        /// The total energy of the state, J, with the potential energy measured
-        /// from the ground (the wheels' centres at height R).
-        #[must_use]
-        pub fn total_energy(p: &Params, x: &State) -> f64 {
-            let (sin_alpha, cos_alpha) = sin_cos(x[3]);
-            kernels::total_energy(p, sin_alpha, cos_alpha, x[4], x[5], x[6])[0]
-        }
+        #functions
     }
 }
