@@ -159,20 +159,13 @@ pub fn f2_with(
     let t24 = sin_alpha * theta_dot * t20 * t23;
     [t10, t17, t24]
 }
-/// Rows 5–7 of g of (13), row by row: `[g[5][τ_r], g[5][τ_l], g[6][τ_r], g[6][τ_l], g[7][τ_r], g[7][τ_l]]`.
+/// Rows 5–7 of g of (13), row by row: `[g[5][τ_r], g[5][τ_l], g[6][τ_r], g[6][τ_l], g[7][τ_r], g[7][τ_l]]`. A function of cos α alone (the optimizer refuses to emit it if it depended on anything else), so a caller needs no sine.
 ///
 /// Operations from the parameters: 15 additions, 36 multiplications, 2 divisions, 5 negations (58 in all). With the 10 parameter-only values of [`g_precompute`] precomputed: 4 additions, 9 multiplications, 2 divisions, 0 negations (15 in all) per call.
 #[inline]
 #[must_use]
-pub fn g(
-    p: &Params,
-    _sin_alpha: f64,
-    cos_alpha: f64,
-    _alpha_dot: f64,
-    _v: f64,
-    _theta_dot: f64,
-) -> [f64; 6] {
-    g_with(&g_precompute(p), _sin_alpha, cos_alpha, _alpha_dot, _v, _theta_dot)
+pub fn g(p: &Params, cos_alpha: f64) -> [f64; 6] {
+    g_with(&g_precompute(p), cos_alpha)
 }
 /// The parameter-only values of [`g`], for [`g_with`]: 11 additions, 27 multiplications, 0 divisions, 5 negations (43 in all).
 #[inline]
@@ -244,14 +237,7 @@ pub fn g_precompute(p: &Params) -> [f64; 10] {
 /// [`g`] from the values of [`g_precompute`]: 4 additions, 9 multiplications, 2 divisions, 0 negations (15 in all).
 #[inline]
 #[must_use]
-pub fn g_with(
-    c: &[f64; 10],
-    _sin_alpha: f64,
-    cos_alpha: f64,
-    _alpha_dot: f64,
-    _v: f64,
-    _theta_dot: f64,
-) -> [f64; 6] {
+pub fn g_with(c: &[f64; 10], cos_alpha: f64) -> [f64; 6] {
     let t0 = cos_alpha * cos_alpha;
     let t1 = c[0] * t0;
     let t2 = c[1] + t1;

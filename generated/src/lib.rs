@@ -334,9 +334,15 @@ pub(crate) fn assemble_jacobians(
     )
 }
 #[inline]
+pub(crate) fn cos(angle: f64) -> f64 {
+    #[cfg(feature = "std")] { angle.cos() }
+    #[cfg(not(feature = "std"))] { libm::cos(angle) }
+}
+/// libm's `sincos` with and without std: one range reduction for both
+/// (std's `sin_cos` makes two calls).
+#[inline]
 pub(crate) fn sin_cos(angle: f64) -> (f64, f64) {
-    #[cfg(feature = "std")] { angle.sin_cos() }
-    #[cfg(not(feature = "std"))] { libm::sincos(angle) }
+    libm::sincos(angle)
 }
 /// f₂(x): rows 5–7 of the drift f of (13), i.e. [α̈, v̇, θ̈] at zero torque.
 #[must_use]
@@ -348,8 +354,8 @@ pub fn f2(p: &Params, x: &State) -> SVector<f64, 3> {
 /// Rows 5–7 of g(x) of (13); columns τ_r and τ_l.
 #[must_use]
 pub fn g(p: &Params, x: &State) -> SMatrix<f64, 3, 2> {
-    let (sin_alpha, cos_alpha) = sin_cos(x[3]);
-    let o = kernels::g(p, sin_alpha, cos_alpha, x[4], x[5], x[6]);
+    let cos_alpha = cos(x[3]);
+    let o = kernels::g(p, cos_alpha);
     SMatrix::<f64, 3, 2>::new(o[0], o[1], o[2], o[3], o[4], o[5])
 }
 /// f₂(x) and rows 5–7 of g(x) together, sharing one `sin_cos` and every
@@ -567,8 +573,8 @@ impl Model {
     /// [`g`] with the parameter-only values precomputed.
     #[must_use]
     pub fn g(&self, x: &State) -> SMatrix<f64, 3, 2> {
-        let (sin_alpha, cos_alpha) = sin_cos(x[3]);
-        let o = kernels::g_with(&self.g, sin_alpha, cos_alpha, x[4], x[5], x[6]);
+        let cos_alpha = cos(x[3]);
+        let o = kernels::g_with(&self.g, cos_alpha);
         SMatrix::<f64, 3, 2>::new(o[0], o[1], o[2], o[3], o[4], o[5])
     }
     /// [`f2_and_g`] with the parameter-only values precomputed.

@@ -47,11 +47,9 @@ fn kernels(c: &mut Criterion) {
     group.bench_function("wip-dynamics Model::g", |b| {
         b.iter(|| black_box(&model).g(black_box(&x)))
     });
+    // SymPy's g reads cos α only, so its caller computes no sine either.
     group.bench_function("SymPy cse + rust_code", |b| {
-        b.iter(|| {
-            let (s, c, ad, v, td) = sympy_arguments(black_box(&x));
-            sympy::g(black_box(&p), s, c, ad, v, td)
-        })
+        b.iter(|| sympy::g(black_box(&p), 0.0, black_box(&x)[3].cos(), 0.0, 0.0, 0.0))
     });
     group.finish();
 

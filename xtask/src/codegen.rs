@@ -122,8 +122,8 @@ fn dynamics_specs(model: &DerivedModel) -> Result<Vec<KernelSpec>, String> {
         },
         KernelSpec {
             name: "g",
-            doc: "Rows 5–7 of g of (13), row by row: `[g[5][τ_r], g[5][τ_l], g[6][τ_r], g[6][τ_l], g[7][τ_r], g[7][τ_l]]`.",
-            arguments: STATE_RATES,
+            doc: "Rows 5–7 of g of (13), row by row: `[g[5][τ_r], g[5][τ_l], g[6][τ_r], g[6][τ_l], g[7][τ_r], g[7][τ_l]]`. A function of cos α alone (the optimizer refuses to emit it if it depended on anything else), so a caller needs no sine.",
+            arguments: &["cos_alpha"],
             outputs: g_outputs,
         },
         KernelSpec {

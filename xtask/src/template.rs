@@ -109,9 +109,9 @@ fn wrappers() -> Vec<Wrapper> {
             inputs: quote!(x: &State),
             output: quote!(SMatrix<f64, 3, 2>),
             body: |call| {
-                let o = k(call, "g", quote!(sin_alpha, cos_alpha, x[4], x[5], x[6]));
+                let o = k(call, "g", quote!(cos_alpha));
                 quote! {
-                    let (sin_alpha, cos_alpha) = sin_cos(x[3]);
+                    let cos_alpha = cos(x[3]);
                     let o = #o;
                     SMatrix::<f64, 3, 2>::new(o[0], o[1], o[2], o[3], o[4], o[5])
                 }
@@ -838,15 +838,22 @@ pub fn lib_rs(parameters: &[&Parameter], precomputed: &dyn Fn(&str) -> usize) ->
 
 
         #[inline]
-        pub(crate) fn sin_cos(angle: f64) -> (f64, f64) {
+        pub(crate) fn cos(angle: f64) -> f64 {
             #[cfg(feature = "std")]
             {
-                angle.sin_cos()
+                angle.cos()
             }
             #[cfg(not(feature = "std"))]
             {
-                libm::sincos(angle)
+                libm::cos(angle)
             }
+        }
+
+        /// libm's `sincos` with and without std: one range reduction for both
+        /// (std's `sin_cos` makes two calls).
+        #[inline]
+        pub(crate) fn sin_cos(angle: f64) -> (f64, f64) {
+            libm::sincos(angle)
         }
 
         #functions
