@@ -5,16 +5,9 @@ use core::fmt;
 
 use wip_dynamics::{ParamError, State, Torques};
 
-/// The names of the state's components, in order: x = [x_o, y_o, θ, α, α̇, v, θ̇].
-pub const STATE_NAMES: [&str; 7] = [
-    "x_o",
-    "y_o",
-    "theta",
-    "alpha",
-    "alpha_dot",
-    "v",
-    "theta_dot",
-];
+/// The names of the state's components, in order: x = [x_o, y_o, θ, α, α̇, v, θ̇]
+/// (the generated crate's, from the derivation's state).
+pub use wip_dynamics::STATE_NAMES;
 
 /// What a controller returns at a sample instant: the torques to hold until
 /// the next sample (zero-order hold) and, for the plots, the pitch reference

@@ -235,19 +235,7 @@ fn jacobians_agree_with_the_numeric_lagrangian_differentiated_by_dual_numbers() 
         let rate = wip_dynamics::general::state_derivative(&p, &x, &u);
         let rate_n = numeric::general_state_derivative_checked(&p, &x, &u).unwrap();
         general.matrices("general state_derivative", &rate, &rate_n);
-        let paper_p = Params {
-            m_b: p.m_b,
-            m_w: p.m_w,
-            r: p.r,
-            c_z: p.c_z,
-            b: p.b,
-            i_xx: p.i_xx,
-            i_yy: p.i_yy,
-            i_zz: p.i_zz,
-            i_wa: p.i_wa,
-            i_wd: p.i_wd,
-            g: p.g,
-        };
+        let paper_p = p.paper();
         let (a, b) = wip_dynamics::jacobians(&paper_p, &x, &u);
         let (a_n, b_n) = numeric::jacobians(&paper_p, &x, &u);
         paper.matrices("paper d(x')/dx", &a, &a_n);

@@ -328,31 +328,21 @@ fn emit_kernel(spec: &KernelSpec, variant: Variant) -> Result<(TokenStream, Kern
             quote!(let #field = p.#field;)
         })
         .collect();
-    let argument_list: Vec<TokenStream> = spec
+    // An argument the kernel does not read keeps its place, named `_name`.
+    let argument_names: Vec<Ident> = spec
         .arguments
         .iter()
         .map(|a| {
-            let used = body.used_arguments.iter().any(|u| u == a);
-            let name = if used {
+            if body.used_arguments.iter().any(|u| u == a) {
                 ident(&rust_name(a))
             } else {
                 ident(&format!("_{}", rust_name(a)))
-            };
-            quote!(#name: f64)
+            }
         })
         .collect();
-    let argument_names: Vec<TokenStream> = spec
-        .arguments
+    let argument_list: Vec<TokenStream> = argument_names
         .iter()
-        .map(|a| {
-            let used = body.used_arguments.iter().any(|u| u == a);
-            let name = if used {
-                ident(&rust_name(a))
-            } else {
-                ident(&format!("_{}", rust_name(a)))
-            };
-            quote!(#name)
-        })
+        .map(|name| quote!(#name: f64))
         .collect();
     let count = proc_macro2::Literal::usize_unsuffixed(spec.outputs.len());
     let stored = proc_macro2::Literal::usize_unsuffixed(body.precomputed.len());

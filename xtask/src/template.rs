@@ -635,6 +635,7 @@ fn functions_and_model(flavor: Flavor, precomputed: &dyn Fn(&str) -> usize) -> T
 pub fn lib_rs(parameters: &[&Parameter], precomputed: &dyn Fn(&str) -> usize) -> TokenStream {
     let params = params_type(parameters, Flavor::Paper);
     let functions = functions_and_model(Flavor::Paper, precomputed);
+    let state_names = wip_derive::model::STATE;
     quote! {
         //! The dynamics of the wheeled inverted pendulum of Pathak, Franch and
         //! Agrawal (IEEE T-RO 2005), emitted by `cargo xtask regenerate` from the
@@ -702,7 +703,7 @@ pub fn lib_rs(parameters: &[&Parameter], precomputed: &dyn Fn(&str) -> usize) ->
         pub type Torques = SVector<f64, 2>;
 
         /// The names of the state's entries, in order.
-        pub const STATE_NAMES: [&str; 7] = ["x_o", "y_o", "theta", "alpha", "alpha_dot", "v", "theta_dot"];
+        pub const STATE_NAMES: [&str; 7] = [#(#state_names),*];
 
         /// The largest |residual| of a rate that `linearize` accepts as zero, in
         /// the row's SI unit (rad/s, rad/s², m/s²).
@@ -899,6 +900,15 @@ pub fn general_rs(parameters: &[&Parameter], precomputed: &dyn Fn(&str) -> usize
             /// The paper model's parameters with c_x = I_xz = 0.
             fn from(p: crate::Params) -> Params {
                 Params { #(#paper_fields)* c_x: 0.0, i_xz: 0.0 }
+            }
+        }
+
+        impl Params {
+            /// The paper model's part: every field but c_x and I_xz.
+            #[must_use]
+            pub fn paper(&self) -> crate::Params {
+                let p = self;
+                crate::Params { #(#paper_fields)* }
             }
         }
 

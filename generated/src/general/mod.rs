@@ -199,6 +199,26 @@ impl From<crate::Params> for Params {
         }
     }
 }
+impl Params {
+    /// The paper model's part: every field but c_x and I_xz.
+    #[must_use]
+    pub fn paper(&self) -> crate::Params {
+        let p = self;
+        crate::Params {
+            m_b: p.m_b,
+            m_w: p.m_w,
+            r: p.r,
+            c_z: p.c_z,
+            b: p.b,
+            i_xx: p.i_xx,
+            i_yy: p.i_yy,
+            i_zz: p.i_zz,
+            i_wa: p.i_wa,
+            i_wd: p.i_wd,
+            g: p.g,
+        }
+    }
+}
 /// The pitch at which the centre of mass is straight above the axle,
 /// tan α = −c_x/c_z: the upright equilibrium of the general model.
 #[must_use]
