@@ -71,6 +71,8 @@ pub enum ControlError {
         /// The time, s.
         time: f64,
     },
+    /// The LQR design failed (the weights or the model admit no stabilizing gain).
+    Lqr(crate::lqr::LqrError),
 }
 
 impl fmt::Display for ControlError {
@@ -105,6 +107,7 @@ impl fmt::Display for ControlError {
                     "the inverse feedback map gave non-finite torques at t = {time} s"
                 )
             }
+            ControlError::Lqr(e) => write!(f, "the LQR design failed: {e}"),
         }
     }
 }

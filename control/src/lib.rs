@@ -6,6 +6,9 @@
 //!   and errors, and the measurement check.
 //! - [`velocity`]: the velocity controller of Section V.
 //! - [`position`]: the position controller of Section VI.
+//! - [`lqr`]: discrete-time LQR (`discrete_lqr`, by structured doubling) and
+//!   the zero-order-hold `discretize`.
+//! - [`lqr_velocity`]: the LQR baseline velocity controller.
 //! - [`safety`]: the safety layer every controller runs behind: torque
 //!   saturation per wheel, a latched tilt trip, and counts.
 #![cfg_attr(not(feature = "std"), no_std)]
@@ -14,6 +17,8 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod controller;
+pub mod lqr;
+pub mod lqr_velocity;
 mod math;
 pub mod position;
 pub mod safety;

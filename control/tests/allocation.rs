@@ -10,6 +10,7 @@ use std::f64::consts::PI;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use wip_control::controller::SampledController;
+use wip_control::lqr_velocity::{LqrVelocityController, LqrWeights};
 use wip_control::position::{largest_feasible_k_sigma, PositionController, PositionGains};
 use wip_control::safety::{SafetyLayer, SafetyLimits};
 use wip_control::velocity::{VelocityController, VelocityGains, VelocityTarget};
@@ -125,6 +126,20 @@ fn no_controller_allocates_in_update() {
     let mut safe = SafetyLayer::new(position, SafetyLimits::OFF).unwrap();
     let (count, samples) = allocations_in_updates(&params, &mut safe, initial, 5e-3, 2000);
     println!("position controller: {count} allocations in {samples} updates");
+    assert_eq!(count, 0);
+
+    // The LQR baseline on Fig. 4's step for 5 s at 1 kHz (its design, at
+    // construction, is not counted; its updates are).
+    let params = Params::table_i();
+    let target = VelocityTarget {
+        speed: 7.0,
+        heading: PI / 6.0,
+    };
+    let lqr =
+        LqrVelocityController::new(&params, LqrWeights::bryson(), target, PI / 9.0, 1e-3).unwrap();
+    let mut safe = SafetyLayer::new(lqr, SafetyLimits::OFF).unwrap();
+    let (count, samples) = allocations_in_updates(&params, &mut safe, State::zeros(), 1e-3, 5000);
+    println!("LQR controller: {count} allocations in {samples} updates");
     assert_eq!(count, 0);
 
     // The counter works: an allocation between two readings is seen.

@@ -1,13 +1,15 @@
-//! One controller `update` (the velocity controller of Fig. 3 and the position
-//! controller of Fig. 7) at the initial state of their runs, bare and behind
-//! the safety layer (with a torque limit and a tilt trip), in one criterion run.
+//! One controller `update` (the velocity controller of Fig. 3, the LQR
+//! baseline on the same set-up, and the position controller of Fig. 7) at the
+//! initial state of their runs, bare and behind the safety layer (with a torque
+//! limit and a tilt trip), and the LQR gain computation, in one criterion run.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use wip_control::controller::SampledController;
+use wip_control::lqr_velocity::{LqrVelocityController, LqrWeights};
 use wip_control::position::PositionController;
 use wip_control::safety::{SafetyLayer, SafetyLimits};
 use wip_control::velocity::VelocityController;
-use wip_sim::scenario::{fig3, fig7, ControllerSpec};
+use wip_sim::scenario::{fig3, fig7, ControllerSpec, LQR_PITCH_LIMIT};
 
 fn update(c: &mut Criterion) {
     let fig3 = fig3().runs.remove(1);
@@ -52,6 +54,35 @@ fn update(c: &mut Criterion) {
                 .map(|o| o.torques)
         })
     });
+    let mut lqr = LqrVelocityController::new(
+        &fig3.simulation.params,
+        LqrWeights::bryson(),
+        target,
+        LQR_PITCH_LIMIT,
+        1e-3,
+    )
+    .unwrap();
+    c.bench_function("LQR update (fig3 set-up, 1 kHz)", |b| {
+        b.iter(|| {
+            lqr.update(0.0, black_box(&velocity_state), 1e-3)
+                .map(|o| o.torques)
+        })
+    });
+    c.bench_function(
+        "LQR gain computation (linearize, discretize, discrete_lqr)",
+        |b| {
+            b.iter(|| {
+                LqrVelocityController::new(
+                    black_box(&fig3.simulation.params),
+                    LqrWeights::bryson(),
+                    target,
+                    LQR_PITCH_LIMIT,
+                    1e-3,
+                )
+                .map(|c| c.gain()[(0, 0)])
+            })
+        },
+    );
     c.bench_function("position update (fig7, 200 Hz)", |b| {
         b.iter(|| {
             position

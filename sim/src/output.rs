@@ -200,11 +200,13 @@ pub fn register_font() -> Result<(), OutputError> {
 }
 
 /// The colours of successive runs or controllers.
-pub const RUN_COLORS: [RGBColor; 4] = [
+pub const RUN_COLORS: [RGBColor; 6] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
     RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(23, 190, 207),
 ];
 
 /// A curve of a panel: a line, or markers where `width` is 0.

@@ -94,31 +94,37 @@ impl Criterion {
 pub fn criterion_for(scenario: &str, run: &Run) -> Criterion {
     let horizon = run.simulation.horizon;
     match (scenario, &run.controller) {
-        ("fig3", ControllerSpec::Velocity { target, .. }) => Criterion::Velocity {
-            speed: target.speed,
-            heading: Some(target.heading),
-            from: 20.0,
-            speed_band: 0.05,
-            heading_band: 0.01,
-        },
-        ("fig4", ControllerSpec::Velocity { target, .. }) => Criterion::Velocity {
-            speed: target.speed,
-            heading: None,
-            from: horizon - 10.0,
-            speed_band: 0.1,
-            heading_band: 0.0,
-        },
+        ("fig3", ControllerSpec::Velocity { target, .. } | ControllerSpec::Lqr { target, .. }) => {
+            Criterion::Velocity {
+                speed: target.speed,
+                heading: Some(target.heading),
+                from: 20.0,
+                speed_band: 0.05,
+                heading_band: 0.01,
+            }
+        }
+        ("fig4", ControllerSpec::Velocity { target, .. } | ControllerSpec::Lqr { target, .. }) => {
+            Criterion::Velocity {
+                speed: target.speed,
+                heading: None,
+                from: horizon - 10.0,
+                speed_band: 0.1,
+                heading_band: 0.0,
+            }
+        }
         ("fig7", ControllerSpec::Position { alpha_max, .. }) => Criterion::Position {
             rho_bound: 0.45,
             pitch_bound: *alpha_max,
         },
-        (_, ControllerSpec::Velocity { target, .. }) => Criterion::Velocity {
-            speed: target.speed,
-            heading: Some(target.heading),
-            from: 0.9 * horizon,
-            speed_band: 0.05,
-            heading_band: 0.01,
-        },
+        (_, ControllerSpec::Velocity { target, .. } | ControllerSpec::Lqr { target, .. }) => {
+            Criterion::Velocity {
+                speed: target.speed,
+                heading: Some(target.heading),
+                from: 0.9 * horizon,
+                speed_band: 0.05,
+                heading_band: 0.01,
+            }
+        }
         (_, ControllerSpec::Position { alpha_max, .. }) => Criterion::Position {
             rho_bound: 0.2 * polar(&run.initial).0,
             pitch_bound: *alpha_max,

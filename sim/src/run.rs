@@ -5,14 +5,16 @@
 //! output rate.
 
 use serde::Serialize;
+use wip_control::controller::SampledController;
+use wip_control::lqr_velocity::LqrVelocityController;
 use wip_control::position::{polar, PositionController, PositionStatistics};
 use wip_control::safety::{SafetyLayer, SafetyLimits};
-use wip_control::velocity::VelocityController;
+use wip_control::velocity::{VelocityController, VelocityTarget};
 use wip_dynamics::State;
 
 use crate::plant::{Imperfections, PARAMETER_NAMES};
 use crate::scenario::{ControllerSpec, Run, Scenario};
-use crate::simulate::{Sample, SimulationError, STATE_NAMES};
+use crate::simulate::{Sample, SimulationError, Trajectory, STATE_NAMES};
 use crate::trace::Traces;
 
 /// The band of |v − v_d| for the speed settling time, m/s.
@@ -41,7 +43,7 @@ pub struct RunResult {
 pub struct Metrics {
     /// The run's name.
     pub name: String,
-    /// `"velocity"` or `"position"`.
+    /// `"velocity"`, `"lqr"` or `"position"`.
     pub controller: &'static str,
     /// Simulated time, s.
     pub horizon_s: f64,
@@ -264,6 +266,38 @@ fn named_state(state: &State) -> std::collections::BTreeMap<&'static str, f64> {
         .collect()
 }
 
+/// The closed loop of a velocity controller (the paper's or the LQR
+/// baseline) with its settling metrics.
+fn velocity_loop<C: SampledController>(
+    run: &Run,
+    controller: C,
+    target: VelocityTarget,
+    with_traces: bool,
+    (extremes, traces): (&mut Extremes, &mut Traces),
+    observe: &mut impl FnMut(&Sample),
+) -> Result<(Trajectory, VelocityMetrics), SimulationError> {
+    let mut safe = SafetyLayer::new(controller, run.safety)?;
+    let (mut speed, mut heading) = (Settling::default(), Settling::default());
+    let trajectory = run.simulation.run(&mut safe, run.initial, |s| {
+        extremes.observe(s);
+        observe(s);
+        if with_traces {
+            traces.observe(s, f64::NAN);
+        }
+        speed.observe(s.time, (s.state[5] - target.speed).abs() <= SPEED_BAND);
+        heading.observe(s.time, (s.state[2] - target.heading).abs() <= HEADING_BAND);
+    })?;
+    let metrics = VelocityMetrics {
+        speed_target: target.speed,
+        heading_target: target.heading,
+        speed_settling_time_s: speed.since,
+        speed_band: SPEED_BAND,
+        heading_settling_time_s: heading.since,
+        heading_band: HEADING_BAND,
+    };
+    Ok((trajectory, metrics))
+}
+
 /// Runs one closed loop.
 pub fn run(run: &Run) -> Result<RunResult, SimulationError> {
     run_observed(run, true, |_| {})
@@ -287,26 +321,37 @@ pub fn run_observed(
         } => {
             let controller =
                 VelocityController::new(simulation.params, gains, alpha_m, target, &run.initial)?;
-            let mut safe = SafetyLayer::new(controller, run.safety)?;
-            let (mut speed, mut heading) = (Settling::default(), Settling::default());
-            let trajectory = simulation.run(&mut safe, run.initial, |s| {
-                extremes.observe(s);
-                observe(s);
-                if with_traces {
-                    traces.observe(s, f64::NAN);
-                }
-                speed.observe(s.time, (s.state[5] - target.speed).abs() <= SPEED_BAND);
-                heading.observe(s.time, (s.state[2] - target.heading).abs() <= HEADING_BAND);
-            })?;
-            let metrics = VelocityMetrics {
-                speed_target: target.speed,
-                heading_target: target.heading,
-                speed_settling_time_s: speed.since,
-                speed_band: SPEED_BAND,
-                heading_settling_time_s: heading.since,
-                heading_band: HEADING_BAND,
-            };
+            let (trajectory, metrics) = velocity_loop(
+                run,
+                controller,
+                target,
+                with_traces,
+                (&mut extremes, &mut traces),
+                &mut observe,
+            )?;
             (trajectory, None, Some(metrics), None, "velocity", alpha_m)
+        }
+        ControllerSpec::Lqr {
+            weights,
+            pitch_limit,
+            target,
+        } => {
+            let controller = LqrVelocityController::new(
+                &simulation.params,
+                weights,
+                target,
+                pitch_limit,
+                simulation.sample_period,
+            )?;
+            let (trajectory, metrics) = velocity_loop(
+                run,
+                controller,
+                target,
+                with_traces,
+                (&mut extremes, &mut traces),
+                &mut observe,
+            )?;
+            (trajectory, None, Some(metrics), None, "lqr", pitch_limit)
         }
         ControllerSpec::Position {
             gains,

@@ -10,6 +10,7 @@ use std::path::Path;
 use serde::Deserialize;
 use wip_dynamics::{Params, State};
 
+use wip_control::lqr_velocity::LqrWeights;
 use wip_control::position::{largest_feasible_k_sigma, PositionGains};
 use wip_control::safety::SafetyLimits;
 use wip_control::velocity::{VelocityGains, VelocityTarget};
@@ -19,7 +20,7 @@ use crate::plant::{parameter_fields, Friction, Imperfections, Noise, PARAMETER_N
 use crate::simulate::{Integrator, Simulation, MAX_MEASUREMENT_DELAY, STATE_NAMES};
 
 /// The names of the built-in scenarios.
-pub const BUILT_IN: [&str; 3] = ["fig3", "fig4", "fig7"];
+pub const BUILT_IN: [&str; 4] = ["fig3", "fig4", "fig7", "lqr"];
 
 /// The velocity controller's sample rate in the built-in scenarios, Hz. The
 /// paper gives none. At 200 Hz the first sample of Fig. 3 sees α̇ = 0, so the
@@ -65,6 +66,16 @@ pub enum ControllerSpec {
         gains: VelocityGains,
         /// α_m, rad.
         alpha_m: f64,
+        /// v_d and θ_d.
+        target: VelocityTarget,
+    },
+    /// The LQR baseline (`wip_control::lqr_velocity`).
+    Lqr {
+        /// The weights of Q and R.
+        weights: LqrWeights,
+        /// The pitch bound α_lim whose f_ss limits the speed reference's
+        /// acceleration, rad.
+        pitch_limit: f64,
         /// v_d and θ_d.
         target: VelocityTarget,
     },
@@ -265,6 +276,53 @@ pub fn fig3() -> Scenario {
     }
 }
 
+/// The LQR baseline's pitch bound: Fig. 3's and Fig. 4's first α_m, 20°.
+pub const LQR_PITCH_LIMIT: f64 = PI / 9.0;
+
+/// The LQR baseline beside the paper's controller on Fig. 3's and Fig. 4's
+/// set-ups (same initial states, targets, horizons and sample rate): runs
+/// `fig3-cz-R`, `lqr-fig3-cz-R`, `fig3-cz-3R`, `lqr-fig3-cz-3R`, `fig4-am-20`,
+/// `lqr-fig4`, with Bryson's weights and the speed reference limited to
+/// f_ss(20°).
+#[must_use]
+pub fn lqr() -> Scenario {
+    let mut runs = Vec::new();
+    let fig3 = fig3();
+    let fig4 = fig4();
+    let setups = fig3
+        .runs
+        .into_iter()
+        .map(|r| (format!("lqr-{}", r.name), r))
+        .chain(
+            fig4.runs
+                .into_iter()
+                .take(1)
+                .map(|r| ("lqr-fig4".to_string(), r)),
+        );
+    for (lqr_name, paper) in setups {
+        let ControllerSpec::Velocity { target, .. } = paper.controller else {
+            continue;
+        };
+        let mut baseline = paper.clone();
+        baseline.label = format!("LQR, {}", lqr_name.trim_start_matches("lqr-"));
+        baseline.name = lqr_name;
+        baseline.controller = ControllerSpec::Lqr {
+            weights: LqrWeights::bryson(),
+            pitch_limit: LQR_PITCH_LIMIT,
+            target,
+        };
+        let mut paper = paper;
+        paper.label = format!("paper, {}", paper.name);
+        runs.push(paper);
+        runs.push(baseline);
+    }
+    Scenario {
+        name: "lqr".into(),
+        title: "The LQR baseline beside the paper's controller: Fig. 3 and Fig. 4 set-ups".into(),
+        runs,
+    }
+}
+
 /// Fig. 4: a step command v_d = 7 m/s, θ_d = π/6 from rest, for α_m = π/9 and
 /// π/4; 60 s. The paper does not say which c_z of Table I; we take c_z = R,
 /// the first value of Table I (the one of `Params::table_i`).
@@ -342,6 +400,7 @@ pub fn built_in(name: &str) -> Result<Scenario, ScenarioError> {
         "fig3" => Ok(fig3()),
         "fig4" => Ok(fig4()),
         "fig7" => Ok(fig7()),
+        "lqr" => Ok(lqr()),
         other => Err(error(format!(
             "unknown scenario `{other}`: accepted values are {} or a path to a .toml file",
             BUILT_IN.join(", ")
@@ -380,6 +439,7 @@ struct ScenarioFile {
     params: Option<BTreeMap<String, f64>>,
     initial: Option<InitialFile>,
     velocity: Option<VelocityFile>,
+    lqr: Option<LqrFile>,
     position: Option<PositionFile>,
     integrator: Option<IntegratorFile>,
     safety: Option<SafetyFile>,
@@ -672,6 +732,21 @@ struct VelocityFile {
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
+struct LqrFile {
+    speed: f64,
+    heading: f64,
+    pitch_limit: Option<f64>,
+    heading_weight: Option<f64>,
+    pitch_weight: Option<f64>,
+    pitch_rate_weight: Option<f64>,
+    speed_weight: Option<f64>,
+    yaw_rate_weight: Option<f64>,
+    speed_integral_weight: Option<f64>,
+    torque_weight: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 struct PositionFile {
     alpha_max: f64,
     sigma: Option<f64>,
@@ -858,6 +933,30 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
             let heading = check_range("velocity.heading", v.heading, true, "finite (rad)")?;
             ControllerSpec::Velocity { gains, alpha_m, target: VelocityTarget { speed, heading } }
         }
+        "lqr" => {
+            if file.velocity.is_some() || file.position.is_some() {
+                return Err(error("a [velocity] or [position] table is given but controller = \"lqr\""));
+            }
+            let l = file.lqr.ok_or_else(|| error("controller = \"lqr\" needs an [lqr] table (speed, heading)"))?;
+            let pitch_limit = check_pitch_limit("lqr.pitch_limit", l.pitch_limit.unwrap_or(LQR_PITCH_LIMIT))?;
+            let d = LqrWeights::bryson();
+            let weights = LqrWeights {
+                heading: l.heading_weight.unwrap_or(d.heading),
+                pitch: l.pitch_weight.unwrap_or(d.pitch),
+                pitch_rate: l.pitch_rate_weight.unwrap_or(d.pitch_rate),
+                speed: l.speed_weight.unwrap_or(d.speed),
+                yaw_rate: l.yaw_rate_weight.unwrap_or(d.yaw_rate),
+                speed_integral: l.speed_integral_weight.unwrap_or(d.speed_integral),
+                torque: l.torque_weight.unwrap_or(d.torque),
+            };
+            let speed = check_range("lqr.speed", l.speed, true, "finite (m/s)")?;
+            let heading = check_range("lqr.heading", l.heading, true, "finite (rad)")?;
+            let target = VelocityTarget { speed, heading };
+            // The design runs here, so that bad weights are an error naming them.
+            wip_control::lqr_velocity::LqrVelocityController::new(&params, weights, target, pitch_limit, 1.0 / rate)
+                .map_err(|e| error(format!("lqr: {e}")))?;
+            ControllerSpec::Lqr { weights, pitch_limit, target }
+        }
         "position" => {
             if file.velocity.is_some() {
                 return Err(error("a [velocity] table is given but controller = \"position\""));
@@ -883,7 +982,7 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
             ControllerSpec::Position { gains, alpha_max, rho_max }
         }
         other => {
-            return Err(error(format!("invalid value `controller` = {other:?}: accepted values are \"velocity\" and \"position\"")))
+            return Err(error(format!("invalid value `controller` = {other:?}: accepted values are \"velocity\", \"lqr\" and \"position\"")))
         }
     };
     let run = Run {

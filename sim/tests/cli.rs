@@ -379,3 +379,89 @@ fn the_documented_scenario_with_every_imperfection_on_runs() {
         ["imperfect.csv", "imperfect.png", "summary.json"]
     );
 }
+
+#[test]
+fn lqr_writes_both_controllers_runs_one_figure_and_the_same_metrics() {
+    let out = scratch("lqr");
+    let (code, _, stderr) = wip(&["simulate", "lqr", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let written = files(&out);
+    for name in [
+        "fig3-cz-R.csv",
+        "lqr-fig3-cz-R.csv",
+        "fig3-cz-3R.csv",
+        "lqr-fig3-cz-3R.csv",
+        "fig4-am-20.csv",
+        "lqr-fig4.csv",
+        "lqr.png",
+        "summary.json",
+    ] {
+        assert!(
+            written.iter().any(|f| f == name),
+            "{name} missing: {written:?}"
+        );
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let runs = summary["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 6);
+    for run in runs {
+        for key in [
+            "max_abs_alpha_rad",
+            "max_abs_torque_nm",
+            "control_effort",
+            "final_state",
+        ] {
+            assert!(!run[key].is_null(), "{key} missing in {run}");
+        }
+        assert!(!run["velocity"]["speed_settling_time_s"].is_null());
+    }
+    let controllers: Vec<&str> = runs
+        .iter()
+        .map(|r| r["controller"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        controllers,
+        ["velocity", "lqr", "velocity", "lqr", "velocity", "lqr"]
+    );
+    let header = std::fs::read_to_string(out.join("lqr-fig4.csv")).unwrap();
+    let paper_header = std::fs::read_to_string(out.join("fig4-am-20.csv")).unwrap();
+    assert_eq!(header.lines().next(), paper_header.lines().next());
+}
+
+#[test]
+fn a_toml_lqr_scenario_runs_and_bad_weights_exit_2_naming_them() {
+    let lqr = r#"
+controller = "lqr"
+horizon = 2.0
+[initial]
+alpha = 0.1
+v = 1.0
+[lqr]
+speed = 0.0
+heading = 0.5
+torque_weight = 0.01
+"#;
+    let (code, stderr, written) = run_toml("lqr-toml", lqr);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(written.iter().any(|f| f == "summary.json"), "{written:?}");
+    let (code, stderr, written) = run_toml(
+        "lqr-bad",
+        &lqr.replace("torque_weight = 0.01", "torque_weight = -1"),
+    );
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("lqr.torque") && stderr.contains("-1"),
+        "{stderr}"
+    );
+    assert!(written.is_empty(), "{written:?}");
+    let (code, stderr, _) = run_toml(
+        "lqr-table",
+        &lqr.replace(
+            "[lqr]",
+            "[velocity]\nspeed = 0.0\nheading = 0.5\nalpha_m = 0.3\n[lqr]",
+        ),
+    );
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("controller = \"lqr\""), "{stderr}");
+}

@@ -9,12 +9,13 @@ use wip_control::velocity::{VelocityController, VelocityGains, VelocityTarget};
 use wip_dynamics::{f_ss, state_derivative, torques_from_w, Params, State};
 use wip_sim::integrate::DormandPrince;
 use wip_sim::run::{run, run_scenario, RunResult};
-use wip_sim::scenario::{fig3, fig4, fig7, ControllerSpec};
+use wip_sim::scenario::{fig3, fig4, fig7, lqr, ControllerSpec};
 use wip_sim::simulate::Integrator;
 
 fn pitch_limit(result: &RunResult) -> f64 {
     match result.run.controller {
         ControllerSpec::Velocity { alpha_m, .. } => alpha_m,
+        ControllerSpec::Lqr { pitch_limit, .. } => pitch_limit,
         ControllerSpec::Position { alpha_max, .. } => alpha_max,
     }
 }
@@ -92,6 +93,58 @@ fn fig4_holds_7_m_s_over_the_last_10_s_for_both_alpha_m() {
             result.metrics.max_abs_alpha_rad.to_degrees()
         );
         assert!(worst < 0.1, "{}: max |v − 7| = {worst}", result.run.name);
+    }
+}
+
+#[test]
+fn lqr_baseline_meets_the_claims_of_fig_3_and_fig_4_within_the_pitch_bound() {
+    // Fig. 3: stopped (|v| < 0.05 m/s) and within 0.01 rad of π/6 from 20 s on;
+    // Fig. 4: within 0.1 m/s of 7 m/s over the last 10 s; both with |α| below
+    // the 20° bound at every sample.
+    let mut scenario = lqr();
+    scenario.set_output_rate(1000.0).unwrap();
+    let results = run_scenario(&scenario).unwrap();
+    let names: Vec<&str> = results.iter().map(|r| r.run.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "fig3-cz-R",
+            "lqr-fig3-cz-R",
+            "fig3-cz-3R",
+            "lqr-fig3-cz-3R",
+            "fig4-am-20",
+            "lqr-fig4"
+        ]
+    );
+    for result in results.iter().filter(|r| r.run.name.starts_with("lqr-")) {
+        assert_eq!(result.metrics.controller, "lqr");
+        let limit = pitch_limit(result);
+        let horizon = result.run.simulation.horizon;
+        let fig4 = result.run.name == "lqr-fig4";
+        let (mut worst_speed, mut worst_heading): (f64, f64) = (0.0, 0.0);
+        for sample in &result.samples {
+            assert!(
+                sample.state[3].abs() < limit,
+                "{}: |α| = {} at t = {}",
+                result.run.name,
+                sample.state[3],
+                sample.time
+            );
+            let from = if fig4 { horizon - 10.0 } else { 20.0 };
+            if sample.time >= from {
+                let target = if fig4 { 7.0 } else { 0.0 };
+                worst_speed = worst_speed.max((sample.state[5] - target).abs());
+                worst_heading = worst_heading.max((sample.state[2] - PI / 6.0).abs());
+            }
+        }
+        println!(
+            "{}: max |v − v_d| = {worst_speed:e} m/s, max |θ − π/6| = {worst_heading:e} rad, max |α| = {:.2}°",
+            result.run.name,
+            result.metrics.max_abs_alpha_rad.to_degrees()
+        );
+        let band = if fig4 { 0.1 } else { 0.05 };
+        assert!(worst_speed < band, "{}: {worst_speed}", result.run.name);
+        assert!(worst_heading < 0.01, "{}: {worst_heading}", result.run.name);
     }
 }
 

@@ -1,7 +1,7 @@
 //! `wip`: simulate the paper's controllers, and study their robustness.
 //!
 //! ```text
-//! wip simulate <fig3|fig4|fig7|FILE.toml> --out DIR [--output-rate HZ] [--imperfections FILE]
+//! wip simulate <fig3|fig4|fig7|lqr|FILE.toml> --out DIR [--output-rate HZ] [--imperfections FILE]
 //! wip robustness <fig3|fig4|fig7|FILE.toml> --trials N --seed S --out DIR
 //!     [--threads T] [--levels 0,5,10,20,30] [--shard k/n] [--imperfections FILE]
 //! wip robustness-merge DIR... --out DIR
@@ -32,7 +32,7 @@ use wip_sim::scenario::{overlay_from_file, resolve};
 
 mod robustness;
 
-const USAGE: &str = "usage: wip simulate <fig3|fig4|fig7|FILE.toml> --out DIR [--output-rate HZ] [--imperfections FILE]
+const USAGE: &str = "usage: wip simulate <fig3|fig4|fig7|lqr|FILE.toml> --out DIR [--output-rate HZ] [--imperfections FILE]
        wip robustness <fig3|fig4|fig7|FILE.toml> --trials N --seed S --out DIR [--threads T] [--levels 0,5,10,20,30] [--shard k/n] [--imperfections FILE]
        wip robustness-merge DIR... --out DIR";
 
