@@ -290,6 +290,20 @@ pub fn discrete_lqr<const N: usize, const M: usize>(
     q: &SMatrix<f64, N, N>,
     r: &SMatrix<f64, M, M>,
 ) -> Result<SMatrix<f64, M, N>, LqrError> {
+    discrete_lqr_within(a, b, q, r, MAX_DOUBLING_STEPS)
+}
+
+/// [`discrete_lqr`] with at most `max_steps` doubling steps (at most
+/// [`MAX_DOUBLING_STEPS`]); fewer steps than convergence needs is
+/// [`LqrError::NoConvergence`].
+pub fn discrete_lqr_within<const N: usize, const M: usize>(
+    a: &SMatrix<f64, N, N>,
+    b: &SMatrix<f64, N, M>,
+    q: &SMatrix<f64, N, N>,
+    r: &SMatrix<f64, M, M>,
+    max_steps: usize,
+) -> Result<SMatrix<f64, M, N>, LqrError> {
+    let max_steps = max_steps.min(MAX_DOUBLING_STEPS);
     check_finite("a", a)?;
     check_finite("b", b)?;
     check_finite("q", q)?;
@@ -315,7 +329,7 @@ pub fn discrete_lqr<const N: usize, const M: usize>(
     let mut h_k = *q;
     let mut change = f64::INFINITY;
     let mut converged = false;
-    for _ in 0..MAX_DOUBLING_STEPS {
+    for _ in 0..max_steps {
         let w = identity + g_k * h_k;
         // W⁻¹ A_k and W⁻¹ G_k in one solve each.
         let w_inverse_a = solve(&w, &a_k).ok_or(LqrError::Singular {
@@ -349,7 +363,7 @@ pub fn discrete_lqr<const N: usize, const M: usize>(
     }
     if !converged {
         return Err(LqrError::NoConvergence {
-            steps: MAX_DOUBLING_STEPS,
+            steps: max_steps,
             change,
         });
     }

@@ -3,7 +3,7 @@
 //! Riccati equation itself, and every error case.
 
 use nalgebra::SMatrix;
-use wip_control::lqr::{discrete_lqr, discretize, LqrError};
+use wip_control::lqr::{discrete_lqr, discrete_lqr_within, discretize, LqrError};
 
 #[allow(clippy::type_complexity)]
 mod fixtures {
@@ -192,6 +192,28 @@ fn each_error_is_named_and_never_a_panic() {
         ),
         "{error:?}"
     );
+    // No convergence within the bound: two doubling steps are too few for a
+    // 7×2 system of the fixture, which converges within the full bound.
+    let &(n, m, a7, b7, q7, r7, _) = fixtures::LQR_CASES.last().unwrap();
+    assert_eq!((n, m), (7, 2));
+    let (a7, b7, q7, r7) = (
+        SMatrix::<f64, 7, 7>::from_row_slice(a7),
+        SMatrix::<f64, 7, 2>::from_row_slice(b7),
+        SMatrix::<f64, 7, 7>::from_row_slice(q7),
+        SMatrix::<f64, 2, 2>::from_row_slice(r7),
+    );
+    let error = discrete_lqr_within(&a7, &b7, &q7, &r7, 2).unwrap_err();
+    assert!(
+        matches!(error, LqrError::NoConvergence { steps: 2, .. }),
+        "{error:?}"
+    );
+    assert!(
+        error
+            .to_string()
+            .contains("did not converge in 2 doubling steps"),
+        "{error}"
+    );
+    assert!(discrete_lqr_within(&a7, &b7, &q7, &r7, 64).is_ok());
     // discretize: the period.
     for dt in [0.0, -0.01, f64::NAN, f64::INFINITY] {
         let error = discretize(&a, &b, dt).unwrap_err();
