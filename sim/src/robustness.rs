@@ -46,6 +46,57 @@ pub const DEFAULT_LEVELS: [f64; 5] = [0.0, 5.0, 10.0, 20.0, 30.0];
 /// The name of the controller of the paper (Sections V and VI).
 pub const PAPER: &str = "paper";
 
+/// The name of the LQR baseline (`wip_control::lqr_velocity`).
+pub const LQR: &str = "lqr";
+
+/// The study's name of a run's controller.
+#[must_use]
+pub fn controller_name(spec: &ControllerSpec) -> &'static str {
+    match spec {
+        ControllerSpec::Velocity { .. } | ControllerSpec::Position { .. } => PAPER,
+        ControllerSpec::Lqr { .. } => LQR,
+    }
+}
+
+/// The values in their first order, each once.
+fn distinct(values: impl Iterator<Item = String>) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for value in values {
+        if !out.contains(&value) {
+            out.push(value);
+        }
+    }
+    out
+}
+
+/// The scenario with every controller that applies to each of its setups:
+/// each run of the paper's velocity controller gets an LQR twin of the same
+/// name (the same setup), with Bryson's weights and the pitch bound α_m.
+#[must_use]
+pub fn with_baselines(mut scenario: Scenario) -> Scenario {
+    let twins: Vec<Run> = scenario
+        .runs
+        .iter()
+        .filter_map(|run| match run.controller {
+            ControllerSpec::Velocity {
+                alpha_m, target, ..
+            } => {
+                let mut twin = run.clone();
+                twin.label = format!("LQR, {}", run.label);
+                twin.controller = ControllerSpec::Lqr {
+                    weights: wip_control::lqr_velocity::LqrWeights::bryson(),
+                    pitch_limit: alpha_m,
+                    target,
+                };
+                Some(twin)
+            }
+            _ => None,
+        })
+        .collect();
+    scenario.runs.extend(twins);
+    scenario
+}
+
 /// What counts as success for one setup.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Criterion {
@@ -251,7 +302,17 @@ impl Study {
     /// overlay; every sample is observed, but only the first and last kept.
     #[must_use]
     pub fn trial_run(&self, id: TrialId) -> (Run, u64) {
-        let seed = trial_seed(self.seed, id);
+        // Runs of one setup (the paper's controller and its baseline share the
+        // setup's name) draw the same plant, initial state and noise: a paired
+        // comparison.
+        let name = &self.scenario.runs[id.setup].name;
+        let first = self
+            .scenario
+            .runs
+            .iter()
+            .position(|r| &r.name == name)
+            .unwrap_or(id.setup);
+        let seed = trial_seed(self.seed, TrialId { setup: first, ..id });
         let mut generator = ChaCha8Rng::seed_from_u64(seed);
         let mut run = self.scenario.runs[id.setup].clone();
         if let Some(safety) = self.overlay.safety {
@@ -315,7 +376,7 @@ impl Study {
         };
         TrialRow {
             id,
-            controller: PAPER.to_string(),
+            controller: controller_name(&self.scenario.runs[id.setup].controller).to_string(),
             setup: self.scenario.runs[id.setup].name.clone(),
             level: self.levels[id.level],
             seed,
@@ -506,8 +567,13 @@ impl Study {
             seed: self.seed,
             trials_per_cell: self.trials,
             levels: self.levels.clone(),
-            controllers: vec![PAPER.to_string()],
-            setups: self.scenario.runs.iter().map(|r| r.name.clone()).collect(),
+            controllers: distinct(
+                self.scenario
+                    .runs
+                    .iter()
+                    .map(|r| controller_name(&r.controller).to_string()),
+            ),
+            setups: distinct(self.scenario.runs.iter().map(|r| r.name.clone())),
             criteria,
             main_metric: main.to_string(),
             conditions: describe_overlay(&self.overlay, &self.initial_spread),

@@ -7,7 +7,7 @@ mod common;
 use std::path::Path;
 
 use common::{files, scratch, wip};
-use wip_sim::robustness::{wilson_interval, Progress, Shard, Study};
+use wip_sim::robustness::{wilson_interval, with_baselines, Progress, Shard, Study};
 use wip_sim::scenario::{built_in, Overlay};
 
 fn read(dir: &Path, name: &str) -> Vec<u8> {
@@ -108,12 +108,12 @@ fn outputs_are_byte_identical_for_1_and_2_threads_and_for_3_merged_shards() {
 }
 
 #[test]
-fn at_zero_uncertainty_every_trial_of_the_paper_controllers_succeeds() {
+fn at_zero_uncertainty_every_trial_of_the_paper_controllers_and_the_lqr_succeeds() {
     let never = || false;
     let tick = || {};
     for name in ["fig3", "fig4", "fig7"] {
         let study = Study {
-            scenario: built_in(name).unwrap(),
+            scenario: with_baselines(built_in(name).unwrap()),
             trials: 1,
             seed: 5,
             levels: vec![0.0],
@@ -132,10 +132,19 @@ fn at_zero_uncertainty_every_trial_of_the_paper_controllers_succeeds() {
             .unwrap()
             .unwrap();
         assert_eq!(rows.len(), study.scenario.runs.len());
+        let expected = if name == "fig7" { 1 } else { 2 };
+        assert_eq!(
+            rows.iter().filter(|r| r.controller == "paper").count(),
+            expected
+        );
+        assert_eq!(
+            rows.iter().filter(|r| r.controller == "lqr").count(),
+            if name == "fig7" { 0 } else { expected }
+        );
         for row in rows {
             println!(
-                "{name} {}: success {} {} main metric {:e}",
-                row.setup, row.success, row.reason, row.metrics[0]
+                "{name} {} {}: success {} {} main metric {:e}",
+                row.controller, row.setup, row.success, row.reason, row.metrics[0]
             );
             assert!(row.success, "{name} {}: {}", row.setup, row.reason);
         }

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use wip_sim::output::check_writable;
 use wip_sim::robustness::{
-    read_shards, write_shard, write_study, Progress, Shard, Study, DEFAULT_LEVELS,
+    read_shards, with_baselines, write_shard, write_study, Progress, Shard, Study, DEFAULT_LEVELS,
 };
 use wip_sim::scenario::{overlay_from_file, resolve, Overlay};
 
@@ -94,7 +94,7 @@ pub fn study(arguments: Vec<String>) -> Result<(), String> {
     let threads =
         threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
     let study = Study {
-        scenario,
+        scenario: with_baselines(scenario),
         trials,
         seed,
         levels: chosen_levels.unwrap_or_else(|| DEFAULT_LEVELS.to_vec()),
