@@ -262,18 +262,17 @@ fn is_schur_stable<const N: usize>(m: &SMatrix<f64, N, N>) -> bool {
     false
 }
 
-/// The DARE's right-hand side minus X, relative to ‖X‖ + ‖Q‖.
+/// The DARE's right-hand side minus X, relative to ‖X‖ + ‖Q‖, with the gain
+/// K = (R + BᵀXB)⁻¹BᵀXA already solved: AᵀXA − AᵀXB K + Q − X.
 fn dare_residual<const N: usize, const M: usize>(
     a: &SMatrix<f64, N, N>,
     b: &SMatrix<f64, N, M>,
     q: &SMatrix<f64, N, N>,
-    r: &SMatrix<f64, M, M>,
     x: &SMatrix<f64, N, N>,
-) -> Option<f64> {
-    let btx = b.transpose() * x;
-    let gain = solve(&(r + btx * b), &(btx * a))?;
+    gain: &SMatrix<f64, M, N>,
+) -> f64 {
     let right = a.transpose() * x * a - a.transpose() * x * b * gain + q;
-    Some((right - x).amax() / (x.amax() + q.amax()).max(f64::MIN_POSITIVE))
+    (right - x).amax() / (x.amax() + q.amax()).max(f64::MIN_POSITIVE)
 }
 
 /// The LQR gain K (u = −K x) of x⁺ = A x + B u with the cost Σ xᵀQx + uᵀRu,
@@ -372,7 +371,7 @@ pub fn discrete_lqr_within<const N: usize, const M: usize>(
     let gain = solve(&(r + btx * b), &(btx * a)).ok_or(LqrError::Singular {
         step: "the gain (R + B^T X B)",
     })?;
-    let residual = dare_residual(a, b, q, r, &x).unwrap_or(f64::INFINITY);
+    let residual = dare_residual(a, b, q, &x, &gain);
     let closed_loop_stable = is_schur_stable(&(a - b * gain));
     if !(residual <= RESIDUAL_TOLERANCE) || !closed_loop_stable {
         return Err(LqrError::NotStabilizable {

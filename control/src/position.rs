@@ -3,7 +3,7 @@
 //! input w₁ by (62) and the pitch reference α_r by solving (63) on the monotone
 //! f_ss(α, θ̇) of (61), with V_Σ of (74); a lower level (79) tracks α_r.
 
-use wip_dynamics::{f_ss, torques_from_w, Params, State};
+use wip_dynamics::{f_ss, Model, Params, State};
 
 use crate::controller::{
     check_measurement, check_period, non_negative, pitch_limit, positive, ControlError,
@@ -146,7 +146,9 @@ pub const MAX_SOLVER_ITERATIONS: usize = 60;
 /// The two-level position controller of Section VI.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PositionController {
-    params: Params,
+    /// The model with its parameter-only values precomputed (the same
+    /// numbers as the free functions, bit for bit, with less work per call).
+    model: Model,
     gains: PositionGains,
     pitch_max: f64,
     yaw_input: f64,
@@ -161,11 +163,11 @@ impl PositionController {
         gains: PositionGains,
         pitch_max: f64,
     ) -> Result<PositionController, ControlError> {
-        params.validate()?;
+        let model = Model::new(&params)?;
         gains.validate()?;
         pitch_limit("alpha_max", pitch_max)?;
         Ok(PositionController {
-            params,
+            model,
             gains,
             pitch_max,
             yaw_input: 0.0,
@@ -212,7 +214,7 @@ impl PositionController {
     fn pitch_reference_for(&mut self, state: &State, radial: f64) -> f64 {
         let (speed, yaw_rate) = (state[5], state[6]);
         let demand = -radial; // (63) at k_v = 0.
-        let limit = f_ss(&self.params, self.pitch_max, yaw_rate).abs();
+        let limit = self.model.f_ss(self.pitch_max, yaw_rate).abs();
         let nominal = demand - self.gains.k_v * speed;
         let target = if nominal.abs() <= limit {
             nominal
@@ -231,7 +233,7 @@ impl PositionController {
             return self.pitch_max.copysign(demand);
         };
         let solution = solve_monotone(
-            |a| f_ss(&self.params, a, yaw_rate) - target,
+            |a| self.model.f_ss(a, yaw_rate) - target,
             -self.pitch_max,
             self.pitch_max,
             self.pitch_reference,
@@ -341,11 +343,9 @@ impl SampledController for PositionController {
         }
         // (79), with the pitch rate in the damping term (the OCR lost its dot).
         let w2 = -self.gains.k_av * pitch_rate - self.gains.k_a * (pitch - self.pitch_reference);
-        let torques = torques_from_w(
-            &self.params,
-            state,
-            &nalgebra::SVector::<f64, 2>::new(self.yaw_input, w2),
-        );
+        let torques = self
+            .model
+            .torques_from_w(state, &nalgebra::SVector::<f64, 2>::new(self.yaw_input, w2));
         if !torques.iter().all(|t| t.is_finite()) {
             return Err(ControlError::NonFiniteTorques { time });
         }

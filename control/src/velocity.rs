@@ -3,7 +3,7 @@
 //! (43)–(44), and a higher level (54) that moves α_r, the "gas pedal", until
 //! the speed the vehicle settles to reaches v_d, inside the barrier of (51).
 
-use wip_dynamics::{f_ss, g1_pitch_and_speed, torques_from_w, Params, State};
+use wip_dynamics::{Model, Params, State};
 
 use crate::controller::{
     check_measurement, check_period, finite, non_negative, pitch_limit, positive, ControlError,
@@ -72,7 +72,9 @@ pub struct VelocityTarget {
 /// The two-level velocity controller of Section V.
 #[derive(Clone, Debug, PartialEq)]
 pub struct VelocityController {
-    params: Params,
+    /// The model with its parameter-only values precomputed (the same
+    /// numbers as the free functions, bit for bit, with less work per call).
+    model: Model,
     gains: VelocityGains,
     pitch_limit: f64,
     target: VelocityTarget,
@@ -107,7 +109,7 @@ impl VelocityController {
         target: VelocityTarget,
         initial_state: &State,
     ) -> Result<VelocityController, ControlError> {
-        params.validate()?;
+        let model = Model::new(&params)?;
         gains.validate()?;
         pitch_limit("alpha_m", pitch_limit_rad)?;
         finite("v_d", target.speed)?;
@@ -121,7 +123,7 @@ impl VelocityController {
             });
         }
         Ok(VelocityController {
-            params,
+            model,
             gains,
             pitch_limit: pitch_limit_rad,
             target,
@@ -140,7 +142,7 @@ impl VelocityController {
     /// α̇ → 0 at the present pitch, v → z₇ / g₁[5] = v − (g₁[6]/g₁[5]) α̇.
     #[must_use]
     pub fn settled_speed(&self, state: &State) -> f64 {
-        let (g1_pitch, g1_speed) = g1_pitch_and_speed(&self.params, state[3]);
+        let (g1_pitch, g1_speed) = self.model.g1_pitch_and_speed(state[3]);
         state[5] - g1_speed / g1_pitch * state[4]
     }
 
@@ -151,7 +153,7 @@ impl VelocityController {
         } else {
             pitch_reference
         };
-        f_ss(&self.params, at, 0.0) / at
+        self.model.f_ss(at, 0.0) / at
     }
 
     /// dα_r/dt of (54), multiplied by exp(−k̂ |α̇|):
@@ -218,11 +220,9 @@ impl SampledController for VelocityController {
         // (50): the lower level on the linear subsystems (43)–(44).
         let w1 = -g.k_qv * yaw_rate - g.k_q * (theta - self.target.heading);
         let w2 = -g.k_av * pitch_rate - g.k_a * (pitch - pitch_reference);
-        let torques = torques_from_w(
-            &self.params,
-            state,
-            &nalgebra::SVector::<f64, 2>::new(w1, w2),
-        );
+        let torques = self
+            .model
+            .torques_from_w(state, &nalgebra::SVector::<f64, 2>::new(w1, w2));
         if !torques.iter().all(|t| t.is_finite()) {
             return Err(ControlError::NonFiniteTorques { time });
         }

@@ -37,7 +37,7 @@ use wip_control::position::polar;
 use crate::output::OutputError;
 use crate::plant::PARAMETER_NAMES;
 use crate::run::run_observed;
-use crate::scenario::{ControllerSpec, Overlay, Run, Scenario};
+use crate::scenario::{lqr_twin, ControllerSpec, Overlay, Run, Scenario};
 use crate::simulate::SimulationError;
 
 /// The uncertainty levels of a study unless told otherwise, per cent.
@@ -70,29 +70,11 @@ fn distinct(values: impl Iterator<Item = String>) -> Vec<String> {
 }
 
 /// The scenario with every controller that applies to each of its setups:
-/// each run of the paper's velocity controller gets an LQR twin of the same
-/// name (the same setup), with Bryson's weights and the pitch bound α_m.
+/// each run of the paper's velocity controller gets its [`lqr_twin`], of the
+/// same name (the same setup).
 #[must_use]
 pub fn with_baselines(mut scenario: Scenario) -> Scenario {
-    let twins: Vec<Run> = scenario
-        .runs
-        .iter()
-        .filter_map(|run| match run.controller {
-            ControllerSpec::Velocity {
-                alpha_m, target, ..
-            } => {
-                let mut twin = run.clone();
-                twin.label = format!("LQR, {}", run.label);
-                twin.controller = ControllerSpec::Lqr {
-                    weights: wip_control::lqr_velocity::LqrWeights::bryson(),
-                    pitch_limit: alpha_m,
-                    target,
-                };
-                Some(twin)
-            }
-            _ => None,
-        })
-        .collect();
+    let twins: Vec<Run> = scenario.runs.iter().filter_map(lqr_twin).collect();
     scenario.runs.extend(twins);
     scenario
 }

@@ -279,39 +279,53 @@ pub fn fig3() -> Scenario {
 /// The LQR baseline's pitch bound: Fig. 3's and Fig. 4's first α_m, 20°.
 pub const LQR_PITCH_LIMIT: f64 = PI / 9.0;
 
+/// The LQR twin of a run of the paper's velocity controller: the same setup
+/// (name, plant, initial state, target, safety), the LQR baseline with
+/// Bryson's weights and the run's α_m as its pitch bound; `None` for any
+/// other controller.
+#[must_use]
+pub fn lqr_twin(run: &Run) -> Option<Run> {
+    let ControllerSpec::Velocity {
+        alpha_m, target, ..
+    } = run.controller
+    else {
+        return None;
+    };
+    let mut twin = run.clone();
+    twin.label = format!("LQR, {}", run.label);
+    twin.controller = ControllerSpec::Lqr {
+        weights: LqrWeights::bryson(),
+        pitch_limit: alpha_m,
+        target,
+    };
+    Some(twin)
+}
+
 /// The LQR baseline beside the paper's controller on Fig. 3's and Fig. 4's
 /// set-ups (same initial states, targets, horizons and sample rate): runs
 /// `fig3-cz-R`, `lqr-fig3-cz-R`, `fig3-cz-3R`, `lqr-fig3-cz-3R`, `fig4-am-20`,
-/// `lqr-fig4`, with Bryson's weights and the speed reference limited to
-/// f_ss(20°).
+/// `lqr-fig4`, the LQR's pitch bound the set-up's α_m (20°, [`LQR_PITCH_LIMIT`]).
 #[must_use]
 pub fn lqr() -> Scenario {
-    let mut runs = Vec::new();
-    let fig3 = fig3();
-    let fig4 = fig4();
-    let setups = fig3
+    let setups = fig3()
         .runs
         .into_iter()
         .map(|r| (format!("lqr-{}", r.name), r))
         .chain(
-            fig4.runs
+            fig4()
+                .runs
                 .into_iter()
                 .take(1)
                 .map(|r| ("lqr-fig4".to_string(), r)),
         );
-    for (lqr_name, paper) in setups {
-        let ControllerSpec::Velocity { target, .. } = paper.controller else {
+    let mut runs = Vec::new();
+    for (lqr_name, mut paper) in setups {
+        let short = lqr_name.trim_start_matches("lqr-").to_string();
+        let Some(mut baseline) = lqr_twin(&paper) else {
             continue;
         };
-        let mut baseline = paper.clone();
-        baseline.label = format!("LQR, {}", lqr_name.trim_start_matches("lqr-"));
         baseline.name = lqr_name;
-        baseline.controller = ControllerSpec::Lqr {
-            weights: LqrWeights::bryson(),
-            pitch_limit: LQR_PITCH_LIMIT,
-            target,
-        };
-        let mut paper = paper;
+        baseline.label = format!("LQR, {short}");
         paper.label = format!("paper, {}", paper.name);
         runs.push(paper);
         runs.push(baseline);
