@@ -6,6 +6,8 @@
 //!   and errors, and the measurement check.
 //! - [`velocity`]: the velocity controller of Section V.
 //! - [`position`]: the position controller of Section VI.
+//! - [`parking`]: a position controller that parks the robot (exponential
+//!   near the goal, no threshold on a measured rate), with its derivation.
 //! - [`lqr`]: discrete-time LQR (`discrete_lqr`, by structured doubling) and
 //!   the zero-order-hold `discretize`.
 //! - [`lqr_velocity`]: the LQR baseline velocity controller.
@@ -20,6 +22,7 @@ pub mod controller;
 pub mod lqr;
 pub mod lqr_velocity;
 mod math;
+pub mod parking;
 pub mod position;
 pub mod safety;
 pub mod velocity;

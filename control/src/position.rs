@@ -251,13 +251,13 @@ impl PositionController {
 
 /// The result of [`solve_monotone`].
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct Solution {
+pub(crate) struct Solution {
     /// The root, or the midpoint of the last bracket at the cap.
-    root: f64,
+    pub(crate) root: f64,
     /// How many times the function was evaluated.
-    evaluations: usize,
+    pub(crate) evaluations: usize,
     /// False when the iteration cap was reached.
-    converged: bool,
+    pub(crate) converged: bool,
 }
 
 /// The root of an increasing function on [low, high], or (to within 1e-13)
@@ -265,7 +265,7 @@ struct Solution {
 /// that shrinks with every evaluation, with bisection whenever a secant step
 /// would leave it, at most [`MAX_SOLVER_ITERATIONS`] steps. From the last
 /// sample's α_r it takes three to five evaluations.
-fn solve_monotone(f: impl Fn(f64) -> f64, low: f64, high: f64, guess: f64) -> Solution {
+pub(crate) fn solve_monotone(f: impl Fn(f64) -> f64, low: f64, high: f64, guess: f64) -> Solution {
     let done = |root: f64, evaluations: usize| Solution {
         root,
         evaluations,

@@ -1,6 +1,6 @@
 //! `wip-sim`: the integrators, the closed-loop simulator with a real robot's
 //! imperfections, the paper's scenarios, their outputs, and the `wip` CLI
-//! (`src/bin/wip.rs`: `wip simulate <fig3|fig4|fig7|FILE.toml> --out DIR`). It
+//! (`src/bin/wip/main.rs`: `wip simulate <fig3|fig4|fig7|lqr|position|position-sweep|FILE.toml> --out DIR`). It
 //! runs the controllers of `wip-control` on the dynamics of `wip-dynamics`
 //! (never on Symbolica).
 //!
@@ -13,6 +13,7 @@
 //! - [`trace`]: the figures' curves at the figures' resolution.
 //! - [`output`]: CSV, PNG and `summary.json`, written atomically.
 //! - [`robustness`]: the Monte Carlo study of `wip robustness`.
+//! - [`sweep`]: both position laws from many starts (`wip simulate position-sweep`).
 
 // Range checks are written `!(x < limit)` on purpose: they reject NaN too.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -24,4 +25,5 @@ pub mod robustness;
 pub mod run;
 pub mod scenario;
 pub mod simulate;
+pub mod sweep;
 pub mod trace;

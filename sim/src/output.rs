@@ -316,15 +316,20 @@ pub fn lighter(color: RGBColor) -> RGBColor {
 /// Draws the scenario's figure from the runs' traces (every sample, at the
 /// figure's resolution): for velocity runs v, θ, α with α_r, and the
 /// torques (Figs. 3–4); for position runs the path of O, θ, α with α_r, v, ρ
-/// and V of (65) (Fig. 7, whose second panel of the second row is ρ).
+/// and V of (65) (Fig. 7, whose second panel of the second row is ρ); with
+/// the parking law the path, log₁₀ ρ, α with α_r, v, θ̇ and the torques.
 fn draw_figure(path: &Path, scenario: &Scenario, results: &[RunResult]) -> Result<(), OutputError> {
     register_font()?;
     let fail = |e: String| OutputError {
         message: format!("cannot draw `{}`: {e}", path.display()),
     };
-    let position = results
+    let parking = results
         .iter()
-        .any(|r| matches!(r.run.controller, ControllerSpec::Position { .. }));
+        .any(|r| matches!(r.run.controller, ControllerSpec::Parking { .. }));
+    let position = parking
+        || results
+            .iter()
+            .any(|r| matches!(r.run.controller, ControllerSpec::Position { .. }));
     let size = if position { (1800, 1050) } else { (1500, 1050) };
     let root = BitMapBackend::new(path, size).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
@@ -359,7 +364,69 @@ fn draw_figure(path: &Path, scenario: &Scenario, results: &[RunResult]) -> Resul
             points: series(r, Quantity::Pitch),
         });
     }
-    if position {
+    let torques = || {
+        let mut torques = Vec::new();
+        for (i, r) in results.iter().enumerate() {
+            torques.push(Curve {
+                label: format!("{} τ_r", r.run.label),
+                color: color(i),
+                width: 2,
+                points: series(r, Quantity::TorqueRight),
+            });
+            torques.push(Curve {
+                label: format!("{} τ_l", r.run.label),
+                color: lighter(color(i)),
+                width: 2,
+                points: series(r, Quantity::TorqueLeft),
+            });
+        }
+        torques
+    };
+    if parking {
+        // The parking law beside the paper's: ρ on a logarithmic scale, so
+        // that an exponential approach is a straight line.
+        let areas = root.split_evenly((2, 3));
+        let path_curves: Vec<Curve> = results
+            .iter()
+            .enumerate()
+            .map(|(i, r)| Curve {
+                label: r.run.label.clone(),
+                color: color(i),
+                width: 2,
+                points: r.traces.path().to_vec(),
+            })
+            .collect();
+        panel(&areas[0], "path of O", "x_o (m)", "y_o (m)", &path_curves)?;
+        panel(
+            &areas[1],
+            "distance ρ to the origin",
+            "t (s)",
+            "log₁₀ ρ (m)",
+            &per_run("", Quantity::LogDistance),
+        )?;
+        panel(
+            &areas[2],
+            "pitch α and reference α_r",
+            "t (s)",
+            "degrees",
+            &pitch,
+        )?;
+        panel(
+            &areas[3],
+            "heading speed v",
+            "t (s)",
+            "v (m/s)",
+            &per_run("", Quantity::Speed),
+        )?;
+        panel(
+            &areas[4],
+            "yaw rate θ̇",
+            "t (s)",
+            "θ̇ (rad/s)",
+            &per_run("", Quantity::YawRate),
+        )?;
+        panel(&areas[5], "motor torques", "t (s)", "N m", &torques())?;
+    } else if position {
         let areas = root.split_evenly((2, 3));
         let path_curves: Vec<Curve> = results
             .iter()
@@ -441,22 +508,7 @@ fn draw_figure(path: &Path, scenario: &Scenario, results: &[RunResult]) -> Resul
             "degrees",
             &pitch,
         )?;
-        let mut torques = Vec::new();
-        for (i, r) in results.iter().enumerate() {
-            torques.push(Curve {
-                label: format!("{} τ_r", r.run.label),
-                color: color(i),
-                width: 2,
-                points: series(r, Quantity::TorqueRight),
-            });
-            torques.push(Curve {
-                label: format!("{} τ_l", r.run.label),
-                color: lighter(color(i)),
-                width: 2,
-                points: series(r, Quantity::TorqueLeft),
-            });
-        }
-        panel(&areas[3], "motor torques", "t (s)", "N m", &torques)?;
+        panel(&areas[3], "motor torques", "t (s)", "N m", &torques())?;
     }
     root.present().map_err(|e| fail(e.to_string()))
 }

@@ -22,7 +22,8 @@
 //!   0.01 rad at every sample from 20 s on.
 //! - Fig. 4: holds 7 m/s: |v − 7| ≤ 0.1 m/s at every sample of the last 10 s.
 //! - Fig. 7: ρ(35 s) ≤ 0.45 m (the nominal run reaches 0.400 m) with
-//!   |α| ≤ α_max = 5° throughout.
+//!   |α| ≤ α_max = 5° throughout; for the parking law, its own claim,
+//!   ρ(35 s) ≤ 0.01 m with |α| ≤ 5°.
 //! - A TOML velocity scenario: |v − v_d| ≤ 0.05 m/s and |θ − θ_d| ≤ 0.01 rad
 //!   over the last 10 % of the horizon; a TOML position scenario: ρ at the
 //!   end ≤ 0.2 ρ(t₀) with |α| ≤ α_max throughout.
@@ -37,7 +38,7 @@ use wip_control::position::polar;
 use crate::output::OutputError;
 use crate::plant::PARAMETER_NAMES;
 use crate::run::run_observed;
-use crate::scenario::{lqr_twin, ControllerSpec, Overlay, Run, Scenario};
+use crate::scenario::{lqr_twin, parking_twin, ControllerSpec, Overlay, Run, Scenario};
 use crate::simulate::SimulationError;
 
 /// The uncertainty levels of a study unless told otherwise, per cent.
@@ -49,12 +50,16 @@ pub const PAPER: &str = "paper";
 /// The name of the LQR baseline (`wip_control::lqr_velocity`).
 pub const LQR: &str = "lqr";
 
+/// The name of the parking law (`wip_control::parking`).
+pub const PARKING: &str = "parking";
+
 /// The study's name of a run's controller.
 #[must_use]
 pub fn controller_name(spec: &ControllerSpec) -> &'static str {
     match spec {
         ControllerSpec::Velocity { .. } | ControllerSpec::Position { .. } => PAPER,
         ControllerSpec::Lqr { .. } => LQR,
+        ControllerSpec::Parking { .. } => PARKING,
     }
 }
 
@@ -70,11 +75,16 @@ fn distinct(values: impl Iterator<Item = String>) -> Vec<String> {
 }
 
 /// The scenario with every controller that applies to each of its setups:
-/// each run of the paper's velocity controller gets its [`lqr_twin`], of the
-/// same name (the same setup).
+/// each run of the paper's velocity controller gets its [`lqr_twin`] and each
+/// run of its position controller its [`parking_twin`], of the same name (the
+/// same setup).
 #[must_use]
 pub fn with_baselines(mut scenario: Scenario) -> Scenario {
-    let twins: Vec<Run> = scenario.runs.iter().filter_map(lqr_twin).collect();
+    let twins: Vec<Run> = scenario
+        .runs
+        .iter()
+        .filter_map(|run| lqr_twin(run).or_else(|| parking_twin(run)))
+        .collect();
     scenario.runs.extend(twins);
     scenario
 }
@@ -149,6 +159,10 @@ pub fn criterion_for(scenario: &str, run: &Run) -> Criterion {
             rho_bound: 0.45,
             pitch_bound: *alpha_max,
         },
+        ("fig7", ControllerSpec::Parking { alpha_max, .. }) => Criterion::Position {
+            rho_bound: 0.01,
+            pitch_bound: *alpha_max,
+        },
         (_, ControllerSpec::Velocity { target, .. } | ControllerSpec::Lqr { target, .. }) => {
             Criterion::Velocity {
                 speed: target.speed,
@@ -158,7 +172,10 @@ pub fn criterion_for(scenario: &str, run: &Run) -> Criterion {
                 heading_band: 0.01,
             }
         }
-        (_, ControllerSpec::Position { alpha_max, .. }) => Criterion::Position {
+        (
+            _,
+            ControllerSpec::Position { alpha_max, .. } | ControllerSpec::Parking { alpha_max, .. },
+        ) => Criterion::Position {
             rho_bound: 0.2 * polar(&run.initial).0,
             pitch_bound: *alpha_max,
         },
@@ -196,7 +213,8 @@ pub struct TrialId {
 /// One trial's outcome: a CSV row.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TrialRow {
-    /// Its identity.
+    /// Its identity, with `setup` the index of the setup's name among the
+    /// header's distinct `setups` (not the run's index).
     pub id: TrialId,
     /// The controller's name.
     pub controller: String,
@@ -214,7 +232,7 @@ pub struct TrialRow {
     pub metrics: [f64; METRIC_COUNT],
 }
 
-const METRIC_COUNT: usize = 7;
+const METRIC_COUNT: usize = 8;
 
 /// The metric columns of `robustness.csv`, after `setup`.
 pub const METRICS: [&str; METRIC_COUNT] = [
@@ -225,6 +243,7 @@ pub const METRICS: [&str; METRIC_COUNT] = [
     "control_effort",
     "saturated_samples",
     "rho_final_m",
+    "below_5_cm_from_s",
 ];
 
 /// The name of each scenario's main metric, the first metric column.
@@ -336,7 +355,12 @@ impl Study {
             Err(error) => (false, failure_reason(&error)),
             Ok(result) => {
                 let m = &result.metrics;
-                let rho_final = m.position.as_ref().map_or(f64::NAN, |p| p.rho_final);
+                let rho_final = m.approach.as_ref().map_or(f64::NAN, |p| p.rho_final);
+                let below_5_cm = m
+                    .approach
+                    .as_ref()
+                    .and_then(|p| p.below_5_cm_from_s)
+                    .unwrap_or(f64::NAN);
                 metrics = [
                     judge.main_metric(rho_final),
                     m.end_time_s,
@@ -345,6 +369,7 @@ impl Study {
                     m.control_effort,
                     m.saturated_samples as f64,
                     rho_final,
+                    below_5_cm,
                 ];
                 match &m.fault {
                     Some(fault) => {
@@ -356,8 +381,17 @@ impl Study {
                 }
             }
         };
+        // A row names its setup by its index among the distinct setup names
+        // (the header's `setups`), as `parse_row` reads it back: the runs of
+        // one setup under different controllers share it, so that unsharded
+        // and merged rows sort alike.
+        let name = &self.scenario.runs[id.setup].name;
+        let setup = distinct(self.scenario.runs.iter().map(|r| r.name.clone()))
+            .iter()
+            .position(|n| n == name)
+            .unwrap_or(id.setup);
         TrialRow {
-            id,
+            id: TrialId { setup, ..id },
             controller: controller_name(&self.scenario.runs[id.setup].controller).to_string(),
             setup: self.scenario.runs[id.setup].name.clone(),
             level: self.levels[id.level],

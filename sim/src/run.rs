@@ -7,6 +7,7 @@
 use serde::Serialize;
 use wip_control::controller::SampledController;
 use wip_control::lqr_velocity::LqrVelocityController;
+use wip_control::parking::{ParkingController, ParkingStatistics};
 use wip_control::position::{polar, PositionController, PositionStatistics};
 use wip_control::safety::{SafetyLayer, SafetyLimits};
 use wip_control::velocity::{VelocityController, VelocityTarget};
@@ -79,9 +80,106 @@ pub struct Metrics {
     /// Velocity runs.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub velocity: Option<VelocityMetrics>,
-    /// Position runs.
+    /// Position runs (the paper's law).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub position: Option<PositionMetrics>,
+    /// Position runs of either law: how O approached the origin.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub approach: Option<ApproachMetrics>,
+    /// Runs of the parking law.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub parking: Option<ParkingMetrics>,
+}
+
+/// The distances of [`ApproachMetrics`]' settling times, m.
+pub const APPROACH_BANDS: [f64; 3] = [0.05, 0.01, 0.001];
+
+/// How O approached the origin in a position run (either law), from every
+/// sample.
+#[derive(Clone, Debug, Serialize)]
+pub struct ApproachMetrics {
+    /// ρ(t₀), m.
+    pub rho_initial: f64,
+    /// The largest ρ, m.
+    pub rho_peak: f64,
+    /// ρ at the end, m.
+    pub rho_final: f64,
+    /// ρ at t = 35 s (Fig. 7's horizon), m, if the run got there.
+    pub rho_at_35_s: Option<f64>,
+    /// The earliest time after which ρ < 0.05 m at every later sample, s.
+    pub below_5_cm_from_s: Option<f64>,
+    /// The earliest time after which ρ < 0.01 m at every later sample, s.
+    pub below_1_cm_from_s: Option<f64>,
+    /// The earliest time after which ρ < 1 mm at every later sample, s.
+    pub below_1_mm_from_s: Option<f64>,
+}
+
+/// Builds [`ApproachMetrics`] one sample at a time.
+#[derive(Clone, Copy, Debug)]
+struct Approach {
+    rho_initial: Option<f64>,
+    rho_peak: f64,
+    rho_final: f64,
+    rho_at_35_s: Option<f64>,
+    bands: [Settling; 3],
+}
+
+impl Approach {
+    fn new() -> Approach {
+        Approach {
+            rho_initial: None,
+            rho_peak: f64::NEG_INFINITY,
+            rho_final: f64::NAN,
+            rho_at_35_s: None,
+            bands: [Settling::default(); 3],
+        }
+    }
+
+    fn observe(&mut self, s: &Sample) {
+        let rho = polar(&s.state).0;
+        self.rho_initial.get_or_insert(rho);
+        self.rho_peak = self.rho_peak.max(rho);
+        self.rho_final = rho;
+        if self.rho_at_35_s.is_none() && s.time >= 35.0 - 1e-9 {
+            self.rho_at_35_s = Some(rho);
+        }
+        for (band, distance) in self.bands.iter_mut().zip(APPROACH_BANDS) {
+            band.observe(s.time, rho < distance);
+        }
+    }
+
+    fn metrics(&self) -> ApproachMetrics {
+        ApproachMetrics {
+            rho_initial: self.rho_initial.unwrap_or(f64::NAN),
+            rho_peak: self.rho_peak,
+            rho_final: self.rho_final,
+            rho_at_35_s: self.rho_at_35_s,
+            below_5_cm_from_s: self.bands[0].since,
+            below_1_cm_from_s: self.bands[1].since,
+            below_1_mm_from_s: self.bands[2].since,
+        }
+    }
+}
+
+/// Metrics of a run of the parking law.
+#[derive(Clone, Debug, Serialize)]
+pub struct ParkingMetrics {
+    /// W of `wip_control::parking` without its δ term at t₀, m²/s².
+    pub lyapunov_initial: f64,
+    /// The same at the end.
+    pub lyapunov_final: f64,
+    /// δ̂ at the end, m/s².
+    pub acceleration_offset_final: f64,
+    /// Updates.
+    pub updates: usize,
+    /// Updates at which α_r was saturated at ±α_max.
+    pub saturated: usize,
+    /// Updates at which δ̂ was at its bound.
+    pub offset_at_bound: usize,
+    /// Root solves that reached the iteration cap.
+    pub solver_cap_reached: usize,
+    /// The most function evaluations of one root solve.
+    pub max_solver_evaluations: usize,
 }
 
 /// The safety layer's limits as written to `summary.json` (null = none).
@@ -313,6 +411,8 @@ pub fn run_observed(
     let simulation = &run.simulation;
     let mut extremes = Extremes::new();
     let mut traces = Traces::new(if with_traces { simulation.horizon } else { 0.0 });
+    let mut approach = Approach::new();
+    let mut parking = None;
     let (trajectory, lyapunov, velocity, position, controller, pitch_limit) = match run.controller {
         ControllerSpec::Velocity {
             gains,
@@ -365,6 +465,7 @@ pub fn run_observed(
             let (mut rho_peak, mut rho_peak_time) = (f64::NEG_INFINITY, 0.0);
             let trajectory = simulation.run(&mut safe, run.initial, |s| {
                 extremes.observe(s);
+                approach.observe(s);
                 observe(s);
                 if with_traces {
                     traces.observe(s, potential.lyapunov(&s.state));
@@ -417,7 +518,49 @@ pub fn run_observed(
                 alpha_max,
             )
         }
+        ControllerSpec::Parking { gains, alpha_max } => {
+            let controller = ParkingController::new(simulation.params, gains, alpha_max)?;
+            // W depends on the gains and the state only.
+            let potential = controller.clone();
+            let mut safe = SafetyLayer::new(controller, run.safety)?;
+            let trajectory = simulation.run(&mut safe, run.initial, |s| {
+                extremes.observe(s);
+                approach.observe(s);
+                observe(s);
+                if with_traces {
+                    traces.observe(s, potential.lyapunov(&s.state));
+                }
+            })?;
+            let lyapunov: Vec<f64> = trajectory
+                .samples
+                .iter()
+                .map(|s| potential.lyapunov(&s.state))
+                .collect();
+            let ParkingStatistics {
+                updates,
+                saturated,
+                offset_at_bound,
+                solver_cap_reached,
+                max_solver_evaluations,
+            } = safe.controller().statistics();
+            parking = Some(ParkingMetrics {
+                lyapunov_initial: lyapunov[0],
+                lyapunov_final: lyapunov[lyapunov.len() - 1],
+                acceleration_offset_final: safe.controller().acceleration_offset(),
+                updates,
+                saturated,
+                offset_at_bound,
+                solver_cap_reached,
+                max_solver_evaluations,
+            });
+            (trajectory, Some(lyapunov), None, None, "parking", alpha_max)
+        }
     };
+    let approach = matches!(
+        run.controller,
+        ControllerSpec::Position { .. } | ControllerSpec::Parking { .. }
+    )
+    .then(|| approach.metrics());
     let samples = trajectory.samples;
     let last = samples[samples.len() - 1];
     let metrics = Metrics {
@@ -442,6 +585,8 @@ pub fn run_observed(
         imperfections: ImperfectionSettings::of(&simulation.imperfections),
         velocity,
         position,
+        approach,
+        parking,
     };
     Ok(RunResult {
         run: run.clone(),

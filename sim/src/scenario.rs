@@ -11,6 +11,7 @@ use serde::Deserialize;
 use wip_dynamics::{Params, State};
 
 use wip_control::lqr_velocity::LqrWeights;
+use wip_control::parking::ParkingGains;
 use wip_control::position::{largest_feasible_k_sigma, PositionGains};
 use wip_control::safety::SafetyLimits;
 use wip_control::velocity::{VelocityGains, VelocityTarget};
@@ -20,7 +21,7 @@ use crate::plant::{parameter_fields, Friction, Imperfections, Noise, PARAMETER_N
 use crate::simulate::{Integrator, Simulation, MAX_MEASUREMENT_DELAY, STATE_NAMES};
 
 /// The names of the built-in scenarios.
-pub const BUILT_IN: [&str; 4] = ["fig3", "fig4", "fig7", "lqr"];
+pub const BUILT_IN: [&str; 5] = ["fig3", "fig4", "fig7", "lqr", "position"];
 
 /// The velocity controller's sample rate in the built-in scenarios, Hz. The
 /// paper gives none. At 200 Hz the first sample of Fig. 3 sees α̇ = 0, so the
@@ -87,6 +88,13 @@ pub enum ControllerSpec {
         alpha_max: f64,
         /// ρ_m used to choose k_Σ, m.
         rho_max: f64,
+    },
+    /// The parking law (`wip_control::parking`).
+    Parking {
+        /// Its gains.
+        gains: ParkingGains,
+        /// α_max, rad.
+        alpha_max: f64,
     },
 }
 
@@ -380,13 +388,16 @@ pub fn position_gains(params: &Params, alpha_max: f64, sigma: f64, rho_max: f64)
     )
 }
 
+/// α_max of Table II (Fig. 7), 5°, rad.
+pub const FIG7_ALPHA_MAX: f64 = PI / 36.0;
+
 /// Fig. 7: position stabilization from ρ = 2.5 m, φ = −π/3, θ = 0, θ̇ = 0.1 rad/s,
 /// v = 0.25 m/s with c_z = 2R and α_max = 5° (Table II); 35 s.
 #[must_use]
 pub fn fig7() -> Scenario {
     let mut params = Params::table_i();
     params.c_z = 2.0 * params.r;
-    let alpha_max = PI / 36.0;
+    let alpha_max = FIG7_ALPHA_MAX;
     let (rho, phi) = (2.5, -PI / 3.0);
     let rho_max = RHO_MAX_FACTOR * rho;
     let run = Run {
@@ -408,6 +419,48 @@ pub fn fig7() -> Scenario {
     }
 }
 
+/// The parking twin of a run of the paper's position controller: the same
+/// setup (name, plant, initial state, horizon, safety) under the parking law
+/// with its default gains and the run's α_max; `None` for any other
+/// controller.
+#[must_use]
+pub fn parking_twin(run: &Run) -> Option<Run> {
+    let ControllerSpec::Position { alpha_max, .. } = run.controller else {
+        return None;
+    };
+    let mut twin = run.clone();
+    twin.label = format!("parking law, {}", run.label);
+    twin.controller = ControllerSpec::Parking {
+        gains: ParkingGains::default_gains(),
+        alpha_max,
+    };
+    Some(twin)
+}
+
+/// `wip simulate position`: Fig. 7's set-up (c_z = 2R, ρ = 2.5 m, φ = −π/3,
+/// θ = 0, v = 0.25 m/s, θ̇ = 0.1 rad/s, α_max = 5°, 200 Hz, 35 s) under the
+/// paper's law (`position-paper`, exactly `fig7`) and the parking law
+/// (`position-new`).
+#[must_use]
+pub fn position() -> Scenario {
+    let mut paper = fig7().runs.remove(0);
+    let mut new = paper.clone();
+    new.controller = ControllerSpec::Parking {
+        gains: ParkingGains::default_gains(),
+        alpha_max: FIG7_ALPHA_MAX,
+    };
+    paper.name = "position-paper".into();
+    paper.label = "paper (Section VI)".into();
+    new.name = "position-new".into();
+    new.label = "parking law".into();
+    Scenario {
+        name: "position".into(),
+        title: "Position stabilization from Fig. 7's start: the paper's law and the parking law"
+            .into(),
+        runs: vec![paper, new],
+    }
+}
+
 /// The built-in scenario of that name, or an error listing the accepted names.
 pub fn built_in(name: &str) -> Result<Scenario, ScenarioError> {
     match name {
@@ -415,6 +468,7 @@ pub fn built_in(name: &str) -> Result<Scenario, ScenarioError> {
         "fig4" => Ok(fig4()),
         "fig7" => Ok(fig7()),
         "lqr" => Ok(lqr()),
+        "position" => Ok(position()),
         other => Err(error(format!(
             "unknown scenario `{other}`: accepted values are {} or a path to a .toml file",
             BUILT_IN.join(", ")
@@ -422,7 +476,7 @@ pub fn built_in(name: &str) -> Result<Scenario, ScenarioError> {
     }
 }
 
-/// A scenario from `fig3`, `fig4`, `fig7` or the path of a `.toml` file.
+/// A scenario from `fig3`, `fig4`, `fig7`, `lqr`, `position` or the path of a `.toml` file.
 pub fn resolve(argument: &str) -> Result<Scenario, ScenarioError> {
     if BUILT_IN.contains(&argument) {
         return built_in(argument);
@@ -455,6 +509,7 @@ struct ScenarioFile {
     velocity: Option<VelocityFile>,
     lqr: Option<LqrFile>,
     position: Option<PositionFile>,
+    parking: Option<ParkingFile>,
     integrator: Option<IntegratorFile>,
     safety: Option<SafetyFile>,
     imperfections: Option<ImperfectionsFile>,
@@ -775,6 +830,25 @@ struct PositionFile {
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
+struct ParkingFile {
+    alpha_max: f64,
+    k_a: Option<f64>,
+    k_av: Option<f64>,
+    approach_rate: Option<f64>,
+    max_speed: Option<f64>,
+    turn_rate: Option<f64>,
+    fade_radius: Option<f64>,
+    speed_rate: Option<f64>,
+    distance_weight: Option<f64>,
+    distance_scale: Option<f64>,
+    yaw_rate: Option<f64>,
+    adaptation: Option<f64>,
+    max_offset_fraction: Option<f64>,
+    speed_filter: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 struct IntegratorFile {
     method: String,
     step: Option<f64>,
@@ -995,8 +1069,36 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
             gains.validate().map_err(|e| error(format!("position: {e}")))?;
             ControllerSpec::Position { gains, alpha_max, rho_max }
         }
+        "parking" => {
+            if file.velocity.is_some() || file.position.is_some() || file.lqr.is_some() {
+                return Err(error("a [velocity], [lqr] or [position] table is given but controller = \"parking\""));
+            }
+            let p = file.parking.ok_or_else(|| error("controller = \"parking\" needs a [parking] table (alpha_max)"))?;
+            let alpha_max = check_pitch_limit("parking.alpha_max", p.alpha_max)?;
+            let d = ParkingGains::default_gains();
+            let gains = ParkingGains {
+                k_a: p.k_a.unwrap_or(d.k_a),
+                k_av: p.k_av.unwrap_or(d.k_av),
+                approach_rate: p.approach_rate.unwrap_or(d.approach_rate),
+                max_speed: p.max_speed.unwrap_or(d.max_speed),
+                turn_rate: p.turn_rate.unwrap_or(d.turn_rate),
+                fade_radius: p.fade_radius.unwrap_or(d.fade_radius),
+                speed_rate: p.speed_rate.unwrap_or(d.speed_rate),
+                distance_weight: p.distance_weight.unwrap_or(d.distance_weight),
+                distance_scale: p.distance_scale.unwrap_or(d.distance_scale),
+                yaw_rate: p.yaw_rate.unwrap_or(d.yaw_rate),
+                adaptation: p.adaptation.unwrap_or(d.adaptation),
+                max_offset_fraction: p.max_offset_fraction.unwrap_or(d.max_offset_fraction),
+                speed_filter: p.speed_filter.unwrap_or(d.speed_filter),
+            };
+            gains.validate().map_err(|e| error(format!("parking: {e}")))?;
+            // The construction checks what depends on the model (c_z > 0).
+            wip_control::parking::ParkingController::new(params, gains, alpha_max)
+                .map_err(|e| error(format!("parking: {e}")))?;
+            ControllerSpec::Parking { gains, alpha_max }
+        }
         other => {
-            return Err(error(format!("invalid value `controller` = {other:?}: accepted values are \"velocity\", \"lqr\" and \"position\"")))
+            return Err(error(format!("invalid value `controller` = {other:?}: accepted values are \"velocity\", \"lqr\", \"position\" and \"parking\"")))
         }
     };
     let run = Run {

@@ -29,11 +29,15 @@ pub enum Quantity {
     TorqueLeft,
     /// ρ = |O|, m.
     Distance,
-    /// V of (65), m²/s² (position runs).
+    /// V of (65) or W of the parking law, m²/s² (position runs).
     Lyapunov,
+    /// θ̇, rad/s.
+    YawRate,
+    /// log₁₀ ρ, ρ in m (at least 1e-9 m).
+    LogDistance,
 }
 
-const QUANTITIES: usize = 8;
+const QUANTITIES: usize = 10;
 
 impl Quantity {
     fn index(self) -> usize {
@@ -50,6 +54,8 @@ impl Quantity {
             Quantity::TorqueLeft => sample.torques[1],
             Quantity::Distance => polar(&sample.state).0,
             Quantity::Lyapunov => lyapunov,
+            Quantity::YawRate => sample.state[6],
+            Quantity::LogDistance => polar(&sample.state).0.max(1e-9).log10(),
         }
     }
 }
@@ -63,6 +69,8 @@ const ALL: [Quantity; QUANTITIES] = [
     Quantity::TorqueLeft,
     Quantity::Distance,
     Quantity::Lyapunov,
+    Quantity::YawRate,
+    Quantity::LogDistance,
 ];
 
 /// The smallest and largest value of one interval, with their times.

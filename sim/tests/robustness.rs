@@ -50,8 +50,8 @@ fn outputs_are_byte_identical_for_1_and_2_threads_and_for_3_merged_shards() {
     let csv = String::from_utf8(read(&one, "robustness.csv")).unwrap();
     assert_eq!(
         csv.lines().count(),
-        1 + 8,
-        "a header and 4 trials at each of 2 levels"
+        1 + 16,
+        "a header and 4 trials at each of 2 levels for each of 2 controllers"
     );
     assert!(csv.starts_with("controller,level,trial,seed,success,reason,"));
     let mut shards = Vec::new();
@@ -108,7 +108,7 @@ fn outputs_are_byte_identical_for_1_and_2_threads_and_for_3_merged_shards() {
 }
 
 #[test]
-fn at_zero_uncertainty_every_trial_of_the_paper_controllers_and_the_lqr_succeeds() {
+fn at_zero_uncertainty_every_trial_of_the_paper_controllers_the_lqr_and_the_parking_law_succeeds() {
     let never = || false;
     let tick = || {};
     for name in ["fig3", "fig4", "fig7"] {
@@ -140,6 +140,10 @@ fn at_zero_uncertainty_every_trial_of_the_paper_controllers_and_the_lqr_succeeds
         assert_eq!(
             rows.iter().filter(|r| r.controller == "lqr").count(),
             if name == "fig7" { 0 } else { expected }
+        );
+        assert_eq!(
+            rows.iter().filter(|r| r.controller == "parking").count(),
+            if name == "fig7" { 1 } else { 0 }
         );
         for row in rows {
             println!(

@@ -1,7 +1,8 @@
 //! `wip`: simulate the paper's controllers, and study their robustness.
 //!
 //! ```text
-//! wip simulate <fig3|fig4|fig7|lqr|FILE.toml> --out DIR [--output-rate HZ] [--imperfections FILE]
+//! wip simulate <fig3|fig4|fig7|lqr|position|FILE.toml> --out DIR [--output-rate HZ] [--imperfections FILE]
+//! wip simulate position-sweep --out DIR [--starts N] [--seed S] [--threads T]
 //! wip robustness <fig3|fig4|fig7|FILE.toml> --trials N --seed S --out DIR
 //!     [--threads T] [--levels 0,5,10,20,30] [--shard k/n] [--imperfections FILE]
 //! wip robustness-merge DIR... --out DIR
@@ -32,7 +33,8 @@ use wip_sim::scenario::{overlay_from_file, resolve};
 
 mod robustness;
 
-const USAGE: &str = "usage: wip simulate <fig3|fig4|fig7|lqr|FILE.toml> --out DIR [--output-rate HZ] [--imperfections FILE]
+const USAGE: &str = "usage: wip simulate <fig3|fig4|fig7|lqr|position|FILE.toml> --out DIR [--output-rate HZ] [--imperfections FILE]
+       wip simulate position-sweep --out DIR [--starts N] [--seed S] [--threads T]
        wip robustness <fig3|fig4|fig7|FILE.toml> --trials N --seed S --out DIR [--threads T] [--levels 0,5,10,20,30] [--shard k/n] [--imperfections FILE]
        wip robustness-merge DIR... --out DIR";
 
@@ -49,7 +51,14 @@ fn main() -> ExitCode {
 fn run(arguments: Vec<String>) -> Result<(), String> {
     let mut arguments = arguments.into_iter();
     match arguments.next().as_deref() {
-        Some("simulate") => simulate(arguments),
+        Some("simulate") => {
+            let arguments: Vec<String> = arguments.collect();
+            if arguments.first().map(String::as_str) == Some("position-sweep") {
+                robustness::sweep(arguments[1..].to_vec())
+            } else {
+                simulate(arguments.into_iter())
+            }
+        }
         Some("robustness") => robustness::study(arguments.collect()),
         Some("robustness-merge") => robustness::merge(arguments.collect()),
         Some("-h" | "--help") => {
@@ -135,6 +144,19 @@ fn simulate(mut arguments: std::vec::IntoIter<String>) -> Result<(), String> {
             line += &format!(
                 ", ρ(end) = {:.4} m (peak {:.4} m at {:.2} s), V(end)/V(0) = {:.4}",
                 p.rho_final, p.rho_peak, p.rho_peak_time_s, p.lyapunov_ratio
+            );
+        } else if let Some(a) = &m.approach {
+            line += &format!(
+                ", ρ(end) = {:.3e} m (peak {:.4} m)",
+                a.rho_final, a.rho_peak
+            );
+        }
+        if let Some(a) = &m.approach {
+            let show = |t: Option<f64>| t.map_or("never".to_string(), |t| format!("{t:.2} s"));
+            line += &format!(
+                ", below 5 cm from {}, below 1 cm from {}",
+                show(a.below_5_cm_from_s),
+                show(a.below_1_cm_from_s)
             );
         }
         let _ = writeln!(stdout, "{line}");

@@ -201,3 +201,65 @@ pub fn merge(arguments: Vec<String>) -> Result<(), String> {
     );
     Ok(())
 }
+
+/// `wip simulate position-sweep --out DIR [--starts N] [--seed S] [--threads T]`.
+pub fn sweep(arguments: Vec<String>) -> Result<(), String> {
+    use wip_sim::sweep::{run_sweep, starts, summarize, write_sweep};
+    let mut arguments = arguments.into_iter();
+    let (mut out, mut count, mut seed, mut threads) = (None, 200, 1, None);
+    while let Some(argument) = arguments.next() {
+        match argument.as_str() {
+            "--out" => out = Some(std::path::PathBuf::from(value(&mut arguments, "--out", "a directory")?)),
+            "--starts" => count = whole("--starts", &value(&mut arguments, "--starts", "a number of starts")?, 1, 100_000)? as usize,
+            "--seed" => seed = whole("--seed", &value(&mut arguments, "--seed", "a seed")?, 0, u64::MAX)?,
+            "--threads" => threads = Some(whole("--threads", &value(&mut arguments, "--threads", "a number of threads")?, 1, 1024)? as usize),
+            other => {
+                return Err(format!(
+                    "unexpected argument `{other}`: accepted flags are `--out DIR`, `--starts N`, `--seed S`, `--threads T`\n{USAGE}"
+                ))
+            }
+        }
+    }
+    let out = out.ok_or_else(|| format!("`--out DIR` is required\n{USAGE}"))?;
+    wip_sim::output::check_writable(&out).map_err(|e| e.to_string())?;
+    let threads =
+        threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
+    let begun = std::time::Instant::now();
+    let starts = starts(seed, count);
+    let rows = run_sweep(&starts, threads).map_err(|e| e.to_string())?;
+    let written = write_sweep(&out, seed, count, &rows).map_err(|e| e.to_string())?;
+    let mut stdout = std::io::stdout().lock();
+    for s in summarize(&rows) {
+        let worst = s.worst.as_ref().map_or(String::new(), |w| {
+            format!(
+                "; worst: start {} (rho0 = {:.3} m, phi0 = {:.3} rad, theta0 = {:.3} rad): rho(60 s) = {:.3e} m{}",
+                w.start.index,
+                w.start.rho,
+                w.start.phi,
+                w.start.theta,
+                w.rho_final,
+                if w.failure.is_empty() { String::new() } else { format!(", {}", w.failure) }
+            )
+        });
+        let _ = writeln!(
+            stdout,
+            "{}: {}/{} starts below 5 cm within 60 s ({:.1} %), {} failed, max |alpha| = {:.2} deg, max |tau| = {:.2} N m{worst}",
+            s.controller,
+            s.reached,
+            s.starts,
+            100.0 * s.fraction_reached,
+            s.failed,
+            s.max_abs_alpha.to_degrees(),
+            s.max_abs_torque
+        );
+    }
+    let _ = writeln!(
+        stdout,
+        "position-sweep: {count} starts on {threads} threads in {:.2} s",
+        begun.elapsed().as_secs_f64()
+    );
+    for path in written {
+        let _ = writeln!(stdout, "wrote {}", path.display());
+    }
+    Ok(())
+}
