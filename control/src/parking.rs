@@ -49,7 +49,20 @@
 //! quantity is a smooth function of the measured state: no polar angle, no
 //! division by ρ, and no decision on a measured rate (the paper's law holds its
 //! higher level while |α̇| > ε = 0.001 rad/s, which a gyro's bias of 0.5 °/s
-//! never lets go).
+//! almost never lets go: 236 updates in 7000 samples of Fig. 7 with the
+//! realistic imperfections).
+//!
+//! # The speed it feeds back
+//!
+//! To tip the body forward the wheels first roll backwards: v responds to w₂
+//! with the opposite sign (v̇ of (48) has the term (g₁[6]/g₁[5]) w₂). Fed back
+//! through v, that fast counter-motion closes a loop around the pitch level and
+//! the first version of this law chattered at about 2 Hz between ±α_max. The
+//! law feeds back instead the momentum speed v_m = v − q α̇, q = g₁[6]/g₁[5]
+//! (v_m = z₇/g₁[5] of (42)), whose rate is input-free ((45): it is v̇ without
+//! the w₂ term, and f_ss at rest). A gyro bias b would offset v_m by −q b, so
+//! the estimate is complementary: v̂ = v − q α̇ + LPF_ω_f(q α̇), the encoders' v
+//! below ω_f and v_m above it.
 //!
 //! # The Lyapunov function and its decrease
 //!
@@ -61,7 +74,7 @@
 //! (with (P1): d/dt of the first term is k_p μ d v = k_p μ d (v_d + e_v); the
 //! cross terms ±k_p μ d e_v and ±(δ − δ̂) e_v cancel; d s(d) ≥ 0). Both (P1)
 //! and (P2) are identities, proven exactly in the audit (`wip-verify`,
-//! `parking.*`). What follows for the reduced model while α_r is not
+//! `parking.*` in `generated/VERIFICATION.md`). What follows for the reduced model while α_r is not
 //! saturated and δ̂ not at its bound:
 //! - W never increases, so ρ never exceeds the ρ of k_p ρ_s² (√(1 + ρ²/ρ_s²) − 1)
 //!   = W(0), and |e_v|, |e_ω|, |δ − δ̂| stay below √(2 W(0)) (times √γ for the last).
@@ -94,13 +107,16 @@
 //!
 //! # What is proven and what is measured
 //!
-//! Proven (exactly, in the audit): (P1), (P2), (P3) and |ω_d| ≤ k_h/2. Proven on
+//! Proven (exactly, in the audit): (P1), (P2), (P3), |ω_d| ≤ k_h/2, the
+//! implemented ω̇_d, and the determinant c γ at the abeam rest points. Proven on
 //! paper from them, for the reduced model: the bound on ρ, convergence to rest
 //! with d = 0, the saddle condition. Only measured (by `wip simulate position`,
 //! `position-sweep` and `wip robustness position`): that the full model, where
 //! α lags α_r and v̇ has the extra terms of (48), behaves like the reduced one
 //! (the two levels are a singular perturbation, not a proof), and every figure
-//! under noise, bias, delay, saturation and parameter mismatch.
+//! under noise, bias, delay, saturation and parameter mismatch. The speed
+//! estimate v̂ differs from v by a high-passed q α̇; the proof is for the
+//! reduced model, where α̇ = 0 and the two agree.
 
 use nalgebra::SVector;
 use wip_dynamics::{Model, Params, State};
@@ -148,11 +164,17 @@ pub struct ParkingGains {
 impl ParkingGains {
     /// The defaults: Table II's lower level (k_a = 828.42 1/s², k_av = 46.05
     /// 1/s), an approach rate of 0.5 /s near the goal, at most 0.4 m/s, turning
-    /// at 1.5 /s with a 2 cm fade radius, k_e = 0.6 /s, k_p = 0.15 /s² with
-    /// ρ_s = 1 m, k_w = 3 /s, γ = 0.3 /s and δ̂ within 20 % of f_ss(α_max).
-    /// They were chosen from the linearization at the goal (poles of d:
-    /// s² + (k_ρ + k_e) s + k_ρ k_e + k_p, here −0.55 ± 0.39i) and Fig. 7's
-    /// start, whose first demand is below f_ss(5°).
+    /// at 1.5 /s with a 2 cm fade radius, k_e = 0.5 /s, k_p = 0.15 /s² with
+    /// ρ_s = 1 m, k_w = 3 /s, γ = 0.3 /s, δ̂ within 20 % of f_ss(α_max), and
+    /// the speed filter at 0.2 rad/s. The linearization at the goal, in
+    /// (d, e_v, δ − δ̂), has the characteristic polynomial
+    /// s³ + (k_ρ + k_e) s² + (k_ρ k_e + k_p + γ) s + γ k_ρ = s³ + s² + 0.7 s + 0.15,
+    /// roots −0.31 and −0.35 ± 0.61i: the tail of Fig. 7's run decays at
+    /// 0.32 /s (measured from ρ(25 s) to ρ(35 s)). k_e was lowered from 0.6 to 0.5 so that the first
+    /// sample's pitch step keeps the peak torque within twice the paper law's
+    /// (50.96 N m against 28.72 N m; 58.82 N m at 0.6). γ = 0 would reach 5 cm
+    /// sooner in the ideal run (7.8 s against 14.0 s) but leaves a gyro bias's
+    /// 7 mm offset.
     #[must_use]
     pub fn default_gains() -> ParkingGains {
         ParkingGains {

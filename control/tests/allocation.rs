@@ -11,6 +11,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use wip_control::controller::SampledController;
 use wip_control::lqr_velocity::{LqrVelocityController, LqrWeights};
+use wip_control::parking::{ParkingController, ParkingGains};
 use wip_control::position::{largest_feasible_k_sigma, PositionController, PositionGains};
 use wip_control::safety::{SafetyLayer, SafetyLimits};
 use wip_control::velocity::{VelocityController, VelocityGains, VelocityTarget};
@@ -126,6 +127,13 @@ fn no_controller_allocates_in_update() {
     let mut safe = SafetyLayer::new(position, SafetyLimits::OFF).unwrap();
     let (count, samples) = allocations_in_updates(&params, &mut safe, initial, 5e-3, 2000);
     println!("position controller: {count} allocations in {samples} updates");
+    assert_eq!(count, 0);
+
+    // The parking law from the same start.
+    let parking = ParkingController::new(params, ParkingGains::default_gains(), alpha_max).unwrap();
+    let mut safe = SafetyLayer::new(parking, SafetyLimits::OFF).unwrap();
+    let (count, samples) = allocations_in_updates(&params, &mut safe, initial, 5e-3, 2000);
+    println!("parking law: {count} allocations in {samples} updates");
     assert_eq!(count, 0);
 
     // The LQR baseline on Fig. 4's step for 5 s at 1 kHz (its design, at

@@ -52,6 +52,26 @@ pub const LINEAR_COORDINATES: [&str; 2] = ["x_o", "y_o"];
 /// inputs v₁, v₂ after the feedback (23) and w₁, w₂ after (33)–(34).
 pub const EXTRA_SYMBOLS: [&str; 7] = ["v", "tau_r", "tau_l", "v_1", "v_2", "w_1", "w_2"];
 
+/// The symbols of the parking law's proofs (`wip_control::parking`): its
+/// gains k_ρ, k_h, k_e, k_p, k_w, γ and fade radius ρ_p, the unknown offset δ
+/// and its estimate δ̂, and the values s(d), s′(d) and μ(ρ) of its saturation
+/// and pull functions (square roots, so kept as symbols with the chain rule
+/// stated).
+pub const LAW_SYMBOLS: [&str; 12] = [
+    "k_rho",
+    "k_h",
+    "k_e",
+    "k_p",
+    "k_w",
+    "gamma",
+    "rho_p",
+    "delta",
+    "delta_hat",
+    "s_d",
+    "s_d_prime",
+    "mu",
+];
+
 /// An error of the algebra layer: an expression outside the supported class.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum AlgebraError {
@@ -144,6 +164,7 @@ impl VariableMap {
             names.push(acceleration_name(coordinate));
         }
         names.extend(EXTRA_SYMBOLS.iter().map(|s| s.to_string()));
+        names.extend(LAW_SYMBOLS.iter().map(|s| s.to_string()));
         let symbols: Vec<Symbol> = names.iter().map(|n| symbol!(n.as_str())).collect();
         let variables = Arc::new(symbols.iter().map(|s| PolyVariable::from(*s)).collect());
         let index_by_name = names

@@ -1,11 +1,12 @@
 //! One controller `update` (the velocity controller of Fig. 3, the LQR
-//! baseline on the same set-up, and the position controller of Fig. 7) at the
-//! initial state of their runs, bare and behind the safety layer (with a torque
+//! baseline on the same set-up, the position controller of Fig. 7 and the
+//! parking law from the same start) at the initial state of their runs, bare and behind the safety layer (with a torque
 //! limit and a tilt trip), and the LQR gain computation, in one criterion run.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use wip_control::controller::SampledController;
 use wip_control::lqr_velocity::{LqrVelocityController, LqrWeights};
+use wip_control::parking::{ParkingController, ParkingGains};
 use wip_control::position::PositionController;
 use wip_control::safety::{SafetyLayer, SafetyLimits};
 use wip_control::velocity::VelocityController;
@@ -86,6 +87,19 @@ fn update(c: &mut Criterion) {
     c.bench_function("position update (fig7, 200 Hz)", |b| {
         b.iter(|| {
             position
+                .update(0.0, black_box(&position_state), 5e-3)
+                .map(|o| o.torques)
+        })
+    });
+    let mut parking = ParkingController::new(
+        fig7.simulation.params,
+        ParkingGains::default_gains(),
+        alpha_max,
+    )
+    .unwrap();
+    c.bench_function("parking update (fig7 start, 200 Hz)", |b| {
+        b.iter(|| {
+            parking
                 .update(0.0, black_box(&position_state), 5e-3)
                 .map(|o| o.torques)
         })

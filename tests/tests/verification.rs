@@ -442,3 +442,33 @@ fn general_model_keeps_the_structural_claims_of_sections_iii_and_iv() {
         Verdict::Differs
     );
 }
+
+#[test]
+fn parking_law_identities_p1_p2_p3_hold_exactly() {
+    for id in [
+        "parking.p1_along_rate",
+        "parking.p1_across_rate",
+        "parking.p1_radial_rate",
+        "parking.yaw_reference_rate",
+        "parking.p2_lyapunov_decrease",
+        "parking.p3_heading_error_rate",
+        "parking.yaw_reference_bound",
+        "parking.abeam_rest_point_determinant",
+    ] {
+        assert_verdict(id, Verdict::Matches);
+    }
+}
+
+#[test]
+fn parking_law_time_derivative_tells_a_wrong_kinematic_identity_apart() {
+    let _guard = symbolica_lock();
+    let var = |name: &str| Expr::var(name).unwrap();
+    let along = &(&var("x_o") * &var("cos_theta")) + &(&var("y_o") * &var("sin_theta"));
+    let across = &(&var("x_o") * &var("sin_theta")) - &(&var("y_o") * &var("cos_theta"));
+    let rate = wip_verify::parking::along_motion(&along).unwrap();
+    // (P1) holds with − θ̇ l; the sign flipped, it does not.
+    let right = &var("v") - &(&var("theta_dot") * &across);
+    let wrong = &var("v") + &(&var("theta_dot") * &across);
+    assert!((&rate - &right).is_zero());
+    assert!(!(&rate - &wrong).is_zero());
+}

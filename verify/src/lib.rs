@@ -17,6 +17,7 @@ pub mod check;
 pub mod general;
 pub mod linearization;
 pub mod paper;
+pub mod parking;
 pub mod prerequisites;
 pub mod report;
 pub mod section2;
@@ -65,6 +66,9 @@ pub fn verify_model(model: &DerivedModel, feedback: &Feedback) -> Result<Verific
     checks.extend(
         section5::checks(model, feedback)
             .map_err(|e| format!("Section V-VI checks cannot run: {e}"))?,
+    );
+    checks.extend(
+        parking::checks().map_err(|e| format!("the parking law's checks cannot run: {e}"))?,
     );
     let linearization = linearization::summarize(model)
         .map_err(|e| format!("the linearization cannot be checked: {e}"))?;

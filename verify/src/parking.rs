@@ -1,0 +1,197 @@
+//! The algebra of the parking law (`wip_control::parking`), not a claim of the
+//! paper: the body-frame kinematics (P1), the implemented yaw-reference
+//! derivative, the Lyapunov decrease (P2), the heading-error rate (P3), the
+//! bound |ω_d| ≤ k_h/2 and the determinant of the linearization at a rest point
+//! with the goal abeam. Each is an exact identity in the canonical form
+//! (modulo sin² θ + cos² θ = 1); s(d), s′(d) and μ(ρ) are symbols, with the chain
+//! rule d/dt s(d) = s′(d) ḋ and d/dt P(ρ) = μ ρ ρ̇ stated in the claims.
+
+use wip_derive::{AlgebraError, Expr, Matrix};
+
+use crate::check::{statement, Check};
+
+/// The equation column of these checks: they belong to the parking law.
+const EQUATION: &str = "parking";
+
+/// d/dt of `f` along ẋ_o = v cos θ, ẏ_o = v sin θ and θ̇ (θ through its sine
+/// and cosine).
+pub fn along_motion(f: &Expr) -> Result<Expr, AlgebraError> {
+    let var = Expr::var;
+    let (v, theta_dot) = (var("v")?, var("theta_dot")?);
+    let (sin, cos) = (var("sin_theta")?, var("cos_theta")?);
+    Ok(
+        &(&(&f.partial("x_o")? * &(&v * &cos)) + &(&f.partial("y_o")? * &(&v * &sin)))
+            + &(&theta_dot
+                * &(&(&f.partial("sin_theta")? * &cos) - &(&f.partial("cos_theta")? * &sin))),
+    )
+}
+
+fn exact(id: &str, claim: &str, printed: &str, difference: &Expr) -> Check {
+    let holds = difference.is_zero();
+    let derived = if holds {
+        "the difference is exactly 0".to_string()
+    } else {
+        format!("difference: {}", difference.canonical_string())
+    };
+    statement(id, EQUATION, claim, printed, derived, holds, "exact")
+}
+
+/// Every check of the parking law.
+pub fn checks() -> Result<Vec<Check>, AlgebraError> {
+    let var = Expr::var;
+    let (x, y) = (var("x_o")?, var("y_o")?);
+    let (sin, cos) = (var("sin_theta")?, var("cos_theta")?);
+    let (v, theta_dot) = (var("v")?, var("theta_dot")?);
+    let along = &(&x * &cos) + &(&y * &sin);
+    let across = &(&x * &sin) - &(&y * &cos);
+    let squared = &(&x * &x) + &(&y * &y);
+    let (k_rho, k_h, k_e, k_p, k_w) = (
+        var("k_rho")?,
+        var("k_h")?,
+        var("k_e")?,
+        var("k_p")?,
+        var("k_w")?,
+    );
+    let (gamma, rho_p, delta, delta_hat) = (
+        var("gamma")?,
+        var("rho_p")?,
+        var("delta")?,
+        var("delta_hat")?,
+    );
+    let (s_d, s_d_prime, mu) = (var("s_d")?, var("s_d_prime")?, var("mu")?);
+    let fade = &rho_p * &rho_p;
+    let mut out = Vec::new();
+
+    // (P1).
+    let along_rate = along_motion(&along)?;
+    out.push(exact(
+        "parking.p1_along_rate",
+        "d = x_o cos(theta) + y_o sin(theta) moves as d' = v - theta' l along the model's kinematics",
+        "d' = v - theta' l",
+        &(&along_rate - &(&v - &(&theta_dot * &across))),
+    ));
+    out.push(exact(
+        "parking.p1_across_rate",
+        "l = x_o sin(theta) - y_o cos(theta) moves as l' = theta' d",
+        "l' = theta' d",
+        &(&along_motion(&across)? - &(&theta_dot * &along)),
+    ));
+    let half = Expr::ratio(1, 2)?;
+    out.push(exact(
+        "parking.p1_radial_rate",
+        "rho rho' = d v, and rho^2 = d^2 + l^2",
+        "rho rho' = d v",
+        &(&(&along_motion(&(&half * &squared))? - &(&along * &v))
+            + &(&(&(&along * &along) + &(&across * &across)) - &squared)),
+    ));
+
+    // The yaw reference and the derivative the controller implements.
+    let denominator = &squared + &fade;
+    let yaw_reference = -&(&k_h * &(&along * &across)).checked_div(&denominator)?;
+    let squared_denominator = &denominator * &denominator;
+    let d_along = -&(&(&k_h * &across) * &(&(&(&across * &across) - &(&along * &along)) + &fade))
+        .checked_div(&squared_denominator)?;
+    let d_across = -&(&(&k_h * &along) * &(&(&(&along * &along) - &(&across * &across)) + &fade))
+        .checked_div(&squared_denominator)?;
+    let implemented =
+        &(&d_along * &(&v - &(&theta_dot * &across))) + &(&d_across * &(&theta_dot * &along));
+    let yaw_reference_rate = along_motion(&yaw_reference)?;
+    out.push(
+        exact(
+            "parking.yaw_reference_rate",
+            "the controller's omega_d' = d(omega_d)/dd (v - theta' l) + d(omega_d)/dl theta' d, with its closed-form partials, is the time derivative of omega_d = -k_h d l/(d^2 + l^2 + rho_p^2) along the motion",
+            "d(omega_d)/dd = -k_h l (l^2 - d^2 + rho_p^2)/N^2, d(omega_d)/dl = -k_h d (d^2 - l^2 + rho_p^2)/N^2",
+            &(&yaw_reference_rate - &implemented),
+        )
+        .required(),
+    );
+
+    // (P2): W = k_p P(rho) + e_v^2/2 + e_w^2/2 + (delta - delta_hat)^2/(2 gamma)
+    // under v' = a + delta, theta'' = w_1 and the law.
+    let speed_error = &v + &s_d; // e_v = v - v_d, v_d = -s(d)
+    let yaw_error = &theta_dot - &yaw_reference;
+    let reference_speed_rate = -&(&s_d_prime * &along_rate); // v_d' = -s'(d) d'
+    let acceleration = &(&(&reference_speed_rate - &(&k_e * &speed_error))
+        - &(&(&k_p * &mu) * &along))
+        - &delta_hat;
+    let w_1 = &yaw_reference_rate - &(&k_w * &yaw_error);
+    let offset_error = &delta - &delta_hat;
+    let estimate_rate = &gamma * &speed_error; // delta_hat' = gamma e_v
+    let w_rate = &(&(&(&k_p * &mu) * &along_motion(&(&half * &squared))?)
+        + &(&speed_error * &(&(&acceleration + &delta) - &reference_speed_rate)))
+        + &(&(&yaw_error * &(&w_1 - &yaw_reference_rate))
+            - &(&offset_error * &estimate_rate).checked_div(&gamma)?);
+    let claimed = -&(&(&(&(&k_p * &mu) * &(&along * &s_d))
+        + &(&k_e * &(&speed_error * &speed_error)))
+        + &(&k_w * &(&yaw_error * &yaw_error)));
+    out.push(
+        exact(
+            "parking.p2_lyapunov_decrease",
+            "W' = -k_p mu(rho) d s(d) - k_e e_v^2 - k_w e_w^2 for W = k_p rho_s^2 (sqrt(1 + rho^2/rho_s^2) - 1) + e_v^2/2 + e_w^2/2 + (delta - delta_hat)^2/(2 gamma), under v' = a + delta, theta'' = w_1, a = v_d' - k_e e_v - k_p mu d - delta_hat, w_1 = omega_d' - k_w e_w, delta_hat' = gamma e_v (chain rule: d/dt of the first term is k_p mu rho rho', v_d' = -s'(d) d')",
+            "W' = -k_p mu d s(d) - k_e e_v^2 - k_w e_w^2 <= 0",
+            &(&w_rate - &claimed),
+        )
+        .required(),
+    );
+
+    // (P3): with e_v = e_w = 0, (l/d)' = -(l/d) [k_h rho^2/(rho^2 + rho_p^2) - s(d)/d].
+    let ratio = across.checked_div(&along)?;
+    let ratio_rate =
+        along_motion(&ratio)?.substitute(&[("v", &-&s_d), ("theta_dot", &yaw_reference)])?;
+    let rate = &(&k_h * &squared).checked_div(&denominator)? - &s_d.checked_div(&along)?;
+    out.push(exact(
+        "parking.p3_heading_error_rate",
+        "with v = v_d and theta' = omega_d, tan(psi) = l/d moves as (l/d)' = -(l/d) [k_h rho^2/(rho^2 + rho_p^2) - s(d)/d]",
+        "(l/d)' = -(l/d) [k_h rho^2/(rho^2 + rho_p^2) - s(d)/d]",
+        &(&ratio_rate + &(&ratio * &rate)),
+    ));
+
+    // |omega_d| <= k_h/2: k_h (rho^2 + rho_p^2)/2 -/+ k_h d l = k_h ((d -/+ l)^2 + rho_p^2)/2.
+    let bound = |sign: &Expr| -> Result<Expr, AlgebraError> {
+        let shifted = &along - &(sign * &across);
+        Ok(
+            &(&(&(&half * &k_h) * &denominator) - &(sign * &(&k_h * &(&along * &across))))
+                - &(&(&half * &k_h) * &(&(&shifted * &shifted) + &fade)),
+        )
+    };
+    let difference = &bound(&Expr::one())?.pow(2) + &bound(&-&Expr::one())?.pow(2);
+    out.push(exact(
+        "parking.yaw_reference_bound",
+        "|omega_d| <= k_h/2: (k_h/2)(d^2 + l^2 + rho_p^2) -/+ k_h d l = (k_h/2)((d -/+ l)^2 + rho_p^2) >= 0",
+        "|omega_d| <= k_h/2",
+        &difference,
+    ));
+
+    // The rest point with the goal abeam (theta = 0, d = x_o = 0, l = -y_o):
+    // the linearization in (d, e_v, delta - delta_hat) of d' = e_v - s(d) - l omega_d,
+    // e_v' = -k_e e_v - k_p mu d + (delta - delta_hat), (delta - delta_hat)' = -gamma e_v,
+    // with s(d) ~ k_rho d.
+    let (speed_error_symbol, offset_symbol) = (var("v")?, var("delta")?);
+    let at_heading_zero =
+        |e: &Expr| e.substitute(&[("sin_theta", &Expr::zero()), ("cos_theta", &Expr::one())]);
+    let l0 = -&y;
+    let reference_at = at_heading_zero(&yaw_reference)?;
+    let along_dynamics = &(&speed_error_symbol - &(&k_rho * &x)) - &(&l0 * &reference_at);
+    let speed_dynamics =
+        &(&-&(&k_e * &speed_error_symbol) - &(&(&k_p * &mu) * &x)) + &offset_symbol;
+    let offset_dynamics = -&(&gamma * &speed_error_symbol);
+    let at_rest = |e: Expr| e.substitute(&[("x_o", &Expr::zero())]);
+    let mut rows = Vec::new();
+    for f in [&along_dynamics, &speed_dynamics, &offset_dynamics] {
+        rows.push(vec![
+            at_rest(f.partial("x_o")?)?,
+            at_rest(f.partial("v")?)?,
+            at_rest(f.partial("delta")?)?,
+        ]);
+    }
+    let jacobian = Matrix::from_rows(rows);
+    let l_squared = &l0 * &l0;
+    let c = &(&k_h * &l_squared).checked_div(&(&l_squared + &fade))? - &k_rho;
+    out.push(exact(
+        "parking.abeam_rest_point_determinant",
+        "at a rest point with the goal abeam (d = 0, l != 0) the linearization of (d, e_v, delta - delta_hat) has determinant c gamma with c = k_h l^2/(l^2 + rho_p^2) - k_rho, so for gamma > 0 and c > 0 an eigenvalue has a positive real part",
+        "det = c gamma",
+        &(&jacobian.determinant() - &(&c * &gamma)),
+    ));
+    Ok(out)
+}
