@@ -232,27 +232,44 @@ pub fn summarize(rows: &[SweepRow]) -> Vec<SweepSummary> {
         .collect()
 }
 
-/// The header of `sweep.csv`.
-pub const CSV_HEADER: &str = "index,rho0_m,phi0_rad,theta0_rad,controller,reached,below_5_cm_from_s,rho_final_m,max_abs_alpha_rad,max_abs_torque_nm,failure";
+/// The header of `sweep.csv`: one row per start, the paper's law's columns
+/// then the parking law's.
+pub const CSV_HEADER: &str = "index,rho0_m,phi0_rad,theta0_rad,\
+paper_reached,paper_below_5_cm_from_s,paper_rho_final_m,paper_max_abs_alpha_rad,paper_max_abs_torque_nm,paper_failure,\
+parking_reached,parking_below_5_cm_from_s,parking_rho_final_m,parking_max_abs_alpha_rad,parking_max_abs_torque_nm,parking_failure";
 
 fn csv(rows: &[SweepRow]) -> String {
+    let mut by_start: std::collections::BTreeMap<usize, [Option<&SweepRow>; 2]> =
+        std::collections::BTreeMap::new();
+    for r in rows {
+        let slot = usize::from(r.controller == PARKING);
+        by_start.entry(r.start.index).or_default()[slot] = Some(r);
+    }
     let mut text = String::from(CSV_HEADER);
     text.push('\n');
-    for r in rows {
+    for pair in by_start.values() {
+        let Some(start) = pair.iter().flatten().next().map(|r| r.start) else {
+            continue;
+        };
         text.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{},{},{}\n",
-            r.start.index,
-            r.start.rho,
-            r.start.phi,
-            r.start.theta,
-            r.controller,
-            r.reached,
-            r.below_5_cm_from_s.map_or(String::new(), |t| t.to_string()),
-            r.rho_final,
-            r.max_abs_alpha,
-            r.max_abs_torque,
-            r.failure
+            "{},{},{},{}",
+            start.index, start.rho, start.phi, start.theta
         ));
+        for row in pair {
+            match row {
+                Some(r) => text.push_str(&format!(
+                    ",{},{},{},{},{},{}",
+                    r.reached,
+                    r.below_5_cm_from_s.map_or(String::new(), |t| t.to_string()),
+                    r.rho_final,
+                    r.max_abs_alpha,
+                    r.max_abs_torque,
+                    r.failure
+                )),
+                None => text.push_str(",,,,,,"),
+            }
+        }
+        text.push('\n');
     }
     text
 }

@@ -465,3 +465,80 @@ torque_weight = 0.01
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("controller = \"lqr\""), "{stderr}");
 }
+
+#[test]
+fn position_writes_both_laws_and_their_approach_metrics() {
+    let out = scratch("position");
+    let (code, stdout, stderr) = wip(&["simulate", "position", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("below 5 cm from"), "{stdout}");
+    assert_eq!(
+        files(&out),
+        [
+            "position-new.csv",
+            "position-paper.csv",
+            "position.png",
+            "summary.json"
+        ]
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for run in summary["runs"].as_array().unwrap() {
+        let approach = &run["approach"];
+        for key in [
+            "rho_at_35_s",
+            "below_5_cm_from_s",
+            "below_1_cm_from_s",
+            "rho_final",
+        ] {
+            assert!(approach.get(key).is_some(), "{}: no {key}", run["name"]);
+        }
+        assert!(run["max_abs_torque_nm"].is_f64() && run["control_effort"].is_f64());
+    }
+    assert_eq!(summary["runs"][1]["controller"], "parking");
+    assert!(
+        summary["runs"][1]["approach"]["rho_at_35_s"]
+            .as_f64()
+            .unwrap()
+            < 0.01
+    );
+}
+
+#[test]
+fn position_sweep_writes_one_row_per_start_and_rejects_bad_flags() {
+    let out = scratch("sweep");
+    let dir = out.to_str().unwrap();
+    let (code, stdout, stderr) = wip(&[
+        "simulate",
+        "position-sweep",
+        "--out",
+        dir,
+        "--starts",
+        "3",
+        "--threads",
+        "2",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("parking: 3/3 starts"), "{stdout}");
+    assert_eq!(files(&out), ["sweep.csv", "sweep.json", "sweep.png"]);
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 3, "a header and one row per start");
+    for (flags, named) in [
+        (vec!["--starts", "0"], "--starts"),
+        (vec!["--seed", "-1"], "--seed"),
+        (vec!["--bogus"], "--bogus"),
+    ] {
+        let empty = scratch("sweep-bad");
+        let mut arguments = vec![
+            "simulate",
+            "position-sweep",
+            "--out",
+            empty.to_str().unwrap(),
+        ];
+        arguments.extend(flags);
+        let (code, _, stderr) = wip(&arguments);
+        assert_eq!(code, 2, "{stderr}");
+        assert!(stderr.contains(named), "{stderr}");
+        assert!(files(&empty).is_empty(), "something was written");
+    }
+}
