@@ -85,6 +85,8 @@ pub enum AlgebraError {
     DivisionByZero,
     /// A linear system has no unique solution.
     SingularSystem(String),
+    /// A number that should be an exact decimal is not one.
+    NotExact(String),
 }
 
 impl fmt::Display for AlgebraError {
@@ -103,6 +105,7 @@ impl fmt::Display for AlgebraError {
             }
             AlgebraError::DivisionByZero => write!(f, "division by an expression that is exactly zero"),
             AlgebraError::SingularSystem(s) => write!(f, "singular linear system: {s}"),
+            AlgebraError::NotExact(s) => write!(f, "not an exact decimal: {s}"),
         }
     }
 }

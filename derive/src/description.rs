@@ -161,6 +161,21 @@ pub const PARAMETERS: [Parameter; 13] = [
     },
 ];
 
+impl Parameter {
+    /// Table I's value as an exact fraction (numerator, denominator > 0) of
+    /// its shortest decimal form (2.1073 is 21073/10000), so that exact
+    /// computations at Table I need no second copy of the table; `None` if
+    /// that form is not a plain decimal that fits in i64.
+    #[must_use]
+    pub fn table_i_fraction(&self) -> Option<(i64, i64)> {
+        let text = format!("{}", self.table_i);
+        let (whole, fraction) = text.split_once('.').unwrap_or((&text, ""));
+        let digits: i64 = format!("{whole}{fraction}").parse().ok()?;
+        let denominator = 10i64.checked_pow(u32::try_from(fraction.len()).ok()?)?;
+        Some((digits, denominator))
+    }
+}
+
 /// The parameters of the paper model (c_x = I_xz = 0), in field order.
 pub fn paper_parameters() -> impl Iterator<Item = &'static Parameter> {
     PARAMETERS.iter().filter(|p| !p.general_only)
@@ -175,6 +190,21 @@ pub fn by_symbol(symbol: &str) -> Option<&'static Parameter> {
 mod tests {
     use super::*;
     use crate::algebra::PARAMETERS as MAP_PARAMETERS;
+
+    #[test]
+    fn table_i_fractions_are_the_decimals_of_table_i() {
+        for p in PARAMETERS {
+            let (numerator, denominator) = p.table_i_fraction().unwrap();
+            assert_eq!(
+                numerator as f64 / denominator as f64,
+                p.table_i,
+                "{}",
+                p.symbol
+            );
+        }
+        let i_xx = by_symbol("I_xx").unwrap();
+        assert_eq!(i_xx.table_i_fraction(), Some((21073, 10000)));
+    }
 
     #[test]
     fn every_parameter_is_a_variable_of_the_map_and_back() {

@@ -56,6 +56,21 @@ pub struct Params {
     pub g: f64,
 }
 impl Params {
+    /// The fields' names, in declaration order (the order of
+    /// [`Params::fields`] and [`Params::fields_mut`]).
+    pub const FIELD_NAMES: [&str; 11] = [
+        "m_b",
+        "m_w",
+        "r",
+        "c_z",
+        "b",
+        "i_xx",
+        "i_yy",
+        "i_zz",
+        "i_wa",
+        "i_wd",
+        "g",
+    ];
     /// The parameters of Table I with c_z = R and g = 9.81 m/s².
     #[must_use]
     pub fn table_i() -> Params {
@@ -72,6 +87,40 @@ impl Params {
             i_wd: 0.0781,
             g: 9.81,
         }
+    }
+    /// Every field's name and value, in the order of [`Params::FIELD_NAMES`].
+    #[must_use]
+    pub fn fields(&self) -> [(&'static str, f64); 11] {
+        [
+            ("m_b", self.m_b),
+            ("m_w", self.m_w),
+            ("r", self.r),
+            ("c_z", self.c_z),
+            ("b", self.b),
+            ("i_xx", self.i_xx),
+            ("i_yy", self.i_yy),
+            ("i_zz", self.i_zz),
+            ("i_wa", self.i_wa),
+            ("i_wd", self.i_wd),
+            ("g", self.g),
+        ]
+    }
+    /// Every field's name and a mutable reference to it, in the order
+    /// of [`Params::FIELD_NAMES`].
+    pub fn fields_mut(&mut self) -> [(&'static str, &mut f64); 11] {
+        [
+            ("m_b", &mut self.m_b),
+            ("m_w", &mut self.m_w),
+            ("r", &mut self.r),
+            ("c_z", &mut self.c_z),
+            ("b", &mut self.b),
+            ("i_xx", &mut self.i_xx),
+            ("i_yy", &mut self.i_yy),
+            ("i_zz", &mut self.i_zz),
+            ("i_wa", &mut self.i_wa),
+            ("i_wd", &mut self.i_wd),
+            ("g", &mut self.g),
+        ]
     }
     /// Checks each field's range (masses, lengths and inertias finite and > 0,
     /// g finite and >= 0); the error names the first invalid field.

@@ -110,29 +110,13 @@ impl Default for Imperfections {
     }
 }
 
-/// The fields of [`Params`], in the order of [`Imperfections::plant_scale`].
-pub const PARAMETER_NAMES: [&str; 11] = [
-    "m_b", "m_w", "r", "c_z", "b", "i_xx", "i_yy", "i_zz", "i_wa", "i_wd", "g",
-];
+/// The fields of [`Params`], in the order of [`Imperfections::plant_scale`]
+/// (the generated crate's, from the derivation's parameter description).
+pub const PARAMETER_NAMES: [&str; 11] = Params::FIELD_NAMES;
 
 /// The fields of `params` by name, in the order of [`PARAMETER_NAMES`].
 pub fn parameter_fields(params: &mut Params) -> [(&'static str, &mut f64); 11] {
-    let Params {
-        m_b,
-        m_w,
-        r,
-        c_z,
-        b,
-        i_xx,
-        i_yy,
-        i_zz,
-        i_wa,
-        i_wd,
-        g,
-    } = params;
-    let fields = [m_b, m_w, r, c_z, b, i_xx, i_yy, i_zz, i_wa, i_wd, g];
-    let mut names = PARAMETER_NAMES.into_iter();
-    fields.map(|field| (names.next().unwrap_or("?"), field))
+    params.fields_mut()
 }
 
 impl Imperfections {

@@ -5,6 +5,7 @@
 use std::collections::BTreeMap;
 
 use nalgebra::SMatrix;
+use wip_derive::description::PARAMETERS;
 use wip_derive::model::STATE;
 use wip_derive::Expr;
 use wip_dynamics::general::Params as GeneralParams;
@@ -14,22 +15,13 @@ use wip_dynamics::State;
 /// model's are `GeneralParams::from(p)`), a state and extra symbols.
 pub fn values(p: &GeneralParams, x: &State, extra: &[(&str, f64)]) -> BTreeMap<String, f64> {
     let mut values = BTreeMap::new();
-    for (name, value) in [
-        ("M_b", p.m_b),
-        ("M_w", p.m_w),
-        ("R", p.r),
-        ("c_z", p.c_z),
-        ("b", p.b),
-        ("I_xx", p.i_xx),
-        ("I_yy", p.i_yy),
-        ("I_zz", p.i_zz),
-        ("I_wa", p.i_wa),
-        ("I_wd", p.i_wd),
-        ("g", p.g),
-        ("c_x", p.c_x),
-        ("I_xz", p.i_xz),
-    ] {
-        values.insert(name.to_string(), value);
+    // The parameters by their symbols, from the derivation's description.
+    for (field, value) in p.fields() {
+        let symbol = PARAMETERS
+            .iter()
+            .find(|d| d.field == field)
+            .map_or(field, |d| d.symbol);
+        values.insert(symbol.to_string(), value);
     }
     for (name, value) in STATE.iter().zip(x.iter()) {
         values.insert(name.to_string(), *value);

@@ -30,21 +30,12 @@ impl Sampler {
 
     /// Table I with every parameter scaled by an independent factor in [0.5, 2).
     pub fn params(&mut self) -> Params {
-        let base = Params::table_i();
-        let mut factor = || 0.5 * 4f64.powf(self.unit());
-        Params {
-            m_b: base.m_b * factor(),
-            m_w: base.m_w * factor(),
-            r: base.r * factor(),
-            c_z: base.c_z * factor(),
-            b: base.b * factor(),
-            i_xx: base.i_xx * factor(),
-            i_yy: base.i_yy * factor(),
-            i_zz: base.i_zz * factor(),
-            i_wa: base.i_wa * factor(),
-            i_wd: base.i_wd * factor(),
-            g: base.g * factor(),
+        let mut params = Params::table_i();
+        // One factor per field, in declaration order.
+        for (_, value) in params.fields_mut() {
+            *value *= 0.5 * 4f64.powf(self.unit());
         }
+        params
     }
 
     /// A state with |α| < 1.5 rad and rates of a few units.

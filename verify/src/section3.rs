@@ -9,6 +9,7 @@
 //! here meets it, so each generic rank is proven.
 
 use nalgebra::DMatrix;
+use wip_derive::description::paper_parameters;
 use wip_derive::feedback::Feedback;
 use wip_derive::lie::{lie_bracket, lie_derivative};
 use wip_derive::model::STATE;
@@ -48,18 +49,15 @@ pub struct LieSummary {
 /// t = 1/3 (α) on the rational unit circle.
 pub fn rational_point() -> Result<Vec<(&'static str, Expr)>, AlgebraError> {
     let r = |n: i64, d: i64| Expr::ratio(n, d);
-    Ok(vec![
-        ("M_b", r(35, 1)?),
-        ("M_w", r(5, 1)?),
-        ("R", r(1, 4)?),
-        ("c_z", r(1, 4)?),
-        ("b", r(1, 5)?),
-        ("I_xx", r(21073, 10000)?),
-        ("I_yy", r(18229, 10000)?),
-        ("I_zz", r(6490, 10000)?),
-        ("I_wa", r(1563, 10000)?),
-        ("I_wd", r(781, 10000)?),
-        ("g", r(981, 100)?),
+    // Table I from the description, as exact decimals (c_z = R).
+    let mut point = Vec::new();
+    for p in paper_parameters() {
+        let (numerator, denominator) = p.table_i_fraction().ok_or_else(|| {
+            AlgebraError::NotExact(format!("Table I's {} = {}", p.symbol, p.table_i))
+        })?;
+        point.push((p.symbol, r(numerator, denominator)?));
+    }
+    point.extend([
         // The general model's offset and product of inertia (absent from the paper model).
         ("c_x", r(1, 20)?),
         ("I_xz", r(1, 10)?),
@@ -74,7 +72,8 @@ pub fn rational_point() -> Result<Vec<(&'static str, Expr)>, AlgebraError> {
         ("alpha_dot", r(2, 3)?),
         ("v", r(3, 4)?),
         ("theta_dot", r(-1, 5)?),
-    ])
+    ]);
+    Ok(point)
 }
 
 pub fn at_point(e: &Expr, point: &[(&str, Expr)]) -> Result<Expr, AlgebraError> {

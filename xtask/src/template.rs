@@ -478,6 +478,24 @@ fn params_type(parameters: &[&Parameter], flavor: Flavor) -> TokenStream {
             }
         })
         .collect();
+    let names: Vec<&str> = parameters.iter().map(|p| p.field).collect();
+    let count = Literal::usize_unsuffixed(names.len());
+    let pairs: Vec<TokenStream> = parameters
+        .iter()
+        .map(|p| {
+            let field = ident(p.field);
+            let name = p.field;
+            quote!((#name, &mut self.#field),)
+        })
+        .collect();
+    let values: Vec<TokenStream> = parameters
+        .iter()
+        .map(|p| {
+            let field = ident(p.field);
+            let name = p.field;
+            quote!((#name, self.#field),)
+        })
+        .collect();
     let (doc, table_doc, validate_doc, extra) = match flavor {
         Flavor::Paper => (
             "The physical parameters of the robot (Section II, Table I). SI units.",
@@ -511,10 +529,26 @@ fn params_type(parameters: &[&Parameter], flavor: Flavor) -> TokenStream {
         }
 
         impl Params {
+            /// The fields' names, in declaration order (the order of
+            /// [`Params::fields`] and [`Params::fields_mut`]).
+            pub const FIELD_NAMES: [&str; #count] = [#(#names),*];
+
             #table_doc
             #[must_use]
             pub fn table_i() -> Params {
                 Params { #(#table)* }
+            }
+
+            /// Every field's name and value, in the order of [`Params::FIELD_NAMES`].
+            #[must_use]
+            pub fn fields(&self) -> [(&'static str, f64); #count] {
+                [#(#values)*]
+            }
+
+            /// Every field's name and a mutable reference to it, in the order
+            /// of [`Params::FIELD_NAMES`].
+            pub fn fields_mut(&mut self) -> [(&'static str, &mut f64); #count] {
+                [#(#pairs)*]
             }
 
             #validate_doc

@@ -53,6 +53,23 @@ pub struct Params {
     pub i_xz: f64,
 }
 impl Params {
+    /// The fields' names, in declaration order (the order of
+    /// [`Params::fields`] and [`Params::fields_mut`]).
+    pub const FIELD_NAMES: [&str; 13] = [
+        "m_b",
+        "m_w",
+        "r",
+        "c_z",
+        "b",
+        "i_xx",
+        "i_yy",
+        "i_zz",
+        "i_wa",
+        "i_wd",
+        "g",
+        "c_x",
+        "i_xz",
+    ];
     /// The parameters of Table I with c_z = R, g = 9.81 m/s² and c_x = I_xz = 0
     /// (the paper model).
     #[must_use]
@@ -72,6 +89,44 @@ impl Params {
             c_x: 0.0,
             i_xz: 0.0,
         }
+    }
+    /// Every field's name and value, in the order of [`Params::FIELD_NAMES`].
+    #[must_use]
+    pub fn fields(&self) -> [(&'static str, f64); 13] {
+        [
+            ("m_b", self.m_b),
+            ("m_w", self.m_w),
+            ("r", self.r),
+            ("c_z", self.c_z),
+            ("b", self.b),
+            ("i_xx", self.i_xx),
+            ("i_yy", self.i_yy),
+            ("i_zz", self.i_zz),
+            ("i_wa", self.i_wa),
+            ("i_wd", self.i_wd),
+            ("g", self.g),
+            ("c_x", self.c_x),
+            ("i_xz", self.i_xz),
+        ]
+    }
+    /// Every field's name and a mutable reference to it, in the order
+    /// of [`Params::FIELD_NAMES`].
+    pub fn fields_mut(&mut self) -> [(&'static str, &mut f64); 13] {
+        [
+            ("m_b", &mut self.m_b),
+            ("m_w", &mut self.m_w),
+            ("r", &mut self.r),
+            ("c_z", &mut self.c_z),
+            ("b", &mut self.b),
+            ("i_xx", &mut self.i_xx),
+            ("i_yy", &mut self.i_yy),
+            ("i_zz", &mut self.i_zz),
+            ("i_wa", &mut self.i_wa),
+            ("i_wd", &mut self.i_wd),
+            ("g", &mut self.g),
+            ("c_x", &mut self.c_x),
+            ("i_xz", &mut self.i_xz),
+        ]
     }
     /// Checks each field's range (masses, lengths and principal inertias finite
     /// and > 0, g finite and >= 0, c_x and I_xz finite) and that the body's
