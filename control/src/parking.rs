@@ -55,11 +55,11 @@
 //! # The speed it feeds back
 //!
 //! To tip the body forward the wheels first roll backwards: v responds to w₂
-//! with the opposite sign (v̇ of (48) has the term (g₁[6]/g₁[5]) w₂). Fed back
+//! with the opposite sign (v̇ of (48) has the term (g₁\[6\]/g₁\[5\]) w₂). Fed back
 //! through v, that fast counter-motion closes a loop around the pitch level and
 //! the first version of this law chattered at about 2 Hz between ±α_max. The
-//! law feeds back instead the momentum speed v_m = v − q α̇, q = g₁[6]/g₁[5]
-//! (v_m = z₇/g₁[5] of (42)), whose rate is input-free ((45): it is v̇ without
+//! law feeds back instead the momentum speed v_m = v − q α̇, q = g₁\[6\]/g₁\[5\]
+//! (v_m = z₇/g₁\[5\] of (42)), whose rate is input-free ((45): it is v̇ without
 //! the w₂ term, and f_ss at rest). A gyro bias b would offset v_m by −q b, so
 //! the estimate is complementary: v̂ = v − q α̇ + LPF_ω_f(q α̇), the encoders' v
 //! below ω_f and v_m above it.
@@ -74,8 +74,8 @@
 //! (with (P1): d/dt of the first term is k_p μ d v = k_p μ d (v_d + e_v); the
 //! cross terms ±k_p μ d e_v and ±(δ − δ̂) e_v cancel; d s(d) ≥ 0). Both (P1)
 //! and (P2) are identities, proven exactly in the audit (`wip-verify`,
-//! `parking.*` in `generated/VERIFICATION.md`). What follows for the reduced model while α_r is not
-//! saturated and δ̂ not at its bound:
+//! `parking.*` in `generated/VERIFICATION.md`). What follows for the reduced
+//! model while α_r is not saturated and δ̂ not at its bound:
 //! - W never increases, so ρ never exceeds the ρ of k_p ρ_s² (√(1 + ρ²/ρ_s²) − 1)
 //!   = W(0), and |e_v|, |e_ω|, |δ − δ̂| stay below √(2 W(0)) (times √γ for the last).
 //! - Every bounded solution has d, e_v, e_ω → 0 (Barbalat), hence v, θ̇ → 0
@@ -110,8 +110,8 @@
 //! Proven (exactly, in the audit): (P1), (P2), (P3), |ω_d| ≤ k_h/2, the
 //! implemented ω̇_d, and the determinant c γ at the abeam rest points. Proven on
 //! paper from them, for the reduced model: the bound on ρ, convergence to rest
-//! with d = 0, the saddle condition. Only measured (by `wip simulate position`,
-//! `position-sweep` and `wip robustness position`): that the full model, where
+//! with d = 0, the instability of the abeam rest points. Only measured (by
+//! `wip simulate position`, `position-sweep` and `wip robustness fig7`): that the full model, where
 //! α lags α_r and v̇ has the extra terms of (48), behaves like the reduced one
 //! (the two levels are a singular perturbation, not a proof), and every figure
 //! under noise, bias, delay, saturation and parameter mismatch. The speed
@@ -157,7 +157,7 @@ pub struct ParkingGains {
     pub max_offset_fraction: f64,
     /// ω_f: the corner of the speed estimate's complementary filter, rad/s
     /// (below it the estimate is the measured v, above it the momentum speed
-    /// v − (g₁[6]/g₁[5]) α̇).
+    /// v − (g₁\[6\]/g₁\[5\]) α̇).
     pub speed_filter: f64,
 }
 
