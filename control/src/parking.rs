@@ -126,7 +126,7 @@ use crate::controller::{
     ControlOutput, SampledController,
 };
 use crate::math;
-use crate::position::solve_monotone;
+use crate::position::pitch_for_acceleration;
 
 /// The gains of the parking law; units on every field.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -413,20 +413,18 @@ impl SampledController for ParkingController {
             self.statistics.saturated += 1;
             self.pitch_reference = self.pitch_max.copysign(demand);
         } else {
-            let solution = solve_monotone(
-                |a| self.model.f_ss(a, yaw_rate) - demand,
-                -self.pitch_max,
+            let statistics = &mut self.statistics;
+            self.pitch_reference = pitch_for_acceleration(
+                &self.model,
+                demand,
+                yaw_rate,
                 self.pitch_max,
                 self.pitch_reference,
+                (
+                    &mut statistics.solver_cap_reached,
+                    &mut statistics.max_solver_evaluations,
+                ),
             );
-            if !solution.converged {
-                self.statistics.solver_cap_reached += 1;
-            }
-            self.statistics.max_solver_evaluations = self
-                .statistics
-                .max_solver_evaluations
-                .max(solution.evaluations);
-            self.pitch_reference = solution.root;
             // δ̂̇ = γ e_v, projected onto |δ̂| ≤ δ_max; frozen while saturated.
             let next = self.offset + g.adaptation * speed_error * period;
             self.offset = next.clamp(-self.max_offset, self.max_offset);

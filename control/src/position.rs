@@ -232,21 +232,45 @@ impl PositionController {
             self.statistics.saturated += 1;
             return self.pitch_max.copysign(demand);
         };
-        let solution = solve_monotone(
-            |a| self.model.f_ss(a, yaw_rate) - target,
-            -self.pitch_max,
+        let statistics = &mut self.statistics;
+        pitch_for_acceleration(
+            &self.model,
+            target,
+            yaw_rate,
             self.pitch_max,
             self.pitch_reference,
-        );
-        if !solution.converged {
-            self.statistics.solver_cap_reached += 1;
-        }
-        self.statistics.max_solver_evaluations = self
-            .statistics
-            .max_solver_evaluations
-            .max(solution.evaluations);
-        solution.root
+            (
+                &mut statistics.solver_cap_reached,
+                &mut statistics.max_solver_evaluations,
+            ),
+        )
     }
+}
+
+/// The pitch α_r in [−α_max, α_max] with f_ss(α_r, θ̇) = `target` (the nearer
+/// end when the target is out of reach), by [`solve_monotone`] from `guess`
+/// (the last sample's α_r); counts a solve that reached the iteration cap and
+/// the most evaluations of one solve in `counts`. Both position controllers
+/// set their pitch reference with it.
+pub(crate) fn pitch_for_acceleration(
+    model: &Model,
+    target: f64,
+    yaw_rate: f64,
+    pitch_max: f64,
+    guess: f64,
+    (cap_reached, max_evaluations): (&mut usize, &mut usize),
+) -> f64 {
+    let solution = solve_monotone(
+        |a| model.f_ss(a, yaw_rate) - target,
+        -pitch_max,
+        pitch_max,
+        guess,
+    );
+    if !solution.converged {
+        *cap_reached += 1;
+    }
+    *max_evaluations = (*max_evaluations).max(solution.evaluations);
+    solution.root
 }
 
 /// The result of [`solve_monotone`].

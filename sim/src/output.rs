@@ -364,6 +364,18 @@ fn draw_figure(path: &Path, scenario: &Scenario, results: &[RunResult]) -> Resul
             points: series(r, Quantity::Pitch),
         });
     }
+    let path_curves = || -> Vec<Curve> {
+        results
+            .iter()
+            .enumerate()
+            .map(|(i, r)| Curve {
+                label: r.run.label.clone(),
+                color: color(i),
+                width: 2,
+                points: r.traces.path().to_vec(),
+            })
+            .collect()
+    };
     let torques = || {
         let mut torques = Vec::new();
         for (i, r) in results.iter().enumerate() {
@@ -386,17 +398,7 @@ fn draw_figure(path: &Path, scenario: &Scenario, results: &[RunResult]) -> Resul
         // The parking law beside the paper's: ρ on a logarithmic scale, so
         // that an exponential approach is a straight line.
         let areas = root.split_evenly((2, 3));
-        let path_curves: Vec<Curve> = results
-            .iter()
-            .enumerate()
-            .map(|(i, r)| Curve {
-                label: r.run.label.clone(),
-                color: color(i),
-                width: 2,
-                points: r.traces.path().to_vec(),
-            })
-            .collect();
-        panel(&areas[0], "path of O", "x_o (m)", "y_o (m)", &path_curves)?;
+        panel(&areas[0], "path of O", "x_o (m)", "y_o (m)", &path_curves())?;
         panel(
             &areas[1],
             "distance ρ to the origin",
@@ -428,17 +430,7 @@ fn draw_figure(path: &Path, scenario: &Scenario, results: &[RunResult]) -> Resul
         panel(&areas[5], "motor torques", "t (s)", "N m", &torques())?;
     } else if position {
         let areas = root.split_evenly((2, 3));
-        let path_curves: Vec<Curve> = results
-            .iter()
-            .enumerate()
-            .map(|(i, r)| Curve {
-                label: r.run.label.clone(),
-                color: color(i),
-                width: 2,
-                points: r.traces.path().to_vec(),
-            })
-            .collect();
-        panel(&areas[0], "path of O", "x_o (m)", "y_o (m)", &path_curves)?;
+        panel(&areas[0], "path of O", "x_o (m)", "y_o (m)", &path_curves())?;
         panel(
             &areas[1],
             "heading θ",

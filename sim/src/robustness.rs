@@ -404,7 +404,7 @@ impl Study {
 }
 
 /// A reason fit for a CSV field: no commas, quotes or line breaks.
-fn csv_safe(text: &str) -> String {
+pub(crate) fn csv_safe(text: &str) -> String {
     text.chars()
         .map(|c| {
             if c == ',' || c == '"' || c == '\n' || c == '\r' {
@@ -718,7 +718,8 @@ pub struct Spread {
     pub worst: Option<f64>,
 }
 
-fn spread(values: impl Iterator<Item = f64>) -> Spread {
+/// The median and the largest of the finite values.
+pub(crate) fn spread(values: impl Iterator<Item = f64>) -> Spread {
     let mut finite: Vec<f64> = values.filter(|v| v.is_finite()).collect();
     finite.sort_by(f64::total_cmp);
     let median = match finite.len() {

@@ -102,6 +102,8 @@ pub struct ApproachMetrics {
     pub rho_initial: f64,
     /// The largest ρ, m.
     pub rho_peak: f64,
+    /// The time of the peak, s.
+    pub rho_peak_time_s: f64,
     /// ρ at the end, m.
     pub rho_final: f64,
     /// ρ at t = 35 s (Fig. 7's horizon), m, if the run got there.
@@ -119,6 +121,7 @@ pub struct ApproachMetrics {
 struct Approach {
     rho_initial: Option<f64>,
     rho_peak: f64,
+    rho_peak_time: f64,
     rho_final: f64,
     rho_at_35_s: Option<f64>,
     bands: [Settling; 3],
@@ -129,6 +132,7 @@ impl Approach {
         Approach {
             rho_initial: None,
             rho_peak: f64::NEG_INFINITY,
+            rho_peak_time: 0.0,
             rho_final: f64::NAN,
             rho_at_35_s: None,
             bands: [Settling::default(); 3],
@@ -138,7 +142,9 @@ impl Approach {
     fn observe(&mut self, s: &Sample) {
         let rho = polar(&s.state).0;
         self.rho_initial.get_or_insert(rho);
-        self.rho_peak = self.rho_peak.max(rho);
+        if rho > self.rho_peak {
+            (self.rho_peak, self.rho_peak_time) = (rho, s.time);
+        }
         self.rho_final = rho;
         if self.rho_at_35_s.is_none() && s.time >= 35.0 - 1e-9 {
             self.rho_at_35_s = Some(rho);
@@ -152,6 +158,7 @@ impl Approach {
         ApproachMetrics {
             rho_initial: self.rho_initial.unwrap_or(f64::NAN),
             rho_peak: self.rho_peak,
+            rho_peak_time_s: self.rho_peak_time,
             rho_final: self.rho_final,
             rho_at_35_s: self.rho_at_35_s,
             below_5_cm_from_s: self.bands[0].since,
@@ -364,6 +371,35 @@ fn named_state(state: &State) -> std::collections::BTreeMap<&'static str, f64> {
         .collect()
 }
 
+/// The closed loop of a position controller (the paper's or the parking
+/// law) with ρ's approach metrics; `lyapunov` is its Lyapunov function, traced
+/// and returned at every kept sample. Returns the safety layer too, whose
+/// controller holds the run's statistics.
+fn position_loop<C: SampledController>(
+    run: &Run,
+    controller: C,
+    lyapunov: impl Fn(&State) -> f64,
+    with_traces: bool,
+    (extremes, traces, approach): (&mut Extremes, &mut Traces, &mut Approach),
+    observe: &mut impl FnMut(&Sample),
+) -> Result<(Trajectory, Vec<f64>, SafetyLayer<C>), SimulationError> {
+    let mut safe = SafetyLayer::new(controller, run.safety)?;
+    let trajectory = run.simulation.run(&mut safe, run.initial, |s| {
+        extremes.observe(s);
+        approach.observe(s);
+        observe(s);
+        if with_traces {
+            traces.observe(s, lyapunov(&s.state));
+        }
+    })?;
+    let values = trajectory
+        .samples
+        .iter()
+        .map(|s| lyapunov(&s.state))
+        .collect();
+    Ok((trajectory, values, safe))
+}
+
 /// The closed loop of a velocity controller (the paper's or the LQR
 /// baseline) with its settling metrics.
 fn velocity_loop<C: SampledController>(
@@ -461,25 +497,14 @@ pub fn run_observed(
             let controller = PositionController::new(simulation.params, gains, alpha_max)?;
             // V of (65) depends on the gains and the state only.
             let potential = controller.clone();
-            let mut safe = SafetyLayer::new(controller, run.safety)?;
-            let (mut rho_peak, mut rho_peak_time) = (f64::NEG_INFINITY, 0.0);
-            let trajectory = simulation.run(&mut safe, run.initial, |s| {
-                extremes.observe(s);
-                approach.observe(s);
-                observe(s);
-                if with_traces {
-                    traces.observe(s, potential.lyapunov(&s.state));
-                }
-                let rho = polar(&s.state).0;
-                if rho > rho_peak {
-                    (rho_peak, rho_peak_time) = (rho, s.time);
-                }
-            })?;
-            let lyapunov: Vec<f64> = trajectory
-                .samples
-                .iter()
-                .map(|s| potential.lyapunov(&s.state))
-                .collect();
+            let (trajectory, lyapunov, safe) = position_loop(
+                run,
+                controller,
+                |x| potential.lyapunov(x),
+                with_traces,
+                (&mut extremes, &mut traces, &mut approach),
+                &mut observe,
+            )?;
             let PositionStatistics {
                 updates,
                 holds,
@@ -490,12 +515,12 @@ pub fn run_observed(
             } = safe.controller().statistics();
             let first = lyapunov[0];
             let last = lyapunov[lyapunov.len() - 1];
-            let samples = &trajectory.samples;
+            let rho = approach.metrics();
             let metrics = PositionMetrics {
-                rho_initial: polar(&samples[0].state).0,
-                rho_peak,
-                rho_peak_time_s: rho_peak_time,
-                rho_final: polar(&samples[samples.len() - 1].state).0,
+                rho_initial: rho.rho_initial,
+                rho_peak: rho.rho_peak,
+                rho_peak_time_s: rho.rho_peak_time_s,
+                rho_final: rho.rho_final,
                 lyapunov_initial: first,
                 lyapunov_final: last,
                 lyapunov_ratio: last / first,
@@ -522,20 +547,14 @@ pub fn run_observed(
             let controller = ParkingController::new(simulation.params, gains, alpha_max)?;
             // W depends on the gains and the state only.
             let potential = controller.clone();
-            let mut safe = SafetyLayer::new(controller, run.safety)?;
-            let trajectory = simulation.run(&mut safe, run.initial, |s| {
-                extremes.observe(s);
-                approach.observe(s);
-                observe(s);
-                if with_traces {
-                    traces.observe(s, potential.lyapunov(&s.state));
-                }
-            })?;
-            let lyapunov: Vec<f64> = trajectory
-                .samples
-                .iter()
-                .map(|s| potential.lyapunov(&s.state))
-                .collect();
+            let (trajectory, lyapunov, safe) = position_loop(
+                run,
+                controller,
+                |x| potential.lyapunov(x),
+                with_traces,
+                (&mut extremes, &mut traces, &mut approach),
+                &mut observe,
+            )?;
             let ParkingStatistics {
                 updates,
                 saturated,

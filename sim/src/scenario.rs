@@ -428,13 +428,21 @@ pub fn parking_twin(run: &Run) -> Option<Run> {
     let ControllerSpec::Position { alpha_max, .. } = run.controller else {
         return None;
     };
-    let mut twin = run.clone();
+    let mut twin = with_parking_law(run, alpha_max);
     twin.label = format!("parking law, {}", run.label);
+    Some(twin)
+}
+
+/// The run with its controller replaced by the parking law with its default
+/// gains and the pitch limit `alpha_max` (rad); everything else as it was.
+#[must_use]
+pub fn with_parking_law(run: &Run, alpha_max: f64) -> Run {
+    let mut twin = run.clone();
     twin.controller = ControllerSpec::Parking {
         gains: ParkingGains::default_gains(),
         alpha_max,
     };
-    Some(twin)
+    twin
 }
 
 /// `wip simulate position`: Fig. 7's set-up (c_z = 2R, ρ = 2.5 m, φ = −π/3,
@@ -444,11 +452,7 @@ pub fn parking_twin(run: &Run) -> Option<Run> {
 #[must_use]
 pub fn position() -> Scenario {
     let mut paper = fig7().runs.remove(0);
-    let mut new = paper.clone();
-    new.controller = ControllerSpec::Parking {
-        gains: ParkingGains::default_gains(),
-        alpha_max: FIG7_ALPHA_MAX,
-    };
+    let mut new = with_parking_law(&paper, FIG7_ALPHA_MAX);
     paper.name = "position-paper".into();
     paper.label = "paper (Section VI)".into();
     new.name = "position-new".into();

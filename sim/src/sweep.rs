@@ -20,10 +20,11 @@ use crate::output::{
     bytes_writer, panel, register_font, write_files_atomically, Curve, OutputError, Writer,
     RUN_COLORS,
 };
-use crate::robustness::{controller_name, PAPER, PARKING};
+use crate::robustness::{controller_name, csv_safe, spread, PAPER, PARKING};
 use crate::run::run_observed;
 use crate::scenario::{
-    fig7, parking_twin, position_gains, ControllerSpec, Run, DEFAULT_SIGMA, RHO_MAX_FACTOR,
+    fig7, position_gains, with_parking_law, ControllerSpec, Run, DEFAULT_SIGMA, FIG7_ALPHA_MAX,
+    RHO_MAX_FACTOR,
 };
 
 /// The horizon of each run, s.
@@ -95,7 +96,7 @@ pub fn runs_of(start: &Start) -> [Run; 2] {
         *rho_max = RHO_MAX_FACTOR * start.rho;
         *gains = position_gains(&paper.simulation.params, alpha_max, DEFAULT_SIGMA, *rho_max);
     }
-    let parking = parking_twin(&paper).unwrap_or_else(|| paper.clone());
+    let parking = with_parking_law(&paper, FIG7_ALPHA_MAX);
     [paper, parking]
 }
 
@@ -138,7 +139,7 @@ pub fn run_start(start: &Start) -> [SweepRow; 2] {
                     rho_final: approach.map_or(f64::NAN, |a| a.rho_final),
                     max_abs_alpha: m.max_abs_alpha_rad,
                     max_abs_torque: m.max_abs_torque_nm,
-                    failure: m.fault.clone().unwrap_or_default().replace(',', ";"),
+                    failure: csv_safe(m.fault.as_deref().unwrap_or("")),
                 }
             }
             Err(error) => SweepRow {
@@ -149,7 +150,7 @@ pub fn run_start(start: &Start) -> [SweepRow; 2] {
                 rho_final: f64::NAN,
                 max_abs_alpha: f64::NAN,
                 max_abs_torque: f64::NAN,
-                failure: error.to_string().replace([',', '\n'], ";"),
+                failure: csv_safe(&error.to_string()),
             },
         }
     })
@@ -205,13 +206,7 @@ pub fn summarize(rows: &[SweepRow]) -> Vec<SweepSummary> {
                     .max_by(|a, b| a.rho_final.total_cmp(&b.rho_final))
                     .map(|r| (*r).clone())
             });
-            let mut times: Vec<f64> = mine.iter().filter_map(|r| r.below_5_cm_from_s).collect();
-            times.sort_by(f64::total_cmp);
-            let median = match times.len() {
-                0 => None,
-                n if n % 2 == 1 => Some(times[n / 2]),
-                n => Some((times[n / 2 - 1] + times[n / 2]) / 2.0),
-            };
+            let median = spread(mine.iter().filter_map(|r| r.below_5_cm_from_s)).median;
             let ok = mine.iter().filter(|r| r.failure.is_empty());
             SweepSummary {
                 controller,
