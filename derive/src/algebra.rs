@@ -72,6 +72,52 @@ pub const LAW_SYMBOLS: [&str; 12] = [
     "mu",
 ];
 
+/// The symbols of the audit of the paper's controllers (Sections V–VI): the
+/// reference pitch α_r and its rate, the pitch limit α_m, the steady-state speed
+/// v_ss, its rate and its target v_d, the gains of (50), (51), (54), (62)–(63)
+/// and (74) (k_q, k_qv, k_a, k_av, k_r, k_v, k_Σ, σ), the value f_ss of the steady
+/// acceleration and its slope at zero (56) as symbols, the polar radius ρ, its
+/// bound ρ_m and the partial derivatives V_ρ, V_φ, V_θ of a potential V_Σ, the
+/// ξ = cos(θ − φ) of (77), the largest steady acceleration f_max, the height of
+/// the centre of mass above the ground h_com = R + c_z, and λ, the variable of a
+/// characteristic polynomial, e_track, a tracking error of (50) or (79), and
+/// sigma_minus_one = σ − 1 (positive in Proposition 2).
+/// Appended after [`LAW_SYMBOLS`], so that the
+/// canonical form of every expression without them is unchanged.
+pub const AUDIT_SYMBOLS: [&str; 27] = [
+    "e_track",
+    "alpha_r",
+    "alpha_r_dot",
+    "alpha_m",
+    "v_ss",
+    "v_ss_dot",
+    "v_d",
+    "k_q",
+    "k_qv",
+    "k_a",
+    "k_av",
+    "k_r",
+    "k_v",
+    "k_Sigma",
+    "sigma",
+    "sigma_minus_one",
+    "f_ss",
+    "f_ss_slope",
+    "rho",
+    "rho_m",
+    "V_rho",
+    "V_phi",
+    "V_theta",
+    "xi",
+    "f_max",
+    "h_com",
+    "lambda",
+];
+
+/// The angles of the audit: the polar angle φ of O (Section VI, Fig. 5), kept,
+/// like the model's angles, as its sine and cosine (after [`AUDIT_SYMBOLS`]).
+pub const AUDIT_ANGLES: [&str; 1] = ["phi"];
+
 /// An error of the algebra layer: an expression outside the supported class.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum AlgebraError {
@@ -87,6 +133,8 @@ pub enum AlgebraError {
     SingularSystem(String),
     /// A number that should be an exact decimal is not one.
     NotExact(String),
+    /// Symbolica's evaluator could not turn expressions into instructions.
+    Evaluation(String),
 }
 
 impl fmt::Display for AlgebraError {
@@ -98,7 +146,7 @@ impl fmt::Display for AlgebraError {
             ),
             AlgebraError::UnsupportedFunction(s) => write!(
                 f,
-                "unsupported function `{s}`: only sin and cos of an integer multiple of one of the angles {ANGLES:?} are accepted"
+                "unsupported function `{s}`: only sin and cos of an integer multiple of one of the angles {ANGLES:?} or {AUDIT_ANGLES:?} are accepted"
             ),
             AlgebraError::UnsupportedPower(s) => {
                 write!(f, "unsupported power `{s}`: only integer powers are accepted")
@@ -106,6 +154,7 @@ impl fmt::Display for AlgebraError {
             AlgebraError::DivisionByZero => write!(f, "division by an expression that is exactly zero"),
             AlgebraError::SingularSystem(s) => write!(f, "singular linear system: {s}"),
             AlgebraError::NotExact(s) => write!(f, "not an exact decimal: {s}"),
+            AlgebraError::Evaluation(s) => write!(f, "{s}"),
         }
     }
 }
@@ -168,6 +217,11 @@ impl VariableMap {
         }
         names.extend(EXTRA_SYMBOLS.iter().map(|s| s.to_string()));
         names.extend(LAW_SYMBOLS.iter().map(|s| s.to_string()));
+        names.extend(AUDIT_SYMBOLS.iter().map(|s| s.to_string()));
+        for angle in AUDIT_ANGLES {
+            names.push(sine_name(angle));
+            names.push(cosine_name(angle));
+        }
         let symbols: Vec<Symbol> = names.iter().map(|n| symbol!(n.as_str())).collect();
         let variables = Arc::new(symbols.iter().map(|s| PolyVariable::from(*s)).collect());
         let index_by_name = names
@@ -177,6 +231,7 @@ impl VariableMap {
             .collect::<BTreeMap<_, _>>();
         let angles = ANGLES
             .iter()
+            .chain(AUDIT_ANGLES.iter())
             .map(|a| {
                 (
                     a.to_string(),
@@ -286,6 +341,50 @@ fn reduce_angle(p: &Poly, sine: usize, cosine: usize) -> Poly {
         }
     }
     result
+}
+
+/// The terms of a polynomial as [`Expr::readable_terms`] writes them.
+fn readable_terms(p: &Poly) -> Vec<String> {
+    if p.is_zero() {
+        return vec!["0".to_string()];
+    }
+    let map = VariableMap::get();
+    let mut terms: Vec<(std::cmp::Reverse<u32>, String, String)> = Vec::new();
+    for i in 0..p.nterms() {
+        let mut degree = 0u32;
+        let mut factors = Vec::new();
+        for (index, &power) in p.exponents(i).iter().enumerate() {
+            if power == 0 {
+                continue;
+            }
+            degree += u32::from(power);
+            let name = map.name(index);
+            let written = match (name.strip_prefix("sin_"), name.strip_prefix("cos_")) {
+                (Some(angle), _) if map.coordinate(angle).is_some() => format!("sin({angle})"),
+                (_, Some(angle)) if map.coordinate(angle).is_some() => format!("cos({angle})"),
+                _ => name.to_string(),
+            };
+            factors.push(if power == 1 {
+                written
+            } else {
+                format!("{written}^{power}")
+            });
+        }
+        let monomial = factors.join("*");
+        let coefficient = p.coefficients[i].to_string();
+        let (sign, magnitude) = match coefficient.strip_prefix('-') {
+            Some(magnitude) => ("-", magnitude.to_string()),
+            None => ("", coefficient),
+        };
+        let term = match (magnitude.as_str(), monomial.is_empty()) {
+            (_, true) => format!("{sign}{magnitude}"),
+            ("1", false) => format!("{sign}{monomial}"),
+            (_, false) => format!("{sign}{magnitude}*{monomial}"),
+        };
+        terms.push((std::cmp::Reverse(degree), monomial, term));
+    }
+    terms.sort();
+    terms.into_iter().map(|(_, _, term)| term).collect()
 }
 
 /// A polynomial as a sum over monomials of some variables: each entry is the
@@ -600,6 +699,48 @@ impl Expr {
         )
     }
 
+    /// The numerator's and the denominator's terms in a conventional
+    /// mathematical form, for review (snapshots, reports): a term is its
+    /// integer coefficient (omitted when it is ±1) and its factors in the
+    /// variable map's order, `sin_a` and `cos_a` written `sin(a)` and `cos(a)`,
+    /// powers as `^k`, e.g. `-I_xx*cos(alpha)^2`. Terms are sorted by
+    /// descending total degree, then by their factors as written; the sorting
+    /// and the canonical form make the result deterministic.
+    pub fn readable_terms(&self) -> (Vec<String>, Vec<String>) {
+        (
+            readable_terms(&self.rational.numerator),
+            readable_terms(&self.rational.denominator),
+        )
+    }
+
+    /// [`Expr::readable_terms`] as one line: `numerator` or
+    /// `(numerator)/(denominator)`, terms joined by ` + ` and ` - `.
+    pub fn readable(&self) -> String {
+        let (numerator, denominator) = self.readable_terms();
+        let join = |terms: &[String]| -> String {
+            let mut out = String::new();
+            for (i, term) in terms.iter().enumerate() {
+                match (i, term.strip_prefix('-')) {
+                    (0, _) => out.push_str(term),
+                    (_, Some(rest)) => {
+                        out.push_str(" - ");
+                        out.push_str(rest);
+                    }
+                    (_, None) => {
+                        out.push_str(" + ");
+                        out.push_str(term);
+                    }
+                }
+            }
+            out
+        };
+        if denominator == ["1"] {
+            join(&numerator)
+        } else {
+            format!("({})/({})", join(&numerator), join(&denominator))
+        }
+    }
+
     /// LaTeX of the canonical form, with the paper's symbols (`\\alpha`,
     /// `\\dot{\\theta}`, `I_{xx}`, ...).
     pub fn to_latex(&self) -> String {
@@ -717,7 +858,12 @@ fn convert(view: AtomView<'_>) -> Result<Expr, AlgebraError> {
             Ok(Expr::from_rational(r))
         }
         AtomView::Var(_) => {
-            let s = view.get_symbol().expect("a variable has a symbol");
+            let s = view.get_symbol().ok_or_else(|| {
+                AlgebraError::UnknownSymbol(format!(
+                    "a variable without a symbol: {}",
+                    view.to_owned()
+                ))
+            })?;
             let name = s.get_stripped_name();
             if map.angle_of_symbol(s).is_some() {
                 return Err(AlgebraError::UnsupportedFunction(format!(
@@ -735,7 +881,12 @@ fn convert(view: AtomView<'_>) -> Result<Expr, AlgebraError> {
                     view.to_owned().to_string(),
                 ));
             }
-            let argument = f.iter().next().expect("one argument");
+            let argument = f.iter().next().ok_or_else(|| {
+                AlgebraError::UnsupportedFunction(format!(
+                    "{} without an argument",
+                    view.to_owned()
+                ))
+            })?;
             let (k, angle) = integer_multiple_of_angle(argument)
                 .ok_or_else(|| AlgebraError::UnsupportedFunction(view.to_owned().to_string()))?;
             let name = &map.angles[angle].0;

@@ -7,6 +7,8 @@
 //!   field, unit, range, Table I value).
 //! - [`algebra`]: the canonical simplifier and exact zero test ([`algebra::Expr`]).
 //! - [`matrix`]: small dense matrices of exact expressions.
+//! - [`evaluation`]: Symbolica's evaluator as an instruction stream of our own
+//!   types ([`evaluation::Instruction`], [`evaluation::Slot`]), for the code generator.
 //! - [`model`]: kinematics, energies, Euler–Lagrange, constraints, the reduction
 //!   (11) and the input-affine form (13) ([`model::derive`]).
 //! - [`feedback`]: g₁[5], g₁[6] of (26)–(27), the inverse feedback maps of (23),
@@ -17,6 +19,7 @@
 
 pub mod algebra;
 pub mod description;
+pub mod evaluation;
 pub mod feedback;
 pub mod lie;
 pub mod matrix;

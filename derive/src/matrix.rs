@@ -55,6 +55,26 @@ impl Matrix {
         }
     }
 
+    /// Builds a matrix entry by entry with a fallible function; the first
+    /// error is returned.
+    pub fn try_from_fn<E>(
+        rows: usize,
+        columns: usize,
+        mut f: impl FnMut(usize, usize) -> Result<Expr, E>,
+    ) -> Result<Matrix, E> {
+        let mut entries = Vec::with_capacity(rows * columns);
+        for i in 0..rows {
+            for j in 0..columns {
+                entries.push(f(i, j)?);
+            }
+        }
+        Ok(Matrix {
+            rows,
+            columns,
+            entries,
+        })
+    }
+
     /// Number of rows.
     pub fn rows(&self) -> usize {
         self.rows

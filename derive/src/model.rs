@@ -439,11 +439,8 @@ pub fn derive_with_energies(
         .iter()
         .map(|q| lagrangian.partial(&rate_name(q)))
         .collect::<Result<_, _>>()?;
-    let mass_matrix = Matrix::from_fn(6, 6, |i, j| {
-        momenta[i]
-            .partial(&rate_name(COORDINATES[j]))
-            .unwrap_or_else(|_| unreachable!("coordinates are in the variable map"))
-    });
+    let mass_matrix =
+        Matrix::try_from_fn(6, 6, |i, j| momenta[i].partial(&rate_name(COORDINATES[j])))?;
     let mut velocity_terms = Matrix::zeros(6, 1);
     for (i, q) in COORDINATES.iter().enumerate() {
         let mut sum = -&lagrangian.partial(q)?;
@@ -469,12 +466,11 @@ pub fn derive_with_energies(
     }
 
     // The generalized forces of the motors: Q_i = ∂P/∂q̇_i = (E τ)_i.
-    let input_matrix = Matrix::from_fn(6, 2, |i, j| {
+    let input_matrix = Matrix::try_from_fn(6, 2, |i, j| {
         motor_power
             .partial(&rate_name(COORDINATES[i]))
             .and_then(|q| q.partial(INPUTS[j]))
-            .unwrap_or_else(|_| unreachable!("names are in the variable map"))
-    });
+    })?;
 
     // No slip: the contact points have zero velocity. Along y_v (lateral) both
     // wheels give the same constraint; along x_v each wheel gives one.
@@ -495,11 +491,9 @@ pub fn derive_with_energies(
         dot(&x_v, &right.contact_velocity),
         dot(&x_v, &left.contact_velocity),
     ];
-    let constraint_matrix = Matrix::from_fn(3, 6, |i, j| {
-        constraints[i]
-            .partial(&rate_name(COORDINATES[j]))
-            .unwrap_or_else(|_| unreachable!("coordinates are in the variable map"))
-    });
+    let constraint_matrix = Matrix::try_from_fn(3, 6, |i, j| {
+        constraints[i].partial(&rate_name(COORDINATES[j]))
+    })?;
 
     let null_space = derive_null_space(&constraint_matrix, &x_v)?;
     require(
@@ -616,11 +610,7 @@ fn derive_null_space(constraint_matrix: &Matrix, x_v: &Matrix) -> Result<Matrix,
         .chain(std::iter::once(heading_speed_definition))
         .collect();
     let unknowns = ["x_o_dot", "y_o_dot", "phi_r_dot", "phi_l_dot"];
-    let coefficients = Matrix::from_fn(4, 4, |i, j| {
-        equations[i]
-            .partial(unknowns[j])
-            .unwrap_or_else(|_| unreachable!("rates are in the variable map"))
-    });
+    let coefficients = Matrix::try_from_fn(4, 4, |i, j| equations[i].partial(unknowns[j]))?;
     let mut known_part = Matrix::zeros(4, 1);
     for (i, equation) in equations.iter().enumerate() {
         let zeros: Vec<(&str, &Expr)> = Vec::new();

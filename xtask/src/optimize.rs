@@ -14,11 +14,12 @@ use std::collections::BTreeMap;
 
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
-use symbolica::atom::{Atom, AtomCore};
-use symbolica::evaluate::{Instruction, OptimizationSettings, Slot};
-use symbolica::symbol;
 use wip_derive::algebra::VariableMap;
 use wip_derive::description::by_symbol;
+use wip_derive::evaluation::{
+    instruction_stream, split_instruction_stream, Coefficient, Input, Instruction,
+    InstructionStream, Monomial, Slot, SplitRational,
+};
 use wip_derive::Expr;
 
 /// The operations of an emitted kernel, counted as binary floating-point operations.
@@ -160,7 +161,7 @@ struct Emitter<'a> {
 impl Emitter<'_> {
     fn value(&self, slot: &Slot) -> Result<Value, String> {
         match slot {
-            Slot::Param(i) => {
+            Slot::Input(i) => {
                 let name = self
                     .inputs
                     .get(*i)
@@ -173,7 +174,7 @@ impl Emitter<'_> {
                     input: Some(*i),
                 })
             }
-            Slot::Const(i) => {
+            Slot::Constant(i) => {
                 Ok(Value {
                     tokens: float_literal(*self.constants.get(*i).ok_or_else(|| {
                         format!("the evaluator refers to a missing constant {i}")
@@ -241,9 +242,9 @@ pub fn optimize(
             }
         }
     }
-    let symbols = model_symbols(&inputs)?;
-    let atoms: Vec<Atom> = outputs.iter().map(|e| e.to_polynomial_atom()).collect();
-    let direct = optimize_atoms(&atoms, &symbols, &inputs, parameters.len(), "t")?;
+    let variables: Vec<Input<'_>> = inputs.iter().map(|n| Input::Variable(n)).collect();
+    let stream = instruction_stream(outputs, &variables).map_err(|e| e.to_string())?;
+    let direct = emit(&stream, outputs.len(), &inputs, parameters.len(), "t")?;
     let split = optimize_split(outputs, parameters, arguments)?;
     // The form with less work per call.
     Ok(if split.operations.total() < direct.operations.total() {
@@ -251,18 +252,6 @@ pub fn optimize(
     } else {
         direct
     })
-}
-
-fn model_symbols(names: &[String]) -> Result<Vec<Atom>, String> {
-    let map = VariableMap::get();
-    names
-        .iter()
-        .map(|name| {
-            map.symbol(name)
-                .map(Atom::var)
-                .ok_or_else(|| format!("`{name}` is not a variable of the model"))
-        })
-        .collect()
 }
 
 /// The second form: each output's numerator and denominator written as a sum
@@ -279,11 +268,9 @@ fn optimize_split(
     let map = VariableMap::get();
     let is_constant = |e: &Expr| !map.names().iter().any(|n| e.depends_on(n));
     let mut coefficients: Vec<Expr> = Vec::new();
-    let mut call_atoms = Vec::new();
-    let argument_symbols = model_symbols(arguments)?;
-    let coefficient_atom = |e: &Expr, coefficients: &mut Vec<Expr>| -> Atom {
+    let mut coefficient_of = |e: &Expr| -> Coefficient {
         if is_constant(e) {
-            return e.to_polynomial_atom();
+            return Coefficient::Constant(e.clone());
         }
         let index = match coefficients.iter().position(|c| c.equals(e)) {
             Some(index) => index,
@@ -292,43 +279,39 @@ fn optimize_split(
                 coefficients.len() - 1
             }
         };
-        Atom::var(symbol!(format!("k_{index}").as_str()))
+        Coefficient::Placeholder(index)
     };
+    let mut call_outputs = Vec::with_capacity(outputs.len());
     for output in outputs {
         let (numerator, denominator) = output
             .split_by(&argument_names)
             .map_err(|e| e.to_string())?;
-        let mut parts = Vec::new();
-        for terms in [&numerator, &denominator] {
-            let mut summands = Vec::new();
-            for (exponents, coefficient) in terms {
-                let coefficient = coefficient_atom(coefficient, &mut coefficients);
-                let factors = argument_symbols
-                    .iter()
-                    .zip(exponents)
-                    .flat_map(|(symbol, power)| std::iter::repeat_n(symbol, usize::from(*power)));
-                summands.push(factors.fold(coefficient, |product, factor| product * factor));
-            }
-            parts.push(
-                summands
-                    .into_iter()
-                    .fold(Atom::num(0), |sum, summand| sum + summand),
-            );
-        }
-        call_atoms.push(&parts[0] / &parts[1]);
+        let mut monomials = |terms: &[(Vec<u16>, Expr)]| -> Vec<Monomial> {
+            terms
+                .iter()
+                .map(|(powers, coefficient)| Monomial {
+                    coefficient: coefficient_of(coefficient),
+                    powers: powers.clone(),
+                })
+                .collect()
+        };
+        let numerator = monomials(&numerator);
+        let denominator = monomials(&denominator);
+        call_outputs.push(SplitRational {
+            numerator,
+            denominator,
+        });
     }
     // The coefficients: one precomputation over the parameters.
-    let parameter_symbols = model_symbols(parameters)?;
-    let coefficient_atoms: Vec<Atom> = coefficients
-        .iter()
-        .map(|e| e.to_polynomial_atom())
-        .collect();
-    let precomputation = if coefficient_atoms.is_empty() {
+    let parameter_inputs: Vec<Input<'_>> = parameters.iter().map(|n| Input::Variable(n)).collect();
+    let precomputation = if coefficients.is_empty() {
         None
     } else {
-        Some(optimize_atoms(
-            &coefficient_atoms,
-            &parameter_symbols,
+        let stream =
+            instruction_stream(&coefficients, &parameter_inputs).map_err(|e| e.to_string())?;
+        Some(emit(
+            &stream,
+            coefficients.len(),
             parameters,
             parameters.len(),
             "p",
@@ -338,12 +321,9 @@ fn optimize_split(
     let k_names: Vec<String> = (0..coefficients.len()).map(|j| format!("k_{j}")).collect();
     let mut call_names: Vec<String> = k_names.clone();
     call_names.extend(arguments.iter().cloned());
-    let mut call_symbols: Vec<Atom> = k_names
-        .iter()
-        .map(|name| Atom::var(symbol!(name.as_str())))
-        .collect();
-    call_symbols.extend(argument_symbols);
-    let call = optimize_atoms(&call_atoms, &call_symbols, &call_names, k_names.len(), "t")?;
+    let stream = split_instruction_stream(&call_outputs, k_names.len(), &argument_names)
+        .map_err(|e| e.to_string())?;
+    let call = emit(&stream, outputs.len(), &call_names, k_names.len(), "t")?;
     let mut precompute_statements = Vec::new();
     let mut precompute_operations = call.precompute_operations;
     let mut used_parameters = Vec::new();
@@ -372,37 +352,22 @@ fn optimize_split(
     })
 }
 
-/// Turns Symbolica's instruction stream for `atoms` over `symbols` (named
-/// `names`, the first `parameter_count` of them parameters) into statements;
+/// Turns an instruction stream with `output_count` outputs over the inputs
+/// `names` (the first `parameter_count` of them parameters) into statements;
 /// temporaries are named `{prefix}0`, `{prefix}1`, ….
-fn optimize_atoms(
-    atoms: &[Atom],
-    symbols: &[Atom],
+fn emit(
+    stream: &InstructionStream,
+    output_count: usize,
     names: &[String],
     parameter_count: usize,
     prefix: &str,
 ) -> Result<OptimizedBody, String> {
     let inputs = names;
     let parameters = &names[..parameter_count];
-    let outputs = atoms;
-    // One core: Symbolica's restricted mode allows one thread, and one thread
-    // makes the Horner search deterministic.
-    let settings = OptimizationSettings::default().cores(1);
-    let evaluator = Atom::evaluator_multiple(atoms, symbols)
-        .optimization_settings(settings)
-        .build()
-        .map_err(|e| format!("building the evaluator: {e}"))?;
-    let evaluator = evaluator.map_coeff(&|c| c.to_real().map(|r| r.to_f64()).unwrap_or(f64::NAN));
-    let exported = evaluator.export_instructions();
-    if !exported.sub_evaluators.is_empty() {
-        return Err(
-            "the evaluator produced sub-evaluators, which the emitter does not support".into(),
-        );
-    }
     let mut emitter = Emitter {
         inputs,
         parameter_count,
-        constants: exported.constants,
+        constants: stream.constants.clone(),
         values: BTreeMap::new(),
         used: vec![false; inputs.len()],
         precomputed: Vec::new(),
@@ -413,21 +378,19 @@ fn optimize_atoms(
     let mut precompute_operations = OperationCount::default();
     let mut operations = OperationCount::default();
     let mut next_temporary = 0usize;
-    for instruction in &exported.instructions {
+    for instruction in &stream.instructions {
         let arguments: Vec<Slot> = match instruction {
-            Instruction::Add(_, arguments, ..) | Instruction::Mul(_, arguments, ..) => {
-                arguments.to_vec()
+            Instruction::Add { arguments, .. } | Instruction::Mul { arguments, .. } => {
+                arguments.clone()
             }
-            Instruction::Pow(_, base, ..) => vec![*base],
-            Instruction::Assign(destination, source) => {
+            Instruction::Pow { base, .. } => vec![*base],
+            Instruction::Assign {
+                destination,
+                source,
+            } => {
                 let value = emitter.value(source)?;
                 emitter.values.insert(*destination, value);
                 continue;
-            }
-            other => {
-                return Err(format!(
-                    "the evaluator emitted an instruction the emitter does not support: {other:?}"
-                ))
             }
         };
         let mut parameter_only = true;
@@ -446,12 +409,15 @@ fn optimize_atoms(
         };
         let constant_value = |slot: &Slot, emitter: &Emitter| -> Option<f64> {
             match slot {
-                Slot::Const(i) => emitter.constants.get(*i).copied(),
+                Slot::Constant(i) => emitter.constants.get(*i).copied(),
                 _ => None,
             }
         };
         let (destination, expression) = match instruction {
-            Instruction::Add(destination, arguments, ..) => {
+            Instruction::Add {
+                destination,
+                arguments,
+            } => {
                 let terms = arguments
                     .iter()
                     .map(|a| emitter.read(a, context))
@@ -459,7 +425,10 @@ fn optimize_atoms(
                 count.additions += terms.len().saturating_sub(1);
                 (destination, sum_of(&terms))
             }
-            Instruction::Mul(destination, arguments, ..) => {
+            Instruction::Mul {
+                destination,
+                arguments,
+            } => {
                 let mut sign_negative = false;
                 let mut factors = Vec::new();
                 for argument in arguments {
@@ -487,7 +456,11 @@ fn optimize_atoms(
                     (destination, product)
                 }
             }
-            Instruction::Pow(destination, base, exponent, ..) => {
+            Instruction::Pow {
+                destination,
+                base,
+                exponent,
+            } => {
                 let base = emitter.read(base, context)?;
                 let exponent = *exponent;
                 if exponent == 0 {
@@ -510,11 +483,7 @@ fn optimize_atoms(
                     }
                 }
             }
-            other => {
-                return Err(format!(
-                    "the evaluator emitted an instruction the emitter does not support: {other:?}"
-                ))
-            }
+            Instruction::Assign { .. } => continue,
         };
         let name = ident(&format!("{prefix}{next_temporary}"));
         next_temporary += 1;
@@ -534,11 +503,11 @@ fn optimize_atoms(
             },
         );
     }
-    let raw_outputs = (0..outputs.len())
-        .map(|i| emitter.value(&Slot::Out(i)).map(|v| v.tokens))
+    let raw_outputs = (0..output_count)
+        .map(|i| emitter.value(&Slot::Output(i)).map(|v| v.tokens))
         .collect::<Result<Vec<_>, _>>()?;
-    let outputs = (0..outputs.len())
-        .map(|i| emitter.read(&Slot::Out(i), Context::Call))
+    let outputs = (0..output_count)
+        .map(|i| emitter.read(&Slot::Output(i), Context::Call))
         .collect::<Result<Vec<_>, _>>()?;
     let used_names = |range: std::ops::Range<usize>| -> Vec<String> {
         range
