@@ -329,31 +329,34 @@ fn numeric_cross_check_of_the_pitch_acceleration_at_a_point() {
     // Numbers are a cross-check of the exact proofs, never the proof.
     let _guard = symbolica_lock();
     let model = paper();
-    let values: std::collections::BTreeMap<String, f64> = [
-        ("M_b", 35.0),
-        ("M_w", 5.0),
-        ("R", 0.25),
-        ("b", 0.2),
-        ("c_z", 0.25),
-        ("I_xx", 2.1073),
-        ("I_yy", 1.8229),
-        ("I_zz", 0.6490),
-        ("I_wa", 0.1563),
-        ("I_wd", 0.0781),
-        ("g", 9.81),
+    // Table I from the model description, and a state at rest.
+    let mut values: std::collections::BTreeMap<String, f64> =
+        wip_derive::description::paper_parameters()
+            .map(|p| (p.symbol.to_string(), p.table_i))
+            .collect();
+    for (name, value) in [
         ("theta", 0.3),
         ("alpha", 0.2),
         ("alpha_dot", 0.0),
         ("v", 0.0),
         ("theta_dot", 0.0),
-    ]
-    .into_iter()
-    .map(|(k, v)| (k.to_string(), v))
-    .collect();
+    ] {
+        values.insert(name.to_string(), value);
+    }
     // At rest, the pitch acceleration is the gravity term of (87): K g sin α / D_α with
     // K = −M_b² R² c_z − 2 I_wa M_b c_z − 2 M_w R² M_b c_z.
     let f2_1 = model.drift.get(4, 0).evaluate(&values).unwrap();
-    let (mb, mw, r, cz, iwa, iyy, g, a) = (35.0f64, 5.0, 0.25, 0.25, 0.1563, 1.8229, 9.81, 0.2f64);
+    let table_i = |symbol: &str| values[symbol];
+    let (mb, mw, r, cz, iwa, iyy, g, a) = (
+        table_i("M_b"),
+        table_i("M_w"),
+        table_i("R"),
+        table_i("c_z"),
+        table_i("I_wa"),
+        table_i("I_yy"),
+        table_i("g"),
+        table_i("alpha"),
+    );
     let d = mb * mb * a.cos().powi(2) * cz * cz * r * r
         + ((-mb * mb - 2.0 * mw * mb) * cz * cz - 2.0 * iyy * mw - iyy * mb) * r * r
         - 2.0 * mb * cz * cz * iwa
@@ -382,4 +385,21 @@ fn substitution_that_zeroes_a_denominator_is_an_error_not_a_panic() {
         .substitute(&[("cos_alpha", &half)])
         .unwrap()
         .equals(&Expr::int(2)));
+}
+
+#[test]
+fn readable_form_writes_terms_conventionally_and_sorted() {
+    let _guard = symbolica_lock();
+    let e = Expr::parse("2*M_w*R^2 - I_xx*cos(alpha)^2 + M_b").unwrap();
+    assert_eq!(e.readable(), "-I_xx*cos(alpha)^2 + 2*M_w*R^2 + M_b");
+    let ratio = Expr::parse("sin(alpha)*theta_dot^2/(M_b + 2*M_w)").unwrap();
+    assert_eq!(ratio.readable(), "(sin(alpha)*theta_dot^2)/(M_b + 2*M_w)");
+    assert_eq!(
+        ratio.readable_terms(),
+        (
+            vec!["sin(alpha)*theta_dot^2".to_string()],
+            vec!["M_b".to_string(), "2*M_w".to_string()]
+        )
+    );
+    assert_eq!(Expr::zero().readable(), "0");
 }
