@@ -8,21 +8,12 @@ use wip_dynamics::{Params, State, Torques};
 use wip_peers::{jacobians_by_dual_numbers, sympy};
 
 fn random_point(rng: &mut ChaCha8Rng) -> (Params, State, Torques) {
-    let t = Params::table_i();
-    let mut f = || rng.random_range(0.5..2.0);
-    let p = Params {
-        m_b: t.m_b * f(),
-        m_w: t.m_w * f(),
-        r: t.r * f(),
-        c_z: t.c_z * f(),
-        b: t.b * f(),
-        i_xx: t.i_xx * f(),
-        i_yy: t.i_yy * f(),
-        i_zz: t.i_zz * f(),
-        i_wa: t.i_wa * f(),
-        i_wd: t.i_wd * f(),
-        g: t.g * f(),
-    };
+    // Every field a factor of 0.5 to 2 times its Table I value, drawn in the
+    // fields' order.
+    let mut p = Params::table_i();
+    for (_, value) in p.fields_mut() {
+        *value *= rng.random_range(0.5..2.0);
+    }
     let x = State::from_fn(|i, _| match i {
         3 => rng.random_range(-1.5..1.5),
         _ => rng.random_range(-3.0..3.0),

@@ -185,21 +185,7 @@ fn the_numeric_lagrangian_check_catches_a_wrong_inertia() {
 fn validate_rejects_each_invalid_field_by_name() {
     let valid = Params::table_i();
     assert_eq!(valid.validate(), Ok(()));
-    type FieldAccess = fn(&mut Params) -> &mut f64;
-    let fields: [(&str, FieldAccess); 11] = [
-        ("m_b", |p| &mut p.m_b),
-        ("m_w", |p| &mut p.m_w),
-        ("r", |p| &mut p.r),
-        ("c_z", |p| &mut p.c_z),
-        ("b", |p| &mut p.b),
-        ("i_xx", |p| &mut p.i_xx),
-        ("i_yy", |p| &mut p.i_yy),
-        ("i_zz", |p| &mut p.i_zz),
-        ("i_wa", |p| &mut p.i_wa),
-        ("i_wd", |p| &mut p.i_wd),
-        ("g", |p| &mut p.g),
-    ];
-    for (name, field) in fields {
+    for name in Params::FIELD_NAMES {
         let bad_values: &[f64] = if name == "g" {
             &[-1.0, f64::NAN, f64::INFINITY]
         } else {
@@ -207,7 +193,11 @@ fn validate_rejects_each_invalid_field_by_name() {
         };
         for &bad in bad_values {
             let mut p = valid;
-            *field(&mut p) = bad;
+            for (field, value) in p.fields_mut() {
+                if field == name {
+                    *value = bad;
+                }
+            }
             let error = p.validate().expect_err(name);
             assert_eq!(error.field, name);
             let message = error.to_string();
@@ -222,29 +212,19 @@ fn validate_rejects_each_invalid_field_by_name() {
 }
 
 fn arbitrary_params() -> impl Strategy<Value = Params> {
-    let factor = || 0.1f64..10.0;
+    // Every field a factor of 0.1 to 10 times its Table I value, gravity
+    // anywhere in 0 to 30 m/s^2.
     (
-        (factor(), factor(), factor(), factor(), factor(), factor()),
-        (factor(), factor(), factor(), factor(), 0.0f64..30.0),
+        prop::collection::vec(0.1f64..10.0, Params::FIELD_NAMES.len()),
+        0.0f64..30.0,
     )
-        .prop_map(
-            |((m_b, m_w, r, c_z, b, i_xx), (i_yy, i_zz, i_wa, i_wd, g))| {
-                let t = Params::table_i();
-                Params {
-                    m_b: t.m_b * m_b,
-                    m_w: t.m_w * m_w,
-                    r: t.r * r,
-                    c_z: t.c_z * c_z,
-                    b: t.b * b,
-                    i_xx: t.i_xx * i_xx,
-                    i_yy: t.i_yy * i_yy,
-                    i_zz: t.i_zz * i_zz,
-                    i_wa: t.i_wa * i_wa,
-                    i_wd: t.i_wd * i_wd,
-                    g,
-                }
-            },
-        )
+        .prop_map(|(factors, g)| {
+            let mut p = Params::table_i();
+            for ((name, value), factor) in p.fields_mut().into_iter().zip(factors) {
+                *value = if name == "g" { g } else { *value * factor };
+            }
+            p
+        })
 }
 
 fn arbitrary_state() -> impl Strategy<Value = State> {

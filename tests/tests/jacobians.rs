@@ -367,21 +367,13 @@ fn model_new_and_general_validate_reject_bad_parameters_by_name() {
 }
 
 fn arbitrary_params() -> impl Strategy<Value = Params> {
-    prop::array::uniform11(0.1f64..10.0).prop_map(|f| {
-        let t = Params::table_i();
-        Params {
-            m_b: t.m_b * f[0],
-            m_w: t.m_w * f[1],
-            r: t.r * f[2],
-            c_z: t.c_z * f[3],
-            b: t.b * f[4],
-            i_xx: t.i_xx * f[5],
-            i_yy: t.i_yy * f[6],
-            i_zz: t.i_zz * f[7],
-            i_wa: t.i_wa * f[8],
-            i_wd: t.i_wd * f[9],
-            g: t.g * f[10],
+    // Every field a factor of 0.1 to 10 times its Table I value.
+    prop::collection::vec(0.1f64..10.0, Params::FIELD_NAMES.len()).prop_map(|factors| {
+        let mut p = Params::table_i();
+        for ((_, value), factor) in p.fields_mut().into_iter().zip(factors) {
+            *value *= factor;
         }
+        p
     })
 }
 
