@@ -34,7 +34,10 @@ fn assert_verdict(id: &str, verdict: Verdict) {
     assert_eq!(c.verdict, verdict, "{id}: {c:#?}");
     if matches!(
         verdict,
-        Verdict::Differs | Verdict::Ocr | Verdict::MatchesUnderConvention
+        Verdict::Differs
+            | Verdict::Ocr
+            | Verdict::MatchesUnderConvention
+            | Verdict::HoldsForPhysicalRobots
     ) {
         assert!(c.correction.is_some(), "{id} has no stated correction");
     }
@@ -354,7 +357,9 @@ fn eq_55_sign_and_eq_56_limit() {
 
 #[test]
 fn signs_of_g1_5_and_g1_6_hold_under_a_condition_on_c_z() {
-    assert_verdict("V.g1_5_positive", Verdict::Differs);
+    // g1[5] > 0 fails only for a centre of mass below the ground; g1[6] < 0
+    // fails for some physical bodies (c_z in (-R, 0) with a small I_yy).
+    assert_verdict("V.g1_5_positive", Verdict::HoldsForPhysicalRobots);
     assert_verdict("V.g1_6_negative", Verdict::Differs);
     assert!(check("V.g1_5_positive").required);
 }
@@ -471,4 +476,100 @@ fn parking_law_time_derivative_tells_a_wrong_kinematic_identity_apart() {
     let wrong = &var("v") + &(&var("theta_dot") * &across);
     assert!((&rate - &right).is_zero());
     assert!(!(&rate - &wrong).is_zero());
+}
+
+#[test]
+fn eq_50_and_eq_79_lower_level_laws_converge() {
+    assert_verdict("eq50.lower_level", Verdict::Matches);
+    // (79) prints alpha for alpha': as printed, the loop is undamped.
+    assert_verdict("eq79.lower_level", Verdict::Ocr);
+}
+
+#[test]
+fn eq_51_to_eq_58_velocity_controller_lyapunov_algebra() {
+    assert_verdict("eq51.barrier", Verdict::Matches);
+    assert_verdict("eq52.lyapunov_rate", Verdict::Ocr);
+    assert_verdict("eq53.lyapunov_rate", Verdict::Matches);
+    assert_verdict("eq57.lyapunov_decrease", Verdict::Matches);
+    assert_verdict("eq54.rate_law", Verdict::Ocr);
+    assert_verdict("eq57.nonpositive", Verdict::MatchesUnderConvention);
+    assert_verdict("eq58.limit_set", Verdict::MatchesUnderConvention);
+    assert_verdict("V.f_ss_vanishes_for_c_z_zero", Verdict::Matches);
+}
+
+#[test]
+fn eq_59_eq_60_polar_kinematics_and_eq_70_domain() {
+    assert_verdict("eq59.rho_rate", Verdict::Matches);
+    assert_verdict("eq60.polar_kinematics", Verdict::Matches);
+    // S_hat is undefined at rho = 0, which (70) includes.
+    assert_verdict("eq70.domain", Verdict::Differs);
+}
+
+#[test]
+fn eq_62_to_eq_73_proposition_1() {
+    for id in [
+        "eq62.yaw_law",
+        "eq63.pitch_reference",
+        "eq64.manifold",
+        "eq65.lower_bound",
+        "eq66.rate",
+        "eq67.rate",
+        "eq68.rate",
+        "eq69.decrease",
+        "eq71.invariant_yaw",
+        "eq72.invariant_speed",
+    ] {
+        assert_verdict(id, Verdict::Matches);
+    }
+    assert_verdict("eq73.reference_pitch", Verdict::MatchesUnderConvention);
+}
+
+#[test]
+fn eq_74_to_eq_78_proposition_2() {
+    for id in [
+        "eq74.lower_bound",
+        "eq75.yaw_gradient",
+        "eq76.radial_gradient",
+        "VI.rest_points_of_74",
+        "VI.eq63_with_74",
+        "eq78.critical_point",
+    ] {
+        assert_verdict(id, Verdict::Matches);
+    }
+    // The interior extremum never lies in [-1, 1] for sigma > 1.
+    assert_verdict("VI.xi_m_outside", Verdict::MatchesUnderConvention);
+    // Xi_m = 2 k_Sigma rho_m for sigma = 2, and (77) bounds k_Sigma from above.
+    assert_verdict("VI.xi_m_for_sigma_2", Verdict::Differs);
+    assert_verdict("VI.gain_condition", Verdict::Differs);
+    assert_verdict(
+        "VI.zero_speed_gain_feasible",
+        Verdict::MatchesUnderConvention,
+    );
+}
+
+#[test]
+fn every_equation_of_sections_v_and_vi_is_checked() {
+    for number in 46..=79 {
+        let equation = number.to_string();
+        assert!(
+            verification().checks.iter().any(|c| c.equation == equation),
+            "no check of ({equation})"
+        );
+    }
+}
+
+#[test]
+fn mutation_a_negated_f_ss_breaks_the_sign_claims_of_57_and_73() {
+    let _guard = symbolica_lock();
+    let model = derive(Variant::Paper).expect("the paper model derives");
+    let mut feedback = derive_feedback(&model).expect("the feedback maps derive");
+    feedback.f_ss = -&feedback.f_ss;
+    let checks = wip_verify::controllers::checks(&model, &feedback).expect("the checks run");
+    for id in ["eq57.nonpositive", "eq73.reference_pitch", "eq58.limit_set"] {
+        let c = checks.iter().find(|c| c.id == id).unwrap();
+        assert_eq!(c.verdict, Verdict::Fails, "{c:#?}");
+    }
+    // The identities that do not use the sign of f_ss still hold.
+    let c = checks.iter().find(|c| c.id == "eq69.decrease").unwrap();
+    assert_eq!(c.verdict, Verdict::Matches, "{c:#?}");
 }

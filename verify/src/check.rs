@@ -11,6 +11,10 @@ pub enum Verdict {
     MatchesUnderConvention,
     /// Not equal; the stated correction is proven to make it equal.
     Differs,
+    /// Fails only for parameters no physical robot can have (the correction
+    /// says which and why, e.g. a centre of mass below the ground), and is
+    /// proven for every physical robot.
+    HoldsForPhysicalRobots,
     /// The text is garbled; the stated reading is proven to match.
     Ocr,
     /// Not equal, and no stated correction or reading matches: the check fails.
@@ -24,8 +28,31 @@ impl Verdict {
             Verdict::Matches => "matches",
             Verdict::MatchesUnderConvention => "matches-under-convention",
             Verdict::Differs => "differs",
+            Verdict::HoldsForPhysicalRobots => "holds-for-physical-robots",
             Verdict::Ocr => "ocr",
             Verdict::Fails => "fails",
+        }
+    }
+}
+
+/// How a check decides its verdict.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// An identity in the canonical form (modulo sin² + cos² = 1).
+    Exact,
+    /// A sign proven by a positivity certificate (coefficients of one sign).
+    ExactSign,
+    /// A rank in exact rational arithmetic.
+    ExactRank,
+}
+
+impl Method {
+    /// The method as written in `verification.json`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Method::Exact => "exact",
+            Method::ExactSign => "exact-sign",
+            Method::ExactRank => "exact-rank",
         }
     }
 }
@@ -47,8 +74,8 @@ pub struct Check {
     pub derived: String,
     /// The convention, correction or reading that makes the claim hold, if any.
     pub correction: Option<String>,
-    /// How it was decided: `exact` (canonical-form identity) or `exact-rank`.
-    pub method: &'static str,
+    /// How it was decided.
+    pub method: Method,
     /// Whether the generated code or the controllers rely on this claim.
     pub required: bool,
 }
@@ -90,7 +117,7 @@ pub fn compare(
         printed: printed_text.to_string(),
         derived: derived.canonical_string(),
         correction: None,
-        method: "exact",
+        method: Method::Exact,
         required: false,
     };
     if printed.is_some_and(|p| p.equals(derived)) {
@@ -120,7 +147,7 @@ pub fn statement(
     printed: &str,
     derived: String,
     holds: bool,
-    method: &'static str,
+    method: Method,
 ) -> Check {
     Check {
         id: id.to_string(),

@@ -2,18 +2,21 @@
 //!
 //! - [`paper`]: the expressions transcribed as printed, keyed by equation.
 //! - [`check`]: `Check` and its `Verdict` (matches, matches-under-convention,
-//!   differs, ocr, fails); `compare` decides a verdict exactly.
+//!   holds-for-physical-robots, differs, ocr, fails); `compare` decides a verdict exactly.
 //! - [`section2`]: (2), (3), (6)–(8), (13), (15), (80)–(89).
 //! - [`section3`]: (23)–(31): brackets, zero patterns, exact ranks, r_i, K_j,
 //!   relative degrees.
 //! - [`section4`]: (32)–(45): the feedback to (w₁, w₂), the coordinates φ_i,
 //!   z = T(x) and the Jacobian's determinant, the transformed dynamics.
 //! - [`section5`]: (46)–(49), (55), (56), (61), the signs of g₁[5], g₁[6].
+//! - [`controllers`]: (50)–(79): the lower-level laws, the Lyapunov algebra of
+//!   the velocity controller, the polar kinematics and Propositions 1 and 2.
 //! - [`general`]: the Section III–IV checks on the general model (c_x, I_xz).
 //! - [`prerequisites`]: the exact checks `cargo xtask regenerate` runs first.
 //! - [`report`]: `verification.json` and `VERIFICATION.md`.
 
 pub mod check;
+pub mod controllers;
 pub mod general;
 pub mod linearization;
 pub mod paper;
@@ -28,7 +31,7 @@ pub mod section5;
 use wip_derive::feedback::{derive_feedback, Feedback};
 use wip_derive::{derive, DerivedModel, Variant};
 
-pub use check::{Check, Verdict};
+pub use check::{Check, Method, Verdict};
 pub use section3::LieSummary;
 
 /// The results of the whole verification.
@@ -66,6 +69,10 @@ pub fn verify_model(model: &DerivedModel, feedback: &Feedback) -> Result<Verific
     checks.extend(
         section5::checks(model, feedback)
             .map_err(|e| format!("Section V-VI checks cannot run: {e}"))?,
+    );
+    checks.extend(
+        controllers::checks(model, feedback)
+            .map_err(|e| format!("the Section V-VI controller checks cannot run: {e}"))?,
     );
     checks.extend(
         parking::checks().map_err(|e| format!("the parking law's checks cannot run: {e}"))?,

@@ -8,7 +8,7 @@
 
 use wip_derive::{AlgebraError, Expr, Matrix};
 
-use crate::check::{statement, Check};
+use crate::check::{statement, Check, Method};
 
 /// The equation column of these checks: they belong to the parking law.
 const EQUATION: &str = "parking";
@@ -33,7 +33,7 @@ fn exact(id: &str, claim: &str, printed: &str, difference: &Expr) -> Check {
     } else {
         format!("difference: {}", difference.canonical_string())
     };
-    statement(id, EQUATION, claim, printed, derived, holds, "exact")
+    statement(id, EQUATION, claim, printed, derived, holds, Method::Exact)
 }
 
 /// Every check of the parking law.

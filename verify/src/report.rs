@@ -16,7 +16,7 @@ fn check_json(c: &Check) -> Value {
         "printed": c.printed,
         "derived": c.derived,
         "correction": c.correction,
-        "method": c.method,
+        "method": c.method.as_str(),
         "required": c.required,
     })
 }
@@ -80,10 +80,11 @@ pub fn to_markdown(v: &Verification) -> String {
     out.push_str("arithmetic at a rational point (a lower bound) that meets the number of generators (the upper bound).\n\n");
     let count = |verdict: Verdict| v.checks.iter().filter(|c| c.verdict == verdict).count();
     out.push_str(&format!(
-        "{} checks: {} matches, {} matches under a convention, {} differ, {} OCR, {} fail.\n\n",
+        "{} checks: {} matches, {} matches under a convention, {} hold for every physical robot, {} differ, {} OCR, {} fail.\n\n",
         v.checks.len(),
         count(Verdict::Matches),
         count(Verdict::MatchesUnderConvention),
+        count(Verdict::HoldsForPhysicalRobots),
         count(Verdict::Differs),
         count(Verdict::Ocr),
         count(Verdict::Fails)
@@ -93,7 +94,11 @@ pub fn to_markdown(v: &Verification) -> String {
     );
     let is_general = |c: &Check| c.id.starts_with("general.");
     for c in v.checks.iter().filter(|c| {
-        !is_general(c) && matches!(c.verdict, Verdict::Differs | Verdict::Ocr | Verdict::Fails)
+        !is_general(c)
+            && matches!(
+                c.verdict,
+                Verdict::HoldsForPhysicalRobots | Verdict::Differs | Verdict::Ocr | Verdict::Fails
+            )
     }) {
         out.push_str(&format!(
             "| `{}` | ({}) | {} | {} | {} |\n",
@@ -129,34 +134,49 @@ pub fn to_markdown(v: &Verification) -> String {
     out.push_str(&format!("\n{LINEARIZATION_MEANING}\n\n"));
     let general: Vec<&Check> = v.checks.iter().filter(|c| is_general(c)).collect();
     if !general.is_empty() {
-        let holding = general
+        // A claim changes when its verdict on the general model is not the
+        // verdict of the same check on the paper model.
+        let paper_verdict = |c: &Check| {
+            let id = c.id.trim_start_matches("general.");
+            v.checks.iter().find(|p| p.id == id).map(|p| p.verdict)
+        };
+        let changed: Vec<&&Check> = general
             .iter()
-            .filter(|c| {
-                matches!(
-                    c.verdict,
-                    Verdict::Matches | Verdict::MatchesUnderConvention
-                )
-            })
-            .count();
-        out.push_str(&format!(
-            "## The general model (c_x and I_xz free)\n\nThe {} checks of Sections III–IV that are not transcriptions of paper-model expressions, rerun on the general model (`general.*` below): {} hold as for the paper model",
-            general.len(),
-            holding
-        ));
-        let other: Vec<String> = general
-            .iter()
-            .filter(|c| {
-                !matches!(
-                    c.verdict,
-                    Verdict::Matches | Verdict::MatchesUnderConvention
-                )
-            })
-            .map(|c| format!("`{}` {}", c.id, c.verdict.as_str()))
+            .filter(|c| paper_verdict(c) != Some(c.verdict))
             .collect();
-        if other.is_empty() {
+        out.push_str(&format!(
+            "## The general model (c_x and I_xz free)\n\nThe {} checks of Sections III–VI that are not transcriptions of the paper-model expressions (26)–(27), rerun on the general model (`general.*` below): {} keep the paper model's verdict",
+            general.len(),
+            general.len() - changed.len()
+        ));
+        if changed.is_empty() {
             out.push_str(".\n\n");
         } else {
-            out.push_str(&format!("; the others: {}.\n\n", other.join(", ")));
+            out.push_str(&format!(
+                "; {} change, as follows (the derivation's full text is in verification.json).\n\n| id | claim | paper model | general model | what the derivation gives |\n|---|---|---|---|---|\n",
+                changed.len()
+            ));
+            for c in changed {
+                let derived: String = c.derived.chars().take(400).collect();
+                let ellipsis = if c.derived.chars().count() > 400 {
+                    " …"
+                } else {
+                    ""
+                };
+                out.push_str(&format!(
+                    "| `{}` | {} | {} | {} | {}{} |\n",
+                    c.id,
+                    cell(
+                        c.claim
+                            .trim_start_matches("general model (c_x, I_xz free): ")
+                    ),
+                    paper_verdict(c).map_or("(no such check)", Verdict::as_str),
+                    c.verdict.as_str(),
+                    cell(&derived),
+                    ellipsis
+                ));
+            }
+            out.push('\n');
         }
     }
     out.push_str(
@@ -169,7 +189,7 @@ pub fn to_markdown(v: &Verification) -> String {
             c.equation,
             cell(&c.claim),
             c.verdict.as_str(),
-            c.method
+            c.method.as_str()
         ));
     }
     out

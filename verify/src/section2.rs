@@ -5,7 +5,9 @@ use wip_derive::printed::{compare_energies, Comparison};
 use wip_derive::proofs::{constraint_times_null_space, energy_balance_residual};
 use wip_derive::{AlgebraError, DerivedModel, Expr, Matrix};
 
-use crate::check::{compare, show_vector, statement, transcribed, Alternative, Check, Verdict};
+use crate::check::{
+    compare, show_vector, statement, transcribed, Alternative, Check, Method, Verdict,
+};
 use crate::paper::*;
 
 fn parse(text: &str) -> Result<Expr, AlgebraError> {
@@ -80,7 +82,7 @@ fn matrix_check(
         &text,
         derived_text,
         holds,
-        "exact",
+        Method::Exact,
     ))
 }
 
@@ -103,7 +105,7 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
             printed: c.printed.canonical_string(),
             derived: c.derived.canonical_string(),
             correction,
-            method: "exact",
+            method: Method::Exact,
             required: false,
         });
     }
@@ -141,7 +143,7 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
             "A S = 0",
             "A S = 0 exactly".into(),
             constraint_times_null_space(model).is_zero(),
-            "exact",
+            Method::Exact,
         )
         .required(),
     );
@@ -154,7 +156,7 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
             "dE/dt = tau_r (phi_r' - alpha') + tau_l (phi_l' - alpha')",
             format!("dE/dt - P = {}", residual.canonical_string()),
             residual.is_zero(),
-            "exact",
+            Method::Exact,
         )
         .required(),
     );
@@ -270,7 +272,7 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
             "underbraced parts of (87)-(88)",
             "cross terms present".into(),
             false,
-            "exact",
+            Method::Exact,
         ));
         return Ok(out);
     };
@@ -445,7 +447,7 @@ fn vector_check(
         printed_text,
         show_vector(derived),
         printed.is_some_and(|p| same(p, derived)),
-        "exact",
+        Method::Exact,
     );
     if check.verdict == Verdict::Fails {
         if let Some((description, value)) = reading {
@@ -481,7 +483,7 @@ fn input_affine_form(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
         "(0; (S^T M S)^-1 S^T E)",
         format!("rows 1-4 zero: {upper_zero}"),
         upper_zero && g_lower.equals(&g_derived),
-        "exact",
+        Method::Exact,
     ));
 
     // f of (13): the upper part S_r ν, and the lower part as printed ("M S v") and as read (M Ṡ ν of (11)).

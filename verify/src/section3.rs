@@ -15,7 +15,7 @@ use wip_derive::lie::{lie_bracket, lie_derivative};
 use wip_derive::model::STATE;
 use wip_derive::{AlgebraError, DerivedModel, Expr, Matrix};
 
-use crate::check::{compare, statement, transcribed, Check};
+use crate::check::{compare, statement, transcribed, Check, Method};
 use crate::paper::{EQ_26_G1_5, EQ_27_G1_6, EQ_30_ETA_7};
 
 /// The results of the Lie-algebraic computations, for `verification.json`.
@@ -183,7 +183,7 @@ pub fn checks(
             "(24)-(25)",
             format!("g1 pattern {}, g2 = e7", pattern(&g1)),
             pattern(&g1) == "0 0 0 0 * * 0",
-            "exact",
+            Method::Exact,
         )
         .required(),
     );
@@ -222,7 +222,7 @@ pub fn checks(
             "[g1, g2] = 0",
             format!("[g1, g2] pattern {}", pattern(&g1_g2)),
             g1_g2.is_zero(),
-            "exact",
+            Method::Exact,
         )
         .required(),
     );
@@ -234,7 +234,7 @@ pub fn checks(
         "2",
         dim_g0.to_string(),
         dim_g0 == 2,
-        "exact-rank",
+        Method::ExactRank,
     ));
 
     // (28): the brackets and their zero patterns.
@@ -269,7 +269,7 @@ pub fn checks(
             printed,
             derived.clone(),
             derived == printed,
-            "exact",
+            Method::Exact,
         ));
     }
     let dim_g1 = exact_rank(&[&g1, &g2, &f_g1, &f_g2], &point)?;
@@ -280,7 +280,7 @@ pub fn checks(
         "4",
         dim_g1.to_string(),
         dim_g1 == 4,
-        "exact-rank",
+        Method::ExactRank,
     ));
     let dim_pair = exact_rank(&[&g1, &g1_f_g1], &point)?;
     out.push(statement(
@@ -290,7 +290,7 @@ pub fn checks(
         "2",
         dim_pair.to_string(),
         dim_pair == 2,
-        "exact-rank",
+        Method::ExactRank,
     ));
     let g1_tilde = [&g1, &g2, &f_g1, &f_g2, &g1_f_g1];
     let dim_g1_tilde = exact_rank(&g1_tilde, &point)?;
@@ -309,14 +309,14 @@ pub fn checks(
         "dimension 5, spans equal",
         format!("dims {dim_g1_tilde}, {dim_eta}, union {dim_union}"),
         dim_g1_tilde == 5 && dim_eta == 5 && dim_union == 5,
-        "exact-rank",
+        Method::ExactRank,
     ));
     // η₇ as printed is e₆ + e₇, not g₂ = e₇; the span is the same because e₆ is in it.
     let eta_7_is_g2 = eta_7_printed.equals(&g2);
     out.push(Check {
         verdict: if eta_7_is_g2 { crate::check::Verdict::Matches } else { crate::check::Verdict::MatchesUnderConvention },
         correction: (!eta_7_is_g2).then(|| "eta7 as printed is e6 + e7 = eta6 + g2; any basis of the same span serves, and e7 = g2 is the natural one".to_string()),
-        ..statement("eq30.eta_7", "30", "eta7 = (0 0 0 0 0 1 1)", "(0 0 0 0 0 1 1)", "g2 = e7; (0 0 0 0 0 1 1) = e6 + e7 lies in the span".into(), dim_union == 5, "exact-rank")
+        ..statement("eq30.eta_7", "30", "eta7 = (0 0 0 0 0 1 1)", "(0 0 0 0 0 1 1)", "g2 = e7; (0 0 0 0 0 1 1) = e6 + e7 lies in the span".into(), dim_union == 5, Method::ExactRank)
     });
 
     // The closure: [η₃, [f, g₁]] = ∂[f, g₁]/∂θ, then once more.
@@ -343,7 +343,7 @@ pub fn checks(
         "4 5 6 7",
         format!("{closure_dims:?}"),
         closure_dims == vec![4, 5, 6, 7],
-        "exact-rank",
+        Method::ExactRank,
     ));
     let strongly_accessible = dim7 == 7;
     out.push(
@@ -354,7 +354,7 @@ pub fn checks(
             "R^7",
             format!("dimension {dim7}"),
             strongly_accessible,
-            "exact-rank",
+            Method::ExactRank,
         )
         .required(),
     );
@@ -371,7 +371,7 @@ pub fn checks(
         "2 2 0",
         format!("{r:?}"),
         r == vec![2, 2, 0],
-        "exact-rank",
+        Method::ExactRank,
     ));
     out.push(statement(
         "III.K",
@@ -380,7 +380,7 @@ pub fn checks(
         "2 2 0",
         format!("{k:?}"),
         k == vec![2, 2, 0],
-        "exact-rank",
+        Method::ExactRank,
     ));
     let max_relative_degree: usize = k.iter().sum();
     let paper_formula: usize = r.iter().skip(1).sum();
@@ -391,7 +391,7 @@ pub fn checks(
         "r1 + r2 + ...",
         format!("sum of K_j = r0 + r1 + r2 = {max_relative_degree}; r1 + r2 + ... = {paper_formula}"),
         paper_formula == max_relative_degree,
-        "exact-rank",
+        Method::ExactRank,
     );
     if paper_formula != max_relative_degree && max_relative_degree == 4 {
         degree.verdict = crate::check::Verdict::Differs;
@@ -440,7 +440,7 @@ pub fn checks(
             "2 2, rank 2",
             format!("{relative_degrees:?}, rank {decoupling_rank}"),
             relative_degrees == vec![2, 2] && decoupling_rank == 2,
-            "exact-rank",
+            Method::ExactRank,
         )
         .required(),
     );

@@ -13,7 +13,7 @@ use wip_derive::feedback::Feedback;
 use wip_derive::model::STATE;
 use wip_derive::{AlgebraError, DerivedModel, Expr, Matrix};
 
-use crate::check::{show_vector, statement, Check};
+use crate::check::{show_vector, statement, Check, Method};
 use crate::section3::feedback_fields;
 
 /// The closed loop ẋ after the feedback (33)–(34) as a function of x and (w₁, w₂).
@@ -105,7 +105,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             in_v[4].clone(),
         ]),
         printed_32.iter().all(|(d, p)| d.equals(p)),
-        "exact",
+        Method::Exact,
     ));
 
     // (33)–(34): the inverse maps of wip-derive satisfy the printed feedback.
@@ -123,7 +123,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
                 w2_of.canonical_string()
             ),
             w1_of.equals(&w1) && w2_of.equals(&w2),
-            "exact",
+            Method::Exact,
         )
         .required(),
     );
@@ -173,7 +173,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         "(0 0 0 0 0 0 1)",
         show_vector(&by_w1),
         affine && by_w1.iter().zip(&printed_g1_bar).all(|(a, b)| a.equals(b)),
-        "exact",
+        Method::Exact,
     ));
     out.push(statement(
         "eq35.g2_bar",
@@ -182,7 +182,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         "(0 0 0 0 1 g1[6]/g1[5] 0)",
         show_vector(&by_w2),
         affine && by_w2.iter().zip(&printed_g2_bar).all(|(a, b)| a.equals(b)),
-        "exact",
+        Method::Exact,
     ));
     let printed_36 = vec![
         &var("v")? * &Expr::cos("theta")?,
@@ -200,7 +200,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         "(x6 cos(x3), x6 sin(x3), x7, x5, 0, f2[2] - (g1[6]/g1[5]) f2[1], 0)",
         show_vector(&drift),
         drift.iter().zip(&printed_36).all(|(a, b)| a.equals(b)),
-        "exact",
+        Method::Exact,
     ));
 
     // (37)–(41): the coordinates φ₁ = x₁, φ₂ = x₂, φ₃ are annihilated by G_m.
@@ -226,7 +226,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
                 show_vector(&products)
             ),
             annihilated,
-            "exact",
+            Method::Exact,
         )
         .required(),
     );
@@ -244,7 +244,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             grad3[6].canonical_string()
         ),
         all_equal(&printed_39),
-        "exact",
+        Method::Exact,
     ));
     let (a4, a5, a6) = (&grad3[3], &grad3[4], &grad3[5]);
     let integrability = [
@@ -260,7 +260,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         "(40)",
         format!("da4/dx5 = {}, da4/dx6 = {}", integrability[0].0.canonical_string(), integrability[2].0.canonical_string()),
         all_equal(&integrability),
-        "exact",
+        Method::Exact,
     ));
 
     // (42): the Jacobian of T and its determinant in closed form.
@@ -274,7 +274,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             "T nonsingular",
             format!("det dT/dx = {}", determinant.canonical_string()),
             determinant.equals(&(-g1_5)),
-            "exact",
+            Method::Exact,
         )
         .required(),
     );
@@ -317,7 +317,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             text,
             z_dot[i].canonical_string(),
             holds,
-            "exact",
+            Method::Exact,
         );
         out.push(if i < 4 { check.required() } else { check });
     }
@@ -331,7 +331,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         "z5', z6', z7' free of w1, w2",
         format!("z5', z6', z7' depend on w: {}", !inputs_absent),
         inputs_absent,
-        "exact",
+        Method::Exact,
     ));
     Ok(out)
 }

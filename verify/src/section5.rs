@@ -12,7 +12,7 @@
 use wip_derive::feedback::Feedback;
 use wip_derive::{AlgebraError, DerivedModel, Expr};
 
-use crate::check::{compare, statement, transcribed, Check, Verdict};
+use crate::check::{compare, statement, transcribed, Check, Method, Verdict};
 use crate::paper::EQ_56_LIMIT;
 use crate::section2::row_parts;
 use crate::section4::{closed_loop_in_w, dot, gradient, phi_3};
@@ -63,10 +63,37 @@ fn sign_check(
         Some((_, at_one)) => positive_for_either_sign_of_c_z(at_one)?,
         None => false,
     };
-    let mut check = statement(id, equation, claim, printed, derived, holds, "exact-sign");
+    // A physical robot has its centre of mass above the ground: at α = 0 its
+    // height is h_com = R + c_z > 0. If the value at cos α = 1 is positive for
+    // every positive h_com (c_z = h_com − R), the claim fails only for robots
+    // that cannot exist.
+    let physical = match &ends {
+        Some((_, at_one)) => at_one
+            .substitute(&[("c_z", &(&Expr::var("h_com")? - &Expr::var("R")?))])?
+            .is_positive_for_positive_variables(),
+        None => false,
+    };
+    let mut check = statement(
+        id,
+        equation,
+        claim,
+        printed,
+        derived,
+        holds,
+        Method::ExactSign,
+    );
     if holds && !unconditional {
-        check.verdict = Verdict::Differs;
-        check.correction = Some(condition.to_string());
+        if physical {
+            check.verdict = Verdict::HoldsForPhysicalRobots;
+            check.correction = Some(format!(
+                "{condition}. Every physical robot has c_z > -R (its centre of mass above the ground, at height \
+                 h_com = R + c_z > 0 for alpha = 0), and the value at cos(alpha) = 1 with c_z = h_com - R has \
+                 positive coefficients: it fails only for a centre of mass below the ground"
+            ));
+        } else {
+            check.verdict = Verdict::Differs;
+            check.correction = Some(condition.to_string());
+        }
     }
     Ok(check)
 }
@@ -120,7 +147,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             "v = (z7 + g1[6] z4)/g1[5]",
             speed.canonical_string(),
             speed.equals(&var("v")?),
-            "exact",
+            Method::Exact,
         )
         .required(),
     );
@@ -138,7 +165,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         "(v alpha_dot) dg1[5]/dalpha + g1[5] f2[2] - g1[6] f2[1]",
         gamma.canonical_string(),
         gamma.equals(&printed_gamma),
-        "exact",
+        Method::Exact,
     ));
 
     // (48): both lines for v̇ against the derived closed loop.
@@ -154,7 +181,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             "(48), both lines",
             in_w[5].canonical_string(),
             in_w[5].equals(&line_1) && in_w[5].equals(&line_2),
-            "exact",
+            Method::Exact,
         )
         .required(),
     );
@@ -168,7 +195,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             "(87)-(88)",
             "they do not".into(),
             false,
-            "exact",
+            Method::Exact,
         ));
         return Ok(out);
     };
@@ -183,7 +210,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             "(g1[5] f22^alpha - f21^alpha g1[6])/g1[5]",
             steady.canonical_string(),
             steady.equals(&printed_49),
-            "exact",
+            Method::Exact,
         )
         .required(),
     );
@@ -197,7 +224,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             "(f22^alpha + f22^theta_dot) - (f21^alpha + f21^theta_dot) g1[6]/g1[5]",
             feedback.f_ss.canonical_string(),
             feedback.f_ss.equals(&printed_61),
-            "exact",
+            Method::Exact,
         )
         .required(),
     );
@@ -212,7 +239,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         "(not printed)",
         steady.canonical_string(),
         steady.equals(&closed),
-        "exact",
+        Method::Exact,
     ));
     let odd = |e: &Expr| -> Result<bool, AlgebraError> {
         Ok(e.substitute(&[("sin_alpha", &-&Expr::sin("alpha")?)])?
@@ -226,7 +253,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         "odd",
         format!("f_ss(-alpha) = -f_ss(alpha): {steady_odd}; f_ss(-alpha, theta_dot) = -f_ss(alpha, theta_dot): {full_odd}"),
         steady_odd && full_odd,
-        "exact",
+        Method::Exact,
     ));
     let slope = steady.partial("alpha")?;
     let slope_numerator = &slope * &g1_5.pow(2);
@@ -245,7 +272,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             slope_numerator.canonical_string()
         ),
         increasing,
-        "exact-sign",
+        Method::ExactSign,
     );
     if increasing {
         monotone.correction = Some(
@@ -272,7 +299,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             per_sine.canonical_string()
         ),
         free_of_sine && per_sine.is_positive_for_positive_variables(),
-        "exact-sign",
+        Method::ExactSign,
     );
     if sign_55.verdict == Verdict::Matches {
         sign_55.verdict = Verdict::MatchesUnderConvention;
@@ -283,7 +310,14 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         );
     }
     out.push(sign_55);
-    let limit = per_sine.substitute(&[("cos_alpha", &Expr::one())])?;
+    // The limit is h(1) only when f_ss/sin(alpha) is free of sin(alpha) (so not
+    // for the general model, where f_ss(0) != 0); otherwise the quotient is
+    // reported as it is and (56) fails.
+    let limit = if free_of_sine {
+        per_sine.substitute(&[("cos_alpha", &Expr::one())])?
+    } else {
+        per_sine.clone()
+    };
     let printed_56 = transcribed("eq56", EQ_56_LIMIT)?;
     out.push(compare(
         "eq56.limit",
@@ -342,7 +376,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         "increases in range",
         derived,
         holds,
-        "exact-sign",
+        Method::ExactSign,
     );
     if holds {
         grows.verdict = Verdict::Differs;

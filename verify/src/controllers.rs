@@ -1,0 +1,798 @@
+//! Sections V and VI: the algebra of the paper's controllers. The lower-level
+//! laws (50) and (79), the velocity controller's Lyapunov function (51)–(58),
+//! the polar kinematics (59)–(60), Proposition 1 (62)–(73) and Proposition 2
+//! (74)–(78), with every sentence that states a property of them (a sign, a
+//! bound, a limit, a maximum).
+//!
+//! Each check is exact: an identity in the canonical form (modulo
+//! sin² + cos² = 1 for θ, α and the polar angle φ), or a polynomial whose
+//! coefficients all have one sign. Quantities that the paper keeps abstract
+//! stay symbols: the value f_ss of the steady acceleration in (51)–(58), the
+//! partial derivatives V_ρ, V_φ, V_θ of a general potential V_Σ in
+//! Proposition 1, ξ = cos(θ − φ) in (77)–(78). Where a claim needs the sign of
+//! f_ss, it is taken from the derived f_ss of (49) (the property (55)).
+
+use wip_derive::feedback::Feedback;
+use wip_derive::{AlgebraError, DerivedModel, Expr, Matrix};
+
+use crate::check::{compare, Alternative, Check, Method, Verdict};
+use crate::section4::closed_loop_in_w;
+
+/// A claim of the paper, with named fields (no positional strings).
+struct Claim<'a> {
+    /// A stable identifier, such as `eq69.decrease`.
+    id: &'a str,
+    /// The paper's equation number, or its section for prose.
+    equation: &'a str,
+    /// The claim, in words.
+    claim: &'a str,
+    /// The claim as printed.
+    printed: &'a str,
+}
+
+impl Claim<'_> {
+    /// A check that holds when `holds`; `derived` says what was found.
+    fn statement(&self, derived: String, holds: bool, method: Method) -> Check {
+        Check {
+            id: self.id.to_string(),
+            equation: self.equation.to_string(),
+            claim: self.claim.to_string(),
+            verdict: if holds {
+                Verdict::Matches
+            } else {
+                Verdict::Fails
+            },
+            printed: self.printed.to_string(),
+            derived,
+            correction: None,
+            method,
+            required: false,
+        }
+    }
+
+    /// A check that the printed expression equals the derived one, or one of
+    /// the alternatives does (the first that holds gives the verdict).
+    fn compare(&self, printed: &Expr, derived: &Expr, alternatives: Vec<Alternative>) -> Check {
+        compare(
+            self.id,
+            self.equation,
+            self.claim,
+            self.printed,
+            Some(printed),
+            derived,
+            alternatives,
+        )
+    }
+
+    /// A check that holds when `holds`, with a verdict other than `matches`
+    /// (a convention, a correction, a reading) stated when it does.
+    fn qualified(
+        &self,
+        derived: String,
+        holds: bool,
+        method: Method,
+        verdict: Verdict,
+        correction: &str,
+    ) -> Check {
+        let mut check = self.statement(derived, holds, method);
+        if holds {
+            check.verdict = verdict;
+            check.correction = Some(correction.to_string());
+        }
+        check
+    }
+}
+
+/// "the difference is exactly 0", or the difference.
+fn difference_text(difference: &Expr) -> String {
+    if difference.is_zero() {
+        "the difference is exactly 0".to_string()
+    } else {
+        format!("difference: {}", difference.canonical_string())
+    }
+}
+
+/// The time derivative of `e` by the chain rule, given the rate of each
+/// variable it depends on (angles through their sine and cosine).
+fn time_derivative(e: &Expr, rates: &[(&str, &Expr)]) -> Result<Expr, AlgebraError> {
+    let mut sum = Expr::zero();
+    for (name, rate) in rates {
+        sum = &sum + &(&e.partial(name)? * *rate);
+    }
+    Ok(sum)
+}
+
+/// The characteristic polynomial det(λ I − A) of a linear error loop
+/// ë = a_0 e + a_1 ė, given ë as an expression in e (`e_track`) and ė (`rate`).
+fn characteristic_polynomial(error_acceleration: &Expr, rate: &str) -> Result<Expr, AlgebraError> {
+    let lambda = Expr::var("lambda")?;
+    let a_0 = error_acceleration.partial("e_track")?;
+    let a_1 = error_acceleration.partial(rate)?;
+    let shifted = Matrix::from_rows(vec![
+        vec![lambda.clone(), -&Expr::one()],
+        vec![-&a_0, &lambda - &a_1],
+    ]);
+    Ok(shifted.determinant())
+}
+
+/// Whether a polynomial in λ of degree two has positive coefficients for
+/// positive gains (Hurwitz, for degree two), and what they are.
+fn hurwitz_of_degree_two(polynomial: &Expr) -> Result<(bool, String), AlgebraError> {
+    let at = |l: i64| polynomial.substitute(&[("lambda", &Expr::int(l))]);
+    let constant = at(0)?;
+    let linear = polynomial
+        .partial("lambda")?
+        .substitute(&[("lambda", &Expr::zero())])?;
+    let quadratic = polynomial.partial("lambda")?.partial("lambda")?;
+    let positive = |e: &Expr| e.is_positive_for_positive_variables();
+    Ok((
+        positive(&constant) && positive(&linear) && positive(&quadratic),
+        format!(
+            "det(lambda I - A) = {}: coefficients {}, {}, {}",
+            polynomial.canonical_string(),
+            quadratic.canonical_string(),
+            linear.canonical_string(),
+            constant.canonical_string()
+        ),
+    ))
+}
+
+/// Every check of the controllers of Sections V and VI.
+pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
+    let var = Expr::var;
+    let half = Expr::ratio(1, 2)?;
+    let in_w = closed_loop_in_w(model, feedback)?;
+    let mut out = Vec::new();
+
+    // (43)–(44) under (50): θ̈ = w₁ and α̈ = w₂, so each error e obeys
+    // ë = −k ė − k e, Hurwitz for positive gains.
+    let (k_q, k_qv, k_a, k_av) = (var("k_q")?, var("k_qv")?, var("k_a")?, var("k_av")?);
+    let error = var("e_track")?;
+    let (theta_dot, alpha_dot) = (var("theta_dot")?, var("alpha_dot")?);
+    let w_1_of_50 = &-&(&k_qv * &theta_dot) - &(&k_q * &error);
+    let w_2_of_50 = &-&(&k_av * &alpha_dot) - &(&k_a * &error);
+    let theta_loop = in_w[6].substitute(&[("w_1", &w_1_of_50)])?;
+    let alpha_loop = in_w[4].substitute(&[("w_2", &w_2_of_50)])?;
+    let theta_polynomial = characteristic_polynomial(&theta_loop, "theta_dot")?;
+    let alpha_polynomial = characteristic_polynomial(&alpha_loop, "alpha_dot")?;
+    let (theta_hurwitz, theta_text) = hurwitz_of_degree_two(&theta_polynomial)?;
+    let (alpha_hurwitz, alpha_text) = hurwitz_of_degree_two(&alpha_polynomial)?;
+    out.push(
+        Claim {
+            id: "eq50.lower_level",
+            equation: "50",
+            claim: "the lower-level law (50), w1 = -k_qv theta' - k_q (theta - theta_d), w2 = -k_av alpha' - k_a (alpha - alpha_r), makes the theta and alpha systems (43)-(44) converge for positive gains (constant references)",
+            printed: "w1 = -k_qv theta' - k_q (theta - theta_d), w2 = -k_av alpha' - k_a (alpha - alpha_r)",
+        }
+        .statement(
+            format!("theta: {theta_text}; alpha: {alpha_text}"),
+            theta_hurwitz && alpha_hurwitz,
+            Method::ExactSign,
+        ),
+    );
+
+    // (79) as printed: w₂ = −k_av α − k_a (α − α_r), with α = e + α_r.
+    let alpha_r = var("alpha_r")?;
+    let w_2_of_79 = &-&(&k_av * &(&error + &alpha_r)) - &(&k_a * &error);
+    let printed_79 =
+        characteristic_polynomial(&in_w[4].substitute(&[("w_2", &w_2_of_79)])?, "alpha_dot")?;
+    let read_79 =
+        characteristic_polynomial(&in_w[4].substitute(&[("w_2", &w_2_of_50)])?, "alpha_dot")?;
+    out.push(
+        Claim {
+            id: "eq79.lower_level",
+            equation: "79",
+            claim: "the lower-level law (79) makes alpha converge to alpha_r (subsecond for high gains): its loop's characteristic polynomial is the damped lambda^2 + k_av lambda + k_a of (50)",
+            printed: "w2 = -k_av alpha - k_a (alpha - alpha_r)",
+        }
+        .compare(
+            &printed_79,
+            &alpha_polynomial,
+            vec![Alternative::Reading(
+                "alpha' for the first alpha (the dot is lost, as (50) prints it): w2 = -k_av alpha' - k_a (alpha - alpha_r). \
+                 As printed the loop is lambda^2 + k_a + k_av, undamped, with a steady error -k_av alpha_r/(k_a + k_av)"
+                    .into(),
+                read_79,
+            )],
+        ),
+    );
+
+    // (51)–(53): V_Σ and its rate along α̇_r and v̇_ss (v_d constant).
+    let (alpha_r_dot, alpha_m) = (var("alpha_r_dot")?, var("alpha_m")?);
+    let (v_ss, v_ss_dot, v_d) = (var("v_ss")?, var("v_ss_dot")?, var("v_d")?);
+    let (k_r, k_v, f_ss) = (var("k_r")?, var("k_v")?, var("f_ss")?);
+    let gap = &(&alpha_m * &alpha_m) - &(&alpha_r * &alpha_r);
+    let gap_squared = &gap * &gap;
+    let speed_error = &v_ss - &v_d;
+    let v_sigma = &half.checked_div(&gap)? + &(&(&half * &k_v) * &(&speed_error * &speed_error));
+    let v_sigma_rate =
+        time_derivative(&v_sigma, &[("alpha_r", &alpha_r_dot), ("v_ss", &v_ss_dot)])?;
+    let barrier = half.checked_div(&gap)?;
+    let beyond_barrier = &v_sigma - &barrier;
+    out.push(
+        Claim {
+            id: "eq51.barrier",
+            equation: "51",
+            claim: "alpha_r cannot leave A_s while V_Sigma of (51) does not increase: V_Sigma >= 1/(2 (alpha_m^2 - alpha_r^2)), so alpha_m^2 - alpha_r^2 >= 1/(2 V_Sigma(t0)) > 0",
+            printed: "V_Sigma = 1/(2 (alpha_m^2 - alpha_r^2)) + k_v (v_ss - v_d)^2/2",
+        }
+        .statement(
+            format!(
+                "V_Sigma - 1/(2 (alpha_m^2 - alpha_r^2)) = {}, k_v/2 times a square",
+                beyond_barrier.canonical_string()
+            ),
+            beyond_barrier.equals(&(&(&half * &k_v) * &speed_error.pow(2))),
+            Method::ExactSign,
+        ),
+    );
+    let barrier_rate = (&alpha_r * &alpha_r_dot).checked_div(&gap_squared)?;
+    let printed_52 = &barrier_rate + &(&(&k_v * &speed_error) * &v_ss);
+    let read_52 = &barrier_rate + &(&(&k_v * &speed_error) * &v_ss_dot);
+    out.push(
+        Claim {
+            id: "eq52.lyapunov_rate",
+            equation: "52",
+            claim: "the rate of V_Sigma = 1/(2 (alpha_m^2 - alpha_r^2)) + k_v (v_ss - v_d)^2/2 of (51) along alpha_r' and v_ss' (v_d constant)",
+            printed: "alpha_r alpha_r'/(alpha_m^2 - alpha_r^2)^2 + k_v (v_ss - v_d) v_ss",
+        }
+        .compare(
+            &printed_52,
+            &v_sigma_rate,
+            vec![Alternative::Reading(
+                "v_ss' for the last v_ss (the dot is lost; (53) substitutes v_ss' = f_ss)".into(),
+                read_52,
+            )],
+        ),
+    );
+    let rate_53 = v_sigma_rate.substitute(&[("v_ss_dot", &f_ss)])?;
+    let printed_53 = &barrier_rate + &(&(&k_v * &speed_error) * &f_ss);
+    out.push(
+        Claim {
+            id: "eq53.lyapunov_rate",
+            equation: "53",
+            claim: "with v_ss' = f_ss of (49), the rate (52) becomes (53)",
+            printed: "alpha_r alpha_r'/(alpha_m^2 - alpha_r^2)^2 + k_v (v_ss - v_d) f_ss",
+        }
+        .compare(&printed_53, &rate_53, vec![]),
+    );
+
+    // (54) → (57): the law for α̇_r, with f_ss/α_r kept as a quotient.
+    let law_54 = &-&(&k_r * &f_ss)
+        - &(&(&(&k_v * &gap_squared) * &speed_error) * &f_ss.checked_div(&alpha_r)?);
+    let rate_57 = rate_53.substitute(&[("alpha_r_dot", &law_54)])?;
+    let printed_57 = -&(&(&k_r * &alpha_r) * &f_ss).checked_div(&gap_squared)?;
+    let decrease = Claim {
+        id: "eq57.lyapunov_decrease",
+        equation: "57",
+        claim: "substituting (54) into (53) gives (57)",
+        printed: "-k_r alpha_r f_ss/(alpha_m^2 - alpha_r^2)^2",
+    }
+    .compare(&printed_57, &rate_57, vec![]);
+    let decrease_holds = decrease.verdict == Verdict::Matches;
+    out.push(decrease);
+    out.push(
+        Claim {
+            id: "eq54.rate_law",
+            equation: "54",
+            claim: "(54) is a law for the rate of the reference pitch, alpha_r' = -k_r f_ss - k_v (alpha_m^2 - alpha_r^2)^2 (v_ss - v_d) f_ss(alpha_r)/alpha_r",
+            printed: "alpha_r = -k_r f_ss - k_v (alpha_m^2 - alpha_r^2)^2 (v_ss - v_d) f_ss(alpha_r)/alpha_r",
+        }
+        .qualified(
+            difference_text(&(&rate_57 - &printed_57)),
+            decrease_holds,
+            Method::Exact,
+            Verdict::Ocr,
+            "alpha_r' for the left side alpha_r (the dot is lost): (53) contains alpha_r', not alpha_r, and substituting the law for alpha_r' gives (57) exactly (eq57.lyapunov_decrease)",
+        ),
+    );
+
+    // (55) from the derived f_ss: f_ss(α) = sin α h(cos α) with h > 0 for c_z > 0.
+    let steady = feedback.f_ss.substitute(&[("theta_dot", &Expr::zero())])?;
+    let per_sine = steady.checked_div(&Expr::sin("alpha")?)?;
+    let sign_55 =
+        !per_sine.depends_on("sin_alpha") && per_sine.is_positive_for_positive_variables();
+    out.push(
+        Claim {
+            id: "eq57.nonpositive",
+            equation: "57",
+            claim: "V_Sigma' of (57) is <= 0",
+            printed: "-k_r alpha_r f_ss/(alpha_m^2 - alpha_r^2)^2 <= 0",
+        }
+        .qualified(
+            format!(
+                "-k_r (alpha_r f_ss(alpha_r))/(alpha_m^2 - alpha_r^2)^2 with f_ss(alpha) = sin(alpha) h, h = {}",
+                per_sine.canonical_string()
+            ),
+            decrease_holds && sign_55,
+            Method::ExactSign,
+            Verdict::MatchesUnderConvention,
+            "for c_z > 0 and k_r > 0, as (55): alpha_r f_ss(alpha_r) > 0 there; for c_z < 0 the sign of (55) reverses and (57) is >= 0",
+        ),
+    );
+
+    // (56) and (58): at α_r = 0 the law (54) is −k_v α_m⁴ (v_ss − v_d) L.
+    // h(1) is the limit (56) when f_ss/sin(alpha) is free of sin(alpha) (as
+    // `sign_55` requires); otherwise the quotient stands in, and the check fails.
+    let limit = if sign_55 {
+        per_sine.substitute(&[("cos_alpha", &Expr::one())])?
+    } else {
+        per_sine.clone()
+    };
+    let limit_at_zero_c_z = limit.substitute(&[("c_z", &Expr::zero())])?;
+    let slope = var("f_ss_slope")?;
+    let law_at_rest = (&-&(&k_r * &f_ss) - &(&(&(&k_v * &gap_squared) * &speed_error) * &slope))
+        .substitute(&[("alpha_r", &Expr::zero()), ("f_ss", &Expr::zero())])?;
+    let expected_at_rest = -&(&(&(&k_v * &alpha_m.pow(4)) * &speed_error) * &slope);
+    out.push(
+        Claim {
+            id: "eq58.limit_set",
+            equation: "58",
+            claim: "on V_Sigma' = 0, alpha_r = 0 (by (55)); (54) at alpha_r = 0, with f_ss(alpha_r)/alpha_r -> L of (56), is zero only where v_ss = v_d",
+            printed: "lim alpha_r = 0, alpha_r' = 0 => v_ss = v_d",
+        }
+        .qualified(
+            format!(
+                "(54) at alpha_r = 0: {}; L = {} (zero for c_z = 0: {})",
+                law_at_rest.canonical_string(),
+                limit.canonical_string(),
+                limit_at_zero_c_z.is_zero()
+            ),
+            law_at_rest.equals(&expected_at_rest)
+                && !limit.is_zero()
+                && limit_at_zero_c_z.is_zero()
+                && sign_55,
+            Method::Exact,
+            Verdict::MatchesUnderConvention,
+            "for c_z > 0 (k_v > 0, alpha_m > 0): then L != 0 and (55) holds; for c_z = 0, L = 0 and (54) vanishes for every v_ss",
+        ),
+    );
+    let full_at_zero = feedback.f_ss.substitute(&[("c_z", &Expr::zero())])?;
+    out.push(
+        Claim {
+            id: "V.f_ss_vanishes_for_c_z_zero",
+            equation: "V",
+            claim: "for c_z = 0, alpha_r has no effect on the steady-state forward acceleration: f_ss(alpha_r) = 0 (Section V-B, Fig. 2)",
+            printed: "for c_z = 0, f_ss(alpha_r) = 0",
+        }
+        .statement(
+            format!(
+                "f_ss(alpha) at c_z = 0: {}; f_ss(alpha, theta_dot) of (61) at c_z = 0: {} (the turning term remains)",
+                steady.substitute(&[("c_z", &Expr::zero())])?.canonical_string(),
+                full_at_zero.canonical_string()
+            ),
+            steady.substitute(&[("c_z", &Expr::zero())])?.is_zero(),
+            Method::Exact,
+        ),
+    );
+
+    // (59)–(60): x_o = ρ cos φ, y_o = ρ sin φ, with ẋ_o, ẏ_o of the model.
+    let rho = var("rho")?;
+    let (sin_phi, cos_phi) = (Expr::sin("phi")?, Expr::cos("phi")?);
+    let (sin_theta, cos_theta) = (Expr::sin("theta")?, Expr::cos("theta")?);
+    let v = var("v")?;
+    let cos_psi = &(&cos_theta * &cos_phi) + &(&sin_theta * &sin_phi);
+    let sin_psi = &(&sin_theta * &cos_phi) - &(&cos_theta * &sin_phi);
+    let (x_rate, y_rate) = (&in_w[0], &in_w[1]);
+    let rho_rate = &(&cos_phi * x_rate) + &(&sin_phi * y_rate);
+    let phi_rate = (&(&cos_phi * y_rate) - &(&sin_phi * x_rate)).checked_div(&rho)?;
+    let printed_rho_rate = &v * &cos_psi;
+    let printed_phi_rate = (&v * &sin_psi).checked_div(&rho)?;
+    out.push(
+        Claim {
+            id: "eq59.rho_rate",
+            equation: "59",
+            claim: "p = [rho, phi, theta, alpha]^T with x_o = rho cos(phi), y_o = rho sin(phi): the first row of S_hat (what the OCR prints as (59)) gives rho' = v cos(theta - phi) under the model's x_o' = v cos(theta), y_o' = v sin(theta)",
+            printed: "(0, cos(theta - phi), 0)",
+        }
+        .compare(&printed_rho_rate, &rho_rate, vec![]),
+    );
+    let rows_hold = phi_rate.equals(&printed_phi_rate)
+        && rho_rate.equals(&printed_rho_rate)
+        && in_w[2].equals(&theta_dot)
+        && in_w[3].equals(&alpha_dot);
+    out.push(
+        Claim {
+            id: "eq60.polar_kinematics",
+            equation: "60",
+            claim: "p' = S_hat(p) nu: rho' = v cos(theta - phi), phi' = v sin(theta - phi)/rho, theta' = theta', alpha' = alpha', nu = (alpha', v, theta') of (10)",
+            printed: "S_hat = [[0, cos(theta - phi), 0], [0, sin(theta - phi)/rho, 0], [0, 0, 1], [1, 0, 0]]",
+        }
+        .statement(
+            format!(
+                "rho' = {}, phi' = {}",
+                rho_rate.canonical_string(),
+                phi_rate.canonical_string()
+            ),
+            rows_hold,
+            Method::Exact,
+        ),
+    );
+    let singular = printed_phi_rate
+        .denominator()
+        .substitute(&[("rho", &Expr::zero())])?
+        .is_zero();
+    out.push(
+        Claim {
+            id: "eq70.domain",
+            equation: "70",
+            claim: "the set Omega of (70), with rho in [0, infinity), is where the system (60) lives",
+            printed: "Omega = {|nu| in [0, inf): alpha in (-pi/2, pi/2): theta, phi in (-pi, pi): rho in [0, inf)}",
+        }
+        .qualified(
+            format!(
+                "phi' = {}: its denominator vanishes at rho = 0",
+                printed_phi_rate.canonical_string()
+            ),
+            singular,
+            Method::Exact,
+            Verdict::Differs,
+            "rho in (0, infinity): S_hat of (60) is undefined at rho = 0 (phi' = v sin(theta - phi)/rho, and phi itself is undefined at the origin), so the invariant-set argument runs on rho > 0 and rho = 0 is a limit, not a point of Omega (the discontinuity Astolfi's polar coordinates introduce)",
+        ),
+    );
+
+    // Proposition 1, (62)–(69), for a general potential V_Σ(ρ, φ, θ) (no α).
+    let (v_rho, v_phi, v_theta) = (var("V_rho")?, var("V_phi")?, var("V_theta")?);
+    let k_w = var("k_w")?;
+    let kinetic = &half * &(&(&v * &v) + &(&theta_dot * &theta_dot));
+    let potential_part =
+        &(&v_rho * &rho_rate) + &(&(&v_phi * &phi_rate) + &(&v_theta * &theta_dot));
+    out.push(
+        Claim {
+            id: "eq65.lower_bound",
+            equation: "65",
+            claim: "V = V_Sigma + v^2/2 + theta'^2/2 of (65) is lower bounded when V_Sigma is",
+            printed: "V = V_Sigma + v^2/2 + theta'^2/2",
+        }
+        .statement(
+            format!(
+                "V - V_Sigma = {}, a sum of squares",
+                kinetic.canonical_string()
+            ),
+            kinetic.equals(&(&(&half * &v.pow(2)) + &(&half * &theta_dot.pow(2)))),
+            Method::Exact,
+        ),
+    );
+    // V̇ along (60), v̇ = f_ss and θ̈ of (43) (= w₁).
+    let rate_66 = &potential_part + &(&(&v * &f_ss) + &(&theta_dot * &in_w[6]));
+    let s_hat_nu = [&printed_rho_rate, &printed_phi_rate, &theta_dot];
+    let gradient = [&v_rho, &v_phi, &v_theta];
+    let mut printed_66 = &(&v * &f_ss) + &(&theta_dot * &var("w_1")?);
+    for (g, p) in gradient.iter().zip(s_hat_nu.iter()) {
+        printed_66 = &printed_66 + &(*g * *p);
+    }
+    out.push(
+        Claim {
+            id: "eq66.rate",
+            equation: "66",
+            claim: "V' = [dV_Sigma/dp]^T p' + (0, v', theta'') nu, along (60) with v' = f_ss (alpha' negligible) and theta'' = w1 of (43)",
+            printed: "[dV_Sigma/dp]^T p' + (0 v' theta'') nu",
+        }
+        .compare(&printed_66, &rate_66, vec![]),
+    );
+    // (67): ν^T [Ŝ^T ∂V_Σ/∂p + (0, f_ss, w₁)], Ŝ^T ∂V_Σ/∂p = (∂V_Σ/∂α = 0, …).
+    let s_hat_t_gradient = [
+        Expr::zero(),
+        &(&v_rho * &cos_psi) + &(&v_phi * &sin_psi.checked_div(&rho)?),
+        v_theta.clone(),
+    ];
+    let nu = [&alpha_dot, &v, &theta_dot];
+    let extra = [Expr::zero(), f_ss.clone(), var("w_1")?];
+    let mut printed_67 = Expr::zero();
+    for ((rate, gradient), extra) in nu.iter().zip(&s_hat_t_gradient).zip(&extra) {
+        printed_67 = &printed_67 + &(*rate * &(gradient + extra));
+    }
+    out.push(
+        Claim {
+            id: "eq67.rate",
+            equation: "67",
+            claim: "V' = nu^T [S_hat^T dV_Sigma/dp + (0, f_ss, w1)], with dV_Sigma/dalpha = 0",
+            printed: "nu^T [S_hat^T dV_Sigma/dp + (0, f_ss(alpha, theta'), w1)]",
+        }
+        .compare(&printed_67, &rate_66, vec![]),
+    );
+    let bracket = &(&v_rho * &cos_psi) + &(&v_phi * &sin_psi.checked_div(&rho)?);
+    let printed_68 = &(&v * &(&bracket + &f_ss)) + &(&theta_dot * &(&var("w_1")? + &v_theta));
+    out.push(
+        Claim {
+            id: "eq68.rate",
+            equation: "68",
+            claim: "(67) expanded",
+            printed: "v (V_rho cos(theta - phi) + V_phi sin(theta - phi)/rho + f_ss) + theta' (w1 + V_theta)",
+        }
+        .compare(&printed_68, &rate_66, vec![]),
+    );
+    let w_1_of_62 = &-&v_theta - &(&k_w * &theta_dot);
+    let f_ss_of_63 = &-&bracket - &(&k_v * &v);
+    let rate_69 = rate_66.substitute(&[("w_1", &w_1_of_62), ("f_ss", &f_ss_of_63)])?;
+    let printed_69 = -&(&(&k_w * &theta_dot.pow(2)) + &(&k_v * &v.pow(2)));
+    out.push(
+        Claim {
+            id: "eq69.decrease",
+            equation: "69",
+            claim: "with w1 of (62) and f_ss set by (63), V' = -k_w theta'^2 - k_v v^2 <= 0",
+            printed: "-k_w theta'^2 - k_v v^2",
+        }
+        .compare(&printed_69, &rate_69, vec![]),
+    );
+    out.push(
+        Claim {
+            id: "eq62.yaw_law",
+            equation: "62",
+            claim: "(62) w1 = -dV_Sigma/dtheta - k_w theta' cancels the theta' V_theta term of (68) and leaves -k_w theta'^2",
+            printed: "w1 = -dV_Sigma/dtheta - k_w theta'",
+        }
+        .statement(
+            difference_text(
+                &(&(&theta_dot * &(&w_1_of_62 + &v_theta)) + &(&k_w * &theta_dot.pow(2))),
+            ),
+            (&(&theta_dot * &(&w_1_of_62 + &v_theta)) + &(&k_w * &theta_dot.pow(2))).is_zero(),
+            Method::Exact,
+        ),
+    );
+    out.push(
+        Claim {
+            id: "eq63.pitch_reference",
+            equation: "63",
+            claim: "(63) f_ss(alpha_r, theta') = -[V_rho cos(theta - phi) + V_phi sin(theta - phi)/rho] - k_v v cancels the bracket of (68) and leaves -k_v v^2",
+            printed: "f_ss(alpha_r, theta') = -[dV_Sigma/drho cos(theta - phi) + dV_Sigma/dphi sin(theta - phi)/rho] - k_v v",
+        }
+        .statement(
+            difference_text(&(&(&v * &(&bracket + &f_ss_of_63)) + &(&k_v * &v.pow(2)))),
+            (&(&v * &(&bracket + &f_ss_of_63)) + &(&k_v * &v.pow(2))).is_zero(),
+            Method::Exact,
+        ),
+    );
+    // (64), (71)–(73): on V̇ = 0, θ̇ = v = 0; invariance asks θ̈ = w₁ = 0 and v̇ = f_ss = 0.
+    let w_1_at_rest = w_1_of_62.substitute(&[("theta_dot", &Expr::zero())])?;
+    let f_ss_at_rest = f_ss_of_63.substitute(&[("v", &Expr::zero())])?;
+    out.push(
+        Claim {
+            id: "eq64.manifold",
+            equation: "64",
+            claim: "S_hat^T dV_Sigma/dp = (dV_Sigma/dalpha, V_rho cos(theta - phi) + V_phi sin(theta - phi)/rho, V_theta), so M of (64) is the set where (71), (72) and nu = 0 hold (dV_Sigma/dalpha = 0)",
+            printed: "M = {p: S_hat^T dV_Sigma/dp = 0, nu = 0}",
+        }
+        .statement(
+            format!(
+                "S_hat^T dV_Sigma/dp = ({}, {}, {})",
+                s_hat_t_gradient[0].canonical_string(),
+                s_hat_t_gradient[1].canonical_string(),
+                s_hat_t_gradient[2].canonical_string()
+            ),
+            s_hat_t_gradient[1].equals(&bracket) && s_hat_t_gradient[2].equals(&v_theta),
+            Method::Exact,
+        ),
+    );
+    out.push(
+        Claim {
+            id: "eq71.invariant_yaw",
+            equation: "71",
+            claim: "on the set V' = 0 (theta' = 0 for k_w > 0), theta'' = w1 of (62) must vanish: dV_Sigma/dtheta = 0",
+            printed: "dV_Sigma/dtheta = 0",
+        }
+        .statement(
+            format!("w1 at theta' = 0: {}", w_1_at_rest.canonical_string()),
+            w_1_at_rest.equals(&-&v_theta),
+            Method::Exact,
+        ),
+    );
+    out.push(
+        Claim {
+            id: "eq72.invariant_speed",
+            equation: "72",
+            claim: "on the set V' = 0 (v = 0 for k_v > 0), v' = f_ss of (63) must vanish: V_rho cos(theta - phi) + V_phi sin(theta - phi)/rho = 0",
+            printed: "dV_Sigma/drho cos(theta - phi) + dV_Sigma/dphi sin(theta - phi)/rho = 0",
+        }
+        .statement(
+            format!("f_ss of (63) at v = 0: {}", f_ss_at_rest.canonical_string()),
+            f_ss_at_rest.equals(&-&bracket),
+            Method::Exact,
+        ),
+    );
+    out.push(
+        Claim {
+            id: "eq73.reference_pitch",
+            equation: "73",
+            claim: "theta' = 0, v = 0, f_ss(alpha_r, theta') = 0 => alpha_r = 0 on (-pi/2, pi/2)",
+            printed: "f_ss(alpha_r, theta') = 0 => alpha_r = 0, alpha_r' = 0",
+        }
+        .qualified(
+            format!(
+                "f_ss(alpha_r, 0) = sin(alpha_r) h(cos alpha_r), h = {}",
+                per_sine.canonical_string()
+            ),
+            sign_55,
+            Method::ExactSign,
+            Verdict::MatchesUnderConvention,
+            "for c_z > 0, as (55): h > 0 there, so sin(alpha_r) = 0; for c_z = 0, f_ss(alpha_r, 0) = 0 for every alpha_r",
+        ),
+    );
+
+    // Proposition 2, (74)–(78): V_Σ = k_Σ ρ²/(σ + cos(θ − φ)).
+    let (k_sigma, sigma, xi) = (var("k_Sigma")?, var("sigma")?, var("xi")?);
+    let denominator = &sigma + &cos_psi;
+    let potential = (&k_sigma * &rho.pow(2)).checked_div(&denominator)?;
+    let one = Expr::one();
+    out.push(
+        Claim {
+            id: "eq74.lower_bound",
+            equation: "74",
+            claim: "V_Sigma = k_Sigma rho^2/(sigma + cos(theta - phi)) >= 0 for sigma > 1, because sigma + cos(theta - phi) = (sigma - 1) + (1 + cos(theta - phi)) > 0",
+            printed: "V_Sigma = k_Sigma rho^2/(sigma + cos(theta - phi)), sigma > 1",
+        }
+        .statement(
+            difference_text(&(&denominator - &(&(&sigma - &one) + &(&one + &cos_psi)))),
+            (&denominator - &(&(&sigma - &one) + &(&one + &cos_psi))).is_zero(),
+            Method::ExactSign,
+        ),
+    );
+    let printed_75 = (&(&k_sigma * &rho.pow(2)) * &sin_psi).checked_div(&denominator.pow(2))?;
+    out.push(
+        Claim {
+            id: "eq75.yaw_gradient",
+            equation: "75",
+            claim: "dV_Sigma/dtheta of (74), the left side of (71)",
+            printed: "k_Sigma rho^2 sin(theta - phi)/(sigma + cos(theta - phi))^2",
+        }
+        .compare(&printed_75, &potential.partial("theta")?, vec![]),
+    );
+    let left_72 = &(&potential.partial("rho")? * &cos_psi)
+        + &(&potential.partial("phi")? * &sin_psi.checked_div(&rho)?);
+    let shape =
+        |c: &Expr| &(&(&Expr::int(3) * &c.pow(2)) + &(&(&Expr::int(2) * &sigma) * c)) - &one;
+    let printed_76 = (&(&k_sigma * &rho) * &shape(&cos_psi)).checked_div(&denominator.pow(2))?;
+    out.push(
+        Claim {
+            id: "eq76.radial_gradient",
+            equation: "76",
+            claim: "the left side of (72) for V_Sigma of (74)",
+            printed: "k_Sigma rho (3 cos^2(theta - phi) + 2 sigma cos(theta - phi) - 1)/(sigma + cos(theta - phi))^2",
+        }
+        .compare(&printed_76, &left_72, vec![]),
+    );
+    let (at_plus, at_minus) = (shape(&one), shape(&-&one));
+    let ends_hold = at_plus.equals(&(&Expr::int(2) * &(&sigma + &one)))
+        && at_minus.equals(&(&Expr::int(-2) * &(&sigma - &one)));
+    out.push(
+        Claim {
+            id: "VI.rest_points_of_74",
+            equation: "76",
+            claim: "(75) vanishes only for rho = 0 or theta - phi = n pi, and there 3 xi^2 + 2 sigma xi - 1 != 0 for sigma > 1, so (76) forces rho = 0",
+            printed: "3 cos^2(theta - phi) + 2 sigma cos(theta - phi) - 1 != 0 for theta - phi = n pi, if sigma > 1",
+        }
+        .statement(
+            format!(
+                "3 xi^2 + 2 sigma xi - 1 at xi = 1: {}, at xi = -1: {} (nonzero for sigma > 1); (75)'s numerator k_Sigma rho^2 sin(theta - phi)",
+                at_plus.canonical_string(),
+                at_minus.canonical_string()
+            ),
+            ends_hold,
+            Method::Exact,
+        ),
+    );
+    let demand = -&(&(&k_sigma * &rho) * &shape(&cos_psi)).checked_div(&denominator.pow(2))?;
+    let f_ss_of_63_with_74 = &-&left_72 - &(&k_v * &v);
+    out.push(
+        Claim {
+            id: "VI.eq63_with_74",
+            equation: "63",
+            claim: "(63) with V_Sigma of (74): f_ss(alpha_r, theta') = -k_Sigma rho (3 xi^2 + 2 sigma xi - 1)/(sigma + xi)^2 - k_v v, xi = cos(theta - phi) (the unnumbered display the text then calls (77))",
+            printed: "f_ss(alpha_r, theta') = -k_Sigma rho (3 xi^2 + 2 sigma xi - 1)/(sigma + xi)^2 - k_v v",
+        }
+        .compare(&(&demand - &(&k_v * &v)), &f_ss_of_63_with_74, vec![]),
+    );
+    // (78): h(ξ) = (3ξ² + 2σξ − 1)/(σ + ξ)², h′(ξ) ∝ (σ + ξ)(2σξ + σ² + 1).
+    let h = shape(&xi).checked_div(&(&sigma + &xi).pow(2))?;
+    let h_slope = h.partial("xi")?;
+    let xi_m = -&(&sigma.pow(2) + &one).checked_div(&(&Expr::int(2) * &sigma))?;
+    let slope_at_xi_m = h_slope.substitute(&[("xi", &xi_m)])?;
+    let expected_slope = (&Expr::int(2)
+        * &(&(&(&Expr::int(2) * &sigma) * &xi) + &(&sigma.pow(2) + &one)))
+        .checked_div(&(&sigma + &xi).pow(3))?;
+    out.push(
+        Claim {
+            id: "eq78.critical_point",
+            equation: "78",
+            claim: "the extremum of |k_Sigma rho_m (3 xi^2 + 2 sigma xi - 1)/(sigma + xi)^2| on [-1, 1] lies at xi = +-1 or at xi_m = -(sigma^2 + 1)/(2 sigma), the one zero of the slope",
+            printed: "at the boundary (xi = +-1) or at xi_m = -(sigma^2 + 1)/(2 sigma) if |xi_m| <= 1",
+        }
+        .statement(
+            format!("dh/dxi = {}", h_slope.canonical_string()),
+            h_slope.equals(&expected_slope) && slope_at_xi_m.is_zero(),
+            Method::Exact,
+        ),
+    );
+    let beyond = &(&(&sigma.pow(2) + &one).checked_div(&(&Expr::int(2) * &sigma))? - &one)
+        - &(&sigma - &one)
+            .pow(2)
+            .checked_div(&(&Expr::int(2) * &sigma))?;
+    let (h_plus, h_minus) = (
+        h.substitute(&[("xi", &one)])?,
+        h.substitute(&[("xi", &-&one)])?,
+    );
+    let xi_max = (&(&Expr::int(2) * &k_sigma) * &var("rho_m")?).checked_div(&(&sigma - &one))?;
+    let two = Expr::int(2);
+    let ends_ordered = h_plus.equals(&two.checked_div(&(&sigma + &one))?)
+        && h_minus.equals(&-&two.checked_div(&(&sigma - &one))?);
+    out.push(
+        Claim {
+            id: "VI.xi_m_outside",
+            equation: "78",
+            claim: "for sigma > 1 the interior critical point never lies in [-1, 1], and Xi_m = 2 k_Sigma rho_m/(sigma - 1) (at xi = -1)",
+            printed: "... or at xi_m if |xi_m| <= 1",
+        }
+        .qualified(
+            format!(
+                "|xi_m| - 1 = (sigma - 1)^2/(2 sigma) (difference {}); h(1) = {}, h(-1) = {}; Xi_m = {}",
+                beyond.canonical_string(),
+                h_plus.canonical_string(),
+                h_minus.canonical_string(),
+                xi_max.canonical_string()
+            ),
+            beyond.is_zero() && ends_ordered,
+            Method::Exact,
+            Verdict::MatchesUnderConvention,
+            "true, but its second case is empty: |xi_m| = (sigma^2 + 1)/(2 sigma) = 1 + (sigma - 1)^2/(2 sigma) > 1 for every sigma > 1, so the maximum is always at xi = -1: |h(-1)| = 2/(sigma - 1) > 2/(sigma + 1) = h(1)",
+        ),
+    );
+    let xi_max_at_2 = xi_max.substitute(&[("sigma", &Expr::int(2))])?;
+    out.push(
+        Claim {
+            id: "VI.xi_m_for_sigma_2",
+            equation: "78",
+            claim: "for sigma = 2, Xi_m = 2 rho_m",
+            printed: "2 rho_m",
+        }
+        .compare(
+            &(&Expr::int(2) * &var("rho_m")?),
+            &xi_max_at_2,
+            vec![Alternative::Correction(
+                "Xi_m = 2 k_Sigma rho_m: the gain k_Sigma of (78) is missing (2 rho_m is Xi_m for k_Sigma = 1)".into(),
+                &(&Expr::int(2) * &k_sigma) * &var("rho_m")?,
+            )],
+        ),
+    );
+    let per_gain = xi_max.checked_div(&k_sigma)?;
+    out.push(
+        Claim {
+            id: "VI.gain_condition",
+            equation: "77",
+            claim: "choosing k_Sigma >= f_max/Xi_m always ensures a feasible |alpha_r| <= alpha_max for v = 0 (that is, (77) f_max >= Xi_m)",
+            printed: "K_Sigma >= f_max/Xi_m",
+        }
+        .qualified(
+            format!(
+                "Xi_m = k_Sigma {} with {} free of k_Sigma and positive for sigma > 1",
+                per_gain.canonical_string(),
+                per_gain.canonical_string()
+            ),
+            !per_gain.depends_on("k_Sigma")
+                && per_gain
+                    .substitute(&[("sigma", &(&one + &var("sigma_minus_one")?))])?
+                    .is_positive_for_positive_variables(),
+            Method::ExactSign,
+            Verdict::Differs,
+            "k_Sigma <= f_max (sigma - 1)/(2 rho_m) (that is, k_Sigma <= k_Sigma f_max/Xi_m): Xi_m grows linearly with k_Sigma, so (77) bounds the gain from above; the printed inequality is reversed, and its right side contains k_Sigma itself",
+        ),
+    );
+    let demand_at_zero_gain = (&demand - &(&k_v * &v)).substitute(&[("k_v", &Expr::zero())])?;
+    out.push(
+        Claim {
+            id: "VI.zero_speed_gain_feasible",
+            equation: "78",
+            claim: "k_v = 0 is always feasible, so reducing k_v finds a solution for any v",
+            printed: "k_v = 0 is guaranteed to be feasible",
+        }
+        .qualified(
+            format!(
+                "the demand at k_v = 0: {} (free of v; |.| <= Xi_m for rho <= rho_m)",
+                demand_at_zero_gain.canonical_string()
+            ),
+            !demand_at_zero_gain.depends_on("v") && sign_55,
+            Method::ExactSign,
+            Verdict::MatchesUnderConvention,
+            "when rho(t) <= rho_m, (77) holds and f_ss(alpha, 0) is increasing with range [-f_max, f_max] on [-alpha_max, alpha_max] (c_z > 0, V.f_ss_monotone); for theta' != 0 the range is larger only under the condition of VI.f_ss_range_grows",
+        ),
+    );
+    Ok(out)
+}
