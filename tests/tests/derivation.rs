@@ -403,3 +403,17 @@ fn readable_form_writes_terms_conventionally_and_sorted() {
     );
     assert_eq!(Expr::zero().readable(), "0");
 }
+
+#[test]
+fn variable_map_parameters_are_the_description_parameters() {
+    // The variable map keeps its own order of the parameters (changing it
+    // would change every canonical string); its set must be the description's.
+    let mut in_map: Vec<&str> = wip_derive::algebra::PARAMETERS.to_vec();
+    let mut described: Vec<&str> = wip_derive::description::PARAMETERS
+        .iter()
+        .map(|p| p.symbol)
+        .collect();
+    in_map.sort_unstable();
+    described.sort_unstable();
+    assert_eq!(in_map, described);
+}
