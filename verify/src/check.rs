@@ -80,6 +80,108 @@ pub struct Check {
     pub required: bool,
 }
 
+/// A claim of the paper, with named fields (no positional strings).
+pub struct Claim<'a> {
+    /// A stable identifier, such as `eq69.decrease`.
+    pub id: &'a str,
+    /// The paper's equation number, or its section for prose.
+    pub equation: &'a str,
+    /// The claim, in words.
+    pub claim: &'a str,
+    /// The claim as printed.
+    pub printed: &'a str,
+}
+
+impl Claim<'_> {
+    /// A check that holds when `holds`; `derived` says what was found.
+    pub fn statement(&self, derived: String, holds: bool, method: Method) -> Check {
+        Check {
+            id: self.id.to_string(),
+            equation: self.equation.to_string(),
+            claim: self.claim.to_string(),
+            verdict: if holds {
+                Verdict::Matches
+            } else {
+                Verdict::Fails
+            },
+            printed: self.printed.to_string(),
+            derived,
+            correction: None,
+            method,
+            required: false,
+        }
+    }
+
+    /// A check that the printed expression equals the derived one, or one of
+    /// the alternatives does (the first that holds gives the verdict).
+    pub fn compare(&self, printed: &Expr, derived: &Expr, alternatives: Vec<Alternative>) -> Check {
+        compare(
+            self.id,
+            self.equation,
+            self.claim,
+            self.printed,
+            Some(printed),
+            derived,
+            alternatives,
+        )
+    }
+
+    /// As [`Claim::compare`], for a printed expression that may be missing
+    /// (a transcription that does not parse, a term the paper leaves out).
+    pub fn compare_with(
+        &self,
+        printed: Option<&Expr>,
+        derived: &Expr,
+        alternatives: Vec<Alternative>,
+    ) -> Check {
+        compare(
+            self.id,
+            self.equation,
+            self.claim,
+            self.printed,
+            printed,
+            derived,
+            alternatives,
+        )
+    }
+
+    /// A check that `difference` is exactly zero.
+    pub fn identity(&self, difference: &Expr) -> Check {
+        self.statement(
+            difference_text(difference),
+            difference.is_zero(),
+            Method::Exact,
+        )
+    }
+
+    /// A check that holds when `holds`, with a verdict other than `matches`
+    /// (a convention, a correction, a reading) stated when it does.
+    pub fn qualified(
+        &self,
+        derived: String,
+        holds: bool,
+        method: Method,
+        verdict: Verdict,
+        correction: &str,
+    ) -> Check {
+        let mut check = self.statement(derived, holds, method);
+        if holds {
+            check.verdict = verdict;
+            check.correction = Some(correction.to_string());
+        }
+        check
+    }
+}
+
+/// "the difference is exactly 0", or the difference.
+pub fn difference_text(difference: &Expr) -> String {
+    if difference.is_zero() {
+        "the difference is exactly 0".to_string()
+    } else {
+        format!("difference: {}", difference.canonical_string())
+    }
+}
+
 /// A way to make a printed expression agree with the derivation.
 pub enum Alternative {
     /// A convention, described, with the printed expression after applying it.

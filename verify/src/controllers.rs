@@ -15,82 +15,8 @@
 use wip_derive::feedback::Feedback;
 use wip_derive::{AlgebraError, DerivedModel, Expr, Matrix};
 
-use crate::check::{compare, Alternative, Check, Method, Verdict};
+use crate::check::{difference_text, Alternative, Check, Claim, Method, Verdict};
 use crate::section4::closed_loop_in_w;
-
-/// A claim of the paper, with named fields (no positional strings).
-struct Claim<'a> {
-    /// A stable identifier, such as `eq69.decrease`.
-    id: &'a str,
-    /// The paper's equation number, or its section for prose.
-    equation: &'a str,
-    /// The claim, in words.
-    claim: &'a str,
-    /// The claim as printed.
-    printed: &'a str,
-}
-
-impl Claim<'_> {
-    /// A check that holds when `holds`; `derived` says what was found.
-    fn statement(&self, derived: String, holds: bool, method: Method) -> Check {
-        Check {
-            id: self.id.to_string(),
-            equation: self.equation.to_string(),
-            claim: self.claim.to_string(),
-            verdict: if holds {
-                Verdict::Matches
-            } else {
-                Verdict::Fails
-            },
-            printed: self.printed.to_string(),
-            derived,
-            correction: None,
-            method,
-            required: false,
-        }
-    }
-
-    /// A check that the printed expression equals the derived one, or one of
-    /// the alternatives does (the first that holds gives the verdict).
-    fn compare(&self, printed: &Expr, derived: &Expr, alternatives: Vec<Alternative>) -> Check {
-        compare(
-            self.id,
-            self.equation,
-            self.claim,
-            self.printed,
-            Some(printed),
-            derived,
-            alternatives,
-        )
-    }
-
-    /// A check that holds when `holds`, with a verdict other than `matches`
-    /// (a convention, a correction, a reading) stated when it does.
-    fn qualified(
-        &self,
-        derived: String,
-        holds: bool,
-        method: Method,
-        verdict: Verdict,
-        correction: &str,
-    ) -> Check {
-        let mut check = self.statement(derived, holds, method);
-        if holds {
-            check.verdict = verdict;
-            check.correction = Some(correction.to_string());
-        }
-        check
-    }
-}
-
-/// "the difference is exactly 0", or the difference.
-fn difference_text(difference: &Expr) -> String {
-    if difference.is_zero() {
-        "the difference is exactly 0".to_string()
-    } else {
-        format!("difference: {}", difference.canonical_string())
-    }
-}
 
 /// The time derivative of `e` by the chain rule, given the rate of each
 /// variable it depends on (angles through their sine and cosine).

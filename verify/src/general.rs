@@ -6,7 +6,7 @@
 use wip_derive::feedback::derive_feedback;
 use wip_derive::DerivedModel;
 
-use crate::check::{statement, Check, Method};
+use crate::check::{Check, Claim, Method};
 
 /// The checks of Sections III–VI that are not transcriptions of paper-model
 /// expressions, run on the general model; ids and claims are prefixed.
@@ -14,15 +14,13 @@ pub fn checks(general: &DerivedModel) -> Result<Vec<Check>, String> {
     let feedback = match derive_feedback(general) {
         Ok(feedback) => feedback,
         Err(e) => {
-            return Ok(vec![statement(
-                "general.eq24_25.fields",
-                "24",
-                "general model: the feedback (23) gives the fields (24)-(25)",
-                "(24)-(25)",
-                format!("it does not: {e}"),
-                false,
-                Method::Exact,
-            )])
+            return Ok(vec![Claim {
+                id: "general.eq24_25.fields",
+                equation: "24",
+                claim: "general model: the feedback (23) gives the fields (24)-(25)",
+                printed: "(24)-(25)",
+            }
+            .statement(format!("it does not: {e}"), false, Method::Exact)])
         }
     };
     let (section_3, _) = crate::section3::checks(general, &feedback)

@@ -8,7 +8,7 @@
 
 use wip_derive::{AlgebraError, Expr, Matrix};
 
-use crate::check::{statement, Check, Method};
+use crate::check::{Check, Claim};
 
 /// The equation column of these checks: they belong to the parking law.
 const EQUATION: &str = "parking";
@@ -24,16 +24,6 @@ pub fn along_motion(f: &Expr) -> Result<Expr, AlgebraError> {
             + &(&theta_dot
                 * &(&(&f.partial("sin_theta")? * &cos) - &(&f.partial("cos_theta")? * &sin))),
     )
-}
-
-fn exact(id: &str, claim: &str, printed: &str, difference: &Expr) -> Check {
-    let holds = difference.is_zero();
-    let derived = if holds {
-        "the difference is exactly 0".to_string()
-    } else {
-        format!("difference: {}", difference.canonical_string())
-    };
-    statement(id, EQUATION, claim, printed, derived, holds, Method::Exact)
 }
 
 /// Every check of the parking law.
@@ -64,26 +54,29 @@ pub fn checks() -> Result<Vec<Check>, AlgebraError> {
 
     // (P1).
     let along_rate = along_motion(&along)?;
-    out.push(exact(
-        "parking.p1_along_rate",
-        "d = x_o cos(theta) + y_o sin(theta) moves as d' = v - theta' l along the model's kinematics",
-        "d' = v - theta' l",
-        &(&along_rate - &(&v - &(&theta_dot * &across))),
-    ));
-    out.push(exact(
-        "parking.p1_across_rate",
-        "l = x_o sin(theta) - y_o cos(theta) moves as l' = theta' d",
-        "l' = theta' d",
-        &(&along_motion(&across)? - &(&theta_dot * &along)),
-    ));
+    out.push(Claim { id: "parking.p1_along_rate", equation: EQUATION, claim: "d = x_o cos(theta) + y_o sin(theta) moves as d' = v - theta' l along the model's kinematics", printed: "d' = v - theta' l" }.identity(&(&along_rate - &(&v - &(&theta_dot * &across)))));
+    out.push(
+        Claim {
+            id: "parking.p1_across_rate",
+            equation: EQUATION,
+            claim: "l = x_o sin(theta) - y_o cos(theta) moves as l' = theta' d",
+            printed: "l' = theta' d",
+        }
+        .identity(&(&along_motion(&across)? - &(&theta_dot * &along))),
+    );
     let half = Expr::ratio(1, 2)?;
-    out.push(exact(
-        "parking.p1_radial_rate",
-        "rho rho' = d v, and rho^2 = d^2 + l^2",
-        "rho rho' = d v",
-        &(&(&along_motion(&(&half * &squared))? - &(&along * &v))
-            + &(&(&(&along * &along) + &(&across * &across)) - &squared)),
-    ));
+    out.push(
+        Claim {
+            id: "parking.p1_radial_rate",
+            equation: EQUATION,
+            claim: "rho rho' = d v, and rho^2 = d^2 + l^2",
+            printed: "rho rho' = d v",
+        }
+        .identity(
+            &(&(&along_motion(&(&half * &squared))? - &(&along * &v))
+                + &(&(&(&along * &along) + &(&across * &across)) - &squared)),
+        ),
+    );
 
     // The yaw reference and the derivative the controller implements.
     let denominator = &squared + &fade;
@@ -97,12 +90,7 @@ pub fn checks() -> Result<Vec<Check>, AlgebraError> {
         &(&d_along * &(&v - &(&theta_dot * &across))) + &(&d_across * &(&theta_dot * &along));
     let yaw_reference_rate = along_motion(&yaw_reference)?;
     out.push(
-        exact(
-            "parking.yaw_reference_rate",
-            "the controller's omega_d' = d(omega_d)/dd (v - theta' l) + d(omega_d)/dl theta' d, with its closed-form partials, is the time derivative of omega_d = -k_h d l/(d^2 + l^2 + rho_p^2) along the motion",
-            "d(omega_d)/dd = -k_h l (l^2 - d^2 + rho_p^2)/N^2, d(omega_d)/dl = -k_h d (d^2 - l^2 + rho_p^2)/N^2",
-            &(&yaw_reference_rate - &implemented),
-        )
+        Claim { id: "parking.yaw_reference_rate", equation: EQUATION, claim: "the controller's omega_d' = d(omega_d)/dd (v - theta' l) + d(omega_d)/dl theta' d, with its closed-form partials, is the time derivative of omega_d = -k_h d l/(d^2 + l^2 + rho_p^2) along the motion", printed: "d(omega_d)/dd = -k_h l (l^2 - d^2 + rho_p^2)/N^2, d(omega_d)/dl = -k_h d (d^2 - l^2 + rho_p^2)/N^2" }.identity(&(&yaw_reference_rate - &implemented))
         .required(),
     );
 
@@ -125,12 +113,7 @@ pub fn checks() -> Result<Vec<Check>, AlgebraError> {
         + &(&k_e * &(&speed_error * &speed_error)))
         + &(&k_w * &(&yaw_error * &yaw_error)));
     out.push(
-        exact(
-            "parking.p2_lyapunov_decrease",
-            "W' = -k_p mu(rho) d s(d) - k_e e_v^2 - k_w e_w^2 for W = k_p rho_s^2 (sqrt(1 + rho^2/rho_s^2) - 1) + e_v^2/2 + e_w^2/2 + (delta - delta_hat)^2/(2 gamma), under v' = a + delta, theta'' = w_1, a = v_d' - k_e e_v - k_p mu d - delta_hat, w_1 = omega_d' - k_w e_w, delta_hat' = gamma e_v (chain rule: d/dt of the first term is k_p mu rho rho', v_d' = -s'(d) d')",
-            "W' = -k_p mu d s(d) - k_e e_v^2 - k_w e_w^2 <= 0",
-            &(&w_rate - &claimed),
-        )
+        Claim { id: "parking.p2_lyapunov_decrease", equation: EQUATION, claim: "W' = -k_p mu(rho) d s(d) - k_e e_v^2 - k_w e_w^2 for W = k_p rho_s^2 (sqrt(1 + rho^2/rho_s^2) - 1) + e_v^2/2 + e_w^2/2 + (delta - delta_hat)^2/(2 gamma), under v' = a + delta, theta'' = w_1, a = v_d' - k_e e_v - k_p mu d - delta_hat, w_1 = omega_d' - k_w e_w, delta_hat' = gamma e_v (chain rule: d/dt of the first term is k_p mu rho rho', v_d' = -s'(d) d')", printed: "W' = -k_p mu d s(d) - k_e e_v^2 - k_w e_w^2 <= 0" }.identity(&(&w_rate - &claimed))
         .required(),
     );
 
@@ -139,12 +122,7 @@ pub fn checks() -> Result<Vec<Check>, AlgebraError> {
     let ratio_rate =
         along_motion(&ratio)?.substitute(&[("v", &-&s_d), ("theta_dot", &yaw_reference)])?;
     let rate = &(&k_h * &squared).checked_div(&denominator)? - &s_d.checked_div(&along)?;
-    out.push(exact(
-        "parking.p3_heading_error_rate",
-        "with v = v_d and theta' = omega_d, tan(psi) = l/d moves as (l/d)' = -(l/d) [k_h rho^2/(rho^2 + rho_p^2) - s(d)/d]",
-        "(l/d)' = -(l/d) [k_h rho^2/(rho^2 + rho_p^2) - s(d)/d]",
-        &(&ratio_rate + &(&ratio * &rate)),
-    ));
+    out.push(Claim { id: "parking.p3_heading_error_rate", equation: EQUATION, claim: "with v = v_d and theta' = omega_d, tan(psi) = l/d moves as (l/d)' = -(l/d) [k_h rho^2/(rho^2 + rho_p^2) - s(d)/d]", printed: "(l/d)' = -(l/d) [k_h rho^2/(rho^2 + rho_p^2) - s(d)/d]" }.identity(&(&ratio_rate + &(&ratio * &rate))));
 
     // |omega_d| <= k_h/2: k_h (rho^2 + rho_p^2)/2 -/+ k_h d l = k_h ((d -/+ l)^2 + rho_p^2)/2.
     let bound = |sign: &Expr| -> Result<Expr, AlgebraError> {
@@ -155,12 +133,7 @@ pub fn checks() -> Result<Vec<Check>, AlgebraError> {
         )
     };
     let difference = &bound(&Expr::one())?.pow(2) + &bound(&-&Expr::one())?.pow(2);
-    out.push(exact(
-        "parking.yaw_reference_bound",
-        "|omega_d| <= k_h/2: (k_h/2)(d^2 + l^2 + rho_p^2) -/+ k_h d l = (k_h/2)((d -/+ l)^2 + rho_p^2) >= 0",
-        "|omega_d| <= k_h/2",
-        &difference,
-    ));
+    out.push(Claim { id: "parking.yaw_reference_bound", equation: EQUATION, claim: "|omega_d| <= k_h/2: (k_h/2)(d^2 + l^2 + rho_p^2) -/+ k_h d l = (k_h/2)((d -/+ l)^2 + rho_p^2) >= 0", printed: "|omega_d| <= k_h/2" }.identity(&difference));
 
     // The rest point with the goal abeam (theta = 0, d = x_o = 0, l = -y_o):
     // the linearization in (d, e_v, delta - delta_hat) of d' = e_v - s(d) - l omega_d,
@@ -187,11 +160,6 @@ pub fn checks() -> Result<Vec<Check>, AlgebraError> {
     let jacobian = Matrix::from_rows(rows);
     let l_squared = &l0 * &l0;
     let c = &(&k_h * &l_squared).checked_div(&(&l_squared + &fade))? - &k_rho;
-    out.push(exact(
-        "parking.abeam_rest_point_determinant",
-        "at a rest point with the goal abeam (d = 0, l != 0) the linearization of (d, e_v, delta - delta_hat) has determinant c gamma with c = k_h l^2/(l^2 + rho_p^2) - k_rho, so for gamma > 0 and c > 0 an eigenvalue has a positive real part",
-        "det = c gamma",
-        &(&jacobian.determinant() - &(&c * &gamma)),
-    ));
+    out.push(Claim { id: "parking.abeam_rest_point_determinant", equation: EQUATION, claim: "at a rest point with the goal abeam (d = 0, l != 0) the linearization of (d, e_v, delta - delta_hat) has determinant c gamma with c = k_h l^2/(l^2 + rho_p^2) - k_rho, so for gamma > 0 and c > 0 an eigenvalue has a positive real part", printed: "det = c gamma" }.identity(&(&jacobian.determinant() - &(&c * &gamma))));
     Ok(out)
 }

@@ -5,9 +5,7 @@ use wip_derive::printed::{compare_energies, Comparison};
 use wip_derive::proofs::{constraint_times_null_space, energy_balance_residual};
 use wip_derive::{AlgebraError, DerivedModel, Expr, Matrix};
 
-use crate::check::{
-    compare, show_vector, statement, transcribed, Alternative, Check, Method, Verdict,
-};
+use crate::check::{show_vector, transcribed, Alternative, Check, Claim, Method, Verdict};
 use crate::paper::*;
 
 fn parse(text: &str) -> Result<Expr, AlgebraError> {
@@ -75,15 +73,13 @@ fn matrix_check(
         .collect::<Vec<_>>()
         .join("; ");
     let holds = printed_matrix.equals(derived);
-    Ok(statement(
+    Ok(Claim {
         id,
         equation,
         claim,
-        &text,
-        derived_text,
-        holds,
-        Method::Exact,
-    ))
+        printed: &text,
+    }
+    .statement(derived_text, holds, Method::Exact))
 }
 
 /// Every check of Section II and the appendix, on the paper model.
@@ -136,11 +132,13 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
         &model.null_space,
     )?);
     out.push(
-        statement(
-            "eq8.A_times_S",
-            "8",
-            "A(q) S(q) = 0: the columns of S span the null space of A",
-            "A S = 0",
+        Claim {
+            id: "eq8.A_times_S",
+            equation: "8",
+            claim: "A(q) S(q) = 0: the columns of S span the null space of A",
+            printed: "A S = 0",
+        }
+        .statement(
             "A S = 0 exactly".into(),
             constraint_times_null_space(model).is_zero(),
             Method::Exact,
@@ -149,11 +147,13 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
     );
     let residual = energy_balance_residual(model)?;
     out.push(
-        statement(
-            "II.energy_balance",
-            "II",
-            "along (13) the total energy changes at the motors' power",
-            "dE/dt = tau_r (phi_r' - alpha') + tau_l (phi_l' - alpha')",
+        Claim {
+            id: "II.energy_balance",
+            equation: "II",
+            claim: "along (13) the total energy changes at the motors' power",
+            printed: "dE/dt = tau_r (phi_r' - alpha') + tau_l (phi_l' - alpha')",
+        }
+        .statement(
             format!("dE/dt - P = {}", residual.canonical_string()),
             residual.is_zero(),
             Method::Exact,
@@ -172,29 +172,21 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
         .determinant();
     let r_squared = parse("R^2")?;
     let raw_d = &r_squared * &block;
-    out.push(compare(
-        "eq80.D_alpha",
-        "80",
-        "D_alpha, the determinant of the (alpha_dot, v) block of S^T M S scaled by R^2",
-        EQ_80_D_ALPHA,
-        Some(&d_printed),
-        &raw_d,
-        vec![Alternative::Convention(
+    out.push(Claim { id: "eq80.D_alpha", equation: "80", claim: "D_alpha, the determinant of the (alpha_dot, v) block of S^T M S scaled by R^2", printed: EQ_80_D_ALPHA }.compare_with(Some(&d_printed), &raw_d, vec![Alternative::Convention(
             "D_alpha = -R^2 det of the (alpha_dot, v) block of S^T M S (the opposite sign of R^2 det)".into(),
             -&d_printed,
-        )],
-    ));
+        )]));
     // (81): G_α.
     let g_printed = transcribed("eq81", EQ_81_G_ALPHA)?;
-    out.push(compare(
-        "eq81.G_alpha",
-        "81",
-        "G_alpha = R^2 (S^T M S)_(theta_dot, theta_dot)",
-        EQ_81_G_ALPHA,
-        Some(&g_printed),
-        &model.g_alpha,
-        vec![],
-    ));
+    out.push(
+        Claim {
+            id: "eq81.G_alpha",
+            equation: "81",
+            claim: "G_alpha = R^2 (S^T M S)_(theta_dot, theta_dot)",
+            printed: EQ_81_G_ALPHA,
+        }
+        .compare_with(Some(&g_printed), &model.g_alpha, vec![]),
+    );
 
     // (83)–(84): each entry of g₁ and g₂ (the raw input fields, columns τ_r, τ_l).
     let symbols = [("D", EQ_80_D_ALPHA), ("G", EQ_81_G_ALPHA)];
@@ -203,61 +195,73 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
     };
     let g = &model.input_fields;
     let corrected_g1_5 = over(EQ_84_G2_5_NUMERATOR, "D");
-    out.push(compare(
-        "eq83.g1.5",
-        "83",
-        "g1[5], the pitch acceleration per unit tau_r",
-        &over(EQ_83_G1_5_NUMERATOR, "D"),
-        Some(&transcribed("eq83.g1.5", &over(EQ_83_G1_5_NUMERATOR, "D"))?),
-        g.get(4, 0),
-        vec![Alternative::Correction(
-            format!("the numerator's second 2 M_w R^2 is 2 I_wa: {corrected_g1_5}"),
-            transcribed("eq83.g1.5", &corrected_g1_5)?,
-        )],
-    ));
+    out.push(
+        Claim {
+            id: "eq83.g1.5",
+            equation: "83",
+            claim: "g1[5], the pitch acceleration per unit tau_r",
+            printed: &over(EQ_83_G1_5_NUMERATOR, "D"),
+        }
+        .compare_with(
+            Some(&transcribed("eq83.g1.5", &over(EQ_83_G1_5_NUMERATOR, "D"))?),
+            g.get(4, 0),
+            vec![Alternative::Correction(
+                format!("the numerator's second 2 M_w R^2 is 2 I_wa: {corrected_g1_5}"),
+                transcribed("eq83.g1.5", &corrected_g1_5)?,
+            )],
+        ),
+    );
     let corrected_g1_6 = over(EQ_84_G2_6_NUMERATOR, "D");
-    out.push(compare(
-        "eq83.g1.6",
-        "83",
-        "g1[6], the speed acceleration per unit tau_r",
-        &over(EQ_83_G1_6_NUMERATOR, "D"),
-        Some(&transcribed("eq83.g1.6", &over(EQ_83_G1_6_NUMERATOR, "D"))?),
-        g.get(5, 0),
-        vec![Alternative::Correction(
-            format!("a minus sign: {corrected_g1_6}"),
-            transcribed("eq83.g1.6", &corrected_g1_6)?,
-        )],
-    ));
+    out.push(
+        Claim {
+            id: "eq83.g1.6",
+            equation: "83",
+            claim: "g1[6], the speed acceleration per unit tau_r",
+            printed: &over(EQ_83_G1_6_NUMERATOR, "D"),
+        }
+        .compare_with(
+            Some(&transcribed("eq83.g1.6", &over(EQ_83_G1_6_NUMERATOR, "D"))?),
+            g.get(5, 0),
+            vec![Alternative::Correction(
+                format!("a minus sign: {corrected_g1_6}"),
+                transcribed("eq83.g1.6", &corrected_g1_6)?,
+            )],
+        ),
+    );
     let g1_7_ocr = over(EQ_83_G1_7_NUMERATOR_OCR, "G");
     let g1_7_reading = over(EQ_83_G1_7_NUMERATOR_READING, "G");
-    out.push(compare(
-        "eq83.g1.7",
-        "83",
-        "g1[7], the yaw acceleration per unit tau_r",
-        &g1_7_ocr,
-        // "omega" is no symbol of the model: the printed text has no reading of its own.
-        Expr::parse(&g1_7_ocr).ok().as_ref(),
-        g.get(6, 0),
-        vec![Alternative::Reading(
-            format!("the OCR's R omega is R b: {g1_7_reading}"),
-            transcribed("eq83.g1.7", &g1_7_reading)?,
-        )],
-    ));
+    out.push(
+        Claim {
+            id: "eq83.g1.7",
+            equation: "83",
+            claim: "g1[7], the yaw acceleration per unit tau_r",
+            printed: &g1_7_ocr,
+        }
+        .compare_with(
+            // "omega" is no symbol of the model: the printed text has no reading of its own.
+            Expr::parse(&g1_7_ocr).ok().as_ref(),
+            g.get(6, 0),
+            vec![Alternative::Reading(
+                format!("the OCR's R omega is R b: {g1_7_reading}"),
+                transcribed("eq83.g1.7", &g1_7_reading)?,
+            )],
+        ),
+    );
     for (index, numerator, denominator, row) in [
         ("5", EQ_84_G2_5_NUMERATOR, "D", 4),
         ("6", EQ_84_G2_6_NUMERATOR, "D", 5),
         ("7", EQ_84_G2_7_NUMERATOR, "G", 6),
     ] {
         let text = over(numerator, denominator);
-        out.push(compare(
-            &format!("eq84.g2.{index}"),
-            "84",
-            &format!("g2[{index}], per unit tau_l"),
-            &text,
-            Some(&transcribed("eq84", &text)?),
-            g.get(row, 1),
-            vec![],
-        ));
+        out.push(
+            Claim {
+                id: &format!("eq84.g2.{index}"),
+                equation: "84",
+                claim: &format!("g2[{index}], per unit tau_l"),
+                printed: &text,
+            }
+            .compare_with(Some(&transcribed("eq84", &text)?), g.get(row, 1), vec![]),
+        );
     }
 
     // (85)–(89): f₂, part by part, then row by row.
@@ -265,15 +269,15 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
     let f2_2 = model.drift.get(5, 0);
     let f2_3 = model.drift.get(6, 0);
     let (Some(parts_1), Some(parts_2)) = (row_parts(f2_1)?, row_parts(f2_2)?) else {
-        out.push(statement(
-            "eq87.structure",
-            "87",
-            "f2[1] and f2[2] are sums of theta_dot^2, alpha_dot^2 and gravity terms",
-            "underbraced parts of (87)-(88)",
-            "cross terms present".into(),
-            false,
-            Method::Exact,
-        ));
+        out.push(
+            Claim {
+                id: "eq87.structure",
+                equation: "87",
+                claim: "f2[1] and f2[2] are sums of theta_dot^2, alpha_dot^2 and gravity terms",
+                printed: "underbraced parts of (87)-(88)",
+            }
+            .statement("cross terms present".into(), false, Method::Exact),
+        );
         return Ok(out);
     };
     let k_text = format!("({EQ_86_K_ALPHA_TIMES_4_D_ALPHA})/(4*(D))");
@@ -289,28 +293,32 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
     let h_derived = (&parts_1.theta_dot_squared * &model.d_alpha)
         .checked_div(&parse("theta_dot^2")?)?
         .checked_div(&sin_2alpha)?;
-    out.push(compare(
-        "eq85.H_bar",
-        "85",
-        "H_bar, the theta_dot^2 coefficient of f2[1] times D_alpha / sin(2 alpha)",
-        EQ_85_H_BAR,
-        Some(&transcribed("eq85", EQ_85_H_BAR)?),
-        &h_derived,
-        vec![],
-    ));
+    out.push(
+        Claim {
+            id: "eq85.H_bar",
+            equation: "85",
+            claim: "H_bar, the theta_dot^2 coefficient of f2[1] times D_alpha / sin(2 alpha)",
+            printed: EQ_85_H_BAR,
+        }
+        .compare_with(Some(&transcribed("eq85", EQ_85_H_BAR)?), &h_derived, vec![]),
+    );
     // (86): K_α is the θ̇² coefficient of f₂[2].
     let k_derived = parts_2
         .theta_dot_squared
         .checked_div(&parse("theta_dot^2")?)?;
-    out.push(compare(
-        "eq86.K_alpha",
-        "86",
-        "K_alpha, the theta_dot^2 coefficient of f2[2]",
-        &k_text,
-        Some(&transcribed("eq86", &full(&k_text))?),
-        &k_derived,
-        vec![],
-    ));
+    out.push(
+        Claim {
+            id: "eq86.K_alpha",
+            equation: "86",
+            claim: "K_alpha, the theta_dot^2 coefficient of f2[2]",
+            printed: &k_text,
+        }
+        .compare_with(
+            Some(&transcribed("eq86", &full(&k_text))?),
+            &k_derived,
+            vec![],
+        ),
+    );
     let parts = [
         (
             "eq87.f21_theta_dot",
@@ -342,83 +350,87 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
         ),
     ];
     for (id, equation, claim, text, derived) in parts {
-        out.push(compare(
-            id,
-            equation,
-            claim,
-            text,
-            Some(&transcribed(id, &full(text))?),
-            derived,
-            vec![],
-        ));
+        out.push(
+            Claim {
+                id,
+                equation,
+                claim,
+                printed: text,
+            }
+            .compare_with(Some(&transcribed(id, &full(text))?), derived, vec![]),
+        );
     }
     // (87): the gravity part is printed without its denominator.
     let gravity_corrected = format!("({EQ_87_F21_ALPHA})/D");
-    out.push(compare(
-        "eq87.f21_alpha",
-        "87",
-        "f2[1], gravity part (f21^alpha)",
-        EQ_87_F21_ALPHA,
-        Some(&transcribed("eq87", &full(EQ_87_F21_ALPHA))?),
-        &parts_1.at_rest,
-        vec![Alternative::Correction(
+    out.push(Claim { id: "eq87.f21_alpha", equation: "87", claim: "f2[1], gravity part (f21^alpha)", printed: EQ_87_F21_ALPHA }.compare_with(Some(&transcribed("eq87", &full(EQ_87_F21_ALPHA))?), &parts_1.at_rest, vec![Alternative::Correction(
             format!("divide by D_alpha, like the other two parts (perhaps lost in the OCR): {gravity_corrected}"),
             transcribed("eq87", &full(&gravity_corrected))?,
-        )],
-    ));
+        )]));
     // (88): the α̇² part is missing from the text.
     let missing = "-(M_b*R^2*c_z*I_yy + M_b^2*R^2*c_z^3)*sin(alpha)*alpha_dot^2/D";
-    out.push(compare(
-        "eq88.alpha_dot",
-        "88",
-        "f2[2], alpha_dot^2 part",
-        "0 (no such term is printed)",
-        Some(&Expr::zero()),
-        &parts_2.alpha_dot_squared,
-        vec![Alternative::Correction(
-            format!("add the term {missing}"),
-            transcribed("eq88", &full(missing))?,
-        )],
-    ));
+    out.push(
+        Claim {
+            id: "eq88.alpha_dot",
+            equation: "88",
+            claim: "f2[2], alpha_dot^2 part",
+            printed: "0 (no such term is printed)",
+        }
+        .compare_with(
+            Some(&Expr::zero()),
+            &parts_2.alpha_dot_squared,
+            vec![Alternative::Correction(
+                format!("add the term {missing}"),
+                transcribed("eq88", &full(missing))?,
+            )],
+        ),
+    );
     // Rows as a whole.
     let row_1 = format!("{EQ_87_F21_THETA_DOT} + {EQ_87_ALPHA_DOT_PART} + {EQ_87_F21_ALPHA}");
     let row_1_corrected =
         format!("{EQ_87_F21_THETA_DOT} + {EQ_87_ALPHA_DOT_PART} + {gravity_corrected}");
-    out.push(compare(
-        "eq87.row",
-        "87",
-        "f2[1] as a whole",
-        &row_1,
-        Some(&transcribed("eq87", &full(&row_1))?),
-        f2_1,
-        vec![Alternative::Correction(
-            "divide the gravity part by D_alpha".into(),
-            transcribed("eq87", &full(&row_1_corrected))?,
-        )],
-    ));
+    out.push(
+        Claim {
+            id: "eq87.row",
+            equation: "87",
+            claim: "f2[1] as a whole",
+            printed: &row_1,
+        }
+        .compare_with(
+            Some(&transcribed("eq87", &full(&row_1))?),
+            f2_1,
+            vec![Alternative::Correction(
+                "divide the gravity part by D_alpha".into(),
+                transcribed("eq87", &full(&row_1_corrected))?,
+            )],
+        ),
+    );
     let row_2 = format!("{EQ_88_F22_THETA_DOT} + {EQ_88_F22_ALPHA}");
     let row_2_corrected = format!("{row_2} + {missing}");
-    out.push(compare(
-        "eq88.row",
-        "88",
-        "f2[2] as a whole",
-        &row_2,
-        Some(&transcribed("eq88", &full(&row_2))?),
-        f2_2,
-        vec![Alternative::Correction(
-            format!("add the alpha_dot^2 term {missing}"),
-            transcribed("eq88", &full(&row_2_corrected))?,
-        )],
-    ));
-    out.push(compare(
-        "eq89.row",
-        "89",
-        "f2[3] as a whole",
-        EQ_89_F2_3,
-        Some(&transcribed("eq89", &full(EQ_89_F2_3))?),
-        f2_3,
-        vec![],
-    ));
+    out.push(
+        Claim {
+            id: "eq88.row",
+            equation: "88",
+            claim: "f2[2] as a whole",
+            printed: &row_2,
+        }
+        .compare_with(
+            Some(&transcribed("eq88", &full(&row_2))?),
+            f2_2,
+            vec![Alternative::Correction(
+                format!("add the alpha_dot^2 term {missing}"),
+                transcribed("eq88", &full(&row_2_corrected))?,
+            )],
+        ),
+    );
+    out.push(
+        Claim {
+            id: "eq89.row",
+            equation: "89",
+            claim: "f2[3] as a whole",
+            printed: EQ_89_F2_3,
+        }
+        .compare_with(Some(&transcribed("eq89", &full(EQ_89_F2_3))?), f2_3, vec![]),
+    );
     Ok(out)
 }
 
@@ -440,11 +452,13 @@ fn vector_check(
     derived: &[Expr],
     reading: Option<(&str, &[Expr])>,
 ) -> Check {
-    let mut check = statement(
+    let mut check = Claim {
         id,
         equation,
         claim,
-        printed_text,
+        printed: printed_text,
+    }
+    .statement(
         show_vector(derived),
         printed.is_some_and(|p| same(p, derived)),
         Method::Exact,
@@ -476,15 +490,19 @@ fn input_affine_form(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
     let g_lower = reduced_mass.solve(&model.reduced_input_matrix)?;
     let g_derived = model.input_fields.select(&[4, 5, 6], &[0, 1]);
     let upper_zero = model.input_fields.select(&[0, 1, 2, 3], &[0, 1]).is_zero();
-    out.push(statement(
-        "eq13.g",
-        "13",
-        "g(x) = (0_{4x2}; (S^T M S)^{-1} S^T E)",
-        "(0; (S^T M S)^-1 S^T E)",
-        format!("rows 1-4 zero: {upper_zero}"),
-        upper_zero && g_lower.equals(&g_derived),
-        Method::Exact,
-    ));
+    out.push(
+        Claim {
+            id: "eq13.g",
+            equation: "13",
+            claim: "g(x) = (0_{4x2}; (S^T M S)^{-1} S^T E)",
+            printed: "(0; (S^T M S)^-1 S^T E)",
+        }
+        .statement(
+            format!("rows 1-4 zero: {upper_zero}"),
+            upper_zero && g_lower.equals(&g_derived),
+            Method::Exact,
+        ),
+    );
 
     // f of (13): the upper part S_r ν, and the lower part as printed ("M S v") and as read (M Ṡ ν of (11)).
     let s_nu = s.mul(&nu);

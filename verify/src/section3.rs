@@ -15,7 +15,7 @@ use wip_derive::lie::{lie_bracket, lie_derivative};
 use wip_derive::model::STATE;
 use wip_derive::{AlgebraError, DerivedModel, Expr, Matrix};
 
-use crate::check::{compare, statement, transcribed, Check, Method};
+use crate::check::{transcribed, Check, Claim, Method};
 use crate::paper::{EQ_26_G1_5, EQ_27_G1_6, EQ_30_ETA_7};
 
 /// The results of the Lie-algebraic computations, for `verification.json`.
@@ -176,11 +176,13 @@ pub fn checks(
 
     // (23)–(27). derive_feedback has already proven that (23) gives the shape of (24)–(25).
     out.push(
-        statement(
-            "eq24_25.fields",
-            "24",
-            "after (23), g1 = (0 0 0 0 g1[5] g1[6] 0) and g2 = e7",
-            "(24)-(25)",
+        Claim {
+            id: "eq24_25.fields",
+            equation: "24",
+            claim: "after (23), g1 = (0 0 0 0 g1[5] g1[6] 0) and g2 = e7",
+            printed: "(24)-(25)",
+        }
+        .statement(
             format!("g1 pattern {}, g2 = e7", pattern(&g1)),
             pattern(&g1) == "0 0 0 0 * * 0",
             Method::Exact,
@@ -188,11 +190,13 @@ pub fn checks(
         .required(),
     );
     out.push(
-        compare(
-            "eq26.g1_5",
-            "26",
-            "g1[5] after the feedback (23)",
-            EQ_26_G1_5,
+        Claim {
+            id: "eq26.g1_5",
+            equation: "26",
+            claim: "g1[5] after the feedback (23)",
+            printed: EQ_26_G1_5,
+        }
+        .compare_with(
             Some(&transcribed("eq26", EQ_26_G1_5)?),
             &feedback.g1_5,
             vec![],
@@ -200,11 +204,13 @@ pub fn checks(
         .required(),
     );
     out.push(
-        compare(
-            "eq27.g1_6",
-            "27",
-            "g1[6] after the feedback (23)",
-            EQ_27_G1_6,
+        Claim {
+            id: "eq27.g1_6",
+            equation: "27",
+            claim: "g1[6] after the feedback (23)",
+            printed: EQ_27_G1_6,
+        }
+        .compare_with(
             Some(&transcribed("eq27", EQ_27_G1_6)?),
             &feedback.g1_6,
             vec![],
@@ -215,11 +221,13 @@ pub fn checks(
     // [g₁, g₂] = 0 and dim G₀ = 2.
     let g1_g2 = lie_bracket(&g1, &g2, &STATE)?;
     out.push(
-        statement(
-            "III.g1_g2",
-            "III",
-            "[g1, g2] = 0, so G0 is involutive",
-            "[g1, g2] = 0",
+        Claim {
+            id: "III.g1_g2",
+            equation: "III",
+            claim: "[g1, g2] = 0, so G0 is involutive",
+            printed: "[g1, g2] = 0",
+        }
+        .statement(
             format!("[g1, g2] pattern {}", pattern(&g1_g2)),
             g1_g2.is_zero(),
             Method::Exact,
@@ -227,15 +235,15 @@ pub fn checks(
         .required(),
     );
     let dim_g0 = exact_rank(&[&g1, &g2], &point)?;
-    out.push(statement(
-        "III.dim_G0",
-        "III",
-        "dim G0 = 2",
-        "2",
-        dim_g0.to_string(),
-        dim_g0 == 2,
-        Method::ExactRank,
-    ));
+    out.push(
+        Claim {
+            id: "III.dim_G0",
+            equation: "III",
+            claim: "dim G0 = 2",
+            printed: "2",
+        }
+        .statement(dim_g0.to_string(), dim_g0 == 2, Method::ExactRank),
+    );
 
     // (28): the brackets and their zero patterns.
     let f_g1 = lie_bracket(f, &g1, &STATE)?;
@@ -262,36 +270,36 @@ pub fn checks(
         ),
     ] {
         let derived = pattern(field);
-        out.push(statement(
-            id,
-            "28",
-            claim,
-            printed,
-            derived.clone(),
-            derived == printed,
-            Method::Exact,
-        ));
+        out.push(
+            Claim {
+                id,
+                equation: "28",
+                claim,
+                printed,
+            }
+            .statement(derived.clone(), derived == printed, Method::Exact),
+        );
     }
     let dim_g1 = exact_rank(&[&g1, &g2, &f_g1, &f_g2], &point)?;
-    out.push(statement(
-        "eq28.dim_G1",
-        "28",
-        "dim G1 = dim <g1, g2, [f, g1], [f, g2]> = 4",
-        "4",
-        dim_g1.to_string(),
-        dim_g1 == 4,
-        Method::ExactRank,
-    ));
+    out.push(
+        Claim {
+            id: "eq28.dim_G1",
+            equation: "28",
+            claim: "dim G1 = dim <g1, g2, [f, g1], [f, g2]> = 4",
+            printed: "4",
+        }
+        .statement(dim_g1.to_string(), dim_g1 == 4, Method::ExactRank),
+    );
     let dim_pair = exact_rank(&[&g1, &g1_f_g1], &point)?;
-    out.push(statement(
-        "III.dim_g1_bracket",
-        "III",
-        "dim <g1, [g1, [f, g1]]> = 2, so [g1, [f, g1]] is not in G1",
-        "2",
-        dim_pair.to_string(),
-        dim_pair == 2,
-        Method::ExactRank,
-    ));
+    out.push(
+        Claim {
+            id: "III.dim_g1_bracket",
+            equation: "III",
+            claim: "dim <g1, [g1, [f, g1]]> = 2, so [g1, [f, g1]] is not in G1",
+            printed: "2",
+        }
+        .statement(dim_pair.to_string(), dim_pair == 2, Method::ExactRank),
+    );
     let g1_tilde = [&g1, &g2, &f_g1, &f_g2, &g1_f_g1];
     let dim_g1_tilde = exact_rank(&g1_tilde, &point)?;
 
@@ -302,21 +310,13 @@ pub fn checks(
     let dim_eta = exact_rank(&eta_span, &point)?;
     let union: Vec<&Matrix> = g1_tilde.iter().chain(eta_span.iter()).copied().collect();
     let dim_union = exact_rank(&union, &point)?;
-    out.push(statement(
-        "eq29.G1_tilde",
-        "29",
-        "G1~ = <g1, g2, [f,g1], [f,g2], [g1,[f,g1]]> = <[f,g1], eta3, eta5, eta6, eta7>, of dimension 5",
-        "dimension 5, spans equal",
-        format!("dims {dim_g1_tilde}, {dim_eta}, union {dim_union}"),
-        dim_g1_tilde == 5 && dim_eta == 5 && dim_union == 5,
-        Method::ExactRank,
-    ));
+    out.push(Claim { id: "eq29.G1_tilde", equation: "29", claim: "G1~ = <g1, g2, [f,g1], [f,g2], [g1,[f,g1]]> = <[f,g1], eta3, eta5, eta6, eta7>, of dimension 5", printed: "dimension 5, spans equal" }.statement(format!("dims {dim_g1_tilde}, {dim_eta}, union {dim_union}"), dim_g1_tilde == 5 && dim_eta == 5 && dim_union == 5, Method::ExactRank));
     // η₇ as printed is e₆ + e₇, not g₂ = e₇; the span is the same because e₆ is in it.
     let eta_7_is_g2 = eta_7_printed.equals(&g2);
     out.push(Check {
         verdict: if eta_7_is_g2 { crate::check::Verdict::Matches } else { crate::check::Verdict::MatchesUnderConvention },
         correction: (!eta_7_is_g2).then(|| "eta7 as printed is e6 + e7 = eta6 + g2; any basis of the same span serves, and e7 = g2 is the natural one".to_string()),
-        ..statement("eq30.eta_7", "30", "eta7 = (0 0 0 0 0 1 1)", "(0 0 0 0 0 1 1)", "g2 = e7; (0 0 0 0 0 1 1) = e6 + e7 lies in the span".into(), dim_union == 5, Method::ExactRank)
+        ..Claim { id: "eq30.eta_7", equation: "30", claim: "eta7 = (0 0 0 0 0 1 1)", printed: "(0 0 0 0 0 1 1)" }.statement("g2 = e7; (0 0 0 0 0 1 1) = e6 + e7 lies in the span".into(), dim_union == 5, Method::ExactRank)
     });
 
     // The closure: [η₃, [f, g₁]] = ∂[f, g₁]/∂θ, then once more.
@@ -336,22 +336,16 @@ pub fn checks(
     let dim6 = exact_rank(&chain6, &point)?;
     let dim7 = exact_rank(&chain7, &point)?;
     let closure_dims = vec![dim_g1, dim_g1_tilde, dim6, dim7];
-    out.push(statement(
-        "III.closure",
-        "III",
-        "the chain G1, G1~, +[eta3,[f,g1]], +[eta3,[eta3,[f,g1]]] has dimensions 4, 5, 6, 7",
-        "4 5 6 7",
-        format!("{closure_dims:?}"),
-        closure_dims == vec![4, 5, 6, 7],
-        Method::ExactRank,
-    ));
+    out.push(Claim { id: "III.closure", equation: "III", claim: "the chain G1, G1~, +[eta3,[f,g1]], +[eta3,[eta3,[f,g1]]] has dimensions 4, 5, 6, 7", printed: "4 5 6 7" }.statement(format!("{closure_dims:?}"), closure_dims == vec![4, 5, 6, 7], Method::ExactRank));
     let strongly_accessible = dim7 == 7;
     out.push(
-        statement(
-            "III.strong_accessibility",
-            "III",
-            "the involutive closure of G1 is R^7, so the system is strongly accessible",
-            "R^7",
+        Claim {
+            id: "III.strong_accessibility",
+            equation: "III",
+            claim: "the involutive closure of G1 is R^7, so the system is strongly accessible",
+            printed: "R^7",
+        }
+        .statement(
             format!("dimension {dim7}"),
             strongly_accessible,
             Method::ExactRank,
@@ -364,35 +358,27 @@ pub fn checks(
     let k: Vec<usize> = (1..=3)
         .map(|j| r.iter().filter(|&&ri| ri >= j).count())
         .collect();
-    out.push(statement(
-        "eq31.r",
-        "31",
-        "r0 = 2, r1 = 2, r2 = 0",
-        "2 2 0",
-        format!("{r:?}"),
-        r == vec![2, 2, 0],
-        Method::ExactRank,
-    ));
-    out.push(statement(
-        "III.K",
-        "III",
-        "K1 = 2, K2 = 2, K3 = 0",
-        "2 2 0",
-        format!("{k:?}"),
-        k == vec![2, 2, 0],
-        Method::ExactRank,
-    ));
+    out.push(
+        Claim {
+            id: "eq31.r",
+            equation: "31",
+            claim: "r0 = 2, r1 = 2, r2 = 0",
+            printed: "2 2 0",
+        }
+        .statement(format!("{r:?}"), r == vec![2, 2, 0], Method::ExactRank),
+    );
+    out.push(
+        Claim {
+            id: "III.K",
+            equation: "III",
+            claim: "K1 = 2, K2 = 2, K3 = 0",
+            printed: "2 2 0",
+        }
+        .statement(format!("{k:?}"), k == vec![2, 2, 0], Method::ExactRank),
+    );
     let max_relative_degree: usize = k.iter().sum();
     let paper_formula: usize = r.iter().skip(1).sum();
-    let mut degree = statement(
-        "eq22.max_relative_degree",
-        "22",
-        "the maximum relative degree is r1 + r2 + ... (as printed after (22)); the text concludes dimension 4",
-        "r1 + r2 + ...",
-        format!("sum of K_j = r0 + r1 + r2 = {max_relative_degree}; r1 + r2 + ... = {paper_formula}"),
-        paper_formula == max_relative_degree,
-        Method::ExactRank,
-    );
+    let mut degree = Claim { id: "eq22.max_relative_degree", equation: "22", claim: "the maximum relative degree is r1 + r2 + ... (as printed after (22)); the text concludes dimension 4", printed: "r1 + r2 + ..." }.statement(format!("sum of K_j = r0 + r1 + r2 = {max_relative_degree}; r1 + r2 + ... = {paper_formula}"), paper_formula == max_relative_degree, Method::ExactRank);
     if paper_formula != max_relative_degree && max_relative_degree == 4 {
         degree.verdict = crate::check::Verdict::Differs;
         degree.correction = Some(format!("the sum starts at r0: r0 + r1 + r2 = K1 + K2 = {max_relative_degree}, which is the dimension 4 the paper concludes"));
@@ -433,11 +419,14 @@ pub fn checks(
         0
     };
     out.push(
-        statement(
-            "IV.relative_degrees",
-            "IV",
-            "theta and alpha have relative degree 2 each, decoupling matrix of rank 2 (sum 4)",
-            "2 2, rank 2",
+        Claim {
+            id: "IV.relative_degrees",
+            equation: "IV",
+            claim:
+                "theta and alpha have relative degree 2 each, decoupling matrix of rank 2 (sum 4)",
+            printed: "2 2, rank 2",
+        }
+        .statement(
             format!("{relative_degrees:?}, rank {decoupling_rank}"),
             relative_degrees == vec![2, 2] && decoupling_rank == 2,
             Method::ExactRank,

@@ -13,7 +13,7 @@ use wip_derive::feedback::Feedback;
 use wip_derive::model::STATE;
 use wip_derive::{AlgebraError, DerivedModel, Expr, Matrix};
 
-use crate::check::{show_vector, statement, Check, Method};
+use crate::check::{show_vector, Check, Claim, Method};
 use crate::section3::feedback_fields;
 
 /// The closed loop ẋ after the feedback (33)–(34) as a function of x and (w₁, w₂).
@@ -93,30 +93,36 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         (&in_v[3], var("alpha_dot")?),
         (&in_v[4], f2_1 + &(g1_5 * &v1)),
     ];
-    out.push(statement(
-        "eq32.chains",
-        "32",
-        "after (23): x3' = x7, x7' = f2[3] + v2, x4' = x5, x5' = f2[1] + g1[5] v1",
-        "x3' = x7, x7' = f2[3] + v2; x4' = x5, x5' = f2[1] + g1[5] v1",
-        show_vector(&[
-            in_v[2].clone(),
-            in_v[6].clone(),
-            in_v[3].clone(),
-            in_v[4].clone(),
-        ]),
-        printed_32.iter().all(|(d, p)| d.equals(p)),
-        Method::Exact,
-    ));
+    out.push(
+        Claim {
+            id: "eq32.chains",
+            equation: "32",
+            claim: "after (23): x3' = x7, x7' = f2[3] + v2, x4' = x5, x5' = f2[1] + g1[5] v1",
+            printed: "x3' = x7, x7' = f2[3] + v2; x4' = x5, x5' = f2[1] + g1[5] v1",
+        }
+        .statement(
+            show_vector(&[
+                in_v[2].clone(),
+                in_v[6].clone(),
+                in_v[3].clone(),
+                in_v[4].clone(),
+            ]),
+            printed_32.iter().all(|(d, p)| d.equals(p)),
+            Method::Exact,
+        ),
+    );
 
     // (33)–(34): the inverse maps of wip-derive satisfy the printed feedback.
     let w1_of = f2_3 + &feedback.v2_of_w;
     let w2_of = f2_1 + &(g1_5 * &feedback.v1_of_w);
     out.push(
-        statement(
-            "eq33_34.feedback",
-            "33",
-            "w1 = f2[3] + v2 and w2 = f2[1] + g1[5] v1, inverted by the generated maps",
-            "w1 = f2[3] + v2, w2 = f2[1] + g1[5] v1",
+        Claim {
+            id: "eq33_34.feedback",
+            equation: "33",
+            claim: "w1 = f2[3] + v2 and w2 = f2[1] + g1[5] v1, inverted by the generated maps",
+            printed: "w1 = f2[3] + v2, w2 = f2[1] + g1[5] v1",
+        }
+        .statement(
             format!(
                 "f2[3] + v2(w) = {}, f2[1] + g1[5] v1(w) = {}",
                 w1_of.canonical_string(),
@@ -166,24 +172,32 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         .zip(&drift)
         .zip(by_w1.iter().zip(&by_w2))
         .all(|((e, d), (a, b))| e.equals(&(&(d + &(a * &w1)) + &(b * &w2))));
-    out.push(statement(
-        "eq35.g1_bar",
-        "35",
-        "after (33)-(34), g1_bar = (0 0 0 0 0 0 1)",
-        "(0 0 0 0 0 0 1)",
-        show_vector(&by_w1),
-        affine && by_w1.iter().zip(&printed_g1_bar).all(|(a, b)| a.equals(b)),
-        Method::Exact,
-    ));
-    out.push(statement(
-        "eq35.g2_bar",
-        "35",
-        "after (33)-(34), g2_bar = (0 0 0 0 1 g1[6]/g1[5] 0)",
-        "(0 0 0 0 1 g1[6]/g1[5] 0)",
-        show_vector(&by_w2),
-        affine && by_w2.iter().zip(&printed_g2_bar).all(|(a, b)| a.equals(b)),
-        Method::Exact,
-    ));
+    out.push(
+        Claim {
+            id: "eq35.g1_bar",
+            equation: "35",
+            claim: "after (33)-(34), g1_bar = (0 0 0 0 0 0 1)",
+            printed: "(0 0 0 0 0 0 1)",
+        }
+        .statement(
+            show_vector(&by_w1),
+            affine && by_w1.iter().zip(&printed_g1_bar).all(|(a, b)| a.equals(b)),
+            Method::Exact,
+        ),
+    );
+    out.push(
+        Claim {
+            id: "eq35.g2_bar",
+            equation: "35",
+            claim: "after (33)-(34), g2_bar = (0 0 0 0 1 g1[6]/g1[5] 0)",
+            printed: "(0 0 0 0 1 g1[6]/g1[5] 0)",
+        }
+        .statement(
+            show_vector(&by_w2),
+            affine && by_w2.iter().zip(&printed_g2_bar).all(|(a, b)| a.equals(b)),
+            Method::Exact,
+        ),
+    );
     let printed_36 = vec![
         &var("v")? * &Expr::cos("theta")?,
         &var("v")? * &Expr::sin("theta")?,
@@ -193,15 +207,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         f2_2 - &(&ratio * f2_1),
         zero.clone(),
     ];
-    out.push(statement(
-        "eq36.f_bar",
-        "36",
-        "the drift after (33)-(34): (x6 cos x3, x6 sin x3, x7, x5, 0, f2[2] - (g1[6]/g1[5]) f2[1], 0)",
-        "(x6 cos(x3), x6 sin(x3), x7, x5, 0, f2[2] - (g1[6]/g1[5]) f2[1], 0)",
-        show_vector(&drift),
-        drift.iter().zip(&printed_36).all(|(a, b)| a.equals(b)),
-        Method::Exact,
-    ));
+    out.push(Claim { id: "eq36.f_bar", equation: "36", claim: "the drift after (33)-(34): (x6 cos x3, x6 sin x3, x7, x5, 0, f2[2] - (g1[6]/g1[5]) f2[1], 0)", printed: "(x6 cos(x3), x6 sin(x3), x7, x5, 0, f2[2] - (g1[6]/g1[5]) f2[1], 0)" }.statement(show_vector(&drift), drift.iter().zip(&printed_36).all(|(a, b)| a.equals(b)), Method::Exact));
 
     // (37)–(41): the coordinates φ₁ = x₁, φ₂ = x₂, φ₃ are annihilated by G_m.
     let phi3 = phi_3(feedback)?;
@@ -216,11 +222,13 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         }
     }
     out.push(
-        statement(
-            "eq37_41.annihilated",
-            "37",
-            "grad(phi_i) G_m = 0 for phi1 = x1, phi2 = x2, phi3 = -x5 g1[6] + x6 g1[5] (41)",
-            "grad(phi_i) G_m = 0, i = 1, 2, 3",
+        Claim {
+            id: "eq37_41.annihilated",
+            equation: "37",
+            claim: "grad(phi_i) G_m = 0 for phi1 = x1, phi2 = x2, phi3 = -x5 g1[6] + x6 g1[5] (41)",
+            printed: "grad(phi_i) G_m = 0, i = 1, 2, 3",
+        }
+        .statement(
             format!(
                 "grad(phi_i) . (g1_bar, g2_bar) = {}",
                 show_vector(&products)
@@ -232,20 +240,12 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     );
     let grad3 = gradient(&phi3)?;
     let printed_39 = [(&grad3[6], &zero), (&grad3[4], &(-g1_6)), (&grad3[5], g1_5)];
-    out.push(statement(
-        "eq38_39.gradient",
-        "39",
-        "grad(phi3): a7 = 0, a5 = -lambda g1[6], a6 = lambda g1[5] with lambda = 1 (38)-(39)",
-        "a7 = 0, a5 = -g1[6], a6 = g1[5]",
-        format!(
+    out.push(Claim { id: "eq38_39.gradient", equation: "39", claim: "grad(phi3): a7 = 0, a5 = -lambda g1[6], a6 = lambda g1[5] with lambda = 1 (38)-(39)", printed: "a7 = 0, a5 = -g1[6], a6 = g1[5]" }.statement(format!(
             "a5 = {}, a6 = {}, a7 = {}",
             grad3[4].canonical_string(),
             grad3[5].canonical_string(),
             grad3[6].canonical_string()
-        ),
-        all_equal(&printed_39),
-        Method::Exact,
-    ));
+        ), all_equal(&printed_39), Method::Exact));
     let (a4, a5, a6) = (&grad3[3], &grad3[4], &grad3[5]);
     let integrability = [
         (&a4.partial("alpha_dot")?, &a5.partial("alpha")?),
@@ -253,29 +253,13 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         (&a4.partial("v")?, &a6.partial("alpha")?),
         (&a6.partial("alpha")?, &g1_5.partial("alpha")?),
     ];
-    out.push(statement(
-        "eq40.integrability",
-        "40",
-        "da4/dx5 = da5/dx4 = -lambda dg1[6]/dx4 and da4/dx6 = da6/dx4 = lambda dg1[5]/dx4 (lambda = 1)",
-        "(40)",
-        format!("da4/dx5 = {}, da4/dx6 = {}", integrability[0].0.canonical_string(), integrability[2].0.canonical_string()),
-        all_equal(&integrability),
-        Method::Exact,
-    ));
+    out.push(Claim { id: "eq40.integrability", equation: "40", claim: "da4/dx5 = da5/dx4 = -lambda dg1[6]/dx4 and da4/dx6 = da6/dx4 = lambda dg1[5]/dx4 (lambda = 1)", printed: "(40)" }.statement(format!("da4/dx5 = {}, da4/dx6 = {}", integrability[0].0.canonical_string(), integrability[2].0.canonical_string()), all_equal(&integrability), Method::Exact));
 
     // (42): the Jacobian of T and its determinant in closed form.
     let jacobian_t = coordinate_change_jacobian(feedback)?;
     let determinant = jacobian_t.determinant();
     out.push(
-        statement(
-            "eq42.jacobian_det",
-            "42",
-            "T of (42) is a diffeomorphism on alpha in (-pi/2, pi/2): det dT/dx = -g1[5], nonzero wherever g1[5] > 0 (see V.g1_5_positive)",
-            "T nonsingular",
-            format!("det dT/dx = {}", determinant.canonical_string()),
-            determinant.equals(&(-g1_5)),
-            Method::Exact,
-        )
+        Claim { id: "eq42.jacobian_det", equation: "42", claim: "T of (42) is a diffeomorphism on alpha in (-pi/2, pi/2): det dT/dx = -g1[5], nonzero wherever g1[5] > 0 (see V.g1_5_positive)", printed: "T nonsingular" }.statement(format!("det dT/dx = {}", determinant.canonical_string()), determinant.equals(&(-g1_5)), Method::Exact)
         .required(),
     );
 
@@ -310,28 +294,18 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     ];
     for (i, (id, equation, text, expected)) in printed.into_iter().enumerate() {
         let holds = z_dot[i].equals(&expected);
-        let check = statement(
+        let check = Claim {
             id,
             equation,
-            &format!("the transformed dynamics: {text}"),
-            text,
-            z_dot[i].canonical_string(),
-            holds,
-            Method::Exact,
-        );
+            claim: &format!("the transformed dynamics: {text}"),
+            printed: text,
+        }
+        .statement(z_dot[i].canonical_string(), holds, Method::Exact);
         out.push(if i < 4 { check.required() } else { check });
     }
     let inputs_absent = z_dot[4..]
         .iter()
         .all(|e| !e.depends_on("w_1") && !e.depends_on("w_2"));
-    out.push(statement(
-        "IV.internal_dynamics",
-        "IV",
-        "the inputs are absent from the last three equations of (45): they are the internal dynamics",
-        "z5', z6', z7' free of w1, w2",
-        format!("z5', z6', z7' depend on w: {}", !inputs_absent),
-        inputs_absent,
-        Method::Exact,
-    ));
+    out.push(Claim { id: "IV.internal_dynamics", equation: "IV", claim: "the inputs are absent from the last three equations of (45): they are the internal dynamics", printed: "z5', z6', z7' free of w1, w2" }.statement(format!("z5', z6', z7' depend on w: {}", !inputs_absent), inputs_absent, Method::Exact));
     Ok(out)
 }

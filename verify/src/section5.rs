@@ -12,7 +12,7 @@
 use wip_derive::feedback::Feedback;
 use wip_derive::{AlgebraError, DerivedModel, Expr};
 
-use crate::check::{compare, statement, transcribed, Check, Method, Verdict};
+use crate::check::{transcribed, Check, Claim, Method, Verdict};
 use crate::paper::EQ_56_LIMIT;
 use crate::section2::row_parts;
 use crate::section4::{closed_loop_in_w, dot, gradient, phi_3};
@@ -73,15 +73,13 @@ fn sign_check(
             .is_positive_for_positive_variables(),
         None => false,
     };
-    let mut check = statement(
+    let mut check = Claim {
         id,
         equation,
         claim,
         printed,
-        derived,
-        holds,
-        Method::ExactSign,
-    );
+    }
+    .statement(derived, holds, Method::ExactSign);
     if holds && !unconditional {
         if physical {
             check.verdict = Verdict::HoldsForPhysicalRobots;
@@ -140,11 +138,13 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     let phi3 = phi_3(feedback)?;
     let speed = (&phi3 + &(g1_6 * &alpha_dot)).checked_div(g1_5)?;
     out.push(
-        statement(
-            "eq46.speed",
-            "46",
-            "v = (z7 + g1[6] z4)/g1[5]",
-            "v = (z7 + g1[6] z4)/g1[5]",
+        Claim {
+            id: "eq46.speed",
+            equation: "46",
+            claim: "v = (z7 + g1[6] z4)/g1[5]",
+            printed: "v = (z7 + g1[6] z4)/g1[5]",
+        }
+        .statement(
             speed.canonical_string(),
             speed.equals(&var("v")?),
             Method::Exact,
@@ -158,15 +158,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     let gamma = &z7_dot + &(&alpha_dot.pow(2) * &g1_6.partial("alpha")?);
     let printed_gamma = &(&(&var("v")? * &alpha_dot) * &g1_5.partial("alpha")?)
         + &(&(g1_5 * f2_2) - &(g1_6 * f2_1));
-    out.push(statement(
-        "eq47.gamma",
-        "47",
-        "Gamma = z7' + alpha_dot^2 dg1[6]/dalpha = (v alpha_dot) dg1[5]/dalpha + g1[5] f2[2] - g1[6] f2[1]",
-        "(v alpha_dot) dg1[5]/dalpha + g1[5] f2[2] - g1[6] f2[1]",
-        gamma.canonical_string(),
-        gamma.equals(&printed_gamma),
-        Method::Exact,
-    ));
+    out.push(Claim { id: "eq47.gamma", equation: "47", claim: "Gamma = z7' + alpha_dot^2 dg1[6]/dalpha = (v alpha_dot) dg1[5]/dalpha + g1[5] f2[2] - g1[6] f2[1]", printed: "(v alpha_dot) dg1[5]/dalpha + g1[5] f2[2] - g1[6] f2[1]" }.statement(gamma.canonical_string(), gamma.equals(&printed_gamma), Method::Exact));
 
     // (48): both lines for v̇ against the derived closed loop.
     let w2 = var("w_2")?;
@@ -174,87 +166,59 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         - &(&(&var("v")? * &alpha_dot) * &g1_5.partial("alpha")?).checked_div(g1_5)?;
     let line_2 = (&(&(g1_5 * f2_2) - &(f2_1 * g1_6)) + &(g1_6 * &w2)).checked_div(g1_5)?;
     out.push(
-        statement(
-            "eq48.speed_rate",
-            "48",
-            "v' = (Gamma + g1[6] w2)/g1[5] - (v alpha_dot)/g1[5] dg1[5]/dalpha = (g1[5] f2[2] - f2[1] g1[6] + g1[6] w2)/g1[5]",
-            "(48), both lines",
-            in_w[5].canonical_string(),
-            in_w[5].equals(&line_1) && in_w[5].equals(&line_2),
-            Method::Exact,
-        )
+        Claim { id: "eq48.speed_rate", equation: "48", claim: "v' = (Gamma + g1[6] w2)/g1[5] - (v alpha_dot)/g1[5] dg1[5]/dalpha = (g1[5] f2[2] - f2[1] g1[6] + g1[6] w2)/g1[5]", printed: "(48), both lines" }.statement(in_w[5].canonical_string(), in_w[5].equals(&line_1) && in_w[5].equals(&line_2), Method::Exact)
         .required(),
     );
 
     // (49) and (61): f_ss from the underbraced parts of (87)–(88), derived.
     let (Some(row_1), Some(row_2)) = (row_parts(f2_1)?, row_parts(f2_2)?) else {
-        out.push(statement(
-            "eq49.f_ss",
-            "49",
-            "f2 rows split into the underbraced parts",
-            "(87)-(88)",
-            "they do not".into(),
-            false,
-            Method::Exact,
-        ));
+        out.push(
+            Claim {
+                id: "eq49.f_ss",
+                equation: "49",
+                claim: "f2 rows split into the underbraced parts",
+                printed: "(87)-(88)",
+            }
+            .statement("they do not".into(), false, Method::Exact),
+        );
         return Ok(out);
     };
     let ratio = g1_6.checked_div(g1_5)?;
     let steady = feedback.f_ss.substitute(&[("theta_dot", &zero)])?;
     let printed_49 = (&(g1_5 * &row_2.at_rest) - &(&row_1.at_rest * g1_6)).checked_div(g1_5)?;
     out.push(
-        statement(
-            "eq49.f_ss",
-            "49",
-            "f_ss(alpha) = (g1[5] f22^alpha - f21^alpha g1[6])/g1[5], with the underbraced parts of (87)-(88) as derived",
-            "(g1[5] f22^alpha - f21^alpha g1[6])/g1[5]",
-            steady.canonical_string(),
-            steady.equals(&printed_49),
-            Method::Exact,
-        )
+        Claim { id: "eq49.f_ss", equation: "49", claim: "f_ss(alpha) = (g1[5] f22^alpha - f21^alpha g1[6])/g1[5], with the underbraced parts of (87)-(88) as derived", printed: "(g1[5] f22^alpha - f21^alpha g1[6])/g1[5]" }.statement(steady.canonical_string(), steady.equals(&printed_49), Method::Exact)
         .required(),
     );
     let printed_61 = &(&row_2.at_rest + &row_2.theta_dot_squared)
         - &(&(&row_1.at_rest + &row_1.theta_dot_squared) * &ratio);
     out.push(
-        statement(
-            "eq61.f_ss",
-            "61",
-            "f_ss(alpha, theta_dot) = (f22^alpha + f22^theta_dot) - (f21^alpha + f21^theta_dot) g1[6]/g1[5], parts as derived",
-            "(f22^alpha + f22^theta_dot) - (f21^alpha + f21^theta_dot) g1[6]/g1[5]",
-            feedback.f_ss.canonical_string(),
-            feedback.f_ss.equals(&printed_61),
-            Method::Exact,
-        )
+        Claim { id: "eq61.f_ss", equation: "61", claim: "f_ss(alpha, theta_dot) = (f22^alpha + f22^theta_dot) - (f21^alpha + f21^theta_dot) g1[6]/g1[5], parts as derived", printed: "(f22^alpha + f22^theta_dot) - (f21^alpha + f21^theta_dot) g1[6]/g1[5]" }.statement(feedback.f_ss.canonical_string(), feedback.f_ss.equals(&printed_61), Method::Exact)
         .required(),
     );
 
     // f_ss in closed form: M_b c_z R g sin α / g₁[5], whose derivative in α is
     // M_b c_z R g ((M_b R² + 2 M_w R² + 2 I_wa) cos α + M_b c_z R)/g₁[5]².
     let closed = (&parse("M_b*c_z*R*g")? * &Expr::sin("alpha")?).checked_div(g1_5)?;
-    out.push(statement(
-        "V.f_ss_closed_form",
-        "49",
-        "f_ss(alpha) in closed form (derived, not printed)",
-        "(not printed)",
-        steady.canonical_string(),
-        steady.equals(&closed),
-        Method::Exact,
-    ));
+    out.push(
+        Claim {
+            id: "V.f_ss_closed_form",
+            equation: "49",
+            claim: "f_ss(alpha) in closed form (derived, not printed)",
+            printed: "(not printed)",
+        }
+        .statement(
+            steady.canonical_string(),
+            steady.equals(&closed),
+            Method::Exact,
+        ),
+    );
     let odd = |e: &Expr| -> Result<bool, AlgebraError> {
         Ok(e.substitute(&[("sin_alpha", &-&Expr::sin("alpha")?)])?
             .equals(&-e))
     };
     let (steady_odd, full_odd) = (odd(&steady)?, odd(&feedback.f_ss)?);
-    out.push(statement(
-        "V.f_ss_odd",
-        "V",
-        "f_ss(alpha) is odd on (-pi/2, pi/2), and f_ss(alpha, theta_dot) of (61) stays odd in alpha (Section VI-A)",
-        "odd",
-        format!("f_ss(-alpha) = -f_ss(alpha): {steady_odd}; f_ss(-alpha, theta_dot) = -f_ss(alpha, theta_dot): {full_odd}"),
-        steady_odd && full_odd,
-        Method::Exact,
-    ));
+    out.push(Claim { id: "V.f_ss_odd", equation: "V", claim: "f_ss(alpha) is odd on (-pi/2, pi/2), and f_ss(alpha, theta_dot) of (61) stays odd in alpha (Section VI-A)", printed: "odd" }.statement(format!("f_ss(-alpha) = -f_ss(alpha): {steady_odd}; f_ss(-alpha, theta_dot) = -f_ss(alpha, theta_dot): {full_odd}"), steady_odd && full_odd, Method::Exact));
     let slope = steady.partial("alpha")?;
     let slope_numerator = &slope * &g1_5.pow(2);
     let k1 = parse("M_b*R^2 + 2*M_w*R^2 + 2*I_wa")?;
@@ -262,11 +226,13 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         &parse("M_b*c_z*R*g")? * &(&(&k1 * &Expr::cos("alpha")?) + &parse("M_b*c_z*R")?);
     let increasing = slope_numerator.equals(&expected_numerator)
         && expected_numerator.is_positive_for_positive_variables();
-    let mut monotone = statement(
-        "V.f_ss_monotone",
-        "V",
-        "f_ss(alpha) is monotonic on (-pi/2, pi/2) (for c_z = R and 3R of Table I; Fig. 2)",
-        "monotonic",
+    let mut monotone = Claim {
+        id: "V.f_ss_monotone",
+        equation: "V",
+        claim: "f_ss(alpha) is monotonic on (-pi/2, pi/2) (for c_z = R and 3R of Table I; Fig. 2)",
+        printed: "monotonic",
+    }
+    .statement(
         format!(
             "df_ss/dalpha * g1[5]^2 = {}",
             slope_numerator.canonical_string()
@@ -289,11 +255,13 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     // (55) and (56): f_ss = sin α · h(cos α) with h > 0 for c_z > 0, and h(1) is the limit.
     let per_sine = steady.checked_div(&Expr::sin("alpha")?)?;
     let free_of_sine = !per_sine.depends_on("sin_alpha");
-    let mut sign_55 = statement(
-        "eq55.sign",
-        "55",
-        "alpha_r f_ss(alpha_r) > 0 for alpha_r != 0",
-        "alpha_r f_ss(alpha_r) > 0",
+    let mut sign_55 = Claim {
+        id: "eq55.sign",
+        equation: "55",
+        claim: "alpha_r f_ss(alpha_r) > 0 for alpha_r != 0",
+        printed: "alpha_r f_ss(alpha_r) > 0",
+    }
+    .statement(
         format!(
             "f_ss = sin(alpha) h(cos alpha), h = {}",
             per_sine.canonical_string()
@@ -319,15 +287,15 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         per_sine.clone()
     };
     let printed_56 = transcribed("eq56", EQ_56_LIMIT)?;
-    out.push(compare(
-        "eq56.limit",
-        "56",
-        "lim f_ss(alpha_r)/alpha_r as alpha_r -> 0",
-        EQ_56_LIMIT,
-        free_of_sine.then_some(&printed_56),
-        &limit,
-        vec![],
-    ));
+    out.push(
+        Claim {
+            id: "eq56.limit",
+            equation: "56",
+            claim: "lim f_ss(alpha_r)/alpha_r as alpha_r -> 0",
+            printed: EQ_56_LIMIT,
+        }
+        .compare_with(free_of_sine.then_some(&printed_56), &limit, vec![]),
+    );
 
     // Section VI-A: the range of f_ss grows with |θ̇|: f_ss(α, θ̇) − f_ss(α, 0) =
     // θ̇² sin α · N(cos α)/g₁[5], and N must be positive on the range.
@@ -369,15 +337,13 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             ),
         ),
     };
-    let mut grows = statement(
-        "VI.f_ss_range_grows",
-        "VI",
-        "f_ss(alpha_r, theta_dot) increases in range as |theta_dot| increases (Fig. 6)",
-        "increases in range",
-        derived,
-        holds,
-        Method::ExactSign,
-    );
+    let mut grows = Claim {
+        id: "VI.f_ss_range_grows",
+        equation: "VI",
+        claim: "f_ss(alpha_r, theta_dot) increases in range as |theta_dot| increases (Fig. 6)",
+        printed: "increases in range",
+    }
+    .statement(derived, holds, Method::ExactSign);
     if holds {
         grows.verdict = Verdict::Differs;
         grows.correction = Some(
