@@ -71,16 +71,6 @@ pub struct InstructionStream {
     pub constants: Vec<f64>,
 }
 
-/// An input of an evaluator: a variable of the model, or a placeholder for a
-/// value computed elsewhere (`k_j`, a precomputed coefficient).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Input<'a> {
-    /// A variable of the model's variable map, by name.
-    Variable(&'a str),
-    /// The placeholder `k_j`.
-    Placeholder(usize),
-}
-
 /// The coefficient of a [`Monomial`].
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Coefficient {
@@ -112,28 +102,27 @@ fn placeholder(index: usize) -> Atom {
     Atom::var(symbol!(format!("k_{index}").as_str()))
 }
 
-fn input_atoms(inputs: &[Input<'_>]) -> Result<Vec<Atom>, AlgebraError> {
+/// The atoms of named variables of the model's variable map.
+fn variable_atoms(names: &[&str]) -> Result<Vec<Atom>, AlgebraError> {
     let map = VariableMap::get();
-    inputs
+    names
         .iter()
-        .map(|input| match input {
-            Input::Variable(name) => map
-                .symbol(name)
+        .map(|name| {
+            map.symbol(name)
                 .map(Atom::var)
-                .ok_or_else(|| AlgebraError::UnknownSymbol(name.to_string())),
-            Input::Placeholder(index) => Ok(placeholder(*index)),
+                .ok_or_else(|| AlgebraError::UnknownSymbol(name.to_string()))
         })
         .collect()
 }
 
-/// The instruction stream of `outputs` over `inputs` (sin and cos of each
-/// angle are the plain variables `sin_a`, `cos_a`).
+/// The instruction stream of `outputs` over the named variables `inputs`
+/// (sin and cos of each angle are the plain variables `sin_a`, `cos_a`).
 pub fn instruction_stream(
     outputs: &[Expr],
-    inputs: &[Input<'_>],
+    inputs: &[&str],
 ) -> Result<InstructionStream, AlgebraError> {
     let atoms: Vec<Atom> = outputs.iter().map(Expr::to_polynomial_atom).collect();
-    stream_of_atoms(&atoms, &input_atoms(inputs)?)
+    stream_of_atoms(&atoms, &variable_atoms(inputs)?)
 }
 
 /// The instruction stream of ratios of sums of monomials over the inputs
@@ -143,8 +132,7 @@ pub fn split_instruction_stream(
     placeholders: usize,
     arguments: &[&str],
 ) -> Result<InstructionStream, AlgebraError> {
-    let argument_inputs: Vec<Input<'_>> = arguments.iter().map(|a| Input::Variable(a)).collect();
-    let argument_atoms = input_atoms(&argument_inputs)?;
+    let argument_atoms = variable_atoms(arguments)?;
     let sum = |monomials: &[Monomial]| -> Atom {
         monomials
             .iter()

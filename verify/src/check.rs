@@ -115,15 +115,7 @@ impl Claim<'_> {
     /// A check that the printed expression equals the derived one, or one of
     /// the alternatives does (the first that holds gives the verdict).
     pub fn compare(&self, printed: &Expr, derived: &Expr, alternatives: Vec<Alternative>) -> Check {
-        compare(
-            self.id,
-            self.equation,
-            self.claim,
-            self.printed,
-            Some(printed),
-            derived,
-            alternatives,
-        )
+        self.compare_with(Some(printed), derived, alternatives)
     }
 
     /// As [`Claim::compare`], for a printed expression that may be missing
@@ -239,33 +231,6 @@ pub fn compare(
         }
     }
     check
-}
-
-/// A check of a statement that is true or false exactly (a zero pattern, a rank).
-pub fn statement(
-    id: &str,
-    equation: &str,
-    claim: &str,
-    printed: &str,
-    derived: String,
-    holds: bool,
-    method: Method,
-) -> Check {
-    Check {
-        id: id.to_string(),
-        equation: equation.to_string(),
-        claim: claim.to_string(),
-        verdict: if holds {
-            Verdict::Matches
-        } else {
-            Verdict::Fails
-        },
-        printed: printed.to_string(),
-        derived,
-        correction: None,
-        method,
-        required: false,
-    }
 }
 
 impl Check {

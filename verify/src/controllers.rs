@@ -17,6 +17,7 @@ use wip_derive::{AlgebraError, DerivedModel, Expr, Matrix};
 
 use crate::check::{difference_text, Alternative, Check, Claim, Method, Verdict};
 use crate::section4::closed_loop_in_w;
+use crate::section5::SteadyAcceleration;
 
 /// The time derivative of `e` by the chain rule, given the rate of each
 /// variable it depends on (angles through their sine and cosine).
@@ -213,10 +214,13 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     );
 
     // (55) from the derived f_ss: f_ss(α) = sin α h(cos α) with h > 0 for c_z > 0.
-    let steady = feedback.f_ss.substitute(&[("theta_dot", &Expr::zero())])?;
-    let per_sine = steady.checked_div(&Expr::sin("alpha")?)?;
-    let sign_55 =
-        !per_sine.depends_on("sin_alpha") && per_sine.is_positive_for_positive_variables();
+    let SteadyAcceleration {
+        steady,
+        per_sine,
+        positive: sign_55,
+        limit,
+        ..
+    } = SteadyAcceleration::of(feedback)?;
     out.push(
         Claim {
             id: "eq57.nonpositive",
@@ -237,13 +241,6 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     );
 
     // (56) and (58): at α_r = 0 the law (54) is −k_v α_m⁴ (v_ss − v_d) L.
-    // h(1) is the limit (56) when f_ss/sin(alpha) is free of sin(alpha) (as
-    // `sign_55` requires); otherwise the quotient stands in, and the check fails.
-    let limit = if sign_55 {
-        per_sine.substitute(&[("cos_alpha", &Expr::one())])?
-    } else {
-        per_sine.clone()
-    };
     let limit_at_zero_c_z = limit.substitute(&[("c_z", &Expr::zero())])?;
     let slope = var("f_ss_slope")?;
     let law_at_rest = (&-&(&k_r * &f_ss) - &(&(&(&k_v * &gap_squared) * &speed_error) * &slope))
@@ -447,13 +444,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             claim: "(62) w1 = -dV_Sigma/dtheta - k_w theta' cancels the theta' V_theta term of (68) and leaves -k_w theta'^2",
             printed: "w1 = -dV_Sigma/dtheta - k_w theta'",
         }
-        .statement(
-            difference_text(
-                &(&(&theta_dot * &(&w_1_of_62 + &v_theta)) + &(&k_w * &theta_dot.pow(2))),
-            ),
-            (&(&theta_dot * &(&w_1_of_62 + &v_theta)) + &(&k_w * &theta_dot.pow(2))).is_zero(),
-            Method::Exact,
-        ),
+        .identity(&(&(&theta_dot * &(&w_1_of_62 + &v_theta)) + &(&k_w * &theta_dot.pow(2)))),
     );
     out.push(
         Claim {
@@ -462,11 +453,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             claim: "(63) f_ss(alpha_r, theta') = -[V_rho cos(theta - phi) + V_phi sin(theta - phi)/rho] - k_v v cancels the bracket of (68) and leaves -k_v v^2",
             printed: "f_ss(alpha_r, theta') = -[dV_Sigma/drho cos(theta - phi) + dV_Sigma/dphi sin(theta - phi)/rho] - k_v v",
         }
-        .statement(
-            difference_text(&(&(&v * &(&bracket + &f_ss_of_63)) + &(&k_v * &v.pow(2)))),
-            (&(&v * &(&bracket + &f_ss_of_63)) + &(&k_v * &v.pow(2))).is_zero(),
-            Method::Exact,
-        ),
+        .identity(&(&(&v * &(&bracket + &f_ss_of_63)) + &(&k_v * &v.pow(2)))),
     );
     // (64), (71)–(73): on V̇ = 0, θ̇ = v = 0; invariance asks θ̈ = w₁ = 0 and v̇ = f_ss = 0.
     let w_1_at_rest = w_1_of_62.substitute(&[("theta_dot", &Expr::zero())])?;
@@ -539,6 +526,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     let denominator = &sigma + &cos_psi;
     let potential = (&k_sigma * &rho.pow(2)).checked_div(&denominator)?;
     let one = Expr::one();
+    let split_denominator = &denominator - &(&(&sigma - &one) + &(&one + &cos_psi));
     out.push(
         Claim {
             id: "eq74.lower_bound",
@@ -547,8 +535,8 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             printed: "V_Sigma = k_Sigma rho^2/(sigma + cos(theta - phi)), sigma > 1",
         }
         .statement(
-            difference_text(&(&denominator - &(&(&sigma - &one) + &(&one + &cos_psi)))),
-            (&denominator - &(&(&sigma - &one) + &(&one + &cos_psi))).is_zero(),
+            difference_text(&split_denominator),
+            split_denominator.is_zero(),
             Method::ExactSign,
         ),
     );

@@ -63,16 +63,6 @@ fn sign_check(
         Some((_, at_one)) => positive_for_either_sign_of_c_z(at_one)?,
         None => false,
     };
-    // A physical robot has its centre of mass above the ground: at α = 0 its
-    // height is h_com = R + c_z > 0. If the value at cos α = 1 is positive for
-    // every positive h_com (c_z = h_com − R), the claim fails only for robots
-    // that cannot exist.
-    let physical = match &ends {
-        Some((_, at_one)) => at_one
-            .substitute(&[("c_z", &(&Expr::var("h_com")? - &Expr::var("R")?))])?
-            .is_positive_for_positive_variables(),
-        None => false,
-    };
     let mut check = Claim {
         id,
         equation,
@@ -81,6 +71,16 @@ fn sign_check(
     }
     .statement(derived, holds, Method::ExactSign);
     if holds && !unconditional {
+        // A physical robot has its centre of mass above the ground: at α = 0 its
+        // height is h_com = R + c_z > 0. If the value at cos α = 1 is positive for
+        // every positive h_com (c_z = h_com − R), the claim fails only for robots
+        // that cannot exist.
+        let physical = match &ends {
+            Some((_, at_one)) => at_one
+                .substitute(&[("c_z", &(&Expr::var("h_com")? - &Expr::var("R")?))])?
+                .is_positive_for_positive_variables(),
+            None => false,
+        };
         if physical {
             check.verdict = Verdict::HoldsForPhysicalRobots;
             check.correction = Some(format!(
@@ -96,6 +96,44 @@ fn sign_check(
     Ok(check)
 }
 
+/// f_ss(α) = f_ss(α, 0) written as sin α · h(cos α), shared by the checks of
+/// (55)–(58) and (73).
+pub struct SteadyAcceleration {
+    /// f_ss(α, 0).
+    pub steady: Expr,
+    /// h = f_ss(α, 0)/sin α.
+    pub per_sine: Expr,
+    /// Whether h is free of sin α (not so for the general model, where f_ss(0) ≠ 0).
+    pub free_of_sine: bool,
+    /// The certificate of (55): h free of sin α, with coefficients of one sign.
+    pub positive: bool,
+    /// h(1), the limit (56), when h is free of sin α; h itself otherwise (and
+    /// the checks that use it fail).
+    pub limit: Expr,
+}
+
+impl SteadyAcceleration {
+    /// The decomposition of the derived f_ss.
+    pub fn of(feedback: &Feedback) -> Result<SteadyAcceleration, AlgebraError> {
+        let steady = feedback.f_ss.substitute(&[("theta_dot", &Expr::zero())])?;
+        let per_sine = steady.checked_div(&Expr::sin("alpha")?)?;
+        let free_of_sine = !per_sine.depends_on("sin_alpha");
+        let positive = free_of_sine && per_sine.is_positive_for_positive_variables();
+        let limit = if free_of_sine {
+            per_sine.substitute(&[("cos_alpha", &Expr::one())])?
+        } else {
+            per_sine.clone()
+        };
+        Ok(SteadyAcceleration {
+            steady,
+            per_sine,
+            free_of_sine,
+            positive,
+            limit,
+        })
+    }
+}
+
 /// Every check of Sections V and VI.
 pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
     let mut out = Vec::new();
@@ -104,7 +142,6 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     let (g1_5, g1_6) = (&feedback.g1_5, &feedback.g1_6);
     let f = &model.drift;
     let (f2_1, f2_2) = (f.get(4, 0), f.get(5, 0));
-    let zero = Expr::zero();
 
     // g₁[5] > 0 and g₁[6] < 0 on the operating range (Section IV after (36), note 2 of Section V).
     out.push(
@@ -184,7 +221,8 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         return Ok(out);
     };
     let ratio = g1_6.checked_div(g1_5)?;
-    let steady = feedback.f_ss.substitute(&[("theta_dot", &zero)])?;
+    let acceleration = SteadyAcceleration::of(feedback)?;
+    let steady = acceleration.steady.clone();
     let printed_49 = (&(g1_5 * &row_2.at_rest) - &(&row_1.at_rest * g1_6)).checked_div(g1_5)?;
     out.push(
         Claim { id: "eq49.f_ss", equation: "49", claim: "f_ss(alpha) = (g1[5] f22^alpha - f21^alpha g1[6])/g1[5], with the underbraced parts of (87)-(88) as derived", printed: "(g1[5] f22^alpha - f21^alpha g1[6])/g1[5]" }.statement(steady.canonical_string(), steady.equals(&printed_49), Method::Exact)
@@ -253,8 +291,13 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     out.push(monotone);
 
     // (55) and (56): f_ss = sin α · h(cos α) with h > 0 for c_z > 0, and h(1) is the limit.
-    let per_sine = steady.checked_div(&Expr::sin("alpha")?)?;
-    let free_of_sine = !per_sine.depends_on("sin_alpha");
+    let SteadyAcceleration {
+        per_sine,
+        free_of_sine,
+        positive,
+        limit,
+        ..
+    } = acceleration;
     let mut sign_55 = Claim {
         id: "eq55.sign",
         equation: "55",
@@ -266,7 +309,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             "f_ss = sin(alpha) h(cos alpha), h = {}",
             per_sine.canonical_string()
         ),
-        free_of_sine && per_sine.is_positive_for_positive_variables(),
+        positive,
         Method::ExactSign,
     );
     if sign_55.verdict == Verdict::Matches {
@@ -278,14 +321,6 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         );
     }
     out.push(sign_55);
-    // The limit is h(1) only when f_ss/sin(alpha) is free of sin(alpha) (so not
-    // for the general model, where f_ss(0) != 0); otherwise the quotient is
-    // reported as it is and (56) fails.
-    let limit = if free_of_sine {
-        per_sine.substitute(&[("cos_alpha", &Expr::one())])?
-    } else {
-        per_sine.clone()
-    };
     let printed_56 = transcribed("eq56", EQ_56_LIMIT)?;
     out.push(
         Claim {

@@ -17,8 +17,8 @@ use quote::quote;
 use wip_derive::algebra::VariableMap;
 use wip_derive::description::by_symbol;
 use wip_derive::evaluation::{
-    instruction_stream, split_instruction_stream, Coefficient, Input, Instruction,
-    InstructionStream, Monomial, Slot, SplitRational,
+    instruction_stream, split_instruction_stream, Coefficient, Instruction, InstructionStream,
+    Monomial, Slot, SplitRational,
 };
 use wip_derive::Expr;
 
@@ -242,8 +242,8 @@ pub fn optimize(
             }
         }
     }
-    let variables: Vec<Input<'_>> = inputs.iter().map(|n| Input::Variable(n)).collect();
-    let stream = instruction_stream(outputs, &variables).map_err(|e| e.to_string())?;
+    let input_names: Vec<&str> = inputs.iter().map(String::as_str).collect();
+    let stream = instruction_stream(outputs, &input_names).map_err(|e| e.to_string())?;
     let direct = emit(&stream, outputs.len(), &inputs, parameters.len(), "t")?;
     let split = optimize_split(outputs, parameters, arguments)?;
     // The form with less work per call.
@@ -303,12 +303,12 @@ fn optimize_split(
         });
     }
     // The coefficients: one precomputation over the parameters.
-    let parameter_inputs: Vec<Input<'_>> = parameters.iter().map(|n| Input::Variable(n)).collect();
+    let parameter_names: Vec<&str> = parameters.iter().map(String::as_str).collect();
     let precomputation = if coefficients.is_empty() {
         None
     } else {
         let stream =
-            instruction_stream(&coefficients, &parameter_inputs).map_err(|e| e.to_string())?;
+            instruction_stream(&coefficients, &parameter_names).map_err(|e| e.to_string())?;
         Some(emit(
             &stream,
             coefficients.len(),
