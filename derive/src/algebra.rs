@@ -32,91 +32,12 @@ use symbolica::poly::PolyVariable;
 use symbolica::printer::{CanonicalOrderingSettings, PrintOptions};
 use symbolica::symbol;
 
+use crate::variables::{Angle, Argument, Var, ANGLES, COUNT};
+
 /// A polynomial with integer coefficients over the project's variable map.
 pub type Poly = MultivariatePolynomial<IntegerRing, u16>;
 /// A rational function with integer coefficients over the project's variable map.
 pub type RationalFunction = RationalPolynomial<IntegerRing, u16>;
-
-/// The angles of the model. Each one is represented by its sine and cosine.
-pub const ANGLES: [&str; 4] = ["theta", "alpha", "phi_r", "phi_l"];
-
-/// The physical parameters, in the order they appear in the variable map.
-pub const PARAMETERS: [&str; 13] = [
-    "M_b", "M_w", "R", "b", "c_x", "c_z", "I_xx", "I_yy", "I_zz", "I_xz", "I_wa", "I_wd", "g",
-];
-
-/// Coordinates that are not angles.
-pub const LINEAR_COORDINATES: [&str; 2] = ["x_o", "y_o"];
-
-/// Extra scalar symbols: the heading speed of (10), the motor torques of (6), the
-/// inputs v₁, v₂ after the feedback (23) and w₁, w₂ after (33)–(34).
-pub const EXTRA_SYMBOLS: [&str; 7] = ["v", "tau_r", "tau_l", "v_1", "v_2", "w_1", "w_2"];
-
-/// The symbols of the parking law's proofs (`wip_control::parking`): its
-/// gains k_ρ, k_h, k_e, k_p, k_w, γ and fade radius ρ_p, the unknown offset δ
-/// and its estimate δ̂, and the values s(d), s′(d) and μ(ρ) of its saturation
-/// and pull functions (square roots, so kept as symbols with the chain rule
-/// stated).
-pub const LAW_SYMBOLS: [&str; 12] = [
-    "k_rho",
-    "k_h",
-    "k_e",
-    "k_p",
-    "k_w",
-    "gamma",
-    "rho_p",
-    "delta",
-    "delta_hat",
-    "s_d",
-    "s_d_prime",
-    "mu",
-];
-
-/// The symbols of the audit of the paper's controllers (Sections V–VI): the
-/// reference pitch α_r and its rate, the pitch limit α_m, the steady-state speed
-/// v_ss, its rate and its target v_d, the gains of (50), (51), (54), (62)–(63)
-/// and (74) (k_q, k_qv, k_a, k_av, k_r, k_v, k_Σ, σ), the value f_ss of the steady
-/// acceleration and its slope at zero (56) as symbols, the polar radius ρ, its
-/// bound ρ_m and the partial derivatives V_ρ, V_φ, V_θ of a potential V_Σ, the
-/// ξ = cos(θ − φ) of (77), the largest steady acceleration f_max, the height of
-/// the centre of mass above the ground h_com = R + c_z, and λ, the variable of a
-/// characteristic polynomial, e_track, a tracking error of (50) or (79), and
-/// sigma_minus_one = σ − 1 (positive in Proposition 2).
-/// Appended after [`LAW_SYMBOLS`], so that the
-/// canonical form of every expression without them is unchanged.
-pub const AUDIT_SYMBOLS: [&str; 27] = [
-    "e_track",
-    "alpha_r",
-    "alpha_r_dot",
-    "alpha_m",
-    "v_ss",
-    "v_ss_dot",
-    "v_d",
-    "k_q",
-    "k_qv",
-    "k_a",
-    "k_av",
-    "k_r",
-    "k_v",
-    "k_Sigma",
-    "sigma",
-    "sigma_minus_one",
-    "f_ss",
-    "f_ss_slope",
-    "rho",
-    "rho_m",
-    "V_rho",
-    "V_phi",
-    "V_theta",
-    "xi",
-    "f_max",
-    "h_com",
-    "lambda",
-];
-
-/// The angles of the audit: the polar angle φ of O (Section VI, Fig. 5), kept,
-/// like the model's angles, as its sine and cosine (after [`AUDIT_SYMBOLS`]).
-pub const AUDIT_ANGLES: [&str; 1] = ["phi"];
 
 /// An error of the algebra layer: an expression outside the supported class.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -142,11 +63,11 @@ impl fmt::Display for AlgebraError {
         match self {
             AlgebraError::UnknownSymbol(s) => write!(
                 f,
-                "unknown symbol `{s}`: expressions may use only the model's parameters, coordinates, velocities, accelerations, `v`, `tau_r`, `tau_l`"
+                "unknown symbol `{s}`: expressions may use only the variables of wip_derive::variables (the model's parameters, coordinates, velocities, accelerations, inputs and the proofs' symbols)"
             ),
             AlgebraError::UnsupportedFunction(s) => write!(
                 f,
-                "unsupported function `{s}`: only sin and cos of an integer multiple of one of the angles {ANGLES:?} or {AUDIT_ANGLES:?} are accepted"
+                "unsupported function `{s}`: only sin and cos of an integer multiple of one of the angles {ANGLES:?} are accepted"
             ),
             AlgebraError::UnsupportedPower(s) => {
                 write!(f, "unsupported power `{s}`: only integer powers are accepted")
@@ -161,91 +82,23 @@ impl fmt::Display for AlgebraError {
 
 impl std::error::Error for AlgebraError {}
 
-/// The role a symbol plays: a generalized coordinate, or anything else.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Coordinate {
-    /// A linear coordinate, with its index in the variable map.
-    Linear(usize),
-    /// An angle, with the indices of its sine and cosine in the variable map.
-    Angle { sine: usize, cosine: usize },
-}
-
-/// The fixed variable map shared by every [`Expr`].
+/// The fixed variable map shared by every [`Expr`]: the variables of
+/// [`crate::variables`], in their order, as Symbolica symbols.
 pub struct VariableMap {
     variables: Arc<Vec<PolyVariable>>,
-    names: Vec<String>,
     symbols: Vec<Symbol>,
-    index_by_name: BTreeMap<String, usize>,
-    /// (angle name, sine index, cosine index).
-    angles: Vec<(String, usize, usize)>,
-}
-
-/// The name of the symbol for the sine of an angle.
-pub fn sine_name(angle: &str) -> String {
-    format!("sin_{angle}")
-}
-
-/// The name of the symbol for the cosine of an angle.
-pub fn cosine_name(angle: &str) -> String {
-    format!("cos_{angle}")
-}
-
-/// The name of the time derivative of a coordinate.
-pub fn rate_name(coordinate: &str) -> String {
-    format!("{coordinate}_dot")
-}
-
-/// The name of the second time derivative of a coordinate.
-pub fn acceleration_name(coordinate: &str) -> String {
-    format!("{coordinate}_ddot")
+    index_by_name: BTreeMap<&'static str, usize>,
 }
 
 impl VariableMap {
     fn build() -> VariableMap {
-        let mut names: Vec<String> = Vec::new();
-        names.extend(PARAMETERS.iter().map(|s| s.to_string()));
-        names.extend(LINEAR_COORDINATES.iter().map(|s| s.to_string()));
-        for angle in ANGLES {
-            names.push(sine_name(angle));
-            names.push(cosine_name(angle));
-        }
-        for coordinate in LINEAR_COORDINATES.iter().chain(ANGLES.iter()) {
-            names.push(rate_name(coordinate));
-        }
-        for coordinate in LINEAR_COORDINATES.iter().chain(ANGLES.iter()) {
-            names.push(acceleration_name(coordinate));
-        }
-        names.extend(EXTRA_SYMBOLS.iter().map(|s| s.to_string()));
-        names.extend(LAW_SYMBOLS.iter().map(|s| s.to_string()));
-        names.extend(AUDIT_SYMBOLS.iter().map(|s| s.to_string()));
-        for angle in AUDIT_ANGLES {
-            names.push(sine_name(angle));
-            names.push(cosine_name(angle));
-        }
-        let symbols: Vec<Symbol> = names.iter().map(|n| symbol!(n.as_str())).collect();
+        let symbols: Vec<Symbol> = Var::all().map(|v| symbol!(v.name())).collect();
         let variables = Arc::new(symbols.iter().map(|s| PolyVariable::from(*s)).collect());
-        let index_by_name = names
-            .iter()
-            .enumerate()
-            .map(|(i, n)| (n.clone(), i))
-            .collect::<BTreeMap<_, _>>();
-        let angles = ANGLES
-            .iter()
-            .chain(AUDIT_ANGLES.iter())
-            .map(|a| {
-                (
-                    a.to_string(),
-                    index_by_name[&sine_name(a)],
-                    index_by_name[&cosine_name(a)],
-                )
-            })
-            .collect();
+        let index_by_name = Var::all().map(|v| (v.name(), v.index())).collect();
         VariableMap {
             variables,
-            names,
             symbols,
             index_by_name,
-            angles,
         }
     }
 
@@ -255,44 +108,22 @@ impl VariableMap {
         MAP.get_or_init(VariableMap::build)
     }
 
-    /// The index of a named variable.
-    pub fn index(&self, name: &str) -> Option<usize> {
-        self.index_by_name.get(name).copied()
+    /// The variable with this name, for parsed text.
+    fn by_name(&self, name: &str) -> Option<Var> {
+        self.index_by_name
+            .get(name)
+            .and_then(|&i| Var::all().nth(i))
     }
 
-    /// The Symbolica symbol of a named variable. Symbolica namespaces symbols by
-    /// crate, so other crates must take the symbols from here.
-    pub fn symbol(&self, name: &str) -> Option<Symbol> {
-        self.index(name).map(|i| self.symbols[i])
+    /// The Symbolica symbol of a variable. Symbolica namespaces symbols by
+    /// crate, so other modules must take the symbols from here.
+    pub fn symbol(&self, variable: Var) -> Symbol {
+        self.symbols[variable.index()]
     }
 
-    /// The names of every variable, in the map's fixed order.
-    pub fn names(&self) -> &[String] {
-        &self.names
-    }
-
-    /// The role of a generalized coordinate given by name.
-    pub fn coordinate(&self, name: &str) -> Option<Coordinate> {
-        if let Some((_, sine, cosine)) = self.angles.iter().find(|(a, _, _)| a == name) {
-            return Some(Coordinate::Angle {
-                sine: *sine,
-                cosine: *cosine,
-            });
-        }
-        if LINEAR_COORDINATES.contains(&name) {
-            return self.index(name).map(Coordinate::Linear);
-        }
-        None
-    }
-
-    /// The name of the variable at an index.
-    pub fn name(&self, index: usize) -> &str {
-        &self.names[index]
-    }
-
-    fn angle_of_symbol(&self, s: Symbol) -> Option<usize> {
+    fn angle_of_symbol(&self, s: Symbol) -> Option<Angle> {
         let name = s.get_stripped_name();
-        self.angles.iter().position(|(a, _, _)| a == name)
+        ANGLES.into_iter().find(|a| a.name() == name)
     }
 }
 
@@ -348,7 +179,6 @@ fn readable_terms(p: &Poly) -> Vec<String> {
     if p.is_zero() {
         return vec!["0".to_string()];
     }
-    let map = VariableMap::get();
     let mut terms: Vec<(std::cmp::Reverse<u32>, String, String)> = Vec::new();
     for i in 0..p.nterms() {
         let mut degree = 0u32;
@@ -358,11 +188,13 @@ fn readable_terms(p: &Poly) -> Vec<String> {
                 continue;
             }
             degree += u32::from(power);
-            let name = map.name(index);
-            let written = match (name.strip_prefix("sin_"), name.strip_prefix("cos_")) {
-                (Some(angle), _) if map.coordinate(angle).is_some() => format!("sin({angle})"),
-                (_, Some(angle)) if map.coordinate(angle).is_some() => format!("cos({angle})"),
-                _ => name.to_string(),
+            let written = match ANGLES
+                .iter()
+                .find(|a| a.sine().index() == index || a.cosine().index() == index)
+            {
+                Some(a) if a.sine().index() == index => format!("sin({})", a.name()),
+                Some(a) => format!("cos({})", a.name()),
+                None => name_at(index).to_string(),
             };
             factors.push(if power == 1 {
                 written
@@ -421,25 +253,29 @@ fn conjugate_angle(p: &Poly, sine: usize) -> Poly {
     q
 }
 
+/// The name of the variable at a position of the map.
+fn name_at(index: usize) -> &'static str {
+    Var::all().nth(index).map_or("?", Var::name)
+}
+
 fn reduce_all(p: &Poly) -> Poly {
-    let map = VariableMap::get();
     let mut q = p.clone();
-    for (_, sine, cosine) in &map.angles {
-        q = reduce_angle(&q, *sine, *cosine);
+    for angle in ANGLES {
+        q = reduce_angle(&q, angle.sine().index(), angle.cosine().index());
     }
     q
 }
 
 impl Expr {
     fn from_rational(r: RationalFunction) -> Expr {
-        let map = VariableMap::get();
         let mut numerator = reduce_all(&r.numerator);
         let mut denominator = reduce_all(&r.denominator);
-        for (_, sine, cosine) in &map.angles {
-            if denominator.degree(*sine) > 0 {
-                let conjugate = conjugate_angle(&denominator, *sine);
+        for angle in ANGLES {
+            let (sine, cosine) = (angle.sine().index(), angle.cosine().index());
+            if denominator.degree(sine) > 0 {
+                let conjugate = conjugate_angle(&denominator, sine);
                 numerator = reduce_all(&(numerator * &conjugate));
-                denominator = reduce_angle(&(denominator * &conjugate), *sine, *cosine);
+                denominator = reduce_angle(&(denominator * &conjugate), sine, cosine);
             }
         }
         let rational = RationalFunction::from_num_den(numerator, denominator, &Z, true);
@@ -492,24 +328,19 @@ impl Expr {
         Expr::from_poly(p.monomial(Integer::one(), exponents))
     }
 
-    /// A named variable of the map (a parameter, coordinate, rate, or the
-    /// symbols `v`, `tau_r`, `tau_l`). Angles are not variables: use
-    /// [`Expr::sin`] and [`Expr::cos`].
-    pub fn var(name: &str) -> Result<Expr, AlgebraError> {
-        VariableMap::get()
-            .index(name)
-            .map(Expr::variable_index)
-            .ok_or_else(|| AlgebraError::UnknownSymbol(name.to_string()))
+    /// A variable. Angles are not variables: use [`Expr::sin`] and [`Expr::cos`].
+    pub fn var(variable: Var) -> Expr {
+        Expr::variable_index(variable.index())
     }
 
     /// `sin(angle)`.
-    pub fn sin(angle: &str) -> Result<Expr, AlgebraError> {
-        Expr::var(&sine_name(angle))
+    pub fn sin(angle: Angle) -> Expr {
+        Expr::var(angle.sine())
     }
 
     /// `cos(angle)`.
-    pub fn cos(angle: &str) -> Result<Expr, AlgebraError> {
-        Expr::var(&cosine_name(angle))
+    pub fn cos(angle: Angle) -> Expr {
+        Expr::var(angle.cosine())
     }
 
     /// Parses Symbolica syntax, e.g. `"M_b*g*(R + c_z*cos(alpha))"`. Accepts
@@ -572,11 +403,15 @@ impl Expr {
         }
     }
 
-    /// Whether the expression contains the named variable.
-    pub fn depends_on(&self, name: &str) -> bool {
-        match VariableMap::get().index(name) {
-            Some(i) => self.rational.numerator.contains(i) || self.rational.denominator.contains(i),
-            None => false,
+    /// Whether the expression contains a variable, or the sine or cosine of an angle.
+    pub fn depends_on(&self, argument: impl Into<Argument>) -> bool {
+        let contains = |v: Var| {
+            self.rational.numerator.contains(v.index())
+                || self.rational.denominator.contains(v.index())
+        };
+        match argument.into() {
+            Argument::Var(v) => contains(v),
+            Argument::Angle(a) => contains(a.sine()) || contains(a.cosine()),
         }
     }
 
@@ -597,19 +432,12 @@ impl Expr {
     /// distinct monomials of `variables`: `(exponents of variables, coefficient)`,
     /// the coefficient a polynomial in the other variables. For code generation:
     /// the coefficients that depend on the parameters only are computed once.
-    pub fn split_by(&self, variables: &[&str]) -> Result<(Split, Split), AlgebraError> {
-        let map = VariableMap::get();
-        let indices = variables
-            .iter()
-            .map(|name| {
-                map.index(name)
-                    .ok_or_else(|| AlgebraError::UnknownSymbol(name.to_string()))
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        Ok((
+    pub fn split_by(&self, variables: &[Var]) -> (Split, Split) {
+        let indices: Vec<usize> = variables.iter().map(|v| v.index()).collect();
+        (
             split_polynomial(&self.rational.numerator, &indices),
             split_polynomial(&self.rational.denominator, &indices),
-        ))
+        )
     }
 
     /// The partial derivative with respect to a variable of the map.
@@ -617,32 +445,28 @@ impl Expr {
         Expr::from_rational(self.rational.derivative(index))
     }
 
-    /// The partial derivative with respect to a named variable, or with
-    /// respect to an angle (`∂/∂a = cos a ∂/∂sin a − sin a ∂/∂cos a`).
-    pub fn partial(&self, name: &str) -> Result<Expr, AlgebraError> {
-        let map = VariableMap::get();
-        if let Some(Coordinate::Angle { sine, cosine }) = map.coordinate(name) {
-            let by_sine = self.partial_index(sine);
-            let by_cosine = self.partial_index(cosine);
-            let c = Expr::variable_index(cosine);
-            let s = Expr::variable_index(sine);
-            return Ok(&(&c * &by_sine) - &(&s * &by_cosine));
+    /// The partial derivative with respect to a variable, or with respect to
+    /// an angle (`∂/∂a = cos a ∂/∂sin a − sin a ∂/∂cos a`).
+    pub fn partial(&self, argument: impl Into<Argument>) -> Expr {
+        match argument.into() {
+            Argument::Var(v) => self.partial_index(v.index()),
+            Argument::Angle(a) => {
+                let by_sine = self.partial_index(a.sine().index());
+                let by_cosine = self.partial_index(a.cosine().index());
+                let (c, s) = (Expr::cos(a), Expr::sin(a));
+                &(&c * &by_sine) - &(&s * &by_cosine)
+            }
         }
-        map.index(name)
-            .map(|i| self.partial_index(i))
-            .ok_or_else(|| AlgebraError::UnknownSymbol(name.to_string()))
     }
 
-    /// Substitutes named variables by expressions, all at once.
-    pub fn substitute(&self, replacements: &[(&str, &Expr)]) -> Result<Expr, AlgebraError> {
+    /// Substitutes variables by expressions, all at once; an error only when
+    /// the substitution makes the denominator exactly zero.
+    pub fn substitute(&self, replacements: &[(Var, &Expr)]) -> Result<Expr, AlgebraError> {
         let map = VariableMap::get();
-        let mut by_symbol: Vec<(Symbol, Atom)> = Vec::new();
-        for (name, value) in replacements {
-            let index = map
-                .index(name)
-                .ok_or_else(|| AlgebraError::UnknownSymbol(name.to_string()))?;
-            by_symbol.push((map.symbols[index], value.rational.to_expression()));
-        }
+        let by_symbol: Vec<(Symbol, Atom)> = replacements
+            .iter()
+            .map(|(variable, value)| (map.symbol(*variable), value.rational.to_expression()))
+            .collect();
         // Numerator and denominator are substituted apart, the denominator first:
         // a substitution that makes it zero is an error here, instead of an
         // infinity that the conversion back to a rational function cannot take.
@@ -671,12 +495,11 @@ impl Expr {
         let atom = self.rational.to_expression();
         atom.replace_map(|term, _context, out| {
             if let Some(s) = term.get_symbol() {
-                let name = s.get_stripped_name();
-                for (angle, _, _) in &map.angles {
-                    if name == sine_name(angle) {
-                        **out = Atom::var(symbol!(angle.as_str())).sin();
-                    } else if name == cosine_name(angle) {
-                        **out = Atom::var(symbol!(angle.as_str())).cos();
+                for angle in ANGLES {
+                    if s == map.symbol(angle.sine()) {
+                        **out = Atom::var(symbol!(angle.name())).sin();
+                    } else if s == map.symbol(angle.cosine()) {
+                        **out = Atom::var(symbol!(angle.name())).cos();
                     }
                 }
             }
@@ -763,33 +586,31 @@ impl Expr {
         )
     }
 
-    /// Evaluates in floating point, with values given by variable name. Angles
-    /// are given by name (their sine and cosine are computed); every other
-    /// variable the expression contains must have a value.
-    pub fn evaluate(&self, values: &BTreeMap<String, f64>) -> Result<f64, AlgebraError> {
-        let map = VariableMap::get();
-        let mut point = vec![0.0f64; map.names.len()];
-        for (name, value) in values {
-            if let Some(Coordinate::Angle { sine, cosine }) = map.coordinate(name) {
-                point[sine] = value.sin();
-                point[cosine] = value.cos();
-            } else if let Some(i) = map.index(name) {
-                point[i] = *value;
-            } else {
-                return Err(AlgebraError::UnknownSymbol(name.clone()));
+    /// Evaluates in floating point. Angles are given as angles (their sine and
+    /// cosine are computed); every other variable the expression contains must
+    /// have a value, or the error names it.
+    pub fn evaluate(&self, values: &BTreeMap<Argument, f64>) -> Result<f64, AlgebraError> {
+        let mut point = vec![0.0f64; COUNT];
+        let mut given = [false; COUNT];
+        for (argument, value) in values {
+            match argument {
+                Argument::Angle(a) => {
+                    point[a.sine().index()] = value.sin();
+                    point[a.cosine().index()] = value.cos();
+                    given[a.sine().index()] = true;
+                    given[a.cosine().index()] = true;
+                }
+                Argument::Var(v) => {
+                    point[v.index()] = *value;
+                    given[v.index()] = true;
+                }
             }
         }
-        for i in 0..map.names.len() {
-            if (self.rational.numerator.contains(i) || self.rational.denominator.contains(i))
-                && !values.contains_key(map.name(i))
-                && !map
-                    .angles
-                    .iter()
-                    .any(|(a, s, c)| (*s == i || *c == i) && values.contains_key(a))
-            {
+        for v in Var::all() {
+            if self.depends_on(v) && !given[v.index()] {
                 return Err(AlgebraError::UnknownSymbol(format!(
                     "{} (no value given)",
-                    map.name(i)
+                    v.name()
                 )));
             }
         }
@@ -816,7 +637,7 @@ fn multiple_angle(k: i64, cosine: &Expr, sine: &Expr) -> (Expr, Expr) {
 }
 
 /// Recognises `k * a` for an integer `k` and an angle `a`.
-fn integer_multiple_of_angle(view: AtomView<'_>) -> Option<(i64, usize)> {
+fn integer_multiple_of_angle(view: AtomView<'_>) -> Option<(i64, Angle)> {
     let map = VariableMap::get();
     match view {
         AtomView::Var(_) => view
@@ -825,7 +646,7 @@ fn integer_multiple_of_angle(view: AtomView<'_>) -> Option<(i64, usize)> {
             .map(|a| (1, a)),
         AtomView::Mul(m) => {
             let mut factor: Option<i64> = None;
-            let mut angle: Option<usize> = None;
+            let mut angle: Option<Angle> = None;
             for child in m.iter() {
                 match child {
                     AtomView::Num(_) => {
@@ -870,7 +691,9 @@ fn convert(view: AtomView<'_>) -> Result<Expr, AlgebraError> {
                     "bare angle `{name}` (angles may appear only inside sin and cos)"
                 )));
             }
-            Expr::var(name)
+            map.by_name(name)
+                .map(Expr::var)
+                .ok_or_else(|| AlgebraError::UnknownSymbol(name.to_string()))
         }
         AtomView::Fun(f) => {
             let head = f.get_symbol();
@@ -889,8 +712,7 @@ fn convert(view: AtomView<'_>) -> Result<Expr, AlgebraError> {
             })?;
             let (k, angle) = integer_multiple_of_angle(argument)
                 .ok_or_else(|| AlgebraError::UnsupportedFunction(view.to_owned().to_string()))?;
-            let name = &map.angles[angle].0;
-            let (c, s) = multiple_angle(k, &Expr::cos(name)?, &Expr::sin(name)?);
+            let (c, s) = multiple_angle(k, &Expr::cos(angle), &Expr::sin(angle));
             Ok(if is_sin { s } else { c })
         }
         AtomView::Pow(p) => {
@@ -931,7 +753,7 @@ fn convert(view: AtomView<'_>) -> Result<Expr, AlgebraError> {
 fn convert_internal(view: AtomView<'_>) -> Result<Expr, AlgebraError> {
     let map = VariableMap::get();
     for s in view.get_all_symbols(false) {
-        if map.index(s.get_stripped_name()).is_none() {
+        if map.by_name(s.get_stripped_name()).is_none() {
             return Err(AlgebraError::UnknownSymbol(
                 s.get_stripped_name().to_string(),
             ));

@@ -31,7 +31,7 @@ impl Accepted {
 /// One physical parameter.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Parameter {
-    /// The symbol of the derivation (a variable of [`crate::algebra::VariableMap`]).
+    /// The symbol of the derivation (the name of a [`crate::variables::Var`]).
     pub symbol: &'static str,
     /// The field name in the emitted parameter types.
     pub field: &'static str,
@@ -189,7 +189,6 @@ pub fn by_symbol(symbol: &str) -> Option<&'static Parameter> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::algebra::PARAMETERS as MAP_PARAMETERS;
 
     #[test]
     fn table_i_fractions_are_the_decimals_of_table_i() {
@@ -204,15 +203,5 @@ mod tests {
         }
         let i_xx = by_symbol("I_xx").unwrap();
         assert_eq!(i_xx.table_i_fraction(), Some((21073, 10000)));
-    }
-
-    #[test]
-    fn every_parameter_is_a_variable_of_the_map_and_back() {
-        for p in &PARAMETERS {
-            assert!(MAP_PARAMETERS.contains(&p.symbol), "{}", p.symbol);
-        }
-        for symbol in MAP_PARAMETERS {
-            assert!(by_symbol(symbol).is_some(), "{symbol}");
-        }
     }
 }

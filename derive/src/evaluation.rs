@@ -12,6 +12,7 @@ use symbolica::evaluate::{self, OptimizationSettings};
 use symbolica::symbol;
 
 use crate::algebra::{AlgebraError, VariableMap};
+use crate::variables::Var;
 use crate::Expr;
 
 /// A value of an instruction stream.
@@ -102,27 +103,23 @@ fn placeholder(index: usize) -> Atom {
     Atom::var(symbol!(format!("k_{index}").as_str()))
 }
 
-/// The atoms of named variables of the model's variable map.
-fn variable_atoms(names: &[&str]) -> Result<Vec<Atom>, AlgebraError> {
+/// The atoms of variables of the model's variable map.
+fn variable_atoms(variables: &[Var]) -> Vec<Atom> {
     let map = VariableMap::get();
-    names
+    variables
         .iter()
-        .map(|name| {
-            map.symbol(name)
-                .map(Atom::var)
-                .ok_or_else(|| AlgebraError::UnknownSymbol(name.to_string()))
-        })
+        .map(|v| Atom::var(map.symbol(*v)))
         .collect()
 }
 
-/// The instruction stream of `outputs` over the named variables `inputs`
+/// The instruction stream of `outputs` over the variables `inputs`
 /// (sin and cos of each angle are the plain variables `sin_a`, `cos_a`).
 pub fn instruction_stream(
     outputs: &[Expr],
-    inputs: &[&str],
+    inputs: &[Var],
 ) -> Result<InstructionStream, AlgebraError> {
     let atoms: Vec<Atom> = outputs.iter().map(Expr::to_polynomial_atom).collect();
-    stream_of_atoms(&atoms, &variable_atoms(inputs)?)
+    stream_of_atoms(&atoms, &variable_atoms(inputs))
 }
 
 /// The instruction stream of ratios of sums of monomials over the inputs
@@ -130,9 +127,9 @@ pub fn instruction_stream(
 pub fn split_instruction_stream(
     outputs: &[SplitRational],
     placeholders: usize,
-    arguments: &[&str],
+    arguments: &[Var],
 ) -> Result<InstructionStream, AlgebraError> {
-    let argument_atoms = variable_atoms(arguments)?;
+    let argument_atoms = variable_atoms(arguments);
     let sum = |monomials: &[Monomial]| -> Atom {
         monomials
             .iter()

@@ -14,6 +14,7 @@
 use crate::algebra::{AlgebraError, Expr};
 use crate::matrix::Matrix;
 use crate::model::{DeriveError, DerivedModel};
+use crate::variables::{Var, ALPHA_DOT, B, R, V_1, V_2, W_1, W_2};
 
 /// The helper expressions of the feedback linearization.
 #[derive(Clone, Debug)]
@@ -38,8 +39,8 @@ pub struct Feedback {
     pub f_ss: Expr,
 }
 
-fn var(name: &str) -> Result<Expr, AlgebraError> {
-    Expr::var(name)
+fn var(variable: Var) -> Expr {
+    Expr::var(variable)
 }
 
 /// Derives the helper expressions from the model.
@@ -48,7 +49,7 @@ pub fn derive_feedback(model: &DerivedModel) -> Result<Feedback, DeriveError> {
     // (23): u₁ + u₂ = D_α v₁ and u₁ − u₂ = G_α v₂ / (R b); the new input fields are
     // (D_α/2)(g₁ + g₂) for v₁ and (G_α/(2 R b))(g₁ − g₂) for v₂.
     let half = Expr::ratio(1, 2)?;
-    let rb = &var("R")? * &var("b")?;
+    let rb = &var(R) * &var(B);
     let v1_scale = &half * &model.d_alpha;
     let v2_scale = (&half * &model.g_alpha).checked_div(&rb)?;
     let new_g1: Vec<Expr> = (0..7)
@@ -82,11 +83,11 @@ pub fn derive_feedback(model: &DerivedModel) -> Result<Feedback, DeriveError> {
     let f2_2 = model.drift.get(5, 0);
     let f2_3 = model.drift.get(6, 0);
     // (33): w₁ = f₂[3] + v₂; (34): w₂ = f₂[1] + g₁[5] v₁.
-    let v2_of_w = &var("w_1")? - f2_3;
-    let v1_of_w = (&var("w_2")? - f2_1).checked_div(&g1_5)?;
+    let v2_of_w = &var(W_1) - f2_3;
+    let v1_of_w = (&var(W_2) - f2_1).checked_div(&g1_5)?;
     // (23), inverted.
-    let sum = &model.d_alpha * &var("v_1")?;
-    let difference = (&model.g_alpha * &var("v_2")?).checked_div(&rb)?;
+    let sum = &model.d_alpha * &var(V_1);
+    let difference = (&model.g_alpha * &var(V_2)).checked_div(&rb)?;
     let tau_r_of_v = &half * &(&sum + &difference);
     let tau_l_of_v = &half * &(&sum - &difference);
     // The same map composed with (33)–(34) by arithmetic (substituting into the
@@ -101,7 +102,7 @@ pub fn derive_feedback(model: &DerivedModel) -> Result<Feedback, DeriveError> {
     let steady = &(&g1_5 * f2_2) - &(&g1_6 * f2_1);
     let f_ss = steady
         .checked_div(&g1_5)?
-        .substitute(&[("alpha_dot", &zero)])?;
+        .substitute(&[(ALPHA_DOT, &zero)])?;
 
     Ok(Feedback {
         g1_5,
@@ -127,8 +128,8 @@ pub fn linearization_residuals(
         feedback.tau_l_of_w.clone(),
     ]);
     let accelerations = model.input_fields.mul(&torques).add(&model.drift);
-    let yaw = accelerations.get(6, 0) - &var("w_1")?;
-    let pitch = accelerations.get(4, 0) - &var("w_2")?;
+    let yaw = accelerations.get(6, 0) - &var(W_1);
+    let pitch = accelerations.get(4, 0) - &var(W_2);
     Ok((yaw, pitch))
 }
 

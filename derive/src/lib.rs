@@ -5,6 +5,9 @@
 //!
 //! - [`description`]: the physical parameters, described once (symbol,
 //!   field, unit, range, Table I value).
+//! - [`variables`]: every variable of the algebra as a typed handle ([`variables::Var`],
+//!   [`variables::Angle`], [`variables::Coordinate`]), the parameters first in the
+//!   description's order.
 //! - [`algebra`]: the canonical simplifier and exact zero test ([`algebra::Expr`]).
 //! - [`matrix`]: small dense matrices of exact expressions.
 //! - [`evaluation`]: Symbolica's evaluator as an instruction stream of our own
@@ -26,7 +29,9 @@ pub mod matrix;
 pub mod model;
 pub mod printed;
 pub mod proofs;
+pub mod variables;
 
 pub use algebra::{AlgebraError, Expr};
 pub use matrix::Matrix;
 pub use model::{derive, derive_with_energies, DeriveError, DerivedModel, Energies, Variant};
+pub use variables::{Angle, Argument, Coordinate, Var};

@@ -14,28 +14,13 @@
 
 use std::fmt;
 
-use crate::algebra::{acceleration_name, rate_name, AlgebraError, Expr};
+use crate::algebra::{AlgebraError, Expr};
 use crate::matrix::Matrix;
-
-/// The generalized coordinates q of (4).
-pub const COORDINATES: [&str; 6] = ["x_o", "y_o", "theta", "alpha", "phi_r", "phi_l"];
-
-/// The state x of (12): `[x_o, y_o, θ, α, α̇, v, θ̇]`.
-pub const STATE: [&str; 7] = [
-    "x_o",
-    "y_o",
-    "theta",
-    "alpha",
-    "alpha_dot",
-    "v",
-    "theta_dot",
-];
-
-/// The reduced velocities ν of (10): `[α̇, v, θ̇]`.
-pub const REDUCED_VELOCITIES: [&str; 3] = ["alpha_dot", "v", "theta_dot"];
-
-/// The inputs u of (13): `[τ_r, τ_l]`.
-pub const INPUTS: [&str; 2] = ["tau_r", "tau_l"];
+use crate::variables::{
+    Angle, Argument, Var, ALPHA, B, C_X, C_Z, G, I_WA, I_WD, I_XX, I_XZ, I_YY, I_ZZ, M_B, M_W,
+    PHI_L, PHI_L_DOT, PHI_R, PHI_R_DOT, R, TAU_L, TAU_R, THETA, V, X_O, X_O_DOT, Y_O, Y_O_DOT,
+};
+pub use crate::variables::{COORDINATES, INPUTS, REDUCED_VELOCITIES, STATE};
 
 /// Which model to derive.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -98,57 +83,57 @@ fn require(condition: bool, what: &str) -> Result<(), DeriveError> {
     }
 }
 
-fn var(name: &str) -> Result<Expr, AlgebraError> {
-    Expr::var(name)
+fn var(variable: Var) -> Expr {
+    Expr::var(variable)
 }
 
 /// The rotation by `angle` about Z.
-fn rotation_about_z(angle: &str) -> Result<Matrix, AlgebraError> {
-    let (c, s) = (Expr::cos(angle)?, Expr::sin(angle)?);
+fn rotation_about_z(angle: Angle) -> Matrix {
+    let (c, s) = (Expr::cos(angle), Expr::sin(angle));
     let (zero, one) = (Expr::zero(), Expr::one());
-    Ok(Matrix::from_rows(vec![
+    Matrix::from_rows(vec![
         vec![c.clone(), -&s, zero.clone()],
         vec![s, c, zero.clone()],
         vec![zero.clone(), zero, one],
-    ]))
+    ])
 }
 
 /// The rotation by `angle` about y.
-fn rotation_about_y(angle: &str) -> Result<Matrix, AlgebraError> {
-    let (c, s) = (Expr::cos(angle)?, Expr::sin(angle)?);
+fn rotation_about_y(angle: Angle) -> Matrix {
+    let (c, s) = (Expr::cos(angle), Expr::sin(angle));
     let (zero, one) = (Expr::zero(), Expr::one());
-    Ok(Matrix::from_rows(vec![
+    Matrix::from_rows(vec![
         vec![c.clone(), zero.clone(), s.clone()],
         vec![zero.clone(), one, zero.clone()],
         vec![-&s, zero, c],
-    ]))
+    ])
 }
 
 /// The total time derivative along a trajectory q(t):
 /// `Σ ∂e/∂q_i q̇_i + Σ ∂e/∂q̇_i q̈_i`.
-pub fn time_derivative(e: &Expr) -> Result<Expr, AlgebraError> {
+pub fn time_derivative(e: &Expr) -> Expr {
     let mut result = Expr::zero();
     for q in COORDINATES {
-        let by_coordinate = e.partial(q)?;
+        let by_coordinate = e.partial(q.position);
         if !by_coordinate.is_zero() {
-            result = &result + &(&by_coordinate * &var(&rate_name(q))?);
+            result = &result + &(&by_coordinate * &var(q.rate));
         }
-        let by_rate = e.partial(&rate_name(q))?;
+        let by_rate = e.partial(q.rate);
         if !by_rate.is_zero() {
-            result = &result + &(&by_rate * &var(&acceleration_name(q))?);
+            result = &result + &(&by_rate * &var(q.acceleration));
         }
     }
-    Ok(result)
+    result
 }
 
-fn time_derivative_matrix(m: &Matrix) -> Result<Matrix, AlgebraError> {
-    m.try_map(time_derivative)
+fn time_derivative_matrix(m: &Matrix) -> Matrix {
+    m.map(time_derivative)
 }
 
 /// The angular velocity of a frame with orientation `rotation`, in that frame:
 /// the vector of the skew-symmetric matrix `Rᵀ Ṙ`.
 fn angular_velocity_in_frame(rotation: &Matrix) -> Result<Matrix, DeriveError> {
-    let w = rotation.transpose().mul(&time_derivative_matrix(rotation)?);
+    let w = rotation.transpose().mul(&time_derivative_matrix(rotation));
     require(
         w.add(&w.transpose()).is_zero(),
         "R^T dR/dt is skew-symmetric",
@@ -272,18 +257,12 @@ pub struct DerivedModel {
 
 /// Substitutes the constrained rates q̇ = S ν (9) into an expression of q̇.
 pub fn restrict_to_constraints(null_space: &Matrix, e: &Expr) -> Result<Expr, AlgebraError> {
-    let nu = Matrix::column(
-        REDUCED_VELOCITIES
-            .iter()
-            .map(|n| var(n))
-            .collect::<Result<_, _>>()?,
-    );
+    let nu = Matrix::column(REDUCED_VELOCITIES.map(var).to_vec());
     let rates = null_space.mul(&nu);
-    let names: Vec<String> = COORDINATES.iter().map(|q| rate_name(q)).collect();
-    let substitution: Vec<(&str, &Expr)> = names
+    let substitution: Vec<(Var, &Expr)> = COORDINATES
         .iter()
         .enumerate()
-        .map(|(i, n)| (n.as_str(), rates.get(i, 0)))
+        .map(|(i, q)| (q.rate, rates.get(i, 0)))
         .collect();
     e.substitute(&substitution)
 }
@@ -306,30 +285,30 @@ impl DerivedModel {
 }
 
 /// The body's inertia matrix about G_b in the body frame (Section II).
-fn body_inertia(variant: Variant) -> Result<Matrix, AlgebraError> {
+fn body_inertia(variant: Variant) -> Matrix {
     let i_xz = match variant {
         Variant::Paper => Expr::zero(),
-        Variant::General => var("I_xz")?,
+        Variant::General => var(I_XZ),
     };
     let zero = Expr::zero();
-    Ok(Matrix::from_rows(vec![
-        vec![var("I_xx")?, zero.clone(), -&i_xz],
-        vec![zero.clone(), var("I_yy")?, zero.clone()],
-        vec![-&i_xz, zero, var("I_zz")?],
-    ]))
+    Matrix::from_rows(vec![
+        vec![var(I_XX), zero.clone(), -&i_xz],
+        vec![zero.clone(), var(I_YY), zero.clone()],
+        vec![-&i_xz, zero, var(I_ZZ)],
+    ])
 }
 
 /// The body's centre of mass OG_b in the body frame.
-fn body_center_of_mass_offset(variant: Variant) -> Result<Matrix, AlgebraError> {
+fn body_center_of_mass_offset(variant: Variant) -> Matrix {
     let c_x = match variant {
         Variant::Paper => Expr::zero(),
-        Variant::General => var("c_x")?,
+        Variant::General => var(C_X),
     };
-    Ok(Matrix::column(vec![c_x, Expr::zero(), var("c_z")?]))
+    Matrix::column(vec![c_x, Expr::zero(), var(C_Z)])
 }
 
-fn position_of_o() -> Result<Matrix, AlgebraError> {
-    Ok(Matrix::column(vec![var("x_o")?, var("y_o")?, var("R")?]))
+fn position_of_o() -> Matrix {
+    Matrix::column(vec![var(X_O), var(Y_O), var(R)])
 }
 
 struct Wheel {
@@ -341,26 +320,26 @@ struct Wheel {
 }
 
 /// One wheel at `O + side · b · y_v`, turned by `spin` about the axle.
-fn derive_wheel(side: i64, spin: &str) -> Result<Wheel, DeriveError> {
-    let yaw = rotation_about_z("theta")?;
-    let orientation = yaw.mul(&rotation_about_y(spin)?);
+fn derive_wheel(side: i64, spin: Angle) -> Result<Wheel, DeriveError> {
+    let yaw = rotation_about_z(THETA);
+    let orientation = yaw.mul(&rotation_about_y(spin));
     let y_v = yaw.mul(&unit(1));
-    let center = position_of_o()?.add(&scale(&y_v, &(&Expr::int(side) * &var("b")?)));
-    let center_velocity = time_derivative_matrix(&center)?;
+    let center = position_of_o().add(&scale(&y_v, &(&Expr::int(side) * &var(B))));
+    let center_velocity = time_derivative_matrix(&center);
     let omega_in_wheel = angular_velocity_in_frame(&orientation)?;
     let spatial_angular_velocity = orientation.mul(&omega_in_wheel);
     // A wheel is a rigid body symmetric about its axle: I_wa about it, I_wd about a diameter.
     let inertia = Matrix::from_rows(vec![
-        vec![var("I_wd")?, Expr::zero(), Expr::zero()],
-        vec![Expr::zero(), var("I_wa")?, Expr::zero()],
-        vec![Expr::zero(), Expr::zero(), var("I_wd")?],
+        vec![var(I_WD), Expr::zero(), Expr::zero()],
+        vec![Expr::zero(), var(I_WA), Expr::zero()],
+        vec![Expr::zero(), Expr::zero(), var(I_WD)],
     ]);
     let half = Expr::ratio(1, 2)?;
     let rotational = &half * &dot(&omega_in_wheel, &inertia.mul(&omega_in_wheel));
-    let translational = &(&half * &var("M_w")?) * &dot(&center_velocity, &center_velocity);
-    let potential = &(&var("M_w")? * &var("g")?) * center.get(2, 0);
+    let translational = &(&half * &var(M_W)) * &dot(&center_velocity, &center_velocity);
+    let potential = &(&var(M_W) * &var(G)) * center.get(2, 0);
     // The contact point is R below the wheel's centre.
-    let to_contact = scale(&unit(2), &-&var("R")?);
+    let to_contact = scale(&unit(2), &-&var(R));
     let contact_velocity = center_velocity.add(&cross(&spatial_angular_velocity, &to_contact));
     Ok(Wheel {
         rotational,
@@ -385,24 +364,24 @@ pub fn derive_with_energies(
     let half = Expr::ratio(1, 2)?;
 
     // The body: orientation, angular velocity (from Rᵀ Ṙ), centre-of-mass velocity.
-    let yaw = rotation_about_z("theta")?;
-    let body_orientation = yaw.mul(&rotation_about_y("alpha")?);
+    let yaw = rotation_about_z(THETA);
+    let body_orientation = yaw.mul(&rotation_about_y(ALPHA));
     let body_angular_velocity = angular_velocity_in_frame(&body_orientation)?;
     let center_of_mass =
-        position_of_o()?.add(&body_orientation.mul(&body_center_of_mass_offset(variant)?));
-    let body_center_of_mass_velocity = time_derivative_matrix(&center_of_mass)?;
+        position_of_o().add(&body_orientation.mul(&body_center_of_mass_offset(variant)));
+    let body_center_of_mass_velocity = time_derivative_matrix(&center_of_mass);
     let body_rotational = &half
         * &dot(
             &body_angular_velocity,
-            &body_inertia(variant)?.mul(&body_angular_velocity),
+            &body_inertia(variant).mul(&body_angular_velocity),
         );
-    let body_translational = &(&half * &var("M_b")?)
-        * &dot(&body_center_of_mass_velocity, &body_center_of_mass_velocity);
-    let body_potential = &(&var("M_b")? * &var("g")?) * center_of_mass.get(2, 0);
+    let body_translational =
+        &(&half * &var(M_B)) * &dot(&body_center_of_mass_velocity, &body_center_of_mass_velocity);
+    let body_potential = &(&var(M_B) * &var(G)) * center_of_mass.get(2, 0);
 
     // The wheels: right at O − b y_v, left at O + b y_v.
-    let right = derive_wheel(-1, "phi_r")?;
-    let left = derive_wheel(1, "phi_l")?;
+    let right = derive_wheel(-1, PHI_R)?;
+    let left = derive_wheel(1, PHI_L)?;
     let energies = Energies {
         body_rotational,
         body_translational,
@@ -418,14 +397,14 @@ pub fn derive_with_energies(
     // power is τ · y_v · (ω_wheel − ω_body).
     let y_v = yaw.mul(&unit(1));
     let body_spatial_angular_velocity = body_orientation.mul(&body_angular_velocity);
-    let motor_power = &(&var("tau_r")?
+    let motor_power = &(&var(TAU_R)
         * &dot(
             &y_v,
             &right
                 .spatial_angular_velocity
                 .sub(&body_spatial_angular_velocity),
         ))
-        + &(&var("tau_l")?
+        + &(&var(TAU_L)
             * &dot(
                 &y_v,
                 &left
@@ -437,27 +416,26 @@ pub fn derive_with_energies(
     let lagrangian = energies.lagrangian();
     let momenta: Vec<Expr> = COORDINATES
         .iter()
-        .map(|q| lagrangian.partial(&rate_name(q)))
-        .collect::<Result<_, _>>()?;
-    let mass_matrix =
-        Matrix::try_from_fn(6, 6, |i, j| momenta[i].partial(&rate_name(COORDINATES[j])))?;
+        .map(|q| lagrangian.partial(q.rate))
+        .collect();
+    let mass_matrix = Matrix::from_fn(6, 6, |i, j| momenta[i].partial(COORDINATES[j].rate));
     let mut velocity_terms = Matrix::zeros(6, 1);
     for (i, q) in COORDINATES.iter().enumerate() {
-        let mut sum = -&lagrangian.partial(q)?;
+        let mut sum = -&lagrangian.partial(q.position);
         for p in COORDINATES {
-            let mixed = momenta[i].partial(p)?;
+            let mixed = momenta[i].partial(p.position);
             if !mixed.is_zero() {
-                sum = &sum + &(&mixed * &var(&rate_name(p))?);
+                sum = &sum + &(&mixed * &var(p.rate));
             }
         }
         velocity_terms.set(i, 0, sum);
     }
     require(mass_matrix.is_symmetric(), "M(q) is symmetric")?;
     for (i, q) in COORDINATES.iter().enumerate() {
-        let euler_lagrange = &time_derivative(&momenta[i])? - &lagrangian.partial(q)?;
+        let euler_lagrange = &time_derivative(&momenta[i]) - &lagrangian.partial(q.position);
         let mut affine = velocity_terms.get(i, 0).clone();
         for (j, p) in COORDINATES.iter().enumerate() {
-            affine = &affine + &(mass_matrix.get(i, j) * &var(&acceleration_name(p))?);
+            affine = &affine + &(mass_matrix.get(i, j) * &var(p.acceleration));
         }
         require(
             euler_lagrange.equals(&affine),
@@ -466,11 +444,9 @@ pub fn derive_with_energies(
     }
 
     // The generalized forces of the motors: Q_i = ∂P/∂q̇_i = (E τ)_i.
-    let input_matrix = Matrix::try_from_fn(6, 2, |i, j| {
-        motor_power
-            .partial(&rate_name(COORDINATES[i]))
-            .and_then(|q| q.partial(INPUTS[j]))
-    })?;
+    let input_matrix = Matrix::from_fn(6, 2, |i, j| {
+        motor_power.partial(COORDINATES[i].rate).partial(INPUTS[j])
+    });
 
     // No slip: the contact points have zero velocity. Along y_v (lateral) both
     // wheels give the same constraint; along x_v each wheel gives one.
@@ -491,9 +467,8 @@ pub fn derive_with_energies(
         dot(&x_v, &right.contact_velocity),
         dot(&x_v, &left.contact_velocity),
     ];
-    let constraint_matrix = Matrix::try_from_fn(3, 6, |i, j| {
-        constraints[i].partial(&rate_name(COORDINATES[j]))
-    })?;
+    let constraint_matrix =
+        Matrix::from_fn(3, 6, |i, j| constraints[i].partial(COORDINATES[j].rate));
 
     let null_space = derive_null_space(&constraint_matrix, &x_v)?;
     require(
@@ -502,18 +477,13 @@ pub fn derive_with_energies(
     )?;
 
     // The reduction (11): premultiply by Sᵀ, with q̇ = S ν.
-    let nu = Matrix::column(
-        REDUCED_VELOCITIES
-            .iter()
-            .map(|n| var(n))
-            .collect::<Result<_, _>>()?,
-    );
+    let nu = Matrix::column(REDUCED_VELOCITIES.map(var).to_vec());
     let on_constraints = |e: &Expr| restrict_to_constraints(&null_space, e);
 
     let s_transpose = null_space.transpose();
     let reduced_mass_matrix = s_transpose.mul(&mass_matrix).mul(&null_space);
     let reduced_input_matrix = s_transpose.mul(&input_matrix);
-    let null_space_rate = time_derivative_matrix(&null_space)?.try_map(on_constraints)?;
+    let null_space_rate = time_derivative_matrix(&null_space).try_map(on_constraints)?;
     let velocity_terms_on_constraints = velocity_terms.try_map(on_constraints)?;
     let reduced_velocity_terms = s_transpose.mul(
         &mass_matrix
@@ -521,14 +491,20 @@ pub fn derive_with_energies(
             .mul(&nu)
             .add(&velocity_terms_on_constraints),
     );
-    for name in ["x_o", "y_o", "theta", "phi_r", "phi_l"] {
+    let free = [
+        Argument::Var(X_O),
+        Argument::Var(Y_O),
+        Argument::Angle(THETA),
+        Argument::Angle(PHI_R),
+        Argument::Angle(PHI_L),
+    ];
+    for coordinate in free {
         require(
-            reduced_mass_matrix.entries().iter().all(|e| {
-                !e.depends_on(&format!("sin_{name}"))
-                    && !e.depends_on(&format!("cos_{name}"))
-                    && !e.depends_on(name)
-            }),
-            &format!("S^T M S does not depend on {name}"),
+            reduced_mass_matrix
+                .entries()
+                .iter()
+                .all(|e| !e.depends_on(coordinate)),
+            &format!("S^T M S does not depend on {}", coordinate.name()),
         )?;
     }
 
@@ -537,7 +513,7 @@ pub fn derive_with_energies(
         reduced_mass_matrix.get(0, 2).is_zero() && reduced_mass_matrix.get(1, 2).is_zero(),
         "S^T M S is block diagonal: the yaw rate decouples from (pitch rate, speed)",
     )?;
-    let r_squared = var("R")?.pow(2);
+    let r_squared = var(R).pow(2);
     let d_alpha = -&(&r_squared * &reduced_mass_matrix.select(&[0, 1], &[0, 1]).determinant());
     let g_alpha = &r_squared * reduced_mass_matrix.get(2, 2);
 
@@ -596,40 +572,31 @@ pub fn derive_with_energies(
 /// Solves the constraints for q̇ given ν = (α̇, v, θ̇), where v is the speed of O
 /// along x_v: the unknowns are (ẋ_o, ẏ_o, φ̇_r, φ̇_l), and S_ij = ∂q̇_i/∂ν_j.
 fn derive_null_space(constraint_matrix: &Matrix, x_v: &Matrix) -> Result<Matrix, DeriveError> {
-    let rates = Matrix::column(
-        COORDINATES
-            .iter()
-            .map(|q| var(&rate_name(q)))
-            .collect::<Result<_, _>>()?,
-    );
+    let rates = Matrix::column(COORDINATES.map(|q| var(q.rate)).to_vec());
     let constraint_values = constraint_matrix.mul(&rates);
-    let velocity_of_o = Matrix::column(vec![var("x_o_dot")?, var("y_o_dot")?, Expr::zero()]);
-    let heading_speed_definition = &dot(x_v, &velocity_of_o) - &var("v")?;
+    let velocity_of_o = Matrix::column(vec![var(X_O_DOT), var(Y_O_DOT), Expr::zero()]);
+    let heading_speed_definition = &dot(x_v, &velocity_of_o) - &var(V);
     let equations: Vec<Expr> = (0..3)
         .map(|i| constraint_values.get(i, 0).clone())
         .chain(std::iter::once(heading_speed_definition))
         .collect();
-    let unknowns = ["x_o_dot", "y_o_dot", "phi_r_dot", "phi_l_dot"];
-    let coefficients = Matrix::try_from_fn(4, 4, |i, j| equations[i].partial(unknowns[j]))?;
+    let unknowns = [X_O_DOT, Y_O_DOT, PHI_R_DOT, PHI_L_DOT];
+    let coefficients = Matrix::from_fn(4, 4, |i, j| equations[i].partial(unknowns[j]));
     let mut known_part = Matrix::zeros(4, 1);
+    let zero = Expr::zero();
+    let replacements: Vec<(Var, &Expr)> = unknowns.iter().map(|u| (*u, &zero)).collect();
     for (i, equation) in equations.iter().enumerate() {
-        let zeros: Vec<(&str, &Expr)> = Vec::new();
-        let zero = Expr::zero();
-        let mut replacements = zeros;
-        for u in unknowns {
-            replacements.push((u, &zero));
-        }
         known_part.set(i, 0, -&equation.substitute(&replacements)?);
     }
     let solved = coefficients.solve(&known_part)?;
     let mut null_space = Matrix::zeros(6, 3);
     for (i, q) in COORDINATES.iter().enumerate() {
-        let rate = match unknowns.iter().position(|u| *u == rate_name(q)) {
+        let rate = match unknowns.iter().position(|u| *u == q.rate) {
             Some(k) => solved.get(k, 0).clone(),
-            None => var(&rate_name(q))?,
+            None => var(q.rate),
         };
         for (j, n) in REDUCED_VELOCITIES.iter().enumerate() {
-            null_space.set(i, j, rate.partial(n)?);
+            null_space.set(i, j, rate.partial(*n));
         }
     }
     Ok(null_space)

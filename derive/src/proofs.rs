@@ -19,13 +19,13 @@ pub fn constraint_times_null_space(model: &DerivedModel) -> Matrix {
 pub fn rate_along_dynamics(model: &DerivedModel, function: &Expr) -> Result<Expr, AlgebraError> {
     let mut rate = Expr::zero();
     for (i, name) in STATE.iter().enumerate() {
-        let gradient = function.partial(name)?;
+        let gradient = function.partial(*name);
         if gradient.is_zero() {
             continue;
         }
         let mut velocity = model.drift.get(i, 0).clone();
         for (j, input) in INPUTS.iter().enumerate() {
-            velocity = &velocity + &(model.input_fields.get(i, j) * &Expr::var(input)?);
+            velocity = &velocity + &(model.input_fields.get(i, j) * &Expr::var(*input));
         }
         rate = &rate + &(&gradient * &velocity);
     }

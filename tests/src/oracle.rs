@@ -5,35 +5,35 @@
 use std::collections::BTreeMap;
 
 use nalgebra::SMatrix;
-use wip_derive::description::PARAMETERS;
-use wip_derive::model::STATE;
+use wip_derive::variables::{parameters, Argument, Var, STATE};
 use wip_derive::Expr;
 use wip_dynamics::general::Params as GeneralParams;
 use wip_dynamics::State;
 
 /// The values of the model's variables at general parameters (the paper
 /// model's are `GeneralParams::from(p)`), a state and extra symbols.
-pub fn values(p: &GeneralParams, x: &State, extra: &[(&str, f64)]) -> BTreeMap<String, f64> {
+pub fn values(p: &GeneralParams, x: &State, extra: &[(Var, f64)]) -> BTreeMap<Argument, f64> {
     let mut values = BTreeMap::new();
-    // The parameters by their symbols, from the derivation's description.
+    // The parameters by their variables, matched to the emitted fields through
+    // the derivation's description.
     for (field, value) in p.fields() {
-        let symbol = PARAMETERS
-            .iter()
-            .find(|d| d.field == field)
-            .map_or(field, |d| d.symbol);
-        values.insert(symbol.to_string(), value);
+        let variable = parameters()
+            .find(|(d, _)| d.field == field)
+            .map(|(_, variable)| variable)
+            .unwrap_or_else(|| panic!("the field `{field}` is not a parameter of the description"));
+        values.insert(Argument::Var(variable), value);
     }
-    for (name, value) in STATE.iter().zip(x.iter()) {
-        values.insert(name.to_string(), *value);
+    for (argument, value) in STATE.iter().zip(x.iter()) {
+        values.insert(*argument, *value);
     }
-    for (name, value) in extra {
-        values.insert(name.to_string(), *value);
+    for (variable, value) in extra {
+        values.insert(Argument::Var(*variable), *value);
     }
     values
 }
 
 /// Symbolica's evaluation of an exact expression at the values.
-pub fn evaluate(e: &Expr, values: &BTreeMap<String, f64>) -> f64 {
+pub fn evaluate(e: &Expr, values: &BTreeMap<Argument, f64>) -> f64 {
     e.evaluate(values)
         .unwrap_or_else(|error| panic!("cannot evaluate: {error}"))
 }

@@ -5,6 +5,10 @@ use wip_derive::printed::{compare_energies, Comparison};
 use wip_derive::proofs::{
     constraint_times_null_space, energy_balance_residual, rate_along_dynamics,
 };
+use wip_derive::variables::{
+    Argument, Var, ALPHA, ALPHA_DOT, COS_ALPHA, C_X, C_Z, G, I_WA, I_XZ, I_YY, M_B, M_W, R, TAU_L,
+    TAU_R, THETA, THETA_DOT, V,
+};
 use wip_derive::{derive, derive_with_energies, DerivedModel, Expr, Matrix, Variant};
 use wip_tests::symbolica_lock;
 
@@ -226,7 +230,7 @@ fn energy_is_conserved_without_torque() {
     let model = paper();
     let rate = rate_along_dynamics(&model, &model.total_energy_of_state).unwrap();
     let unforced = rate
-        .substitute(&[("tau_r", &Expr::zero()), ("tau_l", &Expr::zero())])
+        .substitute(&[(TAU_R, &Expr::zero()), (TAU_L, &Expr::zero())])
         .unwrap();
     assert!(unforced.is_zero());
 }
@@ -284,7 +288,7 @@ fn general_model_specialises_to_the_paper_model() {
     let _guard = symbolica_lock();
     let (paper, general) = (paper(), general());
     let zero = Expr::zero();
-    let specialise = |e: &Expr| e.substitute(&[("c_x", &zero), ("I_xz", &zero)]).unwrap();
+    let specialise = |e: &Expr| e.substitute(&[(C_X, &zero), (I_XZ, &zero)]).unwrap();
     assert!(general.drift.map(specialise).equals(&paper.drift));
     assert!(general
         .input_fields
@@ -330,32 +334,32 @@ fn numeric_cross_check_of_the_pitch_acceleration_at_a_point() {
     let _guard = symbolica_lock();
     let model = paper();
     // Table I from the model description, and a state at rest.
-    let mut values: std::collections::BTreeMap<String, f64> =
-        wip_derive::description::paper_parameters()
-            .map(|p| (p.symbol.to_string(), p.table_i))
-            .collect();
-    for (name, value) in [
-        ("theta", 0.3),
-        ("alpha", 0.2),
-        ("alpha_dot", 0.0),
-        ("v", 0.0),
-        ("theta_dot", 0.0),
+    let mut values: std::collections::BTreeMap<Argument, f64> = wip_derive::variables::parameters()
+        .filter(|(p, _)| !p.general_only)
+        .map(|(p, variable)| (Argument::Var(variable), p.table_i))
+        .collect();
+    for (argument, value) in [
+        (Argument::Angle(THETA), 0.3),
+        (Argument::Angle(ALPHA), 0.2),
+        (Argument::Var(ALPHA_DOT), 0.0),
+        (Argument::Var(V), 0.0),
+        (Argument::Var(THETA_DOT), 0.0),
     ] {
-        values.insert(name.to_string(), value);
+        values.insert(argument, value);
     }
     // At rest, the pitch acceleration is the gravity term of (87): K g sin α / D_α with
     // K = −M_b² R² c_z − 2 I_wa M_b c_z − 2 M_w R² M_b c_z.
     let f2_1 = model.drift.get(4, 0).evaluate(&values).unwrap();
-    let table_i = |symbol: &str| values[symbol];
+    let table_i = |variable: Var| values[&Argument::Var(variable)];
     let (mb, mw, r, cz, iwa, iyy, g, a) = (
-        table_i("M_b"),
-        table_i("M_w"),
-        table_i("R"),
-        table_i("c_z"),
-        table_i("I_wa"),
-        table_i("I_yy"),
-        table_i("g"),
-        table_i("alpha"),
+        table_i(M_B),
+        table_i(M_W),
+        table_i(R),
+        table_i(C_Z),
+        table_i(I_WA),
+        table_i(I_YY),
+        table_i(G),
+        values[&Argument::Angle(ALPHA)],
     );
     let d = mb * mb * a.cos().powi(2) * cz * cz * r * r
         + ((-mb * mb - 2.0 * mw * mb) * cz * cz - 2.0 * iyy * mw - iyy * mb) * r * r
@@ -376,13 +380,13 @@ fn substitution_that_zeroes_a_denominator_is_an_error_not_a_panic() {
     let e = Expr::parse("1/(1 - cos(alpha))").unwrap();
     let one = Expr::one();
     assert_eq!(
-        e.substitute(&[("cos_alpha", &one)]),
+        e.substitute(&[(COS_ALPHA, &one)]),
         Err(wip_derive::AlgebraError::DivisionByZero)
     );
     // Away from the pole the substitution still works.
     let half = Expr::ratio(1, 2).unwrap();
     assert!(e
-        .substitute(&[("cos_alpha", &half)])
+        .substitute(&[(COS_ALPHA, &half)])
         .unwrap()
         .equals(&Expr::int(2)));
 }
@@ -406,14 +410,14 @@ fn readable_form_writes_terms_conventionally_and_sorted() {
 
 #[test]
 fn variable_map_parameters_are_the_description_parameters() {
-    // The variable map keeps its own order of the parameters (changing it
-    // would change every canonical string); its set must be the description's.
-    let mut in_map: Vec<&str> = wip_derive::algebra::PARAMETERS.to_vec();
-    let mut described: Vec<&str> = wip_derive::description::PARAMETERS
+    // Every parameter of the description is a variable of the algebra, and
+    // every variable named like a parameter is one.
+    let described: Vec<&str> = wip_derive::description::PARAMETERS
         .iter()
         .map(|p| p.symbol)
         .collect();
-    in_map.sort_unstable();
-    described.sort_unstable();
+    let in_map: Vec<&str> = wip_derive::variables::parameters()
+        .map(|(_, variable)| variable.name())
+        .collect();
     assert_eq!(in_map, described);
 }

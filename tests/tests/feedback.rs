@@ -1,6 +1,9 @@
 //! The helper expressions of the feedback linearization: exact checks.
 
 use wip_derive::feedback::{derive_feedback, linearization_residuals, prove_linearization};
+use wip_derive::variables::{
+    Argument, ALPHA, ALPHA_DOT, C_Z, G, I_WA, I_YY, M_B, M_W, R, THETA_DOT, V,
+};
 use wip_derive::{derive, Expr, Variant};
 use wip_tests::symbolica_lock;
 
@@ -42,26 +45,26 @@ fn eq_61_f_ss_is_odd_in_alpha_and_reduces_to_eq_49_without_yaw_rate() {
     let model = derive(Variant::Paper).unwrap();
     let feedback = derive_feedback(&model).unwrap();
     let f_ss = &feedback.f_ss;
-    assert!(!f_ss.depends_on("alpha_dot") && !f_ss.depends_on("v"));
-    assert!(f_ss.depends_on("theta_dot"));
+    assert!(!f_ss.depends_on(ALPHA_DOT) && !f_ss.depends_on(V));
+    assert!(f_ss.depends_on(THETA_DOT));
     // f_ss(α) at θ̇ = 0 (49): M_b c_z g sin α (M_b R² + ... ) / ... is not typed here;
     // its slope at α = 0 is (56): M_b R c_z g / (M_b R² + 2 M_w R² + c_z R M_b + 2 I_wa).
     let zero = Expr::zero();
-    let at_rest = f_ss.substitute(&[("theta_dot", &zero)]).unwrap();
-    let slope = at_rest.partial("alpha").unwrap();
-    let values: std::collections::BTreeMap<String, f64> = [
-        ("M_b", 35.0),
-        ("M_w", 5.0),
-        ("R", 0.25),
-        ("c_z", 0.75),
-        ("I_yy", 1.8229),
-        ("I_wa", 0.1563),
-        ("g", 9.81),
-        ("alpha", 0.0),
+    let at_rest = f_ss.substitute(&[(THETA_DOT, &zero)]).unwrap();
+    let slope = at_rest.partial(ALPHA);
+    let mut values: std::collections::BTreeMap<Argument, f64> = [
+        (M_B, 35.0),
+        (M_W, 5.0),
+        (R, 0.25),
+        (C_Z, 0.75),
+        (I_YY, 1.8229),
+        (I_WA, 0.1563),
+        (G, 9.81),
     ]
     .into_iter()
-    .map(|(k, v)| (k.to_string(), v))
+    .map(|(k, v)| (Argument::Var(k), v))
     .collect();
+    values.insert(Argument::Angle(ALPHA), 0.0);
     let slope_at_zero = slope.evaluate(&values).unwrap();
     let (mb, mw, r, cz, iwa, g) = (35.0, 5.0, 0.25, 0.75, 0.1563, 9.81);
     let printed_56 = mb * r * cz * g / (mb * r * r + 2.0 * mw * r * r + cz * r * mb + 2.0 * iwa);

@@ -7,6 +7,7 @@ use std::collections::BTreeMap;
 use nalgebra::SVector;
 use proptest::prelude::*;
 use wip_derive::feedback::{derive_feedback, Feedback};
+use wip_derive::variables::{Argument, Var, INPUTS, TAU_L, TAU_R, V_1, V_2, W_1, W_2};
 use wip_derive::{derive, DerivedModel, Variant};
 use wip_dynamics::general::Params as GeneralParams;
 use wip_dynamics::{Params, State};
@@ -16,7 +17,7 @@ use wip_tests::sampling::Sampler;
 use wip_tests::symbolica_lock;
 
 /// The values of the model's variables at a parameter set and a state.
-fn values(p: &Params, x: &State, extra: &[(&str, f64)]) -> BTreeMap<String, f64> {
+fn values(p: &Params, x: &State, extra: &[(Var, f64)]) -> BTreeMap<Argument, f64> {
     oracle::values(&GeneralParams::from(*p), x, extra)
 }
 
@@ -40,12 +41,7 @@ fn generated_functions_equal_symbolica_evaluation_at_1000_random_points() {
         let at = values(
             &p,
             &x,
-            &[
-                ("tau_r", u[0]),
-                ("tau_l", u[1]),
-                ("w_1", w[0]),
-                ("w_2", w[1]),
-            ],
+            &[(TAU_R, u[0]), (TAU_L, u[1]), (W_1, w[0]), (W_2, w[1])],
         );
 
         let (f2, g) = wip_dynamics::f2_and_g(&p, &x);
@@ -113,7 +109,7 @@ fn generated_functions_equal_symbolica_evaluation_at_1000_random_points() {
         let v = wip_dynamics::v_from_w(&p, &x, &w);
         worst.compare("v_1", v[0], evaluate(&feedback.v1_of_w, &at));
         worst.compare("v_2", v[1], evaluate(&feedback.v2_of_w, &at));
-        let with_v = values(&p, &x, &[("v_1", v[0]), ("v_2", v[1])]);
+        let with_v = values(&p, &x, &[(V_1, v[0]), (V_2, v[1])]);
         let tau = wip_dynamics::torques_from_v(&p, alpha, &v);
         worst.compare("tau_r(v)", tau[0], evaluate(&feedback.tau_r_of_v, &with_v));
         worst.compare("tau_l(v)", tau[1], evaluate(&feedback.tau_l_of_v, &with_v));
@@ -126,8 +122,8 @@ fn generated_functions_equal_symbolica_evaluation_at_1000_random_points() {
             evaluate(&model.total_energy_of_state, &at),
         );
         let rates = wip_dynamics::axle_rates(&p, &x);
-        for (j, input) in ["tau_r", "tau_l"].iter().enumerate() {
-            let reference = evaluate(&model.motor_power_of_state.partial(input).unwrap(), &at);
+        for (j, input) in INPUTS.iter().enumerate() {
+            let reference = evaluate(&model.motor_power_of_state.partial(input), &at);
             worst.compare(&format!("axle_rates[{j}]"), rates[j], reference);
         }
     }

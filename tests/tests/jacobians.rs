@@ -10,7 +10,7 @@ use nalgebra::{SMatrix, SVector};
 use proptest::prelude::*;
 use wip_derive::feedback::derive_feedback;
 use wip_derive::lie::jacobian;
-use wip_derive::model::{INPUTS, STATE};
+use wip_derive::variables::{Argument, INPUTS, STATE, TAU_L, TAU_R, W_1, W_2};
 use wip_derive::{derive, DerivedModel, Expr, Matrix, Variant};
 use wip_dynamics::general::Params as GeneralParams;
 use wip_dynamics::{LinearizeError, Model, Params, State, Torques};
@@ -21,8 +21,8 @@ use wip_tests::symbolica_lock;
 
 /// ẋ = f + g u as a column of exact expressions.
 fn derivative_column(model: &DerivedModel) -> Matrix {
-    let tau_r = Expr::var("tau_r").unwrap();
-    let tau_l = Expr::var("tau_l").unwrap();
+    let tau_r = Expr::var(TAU_R);
+    let tau_l = Expr::var(TAU_L);
     Matrix::from_fn(7, 1, |i, _| {
         &(model.drift.get(i, 0) + &(model.input_fields.get(i, 0) * &tau_r))
             + &(model.input_fields.get(i, 1) * &tau_l)
@@ -32,15 +32,12 @@ fn derivative_column(model: &DerivedModel) -> Matrix {
 /// The symbolic Jacobians of a model, for evaluation at points.
 fn symbolic_jacobians(model: &DerivedModel) -> (Matrix, Matrix) {
     let column = derivative_column(model);
-    (
-        jacobian(&column, &STATE).unwrap(),
-        jacobian(&column, &INPUTS).unwrap(),
-    )
+    (jacobian(&column, &STATE), jacobian(&column, &INPUTS))
 }
 
 fn evaluate_matrix<const R: usize, const C: usize>(
     m: &Matrix,
-    at: &BTreeMap<String, f64>,
+    at: &BTreeMap<Argument, f64>,
 ) -> SMatrix<f64, R, C> {
     SMatrix::<f64, R, C>::from_fn(|i, j| evaluate(m.get(i, j), at))
 }
@@ -60,11 +57,7 @@ fn jacobians_and_model_methods_equal_symbolica_evaluation_at_1000_random_points(
         let p = sampler.params();
         let x = sampler.state();
         let u = random_input(&mut sampler);
-        let at = values(
-            &GeneralParams::from(p),
-            &x,
-            &[("tau_r", u[0]), ("tau_l", u[1])],
-        );
+        let at = values(&GeneralParams::from(p), &x, &[(TAU_R, u[0]), (TAU_L, u[1])]);
         let (a, b) = wip_dynamics::jacobians(&p, &x, &u);
         worst.matrices("d(x')/dx", &a, &evaluate_matrix(&by_state, &at));
         worst.matrices("d(x')/du", &b, &evaluate_matrix(&by_input, &at));
@@ -114,12 +107,7 @@ fn general_model_equals_symbolica_evaluation_at_1000_random_points() {
         let at = values(
             &p,
             &x,
-            &[
-                ("tau_r", u[0]),
-                ("tau_l", u[1]),
-                ("w_1", w[0]),
-                ("w_2", w[1]),
-            ],
+            &[(TAU_R, u[0]), (TAU_L, u[1]), (W_1, w[0]), (W_2, w[1])],
         );
         let rate = wip_dynamics::general::state_derivative(&p, &x, &u);
         let reference = evaluate_matrix::<7, 1>(&column, &at);
@@ -209,7 +197,7 @@ fn the_symbolica_oracle_catches_a_wrong_product_of_inertia() {
         i_xz: p.i_xz * 1.01,
         ..p
     };
-    let at = values(&wrong, &x, &[("tau_r", u[0]), ("tau_l", u[1])]);
+    let at = values(&wrong, &x, &[(TAU_R, u[0]), (TAU_L, u[1])]);
     let mut worst = WorstCase::new();
     worst.matrices(
         "d(x')/dx",

@@ -14,8 +14,8 @@ fn lie_bracket_is_antisymmetric_on_the_model_fields() {
     let _guard = symbolica_lock();
     let model = derive(Variant::Paper).unwrap();
     let (f, g1) = (&model.drift, &column(&model, 0));
-    let forward = lie_bracket(f, g1, &STATE).unwrap();
-    let backward = lie_bracket(g1, f, &STATE).unwrap();
+    let forward = lie_bracket(f, g1, &STATE);
+    let backward = lie_bracket(g1, f, &STATE);
     assert!(forward.add(&backward).is_zero());
     assert!(!forward.is_zero());
 }
@@ -39,13 +39,11 @@ fn input_fields_commute_after_the_feedback_of_eq_23() {
             .collect(),
     );
     assert!(new_g2.equals(&e7), "{:?}", new_g2);
-    assert!(lie_bracket(&new_g1, &new_g2, &STATE).unwrap().is_zero());
+    assert!(lie_bracket(&new_g1, &new_g2, &STATE).is_zero());
     // The raw fields commute too: both depend only on α and have no α component.
-    assert!(lie_bracket(&g1, &g2, &STATE).unwrap().is_zero());
+    assert!(lie_bracket(&g1, &g2, &STATE).is_zero());
     // The bracket test is not trivially zero: [f, g₁] is not.
-    assert!(!lie_bracket(&model.drift, &new_g1, &STATE)
-        .unwrap()
-        .is_zero());
+    assert!(!lie_bracket(&model.drift, &new_g1, &STATE).is_zero());
 }
 
 #[test]
@@ -53,9 +51,9 @@ fn lie_derivative_of_the_pitch_along_f_is_the_pitch_rate() {
     let _guard = symbolica_lock();
     let model = derive(Variant::Paper).unwrap();
     let pitch = Expr::parse("sin(alpha)").unwrap();
-    let rate = lie_derivative(&pitch, &model.drift, &STATE).unwrap();
+    let rate = lie_derivative(&pitch, &model.drift, &STATE);
     assert!(rate.equals(&Expr::parse("cos(alpha)*alpha_dot").unwrap()));
-    let j = jacobian(&model.drift, &STATE).unwrap();
+    let j = jacobian(&model.drift, &STATE);
     assert_eq!((j.rows(), j.columns()), (7, 7));
     assert!(j.get(0, 5).equals(&Expr::parse("cos(theta)").unwrap()));
 }

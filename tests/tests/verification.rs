@@ -6,6 +6,7 @@ use std::sync::OnceLock;
 use wip_derive::feedback::derive_feedback;
 use wip_derive::lie::lie_bracket;
 use wip_derive::model::STATE;
+use wip_derive::variables::{COS_THETA, SIN_THETA, THETA_DOT, V, X_O, Y_O};
 use wip_derive::{derive, Expr, Variant};
 use wip_tests::symbolica_lock;
 use wip_verify::check::{compare, Alternative};
@@ -246,8 +247,8 @@ fn mutation_of_a_bracket_changes_the_rank() {
     let model = derive(Variant::Paper).unwrap();
     let feedback = derive_feedback(&model).unwrap();
     let (g1, _) = wip_verify::section3::feedback_fields(&feedback);
-    let f_g1 = lie_bracket(&model.drift, &g1, &STATE).unwrap();
-    let bracket = lie_bracket(&g1, &f_g1, &STATE).unwrap();
+    let f_g1 = lie_bracket(&model.drift, &g1, &STATE);
+    let bracket = lie_bracket(&g1, &f_g1, &STATE);
     let point = wip_verify::section3::rational_point().unwrap();
     assert_eq!(
         wip_verify::section3::exact_rank(&[&g1, &bracket], &point).unwrap(),
@@ -467,13 +468,13 @@ fn parking_law_identities_p1_p2_p3_hold_exactly() {
 #[test]
 fn parking_law_time_derivative_tells_a_wrong_kinematic_identity_apart() {
     let _guard = symbolica_lock();
-    let var = |name: &str| Expr::var(name).unwrap();
-    let along = &(&var("x_o") * &var("cos_theta")) + &(&var("y_o") * &var("sin_theta"));
-    let across = &(&var("x_o") * &var("sin_theta")) - &(&var("y_o") * &var("cos_theta"));
+    let var = Expr::var;
+    let along = &(&var(X_O) * &var(COS_THETA)) + &(&var(Y_O) * &var(SIN_THETA));
+    let across = &(&var(X_O) * &var(SIN_THETA)) - &(&var(Y_O) * &var(COS_THETA));
     let rate = wip_verify::parking::along_motion(&along).unwrap();
     // (P1) holds with − θ̇ l; the sign flipped, it does not.
-    let right = &var("v") - &(&var("theta_dot") * &across);
-    let wrong = &var("v") + &(&var("theta_dot") * &across);
+    let right = &var(V) - &(&var(THETA_DOT) * &across);
+    let wrong = &var(V) + &(&var(THETA_DOT) * &across);
     assert!((&rate - &right).is_zero());
     assert!(!(&rate - &wrong).is_zero());
 }

@@ -18,39 +18,44 @@ use wip_derive::{AlgebraError, DerivedModel, Expr, Matrix};
 use crate::check::{difference_text, Alternative, Check, Claim, Method, Verdict};
 use crate::section4::closed_loop_in_w;
 use crate::section5::SteadyAcceleration;
+use wip_derive::variables::{
+    Var, ALPHA_DOT, ALPHA_M, ALPHA_R, ALPHA_R_DOT, C_Z, E_TRACK, F_SS, F_SS_SLOPE, K_A, K_AV, K_Q,
+    K_QV, K_R, K_SIGMA, K_V, K_W, LAMBDA, PHI, RHO, RHO_M, SIGMA, SIGMA_MINUS_ONE, THETA,
+    THETA_DOT, V, V_D, V_PHI, V_RHO, V_SS, V_SS_DOT, V_THETA, W_1, W_2, XI,
+};
 
 /// The time derivative of `e` by the chain rule, given the rate of each
 /// variable it depends on (angles through their sine and cosine).
-fn time_derivative(e: &Expr, rates: &[(&str, &Expr)]) -> Result<Expr, AlgebraError> {
+fn time_derivative(e: &Expr, rates: &[(Var, &Expr)]) -> Expr {
     let mut sum = Expr::zero();
-    for (name, rate) in rates {
-        sum = &sum + &(&e.partial(name)? * *rate);
+    for (variable, rate) in rates {
+        sum = &sum + &(&e.partial(*variable) * *rate);
     }
-    Ok(sum)
+    sum
 }
 
 /// The characteristic polynomial det(λ I − A) of a linear error loop
 /// ë = a_0 e + a_1 ė, given ë as an expression in e (`e_track`) and ė (`rate`).
-fn characteristic_polynomial(error_acceleration: &Expr, rate: &str) -> Result<Expr, AlgebraError> {
-    let lambda = Expr::var("lambda")?;
-    let a_0 = error_acceleration.partial("e_track")?;
-    let a_1 = error_acceleration.partial(rate)?;
+fn characteristic_polynomial(error_acceleration: &Expr, rate: Var) -> Expr {
+    let lambda = Expr::var(LAMBDA);
+    let a_0 = error_acceleration.partial(E_TRACK);
+    let a_1 = error_acceleration.partial(rate);
     let shifted = Matrix::from_rows(vec![
         vec![lambda.clone(), -&Expr::one()],
         vec![-&a_0, &lambda - &a_1],
     ]);
-    Ok(shifted.determinant())
+    shifted.determinant()
 }
 
 /// Whether a polynomial in λ of degree two has positive coefficients for
 /// positive gains (Hurwitz, for degree two), and what they are.
 fn hurwitz_of_degree_two(polynomial: &Expr) -> Result<(bool, String), AlgebraError> {
-    let at = |l: i64| polynomial.substitute(&[("lambda", &Expr::int(l))]);
+    let at = |l: i64| polynomial.substitute(&[(LAMBDA, &Expr::int(l))]);
     let constant = at(0)?;
     let linear = polynomial
-        .partial("lambda")?
-        .substitute(&[("lambda", &Expr::zero())])?;
-    let quadratic = polynomial.partial("lambda")?.partial("lambda")?;
+        .partial(LAMBDA)
+        .substitute(&[(LAMBDA, &Expr::zero())])?;
+    let quadratic = polynomial.partial(LAMBDA).partial(LAMBDA);
     let positive = |e: &Expr| e.is_positive_for_positive_variables();
     Ok((
         positive(&constant) && positive(&linear) && positive(&quadratic),
@@ -73,15 +78,15 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
 
     // (43)–(44) under (50): θ̈ = w₁ and α̈ = w₂, so each error e obeys
     // ë = −k ė − k e, Hurwitz for positive gains.
-    let (k_q, k_qv, k_a, k_av) = (var("k_q")?, var("k_qv")?, var("k_a")?, var("k_av")?);
-    let error = var("e_track")?;
-    let (theta_dot, alpha_dot) = (var("theta_dot")?, var("alpha_dot")?);
+    let (k_q, k_qv, k_a, k_av) = (var(K_Q), var(K_QV), var(K_A), var(K_AV));
+    let error = var(E_TRACK);
+    let (theta_dot, alpha_dot) = (var(THETA_DOT), var(ALPHA_DOT));
     let w_1_of_50 = &-&(&k_qv * &theta_dot) - &(&k_q * &error);
     let w_2_of_50 = &-&(&k_av * &alpha_dot) - &(&k_a * &error);
-    let theta_loop = in_w[6].substitute(&[("w_1", &w_1_of_50)])?;
-    let alpha_loop = in_w[4].substitute(&[("w_2", &w_2_of_50)])?;
-    let theta_polynomial = characteristic_polynomial(&theta_loop, "theta_dot")?;
-    let alpha_polynomial = characteristic_polynomial(&alpha_loop, "alpha_dot")?;
+    let theta_loop = in_w[6].substitute(&[(W_1, &w_1_of_50)])?;
+    let alpha_loop = in_w[4].substitute(&[(W_2, &w_2_of_50)])?;
+    let theta_polynomial = characteristic_polynomial(&theta_loop, THETA_DOT);
+    let alpha_polynomial = characteristic_polynomial(&alpha_loop, ALPHA_DOT);
     let (theta_hurwitz, theta_text) = hurwitz_of_degree_two(&theta_polynomial)?;
     let (alpha_hurwitz, alpha_text) = hurwitz_of_degree_two(&alpha_polynomial)?;
     out.push(
@@ -99,12 +104,11 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     );
 
     // (79) as printed: w₂ = −k_av α − k_a (α − α_r), with α = e + α_r.
-    let alpha_r = var("alpha_r")?;
+    let alpha_r = var(ALPHA_R);
     let w_2_of_79 = &-&(&k_av * &(&error + &alpha_r)) - &(&k_a * &error);
     let printed_79 =
-        characteristic_polynomial(&in_w[4].substitute(&[("w_2", &w_2_of_79)])?, "alpha_dot")?;
-    let read_79 =
-        characteristic_polynomial(&in_w[4].substitute(&[("w_2", &w_2_of_50)])?, "alpha_dot")?;
+        characteristic_polynomial(&in_w[4].substitute(&[(W_2, &w_2_of_79)])?, ALPHA_DOT);
+    let read_79 = characteristic_polynomial(&in_w[4].substitute(&[(W_2, &w_2_of_50)])?, ALPHA_DOT);
     out.push(
         Claim {
             id: "eq79.lower_level",
@@ -125,15 +129,14 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     );
 
     // (51)–(53): V_Σ and its rate along α̇_r and v̇_ss (v_d constant).
-    let (alpha_r_dot, alpha_m) = (var("alpha_r_dot")?, var("alpha_m")?);
-    let (v_ss, v_ss_dot, v_d) = (var("v_ss")?, var("v_ss_dot")?, var("v_d")?);
-    let (k_r, k_v, f_ss) = (var("k_r")?, var("k_v")?, var("f_ss")?);
+    let (alpha_r_dot, alpha_m) = (var(ALPHA_R_DOT), var(ALPHA_M));
+    let (v_ss, v_ss_dot, v_d) = (var(V_SS), var(V_SS_DOT), var(V_D));
+    let (k_r, k_v, f_ss) = (var(K_R), var(K_V), var(F_SS));
     let gap = &(&alpha_m * &alpha_m) - &(&alpha_r * &alpha_r);
     let gap_squared = &gap * &gap;
     let speed_error = &v_ss - &v_d;
     let v_sigma = &half.checked_div(&gap)? + &(&(&half * &k_v) * &(&speed_error * &speed_error));
-    let v_sigma_rate =
-        time_derivative(&v_sigma, &[("alpha_r", &alpha_r_dot), ("v_ss", &v_ss_dot)])?;
+    let v_sigma_rate = time_derivative(&v_sigma, &[(ALPHA_R, &alpha_r_dot), (V_SS, &v_ss_dot)]);
     let barrier = half.checked_div(&gap)?;
     let beyond_barrier = &v_sigma - &barrier;
     out.push(
@@ -171,7 +174,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             )],
         ),
     );
-    let rate_53 = v_sigma_rate.substitute(&[("v_ss_dot", &f_ss)])?;
+    let rate_53 = v_sigma_rate.substitute(&[(V_SS_DOT, &f_ss)])?;
     let printed_53 = &barrier_rate + &(&(&k_v * &speed_error) * &f_ss);
     out.push(
         Claim {
@@ -186,7 +189,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     // (54) → (57): the law for α̇_r, with f_ss/α_r kept as a quotient.
     let law_54 = &-&(&k_r * &f_ss)
         - &(&(&(&k_v * &gap_squared) * &speed_error) * &f_ss.checked_div(&alpha_r)?);
-    let rate_57 = rate_53.substitute(&[("alpha_r_dot", &law_54)])?;
+    let rate_57 = rate_53.substitute(&[(ALPHA_R_DOT, &law_54)])?;
     let printed_57 = -&(&(&k_r * &alpha_r) * &f_ss).checked_div(&gap_squared)?;
     let decrease = Claim {
         id: "eq57.lyapunov_decrease",
@@ -241,10 +244,10 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     );
 
     // (56) and (58): at α_r = 0 the law (54) is −k_v α_m⁴ (v_ss − v_d) L.
-    let limit_at_zero_c_z = limit.substitute(&[("c_z", &Expr::zero())])?;
-    let slope = var("f_ss_slope")?;
+    let limit_at_zero_c_z = limit.substitute(&[(C_Z, &Expr::zero())])?;
+    let slope = var(F_SS_SLOPE);
     let law_at_rest = (&-&(&k_r * &f_ss) - &(&(&(&k_v * &gap_squared) * &speed_error) * &slope))
-        .substitute(&[("alpha_r", &Expr::zero()), ("f_ss", &Expr::zero())])?;
+        .substitute(&[(ALPHA_R, &Expr::zero()), (F_SS, &Expr::zero())])?;
     let expected_at_rest = -&(&(&(&k_v * &alpha_m.pow(4)) * &speed_error) * &slope);
     out.push(
         Claim {
@@ -269,7 +272,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             "for c_z > 0 (k_v > 0, alpha_m > 0): then L != 0 and (55) holds; for c_z = 0, L = 0 and (54) vanishes for every v_ss",
         ),
     );
-    let full_at_zero = feedback.f_ss.substitute(&[("c_z", &Expr::zero())])?;
+    let full_at_zero = feedback.f_ss.substitute(&[(C_Z, &Expr::zero())])?;
     out.push(
         Claim {
             id: "V.f_ss_vanishes_for_c_z_zero",
@@ -280,19 +283,19 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         .statement(
             format!(
                 "f_ss(alpha) at c_z = 0: {}; f_ss(alpha, theta_dot) of (61) at c_z = 0: {} (the turning term remains)",
-                steady.substitute(&[("c_z", &Expr::zero())])?.canonical_string(),
+                steady.substitute(&[(C_Z, &Expr::zero())])?.canonical_string(),
                 full_at_zero.canonical_string()
             ),
-            steady.substitute(&[("c_z", &Expr::zero())])?.is_zero(),
+            steady.substitute(&[(C_Z, &Expr::zero())])?.is_zero(),
             Method::Exact,
         ),
     );
 
     // (59)–(60): x_o = ρ cos φ, y_o = ρ sin φ, with ẋ_o, ẏ_o of the model.
-    let rho = var("rho")?;
-    let (sin_phi, cos_phi) = (Expr::sin("phi")?, Expr::cos("phi")?);
-    let (sin_theta, cos_theta) = (Expr::sin("theta")?, Expr::cos("theta")?);
-    let v = var("v")?;
+    let rho = var(RHO);
+    let (sin_phi, cos_phi) = (Expr::sin(PHI), Expr::cos(PHI));
+    let (sin_theta, cos_theta) = (Expr::sin(THETA), Expr::cos(THETA));
+    let v = var(V);
     let cos_psi = &(&cos_theta * &cos_phi) + &(&sin_theta * &sin_phi);
     let sin_psi = &(&sin_theta * &cos_phi) - &(&cos_theta * &sin_phi);
     let (x_rate, y_rate) = (&in_w[0], &in_w[1]);
@@ -332,7 +335,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     );
     let singular = printed_phi_rate
         .denominator()
-        .substitute(&[("rho", &Expr::zero())])?
+        .substitute(&[(RHO, &Expr::zero())])?
         .is_zero();
     out.push(
         Claim {
@@ -354,8 +357,8 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     );
 
     // Proposition 1, (62)–(69), for a general potential V_Σ(ρ, φ, θ) (no α).
-    let (v_rho, v_phi, v_theta) = (var("V_rho")?, var("V_phi")?, var("V_theta")?);
-    let k_w = var("k_w")?;
+    let (v_rho, v_phi, v_theta) = (var(V_RHO), var(V_PHI), var(V_THETA));
+    let k_w = var(K_W);
     let kinetic = &half * &(&(&v * &v) + &(&theta_dot * &theta_dot));
     let potential_part =
         &(&v_rho * &rho_rate) + &(&(&v_phi * &phi_rate) + &(&v_theta * &theta_dot));
@@ -379,7 +382,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     let rate_66 = &potential_part + &(&(&v * &f_ss) + &(&theta_dot * &in_w[6]));
     let s_hat_nu = [&printed_rho_rate, &printed_phi_rate, &theta_dot];
     let gradient = [&v_rho, &v_phi, &v_theta];
-    let mut printed_66 = &(&v * &f_ss) + &(&theta_dot * &var("w_1")?);
+    let mut printed_66 = &(&v * &f_ss) + &(&theta_dot * &var(W_1));
     for (g, p) in gradient.iter().zip(s_hat_nu.iter()) {
         printed_66 = &printed_66 + &(*g * *p);
     }
@@ -399,7 +402,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         v_theta.clone(),
     ];
     let nu = [&alpha_dot, &v, &theta_dot];
-    let extra = [Expr::zero(), f_ss.clone(), var("w_1")?];
+    let extra = [Expr::zero(), f_ss.clone(), var(W_1)];
     let mut printed_67 = Expr::zero();
     for ((rate, gradient), extra) in nu.iter().zip(&s_hat_t_gradient).zip(&extra) {
         printed_67 = &printed_67 + &(*rate * &(gradient + extra));
@@ -414,7 +417,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         .compare(&printed_67, &rate_66, vec![]),
     );
     let bracket = &(&v_rho * &cos_psi) + &(&v_phi * &sin_psi.checked_div(&rho)?);
-    let printed_68 = &(&v * &(&bracket + &f_ss)) + &(&theta_dot * &(&var("w_1")? + &v_theta));
+    let printed_68 = &(&v * &(&bracket + &f_ss)) + &(&theta_dot * &(&var(W_1) + &v_theta));
     out.push(
         Claim {
             id: "eq68.rate",
@@ -426,7 +429,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     );
     let w_1_of_62 = &-&v_theta - &(&k_w * &theta_dot);
     let f_ss_of_63 = &-&bracket - &(&k_v * &v);
-    let rate_69 = rate_66.substitute(&[("w_1", &w_1_of_62), ("f_ss", &f_ss_of_63)])?;
+    let rate_69 = rate_66.substitute(&[(W_1, &w_1_of_62), (F_SS, &f_ss_of_63)])?;
     let printed_69 = -&(&(&k_w * &theta_dot.pow(2)) + &(&k_v * &v.pow(2)));
     out.push(
         Claim {
@@ -456,8 +459,8 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         .identity(&(&(&v * &(&bracket + &f_ss_of_63)) + &(&k_v * &v.pow(2)))),
     );
     // (64), (71)–(73): on V̇ = 0, θ̇ = v = 0; invariance asks θ̈ = w₁ = 0 and v̇ = f_ss = 0.
-    let w_1_at_rest = w_1_of_62.substitute(&[("theta_dot", &Expr::zero())])?;
-    let f_ss_at_rest = f_ss_of_63.substitute(&[("v", &Expr::zero())])?;
+    let w_1_at_rest = w_1_of_62.substitute(&[(THETA_DOT, &Expr::zero())])?;
+    let f_ss_at_rest = f_ss_of_63.substitute(&[(V, &Expr::zero())])?;
     out.push(
         Claim {
             id: "eq64.manifold",
@@ -522,7 +525,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     );
 
     // Proposition 2, (74)–(78): V_Σ = k_Σ ρ²/(σ + cos(θ − φ)).
-    let (k_sigma, sigma, xi) = (var("k_Sigma")?, var("sigma")?, var("xi")?);
+    let (k_sigma, sigma, xi) = (var(K_SIGMA), var(SIGMA), var(XI));
     let denominator = &sigma + &cos_psi;
     let potential = (&k_sigma * &rho.pow(2)).checked_div(&denominator)?;
     let one = Expr::one();
@@ -548,10 +551,10 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             claim: "dV_Sigma/dtheta of (74), the left side of (71)",
             printed: "k_Sigma rho^2 sin(theta - phi)/(sigma + cos(theta - phi))^2",
         }
-        .compare(&printed_75, &potential.partial("theta")?, vec![]),
+        .compare(&printed_75, &potential.partial(THETA), vec![]),
     );
-    let left_72 = &(&potential.partial("rho")? * &cos_psi)
-        + &(&potential.partial("phi")? * &sin_psi.checked_div(&rho)?);
+    let left_72 = &(&potential.partial(RHO) * &cos_psi)
+        + &(&potential.partial(PHI) * &sin_psi.checked_div(&rho)?);
     let shape =
         |c: &Expr| &(&(&Expr::int(3) * &c.pow(2)) + &(&(&Expr::int(2) * &sigma) * c)) - &one;
     let printed_76 = (&(&k_sigma * &rho) * &shape(&cos_psi)).checked_div(&denominator.pow(2))?;
@@ -597,9 +600,9 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     );
     // (78): h(ξ) = (3ξ² + 2σξ − 1)/(σ + ξ)², h′(ξ) ∝ (σ + ξ)(2σξ + σ² + 1).
     let h = shape(&xi).checked_div(&(&sigma + &xi).pow(2))?;
-    let h_slope = h.partial("xi")?;
+    let h_slope = h.partial(XI);
     let xi_m = -&(&sigma.pow(2) + &one).checked_div(&(&Expr::int(2) * &sigma))?;
-    let slope_at_xi_m = h_slope.substitute(&[("xi", &xi_m)])?;
+    let slope_at_xi_m = h_slope.substitute(&[(XI, &xi_m)])?;
     let expected_slope = (&Expr::int(2)
         * &(&(&(&Expr::int(2) * &sigma) * &xi) + &(&sigma.pow(2) + &one)))
         .checked_div(&(&sigma + &xi).pow(3))?;
@@ -620,11 +623,8 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         - &(&sigma - &one)
             .pow(2)
             .checked_div(&(&Expr::int(2) * &sigma))?;
-    let (h_plus, h_minus) = (
-        h.substitute(&[("xi", &one)])?,
-        h.substitute(&[("xi", &-&one)])?,
-    );
-    let xi_max = (&(&Expr::int(2) * &k_sigma) * &var("rho_m")?).checked_div(&(&sigma - &one))?;
+    let (h_plus, h_minus) = (h.substitute(&[(XI, &one)])?, h.substitute(&[(XI, &-&one)])?);
+    let xi_max = (&(&Expr::int(2) * &k_sigma) * &var(RHO_M)).checked_div(&(&sigma - &one))?;
     let two = Expr::int(2);
     let ends_ordered = h_plus.equals(&two.checked_div(&(&sigma + &one))?)
         && h_minus.equals(&-&two.checked_div(&(&sigma - &one))?);
@@ -649,7 +649,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             "true, but its second case is empty: |xi_m| = (sigma^2 + 1)/(2 sigma) = 1 + (sigma - 1)^2/(2 sigma) > 1 for every sigma > 1, so the maximum is always at xi = -1: |h(-1)| = 2/(sigma - 1) > 2/(sigma + 1) = h(1)",
         ),
     );
-    let xi_max_at_2 = xi_max.substitute(&[("sigma", &Expr::int(2))])?;
+    let xi_max_at_2 = xi_max.substitute(&[(SIGMA, &Expr::int(2))])?;
     out.push(
         Claim {
             id: "VI.xi_m_for_sigma_2",
@@ -658,11 +658,11 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             printed: "2 rho_m",
         }
         .compare(
-            &(&Expr::int(2) * &var("rho_m")?),
+            &(&Expr::int(2) * &var(RHO_M)),
             &xi_max_at_2,
             vec![Alternative::Correction(
                 "Xi_m = 2 k_Sigma rho_m: the gain k_Sigma of (78) is missing (2 rho_m is Xi_m for k_Sigma = 1)".into(),
-                &(&Expr::int(2) * &k_sigma) * &var("rho_m")?,
+                &(&Expr::int(2) * &k_sigma) * &var(RHO_M),
             )],
         ),
     );
@@ -680,16 +680,16 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
                 per_gain.canonical_string(),
                 per_gain.canonical_string()
             ),
-            !per_gain.depends_on("k_Sigma")
+            !per_gain.depends_on(K_SIGMA)
                 && per_gain
-                    .substitute(&[("sigma", &(&one + &var("sigma_minus_one")?))])?
+                    .substitute(&[(SIGMA, &(&one + &var(SIGMA_MINUS_ONE)))])?
                     .is_positive_for_positive_variables(),
             Method::ExactSign,
             Verdict::Differs,
             "k_Sigma <= f_max (sigma - 1)/(2 rho_m) (that is, k_Sigma <= k_Sigma f_max/Xi_m): Xi_m grows linearly with k_Sigma, so (77) bounds the gain from above; the printed inequality is reversed, and its right side contains k_Sigma itself",
         ),
     );
-    let demand_at_zero_gain = (&demand - &(&k_v * &v)).substitute(&[("k_v", &Expr::zero())])?;
+    let demand_at_zero_gain = (&demand - &(&k_v * &v)).substitute(&[(K_V, &Expr::zero())])?;
     out.push(
         Claim {
             id: "VI.zero_speed_gain_feasible",
@@ -702,7 +702,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
                 "the demand at k_v = 0: {} (free of v; |.| <= Xi_m for rho <= rho_m)",
                 demand_at_zero_gain.canonical_string()
             ),
-            !demand_at_zero_gain.depends_on("v") && sign_55,
+            !demand_at_zero_gain.depends_on(V) && sign_55,
             Method::ExactSign,
             Verdict::MatchesUnderConvention,
             "when rho(t) <= rho_m, (77) holds and f_ss(alpha, 0) is increasing with range [-f_max, f_max] on [-alpha_max, alpha_max] (c_z > 0, V.f_ss_monotone); for theta' != 0 the range is larger only under the condition of VI.f_ss_range_grows",

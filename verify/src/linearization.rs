@@ -4,10 +4,13 @@
 //! (Section III) compares with the controllability of its linearization.
 
 use wip_derive::lie::jacobian;
-use wip_derive::model::{INPUTS, STATE};
 use wip_derive::{AlgebraError, DerivedModel, Expr, Matrix};
 
 use crate::section3::{at_point, exact_rank, rational_point};
+use wip_derive::variables::{
+    Var, ALPHA_DOT, COS_ALPHA, COS_THETA, INPUTS, SIN_ALPHA, SIN_THETA, STATE, TAU_L, TAU_R,
+    THETA_DOT, V,
+};
 
 /// One linearization and its controllability.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,8 +38,8 @@ pub struct LinearizationSummary {
 }
 
 fn column_of(model: &DerivedModel) -> Result<Matrix, AlgebraError> {
-    let tau_r = Expr::var("tau_r")?;
-    let tau_l = Expr::var("tau_l")?;
+    let tau_r = Expr::var(TAU_R);
+    let tau_l = Expr::var(TAU_L);
     Ok(Matrix::from_fn(7, 1, |i, _| {
         &(model.drift.get(i, 0) + &(model.input_fields.get(i, 0) * &tau_r))
             + &(model.input_fields.get(i, 1) * &tau_l)
@@ -60,39 +63,40 @@ fn kalman_columns(a: &Matrix, b: &Matrix) -> Vec<Matrix> {
 fn case(
     model: &DerivedModel,
     at: &'static str,
-    point: &[(&str, Expr)],
-    table_i_extra: &[(&str, Expr)],
+    point: &[(Var, Expr)],
+    table_i_extra: &[(Var, Expr)],
 ) -> Result<LinearizationCase, String> {
     let text = |e: AlgebraError| e.to_string();
     let column = column_of(model).map_err(text)?;
     let a = jacobian(&column, &STATE)
-        .and_then(|m| m.try_map(|e| at_point(e, point)))
+        .try_map(|e| at_point(e, point))
         .map_err(text)?;
     let b = jacobian(&column, &INPUTS)
-        .and_then(|m| m.try_map(|e| at_point(e, point)))
+        .try_map(|e| at_point(e, point))
         .map_err(text)?;
     // The point is an equilibrium of every row but the position's.
     for (i, row) in STATE.iter().enumerate().skip(2) {
         if !at_point(column.get(i, 0), point).map_err(text)?.is_zero() {
             return Err(format!(
-                "the linearization point `{at}` is not an equilibrium of row {row}"
+                "the linearization point `{at}` is not an equilibrium of row {}",
+                row.name()
             ));
         }
     }
     let columns = kalman_columns(&a, &b);
     let references: Vec<&Matrix> = columns.iter().collect();
     let controllability_rank = exact_rank(&references, &[]).map_err(text)?;
-    let mut table_i: Vec<(&str, Expr)> = rational_point()
+    let mut table_i: Vec<(Var, Expr)> = rational_point()
         .map_err(text)?
         .into_iter()
-        .filter(|(name, _)| wip_derive::description::by_symbol(name).is_some())
+        .filter(|(variable, _)| variable.parameter().is_some())
         .collect();
     table_i.extend(table_i_extra.iter().cloned());
     let rank_at_table_i = exact_rank(&references, &table_i).map_err(text)?;
     // A state whose row of A and of B is zero is untouched to first order.
     let untouched: Vec<&str> = (0..7)
         .filter(|&i| (0..7).all(|j| a.get(i, j).is_zero()) && (0..2).all(|j| b.get(i, j).is_zero()))
-        .map(|i| STATE[i])
+        .map(|i| STATE[i].name())
         .collect();
     let uncontrollable = if controllability_rank == 7 {
         "none".to_string()
@@ -119,17 +123,17 @@ pub fn summarize(model: &DerivedModel) -> Result<LinearizationSummary, String> {
     let one = Expr::one;
     let upright = |with_speed: bool| {
         let mut point = vec![
-            ("sin_theta", zero()),
-            ("cos_theta", one()),
-            ("sin_alpha", zero()),
-            ("cos_alpha", one()),
-            ("alpha_dot", zero()),
-            ("theta_dot", zero()),
-            ("tau_r", zero()),
-            ("tau_l", zero()),
+            (SIN_THETA, zero()),
+            (COS_THETA, one()),
+            (SIN_ALPHA, zero()),
+            (COS_ALPHA, one()),
+            (ALPHA_DOT, zero()),
+            (THETA_DOT, zero()),
+            (TAU_R, zero()),
+            (TAU_L, zero()),
         ];
         if !with_speed {
-            point.push(("v", zero()));
+            point.push((V, zero()));
         }
         point
     };
@@ -144,7 +148,7 @@ pub fn summarize(model: &DerivedModel) -> Result<LinearizationSummary, String> {
             model,
             "upright, moving straight (theta = 0, theta_dot = 0) at a constant speed v, zero torque",
             &upright(true),
-            &[("v", one())],
+            &[(V, one())],
         )?,
     })
 }

@@ -9,6 +9,10 @@
 use wip_derive::{AlgebraError, Expr, Matrix};
 
 use crate::check::{Check, Claim};
+use wip_derive::variables::{
+    COS_THETA, DELTA, DELTA_HAT, GAMMA, K_E, K_H, K_P, K_RHO, K_W, MU, RHO_P, SIN_THETA, S_D,
+    S_D_PRIME, THETA_DOT, V, X_O, Y_O,
+};
 
 /// The equation column of these checks: they belong to the parking law.
 const EQUATION: &str = "parking";
@@ -17,38 +21,26 @@ const EQUATION: &str = "parking";
 /// and cosine).
 pub fn along_motion(f: &Expr) -> Result<Expr, AlgebraError> {
     let var = Expr::var;
-    let (v, theta_dot) = (var("v")?, var("theta_dot")?);
-    let (sin, cos) = (var("sin_theta")?, var("cos_theta")?);
+    let (v, theta_dot) = (var(V), var(THETA_DOT));
+    let (sin, cos) = (var(SIN_THETA), var(COS_THETA));
     Ok(
-        &(&(&f.partial("x_o")? * &(&v * &cos)) + &(&f.partial("y_o")? * &(&v * &sin)))
-            + &(&theta_dot
-                * &(&(&f.partial("sin_theta")? * &cos) - &(&f.partial("cos_theta")? * &sin))),
+        &(&(&f.partial(X_O) * &(&v * &cos)) + &(&f.partial(Y_O) * &(&v * &sin)))
+            + &(&theta_dot * &(&(&f.partial(SIN_THETA) * &cos) - &(&f.partial(COS_THETA) * &sin))),
     )
 }
 
 /// Every check of the parking law.
 pub fn checks() -> Result<Vec<Check>, AlgebraError> {
     let var = Expr::var;
-    let (x, y) = (var("x_o")?, var("y_o")?);
-    let (sin, cos) = (var("sin_theta")?, var("cos_theta")?);
-    let (v, theta_dot) = (var("v")?, var("theta_dot")?);
+    let (x, y) = (var(X_O), var(Y_O));
+    let (sin, cos) = (var(SIN_THETA), var(COS_THETA));
+    let (v, theta_dot) = (var(V), var(THETA_DOT));
     let along = &(&x * &cos) + &(&y * &sin);
     let across = &(&x * &sin) - &(&y * &cos);
     let squared = &(&x * &x) + &(&y * &y);
-    let (k_rho, k_h, k_e, k_p, k_w) = (
-        var("k_rho")?,
-        var("k_h")?,
-        var("k_e")?,
-        var("k_p")?,
-        var("k_w")?,
-    );
-    let (gamma, rho_p, delta, delta_hat) = (
-        var("gamma")?,
-        var("rho_p")?,
-        var("delta")?,
-        var("delta_hat")?,
-    );
-    let (s_d, s_d_prime, mu) = (var("s_d")?, var("s_d_prime")?, var("mu")?);
+    let (k_rho, k_h, k_e, k_p, k_w) = (var(K_RHO), var(K_H), var(K_E), var(K_P), var(K_W));
+    let (gamma, rho_p, delta, delta_hat) = (var(GAMMA), var(RHO_P), var(DELTA), var(DELTA_HAT));
+    let (s_d, s_d_prime, mu) = (var(S_D), var(S_D_PRIME), var(MU));
     let fade = &rho_p * &rho_p;
     let mut out = Vec::new();
 
@@ -120,7 +112,7 @@ pub fn checks() -> Result<Vec<Check>, AlgebraError> {
     // (P3): with e_v = e_w = 0, (l/d)' = -(l/d) [k_h rho^2/(rho^2 + rho_p^2) - s(d)/d].
     let ratio = across.checked_div(&along)?;
     let ratio_rate =
-        along_motion(&ratio)?.substitute(&[("v", &-&s_d), ("theta_dot", &yaw_reference)])?;
+        along_motion(&ratio)?.substitute(&[(V, &-&s_d), (THETA_DOT, &yaw_reference)])?;
     let rate = &(&k_h * &squared).checked_div(&denominator)? - &s_d.checked_div(&along)?;
     out.push(Claim { id: "parking.p3_heading_error_rate", equation: EQUATION, claim: "with v = v_d and theta' = omega_d, tan(psi) = l/d moves as (l/d)' = -(l/d) [k_h rho^2/(rho^2 + rho_p^2) - s(d)/d]", printed: "(l/d)' = -(l/d) [k_h rho^2/(rho^2 + rho_p^2) - s(d)/d]" }.identity(&(&ratio_rate + &(&ratio * &rate))));
 
@@ -139,22 +131,22 @@ pub fn checks() -> Result<Vec<Check>, AlgebraError> {
     // the linearization in (d, e_v, delta - delta_hat) of d' = e_v - s(d) - l omega_d,
     // e_v' = -k_e e_v - k_p mu d + (delta - delta_hat), (delta - delta_hat)' = -gamma e_v,
     // with s(d) ~ k_rho d.
-    let (speed_error_symbol, offset_symbol) = (var("v")?, var("delta")?);
+    let (speed_error_symbol, offset_symbol) = (var(V), var(DELTA));
     let at_heading_zero =
-        |e: &Expr| e.substitute(&[("sin_theta", &Expr::zero()), ("cos_theta", &Expr::one())]);
+        |e: &Expr| e.substitute(&[(SIN_THETA, &Expr::zero()), (COS_THETA, &Expr::one())]);
     let l0 = -&y;
     let reference_at = at_heading_zero(&yaw_reference)?;
     let along_dynamics = &(&speed_error_symbol - &(&k_rho * &x)) - &(&l0 * &reference_at);
     let speed_dynamics =
         &(&-&(&k_e * &speed_error_symbol) - &(&(&k_p * &mu) * &x)) + &offset_symbol;
     let offset_dynamics = -&(&gamma * &speed_error_symbol);
-    let at_rest = |e: Expr| e.substitute(&[("x_o", &Expr::zero())]);
+    let at_rest = |e: Expr| e.substitute(&[(X_O, &Expr::zero())]);
     let mut rows = Vec::new();
     for f in [&along_dynamics, &speed_dynamics, &offset_dynamics] {
         rows.push(vec![
-            at_rest(f.partial("x_o")?)?,
-            at_rest(f.partial("v")?)?,
-            at_rest(f.partial("delta")?)?,
+            at_rest(f.partial(X_O))?,
+            at_rest(f.partial(V))?,
+            at_rest(f.partial(DELTA))?,
         ]);
     }
     let jacobian = Matrix::from_rows(rows);

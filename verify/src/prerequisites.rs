@@ -5,6 +5,7 @@
 
 use wip_derive::feedback::{prove_linearization, Feedback};
 use wip_derive::matrix::Matrix;
+use wip_derive::variables::{TAU_L, TAU_R};
 use wip_derive::{DerivedModel, Expr};
 
 /// A failed prerequisite: which check, and what it found.
@@ -44,7 +45,7 @@ pub fn verify_for_codegen(
     passed.push("eq5.mass_matrix_symmetric: M = M^T".to_string());
     // (11): S^T M S times the accelerations equals S^T E u - S^T (M S' nu + V).
     let accelerations = model.input_fields.select(&[4, 5, 6], &[0, 1]);
-    let torques = Matrix::column(vec![var("tau_r")?, var("tau_l")?]);
+    let torques = Matrix::column(vec![Expr::var(TAU_R), Expr::var(TAU_L)]);
     let nu_dot = accelerations
         .mul(&torques)
         .add(&model.drift.select(&[4, 5, 6], &[0]));
@@ -71,8 +72,4 @@ pub fn verify_for_codegen(
     }
     passed.push("eq26.g1_5_nonzero: g1[5] is not identically zero".to_string());
     Ok(passed)
-}
-
-fn var(name: &str) -> Result<Expr, CheckFailure> {
-    Expr::var(name).map_err(|e| fail("setup", e.to_string()))
 }

@@ -7,6 +7,7 @@ use wip_derive::{AlgebraError, DerivedModel, Expr, Matrix};
 
 use crate::check::{show_vector, transcribed, Alternative, Check, Claim, Method, Verdict};
 use crate::paper::*;
+use wip_derive::variables::{Var, ALPHA_DOT, COORDINATES, THETA_DOT, V};
 
 fn parse(text: &str) -> Result<Expr, AlgebraError> {
     Expr::parse(text)
@@ -26,15 +27,13 @@ pub struct RowParts {
 /// Splits a row of f₂ (rows 1 and 2 are quadratic in the rates without cross terms).
 pub fn row_parts(row: &Expr) -> Result<Option<RowParts>, AlgebraError> {
     let half = Expr::ratio(1, 2)?;
-    let theta_dot = Expr::var("theta_dot")?;
-    let alpha_dot = Expr::var("alpha_dot")?;
+    let theta_dot = Expr::var(THETA_DOT);
+    let alpha_dot = Expr::var(ALPHA_DOT);
     let zero = Expr::zero();
-    let coefficient = |rate: &str| -> Result<Expr, AlgebraError> {
-        Ok(&half * &row.partial(rate)?.partial(rate)?)
-    };
-    let theta_dot_squared = &coefficient("theta_dot")? * &theta_dot.pow(2);
-    let alpha_dot_squared = &coefficient("alpha_dot")? * &alpha_dot.pow(2);
-    let at_rest = row.substitute(&[("alpha_dot", &zero), ("theta_dot", &zero)])?;
+    let coefficient = |rate: Var| -> Expr { &half * &row.partial(rate).partial(rate) };
+    let theta_dot_squared = &coefficient(THETA_DOT) * &theta_dot.pow(2);
+    let alpha_dot_squared = &coefficient(ALPHA_DOT) * &alpha_dot.pow(2);
+    let at_rest = row.substitute(&[(ALPHA_DOT, &zero), (THETA_DOT, &zero)])?;
     let residual = &(&(row - &theta_dot_squared) - &alpha_dot_squared) - &at_rest;
     Ok(residual.is_zero().then_some(RowParts {
         theta_dot_squared,
@@ -479,9 +478,9 @@ fn input_affine_form(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
     let mut out = Vec::new();
     let s = &model.null_space;
     let nu = Matrix::column(vec![
-        Expr::var("alpha_dot")?,
-        Expr::var("v")?,
-        Expr::var("theta_dot")?,
+        Expr::var(ALPHA_DOT),
+        Expr::var(V),
+        Expr::var(THETA_DOT),
     ]);
     let mass = &model.mass_matrix;
     let reduced_mass = &model.reduced_mass_matrix;
@@ -528,8 +527,8 @@ fn input_affine_form(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
     for i in 0..s.rows() {
         for k in 0..s.columns() {
             let mut sum = Expr::zero();
-            for (j, q) in wip_derive::model::COORDINATES.iter().enumerate() {
-                sum = &sum + &(&s.get(i, k).partial(q)? * s_nu.get(j, 0));
+            for (j, q) in COORDINATES.iter().enumerate() {
+                sum = &sum + &(&s.get(i, k).partial(q.position) * s_nu.get(j, 0));
             }
             s_dot.set(i, k, sum);
         }

@@ -8,11 +8,15 @@
 //! generators (and the dimension 7) is the upper bound, and every rank claimed
 //! here meets it, so each generic rank is proven.
 
+use std::collections::BTreeMap;
+
 use nalgebra::DMatrix;
-use wip_derive::description::paper_parameters;
 use wip_derive::feedback::Feedback;
 use wip_derive::lie::{lie_bracket, lie_derivative};
-use wip_derive::model::STATE;
+use wip_derive::variables::{
+    parameters, Argument, Var, ALPHA, ALPHA_DOT, COS_ALPHA, COS_THETA, C_X, I_XZ, SIN_ALPHA,
+    SIN_THETA, STATE, THETA, THETA_DOT, V, X_O, Y_O,
+};
 use wip_derive::{AlgebraError, DerivedModel, Expr, Matrix};
 
 use crate::check::{transcribed, Check, Claim, Method};
@@ -47,42 +51,42 @@ pub struct LieSummary {
 
 /// The rational point: Table I as rationals, angles from t = 1/2 (θ) and
 /// t = 1/3 (α) on the rational unit circle.
-pub fn rational_point() -> Result<Vec<(&'static str, Expr)>, AlgebraError> {
+pub fn rational_point() -> Result<Vec<(Var, Expr)>, AlgebraError> {
     let r = |n: i64, d: i64| Expr::ratio(n, d);
     // Table I from the description, as exact decimals (c_z = R).
     let mut point = Vec::new();
-    for p in paper_parameters() {
+    for (p, variable) in parameters().filter(|(p, _)| !p.general_only) {
         let (numerator, denominator) = p.table_i_fraction().ok_or_else(|| {
             AlgebraError::NotExact(format!("Table I's {} = {}", p.symbol, p.table_i))
         })?;
-        point.push((p.symbol, r(numerator, denominator)?));
+        point.push((variable, r(numerator, denominator)?));
     }
     point.extend([
         // The general model's offset and product of inertia (absent from the paper model).
-        ("c_x", r(1, 20)?),
-        ("I_xz", r(1, 10)?),
-        ("x_o", r(1, 3)?),
-        ("y_o", r(2, 7)?),
+        (C_X, r(1, 20)?),
+        (I_XZ, r(1, 10)?),
+        (X_O, r(1, 3)?),
+        (Y_O, r(2, 7)?),
         // t = 1/2: sin = 2t/(1+t²) = 4/5, cos = (1−t²)/(1+t²) = 3/5.
-        ("sin_theta", r(4, 5)?),
-        ("cos_theta", r(3, 5)?),
+        (SIN_THETA, r(4, 5)?),
+        (COS_THETA, r(3, 5)?),
         // t = 1/3: sin = 3/5, cos = 4/5.
-        ("sin_alpha", r(3, 5)?),
-        ("cos_alpha", r(4, 5)?),
-        ("alpha_dot", r(2, 3)?),
-        ("v", r(3, 4)?),
-        ("theta_dot", r(-1, 5)?),
+        (SIN_ALPHA, r(3, 5)?),
+        (COS_ALPHA, r(4, 5)?),
+        (ALPHA_DOT, r(2, 3)?),
+        (V, r(3, 4)?),
+        (THETA_DOT, r(-1, 5)?),
     ]);
     Ok(point)
 }
 
-pub fn at_point(e: &Expr, point: &[(&str, Expr)]) -> Result<Expr, AlgebraError> {
-    let pairs: Vec<(&str, &Expr)> = point.iter().map(|(n, v)| (*n, v)).collect();
+pub fn at_point(e: &Expr, point: &[(Var, Expr)]) -> Result<Expr, AlgebraError> {
+    let pairs: Vec<(Var, &Expr)> = point.iter().map(|(n, v)| (*n, v)).collect();
     e.substitute(&pairs)
 }
 
 /// The exact rank of column vectors at the rational point.
-pub fn exact_rank(columns: &[&Matrix], point: &[(&str, Expr)]) -> Result<usize, AlgebraError> {
+pub fn exact_rank(columns: &[&Matrix], point: &[(Var, Expr)]) -> Result<usize, AlgebraError> {
     let rows = columns.first().map(|c| c.rows()).unwrap_or(0);
     let mut m: Vec<Vec<Expr>> = (0..rows)
         .map(|i| {
@@ -116,20 +120,18 @@ pub fn exact_rank(columns: &[&Matrix], point: &[(&str, Expr)]) -> Result<usize, 
 
 /// Singular values in floating point at the same point (an illustration only):
 /// the rational point in f64, with each angle recovered from its sine and cosine.
-fn singular_values(columns: &[&Matrix], point: &[(&str, Expr)]) -> Result<Vec<f64>, AlgebraError> {
-    let no_variables = std::collections::BTreeMap::new();
-    let mut values = std::collections::BTreeMap::new();
-    for (name, value) in point {
-        values.insert(name.to_string(), value.evaluate(&no_variables)?);
+fn singular_values(columns: &[&Matrix], point: &[(Var, Expr)]) -> Result<Vec<f64>, AlgebraError> {
+    let no_variables = BTreeMap::new();
+    let mut values: BTreeMap<Argument, f64> = BTreeMap::new();
+    for (variable, value) in point {
+        values.insert(Argument::Var(*variable), value.evaluate(&no_variables)?);
     }
-    for angle in ["theta", "alpha"] {
-        let (sine, cosine) = (
-            values[&format!("sin_{angle}")],
-            values[&format!("cos_{angle}")],
-        );
-        values.remove(&format!("sin_{angle}"));
-        values.remove(&format!("cos_{angle}"));
-        values.insert(angle.to_string(), sine.atan2(cosine));
+    for angle in [THETA, ALPHA] {
+        let sine = values.remove(&Argument::Var(angle.sine()));
+        let cosine = values.remove(&Argument::Var(angle.cosine()));
+        if let (Some(sine), Some(cosine)) = (sine, cosine) {
+            values.insert(Argument::Angle(angle), sine.atan2(cosine));
+        }
     }
     let rows = columns.first().map(|c| c.rows()).unwrap_or(0);
     let mut m = DMatrix::<f64>::zeros(rows, columns.len());
@@ -219,7 +221,7 @@ pub fn checks(
     );
 
     // [g₁, g₂] = 0 and dim G₀ = 2.
-    let g1_g2 = lie_bracket(&g1, &g2, &STATE)?;
+    let g1_g2 = lie_bracket(&g1, &g2, &STATE);
     out.push(
         Claim {
             id: "III.g1_g2",
@@ -246,9 +248,9 @@ pub fn checks(
     );
 
     // (28): the brackets and their zero patterns.
-    let f_g1 = lie_bracket(f, &g1, &STATE)?;
-    let f_g2 = lie_bracket(f, &g2, &STATE)?;
-    let g1_f_g1 = lie_bracket(&g1, &f_g1, &STATE)?;
+    let f_g1 = lie_bracket(f, &g1, &STATE);
+    let f_g2 = lie_bracket(f, &g2, &STATE);
+    let g1_f_g1 = lie_bracket(&g1, &f_g1, &STATE);
     for (id, claim, printed, field) in [
         (
             "eq28.f_g1",
@@ -320,8 +322,8 @@ pub fn checks(
     });
 
     // The closure: [η₃, [f, g₁]] = ∂[f, g₁]/∂θ, then once more.
-    let eta3_f_g1 = lie_bracket(&eta_3, &f_g1, &STATE)?;
-    let eta3_eta3_f_g1 = lie_bracket(&eta_3, &eta3_f_g1, &STATE)?;
+    let eta3_f_g1 = lie_bracket(&eta_3, &f_g1, &STATE);
+    let eta3_eta3_f_g1 = lie_bracket(&eta_3, &eta3_f_g1, &STATE);
     let e7 = g2.clone();
     let chain6 = [&eta_3, &eta_5, &eta_6, &e7, &f_g1, &eta3_f_g1];
     let chain7 = [
@@ -395,10 +397,10 @@ pub fn checks(
         let mut degree = 1;
         while row[0].is_zero() && row[1].is_zero() && degree < 7 {
             row = [
-                lie_derivative(&h, &g1, &STATE)?,
-                lie_derivative(&h, &g2, &STATE)?,
+                lie_derivative(&h, &g1, &STATE),
+                lie_derivative(&h, &g2, &STATE),
             ];
-            h = lie_derivative(&h, f, &STATE)?;
+            h = lie_derivative(&h, f, &STATE);
             degree += 1;
         }
         if row[0].is_zero() && row[1].is_zero() {

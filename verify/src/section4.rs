@@ -15,6 +15,7 @@ use wip_derive::{AlgebraError, DerivedModel, Expr, Matrix};
 
 use crate::check::{show_vector, Check, Claim, Method};
 use crate::section3::feedback_fields;
+use wip_derive::variables::{ALPHA, ALPHA_DOT, THETA, THETA_DOT, V, V_1, V_2, W_1, W_2, X_O, Y_O};
 
 /// The closed loop ẋ after the feedback (33)–(34) as a function of x and (w₁, w₂).
 pub fn closed_loop_in_w(
@@ -32,7 +33,7 @@ pub fn closed_loop_in_w(
 
 /// φ₃ of (41): −x₅ g₁[6] + x₆ g₁[5].
 pub fn phi_3(feedback: &Feedback) -> Result<Expr, AlgebraError> {
-    Ok(&(&Expr::var("v")? * &feedback.g1_5) - &(&Expr::var("alpha_dot")? * &feedback.g1_6))
+    Ok(&(&Expr::var(V) * &feedback.g1_5) - &(&Expr::var(ALPHA_DOT) * &feedback.g1_6))
 }
 
 /// The Jacobian dT/dx of z = T(x) = (x₃, x₇, x₄, x₅, x₁, x₂, φ₃) of (42). The
@@ -51,7 +52,7 @@ pub fn coordinate_change_jacobian(feedback: &Feedback) -> Result<Matrix, Algebra
         unit(4),
         unit(0),
         unit(1),
-        gradient(&phi_3(feedback)?)?,
+        gradient(&phi_3(feedback)?),
     ]))
 }
 
@@ -63,8 +64,8 @@ pub(crate) fn dot(a: &[Expr], b: &[Expr]) -> Expr {
 }
 
 /// The gradient of `e` with respect to the state x of (12).
-pub(crate) fn gradient(e: &Expr) -> Result<Vec<Expr>, AlgebraError> {
-    STATE.iter().map(|name| e.partial(name)).collect()
+pub(crate) fn gradient(e: &Expr) -> Vec<Expr> {
+    STATE.iter().map(|argument| e.partial(argument)).collect()
 }
 
 fn all_equal(pairs: &[(&Expr, &Expr)]) -> bool {
@@ -79,7 +80,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     let (f2_1, f2_2, f2_3) = (f.get(4, 0), f.get(5, 0), f.get(6, 0));
     let (g1_5, g1_6) = (&feedback.g1_5, &feedback.g1_6);
     let (g1, g2) = feedback_fields(feedback);
-    let (v1, v2, w1, w2) = (var("v_1")?, var("v_2")?, var("w_1")?, var("w_2")?);
+    let (v1, v2, w1, w2) = (var(V_1), var(V_2), var(W_1), var(W_2));
     let zero = Expr::zero();
     let one = Expr::one();
 
@@ -88,9 +89,9 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         .map(|i| &(f.get(i, 0) + &(g1.get(i, 0) * &v1)) + &(g2.get(i, 0) * &v2))
         .collect();
     let printed_32 = [
-        (&in_v[2], var("theta_dot")?),
+        (&in_v[2], var(THETA_DOT)),
         (&in_v[6], f2_3 + &v2),
-        (&in_v[3], var("alpha_dot")?),
+        (&in_v[3], var(ALPHA_DOT)),
         (&in_v[4], f2_1 + &(g1_5 * &v1)),
     ];
     out.push(
@@ -136,17 +137,11 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
 
     // (35)–(36): the fields and drift in the inputs w.
     let in_w = closed_loop_in_w(model, feedback)?;
-    let by_w1: Vec<Expr> = in_w
-        .iter()
-        .map(|e| e.partial("w_1"))
-        .collect::<Result<_, _>>()?;
-    let by_w2: Vec<Expr> = in_w
-        .iter()
-        .map(|e| e.partial("w_2"))
-        .collect::<Result<_, _>>()?;
+    let by_w1: Vec<Expr> = in_w.iter().map(|e| e.partial(W_1)).collect();
+    let by_w2: Vec<Expr> = in_w.iter().map(|e| e.partial(W_2)).collect();
     let drift: Vec<Expr> = in_w
         .iter()
-        .map(|e| e.substitute(&[("w_1", &zero), ("w_2", &zero)]))
+        .map(|e| e.substitute(&[(W_1, &zero), (W_2, &zero)]))
         .collect::<Result<_, _>>()?;
     let ratio = g1_6.checked_div(g1_5)?;
     let printed_g1_bar = vec![
@@ -199,10 +194,10 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         ),
     );
     let printed_36 = vec![
-        &var("v")? * &Expr::cos("theta")?,
-        &var("v")? * &Expr::sin("theta")?,
-        var("theta_dot")?,
-        var("alpha_dot")?,
+        &var(V) * &Expr::cos(THETA),
+        &var(V) * &Expr::sin(THETA),
+        var(THETA_DOT),
+        var(ALPHA_DOT),
         zero.clone(),
         f2_2 - &(&ratio * f2_1),
         zero.clone(),
@@ -213,8 +208,8 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     let phi3 = phi_3(feedback)?;
     let mut annihilated = true;
     let mut products = Vec::new();
-    for phi in [var("x_o")?, var("y_o")?, phi3.clone()] {
-        let grad = gradient(&phi)?;
+    for phi in [var(X_O), var(Y_O), phi3.clone()] {
+        let grad = gradient(&phi);
         for field in [&printed_g1_bar, &printed_g2_bar] {
             let p = dot(&grad, field);
             annihilated &= p.is_zero();
@@ -238,7 +233,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         )
         .required(),
     );
-    let grad3 = gradient(&phi3)?;
+    let grad3 = gradient(&phi3);
     let printed_39 = [(&grad3[6], &zero), (&grad3[4], &(-g1_6)), (&grad3[5], g1_5)];
     out.push(Claim { id: "eq38_39.gradient", equation: "39", claim: "grad(phi3): a7 = 0, a5 = -lambda g1[6], a6 = lambda g1[5] with lambda = 1 (38)-(39)", printed: "a7 = 0, a5 = -g1[6], a6 = g1[5]" }.statement(format!(
             "a5 = {}, a6 = {}, a7 = {}",
@@ -248,10 +243,10 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         ), all_equal(&printed_39), Method::Exact));
     let (a4, a5, a6) = (&grad3[3], &grad3[4], &grad3[5]);
     let integrability = [
-        (&a4.partial("alpha_dot")?, &a5.partial("alpha")?),
-        (&a5.partial("alpha")?, &(-&g1_6.partial("alpha")?)),
-        (&a4.partial("v")?, &a6.partial("alpha")?),
-        (&a6.partial("alpha")?, &g1_5.partial("alpha")?),
+        (&a4.partial(ALPHA_DOT), &a5.partial(ALPHA)),
+        (&a5.partial(ALPHA), &(-&g1_6.partial(ALPHA))),
+        (&a4.partial(V), &a6.partial(ALPHA)),
+        (&a6.partial(ALPHA), &g1_5.partial(ALPHA)),
     ];
     out.push(Claim { id: "eq40.integrability", equation: "40", claim: "da4/dx5 = da5/dx4 = -lambda dg1[6]/dx4 and da4/dx6 = da6/dx4 = lambda dg1[5]/dx4 (lambda = 1)", printed: "(40)" }.statement(format!("da4/dx5 = {}, da4/dx6 = {}", integrability[0].0.canonical_string(), integrability[2].0.canonical_string()), all_equal(&integrability), Method::Exact));
 
@@ -272,19 +267,18 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         })
         .collect();
     // The printed right-hand sides in z, rewritten in x with z of (42).
-    let speed_of_z = (&phi3 + &(g1_6 * &var("alpha_dot")?)).checked_div(g1_5)?; // (z7 + g1[6] z4)/g1[5]
-    let alpha_dot = var("alpha_dot")?;
+    let speed_of_z = (&phi3 + &(g1_6 * &var(ALPHA_DOT))).checked_div(g1_5)?; // (z7 + g1[6] z4)/g1[5]
+    let alpha_dot = var(ALPHA_DOT);
     let printed_z7 = &(&alpha_dot
-        * &(&(-&(&alpha_dot * &g1_6.partial("alpha")?))
-            + &(&g1_5.partial("alpha")? * &speed_of_z)))
+        * &(&(-&(&alpha_dot * &g1_6.partial(ALPHA))) + &(&g1_5.partial(ALPHA) * &speed_of_z)))
         + &(g1_5 * &(f2_2 - &(f2_1 * &ratio)));
     let printed: Vec<(&str, &str, &str, Expr)> = vec![
-        ("eq43.z1", "43", "z1' = z2", var("theta_dot")?),
+        ("eq43.z1", "43", "z1' = z2", var(THETA_DOT)),
         ("eq43.z2", "43", "z2' = w1", w1.clone()),
         ("eq44.z3", "44", "z3' = z4", alpha_dot.clone()),
         ("eq44.z4", "44", "z4' = w2", w2.clone()),
-        ("eq45.z5", "45", "z5' = ((z7 + g1[6] z4)/g1[5]) cos(z1)", &speed_of_z * &Expr::cos("theta")?),
-        ("eq45.z6", "45", "z6' = ((z7 + g1[6] z4)/g1[5]) sin(z1)", &speed_of_z * &Expr::sin("theta")?),
+        ("eq45.z5", "45", "z5' = ((z7 + g1[6] z4)/g1[5]) cos(z1)", &speed_of_z * &Expr::cos(THETA)),
+        ("eq45.z6", "45", "z6' = ((z7 + g1[6] z4)/g1[5]) sin(z1)", &speed_of_z * &Expr::sin(THETA)),
         (
             "eq45.z7",
             "45",
@@ -305,7 +299,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     }
     let inputs_absent = z_dot[4..]
         .iter()
-        .all(|e| !e.depends_on("w_1") && !e.depends_on("w_2"));
+        .all(|e| !e.depends_on(W_1) && !e.depends_on(W_2));
     out.push(Claim { id: "IV.internal_dynamics", equation: "IV", claim: "the inputs are absent from the last three equations of (45): they are the internal dynamics", printed: "z5', z6', z7' free of w1, w2" }.statement(format!("z5', z6', z7' depend on w: {}", !inputs_absent), inputs_absent, Method::Exact));
     Ok(out)
 }

@@ -16,21 +16,24 @@ use crate::check::{transcribed, Check, Claim, Method, Verdict};
 use crate::paper::EQ_56_LIMIT;
 use crate::section2::row_parts;
 use crate::section4::{closed_loop_in_w, dot, gradient, phi_3};
+use wip_derive::variables::{
+    ALPHA, ALPHA_DOT, COS_ALPHA, C_Z, H_COM, R, SIN_ALPHA, THETA_DOT, V, W_2,
+};
 
 /// Whether `e` is free of sin α and affine in cos α; returns its values at
 /// cos α = 0 and cos α = 1 if so.
 fn affine_in_cos_alpha(e: &Expr) -> Result<Option<(Expr, Expr)>, AlgebraError> {
-    if e.depends_on("sin_alpha") || !e.partial("cos_alpha")?.partial("cos_alpha")?.is_zero() {
+    if e.depends_on(SIN_ALPHA) || !e.partial(COS_ALPHA).partial(COS_ALPHA).is_zero() {
         return Ok(None);
     }
-    let at = |c: i64| e.substitute(&[("cos_alpha", &Expr::int(c))]);
+    let at = |c: i64| e.substitute(&[(COS_ALPHA, &Expr::int(c))]);
     Ok(Some((at(0)?, at(1)?)))
 }
 
 /// Whether `e` is positive for every positive value of every variable, with
 /// c_z of either sign (c_z is a signed offset: Fig. 2 draws negative values).
 fn positive_for_either_sign_of_c_z(e: &Expr) -> Result<bool, AlgebraError> {
-    let flipped = e.substitute(&[("c_z", &-&Expr::var("c_z")?)])?;
+    let flipped = e.substitute(&[(C_Z, &-&Expr::var(C_Z))])?;
     Ok(e.is_positive_for_positive_variables() && flipped.is_positive_for_positive_variables())
 }
 
@@ -77,7 +80,7 @@ fn sign_check(
         // that cannot exist.
         let physical = match &ends {
             Some((_, at_one)) => at_one
-                .substitute(&[("c_z", &(&Expr::var("h_com")? - &Expr::var("R")?))])?
+                .substitute(&[(C_Z, &(&Expr::var(H_COM) - &Expr::var(R)))])?
                 .is_positive_for_positive_variables(),
             None => false,
         };
@@ -115,12 +118,12 @@ pub struct SteadyAcceleration {
 impl SteadyAcceleration {
     /// The decomposition of the derived f_ss.
     pub fn of(feedback: &Feedback) -> Result<SteadyAcceleration, AlgebraError> {
-        let steady = feedback.f_ss.substitute(&[("theta_dot", &Expr::zero())])?;
-        let per_sine = steady.checked_div(&Expr::sin("alpha")?)?;
-        let free_of_sine = !per_sine.depends_on("sin_alpha");
+        let steady = feedback.f_ss.substitute(&[(THETA_DOT, &Expr::zero())])?;
+        let per_sine = steady.checked_div(&Expr::sin(ALPHA))?;
+        let free_of_sine = !per_sine.depends_on(SIN_ALPHA);
         let positive = free_of_sine && per_sine.is_positive_for_positive_variables();
         let limit = if free_of_sine {
-            per_sine.substitute(&[("cos_alpha", &Expr::one())])?
+            per_sine.substitute(&[(COS_ALPHA, &Expr::one())])?
         } else {
             per_sine.clone()
         };
@@ -171,7 +174,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     );
 
     // (46): v from z₇ = φ₃ and z₄ = α̇.
-    let alpha_dot = var("alpha_dot")?;
+    let alpha_dot = var(ALPHA_DOT);
     let phi3 = phi_3(feedback)?;
     let speed = (&phi3 + &(g1_6 * &alpha_dot)).checked_div(g1_5)?;
     out.push(
@@ -183,7 +186,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         }
         .statement(
             speed.canonical_string(),
-            speed.equals(&var("v")?),
+            speed.equals(&var(V)),
             Method::Exact,
         )
         .required(),
@@ -191,16 +194,16 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
 
     // (47): Γ ≡ ż₇ + α̇² ∂g₁[6]/∂α = (v α̇) ∂g₁[5]/∂α + g₁[5] f₂[2] − g₁[6] f₂[1].
     let in_w = closed_loop_in_w(model, feedback)?;
-    let z7_dot = dot(&gradient(&phi3)?, &in_w);
-    let gamma = &z7_dot + &(&alpha_dot.pow(2) * &g1_6.partial("alpha")?);
-    let printed_gamma = &(&(&var("v")? * &alpha_dot) * &g1_5.partial("alpha")?)
-        + &(&(g1_5 * f2_2) - &(g1_6 * f2_1));
+    let z7_dot = dot(&gradient(&phi3), &in_w);
+    let gamma = &z7_dot + &(&alpha_dot.pow(2) * &g1_6.partial(ALPHA));
+    let printed_gamma =
+        &(&(&var(V) * &alpha_dot) * &g1_5.partial(ALPHA)) + &(&(g1_5 * f2_2) - &(g1_6 * f2_1));
     out.push(Claim { id: "eq47.gamma", equation: "47", claim: "Gamma = z7' + alpha_dot^2 dg1[6]/dalpha = (v alpha_dot) dg1[5]/dalpha + g1[5] f2[2] - g1[6] f2[1]", printed: "(v alpha_dot) dg1[5]/dalpha + g1[5] f2[2] - g1[6] f2[1]" }.statement(gamma.canonical_string(), gamma.equals(&printed_gamma), Method::Exact));
 
     // (48): both lines for v̇ against the derived closed loop.
-    let w2 = var("w_2")?;
+    let w2 = var(W_2);
     let line_1 = &(&gamma + &(g1_6 * &w2)).checked_div(g1_5)?
-        - &(&(&var("v")? * &alpha_dot) * &g1_5.partial("alpha")?).checked_div(g1_5)?;
+        - &(&(&var(V) * &alpha_dot) * &g1_5.partial(ALPHA)).checked_div(g1_5)?;
     let line_2 = (&(&(g1_5 * f2_2) - &(f2_1 * g1_6)) + &(g1_6 * &w2)).checked_div(g1_5)?;
     out.push(
         Claim { id: "eq48.speed_rate", equation: "48", claim: "v' = (Gamma + g1[6] w2)/g1[5] - (v alpha_dot)/g1[5] dg1[5]/dalpha = (g1[5] f2[2] - f2[1] g1[6] + g1[6] w2)/g1[5]", printed: "(48), both lines" }.statement(in_w[5].canonical_string(), in_w[5].equals(&line_1) && in_w[5].equals(&line_2), Method::Exact)
@@ -237,7 +240,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
 
     // f_ss in closed form: M_b c_z R g sin α / g₁[5], whose derivative in α is
     // M_b c_z R g ((M_b R² + 2 M_w R² + 2 I_wa) cos α + M_b c_z R)/g₁[5]².
-    let closed = (&parse("M_b*c_z*R*g")? * &Expr::sin("alpha")?).checked_div(g1_5)?;
+    let closed = (&parse("M_b*c_z*R*g")? * &Expr::sin(ALPHA)).checked_div(g1_5)?;
     out.push(
         Claim {
             id: "V.f_ss_closed_form",
@@ -252,16 +255,16 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         ),
     );
     let odd = |e: &Expr| -> Result<bool, AlgebraError> {
-        Ok(e.substitute(&[("sin_alpha", &-&Expr::sin("alpha")?)])?
+        Ok(e.substitute(&[(SIN_ALPHA, &-&Expr::sin(ALPHA))])?
             .equals(&-e))
     };
     let (steady_odd, full_odd) = (odd(&steady)?, odd(&feedback.f_ss)?);
     out.push(Claim { id: "V.f_ss_odd", equation: "V", claim: "f_ss(alpha) is odd on (-pi/2, pi/2), and f_ss(alpha, theta_dot) of (61) stays odd in alpha (Section VI-A)", printed: "odd" }.statement(format!("f_ss(-alpha) = -f_ss(alpha): {steady_odd}; f_ss(-alpha, theta_dot) = -f_ss(alpha, theta_dot): {full_odd}"), steady_odd && full_odd, Method::Exact));
-    let slope = steady.partial("alpha")?;
+    let slope = steady.partial(ALPHA);
     let slope_numerator = &slope * &g1_5.pow(2);
     let k1 = parse("M_b*R^2 + 2*M_w*R^2 + 2*I_wa")?;
     let expected_numerator =
-        &parse("M_b*c_z*R*g")? * &(&(&k1 * &Expr::cos("alpha")?) + &parse("M_b*c_z*R")?);
+        &parse("M_b*c_z*R*g")? * &(&(&k1 * &Expr::cos(ALPHA)) + &parse("M_b*c_z*R")?);
     let increasing = slope_numerator.equals(&expected_numerator)
         && expected_numerator.is_positive_for_positive_variables();
     let mut monotone = Claim {
@@ -335,17 +338,17 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     // Section VI-A: the range of f_ss grows with |θ̇|: f_ss(α, θ̇) − f_ss(α, 0) =
     // θ̇² sin α · N(cos α)/g₁[5], and N must be positive on the range.
     let theta_term = (&feedback.f_ss - &steady)
-        .checked_div(&var("theta_dot")?.pow(2))?
-        .checked_div(&Expr::sin("alpha")?)?;
+        .checked_div(&var(THETA_DOT).pow(2))?
+        .checked_div(&Expr::sin(ALPHA))?;
     let numerator = &theta_term * g1_5;
-    let ends = if theta_term.depends_on("theta_dot") {
+    let ends = if theta_term.depends_on(THETA_DOT) {
         None
     } else {
         affine_in_cos_alpha(&numerator)?
     };
     let mut table_i_at_2r = crate::section3::rational_point()?;
     for (name, value) in table_i_at_2r.iter_mut() {
-        if *name == "c_z" {
+        if *name == C_Z {
             *value = Expr::ratio(1, 2)?;
         }
     }

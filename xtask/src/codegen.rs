@@ -13,7 +13,10 @@ use quote::quote;
 use wip_derive::description::{paper_parameters, Parameter, PARAMETERS};
 use wip_derive::feedback::{derive_feedback, Feedback};
 use wip_derive::lie::jacobian;
-use wip_derive::model::STATE;
+use wip_derive::variables::{
+    Argument, Var, ALPHA, ALPHA_DOT, COS_ALPHA, COS_THETA, INPUTS, SIN_ALPHA, SIN_THETA, STATE,
+    TAU_L, TAU_R, THETA, THETA_DOT, V, V_1, V_2, W_1, W_2, X_O, Y_O,
+};
 use wip_derive::{derive, DerivedModel, Expr, Matrix, Variant};
 
 use crate::optimize::{optimize, rust_name, OperationCount};
@@ -37,8 +40,9 @@ struct KernelSpec {
     name: &'static str,
     /// Its documentation: what it computes and which equations it implements.
     doc: &'static str,
-    /// The non-parameter inputs, in argument order (model variable names).
-    arguments: &'static [&'static str],
+    /// The non-parameter inputs, in argument order (their names are the
+    /// emitted functions' argument names).
+    arguments: &'static [Var],
     /// The outputs, in order.
     outputs: Vec<Expr>,
 }
@@ -71,25 +75,14 @@ pub struct Generation {
     pub verification: wip_verify::Verification,
 }
 
-const STATE_RATES: &[&str] = &["sin_alpha", "cos_alpha", "alpha_dot", "v", "theta_dot"];
-const STATE_AND_INPUTS: &[&str] = &[
-    "sin_theta",
-    "cos_theta",
-    "sin_alpha",
-    "cos_alpha",
-    "alpha_dot",
-    "v",
-    "theta_dot",
-    "tau_r",
-    "tau_l",
+const STATE_RATES: &[Var] = &[SIN_ALPHA, COS_ALPHA, ALPHA_DOT, V, THETA_DOT];
+const STATE_AND_INPUTS: &[Var] = &[
+    SIN_THETA, COS_THETA, SIN_ALPHA, COS_ALPHA, ALPHA_DOT, V, THETA_DOT, TAU_R, TAU_L,
 ];
 
 /// The right-hand side f(x) + g(x) u of (13) as a column.
 fn state_derivative_column(model: &DerivedModel) -> Result<Matrix, String> {
-    let inputs = [
-        Expr::var("tau_r").map_err(|e| e.to_string())?,
-        Expr::var("tau_l").map_err(|e| e.to_string())?,
-    ];
+    let inputs = [Expr::var(TAU_R), Expr::var(TAU_L)];
     let mut entries = Vec::new();
     for i in 0..7 {
         let mut entry = model.drift.get(i, 0).clone();
@@ -123,7 +116,7 @@ fn dynamics_specs(model: &DerivedModel) -> Result<Vec<KernelSpec>, String> {
         KernelSpec {
             name: "g",
             doc: "Rows 5–7 of g of (13), row by row: `[g[5][τ_r], g[5][τ_l], g[6][τ_r], g[6][τ_l], g[7][τ_r], g[7][τ_l]]`. A function of cos α alone (the optimizer refuses to emit it if it depended on anything else), so a caller needs no sine.",
-            arguments: &["cos_alpha"],
+            arguments: &[COS_ALPHA],
             outputs: g_outputs,
         },
         KernelSpec {
@@ -147,47 +140,47 @@ fn map_specs(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<KernelSpec
         KernelSpec {
             name: "d_alpha",
             doc: "D_α of (80), with the sign convention D_α = −R² det of the (α̇, v) block of SᵀMS.",
-            arguments: &["sin_alpha", "cos_alpha"],
+            arguments: &[SIN_ALPHA, COS_ALPHA],
             outputs: vec![model.d_alpha.clone()],
         },
         KernelSpec {
             name: "g_alpha",
             doc: "G_α of (81): R² times the (θ̇, θ̇) entry of SᵀMS.",
-            arguments: &["sin_alpha", "cos_alpha"],
+            arguments: &[SIN_ALPHA, COS_ALPHA],
             outputs: vec![model.g_alpha.clone()],
         },
         KernelSpec {
             name: "g1_pitch_and_speed",
             doc: "`[g₁[5], g₁[6]]` of (26)–(27): the pitch and speed accelerations per unit v₁ after the feedback (23).",
-            arguments: &["sin_alpha", "cos_alpha"],
+            arguments: &[SIN_ALPHA, COS_ALPHA],
             outputs: vec![feedback.g1_5.clone(), feedback.g1_6.clone()],
         },
         KernelSpec {
             name: "f_ss",
             doc: "f_ss(α, θ̇) of (61): the heading acceleration v̇ at α̇ = 0 and w₂ = 0, from (48).",
-            arguments: &["sin_alpha", "cos_alpha", "theta_dot"],
+            arguments: &[SIN_ALPHA, COS_ALPHA, THETA_DOT],
             outputs: vec![feedback.f_ss.clone()],
         },
         KernelSpec {
             name: "v_from_w",
             doc: "`[v₁, v₂]` from the linearized inputs (w₁, w₂), inverting (33)–(34).",
-            arguments: &["sin_alpha", "cos_alpha", "alpha_dot", "v", "theta_dot", "w_1", "w_2"],
+            arguments: &[SIN_ALPHA, COS_ALPHA, ALPHA_DOT, V, THETA_DOT, W_1, W_2],
             outputs: vec![feedback.v1_of_w.clone(), feedback.v2_of_w.clone()],
         },
         KernelSpec {
             name: "torques_from_v",
             doc: "`[τ_r, τ_l]` from (v₁, v₂), inverting the feedback (23).",
-            arguments: &["sin_alpha", "cos_alpha", "v_1", "v_2"],
+            arguments: &[SIN_ALPHA, COS_ALPHA, V_1, V_2],
             outputs: vec![feedback.tau_r_of_v.clone(), feedback.tau_l_of_v.clone()],
         },
         KernelSpec {
             name: "axle_rates",
             doc: "`[ω_r, ω_l]`: each wheel's rate relative to the body about the axle, φ̇ − α̇, as a function of the state: the coefficients of τ_r and τ_l in the motors' power Eᵀ S ν. A torque acting between the body and a wheel (a motor's, or axle friction's) has exactly this power per N m.",
             arguments: STATE_RATES,
-            outputs: ["tau_r", "tau_l"]
+            outputs: INPUTS
                 .iter()
-                .map(|input| model.motor_power_of_state.partial(input).map_err(|e| e.to_string()))
-                .collect::<Result<_, _>>()?,
+                .map(|input| model.motor_power_of_state.partial(*input))
+                .collect(),
         },
         KernelSpec {
             name: "total_energy",
@@ -212,10 +205,19 @@ fn reduced_specs(model: &DerivedModel) -> Result<Vec<KernelSpec>, String> {
     let input = &model.reduced_input_matrix;
     for (what, entries) in [("S^T M S", mass.entries()), ("S^T E", input.entries())] {
         for entry in entries {
-            for name in ["theta", "alpha_dot", "v", "theta_dot", "x_o", "y_o"] {
-                if entry.depends_on(name) || entry.depends_on(&format!("sin_{name}")) {
+            let others = [
+                Argument::Angle(THETA),
+                Argument::Var(ALPHA_DOT),
+                Argument::Var(V),
+                Argument::Var(THETA_DOT),
+                Argument::Var(X_O),
+                Argument::Var(Y_O),
+            ];
+            for other in others {
+                if entry.depends_on(other) {
                     return Err(format!(
-                        "{what} depends on `{name}`; the Jacobians' assembly assumes it depends on alpha only"
+                        "{what} depends on `{}`; the Jacobians' assembly assumes it depends on alpha only",
+                        other.name()
                     ));
                 }
             }
@@ -228,18 +230,14 @@ fn reduced_specs(model: &DerivedModel) -> Result<Vec<KernelSpec>, String> {
         .chain(input.entries())
         .cloned()
         .collect();
-    let by_alpha = |m: &Matrix| -> Result<Vec<Expr>, String> {
-        m.entries()
-            .iter()
-            .map(|e| e.partial("alpha").map_err(|e| e.to_string()))
-            .collect()
-    };
-    let bias_by_state = jacobian(bias, &STATE).map_err(|e| e.to_string())?;
-    let mut derivative_outputs = by_alpha(mass)?;
+    let by_alpha =
+        |m: &Matrix| -> Vec<Expr> { m.entries().iter().map(|e| e.partial(ALPHA)).collect() };
+    let bias_by_state = jacobian(bias, &STATE);
+    let mut derivative_outputs = by_alpha(mass);
     derivative_outputs.extend(bias_by_state.entries().iter().cloned());
-    derivative_outputs.extend(by_alpha(input)?);
+    derivative_outputs.extend(by_alpha(input));
     let kinematics = model.drift.select(&[0, 1, 2, 3], &[0]);
-    let kinematics_by_state = jacobian(&kinematics, &STATE).map_err(|e| e.to_string())?;
+    let kinematics_by_state = jacobian(&kinematics, &STATE);
     Ok(vec![
         KernelSpec {
             name: "reduced_terms",
@@ -256,13 +254,13 @@ fn reduced_specs(model: &DerivedModel) -> Result<Vec<KernelSpec>, String> {
         KernelSpec {
             name: "kinematics",
             doc: "Rows 1–4 of ẋ of (13): `[ẋ_o, ẏ_o, θ̇, α̇]` from q̇ = S ν (9).",
-            arguments: &["sin_theta", "cos_theta", "alpha_dot", "v", "theta_dot"],
+            arguments: &[SIN_THETA, COS_THETA, ALPHA_DOT, V, THETA_DOT],
             outputs: kinematics.entries().to_vec(),
         },
         KernelSpec {
             name: "kinematics_jacobian",
             doc: "∂[ẋ_o, ẏ_o, θ̇, α̇]/∂x (4×7, row by row).",
-            arguments: &["sin_theta", "cos_theta", "alpha_dot", "v", "theta_dot"],
+            arguments: &[SIN_THETA, COS_THETA, ALPHA_DOT, V, THETA_DOT],
             outputs: kinematics_by_state.entries().to_vec(),
         },
     ])
@@ -290,6 +288,12 @@ fn ident(name: &str) -> Ident {
     Ident::new(name, Span::call_site())
 }
 
+/// The variable of a parameter of the description.
+fn parameter_variable(parameter: &Parameter) -> Result<Var, String> {
+    wip_derive::variables::of_parameter(parameter)
+        .ok_or_else(|| format!("`{}` is not a variable of the algebra", parameter.symbol))
+}
+
 /// The parameters of a model, in field order.
 fn parameters_of(variant: Variant) -> Vec<&'static Parameter> {
     match variant {
@@ -313,18 +317,17 @@ fn describe(operations: &OperationCount) -> String {
 /// `name_precompute(p)` (the parameter-only values) and `name_with(c, …)`
 /// (one call from those values).
 fn emit_kernel(spec: &KernelSpec, variant: Variant) -> Result<(TokenStream, KernelReport), String> {
-    let parameters: Vec<String> = parameters_of(variant)
+    let parameters: Vec<Var> = parameters_of(variant)
         .iter()
-        .map(|p| p.symbol.to_string())
-        .collect();
-    let arguments: Vec<String> = spec.arguments.iter().map(|a| a.to_string()).collect();
-    let body = optimize(&spec.outputs, &parameters, &arguments)
+        .map(|p| parameter_variable(p))
+        .collect::<Result<_, _>>()?;
+    let body = optimize(&spec.outputs, &parameters, spec.arguments)
         .map_err(|e| format!("kernel `{}` ({variant}): {e}", spec.name))?;
     let parameter_bindings: Vec<TokenStream> = body
         .used_parameters
         .iter()
-        .map(|symbol| {
-            let field = ident(&rust_name(symbol));
+        .map(|field| {
+            let field = ident(field);
             quote!(let #field = p.#field;)
         })
         .collect();
@@ -333,10 +336,11 @@ fn emit_kernel(spec: &KernelSpec, variant: Variant) -> Result<(TokenStream, Kern
         .arguments
         .iter()
         .map(|a| {
-            if body.used_arguments.iter().any(|u| u == a) {
-                ident(&rust_name(a))
+            let name = rust_name(*a);
+            if body.used_arguments.contains(&name) {
+                ident(&name)
             } else {
-                ident(&format!("_{}", rust_name(a)))
+                ident(&format!("_{name}"))
             }
         })
         .collect();

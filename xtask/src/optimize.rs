@@ -14,13 +14,11 @@ use std::collections::BTreeMap;
 
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
-use wip_derive::algebra::VariableMap;
-use wip_derive::description::by_symbol;
 use wip_derive::evaluation::{
     instruction_stream, split_instruction_stream, Coefficient, Instruction, InstructionStream,
     Monomial, Slot, SplitRational,
 };
-use wip_derive::Expr;
+use wip_derive::{Expr, Var};
 
 /// The operations of an emitted kernel, counted as binary floating-point operations.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -67,9 +65,9 @@ pub struct OptimizedBody {
     /// The outputs as the precomputation would read them (for outputs that
     /// depend on the parameters only).
     pub raw_outputs: Vec<TokenStream>,
-    /// The parameters the precomputation reads.
+    /// The parameters the precomputation reads (their field names).
     pub used_parameters: Vec<String>,
-    /// The arguments (non-parameter inputs) the per-call statements read.
+    /// The arguments (non-parameter inputs) the per-call statements read (their identifiers).
     pub used_arguments: Vec<String>,
     /// The operations of one call with the precomputed values.
     pub operations: OperationCount,
@@ -79,10 +77,10 @@ pub struct OptimizedBody {
 
 /// The identifier of a variable of the model in the emitted code: parameters
 /// take the field names of the emitted `Params`; every other variable keeps its name.
-pub fn rust_name(variable: &str) -> String {
-    match by_symbol(variable) {
+pub fn rust_name(variable: Var) -> String {
+    match variable.parameter() {
         Some(parameter) => parameter.field.to_string(),
-        None => variable.to_string(),
+        None => variable.name().to_string(),
     }
 }
 
@@ -166,7 +164,7 @@ impl Emitter<'_> {
                     .inputs
                     .get(*i)
                     .ok_or_else(|| format!("the evaluator refers to a missing input {i}"))?;
-                let name = ident(&rust_name(name));
+                let name = ident(name);
                 Ok(Value {
                     tokens: quote!(#name),
                     parameter_only: *i < self.parameter_count,
@@ -228,24 +226,31 @@ impl Emitter<'_> {
 /// an error names it.
 pub fn optimize(
     outputs: &[Expr],
-    parameters: &[String],
-    arguments: &[String],
+    parameters: &[Var],
+    arguments: &[Var],
 ) -> Result<OptimizedBody, String> {
-    let inputs: Vec<String> = parameters.iter().chain(arguments).cloned().collect();
-    let map = VariableMap::get();
+    let input_variables: Vec<Var> = parameters.iter().chain(arguments).copied().collect();
     for (index, output) in outputs.iter().enumerate() {
-        for name in map.names() {
-            if output.depends_on(name) && !inputs.contains(name) {
+        for variable in Var::all() {
+            if output.depends_on(variable) && !input_variables.contains(&variable) {
                 return Err(format!(
-                    "output {index} depends on `{name}`, which is not an input of its kernel"
+                    "output {index} depends on `{variable}`, which is not an input of its kernel"
                 ));
             }
         }
     }
-    let input_names: Vec<&str> = inputs.iter().map(String::as_str).collect();
-    let stream = instruction_stream(outputs, &input_names).map_err(|e| e.to_string())?;
+    let names =
+        |variables: &[Var]| -> Vec<String> { variables.iter().copied().map(rust_name).collect() };
+    let inputs = names(&input_variables);
+    let stream = instruction_stream(outputs, &input_variables).map_err(|e| e.to_string())?;
     let direct = emit(&stream, outputs.len(), &inputs, parameters.len(), "t")?;
-    let split = optimize_split(outputs, parameters, arguments)?;
+    let split = optimize_split(
+        outputs,
+        parameters,
+        arguments,
+        &names(parameters),
+        &names(arguments),
+    )?;
     // The form with less work per call.
     Ok(if split.operations.total() < direct.operations.total() {
         split
@@ -261,12 +266,12 @@ pub fn optimize(
 /// that a call is a short polynomial in the arguments.
 fn optimize_split(
     outputs: &[Expr],
+    parameter_variables: &[Var],
+    argument_variables: &[Var],
     parameters: &[String],
     arguments: &[String],
 ) -> Result<OptimizedBody, String> {
-    let argument_names: Vec<&str> = arguments.iter().map(String::as_str).collect();
-    let map = VariableMap::get();
-    let is_constant = |e: &Expr| !map.names().iter().any(|n| e.depends_on(n));
+    let is_constant = |e: &Expr| !Var::all().any(|v| e.depends_on(v));
     let mut coefficients: Vec<Expr> = Vec::new();
     let mut coefficient_of = |e: &Expr| -> Coefficient {
         if is_constant(e) {
@@ -283,9 +288,7 @@ fn optimize_split(
     };
     let mut call_outputs = Vec::with_capacity(outputs.len());
     for output in outputs {
-        let (numerator, denominator) = output
-            .split_by(&argument_names)
-            .map_err(|e| e.to_string())?;
+        let (numerator, denominator) = output.split_by(argument_variables);
         let mut monomials = |terms: &[(Vec<u16>, Expr)]| -> Vec<Monomial> {
             terms
                 .iter()
@@ -303,12 +306,11 @@ fn optimize_split(
         });
     }
     // The coefficients: one precomputation over the parameters.
-    let parameter_names: Vec<&str> = parameters.iter().map(String::as_str).collect();
     let precomputation = if coefficients.is_empty() {
         None
     } else {
         let stream =
-            instruction_stream(&coefficients, &parameter_names).map_err(|e| e.to_string())?;
+            instruction_stream(&coefficients, parameter_variables).map_err(|e| e.to_string())?;
         Some(emit(
             &stream,
             coefficients.len(),
@@ -321,7 +323,7 @@ fn optimize_split(
     let k_names: Vec<String> = (0..coefficients.len()).map(|j| format!("k_{j}")).collect();
     let mut call_names: Vec<String> = k_names.clone();
     call_names.extend(arguments.iter().cloned());
-    let stream = split_instruction_stream(&call_outputs, k_names.len(), &argument_names)
+    let stream = split_instruction_stream(&call_outputs, k_names.len(), argument_variables)
         .map_err(|e| e.to_string())?;
     let call = emit(&stream, outputs.len(), &call_names, k_names.len(), "t")?;
     let mut precompute_statements = Vec::new();

@@ -669,7 +669,7 @@ fn functions_and_model(flavor: Flavor, precomputed: &dyn Fn(&str) -> usize) -> T
 pub fn lib_rs(parameters: &[&Parameter], precomputed: &dyn Fn(&str) -> usize) -> TokenStream {
     let params = params_type(parameters, Flavor::Paper);
     let functions = functions_and_model(Flavor::Paper, precomputed);
-    let state_names = wip_derive::model::STATE;
+    let state_names = wip_derive::variables::STATE.map(|s| s.name());
     quote! {
         //! The dynamics of the wheeled inverted pendulum of Pathak, Franch and
         //! Agrawal (IEEE T-RO 2005), emitted by `cargo xtask regenerate` from the
