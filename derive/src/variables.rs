@@ -29,16 +29,16 @@ impl Var {
         name_of(self.index())
     }
 
-    /// The parameter of the description this variable is, if it is one.
+    /// The parameter of the description this variable is, if it is one (the
+    /// parameters are the first variables, in the description's order).
     pub fn parameter(self) -> Option<&'static crate::description::Parameter> {
-        PARAMETERS.iter().find(|p| p.symbol == self.name())
+        PARAMETERS.get(self.index())
     }
 
     /// Every variable, in the list's order.
     pub fn all() -> impl Iterator<Item = Var> {
         (0..COUNT).map(|i| Var(i as u16))
     }
-
 }
 
 impl fmt::Debug for Var {
@@ -146,17 +146,14 @@ pub struct Coordinate {
     pub acceleration: Var,
 }
 
-/// TEMPORARY: the variable order of the parameters before the description defined it.
-const PARAMETER_ORDER: [&str; 13] = [
-    "M_b", "M_w", "R", "b", "c_x", "c_z", "I_xx", "I_yy", "I_zz", "I_xz", "I_wa", "I_wd", "g",
-];
-
 /// The position of a parameter's symbol in [`PARAMETERS`], at compile time: a
-/// symbol that is not a parameter of the description does not compile.
+/// symbol that is not a parameter of the description does not compile. The
+/// constants below are the handles the physics code uses; the list of
+/// parameters itself (order, units, docs, ranges, Table I) is the description's.
 const fn parameter(symbol: &str) -> Var {
     let mut i = 0;
-    while i < PARAMETER_ORDER.len() {
-        if same(PARAMETER_ORDER[i], symbol) {
+    while i < PARAMETERS.len() {
+        if same(PARAMETERS[i].symbol, symbol) {
             return Var(i as u16);
         }
         i += 1;
@@ -179,31 +176,31 @@ const fn same(a: &str, b: &str) -> bool {
     true
 }
 
-/// Mass of the body (kg).
+/// The parameter `M_b` of [`PARAMETERS`] (its unit, range and value are there).
 pub const M_B: Var = parameter("M_b");
-/// Mass of each wheel (kg).
+/// The parameter `M_w` of [`PARAMETERS`] (its unit, range and value are there).
 pub const M_W: Var = parameter("M_w");
-/// Radius of each wheel (m).
+/// The parameter `R` of [`PARAMETERS`] (its unit, range and value are there).
 pub const R: Var = parameter("R");
-/// Half the distance between the wheels (m).
+/// The parameter `b` of [`PARAMETERS`] (its unit, range and value are there).
 pub const B: Var = parameter("b");
-/// Forward offset of the centre of mass (m; general model only).
+/// The parameter `c_x` of [`PARAMETERS`] (its unit, range and value are there).
 pub const C_X: Var = parameter("c_x");
-/// Height of the centre of mass above the axle (m).
+/// The parameter `c_z` of [`PARAMETERS`] (its unit, range and value are there).
 pub const C_Z: Var = parameter("c_z");
-/// The body's roll inertia (kg m²).
+/// The parameter `I_xx` of [`PARAMETERS`] (its unit, range and value are there).
 pub const I_XX: Var = parameter("I_xx");
-/// The body's pitch inertia (kg m²).
+/// The parameter `I_yy` of [`PARAMETERS`] (its unit, range and value are there).
 pub const I_YY: Var = parameter("I_yy");
-/// The body's yaw inertia (kg m²).
+/// The parameter `I_zz` of [`PARAMETERS`] (its unit, range and value are there).
 pub const I_ZZ: Var = parameter("I_zz");
-/// The body's product of inertia (kg m²; general model only).
+/// The parameter `I_xz` of [`PARAMETERS`] (its unit, range and value are there).
 pub const I_XZ: Var = parameter("I_xz");
-/// A wheel's inertia about its axle (kg m²).
+/// The parameter `I_wa` of [`PARAMETERS`] (its unit, range and value are there).
 pub const I_WA: Var = parameter("I_wa");
-/// A wheel's inertia about a diameter (kg m²).
+/// The parameter `I_wd` of [`PARAMETERS`] (its unit, range and value are there).
 pub const I_WD: Var = parameter("I_wd");
-/// Gravitational acceleration (m/s²).
+/// The parameter `g` of [`PARAMETERS`] (its unit, range and value are there).
 pub const G: Var = parameter("g");
 
 /// Declares the variables after the parameters, in order: a constant each and
@@ -371,7 +368,7 @@ pub const COUNT: usize = PARAMETERS.len() + OTHER_NAMES.len();
 
 fn name_of(index: usize) -> &'static str {
     match index.checked_sub(PARAMETERS.len()) {
-        None => PARAMETER_ORDER[index],
+        None => PARAMETERS[index].symbol,
         Some(other) => OTHER_NAMES[other],
     }
 }
@@ -457,14 +454,15 @@ pub const INPUTS: [Var; 2] = [TAU_R, TAU_L];
 pub fn parameters() -> impl Iterator<Item = (&'static crate::description::Parameter, Var)> {
     PARAMETERS
         .iter()
-        .filter_map(|p| of_parameter(p).map(|v| (p, v)))
+        .enumerate()
+        .map(|(i, p)| (p, Var(i as u16)))
 }
 
-/// The handle of a parameter of the description.
+/// The handle of a parameter of the description (found by its symbol).
 pub fn of_parameter(parameter: &crate::description::Parameter) -> Option<Var> {
-    PARAMETER_ORDER
+    PARAMETERS
         .iter()
-        .position(|p| *p == parameter.symbol)
+        .position(|p| p.symbol == parameter.symbol)
         .map(|i| Var(i as u16))
 }
 
@@ -490,10 +488,14 @@ mod tests {
     }
 
     #[test]
-    fn parameters_come_first() {
-        for p in &PARAMETERS {
-            let variable = of_parameter(p).map(Var::index);
-            assert!(variable.is_some_and(|i| i < PARAMETERS.len()), "{}", p.symbol);
+    fn parameters_come_first_in_the_description_order() {
+        for (i, p) in PARAMETERS.iter().enumerate() {
+            assert_eq!(Var::all().nth(i).map(Var::name), Some(p.symbol));
+            assert_eq!(of_parameter(p).map(Var::index), Some(i));
+            assert_eq!(Var::all().nth(i).and_then(Var::parameter), Some(p));
         }
+        assert!(Var::all()
+            .skip(PARAMETERS.len())
+            .all(|v| v.parameter().is_none()));
     }
 }
