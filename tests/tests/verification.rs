@@ -9,7 +9,7 @@ use wip_derive::model::STATE;
 use wip_derive::variables::{COS_THETA, SIN_THETA, THETA_DOT, V, X_O, Y_O};
 use wip_derive::{derive, Expr, Variant};
 use wip_tests::symbolica_lock;
-use wip_verify::check::{compare, Alternative};
+use wip_verify::check::{Alternative, Claim};
 use wip_verify::{verify_model, Check, Verdict, Verification};
 
 fn verification() -> &'static Verification {
@@ -204,24 +204,24 @@ fn mutation_of_a_transcription_changes_the_verdict() {
         wip_verify::paper::EQ_80_D_ALPHA
     );
     let printed = Expr::parse(&text).unwrap();
-    let c = compare(
-        "eq84.g2.5",
-        "84",
-        "mutated",
-        &text,
-        Some(&printed),
-        model.input_fields.get(4, 1),
-        vec![],
-    );
+    let c = Claim {
+        id: "eq84.g2.5",
+        equation: "84",
+        claim: "mutated",
+        printed: &text,
+    }
+    .compare(&printed, model.input_fields.get(4, 1), vec![]);
     assert_eq!(c.verdict, Verdict::Fails);
     // A wrong correction is not accepted either.
     let wrong = Expr::parse("1").unwrap();
-    let c = compare(
-        "eq84.g2.5",
-        "84",
-        "mutated",
-        &text,
-        Some(&printed),
+    let c = Claim {
+        id: "eq84.g2.5",
+        equation: "84",
+        claim: "mutated",
+        printed: &text,
+    }
+    .compare(
+        &printed,
         model.input_fields.get(4, 1),
         vec![Alternative::Correction("wrong".into(), wrong)],
     );

@@ -119,22 +119,33 @@ impl Claim<'_> {
     }
 
     /// As [`Claim::compare`], for a printed expression that may be missing
-    /// (a transcription that does not parse, a term the paper leaves out).
+    /// (a transcription that does not parse, a term the paper leaves out):
+    /// exact equality first, then each alternative in turn; the first that
+    /// holds exactly gives the verdict.
     pub fn compare_with(
         &self,
         printed: Option<&Expr>,
         derived: &Expr,
         alternatives: Vec<Alternative>,
     ) -> Check {
-        compare(
-            self.id,
-            self.equation,
-            self.claim,
-            self.printed,
-            printed,
-            derived,
-            alternatives,
-        )
+        let mut check = self.statement(derived.canonical_string(), false, Method::Exact);
+        if printed.is_some_and(|p| p.equals(derived)) {
+            check.verdict = Verdict::Matches;
+            return check;
+        }
+        for alternative in alternatives {
+            let (verdict, description, candidate) = match alternative {
+                Alternative::Convention(d, e) => (Verdict::MatchesUnderConvention, d, e),
+                Alternative::Correction(d, e) => (Verdict::Differs, d, e),
+                Alternative::Reading(d, e) => (Verdict::Ocr, d, e),
+            };
+            if candidate.equals(derived) {
+                check.verdict = verdict;
+                check.correction = Some(description);
+                return check;
+            }
+        }
+        check
     }
 
     /// A check that `difference` is exactly zero.
@@ -189,48 +200,6 @@ pub fn transcribed(id: &str, text: &str) -> Result<Expr, AlgebraError> {
     Expr::parse(text).map_err(|e| {
         AlgebraError::UnknownSymbol(format!("transcription of {id} does not parse: {e}"))
     })
-}
-
-/// Decides the verdict of a printed expression against a derived one: exact
-/// equality first, then each alternative in turn; the first that holds exactly
-/// gives the verdict.
-pub fn compare(
-    id: &str,
-    equation: &str,
-    claim: &str,
-    printed_text: &str,
-    printed: Option<&Expr>,
-    derived: &Expr,
-    alternatives: Vec<Alternative>,
-) -> Check {
-    let mut check = Check {
-        id: id.to_string(),
-        equation: equation.to_string(),
-        claim: claim.to_string(),
-        verdict: Verdict::Fails,
-        printed: printed_text.to_string(),
-        derived: derived.canonical_string(),
-        correction: None,
-        method: Method::Exact,
-        required: false,
-    };
-    if printed.is_some_and(|p| p.equals(derived)) {
-        check.verdict = Verdict::Matches;
-        return check;
-    }
-    for alternative in alternatives {
-        let (verdict, description, candidate) = match alternative {
-            Alternative::Convention(d, e) => (Verdict::MatchesUnderConvention, d, e),
-            Alternative::Correction(d, e) => (Verdict::Differs, d, e),
-            Alternative::Reading(d, e) => (Verdict::Ocr, d, e),
-        };
-        if candidate.equals(derived) {
-            check.verdict = verdict;
-            check.correction = Some(description);
-            return check;
-        }
-    }
-    check
 }
 
 impl Check {

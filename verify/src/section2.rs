@@ -42,10 +42,9 @@ pub fn row_parts(row: &Expr) -> Result<Option<RowParts>, AlgebraError> {
     }))
 }
 
+/// A matrix claim; `claim.printed` is ignored: the printed entries are the text.
 fn matrix_check(
-    id: &str,
-    equation: &str,
-    claim: &str,
+    claim: Claim<'_>,
     printed: &[Vec<&str>],
     derived: &Matrix,
 ) -> Result<Check, AlgebraError> {
@@ -73,10 +72,8 @@ fn matrix_check(
         .join("; ");
     let holds = printed_matrix.equals(derived);
     Ok(Claim {
-        id,
-        equation,
-        claim,
         printed: &text,
+        ..claim
     }
     .statement(derived_text, holds, Method::Exact))
 }
@@ -108,25 +105,34 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
     // (6)–(8).
     let e: Vec<Vec<&str>> = EQ_6_E.iter().map(|r| r.to_vec()).collect();
     out.push(matrix_check(
-        "eq6.E",
-        "6",
-        "the input matrix E(q)",
+        Claim {
+            id: "eq6.E",
+            equation: "6",
+            claim: "the input matrix E(q)",
+            printed: "",
+        },
         &e,
         &model.input_matrix,
     )?);
     let a: Vec<Vec<&str>> = EQ_7_A.iter().map(|r| r.to_vec()).collect();
     out.push(matrix_check(
-        "eq7.A",
-        "7",
-        "the constraint matrix A(q)",
+        Claim {
+            id: "eq7.A",
+            equation: "7",
+            claim: "the constraint matrix A(q)",
+            printed: "",
+        },
         &a,
         &model.constraint_matrix,
     )?);
     let s: Vec<Vec<&str>> = EQ_8_S.iter().map(|r| r.to_vec()).collect();
     out.push(matrix_check(
-        "eq8.S",
-        "8",
-        "the null space S(q) of A(q)",
+        Claim {
+            id: "eq8.S",
+            equation: "8",
+            claim: "the null space S(q) of A(q)",
+            printed: "",
+        },
         &s,
         &model.null_space,
     )?);
@@ -443,21 +449,12 @@ fn same(a: &[Expr], b: &[Expr]) -> bool {
 
 /// A vector claim: matches as printed, or under the stated reading (`ocr`), or fails.
 fn vector_check(
-    id: &str,
-    equation: &str,
-    claim: &str,
-    printed_text: &str,
+    claim: Claim<'_>,
     printed: Option<&[Expr]>,
     derived: &[Expr],
     reading: Option<(&str, &[Expr])>,
 ) -> Check {
-    let mut check = Claim {
-        id,
-        equation,
-        claim,
-        printed: printed_text,
-    }
-    .statement(
+    let mut check = claim.statement(
         show_vector(derived),
         printed.is_some_and(|p| same(p, derived)),
         Method::Exact,
@@ -508,10 +505,12 @@ fn input_affine_form(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
     let upper = column(&s_nu, 0..4);
     let drift_upper = column(&model.drift, 0..4);
     out.push(vector_check(
-        "eq13.f1",
-        "13",
-        "the upper part of f(x) is S_r v",
-        "S_r v",
+        Claim {
+            id: "eq13.f1",
+            equation: "13",
+            claim: "the upper part of f(x) is S_r v",
+            printed: "S_r v",
+        },
         Some(&upper),
         &drift_upper,
         None,
@@ -536,10 +535,12 @@ fn input_affine_form(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
     let as_read = lower(&mass.mul(&s_dot.mul(&nu)))?;
     let drift_lower = column(&model.drift, 4..7);
     out.push(vector_check(
-        "eq13.f2",
-        "13",
-        "the lower part of f(x) is -(S^T M S)^{-1} S^T (M S v + V)",
-        "-(S^T M S)^-1 S^T (M S v + V(q_r, q_r'))",
+        Claim {
+            id: "eq13.f2",
+            equation: "13",
+            claim: "the lower part of f(x) is -(S^T M S)^{-1} S^T (M S v + V)",
+            printed: "-(S^T M S)^-1 S^T (M S v + V(q_r, q_r'))",
+        },
         Some(&as_printed),
         &drift_lower,
         Some(("M S v reads M S' v, as in (11): the dot over S is lost (with M S v the lower part is wrong)", &as_read)),
@@ -552,10 +553,12 @@ fn input_affine_form(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
     let printed_15 = parse_all(&EQ_15_F1_OCR);
     let reading_15 = parse_all(&EQ_15_F1_READING).unwrap_or_default();
     out.push(vector_check(
-        "eq15.f1",
-        "15",
-        "f1(x) = (v cos(theta), v sin(theta), theta', alpha')^T",
-        "(cos(theta)v - sin(theta)v - theta - alpha)^T",
+        Claim {
+            id: "eq15.f1",
+            equation: "15",
+            claim: "f1(x) = (v cos(theta), v sin(theta), theta', alpha')^T",
+            printed: "(cos(theta)v - sin(theta)v - theta - alpha)^T",
+        },
         printed_15.as_deref(),
         &drift_upper,
         Some(("the dots of theta' and alpha' are lost and the minus signs are column separators: (v cos(theta), v sin(theta), theta', alpha')", &reading_15)),

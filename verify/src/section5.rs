@@ -42,10 +42,7 @@ fn positive_for_either_sign_of_c_z(e: &Expr) -> Result<bool, AlgebraError> {
 /// be `expected_at_one`. If that value is positive for either sign of c_z the
 /// claim matches; otherwise it holds exactly under `condition` (`differs`).
 fn sign_check(
-    id: &str,
-    equation: &str,
-    claim: &str,
-    printed: &str,
+    claim: Claim<'_>,
     e: &Expr,
     condition: &str,
     expected_at_one: &Expr,
@@ -66,13 +63,7 @@ fn sign_check(
         Some((_, at_one)) => positive_for_either_sign_of_c_z(at_one)?,
         None => false,
     };
-    let mut check = Claim {
-        id,
-        equation,
-        claim,
-        printed,
-    }
-    .statement(derived, holds, Method::ExactSign);
+    let mut check = claim.statement(derived, holds, Method::ExactSign);
     if holds && !unconditional {
         // A physical robot has its centre of mass above the ground: at α = 0 its
         // height is h_com = R + c_z > 0. If the value at cos α = 1 is positive for
@@ -149,10 +140,12 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     // g₁[5] > 0 and g₁[6] < 0 on the operating range (Section IV after (36), note 2 of Section V).
     out.push(
         sign_check(
-            "V.g1_5_positive",
-            "V",
-            "g1[5] > 0 for alpha in (-pi/2, pi/2), 'unconditionally' (Section IV after (36); note 2 of Section V)",
-            "g1[5] > 0 unconditionally",
+            Claim {
+                id: "V.g1_5_positive",
+                equation: "V",
+                claim: "g1[5] > 0 for alpha in (-pi/2, pi/2), 'unconditionally' (Section IV after (36); note 2 of Section V)",
+                printed: "g1[5] > 0 unconditionally",
+            },
             g1_5,
             "holds exactly when M_b R (R + c_z) + 2 M_w R^2 + 2 I_wa > 0, i.e. c_z > -R - 2 (M_w R^2 + I_wa)/(M_b R) \
              (-1.43 R for Table I); in particular for every c_z >= -R, not for every c_z",
@@ -162,10 +155,12 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     );
     out.push(
         sign_check(
-            "V.g1_6_negative",
-            "V",
-            "g1[6] < 0 for alpha in (-pi/2, pi/2) (note 2 of Section V)",
-            "g1[6] < 0",
+            Claim {
+                id: "V.g1_6_negative",
+                equation: "V",
+                claim: "g1[6] < 0 for alpha in (-pi/2, pi/2) (note 2 of Section V)",
+                printed: "g1[6] < 0",
+            },
             &(-g1_6),
             "holds exactly when I_yy + M_b c_z (c_z + R) > 0: for every c_z >= 0 or c_z <= -R, and for every c_z when \
              I_yy > M_b R^2 / 4 (Table I: 1.8229 > 0.5469, so for every c_z there)",
