@@ -78,10 +78,32 @@ fn matrix_check(
     .statement(derived_text, holds, Method::Exact))
 }
 
+/// The checks of Section II and the appendix, one function per equation (or per group of equations that share their algebra), in the order of `verification.json`.
+const EQUATIONS: [Equations; 8] = [
+    eq2_3_energies,
+    eq6_8_matrices,
+    energy_balance,
+    input_affine_form,
+    eq80_d_alpha,
+    eq81_g_alpha,
+    eq83_84_input_fields,
+    eq85_89_drift,
+];
+
+type Equations = fn(&DerivedModel) -> Result<Vec<Check>, AlgebraError>;
+
 /// Every check of Section II and the appendix, on the paper model.
 pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
     let mut out = Vec::new();
+    for equation in EQUATIONS {
+        out.extend(equation(model)?);
+    }
+    Ok(out)
+}
 
+/// (2)–(3): the printed energies against the derived ones (compared in wip-derive).
+fn eq2_3_energies(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
     // (2)–(3): the energies (compared in wip-derive, which the derivation reports).
     for (i, c) in compare_energies(model)?.into_iter().enumerate() {
         let (verdict, correction) = match c.comparison {
@@ -102,6 +124,12 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
         });
     }
 
+    Ok(out)
+}
+
+/// (6)–(8): the input matrix E, the constraint matrix A, the null space S, and A S = 0.
+fn eq6_8_matrices(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
     // (6)–(8).
     let e: Vec<Vec<&str>> = EQ_6_E.iter().map(|r| r.to_vec()).collect();
     out.push(matrix_check(
@@ -150,6 +178,12 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
         )
         .required(),
     );
+    Ok(out)
+}
+
+/// Section II: along (13) the total energy changes at the motors' power.
+fn energy_balance(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
     let residual = energy_balance_residual(model)?;
     out.push(
         Claim {
@@ -166,9 +200,12 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
         .required(),
     );
 
-    // (13): the input-affine form, and (15): f₁.
-    out.extend(input_affine_form(model)?);
+    Ok(out)
+}
 
+/// (80): D_α, with the sign convention of its definition.
+fn eq80_d_alpha(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
     // (80): D_α, with the sign convention of the definition.
     let d_printed = transcribed("eq80", EQ_80_D_ALPHA)?;
     let block = model
@@ -181,6 +218,12 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
             "D_alpha = -R^2 det of the (alpha_dot, v) block of S^T M S (the opposite sign of R^2 det)".into(),
             -&d_printed,
         )]));
+    Ok(out)
+}
+
+/// (81): G_α = R² (SᵀMS)_{θ̇θ̇}.
+fn eq81_g_alpha(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
     // (81): G_α.
     let g_printed = transcribed("eq81", EQ_81_G_ALPHA)?;
     out.push(
@@ -193,6 +236,12 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
         .compare_with(Some(&g_printed), &model.g_alpha, vec![]),
     );
 
+    Ok(out)
+}
+
+/// (83)–(84): each entry of g₁ and g₂ (the raw input fields, columns τ_r, τ_l).
+fn eq83_84_input_fields(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
     // (83)–(84): each entry of g₁ and g₂ (the raw input fields, columns τ_r, τ_l).
     let symbols = [("D", EQ_80_D_ALPHA), ("G", EQ_81_G_ALPHA)];
     let over = |numerator: &str, denominator: &str| {
@@ -269,131 +318,215 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
         );
     }
 
-    // (85)–(89): f₂, part by part, then row by row.
-    let f2_1 = model.drift.get(4, 0);
-    let f2_2 = model.drift.get(5, 0);
-    let f2_3 = model.drift.get(6, 0);
-    let (Some(parts_1), Some(parts_2)) = (row_parts(f2_1)?, row_parts(f2_2)?) else {
-        out.push(
-            Claim {
-                id: "eq87.structure",
-                equation: "87",
-                claim: "f2[1] and f2[2] are sums of theta_dot^2, alpha_dot^2 and gravity terms",
-                printed: "underbraced parts of (87)-(88)",
-            }
-            .statement("cross terms present".into(), false, Method::Exact),
-        );
-        return Ok(out);
-    };
-    let k_text = format!("({EQ_86_K_ALPHA_TIMES_4_D_ALPHA})/(4*(D))");
-    let symbols = [
-        ("D", EQ_80_D_ALPHA),
-        ("G", EQ_81_G_ALPHA),
-        ("H", EQ_85_H_BAR),
-        ("K", &k_text),
-    ];
-    let full = |text: &str| with_symbols(&with_symbols(text, &symbols), &symbols);
-    // (85): H̄ is the θ̇² coefficient of f₂[1] times D_α / sin 2α.
-    let sin_2alpha = parse("sin(2*alpha)")?;
-    let h_derived = (&parts_1.theta_dot_squared * &model.d_alpha)
-        .checked_div(&parse("theta_dot^2")?)?
-        .checked_div(&sin_2alpha)?;
-    out.push(
-        Claim {
-            id: "eq85.H_bar",
-            equation: "85",
-            claim: "H_bar, the theta_dot^2 coefficient of f2[1] times D_alpha / sin(2 alpha)",
-            printed: EQ_85_H_BAR,
+    Ok(out)
+}
+
+/// The rows of f₂ and the parts of f₂[1] and f₂[2] that (85)–(88) print,
+/// with the transcriptions' symbols D, G, H, K.
+struct Drift<'a> {
+    model: &'a DerivedModel,
+    parts_1: RowParts,
+    parts_2: RowParts,
+    k_text: String,
+}
+
+impl Drift<'_> {
+    /// A transcription with the symbols D, G, H, K written out.
+    fn full(&self, text: &str) -> String {
+        let symbols = [
+            ("D", EQ_80_D_ALPHA),
+            ("G", EQ_81_G_ALPHA),
+            ("H", EQ_85_H_BAR),
+            ("K", self.k_text.as_str()),
+        ];
+        with_symbols(&with_symbols(text, &symbols), &symbols)
+    }
+
+    fn row(&self, i: usize) -> &Expr {
+        self.model.drift.get(3 + i, 0)
+    }
+}
+
+/// (87)'s gravity part, with the denominator the other parts have.
+fn gravity_corrected() -> String {
+    format!("({EQ_87_F21_ALPHA})/D")
+}
+
+/// (88)'s α̇² term, which the text leaves out.
+const EQ_88_MISSING: &str = "-(M_b*R^2*c_z*I_yy + M_b^2*R^2*c_z^3)*sin(alpha)*alpha_dot^2/D";
+
+/// (85)–(89): f₂, part by part, then row by row; if f₂[1] or f₂[2] is not a
+/// sum of θ̇², α̇² and gravity terms, one failing structure check.
+fn eq85_89_drift(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
+    let (Some(parts_1), Some(parts_2)) = (
+        row_parts(model.drift.get(4, 0))?,
+        row_parts(model.drift.get(5, 0))?,
+    ) else {
+        return Ok(vec![Claim {
+            id: "eq87.structure",
+            equation: "87",
+            claim: "f2[1] and f2[2] are sums of theta_dot^2, alpha_dot^2 and gravity terms",
+            printed: "underbraced parts of (87)-(88)",
         }
-        .compare_with(Some(&transcribed("eq85", EQ_85_H_BAR)?), &h_derived, vec![]),
-    );
-    // (86): K_α is the θ̇² coefficient of f₂[2].
-    let k_derived = parts_2
+        .statement("cross terms present".into(), false, Method::Exact)]);
+    };
+    let drift = Drift {
+        model,
+        parts_1,
+        parts_2,
+        k_text: format!("({EQ_86_K_ALPHA_TIMES_4_D_ALPHA})/(4*(D))"),
+    };
+    let parts: [DriftEquation; 6] = [
+        eq85_h_bar,
+        eq86_k_alpha,
+        eq87_88_parts,
+        eq87_gravity,
+        eq88_alpha_dot,
+        eq87_89_rows,
+    ];
+    let mut out = Vec::new();
+    for part in parts {
+        out.extend(part(&drift)?);
+    }
+    Ok(out)
+}
+
+type DriftEquation = fn(&Drift<'_>) -> Result<Vec<Check>, AlgebraError>;
+
+/// (85): H̄ is the θ̇² coefficient of f₂[1] times D_α / sin 2α.
+fn eq85_h_bar(drift: &Drift<'_>) -> Result<Vec<Check>, AlgebraError> {
+    let h_derived = (&drift.parts_1.theta_dot_squared * &drift.model.d_alpha)
+        .checked_div(&parse("theta_dot^2")?)?
+        .checked_div(&parse("sin(2*alpha)")?)?;
+    Ok(vec![Claim {
+        id: "eq85.H_bar",
+        equation: "85",
+        claim: "H_bar, the theta_dot^2 coefficient of f2[1] times D_alpha / sin(2 alpha)",
+        printed: EQ_85_H_BAR,
+    }
+    .compare_with(
+        Some(&transcribed("eq85", EQ_85_H_BAR)?),
+        &h_derived,
+        vec![],
+    )])
+}
+
+/// (86): K_α is the θ̇² coefficient of f₂[2].
+fn eq86_k_alpha(drift: &Drift<'_>) -> Result<Vec<Check>, AlgebraError> {
+    let k_derived = drift
+        .parts_2
         .theta_dot_squared
         .checked_div(&parse("theta_dot^2")?)?;
-    out.push(
-        Claim {
-            id: "eq86.K_alpha",
-            equation: "86",
-            claim: "K_alpha, the theta_dot^2 coefficient of f2[2]",
-            printed: &k_text,
-        }
-        .compare_with(
-            Some(&transcribed("eq86", &full(&k_text))?),
-            &k_derived,
-            vec![],
-        ),
-    );
+    Ok(vec![Claim {
+        id: "eq86.K_alpha",
+        equation: "86",
+        claim: "K_alpha, the theta_dot^2 coefficient of f2[2]",
+        printed: &drift.k_text,
+    }
+    .compare_with(
+        Some(&transcribed("eq86", &drift.full(&drift.k_text))?),
+        &k_derived,
+        vec![],
+    )])
+}
+
+/// (87)–(88): the θ̇² parts of both rows, f₂[1]'s α̇² part and f₂[2]'s gravity part.
+fn eq87_88_parts(drift: &Drift<'_>) -> Result<Vec<Check>, AlgebraError> {
+    let (parts_1, parts_2) = (&drift.parts_1, &drift.parts_2);
     let parts = [
         (
-            "eq87.f21_theta_dot",
-            "87",
-            "f2[1], theta_dot^2 part (f21^theta_dot)",
-            EQ_87_F21_THETA_DOT,
+            Claim {
+                id: "eq87.f21_theta_dot",
+                equation: "87",
+                claim: "f2[1], theta_dot^2 part (f21^theta_dot)",
+                printed: EQ_87_F21_THETA_DOT,
+            },
             &parts_1.theta_dot_squared,
         ),
         (
-            "eq87.alpha_dot",
-            "87",
-            "f2[1], alpha_dot^2 part",
-            EQ_87_ALPHA_DOT_PART,
+            Claim {
+                id: "eq87.alpha_dot",
+                equation: "87",
+                claim: "f2[1], alpha_dot^2 part",
+                printed: EQ_87_ALPHA_DOT_PART,
+            },
             &parts_1.alpha_dot_squared,
         ),
         (
-            "eq88.f22_theta_dot",
-            "88",
-            "f2[2], theta_dot^2 part (f22^theta_dot)",
-            EQ_88_F22_THETA_DOT,
+            Claim {
+                id: "eq88.f22_theta_dot",
+                equation: "88",
+                claim: "f2[2], theta_dot^2 part (f22^theta_dot)",
+                printed: EQ_88_F22_THETA_DOT,
+            },
             &parts_2.theta_dot_squared,
         ),
         (
-            "eq88.f22_alpha",
-            "88",
-            "f2[2], gravity part (f22^alpha)",
-            EQ_88_F22_ALPHA,
+            Claim {
+                id: "eq88.f22_alpha",
+                equation: "88",
+                claim: "f2[2], gravity part (f22^alpha)",
+                printed: EQ_88_F22_ALPHA,
+            },
             &parts_2.at_rest,
         ),
     ];
-    for (id, equation, claim, text, derived) in parts {
-        out.push(
-            Claim {
-                id,
-                equation,
-                claim,
-                printed: text,
-            }
-            .compare_with(Some(&transcribed(id, &full(text))?), derived, vec![]),
-        );
+    parts
+        .iter()
+        .map(|(claim, derived)| {
+            let printed = transcribed(claim.id, &drift.full(claim.printed))?;
+            Ok(claim.compare_with(Some(&printed), derived, vec![]))
+        })
+        .collect()
+}
+
+/// (87): the gravity part is printed without its denominator.
+fn eq87_gravity(drift: &Drift<'_>) -> Result<Vec<Check>, AlgebraError> {
+    let corrected = gravity_corrected();
+    Ok(vec![Claim {
+        id: "eq87.f21_alpha",
+        equation: "87",
+        claim: "f2[1], gravity part (f21^alpha)",
+        printed: EQ_87_F21_ALPHA,
     }
-    // (87): the gravity part is printed without its denominator.
-    let gravity_corrected = format!("({EQ_87_F21_ALPHA})/D");
-    out.push(Claim { id: "eq87.f21_alpha", equation: "87", claim: "f2[1], gravity part (f21^alpha)", printed: EQ_87_F21_ALPHA }.compare_with(Some(&transcribed("eq87", &full(EQ_87_F21_ALPHA))?), &parts_1.at_rest, vec![Alternative::Correction(
-            format!("divide by D_alpha, like the other two parts (perhaps lost in the OCR): {gravity_corrected}"),
-            transcribed("eq87", &full(&gravity_corrected))?,
-        )]));
-    // (88): the α̇² part is missing from the text.
-    let missing = "-(M_b*R^2*c_z*I_yy + M_b^2*R^2*c_z^3)*sin(alpha)*alpha_dot^2/D";
-    out.push(
-        Claim {
-            id: "eq88.alpha_dot",
-            equation: "88",
-            claim: "f2[2], alpha_dot^2 part",
-            printed: "0 (no such term is printed)",
-        }
-        .compare_with(
-            Some(&Expr::zero()),
-            &parts_2.alpha_dot_squared,
-            vec![Alternative::Correction(
-                format!("add the term {missing}"),
-                transcribed("eq88", &full(missing))?,
-            )],
-        ),
-    );
-    // Rows as a whole.
+    .compare_with(
+        Some(&transcribed("eq87", &drift.full(EQ_87_F21_ALPHA))?),
+        &drift.parts_1.at_rest,
+        vec![Alternative::Correction(
+            format!("divide by D_alpha, like the other two parts (perhaps lost in the OCR): {corrected}"),
+            transcribed("eq87", &drift.full(&corrected))?,
+        )],
+    )])
+}
+
+/// (88): the α̇² part is missing from the text.
+fn eq88_alpha_dot(drift: &Drift<'_>) -> Result<Vec<Check>, AlgebraError> {
+    Ok(vec![Claim {
+        id: "eq88.alpha_dot",
+        equation: "88",
+        claim: "f2[2], alpha_dot^2 part",
+        printed: "0 (no such term is printed)",
+    }
+    .compare_with(
+        Some(&Expr::zero()),
+        &drift.parts_2.alpha_dot_squared,
+        vec![Alternative::Correction(
+            format!("add the term {EQ_88_MISSING}"),
+            transcribed("eq88", &drift.full(EQ_88_MISSING))?,
+        )],
+    )])
+}
+
+/// (87)–(89): each row of f₂ as a whole.
+fn eq87_89_rows(drift: &Drift<'_>) -> Result<Vec<Check>, AlgebraError> {
     let row_1 = format!("{EQ_87_F21_THETA_DOT} + {EQ_87_ALPHA_DOT_PART} + {EQ_87_F21_ALPHA}");
-    let row_1_corrected =
-        format!("{EQ_87_F21_THETA_DOT} + {EQ_87_ALPHA_DOT_PART} + {gravity_corrected}");
-    out.push(
+    let row_1_corrected = format!(
+        "{EQ_87_F21_THETA_DOT} + {EQ_87_ALPHA_DOT_PART} + {}",
+        gravity_corrected()
+    );
+    let row_2 = format!("{EQ_88_F22_THETA_DOT} + {EQ_88_F22_ALPHA}");
+    let row_2_corrected = format!("{row_2} + {EQ_88_MISSING}");
+    Ok(vec![
         Claim {
             id: "eq87.row",
             equation: "87",
@@ -401,17 +534,13 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
             printed: &row_1,
         }
         .compare_with(
-            Some(&transcribed("eq87", &full(&row_1))?),
-            f2_1,
+            Some(&transcribed("eq87", &drift.full(&row_1))?),
+            drift.row(1),
             vec![Alternative::Correction(
                 "divide the gravity part by D_alpha".into(),
-                transcribed("eq87", &full(&row_1_corrected))?,
+                transcribed("eq87", &drift.full(&row_1_corrected))?,
             )],
         ),
-    );
-    let row_2 = format!("{EQ_88_F22_THETA_DOT} + {EQ_88_F22_ALPHA}");
-    let row_2_corrected = format!("{row_2} + {missing}");
-    out.push(
         Claim {
             id: "eq88.row",
             equation: "88",
@@ -419,24 +548,25 @@ pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
             printed: &row_2,
         }
         .compare_with(
-            Some(&transcribed("eq88", &full(&row_2))?),
-            f2_2,
+            Some(&transcribed("eq88", &drift.full(&row_2))?),
+            drift.row(2),
             vec![Alternative::Correction(
-                format!("add the alpha_dot^2 term {missing}"),
-                transcribed("eq88", &full(&row_2_corrected))?,
+                format!("add the alpha_dot^2 term {EQ_88_MISSING}"),
+                transcribed("eq88", &drift.full(&row_2_corrected))?,
             )],
         ),
-    );
-    out.push(
         Claim {
             id: "eq89.row",
             equation: "89",
             claim: "f2[3] as a whole",
             printed: EQ_89_F2_3,
         }
-        .compare_with(Some(&transcribed("eq89", &full(EQ_89_F2_3))?), f2_3, vec![]),
-    );
-    Ok(out)
+        .compare_with(
+            Some(&transcribed("eq89", &drift.full(EQ_89_F2_3))?),
+            drift.row(3),
+            vec![],
+        ),
+    ])
 }
 
 fn column(m: &Matrix, rows: std::ops::Range<usize>) -> Vec<Expr> {
