@@ -310,7 +310,7 @@ fn relative_degrees(
 
 /// The checks of Section III, one function per equation (or per claim of the
 /// text), in the order of `verification.json`.
-const EQUATIONS: [fn(&Lie<'_>) -> Result<Vec<Check>, AlgebraError>; 8] = [
+const EQUATIONS: [LieEquation; 8] = [
     eq24_27_fields,
     g0_involutive,
     eq28_brackets,
@@ -320,6 +320,8 @@ const EQUATIONS: [fn(&Lie<'_>) -> Result<Vec<Check>, AlgebraError>; 8] = [
     eq22_max_relative_degree,
     relative_degrees_of_theta_and_alpha,
 ];
+
+type LieEquation = fn(&Lie<'_>) -> Result<Vec<Check>, AlgebraError>;
 
 /// Every check of Section III, and the results for `verification.json`.
 pub fn checks(

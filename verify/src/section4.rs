@@ -72,18 +72,38 @@ fn all_equal(pairs: &[(&Expr, &Expr)]) -> bool {
     pairs.iter().all(|(a, b)| a.equals(b))
 }
 
+/// The checks of Section IV, one function per equation (or per group of equations that share their algebra), in the order of `verification.json`.
+const EQUATIONS: [Equations; 6] = [
+    eq32_chains,
+    eq33_34_inverse_maps,
+    eq35_36_fields_in_w,
+    eq37_41_coordinates,
+    eq42_jacobian,
+    eq43_45_normal_form,
+];
+
+type Equations = fn(&DerivedModel, &Feedback) -> Result<Vec<Check>, AlgebraError>;
+
 /// Every check of Section IV.
 pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
     let mut out = Vec::new();
+    for equation in EQUATIONS {
+        out.extend(equation(model, feedback)?);
+    }
+    Ok(out)
+}
+
+/// (32): the θ and α chains in the inputs v of (23).
+fn eq32_chains(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
     let var = Expr::var;
     let f = &model.drift;
-    let (f2_1, f2_2, f2_3) = (f.get(4, 0), f.get(5, 0), f.get(6, 0));
-    let (g1_5, g1_6) = (&feedback.g1_5, &feedback.g1_6);
+    let f2_1 = f.get(4, 0);
+    let f2_3 = f.get(6, 0);
+    let g1_5 = &feedback.g1_5;
     let (g1, g2) = feedback_fields(feedback);
-    let (v1, v2, w1, w2) = (var(V_1), var(V_2), var(W_1), var(W_2));
-    let zero = Expr::zero();
-    let one = Expr::one();
-
+    let v1 = var(V_1);
+    let v2 = var(V_2);
     // (32): the θ and α chains in the inputs v of (23).
     let in_v: Vec<Expr> = (0..7)
         .map(|i| &(f.get(i, 0) + &(g1.get(i, 0) * &v1)) + &(g2.get(i, 0) * &v2))
@@ -113,6 +133,22 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         ),
     );
 
+    Ok(out)
+}
+
+/// (33)–(34): the inverse maps of wip-derive satisfy the printed feedback.
+fn eq33_34_inverse_maps(
+    model: &DerivedModel,
+    feedback: &Feedback,
+) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let var = Expr::var;
+    let f = &model.drift;
+    let f2_1 = f.get(4, 0);
+    let f2_3 = f.get(6, 0);
+    let g1_5 = &feedback.g1_5;
+    let w1 = var(W_1);
+    let w2 = var(W_2);
     // (33)–(34): the inverse maps of wip-derive satisfy the printed feedback.
     let w1_of = f2_3 + &feedback.v2_of_w;
     let w2_of = f2_1 + &(g1_5 * &feedback.v1_of_w);
@@ -135,6 +171,25 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         .required(),
     );
 
+    Ok(out)
+}
+
+/// (35)–(36): the fields and the drift in the inputs w.
+fn eq35_36_fields_in_w(
+    model: &DerivedModel,
+    feedback: &Feedback,
+) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let var = Expr::var;
+    let f = &model.drift;
+    let f2_1 = f.get(4, 0);
+    let f2_2 = f.get(5, 0);
+    let g1_5 = &feedback.g1_5;
+    let g1_6 = &feedback.g1_6;
+    let w1 = var(W_1);
+    let w2 = var(W_2);
+    let zero = Expr::zero();
+    let one = Expr::one();
     // (35)–(36): the fields and drift in the inputs w.
     let in_w = closed_loop_in_w(model, feedback)?;
     let by_w1: Vec<Expr> = in_w.iter().map(|e| e.partial(W_1)).collect();
@@ -204,6 +259,39 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     ];
     out.push(Claim { id: "eq36.f_bar", equation: "36", claim: "the drift after (33)-(34): (x6 cos x3, x6 sin x3, x7, x5, 0, f2[2] - (g1[6]/g1[5]) f2[1], 0)", printed: "(x6 cos(x3), x6 sin(x3), x7, x5, 0, f2[2] - (g1[6]/g1[5]) f2[1], 0)" }.statement(show_vector(&drift), drift.iter().zip(&printed_36).all(|(a, b)| a.equals(b)), Method::Exact));
 
+    Ok(out)
+}
+
+/// (37)–(41): the coordinates φ₁ = x₁, φ₂ = x₂, φ₃ are annihilated by G_m, and φ₃'s gradient.
+fn eq37_41_coordinates(
+    _model: &DerivedModel,
+    feedback: &Feedback,
+) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let var = Expr::var;
+    let g1_5 = &feedback.g1_5;
+    let g1_6 = &feedback.g1_6;
+    let zero = Expr::zero();
+    let one = Expr::one();
+    let ratio = g1_6.checked_div(g1_5)?;
+    let printed_g1_bar = vec![
+        zero.clone(),
+        zero.clone(),
+        zero.clone(),
+        zero.clone(),
+        zero.clone(),
+        zero.clone(),
+        one.clone(),
+    ];
+    let printed_g2_bar = vec![
+        zero.clone(),
+        zero.clone(),
+        zero.clone(),
+        zero.clone(),
+        one.clone(),
+        ratio.clone(),
+        zero.clone(),
+    ];
     // (37)–(41): the coordinates φ₁ = x₁, φ₂ = x₂, φ₃ are annihilated by G_m.
     let phi3 = phi_3(feedback)?;
     let mut annihilated = true;
@@ -241,7 +329,9 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             grad3[5].canonical_string(),
             grad3[6].canonical_string()
         ), all_equal(&printed_39), Method::Exact));
-    let (a4, a5, a6) = (&grad3[3], &grad3[4], &grad3[5]);
+    let a4 = &grad3[3];
+    let a5 = &grad3[4];
+    let a6 = &grad3[5];
     let integrability = [
         (&a4.partial(ALPHA_DOT), &a5.partial(ALPHA)),
         (&a5.partial(ALPHA), &(-&g1_6.partial(ALPHA))),
@@ -250,6 +340,13 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     ];
     out.push(Claim { id: "eq40.integrability", equation: "40", claim: "da4/dx5 = da5/dx4 = -lambda dg1[6]/dx4 and da4/dx6 = da6/dx4 = lambda dg1[5]/dx4 (lambda = 1)", printed: "(40)" }.statement(format!("da4/dx5 = {}, da4/dx6 = {}", integrability[0].0.canonical_string(), integrability[2].0.canonical_string()), all_equal(&integrability), Method::Exact));
 
+    Ok(out)
+}
+
+/// (42): the Jacobian of the coordinate change T and its determinant in closed form.
+fn eq42_jacobian(_model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let g1_5 = &feedback.g1_5;
     // (42): the Jacobian of T and its determinant in closed form.
     let jacobian_t = coordinate_change_jacobian(feedback)?;
     let determinant = jacobian_t.determinant();
@@ -258,6 +355,27 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         .required(),
     );
 
+    Ok(out)
+}
+
+/// (43)–(45): ż = (dT/dx) ẋ with ẋ of (35)–(36), component by component, and the internal dynamics.
+fn eq43_45_normal_form(
+    model: &DerivedModel,
+    feedback: &Feedback,
+) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let var = Expr::var;
+    let f = &model.drift;
+    let f2_1 = f.get(4, 0);
+    let f2_2 = f.get(5, 0);
+    let g1_5 = &feedback.g1_5;
+    let g1_6 = &feedback.g1_6;
+    let w1 = var(W_1);
+    let w2 = var(W_2);
+    let in_w = closed_loop_in_w(model, feedback)?;
+    let ratio = g1_6.checked_div(g1_5)?;
+    let phi3 = phi_3(feedback)?;
+    let jacobian_t = coordinate_change_jacobian(feedback)?;
     // (43)–(45): ż = (dT/dx) ẋ with ẋ of (35)–(36), component by component.
     let z_dot: Vec<Expr> = (0..7)
         .map(|i| {
@@ -272,27 +390,76 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     let printed_z7 = &(&alpha_dot
         * &(&(-&(&alpha_dot * &g1_6.partial(ALPHA))) + &(&g1_5.partial(ALPHA) * &speed_of_z)))
         + &(g1_5 * &(f2_2 - &(f2_1 * &ratio)));
-    let printed: Vec<(&str, &str, &str, Expr)> = vec![
-        ("eq43.z1", "43", "z1' = z2", var(THETA_DOT)),
-        ("eq43.z2", "43", "z2' = w1", w1.clone()),
-        ("eq44.z3", "44", "z3' = z4", alpha_dot.clone()),
-        ("eq44.z4", "44", "z4' = w2", w2.clone()),
-        ("eq45.z5", "45", "z5' = ((z7 + g1[6] z4)/g1[5]) cos(z1)", &speed_of_z * &Expr::cos(THETA)),
-        ("eq45.z6", "45", "z6' = ((z7 + g1[6] z4)/g1[5]) sin(z1)", &speed_of_z * &Expr::sin(THETA)),
+    let printed: Vec<(Claim<'_>, Expr)> = vec![
         (
-            "eq45.z7",
-            "45",
-            "z7' = z4 (-z4 dg1[6]/dz3 + dg1[5]/dz3 (z7 + g1[6] z4)/g1[5]) + g1[5] (f2[2] - f2[1] g1[6]/g1[5])",
+            Claim {
+                id: "eq43.z1",
+                equation: "43",
+                claim: "the transformed dynamics",
+                printed: "z1' = z2",
+            },
+            var(THETA_DOT),
+        ),
+        (
+            Claim {
+                id: "eq43.z2",
+                equation: "43",
+                claim: "the transformed dynamics",
+                printed: "z2' = w1",
+            },
+            w1.clone(),
+        ),
+        (
+            Claim {
+                id: "eq44.z3",
+                equation: "44",
+                claim: "the transformed dynamics",
+                printed: "z3' = z4",
+            },
+            alpha_dot.clone(),
+        ),
+        (
+            Claim {
+                id: "eq44.z4",
+                equation: "44",
+                claim: "the transformed dynamics",
+                printed: "z4' = w2",
+            },
+            w2.clone(),
+        ),
+        (
+            Claim {
+                id: "eq45.z5",
+                equation: "45",
+                claim: "the transformed dynamics",
+                printed: "z5' = ((z7 + g1[6] z4)/g1[5]) cos(z1)",
+            },
+            &speed_of_z * &Expr::cos(THETA),
+        ),
+        (
+            Claim {
+                id: "eq45.z6",
+                equation: "45",
+                claim: "the transformed dynamics",
+                printed: "z6' = ((z7 + g1[6] z4)/g1[5]) sin(z1)",
+            },
+            &speed_of_z * &Expr::sin(THETA),
+        ),
+        (
+            Claim {
+                id: "eq45.z7",
+                equation: "45",
+                claim: "the transformed dynamics",
+                printed: "z7' = z4 (-z4 dg1[6]/dz3 + dg1[5]/dz3 (z7 + g1[6] z4)/g1[5]) + g1[5] (f2[2] - f2[1] g1[6]/g1[5])",
+            },
             printed_z7,
         ),
     ];
-    for (i, (id, equation, text, expected)) in printed.into_iter().enumerate() {
+    for (i, (claim, expected)) in printed.into_iter().enumerate() {
         let holds = z_dot[i].equals(&expected);
         let check = Claim {
-            id,
-            equation,
-            claim: &format!("the transformed dynamics: {text}"),
-            printed: text,
+            claim: &format!("{}: {}", claim.claim, claim.printed),
+            ..claim
         }
         .statement(z_dot[i].canonical_string(), holds, Method::Exact);
         out.push(if i < 4 { check.required() } else { check });
