@@ -128,15 +128,38 @@ impl SteadyAcceleration {
     }
 }
 
+/// The checks of Section V, one function per equation (or per claim of the text), in the order of `verification.json`.
+const EQUATIONS: [Equations; 8] = [
+    signs_of_g1_5_and_g1_6,
+    eq46_speed,
+    eq47_gamma,
+    eq48_speed_rate,
+    eq49_61_f_ss,
+    f_ss_closed_form_odd_monotone,
+    eq55_56_sign_and_limit,
+    range_grows_with_yaw_rate,
+];
+
+type Equations = fn(&DerivedModel, &Feedback) -> Result<Vec<Check>, AlgebraError>;
+
 /// Every check of Sections V and VI.
 pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
     let mut out = Vec::new();
-    let var = Expr::var;
-    let parse = |text: &str| Expr::parse(text);
-    let (g1_5, g1_6) = (&feedback.g1_5, &feedback.g1_6);
-    let f = &model.drift;
-    let (f2_1, f2_2) = (f.get(4, 0), f.get(5, 0));
+    for equation in EQUATIONS {
+        out.extend(equation(model, feedback)?);
+    }
+    Ok(out)
+}
 
+/// Section IV after (36), note 2 of Section V: g₁[5] > 0 and g₁[6] < 0 on the operating range.
+fn signs_of_g1_5_and_g1_6(
+    _model: &DerivedModel,
+    feedback: &Feedback,
+) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let parse = |text: &str| Expr::parse(text);
+    let g1_5 = &feedback.g1_5;
+    let g1_6 = &feedback.g1_6;
     // g₁[5] > 0 and g₁[6] < 0 on the operating range (Section IV after (36), note 2 of Section V).
     out.push(
         sign_check(
@@ -168,6 +191,15 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         )?,
     );
 
+    Ok(out)
+}
+
+/// (46): v from z₇ = φ₃ and z₄ = α̇.
+fn eq46_speed(_model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let var = Expr::var;
+    let g1_5 = &feedback.g1_5;
+    let g1_6 = &feedback.g1_6;
     // (46): v from z₇ = φ₃ and z₄ = α̇.
     let alpha_dot = var(ALPHA_DOT);
     let phi3 = phi_3(feedback)?;
@@ -187,6 +219,20 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         .required(),
     );
 
+    Ok(out)
+}
+
+/// (47): Γ ≡ ż₇ + α̇² ∂g₁[6]/∂α.
+fn eq47_gamma(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let var = Expr::var;
+    let g1_5 = &feedback.g1_5;
+    let g1_6 = &feedback.g1_6;
+    let f = &model.drift;
+    let f2_1 = f.get(4, 0);
+    let f2_2 = f.get(5, 0);
+    let alpha_dot = var(ALPHA_DOT);
+    let phi3 = phi_3(feedback)?;
     // (47): Γ ≡ ż₇ + α̇² ∂g₁[6]/∂α = (v α̇) ∂g₁[5]/∂α + g₁[5] f₂[2] − g₁[6] f₂[1].
     let in_w = closed_loop_in_w(model, feedback)?;
     let z7_dot = dot(&gradient(&phi3), &in_w);
@@ -195,6 +241,23 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         &(&(&var(V) * &alpha_dot) * &g1_5.partial(ALPHA)) + &(&(g1_5 * f2_2) - &(g1_6 * f2_1));
     out.push(Claim { id: "eq47.gamma", equation: "47", claim: "Gamma = z7' + alpha_dot^2 dg1[6]/dalpha = (v alpha_dot) dg1[5]/dalpha + g1[5] f2[2] - g1[6] f2[1]", printed: "(v alpha_dot) dg1[5]/dalpha + g1[5] f2[2] - g1[6] f2[1]" }.statement(gamma.canonical_string(), gamma.equals(&printed_gamma), Method::Exact));
 
+    Ok(out)
+}
+
+/// (48): both lines for v̇ against the derived closed loop.
+fn eq48_speed_rate(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let var = Expr::var;
+    let g1_5 = &feedback.g1_5;
+    let g1_6 = &feedback.g1_6;
+    let f = &model.drift;
+    let f2_1 = f.get(4, 0);
+    let f2_2 = f.get(5, 0);
+    let alpha_dot = var(ALPHA_DOT);
+    let phi3 = phi_3(feedback)?;
+    let in_w = closed_loop_in_w(model, feedback)?;
+    let z7_dot = dot(&gradient(&phi3), &in_w);
+    let gamma = &z7_dot + &(&alpha_dot.pow(2) * &g1_6.partial(ALPHA));
     // (48): both lines for v̇ against the derived closed loop.
     let w2 = var(W_2);
     let line_1 = &(&gamma + &(g1_6 * &w2)).checked_div(g1_5)?
@@ -205,6 +268,17 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         .required(),
     );
 
+    Ok(out)
+}
+
+/// (49) and (61): f_ss from the underbraced parts of (87)–(88).
+fn eq49_61_f_ss(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let g1_5 = &feedback.g1_5;
+    let g1_6 = &feedback.g1_6;
+    let f = &model.drift;
+    let f2_1 = f.get(4, 0);
+    let f2_2 = f.get(5, 0);
     // (49) and (61): f_ss from the underbraced parts of (87)–(88), derived.
     let (Some(row_1), Some(row_2)) = (row_parts(f2_1)?, row_parts(f2_2)?) else {
         out.push(
@@ -233,6 +307,19 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         .required(),
     );
 
+    Ok(out)
+}
+
+/// Section V: f_ss in closed form, odd, and increasing on the operating range.
+fn f_ss_closed_form_odd_monotone(
+    _model: &DerivedModel,
+    feedback: &Feedback,
+) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let parse = |text: &str| Expr::parse(text);
+    let g1_5 = &feedback.g1_5;
+    let acceleration = SteadyAcceleration::of(feedback)?;
+    let steady = acceleration.steady.clone();
     // f_ss in closed form: M_b c_z R g sin α / g₁[5], whose derivative in α is
     // M_b c_z R g ((M_b R² + 2 M_w R² + 2 I_wa) cos α + M_b c_z R)/g₁[5]².
     let closed = (&parse("M_b*c_z*R*g")? * &Expr::sin(ALPHA)).checked_div(g1_5)?;
@@ -253,7 +340,8 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         Ok(e.substitute(&[(SIN_ALPHA, &-&Expr::sin(ALPHA))])?
             .equals(&-e))
     };
-    let (steady_odd, full_odd) = (odd(&steady)?, odd(&feedback.f_ss)?);
+    let steady_odd = odd(&steady)?;
+    let full_odd = odd(&feedback.f_ss)?;
     out.push(Claim { id: "V.f_ss_odd", equation: "V", claim: "f_ss(alpha) is odd on (-pi/2, pi/2), and f_ss(alpha, theta_dot) of (61) stays odd in alpha (Section VI-A)", printed: "odd" }.statement(format!("f_ss(-alpha) = -f_ss(alpha): {steady_odd}; f_ss(-alpha, theta_dot) = -f_ss(alpha, theta_dot): {full_odd}"), steady_odd && full_odd, Method::Exact));
     let slope = steady.partial(ALPHA);
     let slope_numerator = &slope * &g1_5.pow(2);
@@ -288,6 +376,16 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     }
     out.push(monotone);
 
+    Ok(out)
+}
+
+/// (55) and (56): f_ss = sin α · h(cos α) with h > 0 for c_z > 0, and h(1) is the limit.
+fn eq55_56_sign_and_limit(
+    _model: &DerivedModel,
+    feedback: &Feedback,
+) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let acceleration = SteadyAcceleration::of(feedback)?;
     // (55) and (56): f_ss = sin α · h(cos α) with h > 0 for c_z > 0, and h(1) is the limit.
     let SteadyAcceleration {
         per_sine,
@@ -330,6 +428,20 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         .compare_with(free_of_sine.then_some(&printed_56), &limit, vec![]),
     );
 
+    Ok(out)
+}
+
+/// Section VI-A: the range of f_ss grows with |θ̇|.
+fn range_grows_with_yaw_rate(
+    _model: &DerivedModel,
+    feedback: &Feedback,
+) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let var = Expr::var;
+    let parse = |text: &str| Expr::parse(text);
+    let g1_5 = &feedback.g1_5;
+    let acceleration = SteadyAcceleration::of(feedback)?;
+    let steady = acceleration.steady.clone();
     // Section VI-A: the range of f_ss grows with |θ̇|: f_ss(α, θ̇) − f_ss(α, 0) =
     // θ̇² sin α · N(cos α)/g₁[5], and N must be positive on the range.
     let theta_term = (&feedback.f_ss - &steady)
