@@ -69,26 +69,244 @@ fn hurwitz_of_degree_two(polynomial: &Expr) -> Result<(bool, String), AlgebraErr
     ))
 }
 
+/// The checks of Sections V and VI, one function per equation (or per sentence that states a property), in the order of `verification.json`.
+const EQUATIONS: [Equations; 18] = [
+    eq50_lower_level,
+    eq79_lower_level,
+    eq51_53_lyapunov,
+    eq54_55_57_law_and_sign,
+    eq56_58_limit,
+    eq59_60_polar,
+    eq62_66_proposition_1,
+    eq67_69_proposition_1,
+    eq64_71_73_invariance,
+    eq74_lower_bound,
+    eq75_76_gradients,
+    rest_points_of_74,
+    eq63_with_74,
+    eq78_critical_point,
+    xi_m_outside,
+    xi_m_for_sigma_2,
+    gain_condition,
+    zero_speed_gain_feasible,
+];
+
+type Equations = fn(&Context<'_>) -> Result<Vec<Check>, AlgebraError>;
+
+/// The symbols and the shared algebra of the controllers' checks, computed
+/// once: the closed loop in w of (35)–(36), the Lyapunov function of (51), the
+/// polar kinematics of (59)–(60), Proposition 1's rate and laws (62)–(66) and
+/// Proposition 2's potential (74).
+struct Context<'a> {
+    feedback: &'a Feedback,
+    /// ẋ of (35)–(36) in the inputs w.
+    in_w: Vec<Expr>,
+    half: Expr,
+    one: Expr,
+    theta_dot: Expr,
+    alpha_dot: Expr,
+    v: Expr,
+    /// A tracking error of (50) or (79).
+    error: Expr,
+    k_a: Expr,
+    k_av: Expr,
+    /// w₂ of (50): −k_av α̇ − k_a e.
+    w_2_of_50: Expr,
+    /// The characteristic polynomial of α's loop under (50).
+    alpha_polynomial: Expr,
+    alpha_r: Expr,
+    alpha_m: Expr,
+    k_r: Expr,
+    k_v: Expr,
+    f_ss: Expr,
+    /// (α_m² − α_r²)².
+    gap_squared: Expr,
+    /// v_ss − v_d.
+    speed_error: Expr,
+    /// The rate (53) of V_Σ of (51) with v̇_ss = f_ss.
+    rate_53: Expr,
+    /// f_ss(α) = f_ss(α, 0) of the derivation, h = f_ss/sin α, the certificate
+    /// of (55) and the limit (56) (see [`SteadyAcceleration`]).
+    steady: Expr,
+    per_sine: Expr,
+    sign_55: bool,
+    limit: Expr,
+    rho: Expr,
+    /// cos(θ − φ) and sin(θ − φ).
+    cos_psi: Expr,
+    sin_psi: Expr,
+    /// ρ̇ and φ̇ from x_o = ρ cos φ, y_o = ρ sin φ and the model's kinematics.
+    rho_rate: Expr,
+    phi_rate: Expr,
+    /// ρ̇ and φ̇ as (60) prints them.
+    printed_rho_rate: Expr,
+    printed_phi_rate: Expr,
+    v_rho: Expr,
+    v_phi: Expr,
+    v_theta: Expr,
+    k_w: Expr,
+    /// V̇ along (60), v̇ = f_ss and θ̈ of (43).
+    rate_66: Expr,
+    /// V_ρ cos(θ − φ) + V_φ sin(θ − φ)/ρ.
+    bracket: Expr,
+    /// w₁ of (62) and f_ss of (63).
+    w_1_of_62: Expr,
+    f_ss_of_63: Expr,
+    k_sigma: Expr,
+    sigma: Expr,
+    xi: Expr,
+    /// σ + cos(θ − φ), V_Σ of (74), and the left side of (72) for it.
+    denominator: Expr,
+    potential: Expr,
+    left_72: Expr,
+    /// The steady acceleration (63) demands under (74) at v = 0.
+    demand: Expr,
+    /// h(ξ) of (78) and Ξ_m = 2 k_Σ ρ_m/(σ − 1).
+    h: Expr,
+    xi_max: Expr,
+}
+
+impl<'a> Context<'a> {
+    fn new(model: &DerivedModel, feedback: &'a Feedback) -> Result<Context<'a>, AlgebraError> {
+        let var = Expr::var;
+        let half = Expr::ratio(1, 2)?;
+        let one = Expr::one();
+        let in_w = closed_loop_in_w(model, feedback)?;
+        let (k_a, k_av, error) = (var(K_A), var(K_AV), var(E_TRACK));
+        let (theta_dot, alpha_dot, v) = (var(THETA_DOT), var(ALPHA_DOT), var(V));
+        let w_2_of_50 = &-&(&k_av * &alpha_dot) - &(&k_a * &error);
+        let alpha_loop = in_w[4].substitute(&[(W_2, &w_2_of_50)])?;
+        let alpha_polynomial = characteristic_polynomial(&alpha_loop, ALPHA_DOT);
+        let (alpha_r, alpha_r_dot, alpha_m) = (var(ALPHA_R), var(ALPHA_R_DOT), var(ALPHA_M));
+        let (v_ss, v_ss_dot, v_d) = (var(V_SS), var(V_SS_DOT), var(V_D));
+        let (k_r, k_v, f_ss) = (var(K_R), var(K_V), var(F_SS));
+        let gap = &(&alpha_m * &alpha_m) - &(&alpha_r * &alpha_r);
+        let gap_squared = &gap * &gap;
+        let speed_error = &v_ss - &v_d;
+        let v_sigma =
+            &half.checked_div(&gap)? + &(&(&half * &k_v) * &(&speed_error * &speed_error));
+        let v_sigma_rate = time_derivative(&v_sigma, &[(ALPHA_R, &alpha_r_dot), (V_SS, &v_ss_dot)]);
+        let rate_53 = v_sigma_rate.substitute(&[(V_SS_DOT, &f_ss)])?;
+        let SteadyAcceleration {
+            steady,
+            per_sine,
+            positive: sign_55,
+            limit,
+            ..
+        } = SteadyAcceleration::of(feedback)?;
+        let rho = var(RHO);
+        let (sin_phi, cos_phi) = (Expr::sin(PHI), Expr::cos(PHI));
+        let (sin_theta, cos_theta) = (Expr::sin(THETA), Expr::cos(THETA));
+        let cos_psi = &(&cos_theta * &cos_phi) + &(&sin_theta * &sin_phi);
+        let sin_psi = &(&sin_theta * &cos_phi) - &(&cos_theta * &sin_phi);
+        let (x_rate, y_rate) = (&in_w[0], &in_w[1]);
+        let rho_rate = &(&cos_phi * x_rate) + &(&sin_phi * y_rate);
+        let phi_rate = (&(&cos_phi * y_rate) - &(&sin_phi * x_rate)).checked_div(&rho)?;
+        let printed_rho_rate = &v * &cos_psi;
+        let printed_phi_rate = (&v * &sin_psi).checked_div(&rho)?;
+        let (v_rho, v_phi, v_theta) = (var(V_RHO), var(V_PHI), var(V_THETA));
+        let k_w = var(K_W);
+        let potential_part =
+            &(&v_rho * &rho_rate) + &(&(&v_phi * &phi_rate) + &(&v_theta * &theta_dot));
+        let rate_66 = &potential_part + &(&(&v * &f_ss) + &(&theta_dot * &in_w[6]));
+        let bracket = &(&v_rho * &cos_psi) + &(&v_phi * &sin_psi.checked_div(&rho)?);
+        let w_1_of_62 = &-&v_theta - &(&k_w * &theta_dot);
+        let f_ss_of_63 = &-&bracket - &(&k_v * &v);
+        let (k_sigma, sigma, xi) = (var(K_SIGMA), var(SIGMA), var(XI));
+        let denominator = &sigma + &cos_psi;
+        let potential = (&k_sigma * &rho.pow(2)).checked_div(&denominator)?;
+        let left_72 = &(&potential.partial(RHO) * &cos_psi)
+            + &(&potential.partial(PHI) * &sin_psi.checked_div(&rho)?);
+        let demand =
+            -&(&(&k_sigma * &rho) * &shape(&sigma, &cos_psi)).checked_div(&denominator.pow(2))?;
+        let h = shape(&sigma, &xi).checked_div(&(&sigma + &xi).pow(2))?;
+        let xi_max = (&(&Expr::int(2) * &k_sigma) * &var(RHO_M)).checked_div(&(&sigma - &one))?;
+        Ok(Context {
+            feedback,
+            in_w,
+            half,
+            one,
+            theta_dot,
+            alpha_dot,
+            v,
+            error,
+            k_a,
+            k_av,
+            w_2_of_50,
+            alpha_polynomial,
+            alpha_r,
+            alpha_m,
+            k_r,
+            k_v,
+            f_ss,
+            gap_squared,
+            speed_error,
+            rate_53,
+            steady,
+            per_sine,
+            sign_55,
+            limit,
+            rho,
+            cos_psi,
+            sin_psi,
+            rho_rate,
+            phi_rate,
+            printed_rho_rate,
+            printed_phi_rate,
+            v_rho,
+            v_phi,
+            v_theta,
+            k_w,
+            rate_66,
+            bracket,
+            w_1_of_62,
+            f_ss_of_63,
+            k_sigma,
+            sigma,
+            xi,
+            denominator,
+            potential,
+            left_72,
+            demand,
+            h,
+            xi_max,
+        })
+    }
+
+    /// 3x² + 2σx − 1, the numerator's shape in (76) and (78).
+    fn shape(&self, x: &Expr) -> Expr {
+        shape(&self.sigma, x)
+    }
+}
+
+/// 3x² + 2σx − 1.
+fn shape(sigma: &Expr, x: &Expr) -> Expr {
+    &(&(&Expr::int(3) * &x.pow(2)) + &(&(&Expr::int(2) * sigma) * x)) - &Expr::one()
+}
+
 /// Every check of the controllers of Sections V and VI.
 pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
-    let var = Expr::var;
-    let half = Expr::ratio(1, 2)?;
-    let in_w = closed_loop_in_w(model, feedback)?;
+    let context = Context::new(model, feedback)?;
     let mut out = Vec::new();
+    for equation in EQUATIONS {
+        out.extend(equation(&context)?);
+    }
+    Ok(out)
+}
 
+/// (50): under θ̈ = w₁, α̈ = w₂ of (43)–(44) each error obeys ë = −k ė − k e, Hurwitz for positive gains.
+fn eq50_lower_level(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let var = Expr::var;
     // (43)–(44) under (50): θ̈ = w₁ and α̈ = w₂, so each error e obeys
     // ë = −k ė − k e, Hurwitz for positive gains.
-    let (k_q, k_qv, k_a, k_av) = (var(K_Q), var(K_QV), var(K_A), var(K_AV));
-    let error = var(E_TRACK);
-    let (theta_dot, alpha_dot) = (var(THETA_DOT), var(ALPHA_DOT));
-    let w_1_of_50 = &-&(&k_qv * &theta_dot) - &(&k_q * &error);
-    let w_2_of_50 = &-&(&k_av * &alpha_dot) - &(&k_a * &error);
-    let theta_loop = in_w[6].substitute(&[(W_1, &w_1_of_50)])?;
-    let alpha_loop = in_w[4].substitute(&[(W_2, &w_2_of_50)])?;
+    let k_q = var(K_Q);
+    let k_qv = var(K_QV);
+    let w_1_of_50 = &-&(&k_qv * &c.theta_dot) - &(&k_q * &c.error);
+    let theta_loop = c.in_w[6].substitute(&[(W_1, &w_1_of_50)])?;
     let theta_polynomial = characteristic_polynomial(&theta_loop, THETA_DOT);
-    let alpha_polynomial = characteristic_polynomial(&alpha_loop, ALPHA_DOT);
     let (theta_hurwitz, theta_text) = hurwitz_of_degree_two(&theta_polynomial)?;
-    let (alpha_hurwitz, alpha_text) = hurwitz_of_degree_two(&alpha_polynomial)?;
+    let (alpha_hurwitz, alpha_text) = hurwitz_of_degree_two(&c.alpha_polynomial)?;
     out.push(
         Claim {
             id: "eq50.lower_level",
@@ -103,12 +321,18 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         ),
     );
 
+    Ok(out)
+}
+
+/// (79): the position controller's lower level, as printed and as read.
+fn eq79_lower_level(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
     // (79) as printed: w₂ = −k_av α − k_a (α − α_r), with α = e + α_r.
-    let alpha_r = var(ALPHA_R);
-    let w_2_of_79 = &-&(&k_av * &(&error + &alpha_r)) - &(&k_a * &error);
+    let w_2_of_79 = &-&(&c.k_av * &(&c.error + &c.alpha_r)) - &(&c.k_a * &c.error);
     let printed_79 =
-        characteristic_polynomial(&in_w[4].substitute(&[(W_2, &w_2_of_79)])?, ALPHA_DOT);
-    let read_79 = characteristic_polynomial(&in_w[4].substitute(&[(W_2, &w_2_of_50)])?, ALPHA_DOT);
+        characteristic_polynomial(&c.in_w[4].substitute(&[(W_2, &w_2_of_79)])?, ALPHA_DOT);
+    let read_79 =
+        characteristic_polynomial(&c.in_w[4].substitute(&[(W_2, &c.w_2_of_50)])?, ALPHA_DOT);
     out.push(
         Claim {
             id: "eq79.lower_level",
@@ -118,7 +342,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         }
         .compare(
             &printed_79,
-            &alpha_polynomial,
+            &c.alpha_polynomial,
             vec![Alternative::Reading(
                 "alpha' for the first alpha (the dot is lost, as (50) prints it): w2 = -k_av alpha' - k_a (alpha - alpha_r). \
                  As printed the loop is lambda^2 + k_a + k_av, undamped, with a steady error -k_av alpha_r/(k_a + k_av)"
@@ -128,16 +352,22 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         ),
     );
 
+    Ok(out)
+}
+
+/// (51)–(53): V_Σ and its rate along α̇_r and v̇_ss (v_d constant).
+fn eq51_53_lyapunov(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let var = Expr::var;
     // (51)–(53): V_Σ and its rate along α̇_r and v̇_ss (v_d constant).
-    let (alpha_r_dot, alpha_m) = (var(ALPHA_R_DOT), var(ALPHA_M));
-    let (v_ss, v_ss_dot, v_d) = (var(V_SS), var(V_SS_DOT), var(V_D));
-    let (k_r, k_v, f_ss) = (var(K_R), var(K_V), var(F_SS));
-    let gap = &(&alpha_m * &alpha_m) - &(&alpha_r * &alpha_r);
-    let gap_squared = &gap * &gap;
-    let speed_error = &v_ss - &v_d;
-    let v_sigma = &half.checked_div(&gap)? + &(&(&half * &k_v) * &(&speed_error * &speed_error));
+    let alpha_r_dot = var(ALPHA_R_DOT);
+    let v_ss = var(V_SS);
+    let v_ss_dot = var(V_SS_DOT);
+    let gap = &(&c.alpha_m * &c.alpha_m) - &(&c.alpha_r * &c.alpha_r);
+    let v_sigma =
+        &c.half.checked_div(&gap)? + &(&(&c.half * &c.k_v) * &(&c.speed_error * &c.speed_error));
     let v_sigma_rate = time_derivative(&v_sigma, &[(ALPHA_R, &alpha_r_dot), (V_SS, &v_ss_dot)]);
-    let barrier = half.checked_div(&gap)?;
+    let barrier = c.half.checked_div(&gap)?;
     let beyond_barrier = &v_sigma - &barrier;
     out.push(
         Claim {
@@ -151,13 +381,13 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
                 "V_Sigma - 1/(2 (alpha_m^2 - alpha_r^2)) = {}, k_v/2 times a square",
                 beyond_barrier.canonical_string()
             ),
-            beyond_barrier.equals(&(&(&half * &k_v) * &speed_error.pow(2))),
+            beyond_barrier.equals(&(&(&c.half * &c.k_v) * &c.speed_error.pow(2))),
             Method::ExactSign,
         ),
     );
-    let barrier_rate = (&alpha_r * &alpha_r_dot).checked_div(&gap_squared)?;
-    let printed_52 = &barrier_rate + &(&(&k_v * &speed_error) * &v_ss);
-    let read_52 = &barrier_rate + &(&(&k_v * &speed_error) * &v_ss_dot);
+    let barrier_rate = (&c.alpha_r * &alpha_r_dot).checked_div(&c.gap_squared)?;
+    let printed_52 = &barrier_rate + &(&(&c.k_v * &c.speed_error) * &v_ss);
+    let read_52 = &barrier_rate + &(&(&c.k_v * &c.speed_error) * &v_ss_dot);
     out.push(
         Claim {
             id: "eq52.lyapunov_rate",
@@ -174,8 +404,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             )],
         ),
     );
-    let rate_53 = v_sigma_rate.substitute(&[(V_SS_DOT, &f_ss)])?;
-    let printed_53 = &barrier_rate + &(&(&k_v * &speed_error) * &f_ss);
+    let printed_53 = &barrier_rate + &(&(&c.k_v * &c.speed_error) * &c.f_ss);
     out.push(
         Claim {
             id: "eq53.lyapunov_rate",
@@ -183,14 +412,20 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             claim: "with v_ss' = f_ss of (49), the rate (52) becomes (53)",
             printed: "alpha_r alpha_r'/(alpha_m^2 - alpha_r^2)^2 + k_v (v_ss - v_d) f_ss",
         }
-        .compare(&printed_53, &rate_53, vec![]),
+        .compare(&printed_53, &c.rate_53, vec![]),
     );
 
+    Ok(out)
+}
+
+/// (54) → (57): the law for α̇_r and the decrease of V_Σ; (55): the sign of the derived f_ss, which (57) needs.
+fn eq54_55_57_law_and_sign(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
     // (54) → (57): the law for α̇_r, with f_ss/α_r kept as a quotient.
-    let law_54 = &-&(&k_r * &f_ss)
-        - &(&(&(&k_v * &gap_squared) * &speed_error) * &f_ss.checked_div(&alpha_r)?);
-    let rate_57 = rate_53.substitute(&[(ALPHA_R_DOT, &law_54)])?;
-    let printed_57 = -&(&(&k_r * &alpha_r) * &f_ss).checked_div(&gap_squared)?;
+    let law_54 = &-&(&c.k_r * &c.f_ss)
+        - &(&(&(&c.k_v * &c.gap_squared) * &c.speed_error) * &c.f_ss.checked_div(&c.alpha_r)?);
+    let rate_57 = c.rate_53.substitute(&[(ALPHA_R_DOT, &law_54)])?;
+    let printed_57 = -&(&(&c.k_r * &c.alpha_r) * &c.f_ss).checked_div(&c.gap_squared)?;
     let decrease = Claim {
         id: "eq57.lyapunov_decrease",
         equation: "57",
@@ -217,13 +452,6 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
     );
 
     // (55) from the derived f_ss: f_ss(α) = sin α h(cos α) with h > 0 for c_z > 0.
-    let SteadyAcceleration {
-        steady,
-        per_sine,
-        positive: sign_55,
-        limit,
-        ..
-    } = SteadyAcceleration::of(feedback)?;
     out.push(
         Claim {
             id: "eq57.nonpositive",
@@ -234,21 +462,29 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         .qualified(
             format!(
                 "-k_r (alpha_r f_ss(alpha_r))/(alpha_m^2 - alpha_r^2)^2 with f_ss(alpha) = sin(alpha) h, h = {}",
-                per_sine.canonical_string()
+                c.per_sine.canonical_string()
             ),
-            decrease_holds && sign_55,
+            decrease_holds && c.sign_55,
             Method::ExactSign,
             Verdict::MatchesUnderConvention,
             "for c_z > 0 and k_r > 0, as (55): alpha_r f_ss(alpha_r) > 0 there; for c_z < 0 the sign of (55) reverses and (57) is >= 0",
         ),
     );
 
+    Ok(out)
+}
+
+/// (56) and (58): the law (54) at α_r = 0, and the limit set.
+fn eq56_58_limit(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let var = Expr::var;
     // (56) and (58): at α_r = 0 the law (54) is −k_v α_m⁴ (v_ss − v_d) L.
-    let limit_at_zero_c_z = limit.substitute(&[(C_Z, &Expr::zero())])?;
+    let limit_at_zero_c_z = c.limit.substitute(&[(C_Z, &Expr::zero())])?;
     let slope = var(F_SS_SLOPE);
-    let law_at_rest = (&-&(&k_r * &f_ss) - &(&(&(&k_v * &gap_squared) * &speed_error) * &slope))
+    let law_at_rest = (&-&(&c.k_r * &c.f_ss)
+        - &(&(&(&c.k_v * &c.gap_squared) * &c.speed_error) * &slope))
         .substitute(&[(ALPHA_R, &Expr::zero()), (F_SS, &Expr::zero())])?;
-    let expected_at_rest = -&(&(&(&k_v * &alpha_m.pow(4)) * &speed_error) * &slope);
+    let expected_at_rest = -&(&(&(&c.k_v * &c.alpha_m.pow(4)) * &c.speed_error) * &slope);
     out.push(
         Claim {
             id: "eq58.limit_set",
@@ -260,19 +496,19 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             format!(
                 "(54) at alpha_r = 0: {}; L = {} (zero for c_z = 0: {})",
                 law_at_rest.canonical_string(),
-                limit.canonical_string(),
+                c.limit.canonical_string(),
                 limit_at_zero_c_z.is_zero()
             ),
             law_at_rest.equals(&expected_at_rest)
-                && !limit.is_zero()
+                && !c.limit.is_zero()
                 && limit_at_zero_c_z.is_zero()
-                && sign_55,
+                && c.sign_55,
             Method::Exact,
             Verdict::MatchesUnderConvention,
             "for c_z > 0 (k_v > 0, alpha_m > 0): then L != 0 and (55) holds; for c_z = 0, L = 0 and (54) vanishes for every v_ss",
         ),
     );
-    let full_at_zero = feedback.f_ss.substitute(&[(C_Z, &Expr::zero())])?;
+    let full_at_zero = c.feedback.f_ss.substitute(&[(C_Z, &Expr::zero())])?;
     out.push(
         Claim {
             id: "V.f_ss_vanishes_for_c_z_zero",
@@ -283,26 +519,21 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         .statement(
             format!(
                 "f_ss(alpha) at c_z = 0: {}; f_ss(alpha, theta_dot) of (61) at c_z = 0: {} (the turning term remains)",
-                steady.substitute(&[(C_Z, &Expr::zero())])?.canonical_string(),
+                c.steady.substitute(&[(C_Z, &Expr::zero())])?.canonical_string(),
                 full_at_zero.canonical_string()
             ),
-            steady.substitute(&[(C_Z, &Expr::zero())])?.is_zero(),
+            c.steady.substitute(&[(C_Z, &Expr::zero())])?.is_zero(),
             Method::Exact,
         ),
     );
 
+    Ok(out)
+}
+
+/// (59)–(60): the polar kinematics and the domain (70).
+fn eq59_60_polar(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
     // (59)–(60): x_o = ρ cos φ, y_o = ρ sin φ, with ẋ_o, ẏ_o of the model.
-    let rho = var(RHO);
-    let (sin_phi, cos_phi) = (Expr::sin(PHI), Expr::cos(PHI));
-    let (sin_theta, cos_theta) = (Expr::sin(THETA), Expr::cos(THETA));
-    let v = var(V);
-    let cos_psi = &(&cos_theta * &cos_phi) + &(&sin_theta * &sin_phi);
-    let sin_psi = &(&sin_theta * &cos_phi) - &(&cos_theta * &sin_phi);
-    let (x_rate, y_rate) = (&in_w[0], &in_w[1]);
-    let rho_rate = &(&cos_phi * x_rate) + &(&sin_phi * y_rate);
-    let phi_rate = (&(&cos_phi * y_rate) - &(&sin_phi * x_rate)).checked_div(&rho)?;
-    let printed_rho_rate = &v * &cos_psi;
-    let printed_phi_rate = (&v * &sin_psi).checked_div(&rho)?;
     out.push(
         Claim {
             id: "eq59.rho_rate",
@@ -310,12 +541,12 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             claim: "p = [rho, phi, theta, alpha]^T with x_o = rho cos(phi), y_o = rho sin(phi): the first row of S_hat (what the OCR prints as (59)) gives rho' = v cos(theta - phi) under the model's x_o' = v cos(theta), y_o' = v sin(theta)",
             printed: "(0, cos(theta - phi), 0)",
         }
-        .compare(&printed_rho_rate, &rho_rate, vec![]),
+        .compare(&c.printed_rho_rate, &c.rho_rate, vec![]),
     );
-    let rows_hold = phi_rate.equals(&printed_phi_rate)
-        && rho_rate.equals(&printed_rho_rate)
-        && in_w[2].equals(&theta_dot)
-        && in_w[3].equals(&alpha_dot);
+    let rows_hold = c.phi_rate.equals(&c.printed_phi_rate)
+        && c.rho_rate.equals(&c.printed_rho_rate)
+        && c.in_w[2].equals(&c.theta_dot)
+        && c.in_w[3].equals(&c.alpha_dot);
     out.push(
         Claim {
             id: "eq60.polar_kinematics",
@@ -326,14 +557,15 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         .statement(
             format!(
                 "rho' = {}, phi' = {}",
-                rho_rate.canonical_string(),
-                phi_rate.canonical_string()
+                c.rho_rate.canonical_string(),
+                c.phi_rate.canonical_string()
             ),
             rows_hold,
             Method::Exact,
         ),
     );
-    let singular = printed_phi_rate
+    let singular = c
+        .printed_phi_rate
         .denominator()
         .substitute(&[(RHO, &Expr::zero())])?
         .is_zero();
@@ -347,7 +579,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         .qualified(
             format!(
                 "phi' = {}: its denominator vanishes at rho = 0",
-                printed_phi_rate.canonical_string()
+                c.printed_phi_rate.canonical_string()
             ),
             singular,
             Method::Exact,
@@ -356,12 +588,15 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         ),
     );
 
+    Ok(out)
+}
+
+/// Proposition 1, (62)–(66), for a general potential V_Σ(ρ, φ, θ) (no α).
+fn eq62_66_proposition_1(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let var = Expr::var;
     // Proposition 1, (62)–(69), for a general potential V_Σ(ρ, φ, θ) (no α).
-    let (v_rho, v_phi, v_theta) = (var(V_RHO), var(V_PHI), var(V_THETA));
-    let k_w = var(K_W);
-    let kinetic = &half * &(&(&v * &v) + &(&theta_dot * &theta_dot));
-    let potential_part =
-        &(&v_rho * &rho_rate) + &(&(&v_phi * &phi_rate) + &(&v_theta * &theta_dot));
+    let kinetic = &c.half * &(&(&c.v * &c.v) + &(&c.theta_dot * &c.theta_dot));
     out.push(
         Claim {
             id: "eq65.lower_bound",
@@ -374,15 +609,14 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
                 "V - V_Sigma = {}, a sum of squares",
                 kinetic.canonical_string()
             ),
-            kinetic.equals(&(&(&half * &v.pow(2)) + &(&half * &theta_dot.pow(2)))),
+            kinetic.equals(&(&(&c.half * &c.v.pow(2)) + &(&c.half * &c.theta_dot.pow(2)))),
             Method::Exact,
         ),
     );
     // V̇ along (60), v̇ = f_ss and θ̈ of (43) (= w₁).
-    let rate_66 = &potential_part + &(&(&v * &f_ss) + &(&theta_dot * &in_w[6]));
-    let s_hat_nu = [&printed_rho_rate, &printed_phi_rate, &theta_dot];
-    let gradient = [&v_rho, &v_phi, &v_theta];
-    let mut printed_66 = &(&v * &f_ss) + &(&theta_dot * &var(W_1));
+    let s_hat_nu = [&c.printed_rho_rate, &c.printed_phi_rate, &c.theta_dot];
+    let gradient = [&c.v_rho, &c.v_phi, &c.v_theta];
+    let mut printed_66 = &(&c.v * &c.f_ss) + &(&c.theta_dot * &var(W_1));
     for (g, p) in gradient.iter().zip(s_hat_nu.iter()) {
         printed_66 = &printed_66 + &(*g * *p);
     }
@@ -393,16 +627,23 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             claim: "V' = [dV_Sigma/dp]^T p' + (0, v', theta'') nu, along (60) with v' = f_ss (alpha' negligible) and theta'' = w1 of (43)",
             printed: "[dV_Sigma/dp]^T p' + (0 v' theta'') nu",
         }
-        .compare(&printed_66, &rate_66, vec![]),
+        .compare(&printed_66, &c.rate_66, vec![]),
     );
+    Ok(out)
+}
+
+/// Proposition 1, (67)–(69): the rate of V as printed, and its decrease under (62)–(63).
+fn eq67_69_proposition_1(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let var = Expr::var;
     // (67): ν^T [Ŝ^T ∂V_Σ/∂p + (0, f_ss, w₁)], Ŝ^T ∂V_Σ/∂p = (∂V_Σ/∂α = 0, …).
     let s_hat_t_gradient = [
         Expr::zero(),
-        &(&v_rho * &cos_psi) + &(&v_phi * &sin_psi.checked_div(&rho)?),
-        v_theta.clone(),
+        &(&c.v_rho * &c.cos_psi) + &(&c.v_phi * &c.sin_psi.checked_div(&c.rho)?),
+        c.v_theta.clone(),
     ];
-    let nu = [&alpha_dot, &v, &theta_dot];
-    let extra = [Expr::zero(), f_ss.clone(), var(W_1)];
+    let nu = [&c.alpha_dot, &c.v, &c.theta_dot];
+    let extra = [Expr::zero(), c.f_ss.clone(), var(W_1)];
     let mut printed_67 = Expr::zero();
     for ((rate, gradient), extra) in nu.iter().zip(&s_hat_t_gradient).zip(&extra) {
         printed_67 = &printed_67 + &(*rate * &(gradient + extra));
@@ -414,10 +655,10 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             claim: "V' = nu^T [S_hat^T dV_Sigma/dp + (0, f_ss, w1)], with dV_Sigma/dalpha = 0",
             printed: "nu^T [S_hat^T dV_Sigma/dp + (0, f_ss(alpha, theta'), w1)]",
         }
-        .compare(&printed_67, &rate_66, vec![]),
+        .compare(&printed_67, &c.rate_66, vec![]),
     );
-    let bracket = &(&v_rho * &cos_psi) + &(&v_phi * &sin_psi.checked_div(&rho)?);
-    let printed_68 = &(&v * &(&bracket + &f_ss)) + &(&theta_dot * &(&var(W_1) + &v_theta));
+    let printed_68 =
+        &(&c.v * &(&c.bracket + &c.f_ss)) + &(&c.theta_dot * &(&var(W_1) + &c.v_theta));
     out.push(
         Claim {
             id: "eq68.rate",
@@ -425,12 +666,12 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             claim: "(67) expanded",
             printed: "v (V_rho cos(theta - phi) + V_phi sin(theta - phi)/rho + f_ss) + theta' (w1 + V_theta)",
         }
-        .compare(&printed_68, &rate_66, vec![]),
+        .compare(&printed_68, &c.rate_66, vec![]),
     );
-    let w_1_of_62 = &-&v_theta - &(&k_w * &theta_dot);
-    let f_ss_of_63 = &-&bracket - &(&k_v * &v);
-    let rate_69 = rate_66.substitute(&[(W_1, &w_1_of_62), (F_SS, &f_ss_of_63)])?;
-    let printed_69 = -&(&(&k_w * &theta_dot.pow(2)) + &(&k_v * &v.pow(2)));
+    let rate_69 = c
+        .rate_66
+        .substitute(&[(W_1, &c.w_1_of_62), (F_SS, &c.f_ss_of_63)])?;
+    let printed_69 = -&(&(&c.k_w * &c.theta_dot.pow(2)) + &(&c.k_v * &c.v.pow(2)));
     out.push(
         Claim {
             id: "eq69.decrease",
@@ -447,7 +688,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             claim: "(62) w1 = -dV_Sigma/dtheta - k_w theta' cancels the theta' V_theta term of (68) and leaves -k_w theta'^2",
             printed: "w1 = -dV_Sigma/dtheta - k_w theta'",
         }
-        .identity(&(&(&theta_dot * &(&w_1_of_62 + &v_theta)) + &(&k_w * &theta_dot.pow(2)))),
+        .identity(&(&(&c.theta_dot * &(&c.w_1_of_62 + &c.v_theta)) + &(&c.k_w * &c.theta_dot.pow(2)))),
     );
     out.push(
         Claim {
@@ -456,11 +697,22 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             claim: "(63) f_ss(alpha_r, theta') = -[V_rho cos(theta - phi) + V_phi sin(theta - phi)/rho] - k_v v cancels the bracket of (68) and leaves -k_v v^2",
             printed: "f_ss(alpha_r, theta') = -[dV_Sigma/drho cos(theta - phi) + dV_Sigma/dphi sin(theta - phi)/rho] - k_v v",
         }
-        .identity(&(&(&v * &(&bracket + &f_ss_of_63)) + &(&k_v * &v.pow(2)))),
+        .identity(&(&(&c.v * &(&c.bracket + &c.f_ss_of_63)) + &(&c.k_v * &c.v.pow(2)))),
     );
+    Ok(out)
+}
+
+/// (64), (71)–(73): on V̇ = 0, θ̇ = v = 0; invariance asks θ̈ = w₁ = 0 and v̇ = f_ss = 0.
+fn eq64_71_73_invariance(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let s_hat_t_gradient = [
+        Expr::zero(),
+        &(&c.v_rho * &c.cos_psi) + &(&c.v_phi * &c.sin_psi.checked_div(&c.rho)?),
+        c.v_theta.clone(),
+    ];
     // (64), (71)–(73): on V̇ = 0, θ̇ = v = 0; invariance asks θ̈ = w₁ = 0 and v̇ = f_ss = 0.
-    let w_1_at_rest = w_1_of_62.substitute(&[(THETA_DOT, &Expr::zero())])?;
-    let f_ss_at_rest = f_ss_of_63.substitute(&[(V, &Expr::zero())])?;
+    let w_1_at_rest = c.w_1_of_62.substitute(&[(THETA_DOT, &Expr::zero())])?;
+    let f_ss_at_rest = c.f_ss_of_63.substitute(&[(V, &Expr::zero())])?;
     out.push(
         Claim {
             id: "eq64.manifold",
@@ -475,7 +727,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
                 s_hat_t_gradient[1].canonical_string(),
                 s_hat_t_gradient[2].canonical_string()
             ),
-            s_hat_t_gradient[1].equals(&bracket) && s_hat_t_gradient[2].equals(&v_theta),
+            s_hat_t_gradient[1].equals(&c.bracket) && s_hat_t_gradient[2].equals(&c.v_theta),
             Method::Exact,
         ),
     );
@@ -488,7 +740,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         }
         .statement(
             format!("w1 at theta' = 0: {}", w_1_at_rest.canonical_string()),
-            w_1_at_rest.equals(&-&v_theta),
+            w_1_at_rest.equals(&-&c.v_theta),
             Method::Exact,
         ),
     );
@@ -501,7 +753,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         }
         .statement(
             format!("f_ss of (63) at v = 0: {}", f_ss_at_rest.canonical_string()),
-            f_ss_at_rest.equals(&-&bracket),
+            f_ss_at_rest.equals(&-&c.bracket),
             Method::Exact,
         ),
     );
@@ -515,21 +767,23 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
         .qualified(
             format!(
                 "f_ss(alpha_r, 0) = sin(alpha_r) h(cos alpha_r), h = {}",
-                per_sine.canonical_string()
+                c.per_sine.canonical_string()
             ),
-            sign_55,
+            c.sign_55,
             Method::ExactSign,
             Verdict::MatchesUnderConvention,
             "for c_z > 0, as (55): h > 0 there, so sin(alpha_r) = 0; for c_z = 0, f_ss(alpha_r, 0) = 0 for every alpha_r",
         ),
     );
 
+    Ok(out)
+}
+
+/// Proposition 2, (74): V_Σ = k_Σ ρ²/(σ + cos(θ − φ)) is bounded below.
+fn eq74_lower_bound(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
     // Proposition 2, (74)–(78): V_Σ = k_Σ ρ²/(σ + cos(θ − φ)).
-    let (k_sigma, sigma, xi) = (var(K_SIGMA), var(SIGMA), var(XI));
-    let denominator = &sigma + &cos_psi;
-    let potential = (&k_sigma * &rho.pow(2)).checked_div(&denominator)?;
-    let one = Expr::one();
-    let split_denominator = &denominator - &(&(&sigma - &one) + &(&one + &cos_psi));
+    let split_denominator = &c.denominator - &(&(&c.sigma - &c.one) + &(&c.one + &c.cos_psi));
     out.push(
         Claim {
             id: "eq74.lower_bound",
@@ -543,7 +797,14 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             Method::ExactSign,
         ),
     );
-    let printed_75 = (&(&k_sigma * &rho.pow(2)) * &sin_psi).checked_div(&denominator.pow(2))?;
+    Ok(out)
+}
+
+/// (75)–(76): the gradients of (74)'s V_Σ.
+fn eq75_76_gradients(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let printed_75 =
+        (&(&c.k_sigma * &c.rho.pow(2)) * &c.sin_psi).checked_div(&c.denominator.pow(2))?;
     out.push(
         Claim {
             id: "eq75.yaw_gradient",
@@ -551,13 +812,10 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             claim: "dV_Sigma/dtheta of (74), the left side of (71)",
             printed: "k_Sigma rho^2 sin(theta - phi)/(sigma + cos(theta - phi))^2",
         }
-        .compare(&printed_75, &potential.partial(THETA), vec![]),
+        .compare(&printed_75, &c.potential.partial(THETA), vec![]),
     );
-    let left_72 = &(&potential.partial(RHO) * &cos_psi)
-        + &(&potential.partial(PHI) * &sin_psi.checked_div(&rho)?);
-    let shape =
-        |c: &Expr| &(&(&Expr::int(3) * &c.pow(2)) + &(&(&Expr::int(2) * &sigma) * c)) - &one;
-    let printed_76 = (&(&k_sigma * &rho) * &shape(&cos_psi)).checked_div(&denominator.pow(2))?;
+    let printed_76 =
+        (&(&c.k_sigma * &c.rho) * &c.shape(&c.cos_psi)).checked_div(&c.denominator.pow(2))?;
     out.push(
         Claim {
             id: "eq76.radial_gradient",
@@ -565,11 +823,18 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             claim: "the left side of (72) for V_Sigma of (74)",
             printed: "k_Sigma rho (3 cos^2(theta - phi) + 2 sigma cos(theta - phi) - 1)/(sigma + cos(theta - phi))^2",
         }
-        .compare(&printed_76, &left_72, vec![]),
+        .compare(&printed_76, &c.left_72, vec![]),
     );
-    let (at_plus, at_minus) = (shape(&one), shape(&-&one));
-    let ends_hold = at_plus.equals(&(&Expr::int(2) * &(&sigma + &one)))
-        && at_minus.equals(&(&Expr::int(-2) * &(&sigma - &one)));
+    Ok(out)
+}
+
+/// Section VI: the rest points of (74)'s potential.
+fn rest_points_of_74(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let at_plus = c.shape(&c.one);
+    let at_minus = c.shape(&-&c.one);
+    let ends_hold = at_plus.equals(&(&Expr::int(2) * &(&c.sigma + &c.one)))
+        && at_minus.equals(&(&Expr::int(-2) * &(&c.sigma - &c.one)));
     out.push(
         Claim {
             id: "VI.rest_points_of_74",
@@ -587,8 +852,13 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             Method::Exact,
         ),
     );
-    let demand = -&(&(&k_sigma * &rho) * &shape(&cos_psi)).checked_div(&denominator.pow(2))?;
-    let f_ss_of_63_with_74 = &-&left_72 - &(&k_v * &v);
+    Ok(out)
+}
+
+/// Section VI: (63) with (74)'s potential.
+fn eq63_with_74(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let f_ss_of_63_with_74 = &-&c.left_72 - &(&c.k_v * &c.v);
     out.push(
         Claim {
             id: "VI.eq63_with_74",
@@ -596,16 +866,21 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             claim: "(63) with V_Sigma of (74): f_ss(alpha_r, theta') = -k_Sigma rho (3 xi^2 + 2 sigma xi - 1)/(sigma + xi)^2 - k_v v, xi = cos(theta - phi) (the unnumbered display the text then calls (77))",
             printed: "f_ss(alpha_r, theta') = -k_Sigma rho (3 xi^2 + 2 sigma xi - 1)/(sigma + xi)^2 - k_v v",
         }
-        .compare(&(&demand - &(&k_v * &v)), &f_ss_of_63_with_74, vec![]),
+        .compare(&(&c.demand - &(&c.k_v * &c.v)), &f_ss_of_63_with_74, vec![]),
     );
+    Ok(out)
+}
+
+/// (78): h(ξ) = (3ξ² + 2σξ − 1)/(σ + ξ)² and its critical point ξ_m.
+fn eq78_critical_point(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
     // (78): h(ξ) = (3ξ² + 2σξ − 1)/(σ + ξ)², h′(ξ) ∝ (σ + ξ)(2σξ + σ² + 1).
-    let h = shape(&xi).checked_div(&(&sigma + &xi).pow(2))?;
-    let h_slope = h.partial(XI);
-    let xi_m = -&(&sigma.pow(2) + &one).checked_div(&(&Expr::int(2) * &sigma))?;
+    let h_slope = c.h.partial(XI);
+    let xi_m = -&(&c.sigma.pow(2) + &c.one).checked_div(&(&Expr::int(2) * &c.sigma))?;
     let slope_at_xi_m = h_slope.substitute(&[(XI, &xi_m)])?;
     let expected_slope = (&Expr::int(2)
-        * &(&(&(&Expr::int(2) * &sigma) * &xi) + &(&sigma.pow(2) + &one)))
-        .checked_div(&(&sigma + &xi).pow(3))?;
+        * &(&(&(&Expr::int(2) * &c.sigma) * &c.xi) + &(&c.sigma.pow(2) + &c.one)))
+        .checked_div(&(&c.sigma + &c.xi).pow(3))?;
     out.push(
         Claim {
             id: "eq78.critical_point",
@@ -619,15 +894,21 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             Method::Exact,
         ),
     );
-    let beyond = &(&(&sigma.pow(2) + &one).checked_div(&(&Expr::int(2) * &sigma))? - &one)
-        - &(&sigma - &one)
+    Ok(out)
+}
+
+/// Section VI: for σ > 1, ξ_m lies outside [−1, 1].
+fn xi_m_outside(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let beyond = &(&(&c.sigma.pow(2) + &c.one).checked_div(&(&Expr::int(2) * &c.sigma))? - &c.one)
+        - &(&c.sigma - &c.one)
             .pow(2)
-            .checked_div(&(&Expr::int(2) * &sigma))?;
-    let (h_plus, h_minus) = (h.substitute(&[(XI, &one)])?, h.substitute(&[(XI, &-&one)])?);
-    let xi_max = (&(&Expr::int(2) * &k_sigma) * &var(RHO_M)).checked_div(&(&sigma - &one))?;
+            .checked_div(&(&Expr::int(2) * &c.sigma))?;
+    let h_plus = c.h.substitute(&[(XI, &c.one)])?;
+    let h_minus = c.h.substitute(&[(XI, &-&c.one)])?;
     let two = Expr::int(2);
-    let ends_ordered = h_plus.equals(&two.checked_div(&(&sigma + &one))?)
-        && h_minus.equals(&-&two.checked_div(&(&sigma - &one))?);
+    let ends_ordered = h_plus.equals(&two.checked_div(&(&c.sigma + &c.one))?)
+        && h_minus.equals(&-&two.checked_div(&(&c.sigma - &c.one))?);
     out.push(
         Claim {
             id: "VI.xi_m_outside",
@@ -641,7 +922,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
                 beyond.canonical_string(),
                 h_plus.canonical_string(),
                 h_minus.canonical_string(),
-                xi_max.canonical_string()
+                c.xi_max.canonical_string()
             ),
             beyond.is_zero() && ends_ordered,
             Method::Exact,
@@ -649,7 +930,14 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             "true, but its second case is empty: |xi_m| = (sigma^2 + 1)/(2 sigma) = 1 + (sigma - 1)^2/(2 sigma) > 1 for every sigma > 1, so the maximum is always at xi = -1: |h(-1)| = 2/(sigma - 1) > 2/(sigma + 1) = h(1)",
         ),
     );
-    let xi_max_at_2 = xi_max.substitute(&[(SIGMA, &Expr::int(2))])?;
+    Ok(out)
+}
+
+/// Section VI: Ξ_m for σ = 2.
+fn xi_m_for_sigma_2(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let var = Expr::var;
+    let xi_max_at_2 = c.xi_max.substitute(&[(SIGMA, &Expr::int(2))])?;
     out.push(
         Claim {
             id: "VI.xi_m_for_sigma_2",
@@ -662,11 +950,18 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             &xi_max_at_2,
             vec![Alternative::Correction(
                 "Xi_m = 2 k_Sigma rho_m: the gain k_Sigma of (78) is missing (2 rho_m is Xi_m for k_Sigma = 1)".into(),
-                &(&Expr::int(2) * &k_sigma) * &var(RHO_M),
+                &(&Expr::int(2) * &c.k_sigma) * &var(RHO_M),
             )],
         ),
     );
-    let per_gain = xi_max.checked_div(&k_sigma)?;
+    Ok(out)
+}
+
+/// Section VI: the gain condition on k_Σ.
+fn gain_condition(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let var = Expr::var;
+    let per_gain = c.xi_max.checked_div(&c.k_sigma)?;
     out.push(
         Claim {
             id: "VI.gain_condition",
@@ -682,14 +977,20 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
             ),
             !per_gain.depends_on(K_SIGMA)
                 && per_gain
-                    .substitute(&[(SIGMA, &(&one + &var(SIGMA_MINUS_ONE)))])?
+                    .substitute(&[(SIGMA, &(&c.one + &var(SIGMA_MINUS_ONE)))])?
                     .is_positive_for_positive_variables(),
             Method::ExactSign,
             Verdict::Differs,
             "k_Sigma <= f_max (sigma - 1)/(2 rho_m) (that is, k_Sigma <= k_Sigma f_max/Xi_m): Xi_m grows linearly with k_Sigma, so (77) bounds the gain from above; the printed inequality is reversed, and its right side contains k_Sigma itself",
         ),
     );
-    let demand_at_zero_gain = (&demand - &(&k_v * &v)).substitute(&[(K_V, &Expr::zero())])?;
+    Ok(out)
+}
+
+/// Section VI: k_v = 0 is feasible.
+fn zero_speed_gain_feasible(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let demand_at_zero_gain = (&c.demand - &(&c.k_v * &c.v)).substitute(&[(K_V, &Expr::zero())])?;
     out.push(
         Claim {
             id: "VI.zero_speed_gain_feasible",
@@ -702,7 +1003,7 @@ pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, A
                 "the demand at k_v = 0: {} (free of v; |.| <= Xi_m for rho <= rho_m)",
                 demand_at_zero_gain.canonical_string()
             ),
-            !demand_at_zero_gain.depends_on(V) && sign_55,
+            !demand_at_zero_gain.depends_on(V) && c.sign_55,
             Method::ExactSign,
             Verdict::MatchesUnderConvention,
             "when rho(t) <= rho_m, (77) holds and f_ss(alpha, 0) is increasing with range [-f_max, f_max] on [-alpha_max, alpha_max] (c_z > 0, V.f_ss_monotone); for theta' != 0 the range is larger only under the condition of VI.f_ss_range_grows",
