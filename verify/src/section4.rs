@@ -82,37 +82,121 @@ const EQUATIONS: [Equations; 6] = [
     eq43_45_normal_form,
 ];
 
-type Equations = fn(&DerivedModel, &Feedback) -> Result<Vec<Check>, AlgebraError>;
+type Equations = fn(&Context<'_>) -> Result<Vec<Check>, AlgebraError>;
+
+/// The closed loop of Section IV that Sections IV and V both read: the rows
+/// f₂[1..3] of the drift, g₁[5], g₁[6], ẋ in the inputs w of (35)–(36) and φ₃
+/// of (41), computed once per section.
+pub(crate) struct ClosedLoop<'a> {
+    pub(crate) feedback: &'a Feedback,
+    /// The drift f of (13).
+    pub(crate) f: &'a Matrix,
+    /// Its rows f₂[1], f₂[2], f₂[3].
+    pub(crate) f2_1: &'a Expr,
+    pub(crate) f2_2: &'a Expr,
+    pub(crate) f2_3: &'a Expr,
+    /// g₁[5] and g₁[6] of (26)–(27).
+    pub(crate) g1_5: &'a Expr,
+    pub(crate) g1_6: &'a Expr,
+    /// ẋ of (35)–(36) in the inputs w.
+    pub(crate) in_w: Vec<Expr>,
+    /// φ₃ = z₇ of (41)–(42).
+    pub(crate) phi3: Expr,
+}
+
+impl<'a> ClosedLoop<'a> {
+    pub(crate) fn new(
+        model: &'a DerivedModel,
+        feedback: &'a Feedback,
+    ) -> Result<ClosedLoop<'a>, AlgebraError> {
+        let f = &model.drift;
+        Ok(ClosedLoop {
+            feedback,
+            f,
+            f2_1: f.get(4, 0),
+            f2_2: f.get(5, 0),
+            f2_3: f.get(6, 0),
+            g1_5: &feedback.g1_5,
+            g1_6: &feedback.g1_6,
+            in_w: closed_loop_in_w(model, feedback)?,
+            phi3: phi_3(feedback)?,
+        })
+    }
+}
+
+/// What the equations of Section IV share beyond the closed loop: the fields
+/// after (23), the printed fields ḡ₁, ḡ₂ of (35) and the Jacobian of T of (42).
+struct Context<'a> {
+    closed_loop: ClosedLoop<'a>,
+    /// The fields g₁, g₂ after the feedback (23).
+    g1: Matrix,
+    g2: Matrix,
+    /// g₁[6]/g₁[5].
+    ratio: Expr,
+    /// ḡ₁ = e₇ and ḡ₂ = (0, 0, 0, 0, 1, g₁[6]/g₁[5], 0) as (35) prints them.
+    printed_g1_bar: Vec<Expr>,
+    printed_g2_bar: Vec<Expr>,
+    /// dT/dx of (42).
+    jacobian_t: Matrix,
+}
+
+impl<'a> std::ops::Deref for Context<'a> {
+    type Target = ClosedLoop<'a>;
+    fn deref(&self) -> &ClosedLoop<'a> {
+        &self.closed_loop
+    }
+}
+
+impl<'a> Context<'a> {
+    fn new(model: &'a DerivedModel, feedback: &'a Feedback) -> Result<Context<'a>, AlgebraError> {
+        let (zero, one) = (Expr::zero(), Expr::one());
+        let ratio = feedback.g1_6.checked_div(&feedback.g1_5)?;
+        let unit = |i: usize, value: &Expr| -> Vec<Expr> {
+            (0..7)
+                .map(|k| if k == i { value.clone() } else { zero.clone() })
+                .collect()
+        };
+        let printed_g1_bar = unit(6, &one);
+        let mut printed_g2_bar = unit(4, &one);
+        printed_g2_bar[5] = ratio.clone();
+        let (g1, g2) = feedback_fields(feedback);
+        Ok(Context {
+            closed_loop: ClosedLoop::new(model, feedback)?,
+            g1,
+            g2,
+            ratio,
+            printed_g1_bar,
+            printed_g2_bar,
+            jacobian_t: coordinate_change_jacobian(feedback)?,
+        })
+    }
+}
 
 /// Every check of Section IV.
 pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
+    let context = Context::new(model, feedback)?;
     let mut out = Vec::new();
     for equation in EQUATIONS {
-        out.extend(equation(model, feedback)?);
+        out.extend(equation(&context)?);
     }
     Ok(out)
 }
 
 /// (32): the θ and α chains in the inputs v of (23).
-fn eq32_chains(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
+fn eq32_chains(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
     let mut out = Vec::new();
     let var = Expr::var;
-    let f = &model.drift;
-    let f2_1 = f.get(4, 0);
-    let f2_3 = f.get(6, 0);
-    let g1_5 = &feedback.g1_5;
-    let (g1, g2) = feedback_fields(feedback);
     let v1 = var(V_1);
     let v2 = var(V_2);
     // (32): the θ and α chains in the inputs v of (23).
     let in_v: Vec<Expr> = (0..7)
-        .map(|i| &(f.get(i, 0) + &(g1.get(i, 0) * &v1)) + &(g2.get(i, 0) * &v2))
+        .map(|i| &(c.f.get(i, 0) + &(c.g1.get(i, 0) * &v1)) + &(c.g2.get(i, 0) * &v2))
         .collect();
     let printed_32 = [
         (&in_v[2], var(THETA_DOT)),
-        (&in_v[6], f2_3 + &v2),
+        (&in_v[6], c.f2_3 + &v2),
         (&in_v[3], var(ALPHA_DOT)),
-        (&in_v[4], f2_1 + &(g1_5 * &v1)),
+        (&in_v[4], c.f2_1 + &(c.g1_5 * &v1)),
     ];
     out.push(
         Claim {
@@ -137,21 +221,14 @@ fn eq32_chains(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, 
 }
 
 /// (33)–(34): the inverse maps of wip-derive satisfy the printed feedback.
-fn eq33_34_inverse_maps(
-    model: &DerivedModel,
-    feedback: &Feedback,
-) -> Result<Vec<Check>, AlgebraError> {
+fn eq33_34_inverse_maps(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
     let mut out = Vec::new();
     let var = Expr::var;
-    let f = &model.drift;
-    let f2_1 = f.get(4, 0);
-    let f2_3 = f.get(6, 0);
-    let g1_5 = &feedback.g1_5;
     let w1 = var(W_1);
     let w2 = var(W_2);
     // (33)–(34): the inverse maps of wip-derive satisfy the printed feedback.
-    let w1_of = f2_3 + &feedback.v2_of_w;
-    let w2_of = f2_1 + &(g1_5 * &feedback.v1_of_w);
+    let w1_of = c.f2_3 + &c.feedback.v2_of_w;
+    let w2_of = c.f2_1 + &(c.g1_5 * &c.feedback.v1_of_w);
     out.push(
         Claim {
             id: "eq33_34.feedback",
@@ -175,49 +252,22 @@ fn eq33_34_inverse_maps(
 }
 
 /// (35)–(36): the fields and the drift in the inputs w.
-fn eq35_36_fields_in_w(
-    model: &DerivedModel,
-    feedback: &Feedback,
-) -> Result<Vec<Check>, AlgebraError> {
+fn eq35_36_fields_in_w(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
     let mut out = Vec::new();
     let var = Expr::var;
-    let f = &model.drift;
-    let f2_1 = f.get(4, 0);
-    let f2_2 = f.get(5, 0);
-    let g1_5 = &feedback.g1_5;
-    let g1_6 = &feedback.g1_6;
     let w1 = var(W_1);
     let w2 = var(W_2);
     let zero = Expr::zero();
-    let one = Expr::one();
     // (35)–(36): the fields and drift in the inputs w.
-    let in_w = closed_loop_in_w(model, feedback)?;
-    let by_w1: Vec<Expr> = in_w.iter().map(|e| e.partial(W_1)).collect();
-    let by_w2: Vec<Expr> = in_w.iter().map(|e| e.partial(W_2)).collect();
-    let drift: Vec<Expr> = in_w
+    let by_w1: Vec<Expr> = c.in_w.iter().map(|e| e.partial(W_1)).collect();
+    let by_w2: Vec<Expr> = c.in_w.iter().map(|e| e.partial(W_2)).collect();
+    let drift: Vec<Expr> = c
+        .in_w
         .iter()
         .map(|e| e.substitute(&[(W_1, &zero), (W_2, &zero)]))
         .collect::<Result<_, _>>()?;
-    let ratio = g1_6.checked_div(g1_5)?;
-    let printed_g1_bar = vec![
-        zero.clone(),
-        zero.clone(),
-        zero.clone(),
-        zero.clone(),
-        zero.clone(),
-        zero.clone(),
-        one.clone(),
-    ];
-    let printed_g2_bar = vec![
-        zero.clone(),
-        zero.clone(),
-        zero.clone(),
-        zero.clone(),
-        one.clone(),
-        ratio.clone(),
-        zero.clone(),
-    ];
-    let affine = in_w
+    let affine = c
+        .in_w
         .iter()
         .zip(&drift)
         .zip(by_w1.iter().zip(&by_w2))
@@ -231,7 +281,11 @@ fn eq35_36_fields_in_w(
         }
         .statement(
             show_vector(&by_w1),
-            affine && by_w1.iter().zip(&printed_g1_bar).all(|(a, b)| a.equals(b)),
+            affine
+                && by_w1
+                    .iter()
+                    .zip(&c.printed_g1_bar)
+                    .all(|(a, b)| a.equals(b)),
             Method::Exact,
         ),
     );
@@ -244,7 +298,11 @@ fn eq35_36_fields_in_w(
         }
         .statement(
             show_vector(&by_w2),
-            affine && by_w2.iter().zip(&printed_g2_bar).all(|(a, b)| a.equals(b)),
+            affine
+                && by_w2
+                    .iter()
+                    .zip(&c.printed_g2_bar)
+                    .all(|(a, b)| a.equals(b)),
             Method::Exact,
         ),
     );
@@ -254,7 +312,7 @@ fn eq35_36_fields_in_w(
         var(THETA_DOT),
         var(ALPHA_DOT),
         zero.clone(),
-        f2_2 - &(&ratio * f2_1),
+        c.f2_2 - &(&c.ratio * c.f2_1),
         zero.clone(),
     ];
     out.push(Claim { id: "eq36.f_bar", equation: "36", claim: "the drift after (33)-(34): (x6 cos x3, x6 sin x3, x7, x5, 0, f2[2] - (g1[6]/g1[5]) f2[1], 0)", printed: "(x6 cos(x3), x6 sin(x3), x7, x5, 0, f2[2] - (g1[6]/g1[5]) f2[1], 0)" }.statement(show_vector(&drift), drift.iter().zip(&printed_36).all(|(a, b)| a.equals(b)), Method::Exact));
@@ -263,42 +321,16 @@ fn eq35_36_fields_in_w(
 }
 
 /// (37)–(41): the coordinates φ₁ = x₁, φ₂ = x₂, φ₃ are annihilated by G_m, and φ₃'s gradient.
-fn eq37_41_coordinates(
-    _model: &DerivedModel,
-    feedback: &Feedback,
-) -> Result<Vec<Check>, AlgebraError> {
+fn eq37_41_coordinates(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
     let mut out = Vec::new();
     let var = Expr::var;
-    let g1_5 = &feedback.g1_5;
-    let g1_6 = &feedback.g1_6;
     let zero = Expr::zero();
-    let one = Expr::one();
-    let ratio = g1_6.checked_div(g1_5)?;
-    let printed_g1_bar = vec![
-        zero.clone(),
-        zero.clone(),
-        zero.clone(),
-        zero.clone(),
-        zero.clone(),
-        zero.clone(),
-        one.clone(),
-    ];
-    let printed_g2_bar = vec![
-        zero.clone(),
-        zero.clone(),
-        zero.clone(),
-        zero.clone(),
-        one.clone(),
-        ratio.clone(),
-        zero.clone(),
-    ];
     // (37)–(41): the coordinates φ₁ = x₁, φ₂ = x₂, φ₃ are annihilated by G_m.
-    let phi3 = phi_3(feedback)?;
     let mut annihilated = true;
     let mut products = Vec::new();
-    for phi in [var(X_O), var(Y_O), phi3.clone()] {
+    for phi in [var(X_O), var(Y_O), c.phi3.clone()] {
         let grad = gradient(&phi);
-        for field in [&printed_g1_bar, &printed_g2_bar] {
+        for field in [&c.printed_g1_bar, &c.printed_g2_bar] {
             let p = dot(&grad, field);
             annihilated &= p.is_zero();
             products.push(p);
@@ -321,8 +353,12 @@ fn eq37_41_coordinates(
         )
         .required(),
     );
-    let grad3 = gradient(&phi3);
-    let printed_39 = [(&grad3[6], &zero), (&grad3[4], &(-g1_6)), (&grad3[5], g1_5)];
+    let grad3 = gradient(&c.phi3);
+    let printed_39 = [
+        (&grad3[6], &zero),
+        (&grad3[4], &(-c.g1_6)),
+        (&grad3[5], c.g1_5),
+    ];
     out.push(Claim { id: "eq38_39.gradient", equation: "39", claim: "grad(phi3): a7 = 0, a5 = -lambda g1[6], a6 = lambda g1[5] with lambda = 1 (38)-(39)", printed: "a7 = 0, a5 = -g1[6], a6 = g1[5]" }.statement(format!(
             "a5 = {}, a6 = {}, a7 = {}",
             grad3[4].canonical_string(),
@@ -334,9 +370,9 @@ fn eq37_41_coordinates(
     let a6 = &grad3[5];
     let integrability = [
         (&a4.partial(ALPHA_DOT), &a5.partial(ALPHA)),
-        (&a5.partial(ALPHA), &(-&g1_6.partial(ALPHA))),
+        (&a5.partial(ALPHA), &(-&c.g1_6.partial(ALPHA))),
         (&a4.partial(V), &a6.partial(ALPHA)),
-        (&a6.partial(ALPHA), &g1_5.partial(ALPHA)),
+        (&a6.partial(ALPHA), &c.g1_5.partial(ALPHA)),
     ];
     out.push(Claim { id: "eq40.integrability", equation: "40", claim: "da4/dx5 = da5/dx4 = -lambda dg1[6]/dx4 and da4/dx6 = da6/dx4 = lambda dg1[5]/dx4 (lambda = 1)", printed: "(40)" }.statement(format!("da4/dx5 = {}, da4/dx6 = {}", integrability[0].0.canonical_string(), integrability[2].0.canonical_string()), all_equal(&integrability), Method::Exact));
 
@@ -344,14 +380,12 @@ fn eq37_41_coordinates(
 }
 
 /// (42): the Jacobian of the coordinate change T and its determinant in closed form.
-fn eq42_jacobian(_model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
+fn eq42_jacobian(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
     let mut out = Vec::new();
-    let g1_5 = &feedback.g1_5;
     // (42): the Jacobian of T and its determinant in closed form.
-    let jacobian_t = coordinate_change_jacobian(feedback)?;
-    let determinant = jacobian_t.determinant();
+    let determinant = c.jacobian_t.determinant();
     out.push(
-        Claim { id: "eq42.jacobian_det", equation: "42", claim: "T of (42) is a diffeomorphism on alpha in (-pi/2, pi/2): det dT/dx = -g1[5], nonzero wherever g1[5] > 0 (see V.g1_5_positive)", printed: "T nonsingular" }.statement(format!("det dT/dx = {}", determinant.canonical_string()), determinant.equals(&(-g1_5)), Method::Exact)
+        Claim { id: "eq42.jacobian_det", equation: "42", claim: "T of (42) is a diffeomorphism on alpha in (-pi/2, pi/2): det dT/dx = -g1[5], nonzero wherever g1[5] > 0 (see V.g1_5_positive)", printed: "T nonsingular" }.statement(format!("det dT/dx = {}", determinant.canonical_string()), determinant.equals(&(-c.g1_5)), Method::Exact)
         .required(),
     );
 
@@ -359,37 +393,25 @@ fn eq42_jacobian(_model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check
 }
 
 /// (43)–(45): ż = (dT/dx) ẋ with ẋ of (35)–(36), component by component, and the internal dynamics.
-fn eq43_45_normal_form(
-    model: &DerivedModel,
-    feedback: &Feedback,
-) -> Result<Vec<Check>, AlgebraError> {
+fn eq43_45_normal_form(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
     let mut out = Vec::new();
     let var = Expr::var;
-    let f = &model.drift;
-    let f2_1 = f.get(4, 0);
-    let f2_2 = f.get(5, 0);
-    let g1_5 = &feedback.g1_5;
-    let g1_6 = &feedback.g1_6;
     let w1 = var(W_1);
     let w2 = var(W_2);
-    let in_w = closed_loop_in_w(model, feedback)?;
-    let ratio = g1_6.checked_div(g1_5)?;
-    let phi3 = phi_3(feedback)?;
-    let jacobian_t = coordinate_change_jacobian(feedback)?;
     // (43)–(45): ż = (dT/dx) ẋ with ẋ of (35)–(36), component by component.
     let z_dot: Vec<Expr> = (0..7)
         .map(|i| {
             (0..7).fold(Expr::zero(), |sum, j| {
-                &sum + &(jacobian_t.get(i, j) * &in_w[j])
+                &sum + &(c.jacobian_t.get(i, j) * &c.in_w[j])
             })
         })
         .collect();
     // The printed right-hand sides in z, rewritten in x with z of (42).
-    let speed_of_z = (&phi3 + &(g1_6 * &var(ALPHA_DOT))).checked_div(g1_5)?; // (z7 + g1[6] z4)/g1[5]
+    let speed_of_z = (&c.phi3 + &(c.g1_6 * &var(ALPHA_DOT))).checked_div(c.g1_5)?; // (z7 + g1[6] z4)/g1[5]
     let alpha_dot = var(ALPHA_DOT);
     let printed_z7 = &(&alpha_dot
-        * &(&(-&(&alpha_dot * &g1_6.partial(ALPHA))) + &(&g1_5.partial(ALPHA) * &speed_of_z)))
-        + &(g1_5 * &(f2_2 - &(f2_1 * &ratio)));
+        * &(&(-&(&alpha_dot * &c.g1_6.partial(ALPHA))) + &(&c.g1_5.partial(ALPHA) * &speed_of_z)))
+        + &(c.g1_5 * &(c.f2_2 - &(c.f2_1 * &c.ratio)));
     let printed: Vec<(Claim<'_>, Expr)> = vec![
         (
             Claim {

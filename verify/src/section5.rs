@@ -15,7 +15,7 @@ use wip_derive::{AlgebraError, DerivedModel, Expr};
 use crate::check::{transcribed, Check, Claim, Method, Verdict};
 use crate::paper::EQ_56_LIMIT;
 use crate::section2::row_parts;
-use crate::section4::{closed_loop_in_w, dot, gradient, phi_3};
+use crate::section4::{dot, gradient, ClosedLoop};
 use wip_derive::variables::{
     ALPHA, ALPHA_DOT, COS_ALPHA, C_Z, H_COM, R, SIN_ALPHA, THETA_DOT, V, W_2,
 };
@@ -140,26 +140,57 @@ const EQUATIONS: [Equations; 8] = [
     range_grows_with_yaw_rate,
 ];
 
-type Equations = fn(&DerivedModel, &Feedback) -> Result<Vec<Check>, AlgebraError>;
+type Equations = fn(&Context<'_>) -> Result<Vec<Check>, AlgebraError>;
+
+/// What the equations of Section V share beyond the closed loop of
+/// Section IV: Γ of (47) and the steady acceleration of (49).
+struct Context<'a> {
+    closed_loop: ClosedLoop<'a>,
+    /// Γ ≡ ż₇ + α̇² ∂g₁[6]/∂α of (47).
+    gamma: Expr,
+    /// f_ss(α) = f_ss(α, 0) as sin α · h(cos α).
+    acceleration: SteadyAcceleration,
+    /// f_ss(α) itself.
+    steady: Expr,
+}
+
+impl<'a> std::ops::Deref for Context<'a> {
+    type Target = ClosedLoop<'a>;
+    fn deref(&self) -> &ClosedLoop<'a> {
+        &self.closed_loop
+    }
+}
+
+impl<'a> Context<'a> {
+    fn new(model: &'a DerivedModel, feedback: &'a Feedback) -> Result<Context<'a>, AlgebraError> {
+        let closed_loop = ClosedLoop::new(model, feedback)?;
+        let z7_dot = dot(&gradient(&closed_loop.phi3), &closed_loop.in_w);
+        let gamma = &z7_dot + &(&Expr::var(ALPHA_DOT).pow(2) * &feedback.g1_6.partial(ALPHA));
+        let acceleration = SteadyAcceleration::of(feedback)?;
+        let steady = acceleration.steady.clone();
+        Ok(Context {
+            closed_loop,
+            gamma,
+            acceleration,
+            steady,
+        })
+    }
+}
 
 /// Every check of Sections V and VI.
 pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
+    let context = Context::new(model, feedback)?;
     let mut out = Vec::new();
     for equation in EQUATIONS {
-        out.extend(equation(model, feedback)?);
+        out.extend(equation(&context)?);
     }
     Ok(out)
 }
 
 /// Section IV after (36), note 2 of Section V: g₁[5] > 0 and g₁[6] < 0 on the operating range.
-fn signs_of_g1_5_and_g1_6(
-    _model: &DerivedModel,
-    feedback: &Feedback,
-) -> Result<Vec<Check>, AlgebraError> {
+fn signs_of_g1_5_and_g1_6(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
     let mut out = Vec::new();
     let parse = |text: &str| Expr::parse(text);
-    let g1_5 = &feedback.g1_5;
-    let g1_6 = &feedback.g1_6;
     // g₁[5] > 0 and g₁[6] < 0 on the operating range (Section IV after (36), note 2 of Section V).
     out.push(
         sign_check(
@@ -169,7 +200,7 @@ fn signs_of_g1_5_and_g1_6(
                 claim: "g1[5] > 0 for alpha in (-pi/2, pi/2), 'unconditionally' (Section IV after (36); note 2 of Section V)",
                 printed: "g1[5] > 0 unconditionally",
             },
-            g1_5,
+            c.g1_5,
             "holds exactly when M_b R (R + c_z) + 2 M_w R^2 + 2 I_wa > 0, i.e. c_z > -R - 2 (M_w R^2 + I_wa)/(M_b R) \
              (-1.43 R for Table I); in particular for every c_z >= -R, not for every c_z",
             &parse("M_b*R*(R + c_z) + 2*M_w*R^2 + 2*I_wa")?,
@@ -184,7 +215,7 @@ fn signs_of_g1_5_and_g1_6(
                 claim: "g1[6] < 0 for alpha in (-pi/2, pi/2) (note 2 of Section V)",
                 printed: "g1[6] < 0",
             },
-            &(-g1_6),
+            &(-c.g1_6),
             "holds exactly when I_yy + M_b c_z (c_z + R) > 0: for every c_z >= 0 or c_z <= -R, and for every c_z when \
              I_yy > M_b R^2 / 4 (Table I: 1.8229 > 0.5469, so for every c_z there)",
             &parse("R*(I_yy + M_b*c_z*(c_z + R))")?,
@@ -195,15 +226,12 @@ fn signs_of_g1_5_and_g1_6(
 }
 
 /// (46): v from z₇ = φ₃ and z₄ = α̇.
-fn eq46_speed(_model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
+fn eq46_speed(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
     let mut out = Vec::new();
     let var = Expr::var;
-    let g1_5 = &feedback.g1_5;
-    let g1_6 = &feedback.g1_6;
     // (46): v from z₇ = φ₃ and z₄ = α̇.
     let alpha_dot = var(ALPHA_DOT);
-    let phi3 = phi_3(feedback)?;
-    let speed = (&phi3 + &(g1_6 * &alpha_dot)).checked_div(g1_5)?;
+    let speed = (&c.phi3 + &(c.g1_6 * &alpha_dot)).checked_div(c.g1_5)?;
     out.push(
         Claim {
             id: "eq46.speed",
@@ -223,48 +251,31 @@ fn eq46_speed(_model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, 
 }
 
 /// (47): Γ ≡ ż₇ + α̇² ∂g₁[6]/∂α.
-fn eq47_gamma(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
+fn eq47_gamma(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
     let mut out = Vec::new();
     let var = Expr::var;
-    let g1_5 = &feedback.g1_5;
-    let g1_6 = &feedback.g1_6;
-    let f = &model.drift;
-    let f2_1 = f.get(4, 0);
-    let f2_2 = f.get(5, 0);
     let alpha_dot = var(ALPHA_DOT);
-    let phi3 = phi_3(feedback)?;
     // (47): Γ ≡ ż₇ + α̇² ∂g₁[6]/∂α = (v α̇) ∂g₁[5]/∂α + g₁[5] f₂[2] − g₁[6] f₂[1].
-    let in_w = closed_loop_in_w(model, feedback)?;
-    let z7_dot = dot(&gradient(&phi3), &in_w);
-    let gamma = &z7_dot + &(&alpha_dot.pow(2) * &g1_6.partial(ALPHA));
-    let printed_gamma =
-        &(&(&var(V) * &alpha_dot) * &g1_5.partial(ALPHA)) + &(&(g1_5 * f2_2) - &(g1_6 * f2_1));
-    out.push(Claim { id: "eq47.gamma", equation: "47", claim: "Gamma = z7' + alpha_dot^2 dg1[6]/dalpha = (v alpha_dot) dg1[5]/dalpha + g1[5] f2[2] - g1[6] f2[1]", printed: "(v alpha_dot) dg1[5]/dalpha + g1[5] f2[2] - g1[6] f2[1]" }.statement(gamma.canonical_string(), gamma.equals(&printed_gamma), Method::Exact));
+    let printed_gamma = &(&(&var(V) * &alpha_dot) * &c.g1_5.partial(ALPHA))
+        + &(&(c.g1_5 * c.f2_2) - &(c.g1_6 * c.f2_1));
+    out.push(Claim { id: "eq47.gamma", equation: "47", claim: "Gamma = z7' + alpha_dot^2 dg1[6]/dalpha = (v alpha_dot) dg1[5]/dalpha + g1[5] f2[2] - g1[6] f2[1]", printed: "(v alpha_dot) dg1[5]/dalpha + g1[5] f2[2] - g1[6] f2[1]" }.statement(c.gamma.canonical_string(), c.gamma.equals(&printed_gamma), Method::Exact));
 
     Ok(out)
 }
 
 /// (48): both lines for v̇ against the derived closed loop.
-fn eq48_speed_rate(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
+fn eq48_speed_rate(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
     let mut out = Vec::new();
     let var = Expr::var;
-    let g1_5 = &feedback.g1_5;
-    let g1_6 = &feedback.g1_6;
-    let f = &model.drift;
-    let f2_1 = f.get(4, 0);
-    let f2_2 = f.get(5, 0);
     let alpha_dot = var(ALPHA_DOT);
-    let phi3 = phi_3(feedback)?;
-    let in_w = closed_loop_in_w(model, feedback)?;
-    let z7_dot = dot(&gradient(&phi3), &in_w);
-    let gamma = &z7_dot + &(&alpha_dot.pow(2) * &g1_6.partial(ALPHA));
     // (48): both lines for v̇ against the derived closed loop.
     let w2 = var(W_2);
-    let line_1 = &(&gamma + &(g1_6 * &w2)).checked_div(g1_5)?
-        - &(&(&var(V) * &alpha_dot) * &g1_5.partial(ALPHA)).checked_div(g1_5)?;
-    let line_2 = (&(&(g1_5 * f2_2) - &(f2_1 * g1_6)) + &(g1_6 * &w2)).checked_div(g1_5)?;
+    let line_1 = &(&c.gamma + &(c.g1_6 * &w2)).checked_div(c.g1_5)?
+        - &(&(&var(V) * &alpha_dot) * &c.g1_5.partial(ALPHA)).checked_div(c.g1_5)?;
+    let line_2 =
+        (&(&(c.g1_5 * c.f2_2) - &(c.f2_1 * c.g1_6)) + &(c.g1_6 * &w2)).checked_div(c.g1_5)?;
     out.push(
-        Claim { id: "eq48.speed_rate", equation: "48", claim: "v' = (Gamma + g1[6] w2)/g1[5] - (v alpha_dot)/g1[5] dg1[5]/dalpha = (g1[5] f2[2] - f2[1] g1[6] + g1[6] w2)/g1[5]", printed: "(48), both lines" }.statement(in_w[5].canonical_string(), in_w[5].equals(&line_1) && in_w[5].equals(&line_2), Method::Exact)
+        Claim { id: "eq48.speed_rate", equation: "48", claim: "v' = (Gamma + g1[6] w2)/g1[5] - (v alpha_dot)/g1[5] dg1[5]/dalpha = (g1[5] f2[2] - f2[1] g1[6] + g1[6] w2)/g1[5]", printed: "(48), both lines" }.statement(c.in_w[5].canonical_string(), c.in_w[5].equals(&line_1) && c.in_w[5].equals(&line_2), Method::Exact)
         .required(),
     );
 
@@ -272,15 +283,10 @@ fn eq48_speed_rate(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Chec
 }
 
 /// (49) and (61): f_ss from the underbraced parts of (87)–(88).
-fn eq49_61_f_ss(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
+fn eq49_61_f_ss(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
     let mut out = Vec::new();
-    let g1_5 = &feedback.g1_5;
-    let g1_6 = &feedback.g1_6;
-    let f = &model.drift;
-    let f2_1 = f.get(4, 0);
-    let f2_2 = f.get(5, 0);
     // (49) and (61): f_ss from the underbraced parts of (87)–(88), derived.
-    let (Some(row_1), Some(row_2)) = (row_parts(f2_1)?, row_parts(f2_2)?) else {
+    let (Some(row_1), Some(row_2)) = (row_parts(c.f2_1)?, row_parts(c.f2_2)?) else {
         out.push(
             Claim {
                 id: "eq49.f_ss",
@@ -292,18 +298,17 @@ fn eq49_61_f_ss(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>,
         );
         return Ok(out);
     };
-    let ratio = g1_6.checked_div(g1_5)?;
-    let acceleration = SteadyAcceleration::of(feedback)?;
-    let steady = acceleration.steady.clone();
-    let printed_49 = (&(g1_5 * &row_2.at_rest) - &(&row_1.at_rest * g1_6)).checked_div(g1_5)?;
+    let ratio = c.g1_6.checked_div(c.g1_5)?;
+    let printed_49 =
+        (&(c.g1_5 * &row_2.at_rest) - &(&row_1.at_rest * c.g1_6)).checked_div(c.g1_5)?;
     out.push(
-        Claim { id: "eq49.f_ss", equation: "49", claim: "f_ss(alpha) = (g1[5] f22^alpha - f21^alpha g1[6])/g1[5], with the underbraced parts of (87)-(88) as derived", printed: "(g1[5] f22^alpha - f21^alpha g1[6])/g1[5]" }.statement(steady.canonical_string(), steady.equals(&printed_49), Method::Exact)
+        Claim { id: "eq49.f_ss", equation: "49", claim: "f_ss(alpha) = (g1[5] f22^alpha - f21^alpha g1[6])/g1[5], with the underbraced parts of (87)-(88) as derived", printed: "(g1[5] f22^alpha - f21^alpha g1[6])/g1[5]" }.statement(c.steady.canonical_string(), c.steady.equals(&printed_49), Method::Exact)
         .required(),
     );
     let printed_61 = &(&row_2.at_rest + &row_2.theta_dot_squared)
         - &(&(&row_1.at_rest + &row_1.theta_dot_squared) * &ratio);
     out.push(
-        Claim { id: "eq61.f_ss", equation: "61", claim: "f_ss(alpha, theta_dot) = (f22^alpha + f22^theta_dot) - (f21^alpha + f21^theta_dot) g1[6]/g1[5], parts as derived", printed: "(f22^alpha + f22^theta_dot) - (f21^alpha + f21^theta_dot) g1[6]/g1[5]" }.statement(feedback.f_ss.canonical_string(), feedback.f_ss.equals(&printed_61), Method::Exact)
+        Claim { id: "eq61.f_ss", equation: "61", claim: "f_ss(alpha, theta_dot) = (f22^alpha + f22^theta_dot) - (f21^alpha + f21^theta_dot) g1[6]/g1[5], parts as derived", printed: "(f22^alpha + f22^theta_dot) - (f21^alpha + f21^theta_dot) g1[6]/g1[5]" }.statement(c.feedback.f_ss.canonical_string(), c.feedback.f_ss.equals(&printed_61), Method::Exact)
         .required(),
     );
 
@@ -311,18 +316,12 @@ fn eq49_61_f_ss(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>,
 }
 
 /// Section V: f_ss in closed form, odd, and increasing on the operating range.
-fn f_ss_closed_form_odd_monotone(
-    _model: &DerivedModel,
-    feedback: &Feedback,
-) -> Result<Vec<Check>, AlgebraError> {
+fn f_ss_closed_form_odd_monotone(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
     let mut out = Vec::new();
     let parse = |text: &str| Expr::parse(text);
-    let g1_5 = &feedback.g1_5;
-    let acceleration = SteadyAcceleration::of(feedback)?;
-    let steady = acceleration.steady.clone();
     // f_ss in closed form: M_b c_z R g sin α / g₁[5], whose derivative in α is
     // M_b c_z R g ((M_b R² + 2 M_w R² + 2 I_wa) cos α + M_b c_z R)/g₁[5]².
-    let closed = (&parse("M_b*c_z*R*g")? * &Expr::sin(ALPHA)).checked_div(g1_5)?;
+    let closed = (&parse("M_b*c_z*R*g")? * &Expr::sin(ALPHA)).checked_div(c.g1_5)?;
     out.push(
         Claim {
             id: "V.f_ss_closed_form",
@@ -331,8 +330,8 @@ fn f_ss_closed_form_odd_monotone(
             printed: "(not printed)",
         }
         .statement(
-            steady.canonical_string(),
-            steady.equals(&closed),
+            c.steady.canonical_string(),
+            c.steady.equals(&closed),
             Method::Exact,
         ),
     );
@@ -340,11 +339,11 @@ fn f_ss_closed_form_odd_monotone(
         Ok(e.substitute(&[(SIN_ALPHA, &-&Expr::sin(ALPHA))])?
             .equals(&-e))
     };
-    let steady_odd = odd(&steady)?;
-    let full_odd = odd(&feedback.f_ss)?;
+    let steady_odd = odd(&c.steady)?;
+    let full_odd = odd(&c.feedback.f_ss)?;
     out.push(Claim { id: "V.f_ss_odd", equation: "V", claim: "f_ss(alpha) is odd on (-pi/2, pi/2), and f_ss(alpha, theta_dot) of (61) stays odd in alpha (Section VI-A)", printed: "odd" }.statement(format!("f_ss(-alpha) = -f_ss(alpha): {steady_odd}; f_ss(-alpha, theta_dot) = -f_ss(alpha, theta_dot): {full_odd}"), steady_odd && full_odd, Method::Exact));
-    let slope = steady.partial(ALPHA);
-    let slope_numerator = &slope * &g1_5.pow(2);
+    let slope = c.steady.partial(ALPHA);
+    let slope_numerator = &slope * &c.g1_5.pow(2);
     let k1 = parse("M_b*R^2 + 2*M_w*R^2 + 2*I_wa")?;
     let expected_numerator =
         &parse("M_b*c_z*R*g")? * &(&(&k1 * &Expr::cos(ALPHA)) + &parse("M_b*c_z*R")?);
@@ -380,12 +379,8 @@ fn f_ss_closed_form_odd_monotone(
 }
 
 /// (55) and (56): f_ss = sin α · h(cos α) with h > 0 for c_z > 0, and h(1) is the limit.
-fn eq55_56_sign_and_limit(
-    _model: &DerivedModel,
-    feedback: &Feedback,
-) -> Result<Vec<Check>, AlgebraError> {
+fn eq55_56_sign_and_limit(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
     let mut out = Vec::new();
-    let acceleration = SteadyAcceleration::of(feedback)?;
     // (55) and (56): f_ss = sin α · h(cos α) with h > 0 for c_z > 0, and h(1) is the limit.
     let SteadyAcceleration {
         per_sine,
@@ -393,7 +388,7 @@ fn eq55_56_sign_and_limit(
         positive,
         limit,
         ..
-    } = acceleration;
+    } = &c.acceleration;
     let mut sign_55 = Claim {
         id: "eq55.sign",
         equation: "55",
@@ -405,7 +400,7 @@ fn eq55_56_sign_and_limit(
             "f_ss = sin(alpha) h(cos alpha), h = {}",
             per_sine.canonical_string()
         ),
-        positive,
+        *positive,
         Method::ExactSign,
     );
     if sign_55.verdict == Verdict::Matches {
@@ -425,29 +420,23 @@ fn eq55_56_sign_and_limit(
             claim: "lim f_ss(alpha_r)/alpha_r as alpha_r -> 0",
             printed: EQ_56_LIMIT,
         }
-        .compare_with(free_of_sine.then_some(&printed_56), &limit, vec![]),
+        .compare_with(free_of_sine.then_some(&printed_56), limit, vec![]),
     );
 
     Ok(out)
 }
 
 /// Section VI-A: the range of f_ss grows with |θ̇|.
-fn range_grows_with_yaw_rate(
-    _model: &DerivedModel,
-    feedback: &Feedback,
-) -> Result<Vec<Check>, AlgebraError> {
+fn range_grows_with_yaw_rate(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
     let mut out = Vec::new();
     let var = Expr::var;
     let parse = |text: &str| Expr::parse(text);
-    let g1_5 = &feedback.g1_5;
-    let acceleration = SteadyAcceleration::of(feedback)?;
-    let steady = acceleration.steady.clone();
     // Section VI-A: the range of f_ss grows with |θ̇|: f_ss(α, θ̇) − f_ss(α, 0) =
     // θ̇² sin α · N(cos α)/g₁[5], and N must be positive on the range.
-    let theta_term = (&feedback.f_ss - &steady)
+    let theta_term = (&c.feedback.f_ss - &c.steady)
         .checked_div(&var(THETA_DOT).pow(2))?
         .checked_div(&Expr::sin(ALPHA))?;
-    let numerator = &theta_term * g1_5;
+    let numerator = &theta_term * c.g1_5;
     let ends = if theta_term.depends_on(THETA_DOT) {
         None
     } else {
