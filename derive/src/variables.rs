@@ -361,6 +361,9 @@ variables! {
     SIN_PHI = "sin_phi";
     /// cos φ.
     COS_PHI = "cos_phi";
+    /// The parameter of sin α = (1 − u²)/(1 + u²), cos α = 2u/(1 + u²): u ∈ (0, ∞)
+    /// runs over α ∈ (−π/2, π/2) (for the general model's sign conditions).
+    U = "u";
 }
 
 /// The number of variables.

@@ -447,6 +447,32 @@ fn general_model_keeps_the_structural_claims_of_sections_iii_and_iv() {
         verdict("general.eq22.max_relative_degree"),
         Verdict::Differs
     );
+    // Section V: the sign conditions with c_x are derived (the paper's claims differ).
+    for id in [
+        "general.V.g1_5_sign_condition",
+        "general.V.g1_6_sign_condition",
+    ] {
+        let c = checks.iter().find(|c| c.id == id).unwrap();
+        assert_eq!(c.verdict, Verdict::Differs, "{c:#?}");
+        assert!(
+            c.derived.contains("c_x") && c.correction.is_some(),
+            "{c:#?}"
+        );
+    }
+}
+
+#[test]
+fn general_sign_conditions_fail_for_expressions_without_the_c_x_terms() {
+    // The stated quadratics in u carry the terms in c_x; the paper model's
+    // g1[5] and g1[6] lack them, so the same checks must fail there.
+    let _guard = symbolica_lock();
+    let model = derive(Variant::Paper).unwrap();
+    let feedback = derive_feedback(&model).unwrap();
+    let checks = wip_verify::general::sign_conditions(&feedback).unwrap();
+    assert_eq!(checks.len(), 2);
+    for c in checks {
+        assert_eq!(c.verdict, Verdict::Fails, "{c:#?}");
+    }
 }
 
 #[test]

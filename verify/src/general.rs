@@ -3,10 +3,12 @@
 //! paper-model expressions (26)–(27) are left out, since the general g₁[5] and
 //! g₁[6] gain the terms −M_b R c_x sin α and M_b R (R c_x sin α − c_x²).
 
-use wip_derive::feedback::derive_feedback;
-use wip_derive::DerivedModel;
+use wip_derive::description::by_symbol;
+use wip_derive::feedback::{derive_feedback, Feedback};
+use wip_derive::variables::{COS_ALPHA, SIN_ALPHA, U};
+use wip_derive::{AlgebraError, DerivedModel, Expr};
 
-use crate::check::{Check, Claim, Method};
+use crate::check::{Check, Claim, Method, Verdict};
 
 /// The checks of Sections III–VI that are not transcriptions of paper-model
 /// expressions, run on the general model; ids and claims are prefixed.
@@ -35,6 +37,8 @@ pub fn checks(general: &DerivedModel) -> Result<Vec<Check>, String> {
     let controllers = crate::controllers::checks(general, &feedback).map_err(|e| {
         format!("the Section V-VI controller checks on the general model cannot run: {e}")
     })?;
+    let sign_conditions = sign_conditions(&feedback)
+        .map_err(|e| format!("the general model's sign conditions cannot be derived: {e}"))?;
     Ok(section_3
         .into_iter()
         .chain(section_4)
@@ -47,5 +51,102 @@ pub fn checks(general: &DerivedModel) -> Result<Vec<Check>, String> {
             c.required = false;
             c
         })
+        .chain(sign_conditions)
         .collect())
+}
+
+/// `(1 + u²) e` with sin α = (1 − u²)/(1 + u²), cos α = 2u/(1 + u²), written
+/// as `[q₂, q₁, q₀]` of q₂ u² + q₁ u + q₀, or `None` if it is not such a
+/// quadratic. As u runs over (0, ∞), α runs over (−π/2, π/2); q₀ is the limit
+/// of e as α → π/2 (u → 0) and q₂ its limit as α → −π/2 (u → ∞).
+fn quadratic_in_u(e: &Expr) -> Result<Option<[Expr; 3]>, AlgebraError> {
+    let u = Expr::var(U);
+    let one_plus_u_squared = &Expr::one() + &u.pow(2);
+    let sine = (&Expr::one() - &u.pow(2)).checked_div(&one_plus_u_squared)?;
+    let cosine = (&Expr::int(2) * &u).checked_div(&one_plus_u_squared)?;
+    let q = &e.substitute(&[(SIN_ALPHA, &sine), (COS_ALPHA, &cosine)])? * &one_plus_u_squared;
+    let at_zero = |x: &Expr| x.substitute(&[(U, &Expr::zero())]);
+    let q0 = at_zero(&q)?;
+    let q1 = at_zero(&q.partial(U))?;
+    let q2 = at_zero(&q.partial(U).partial(U))?.checked_div(&Expr::int(2))?;
+    let rest = &q - &(&(&q2 * &u.pow(2)) + &(&(&q1 * &u) + &q0));
+    Ok(rest.is_zero().then_some([q2, q1, q0]))
+}
+
+/// The corrected sign claims of Section V for the general model: g₁[5] and
+/// g₁[6] gain −M_b R c_x sin α and −M_b R² c_x sin α + M_b R c_x², so the
+/// paper's conditions on c_z alone no longer decide their signs. Each check
+/// proves that (1 + u²) times the expression is the stated quadratic in u; a
+/// quadratic q₂u² + q₁u + q₀ with q₀, q₂ > 0 is positive for every u > 0 when
+/// q₁ ≥ 0 or q₁² < 4 q₀ q₂, and negative near u = 0 or u = ∞ when q₀ < 0 or
+/// q₂ < 0, which gives the conditions stated.
+pub fn sign_conditions(feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
+    let table_i = |symbol: &str| by_symbol(symbol).map_or(f64::NAN, |p| p.table_i);
+    let (m_b, m_w, r) = (table_i("M_b"), table_i("M_w"), table_i("R"));
+    let (i_wa, i_yy) = (table_i("I_wa"), table_i("I_yy"));
+    let c_x_bound = r + 2.0 * (m_w * r * r + i_wa) / (m_b * r);
+    let cases = [
+        (
+            Claim {
+                id: "general.V.g1_5_sign_condition",
+                equation: "V",
+                claim: "general model (c_x, I_xz free): when is g1[5] > 0 on alpha in (-pi/2, pi/2)? (1 + u^2) g1[5] is the quadratic in u below",
+                printed: "g1[5] > 0 unconditionally (paper model, c_x = 0)",
+            },
+            feedback.g1_5.clone(),
+            [
+                "M_b*R^2 + 2*M_w*R^2 + 2*I_wa + M_b*R*c_x",
+                "2*M_b*R*c_z",
+                "M_b*R^2 + 2*M_w*R^2 + 2*I_wa - M_b*R*c_x",
+            ],
+            format!(
+                "with A = M_b R^2 + 2 M_w R^2 + 2 I_wa: g1[5] > 0 on all of (-pi/2, pi/2) when A > M_b R |c_x| for c_z >= 0, \
+                 or A > M_b R sqrt(c_x^2 + c_z^2) for c_z < 0 (at c_x = 0 the paper model's A + M_b R c_z > 0), and g1[5] < 0 \
+                 near alpha = pi/2 or -pi/2 when A < M_b R |c_x|: for c_z >= 0 the centre of mass may lie at most \
+                 |c_x| < R + 2 (M_w R^2 + I_wa)/(M_b R) = {c_x_bound:.4} m (Table I) ahead of or behind the axle"
+            ),
+        ),
+        (
+            Claim {
+                id: "general.V.g1_6_sign_condition",
+                equation: "V",
+                claim: "general model (c_x, I_xz free): when is g1[6] < 0 on alpha in (-pi/2, pi/2)? (1 + u^2) (-g1[6]) is the quadratic in u below",
+                printed: "g1[6] < 0 (paper model, c_x = 0)",
+            },
+            -&feedback.g1_6,
+            [
+                "I_yy*R + M_b*R*(c_x^2 + c_z^2) + M_b*R^2*c_x",
+                "2*M_b*R^2*c_z",
+                "I_yy*R + M_b*R*(c_x^2 + c_z^2) - M_b*R^2*c_x",
+            ],
+            format!(
+                "g1[6] < 0 on all of (-pi/2, pi/2) when I_yy + M_b (c_x^2 + c_z^2) > M_b R |c_x| for c_z >= 0, or \
+                 I_yy + M_b (c_x^2 + c_z^2) > M_b R sqrt(c_x^2 + c_z^2) for c_z < 0, and g1[6] > 0 near alpha = pi/2 or -pi/2 \
+                 when I_yy + M_b (c_x^2 + c_z^2) < M_b R |c_x|; since M_b (c_x^2 - R |c_x|) >= -M_b R^2/4, for c_z >= 0 it holds \
+                 for every c_x when I_yy + M_b c_z^2 > M_b R^2/4 (Table I: I_yy = {i_yy} > M_b R^2/4 = {:.4})",
+                m_b * r * r / 4.0
+            ),
+        ),
+    ];
+    let mut out = Vec::new();
+    for (claim, expression, expected, condition) in cases {
+        let expected = expected
+            .iter()
+            .map(|text| Expr::parse(text))
+            .collect::<Result<Vec<_>, _>>()?;
+        let (holds, derived) = match quadratic_in_u(&expression)? {
+            Some(q) => (
+                q.iter().zip(&expected).all(|(a, b)| a.equals(b)),
+                format!(
+                    "(1 + u^2) e = ({}) u^2 + ({}) u + ({}), with sin(alpha) = (1 - u^2)/(1 + u^2), cos(alpha) = 2u/(1 + u^2), u in (0, inf)",
+                    q[0].readable(),
+                    q[1].readable(),
+                    q[2].readable()
+                ),
+            ),
+            None => (false, "not a quadratic in u".to_string()),
+        };
+        out.push(claim.qualified(derived, holds, Method::Exact, Verdict::Differs, &condition));
+    }
+    Ok(out)
 }

@@ -140,6 +140,10 @@ pub fn to_markdown(v: &Verification) -> String {
             let id = c.id.trim_start_matches("general.");
             v.checks.iter().find(|p| p.id == id).map(|p| p.verdict)
         };
+        // Checks the general model alone has (its corrected sign conditions).
+        let (own, rerun): (Vec<&Check>, Vec<&Check>) =
+            general.iter().partition(|c| paper_verdict(c).is_none());
+        let general = rerun;
         let changed: Vec<&&Check> = general
             .iter()
             .filter(|c| paper_verdict(c) != Some(c.verdict))
@@ -174,6 +178,23 @@ pub fn to_markdown(v: &Verification) -> String {
                     c.verdict.as_str(),
                     cell(&derived),
                     ellipsis
+                ));
+            }
+            out.push('\n');
+        }
+        if !own.is_empty() {
+            out.push_str("What the general model's g1[5] and g1[6] need instead of the paper's sign conditions, derived (each proven as an exact identity; the verdict is the paper's claim's):\n\n| id | claim | verdict | what the derivation gives | the corrected claim |\n|---|---|---|---|---|\n");
+            for c in own {
+                out.push_str(&format!(
+                    "| `{}` | {} | {} | {} | {} |\n",
+                    c.id,
+                    cell(
+                        c.claim
+                            .trim_start_matches("general model (c_x, I_xz free): ")
+                    ),
+                    c.verdict.as_str(),
+                    cell(&c.derived),
+                    cell(c.correction.as_deref().unwrap_or(""))
                 ));
             }
             out.push('\n');
