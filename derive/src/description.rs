@@ -181,11 +181,6 @@ pub fn paper_parameters() -> impl Iterator<Item = &'static Parameter> {
     PARAMETERS.iter().filter(|p| !p.general_only)
 }
 
-/// The parameter with this symbol of the derivation, if any.
-pub fn by_symbol(symbol: &str) -> Option<&'static Parameter> {
-    PARAMETERS.iter().find(|p| p.symbol == symbol)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -201,7 +196,7 @@ mod tests {
                 p.symbol
             );
         }
-        let i_xx = by_symbol("I_xx").unwrap();
+        let i_xx = crate::variables::I_XX.parameter().unwrap();
         assert_eq!(i_xx.table_i_fraction(), Some((21073, 10000)));
     }
 }

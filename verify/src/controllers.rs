@@ -320,7 +320,6 @@ fn eq50_lower_level(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
             Method::ExactSign,
         ),
     );
-
     Ok(out)
 }
 
@@ -351,7 +350,6 @@ fn eq79_lower_level(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
             )],
         ),
     );
-
     Ok(out)
 }
 
@@ -414,7 +412,6 @@ fn eq51_53_lyapunov(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
         }
         .compare(&printed_53, &c.rate_53, vec![]),
     );
-
     Ok(out)
 }
 
@@ -470,7 +467,6 @@ fn eq54_55_57_law_and_sign(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> 
             "for c_z > 0 and k_r > 0, as (55): alpha_r f_ss(alpha_r) > 0 there; for c_z < 0 the sign of (55) reverses and (57) is >= 0",
         ),
     );
-
     Ok(out)
 }
 
@@ -526,7 +522,6 @@ fn eq56_58_limit(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
             Method::Exact,
         ),
     );
-
     Ok(out)
 }
 
@@ -587,7 +582,6 @@ fn eq59_60_polar(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
             "rho in (0, infinity): S_hat of (60) is undefined at rho = 0 (phi' = v sin(theta - phi)/rho, and phi itself is undefined at the origin), so the invariant-set argument runs on rho > 0 and rho = 0 is a limit, not a point of Omega (the discontinuity Astolfi's polar coordinates introduce)",
         ),
     );
-
     Ok(out)
 }
 
@@ -775,7 +769,6 @@ fn eq64_71_73_invariance(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
             "for c_z > 0, as (55): h > 0 there, so sin(alpha_r) = 0; for c_z = 0, f_ss(alpha_r, 0) = 0 for every alpha_r",
         ),
     );
-
     Ok(out)
 }
 

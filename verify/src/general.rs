@@ -3,9 +3,8 @@
 //! paper-model expressions (26)–(27) are left out, since the general g₁[5] and
 //! g₁[6] gain the terms −M_b R c_x sin α and M_b R (R c_x sin α − c_x²).
 
-use wip_derive::description::by_symbol;
 use wip_derive::feedback::{derive_feedback, Feedback};
-use wip_derive::variables::{COS_ALPHA, SIN_ALPHA, U};
+use wip_derive::variables::{Var, COS_ALPHA, I_WA, I_YY, M_B, M_W, R, SIN_ALPHA, U};
 use wip_derive::{AlgebraError, DerivedModel, Expr};
 
 use crate::check::{Check, Claim, Method, Verdict};
@@ -81,9 +80,9 @@ fn quadratic_in_u(e: &Expr) -> Result<Option<[Expr; 3]>, AlgebraError> {
 /// q₁ ≥ 0 or q₁² < 4 q₀ q₂, and negative near u = 0 or u = ∞ when q₀ < 0 or
 /// q₂ < 0, which gives the conditions stated.
 pub fn sign_conditions(feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
-    let table_i = |symbol: &str| by_symbol(symbol).map_or(f64::NAN, |p| p.table_i);
-    let (m_b, m_w, r) = (table_i("M_b"), table_i("M_w"), table_i("R"));
-    let (i_wa, i_yy) = (table_i("I_wa"), table_i("I_yy"));
+    let table_i = |variable: Var| variable.parameter().map_or(f64::NAN, |p| p.table_i);
+    let (m_b, m_w, r) = (table_i(M_B), table_i(M_W), table_i(R));
+    let (i_wa, i_yy) = (table_i(I_WA), table_i(I_YY));
     let c_x_bound = r + 2.0 * (m_w * r * r + i_wa) / (m_b * r);
     let cases = [
         (

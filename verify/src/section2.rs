@@ -123,7 +123,6 @@ fn eq2_3_energies(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
             required: false,
         });
     }
-
     Ok(out)
 }
 
@@ -199,7 +198,6 @@ fn energy_balance(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
         )
         .required(),
     );
-
     Ok(out)
 }
 
@@ -235,7 +233,6 @@ fn eq81_g_alpha(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
         }
         .compare_with(Some(&g_printed), &model.g_alpha, vec![]),
     );
-
     Ok(out)
 }
 
@@ -317,7 +314,6 @@ fn eq83_84_input_fields(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError
             .compare_with(Some(&transcribed("eq84", &text)?), g.get(row, 1), vec![]),
         );
     }
-
     Ok(out)
 }
 

@@ -216,7 +216,6 @@ fn eq32_chains(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
             Method::Exact,
         ),
     );
-
     Ok(out)
 }
 
@@ -247,7 +246,6 @@ fn eq33_34_inverse_maps(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
         )
         .required(),
     );
-
     Ok(out)
 }
 
@@ -316,7 +314,6 @@ fn eq35_36_fields_in_w(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
         zero.clone(),
     ];
     out.push(Claim { id: "eq36.f_bar", equation: "36", claim: "the drift after (33)-(34): (x6 cos x3, x6 sin x3, x7, x5, 0, f2[2] - (g1[6]/g1[5]) f2[1], 0)", printed: "(x6 cos(x3), x6 sin(x3), x7, x5, 0, f2[2] - (g1[6]/g1[5]) f2[1], 0)" }.statement(show_vector(&drift), drift.iter().zip(&printed_36).all(|(a, b)| a.equals(b)), Method::Exact));
-
     Ok(out)
 }
 
@@ -375,7 +372,6 @@ fn eq37_41_coordinates(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
         (&a6.partial(ALPHA), &c.g1_5.partial(ALPHA)),
     ];
     out.push(Claim { id: "eq40.integrability", equation: "40", claim: "da4/dx5 = da5/dx4 = -lambda dg1[6]/dx4 and da4/dx6 = da6/dx4 = lambda dg1[5]/dx4 (lambda = 1)", printed: "(40)" }.statement(format!("da4/dx5 = {}, da4/dx6 = {}", integrability[0].0.canonical_string(), integrability[2].0.canonical_string()), all_equal(&integrability), Method::Exact));
-
     Ok(out)
 }
 
@@ -388,7 +384,6 @@ fn eq42_jacobian(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
         Claim { id: "eq42.jacobian_det", equation: "42", claim: "T of (42) is a diffeomorphism on alpha in (-pi/2, pi/2): det dT/dx = -g1[5], nonzero wherever g1[5] > 0 (see V.g1_5_positive)", printed: "T nonsingular" }.statement(format!("det dT/dx = {}", determinant.canonical_string()), determinant.equals(&(-c.g1_5)), Method::Exact)
         .required(),
     );
-
     Ok(out)
 }
 

@@ -221,7 +221,6 @@ fn signs_of_g1_5_and_g1_6(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
             &parse("R*(I_yy + M_b*c_z*(c_z + R))")?,
         )?,
     );
-
     Ok(out)
 }
 
@@ -246,7 +245,6 @@ fn eq46_speed(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
         )
         .required(),
     );
-
     Ok(out)
 }
 
@@ -259,7 +257,6 @@ fn eq47_gamma(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
     let printed_gamma = &(&(&var(V) * &alpha_dot) * &c.g1_5.partial(ALPHA))
         + &(&(c.g1_5 * c.f2_2) - &(c.g1_6 * c.f2_1));
     out.push(Claim { id: "eq47.gamma", equation: "47", claim: "Gamma = z7' + alpha_dot^2 dg1[6]/dalpha = (v alpha_dot) dg1[5]/dalpha + g1[5] f2[2] - g1[6] f2[1]", printed: "(v alpha_dot) dg1[5]/dalpha + g1[5] f2[2] - g1[6] f2[1]" }.statement(c.gamma.canonical_string(), c.gamma.equals(&printed_gamma), Method::Exact));
-
     Ok(out)
 }
 
@@ -278,7 +275,6 @@ fn eq48_speed_rate(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
         Claim { id: "eq48.speed_rate", equation: "48", claim: "v' = (Gamma + g1[6] w2)/g1[5] - (v alpha_dot)/g1[5] dg1[5]/dalpha = (g1[5] f2[2] - f2[1] g1[6] + g1[6] w2)/g1[5]", printed: "(48), both lines" }.statement(c.in_w[5].canonical_string(), c.in_w[5].equals(&line_1) && c.in_w[5].equals(&line_2), Method::Exact)
         .required(),
     );
-
     Ok(out)
 }
 
@@ -311,7 +307,6 @@ fn eq49_61_f_ss(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
         Claim { id: "eq61.f_ss", equation: "61", claim: "f_ss(alpha, theta_dot) = (f22^alpha + f22^theta_dot) - (f21^alpha + f21^theta_dot) g1[6]/g1[5], parts as derived", printed: "(f22^alpha + f22^theta_dot) - (f21^alpha + f21^theta_dot) g1[6]/g1[5]" }.statement(c.feedback.f_ss.canonical_string(), c.feedback.f_ss.equals(&printed_61), Method::Exact)
         .required(),
     );
-
     Ok(out)
 }
 
@@ -374,7 +369,6 @@ fn f_ss_closed_form_odd_monotone(c: &Context<'_>) -> Result<Vec<Check>, AlgebraE
         monotone.verdict = Verdict::Differs;
     }
     out.push(monotone);
-
     Ok(out)
 }
 
@@ -422,7 +416,6 @@ fn eq55_56_sign_and_limit(c: &Context<'_>) -> Result<Vec<Check>, AlgebraError> {
         }
         .compare_with(free_of_sine.then_some(&printed_56), limit, vec![]),
     );
-
     Ok(out)
 }
 
