@@ -29,35 +29,127 @@ pub fn along_motion(f: &Expr) -> Result<Expr, AlgebraError> {
     )
 }
 
-/// Every check of the parking law.
-pub fn checks() -> Result<Vec<Check>, AlgebraError> {
-    let var = Expr::var;
-    let (x, y) = (var(X_O), var(Y_O));
-    let (sin, cos) = (var(SIN_THETA), var(COS_THETA));
-    let (v, theta_dot) = (var(V), var(THETA_DOT));
-    let along = &(&x * &cos) + &(&y * &sin);
-    let across = &(&x * &sin) - &(&y * &cos);
-    let squared = &(&x * &x) + &(&y * &y);
-    let (k_rho, k_h, k_e, k_p, k_w) = (var(K_RHO), var(K_H), var(K_E), var(K_P), var(K_W));
-    let (gamma, rho_p, delta, delta_hat) = (var(GAMMA), var(RHO_P), var(DELTA), var(DELTA_HAT));
-    let (s_d, s_d_prime, mu) = (var(S_D), var(S_D_PRIME), var(MU));
-    let fade = &rho_p * &rho_p;
-    let mut out = Vec::new();
+/// The parking law's identities, one function per property, in the order of `verification.json`.
+const EQUATIONS: [Equations; 6] = [
+    p1_kinematics,
+    yaw_reference_rate,
+    p2_lyapunov_decrease,
+    p3_heading_error_rate,
+    yaw_reference_bound,
+    abeam_rest_point,
+];
 
-    // (P1).
-    let along_rate = along_motion(&along)?;
-    out.push(Claim { id: "parking.p1_along_rate", equation: EQUATION, claim: "d = x_o cos(theta) + y_o sin(theta) moves as d' = v - theta' l along the model's kinematics", printed: "d' = v - theta' l" }.identity(&(&along_rate - &(&v - &(&theta_dot * &across)))));
-    out.push(
+type Equations = fn(&Context) -> Result<Vec<Check>, AlgebraError>;
+
+/// The parking law's symbols and shared expressions, computed once.
+struct Context {
+    /// X_o.
+    x: Expr,
+    /// Y_o.
+    y: Expr,
+    /// The speed v.
+    v: Expr,
+    /// The yaw rate θ̇.
+    theta_dot: Expr,
+    /// D = x_o cos θ + y_o sin θ, the goal's distance along the heading.
+    along: Expr,
+    /// L = x_o sin θ − y_o cos θ, across it.
+    across: Expr,
+    /// Ρ² = x_o² + y_o².
+    squared: Expr,
+    /// The gains.
+    k_rho: Expr,
+    k_h: Expr,
+    k_e: Expr,
+    k_p: Expr,
+    k_w: Expr,
+    /// The adaptation gain γ.
+    gamma: Expr,
+    /// The unknown offset δ and its estimate.
+    delta: Expr,
+    delta_hat: Expr,
+    /// S(d), s′(d) and μ(ρ), kept as symbols.
+    s_d: Expr,
+    s_d_prime: Expr,
+    mu: Expr,
+    /// Ρ_p².
+    fade: Expr,
+    /// D′ along the motion.
+    along_rate: Expr,
+    /// ½.
+    half: Expr,
+    /// N = ρ² + ρ_p².
+    denominator: Expr,
+    /// Ω_d = −k_h d l/N.
+    yaw_reference: Expr,
+    /// Ω_d′ along the motion.
+    yaw_reference_rate: Expr,
+}
+
+impl Context {
+    fn new() -> Result<Context, AlgebraError> {
+        let var = Expr::var;
+        let (x, y) = (var(X_O), var(Y_O));
+        let (sin, cos) = (var(SIN_THETA), var(COS_THETA));
+        let along = &(&x * &cos) + &(&y * &sin);
+        let across = &(&x * &sin) - &(&y * &cos);
+        let squared = &(&x * &x) + &(&y * &y);
+        let (k_h, rho_p) = (var(K_H), var(RHO_P));
+        let fade = &rho_p * &rho_p;
+        let along_rate = along_motion(&along)?;
+        let denominator = &squared + &fade;
+        let yaw_reference = -&(&k_h * &(&along * &across)).checked_div(&denominator)?;
+        let yaw_reference_rate = along_motion(&yaw_reference)?;
+        Ok(Context {
+            x,
+            y,
+            v: var(V),
+            theta_dot: var(THETA_DOT),
+            along,
+            across,
+            squared,
+            k_rho: var(K_RHO),
+            k_h,
+            k_e: var(K_E),
+            k_p: var(K_P),
+            k_w: var(K_W),
+            gamma: var(GAMMA),
+            delta: var(DELTA),
+            delta_hat: var(DELTA_HAT),
+            s_d: var(S_D),
+            s_d_prime: var(S_D_PRIME),
+            mu: var(MU),
+            fade,
+            along_rate,
+            half: Expr::ratio(1, 2)?,
+            denominator,
+            yaw_reference,
+            yaw_reference_rate,
+        })
+    }
+}
+
+/// Every exact identity of the parking law (`parking.*`).
+pub fn checks() -> Result<Vec<Check>, AlgebraError> {
+    let context = Context::new()?;
+    let mut out = Vec::new();
+    for property in EQUATIONS {
+        out.extend(property(&context)?);
+    }
+    Ok(out)
+}
+
+/// (P1): how d, l and ρ move along the model's kinematics.
+fn p1_kinematics(c: &Context) -> Result<Vec<Check>, AlgebraError> {
+    Ok(vec![
+        Claim { id: "parking.p1_along_rate", equation: EQUATION, claim: "d = x_o cos(theta) + y_o sin(theta) moves as d' = v - theta' l along the model's kinematics", printed: "d' = v - theta' l" }.identity(&(&c.along_rate - &(&c.v - &(&c.theta_dot * &c.across)))),
         Claim {
             id: "parking.p1_across_rate",
             equation: EQUATION,
             claim: "l = x_o sin(theta) - y_o cos(theta) moves as l' = theta' d",
             printed: "l' = theta' d",
         }
-        .identity(&(&along_motion(&across)? - &(&theta_dot * &along))),
-    );
-    let half = Expr::ratio(1, 2)?;
-    out.push(
+        .identity(&(&along_motion(&c.across)? - &(&c.theta_dot * &c.along))),
         Claim {
             id: "parking.p1_radial_rate",
             equation: EQUATION,
@@ -65,81 +157,106 @@ pub fn checks() -> Result<Vec<Check>, AlgebraError> {
             printed: "rho rho' = d v",
         }
         .identity(
-            &(&(&along_motion(&(&half * &squared))? - &(&along * &v))
-                + &(&(&(&along * &along) + &(&across * &across)) - &squared)),
+            &(&(&along_motion(&(&c.half * &c.squared))? - &(&c.along * &c.v))
+                + &(&(&(&c.along * &c.along) + &(&c.across * &c.across)) - &c.squared)),
         ),
-    );
+    ])
+}
 
+/// The yaw reference ω_d and the derivative the controller implements.
+fn yaw_reference_rate(c: &Context) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
     // The yaw reference and the derivative the controller implements.
-    let denominator = &squared + &fade;
-    let yaw_reference = -&(&k_h * &(&along * &across)).checked_div(&denominator)?;
-    let squared_denominator = &denominator * &denominator;
-    let d_along = -&(&(&k_h * &across) * &(&(&(&across * &across) - &(&along * &along)) + &fade))
+    let squared_denominator = &c.denominator * &c.denominator;
+    let d_along = -&(&(&c.k_h * &c.across)
+        * &(&(&(&c.across * &c.across) - &(&c.along * &c.along)) + &c.fade))
         .checked_div(&squared_denominator)?;
-    let d_across = -&(&(&k_h * &along) * &(&(&(&along * &along) - &(&across * &across)) + &fade))
+    let d_across = -&(&(&c.k_h * &c.along)
+        * &(&(&(&c.along * &c.along) - &(&c.across * &c.across)) + &c.fade))
         .checked_div(&squared_denominator)?;
-    let implemented =
-        &(&d_along * &(&v - &(&theta_dot * &across))) + &(&d_across * &(&theta_dot * &along));
-    let yaw_reference_rate = along_motion(&yaw_reference)?;
+    let implemented = &(&d_along * &(&c.v - &(&c.theta_dot * &c.across)))
+        + &(&d_across * &(&c.theta_dot * &c.along));
     out.push(
-        Claim { id: "parking.yaw_reference_rate", equation: EQUATION, claim: "the controller's omega_d' = d(omega_d)/dd (v - theta' l) + d(omega_d)/dl theta' d, with its closed-form partials, is the time derivative of omega_d = -k_h d l/(d^2 + l^2 + rho_p^2) along the motion", printed: "d(omega_d)/dd = -k_h l (l^2 - d^2 + rho_p^2)/N^2, d(omega_d)/dl = -k_h d (d^2 - l^2 + rho_p^2)/N^2" }.identity(&(&yaw_reference_rate - &implemented))
+        Claim { id: "parking.yaw_reference_rate", equation: EQUATION, claim: "the controller's omega_d' = d(omega_d)/dd (v - theta' l) + d(omega_d)/dl theta' d, with its closed-form partials, is the time derivative of omega_d = -k_h d l/(d^2 + l^2 + rho_p^2) along the motion", printed: "d(omega_d)/dd = -k_h l (l^2 - d^2 + rho_p^2)/N^2, d(omega_d)/dl = -k_h d (d^2 - l^2 + rho_p^2)/N^2" }.identity(&(&c.yaw_reference_rate - &implemented))
         .required(),
     );
+    Ok(out)
+}
 
+/// (P2): the decrease of W under the law.
+fn p2_lyapunov_decrease(c: &Context) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
     // (P2): W = k_p P(rho) + e_v^2/2 + e_w^2/2 + (delta - delta_hat)^2/(2 gamma)
     // under v' = a + delta, theta'' = w_1 and the law.
-    let speed_error = &v + &s_d; // e_v = v - v_d, v_d = -s(d)
-    let yaw_error = &theta_dot - &yaw_reference;
-    let reference_speed_rate = -&(&s_d_prime * &along_rate); // v_d' = -s'(d) d'
-    let acceleration = &(&(&reference_speed_rate - &(&k_e * &speed_error))
-        - &(&(&k_p * &mu) * &along))
-        - &delta_hat;
-    let w_1 = &yaw_reference_rate - &(&k_w * &yaw_error);
-    let offset_error = &delta - &delta_hat;
-    let estimate_rate = &gamma * &speed_error; // delta_hat' = gamma e_v
-    let w_rate = &(&(&(&k_p * &mu) * &along_motion(&(&half * &squared))?)
-        + &(&speed_error * &(&(&acceleration + &delta) - &reference_speed_rate)))
-        + &(&(&yaw_error * &(&w_1 - &yaw_reference_rate))
-            - &(&offset_error * &estimate_rate).checked_div(&gamma)?);
-    let claimed = -&(&(&(&(&k_p * &mu) * &(&along * &s_d))
-        + &(&k_e * &(&speed_error * &speed_error)))
-        + &(&k_w * &(&yaw_error * &yaw_error)));
+    let speed_error = &c.v + &c.s_d; // e_v = v - v_d, v_d = -s(d)
+    let yaw_error = &c.theta_dot - &c.yaw_reference;
+    let reference_speed_rate = -&(&c.s_d_prime * &c.along_rate); // v_d' = -s'(d) d'
+    let acceleration = &(&(&reference_speed_rate - &(&c.k_e * &speed_error))
+        - &(&(&c.k_p * &c.mu) * &c.along))
+        - &c.delta_hat;
+    let w_1 = &c.yaw_reference_rate - &(&c.k_w * &yaw_error);
+    let offset_error = &c.delta - &c.delta_hat;
+    let estimate_rate = &c.gamma * &speed_error; // delta_hat' = gamma e_v
+    let w_rate = &(&(&(&c.k_p * &c.mu) * &along_motion(&(&c.half * &c.squared))?)
+        + &(&speed_error * &(&(&acceleration + &c.delta) - &reference_speed_rate)))
+        + &(&(&yaw_error * &(&w_1 - &c.yaw_reference_rate))
+            - &(&offset_error * &estimate_rate).checked_div(&c.gamma)?);
+    let claimed = -&(&(&(&(&c.k_p * &c.mu) * &(&c.along * &c.s_d))
+        + &(&c.k_e * &(&speed_error * &speed_error)))
+        + &(&c.k_w * &(&yaw_error * &yaw_error)));
     out.push(
         Claim { id: "parking.p2_lyapunov_decrease", equation: EQUATION, claim: "W' = -k_p mu(rho) d s(d) - k_e e_v^2 - k_w e_w^2 for W = k_p rho_s^2 (sqrt(1 + rho^2/rho_s^2) - 1) + e_v^2/2 + e_w^2/2 + (delta - delta_hat)^2/(2 gamma), under v' = a + delta, theta'' = w_1, a = v_d' - k_e e_v - k_p mu d - delta_hat, w_1 = omega_d' - k_w e_w, delta_hat' = gamma e_v (chain rule: d/dt of the first term is k_p mu rho rho', v_d' = -s'(d) d')", printed: "W' = -k_p mu d s(d) - k_e e_v^2 - k_w e_w^2 <= 0" }.identity(&(&w_rate - &claimed))
         .required(),
     );
+    Ok(out)
+}
 
+/// (P3): the heading error's rate with e_v = e_w = 0.
+fn p3_heading_error_rate(c: &Context) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
     // (P3): with e_v = e_w = 0, (l/d)' = -(l/d) [k_h rho^2/(rho^2 + rho_p^2) - s(d)/d].
-    let ratio = across.checked_div(&along)?;
+    let ratio = c.across.checked_div(&c.along)?;
     let ratio_rate =
-        along_motion(&ratio)?.substitute(&[(V, &-&s_d), (THETA_DOT, &yaw_reference)])?;
-    let rate = &(&k_h * &squared).checked_div(&denominator)? - &s_d.checked_div(&along)?;
+        along_motion(&ratio)?.substitute(&[(V, &-&c.s_d), (THETA_DOT, &c.yaw_reference)])?;
+    let rate =
+        &(&c.k_h * &c.squared).checked_div(&c.denominator)? - &c.s_d.checked_div(&c.along)?;
     out.push(Claim { id: "parking.p3_heading_error_rate", equation: EQUATION, claim: "with v = v_d and theta' = omega_d, tan(psi) = l/d moves as (l/d)' = -(l/d) [k_h rho^2/(rho^2 + rho_p^2) - s(d)/d]", printed: "(l/d)' = -(l/d) [k_h rho^2/(rho^2 + rho_p^2) - s(d)/d]" }.identity(&(&ratio_rate + &(&ratio * &rate))));
+    Ok(out)
+}
 
+/// |ω_d| ≤ k_h/2.
+fn yaw_reference_bound(c: &Context) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
     // |omega_d| <= k_h/2: k_h (rho^2 + rho_p^2)/2 -/+ k_h d l = k_h ((d -/+ l)^2 + rho_p^2)/2.
     let bound = |sign: &Expr| -> Result<Expr, AlgebraError> {
-        let shifted = &along - &(sign * &across);
-        Ok(
-            &(&(&(&half * &k_h) * &denominator) - &(sign * &(&k_h * &(&along * &across))))
-                - &(&(&half * &k_h) * &(&(&shifted * &shifted) + &fade)),
-        )
+        let shifted = &c.along - &(sign * &c.across);
+        Ok(&(&(&(&c.half * &c.k_h) * &c.denominator)
+            - &(sign * &(&c.k_h * &(&c.along * &c.across))))
+            - &(&(&c.half * &c.k_h) * &(&(&shifted * &shifted) + &c.fade)))
     };
     let difference = &bound(&Expr::one())?.pow(2) + &bound(&-&Expr::one())?.pow(2);
     out.push(Claim { id: "parking.yaw_reference_bound", equation: EQUATION, claim: "|omega_d| <= k_h/2: (k_h/2)(d^2 + l^2 + rho_p^2) -/+ k_h d l = (k_h/2)((d -/+ l)^2 + rho_p^2) >= 0", printed: "|omega_d| <= k_h/2" }.identity(&difference));
+    Ok(out)
+}
 
+/// The rest point with the goal abeam, linearized.
+fn abeam_rest_point(c: &Context) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    let var = Expr::var;
     // The rest point with the goal abeam (theta = 0, d = x_o = 0, l = -y_o):
     // the linearization in (d, e_v, delta - delta_hat) of d' = e_v - s(d) - l omega_d,
     // e_v' = -k_e e_v - k_p mu d + (delta - delta_hat), (delta - delta_hat)' = -gamma e_v,
     // with s(d) ~ k_rho d.
-    let (speed_error_symbol, offset_symbol) = (var(V), var(DELTA));
+    let speed_error_symbol = var(V);
+    let offset_symbol = var(DELTA);
     let at_heading_zero =
         |e: &Expr| e.substitute(&[(SIN_THETA, &Expr::zero()), (COS_THETA, &Expr::one())]);
-    let l0 = -&y;
-    let reference_at = at_heading_zero(&yaw_reference)?;
-    let along_dynamics = &(&speed_error_symbol - &(&k_rho * &x)) - &(&l0 * &reference_at);
+    let l0 = -&c.y;
+    let reference_at = at_heading_zero(&c.yaw_reference)?;
+    let along_dynamics = &(&speed_error_symbol - &(&c.k_rho * &c.x)) - &(&l0 * &reference_at);
     let speed_dynamics =
-        &(&-&(&k_e * &speed_error_symbol) - &(&(&k_p * &mu) * &x)) + &offset_symbol;
-    let offset_dynamics = -&(&gamma * &speed_error_symbol);
+        &(&-&(&c.k_e * &speed_error_symbol) - &(&(&c.k_p * &c.mu) * &c.x)) + &offset_symbol;
+    let offset_dynamics = -&(&c.gamma * &speed_error_symbol);
     let at_rest = |e: Expr| e.substitute(&[(X_O, &Expr::zero())]);
     let mut rows = Vec::new();
     for f in [&along_dynamics, &speed_dynamics, &offset_dynamics] {
@@ -151,7 +268,8 @@ pub fn checks() -> Result<Vec<Check>, AlgebraError> {
     }
     let jacobian = Matrix::from_rows(rows);
     let l_squared = &l0 * &l0;
-    let c = &(&k_h * &l_squared).checked_div(&(&l_squared + &fade))? - &k_rho;
-    out.push(Claim { id: "parking.abeam_rest_point_determinant", equation: EQUATION, claim: "at a rest point with the goal abeam (d = 0, l != 0) the linearization of (d, e_v, delta - delta_hat) has determinant c gamma with c = k_h l^2/(l^2 + rho_p^2) - k_rho, so for gamma > 0 and c > 0 an eigenvalue has a positive real part", printed: "det = c gamma" }.identity(&(&jacobian.determinant() - &(&c * &gamma))));
+    // The c of the claim (named `coefficient`: `c` is the context here).
+    let coefficient = &(&c.k_h * &l_squared).checked_div(&(&l_squared + &c.fade))? - &c.k_rho;
+    out.push(Claim { id: "parking.abeam_rest_point_determinant", equation: EQUATION, claim: "at a rest point with the goal abeam (d = 0, l != 0) the linearization of (d, e_v, delta - delta_hat) has determinant c gamma with c = k_h l^2/(l^2 + rho_p^2) - k_rho, so for gamma > 0 and c > 0 an eigenvalue has a positive real part", printed: "det = c gamma" }.identity(&(&jacobian.determinant() - &(&coefficient * &c.gamma))));
     Ok(out)
 }
