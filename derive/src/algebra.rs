@@ -87,18 +87,18 @@ impl std::error::Error for AlgebraError {}
 pub struct VariableMap {
     variables: Arc<Vec<PolyVariable>>,
     symbols: Vec<Symbol>,
-    index_by_name: BTreeMap<&'static str, usize>,
+    by_name: BTreeMap<&'static str, Var>,
 }
 
 impl VariableMap {
     fn build() -> VariableMap {
         let symbols: Vec<Symbol> = Var::all().map(|v| symbol!(v.name())).collect();
         let variables = Arc::new(symbols.iter().map(|s| PolyVariable::from(*s)).collect());
-        let index_by_name = Var::all().map(|v| (v.name(), v.index())).collect();
+        let by_name = Var::all().map(|v| (v.name(), v)).collect();
         VariableMap {
             variables,
             symbols,
-            index_by_name,
+            by_name,
         }
     }
 
@@ -110,9 +110,7 @@ impl VariableMap {
 
     /// The variable with this name, for parsed text.
     fn by_name(&self, name: &str) -> Option<Var> {
-        self.index_by_name
-            .get(name)
-            .and_then(|&i| Var::all().nth(i))
+        self.by_name.get(name).copied()
     }
 
     /// The Symbolica symbol of a variable. Symbolica namespaces symbols by

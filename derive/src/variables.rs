@@ -461,14 +461,6 @@ pub fn parameters() -> impl Iterator<Item = (&'static crate::description::Parame
         .map(|(i, p)| (p, Var(i as u16)))
 }
 
-/// The handle of a parameter of the description (found by its symbol).
-pub fn of_parameter(parameter: &crate::description::Parameter) -> Option<Var> {
-    PARAMETERS
-        .iter()
-        .position(|p| p.symbol == parameter.symbol)
-        .map(|i| Var(i as u16))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -494,7 +486,10 @@ mod tests {
     fn parameters_come_first_in_the_description_order() {
         for (i, p) in PARAMETERS.iter().enumerate() {
             assert_eq!(Var::all().nth(i).map(Var::name), Some(p.symbol));
-            assert_eq!(of_parameter(p).map(Var::index), Some(i));
+            assert_eq!(
+                parameters().nth(i).map(|(q, v)| (q, v.index())),
+                Some((p, i))
+            );
             assert_eq!(Var::all().nth(i).and_then(Var::parameter), Some(p));
         }
         assert!(Var::all()

@@ -176,6 +176,18 @@ impl Claim<'_> {
     }
 }
 
+/// Runs a table of check functions over their shared context, in order.
+pub fn run_table<C: ?Sized, F: Fn(&C) -> Result<Vec<Check>, AlgebraError>>(
+    context: &C,
+    table: &[F],
+) -> Result<Vec<Check>, AlgebraError> {
+    let mut out = Vec::new();
+    for checks in table {
+        out.extend(checks(context)?);
+    }
+    Ok(out)
+}
+
 /// "the difference is exactly 0", or the difference.
 pub fn difference_text(difference: &Expr) -> String {
     if difference.is_zero() {

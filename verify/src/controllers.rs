@@ -15,7 +15,7 @@
 use wip_derive::feedback::Feedback;
 use wip_derive::{AlgebraError, DerivedModel, Expr, Matrix};
 
-use crate::check::{difference_text, Alternative, Check, Claim, Method, Verdict};
+use crate::check::{difference_text, run_table, Alternative, Check, Claim, Method, Verdict};
 use crate::section4::closed_loop_in_w;
 use crate::section5::SteadyAcceleration;
 use wip_derive::variables::{
@@ -286,12 +286,7 @@ fn shape(sigma: &Expr, x: &Expr) -> Expr {
 
 /// Every check of the controllers of Sections V and VI.
 pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
-    let context = Context::new(model, feedback)?;
-    let mut out = Vec::new();
-    for equation in EQUATIONS {
-        out.extend(equation(&context)?);
-    }
-    Ok(out)
+    run_table(&Context::new(model, feedback)?, &EQUATIONS)
 }
 
 /// (50): under θ̈ = w₁, α̈ = w₂ of (43)–(44) each error obeys ë = −k ė − k e, Hurwitz for positive gains.

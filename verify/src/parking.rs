@@ -8,7 +8,7 @@
 
 use wip_derive::{AlgebraError, Expr, Matrix};
 
-use crate::check::{Check, Claim};
+use crate::check::{run_table, Check, Claim};
 use wip_derive::variables::{
     COS_THETA, DELTA, DELTA_HAT, GAMMA, K_E, K_H, K_P, K_RHO, K_W, MU, RHO_P, SIN_THETA, S_D,
     S_D_PRIME, THETA_DOT, V, X_O, Y_O,
@@ -131,12 +131,7 @@ impl Context {
 
 /// Every exact identity of the parking law (`parking.*`).
 pub fn checks() -> Result<Vec<Check>, AlgebraError> {
-    let context = Context::new()?;
-    let mut out = Vec::new();
-    for property in EQUATIONS {
-        out.extend(property(&context)?);
-    }
-    Ok(out)
+    run_table(&Context::new()?, &EQUATIONS)
 }
 
 /// (P1): how d, l and ρ move along the model's kinematics.

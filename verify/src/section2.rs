@@ -5,7 +5,9 @@ use wip_derive::printed::{compare_energies, Comparison};
 use wip_derive::proofs::{constraint_times_null_space, energy_balance_residual};
 use wip_derive::{AlgebraError, DerivedModel, Expr, Matrix};
 
-use crate::check::{show_vector, transcribed, Alternative, Check, Claim, Method, Verdict};
+use crate::check::{
+    run_table, show_vector, transcribed, Alternative, Check, Claim, Method, Verdict,
+};
 use crate::paper::*;
 use wip_derive::variables::{Var, ALPHA_DOT, COORDINATES, THETA_DOT, V};
 
@@ -94,11 +96,7 @@ type Equations = fn(&DerivedModel) -> Result<Vec<Check>, AlgebraError>;
 
 /// Every check of Section II and the appendix, on the paper model.
 pub fn checks(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
-    let mut out = Vec::new();
-    for equation in EQUATIONS {
-        out.extend(equation(model)?);
-    }
-    Ok(out)
+    run_table(model, &EQUATIONS)
 }
 
 /// (2)–(3): the printed energies against the derived ones (compared in wip-derive).
@@ -380,11 +378,7 @@ fn eq85_89_drift(model: &DerivedModel) -> Result<Vec<Check>, AlgebraError> {
         eq88_alpha_dot,
         eq87_89_rows,
     ];
-    let mut out = Vec::new();
-    for part in parts {
-        out.extend(part(&drift)?);
-    }
-    Ok(out)
+    run_table(&drift, &parts)
 }
 
 type DriftEquation = fn(&Drift<'_>) -> Result<Vec<Check>, AlgebraError>;

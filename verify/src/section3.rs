@@ -19,7 +19,7 @@ use wip_derive::variables::{
 };
 use wip_derive::{AlgebraError, DerivedModel, Expr, Matrix};
 
-use crate::check::{transcribed, Check, Claim, Method};
+use crate::check::{run_table, transcribed, Check, Claim, Method};
 use crate::paper::{EQ_26_G1_5, EQ_27_G1_6, EQ_30_ETA_7};
 
 /// The results of the Lie-algebraic computations, for `verification.json`.
@@ -329,10 +329,7 @@ pub fn checks(
     feedback: &Feedback,
 ) -> Result<(Vec<Check>, LieSummary), AlgebraError> {
     let lie = Lie::of(model, feedback)?;
-    let mut out = Vec::new();
-    for equation in EQUATIONS {
-        out.extend(equation(&lie)?);
-    }
+    let out = run_table(&lie, &EQUATIONS)?;
     let (r, k) = lie.r_and_k();
     let dim7 = lie.dim_closure[1];
     Ok((

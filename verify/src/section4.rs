@@ -13,7 +13,7 @@ use wip_derive::feedback::Feedback;
 use wip_derive::model::STATE;
 use wip_derive::{AlgebraError, DerivedModel, Expr, Matrix};
 
-use crate::check::{show_vector, Check, Claim, Method};
+use crate::check::{run_table, show_vector, Check, Claim, Method};
 use crate::section3::feedback_fields;
 use wip_derive::variables::{ALPHA, ALPHA_DOT, THETA, THETA_DOT, V, V_1, V_2, W_1, W_2, X_O, Y_O};
 
@@ -174,12 +174,7 @@ impl<'a> Context<'a> {
 
 /// Every check of Section IV.
 pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
-    let context = Context::new(model, feedback)?;
-    let mut out = Vec::new();
-    for equation in EQUATIONS {
-        out.extend(equation(&context)?);
-    }
-    Ok(out)
+    run_table(&Context::new(model, feedback)?, &EQUATIONS)
 }
 
 /// (32): the θ and α chains in the inputs v of (23).

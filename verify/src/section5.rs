@@ -12,7 +12,7 @@
 use wip_derive::feedback::Feedback;
 use wip_derive::{AlgebraError, DerivedModel, Expr};
 
-use crate::check::{transcribed, Check, Claim, Method, Verdict};
+use crate::check::{run_table, transcribed, Check, Claim, Method, Verdict};
 use crate::paper::EQ_56_LIMIT;
 use crate::section2::row_parts;
 use crate::section4::{dot, gradient, ClosedLoop};
@@ -179,12 +179,7 @@ impl<'a> Context<'a> {
 
 /// Every check of Sections V and VI.
 pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, AlgebraError> {
-    let context = Context::new(model, feedback)?;
-    let mut out = Vec::new();
-    for equation in EQUATIONS {
-        out.extend(equation(&context)?);
-    }
-    Ok(out)
+    run_table(&Context::new(model, feedback)?, &EQUATIONS)
 }
 
 /// Section IV after (36), note 2 of Section V: g₁[5] > 0 and g₁[6] < 0 on the operating range.

@@ -288,18 +288,20 @@ fn ident(name: &str) -> Ident {
     Ident::new(name, Span::call_site())
 }
 
-/// The variable of a parameter of the description.
-fn parameter_variable(parameter: &Parameter) -> Result<Var, String> {
-    wip_derive::variables::of_parameter(parameter)
-        .ok_or_else(|| format!("`{}` is not a variable of the algebra", parameter.symbol))
-}
-
 /// The parameters of a model, in field order.
 fn parameters_of(variant: Variant) -> Vec<&'static Parameter> {
     match variant {
         Variant::Paper => paper_parameters().collect(),
         Variant::General => PARAMETERS.iter().collect(),
     }
+}
+
+/// The variables of a model's parameters, in field order.
+fn parameter_variables(variant: Variant) -> Vec<Var> {
+    wip_derive::variables::parameters()
+        .filter(|(p, _)| variant == Variant::General || !p.general_only)
+        .map(|(_, variable)| variable)
+        .collect()
 }
 
 fn describe(operations: &OperationCount) -> String {
@@ -317,11 +319,7 @@ fn describe(operations: &OperationCount) -> String {
 /// `name_precompute(p)` (the parameter-only values) and `name_with(c, …)`
 /// (one call from those values).
 fn emit_kernel(spec: &KernelSpec, variant: Variant) -> Result<(TokenStream, KernelReport), String> {
-    let parameters: Vec<Var> = parameters_of(variant)
-        .iter()
-        .map(|p| parameter_variable(p))
-        .collect::<Result<_, _>>()?;
-    let body = optimize(&spec.outputs, &parameters, spec.arguments)
+    let body = optimize(&spec.outputs, &parameter_variables(variant), spec.arguments)
         .map_err(|e| format!("kernel `{}` ({variant}): {e}", spec.name))?;
     let parameter_bindings: Vec<TokenStream> = body
         .used_parameters
