@@ -6,6 +6,7 @@
 //! happen only when the content changes, each one atomically; `--check` writes
 //! nothing and fails on any stale file with its diff and the fix command.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use proc_macro2::{Ident, Span, TokenStream};
@@ -14,11 +15,11 @@ use wip_derive::description::{paper_parameters, Parameter, PARAMETERS};
 use wip_derive::feedback::{derive_feedback, Feedback};
 use wip_derive::lie::jacobian;
 use wip_derive::variables::{
-    Argument, Var, ALPHA, ALPHA_DOT, COS_ALPHA, COS_THETA, INPUTS, SIN_ALPHA, SIN_THETA, STATE,
-    TAU_L, TAU_R, THETA, THETA_DOT, V, V_1, V_2, W_1, W_2, X_O, Y_O,
+    Argument, Var, ALPHA, ALPHA_DOT, INPUTS, STATE, TAU_L, TAU_R, THETA, THETA_DOT, V, X_O, Y_O,
 };
 use wip_derive::{derive, DerivedModel, Expr, Matrix, Variant};
 
+use crate::kernel::Kernel;
 use crate::optimize::{optimize, rust_name, OperationCount};
 use crate::template;
 
@@ -34,15 +35,11 @@ pub struct GeneratedFile {
     pub contents: String,
 }
 
-/// What one kernel computes.
+/// What one kernel computes: its name, documentation and arguments
+/// ([`Kernel`]) with its outputs from the derivation.
 struct KernelSpec {
-    /// The function name in `wip_dynamics::kernels`.
-    name: &'static str,
-    /// Its documentation: what it computes and which equations it implements.
-    doc: &'static str,
-    /// The non-parameter inputs, in argument order (their names are the
-    /// emitted functions' argument names).
-    arguments: &'static [Var],
+    /// Which kernel.
+    kernel: Kernel,
     /// The outputs, in order.
     outputs: Vec<Expr>,
 }
@@ -51,8 +48,8 @@ struct KernelSpec {
 pub struct KernelReport {
     /// The model it belongs to.
     pub variant: Variant,
-    /// The kernel's name.
-    pub name: &'static str,
+    /// The kernel.
+    pub kernel: Kernel,
     /// Its operations per call once the parameter-only values are precomputed.
     pub operations: OperationCount,
     /// The operations of the precomputation (the full kernel costs both).
@@ -74,11 +71,6 @@ pub struct Generation {
     /// The paper's claims, checked.
     pub verification: wip_verify::Verification,
 }
-
-const STATE_RATES: &[Var] = &[SIN_ALPHA, COS_ALPHA, ALPHA_DOT, V, THETA_DOT];
-const STATE_AND_INPUTS: &[Var] = &[
-    SIN_THETA, COS_THETA, SIN_ALPHA, COS_ALPHA, ALPHA_DOT, V, THETA_DOT, TAU_R, TAU_L,
-];
 
 /// The right-hand side f(x) + g(x) u of (13) as a column.
 fn state_derivative_column(model: &DerivedModel) -> Result<Matrix, String> {
@@ -108,27 +100,19 @@ fn dynamics_specs(model: &DerivedModel) -> Result<Vec<KernelSpec>, String> {
     let derivative_outputs: Vec<Expr> = (0..7).map(|i| derivative.get(i, 0).clone()).collect();
     Ok(vec![
         KernelSpec {
-            name: "f2",
-            doc: "f₂ of (14): rows 5–7 of the drift f of (13), `[α̈, v̇, θ̈]` at zero torque.",
-            arguments: STATE_RATES,
+            kernel: Kernel::F2,
             outputs: f2_outputs,
         },
         KernelSpec {
-            name: "g",
-            doc: "Rows 5–7 of g of (13), row by row: `[g[5][τ_r], g[5][τ_l], g[6][τ_r], g[6][τ_l], g[7][τ_r], g[7][τ_l]]`. A function of cos α alone (the optimizer refuses to emit it if it depended on anything else), so a caller needs no sine.",
-            arguments: &[COS_ALPHA],
+            kernel: Kernel::G,
             outputs: g_outputs,
         },
         KernelSpec {
-            name: "f2_and_g",
-            doc: "f₂ of (14) (rows 5–7 of f in (13)) and rows 5–7 of g, columns τ_r and τ_l, in one pass.\n\nReturns `[f₂[1], f₂[2], f₂[3], g[5][τ_r], g[5][τ_l], g[6][τ_r], g[6][τ_l], g[7][τ_r], g[7][τ_l]]`.",
-            arguments: STATE_RATES,
+            kernel: Kernel::F2AndG,
             outputs: f2_and_g_outputs,
         },
         KernelSpec {
-            name: "state_derivative",
-            doc: "The right-hand side ẋ = f(x) + g(x) u of (13), all seven rows.",
-            arguments: STATE_AND_INPUTS,
+            kernel: Kernel::StateDerivative,
             outputs: derivative_outputs,
         },
     ])
@@ -138,54 +122,38 @@ fn dynamics_specs(model: &DerivedModel) -> Result<Vec<KernelSpec>, String> {
 fn map_specs(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<KernelSpec>, String> {
     Ok(vec![
         KernelSpec {
-            name: "d_alpha",
-            doc: "D_α of (80), with the sign convention D_α = −R² det of the (α̇, v) block of SᵀMS.",
-            arguments: &[SIN_ALPHA, COS_ALPHA],
+            kernel: Kernel::DAlpha,
             outputs: vec![model.d_alpha.clone()],
         },
         KernelSpec {
-            name: "g_alpha",
-            doc: "G_α of (81): R² times the (θ̇, θ̇) entry of SᵀMS.",
-            arguments: &[SIN_ALPHA, COS_ALPHA],
+            kernel: Kernel::GAlpha,
             outputs: vec![model.g_alpha.clone()],
         },
         KernelSpec {
-            name: "g1_pitch_and_speed",
-            doc: "`[g₁[5], g₁[6]]` of (26)–(27): the pitch and speed accelerations per unit v₁ after the feedback (23).",
-            arguments: &[SIN_ALPHA, COS_ALPHA],
+            kernel: Kernel::G1PitchAndSpeed,
             outputs: vec![feedback.g1_5.clone(), feedback.g1_6.clone()],
         },
         KernelSpec {
-            name: "f_ss",
-            doc: "f_ss(α, θ̇) of (61): the heading acceleration v̇ at α̇ = 0 and w₂ = 0, from (48).",
-            arguments: &[SIN_ALPHA, COS_ALPHA, THETA_DOT],
+            kernel: Kernel::FSs,
             outputs: vec![feedback.f_ss.clone()],
         },
         KernelSpec {
-            name: "v_from_w",
-            doc: "`[v₁, v₂]` from the linearized inputs (w₁, w₂), inverting (33)–(34).",
-            arguments: &[SIN_ALPHA, COS_ALPHA, ALPHA_DOT, V, THETA_DOT, W_1, W_2],
+            kernel: Kernel::VFromW,
             outputs: vec![feedback.v1_of_w.clone(), feedback.v2_of_w.clone()],
         },
         KernelSpec {
-            name: "torques_from_v",
-            doc: "`[τ_r, τ_l]` from (v₁, v₂), inverting the feedback (23).",
-            arguments: &[SIN_ALPHA, COS_ALPHA, V_1, V_2],
+            kernel: Kernel::TorquesFromV,
             outputs: vec![feedback.tau_r_of_v.clone(), feedback.tau_l_of_v.clone()],
         },
         KernelSpec {
-            name: "axle_rates",
-            doc: "`[ω_r, ω_l]`: each wheel's rate relative to the body about the axle, φ̇ − α̇, as a function of the state: the coefficients of τ_r and τ_l in the motors' power Eᵀ S ν. A torque acting between the body and a wheel (a motor's, or axle friction's) has exactly this power per N m.",
-            arguments: STATE_RATES,
+            kernel: Kernel::AxleRates,
             outputs: INPUTS
                 .iter()
                 .map(|input| model.motor_power_of_state.partial(*input))
                 .collect(),
         },
         KernelSpec {
-            name: "total_energy",
-            doc: "The total energy T + U of the state, with the potential energy measured from the ground.",
-            arguments: STATE_RATES,
+            kernel: Kernel::TotalEnergy,
             outputs: vec![model.total_energy_of_state.clone()],
         },
     ])
@@ -240,27 +208,19 @@ fn reduced_specs(model: &DerivedModel) -> Result<Vec<KernelSpec>, String> {
     let kinematics_by_state = jacobian(&kinematics, &STATE);
     Ok(vec![
         KernelSpec {
-            name: "reduced_terms",
-            doc: "The reduced equations (11), Sᵀ M S ν̇ = Sᵀ E τ − Sᵀ(M Ṡ ν + V), ν = [α̇, v, θ̇]: `Sᵀ M S` (3×3, row by row), `Sᵀ(M Ṡ ν + V)` (3) and `Sᵀ E` (3×2, row by row).",
-            arguments: STATE_RATES,
+            kernel: Kernel::ReducedTerms,
             outputs: reduced_outputs,
         },
         KernelSpec {
-            name: "reduced_derivatives",
-            doc: "Exact derivatives of the reduced equations (11): ∂(Sᵀ M S)/∂α (3×3, row by row), ∂(Sᵀ(M Ṡ ν + V))/∂x (3×7, row by row) and ∂(Sᵀ E)/∂α (3×2, row by row); Sᵀ M S and Sᵀ E depend on α alone.",
-            arguments: STATE_RATES,
+            kernel: Kernel::ReducedDerivatives,
             outputs: derivative_outputs,
         },
         KernelSpec {
-            name: "kinematics",
-            doc: "Rows 1–4 of ẋ of (13): `[ẋ_o, ẏ_o, θ̇, α̇]` from q̇ = S ν (9).",
-            arguments: &[SIN_THETA, COS_THETA, ALPHA_DOT, V, THETA_DOT],
+            kernel: Kernel::Kinematics,
             outputs: kinematics.entries().to_vec(),
         },
         KernelSpec {
-            name: "kinematics_jacobian",
-            doc: "∂[ẋ_o, ẏ_o, θ̇, α̇]/∂x (4×7, row by row).",
-            arguments: &[SIN_THETA, COS_THETA, ALPHA_DOT, V, THETA_DOT],
+            kernel: Kernel::KinematicsJacobian,
             outputs: kinematics_by_state.entries().to_vec(),
         },
     ])
@@ -275,11 +235,11 @@ fn general_kernel_specs(
     let mut specs = reduced_specs(model)?;
     // The maps that are small in expanded form, as for the paper model; f_ss
     // and v_from_w contain f₂ and are composed at run time from the solve.
-    let composed = ["f_ss", "v_from_w"];
+    let composed = [Kernel::FSs, Kernel::VFromW];
     specs.extend(
         map_specs(model, feedback)?
             .into_iter()
-            .filter(|spec| !composed.contains(&spec.name)),
+            .filter(|spec| !composed.contains(&spec.kernel)),
     );
     Ok(specs)
 }
@@ -319,8 +279,10 @@ fn describe(operations: &OperationCount) -> String {
 /// `name_precompute(p)` (the parameter-only values) and `name_with(c, …)`
 /// (one call from those values).
 fn emit_kernel(spec: &KernelSpec, variant: Variant) -> Result<(TokenStream, KernelReport), String> {
-    let body = optimize(&spec.outputs, &parameter_variables(variant), spec.arguments)
-        .map_err(|e| format!("kernel `{}` ({variant}): {e}", spec.name))?;
+    let name = spec.kernel.name();
+    let arguments = spec.kernel.arguments();
+    let body = optimize(&spec.outputs, &parameter_variables(variant), arguments)
+        .map_err(|e| format!("kernel `{name}` ({variant}): {e}"))?;
     let parameter_bindings: Vec<TokenStream> = body
         .used_parameters
         .iter()
@@ -330,8 +292,7 @@ fn emit_kernel(spec: &KernelSpec, variant: Variant) -> Result<(TokenStream, Kern
         })
         .collect();
     // An argument the kernel does not read keeps its place, named `_name`.
-    let argument_names: Vec<Ident> = spec
-        .arguments
+    let argument_names: Vec<Ident> = arguments
         .iter()
         .map(|a| {
             let name = rust_name(*a);
@@ -348,14 +309,13 @@ fn emit_kernel(spec: &KernelSpec, variant: Variant) -> Result<(TokenStream, Kern
         .collect();
     let count = proc_macro2::Literal::usize_unsuffixed(spec.outputs.len());
     let stored = proc_macro2::Literal::usize_unsuffixed(body.precomputed.len());
-    let name = ident(spec.name);
-    let precompute = ident(&format!("{}_precompute", spec.name));
-    let with = ident(&format!("{}_with", spec.name));
+    let precompute = ident(&format!("{name}_precompute"));
+    let with = ident(&format!("{name}_with"));
     let mut total = body.operations;
     total += body.precompute_operations;
     let doc = template::doc_attributes(&format!(
         "{}\n\nOperations from the parameters: {}. With the {} parameter-only values of [`{}`] precomputed: {} per call.",
-        spec.doc,
+        spec.kernel.doc(),
         describe(&total),
         body.precomputed.len(),
         precompute,
@@ -363,13 +323,13 @@ fn emit_kernel(spec: &KernelSpec, variant: Variant) -> Result<(TokenStream, Kern
     ));
     let precompute_doc = template::doc_attributes(&format!(
         "The parameter-only values of [`{}`], for [`{}`]: {}.",
-        spec.name,
+        name,
         with,
         describe(&body.precompute_operations)
     ));
     let with_doc = template::doc_attributes(&format!(
         "[`{}`] from the values of [`{}`]: {}.",
-        spec.name,
+        name,
         precompute,
         describe(&body.operations)
     ));
@@ -387,6 +347,7 @@ fn emit_kernel(spec: &KernelSpec, variant: Variant) -> Result<(TokenStream, Kern
     let precomputed = &body.precomputed;
     let statements = &body.statements;
     let outputs = &body.outputs;
+    let name = ident(name);
     let tokens = quote! {
         #doc
         #[inline]
@@ -416,7 +377,7 @@ fn emit_kernel(spec: &KernelSpec, variant: Variant) -> Result<(TokenStream, Kern
         tokens,
         KernelReport {
             variant,
-            name: spec.name,
+            kernel: spec.kernel,
             operations: body.operations,
             precompute_operations: body.precompute_operations,
             precomputed: body.precomputed.len(),
@@ -525,19 +486,15 @@ pub fn generate() -> Result<Generation, String> {
             #(#kernel_tokens)*
         });
     }
-    let precomputed = |variant: Variant| {
-        let reports: Vec<(&'static str, usize)> = kernels
+    // The length of each emitted kernel's precomputed array, for `Model`'s
+    // fields; a wrapper that calls a kernel the model does not emit is an
+    // error in `template::functions_and_model`.
+    let precomputed = |variant: Variant| -> BTreeMap<Kernel, usize> {
+        kernels
             .iter()
             .filter(|k| k.variant == variant)
-            .map(|k| (k.name, k.precomputed))
-            .collect();
-        move |name: &str| {
-            reports
-                .iter()
-                .find(|(n, _)| *n == name)
-                .map(|(_, count)| *count)
-                .unwrap_or(0)
-        }
+            .map(|k| (k.kernel, k.precomputed))
+            .collect()
     };
     let paper_parameters = parameters_of(Variant::Paper);
     let general_parameters = parameters_of(Variant::General);
@@ -546,29 +503,29 @@ pub fn generate() -> Result<Generation, String> {
         .map_err(|_| "expected one kernel file per model".to_string())?;
     let files = vec![
         GeneratedFile {
-            relative_path: "generated/Cargo.toml",
-            contents: template::cargo_toml(REGENERATE_COMMAND),
+            relative_path: "generated/src/gen/mod.rs",
+            contents: format_file(template::gen_mod_rs(), PAPER_INPUTS)?,
         },
         GeneratedFile {
-            relative_path: "generated/src/lib.rs",
+            relative_path: "generated/src/gen/paper.rs",
             contents: format_file(
-                template::lib_rs(&paper_parameters, &precomputed(Variant::Paper)),
+                template::paper_rs(&paper_parameters, &precomputed(Variant::Paper))?,
                 PAPER_INPUTS,
             )?,
         },
         GeneratedFile {
-            relative_path: "generated/src/kernels.rs",
+            relative_path: "generated/src/gen/kernels.rs",
             contents: format_file(paper_kernels, PAPER_INPUTS)?,
         },
         GeneratedFile {
-            relative_path: "generated/src/general/mod.rs",
+            relative_path: "generated/src/gen/general/mod.rs",
             contents: format_file(
-                template::general_rs(&general_parameters, &precomputed(Variant::General)),
+                template::general_rs(&general_parameters, &precomputed(Variant::General))?,
                 GENERAL_INPUTS,
             )?,
         },
         GeneratedFile {
-            relative_path: "generated/src/general/kernels.rs",
+            relative_path: "generated/src/gen/general/kernels.rs",
             contents: format_file(general_kernels, GENERAL_INPUTS)?,
         },
     ];

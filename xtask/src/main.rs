@@ -11,6 +11,7 @@
 //! meant for tools is written to files, never to standard output.
 
 mod codegen;
+mod kernel;
 mod optimize;
 mod template;
 
@@ -219,7 +220,7 @@ fn task_regenerate(mode: codegen::Mode) -> Result<(), TaskError> {
         println!(
             "  {:<8} {:<20} {:>2} outputs: {:>5} = {:>4} add {:>4} mul {:>3} div {:>3} neg per call ({} precomputed)",
             kernel.variant.name(),
-            kernel.name,
+            kernel.kernel.name(),
             kernel.outputs,
             full.total(),
             o.additions,

@@ -1,0 +1,209 @@
+//! The fixed part of `wip-dynamics`, written by hand: the error types, the
+//! state and input types, and the numerics every model's functions share
+//! (the reduced equations' 3×3 solve, the Jacobians' assembly, the sines and
+//! cosines with and without std). The emitted functions of `gen/` call it.
+
+use core::fmt;
+
+use nalgebra::{SMatrix, SVector};
+
+use crate::STATE_NAMES;
+
+/// A parameter outside its accepted range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamError {
+    /// The field of the parameter type that is invalid.
+    pub field: &'static str,
+    /// Its value.
+    pub value: f64,
+    /// The accepted range, in words.
+    pub accepted: &'static str,
+}
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "invalid parameter `{}` = {}: accepted values are {}",
+            self.field, self.value, self.accepted
+        )
+    }
+}
+impl core::error::Error for ParamError {}
+/// The state x = [x_o, y_o, θ, α, α̇, v, θ̇] of (12): position of O (m), yaw θ
+/// (rad), pitch α (rad), pitch rate (rad/s), heading speed (m/s), yaw rate (rad/s).
+pub type State = SVector<f64, 7>;
+/// The motor torques u = [τ_r, τ_l], N m.
+pub type Torques = SVector<f64, 2>;
+/// The largest |residual| of a rate that `linearize` accepts as zero, in
+/// the row's SI unit (rad/s, rad/s², m/s²).
+pub const EQUILIBRIUM_TOLERANCE: f64 = 1e-9;
+/// Why `linearize` refused a state and input.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LinearizeError {
+    /// An entry of the state or of the input is not finite.
+    NonFinite {
+        /// The entry's name (`STATE_NAMES`, `tau_r` or `tau_l`).
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The state and input are not an equilibrium.
+    NotAnEquilibrium {
+        /// The state entry whose time derivative is not zero.
+        row: &'static str,
+        /// Its time derivative.
+        residual: f64,
+        /// The tolerance, [`EQUILIBRIUM_TOLERANCE`].
+        tolerance: f64,
+    },
+}
+impl fmt::Display for LinearizeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            LinearizeError::NonFinite { name, value } => {
+                write!(
+                    f,
+                    "cannot linearize: `{name}` = {value}: accepted values are finite"
+                )
+            }
+            LinearizeError::NotAnEquilibrium {
+                row,
+                residual,
+                tolerance,
+            } => {
+                write!(
+                    f,
+                    "not an equilibrium: d({row})/dt = {residual}, accepted |d({row})/dt| <= {tolerance} (the position x_o, y_o may move)"
+                )
+            }
+        }
+    }
+}
+impl core::error::Error for LinearizeError {}
+pub(crate) fn check_finite(x: &State, u: &Torques) -> Result<(), LinearizeError> {
+    for (name, value) in STATE_NAMES.iter().zip(x.iter()) {
+        if !value.is_finite() {
+            return Err(LinearizeError::NonFinite {
+                name,
+                value: *value,
+            });
+        }
+    }
+    for (name, value) in ["tau_r", "tau_l"].iter().zip(u.iter()) {
+        if !value.is_finite() {
+            return Err(LinearizeError::NonFinite {
+                name,
+                value: *value,
+            });
+        }
+    }
+    Ok(())
+}
+/// Every row of ẋ but the position's is zero within the tolerance.
+pub(crate) fn check_equilibrium(rate: &[f64; 7]) -> Result<(), LinearizeError> {
+    for (row, residual) in STATE_NAMES.iter().zip(rate.iter()).skip(2) {
+        if residual.is_nan() || residual.abs() > EQUILIBRIUM_TOLERANCE {
+            return Err(LinearizeError::NotAnEquilibrium {
+                row,
+                residual: *residual,
+                tolerance: EQUILIBRIUM_TOLERANCE,
+            });
+        }
+    }
+    Ok(())
+}
+/// The reduced equations (11) at a state: M_r ν̇ = B_r τ − h_r.
+pub(crate) struct Reduced {
+    /// M_r = Sᵀ M S, symmetric positive definite.
+    pub(crate) mass: SMatrix<f64, 3, 3>,
+    /// h_r = Sᵀ(M Ṡ ν + V).
+    pub(crate) bias: SVector<f64, 3>,
+    /// B_r = Sᵀ E.
+    pub(crate) input: SMatrix<f64, 3, 2>,
+}
+/// The reduced equations from the `reduced_terms` kernel's outputs.
+pub(crate) fn reduced(o: &[f64; 18]) -> Reduced {
+    Reduced {
+        mass: SMatrix::<f64, 3, 3>::from_fn(|i, j| o[3 * i + j]),
+        bias: SVector::<f64, 3>::new(o[9], o[10], o[11]),
+        input: SMatrix::<f64, 3, 2>::from_fn(|i, j| o[12 + 2 * i + j]),
+    }
+}
+/// M_r⁻¹ rhs, by the adjugate (M_r is symmetric positive definite, the
+/// kinetic energy's matrix, for parameters that pass `Params::validate`;
+/// otherwise the result may be infinite or NaN).
+pub(crate) fn solve<const C: usize>(
+    m: &SMatrix<f64, 3, 3>,
+    rhs: &SMatrix<f64, 3, C>,
+) -> SMatrix<f64, 3, C> {
+    let cofactor = |i: usize, j: usize| {
+        let (r0, r1) = ((i + 1) % 3, (i + 2) % 3);
+        let (c0, c1) = ((j + 1) % 3, (j + 2) % 3);
+        m[(r0, c0)] * m[(r1, c1)] - m[(r0, c1)] * m[(r1, c0)]
+    };
+    let determinant =
+        m[(0, 0)] * cofactor(0, 0) + m[(0, 1)] * cofactor(0, 1) + m[(0, 2)] * cofactor(0, 2);
+    let reciprocal = 1.0 / determinant;
+    let inverse = SMatrix::<f64, 3, 3>::from_fn(|i, j| cofactor(j, i) * reciprocal);
+    inverse * rhs
+}
+/// ẋ of (13) from the kinematic rows and the reduced equations.
+pub(crate) fn rate(kinematics: &[f64; 4], r: &Reduced, u: &Torques) -> State {
+    let acceleration = solve(&r.mass, &(r.input * u - r.bias));
+    State::from_fn(|i, _| {
+        if i < 4 {
+            kinematics[i]
+        } else {
+            acceleration[i - 4]
+        }
+    })
+}
+/// (∂ẋ/∂x, ∂ẋ/∂u) from the reduced equations and their derivatives:
+/// differentiating M_r ν̇ = B_r τ − h_r by x_j gives
+/// M_r ∂ν̇/∂x_j = ∂B_r/∂x_j τ − ∂h_r/∂x_j − ∂M_r/∂x_j ν̇, where M_r and B_r
+/// depend on α alone; ∂ν̇/∂u = M_r⁻¹ B_r.
+pub(crate) fn assemble_jacobians(
+    r: &Reduced,
+    d: &[f64; 36],
+    kinematics: &[f64; 28],
+    u: &Torques,
+) -> (SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>) {
+    let acceleration = solve(&r.mass, &(r.input * u - r.bias));
+    let mass_by_alpha = SMatrix::<f64, 3, 3>::from_fn(|i, j| d[3 * i + j]);
+    let bias_by_state = SMatrix::<f64, 3, 7>::from_fn(|i, j| d[9 + 7 * i + j]);
+    let input_by_alpha = SMatrix::<f64, 3, 2>::from_fn(|i, j| d[30 + 2 * i + j]);
+    let mut rhs = -bias_by_state;
+    let alpha_terms = input_by_alpha * u - mass_by_alpha * acceleration;
+    for i in 0..3 {
+        rhs[(i, 3)] += alpha_terms[i];
+    }
+    let lower = solve(&r.mass, &rhs);
+    let input = solve(&r.mass, &r.input);
+    (
+        SMatrix::<f64, 7, 7>::from_fn(|i, j| {
+            if i < 4 {
+                kinematics[7 * i + j]
+            } else {
+                lower[(i - 4, j)]
+            }
+        }),
+        SMatrix::<f64, 7, 2>::from_fn(|i, j| if i < 4 { 0.0 } else { input[(i - 4, j)] }),
+    )
+}
+#[inline]
+pub(crate) fn cos(angle: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        angle.cos()
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        libm::cos(angle)
+    }
+}
+/// libm's `sincos` with and without std: one range reduction for both
+/// (std's `sin_cos` makes two calls).
+#[inline]
+pub(crate) fn sin_cos(angle: f64) -> (f64, f64) {
+    libm::sincos(angle)
+}

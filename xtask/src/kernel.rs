@@ -1,0 +1,212 @@
+//! Every kernel of `wip-dynamics`, named once: its function name, its
+//! documentation and its arguments. The derivation gives each kernel's outputs
+//! (`codegen.rs`); the wrappers call a kernel by this name and take its
+//! arguments from this list (`template.rs`), so that a kernel, its callers and
+//! its documentation cannot disagree.
+
+use proc_macro2::TokenStream;
+use quote::quote;
+use wip_derive::variables::{
+    Argument, Var, ALPHA, ALPHA_DOT, COS_ALPHA, COS_THETA, SIN_ALPHA, SIN_THETA, STATE, TAU_L,
+    TAU_R, THETA, THETA_DOT, V, V_1, V_2, W_1, W_2, X_O, Y_O,
+};
+
+/// One kernel of the emitted crate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Kernel {
+    /// f₂ of (14).
+    F2,
+    /// Rows 5–7 of g of (13).
+    G,
+    /// f₂ and g in one pass.
+    F2AndG,
+    /// ẋ of (13).
+    StateDerivative,
+    /// The reduced equations (11).
+    ReducedTerms,
+    /// The exact derivatives of the reduced equations.
+    ReducedDerivatives,
+    /// Rows 1–4 of ẋ.
+    Kinematics,
+    /// The Jacobian of rows 1–4 of ẋ.
+    KinematicsJacobian,
+    /// D_α of (80).
+    DAlpha,
+    /// G_α of (81).
+    GAlpha,
+    /// g₁[5] and g₁[6] of (26)–(27).
+    G1PitchAndSpeed,
+    /// f_ss of (61).
+    FSs,
+    /// (v₁, v₂) from (w₁, w₂), (33)–(34).
+    VFromW,
+    /// (τ_r, τ_l) from (v₁, v₂), (23).
+    TorquesFromV,
+    /// The wheels' rates relative to the body.
+    AxleRates,
+    /// T + U.
+    TotalEnergy,
+}
+
+/// The sine and cosine of α with the state's rates: the arguments of the
+/// kernels that do not depend on the heading θ.
+const STATE_RATES: &[Var] = &[SIN_ALPHA, COS_ALPHA, ALPHA_DOT, V, THETA_DOT];
+
+/// The sine and cosine of θ with the state's rates: the kinematic rows.
+const HEADING_AND_RATES: &[Var] = &[SIN_THETA, COS_THETA, ALPHA_DOT, V, THETA_DOT];
+
+impl Kernel {
+    /// The function's name in `wip_dynamics::kernels` (and of its
+    /// `_precompute`, `_with` forms and of `Model`'s field).
+    pub const fn name(self) -> &'static str {
+        match self {
+            Kernel::F2 => "f2",
+            Kernel::G => "g",
+            Kernel::F2AndG => "f2_and_g",
+            Kernel::StateDerivative => "state_derivative",
+            Kernel::ReducedTerms => "reduced_terms",
+            Kernel::ReducedDerivatives => "reduced_derivatives",
+            Kernel::Kinematics => "kinematics",
+            Kernel::KinematicsJacobian => "kinematics_jacobian",
+            Kernel::DAlpha => "d_alpha",
+            Kernel::GAlpha => "g_alpha",
+            Kernel::G1PitchAndSpeed => "g1_pitch_and_speed",
+            Kernel::FSs => "f_ss",
+            Kernel::VFromW => "v_from_w",
+            Kernel::TorquesFromV => "torques_from_v",
+            Kernel::AxleRates => "axle_rates",
+            Kernel::TotalEnergy => "total_energy",
+        }
+    }
+
+    /// Its documentation: what it computes and which equations it implements.
+    pub const fn doc(self) -> &'static str {
+        match self {
+            Kernel::F2 => "f₂ of (14): rows 5–7 of the drift f of (13), `[α̈, v̇, θ̈]` at zero torque.",
+            Kernel::G => "Rows 5–7 of g of (13), row by row: `[g[5][τ_r], g[5][τ_l], g[6][τ_r], g[6][τ_l], g[7][τ_r], g[7][τ_l]]`. A function of cos α alone (the optimizer refuses to emit it if it depended on anything else), so a caller needs no sine.",
+            Kernel::F2AndG => "f₂ of (14) (rows 5–7 of f in (13)) and rows 5–7 of g, columns τ_r and τ_l, in one pass.\n\nReturns `[f₂[1], f₂[2], f₂[3], g[5][τ_r], g[5][τ_l], g[6][τ_r], g[6][τ_l], g[7][τ_r], g[7][τ_l]]`.",
+            Kernel::StateDerivative => "The right-hand side ẋ = f(x) + g(x) u of (13), all seven rows.",
+            Kernel::ReducedTerms => "The reduced equations (11), Sᵀ M S ν̇ = Sᵀ E τ − Sᵀ(M Ṡ ν + V), ν = [α̇, v, θ̇]: `Sᵀ M S` (3×3, row by row), `Sᵀ(M Ṡ ν + V)` (3) and `Sᵀ E` (3×2, row by row).",
+            Kernel::ReducedDerivatives => "Exact derivatives of the reduced equations (11): ∂(Sᵀ M S)/∂α (3×3, row by row), ∂(Sᵀ(M Ṡ ν + V))/∂x (3×7, row by row) and ∂(Sᵀ E)/∂α (3×2, row by row); Sᵀ M S and Sᵀ E depend on α alone.",
+            Kernel::Kinematics => "Rows 1–4 of ẋ of (13): `[ẋ_o, ẏ_o, θ̇, α̇]` from q̇ = S ν (9).",
+            Kernel::KinematicsJacobian => "∂[ẋ_o, ẏ_o, θ̇, α̇]/∂x (4×7, row by row).",
+            Kernel::DAlpha => "D_α of (80), with the sign convention D_α = −R² det of the (α̇, v) block of SᵀMS.",
+            Kernel::GAlpha => "G_α of (81): R² times the (θ̇, θ̇) entry of SᵀMS.",
+            Kernel::G1PitchAndSpeed => "`[g₁[5], g₁[6]]` of (26)–(27): the pitch and speed accelerations per unit v₁ after the feedback (23).",
+            Kernel::FSs => "f_ss(α, θ̇) of (61): the heading acceleration v̇ at α̇ = 0 and w₂ = 0, from (48).",
+            Kernel::VFromW => "`[v₁, v₂]` from the linearized inputs (w₁, w₂), inverting (33)–(34).",
+            Kernel::TorquesFromV => "`[τ_r, τ_l]` from (v₁, v₂), inverting the feedback (23).",
+            Kernel::AxleRates => "`[ω_r, ω_l]`: each wheel's rate relative to the body about the axle, φ̇ − α̇, as a function of the state: the coefficients of τ_r and τ_l in the motors' power Eᵀ S ν. A torque acting between the body and a wheel (a motor's, or axle friction's) has exactly this power per N m.",
+            Kernel::TotalEnergy => "The total energy T + U of the state, with the potential energy measured from the ground.",
+        }
+    }
+
+    /// The non-parameter inputs, in argument order (their names are the
+    /// emitted functions' argument names).
+    pub const fn arguments(self) -> &'static [Var] {
+        match self {
+            Kernel::F2
+            | Kernel::F2AndG
+            | Kernel::ReducedTerms
+            | Kernel::ReducedDerivatives
+            | Kernel::AxleRates
+            | Kernel::TotalEnergy => STATE_RATES,
+            Kernel::G => &[COS_ALPHA],
+            Kernel::StateDerivative => &[
+                SIN_THETA, COS_THETA, SIN_ALPHA, COS_ALPHA, ALPHA_DOT, V, THETA_DOT, TAU_R, TAU_L,
+            ],
+            Kernel::Kinematics | Kernel::KinematicsJacobian => HEADING_AND_RATES,
+            Kernel::DAlpha | Kernel::GAlpha | Kernel::G1PitchAndSpeed => &[SIN_ALPHA, COS_ALPHA],
+            Kernel::FSs => &[SIN_ALPHA, COS_ALPHA, THETA_DOT],
+            Kernel::VFromW => &[SIN_ALPHA, COS_ALPHA, ALPHA_DOT, V, THETA_DOT, W_1, W_2],
+            Kernel::TorquesFromV => &[SIN_ALPHA, COS_ALPHA, V_1, V_2],
+        }
+    }
+}
+
+/// The named index of each entry of the state x of (12): the derivation's
+/// variable, the emitted constant of `wip_dynamics::state` and its doc.
+pub const STATE_INDICES: [(Argument, &str, &str); 7] = [
+    (
+        Argument::Var(X_O),
+        "X_O",
+        "x_o: the position of O, the axle's midpoint, along the inertial x axis, m.",
+    ),
+    (
+        Argument::Var(Y_O),
+        "Y_O",
+        "y_o: the position of O along the inertial y axis, m.",
+    ),
+    (Argument::Angle(THETA), "YAW", "θ: the heading (yaw), rad."),
+    (
+        Argument::Angle(ALPHA),
+        "PITCH",
+        "α: the body's pitch from upright, rad, > 0 leaning forward.",
+    ),
+    (
+        Argument::Var(ALPHA_DOT),
+        "PITCH_RATE",
+        "α̇: the pitch rate, rad/s.",
+    ),
+    (Argument::Var(V), "SPEED", "v: the heading speed of O, m/s."),
+    (
+        Argument::Var(THETA_DOT),
+        "YAW_RATE",
+        "θ̇: the yaw rate, rad/s.",
+    ),
+];
+
+/// The named index of each motor torque of u: the derivation's variable,
+/// the constant of `wip_dynamics::input` and its doc.
+pub const INPUT_INDICES: [(Var, &str, &str); 2] = [
+    (TAU_R, "RIGHT", "τ_r: the right wheel's motor torque, N m."),
+    (TAU_L, "LEFT", "τ_l: the left wheel's motor torque, N m."),
+];
+
+/// The state's index constants in the derivation's order, or the state entry
+/// that has no name.
+pub fn state_indices() -> Result<Vec<(&'static str, &'static str)>, String> {
+    STATE
+        .iter()
+        .map(|entry| {
+            STATE_INDICES
+                .iter()
+                .find(|(argument, _, _)| argument == entry)
+                .map(|(_, constant, doc)| (*constant, *doc))
+                .ok_or_else(|| format!("the state entry `{}` has no index name", entry.name()))
+        })
+        .collect()
+}
+
+/// How a wrapper passes an argument to a kernel when it does not say
+/// otherwise: the sines and cosines it computed, the state's rates by their
+/// index names, the torques u, the linearized inputs w and the inputs v of (23).
+pub fn default_binding(var: Var) -> Option<TokenStream> {
+    let locals = [
+        (SIN_ALPHA, quote!(sin_alpha)),
+        (COS_ALPHA, quote!(cos_alpha)),
+        (SIN_THETA, quote!(sin_theta)),
+        (COS_THETA, quote!(cos_theta)),
+        (W_1, quote!(w[0])),
+        (W_2, quote!(w[1])),
+        (V_1, quote!(v[0])),
+        (V_2, quote!(v[1])),
+    ];
+    if let Some((_, tokens)) = locals.iter().find(|(v, _)| *v == var) {
+        return Some(tokens.clone());
+    }
+    if let Some((_, constant, _)) = STATE_INDICES
+        .iter()
+        .find(|(argument, _, _)| *argument == Argument::Var(var))
+    {
+        let constant = proc_macro2::Ident::new(constant, proc_macro2::Span::call_site());
+        return Some(quote!(x[state::#constant]));
+    }
+    INPUT_INDICES
+        .iter()
+        .find(|(v, _, _)| *v == var)
+        .map(|(_, constant, _)| {
+            let constant = proc_macro2::Ident::new(constant, proc_macro2::Span::call_site());
+            quote!(u[input::#constant])
+        })
+}
