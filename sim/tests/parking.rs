@@ -1,13 +1,12 @@
 //! The parking law (`wip_control::parking`) on the full model: the claims of
-//! the position issue from Fig. 7's start, its sweep, and what a biased gyro
-//! does to it.
+//! the position issue from Fig. 7's start and what a biased gyro does to it
+//! (the sweep over many starts is tested in `wip-cli`, `tests/sweep.rs`).
 
 use wip_control::parking::{body_frame, ParkingController, ParkingGains};
 use wip_control::position::polar;
 use wip_dynamics::{Params, State};
 use wip_sim::run::{run, run_scenario, RunResult};
 use wip_sim::scenario::{position, ControllerSpec, FIG7_ALPHA_MAX};
-use wip_sim::sweep::{run_sweep, starts, summarize};
 
 fn by_name<'a>(results: &'a [RunResult], name: &str) -> &'a RunResult {
     results.iter().find(|r| r.run.name == name).unwrap()
@@ -45,29 +44,6 @@ fn position_new_parks_within_the_bounds_of_the_issue_from_fig_7_start() {
     // The paper's law, for contrast, is still 0.4 m away.
     let paper_rho = paper.metrics.approach.as_ref().unwrap().rho_final;
     assert!(paper_rho > 0.3, "paper ρ(35 s) = {paper_rho}");
-}
-
-#[test]
-fn sweep_parks_every_start_and_the_paper_law_does_not() {
-    // 40 of the 200 starts of `wip simulate position-sweep` (the same seed, so
-    // the same first 40), to keep the debug-build test short.
-    let rows = run_sweep(&starts(1, 40), 2).unwrap();
-    let summaries = summarize(&rows);
-    let paper = summaries.iter().find(|s| s.controller == "paper").unwrap();
-    let parking = summaries
-        .iter()
-        .find(|s| s.controller == "parking")
-        .unwrap();
-    assert_eq!(parking.starts, 40);
-    assert_eq!(parking.failed, 0, "{:?}", parking.worst);
-    assert_eq!(parking.reached, 40, "worst: {:?}", parking.worst);
-    assert!(parking.max_abs_alpha <= FIG7_ALPHA_MAX);
-    assert_eq!(paper.failed, 0);
-    assert!(
-        paper.reached < 20,
-        "the paper's law reached {} of 40",
-        paper.reached
-    );
 }
 
 /// The Fig. 7 run of the parking law with a gyro bias as the only imperfection.

@@ -20,9 +20,10 @@ use crate::output::{
     bytes_writer, panel, register_font, write_files_atomically, Curve, OutputError, Writer,
     RUN_COLORS,
 };
-use crate::robustness::{controller_name, csv_safe, spread, PAPER, PARKING};
-use crate::run::run_observed;
-use crate::scenario::{
+use crate::robustness::{controller_name, PAPER, PARKING};
+use crate::statistics::{csv_safe, spread};
+use wip_sim::run::run_observed;
+use wip_sim::scenario::{
     fig7, position_gains, with_parking_law, ControllerSpec, Run, DEFAULT_SIGMA, FIG7_ALPHA_MAX,
     RHO_MAX_FACTOR,
 };

@@ -7,7 +7,7 @@ mod common;
 use std::path::Path;
 
 use common::{files, scratch, wip};
-use wip_sim::robustness::{wilson_interval, with_baselines, Progress, Shard, Study};
+use wip_cli::robustness::{wilson_interval, with_baselines, Progress, Shard, Study};
 use wip_sim::scenario::{built_in, Overlay};
 
 fn read(dir: &Path, name: &str) -> Vec<u8> {
@@ -295,11 +295,15 @@ fn bad_study_input_exits_2_naming_the_value_and_writes_nothing() {
                 "--out",
                 out,
             ],
-            &["--seed", "\"x\""],
+            &[
+                "--seed",
+                "'x'",
+                "whole numbers from 0 to 18446744073709551615",
+            ],
         ),
         (
             vec!["robustness", "fig7", "--trials", "2", "--out", out],
-            &["--seed S"],
+            &["--seed <S>"],
         ),
         (
             vec![
@@ -314,7 +318,7 @@ fn bad_study_input_exits_2_naming_the_value_and_writes_nothing() {
                 "--out",
                 out,
             ],
-            &["unknown flag `--controller`"],
+            &["unexpected argument '--controller'"],
         ),
         (
             vec![

@@ -11,9 +11,9 @@ use std::sync::OnceLock;
 use plotters::prelude::*;
 use serde::Serialize;
 
-use crate::run::{Metrics, RunResult};
-use crate::scenario::{ControllerSpec, Scenario};
-use crate::trace::Quantity;
+use wip_sim::run::{Metrics, RunResult};
+use wip_sim::scenario::{ControllerSpec, Scenario};
+use wip_sim::trace::Quantity;
 
 /// The CSV header of every run.
 pub const CSV_HEADER: &str = "t,x_o,y_o,theta,alpha,alpha_dot,v,theta_dot,tau_r,tau_l,alpha_r";

@@ -88,21 +88,27 @@ fn unknown_scenario_exits_2_and_lists_the_accepted_ones() {
 }
 
 #[test]
-fn bad_flags_exit_2() {
-    for arguments in [
-        vec!["simulate", "fig3"],
-        vec!["simulate", "fig3", "--out"],
-        vec!["simulate", "fig3", "--fast", "--out", "x"],
-        vec!["simulate", "fig3", "--out", "x", "--output-rate"],
-        vec!["simulate", "fig3", "--out", "x", "--imperfections"],
-        vec!["run"],
-        vec![],
+fn bad_flags_exit_2_naming_the_flag() {
+    for (arguments, needle) in [
+        (vec!["simulate", "fig3"], "--out <DIR>"),
+        (vec!["simulate", "fig3", "--out"], "--out <DIR>"),
+        (vec!["simulate", "fig3", "--fast", "--out", "x"], "--fast"),
+        (
+            vec!["simulate", "fig3", "--out", "x", "--output-rate"],
+            "--output-rate <HZ>",
+        ),
+        (
+            vec!["simulate", "fig3", "--out", "x", "--imperfections"],
+            "--imperfections <FILE>",
+        ),
+        (vec!["run"], "unrecognized subcommand 'run'"),
+        (vec![], "Usage: wip"),
     ] {
         let (code, _, stderr) = wip(&arguments);
         assert_eq!(code, 2, "{arguments:?}: {stderr}");
         assert!(
-            stderr.contains("usage: wip simulate"),
-            "{arguments:?}: {stderr}"
+            stderr.contains(needle),
+            "{arguments:?}: `{needle}` not in: {stderr}"
         );
     }
 }
@@ -541,4 +547,40 @@ fn position_sweep_writes_one_row_per_start_and_rejects_bad_flags() {
         assert!(stderr.contains(named), "{stderr}");
         assert!(files(&empty).is_empty(), "something was written");
     }
+}
+
+#[test]
+fn help_and_version_exit_0_on_stdout() {
+    for arguments in [
+        vec!["--help"],
+        vec!["--version"],
+        vec!["simulate", "--help"],
+        vec!["simulate", "position-sweep", "--help"],
+        vec!["robustness", "--help"],
+        vec!["robustness-merge", "--help"],
+    ] {
+        let (code, stdout, stderr) = wip(&arguments);
+        assert_eq!(code, 0, "{arguments:?}: {stderr}");
+        assert!(
+            stdout.contains("Usage: wip") || stdout.starts_with("wip "),
+            "{arguments:?}: {stdout}"
+        );
+    }
+}
+
+#[test]
+fn a_repeated_flag_exits_2_naming_it_and_writes_nothing() {
+    let first = scratch("repeated-first");
+    let second = scratch("repeated-second");
+    let (code, _, stderr) = wip(&[
+        "simulate",
+        "fig7",
+        "--out",
+        first.to_str().unwrap(),
+        "--out",
+        second.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("--out"), "{stderr}");
+    assert!(files(&first).is_empty() && files(&second).is_empty());
 }

@@ -1,0 +1,294 @@
+//! What each command of `wip` does once clap has parsed its arguments, and
+//! the parsers of the values clap cannot check by type alone.
+
+use std::io::{IsTerminal as _, Write as _};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use wip_cli::output::{check_writable, write_outputs};
+use wip_cli::robustness::{
+    read_shards, with_baselines, write_shard, write_study, Progress, Shard, Study, DEFAULT_LEVELS,
+};
+use wip_sim::run::run_scenario;
+use wip_sim::scenario::{overlay_from_file, resolve, Overlay};
+
+use crate::{PositionSweep, Robustness, RobustnessMerge, SimulateScenario};
+
+/// Set by the Ctrl-C handler: the trials not yet started are skipped and
+/// nothing is written.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// A whole number from `LOW` to `HIGH`.
+pub fn whole<const LOW: u64, const HIGH: u64>(text: &str) -> Result<usize, String> {
+    match text.parse::<u64>() {
+        Ok(n) if (LOW..=HIGH).contains(&n) => usize::try_from(n).map_err(|e| e.to_string()),
+        _ => Err(format!(
+            "accepted values are whole numbers from {LOW} to {HIGH}"
+        )),
+    }
+}
+
+/// A seed: a whole number from 0 to 2^64 - 1.
+pub fn seed(text: &str) -> Result<u64, String> {
+    text.parse()
+        .map_err(|_| format!("accepted values are whole numbers from 0 to {}", u64::MAX))
+}
+
+/// A rate in Hz: a positive number (the scenario checks it against its sample rate).
+pub fn rate(text: &str) -> Result<f64, String> {
+    text.parse()
+        .map_err(|_| "accepted values are a number in (0, sample_rate] Hz".to_string())
+}
+
+/// The uncertainty levels of `--levels`, per cent.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Levels(pub Vec<f64>);
+
+/// Comma-separated per cents in [0, 100), each once.
+pub fn levels(text: &str) -> Result<Levels, String> {
+    let mut levels = Vec::new();
+    for part in text.split(',') {
+        let level: f64 = part
+            .trim()
+            .parse()
+            .map_err(|_| "accepted values are comma-separated per cents in [0, 100)".to_string())?;
+        if !(0.0..100.0).contains(&level) {
+            return Err(format!(
+                "invalid level `{part}`: accepted values are per cents in [0, 100)"
+            ));
+        }
+        if levels.contains(&level) {
+            return Err(format!("level `{part}` is given twice"));
+        }
+        levels.push(level);
+    }
+    Ok(Levels(levels))
+}
+
+/// `k/n` with 1 <= k <= n.
+pub fn shard(text: &str) -> Result<Shard, String> {
+    Shard::parse(text).map_err(|e| e.to_string())
+}
+
+/// `wip simulate <scenario> --out DIR …`.
+pub fn simulate(arguments: &SimulateScenario) -> Result<(), String> {
+    // clap requires both unless a subcommand was given.
+    let (Some(scenario), Some(out)) = (&arguments.scenario, &arguments.out) else {
+        return Err("`wip simulate` needs a scenario and `--out DIR`".to_string());
+    };
+    let mut scenario = resolve(scenario).map_err(|e| e.to_string())?;
+    if let Some(file) = &arguments.imperfections {
+        let overlay = overlay_from_file(file).map_err(|e| e.to_string())?;
+        scenario.apply(&overlay).map_err(|e| e.to_string())?;
+    }
+    if let Some(rate) = arguments.output_rate {
+        scenario.set_output_rate(rate).map_err(|e| e.to_string())?;
+    }
+    scenario.check_output_budget().map_err(|e| e.to_string())?;
+    check_writable(out).map_err(|e| e.to_string())?;
+    let results = run_scenario(&scenario).map_err(|(name, e)| format!("run `{name}`: {e}"))?;
+    let written = write_outputs(out, &scenario, &results).map_err(|e| e.to_string())?;
+    // The report goes to stdout; a closed pipe (`wip … | head -1`) is not an error.
+    let mut stdout = std::io::stdout().lock();
+    for result in &results {
+        let m = &result.metrics;
+        let mut line = format!(
+            "{}: final v = {:.4} m/s, θ = {:.4} rad, max |α| = {:.2}°",
+            m.name,
+            m.final_state["v"],
+            m.final_state["theta"],
+            m.max_abs_alpha_rad.to_degrees()
+        );
+        if m.max_abs_torque_nm > 0.0 {
+            line += &format!(", max |τ| = {:.2} N m", m.max_abs_torque_nm);
+        }
+        if m.saturated_samples > 0 {
+            line += &format!(", {} saturated samples", m.saturated_samples);
+        }
+        if let Some(fault) = &m.fault {
+            line += &format!(
+                ", stopped at t = {:.3} s by the safety layer: {fault}",
+                m.end_time_s
+            );
+        }
+        if let Some(p) = &m.position {
+            line += &format!(
+                ", ρ(end) = {:.4} m (peak {:.4} m at {:.2} s), V(end)/V(0) = {:.4}",
+                p.rho_final, p.rho_peak, p.rho_peak_time_s, p.lyapunov_ratio
+            );
+        } else if let Some(a) = &m.approach {
+            line += &format!(
+                ", ρ(end) = {:.3e} m (peak {:.4} m)",
+                a.rho_final, a.rho_peak
+            );
+        }
+        if let Some(a) = &m.approach {
+            let show = |t: Option<f64>| t.map_or("never".to_string(), |t| format!("{t:.2} s"));
+            line += &format!(
+                ", below 5 cm from {}, below 1 cm from {}",
+                show(a.below_5_cm_from_s),
+                show(a.below_1_cm_from_s)
+            );
+        }
+        let _ = writeln!(stdout, "{line}");
+    }
+    for path in written {
+        let _ = writeln!(stdout, "wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// `wip robustness <scenario> --trials N --seed S --out DIR …`.
+pub fn study(arguments: &Robustness) -> Result<(), String> {
+    let scenario = resolve(&arguments.scenario).map_err(|e| e.to_string())?;
+    let (trials, seed, out) = (arguments.trials, arguments.seed, &arguments.out);
+    let shard = arguments.shard.unwrap_or(Shard::ALL);
+    let overlay = match &arguments.imperfections {
+        Some(file) => overlay_from_file(file).map_err(|e| e.to_string())?,
+        None => Overlay::default(),
+    };
+    let threads = arguments
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
+    let study = Study {
+        scenario: with_baselines(scenario),
+        trials,
+        seed,
+        levels: arguments
+            .levels
+            .clone()
+            .map_or_else(|| DEFAULT_LEVELS.to_vec(), |levels| levels.0),
+        initial_spread: overlay.initial_spread,
+        overlay,
+    };
+    // Every trial's settings are checked before any runs.
+    let mut check = study.scenario.clone();
+    check.apply(&study.overlay).map_err(|e| e.to_string())?;
+    check_writable(out).map_err(|e| e.to_string())?;
+
+    let total = study.shard_size(shard);
+    let bar = if std::io::stderr().is_terminal() {
+        let bar = indicatif::ProgressBar::new(total as u64);
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} trials, {elapsed} elapsed, about {eta} left",
+        ) {
+            bar.set_style(style);
+        }
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
+    let started = Instant::now();
+    let tick = || bar.inc(1);
+    let stop = || INTERRUPTED.load(Ordering::SeqCst);
+    let rows = study
+        .run(
+            shard,
+            threads,
+            Progress {
+                tick: &tick,
+                stop: &stop,
+            },
+        )
+        .map_err(|e| e.to_string())?;
+    bar.finish_and_clear();
+    let Some(rows) = rows else {
+        return Err("interrupted: nothing was written".to_string());
+    };
+    let elapsed = started.elapsed().as_secs_f64();
+    let header = study.header();
+    let written = if shard == Shard::ALL {
+        write_study(out, &header, &rows)
+    } else {
+        write_shard(out, &header, shard, &rows)
+    }
+    .map_err(|e| e.to_string())?;
+    let successes = rows.iter().filter(|r| r.success).count();
+    let mut stdout = std::io::stdout().lock();
+    let _ = writeln!(
+        stdout,
+        "robustness {}: {} trials (shard {}/{}) on {threads} threads in {elapsed:.2} s ({:.0} trials/s), {successes} successes; wrote {}",
+        header.scenario,
+        rows.len(),
+        shard.index,
+        shard.count,
+        rows.len() as f64 / elapsed.max(1e-9),
+        written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+    );
+    Ok(())
+}
+
+/// `wip robustness-merge DIR… --out DIR`.
+pub fn merge(arguments: &RobustnessMerge) -> Result<(), String> {
+    let (dirs, out) = (&arguments.shards, &arguments.out);
+    if dirs.is_empty() {
+        return Err(
+            "no shard directories given: name the --out of each `--shard k/n` run".to_string(),
+        );
+    }
+    let (header, rows) = read_shards(dirs).map_err(|e| e.to_string())?;
+    check_writable(out).map_err(|e| e.to_string())?;
+    let written = write_study(out, &header, &rows).map_err(|e| e.to_string())?;
+    let _ = writeln!(
+        std::io::stdout().lock(),
+        "robustness-merge {}: {} trials from {} shards; wrote {}",
+        header.scenario,
+        rows.len(),
+        dirs.len(),
+        written
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    Ok(())
+}
+
+/// `wip simulate position-sweep --out DIR [--starts N] [--seed S] [--threads T]`.
+pub fn sweep(arguments: &PositionSweep) -> Result<(), String> {
+    use wip_cli::sweep::{run_sweep, starts, summarize, write_sweep};
+    let (out, count, seed) = (&arguments.out, arguments.starts, arguments.seed);
+    check_writable(out).map_err(|e| e.to_string())?;
+    let threads = arguments
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
+    let begun = std::time::Instant::now();
+    let starts = starts(seed, count);
+    let rows = run_sweep(&starts, threads).map_err(|e| e.to_string())?;
+    let written = write_sweep(out, seed, count, &rows).map_err(|e| e.to_string())?;
+    let mut stdout = std::io::stdout().lock();
+    for s in summarize(&rows) {
+        let worst = s.worst.as_ref().map_or(String::new(), |w| {
+            format!(
+                "; worst: start {} (rho0 = {:.3} m, phi0 = {:.3} rad, theta0 = {:.3} rad): rho(60 s) = {:.3e} m{}",
+                w.start.index,
+                w.start.rho,
+                w.start.phi,
+                w.start.theta,
+                w.rho_final,
+                if w.failure.is_empty() { String::new() } else { format!(", {}", w.failure) }
+            )
+        });
+        let _ = writeln!(
+            stdout,
+            "{}: {}/{} starts below 5 cm within 60 s ({:.1} %), {} failed, max |alpha| = {:.2} deg, max |tau| = {:.2} N m{worst}",
+            s.controller,
+            s.reached,
+            s.starts,
+            100.0 * s.fraction_reached,
+            s.failed,
+            s.max_abs_alpha.to_degrees(),
+            s.max_abs_torque
+        );
+    }
+    let _ = writeln!(
+        stdout,
+        "position-sweep: {count} starts on {threads} threads in {:.2} s",
+        begun.elapsed().as_secs_f64()
+    );
+    for path in written {
+        let _ = writeln!(stdout, "wrote {}", path.display());
+    }
+    Ok(())
+}

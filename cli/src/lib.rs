@@ -1,0 +1,21 @@
+//! `wip-cli`: the `wip` command and what it writes. It drives the simulator
+//! engine `wip-sim` and adds everything a user at a terminal needs and an
+//! embedder of the engine does not: files written atomically, PNG figures,
+//! the Monte Carlo robustness study (trials in parallel, shards, a progress
+//! bar, Ctrl-C) and the position sweep.
+//!
+//! - [`output`]: a scenario's CSV, `summary.json` and PNG figure.
+//! - [`robustness`]: the study of `wip robustness` and `wip robustness-merge`.
+//! - [`sweep`]: both position laws from many starts (`wip simulate position-sweep`).
+//! - [`statistics`]: the summaries the study and the sweep share.
+//!
+//! The command line itself is `src/main.rs`; how to use it is in this crate's
+//! README.
+
+// Range checks are written `!(x < limit)` on purpose: they reject NaN too.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+pub mod output;
+pub mod robustness;
+pub mod statistics;
+pub mod sweep;

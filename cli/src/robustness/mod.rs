@@ -1,0 +1,357 @@
+//! `wip robustness`: a Monte Carlo study of how each controller copes with a
+//! plant whose parameters differ from the ones it was designed with.
+//!
+//! For every setup of a scenario (each of its runs: Fig. 3's two c_z, Fig. 4's
+//! two α_m, Fig. 7), every uncertainty level δ (per cent) and every trial, the
+//! plant's parameters are drawn independently per field, uniformly in
+//! [1 − δ, 1 + δ] × nominal (every field of `Params` but g, which is known),
+//! while the controller keeps the nominal values. An optional file adds the
+//! safety layer and the imperfections of `wip simulate --imperfections` (its
+//! `plant_scale` multiplies the drawn factors; the noise seed is the trial's)
+//! and a `[robustness]` table with `initial_spread`: per state, the initial
+//! state is drawn uniformly within ± that much of the scenario's.
+//!
+//! Each trial's generator is seeded from the study's seed and the trial's
+//! identity (setup, level, trial), never from a thread, so the results are the
+//! same for every `--threads` and every `--shard`.
+//!
+//! Success criteria (written into `robustness.json`): the figure's own claim,
+//! and no fall, no divergence, no fault of the safety layer, no controller
+//! error. A failed trial records why.
+//! - Fig. 3: stops and holds its heading: |v| ≤ 0.05 m/s and |θ − π/6| ≤
+//!   0.01 rad at every sample from 20 s on.
+//! - Fig. 4: holds 7 m/s: |v − 7| ≤ 0.1 m/s at every sample of the last 10 s.
+//! - Fig. 7: ρ(35 s) ≤ 0.45 m (the nominal run reaches 0.400 m) with
+//!   |α| ≤ α_max = 5° throughout; for the parking law, its own claim,
+//!   ρ(35 s) ≤ 0.01 m with |α| ≤ 5°.
+//! - A TOML velocity scenario: |v − v_d| ≤ 0.05 m/s and |θ − θ_d| ≤ 0.01 rad
+//!   over the last 10 % of the horizon; a TOML position scenario: ρ at the
+//!   end ≤ 0.2 ρ(t₀) with |α| ≤ α_max throughout.
+
+pub mod criteria;
+pub mod report;
+pub mod shards;
+
+use rand_chacha::rand_core::{RngCore, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use wip_sim::plant::PARAMETER_NAMES;
+use wip_sim::run::run_observed;
+use wip_sim::scenario::{lqr_twin, parking_twin, ControllerSpec, Overlay, Run, Scenario};
+
+use crate::statistics::{csv_safe, distinct};
+pub use crate::statistics::{wilson_interval, Spread};
+use criteria::{criterion_for, failure_reason, Judge};
+pub use criteria::{main_metric_name, Criterion};
+pub use report::{
+    cells, csv_header, csv_row, report_json, rows_csv, write_study, Cell, Header, CSV_FILE,
+    JSON_FILE, PNG_FILE,
+};
+use shards::study_error;
+pub use shards::{
+    parse_row, read_shards, write_shard, Shard, ShardManifest, StudyError, SHARD_FILE,
+};
+
+/// The uncertainty levels of a study unless told otherwise, per cent.
+pub const DEFAULT_LEVELS: [f64; 5] = [0.0, 5.0, 10.0, 20.0, 30.0];
+
+/// The name of the controller of the paper (Sections V and VI).
+pub const PAPER: &str = "paper";
+
+/// The name of the LQR baseline (`wip_control::lqr_velocity`).
+pub const LQR: &str = "lqr";
+
+/// The name of the parking law (`wip_control::parking`).
+pub const PARKING: &str = "parking";
+
+/// The study's name of a run's controller.
+#[must_use]
+pub fn controller_name(spec: &ControllerSpec) -> &'static str {
+    match spec {
+        ControllerSpec::Velocity { .. } | ControllerSpec::Position { .. } => PAPER,
+        ControllerSpec::Lqr { .. } => LQR,
+        ControllerSpec::Parking { .. } => PARKING,
+    }
+}
+
+/// The scenario with every controller that applies to each of its setups:
+/// each run of the paper's velocity controller gets its [`lqr_twin`] and each
+/// run of its position controller its [`parking_twin`], of the same name (the
+/// same setup).
+#[must_use]
+pub fn with_baselines(mut scenario: Scenario) -> Scenario {
+    let twins: Vec<Run> = scenario
+        .runs
+        .iter()
+        .filter_map(|run| lqr_twin(run).or_else(|| parking_twin(run)))
+        .collect();
+    scenario.runs.extend(twins);
+    scenario
+}
+
+/// A study's settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Study {
+    /// The scenario whose runs are the setups.
+    pub scenario: Scenario,
+    /// Trials per (controller, setup, level).
+    pub trials: usize,
+    /// The study's seed.
+    pub seed: u64,
+    /// Uncertainty levels, per cent, each in [0, 100).
+    pub levels: Vec<f64>,
+    /// The safety layer and imperfections of every trial, if any.
+    pub overlay: Overlay,
+    /// Half-widths of the uniform spread of the initial state, per state.
+    pub initial_spread: [f64; 7],
+}
+
+/// One trial's identity, in the study's order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct TrialId {
+    /// The index of the setup (run) in the scenario.
+    pub setup: usize,
+    /// The index of the level.
+    pub level: usize,
+    /// The trial number within its cell.
+    pub trial: usize,
+}
+
+/// One trial's outcome: a CSV row.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrialRow {
+    /// Its identity, with `setup` the index of the setup's name among the
+    /// header's distinct `setups` (not the run's index).
+    pub id: TrialId,
+    /// The controller's name.
+    pub controller: String,
+    /// The setup's name (the run's).
+    pub setup: String,
+    /// δ, per cent.
+    pub level: f64,
+    /// The trial's seed.
+    pub seed: u64,
+    /// Whether it met the criterion.
+    pub success: bool,
+    /// Why it failed (empty on success).
+    pub reason: String,
+    /// The metrics, in the order of [`METRICS`].
+    pub metrics: [f64; METRIC_COUNT],
+}
+
+pub(crate) const METRIC_COUNT: usize = 8;
+
+/// The metric columns of `robustness.csv`, after `setup`.
+pub const METRICS: [&str; METRIC_COUNT] = [
+    "main_metric",
+    "end_time_s",
+    "max_abs_alpha_rad",
+    "max_abs_torque_nm",
+    "control_effort",
+    "saturated_samples",
+    "rho_final_m",
+    "below_5_cm_from_s",
+];
+
+/// SplitMix64: a well-mixed 64-bit hash step, so that nearby identities give
+/// unrelated seeds.
+fn mix(state: u64, value: u64) -> u64 {
+    let mut z = state ^ value.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The seed of a trial: from the study's seed and the trial's identity only.
+#[must_use]
+pub fn trial_seed(seed: u64, id: TrialId) -> u64 {
+    mix(
+        mix(mix(seed, id.setup as u64 + 1), id.level as u64 + 1),
+        id.trial as u64 + 1,
+    )
+}
+
+/// A uniform number in [−1, 1).
+fn symmetric(generator: &mut ChaCha8Rng) -> f64 {
+    (generator.next_u64() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+}
+
+impl Study {
+    /// Every trial, in the study's order: setup, then level, then trial.
+    #[must_use]
+    pub fn trial_ids(&self) -> Vec<TrialId> {
+        let mut ids =
+            Vec::with_capacity(self.scenario.runs.len() * self.levels.len() * self.trials);
+        for setup in 0..self.scenario.runs.len() {
+            for level in 0..self.levels.len() {
+                for trial in 0..self.trials {
+                    ids.push(TrialId {
+                        setup,
+                        level,
+                        trial,
+                    });
+                }
+            }
+        }
+        ids
+    }
+
+    /// The run of one trial: the drawn plant, the drawn initial state, the
+    /// overlay; every sample is observed, but only the first and last kept.
+    #[must_use]
+    pub fn trial_run(&self, id: TrialId) -> (Run, u64) {
+        // Runs of one setup (the paper's controller and its baseline share the
+        // setup's name) draw the same plant, initial state and noise: a paired
+        // comparison.
+        let name = &self.scenario.runs[id.setup].name;
+        let first = self
+            .scenario
+            .runs
+            .iter()
+            .position(|r| &r.name == name)
+            .unwrap_or(id.setup);
+        let seed = trial_seed(self.seed, TrialId { setup: first, ..id });
+        let mut generator = ChaCha8Rng::seed_from_u64(seed);
+        let mut run = self.scenario.runs[id.setup].clone();
+        if let Some(safety) = self.overlay.safety {
+            run.safety = safety;
+        }
+        let mut imperfections = self.overlay.imperfections.unwrap_or_default();
+        let delta = self.levels[id.level] / 100.0;
+        // One draw per field, g's included, so that the stream does not
+        // depend on which fields are uncertain.
+        for (scale, name) in imperfections.plant_scale.iter_mut().zip(PARAMETER_NAMES) {
+            let factor = 1.0 + delta * symmetric(&mut generator);
+            if name != "g" {
+                *scale *= factor;
+            }
+        }
+        if !imperfections.noise.is_off() {
+            imperfections.noise.seed = seed;
+        }
+        for (state, spread) in run.initial.iter_mut().zip(self.initial_spread) {
+            let offset = spread * symmetric(&mut generator);
+            if spread > 0.0 {
+                *state += offset;
+            }
+        }
+        run.simulation.imperfections = imperfections;
+        run.simulation.output_stride = usize::MAX;
+        (run, seed)
+    }
+
+    /// Runs one trial.
+    #[must_use]
+    pub fn run_trial(&self, id: TrialId) -> TrialRow {
+        let (run, seed) = self.trial_run(id);
+        let criterion = criterion_for(&self.scenario.name, &self.scenario.runs[id.setup]);
+        let mut judge = Judge::new(&criterion);
+        let outcome = run_observed(&run, false, |s| judge.observe(s));
+        let mut metrics = [f64::NAN; METRIC_COUNT];
+        let (success, reason) = match outcome {
+            Err(error) => (false, failure_reason(&error)),
+            Ok(result) => {
+                let m = &result.metrics;
+                let rho_final = m.approach.as_ref().map_or(f64::NAN, |p| p.rho_final);
+                let below_5_cm = m
+                    .approach
+                    .as_ref()
+                    .and_then(|p| p.below_5_cm_from_s)
+                    .unwrap_or(f64::NAN);
+                metrics = [
+                    judge.main_metric(rho_final),
+                    m.end_time_s,
+                    m.max_abs_alpha_rad,
+                    m.max_abs_torque_nm,
+                    m.control_effort,
+                    m.saturated_samples as f64,
+                    rho_final,
+                    below_5_cm,
+                ];
+                match &m.fault {
+                    Some(fault) => {
+                        // The run ended at the fault: the claim's metric was never measured.
+                        metrics[0] = f64::NAN;
+                        (false, format!("fault: {fault}"))
+                    }
+                    None => judge.verdict(rho_final),
+                }
+            }
+        };
+        // A row names its setup by its index among the distinct setup names
+        // (the header's `setups`), as `parse_row` reads it back: the runs of
+        // one setup under different controllers share it, so that unsharded
+        // and merged rows sort alike.
+        let name = &self.scenario.runs[id.setup].name;
+        let setup = distinct(self.scenario.runs.iter().map(|r| r.name.clone()))
+            .iter()
+            .position(|n| n == name)
+            .unwrap_or(id.setup);
+        TrialRow {
+            id: TrialId { setup, ..id },
+            controller: controller_name(&self.scenario.runs[id.setup].controller).to_string(),
+            setup: self.scenario.runs[id.setup].name.clone(),
+            level: self.levels[id.level],
+            seed,
+            success,
+            reason: csv_safe(&reason),
+            metrics,
+        }
+    }
+}
+
+/// What a study run reports besides its rows.
+#[derive(Clone, Copy)]
+pub struct Progress<'a> {
+    /// Called once per finished trial (from any thread).
+    pub tick: &'a (dyn Fn() + Sync),
+    /// Checked before each trial: true stops the study (Ctrl-C).
+    pub stop: &'a (dyn Fn() -> bool + Sync),
+}
+
+impl Study {
+    /// Runs the trials of `shard` on `threads` threads (rayon); the rows come
+    /// back in the study's order, identical for every thread count. `None`
+    /// when `progress.stop` asked to stop.
+    pub fn run(
+        &self,
+        shard: Shard,
+        threads: usize,
+        progress: Progress<'_>,
+    ) -> Result<Option<Vec<TrialRow>>, StudyError> {
+        use rayon::prelude::*;
+        let ids: Vec<TrialId> = self
+            .trial_ids()
+            .into_iter()
+            .enumerate()
+            .filter(|(i, _)| i % shard.count == shard.index - 1)
+            .map(|(_, id)| id)
+            .collect();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| study_error(format!("cannot start {threads} threads: {e}")))?;
+        let rows: Vec<Option<TrialRow>> = pool.install(|| {
+            ids.par_iter()
+                .map(|id| {
+                    if (progress.stop)() {
+                        return None;
+                    }
+                    let row = self.run_trial(*id);
+                    (progress.tick)();
+                    Some(row)
+                })
+                .collect()
+        });
+        Ok(rows.into_iter().collect())
+    }
+
+    /// The number of trials of a shard.
+    #[must_use]
+    pub fn shard_size(&self, shard: Shard) -> usize {
+        let total = self.scenario.runs.len() * self.levels.len() * self.trials;
+        (0..total)
+            .filter(|i| i % shard.count == shard.index - 1)
+            .count()
+    }
+}

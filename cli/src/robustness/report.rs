@@ -1,0 +1,380 @@
+//! A study's files: the header every shard agrees on, the rows of
+//! `robustness.csv`, the cells of `robustness.json`, and `robustness.png`.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+use wip_sim::scenario::Overlay;
+
+use super::criteria::{criterion_for, main_metric_name};
+use super::shards::StudyError;
+use super::{controller_name, Study, TrialRow, METRICS};
+use crate::output::OutputError;
+use crate::statistics::{distinct, spread, wilson_interval, Spread};
+
+/// Everything of a study but its rows: what `robustness.json` says besides
+/// the cells, and what shards must agree on to be merged.
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
+pub struct Header {
+    /// The scenario's name.
+    pub scenario: String,
+    /// The study's seed.
+    pub seed: u64,
+    /// Trials per cell.
+    pub trials_per_cell: usize,
+    /// The levels δ, per cent.
+    pub levels: Vec<f64>,
+    /// The controllers.
+    pub controllers: Vec<String>,
+    /// The setups (the scenario's runs), in order.
+    pub setups: Vec<String>,
+    /// The success criterion of each setup, in words.
+    pub criteria: BTreeMap<String, String>,
+    /// What `main_metric` is.
+    pub main_metric: String,
+    /// The safety layer and imperfections of every trial, in words ("none"
+    /// when off), and the initial spread.
+    pub conditions: String,
+}
+
+impl Study {
+    /// The study's header.
+    #[must_use]
+    pub fn header(&self) -> Header {
+        let criteria: BTreeMap<String, String> = self
+            .scenario
+            .runs
+            .iter()
+            .map(|r| {
+                (
+                    r.name.clone(),
+                    criterion_for(&self.scenario.name, r).describe(),
+                )
+            })
+            .collect();
+        let main = self.scenario.runs.first().map_or("", |r| {
+            main_metric_name(&criterion_for(&self.scenario.name, r))
+        });
+        Header {
+            scenario: self.scenario.name.clone(),
+            seed: self.seed,
+            trials_per_cell: self.trials,
+            levels: self.levels.clone(),
+            controllers: distinct(
+                self.scenario
+                    .runs
+                    .iter()
+                    .map(|r| controller_name(&r.controller).to_string()),
+            ),
+            setups: distinct(self.scenario.runs.iter().map(|r| r.name.clone())),
+            criteria,
+            main_metric: main.to_string(),
+            conditions: describe_overlay(&self.overlay, &self.initial_spread),
+        }
+    }
+}
+
+fn describe_overlay(overlay: &Overlay, spread: &[f64; 7]) -> String {
+    let mut parts = Vec::new();
+    if let Some(safety) = overlay.safety {
+        parts.push(format!(
+            "safety: torque_limit {} N m, tilt_limit {} rad",
+            safety.torque_limit, safety.tilt_limit
+        ));
+    }
+    if let Some(i) = overlay.imperfections {
+        parts.push(format!(
+            "imperfections: motor_torque_limit {} N m, noise std {:?}, pitch_rate_bias {} rad/s, measurement_delay {} samples, computation_delay {} s, friction viscous {} coulomb {} (rate {}), plant_scale {:?}",
+            i.motor_torque_limit,
+            i.noise.std_dev,
+            i.noise.pitch_rate_bias,
+            i.measurement_delay_samples,
+            i.computation_delay,
+            i.friction.viscous,
+            i.friction.coulomb,
+            i.friction.coulomb_rate,
+            i.plant_scale
+        ));
+    }
+    if spread.iter().any(|s| *s != 0.0) {
+        parts.push(format!("initial_spread {spread:?}"));
+    }
+    if parts.is_empty() {
+        "none".to_string()
+    } else {
+        parts.join("; ")
+    }
+}
+
+/// The header line of `robustness.csv`.
+#[must_use]
+pub fn csv_header() -> String {
+    format!(
+        "controller,level,trial,seed,success,reason,setup,{}",
+        METRICS.join(",")
+    )
+}
+
+/// One row of `robustness.csv`; numbers in Rust's shortest round-trip form,
+/// so that a row read back prints the same.
+#[must_use]
+pub fn csv_row(row: &TrialRow) -> String {
+    let mut line = format!(
+        "{},{},{},{},{},{},{}",
+        row.controller, row.level, row.id.trial, row.seed, row.success, row.reason, row.setup
+    );
+    for value in row.metrics {
+        line.push(',');
+        line.push_str(&value.to_string());
+    }
+    line
+}
+
+/// One cell of `robustness.json`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Cell {
+    /// The controller.
+    pub controller: String,
+    /// The setup.
+    pub setup: String,
+    /// δ, per cent.
+    pub level: f64,
+    /// Trials run.
+    pub trials: usize,
+    /// Trials that met the criterion.
+    pub successes: usize,
+    /// successes / trials.
+    pub success_rate: f64,
+    /// The Wilson 95 % interval of the success rate.
+    pub ci95: [f64; 2],
+    /// Failures by kind (the reason up to its colon).
+    pub failures: BTreeMap<String, usize>,
+    /// Median and worst of each metric over the trials.
+    pub metrics: BTreeMap<&'static str, Spread>,
+}
+
+/// The cells of a study's rows, in the study's order.
+#[must_use]
+pub fn cells(header: &Header, rows: &[TrialRow]) -> Vec<Cell> {
+    let mut cells = Vec::new();
+    for controller in &header.controllers {
+        for setup in &header.setups {
+            for level in &header.levels {
+                let members: Vec<&TrialRow> = rows
+                    .iter()
+                    .filter(|r| {
+                        &r.controller == controller && &r.setup == setup && r.level == *level
+                    })
+                    .collect();
+                let successes = members.iter().filter(|r| r.success).count();
+                let (low, high) = wilson_interval(successes, members.len());
+                let mut failures = BTreeMap::new();
+                for row in members.iter().filter(|r| !r.success) {
+                    let kind = row
+                        .reason
+                        .split(':')
+                        .next()
+                        .unwrap_or("")
+                        .trim()
+                        .to_string();
+                    *failures.entry(kind).or_insert(0) += 1;
+                }
+                let metrics = METRICS
+                    .iter()
+                    .enumerate()
+                    .map(|(i, name)| (*name, spread(members.iter().map(|r| r.metrics[i]))))
+                    .collect();
+                cells.push(Cell {
+                    controller: controller.clone(),
+                    setup: setup.clone(),
+                    level: *level,
+                    trials: members.len(),
+                    successes,
+                    success_rate: if members.is_empty() {
+                        0.0
+                    } else {
+                        successes as f64 / members.len() as f64
+                    },
+                    ci95: [low, high],
+                    failures,
+                    metrics,
+                });
+            }
+        }
+    }
+    cells
+}
+
+#[derive(Serialize)]
+struct Report<'a> {
+    #[serde(flatten)]
+    header: &'a Header,
+    cells: Vec<Cell>,
+}
+
+/// `robustness.json`.
+#[must_use]
+pub fn report_json(header: &Header, rows: &[TrialRow]) -> String {
+    let report = Report {
+        header,
+        cells: cells(header, rows),
+    };
+    let mut text =
+        serde_json::to_string_pretty(&report).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+    text.push('\n');
+    text
+}
+
+/// `robustness.csv`: the header and the rows, sorted in the study's order.
+#[must_use]
+pub fn rows_csv(rows: &[TrialRow]) -> String {
+    let mut sorted: Vec<&TrialRow> = rows.iter().collect();
+    sorted.sort_by_key(|r| (r.id, r.controller.clone()));
+    let mut text = csv_header();
+    text.push('\n');
+    for row in sorted {
+        text.push_str(&csv_row(row));
+        text.push('\n');
+    }
+    text
+}
+
+/// The file names of a study's outputs.
+pub const CSV_FILE: &str = "robustness.csv";
+/// The summary.
+pub const JSON_FILE: &str = "robustness.json";
+/// The figure.
+pub const PNG_FILE: &str = "robustness.png";
+
+/// Writes a whole study's files into `dir`, atomically: `robustness.csv`,
+/// `robustness.png`, then `robustness.json`.
+pub fn write_study(
+    dir: &std::path::Path,
+    header: &Header,
+    rows: &[TrialRow],
+) -> Result<Vec<std::path::PathBuf>, StudyError> {
+    use crate::output::{bytes_writer, write_files_atomically, Writer};
+    let files: Vec<(String, Writer<'_>)> = vec![
+        (
+            CSV_FILE.to_string(),
+            bytes_writer(rows_csv(rows).into_bytes()),
+        ),
+        (
+            PNG_FILE.to_string(),
+            Box::new(|path: &std::path::Path| draw_study(path, header, rows)),
+        ),
+        (
+            JSON_FILE.to_string(),
+            bytes_writer(report_json(header, rows).into_bytes()),
+        ),
+    ];
+    write_files_atomically(dir, files)
+}
+
+/// The study's figure: the success rate against δ per controller and setup,
+/// with its Wilson interval, and the main metric of every trial.
+fn draw_study(
+    path: &std::path::Path,
+    header: &Header,
+    rows: &[TrialRow],
+) -> Result<(), OutputError> {
+    use plotters::prelude::*;
+
+    use crate::output::{lighter, panel, register_font, Curve, RUN_COLORS};
+    register_font()?;
+    let fail = |e: String| OutputError {
+        message: format!("cannot draw `{}`: {e}", path.display()),
+    };
+    let root = BitMapBackend::new(path, (1600, 700)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
+    let title = format!(
+        "Robustness: {} ({} trials per cell, conditions: {})",
+        header.scenario,
+        header.trials_per_cell,
+        if header.conditions == "none" {
+            "ideal"
+        } else {
+            "imperfect"
+        }
+    );
+    let root = root
+        .titled(&title, ("sans-serif", 26))
+        .map_err(|e| fail(e.to_string()))?;
+    let areas = root.split_evenly((1, 2));
+    let cells = cells(header, rows);
+    let mut rates = Vec::new();
+    let mut spread = Vec::new();
+    let groups: Vec<(String, String)> = header
+        .controllers
+        .iter()
+        .flat_map(|c| header.setups.iter().map(move |s| (c.clone(), s.clone())))
+        .collect();
+    let step = header
+        .levels
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::INFINITY, f64::min)
+        .min(10.0);
+    let width = if step.is_finite() { step * 0.6 } else { 1.0 };
+    for (g, (controller, setup)) in groups.iter().enumerate() {
+        let color = RUN_COLORS[g % RUN_COLORS.len()];
+        let mine: Vec<&Cell> = cells
+            .iter()
+            .filter(|c| &c.controller == controller && &c.setup == setup)
+            .collect();
+        let label = format!("{controller} {setup}");
+        rates.push(Curve {
+            label: label.clone(),
+            color,
+            width: 3,
+            points: mine.iter().map(|c| (c.level, c.success_rate)).collect(),
+        });
+        rates.push(Curve {
+            label: format!("{label} 95 % low"),
+            color: lighter(color),
+            width: 1,
+            points: mine.iter().map(|c| (c.level, c.ci95[0])).collect(),
+        });
+        rates.push(Curve {
+            label: format!("{label} 95 % high"),
+            color: lighter(color),
+            width: 1,
+            points: mine.iter().map(|c| (c.level, c.ci95[1])).collect(),
+        });
+        let offset = (g as f64 + 0.5) / groups.len() as f64 - 0.5;
+        let points = rows
+            .iter()
+            .filter(|r| {
+                &r.controller == controller && &r.setup == setup && r.metrics[0].is_finite()
+            })
+            .map(|r| {
+                let jitter = (r.id.trial as f64 + 0.5) / header.trials_per_cell as f64 - 0.5;
+                (
+                    r.level + width * (offset + jitter / groups.len() as f64),
+                    r.metrics[0].max(1e-15).log10(),
+                )
+            })
+            .collect();
+        spread.push(Curve {
+            label,
+            color,
+            width: 0,
+            points,
+        });
+    }
+    panel(
+        &areas[0],
+        "success rate with its Wilson 95 % interval",
+        "uncertainty δ (%)",
+        "success rate",
+        &rates,
+    )?;
+    panel(
+        &areas[1],
+        &format!("log10 of the main metric: {}", header.main_metric),
+        "uncertainty δ (%), trials spread",
+        "log10",
+        &spread,
+    )?;
+    root.present().map_err(|e| fail(e.to_string()))
+}

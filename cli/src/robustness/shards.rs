@@ -1,0 +1,215 @@
+//! Studies in slices: `--shard k/n` writes one slice's rows with a manifest,
+//! and `wip robustness-merge` reads the slices back into one study.
+
+use serde::Serialize;
+
+use super::report::{csv_header, rows_csv, Header, CSV_FILE};
+use super::{TrialId, TrialRow, METRIC_COUNT};
+use crate::output::OutputError;
+
+/// A study's file that could not be read, merged or written: the same error
+/// as the simulator's outputs, naming the file, the value and the range.
+pub type StudyError = OutputError;
+
+pub(crate) fn study_error(message: impl Into<String>) -> StudyError {
+    OutputError {
+        message: message.into(),
+    }
+}
+
+/// Parses a row of `robustness.csv` written by [`csv_row`] for `header`.
+pub fn parse_row(line: &str, header: &Header) -> Result<TrialRow, StudyError> {
+    let fields: Vec<&str> = line.split(',').collect();
+    if fields.len() != 7 + METRIC_COUNT {
+        return Err(study_error(format!(
+            "a row has {} fields, not {}: {line}",
+            fields.len(),
+            7 + METRIC_COUNT
+        )));
+    }
+    let bad = |what: &str| study_error(format!("a row has an invalid {what}: {line}"));
+    let level: f64 = fields[1].parse().map_err(|_| bad("level"))?;
+    let level_index = header
+        .levels
+        .iter()
+        .position(|l| *l == level)
+        .ok_or_else(|| bad("level"))?;
+    let trial: usize = fields[2].parse().map_err(|_| bad("trial"))?;
+    let setup = header
+        .setups
+        .iter()
+        .position(|s| s == fields[6])
+        .ok_or_else(|| bad("setup"))?;
+    if trial >= header.trials_per_cell {
+        return Err(bad("trial"));
+    }
+    let mut metrics = [f64::NAN; METRIC_COUNT];
+    for (slot, text) in metrics.iter_mut().zip(&fields[7..]) {
+        *slot = text.parse().map_err(|_| bad("metric"))?;
+    }
+    Ok(TrialRow {
+        id: TrialId {
+            setup,
+            level: level_index,
+            trial,
+        },
+        controller: fields[0].to_string(),
+        setup: fields[6].to_string(),
+        level,
+        seed: fields[3].parse().map_err(|_| bad("seed"))?,
+        success: fields[4].parse().map_err(|_| bad("success"))?,
+        reason: fields[5].to_string(),
+        metrics,
+    })
+}
+
+/// The k-th of n deterministic slices of a study's trials (k from 1): trial
+/// number i of the study's order belongs to slice i mod n + 1.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize)]
+pub struct Shard {
+    /// k, from 1 to n.
+    pub index: usize,
+    /// n ≥ 1.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole study.
+    pub const ALL: Shard = Shard { index: 1, count: 1 };
+
+    /// Parses `k/n` with 1 ≤ k ≤ n.
+    pub fn parse(text: &str) -> Result<Shard, StudyError> {
+        let invalid = || {
+            study_error(format!("invalid value `--shard` = {text:?}: accepted values are k/n with whole numbers 1 <= k <= n"))
+        };
+        let (k, n) = text.split_once('/').ok_or_else(invalid)?;
+        let (index, count): (usize, usize) = (
+            k.trim().parse().map_err(|_| invalid())?,
+            n.trim().parse().map_err(|_| invalid())?,
+        );
+        if index == 0 || index > count {
+            return Err(invalid());
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+/// A shard's manifest, beside its rows.
+pub const SHARD_FILE: &str = "robustness-shard.json";
+
+/// The manifest a shard writes beside its rows.
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
+pub struct ShardManifest {
+    /// The study.
+    pub header: Header,
+    /// Which slice.
+    pub shard: Shard,
+    /// How many rows it holds.
+    pub rows: usize,
+}
+
+/// Writes one shard's files into `dir`, atomically: its rows and its manifest.
+pub fn write_shard(
+    dir: &std::path::Path,
+    header: &Header,
+    shard: Shard,
+    rows: &[TrialRow],
+) -> Result<Vec<std::path::PathBuf>, StudyError> {
+    use crate::output::{bytes_writer, write_files_atomically, Writer};
+    let manifest = ShardManifest {
+        header: header.clone(),
+        shard,
+        rows: rows.len(),
+    };
+    let mut json =
+        serde_json::to_string_pretty(&manifest).map_err(|e| study_error(e.to_string()))?;
+    json.push('\n');
+    let files: Vec<(String, Writer<'_>)> = vec![
+        (
+            CSV_FILE.to_string(),
+            bytes_writer(rows_csv(rows).into_bytes()),
+        ),
+        (SHARD_FILE.to_string(), bytes_writer(json.into_bytes())),
+    ];
+    write_files_atomically(dir, files)
+}
+
+/// Reads the shards in `dirs` and returns the study's header and all its
+/// rows; every shard must belong to the same study and each slice 1..n must
+/// be there exactly once.
+pub fn read_shards(dirs: &[std::path::PathBuf]) -> Result<(Header, Vec<TrialRow>), StudyError> {
+    let mut header: Option<Header> = None;
+    let mut seen: Vec<Shard> = Vec::new();
+    let mut rows = Vec::new();
+    for dir in dirs {
+        let manifest_path = dir.join(SHARD_FILE);
+        let text = std::fs::read_to_string(&manifest_path).map_err(|e| {
+            study_error(format!(
+                "cannot read `{}`: {e} (is `{}` the --out of a `--shard k/n` run?)",
+                manifest_path.display(),
+                dir.display()
+            ))
+        })?;
+        let manifest: ShardManifest = serde_json::from_str(&text).map_err(|e| {
+            study_error(format!(
+                "`{}` is not a shard manifest: {e}",
+                manifest_path.display()
+            ))
+        })?;
+        match &header {
+            None => header = Some(manifest.header.clone()),
+            Some(h) if *h != manifest.header => {
+                return Err(study_error(format!("`{}` belongs to another study (scenario, seed, trials, levels or conditions differ)", dir.display())))
+            }
+            Some(_) => {}
+        }
+        if seen.iter().any(|s| s.count != manifest.shard.count) || seen.contains(&manifest.shard) {
+            return Err(study_error(format!(
+                "`{}` is shard {}/{}, which is given twice or does not fit the other shards",
+                dir.display(),
+                manifest.shard.index,
+                manifest.shard.count
+            )));
+        }
+        seen.push(manifest.shard);
+        let h = header.as_ref().ok_or_else(|| study_error("no shard"))?;
+        let csv_path = dir.join(CSV_FILE);
+        let text = std::fs::read_to_string(&csv_path)
+            .map_err(|e| study_error(format!("cannot read `{}`: {e}", csv_path.display())))?;
+        let mut lines = text.lines();
+        if lines.next() != Some(csv_header().as_str()) {
+            return Err(study_error(format!(
+                "`{}` does not start with the header of robustness.csv",
+                csv_path.display()
+            )));
+        }
+        let before = rows.len();
+        for line in lines {
+            rows.push(
+                parse_row(line, h)
+                    .map_err(|e| study_error(format!("{}: {}", csv_path.display(), e.message)))?,
+            );
+        }
+        if rows.len() - before != manifest.rows {
+            return Err(study_error(format!(
+                "`{}` holds {} rows, its manifest says {}",
+                csv_path.display(),
+                rows.len() - before,
+                manifest.rows
+            )));
+        }
+    }
+    let header = header.ok_or_else(|| study_error("no shard directory given"))?;
+    let count = seen.first().map_or(0, |s| s.count);
+    if seen.len() != count {
+        let missing: Vec<String> = (1..=count)
+            .filter(|k| !seen.iter().any(|s| s.index == *k))
+            .map(|k| format!("{k}/{count}"))
+            .collect();
+        return Err(study_error(format!(
+            "shards missing: {}",
+            missing.join(", ")
+        )));
+    }
+    Ok((header, rows))
+}
