@@ -111,18 +111,18 @@ pub fn simulate(arguments: &SimulateScenario) -> Result<(), String> {
                 m.end_time_s
             );
         }
-        if let Some(p) = &m.position {
+        if let Some(p) = m.position() {
             line += &format!(
                 ", ρ(end) = {:.4} m (peak {:.4} m at {:.2} s), V(end)/V(0) = {:.4}",
                 p.rho_final, p.rho_peak, p.rho_peak_time_s, p.lyapunov_ratio
             );
-        } else if let Some(a) = &m.approach {
+        } else if let Some(a) = m.approach() {
             line += &format!(
                 ", ρ(end) = {:.3e} m (peak {:.4} m)",
                 a.rho_final, a.rho_peak
             );
         }
-        if let Some(a) = &m.approach {
+        if let Some(a) = m.approach() {
             let show = |t: Option<f64>| t.map_or("never".to_string(), |t| format!("{t:.2} s"));
             line += &format!(
                 ", below 5 cm from {}, below 1 cm from {}",

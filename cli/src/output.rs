@@ -7,6 +7,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
+use wip_dynamics::state;
 
 use plotters::prelude::*;
 use serde::Serialize;
@@ -57,13 +58,13 @@ pub fn csv(result: &RunResult) -> String {
             text,
             "{},{},{},{},{},{},{},{},{},{},{}",
             s.time,
-            x[0],
-            x[1],
-            x[2],
-            x[3],
-            x[4],
-            x[5],
-            x[6],
+            x[state::X_O],
+            x[state::Y_O],
+            x[state::YAW],
+            x[state::PITCH],
+            x[state::PITCH_RATE],
+            x[state::SPEED],
+            x[state::YAW_RATE],
             s.torques[0],
             s.torques[1],
             s.pitch_reference

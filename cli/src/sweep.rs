@@ -130,7 +130,7 @@ pub fn run_start(start: &Start) -> [SweepRow; 2] {
         match run_observed(&run, false, |_| {}) {
             Ok(result) => {
                 let m = &result.metrics;
-                let approach = m.approach.as_ref();
+                let approach = m.approach();
                 let below = approach.and_then(|a| a.below_5_cm_from_s);
                 SweepRow {
                     start: *start,

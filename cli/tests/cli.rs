@@ -123,7 +123,7 @@ fn bad_toml_values_exit_2_naming_the_value_and_range() {
         ("alpha0-above-m", STOP.replace("alpha = 0.1", "alpha = 0.35"), &["initial.alpha", "0.35", "velocity.alpha_m"]),
         ("param", format!("{STOP}[params]\nm_b = -1.0\n"), &["`m_b` = -1", "finite and > 0"]),
         ("method", format!("{STOP}[integrator]\nmethod = \"euler\"\n"), &["integrator.method", "euler", "rk4"]),
-        ("controller", STOP.replace("\"velocity\"", "\"speed\""), &["`controller`", "speed", "\"position\""]),
+        ("controller", STOP.replace("\"velocity\"", "\"speed\""), &["controller = \"speed\"", "unknown variant `speed`", "`position`"]),
         (
             "alpha-max",
             "controller = \"position\"\nhorizon = 1.0\n[initial]\nrho = 1.0\n[position]\nalpha_max = 0.0\n".to_string(),

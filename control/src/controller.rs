@@ -3,7 +3,7 @@
 
 use core::fmt;
 
-use wip_dynamics::{ParamError, State, Torques};
+use wip_dynamics::{state, ParamError, State, Torques};
 
 /// The names of the state's components, in order: x = [x_o, y_o, θ, α, α̇, v, θ̇]
 /// (the generated crate's, from the derivation's state).
@@ -136,7 +136,7 @@ pub fn check_measurement(time: f64, measurement: &State) -> Result<(), ControlEr
             });
         }
     }
-    let pitch = measurement[3];
+    let pitch = measurement[state::PITCH];
     if pitch.abs() < core::f64::consts::FRAC_PI_2 {
         Ok(())
     } else {

@@ -25,7 +25,7 @@
 //! 20° bound. Work per update: one 2×6 product; no allocation.
 
 use nalgebra::{SMatrix, SVector};
-use wip_dynamics::{f_ss, linearize, Params, State};
+use wip_dynamics::{f_ss, linearize, state, Params, State};
 
 use crate::controller::{
     check_measurement, check_period, ControlError, ControlOutput, SampledController,
@@ -149,7 +149,7 @@ impl LqrVelocityController {
             });
         }
         let mut straight = State::zeros();
-        straight[5] = target.speed;
+        straight[state::SPEED] = target.speed;
         let (a, b) = linearize(params, &straight, &SVector::<f64, 2>::zeros()).map_err(|_| {
             ControlError::InvalidSetting {
                 name: "target.speed",
@@ -220,16 +220,16 @@ impl SampledController for LqrVelocityController {
         if !self.started {
             // The reference starts at the measured speed, so the first sample
             // sees no speed step.
-            self.speed_reference = state[5];
+            self.speed_reference = state[state::SPEED];
             self.started = true;
         }
-        let speed_error = state[5] - self.speed_reference;
+        let speed_error = state[state::SPEED] - self.speed_reference;
         let z = SVector::<f64, 6>::from([
-            state[2] - self.target.heading,
-            state[3],
-            state[4],
+            state[state::YAW] - self.target.heading,
+            state[state::PITCH],
+            state[state::PITCH_RATE],
             speed_error,
-            state[6],
+            state[state::YAW_RATE],
             self.speed_integral,
         ]);
         let torques = -(self.gain * z);

@@ -119,7 +119,7 @@
 //! reduced model, where α̇ = 0 and the two agree.
 
 use nalgebra::SVector;
-use wip_dynamics::{Model, Params, State};
+use wip_dynamics::{state, Model, Params, State};
 
 use crate::controller::{
     check_measurement, check_period, non_negative, pitch_limit, positive, ControlError,
@@ -225,8 +225,8 @@ impl ParkingGains {
 /// O in the robot's frame: (d, l), d along the heading and l across it (P1).
 #[must_use]
 pub fn body_frame(state: &State) -> (f64, f64) {
-    let (sin_theta, cos_theta) = math::sin_cos(state[2]);
-    let (x, y) = (state[0], state[1]);
+    let (sin_theta, cos_theta) = math::sin_cos(state[state::YAW]);
+    let (x, y) = (state[state::X_O], state[state::Y_O]);
     (x * cos_theta + y * sin_theta, x * sin_theta - y * cos_theta)
 }
 
@@ -331,7 +331,7 @@ impl ParkingController {
     pub fn references(&self, state: &State, speed: f64) -> References {
         let g = &self.gains;
         let (along, across) = body_frame(state);
-        let yaw_rate = state[6];
+        let yaw_rate = state[state::YAW_RATE];
         let scaled = g.approach_rate * along / g.max_speed;
         let root = math::sqrt(1.0 + scaled * scaled);
         let along_rate = speed - yaw_rate * across; // (P1)
@@ -366,11 +366,11 @@ impl ParkingController {
     #[must_use]
     pub fn lyapunov(&self, state: &State) -> f64 {
         let g = &self.gains;
-        let r = self.references(state, state[5]);
-        let squared = state[0] * state[0] + state[1] * state[1];
+        let r = self.references(state, state[state::SPEED]);
+        let squared = state[state::X_O] * state[state::X_O] + state[state::Y_O] * state[state::Y_O];
         let scale = g.distance_scale * g.distance_scale;
-        let speed_error = state[5] - r.speed;
-        let yaw_error = state[6] - r.yaw_rate;
+        let speed_error = state[state::SPEED] - r.speed;
+        let yaw_error = state[state::YAW_RATE] - r.yaw_rate;
         g.distance_weight * scale * (math::sqrt(1.0 + squared / scale) - 1.0)
             + speed_error * speed_error / 2.0
             + yaw_error * yaw_error / 2.0
@@ -387,7 +387,11 @@ impl SampledController for ParkingController {
         check_measurement(time, state)?;
         check_period(period)?;
         let g = self.gains;
-        let (pitch, pitch_rate, yaw_rate) = (state[3], state[4], state[6]);
+        let (pitch, pitch_rate, yaw_rate) = (
+            state[state::PITCH],
+            state[state::PITCH_RATE],
+            state[state::YAW_RATE],
+        );
         // The speed estimate: the momentum speed v_m = v − q α̇ (q = g₁[6]/g₁[5],
         // v_m = z₇/g₁[5] of (42)), whose derivative has no w₂ term, so that the
         // outer loop does not feed back the wheels' fast counter-motion that
@@ -396,7 +400,7 @@ impl SampledController for ParkingController {
         // encoders' v and a gyro bias does not offset it.
         let (g15, g16) = self.model.g1_pitch_and_speed(pitch);
         let pitch_speed = g16 / g15 * pitch_rate;
-        let speed = state[5] - pitch_speed + self.filtered_pitch_speed;
+        let speed = state[state::SPEED] - pitch_speed + self.filtered_pitch_speed;
         let blend = 1.0 - math::exp(-g.speed_filter * period);
         self.filtered_pitch_speed += blend * (pitch_speed - self.filtered_pitch_speed);
         let r = self.references(state, speed);

@@ -3,7 +3,7 @@
 //! input w₁ by (62) and the pitch reference α_r by solving (63) on the monotone
 //! f_ss(α, θ̇) of (61), with V_Σ of (74); a lower level (79) tracks α_r.
 
-use wip_dynamics::{f_ss, Model, Params, State};
+use wip_dynamics::{f_ss, state, Model, Params, State};
 
 use crate::controller::{
     check_measurement, check_period, non_negative, pitch_limit, positive, ControlError,
@@ -90,9 +90,9 @@ pub fn largest_feasible_k_sigma(params: &Params, pitch_max: f64, sigma: f64, rho
 /// ρ̇ = v cos(θ − φ) and φ̇ = v sin(θ − φ)/ρ as in (60). φ = 0 at ρ = 0.
 #[must_use]
 pub fn polar(state: &State) -> (f64, f64) {
-    let rho = math::hypot(state[0], state[1]);
+    let rho = math::hypot(state[state::X_O], state[state::Y_O]);
     let phi = if rho > 0.0 {
-        math::atan2(state[1], state[0])
+        math::atan2(state[state::Y_O], state[state::X_O])
     } else {
         0.0
     };
@@ -102,9 +102,9 @@ pub fn polar(state: &State) -> (f64, f64) {
 /// ρ, sin(θ − φ) and ξ = cos(θ − φ) from x_o, y_o and θ without computing φ:
 /// cos(θ − φ) = (x_o cos θ + y_o sin θ)/ρ and sin(θ − φ) = (x_o sin θ − y_o cos θ)/ρ.
 fn relative_heading(state: &State) -> (f64, f64, f64) {
-    let (x, y) = (state[0], state[1]);
+    let (x, y) = (state[state::X_O], state[state::Y_O]);
     let rho = math::sqrt(x * x + y * y);
-    let (sin_theta, cos_theta) = math::sin_cos(state[2]);
+    let (sin_theta, cos_theta) = math::sin_cos(state[state::YAW]);
     if rho > 0.0 {
         (
             rho,
@@ -192,7 +192,9 @@ impl PositionController {
     /// V of (65): V_Σ + v²/2 + θ̇²/2.
     #[must_use]
     pub fn lyapunov(&self, state: &State) -> f64 {
-        self.potential(state) + state[5] * state[5] / 2.0 + state[6] * state[6] / 2.0
+        self.potential(state)
+            + state[state::SPEED] * state[state::SPEED] / 2.0
+            + state[state::YAW_RATE] * state[state::YAW_RATE] / 2.0
     }
 
     /// The potential's terms of the higher level, in closed form ((75), (76)):
@@ -212,7 +214,7 @@ impl PositionController {
     /// Solves (63) for α_r with the feasibility rule of Section VI-B, given the
     /// potential's radial term of (76); counts reductions of k_v and saturations.
     fn pitch_reference_for(&mut self, state: &State, radial: f64) -> f64 {
-        let (speed, yaw_rate) = (state[5], state[6]);
+        let (speed, yaw_rate) = (state[state::SPEED], state[state::YAW_RATE]);
         let demand = -radial; // (63) at k_v = 0.
         let limit = self.model.f_ss(self.pitch_max, yaw_rate).abs();
         let nominal = demand - self.gains.k_v * speed;
@@ -353,7 +355,11 @@ impl SampledController for PositionController {
     ) -> Result<ControlOutput, ControlError> {
         check_measurement(time, state)?;
         check_period(period)?;
-        let (pitch, pitch_rate, yaw_rate) = (state[3], state[4], state[6]);
+        let (pitch, pitch_rate, yaw_rate) = (
+            state[state::PITCH],
+            state[state::PITCH_RATE],
+            state[state::YAW_RATE],
+        );
         // Section VI-D: the higher level runs only when |α̇| ≤ ε (the OCR lost
         // the dot; Table II gives ε in rad/s) and holds its output otherwise;
         // it always runs at the first sample, which has nothing to hold.

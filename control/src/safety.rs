@@ -6,7 +6,7 @@
 use core::f64::consts::FRAC_PI_2;
 use core::fmt;
 
-use wip_dynamics::{State, Torques};
+use wip_dynamics::{state, State, Torques};
 
 use crate::controller::{check_measurement, ControlError, SampledController};
 
@@ -166,7 +166,7 @@ impl<C: SampledController> SafetyLayer<C> {
         period: f64,
     ) -> Result<SafeOutput, Fault> {
         check_measurement(time, measurement).map_err(Fault::Controller)?;
-        let pitch = measurement[3];
+        let pitch = measurement[state::PITCH];
         if pitch.abs() > self.limits.tilt_limit {
             return Err(Fault::Tilt {
                 time,

@@ -3,7 +3,7 @@
 //! (43)–(44), and a higher level (54) that moves α_r, the "gas pedal", until
 //! the speed the vehicle settles to reaches v_d, inside the barrier of (51).
 
-use wip_dynamics::{Model, Params, State};
+use wip_dynamics::{state, Model, Params, State};
 
 use crate::controller::{
     check_measurement, check_period, finite, non_negative, pitch_limit, positive, ControlError,
@@ -114,7 +114,7 @@ impl VelocityController {
         pitch_limit("alpha_m", pitch_limit_rad)?;
         finite("v_d", target.speed)?;
         finite("theta_d", target.heading)?;
-        let pitch = initial_state[3];
+        let pitch = initial_state[state::PITCH];
         if !(pitch.abs() < pitch_limit_rad) {
             return Err(ControlError::PitchOutOfRange {
                 time: 0.0,
@@ -142,8 +142,8 @@ impl VelocityController {
     /// α̇ → 0 at the present pitch, v → z₇ / g₁[5] = v − (g₁[6]/g₁[5]) α̇.
     #[must_use]
     pub fn settled_speed(&self, state: &State) -> f64 {
-        let (g1_pitch, g1_speed) = self.model.g1_pitch_and_speed(state[3]);
-        state[5] - g1_speed / g1_pitch * state[4]
+        let (g1_pitch, g1_speed) = self.model.g1_pitch_and_speed(state[state::PITCH]);
+        state[state::SPEED] - g1_speed / g1_pitch * state[state::PITCH_RATE]
     }
 
     /// f_ss(α_r)/α_r, with the limit (56) at α_r = 0.
@@ -214,7 +214,12 @@ impl SampledController for VelocityController {
     ) -> Result<ControlOutput, ControlError> {
         check_measurement(time, state)?;
         check_period(period)?;
-        let (theta, pitch, pitch_rate, yaw_rate) = (state[2], state[3], state[4], state[6]);
+        let (theta, pitch, pitch_rate, yaw_rate) = (
+            state[state::YAW],
+            state[state::PITCH],
+            state[state::PITCH_RATE],
+            state[state::YAW_RATE],
+        );
         let g = &self.gains;
         let pitch_reference = self.pitch_reference;
         // (50): the lower level on the linear subsystems (43)–(44).

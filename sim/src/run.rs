@@ -11,10 +11,10 @@ use wip_control::parking::{ParkingController, ParkingStatistics};
 use wip_control::position::{polar, PositionController, PositionStatistics};
 use wip_control::safety::{SafetyLayer, SafetyLimits};
 use wip_control::velocity::{VelocityController, VelocityTarget};
-use wip_dynamics::State;
+use wip_dynamics::{state, State};
 
 use crate::plant::{Imperfections, PARAMETER_NAMES};
-use crate::scenario::{ControllerSpec, Run, Scenario};
+use crate::scenario::{ControllerKind, ControllerSpec, Run, Scenario};
 use crate::simulate::{Sample, SimulationError, Trajectory, STATE_NAMES};
 use crate::trace::Traces;
 
@@ -44,8 +44,8 @@ pub struct RunResult {
 pub struct Metrics {
     /// The run's name.
     pub name: String,
-    /// `"velocity"`, `"lqr"` or `"position"`.
-    pub controller: &'static str,
+    /// Which controller ran: `"velocity"`, `"lqr"`, `"position"` or `"parking"`.
+    pub controller: ControllerKind,
     /// Simulated time, s.
     pub horizon_s: f64,
     /// When the run ended, s: the horizon, or the time of the fault.
@@ -77,18 +77,75 @@ pub struct Metrics {
     pub safety: SafetySettings,
     /// The plant's imperfections.
     pub imperfections: ImperfectionSettings,
-    /// Velocity runs.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub velocity: Option<VelocityMetrics>,
-    /// Position runs (the paper's law).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub position: Option<PositionMetrics>,
-    /// Position runs of either law: how O approached the origin.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub approach: Option<ApproachMetrics>,
-    /// Runs of the parking law.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub parking: Option<ParkingMetrics>,
+    /// What the run's kind of controller measured besides the above.
+    #[serde(flatten)]
+    pub of_controller: ControllerMetrics,
+}
+
+/// The metrics of one kind of controller, written into `summary.json` beside
+/// the common ones under the keys `velocity`, `position`, `approach` and
+/// `parking`.
+#[derive(Clone, Debug, Serialize)]
+#[serde(untagged)]
+pub enum ControllerMetrics {
+    /// A velocity controller (the paper's or the LQR baseline).
+    Velocity {
+        /// How the speed and heading settled.
+        velocity: VelocityMetrics,
+    },
+    /// The paper's position controller.
+    Position {
+        /// The law's own metrics.
+        position: PositionMetrics,
+        /// How O approached the origin.
+        approach: ApproachMetrics,
+    },
+    /// The parking law.
+    Parking {
+        /// How O approached the origin.
+        approach: ApproachMetrics,
+        /// The law's own metrics.
+        parking: ParkingMetrics,
+    },
+}
+
+impl Metrics {
+    /// A velocity run's settling metrics.
+    #[must_use]
+    pub fn velocity(&self) -> Option<&VelocityMetrics> {
+        match &self.of_controller {
+            ControllerMetrics::Velocity { velocity } => Some(velocity),
+            _ => None,
+        }
+    }
+
+    /// The paper's position law's metrics.
+    #[must_use]
+    pub fn position(&self) -> Option<&PositionMetrics> {
+        match &self.of_controller {
+            ControllerMetrics::Position { position, .. } => Some(position),
+            _ => None,
+        }
+    }
+
+    /// How O approached the origin, in a run of either position law.
+    #[must_use]
+    pub fn approach(&self) -> Option<&ApproachMetrics> {
+        match &self.of_controller {
+            ControllerMetrics::Position { approach, .. }
+            | ControllerMetrics::Parking { approach, .. } => Some(approach),
+            ControllerMetrics::Velocity { .. } => None,
+        }
+    }
+
+    /// The parking law's metrics.
+    #[must_use]
+    pub fn parking(&self) -> Option<&ParkingMetrics> {
+        match &self.of_controller {
+            ControllerMetrics::Parking { parking, .. } => Some(parking),
+            _ => None,
+        }
+    }
 }
 
 /// The distances of [`ApproachMetrics`]' settling times, m.
@@ -349,7 +406,7 @@ impl Extremes {
     }
 
     fn observe(&mut self, s: &Sample) {
-        self.max_abs_alpha = self.max_abs_alpha.max(s.state[3].abs());
+        self.max_abs_alpha = self.max_abs_alpha.max(s.state[state::PITCH].abs());
         self.max_abs_alpha_reference = self.max_abs_alpha_reference.max(s.pitch_reference.abs());
         // The torque held over [t_prev, t] is the previous sample's.
         if let Some((time, squared)) = self.previous_time {
@@ -418,8 +475,14 @@ fn velocity_loop<C: SampledController>(
         if with_traces {
             traces.observe(s, f64::NAN);
         }
-        speed.observe(s.time, (s.state[5] - target.speed).abs() <= SPEED_BAND);
-        heading.observe(s.time, (s.state[2] - target.heading).abs() <= HEADING_BAND);
+        speed.observe(
+            s.time,
+            (s.state[state::SPEED] - target.speed).abs() <= SPEED_BAND,
+        );
+        heading.observe(
+            s.time,
+            (s.state[state::YAW] - target.heading).abs() <= HEADING_BAND,
+        );
     })?;
     let metrics = VelocityMetrics {
         speed_target: target.speed,
@@ -448,8 +511,10 @@ pub fn run_observed(
     let mut extremes = Extremes::new();
     let mut traces = Traces::new(if with_traces { simulation.horizon } else { 0.0 });
     let mut approach = Approach::new();
-    let mut parking = None;
-    let (trajectory, lyapunov, velocity, position, controller, pitch_limit) = match run.controller {
+    // The closed loop of the run's controller: its trajectory, its Lyapunov
+    // function at the kept samples (position laws), its own metrics and its
+    // pitch limit.
+    let (trajectory, lyapunov, of_controller, pitch_limit) = match run.controller {
         ControllerSpec::Velocity {
             gains,
             alpha_m,
@@ -465,7 +530,12 @@ pub fn run_observed(
                 (&mut extremes, &mut traces),
                 &mut observe,
             )?;
-            (trajectory, None, Some(metrics), None, "velocity", alpha_m)
+            (
+                trajectory,
+                None,
+                ControllerMetrics::Velocity { velocity: metrics },
+                alpha_m,
+            )
         }
         ControllerSpec::Lqr {
             weights,
@@ -487,7 +557,12 @@ pub fn run_observed(
                 (&mut extremes, &mut traces),
                 &mut observe,
             )?;
-            (trajectory, None, Some(metrics), None, "lqr", pitch_limit)
+            (
+                trajectory,
+                None,
+                ControllerMetrics::Velocity { velocity: metrics },
+                pitch_limit,
+            )
         }
         ControllerSpec::Position {
             gains,
@@ -537,9 +612,10 @@ pub fn run_observed(
             (
                 trajectory,
                 Some(lyapunov),
-                None,
-                Some(metrics),
-                "position",
+                ControllerMetrics::Position {
+                    position: metrics,
+                    approach: rho,
+                },
                 alpha_max,
             )
         }
@@ -562,7 +638,7 @@ pub fn run_observed(
                 solver_cap_reached,
                 max_solver_evaluations,
             } = safe.controller().statistics();
-            parking = Some(ParkingMetrics {
+            let parking = ParkingMetrics {
                 lyapunov_initial: lyapunov[0],
                 lyapunov_final: lyapunov[lyapunov.len() - 1],
                 acceleration_offset_final: safe.controller().acceleration_offset(),
@@ -571,20 +647,23 @@ pub fn run_observed(
                 offset_at_bound,
                 solver_cap_reached,
                 max_solver_evaluations,
-            });
-            (trajectory, Some(lyapunov), None, None, "parking", alpha_max)
+            };
+            (
+                trajectory,
+                Some(lyapunov),
+                ControllerMetrics::Parking {
+                    approach: approach.metrics(),
+                    parking,
+                },
+                alpha_max,
+            )
         }
     };
-    let approach = matches!(
-        run.controller,
-        ControllerSpec::Position { .. } | ControllerSpec::Parking { .. }
-    )
-    .then(|| approach.metrics());
     let samples = trajectory.samples;
     let last = samples[samples.len() - 1];
     let metrics = Metrics {
         name: run.name.clone(),
-        controller,
+        controller: run.controller.kind(),
         horizon_s: simulation.horizon,
         end_time_s: last.time,
         sample_period_s: simulation.horizon / simulation.sample_count() as f64,
@@ -602,10 +681,7 @@ pub fn run_observed(
         fault: trajectory.fault.map(|f| f.to_string()),
         safety: SafetySettings::of(&run.safety),
         imperfections: ImperfectionSettings::of(&simulation.imperfections),
-        velocity,
-        position,
-        approach,
-        parking,
+        of_controller,
     };
     Ok(RunResult {
         run: run.clone(),

@@ -11,7 +11,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use wip_control::controller::{ControlError, SampledController};
 use wip_control::safety::{Fault, SafetyCounts, SafetyLayer};
-use wip_dynamics::{Params, State, Torques};
+use wip_dynamics::{state, Params, State, Torques};
 
 use crate::integrate::{rk4, DormandPrince, IntegrateError};
 use crate::plant::{Imperfections, Plant};
@@ -283,8 +283,8 @@ impl Simulation {
         if let Some(bad) = initial.iter().position(|v| !v.is_finite()) {
             return Err(invalid(STATE_NAMES[bad], initial[bad], "finite"));
         }
-        if !(initial[3].abs() < core::f64::consts::FRAC_PI_2) {
-            return Err(invalid("alpha", initial[3], "|α(t₀)| < π/2 rad"));
+        if !(initial[state::PITCH].abs() < core::f64::consts::FRAC_PI_2) {
+            return Err(invalid("alpha", initial[state::PITCH], "|α(t₀)| < π/2 rad"));
         }
         let plant = self.plant();
         let imperfections = &self.imperfections;
@@ -354,7 +354,7 @@ impl Simulation {
                 state = self.hold(&plant, &state, &motor, time, period)?;
             }
             applied = motor;
-            if !(state[3].abs() < core::f64::consts::FRAC_PI_2) {
+            if !(state[state::PITCH].abs() < core::f64::consts::FRAC_PI_2) {
                 return Err(SimulationError::Diverged {
                     time: time + period,
                     state,
@@ -449,7 +449,7 @@ impl Sensor {
                 *value += normal.sample(&mut self.generator);
             }
         }
-        measured[4] += self.bias;
+        measured[state::PITCH_RATE] += self.bias;
         measured
     }
 }

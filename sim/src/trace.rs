@@ -6,6 +6,7 @@
 //! output rate of the CSV, in memory bounded by the number of buckets.
 
 use wip_control::position::polar;
+use wip_dynamics::state;
 
 use crate::simulate::Sample;
 
@@ -46,15 +47,15 @@ impl Quantity {
 
     fn of(self, sample: &Sample, lyapunov: f64) -> f64 {
         match self {
-            Quantity::Speed => sample.state[5],
-            Quantity::Heading => sample.state[2],
-            Quantity::Pitch => sample.state[3].to_degrees(),
+            Quantity::Speed => sample.state[state::SPEED],
+            Quantity::Heading => sample.state[state::YAW],
+            Quantity::Pitch => sample.state[state::PITCH].to_degrees(),
             Quantity::PitchReference => sample.pitch_reference.to_degrees(),
             Quantity::TorqueRight => sample.torques[0],
             Quantity::TorqueLeft => sample.torques[1],
             Quantity::Distance => polar(&sample.state).0,
             Quantity::Lyapunov => lyapunov,
-            Quantity::YawRate => sample.state[6],
+            Quantity::YawRate => sample.state[state::YAW_RATE],
             Quantity::LogDistance => polar(&sample.state).0.max(1e-9).log10(),
         }
     }
@@ -136,7 +137,8 @@ impl Traces {
         }
         // The path of O is smooth: one point per interval, and the last.
         if self.last_path_bucket != Some(bucket) || sample.time >= self.horizon {
-            self.path.push((sample.state[0], sample.state[1]));
+            self.path
+                .push((sample.state[state::X_O], sample.state[state::Y_O]));
             self.last_path_bucket = Some(bucket);
         }
     }

@@ -6,10 +6,10 @@ use std::f64::consts::PI;
 use nalgebra::SVector;
 use wip_control::position::{largest_feasible_k_sigma, polar, radial_factor_bound};
 use wip_control::velocity::{VelocityController, VelocityGains, VelocityTarget};
-use wip_dynamics::{f_ss, state_derivative, torques_from_w, Params, State};
+use wip_dynamics::{f_ss, state, state_derivative, torques_from_w, Params, State};
 use wip_sim::integrate::DormandPrince;
 use wip_sim::run::{run, run_scenario, RunResult};
-use wip_sim::scenario::{fig3, fig4, fig7, lqr, ControllerSpec};
+use wip_sim::scenario::{fig3, fig4, fig7, lqr, ControllerKind, ControllerSpec};
 use wip_sim::simulate::Integrator;
 
 fn pitch_limit(result: &RunResult) -> f64 {
@@ -34,10 +34,10 @@ fn fig3_stops_and_holds_the_heading_from_20_s_for_both_c_z() {
         let mut worst_heading: f64 = 0.0;
         for sample in &result.samples {
             assert!(
-                sample.state[3].abs() < limit,
+                sample.state[state::PITCH].abs() < limit,
                 "{}: |α| = {} at t = {}",
                 result.run.name,
-                sample.state[3],
+                sample.state[state::PITCH],
                 sample.time
             );
             assert!(
@@ -48,8 +48,8 @@ fn fig3_stops_and_holds_the_heading_from_20_s_for_both_c_z() {
                 sample.time
             );
             if sample.time >= 20.0 {
-                worst_speed = worst_speed.max(sample.state[5].abs());
-                worst_heading = worst_heading.max((sample.state[2] - PI / 6.0).abs());
+                worst_speed = worst_speed.max(sample.state[state::SPEED].abs());
+                worst_heading = worst_heading.max((sample.state[state::YAW] - PI / 6.0).abs());
             }
         }
         println!(
@@ -79,14 +79,14 @@ fn fig4_holds_7_m_s_over_the_last_10_s_for_both_alpha_m() {
         let mut worst: f64 = 0.0;
         for sample in &result.samples {
             assert!(
-                sample.state[3].abs() < limit,
+                sample.state[state::PITCH].abs() < limit,
                 "{}: |α| = {} at t = {}",
                 result.run.name,
-                sample.state[3],
+                sample.state[state::PITCH],
                 sample.time
             );
             if sample.time >= horizon - 10.0 {
-                worst = worst.max((sample.state[5] - 7.0).abs());
+                worst = worst.max((sample.state[state::SPEED] - 7.0).abs());
             }
         }
         println!(
@@ -119,24 +119,24 @@ fn lqr_baseline_meets_the_claims_of_fig_3_and_fig_4_within_the_pitch_bound() {
         ]
     );
     for result in results.iter().filter(|r| r.run.name.starts_with("lqr-")) {
-        assert_eq!(result.metrics.controller, "lqr");
+        assert_eq!(result.metrics.controller, ControllerKind::Lqr);
         let limit = pitch_limit(result);
         let horizon = result.run.simulation.horizon;
         let fig4 = result.run.name == "lqr-fig4";
         let (mut worst_speed, mut worst_heading): (f64, f64) = (0.0, 0.0);
         for sample in &result.samples {
             assert!(
-                sample.state[3].abs() < limit,
+                sample.state[state::PITCH].abs() < limit,
                 "{}: |α| = {} at t = {}",
                 result.run.name,
-                sample.state[3],
+                sample.state[state::PITCH],
                 sample.time
             );
             let from = if fig4 { horizon - 10.0 } else { 20.0 };
             if sample.time >= from {
                 let target = if fig4 { 7.0 } else { 0.0 };
-                worst_speed = worst_speed.max((sample.state[5] - target).abs());
-                worst_heading = worst_heading.max((sample.state[2] - PI / 6.0).abs());
+                worst_speed = worst_speed.max((sample.state[state::SPEED] - target).abs());
+                worst_heading = worst_heading.max((sample.state[state::YAW] - PI / 6.0).abs());
             }
         }
         println!(
@@ -160,7 +160,7 @@ fn fig7_approaches_the_origin_within_5_degrees_of_pitch() {
         "max |α| = {max_alpha} rad exceeds α_max = {alpha_max}"
     );
     let rho: Vec<f64> = result.samples.iter().map(|s| polar(&s.state).0).collect();
-    let position = result.metrics.position.as_ref().unwrap();
+    let position = result.metrics.position().unwrap();
     let peak = rho.iter().position(|r| *r == position.rho_peak).unwrap();
     // Falling after the early peak: never more than 1 µm above an earlier value.
     for i in peak + 1..rho.len() {
@@ -311,7 +311,7 @@ fn eq_75_and_eq_76_closed_forms_match_derivatives_of_eq_74() {
             controller.potential(&s)
         };
         let numeric_theta = (shifted(0.0, 0.0, h) - shifted(0.0, 0.0, -h)) / (2.0 * h);
-        let (c, s) = (state[2].cos(), state[2].sin());
+        let (c, s) = (state[state::YAW].cos(), state[state::YAW].sin());
         let numeric_radial =
             (shifted(h * c, h * s, 0.0) - shifted(-h * c, -h * s, 0.0)) / (2.0 * h);
         assert!(

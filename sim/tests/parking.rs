@@ -4,7 +4,7 @@
 
 use wip_control::parking::{body_frame, ParkingController, ParkingGains};
 use wip_control::position::polar;
-use wip_dynamics::{Params, State};
+use wip_dynamics::{state, Params, State};
 use wip_sim::run::{run, run_scenario, RunResult};
 use wip_sim::scenario::{position, ControllerSpec, FIG7_ALPHA_MAX};
 
@@ -17,7 +17,7 @@ fn position_new_parks_within_the_bounds_of_the_issue_from_fig_7_start() {
     let results = run_scenario(&position()).unwrap();
     let paper = by_name(&results, "position-paper");
     let new = by_name(&results, "position-new");
-    let approach = new.metrics.approach.as_ref().unwrap();
+    let approach = new.metrics.approach().unwrap();
     // ρ(35 s) < 0.01 m (the goal is 1 mm, which it meets too).
     assert_eq!(approach.rho_at_35_s, Some(approach.rho_final));
     assert!(
@@ -42,7 +42,7 @@ fn position_new_parks_within_the_bounds_of_the_issue_from_fig_7_start() {
         paper.metrics.max_abs_torque_nm
     );
     // The paper's law, for contrast, is still 0.4 m away.
-    let paper_rho = paper.metrics.approach.as_ref().unwrap().rho_final;
+    let paper_rho = paper.metrics.approach().unwrap().rho_final;
     assert!(paper_rho > 0.3, "paper ρ(35 s) = {paper_rho}");
 }
 
@@ -55,7 +55,7 @@ fn with_gyro_bias(adaptation: f64) -> f64 {
     gains.adaptation = adaptation;
     // A consumer gyro's residual zero-rate offset, 0.5 °/s.
     new.simulation.imperfections.noise.pitch_rate_bias = 0.0087;
-    run(&new).unwrap().metrics.approach.unwrap().rho_final
+    run(&new).unwrap().metrics.approach().unwrap().rho_final
 }
 
 #[test]
@@ -78,16 +78,16 @@ fn body_frame_coordinates_satisfy_rho_squared_and_the_kinematics_of_p1() {
     let h = 1e-6;
     let step = |sign: f64| {
         let mut s = state;
-        s[0] += sign * h * state[5] * state[2].cos();
-        s[1] += sign * h * state[5] * state[2].sin();
-        s[2] += sign * h * state[6];
+        s[state::X_O] += sign * h * state[state::SPEED] * state[state::YAW].cos();
+        s[state::Y_O] += sign * h * state[state::SPEED] * state[state::YAW].sin();
+        s[state::YAW] += sign * h * state[state::YAW_RATE];
         body_frame(&s)
     };
     let (plus, minus) = (step(1.0), step(-1.0));
     let d_rate = (plus.0 - minus.0) / (2.0 * h);
     let l_rate = (plus.1 - minus.1) / (2.0 * h);
-    assert!((d_rate - (state[5] - state[6] * l)).abs() < 1e-8);
-    assert!((l_rate - state[6] * d).abs() < 1e-8);
+    assert!((d_rate - (state[state::SPEED] - state[state::YAW_RATE] * l)).abs() < 1e-8);
+    assert!((l_rate - state[state::YAW_RATE] * d).abs() < 1e-8);
 }
 
 #[test]
@@ -101,14 +101,14 @@ fn references_derivatives_match_finite_differences_along_the_motion() {
         State::from([-0.03, 0.01, -2.0, 0.0, 0.0, -0.05, 0.2]),
         State::from([4.0, 3.0, 0.1, 0.0, 0.0, 0.3, -0.1]),
     ] {
-        let speed = state[5];
+        let speed = state[state::SPEED];
         let r = controller.references(&state, speed);
         let h = 1e-6;
         let at = |sign: f64| {
             let mut s = state;
-            s[0] += sign * h * speed * state[2].cos();
-            s[1] += sign * h * speed * state[2].sin();
-            s[2] += sign * h * state[6];
+            s[state::X_O] += sign * h * speed * state[state::YAW].cos();
+            s[state::Y_O] += sign * h * speed * state[state::YAW].sin();
+            s[state::YAW] += sign * h * state[state::YAW_RATE];
             controller.references(&s, speed)
         };
         let (plus, minus) = (at(1.0), at(-1.0));

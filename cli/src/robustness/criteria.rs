@@ -2,6 +2,7 @@
 //! the [`Judge`] that checks a run against it one sample at a time.
 
 use wip_control::position::polar;
+use wip_dynamics::state;
 use wip_sim::scenario::{ControllerSpec, Run};
 use wip_sim::simulate::{Sample, SimulationError};
 
@@ -139,7 +140,7 @@ impl Judge {
     }
 
     pub(crate) fn observe(&mut self, sample: &Sample) {
-        self.max_abs_pitch = self.max_abs_pitch.max(sample.state[3].abs());
+        self.max_abs_pitch = self.max_abs_pitch.max(sample.state[state::PITCH].abs());
         if let Criterion::Velocity {
             speed,
             heading,
@@ -148,9 +149,13 @@ impl Judge {
         } = self.criterion
         {
             if sample.time >= from - 1e-9 {
-                self.worst_speed = self.worst_speed.max((sample.state[5] - speed).abs());
+                self.worst_speed = self
+                    .worst_speed
+                    .max((sample.state[state::SPEED] - speed).abs());
                 if let Some(heading) = heading {
-                    self.worst_heading = self.worst_heading.max((sample.state[2] - heading).abs());
+                    self.worst_heading = self
+                        .worst_heading
+                        .max((sample.state[state::YAW] - heading).abs());
                 }
             }
         }

@@ -252,10 +252,9 @@ impl Study {
             Err(error) => (false, failure_reason(&error)),
             Ok(result) => {
                 let m = &result.metrics;
-                let rho_final = m.approach.as_ref().map_or(f64::NAN, |p| p.rho_final);
+                let rho_final = m.approach().map_or(f64::NAN, |p| p.rho_final);
                 let below_5_cm = m
-                    .approach
-                    .as_ref()
+                    .approach()
                     .and_then(|p| p.below_5_cm_from_s)
                     .unwrap_or(f64::NAN);
                 metrics = [

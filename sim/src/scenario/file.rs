@@ -1,0 +1,670 @@
+//! The TOML format of a user scenario (`wip simulate FILE.toml`) and of an
+//! overlay of `[safety]`, `[imperfections]` and `[robustness]` tables
+//! (`--imperfections FILE`). Every table denies unknown keys; every value is
+//! checked, and an error names the key as written, its value and the accepted
+//! range.
+
+use core::f64::consts::PI;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::Deserialize;
+use wip_control::lqr_velocity::LqrWeights;
+use wip_control::parking::ParkingGains;
+use wip_control::position::PositionGains;
+use wip_control::safety::SafetyLimits;
+use wip_control::velocity::{VelocityGains, VelocityTarget};
+use wip_dynamics::{state, Params, State};
+
+use super::builtin::position_gains;
+use super::{
+    check_pitch_limit, check_range, error, output_stride, ControllerKind, ControllerSpec, Overlay,
+    Run, Scenario, ScenarioError, DEFAULT_OUTPUT_RATE, DEFAULT_SIGMA, LQR_PITCH_LIMIT,
+    POSITION_SAMPLE_RATE, RHO_MAX_FACTOR, VELOCITY_SAMPLE_RATE,
+};
+use crate::integrate::DormandPrince;
+use crate::plant::{parameter_fields, Friction, Imperfections, Noise, PARAMETER_NAMES};
+use crate::simulate::{Integrator, Simulation, MAX_MEASUREMENT_DELAY, STATE_NAMES};
+
+// The TOML schema. Every table denies unknown keys.
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ScenarioFile {
+    name: Option<String>,
+    controller: ControllerKind,
+    horizon: f64,
+    sample_rate: Option<f64>,
+    output_rate: Option<f64>,
+    params: Option<BTreeMap<String, f64>>,
+    initial: Option<InitialFile>,
+    velocity: Option<VelocityFile>,
+    lqr: Option<LqrFile>,
+    position: Option<PositionFile>,
+    parking: Option<ParkingFile>,
+    integrator: Option<IntegratorFile>,
+    safety: Option<SafetyFile>,
+    imperfections: Option<ImperfectionsFile>,
+}
+
+/// A file of `[safety]` and `[imperfections]` tables only, applied to every
+/// run of a scenario (`wip simulate fig3 --imperfections FILE`).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct OverlayFile {
+    safety: Option<SafetyFile>,
+    imperfections: Option<ImperfectionsFile>,
+    robustness: Option<RobustnessFile>,
+}
+
+/// The `[robustness]` table of an overlay file (read by `wip robustness`;
+/// `wip simulate` ignores it).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RobustnessFile {
+    initial_spread: Option<BTreeMap<String, f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SafetyFile {
+    torque_limit: Option<f64>,
+    tilt_limit: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ImperfectionsFile {
+    motor_torque_limit: Option<f64>,
+    seed: Option<u64>,
+    pitch_rate_bias: Option<f64>,
+    measurement_delay: Option<toml::Value>,
+    computation_delay: Option<f64>,
+    noise: Option<BTreeMap<String, f64>>,
+    friction: Option<FrictionFile>,
+    plant_scale: Option<BTreeMap<String, f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FrictionFile {
+    viscous: Option<f64>,
+    coulomb: Option<f64>,
+    coulomb_rate: Option<f64>,
+}
+
+/// Reads an overlay file (`[safety]`, `[imperfections]` and `[robustness]` only).
+pub fn overlay_from_file(path: &Path) -> Result<Overlay, ScenarioError> {
+    let shown = path.display();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| error(format!("cannot read imperfections file `{shown}`: {e}")))?;
+    let file: OverlayFile = toml::from_str(&text).map_err(|e| {
+        error(format!(
+            "{shown}: malformed imperfections file: {}",
+            e.to_string().trim_end()
+        ))
+    })?;
+    let safety = file
+        .safety
+        .map(parse_safety)
+        .transpose()
+        .map_err(|e| error(format!("{shown}: {}", e.message)))?;
+    let imperfections = file
+        .imperfections
+        .map(parse_imperfections)
+        .transpose()
+        .map_err(|e| error(format!("{shown}: {}", e.message)))?;
+    let mut initial_spread = [0.0; 7];
+    if let Some(table) = file.robustness.and_then(|r| r.initial_spread) {
+        let [x_o, y_o, theta, alpha, alpha_dot, v, theta_dot] = &mut initial_spread;
+        let fields = STATE_NAMES
+            .into_iter()
+            .zip([x_o, y_o, theta, alpha, alpha_dot, v, theta_dot]);
+        set_by_name("robustness.initial_spread", &table, fields, &STATE_NAMES)
+            .map_err(|e| error(format!("{shown}: {}", e.message)))?;
+        for (name, value) in STATE_NAMES.iter().zip(initial_spread) {
+            check_range(
+                &format!("robustness.initial_spread.{name}"),
+                value,
+                value >= 0.0,
+                "finite and >= 0 (the state's unit)",
+            )
+            .map_err(|e| error(format!("{shown}: {}", e.message)))?;
+        }
+    }
+    Ok(Overlay {
+        safety,
+        imperfections,
+        initial_spread,
+    })
+}
+
+/// Sets `fields` from a TOML table keyed by their names; an unknown key is an error.
+fn set_by_name<'a>(
+    table: &str,
+    values: &BTreeMap<String, f64>,
+    fields: impl IntoIterator<Item = (&'static str, &'a mut f64)>,
+    accepted: &[&str],
+) -> Result<(), ScenarioError> {
+    let mut fields: Vec<(&'static str, &'a mut f64)> = fields.into_iter().collect();
+    for (key, value) in values {
+        match fields.iter_mut().find(|(name, _)| name == key) {
+            Some((_, field)) => **field = *value,
+            None => {
+                return Err(error(format!(
+                    "unknown key `{table}.{key}`: accepted keys are {}",
+                    accepted.join(", ")
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn parse_safety(file: SafetyFile) -> Result<SafetyLimits, ScenarioError> {
+    let mut limits = SafetyLimits::OFF;
+    if let Some(limit) = file.torque_limit {
+        if !(limit > 0.0) {
+            return Err(error(format!("invalid value `safety.torque_limit` = {limit}: accepted values are > 0 N m (inf for none)")));
+        }
+        limits.torque_limit = limit;
+    }
+    if let Some(limit) = file.tilt_limit {
+        limits.tilt_limit = check_range(
+            "safety.tilt_limit",
+            limit,
+            limit > 0.0 && limit <= PI / 2.0,
+            "in (0, π/2] rad",
+        )?;
+    }
+    Ok(limits)
+}
+
+fn parse_imperfections(file: ImperfectionsFile) -> Result<Imperfections, ScenarioError> {
+    let mut imperfections = Imperfections::default();
+    if let Some(limit) = file.motor_torque_limit {
+        if !(limit > 0.0) {
+            return Err(error(format!(
+                "invalid value `imperfections.motor_torque_limit` = {limit}: accepted values are > 0 N m (inf for none)"
+            )));
+        }
+        imperfections.motor_torque_limit = limit;
+    }
+    let mut noise = Noise {
+        seed: file.seed.unwrap_or(0),
+        ..Noise::default()
+    };
+    if let Some(bias) = file.pitch_rate_bias {
+        noise.pitch_rate_bias = check_range(
+            "imperfections.pitch_rate_bias",
+            bias,
+            true,
+            "finite (rad/s)",
+        )?;
+    }
+    if let Some(table) = &file.noise {
+        let [x_o, y_o, theta, alpha, alpha_dot, v, theta_dot] = &mut noise.std_dev;
+        let fields = STATE_NAMES
+            .into_iter()
+            .zip([x_o, y_o, theta, alpha, alpha_dot, v, theta_dot]);
+        set_by_name("imperfections.noise", table, fields, &STATE_NAMES)?;
+        for (name, value) in STATE_NAMES.iter().zip(noise.std_dev) {
+            check_range(
+                &format!("imperfections.noise.{name}"),
+                value,
+                value >= 0.0,
+                "finite and >= 0 (the state's unit)",
+            )?;
+        }
+    }
+    imperfections.noise = noise;
+    if let Some(delay) = &file.measurement_delay {
+        let value = match delay {
+            toml::Value::Integer(k) => *k as f64,
+            toml::Value::Float(k) => *k,
+            other => {
+                return Err(error(format!(
+                    "invalid value `imperfections.measurement_delay` = {other:?}: accepted values are a whole number of samples in [0, {MAX_MEASUREMENT_DELAY}]"
+                )))
+            }
+        };
+        if !(value >= 0.0 && value <= MAX_MEASUREMENT_DELAY as f64 && value.fract() == 0.0) {
+            return Err(error(format!(
+                "invalid value `imperfections.measurement_delay` = {value}: accepted values are a whole number of samples in [0, {MAX_MEASUREMENT_DELAY}]"
+            )));
+        }
+        imperfections.measurement_delay_samples = value as usize;
+    }
+    if let Some(delay) = file.computation_delay {
+        imperfections.computation_delay = check_range(
+            "imperfections.computation_delay",
+            delay,
+            delay >= 0.0,
+            "in [0, 1/sample_rate) s",
+        )?;
+    }
+    if let Some(f) = file.friction {
+        let friction = Friction {
+            viscous: f.viscous.unwrap_or(0.0),
+            coulomb: f.coulomb.unwrap_or(0.0),
+            coulomb_rate: f.coulomb_rate.unwrap_or(0.1),
+        };
+        check_range(
+            "imperfections.friction.viscous",
+            friction.viscous,
+            friction.viscous >= 0.0,
+            "finite and >= 0 N m s/rad",
+        )?;
+        check_range(
+            "imperfections.friction.coulomb",
+            friction.coulomb,
+            friction.coulomb >= 0.0,
+            "finite and >= 0 N m",
+        )?;
+        check_range(
+            "imperfections.friction.coulomb_rate",
+            friction.coulomb_rate,
+            friction.coulomb_rate > 0.0,
+            "finite and > 0 rad/s",
+        )?;
+        imperfections.friction = friction;
+    }
+    if let Some(table) = &file.plant_scale {
+        set_by_name(
+            "imperfections.plant_scale",
+            table,
+            PARAMETER_NAMES
+                .into_iter()
+                .zip(imperfections.plant_scale.iter_mut()),
+            &PARAMETER_NAMES,
+        )?;
+        for (name, value) in PARAMETER_NAMES.iter().zip(imperfections.plant_scale) {
+            check_range(
+                &format!("imperfections.plant_scale.{name}"),
+                value,
+                value > 0.0,
+                "finite and > 0 (a factor)",
+            )?;
+        }
+    }
+    Ok(imperfections)
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct InitialFile {
+    x_o: Option<f64>,
+    y_o: Option<f64>,
+    rho: Option<f64>,
+    phi: Option<f64>,
+    theta: Option<f64>,
+    alpha: Option<f64>,
+    alpha_dot: Option<f64>,
+    v: Option<f64>,
+    theta_dot: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct VelocityFile {
+    speed: f64,
+    heading: f64,
+    alpha_m: f64,
+    k_q: Option<f64>,
+    k_qv: Option<f64>,
+    k_a: Option<f64>,
+    k_av: Option<f64>,
+    k_r: Option<f64>,
+    k_v: Option<f64>,
+    k_hat: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LqrFile {
+    speed: f64,
+    heading: f64,
+    pitch_limit: Option<f64>,
+    heading_weight: Option<f64>,
+    pitch_weight: Option<f64>,
+    pitch_rate_weight: Option<f64>,
+    speed_weight: Option<f64>,
+    yaw_rate_weight: Option<f64>,
+    speed_integral_weight: Option<f64>,
+    torque_weight: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PositionFile {
+    alpha_max: f64,
+    sigma: Option<f64>,
+    rho_max: Option<f64>,
+    k_sigma: Option<f64>,
+    k_a: Option<f64>,
+    k_av: Option<f64>,
+    k_w: Option<f64>,
+    k_v: Option<f64>,
+    epsilon: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ParkingFile {
+    alpha_max: f64,
+    k_a: Option<f64>,
+    k_av: Option<f64>,
+    approach_rate: Option<f64>,
+    max_speed: Option<f64>,
+    turn_rate: Option<f64>,
+    fade_radius: Option<f64>,
+    speed_rate: Option<f64>,
+    distance_weight: Option<f64>,
+    distance_scale: Option<f64>,
+    yaw_rate: Option<f64>,
+    adaptation: Option<f64>,
+    max_offset_fraction: Option<f64>,
+    speed_filter: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct IntegratorFile {
+    method: String,
+    step: Option<f64>,
+    tolerance: Option<f64>,
+}
+
+/// A scenario from TOML text; `default_name` names it when the file has no `name`.
+pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioError> {
+    let file: ScenarioFile = toml::from_str(text)
+        .map_err(|e| error(format!("malformed scenario: {}", e.to_string().trim_end())))?;
+    let name = file.name.unwrap_or_else(|| default_name.to_string());
+    if name.is_empty()
+        || !name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+    {
+        return Err(error(format!(
+            "invalid value `name` = {name:?}: accepted values are non-empty and made of ASCII letters, digits, `-` and `_`"
+        )));
+    }
+    let horizon = check_range(
+        "horizon",
+        file.horizon,
+        file.horizon > 0.0 && file.horizon <= 1e5,
+        "in (0, 1e5] s",
+    )?;
+    let default_rate = if file.controller == ControllerKind::Position {
+        POSITION_SAMPLE_RATE
+    } else {
+        VELOCITY_SAMPLE_RATE
+    };
+    let rate = file.sample_rate.unwrap_or(default_rate);
+    let rate = check_range(
+        "sample_rate",
+        rate,
+        (1.0..=1e6).contains(&rate),
+        "in [1, 1e6] Hz",
+    )?;
+
+    let mut params = Params::table_i();
+    if let Some(table) = &file.params {
+        set_by_name(
+            "params",
+            table,
+            parameter_fields(&mut params),
+            &PARAMETER_NAMES,
+        )?;
+    }
+    params
+        .validate()
+        .map_err(|e| error(format!("params: {e}")))?;
+
+    let i = file.initial.unwrap_or_default();
+    if (i.rho.is_some() || i.phi.is_some()) && (i.x_o.is_some() || i.y_o.is_some()) {
+        return Err(error(
+            "initial: give the position of O either as x_o, y_o or as rho, phi, not both",
+        ));
+    }
+    let (x_o, y_o) = match (i.rho, i.phi) {
+        (None, None) => (i.x_o.unwrap_or(0.0), i.y_o.unwrap_or(0.0)),
+        (rho, phi) => {
+            let rho = rho.unwrap_or(0.0);
+            let rho = check_range("initial.rho", rho, rho >= 0.0, "finite and >= 0 m")?;
+            let phi = phi.unwrap_or(0.0);
+            (rho * phi.cos(), rho * phi.sin())
+        }
+    };
+    let initial = State::from([
+        x_o,
+        y_o,
+        i.theta.unwrap_or(0.0),
+        i.alpha.unwrap_or(0.0),
+        i.alpha_dot.unwrap_or(0.0),
+        i.v.unwrap_or(0.0),
+        i.theta_dot.unwrap_or(0.0),
+    ]);
+    for (index, key) in STATE_NAMES.iter().enumerate() {
+        check_range(&format!("initial.{key}"), initial[index], true, "finite")?;
+    }
+    check_range(
+        "initial.alpha",
+        initial[state::PITCH],
+        initial[state::PITCH].abs() < PI / 2.0,
+        "|α(t₀)| < π/2 rad",
+    )?;
+
+    let integrator = match file.integrator {
+        None => Integrator::Rk4 { step: 1.0 / rate },
+        Some(IntegratorFile { method, step, tolerance }) => match method.as_str() {
+            "rk4" => {
+                if tolerance.is_some() {
+                    return Err(error("integrator: `tolerance` applies to method \"dormand-prince\", not \"rk4\""));
+                }
+                let step = step.unwrap_or(1.0 / rate);
+                Integrator::Rk4 { step: check_range("integrator.step", step, step > 0.0 && step <= 1.0, "in (0, 1] s")? }
+            }
+            "dormand-prince" => {
+                if step.is_some() {
+                    return Err(error("integrator: `step` applies to method \"rk4\", not \"dormand-prince\""));
+                }
+                let tolerance = tolerance.unwrap_or(1e-9);
+                let tolerance = check_range("integrator.tolerance", tolerance, tolerance > 0.0 && tolerance < 1.0, "in (0, 1)")?;
+                Integrator::DormandPrince(DormandPrince::with_tolerance(tolerance))
+            }
+            other => {
+                return Err(error(format!(
+                    "invalid value `integrator.method` = {other:?}: accepted values are \"rk4\" and \"dormand-prince\""
+                )))
+            }
+        },
+    };
+    let mut simulation = Simulation::new(params, 1.0 / rate, horizon, integrator);
+    let output_rate = file.output_rate.unwrap_or(DEFAULT_OUTPUT_RATE.min(rate));
+    check_range(
+        "output_rate",
+        output_rate,
+        output_rate > 0.0 && output_rate <= rate,
+        "in (0, sample_rate] Hz",
+    )?;
+    simulation.output_stride = output_stride(rate, output_rate);
+    let safety = file
+        .safety
+        .map(parse_safety)
+        .transpose()?
+        .unwrap_or(SafetyLimits::OFF);
+    if let Some(imperfections) = file.imperfections {
+        simulation.imperfections = parse_imperfections(imperfections)?;
+    }
+    simulation.validate().map_err(|e| error(e.to_string()))?;
+
+    let controller = match file.controller {
+        ControllerKind::Velocity => {
+            if file.position.is_some() {
+                return Err(error(
+                    "a [position] table is given but controller = \"velocity\"",
+                ));
+            }
+            let v = file.velocity.ok_or_else(|| {
+                error(
+                    "controller = \"velocity\" needs a [velocity] table (speed, heading, alpha_m)",
+                )
+            })?;
+            let alpha_m = check_pitch_limit("velocity.alpha_m", v.alpha_m)?;
+            check_range(
+                "initial.alpha",
+                initial[state::PITCH],
+                initial[state::PITCH].abs() < alpha_m,
+                "|α(t₀)| < velocity.alpha_m",
+            )?;
+            let d = VelocityGains::table_i(alpha_m);
+            let gains = VelocityGains {
+                k_q: v.k_q.unwrap_or(d.k_q),
+                k_qv: v.k_qv.unwrap_or(d.k_qv),
+                k_a: v.k_a.unwrap_or(d.k_a),
+                k_av: v.k_av.unwrap_or(d.k_av),
+                k_r: v.k_r.unwrap_or(d.k_r),
+                k_v: v.k_v.unwrap_or(d.k_v),
+                k_hat: v.k_hat.unwrap_or(d.k_hat),
+            };
+            gains
+                .validate()
+                .map_err(|e| error(format!("velocity: {e}")))?;
+            let speed = check_range("velocity.speed", v.speed, true, "finite (m/s)")?;
+            let heading = check_range("velocity.heading", v.heading, true, "finite (rad)")?;
+            ControllerSpec::Velocity {
+                gains,
+                alpha_m,
+                target: VelocityTarget { speed, heading },
+            }
+        }
+        ControllerKind::Lqr => {
+            if file.velocity.is_some() || file.position.is_some() {
+                return Err(error(
+                    "a [velocity] or [position] table is given but controller = \"lqr\"",
+                ));
+            }
+            let l = file.lqr.ok_or_else(|| {
+                error("controller = \"lqr\" needs an [lqr] table (speed, heading)")
+            })?;
+            let pitch_limit =
+                check_pitch_limit("lqr.pitch_limit", l.pitch_limit.unwrap_or(LQR_PITCH_LIMIT))?;
+            let d = LqrWeights::bryson();
+            let weights = LqrWeights {
+                heading: l.heading_weight.unwrap_or(d.heading),
+                pitch: l.pitch_weight.unwrap_or(d.pitch),
+                pitch_rate: l.pitch_rate_weight.unwrap_or(d.pitch_rate),
+                speed: l.speed_weight.unwrap_or(d.speed),
+                yaw_rate: l.yaw_rate_weight.unwrap_or(d.yaw_rate),
+                speed_integral: l.speed_integral_weight.unwrap_or(d.speed_integral),
+                torque: l.torque_weight.unwrap_or(d.torque),
+            };
+            let speed = check_range("lqr.speed", l.speed, true, "finite (m/s)")?;
+            let heading = check_range("lqr.heading", l.heading, true, "finite (rad)")?;
+            let target = VelocityTarget { speed, heading };
+            // The design runs here, so that bad weights are an error naming them.
+            wip_control::lqr_velocity::LqrVelocityController::new(
+                &params,
+                weights,
+                target,
+                pitch_limit,
+                1.0 / rate,
+            )
+            .map_err(|e| error(format!("lqr: {e}")))?;
+            ControllerSpec::Lqr {
+                weights,
+                pitch_limit,
+                target,
+            }
+        }
+        ControllerKind::Position => {
+            if file.velocity.is_some() {
+                return Err(error(
+                    "a [velocity] table is given but controller = \"position\"",
+                ));
+            }
+            let p = file.position.ok_or_else(|| {
+                error("controller = \"position\" needs a [position] table (alpha_max)")
+            })?;
+            let alpha_max = check_pitch_limit("position.alpha_max", p.alpha_max)?;
+            let sigma = p.sigma.unwrap_or(DEFAULT_SIGMA);
+            let sigma = check_range("position.sigma", sigma, sigma > 1.0, "finite and > 1")?;
+            let rho0 = initial[state::X_O].hypot(initial[state::Y_O]);
+            let rho_max = p
+                .rho_max
+                .unwrap_or((RHO_MAX_FACTOR * rho0).max(f64::MIN_POSITIVE));
+            let rho_max = check_range(
+                "position.rho_max",
+                rho_max,
+                rho_max > 0.0,
+                "finite and > 0 m",
+            )?;
+            let d = position_gains(&params, alpha_max, sigma, rho_max);
+            let gains = PositionGains {
+                k_a: p.k_a.unwrap_or(d.k_a),
+                k_av: p.k_av.unwrap_or(d.k_av),
+                k_w: p.k_w.unwrap_or(d.k_w),
+                k_v: p.k_v.unwrap_or(d.k_v),
+                k_sigma: p.k_sigma.unwrap_or(d.k_sigma),
+                sigma,
+                epsilon: p.epsilon.unwrap_or(d.epsilon),
+            };
+            gains
+                .validate()
+                .map_err(|e| error(format!("position: {e}")))?;
+            ControllerSpec::Position {
+                gains,
+                alpha_max,
+                rho_max,
+            }
+        }
+        ControllerKind::Parking => {
+            if file.velocity.is_some() || file.position.is_some() || file.lqr.is_some() {
+                return Err(error(
+                    "a [velocity], [lqr] or [position] table is given but controller = \"parking\"",
+                ));
+            }
+            let p = file.parking.ok_or_else(|| {
+                error("controller = \"parking\" needs a [parking] table (alpha_max)")
+            })?;
+            let alpha_max = check_pitch_limit("parking.alpha_max", p.alpha_max)?;
+            let d = ParkingGains::default_gains();
+            let gains = ParkingGains {
+                k_a: p.k_a.unwrap_or(d.k_a),
+                k_av: p.k_av.unwrap_or(d.k_av),
+                approach_rate: p.approach_rate.unwrap_or(d.approach_rate),
+                max_speed: p.max_speed.unwrap_or(d.max_speed),
+                turn_rate: p.turn_rate.unwrap_or(d.turn_rate),
+                fade_radius: p.fade_radius.unwrap_or(d.fade_radius),
+                speed_rate: p.speed_rate.unwrap_or(d.speed_rate),
+                distance_weight: p.distance_weight.unwrap_or(d.distance_weight),
+                distance_scale: p.distance_scale.unwrap_or(d.distance_scale),
+                yaw_rate: p.yaw_rate.unwrap_or(d.yaw_rate),
+                adaptation: p.adaptation.unwrap_or(d.adaptation),
+                max_offset_fraction: p.max_offset_fraction.unwrap_or(d.max_offset_fraction),
+                speed_filter: p.speed_filter.unwrap_or(d.speed_filter),
+            };
+            gains
+                .validate()
+                .map_err(|e| error(format!("parking: {e}")))?;
+            // The construction checks what depends on the model (c_z > 0).
+            wip_control::parking::ParkingController::new(params, gains, alpha_max)
+                .map_err(|e| error(format!("parking: {e}")))?;
+            ControllerSpec::Parking { gains, alpha_max }
+        }
+    };
+    let run = Run {
+        name: name.clone(),
+        label: name.clone(),
+        simulation,
+        initial,
+        controller,
+        safety,
+    };
+    Ok(Scenario {
+        name: name.clone(),
+        title: name,
+        runs: vec![run],
+    })
+}

@@ -1,0 +1,314 @@
+//! Scenarios: what a run is (its simulation, initial state, controller and
+//! safety layer) and a named set of runs. The built-in runs that reproduce the
+//! paper's Figs. 3, 4 and 7 are in [`builtin`], the TOML file format of user
+//! scenarios and overlays in [`file`]. Every value is checked before anything
+//! runs; an error names the key, its value and the accepted range.
+
+pub mod builtin;
+pub mod file;
+
+use core::f64::consts::PI;
+use core::fmt;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use wip_control::lqr_velocity::LqrWeights;
+use wip_control::parking::ParkingGains;
+use wip_control::position::PositionGains;
+use wip_control::safety::SafetyLimits;
+use wip_control::velocity::{VelocityGains, VelocityTarget};
+use wip_dynamics::State;
+
+use crate::plant::Imperfections;
+use crate::simulate::Simulation;
+
+pub use builtin::{
+    built_in, fig3, fig4, fig7, lqr, lqr_twin, parking_twin, position, position_gains,
+    with_parking_law, FIG7_ALPHA_MAX, LQR_PITCH_LIMIT,
+};
+pub use file::{from_toml, overlay_from_file};
+
+/// The names of the built-in scenarios.
+pub const BUILT_IN: [&str; 5] = ["fig3", "fig4", "fig7", "lqr", "position"];
+
+/// The velocity controller's sample rate in the built-in scenarios, Hz. The
+/// paper gives none. At 200 Hz the first sample of Fig. 3 sees α̇ = 0, so the
+/// slowdown factor exp(−k̂|α̇|) of (54) is 1 for a whole period and α_r swings
+/// across A_s (from +10° to −11.4° in 5 ms); from 1 kHz on the runs approach
+/// the continuous-time law (max |α| stays at α(t₀) = 10°).
+pub const VELOCITY_SAMPLE_RATE: f64 = 1000.0;
+
+/// The position controller's sample rate in the built-in scenarios, Hz. Its
+/// higher level runs only when |α̇| ≤ ε, so no such swing occurs: ρ(35 s) of
+/// Fig. 7 is 0.3997 m at 100 Hz, 0.4002 m at 200 Hz and 0.4003 m at 1 kHz.
+pub const POSITION_SAMPLE_RATE: f64 = 200.0;
+
+/// ρ_m of Section VI-B for the built-in Fig. 7 run, as a multiple of ρ(t₀). The
+/// paper asks for ρ_m > ρ(t) for all t; the run's early peak is 1.04 ρ(t₀).
+/// ρ(35 s) is 0.424 m, 0.400 m and 0.379 m for ρ_m = 2.5, 2.75 and 3.0 m: a
+/// smaller k_Σ is not slower here, the approach is limited by the heading.
+pub const RHO_MAX_FACTOR: f64 = 1.1;
+
+/// σ of (74) for the built-in Fig. 7 run: the paper's own example value.
+pub const DEFAULT_SIGMA: f64 = 2.0;
+
+/// The default rate of the CSV rows (and of the plotted points), Hz, where the
+/// sample rate is higher: 200 points per second draw the figures' curves as
+/// smoothly as 1000 (the fastest motion, the pitch loop, has a period of about
+/// 0.2 s), and a 60 s run writes 3 MB instead of 15 MB.
+pub const DEFAULT_OUTPUT_RATE: f64 = 200.0;
+
+/// The most bytes of CSV one scenario may write; a run over it is refused
+/// before it starts.
+pub const OUTPUT_BUDGET_BYTES: u64 = 512 * 1024 * 1024;
+
+/// The longest CSV row: 11 numbers of at most 24 characters each and their
+/// separators.
+pub const MAX_ROW_BYTES: u64 = 11 * 25;
+
+/// Which controller a run uses, with its settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ControllerSpec {
+    /// The velocity controller of Section V.
+    Velocity {
+        /// Gains of (50), (54).
+        gains: VelocityGains,
+        /// α_m, rad.
+        alpha_m: f64,
+        /// v_d and θ_d.
+        target: VelocityTarget,
+    },
+    /// The LQR baseline (`wip_control::lqr_velocity`).
+    Lqr {
+        /// The weights of Q and R.
+        weights: LqrWeights,
+        /// The pitch bound α_lim whose f_ss limits the speed reference's
+        /// acceleration, rad.
+        pitch_limit: f64,
+        /// v_d and θ_d.
+        target: VelocityTarget,
+    },
+    /// The position controller of Section VI.
+    Position {
+        /// Gains of (62), (63), (74), (79).
+        gains: PositionGains,
+        /// α_max, rad.
+        alpha_max: f64,
+        /// ρ_m used to choose k_Σ, m.
+        rho_max: f64,
+    },
+    /// The parking law (`wip_control::parking`).
+    Parking {
+        /// Its gains.
+        gains: ParkingGains,
+        /// α_max, rad.
+        alpha_max: f64,
+    },
+}
+
+/// One closed-loop run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Run {
+    /// The file stem of its outputs (`fig3-cz-R`, …).
+    pub name: String,
+    /// Its legend in the figure.
+    pub label: String,
+    /// Model, sample period, horizon, integrator.
+    pub simulation: Simulation,
+    /// The initial state.
+    pub initial: State,
+    /// The controller.
+    pub controller: ControllerSpec,
+    /// The safety layer's limits (off in the paper's figures).
+    pub safety: SafetyLimits,
+}
+
+/// A named set of runs drawn in one figure.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    /// The figure's file stem.
+    pub name: String,
+    /// What the figure shows.
+    pub title: String,
+    /// The runs.
+    pub runs: Vec<Run>,
+}
+
+/// A scenario that cannot be built: unknown name, unreadable or malformed file,
+/// unknown key, or a value out of range.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ScenarioError {
+    /// What is wrong, naming the value and the accepted range.
+    pub message: String,
+}
+
+impl fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for ScenarioError {}
+
+pub(crate) fn error(message: impl Into<String>) -> ScenarioError {
+    ScenarioError {
+        message: message.into(),
+    }
+}
+
+/// The stride of the kept samples for an output rate at a sample rate: every
+/// `round(sample_rate / output_rate)`-th sample, at least every one.
+#[must_use]
+pub fn output_stride(sample_rate: f64, output_rate: f64) -> usize {
+    (sample_rate / output_rate).round().max(1.0) as usize
+}
+
+/// The kind of a run's controller: the `controller` key of a scenario file
+/// and of `summary.json`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ControllerKind {
+    /// The velocity controller of Section V.
+    Velocity,
+    /// The LQR baseline.
+    Lqr,
+    /// The position controller of Section VI.
+    Position,
+    /// The parking law.
+    Parking,
+}
+
+impl ControllerSpec {
+    /// Which kind of controller this is.
+    #[must_use]
+    pub fn kind(&self) -> ControllerKind {
+        match self {
+            ControllerSpec::Velocity { .. } => ControllerKind::Velocity,
+            ControllerSpec::Lqr { .. } => ControllerKind::Lqr,
+            ControllerSpec::Position { .. } => ControllerKind::Position,
+            ControllerSpec::Parking { .. } => ControllerKind::Parking,
+        }
+    }
+}
+
+impl Scenario {
+    /// The estimated size of its CSV output, bytes: the kept rows at the
+    /// longest row.
+    #[must_use]
+    pub fn estimated_output_bytes(&self) -> u64 {
+        self.runs
+            .iter()
+            .map(|run| {
+                let rows = run
+                    .simulation
+                    .sample_count()
+                    .div_ceil(run.simulation.output_stride) as u64
+                    + 2;
+                rows * MAX_ROW_BYTES
+            })
+            .sum()
+    }
+
+    /// Refuses a scenario whose output would exceed [`OUTPUT_BUDGET_BYTES`],
+    /// naming the estimate and the budget.
+    pub fn check_output_budget(&self) -> Result<(), ScenarioError> {
+        let estimate = self.estimated_output_bytes();
+        if estimate > OUTPUT_BUDGET_BYTES {
+            return Err(error(format!(
+                "the output of `{}` would be about {} MB of CSV, over the budget of {} MB: lower `output_rate` (or --output-rate HZ), the horizon or the sample rate",
+                self.name,
+                estimate / 1_000_000,
+                OUTPUT_BUDGET_BYTES / 1_000_000
+            )));
+        }
+        Ok(())
+    }
+
+    /// Sets the output rate of every run, Hz; it must lie in (0, sample rate].
+    pub fn set_output_rate(&mut self, output_rate: f64) -> Result<(), ScenarioError> {
+        for run in &mut self.runs {
+            let rate = 1.0 / run.simulation.sample_period;
+            check_range(
+                "output_rate",
+                output_rate,
+                output_rate > 0.0 && output_rate <= rate * (1.0 + 1e-12),
+                "in (0, sample_rate] Hz",
+            )?;
+            run.simulation.output_stride = output_stride(rate, output_rate);
+        }
+        Ok(())
+    }
+
+    /// Applies the safety limits and the imperfections of an overlay to every run.
+    pub fn apply(&mut self, overlay: &Overlay) -> Result<(), ScenarioError> {
+        for run in &mut self.runs {
+            if let Some(safety) = overlay.safety {
+                run.safety = safety;
+            }
+            if let Some(imperfections) = overlay.imperfections {
+                run.simulation.imperfections = imperfections;
+            }
+            run.simulation
+                .validate()
+                .map_err(|e| error(format!("run `{}`: {e}", run.name)))?;
+        }
+        Ok(())
+    }
+}
+
+/// The safety limits and imperfections of an overlay file.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Overlay {
+    /// The `[safety]` table, if given.
+    pub safety: Option<SafetyLimits>,
+    /// The `[imperfections]` table, if given.
+    pub imperfections: Option<Imperfections>,
+    /// `[robustness] initial_spread`: half-widths of a uniform spread of the
+    /// initial state, per state (zero where not given).
+    pub initial_spread: [f64; 7],
+}
+
+/// A value in its accepted range, or an error naming the key, the value and the range.
+pub(crate) fn check_range(
+    name: &str,
+    value: f64,
+    ok: bool,
+    accepted: &str,
+) -> Result<f64, ScenarioError> {
+    if ok && value.is_finite() {
+        Ok(value)
+    } else {
+        Err(error(format!(
+            "invalid value `{name}` = {value}: accepted values are {accepted}"
+        )))
+    }
+}
+
+/// A pitch limit: in (0, π/2) rad.
+pub(crate) fn check_pitch_limit(name: &str, value: f64) -> Result<f64, ScenarioError> {
+    check_range(
+        name,
+        value,
+        value > 0.0 && value < PI / 2.0,
+        "in (0, π/2) rad",
+    )
+}
+
+/// A scenario from `fig3`, `fig4`, `fig7`, `lqr`, `position` or the path of a `.toml` file.
+pub fn resolve(argument: &str) -> Result<Scenario, ScenarioError> {
+    if BUILT_IN.contains(&argument) {
+        return built_in(argument);
+    }
+    let path = Path::new(argument);
+    if path.extension().and_then(|e| e.to_str()) != Some("toml") {
+        return built_in(argument);
+    }
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| error(format!("cannot read scenario file `{argument}`: {e}")))?;
+    let stem = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("scenario");
+    from_toml(&text, stem).map_err(|e| error(format!("{argument}: {}", e.message)))
+}
