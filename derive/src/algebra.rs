@@ -35,9 +35,9 @@ use symbolica::symbol;
 use crate::variables::{Angle, Argument, Var, ANGLES, COUNT};
 
 /// A polynomial with integer coefficients over the project's variable map.
-pub type Poly = MultivariatePolynomial<IntegerRing, u16>;
+pub(crate) type Poly = MultivariatePolynomial<IntegerRing, u16>;
 /// A rational function with integer coefficients over the project's variable map.
-pub type RationalFunction = RationalPolynomial<IntegerRing, u16>;
+pub(crate) type RationalFunction = RationalPolynomial<IntegerRing, u16>;
 
 /// An error of the algebra layer: an expression outside the supported class.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -56,6 +56,15 @@ pub enum AlgebraError {
     NotExact(String),
     /// Symbolica's evaluator could not turn expressions into instructions.
     Evaluation(String),
+    /// An expression was evaluated without a value for a variable it uses.
+    MissingValue(String),
+    /// A printed formula (a transcription of the paper) does not parse.
+    Transcription {
+        /// The check or equation it belongs to.
+        id: String,
+        /// Why it does not parse.
+        cause: Box<AlgebraError>,
+    },
 }
 
 impl fmt::Display for AlgebraError {
@@ -76,6 +85,12 @@ impl fmt::Display for AlgebraError {
             AlgebraError::SingularSystem(s) => write!(f, "singular linear system: {s}"),
             AlgebraError::NotExact(s) => write!(f, "not an exact decimal: {s}"),
             AlgebraError::Evaluation(s) => write!(f, "{s}"),
+            AlgebraError::MissingValue(s) => {
+                write!(f, "no value given for `{s}`, which the expression uses")
+            }
+            AlgebraError::Transcription { id, cause } => {
+                write!(f, "transcription of {id} does not parse: {cause}")
+            }
         }
     }
 }
@@ -84,7 +99,7 @@ impl std::error::Error for AlgebraError {}
 
 /// The fixed variable map shared by every [`Expr`]: the variables of
 /// [`crate::variables`], in their order, as Symbolica symbols.
-pub struct VariableMap {
+pub(crate) struct VariableMap {
     variables: Arc<Vec<PolyVariable>>,
     symbols: Vec<Symbol>,
     by_name: BTreeMap<&'static str, Var>,
@@ -103,7 +118,7 @@ impl VariableMap {
     }
 
     /// The process-wide variable map.
-    pub fn get() -> &'static VariableMap {
+    pub(crate) fn get() -> &'static VariableMap {
         static MAP: OnceLock<VariableMap> = OnceLock::new();
         MAP.get_or_init(VariableMap::build)
     }
@@ -115,7 +130,7 @@ impl VariableMap {
 
     /// The Symbolica symbol of a variable. Symbolica namespaces symbols by
     /// crate, so other modules must take the symbols from here.
-    pub fn symbol(&self, variable: Var) -> Symbol {
+    pub(crate) fn symbol(&self, variable: Var) -> Symbol {
         self.symbols[variable.index()]
     }
 
@@ -350,7 +365,7 @@ impl Expr {
 
     /// Converts a Symbolica expression. Multiple angles are expanded
     /// (`sin(2a) = 2 sin(a) cos(a)`, ...), then the result is canonicalised.
-    pub fn from_atom(atom: &Atom) -> Result<Expr, AlgebraError> {
+    pub(crate) fn from_atom(atom: &Atom) -> Result<Expr, AlgebraError> {
         convert(atom.as_view())
     }
 
@@ -363,11 +378,6 @@ impl Expr {
     pub fn equals(&self, other: &Expr) -> bool {
         // Both sides are canonical, so equality is structural.
         self == other
-    }
-
-    /// The canonical numerator and denominator, as Symbolica polynomials.
-    pub fn numerator_denominator(&self) -> (&Poly, &Poly) {
-        (&self.rational.numerator, &self.rational.denominator)
     }
 
     /// The numerator as an expression.
@@ -488,7 +498,7 @@ impl Expr {
 
     /// The expression as a Symbolica atom, with `sin_a` and `cos_a` written as
     /// `sin(a)` and `cos(a)`.
-    pub fn to_atom(&self) -> Atom {
+    pub(crate) fn to_atom(&self) -> Atom {
         let map = VariableMap::get();
         let atom = self.rational.to_expression();
         atom.replace_map(|term, _context, out| {
@@ -507,7 +517,7 @@ impl Expr {
     /// The expression as a Symbolica atom over the variables of the map, with
     /// the sines and cosines as the plain symbols `sin_a`, `cos_a` (for code
     /// generation, where they are computed once).
-    pub fn to_polynomial_atom(&self) -> Atom {
+    pub(crate) fn to_polynomial_atom(&self) -> Atom {
         self.rational.to_expression()
     }
 
@@ -606,10 +616,7 @@ impl Expr {
         }
         for v in Var::all() {
             if self.depends_on(v) && !given[v.index()] {
-                return Err(AlgebraError::UnknownSymbol(format!(
-                    "{} (no value given)",
-                    v.name()
-                )));
+                return Err(AlgebraError::MissingValue(v.name().to_string()));
             }
         }
         let to_f64 = |c: &Integer| c.to_string().parse::<f64>().unwrap_or(f64::NAN);

@@ -206,21 +206,49 @@ pub const G: Var = parameter("g");
 /// Declares the variables after the parameters, in order: a constant each and
 /// the list of their names.
 macro_rules! variables {
-    ($($(#[doc = $doc:literal])* $constant:ident = $name:literal;)*) => {
+    (
+        model {
+            $($(#[doc = $doc:literal])* $constant:ident = $name:literal;)*
+        }
+        audit {
+            $($(#[doc = $audit_doc:literal])* $audit_constant:ident = $audit_name:literal;)*
+        }
+    ) => {
         #[allow(non_camel_case_types, clippy::upper_case_acronyms, dead_code)]
         #[repr(u16)]
         enum Position {
-            $($constant),*
+            $($constant,)*
+            $($audit_constant,)*
         }
         $(
             $(#[doc = $doc])*
             pub const $constant: Var = Var(PARAMETERS.len() as u16 + Position::$constant as u16);
         )*
-        const OTHER_NAMES: &[&str] = &[$($name),*];
+        /// The symbols of the audit's proofs (`wip-verify`): the controllers'
+        /// gains and references, the Lyapunov functions' terms, the polar
+        /// coordinates of Section VI, the parking law's symbols. The model's
+        /// derivation uses none of them; they share the one variable list so
+        /// that the audit's expressions live in the same canonical form.
+        pub mod audit {
+            use super::{Angle, Position, Var, PARAMETERS};
+            $(
+                $(#[doc = $audit_doc])*
+                pub const $audit_constant: Var = Var(PARAMETERS.len() as u16 + Position::$audit_constant as u16);
+            )*
+
+            /// The polar angle φ of O (Section VI, Fig. 5).
+            pub const PHI: Angle = Angle {
+                name: "phi",
+                sine: SIN_PHI,
+                cosine: COS_PHI,
+            };
+        }
+        const OTHER_NAMES: &[&str] = &[$($name,)* $($audit_name),*];
     };
 }
 
 variables! {
+    model {
     /// The position of the axle's midpoint O along X (m).
     X_O = "x_o";
     /// The position of O along Y (m).
@@ -279,6 +307,8 @@ variables! {
     W_1 = "w_1";
     /// The input w₂ after (33)–(34).
     W_2 = "w_2";
+    }
+    audit {
     /// The parking law's gain k_ρ.
     K_RHO = "k_rho";
     /// The parking law's gain k_h.
@@ -364,6 +394,7 @@ variables! {
     /// The parameter of sin α = (1 − u²)/(1 + u²), cos α = 2u/(1 + u²): u ∈ (0, ∞)
     /// runs over α ∈ (−π/2, π/2) (for the general model's sign conditions).
     U = "u";
+    }
 }
 
 /// The number of variables.
@@ -400,15 +431,9 @@ pub const PHI_L: Angle = Angle {
     sine: SIN_PHI_L,
     cosine: COS_PHI_L,
 };
-/// The polar angle φ of O (Section VI, Fig. 5), for the audit.
-pub const PHI: Angle = Angle {
-    name: "phi",
-    sine: SIN_PHI,
-    cosine: COS_PHI,
-};
 
 /// Every angle.
-pub const ANGLES: [Angle; 5] = [THETA, ALPHA, PHI_R, PHI_L, PHI];
+pub const ANGLES: [Angle; 5] = [THETA, ALPHA, PHI_R, PHI_L, audit::PHI];
 
 const fn linear(position: Var, rate: Var, acceleration: Var) -> Coordinate {
     Coordinate {

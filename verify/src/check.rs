@@ -209,8 +209,9 @@ pub enum Alternative {
 
 /// Parses a transcription; a failure is reported as an error naming it.
 pub fn transcribed(id: &str, text: &str) -> Result<Expr, AlgebraError> {
-    Expr::parse(text).map_err(|e| {
-        AlgebraError::UnknownSymbol(format!("transcription of {id} does not parse: {e}"))
+    Expr::parse(text).map_err(|e| AlgebraError::Transcription {
+        id: id.to_string(),
+        cause: Box::new(e),
     })
 }
 

@@ -18,11 +18,12 @@ use wip_derive::{AlgebraError, DerivedModel, Expr, Matrix};
 use crate::check::{difference_text, run_table, Alternative, Check, Claim, Method, Verdict};
 use crate::section4::closed_loop_in_w;
 use crate::section5::SteadyAcceleration;
-use wip_derive::variables::{
-    Var, ALPHA_DOT, ALPHA_M, ALPHA_R, ALPHA_R_DOT, C_Z, E_TRACK, F_SS, F_SS_SLOPE, K_A, K_AV, K_Q,
-    K_QV, K_R, K_SIGMA, K_V, K_W, LAMBDA, PHI, RHO, RHO_M, SIGMA, SIGMA_MINUS_ONE, THETA,
-    THETA_DOT, V, V_D, V_PHI, V_RHO, V_SS, V_SS_DOT, V_THETA, W_1, W_2, XI,
+use wip_derive::variables::audit::{
+    ALPHA_M, ALPHA_R, ALPHA_R_DOT, E_TRACK, F_SS, F_SS_SLOPE, K_A, K_AV, K_Q, K_QV, K_R, K_SIGMA,
+    K_V, K_W, LAMBDA, PHI, RHO, RHO_M, SIGMA, SIGMA_MINUS_ONE, V_D, V_PHI, V_RHO, V_SS, V_SS_DOT,
+    V_THETA, XI,
 };
+use wip_derive::variables::{Var, ALPHA_DOT, C_Z, THETA, THETA_DOT, V, W_1, W_2};
 
 /// The time derivative of `e` by the chain rule, given the rate of each
 /// variable it depends on (angles through their sine and cosine).

@@ -4,7 +4,8 @@
 //! g₁[6] gain the terms −M_b R c_x sin α and M_b R (R c_x sin α − c_x²).
 
 use wip_derive::feedback::{derive_feedback, Feedback};
-use wip_derive::variables::{Var, COS_ALPHA, I_WA, I_YY, M_B, M_W, R, SIN_ALPHA, U};
+use wip_derive::variables::audit::U;
+use wip_derive::variables::{Var, COS_ALPHA, I_WA, I_YY, M_B, M_W, R, SIN_ALPHA};
 use wip_derive::{AlgebraError, DerivedModel, Expr};
 
 use crate::check::{Check, Claim, Method, Verdict};

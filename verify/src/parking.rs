@@ -9,10 +9,10 @@
 use wip_derive::{AlgebraError, Expr, Matrix};
 
 use crate::check::{run_table, Check, Claim};
-use wip_derive::variables::{
-    COS_THETA, DELTA, DELTA_HAT, GAMMA, K_E, K_H, K_P, K_RHO, K_W, MU, RHO_P, SIN_THETA, S_D,
-    S_D_PRIME, THETA_DOT, V, X_O, Y_O,
+use wip_derive::variables::audit::{
+    DELTA, DELTA_HAT, GAMMA, K_E, K_H, K_P, K_RHO, K_W, MU, RHO_P, S_D, S_D_PRIME,
 };
+use wip_derive::variables::{COS_THETA, SIN_THETA, THETA_DOT, V, X_O, Y_O};
 
 /// The equation column of these checks: they belong to the parking law.
 const EQUATION: &str = "parking";

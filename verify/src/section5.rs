@@ -16,9 +16,8 @@ use crate::check::{run_table, transcribed, Check, Claim, Method, Verdict};
 use crate::paper::EQ_56_LIMIT;
 use crate::section2::row_parts;
 use crate::section4::{dot, gradient, ClosedLoop};
-use wip_derive::variables::{
-    ALPHA, ALPHA_DOT, COS_ALPHA, C_Z, H_COM, R, SIN_ALPHA, THETA_DOT, V, W_2,
-};
+use wip_derive::variables::audit::H_COM;
+use wip_derive::variables::{ALPHA, ALPHA_DOT, COS_ALPHA, C_Z, R, SIN_ALPHA, THETA_DOT, V, W_2};
 
 /// Whether `e` is free of sin α and affine in cos α; returns its values at
 /// cos α = 0 and cos α = 1 if so.
