@@ -27,8 +27,9 @@
 // so that `cargo xtask regenerate --check` stays true.
 #[rustfmt::skip]
 mod gen;
+pub mod general;
 mod runtime;
 
+pub use gen::kernels;
 pub use gen::paper::*;
-pub use gen::{general, kernels};
 pub use runtime::{LinearizeError, ParamError, State, Torques, EQUILIBRIUM_TOLERANCE};
