@@ -439,16 +439,22 @@ fn position_loop<C: SampledController>(
     with_traces: bool,
     (extremes, traces, approach): (&mut Extremes, &mut Traces, &mut Approach),
     observe: &mut impl FnMut(&Sample),
+    stop: &dyn Fn() -> bool,
 ) -> Result<(Trajectory, Vec<f64>, SafetyLayer<C>), SimulationError> {
     let mut safe = SafetyLayer::new(controller, run.safety)?;
-    let trajectory = run.simulation.run(&mut safe, run.initial, |s| {
-        extremes.observe(s);
-        approach.observe(s);
-        observe(s);
-        if with_traces {
-            traces.observe(s, lyapunov(&s.state));
-        }
-    })?;
+    let trajectory = run.simulation.run_until(
+        &mut safe,
+        run.initial,
+        |s| {
+            extremes.observe(s);
+            approach.observe(s);
+            observe(s);
+            if with_traces {
+                traces.observe(s, lyapunov(&s.state));
+            }
+        },
+        stop,
+    )?;
     let values = trajectory
         .samples
         .iter()
@@ -466,24 +472,30 @@ fn velocity_loop<C: SampledController>(
     with_traces: bool,
     (extremes, traces): (&mut Extremes, &mut Traces),
     observe: &mut impl FnMut(&Sample),
+    stop: &dyn Fn() -> bool,
 ) -> Result<(Trajectory, VelocityMetrics), SimulationError> {
     let mut safe = SafetyLayer::new(controller, run.safety)?;
     let (mut speed, mut heading) = (Settling::default(), Settling::default());
-    let trajectory = run.simulation.run(&mut safe, run.initial, |s| {
-        extremes.observe(s);
-        observe(s);
-        if with_traces {
-            traces.observe(s, f64::NAN);
-        }
-        speed.observe(
-            s.time,
-            (s.state[state::SPEED] - target.speed).abs() <= SPEED_BAND,
-        );
-        heading.observe(
-            s.time,
-            (s.state[state::YAW] - target.heading).abs() <= HEADING_BAND,
-        );
-    })?;
+    let trajectory = run.simulation.run_until(
+        &mut safe,
+        run.initial,
+        |s| {
+            extremes.observe(s);
+            observe(s);
+            if with_traces {
+                traces.observe(s, f64::NAN);
+            }
+            speed.observe(
+                s.time,
+                (s.state[state::SPEED] - target.speed).abs() <= SPEED_BAND,
+            );
+            heading.observe(
+                s.time,
+                (s.state[state::YAW] - target.heading).abs() <= HEADING_BAND,
+            );
+        },
+        stop,
+    )?;
     let metrics = VelocityMetrics {
         speed_target: target.speed,
         heading_target: target.heading,
@@ -505,7 +517,18 @@ pub fn run(run: &Run) -> Result<RunResult, SimulationError> {
 pub fn run_observed(
     run: &Run,
     with_traces: bool,
+    observe: impl FnMut(&Sample),
+) -> Result<RunResult, SimulationError> {
+    run_observed_until(run, with_traces, observe, &|| false)
+}
+
+/// [`run_observed`], checking `stop` before every sample: when it returns
+/// true the run ends with [`SimulationError::Interrupted`].
+pub fn run_observed_until(
+    run: &Run,
+    with_traces: bool,
     mut observe: impl FnMut(&Sample),
+    stop: &dyn Fn() -> bool,
 ) -> Result<RunResult, SimulationError> {
     let simulation = &run.simulation;
     let mut extremes = Extremes::new();
@@ -529,6 +552,7 @@ pub fn run_observed(
                 with_traces,
                 (&mut extremes, &mut traces),
                 &mut observe,
+                stop,
             )?;
             (
                 trajectory,
@@ -556,6 +580,7 @@ pub fn run_observed(
                 with_traces,
                 (&mut extremes, &mut traces),
                 &mut observe,
+                stop,
             )?;
             (
                 trajectory,
@@ -579,6 +604,7 @@ pub fn run_observed(
                 with_traces,
                 (&mut extremes, &mut traces, &mut approach),
                 &mut observe,
+                stop,
             )?;
             let PositionStatistics {
                 updates,
@@ -630,6 +656,7 @@ pub fn run_observed(
                 with_traces,
                 (&mut extremes, &mut traces, &mut approach),
                 &mut observe,
+                stop,
             )?;
             let ParkingStatistics {
                 updates,
@@ -694,9 +721,17 @@ pub fn run_observed(
 
 /// Runs every run of a scenario; the first failure stops it, naming the run.
 pub fn run_scenario(scenario: &Scenario) -> Result<Vec<RunResult>, (String, SimulationError)> {
+    run_scenario_until(scenario, &|| false)
+}
+
+/// [`run_scenario`], checking `stop` before every sample of every run.
+pub fn run_scenario_until(
+    scenario: &Scenario,
+    stop: &dyn Fn() -> bool,
+) -> Result<Vec<RunResult>, (String, SimulationError)> {
     scenario
         .runs
         .iter()
-        .map(|r| run(r).map_err(|e| (r.name.clone(), e)))
+        .map(|r| run_observed_until(r, true, |_| {}, stop).map_err(|e| (r.name.clone(), e)))
         .collect()
 }

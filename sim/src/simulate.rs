@@ -102,6 +102,19 @@ pub enum SimulationError {
         /// What happened, in words.
         reason: String,
     },
+    /// The adaptive integrator needed more than [`MAX_INTEGRATION_STEPS`]
+    /// steps: the tolerance asks for more work than a run may take.
+    WorkLimit {
+        /// The time reached, s.
+        time: f64,
+        /// The steps taken by then.
+        steps: u64,
+    },
+    /// The run was stopped from outside (Ctrl-C or SIGTERM).
+    Interrupted {
+        /// The time reached, s.
+        time: f64,
+    },
 }
 
 impl fmt::Display for SimulationError {
@@ -116,6 +129,11 @@ impl fmt::Display for SimulationError {
                 "the run diverged at t = {time} s ({reason}); state [x_o, y_o, θ, α, α̇, v, θ̇] = {:?}",
                 state.as_slice()
             ),
+            SimulationError::WorkLimit { time, steps } => write!(
+                f,
+                "the integrator took {steps} steps by t = {time} s, over the limit of {MAX_INTEGRATION_STEPS} steps per run: raise `integrator.tolerance`"
+            ),
+            SimulationError::Interrupted { time } => write!(f, "interrupted at t = {time} s"),
         }
     }
 }
@@ -130,6 +148,16 @@ impl From<ControlError> for SimulationError {
 
 /// The longest measurement delay accepted, in samples.
 pub const MAX_MEASUREMENT_DELAY: usize = 1000;
+
+/// The most samples one run may take (horizon × sample rate): ten million, a
+/// bound on the memory and time of one run before it starts (a 1 kHz
+/// controller for 2.8 hours).
+pub const MAX_SAMPLES: usize = 10_000_000;
+
+/// The most integration steps one run may take: RK4 steps, or the accepted
+/// and rejected steps of Dormand–Prince. A hundred million RK4 steps of the
+/// full model take about a minute on one core.
+pub const MAX_INTEGRATION_STEPS: u64 = 100_000_000;
 
 fn invalid(name: impl Into<String>, value: f64, accepted: &'static str) -> SimulationError {
     SimulationError::InvalidSetting {
@@ -184,6 +212,13 @@ impl Simulation {
         }
         if !(self.horizon > 0.0 && self.horizon <= 1e5) {
             return Err(invalid("horizon", self.horizon, "in (0, 1e5] s"));
+        }
+        if !(self.horizon / self.sample_period <= MAX_SAMPLES as f64) {
+            return Err(invalid(
+                "horizon",
+                self.horizon,
+                "at most 1e7 samples per run: horizon × sample_rate <= 1e7",
+            ));
         }
         if self.output_stride == 0 {
             return Err(invalid("output_stride", 0.0, "a whole number >= 1"));
@@ -260,7 +295,17 @@ impl Simulation {
         self.plant().params.validate().map_err(from_param)?;
         match self.integrator {
             Integrator::Rk4 { step } if !(step.is_finite() && step > 0.0) => {
-                Err(invalid("step", step, "finite and > 0 s"))
+                Err(invalid("integrator.step", step, "finite and > 0 s"))
+            }
+            Integrator::Rk4 { step }
+                if !((self.sample_period / step).ceil() * self.sample_count() as f64
+                    <= MAX_INTEGRATION_STEPS as f64) =>
+            {
+                Err(invalid(
+                    "integrator.step",
+                    step,
+                    "at least horizon / 1e8 s: at most 1e8 RK4 steps per run",
+                ))
             }
             Integrator::DormandPrince(dp) => dp
                 .validate::<7>()
@@ -277,7 +322,19 @@ impl Simulation {
         &self,
         controller: &mut SafetyLayer<C>,
         initial: State,
+        observe: impl FnMut(&Sample),
+    ) -> Result<Trajectory, SimulationError> {
+        self.run_until(controller, initial, observe, &|| false)
+    }
+
+    /// [`Simulation::run`], checking `stop` before every sample: when it
+    /// returns true the run ends with [`SimulationError::Interrupted`].
+    pub fn run_until<C: SampledController>(
+        &self,
+        controller: &mut SafetyLayer<C>,
+        initial: State,
         mut observe: impl FnMut(&Sample),
+        stop: &dyn Fn() -> bool,
     ) -> Result<Trajectory, SimulationError> {
         self.validate()?;
         if let Some(bad) = initial.iter().position(|v| !v.is_finite()) {
@@ -302,8 +359,15 @@ impl Simulation {
         };
         let mut state = initial;
         let mut applied = Torques::zeros();
+        let mut steps = 0u64;
         for index in 0..count {
             let time = index as f64 * period;
+            if stop() {
+                return Err(SimulationError::Interrupted { time });
+            }
+            if steps > MAX_INTEGRATION_STEPS {
+                return Err(SimulationError::WorkLimit { time, steps });
+            }
             pending.push_back(sensor.measure(&state));
             let (command, pitch_reference, saturated) = if pending.len() > delay {
                 let measurement = pending.pop_front().unwrap_or(state);
@@ -342,16 +406,17 @@ impl Simulation {
             );
             let delay_time = imperfections.computation_delay;
             if delay_time > 0.0 {
-                state = self.hold(&plant, &state, &applied, time, delay_time)?;
+                state = self.hold(&plant, &state, &applied, time, delay_time, &mut steps)?;
                 state = self.hold(
                     &plant,
                     &state,
                     &motor,
                     time + delay_time,
                     period - delay_time,
+                    &mut steps,
                 )?;
             } else {
-                state = self.hold(&plant, &state, &motor, time, period)?;
+                state = self.hold(&plant, &state, &motor, time, period, &mut steps)?;
             }
             applied = motor;
             if !(state[state::PITCH].abs() < core::f64::consts::FRAC_PI_2) {
@@ -380,7 +445,8 @@ impl Simulation {
         })
     }
 
-    /// Integrates the plant over `duration` with the motor torques held.
+    /// Integrates the plant over `duration` with the motor torques held,
+    /// adding the integration steps it took to `steps`.
     fn hold(
         &self,
         plant: &Plant,
@@ -388,20 +454,47 @@ impl Simulation {
         torques: &Torques,
         time: f64,
         duration: f64,
+        steps: &mut u64,
     ) -> Result<State, SimulationError> {
         let plant = *plant;
         let held = *torques;
         let mut rhs = move |_: f64, x: &State| plant.derivative(x, &held);
         let result = match self.integrator {
             Integrator::Rk4 { step } => {
-                let steps = (duration / step).ceil().max(1.0);
-                rk4(&mut rhs, time, *state, time + duration, duration / steps)
+                let count = (duration / step).ceil().max(1.0);
+                *steps += count as u64;
+                rk4(&mut rhs, time, *state, time + duration, duration / count)
             }
             Integrator::DormandPrince(dp) => dp
                 .integrate(&mut rhs, time, *state, time + duration)
-                .map(|(x, _)| x),
+                .map(|(x, statistics)| {
+                    *steps += (statistics.accepted + statistics.rejected) as u64;
+                    x
+                }),
         };
-        result.map_err(|error| integration_error(error, state))
+        result.map_err(|error| match error {
+            // Name the first rate that is not finite at the last finite state:
+            // the quantity that diverged, not only that something did.
+            IntegrateError::Diverged { time, state } => {
+                let rate = plant.derivative(&state, &held);
+                let reason = match STATE_NAMES
+                    .iter()
+                    .zip(rate.iter())
+                    .find(|(_, value)| !value.is_finite())
+                {
+                    Some((name, value)) => format!(
+                        "d({name})/dt = {value} at the last finite state: the state stopped being finite"
+                    ),
+                    None => "the state stopped being finite within one step".to_string(),
+                };
+                SimulationError::Diverged {
+                    time,
+                    state,
+                    reason,
+                }
+            }
+            other => integration_error(other, state),
+        })
     }
 }
 

@@ -12,7 +12,7 @@ use wip_control::velocity::{VelocityGains, VelocityTarget};
 use wip_dynamics::{Params, State};
 
 use super::{
-    error, output_stride, ControllerSpec, Run, Scenario, ScenarioError, BUILT_IN,
+    error, output_stride, Claim, ControllerSpec, Run, Scenario, ScenarioError, BUILT_IN,
     DEFAULT_OUTPUT_RATE, DEFAULT_SIGMA, POSITION_SAMPLE_RATE, RHO_MAX_FACTOR, VELOCITY_SAMPLE_RATE,
 };
 use crate::simulate::{Integrator, Simulation};
@@ -31,6 +31,7 @@ pub(crate) fn default_simulation(params: Params, horizon: f64, rate: f64) -> Sim
 }
 
 /// A velocity-controller run with Table I's gains for `alpha_m`.
+#[allow(clippy::too_many_arguments)]
 fn velocity_run(
     name: &str,
     label: &str,
@@ -39,6 +40,7 @@ fn velocity_run(
     initial: State,
     alpha_m: f64,
     target: VelocityTarget,
+    claim: Claim,
 ) -> Run {
     Run {
         name: name.to_string(),
@@ -51,16 +53,25 @@ fn velocity_run(
             target,
         },
         safety: SafetyLimits::OFF,
+        claim,
     }
 }
 
 /// Fig. 3: a stop command v_d = 0, θ_d = π/6 from v = 1 m/s, α = π/18, with
-/// α_m = π/9, for c_z = R and c_z = 3R; 30 s.
+/// α_m = π/9, for c_z = R and c_z = 3R; 30 s. Its claim: stopped and
+/// holding the heading, |v| ≤ 0.05 m/s and |θ − π/6| ≤ 0.01 rad, from 20 s on.
 #[must_use]
 pub fn fig3() -> Scenario {
     let target = VelocityTarget {
         speed: 0.0,
         heading: PI / 6.0,
+    };
+    let claim = Claim::Velocity {
+        speed: target.speed,
+        heading: Some(target.heading),
+        from: 20.0,
+        speed_band: 0.05,
+        heading_band: 0.01,
     };
     let initial = State::from([0.0, 0.0, 0.0, PI / 18.0, 0.0, 1.0, 0.0]);
     let runs = [
@@ -71,7 +82,7 @@ pub fn fig3() -> Scenario {
     .map(|(name, label, multiple)| {
         let mut params = Params::table_i();
         params.c_z = multiple * params.r;
-        velocity_run(name, label, params, 30.0, initial, PI / 9.0, target)
+        velocity_run(name, label, params, 30.0, initial, PI / 9.0, target, claim)
     })
     .collect();
     Scenario {
@@ -144,12 +155,21 @@ pub fn lqr() -> Scenario {
 
 /// Fig. 4: a step command v_d = 7 m/s, θ_d = π/6 from rest, for α_m = π/9 and
 /// π/4; 60 s. The paper does not say which c_z of Table I; we take c_z = R,
-/// the first value of Table I (the one of `Params::table_i`).
+/// the first value of Table I (the one of `Params::table_i`). Its claim:
+/// 7 m/s held, |v − 7| ≤ 0.1 m/s, over the last 10 s.
 #[must_use]
 pub fn fig4() -> Scenario {
     let target = VelocityTarget {
         speed: 7.0,
         heading: PI / 6.0,
+    };
+    let horizon = 60.0;
+    let claim = Claim::Velocity {
+        speed: target.speed,
+        heading: None,
+        from: horizon - 10.0,
+        speed_band: 0.1,
+        heading_band: 0.0,
     };
     let runs = [
         ("fig4-am-20", "α_m = 20°", PI / 9.0),
@@ -161,10 +181,11 @@ pub fn fig4() -> Scenario {
             name,
             label,
             Params::table_i(),
-            60.0,
+            horizon,
             State::zeros(),
             alpha_m,
             target,
+            claim,
         )
     })
     .collect();
@@ -189,7 +210,8 @@ pub fn position_gains(params: &Params, alpha_max: f64, sigma: f64, rho_max: f64)
 pub const FIG7_ALPHA_MAX: f64 = PI / 36.0;
 
 /// Fig. 7: position stabilization from ρ = 2.5 m, φ = −π/3, θ = 0, θ̇ = 0.1 rad/s,
-/// v = 0.25 m/s with c_z = 2R and α_max = 5° (Table II); 35 s.
+/// v = 0.25 m/s with c_z = 2R and α_max = 5° (Table II); 35 s. Its claim:
+/// ρ(35 s) ≤ 0.45 m (the nominal run reaches 0.400 m) with |α| ≤ α_max.
 #[must_use]
 pub fn fig7() -> Scenario {
     let mut params = Params::table_i();
@@ -208,6 +230,10 @@ pub fn fig7() -> Scenario {
             rho_max,
         },
         safety: SafetyLimits::OFF,
+        claim: Claim::Position {
+            rho_bound: 0.45,
+            pitch_bound: alpha_max,
+        },
     };
     Scenario {
         name: "fig7".into(),
@@ -231,13 +257,18 @@ pub fn parking_twin(run: &Run) -> Option<Run> {
 }
 
 /// The run with its controller replaced by the parking law with its default
-/// gains and the pitch limit `alpha_max` (rad); everything else as it was.
+/// gains and the pitch limit `alpha_max` (rad), and the parking law's claim:
+/// ρ at the end ≤ 0.01 m with |α| ≤ `alpha_max`. Everything else as it was.
 #[must_use]
 pub fn with_parking_law(run: &Run, alpha_max: f64) -> Run {
     let mut twin = run.clone();
     twin.controller = ControllerSpec::Parking {
         gains: ParkingGains::default_gains(),
         alpha_max,
+    };
+    twin.claim = Claim::Position {
+        rho_bound: 0.01,
+        pitch_bound: alpha_max,
     };
     twin
 }

@@ -18,8 +18,8 @@ use wip_dynamics::{state, Params, State};
 
 use super::builtin::position_gains;
 use super::{
-    check_pitch_limit, check_range, error, output_stride, ControllerKind, ControllerSpec, Overlay,
-    Run, Scenario, ScenarioError, DEFAULT_OUTPUT_RATE, DEFAULT_SIGMA, LQR_PITCH_LIMIT,
+    check_pitch_limit, check_range, error, output_stride, Claim, ControllerKind, ControllerSpec,
+    Overlay, Run, Scenario, ScenarioError, DEFAULT_OUTPUT_RATE, DEFAULT_SIGMA, LQR_PITCH_LIMIT,
     POSITION_SAMPLE_RATE, RHO_MAX_FACTOR, VELOCITY_SAMPLE_RATE,
 };
 use crate::integrate::DormandPrince;
@@ -45,6 +45,22 @@ struct ScenarioFile {
     integrator: Option<IntegratorFile>,
     safety: Option<SafetyFile>,
     imperfections: Option<ImperfectionsFile>,
+    claim: Option<ClaimFile>,
+}
+
+/// The `[claim]` table: what a robustness study judges the run by. Every key
+/// has a default by the controller's kind (see [`claim_of`]).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ClaimFile {
+    /// Velocity kinds: judged from this time on, s.
+    from: Option<f64>,
+    /// Velocity kinds: the band of |v − v_d|, m/s.
+    speed_band: Option<f64>,
+    /// Velocity kinds: the band of |θ − θ_d|, rad.
+    heading_band: Option<f64>,
+    /// Position kinds: the bound on ρ at the end, m.
+    rho_bound: Option<f64>,
 }
 
 /// A file of `[safety]` and `[imperfections]` tables only, applied to every
@@ -420,6 +436,7 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
     params
         .validate()
         .map_err(|e| error(format!("params: {e}")))?;
+    check_physical(&params)?;
 
     let i = file.initial.unwrap_or_default();
     if (i.rho.is_some() || i.phi.is_some()) && (i.x_o.is_some() || i.y_o.is_some()) {
@@ -431,8 +448,13 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
         (None, None) => (i.x_o.unwrap_or(0.0), i.y_o.unwrap_or(0.0)),
         (rho, phi) => {
             let rho = rho.unwrap_or(0.0);
-            let rho = check_range("initial.rho", rho, rho >= 0.0, "finite and >= 0 m")?;
-            let phi = phi.unwrap_or(0.0);
+            let rho = check_range(
+                "initial.rho",
+                rho,
+                (0.0..=1e6).contains(&rho),
+                "in [0, 1e6] m",
+            )?;
+            let phi = check_range("initial.phi", phi.unwrap_or(0.0), true, "finite (rad)")?;
             (rho * phi.cos(), rho * phi.sin())
         }
     };
@@ -445,8 +467,28 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
         i.v.unwrap_or(0.0),
         i.theta_dot.unwrap_or(0.0),
     ]);
-    for (index, key) in STATE_NAMES.iter().enumerate() {
-        check_range(&format!("initial.{key}"), initial[index], true, "finite")?;
+    // Physical ranges of a start: a robot within 1000 km of the origin, a
+    // heading within 1000 rad (160 turns), rates and a speed no wheeled
+    // inverted pendulum reaches (100 rad/s, 100 m/s). Beyond them a run is
+    // numbers, not a robot, and its CSV rows grow without bound.
+    let state_ranges: [(f64, &str); 7] = [
+        (1e6, "in [-1e6, 1e6] m"),
+        (1e6, "in [-1e6, 1e6] m"),
+        (1e3, "in [-1e3, 1e3] rad"),
+        (PI / 2.0, "|α(t₀)| < π/2 rad"),
+        (100.0, "in [-100, 100] rad/s"),
+        (MAX_SPEED, "in [-100, 100] m/s"),
+        (100.0, "in [-100, 100] rad/s"),
+    ];
+    for ((key, (bound, accepted)), value) in
+        STATE_NAMES.iter().zip(state_ranges).zip(initial.iter())
+    {
+        check_range(
+            &format!("initial.{key}"),
+            *value,
+            value.abs() <= bound,
+            accepted,
+        )?;
     }
     check_range(
         "initial.alpha",
@@ -470,7 +512,9 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
                     return Err(error("integrator: `step` applies to method \"rk4\", not \"dormand-prince\""));
                 }
                 let tolerance = tolerance.unwrap_or(1e-9);
-                let tolerance = check_range("integrator.tolerance", tolerance, tolerance > 0.0 && tolerance < 1.0, "in (0, 1)")?;
+                // Below 1e-14 the f64 rounding of one step is larger than the
+                // tolerance, and the step size collapses.
+                let tolerance = check_range("integrator.tolerance", tolerance, (1e-14..1.0).contains(&tolerance), "in [1e-14, 1)")?;
                 Integrator::DormandPrince(DormandPrince::with_tolerance(tolerance))
             }
             other => {
@@ -482,12 +526,11 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
     };
     let mut simulation = Simulation::new(params, 1.0 / rate, horizon, integrator);
     let output_rate = file.output_rate.unwrap_or(DEFAULT_OUTPUT_RATE.min(rate));
-    check_range(
-        "output_rate",
-        output_rate,
-        output_rate > 0.0 && output_rate <= rate,
-        "in (0, sample_rate] Hz",
-    )?;
+    if !(output_rate > 0.0 && output_rate <= rate) {
+        return Err(error(format!(
+            "invalid value `output_rate` = {output_rate}: accepted values are in (0, {rate}] Hz (the sample rate)"
+        )));
+    }
     simulation.output_stride = output_stride(rate, output_rate);
     let safety = file
         .safety
@@ -499,13 +542,33 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
     }
     simulation.validate().map_err(|e| error(e.to_string()))?;
 
+    let tables = [
+        (
+            ControllerKind::Velocity,
+            "velocity",
+            file.velocity.is_some(),
+        ),
+        (ControllerKind::Lqr, "lqr", file.lqr.is_some()),
+        (
+            ControllerKind::Position,
+            "position",
+            file.position.is_some(),
+        ),
+        (ControllerKind::Parking, "parking", file.parking.is_some()),
+    ];
+    for (kind, table, given) in tables {
+        if given && kind != file.controller {
+            let used = tables
+                .iter()
+                .find(|(k, _, _)| *k == file.controller)
+                .map_or("", |(_, name, _)| *name);
+            return Err(error(format!(
+                "a [{table}] table is given but controller = \"{used}\": a scenario runs one controller, and only its table ([{used}]) is read"
+            )));
+        }
+    }
     let controller = match file.controller {
         ControllerKind::Velocity => {
-            if file.position.is_some() {
-                return Err(error(
-                    "a [position] table is given but controller = \"velocity\"",
-                ));
-            }
             let v = file.velocity.ok_or_else(|| {
                 error(
                     "controller = \"velocity\" needs a [velocity] table (speed, heading, alpha_m)",
@@ -531,8 +594,18 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
             gains
                 .validate()
                 .map_err(|e| error(format!("velocity: {e}")))?;
-            let speed = check_range("velocity.speed", v.speed, true, "finite (m/s)")?;
-            let heading = check_range("velocity.heading", v.heading, true, "finite (rad)")?;
+            let speed = check_range(
+                "velocity.speed",
+                v.speed,
+                v.speed.abs() <= MAX_SPEED,
+                "in [-100, 100] m/s",
+            )?;
+            let heading = check_range(
+                "velocity.heading",
+                v.heading,
+                v.heading.abs() <= 1e3,
+                "in [-1e3, 1e3] rad",
+            )?;
             ControllerSpec::Velocity {
                 gains,
                 alpha_m,
@@ -540,11 +613,6 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
             }
         }
         ControllerKind::Lqr => {
-            if file.velocity.is_some() || file.position.is_some() {
-                return Err(error(
-                    "a [velocity] or [position] table is given but controller = \"lqr\"",
-                ));
-            }
             let l = file.lqr.ok_or_else(|| {
                 error("controller = \"lqr\" needs an [lqr] table (speed, heading)")
             })?;
@@ -560,8 +628,18 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
                 speed_integral: l.speed_integral_weight.unwrap_or(d.speed_integral),
                 torque: l.torque_weight.unwrap_or(d.torque),
             };
-            let speed = check_range("lqr.speed", l.speed, true, "finite (m/s)")?;
-            let heading = check_range("lqr.heading", l.heading, true, "finite (rad)")?;
+            let speed = check_range(
+                "lqr.speed",
+                l.speed,
+                l.speed.abs() <= MAX_SPEED,
+                "in [-100, 100] m/s",
+            )?;
+            let heading = check_range(
+                "lqr.heading",
+                l.heading,
+                l.heading.abs() <= 1e3,
+                "in [-1e3, 1e3] rad",
+            )?;
             let target = VelocityTarget { speed, heading };
             // The design runs here, so that bad weights are an error naming them.
             wip_control::lqr_velocity::LqrVelocityController::new(
@@ -579,11 +657,6 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
             }
         }
         ControllerKind::Position => {
-            if file.velocity.is_some() {
-                return Err(error(
-                    "a [velocity] table is given but controller = \"position\"",
-                ));
-            }
             let p = file.position.ok_or_else(|| {
                 error("controller = \"position\" needs a [position] table (alpha_max)")
             })?;
@@ -620,11 +693,6 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
             }
         }
         ControllerKind::Parking => {
-            if file.velocity.is_some() || file.position.is_some() || file.lqr.is_some() {
-                return Err(error(
-                    "a [velocity], [lqr] or [position] table is given but controller = \"parking\"",
-                ));
-            }
             let p = file.parking.ok_or_else(|| {
                 error("controller = \"parking\" needs a [parking] table (alpha_max)")
             })?;
@@ -654,6 +722,7 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
             ControllerSpec::Parking { gains, alpha_max }
         }
     };
+    let claim = claim_of(file.claim, &controller, horizon, &initial)?;
     let run = Run {
         name: name.clone(),
         label: name.clone(),
@@ -661,10 +730,155 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
         initial,
         controller,
         safety,
+        claim,
     };
     Ok(Scenario {
         name: name.clone(),
         title: name,
         runs: vec![run],
     })
+}
+
+/// The largest speed a scenario may start at or command, m/s: faster than any
+/// wheeled inverted pendulum (a Segway's top speed is 5.6 m/s).
+pub const MAX_SPEED: f64 = 100.0;
+
+/// The parameters of a rigid robot: each in its physical range, and the
+/// principal moments of inertia of the body and of each wheel satisfying the
+/// triangle inequality (no moment exceeds the sum of the other two).
+///
+/// The ranges (why): masses in [1e-3, 1e4] kg, from a 1 g micro-robot to a
+/// 10 t vehicle; lengths (R, b, c_z) in [1e-3, 10] m, from a millimetre to a
+/// body 10 m tall; moments of inertia in [1e-9, 1e6] kg m², the products of
+/// those masses and lengths squared; g in [0, 100] m/s², from free fall to ten
+/// times the Earth's. Outside them the model's terms span so many orders of
+/// magnitude that the controllers' gains and the integrator's steps stop
+/// meaning anything physical.
+fn check_physical(params: &Params) -> Result<(), ScenarioError> {
+    let ranges: [(&str, f64, (f64, f64), &str); 11] = [
+        ("m_b", params.m_b, (1e-3, 1e4), "in [1e-3, 1e4] kg"),
+        ("m_w", params.m_w, (1e-3, 1e4), "in [1e-3, 1e4] kg"),
+        ("r", params.r, (1e-3, 10.0), "in [1e-3, 10] m"),
+        ("c_z", params.c_z, (1e-3, 10.0), "in [1e-3, 10] m"),
+        ("b", params.b, (1e-3, 10.0), "in [1e-3, 10] m"),
+        ("i_xx", params.i_xx, (1e-9, 1e6), "in [1e-9, 1e6] kg m²"),
+        ("i_yy", params.i_yy, (1e-9, 1e6), "in [1e-9, 1e6] kg m²"),
+        ("i_zz", params.i_zz, (1e-9, 1e6), "in [1e-9, 1e6] kg m²"),
+        ("i_wa", params.i_wa, (1e-9, 1e6), "in [1e-9, 1e6] kg m²"),
+        ("i_wd", params.i_wd, (1e-9, 1e6), "in [1e-9, 1e6] kg m²"),
+        ("g", params.g, (0.0, 100.0), "in [0, 100] m/s²"),
+    ];
+    for (key, value, (low, high), accepted) in ranges {
+        if !(low..=high).contains(&value) {
+            return Err(error(format!(
+                "invalid value `params.{key}` = {value}: accepted values are {accepted} (physical ranges: see `check_physical`)"
+            )));
+        }
+    }
+    // The paper's Table I rounds I_wa = 0.15625 and I_wd = 0.078125 to four
+    // digits, which breaks I_wa <= 2 I_wd by 0.06 %: a tolerance of 0.1 %
+    // accepts that rounding and nothing a rigid body cannot be by more.
+    let slack = 1.0 + 1e-3;
+    let body = [
+        (
+            "i_xx",
+            params.i_xx,
+            params.i_yy + params.i_zz,
+            "i_yy + i_zz",
+        ),
+        (
+            "i_yy",
+            params.i_yy,
+            params.i_xx + params.i_zz,
+            "i_xx + i_zz",
+        ),
+        (
+            "i_zz",
+            params.i_zz,
+            params.i_xx + params.i_yy,
+            "i_xx + i_yy",
+        ),
+        ("i_wa", params.i_wa, 2.0 * params.i_wd, "2 i_wd"),
+    ];
+    for (key, value, sum, of) in body {
+        if value > sum * slack {
+            return Err(error(format!(
+                "invalid value `params.{key}` = {value}: no rigid body has a principal moment of inertia above the sum of the other two; accepted values are <= {of} = {sum} kg m²"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The claim of a scenario file's run: the `[claim]` table's keys, each by
+/// default: for a velocity controller or the LQR, |v − v_d| ≤ 0.05 m/s
+/// (`speed_band`) and |θ − θ_d| ≤ 0.01 rad (`heading_band`) from 90 % of the
+/// horizon on (`from`); for a position law, ρ at the end ≤ 0.2 ρ(t₀)
+/// (`rho_bound`) with |α| ≤ its α_max. A claim must judge something: `from`
+/// lies inside the horizon, and ρ(t₀) > 0 when `rho_bound` is not given.
+fn claim_of(
+    file: Option<ClaimFile>,
+    controller: &ControllerSpec,
+    horizon: f64,
+    initial: &State,
+) -> Result<Claim, ScenarioError> {
+    let table = file.unwrap_or(ClaimFile {
+        from: None,
+        speed_band: None,
+        heading_band: None,
+        rho_bound: None,
+    });
+    match controller {
+        ControllerSpec::Velocity { target, .. } | ControllerSpec::Lqr { target, .. } => {
+            if table.rho_bound.is_some() {
+                return Err(error(
+                    "`claim.rho_bound` applies to a position controller; a velocity controller's claim takes from, speed_band and heading_band",
+                ));
+            }
+            let from = table.from.unwrap_or(0.9 * horizon);
+            if !(from.is_finite() && from >= 0.0 && from < horizon) {
+                return Err(error(format!(
+                    "invalid value `claim.from` = {from}: accepted values are in [0, {horizon}) s (before the horizon, so that the claim judges at least one sample)"
+                )));
+            }
+            let speed_band = check_range(
+                "claim.speed_band",
+                table.speed_band.unwrap_or(0.05),
+                table.speed_band.unwrap_or(0.05) > 0.0,
+                "finite and > 0 m/s",
+            )?;
+            let heading_band = check_range(
+                "claim.heading_band",
+                table.heading_band.unwrap_or(0.01),
+                table.heading_band.unwrap_or(0.01) > 0.0,
+                "finite and > 0 rad",
+            )?;
+            Ok(Claim::Velocity {
+                speed: target.speed,
+                heading: Some(target.heading),
+                from,
+                speed_band,
+                heading_band,
+            })
+        }
+        ControllerSpec::Position { alpha_max, .. } | ControllerSpec::Parking { alpha_max, .. } => {
+            if table.from.is_some() || table.speed_band.is_some() || table.heading_band.is_some() {
+                return Err(error(
+                    "`claim.from`, `claim.speed_band` and `claim.heading_band` apply to a velocity controller; a position controller's claim takes rho_bound",
+                ));
+            }
+            let rho0 = initial[state::X_O].hypot(initial[state::Y_O]);
+            let rho_bound = table.rho_bound.unwrap_or(0.2 * rho0);
+            let rho_bound = check_range(
+                "claim.rho_bound",
+                rho_bound,
+                rho_bound > 0.0,
+                "finite and > 0 m (by default 0.2 rho(t0), which needs a start away from the origin)",
+            )?;
+            Ok(Claim::Position {
+                rho_bound,
+                pitch_bound: *alpha_max,
+            })
+        }
+    }
 }
