@@ -2,73 +2,19 @@
 //! the parsers of the values clap cannot check by type alone.
 
 use std::io::{IsTerminal as _, Write as _};
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use wip_cli::output::{check_writable, write_outputs};
 use wip_cli::robustness::{
     read_shards, with_baselines, write_shard, write_study, Progress, Shard, Study, DEFAULT_LEVELS,
+    STUDY_SCENARIOS,
 };
-use wip_sim::run::run_scenario;
+use wip_cli::signals;
+use wip_sim::run::run_scenario_until;
 use wip_sim::scenario::{overlay_from_file, resolve, Overlay};
+use wip_sim::simulate::SimulationError;
 
-use crate::{PositionSweep, Robustness, RobustnessMerge, SimulateScenario};
-
-/// Set by the Ctrl-C handler: the trials not yet started are skipped and
-/// nothing is written.
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
-
-/// A whole number from `LOW` to `HIGH`.
-pub fn whole<const LOW: u64, const HIGH: u64>(text: &str) -> Result<usize, String> {
-    match text.parse::<u64>() {
-        Ok(n) if (LOW..=HIGH).contains(&n) => usize::try_from(n).map_err(|e| e.to_string()),
-        _ => Err(format!(
-            "accepted values are whole numbers from {LOW} to {HIGH}"
-        )),
-    }
-}
-
-/// A seed: a whole number from 0 to 2^64 - 1.
-pub fn seed(text: &str) -> Result<u64, String> {
-    text.parse()
-        .map_err(|_| format!("accepted values are whole numbers from 0 to {}", u64::MAX))
-}
-
-/// A rate in Hz: a positive number (the scenario checks it against its sample rate).
-pub fn rate(text: &str) -> Result<f64, String> {
-    text.parse()
-        .map_err(|_| "accepted values are a number in (0, sample_rate] Hz".to_string())
-}
-
-/// The uncertainty levels of `--levels`, per cent.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Levels(pub Vec<f64>);
-
-/// Comma-separated per cents in [0, 100), each once.
-pub fn levels(text: &str) -> Result<Levels, String> {
-    let mut levels = Vec::new();
-    for part in text.split(',') {
-        let level: f64 = part
-            .trim()
-            .parse()
-            .map_err(|_| "accepted values are comma-separated per cents in [0, 100)".to_string())?;
-        if !(0.0..100.0).contains(&level) {
-            return Err(format!(
-                "invalid level `{part}`: accepted values are per cents in [0, 100)"
-            ));
-        }
-        if levels.contains(&level) {
-            return Err(format!("level `{part}` is given twice"));
-        }
-        levels.push(level);
-    }
-    Ok(Levels(levels))
-}
-
-/// `k/n` with 1 <= k <= n.
-pub fn shard(text: &str) -> Result<Shard, String> {
-    Shard::parse(text).map_err(|e| e.to_string())
-}
+use wip_cli::arguments::{PositionSweep, Robustness, RobustnessMerge, SimulateScenario};
 
 /// `wip simulate <scenario> --out DIR …`.
 pub fn simulate(arguments: &SimulateScenario) -> Result<(), String> {
@@ -86,7 +32,12 @@ pub fn simulate(arguments: &SimulateScenario) -> Result<(), String> {
     }
     scenario.check_output_budget().map_err(|e| e.to_string())?;
     check_writable(out).map_err(|e| e.to_string())?;
-    let results = run_scenario(&scenario).map_err(|(name, e)| format!("run `{name}`: {e}"))?;
+    signals::install();
+    let results =
+        run_scenario_until(&scenario, &signals::interrupted).map_err(|(name, e)| match e {
+            SimulationError::Interrupted { .. } => "interrupted: nothing was written".to_string(),
+            e => format!("run `{name}`: {e}"),
+        })?;
     let written = write_outputs(out, &scenario, &results).map_err(|e| e.to_string())?;
     // The report goes to stdout; a closed pipe (`wip … | head -1`) is not an error.
     let mut stdout = std::io::stdout().lock();
@@ -140,6 +91,14 @@ pub fn simulate(arguments: &SimulateScenario) -> Result<(), String> {
 
 /// `wip robustness <scenario> --trials N --seed S --out DIR …`.
 pub fn study(arguments: &Robustness) -> Result<(), String> {
+    let is_file = arguments.scenario.ends_with(".toml");
+    if !is_file && !STUDY_SCENARIOS.contains(&arguments.scenario.as_str()) {
+        return Err(format!(
+            "unknown scenario `{}` for a study: accepted values are {} or a path to a .toml file (`lqr` and `position` pair the paper's controllers with their baselines, which every study does by itself)",
+            arguments.scenario,
+            STUDY_SCENARIOS.join(", ")
+        ));
+    }
     let scenario = resolve(&arguments.scenario).map_err(|e| e.to_string())?;
     let (trials, seed, out) = (arguments.trials, arguments.seed, &arguments.out);
     let shard = arguments.shard.unwrap_or(Shard::ALL);
@@ -164,6 +123,7 @@ pub fn study(arguments: &Robustness) -> Result<(), String> {
     // Every trial's settings are checked before any runs.
     let mut check = study.scenario.clone();
     check.apply(&study.overlay).map_err(|e| e.to_string())?;
+    study.validate(shard).map_err(|e| e.to_string())?;
     check_writable(out).map_err(|e| e.to_string())?;
 
     let total = study.shard_size(shard);
@@ -178,10 +138,10 @@ pub fn study(arguments: &Robustness) -> Result<(), String> {
     } else {
         indicatif::ProgressBar::hidden()
     };
-    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
+    signals::install();
     let started = Instant::now();
     let tick = || bar.inc(1);
-    let stop = || INTERRUPTED.load(Ordering::SeqCst);
+    let stop = signals::interrupted;
     let rows = study
         .run(
             shard,
@@ -227,6 +187,20 @@ pub fn merge(arguments: &RobustnessMerge) -> Result<(), String> {
             "no shard directories given: name the --out of each `--shard k/n` run".to_string(),
         );
     }
+    // The merged files must not replace a shard's own.
+    let canonical = |path: &std::path::Path| std::fs::canonicalize(path).ok();
+    if let Some(out_path) = canonical(out) {
+        if let Some(shard) = dirs
+            .iter()
+            .find(|d| canonical(d).as_ref() == Some(&out_path))
+        {
+            return Err(format!(
+                "--out `{}` is the shard directory `{}`: accepted is a directory that is none of the shards",
+                out.display(),
+                shard.display()
+            ));
+        }
+    }
     let (header, rows) = read_shards(dirs).map_err(|e| e.to_string())?;
     check_writable(out).map_err(|e| e.to_string())?;
     let written = write_study(out, &header, &rows).map_err(|e| e.to_string())?;
@@ -250,6 +224,7 @@ pub fn sweep(arguments: &PositionSweep) -> Result<(), String> {
     use wip_cli::sweep::{run_sweep, starts, summarize, write_sweep};
     let (out, count, seed) = (&arguments.out, arguments.starts, arguments.seed);
     check_writable(out).map_err(|e| e.to_string())?;
+    signals::install();
     let threads = arguments
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));

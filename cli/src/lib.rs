@@ -4,10 +4,12 @@
 //! the Monte Carlo robustness study (trials in parallel, shards, a progress
 //! bar, Ctrl-C) and the position sweep.
 //!
+//! - [`arguments`]: the command line, parsed by clap.
 //! - [`output`]: a scenario's CSV, `summary.json` and PNG figure.
 //! - [`robustness`]: the study of `wip robustness` and `wip robustness-merge`.
 //! - [`sweep`]: both position laws from many starts (`wip simulate position-sweep`).
 //! - [`statistics`]: the summaries the study and the sweep share.
+//! - [`signals`]: Ctrl-C and SIGTERM, honoured within a sample.
 //!
 //! The command line itself is `src/main.rs`; how to use it is in this crate's
 //! README.
@@ -15,7 +17,9 @@
 // Range checks are written `!(x < limit)` on purpose: they reject NaN too.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod arguments;
 pub mod output;
 pub mod robustness;
+pub mod signals;
 pub mod statistics;
 pub mod sweep;

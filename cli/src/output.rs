@@ -13,7 +13,7 @@ use plotters::prelude::*;
 use serde::Serialize;
 
 use wip_sim::run::{Metrics, RunResult};
-use wip_sim::scenario::{ControllerSpec, Scenario};
+use wip_sim::scenario::{ControllerSpec, Scenario, OUTPUT_BUDGET_BYTES};
 use wip_sim::trace::Quantity;
 
 /// The CSV header of every run.
@@ -49,10 +49,30 @@ pub fn check_writable(dir: &Path) -> Result<(), OutputError> {
 /// round-trip form.
 #[must_use]
 pub fn csv(result: &RunResult) -> String {
-    let mut text = String::with_capacity(result.samples.len() * 160);
+    let mut unlimited = u64::MAX;
+    csv_within(result, &mut unlimited).unwrap_or_default()
+}
+
+/// [`csv`], counting its bytes against `budget` (what is left of the output
+/// budget): the text stops growing, and the call fails, as soon as it would
+/// pass the budget, whatever the length of its numbers.
+pub fn csv_within(result: &RunResult, budget: &mut u64) -> Result<String, OutputError> {
+    let over = |written: usize| {
+        OutputError {
+        message: format!(
+            "the CSV of run `{}` passes the output budget after {written} bytes (the budget is {} MB of CSV in all): lower `output_rate` (or --output-rate HZ) or the horizon; nothing was written",
+            result.run.name,
+            OUTPUT_BUDGET_BYTES / 1_000_000
+        ),
+    }
+    };
+    let mut text = String::with_capacity(result.samples.len().min(1 << 20) * 160);
     text.push_str(CSV_HEADER);
     text.push('\n');
     for s in &result.samples {
+        if text.len() as u64 > *budget {
+            return Err(over(text.len()));
+        }
         let x = &s.state;
         let _ = writeln!(
             text,
@@ -70,7 +90,12 @@ pub fn csv(result: &RunResult) -> String {
             s.pitch_reference
         );
     }
-    text
+    let length = text.len() as u64;
+    if length > *budget {
+        return Err(over(text.len()));
+    }
+    *budget -= length;
+    Ok(text)
 }
 
 #[derive(Serialize)]
@@ -105,33 +130,88 @@ pub fn bytes_writer<'a>(bytes: Vec<u8>) -> Writer<'a> {
 
 /// Writes `files` (name, writer) into `dir` atomically as a set: each to a
 /// hidden temporary first, then all renamed into place in order, the last
-/// one last. On any failure the temporaries are removed and no file of the
-/// set is left looking complete. Returns the paths written.
+/// one last. A file the set replaces is kept aside until the whole set is in
+/// place, so that on any failure (a write, a rename, or an interruption by
+/// Ctrl-C or SIGTERM, see [`crate::signals`]) the temporaries are removed,
+/// the files already placed are taken back and the old ones restored: the
+/// directory holds either the whole new set or what it held before. Returns
+/// the paths written.
 pub fn write_files_atomically(
     dir: &Path,
     files: Vec<(String, Writer<'_>)>,
 ) -> Result<Vec<PathBuf>, OutputError> {
     check_writable(dir)?;
+    let interrupted = || OutputError {
+        message: "interrupted: nothing was written".to_string(),
+    };
     let mut pending: Vec<(PathBuf, PathBuf)> = Vec::new();
     for (name, writer) in files {
         let (temporary, path) = paths(dir, &name);
         pending.push((temporary.clone(), path));
+        if crate::signals::interrupted() {
+            remove_all(&pending);
+            return Err(interrupted());
+        }
         if let Err(error) = writer(&temporary) {
             remove_all(&pending);
             return Err(error);
         }
     }
-    let mut written = Vec::new();
-    for (index, (temporary, path)) in pending.iter().enumerate() {
+    if crate::signals::interrupted() {
+        remove_all(&pending);
+        return Err(interrupted());
+    }
+    // Set aside every file the set replaces.
+    let mut aside: Vec<(PathBuf, PathBuf)> = Vec::new();
+    for (_, path) in &pending {
+        if path.exists() {
+            let backup = backup_path(path);
+            if let Err(e) = std::fs::rename(path, &backup) {
+                restore(&aside, &[]);
+                remove_all(&pending);
+                return Err(OutputError {
+                    message: format!("cannot set `{}` aside to replace it: {e}", path.display()),
+                });
+            }
+            aside.push((backup, path.clone()));
+        }
+    }
+    let mut written: Vec<PathBuf> = Vec::new();
+    for (temporary, path) in &pending {
         if let Err(e) = std::fs::rename(temporary, path) {
-            remove_all(&pending[index..]);
+            restore(&aside, &written);
+            remove_all(&pending);
             return Err(OutputError {
-                message: format!("cannot move `{}` into place: {e}", path.display()),
+                message: format!(
+                    "cannot move `{}` into place: {e}; nothing was written (the files it would replace are as they were)",
+                    path.display()
+                ),
             });
         }
         written.push(path.clone());
     }
+    for (backup, _) in &aside {
+        let _ = std::fs::remove_file(backup);
+    }
     Ok(written)
+}
+
+/// The name a replaced file is kept under until its set is in place.
+fn backup_path(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+    path.with_file_name(format!(".{name}.replaced"))
+}
+
+/// Takes back the files `placed` and puts the files set `aside` back.
+fn restore(aside: &[(PathBuf, PathBuf)], placed: &[PathBuf]) {
+    for path in placed {
+        let _ = std::fs::remove_file(path);
+    }
+    for (backup, path) in aside {
+        let _ = std::fs::rename(backup, path);
+    }
 }
 
 /// Writes every output of a scenario into `dir` (the CSVs, the figure, then
@@ -141,11 +221,24 @@ pub fn write_outputs(
     scenario: &Scenario,
     results: &[RunResult],
 ) -> Result<Vec<PathBuf>, OutputError> {
+    write_outputs_within(dir, scenario, results, OUTPUT_BUDGET_BYTES)
+}
+
+/// [`write_outputs`] with a budget of `budget` bytes of CSV in all: it bounds
+/// the bytes actually produced, across the runs, so that a set over it
+/// writes nothing.
+pub fn write_outputs_within(
+    dir: &Path,
+    scenario: &Scenario,
+    results: &[RunResult],
+    budget: u64,
+) -> Result<Vec<PathBuf>, OutputError> {
     let mut files: Vec<(String, Writer<'_>)> = Vec::new();
+    let mut budget = budget;
     for result in results {
         files.push((
             format!("{}.csv", result.run.name),
-            bytes_writer(csv(result).into_bytes()),
+            bytes_writer(csv_within(result, &mut budget)?.into_bytes()),
         ));
     }
     files.push((

@@ -166,7 +166,18 @@ pub fn run_sweep(starts: &[Start], threads: usize) -> Result<Vec<SweepRow>, Outp
         .map_err(|e| OutputError {
             message: format!("cannot start {threads} threads: {e}"),
         })?;
-    let rows: Vec<[SweepRow; 2]> = pool.install(|| starts.par_iter().map(run_start).collect());
+    // Ctrl-C or SIGTERM (crate::signals) skips the starts not yet begun;
+    // the sweep then writes nothing.
+    let rows: Vec<Option<[SweepRow; 2]>> = pool.install(|| {
+        starts
+            .par_iter()
+            .map(|start| (!crate::signals::interrupted()).then(|| run_start(start)))
+            .collect()
+    });
+    let rows: Option<Vec<[SweepRow; 2]>> = rows.into_iter().collect();
+    let rows = rows.ok_or_else(|| OutputError {
+        message: "interrupted: nothing was written".to_string(),
+    })?;
     Ok(rows.into_iter().flatten().collect())
 }
 

@@ -247,10 +247,11 @@ fn bad_imperfections_exit_2_naming_the_key_and_range() {
 
 #[test]
 fn an_output_over_the_budget_is_refused_before_it_starts() {
-    // 1e5 s at 1 MHz would write terabytes: refused at once, with the estimate.
+    // 1e4 s at 1 kHz, every sample a row, would write gigabytes: refused at
+    // once, with the estimate (1e7 samples is within the work bound).
     let toml = STOP.replace(
         "horizon = 2.0",
-        "horizon = 100000.0\nsample_rate = 1000000.0\noutput_rate = 1000000.0",
+        "horizon = 10000.0\nsample_rate = 1000.0\noutput_rate = 1000.0",
     );
     let started = std::time::Instant::now();
     let (code, stderr, files) = run_toml("huge", &toml);
@@ -271,7 +272,7 @@ fn an_output_over_the_budget_is_refused_before_it_starts() {
     );
     assert_eq!(code, 2);
     assert!(
-        stderr.contains("output_rate") && stderr.contains("(0, sample_rate]"),
+        stderr.contains("output_rate") && stderr.contains("(0, 1000] Hz (the sample rate)"),
         "{stderr}"
     );
 }
@@ -583,4 +584,122 @@ fn a_repeated_flag_exits_2_naming_it_and_writes_nothing() {
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("--out"), "{stderr}");
     assert!(files(&first).is_empty() && files(&second).is_empty());
+}
+
+#[test]
+fn the_output_budget_bounds_the_bytes_written_whatever_the_length_of_the_rows() {
+    use wip_cli::output::{csv, write_outputs_within};
+    use wip_sim::run::run_scenario;
+    use wip_sim::scenario::from_toml;
+    // A heading of 1e-300 prints as 302 characters in every row: rows far
+    // longer than any estimate of their length.
+    let scenario = from_toml(
+        &STOP
+            .replace("v = 1.0", "v = 1.0\ntheta = 1e-300")
+            .replace("heading = 0.5", "heading = 1e-300"),
+        "long",
+    )
+    .unwrap();
+    let results = run_scenario(&scenario).unwrap();
+    let bytes = csv(&results[0]).len() as u64;
+    assert!(
+        bytes > 400 * 200,
+        "rows of {bytes} bytes in all are not long"
+    );
+    let dir = scratch("budget");
+    // A budget just below the bytes the CSV needs: refused, nothing written.
+    let error = write_outputs_within(&dir, &scenario, &results, bytes - 1).unwrap_err();
+    assert!(error.message.contains("output budget"), "{}", error.message);
+    assert!(files(&dir).is_empty(), "{:?}", files(&dir));
+    // Exactly the bytes it needs: the whole set.
+    write_outputs_within(&dir, &scenario, &results, bytes).unwrap();
+    assert_eq!(files(&dir), ["long.csv", "long.png", "summary.json"]);
+}
+
+#[test]
+fn a_closed_stderr_is_an_exit_code_not_a_panic() {
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_wip"))
+        .args(["simulate", "fig9", "--out", "x"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Closing the read end makes every write to stderr fail (EPIPE).
+    drop(child.stderr.take());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(2));
+}
+
+/// Starts `wip` with `arguments`, sends `signal` after `delay`, and returns
+/// (exit code, how long it took to exit after the signal).
+fn interrupted(
+    arguments: &[&str],
+    signal: &str,
+    delay: std::time::Duration,
+) -> (Option<i32>, std::time::Duration) {
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_wip"))
+        .args(arguments)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(delay);
+    let sent = std::time::Instant::now();
+    let status = std::process::Command::new("kill")
+        .args([signal, &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let code = child.wait().unwrap().code();
+    (code, sent.elapsed())
+}
+
+#[test]
+fn ctrl_c_and_sigterm_stop_a_run_and_a_study_within_a_second_leaving_nothing() {
+    for (signal, arguments) in [
+        ("-INT", vec!["simulate", "fig4"]),
+        ("-TERM", vec!["simulate", "fig4"]),
+        (
+            "-INT",
+            vec![
+                "robustness",
+                "fig4",
+                "--trials",
+                "50",
+                "--seed",
+                "1",
+                "--threads",
+                "1",
+            ],
+        ),
+        (
+            "-TERM",
+            vec![
+                "robustness",
+                "fig4",
+                "--trials",
+                "50",
+                "--seed",
+                "1",
+                "--threads",
+                "1",
+            ],
+        ),
+    ] {
+        let dir = scratch("signal");
+        let out = dir.join("out");
+        let mut arguments = arguments.clone();
+        arguments.extend(["--out", out.to_str().unwrap()]);
+        let (code, after) = interrupted(&arguments, signal, std::time::Duration::from_millis(700));
+        assert_eq!(code, Some(2), "{signal} {arguments:?}");
+        assert!(
+            after < std::time::Duration::from_secs(1),
+            "{signal} {arguments:?}: {after:?}"
+        );
+        assert!(
+            files(&out).is_empty(),
+            "{signal} {arguments:?}: left {:?}",
+            files(&out)
+        );
+    }
 }

@@ -358,3 +358,208 @@ fn bad_study_input_exits_2_naming_the_value_and_writes_nothing() {
         );
     }
 }
+
+/// Two shards of a small Fig. 7 study, and the directory the tests tamper in.
+fn two_shards(name: &str) -> (std::path::PathBuf, Vec<std::path::PathBuf>) {
+    let root = scratch(name);
+    let mut shards = Vec::new();
+    for k in 1..=2 {
+        let dir = root.join(format!("shard-{k}"));
+        let shard = format!("{k}/2");
+        let (code, _, stderr) = wip(&[
+            "robustness",
+            "fig7",
+            "--trials",
+            "2",
+            "--seed",
+            "3",
+            "--levels",
+            "0,10",
+            "--shard",
+            &shard,
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{stderr}");
+        shards.push(dir);
+    }
+    (root, shards)
+}
+
+/// Rewrites a shard's file with `edit`, and (when `digest` is set) its
+/// manifest's digest to match, so that only the other checks can catch it.
+fn tamper(dir: &Path, file: &str, edit: impl Fn(&str) -> String, redigest: bool) {
+    let path = dir.join(file);
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(&path, edit(&text)).unwrap();
+    if redigest {
+        let csv = std::fs::read(dir.join("robustness.csv")).unwrap();
+        let manifest_path = dir.join("robustness-shard.json");
+        let mut manifest: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&manifest_path).unwrap()).unwrap();
+        manifest["digest"] = serde_json::Value::String(wip_cli::robustness::shards::digest(&csv));
+        std::fs::write(&manifest_path, manifest.to_string()).unwrap();
+    }
+}
+
+#[test]
+fn the_merge_refuses_tampered_shards_naming_what_is_wrong_and_writes_nothing() {
+    let second_row = |text: &str| text.lines().nth(1).unwrap().to_string();
+    type Edit = Box<dyn Fn(&str) -> String>;
+    let cases: Vec<(&str, &str, Edit, bool, &str)> = vec![
+        (
+            "an edited row",
+            "robustness.csv",
+            Box::new(|t: &str| t.replacen("true", "false", 1)),
+            false,
+            "SHA-256",
+        ),
+        (
+            "an unknown controller",
+            "robustness.csv",
+            Box::new(|t: &str| t.replacen("\nparking,", "\nmystery,", 1)),
+            true,
+            "mystery",
+        ),
+        (
+            "a duplicated row",
+            "robustness.csv",
+            Box::new(move |t: &str| format!("{t}{}\n", second_row(t))),
+            true,
+            "given twice",
+        ),
+        (
+            "an edited level",
+            "robustness.csv",
+            Box::new(|t: &str| t.replacen(",0,", ",10,", 1)),
+            true,
+            "shard",
+        ),
+        (
+            "a relabelled shard index",
+            "robustness-shard.json",
+            Box::new(|t: &str| t.replacen("\"index\": 1", "\"index\": 2", 1)),
+            false,
+            "shard",
+        ),
+        (
+            "an index outside 1..n",
+            "robustness-shard.json",
+            Box::new(|t: &str| t.replacen("\"index\": 1", "\"index\": 7", 1)),
+            false,
+            "1 <= k <= n",
+        ),
+        (
+            "a shard count near u64::MAX",
+            "robustness-shard.json",
+            Box::new(|t: &str| t.replace("\"count\": 2", "\"count\": 18446744073709551615")),
+            false,
+            "1 <= k <= n",
+        ),
+    ];
+    for (name, file, edit, redigest, needle) in cases {
+        let (root, shards) = two_shards("tamper");
+        tamper(&shards[0], file, edit, redigest);
+        let out = root.join("merged");
+        let (code, _, stderr) = wip(&[
+            "robustness-merge",
+            shards[0].to_str().unwrap(),
+            shards[1].to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 2, "{name}: {stderr}");
+        assert!(
+            stderr.contains(needle),
+            "{name}: `{needle}` not in {stderr}"
+        );
+        assert!(files(&out).is_empty(), "{name}: wrote {:?}", files(&out));
+    }
+    // An --out that is one of the shards is refused; the shard is untouched.
+    let (_, shards) = two_shards("tamper-out");
+    let before = files(&shards[0]);
+    let csv = std::fs::read(shards[0].join("robustness.csv")).unwrap();
+    let (code, _, stderr) = wip(&[
+        "robustness-merge",
+        shards[0].to_str().unwrap(),
+        shards[1].to_str().unwrap(),
+        "--out",
+        shards[0].to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("is the shard directory"), "{stderr}");
+    assert_eq!(files(&shards[0]), before);
+    assert_eq!(
+        std::fs::read(shards[0].join("robustness.csv")).unwrap(),
+        csv
+    );
+}
+
+#[test]
+fn a_scenario_files_own_imperfections_are_honoured_by_the_study() {
+    let dir = scratch("own-imperfections");
+    let file = dir.join("own.toml");
+    std::fs::write(
+        &file,
+        "controller = \"velocity\"\nhorizon = 1.0\n[initial]\nalpha = 0.05\n[velocity]\nspeed = 0.0\nheading = 0.0\nalpha_m = 0.3\n[imperfections]\nmotor_torque_limit = 5.0\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let (code, _, stderr) = wip(&[
+        "robustness",
+        file.to_str().unwrap(),
+        "--trials",
+        "1",
+        "--seed",
+        "1",
+        "--levels",
+        "0",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let report = std::fs::read_to_string(out.join("robustness.json")).unwrap();
+    assert!(
+        report.contains("motor_torque_limit 5 N m"),
+        "the conditions do not name the file's imperfections: {report}"
+    );
+    let rows = std::fs::read_to_string(out.join("robustness.csv")).unwrap();
+    // The paper's controller saturates at the file's 5 N m limit: its
+    // largest torque (the 11th column) is 5.
+    let paper = rows.lines().find(|l| l.starts_with("paper,")).unwrap();
+    let max_torque: f64 = paper.split(',').nth(10).unwrap().parse().unwrap();
+    assert!(
+        max_torque <= 5.0 + 1e-9,
+        "max |τ| = {max_torque} in {paper}"
+    );
+}
+
+#[test]
+fn a_study_judges_a_file_by_its_claim_not_by_its_name() {
+    let dir = scratch("claim-by-kind");
+    // Named like a figure, with a horizon shorter than Fig. 3's claim window:
+    // judged by its own claim (from 0.9 of its horizon), so trials are judged.
+    let file = dir.join("fig3.toml");
+    std::fs::write(
+        &file,
+        "name = \"fig3\"\ncontroller = \"velocity\"\nhorizon = 1.0\n[initial]\nalpha = 0.05\nv = 0.5\n[velocity]\nspeed = 0.0\nheading = 0.0\nalpha_m = 0.3\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let (code, _, stderr) = wip(&[
+        "robustness",
+        file.to_str().unwrap(),
+        "--trials",
+        "1",
+        "--seed",
+        "1",
+        "--levels",
+        "0",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let report = std::fs::read_to_string(out.join("robustness.json")).unwrap();
+    assert!(report.contains("from 0.9 s on"), "{report}");
+    assert!(!report.contains("from 20 s on"), "{report}");
+}

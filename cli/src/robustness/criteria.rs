@@ -1,102 +1,19 @@
 //! What counts as success for each setup of a study: the [`Criterion`], and
 //! the [`Judge`] that checks a run against it one sample at a time.
 
-use wip_control::position::polar;
 use wip_dynamics::state;
-use wip_sim::scenario::{ControllerSpec, Run};
+use wip_sim::scenario::Run;
 use wip_sim::simulate::{Sample, SimulationError};
 
-/// What counts as success for one setup.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Criterion {
-    /// |v − v_d| ≤ speed_band and |θ − θ_d| ≤ heading_band at every sample from `from` s on.
-    Velocity {
-        /// v_d, m/s.
-        speed: f64,
-        /// θ_d, rad; `None` when the heading is not part of the claim.
-        heading: Option<f64>,
-        /// From this time on, s.
-        from: f64,
-        /// m/s.
-        speed_band: f64,
-        /// rad.
-        heading_band: f64,
-    },
-    /// ρ at the end ≤ `rho_bound` m with |α| ≤ `pitch_bound` rad throughout.
-    Position {
-        /// m.
-        rho_bound: f64,
-        /// rad.
-        pitch_bound: f64,
-    },
-}
+/// What counts as success for one setup: the run's own claim, set by the
+/// scenario (the built-in figures' claims, or a scenario file's `[claim]`
+/// table and its defaults), never by the scenario's name.
+pub use wip_sim::scenario::Claim as Criterion;
 
-impl Criterion {
-    /// The criterion in words, as written to `robustness.json`.
-    #[must_use]
-    pub fn describe(&self) -> String {
-        match self {
-            Criterion::Velocity { speed, heading: Some(heading), from, speed_band, heading_band } => format!(
-                "|v - {speed}| <= {speed_band} m/s and |theta - {heading}| <= {heading_band} rad at every sample from {from} s on; no fall, divergence or fault"
-            ),
-            Criterion::Velocity { speed, heading: None, from, speed_band, .. } => {
-                format!("|v - {speed}| <= {speed_band} m/s at every sample from {from} s on; no fall, divergence or fault")
-            }
-            Criterion::Position { rho_bound, pitch_bound } => format!(
-                "rho at the end <= {rho_bound} m and |alpha| <= {pitch_bound} rad throughout; no fall, divergence or fault"
-            ),
-        }
-    }
-}
-
-/// The criterion of a run of a scenario.
+/// The criterion of a run: its claim.
 #[must_use]
-pub fn criterion_for(scenario: &str, run: &Run) -> Criterion {
-    let horizon = run.simulation.horizon;
-    match (scenario, &run.controller) {
-        ("fig3", ControllerSpec::Velocity { target, .. } | ControllerSpec::Lqr { target, .. }) => {
-            Criterion::Velocity {
-                speed: target.speed,
-                heading: Some(target.heading),
-                from: 20.0,
-                speed_band: 0.05,
-                heading_band: 0.01,
-            }
-        }
-        ("fig4", ControllerSpec::Velocity { target, .. } | ControllerSpec::Lqr { target, .. }) => {
-            Criterion::Velocity {
-                speed: target.speed,
-                heading: None,
-                from: horizon - 10.0,
-                speed_band: 0.1,
-                heading_band: 0.0,
-            }
-        }
-        ("fig7", ControllerSpec::Position { alpha_max, .. }) => Criterion::Position {
-            rho_bound: 0.45,
-            pitch_bound: *alpha_max,
-        },
-        ("fig7", ControllerSpec::Parking { alpha_max, .. }) => Criterion::Position {
-            rho_bound: 0.01,
-            pitch_bound: *alpha_max,
-        },
-        (_, ControllerSpec::Velocity { target, .. } | ControllerSpec::Lqr { target, .. }) => {
-            Criterion::Velocity {
-                speed: target.speed,
-                heading: Some(target.heading),
-                from: 0.9 * horizon,
-                speed_band: 0.05,
-                heading_band: 0.01,
-            }
-        }
-        (
-            _,
-            ControllerSpec::Position { alpha_max, .. } | ControllerSpec::Parking { alpha_max, .. },
-        ) => Criterion::Position {
-            rho_bound: 0.2 * polar(&run.initial).0,
-            pitch_bound: *alpha_max,
-        },
-    }
+pub fn criterion_for(run: &Run) -> Criterion {
+    run.claim
 }
 
 /// The name of each scenario's main metric, the first metric column.
@@ -118,6 +35,8 @@ pub(crate) fn failure_reason(error: &SimulationError) -> String {
         }
         SimulationError::Control(e) => format!("controller error: {e}"),
         SimulationError::InvalidSetting { .. } => format!("invalid trial: {error}"),
+        SimulationError::WorkLimit { .. } => format!("work limit: {error}"),
+        SimulationError::Interrupted { .. } => format!("interrupted: {error}"),
     }
 }
 
@@ -132,7 +51,7 @@ pub(crate) struct Judge {
 impl Judge {
     pub(crate) fn new(criterion: &Criterion) -> Judge {
         Judge {
-            criterion: criterion.clone(),
+            criterion: *criterion,
             worst_speed: 0.0,
             worst_heading: 0.0,
             max_abs_pitch: 0.0,

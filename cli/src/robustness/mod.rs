@@ -34,9 +34,11 @@ pub mod shards;
 
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use wip_dynamics::state;
 use wip_sim::plant::PARAMETER_NAMES;
-use wip_sim::run::run_observed;
+use wip_sim::run::{run_observed, run_observed_until, RunResult};
 use wip_sim::scenario::{lqr_twin, parking_twin, ControllerSpec, Overlay, Run, Scenario};
+use wip_sim::simulate::SimulationError;
 
 use crate::statistics::{csv_safe, distinct};
 pub use crate::statistics::{wilson_interval, Spread};
@@ -176,24 +178,114 @@ fn symmetric(generator: &mut ChaCha8Rng) -> f64 {
     (generator.next_u64() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
 }
 
+/// The most trials one study run (a whole study or one shard) may hold: a
+/// million rows, about 300 MB in memory. A larger study runs as shards
+/// (`--shard k/n`), merged by `wip robustness-merge`.
+pub const MAX_TRIALS_PER_RUN: usize = 1_000_000;
+
+/// The built-in scenarios a study accepts: the figures. `lqr` and `position`
+/// already pair the paper's controllers with their baselines, which every
+/// study does by itself ([`with_baselines`]).
+pub const STUDY_SCENARIOS: [&str; 3] = ["fig3", "fig4", "fig7"];
+
 impl Study {
+    /// The safety layer and imperfections every trial runs with: the
+    /// overlay's tables, or else the scenario's own (a scenario file's
+    /// `[safety]` and `[imperfections]`; none for the built-in figures).
+    #[must_use]
+    pub fn effective_overlay(&self) -> Overlay {
+        let first = self.scenario.runs.first();
+        let own_safety = first
+            .map(|r| r.safety)
+            .filter(|s| *s != wip_control::safety::SafetyLimits::OFF);
+        let own_imperfections = first
+            .map(|r| r.simulation.imperfections)
+            .filter(|i| *i != wip_sim::plant::Imperfections::default());
+        Overlay {
+            safety: self.overlay.safety.or(own_safety),
+            imperfections: self.overlay.imperfections.or(own_imperfections),
+            initial_spread: self.overlay.initial_spread,
+        }
+    }
+
+    /// The number of trials of the whole study: runs × levels × trials.
+    #[must_use]
+    pub fn total_trials(&self) -> usize {
+        self.scenario
+            .runs
+            .len()
+            .saturating_mul(self.levels.len())
+            .saturating_mul(self.trials)
+    }
+
+    /// The trial at position `index` of the study's order: setup, then
+    /// level, then trial.
+    #[must_use]
+    pub fn trial_id(&self, index: usize) -> TrialId {
+        let per_setup = self.levels.len() * self.trials;
+        TrialId {
+            setup: index / per_setup,
+            level: index % per_setup / self.trials,
+            trial: index % self.trials,
+        }
+    }
+
     /// Every trial, in the study's order: setup, then level, then trial.
     #[must_use]
     pub fn trial_ids(&self) -> Vec<TrialId> {
-        let mut ids =
-            Vec::with_capacity(self.scenario.runs.len() * self.levels.len() * self.trials);
-        for setup in 0..self.scenario.runs.len() {
-            for level in 0..self.levels.len() {
-                for trial in 0..self.trials {
-                    ids.push(TrialId {
-                        setup,
-                        level,
-                        trial,
-                    });
+        (0..self.total_trials()).map(|i| self.trial_id(i)).collect()
+    }
+
+    /// Checks what a study needs before any trial runs: trials and levels
+    /// given, at most [`MAX_TRIALS_PER_RUN`] trials in `shard`, an initial
+    /// spread that keeps every start upright (|α(t₀)| plus its spread below
+    /// π/2, and below a velocity controller's α_m), and every run's claim
+    /// judging at least one sample.
+    pub fn validate(&self, shard: Shard) -> Result<(), StudyError> {
+        if self.trials == 0 || self.levels.is_empty() || self.scenario.runs.is_empty() {
+            return Err(study_error(
+                "a study needs at least one trial, one level and one run",
+            ));
+        }
+        let size = self.shard_size(shard);
+        if size > MAX_TRIALS_PER_RUN {
+            return Err(study_error(format!(
+                "the study has {} trials and this run would hold {size}: accepted are at most {MAX_TRIALS_PER_RUN} per run; split it with --shard k/n, k/n with n >= {}",
+                self.total_trials(),
+                self.total_trials().div_ceil(MAX_TRIALS_PER_RUN)
+            )));
+        }
+        for (value, name) in self.initial_spread.iter().zip(wip_dynamics::STATE_NAMES) {
+            if !(value.is_finite() && *value >= 0.0) {
+                return Err(study_error(format!(
+                    "invalid value `robustness.initial_spread.{name}` = {value}: accepted values are finite and >= 0"
+                )));
+            }
+        }
+        let spread = self.initial_spread[state::PITCH];
+        for run in &self.scenario.runs {
+            let limit = match run.controller {
+                ControllerSpec::Velocity { alpha_m, .. } => alpha_m,
+                _ => core::f64::consts::FRAC_PI_2,
+            };
+            let start = run.initial[state::PITCH].abs();
+            if !(start + spread < limit) {
+                return Err(study_error(format!(
+                    "invalid value `robustness.initial_spread.alpha` = {spread}: run `{}` starts at |alpha| = {start} rad, so the spread must stay below {} rad (the pitch limit {limit} rad minus the start), or trials start fallen",
+                    run.name,
+                    limit - start
+                )));
+            }
+            if let Criterion::Velocity { from, .. } = run.claim {
+                if !(from < run.simulation.horizon) {
+                    return Err(study_error(format!(
+                        "run `{}` claims from {from} s on, but its horizon is {} s: the claim would judge no sample",
+                        run.name, run.simulation.horizon
+                    )));
                 }
             }
         }
-        ids
+        Ok(())
     }
 
     /// The run of one trial: the drawn plant, the drawn initial state, the
@@ -216,7 +308,12 @@ impl Study {
         if let Some(safety) = self.overlay.safety {
             run.safety = safety;
         }
-        let mut imperfections = self.overlay.imperfections.unwrap_or_default();
+        // The overlay's imperfections, or else the scenario's own (a file's
+        // `[imperfections]` table; off for the built-in figures).
+        let mut imperfections = self
+            .overlay
+            .imperfections
+            .unwrap_or(run.simulation.imperfections);
         let delta = self.levels[id.level] / 100.0;
         // One draw per field, g's included, so that the stream does not
         // depend on which fields are uncertain.
@@ -244,9 +341,34 @@ impl Study {
     #[must_use]
     pub fn run_trial(&self, id: TrialId) -> TrialRow {
         let (run, seed) = self.trial_run(id);
-        let criterion = criterion_for(&self.scenario.name, &self.scenario.runs[id.setup]);
+        let criterion = criterion_for(&self.scenario.runs[id.setup]);
         let mut judge = Judge::new(&criterion);
         let outcome = run_observed(&run, false, |s| judge.observe(s));
+        self.row(id, seed, &judge, outcome)
+    }
+
+    /// Runs one trial, checking `stop` before every sample; `None` when it
+    /// was stopped.
+    #[must_use]
+    pub fn run_trial_until(&self, id: TrialId, stop: &dyn Fn() -> bool) -> Option<TrialRow> {
+        let (run, seed) = self.trial_run(id);
+        let criterion = criterion_for(&self.scenario.runs[id.setup]);
+        let mut judge = Judge::new(&criterion);
+        let outcome = run_observed_until(&run, false, |s| judge.observe(s), stop);
+        if let Err(SimulationError::Interrupted { .. }) = outcome {
+            return None;
+        }
+        Some(self.row(id, seed, &judge, outcome))
+    }
+
+    /// The row of a trial from its outcome.
+    fn row(
+        &self,
+        id: TrialId,
+        seed: u64,
+        judge: &Judge,
+        outcome: Result<RunResult, SimulationError>,
+    ) -> TrialRow {
         let mut metrics = [f64::NAN; METRIC_COUNT];
         let (success, reason) = match outcome {
             Err(error) => (false, failure_reason(&error)),
@@ -304,7 +426,8 @@ impl Study {
 pub struct Progress<'a> {
     /// Called once per finished trial (from any thread).
     pub tick: &'a (dyn Fn() + Sync),
-    /// Checked before each trial: true stops the study (Ctrl-C).
+    /// Checked before each trial and each sample: true stops the study
+    /// (Ctrl-C, SIGTERM).
     pub stop: &'a (dyn Fn() -> bool + Sync),
 }
 
@@ -319,12 +442,12 @@ impl Study {
         progress: Progress<'_>,
     ) -> Result<Option<Vec<TrialRow>>, StudyError> {
         use rayon::prelude::*;
-        let ids: Vec<TrialId> = self
-            .trial_ids()
-            .into_iter()
-            .enumerate()
-            .filter(|(i, _)| i % shard.count == shard.index - 1)
-            .map(|(_, id)| id)
+        self.validate(shard)?;
+        // Only the shard's identities are made: the whole study may be far
+        // larger than one run may hold.
+        let ids: Vec<TrialId> = (shard.index - 1..self.total_trials())
+            .step_by(shard.count)
+            .map(|i| self.trial_id(i))
             .collect();
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
@@ -336,7 +459,7 @@ impl Study {
                     if (progress.stop)() {
                         return None;
                     }
-                    let row = self.run_trial(*id);
+                    let row = self.run_trial_until(*id, progress.stop)?;
                     (progress.tick)();
                     Some(row)
                 })
@@ -348,9 +471,12 @@ impl Study {
     /// The number of trials of a shard.
     #[must_use]
     pub fn shard_size(&self, shard: Shard) -> usize {
-        let total = self.scenario.runs.len() * self.levels.len() * self.trials;
-        (0..total)
-            .filter(|i| i % shard.count == shard.index - 1)
-            .count()
+        let total = self.total_trials();
+        let first = shard.index.saturating_sub(1);
+        if first >= total || shard.count == 0 {
+            0
+        } else {
+            (total - first).div_ceil(shard.count)
+        }
     }
 }

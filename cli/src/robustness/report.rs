@@ -45,16 +45,13 @@ impl Study {
             .scenario
             .runs
             .iter()
-            .map(|r| {
-                (
-                    r.name.clone(),
-                    criterion_for(&self.scenario.name, r).describe(),
-                )
-            })
+            .map(|r| (r.name.clone(), criterion_for(r).describe()))
             .collect();
-        let main = self.scenario.runs.first().map_or("", |r| {
-            main_metric_name(&criterion_for(&self.scenario.name, r))
-        });
+        let main = self
+            .scenario
+            .runs
+            .first()
+            .map_or("", |r| main_metric_name(&criterion_for(r)));
         Header {
             scenario: self.scenario.name.clone(),
             seed: self.seed,
@@ -69,7 +66,7 @@ impl Study {
             setups: distinct(self.scenario.runs.iter().map(|r| r.name.clone())),
             criteria,
             main_metric: main.to_string(),
-            conditions: describe_overlay(&self.overlay, &self.initial_spread),
+            conditions: describe_overlay(&self.effective_overlay(), &self.initial_spread),
         }
     }
 }

@@ -106,6 +106,19 @@ pub struct ShardManifest {
     pub shard: Shard,
     /// How many rows it holds.
     pub rows: usize,
+    /// The SHA-256 of its `robustness.csv`, in hexadecimal: the merge refuses
+    /// rows that were edited after the shard wrote them.
+    pub digest: String,
+}
+
+/// The SHA-256 of `bytes`, in lowercase hexadecimal.
+#[must_use]
+pub fn digest(bytes: &[u8]) -> String {
+    use sha2::{Digest, Sha256};
+    Sha256::digest(bytes)
+        .iter()
+        .map(|byte| format!("{byte:02x}"))
+        .collect()
 }
 
 /// Writes one shard's files into `dir`, atomically: its rows and its manifest.
@@ -116,19 +129,18 @@ pub fn write_shard(
     rows: &[TrialRow],
 ) -> Result<Vec<std::path::PathBuf>, StudyError> {
     use crate::output::{bytes_writer, write_files_atomically, Writer};
+    let csv = rows_csv(rows);
     let manifest = ShardManifest {
         header: header.clone(),
         shard,
         rows: rows.len(),
+        digest: digest(csv.as_bytes()),
     };
     let mut json =
         serde_json::to_string_pretty(&manifest).map_err(|e| study_error(e.to_string()))?;
     json.push('\n');
     let files: Vec<(String, Writer<'_>)> = vec![
-        (
-            CSV_FILE.to_string(),
-            bytes_writer(rows_csv(rows).into_bytes()),
-        ),
+        (CSV_FILE.to_string(), bytes_writer(csv.into_bytes())),
         (SHARD_FILE.to_string(), bytes_writer(json.into_bytes())),
     ];
     write_files_atomically(dir, files)
@@ -141,6 +153,7 @@ pub fn read_shards(dirs: &[std::path::PathBuf]) -> Result<(Header, Vec<TrialRow>
     let mut header: Option<Header> = None;
     let mut seen: Vec<Shard> = Vec::new();
     let mut rows = Vec::new();
+    let mut identities = std::collections::BTreeSet::new();
     for dir in dirs {
         let manifest_path = dir.join(SHARD_FILE);
         let text = std::fs::read_to_string(&manifest_path).map_err(|e| {
@@ -171,11 +184,27 @@ pub fn read_shards(dirs: &[std::path::PathBuf]) -> Result<(Header, Vec<TrialRow>
                 manifest.shard.count
             )));
         }
-        seen.push(manifest.shard);
         let h = header.as_ref().ok_or_else(|| study_error("no shard"))?;
+        let total = study_size(h);
+        let shard = manifest.shard;
+        if shard.index == 0 || shard.index > shard.count || shard.count > total.max(1) {
+            return Err(study_error(format!(
+                "`{}` says it is shard {}/{}: accepted are k/n with 1 <= k <= n <= {total} (the study's trials)",
+                manifest_path.display(),
+                shard.index,
+                shard.count
+            )));
+        }
+        seen.push(shard);
         let csv_path = dir.join(CSV_FILE);
         let text = std::fs::read_to_string(&csv_path)
             .map_err(|e| study_error(format!("cannot read `{}`: {e}", csv_path.display())))?;
+        if digest(text.as_bytes()) != manifest.digest {
+            return Err(study_error(format!(
+                "`{}` is not the file its shard wrote: its SHA-256 differs from the manifest's",
+                csv_path.display()
+            )));
+        }
         let mut lines = text.lines();
         if lines.next() != Some(csv_header().as_str()) {
             return Err(study_error(format!(
@@ -185,10 +214,41 @@ pub fn read_shards(dirs: &[std::path::PathBuf]) -> Result<(Header, Vec<TrialRow>
         }
         let before = rows.len();
         for line in lines {
-            rows.push(
-                parse_row(line, h)
-                    .map_err(|e| study_error(format!("{}: {}", csv_path.display(), e.message)))?,
-            );
+            let row = parse_row(line, h)
+                .map_err(|e| study_error(format!("{}: {}", csv_path.display(), e.message)))?;
+            let index = study_index(h, &row).ok_or_else(|| {
+                study_error(format!(
+                    "{}: a row names controller `{}`, which the study does not run (accepted: {})",
+                    csv_path.display(),
+                    row.controller,
+                    h.controllers.join(", ")
+                ))
+            })?;
+            if index % shard.count != shard.index - 1 {
+                return Err(study_error(format!(
+                    "{}: the row of {} {} at level {} trial {} belongs to shard {}/{}, not {}/{}",
+                    csv_path.display(),
+                    row.controller,
+                    row.setup,
+                    row.level,
+                    row.id.trial,
+                    index % shard.count + 1,
+                    shard.count,
+                    shard.index,
+                    shard.count
+                )));
+            }
+            if !identities.insert(index) {
+                return Err(study_error(format!(
+                    "{}: the row of {} {} at level {} trial {} is given twice",
+                    csv_path.display(),
+                    row.controller,
+                    row.setup,
+                    row.level,
+                    row.id.trial
+                )));
+            }
+            rows.push(row);
         }
         if rows.len() - before != manifest.rows {
             return Err(study_error(format!(
@@ -211,5 +271,34 @@ pub fn read_shards(dirs: &[std::path::PathBuf]) -> Result<(Header, Vec<TrialRow>
             missing.join(", ")
         )));
     }
+    let total = study_size(&header);
+    if rows.len() != total {
+        return Err(study_error(format!(
+            "the shards hold {} rows, the study has {total} trials",
+            rows.len()
+        )));
+    }
     Ok((header, rows))
+}
+
+/// The number of trials of a study: controllers × setups × levels × trials.
+fn study_size(header: &Header) -> usize {
+    header
+        .controllers
+        .len()
+        .saturating_mul(header.setups.len())
+        .saturating_mul(header.levels.len())
+        .saturating_mul(header.trials_per_cell)
+}
+
+/// A row's position in the study's order (the run, the controller's setups
+/// in order, then the level, then the trial), or `None` for a controller the
+/// study does not run.
+fn study_index(header: &Header, row: &TrialRow) -> Option<usize> {
+    let controller = header
+        .controllers
+        .iter()
+        .position(|c| *c == row.controller)?;
+    let run = controller * header.setups.len() + row.id.setup;
+    Some((run * header.levels.len() + row.id.level) * header.trials_per_cell + row.id.trial)
 }

@@ -1,0 +1,179 @@
+//! The command line of `wip`, parsed by clap: the commands, their flags and
+//! the parsers of the values clap cannot check by type alone. The binary
+//! (`src/main.rs`) runs what this parses; tests parse argument lists here
+//! without starting a process.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+use crate::robustness::Shard;
+
+/// Simulate the wheeled inverted pendulum of Pathak, Franch and Agrawal
+/// (IEEE T-RO 2005) under its controllers, and study their robustness.
+#[derive(Parser, Debug)]
+#[command(name = "wip", version, arg_required_else_help = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    /// The command.
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Run a scenario and write its CSV rows, summary.json and figure.
+    #[command(
+        args_conflicts_with_subcommands = true,
+        subcommand_negates_reqs = true,
+        allow_negative_numbers = true
+    )]
+    Simulate(Simulate),
+    /// Run a Monte Carlo study of a scenario under parameter uncertainty.
+    #[command(allow_negative_numbers = true)]
+    Robustness(Robustness),
+    /// Merge the shards of a study (`wip robustness --shard k/n`) into the files of one run.
+    RobustnessMerge(RobustnessMerge),
+}
+
+#[derive(Args, Debug)]
+pub struct Simulate {
+    #[command(subcommand)]
+    /// `position-sweep`, if given.
+    pub sweep: Option<SimulateCommand>,
+    #[command(flatten)]
+    /// The scenario's arguments otherwise.
+    pub scenario: SimulateScenario,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum SimulateCommand {
+    /// Run both position laws (the paper's and the parking law) from many seeded starts.
+    #[command(allow_negative_numbers = true)]
+    PositionSweep(PositionSweep),
+}
+
+/// The arguments of `wip simulate <SCENARIO>`.
+#[derive(Args, Debug)]
+pub struct SimulateScenario {
+    /// A built-in scenario (fig3, fig4, fig7, lqr, position) or a TOML file.
+    #[arg(value_name = "SCENARIO", required = true)]
+    pub scenario: Option<String>,
+    /// The directory the files are written to (created if missing).
+    #[arg(long, value_name = "DIR", required = true)]
+    pub out: Option<PathBuf>,
+    /// CSV rows per second, in (0, sample_rate] Hz; default the scenario's, at most 200 Hz.
+    #[arg(long, value_name = "HZ", value_parser = rate)]
+    pub output_rate: Option<f64>,
+    /// A TOML file whose [safety] and [imperfections] tables apply to every run.
+    #[arg(long, value_name = "FILE")]
+    pub imperfections: Option<PathBuf>,
+}
+
+/// The arguments of `wip simulate position-sweep`.
+#[derive(Args, Debug)]
+pub struct PositionSweep {
+    /// The directory the files are written to (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// How many starts, from 1 to 100000.
+    #[arg(long, value_name = "N", default_value_t = 200, value_parser = whole::<1, 100_000>)]
+    pub starts: usize,
+    /// The seed of the starts, a whole number from 0 to 2^64 - 1.
+    #[arg(long, value_name = "S", default_value_t = 1, value_parser = seed)]
+    pub seed: u64,
+    /// Threads, from 1 to 1024; default all cores.
+    #[arg(long, value_name = "T", value_parser = whole::<1, 1024>)]
+    pub threads: Option<usize>,
+}
+
+/// The arguments of `wip robustness`.
+#[derive(Args, Debug)]
+pub struct Robustness {
+    /// A built-in scenario (fig3, fig4, fig7) or a TOML file.
+    #[arg(value_name = "SCENARIO")]
+    pub scenario: String,
+    /// Trials per controller, setup and level, from 1 to 10000000.
+    #[arg(long, value_name = "N", value_parser = whole::<1, 10_000_000>)]
+    pub trials: usize,
+    /// The study's seed, a whole number from 0 to 2^64 - 1.
+    #[arg(long, value_name = "S", value_parser = seed)]
+    pub seed: u64,
+    /// The directory the files are written to (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Threads, from 1 to 1024; default all cores.
+    #[arg(long, value_name = "T", value_parser = whole::<1, 1024>)]
+    pub threads: Option<usize>,
+    /// Uncertainty levels, comma-separated per cents in [0, 100).
+    #[arg(long, value_name = "L,...", value_parser = levels)]
+    pub levels: Option<Levels>,
+    /// Run the k-th of n slices of the trials (1 <= k <= n) and write its rows with a manifest.
+    #[arg(long, value_name = "k/n", value_parser = shard)]
+    pub shard: Option<Shard>,
+    /// A TOML file whose [safety], [imperfections] and [robustness] tables apply to every trial.
+    #[arg(long, value_name = "FILE")]
+    pub imperfections: Option<PathBuf>,
+}
+
+/// The arguments of `wip robustness-merge`.
+#[derive(Args, Debug)]
+pub struct RobustnessMerge {
+    /// The shards' directories (each the --out of a `--shard k/n` run).
+    #[arg(value_name = "DIR")]
+    pub shards: Vec<PathBuf>,
+    /// The directory the merged files are written to (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+/// A whole number from `LOW` to `HIGH`.
+pub fn whole<const LOW: u64, const HIGH: u64>(text: &str) -> Result<usize, String> {
+    match text.parse::<u64>() {
+        Ok(n) if (LOW..=HIGH).contains(&n) => usize::try_from(n).map_err(|e| e.to_string()),
+        _ => Err(format!(
+            "accepted values are whole numbers from {LOW} to {HIGH}"
+        )),
+    }
+}
+
+/// A seed: a whole number from 0 to 2^64 - 1.
+pub fn seed(text: &str) -> Result<u64, String> {
+    text.parse()
+        .map_err(|_| format!("accepted values are whole numbers from 0 to {}", u64::MAX))
+}
+
+/// A rate in Hz: a positive number (the scenario checks it against its sample rate).
+pub fn rate(text: &str) -> Result<f64, String> {
+    text.parse()
+        .map_err(|_| "accepted values are a number in (0, sample_rate] Hz".to_string())
+}
+
+/// The uncertainty levels of `--levels`, per cent.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Levels(pub Vec<f64>);
+
+/// Comma-separated per cents in [0, 100), each once.
+pub fn levels(text: &str) -> Result<Levels, String> {
+    let mut levels = Vec::new();
+    for part in text.split(',') {
+        let level: f64 = part
+            .trim()
+            .parse()
+            .map_err(|_| "accepted values are comma-separated per cents in [0, 100)".to_string())?;
+        if !(0.0..100.0).contains(&level) {
+            return Err(format!(
+                "invalid level `{part}`: accepted values are per cents in [0, 100)"
+            ));
+        }
+        if levels.contains(&level) {
+            return Err(format!("level `{part}` is given twice"));
+        }
+        levels.push(level);
+    }
+    Ok(Levels(levels))
+}
+
+/// `k/n` with 1 <= k <= n.
+pub fn shard(text: &str) -> Result<Shard, String> {
+    Shard::parse(text).map_err(|e| e.to_string())
+}

@@ -1,0 +1,718 @@
+//! Hostile input to `wip`: malformed and extreme scenario files, bad flags and
+//! bad study settings. Every case must end in one of two outcomes, never a
+//! third: exit 0 with the complete set of files, or exit 2 with a message that
+//! names the key (or flag) and nothing written, no temporary file left and no
+//! panic.
+//!
+//! `WIP_BIN=path cargo test -p wip-cli --test hostile` runs the same cases
+//! against another build of `wip` (an older one, to see which cases it fails).
+
+mod common;
+
+use std::path::Path;
+
+use common::{files, scratch, wip};
+
+/// One line of a scenario file: its table (`""` for the top level), key and
+/// value as TOML text.
+type Line = (&'static str, &'static str, String);
+
+/// A scenario as TOML text, its lines grouped by table in first-seen order.
+fn render(lines: &[Line]) -> String {
+    let mut tables: Vec<&str> = Vec::new();
+    for (table, _, _) in lines {
+        if !tables.contains(table) {
+            tables.push(table);
+        }
+    }
+    tables.sort_by_key(|t| !t.is_empty());
+    let mut text = String::new();
+    for table in tables {
+        if !table.is_empty() {
+            text.push_str(&format!("[{table}]\n"));
+        }
+        for (t, key, value) in lines {
+            if *t == table {
+                text.push_str(&format!("{key} = {value}\n"));
+            }
+        }
+    }
+    text
+}
+
+fn velocity() -> Vec<Line> {
+    vec![
+        ("", "controller", "\"velocity\"".into()),
+        ("", "horizon", "0.5".into()),
+        ("initial", "alpha", "0.1".into()),
+        ("initial", "v", "1.0".into()),
+        ("velocity", "speed", "0.0".into()),
+        ("velocity", "heading", "0.5".into()),
+        ("velocity", "alpha_m", "0.3".into()),
+    ]
+}
+
+fn position() -> Vec<Line> {
+    vec![
+        ("", "controller", "\"position\"".into()),
+        ("", "horizon", "0.5".into()),
+        ("initial", "rho", "1.0".into()),
+        ("position", "alpha_max", "0.0873".into()),
+    ]
+}
+
+/// `base` with `table.key` set to `value` (added if absent).
+fn with(mut base: Vec<Line>, table: &'static str, key: &'static str, value: &str) -> Vec<Line> {
+    match base.iter_mut().find(|(t, k, _)| *t == table && *k == key) {
+        Some(line) => line.2 = value.to_string(),
+        None => base.push((table, key, value.to_string())),
+    }
+    base
+}
+
+/// `base` without `table.key`.
+fn without(mut base: Vec<Line>, table: &str, key: &str) -> Vec<Line> {
+    base.retain(|(t, k, _)| !(*t == table && *k == key));
+    base
+}
+
+/// What a case must end in.
+enum Outcome {
+    /// Exit 0 and exactly these files in `--out`.
+    Written(&'static [&'static str]),
+    /// Exit 2, every needle in stderr, nothing in `--out`.
+    Refused(Vec<String>),
+}
+
+fn refused(needles: &[&str]) -> Outcome {
+    Outcome::Refused(needles.iter().map(|s| s.to_string()).collect())
+}
+
+struct Case {
+    name: String,
+    /// The scenario file written as `scenario.toml`, if any.
+    file: Option<String>,
+    /// The arguments; `{file}` and `{out}` are replaced by the paths.
+    arguments: Vec<String>,
+    outcome: Outcome,
+}
+
+fn simulate_file(name: impl Into<String>, lines: &[Line], outcome: Outcome) -> Case {
+    Case {
+        name: name.into(),
+        file: Some(render(lines)),
+        arguments: ["simulate", "{file}", "--out", "{out}"]
+            .map(String::from)
+            .to_vec(),
+        outcome,
+    }
+}
+
+fn command(name: impl Into<String>, arguments: &[&str], outcome: Outcome) -> Case {
+    Case {
+        name: name.into(),
+        file: Some(render(&velocity())),
+        arguments: arguments.iter().map(|s| s.to_string()).collect(),
+        outcome,
+    }
+}
+
+/// The scenario's files: its run's CSV, its figure and summary.json.
+const SCENARIO_FILES: &[&str] = &["scenario.csv", "scenario.png", "summary.json"];
+
+fn cases() -> Vec<Case> {
+    let mut cases = Vec::new();
+    // Values no number key accepts, for keys of every table.
+    let keys: [(&'static str, &'static str); 15] = [
+        ("", "horizon"),
+        ("", "sample_rate"),
+        ("", "output_rate"),
+        ("velocity", "speed"),
+        ("velocity", "heading"),
+        ("velocity", "alpha_m"),
+        ("velocity", "k_a"),
+        ("velocity", "k_r"),
+        ("initial", "alpha"),
+        ("initial", "v"),
+        ("initial", "x_o"),
+        ("initial", "theta_dot"),
+        ("params", "m_b"),
+        ("params", "i_yy"),
+        ("params", "c_z"),
+    ];
+    for (table, key) in keys {
+        for value in ["nan", "inf", "-inf", "\"one\"", "true"] {
+            cases.push(simulate_file(
+                format!("{table}.{key} = {value}"),
+                &with(velocity(), table, key, value),
+                refused(&[key]),
+            ));
+        }
+    }
+    // Finite values outside the physical or accepted range.
+    let ranges: [(&'static str, &'static str, &str); 22] = [
+        ("", "horizon", "-1.0"),
+        ("", "horizon", "1e6"),
+        ("", "sample_rate", "0.0"),
+        ("", "sample_rate", "1e7"),
+        ("", "output_rate", "0.0"),
+        ("", "output_rate", "5000.0"),
+        ("velocity", "speed", "1e3"),
+        ("velocity", "heading", "1e4"),
+        ("velocity", "alpha_m", "2.0"),
+        ("velocity", "k_a", "-1.0"),
+        ("initial", "alpha", "0.5"),
+        ("initial", "v", "1e3"),
+        ("initial", "x_o", "1e300"),
+        ("initial", "alpha_dot", "1e4"),
+        ("params", "m_b", "1e-300"),
+        ("params", "m_b", "1e300"),
+        ("params", "r", "100.0"),
+        ("params", "b", "0.0"),
+        ("params", "i_xx", "100.0"),
+        ("params", "i_wa", "1.0"),
+        ("params", "g", "1e3"),
+        ("params", "i_zz", "1e-300"),
+    ];
+    for (table, key, value) in ranges {
+        cases.push(simulate_file(
+            format!("{table}.{key} = {value} (out of range)"),
+            &with(velocity(), table, key, value),
+            refused(&[key]),
+        ));
+    }
+    // Unknown keys, at every table.
+    for (table, key) in [
+        ("", "horizn"),
+        ("params", "q"),
+        ("initial", "z"),
+        ("velocity", "gain"),
+        ("integrator", "order"),
+        ("safety", "limit"),
+        ("imperfections", "noise_level"),
+        ("claim", "until"),
+    ] {
+        let mut lines = with(velocity(), table, key, "1.0");
+        if table == "integrator" {
+            lines = with(lines, "integrator", "method", "\"rk4\"");
+        }
+        cases.push(simulate_file(
+            format!("unknown key {table}.{key}"),
+            &lines,
+            refused(&[key]),
+        ));
+    }
+    // A controller's table where another controller runs.
+    for (base, table, key, value, name) in [
+        (velocity(), "lqr", "speed", "1.0", "[lqr]"),
+        (velocity(), "position", "alpha_max", "0.1", "[position]"),
+        (velocity(), "parking", "alpha_max", "0.1", "[parking]"),
+        (position(), "velocity", "speed", "1.0", "[velocity]"),
+        (position(), "parking", "alpha_max", "0.1", "[parking]"),
+        (position(), "lqr", "speed", "1.0", "[lqr]"),
+    ] {
+        cases.push(simulate_file(
+            format!("unused table {name}"),
+            &with(base, table, key, value),
+            refused(&[name]),
+        ));
+    }
+    // Missing what is required.
+    cases.push(simulate_file(
+        "no controller",
+        &without(velocity(), "", "controller"),
+        refused(&["controller"]),
+    ));
+    cases.push(simulate_file(
+        "no horizon",
+        &without(velocity(), "", "horizon"),
+        refused(&["horizon"]),
+    ));
+    cases.push(simulate_file(
+        "velocity without [velocity]",
+        &velocity()
+            .into_iter()
+            .filter(|l| l.0 != "velocity")
+            .collect::<Vec<_>>(),
+        refused(&["[velocity]"]),
+    ));
+    cases.push(simulate_file(
+        "position without [position]",
+        &position()
+            .into_iter()
+            .filter(|l| l.0 != "position")
+            .collect::<Vec<_>>(),
+        refused(&["[position]"]),
+    ));
+    cases.push(simulate_file(
+        "unknown controller",
+        &with(velocity(), "", "controller", "\"speed\""),
+        refused(&["controller", "speed"]),
+    ));
+    // Starts that cannot be.
+    cases.push(simulate_file(
+        "rho and x_o",
+        &with(position(), "initial", "x_o", "1.0"),
+        refused(&["rho", "x_o"]),
+    ));
+    cases.push(simulate_file(
+        "phi = inf",
+        &with(position(), "initial", "phi", "inf"),
+        refused(&["initial.phi"]),
+    ));
+    cases.push(simulate_file(
+        "rho = -1",
+        &with(position(), "initial", "rho", "-1.0"),
+        refused(&["initial.rho"]),
+    ));
+    // Claims that judge nothing, or a key of the other kind.
+    cases.push(simulate_file(
+        "claim.from at the horizon",
+        &with(velocity(), "claim", "from", "0.5"),
+        refused(&["claim.from"]),
+    ));
+    cases.push(simulate_file(
+        "claim.from < 0",
+        &with(velocity(), "claim", "from", "-1.0"),
+        refused(&["claim.from"]),
+    ));
+    cases.push(simulate_file(
+        "claim.speed_band = 0",
+        &with(velocity(), "claim", "speed_band", "0.0"),
+        refused(&["claim.speed_band"]),
+    ));
+    cases.push(simulate_file(
+        "claim.rho_bound for velocity",
+        &with(velocity(), "claim", "rho_bound", "1.0"),
+        refused(&["claim.rho_bound"]),
+    ));
+    cases.push(simulate_file(
+        "claim.from for position",
+        &with(position(), "claim", "from", "0.1"),
+        refused(&["claim.from"]),
+    ));
+    // Unbounded work, refused before it starts.
+    cases.push(simulate_file(
+        "rk4 step 1e-12",
+        &with(
+            with(velocity(), "integrator", "method", "\"rk4\""),
+            "integrator",
+            "step",
+            "1e-12",
+        ),
+        refused(&["integrator.step", "1e8"]),
+    ));
+    cases.push(simulate_file(
+        "dormand-prince tolerance 1e-300",
+        &with(
+            with(velocity(), "integrator", "method", "\"dormand-prince\""),
+            "integrator",
+            "tolerance",
+            "1e-300",
+        ),
+        refused(&["integrator.tolerance"]),
+    ));
+    cases.push(simulate_file(
+        "1e11 samples",
+        &with(
+            with(velocity(), "", "horizon", "1e5"),
+            "",
+            "sample_rate",
+            "1e6",
+        ),
+        refused(&["horizon", "1e7 samples"]),
+    ));
+    cases.push(simulate_file(
+        "malformed",
+        &[("", "controller", "= \"velocity\"".into())],
+        refused(&["malformed"]),
+    ));
+
+    // Valid files: the complete set of files.
+    cases.push(simulate_file(
+        "valid velocity",
+        &velocity(),
+        Outcome::Written(SCENARIO_FILES),
+    ));
+    cases.push(simulate_file(
+        "valid position",
+        &position(),
+        Outcome::Written(SCENARIO_FILES),
+    ));
+    cases.push(simulate_file(
+        "valid parking",
+        &[
+            ("", "controller", "\"parking\"".into()),
+            ("", "horizon", "0.5".into()),
+            ("initial", "rho", "1.0".into()),
+            ("parking", "alpha_max", "0.0873".into()),
+        ],
+        Outcome::Written(SCENARIO_FILES),
+    ));
+    cases.push(simulate_file(
+        "valid lqr",
+        &[
+            ("", "controller", "\"lqr\"".into()),
+            ("", "horizon", "0.5".into()),
+            ("initial", "alpha", "0.05".into()),
+            ("lqr", "speed", "1.0".into()),
+            ("lqr", "heading", "0.0".into()),
+        ],
+        Outcome::Written(SCENARIO_FILES),
+    ));
+    cases.push(simulate_file(
+        "valid dormand-prince",
+        &with(velocity(), "integrator", "method", "\"dormand-prince\""),
+        Outcome::Written(SCENARIO_FILES),
+    ));
+    cases.push(simulate_file(
+        "valid output rate",
+        &with(velocity(), "", "output_rate", "50.0"),
+        Outcome::Written(SCENARIO_FILES),
+    ));
+    cases.push(simulate_file(
+        "valid claim",
+        &with(velocity(), "claim", "from", "0.25"),
+        Outcome::Written(SCENARIO_FILES),
+    ));
+    cases.push(simulate_file(
+        "valid imperfections",
+        &with(
+            with(velocity(), "imperfections", "motor_torque_limit", "40.0"),
+            "imperfections",
+            "measurement_delay",
+            "1",
+        ),
+        Outcome::Written(SCENARIO_FILES),
+    ));
+
+    // Flags of `wip simulate`.
+    for (name, arguments, needle) in [
+        (
+            "repeated --out",
+            vec!["simulate", "{file}", "--out", "{out}", "--out", "{out}"],
+            "--out",
+        ),
+        (
+            "--output-rate 0",
+            vec!["simulate", "{file}", "--out", "{out}", "--output-rate", "0"],
+            "output_rate",
+        ),
+        (
+            "--output-rate -5",
+            vec![
+                "simulate",
+                "{file}",
+                "--out",
+                "{out}",
+                "--output-rate",
+                "-5",
+            ],
+            "output_rate",
+        ),
+        (
+            "--output-rate nan",
+            vec![
+                "simulate",
+                "{file}",
+                "--out",
+                "{out}",
+                "--output-rate",
+                "nan",
+            ],
+            "output_rate",
+        ),
+        (
+            "--output-rate 1e9",
+            vec![
+                "simulate",
+                "{file}",
+                "--out",
+                "{out}",
+                "--output-rate",
+                "1e9",
+            ],
+            "output_rate",
+        ),
+        (
+            "--output-rate fast",
+            vec![
+                "simulate",
+                "{file}",
+                "--out",
+                "{out}",
+                "--output-rate",
+                "fast",
+            ],
+            "--output-rate",
+        ),
+        (
+            "unknown flag",
+            vec!["simulate", "{file}", "--out", "{out}", "--fast"],
+            "--fast",
+        ),
+        (
+            "no scenario",
+            vec!["simulate", "--out", "{out}"],
+            "<SCENARIO>",
+        ),
+        (
+            "empty --out",
+            vec!["simulate", "{file}", "--out", ""],
+            "--out",
+        ),
+        (
+            "unknown scenario",
+            vec!["simulate", "fig9", "--out", "{out}"],
+            "fig9",
+        ),
+        (
+            "missing file",
+            vec!["simulate", "{out}/none.toml", "--out", "{out}"],
+            "none.toml",
+        ),
+        (
+            "repeated --imperfections",
+            vec![
+                "simulate",
+                "fig7",
+                "--out",
+                "{out}",
+                "--imperfections",
+                "{file}",
+                "--imperfections",
+                "{file}",
+            ],
+            "--imperfections",
+        ),
+        (
+            "sweep --starts 0",
+            vec![
+                "simulate",
+                "position-sweep",
+                "--out",
+                "{out}",
+                "--starts",
+                "0",
+            ],
+            "--starts",
+        ),
+        (
+            "sweep --seed -1",
+            vec![
+                "simulate",
+                "position-sweep",
+                "--out",
+                "{out}",
+                "--seed",
+                "-1",
+            ],
+            "--seed",
+        ),
+        (
+            "sweep --threads 0",
+            vec![
+                "simulate",
+                "position-sweep",
+                "--out",
+                "{out}",
+                "--threads",
+                "0",
+            ],
+            "--threads",
+        ),
+    ] {
+        cases.push(command(name, &arguments, refused(&[needle])));
+    }
+    // Flags and settings of `wip robustness`.
+    let study = |extra: &[&'static str]| -> Vec<&'static str> {
+        let mut arguments = vec![
+            "robustness",
+            "fig7",
+            "--trials",
+            "1",
+            "--seed",
+            "1",
+            "--out",
+            "{out}",
+        ];
+        arguments.extend_from_slice(extra);
+        arguments
+    };
+    for (name, arguments, needle) in [
+        (
+            "--trials 0",
+            vec![
+                "robustness",
+                "fig7",
+                "--trials",
+                "0",
+                "--seed",
+                "1",
+                "--out",
+                "{out}",
+            ],
+            "--trials",
+        ),
+        (
+            "--trials 10000001",
+            vec![
+                "robustness",
+                "fig7",
+                "--trials",
+                "10000001",
+                "--seed",
+                "1",
+                "--out",
+                "{out}",
+            ],
+            "--trials",
+        ),
+        (
+            "a million trials per run",
+            vec![
+                "robustness",
+                "fig3",
+                "--trials",
+                "1000000",
+                "--seed",
+                "1",
+                "--out",
+                "{out}",
+            ],
+            "--shard",
+        ),
+        (
+            "--seed -1",
+            vec![
+                "robustness",
+                "fig7",
+                "--trials",
+                "1",
+                "--seed",
+                "-1",
+                "--out",
+                "{out}",
+            ],
+            "--seed",
+        ),
+        ("--levels 100", study(&["--levels", "100"]), "100"),
+        ("--levels 5,5", study(&["--levels", "5,5"]), "twice"),
+        ("--levels nan", study(&["--levels", "nan"]), "--levels"),
+        ("--shard 0/2", study(&["--shard", "0/2"]), "--shard"),
+        ("--shard 3/2", study(&["--shard", "3/2"]), "--shard"),
+        ("--threads 0", study(&["--threads", "0"]), "--threads"),
+        (
+            "scenario lqr",
+            vec![
+                "robustness",
+                "lqr",
+                "--trials",
+                "1",
+                "--seed",
+                "1",
+                "--out",
+                "{out}",
+            ],
+            "lqr",
+        ),
+        (
+            "scenario position",
+            vec![
+                "robustness",
+                "position",
+                "--trials",
+                "1",
+                "--seed",
+                "1",
+                "--out",
+                "{out}",
+            ],
+            "position",
+        ),
+        ("repeated --seed", study(&["--seed", "2"]), "--seed"),
+        (
+            "merge without shards",
+            vec!["robustness-merge", "--out", "{out}"],
+            "no shard directories",
+        ),
+    ] {
+        cases.push(command(name, &arguments, refused(&[needle])));
+    }
+    cases
+}
+
+fn run_case(case: &Case) -> Result<(), String> {
+    let dir = scratch("hostile");
+    let file = dir.join("scenario.toml");
+    if let Some(text) = &case.file {
+        std::fs::write(&file, text).map_err(|e| e.to_string())?;
+    }
+    let out = dir.join("out");
+    let arguments: Vec<String> = case
+        .arguments
+        .iter()
+        .map(|a| {
+            a.replace("{file}", file.to_str().unwrap_or(""))
+                .replace("{out}", out.to_str().unwrap_or(""))
+        })
+        .collect();
+    let arguments: Vec<&str> = arguments.iter().map(String::as_str).collect();
+    let (code, _, stderr) = wip(&arguments);
+    let shown = format!("{}: exit {code}, stderr: {stderr}", case.name);
+    if stderr.contains("panicked") || code == 101 {
+        return Err(format!("panic: {shown}"));
+    }
+    // No temporary or set-aside file anywhere in the scratch directory.
+    let stray: Vec<String> = files(&dir)
+        .into_iter()
+        .chain(files(&out))
+        .filter(|f| f.starts_with('.'))
+        .collect();
+    if !stray.is_empty() {
+        return Err(format!("left {stray:?}: {shown}"));
+    }
+    match &case.outcome {
+        Outcome::Written(expected) => {
+            if code != 0 {
+                return Err(format!("expected exit 0: {shown}"));
+            }
+            let mut expected: Vec<String> = expected.iter().map(|s| s.to_string()).collect();
+            expected.sort();
+            if files(&out) != expected {
+                return Err(format!(
+                    "wrote {:?}, expected {expected:?}: {shown}",
+                    files(&out)
+                ));
+            }
+        }
+        Outcome::Refused(needles) => {
+            if code != 2 {
+                return Err(format!("expected exit 2: {shown}"));
+            }
+            for needle in needles {
+                if !stderr.contains(needle.as_str()) {
+                    return Err(format!("`{needle}` not named: {shown}"));
+                }
+            }
+            if !files(&out).is_empty() && !Path::new(&out).join("none.toml").exists() {
+                return Err(format!("wrote {:?}: {shown}", files(&out)));
+            }
+        }
+    }
+    Ok(())
+}
+
+#[test]
+fn every_hostile_input_is_refused_naming_it_or_written_whole() {
+    let cases = cases();
+    assert!(cases.len() >= 100, "only {} cases", cases.len());
+    let failures: Vec<String> = cases.iter().filter_map(|c| run_case(c).err()).collect();
+    assert!(
+        failures.is_empty(),
+        "{} of {} cases failed:\n{}",
+        failures.len(),
+        cases.len(),
+        failures.join("\n")
+    );
+}
