@@ -238,10 +238,19 @@ fn parse_imperfections(file: ImperfectionsFile) -> Result<Imperfections, Scenari
         let value = match delay {
             toml::Value::Integer(k) => *k as f64,
             toml::Value::Float(k) => *k,
+            // A value of another type, printed as it is written in TOML
+            // (`"one"`, `true`), not as the parser's Rust value.
             other => {
+                let written = match other {
+                    toml::Value::String(text) => format!("{text:?}"),
+                    toml::Value::Boolean(flag) => flag.to_string(),
+                    toml::Value::Datetime(date) => date.to_string(),
+                    _ => other.type_str().to_string(),
+                };
                 return Err(error(format!(
-                    "invalid value `imperfections.measurement_delay` = {other:?}: accepted values are a whole number of samples in [0, {MAX_MEASUREMENT_DELAY}]"
-                )))
+                    "invalid value `imperfections.measurement_delay` = {written} ({}): accepted values are a whole number of samples in [0, {MAX_MEASUREMENT_DELAY}]",
+                    other.type_str()
+                )));
             }
         };
         if !(value >= 0.0 && value <= MAX_MEASUREMENT_DELAY as f64 && value.fract() == 0.0) {
