@@ -741,6 +741,7 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
         safety,
         claim,
     };
+    run.check_target()?;
     Ok(Scenario {
         name: name.clone(),
         title: name,

@@ -299,6 +299,48 @@ impl Scenario {
             run.simulation
                 .validate()
                 .map_err(|e| error(format!("run `{}`: {e}", run.name)))?;
+            run.check_target()?;
+        }
+        Ok(())
+    }
+}
+
+impl Run {
+    /// The largest heading speed the robot can hold, m/s: at a steady speed v
+    /// each wheel turns at ω = v/R relative to the body, and its motor must
+    /// supply the axle friction c_c + c_v ω with at most τ_max, the smaller
+    /// of the motor limit and the safety layer's torque limit, so
+    /// v_max = R (τ_max − c_c)/c_v (R of the plant). Without viscous friction
+    /// or without a torque limit every speed can be held.
+    #[must_use]
+    pub fn largest_holdable_speed(&self) -> f64 {
+        let plant = self.simulation.plant();
+        let limit = plant.motor_torque_limit.min(self.safety.torque_limit);
+        let friction = plant.friction;
+        if friction.viscous > 0.0 && limit.is_finite() {
+            (plant.params.r * (limit - friction.coulomb) / friction.viscous).max(0.0)
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// Refuses a target speed the robot cannot hold (see
+    /// [`Run::largest_holdable_speed`]), naming the largest feasible one.
+    pub fn check_target(&self) -> Result<(), ScenarioError> {
+        let (ControllerSpec::Velocity { target, .. } | ControllerSpec::Lqr { target, .. }) =
+            self.controller
+        else {
+            return Ok(());
+        };
+        let largest = self.largest_holdable_speed();
+        if target.speed.abs() > largest {
+            return Err(error(format!(
+                "run `{}`: the target speed {} m/s cannot be held: the axle friction (viscous {} N m s/rad, Coulomb {} N m) needs more than the torque limit; accepted are speeds up to {largest} m/s",
+                self.name,
+                target.speed,
+                self.simulation.imperfections.friction.viscous,
+                self.simulation.imperfections.friction.coulomb
+            )));
         }
         Ok(())
     }
