@@ -164,6 +164,16 @@ pub fn write_files_atomically(
     // Set aside every file the set replaces.
     let mut aside: Vec<(PathBuf, PathBuf)> = Vec::new();
     for (_, path) in &pending {
+        if path.is_dir() {
+            restore(&aside, &[]);
+            remove_all(&pending);
+            return Err(OutputError {
+                message: format!(
+                    "cannot replace `{}`: it is a directory; nothing was written",
+                    path.display()
+                ),
+            });
+        }
         if path.exists() {
             let backup = backup_path(path);
             if let Err(e) = std::fs::rename(path, &backup) {

@@ -703,3 +703,25 @@ fn ctrl_c_and_sigterm_stop_a_run_and_a_study_within_a_second_leaving_nothing() {
         );
     }
 }
+
+#[test]
+fn a_set_that_cannot_be_placed_whole_leaves_the_old_set_as_it_was() {
+    let out = scratch("rollback");
+    let (code, _, stderr) = wip(&["simulate", "fig7", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    // Mark the old files, then make the set's last file impossible to place.
+    std::fs::write(out.join("fig7.csv"), "old rows\n").unwrap();
+    let png = std::fs::read(out.join("fig7.png")).unwrap();
+    std::fs::remove_file(out.join("summary.json")).unwrap();
+    std::fs::create_dir(out.join("summary.json")).unwrap();
+    std::fs::write(out.join("summary.json").join("keep"), "").unwrap();
+    let (code, _, stderr) = wip(&["simulate", "fig7", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("summary.json"), "{stderr}");
+    assert_eq!(
+        std::fs::read_to_string(out.join("fig7.csv")).unwrap(),
+        "old rows\n"
+    );
+    assert_eq!(std::fs::read(out.join("fig7.png")).unwrap(), png);
+    assert_eq!(files(&out), ["fig7.csv", "fig7.png", "summary.json"]);
+}
