@@ -1,5 +1,5 @@
-//! What each command of `wip` does once clap has parsed its arguments, and
-//! the parsers of the values clap cannot check by type alone.
+//! What each command of `wip` does once clap has parsed its arguments
+//! (`wip_cli::arguments`).
 
 use std::io::{IsTerminal as _, Write as _};
 use std::time::Instant;

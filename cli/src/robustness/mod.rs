@@ -36,7 +36,7 @@ use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use wip_dynamics::state;
 use wip_sim::plant::PARAMETER_NAMES;
-use wip_sim::run::{run_observed, run_observed_until, RunResult};
+use wip_sim::run::{run_observed_until, RunResult};
 use wip_sim::scenario::{lqr_twin, parking_twin, ControllerSpec, Overlay, Run, Scenario};
 use wip_sim::simulate::SimulationError;
 
@@ -340,10 +340,7 @@ impl Study {
     /// Runs one trial.
     #[must_use]
     pub fn run_trial(&self, id: TrialId) -> TrialRow {
-        let (run, seed) = self.trial_run(id);
-        let criterion = criterion_for(&self.scenario.runs[id.setup]);
-        let mut judge = Judge::new(&criterion);
-        let outcome = run_observed(&run, false, |s| judge.observe(s));
+        let (seed, judge, outcome) = self.simulate_trial(id, &|| false);
         self.row(id, seed, &judge, outcome)
     }
 
@@ -351,14 +348,25 @@ impl Study {
     /// was stopped.
     #[must_use]
     pub fn run_trial_until(&self, id: TrialId, stop: &dyn Fn() -> bool) -> Option<TrialRow> {
-        let (run, seed) = self.trial_run(id);
-        let criterion = criterion_for(&self.scenario.runs[id.setup]);
-        let mut judge = Judge::new(&criterion);
-        let outcome = run_observed_until(&run, false, |s| judge.observe(s), stop);
+        let (seed, judge, outcome) = self.simulate_trial(id, stop);
         if let Err(SimulationError::Interrupted { .. }) = outcome {
             return None;
         }
         Some(self.row(id, seed, &judge, outcome))
+    }
+
+    /// The closed loop of one trial, judged sample by sample against its
+    /// run's criterion: the trial's seed, the judge and the outcome.
+    fn simulate_trial(
+        &self,
+        id: TrialId,
+        stop: &dyn Fn() -> bool,
+    ) -> (u64, Judge, Result<RunResult, SimulationError>) {
+        let (run, seed) = self.trial_run(id);
+        let criterion = criterion_for(&self.scenario.runs[id.setup]);
+        let mut judge = Judge::new(&criterion);
+        let outcome = run_observed_until(&run, false, |s| judge.observe(s), stop);
+        (seed, judge, outcome)
     }
 
     /// The row of a trial from its outcome.

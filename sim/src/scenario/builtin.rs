@@ -15,6 +15,7 @@ use super::{
     error, output_stride, Claim, ControllerSpec, Run, Scenario, ScenarioError, BUILT_IN,
     DEFAULT_OUTPUT_RATE, DEFAULT_SIGMA, POSITION_SAMPLE_RATE, RHO_MAX_FACTOR, VELOCITY_SAMPLE_RATE,
 };
+use crate::run::{HEADING_BAND, SPEED_BAND};
 use crate::simulate::{Integrator, Simulation};
 
 /// A simulation at `rate` Hz with one RK4 step per sample, writing at most
@@ -70,8 +71,8 @@ pub fn fig3() -> Scenario {
         speed: target.speed,
         heading: Some(target.heading),
         from: 20.0,
-        speed_band: 0.05,
-        heading_band: 0.01,
+        speed_band: SPEED_BAND,
+        heading_band: HEADING_BAND,
     };
     let initial = State::from([0.0, 0.0, 0.0, PI / 18.0, 0.0, 1.0, 0.0]);
     let runs = [

@@ -24,6 +24,7 @@ use super::{
 };
 use crate::integrate::DormandPrince;
 use crate::plant::{parameter_fields, Friction, Imperfections, Noise, PARAMETER_NAMES};
+use crate::run::{HEADING_BAND, SPEED_BAND};
 use crate::simulate::{Integrator, Simulation, MAX_MEASUREMENT_DELAY, STATE_NAMES};
 
 // The TOML schema. Every table denies unknown keys.
@@ -822,10 +823,11 @@ fn check_physical(params: &Params) -> Result<(), ScenarioError> {
 
 /// The claim of a scenario file's run: the `[claim]` table's keys, each by
 /// default: for a velocity controller or the LQR, |v − v_d| ≤ 0.05 m/s
-/// (`speed_band`) and |θ − θ_d| ≤ 0.01 rad (`heading_band`) from 90 % of the
-/// horizon on (`from`); for a position law, ρ at the end ≤ 0.2 ρ(t₀)
-/// (`rho_bound`) with |α| ≤ its α_max. A claim must judge something: `from`
-/// lies inside the horizon, and ρ(t₀) > 0 when `rho_bound` is not given.
+/// (`speed_band`, [`SPEED_BAND`]) and |θ − θ_d| ≤ 0.01 rad (`heading_band`,
+/// [`HEADING_BAND`]) from 90 % of the horizon on (`from`); for a position
+/// law, ρ at the end ≤ 0.2 ρ(t₀) (`rho_bound`) with |α| ≤ its α_max. A claim
+/// must judge something: `from` lies inside the horizon, and ρ(t₀) > 0 when
+/// `rho_bound` is not given.
 fn claim_of(
     file: Option<ClaimFile>,
     controller: &ControllerSpec,
@@ -851,16 +853,18 @@ fn claim_of(
                     "invalid value `claim.from` = {from}: accepted values are in [0, {horizon}) s (before the horizon, so that the claim judges at least one sample)"
                 )));
             }
+            let speed_band = table.speed_band.unwrap_or(SPEED_BAND);
             let speed_band = check_range(
                 "claim.speed_band",
-                table.speed_band.unwrap_or(0.05),
-                table.speed_band.unwrap_or(0.05) > 0.0,
+                speed_band,
+                speed_band > 0.0,
                 "finite and > 0 m/s",
             )?;
+            let heading_band = table.heading_band.unwrap_or(HEADING_BAND);
             let heading_band = check_range(
                 "claim.heading_band",
-                table.heading_band.unwrap_or(0.01),
-                table.heading_band.unwrap_or(0.01) > 0.0,
+                heading_band,
+                heading_band > 0.0,
                 "finite and > 0 rad",
             )?;
             Ok(Claim::Velocity {
