@@ -19,6 +19,8 @@
 //! - [`lie`]: Jacobians, Lie derivatives and Lie brackets of vector fields.
 //! - [`proofs`]: exact identities: `A S = 0`, energy balance.
 //! - [`printed`]: the printed energies (2), (3) compared with the derivation.
+//! - [`sensors`]: the IMU's and the encoders' measurement model, derived from
+//!   the body's kinematics ([`sensors::derive_sensors`]).
 
 pub mod algebra;
 pub mod description;
@@ -29,6 +31,7 @@ pub mod matrix;
 pub mod model;
 pub mod printed;
 pub mod proofs;
+pub mod sensors;
 pub mod variables;
 
 pub use algebra::{AlgebraError, Expr};

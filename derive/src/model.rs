@@ -75,7 +75,7 @@ impl From<AlgebraError> for DeriveError {
     }
 }
 
-fn require(condition: bool, what: &str) -> Result<(), DeriveError> {
+pub(crate) fn require(condition: bool, what: &str) -> Result<(), DeriveError> {
     if condition {
         Ok(())
     } else {
@@ -88,7 +88,7 @@ fn var(variable: Var) -> Expr {
 }
 
 /// The rotation by `angle` about Z.
-fn rotation_about_z(angle: Angle) -> Matrix {
+pub(crate) fn rotation_about_z(angle: Angle) -> Matrix {
     let (c, s) = (Expr::cos(angle), Expr::sin(angle));
     let (zero, one) = (Expr::zero(), Expr::one());
     Matrix::from_rows(vec![
@@ -99,7 +99,7 @@ fn rotation_about_z(angle: Angle) -> Matrix {
 }
 
 /// The rotation by `angle` about y.
-fn rotation_about_y(angle: Angle) -> Matrix {
+pub(crate) fn rotation_about_y(angle: Angle) -> Matrix {
     let (c, s) = (Expr::cos(angle), Expr::sin(angle));
     let (zero, one) = (Expr::zero(), Expr::one());
     Matrix::from_rows(vec![
@@ -126,7 +126,7 @@ pub fn time_derivative(e: &Expr) -> Expr {
     result
 }
 
-fn time_derivative_matrix(m: &Matrix) -> Matrix {
+pub(crate) fn time_derivative_matrix(m: &Matrix) -> Matrix {
     m.map(time_derivative)
 }
 
@@ -149,7 +149,7 @@ fn dot(a: &Matrix, b: &Matrix) -> Expr {
     a.transpose().mul(b).get(0, 0).clone()
 }
 
-fn cross(a: &Matrix, b: &Matrix) -> Matrix {
+pub(crate) fn cross(a: &Matrix, b: &Matrix) -> Matrix {
     let (a0, a1, a2) = (a.get(0, 0), a.get(1, 0), a.get(2, 0));
     let (b0, b1, b2) = (b.get(0, 0), b.get(1, 0), b.get(2, 0));
     Matrix::column(vec![
@@ -159,11 +159,11 @@ fn cross(a: &Matrix, b: &Matrix) -> Matrix {
     ])
 }
 
-fn scale(m: &Matrix, k: &Expr) -> Matrix {
+pub(crate) fn scale(m: &Matrix, k: &Expr) -> Matrix {
     m.map(|e| e * k)
 }
 
-fn unit(i: usize) -> Matrix {
+pub(crate) fn unit(i: usize) -> Matrix {
     Matrix::column(
         (0..3)
             .map(|j| if i == j { Expr::one() } else { Expr::zero() })
@@ -307,7 +307,7 @@ fn body_center_of_mass_offset(variant: Variant) -> Matrix {
     Matrix::column(vec![c_x, Expr::zero(), var(C_Z)])
 }
 
-fn position_of_o() -> Matrix {
+pub(crate) fn position_of_o() -> Matrix {
     Matrix::column(vec![var(X_O), var(Y_O), var(R)])
 }
 

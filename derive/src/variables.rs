@@ -307,6 +307,12 @@ variables! {
     W_1 = "w_1";
     /// The input w₂ after (33)–(34).
     W_2 = "w_2";
+    /// v̇, the heading acceleration (the reduced acceleration ν̇ is [α̈, v̇, θ̈]).
+    V_DOT = "v_dot";
+    /// The IMU's mount along the body's x axis from O (m).
+    D_X = "d_x";
+    /// The IMU's mount along the body's z axis from O (m).
+    D_Z = "d_z";
     }
     audit {
     /// The parking law's gain k_ρ.
@@ -474,6 +480,9 @@ pub const STATE: [Argument; 7] = [
 
 /// The reduced velocities ν of (10): `[α̇, v, θ̇]`.
 pub const REDUCED_VELOCITIES: [Var; 3] = [ALPHA_DOT, V, THETA_DOT];
+
+/// The reduced accelerations ν̇ = `[α̈, v̇, θ̈]`, the rates of [`REDUCED_VELOCITIES`].
+pub const REDUCED_ACCELERATIONS: [Var; 3] = [ALPHA_DDOT, V_DOT, THETA_DDOT];
 
 /// The inputs u of (13): `[τ_r, τ_l]`.
 pub const INPUTS: [Var; 2] = [TAU_R, TAU_L];

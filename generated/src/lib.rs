@@ -15,11 +15,14 @@
 //! - [`general`]: the same for the general model, whose centre of mass
 //!   may lie ahead of the axle (c_x) and whose body has a product of
 //!   inertia (I_xz).
+//! - [`sensors`]: the IMU's mount and reading; `imu` and `imu_jacobians`
+//!   give the reading of an IMU on the body and its exact Jacobians.
 //! - [`kernels`]: the optimized kernels behind them, taking sines and
 //!   cosines, each in three forms (`name`, `name_precompute`, `name_with`).
 //!
 //! Only `src/gen/` is emitted (by `cargo xtask regenerate`, never by hand);
-//! this file and `src/runtime.rs` are written by hand.
+//! this file, `src/runtime.rs`, `src/general.rs` and `src/sensors.rs` are
+//! written by hand.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 
@@ -29,7 +32,9 @@
 mod gen;
 pub mod general;
 mod runtime;
+pub mod sensors;
 
 pub use gen::kernels;
 pub use gen::paper::*;
 pub use runtime::{LinearizeError, ParamError, State, Torques, EQUILIBRIUM_TOLERANCE};
+pub use sensors::{ImuMount, ImuReading, MountError};

@@ -147,6 +147,11 @@ pub(crate) fn solve<const C: usize>(
     let inverse = SMatrix::<f64, 3, 3>::from_fn(|i, j| cofactor(j, i) * reciprocal);
     inverse * rhs
 }
+/// ν̇ = M_r⁻¹ (B_r τ − h_r), the reduced accelerations [α̈, v̇, θ̈] of (11).
+pub(crate) fn reduced_accelerations(r: &Reduced, u: &Torques) -> [f64; 3] {
+    let acceleration = solve(&r.mass, &(r.input * u - r.bias));
+    [acceleration[0], acceleration[1], acceleration[2]]
+}
 /// ẋ of (13) from the kinematic rows and the reduced equations.
 pub(crate) fn rate(kinematics: &[f64; 4], r: &Reduced, u: &Torques) -> State {
     let acceleration = solve(&r.mass, &(r.input * u - r.bias));

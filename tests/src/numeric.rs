@@ -460,3 +460,115 @@ pub fn jacobians(
 ) -> (SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>) {
     general_jacobians(&GeneralParams::from(*p), x, torques)
 }
+
+fn cross_plain<T: Scalar>(a: &[T; 3], b: &[T; 3]) -> [T; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn combine<T: Scalar>(terms: &[(T, [T; 3])]) -> [T; 3] {
+    let mut out = [T::constant(0.0); 3];
+    for (scale, vector) in terms {
+        for (o, v) in out.iter_mut().zip(vector) {
+            *o = *o + *scale * *v;
+        }
+    }
+    out
+}
+
+fn dot_plain<T: Scalar>(a: &[T; 3], b: &[T; 3]) -> T {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// The reading [ω_B; f_B] of an IMU at (d_x, 0, d_z) on the body, from
+/// rigid-body kinematics in the inertial frame (not from differentiating a
+/// position twice, as the derivation does): ω = θ̇ Z + α̇ y_v, its rate
+/// θ̈ Z + α̈ y_v + α̇ θ̇ Z × y_v, a_O = v̇ x_v + v θ̇ y_v, then
+/// a_P = a_O + ω̇ × r + ω × (ω × r), f = a_P + g Z, each projected on the body's
+/// axes. The accelerations come from [`general_state_derivative`].
+pub fn general_imu<T: Scalar>(
+    p: &GeneralParams,
+    mount: [f64; 2],
+    x: &[T; 7],
+    torques: &[T; 2],
+) -> [T; 6] {
+    let rate = general_state_derivative(p, x, torques);
+    let (zero, one) = (T::constant(0.0), T::constant(1.0));
+    let (theta, alpha) = (x[2], x[3]);
+    let (alpha_dot, v, theta_dot) = (x[4], x[5], x[6]);
+    let (alpha_ddot, v_dot, theta_ddot) = (rate[4], rate[5], rate[6]);
+    let (st, ct) = theta.sin_cos();
+    let (sa, ca) = alpha.sin_cos();
+    let z_axis = [zero, zero, one];
+    let x_v = [ct, st, zero];
+    let y_v = [-st, ct, zero];
+    let body_x = [ca * ct, ca * st, -sa];
+    let body_z = [sa * ct, sa * st, ca];
+    let omega = combine(&[(theta_dot, z_axis), (alpha_dot, y_v)]);
+    let omega_rate = combine(&[
+        (theta_ddot, z_axis),
+        (alpha_ddot, y_v),
+        (alpha_dot * theta_dot, cross_plain(&z_axis, &y_v)),
+    ]);
+    let r = combine(&[
+        (T::constant(mount[0]), body_x),
+        (T::constant(mount[1]), body_z),
+    ]);
+    let origin = combine(&[(v_dot, x_v), (v * theta_dot, y_v)]);
+    let tangential = cross_plain(&omega_rate, &r);
+    let centripetal = cross_plain(&omega, &cross_plain(&omega, &r));
+    let specific = combine(&[
+        (one, origin),
+        (one, tangential),
+        (one, centripetal),
+        (T::constant(p.g), z_axis),
+    ]);
+    let axes = [body_x, y_v, body_z];
+    [
+        dot_plain(&omega, &axes[0]),
+        dot_plain(&omega, &axes[1]),
+        dot_plain(&omega, &axes[2]),
+        dot_plain(&specific, &axes[0]),
+        dot_plain(&specific, &axes[1]),
+        dot_plain(&specific, &axes[2]),
+    ]
+}
+
+/// [`general_imu`] at f64, as a vector.
+pub fn general_imu_reading(
+    p: &GeneralParams,
+    mount: [f64; 2],
+    x: &SVector<f64, 7>,
+    torques: &SVector<f64, 2>,
+) -> SVector<f64, 6> {
+    let x: [f64; 7] = std::array::from_fn(|i| x[i]);
+    SVector::<f64, 6>::from(general_imu(p, mount, &x, &[torques[0], torques[1]]))
+}
+
+/// (∂h/∂x, ∂h/∂u) of [`general_imu`] by forward-mode differentiation.
+pub fn general_imu_jacobians(
+    p: &GeneralParams,
+    mount: [f64; 2],
+    x: &SVector<f64, 7>,
+    torques: &SVector<f64, 2>,
+) -> (SMatrix<f64, 6, 7>, SMatrix<f64, 6, 2>) {
+    let mut by_state = SMatrix::<f64, 6, 7>::zeros();
+    let mut by_input = SMatrix::<f64, 6, 2>::zeros();
+    for direction in 0..9 {
+        let seed = |i: usize| if i == direction { 1.0 } else { 0.0 };
+        let x_d: [Dual<f64>; 7] = std::array::from_fn(|i| Dual::new(x[i], seed(i)));
+        let u_d: [Dual<f64>; 2] = std::array::from_fn(|i| Dual::new(torques[i], seed(7 + i)));
+        let reading = general_imu(p, mount, &x_d, &u_d);
+        for (i, value) in reading.iter().enumerate() {
+            if direction < 7 {
+                by_state[(i, direction)] = value.eps;
+            } else {
+                by_input[(i, direction - 7)] = value.eps;
+            }
+        }
+    }
+    (by_state, by_input)
+}

@@ -12,6 +12,7 @@
 //! - [`controllers`]: (50)–(79): the lower-level laws, the Lyapunov algebra of
 //!   the velocity controller, the polar kinematics and Propositions 1 and 2.
 //! - [`general`]: the Section III–IV checks on the general model (c_x, I_xz).
+//! - [`sensors`]: the IMU's and the encoders' measurement model (`sensors.*`).
 //! - [`prerequisites`]: the exact checks `cargo xtask regenerate` runs first.
 //! - [`report`]: `verification.json` and `VERIFICATION.md`.
 
@@ -27,6 +28,7 @@ pub mod section2;
 pub mod section3;
 pub mod section4;
 pub mod section5;
+pub mod sensors;
 
 use wip_derive::feedback::{derive_feedback, Feedback};
 use wip_derive::{derive, DerivedModel, Variant};
@@ -77,6 +79,7 @@ pub fn verify_model(model: &DerivedModel, feedback: &Feedback) -> Result<Verific
     checks.extend(
         parking::checks().map_err(|e| format!("the parking law's checks cannot run: {e}"))?,
     );
+    checks.extend(sensors::checks(model)?);
     let linearization = linearization::summarize(model)
         .map_err(|e| format!("the linearization cannot be checked: {e}"))?;
     Ok(Verification {

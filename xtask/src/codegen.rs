@@ -14,12 +14,14 @@ use quote::quote;
 use wip_derive::description::{paper_parameters, Parameter, PARAMETERS};
 use wip_derive::feedback::{derive_feedback, Feedback};
 use wip_derive::lie::jacobian;
+use wip_derive::sensors::derive_sensors;
+use wip_derive::variables::REDUCED_ACCELERATIONS;
 use wip_derive::variables::{
     Argument, Var, ALPHA, ALPHA_DOT, INPUTS, STATE, TAU_L, TAU_R, THETA, THETA_DOT, V, X_O, Y_O,
 };
 use wip_derive::{derive, DerivedModel, Expr, Matrix, Variant};
 
-use crate::kernel::Kernel;
+use crate::kernel::{Kernel, IMU_STATE_COLUMNS};
 use crate::optimize::{optimize, rust_name, OperationCount};
 use crate::template;
 
@@ -222,6 +224,37 @@ fn reduced_specs(model: &DerivedModel) -> Result<Vec<KernelSpec>, String> {
         KernelSpec {
             kernel: Kernel::KinematicsJacobian,
             outputs: kinematics_by_state.entries().to_vec(),
+        },
+    ])
+}
+
+/// The IMU's kernels: its reading h(x, ν̇) and the exact derivatives by the
+/// state and by ν̇, from which the wrappers assemble the Jacobians by x and u
+/// through the dynamics' own (∂ν̇/∂x, ∂ν̇/∂u).
+fn sensor_specs(model: &DerivedModel) -> Result<Vec<KernelSpec>, String> {
+    let sensors = derive_sensors(model).map_err(|e| format!("deriving the sensors: {e}"))?;
+    let reading: Vec<Expr> = sensors
+        .angular_velocity
+        .entries()
+        .iter()
+        .chain(sensors.specific_force.entries())
+        .cloned()
+        .collect();
+    let mut derivatives = Vec::new();
+    for entry in &reading {
+        derivatives.extend(IMU_STATE_COLUMNS.iter().map(|a| entry.partial(*a)));
+    }
+    for entry in &reading {
+        derivatives.extend(REDUCED_ACCELERATIONS.iter().map(|a| entry.partial(*a)));
+    }
+    Ok(vec![
+        KernelSpec {
+            kernel: Kernel::ImuTerms,
+            outputs: reading,
+        },
+        KernelSpec {
+            kernel: Kernel::ImuDerivatives,
+            outputs: derivatives,
         },
     ])
 }
@@ -454,7 +487,7 @@ pub fn generate() -> Result<Generation, String> {
         (Variant::General, &general, &general_feedback),
     ] {
         let mut kernel_tokens = Vec::new();
-        let specs = match variant {
+        let mut specs = match variant {
             Variant::Paper => {
                 let mut specs = dynamics_specs(model)?;
                 specs.extend(reduced_specs(model)?);
@@ -463,6 +496,7 @@ pub fn generate() -> Result<Generation, String> {
             }
             Variant::General => general_kernel_specs(model, feedback)?,
         };
+        specs.extend(sensor_specs(model)?);
         for spec in specs {
             let (tokens, report) = emit_kernel(&spec, variant)?;
             kernel_tokens.push(tokens);

@@ -7,8 +7,9 @@
 use proc_macro2::TokenStream;
 use quote::quote;
 use wip_derive::variables::{
-    Argument, Var, ALPHA, ALPHA_DOT, COS_ALPHA, COS_THETA, SIN_ALPHA, SIN_THETA, STATE, TAU_L,
-    TAU_R, THETA, THETA_DOT, V, V_1, V_2, W_1, W_2, X_O, Y_O,
+    Argument, Var, ALPHA, ALPHA_DDOT, ALPHA_DOT, COS_ALPHA, COS_THETA, D_X, D_Z, SIN_ALPHA,
+    SIN_THETA, STATE, TAU_L, TAU_R, THETA, THETA_DDOT, THETA_DOT, V, V_1, V_2, V_DOT, W_1, W_2,
+    X_O, Y_O,
 };
 
 /// One kernel of the emitted crate.
@@ -46,7 +47,26 @@ pub enum Kernel {
     AxleRates,
     /// T + U.
     TotalEnergy,
+    /// The IMU's reading from the state and the reduced accelerations.
+    ImuTerms,
+    /// The exact derivatives of the IMU's reading.
+    ImuDerivatives,
 }
+
+/// The IMU's arguments: α's sine and cosine, the rates, the reduced
+/// accelerations ν̇ = (α̈, v̇, θ̈) and the mount (d_x, d_z).
+const IMU_ARGUMENTS: &[Var] = &[
+    SIN_ALPHA, COS_ALPHA, ALPHA_DOT, V, THETA_DOT, ALPHA_DDOT, V_DOT, THETA_DDOT, D_X, D_Z,
+];
+
+/// The state entries the IMU's reading depends on, in the order of the
+/// `imu_derivatives` kernel's columns (it does not depend on x_o, y_o or θ).
+pub const IMU_STATE_COLUMNS: [Argument; 4] = [
+    Argument::Angle(ALPHA),
+    Argument::Var(ALPHA_DOT),
+    Argument::Var(V),
+    Argument::Var(THETA_DOT),
+];
 
 /// The sine and cosine of α with the state's rates: the arguments of the
 /// kernels that do not depend on the heading θ.
@@ -76,6 +96,8 @@ impl Kernel {
             Kernel::TorquesFromV => "torques_from_v",
             Kernel::AxleRates => "axle_rates",
             Kernel::TotalEnergy => "total_energy",
+            Kernel::ImuTerms => "imu_terms",
+            Kernel::ImuDerivatives => "imu_derivatives",
         }
     }
 
@@ -98,6 +120,8 @@ impl Kernel {
             Kernel::TorquesFromV => "`[τ_r, τ_l]` from (v₁, v₂), inverting the feedback (23).",
             Kernel::AxleRates => "`[ω_r, ω_l]`: each wheel's rate relative to the body about the axle, φ̇ − α̇, as a function of the state: the coefficients of τ_r and τ_l in the motors' power Eᵀ S ν. A torque acting between the body and a wheel (a motor's, or axle friction's) has exactly this power per N m.",
             Kernel::TotalEnergy => "The total energy T + U of the state, with the potential energy measured from the ground.",
+            Kernel::ImuTerms => "The reading of an IMU fixed to the body at (d_x, 0, d_z) in the body frame B, from the state and the reduced accelerations ν̇ = (α̈, v̇, θ̈): `[ω_x, ω_y, ω_z, f_x, f_y, f_z]`, the gyro's angular velocity (rad/s) and the accelerometer's specific force (m/s²) in B, derived by `wip_derive::sensors`.",
+            Kernel::ImuDerivatives => "The exact partial derivatives of `imu_terms`' six outputs: by (α, α̇, v, θ̇) (6×4, row by row), then by ν̇ = (α̈, v̇, θ̈) (6×3, row by row).",
         }
     }
 
@@ -120,6 +144,7 @@ impl Kernel {
             Kernel::FSs => &[SIN_ALPHA, COS_ALPHA, THETA_DOT],
             Kernel::VFromW => &[SIN_ALPHA, COS_ALPHA, ALPHA_DOT, V, THETA_DOT, W_1, W_2],
             Kernel::TorquesFromV => &[SIN_ALPHA, COS_ALPHA, V_1, V_2],
+            Kernel::ImuTerms | Kernel::ImuDerivatives => IMU_ARGUMENTS,
         }
     }
 }
@@ -180,7 +205,8 @@ pub fn state_indices() -> Result<Vec<(&'static str, &'static str)>, String> {
 
 /// How a wrapper passes an argument to a kernel when it does not say
 /// otherwise: the sines and cosines it computed, the state's rates by their
-/// index names, the torques u, the linearized inputs w and the inputs v of (23).
+/// index names, the torques u, the linearized inputs w, the inputs v of (23),
+/// the reduced accelerations `acceleration` and the IMU's `mount`.
 pub fn default_binding(var: Var) -> Option<TokenStream> {
     let locals = [
         (SIN_ALPHA, quote!(sin_alpha)),
@@ -191,6 +217,11 @@ pub fn default_binding(var: Var) -> Option<TokenStream> {
         (W_2, quote!(w[1])),
         (V_1, quote!(v[0])),
         (V_2, quote!(v[1])),
+        (ALPHA_DDOT, quote!(acceleration[0])),
+        (V_DOT, quote!(acceleration[1])),
+        (THETA_DDOT, quote!(acceleration[2])),
+        (D_X, quote!(mount.x)),
+        (D_Z, quote!(mount.z)),
     ];
     if let Some((_, tokens)) = locals.iter().find(|(v, _)| *v == var) {
         return Some(tokens.clone());

@@ -361,6 +361,58 @@ fn wrappers() -> Vec<Wrapper> {
             general: None,
         },
         Wrapper {
+            name: "imu",
+            doc: "The reading of an IMU fixed to the body at `mount`, in the body frame B\n(x forward, y along the axle toward the left wheel, z along the body\nfrom O), at the state x with the torques u: the gyro's angular velocity\n(rad/s) and the accelerometer's specific force (m/s²), derived by\n`wip_derive::sensors`. The torques enter through the reduced\naccelerations ν̇ = (α̈, v̇, θ̈) of (13). Upright at rest with zero torque it\nreads (0, 0, 0) and (0, 0, g).",
+            inputs: quote!(mount: &ImuMount, x: &State, u: &Torques),
+            output: quote!(ImuReading),
+            body: |call| {
+                let o = k(call, Kernel::F2AndG, &[]);
+                let h = k(call, Kernel::ImuTerms, &[]);
+                quote! {
+                    let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
+                    let o = #o;
+                    let acceleration = [
+                        o[0] + o[3] * u[input::RIGHT] + o[4] * u[input::LEFT],
+                        o[1] + o[5] * u[input::RIGHT] + o[6] * u[input::LEFT],
+                        o[2] + o[7] * u[input::RIGHT] + o[8] * u[input::LEFT],
+                    ];
+                    ImuReading::from_terms(&#h)
+                }
+            },
+            general: Some(
+                |call| {
+                    let r = k(call, Kernel::ReducedTerms, &[]);
+                    let h = k(call, Kernel::ImuTerms, &[]);
+                    quote! {
+                        let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
+                        let acceleration = reduced_accelerations(&reduced(&#r), u);
+                        ImuReading::from_terms(&#h)
+                    }
+                },
+            ),
+        },
+        Wrapper {
+            name: "imu_jacobians",
+            doc: "The exact Jacobians (∂h/∂x, ∂h/∂u) of the IMU's reading h = [angular\nvelocity; specific force] of [`imu`] at (x, u).\n\nThe reading's symbolic derivatives by the state and by the reduced\naccelerations ν̇ are emitted as a kernel; the chain rule through the\ndynamics' own Jacobians (see [`jacobians`]) gives\n∂h/∂x = ∂h/∂x|ν̇ + ∂h/∂ν̇ ∂ν̇/∂x and ∂h/∂u = ∂h/∂ν̇ ∂ν̇/∂u.",
+            inputs: quote!(mount: &ImuMount, x: &State, u: &Torques),
+            output: quote!((SMatrix<f64, 6, 7>, SMatrix<f64, 6, 2>)),
+            body: |call| {
+                let r = k(call, Kernel::ReducedTerms, &[]);
+                let d = k(call, Kernel::ReducedDerivatives, &[]);
+                let q = k(call, Kernel::KinematicsJacobian, &[]);
+                let h = k(call, Kernel::ImuDerivatives, &[]);
+                quote! {
+                    let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
+                    let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
+                    let r = reduced(&#r);
+                    let acceleration = reduced_accelerations(&r, u);
+                    let (a, b) = assemble_jacobians(&r, &#d, &#q, u);
+                    assemble_imu_jacobians(&#h, &a, &b)
+                }
+            },
+            general: None,
+        },
+        Wrapper {
             name: "total_energy",
             doc: "The total energy of the state, J, with the potential energy measured\nfrom the ground (the wheels' centres at height R).",
             inputs: quote!(x: &State),
@@ -732,7 +784,8 @@ pub fn paper_rs(
         use nalgebra::{SMatrix, SVector};
 
         use super::kernels;
-        use crate::runtime::{assemble_jacobians, check_equilibrium, check_finite, cos, rate, reduced, sin_cos};
+        use crate::runtime::{assemble_jacobians, check_equilibrium, check_finite, cos, rate, reduced, reduced_accelerations, sin_cos};
+        use crate::sensors::{assemble_imu_jacobians, ImuMount, ImuReading};
         use crate::{LinearizeError, ParamError, State, Torques};
 
         #params
@@ -768,7 +821,8 @@ pub fn general_rs(
 
         use nalgebra::{SMatrix, SVector};
 
-        use crate::runtime::{assemble_jacobians, check_equilibrium, check_finite, rate, reduced, sin_cos, solve};
+        use crate::runtime::{assemble_jacobians, check_equilibrium, check_finite, rate, reduced, reduced_accelerations, sin_cos, solve};
+        use crate::sensors::{assemble_imu_jacobians, ImuMount, ImuReading};
         use crate::{state, LinearizeError, ParamError, State, Torques};
 
         #params

@@ -8,8 +8,10 @@
 use nalgebra::{SMatrix, SVector};
 use super::kernels;
 use crate::runtime::{
-    assemble_jacobians, check_equilibrium, check_finite, cos, rate, reduced, sin_cos,
+    assemble_jacobians, check_equilibrium, check_finite, cos, rate, reduced,
+    reduced_accelerations, sin_cos,
 };
+use crate::sensors::{assemble_imu_jacobians, ImuMount, ImuReading};
 use crate::{LinearizeError, ParamError, State, Torques};
 /// The physical parameters of the robot (Section II, Table I). SI units.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -477,6 +479,110 @@ pub fn axle_rates(p: &Params, x: &State) -> Torques {
         ),
     )
 }
+/// The reading of an IMU fixed to the body at `mount`, in the body frame B
+/// (x forward, y along the axle toward the left wheel, z along the body
+/// from O), at the state x with the torques u: the gyro's angular velocity
+/// (rad/s) and the accelerometer's specific force (m/s²), derived by
+/// `wip_derive::sensors`. The torques enter through the reduced
+/// accelerations ν̇ = (α̈, v̇, θ̈) of (13). Upright at rest with zero torque it
+/// reads (0, 0, 0) and (0, 0, g).
+#[must_use]
+pub fn imu(p: &Params, mount: &ImuMount, x: &State, u: &Torques) -> ImuReading {
+    let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
+    let o = kernels::f2_and_g(
+        p,
+        sin_alpha,
+        cos_alpha,
+        x[state::PITCH_RATE],
+        x[state::SPEED],
+        x[state::YAW_RATE],
+    );
+    let acceleration = [
+        o[0] + o[3] * u[input::RIGHT] + o[4] * u[input::LEFT],
+        o[1] + o[5] * u[input::RIGHT] + o[6] * u[input::LEFT],
+        o[2] + o[7] * u[input::RIGHT] + o[8] * u[input::LEFT],
+    ];
+    ImuReading::from_terms(
+        &kernels::imu_terms(
+            p,
+            sin_alpha,
+            cos_alpha,
+            x[state::PITCH_RATE],
+            x[state::SPEED],
+            x[state::YAW_RATE],
+            acceleration[0],
+            acceleration[1],
+            acceleration[2],
+            mount.x,
+            mount.z,
+        ),
+    )
+}
+/// The exact Jacobians (∂h/∂x, ∂h/∂u) of the IMU's reading h = [angular
+/// velocity; specific force] of [`imu`] at (x, u).
+///
+/// The reading's symbolic derivatives by the state and by the reduced
+/// accelerations ν̇ are emitted as a kernel; the chain rule through the
+/// dynamics' own Jacobians (see [`jacobians`]) gives
+/// ∂h/∂x = ∂h/∂x|ν̇ + ∂h/∂ν̇ ∂ν̇/∂x and ∂h/∂u = ∂h/∂ν̇ ∂ν̇/∂u.
+#[must_use]
+pub fn imu_jacobians(
+    p: &Params,
+    mount: &ImuMount,
+    x: &State,
+    u: &Torques,
+) -> (SMatrix<f64, 6, 7>, SMatrix<f64, 6, 2>) {
+    let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
+    let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
+    let r = reduced(
+        &kernels::reduced_terms(
+            p,
+            sin_alpha,
+            cos_alpha,
+            x[state::PITCH_RATE],
+            x[state::SPEED],
+            x[state::YAW_RATE],
+        ),
+    );
+    let acceleration = reduced_accelerations(&r, u);
+    let (a, b) = assemble_jacobians(
+        &r,
+        &kernels::reduced_derivatives(
+            p,
+            sin_alpha,
+            cos_alpha,
+            x[state::PITCH_RATE],
+            x[state::SPEED],
+            x[state::YAW_RATE],
+        ),
+        &kernels::kinematics_jacobian(
+            p,
+            sin_theta,
+            cos_theta,
+            x[state::PITCH_RATE],
+            x[state::SPEED],
+            x[state::YAW_RATE],
+        ),
+        u,
+    );
+    assemble_imu_jacobians(
+        &kernels::imu_derivatives(
+            p,
+            sin_alpha,
+            cos_alpha,
+            x[state::PITCH_RATE],
+            x[state::SPEED],
+            x[state::YAW_RATE],
+            acceleration[0],
+            acceleration[1],
+            acceleration[2],
+            mount.x,
+            mount.z,
+        ),
+        &a,
+        &b,
+    )
+}
 /// The total energy of the state, J, with the potential energy measured
 /// from the ground (the wheels' centres at height R).
 #[must_use]
@@ -512,6 +618,8 @@ pub struct Model {
     v_from_w: [f64; 13],
     torques_from_v: [f64; 7],
     axle_rates: [f64; 4],
+    imu_terms: [f64; 1],
+    imu_derivatives: [f64; 1],
     total_energy: [f64; 8],
 }
 impl Model {
@@ -536,6 +644,8 @@ impl Model {
             v_from_w: kernels::v_from_w_precompute(p),
             torques_from_v: kernels::torques_from_v_precompute(p),
             axle_rates: kernels::axle_rates_precompute(p),
+            imu_terms: kernels::imu_terms_precompute(p),
+            imu_derivatives: kernels::imu_derivatives_precompute(p),
             total_energy: kernels::total_energy_precompute(p),
         })
     }
@@ -797,6 +907,98 @@ impl Model {
                 x[state::SPEED],
                 x[state::YAW_RATE],
             ),
+        )
+    }
+    /// [`imu`] with the parameter-only values precomputed.
+    #[must_use]
+    pub fn imu(&self, mount: &ImuMount, x: &State, u: &Torques) -> ImuReading {
+        let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
+        let o = kernels::f2_and_g_with(
+            &self.f2_and_g,
+            sin_alpha,
+            cos_alpha,
+            x[state::PITCH_RATE],
+            x[state::SPEED],
+            x[state::YAW_RATE],
+        );
+        let acceleration = [
+            o[0] + o[3] * u[input::RIGHT] + o[4] * u[input::LEFT],
+            o[1] + o[5] * u[input::RIGHT] + o[6] * u[input::LEFT],
+            o[2] + o[7] * u[input::RIGHT] + o[8] * u[input::LEFT],
+        ];
+        ImuReading::from_terms(
+            &kernels::imu_terms_with(
+                &self.imu_terms,
+                sin_alpha,
+                cos_alpha,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+                acceleration[0],
+                acceleration[1],
+                acceleration[2],
+                mount.x,
+                mount.z,
+            ),
+        )
+    }
+    /// [`imu_jacobians`] with the parameter-only values precomputed.
+    #[must_use]
+    pub fn imu_jacobians(
+        &self,
+        mount: &ImuMount,
+        x: &State,
+        u: &Torques,
+    ) -> (SMatrix<f64, 6, 7>, SMatrix<f64, 6, 2>) {
+        let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
+        let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
+        let r = reduced(
+            &kernels::reduced_terms_with(
+                &self.reduced_terms,
+                sin_alpha,
+                cos_alpha,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+            ),
+        );
+        let acceleration = reduced_accelerations(&r, u);
+        let (a, b) = assemble_jacobians(
+            &r,
+            &kernels::reduced_derivatives_with(
+                &self.reduced_derivatives,
+                sin_alpha,
+                cos_alpha,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+            ),
+            &kernels::kinematics_jacobian_with(
+                &self.kinematics_jacobian,
+                sin_theta,
+                cos_theta,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+            ),
+            u,
+        );
+        assemble_imu_jacobians(
+            &kernels::imu_derivatives_with(
+                &self.imu_derivatives,
+                sin_alpha,
+                cos_alpha,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+                acceleration[0],
+                acceleration[1],
+                acceleration[2],
+                mount.x,
+                mount.z,
+            ),
+            &a,
+            &b,
         )
     }
     /// [`total_energy`] with the parameter-only values precomputed.

@@ -1037,3 +1037,250 @@ pub fn total_energy_with(
     let t18 = c[10] * t17;
     [t18]
 }
+/// The reading of an IMU fixed to the body at (d_x, 0, d_z) in the body frame B, from the state and the reduced accelerations ν̇ = (α̈, v̇, θ̈): `[ω_x, ω_y, ω_z, f_x, f_y, f_z]`, the gyro's angular velocity (rad/s) and the accelerometer's specific force (m/s²) in B, derived by `wip_derive::sensors`.
+///
+/// Operations from the parameters: 15 additions, 29 multiplications, 0 divisions, 4 negations (48 in all). With the 1 parameter-only values of [`imu_terms_precompute`] precomputed: 15 additions, 29 multiplications, 0 divisions, 4 negations (48 in all) per call.
+#[inline]
+#[must_use]
+pub fn imu_terms(
+    p: &Params,
+    sin_alpha: f64,
+    cos_alpha: f64,
+    alpha_dot: f64,
+    v: f64,
+    theta_dot: f64,
+    alpha_ddot: f64,
+    v_dot: f64,
+    theta_ddot: f64,
+    d_x: f64,
+    d_z: f64,
+) -> [f64; 6] {
+    imu_terms_with(
+        &imu_terms_precompute(p),
+        sin_alpha,
+        cos_alpha,
+        alpha_dot,
+        v,
+        theta_dot,
+        alpha_ddot,
+        v_dot,
+        theta_ddot,
+        d_x,
+        d_z,
+    )
+}
+/// The parameter-only values of [`imu_terms`], for [`imu_terms_with`]: 0 additions, 0 multiplications, 0 divisions, 0 negations (0 in all).
+#[inline]
+#[must_use]
+pub fn imu_terms_precompute(p: &Params) -> [f64; 1] {
+    let g = p.g;
+    [g]
+}
+/// [`imu_terms`] from the values of [`imu_terms_precompute`]: 15 additions, 29 multiplications, 0 divisions, 4 negations (48 in all).
+#[inline]
+#[must_use]
+pub fn imu_terms_with(
+    c: &[f64; 1],
+    sin_alpha: f64,
+    cos_alpha: f64,
+    alpha_dot: f64,
+    v: f64,
+    theta_dot: f64,
+    alpha_ddot: f64,
+    v_dot: f64,
+    theta_ddot: f64,
+    d_x: f64,
+    d_z: f64,
+) -> [f64; 6] {
+    let t0 = -(sin_alpha * theta_dot);
+    let t1 = cos_alpha * theta_dot;
+    let t2 = cos_alpha * v_dot;
+    let t3 = alpha_ddot * d_z;
+    let t4 = c[0] * sin_alpha;
+    let t5 = theta_dot * theta_dot;
+    let t6 = cos_alpha * d_z;
+    let t7 = sin_alpha * t6;
+    let t8 = cos_alpha * cos_alpha;
+    let t9 = d_x * t8;
+    let t10 = t7 + t9;
+    let t11 = t5 * t10;
+    let t12 = alpha_dot * alpha_dot;
+    let t13 = d_x * t12;
+    let t14 = t4 + t11 + t13;
+    let t15 = -t14;
+    let t16 = t2 + t3 + t15;
+    let t17 = sin_alpha * theta_ddot * d_z;
+    let t18 = cos_alpha * d_x;
+    let t19 = theta_ddot * t18;
+    let t20 = sin_alpha * d_x * -2.0;
+    let t21 = 2.0 * t6;
+    let t22 = t20 + t21;
+    let t23 = alpha_dot * t22;
+    let t24 = v + t23;
+    let t25 = theta_dot * t24;
+    let t26 = t17 + t19 + t25;
+    let t27 = c[0] * cos_alpha;
+    let t28 = sin_alpha * v_dot;
+    let t29 = alpha_ddot * d_x;
+    let t30 = d_z * t12;
+    let t31 = t29 + t30;
+    let t32 = -t31;
+    let t33 = sin_alpha * t18;
+    let t34 = d_z + t33;
+    let t35 = -t34;
+    let t36 = d_z * t8;
+    let t37 = t35 + t36;
+    let t38 = t5 * t37;
+    let t39 = t27 + t28 + t32 + t38;
+    [t0, alpha_dot, t1, t16, t26, t39]
+}
+/// The exact partial derivatives of `imu_terms`' six outputs: by (α, α̇, v, θ̇) (6×4, row by row), then by ν̇ = (α̈, v̇, θ̈) (6×3, row by row).
+///
+/// Operations from the parameters: 15 additions, 37 multiplications, 0 divisions, 4 negations (56 in all). With the 1 parameter-only values of [`imu_derivatives_precompute`] precomputed: 15 additions, 37 multiplications, 0 divisions, 3 negations (55 in all) per call.
+#[inline]
+#[must_use]
+pub fn imu_derivatives(
+    p: &Params,
+    sin_alpha: f64,
+    cos_alpha: f64,
+    alpha_dot: f64,
+    v: f64,
+    theta_dot: f64,
+    _alpha_ddot: f64,
+    v_dot: f64,
+    theta_ddot: f64,
+    d_x: f64,
+    d_z: f64,
+) -> [f64; 42] {
+    imu_derivatives_with(
+        &imu_derivatives_precompute(p),
+        sin_alpha,
+        cos_alpha,
+        alpha_dot,
+        v,
+        theta_dot,
+        _alpha_ddot,
+        v_dot,
+        theta_ddot,
+        d_x,
+        d_z,
+    )
+}
+/// The parameter-only values of [`imu_derivatives`], for [`imu_derivatives_with`]: 0 additions, 0 multiplications, 0 divisions, 1 negations (1 in all).
+#[inline]
+#[must_use]
+pub fn imu_derivatives_precompute(p: &Params) -> [f64; 1] {
+    let g = p.g;
+    let p0 = -g;
+    let k_0 = p0;
+    [k_0]
+}
+/// [`imu_derivatives`] from the values of [`imu_derivatives_precompute`]: 15 additions, 37 multiplications, 0 divisions, 3 negations (55 in all).
+#[inline]
+#[must_use]
+pub fn imu_derivatives_with(
+    c: &[f64; 1],
+    sin_alpha: f64,
+    cos_alpha: f64,
+    alpha_dot: f64,
+    v: f64,
+    theta_dot: f64,
+    _alpha_ddot: f64,
+    v_dot: f64,
+    theta_ddot: f64,
+    d_x: f64,
+    d_z: f64,
+) -> [f64; 42] {
+    let t0 = -(cos_alpha * theta_dot);
+    let t1 = -sin_alpha;
+    let t2 = theta_dot * t1;
+    let t3 = v_dot * t1;
+    let t4 = c[0] * cos_alpha;
+    let t5 = theta_dot * theta_dot;
+    let t6 = sin_alpha * d_x;
+    let t7 = 2.0 * t6;
+    let t8 = cos_alpha * d_z;
+    let t9 = -2.0 * t8;
+    let t10 = t7 + t9;
+    let t11 = cos_alpha * t10;
+    let t12 = d_z + t11;
+    let t13 = t5 * t12;
+    let t14 = t3 + t4 + t13;
+    let t15 = alpha_dot * -2.0;
+    let t16 = d_x * t15;
+    let t17 = sin_alpha * d_z;
+    let t18 = cos_alpha * d_x;
+    let t19 = t17 + t18;
+    let t20 = cos_alpha * -2.0;
+    let t21 = t19 * t20;
+    let t22 = theta_dot * t21;
+    let t23 = theta_ddot * d_x * t1;
+    let t24 = theta_ddot * t8;
+    let t25 = alpha_dot * t17;
+    let t26 = alpha_dot * t18;
+    let t27 = t25 + t26;
+    let t28 = theta_dot * -2.0 * t27;
+    let t29 = t23 + t24 + t28;
+    let t30 = -2.0 * t6;
+    let t31 = 2.0 * t8;
+    let t32 = t30 + t31;
+    let t33 = theta_dot * t32;
+    let t34 = t6 * t15;
+    let t35 = alpha_dot * t31;
+    let t36 = v + t34 + t35;
+    let t37 = c[0] * sin_alpha;
+    let t38 = cos_alpha * v_dot;
+    let t39 = d_x + t21;
+    let t40 = t5 * t39;
+    let t41 = t37 + t38 + t40;
+    let t42 = d_z * -2.0;
+    let t43 = alpha_dot * t42;
+    let t44 = cos_alpha * t32;
+    let t45 = t42 + t44;
+    let t46 = theta_dot * t45;
+    let t47 = -d_x;
+    [
+        t0,
+        0.0,
+        0.0,
+        t1,
+        0.0,
+        1.0,
+        0.0,
+        0.0,
+        t2,
+        0.0,
+        0.0,
+        cos_alpha,
+        t14,
+        t16,
+        0.0,
+        t22,
+        t29,
+        t33,
+        theta_dot,
+        t36,
+        t41,
+        t43,
+        0.0,
+        t46,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        d_z,
+        cos_alpha,
+        0.0,
+        0.0,
+        0.0,
+        t19,
+        t47,
+        sin_alpha,
+        0.0,
+    ]
+}

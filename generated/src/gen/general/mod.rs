@@ -8,8 +8,10 @@
 pub mod kernels;
 use nalgebra::{SMatrix, SVector};
 use crate::runtime::{
-    assemble_jacobians, check_equilibrium, check_finite, rate, reduced, sin_cos, solve,
+    assemble_jacobians, check_equilibrium, check_finite, rate, reduced,
+    reduced_accelerations, sin_cos, solve,
 };
+use crate::sensors::{assemble_imu_jacobians, ImuMount, ImuReading};
 use crate::{state, LinearizeError, ParamError, State, Torques};
 /// The physical parameters of the general model: the paper's (Section II,
 /// Table I) and the centre of mass's forward offset c_x and the product of
@@ -559,6 +561,110 @@ pub fn axle_rates(p: &Params, x: &State) -> Torques {
         ),
     )
 }
+/// The reading of an IMU fixed to the body at `mount`, in the body frame B
+/// (x forward, y along the axle toward the left wheel, z along the body
+/// from O), at the state x with the torques u: the gyro's angular velocity
+/// (rad/s) and the accelerometer's specific force (m/s²), derived by
+/// `wip_derive::sensors`. The torques enter through the reduced
+/// accelerations ν̇ = (α̈, v̇, θ̈) of (13). Upright at rest with zero torque it
+/// reads (0, 0, 0) and (0, 0, g).
+#[must_use]
+pub fn imu(p: &Params, mount: &ImuMount, x: &State, u: &Torques) -> ImuReading {
+    let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
+    let acceleration = reduced_accelerations(
+        &reduced(
+            &kernels::reduced_terms(
+                p,
+                sin_alpha,
+                cos_alpha,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+            ),
+        ),
+        u,
+    );
+    ImuReading::from_terms(
+        &kernels::imu_terms(
+            p,
+            sin_alpha,
+            cos_alpha,
+            x[state::PITCH_RATE],
+            x[state::SPEED],
+            x[state::YAW_RATE],
+            acceleration[0],
+            acceleration[1],
+            acceleration[2],
+            mount.x,
+            mount.z,
+        ),
+    )
+}
+/// The exact Jacobians (∂h/∂x, ∂h/∂u) of the IMU's reading h = [angular
+/// velocity; specific force] of [`imu`] at (x, u).
+///
+/// The reading's symbolic derivatives by the state and by the reduced
+/// accelerations ν̇ are emitted as a kernel; the chain rule through the
+/// dynamics' own Jacobians (see [`jacobians`]) gives
+/// ∂h/∂x = ∂h/∂x|ν̇ + ∂h/∂ν̇ ∂ν̇/∂x and ∂h/∂u = ∂h/∂ν̇ ∂ν̇/∂u.
+#[must_use]
+pub fn imu_jacobians(
+    p: &Params,
+    mount: &ImuMount,
+    x: &State,
+    u: &Torques,
+) -> (SMatrix<f64, 6, 7>, SMatrix<f64, 6, 2>) {
+    let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
+    let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
+    let r = reduced(
+        &kernels::reduced_terms(
+            p,
+            sin_alpha,
+            cos_alpha,
+            x[state::PITCH_RATE],
+            x[state::SPEED],
+            x[state::YAW_RATE],
+        ),
+    );
+    let acceleration = reduced_accelerations(&r, u);
+    let (a, b) = assemble_jacobians(
+        &r,
+        &kernels::reduced_derivatives(
+            p,
+            sin_alpha,
+            cos_alpha,
+            x[state::PITCH_RATE],
+            x[state::SPEED],
+            x[state::YAW_RATE],
+        ),
+        &kernels::kinematics_jacobian(
+            p,
+            sin_theta,
+            cos_theta,
+            x[state::PITCH_RATE],
+            x[state::SPEED],
+            x[state::YAW_RATE],
+        ),
+        u,
+    );
+    assemble_imu_jacobians(
+        &kernels::imu_derivatives(
+            p,
+            sin_alpha,
+            cos_alpha,
+            x[state::PITCH_RATE],
+            x[state::SPEED],
+            x[state::YAW_RATE],
+            acceleration[0],
+            acceleration[1],
+            acceleration[2],
+            mount.x,
+            mount.z,
+        ),
+        &a,
+        &b,
+    )
+}
 /// The total energy of the state, J, with the potential energy measured
 /// from the ground (the wheels' centres at height R).
 #[must_use]
@@ -588,6 +694,8 @@ pub struct Model {
     g1_pitch_and_speed: [f64; 6],
     torques_from_v: [f64; 10],
     axle_rates: [f64; 4],
+    imu_terms: [f64; 1],
+    imu_derivatives: [f64; 1],
     total_energy: [f64; 11],
 }
 impl Model {
@@ -606,6 +714,8 @@ impl Model {
             g1_pitch_and_speed: kernels::g1_pitch_and_speed_precompute(p),
             torques_from_v: kernels::torques_from_v_precompute(p),
             axle_rates: kernels::axle_rates_precompute(p),
+            imu_terms: kernels::imu_terms_precompute(p),
+            imu_derivatives: kernels::imu_derivatives_precompute(p),
             total_energy: kernels::total_energy_precompute(p),
         })
     }
@@ -927,6 +1037,98 @@ impl Model {
                 x[state::SPEED],
                 x[state::YAW_RATE],
             ),
+        )
+    }
+    /// [`imu`] with the parameter-only values precomputed.
+    #[must_use]
+    pub fn imu(&self, mount: &ImuMount, x: &State, u: &Torques) -> ImuReading {
+        let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
+        let acceleration = reduced_accelerations(
+            &reduced(
+                &kernels::reduced_terms_with(
+                    &self.reduced_terms,
+                    sin_alpha,
+                    cos_alpha,
+                    x[state::PITCH_RATE],
+                    x[state::SPEED],
+                    x[state::YAW_RATE],
+                ),
+            ),
+            u,
+        );
+        ImuReading::from_terms(
+            &kernels::imu_terms_with(
+                &self.imu_terms,
+                sin_alpha,
+                cos_alpha,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+                acceleration[0],
+                acceleration[1],
+                acceleration[2],
+                mount.x,
+                mount.z,
+            ),
+        )
+    }
+    /// [`imu_jacobians`] with the parameter-only values precomputed.
+    #[must_use]
+    pub fn imu_jacobians(
+        &self,
+        mount: &ImuMount,
+        x: &State,
+        u: &Torques,
+    ) -> (SMatrix<f64, 6, 7>, SMatrix<f64, 6, 2>) {
+        let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
+        let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
+        let r = reduced(
+            &kernels::reduced_terms_with(
+                &self.reduced_terms,
+                sin_alpha,
+                cos_alpha,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+            ),
+        );
+        let acceleration = reduced_accelerations(&r, u);
+        let (a, b) = assemble_jacobians(
+            &r,
+            &kernels::reduced_derivatives_with(
+                &self.reduced_derivatives,
+                sin_alpha,
+                cos_alpha,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+            ),
+            &kernels::kinematics_jacobian_with(
+                &self.kinematics_jacobian,
+                sin_theta,
+                cos_theta,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+            ),
+            u,
+        );
+        assemble_imu_jacobians(
+            &kernels::imu_derivatives_with(
+                &self.imu_derivatives,
+                sin_alpha,
+                cos_alpha,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+                acceleration[0],
+                acceleration[1],
+                acceleration[2],
+                mount.x,
+                mount.z,
+            ),
+            &a,
+            &b,
         )
     }
     /// [`total_energy`] with the parameter-only values precomputed.

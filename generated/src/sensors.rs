@@ -1,0 +1,115 @@
+//! The IMU's types, written by hand: where it is mounted, what it reads, and
+//! the assembly of its Jacobians from the emitted kernels. The reading itself
+//! is emitted (`imu`, `imu_jacobians`, derived by `wip_derive::sensors`).
+//!
+//! Axes of the body frame B: x forward, y along the axle toward the left
+//! wheel, z along the body from O, the axle's midpoint; α > 0 leans forward.
+
+use core::fmt;
+
+use nalgebra::{SMatrix, Vector3};
+
+use crate::state;
+
+/// Where the IMU is fixed on the body: at (x, 0, z) in the body frame B from
+/// O, the axle's midpoint, in m.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ImuMount {
+    /// Along the body's x axis (forward), m.
+    pub x: f64,
+    /// Along the body's z axis (up the body from the axle), m.
+    pub z: f64,
+}
+
+/// The accepted magnitude of a mount coordinate, m.
+pub const MAX_MOUNT_DISTANCE: f64 = 10.0;
+
+/// A mount coordinate outside its accepted range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MountError {
+    /// The coordinate (`x` or `z`).
+    pub field: &'static str,
+    /// Its value, m.
+    pub value: f64,
+}
+
+impl fmt::Display for MountError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "invalid IMU mount `{}` = {} m: accepted values are finite, with |{}| <= {} m",
+            self.field, self.value, self.field, MAX_MOUNT_DISTANCE
+        )
+    }
+}
+
+impl core::error::Error for MountError {}
+
+impl ImuMount {
+    /// A mount at (x, 0, z) in B, m; each coordinate finite and within
+    /// [`MAX_MOUNT_DISTANCE`] of O.
+    pub fn new(x: f64, z: f64) -> Result<ImuMount, MountError> {
+        for (field, value) in [("x", x), ("z", z)] {
+            if !(value.is_finite() && value.abs() <= MAX_MOUNT_DISTANCE) {
+                return Err(MountError { field, value });
+            }
+        }
+        Ok(ImuMount { x, z })
+    }
+}
+
+/// What an IMU on the body reads, in the body frame B.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ImuReading {
+    /// The gyro: the body's angular velocity, rad/s.
+    pub angular_velocity: Vector3<f64>,
+    /// The accelerometer: the specific force at the mount (its acceleration
+    /// minus gravity), m/s².
+    pub specific_force: Vector3<f64>,
+}
+
+impl ImuReading {
+    /// The reading from the `imu_terms` kernel's outputs.
+    #[must_use]
+    pub fn from_terms(o: &[f64; 6]) -> ImuReading {
+        ImuReading {
+            angular_velocity: Vector3::new(o[0], o[1], o[2]),
+            specific_force: Vector3::new(o[3], o[4], o[5]),
+        }
+    }
+
+    /// The six values [angular velocity; specific force], the rows of
+    /// `imu_jacobians`.
+    #[must_use]
+    pub fn to_array(&self) -> [f64; 6] {
+        let (w, f) = (self.angular_velocity, self.specific_force);
+        [w[0], w[1], w[2], f[0], f[1], f[2]]
+    }
+}
+
+/// The state entries of the `imu_derivatives` kernel's first block of
+/// columns, in order.
+const IMU_STATE_COLUMNS: [usize; 4] = [
+    state::PITCH,
+    state::PITCH_RATE,
+    state::SPEED,
+    state::YAW_RATE,
+];
+
+/// (∂h/∂x, ∂h/∂u) from the reading's derivatives (`imu_derivatives`: by
+/// (α, α̇, v, θ̇), then by ν̇) and the dynamics' Jacobians (A, B): by the
+/// chain rule, ∂h/∂x = ∂h/∂x|ν̇ + ∂h/∂ν̇ A[5..7] and ∂h/∂u = ∂h/∂ν̇ B[5..7].
+pub(crate) fn assemble_imu_jacobians(
+    d: &[f64; 42],
+    a: &SMatrix<f64, 7, 7>,
+    b: &SMatrix<f64, 7, 2>,
+) -> (SMatrix<f64, 6, 7>, SMatrix<f64, 6, 2>) {
+    let by_acceleration = SMatrix::<f64, 6, 3>::from_fn(|i, j| d[24 + 3 * i + j]);
+    let mut by_state = by_acceleration * a.fixed_rows::<3>(4);
+    for i in 0..6 {
+        for (k, column) in IMU_STATE_COLUMNS.iter().enumerate() {
+            by_state[(i, *column)] += d[4 * i + k];
+        }
+    }
+    (by_state, by_acceleration * b.fixed_rows::<3>(4))
+}

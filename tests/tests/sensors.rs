@@ -1,0 +1,258 @@
+//! The IMU's emitted reading and Jacobians (`imu`, `imu_jacobians`) checked
+//! three ways, like the dynamics: against Symbolica's evaluation of the derived
+//! measurement model, against the independent rigid-body derivation of
+//! `wip_tests::numeric` (differentiated by dual numbers), and by property tests.
+
+use nalgebra::{SMatrix, SVector};
+use proptest::prelude::*;
+use wip_derive::lie::jacobian;
+use wip_derive::sensors::{derive_sensors, with_dynamics};
+use wip_derive::variables::{D_X, D_Z, INPUTS, STATE, TAU_L, TAU_R};
+use wip_derive::{derive, Matrix, Variant};
+use wip_dynamics::general::Params as GeneralParams;
+use wip_dynamics::{state, ImuMount, Model, Params, State, Torques};
+use wip_tests::numeric;
+use wip_tests::oracle::{evaluate, values, WorstCase};
+use wip_tests::sampling::Sampler;
+use wip_tests::symbolica_lock;
+
+fn random_mount(sampler: &mut Sampler) -> ImuMount {
+    ImuMount::new(sampler.uniform(-0.5, 0.5), sampler.uniform(-1.0, 1.0)).unwrap()
+}
+
+fn random_input(sampler: &mut Sampler) -> Torques {
+    Torques::new(sampler.uniform(-20.0, 20.0), sampler.uniform(-20.0, 20.0))
+}
+
+fn reading_vector(reading: &wip_dynamics::ImuReading) -> SVector<f64, 6> {
+    SVector::<f64, 6>::from(reading.to_array())
+}
+
+#[test]
+fn imu_equals_the_independent_rigid_body_derivation_at_1000_random_points() {
+    let mut sampler = Sampler::new(23);
+    let mut reading = WorstCase::new();
+    let mut jacobians = WorstCase::new();
+    for index in 0..1000 {
+        let general = sampler.general_params();
+        let p = general.paper();
+        let x = sampler.state();
+        let u = random_input(&mut sampler);
+        let mount = random_mount(&mut sampler);
+        let m = [mount.x, mount.z];
+        // Half the points on the paper model, half on the general one.
+        let (value, (by_state, by_input), oracle) = if index % 2 == 0 {
+            let paper = GeneralParams::from(p);
+            (
+                wip_dynamics::imu(&p, &mount, &x, &u),
+                wip_dynamics::imu_jacobians(&p, &mount, &x, &u),
+                paper,
+            )
+        } else {
+            (
+                wip_dynamics::general::imu(&general, &mount, &x, &u),
+                wip_dynamics::general::imu_jacobians(&general, &mount, &x, &u),
+                general,
+            )
+        };
+        reading.matrices(
+            "imu",
+            &reading_vector(&value),
+            &numeric::general_imu_reading(&oracle, m, &x, &u),
+        );
+        let (a, b) = numeric::general_imu_jacobians(&oracle, m, &x, &u);
+        jacobians.matrices("dh/dx", &by_state, &a);
+        jacobians.matrices("dh/du", &by_input, &b);
+    }
+    println!(
+        "imu against the rigid-body derivation, 1000 points: reading {:e} ({}), Jacobians {:e} ({})",
+        reading.relative, reading.what, jacobians.relative, jacobians.what
+    );
+    assert!(
+        reading.relative <= 1e-12,
+        "{:e} at {}",
+        reading.relative,
+        reading.what
+    );
+    assert!(
+        jacobians.relative <= 1e-9,
+        "{:e} at {}",
+        jacobians.relative,
+        jacobians.what
+    );
+}
+
+#[test]
+fn imu_and_its_jacobians_equal_symbolica_evaluation_at_200_random_points() {
+    let _guard = symbolica_lock();
+    let model = derive(Variant::Paper).unwrap();
+    let sensors = derive_sensors(&model).unwrap();
+    let entries: Vec<_> = sensors
+        .angular_velocity
+        .entries()
+        .iter()
+        .chain(sensors.specific_force.entries())
+        .map(|e| with_dynamics(&model, e).unwrap())
+        .collect();
+    let column = Matrix::column(entries);
+    let (by_state, by_input) = (jacobian(&column, &STATE), jacobian(&column, &INPUTS));
+    let mut sampler = Sampler::new(2023);
+    let mut worst = WorstCase::new();
+    for _ in 0..200 {
+        let p = sampler.params();
+        let x = sampler.state();
+        let u = random_input(&mut sampler);
+        let mount = random_mount(&mut sampler);
+        let at = values(
+            &GeneralParams::from(p),
+            &x,
+            &[(TAU_R, u[0]), (TAU_L, u[1]), (D_X, mount.x), (D_Z, mount.z)],
+        );
+        let reference = SVector::<f64, 6>::from_fn(|i, _| evaluate(column.get(i, 0), &at));
+        let a = SMatrix::<f64, 6, 7>::from_fn(|i, j| evaluate(by_state.get(i, j), &at));
+        let b = SMatrix::<f64, 6, 2>::from_fn(|i, j| evaluate(by_input.get(i, j), &at));
+        let reading = wip_dynamics::imu(&p, &mount, &x, &u);
+        worst.matrices("imu", &reading_vector(&reading), &reference);
+        let (h_x, h_u) = wip_dynamics::imu_jacobians(&p, &mount, &x, &u);
+        worst.matrices("dh/dx", &h_x, &a);
+        worst.matrices("dh/du", &h_u, &b);
+        let model = Model::new(&p).unwrap();
+        assert_eq!(model.imu(&mount, &x, &u), reading);
+        assert_eq!(model.imu_jacobians(&mount, &x, &u), (h_x, h_u));
+    }
+    println!(
+        "imu against Symbolica, 200 points: {:e} ({})",
+        worst.relative, worst.what
+    );
+    assert!(
+        worst.relative <= 1e-9,
+        "{:e} at {}",
+        worst.relative,
+        worst.what
+    );
+}
+
+#[test]
+fn upright_at_rest_with_zero_torque_the_imu_reads_zero_rate_and_g() {
+    let mut sampler = Sampler::new(6050);
+    for _ in 0..100 {
+        let p = sampler.params();
+        let mount = random_mount(&mut sampler);
+        let reading = wip_dynamics::imu(&p, &mount, &State::zeros(), &Torques::zeros());
+        let expected = SVector::<f64, 6>::new(0.0, 0.0, 0.0, 0.0, 0.0, p.g);
+        assert!(
+            (reading_vector(&reading) - expected).amax() <= 1e-12 * p.g,
+            "{reading:?} at {mount:?}"
+        );
+        // The general model balances at its upright pitch, where the IMU, tilted
+        // with the body, reads gravity in B.
+        let general = sampler.general_params();
+        let pitch = wip_dynamics::general::upright_pitch(&general);
+        let mut x = State::zeros();
+        x[state::PITCH] = pitch;
+        let reading = wip_dynamics::general::imu(&general, &mount, &x, &Torques::zeros());
+        let expected = SVector::<f64, 6>::new(
+            0.0,
+            0.0,
+            0.0,
+            -general.g * pitch.sin(),
+            0.0,
+            general.g * pitch.cos(),
+        );
+        assert!(
+            (reading_vector(&reading) - expected).amax() <= 1e-12 * general.g,
+            "{reading:?} at {mount:?}, pitch {pitch}"
+        );
+    }
+}
+
+fn arbitrary_params() -> impl Strategy<Value = Params> {
+    prop::collection::vec(0.1f64..10.0, Params::FIELD_NAMES.len()).prop_map(|factors| {
+        let mut p = Params::table_i();
+        for ((_, value), factor) in p.fields_mut().into_iter().zip(factors) {
+            *value *= factor;
+        }
+        p
+    })
+}
+
+fn arbitrary_state() -> impl Strategy<Value = State> {
+    prop::array::uniform7(-1.0f64..1.0).prop_map(|r| {
+        State::from([
+            5.0 * r[0],
+            5.0 * r[1],
+            3.2 * r[2],
+            1.5 * r[3],
+            5.0 * r[4],
+            10.0 * r[5],
+            5.0 * r[6],
+        ])
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+    /// Moving the IMU by Δ on the rigid body changes the gyro not at all and
+    /// the accelerometer by ω̇ × Δ + ω × (ω × Δ), with ω̇ from the dynamics.
+    #[test]
+    fn proptest_moving_the_imu_adds_only_the_rigid_body_terms(
+        p in arbitrary_params(), x in arbitrary_state(),
+        tau_r in -50.0f64..50.0, tau_l in -50.0f64..50.0,
+        a in (-0.5f64..0.5, -1.0f64..1.0), b in (-0.5f64..0.5, -1.0f64..1.0),
+    ) {
+        let u = Torques::new(tau_r, tau_l);
+        let first = wip_dynamics::imu(&p, &ImuMount::new(a.0, a.1).unwrap(), &x, &u);
+        let second = wip_dynamics::imu(&p, &ImuMount::new(b.0, b.1).unwrap(), &x, &u);
+        prop_assert_eq!(first.angular_velocity, second.angular_velocity);
+        let rate = wip_dynamics::state_derivative(&p, &x, &u);
+        let (s, c) = x[state::PITCH].sin_cos();
+        let (alpha_dot, theta_dot) = (x[state::PITCH_RATE], x[state::YAW_RATE]);
+        let (alpha_ddot, theta_ddot) = (rate[state::PITCH_RATE], rate[state::YAW_RATE]);
+        let omega = first.angular_velocity;
+        let omega_rate = nalgebra::Vector3::new(
+            -theta_ddot * s - theta_dot * alpha_dot * c,
+            alpha_ddot,
+            theta_ddot * c - theta_dot * alpha_dot * s,
+        );
+        let delta = nalgebra::Vector3::new(b.0 - a.0, 0.0, b.1 - a.1);
+        let expected = first.specific_force + omega_rate.cross(&delta) + omega.cross(&omega.cross(&delta));
+        let scale = 1.0 + first.specific_force.amax() + expected.amax();
+        prop_assert!((second.specific_force - expected).amax() <= 1e-12 * scale,
+            "{:?} vs {:?}", second.specific_force, expected);
+    }
+
+    /// The mount is refused, naming the coordinate, when it is not finite or
+    /// farther than 10 m from O.
+    #[test]
+    fn proptest_a_mount_outside_its_range_is_refused(x in prop::num::f64::ANY, z in -1.0f64..1.0) {
+        let accepted = x.is_finite() && x.abs() <= 10.0;
+        match ImuMount::new(x, z) {
+            Ok(mount) => prop_assert!(accepted && mount.x == x),
+            Err(error) => {
+                prop_assert!(!accepted);
+                prop_assert_eq!(error.field, "x");
+                prop_assert!(error.to_string().contains("accepted values are finite"));
+            }
+        }
+    }
+}
+
+#[test]
+fn sensor_checks_hold_and_fail_on_a_mutated_body_rate() {
+    let _guard = symbolica_lock();
+    let model = derive(Variant::Paper).unwrap();
+    let checks = wip_verify::sensors::checks(&model).unwrap();
+    assert_eq!(checks.len(), 6);
+    for check in &checks {
+        assert_eq!(check.verdict, wip_verify::Verdict::Matches, "{}", check.id);
+    }
+    // The body's yaw-rate component with the wrong sign: the gyro's identity
+    // must fail (the accelerometer is derived from the orientation, not from it).
+    let mut mutated = model.clone();
+    let flipped = -mutated.body_angular_velocity.get(2, 0);
+    mutated.body_angular_velocity.set(2, 0, flipped);
+    let checks = wip_verify::sensors::checks(&mutated).unwrap();
+    let gyro = checks.iter().find(|c| c.id == "sensors.gyro").unwrap();
+    assert_eq!(gyro.verdict, wip_verify::Verdict::Fails);
+}
