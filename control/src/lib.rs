@@ -11,6 +11,11 @@
 //! - [`lqr`]: discrete-time LQR (`discrete_lqr`, by structured doubling) and
 //!   the zero-order-hold `discretize`.
 //! - [`lqr_velocity`]: the LQR baseline velocity controller.
+//! - [`estimator`]: the [`estimator::Estimator`] trait every controller can
+//!   sit on, the sensors' reading, the odometry.
+//! - [`complementary`]: the complementary filter (the hobby baseline, built
+//!   with care).
+//! - [`ekf`]: an extended Kalman filter on the emitted dynamics and IMU model.
 //! - [`safety`]: the safety layer every controller runs behind: torque
 //!   saturation per wheel, a latched tilt trip, and counts.
 #![cfg_attr(not(feature = "std"), no_std)]
@@ -18,7 +23,10 @@
 // Range checks are written `!(x < limit)` on purpose: they reject NaN too.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod complementary;
 pub mod controller;
+pub mod ekf;
+pub mod estimator;
 pub mod lqr;
 pub mod lqr_velocity;
 mod math;

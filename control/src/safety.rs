@@ -9,6 +9,7 @@ use core::fmt;
 use wip_dynamics::{state, State, Torques};
 
 use crate::controller::{check_measurement, ControlError, SampledController};
+use crate::estimator::EstimateError;
 
 /// The limits of the safety layer.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -68,6 +69,14 @@ pub enum Fault {
     /// The measurement or the controller failed (a non-finite measurement, a
     /// pitch outside the controller's range, non-finite torques).
     Controller(ControlError),
+    /// The state estimator failed (a non-finite innovation, a singular
+    /// innovation covariance, a non-finite estimate).
+    Estimator {
+        /// The time, s.
+        time: f64,
+        /// What failed.
+        error: EstimateError,
+    },
 }
 
 impl fmt::Display for Fault {
@@ -81,6 +90,9 @@ impl fmt::Display for Fault {
                 )
             }
             Fault::Controller(error) => write!(f, "controller fault: {error}"),
+            Fault::Estimator { time, error } => {
+                write!(f, "estimator fault at t = {time} s: {error}")
+            }
         }
     }
 }
@@ -156,6 +168,34 @@ impl<C: SampledController> SafetyLayer<C> {
             pitch_reference: 0.0,
             saturated: false,
             faulted: true,
+        }
+    }
+
+    /// One sample behind an estimator: `estimate` is what the estimator made of
+    /// the sensors; an estimator's error latches [`Fault::Estimator`] and the
+    /// answer is zero torque, as for any other fault.
+    pub fn update_estimated(
+        &mut self,
+        time: f64,
+        estimate: Result<State, EstimateError>,
+        period: f64,
+    ) -> SafeOutput {
+        match estimate {
+            Ok(measurement) => self.update(time, &measurement, period),
+            Err(error) => {
+                self.counts.samples += 1;
+                if self.fault.is_none() {
+                    self.fault = Some(Fault::Estimator { time, error });
+                    self.counts.faults += 1;
+                }
+                self.counts.faulted_samples += 1;
+                SafeOutput {
+                    torques: Torques::zeros(),
+                    pitch_reference: 0.0,
+                    saturated: false,
+                    faulted: true,
+                }
+            }
         }
     }
 

@@ -5,6 +5,8 @@
 //! The plant is integrated here by a small RK4 on `wip-dynamics` (the
 //! simulator lives in `wip-sim`), at the built-in rates of Figs. 3 and 7.
 
+mod common;
+
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::f64::consts::PI;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -157,4 +159,41 @@ fn no_controller_allocates_in_update() {
         ALLOCATIONS.load(Ordering::SeqCst) > before,
         "the counting allocator saw no allocation of {boxed}"
     );
+}
+
+#[test]
+fn no_estimator_allocates_in_5000_updates() {
+    use wip_control::complementary::{ComplementaryFilter, ComplementarySettings};
+    use wip_control::ekf::Ekf;
+    use wip_control::estimator::Estimator;
+
+    let params = Params::table_i();
+    let initial = State::from([0.0, 0.0, 0.0, 0.05, 0.0, 1.0, 0.2]);
+    let settings = ComplementarySettings {
+        encoders: common::ENCODERS,
+        ..ComplementarySettings::default()
+    };
+    let mut ekf = Ekf::new(&params, common::ekf_settings(), &initial, [0, 0]).unwrap();
+    let mut filter = ComplementaryFilter::new(&params, settings, &initial, [0, 0]).unwrap();
+    let estimators: [(&str, &mut dyn Estimator); 2] =
+        [("EKF", &mut ekf), ("complementary filter", &mut filter)];
+    for (name, estimator) in estimators {
+        let mut robot = common::Robot::new(params, initial);
+        let period = 1e-3;
+        let mut u = Torques::zeros();
+        let mut inside = 0;
+        for _ in 0..5000 {
+            robot.step(&u, period);
+            let reading = robot.read(&u);
+            let before = ALLOCATIONS.load(Ordering::SeqCst);
+            let estimate = estimator.update(&reading, &u, period);
+            inside += ALLOCATIONS.load(Ordering::SeqCst) - before;
+            let x = estimate.unwrap().state;
+            let balance =
+                120.0 * x[wip_dynamics::state::PITCH] + 20.0 * x[wip_dynamics::state::PITCH_RATE];
+            u = Torques::new(balance, balance);
+        }
+        println!("{name}: {inside} allocations in 5000 updates");
+        assert_eq!(inside, 0, "{name}");
+    }
 }

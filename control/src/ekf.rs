@@ -1,0 +1,464 @@
+//! An extended Kalman filter on the emitted model: the prediction runs the
+//! derived dynamics (`state_derivative`, `jacobians`), the correction the
+//! derived measurement model (`imu`, `imu_jacobians`, `axle_rates`), so that
+//! the accelerometer's reading of the robot's own acceleration (false tilt),
+//! of the body's rotation at the mount, and of the torques is predicted
+//! exactly instead of filtered away.
+//!
+//! The filter's state is z = [α, α̇, v, θ̇, b_x, b_y, b_z, τ_d, ψ]: the pitch,
+//! the three rates, the gyro's bias on each axis of B (a random walk), τ_d, a
+//! torque that acts between the body and both wheels beside the motors' (a
+//! random walk, N m per wheel). Axle friction is such a torque: it enters the
+//! dynamics through g(x) exactly as the motors' do, so the model the filter
+//! runs is ẋ = f(x) + g(x)(u + τ_d [1, 1]ᵀ); without τ_d the model would
+//! predict the acceleration of a robot without friction, and the filter would
+//! tilt its pitch until the accelerometer agreed. ψ is the wheels' mean angle
+//! relative to the body, ψ̇ = v/R − α̇: the encoders measure it to within a
+//! count at every sample, so that coarse encoders (90 counts a revolution)
+//! still hold the speed estimate to the path they count, which their rates
+//! differenced over one period (70 rad/s a count at 1 kHz) cannot. Position
+//! and heading come from [`Odometry`] with the filter's pitch.
+//!
+//! The accelerometer's bias is not estimated. In the linearization at rest it
+//! is observable only through the dynamics: f_x = −g sin α + b_a, and only the
+//! model's pitch dynamics tell α from b_a; an estimate of b_a would therefore
+//! absorb every error of the model (friction, the mismatch of the masses and
+//! inertias) as a bias. A robot calibrates it at start-up instead.
+//!
+//! The measurements are processed one scalar at a time (their noises are
+//! independent); each update is the Joseph form
+//! P⁺ = (I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ, evaluated as the rank-two update
+//! P − k pᵀ − p kᵀ + s k kᵀ with p = P h and s = hᵀ P h + r (equal for every
+//! gain k, not only the optimal one), then symmetrized. A non-finite
+//! innovation or a non-positive innovation variance is an [`EstimateError`].
+
+use nalgebra::{SMatrix, SVector};
+use wip_dynamics::{input, state, ImuMount, Model, Params, State, Torques};
+
+use crate::estimator::{
+    check_estimate, check_positive, Encoders, Estimate, EstimateError, Estimator, Odometry,
+    SensorReading,
+};
+
+fn square(x: f64) -> f64 {
+    x * x
+}
+
+/// The number of the filter's states.
+pub const EKF_STATES: usize = 9;
+
+/// The index of τ_d in z.
+const TORQUE: usize = 7;
+
+/// The index of ψ, the wheels' mean relative angle, in z.
+const ANGLE: usize = 8;
+
+type Vector = SVector<f64, EKF_STATES>;
+type Covariance = SMatrix<f64, EKF_STATES, EKF_STATES>;
+
+/// The state entries of the full state that the filter's first four states are.
+const STATE_OF_FILTER: [usize; 4] = [
+    state::PITCH,
+    state::PITCH_RATE,
+    state::SPEED,
+    state::YAW_RATE,
+];
+
+/// The measurements' names, in the order they are processed.
+pub const MEASUREMENT_NAMES: [&str; 8] = [
+    "gyro_x",
+    "gyro_y",
+    "gyro_z",
+    "accel_x",
+    "accel_y",
+    "accel_z",
+    "encoder_mean_angle",
+    "encoder_rate_difference",
+];
+
+/// The EKF's settings: what it knows of the sensors and how much it trusts the
+/// model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EkfSettings {
+    /// The IMU's mount on the body.
+    pub mount: ImuMount,
+    /// The standard deviation of one gyro sample, rad/s (> 0).
+    pub gyro_noise: f64,
+    /// The standard deviation of one accelerometer sample, m/s² (> 0),
+    /// including what the model's errors add to the predicted reading.
+    pub accelerometer_noise: f64,
+    /// The encoders.
+    pub encoders: Encoders,
+    /// The model's error in the accelerations [α̈, v̇, θ̈] as white noise
+    /// densities, [rad/s², m/s², rad/s²] per √Hz (> 0).
+    pub acceleration_noise: [f64; 3],
+    /// The gyro bias's random walk, rad/s per √s (> 0).
+    pub bias_random_walk: f64,
+    /// The random walk of τ_d, the unknown torque at each wheel, N m per √s (> 0).
+    pub torque_random_walk: f64,
+    /// The initial standard deviations of [α, α̇, v, θ̇, b_x, b_y, b_z, τ_d] (> 0;
+    /// ψ's is one count).
+    pub initial_std: [f64; 8],
+}
+
+/// The EKF (see the module documentation).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ekf {
+    model: Model,
+    settings: EkfSettings,
+    /// The filter's state z.
+    z: Vector,
+    /// Its covariance.
+    covariance: Covariance,
+    odometry: Odometry,
+    position: (f64, f64, f64),
+    /// ∂/∂z of the wheels' mean relative rate (ψ̇) and of their rates'
+    /// difference: constant, the rates are linear in (α̇, v, θ̇).
+    encoder_rows: [[f64; EKF_STATES]; 2],
+}
+
+impl Ekf {
+    /// A filter for the robot `params` that starts at `initial` (its bias
+    /// estimate at zero) with the encoders at `counts`.
+    pub fn new(
+        params: &Params,
+        settings: EkfSettings,
+        initial: &State,
+        counts: [i64; 2],
+    ) -> Result<Ekf, EstimateError> {
+        let model = Model::new(params).map_err(|e| EstimateError::InvalidSetting {
+            name: e.field,
+            value: e.value,
+            accepted: e.accepted,
+        })?;
+        ImuMount::new(settings.mount.x, settings.mount.z).map_err(|e| {
+            EstimateError::InvalidSetting {
+                name: if e.field == "x" {
+                    "ekf.mount.x"
+                } else {
+                    "ekf.mount.z"
+                },
+                value: e.value,
+                accepted: "finite, within 10 m of the axle",
+            }
+        })?;
+        check_positive(
+            "ekf.gyro_noise",
+            settings.gyro_noise,
+            "finite and > 0 rad/s",
+        )?;
+        check_positive(
+            "ekf.accelerometer_noise",
+            settings.accelerometer_noise,
+            "finite and > 0 m/s^2",
+        )?;
+        for value in settings.acceleration_noise {
+            check_positive("ekf.acceleration_noise", value, "finite and > 0")?;
+        }
+        check_positive(
+            "ekf.bias_random_walk",
+            settings.bias_random_walk,
+            "finite and > 0 rad/s per sqrt(s)",
+        )?;
+        check_positive(
+            "ekf.torque_random_walk",
+            settings.torque_random_walk,
+            "finite and > 0 N m per sqrt(s)",
+        )?;
+        for value in settings.initial_std {
+            check_positive("ekf.initial_std", value, "finite and > 0")?;
+        }
+        settings.encoders.validate()?;
+        for value in initial.iter() {
+            if !value.is_finite() {
+                return Err(EstimateError::NonFiniteEstimate {
+                    name: "initial",
+                    value: *value,
+                });
+            }
+        }
+        let mut z = Vector::zeros();
+        for (k, index) in STATE_OF_FILTER.iter().enumerate() {
+            z[k] = initial[*index];
+        }
+        let quantum = settings.encoders.radians_per_count();
+        z[ANGLE] = mean_angle(counts, quantum);
+        let covariance = Covariance::from_diagonal(&Vector::from_fn(|i, _| {
+            if i == ANGLE {
+                quantum * quantum
+            } else {
+                settings.initial_std[i] * settings.initial_std[i]
+            }
+        }));
+        let mut encoder_rows = [[0.0; EKF_STATES]; 2];
+        for (k, index) in STATE_OF_FILTER.iter().enumerate() {
+            let mut unit = State::zeros();
+            unit[*index] = 1.0;
+            let rates = model.axle_rates(&unit);
+            encoder_rows[0][k] = 0.5 * (rates[input::RIGHT] + rates[input::LEFT]);
+            encoder_rows[1][k] = rates[input::RIGHT] - rates[input::LEFT];
+        }
+        Ok(Ekf {
+            model,
+            settings,
+            z,
+            covariance,
+            odometry: Odometry::new(params, &settings.encoders, initial, counts),
+            position: (
+                initial[state::X_O],
+                initial[state::Y_O],
+                initial[state::YAW],
+            ),
+            encoder_rows,
+        })
+    }
+
+    /// The filter's covariance of [α, α̇, v, θ̇, b_x, b_y, b_z, τ_d].
+    #[must_use]
+    pub fn covariance(&self) -> &Covariance {
+        &self.covariance
+    }
+
+    /// The full state from the filter's state and the odometry.
+    fn full_state(&self, z: &Vector) -> State {
+        let (x, y, heading) = self.position;
+        State::from([x, y, heading, z[0], z[1], z[2], z[3]])
+    }
+
+    /// The torques acting between body and wheels: the motors' and τ_d.
+    fn acting(&self, applied: &Torques) -> Torques {
+        applied + Torques::repeat(self.z[TORQUE])
+    }
+
+    /// The prediction over `period` with the torques `applied`.
+    fn predict(&mut self, applied: &Torques, period: f64) {
+        let x = self.full_state(&self.z);
+        let acting = self.acting(applied);
+        let rate = self.model.state_derivative(&x, &acting);
+        let (a, b) = self.model.jacobians(&x, &acting);
+        // The transition F = I + E, E non-zero in the rows of α, α̇, v, θ̇ and
+        // ψ only, over the columns of α, α̇, v, θ̇ and τ_d.
+        let mut step = [[0.0; 5]; 5];
+        for (i, row) in STATE_OF_FILTER.iter().enumerate() {
+            for (j, column) in STATE_OF_FILTER.iter().enumerate() {
+                step[i][j] = period * a[(*row, *column)];
+            }
+            step[i][4] = period * (b[(*row, 0)] + b[(*row, 1)]);
+        }
+        for (j, entry) in step[4].iter_mut().take(4).enumerate() {
+            *entry = period * self.encoder_rows[0][j];
+        }
+        let angle_rate_before = self.angle_rate();
+        let accelerations = [
+            rate[state::PITCH_RATE],
+            rate[state::SPEED],
+            rate[state::YAW_RATE],
+        ];
+        self.z[0] += period * self.z[1] + 0.5 * period * period * accelerations[0];
+        for (k, acceleration) in accelerations.iter().enumerate() {
+            self.z[1 + k] += period * acceleration;
+        }
+        // ψ by the trapezoid rule on its rate, linear in the rates.
+        self.z[ANGLE] += 0.5 * period * (angle_rate_before + self.angle_rate());
+        let mut noise = Covariance::zeros();
+        // White-noise accelerations: the pitch and its rate get the discrete
+        // model's (dt³/3, dt²/2, dt) blocks; the speed and the yaw rate dt.
+        let pitch = square(self.settings.acceleration_noise[0]);
+        noise[(0, 0)] = pitch * period * period * period / 3.0;
+        noise[(0, 1)] = pitch * period * period / 2.0;
+        noise[(1, 0)] = noise[(0, 1)];
+        noise[(1, 1)] = pitch * period;
+        noise[(2, 2)] = square(self.settings.acceleration_noise[1]) * period;
+        noise[(3, 3)] = square(self.settings.acceleration_noise[2]) * period;
+        for i in 4..TORQUE {
+            noise[(i, i)] = square(self.settings.bias_random_walk) * period;
+        }
+        noise[(TORQUE, TORQUE)] = square(self.settings.torque_random_walk) * period;
+        self.covariance = propagate(&self.covariance, &step) + noise;
+        self.symmetrize();
+    }
+
+    /// ψ̇ = v/R − α̇ at the filter's state.
+    fn angle_rate(&self) -> f64 {
+        (0..4).map(|k| self.encoder_rows[0][k] * self.z[k]).sum()
+    }
+
+    fn symmetrize(&mut self) {
+        let transpose = self.covariance.transpose();
+        self.covariance = 0.5 * (self.covariance + transpose);
+    }
+
+    /// One scalar measurement: the innovation `innovation`, its row `h` and its
+    /// noise variance `variance`, in the Joseph form.
+    fn correct(
+        &mut self,
+        measurement: &'static str,
+        innovation: f64,
+        h: &Vector,
+        variance: f64,
+    ) -> Result<(), EstimateError> {
+        if !innovation.is_finite() {
+            return Err(EstimateError::NonFiniteInnovation {
+                measurement,
+                value: innovation,
+            });
+        }
+        let p = self.covariance * h;
+        let s = h.dot(&p) + variance;
+        if !(s.is_finite() && s > 0.0) {
+            return Err(EstimateError::SingularInnovation {
+                measurement,
+                variance: s,
+            });
+        }
+        let k = p / s;
+        self.z += k * innovation;
+        // The Joseph form's rank-two update, on the upper triangle, mirrored:
+        // the covariance stays exactly symmetric.
+        for i in 0..EKF_STATES {
+            for j in i..EKF_STATES {
+                let entry = self.covariance[(i, j)] - k[i] * p[j] - p[i] * k[j] + s * k[i] * k[j];
+                self.covariance[(i, j)] = entry;
+                self.covariance[(j, i)] = entry;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The rows of z in which F = I + E differs from the identity.
+const STEP_ROWS: [usize; 5] = [0, 1, 2, 3, ANGLE];
+/// The columns of z in which E is non-zero.
+const STEP_COLUMNS: [usize; 5] = [0, 1, 2, 3, TORQUE];
+
+/// The wheels' mean relative angle from the counts, centred in the count.
+fn mean_angle(counts: [i64; 2], quantum: f64) -> f64 {
+    (0.5 * (counts[0] + counts[1]) as f64 + 0.5) * quantum
+}
+
+/// F P Fᵀ for F = I + E with E non-zero in the rows [`STEP_ROWS`] over the
+/// columns [`STEP_COLUMNS`] (`step[i][j]`): 2 × 225 products instead of the
+/// 2 × 729 of two dense 9×9 products.
+fn propagate(p: &Covariance, step: &[[f64; 5]; 5]) -> Covariance {
+    // F P = P + E P: the rows of STEP_ROWS change.
+    let mut fp = *p;
+    for (row, entries) in STEP_ROWS.iter().zip(step) {
+        for j in 0..EKF_STATES {
+            let mut sum = 0.0;
+            for (e, column) in entries.iter().zip(STEP_COLUMNS) {
+                sum += e * p[(column, j)];
+            }
+            fp[(*row, j)] += sum;
+        }
+    }
+    // (F P) Fᵀ = F P + (F P) Eᵀ: the columns of STEP_ROWS change.
+    let mut out = fp;
+    for i in 0..EKF_STATES {
+        for (row, entries) in STEP_ROWS.iter().zip(step) {
+            let mut sum = 0.0;
+            for (e, column) in entries.iter().zip(STEP_COLUMNS) {
+                sum += fp[(i, column)] * e;
+            }
+            out[(i, *row)] += sum;
+        }
+    }
+    out
+}
+
+impl Estimator for Ekf {
+    fn update(
+        &mut self,
+        reading: &SensorReading,
+        applied: &Torques,
+        period: f64,
+    ) -> Result<Estimate, EstimateError> {
+        check_positive("period", period, "finite and > 0 s")?;
+        self.predict(applied, period);
+        let x = self.full_state(&self.z);
+        if let Some(imu) = &reading.imu {
+            let mount = self.settings.mount;
+            let acting = self.acting(applied);
+            let predicted = self.model.imu(&mount, &x, &acting).to_array();
+            let (by_state, by_input) = self.model.imu_jacobians(&mount, &x, &acting);
+            let measured = imu.to_array();
+            // The rows are linearized once, at the prediction.
+            let bias = [self.z[4], self.z[5], self.z[6]];
+            for i in 0..6 {
+                let mut h = Vector::zeros();
+                for (k, column) in STATE_OF_FILTER.iter().enumerate() {
+                    h[k] = by_state[(i, *column)];
+                }
+                h[TORQUE] = by_input[(i, 0)] + by_input[(i, 1)];
+                let (expected, variance) = if i < 3 {
+                    h[4 + i] = 1.0;
+                    (predicted[i] + bias[i], square(self.settings.gyro_noise))
+                } else {
+                    (predicted[i], square(self.settings.accelerometer_noise))
+                };
+                self.correct(MEASUREMENT_NAMES[i], measured[i] - expected, &h, variance)?;
+            }
+        }
+        let quantum = self.settings.encoders.radians_per_count();
+        // The mean angle: each count's floor leaves an error uniform on
+        // [0, Δ), centred by half a count, variance Δ²/12 per wheel.
+        let mut h = Vector::zeros();
+        h[ANGLE] = 1.0;
+        let measured = mean_angle(reading.encoder_counts, quantum);
+        self.correct(
+            MEASUREMENT_NAMES[6],
+            measured - self.z[ANGLE],
+            &h,
+            quantum * quantum / 24.0,
+        )?;
+        // The rates' difference over the period (the yaw rate): four
+        // independent quantization errors, variance 4 Δ²/12 over period².
+        let rates = self.odometry.rates(reading.encoder_counts, period);
+        let h = Vector::from_column_slice(&self.encoder_rows[1]);
+        let expected = h.dot(&self.z);
+        let rate_quantum = quantum / period;
+        self.correct(
+            MEASUREMENT_NAMES[7],
+            rates[0] - rates[1] - expected,
+            &h,
+            rate_quantum * rate_quantum / 3.0,
+        )?;
+        self.symmetrize();
+        self.position = self.odometry.advance(reading.encoder_counts, self.z[0]);
+        let estimate = Estimate {
+            state: self.full_state(&self.z),
+            gyro_bias: [self.z[4], self.z[5], self.z[6]],
+        };
+        check_estimate(&estimate)?;
+        Ok(estimate)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn propagate_equals_the_dense_product() {
+        let mut step = [[0.0; 5]; 5];
+        for (i, row) in step.iter_mut().enumerate() {
+            for (j, e) in row.iter_mut().enumerate() {
+                *e = 0.01 * (1.0 + i as f64) - 0.003 * j as f64;
+            }
+        }
+        let mut f = Covariance::identity();
+        for (row, entries) in STEP_ROWS.iter().zip(&step) {
+            for (e, column) in entries.iter().zip(STEP_COLUMNS) {
+                f[(*row, column)] += e;
+            }
+        }
+        let m = Covariance::from_fn(|i, j| 1.0 / (1.0 + i as f64 + j as f64));
+        let p = m * m.transpose();
+        let dense = f * p * f.transpose();
+        let fast = propagate(&p, &step);
+        assert!(
+            (dense - fast).amax() <= 1e-15 * dense.amax(),
+            "{}",
+            (dense - fast).amax()
+        );
+    }
+}

@@ -1,0 +1,267 @@
+//! What every state estimator of this crate shares: the sensors' reading, the
+//! [`Estimator`] trait a controller sits on, its errors, and the wheel
+//! odometry.
+//!
+//! A robot measures no state directly. It reads an IMU on the body (a gyro and
+//! an accelerometer, in the body frame B of `wip_dynamics::sensors`) and two
+//! encoders that count each wheel's turns relative to the body. An estimator
+//! turns those readings, with the torques the motors were commanded, into the
+//! seven states [x_o, y_o, θ, α, α̇, v, θ̇] the controllers take.
+
+use core::f64::consts::TAU;
+use core::fmt;
+
+use wip_dynamics::{state, ImuReading, Params, State, Torques};
+
+/// One sample of the robot's sensors.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorReading {
+    /// The IMU's reading, when a new one arrived since the last update (an IMU
+    /// slower than the control loop gives `None` in between).
+    pub imu: Option<ImuReading>,
+    /// Each wheel's encoder count relative to the body, [right, left], from
+    /// the count at start-up.
+    pub encoder_counts: [i64; 2],
+}
+
+/// Why an estimator could not update.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum EstimateError {
+    /// A setting outside its accepted range.
+    InvalidSetting {
+        /// The setting.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// The accepted range, in words.
+        accepted: &'static str,
+    },
+    /// A measurement's innovation (the reading minus its prediction) is not
+    /// finite: a reading or the estimate is NaN or infinite.
+    NonFiniteInnovation {
+        /// The measurement (`gyro_x`, …, `accel_z`, `encoder_right`, `encoder_left`).
+        measurement: &'static str,
+        /// The innovation.
+        value: f64,
+    },
+    /// A measurement's innovation variance is not positive and finite: the
+    /// covariance has lost its positive definiteness.
+    SingularInnovation {
+        /// The measurement.
+        measurement: &'static str,
+        /// Its innovation variance.
+        variance: f64,
+    },
+    /// The estimate stopped being finite.
+    NonFiniteEstimate {
+        /// The state entry (a name of `STATE_NAMES`, or `gyro_bias`).
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+}
+
+impl fmt::Display for EstimateError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            EstimateError::InvalidSetting {
+                name,
+                value,
+                accepted,
+            } => write!(
+                f,
+                "invalid estimator setting `{name}` = {value}: accepted values are {accepted}"
+            ),
+            EstimateError::NonFiniteInnovation { measurement, value } => write!(
+                f,
+                "the innovation of `{measurement}` is {value}, not finite"
+            ),
+            EstimateError::SingularInnovation {
+                measurement,
+                variance,
+            } => write!(
+                f,
+                "the innovation variance of `{measurement}` is {variance}: accepted values are finite and > 0"
+            ),
+            EstimateError::NonFiniteEstimate { name, value } => {
+                write!(f, "the estimate of `{name}` is {value}, not finite")
+            }
+        }
+    }
+}
+
+impl core::error::Error for EstimateError {}
+
+/// An estimator's answer: the state and the gyro's bias as it estimates them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Estimate {
+    /// The seven states [x_o, y_o, θ, α, α̇, v, θ̇].
+    pub state: State,
+    /// The gyro's bias in B, rad/s (zero for an estimator that does not
+    /// estimate it).
+    pub gyro_bias: [f64; 3],
+}
+
+/// A state estimator sampled at the controller's period. Every implementation
+/// here does a bounded amount of work per call and never allocates.
+pub trait Estimator {
+    /// Advances the estimate over `period` (s) with `applied` (the torques the
+    /// motors were commanded since the last update, N m), then corrects it with
+    /// `reading`.
+    fn update(
+        &mut self,
+        reading: &SensorReading,
+        applied: &Torques,
+        period: f64,
+    ) -> Result<Estimate, EstimateError>;
+}
+
+/// The encoders' resolution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Encoders {
+    /// Counts per wheel revolution relative to the body, ≥ 1.
+    pub counts_per_revolution: u32,
+}
+
+impl Encoders {
+    /// The angle of one count, rad.
+    #[must_use]
+    pub fn radians_per_count(&self) -> f64 {
+        TAU / f64::from(self.counts_per_revolution)
+    }
+
+    /// Checks the resolution.
+    pub fn validate(&self) -> Result<(), EstimateError> {
+        if self.counts_per_revolution == 0 {
+            return Err(EstimateError::InvalidSetting {
+                name: "encoders.counts_per_revolution",
+                value: 0.0,
+                accepted: "a whole number >= 1",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Dead reckoning from the encoders: the heading from the wheels' difference,
+/// the path from their mean and the pitch. The encoders count φ − α, so that
+/// R (φ_r − φ_l)/2b turns θ whatever the pitch, and the distance rolled is
+/// R ((φ_r + φ_l)/2), which needs the pitch estimate to add back.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Odometry {
+    radius: f64,
+    half_track: f64,
+    radians_per_count: f64,
+    counts: [i64; 2],
+    pitch: f64,
+    x: f64,
+    y: f64,
+    heading: f64,
+}
+
+impl Odometry {
+    /// Odometry from the state `initial` (its position, heading and pitch) and
+    /// the encoders' counts then.
+    #[must_use]
+    pub fn new(
+        params: &Params,
+        encoders: &Encoders,
+        initial: &State,
+        counts: [i64; 2],
+    ) -> Odometry {
+        Odometry {
+            radius: params.r,
+            half_track: params.b,
+            radians_per_count: encoders.radians_per_count(),
+            counts,
+            pitch: initial[state::PITCH],
+            x: initial[state::X_O],
+            y: initial[state::Y_O],
+            heading: initial[state::YAW],
+        }
+    }
+
+    /// The encoders' rates relative to the body over `period` (s), rad/s,
+    /// [right, left], from the counts since the last call.
+    #[must_use]
+    pub fn rates(&self, counts: [i64; 2], period: f64) -> [f64; 2] {
+        let scale = self.radians_per_count / period;
+        [
+            (counts[0] - self.counts[0]) as f64 * scale,
+            (counts[1] - self.counts[1]) as f64 * scale,
+        ]
+    }
+
+    /// Advances to the new counts with the new pitch estimate; returns
+    /// (x_o, y_o, θ).
+    pub fn advance(&mut self, counts: [i64; 2], pitch: f64) -> (f64, f64, f64) {
+        let right = (counts[0] - self.counts[0]) as f64 * self.radians_per_count;
+        let left = (counts[1] - self.counts[1]) as f64 * self.radians_per_count;
+        // The wheels turn by the relative angle plus the body's pitch change.
+        let pitch_change = pitch - self.pitch;
+        let distance = self.radius * (0.5 * (right + left) + pitch_change);
+        let turn = self.radius * (right - left) / (2.0 * self.half_track);
+        let (sin, cos) = crate::math::sin_cos(self.heading + 0.5 * turn);
+        self.x += distance * cos;
+        self.y += distance * sin;
+        self.heading += turn;
+        self.counts = counts;
+        self.pitch = pitch;
+        (self.x, self.y, self.heading)
+    }
+}
+
+/// The yaw rate and speed from the encoders' relative rates and the pitch
+/// rate: each wheel turns at ω + α̇, and R φ̇_r = v + b θ̇, R φ̇_l = v − b θ̇.
+#[must_use]
+pub fn speed_and_yaw_rate(params: &Params, rates: [f64; 2], pitch_rate: f64) -> (f64, f64) {
+    let right = rates[0] + pitch_rate;
+    let left = rates[1] + pitch_rate;
+    (
+        0.5 * params.r * (right + left),
+        params.r * (right - left) / (2.0 * params.b),
+    )
+}
+
+/// The tilt an accelerometer at rest reads: gravity in B is
+/// (−g sin α, 0, g cos α), so α = atan2(−f_x, f_z).
+#[must_use]
+pub fn accelerometer_tilt(reading: &ImuReading) -> f64 {
+    crate::math::atan2(-reading.specific_force[0], reading.specific_force[2])
+}
+
+pub(crate) fn check_estimate(estimate: &Estimate) -> Result<(), EstimateError> {
+    for (name, value) in wip_dynamics::STATE_NAMES.iter().zip(estimate.state.iter()) {
+        if !value.is_finite() {
+            return Err(EstimateError::NonFiniteEstimate {
+                name,
+                value: *value,
+            });
+        }
+    }
+    for value in estimate.gyro_bias {
+        if !value.is_finite() {
+            return Err(EstimateError::NonFiniteEstimate {
+                name: "gyro_bias",
+                value,
+            });
+        }
+    }
+    Ok(())
+}
+
+pub(crate) fn check_positive(
+    name: &'static str,
+    value: f64,
+    accepted: &'static str,
+) -> Result<(), EstimateError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(EstimateError::InvalidSetting {
+            name,
+            value,
+            accepted,
+        })
+    }
+}

@@ -1,0 +1,152 @@
+//! The estimators on exact sensors: they track a moving robot, their
+//! covariance stays symmetric and positive, and a bad reading is a named
+//! error that the safety layer turns into a fault with zero torque.
+
+mod common;
+
+use std::f64::consts::PI;
+
+use common::{ekf_settings, Robot, ENCODERS};
+use wip_control::complementary::{ComplementaryFilter, ComplementarySettings};
+use wip_control::ekf::Ekf;
+use wip_control::estimator::{EstimateError, Estimator};
+use wip_control::safety::{Fault, SafetyLayer, SafetyLimits};
+use wip_control::velocity::{VelocityController, VelocityGains, VelocityTarget};
+use wip_dynamics::{state, Params, State, Torques};
+
+fn moving_start() -> State {
+    State::from([0.0, 0.0, 0.0, 0.05, 0.0, 1.0, 0.2])
+}
+
+/// Drives the robot with a torque that wobbles it for `samples` samples at 1
+/// kHz; returns the largest pitch error and the last yaw error, rad.
+fn track(estimator: &mut dyn Estimator, samples: usize) -> (f64, f64) {
+    let params = Params::table_i();
+    let mut robot = Robot::new(params, moving_start());
+    let period = 1e-3;
+    let mut worst: f64 = 0.0;
+    let mut yaw_error = 0.0;
+    let mut u = Torques::zeros();
+    let _ = robot.read(&u);
+    for index in 0..samples {
+        // The torque `u` acted over the period that ends at this reading.
+        robot.step(&u, period);
+        let reading = robot.read(&u);
+        let estimate = estimator.update(&reading, &u, period).unwrap();
+        let x = robot.state;
+        worst = worst.max((estimate.state[state::PITCH] - x[state::PITCH]).abs());
+        yaw_error = estimate.state[state::YAW] - x[state::YAW];
+        // A balancing torque (a PD on the true pitch) plus a wobble.
+        let t = (index + 1) as f64 * period;
+        let balance = 120.0 * x[state::PITCH] + 20.0 * x[state::PITCH_RATE] + 2.0 * (3.0 * t).sin();
+        u = Torques::new(balance + 0.5, balance - 0.5);
+    }
+    (worst, yaw_error)
+}
+
+#[test]
+fn both_estimators_track_a_wobbling_robot_on_exact_sensors() {
+    let params = Params::table_i();
+    let mut ekf = Ekf::new(&params, ekf_settings(), &moving_start(), [0, 0]).unwrap();
+    let (ekf_pitch, ekf_yaw) = track(&mut ekf, 5000);
+    let settings = ComplementarySettings {
+        encoders: ENCODERS,
+        ..ComplementarySettings::default()
+    };
+    let mut filter = ComplementaryFilter::new(&params, settings, &moving_start(), [0, 0]).unwrap();
+    let (filter_pitch, filter_yaw) = track(&mut filter, 5000);
+    println!(
+        "exact sensors, 5 s: EKF max pitch error {:.4}°, yaw error {:.2e} rad; complementary {:.4}°, {:.2e} rad",
+        ekf_pitch.to_degrees(),
+        ekf_yaw,
+        filter_pitch.to_degrees(),
+        filter_yaw
+    );
+    assert!(ekf_pitch.to_degrees() < 0.2, "{}", ekf_pitch.to_degrees());
+    assert!(
+        filter_pitch.to_degrees() < 3.0,
+        "{}",
+        filter_pitch.to_degrees()
+    );
+    // Odometry: one count of 1024 at R = 0.25 m and b = 0.3 m is 4.6e-3 rad of yaw.
+    assert!(ekf_yaw.abs() < 0.01 && filter_yaw.abs() < 0.01);
+    // The covariance stayed symmetric and positive definite.
+    let p = ekf.covariance();
+    assert_eq!(*p, p.transpose());
+    assert!(p.cholesky().is_some());
+}
+
+#[test]
+fn a_non_finite_reading_is_a_named_error_and_a_fault_with_zero_torque() {
+    let params = Params::table_i();
+    let initial = moving_start();
+    let robot = Robot::new(params, initial);
+    let mut reading = robot.read(&Torques::zeros());
+    if let Some(imu) = reading.imu.as_mut() {
+        imu.specific_force[0] = f64::NAN;
+    }
+    let mut ekf = Ekf::new(&params, ekf_settings(), &initial, reading.encoder_counts).unwrap();
+    let error = ekf.update(&reading, &Torques::zeros(), 1e-3).unwrap_err();
+    assert!(
+        matches!(
+            error,
+            EstimateError::NonFiniteInnovation { measurement: "accel_x", value } if value.is_nan()
+        ),
+        "{error:?}"
+    );
+    assert!(error.to_string().contains("`accel_x`"), "{error}");
+    let alpha_m = PI / 9.0;
+    let controller = VelocityController::new(
+        params,
+        VelocityGains::table_i(alpha_m),
+        alpha_m,
+        VelocityTarget {
+            speed: 0.0,
+            heading: 0.0,
+        },
+        &initial,
+    )
+    .unwrap();
+    let mut safe = SafetyLayer::new(controller, SafetyLimits::OFF).unwrap();
+    let output = safe.update_estimated(0.0, Err(error), 1e-3);
+    assert!(output.faulted);
+    assert_eq!(output.torques, Torques::zeros());
+    assert!(matches!(safe.fault(), Some(Fault::Estimator { .. })));
+    // It stays latched.
+    let output = safe.update_estimated(1e-3, Ok(initial), 1e-3);
+    assert!(output.faulted);
+}
+
+#[test]
+fn non_finite_settings_and_torques_are_errors_never_nan_estimates() {
+    let params = Params::table_i();
+    let initial = moving_start();
+    let mut settings = ekf_settings();
+    settings.initial_std[0] = f64::NAN;
+    assert!(matches!(
+        Ekf::new(&params, settings, &initial, [0, 0]),
+        Err(EstimateError::InvalidSetting {
+            name: "ekf.initial_std",
+            ..
+        })
+    ));
+    let robot = Robot::new(params, initial);
+    let reading = robot.read(&Torques::zeros());
+    for torque in [f64::NAN, f64::INFINITY] {
+        let mut ekf = Ekf::new(&params, ekf_settings(), &initial, reading.encoder_counts).unwrap();
+        let result = ekf.update(&reading, &Torques::new(torque, 0.0), 1e-3);
+        assert!(result.is_err(), "{torque}: {result:?}");
+        let mut filter = ComplementaryFilter::new(
+            &params,
+            ComplementarySettings::default(),
+            &initial,
+            reading.encoder_counts,
+        )
+        .unwrap();
+        let mut bad = reading;
+        if let Some(imu) = bad.imu.as_mut() {
+            imu.angular_velocity[1] = torque;
+        }
+        assert!(filter.update(&bad, &Torques::zeros(), 1e-3).is_err());
+    }
+}
