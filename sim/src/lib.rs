@@ -20,5 +20,6 @@ pub mod integrate;
 pub mod plant;
 pub mod run;
 pub mod scenario;
+pub mod sensors;
 pub mod simulate;
 pub mod trace;

@@ -15,6 +15,7 @@ use wip_dynamics::{state, State};
 
 use crate::plant::{Imperfections, PARAMETER_NAMES};
 use crate::scenario::{ControllerKind, ControllerSpec, Run, Scenario};
+use crate::sensors::EstimatorKind;
 use crate::simulate::{Sample, SimulationError, Trajectory, STATE_NAMES};
 use crate::trace::Traces;
 
@@ -77,9 +78,73 @@ pub struct Metrics {
     pub safety: SafetySettings,
     /// The plant's imperfections.
     pub imperfections: ImperfectionSettings,
+    /// How well the estimator tracked the state, when one ran.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub estimation: Option<EstimationMetrics>,
     /// What the run's kind of controller measured besides the above.
     #[serde(flatten)]
     pub of_controller: ControllerMetrics,
+}
+
+/// How well an estimator tracked the true state over a run (`estimation` in
+/// `summary.json`): the pitch error at every sample from the estimator's
+/// first reading on, and the pitch gyro's bias error at the end.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct EstimationMetrics {
+    /// The estimator (`complementary` or `ekf`).
+    pub estimator: EstimatorKind,
+    /// RMS of the estimated minus the true pitch, degrees.
+    pub pitch_error_rms_deg: f64,
+    /// max |estimated − true pitch|, degrees.
+    pub pitch_error_max_deg: f64,
+    /// The pitch gyro's estimated minus true bias at the end, °/s.
+    pub final_gyro_bias_error_deg_s: f64,
+    /// max |bias error| from 10 s on (NaN for a shorter run), °/s.
+    pub gyro_bias_error_max_after_10_s_deg_s: f64,
+    /// The samples the errors are over.
+    pub samples: u64,
+}
+
+/// The running sums of [`EstimationMetrics`].
+#[derive(Clone, Copy, Debug, Default)]
+struct EstimationErrors {
+    squares: f64,
+    max: f64,
+    samples: u64,
+    final_bias_error: f64,
+    bias_error_after_10_s: Option<f64>,
+}
+
+impl EstimationErrors {
+    fn add(&mut self, sample: &Sample) {
+        if let Some(estimate) = &sample.estimate {
+            let error = estimate.state[state::PITCH] - sample.state[state::PITCH];
+            self.squares += error * error;
+            self.max = self.max.max(error.abs());
+            self.samples += 1;
+            let bias_error = estimate.pitch_gyro_bias - estimate.true_pitch_gyro_bias;
+            self.final_bias_error = bias_error;
+            if sample.time >= 10.0 {
+                let worst = self.bias_error_after_10_s.unwrap_or(0.0);
+                self.bias_error_after_10_s = Some(worst.max(bias_error.abs()));
+            }
+        }
+    }
+
+    fn metrics(&self, estimator: EstimatorKind) -> Option<EstimationMetrics> {
+        (estimator != EstimatorKind::Truth).then(|| EstimationMetrics {
+            estimator,
+            pitch_error_rms_deg: (self.squares / self.samples.max(1) as f64)
+                .sqrt()
+                .to_degrees(),
+            pitch_error_max_deg: self.max.to_degrees(),
+            final_gyro_bias_error_deg_s: self.final_bias_error.to_degrees(),
+            gyro_bias_error_max_after_10_s_deg_s: self
+                .bias_error_after_10_s
+                .map_or(f64::NAN, f64::to_degrees),
+            samples: self.samples,
+        })
+    }
 }
 
 /// The metrics of one kind of controller, written into `summary.json` beside
@@ -531,6 +596,11 @@ pub fn run_observed_until(
     stop: &dyn Fn() -> bool,
 ) -> Result<RunResult, SimulationError> {
     let simulation = &run.simulation;
+    let mut errors = EstimationErrors::default();
+    let mut observe = |sample: &Sample| {
+        errors.add(sample);
+        observe(sample);
+    };
     let mut extremes = Extremes::new();
     let mut traces = Traces::new(if with_traces { simulation.horizon } else { 0.0 });
     let mut approach = Approach::new();
@@ -708,6 +778,7 @@ pub fn run_observed_until(
         fault: trajectory.fault.map(|f| f.to_string()),
         safety: SafetySettings::of(&run.safety),
         imperfections: ImperfectionSettings::of(&simulation.imperfections),
+        estimation: errors.metrics(simulation.estimator),
         of_controller,
     };
     Ok(RunResult {

@@ -10,11 +10,13 @@ use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use wip_control::controller::{ControlError, SampledController};
-use wip_control::safety::{Fault, SafetyCounts, SafetyLayer};
+use wip_control::estimator::{EstimateError, Estimator, SensorReading};
+use wip_control::safety::{Fault, SafeOutput, SafetyCounts, SafetyLayer};
 use wip_dynamics::{state, Params, State, Torques};
 
 use crate::integrate::{rk4, DormandPrince, IntegrateError};
 use crate::plant::{Imperfections, Plant};
+use crate::sensors::{build_estimator, EstimatorKind, SensorConfig, SensorSuite};
 
 pub use wip_control::controller::STATE_NAMES;
 
@@ -49,6 +51,22 @@ pub struct Simulation {
     /// Every how many samples one is kept in the returned trajectory (≥ 1);
     /// the final state is always kept. Observers see every sample.
     pub output_stride: usize,
+    /// The robot's sensors (read only when `estimator` is not `Truth`).
+    pub sensors: SensorConfig,
+    /// What feeds the controller: the true state plus `imperfections.noise`
+    /// (`Truth`, the default), or an estimator on the sensors.
+    pub estimator: EstimatorKind,
+}
+
+/// What an estimator made of the sensors at one sample, beside the truth.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EstimateSample {
+    /// The estimated state.
+    pub state: State,
+    /// The estimated gyro bias about the pitch axis (B's y), rad/s.
+    pub pitch_gyro_bias: f64,
+    /// The gyro's true bias about the pitch axis, rad/s.
+    pub true_pitch_gyro_bias: f64,
 }
 
 /// The closed loop at one sample instant.
@@ -65,6 +83,9 @@ pub struct Sample {
     pub pitch_reference: f64,
     /// Whether the safety layer saturated the command at this sample.
     pub saturated: bool,
+    /// The estimator's view at this sample, when an estimator runs and has
+    /// had its first reading.
+    pub estimate: Option<EstimateSample>,
 }
 
 /// How a run ended.
@@ -183,6 +204,8 @@ impl Simulation {
             integrator,
             imperfections: Imperfections::default(),
             output_stride: 1,
+            sensors: SensorConfig::default(),
+            estimator: EstimatorKind::Truth,
         }
     }
 
@@ -293,6 +316,11 @@ impl Simulation {
             }
         }
         self.plant().params.validate().map_err(from_param)?;
+        if self.estimator != EstimatorKind::Truth {
+            self.sensors
+                .validate(1.0 / self.sample_period)
+                .map_err(|(name, value, accepted)| invalid(name, value, accepted))?;
+        }
         match self.integrator {
             Integrator::Rk4 { step } if !(step.is_finite() && step > 0.0) => {
                 Err(invalid("integrator.step", step, "finite and > 0 s"))
@@ -345,11 +373,9 @@ impl Simulation {
         }
         let plant = self.plant();
         let imperfections = &self.imperfections;
-        let mut sensor = Sensor::new(imperfections)?;
         let count = self.sample_count();
         let period = self.horizon / count as f64;
-        let delay = imperfections.measurement_delay_samples;
-        let mut pending: VecDeque<State> = VecDeque::with_capacity(delay + 1);
+        let mut observer = Observer::new(self, &plant, &initial, period)?;
         let mut samples = Vec::with_capacity(count / self.output_stride + 2);
         let mut keep = |sample: Sample, last: bool, samples: &mut Vec<Sample>, index: usize| {
             observe(&sample);
@@ -360,6 +386,7 @@ impl Simulation {
         let mut state = initial;
         let mut applied = Torques::zeros();
         let mut steps = 0u64;
+        let mut estimate = None;
         for index in 0..count {
             let time = index as f64 * period;
             if stop() {
@@ -368,29 +395,30 @@ impl Simulation {
             if steps > MAX_INTEGRATION_STEPS {
                 return Err(SimulationError::WorkLimit { time, steps });
             }
-            pending.push_back(sensor.measure(&state));
-            let (command, pitch_reference, saturated) = if pending.len() > delay {
-                let measurement = pending.pop_front().unwrap_or(state);
-                let output = controller.update(time, &measurement, period);
-                if output.faulted {
-                    let sample = Sample {
-                        time,
-                        state,
-                        torques: Torques::zeros(),
-                        pitch_reference: 0.0,
-                        saturated: false,
-                    };
-                    keep(sample, true, &mut samples, index);
-                    return Ok(Trajectory {
-                        samples,
-                        fault: controller.fault().cloned(),
-                        safety: controller.counts(),
-                    });
-                }
-                (output.torques, output.pitch_reference, output.saturated)
-            } else {
-                (Torques::zeros(), 0.0, false)
-            };
+            let (command, pitch_reference, saturated) =
+                match observer.step(controller, time, &state, &plant, &applied, period, index) {
+                    Some((output, view)) => {
+                        estimate = view.or(estimate);
+                        if output.faulted {
+                            let sample = Sample {
+                                time,
+                                state,
+                                torques: Torques::zeros(),
+                                pitch_reference: 0.0,
+                                saturated: false,
+                                estimate,
+                            };
+                            keep(sample, true, &mut samples, index);
+                            return Ok(Trajectory {
+                                samples,
+                                fault: controller.fault().cloned(),
+                                safety: controller.counts(),
+                            });
+                        }
+                        (output.torques, output.pitch_reference, output.saturated)
+                    }
+                    None => (Torques::zeros(), 0.0, false),
+                };
             let motor = plant.applied(&command);
             keep(
                 Sample {
@@ -399,6 +427,7 @@ impl Simulation {
                     torques: motor,
                     pitch_reference,
                     saturated,
+                    estimate,
                 },
                 false,
                 &mut samples,
@@ -436,6 +465,7 @@ impl Simulation {
             torques: last.0,
             pitch_reference: last.1,
             saturated: false,
+            estimate,
         };
         keep(end, true, &mut samples, count);
         Ok(Trajectory {
@@ -495,6 +525,149 @@ impl Simulation {
             }
             other => integration_error(other, state),
         })
+    }
+}
+
+/// What turns the plant's state into the controller's input at each sample:
+/// the true state plus noise, or the sensors through an estimator; either way
+/// behind the measurement delay.
+enum Observer {
+    Truth {
+        sensor: Box<Sensor>,
+        pending: VecDeque<State>,
+        delay: usize,
+    },
+    Estimated {
+        suite: Box<SensorSuite>,
+        estimator: Box<dyn Estimator>,
+        /// The readings not yet delivered, each with the command that acted
+        /// over the period that ended when it was taken.
+        pending: VecDeque<(SensorReading, Torques)>,
+        delay: usize,
+        command: Torques,
+        /// The state the estimator starts from: the first reading, taken at
+        /// the instant it was built, is answered with it (no time has passed).
+        start: Option<State>,
+    },
+}
+
+impl Observer {
+    fn new(
+        simulation: &Simulation,
+        plant: &Plant,
+        initial: &State,
+        period: f64,
+    ) -> Result<Observer, SimulationError> {
+        let delay = simulation.imperfections.measurement_delay_samples;
+        if simulation.estimator == EstimatorKind::Truth {
+            return Ok(Observer::Truth {
+                sensor: Box::new(Sensor::new(&simulation.imperfections)?),
+                pending: VecDeque::with_capacity(delay + 1),
+                delay,
+            });
+        }
+        let suite = Box::new(SensorSuite::new(
+            &simulation.sensors,
+            &plant.params,
+            1.0 / period,
+            initial,
+        ));
+        let estimator = build_estimator(
+            simulation.estimator,
+            &simulation.params,
+            &simulation.sensors,
+            1.0 / period,
+            initial,
+            suite.counts(initial),
+        )
+        .map_err(|error| match error {
+            EstimateError::InvalidSetting {
+                name,
+                value,
+                accepted,
+            } => invalid(name, value, accepted),
+            EstimateError::NonFiniteEstimate { name, value } => invalid(name, value, "finite"),
+            EstimateError::NonFiniteInnovation { measurement, value } => {
+                invalid(measurement, value, "finite")
+            }
+            EstimateError::SingularInnovation {
+                measurement,
+                variance,
+            } => invalid(measurement, variance, "finite and > 0"),
+        })?;
+        Ok(Observer::Estimated {
+            suite,
+            estimator,
+            pending: VecDeque::with_capacity(delay + 1),
+            delay,
+            command: Torques::zeros(),
+            start: Some(*initial),
+        })
+    }
+
+    /// One sample: the safety layer's output once a measurement has arrived
+    /// (`None` before, while the delay fills), with the estimator's view.
+    #[allow(clippy::too_many_arguments)]
+    fn step<C: SampledController>(
+        &mut self,
+        controller: &mut SafetyLayer<C>,
+        time: f64,
+        state: &State,
+        plant: &Plant,
+        applied: &Torques,
+        period: f64,
+        index: usize,
+    ) -> Option<(SafeOutput, Option<EstimateSample>)> {
+        match self {
+            Observer::Truth {
+                sensor,
+                pending,
+                delay,
+            } => {
+                pending.push_back(sensor.measure(state));
+                if pending.len() > *delay {
+                    let measurement = pending.pop_front().unwrap_or(*state);
+                    Some((controller.update(time, &measurement, period), None))
+                } else {
+                    None
+                }
+            }
+            Observer::Estimated {
+                suite,
+                estimator,
+                pending,
+                delay,
+                command,
+                start,
+            } => {
+                if index > 0 {
+                    suite.advance(state, period);
+                }
+                // The torques acting between body and wheels now: the motors'
+                // (held from the last sample) and the axle friction's.
+                let acting = applied + plant.friction_torques(state);
+                pending.push_back((suite.read(time, state, &acting), *command));
+                if pending.len() <= *delay {
+                    return None;
+                }
+                let (reading, acted) = pending.pop_front()?;
+                let estimate = match start.take() {
+                    Some(initial) => Ok(wip_control::estimator::Estimate {
+                        state: initial,
+                        gyro_bias: [0.0; 3],
+                    }),
+                    None => estimator.update(&reading, &acted, period),
+                };
+                let view = estimate.as_ref().ok().map(|e| EstimateSample {
+                    state: e.state,
+                    pitch_gyro_bias: e.gyro_bias[1],
+                    true_pitch_gyro_bias: suite.gyro_bias()[1],
+                });
+                let output = controller.update_estimated(time, estimate.map(|e| e.state), period);
+                *command = output.torques;
+                Some((output, view))
+            }
+        }
     }
 }
 

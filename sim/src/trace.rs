@@ -36,9 +36,17 @@ pub enum Quantity {
     YawRate,
     /// log₁₀ ρ, ρ in m (at least 1e-9 m).
     LogDistance,
+    /// The estimator's α, degrees (runs with an estimator).
+    EstimatedPitch,
+    /// The estimator's α minus the true α, degrees.
+    PitchError,
+    /// The estimator's pitch-gyro bias, °/s.
+    GyroBiasEstimate,
+    /// The pitch gyro's true bias, °/s.
+    GyroBias,
 }
 
-const QUANTITIES: usize = 10;
+const QUANTITIES: usize = 14;
 
 impl Quantity {
     fn index(self) -> usize {
@@ -57,6 +65,18 @@ impl Quantity {
             Quantity::Lyapunov => lyapunov,
             Quantity::YawRate => sample.state[state::YAW_RATE],
             Quantity::LogDistance => polar(&sample.state).0.max(1e-9).log10(),
+            Quantity::EstimatedPitch => sample
+                .estimate
+                .map_or(f64::NAN, |e| e.state[state::PITCH].to_degrees()),
+            Quantity::PitchError => sample.estimate.map_or(f64::NAN, |e| {
+                (e.state[state::PITCH] - sample.state[state::PITCH]).to_degrees()
+            }),
+            Quantity::GyroBiasEstimate => sample
+                .estimate
+                .map_or(f64::NAN, |e| e.pitch_gyro_bias.to_degrees()),
+            Quantity::GyroBias => sample
+                .estimate
+                .map_or(f64::NAN, |e| e.true_pitch_gyro_bias.to_degrees()),
         }
     }
 }
@@ -72,6 +92,10 @@ const ALL: [Quantity; QUANTITIES] = [
     Quantity::Lyapunov,
     Quantity::YawRate,
     Quantity::LogDistance,
+    Quantity::EstimatedPitch,
+    Quantity::PitchError,
+    Quantity::GyroBiasEstimate,
+    Quantity::GyroBias,
 ];
 
 /// The smallest and largest value of one interval, with their times.

@@ -6,6 +6,7 @@
 
 pub mod builtin;
 pub mod file;
+pub mod sensors_file;
 
 use core::f64::consts::PI;
 use core::fmt;
@@ -21,6 +22,7 @@ use wip_control::velocity::{VelocityGains, VelocityTarget};
 use wip_dynamics::State;
 
 use crate::plant::Imperfections;
+use crate::sensors::{EstimatorKind, SensorConfig};
 use crate::simulate::Simulation;
 
 pub use builtin::{
@@ -28,6 +30,7 @@ pub use builtin::{
     with_parking_law, FIG7_ALPHA_MAX, LQR_PITCH_LIMIT,
 };
 pub use file::{from_toml, overlay_from_file};
+pub use sensors_file::{sensors_from_file, sensors_from_toml};
 
 /// The names of the built-in scenarios.
 pub const BUILT_IN: [&str; 5] = ["fig3", "fig4", "fig7", "lqr", "position"];
@@ -283,6 +286,26 @@ impl Scenario {
                 "in (0, sample_rate] Hz",
             )?;
             run.simulation.output_stride = output_stride(rate, output_rate);
+        }
+        Ok(())
+    }
+
+    /// Feeds every run's controller from `estimator` on the sensors `sensors`
+    /// (the defaults when `None`); the IMU may not be faster than a run's
+    /// controller.
+    pub fn set_sensing(
+        &mut self,
+        sensors: Option<SensorConfig>,
+        estimator: EstimatorKind,
+    ) -> Result<(), ScenarioError> {
+        for run in &mut self.runs {
+            if let Some(sensors) = sensors {
+                run.simulation.sensors = sensors;
+            }
+            run.simulation.estimator = estimator;
+            run.simulation
+                .validate()
+                .map_err(|e| error(format!("run `{}`: {e}", run.name)))?;
         }
         Ok(())
     }

@@ -1,0 +1,39 @@
+//! One estimator update on a reading of the default sensors (an MPU-6050 0.3 m
+//! above the axle, 1024-count encoders) at Fig. 4's start, in one criterion
+//! run: the EKF on the emitted model beside the complementary filter, the
+//! estimator a hobby robot would otherwise run.
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use wip_dynamics::{State, Torques};
+use wip_sim::scenario::fig4;
+use wip_sim::sensors::{build_estimator, EstimatorKind, SensorConfig, SensorSuite};
+
+fn estimators(c: &mut Criterion) {
+    let run = fig4().runs.remove(0);
+    let params = run.simulation.params;
+    let config = SensorConfig::default();
+    // A moving state: 2 m/s, leaning 3 degrees, pitching and turning.
+    let state = State::from([0.0, 0.0, 0.0, 0.05, 0.1, 2.0, 0.2]);
+    let torques = Torques::new(5.0, 4.0);
+    let mut suite = SensorSuite::new(&config, &params, 1000.0, &state);
+    let counts = suite.counts(&state);
+    let reading = suite.read(0.0, &state, &torques);
+    let mut group = c.benchmark_group("estimator_update");
+    for kind in [EstimatorKind::Ekf, EstimatorKind::Complementary] {
+        let mut estimator = build_estimator(kind, &params, &config, 1000.0, &state, counts)
+            .expect("the default sensors build both estimators");
+        group.bench_function(kind.name(), |b| {
+            b.iter(|| {
+                black_box(
+                    estimator
+                        .update(black_box(&reading), black_box(&torques), 1e-3)
+                        .ok(),
+                )
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, estimators);
+criterion_main!(benches);

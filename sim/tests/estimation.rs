@@ -1,0 +1,106 @@
+//! The estimators in the closed loop on the simulated sensors: the EKF's
+//! budget on Fig. 4's start, the complementary filter beside it, seeded
+//! determinism, and the sensors' settings checked before a run.
+
+use wip_sim::run::{run, RunResult};
+use wip_sim::scenario::{fig4, Run};
+use wip_sim::sensors::{EstimatorKind, SensorConfig};
+use wip_sim::simulate::SimulationError;
+
+fn with_sensing(mut run: Run, estimator: EstimatorKind, sensors: SensorConfig) -> Run {
+    run.simulation.estimator = estimator;
+    run.simulation.sensors = sensors;
+    run
+}
+
+fn estimation(result: &RunResult) -> wip_sim::run::EstimationMetrics {
+    result
+        .metrics
+        .estimation
+        .expect("a run with an estimator has estimation metrics")
+}
+
+#[test]
+fn ekf_on_fig4_start_meets_its_pitch_and_bias_budget_with_the_complementary_filter_beside_it() {
+    // The default sensors: an MPU-6050 0.3 m above the axle with 0.5 °/s of
+    // gyro bias at start, 1024-count encoders; the ideal plant.
+    let sensors = SensorConfig::default();
+    assert_eq!((sensors.mount.x, sensors.mount.z), (0.0, 0.3));
+    for setup in fig4().runs {
+        let ekf = run(&with_sensing(setup.clone(), EstimatorKind::Ekf, sensors)).unwrap();
+        let filter = run(&with_sensing(
+            setup.clone(),
+            EstimatorKind::Complementary,
+            sensors,
+        ))
+        .unwrap();
+        let (e, c) = (estimation(&ekf), estimation(&filter));
+        println!(
+            "{}: EKF pitch error RMS {:.4}°, max {:.4}°, bias error after 10 s ≤ {:.4} °/s; complementary RMS {:.4}°, max {:.4}°, bias error after 10 s ≤ {:.4} °/s",
+            setup.name,
+            e.pitch_error_rms_deg,
+            e.pitch_error_max_deg,
+            e.gyro_bias_error_max_after_10_s_deg_s,
+            c.pitch_error_rms_deg,
+            c.pitch_error_max_deg,
+            c.gyro_bias_error_max_after_10_s_deg_s
+        );
+        assert!(ekf.metrics.fault.is_none(), "{:?}", ekf.metrics.fault);
+        assert!(e.pitch_error_rms_deg <= 0.1, "{e:?}");
+        assert!(e.pitch_error_max_deg <= 0.5, "{e:?}");
+        assert!(e.gyro_bias_error_max_after_10_s_deg_s <= 0.05, "{e:?}");
+        // The complementary filter reads the robot's acceleration as tilt
+        // (false tilt): its worst error is larger.
+        assert!(c.pitch_error_max_deg > e.pitch_error_max_deg, "{c:?}");
+    }
+}
+
+#[test]
+fn the_same_seed_gives_the_same_run_and_another_seed_another() {
+    let setup = fig4().runs.remove(0);
+    let mut sensors = SensorConfig::default();
+    let first = run(&with_sensing(setup.clone(), EstimatorKind::Ekf, sensors)).unwrap();
+    let again = run(&with_sensing(setup.clone(), EstimatorKind::Ekf, sensors)).unwrap();
+    assert_eq!(first.samples, again.samples);
+    sensors.seed += 1;
+    let other = run(&with_sensing(setup, EstimatorKind::Ekf, sensors)).unwrap();
+    assert_ne!(first.samples, other.samples);
+}
+
+#[test]
+fn an_imu_slower_than_the_loop_is_read_at_its_rate_and_a_faster_one_refused() {
+    let setup = fig4().runs.remove(0);
+    let mut sensors = SensorConfig {
+        imu_rate: Some(250.0),
+        ..SensorConfig::default()
+    };
+    let slow = run(&with_sensing(setup.clone(), EstimatorKind::Ekf, sensors)).unwrap();
+    let e = estimation(&slow);
+    println!("EKF with a 250 Hz IMU under a 1 kHz loop: {e:?}");
+    assert!(
+        slow.metrics.fault.is_none() && e.pitch_error_max_deg < 1.0,
+        "{e:?}"
+    );
+    sensors.imu_rate = Some(2000.0);
+    match run(&with_sensing(setup, EstimatorKind::Ekf, sensors)) {
+        Err(SimulationError::InvalidSetting { name, value, .. }) => {
+            assert_eq!((name.as_str(), value), ("sensors.imu.rate", 2000.0));
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn hub_motor_hall_encoders_of_90_counts_still_balance_fig4_with_the_ekf() {
+    let setup = fig4().runs.remove(0);
+    let sensors = SensorConfig {
+        counts_per_revolution: 90,
+        ..SensorConfig::default()
+    };
+    let result = run(&with_sensing(setup, EstimatorKind::Ekf, sensors)).unwrap();
+    let e = estimation(&result);
+    let v = result.metrics.final_state["v"];
+    println!("EKF with 90-count encoders: {e:?}, final v = {v} m/s");
+    assert!(result.metrics.fault.is_none());
+    assert!((v - 7.0).abs() < 0.1, "{v}");
+}
