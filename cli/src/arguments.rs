@@ -67,6 +67,33 @@ pub struct SimulateScenario {
     /// A TOML file whose [safety] and [imperfections] tables apply to every run.
     #[arg(long, value_name = "FILE")]
     pub imperfections: Option<PathBuf>,
+    /// A TOML file whose [sensors] table describes the IMU and the encoders (default: an MPU-6050 0.3 m above the axle, 1024 counts per revolution).
+    #[arg(long, value_name = "FILE")]
+    pub sensors: Option<PathBuf>,
+    /// What feeds the controller: the true state plus noise (truth), or an estimator on the sensors.
+    #[arg(long, value_name = "NAME", value_enum, default_value_t = Estimator::Truth)]
+    pub estimator: Estimator,
+}
+
+/// The estimators `--estimator` accepts.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Estimator {
+    /// The true state plus the [imperfections.noise] (no sensors).
+    Truth,
+    /// The complementary filter: gyro integrated, accelerometer tilt at a low crossover.
+    Complementary,
+    /// The extended Kalman filter on the emitted dynamics and IMU model.
+    Ekf,
+}
+
+impl From<Estimator> for wip_sim::sensors::EstimatorKind {
+    fn from(estimator: Estimator) -> wip_sim::sensors::EstimatorKind {
+        match estimator {
+            Estimator::Truth => wip_sim::sensors::EstimatorKind::Truth,
+            Estimator::Complementary => wip_sim::sensors::EstimatorKind::Complementary,
+            Estimator::Ekf => wip_sim::sensors::EstimatorKind::Ekf,
+        }
+    }
 }
 
 /// The arguments of `wip simulate position-sweep`.
@@ -113,6 +140,12 @@ pub struct Robustness {
     /// A TOML file whose [safety], [imperfections] and [robustness] tables apply to every trial.
     #[arg(long, value_name = "FILE")]
     pub imperfections: Option<PathBuf>,
+    /// A TOML file whose [sensors] table describes the IMU and the encoders of every trial.
+    #[arg(long, value_name = "FILE")]
+    pub sensors: Option<PathBuf>,
+    /// What feeds the controller in every trial (the sensors' noise is seeded per trial).
+    #[arg(long, value_name = "NAME", value_enum, default_value_t = Estimator::Truth)]
+    pub estimator: Estimator,
 }
 
 /// The arguments of `wip robustness-merge`.

@@ -11,10 +11,31 @@ use wip_cli::robustness::{
 };
 use wip_cli::signals;
 use wip_sim::run::run_scenario_until;
-use wip_sim::scenario::{overlay_from_file, resolve, Overlay};
+use wip_sim::scenario::{overlay_from_file, resolve, sensors_from_file, Overlay};
 use wip_sim::simulate::SimulationError;
 
-use wip_cli::arguments::{PositionSweep, Robustness, RobustnessMerge, SimulateScenario};
+use wip_cli::arguments::{Estimator, PositionSweep, Robustness, RobustnessMerge, SimulateScenario};
+
+/// Feeds every run from the estimator on the sensors of `sensors` (a file's
+/// `[sensors]` table; the defaults without one). Sensors without an estimator
+/// that reads them are refused: `truth` reads no sensor.
+fn set_sensing(
+    scenario: &mut wip_sim::scenario::Scenario,
+    sensors: Option<&std::path::Path>,
+    estimator: Estimator,
+) -> Result<(), String> {
+    let estimator = wip_sim::sensors::EstimatorKind::from(estimator);
+    if sensors.is_some() && estimator == wip_sim::sensors::EstimatorKind::Truth {
+        return Err("`--sensors` needs `--estimator complementary` or `--estimator ekf`: the estimator `truth` reads no sensor".to_string());
+    }
+    let config = sensors
+        .map(sensors_from_file)
+        .transpose()
+        .map_err(|e| e.to_string())?;
+    scenario
+        .set_sensing(config, estimator)
+        .map_err(|e| e.to_string())
+}
 
 /// `wip simulate <scenario> --out DIR …`.
 pub fn simulate(arguments: &SimulateScenario) -> Result<(), String> {
@@ -27,6 +48,11 @@ pub fn simulate(arguments: &SimulateScenario) -> Result<(), String> {
         let overlay = overlay_from_file(file).map_err(|e| e.to_string())?;
         scenario.apply(&overlay).map_err(|e| e.to_string())?;
     }
+    set_sensing(
+        &mut scenario,
+        arguments.sensors.as_deref(),
+        arguments.estimator,
+    )?;
     if let Some(rate) = arguments.output_rate {
         scenario.set_output_rate(rate).map_err(|e| e.to_string())?;
     }
@@ -99,7 +125,12 @@ pub fn study(arguments: &Robustness) -> Result<(), String> {
             STUDY_SCENARIOS.join(", ")
         ));
     }
-    let scenario = resolve(&arguments.scenario).map_err(|e| e.to_string())?;
+    let mut scenario = resolve(&arguments.scenario).map_err(|e| e.to_string())?;
+    set_sensing(
+        &mut scenario,
+        arguments.sensors.as_deref(),
+        arguments.estimator,
+    )?;
     let (trials, seed, out) = (arguments.trials, arguments.seed, &arguments.out);
     let shard = arguments.shard.unwrap_or(Shard::ALL);
     let overlay = match &arguments.imperfections {

@@ -255,6 +255,12 @@ pub fn write_outputs_within(
         format!("{}.png", scenario.name),
         Box::new(|path: &Path| draw_figure(path, scenario, results)),
     ));
+    if results.iter().any(|r| r.metrics.estimation.is_some()) {
+        files.push((
+            format!("{}-estimation.png", scenario.name),
+            Box::new(|path: &Path| draw_estimation(path, scenario, results)),
+        ));
+    }
     files.push((
         "summary.json".to_string(),
         bytes_writer(summary_json(scenario, results).into_bytes()),
@@ -415,6 +421,71 @@ fn series(result: &RunResult, quantity: Quantity) -> Vec<(f64, f64)> {
 pub fn lighter(color: RGBColor) -> RGBColor {
     let mix = |c: u8| ((u16::from(c) + 2 * 230) / 3) as u8;
     RGBColor(mix(color.0), mix(color.1), mix(color.2))
+}
+
+/// Draws the estimator against the truth: the pitch and its estimate, the
+/// pitch error, and the pitch gyro's bias with its estimate, per run.
+fn draw_estimation(
+    path: &Path,
+    scenario: &Scenario,
+    results: &[RunResult],
+) -> Result<(), OutputError> {
+    register_font()?;
+    let fail = |e: String| OutputError {
+        message: format!("cannot draw `{}`: {e}", path.display()),
+    };
+    let root = BitMapBackend::new(path, (1500, 1200)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
+    let estimator = results
+        .iter()
+        .find_map(|r| r.metrics.estimation.map(|e| e.estimator.name()))
+        .unwrap_or("");
+    let root = root
+        .titled(
+            &format!(
+                "{}: the {estimator} estimator against the truth",
+                scenario.title
+            ),
+            ("sans-serif", 26),
+        )
+        .map_err(|e| fail(e.to_string()))?;
+    let color = |i: usize| RUN_COLORS[i % RUN_COLORS.len()];
+    let (mut pitch, mut error, mut bias) = (Vec::new(), Vec::new(), Vec::new());
+    for (i, r) in results.iter().enumerate() {
+        let curve = |label: &str, shade: RGBColor, width: u32, quantity: Quantity| Curve {
+            label: format!("{} {label}", r.run.label),
+            color: shade,
+            width,
+            points: series(r, quantity),
+        };
+        pitch.push(curve("α", lighter(color(i)), 4, Quantity::Pitch));
+        pitch.push(curve("estimated α", color(i), 2, Quantity::EstimatedPitch));
+        error.push(curve(
+            "estimated − true α",
+            color(i),
+            2,
+            Quantity::PitchError,
+        ));
+        bias.push(curve("true bias", lighter(color(i)), 4, Quantity::GyroBias));
+        bias.push(curve(
+            "estimated bias",
+            color(i),
+            2,
+            Quantity::GyroBiasEstimate,
+        ));
+    }
+    let areas = root.split_evenly((3, 1));
+    panel(
+        &areas[0],
+        "pitch α and its estimate",
+        "t (s)",
+        "degrees",
+        &pitch,
+    )?;
+    panel(&areas[1], "pitch error", "t (s)", "degrees", &error)?;
+    panel(&areas[2], "pitch gyro bias", "t (s)", "°/s", &bias)?;
+    root.present().map_err(|e| fail(e.to_string()))?;
+    Ok(())
 }
 
 /// Draws the scenario's figure from the runs' traces (every sample, at the

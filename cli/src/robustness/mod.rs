@@ -326,6 +326,8 @@ impl Study {
         if !imperfections.noise.is_off() {
             imperfections.noise.seed = seed;
         }
+        // The sensors' noise and bias drift are the trial's too.
+        run.simulation.sensors.seed = seed;
         for (state, spread) in run.initial.iter_mut().zip(self.initial_spread) {
             let offset = spread * symmetric(&mut generator);
             if spread > 0.0 {

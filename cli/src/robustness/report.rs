@@ -66,8 +66,42 @@ impl Study {
             setups: distinct(self.scenario.runs.iter().map(|r| r.name.clone())),
             criteria,
             main_metric: main.to_string(),
-            conditions: describe_overlay(&self.effective_overlay(), &self.initial_spread),
+            conditions: describe_conditions(self),
         }
+    }
+}
+
+/// The overlay's conditions and, when an estimator runs, the estimator and
+/// the sensors.
+fn describe_conditions(study: &Study) -> String {
+    let overlay = describe_overlay(&study.effective_overlay(), &study.initial_spread);
+    let Some(run) = study.scenario.runs.first() else {
+        return overlay;
+    };
+    let simulation = &run.simulation;
+    if simulation.estimator == wip_sim::sensors::EstimatorKind::Truth {
+        return overlay;
+    }
+    let s = &simulation.sensors;
+    let sensing = format!(
+        "estimator {}; sensors: IMU at (x {} m, z {} m), rate {}, gyro noise {} rad/s/sqrt(Hz), bias {:?} rad/s, random walk {} rad/s/sqrt(s), full scale {} rad/s, accelerometer noise {} m/s^2/sqrt(Hz), bias {:?} m/s^2, full scale {} m/s^2, {} counts per revolution",
+        simulation.estimator.name(),
+        s.mount.x,
+        s.mount.z,
+        s.imu_rate.map_or("the controller's".to_string(), |r| format!("{r} Hz")),
+        s.gyro_noise_density,
+        s.gyro_bias,
+        s.gyro_bias_random_walk,
+        s.gyro_full_scale,
+        s.accelerometer_noise_density,
+        s.accelerometer_bias,
+        s.accelerometer_full_scale,
+        s.counts_per_revolution
+    );
+    if overlay == "none" {
+        sensing
+    } else {
+        format!("{overlay}; {sensing}")
     }
 }
 
