@@ -703,6 +703,193 @@ fn run_case(case: &Case) -> Result<(), String> {
     Ok(())
 }
 
+/// Sensors files and estimator flags that are wrong: each is refused naming
+/// its key or flag, before anything runs (the sensors file is `{file}`).
+fn sensor_cases() -> Vec<Case> {
+    let sensing = |estimator: &str| -> Vec<String> {
+        [
+            "simulate",
+            "fig4",
+            "--out",
+            "{out}",
+            "--sensors",
+            "{file}",
+            "--estimator",
+            estimator,
+        ]
+        .map(String::from)
+        .to_vec()
+    };
+    let mut cases = Vec::new();
+    for (name, text, needle) in [
+        (
+            "a negative gyro noise density",
+            "[sensors.gyro]\nnoise_density = -0.005\n",
+            "sensors.gyro.noise_density",
+        ),
+        (
+            "a negative accelerometer noise density",
+            "[sensors.accelerometer]\nnoise_density = -400.0\n",
+            "sensors.accelerometer.noise_density",
+        ),
+        (
+            "a NaN gyro noise density",
+            "[sensors.gyro]\nnoise_density = nan\n",
+            "sensors.gyro.noise_density",
+        ),
+        (
+            "0 counts per revolution",
+            "[sensors.encoders]\ncounts_per_revolution = 0\n",
+            "sensors.encoders.counts_per_revolution",
+        ),
+        (
+            "-90 counts per revolution",
+            "[sensors.encoders]\ncounts_per_revolution = -90\n",
+            "sensors.encoders.counts_per_revolution",
+        ),
+        (
+            "fractional counts per revolution",
+            "[sensors.encoders]\ncounts_per_revolution = 90.5\n",
+            "counts_per_revolution",
+        ),
+        (
+            "an IMU faster than the loop",
+            "[sensors.imu]\nrate = 5000.0\n",
+            "sensors.imu.rate",
+        ),
+        (
+            "an IMU rate of 0",
+            "[sensors.imu]\nrate = 0.0\n",
+            "sensors.imu.rate",
+        ),
+        (
+            "a NaN mount",
+            "[sensors.imu]\nmount_x = nan\n",
+            "sensors.imu.mount_x",
+        ),
+        (
+            "an infinite mount",
+            "[sensors.imu]\nmount_z = inf\n",
+            "sensors.imu.mount_z",
+        ),
+        (
+            "a mount 20 m up",
+            "[sensors.imu]\nmount_z = 20.0\n",
+            "sensors.imu.mount_z",
+        ),
+        (
+            "a gyro full scale of 0",
+            "[sensors.gyro]\nfull_scale = 0.0\n",
+            "sensors.gyro.full_scale",
+        ),
+        (
+            "an accelerometer bias of 2 g",
+            "[sensors.accelerometer]\nbias = [2000.0, 0.0, 0.0]\n",
+            "sensors.accelerometer.bias",
+        ),
+        (
+            "a gyro bias of two axes",
+            "[sensors.gyro]\nbias = [0.5, 0.5]\n",
+            "malformed sensors file",
+        ),
+        (
+            "an unknown key",
+            "[sensors.gyro]\nnois_density = 0.005\n",
+            "nois_density",
+        ),
+        (
+            "an unknown table",
+            "[sensors.magnetometer]\nnoise = 1.0\n",
+            "magnetometer",
+        ),
+        (
+            "no [sensors] table",
+            "[imperfections]\nseed = 1\n",
+            "sensors",
+        ),
+        ("a negative seed", "[sensors]\nseed = -1\n", "seed"),
+    ] {
+        cases.push(Case {
+            name: name.to_string(),
+            file: Some(text.to_string()),
+            arguments: sensing("ekf"),
+            outcome: refused(&[needle]),
+        });
+    }
+    cases.push(Case {
+        name: "an unknown estimator".to_string(),
+        file: Some("[sensors]\nseed = 1\n".to_string()),
+        arguments: sensing("kalman"),
+        outcome: refused(&["--estimator", "kalman"]),
+    });
+    cases.push(Case {
+        name: "--sensors with the estimator truth".to_string(),
+        file: Some("[sensors]\nseed = 1\n".to_string()),
+        arguments: sensing("truth"),
+        outcome: refused(&["--sensors", "truth"]),
+    });
+    cases.push(Case {
+        name: "a missing sensors file".to_string(),
+        file: None,
+        arguments: sensing("complementary"),
+        outcome: refused(&["cannot read sensors file"]),
+    });
+    cases.push(Case {
+        name: "a study with an unknown estimator".to_string(),
+        file: None,
+        arguments: [
+            "robustness",
+            "fig7",
+            "--trials",
+            "1",
+            "--seed",
+            "1",
+            "--out",
+            "{out}",
+            "--estimator",
+            "ukf",
+        ]
+        .map(String::from)
+        .to_vec(),
+        outcome: refused(&["--estimator", "ukf"]),
+    });
+    cases.push(Case {
+        name: "a study with an IMU faster than the loop".to_string(),
+        file: Some("[sensors.imu]\nrate = 400.0\n".to_string()),
+        arguments: [
+            "robustness",
+            "fig7",
+            "--trials",
+            "1",
+            "--seed",
+            "1",
+            "--out",
+            "{out}",
+            "--sensors",
+            "{file}",
+            "--estimator",
+            "ekf",
+        ]
+        .map(String::from)
+        .to_vec(),
+        outcome: refused(&["sensors.imu.rate"]),
+    });
+    cases
+}
+
+#[test]
+fn every_hostile_sensors_file_or_estimator_flag_is_refused_naming_it() {
+    let cases = sensor_cases();
+    let failures: Vec<String> = cases.iter().filter_map(|c| run_case(c).err()).collect();
+    assert!(
+        failures.is_empty(),
+        "{} of {} cases failed:\n{}",
+        failures.len(),
+        cases.len(),
+        failures.join("\n")
+    );
+}
+
 #[test]
 fn every_hostile_input_is_refused_naming_it_or_written_whole() {
     let cases = cases();

@@ -104,3 +104,40 @@ fn hub_motor_hall_encoders_of_90_counts_still_balance_fig4_with_the_ekf() {
     assert!(result.metrics.fault.is_none());
     assert!((v - 7.0).abs() < 0.1, "{v}");
 }
+
+#[test]
+fn the_documented_sensors_file_holds_the_defaults() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../cli/scenarios/sensors.toml");
+    let parsed = wip_sim::scenario::sensors_from_file(std::path::Path::new(path)).unwrap();
+    let defaults = SensorConfig::default();
+    // Degrees and µg convert to SI with one rounding each.
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-15 * b.abs().max(1e-300);
+    assert_eq!(parsed.mount, defaults.mount);
+    assert_eq!(parsed.imu_rate, defaults.imu_rate);
+    assert!(close(
+        parsed.gyro_noise_density,
+        defaults.gyro_noise_density
+    ));
+    assert!(close(
+        parsed.gyro_bias_random_walk,
+        defaults.gyro_bias_random_walk
+    ));
+    assert!(close(parsed.gyro_full_scale, defaults.gyro_full_scale));
+    assert!(close(
+        parsed.accelerometer_noise_density,
+        defaults.accelerometer_noise_density
+    ));
+    assert!(close(
+        parsed.accelerometer_full_scale,
+        defaults.accelerometer_full_scale
+    ));
+    for axis in 0..3 {
+        assert!(close(parsed.gyro_bias[axis], defaults.gyro_bias[axis]));
+        assert_eq!(
+            parsed.accelerometer_bias[axis],
+            defaults.accelerometer_bias[axis]
+        );
+    }
+    assert_eq!(parsed.counts_per_revolution, defaults.counts_per_revolution);
+    assert_eq!(parsed.seed, defaults.seed);
+}
