@@ -5,7 +5,7 @@
 //! of the body's rotation at the mount, and of the torques is predicted
 //! exactly instead of filtered away.
 //!
-//! The filter's state is z = [α, α̇, v, θ̇, b_x, b_y, b_z, τ_d, ψ]: the pitch,
+//! The filter's state is z = [α, α̇, v, θ̇, b_x, b_y, b_z, τ_d, ψ, θ]: the pitch,
 //! the three rates, the gyro's bias on each axis of B (a random walk), τ_d, a
 //! torque that acts between the body and both wheels beside the motors' (a
 //! random walk, N m per wheel). Axle friction is such a torque: it enters the
@@ -16,8 +16,13 @@
 //! relative to the body, ψ̇ = v/R − α̇: the encoders measure it to within a
 //! count at every sample, so that coarse encoders (90 counts a revolution)
 //! still hold the speed estimate to the path they count, which their rates
-//! differenced over one period (70 rad/s a count at 1 kHz) cannot. Position
-//! and heading come from [`Odometry`] with the filter's pitch.
+//! differenced over one period (70 rad/s a count at 1 kHz) cannot. θ, the
+//! heading, is a state too: predicted from the yaw rate (the gyro's, its bias
+//! estimated) and corrected by the encoders' heading R (ψ_r − ψ_l)/2b with
+//! the standard deviation `encoder_heading_std`, which stands for their scale
+//! R/2b, only as good as the wheel radius and the track are known: the gyro
+//! holds the heading through a turn, the encoders hold its drift. The
+//! position is [`Odometry`]'s distance rolled along that heading.
 //!
 //! The accelerometer's bias is not estimated. In the linearization at rest it
 //! is observable only through the dynamics: f_x = −g sin α + b_a, and only the
@@ -45,13 +50,16 @@ fn square(x: f64) -> f64 {
 }
 
 /// The number of the filter's states.
-pub const EKF_STATES: usize = 9;
+pub const EKF_STATES: usize = 10;
 
 /// The index of τ_d in z.
 const TORQUE: usize = 7;
 
 /// The index of ψ, the wheels' mean relative angle, in z.
 const ANGLE: usize = 8;
+
+/// The index of θ, the heading, in z.
+const HEADING: usize = 9;
 
 type Vector = SVector<f64, EKF_STATES>;
 type Covariance = SMatrix<f64, EKF_STATES, EKF_STATES>;
@@ -73,7 +81,7 @@ pub const MEASUREMENT_NAMES: [&str; 8] = [
     "accel_y",
     "accel_z",
     "encoder_mean_angle",
-    "encoder_rate_difference",
+    "encoder_heading",
 ];
 
 /// The EKF's settings: what it knows of the sensors and how much it trusts the
@@ -96,6 +104,9 @@ pub struct EkfSettings {
     pub bias_random_walk: f64,
     /// The random walk of τ_d, the unknown torque at each wheel, N m per √s (> 0).
     pub torque_random_walk: f64,
+    /// The standard deviation of the encoders' heading R (ψ_r − ψ_l)/2b, rad
+    /// (> 0): their scale's uncertainty over the turns of a run.
+    pub encoder_heading_std: f64,
     /// The initial standard deviations of [α, α̇, v, θ̇, b_x, b_y, b_z, τ_d] (> 0;
     /// ψ's is one count).
     pub initial_std: [f64; 8],
@@ -112,9 +123,10 @@ pub struct Ekf {
     covariance: Covariance,
     odometry: Odometry,
     position: (f64, f64, f64),
-    /// ∂/∂z of the wheels' mean relative rate (ψ̇) and of their rates'
-    /// difference: constant, the rates are linear in (α̇, v, θ̇).
-    encoder_rows: [[f64; EKF_STATES]; 2],
+    /// ∂ψ̇/∂z: constant, the wheels' rates are linear in (α̇, v, θ̇).
+    angle_row: [f64; 4],
+    /// The heading and the counts' difference at start, and R/2b.
+    heading_origin: (f64, i64, f64),
 }
 
 impl Ekf {
@@ -161,6 +173,11 @@ impl Ekf {
             "finite and > 0 rad/s per sqrt(s)",
         )?;
         check_positive(
+            "ekf.encoder_heading_std",
+            settings.encoder_heading_std,
+            "finite and > 0 rad",
+        )?;
+        check_positive(
             "ekf.torque_random_walk",
             settings.torque_random_walk,
             "finite and > 0 N m per sqrt(s)",
@@ -183,21 +200,25 @@ impl Ekf {
         }
         let quantum = settings.encoders.radians_per_count();
         z[ANGLE] = mean_angle(counts, quantum);
-        let covariance = Covariance::from_diagonal(&Vector::from_fn(|i, _| {
-            if i == ANGLE {
-                quantum * quantum
-            } else {
-                settings.initial_std[i] * settings.initial_std[i]
-            }
+        z[HEADING] = initial[state::YAW];
+        let covariance = Covariance::from_diagonal(&Vector::from_fn(|i, _| match i {
+            ANGLE => quantum * quantum,
+            // The heading starts where the encoders' does: known.
+            HEADING => quantum * quantum,
+            _ => settings.initial_std[i] * settings.initial_std[i],
         }));
-        let mut encoder_rows = [[0.0; EKF_STATES]; 2];
+        let mut angle_row = [0.0; 4];
         for (k, index) in STATE_OF_FILTER.iter().enumerate() {
             let mut unit = State::zeros();
             unit[*index] = 1.0;
             let rates = model.axle_rates(&unit);
-            encoder_rows[0][k] = 0.5 * (rates[input::RIGHT] + rates[input::LEFT]);
-            encoder_rows[1][k] = rates[input::RIGHT] - rates[input::LEFT];
+            angle_row[k] = 0.5 * (rates[input::RIGHT] + rates[input::LEFT]);
         }
+        let heading_origin = (
+            initial[state::YAW],
+            counts[0] - counts[1],
+            params.r / (2.0 * params.b),
+        );
         Ok(Ekf {
             model,
             settings,
@@ -209,7 +230,8 @@ impl Ekf {
                 initial[state::Y_O],
                 initial[state::YAW],
             ),
-            encoder_rows,
+            angle_row,
+            heading_origin,
         })
     }
 
@@ -221,8 +243,8 @@ impl Ekf {
 
     /// The full state from the filter's state and the odometry.
     fn full_state(&self, z: &Vector) -> State {
-        let (x, y, heading) = self.position;
-        State::from([x, y, heading, z[0], z[1], z[2], z[3]])
+        let (x, y, _) = self.position;
+        State::from([x, y, z[HEADING], z[0], z[1], z[2], z[3]])
     }
 
     /// The torques acting between body and wheels: the motors' and τ_d.
@@ -238,7 +260,7 @@ impl Ekf {
         let (a, b) = self.model.jacobians(&x, &acting);
         // The transition F = I + E, E non-zero in the rows of α, α̇, v, θ̇ and
         // ψ only, over the columns of α, α̇, v, θ̇ and τ_d.
-        let mut step = [[0.0; 5]; 5];
+        let mut step = [[0.0; 5]; 6];
         for (i, row) in STATE_OF_FILTER.iter().enumerate() {
             for (j, column) in STATE_OF_FILTER.iter().enumerate() {
                 step[i][j] = period * a[(*row, *column)];
@@ -246,9 +268,11 @@ impl Ekf {
             step[i][4] = period * (b[(*row, 0)] + b[(*row, 1)]);
         }
         for (j, entry) in step[4].iter_mut().take(4).enumerate() {
-            *entry = period * self.encoder_rows[0][j];
+            *entry = period * self.angle_row[j];
         }
+        step[5][3] = period;
         let angle_rate_before = self.angle_rate();
+        let yaw_rate_before = self.z[3];
         let accelerations = [
             rate[state::PITCH_RATE],
             rate[state::SPEED],
@@ -258,8 +282,9 @@ impl Ekf {
         for (k, acceleration) in accelerations.iter().enumerate() {
             self.z[1 + k] += period * acceleration;
         }
-        // ψ by the trapezoid rule on its rate, linear in the rates.
+        // ψ and θ by the trapezoid rule on their rates, linear in the rates.
         self.z[ANGLE] += 0.5 * period * (angle_rate_before + self.angle_rate());
+        self.z[HEADING] += 0.5 * period * (yaw_rate_before + self.z[3]);
         let mut noise = Covariance::zeros();
         // White-noise accelerations: the pitch and its rate get the discrete
         // model's (dt³/3, dt²/2, dt) blocks; the speed and the yaw rate dt.
@@ -280,7 +305,7 @@ impl Ekf {
 
     /// ψ̇ = v/R − α̇ at the filter's state.
     fn angle_rate(&self) -> f64 {
-        (0..4).map(|k| self.encoder_rows[0][k] * self.z[k]).sum()
+        (0..4).map(|k| self.angle_row[k] * self.z[k]).sum()
     }
 
     fn symmetrize(&mut self) {
@@ -327,7 +352,7 @@ impl Ekf {
 }
 
 /// The rows of z in which F = I + E differs from the identity.
-const STEP_ROWS: [usize; 5] = [0, 1, 2, 3, ANGLE];
+const STEP_ROWS: [usize; 6] = [0, 1, 2, 3, ANGLE, HEADING];
 /// The columns of z in which E is non-zero.
 const STEP_COLUMNS: [usize; 5] = [0, 1, 2, 3, TORQUE];
 
@@ -337,9 +362,9 @@ fn mean_angle(counts: [i64; 2], quantum: f64) -> f64 {
 }
 
 /// F P Fᵀ for F = I + E with E non-zero in the rows [`STEP_ROWS`] over the
-/// columns [`STEP_COLUMNS`] (`step[i][j]`): 2 × 225 products instead of the
-/// 2 × 729 of two dense 9×9 products.
-fn propagate(p: &Covariance, step: &[[f64; 5]; 5]) -> Covariance {
+/// columns [`STEP_COLUMNS`] (`step[i][j]`): 2 × 300 products instead of the
+/// 2 × 1000 of two dense 10×10 products.
+fn propagate(p: &Covariance, step: &[[f64; 5]; 6]) -> Covariance {
     // F P = P + E P: the rows of STEP_ROWS change.
     let mut fp = *p;
     for (row, entries) in STEP_ROWS.iter().zip(step) {
@@ -410,20 +435,24 @@ impl Estimator for Ekf {
             &h,
             quantum * quantum / 24.0,
         )?;
-        // The rates' difference over the period (the yaw rate): four
-        // independent quantization errors, variance 4 Δ²/12 over period².
-        let rates = self.odometry.rates(reading.encoder_counts, period);
-        let h = Vector::from_column_slice(&self.encoder_rows[1]);
-        let expected = h.dot(&self.z);
-        let rate_quantum = quantum / period;
+        // The encoders' heading: R (ψ_r − ψ_l)/2b from the start, its
+        // quantization (Δ²/6 of the difference) beside its scale's uncertainty.
+        let (origin, difference, scale) = self.heading_origin;
+        let counted = reading.encoder_counts[0] - reading.encoder_counts[1] - difference;
+        let encoder_heading = origin + scale * counted as f64 * quantum;
+        let mut h = Vector::zeros();
+        h[HEADING] = 1.0;
+        let quantization = scale * quantum;
         self.correct(
             MEASUREMENT_NAMES[7],
-            rates[0] - rates[1] - expected,
+            encoder_heading - self.z[HEADING],
             &h,
-            rate_quantum * rate_quantum / 3.0,
+            square(self.settings.encoder_heading_std) + quantization * quantization / 6.0,
         )?;
         self.symmetrize();
-        self.position = self.odometry.advance(reading.encoder_counts, self.z[0]);
+        self.position =
+            self.odometry
+                .advance_to_heading(reading.encoder_counts, self.z[0], self.z[HEADING]);
         let estimate = Estimate {
             state: self.full_state(&self.z),
             gyro_bias: [self.z[4], self.z[5], self.z[6]],
@@ -439,7 +468,7 @@ mod tests {
 
     #[test]
     fn propagate_equals_the_dense_product() {
-        let mut step = [[0.0; 5]; 5];
+        let mut step = [[0.0; 5]; 6];
         for (i, row) in step.iter_mut().enumerate() {
             for (j, e) in row.iter_mut().enumerate() {
                 *e = 0.01 * (1.0 + i as f64) - 0.003 * j as f64;

@@ -192,19 +192,34 @@ impl Odometry {
         ]
     }
 
-    /// Advances to the new counts with the new pitch estimate; returns
-    /// (x_o, y_o, θ).
+    /// Advances to the new counts with the new pitch estimate, the heading
+    /// from the wheels' difference; returns (x_o, y_o, θ).
     pub fn advance(&mut self, counts: [i64; 2], pitch: f64) -> (f64, f64, f64) {
+        let right = (counts[0] - self.counts[0]) as f64 * self.radians_per_count;
+        let left = (counts[1] - self.counts[1]) as f64 * self.radians_per_count;
+        let turn = self.radius * (right - left) / (2.0 * self.half_track);
+        self.advance_to_heading(counts, pitch, self.heading + turn)
+    }
+
+    /// Advances to the new counts with the new pitch estimate and a heading
+    /// known otherwise (a gyro's, integrated); returns (x_o, y_o, θ). The
+    /// distance rolled comes from the encoders, the direction from the mean
+    /// of the old and the new heading.
+    pub fn advance_to_heading(
+        &mut self,
+        counts: [i64; 2],
+        pitch: f64,
+        heading: f64,
+    ) -> (f64, f64, f64) {
         let right = (counts[0] - self.counts[0]) as f64 * self.radians_per_count;
         let left = (counts[1] - self.counts[1]) as f64 * self.radians_per_count;
         // The wheels turn by the relative angle plus the body's pitch change.
         let pitch_change = pitch - self.pitch;
         let distance = self.radius * (0.5 * (right + left) + pitch_change);
-        let turn = self.radius * (right - left) / (2.0 * self.half_track);
-        let (sin, cos) = crate::math::sin_cos(self.heading + 0.5 * turn);
+        let (sin, cos) = crate::math::sin_cos(0.5 * (self.heading + heading));
         self.x += distance * cos;
         self.y += distance * sin;
-        self.heading += turn;
+        self.heading = heading;
         self.counts = counts;
         self.pitch = pitch;
         (self.x, self.y, self.heading)

@@ -101,6 +101,9 @@ pub struct EstimationMetrics {
     pub final_gyro_bias_error_deg_s: f64,
     /// max |bias error| from 10 s on (NaN for a shorter run), °/s.
     pub gyro_bias_error_max_after_10_s_deg_s: f64,
+    /// The distance between the estimated and the true position of O at the
+    /// end (the odometry's drift), m.
+    pub final_position_error_m: f64,
     /// The samples the errors are over.
     pub samples: u64,
 }
@@ -113,6 +116,7 @@ struct EstimationErrors {
     samples: u64,
     final_bias_error: f64,
     bias_error_after_10_s: Option<f64>,
+    final_position_error: f64,
 }
 
 impl EstimationErrors {
@@ -124,6 +128,8 @@ impl EstimationErrors {
             self.samples += 1;
             let bias_error = estimate.pitch_gyro_bias - estimate.true_pitch_gyro_bias;
             self.final_bias_error = bias_error;
+            self.final_position_error = (estimate.state[state::X_O] - sample.state[state::X_O])
+                .hypot(estimate.state[state::Y_O] - sample.state[state::Y_O]);
             if sample.time >= 10.0 {
                 let worst = self.bias_error_after_10_s.unwrap_or(0.0);
                 self.bias_error_after_10_s = Some(worst.max(bias_error.abs()));
@@ -142,6 +148,7 @@ impl EstimationErrors {
             gyro_bias_error_max_after_10_s_deg_s: self
                 .bias_error_after_10_s
                 .map_or(f64::NAN, f64::to_degrees),
+            final_position_error_m: self.final_position_error,
             samples: self.samples,
         })
     }

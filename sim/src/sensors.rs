@@ -315,16 +315,26 @@ impl SensorSuite {
     }
 }
 
+// The EKF's constants below were tuned by hand on single runs of Fig. 3 and
+// Fig. 4 under `cli/scenarios/robustness-realistic.toml` (sensor seed 1):
+// the speed's process noise and τ_d's random walk trade the speed estimate's
+// noise (which the paper's controller at c_z = 3R amplifies) against how fast
+// friction is followed. The studies of docs/results.md use seed 2026.
+
 /// The EKF's trust in the model beyond the sensors' own noise: the
 /// accelerometer's predicted reading is off by what the model does not know
 /// (friction, masses and inertias known to a few per cent), m/s² per sample.
 pub const EKF_ACCELEROMETER_MODEL_ERROR: f64 = 0.05;
 
 /// The EKF's model error in [α̈, v̇, θ̈] as white-noise densities.
-pub const EKF_ACCELERATION_NOISE: [f64; 3] = [1.0, 0.3, 0.3];
+pub const EKF_ACCELERATION_NOISE: [f64; 3] = [1.0, 0.1, 0.3];
 
 /// The EKF's random walk of the unknown axle torque τ_d, N m per √s.
-pub const EKF_TORQUE_RANDOM_WALK: f64 = 2.0;
+pub const EKF_TORQUE_RANDOM_WALK: f64 = 0.5;
+
+/// The EKF's trust in the encoders' heading, rad: their scale R/2b is
+/// known to a few per cent, a few hundredths of a radian over a turn.
+pub const EKF_ENCODER_HEADING_STD: f64 = 0.05;
 
 /// The EKF's initial standard deviation of τ_d, N m.
 pub const EKF_INITIAL_TORQUE_STD: f64 = 1.0;
@@ -375,6 +385,7 @@ pub fn build_estimator(
                 acceleration_noise: EKF_ACCELERATION_NOISE,
                 bias_random_walk: config.gyro_bias_random_walk.max(1e-5),
                 torque_random_walk: EKF_TORQUE_RANDOM_WALK,
+                encoder_heading_std: EKF_ENCODER_HEADING_STD,
                 initial_std: [
                     2.0 * DEGREE,
                     0.05,

@@ -23,6 +23,7 @@ pub fn ekf_settings() -> EkfSettings {
         acceleration_noise: [1.0, 0.3, 0.3],
         bias_random_walk: 1e-4,
         torque_random_walk: 2.0,
+        encoder_heading_std: 0.05,
         initial_std: [0.035, 0.05, 0.05, 0.05, 0.017, 0.017, 0.017, 1.0],
     }
 }
