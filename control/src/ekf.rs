@@ -45,6 +45,9 @@ use crate::estimator::{
     SensorReading,
 };
 
+/// A reading within this fraction of the full scale counts as saturated.
+const SATURATION_MARGIN: f64 = 1e-3;
+
 fn square(x: f64) -> f64 {
     x * x
 }
@@ -95,6 +98,11 @@ pub struct EkfSettings {
     /// The standard deviation of one accelerometer sample, m/s² (> 0),
     /// including what the model's errors add to the predicted reading.
     pub accelerometer_noise: f64,
+    /// The gyro's full scale, rad/s (> 0): a reading at it is saturated and
+    /// not used.
+    pub gyro_full_scale: f64,
+    /// The accelerometer's full scale, m/s² (> 0): likewise.
+    pub accelerometer_full_scale: f64,
     /// The encoders.
     pub encoders: Encoders,
     /// The model's error in the accelerations [α̈, v̇, θ̈] as white noise
@@ -414,12 +422,25 @@ impl Estimator for Ekf {
                     h[k] = by_state[(i, *column)];
                 }
                 h[TORQUE] = by_input[(i, 0)] + by_input[(i, 1)];
-                let (expected, variance) = if i < 3 {
+                let (expected, variance, full_scale) = if i < 3 {
                     h[4 + i] = 1.0;
-                    (predicted[i] + bias[i], square(self.settings.gyro_noise))
+                    (
+                        predicted[i] + bias[i],
+                        square(self.settings.gyro_noise),
+                        self.settings.gyro_full_scale,
+                    )
                 } else {
-                    (predicted[i], square(self.settings.accelerometer_noise))
+                    (
+                        predicted[i],
+                        square(self.settings.accelerometer_noise),
+                        self.settings.accelerometer_full_scale,
+                    )
                 };
+                // A saturated reading says only that the truth is beyond the
+                // full scale: it is not used (a NaN still is, and fails).
+                if measured[i].abs() >= full_scale * (1.0 - SATURATION_MARGIN) {
+                    continue;
+                }
                 self.correct(MEASUREMENT_NAMES[i], measured[i] - expected, &h, variance)?;
             }
         }

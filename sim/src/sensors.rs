@@ -381,6 +381,8 @@ pub fn build_estimator(
                 accelerometer_noise: (accelerometer * accelerometer
                     + EKF_ACCELEROMETER_MODEL_ERROR * EKF_ACCELEROMETER_MODEL_ERROR)
                     .sqrt(),
+                gyro_full_scale: config.gyro_full_scale,
+                accelerometer_full_scale: config.accelerometer_full_scale,
                 encoders,
                 acceleration_noise: EKF_ACCELERATION_NOISE,
                 bias_random_walk: config.gyro_bias_random_walk.max(1e-5),

@@ -19,6 +19,8 @@ pub fn ekf_settings() -> EkfSettings {
         mount: ImuMount { x: 0.0, z: 0.3 },
         gyro_noise: 0.002,
         accelerometer_noise: 0.1,
+        gyro_full_scale: 8.7,
+        accelerometer_full_scale: 39.2,
         encoders: ENCODERS,
         acceleration_noise: [1.0, 0.3, 0.3],
         bias_random_walk: 1e-4,
