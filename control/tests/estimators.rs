@@ -150,3 +150,26 @@ fn non_finite_settings_and_torques_are_errors_never_nan_estimates() {
         assert!(filter.update(&bad, &Torques::zeros(), 1e-3).is_err());
     }
 }
+
+#[test]
+fn a_reading_at_full_scale_is_not_used() {
+    let params = Params::table_i();
+    let initial = moving_start();
+    let robot = Robot::new(params, initial);
+    let reading = robot.read(&Torques::zeros());
+    let settings = ekf_settings();
+    let mut saturated = reading;
+    if let Some(imu) = saturated.imu.as_mut() {
+        imu.angular_velocity.fill(settings.gyro_full_scale);
+        imu.specific_force.fill(-settings.accelerometer_full_scale);
+    }
+    let mut without = reading;
+    without.imu = None;
+    let mut a = Ekf::new(&params, settings, &initial, reading.encoder_counts).unwrap();
+    let mut b = Ekf::new(&params, settings, &initial, reading.encoder_counts).unwrap();
+    let u = Torques::zeros();
+    assert_eq!(
+        a.update(&saturated, &u, 1e-3).unwrap(),
+        b.update(&without, &u, 1e-3).unwrap()
+    );
+}
