@@ -15,6 +15,52 @@ fn read(dir: &Path, name: &str) -> Vec<u8> {
 }
 
 #[test]
+fn a_study_with_the_ekf_is_byte_identical_for_1_and_2_threads_and_its_trials_differ() {
+    let root = scratch("identical-ekf");
+    let study = |out: &Path, threads: &str| {
+        let arguments = [
+            "robustness",
+            "fig7",
+            "--trials",
+            "3",
+            "--seed",
+            "5",
+            "--levels",
+            "5",
+            "--estimator",
+            "ekf",
+            "--threads",
+            threads,
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        let (code, _, stderr) = wip(&arguments);
+        assert_eq!(code, 0, "{stderr}");
+    };
+    let (one, two) = (root.join("one"), root.join("two"));
+    study(&one, "1");
+    study(&two, "2");
+    for name in ["robustness.csv", "robustness.json", "robustness.png"] {
+        assert_eq!(read(&one, name), read(&two, name), "{name} differs");
+    }
+    let json = String::from_utf8(read(&one, "robustness.json")).unwrap();
+    assert!(json.contains("estimator ekf"), "{json}");
+    // Each trial has its own sensor noise (and plant): no two rows are equal
+    // past their identity.
+    let csv = String::from_utf8(read(&one, "robustness.csv")).unwrap();
+    let metrics: Vec<String> = csv
+        .lines()
+        .skip(1)
+        .map(|line| line.split(',').skip(7).collect::<Vec<_>>().join(","))
+        .collect();
+    for (i, a) in metrics.iter().enumerate() {
+        for b in &metrics[i + 1..] {
+            assert_ne!(a, b);
+        }
+    }
+}
+
+#[test]
 fn outputs_are_byte_identical_for_1_and_2_threads_and_for_3_merged_shards() {
     let root = scratch("identical");
     let study = |out: &Path, extra: &[&str]| {

@@ -156,12 +156,20 @@ impl<C: SampledController> SafetyLayer<C> {
         if self.fault.is_none() {
             match self.checked_update(time, measurement, period) {
                 Ok(output) => return output,
-                Err(fault) => {
-                    self.fault = Some(fault);
-                    self.counts.faults += 1;
-                }
+                Err(fault) => self.latch(fault),
             }
         }
+        self.faulted_output()
+    }
+
+    /// Latches `fault` and counts it.
+    fn latch(&mut self, fault: Fault) {
+        self.fault = Some(fault);
+        self.counts.faults += 1;
+    }
+
+    /// The answer while a fault is latched: zero torque, counted.
+    fn faulted_output(&mut self) -> SafeOutput {
         self.counts.faulted_samples += 1;
         SafeOutput {
             torques: Torques::zeros(),
@@ -185,16 +193,9 @@ impl<C: SampledController> SafetyLayer<C> {
             Err(error) => {
                 self.counts.samples += 1;
                 if self.fault.is_none() {
-                    self.fault = Some(Fault::Estimator { time, error });
-                    self.counts.faults += 1;
+                    self.latch(Fault::Estimator { time, error });
                 }
-                self.counts.faulted_samples += 1;
-                SafeOutput {
-                    torques: Torques::zeros(),
-                    pitch_reference: 0.0,
-                    saturated: false,
-                    faulted: true,
-                }
+                self.faulted_output()
             }
         }
     }

@@ -354,7 +354,9 @@ fn model_new_and_general_validate_reject_bad_parameters_by_name() {
     );
 }
 
-fn arbitrary_params() -> impl Strategy<Value = Params> {
+/// Parameters of every field a factor of 0.1 to 10 times Table I's (shared
+/// with the sensors' property tests).
+pub(crate) fn arbitrary_params() -> impl Strategy<Value = Params> {
     // Every field a factor of 0.1 to 10 times its Table I value.
     prop::collection::vec(0.1f64..10.0, Params::FIELD_NAMES.len()).prop_map(|factors| {
         let mut p = Params::table_i();
@@ -365,7 +367,8 @@ fn arbitrary_params() -> impl Strategy<Value = Params> {
     })
 }
 
-fn arbitrary_state() -> impl Strategy<Value = State> {
+/// States with |α| < 1.5 rad and rates of a few units.
+pub(crate) fn arbitrary_state() -> impl Strategy<Value = State> {
     prop::array::uniform7(-1.0f64..1.0).prop_map(|r| {
         State::from([
             5.0 * r[0],

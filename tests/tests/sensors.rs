@@ -10,11 +10,13 @@ use wip_derive::sensors::{derive_sensors, with_dynamics};
 use wip_derive::variables::{D_X, D_Z, INPUTS, STATE, TAU_L, TAU_R};
 use wip_derive::{derive, Matrix, Variant};
 use wip_dynamics::general::Params as GeneralParams;
-use wip_dynamics::{state, ImuMount, Model, Params, State, Torques};
+use wip_dynamics::{state, ImuMount, Model, State, Torques};
 use wip_tests::numeric;
 use wip_tests::oracle::{evaluate, values, WorstCase};
 use wip_tests::sampling::Sampler;
 use wip_tests::symbolica_lock;
+
+use crate::jacobians::{arbitrary_params, arbitrary_state};
 
 fn random_mount(sampler: &mut Sampler) -> ImuMount {
     ImuMount::new(sampler.uniform(-0.5, 0.5), sampler.uniform(-1.0, 1.0)).unwrap()
@@ -164,30 +166,6 @@ fn upright_at_rest_with_zero_torque_the_imu_reads_zero_rate_and_g() {
             "{reading:?} at {mount:?}, pitch {pitch}"
         );
     }
-}
-
-fn arbitrary_params() -> impl Strategy<Value = Params> {
-    prop::collection::vec(0.1f64..10.0, Params::FIELD_NAMES.len()).prop_map(|factors| {
-        let mut p = Params::table_i();
-        for ((_, value), factor) in p.fields_mut().into_iter().zip(factors) {
-            *value *= factor;
-        }
-        p
-    })
-}
-
-fn arbitrary_state() -> impl Strategy<Value = State> {
-    prop::array::uniform7(-1.0f64..1.0).prop_map(|r| {
-        State::from([
-            5.0 * r[0],
-            5.0 * r[1],
-            3.2 * r[2],
-            1.5 * r[3],
-            5.0 * r[4],
-            10.0 * r[5],
-            5.0 * r[6],
-        ])
-    })
 }
 
 proptest! {
