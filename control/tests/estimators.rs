@@ -14,6 +14,32 @@ use wip_control::safety::{Fault, SafetyLayer, SafetyLimits};
 use wip_control::velocity::{VelocityController, VelocityGains, VelocityTarget};
 use wip_dynamics::{state, Params, State, Torques};
 
+/// Whether a symmetric matrix (column-major, n × n) has a Cholesky factor:
+/// every pivot positive (written out, so that the test runs without std,
+/// where nalgebra's `cholesky` needs float functions it does not have).
+fn is_positive_definite(matrix: &[f64], n: usize) -> bool {
+    let mut l = vec![0.0; n * n];
+    for j in 0..n {
+        let mut pivot = matrix[j * n + j];
+        for k in 0..j {
+            pivot -= l[j * n + k] * l[j * n + k];
+        }
+        if pivot.is_nan() || pivot <= 0.0 {
+            return false;
+        }
+        let root = pivot.sqrt();
+        l[j * n + j] = root;
+        for i in j + 1..n {
+            let mut sum = matrix[j * n + i];
+            for k in 0..j {
+                sum -= l[i * n + k] * l[j * n + k];
+            }
+            l[i * n + j] = sum / root;
+        }
+    }
+    true
+}
+
 fn moving_start() -> State {
     State::from([0.0, 0.0, 0.0, 0.05, 0.0, 1.0, 0.2])
 }
@@ -73,7 +99,7 @@ fn both_estimators_track_a_wobbling_robot_on_exact_sensors() {
     // The covariance stayed symmetric and positive definite.
     let p = ekf.covariance();
     assert_eq!(*p, p.transpose());
-    assert!(p.cholesky().is_some());
+    assert!(is_positive_definite(p.as_slice(), p.nrows()));
 }
 
 #[test]
