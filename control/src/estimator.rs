@@ -39,7 +39,7 @@ pub enum EstimateError {
     /// A measurement's innovation (the reading minus its prediction) is not
     /// finite: a reading or the estimate is NaN or infinite.
     NonFiniteInnovation {
-        /// The measurement (`gyro_x`, …, `accel_z`, `encoder_right`, `encoder_left`).
+        /// The measurement (`gyro_x`, …, `accel_z`, `encoder_mean_angle`, `encoder_heading`).
         measurement: &'static str,
         /// The innovation.
         value: f64,
