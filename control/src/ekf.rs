@@ -34,7 +34,9 @@
 //! independent); each update is the Joseph form
 //! P⁺ = (I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ, evaluated as the rank-two update
 //! P − k pᵀ − p kᵀ + s k kᵀ with p = P h and s = hᵀ P h + r (equal for every
-//! gain k, not only the optimal one), then symmetrized. A non-finite
+//! gain k, not only the optimal one), on the upper triangle and mirrored, so
+//! that the covariance stays exactly symmetric (the prediction, F P Fᵀ, is
+//! symmetrized after it). A non-finite
 //! innovation or a non-positive innovation variance is an [`EstimateError`].
 
 use nalgebra::{SMatrix, SVector};
@@ -130,7 +132,6 @@ pub struct Ekf {
     /// Its covariance.
     covariance: Covariance,
     odometry: Odometry,
-    position: (f64, f64, f64),
     /// ∂ψ̇/∂z: constant, the wheels' rates are linear in (α̇, v, θ̇).
     angle_row: [f64; 4],
     /// The heading and the counts' difference at start, and R/2b.
@@ -233,11 +234,6 @@ impl Ekf {
             z,
             covariance,
             odometry: Odometry::new(params, &settings.encoders, initial, counts),
-            position: (
-                initial[state::X_O],
-                initial[state::Y_O],
-                initial[state::YAW],
-            ),
             angle_row,
             heading_origin,
         })
@@ -251,7 +247,7 @@ impl Ekf {
 
     /// The full state from the filter's state and the odometry.
     fn full_state(&self, z: &Vector) -> State {
-        let (x, y, _) = self.position;
+        let (x, y) = self.odometry.position();
         State::from([x, y, z[HEADING], z[0], z[1], z[2], z[3]])
     }
 
@@ -470,10 +466,8 @@ impl Estimator for Ekf {
             &h,
             square(self.settings.encoder_heading_std) + quantization * quantization / 6.0,
         )?;
-        self.symmetrize();
-        self.position =
-            self.odometry
-                .advance_to_heading(reading.encoder_counts, self.z[0], self.z[HEADING]);
+        self.odometry
+            .advance_to_heading(reading.encoder_counts, self.z[0], self.z[HEADING]);
         let estimate = Estimate {
             state: self.full_state(&self.z),
             gyro_bias: [self.z[4], self.z[5], self.z[6]],

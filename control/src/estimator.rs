@@ -181,6 +181,12 @@ impl Odometry {
         }
     }
 
+    /// The position of O, (x_o, y_o), m.
+    #[must_use]
+    pub fn position(&self) -> (f64, f64) {
+        (self.x, self.y)
+    }
+
     /// The encoders' rates relative to the body over `period` (s), rad/s,
     /// [right, left], from the counts since the last call.
     #[must_use]

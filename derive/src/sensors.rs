@@ -125,6 +125,3 @@ pub fn with_dynamics(model: &DerivedModel, e: &Expr) -> Result<Expr, AlgebraErro
         .collect();
     e.substitute(&substitution)
 }
-
-/// The mount's variables (d_x, d_z), in the emitted `ImuMount`'s field order.
-pub const MOUNT: [Var; 2] = [D_X, D_Z];

@@ -40,13 +40,6 @@ pub enum EstimatorKind {
 }
 
 impl EstimatorKind {
-    /// Every estimator, in order.
-    pub const ALL: [EstimatorKind; 3] = [
-        EstimatorKind::Truth,
-        EstimatorKind::Complementary,
-        EstimatorKind::Ekf,
-    ];
-
     /// Its name, as on the command line.
     #[must_use]
     pub fn name(self) -> &'static str {

@@ -40,7 +40,7 @@ fn entries(m: &Matrix) -> Vec<Expr> {
     m.entries().to_vec()
 }
 
-/// The largest-entry difference of two columns, as a check's text, and whether
+/// The entry-by-entry difference of two columns, as a check's text, and whether
 /// every entry is exactly zero.
 fn column_difference(a: &[Expr], b: &[Expr]) -> (String, bool) {
     let differences: Vec<Expr> = a.iter().zip(b).map(|(x, y)| x - y).collect();

@@ -7,6 +7,7 @@
 use std::path::Path;
 
 use serde::Deserialize;
+use wip_dynamics::sensors::MAX_MOUNT_DISTANCE;
 use wip_dynamics::ImuMount;
 
 use super::{check_range, error, ScenarioError};
@@ -110,19 +111,12 @@ pub fn sensors_from_toml(text: &str) -> Result<SensorConfig, ScenarioError> {
     if let Some(imu) = file.imu {
         let mount_x = imu.mount_x.unwrap_or(config.mount.x);
         let mount_z = imu.mount_z.unwrap_or(config.mount.z);
-        for (name, value) in [
-            ("sensors.imu.mount_x", mount_x),
-            ("sensors.imu.mount_z", mount_z),
-        ] {
-            check_range(
-                name,
-                value,
-                value.abs() <= 10.0,
-                "finite, within ±10 m of the axle",
-            )?;
-        }
-        config.mount = ImuMount::new(mount_x, mount_z)
-            .map_err(|e| error(format!("invalid IMU mount: {e}")))?;
+        config.mount = ImuMount::new(mount_x, mount_z).map_err(|e| {
+            error(format!(
+                "invalid value `sensors.imu.mount_{}` = {}: accepted values are finite, within ±{MAX_MOUNT_DISTANCE} m of the axle",
+                e.field, e.value
+            ))
+        })?;
         if let Some(rate) = imu.rate {
             config.imu_rate = Some(positive("sensors.imu.rate", rate, "Hz")?);
         }
