@@ -44,7 +44,12 @@
 //! ```
 //!
 //! and α_r solves f_ss(α_r, θ̇) = a, saturated at ±α_max (Section VI-B's
-//! feasibility); the lower level is the paper's (79), w₂ = −k_av α̇ − k_a (α − α_r),
+//! feasibility). α_r passes through a critically damped filter,
+//! α̈_s = ω_s² (α_r − α_s) − 2 ω_s α̇_s, which starts at the measured pitch and
+//! at rest, so that the first sample does not step the reference (a step of
+//! α_r at the first sample of Fig. 7's start asked 51 N m of the wheels); the
+//! lower level is the paper's (79) tracking α_s with its rate and acceleration
+//! fed forward, w₂ = α̈_s − k_av (α̇ − α̇_s) − k_a (α − α_s),
 //! and the torques come from the inverse maps (33)–(34) and (23). Every
 //! quantity is a smooth function of the measured state: no polar angle, no
 //! division by ρ, and no decision on a measured rate (the paper's law holds its
@@ -102,8 +107,12 @@
 //! gains keep the demanded acceleration below f_ss(α_max, θ̇) on the
 //! documented set-ups so that the saturation, which suspends (P2), is rare
 //! and short (counted in [`ParkingStatistics::saturated`]; δ̂ is frozen
-//! meanwhile). α follows α_r through the linear lower level α̈ = w₂, whose
-//! damping ratio with Table II's gains is 0.80 (1.5 % overshoot).
+//! meanwhile). The filter's step response is monotone, so |α_s| ≤ α_max too,
+//! and α follows α_s through the linear lower level α̈ = w₂, whose
+//! damping ratio with Table II's gains is 0.80 (1.5 % overshoot). The filter
+//! is a third time scale between the two levels (ω_s = 5 rad/s against the
+//! lower level's 28.8 rad/s and the outer loop's 0.5 /s): like the lower
+//! level, its lag is measured, not covered by the proof.
 //!
 //! # What is proven and what is measured
 //!
@@ -159,38 +168,49 @@ pub struct ParkingGains {
     /// (below it the estimate is the measured v, above it the momentum speed
     /// v − (g₁\[6\]/g₁\[5\]) α̇).
     pub speed_filter: f64,
+    /// ω_s: the natural frequency of the critically damped filter that the
+    /// pitch reference passes through before the lower level tracks it,
+    /// rad/s (it starts at the measured pitch, so the first sample does not
+    /// step the reference).
+    pub pitch_filter: f64,
 }
 
 impl ParkingGains {
     /// The defaults: Table II's lower level (k_a = 828.42 1/s², k_av = 46.05
-    /// 1/s), an approach rate of 0.5 /s near the goal, at most 0.4 m/s, turning
-    /// at 1.5 /s with a 2 cm fade radius, k_e = 0.5 /s, k_p = 0.15 /s² with
-    /// ρ_s = 1 m, k_w = 3 /s, γ = 0.3 /s, δ̂ within 20 % of f_ss(α_max), and
-    /// the speed filter at 0.2 rad/s. The linearization at the goal, in
-    /// (d, e_v, δ − δ̂), has the characteristic polynomial
-    /// s³ + (k_ρ + k_e) s² + (k_ρ k_e + k_p + γ) s + γ k_ρ = s³ + s² + 0.7 s + 0.15,
-    /// roots −0.31 and −0.35 ± 0.61i: the tail of Fig. 7's run decays at
-    /// 0.32 /s (measured from ρ(25 s) to ρ(35 s)). k_e was lowered from 0.6 to 0.5 so that the first
-    /// sample's pitch step keeps the peak torque within twice the paper law's
-    /// (50.96 N m against 28.72 N m; 58.82 N m at 0.6). γ = 0 would reach 5 cm
-    /// sooner in the ideal run (7.8 s against 14.0 s) but leaves a gyro bias's
-    /// 7 mm offset.
+    /// 1/s), an approach rate of 0.5 /s near the goal, at most 0.3 m/s, turning
+    /// at 1.5 /s with a 2 cm fade radius, k_e = 0.6 /s, k_p = 0.02 /s² with
+    /// ρ_s = 1 m, k_w = 3 /s, γ = 0.3 /s, δ̂ within 20 % of f_ss(α_max), the
+    /// speed filter at 0.2 rad/s and the pitch reference's filter at 5 rad/s.
+    /// The linearization at the goal, in (d, e_v, δ − δ̂), has the
+    /// characteristic polynomial
+    /// s³ + (k_ρ + k_e) s² + (k_ρ k_e + k_p + γ) s + γ k_ρ
+    /// = s³ + 1.1 s² + 0.62 s + 0.15, roots −0.46 and −0.32 ± 0.47i;
+    /// the tail of Fig. 7's run decays at 0.25 /s (measured from ρ(25 s) to
+    /// ρ(35 s)). These gains were chosen on Fig. 7's start (`wip simulate
+    /// position`) for the smooth start's goals: a peak torque of 3.27 N m
+    /// (the paper law's is 28.72 N m), an effort of 17.8 N² m² s (the paper's
+    /// 27.6), ρ < 1 cm from 16.4 s and max |α| = 3.5°. A larger k_p or v_max
+    /// spends more effort for a faster approach; a faster pitch filter raises
+    /// the peak torque (10 rad/s: about 7 N m), and a slower one lets the
+    /// speed loop ring. γ = 0 spends less (12.0) but leaves a gyro bias's
+    /// offset of several millimetres.
     #[must_use]
     pub fn default_gains() -> ParkingGains {
         ParkingGains {
             k_a: 828.42,
             k_av: 46.05,
             approach_rate: 0.5,
-            max_speed: 0.4,
+            max_speed: 0.3,
             turn_rate: 1.5,
             fade_radius: 0.02,
-            speed_rate: 0.5,
-            distance_weight: 0.15,
+            speed_rate: 0.6,
+            distance_weight: 0.02,
             distance_scale: 1.0,
             yaw_rate: 3.0,
             adaptation: 0.3,
             max_offset_fraction: 0.2,
             speed_filter: 0.2,
+            pitch_filter: 5.0,
         }
     }
 
@@ -208,6 +228,16 @@ impl ParkingGains {
         positive("yaw_rate", self.yaw_rate)?;
         non_negative("adaptation", self.adaptation)?;
         positive("speed_filter", self.speed_filter)?;
+        positive("pitch_filter", self.pitch_filter)?;
+        // The filter feeds the lower level, so it must be slower than it: at
+        // most the lower level's natural frequency √k_a.
+        if self.pitch_filter > math::sqrt(self.k_a) {
+            return Err(ControlError::InvalidSetting {
+                name: "pitch_filter",
+                value: self.pitch_filter,
+                accepted: "in (0, sqrt(k_a)] rad/s (the lower level's natural frequency)",
+            });
+        }
         if !(self.max_offset_fraction.is_finite()
             && self.max_offset_fraction >= 0.0
             && self.max_offset_fraction < 1.0)
@@ -274,7 +304,11 @@ pub struct ParkingController<M = Model> {
     max_offset: f64,
     /// δ̂, m/s².
     offset: f64,
+    /// α_r before the filter, rad.
     pitch_reference: f64,
+    /// The filtered pitch reference α_s and its rate, rad and rad/s; `None`
+    /// before the first update, which starts it at the measured pitch.
+    smoothed_pitch: Option<(f64, f64)>,
     /// The complementary filter's state: q α̇ low-passed at ω_f, m/s.
     filtered_pitch_speed: f64,
     statistics: ParkingStatistics,
@@ -320,6 +354,7 @@ impl<M: Dynamics> ParkingController<M> {
             max_offset: gains.max_offset_fraction * acceleration_limit,
             offset: 0.0,
             pitch_reference: 0.0,
+            smoothed_pitch: None,
             filtered_pitch_speed: 0.0,
             statistics: ParkingStatistics::default(),
         })
@@ -449,8 +484,28 @@ impl<M: Dynamics> SampledController for ParkingController<M> {
                 self.statistics.offset_at_bound += 1;
             }
         }
-        // (79).
-        let w2 = -g.k_av * pitch_rate - g.k_a * (pitch - self.pitch_reference);
+        // The pitch reference passes through a critically damped filter,
+        // α̈_s = ω_s² (α_r − α_s) − 2 ω_s α̇_s, started at the measured pitch and
+        // at rest, so that no sample steps the reference the lower level
+        // tracks, and the filter's monotone step response keeps |α_s| ≤ α_max.
+        let (smoothed, smoothed_rate) = self.smoothed_pitch.unwrap_or((pitch, 0.0));
+        let omega = g.pitch_filter;
+        let smoothed_acceleration =
+            omega * omega * (self.pitch_reference - smoothed) - 2.0 * omega * smoothed_rate;
+        // (79), tracking α_s with its rate and acceleration fed forward:
+        // the error α − α_s obeys (79)'s α̈ = −k_av α̇ − k_a α.
+        let w2 = smoothed_acceleration
+            - g.k_av * (pitch_rate - smoothed_rate)
+            - g.k_a * (pitch - smoothed);
+        // The filter's exact step with α_r held: e = α_s − α_r evolves as
+        // e(t) = (e₀ + (ė₀ + ω_s e₀) t) e^(−ω_s t).
+        let error = smoothed - self.pitch_reference;
+        let slope = smoothed_rate + omega * error;
+        let decay = math::exp(-omega * period);
+        self.smoothed_pitch = Some((
+            self.pitch_reference + (error + slope * period) * decay,
+            (smoothed_rate - omega * slope * period) * decay,
+        ));
         let torques = self
             .model
             .torques_from_w(state, &SVector::<f64, 2>::new(w1, w2));
@@ -459,7 +514,7 @@ impl<M: Dynamics> SampledController for ParkingController<M> {
         }
         Ok(ControlOutput {
             torques,
-            pitch_reference: self.pitch_reference,
+            pitch_reference: smoothed,
         })
     }
 }

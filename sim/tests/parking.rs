@@ -2,6 +2,7 @@
 //! the position issue from Fig. 7's start and what a biased gyro does to it
 //! (the sweep over many starts is tested in `wip-cli`, `tests/sweep.rs`).
 
+use wip_control::controller::SampledController;
 use wip_control::parking::{body_frame, ParkingController, ParkingGains};
 use wip_control::position::polar;
 use wip_dynamics::{state, Params, State};
@@ -18,15 +19,15 @@ fn position_new_parks_within_the_bounds_of_the_issue_from_fig_7_start() {
     let paper = by_name(&results, "position-paper");
     let new = by_name(&results, "position-new");
     let approach = new.metrics.approach().unwrap();
-    // ρ(35 s) < 0.01 m (the goal is 1 mm, which it meets too).
+    // ρ(35 s) < 1 mm and ρ < 1 cm by 20 s.
     assert_eq!(approach.rho_at_35_s, Some(approach.rho_final));
     assert!(
         approach.rho_final < 1e-3,
         "ρ(35 s) = {}",
         approach.rho_final
     );
-    let below = approach.below_5_cm_from_s.unwrap();
-    assert!(below <= 20.0, "ρ < 0.05 m only from {below} s");
+    let below = approach.below_1_cm_from_s.unwrap();
+    assert!(below <= 20.0, "ρ < 0.01 m only from {below} s");
     assert!(
         new.metrics.max_abs_alpha_rad <= FIG7_ALPHA_MAX,
         "max |α| = {}",
@@ -34,16 +35,59 @@ fn position_new_parks_within_the_bounds_of_the_issue_from_fig_7_start() {
     );
     // |α_r| ≤ α_max at every sample (the metric is over every sample).
     assert!(new.metrics.max_abs_alpha_reference_rad <= FIG7_ALPHA_MAX);
-    let budget = 2.0 * paper.metrics.max_abs_torque_nm;
+    // The smooth start: a peak torque within a quarter of the paper law's,
+    // and no more effort than it spends.
+    let budget = 0.25 * paper.metrics.max_abs_torque_nm;
     assert!(
         new.metrics.max_abs_torque_nm <= budget,
-        "max |τ| = {} N m > twice the paper's {} N m",
+        "max |τ| = {} N m > a quarter of the paper's {} N m",
         new.metrics.max_abs_torque_nm,
         paper.metrics.max_abs_torque_nm
+    );
+    assert!(
+        new.metrics.control_effort <= paper.metrics.control_effort,
+        "effort {} > the paper's {}",
+        new.metrics.control_effort,
+        paper.metrics.control_effort
     );
     // The paper's law, for contrast, is still 0.4 m away.
     let paper_rho = paper.metrics.approach().unwrap().rho_final;
     assert!(paper_rho > 0.3, "paper ρ(35 s) = {paper_rho}");
+}
+
+#[test]
+fn the_first_sample_does_not_step_the_pitch_reference() {
+    let run = position().runs.remove(1);
+    let ControllerSpec::Parking { gains, alpha_max } = run.controller else {
+        panic!("position-new runs the parking law");
+    };
+    let params = Params::table_i();
+    // Tilted and moving at the first sample: the reference starts at the
+    // measured pitch, and moves by less than ω_s² Δα T² per sample after.
+    let mut start = run.initial;
+    start[state::PITCH] = 0.02;
+    let mut controller = ParkingController::new(params, gains, alpha_max).unwrap();
+    let period = 0.005;
+    let first = controller.update(0.0, &start, period).unwrap();
+    assert_eq!(first.pitch_reference, 0.02);
+    let second = controller.update(period, &start, period).unwrap();
+    let step = (second.pitch_reference - first.pitch_reference).abs();
+    let bound = gains.pitch_filter * gains.pitch_filter * 2.0 * alpha_max * period * period;
+    assert!(
+        step <= bound,
+        "the reference moved {step} rad in one sample (bound {bound})"
+    );
+    // Without the filter (ω_s at its bound √k_a) the same start demands far
+    // more of the lower level in its first sample.
+    let mut sharp = gains;
+    sharp.pitch_filter = sharp.k_a.sqrt();
+    let mut fast = ParkingController::new(params, sharp, alpha_max).unwrap();
+    let smooth_torque = first.torques.amax();
+    let sharp_torque = fast.update(0.0, &start, period).unwrap().torques.amax();
+    assert!(
+        sharp_torque > 2.0 * smooth_torque,
+        "first-sample torque {sharp_torque} N m unfiltered against {smooth_torque} N m"
+    );
 }
 
 /// The Fig. 7 run of the parking law with a gyro bias as the only imperfection.
@@ -139,6 +183,11 @@ fn bad_gains_and_a_centre_of_mass_on_the_axle_are_errors_naming_the_value() {
     gains.max_offset_fraction = 1.0;
     let error = ParkingController::new(params, gains, FIG7_ALPHA_MAX).unwrap_err();
     assert!(error.to_string().contains("max_offset_fraction"), "{error}");
+    let mut gains = ParkingGains::default_gains();
+    gains.pitch_filter = 1.01 * gains.k_a.sqrt();
+    let error = ParkingController::new(params, gains, FIG7_ALPHA_MAX).unwrap_err();
+    assert!(error.to_string().contains("pitch_filter"), "{error}");
+    assert!(error.to_string().contains("sqrt(k_a)"), "{error}");
     let error = ParkingController::new(params, ParkingGains::default_gains(), 2.0).unwrap_err();
     assert!(error.to_string().contains("alpha_max"), "{error}");
     let mut flat = params;

@@ -391,6 +391,7 @@ struct ParkingFile {
     adaptation: Option<f64>,
     max_offset_fraction: Option<f64>,
     speed_filter: Option<f64>,
+    pitch_filter: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -722,6 +723,7 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
                 adaptation: p.adaptation.unwrap_or(d.adaptation),
                 max_offset_fraction: p.max_offset_fraction.unwrap_or(d.max_offset_fraction),
                 speed_filter: p.speed_filter.unwrap_or(d.speed_filter),
+                pitch_filter: p.pitch_filter.unwrap_or(d.pitch_filter),
             };
             gains
                 .validate()
