@@ -14,15 +14,27 @@
 //! 3. discretized by zero-order hold at the sample period;
 //! 4. the gain K of `discrete_lqr` for the diagonal weights [`LqrWeights`].
 //!
-//! Each update: u = −K [θ − θ_d, α, α̇, v − v_ref, θ̇, ∫(v − v_ref)]. The speed
-//! reference v_ref is shaped (what a fair competitor needs: a 7 m/s step into
-//! a linear regulator pitches the body far outside its linear range): it moves
-//! toward v_d at most by `acceleration_limit` × period per sample, and the
-//! limit is [`ACCELERATION_MARGIN`] × f_ss(α_lim) of (61), f_ss(α_lim) being
-//! the acceleration the robot holds with its body at the pitch bound α_lim
-//! (the paper's α_m). The margin covers the pitch transients where the ramp
-//! starts and ends: without it the 7 m/s step of Fig. 4 peaks at 22.9° for a
-//! 20° bound. Work per update: one 2×6 product; no allocation.
+//! Each update: u = u_ff a_ref − K [θ − θ_d, α − α_ff a_ref, α̇, v − v_ref, θ̇,
+//! ∫(v − v_ref)], as a careful engineer would run it:
+//! - **A smooth speed reference.** A linear regulator given a 7 m/s step
+//!   pitches the body far outside its linear range, so v_ref moves from the
+//!   measured speed toward v_d with its acceleration a_ref limited to
+//!   f_ss([`PITCH_MARGIN`] × α_lim) of (61) (f_ss(α) is the acceleration
+//!   the robot holds with its body at the pitch α, and α_lim is the pitch
+//!   bound, the paper's α_m: the margin leaves room for the regulator's
+//!   transients, which at α_lim = 45° would otherwise meet a 40° tilt trip) and its jerk to that limit per [`JERK_TIME`]: a_ref never
+//!   steps, and it falls to zero as v_ref arrives (the braking rule
+//!   |a_ref| ≤ √(2 j |v_d − v_ref|)), so v_ref does not overshoot.
+//! - **The steady-ramp feedforward.** A constant acceleration a needs a
+//!   constant lean and torque: from the linearization, the α_ff and τ_ff
+//!   (equal on both wheels) with α̈ = 0 and v̇ = a per unit a. The
+//!   regulator then acts on the deviation from that ramp, not on the ramp.
+//! - **Anti-windup.** With the wheels' torque limit known to the design
+//!   ([`LqrVelocityController::with_torque_limit`]), the command is clamped
+//!   to it, and the speed integral is held while a wheel saturates
+//!   (conditional integration), so that it does not wind up and overshoot.
+//!
+//! Work per update: one 2×6 product and a few comparisons; no allocation.
 
 use nalgebra::{SMatrix, SVector};
 use wip_dynamics::{state, Dynamics, Model, Params, State};
@@ -32,8 +44,17 @@ use crate::controller::{
 };
 use crate::lqr::{discrete_lqr, discretize};
 
-/// The fraction of f_ss(α_lim) the speed reference may accelerate at.
-pub const ACCELERATION_MARGIN: f64 = 0.8;
+/// The fraction of the pitch bound α_lim at which the robot holds the speed
+/// reference's largest acceleration.
+pub const PITCH_MARGIN: f64 = 0.6;
+
+/// The time the speed reference takes to reach its acceleration limit from
+/// rest at its jerk limit, s: the jerk limit is the acceleration limit over it.
+pub const JERK_TIME: f64 = 0.5;
+
+/// The fraction of the wheels' torque limit the steady ramp's feedforward
+/// may take: the rest is left to the regulator.
+pub const RAMP_TORQUE_MARGIN: f64 = 0.5;
 
 /// The indices of z = [θ, α, α̇, v, θ̇] in the state x.
 const STATES: [usize; 5] = [2, 3, 4, 5, 6];
@@ -59,7 +80,8 @@ pub struct LqrWeights {
 }
 
 impl LqrWeights {
-    /// Bryson's rule (1 / the largest acceptable value squared): heading 0.05 rad,
+    /// Bryson's rule (1 / the largest acceptable value squared) at a first
+    /// guess of tolerances: heading 0.05 rad,
     /// pitch 0.05 rad, pitch rate 0.5 rad/s, speed 0.1 m/s, yaw rate 0.5 rad/s,
     /// speed integral 0.2 m, torque 20 N m.
     #[must_use]
@@ -73,6 +95,31 @@ impl LqrWeights {
             yaw_rate: inverse_square(0.5),
             speed_integral: inverse_square(0.2),
             torque: inverse_square(20.0),
+        }
+    }
+
+    /// The weights the baseline runs with: Bryson's rule at tolerances chosen
+    /// on Fig. 3's set-ups (`wip simulate lqr` for the effort, `wip robustness
+    /// fig3 --imperfections cli/scenarios/realistic.toml` for the claim):
+    /// heading 1 rad, pitch 0.1 rad, pitch rate 0.5 rad/s, speed 0.3 m/s, yaw
+    /// rate 0.5 rad/s, speed integral 3 m, torque 10 N m. Against
+    /// [`LqrWeights::bryson`] the states are looser and the torque dearer: the
+    /// regulator lets gravity and the wheels' inertia do more of the work, and
+    /// the shaped reference with its feedforward carries the manoeuvre. Looser
+    /// still (torque 1 N m, or speed 1 m/s) spends less on the ideal plant but
+    /// lets the realistic robot's noise and friction push v out of Fig. 3's
+    /// 0.05 m/s band.
+    #[must_use]
+    pub fn default_weights() -> LqrWeights {
+        let inverse_square = |x: f64| 1.0 / (x * x);
+        LqrWeights {
+            heading: inverse_square(1.0),
+            pitch: inverse_square(0.1),
+            pitch_rate: inverse_square(0.5),
+            speed: inverse_square(0.3),
+            yaw_rate: inverse_square(0.5),
+            speed_integral: inverse_square(3.0),
+            torque: inverse_square(10.0),
         }
     }
 
@@ -95,15 +142,22 @@ pub struct LqrVelocityController {
     gain: SMatrix<f64, 2, 6>,
     target: crate::velocity::VelocityTarget,
     acceleration_limit: f64,
+    jerk_limit: f64,
+    /// α_ff: the lean a steady unit acceleration needs, rad per m/s².
+    feedforward_pitch: f64,
+    /// τ_ff: the torque per wheel a steady unit acceleration needs, N m per m/s².
+    feedforward_torque: f64,
+    torque_limit: f64,
     speed_reference: f64,
+    acceleration_reference: f64,
     speed_integral: f64,
     started: bool,
 }
 
 impl LqrVelocityController {
     /// Designs the gain for `params` at the sample `period` (s). The
-    /// acceleration limit of the speed reference is [`ACCELERATION_MARGIN`] ×
-    /// f_ss(`pitch_limit`) of (61) (`pitch_limit` in (0, π/2) rad).
+    /// acceleration limit of the speed reference is
+    /// f_ss([`PITCH_MARGIN`] × `pitch_limit`) of (61) (`pitch_limit` in (0, π/2) rad).
     pub fn new(
         params: &Params,
         weights: LqrWeights,
@@ -197,14 +251,89 @@ impl LqrVelocityController {
         ]));
         let r = SMatrix::<f64, 2, 2>::identity() * weights.torque;
         let gain = discrete_lqr(&a_d, &b_d, &q, &r).map_err(ControlError::Lqr)?;
+        // The steady ramp: α̈ = 0 and v̇ = 1 m/s² at a constant lean α_ff and
+        // equal torques τ_ff, from the continuous linearization's α̇ and v rows.
+        let ramp = nalgebra::Matrix2::new(
+            a_z[(2, 1)],
+            b_z[(2, 0)] + b_z[(2, 1)],
+            a_z[(3, 1)],
+            b_z[(3, 0)] + b_z[(3, 1)],
+        );
+        let feedforward = ramp
+            .lu()
+            .solve(&nalgebra::Vector2::new(0.0, 1.0))
+            .filter(|f| f.iter().all(|x| x.is_finite()))
+            .ok_or(ControlError::InvalidSetting {
+                name: "c_z",
+                value: model.general_params().c_z,
+                accepted: "a robot whose lean can hold a steady acceleration (the ramp's 2x2 system is singular)",
+            })?;
+        let acceleration_limit = model.f_ss(PITCH_MARGIN * pitch_limit, 0.0).abs();
         Ok(LqrVelocityController {
             gain,
             target,
-            acceleration_limit: ACCELERATION_MARGIN * model.f_ss(pitch_limit, 0.0).abs(),
+            acceleration_limit,
+            jerk_limit: acceleration_limit / JERK_TIME,
+            feedforward_pitch: feedforward[0],
+            feedforward_torque: feedforward[1],
+            torque_limit: f64::INFINITY,
             speed_reference: 0.0,
+            acceleration_reference: 0.0,
             speed_integral: 0.0,
             started: false,
         })
+    }
+
+    /// The controller with the wheels' torque limit known to the design
+    /// (N m per wheel, > 0; ∞, the default, for none): the command is clamped
+    /// to it, the speed integral is held while a wheel saturates, and the
+    /// speed reference's acceleration is lowered, if need be, so that the
+    /// ramp's feedforward takes at most [`RAMP_TORQUE_MARGIN`] of the limit.
+    pub fn with_torque_limit(
+        mut self,
+        torque_limit: f64,
+    ) -> Result<LqrVelocityController, ControlError> {
+        if !(torque_limit > 0.0) {
+            return Err(ControlError::InvalidSetting {
+                name: "lqr.torque_limit",
+                value: torque_limit,
+                accepted: "> 0 N m (inf for no limit)",
+            });
+        }
+        self.torque_limit = torque_limit;
+        // The ramp's own torque stays within a share of the limit.
+        let by_torque = RAMP_TORQUE_MARGIN * torque_limit / self.feedforward_torque.abs();
+        if by_torque < self.acceleration_limit {
+            self.acceleration_limit = by_torque;
+            self.jerk_limit = by_torque / JERK_TIME;
+        }
+        Ok(self)
+    }
+
+    /// The steady-ramp feedforward per m/s² of acceleration: the lean α_ff
+    /// (rad) and the torque per wheel τ_ff (N m).
+    #[must_use]
+    pub fn ramp_feedforward(&self) -> (f64, f64) {
+        (self.feedforward_pitch, self.feedforward_torque)
+    }
+
+    /// The shaped speed reference v_ref (m/s) and its acceleration a_ref
+    /// (m/s²) for the next update.
+    #[must_use]
+    pub fn speed_reference(&self) -> (f64, f64) {
+        (self.speed_reference, self.acceleration_reference)
+    }
+
+    /// The speed error's integral ∫(v − v_ref) dt, m.
+    #[must_use]
+    pub fn speed_integral(&self) -> f64 {
+        self.speed_integral
+    }
+
+    /// The speed reference's jerk limit, m/s³.
+    #[must_use]
+    pub fn jerk_limit(&self) -> f64 {
+        self.jerk_limit
     }
 
     /// The gain K (2×6, on [θ − θ_d, α, α̇, v − v_ref, θ̇, ∫(v − v_ref)]).
@@ -217,6 +346,35 @@ impl LqrVelocityController {
     #[must_use]
     pub fn acceleration_limit(&self) -> f64 {
         self.acceleration_limit
+    }
+}
+
+impl LqrVelocityController {
+    /// Moves the speed reference one sample toward v_d. The acceleration
+    /// moves at most j T toward the braking rule's sign(e) min(a_max,
+    /// √(2 j |e′|)), with e = v_d − v_ref and e′ = e − a_ref T what will
+    /// remain after this sample: the largest acceleration from which a
+    /// ramp-down at the jerk limit ends at v_d. v_ref integrates it
+    /// (trapezoidal), and a step that would reach v_d lands on it.
+    fn advance_reference(&mut self, period: f64) {
+        let jerk_step = self.jerk_limit * period;
+        let remaining = self.target.speed - self.speed_reference;
+        let previous = self.acceleration_reference;
+        let ahead = remaining - previous * period;
+        let wanted = if ahead * remaining > 0.0 {
+            let braking = crate::math::sqrt(2.0 * self.jerk_limit * ahead.abs());
+            braking.min(self.acceleration_limit).copysign(remaining)
+        } else {
+            0.0
+        };
+        self.acceleration_reference += (wanted - previous).clamp(-jerk_step, jerk_step);
+        let change = 0.5 * (previous + self.acceleration_reference) * period;
+        if change.abs() >= remaining.abs() {
+            self.speed_reference = self.target.speed;
+            self.acceleration_reference = 0.0;
+        } else {
+            self.speed_reference += change;
+        }
     }
 }
 
@@ -236,26 +394,32 @@ impl SampledController for LqrVelocityController {
             self.started = true;
         }
         let speed_error = state[state::SPEED] - self.speed_reference;
+        let pitch_reference = self.feedforward_pitch * self.acceleration_reference;
         let z = SVector::<f64, 6>::from([
             state[state::YAW] - self.target.heading,
-            state[state::PITCH],
+            state[state::PITCH] - pitch_reference,
             state[state::PITCH_RATE],
             speed_error,
             state[state::YAW_RATE],
             self.speed_integral,
         ]);
-        let torques = -(self.gain * z);
-        if !torques.iter().all(|t| t.is_finite()) {
+        let feedforward = self.feedforward_torque * self.acceleration_reference;
+        let demanded = SVector::<f64, 2>::repeat(feedforward) - self.gain * z;
+        if !demanded.iter().all(|t| t.is_finite()) {
             return Err(ControlError::NonFiniteTorques { time });
         }
-        // Advance the integral and the shaped reference over the sample.
-        self.speed_integral += speed_error * period;
-        let step = self.acceleration_limit * period;
-        let remaining = self.target.speed - self.speed_reference;
-        self.speed_reference += remaining.clamp(-step, step);
+        let limit = self.torque_limit;
+        let saturated = demanded.iter().any(|t| t.abs() > limit);
+        let torques = demanded.map(|t| t.clamp(-limit, limit));
+        // Advance the integral (held while a wheel saturates: anti-windup)
+        // and the shaped reference over the sample.
+        if !saturated {
+            self.speed_integral += speed_error * period;
+        }
+        self.advance_reference(period);
         Ok(ControlOutput {
             torques,
-            pitch_reference: 0.0,
+            pitch_reference,
         })
     }
 }

@@ -164,8 +164,14 @@ fn no_controller_allocates_in_update() {
         speed: 7.0,
         heading: PI / 6.0,
     };
-    let lqr =
-        LqrVelocityController::new(&params, LqrWeights::bryson(), target, PI / 9.0, 1e-3).unwrap();
+    let lqr = LqrVelocityController::new(
+        &params,
+        LqrWeights::default_weights(),
+        target,
+        PI / 9.0,
+        1e-3,
+    )
+    .unwrap();
     let mut safe = SafetyLayer::new(lqr, SafetyLimits::OFF).unwrap();
     let (count, samples) = allocations_in_updates(&params, &mut safe, State::zeros(), 1e-3, 5000);
     println!("LQR controller: {count} allocations in {samples} updates");

@@ -61,7 +61,7 @@ fn update(c: &mut Criterion) {
     });
     let mut lqr = LqrVelocityController::new(
         &fig3.simulation.params.paper(),
-        LqrWeights::bryson(),
+        LqrWeights::default_weights(),
         target,
         LQR_PITCH_LIMIT,
         1e-3,
@@ -79,7 +79,7 @@ fn update(c: &mut Criterion) {
             b.iter(|| {
                 LqrVelocityController::new(
                     black_box(&fig3.simulation.params.paper()),
-                    LqrWeights::bryson(),
+                    LqrWeights::default_weights(),
                     target,
                     LQR_PITCH_LIMIT,
                     1e-3,
@@ -157,7 +157,7 @@ fn update(c: &mut Criterion) {
     });
     let mut lqr_general = LqrVelocityController::with_model(
         &fig3_general,
-        LqrWeights::bryson(),
+        LqrWeights::default_weights(),
         target,
         LQR_PITCH_LIMIT,
         1e-3,

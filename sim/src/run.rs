@@ -646,13 +646,20 @@ pub fn run_observed_until(
             pitch_limit,
             target,
         } => {
+            // The design knows the wheels' torque limit: the safety layer's
+            // or the motors', whichever is lower.
+            let torque_limit = run
+                .safety
+                .torque_limit
+                .min(simulation.imperfections.motor_torque_limit);
             let controller = LqrVelocityController::with_model(
                 &model,
                 weights,
                 target,
                 pitch_limit,
                 simulation.sample_period,
-            )?;
+            )?
+            .with_torque_limit(torque_limit)?;
             let (trajectory, metrics) = velocity_loop(
                 run,
                 controller,

@@ -372,3 +372,22 @@ fn eq_54_makes_the_rate_of_eq_51_equal_eq_57() {
     );
     assert!((slow - fast * (-100.0f64 * 0.03).exp()).abs() < 1e-12 * fast.abs());
 }
+
+#[test]
+fn lqr_spends_at_most_half_the_peak_torque_and_a_quarter_of_the_effort_of_the_paper_on_fig_3() {
+    let results = run_scenario(&lqr()).unwrap();
+    for setup in ["fig3-cz-R", "fig3-cz-3R"] {
+        let paper = results.iter().find(|r| r.run.name == setup).unwrap();
+        let baseline = results
+            .iter()
+            .find(|r| r.run.name == format!("lqr-{setup}"))
+            .unwrap();
+        let (peak, effort) = (
+            baseline.metrics.max_abs_torque_nm / paper.metrics.max_abs_torque_nm,
+            baseline.metrics.control_effort / paper.metrics.control_effort,
+        );
+        println!("{setup}: LQR/paper peak torque {peak:.3}, effort {effort:.3}");
+        assert!(peak <= 0.5, "{setup}: peak torque ratio {peak}");
+        assert!(effort <= 0.25, "{setup}: effort ratio {effort}");
+    }
+}

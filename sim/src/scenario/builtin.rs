@@ -111,7 +111,7 @@ pub fn lqr_twin(run: &Run) -> Option<Run> {
     let mut twin = run.clone();
     twin.label = format!("LQR, {}", run.label);
     twin.controller = ControllerSpec::Lqr {
-        weights: LqrWeights::bryson(),
+        weights: LqrWeights::default_weights(),
         pitch_limit: alpha_m,
         target,
     };

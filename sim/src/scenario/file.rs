@@ -629,7 +629,7 @@ pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioErr
             })?;
             let pitch_limit =
                 check_pitch_limit("lqr.pitch_limit", l.pitch_limit.unwrap_or(LQR_PITCH_LIMIT))?;
-            let d = LqrWeights::bryson();
+            let d = LqrWeights::default_weights();
             let weights = LqrWeights {
                 heading: l.heading_weight.unwrap_or(d.heading),
                 pitch: l.pitch_weight.unwrap_or(d.pitch),
