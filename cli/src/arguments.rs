@@ -33,6 +33,8 @@ pub enum Command {
     Robustness(Robustness),
     /// Merge the shards of a study (`wip robustness --shard k/n`) into the files of one run.
     RobustnessMerge(RobustnessMerge),
+    /// Tune a controller's gains by CMA-ES over a Monte Carlo study of a scenario.
+    Tune(Tune),
 }
 
 #[derive(Args, Debug)]
@@ -79,6 +81,9 @@ pub struct SimulateScenario {
     /// With --robot: design the controllers and estimators with J_r = 0 while the plant keeps the robot's rotor.
     #[arg(long, requires = "robot")]
     pub ignore_rotor: bool,
+    /// A gains file (written by `wip tune`): its [velocity], [lqr], [position] and [parking] tables set those controllers' gains in every run.
+    #[arg(long, value_name = "FILE")]
+    pub gains: Option<PathBuf>,
 }
 
 /// The estimators `--estimator` accepts.
@@ -158,6 +163,72 @@ pub struct Robustness {
     /// With --robot: design the controllers and estimators with J_r = 0 while the plant keeps the robot's rotor.
     #[arg(long, requires = "robot")]
     pub ignore_rotor: bool,
+    /// A gains file (written by `wip tune`): its [velocity], [lqr], [position] and [parking] tables set those controllers' gains in every run.
+    #[arg(long, value_name = "FILE")]
+    pub gains: Option<PathBuf>,
+    /// Run the figure under each imperfection of cli/scenarios/realistic.toml alone, then all together, and write effects.csv, .json and .png.
+    #[arg(long, conflicts_with_all = ["levels", "imperfections", "shard"])]
+    pub effects: bool,
+}
+
+/// A controller `wip tune` tunes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum TunedController {
+    /// The LQR baseline's weights (fig3, fig4).
+    Lqr,
+    /// The parking law's outer gains and pitch filter (fig7).
+    Parking,
+    /// The paper's velocity controller of Section V: k_r, k_a, k_av (fig3, fig4).
+    Velocity,
+    /// The paper's position controller of Section VI: Table II's k_a, k_av, k_w, k_v (fig7).
+    Position,
+}
+
+/// What `wip tune` minimizes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum TuneObjective {
+    /// The mean control effort ∫(τ_r² + τ_l²) dt.
+    Effort,
+    /// The mean settling time.
+    Settling,
+}
+
+/// The arguments of `wip tune`.
+#[derive(Args, Debug)]
+pub struct Tune {
+    /// The controller whose gains are tuned.
+    #[arg(value_name = "CONTROLLER", value_enum)]
+    pub controller: TunedController,
+    /// The built-in scenario whose setups it is tuned on: fig3 or fig4 (lqr, velocity), fig7 (parking, position).
+    #[arg(value_name = "SCENARIO")]
+    pub scenario: String,
+    /// Objective evaluations of the search, from 1 to 100000.
+    #[arg(long, value_name = "N", default_value_t = 200, value_parser = whole::<1, 100_000>)]
+    pub budget: usize,
+    /// The tuning seed (the trials' draws and CMA-ES's), a whole number from 0 to 2^64 - 1.
+    #[arg(long, value_name = "S", default_value_t = 1, value_parser = seed)]
+    pub seed: u64,
+    /// Trials per setup of every evaluation, from 1 to 100000.
+    #[arg(long, value_name = "T", default_value_t = 100, value_parser = whole::<1, 100_000>)]
+    pub trials: usize,
+    /// Trials per setup of the report's fresh seed (tuned against default), from 1 to 100000.
+    #[arg(long, value_name = "T", default_value_t = 500, value_parser = whole::<1, 100_000>)]
+    pub report_trials: usize,
+    /// A TOML file whose [safety], [imperfections] and [robustness] tables apply to every trial.
+    #[arg(long, value_name = "FILE")]
+    pub imperfections: Option<PathBuf>,
+    /// A TOML file whose [bounds] table names the gains to tune, each `gain = [low, high]`.
+    #[arg(long, value_name = "FILE")]
+    pub bounds: Option<PathBuf>,
+    /// What is minimized, subject to every setup's lower Wilson bound >= 0.95.
+    #[arg(long, value_name = "NAME", value_enum, default_value_t = TuneObjective::Effort)]
+    pub objective: TuneObjective,
+    /// Threads, from 1 to 1024; default all cores.
+    #[arg(long, value_name = "T", value_parser = whole::<1, 1024>)]
+    pub threads: Option<usize>,
+    /// The directory the files are written to (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
 }
 
 /// The arguments of `wip robustness-merge`.

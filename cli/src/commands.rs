@@ -11,10 +11,13 @@ use wip_cli::robustness::{
 };
 use wip_cli::signals;
 use wip_sim::run::run_scenario_until;
-use wip_sim::scenario::{overlay_from_file, resolve, sensors_from_file, Overlay};
+use wip_sim::scenario::{gains_from_file, overlay_from_file, resolve, sensors_from_file, Overlay};
 use wip_sim::simulate::SimulationError;
 
-use wip_cli::arguments::{Estimator, PositionSweep, Robustness, RobustnessMerge, SimulateScenario};
+use wip_cli::arguments::{
+    Estimator, PositionSweep, Robustness, RobustnessMerge, SimulateScenario, Tune, TuneObjective,
+    TunedController,
+};
 
 /// Feeds every run from the estimator on the sensors of `sensors` (a file's
 /// `[sensors]` table; the defaults without one). Sensors without an estimator
@@ -53,6 +56,21 @@ fn set_robot(
         .map_err(|e| e.to_string())
 }
 
+/// Sets the gains of `--gains FILE`, if given, on every run of the
+/// controllers it names (see `Scenario::set_gains`).
+fn set_gains(
+    scenario: &mut wip_sim::scenario::Scenario,
+    gains: Option<&std::path::Path>,
+) -> Result<(), String> {
+    let Some(path) = gains else {
+        return Ok(());
+    };
+    let file = gains_from_file(path).map_err(|e| e.to_string())?;
+    scenario
+        .set_gains(&file)
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
+
 /// `wip simulate <scenario> --out DIR …`.
 pub fn simulate(arguments: &SimulateScenario) -> Result<(), String> {
     // clap requires both unless a subcommand was given.
@@ -74,6 +92,7 @@ pub fn simulate(arguments: &SimulateScenario) -> Result<(), String> {
         arguments.robot.as_deref(),
         arguments.ignore_rotor,
     )?;
+    set_gains(&mut scenario, arguments.gains.as_deref())?;
     if let Some(rate) = arguments.output_rate {
         scenario.set_output_rate(rate).map_err(|e| e.to_string())?;
     }
@@ -167,6 +186,7 @@ pub fn study(arguments: &Robustness) -> Result<(), String> {
         arguments.robot.as_deref(),
         arguments.ignore_rotor,
     )?;
+    set_gains(&mut scenario, arguments.gains.as_deref())?;
     let study = Study {
         scenario,
         trials,
@@ -184,18 +204,10 @@ pub fn study(arguments: &Robustness) -> Result<(), String> {
     study.validate(shard).map_err(|e| e.to_string())?;
     check_writable(out).map_err(|e| e.to_string())?;
 
-    let total = study.shard_size(shard);
-    let bar = if std::io::stderr().is_terminal() {
-        let bar = indicatif::ProgressBar::new(total as u64);
-        if let Ok(style) = indicatif::ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} trials, {elapsed} elapsed, about {eta} left",
-        ) {
-            bar.set_style(style);
-        }
-        bar
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
+    if arguments.effects {
+        return effects_study(&study, threads, out);
+    }
+    let bar = progress_bar(study.shard_size(shard));
     signals::install();
     let started = Instant::now();
     let tick = || bar.inc(1);
@@ -232,6 +244,59 @@ pub fn study(arguments: &Robustness) -> Result<(), String> {
         shard.index,
         shard.count,
         rows.len() as f64 / elapsed.max(1e-9),
+        written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+    );
+    Ok(())
+}
+
+/// A progress bar of `total` trials on a terminal, hidden otherwise.
+fn progress_bar(total: usize) -> indicatif::ProgressBar {
+    if std::io::stderr().is_terminal() {
+        let bar = indicatif::ProgressBar::new(total as u64);
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} trials, {elapsed} elapsed, about {eta} left",
+        ) {
+            bar.set_style(style);
+        }
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    }
+}
+
+/// `wip robustness <scenario> --effects`: every effect's study, one table.
+fn effects_study(base: &Study, threads: usize, out: &std::path::Path) -> Result<(), String> {
+    use wip_cli::robustness::effects::{effects, run_effects, total_trials, write_effects};
+    let list = effects().map_err(|e| e.to_string())?;
+    let total = total_trials(base, &list);
+    let bar = progress_bar(total);
+    signals::install();
+    let started = Instant::now();
+    let tick = || bar.inc(1);
+    let stop = signals::interrupted;
+    let outcome = run_effects(
+        base,
+        &list,
+        threads,
+        Progress {
+            tick: &tick,
+            stop: &stop,
+        },
+    )
+    .map_err(|e| e.to_string())?;
+    bar.finish_and_clear();
+    let Some((header, table)) = outcome else {
+        return Err("interrupted: nothing was written".to_string());
+    };
+    let elapsed = started.elapsed().as_secs_f64();
+    let written = write_effects(out, &header, &table, &list).map_err(|e| e.to_string())?;
+    let successes: usize = table.iter().map(|c| c.cell.successes).sum();
+    let mut stdout = std::io::stdout().lock();
+    let _ = writeln!(
+        stdout,
+        "robustness {} --effects: {} effects, {total} trials on {threads} threads in {elapsed:.2} s, {successes} successes; wrote {}",
+        header.scenario,
+        list.len(),
         written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
     );
     Ok(())
@@ -323,5 +388,157 @@ pub fn sweep(arguments: &PositionSweep) -> Result<(), String> {
     for path in written {
         let _ = writeln!(stdout, "wrote {}", path.display());
     }
+    Ok(())
+}
+
+/// `wip tune <controller> <scenario> --out DIR …`.
+pub fn tune(arguments: &Tune) -> Result<(), String> {
+    use wip_cli::tune::{
+        default_knobs, fresh_seed, knobs_from_file, scenarios_for, write_tuning, Objective, Report,
+        Tuning,
+    };
+    use wip_sim::scenario::ControllerKind;
+    let kind = match arguments.controller {
+        TunedController::Lqr => ControllerKind::Lqr,
+        TunedController::Parking => ControllerKind::Parking,
+        TunedController::Velocity => ControllerKind::Velocity,
+        TunedController::Position => ControllerKind::Position,
+    };
+    let accepted = scenarios_for(kind);
+    let controller = wip_sim::scenario::gains::table_name(kind);
+    if !accepted.contains(&arguments.scenario.as_str()) {
+        return Err(format!(
+            "invalid scenario `{}` for `wip tune {controller}`: accepted values are {}",
+            arguments.scenario,
+            accepted.join(", ")
+        ));
+    }
+    let fewest = wip_cli::tune::fewest_trials();
+    if arguments.trials < fewest {
+        return Err(format!(
+            "invalid value `--trials {}`: accepted values are at least {fewest}, the fewest trials whose lower Wilson bound can reach {} (all successes)",
+            arguments.trials,
+            wip_cli::tune::REQUIRED_LOWER_BOUND
+        ));
+    }
+    let mut scenario = with_baselines(resolve(&arguments.scenario).map_err(|e| e.to_string())?);
+    scenario.runs.retain(|r| r.controller.kind() == kind);
+    let knobs = match &arguments.bounds {
+        Some(path) => knobs_from_file(path, &scenario, kind).map_err(|e| e.to_string())?,
+        None => default_knobs(&scenario, kind),
+    };
+    let overlay = match &arguments.imperfections {
+        Some(file) => overlay_from_file(file).map_err(|e| e.to_string())?,
+        None => Overlay::default(),
+    };
+    let threads = arguments
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
+    let study = Study {
+        scenario,
+        trials: arguments.trials,
+        seed: arguments.seed,
+        levels: vec![0.0],
+        initial_spread: overlay.initial_spread,
+        overlay,
+    };
+    let mut check = study.scenario.clone();
+    check.apply(&study.overlay).map_err(|e| e.to_string())?;
+    study.validate(Shard::ALL).map_err(|e| e.to_string())?;
+    check_writable(&arguments.out).map_err(|e| e.to_string())?;
+    let objective = match arguments.objective {
+        TuneObjective::Effort => Objective::Effort,
+        TuneObjective::Settling => Objective::Settling,
+    };
+    let conditions = study.header().conditions;
+    let tuning = Tuning {
+        study,
+        kind,
+        knobs,
+        objective,
+        budget: arguments.budget,
+    };
+    // The default, the budget's evaluations, and the two on fresh trials.
+    let bar = progress_bar(arguments.budget + 3);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} evaluations, {elapsed} elapsed, about {eta} left",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    signals::install();
+    let started = Instant::now();
+    let tick = || bar.inc(1);
+    let stop = signals::interrupted;
+    let interrupted = || "interrupted: nothing was written".to_string();
+    let tuned = tuning
+        .run(arguments.seed, threads, &tick, &stop)
+        .map_err(|e| e.to_string())?
+        .ok_or_else(interrupted)?;
+    let fresh = fresh_seed(arguments.seed);
+    let defaults: Vec<f64> = tuned.evaluations[0].values.clone();
+    let default_estimate = tuning
+        .estimate(&defaults, fresh, arguments.report_trials, threads, &stop)
+        .map_err(|e| e.to_string())?
+        .ok_or_else(interrupted)?;
+    tick();
+    let tuned_estimate = tuning
+        .estimate(&tuned.best, fresh, arguments.report_trials, threads, &stop)
+        .map_err(|e| e.to_string())?
+        .ok_or_else(interrupted)?;
+    tick();
+    bar.finish_and_clear();
+    let elapsed = started.elapsed().as_secs_f64();
+    let report = Report {
+        controller: controller.to_string(),
+        scenario: arguments.scenario.clone(),
+        objective,
+        budget: arguments.budget,
+        trials_per_setup: arguments.trials,
+        report_trials_per_setup: arguments.report_trials,
+        seed: arguments.seed,
+        fresh_seed: fresh,
+        conditions,
+        knobs: tuning.knobs.clone(),
+        tuned: tuned.best.clone(),
+        improvement: default_estimate.metric / tuned_estimate.metric,
+        default_estimate,
+        tuned_estimate,
+        wall_time_s: elapsed,
+        threads,
+    };
+    let comment = format!(
+        "wip tune {controller} {}: {:?} minimized subject to every setup's lower Wilson bound >= 0.95,\n{} evaluations of {} trials per setup, seed {}, {} threads, {elapsed:.1} s.\nOn {} fresh trials per setup (seed {fresh}): default {:.6} (lower bound {:.3}), tuned {:.6} (lower bound {:.3}).",
+        arguments.scenario,
+        objective,
+        arguments.budget,
+        arguments.trials,
+        arguments.seed,
+        threads,
+        arguments.report_trials,
+        report.default_estimate.metric,
+        report.default_estimate.lower_bound(),
+        report.tuned_estimate.metric,
+        report.tuned_estimate.lower_bound(),
+    );
+    let written = write_tuning(&arguments.out, &tuning, &tuned, &report, &comment)
+        .map_err(|e| e.to_string())?;
+    let mut stdout = std::io::stdout().lock();
+    let _ = writeln!(
+        stdout,
+        "tune {controller} {}: {} evaluations in {elapsed:.1} s on {threads} threads; on fresh trials the default {:.4} ({}/{}, lower bound {:.3}), tuned {:.4} ({}/{}, lower bound {:.3}): {:.2}x; wrote {}",
+        arguments.scenario,
+        tuned.evaluations.len(),
+        report.default_estimate.metric,
+        report.default_estimate.successes(),
+        report.default_estimate.trials(),
+        report.default_estimate.lower_bound(),
+        report.tuned_estimate.metric,
+        report.tuned_estimate.successes(),
+        report.tuned_estimate.trials(),
+        report.tuned_estimate.lower_bound(),
+        report.improvement,
+        written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+    );
     Ok(())
 }

@@ -8,6 +8,7 @@
 //! - [`output`]: a scenario's CSV, `summary.json` and PNG figure.
 //! - [`robustness`]: the study of `wip robustness` and `wip robustness-merge`.
 //! - [`sweep`]: both position laws from many starts (`wip simulate position-sweep`).
+//! - [`tune`]: robust gain tuning by CMA-ES (`wip tune`).
 //! - [`statistics`]: the summaries the study and the sweep share.
 //! - [`signals`]: Ctrl-C and SIGTERM, honoured within a sample.
 //!
@@ -23,3 +24,4 @@ pub mod robustness;
 pub mod signals;
 pub mod statistics;
 pub mod sweep;
+pub mod tune;

@@ -6,6 +6,9 @@
 //! wip robustness <fig3|fig4|fig7|FILE.toml> --trials N --seed S --out DIR
 //!     [--threads T] [--levels 0,5,10,20,30] [--shard k/n] [--imperfections FILE]
 //! wip robustness-merge DIR... --out DIR
+//! wip tune <lqr|parking|velocity|position> <fig3|fig4|fig7> --out DIR
+//!     [--budget N] [--seed S] [--trials T] [--imperfections FILE] [--bounds FILE]
+//!     [--objective effort|settling] [--threads T]
 //! ```
 //!
 //! The arguments are parsed by clap, so `wip --help`, `wip <command> --help`
@@ -45,6 +48,7 @@ fn main() -> ExitCode {
         Command::Simulate(Simulate { scenario, .. }) => commands::simulate(&scenario),
         Command::Robustness(study) => commands::study(&study),
         Command::RobustnessMerge(merge) => commands::merge(&merge),
+        Command::Tune(tune) => commands::tune(&tune),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

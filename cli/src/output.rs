@@ -412,6 +412,104 @@ pub fn panel(
     Ok(())
 }
 
+/// Success rates of one group (a controller, or a controller and setup) for
+/// [`rate_panel`]: per point its x, the rate and its interval's ends.
+pub struct RateSeries {
+    /// Its legend.
+    pub label: String,
+    /// Its colour.
+    pub color: RGBColor,
+    /// (x, rate, low, high).
+    pub points: Vec<(f64, f64, f64, f64)>,
+}
+
+/// Success rates as markers with error bars on a fixed [0, 1] axis, each
+/// group offset by its share of `spacing` so that equal rates stay visible.
+/// With `categories`, x is the index of a category and the categories' names
+/// are written under the axis.
+pub fn rate_panel(
+    area: &Area<'_>,
+    caption: &str,
+    x_label: &str,
+    series: &[RateSeries],
+    categories: Option<&[String]>,
+    spacing: f64,
+) -> Result<(), OutputError> {
+    let fail = |e: String| OutputError {
+        message: format!("cannot draw the panel `{caption}`: {e}"),
+    };
+    let (x0, x1) = match categories {
+        Some(names) => (-0.5, names.len() as f64 - 0.5),
+        None => {
+            let (low, high) = bounds(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
+            (low - spacing, high + spacing)
+        }
+    };
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(if categories.is_some() { 30 } else { 42 })
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, -0.02..1.02)
+        .map_err(|e| fail(e.to_string()))?;
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(x_label)
+        .y_desc("success rate")
+        .label_style(("sans-serif", 15))
+        .axis_desc_style(("sans-serif", 17));
+    if categories.is_some() {
+        mesh.x_labels(0).disable_x_mesh();
+    }
+    mesh.draw().map_err(|e| fail(e.to_string()))?;
+    let groups = series.len().max(1) as f64;
+    for (g, group) in series.iter().enumerate() {
+        let color = group.color;
+        let offset = spacing * ((g as f64 + 0.5) / groups - 0.5);
+        chart
+            .draw_series(group.points.iter().map(|&(x, rate, low, high)| {
+                ErrorBar::new_vertical(x + offset, low, rate, high, color.stroke_width(2), 8)
+            }))
+            .map_err(|e| fail(e.to_string()))?;
+        chart
+            .draw_series(
+                group
+                    .points
+                    .iter()
+                    .map(|&(x, rate, _, _)| Circle::new((x + offset, rate), 5, color.filled())),
+            )
+            .map_err(|e| fail(e.to_string()))?
+            .label(group.label.clone())
+            .legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled()));
+    }
+    chart
+        .configure_series_labels()
+        .label_font(("sans-serif", 15))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::LowerLeft)
+        .draw()
+        .map_err(|e| fail(e.to_string()))?;
+    if let Some(names) = categories {
+        let base = area.get_base_pixel();
+        let style = TextStyle::from(("sans-serif", 15).into_font()).pos(
+            plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Center,
+                plotters::style::text_anchor::VPos::Top,
+            ),
+        );
+        for (i, name) in names.iter().enumerate() {
+            let (x, y) = chart.backend_coord(&(i as f64, -0.02));
+            area.draw(&Text::new(
+                name.clone(),
+                (x - base.0, y - base.1 + 6),
+                style.clone(),
+            ))
+            .map_err(|e| fail(e.to_string()))?;
+        }
+    }
+    Ok(())
+}
+
 fn series(result: &RunResult, quantity: Quantity) -> Vec<(f64, f64)> {
     result.traces.points(quantity)
 }

@@ -29,6 +29,7 @@
 //!   end ≤ 0.2 ρ(t₀) with |α| ≤ α_max throughout.
 
 pub mod criteria;
+pub mod effects;
 pub mod report;
 pub mod shards;
 
@@ -140,9 +141,12 @@ pub struct TrialRow {
     pub metrics: [f64; METRIC_COUNT],
 }
 
-pub(crate) const METRIC_COUNT: usize = 8;
+pub(crate) const METRIC_COUNT: usize = 9;
 
-/// The metric columns of `robustness.csv`, after `setup`.
+/// The metric columns of `robustness.csv`, after `setup`. `settling_time_s`
+/// is, for a velocity run, the later of the times from which v and θ stay in
+/// their bands (Fig. 3's 0.05 m/s and 0.01 rad) to the end, and for a
+/// position run the time from which ρ stays below 5 cm; NaN when never.
 pub const METRICS: [&str; METRIC_COUNT] = [
     "main_metric",
     "end_time_s",
@@ -152,6 +156,7 @@ pub const METRICS: [&str; METRIC_COUNT] = [
     "saturated_samples",
     "rho_final_m",
     "below_5_cm_from_s",
+    "settling_time_s",
 ];
 
 /// SplitMix64: a well-mixed 64-bit hash step, so that nearby identities give
@@ -389,6 +394,15 @@ impl Study {
                     .approach()
                     .and_then(|p| p.below_5_cm_from_s)
                     .unwrap_or(f64::NAN);
+                // A velocity run settles when both v and θ stay in their
+                // bands; a position run when ρ stays below 5 cm.
+                let settling = match m.velocity() {
+                    Some(v) => match (v.speed_settling_time_s, v.heading_settling_time_s) {
+                        (Some(speed), Some(heading)) => speed.max(heading),
+                        _ => f64::NAN,
+                    },
+                    None => below_5_cm,
+                };
                 metrics = [
                     judge.main_metric(rho_final),
                     m.end_time_s,
@@ -398,6 +412,7 @@ impl Study {
                     m.saturated_samples as f64,
                     rho_final,
                     below_5_cm,
+                    settling,
                 ];
                 match &m.fault {
                     Some(fault) => {

@@ -311,7 +311,7 @@ fn draw_study(
 ) -> Result<(), OutputError> {
     use plotters::prelude::*;
 
-    use crate::output::{lighter, panel, register_font, Curve, RUN_COLORS};
+    use crate::output::{panel, rate_panel, register_font, Curve, RateSeries, RUN_COLORS};
     register_font()?;
     let fail = |e: String| OutputError {
         message: format!("cannot draw `{}`: {e}", path.display()),
@@ -349,28 +349,15 @@ fn draw_study(
     let width = if step.is_finite() { step * 0.6 } else { 1.0 };
     for (g, (controller, setup)) in groups.iter().enumerate() {
         let color = RUN_COLORS[g % RUN_COLORS.len()];
-        let mine: Vec<&Cell> = cells
-            .iter()
-            .filter(|c| &c.controller == controller && &c.setup == setup)
-            .collect();
         let label = format!("{controller} {setup}");
-        rates.push(Curve {
+        rates.push(RateSeries {
             label: label.clone(),
             color,
-            width: 3,
-            points: mine.iter().map(|c| (c.level, c.success_rate)).collect(),
-        });
-        rates.push(Curve {
-            label: format!("{label} 95 % low"),
-            color: lighter(color),
-            width: 1,
-            points: mine.iter().map(|c| (c.level, c.ci95[0])).collect(),
-        });
-        rates.push(Curve {
-            label: format!("{label} 95 % high"),
-            color: lighter(color),
-            width: 1,
-            points: mine.iter().map(|c| (c.level, c.ci95[1])).collect(),
+            points: cells
+                .iter()
+                .filter(|c| &c.controller == controller && &c.setup == setup)
+                .map(|c| (c.level, c.success_rate, c.ci95[0], c.ci95[1]))
+                .collect(),
         });
         let offset = (g as f64 + 0.5) / groups.len() as f64 - 0.5;
         let points = rows
@@ -393,12 +380,13 @@ fn draw_study(
             points,
         });
     }
-    panel(
+    rate_panel(
         &areas[0],
         "success rate with its Wilson 95 % interval",
         "uncertainty δ (%)",
-        "success rate",
         &rates,
+        None,
+        width,
     )?;
     panel(
         &areas[1],

@@ -115,7 +115,13 @@ pub fn overlay_from_file(path: &Path) -> Result<Overlay, ScenarioError> {
     let shown = path.display();
     let text = std::fs::read_to_string(path)
         .map_err(|e| error(format!("cannot read imperfections file `{shown}`: {e}")))?;
-    let file: OverlayFile = toml::from_str(&text).map_err(|e| {
+    overlay_from_toml(&text, &shown.to_string())
+}
+
+/// Reads an overlay from the text of an overlay file; `shown` names it in
+/// errors.
+pub fn overlay_from_toml(text: &str, shown: &str) -> Result<Overlay, ScenarioError> {
+    let file: OverlayFile = toml::from_str(text).map_err(|e| {
         error(format!(
             "{shown}: malformed imperfections file: {}",
             e.to_string().trim_end()

@@ -6,6 +6,7 @@
 
 pub mod builtin;
 pub mod file;
+pub mod gains;
 pub mod sensors_file;
 
 use core::f64::consts::PI;
@@ -31,7 +32,8 @@ pub use builtin::{
     built_in, fig3, fig4, fig7, lqr, lqr_twin, parking_twin, position, position_gains,
     with_parking_law, FIG7_ALPHA_MAX, LQR_PITCH_LIMIT,
 };
-pub use file::{from_toml, overlay_from_file};
+pub use file::{from_toml, overlay_from_file, overlay_from_toml};
+pub use gains::{gains_from_file, GainsFile};
 pub use sensors_file::{sensors_from_file, sensors_from_toml};
 
 /// The names of the built-in scenarios.

@@ -1,0 +1,417 @@
+//! `wip robustness <scenario> --effects`: the figure under each imperfection
+//! alone, then all together, for every controller that applies.
+//!
+//! Every effect is one of the realistic robot's imperfections
+//! (`cli/scenarios/realistic.toml`, embedded), taken alone: the torque limit
+//! at 80, 40 and 20 N m (the motors' limit and the safety layer's saturation,
+//! which the LQR's design knows), the measurement noise without the gyro
+//! bias, the gyro bias alone, a measurement delay of 1 and 2 samples, a
+//! parameter mismatch of ±5, ±10 and ±20 % (the study's level δ: every
+//! parameter but g drawn per trial), the axle friction, and the realistic set
+//! itself; "ideal" first, for reference. No effect but the realistic set has
+//! the tilt trip. Every effect's study runs with the same seed, so that the
+//! trials of one cell and the next share their draws.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+use wip_control::safety::SafetyLimits;
+use wip_sim::plant::{Friction, Imperfections, Noise};
+use wip_sim::scenario::{overlay_from_toml, Overlay};
+
+use super::report::{cells, Cell, Header};
+use super::shards::{study_error, Shard, StudyError};
+use super::{Progress, Study, TrialRow};
+use crate::output::OutputError;
+
+/// The realistic robot's overlay, whose imperfections the effects take one
+/// at a time.
+pub const REALISTIC_TOML: &str = include_str!("../../scenarios/realistic.toml");
+
+/// The file names of an effects study.
+pub const EFFECTS_CSV_FILE: &str = "effects.csv";
+/// The summary.
+pub const EFFECTS_JSON_FILE: &str = "effects.json";
+/// The figure.
+pub const EFFECTS_PNG_FILE: &str = "effects.png";
+
+/// One condition of an effects study.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Effect {
+    /// Its short name, a column of the table.
+    pub name: String,
+    /// What it sets, in words.
+    pub description: String,
+    /// The safety layer and imperfections of its trials.
+    pub overlay: Overlay,
+    /// Its uncertainty level δ, per cent.
+    pub level: f64,
+}
+
+/// The effects, in the table's order, from the realistic overlay.
+pub fn effects() -> Result<Vec<Effect>, StudyError> {
+    let realistic = overlay_from_toml(REALISTIC_TOML, "cli/scenarios/realistic.toml")
+        .map_err(|e| study_error(e.to_string()))?;
+    let (Some(safety), Some(all)) = (realistic.safety, realistic.imperfections) else {
+        return Err(study_error(
+            "the embedded realistic overlay lacks [safety] or [imperfections]",
+        ));
+    };
+    let alone = |name: &str, description: String, imperfections: Imperfections| Effect {
+        name: name.to_string(),
+        description,
+        overlay: Overlay {
+            safety: None,
+            imperfections: Some(imperfections),
+            initial_spread: [0.0; 7],
+        },
+        level: 0.0,
+    };
+    let mut list = vec![Effect {
+        name: "ideal".into(),
+        description: "no imperfection".into(),
+        overlay: Overlay::default(),
+        level: 0.0,
+    }];
+    for limit in [80.0, 40.0, 20.0] {
+        list.push(Effect {
+            name: format!("{limit} N m"),
+            description: format!(
+                "the motors' torque limit and the safety layer's saturation at {limit} N m per wheel"
+            ),
+            overlay: Overlay {
+                safety: Some(SafetyLimits {
+                    torque_limit: limit,
+                    tilt_limit: core::f64::consts::FRAC_PI_2,
+                }),
+                imperfections: Some(Imperfections {
+                    motor_torque_limit: limit,
+                    ..Imperfections::default()
+                }),
+                initial_spread: [0.0; 7],
+            },
+            level: 0.0,
+        });
+    }
+    list.push(alone(
+        "noise",
+        format!(
+            "measurement noise, standard deviations {:?} (x_o, y_o, θ, α, α̇, v, θ̇)",
+            all.noise.std_dev
+        ),
+        Imperfections {
+            noise: Noise {
+                pitch_rate_bias: 0.0,
+                ..all.noise
+            },
+            ..Imperfections::default()
+        },
+    ));
+    list.push(alone(
+        "gyro bias",
+        format!("a pitch-rate bias of {} rad/s", all.noise.pitch_rate_bias),
+        Imperfections {
+            noise: Noise {
+                std_dev: [0.0; 7],
+                ..all.noise
+            },
+            ..Imperfections::default()
+        },
+    ));
+    for samples in [1, 2] {
+        list.push(alone(
+            &format!("delay {samples}"),
+            format!("a measurement delay of {samples} sample(s)"),
+            Imperfections {
+                measurement_delay_samples: samples,
+                ..Imperfections::default()
+            },
+        ));
+    }
+    for level in [5.0, 10.0, 20.0] {
+        list.push(Effect {
+            name: format!("±{level} %"),
+            description: format!(
+                "every parameter but g drawn per trial within ±{level} % of nominal"
+            ),
+            overlay: Overlay::default(),
+            level,
+        });
+    }
+    let Friction {
+        viscous,
+        coulomb,
+        coulomb_rate,
+    } = all.friction;
+    list.push(alone(
+        "friction",
+        format!(
+            "axle friction: viscous {viscous} N m s/rad, Coulomb {coulomb} N m (rate {coulomb_rate} rad/s)"
+        ),
+        Imperfections {
+            friction: all.friction,
+            ..Imperfections::default()
+        },
+    ));
+    list.push(Effect {
+        name: "realistic".into(),
+        description: format!(
+            "all of cli/scenarios/realistic.toml: {} N m, tilt trip at {} rad, noise, gyro bias, delay {}, friction, masses and inertias 5 % off",
+            all.motor_torque_limit, safety.tilt_limit, all.measurement_delay_samples
+        ),
+        overlay: realistic,
+        level: 0.0,
+    });
+    Ok(list)
+}
+
+/// The study of one effect: `base`'s scenario, trials and seed under the
+/// effect's overlay at its level.
+#[must_use]
+pub fn effect_study(base: &Study, effect: &Effect) -> Study {
+    Study {
+        scenario: base.scenario.clone(),
+        trials: base.trials,
+        seed: base.seed,
+        levels: vec![effect.level],
+        overlay: effect.overlay,
+        initial_spread: base.initial_spread,
+    }
+}
+
+/// One cell of the table: an effect's cell of a setup and controller.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EffectCell {
+    /// The effect's name.
+    pub effect: String,
+    /// The study's cell (its `level` the effect's δ).
+    #[serde(flatten)]
+    pub cell: Cell,
+}
+
+/// Runs every effect's study in turn on `threads` threads; `None` when
+/// `progress.stop` asked to stop. Every study is checked before any runs.
+pub fn run_effects(
+    base: &Study,
+    list: &[Effect],
+    threads: usize,
+    progress: Progress<'_>,
+) -> Result<Option<(Header, Vec<EffectCell>)>, StudyError> {
+    let studies: Vec<Study> = list.iter().map(|e| effect_study(base, e)).collect();
+    for (study, effect) in studies.iter().zip(list) {
+        let mut check = study.scenario.clone();
+        check
+            .apply(&study.overlay)
+            .map_err(|e| study_error(format!("effect `{}`: {e}", effect.name)))?;
+        study.validate(Shard::ALL)?;
+    }
+    let mut table = Vec::new();
+    for (study, effect) in studies.iter().zip(list) {
+        let Some(rows) = study.run(Shard::ALL, threads, progress)? else {
+            return Ok(None);
+        };
+        table.extend(effect_cells(study, effect, &rows));
+    }
+    let mut header = base.header();
+    header.levels = list.iter().map(|e| e.level).collect();
+    header.conditions = "one effect at a time: see `effects`".into();
+    Ok(Some((header, table)))
+}
+
+fn effect_cells(study: &Study, effect: &Effect, rows: &[TrialRow]) -> Vec<EffectCell> {
+    cells(&study.header(), rows)
+        .into_iter()
+        .map(|cell| EffectCell {
+            effect: effect.name.clone(),
+            cell,
+        })
+        .collect()
+}
+
+/// The total number of trials of an effects study.
+#[must_use]
+pub fn total_trials(base: &Study, list: &[Effect]) -> usize {
+    list.iter()
+        .map(|e| effect_study(base, e).total_trials())
+        .sum()
+}
+
+fn metric(cell: &Cell, name: &str) -> (f64, f64) {
+    cell.metrics.get(name).map_or((f64::NAN, f64::NAN), |s| {
+        (s.median.unwrap_or(f64::NAN), s.worst.unwrap_or(f64::NAN))
+    })
+}
+
+/// The header line of `effects.csv`.
+pub const EFFECTS_CSV_HEADER: &str = "setup,controller,effect,level,trials,successes,success_rate,ci95_low,ci95_high,main_metric_median,main_metric_worst,max_abs_torque_worst_nm,control_effort_median,failures";
+
+/// `effects.csv`: one row per cell, in the order of setups, controllers and
+/// effects.
+#[must_use]
+pub fn effects_csv(header: &Header, table: &[EffectCell], list: &[Effect]) -> String {
+    let mut text = format!("{EFFECTS_CSV_HEADER}\n");
+    for row in ordered(header, table, list) {
+        let c = &row.cell;
+        let (main_median, main_worst) = metric(c, "main_metric");
+        let (_, torque_worst) = metric(c, "max_abs_torque_nm");
+        let (effort_median, _) = metric(c, "control_effort");
+        let failures: Vec<String> = c
+            .failures
+            .iter()
+            .map(|(kind, count)| format!("{kind} {count}"))
+            .collect();
+        text.push_str(&format!(
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            c.setup,
+            c.controller,
+            row.effect,
+            c.level,
+            c.trials,
+            c.successes,
+            c.success_rate,
+            c.ci95[0],
+            c.ci95[1],
+            main_median,
+            main_worst,
+            torque_worst,
+            effort_median,
+            failures.join("; ")
+        ));
+    }
+    text
+}
+
+fn ordered<'a>(header: &Header, table: &'a [EffectCell], list: &[Effect]) -> Vec<&'a EffectCell> {
+    let mut rows = Vec::new();
+    for setup in &header.setups {
+        for controller in &header.controllers {
+            for effect in list {
+                rows.extend(table.iter().filter(|c| {
+                    &c.cell.setup == setup
+                        && &c.cell.controller == controller
+                        && c.effect == effect.name
+                }));
+            }
+        }
+    }
+    rows
+}
+
+#[derive(Serialize)]
+struct EffectDescription<'a> {
+    name: &'a str,
+    description: &'a str,
+    level: f64,
+}
+
+#[derive(Serialize)]
+struct EffectsReport<'a> {
+    #[serde(flatten)]
+    header: &'a Header,
+    effects: Vec<EffectDescription<'a>>,
+    cells: Vec<&'a EffectCell>,
+}
+
+/// `effects.json`: the header, what each effect sets, and the cells.
+#[must_use]
+pub fn effects_json(header: &Header, table: &[EffectCell], list: &[Effect]) -> String {
+    let report = EffectsReport {
+        header,
+        effects: list
+            .iter()
+            .map(|e| EffectDescription {
+                name: &e.name,
+                description: &e.description,
+                level: e.level,
+            })
+            .collect(),
+        cells: ordered(header, table, list),
+    };
+    let mut text =
+        serde_json::to_string_pretty(&report).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+    text.push('\n');
+    text
+}
+
+/// Writes `effects.csv`, `effects.png` and `effects.json` into `dir`,
+/// atomically.
+pub fn write_effects(
+    dir: &Path,
+    header: &Header,
+    table: &[EffectCell],
+    list: &[Effect],
+) -> Result<Vec<PathBuf>, StudyError> {
+    use crate::output::{bytes_writer, write_files_atomically, Writer};
+    let files: Vec<(String, Writer<'_>)> = vec![
+        (
+            EFFECTS_CSV_FILE.to_string(),
+            bytes_writer(effects_csv(header, table, list).into_bytes()),
+        ),
+        (
+            EFFECTS_PNG_FILE.to_string(),
+            Box::new(|path: &Path| draw_effects(path, header, table, list)),
+        ),
+        (
+            EFFECTS_JSON_FILE.to_string(),
+            bytes_writer(effects_json(header, table, list).into_bytes()),
+        ),
+    ];
+    write_files_atomically(dir, files).map_err(|e| study_error(e.message))
+}
+
+/// One panel per setup: each effect's success rate per controller, markers
+/// with their Wilson intervals on a fixed [0, 1] axis.
+fn draw_effects(
+    path: &Path,
+    header: &Header,
+    table: &[EffectCell],
+    list: &[Effect],
+) -> Result<(), OutputError> {
+    use plotters::prelude::*;
+
+    use crate::output::{rate_panel, register_font, RateSeries, RUN_COLORS};
+    register_font()?;
+    let fail = |e: String| OutputError {
+        message: format!("cannot draw `{}`: {e}", path.display()),
+    };
+    let height = 60 + 380 * header.setups.len().max(1) as u32;
+    let root = BitMapBackend::new(path, (1800, height)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
+    let title = format!(
+        "One effect at a time: {} ({} trials per cell, success rate with its Wilson 95 % interval)",
+        header.scenario, header.trials_per_cell
+    );
+    let root = root
+        .titled(&title, ("sans-serif", 26))
+        .map_err(|e| fail(e.to_string()))?;
+    let areas = root.split_evenly((header.setups.len().max(1), 1));
+    let names: Vec<String> = list.iter().map(|e| e.name.clone()).collect();
+    let index: BTreeMap<&str, usize> = list
+        .iter()
+        .enumerate()
+        .map(|(i, e)| (e.name.as_str(), i))
+        .collect();
+    for (area, setup) in areas.iter().zip(&header.setups) {
+        let series: Vec<RateSeries> = header
+            .controllers
+            .iter()
+            .enumerate()
+            .map(|(g, controller)| RateSeries {
+                label: controller.clone(),
+                color: RUN_COLORS[g % RUN_COLORS.len()],
+                points: table
+                    .iter()
+                    .filter(|c| &c.cell.setup == setup && &c.cell.controller == controller)
+                    .filter_map(|c| {
+                        let x = *index.get(c.effect.as_str())? as f64;
+                        Some((x, c.cell.success_rate, c.cell.ci95[0], c.cell.ci95[1]))
+                    })
+                    .collect(),
+            })
+            .filter(|s| !s.points.is_empty())
+            .collect();
+        rate_panel(area, setup, "", &series, Some(&names), 0.5)?;
+    }
+    root.present().map_err(|e| fail(e.to_string()))
+}

@@ -1,0 +1,296 @@
+//! `wip tune`, gains files (`--gains`) and the one-effect study
+//! (`wip robustness --effects`): what they write, that they repeat, and every
+//! kind of bad input exiting 2 with nothing written.
+
+mod common;
+
+use common::{files, scratch, wip};
+
+/// Writes `text` into a file of a fresh scratch directory.
+fn file(name: &str, text: &str) -> std::path::PathBuf {
+    let path = scratch("input").join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Runs `arguments` with `--out` a fresh directory: the exit code, stderr and
+/// the directory.
+fn run(arguments: &[&str]) -> (i32, String, std::path::PathBuf) {
+    let out = scratch("out").join("out");
+    let mut all = arguments.to_vec();
+    all.extend(["--out", out.to_str().unwrap()]);
+    let (code, _, stderr) = wip(&all);
+    (code, stderr, out)
+}
+
+fn refused(arguments: &[&str], needles: &[&str]) {
+    let (code, stderr, out) = run(arguments);
+    assert_eq!(code, 2, "{arguments:?}: {stderr}");
+    for needle in needles {
+        assert!(
+            stderr.contains(needle),
+            "{arguments:?}: `{needle}` not in {stderr}"
+        );
+    }
+    assert!(
+        files(&out).is_empty(),
+        "{arguments:?} wrote {:?}",
+        files(&out)
+    );
+}
+
+#[test]
+fn tune_refuses_bad_input_naming_the_value_and_the_accepted_range() {
+    refused(
+        &["tune", "parking", "fig7", "--budget", "0"],
+        &["--budget", "1 to 100000"],
+    );
+    refused(&["tune", "pid", "fig7"], &["pid", "lqr", "parking"]);
+    refused(&["tune", "lqr", "fig7"], &["fig7", "fig3, fig4"]);
+    refused(
+        &["tune", "parking", "fig7", "--trials", "20"],
+        &["--trials 20", "at least 73"],
+    );
+    let inverted = file("bounds.toml", "[bounds]\nmax_speed = [0.5, 0.1]\n");
+    refused(
+        &[
+            "tune",
+            "parking",
+            "fig7",
+            "--bounds",
+            inverted.to_str().unwrap(),
+        ],
+        &["bounds.max_speed", "[0.5, 0.1]", "0 < low < high"],
+    );
+    let unknown = file("bounds.toml", "[bounds]\nk_q = [1.0, 2.0]\n");
+    refused(
+        &[
+            "tune",
+            "parking",
+            "fig7",
+            "--bounds",
+            unknown.to_str().unwrap(),
+        ],
+        &["bounds.k_q", "approach_rate"],
+    );
+    let empty = file("bounds.toml", "[bounds]\n");
+    refused(
+        &[
+            "tune",
+            "parking",
+            "fig7",
+            "--bounds",
+            empty.to_str().unwrap(),
+        ],
+        &["names no gain"],
+    );
+}
+
+/// A small tuning of the parking law: its files, as text.
+fn small_tuning(threads: &str) -> (String, String, std::path::PathBuf) {
+    let bounds = file(
+        "bounds.toml",
+        "[bounds]\nmax_speed = [0.1, 0.6]\nspeed_rate = [0.2, 2.0]\n",
+    );
+    let (code, stderr, out) = run(&[
+        "tune",
+        "parking",
+        "fig7",
+        "--budget",
+        "4",
+        "--trials",
+        "73",
+        "--report-trials",
+        "1",
+        "--seed",
+        "3",
+        "--threads",
+        threads,
+        "--bounds",
+        bounds.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(
+        files(&out),
+        [
+            "convergence.csv",
+            "convergence.png",
+            "report.json",
+            "tuned.toml"
+        ]
+    );
+    let tuned = std::fs::read_to_string(out.join("tuned.toml")).unwrap();
+    let convergence = std::fs::read_to_string(out.join("convergence.csv")).unwrap();
+    (tuned, convergence, out)
+}
+
+#[test]
+fn tune_repeats_for_a_seed_whatever_the_threads_and_writes_a_gains_file_simulate_accepts() {
+    let (tuned_one, convergence_one, _) = small_tuning("1");
+    let (tuned_two, convergence_two, out) = small_tuning("2");
+    // The comment says how long it took; everything else is the same.
+    let gains = |text: &str| {
+        text.lines()
+            .filter(|l| !l.starts_with('#'))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(gains(&tuned_one), gains(&tuned_two));
+    assert_eq!(convergence_one, convergence_two);
+    // The default first, then the budget's evaluations.
+    assert_eq!(convergence_one.lines().count(), 1 + 1 + 4);
+    assert!(gains(&tuned_one).starts_with("[parking]\nmax_speed = "));
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["knobs"].as_array().unwrap().len(), 2);
+    assert!(report["improvement"].is_f64());
+    // `wip simulate` runs the tuned gains: the parking run's CSV follows them.
+    let tuned = out.join("tuned.toml");
+    let (code, stderr, with_gains) =
+        run(&["simulate", "position", "--gains", tuned.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let (_, _, plain) = run(&["simulate", "position"]);
+    let read = |dir: &std::path::Path, name: &str| std::fs::read(dir.join(name)).unwrap();
+    assert_eq!(
+        read(&with_gains, "position-paper.csv"),
+        read(&plain, "position-paper.csv")
+    );
+    let changed = read(&with_gains, "position-new.csv") != read(&plain, "position-new.csv");
+    let defaults = gains(&tuned_one).contains("max_speed = 0.3\nspeed_rate = 0.6");
+    assert!(changed || defaults, "the gains file changed nothing");
+}
+
+#[test]
+fn a_gains_file_sets_a_controller_and_refuses_unknown_or_invalid_gains() {
+    let slow = file("gains.toml", "[parking]\nmax_speed = 0.1\n");
+    let (code, stderr, with_gains) =
+        run(&["simulate", "position", "--gains", slow.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let (_, _, plain) = run(&["simulate", "position"]);
+    assert_ne!(
+        std::fs::read(with_gains.join("position-new.csv")).unwrap(),
+        std::fs::read(plain.join("position-new.csv")).unwrap()
+    );
+    let unknown = file("gains.toml", "[parking]\nk_q = 1.0\n");
+    refused(
+        &["simulate", "position", "--gains", unknown.to_str().unwrap()],
+        &["parking.k_q", "approach_rate"],
+    );
+    let invalid = file("gains.toml", "[parking]\npitch_filter = 100.0\n");
+    refused(
+        &["simulate", "position", "--gains", invalid.to_str().unwrap()],
+        &["pitch_filter", "100", "sqrt(k_a)"],
+    );
+    let unused = file("gains.toml", "[lqr]\ntorque_weight = 0.01\n");
+    refused(
+        &["simulate", "position", "--gains", unused.to_str().unwrap()],
+        &["[lqr]", "no such controller"],
+    );
+    let table = file("gains.toml", "[pid]\nk_p = 1.0\n");
+    refused(
+        &[
+            "robustness",
+            "fig7",
+            "--trials",
+            "1",
+            "--seed",
+            "1",
+            "--gains",
+            table.to_str().unwrap(),
+        ],
+        &["malformed gains file", "pid"],
+    );
+    let bad_weight = file("gains.toml", "[lqr]\ntorque_weight = -1.0\n");
+    refused(
+        &[
+            "robustness",
+            "fig3",
+            "--trials",
+            "1",
+            "--seed",
+            "1",
+            "--gains",
+            bad_weight.to_str().unwrap(),
+        ],
+        &["lqr.torque", "-1"],
+    );
+}
+
+#[test]
+fn the_effects_study_writes_one_table_of_every_effect_and_controller() {
+    let (code, stderr, out) = run(&[
+        "robustness",
+        "fig7",
+        "--effects",
+        "--trials",
+        "3",
+        "--seed",
+        "1",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(files(&out), ["effects.csv", "effects.json", "effects.png"]);
+    let csv = std::fs::read_to_string(out.join("effects.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    // 13 effects for each of the paper's position law and the parking law.
+    assert_eq!(rows.len(), 2 * 13, "{csv}");
+    for effect in [
+        "ideal",
+        "80 N m",
+        "40 N m",
+        "20 N m",
+        "noise",
+        "gyro bias",
+        "delay 1",
+        "delay 2",
+        "±5 %",
+        "±10 %",
+        "±20 %",
+        "friction",
+        "realistic",
+    ] {
+        let matching = rows
+            .iter()
+            .filter(|r| r.split(',').nth(2) == Some(effect))
+            .count();
+        assert_eq!(matching, 2, "effect `{effect}`");
+    }
+    // The paper's law with the gyro bias alone holds its higher level (its
+    // ε test on |α̇| never passes), so it never approaches: the cell fails.
+    let bias = rows
+        .iter()
+        .find(|r| r.starts_with("fig7,paper,gyro bias,"))
+        .unwrap();
+    assert_eq!(bias.split(',').nth(5), Some("0"), "{bias}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("effects.json")).unwrap()).unwrap();
+    assert_eq!(json["effects"].as_array().unwrap().len(), 13);
+    assert_eq!(json["cells"].as_array().unwrap().len(), 26);
+    refused(
+        &[
+            "robustness",
+            "fig7",
+            "--effects",
+            "--levels",
+            "5",
+            "--trials",
+            "3",
+            "--seed",
+            "1",
+        ],
+        &["--effects", "--levels"],
+    );
+    refused(
+        &[
+            "robustness",
+            "fig7",
+            "--effects",
+            "--shard",
+            "1/2",
+            "--trials",
+            "3",
+            "--seed",
+            "1",
+        ],
+        &["--effects", "--shard"],
+    );
+}
