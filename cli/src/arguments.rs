@@ -220,6 +220,12 @@ pub struct Tune {
     /// A TOML file whose [bounds] table names the gains to tune, each `gain = [low, high]`.
     #[arg(long, value_name = "FILE")]
     pub bounds: Option<PathBuf>,
+    /// A robot file (robots/*.toml): every trial on that robot's parameters, drive and IMU mount.
+    #[arg(long, value_name = "FILE")]
+    pub robot: Option<PathBuf>,
+    /// With --robot: design the controllers with J_r = 0 while the plant keeps the robot's rotor.
+    #[arg(long, requires = "robot")]
+    pub ignore_rotor: bool,
     /// What is minimized, subject to every setup's lower Wilson bound >= 0.95.
     #[arg(long, value_name = "NAME", value_enum, default_value_t = TuneObjective::Effort)]
     pub objective: TuneObjective,

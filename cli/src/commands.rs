@@ -422,6 +422,11 @@ pub fn tune(arguments: &Tune) -> Result<(), String> {
         ));
     }
     let mut scenario = with_baselines(resolve(&arguments.scenario).map_err(|e| e.to_string())?);
+    set_robot(
+        &mut scenario,
+        arguments.robot.as_deref(),
+        arguments.ignore_rotor,
+    )?;
     scenario.runs.retain(|r| r.controller.kind() == kind);
     let knobs = match &arguments.bounds {
         Some(path) => knobs_from_file(path, &scenario, kind).map_err(|e| e.to_string())?,

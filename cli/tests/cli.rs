@@ -656,9 +656,18 @@ fn interrupted(
 
 #[test]
 fn ctrl_c_and_sigterm_stop_a_run_and_a_study_within_a_second_leaving_nothing() {
+    // A run long enough to be running when the signal comes in any build
+    // profile (Fig. 4 alone ends in 0.15 s in release).
+    let long = scratch("long").join("long.toml");
+    std::fs::write(
+        &long,
+        "controller = \"velocity\"\nhorizon = 3000.0\noutput_rate = 1.0\n[velocity]\nspeed = 1.0\nheading = 0.0\nalpha_m = 0.35\n",
+    )
+    .unwrap();
+    let long = long.to_str().unwrap();
     for (signal, arguments) in [
-        ("-INT", vec!["simulate", "fig4"]),
-        ("-TERM", vec!["simulate", "fig4"]),
+        ("-INT", vec!["simulate", long]),
+        ("-TERM", vec!["simulate", long]),
         (
             "-INT",
             vec![

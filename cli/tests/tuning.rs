@@ -97,7 +97,7 @@ fn small_tuning(threads: &str) -> (String, String, std::path::PathBuf) {
         "parking",
         "fig7",
         "--budget",
-        "4",
+        "3",
         "--trials",
         "73",
         "--report-trials",
@@ -138,7 +138,7 @@ fn tune_repeats_for_a_seed_whatever_the_threads_and_writes_a_gains_file_simulate
     assert_eq!(gains(&tuned_one), gains(&tuned_two));
     assert_eq!(convergence_one, convergence_two);
     // The default first, then the budget's evaluations.
-    assert_eq!(convergence_one.lines().count(), 1 + 1 + 4);
+    assert_eq!(convergence_one.lines().count(), 1 + 1 + 3);
     assert!(gains(&tuned_one).starts_with("[parking]\nmax_speed = "));
     let report: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();

@@ -28,7 +28,8 @@ pub struct Header {
     pub controllers: Vec<String>,
     /// The setups (the scenario's runs), in order.
     pub setups: Vec<String>,
-    /// The success criterion of each setup, in words.
+    /// The success criterion of each controller and setup ("paper fig7",
+    /// "parking fig7"), in words.
     pub criteria: BTreeMap<String, String>,
     /// What `main_metric` is.
     pub main_metric: String,
@@ -45,7 +46,12 @@ impl Study {
             .scenario
             .runs
             .iter()
-            .map(|r| (r.name.clone(), criterion_for(r).describe()))
+            .map(|r| {
+                (
+                    format!("{} {}", controller_name(&r.controller), r.name),
+                    criterion_for(r).describe(),
+                )
+            })
             .collect();
         let main = self
             .scenario
