@@ -294,3 +294,19 @@ fn the_effects_study_writes_one_table_of_every_effect_and_controller() {
         &["--effects", "--shard"],
     );
 }
+
+#[test]
+fn the_committed_tuned_gains_files_are_accepted_by_simulate() {
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenarios/tuned");
+    for (name, scenario) in [
+        ("lqr-fig3-realistic.toml", "lqr"),
+        ("parking-fig7-realistic.toml", "position"),
+        ("velocity-fig3-realistic.toml", "fig3"),
+        ("position-fig7-realistic.toml", "fig7"),
+    ] {
+        let path = dir.join(name);
+        let (code, stderr, out) = run(&["simulate", scenario, "--gains", path.to_str().unwrap()]);
+        assert_eq!(code, 0, "{name}: {stderr}");
+        assert!(out.join("summary.json").exists(), "{name}");
+    }
+}

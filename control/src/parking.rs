@@ -46,8 +46,7 @@
 //! and α_r solves f_ss(α_r, θ̇) = a, saturated at ±α_max (Section VI-B's
 //! feasibility). α_r passes through a critically damped filter,
 //! α̈_s = ω_s² (α_r − α_s) − 2 ω_s α̇_s, which starts at the measured pitch and
-//! at rest, so that the first sample does not step the reference (a step of
-//! α_r at the first sample of Fig. 7's start asked 51 N m of the wheels); the
+//! at rest, so that the first sample does not step the reference; the
 //! lower level is the paper's (79) tracking α_s with its rate and acceleration
 //! fed forward, w₂ = α̈_s − k_av (α̇ − α̇_s) − k_a (α − α_s),
 //! and the torques come from the inverse maps (33)–(34) and (23). Every

@@ -98,7 +98,7 @@ pub const LQR_PITCH_LIMIT: f64 = PI / 9.0;
 
 /// The LQR twin of a run of the paper's velocity controller: the same setup
 /// (name, plant, initial state, target, safety), the LQR baseline with
-/// Bryson's weights and the run's α_m as its pitch bound; `None` for any
+/// [`LqrWeights::default_weights`] and the run's α_m as its pitch bound; `None` for any
 /// other controller.
 #[must_use]
 pub fn lqr_twin(run: &Run) -> Option<Run> {
