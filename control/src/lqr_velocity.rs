@@ -253,21 +253,23 @@ impl LqrVelocityController {
         let gain = discrete_lqr(&a_d, &b_d, &q, &r).map_err(ControlError::Lqr)?;
         // The steady ramp: α̈ = 0 and v̇ = 1 m/s² at a constant lean α_ff and
         // equal torques τ_ff, from the continuous linearization's α̇ and v rows.
-        let ramp = nalgebra::Matrix2::new(
+        // [[α̈ per α, α̈ per τ], [v̇ per α, v̇ per τ]] [α_ff, τ_ff]ᵀ = [0, 1]ᵀ,
+        // solved by Cramer's rule (no decomposition: nalgebra's needs std).
+        let (pitch_by_lean, pitch_by_torque, speed_by_lean, speed_by_torque) = (
             a_z[(2, 1)],
             b_z[(2, 0)] + b_z[(2, 1)],
             a_z[(3, 1)],
             b_z[(3, 0)] + b_z[(3, 1)],
         );
-        let feedforward = ramp
-            .lu()
-            .solve(&nalgebra::Vector2::new(0.0, 1.0))
-            .filter(|f| f.iter().all(|x| x.is_finite()))
-            .ok_or(ControlError::InvalidSetting {
+        let determinant = pitch_by_lean * speed_by_torque - pitch_by_torque * speed_by_lean;
+        let feedforward = [-pitch_by_torque / determinant, pitch_by_lean / determinant];
+        if !(determinant != 0.0 && feedforward.iter().all(|x| x.is_finite())) {
+            return Err(ControlError::InvalidSetting {
                 name: "c_z",
                 value: model.general_params().c_z,
                 accepted: "a robot whose lean can hold a steady acceleration (the ramp's 2x2 system is singular)",
-            })?;
+            });
+        }
         let acceleration_limit = model.f_ss(PITCH_MARGIN * pitch_limit, 0.0).abs();
         Ok(LqrVelocityController {
             gain,
