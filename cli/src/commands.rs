@@ -207,7 +207,7 @@ pub fn study(arguments: &Robustness) -> Result<(), String> {
     if arguments.effects {
         return effects_study(&study, threads, out);
     }
-    let bar = progress_bar(study.shard_size(shard));
+    let bar = progress_bar(study.shard_size(shard), "trials");
     signals::install();
     let started = Instant::now();
     let tick = || bar.inc(1);
@@ -249,13 +249,14 @@ pub fn study(arguments: &Robustness) -> Result<(), String> {
     Ok(())
 }
 
-/// A progress bar of `total` trials on a terminal, hidden otherwise.
-fn progress_bar(total: usize) -> indicatif::ProgressBar {
+/// A progress bar of `total` `units` (trials, evaluations) on a terminal,
+/// hidden otherwise.
+fn progress_bar(total: usize, units: &str) -> indicatif::ProgressBar {
     if std::io::stderr().is_terminal() {
         let bar = indicatif::ProgressBar::new(total as u64);
-        if let Ok(style) = indicatif::ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} trials, {elapsed} elapsed, about {eta} left",
-        ) {
+        if let Ok(style) = indicatif::ProgressStyle::with_template(&format!(
+            "{{bar:40}} {{pos}}/{{len}} {units}, {{elapsed}} elapsed, about {{eta}} left"
+        )) {
             bar.set_style(style);
         }
         bar
@@ -269,7 +270,7 @@ fn effects_study(base: &Study, threads: usize, out: &std::path::Path) -> Result<
     use wip_cli::robustness::effects::{effects, run_effects, total_trials, write_effects};
     let list = effects().map_err(|e| e.to_string())?;
     let total = total_trials(base, &list);
-    let bar = progress_bar(total);
+    let bar = progress_bar(total, "trials");
     signals::install();
     let started = Instant::now();
     let tick = || bar.inc(1);
@@ -464,13 +465,7 @@ pub fn tune(arguments: &Tune) -> Result<(), String> {
         budget: arguments.budget,
     };
     // The default, the budget's evaluations, and the two on fresh trials.
-    let bar = progress_bar(arguments.budget + 3);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} evaluations, {elapsed} elapsed, about {eta} left",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
+    let bar = progress_bar(arguments.budget + 3, "evaluations");
     signals::install();
     let started = Instant::now();
     let tick = || bar.inc(1);

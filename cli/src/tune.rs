@@ -295,17 +295,6 @@ pub struct SetupEstimate {
     pub ci95: [f64; 2],
 }
 
-impl Estimate {
-    /// The smallest lower Wilson bound over the setups.
-    #[must_use]
-    pub fn lower_bound(&self) -> f64 {
-        self.setups
-            .iter()
-            .map(|s| s.ci95[0])
-            .fold(f64::INFINITY, f64::min)
-    }
-}
-
 /// The estimate of a study's rows for `objective`.
 #[must_use]
 pub fn estimate(rows: &[TrialRow], objective: Objective) -> Estimate {
@@ -383,6 +372,15 @@ pub fn estimate(rows: &[TrialRow], objective: Objective) -> Estimate {
 }
 
 impl Estimate {
+    /// The smallest lower Wilson bound over the setups.
+    #[must_use]
+    pub fn lower_bound(&self) -> f64 {
+        self.setups
+            .iter()
+            .map(|s| s.ci95[0])
+            .fold(f64::INFINITY, f64::min)
+    }
+
     /// Trials that met their criterion, over every setup.
     #[must_use]
     pub fn successes(&self) -> usize {
@@ -444,32 +442,20 @@ pub struct Tuned {
 }
 
 impl Tuning {
-    /// The study's scenario with `values` set on every run of the tuned
-    /// controller.
-    pub fn scenario_with(&self, values: &[f64]) -> Result<Scenario, TuneError> {
-        let mut scenario = self.study.scenario.clone();
-        scenario
-            .set_gains(&self.gains_file(values))
-            .map_err(|e| tune_error(e.to_string()))?;
-        Ok(scenario)
+    /// The tuned knobs' names and `values`, as a gains file's table.
+    fn table(&self, values: &[f64]) -> BTreeMap<String, f64> {
+        self.knobs
+            .iter()
+            .zip(values)
+            .map(|(k, v)| (k.name.clone(), *v))
+            .collect()
     }
 
     /// The gains file of `values`.
     #[must_use]
     pub fn gains_file(&self, values: &[f64]) -> GainsFile {
-        let table: BTreeMap<String, f64> = self
-            .knobs
-            .iter()
-            .zip(values)
-            .map(|(k, v)| (k.name.clone(), *v))
-            .collect();
         let mut file = GainsFile::default();
-        match self.kind {
-            ControllerKind::Velocity => file.velocity = table,
-            ControllerKind::Lqr => file.lqr = table,
-            ControllerKind::Position => file.position = table,
-            ControllerKind::Parking => file.parking = table,
-        }
+        *file.table_mut(self.kind) = self.table(values);
         file
     }
 
@@ -484,17 +470,12 @@ impl Tuning {
         threads: usize,
         stop: &(dyn Fn() -> bool + Sync),
     ) -> Result<Option<Estimate>, TuneError> {
+        // Set, not checked: gains the controller refuses fail the trials.
         let mut scenario = self.study.scenario.clone();
-        let file = self.gains_file(values);
+        let table = self.table(values);
         for run in &mut scenario.runs {
             if run.controller.kind() == self.kind {
-                let table = match self.kind {
-                    ControllerKind::Velocity => &file.velocity,
-                    ControllerKind::Lqr => &file.lqr,
-                    ControllerKind::Position => &file.position,
-                    ControllerKind::Parking => &file.parking,
-                };
-                wip_sim::scenario::gains::set_gains(&mut run.controller, table)
+                wip_sim::scenario::gains::set_gains(&mut run.controller, &table)
                     .map_err(|e| tune_error(e.to_string()))?;
             }
         }

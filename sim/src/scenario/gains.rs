@@ -35,6 +35,18 @@ pub struct GainsFile {
     pub parking: BTreeMap<String, f64>,
 }
 
+impl GainsFile {
+    /// The table of a controller.
+    pub fn table_mut(&mut self, kind: ControllerKind) -> &mut BTreeMap<String, f64> {
+        match kind {
+            ControllerKind::Velocity => &mut self.velocity,
+            ControllerKind::Lqr => &mut self.lqr,
+            ControllerKind::Position => &mut self.position,
+            ControllerKind::Parking => &mut self.parking,
+        }
+    }
+}
+
 fn error(message: impl Into<String>) -> ScenarioError {
     ScenarioError {
         message: message.into(),
