@@ -20,20 +20,21 @@
 //! this file is written by hand.
 
 pub use crate::gen::general::*;
+use crate::real::Real;
 
 /// The pitch at which the centre of mass is straight above the axle,
 /// tan α = −c_x/c_z: the upright equilibrium of the general model.
 #[must_use]
-pub fn upright_pitch(p: &Params) -> f64 {
-    libm::atan2(-p.c_x, p.c_z)
+pub fn upright_pitch<T: Real>(p: &Params<T>) -> T {
+    (-p.c_x).arctangent2(p.c_z)
 }
 
-impl crate::AnyModel {
+impl<T: Real> crate::AnyModel<T> {
     /// The model for `p`: the paper's [`crate::Model`] when `p` has none of
     /// the general model's extras (c_x = I_xz = J_r = 0, N = 1), so that such
     /// a robot computes exactly what the paper model computes, and the
     /// general [`Model`] otherwise.
-    pub fn new(p: &Params) -> Result<crate::AnyModel, crate::ParamError> {
+    pub fn new(p: &Params<T>) -> Result<crate::AnyModel<T>, crate::ParamError> {
         p.validate()?;
         if is_paper_model(p) {
             Ok(crate::AnyModel::Paper(crate::Model::new(&p.paper())?))
@@ -45,6 +46,9 @@ impl crate::AnyModel {
 
 /// Whether `p` is the paper model's case: c_x = I_xz = J_r = 0 and N = 1.
 #[must_use]
-pub fn is_paper_model(p: &Params) -> bool {
-    p.c_x == 0.0 && p.i_xz == 0.0 && p.rotor_inertia == 0.0 && p.gear_ratio == 1.0
+pub fn is_paper_model<T: Real>(p: &Params<T>) -> bool {
+    p.c_x == T::zero()
+        && p.i_xz == T::zero()
+        && p.rotor_inertia == T::zero()
+        && p.gear_ratio == T::one()
 }

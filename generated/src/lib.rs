@@ -32,6 +32,7 @@
 mod gen;
 pub mod general;
 pub mod motor;
+pub mod real;
 mod runtime;
 pub mod sensors;
 
@@ -39,5 +40,6 @@ pub use gen::dynamics::{AnyModel, Dynamics};
 pub use gen::kernels;
 pub use gen::paper::*;
 pub use motor::{Motor, MotorError, Voltages};
+pub use real::Real;
 pub use runtime::{LinearizeError, ParamError, State, Torques, EQUILIBRIUM_TOLERANCE};
 pub use sensors::{ImuMount, ImuReading, MountError};

@@ -8,21 +8,23 @@ use core::fmt;
 
 use nalgebra::SVector;
 
+use crate::real::{convert, Real};
+
 /// The motors' terminal voltages `[V_r, V_l]`, V.
-pub type Voltages = SVector<f64, 2>;
+pub type Voltages<T = f64> = SVector<T, 2>;
 
 /// One motor's constants; both wheels have the same motor. SI units.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Motor {
+pub struct Motor<T = f64> {
     /// R_m: the winding's resistance, Ω.
-    pub resistance: f64,
+    pub resistance: T,
     /// k_t: the torque constant at the rotor, N m/A.
-    pub torque_constant: f64,
+    pub torque_constant: T,
     /// k_e: the back-EMF constant at the rotor, V s/rad (equal to k_t in SI
     /// units for an ideal motor; datasheets list both).
-    pub back_emf_constant: f64,
+    pub back_emf_constant: T,
     /// The supply voltage: the driver commands V in [−supply, supply], V.
-    pub supply_voltage: f64,
+    pub supply_voltage: T,
 }
 
 /// A motor constant out of its range.
@@ -100,19 +102,6 @@ impl Motor {
         Ok(())
     }
 
-    /// The voltages limited to the supply, each to [−supply, supply]; a NaN
-    /// voltage becomes 0 (the driver's safe output).
-    #[must_use]
-    pub fn limit(&self, voltages: &Voltages) -> Voltages {
-        voltages.map(|v| {
-            if v.is_nan() {
-                0.0
-            } else {
-                v.clamp(-self.supply_voltage, self.supply_voltage)
-            }
-        })
-    }
-
     /// The torque at the wheel at stall (zero axle rate) and full supply,
     /// N k_t V_s / R_m, N m, for a gear ratio N.
     #[must_use]
@@ -125,5 +114,31 @@ impl Motor {
     #[must_use]
     pub fn back_emf_damping(&self, gear_ratio: f64) -> f64 {
         gear_ratio * gear_ratio * self.torque_constant * self.back_emf_constant / self.resistance
+    }
+}
+
+impl<T: Real> Motor<T> {
+    /// The constants in another precision (rounded to nearest into f32).
+    #[must_use]
+    pub fn cast<U: Real>(&self) -> Motor<U> {
+        Motor {
+            resistance: convert(self.resistance),
+            torque_constant: convert(self.torque_constant),
+            back_emf_constant: convert(self.back_emf_constant),
+            supply_voltage: convert(self.supply_voltage),
+        }
+    }
+
+    /// The voltages limited to the supply, each to [−supply, supply]; a NaN
+    /// voltage becomes 0 (the driver's safe output).
+    #[must_use]
+    pub fn limit(&self, voltages: &Voltages<T>) -> Voltages<T> {
+        voltages.map(|v| {
+            if v.to_f64().is_nan() {
+                T::zero()
+            } else {
+                v.clamp(-self.supply_voltage, self.supply_voltage)
+            }
+        })
     }
 }

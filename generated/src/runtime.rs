@@ -7,6 +7,7 @@ use core::fmt;
 
 use nalgebra::{SMatrix, SVector};
 
+use crate::real::Real;
 use crate::STATE_NAMES;
 
 /// A parameter outside its accepted range.
@@ -31,12 +32,13 @@ impl fmt::Display for ParamError {
 impl core::error::Error for ParamError {}
 /// The state x = [x_o, y_o, θ, α, α̇, v, θ̇] of (12): position of O (m), yaw θ
 /// (rad), pitch α (rad), pitch rate (rad/s), heading speed (m/s), yaw rate (rad/s).
-pub type State = SVector<f64, 7>;
+pub type State<T = f64> = SVector<T, 7>;
 /// The motor torques u = [τ_r, τ_l], N m.
-pub type Torques = SVector<f64, 2>;
+pub type Torques<T = f64> = SVector<T, 2>;
 /// The largest |residual| of a rate that `linearize` accepts as zero, in
-/// the row's SI unit (rad/s, rad/s², m/s²).
-pub const EQUILIBRIUM_TOLERANCE: f64 = 1e-9;
+/// the row's SI unit (rad/s, rad/s², m/s²), in f64; in f32 it is
+/// [`Real::EQUILIBRIUM_TOLERANCE`] of f32.
+pub const EQUILIBRIUM_TOLERANCE: f64 = <f64 as Real>::EQUILIBRIUM_TOLERANCE;
 /// Why `linearize` refused a state and input.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LinearizeError {
@@ -80,12 +82,12 @@ impl fmt::Display for LinearizeError {
     }
 }
 impl core::error::Error for LinearizeError {}
-pub(crate) fn check_finite(x: &State, u: &Torques) -> Result<(), LinearizeError> {
+pub(crate) fn check_finite<T: Real>(x: &State<T>, u: &Torques<T>) -> Result<(), LinearizeError> {
     for (name, value) in STATE_NAMES.iter().zip(x.iter()) {
         if !value.is_finite() {
             return Err(LinearizeError::NonFinite {
                 name,
-                value: *value,
+                value: value.to_f64(),
             });
         }
     }
@@ -93,49 +95,50 @@ pub(crate) fn check_finite(x: &State, u: &Torques) -> Result<(), LinearizeError>
         if !value.is_finite() {
             return Err(LinearizeError::NonFinite {
                 name,
-                value: *value,
+                value: value.to_f64(),
             });
         }
     }
     Ok(())
 }
 /// Every row of ẋ but the position's is zero within the tolerance.
-pub(crate) fn check_equilibrium(rate: &[f64; 7]) -> Result<(), LinearizeError> {
+pub(crate) fn check_equilibrium<T: Real>(rate: &[T; 7]) -> Result<(), LinearizeError> {
     for (row, residual) in STATE_NAMES.iter().zip(rate.iter()).skip(2) {
-        if residual.is_nan() || residual.abs() > EQUILIBRIUM_TOLERANCE {
+        let residual = residual.to_f64();
+        if residual.is_nan() || residual.abs() > T::EQUILIBRIUM_TOLERANCE {
             return Err(LinearizeError::NotAnEquilibrium {
                 row,
-                residual: *residual,
-                tolerance: EQUILIBRIUM_TOLERANCE,
+                residual,
+                tolerance: T::EQUILIBRIUM_TOLERANCE,
             });
         }
     }
     Ok(())
 }
 /// The reduced equations (11) at a state: M_r ν̇ = B_r τ − h_r.
-pub(crate) struct Reduced {
+pub(crate) struct Reduced<T: Real> {
     /// M_r = Sᵀ M S, symmetric positive definite.
-    pub(crate) mass: SMatrix<f64, 3, 3>,
+    pub(crate) mass: SMatrix<T, 3, 3>,
     /// h_r = Sᵀ(M Ṡ ν + V).
-    pub(crate) bias: SVector<f64, 3>,
+    pub(crate) bias: SVector<T, 3>,
     /// B_r = Sᵀ E.
-    pub(crate) input: SMatrix<f64, 3, 2>,
+    pub(crate) input: SMatrix<T, 3, 2>,
 }
 /// The reduced equations from the `reduced_terms` kernel's outputs.
-pub(crate) fn reduced(o: &[f64; 18]) -> Reduced {
+pub(crate) fn reduced<T: Real>(o: &[T; 18]) -> Reduced<T> {
     Reduced {
-        mass: SMatrix::<f64, 3, 3>::from_fn(|i, j| o[3 * i + j]),
-        bias: SVector::<f64, 3>::new(o[9], o[10], o[11]),
-        input: SMatrix::<f64, 3, 2>::from_fn(|i, j| o[12 + 2 * i + j]),
+        mass: SMatrix::<T, 3, 3>::from_fn(|i, j| o[3 * i + j]),
+        bias: SVector::<T, 3>::new(o[9], o[10], o[11]),
+        input: SMatrix::<T, 3, 2>::from_fn(|i, j| o[12 + 2 * i + j]),
     }
 }
 /// M_r⁻¹ rhs, by the adjugate (M_r is symmetric positive definite, the
 /// kinetic energy's matrix, for parameters that pass `Params::validate`;
 /// otherwise the result may be infinite or NaN).
-pub(crate) fn solve<const C: usize>(
-    m: &SMatrix<f64, 3, 3>,
-    rhs: &SMatrix<f64, 3, C>,
-) -> SMatrix<f64, 3, C> {
+pub(crate) fn solve<T: Real, const C: usize>(
+    m: &SMatrix<T, 3, 3>,
+    rhs: &SMatrix<T, 3, C>,
+) -> SMatrix<T, 3, C> {
     let cofactor = |i: usize, j: usize| {
         let (r0, r1) = ((i + 1) % 3, (i + 2) % 3);
         let (c0, c1) = ((j + 1) % 3, (j + 2) % 3);
@@ -143,19 +146,19 @@ pub(crate) fn solve<const C: usize>(
     };
     let determinant =
         m[(0, 0)] * cofactor(0, 0) + m[(0, 1)] * cofactor(0, 1) + m[(0, 2)] * cofactor(0, 2);
-    let reciprocal = 1.0 / determinant;
-    let inverse = SMatrix::<f64, 3, 3>::from_fn(|i, j| cofactor(j, i) * reciprocal);
+    let reciprocal = T::one() / determinant;
+    let inverse = SMatrix::<T, 3, 3>::from_fn(|i, j| cofactor(j, i) * reciprocal);
     inverse * rhs
 }
 /// ν̇ = M_r⁻¹ (B_r τ − h_r), the reduced accelerations [α̈, v̇, θ̈] of (11).
-pub(crate) fn reduced_accelerations(r: &Reduced, u: &Torques) -> [f64; 3] {
+pub(crate) fn reduced_accelerations<T: Real>(r: &Reduced<T>, u: &Torques<T>) -> [T; 3] {
     let acceleration = solve(&r.mass, &(r.input * u - r.bias));
     [acceleration[0], acceleration[1], acceleration[2]]
 }
 /// ẋ of (13) from the kinematic rows and the reduced equations.
-pub(crate) fn rate(kinematics: &[f64; 4], r: &Reduced, u: &Torques) -> State {
+pub(crate) fn rate<T: Real>(kinematics: &[T; 4], r: &Reduced<T>, u: &Torques<T>) -> State<T> {
     let acceleration = solve(&r.mass, &(r.input * u - r.bias));
-    State::from_fn(|i, _| {
+    State::<T>::from_fn(|i, _| {
         if i < 4 {
             kinematics[i]
         } else {
@@ -167,16 +170,16 @@ pub(crate) fn rate(kinematics: &[f64; 4], r: &Reduced, u: &Torques) -> State {
 /// differentiating M_r ν̇ = B_r τ − h_r by x_j gives
 /// M_r ∂ν̇/∂x_j = ∂B_r/∂x_j τ − ∂h_r/∂x_j − ∂M_r/∂x_j ν̇, where M_r and B_r
 /// depend on α alone; ∂ν̇/∂u = M_r⁻¹ B_r.
-pub(crate) fn assemble_jacobians(
-    r: &Reduced,
-    d: &[f64; 36],
-    kinematics: &[f64; 28],
-    u: &Torques,
-) -> (SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>) {
+pub(crate) fn assemble_jacobians<T: Real>(
+    r: &Reduced<T>,
+    d: &[T; 36],
+    kinematics: &[T; 28],
+    u: &Torques<T>,
+) -> (SMatrix<T, 7, 7>, SMatrix<T, 7, 2>) {
     let acceleration = solve(&r.mass, &(r.input * u - r.bias));
-    let mass_by_alpha = SMatrix::<f64, 3, 3>::from_fn(|i, j| d[3 * i + j]);
-    let bias_by_state = SMatrix::<f64, 3, 7>::from_fn(|i, j| d[9 + 7 * i + j]);
-    let input_by_alpha = SMatrix::<f64, 3, 2>::from_fn(|i, j| d[30 + 2 * i + j]);
+    let mass_by_alpha = SMatrix::<T, 3, 3>::from_fn(|i, j| d[3 * i + j]);
+    let bias_by_state = SMatrix::<T, 3, 7>::from_fn(|i, j| d[9 + 7 * i + j]);
+    let input_by_alpha = SMatrix::<T, 3, 2>::from_fn(|i, j| d[30 + 2 * i + j]);
     let mut rhs = -bias_by_state;
     let alpha_terms = input_by_alpha * u - mass_by_alpha * acceleration;
     for i in 0..3 {
@@ -185,30 +188,24 @@ pub(crate) fn assemble_jacobians(
     let lower = solve(&r.mass, &rhs);
     let input = solve(&r.mass, &r.input);
     (
-        SMatrix::<f64, 7, 7>::from_fn(|i, j| {
+        SMatrix::<T, 7, 7>::from_fn(|i, j| {
             if i < 4 {
                 kinematics[7 * i + j]
             } else {
                 lower[(i - 4, j)]
             }
         }),
-        SMatrix::<f64, 7, 2>::from_fn(|i, j| if i < 4 { 0.0 } else { input[(i - 4, j)] }),
+        SMatrix::<T, 7, 2>::from_fn(|i, j| if i < 4 { T::zero() } else { input[(i - 4, j)] }),
     )
 }
+/// The cosine: std's with std, libm's without (nalgebra's `RealField`).
 #[inline]
-pub(crate) fn cos(angle: f64) -> f64 {
-    #[cfg(feature = "std")]
-    {
-        angle.cos()
-    }
-    #[cfg(not(feature = "std"))]
-    {
-        libm::cos(angle)
-    }
+pub(crate) fn cos<T: Real>(angle: T) -> T {
+    angle.cos()
 }
 /// libm's `sincos` with and without std: one range reduction for both
 /// (std's `sin_cos` makes two calls).
 #[inline]
-pub(crate) fn sin_cos(angle: f64) -> (f64, f64) {
-    libm::sincos(angle)
+pub(crate) fn sin_cos<T: Real>(angle: T) -> (T, T) {
+    angle.sine_cosine()
 }

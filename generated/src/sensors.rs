@@ -9,16 +9,17 @@ use core::fmt;
 
 use nalgebra::{SMatrix, Vector3};
 
+use crate::real::{convert, Real};
 use crate::state;
 
 /// Where the IMU is fixed on the body: at (x, 0, z) in the body frame B from
 /// O, the axle's midpoint, in m.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ImuMount {
+pub struct ImuMount<T = f64> {
     /// Along the body's x axis (forward), m.
-    pub x: f64,
+    pub x: T,
     /// Along the body's z axis (up the body from the axle), m.
-    pub z: f64,
+    pub z: T,
 }
 
 /// The accepted magnitude of a mount coordinate, m.
@@ -58,20 +59,31 @@ impl ImuMount {
     }
 }
 
-/// What an IMU on the body reads, in the body frame B.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ImuReading {
-    /// The gyro: the body's angular velocity, rad/s.
-    pub angular_velocity: Vector3<f64>,
-    /// The accelerometer: the specific force at the mount (its acceleration
-    /// minus gravity), m/s².
-    pub specific_force: Vector3<f64>,
+impl<T: Real> ImuMount<T> {
+    /// The mount in another precision (rounded to nearest into f32).
+    #[must_use]
+    pub fn cast<U: Real>(&self) -> ImuMount<U> {
+        ImuMount {
+            x: convert(self.x),
+            z: convert(self.z),
+        }
+    }
 }
 
-impl ImuReading {
+/// What an IMU on the body reads, in the body frame B.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ImuReading<T: Real = f64> {
+    /// The gyro: the body's angular velocity, rad/s.
+    pub angular_velocity: Vector3<T>,
+    /// The accelerometer: the specific force at the mount (its acceleration
+    /// minus gravity), m/s².
+    pub specific_force: Vector3<T>,
+}
+
+impl<T: Real> ImuReading<T> {
     /// The reading from the `imu_terms` kernel's outputs.
     #[must_use]
-    pub fn from_terms(o: &[f64; 6]) -> ImuReading {
+    pub fn from_terms(o: &[T; 6]) -> ImuReading<T> {
         ImuReading {
             angular_velocity: Vector3::new(o[0], o[1], o[2]),
             specific_force: Vector3::new(o[3], o[4], o[5]),
@@ -81,7 +93,7 @@ impl ImuReading {
     /// The six values [angular velocity; specific force], the rows of
     /// `imu_jacobians`.
     #[must_use]
-    pub fn to_array(&self) -> [f64; 6] {
+    pub fn to_array(&self) -> [T; 6] {
         let (w, f) = (self.angular_velocity, self.specific_force);
         [w[0], w[1], w[2], f[0], f[1], f[2]]
     }
@@ -99,12 +111,12 @@ const IMU_STATE_COLUMNS: [usize; 4] = [
 /// (∂h/∂x, ∂h/∂u) from the reading's derivatives (`imu_derivatives`: by
 /// (α, α̇, v, θ̇), then by ν̇) and the dynamics' Jacobians (A, B): by the
 /// chain rule, ∂h/∂x = ∂h/∂x|ν̇ + ∂h/∂ν̇ A[5..7] and ∂h/∂u = ∂h/∂ν̇ B[5..7].
-pub(crate) fn assemble_imu_jacobians(
-    d: &[f64; 42],
-    a: &SMatrix<f64, 7, 7>,
-    b: &SMatrix<f64, 7, 2>,
-) -> (SMatrix<f64, 6, 7>, SMatrix<f64, 6, 2>) {
-    let by_acceleration = SMatrix::<f64, 6, 3>::from_fn(|i, j| d[24 + 3 * i + j]);
+pub(crate) fn assemble_imu_jacobians<T: Real>(
+    d: &[T; 42],
+    a: &SMatrix<T, 7, 7>,
+    b: &SMatrix<T, 7, 2>,
+) -> (SMatrix<T, 6, 7>, SMatrix<T, 6, 2>) {
+    let by_acceleration = SMatrix::<T, 6, 3>::from_fn(|i, j| d[24 + 3 * i + j]);
     let mut by_state = by_acceleration * a.fixed_rows::<3>(4);
     for i in 0..6 {
         for (k, column) in IMU_STATE_COLUMNS.iter().enumerate() {

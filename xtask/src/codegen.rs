@@ -353,10 +353,8 @@ fn emit_kernel(spec: &KernelSpec, variant: Variant) -> Result<(TokenStream, Kern
             }
         })
         .collect();
-    let argument_list: Vec<TokenStream> = argument_names
-        .iter()
-        .map(|name| quote!(#name: f64))
-        .collect();
+    let argument_list: Vec<TokenStream> =
+        argument_names.iter().map(|name| quote!(#name: T)).collect();
     let count = proc_macro2::Literal::usize_unsuffixed(spec.outputs.len());
     let stored = proc_macro2::Literal::usize_unsuffixed(body.precomputed.len());
     let precompute = ident(&format!("{name}_precompute"));
@@ -402,14 +400,14 @@ fn emit_kernel(spec: &KernelSpec, variant: Variant) -> Result<(TokenStream, Kern
         #doc
         #[inline]
         #[must_use]
-        pub fn #name(p: &Params, #(#argument_list),*) -> [f64; #count] {
+        pub fn #name<T: Real>(p: &Params<T>, #(#argument_list),*) -> [T; #count] {
             #with(&#precompute(p), #(#argument_names),*)
         }
 
         #precompute_doc
         #[inline]
         #[must_use]
-        pub fn #precompute(#p: &Params) -> [f64; #stored] {
+        pub fn #precompute<T: Real>(#p: &Params<T>) -> [T; #stored] {
             #(#parameter_bindings)*
             #(#precompute_statements)*
             [#(#precomputed),*]
@@ -418,7 +416,7 @@ fn emit_kernel(spec: &KernelSpec, variant: Variant) -> Result<(TokenStream, Kern
         #with_doc
         #[inline]
         #[must_use]
-        pub fn #with(#c: &[f64; #stored], #(#argument_list),*) -> [f64; #count] {
+        pub fn #with<T: Real>(#c: &[T; #stored], #(#argument_list),*) -> [T; #count] {
             #(#statements)*
             [#(#outputs),*]
         }
@@ -533,8 +531,12 @@ pub fn generate() -> Result<Generation, String> {
             //! forms: `name(p, …)`, and `name_precompute(p)` (the values that depend on
             //! the parameters only) with `name_with(c, …)` (the rest of one call). The
             //! functions of the module above wrap them with the types of the public API.
+            //!
+            //! Every kernel is generic over the float type `T: Real` (f64 or f32); each
+            //! constant is written in f64 and rounded once to `T` by `T::constant`.
             #![allow(clippy::all, clippy::pedantic)]
             use #params;
+            use crate::Real;
             #(#kernel_tokens)*
         });
     }

@@ -88,7 +88,9 @@ fn ident(name: &str) -> Ident {
     Ident::new(name, Span::call_site())
 }
 
-/// A floating-point literal with a stable spelling (`2.0`, `-0.5`).
+/// A constant of the kernels' float type `T: Real`, from a literal with a
+/// stable spelling (`T::constant(2.0)`, `T::constant(-0.5)`): the value in
+/// f64, rounded once to nearest in f32.
 fn float_literal(value: f64) -> Result<TokenStream, String> {
     if !value.is_finite() {
         return Err(format!(
@@ -97,16 +99,16 @@ fn float_literal(value: f64) -> Result<TokenStream, String> {
     }
     let literal = Literal::f64_unsuffixed(value.abs());
     Ok(if value < 0.0 {
-        quote!(-#literal)
+        quote!(T::constant(-#literal))
     } else {
-        quote!(#literal)
+        quote!(T::constant(#literal))
     })
 }
 
 /// `a * b * c` from the factors (at least one).
 fn product_of(factors: &[TokenStream]) -> TokenStream {
     let mut iter = factors.iter();
-    let mut product = iter.next().cloned().unwrap_or_else(|| quote!(1.0));
+    let mut product = iter.next().cloned().unwrap_or_else(|| quote!(T::one()));
     for factor in iter {
         product = quote!(#product * #factor);
     }
@@ -116,7 +118,7 @@ fn product_of(factors: &[TokenStream]) -> TokenStream {
 /// `a + b + c` from the terms (at least one).
 fn sum_of(terms: &[TokenStream]) -> TokenStream {
     let mut iter = terms.iter();
-    let mut sum = iter.next().cloned().unwrap_or_else(|| quote!(0.0));
+    let mut sum = iter.next().cloned().unwrap_or_else(|| quote!(T::zero()));
     for term in iter {
         sum = quote!(#sum + #term);
     }
@@ -479,7 +481,7 @@ fn emit(
                     };
                     if exponent < 0 {
                         count.divisions += 1;
-                        (destination, quote!(1.0 / #product))
+                        (destination, quote!(T::one() / #product))
                     } else {
                         (destination, product)
                     }

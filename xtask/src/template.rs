@@ -64,14 +64,14 @@ fn wrappers() -> Vec<Wrapper> {
         Wrapper {
             name: "f2",
             doc: "f₂(x): rows 5–7 of the drift f of (13), i.e. [α̈, v̇, θ̈] at zero torque.",
-            inputs: quote!(x: &State),
-            output: quote!(SVector<f64, 3>),
+            inputs: quote!(x: &State<T>),
+            output: quote!(SVector<T, 3>),
             body: |call| {
                 let o = k(call, Kernel::F2, &[]);
                 quote! {
                     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
                     let o = #o;
-                    SVector::<f64, 3>::new(o[0], o[1], o[2])
+                    SVector::<T, 3>::new(o[0], o[1], o[2])
                 }
             },
             general: Some(
@@ -88,14 +88,14 @@ fn wrappers() -> Vec<Wrapper> {
         Wrapper {
             name: "g",
             doc: "Rows 5–7 of g(x) of (13); columns τ_r and τ_l.",
-            inputs: quote!(x: &State),
-            output: quote!(SMatrix<f64, 3, 2>),
+            inputs: quote!(x: &State<T>),
+            output: quote!(SMatrix<T, 3, 2>),
             body: |call| {
                 let o = k(call, Kernel::G, &[]);
                 quote! {
                     let cos_alpha = cos(x[state::PITCH]);
                     let o = #o;
-                    SMatrix::<f64, 3, 2>::new(o[0], o[1], o[2], o[3], o[4], o[5])
+                    SMatrix::<T, 3, 2>::new(o[0], o[1], o[2], o[3], o[4], o[5])
                 }
             },
             general: Some(
@@ -112,16 +112,16 @@ fn wrappers() -> Vec<Wrapper> {
         Wrapper {
             name: "f2_and_g",
             doc: "f₂(x) and rows 5–7 of g(x) together, sharing one `sin_cos` and every\ncommon subexpression.",
-            inputs: quote!(x: &State),
-            output: quote!((SVector<f64, 3>, SMatrix<f64, 3, 2>)),
+            inputs: quote!(x: &State<T>),
+            output: quote!((SVector<T, 3>, SMatrix<T, 3, 2>)),
             body: |call| {
                 let o = k(call, Kernel::F2AndG, &[]);
                 quote! {
                     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
                     let o = #o;
                     (
-                        SVector::<f64, 3>::new(o[0], o[1], o[2]),
-                        SMatrix::<f64, 3, 2>::new(o[3], o[4], o[5], o[6], o[7], o[8]),
+                        SVector::<T, 3>::new(o[0], o[1], o[2]),
+                        SMatrix::<T, 3, 2>::new(o[3], o[4], o[5], o[6], o[7], o[8]),
                     )
                 }
             },
@@ -131,11 +131,11 @@ fn wrappers() -> Vec<Wrapper> {
                     quote! {
                         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
                         let r = reduced(&#r);
-                        let rhs = SMatrix::<f64, 3, 3>::from_fn(|i, j| if j == 0 { -r.bias[i] } else { r.input[(i, j - 1)] });
+                        let rhs = SMatrix::<T, 3, 3>::from_fn(|i, j| if j == 0 { -r.bias[i] } else { r.input[(i, j - 1)] });
                         let o = solve(&r.mass, &rhs);
                         (
-                            SVector::<f64, 3>::new(o[(0, 0)], o[(1, 0)], o[(2, 0)]),
-                            SMatrix::<f64, 3, 2>::from_fn(|i, j| o[(i, j + 1)]),
+                            SVector::<T, 3>::new(o[(0, 0)], o[(1, 0)], o[(2, 0)]),
+                            SMatrix::<T, 3, 2>::from_fn(|i, j| o[(i, j + 1)]),
                         )
                     }
                 },
@@ -144,14 +144,14 @@ fn wrappers() -> Vec<Wrapper> {
         Wrapper {
             name: "state_derivative",
             doc: "ẋ = f(x) + g(x) u of (13).",
-            inputs: quote!(x: &State, u: &Torques),
-            output: quote!(State),
+            inputs: quote!(x: &State<T>, u: &Torques<T>),
+            output: quote!(State<T>),
             body: |call| {
                 let o = k(call, Kernel::StateDerivative, &[]);
                 quote! {
                     let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
                     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-                    State::from(#o)
+                    State::<T>::from(#o)
                 }
             },
             general: Some(
@@ -169,8 +169,8 @@ fn wrappers() -> Vec<Wrapper> {
         Wrapper {
             name: "jacobians",
             doc: "The exact Jacobians (∂ẋ/∂x, ∂ẋ/∂u) of ẋ = f(x) + g(x) u (13) at (x, u).\n\nThe symbolic derivatives of the reduced equations (11) and of the\nkinematic rows are emitted as kernels; differentiating M_r ν̇ = B_r τ − h_r\ngives M_r ∂ν̇/∂x_j = ∂B_r/∂x_j τ − ∂h_r/∂x_j − ∂M_r/∂x_j ν̇, solved here\n(exact up to rounding, no finite differences). ∂ẋ/∂u = g(x).",
-            inputs: quote!(x: &State, u: &Torques),
-            output: quote!((SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>)),
+            inputs: quote!(x: &State<T>, u: &Torques<T>),
+            output: quote!((SMatrix<T, 7, 7>, SMatrix<T, 7, 2>)),
             body: |call| {
                     let r = k(call, Kernel::ReducedTerms, &[]);
                     let d = k(call, Kernel::ReducedDerivatives, &[]);
@@ -186,8 +186,8 @@ fn wrappers() -> Vec<Wrapper> {
         Wrapper {
             name: "linearize",
             doc: "The linearization (A, B) = (∂ẋ/∂x, ∂ẋ/∂u) at an equilibrium (x_eq, u_eq).\n\nThe state must be an equilibrium of every row but the position's: θ̇, α̇,\nα̈, v̇ and θ̈ within [`EQUILIBRIUM_TOLERANCE`]. The position (x_o, y_o) may\nmove: f and g do not depend on it, so a straight motion at constant speed\n(θ̇ = 0, v ≠ 0) is a relative equilibrium whose linearization is the same\nat every point of its path. Otherwise the error names the first row that is\nnot at rest and its residual.",
-            inputs: quote!(x_eq: &State, u_eq: &Torques),
-            output: quote!(Result<(SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>), LinearizeError>),
+            inputs: quote!(x_eq: &State<T>, u_eq: &Torques<T>),
+            output: quote!(Result<(SMatrix<T, 7, 7>, SMatrix<T, 7, 2>), LinearizeError>),
             body: |call| {
                     let r = k(call, Kernel::ReducedTerms, &[]);
                     let q = k(call, Kernel::Kinematics, &[]);
@@ -209,8 +209,8 @@ fn wrappers() -> Vec<Wrapper> {
         Wrapper {
             name: "d_alpha",
             doc: "D_α(α) of (80).",
-            inputs: quote!(alpha: f64),
-            output: quote!(f64),
+            inputs: quote!(alpha: T),
+            output: quote!(T),
             body: |call| {
                 let o = k(call, Kernel::DAlpha, &[]);
                 quote! {
@@ -223,8 +223,8 @@ fn wrappers() -> Vec<Wrapper> {
         Wrapper {
             name: "g_alpha",
             doc: "G_α(α) of (81).",
-            inputs: quote!(alpha: f64),
-            output: quote!(f64),
+            inputs: quote!(alpha: T),
+            output: quote!(T),
             body: |call| {
                 let o = k(call, Kernel::GAlpha, &[]);
                 quote! {
@@ -237,8 +237,8 @@ fn wrappers() -> Vec<Wrapper> {
         Wrapper {
             name: "g1_pitch_and_speed",
             doc: "(g₁[5], g₁[6]) of (26)–(27) at pitch α: α̈ and v̇ per unit v₁ after (23).",
-            inputs: quote!(alpha: f64),
-            output: quote!((f64, f64)),
+            inputs: quote!(alpha: T),
+            output: quote!((T, T)),
             body: |call| {
                 let o = k(call, Kernel::G1PitchAndSpeed, &[]);
                 quote! {
@@ -252,8 +252,8 @@ fn wrappers() -> Vec<Wrapper> {
         Wrapper {
             name: "f_ss",
             doc: "f_ss(α, θ̇) of (61): the steady heading acceleration at pitch α and yaw rate θ̇.",
-            inputs: quote!(alpha: f64, theta_dot: f64),
-            output: quote!(f64),
+            inputs: quote!(alpha: T, theta_dot: T),
+            output: quote!(T),
             body: |call| {
                 let o = k(call, Kernel::FSs, &[(THETA_DOT, quote!(theta_dot))]);
                 quote! {
@@ -263,7 +263,7 @@ fn wrappers() -> Vec<Wrapper> {
             },
             general: Some(
                 |call| {
-                    let r = k(call, Kernel::ReducedTerms, &[(ALPHA_DOT, quote!(0.0)), (V, quote!(0.0)), (THETA_DOT, quote!(theta_dot))]);
+                    let r = k(call, Kernel::ReducedTerms, &[(ALPHA_DOT, quote!(T::zero())), (V, quote!(T::zero())), (THETA_DOT, quote!(theta_dot))]);
                     let g1 = k(call, Kernel::G1PitchAndSpeed, &[]);
                     quote! {
                         // f_ss does not depend on v (its kernel in expanded form
@@ -280,13 +280,13 @@ fn wrappers() -> Vec<Wrapper> {
         Wrapper {
             name: "v_from_w",
             doc: "(v₁, v₂) from the linearized inputs w = (w₁, w₂), inverting (33)–(34).",
-            inputs: quote!(x: &State, w: &SVector<f64, 2>),
-            output: quote!(SVector<f64, 2>),
+            inputs: quote!(x: &State<T>, w: &SVector<T, 2>),
+            output: quote!(SVector<T, 2>),
             body: |call| {
                 let o = k(call, Kernel::VFromW, &[]);
                 quote! {
                     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-                    SVector::<f64, 2>::from(#o)
+                    SVector::<T, 2>::from(#o)
                 }
             },
             general: Some(
@@ -298,7 +298,7 @@ fn wrappers() -> Vec<Wrapper> {
                         let r = reduced(&#r);
                         let f2 = solve(&r.mass, &(-r.bias));
                         // (34): w₂ = f₂[1] + g₁[5] v₁; (33): w₁ = f₂[3] + v₂.
-                        SVector::<f64, 2>::new((w[1] - f2[0]) / #g1[0], w[0] - f2[2])
+                        SVector::<T, 2>::new((w[1] - f2[0]) / #g1[0], w[0] - f2[2])
                     }
                 },
             ),
@@ -306,13 +306,13 @@ fn wrappers() -> Vec<Wrapper> {
         Wrapper {
             name: "torques_from_v",
             doc: "(τ_r, τ_l) from (v₁, v₂) at pitch α, inverting the feedback (23).",
-            inputs: quote!(alpha: f64, v: &SVector<f64, 2>),
-            output: quote!(Torques),
+            inputs: quote!(alpha: T, v: &SVector<T, 2>),
+            output: quote!(Torques<T>),
             body: |call| {
                 let o = k(call, Kernel::TorquesFromV, &[]);
                 quote! {
                     let (sin_alpha, cos_alpha) = sin_cos(alpha);
-                    Torques::from(#o)
+                    Torques::<T>::from(#o)
                 }
             },
             general: None,
@@ -320,15 +320,15 @@ fn wrappers() -> Vec<Wrapper> {
         Wrapper {
             name: "torques_from_w",
             doc: "(τ_r, τ_l) that make θ̈ = w₁ and α̈ = w₂ (43)–(44): (33)–(34), then (23).\n\nTwo kernels in sequence, sharing one `sin_cos`: composing them costs\nfewer operations than the expanded composition.",
-            inputs: quote!(x: &State, w: &SVector<f64, 2>),
-            output: quote!(Torques),
+            inputs: quote!(x: &State<T>, w: &SVector<T, 2>),
+            output: quote!(Torques<T>),
             body: |call| {
                 let v = k(call, Kernel::VFromW, &[]);
                 let o = k(call, Kernel::TorquesFromV, &[]);
                 quote! {
                     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
                     let v = #v;
-                    Torques::from(#o)
+                    Torques::<T>::from(#o)
                 }
             },
             general: Some(
@@ -341,7 +341,7 @@ fn wrappers() -> Vec<Wrapper> {
                         let r = reduced(&#r);
                         let f2 = solve(&r.mass, &(-r.bias));
                         let v = [(w[1] - f2[0]) / #g1[0], w[0] - f2[2]];
-                        Torques::from(#o)
+                        Torques::<T>::from(#o)
                     }
                 },
             ),
@@ -349,13 +349,13 @@ fn wrappers() -> Vec<Wrapper> {
         Wrapper {
             name: "axle_rates",
             doc: "(ω_r, ω_l): each wheel's rate relative to the body, φ̇ − α̇, rad/s.\n\nThe motors' power is τ · ω, so a torque that acts between the\nbody and a wheel about the axle (a motor's, or axle friction's)\nenters (13) through g(x) exactly as the motor torques do.",
-            inputs: quote!(x: &State),
-            output: quote!(Torques),
+            inputs: quote!(x: &State<T>),
+            output: quote!(Torques<T>),
             body: |call| {
                 let o = k(call, Kernel::AxleRates, &[]);
                 quote! {
                     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-                    Torques::from(#o)
+                    Torques::<T>::from(#o)
                 }
             },
             general: None,
@@ -363,8 +363,8 @@ fn wrappers() -> Vec<Wrapper> {
         Wrapper {
             name: "imu",
             doc: "The reading of an IMU fixed to the body at `mount`, in the body frame B\n(x forward, y along the axle toward the left wheel, z along the body\nfrom O), at the state x with the torques u: the gyro's angular velocity\n(rad/s) and the accelerometer's specific force (m/s²), derived by\n`wip_derive::sensors`. The torques enter through the reduced\naccelerations ν̇ = (α̈, v̇, θ̈) of (13). Upright at rest with zero torque it\nreads (0, 0, 0) and (0, 0, g).",
-            inputs: quote!(mount: &ImuMount, x: &State, u: &Torques),
-            output: quote!(ImuReading),
+            inputs: quote!(mount: &ImuMount<T>, x: &State<T>, u: &Torques<T>),
+            output: quote!(ImuReading<T>),
             body: |call| {
                 let o = k(call, Kernel::F2AndG, &[]);
                 let h = k(call, Kernel::ImuTerms, &[]);
@@ -376,7 +376,7 @@ fn wrappers() -> Vec<Wrapper> {
                         o[1] + o[5] * u[input::RIGHT] + o[6] * u[input::LEFT],
                         o[2] + o[7] * u[input::RIGHT] + o[8] * u[input::LEFT],
                     ];
-                    ImuReading::from_terms(&#h)
+                    ImuReading::<T>::from_terms(&#h)
                 }
             },
             general: Some(
@@ -386,7 +386,7 @@ fn wrappers() -> Vec<Wrapper> {
                     quote! {
                         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
                         let acceleration = reduced_accelerations(&reduced(&#r), u);
-                        ImuReading::from_terms(&#h)
+                        ImuReading::<T>::from_terms(&#h)
                     }
                 },
             ),
@@ -394,8 +394,8 @@ fn wrappers() -> Vec<Wrapper> {
         Wrapper {
             name: "imu_jacobians",
             doc: "The exact Jacobians (∂h/∂x, ∂h/∂u) of the IMU's reading h = [angular\nvelocity; specific force] of [`imu`] at (x, u).\n\nThe reading's symbolic derivatives by the state and by the reduced\naccelerations ν̇ are emitted as a kernel; the chain rule through the\ndynamics' own Jacobians (see [`jacobians`]) gives\n∂h/∂x = ∂h/∂x|ν̇ + ∂h/∂ν̇ ∂ν̇/∂x and ∂h/∂u = ∂h/∂ν̇ ∂ν̇/∂u.",
-            inputs: quote!(mount: &ImuMount, x: &State, u: &Torques),
-            output: quote!((SMatrix<f64, 6, 7>, SMatrix<f64, 6, 2>)),
+            inputs: quote!(mount: &ImuMount<T>, x: &State<T>, u: &Torques<T>),
+            output: quote!((SMatrix<T, 6, 7>, SMatrix<T, 6, 2>)),
             body: |call| {
                 let r = k(call, Kernel::ReducedTerms, &[]);
                 let d = k(call, Kernel::ReducedDerivatives, &[]);
@@ -415,8 +415,8 @@ fn wrappers() -> Vec<Wrapper> {
         Wrapper {
             name: "total_energy",
             doc: "The total energy of the state, J, with the potential energy measured\nfrom the ground (the wheels' centres at height R).",
-            inputs: quote!(x: &State),
-            output: quote!(f64),
+            inputs: quote!(x: &State<T>),
+            output: quote!(T),
             body: |call| {
                 let o = k(call, Kernel::TotalEnergy, &[]);
                 quote! {
@@ -433,13 +433,13 @@ the terminal voltages `voltages` (V) and the state's rates: τ = N k_t (V −
 k_e N (φ̇ − α̇))/R_m (`wip_derive::motors`; the inductance is neglected).
 The voltages are taken as given: limit them to the supply first with
 [`Motor::limit`](crate::Motor::limit).",
-            inputs: quote!(motor: &Motor, x: &State, voltages: &Voltages),
-            output: quote!(Torques),
+            inputs: quote!(motor: &Motor<T>, x: &State<T>, voltages: &Voltages<T>),
+            output: quote!(Torques<T>),
             body: |call| {
                 let o = k(call, Kernel::MotorTorques, &[]);
                 quote! {
                     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-                    Torques::from(#o)
+                    Torques::<T>::from(#o)
                 }
             },
             general: None,
@@ -450,13 +450,13 @@ The voltages are taken as given: limit them to the supply first with
 torques u at the wheels at the state's rates: V = R_m τ/(N k_t) + k_e N
 (φ̇ − α̇), the exact inverse of `torques_from_voltages`. Not limited to the
 supply: [`Motor::limit`](crate::Motor::limit) does that.",
-            inputs: quote!(motor: &Motor, x: &State, u: &Torques),
-            output: quote!(Voltages),
+            inputs: quote!(motor: &Motor<T>, x: &State<T>, u: &Torques<T>),
+            output: quote!(Voltages<T>),
             body: |call| {
                 let o = k(call, Kernel::MotorVoltages, &[]);
                 quote! {
                     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-                    Voltages::from(#o)
+                    Voltages::<T>::from(#o)
                 }
             },
             general: None,
@@ -486,7 +486,7 @@ fn params_type(parameters: &[&Parameter], flavor: Flavor) -> TokenStream {
         .map(|p| {
             let doc = doc_attributes(&format!("{}: {}, {}.", p.symbol, p.doc, p.unit));
             let field = ident(p.field);
-            quote!(#doc pub #field: f64,)
+            quote!(#doc pub #field: T,)
         })
         .collect();
     let table: Vec<TokenStream> = parameters
@@ -504,19 +504,26 @@ fn params_type(parameters: &[&Parameter], flavor: Flavor) -> TokenStream {
             let name = p.field;
             let words = p.accepted.words();
             let accepted = match p.accepted {
-                Accepted::Positive => quote!(self.#field.is_finite() && self.#field > 0.0),
-                Accepted::NonNegative => quote!(self.#field.is_finite() && self.#field >= 0.0),
-                Accepted::Finite => quote!(self.#field.is_finite()),
-                Accepted::NonZero => quote!(self.#field.is_finite() && self.#field != 0.0),
+                Accepted::Positive => quote!(p.#field.is_finite() && p.#field > 0.0),
+                Accepted::NonNegative => quote!(p.#field.is_finite() && p.#field >= 0.0),
+                Accepted::Finite => quote!(p.#field.is_finite()),
+                Accepted::NonZero => quote!(p.#field.is_finite() && p.#field != 0.0),
             };
             quote! {
                 if !(#accepted) {
-                    return Err(ParamError { field: #name, value: self.#field, accepted: #words });
+                    return Err(ParamError { field: #name, value: p.#field, accepted: #words });
                 }
             }
         })
         .collect();
     let names: Vec<&str> = parameters.iter().map(|p| p.field).collect();
+    let casts: Vec<TokenStream> = parameters
+        .iter()
+        .map(|p| {
+            let field = ident(p.field);
+            quote!(#field: convert(self.#field),)
+        })
+        .collect();
     let count = Literal::usize_unsuffixed(names.len());
     let pairs: Vec<TokenStream> = parameters
         .iter()
@@ -546,10 +553,10 @@ fn params_type(parameters: &[&Parameter], flavor: Flavor) -> TokenStream {
             "The parameters of Table I with c_z = R, g = 9.81 m/s², c_x = I_xz = 0 and\nno rotor, J_r = 0, N = 1 (the paper model).",
             "Checks each field's range (masses, lengths and principal inertias finite\nand > 0, g and J_r finite and >= 0, c_x and I_xz finite, N finite and\n!= 0) and that the body's inertia tensor is positive definite\n(I_xz² < I_xx I_zz); the error names the first invalid field.",
             quote! {
-                if self.i_xz * self.i_xz >= self.i_xx * self.i_zz {
+                if p.i_xz * p.i_xz >= p.i_xx * p.i_zz {
                     return Err(ParamError {
                         field: "i_xz",
-                        value: self.i_xz,
+                        value: p.i_xz,
                         accepted: "finite with i_xz^2 < i_xx i_zz (a positive-definite inertia tensor)",
                     });
                 }
@@ -562,11 +569,11 @@ fn params_type(parameters: &[&Parameter], flavor: Flavor) -> TokenStream {
     quote! {
         #doc
         #[derive(Clone, Copy, Debug, PartialEq)]
-        pub struct Params {
+        pub struct Params<T = f64> {
             #(#fields)*
         }
 
-        impl Params {
+        impl Params<f64> {
             /// The fields' names, in declaration order (the order of
             /// [`Params::fields`] and [`Params::fields_mut`]).
             pub const FIELD_NAMES: [&str; #count] = [#(#names),*];
@@ -589,11 +596,24 @@ fn params_type(parameters: &[&Parameter], flavor: Flavor) -> TokenStream {
                 [#(#pairs)*]
             }
 
+        }
+
+        impl<T: Real> Params<T> {
             #validate_doc
+            ///
+            /// The checks run on the values in f64 (exact from f32).
             pub fn validate(&self) -> Result<(), ParamError> {
+                let p = self.cast::<f64>();
                 #(#checks)*
                 #extra
                 Ok(())
+            }
+
+            /// The parameters in another precision: each field through f64,
+            /// rounded to nearest into f32.
+            #[must_use]
+            pub fn cast<U: Real>(&self) -> Params<U> {
+                Params { #(#casts)* }
             }
         }
     }
@@ -670,7 +690,7 @@ fn functions_and_model(
         free.push(quote! {
             #doc
             #must_use
-            pub fn #name(p: &Params, #inputs) -> #output {
+            pub fn #name<T: Real>(p: &Params<T>, #inputs) -> #output {
                 #free_body
             }
         });
@@ -694,12 +714,12 @@ fn functions_and_model(
     }
     let trait_extras = match flavor {
         Flavor::Paper => quote! {
-            fn upright_pitch(&self) -> f64 { 0.0 }
-            fn general_params(&self) -> crate::general::Params { crate::general::Params::from(self.params) }
+            fn upright_pitch(&self) -> T { T::zero() }
+            fn general_params(&self) -> crate::general::Params<T> { crate::general::Params::from(self.params) }
         },
         Flavor::General => quote! {
-            fn upright_pitch(&self) -> f64 { crate::general::upright_pitch(&self.params) }
-            fn general_params(&self) -> crate::general::Params { self.params }
+            fn upright_pitch(&self) -> T { crate::general::upright_pitch(&self.params) }
+            fn general_params(&self) -> crate::general::Params<T> { self.params }
         },
     };
     if let Some(problem) = problem.into_inner() {
@@ -722,7 +742,7 @@ fn functions_and_model(
         .map(|(kernel, length)| {
             let field = ident(kernel.name());
             let length = Literal::usize_unsuffixed(*length);
-            quote!(#field: [f64; #length],)
+            quote!(#field: [T; #length],)
         })
         .collect();
     let initializers: Vec<TokenStream> = kernel_names
@@ -733,36 +753,57 @@ fn functions_and_model(
             quote!(#field: kernels::#precompute(p),)
         })
         .collect();
+    let casts: Vec<TokenStream> = kernel_names
+        .iter()
+        .map(|kernel| {
+            let field = ident(kernel.name());
+            quote!(#field: self.#field.map(convert),)
+        })
+        .collect();
     Ok(quote! {
         #(#free)*
 
         /// The model with every parameter-only subexpression of every kernel
         /// computed once, by [`Model::new`]: the same functions as the free
         /// functions of this module, as methods, with less work per call.
+        ///
+        /// `Model<f32>` computes in single precision. Built by
+        /// `Model::<f32>::new` its parameter-only values are computed in f32;
+        /// built by `Model::new(&p)?.cast::<f32>()` they are computed in f64
+        /// (once, at start-up) and each rounded once to f32, which keeps a
+        /// coefficient that cancels (such as I_zz − I_xx) to half an ulp.
         #[derive(Clone, Copy, Debug, PartialEq)]
-        pub struct Model {
-            params: Params,
+        pub struct Model<T: Real = f64> {
+            params: Params<T>,
             #(#fields)*
         }
 
-        impl Model {
+        impl<T: Real> Model<T> {
             /// Validates the parameters and precomputes every kernel's
-            /// parameter-only values.
-            pub fn new(p: &Params) -> Result<Model, ParamError> {
+            /// parameter-only values, in `T`.
+            pub fn new(p: &Params<T>) -> Result<Model<T>, ParamError> {
                 p.validate()?;
                 Ok(Model { params: *p, #(#initializers)* })
             }
 
             /// The parameters the model was built from.
             #[must_use]
-            pub fn params(&self) -> &Params {
+            pub fn params(&self) -> &Params<T> {
                 &self.params
+            }
+
+            /// The model in another precision: the parameters and every
+            /// precomputed value each rounded once (to nearest into f32),
+            /// not recomputed.
+            #[must_use]
+            pub fn cast<U: Real>(&self) -> Model<U> {
+                Model { params: self.params.cast(), #(#casts)* }
             }
 
             #(#methods)*
         }
 
-        impl crate::Dynamics for Model {
+        impl<T: Real> crate::Dynamics<T> for Model<T> {
             #trait_extras
             #(#trait_methods)*
         }
@@ -824,19 +865,19 @@ pub fn dynamics_rs() -> Result<TokenStream, String> {
 
         use crate::motor::{Motor, Voltages};
         use crate::sensors::{ImuMount, ImuReading};
-        use crate::{LinearizeError, State, Torques};
+        use crate::{LinearizeError, Real, State, Torques};
 
         /// A model of the robot's dynamics with its parameter-only values
         /// precomputed: [`crate::Model`] (the paper's) or
         /// [`crate::general::Model`] (the superset: c_x, I_xz, geared rotors).
         /// Every method is the model's own, documented at its free function.
-        pub trait Dynamics {
+        pub trait Dynamics<T: Real = f64> {
             /// The pitch at which the robot balances at rest (0 in the paper
             /// model; tan α = −c_x/c_z in the general one).
-            fn upright_pitch(&self) -> f64;
+            fn upright_pitch(&self) -> T;
             /// The parameters as the general model's (the paper model's with
             /// c_x = I_xz = J_r = 0, N = 1).
-            fn general_params(&self) -> crate::general::Params;
+            fn general_params(&self) -> crate::general::Params<T>;
             #(#declarations)*
         }
 
@@ -847,21 +888,32 @@ pub fn dynamics_rs() -> Result<TokenStream, String> {
         /// allocates, so neither is boxed.
         #[allow(clippy::large_enum_variant)]
         #[derive(Clone, Copy, Debug, PartialEq)]
-        pub enum AnyModel {
+        pub enum AnyModel<T: Real = f64> {
             /// The paper's model.
-            Paper(crate::Model),
+            Paper(crate::Model<T>),
             /// The general model.
-            General(crate::general::Model),
+            General(crate::general::Model<T>),
         }
 
-        impl Dynamics for AnyModel {
-            fn upright_pitch(&self) -> f64 {
+        impl<T: Real> AnyModel<T> {
+            /// The model in another precision (see [`crate::Model::cast`]).
+            #[must_use]
+            pub fn cast<U: Real>(&self) -> AnyModel<U> {
+                match self {
+                    AnyModel::Paper(model) => AnyModel::Paper(model.cast()),
+                    AnyModel::General(model) => AnyModel::General(model.cast()),
+                }
+            }
+        }
+
+        impl<T: Real> Dynamics<T> for AnyModel<T> {
+            fn upright_pitch(&self) -> T {
                 match self {
                     AnyModel::Paper(model) => model.upright_pitch(),
                     AnyModel::General(model) => model.upright_pitch(),
                 }
             }
-            fn general_params(&self) -> crate::general::Params {
+            fn general_params(&self) -> crate::general::Params<T> {
                 match self {
                     AnyModel::Paper(model) => model.general_params(),
                     AnyModel::General(model) => model.general_params(),
@@ -949,7 +1001,8 @@ pub fn paper_rs(
         use crate::runtime::{assemble_jacobians, check_equilibrium, check_finite, cos, rate, reduced, reduced_accelerations, sin_cos};
         use crate::motor::{Motor, Voltages};
         use crate::sensors::{assemble_imu_jacobians, ImuMount, ImuReading};
-        use crate::{LinearizeError, ParamError, State, Torques};
+        use crate::real::convert;
+        use crate::{LinearizeError, ParamError, Real, State, Torques};
 
         #params
 
@@ -982,7 +1035,7 @@ pub fn general_rs(
         .map(|p| {
             let field = ident(p.field);
             let value = Literal::f64_unsuffixed(p.table_i);
-            quote!(#field: #value,)
+            quote!(#field: T::constant(#value),)
         })
         .collect();
     Ok(quote! {
@@ -998,22 +1051,23 @@ pub fn general_rs(
         use crate::runtime::{assemble_jacobians, check_equilibrium, check_finite, rate, reduced, reduced_accelerations, sin_cos, solve};
         use crate::motor::{Motor, Voltages};
         use crate::sensors::{assemble_imu_jacobians, ImuMount, ImuReading};
-        use crate::{input, state, LinearizeError, ParamError, State, Torques};
+        use crate::real::convert;
+        use crate::{input, state, LinearizeError, ParamError, Real, State, Torques};
 
         #params
 
-        impl From<crate::Params> for Params {
+        impl<T: Real> From<crate::Params<T>> for Params<T> {
             /// The paper model's parameters with c_x = I_xz = 0 and a direct
             /// drive without rotor (J_r = 0, N = 1).
-            fn from(p: crate::Params) -> Params {
+            fn from(p: crate::Params<T>) -> Params<T> {
                 Params { #(#paper_fields)* #(#implied_fields)* }
             }
         }
 
-        impl Params {
+        impl<T: Real> Params<T> {
             /// The paper model's part: every field but c_x, I_xz, J_r and N.
             #[must_use]
-            pub fn paper(&self) -> crate::Params {
+            pub fn paper(&self) -> crate::Params<T> {
                 let p = self;
                 crate::Params { #(#paper_fields)* }
             }

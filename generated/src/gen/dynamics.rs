@@ -8,27 +8,27 @@
 use nalgebra::{SMatrix, SVector};
 use crate::motor::{Motor, Voltages};
 use crate::sensors::{ImuMount, ImuReading};
-use crate::{LinearizeError, State, Torques};
+use crate::{LinearizeError, Real, State, Torques};
 /// A model of the robot's dynamics with its parameter-only values
 /// precomputed: [`crate::Model`] (the paper's) or
 /// [`crate::general::Model`] (the superset: c_x, I_xz, geared rotors).
 /// Every method is the model's own, documented at its free function.
-pub trait Dynamics {
+pub trait Dynamics<T: Real = f64> {
     /// The pitch at which the robot balances at rest (0 in the paper
     /// model; tan α = −c_x/c_z in the general one).
-    fn upright_pitch(&self) -> f64;
+    fn upright_pitch(&self) -> T;
     /// The parameters as the general model's (the paper model's with
     /// c_x = I_xz = J_r = 0, N = 1).
-    fn general_params(&self) -> crate::general::Params;
+    fn general_params(&self) -> crate::general::Params<T>;
     /// f₂(x): rows 5–7 of the drift f of (13), i.e. [α̈, v̇, θ̈] at zero torque.
-    fn f2(&self, x: &State) -> SVector<f64, 3>;
+    fn f2(&self, x: &State<T>) -> SVector<T, 3>;
     /// Rows 5–7 of g(x) of (13); columns τ_r and τ_l.
-    fn g(&self, x: &State) -> SMatrix<f64, 3, 2>;
+    fn g(&self, x: &State<T>) -> SMatrix<T, 3, 2>;
     /// f₂(x) and rows 5–7 of g(x) together, sharing one `sin_cos` and every
     /// common subexpression.
-    fn f2_and_g(&self, x: &State) -> (SVector<f64, 3>, SMatrix<f64, 3, 2>);
+    fn f2_and_g(&self, x: &State<T>) -> (SVector<T, 3>, SMatrix<T, 3, 2>);
     /// ẋ = f(x) + g(x) u of (13).
-    fn state_derivative(&self, x: &State, u: &Torques) -> State;
+    fn state_derivative(&self, x: &State<T>, u: &Torques<T>) -> State<T>;
     /// The exact Jacobians (∂ẋ/∂x, ∂ẋ/∂u) of ẋ = f(x) + g(x) u (13) at (x, u).
     ///
     /// The symbolic derivatives of the reduced equations (11) and of the
@@ -37,9 +37,9 @@ pub trait Dynamics {
     /// (exact up to rounding, no finite differences). ∂ẋ/∂u = g(x).
     fn jacobians(
         &self,
-        x: &State,
-        u: &Torques,
-    ) -> (SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>);
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> (SMatrix<T, 7, 7>, SMatrix<T, 7, 2>);
     /// The linearization (A, B) = (∂ẋ/∂x, ∂ẋ/∂u) at an equilibrium (x_eq, u_eq).
     ///
     /// The state must be an equilibrium of every row but the position's: θ̇, α̇,
@@ -50,32 +50,32 @@ pub trait Dynamics {
     /// not at rest and its residual.
     fn linearize(
         &self,
-        x_eq: &State,
-        u_eq: &Torques,
-    ) -> Result<(SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>), LinearizeError>;
+        x_eq: &State<T>,
+        u_eq: &Torques<T>,
+    ) -> Result<(SMatrix<T, 7, 7>, SMatrix<T, 7, 2>), LinearizeError>;
     /// D_α(α) of (80).
-    fn d_alpha(&self, alpha: f64) -> f64;
+    fn d_alpha(&self, alpha: T) -> T;
     /// G_α(α) of (81).
-    fn g_alpha(&self, alpha: f64) -> f64;
+    fn g_alpha(&self, alpha: T) -> T;
     /// (g₁[5], g₁[6]) of (26)–(27) at pitch α: α̈ and v̇ per unit v₁ after (23).
-    fn g1_pitch_and_speed(&self, alpha: f64) -> (f64, f64);
+    fn g1_pitch_and_speed(&self, alpha: T) -> (T, T);
     /// f_ss(α, θ̇) of (61): the steady heading acceleration at pitch α and yaw rate θ̇.
-    fn f_ss(&self, alpha: f64, theta_dot: f64) -> f64;
+    fn f_ss(&self, alpha: T, theta_dot: T) -> T;
     /// (v₁, v₂) from the linearized inputs w = (w₁, w₂), inverting (33)–(34).
-    fn v_from_w(&self, x: &State, w: &SVector<f64, 2>) -> SVector<f64, 2>;
+    fn v_from_w(&self, x: &State<T>, w: &SVector<T, 2>) -> SVector<T, 2>;
     /// (τ_r, τ_l) from (v₁, v₂) at pitch α, inverting the feedback (23).
-    fn torques_from_v(&self, alpha: f64, v: &SVector<f64, 2>) -> Torques;
+    fn torques_from_v(&self, alpha: T, v: &SVector<T, 2>) -> Torques<T>;
     /// (τ_r, τ_l) that make θ̈ = w₁ and α̈ = w₂ (43)–(44): (33)–(34), then (23).
     ///
     /// Two kernels in sequence, sharing one `sin_cos`: composing them costs
     /// fewer operations than the expanded composition.
-    fn torques_from_w(&self, x: &State, w: &SVector<f64, 2>) -> Torques;
+    fn torques_from_w(&self, x: &State<T>, w: &SVector<T, 2>) -> Torques<T>;
     /// (ω_r, ω_l): each wheel's rate relative to the body, φ̇ − α̇, rad/s.
     ///
     /// The motors' power is τ · ω, so a torque that acts between the
     /// body and a wheel about the axle (a motor's, or axle friction's)
     /// enters (13) through g(x) exactly as the motor torques do.
-    fn axle_rates(&self, x: &State) -> Torques;
+    fn axle_rates(&self, x: &State<T>) -> Torques<T>;
     /// The reading of an IMU fixed to the body at `mount`, in the body frame B
     /// (x forward, y along the axle toward the left wheel, z along the body
     /// from O), at the state x with the torques u: the gyro's angular velocity
@@ -83,7 +83,7 @@ pub trait Dynamics {
     /// `wip_derive::sensors`. The torques enter through the reduced
     /// accelerations ν̇ = (α̈, v̇, θ̈) of (13). Upright at rest with zero torque it
     /// reads (0, 0, 0) and (0, 0, g).
-    fn imu(&self, mount: &ImuMount, x: &State, u: &Torques) -> ImuReading;
+    fn imu(&self, mount: &ImuMount<T>, x: &State<T>, u: &Torques<T>) -> ImuReading<T>;
     /// The exact Jacobians (∂h/∂x, ∂h/∂u) of the IMU's reading h = [angular
     /// velocity; specific force] of [`imu`] at (x, u).
     ///
@@ -93,13 +93,13 @@ pub trait Dynamics {
     /// ∂h/∂x = ∂h/∂x|ν̇ + ∂h/∂ν̇ ∂ν̇/∂x and ∂h/∂u = ∂h/∂ν̇ ∂ν̇/∂u.
     fn imu_jacobians(
         &self,
-        mount: &ImuMount,
-        x: &State,
-        u: &Torques,
-    ) -> (SMatrix<f64, 6, 7>, SMatrix<f64, 6, 2>);
+        mount: &ImuMount<T>,
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> (SMatrix<T, 6, 7>, SMatrix<T, 6, 2>);
     /// The total energy of the state, J, with the potential energy measured
     /// from the ground (the wheels' centres at height R).
-    fn total_energy(&self, x: &State) -> f64;
+    fn total_energy(&self, x: &State<T>) -> T;
     /// (τ_r, τ_l): the torques at the wheels, N m, that the motors deliver at
     /// the terminal voltages `voltages` (V) and the state's rates: τ = N k_t (V −
     /// k_e N (φ̇ − α̇))/R_m (`wip_derive::motors`; the inductance is neglected).
@@ -107,15 +107,20 @@ pub trait Dynamics {
     /// [`Motor::limit`](crate::Motor::limit).
     fn torques_from_voltages(
         &self,
-        motor: &Motor,
-        x: &State,
-        voltages: &Voltages,
-    ) -> Torques;
+        motor: &Motor<T>,
+        x: &State<T>,
+        voltages: &Voltages<T>,
+    ) -> Torques<T>;
     /// (V_r, V_l): the terminal voltages, V, at which the motors deliver the
     /// torques u at the wheels at the state's rates: V = R_m τ/(N k_t) + k_e N
     /// (φ̇ − α̇), the exact inverse of `torques_from_voltages`. Not limited to the
     /// supply: [`Motor::limit`](crate::Motor::limit) does that.
-    fn voltages_from_torques(&self, motor: &Motor, x: &State, u: &Torques) -> Voltages;
+    fn voltages_from_torques(
+        &self,
+        motor: &Motor<T>,
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> Voltages<T>;
 }
 /// Either model, chosen at run time (a robot file names its model);
 /// each call goes to that model's own function, so a paper-model run
@@ -124,44 +129,54 @@ pub trait Dynamics {
 /// allocates, so neither is boxed.
 #[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum AnyModel {
+pub enum AnyModel<T: Real = f64> {
     /// The paper's model.
-    Paper(crate::Model),
+    Paper(crate::Model<T>),
     /// The general model.
-    General(crate::general::Model),
+    General(crate::general::Model<T>),
 }
-impl Dynamics for AnyModel {
-    fn upright_pitch(&self) -> f64 {
+impl<T: Real> AnyModel<T> {
+    /// The model in another precision (see [`crate::Model::cast`]).
+    #[must_use]
+    pub fn cast<U: Real>(&self) -> AnyModel<U> {
+        match self {
+            AnyModel::Paper(model) => AnyModel::Paper(model.cast()),
+            AnyModel::General(model) => AnyModel::General(model.cast()),
+        }
+    }
+}
+impl<T: Real> Dynamics<T> for AnyModel<T> {
+    fn upright_pitch(&self) -> T {
         match self {
             AnyModel::Paper(model) => model.upright_pitch(),
             AnyModel::General(model) => model.upright_pitch(),
         }
     }
-    fn general_params(&self) -> crate::general::Params {
+    fn general_params(&self) -> crate::general::Params<T> {
         match self {
             AnyModel::Paper(model) => model.general_params(),
             AnyModel::General(model) => model.general_params(),
         }
     }
-    fn f2(&self, x: &State) -> SVector<f64, 3> {
+    fn f2(&self, x: &State<T>) -> SVector<T, 3> {
         match self {
             AnyModel::Paper(model) => model.f2(x),
             AnyModel::General(model) => model.f2(x),
         }
     }
-    fn g(&self, x: &State) -> SMatrix<f64, 3, 2> {
+    fn g(&self, x: &State<T>) -> SMatrix<T, 3, 2> {
         match self {
             AnyModel::Paper(model) => model.g(x),
             AnyModel::General(model) => model.g(x),
         }
     }
-    fn f2_and_g(&self, x: &State) -> (SVector<f64, 3>, SMatrix<f64, 3, 2>) {
+    fn f2_and_g(&self, x: &State<T>) -> (SVector<T, 3>, SMatrix<T, 3, 2>) {
         match self {
             AnyModel::Paper(model) => model.f2_and_g(x),
             AnyModel::General(model) => model.f2_and_g(x),
         }
     }
-    fn state_derivative(&self, x: &State, u: &Torques) -> State {
+    fn state_derivative(&self, x: &State<T>, u: &Torques<T>) -> State<T> {
         match self {
             AnyModel::Paper(model) => model.state_derivative(x, u),
             AnyModel::General(model) => model.state_derivative(x, u),
@@ -169,9 +184,9 @@ impl Dynamics for AnyModel {
     }
     fn jacobians(
         &self,
-        x: &State,
-        u: &Torques,
-    ) -> (SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>) {
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> (SMatrix<T, 7, 7>, SMatrix<T, 7, 2>) {
         match self {
             AnyModel::Paper(model) => model.jacobians(x, u),
             AnyModel::General(model) => model.jacobians(x, u),
@@ -179,63 +194,63 @@ impl Dynamics for AnyModel {
     }
     fn linearize(
         &self,
-        x_eq: &State,
-        u_eq: &Torques,
-    ) -> Result<(SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>), LinearizeError> {
+        x_eq: &State<T>,
+        u_eq: &Torques<T>,
+    ) -> Result<(SMatrix<T, 7, 7>, SMatrix<T, 7, 2>), LinearizeError> {
         match self {
             AnyModel::Paper(model) => model.linearize(x_eq, u_eq),
             AnyModel::General(model) => model.linearize(x_eq, u_eq),
         }
     }
-    fn d_alpha(&self, alpha: f64) -> f64 {
+    fn d_alpha(&self, alpha: T) -> T {
         match self {
             AnyModel::Paper(model) => model.d_alpha(alpha),
             AnyModel::General(model) => model.d_alpha(alpha),
         }
     }
-    fn g_alpha(&self, alpha: f64) -> f64 {
+    fn g_alpha(&self, alpha: T) -> T {
         match self {
             AnyModel::Paper(model) => model.g_alpha(alpha),
             AnyModel::General(model) => model.g_alpha(alpha),
         }
     }
-    fn g1_pitch_and_speed(&self, alpha: f64) -> (f64, f64) {
+    fn g1_pitch_and_speed(&self, alpha: T) -> (T, T) {
         match self {
             AnyModel::Paper(model) => model.g1_pitch_and_speed(alpha),
             AnyModel::General(model) => model.g1_pitch_and_speed(alpha),
         }
     }
-    fn f_ss(&self, alpha: f64, theta_dot: f64) -> f64 {
+    fn f_ss(&self, alpha: T, theta_dot: T) -> T {
         match self {
             AnyModel::Paper(model) => model.f_ss(alpha, theta_dot),
             AnyModel::General(model) => model.f_ss(alpha, theta_dot),
         }
     }
-    fn v_from_w(&self, x: &State, w: &SVector<f64, 2>) -> SVector<f64, 2> {
+    fn v_from_w(&self, x: &State<T>, w: &SVector<T, 2>) -> SVector<T, 2> {
         match self {
             AnyModel::Paper(model) => model.v_from_w(x, w),
             AnyModel::General(model) => model.v_from_w(x, w),
         }
     }
-    fn torques_from_v(&self, alpha: f64, v: &SVector<f64, 2>) -> Torques {
+    fn torques_from_v(&self, alpha: T, v: &SVector<T, 2>) -> Torques<T> {
         match self {
             AnyModel::Paper(model) => model.torques_from_v(alpha, v),
             AnyModel::General(model) => model.torques_from_v(alpha, v),
         }
     }
-    fn torques_from_w(&self, x: &State, w: &SVector<f64, 2>) -> Torques {
+    fn torques_from_w(&self, x: &State<T>, w: &SVector<T, 2>) -> Torques<T> {
         match self {
             AnyModel::Paper(model) => model.torques_from_w(x, w),
             AnyModel::General(model) => model.torques_from_w(x, w),
         }
     }
-    fn axle_rates(&self, x: &State) -> Torques {
+    fn axle_rates(&self, x: &State<T>) -> Torques<T> {
         match self {
             AnyModel::Paper(model) => model.axle_rates(x),
             AnyModel::General(model) => model.axle_rates(x),
         }
     }
-    fn imu(&self, mount: &ImuMount, x: &State, u: &Torques) -> ImuReading {
+    fn imu(&self, mount: &ImuMount<T>, x: &State<T>, u: &Torques<T>) -> ImuReading<T> {
         match self {
             AnyModel::Paper(model) => model.imu(mount, x, u),
             AnyModel::General(model) => model.imu(mount, x, u),
@@ -243,16 +258,16 @@ impl Dynamics for AnyModel {
     }
     fn imu_jacobians(
         &self,
-        mount: &ImuMount,
-        x: &State,
-        u: &Torques,
-    ) -> (SMatrix<f64, 6, 7>, SMatrix<f64, 6, 2>) {
+        mount: &ImuMount<T>,
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> (SMatrix<T, 6, 7>, SMatrix<T, 6, 2>) {
         match self {
             AnyModel::Paper(model) => model.imu_jacobians(mount, x, u),
             AnyModel::General(model) => model.imu_jacobians(mount, x, u),
         }
     }
-    fn total_energy(&self, x: &State) -> f64 {
+    fn total_energy(&self, x: &State<T>) -> T {
         match self {
             AnyModel::Paper(model) => model.total_energy(x),
             AnyModel::General(model) => model.total_energy(x),
@@ -260,16 +275,21 @@ impl Dynamics for AnyModel {
     }
     fn torques_from_voltages(
         &self,
-        motor: &Motor,
-        x: &State,
-        voltages: &Voltages,
-    ) -> Torques {
+        motor: &Motor<T>,
+        x: &State<T>,
+        voltages: &Voltages<T>,
+    ) -> Torques<T> {
         match self {
             AnyModel::Paper(model) => model.torques_from_voltages(motor, x, voltages),
             AnyModel::General(model) => model.torques_from_voltages(motor, x, voltages),
         }
     }
-    fn voltages_from_torques(&self, motor: &Motor, x: &State, u: &Torques) -> Voltages {
+    fn voltages_from_torques(
+        &self,
+        motor: &Motor<T>,
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> Voltages<T> {
         match self {
             AnyModel::Paper(model) => model.voltages_from_torques(motor, x, u),
             AnyModel::General(model) => model.voltages_from_torques(motor, x, u),

@@ -9,27 +9,31 @@
 //! forms: `name(p, …)`, and `name_precompute(p)` (the values that depend on
 //! the parameters only) with `name_with(c, …)` (the rest of one call). The
 //! functions of the module above wrap them with the types of the public API.
+//!
+//! Every kernel is generic over the float type `T: Real` (f64 or f32); each
+//! constant is written in f64 and rounded once to `T` by `T::constant`.
 #![allow(clippy::all, clippy::pedantic)]
 use crate::Params;
+use crate::Real;
 /// f₂ of (14): rows 5–7 of the drift f of (13), `[α̈, v̇, θ̈]` at zero torque.
 ///
 /// Operations from the parameters: 29 additions, 65 multiplications, 2 divisions, 5 negations (101 in all). With the 11 parameter-only values of [`f2_precompute`] precomputed: 8 additions, 22 multiplications, 2 divisions, 0 negations (32 in all) per call.
 #[inline]
 #[must_use]
-pub fn f2(
-    p: &Params,
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 3] {
+pub fn f2<T: Real>(
+    p: &Params<T>,
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 3] {
     f2_with(&f2_precompute(p), sin_alpha, cos_alpha, alpha_dot, v, theta_dot)
 }
 /// The parameter-only values of [`f2`], for [`f2_with`]: 21 additions, 43 multiplications, 0 divisions, 5 negations (69 in all).
 #[inline]
 #[must_use]
-pub fn f2_precompute(p: &Params) -> [f64; 11] {
+pub fn f2_precompute<T: Real>(p: &Params<T>) -> [T; 11] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -42,30 +46,30 @@ pub fn f2_precompute(p: &Params) -> [f64; 11] {
     let i_wd = p.i_wd;
     let g = p.g;
     let p0 = c_z * g;
-    let p1 = i_wa * -2.0;
+    let p1 = i_wa * T::constant(-2.0);
     let p2 = m_b * p0;
     let p3 = p1 * p2;
     let p4 = r * r;
-    let p5 = m_w * -2.0;
+    let p5 = m_w * T::constant(-2.0);
     let p6 = p2 * p5;
     let p7 = m_b * m_b;
     let p8 = -(p0 * p7);
     let p9 = p6 + p8;
     let p10 = p4 * p9;
     let p11 = p3 + p10;
-    let p12 = i_zz * 2.0;
+    let p12 = i_zz * T::constant(2.0);
     let p13 = i_wa * p12;
     let p14 = c_z * c_z;
     let p15 = m_b * p14;
     let p16 = i_wa * p15;
     let p17 = i_xx * i_wa;
     let p18 = p16 + p17;
-    let p19 = -2.0 * p18;
+    let p19 = T::constant(-2.0) * p18;
     let p20 = -i_xx;
     let p21 = i_zz + p20;
     let p22 = m_b * p21;
     let p23 = i_xx + p15;
-    let p24 = -2.0 * p23;
+    let p24 = T::constant(-2.0) * p23;
     let p25 = p12 + p24;
     let p26 = m_w * p25;
     let p27 = p22 + p26;
@@ -75,7 +79,7 @@ pub fn f2_precompute(p: &Params) -> [f64; 11] {
     let p31 = p4 * p30;
     let p32 = i_yy * i_wa;
     let p33 = p16 + p32;
-    let p34 = -2.0 * p33;
+    let p34 = T::constant(-2.0) * p33;
     let p35 = i_yy + p15;
     let p36 = p5 * p35;
     let p37 = m_b * i_yy;
@@ -93,15 +97,15 @@ pub fn f2_precompute(p: &Params) -> [f64; 11] {
     let p49 = p30 + p48;
     let p50 = p43 * p49;
     let p51 = m_b * p43;
-    let p52 = i_zz * -2.0;
-    let p53 = 2.0 * p23;
+    let p52 = i_zz * T::constant(-2.0);
+    let p53 = T::constant(2.0) * p23;
     let p54 = p52 + p53;
     let p55 = p4 * p54;
     let p56 = -p23;
     let p57 = b * b;
     let p58 = m_w * p57;
     let p59 = i_wd + p58;
-    let p60 = -2.0 * p59;
+    let p60 = T::constant(-2.0) * p59;
     let p61 = p56 + p60;
     let p62 = p4 * p61;
     let p63 = p1 * p57;
@@ -124,18 +128,18 @@ pub fn f2_precompute(p: &Params) -> [f64; 11] {
 /// [`f2`] from the values of [`f2_precompute`]: 8 additions, 22 multiplications, 2 divisions, 0 negations (32 in all).
 #[inline]
 #[must_use]
-pub fn f2_with(
-    c: &[f64; 11],
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 3] {
+pub fn f2_with<T: Real>(
+    c: &[T; 11],
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 3] {
     let t0 = cos_alpha * cos_alpha;
     let t1 = c[0] * t0;
     let t2 = c[1] + t1;
-    let t3 = 1.0 / t2;
+    let t3 = T::one() / t2;
     let t4 = theta_dot * theta_dot;
     let t5 = c[2] * cos_alpha * t4;
     let t6 = alpha_dot * alpha_dot;
@@ -152,7 +156,7 @@ pub fn f2_with(
     let t17 = t9 * t16;
     let t18 = c[7] * t0;
     let t19 = c[8] + t18;
-    let t20 = 1.0 / t19;
+    let t20 = T::one() / t19;
     let t21 = c[9] * cos_alpha * alpha_dot;
     let t22 = c[10] * v;
     let t23 = t21 + t22;
@@ -164,13 +168,13 @@ pub fn f2_with(
 /// Operations from the parameters: 15 additions, 36 multiplications, 2 divisions, 5 negations (58 in all). With the 10 parameter-only values of [`g_precompute`] precomputed: 4 additions, 9 multiplications, 2 divisions, 0 negations (15 in all) per call.
 #[inline]
 #[must_use]
-pub fn g(p: &Params, cos_alpha: f64) -> [f64; 6] {
+pub fn g<T: Real>(p: &Params<T>, cos_alpha: T) -> [T; 6] {
     g_with(&g_precompute(p), cos_alpha)
 }
 /// The parameter-only values of [`g`], for [`g_with`]: 11 additions, 27 multiplications, 0 divisions, 5 negations (43 in all).
 #[inline]
 #[must_use]
-pub fn g_precompute(p: &Params) -> [f64; 10] {
+pub fn g_precompute<T: Real>(p: &Params<T>) -> [T; 10] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -181,9 +185,9 @@ pub fn g_precompute(p: &Params) -> [f64; 10] {
     let i_zz = p.i_zz;
     let i_wa = p.i_wa;
     let i_wd = p.i_wd;
-    let p0 = i_wa * 2.0;
+    let p0 = i_wa * T::constant(2.0);
     let p1 = r * r;
-    let p2 = m_w * 2.0;
+    let p2 = m_w * T::constant(2.0);
     let p3 = m_b + p2;
     let p4 = p1 * p3;
     let p5 = p0 + p4;
@@ -192,7 +196,7 @@ pub fn g_precompute(p: &Params) -> [f64; 10] {
     let p8 = c_z * c_z;
     let p9 = m_b * p8;
     let p10 = i_yy + p9;
-    let p11 = -2.0 * p10;
+    let p11 = T::constant(-2.0) * p10;
     let p12 = i_wa * p11;
     let p13 = m_w * p11;
     let p14 = m_b * i_yy;
@@ -213,10 +217,10 @@ pub fn g_precompute(p: &Params) -> [f64; 10] {
     let p29 = b * b;
     let p30 = m_w * p29;
     let p31 = i_wd + p30;
-    let p32 = -2.0 * p31;
+    let p32 = T::constant(-2.0) * p31;
     let p33 = p28 + p32;
     let p34 = p1 * p33;
-    let p35 = i_wa * -2.0 * p29;
+    let p35 = i_wa * T::constant(-2.0) * p29;
     let p36 = p34 + p35;
     let p37 = -i_zz;
     let p38 = p27 + p37;
@@ -237,11 +241,11 @@ pub fn g_precompute(p: &Params) -> [f64; 10] {
 /// [`g`] from the values of [`g_precompute`]: 4 additions, 9 multiplications, 2 divisions, 0 negations (15 in all).
 #[inline]
 #[must_use]
-pub fn g_with(c: &[f64; 10], cos_alpha: f64) -> [f64; 6] {
+pub fn g_with<T: Real>(c: &[T; 10], cos_alpha: T) -> [T; 6] {
     let t0 = cos_alpha * cos_alpha;
     let t1 = c[0] * t0;
     let t2 = c[1] + t1;
-    let t3 = 1.0 / t2;
+    let t3 = T::one() / t2;
     let t4 = c[2] * cos_alpha;
     let t5 = c[3] + t4;
     let t6 = t3 * t5;
@@ -250,7 +254,7 @@ pub fn g_with(c: &[f64; 10], cos_alpha: f64) -> [f64; 6] {
     let t9 = t3 * t8;
     let t10 = c[6] * t0;
     let t11 = c[7] + t10;
-    let t12 = 1.0 / t11;
+    let t12 = T::one() / t11;
     let t13 = c[8] * t12;
     let t14 = c[9] * t12;
     [t6, t6, t9, t9, t13, t14]
@@ -262,20 +266,20 @@ pub fn g_with(c: &[f64; 10], cos_alpha: f64) -> [f64; 6] {
 /// Operations from the parameters: 30 additions, 77 multiplications, 2 divisions, 8 negations (117 in all). With the 17 parameter-only values of [`f2_and_g_precompute`] precomputed: 10 additions, 28 multiplications, 2 divisions, 0 negations (40 in all) per call.
 #[inline]
 #[must_use]
-pub fn f2_and_g(
-    p: &Params,
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 9] {
+pub fn f2_and_g<T: Real>(
+    p: &Params<T>,
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 9] {
     f2_and_g_with(&f2_and_g_precompute(p), sin_alpha, cos_alpha, alpha_dot, v, theta_dot)
 }
 /// The parameter-only values of [`f2_and_g`], for [`f2_and_g_with`]: 20 additions, 49 multiplications, 0 divisions, 8 negations (77 in all).
 #[inline]
 #[must_use]
-pub fn f2_and_g_precompute(p: &Params) -> [f64; 17] {
+pub fn f2_and_g_precompute<T: Real>(p: &Params<T>) -> [T; 17] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -288,22 +292,22 @@ pub fn f2_and_g_precompute(p: &Params) -> [f64; 17] {
     let i_wd = p.i_wd;
     let g = p.g;
     let p0 = m_b * c_z;
-    let p1 = i_wa * -2.0;
+    let p1 = i_wa * T::constant(-2.0);
     let p2 = g * p0;
     let p3 = p1 * p2;
     let p4 = r * r;
-    let p5 = m_w * -2.0;
+    let p5 = m_w * T::constant(-2.0);
     let p6 = p2 * p5;
     let p7 = m_b * m_b;
     let p8 = -(c_z * g * p7);
     let p9 = p6 + p8;
     let p10 = p4 * p9;
     let p11 = p3 + p10;
-    let p12 = i_zz * 2.0;
+    let p12 = i_zz * T::constant(2.0);
     let p13 = c_z * c_z;
     let p14 = m_b * p13;
     let p15 = i_xx + p14;
-    let p16 = -2.0 * p15;
+    let p16 = T::constant(-2.0) * p15;
     let p17 = p12 + p16;
     let p18 = i_wa * p17;
     let p19 = -i_xx;
@@ -336,23 +340,23 @@ pub fn f2_and_g_precompute(p: &Params) -> [f64; 17] {
     let p46 = p37 + p45;
     let p47 = p40 * p46;
     let p48 = p0 * p4;
-    let p49 = i_zz * -2.0;
-    let p50 = 2.0 * p15;
+    let p49 = i_zz * T::constant(-2.0);
+    let p50 = T::constant(2.0) * p15;
     let p51 = p49 + p50;
     let p52 = p4 * p51;
     let p53 = -p15;
     let p54 = b * b;
     let p55 = m_w * p54;
     let p56 = i_wd + p55;
-    let p57 = -2.0 * p56;
+    let p57 = T::constant(-2.0) * p56;
     let p58 = p53 + p57;
     let p59 = p4 * p58;
     let p60 = p1 * p54;
     let p61 = p59 + p60;
     let p62 = p14 + p44;
     let p63 = p4 * p62;
-    let p64 = i_wa * 2.0;
-    let p65 = m_w * 2.0;
+    let p64 = i_wa * T::constant(2.0);
+    let p65 = m_w * T::constant(2.0);
     let p66 = m_b + p65;
     let p67 = p4 * p66;
     let p68 = p64 + p67;
@@ -401,18 +405,18 @@ pub fn f2_and_g_precompute(p: &Params) -> [f64; 17] {
 /// [`f2_and_g`] from the values of [`f2_and_g_precompute`]: 10 additions, 28 multiplications, 2 divisions, 0 negations (40 in all).
 #[inline]
 #[must_use]
-pub fn f2_and_g_with(
-    c: &[f64; 17],
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 9] {
+pub fn f2_and_g_with<T: Real>(
+    c: &[T; 17],
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 9] {
     let t0 = cos_alpha * cos_alpha;
     let t1 = c[0] * t0;
     let t2 = c[1] + t1;
-    let t3 = 1.0 / t2;
+    let t3 = T::one() / t2;
     let t4 = theta_dot * theta_dot;
     let t5 = c[2] * cos_alpha * t4;
     let t6 = alpha_dot * alpha_dot;
@@ -428,7 +432,7 @@ pub fn f2_and_g_with(
     let t16 = t9 * t15;
     let t17 = c[7] * t0;
     let t18 = c[8] + t17;
-    let t19 = 1.0 / t18;
+    let t19 = T::one() / t18;
     let t20 = c[9] * cos_alpha * alpha_dot;
     let t21 = c[10] * v;
     let t22 = t20 + t21;
@@ -448,18 +452,18 @@ pub fn f2_and_g_with(
 /// Operations from the parameters: 37 additions, 84 multiplications, 2 divisions, 8 negations (131 in all). With the 17 parameter-only values of [`state_derivative_precompute`] precomputed: 17 additions, 35 multiplications, 2 divisions, 0 negations (54 in all) per call.
 #[inline]
 #[must_use]
-pub fn state_derivative(
-    p: &Params,
-    sin_theta: f64,
-    cos_theta: f64,
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-    tau_r: f64,
-    tau_l: f64,
-) -> [f64; 7] {
+pub fn state_derivative<T: Real>(
+    p: &Params<T>,
+    sin_theta: T,
+    cos_theta: T,
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    tau_r: T,
+    tau_l: T,
+) -> [T; 7] {
     state_derivative_with(
         &state_derivative_precompute(p),
         sin_theta,
@@ -476,7 +480,7 @@ pub fn state_derivative(
 /// The parameter-only values of [`state_derivative`], for [`state_derivative_with`]: 20 additions, 49 multiplications, 0 divisions, 8 negations (77 in all).
 #[inline]
 #[must_use]
-pub fn state_derivative_precompute(p: &Params) -> [f64; 17] {
+pub fn state_derivative_precompute<T: Real>(p: &Params<T>) -> [T; 17] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -488,29 +492,29 @@ pub fn state_derivative_precompute(p: &Params) -> [f64; 17] {
     let i_wa = p.i_wa;
     let i_wd = p.i_wd;
     let g = p.g;
-    let p0 = i_wa * 2.0;
+    let p0 = i_wa * T::constant(2.0);
     let p1 = r * r;
-    let p2 = m_w * 2.0;
+    let p2 = m_w * T::constant(2.0);
     let p3 = m_b + p2;
     let p4 = p1 * p3;
     let p5 = p0 + p4;
     let p6 = m_b * c_z;
     let p7 = r * p6;
-    let p8 = i_wa * -2.0;
+    let p8 = i_wa * T::constant(-2.0);
     let p9 = g * p6;
     let p10 = p8 * p9;
-    let p11 = m_w * -2.0;
+    let p11 = m_w * T::constant(-2.0);
     let p12 = p9 * p11;
     let p13 = m_b * m_b;
     let p14 = -(c_z * g * p13);
     let p15 = p12 + p14;
     let p16 = p1 * p15;
     let p17 = p10 + p16;
-    let p18 = i_zz * 2.0;
+    let p18 = i_zz * T::constant(2.0);
     let p19 = c_z * c_z;
     let p20 = m_b * p19;
     let p21 = i_xx + p20;
-    let p22 = -2.0 * p21;
+    let p22 = T::constant(-2.0) * p21;
     let p23 = p18 + p22;
     let p24 = i_wa * p23;
     let p25 = -i_xx;
@@ -547,15 +551,15 @@ pub fn state_derivative_precompute(p: &Params) -> [f64; 17] {
     let p56 = p49 * p55;
     let p57 = r * b;
     let p58 = -p57;
-    let p59 = i_zz * -2.0;
-    let p60 = 2.0 * p21;
+    let p59 = i_zz * T::constant(-2.0);
+    let p60 = T::constant(2.0) * p21;
     let p61 = p59 + p60;
     let p62 = p1 * p61;
     let p63 = -p21;
     let p64 = b * b;
     let p65 = m_w * p64;
     let p66 = i_wd + p65;
-    let p67 = -2.0 * p66;
+    let p67 = T::constant(-2.0) * p66;
     let p68 = p63 + p67;
     let p69 = p1 * p68;
     let p70 = p8 * p64;
@@ -602,24 +606,24 @@ pub fn state_derivative_precompute(p: &Params) -> [f64; 17] {
 /// [`state_derivative`] from the values of [`state_derivative_precompute`]: 17 additions, 35 multiplications, 2 divisions, 0 negations (54 in all).
 #[inline]
 #[must_use]
-pub fn state_derivative_with(
-    c: &[f64; 17],
-    sin_theta: f64,
-    cos_theta: f64,
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-    tau_r: f64,
-    tau_l: f64,
-) -> [f64; 7] {
+pub fn state_derivative_with<T: Real>(
+    c: &[T; 17],
+    sin_theta: T,
+    cos_theta: T,
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    tau_r: T,
+    tau_l: T,
+) -> [T; 7] {
     let t0 = cos_theta * v;
     let t1 = sin_theta * v;
     let t2 = cos_alpha * cos_alpha;
     let t3 = c[0] * t2;
     let t4 = c[1] + t3;
-    let t5 = 1.0 / t4;
+    let t5 = T::one() / t4;
     let t6 = theta_dot * theta_dot;
     let t7 = c[2] * cos_alpha * t6;
     let t8 = alpha_dot * alpha_dot;
@@ -649,7 +653,7 @@ pub fn state_derivative_with(
     let t32 = t5 * t31;
     let t33 = c[11] * t2;
     let t34 = c[12] + t33;
-    let t35 = 1.0 / t34;
+    let t35 = T::one() / t34;
     let t36 = c[13] * cos_alpha * alpha_dot;
     let t37 = c[14] * v;
     let t38 = t36 + t37;
@@ -665,14 +669,14 @@ pub fn state_derivative_with(
 /// Operations from the parameters: 13 additions, 36 multiplications, 2 divisions, 3 negations (54 in all). With the 13 parameter-only values of [`reduced_terms_precompute`] precomputed: 4 additions, 17 multiplications, 0 divisions, 0 negations (21 in all) per call.
 #[inline]
 #[must_use]
-pub fn reduced_terms(
-    p: &Params,
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 18] {
+pub fn reduced_terms<T: Real>(
+    p: &Params<T>,
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 18] {
     reduced_terms_with(
         &reduced_terms_precompute(p),
         sin_alpha,
@@ -685,7 +689,7 @@ pub fn reduced_terms(
 /// The parameter-only values of [`reduced_terms`], for [`reduced_terms_with`]: 9 additions, 19 multiplications, 2 divisions, 3 negations (33 in all).
 #[inline]
 #[must_use]
-pub fn reduced_terms_precompute(p: &Params) -> [f64; 13] {
+pub fn reduced_terms_precompute<T: Real>(p: &Params<T>) -> [T; 13] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -701,16 +705,16 @@ pub fn reduced_terms_precompute(p: &Params) -> [f64; 13] {
     let p1 = m_b * p0;
     let p2 = i_yy + p1;
     let p3 = m_b * c_z;
-    let p4 = i_wa * 2.0;
+    let p4 = i_wa * T::constant(2.0);
     let p5 = r * r;
-    let p6 = m_w * 2.0;
+    let p6 = m_w * T::constant(2.0);
     let p7 = m_b + p6;
     let p8 = p5 * p7;
     let p9 = p4 + p8;
     let p10 = b * b;
     let p11 = m_w * p10;
     let p12 = i_wd + p11;
-    let p13 = 2.0 * p12;
+    let p13 = T::constant(2.0) * p12;
     let p14 = i_xx + p1;
     let p15 = p13 + p14;
     let p16 = p5 * p15;
@@ -721,8 +725,8 @@ pub fn reduced_terms_precompute(p: &Params) -> [f64; 13] {
     let p21 = p5 * p20;
     let p22 = -p3;
     let p23 = g * p22;
-    let p24 = i_zz * -2.0;
-    let p25 = 2.0 * p14;
+    let p24 = i_zz * T::constant(-2.0);
+    let p25 = T::constant(2.0) * p14;
     let p26 = p24 + p25;
     let p27 = -b;
     let k_0 = p2;
@@ -738,9 +742,9 @@ pub fn reduced_terms_precompute(p: &Params) -> [f64; 13] {
     let k_10 = r;
     let k_11 = b;
     let k_12 = p27;
-    let t1 = 1.0 / k_3;
+    let t1 = T::one() / k_3;
     let t2 = k_2 * t1;
-    let t20 = 1.0 / k_10;
+    let t20 = T::one() / k_10;
     let t21 = k_11 * t20;
     let t22 = k_12 * t20;
     [k_1, k_5, k_4, t1, k_7, k_6, k_8, k_9, k_0, t2, t20, t21, t22]
@@ -748,14 +752,14 @@ pub fn reduced_terms_precompute(p: &Params) -> [f64; 13] {
 /// [`reduced_terms`] from the values of [`reduced_terms_precompute`]: 4 additions, 17 multiplications, 0 divisions, 0 negations (21 in all).
 #[inline]
 #[must_use]
-pub fn reduced_terms_with(
-    c: &[f64; 13],
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 18] {
+pub fn reduced_terms_with<T: Real>(
+    c: &[T; 13],
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 18] {
     let t0 = c[0] * cos_alpha;
     let t3 = cos_alpha * cos_alpha;
     let t4 = c[1] * t3;
@@ -777,18 +781,18 @@ pub fn reduced_terms_with(
     [
         c[8],
         t0,
-        0.0,
+        T::constant(0.0),
         t0,
         c[9],
-        0.0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
         t6,
         t10,
         t15,
         t19,
-        -1.0,
-        -1.0,
+        T::constant(-1.0),
+        T::constant(-1.0),
         c[10],
         c[10],
         c[11],
@@ -800,14 +804,14 @@ pub fn reduced_terms_with(
 /// Operations from the parameters: 11 additions, 39 multiplications, 0 divisions, 2 negations (52 in all). With the 8 parameter-only values of [`reduced_derivatives_precompute`] precomputed: 6 additions, 28 multiplications, 0 divisions, 0 negations (34 in all) per call.
 #[inline]
 #[must_use]
-pub fn reduced_derivatives(
-    p: &Params,
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 36] {
+pub fn reduced_derivatives<T: Real>(
+    p: &Params<T>,
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 36] {
     reduced_derivatives_with(
         &reduced_derivatives_precompute(p),
         sin_alpha,
@@ -820,7 +824,7 @@ pub fn reduced_derivatives(
 /// The parameter-only values of [`reduced_derivatives`], for [`reduced_derivatives_with`]: 5 additions, 11 multiplications, 0 divisions, 2 negations (18 in all).
 #[inline]
 #[must_use]
-pub fn reduced_derivatives_precompute(p: &Params) -> [f64; 8] {
+pub fn reduced_derivatives_precompute<T: Real>(p: &Params<T>) -> [T; 8] {
     let m_b = p.m_b;
     let c_z = p.c_z;
     let i_xx = p.i_xx;
@@ -828,21 +832,21 @@ pub fn reduced_derivatives_precompute(p: &Params) -> [f64; 8] {
     let g = p.g;
     let p0 = m_b * c_z;
     let p1 = -p0;
-    let p2 = i_zz * -2.0;
+    let p2 = i_zz * T::constant(-2.0);
     let p3 = c_z * c_z;
     let p4 = m_b * p3;
     let p5 = i_xx + p4;
-    let p6 = 2.0 * p5;
+    let p6 = T::constant(2.0) * p5;
     let p7 = p2 + p6;
     let p8 = -i_zz;
     let p9 = p5 + p8;
     let p10 = g * p1;
-    let p11 = i_zz * 2.0;
-    let p12 = -2.0 * p5;
+    let p11 = i_zz * T::constant(2.0);
+    let p12 = T::constant(-2.0) * p5;
     let p13 = p11 + p12;
-    let p14 = -2.0 * p0;
-    let p15 = i_zz * -4.0;
-    let p16 = 4.0 * p5;
+    let p14 = T::constant(-2.0) * p0;
+    let p15 = i_zz * T::constant(-4.0);
+    let p16 = T::constant(4.0) * p5;
     let p17 = p15 + p16;
     let k_0 = p1;
     let k_1 = p7;
@@ -857,14 +861,14 @@ pub fn reduced_derivatives_precompute(p: &Params) -> [f64; 8] {
 /// [`reduced_derivatives`] from the values of [`reduced_derivatives_precompute`]: 6 additions, 28 multiplications, 0 divisions, 0 negations (34 in all).
 #[inline]
 #[must_use]
-pub fn reduced_derivatives_with(
-    c: &[f64; 8],
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 36] {
+pub fn reduced_derivatives_with<T: Real>(
+    c: &[T; 8],
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 36] {
     let t0 = c[0] * sin_alpha;
     let t1 = c[1] * cos_alpha;
     let t2 = sin_alpha * t1;
@@ -897,42 +901,42 @@ pub fn reduced_derivatives_with(
     let t29 = t20 + t28;
     let t30 = sin_alpha * t29;
     [
-        0.0,
+        T::constant(0.0),
         t0,
-        0.0,
+        T::constant(0.0),
         t0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
         t2,
-        0.0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
         t9,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
         t11,
-        0.0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
         t16,
         t17,
-        0.0,
+        T::constant(0.0),
         t18,
-        0.0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
         t25,
         t26,
         t27,
         t30,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
     ]
 }
 /// Rows 1–4 of ẋ of (13): `[ẋ_o, ẏ_o, θ̇, α̇]` from q̇ = S ν (9).
@@ -940,14 +944,14 @@ pub fn reduced_derivatives_with(
 /// Operations from the parameters: 0 additions, 2 multiplications, 0 divisions, 0 negations (2 in all). With the 0 parameter-only values of [`kinematics_precompute`] precomputed: 0 additions, 2 multiplications, 0 divisions, 0 negations (2 in all) per call.
 #[inline]
 #[must_use]
-pub fn kinematics(
-    p: &Params,
-    sin_theta: f64,
-    cos_theta: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 4] {
+pub fn kinematics<T: Real>(
+    p: &Params<T>,
+    sin_theta: T,
+    cos_theta: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 4] {
     kinematics_with(
         &kinematics_precompute(p),
         sin_theta,
@@ -960,20 +964,20 @@ pub fn kinematics(
 /// The parameter-only values of [`kinematics`], for [`kinematics_with`]: 0 additions, 0 multiplications, 0 divisions, 0 negations (0 in all).
 #[inline]
 #[must_use]
-pub fn kinematics_precompute(_p: &Params) -> [f64; 0] {
+pub fn kinematics_precompute<T: Real>(_p: &Params<T>) -> [T; 0] {
     []
 }
 /// [`kinematics`] from the values of [`kinematics_precompute`]: 0 additions, 2 multiplications, 0 divisions, 0 negations (2 in all).
 #[inline]
 #[must_use]
-pub fn kinematics_with(
-    _c: &[f64; 0],
-    sin_theta: f64,
-    cos_theta: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 4] {
+pub fn kinematics_with<T: Real>(
+    _c: &[T; 0],
+    sin_theta: T,
+    cos_theta: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 4] {
     let t0 = cos_theta * v;
     let t1 = sin_theta * v;
     [t0, t1, theta_dot, alpha_dot]
@@ -983,14 +987,14 @@ pub fn kinematics_with(
 /// Operations from the parameters: 0 additions, 2 multiplications, 0 divisions, 1 negations (3 in all). With the 0 parameter-only values of [`kinematics_jacobian_precompute`] precomputed: 0 additions, 2 multiplications, 0 divisions, 1 negations (3 in all) per call.
 #[inline]
 #[must_use]
-pub fn kinematics_jacobian(
-    p: &Params,
-    sin_theta: f64,
-    cos_theta: f64,
-    _alpha_dot: f64,
-    v: f64,
-    _theta_dot: f64,
-) -> [f64; 28] {
+pub fn kinematics_jacobian<T: Real>(
+    p: &Params<T>,
+    sin_theta: T,
+    cos_theta: T,
+    _alpha_dot: T,
+    v: T,
+    _theta_dot: T,
+) -> [T; 28] {
     kinematics_jacobian_with(
         &kinematics_jacobian_precompute(p),
         sin_theta,
@@ -1003,51 +1007,51 @@ pub fn kinematics_jacobian(
 /// The parameter-only values of [`kinematics_jacobian`], for [`kinematics_jacobian_with`]: 0 additions, 0 multiplications, 0 divisions, 0 negations (0 in all).
 #[inline]
 #[must_use]
-pub fn kinematics_jacobian_precompute(_p: &Params) -> [f64; 0] {
+pub fn kinematics_jacobian_precompute<T: Real>(_p: &Params<T>) -> [T; 0] {
     []
 }
 /// [`kinematics_jacobian`] from the values of [`kinematics_jacobian_precompute`]: 0 additions, 2 multiplications, 0 divisions, 1 negations (3 in all).
 #[inline]
 #[must_use]
-pub fn kinematics_jacobian_with(
-    _c: &[f64; 0],
-    sin_theta: f64,
-    cos_theta: f64,
-    _alpha_dot: f64,
-    v: f64,
-    _theta_dot: f64,
-) -> [f64; 28] {
+pub fn kinematics_jacobian_with<T: Real>(
+    _c: &[T; 0],
+    sin_theta: T,
+    cos_theta: T,
+    _alpha_dot: T,
+    v: T,
+    _theta_dot: T,
+) -> [T; 28] {
     let t0 = -(sin_theta * v);
     let t1 = cos_theta * v;
     [
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
         t0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
         cos_theta,
-        0.0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
         t1,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
         sin_theta,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        1.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        1.0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(1.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(1.0),
+        T::constant(0.0),
+        T::constant(0.0),
     ]
 }
 /// D_α of (80), with the sign convention D_α = −R² det of the (α̇, v) block of SᵀMS.
@@ -1055,13 +1059,13 @@ pub fn kinematics_jacobian_with(
 /// Operations from the parameters: 6 additions, 17 multiplications, 0 divisions, 2 negations (25 in all). With the 2 parameter-only values of [`d_alpha_precompute`] precomputed: 1 additions, 2 multiplications, 0 divisions, 0 negations (3 in all) per call.
 #[inline]
 #[must_use]
-pub fn d_alpha(p: &Params, _sin_alpha: f64, cos_alpha: f64) -> [f64; 1] {
+pub fn d_alpha<T: Real>(p: &Params<T>, _sin_alpha: T, cos_alpha: T) -> [T; 1] {
     d_alpha_with(&d_alpha_precompute(p), _sin_alpha, cos_alpha)
 }
 /// The parameter-only values of [`d_alpha`], for [`d_alpha_with`]: 5 additions, 15 multiplications, 0 divisions, 2 negations (22 in all).
 #[inline]
 #[must_use]
-pub fn d_alpha_precompute(p: &Params) -> [f64; 2] {
+pub fn d_alpha_precompute<T: Real>(p: &Params<T>) -> [T; 2] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -1072,7 +1076,7 @@ pub fn d_alpha_precompute(p: &Params) -> [f64; 2] {
     let p1 = c_z * c_z;
     let p2 = p0 * p1;
     let p3 = -(m_b * p2);
-    let p4 = m_w * -2.0 * p1;
+    let p4 = m_w * T::constant(-2.0) * p1;
     let p5 = -i_yy;
     let p6 = p4 + p5;
     let p7 = p0 * p6;
@@ -1083,7 +1087,7 @@ pub fn d_alpha_precompute(p: &Params) -> [f64; 2] {
     let p12 = i_yy + p11;
     let p13 = i_wa * p12;
     let p14 = p10 + p13;
-    let p15 = -2.0 * p14;
+    let p15 = T::constant(-2.0) * p14;
     let p16 = p9 + p15;
     let p17 = m_b * m_b;
     let p18 = p2 * p17;
@@ -1094,7 +1098,7 @@ pub fn d_alpha_precompute(p: &Params) -> [f64; 2] {
 /// [`d_alpha`] from the values of [`d_alpha_precompute`]: 1 additions, 2 multiplications, 0 divisions, 0 negations (3 in all).
 #[inline]
 #[must_use]
-pub fn d_alpha_with(c: &[f64; 2], _sin_alpha: f64, cos_alpha: f64) -> [f64; 1] {
+pub fn d_alpha_with<T: Real>(c: &[T; 2], _sin_alpha: T, cos_alpha: T) -> [T; 1] {
     let t0 = cos_alpha * cos_alpha;
     let t1 = c[0] * t0;
     let t2 = c[1] + t1;
@@ -1105,13 +1109,13 @@ pub fn d_alpha_with(c: &[f64; 2], _sin_alpha: f64, cos_alpha: f64) -> [f64; 1] {
 /// Operations from the parameters: 6 additions, 12 multiplications, 0 divisions, 1 negations (19 in all). With the 2 parameter-only values of [`g_alpha_precompute`] precomputed: 1 additions, 2 multiplications, 0 divisions, 0 negations (3 in all) per call.
 #[inline]
 #[must_use]
-pub fn g_alpha(p: &Params, _sin_alpha: f64, cos_alpha: f64) -> [f64; 1] {
+pub fn g_alpha<T: Real>(p: &Params<T>, _sin_alpha: T, cos_alpha: T) -> [T; 1] {
     g_alpha_with(&g_alpha_precompute(p), _sin_alpha, cos_alpha)
 }
 /// The parameter-only values of [`g_alpha`], for [`g_alpha_with`]: 5 additions, 10 multiplications, 0 divisions, 1 negations (16 in all).
 #[inline]
 #[must_use]
-pub fn g_alpha_precompute(p: &Params) -> [f64; 2] {
+pub fn g_alpha_precompute<T: Real>(p: &Params<T>) -> [T; 2] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -1127,11 +1131,11 @@ pub fn g_alpha_precompute(p: &Params) -> [f64; 2] {
     let p3 = b * b;
     let p4 = m_w * p3;
     let p5 = i_wd + p4;
-    let p6 = 2.0 * p5;
+    let p6 = T::constant(2.0) * p5;
     let p7 = i_xx + p2;
     let p8 = p6 + p7;
     let p9 = p0 * p8;
-    let p10 = i_wa * 2.0 * p3;
+    let p10 = i_wa * T::constant(2.0) * p3;
     let p11 = p9 + p10;
     let p12 = -p7;
     let p13 = i_zz + p12;
@@ -1143,7 +1147,7 @@ pub fn g_alpha_precompute(p: &Params) -> [f64; 2] {
 /// [`g_alpha`] from the values of [`g_alpha_precompute`]: 1 additions, 2 multiplications, 0 divisions, 0 negations (3 in all).
 #[inline]
 #[must_use]
-pub fn g_alpha_with(c: &[f64; 2], _sin_alpha: f64, cos_alpha: f64) -> [f64; 1] {
+pub fn g_alpha_with<T: Real>(c: &[T; 2], _sin_alpha: T, cos_alpha: T) -> [T; 1] {
     let t0 = cos_alpha * cos_alpha;
     let t1 = c[0] * t0;
     let t2 = c[1] + t1;
@@ -1154,22 +1158,26 @@ pub fn g_alpha_with(c: &[f64; 2], _sin_alpha: f64, cos_alpha: f64) -> [f64; 1] {
 /// Operations from the parameters: 5 additions, 12 multiplications, 0 divisions, 2 negations (19 in all). With the 4 parameter-only values of [`g1_pitch_and_speed_precompute`] precomputed: 2 additions, 2 multiplications, 0 divisions, 0 negations (4 in all) per call.
 #[inline]
 #[must_use]
-pub fn g1_pitch_and_speed(p: &Params, _sin_alpha: f64, cos_alpha: f64) -> [f64; 2] {
+pub fn g1_pitch_and_speed<T: Real>(
+    p: &Params<T>,
+    _sin_alpha: T,
+    cos_alpha: T,
+) -> [T; 2] {
     g1_pitch_and_speed_with(&g1_pitch_and_speed_precompute(p), _sin_alpha, cos_alpha)
 }
 /// The parameter-only values of [`g1_pitch_and_speed`], for [`g1_pitch_and_speed_with`]: 3 additions, 10 multiplications, 0 divisions, 2 negations (15 in all).
 #[inline]
 #[must_use]
-pub fn g1_pitch_and_speed_precompute(p: &Params) -> [f64; 4] {
+pub fn g1_pitch_and_speed_precompute<T: Real>(p: &Params<T>) -> [T; 4] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
     let c_z = p.c_z;
     let i_yy = p.i_yy;
     let i_wa = p.i_wa;
-    let p0 = i_wa * 2.0;
+    let p0 = i_wa * T::constant(2.0);
     let p1 = r * r;
-    let p2 = m_w * 2.0;
+    let p2 = m_w * T::constant(2.0);
     let p3 = m_b + p2;
     let p4 = p1 * p3;
     let p5 = p0 + p4;
@@ -1189,11 +1197,11 @@ pub fn g1_pitch_and_speed_precompute(p: &Params) -> [f64; 4] {
 /// [`g1_pitch_and_speed`] from the values of [`g1_pitch_and_speed_precompute`]: 2 additions, 2 multiplications, 0 divisions, 0 negations (4 in all).
 #[inline]
 #[must_use]
-pub fn g1_pitch_and_speed_with(
-    c: &[f64; 4],
-    _sin_alpha: f64,
-    cos_alpha: f64,
-) -> [f64; 2] {
+pub fn g1_pitch_and_speed_with<T: Real>(
+    c: &[T; 4],
+    _sin_alpha: T,
+    cos_alpha: T,
+) -> [T; 2] {
     let t0 = c[0] * cos_alpha;
     let t1 = c[1] + t0;
     let t2 = c[2] * cos_alpha;
@@ -1205,13 +1213,13 @@ pub fn g1_pitch_and_speed_with(
 /// Operations from the parameters: 7 additions, 17 multiplications, 1 divisions, 1 negations (26 in all). With the 5 parameter-only values of [`f_ss_precompute`] precomputed: 3 additions, 6 multiplications, 1 divisions, 0 negations (10 in all) per call.
 #[inline]
 #[must_use]
-pub fn f_ss(p: &Params, sin_alpha: f64, cos_alpha: f64, theta_dot: f64) -> [f64; 1] {
+pub fn f_ss<T: Real>(p: &Params<T>, sin_alpha: T, cos_alpha: T, theta_dot: T) -> [T; 1] {
     f_ss_with(&f_ss_precompute(p), sin_alpha, cos_alpha, theta_dot)
 }
 /// The parameter-only values of [`f_ss`], for [`f_ss_with`]: 4 additions, 11 multiplications, 0 divisions, 1 negations (16 in all).
 #[inline]
 #[must_use]
-pub fn f_ss_precompute(p: &Params) -> [f64; 5] {
+pub fn f_ss_precompute<T: Real>(p: &Params<T>) -> [T; 5] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -1230,8 +1238,8 @@ pub fn f_ss_precompute(p: &Params) -> [f64; 5] {
     let p7 = -i_zz;
     let p8 = i_xx + p6 + p7;
     let p9 = r * p8;
-    let p10 = i_wa * 2.0;
-    let p11 = m_w * 2.0;
+    let p10 = i_wa * T::constant(2.0);
+    let p11 = m_w * T::constant(2.0);
     let p12 = m_b + p11;
     let p13 = p3 * p12;
     let p14 = p10 + p13;
@@ -1245,12 +1253,12 @@ pub fn f_ss_precompute(p: &Params) -> [f64; 5] {
 /// [`f_ss`] from the values of [`f_ss_precompute`]: 3 additions, 6 multiplications, 1 divisions, 0 negations (10 in all).
 #[inline]
 #[must_use]
-pub fn f_ss_with(
-    c: &[f64; 5],
-    sin_alpha: f64,
-    cos_alpha: f64,
-    theta_dot: f64,
-) -> [f64; 1] {
+pub fn f_ss_with<T: Real>(
+    c: &[T; 5],
+    sin_alpha: T,
+    cos_alpha: T,
+    theta_dot: T,
+) -> [T; 1] {
     let t0 = theta_dot * theta_dot;
     let t1 = c[0] * cos_alpha;
     let t2 = c[1] + t1;
@@ -1258,7 +1266,7 @@ pub fn f_ss_with(
     let t4 = c[2] + t3;
     let t5 = c[3] * cos_alpha;
     let t6 = c[4] + t5;
-    let t7 = 1.0 / t6;
+    let t7 = T::one() / t6;
     let t8 = sin_alpha * t4 * t7;
     [t8]
 }
@@ -1267,16 +1275,16 @@ pub fn f_ss_with(
 /// Operations from the parameters: 36 additions, 93 multiplications, 2 divisions, 5 negations (136 in all). With the 13 parameter-only values of [`v_from_w_precompute`] precomputed: 11 additions, 23 multiplications, 2 divisions, 0 negations (36 in all) per call.
 #[inline]
 #[must_use]
-pub fn v_from_w(
-    p: &Params,
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-    w_1: f64,
-    w_2: f64,
-) -> [f64; 2] {
+pub fn v_from_w<T: Real>(
+    p: &Params<T>,
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    w_1: T,
+    w_2: T,
+) -> [T; 2] {
     v_from_w_with(
         &v_from_w_precompute(p),
         sin_alpha,
@@ -1291,7 +1299,7 @@ pub fn v_from_w(
 /// The parameter-only values of [`v_from_w`], for [`v_from_w_with`]: 25 additions, 70 multiplications, 0 divisions, 5 negations (100 in all).
 #[inline]
 #[must_use]
-pub fn v_from_w_precompute(p: &Params) -> [f64; 13] {
+pub fn v_from_w_precompute<T: Real>(p: &Params<T>) -> [T; 13] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -1307,12 +1315,12 @@ pub fn v_from_w_precompute(p: &Params) -> [f64; 13] {
     let p1 = m_b * p0;
     let p2 = i_yy + p1;
     let p3 = i_wa * p2;
-    let p4 = -2.0 * p3;
+    let p4 = T::constant(-2.0) * p3;
     let p5 = r * r;
     let p6 = m_b * p2;
     let p7 = -p6;
     let p8 = m_w * p2;
-    let p9 = -2.0 * p8;
+    let p9 = T::constant(-2.0) * p8;
     let p10 = p7 + p9;
     let p11 = p5 * p10;
     let p12 = p4 + p11;
@@ -1320,18 +1328,18 @@ pub fn v_from_w_precompute(p: &Params) -> [f64; 13] {
     let p14 = p0 * p13;
     let p15 = p5 * p14;
     let p16 = c_z * g;
-    let p17 = i_wa * 2.0;
+    let p17 = i_wa * T::constant(2.0);
     let p18 = m_b * p16;
     let p19 = p17 * p18;
-    let p20 = m_w * 2.0;
+    let p20 = m_w * T::constant(2.0);
     let p21 = p18 * p20;
     let p22 = p13 * p16;
     let p23 = p21 + p22;
     let p24 = p5 * p23;
     let p25 = p19 + p24;
-    let p26 = i_zz * -2.0;
+    let p26 = i_zz * T::constant(-2.0);
     let p27 = i_xx + p1;
-    let p28 = 2.0 * p27;
+    let p28 = T::constant(2.0) * p27;
     let p29 = p26 + p28;
     let p30 = i_wa * p29;
     let p31 = -i_zz;
@@ -1343,10 +1351,10 @@ pub fn v_from_w_precompute(p: &Params) -> [f64; 13] {
     let p37 = p30 + p36;
     let p38 = -p5;
     let p39 = p14 * p38;
-    let p40 = m_b * -4.0 * p3;
-    let p41 = m_w * -8.0 * p3;
+    let p40 = m_b * T::constant(-4.0) * p3;
+    let p41 = m_w * T::constant(-8.0) * p3;
     let p42 = p6 + p8;
-    let p43 = m_w * -4.0 * p42;
+    let p43 = m_w * T::constant(-4.0) * p42;
     let p44 = -p13;
     let p45 = p2 * p44;
     let p46 = p43 + p45;
@@ -1354,16 +1362,16 @@ pub fn v_from_w_precompute(p: &Params) -> [f64; 13] {
     let p48 = p40 + p41 + p47;
     let p49 = p5 * p48;
     let p50 = i_wa * i_wa;
-    let p51 = -4.0 * p2 * p50;
+    let p51 = T::constant(-4.0) * p2 * p50;
     let p52 = p49 + p51;
     let p53 = c_z * p0;
     let p54 = m_b * p53;
     let p55 = c_z * i_yy;
     let p56 = p54 + p55;
-    let p57 = i_wa * -2.0;
+    let p57 = i_wa * T::constant(-2.0);
     let p58 = m_b * p56;
     let p59 = p57 * p58;
-    let p60 = m_w * -2.0 * p58;
+    let p60 = m_w * T::constant(-2.0) * p58;
     let p61 = p44 * p56;
     let p62 = p60 + p61;
     let p63 = p5 * p62;
@@ -1383,7 +1391,7 @@ pub fn v_from_w_precompute(p: &Params) -> [f64; 13] {
     let p77 = b * b;
     let p78 = m_w * p77;
     let p79 = i_wd + p78;
-    let p80 = -2.0 * p79;
+    let p80 = T::constant(-2.0) * p79;
     let p81 = p76 + p80;
     let p82 = p5 * p81;
     let p83 = p57 * p77;
@@ -1391,8 +1399,8 @@ pub fn v_from_w_precompute(p: &Params) -> [f64; 13] {
     let p85 = p1 + p32;
     let p86 = p5 * p85;
     let p87 = m_b * c_z * p38;
-    let p88 = i_zz * 2.0;
-    let p89 = -2.0 * p27;
+    let p88 = i_zz * T::constant(2.0);
+    let p89 = T::constant(-2.0) * p27;
     let p90 = p88 + p89;
     let p91 = p5 * p90;
     let k_0 = p12;
@@ -1413,16 +1421,16 @@ pub fn v_from_w_precompute(p: &Params) -> [f64; 13] {
 /// [`v_from_w`] from the values of [`v_from_w_precompute`]: 11 additions, 23 multiplications, 2 divisions, 0 negations (36 in all).
 #[inline]
 #[must_use]
-pub fn v_from_w_with(
-    c: &[f64; 13],
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-    w_1: f64,
-    w_2: f64,
-) -> [f64; 2] {
+pub fn v_from_w_with<T: Real>(
+    c: &[T; 13],
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    w_1: T,
+    w_2: T,
+) -> [T; 2] {
     let t0 = theta_dot * theta_dot;
     let t1 = c[0] * t0;
     let t2 = alpha_dot * alpha_dot;
@@ -1442,11 +1450,11 @@ pub fn v_from_w_with(
     let t16 = c[7] + t15;
     let t17 = cos_alpha * t16;
     let t18 = c[8] + t17;
-    let t19 = 1.0 / t18;
+    let t19 = T::one() / t18;
     let t20 = t12 * t19;
     let t21 = c[9] * t8;
     let t22 = c[10] + t21;
-    let t23 = 1.0 / t22;
+    let t23 = T::one() / t22;
     let t24 = c[11] * cos_alpha * alpha_dot * theta_dot;
     let t25 = c[12] * v * theta_dot;
     let t26 = t24 + t25;
@@ -1462,19 +1470,19 @@ pub fn v_from_w_with(
 /// Operations from the parameters: 17 additions, 39 multiplications, 1 divisions, 3 negations (60 in all). With the 7 parameter-only values of [`torques_from_v_precompute`] precomputed: 5 additions, 9 multiplications, 0 divisions, 0 negations (14 in all) per call.
 #[inline]
 #[must_use]
-pub fn torques_from_v(
-    p: &Params,
-    _sin_alpha: f64,
-    cos_alpha: f64,
-    v_1: f64,
-    v_2: f64,
-) -> [f64; 2] {
+pub fn torques_from_v<T: Real>(
+    p: &Params<T>,
+    _sin_alpha: T,
+    cos_alpha: T,
+    v_1: T,
+    v_2: T,
+) -> [T; 2] {
     torques_from_v_with(&torques_from_v_precompute(p), _sin_alpha, cos_alpha, v_1, v_2)
 }
 /// The parameter-only values of [`torques_from_v`], for [`torques_from_v_with`]: 12 additions, 30 multiplications, 1 divisions, 3 negations (46 in all).
 #[inline]
 #[must_use]
-pub fn torques_from_v_precompute(p: &Params) -> [f64; 7] {
+pub fn torques_from_v_precompute<T: Real>(p: &Params<T>) -> [T; 7] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -1494,7 +1502,7 @@ pub fn torques_from_v_precompute(p: &Params) -> [f64; 7] {
     let p6 = i_wa + p5;
     let p7 = p4 * p6;
     let p8 = p3 + p7;
-    let p9 = 2.0 * p8;
+    let p9 = T::constant(2.0) * p8;
     let p10 = i_xx * p0;
     let p11 = p2 + p10;
     let p12 = p9 + p11;
@@ -1507,13 +1515,13 @@ pub fn torques_from_v_precompute(p: &Params) -> [f64; 7] {
     let p19 = m_w * p13;
     let p20 = r * i_wa;
     let p21 = p19 + p20;
-    let p22 = -2.0 * p1 * p21;
+    let p22 = T::constant(-2.0) * p1 * p21;
     let p23 = p18 + p22;
     let p24 = m_b * p23;
     let p25 = m_w * p16;
     let p26 = i_yy * p20;
     let p27 = p25 + p26;
-    let p28 = -2.0 * p27;
+    let p28 = T::constant(-2.0) * p27;
     let p29 = p24 + p28;
     let p30 = b * p29;
     let p31 = -p11;
@@ -1521,8 +1529,8 @@ pub fn torques_from_v_precompute(p: &Params) -> [f64; 7] {
     let p33 = p31 + p32;
     let p34 = m_b * m_b;
     let p35 = b * p14 * p34;
-    let p36 = r * b * 2.0;
-    let p37 = -2.0 * p8;
+    let p36 = r * b * T::constant(2.0);
+    let p37 = T::constant(-2.0) * p8;
     let p38 = p31 + p37;
     let p39 = -p32;
     let p40 = p11 + p39;
@@ -1533,19 +1541,19 @@ pub fn torques_from_v_precompute(p: &Params) -> [f64; 7] {
     let k_4 = p36;
     let k_5 = p38;
     let k_6 = p40;
-    let t0 = 1.0 / k_4;
+    let t0 = T::one() / k_4;
     [k_3, k_1, k_2, k_0, t0, k_6, k_5]
 }
 /// [`torques_from_v`] from the values of [`torques_from_v_precompute`]: 5 additions, 9 multiplications, 0 divisions, 0 negations (14 in all).
 #[inline]
 #[must_use]
-pub fn torques_from_v_with(
-    c: &[f64; 7],
-    _sin_alpha: f64,
-    cos_alpha: f64,
-    v_1: f64,
-    v_2: f64,
-) -> [f64; 2] {
+pub fn torques_from_v_with<T: Real>(
+    c: &[T; 7],
+    _sin_alpha: T,
+    cos_alpha: T,
+    v_1: T,
+    v_2: T,
+) -> [T; 2] {
     let t1 = cos_alpha * cos_alpha;
     let t2 = c[0] * t1;
     let t3 = c[1] + t2;
@@ -1567,14 +1575,14 @@ pub fn torques_from_v_with(
 /// Operations from the parameters: 3 additions, 5 multiplications, 1 divisions, 2 negations (11 in all). With the 4 parameter-only values of [`axle_rates_precompute`] precomputed: 3 additions, 5 multiplications, 0 divisions, 0 negations (8 in all) per call.
 #[inline]
 #[must_use]
-pub fn axle_rates(
-    p: &Params,
-    _sin_alpha: f64,
-    _cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 2] {
+pub fn axle_rates<T: Real>(
+    p: &Params<T>,
+    _sin_alpha: T,
+    _cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 2] {
     axle_rates_with(
         &axle_rates_precompute(p),
         _sin_alpha,
@@ -1587,7 +1595,7 @@ pub fn axle_rates(
 /// The parameter-only values of [`axle_rates`], for [`axle_rates_with`]: 0 additions, 0 multiplications, 1 divisions, 2 negations (3 in all).
 #[inline]
 #[must_use]
-pub fn axle_rates_precompute(p: &Params) -> [f64; 4] {
+pub fn axle_rates_precompute<T: Real>(p: &Params<T>) -> [T; 4] {
     let r = p.r;
     let b = p.b;
     let p0 = -r;
@@ -1596,20 +1604,20 @@ pub fn axle_rates_precompute(p: &Params) -> [f64; 4] {
     let k_1 = p0;
     let k_2 = r;
     let k_3 = p1;
-    let t0 = 1.0 / k_2;
+    let t0 = T::one() / k_2;
     [k_0, k_1, t0, k_3]
 }
 /// [`axle_rates`] from the values of [`axle_rates_precompute`]: 3 additions, 5 multiplications, 0 divisions, 0 negations (8 in all).
 #[inline]
 #[must_use]
-pub fn axle_rates_with(
-    c: &[f64; 4],
-    _sin_alpha: f64,
-    _cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 2] {
+pub fn axle_rates_with<T: Real>(
+    c: &[T; 4],
+    _sin_alpha: T,
+    _cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 2] {
     let t1 = c[0] * theta_dot;
     let t2 = c[1] * alpha_dot;
     let t3 = v + t2;
@@ -1625,14 +1633,14 @@ pub fn axle_rates_with(
 /// Operations from the parameters: 15 additions, 35 multiplications, 1 divisions, 1 negations (52 in all). With the 8 parameter-only values of [`total_energy_precompute`] precomputed: 6 additions, 12 multiplications, 0 divisions, 0 negations (18 in all) per call.
 #[inline]
 #[must_use]
-pub fn total_energy(
-    p: &Params,
-    _sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 1] {
+pub fn total_energy<T: Real>(
+    p: &Params<T>,
+    _sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 1] {
     total_energy_with(
         &total_energy_precompute(p),
         _sin_alpha,
@@ -1645,7 +1653,7 @@ pub fn total_energy(
 /// The parameter-only values of [`total_energy`], for [`total_energy_with`]: 9 additions, 23 multiplications, 1 divisions, 1 negations (34 in all).
 #[inline]
 #[must_use]
-pub fn total_energy_precompute(p: &Params) -> [f64; 8] {
+pub fn total_energy_precompute<T: Real>(p: &Params<T>) -> [T; 8] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -1660,8 +1668,8 @@ pub fn total_energy_precompute(p: &Params) -> [f64; 8] {
     let p0 = r * r;
     let p1 = r * p0;
     let p2 = m_b * g;
-    let p3 = 2.0 * p2;
-    let p4 = m_w * g * 4.0;
+    let p3 = T::constant(2.0) * p2;
+    let p4 = m_w * g * T::constant(4.0);
     let p5 = p3 + p4;
     let p6 = p1 * p5;
     let p7 = c_z * c_z;
@@ -1669,20 +1677,20 @@ pub fn total_energy_precompute(p: &Params) -> [f64; 8] {
     let p9 = b * b;
     let p10 = m_w * p9;
     let p11 = i_wd + p10;
-    let p12 = 2.0 * p11;
+    let p12 = T::constant(2.0) * p11;
     let p13 = i_xx + p8;
     let p14 = p12 + p13;
     let p15 = p0 * p14;
-    let p16 = i_wa * 2.0;
+    let p16 = i_wa * T::constant(2.0);
     let p17 = p9 * p16;
     let p18 = p15 + p17;
-    let p19 = m_w * 2.0;
+    let p19 = m_w * T::constant(2.0);
     let p20 = m_b + p19;
     let p21 = p0 * p20;
     let p22 = p16 + p21;
     let p23 = i_yy + p8;
     let p24 = p0 * p23;
-    let p25 = 2.0 * p0;
+    let p25 = T::constant(2.0) * p0;
     let p26 = c_z * p25;
     let p27 = p2 * p26;
     let p28 = m_b * p26;
@@ -1697,20 +1705,20 @@ pub fn total_energy_precompute(p: &Params) -> [f64; 8] {
     let k_5 = p28;
     let k_6 = p31;
     let k_7 = p25;
-    let t0 = 1.0 / k_7;
+    let t0 = T::one() / k_7;
     [k_6, k_4, k_5, k_2, k_1, k_3, k_0, t0]
 }
 /// [`total_energy`] from the values of [`total_energy_precompute`]: 6 additions, 12 multiplications, 0 divisions, 0 negations (18 in all).
 #[inline]
 #[must_use]
-pub fn total_energy_with(
-    c: &[f64; 8],
-    _sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 1] {
+pub fn total_energy_with<T: Real>(
+    c: &[T; 8],
+    _sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 1] {
     let t1 = theta_dot * theta_dot;
     let t2 = c[0] * cos_alpha * t1;
     let t3 = c[1] + t2;
@@ -1731,19 +1739,19 @@ pub fn total_energy_with(
 /// Operations from the parameters: 15 additions, 29 multiplications, 0 divisions, 4 negations (48 in all). With the 1 parameter-only values of [`imu_terms_precompute`] precomputed: 15 additions, 29 multiplications, 0 divisions, 4 negations (48 in all) per call.
 #[inline]
 #[must_use]
-pub fn imu_terms(
-    p: &Params,
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-    alpha_ddot: f64,
-    v_dot: f64,
-    theta_ddot: f64,
-    d_x: f64,
-    d_z: f64,
-) -> [f64; 6] {
+pub fn imu_terms<T: Real>(
+    p: &Params<T>,
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    alpha_ddot: T,
+    v_dot: T,
+    theta_ddot: T,
+    d_x: T,
+    d_z: T,
+) -> [T; 6] {
     imu_terms_with(
         &imu_terms_precompute(p),
         sin_alpha,
@@ -1761,26 +1769,26 @@ pub fn imu_terms(
 /// The parameter-only values of [`imu_terms`], for [`imu_terms_with`]: 0 additions, 0 multiplications, 0 divisions, 0 negations (0 in all).
 #[inline]
 #[must_use]
-pub fn imu_terms_precompute(p: &Params) -> [f64; 1] {
+pub fn imu_terms_precompute<T: Real>(p: &Params<T>) -> [T; 1] {
     let g = p.g;
     [g]
 }
 /// [`imu_terms`] from the values of [`imu_terms_precompute`]: 15 additions, 29 multiplications, 0 divisions, 4 negations (48 in all).
 #[inline]
 #[must_use]
-pub fn imu_terms_with(
-    c: &[f64; 1],
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-    alpha_ddot: f64,
-    v_dot: f64,
-    theta_ddot: f64,
-    d_x: f64,
-    d_z: f64,
-) -> [f64; 6] {
+pub fn imu_terms_with<T: Real>(
+    c: &[T; 1],
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    alpha_ddot: T,
+    v_dot: T,
+    theta_ddot: T,
+    d_x: T,
+    d_z: T,
+) -> [T; 6] {
     let t0 = -(sin_alpha * theta_dot);
     let t1 = cos_alpha * theta_dot;
     let t2 = cos_alpha * v_dot;
@@ -1801,8 +1809,8 @@ pub fn imu_terms_with(
     let t17 = sin_alpha * theta_ddot * d_z;
     let t18 = cos_alpha * d_x;
     let t19 = theta_ddot * t18;
-    let t20 = sin_alpha * d_x * -2.0;
-    let t21 = 2.0 * t6;
+    let t20 = sin_alpha * d_x * T::constant(-2.0);
+    let t21 = T::constant(2.0) * t6;
     let t22 = t20 + t21;
     let t23 = alpha_dot * t22;
     let t24 = v + t23;
@@ -1828,19 +1836,19 @@ pub fn imu_terms_with(
 /// Operations from the parameters: 15 additions, 37 multiplications, 0 divisions, 4 negations (56 in all). With the 1 parameter-only values of [`imu_derivatives_precompute`] precomputed: 15 additions, 37 multiplications, 0 divisions, 3 negations (55 in all) per call.
 #[inline]
 #[must_use]
-pub fn imu_derivatives(
-    p: &Params,
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-    _alpha_ddot: f64,
-    v_dot: f64,
-    theta_ddot: f64,
-    d_x: f64,
-    d_z: f64,
-) -> [f64; 42] {
+pub fn imu_derivatives<T: Real>(
+    p: &Params<T>,
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    _alpha_ddot: T,
+    v_dot: T,
+    theta_ddot: T,
+    d_x: T,
+    d_z: T,
+) -> [T; 42] {
     imu_derivatives_with(
         &imu_derivatives_precompute(p),
         sin_alpha,
@@ -1858,7 +1866,7 @@ pub fn imu_derivatives(
 /// The parameter-only values of [`imu_derivatives`], for [`imu_derivatives_with`]: 0 additions, 0 multiplications, 0 divisions, 1 negations (1 in all).
 #[inline]
 #[must_use]
-pub fn imu_derivatives_precompute(p: &Params) -> [f64; 1] {
+pub fn imu_derivatives_precompute<T: Real>(p: &Params<T>) -> [T; 1] {
     let g = p.g;
     let p0 = -g;
     let k_0 = p0;
@@ -1867,19 +1875,19 @@ pub fn imu_derivatives_precompute(p: &Params) -> [f64; 1] {
 /// [`imu_derivatives`] from the values of [`imu_derivatives_precompute`]: 15 additions, 37 multiplications, 0 divisions, 3 negations (55 in all).
 #[inline]
 #[must_use]
-pub fn imu_derivatives_with(
-    c: &[f64; 1],
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-    _alpha_ddot: f64,
-    v_dot: f64,
-    theta_ddot: f64,
-    d_x: f64,
-    d_z: f64,
-) -> [f64; 42] {
+pub fn imu_derivatives_with<T: Real>(
+    c: &[T; 1],
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    _alpha_ddot: T,
+    v_dot: T,
+    theta_ddot: T,
+    d_x: T,
+    d_z: T,
+) -> [T; 42] {
     let t0 = -(cos_alpha * theta_dot);
     let t1 = -sin_alpha;
     let t2 = theta_dot * t1;
@@ -1887,20 +1895,20 @@ pub fn imu_derivatives_with(
     let t4 = c[0] * cos_alpha;
     let t5 = theta_dot * theta_dot;
     let t6 = sin_alpha * d_x;
-    let t7 = 2.0 * t6;
+    let t7 = T::constant(2.0) * t6;
     let t8 = cos_alpha * d_z;
-    let t9 = -2.0 * t8;
+    let t9 = T::constant(-2.0) * t8;
     let t10 = t7 + t9;
     let t11 = cos_alpha * t10;
     let t12 = d_z + t11;
     let t13 = t5 * t12;
     let t14 = t3 + t4 + t13;
-    let t15 = alpha_dot * -2.0;
+    let t15 = alpha_dot * T::constant(-2.0);
     let t16 = d_x * t15;
     let t17 = sin_alpha * d_z;
     let t18 = cos_alpha * d_x;
     let t19 = t17 + t18;
-    let t20 = cos_alpha * -2.0;
+    let t20 = cos_alpha * T::constant(-2.0);
     let t21 = t19 * t20;
     let t22 = theta_dot * t21;
     let t23 = theta_ddot * d_x * t1;
@@ -1908,10 +1916,10 @@ pub fn imu_derivatives_with(
     let t25 = alpha_dot * t17;
     let t26 = alpha_dot * t18;
     let t27 = t25 + t26;
-    let t28 = theta_dot * -2.0 * t27;
+    let t28 = theta_dot * T::constant(-2.0) * t27;
     let t29 = t23 + t24 + t28;
-    let t30 = -2.0 * t6;
-    let t31 = 2.0 * t8;
+    let t30 = T::constant(-2.0) * t6;
+    let t31 = T::constant(2.0) * t8;
     let t32 = t30 + t31;
     let t33 = theta_dot * t32;
     let t34 = t6 * t15;
@@ -1922,7 +1930,7 @@ pub fn imu_derivatives_with(
     let t39 = d_x + t21;
     let t40 = t5 * t39;
     let t41 = t37 + t38 + t40;
-    let t42 = d_z * -2.0;
+    let t42 = d_z * T::constant(-2.0);
     let t43 = alpha_dot * t42;
     let t44 = cos_alpha * t32;
     let t45 = t42 + t44;
@@ -1930,20 +1938,20 @@ pub fn imu_derivatives_with(
     let t47 = -d_x;
     [
         t0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
         t1,
-        0.0,
-        1.0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(1.0),
+        T::constant(0.0),
+        T::constant(0.0),
         t2,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
         cos_alpha,
         t14,
         t16,
-        0.0,
+        T::constant(0.0),
         t22,
         t29,
         t33,
@@ -1951,26 +1959,26 @@ pub fn imu_derivatives_with(
         t36,
         t41,
         t43,
-        0.0,
+        T::constant(0.0),
         t46,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
         d_z,
         cos_alpha,
-        0.0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
         t19,
         t47,
         sin_alpha,
-        0.0,
+        T::constant(0.0),
     ]
 }
 /// `[τ_r, τ_l]`, the torques at the wheels from the motors' voltages: τ = N k_t (V − k_e N (φ̇ − α̇))/R_m, derived by `wip_derive::motors` (inductance neglected).
@@ -1978,19 +1986,19 @@ pub fn imu_derivatives_with(
 /// Operations from the parameters: 5 additions, 11 multiplications, 2 divisions, 2 negations (20 in all). With the 4 parameter-only values of [`motor_torques_precompute`] precomputed: 5 additions, 11 multiplications, 1 divisions, 1 negations (18 in all) per call.
 #[inline]
 #[must_use]
-pub fn motor_torques(
-    p: &Params,
-    _sin_alpha: f64,
-    _cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-    voltage_r: f64,
-    voltage_l: f64,
-    resistance: f64,
-    torque_constant: f64,
-    back_emf_constant: f64,
-) -> [f64; 2] {
+pub fn motor_torques<T: Real>(
+    p: &Params<T>,
+    _sin_alpha: T,
+    _cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    voltage_r: T,
+    voltage_l: T,
+    resistance: T,
+    torque_constant: T,
+    back_emf_constant: T,
+) -> [T; 2] {
     motor_torques_with(
         &motor_torques_precompute(p),
         _sin_alpha,
@@ -2008,33 +2016,33 @@ pub fn motor_torques(
 /// The parameter-only values of [`motor_torques`], for [`motor_torques_with`]: 0 additions, 0 multiplications, 1 divisions, 1 negations (2 in all).
 #[inline]
 #[must_use]
-pub fn motor_torques_precompute(p: &Params) -> [f64; 4] {
+pub fn motor_torques_precompute<T: Real>(p: &Params<T>) -> [T; 4] {
     let r = p.r;
     let b = p.b;
     let p0 = -b;
     let k_0 = r;
     let k_1 = p0;
     let k_2 = b;
-    let t1 = 1.0 / k_0;
+    let t1 = T::one() / k_0;
     [k_0, k_1, t1, k_2]
 }
 /// [`motor_torques`] from the values of [`motor_torques_precompute`]: 5 additions, 11 multiplications, 1 divisions, 1 negations (18 in all).
 #[inline]
 #[must_use]
-pub fn motor_torques_with(
-    c: &[f64; 4],
-    _sin_alpha: f64,
-    _cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-    voltage_r: f64,
-    voltage_l: f64,
-    resistance: f64,
-    torque_constant: f64,
-    back_emf_constant: f64,
-) -> [f64; 2] {
-    let t0 = 1.0 / resistance;
+pub fn motor_torques_with<T: Real>(
+    c: &[T; 4],
+    _sin_alpha: T,
+    _cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    voltage_r: T,
+    voltage_l: T,
+    resistance: T,
+    torque_constant: T,
+    back_emf_constant: T,
+) -> [T; 2] {
+    let t0 = T::one() / resistance;
     let t2 = c[0] * voltage_r;
     let t3 = c[1] * theta_dot;
     let t4 = c[0] * alpha_dot;
@@ -2059,19 +2067,19 @@ pub fn motor_torques_with(
 /// Operations from the parameters: 5 additions, 12 multiplications, 2 divisions, 2 negations (21 in all). With the 5 parameter-only values of [`motor_voltages_precompute`] precomputed: 5 additions, 12 multiplications, 1 divisions, 0 negations (18 in all) per call.
 #[inline]
 #[must_use]
-pub fn motor_voltages(
-    p: &Params,
-    _sin_alpha: f64,
-    _cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-    tau_r: f64,
-    tau_l: f64,
-    resistance: f64,
-    torque_constant: f64,
-    back_emf_constant: f64,
-) -> [f64; 2] {
+pub fn motor_voltages<T: Real>(
+    p: &Params<T>,
+    _sin_alpha: T,
+    _cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    tau_r: T,
+    tau_l: T,
+    resistance: T,
+    torque_constant: T,
+    back_emf_constant: T,
+) -> [T; 2] {
     motor_voltages_with(
         &motor_voltages_precompute(p),
         _sin_alpha,
@@ -2089,7 +2097,7 @@ pub fn motor_voltages(
 /// The parameter-only values of [`motor_voltages`], for [`motor_voltages_with`]: 0 additions, 0 multiplications, 1 divisions, 2 negations (3 in all).
 #[inline]
 #[must_use]
-pub fn motor_voltages_precompute(p: &Params) -> [f64; 5] {
+pub fn motor_voltages_precompute<T: Real>(p: &Params<T>) -> [T; 5] {
     let r = p.r;
     let b = p.b;
     let p0 = -r;
@@ -2098,26 +2106,26 @@ pub fn motor_voltages_precompute(p: &Params) -> [f64; 5] {
     let k_1 = b;
     let k_2 = p0;
     let k_3 = p1;
-    let t1 = 1.0 / k_0;
+    let t1 = T::one() / k_0;
     [k_0, k_1, k_2, t1, k_3]
 }
 /// [`motor_voltages`] from the values of [`motor_voltages_precompute`]: 5 additions, 12 multiplications, 1 divisions, 0 negations (18 in all).
 #[inline]
 #[must_use]
-pub fn motor_voltages_with(
-    c: &[f64; 5],
-    _sin_alpha: f64,
-    _cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-    tau_r: f64,
-    tau_l: f64,
-    resistance: f64,
-    torque_constant: f64,
-    back_emf_constant: f64,
-) -> [f64; 2] {
-    let t0 = 1.0 / torque_constant;
+pub fn motor_voltages_with<T: Real>(
+    c: &[T; 5],
+    _sin_alpha: T,
+    _cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    tau_r: T,
+    tau_l: T,
+    resistance: T,
+    torque_constant: T,
+    back_emf_constant: T,
+) -> [T; 2] {
+    let t0 = T::one() / torque_constant;
     let t2 = c[0] * resistance;
     let t3 = tau_r * t2;
     let t4 = c[1] * theta_dot;

@@ -13,34 +13,35 @@ use crate::runtime::{
 };
 use crate::motor::{Motor, Voltages};
 use crate::sensors::{assemble_imu_jacobians, ImuMount, ImuReading};
-use crate::{LinearizeError, ParamError, State, Torques};
+use crate::real::convert;
+use crate::{LinearizeError, ParamError, Real, State, Torques};
 /// The physical parameters of the robot (Section II, Table I). SI units.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Params {
+pub struct Params<T = f64> {
     /// M_b: mass of the body, kg.
-    pub m_b: f64,
+    pub m_b: T,
     /// M_w: mass of each wheel, kg.
-    pub m_w: f64,
+    pub m_w: T,
     /// R: radius of each wheel, m.
-    pub r: f64,
+    pub r: T,
     /// c_z: distance along the body's z axis from the axle's midpoint O to the body's centre of mass G_b, m.
-    pub c_z: f64,
+    pub c_z: T,
     /// b: half the distance between the wheels, m.
-    pub b: f64,
+    pub b: T,
     /// I_xx: the body's moment of inertia about its x axis through G_b, kg m².
-    pub i_xx: f64,
+    pub i_xx: T,
     /// I_yy: the body's moment of inertia about its y axis (the pitch axis) through G_b, kg m².
-    pub i_yy: f64,
+    pub i_yy: T,
     /// I_zz: the body's moment of inertia about its z axis through G_b, kg m².
-    pub i_zz: f64,
+    pub i_zz: T,
     /// I_wa: each wheel's moment of inertia about its axle, kg m².
-    pub i_wa: f64,
+    pub i_wa: T,
     /// I_wd: each wheel's moment of inertia about a diameter, kg m².
-    pub i_wd: f64,
+    pub i_wd: T,
     /// g: gravitational acceleration, m/s².
-    pub g: f64,
+    pub g: T,
 }
-impl Params {
+impl Params<f64> {
     /// The fields' names, in declaration order (the order of
     /// [`Params::fields`] and [`Params::fields_mut`]).
     pub const FIELD_NAMES: [&str; 11] = [
@@ -107,87 +108,110 @@ impl Params {
             ("g", &mut self.g),
         ]
     }
+}
+impl<T: Real> Params<T> {
     /// Checks each field's range (masses, lengths and inertias finite and > 0,
     /// g finite and >= 0); the error names the first invalid field.
+    ///
+    /// The checks run on the values in f64 (exact from f32).
     pub fn validate(&self) -> Result<(), ParamError> {
-        if !(self.m_b.is_finite() && self.m_b > 0.0) {
+        let p = self.cast::<f64>();
+        if !(p.m_b.is_finite() && p.m_b > 0.0) {
             return Err(ParamError {
                 field: "m_b",
-                value: self.m_b,
+                value: p.m_b,
                 accepted: "finite and > 0",
             });
         }
-        if !(self.m_w.is_finite() && self.m_w > 0.0) {
+        if !(p.m_w.is_finite() && p.m_w > 0.0) {
             return Err(ParamError {
                 field: "m_w",
-                value: self.m_w,
+                value: p.m_w,
                 accepted: "finite and > 0",
             });
         }
-        if !(self.r.is_finite() && self.r > 0.0) {
+        if !(p.r.is_finite() && p.r > 0.0) {
             return Err(ParamError {
                 field: "r",
-                value: self.r,
+                value: p.r,
                 accepted: "finite and > 0",
             });
         }
-        if !(self.c_z.is_finite() && self.c_z > 0.0) {
+        if !(p.c_z.is_finite() && p.c_z > 0.0) {
             return Err(ParamError {
                 field: "c_z",
-                value: self.c_z,
+                value: p.c_z,
                 accepted: "finite and > 0",
             });
         }
-        if !(self.b.is_finite() && self.b > 0.0) {
+        if !(p.b.is_finite() && p.b > 0.0) {
             return Err(ParamError {
                 field: "b",
-                value: self.b,
+                value: p.b,
                 accepted: "finite and > 0",
             });
         }
-        if !(self.i_xx.is_finite() && self.i_xx > 0.0) {
+        if !(p.i_xx.is_finite() && p.i_xx > 0.0) {
             return Err(ParamError {
                 field: "i_xx",
-                value: self.i_xx,
+                value: p.i_xx,
                 accepted: "finite and > 0",
             });
         }
-        if !(self.i_yy.is_finite() && self.i_yy > 0.0) {
+        if !(p.i_yy.is_finite() && p.i_yy > 0.0) {
             return Err(ParamError {
                 field: "i_yy",
-                value: self.i_yy,
+                value: p.i_yy,
                 accepted: "finite and > 0",
             });
         }
-        if !(self.i_zz.is_finite() && self.i_zz > 0.0) {
+        if !(p.i_zz.is_finite() && p.i_zz > 0.0) {
             return Err(ParamError {
                 field: "i_zz",
-                value: self.i_zz,
+                value: p.i_zz,
                 accepted: "finite and > 0",
             });
         }
-        if !(self.i_wa.is_finite() && self.i_wa > 0.0) {
+        if !(p.i_wa.is_finite() && p.i_wa > 0.0) {
             return Err(ParamError {
                 field: "i_wa",
-                value: self.i_wa,
+                value: p.i_wa,
                 accepted: "finite and > 0",
             });
         }
-        if !(self.i_wd.is_finite() && self.i_wd > 0.0) {
+        if !(p.i_wd.is_finite() && p.i_wd > 0.0) {
             return Err(ParamError {
                 field: "i_wd",
-                value: self.i_wd,
+                value: p.i_wd,
                 accepted: "finite and > 0",
             });
         }
-        if !(self.g.is_finite() && self.g >= 0.0) {
+        if !(p.g.is_finite() && p.g >= 0.0) {
             return Err(ParamError {
                 field: "g",
-                value: self.g,
+                value: p.g,
                 accepted: "finite and >= 0",
             });
         }
         Ok(())
+    }
+    /// The parameters in another precision: each field through f64,
+    /// rounded to nearest into f32.
+    #[must_use]
+    pub fn cast<U: Real>(&self) -> Params<U> {
+        Params {
+            m_b: convert(self.m_b),
+            m_w: convert(self.m_w),
+            r: convert(self.r),
+            c_z: convert(self.c_z),
+            b: convert(self.b),
+            i_xx: convert(self.i_xx),
+            i_yy: convert(self.i_yy),
+            i_zz: convert(self.i_zz),
+            i_wa: convert(self.i_wa),
+            i_wd: convert(self.i_wd),
+            g: convert(self.g),
+        }
     }
 }
 /// The names of the state's entries, in order.
@@ -227,7 +251,7 @@ pub mod input {
 }
 /// f₂(x): rows 5–7 of the drift f of (13), i.e. [α̈, v̇, θ̈] at zero torque.
 #[must_use]
-pub fn f2(p: &Params, x: &State) -> SVector<f64, 3> {
+pub fn f2<T: Real>(p: &Params<T>, x: &State<T>) -> SVector<T, 3> {
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
     let o = kernels::f2(
         p,
@@ -237,19 +261,22 @@ pub fn f2(p: &Params, x: &State) -> SVector<f64, 3> {
         x[state::SPEED],
         x[state::YAW_RATE],
     );
-    SVector::<f64, 3>::new(o[0], o[1], o[2])
+    SVector::<T, 3>::new(o[0], o[1], o[2])
 }
 /// Rows 5–7 of g(x) of (13); columns τ_r and τ_l.
 #[must_use]
-pub fn g(p: &Params, x: &State) -> SMatrix<f64, 3, 2> {
+pub fn g<T: Real>(p: &Params<T>, x: &State<T>) -> SMatrix<T, 3, 2> {
     let cos_alpha = cos(x[state::PITCH]);
     let o = kernels::g(p, cos_alpha);
-    SMatrix::<f64, 3, 2>::new(o[0], o[1], o[2], o[3], o[4], o[5])
+    SMatrix::<T, 3, 2>::new(o[0], o[1], o[2], o[3], o[4], o[5])
 }
 /// f₂(x) and rows 5–7 of g(x) together, sharing one `sin_cos` and every
 /// common subexpression.
 #[must_use]
-pub fn f2_and_g(p: &Params, x: &State) -> (SVector<f64, 3>, SMatrix<f64, 3, 2>) {
+pub fn f2_and_g<T: Real>(
+    p: &Params<T>,
+    x: &State<T>,
+) -> (SVector<T, 3>, SMatrix<T, 3, 2>) {
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
     let o = kernels::f2_and_g(
         p,
@@ -260,16 +287,22 @@ pub fn f2_and_g(p: &Params, x: &State) -> (SVector<f64, 3>, SMatrix<f64, 3, 2>) 
         x[state::YAW_RATE],
     );
     (
-        SVector::<f64, 3>::new(o[0], o[1], o[2]),
-        SMatrix::<f64, 3, 2>::new(o[3], o[4], o[5], o[6], o[7], o[8]),
+        SVector::<T, 3>::new(o[0], o[1], o[2]),
+        SMatrix::<T, 3, 2>::new(o[3], o[4], o[5], o[6], o[7], o[8]),
     )
 }
 /// ẋ = f(x) + g(x) u of (13).
 #[must_use]
-pub fn state_derivative(p: &Params, x: &State, u: &Torques) -> State {
+pub fn state_derivative<T: Real>(
+    p: &Params<T>,
+    x: &State<T>,
+    u: &Torques<T>,
+) -> State<T> {
     let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-    State::from(
+    State::<
+        T,
+    >::from(
         kernels::state_derivative(
             p,
             sin_theta,
@@ -291,11 +324,11 @@ pub fn state_derivative(p: &Params, x: &State, u: &Torques) -> State {
 /// gives M_r ∂ν̇/∂x_j = ∂B_r/∂x_j τ − ∂h_r/∂x_j − ∂M_r/∂x_j ν̇, solved here
 /// (exact up to rounding, no finite differences). ∂ẋ/∂u = g(x).
 #[must_use]
-pub fn jacobians(
-    p: &Params,
-    x: &State,
-    u: &Torques,
-) -> (SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>) {
+pub fn jacobians<T: Real>(
+    p: &Params<T>,
+    x: &State<T>,
+    u: &Torques<T>,
+) -> (SMatrix<T, 7, 7>, SMatrix<T, 7, 2>) {
     let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
     assemble_jacobians(
@@ -336,11 +369,11 @@ pub fn jacobians(
 /// (θ̇ = 0, v ≠ 0) is a relative equilibrium whose linearization is the same
 /// at every point of its path. Otherwise the error names the first row that is
 /// not at rest and its residual.
-pub fn linearize(
-    p: &Params,
-    x_eq: &State,
-    u_eq: &Torques,
-) -> Result<(SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>), LinearizeError> {
+pub fn linearize<T: Real>(
+    p: &Params<T>,
+    x_eq: &State<T>,
+    u_eq: &Torques<T>,
+) -> Result<(SMatrix<T, 7, 7>, SMatrix<T, 7, 2>), LinearizeError> {
     let (x, u) = (x_eq, u_eq);
     check_finite(x, u)?;
     let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
@@ -393,35 +426,39 @@ pub fn linearize(
 }
 /// D_α(α) of (80).
 #[must_use]
-pub fn d_alpha(p: &Params, alpha: f64) -> f64 {
+pub fn d_alpha<T: Real>(p: &Params<T>, alpha: T) -> T {
     let (sin_alpha, cos_alpha) = sin_cos(alpha);
     kernels::d_alpha(p, sin_alpha, cos_alpha)[0]
 }
 /// G_α(α) of (81).
 #[must_use]
-pub fn g_alpha(p: &Params, alpha: f64) -> f64 {
+pub fn g_alpha<T: Real>(p: &Params<T>, alpha: T) -> T {
     let (sin_alpha, cos_alpha) = sin_cos(alpha);
     kernels::g_alpha(p, sin_alpha, cos_alpha)[0]
 }
 /// (g₁[5], g₁[6]) of (26)–(27) at pitch α: α̈ and v̇ per unit v₁ after (23).
 #[must_use]
-pub fn g1_pitch_and_speed(p: &Params, alpha: f64) -> (f64, f64) {
+pub fn g1_pitch_and_speed<T: Real>(p: &Params<T>, alpha: T) -> (T, T) {
     let (sin_alpha, cos_alpha) = sin_cos(alpha);
     let o = kernels::g1_pitch_and_speed(p, sin_alpha, cos_alpha);
     (o[0], o[1])
 }
 /// f_ss(α, θ̇) of (61): the steady heading acceleration at pitch α and yaw rate θ̇.
 #[must_use]
-pub fn f_ss(p: &Params, alpha: f64, theta_dot: f64) -> f64 {
+pub fn f_ss<T: Real>(p: &Params<T>, alpha: T, theta_dot: T) -> T {
     let (sin_alpha, cos_alpha) = sin_cos(alpha);
     kernels::f_ss(p, sin_alpha, cos_alpha, theta_dot)[0]
 }
 /// (v₁, v₂) from the linearized inputs w = (w₁, w₂), inverting (33)–(34).
 #[must_use]
-pub fn v_from_w(p: &Params, x: &State, w: &SVector<f64, 2>) -> SVector<f64, 2> {
+pub fn v_from_w<T: Real>(
+    p: &Params<T>,
+    x: &State<T>,
+    w: &SVector<T, 2>,
+) -> SVector<T, 2> {
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
     SVector::<
-        f64,
+        T,
         2,
     >::from(
         kernels::v_from_w(
@@ -438,16 +475,24 @@ pub fn v_from_w(p: &Params, x: &State, w: &SVector<f64, 2>) -> SVector<f64, 2> {
 }
 /// (τ_r, τ_l) from (v₁, v₂) at pitch α, inverting the feedback (23).
 #[must_use]
-pub fn torques_from_v(p: &Params, alpha: f64, v: &SVector<f64, 2>) -> Torques {
+pub fn torques_from_v<T: Real>(
+    p: &Params<T>,
+    alpha: T,
+    v: &SVector<T, 2>,
+) -> Torques<T> {
     let (sin_alpha, cos_alpha) = sin_cos(alpha);
-    Torques::from(kernels::torques_from_v(p, sin_alpha, cos_alpha, v[0], v[1]))
+    Torques::<T>::from(kernels::torques_from_v(p, sin_alpha, cos_alpha, v[0], v[1]))
 }
 /// (τ_r, τ_l) that make θ̈ = w₁ and α̈ = w₂ (43)–(44): (33)–(34), then (23).
 ///
 /// Two kernels in sequence, sharing one `sin_cos`: composing them costs
 /// fewer operations than the expanded composition.
 #[must_use]
-pub fn torques_from_w(p: &Params, x: &State, w: &SVector<f64, 2>) -> Torques {
+pub fn torques_from_w<T: Real>(
+    p: &Params<T>,
+    x: &State<T>,
+    w: &SVector<T, 2>,
+) -> Torques<T> {
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
     let v = kernels::v_from_w(
         p,
@@ -459,7 +504,7 @@ pub fn torques_from_w(p: &Params, x: &State, w: &SVector<f64, 2>) -> Torques {
         w[0],
         w[1],
     );
-    Torques::from(kernels::torques_from_v(p, sin_alpha, cos_alpha, v[0], v[1]))
+    Torques::<T>::from(kernels::torques_from_v(p, sin_alpha, cos_alpha, v[0], v[1]))
 }
 /// (ω_r, ω_l): each wheel's rate relative to the body, φ̇ − α̇, rad/s.
 ///
@@ -467,9 +512,11 @@ pub fn torques_from_w(p: &Params, x: &State, w: &SVector<f64, 2>) -> Torques {
 /// body and a wheel about the axle (a motor's, or axle friction's)
 /// enters (13) through g(x) exactly as the motor torques do.
 #[must_use]
-pub fn axle_rates(p: &Params, x: &State) -> Torques {
+pub fn axle_rates<T: Real>(p: &Params<T>, x: &State<T>) -> Torques<T> {
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-    Torques::from(
+    Torques::<
+        T,
+    >::from(
         kernels::axle_rates(
             p,
             sin_alpha,
@@ -488,7 +535,12 @@ pub fn axle_rates(p: &Params, x: &State) -> Torques {
 /// accelerations ν̇ = (α̈, v̇, θ̈) of (13). Upright at rest with zero torque it
 /// reads (0, 0, 0) and (0, 0, g).
 #[must_use]
-pub fn imu(p: &Params, mount: &ImuMount, x: &State, u: &Torques) -> ImuReading {
+pub fn imu<T: Real>(
+    p: &Params<T>,
+    mount: &ImuMount<T>,
+    x: &State<T>,
+    u: &Torques<T>,
+) -> ImuReading<T> {
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
     let o = kernels::f2_and_g(
         p,
@@ -503,7 +555,9 @@ pub fn imu(p: &Params, mount: &ImuMount, x: &State, u: &Torques) -> ImuReading {
         o[1] + o[5] * u[input::RIGHT] + o[6] * u[input::LEFT],
         o[2] + o[7] * u[input::RIGHT] + o[8] * u[input::LEFT],
     ];
-    ImuReading::from_terms(
+    ImuReading::<
+        T,
+    >::from_terms(
         &kernels::imu_terms(
             p,
             sin_alpha,
@@ -527,12 +581,12 @@ pub fn imu(p: &Params, mount: &ImuMount, x: &State, u: &Torques) -> ImuReading {
 /// dynamics' own Jacobians (see [`jacobians`]) gives
 /// ∂h/∂x = ∂h/∂x|ν̇ + ∂h/∂ν̇ ∂ν̇/∂x and ∂h/∂u = ∂h/∂ν̇ ∂ν̇/∂u.
 #[must_use]
-pub fn imu_jacobians(
-    p: &Params,
-    mount: &ImuMount,
-    x: &State,
-    u: &Torques,
-) -> (SMatrix<f64, 6, 7>, SMatrix<f64, 6, 2>) {
+pub fn imu_jacobians<T: Real>(
+    p: &Params<T>,
+    mount: &ImuMount<T>,
+    x: &State<T>,
+    u: &Torques<T>,
+) -> (SMatrix<T, 6, 7>, SMatrix<T, 6, 2>) {
     let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
     let r = reduced(
@@ -587,7 +641,7 @@ pub fn imu_jacobians(
 /// The total energy of the state, J, with the potential energy measured
 /// from the ground (the wheels' centres at height R).
 #[must_use]
-pub fn total_energy(p: &Params, x: &State) -> f64 {
+pub fn total_energy<T: Real>(p: &Params<T>, x: &State<T>) -> T {
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
     kernels::total_energy(
         p,
@@ -604,14 +658,16 @@ pub fn total_energy(p: &Params, x: &State) -> f64 {
 /// The voltages are taken as given: limit them to the supply first with
 /// [`Motor::limit`](crate::Motor::limit).
 #[must_use]
-pub fn torques_from_voltages(
-    p: &Params,
-    motor: &Motor,
-    x: &State,
-    voltages: &Voltages,
-) -> Torques {
+pub fn torques_from_voltages<T: Real>(
+    p: &Params<T>,
+    motor: &Motor<T>,
+    x: &State<T>,
+    voltages: &Voltages<T>,
+) -> Torques<T> {
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-    Torques::from(
+    Torques::<
+        T,
+    >::from(
         kernels::motor_torques(
             p,
             sin_alpha,
@@ -632,14 +688,16 @@ pub fn torques_from_voltages(
 /// (φ̇ − α̇), the exact inverse of `torques_from_voltages`. Not limited to the
 /// supply: [`Motor::limit`](crate::Motor::limit) does that.
 #[must_use]
-pub fn voltages_from_torques(
-    p: &Params,
-    motor: &Motor,
-    x: &State,
-    u: &Torques,
-) -> Voltages {
+pub fn voltages_from_torques<T: Real>(
+    p: &Params<T>,
+    motor: &Motor<T>,
+    x: &State<T>,
+    u: &Torques<T>,
+) -> Voltages<T> {
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-    Voltages::from(
+    Voltages::<
+        T,
+    >::from(
         kernels::motor_voltages(
             p,
             sin_alpha,
@@ -658,34 +716,40 @@ pub fn voltages_from_torques(
 /// The model with every parameter-only subexpression of every kernel
 /// computed once, by [`Model::new`]: the same functions as the free
 /// functions of this module, as methods, with less work per call.
+///
+/// `Model<f32>` computes in single precision. Built by
+/// `Model::<f32>::new` its parameter-only values are computed in f32;
+/// built by `Model::new(&p)?.cast::<f32>()` they are computed in f64
+/// (once, at start-up) and each rounded once to f32, which keeps a
+/// coefficient that cancels (such as I_zz − I_xx) to half an ulp.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Model {
-    params: Params,
-    f2: [f64; 11],
-    g: [f64; 10],
-    f2_and_g: [f64; 17],
-    state_derivative: [f64; 17],
-    reduced_terms: [f64; 13],
-    reduced_derivatives: [f64; 8],
-    kinematics_jacobian: [f64; 0],
-    kinematics: [f64; 0],
-    d_alpha: [f64; 2],
-    g_alpha: [f64; 2],
-    g1_pitch_and_speed: [f64; 4],
-    f_ss: [f64; 5],
-    v_from_w: [f64; 13],
-    torques_from_v: [f64; 7],
-    axle_rates: [f64; 4],
-    imu_terms: [f64; 1],
-    imu_derivatives: [f64; 1],
-    total_energy: [f64; 8],
-    motor_torques: [f64; 4],
-    motor_voltages: [f64; 5],
+pub struct Model<T: Real = f64> {
+    params: Params<T>,
+    f2: [T; 11],
+    g: [T; 10],
+    f2_and_g: [T; 17],
+    state_derivative: [T; 17],
+    reduced_terms: [T; 13],
+    reduced_derivatives: [T; 8],
+    kinematics_jacobian: [T; 0],
+    kinematics: [T; 0],
+    d_alpha: [T; 2],
+    g_alpha: [T; 2],
+    g1_pitch_and_speed: [T; 4],
+    f_ss: [T; 5],
+    v_from_w: [T; 13],
+    torques_from_v: [T; 7],
+    axle_rates: [T; 4],
+    imu_terms: [T; 1],
+    imu_derivatives: [T; 1],
+    total_energy: [T; 8],
+    motor_torques: [T; 4],
+    motor_voltages: [T; 5],
 }
-impl Model {
+impl<T: Real> Model<T> {
     /// Validates the parameters and precomputes every kernel's
-    /// parameter-only values.
-    pub fn new(p: &Params) -> Result<Model, ParamError> {
+    /// parameter-only values, in `T`.
+    pub fn new(p: &Params<T>) -> Result<Model<T>, ParamError> {
         p.validate()?;
         Ok(Model {
             params: *p,
@@ -713,12 +777,41 @@ impl Model {
     }
     /// The parameters the model was built from.
     #[must_use]
-    pub fn params(&self) -> &Params {
+    pub fn params(&self) -> &Params<T> {
         &self.params
+    }
+    /// The model in another precision: the parameters and every
+    /// precomputed value each rounded once (to nearest into f32),
+    /// not recomputed.
+    #[must_use]
+    pub fn cast<U: Real>(&self) -> Model<U> {
+        Model {
+            params: self.params.cast(),
+            f2: self.f2.map(convert),
+            g: self.g.map(convert),
+            f2_and_g: self.f2_and_g.map(convert),
+            state_derivative: self.state_derivative.map(convert),
+            reduced_terms: self.reduced_terms.map(convert),
+            reduced_derivatives: self.reduced_derivatives.map(convert),
+            kinematics_jacobian: self.kinematics_jacobian.map(convert),
+            kinematics: self.kinematics.map(convert),
+            d_alpha: self.d_alpha.map(convert),
+            g_alpha: self.g_alpha.map(convert),
+            g1_pitch_and_speed: self.g1_pitch_and_speed.map(convert),
+            f_ss: self.f_ss.map(convert),
+            v_from_w: self.v_from_w.map(convert),
+            torques_from_v: self.torques_from_v.map(convert),
+            axle_rates: self.axle_rates.map(convert),
+            imu_terms: self.imu_terms.map(convert),
+            imu_derivatives: self.imu_derivatives.map(convert),
+            total_energy: self.total_energy.map(convert),
+            motor_torques: self.motor_torques.map(convert),
+            motor_voltages: self.motor_voltages.map(convert),
+        }
     }
     /// [`f2`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn f2(&self, x: &State) -> SVector<f64, 3> {
+    pub fn f2(&self, x: &State<T>) -> SVector<T, 3> {
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
         let o = kernels::f2_with(
             &self.f2,
@@ -728,18 +821,18 @@ impl Model {
             x[state::SPEED],
             x[state::YAW_RATE],
         );
-        SVector::<f64, 3>::new(o[0], o[1], o[2])
+        SVector::<T, 3>::new(o[0], o[1], o[2])
     }
     /// [`g`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn g(&self, x: &State) -> SMatrix<f64, 3, 2> {
+    pub fn g(&self, x: &State<T>) -> SMatrix<T, 3, 2> {
         let cos_alpha = cos(x[state::PITCH]);
         let o = kernels::g_with(&self.g, cos_alpha);
-        SMatrix::<f64, 3, 2>::new(o[0], o[1], o[2], o[3], o[4], o[5])
+        SMatrix::<T, 3, 2>::new(o[0], o[1], o[2], o[3], o[4], o[5])
     }
     /// [`f2_and_g`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn f2_and_g(&self, x: &State) -> (SVector<f64, 3>, SMatrix<f64, 3, 2>) {
+    pub fn f2_and_g(&self, x: &State<T>) -> (SVector<T, 3>, SMatrix<T, 3, 2>) {
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
         let o = kernels::f2_and_g_with(
             &self.f2_and_g,
@@ -750,16 +843,18 @@ impl Model {
             x[state::YAW_RATE],
         );
         (
-            SVector::<f64, 3>::new(o[0], o[1], o[2]),
-            SMatrix::<f64, 3, 2>::new(o[3], o[4], o[5], o[6], o[7], o[8]),
+            SVector::<T, 3>::new(o[0], o[1], o[2]),
+            SMatrix::<T, 3, 2>::new(o[3], o[4], o[5], o[6], o[7], o[8]),
         )
     }
     /// [`state_derivative`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn state_derivative(&self, x: &State, u: &Torques) -> State {
+    pub fn state_derivative(&self, x: &State<T>, u: &Torques<T>) -> State<T> {
         let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-        State::from(
+        State::<
+            T,
+        >::from(
             kernels::state_derivative_with(
                 &self.state_derivative,
                 sin_theta,
@@ -778,9 +873,9 @@ impl Model {
     #[must_use]
     pub fn jacobians(
         &self,
-        x: &State,
-        u: &Torques,
-    ) -> (SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>) {
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> (SMatrix<T, 7, 7>, SMatrix<T, 7, 2>) {
         let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
         assemble_jacobians(
@@ -816,9 +911,9 @@ impl Model {
     /// [`linearize`] with the parameter-only values precomputed.
     pub fn linearize(
         &self,
-        x_eq: &State,
-        u_eq: &Torques,
-    ) -> Result<(SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>), LinearizeError> {
+        x_eq: &State<T>,
+        u_eq: &Torques<T>,
+    ) -> Result<(SMatrix<T, 7, 7>, SMatrix<T, 7, 2>), LinearizeError> {
         let (x, u) = (x_eq, u_eq);
         check_finite(x, u)?;
         let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
@@ -871,19 +966,19 @@ impl Model {
     }
     /// [`d_alpha`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn d_alpha(&self, alpha: f64) -> f64 {
+    pub fn d_alpha(&self, alpha: T) -> T {
         let (sin_alpha, cos_alpha) = sin_cos(alpha);
         kernels::d_alpha_with(&self.d_alpha, sin_alpha, cos_alpha)[0]
     }
     /// [`g_alpha`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn g_alpha(&self, alpha: f64) -> f64 {
+    pub fn g_alpha(&self, alpha: T) -> T {
         let (sin_alpha, cos_alpha) = sin_cos(alpha);
         kernels::g_alpha_with(&self.g_alpha, sin_alpha, cos_alpha)[0]
     }
     /// [`g1_pitch_and_speed`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn g1_pitch_and_speed(&self, alpha: f64) -> (f64, f64) {
+    pub fn g1_pitch_and_speed(&self, alpha: T) -> (T, T) {
         let (sin_alpha, cos_alpha) = sin_cos(alpha);
         let o = kernels::g1_pitch_and_speed_with(
             &self.g1_pitch_and_speed,
@@ -894,16 +989,16 @@ impl Model {
     }
     /// [`f_ss`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn f_ss(&self, alpha: f64, theta_dot: f64) -> f64 {
+    pub fn f_ss(&self, alpha: T, theta_dot: T) -> T {
         let (sin_alpha, cos_alpha) = sin_cos(alpha);
         kernels::f_ss_with(&self.f_ss, sin_alpha, cos_alpha, theta_dot)[0]
     }
     /// [`v_from_w`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn v_from_w(&self, x: &State, w: &SVector<f64, 2>) -> SVector<f64, 2> {
+    pub fn v_from_w(&self, x: &State<T>, w: &SVector<T, 2>) -> SVector<T, 2> {
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
         SVector::<
-            f64,
+            T,
             2,
         >::from(
             kernels::v_from_w_with(
@@ -920,9 +1015,11 @@ impl Model {
     }
     /// [`torques_from_v`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn torques_from_v(&self, alpha: f64, v: &SVector<f64, 2>) -> Torques {
+    pub fn torques_from_v(&self, alpha: T, v: &SVector<T, 2>) -> Torques<T> {
         let (sin_alpha, cos_alpha) = sin_cos(alpha);
-        Torques::from(
+        Torques::<
+            T,
+        >::from(
             kernels::torques_from_v_with(
                 &self.torques_from_v,
                 sin_alpha,
@@ -934,7 +1031,7 @@ impl Model {
     }
     /// [`torques_from_w`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn torques_from_w(&self, x: &State, w: &SVector<f64, 2>) -> Torques {
+    pub fn torques_from_w(&self, x: &State<T>, w: &SVector<T, 2>) -> Torques<T> {
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
         let v = kernels::v_from_w_with(
             &self.v_from_w,
@@ -946,7 +1043,9 @@ impl Model {
             w[0],
             w[1],
         );
-        Torques::from(
+        Torques::<
+            T,
+        >::from(
             kernels::torques_from_v_with(
                 &self.torques_from_v,
                 sin_alpha,
@@ -958,9 +1057,11 @@ impl Model {
     }
     /// [`axle_rates`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn axle_rates(&self, x: &State) -> Torques {
+    pub fn axle_rates(&self, x: &State<T>) -> Torques<T> {
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-        Torques::from(
+        Torques::<
+            T,
+        >::from(
             kernels::axle_rates_with(
                 &self.axle_rates,
                 sin_alpha,
@@ -973,7 +1074,12 @@ impl Model {
     }
     /// [`imu`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn imu(&self, mount: &ImuMount, x: &State, u: &Torques) -> ImuReading {
+    pub fn imu(
+        &self,
+        mount: &ImuMount<T>,
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> ImuReading<T> {
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
         let o = kernels::f2_and_g_with(
             &self.f2_and_g,
@@ -988,7 +1094,9 @@ impl Model {
             o[1] + o[5] * u[input::RIGHT] + o[6] * u[input::LEFT],
             o[2] + o[7] * u[input::RIGHT] + o[8] * u[input::LEFT],
         ];
-        ImuReading::from_terms(
+        ImuReading::<
+            T,
+        >::from_terms(
             &kernels::imu_terms_with(
                 &self.imu_terms,
                 sin_alpha,
@@ -1008,10 +1116,10 @@ impl Model {
     #[must_use]
     pub fn imu_jacobians(
         &self,
-        mount: &ImuMount,
-        x: &State,
-        u: &Torques,
-    ) -> (SMatrix<f64, 6, 7>, SMatrix<f64, 6, 2>) {
+        mount: &ImuMount<T>,
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> (SMatrix<T, 6, 7>, SMatrix<T, 6, 2>) {
         let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
         let r = reduced(
@@ -1065,7 +1173,7 @@ impl Model {
     }
     /// [`total_energy`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn total_energy(&self, x: &State) -> f64 {
+    pub fn total_energy(&self, x: &State<T>) -> T {
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
         kernels::total_energy_with(
             &self.total_energy,
@@ -1080,12 +1188,14 @@ impl Model {
     #[must_use]
     pub fn torques_from_voltages(
         &self,
-        motor: &Motor,
-        x: &State,
-        voltages: &Voltages,
-    ) -> Torques {
+        motor: &Motor<T>,
+        x: &State<T>,
+        voltages: &Voltages<T>,
+    ) -> Torques<T> {
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-        Torques::from(
+        Torques::<
+            T,
+        >::from(
             kernels::motor_torques_with(
                 &self.motor_torques,
                 sin_alpha,
@@ -1105,12 +1215,14 @@ impl Model {
     #[must_use]
     pub fn voltages_from_torques(
         &self,
-        motor: &Motor,
-        x: &State,
-        u: &Torques,
-    ) -> Voltages {
+        motor: &Motor<T>,
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> Voltages<T> {
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-        Voltages::from(
+        Voltages::<
+            T,
+        >::from(
             kernels::motor_voltages_with(
                 &self.motor_voltages,
                 sin_alpha,
@@ -1127,86 +1239,91 @@ impl Model {
         )
     }
 }
-impl crate::Dynamics for Model {
-    fn upright_pitch(&self) -> f64 {
-        0.0
+impl<T: Real> crate::Dynamics<T> for Model<T> {
+    fn upright_pitch(&self) -> T {
+        T::zero()
     }
-    fn general_params(&self) -> crate::general::Params {
+    fn general_params(&self) -> crate::general::Params<T> {
         crate::general::Params::from(self.params)
     }
-    fn f2(&self, x: &State) -> SVector<f64, 3> {
+    fn f2(&self, x: &State<T>) -> SVector<T, 3> {
         Model::f2(self, x)
     }
-    fn g(&self, x: &State) -> SMatrix<f64, 3, 2> {
+    fn g(&self, x: &State<T>) -> SMatrix<T, 3, 2> {
         Model::g(self, x)
     }
-    fn f2_and_g(&self, x: &State) -> (SVector<f64, 3>, SMatrix<f64, 3, 2>) {
+    fn f2_and_g(&self, x: &State<T>) -> (SVector<T, 3>, SMatrix<T, 3, 2>) {
         Model::f2_and_g(self, x)
     }
-    fn state_derivative(&self, x: &State, u: &Torques) -> State {
+    fn state_derivative(&self, x: &State<T>, u: &Torques<T>) -> State<T> {
         Model::state_derivative(self, x, u)
     }
     fn jacobians(
         &self,
-        x: &State,
-        u: &Torques,
-    ) -> (SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>) {
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> (SMatrix<T, 7, 7>, SMatrix<T, 7, 2>) {
         Model::jacobians(self, x, u)
     }
     fn linearize(
         &self,
-        x_eq: &State,
-        u_eq: &Torques,
-    ) -> Result<(SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>), LinearizeError> {
+        x_eq: &State<T>,
+        u_eq: &Torques<T>,
+    ) -> Result<(SMatrix<T, 7, 7>, SMatrix<T, 7, 2>), LinearizeError> {
         Model::linearize(self, x_eq, u_eq)
     }
-    fn d_alpha(&self, alpha: f64) -> f64 {
+    fn d_alpha(&self, alpha: T) -> T {
         Model::d_alpha(self, alpha)
     }
-    fn g_alpha(&self, alpha: f64) -> f64 {
+    fn g_alpha(&self, alpha: T) -> T {
         Model::g_alpha(self, alpha)
     }
-    fn g1_pitch_and_speed(&self, alpha: f64) -> (f64, f64) {
+    fn g1_pitch_and_speed(&self, alpha: T) -> (T, T) {
         Model::g1_pitch_and_speed(self, alpha)
     }
-    fn f_ss(&self, alpha: f64, theta_dot: f64) -> f64 {
+    fn f_ss(&self, alpha: T, theta_dot: T) -> T {
         Model::f_ss(self, alpha, theta_dot)
     }
-    fn v_from_w(&self, x: &State, w: &SVector<f64, 2>) -> SVector<f64, 2> {
+    fn v_from_w(&self, x: &State<T>, w: &SVector<T, 2>) -> SVector<T, 2> {
         Model::v_from_w(self, x, w)
     }
-    fn torques_from_v(&self, alpha: f64, v: &SVector<f64, 2>) -> Torques {
+    fn torques_from_v(&self, alpha: T, v: &SVector<T, 2>) -> Torques<T> {
         Model::torques_from_v(self, alpha, v)
     }
-    fn torques_from_w(&self, x: &State, w: &SVector<f64, 2>) -> Torques {
+    fn torques_from_w(&self, x: &State<T>, w: &SVector<T, 2>) -> Torques<T> {
         Model::torques_from_w(self, x, w)
     }
-    fn axle_rates(&self, x: &State) -> Torques {
+    fn axle_rates(&self, x: &State<T>) -> Torques<T> {
         Model::axle_rates(self, x)
     }
-    fn imu(&self, mount: &ImuMount, x: &State, u: &Torques) -> ImuReading {
+    fn imu(&self, mount: &ImuMount<T>, x: &State<T>, u: &Torques<T>) -> ImuReading<T> {
         Model::imu(self, mount, x, u)
     }
     fn imu_jacobians(
         &self,
-        mount: &ImuMount,
-        x: &State,
-        u: &Torques,
-    ) -> (SMatrix<f64, 6, 7>, SMatrix<f64, 6, 2>) {
+        mount: &ImuMount<T>,
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> (SMatrix<T, 6, 7>, SMatrix<T, 6, 2>) {
         Model::imu_jacobians(self, mount, x, u)
     }
-    fn total_energy(&self, x: &State) -> f64 {
+    fn total_energy(&self, x: &State<T>) -> T {
         Model::total_energy(self, x)
     }
     fn torques_from_voltages(
         &self,
-        motor: &Motor,
-        x: &State,
-        voltages: &Voltages,
-    ) -> Torques {
+        motor: &Motor<T>,
+        x: &State<T>,
+        voltages: &Voltages<T>,
+    ) -> Torques<T> {
         Model::torques_from_voltages(self, motor, x, voltages)
     }
-    fn voltages_from_torques(&self, motor: &Motor, x: &State, u: &Torques) -> Voltages {
+    fn voltages_from_torques(
+        &self,
+        motor: &Motor<T>,
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> Voltages<T> {
         Model::voltages_from_torques(self, motor, x, u)
     }
 }

@@ -9,21 +9,25 @@
 //! forms: `name(p, …)`, and `name_precompute(p)` (the values that depend on
 //! the parameters only) with `name_with(c, …)` (the rest of one call). The
 //! functions of the module above wrap them with the types of the public API.
+//!
+//! Every kernel is generic over the float type `T: Real` (f64 or f32); each
+//! constant is written in f64 and rounded once to `T` by `T::constant`.
 #![allow(clippy::all, clippy::pedantic)]
 use crate::general::Params;
+use crate::Real;
 /// The reduced equations (11), Sᵀ M S ν̇ = Sᵀ E τ − Sᵀ(M Ṡ ν + V), ν = [α̇, v, θ̇]: `Sᵀ M S` (3×3, row by row), `Sᵀ(M Ṡ ν + V)` (3) and `Sᵀ E` (3×2, row by row).
 ///
 /// Operations from the parameters: 33 additions, 70 multiplications, 2 divisions, 3 negations (108 in all). With the 23 parameter-only values of [`reduced_terms_precompute`] precomputed: 15 additions, 28 multiplications, 0 divisions, 0 negations (43 in all) per call.
 #[inline]
 #[must_use]
-pub fn reduced_terms(
-    p: &Params,
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 18] {
+pub fn reduced_terms<T: Real>(
+    p: &Params<T>,
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 18] {
     reduced_terms_with(
         &reduced_terms_precompute(p),
         sin_alpha,
@@ -36,7 +40,7 @@ pub fn reduced_terms(
 /// The parameter-only values of [`reduced_terms`], for [`reduced_terms_with`]: 18 additions, 42 multiplications, 2 divisions, 3 negations (65 in all).
 #[inline]
 #[must_use]
-pub fn reduced_terms_precompute(p: &Params) -> [f64; 23] {
+pub fn reduced_terms_precompute<T: Real>(p: &Params<T>) -> [T; 23] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -56,14 +60,14 @@ pub fn reduced_terms_precompute(p: &Params) -> [f64; 23] {
     let p1 = m_b * p0;
     let p2 = c_x * c_x;
     let p3 = m_b * p2;
-    let p4 = gear_ratio * 2.0;
-    let p5 = -4.0 + p4;
+    let p4 = gear_ratio * T::constant(2.0);
+    let p5 = T::constant(-4.0) + p4;
     let p6 = gear_ratio * p5;
-    let p7 = 2.0 + p6;
+    let p7 = T::constant(2.0) + p6;
     let p8 = rotor_inertia * p7;
     let p9 = i_yy + p1 + p3 + p8;
-    let p10 = gear_ratio * -2.0;
-    let p11 = 2.0 + p10;
+    let p10 = gear_ratio * T::constant(-2.0);
+    let p11 = T::constant(2.0) + p10;
     let p12 = rotor_inertia * gear_ratio * p11;
     let p13 = m_b * c_z;
     let p14 = r * p13;
@@ -73,9 +77,9 @@ pub fn reduced_terms_precompute(p: &Params) -> [f64; 23] {
     let p18 = gear_ratio * gear_ratio;
     let p19 = rotor_inertia * p18;
     let p20 = i_wa + p19;
-    let p21 = 2.0 * p20;
+    let p21 = T::constant(2.0) * p20;
     let p22 = r * r;
-    let p23 = m_w * 2.0;
+    let p23 = m_w * T::constant(2.0);
     let p24 = m_b + p23;
     let p25 = p22 * p24;
     let p26 = p21 + p25;
@@ -83,10 +87,10 @@ pub fn reduced_terms_precompute(p: &Params) -> [f64; 23] {
     let p28 = i_wa * p27;
     let p29 = p19 * p27;
     let p30 = p28 + p29;
-    let p31 = 2.0 * p30;
+    let p31 = T::constant(2.0) * p30;
     let p32 = m_w * p27;
     let p33 = i_wd + p32;
-    let p34 = 2.0 * p33;
+    let p34 = T::constant(2.0) * p33;
     let p35 = i_xx + p1;
     let p36 = p34 + p35;
     let p37 = p22 * p36;
@@ -98,14 +102,14 @@ pub fn reduced_terms_precompute(p: &Params) -> [f64; 23] {
     let p43 = m_b * c_x;
     let p44 = c_z * p43;
     let p45 = i_xz + p44;
-    let p46 = 2.0 * p22 * p45;
+    let p46 = T::constant(2.0) * p22 * p45;
     let p47 = g * p16;
-    let p48 = -2.0 * p45;
+    let p48 = T::constant(-2.0) * p45;
     let p49 = c_z * p15;
     let p50 = g * p49;
-    let p51 = 4.0 * p45;
-    let p52 = 2.0 * p35;
-    let p53 = -2.0 * p40;
+    let p51 = T::constant(4.0) * p45;
+    let p52 = T::constant(2.0) * p35;
+    let p53 = T::constant(-2.0) * p40;
     let p54 = p52 + p53;
     let p55 = -b;
     let k_0 = p9;
@@ -131,8 +135,8 @@ pub fn reduced_terms_precompute(p: &Params) -> [f64; 23] {
     let k_20 = p54;
     let k_21 = b;
     let k_22 = p55;
-    let t0 = 1.0 / k_4;
-    let t5 = 1.0 / k_6;
+    let t0 = T::one() / k_4;
+    let t5 = T::one() / k_6;
     let t6 = k_5 * t5;
     let t43 = k_21 * t0;
     let t44 = k_22 * t0;
@@ -165,14 +169,14 @@ pub fn reduced_terms_precompute(p: &Params) -> [f64; 23] {
 /// [`reduced_terms`] from the values of [`reduced_terms_precompute`]: 15 additions, 28 multiplications, 0 divisions, 0 negations (43 in all).
 #[inline]
 #[must_use]
-pub fn reduced_terms_with(
-    c: &[f64; 23],
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 18] {
+pub fn reduced_terms_with<T: Real>(
+    c: &[T; 23],
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 18] {
     let t1 = c[0] * sin_alpha;
     let t2 = c[1] * cos_alpha;
     let t3 = c[2] + t1 + t2;
@@ -216,18 +220,18 @@ pub fn reduced_terms_with(
     [
         c[19],
         t4,
-        0.0,
+        T::constant(0.0),
         t4,
         c[20],
-        0.0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
         t12,
         t22,
         t30,
         t42,
-        -1.0,
-        -1.0,
+        T::constant(-1.0),
+        T::constant(-1.0),
         c[3],
         c[3],
         c[21],
@@ -239,14 +243,14 @@ pub fn reduced_terms_with(
 /// Operations from the parameters: 29 additions, 68 multiplications, 0 divisions, 3 negations (100 in all). With the 17 parameter-only values of [`reduced_derivatives_precompute`] precomputed: 22 additions, 46 multiplications, 0 divisions, 0 negations (68 in all) per call.
 #[inline]
 #[must_use]
-pub fn reduced_derivatives(
-    p: &Params,
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 36] {
+pub fn reduced_derivatives<T: Real>(
+    p: &Params<T>,
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 36] {
     reduced_derivatives_with(
         &reduced_derivatives_precompute(p),
         sin_alpha,
@@ -259,7 +263,7 @@ pub fn reduced_derivatives(
 /// The parameter-only values of [`reduced_derivatives`], for [`reduced_derivatives_with`]: 7 additions, 22 multiplications, 0 divisions, 3 negations (32 in all).
 #[inline]
 #[must_use]
-pub fn reduced_derivatives_precompute(p: &Params) -> [f64; 17] {
+pub fn reduced_derivatives_precompute<T: Real>(p: &Params<T>) -> [T; 17] {
     let m_b = p.m_b;
     let c_z = p.c_z;
     let i_xx = p.i_xx;
@@ -273,32 +277,32 @@ pub fn reduced_derivatives_precompute(p: &Params) -> [f64; 17] {
     let p3 = -p2;
     let p4 = c_z * p0;
     let p5 = i_xz + p4;
-    let p6 = -2.0 * p5;
-    let p7 = 4.0 * p5;
+    let p6 = T::constant(-2.0) * p5;
+    let p7 = T::constant(4.0) * p5;
     let p8 = c_z * c_z;
     let p9 = m_b * p8;
     let p10 = i_xx + p9;
-    let p11 = 2.0 * p10;
+    let p11 = T::constant(2.0) * p10;
     let p12 = c_x * c_x;
     let p13 = m_b * p12;
     let p14 = i_zz + p13;
-    let p15 = -2.0 * p14;
+    let p15 = T::constant(-2.0) * p14;
     let p16 = p11 + p15;
     let p17 = -p14;
     let p18 = p10 + p17;
     let p19 = g * p3;
-    let p20 = -2.0 * p10;
-    let p21 = 2.0 * p14;
+    let p20 = T::constant(-2.0) * p10;
+    let p21 = T::constant(2.0) * p14;
     let p22 = p20 + p21;
     let p23 = g * p0;
-    let p24 = 2.0 * p5;
-    let p25 = -4.0 * p5;
-    let p26 = -2.0 * p0;
-    let p27 = -2.0 * p2;
-    let p28 = 4.0 * p10;
-    let p29 = -4.0 * p14;
+    let p24 = T::constant(2.0) * p5;
+    let p25 = T::constant(-4.0) * p5;
+    let p26 = T::constant(-2.0) * p0;
+    let p27 = T::constant(-2.0) * p2;
+    let p28 = T::constant(4.0) * p10;
+    let p29 = T::constant(-4.0) * p14;
     let p30 = p28 + p29;
-    let p31 = -8.0 * p5;
+    let p31 = T::constant(-8.0) * p5;
     let k_0 = p1;
     let k_1 = p3;
     let k_2 = p6;
@@ -339,14 +343,14 @@ pub fn reduced_derivatives_precompute(p: &Params) -> [f64; 17] {
 /// [`reduced_derivatives`] from the values of [`reduced_derivatives_precompute`]: 22 additions, 46 multiplications, 0 divisions, 0 negations (68 in all).
 #[inline]
 #[must_use]
-pub fn reduced_derivatives_with(
-    c: &[f64; 17],
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 36] {
+pub fn reduced_derivatives_with<T: Real>(
+    c: &[T; 17],
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 36] {
     let t0 = c[0] * sin_alpha;
     let t1 = c[1] * cos_alpha;
     let t2 = t0 + t1;
@@ -410,42 +414,42 @@ pub fn reduced_derivatives_with(
     let t60 = v * t56;
     let t61 = t58 + t59 + t60;
     [
-        0.0,
+        T::constant(0.0),
         t2,
-        0.0,
+        T::constant(0.0),
         t2,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
         t8,
-        0.0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
         t16,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
         t22,
-        0.0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
         t31,
         t36,
-        0.0,
+        T::constant(0.0),
         t39,
-        0.0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
         t50,
         t53,
         t57,
         t61,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
     ]
 }
 /// Rows 1–4 of ẋ of (13): `[ẋ_o, ẏ_o, θ̇, α̇]` from q̇ = S ν (9).
@@ -453,14 +457,14 @@ pub fn reduced_derivatives_with(
 /// Operations from the parameters: 0 additions, 2 multiplications, 0 divisions, 0 negations (2 in all). With the 0 parameter-only values of [`kinematics_precompute`] precomputed: 0 additions, 2 multiplications, 0 divisions, 0 negations (2 in all) per call.
 #[inline]
 #[must_use]
-pub fn kinematics(
-    p: &Params,
-    sin_theta: f64,
-    cos_theta: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 4] {
+pub fn kinematics<T: Real>(
+    p: &Params<T>,
+    sin_theta: T,
+    cos_theta: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 4] {
     kinematics_with(
         &kinematics_precompute(p),
         sin_theta,
@@ -473,20 +477,20 @@ pub fn kinematics(
 /// The parameter-only values of [`kinematics`], for [`kinematics_with`]: 0 additions, 0 multiplications, 0 divisions, 0 negations (0 in all).
 #[inline]
 #[must_use]
-pub fn kinematics_precompute(_p: &Params) -> [f64; 0] {
+pub fn kinematics_precompute<T: Real>(_p: &Params<T>) -> [T; 0] {
     []
 }
 /// [`kinematics`] from the values of [`kinematics_precompute`]: 0 additions, 2 multiplications, 0 divisions, 0 negations (2 in all).
 #[inline]
 #[must_use]
-pub fn kinematics_with(
-    _c: &[f64; 0],
-    sin_theta: f64,
-    cos_theta: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 4] {
+pub fn kinematics_with<T: Real>(
+    _c: &[T; 0],
+    sin_theta: T,
+    cos_theta: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 4] {
     let t0 = cos_theta * v;
     let t1 = sin_theta * v;
     [t0, t1, theta_dot, alpha_dot]
@@ -496,14 +500,14 @@ pub fn kinematics_with(
 /// Operations from the parameters: 0 additions, 2 multiplications, 0 divisions, 1 negations (3 in all). With the 0 parameter-only values of [`kinematics_jacobian_precompute`] precomputed: 0 additions, 2 multiplications, 0 divisions, 1 negations (3 in all) per call.
 #[inline]
 #[must_use]
-pub fn kinematics_jacobian(
-    p: &Params,
-    sin_theta: f64,
-    cos_theta: f64,
-    _alpha_dot: f64,
-    v: f64,
-    _theta_dot: f64,
-) -> [f64; 28] {
+pub fn kinematics_jacobian<T: Real>(
+    p: &Params<T>,
+    sin_theta: T,
+    cos_theta: T,
+    _alpha_dot: T,
+    v: T,
+    _theta_dot: T,
+) -> [T; 28] {
     kinematics_jacobian_with(
         &kinematics_jacobian_precompute(p),
         sin_theta,
@@ -516,51 +520,51 @@ pub fn kinematics_jacobian(
 /// The parameter-only values of [`kinematics_jacobian`], for [`kinematics_jacobian_with`]: 0 additions, 0 multiplications, 0 divisions, 0 negations (0 in all).
 #[inline]
 #[must_use]
-pub fn kinematics_jacobian_precompute(_p: &Params) -> [f64; 0] {
+pub fn kinematics_jacobian_precompute<T: Real>(_p: &Params<T>) -> [T; 0] {
     []
 }
 /// [`kinematics_jacobian`] from the values of [`kinematics_jacobian_precompute`]: 0 additions, 2 multiplications, 0 divisions, 1 negations (3 in all).
 #[inline]
 #[must_use]
-pub fn kinematics_jacobian_with(
-    _c: &[f64; 0],
-    sin_theta: f64,
-    cos_theta: f64,
-    _alpha_dot: f64,
-    v: f64,
-    _theta_dot: f64,
-) -> [f64; 28] {
+pub fn kinematics_jacobian_with<T: Real>(
+    _c: &[T; 0],
+    sin_theta: T,
+    cos_theta: T,
+    _alpha_dot: T,
+    v: T,
+    _theta_dot: T,
+) -> [T; 28] {
     let t0 = -(sin_theta * v);
     let t1 = cos_theta * v;
     [
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
         t0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
         cos_theta,
-        0.0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
         t1,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
         sin_theta,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        1.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        1.0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(1.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(1.0),
+        T::constant(0.0),
+        T::constant(0.0),
     ]
 }
 /// D_α of (80), with the sign convention D_α = −R² det of the (α̇, v) block of SᵀMS.
@@ -568,13 +572,13 @@ pub fn kinematics_jacobian_with(
 /// Operations from the parameters: 22 additions, 51 multiplications, 0 divisions, 2 negations (75 in all). With the 5 parameter-only values of [`d_alpha_precompute`] precomputed: 4 additions, 4 multiplications, 0 divisions, 0 negations (8 in all) per call.
 #[inline]
 #[must_use]
-pub fn d_alpha(p: &Params, sin_alpha: f64, cos_alpha: f64) -> [f64; 1] {
+pub fn d_alpha<T: Real>(p: &Params<T>, sin_alpha: T, cos_alpha: T) -> [T; 1] {
     d_alpha_with(&d_alpha_precompute(p), sin_alpha, cos_alpha)
 }
 /// The parameter-only values of [`d_alpha`], for [`d_alpha_with`]: 18 additions, 47 multiplications, 0 divisions, 2 negations (67 in all).
 #[inline]
 #[must_use]
-pub fn d_alpha_precompute(p: &Params) -> [f64; 5] {
+pub fn d_alpha_precompute<T: Real>(p: &Params<T>) -> [T; 5] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -585,15 +589,15 @@ pub fn d_alpha_precompute(p: &Params) -> [f64; 5] {
     let rotor_inertia = p.rotor_inertia;
     let gear_ratio = p.gear_ratio;
     let p0 = r * r;
-    let p1 = 4.0 * p0;
-    let p2 = gear_ratio * -2.0 * p0;
+    let p1 = T::constant(4.0) * p0;
+    let p2 = gear_ratio * T::constant(-2.0) * p0;
     let p3 = p1 + p2;
     let p4 = gear_ratio * p3;
     let p5 = c_z * c_z;
     let p6 = gear_ratio * gear_ratio;
     let p7 = p5 * p6;
     let p8 = p0 + p7;
-    let p9 = -2.0 * p8;
+    let p9 = T::constant(-2.0) * p8;
     let p10 = p4 + p9;
     let p11 = rotor_inertia * p10;
     let p12 = m_b * p0 * p5;
@@ -602,14 +606,14 @@ pub fn d_alpha_precompute(p: &Params) -> [f64; 5] {
     let p15 = -p14;
     let p16 = m_w * p0;
     let p17 = i_wa + p16;
-    let p18 = -2.0 * p5 * p17;
+    let p18 = T::constant(-2.0) * p5 * p17;
     let p19 = p11 + p15 + p18;
     let p20 = m_b * p19;
-    let p21 = i_yy * -2.0;
-    let p22 = -4.0 * p17;
+    let p21 = i_yy * T::constant(-2.0);
+    let p22 = T::constant(-4.0) * p17;
     let p23 = p21 + p22;
     let p24 = gear_ratio * p23;
-    let p25 = 8.0 * p17;
+    let p25 = T::constant(8.0) * p17;
     let p26 = p24 + p25;
     let p27 = gear_ratio * p26;
     let p28 = p22 + p27;
@@ -621,10 +625,10 @@ pub fn d_alpha_precompute(p: &Params) -> [f64; 5] {
     let p34 = m_w * p13;
     let p35 = i_yy * i_wa;
     let p36 = p33 + p34 + p35;
-    let p37 = -2.0 * p36;
+    let p37 = T::constant(-2.0) * p36;
     let p38 = p20 + p29 + p37;
-    let p39 = r * 4.0;
-    let p40 = r * -4.0;
+    let p39 = r * T::constant(4.0);
+    let p40 = r * T::constant(-4.0);
     let p41 = gear_ratio * p40;
     let p42 = p39 + p41;
     let p43 = rotor_inertia * gear_ratio;
@@ -638,7 +642,7 @@ pub fn d_alpha_precompute(p: &Params) -> [f64; 5] {
     let p51 = gear_ratio * p39;
     let p52 = p40 + p51;
     let p53 = c_x * p44 * p52;
-    let p54 = c_z * c_x * -2.0 * p47;
+    let p54 = c_z * c_x * T::constant(-2.0) * p47;
     let k_0 = p38;
     let k_1 = p45;
     let k_2 = p50;
@@ -649,7 +653,7 @@ pub fn d_alpha_precompute(p: &Params) -> [f64; 5] {
 /// [`d_alpha`] from the values of [`d_alpha_precompute`]: 4 additions, 4 multiplications, 0 divisions, 0 negations (8 in all).
 #[inline]
 #[must_use]
-pub fn d_alpha_with(c: &[f64; 5], sin_alpha: f64, cos_alpha: f64) -> [f64; 1] {
+pub fn d_alpha_with<T: Real>(c: &[T; 5], sin_alpha: T, cos_alpha: T) -> [T; 1] {
     let t0 = c[0] * sin_alpha;
     let t1 = c[1] * sin_alpha;
     let t2 = c[2] * cos_alpha;
@@ -663,13 +667,13 @@ pub fn d_alpha_with(c: &[f64; 5], sin_alpha: f64, cos_alpha: f64) -> [f64; 1] {
 /// Operations from the parameters: 10 additions, 21 multiplications, 0 divisions, 1 negations (32 in all). With the 3 parameter-only values of [`g_alpha_precompute`] precomputed: 2 additions, 3 multiplications, 0 divisions, 0 negations (5 in all) per call.
 #[inline]
 #[must_use]
-pub fn g_alpha(p: &Params, sin_alpha: f64, cos_alpha: f64) -> [f64; 1] {
+pub fn g_alpha<T: Real>(p: &Params<T>, sin_alpha: T, cos_alpha: T) -> [T; 1] {
     g_alpha_with(&g_alpha_precompute(p), sin_alpha, cos_alpha)
 }
 /// The parameter-only values of [`g_alpha`], for [`g_alpha_with`]: 8 additions, 18 multiplications, 0 divisions, 1 negations (27 in all).
 #[inline]
 #[must_use]
-pub fn g_alpha_precompute(p: &Params) -> [f64; 3] {
+pub fn g_alpha_precompute<T: Real>(p: &Params<T>) -> [T; 3] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -689,14 +693,14 @@ pub fn g_alpha_precompute(p: &Params) -> [f64; 3] {
     let p3 = b * b;
     let p4 = m_w * p3;
     let p5 = i_wd + p4;
-    let p6 = 2.0 * p5;
+    let p6 = T::constant(2.0) * p5;
     let p7 = i_xx + p2;
     let p8 = p6 + p7;
     let p9 = p0 * p8;
     let p10 = gear_ratio * gear_ratio;
     let p11 = rotor_inertia * p10;
     let p12 = i_wa + p11;
-    let p13 = 2.0 * p3 * p12;
+    let p13 = T::constant(2.0) * p3 * p12;
     let p14 = p9 + p13;
     let p15 = c_x * c_x;
     let p16 = m_b * p15;
@@ -705,7 +709,7 @@ pub fn g_alpha_precompute(p: &Params) -> [f64; 3] {
     let p19 = p0 * p18;
     let p20 = m_b * c_z * c_x;
     let p21 = i_xz + p20;
-    let p22 = 2.0 * p0 * p21;
+    let p22 = T::constant(2.0) * p0 * p21;
     let k_0 = p14;
     let k_1 = p19;
     let k_2 = p22;
@@ -714,7 +718,7 @@ pub fn g_alpha_precompute(p: &Params) -> [f64; 3] {
 /// [`g_alpha`] from the values of [`g_alpha_precompute`]: 2 additions, 3 multiplications, 0 divisions, 0 negations (5 in all).
 #[inline]
 #[must_use]
-pub fn g_alpha_with(c: &[f64; 3], sin_alpha: f64, cos_alpha: f64) -> [f64; 1] {
+pub fn g_alpha_with<T: Real>(c: &[T; 3], sin_alpha: T, cos_alpha: T) -> [T; 1] {
     let t0 = c[0] * sin_alpha;
     let t1 = c[1] * cos_alpha;
     let t2 = t0 + t1;
@@ -727,13 +731,13 @@ pub fn g_alpha_with(c: &[f64; 3], sin_alpha: f64, cos_alpha: f64) -> [f64; 1] {
 /// Operations from the parameters: 11 additions, 21 multiplications, 0 divisions, 3 negations (35 in all). With the 6 parameter-only values of [`g1_pitch_and_speed_precompute`] precomputed: 4 additions, 4 multiplications, 0 divisions, 0 negations (8 in all) per call.
 #[inline]
 #[must_use]
-pub fn g1_pitch_and_speed(p: &Params, sin_alpha: f64, cos_alpha: f64) -> [f64; 2] {
+pub fn g1_pitch_and_speed<T: Real>(p: &Params<T>, sin_alpha: T, cos_alpha: T) -> [T; 2] {
     g1_pitch_and_speed_with(&g1_pitch_and_speed_precompute(p), sin_alpha, cos_alpha)
 }
 /// The parameter-only values of [`g1_pitch_and_speed`], for [`g1_pitch_and_speed_with`]: 7 additions, 17 multiplications, 0 divisions, 3 negations (27 in all).
 #[inline]
 #[must_use]
-pub fn g1_pitch_and_speed_precompute(p: &Params) -> [f64; 6] {
+pub fn g1_pitch_and_speed_precompute<T: Real>(p: &Params<T>) -> [T; 6] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -745,17 +749,17 @@ pub fn g1_pitch_and_speed_precompute(p: &Params) -> [f64; 6] {
     let gear_ratio = p.gear_ratio;
     let p0 = rotor_inertia * gear_ratio;
     let p1 = i_wa + p0;
-    let p2 = 2.0 * p1;
+    let p2 = T::constant(2.0) * p1;
     let p3 = r * r;
-    let p4 = m_w * 2.0;
+    let p4 = m_w * T::constant(2.0);
     let p5 = m_b + p4;
     let p6 = p3 * p5;
     let p7 = p2 + p6;
     let p8 = m_b * r;
     let p9 = c_z * p8;
     let p10 = -(c_x * p8);
-    let p11 = gear_ratio * 2.0;
-    let p12 = -2.0 + p11;
+    let p11 = gear_ratio * T::constant(2.0);
+    let p12 = T::constant(-2.0) + p11;
     let p13 = rotor_inertia * p12;
     let p14 = c_z * c_z;
     let p15 = c_x * c_x;
@@ -779,11 +783,11 @@ pub fn g1_pitch_and_speed_precompute(p: &Params) -> [f64; 6] {
 /// [`g1_pitch_and_speed`] from the values of [`g1_pitch_and_speed_precompute`]: 4 additions, 4 multiplications, 0 divisions, 0 negations (8 in all).
 #[inline]
 #[must_use]
-pub fn g1_pitch_and_speed_with(
-    c: &[f64; 6],
-    sin_alpha: f64,
-    cos_alpha: f64,
-) -> [f64; 2] {
+pub fn g1_pitch_and_speed_with<T: Real>(
+    c: &[T; 6],
+    sin_alpha: T,
+    cos_alpha: T,
+) -> [T; 2] {
     let t0 = c[0] * sin_alpha;
     let t1 = c[1] * cos_alpha;
     let t2 = c[2] + t0 + t1;
@@ -797,19 +801,19 @@ pub fn g1_pitch_and_speed_with(
 /// Operations from the parameters: 40 additions, 82 multiplications, 1 divisions, 4 negations (127 in all). With the 12 parameter-only values of [`torques_from_v_precompute`] precomputed: 10 additions, 15 multiplications, 0 divisions, 0 negations (25 in all) per call.
 #[inline]
 #[must_use]
-pub fn torques_from_v(
-    p: &Params,
-    sin_alpha: f64,
-    cos_alpha: f64,
-    v_1: f64,
-    v_2: f64,
-) -> [f64; 2] {
+pub fn torques_from_v<T: Real>(
+    p: &Params<T>,
+    sin_alpha: T,
+    cos_alpha: T,
+    v_1: T,
+    v_2: T,
+) -> [T; 2] {
     torques_from_v_with(&torques_from_v_precompute(p), sin_alpha, cos_alpha, v_1, v_2)
 }
 /// The parameter-only values of [`torques_from_v`], for [`torques_from_v_with`]: 30 additions, 67 multiplications, 1 divisions, 4 negations (102 in all).
 #[inline]
 #[must_use]
-pub fn torques_from_v_precompute(p: &Params) -> [f64; 12] {
+pub fn torques_from_v_precompute<T: Real>(p: &Params<T>) -> [T; 12] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -827,7 +831,7 @@ pub fn torques_from_v_precompute(p: &Params) -> [f64; 12] {
     let p0 = r * r;
     let p1 = c_z * c_z;
     let p2 = m_b * p1;
-    let p3 = i_wd * 2.0;
+    let p3 = i_wd * T::constant(2.0);
     let p4 = i_xx + p2;
     let p5 = p3 + p4;
     let p6 = p0 * p5;
@@ -837,25 +841,25 @@ pub fn torques_from_v_precompute(p: &Params) -> [f64; 12] {
     let p10 = rotor_inertia * p9;
     let p11 = i_wa + p8 + p10;
     let p12 = p7 * p11;
-    let p13 = 2.0 * p12;
+    let p13 = T::constant(2.0) * p12;
     let p14 = p6 + p13;
-    let p15 = gear_ratio * -4.0;
-    let p16 = 8.0 + p15;
+    let p15 = gear_ratio * T::constant(-4.0);
+    let p16 = T::constant(8.0) + p15;
     let p17 = gear_ratio * p16;
-    let p18 = -4.0 + p17;
+    let p18 = T::constant(-4.0) + p17;
     let p19 = rotor_inertia * p18;
     let p20 = c_x * c_x;
     let p21 = m_b * p20;
     let p22 = i_yy + p2 + p21;
-    let p23 = -2.0 * p22;
+    let p23 = T::constant(-2.0) * p22;
     let p24 = p19 + p23;
     let p25 = i_wa * p24;
     let p26 = p10 * p23;
     let p27 = -(m_b * i_yy);
-    let p28 = m_b * -2.0;
-    let p29 = m_w * -4.0;
-    let p30 = m_b * 4.0;
-    let p31 = m_w * 8.0;
+    let p28 = m_b * T::constant(-2.0);
+    let p29 = m_w * T::constant(-4.0);
+    let p30 = m_b * T::constant(4.0);
+    let p31 = m_w * T::constant(8.0);
     let p32 = p28 + p29;
     let p33 = gear_ratio * p32;
     let p34 = p30 + p31 + p33;
@@ -865,7 +869,7 @@ pub fn torques_from_v_precompute(p: &Params) -> [f64; 12] {
     let p38 = m_w * p21;
     let p39 = m_w * i_yy;
     let p40 = p38 + p39;
-    let p41 = -2.0 * p40;
+    let p41 = T::constant(-2.0) * p40;
     let p42 = m_w * p28;
     let p43 = m_b * m_b;
     let p44 = -p43;
@@ -894,25 +898,25 @@ pub fn torques_from_v_precompute(p: &Params) -> [f64; 12] {
     let p67 = b * p63;
     let p68 = p66 * p67;
     let p69 = m_b * c_x;
-    let p70 = -4.0 * p69;
+    let p70 = T::constant(-4.0) * p69;
     let p71 = c_x * gear_ratio * p30;
     let p72 = p70 + p71;
     let p73 = p57 * p72;
     let p74 = c_z * p69;
     let p75 = i_xz + p74;
     let p76 = p0 * p75;
-    let p77 = 2.0 * p76;
-    let p78 = c_z * c_x * -2.0 * p43 * p67;
-    let p79 = 2.0 * p50;
-    let p80 = i_wd * -2.0;
+    let p77 = T::constant(2.0) * p76;
+    let p78 = c_z * c_x * T::constant(-2.0) * p43 * p67;
+    let p79 = T::constant(2.0) * p50;
+    let p80 = i_wd * T::constant(-2.0);
     let p81 = p59 + p80;
     let p82 = p0 * p81;
-    let p83 = -2.0 * p12;
+    let p83 = T::constant(-2.0) * p12;
     let p84 = p82 + p83;
     let p85 = -p60;
     let p86 = p4 + p85;
     let p87 = p0 * p86;
-    let p88 = -2.0 * p76;
+    let p88 = T::constant(-2.0) * p76;
     let k_0 = p14;
     let k_1 = p51;
     let k_2 = p58;
@@ -925,19 +929,19 @@ pub fn torques_from_v_precompute(p: &Params) -> [f64; 12] {
     let k_9 = p84;
     let k_10 = p87;
     let k_11 = p88;
-    let t0 = 1.0 / k_8;
+    let t0 = T::one() / k_8;
     [k_7, k_5, k_2, k_4, k_1, k_6, k_3, k_0, t0, k_11, k_10, k_9]
 }
 /// [`torques_from_v`] from the values of [`torques_from_v_precompute`]: 10 additions, 15 multiplications, 0 divisions, 0 negations (25 in all).
 #[inline]
 #[must_use]
-pub fn torques_from_v_with(
-    c: &[f64; 12],
-    sin_alpha: f64,
-    cos_alpha: f64,
-    v_1: f64,
-    v_2: f64,
-) -> [f64; 2] {
+pub fn torques_from_v_with<T: Real>(
+    c: &[T; 12],
+    sin_alpha: T,
+    cos_alpha: T,
+    v_1: T,
+    v_2: T,
+) -> [T; 2] {
     let t1 = c[0] * cos_alpha;
     let t2 = c[1] + t1;
     let t3 = sin_alpha * t2;
@@ -966,14 +970,14 @@ pub fn torques_from_v_with(
 /// Operations from the parameters: 3 additions, 5 multiplications, 1 divisions, 2 negations (11 in all). With the 4 parameter-only values of [`axle_rates_precompute`] precomputed: 3 additions, 5 multiplications, 0 divisions, 0 negations (8 in all) per call.
 #[inline]
 #[must_use]
-pub fn axle_rates(
-    p: &Params,
-    _sin_alpha: f64,
-    _cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 2] {
+pub fn axle_rates<T: Real>(
+    p: &Params<T>,
+    _sin_alpha: T,
+    _cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 2] {
     axle_rates_with(
         &axle_rates_precompute(p),
         _sin_alpha,
@@ -986,7 +990,7 @@ pub fn axle_rates(
 /// The parameter-only values of [`axle_rates`], for [`axle_rates_with`]: 0 additions, 0 multiplications, 1 divisions, 2 negations (3 in all).
 #[inline]
 #[must_use]
-pub fn axle_rates_precompute(p: &Params) -> [f64; 4] {
+pub fn axle_rates_precompute<T: Real>(p: &Params<T>) -> [T; 4] {
     let r = p.r;
     let b = p.b;
     let p0 = -r;
@@ -995,20 +999,20 @@ pub fn axle_rates_precompute(p: &Params) -> [f64; 4] {
     let k_1 = p0;
     let k_2 = r;
     let k_3 = p1;
-    let t0 = 1.0 / k_2;
+    let t0 = T::one() / k_2;
     [k_0, k_1, t0, k_3]
 }
 /// [`axle_rates`] from the values of [`axle_rates_precompute`]: 3 additions, 5 multiplications, 0 divisions, 0 negations (8 in all).
 #[inline]
 #[must_use]
-pub fn axle_rates_with(
-    c: &[f64; 4],
-    _sin_alpha: f64,
-    _cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 2] {
+pub fn axle_rates_with<T: Real>(
+    c: &[T; 4],
+    _sin_alpha: T,
+    _cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 2] {
     let t1 = c[0] * theta_dot;
     let t2 = c[1] * alpha_dot;
     let t3 = v + t2;
@@ -1024,14 +1028,14 @@ pub fn axle_rates_with(
 /// Operations from the parameters: 28 additions, 58 multiplications, 1 divisions, 1 negations (88 in all). With the 12 parameter-only values of [`total_energy_precompute`] precomputed: 10 additions, 17 multiplications, 0 divisions, 0 negations (27 in all) per call.
 #[inline]
 #[must_use]
-pub fn total_energy(
-    p: &Params,
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 1] {
+pub fn total_energy<T: Real>(
+    p: &Params<T>,
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 1] {
     total_energy_with(
         &total_energy_precompute(p),
         sin_alpha,
@@ -1044,7 +1048,7 @@ pub fn total_energy(
 /// The parameter-only values of [`total_energy`], for [`total_energy_with`]: 18 additions, 41 multiplications, 1 divisions, 1 negations (61 in all).
 #[inline]
 #[must_use]
-pub fn total_energy_precompute(p: &Params) -> [f64; 12] {
+pub fn total_energy_precompute<T: Real>(p: &Params<T>) -> [T; 12] {
     let m_b = p.m_b;
     let m_w = p.m_w;
     let r = p.r;
@@ -1062,8 +1066,8 @@ pub fn total_energy_precompute(p: &Params) -> [f64; 12] {
     let gear_ratio = p.gear_ratio;
     let p0 = r * r;
     let p1 = r * p0;
-    let p2 = m_b * 2.0;
-    let p3 = m_w * 4.0;
+    let p2 = m_b * T::constant(2.0);
+    let p3 = m_w * T::constant(4.0);
     let p4 = p2 + p3;
     let p5 = g * p1 * p4;
     let p6 = b * b;
@@ -1072,35 +1076,35 @@ pub fn total_energy_precompute(p: &Params) -> [f64; 12] {
     let p9 = rotor_inertia * p8;
     let p10 = p6 * p9;
     let p11 = p7 + p10;
-    let p12 = 2.0 * p11;
+    let p12 = T::constant(2.0) * p11;
     let p13 = c_z * c_z;
     let p14 = m_b * p13;
     let p15 = m_w * p6;
     let p16 = i_wd + p15;
-    let p17 = 2.0 * p16;
+    let p17 = T::constant(2.0) * p16;
     let p18 = i_xx + p14;
     let p19 = p17 + p18;
     let p20 = p0 * p19;
     let p21 = p12 + p20;
     let p22 = i_wa + p9;
-    let p23 = 2.0 * p22;
-    let p24 = m_w * 2.0;
+    let p23 = T::constant(2.0) * p22;
+    let p24 = m_w * T::constant(2.0);
     let p25 = m_b + p24;
     let p26 = p0 * p25;
     let p27 = p23 + p26;
-    let p28 = gear_ratio * -4.0;
-    let p29 = 4.0 + p28;
+    let p28 = gear_ratio * T::constant(-4.0);
+    let p29 = T::constant(4.0) + p28;
     let p30 = r * rotor_inertia * gear_ratio * p29;
     let p31 = c_x * c_x;
     let p32 = m_b * p31;
-    let p33 = gear_ratio * 2.0;
-    let p34 = -4.0 + p33;
+    let p33 = gear_ratio * T::constant(2.0);
+    let p34 = T::constant(-4.0) + p33;
     let p35 = gear_ratio * p34;
-    let p36 = 2.0 + p35;
+    let p36 = T::constant(2.0) + p35;
     let p37 = rotor_inertia * p36;
     let p38 = i_yy + p14 + p32 + p37;
     let p39 = p0 * p38;
-    let p40 = 2.0 * p0;
+    let p40 = T::constant(2.0) * p0;
     let p41 = m_b * c_z;
     let p42 = p40 * p41;
     let p43 = g * p42;
@@ -1108,7 +1112,7 @@ pub fn total_energy_precompute(p: &Params) -> [f64; 12] {
     let p45 = i_zz + p32 + p44;
     let p46 = p0 * p45;
     let p47 = m_b * p0;
-    let p48 = c_x * -2.0;
+    let p48 = c_x * T::constant(-2.0);
     let p49 = p47 * p48;
     let p50 = g * p49;
     let p51 = c_x * p41;
@@ -1126,20 +1130,20 @@ pub fn total_energy_precompute(p: &Params) -> [f64; 12] {
     let k_9 = p49;
     let k_10 = p53;
     let k_11 = p40;
-    let t0 = 1.0 / k_11;
+    let t0 = T::one() / k_11;
     [k_8, k_5, k_9, k_6, k_4, k_3, k_10, k_7, k_1, k_2, k_0, t0]
 }
 /// [`total_energy`] from the values of [`total_energy_precompute`]: 10 additions, 17 multiplications, 0 divisions, 0 negations (27 in all).
 #[inline]
 #[must_use]
-pub fn total_energy_with(
-    c: &[f64; 12],
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-) -> [f64; 1] {
+pub fn total_energy_with<T: Real>(
+    c: &[T; 12],
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+) -> [T; 1] {
     let t1 = c[0] * sin_alpha;
     let t2 = c[1] * cos_alpha;
     let t3 = c[2] * sin_alpha * v;
@@ -1166,19 +1170,19 @@ pub fn total_energy_with(
 /// Operations from the parameters: 15 additions, 29 multiplications, 0 divisions, 4 negations (48 in all). With the 1 parameter-only values of [`imu_terms_precompute`] precomputed: 15 additions, 29 multiplications, 0 divisions, 4 negations (48 in all) per call.
 #[inline]
 #[must_use]
-pub fn imu_terms(
-    p: &Params,
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-    alpha_ddot: f64,
-    v_dot: f64,
-    theta_ddot: f64,
-    d_x: f64,
-    d_z: f64,
-) -> [f64; 6] {
+pub fn imu_terms<T: Real>(
+    p: &Params<T>,
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    alpha_ddot: T,
+    v_dot: T,
+    theta_ddot: T,
+    d_x: T,
+    d_z: T,
+) -> [T; 6] {
     imu_terms_with(
         &imu_terms_precompute(p),
         sin_alpha,
@@ -1196,26 +1200,26 @@ pub fn imu_terms(
 /// The parameter-only values of [`imu_terms`], for [`imu_terms_with`]: 0 additions, 0 multiplications, 0 divisions, 0 negations (0 in all).
 #[inline]
 #[must_use]
-pub fn imu_terms_precompute(p: &Params) -> [f64; 1] {
+pub fn imu_terms_precompute<T: Real>(p: &Params<T>) -> [T; 1] {
     let g = p.g;
     [g]
 }
 /// [`imu_terms`] from the values of [`imu_terms_precompute`]: 15 additions, 29 multiplications, 0 divisions, 4 negations (48 in all).
 #[inline]
 #[must_use]
-pub fn imu_terms_with(
-    c: &[f64; 1],
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-    alpha_ddot: f64,
-    v_dot: f64,
-    theta_ddot: f64,
-    d_x: f64,
-    d_z: f64,
-) -> [f64; 6] {
+pub fn imu_terms_with<T: Real>(
+    c: &[T; 1],
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    alpha_ddot: T,
+    v_dot: T,
+    theta_ddot: T,
+    d_x: T,
+    d_z: T,
+) -> [T; 6] {
     let t0 = -(sin_alpha * theta_dot);
     let t1 = cos_alpha * theta_dot;
     let t2 = cos_alpha * v_dot;
@@ -1236,8 +1240,8 @@ pub fn imu_terms_with(
     let t17 = sin_alpha * theta_ddot * d_z;
     let t18 = cos_alpha * d_x;
     let t19 = theta_ddot * t18;
-    let t20 = sin_alpha * d_x * -2.0;
-    let t21 = 2.0 * t6;
+    let t20 = sin_alpha * d_x * T::constant(-2.0);
+    let t21 = T::constant(2.0) * t6;
     let t22 = t20 + t21;
     let t23 = alpha_dot * t22;
     let t24 = v + t23;
@@ -1263,19 +1267,19 @@ pub fn imu_terms_with(
 /// Operations from the parameters: 15 additions, 37 multiplications, 0 divisions, 4 negations (56 in all). With the 1 parameter-only values of [`imu_derivatives_precompute`] precomputed: 15 additions, 37 multiplications, 0 divisions, 3 negations (55 in all) per call.
 #[inline]
 #[must_use]
-pub fn imu_derivatives(
-    p: &Params,
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-    _alpha_ddot: f64,
-    v_dot: f64,
-    theta_ddot: f64,
-    d_x: f64,
-    d_z: f64,
-) -> [f64; 42] {
+pub fn imu_derivatives<T: Real>(
+    p: &Params<T>,
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    _alpha_ddot: T,
+    v_dot: T,
+    theta_ddot: T,
+    d_x: T,
+    d_z: T,
+) -> [T; 42] {
     imu_derivatives_with(
         &imu_derivatives_precompute(p),
         sin_alpha,
@@ -1293,7 +1297,7 @@ pub fn imu_derivatives(
 /// The parameter-only values of [`imu_derivatives`], for [`imu_derivatives_with`]: 0 additions, 0 multiplications, 0 divisions, 1 negations (1 in all).
 #[inline]
 #[must_use]
-pub fn imu_derivatives_precompute(p: &Params) -> [f64; 1] {
+pub fn imu_derivatives_precompute<T: Real>(p: &Params<T>) -> [T; 1] {
     let g = p.g;
     let p0 = -g;
     let k_0 = p0;
@@ -1302,19 +1306,19 @@ pub fn imu_derivatives_precompute(p: &Params) -> [f64; 1] {
 /// [`imu_derivatives`] from the values of [`imu_derivatives_precompute`]: 15 additions, 37 multiplications, 0 divisions, 3 negations (55 in all).
 #[inline]
 #[must_use]
-pub fn imu_derivatives_with(
-    c: &[f64; 1],
-    sin_alpha: f64,
-    cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-    _alpha_ddot: f64,
-    v_dot: f64,
-    theta_ddot: f64,
-    d_x: f64,
-    d_z: f64,
-) -> [f64; 42] {
+pub fn imu_derivatives_with<T: Real>(
+    c: &[T; 1],
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    _alpha_ddot: T,
+    v_dot: T,
+    theta_ddot: T,
+    d_x: T,
+    d_z: T,
+) -> [T; 42] {
     let t0 = -(cos_alpha * theta_dot);
     let t1 = -sin_alpha;
     let t2 = theta_dot * t1;
@@ -1322,20 +1326,20 @@ pub fn imu_derivatives_with(
     let t4 = c[0] * cos_alpha;
     let t5 = theta_dot * theta_dot;
     let t6 = sin_alpha * d_x;
-    let t7 = 2.0 * t6;
+    let t7 = T::constant(2.0) * t6;
     let t8 = cos_alpha * d_z;
-    let t9 = -2.0 * t8;
+    let t9 = T::constant(-2.0) * t8;
     let t10 = t7 + t9;
     let t11 = cos_alpha * t10;
     let t12 = d_z + t11;
     let t13 = t5 * t12;
     let t14 = t3 + t4 + t13;
-    let t15 = alpha_dot * -2.0;
+    let t15 = alpha_dot * T::constant(-2.0);
     let t16 = d_x * t15;
     let t17 = sin_alpha * d_z;
     let t18 = cos_alpha * d_x;
     let t19 = t17 + t18;
-    let t20 = cos_alpha * -2.0;
+    let t20 = cos_alpha * T::constant(-2.0);
     let t21 = t19 * t20;
     let t22 = theta_dot * t21;
     let t23 = theta_ddot * d_x * t1;
@@ -1343,10 +1347,10 @@ pub fn imu_derivatives_with(
     let t25 = alpha_dot * t17;
     let t26 = alpha_dot * t18;
     let t27 = t25 + t26;
-    let t28 = theta_dot * -2.0 * t27;
+    let t28 = theta_dot * T::constant(-2.0) * t27;
     let t29 = t23 + t24 + t28;
-    let t30 = -2.0 * t6;
-    let t31 = 2.0 * t8;
+    let t30 = T::constant(-2.0) * t6;
+    let t31 = T::constant(2.0) * t8;
     let t32 = t30 + t31;
     let t33 = theta_dot * t32;
     let t34 = t6 * t15;
@@ -1357,7 +1361,7 @@ pub fn imu_derivatives_with(
     let t39 = d_x + t21;
     let t40 = t5 * t39;
     let t41 = t37 + t38 + t40;
-    let t42 = d_z * -2.0;
+    let t42 = d_z * T::constant(-2.0);
     let t43 = alpha_dot * t42;
     let t44 = cos_alpha * t32;
     let t45 = t42 + t44;
@@ -1365,20 +1369,20 @@ pub fn imu_derivatives_with(
     let t47 = -d_x;
     [
         t0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
         t1,
-        0.0,
-        1.0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(1.0),
+        T::constant(0.0),
+        T::constant(0.0),
         t2,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
         cos_alpha,
         t14,
         t16,
-        0.0,
+        T::constant(0.0),
         t22,
         t29,
         t33,
@@ -1386,26 +1390,26 @@ pub fn imu_derivatives_with(
         t36,
         t41,
         t43,
-        0.0,
+        T::constant(0.0),
         t46,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
         d_z,
         cos_alpha,
-        0.0,
-        0.0,
-        0.0,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
         t19,
         t47,
         sin_alpha,
-        0.0,
+        T::constant(0.0),
     ]
 }
 /// `[τ_r, τ_l]`, the torques at the wheels from the motors' voltages: τ = N k_t (V − k_e N (φ̇ − α̇))/R_m, derived by `wip_derive::motors` (inductance neglected).
@@ -1413,19 +1417,19 @@ pub fn imu_derivatives_with(
 /// Operations from the parameters: 5 additions, 17 multiplications, 2 divisions, 1 negations (25 in all). With the 6 parameter-only values of [`motor_torques_precompute`] precomputed: 5 additions, 12 multiplications, 1 divisions, 0 negations (18 in all) per call.
 #[inline]
 #[must_use]
-pub fn motor_torques(
-    p: &Params,
-    _sin_alpha: f64,
-    _cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-    voltage_r: f64,
-    voltage_l: f64,
-    resistance: f64,
-    torque_constant: f64,
-    back_emf_constant: f64,
-) -> [f64; 2] {
+pub fn motor_torques<T: Real>(
+    p: &Params<T>,
+    _sin_alpha: T,
+    _cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    voltage_r: T,
+    voltage_l: T,
+    resistance: T,
+    torque_constant: T,
+    back_emf_constant: T,
+) -> [T; 2] {
     motor_torques_with(
         &motor_torques_precompute(p),
         _sin_alpha,
@@ -1443,7 +1447,7 @@ pub fn motor_torques(
 /// The parameter-only values of [`motor_torques`], for [`motor_torques_with`]: 0 additions, 5 multiplications, 1 divisions, 1 negations (7 in all).
 #[inline]
 #[must_use]
-pub fn motor_torques_precompute(p: &Params) -> [f64; 6] {
+pub fn motor_torques_precompute<T: Real>(p: &Params<T>) -> [T; 6] {
     let r = p.r;
     let b = p.b;
     let gear_ratio = p.gear_ratio;
@@ -1459,26 +1463,26 @@ pub fn motor_torques_precompute(p: &Params) -> [f64; 6] {
     let k_3 = p4;
     let k_4 = r;
     let k_5 = p5;
-    let t1 = 1.0 / k_4;
+    let t1 = T::one() / k_4;
     [k_0, k_1, k_3, k_2, t1, k_5]
 }
 /// [`motor_torques`] from the values of [`motor_torques_precompute`]: 5 additions, 12 multiplications, 1 divisions, 0 negations (18 in all).
 #[inline]
 #[must_use]
-pub fn motor_torques_with(
-    c: &[f64; 6],
-    _sin_alpha: f64,
-    _cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-    voltage_r: f64,
-    voltage_l: f64,
-    resistance: f64,
-    torque_constant: f64,
-    back_emf_constant: f64,
-) -> [f64; 2] {
-    let t0 = 1.0 / resistance;
+pub fn motor_torques_with<T: Real>(
+    c: &[T; 6],
+    _sin_alpha: T,
+    _cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    voltage_r: T,
+    voltage_l: T,
+    resistance: T,
+    torque_constant: T,
+    back_emf_constant: T,
+) -> [T; 2] {
+    let t0 = T::one() / resistance;
     let t2 = c[0] * voltage_r;
     let t3 = c[1] * theta_dot;
     let t4 = c[2] * alpha_dot;
@@ -1503,19 +1507,19 @@ pub fn motor_torques_with(
 /// Operations from the parameters: 5 additions, 18 multiplications, 2 divisions, 1 negations (26 in all). With the 6 parameter-only values of [`motor_voltages_precompute`] precomputed: 5 additions, 13 multiplications, 1 divisions, 0 negations (19 in all) per call.
 #[inline]
 #[must_use]
-pub fn motor_voltages(
-    p: &Params,
-    _sin_alpha: f64,
-    _cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-    tau_r: f64,
-    tau_l: f64,
-    resistance: f64,
-    torque_constant: f64,
-    back_emf_constant: f64,
-) -> [f64; 2] {
+pub fn motor_voltages<T: Real>(
+    p: &Params<T>,
+    _sin_alpha: T,
+    _cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    tau_r: T,
+    tau_l: T,
+    resistance: T,
+    torque_constant: T,
+    back_emf_constant: T,
+) -> [T; 2] {
     motor_voltages_with(
         &motor_voltages_precompute(p),
         _sin_alpha,
@@ -1533,7 +1537,7 @@ pub fn motor_voltages(
 /// The parameter-only values of [`motor_voltages`], for [`motor_voltages_with`]: 0 additions, 5 multiplications, 1 divisions, 1 negations (7 in all).
 #[inline]
 #[must_use]
-pub fn motor_voltages_precompute(p: &Params) -> [f64; 6] {
+pub fn motor_voltages_precompute<T: Real>(p: &Params<T>) -> [T; 6] {
     let r = p.r;
     let b = p.b;
     let gear_ratio = p.gear_ratio;
@@ -1549,26 +1553,26 @@ pub fn motor_voltages_precompute(p: &Params) -> [f64; 6] {
     let k_3 = p3;
     let k_4 = p4;
     let k_5 = p5;
-    let t1 = 1.0 / k_4;
+    let t1 = T::one() / k_4;
     [k_0, k_1, k_3, k_2, t1, k_5]
 }
 /// [`motor_voltages`] from the values of [`motor_voltages_precompute`]: 5 additions, 13 multiplications, 1 divisions, 0 negations (19 in all).
 #[inline]
 #[must_use]
-pub fn motor_voltages_with(
-    c: &[f64; 6],
-    _sin_alpha: f64,
-    _cos_alpha: f64,
-    alpha_dot: f64,
-    v: f64,
-    theta_dot: f64,
-    tau_r: f64,
-    tau_l: f64,
-    resistance: f64,
-    torque_constant: f64,
-    back_emf_constant: f64,
-) -> [f64; 2] {
-    let t0 = 1.0 / torque_constant;
+pub fn motor_voltages_with<T: Real>(
+    c: &[T; 6],
+    _sin_alpha: T,
+    _cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    tau_r: T,
+    tau_l: T,
+    resistance: T,
+    torque_constant: T,
+    back_emf_constant: T,
+) -> [T; 2] {
+    let t0 = T::one() / torque_constant;
     let t2 = c[0] * resistance;
     let t3 = tau_r * t2;
     let t4 = c[1] * theta_dot;

@@ -13,45 +13,46 @@ use crate::runtime::{
 };
 use crate::motor::{Motor, Voltages};
 use crate::sensors::{assemble_imu_jacobians, ImuMount, ImuReading};
-use crate::{input, state, LinearizeError, ParamError, State, Torques};
+use crate::real::convert;
+use crate::{input, state, LinearizeError, ParamError, Real, State, Torques};
 /// The physical parameters of the general model: the paper's (Section II,
 /// Table I), the centre of mass's forward offset c_x, the product of inertia
 /// I_xz, and the motors' rotors (inertia J_r, gear ratio N), which the paper
 /// model sets to c_x = I_xz = J_r = 0, N = 1. SI units.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Params {
+pub struct Params<T = f64> {
     /// M_b: mass of the body, kg.
-    pub m_b: f64,
+    pub m_b: T,
     /// M_w: mass of each wheel, kg.
-    pub m_w: f64,
+    pub m_w: T,
     /// R: radius of each wheel, m.
-    pub r: f64,
+    pub r: T,
     /// c_z: distance along the body's z axis from the axle's midpoint O to the body's centre of mass G_b, m.
-    pub c_z: f64,
+    pub c_z: T,
     /// b: half the distance between the wheels, m.
-    pub b: f64,
+    pub b: T,
     /// I_xx: the body's moment of inertia about its x axis through G_b, kg m².
-    pub i_xx: f64,
+    pub i_xx: T,
     /// I_yy: the body's moment of inertia about its y axis (the pitch axis) through G_b, kg m².
-    pub i_yy: f64,
+    pub i_yy: T,
     /// I_zz: the body's moment of inertia about its z axis through G_b, kg m².
-    pub i_zz: f64,
+    pub i_zz: T,
     /// I_wa: each wheel's moment of inertia about its axle, kg m².
-    pub i_wa: f64,
+    pub i_wa: T,
     /// I_wd: each wheel's moment of inertia about a diameter, kg m².
-    pub i_wd: f64,
+    pub i_wd: T,
     /// g: gravitational acceleration, m/s².
-    pub g: f64,
+    pub g: T,
     /// c_x: distance along the body's x axis (forward) from O to G_b, m.
-    pub c_x: f64,
+    pub c_x: T,
     /// I_xz: the body's product of inertia about its x and z axes through G_b (the inertia tensor's off-diagonal entry is −I_xz), kg m².
-    pub i_xz: f64,
+    pub i_xz: T,
     /// J_r: each motor's rotor's moment of inertia about its own axis, which is fixed in the body parallel to the axle (its mass and transverse inertia count as the body's), kg m².
-    pub rotor_inertia: f64,
+    pub rotor_inertia: T,
     /// N: each gear's ratio, the rotor's rate relative to the body over the wheel's (negative if the gear reverses; 1 for a direct drive), 1.
-    pub gear_ratio: f64,
+    pub gear_ratio: T,
 }
-impl Params {
+impl Params<f64> {
     /// The fields' names, in declaration order (the order of
     /// [`Params::fields`] and [`Params::fields_mut`]).
     pub const FIELD_NAMES: [&str; 15] = [
@@ -135,130 +136,157 @@ impl Params {
             ("gear_ratio", &mut self.gear_ratio),
         ]
     }
+}
+impl<T: Real> Params<T> {
     /// Checks each field's range (masses, lengths and principal inertias finite
     /// and > 0, g and J_r finite and >= 0, c_x and I_xz finite, N finite and
     /// != 0) and that the body's inertia tensor is positive definite
     /// (I_xz² < I_xx I_zz); the error names the first invalid field.
+    ///
+    /// The checks run on the values in f64 (exact from f32).
     pub fn validate(&self) -> Result<(), ParamError> {
-        if !(self.m_b.is_finite() && self.m_b > 0.0) {
+        let p = self.cast::<f64>();
+        if !(p.m_b.is_finite() && p.m_b > 0.0) {
             return Err(ParamError {
                 field: "m_b",
-                value: self.m_b,
+                value: p.m_b,
                 accepted: "finite and > 0",
             });
         }
-        if !(self.m_w.is_finite() && self.m_w > 0.0) {
+        if !(p.m_w.is_finite() && p.m_w > 0.0) {
             return Err(ParamError {
                 field: "m_w",
-                value: self.m_w,
+                value: p.m_w,
                 accepted: "finite and > 0",
             });
         }
-        if !(self.r.is_finite() && self.r > 0.0) {
+        if !(p.r.is_finite() && p.r > 0.0) {
             return Err(ParamError {
                 field: "r",
-                value: self.r,
+                value: p.r,
                 accepted: "finite and > 0",
             });
         }
-        if !(self.c_z.is_finite() && self.c_z > 0.0) {
+        if !(p.c_z.is_finite() && p.c_z > 0.0) {
             return Err(ParamError {
                 field: "c_z",
-                value: self.c_z,
+                value: p.c_z,
                 accepted: "finite and > 0",
             });
         }
-        if !(self.b.is_finite() && self.b > 0.0) {
+        if !(p.b.is_finite() && p.b > 0.0) {
             return Err(ParamError {
                 field: "b",
-                value: self.b,
+                value: p.b,
                 accepted: "finite and > 0",
             });
         }
-        if !(self.i_xx.is_finite() && self.i_xx > 0.0) {
+        if !(p.i_xx.is_finite() && p.i_xx > 0.0) {
             return Err(ParamError {
                 field: "i_xx",
-                value: self.i_xx,
+                value: p.i_xx,
                 accepted: "finite and > 0",
             });
         }
-        if !(self.i_yy.is_finite() && self.i_yy > 0.0) {
+        if !(p.i_yy.is_finite() && p.i_yy > 0.0) {
             return Err(ParamError {
                 field: "i_yy",
-                value: self.i_yy,
+                value: p.i_yy,
                 accepted: "finite and > 0",
             });
         }
-        if !(self.i_zz.is_finite() && self.i_zz > 0.0) {
+        if !(p.i_zz.is_finite() && p.i_zz > 0.0) {
             return Err(ParamError {
                 field: "i_zz",
-                value: self.i_zz,
+                value: p.i_zz,
                 accepted: "finite and > 0",
             });
         }
-        if !(self.i_wa.is_finite() && self.i_wa > 0.0) {
+        if !(p.i_wa.is_finite() && p.i_wa > 0.0) {
             return Err(ParamError {
                 field: "i_wa",
-                value: self.i_wa,
+                value: p.i_wa,
                 accepted: "finite and > 0",
             });
         }
-        if !(self.i_wd.is_finite() && self.i_wd > 0.0) {
+        if !(p.i_wd.is_finite() && p.i_wd > 0.0) {
             return Err(ParamError {
                 field: "i_wd",
-                value: self.i_wd,
+                value: p.i_wd,
                 accepted: "finite and > 0",
             });
         }
-        if !(self.g.is_finite() && self.g >= 0.0) {
+        if !(p.g.is_finite() && p.g >= 0.0) {
             return Err(ParamError {
                 field: "g",
-                value: self.g,
+                value: p.g,
                 accepted: "finite and >= 0",
             });
         }
-        if !(self.c_x.is_finite()) {
+        if !(p.c_x.is_finite()) {
             return Err(ParamError {
                 field: "c_x",
-                value: self.c_x,
+                value: p.c_x,
                 accepted: "finite",
             });
         }
-        if !(self.i_xz.is_finite()) {
+        if !(p.i_xz.is_finite()) {
             return Err(ParamError {
                 field: "i_xz",
-                value: self.i_xz,
+                value: p.i_xz,
                 accepted: "finite",
             });
         }
-        if !(self.rotor_inertia.is_finite() && self.rotor_inertia >= 0.0) {
+        if !(p.rotor_inertia.is_finite() && p.rotor_inertia >= 0.0) {
             return Err(ParamError {
                 field: "rotor_inertia",
-                value: self.rotor_inertia,
+                value: p.rotor_inertia,
                 accepted: "finite and >= 0",
             });
         }
-        if !(self.gear_ratio.is_finite() && self.gear_ratio != 0.0) {
+        if !(p.gear_ratio.is_finite() && p.gear_ratio != 0.0) {
             return Err(ParamError {
                 field: "gear_ratio",
-                value: self.gear_ratio,
+                value: p.gear_ratio,
                 accepted: "finite and != 0",
             });
         }
-        if self.i_xz * self.i_xz >= self.i_xx * self.i_zz {
+        if p.i_xz * p.i_xz >= p.i_xx * p.i_zz {
             return Err(ParamError {
                 field: "i_xz",
-                value: self.i_xz,
+                value: p.i_xz,
                 accepted: "finite with i_xz^2 < i_xx i_zz (a positive-definite inertia tensor)",
             });
         }
         Ok(())
     }
+    /// The parameters in another precision: each field through f64,
+    /// rounded to nearest into f32.
+    #[must_use]
+    pub fn cast<U: Real>(&self) -> Params<U> {
+        Params {
+            m_b: convert(self.m_b),
+            m_w: convert(self.m_w),
+            r: convert(self.r),
+            c_z: convert(self.c_z),
+            b: convert(self.b),
+            i_xx: convert(self.i_xx),
+            i_yy: convert(self.i_yy),
+            i_zz: convert(self.i_zz),
+            i_wa: convert(self.i_wa),
+            i_wd: convert(self.i_wd),
+            g: convert(self.g),
+            c_x: convert(self.c_x),
+            i_xz: convert(self.i_xz),
+            rotor_inertia: convert(self.rotor_inertia),
+            gear_ratio: convert(self.gear_ratio),
+        }
+    }
 }
-impl From<crate::Params> for Params {
+impl<T: Real> From<crate::Params<T>> for Params<T> {
     /// The paper model's parameters with c_x = I_xz = 0 and a direct
     /// drive without rotor (J_r = 0, N = 1).
-    fn from(p: crate::Params) -> Params {
+    fn from(p: crate::Params<T>) -> Params<T> {
         Params {
             m_b: p.m_b,
             m_w: p.m_w,
@@ -271,17 +299,17 @@ impl From<crate::Params> for Params {
             i_wa: p.i_wa,
             i_wd: p.i_wd,
             g: p.g,
-            c_x: 0.0,
-            i_xz: 0.0,
-            rotor_inertia: 0.0,
-            gear_ratio: 1.0,
+            c_x: T::constant(0.0),
+            i_xz: T::constant(0.0),
+            rotor_inertia: T::constant(0.0),
+            gear_ratio: T::constant(1.0),
         }
     }
 }
-impl Params {
+impl<T: Real> Params<T> {
     /// The paper model's part: every field but c_x, I_xz, J_r and N.
     #[must_use]
-    pub fn paper(&self) -> crate::Params {
+    pub fn paper(&self) -> crate::Params<T> {
         let p = self;
         crate::Params {
             m_b: p.m_b,
@@ -300,7 +328,7 @@ impl Params {
 }
 /// f₂(x): rows 5–7 of the drift f of (13), i.e. [α̈, v̇, θ̈] at zero torque.
 #[must_use]
-pub fn f2(p: &Params, x: &State) -> SVector<f64, 3> {
+pub fn f2<T: Real>(p: &Params<T>, x: &State<T>) -> SVector<T, 3> {
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
     let r = reduced(
         &kernels::reduced_terms(
@@ -316,7 +344,7 @@ pub fn f2(p: &Params, x: &State) -> SVector<f64, 3> {
 }
 /// Rows 5–7 of g(x) of (13); columns τ_r and τ_l.
 #[must_use]
-pub fn g(p: &Params, x: &State) -> SMatrix<f64, 3, 2> {
+pub fn g<T: Real>(p: &Params<T>, x: &State<T>) -> SMatrix<T, 3, 2> {
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
     let r = reduced(
         &kernels::reduced_terms(
@@ -333,7 +361,10 @@ pub fn g(p: &Params, x: &State) -> SMatrix<f64, 3, 2> {
 /// f₂(x) and rows 5–7 of g(x) together, sharing one `sin_cos` and every
 /// common subexpression.
 #[must_use]
-pub fn f2_and_g(p: &Params, x: &State) -> (SVector<f64, 3>, SMatrix<f64, 3, 2>) {
+pub fn f2_and_g<T: Real>(
+    p: &Params<T>,
+    x: &State<T>,
+) -> (SVector<T, 3>, SMatrix<T, 3, 2>) {
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
     let r = reduced(
         &kernels::reduced_terms(
@@ -346,19 +377,23 @@ pub fn f2_and_g(p: &Params, x: &State) -> (SVector<f64, 3>, SMatrix<f64, 3, 2>) 
         ),
     );
     let rhs = SMatrix::<
-        f64,
+        T,
         3,
         3,
     >::from_fn(|i, j| if j == 0 { -r.bias[i] } else { r.input[(i, j - 1)] });
     let o = solve(&r.mass, &rhs);
     (
-        SVector::<f64, 3>::new(o[(0, 0)], o[(1, 0)], o[(2, 0)]),
-        SMatrix::<f64, 3, 2>::from_fn(|i, j| o[(i, j + 1)]),
+        SVector::<T, 3>::new(o[(0, 0)], o[(1, 0)], o[(2, 0)]),
+        SMatrix::<T, 3, 2>::from_fn(|i, j| o[(i, j + 1)]),
     )
 }
 /// ẋ = f(x) + g(x) u of (13).
 #[must_use]
-pub fn state_derivative(p: &Params, x: &State, u: &Torques) -> State {
+pub fn state_derivative<T: Real>(
+    p: &Params<T>,
+    x: &State<T>,
+    u: &Torques<T>,
+) -> State<T> {
     let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
     rate(
@@ -390,11 +425,11 @@ pub fn state_derivative(p: &Params, x: &State, u: &Torques) -> State {
 /// gives M_r ∂ν̇/∂x_j = ∂B_r/∂x_j τ − ∂h_r/∂x_j − ∂M_r/∂x_j ν̇, solved here
 /// (exact up to rounding, no finite differences). ∂ẋ/∂u = g(x).
 #[must_use]
-pub fn jacobians(
-    p: &Params,
-    x: &State,
-    u: &Torques,
-) -> (SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>) {
+pub fn jacobians<T: Real>(
+    p: &Params<T>,
+    x: &State<T>,
+    u: &Torques<T>,
+) -> (SMatrix<T, 7, 7>, SMatrix<T, 7, 2>) {
     let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
     assemble_jacobians(
@@ -435,11 +470,11 @@ pub fn jacobians(
 /// (θ̇ = 0, v ≠ 0) is a relative equilibrium whose linearization is the same
 /// at every point of its path. Otherwise the error names the first row that is
 /// not at rest and its residual.
-pub fn linearize(
-    p: &Params,
-    x_eq: &State,
-    u_eq: &Torques,
-) -> Result<(SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>), LinearizeError> {
+pub fn linearize<T: Real>(
+    p: &Params<T>,
+    x_eq: &State<T>,
+    u_eq: &Torques<T>,
+) -> Result<(SMatrix<T, 7, 7>, SMatrix<T, 7, 2>), LinearizeError> {
     let (x, u) = (x_eq, u_eq);
     check_finite(x, u)?;
     let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
@@ -492,29 +527,29 @@ pub fn linearize(
 }
 /// D_α(α) of (80).
 #[must_use]
-pub fn d_alpha(p: &Params, alpha: f64) -> f64 {
+pub fn d_alpha<T: Real>(p: &Params<T>, alpha: T) -> T {
     let (sin_alpha, cos_alpha) = sin_cos(alpha);
     kernels::d_alpha(p, sin_alpha, cos_alpha)[0]
 }
 /// G_α(α) of (81).
 #[must_use]
-pub fn g_alpha(p: &Params, alpha: f64) -> f64 {
+pub fn g_alpha<T: Real>(p: &Params<T>, alpha: T) -> T {
     let (sin_alpha, cos_alpha) = sin_cos(alpha);
     kernels::g_alpha(p, sin_alpha, cos_alpha)[0]
 }
 /// (g₁[5], g₁[6]) of (26)–(27) at pitch α: α̈ and v̇ per unit v₁ after (23).
 #[must_use]
-pub fn g1_pitch_and_speed(p: &Params, alpha: f64) -> (f64, f64) {
+pub fn g1_pitch_and_speed<T: Real>(p: &Params<T>, alpha: T) -> (T, T) {
     let (sin_alpha, cos_alpha) = sin_cos(alpha);
     let o = kernels::g1_pitch_and_speed(p, sin_alpha, cos_alpha);
     (o[0], o[1])
 }
 /// f_ss(α, θ̇) of (61): the steady heading acceleration at pitch α and yaw rate θ̇.
 #[must_use]
-pub fn f_ss(p: &Params, alpha: f64, theta_dot: f64) -> f64 {
+pub fn f_ss<T: Real>(p: &Params<T>, alpha: T, theta_dot: T) -> T {
     let (sin_alpha, cos_alpha) = sin_cos(alpha);
     let r = reduced(
-        &kernels::reduced_terms(p, sin_alpha, cos_alpha, 0.0, 0.0, theta_dot),
+        &kernels::reduced_terms(p, sin_alpha, cos_alpha, T::zero(), T::zero(), theta_dot),
     );
     let f2 = solve(&r.mass, &(-r.bias));
     let g1 = kernels::g1_pitch_and_speed(p, sin_alpha, cos_alpha);
@@ -522,7 +557,11 @@ pub fn f_ss(p: &Params, alpha: f64, theta_dot: f64) -> f64 {
 }
 /// (v₁, v₂) from the linearized inputs w = (w₁, w₂), inverting (33)–(34).
 #[must_use]
-pub fn v_from_w(p: &Params, x: &State, w: &SVector<f64, 2>) -> SVector<f64, 2> {
+pub fn v_from_w<T: Real>(
+    p: &Params<T>,
+    x: &State<T>,
+    w: &SVector<T, 2>,
+) -> SVector<T, 2> {
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
     let r = reduced(
         &kernels::reduced_terms(
@@ -536,7 +575,7 @@ pub fn v_from_w(p: &Params, x: &State, w: &SVector<f64, 2>) -> SVector<f64, 2> {
     );
     let f2 = solve(&r.mass, &(-r.bias));
     SVector::<
-        f64,
+        T,
         2,
     >::new(
         (w[1] - f2[0]) / kernels::g1_pitch_and_speed(p, sin_alpha, cos_alpha)[0],
@@ -545,16 +584,24 @@ pub fn v_from_w(p: &Params, x: &State, w: &SVector<f64, 2>) -> SVector<f64, 2> {
 }
 /// (τ_r, τ_l) from (v₁, v₂) at pitch α, inverting the feedback (23).
 #[must_use]
-pub fn torques_from_v(p: &Params, alpha: f64, v: &SVector<f64, 2>) -> Torques {
+pub fn torques_from_v<T: Real>(
+    p: &Params<T>,
+    alpha: T,
+    v: &SVector<T, 2>,
+) -> Torques<T> {
     let (sin_alpha, cos_alpha) = sin_cos(alpha);
-    Torques::from(kernels::torques_from_v(p, sin_alpha, cos_alpha, v[0], v[1]))
+    Torques::<T>::from(kernels::torques_from_v(p, sin_alpha, cos_alpha, v[0], v[1]))
 }
 /// (τ_r, τ_l) that make θ̈ = w₁ and α̈ = w₂ (43)–(44): (33)–(34), then (23).
 ///
 /// Two kernels in sequence, sharing one `sin_cos`: composing them costs
 /// fewer operations than the expanded composition.
 #[must_use]
-pub fn torques_from_w(p: &Params, x: &State, w: &SVector<f64, 2>) -> Torques {
+pub fn torques_from_w<T: Real>(
+    p: &Params<T>,
+    x: &State<T>,
+    w: &SVector<T, 2>,
+) -> Torques<T> {
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
     let r = reduced(
         &kernels::reduced_terms(
@@ -571,7 +618,7 @@ pub fn torques_from_w(p: &Params, x: &State, w: &SVector<f64, 2>) -> Torques {
         (w[1] - f2[0]) / kernels::g1_pitch_and_speed(p, sin_alpha, cos_alpha)[0],
         w[0] - f2[2],
     ];
-    Torques::from(kernels::torques_from_v(p, sin_alpha, cos_alpha, v[0], v[1]))
+    Torques::<T>::from(kernels::torques_from_v(p, sin_alpha, cos_alpha, v[0], v[1]))
 }
 /// (ω_r, ω_l): each wheel's rate relative to the body, φ̇ − α̇, rad/s.
 ///
@@ -579,9 +626,11 @@ pub fn torques_from_w(p: &Params, x: &State, w: &SVector<f64, 2>) -> Torques {
 /// body and a wheel about the axle (a motor's, or axle friction's)
 /// enters (13) through g(x) exactly as the motor torques do.
 #[must_use]
-pub fn axle_rates(p: &Params, x: &State) -> Torques {
+pub fn axle_rates<T: Real>(p: &Params<T>, x: &State<T>) -> Torques<T> {
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-    Torques::from(
+    Torques::<
+        T,
+    >::from(
         kernels::axle_rates(
             p,
             sin_alpha,
@@ -600,7 +649,12 @@ pub fn axle_rates(p: &Params, x: &State) -> Torques {
 /// accelerations ν̇ = (α̈, v̇, θ̈) of (13). Upright at rest with zero torque it
 /// reads (0, 0, 0) and (0, 0, g).
 #[must_use]
-pub fn imu(p: &Params, mount: &ImuMount, x: &State, u: &Torques) -> ImuReading {
+pub fn imu<T: Real>(
+    p: &Params<T>,
+    mount: &ImuMount<T>,
+    x: &State<T>,
+    u: &Torques<T>,
+) -> ImuReading<T> {
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
     let acceleration = reduced_accelerations(
         &reduced(
@@ -615,7 +669,9 @@ pub fn imu(p: &Params, mount: &ImuMount, x: &State, u: &Torques) -> ImuReading {
         ),
         u,
     );
-    ImuReading::from_terms(
+    ImuReading::<
+        T,
+    >::from_terms(
         &kernels::imu_terms(
             p,
             sin_alpha,
@@ -639,12 +695,12 @@ pub fn imu(p: &Params, mount: &ImuMount, x: &State, u: &Torques) -> ImuReading {
 /// dynamics' own Jacobians (see [`jacobians`]) gives
 /// ∂h/∂x = ∂h/∂x|ν̇ + ∂h/∂ν̇ ∂ν̇/∂x and ∂h/∂u = ∂h/∂ν̇ ∂ν̇/∂u.
 #[must_use]
-pub fn imu_jacobians(
-    p: &Params,
-    mount: &ImuMount,
-    x: &State,
-    u: &Torques,
-) -> (SMatrix<f64, 6, 7>, SMatrix<f64, 6, 2>) {
+pub fn imu_jacobians<T: Real>(
+    p: &Params<T>,
+    mount: &ImuMount<T>,
+    x: &State<T>,
+    u: &Torques<T>,
+) -> (SMatrix<T, 6, 7>, SMatrix<T, 6, 2>) {
     let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
     let r = reduced(
@@ -699,7 +755,7 @@ pub fn imu_jacobians(
 /// The total energy of the state, J, with the potential energy measured
 /// from the ground (the wheels' centres at height R).
 #[must_use]
-pub fn total_energy(p: &Params, x: &State) -> f64 {
+pub fn total_energy<T: Real>(p: &Params<T>, x: &State<T>) -> T {
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
     kernels::total_energy(
         p,
@@ -716,14 +772,16 @@ pub fn total_energy(p: &Params, x: &State) -> f64 {
 /// The voltages are taken as given: limit them to the supply first with
 /// [`Motor::limit`](crate::Motor::limit).
 #[must_use]
-pub fn torques_from_voltages(
-    p: &Params,
-    motor: &Motor,
-    x: &State,
-    voltages: &Voltages,
-) -> Torques {
+pub fn torques_from_voltages<T: Real>(
+    p: &Params<T>,
+    motor: &Motor<T>,
+    x: &State<T>,
+    voltages: &Voltages<T>,
+) -> Torques<T> {
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-    Torques::from(
+    Torques::<
+        T,
+    >::from(
         kernels::motor_torques(
             p,
             sin_alpha,
@@ -744,14 +802,16 @@ pub fn torques_from_voltages(
 /// (φ̇ − α̇), the exact inverse of `torques_from_voltages`. Not limited to the
 /// supply: [`Motor::limit`](crate::Motor::limit) does that.
 #[must_use]
-pub fn voltages_from_torques(
-    p: &Params,
-    motor: &Motor,
-    x: &State,
-    u: &Torques,
-) -> Voltages {
+pub fn voltages_from_torques<T: Real>(
+    p: &Params<T>,
+    motor: &Motor<T>,
+    x: &State<T>,
+    u: &Torques<T>,
+) -> Voltages<T> {
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-    Voltages::from(
+    Voltages::<
+        T,
+    >::from(
         kernels::motor_voltages(
             p,
             sin_alpha,
@@ -770,28 +830,34 @@ pub fn voltages_from_torques(
 /// The model with every parameter-only subexpression of every kernel
 /// computed once, by [`Model::new`]: the same functions as the free
 /// functions of this module, as methods, with less work per call.
+///
+/// `Model<f32>` computes in single precision. Built by
+/// `Model::<f32>::new` its parameter-only values are computed in f32;
+/// built by `Model::new(&p)?.cast::<f32>()` they are computed in f64
+/// (once, at start-up) and each rounded once to f32, which keeps a
+/// coefficient that cancels (such as I_zz − I_xx) to half an ulp.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Model {
-    params: Params,
-    reduced_terms: [f64; 23],
-    kinematics: [f64; 0],
-    reduced_derivatives: [f64; 17],
-    kinematics_jacobian: [f64; 0],
-    d_alpha: [f64; 5],
-    g_alpha: [f64; 3],
-    g1_pitch_and_speed: [f64; 6],
-    torques_from_v: [f64; 12],
-    axle_rates: [f64; 4],
-    imu_terms: [f64; 1],
-    imu_derivatives: [f64; 1],
-    total_energy: [f64; 12],
-    motor_torques: [f64; 6],
-    motor_voltages: [f64; 6],
+pub struct Model<T: Real = f64> {
+    params: Params<T>,
+    reduced_terms: [T; 23],
+    kinematics: [T; 0],
+    reduced_derivatives: [T; 17],
+    kinematics_jacobian: [T; 0],
+    d_alpha: [T; 5],
+    g_alpha: [T; 3],
+    g1_pitch_and_speed: [T; 6],
+    torques_from_v: [T; 12],
+    axle_rates: [T; 4],
+    imu_terms: [T; 1],
+    imu_derivatives: [T; 1],
+    total_energy: [T; 12],
+    motor_torques: [T; 6],
+    motor_voltages: [T; 6],
 }
-impl Model {
+impl<T: Real> Model<T> {
     /// Validates the parameters and precomputes every kernel's
-    /// parameter-only values.
-    pub fn new(p: &Params) -> Result<Model, ParamError> {
+    /// parameter-only values, in `T`.
+    pub fn new(p: &Params<T>) -> Result<Model<T>, ParamError> {
         p.validate()?;
         Ok(Model {
             params: *p,
@@ -813,12 +879,35 @@ impl Model {
     }
     /// The parameters the model was built from.
     #[must_use]
-    pub fn params(&self) -> &Params {
+    pub fn params(&self) -> &Params<T> {
         &self.params
+    }
+    /// The model in another precision: the parameters and every
+    /// precomputed value each rounded once (to nearest into f32),
+    /// not recomputed.
+    #[must_use]
+    pub fn cast<U: Real>(&self) -> Model<U> {
+        Model {
+            params: self.params.cast(),
+            reduced_terms: self.reduced_terms.map(convert),
+            kinematics: self.kinematics.map(convert),
+            reduced_derivatives: self.reduced_derivatives.map(convert),
+            kinematics_jacobian: self.kinematics_jacobian.map(convert),
+            d_alpha: self.d_alpha.map(convert),
+            g_alpha: self.g_alpha.map(convert),
+            g1_pitch_and_speed: self.g1_pitch_and_speed.map(convert),
+            torques_from_v: self.torques_from_v.map(convert),
+            axle_rates: self.axle_rates.map(convert),
+            imu_terms: self.imu_terms.map(convert),
+            imu_derivatives: self.imu_derivatives.map(convert),
+            total_energy: self.total_energy.map(convert),
+            motor_torques: self.motor_torques.map(convert),
+            motor_voltages: self.motor_voltages.map(convert),
+        }
     }
     /// [`f2`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn f2(&self, x: &State) -> SVector<f64, 3> {
+    pub fn f2(&self, x: &State<T>) -> SVector<T, 3> {
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
         let r = reduced(
             &kernels::reduced_terms_with(
@@ -834,7 +923,7 @@ impl Model {
     }
     /// [`g`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn g(&self, x: &State) -> SMatrix<f64, 3, 2> {
+    pub fn g(&self, x: &State<T>) -> SMatrix<T, 3, 2> {
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
         let r = reduced(
             &kernels::reduced_terms_with(
@@ -850,7 +939,7 @@ impl Model {
     }
     /// [`f2_and_g`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn f2_and_g(&self, x: &State) -> (SVector<f64, 3>, SMatrix<f64, 3, 2>) {
+    pub fn f2_and_g(&self, x: &State<T>) -> (SVector<T, 3>, SMatrix<T, 3, 2>) {
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
         let r = reduced(
             &kernels::reduced_terms_with(
@@ -863,19 +952,19 @@ impl Model {
             ),
         );
         let rhs = SMatrix::<
-            f64,
+            T,
             3,
             3,
         >::from_fn(|i, j| if j == 0 { -r.bias[i] } else { r.input[(i, j - 1)] });
         let o = solve(&r.mass, &rhs);
         (
-            SVector::<f64, 3>::new(o[(0, 0)], o[(1, 0)], o[(2, 0)]),
-            SMatrix::<f64, 3, 2>::from_fn(|i, j| o[(i, j + 1)]),
+            SVector::<T, 3>::new(o[(0, 0)], o[(1, 0)], o[(2, 0)]),
+            SMatrix::<T, 3, 2>::from_fn(|i, j| o[(i, j + 1)]),
         )
     }
     /// [`state_derivative`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn state_derivative(&self, x: &State, u: &Torques) -> State {
+    pub fn state_derivative(&self, x: &State<T>, u: &Torques<T>) -> State<T> {
         let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
         rate(
@@ -904,9 +993,9 @@ impl Model {
     #[must_use]
     pub fn jacobians(
         &self,
-        x: &State,
-        u: &Torques,
-    ) -> (SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>) {
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> (SMatrix<T, 7, 7>, SMatrix<T, 7, 2>) {
         let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
         assemble_jacobians(
@@ -942,9 +1031,9 @@ impl Model {
     /// [`linearize`] with the parameter-only values precomputed.
     pub fn linearize(
         &self,
-        x_eq: &State,
-        u_eq: &Torques,
-    ) -> Result<(SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>), LinearizeError> {
+        x_eq: &State<T>,
+        u_eq: &Torques<T>,
+    ) -> Result<(SMatrix<T, 7, 7>, SMatrix<T, 7, 2>), LinearizeError> {
         let (x, u) = (x_eq, u_eq);
         check_finite(x, u)?;
         let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
@@ -997,19 +1086,19 @@ impl Model {
     }
     /// [`d_alpha`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn d_alpha(&self, alpha: f64) -> f64 {
+    pub fn d_alpha(&self, alpha: T) -> T {
         let (sin_alpha, cos_alpha) = sin_cos(alpha);
         kernels::d_alpha_with(&self.d_alpha, sin_alpha, cos_alpha)[0]
     }
     /// [`g_alpha`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn g_alpha(&self, alpha: f64) -> f64 {
+    pub fn g_alpha(&self, alpha: T) -> T {
         let (sin_alpha, cos_alpha) = sin_cos(alpha);
         kernels::g_alpha_with(&self.g_alpha, sin_alpha, cos_alpha)[0]
     }
     /// [`g1_pitch_and_speed`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn g1_pitch_and_speed(&self, alpha: f64) -> (f64, f64) {
+    pub fn g1_pitch_and_speed(&self, alpha: T) -> (T, T) {
         let (sin_alpha, cos_alpha) = sin_cos(alpha);
         let o = kernels::g1_pitch_and_speed_with(
             &self.g1_pitch_and_speed,
@@ -1020,15 +1109,15 @@ impl Model {
     }
     /// [`f_ss`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn f_ss(&self, alpha: f64, theta_dot: f64) -> f64 {
+    pub fn f_ss(&self, alpha: T, theta_dot: T) -> T {
         let (sin_alpha, cos_alpha) = sin_cos(alpha);
         let r = reduced(
             &kernels::reduced_terms_with(
                 &self.reduced_terms,
                 sin_alpha,
                 cos_alpha,
-                0.0,
-                0.0,
+                T::zero(),
+                T::zero(),
                 theta_dot,
             ),
         );
@@ -1042,7 +1131,7 @@ impl Model {
     }
     /// [`v_from_w`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn v_from_w(&self, x: &State, w: &SVector<f64, 2>) -> SVector<f64, 2> {
+    pub fn v_from_w(&self, x: &State<T>, w: &SVector<T, 2>) -> SVector<T, 2> {
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
         let r = reduced(
             &kernels::reduced_terms_with(
@@ -1056,7 +1145,7 @@ impl Model {
         );
         let f2 = solve(&r.mass, &(-r.bias));
         SVector::<
-            f64,
+            T,
             2,
         >::new(
             (w[1] - f2[0])
@@ -1070,9 +1159,11 @@ impl Model {
     }
     /// [`torques_from_v`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn torques_from_v(&self, alpha: f64, v: &SVector<f64, 2>) -> Torques {
+    pub fn torques_from_v(&self, alpha: T, v: &SVector<T, 2>) -> Torques<T> {
         let (sin_alpha, cos_alpha) = sin_cos(alpha);
-        Torques::from(
+        Torques::<
+            T,
+        >::from(
             kernels::torques_from_v_with(
                 &self.torques_from_v,
                 sin_alpha,
@@ -1084,7 +1175,7 @@ impl Model {
     }
     /// [`torques_from_w`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn torques_from_w(&self, x: &State, w: &SVector<f64, 2>) -> Torques {
+    pub fn torques_from_w(&self, x: &State<T>, w: &SVector<T, 2>) -> Torques<T> {
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
         let r = reduced(
             &kernels::reduced_terms_with(
@@ -1106,7 +1197,9 @@ impl Model {
                 )[0],
             w[0] - f2[2],
         ];
-        Torques::from(
+        Torques::<
+            T,
+        >::from(
             kernels::torques_from_v_with(
                 &self.torques_from_v,
                 sin_alpha,
@@ -1118,9 +1211,11 @@ impl Model {
     }
     /// [`axle_rates`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn axle_rates(&self, x: &State) -> Torques {
+    pub fn axle_rates(&self, x: &State<T>) -> Torques<T> {
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-        Torques::from(
+        Torques::<
+            T,
+        >::from(
             kernels::axle_rates_with(
                 &self.axle_rates,
                 sin_alpha,
@@ -1133,7 +1228,12 @@ impl Model {
     }
     /// [`imu`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn imu(&self, mount: &ImuMount, x: &State, u: &Torques) -> ImuReading {
+    pub fn imu(
+        &self,
+        mount: &ImuMount<T>,
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> ImuReading<T> {
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
         let acceleration = reduced_accelerations(
             &reduced(
@@ -1148,7 +1248,9 @@ impl Model {
             ),
             u,
         );
-        ImuReading::from_terms(
+        ImuReading::<
+            T,
+        >::from_terms(
             &kernels::imu_terms_with(
                 &self.imu_terms,
                 sin_alpha,
@@ -1168,10 +1270,10 @@ impl Model {
     #[must_use]
     pub fn imu_jacobians(
         &self,
-        mount: &ImuMount,
-        x: &State,
-        u: &Torques,
-    ) -> (SMatrix<f64, 6, 7>, SMatrix<f64, 6, 2>) {
+        mount: &ImuMount<T>,
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> (SMatrix<T, 6, 7>, SMatrix<T, 6, 2>) {
         let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
         let r = reduced(
@@ -1225,7 +1327,7 @@ impl Model {
     }
     /// [`total_energy`] with the parameter-only values precomputed.
     #[must_use]
-    pub fn total_energy(&self, x: &State) -> f64 {
+    pub fn total_energy(&self, x: &State<T>) -> T {
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
         kernels::total_energy_with(
             &self.total_energy,
@@ -1240,12 +1342,14 @@ impl Model {
     #[must_use]
     pub fn torques_from_voltages(
         &self,
-        motor: &Motor,
-        x: &State,
-        voltages: &Voltages,
-    ) -> Torques {
+        motor: &Motor<T>,
+        x: &State<T>,
+        voltages: &Voltages<T>,
+    ) -> Torques<T> {
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-        Torques::from(
+        Torques::<
+            T,
+        >::from(
             kernels::motor_torques_with(
                 &self.motor_torques,
                 sin_alpha,
@@ -1265,12 +1369,14 @@ impl Model {
     #[must_use]
     pub fn voltages_from_torques(
         &self,
-        motor: &Motor,
-        x: &State,
-        u: &Torques,
-    ) -> Voltages {
+        motor: &Motor<T>,
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> Voltages<T> {
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-        Voltages::from(
+        Voltages::<
+            T,
+        >::from(
             kernels::motor_voltages_with(
                 &self.motor_voltages,
                 sin_alpha,
@@ -1287,86 +1393,91 @@ impl Model {
         )
     }
 }
-impl crate::Dynamics for Model {
-    fn upright_pitch(&self) -> f64 {
+impl<T: Real> crate::Dynamics<T> for Model<T> {
+    fn upright_pitch(&self) -> T {
         crate::general::upright_pitch(&self.params)
     }
-    fn general_params(&self) -> crate::general::Params {
+    fn general_params(&self) -> crate::general::Params<T> {
         self.params
     }
-    fn f2(&self, x: &State) -> SVector<f64, 3> {
+    fn f2(&self, x: &State<T>) -> SVector<T, 3> {
         Model::f2(self, x)
     }
-    fn g(&self, x: &State) -> SMatrix<f64, 3, 2> {
+    fn g(&self, x: &State<T>) -> SMatrix<T, 3, 2> {
         Model::g(self, x)
     }
-    fn f2_and_g(&self, x: &State) -> (SVector<f64, 3>, SMatrix<f64, 3, 2>) {
+    fn f2_and_g(&self, x: &State<T>) -> (SVector<T, 3>, SMatrix<T, 3, 2>) {
         Model::f2_and_g(self, x)
     }
-    fn state_derivative(&self, x: &State, u: &Torques) -> State {
+    fn state_derivative(&self, x: &State<T>, u: &Torques<T>) -> State<T> {
         Model::state_derivative(self, x, u)
     }
     fn jacobians(
         &self,
-        x: &State,
-        u: &Torques,
-    ) -> (SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>) {
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> (SMatrix<T, 7, 7>, SMatrix<T, 7, 2>) {
         Model::jacobians(self, x, u)
     }
     fn linearize(
         &self,
-        x_eq: &State,
-        u_eq: &Torques,
-    ) -> Result<(SMatrix<f64, 7, 7>, SMatrix<f64, 7, 2>), LinearizeError> {
+        x_eq: &State<T>,
+        u_eq: &Torques<T>,
+    ) -> Result<(SMatrix<T, 7, 7>, SMatrix<T, 7, 2>), LinearizeError> {
         Model::linearize(self, x_eq, u_eq)
     }
-    fn d_alpha(&self, alpha: f64) -> f64 {
+    fn d_alpha(&self, alpha: T) -> T {
         Model::d_alpha(self, alpha)
     }
-    fn g_alpha(&self, alpha: f64) -> f64 {
+    fn g_alpha(&self, alpha: T) -> T {
         Model::g_alpha(self, alpha)
     }
-    fn g1_pitch_and_speed(&self, alpha: f64) -> (f64, f64) {
+    fn g1_pitch_and_speed(&self, alpha: T) -> (T, T) {
         Model::g1_pitch_and_speed(self, alpha)
     }
-    fn f_ss(&self, alpha: f64, theta_dot: f64) -> f64 {
+    fn f_ss(&self, alpha: T, theta_dot: T) -> T {
         Model::f_ss(self, alpha, theta_dot)
     }
-    fn v_from_w(&self, x: &State, w: &SVector<f64, 2>) -> SVector<f64, 2> {
+    fn v_from_w(&self, x: &State<T>, w: &SVector<T, 2>) -> SVector<T, 2> {
         Model::v_from_w(self, x, w)
     }
-    fn torques_from_v(&self, alpha: f64, v: &SVector<f64, 2>) -> Torques {
+    fn torques_from_v(&self, alpha: T, v: &SVector<T, 2>) -> Torques<T> {
         Model::torques_from_v(self, alpha, v)
     }
-    fn torques_from_w(&self, x: &State, w: &SVector<f64, 2>) -> Torques {
+    fn torques_from_w(&self, x: &State<T>, w: &SVector<T, 2>) -> Torques<T> {
         Model::torques_from_w(self, x, w)
     }
-    fn axle_rates(&self, x: &State) -> Torques {
+    fn axle_rates(&self, x: &State<T>) -> Torques<T> {
         Model::axle_rates(self, x)
     }
-    fn imu(&self, mount: &ImuMount, x: &State, u: &Torques) -> ImuReading {
+    fn imu(&self, mount: &ImuMount<T>, x: &State<T>, u: &Torques<T>) -> ImuReading<T> {
         Model::imu(self, mount, x, u)
     }
     fn imu_jacobians(
         &self,
-        mount: &ImuMount,
-        x: &State,
-        u: &Torques,
-    ) -> (SMatrix<f64, 6, 7>, SMatrix<f64, 6, 2>) {
+        mount: &ImuMount<T>,
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> (SMatrix<T, 6, 7>, SMatrix<T, 6, 2>) {
         Model::imu_jacobians(self, mount, x, u)
     }
-    fn total_energy(&self, x: &State) -> f64 {
+    fn total_energy(&self, x: &State<T>) -> T {
         Model::total_energy(self, x)
     }
     fn torques_from_voltages(
         &self,
-        motor: &Motor,
-        x: &State,
-        voltages: &Voltages,
-    ) -> Torques {
+        motor: &Motor<T>,
+        x: &State<T>,
+        voltages: &Voltages<T>,
+    ) -> Torques<T> {
         Model::torques_from_voltages(self, motor, x, voltages)
     }
-    fn voltages_from_torques(&self, motor: &Motor, x: &State, u: &Torques) -> Voltages {
+    fn voltages_from_torques(
+        &self,
+        motor: &Motor<T>,
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> Voltages<T> {
         Model::voltages_from_torques(self, motor, x, u)
     }
 }
