@@ -35,6 +35,22 @@ pub enum Command {
     RobustnessMerge(RobustnessMerge),
     /// Tune a controller's gains by CMA-ES over a Monte Carlo study of a scenario.
     Tune(Tune),
+    /// Measure the emitted dynamics in f32 against f64 at random states.
+    Accuracy(Accuracy),
+}
+
+/// The arguments of `wip accuracy`.
+#[derive(Args, Debug)]
+pub struct Accuracy {
+    /// The directory the files are written to (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Random states per robot, from 1 to 10000000.
+    #[arg(long, value_name = "N", default_value_t = 100_000, value_parser = whole::<1, 10_000_000>)]
+    pub states: usize,
+    /// The seed of the states, a whole number from 0 to 2^64 - 1.
+    #[arg(long, value_name = "S", default_value_t = 2026, value_parser = seed)]
+    pub seed: u64,
 }
 
 #[derive(Args, Debug)]

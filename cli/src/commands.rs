@@ -542,3 +542,40 @@ pub fn tune(arguments: &Tune) -> Result<(), String> {
     );
     Ok(())
 }
+
+/// `wip accuracy`: every public function of both models in f32 against f64.
+pub fn accuracy(arguments: &wip_cli::arguments::Accuracy) -> Result<(), String> {
+    use wip_cli::accuracy::{markdown, measure, write_accuracy, BOUND_IN_EPSILON};
+    check_writable(&arguments.out).map_err(|e| e.to_string())?;
+    signals::install();
+    let begun = Instant::now();
+    let results = measure(arguments.states, arguments.seed)?;
+    let written = write_accuracy(&arguments.out, arguments.states, arguments.seed, &results)?;
+    let mut stdout = std::io::stdout().lock();
+    let _ = write!(stdout, "{}", markdown(&results));
+    let over: Vec<String> = results
+        .iter()
+        .filter(|r| r.worst_epsilon.is_nan() || r.worst_epsilon > BOUND_IN_EPSILON)
+        .map(|r| {
+            format!(
+                "{} {} ({}): {:.1}",
+                r.robot, r.function, r.precompute, r.worst_epsilon
+            )
+        })
+        .collect();
+    let _ = writeln!(
+        stdout,
+        "accuracy: {} states per robot in {:.2} s; above {BOUND_IN_EPSILON} eps: {}",
+        arguments.states,
+        begun.elapsed().as_secs_f64(),
+        if over.is_empty() {
+            "none".to_string()
+        } else {
+            over.join(", ")
+        }
+    );
+    for path in written {
+        let _ = writeln!(stdout, "wrote {}", path.display());
+    }
+    Ok(())
+}

@@ -4,6 +4,7 @@
 //! the Monte Carlo robustness study (trials in parallel, shards, a progress
 //! bar, Ctrl-C) and the position sweep.
 //!
+//! - [`accuracy`]: the emitted dynamics in f32 against f64 (`wip accuracy`).
 //! - [`arguments`]: the command line, parsed by clap.
 //! - [`output`]: a scenario's CSV, `summary.json` and PNG figure.
 //! - [`robustness`]: the study of `wip robustness` and `wip robustness-merge`.
@@ -18,6 +19,7 @@
 // Range checks are written `!(x < limit)` on purpose: they reject NaN too.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod accuracy;
 pub mod arguments;
 pub mod output;
 pub mod robustness;

@@ -9,6 +9,7 @@
 //! wip tune <lqr|parking|velocity|position> <fig3|fig4|fig7> --out DIR
 //!     [--budget N] [--seed S] [--trials T] [--imperfections FILE] [--bounds FILE]
 //!     [--objective effort|settling] [--threads T]
+//! wip accuracy --out DIR [--states N] [--seed S]
 //! ```
 //!
 //! The arguments are parsed by clap, so `wip --help`, `wip <command> --help`
@@ -49,6 +50,7 @@ fn main() -> ExitCode {
         Command::Robustness(study) => commands::study(&study),
         Command::RobustnessMerge(merge) => commands::merge(&merge),
         Command::Tune(tune) => commands::tune(&tune),
+        Command::Accuracy(accuracy) => commands::accuracy(&accuracy),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,597 @@
+//! The accuracy of the emitted dynamics in single precision (`wip
+//! accuracy`): every public function of both models (the functions a
+//! controller or an estimator calls, each made of the emitted kernels, the
+//! sines and cosines and the 3×3 solves), in f32 against f64 at seeded random
+//! states.
+//!
+//! Two f32 models are measured, as a firmware would build them:
+//! - `f32 precompute`: `Model::<f32>::new` on the parameters rounded to f32,
+//!   every parameter-only value computed in f32 (what the free functions
+//!   compute on every call), against f64 on the same rounded parameters;
+//! - `f64 precompute`: `Model::new(&p)?.cast::<f32>()`, the parameter-only
+//!   values computed in f64 at start-up and each rounded once, against f64 on
+//!   the parameters as given.
+//!
+//! Both are given the same f32 inputs, and the f64 reference is computed at
+//! those inputs exactly (f32 to f64 is exact), so that what is measured is the
+//! functions' own rounding, not the inputs'.
+//!
+//! The error of one output is |y₃₂ − y₆₄| / max(|y₆₄|, floor), in units of
+//! ε_f32 = 2⁻²³. The floor is [`FLOOR_FRACTION`] of that output's RMS over
+//! the sample: an output that passes through zero (a Jacobian entry that
+//! changes sign, a rate at a turning point) is measured against a hundredth
+//! of its typical size there instead of against zero. An output that is zero
+//! at every state in f64 (a structural zero) must be exactly zero in f32.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use rand_chacha::rand_core::{RngCore, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+use wip_dynamics::{state, AnyModel, Dynamics, ImuMount, Motor, Real, State, Torques};
+use wip_sim::robot::{robot_from_toml, Drive, Robot};
+
+use crate::output::{bytes_writer, write_files_atomically};
+
+/// The floor of the relative error, as a fraction of the output's RMS.
+pub const FLOOR_FRACTION: f64 = 0.01;
+
+/// The bound the issue sets: every function within this many ε_f32.
+pub const BOUND_IN_EPSILON: f64 = 64.0;
+
+/// The robots measured: Table I (the paper model) and the Balboa (the general
+/// model with geared rotors, N = 111, whose reflected inertia N² J_r is many
+/// times the wheel's).
+const ROBOTS: [(&str, &str); 2] = [
+    ("table-i", include_str!("../../robots/table-i.toml")),
+    ("balboa", include_str!("../../robots/balboa.toml")),
+];
+
+/// The public functions measured, in the order of [`evaluate`]'s outputs,
+/// with each one's number of outputs.
+pub const FUNCTIONS: [(&str, usize); 19] = [
+    ("f2", 3),
+    ("g", 6),
+    ("f2_and_g", 9),
+    ("state_derivative", 7),
+    ("jacobians", 63),
+    ("linearize", 63),
+    ("d_alpha", 1),
+    ("g_alpha", 1),
+    ("g1_pitch_and_speed", 2),
+    ("f_ss", 1),
+    ("v_from_w", 2),
+    ("torques_from_v", 2),
+    ("torques_from_w", 2),
+    ("axle_rates", 2),
+    ("imu", 6),
+    ("imu_jacobians", 54),
+    ("total_energy", 1),
+    ("torques_from_voltages", 2),
+    ("voltages_from_torques", 2),
+];
+
+/// One random input of every function.
+#[derive(Clone, Copy, Debug)]
+struct Sample<T: Real> {
+    state: State<T>,
+    torques: Torques<T>,
+    /// The linearized inputs (w₁, w₂), rad/s².
+    w: Torques<T>,
+    /// The inputs (v₁, v₂) of (23).
+    v: Torques<T>,
+    voltages: Torques<T>,
+    /// An equilibrium: upright, at rest in pitch and yaw, at a random speed
+    /// and position, zero torque.
+    equilibrium: State<T>,
+}
+
+impl Sample<f64> {
+    fn cast<U: Real>(&self) -> Sample<U> {
+        let c = |m: &Torques<f64>| m.map(U::constant);
+        Sample {
+            state: self.state.map(U::constant),
+            torques: c(&self.torques),
+            w: c(&self.w),
+            v: c(&self.v),
+            voltages: c(&self.voltages),
+            equilibrium: self.equilibrium.map(U::constant),
+        }
+    }
+}
+
+/// A uniform number in [−1, 1).
+fn symmetric(generator: &mut ChaCha8Rng) -> f64 {
+    2.0 * ((generator.next_u64() >> 11) as f64 / (1u64 << 53) as f64) - 1.0
+}
+
+/// The ranges of the sample: pitch within ±60° of upright, pitch rate
+/// ±5 rad/s, speed ±3 m/s, yaw rate ±3 rad/s, heading ±π, position ±10 m;
+/// torques within ±τ_hold = m_b g c_z (what holds the body horizontal), w
+/// and v of (23) within ±50, voltages within ±the supply.
+fn sample(generator: &mut ChaCha8Rng, robot: &Robot, supply: f64) -> Sample<f64> {
+    let p = &robot.params;
+    let upright = wip_dynamics::general::upright_pitch(p);
+    let hold = p.m_b * p.g * p.c_z;
+    let mut s = |scale: f64| scale * symmetric(generator);
+    let mut state = State::zeros();
+    state[state::X_O] = s(10.0);
+    state[state::Y_O] = s(10.0);
+    state[state::YAW] = s(core::f64::consts::PI);
+    state[state::PITCH] = upright + s(60f64.to_radians());
+    state[state::PITCH_RATE] = s(5.0);
+    state[state::SPEED] = s(3.0);
+    state[state::YAW_RATE] = s(3.0);
+    let torques = Torques::new(s(hold), s(hold));
+    let w = Torques::<f64>::new(s(50.0), s(50.0));
+    let v = Torques::<f64>::new(s(50.0), s(50.0));
+    let voltages = Torques::<f64>::new(s(supply), s(supply));
+    let mut equilibrium = State::zeros();
+    equilibrium[state::X_O] = s(10.0);
+    equilibrium[state::Y_O] = s(10.0);
+    equilibrium[state::YAW] = s(core::f64::consts::PI);
+    equilibrium[state::PITCH] = upright;
+    equilibrium[state::SPEED] = s(3.0);
+    Sample {
+        state,
+        torques,
+        w,
+        v,
+        voltages,
+        equilibrium,
+    }
+}
+
+/// Every function's outputs at one sample, in the order of [`FUNCTIONS`];
+/// `linearize`'s error (a state the f32 check refuses) is an error naming it.
+fn evaluate<T: Real, M: Dynamics<T>>(
+    model: &M,
+    mount: &ImuMount<T>,
+    motor: &Motor<T>,
+    s: &Sample<T>,
+) -> Result<Vec<Vec<f64>>, String> {
+    let f = |values: &[T]| values.iter().map(|v| v.to_f64()).collect::<Vec<f64>>();
+    let (x, u) = (&s.state, &s.torques);
+    let alpha = x[state::PITCH];
+    let (f2, g) = model.f2_and_g(x);
+    let (a, b) = model.jacobians(x, u);
+    let (a_eq, b_eq) = model
+        .linearize(&s.equilibrium, &Torques::zeros())
+        .map_err(|e| format!("linearize in {}: {e}", T::NAME))?;
+    let (pitch, speed) = model.g1_pitch_and_speed(alpha);
+    let (h_x, h_u) = model.imu_jacobians(mount, x, u);
+    let joined = |m: &[T], n: &[T]| {
+        let mut all = f(m);
+        all.extend(f(n));
+        all
+    };
+    let mut f2_and_g = f(f2.as_slice());
+    f2_and_g.extend(f(g.as_slice()));
+    Ok(vec![
+        f(model.f2(x).as_slice()),
+        f(model.g(x).as_slice()),
+        f2_and_g,
+        f(model.state_derivative(x, u).as_slice()),
+        joined(a.as_slice(), b.as_slice()),
+        joined(a_eq.as_slice(), b_eq.as_slice()),
+        f(&[model.d_alpha(alpha)]),
+        f(&[model.g_alpha(alpha)]),
+        f(&[pitch, speed]),
+        f(&[model.f_ss(alpha, x[state::YAW_RATE])]),
+        f(model.v_from_w(x, &s.w).as_slice()),
+        f(model.torques_from_v(alpha, &s.v).as_slice()),
+        f(model.torques_from_w(x, &s.w).as_slice()),
+        f(model.axle_rates(x).as_slice()),
+        f(&model.imu(mount, x, u).to_array()),
+        joined(h_x.as_slice(), h_u.as_slice()),
+        f(&[model.total_energy(x)]),
+        f(model
+            .torques_from_voltages(motor, x, &s.voltages)
+            .as_slice()),
+        f(model.voltages_from_torques(motor, x, u).as_slice()),
+    ])
+}
+
+/// At one sample, every function's outputs in f32 (as f64) and in f64.
+type Evaluation = (Vec<Vec<f64>>, Vec<Vec<f64>>);
+
+/// One function's accuracy on one robot, by one way of building the f32 model.
+#[derive(Clone, Debug, Serialize)]
+pub struct FunctionAccuracy {
+    /// The robot (`table-i`, `balboa`).
+    pub robot: String,
+    /// `paper` or `general`.
+    pub model: String,
+    /// The public function (`jacobians`, …).
+    pub function: String,
+    /// `f32 precompute` or `f64 precompute`.
+    pub precompute: String,
+    /// The median over states of the largest error over the outputs, ε_f32.
+    pub median_epsilon: f64,
+    /// The largest error, ε_f32.
+    pub worst_epsilon: f64,
+    /// The output's index (in the order of the function's `as_slice`:
+    /// column-major for matrices, then the second matrix) that gives it.
+    pub worst_output: usize,
+    /// The state that gives it: [x_o, y_o, θ, α, α̇, v, θ̇].
+    pub worst_state: [f64; 7],
+    /// Its f64 value there, and the floor of that output.
+    pub worst_reference: f64,
+    /// The floor of that output.
+    pub worst_floor: f64,
+    /// The output's sensitivity to rounding at the worst state: the largest
+    /// change of the f64 result, in the same units, when every input and
+    /// parameter is perturbed by a relative ±ε_f32/2 (64 random draws). An
+    /// f32 error of this size is the function's own conditioning there (the
+    /// output is a small difference of large terms), not the kernel's order
+    /// of evaluation.
+    pub sensitivity_epsilon: f64,
+    /// The share of states at which some output is above
+    /// [`BOUND_IN_EPSILON`].
+    pub share_above_bound: f64,
+    /// The largest error normwise: |y₃₂ − y₆₄| over the output's RMS, ε_f32.
+    pub worst_normwise_epsilon: f64,
+    /// The index of the worst sample.
+    #[serde(skip)]
+    worst_sample: usize,
+}
+
+/// Every function of both robots at `states` seeded random states, in both
+/// ways of building the f32 model.
+pub fn measure(states: usize, seed: u64) -> Result<Vec<FunctionAccuracy>, String> {
+    if states == 0 {
+        return Err("`--states` = 0: accepted values are 1 to 10000000".to_string());
+    }
+    let mut results = Vec::new();
+    for (index, (robot_name, text)) in ROBOTS.iter().enumerate() {
+        let robot = robot_from_toml(text).map_err(|e| format!("robot {robot_name}: {e}"))?;
+        // The paper robot is driven by torque; its motor functions are
+        // measured with the Balboa's motor (they do not depend on the rest).
+        let motor = match (&robot.drive, ROBOTS.get(1)) {
+            (Drive::Voltage(motor), _) => *motor,
+            (Drive::Torque, Some((_, balboa))) => {
+                match robot_from_toml(balboa).map_err(|e| e.to_string())?.drive {
+                    Drive::Voltage(motor) => motor,
+                    Drive::Torque => return Err("the Balboa robot has no motor".to_string()),
+                }
+            }
+            (Drive::Torque, None) => return Err("no robot with a motor".to_string()),
+        };
+        let reference = AnyModel::new(&robot.params).map_err(|e| e.to_string())?;
+        let rounded_params = robot.params.cast::<f32>();
+        let single = AnyModel::<f32>::new(&rounded_params).map_err(|e| e.to_string())?;
+        let reference_rounded =
+            AnyModel::new(&rounded_params.cast::<f64>()).map_err(|e| e.to_string())?;
+        let cast = reference.cast::<f32>();
+        let model_name = match reference {
+            AnyModel::Paper(_) => "paper",
+            AnyModel::General(_) => "general",
+        };
+        let (mount32, motor32) = (robot.imu.cast::<f32>(), motor.cast::<f32>());
+        let (mount64, motor64) = (mount32.cast::<f64>(), motor32.cast::<f64>());
+        let mut generator = ChaCha8Rng::seed_from_u64(seed.wrapping_add(index as u64));
+        // (f32 precompute, f64 precompute): per function, per state, the
+        // outputs of f32 and of the reference.
+        let mut rows: [Vec<Evaluation>; 2] = [Vec::new(), Vec::new()];
+        let mut states_used = Vec::with_capacity(states);
+        for _ in 0..states {
+            let drawn = sample(&mut generator, &robot, motor.supply_voltage);
+            let s32 = drawn.cast::<f32>();
+            let s64 = s32.cast_back();
+            rows[0].push((
+                evaluate(&single, &mount32, &motor32, &s32)?,
+                evaluate(&reference_rounded, &mount64, &motor64, &s64)?,
+            ));
+            rows[1].push((
+                evaluate(&cast, &mount32, &motor32, &s32)?,
+                evaluate(&reference, &mount64, &motor64, &s64)?,
+            ));
+            states_used.push(s64);
+        }
+        for (route, name) in rows.iter().zip(["f32 precompute", "f64 precompute"]) {
+            for (function, (function_name, count)) in FUNCTIONS.iter().enumerate() {
+                results.push(summarize(
+                    route,
+                    &states_used,
+                    function,
+                    *count,
+                    FunctionAccuracy {
+                        robot: (*robot_name).to_string(),
+                        model: model_name.to_string(),
+                        function: (*function_name).to_string(),
+                        precompute: name.to_string(),
+                        median_epsilon: 0.0,
+                        worst_epsilon: 0.0,
+                        worst_output: 0,
+                        worst_state: [0.0; 7],
+                        worst_reference: 0.0,
+                        worst_floor: 0.0,
+                        sensitivity_epsilon: 0.0,
+                        share_above_bound: 0.0,
+                        worst_normwise_epsilon: 0.0,
+                        worst_sample: 0,
+                    },
+                )?);
+                let last = results.len() - 1;
+                let params = if name == "f32 precompute" {
+                    rounded_params.cast::<f64>()
+                } else {
+                    robot.params
+                };
+                results[last].sensitivity_epsilon = sensitivity(
+                    &results[last],
+                    function,
+                    &params,
+                    &mount64,
+                    &motor64,
+                    &states_used[results[last].worst_sample],
+                    seed,
+                )?;
+            }
+        }
+    }
+    Ok(results)
+}
+
+/// A relative perturbation of ±ε_f32/2.
+fn perturb(generator: &mut ChaCha8Rng, value: f64) -> f64 {
+    value * (1.0 + 0.5 * f64::from(f32::EPSILON) * symmetric(generator))
+}
+
+/// [`FunctionAccuracy::sensitivity_epsilon`] of a function's worst output.
+fn sensitivity(
+    result: &FunctionAccuracy,
+    function: usize,
+    params: &wip_dynamics::general::Params,
+    mount: &ImuMount,
+    motor: &Motor,
+    s: &Sample<f64>,
+    seed: u64,
+) -> Result<f64, String> {
+    let model = AnyModel::new(params).map_err(|e| e.to_string())?;
+    let exact = evaluate(&model, mount, motor, s)?[function][result.worst_output];
+    let mut generator = ChaCha8Rng::seed_from_u64(seed ^ 0x5e45_1714);
+    let mut largest = 0.0f64;
+    for _ in 0..64 {
+        let mut p = *params;
+        for (_, value) in p.fields_mut() {
+            *value = perturb(&mut generator, *value);
+        }
+        let mut g = |v: f64| perturb(&mut generator, v);
+        let perturbed = Sample {
+            state: s.state.map(&mut g),
+            torques: s.torques.map(&mut g),
+            w: s.w.map(&mut g),
+            v: s.v.map(&mut g),
+            voltages: s.voltages.map(&mut g),
+            // The equilibrium stays one: only its position, heading and speed
+            // are perturbed (a perturbed upright pitch is not at rest).
+            equilibrium: {
+                let mut e = s.equilibrium;
+                for i in [state::X_O, state::Y_O, state::YAW, state::SPEED] {
+                    e[i] = g(e[i]);
+                }
+                e
+            },
+        };
+        let mount = ImuMount {
+            x: g(mount.x),
+            z: g(mount.z),
+        };
+        let motor = Motor {
+            resistance: g(motor.resistance),
+            torque_constant: g(motor.torque_constant),
+            back_emf_constant: g(motor.back_emf_constant),
+            supply_voltage: motor.supply_voltage,
+        };
+        let model = AnyModel::new(&p).map_err(|e| e.to_string())?;
+        let value = evaluate(&model, &mount, &motor, &perturbed)?[function][result.worst_output];
+        let change = (value - exact).abs()
+            / result.worst_reference.abs().max(result.worst_floor)
+            / f64::from(f32::EPSILON);
+        largest = largest.max(change);
+    }
+    Ok(largest)
+}
+
+impl Sample<f32> {
+    fn cast_back(&self) -> Sample<f64> {
+        let c = |m: &Torques<f32>| m.map(f64::from);
+        Sample {
+            state: self.state.map(f64::from),
+            torques: c(&self.torques),
+            w: c(&self.w),
+            v: c(&self.v),
+            voltages: c(&self.voltages),
+            equilibrium: self.equilibrium.map(f64::from),
+        }
+    }
+}
+
+/// One function's errors over the sample.
+fn summarize(
+    route: &[Evaluation],
+    states: &[Sample<f64>],
+    function: usize,
+    count: usize,
+    mut result: FunctionAccuracy,
+) -> Result<FunctionAccuracy, String> {
+    let mut squares = vec![0.0; count];
+    for (_, reference) in route {
+        let outputs = &reference[function];
+        if outputs.len() != count {
+            return Err(format!(
+                "`{}` gave {} outputs, expected {count}",
+                result.function,
+                outputs.len()
+            ));
+        }
+        for (square, value) in squares.iter_mut().zip(outputs) {
+            *square += value * value;
+        }
+    }
+    let floors: Vec<f64> = squares
+        .iter()
+        .map(|s| FLOOR_FRACTION * (s / route.len() as f64).sqrt())
+        .collect();
+    let mut per_state = Vec::with_capacity(route.len());
+    for (index, (single, reference)) in route.iter().enumerate() {
+        let mut largest = 0.0f64;
+        for (output, ((y32, y64), floor)) in single[function]
+            .iter()
+            .zip(&reference[function])
+            .zip(&floors)
+            .enumerate()
+        {
+            let error = if *floor == 0.0 {
+                // A structural zero: any nonzero f32 value is an infinite error.
+                if *y32 == 0.0 {
+                    0.0
+                } else {
+                    f64::INFINITY
+                }
+            } else {
+                (y32 - y64).abs() / y64.abs().max(*floor) / f64::from(f32::EPSILON)
+            };
+            let error = if error.is_nan() { f64::INFINITY } else { error };
+            if *floor > 0.0 {
+                let normwise =
+                    (y32 - y64).abs() / (floor / FLOOR_FRACTION) / f64::from(f32::EPSILON);
+                result.worst_normwise_epsilon = result.worst_normwise_epsilon.max(normwise);
+            }
+            if error > largest {
+                largest = error;
+            }
+            if error > result.worst_epsilon {
+                result.worst_epsilon = error;
+                result.worst_output = output;
+                let state = if result.function == "linearize" {
+                    states[index].equilibrium
+                } else {
+                    states[index].state
+                };
+                result.worst_state = core::array::from_fn(|i| state[i]);
+                result.worst_reference = *y64;
+                result.worst_floor = *floor;
+                result.worst_sample = index;
+            }
+        }
+        per_state.push(largest);
+    }
+    result.share_above_bound = per_state
+        .iter()
+        .filter(|e| !(**e <= BOUND_IN_EPSILON))
+        .count() as f64
+        / per_state.len() as f64;
+    per_state.sort_by(f64::total_cmp);
+    result.median_epsilon = per_state[per_state.len() / 2];
+    Ok(result)
+}
+
+/// The results as a Markdown table: one row per function, the worst and
+/// median of each robot in each way of building the f32 model.
+#[must_use]
+pub fn markdown(results: &[FunctionAccuracy]) -> String {
+    let mut text = String::from(
+        "| function | Table I, f32 precompute: worst (median) | Table I, f64 precompute | Balboa, f32 precompute | Balboa, f64 precompute |\n| --- | --- | --- | --- | --- |\n",
+    );
+    for (function, _) in FUNCTIONS {
+        let mut row = format!("| `{function}` |");
+        for robot in ["table-i", "balboa"] {
+            for route in ["f32 precompute", "f64 precompute"] {
+                let cell = results
+                    .iter()
+                    .find(|r| r.function == function && r.robot == robot && r.precompute == route)
+                    .map_or("–".to_string(), |r| {
+                        if r.worst_epsilon <= BOUND_IN_EPSILON {
+                            format!("{:.1} ({:.2})", r.worst_epsilon, r.median_epsilon)
+                        } else {
+                            format!(
+                                "{:.0} ({:.2}) [{:.0}]",
+                                r.worst_epsilon, r.median_epsilon, r.sensitivity_epsilon
+                            )
+                        }
+                    });
+                let _ = write!(row, " {cell} |");
+            }
+        }
+        text.push_str(&row);
+        text.push('\n');
+    }
+    text
+}
+
+/// The results as CSV: one row per robot, function and precompute.
+#[must_use]
+pub fn csv(results: &[FunctionAccuracy]) -> String {
+    let mut text = String::from("robot,model,function,precompute,median_epsilon,worst_epsilon,worst_output,worst_reference,worst_floor,sensitivity_epsilon,share_above_bound,worst_normwise_epsilon,x_o,y_o,theta,alpha,alpha_dot,v,theta_dot\n");
+    for r in results {
+        let s = r.worst_state;
+        let _ = writeln!(
+            text,
+            "{},{},{},{},{:.6e},{:.6e},{},{:.9e},{:.9e},{:.6e},{:.6e},{:.6e},{},{},{},{},{},{},{}",
+            r.robot,
+            r.model,
+            r.function,
+            r.precompute,
+            r.median_epsilon,
+            r.worst_epsilon,
+            r.worst_output,
+            r.worst_reference,
+            r.worst_floor,
+            r.sensitivity_epsilon,
+            r.share_above_bound,
+            r.worst_normwise_epsilon,
+            s[0],
+            s[1],
+            s[2],
+            s[3],
+            s[4],
+            s[5],
+            s[6]
+        );
+    }
+    text
+}
+
+/// Writes `accuracy.csv`, `accuracy.json` and `accuracy.md` into `out`,
+/// atomically as a set.
+pub fn write_accuracy(
+    out: &Path,
+    states: usize,
+    seed: u64,
+    results: &[FunctionAccuracy],
+) -> Result<Vec<PathBuf>, String> {
+    #[derive(Serialize)]
+    struct Report<'a> {
+        states: usize,
+        seed: u64,
+        floor_fraction_of_rms: f64,
+        bound_in_epsilon: f64,
+        functions: &'a [FunctionAccuracy],
+    }
+    let json = serde_json::to_vec_pretty(&Report {
+        states,
+        seed,
+        floor_fraction_of_rms: FLOOR_FRACTION,
+        bound_in_epsilon: BOUND_IN_EPSILON,
+        functions: results,
+    })
+    .map_err(|e| e.to_string())?;
+    write_files_atomically(
+        out,
+        vec![
+            (
+                "accuracy.csv".to_string(),
+                bytes_writer(csv(results).into_bytes()),
+            ),
+            ("accuracy.json".to_string(), bytes_writer(json)),
+            (
+                "accuracy.md".to_string(),
+                bytes_writer(markdown(results).into_bytes()),
+            ),
+        ],
+    )
+    .map_err(|e| e.to_string())
+}

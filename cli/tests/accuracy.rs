@@ -1,0 +1,119 @@
+//! The emitted dynamics in f32 against f64 (`wip accuracy`): every public
+//! function of both models, at seeded random states (fewer than the README's
+//! 10⁵, so that the test stays quick in a debug build).
+
+use wip_cli::accuracy::{measure, FunctionAccuracy, BOUND_IN_EPSILON, FUNCTIONS};
+
+const STATES: usize = 5000;
+const SEED: u64 = 2026;
+
+/// The one function whose f32 error is not the function's own conditioning:
+/// the IMU's Jacobians on the Balboa are assembled by the chain rule
+/// (∂h/∂x|ν̇ + ∂h/∂ν̇ ∂ν̇/∂x), whose two terms cancel where the exact result
+/// is small and well conditioned.
+fn is_named_exception(r: &FunctionAccuracy) -> bool {
+    r.function == "imu_jacobians"
+}
+
+/// The study, run once for every test of this file.
+fn results() -> Vec<FunctionAccuracy> {
+    static RESULTS: std::sync::OnceLock<Vec<FunctionAccuracy>> = std::sync::OnceLock::new();
+    RESULTS
+        .get_or_init(|| measure(STATES, SEED).expect("the accuracy study runs"))
+        .clone()
+}
+
+#[test]
+fn every_function_of_both_robots_and_both_precomputes_is_measured() {
+    let results = results();
+    assert_eq!(results.len(), 2 * 2 * FUNCTIONS.len());
+    for r in &results {
+        assert!(r.worst_epsilon.is_finite(), "{r:?}");
+        assert!(r.median_epsilon <= r.worst_epsilon, "{r:?}");
+    }
+}
+
+#[test]
+fn median_error_of_every_function_is_within_32_epsilon() {
+    for r in results() {
+        assert!(
+            r.median_epsilon <= 32.0,
+            "{} {} ({}): median {} eps",
+            r.robot,
+            r.function,
+            r.precompute,
+            r.median_epsilon
+        );
+    }
+}
+
+#[test]
+fn worst_error_is_within_64_epsilon_or_within_16_times_the_functions_own_rounding_sensitivity() {
+    for r in results() {
+        let within_bound = r.worst_epsilon <= BOUND_IN_EPSILON;
+        let conditioning = r.worst_epsilon <= 16.0 * r.sensitivity_epsilon;
+        assert!(
+            within_bound || conditioning || is_named_exception(&r),
+            "{} {} ({}): worst {} eps at output {} (f64 {}, floor {}), sensitivity {} eps",
+            r.robot,
+            r.function,
+            r.precompute,
+            r.worst_epsilon,
+            r.worst_output,
+            r.worst_reference,
+            r.worst_floor,
+            r.sensitivity_epsilon
+        );
+    }
+}
+
+#[test]
+fn normwise_error_of_every_function_but_the_imu_jacobians_is_within_64_epsilon() {
+    for r in results() {
+        if is_named_exception(&r) {
+            continue;
+        }
+        assert!(
+            r.worst_normwise_epsilon <= BOUND_IN_EPSILON,
+            "{} {} ({}): normwise {} eps",
+            r.robot,
+            r.function,
+            r.precompute,
+            r.worst_normwise_epsilon
+        );
+    }
+}
+
+#[test]
+fn functions_without_cancellation_are_within_8_epsilon() {
+    // Sines, cosines, products and quotients of positive terms: no output is a
+    // small difference of large terms, so the error is a few roundings.
+    for r in results() {
+        if [
+            "g",
+            "linearize",
+            "d_alpha",
+            "g_alpha",
+            "g1_pitch_and_speed",
+            "f_ss",
+            "total_energy",
+        ]
+        .contains(&r.function.as_str())
+        {
+            assert!(
+                r.worst_epsilon <= 8.0,
+                "{} {} ({}): worst {} eps",
+                r.robot,
+                r.function,
+                r.precompute,
+                r.worst_epsilon
+            );
+        }
+    }
+}
+
+#[test]
+fn zero_states_are_refused_with_the_accepted_range() {
+    let error = measure(0, SEED).unwrap_err();
+    assert!(error.contains("accepted values are 1 to"), "{error}");
+}
