@@ -185,7 +185,8 @@ fn wrappers() -> Vec<Wrapper> {
         },
         Wrapper {
             name: "linearize",
-            doc: "The linearization (A, B) = (∂ẋ/∂x, ∂ẋ/∂u) at an equilibrium (x_eq, u_eq).\n\nThe state must be an equilibrium of every row but the position's: θ̇, α̇,\nα̈, v̇ and θ̈ within [`EQUILIBRIUM_TOLERANCE`]. The position (x_o, y_o) may\nmove: f and g do not depend on it, so a straight motion at constant speed\n(θ̇ = 0, v ≠ 0) is a relative equilibrium whose linearization is the same\nat every point of its path. Otherwise the error names the first row that is\nnot at rest and its residual.",
+            doc: "The linearization (A, B) = (∂ẋ/∂x, ∂ẋ/∂u) at an equilibrium (x_eq, u_eq).\n\nThe state must be an equilibrium of every row but the position's: θ̇, α̇,\nα̈, v̇ and θ̈ within [`Real::EQUILIBRIUM_TOLERANCE`] (1e-9 in f64, 1e-4 in
+f32). The position (x_o, y_o) may\nmove: f and g do not depend on it, so a straight motion at constant speed\n(θ̇ = 0, v ≠ 0) is a relative equilibrium whose linearization is the same\nat every point of its path. Otherwise the error names the first row that is\nnot at rest and its residual.",
             inputs: quote!(x_eq: &State<T>, u_eq: &Torques<T>),
             output: quote!(Result<(SMatrix<T, 7, 7>, SMatrix<T, 7, 2>), LinearizeError>),
             body: |call| {

@@ -43,7 +43,8 @@ pub trait Dynamics<T: Real = f64> {
     /// The linearization (A, B) = (∂ẋ/∂x, ∂ẋ/∂u) at an equilibrium (x_eq, u_eq).
     ///
     /// The state must be an equilibrium of every row but the position's: θ̇, α̇,
-    /// α̈, v̇ and θ̈ within [`EQUILIBRIUM_TOLERANCE`]. The position (x_o, y_o) may
+    /// α̈, v̇ and θ̈ within [`Real::EQUILIBRIUM_TOLERANCE`] (1e-9 in f64, 1e-4 in
+    /// f32). The position (x_o, y_o) may
     /// move: f and g do not depend on it, so a straight motion at constant speed
     /// (θ̇ = 0, v ≠ 0) is a relative equilibrium whose linearization is the same
     /// at every point of its path. Otherwise the error names the first row that is
