@@ -19,6 +19,11 @@
 //!   give the reading of an IMU on the body and its exact Jacobians.
 //! - [`kernels`]: the optimized kernels behind them, taking sines and
 //!   cosines, each in three forms (`name`, `name_precompute`, `name_with`).
+//! - [`real`]: every function and type is generic over [`Real`], f64 (the
+//!   default: `Params`, `State`, `Model` mean the f64 forms) or f32, for a
+//!   microcontroller whose FPU is single precision only.
+//!   `Model::new(&p)?.cast::<f32>()` computes the parameter-only values in
+//!   f64 and rounds each once; `Model::<f32>::new` computes them in f32.
 //!
 //! Only `src/gen/` is emitted (by `cargo xtask regenerate`, never by hand);
 //! this file, `src/runtime.rs`, `src/general.rs` and `src/sensors.rs` are
