@@ -18,7 +18,7 @@
 //! the body's tangential and centripetal acceleration at its mount, and the
 //! acceleration the torques cause before the encoders see it.
 
-use wip_dynamics::{state, Params, State, Torques};
+use wip_dynamics::{state, Params, Real, State, Torques};
 
 use crate::estimator::{
     accelerometer_tilt, check_estimate, check_positive, speed_and_yaw_rate, Encoders, Estimate,
@@ -27,9 +27,9 @@ use crate::estimator::{
 
 /// The complementary filter's settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ComplementarySettings {
+pub struct ComplementarySettings<T = f64> {
     /// τ, the time constant of the accelerometer's pull on the pitch, s (> 0).
-    pub time_constant: f64,
+    pub time_constant: T,
     /// Whether the bias of the pitch gyro is estimated (the PI filter's
     /// integral term).
     pub estimate_bias: bool,
@@ -37,21 +37,21 @@ pub struct ComplementarySettings {
     /// forward acceleration.
     pub compensate_acceleration: bool,
     /// The time constant of the speed and yaw-rate low-pass, s (> 0).
-    pub speed_time_constant: f64,
+    pub speed_time_constant: T,
     /// The encoders.
     pub encoders: Encoders,
 }
 
-impl Default for ComplementarySettings {
+impl<T: Real> Default for ComplementarySettings<T> {
     /// τ = 0.5 s (a crossover of 0.32 Hz, the common 0.98 at 100 Hz), bias
     /// estimated, acceleration compensated, speed filtered over 20 ms, 1024
     /// counts per revolution.
-    fn default() -> ComplementarySettings {
+    fn default() -> ComplementarySettings<T> {
         ComplementarySettings {
-            time_constant: 0.5,
+            time_constant: T::constant(0.5),
             estimate_bias: true,
             compensate_acceleration: true,
-            speed_time_constant: 0.02,
+            speed_time_constant: T::constant(0.02),
             encoders: Encoders {
                 counts_per_revolution: 1024,
             },
@@ -61,27 +61,27 @@ impl Default for ComplementarySettings {
 
 /// The complementary filter (see the module documentation).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ComplementaryFilter {
-    params: Params,
-    settings: ComplementarySettings,
-    pitch: f64,
-    pitch_rate: f64,
-    bias: f64,
-    speed: f64,
-    yaw_rate: f64,
-    forward_acceleration: f64,
-    odometry: Odometry,
+pub struct ComplementaryFilter<T = f64> {
+    params: Params<T>,
+    settings: ComplementarySettings<T>,
+    pitch: T,
+    pitch_rate: T,
+    bias: T,
+    speed: T,
+    yaw_rate: T,
+    forward_acceleration: T,
+    odometry: Odometry<T>,
 }
 
-impl ComplementaryFilter {
+impl<T: Real> ComplementaryFilter<T> {
     /// A filter for the robot `params` that starts at `initial` with the
     /// encoders at `counts`.
     pub fn new(
-        params: &Params,
-        settings: ComplementarySettings,
-        initial: &State,
+        params: &Params<T>,
+        settings: ComplementarySettings<T>,
+        initial: &State<T>,
         counts: [i64; 2],
-    ) -> Result<ComplementaryFilter, EstimateError> {
+    ) -> Result<ComplementaryFilter<T>, EstimateError> {
         params
             .validate()
             .map_err(|e| EstimateError::InvalidSetting {
@@ -105,22 +105,22 @@ impl ComplementaryFilter {
             settings,
             pitch: initial[state::PITCH],
             pitch_rate: initial[state::PITCH_RATE],
-            bias: 0.0,
+            bias: T::constant(0.0),
             speed: initial[state::SPEED],
             yaw_rate: initial[state::YAW_RATE],
-            forward_acceleration: 0.0,
+            forward_acceleration: T::constant(0.0),
             odometry: Odometry::new(params, &settings.encoders, initial, counts),
         })
     }
 }
 
-impl Estimator for ComplementaryFilter {
+impl<T: Real> Estimator<T> for ComplementaryFilter<T> {
     fn update(
         &mut self,
-        reading: &SensorReading,
-        _applied: &Torques,
-        period: f64,
-    ) -> Result<Estimate, EstimateError> {
+        reading: &SensorReading<T>,
+        _applied: &Torques<T>,
+        period: T,
+    ) -> Result<Estimate<T>, EstimateError> {
         check_positive("period", period, "finite and > 0 s")?;
         let s = &self.settings;
         if let Some(imu) = &reading.imu {
@@ -132,9 +132,9 @@ impl Estimator for ComplementaryFilter {
                 corrected.specific_force[0] -= self.forward_acceleration;
             }
             let error = accelerometer_tilt(&corrected) - self.pitch;
-            let gain = 1.0 / s.time_constant;
+            let gain = T::constant(1.0) / s.time_constant;
             if s.estimate_bias {
-                self.bias -= 0.25 * gain * gain * error * period;
+                self.bias -= T::constant(0.25) * gain * gain * error * period;
             }
             self.pitch += (self.pitch_rate + gain * error) * period;
         } else {
@@ -150,7 +150,7 @@ impl Estimator for ComplementaryFilter {
             blend * ((self.speed - previous_speed) / period - self.forward_acceleration);
         let (x, y, heading) = self.odometry.advance(reading.encoder_counts, self.pitch);
         let estimate = Estimate {
-            state: State::from([
+            state: State::<T>::from([
                 x,
                 y,
                 heading,
@@ -159,7 +159,7 @@ impl Estimator for ComplementaryFilter {
                 self.speed,
                 self.yaw_rate,
             ]),
-            gyro_bias: [0.0, self.bias, 0.0],
+            gyro_bias: [T::constant(0.0), self.bias, T::constant(0.0)],
         };
         check_estimate(&estimate)?;
         Ok(estimate)

@@ -3,7 +3,7 @@
 
 use core::fmt;
 
-use wip_dynamics::{state, ParamError, State, Torques};
+use wip_dynamics::{state, ParamError, Real, State, Torques};
 
 /// The names of the state's components, in order: x = [x_o, y_o, θ, α, α̇, v, θ̇]
 /// (the generated crate's, from the derivation's state).
@@ -12,28 +12,33 @@ pub use wip_dynamics::STATE_NAMES;
 /// What a controller returns at a sample instant: the torques to hold until
 /// the next sample (zero-order hold) and, for the plots, the pitch reference
 /// α_r it is tracking.
+///
+/// `T` is the controller's float type (f64, or f32 on a microcontroller
+/// whose FPU is single precision only).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ControlOutput {
+pub struct ControlOutput<T: Real = f64> {
     /// (τ_r, τ_l), N m.
-    pub torques: Torques,
+    pub torques: Torques<T>,
     /// The reference pitch α_r that the lower level tracks, rad.
-    pub pitch_reference: f64,
+    pub pitch_reference: T,
 }
 
 /// A controller sampled at a fixed period. A robot (or the simulator) calls
 /// [`SampledController::update`] once per sample with the measured state and
 /// holds the torques until the next call. Every implementation here does a
-/// bounded amount of work per call and never allocates.
-pub trait SampledController {
+/// bounded amount of work per call and never allocates. `T` is the float
+/// type the controller computes in; the time is an f64 timestamp, used only
+/// to name the instant of an error.
+pub trait SampledController<T: Real = f64> {
     /// The control at `time` (s) for `measurement`, the seven states
     /// [x_o, y_o, θ, α, α̇, v, θ̇] as the robot estimates them; `period` (s) is
     /// the time until the next sample, over which any internal state advances.
     fn update(
         &mut self,
         time: f64,
-        measurement: &State,
-        period: f64,
-    ) -> Result<ControlOutput, ControlError>;
+        measurement: &State<T>,
+        period: T,
+    ) -> Result<ControlOutput<T>, ControlError>;
 }
 
 /// A setting, a measurement or a result that a controller cannot work with.
@@ -126,17 +131,17 @@ impl From<ParamError> for ControlError {
 
 /// Checks a measurement: every component finite and the pitch in the range
 /// every controller here is defined on, (−π/2, π/2).
-pub fn check_measurement(time: f64, measurement: &State) -> Result<(), ControlError> {
+pub fn check_measurement<T: Real>(time: f64, measurement: &State<T>) -> Result<(), ControlError> {
     for (name, value) in STATE_NAMES.iter().zip(measurement.iter()) {
         if !value.is_finite() {
             return Err(ControlError::NonFiniteMeasurement {
                 time,
                 name,
-                value: *value,
+                value: value.to_f64(),
             });
         }
     }
-    let pitch = measurement[state::PITCH];
+    let pitch = measurement[state::PITCH].to_f64();
     if pitch.abs() < core::f64::consts::FRAC_PI_2 {
         Ok(())
     } else {
@@ -149,7 +154,8 @@ pub fn check_measurement(time: f64, measurement: &State) -> Result<(), ControlEr
 }
 
 /// Checks a sample period: finite and > 0 s.
-pub(crate) fn check_period(period: f64) -> Result<(), ControlError> {
+pub(crate) fn check_period<T: Real>(period: T) -> Result<(), ControlError> {
+    let period = period.to_f64();
     if period.is_finite() && period > 0.0 {
         Ok(())
     } else {
@@ -162,7 +168,8 @@ pub(crate) fn check_period(period: f64) -> Result<(), ControlError> {
 }
 
 /// Checks that `value` is finite and strictly positive.
-pub(crate) fn positive(name: &'static str, value: f64) -> Result<(), ControlError> {
+pub(crate) fn positive<T: Real>(name: &'static str, value: T) -> Result<(), ControlError> {
+    let value = value.to_f64();
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
@@ -175,7 +182,8 @@ pub(crate) fn positive(name: &'static str, value: f64) -> Result<(), ControlErro
 }
 
 /// Checks that `value` is finite and not negative.
-pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<(), ControlError> {
+pub(crate) fn non_negative<T: Real>(name: &'static str, value: T) -> Result<(), ControlError> {
+    let value = value.to_f64();
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
@@ -188,7 +196,8 @@ pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<(), Control
 }
 
 /// Checks that `value` is finite.
-pub(crate) fn finite(name: &'static str, value: f64) -> Result<(), ControlError> {
+pub(crate) fn finite<T: Real>(name: &'static str, value: T) -> Result<(), ControlError> {
+    let value = value.to_f64();
     if value.is_finite() {
         Ok(())
     } else {
@@ -201,7 +210,8 @@ pub(crate) fn finite(name: &'static str, value: f64) -> Result<(), ControlError>
 }
 
 /// Checks that a pitch limit lies in (0, π/2).
-pub(crate) fn pitch_limit(name: &'static str, value: f64) -> Result<(), ControlError> {
+pub(crate) fn pitch_limit<T: Real>(name: &'static str, value: T) -> Result<(), ControlError> {
+    let value = value.to_f64();
     if value.is_finite() && value > 0.0 && value < core::f64::consts::FRAC_PI_2 {
         Ok(())
     } else {

@@ -40,7 +40,7 @@
 //! innovation or a non-positive innovation variance is an [`EstimateError`].
 
 use nalgebra::{SMatrix, SVector};
-use wip_dynamics::{input, state, Dynamics, ImuMount, Model, Params, State, Torques};
+use wip_dynamics::{input, state, Dynamics, ImuMount, Model, Params, Real, State, Torques};
 
 use crate::estimator::{
     check_estimate, check_positive, Encoders, Estimate, EstimateError, Estimator, Odometry,
@@ -50,7 +50,7 @@ use crate::estimator::{
 /// A reading within this fraction of the full scale counts as saturated.
 const SATURATION_MARGIN: f64 = 1e-3;
 
-fn square(x: f64) -> f64 {
+fn square<T: Real>(x: T) -> T {
     x * x
 }
 
@@ -66,8 +66,8 @@ const ANGLE: usize = 8;
 /// The index of θ, the heading, in z.
 const HEADING: usize = 9;
 
-type Vector = SVector<f64, EKF_STATES>;
-type Covariance = SMatrix<f64, EKF_STATES, EKF_STATES>;
+type Vector<T> = SVector<T, EKF_STATES>;
+type Covariance<T> = SMatrix<T, EKF_STATES, EKF_STATES>;
 
 /// The state entries of the full state that the filter's first four states are.
 const STATE_OF_FILTER: [usize; 4] = [
@@ -92,62 +92,62 @@ pub const MEASUREMENT_NAMES: [&str; 8] = [
 /// The EKF's settings: what it knows of the sensors and how much it trusts the
 /// model.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct EkfSettings {
+pub struct EkfSettings<T = f64> {
     /// The IMU's mount on the body.
-    pub mount: ImuMount,
+    pub mount: ImuMount<T>,
     /// The standard deviation of one gyro sample, rad/s (> 0).
-    pub gyro_noise: f64,
+    pub gyro_noise: T,
     /// The standard deviation of one accelerometer sample, m/s² (> 0),
     /// including what the model's errors add to the predicted reading.
-    pub accelerometer_noise: f64,
+    pub accelerometer_noise: T,
     /// The gyro's full scale, rad/s (> 0): a reading at it is saturated and
     /// not used.
-    pub gyro_full_scale: f64,
+    pub gyro_full_scale: T,
     /// The accelerometer's full scale, m/s² (> 0): likewise.
-    pub accelerometer_full_scale: f64,
+    pub accelerometer_full_scale: T,
     /// The encoders.
     pub encoders: Encoders,
     /// The model's error in the accelerations [α̈, v̇, θ̈] as white noise
     /// densities, [rad/s², m/s², rad/s²] per √Hz (> 0).
-    pub acceleration_noise: [f64; 3],
+    pub acceleration_noise: [T; 3],
     /// The gyro bias's random walk, rad/s per √s (> 0).
-    pub bias_random_walk: f64,
+    pub bias_random_walk: T,
     /// The random walk of τ_d, the unknown torque at each wheel, N m per √s (> 0).
-    pub torque_random_walk: f64,
+    pub torque_random_walk: T,
     /// The standard deviation of the encoders' heading R (ψ_r − ψ_l)/2b, rad
     /// (> 0): their scale's uncertainty over the turns of a run.
-    pub encoder_heading_std: f64,
+    pub encoder_heading_std: T,
     /// The initial standard deviations of [α, α̇, v, θ̇, b_x, b_y, b_z, τ_d] (> 0;
     /// ψ's is one count).
-    pub initial_std: [f64; 8],
+    pub initial_std: [T; 8],
 }
 
 /// The EKF (see the module documentation), on the paper's model (`M =
 /// Model`, the default) or on any other [`Dynamics`].
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Ekf<M = Model> {
+pub struct Ekf<M = Model, T = f64> {
     model: M,
-    settings: EkfSettings,
+    settings: EkfSettings<T>,
     /// The filter's state z.
-    z: Vector,
+    z: Vector<T>,
     /// Its covariance.
-    covariance: Covariance,
-    odometry: Odometry,
+    covariance: Covariance<T>,
+    odometry: Odometry<T>,
     /// ∂ψ̇/∂z: constant, the wheels' rates are linear in (α̇, v, θ̇).
-    angle_row: [f64; 4],
+    angle_row: [T; 4],
     /// The heading and the counts' difference at start, and R/2b.
-    heading_origin: (f64, i64, f64),
+    heading_origin: (T, i64, T),
 }
 
-impl Ekf {
+impl<T: Real> Ekf<Model<T>, T> {
     /// A filter for the robot `params` that starts at `initial` (its bias
     /// estimate at zero) with the encoders at `counts`.
     pub fn new(
-        params: &Params,
-        settings: EkfSettings,
-        initial: &State,
+        params: &Params<T>,
+        settings: EkfSettings<T>,
+        initial: &State<T>,
         counts: [i64; 2],
-    ) -> Result<Ekf, EstimateError> {
+    ) -> Result<Ekf<Model<T>, T>, EstimateError> {
         let model = Model::new(params).map_err(|e| EstimateError::InvalidSetting {
             name: e.field,
             value: e.value,
@@ -157,17 +157,17 @@ impl Ekf {
     }
 }
 
-impl<M: Dynamics> Ekf<M> {
+impl<T: Real, M: Dynamics<T>> Ekf<M, T> {
     /// A filter on `model` that starts at `initial` (its bias estimate at
     /// zero) with the encoders at `counts`.
     pub fn with_model(
         model: M,
-        settings: EkfSettings,
-        initial: &State,
+        settings: EkfSettings<T>,
+        initial: &State<T>,
         counts: [i64; 2],
-    ) -> Result<Ekf<M>, EstimateError> {
+    ) -> Result<Ekf<M, T>, EstimateError> {
         let params = model.general_params().paper();
-        ImuMount::new(settings.mount.x, settings.mount.z).map_err(|e| {
+        ImuMount::new(settings.mount.x.to_f64(), settings.mount.z.to_f64()).map_err(|e| {
             EstimateError::InvalidSetting {
                 name: if e.field == "x" {
                     "ekf.mount.x"
@@ -214,7 +214,7 @@ impl<M: Dynamics> Ekf<M> {
             if !value.is_finite() {
                 return Err(EstimateError::NonFiniteEstimate {
                     name: "initial",
-                    value: *value,
+                    value: value.to_f64(),
                 });
             }
         }
@@ -222,7 +222,7 @@ impl<M: Dynamics> Ekf<M> {
         for (k, index) in STATE_OF_FILTER.iter().enumerate() {
             z[k] = initial[*index];
         }
-        let quantum = settings.encoders.radians_per_count();
+        let quantum = T::constant(settings.encoders.radians_per_count());
         z[ANGLE] = mean_angle(counts, quantum);
         z[HEADING] = initial[state::YAW];
         let covariance = Covariance::from_diagonal(&Vector::from_fn(|i, _| match i {
@@ -231,17 +231,17 @@ impl<M: Dynamics> Ekf<M> {
             HEADING => quantum * quantum,
             _ => settings.initial_std[i] * settings.initial_std[i],
         }));
-        let mut angle_row = [0.0; 4];
+        let mut angle_row = [T::constant(0.0); 4];
         for (k, index) in STATE_OF_FILTER.iter().enumerate() {
-            let mut unit = State::zeros();
-            unit[*index] = 1.0;
+            let mut unit = State::<T>::zeros();
+            unit[*index] = T::constant(1.0);
             let rates = model.axle_rates(&unit);
-            angle_row[k] = 0.5 * (rates[input::RIGHT] + rates[input::LEFT]);
+            angle_row[k] = T::constant(0.5) * (rates[input::RIGHT] + rates[input::LEFT]);
         }
         let heading_origin = (
             initial[state::YAW],
             counts[0] - counts[1],
-            params.r / (2.0 * params.b),
+            params.r / (T::constant(2.0) * params.b),
         );
         Ok(Ekf {
             model,
@@ -256,30 +256,30 @@ impl<M: Dynamics> Ekf<M> {
 
     /// The filter's covariance of [α, α̇, v, θ̇, b_x, b_y, b_z, τ_d].
     #[must_use]
-    pub fn covariance(&self) -> &Covariance {
+    pub fn covariance(&self) -> &Covariance<T> {
         &self.covariance
     }
 
     /// The full state from the filter's state and the odometry.
-    fn full_state(&self, z: &Vector) -> State {
+    fn full_state(&self, z: &Vector<T>) -> State<T> {
         let (x, y) = self.odometry.position();
-        State::from([x, y, z[HEADING], z[0], z[1], z[2], z[3]])
+        State::<T>::from([x, y, z[HEADING], z[0], z[1], z[2], z[3]])
     }
 
     /// The torques acting between body and wheels: the motors' and τ_d.
-    fn acting(&self, applied: &Torques) -> Torques {
-        applied + Torques::repeat(self.z[TORQUE])
+    fn acting(&self, applied: &Torques<T>) -> Torques<T> {
+        applied + Torques::<T>::repeat(self.z[TORQUE])
     }
 
     /// The prediction over `period` with the torques `applied`.
-    fn predict(&mut self, applied: &Torques, period: f64) {
+    fn predict(&mut self, applied: &Torques<T>, period: T) {
         let x = self.full_state(&self.z);
         let acting = self.acting(applied);
         let rate = self.model.state_derivative(&x, &acting);
         let (a, b) = self.model.jacobians(&x, &acting);
         // The transition F = I + E, E non-zero in the rows of α, α̇, v, θ̇ and
         // ψ only, over the columns of α, α̇, v, θ̇ and τ_d.
-        let mut step = [[0.0; 5]; 6];
+        let mut step = [[T::constant(0.0); 5]; 6];
         for (i, row) in STATE_OF_FILTER.iter().enumerate() {
             for (j, column) in STATE_OF_FILTER.iter().enumerate() {
                 step[i][j] = period * a[(*row, *column)];
@@ -297,19 +297,22 @@ impl<M: Dynamics> Ekf<M> {
             rate[state::SPEED],
             rate[state::YAW_RATE],
         ];
-        self.z[0] += period * self.z[1] + 0.5 * period * period * accelerations[0];
+        let pitch_step = period * self.z[1] + T::constant(0.5) * period * period * accelerations[0];
+        self.z[0] += pitch_step;
         for (k, acceleration) in accelerations.iter().enumerate() {
-            self.z[1 + k] += period * acceleration;
+            self.z[1 + k] += period * *acceleration;
         }
         // ψ and θ by the trapezoid rule on their rates, linear in the rates.
-        self.z[ANGLE] += 0.5 * period * (angle_rate_before + self.angle_rate());
-        self.z[HEADING] += 0.5 * period * (yaw_rate_before + self.z[3]);
+        let angle_step = T::constant(0.5) * period * (angle_rate_before + self.angle_rate());
+        self.z[ANGLE] += angle_step;
+        let heading_step = T::constant(0.5) * period * (yaw_rate_before + self.z[3]);
+        self.z[HEADING] += heading_step;
         let mut noise = Covariance::zeros();
         // White-noise accelerations: the pitch and its rate get the discrete
         // model's (dt³/3, dt²/2, dt) blocks; the speed and the yaw rate dt.
         let pitch = square(self.settings.acceleration_noise[0]);
-        noise[(0, 0)] = pitch * period * period * period / 3.0;
-        noise[(0, 1)] = pitch * period * period / 2.0;
+        noise[(0, 0)] = pitch * period * period * period / T::constant(3.0);
+        noise[(0, 1)] = pitch * period * period / T::constant(2.0);
         noise[(1, 0)] = noise[(0, 1)];
         noise[(1, 1)] = pitch * period;
         noise[(2, 2)] = square(self.settings.acceleration_noise[1]) * period;
@@ -323,13 +326,13 @@ impl<M: Dynamics> Ekf<M> {
     }
 
     /// ψ̇ = v/R − α̇ at the filter's state.
-    fn angle_rate(&self) -> f64 {
-        (0..4).map(|k| self.angle_row[k] * self.z[k]).sum()
+    fn angle_rate(&self) -> T {
+        (0..4).fold(T::zero(), |sum, k| sum + self.angle_row[k] * self.z[k])
     }
 
     fn symmetrize(&mut self) {
         let transpose = self.covariance.transpose();
-        self.covariance = 0.5 * (self.covariance + transpose);
+        self.covariance = (self.covariance + transpose) * T::constant(0.5);
     }
 
     /// One scalar measurement: the innovation `innovation`, its row `h` and its
@@ -337,22 +340,22 @@ impl<M: Dynamics> Ekf<M> {
     fn correct(
         &mut self,
         measurement: &'static str,
-        innovation: f64,
-        h: &Vector,
-        variance: f64,
+        innovation: T,
+        h: &Vector<T>,
+        variance: T,
     ) -> Result<(), EstimateError> {
         if !innovation.is_finite() {
             return Err(EstimateError::NonFiniteInnovation {
                 measurement,
-                value: innovation,
+                value: innovation.to_f64(),
             });
         }
         let p = self.covariance * h;
         let s = h.dot(&p) + variance;
-        if !(s.is_finite() && s > 0.0) {
+        if !(s.is_finite() && s > T::constant(0.0)) {
             return Err(EstimateError::SingularInnovation {
                 measurement,
-                variance: s,
+                variance: s.to_f64(),
             });
         }
         let k = p / s;
@@ -376,21 +379,21 @@ const STEP_ROWS: [usize; 6] = [0, 1, 2, 3, ANGLE, HEADING];
 const STEP_COLUMNS: [usize; 5] = [0, 1, 2, 3, TORQUE];
 
 /// The wheels' mean relative angle from the counts, centred in the count.
-fn mean_angle(counts: [i64; 2], quantum: f64) -> f64 {
-    (0.5 * (counts[0] + counts[1]) as f64 + 0.5) * quantum
+fn mean_angle<T: Real>(counts: [i64; 2], quantum: T) -> T {
+    T::constant(0.5 * (counts[0] + counts[1]) as f64 + 0.5) * quantum
 }
 
 /// F P Fᵀ for F = I + E with E non-zero in the rows [`STEP_ROWS`] over the
 /// columns [`STEP_COLUMNS`] (`step[i][j]`): 2 × 300 products instead of the
 /// 2 × 1000 of two dense 10×10 products.
-fn propagate(p: &Covariance, step: &[[f64; 5]; 6]) -> Covariance {
+fn propagate<T: Real>(p: &Covariance<T>, step: &[[T; 5]; 6]) -> Covariance<T> {
     // F P = P + E P: the rows of STEP_ROWS change.
     let mut fp = *p;
     for (row, entries) in STEP_ROWS.iter().zip(step) {
         for j in 0..EKF_STATES {
-            let mut sum = 0.0;
+            let mut sum = T::constant(0.0);
             for (e, column) in entries.iter().zip(STEP_COLUMNS) {
-                sum += e * p[(column, j)];
+                sum += *e * p[(column, j)];
             }
             fp[(*row, j)] += sum;
         }
@@ -399,9 +402,9 @@ fn propagate(p: &Covariance, step: &[[f64; 5]; 6]) -> Covariance {
     let mut out = fp;
     for i in 0..EKF_STATES {
         for (row, entries) in STEP_ROWS.iter().zip(step) {
-            let mut sum = 0.0;
+            let mut sum = T::constant(0.0);
             for (e, column) in entries.iter().zip(STEP_COLUMNS) {
-                sum += fp[(i, column)] * e;
+                sum += fp[(i, column)] * *e;
             }
             out[(i, *row)] += sum;
         }
@@ -409,13 +412,13 @@ fn propagate(p: &Covariance, step: &[[f64; 5]; 6]) -> Covariance {
     out
 }
 
-impl<M: Dynamics> Estimator for Ekf<M> {
+impl<T: Real, M: Dynamics<T>> Estimator<T> for Ekf<M, T> {
     fn update(
         &mut self,
-        reading: &SensorReading,
-        applied: &Torques,
-        period: f64,
-    ) -> Result<Estimate, EstimateError> {
+        reading: &SensorReading<T>,
+        applied: &Torques<T>,
+        period: T,
+    ) -> Result<Estimate<T>, EstimateError> {
         check_positive("period", period, "finite and > 0 s")?;
         self.predict(applied, period);
         let x = self.full_state(&self.z);
@@ -434,7 +437,7 @@ impl<M: Dynamics> Estimator for Ekf<M> {
                 }
                 h[TORQUE] = by_input[(i, 0)] + by_input[(i, 1)];
                 let (expected, variance, full_scale) = if i < 3 {
-                    h[4 + i] = 1.0;
+                    h[4 + i] = T::constant(1.0);
                     (
                         predicted[i] + bias[i],
                         square(self.settings.gyro_noise),
@@ -449,37 +452,38 @@ impl<M: Dynamics> Estimator for Ekf<M> {
                 };
                 // A saturated reading says only that the truth is beyond the
                 // full scale: it is not used (a NaN still is, and fails).
-                if measured[i].abs() >= full_scale * (1.0 - SATURATION_MARGIN) {
+                if measured[i].abs() >= full_scale * T::constant(1.0 - SATURATION_MARGIN) {
                     continue;
                 }
                 self.correct(MEASUREMENT_NAMES[i], measured[i] - expected, &h, variance)?;
             }
         }
-        let quantum = self.settings.encoders.radians_per_count();
+        let quantum = T::constant(self.settings.encoders.radians_per_count());
         // The mean angle: each count's floor leaves an error uniform on
         // [0, Δ), centred by half a count, variance Δ²/12 per wheel.
         let mut h = Vector::zeros();
-        h[ANGLE] = 1.0;
+        h[ANGLE] = T::constant(1.0);
         let measured = mean_angle(reading.encoder_counts, quantum);
         self.correct(
             MEASUREMENT_NAMES[6],
             measured - self.z[ANGLE],
             &h,
-            quantum * quantum / 24.0,
+            quantum * quantum / T::constant(24.0),
         )?;
         // The encoders' heading: R (ψ_r − ψ_l)/2b from the start, its
         // quantization (Δ²/6 of the difference) beside its scale's uncertainty.
         let (origin, difference, scale) = self.heading_origin;
         let counted = reading.encoder_counts[0] - reading.encoder_counts[1] - difference;
-        let encoder_heading = origin + scale * counted as f64 * quantum;
+        let encoder_heading = origin + scale * T::constant(counted as f64) * quantum;
         let mut h = Vector::zeros();
-        h[HEADING] = 1.0;
+        h[HEADING] = T::constant(1.0);
         let quantization = scale * quantum;
         self.correct(
             MEASUREMENT_NAMES[7],
             encoder_heading - self.z[HEADING],
             &h,
-            square(self.settings.encoder_heading_std) + quantization * quantization / 6.0,
+            square(self.settings.encoder_heading_std)
+                + quantization * quantization / T::constant(6.0),
         )?;
         self.odometry
             .advance_to_heading(reading.encoder_counts, self.z[0], self.z[HEADING]);
@@ -504,7 +508,7 @@ mod tests {
                 *e = 0.01 * (1.0 + i as f64) - 0.003 * j as f64;
             }
         }
-        let mut f = Covariance::identity();
+        let mut f = Covariance::<f64>::identity();
         for (row, entries) in STEP_ROWS.iter().zip(&step) {
             for (e, column) in entries.iter().zip(STEP_COLUMNS) {
                 f[(*row, column)] += e;

@@ -11,14 +11,14 @@
 use core::f64::consts::TAU;
 use core::fmt;
 
-use wip_dynamics::{state, ImuReading, Params, State, Torques};
+use wip_dynamics::{state, ImuReading, Params, Real, State, Torques};
 
 /// One sample of the robot's sensors.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SensorReading {
+pub struct SensorReading<T: Real = f64> {
     /// The IMU's reading, when a new one arrived since the last update (an IMU
     /// slower than the control loop gives `None` in between).
-    pub imu: Option<ImuReading>,
+    pub imu: Option<ImuReading<T>>,
     /// Each wheel's encoder count relative to the body, [right, left], from
     /// the count at start-up.
     pub encoder_counts: [i64; 2],
@@ -94,26 +94,26 @@ impl core::error::Error for EstimateError {}
 
 /// An estimator's answer: the state and the gyro's bias as it estimates them.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Estimate {
+pub struct Estimate<T = f64> {
     /// The seven states [x_o, y_o, θ, α, α̇, v, θ̇].
-    pub state: State,
+    pub state: State<T>,
     /// The gyro's bias in B, rad/s (zero for an estimator that does not
     /// estimate it).
-    pub gyro_bias: [f64; 3],
+    pub gyro_bias: [T; 3],
 }
 
 /// A state estimator sampled at the controller's period. Every implementation
 /// here does a bounded amount of work per call and never allocates.
-pub trait Estimator {
+pub trait Estimator<T: Real = f64> {
     /// Advances the estimate over `period` (s) with `applied` (the torques the
     /// motors were commanded since the last update, N m), then corrects it with
     /// `reading`.
     fn update(
         &mut self,
-        reading: &SensorReading,
-        applied: &Torques,
-        period: f64,
-    ) -> Result<Estimate, EstimateError>;
+        reading: &SensorReading<T>,
+        applied: &Torques<T>,
+        period: T,
+    ) -> Result<Estimate<T>, EstimateError>;
 }
 
 /// The encoders' resolution.
@@ -148,31 +148,31 @@ impl Encoders {
 /// R (φ_r − φ_l)/2b turns θ whatever the pitch, and the distance rolled is
 /// R ((φ_r + φ_l)/2), which needs the pitch estimate to add back.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Odometry {
-    radius: f64,
-    half_track: f64,
-    radians_per_count: f64,
+pub struct Odometry<T = f64> {
+    radius: T,
+    half_track: T,
+    radians_per_count: T,
     counts: [i64; 2],
-    pitch: f64,
-    x: f64,
-    y: f64,
-    heading: f64,
+    pitch: T,
+    x: T,
+    y: T,
+    heading: T,
 }
 
-impl Odometry {
+impl<T: Real> Odometry<T> {
     /// Odometry from the state `initial` (its position, heading and pitch) and
     /// the encoders' counts then.
     #[must_use]
     pub fn new(
-        params: &Params,
+        params: &Params<T>,
         encoders: &Encoders,
-        initial: &State,
+        initial: &State<T>,
         counts: [i64; 2],
-    ) -> Odometry {
+    ) -> Odometry<T> {
         Odometry {
             radius: params.r,
             half_track: params.b,
-            radians_per_count: encoders.radians_per_count(),
+            radians_per_count: T::constant(encoders.radians_per_count()),
             counts,
             pitch: initial[state::PITCH],
             x: initial[state::X_O],
@@ -183,27 +183,27 @@ impl Odometry {
 
     /// The position of O, (x_o, y_o), m.
     #[must_use]
-    pub fn position(&self) -> (f64, f64) {
+    pub fn position(&self) -> (T, T) {
         (self.x, self.y)
     }
 
     /// The encoders' rates relative to the body over `period` (s), rad/s,
     /// [right, left], from the counts since the last call.
     #[must_use]
-    pub fn rates(&self, counts: [i64; 2], period: f64) -> [f64; 2] {
+    pub fn rates(&self, counts: [i64; 2], period: T) -> [T; 2] {
         let scale = self.radians_per_count / period;
         [
-            (counts[0] - self.counts[0]) as f64 * scale,
-            (counts[1] - self.counts[1]) as f64 * scale,
+            T::constant((counts[0] - self.counts[0]) as f64) * scale,
+            T::constant((counts[1] - self.counts[1]) as f64) * scale,
         ]
     }
 
     /// Advances to the new counts with the new pitch estimate, the heading
     /// from the wheels' difference; returns (x_o, y_o, θ).
-    pub fn advance(&mut self, counts: [i64; 2], pitch: f64) -> (f64, f64, f64) {
-        let right = (counts[0] - self.counts[0]) as f64 * self.radians_per_count;
-        let left = (counts[1] - self.counts[1]) as f64 * self.radians_per_count;
-        let turn = self.radius * (right - left) / (2.0 * self.half_track);
+    pub fn advance(&mut self, counts: [i64; 2], pitch: T) -> (T, T, T) {
+        let right = T::constant((counts[0] - self.counts[0]) as f64) * self.radians_per_count;
+        let left = T::constant((counts[1] - self.counts[1]) as f64) * self.radians_per_count;
+        let turn = self.radius * (right - left) / (T::constant(2.0) * self.half_track);
         self.advance_to_heading(counts, pitch, self.heading + turn)
     }
 
@@ -211,18 +211,13 @@ impl Odometry {
     /// known otherwise (a gyro's, integrated); returns (x_o, y_o, θ). The
     /// distance rolled comes from the encoders, the direction from the mean
     /// of the old and the new heading.
-    pub fn advance_to_heading(
-        &mut self,
-        counts: [i64; 2],
-        pitch: f64,
-        heading: f64,
-    ) -> (f64, f64, f64) {
-        let right = (counts[0] - self.counts[0]) as f64 * self.radians_per_count;
-        let left = (counts[1] - self.counts[1]) as f64 * self.radians_per_count;
+    pub fn advance_to_heading(&mut self, counts: [i64; 2], pitch: T, heading: T) -> (T, T, T) {
+        let right = T::constant((counts[0] - self.counts[0]) as f64) * self.radians_per_count;
+        let left = T::constant((counts[1] - self.counts[1]) as f64) * self.radians_per_count;
         // The wheels turn by the relative angle plus the body's pitch change.
         let pitch_change = pitch - self.pitch;
-        let distance = self.radius * (0.5 * (right + left) + pitch_change);
-        let (sin, cos) = crate::math::sin_cos(0.5 * (self.heading + heading));
+        let distance = self.radius * (T::constant(0.5) * (right + left) + pitch_change);
+        let (sin, cos) = crate::math::sin_cos(T::constant(0.5) * (self.heading + heading));
         self.x += distance * cos;
         self.y += distance * sin;
         self.heading = heading;
@@ -235,28 +230,28 @@ impl Odometry {
 /// The yaw rate and speed from the encoders' relative rates and the pitch
 /// rate: each wheel turns at ω + α̇, and R φ̇_r = v + b θ̇, R φ̇_l = v − b θ̇.
 #[must_use]
-pub fn speed_and_yaw_rate(params: &Params, rates: [f64; 2], pitch_rate: f64) -> (f64, f64) {
+pub fn speed_and_yaw_rate<T: Real>(params: &Params<T>, rates: [T; 2], pitch_rate: T) -> (T, T) {
     let right = rates[0] + pitch_rate;
     let left = rates[1] + pitch_rate;
     (
-        0.5 * params.r * (right + left),
-        params.r * (right - left) / (2.0 * params.b),
+        T::constant(0.5) * params.r * (right + left),
+        params.r * (right - left) / (T::constant(2.0) * params.b),
     )
 }
 
 /// The tilt an accelerometer at rest reads: gravity in B is
 /// (−g sin α, 0, g cos α), so α = atan2(−f_x, f_z).
 #[must_use]
-pub fn accelerometer_tilt(reading: &ImuReading) -> f64 {
+pub fn accelerometer_tilt<T: Real>(reading: &ImuReading<T>) -> T {
     crate::math::atan2(-reading.specific_force[0], reading.specific_force[2])
 }
 
-pub(crate) fn check_estimate(estimate: &Estimate) -> Result<(), EstimateError> {
+pub(crate) fn check_estimate<T: Real>(estimate: &Estimate<T>) -> Result<(), EstimateError> {
     for (name, value) in wip_dynamics::STATE_NAMES.iter().zip(estimate.state.iter()) {
         if !value.is_finite() {
             return Err(EstimateError::NonFiniteEstimate {
                 name,
-                value: *value,
+                value: value.to_f64(),
             });
         }
     }
@@ -264,24 +259,24 @@ pub(crate) fn check_estimate(estimate: &Estimate) -> Result<(), EstimateError> {
         if !value.is_finite() {
             return Err(EstimateError::NonFiniteEstimate {
                 name: "gyro_bias",
-                value,
+                value: value.to_f64(),
             });
         }
     }
     Ok(())
 }
 
-pub(crate) fn check_positive(
+pub(crate) fn check_positive<T: Real>(
     name: &'static str,
-    value: f64,
+    value: T,
     accepted: &'static str,
 ) -> Result<(), EstimateError> {
-    if value.is_finite() && value > 0.0 {
+    if value.is_finite() && value > T::constant(0.0) {
         Ok(())
     } else {
         Err(EstimateError::InvalidSetting {
             name,
-            value,
+            value: value.to_f64(),
             accepted,
         })
     }

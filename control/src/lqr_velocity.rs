@@ -37,7 +37,8 @@
 //! Work per update: one 2×6 product and a few comparisons; no allocation.
 
 use nalgebra::{SMatrix, SVector};
-use wip_dynamics::{state, Dynamics, Model, Params, State};
+use wip_dynamics::real::convert;
+use wip_dynamics::{state, Dynamics, Model, Params, Real, State};
 
 use crate::controller::{
     check_measurement, check_period, ControlError, ControlOutput, SampledController,
@@ -136,21 +137,23 @@ impl LqrWeights {
     }
 }
 
-/// The LQR velocity controller.
+/// The LQR velocity controller. The gain is designed in f64 (`new`,
+/// `with_model`); [`LqrVelocityController::cast`] gives the controller in f32,
+/// the gain and every setting rounded once.
 #[derive(Clone, Debug, PartialEq)]
-pub struct LqrVelocityController {
-    gain: SMatrix<f64, 2, 6>,
-    target: crate::velocity::VelocityTarget,
-    acceleration_limit: f64,
-    jerk_limit: f64,
+pub struct LqrVelocityController<T: Real = f64> {
+    gain: SMatrix<T, 2, 6>,
+    target: crate::velocity::VelocityTarget<T>,
+    acceleration_limit: T,
+    jerk_limit: T,
     /// α_ff: the lean a steady unit acceleration needs, rad per m/s².
-    feedforward_pitch: f64,
+    feedforward_pitch: T,
     /// τ_ff: the torque per wheel a steady unit acceleration needs, N m per m/s².
-    feedforward_torque: f64,
-    torque_limit: f64,
-    speed_reference: f64,
-    acceleration_reference: f64,
-    speed_integral: f64,
+    feedforward_torque: T,
+    torque_limit: T,
+    speed_reference: T,
+    acceleration_reference: T,
+    speed_integral: T,
     started: bool,
 }
 
@@ -285,7 +288,9 @@ impl LqrVelocityController {
             started: false,
         })
     }
+}
 
+impl<T: Real> LqrVelocityController<T> {
     /// The controller with the wheels' torque limit known to the design
     /// (N m per wheel, > 0; ∞, the default, for none): the command is clamped
     /// to it, the speed integral is held while a wheel saturates, and the
@@ -293,21 +298,22 @@ impl LqrVelocityController {
     /// ramp's feedforward takes at most [`RAMP_TORQUE_MARGIN`] of the limit.
     pub fn with_torque_limit(
         mut self,
-        torque_limit: f64,
-    ) -> Result<LqrVelocityController, ControlError> {
-        if !(torque_limit > 0.0) {
+        torque_limit: T,
+    ) -> Result<LqrVelocityController<T>, ControlError> {
+        if !(torque_limit > T::constant(0.0)) {
             return Err(ControlError::InvalidSetting {
                 name: "lqr.torque_limit",
-                value: torque_limit,
+                value: torque_limit.to_f64(),
                 accepted: "> 0 N m (inf for no limit)",
             });
         }
         self.torque_limit = torque_limit;
         // The ramp's own torque stays within a share of the limit.
-        let by_torque = RAMP_TORQUE_MARGIN * torque_limit / self.feedforward_torque.abs();
+        let by_torque =
+            T::constant(RAMP_TORQUE_MARGIN) * torque_limit / self.feedforward_torque.abs();
         if by_torque < self.acceleration_limit {
             self.acceleration_limit = by_torque;
-            self.jerk_limit = by_torque / JERK_TIME;
+            self.jerk_limit = by_torque / T::constant(JERK_TIME);
         }
         Ok(self)
     }
@@ -315,78 +321,102 @@ impl LqrVelocityController {
     /// The steady-ramp feedforward per m/s² of acceleration: the lean α_ff
     /// (rad) and the torque per wheel τ_ff (N m).
     #[must_use]
-    pub fn ramp_feedforward(&self) -> (f64, f64) {
+    pub fn ramp_feedforward(&self) -> (T, T) {
         (self.feedforward_pitch, self.feedforward_torque)
     }
 
     /// The shaped speed reference v_ref (m/s) and its acceleration a_ref
     /// (m/s²) for the next update.
     #[must_use]
-    pub fn speed_reference(&self) -> (f64, f64) {
+    pub fn speed_reference(&self) -> (T, T) {
         (self.speed_reference, self.acceleration_reference)
     }
 
     /// The speed error's integral ∫(v − v_ref) dt, m.
     #[must_use]
-    pub fn speed_integral(&self) -> f64 {
+    pub fn speed_integral(&self) -> T {
         self.speed_integral
     }
 
     /// The speed reference's jerk limit, m/s³.
     #[must_use]
-    pub fn jerk_limit(&self) -> f64 {
+    pub fn jerk_limit(&self) -> T {
         self.jerk_limit
     }
 
     /// The gain K (2×6, on [θ − θ_d, α, α̇, v − v_ref, θ̇, ∫(v − v_ref)]).
     #[must_use]
-    pub fn gain(&self) -> &SMatrix<f64, 2, 6> {
+    pub fn gain(&self) -> &SMatrix<T, 2, 6> {
         &self.gain
     }
 
     /// The speed reference's acceleration limit, m/s².
     #[must_use]
-    pub fn acceleration_limit(&self) -> f64 {
+    pub fn acceleration_limit(&self) -> T {
         self.acceleration_limit
+    }
+
+    /// The controller in another precision: the gain, the feedforward, the
+    /// limits and the reference's state each rounded once (to nearest into
+    /// f32). The gain is designed in f64 and applied in `U`.
+    #[must_use]
+    pub fn cast<U: Real>(&self) -> LqrVelocityController<U> {
+        let c = convert::<T, U>;
+        LqrVelocityController {
+            gain: self.gain.map(c),
+            target: crate::velocity::VelocityTarget {
+                speed: c(self.target.speed),
+                heading: c(self.target.heading),
+            },
+            acceleration_limit: c(self.acceleration_limit),
+            jerk_limit: c(self.jerk_limit),
+            feedforward_pitch: c(self.feedforward_pitch),
+            feedforward_torque: c(self.feedforward_torque),
+            torque_limit: c(self.torque_limit),
+            speed_reference: c(self.speed_reference),
+            acceleration_reference: c(self.acceleration_reference),
+            speed_integral: c(self.speed_integral),
+            started: self.started,
+        }
     }
 }
 
-impl LqrVelocityController {
+impl<T: Real> LqrVelocityController<T> {
     /// Moves the speed reference one sample toward v_d. The acceleration
     /// moves at most j T toward the braking rule's sign(e) min(a_max,
     /// √(2 j |e′|)), with e = v_d − v_ref and e′ = e − a_ref T what will
     /// remain after this sample: the largest acceleration from which a
     /// ramp-down at the jerk limit ends at v_d. v_ref integrates it
     /// (trapezoidal), and a step that would reach v_d lands on it.
-    fn advance_reference(&mut self, period: f64) {
+    fn advance_reference(&mut self, period: T) {
         let jerk_step = self.jerk_limit * period;
         let remaining = self.target.speed - self.speed_reference;
         let previous = self.acceleration_reference;
         let ahead = remaining - previous * period;
-        let wanted = if ahead * remaining > 0.0 {
-            let braking = crate::math::sqrt(2.0 * self.jerk_limit * ahead.abs());
+        let wanted = if ahead * remaining > T::constant(0.0) {
+            let braking = crate::math::sqrt(T::constant(2.0) * self.jerk_limit * ahead.abs());
             braking.min(self.acceleration_limit).copysign(remaining)
         } else {
-            0.0
+            T::constant(0.0)
         };
         self.acceleration_reference += (wanted - previous).clamp(-jerk_step, jerk_step);
-        let change = 0.5 * (previous + self.acceleration_reference) * period;
+        let change = T::constant(0.5) * (previous + self.acceleration_reference) * period;
         if change.abs() >= remaining.abs() {
             self.speed_reference = self.target.speed;
-            self.acceleration_reference = 0.0;
+            self.acceleration_reference = T::constant(0.0);
         } else {
             self.speed_reference += change;
         }
     }
 }
 
-impl SampledController for LqrVelocityController {
+impl<T: Real> SampledController<T> for LqrVelocityController<T> {
     fn update(
         &mut self,
         time: f64,
-        state: &State,
-        period: f64,
-    ) -> Result<ControlOutput, ControlError> {
+        state: &State<T>,
+        period: T,
+    ) -> Result<ControlOutput<T>, ControlError> {
         check_measurement(time, state)?;
         check_period(period)?;
         if !self.started {
@@ -397,7 +427,7 @@ impl SampledController for LqrVelocityController {
         }
         let speed_error = state[state::SPEED] - self.speed_reference;
         let pitch_reference = self.feedforward_pitch * self.acceleration_reference;
-        let z = SVector::<f64, 6>::from([
+        let z = SVector::<T, 6>::from([
             state[state::YAW] - self.target.heading,
             state[state::PITCH] - pitch_reference,
             state[state::PITCH_RATE],
@@ -406,7 +436,7 @@ impl SampledController for LqrVelocityController {
             self.speed_integral,
         ]);
         let feedforward = self.feedforward_torque * self.acceleration_reference;
-        let demanded = SVector::<f64, 2>::repeat(feedforward) - self.gain * z;
+        let demanded = SVector::<T, 2>::repeat(feedforward) - self.gain * z;
         if !demanded.iter().all(|t| t.is_finite()) {
             return Err(ControlError::NonFiniteTorques { time });
         }

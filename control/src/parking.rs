@@ -127,7 +127,8 @@
 //! reduced model, where α̇ = 0 and the two agree.
 
 use nalgebra::SVector;
-use wip_dynamics::{state, Dynamics, Model, Params, State};
+use wip_dynamics::real::convert;
+use wip_dynamics::{state, Dynamics, Model, Params, Real, State};
 
 use crate::controller::{
     check_measurement, check_period, non_negative, pitch_limit, positive, ControlError,
@@ -138,43 +139,43 @@ use crate::position::pitch_for_acceleration;
 
 /// The gains of the parking law; units on every field.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ParkingGains {
+pub struct ParkingGains<T = f64> {
     /// k_a of (79): pitch stiffness, 1/s².
-    pub k_a: f64,
+    pub k_a: T,
     /// k_av of (79): pitch damping, 1/s.
-    pub k_av: f64,
+    pub k_av: T,
     /// k_ρ: the approach rate near the goal, 1/s.
-    pub approach_rate: f64,
+    pub approach_rate: T,
     /// v_max: the bound of the reference speed, m/s.
-    pub max_speed: f64,
+    pub max_speed: T,
     /// k_h: the turning rate towards the line through the goal, 1/s.
-    pub turn_rate: f64,
+    pub turn_rate: T,
     /// ρ_p: the radius within which the turning fades, m.
-    pub fade_radius: f64,
+    pub fade_radius: T,
     /// k_e: the speed-error rate, 1/s.
-    pub speed_rate: f64,
+    pub speed_rate: T,
     /// k_p: the weight of the distance in W, 1/s².
-    pub distance_weight: f64,
+    pub distance_weight: T,
     /// ρ_s: the distance beyond which the pull of W stops growing, m.
-    pub distance_scale: f64,
+    pub distance_scale: T,
     /// k_w: the yaw-rate error rate, 1/s.
-    pub yaw_rate: f64,
+    pub yaw_rate: T,
     /// γ: the adaptation gain of δ̂, 1/s.
-    pub adaptation: f64,
+    pub adaptation: T,
     /// δ_max: the bound of δ̂, as a fraction of f_ss(α_max, 0), in [0, 1).
-    pub max_offset_fraction: f64,
+    pub max_offset_fraction: T,
     /// ω_f: the corner of the speed estimate's complementary filter, rad/s
     /// (below it the estimate is the measured v, above it the momentum speed
     /// v − (g₁\[6\]/g₁\[5\]) α̇).
-    pub speed_filter: f64,
+    pub speed_filter: T,
     /// ω_s: the natural frequency of the critically damped filter that the
     /// pitch reference passes through before the lower level tracks it,
     /// rad/s (it starts at the measured pitch, so the first sample does not
     /// step the reference).
-    pub pitch_filter: f64,
+    pub pitch_filter: T,
 }
 
-impl ParkingGains {
+impl ParkingGains<f64> {
     /// The defaults: Table II's lower level (k_a = 828.42 1/s², k_av = 46.05
     /// 1/s), an approach rate of 0.5 /s near the goal, at most 0.3 m/s, turning
     /// at 1.5 /s with a 2 cm fade radius, k_e = 0.6 /s, k_p = 0.02 /s² with
@@ -212,6 +213,30 @@ impl ParkingGains {
             pitch_filter: 5.0,
         }
     }
+}
+
+impl<T: Real> ParkingGains<T> {
+    /// The gains in another precision, each rounded once (to nearest into
+    /// f32).
+    #[must_use]
+    pub fn cast<U: Real>(&self) -> ParkingGains<U> {
+        ParkingGains {
+            k_a: convert(self.k_a),
+            k_av: convert(self.k_av),
+            approach_rate: convert(self.approach_rate),
+            max_speed: convert(self.max_speed),
+            turn_rate: convert(self.turn_rate),
+            fade_radius: convert(self.fade_radius),
+            speed_rate: convert(self.speed_rate),
+            distance_weight: convert(self.distance_weight),
+            distance_scale: convert(self.distance_scale),
+            yaw_rate: convert(self.yaw_rate),
+            adaptation: convert(self.adaptation),
+            max_offset_fraction: convert(self.max_offset_fraction),
+            speed_filter: convert(self.speed_filter),
+            pitch_filter: convert(self.pitch_filter),
+        }
+    }
 
     /// Checks every gain; the error names the first invalid one.
     pub fn validate(&self) -> Result<(), ControlError> {
@@ -233,17 +258,17 @@ impl ParkingGains {
         if self.pitch_filter > math::sqrt(self.k_a) {
             return Err(ControlError::InvalidSetting {
                 name: "pitch_filter",
-                value: self.pitch_filter,
+                value: self.pitch_filter.to_f64(),
                 accepted: "in (0, sqrt(k_a)] rad/s (the lower level's natural frequency)",
             });
         }
         if !(self.max_offset_fraction.is_finite()
-            && self.max_offset_fraction >= 0.0
-            && self.max_offset_fraction < 1.0)
+            && self.max_offset_fraction >= T::constant(0.0)
+            && self.max_offset_fraction < T::constant(1.0))
         {
             return Err(ControlError::InvalidSetting {
                 name: "max_offset_fraction",
-                value: self.max_offset_fraction,
+                value: self.max_offset_fraction.to_f64(),
                 accepted: "in [0, 1)",
             });
         }
@@ -253,7 +278,7 @@ impl ParkingGains {
 
 /// O in the robot's frame: (d, l), d along the heading and l across it (P1).
 #[must_use]
-pub fn body_frame(state: &State) -> (f64, f64) {
+pub fn body_frame<T: Real>(state: &State<T>) -> (T, T) {
     let (sin_theta, cos_theta) = math::sin_cos(state[state::YAW]);
     let (x, y) = (state[state::X_O], state[state::Y_O]);
     (x * cos_theta + y * sin_theta, x * sin_theta - y * cos_theta)
@@ -261,19 +286,19 @@ pub fn body_frame(state: &State) -> (f64, f64) {
 
 /// The references and their derivatives at a state.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct References {
+pub struct References<T = f64> {
     /// v_d, m/s.
-    pub speed: f64,
+    pub speed: T,
     /// dv_d/dt along the motion, m/s².
-    pub speed_derivative: f64,
+    pub speed_derivative: T,
     /// ω_d, rad/s.
-    pub yaw_rate: f64,
+    pub yaw_rate: T,
     /// dω_d/dt along the motion, rad/s².
-    pub yaw_rate_derivative: f64,
+    pub yaw_rate_derivative: T,
     /// μ(ρ) of W's distance term, dimensionless.
-    pub pull: f64,
+    pub pull: T,
     /// d, m.
-    pub along: f64,
+    pub along: T,
 }
 
 /// Counts of the law's decisions over a run.
@@ -295,53 +320,53 @@ pub struct ParkingStatistics {
 /// The parking controller: the law of the module's documentation over the
 /// paper's lower level (79).
 #[derive(Clone, Debug, PartialEq)]
-pub struct ParkingController<M = Model> {
+pub struct ParkingController<M = Model, T = f64> {
     model: M,
-    gains: ParkingGains,
-    pitch_max: f64,
+    gains: ParkingGains<T>,
+    pitch_max: T,
     /// δ_max, m/s².
-    max_offset: f64,
+    max_offset: T,
     /// δ̂, m/s².
-    offset: f64,
+    offset: T,
     /// α_r before the filter, rad.
-    pitch_reference: f64,
+    pitch_reference: T,
     /// The filtered pitch reference α_s and its rate, rad and rad/s; `None`
     /// before the first update, which starts it at the measured pitch.
-    smoothed_pitch: Option<(f64, f64)>,
+    smoothed_pitch: Option<(T, T)>,
     /// The complementary filter's state: q α̇ low-passed at ω_f, m/s.
-    filtered_pitch_speed: f64,
+    filtered_pitch_speed: T,
     statistics: ParkingStatistics,
 }
 
-impl ParkingController {
+impl<T: Real> ParkingController<Model<T>, T> {
     /// The controller on the paper's model; α_max must lie in (0, π/2), and
     /// f_ss(α_max, 0) must be positive (the centre of mass above the axle,
     /// c_z > 0).
     pub fn new(
-        params: Params,
-        gains: ParkingGains,
-        pitch_max: f64,
-    ) -> Result<ParkingController, ControlError> {
+        params: Params<T>,
+        gains: ParkingGains<T>,
+        pitch_max: T,
+    ) -> Result<ParkingController<Model<T>, T>, ControlError> {
         ParkingController::with_model(Model::new(&params)?, gains, pitch_max)
     }
 }
 
-impl<M: Dynamics> ParkingController<M> {
+impl<T: Real, M: Dynamics<T>> ParkingController<M, T> {
     /// The controller on `model`; α_max must lie in (0, π/2), and
     /// f_ss(α_max, 0) must be positive (the centre of mass above the axle,
     /// c_z > 0).
     pub fn with_model(
         model: M,
-        gains: ParkingGains,
-        pitch_max: f64,
-    ) -> Result<ParkingController<M>, ControlError> {
+        gains: ParkingGains<T>,
+        pitch_max: T,
+    ) -> Result<ParkingController<M, T>, ControlError> {
         gains.validate()?;
         pitch_limit("alpha_max", pitch_max)?;
-        let acceleration_limit = model.f_ss(pitch_max, 0.0);
-        if !(acceleration_limit.is_finite() && acceleration_limit > 0.0) {
+        let acceleration_limit = model.f_ss(pitch_max, T::constant(0.0));
+        if !(acceleration_limit.is_finite() && acceleration_limit > T::constant(0.0)) {
             return Err(ControlError::InvalidSetting {
                 name: "c_z",
-                value: model.general_params().c_z,
+                value: model.general_params().c_z.to_f64(),
                 accepted:
                     "> 0 m (f_ss(α_max, 0) must be positive for the pitch to accelerate the robot)",
             });
@@ -351,10 +376,10 @@ impl<M: Dynamics> ParkingController<M> {
             gains,
             pitch_max,
             max_offset: gains.max_offset_fraction * acceleration_limit,
-            offset: 0.0,
-            pitch_reference: 0.0,
+            offset: T::constant(0.0),
+            pitch_reference: T::constant(0.0),
             smoothed_pitch: None,
-            filtered_pitch_speed: 0.0,
+            filtered_pitch_speed: T::constant(0.0),
             statistics: ParkingStatistics::default(),
         })
     }
@@ -367,7 +392,7 @@ impl<M: Dynamics> ParkingController<M> {
 
     /// δ̂, the estimated acceleration offset, m/s².
     #[must_use]
-    pub fn acceleration_offset(&self) -> f64 {
+    pub fn acceleration_offset(&self) -> T {
         self.offset
     }
 
@@ -375,12 +400,12 @@ impl<M: Dynamics> ParkingController<M> {
     /// the speed `speed` (m/s; the estimate of [`ParkingController::update`],
     /// or the state's v).
     #[must_use]
-    pub fn references(&self, state: &State, speed: f64) -> References {
+    pub fn references(&self, state: &State<T>, speed: T) -> References<T> {
         let g = &self.gains;
         let (along, across) = body_frame(state);
         let yaw_rate = state[state::YAW_RATE];
         let scaled = g.approach_rate * along / g.max_speed;
-        let root = math::sqrt(1.0 + scaled * scaled);
+        let root = math::sqrt(T::constant(1.0) + scaled * scaled);
         let along_rate = speed - yaw_rate * across; // (P1)
         let across_rate = yaw_rate * along; // (P1)
                                             // s(d) and s′(d) = k_ρ / (1 + (k_ρ d / v_max)²)^(3/2).
@@ -397,7 +422,8 @@ impl<M: Dynamics> ParkingController<M> {
             * along
             * (along * along - across * across + g.fade_radius * g.fade_radius)
             / (denominator * denominator);
-        let pull = 1.0 / math::sqrt(1.0 + squared / (g.distance_scale * g.distance_scale));
+        let pull = T::constant(1.0)
+            / math::sqrt(T::constant(1.0) + squared / (g.distance_scale * g.distance_scale));
         References {
             speed: reference_speed,
             speed_derivative: -slope * along_rate,
@@ -411,26 +437,28 @@ impl<M: Dynamics> ParkingController<M> {
     /// W of (P2) without its last term (δ is unknown): k_p ρ_s² (√(1 + ρ²/ρ_s²) − 1)
     /// + e_v²/2 + e_ω²/2, m²/s².
     #[must_use]
-    pub fn lyapunov(&self, state: &State) -> f64 {
+    pub fn lyapunov(&self, state: &State<T>) -> T {
         let g = &self.gains;
         let r = self.references(state, state[state::SPEED]);
         let squared = state[state::X_O] * state[state::X_O] + state[state::Y_O] * state[state::Y_O];
         let scale = g.distance_scale * g.distance_scale;
         let speed_error = state[state::SPEED] - r.speed;
         let yaw_error = state[state::YAW_RATE] - r.yaw_rate;
-        g.distance_weight * scale * (math::sqrt(1.0 + squared / scale) - 1.0)
-            + speed_error * speed_error / 2.0
-            + yaw_error * yaw_error / 2.0
+        g.distance_weight
+            * scale
+            * (math::sqrt(T::constant(1.0) + squared / scale) - T::constant(1.0))
+            + speed_error * speed_error / T::constant(2.0)
+            + yaw_error * yaw_error / T::constant(2.0)
     }
 }
 
-impl<M: Dynamics> SampledController for ParkingController<M> {
+impl<T: Real, M: Dynamics<T>> SampledController<T> for ParkingController<M, T> {
     fn update(
         &mut self,
         time: f64,
-        state: &State,
-        period: f64,
-    ) -> Result<ControlOutput, ControlError> {
+        state: &State<T>,
+        period: T,
+    ) -> Result<ControlOutput<T>, ControlError> {
         check_measurement(time, state)?;
         check_period(period)?;
         let g = self.gains;
@@ -448,7 +476,7 @@ impl<M: Dynamics> SampledController for ParkingController<M> {
         let (g15, g16) = self.model.g1_pitch_and_speed(pitch);
         let pitch_speed = g16 / g15 * pitch_rate;
         let speed = state[state::SPEED] - pitch_speed + self.filtered_pitch_speed;
-        let blend = 1.0 - math::exp(-g.speed_filter * period);
+        let blend = T::constant(1.0) - math::exp(-g.speed_filter * period);
         self.filtered_pitch_speed += blend * (pitch_speed - self.filtered_pitch_speed);
         let r = self.references(state, speed);
         let speed_error = speed - r.speed;
@@ -479,7 +507,7 @@ impl<M: Dynamics> SampledController for ParkingController<M> {
             // δ̂̇ = γ e_v, projected onto |δ̂| ≤ δ_max; frozen while saturated.
             let next = self.offset + g.adaptation * speed_error * period;
             self.offset = next.clamp(-self.max_offset, self.max_offset);
-            if self.offset.abs() >= self.max_offset && g.adaptation > 0.0 {
+            if self.offset.abs() >= self.max_offset && g.adaptation > T::constant(0.0) {
                 self.statistics.offset_at_bound += 1;
             }
         }
@@ -487,10 +515,10 @@ impl<M: Dynamics> SampledController for ParkingController<M> {
         // α̈_s = ω_s² (α_r − α_s) − 2 ω_s α̇_s, started at the measured pitch and
         // at rest, so that no sample steps the reference the lower level
         // tracks, and the filter's monotone step response keeps |α_s| ≤ α_max.
-        let (smoothed, smoothed_rate) = self.smoothed_pitch.unwrap_or((pitch, 0.0));
+        let (smoothed, smoothed_rate) = self.smoothed_pitch.unwrap_or((pitch, T::constant(0.0)));
         let omega = g.pitch_filter;
-        let smoothed_acceleration =
-            omega * omega * (self.pitch_reference - smoothed) - 2.0 * omega * smoothed_rate;
+        let smoothed_acceleration = omega * omega * (self.pitch_reference - smoothed)
+            - T::constant(2.0) * omega * smoothed_rate;
         // (79), tracking α_s with its rate and acceleration fed forward:
         // the error α − α_s obeys (79)'s α̈ = −k_av α̇ − k_a α.
         let w2 = smoothed_acceleration
@@ -507,7 +535,7 @@ impl<M: Dynamics> SampledController for ParkingController<M> {
         ));
         let torques = self
             .model
-            .torques_from_w(state, &SVector::<f64, 2>::new(w1, w2));
+            .torques_from_w(state, &SVector::<T, 2>::new(w1, w2));
         if !torques.iter().all(|t| t.is_finite()) {
             return Err(ControlError::NonFiniteTorques { time });
         }

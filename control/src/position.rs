@@ -3,7 +3,7 @@
 //! input w₁ by (62) and the pitch reference α_r by solving (63) on the monotone
 //! f_ss(α, θ̇) of (61), with V_Σ of (74); a lower level (79) tracks α_r.
 
-use wip_dynamics::{f_ss, state, Dynamics, Model, Params, State};
+use wip_dynamics::{f_ss, state, Dynamics, Model, Params, Real, State};
 
 use crate::controller::{
     check_measurement, check_period, non_negative, pitch_limit, positive, ControlError,
@@ -13,38 +13,38 @@ use crate::math;
 
 /// The gains of (62), (63), (74) and (79), and the pitch-rate threshold ε.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PositionGains {
+pub struct PositionGains<T = f64> {
     /// k_a of (79): pitch stiffness, 1/s².
-    pub k_a: f64,
+    pub k_a: T,
     /// k_av of (79): pitch damping, 1/s.
-    pub k_av: f64,
+    pub k_av: T,
     /// k_w of (62): yaw damping, 1/s.
-    pub k_w: f64,
+    pub k_w: T,
     /// Nominal k_v of (63): speed damping, 1/s; reduced at an instant when the
     /// nominal value makes (63) infeasible (Section VI-B).
-    pub k_v: f64,
+    pub k_v: T,
     /// k_Σ of (74), 1/s² (V_Σ is in m²/s²).
-    pub k_sigma: f64,
+    pub k_sigma: T,
     /// σ of (74), > 1, dimensionless.
-    pub sigma: f64,
+    pub sigma: T,
     /// ε of Section VI-D: the higher level runs only when |α̇| ≤ ε, rad/s.
-    pub epsilon: f64,
+    pub epsilon: T,
 }
 
-impl PositionGains {
+impl<T: Real> PositionGains<T> {
     /// Table II's gains (k_a = 828.42, k_av = 46.05, k_w = 0.2, nominal
     /// k_v = 0.6, ε = 0.001 rad/s) with the k_Σ and σ of (74), which the paper
     /// leaves open.
     #[must_use]
-    pub fn table_ii(k_sigma: f64, sigma: f64) -> PositionGains {
+    pub fn table_ii(k_sigma: T, sigma: T) -> PositionGains<T> {
         PositionGains {
-            k_a: 828.42,
-            k_av: 46.05,
-            k_w: 0.2,
-            k_v: 0.6,
+            k_a: T::constant(828.42),
+            k_av: T::constant(46.05),
+            k_w: T::constant(0.2),
+            k_v: T::constant(0.6),
             k_sigma,
             sigma,
-            epsilon: 0.001,
+            epsilon: T::constant(0.001),
         }
     }
 
@@ -55,10 +55,10 @@ impl PositionGains {
         positive("k_w", self.k_w)?;
         non_negative("k_v", self.k_v)?;
         positive("k_sigma", self.k_sigma)?;
-        if !(self.sigma.is_finite() && self.sigma > 1.0) {
+        if !(self.sigma.is_finite() && self.sigma > T::constant(1.0)) {
             return Err(ControlError::InvalidSetting {
                 name: "sigma",
-                value: self.sigma,
+                value: self.sigma.to_f64(),
                 accepted: "finite and > 1",
             });
         }
@@ -71,8 +71,8 @@ impl PositionGains {
 /// |ξ_m| > 1 for every σ > 1, so the maximum is at an end: at ξ = −1 it is
 /// 2/(σ − 1), at ξ = 1 it is 2/(σ + 1). For σ = 2, Ξ_m = 2ρ_m as the paper says.
 #[must_use]
-pub fn radial_factor_bound(sigma: f64) -> f64 {
-    2.0 / (sigma - 1.0)
+pub fn radial_factor_bound<T: Real>(sigma: T) -> T {
+    T::constant(2.0) / (sigma - T::constant(1.0))
 }
 
 /// The largest k_Σ for which (63) has a solution |α_r| ≤ α_max at v = 0 and
@@ -82,49 +82,54 @@ pub fn radial_factor_bound(sigma: f64) -> f64 {
 /// The paper prints "K_Σ ≥ f_max/Ξ_m", which contradicts its purpose: Ξ_m
 /// grows with k_Σ, so feasibility bounds k_Σ from above.
 #[must_use]
-pub fn largest_feasible_k_sigma(params: &Params, pitch_max: f64, sigma: f64, rho_max: f64) -> f64 {
-    f_ss(params, pitch_max, 0.0) / (rho_max * radial_factor_bound(sigma))
+pub fn largest_feasible_k_sigma<T: Real>(
+    params: &Params<T>,
+    pitch_max: T,
+    sigma: T,
+    rho_max: T,
+) -> T {
+    f_ss(params, pitch_max, T::constant(0.0)) / (rho_max * radial_factor_bound(sigma))
 }
 
 /// [`largest_feasible_k_sigma`] on any model (f_max = f_ss(α_max, 0) of
 /// `model`).
 #[must_use]
-pub fn largest_feasible_k_sigma_for<M: Dynamics>(
+pub fn largest_feasible_k_sigma_for<T: Real, M: Dynamics<T>>(
     model: &M,
-    pitch_max: f64,
-    sigma: f64,
-    rho_max: f64,
-) -> f64 {
-    model.f_ss(pitch_max, 0.0) / (rho_max * radial_factor_bound(sigma))
+    pitch_max: T,
+    sigma: T,
+    rho_max: T,
+) -> T {
+    model.f_ss(pitch_max, T::constant(0.0)) / (rho_max * radial_factor_bound(sigma))
 }
 
 /// The polar coordinates (ρ, φ) of O (59): ρ = |O|, φ its polar angle, so that
 /// ρ̇ = v cos(θ − φ) and φ̇ = v sin(θ − φ)/ρ as in (60). φ = 0 at ρ = 0.
 #[must_use]
-pub fn polar(state: &State) -> (f64, f64) {
+pub fn polar<T: Real>(state: &State<T>) -> (T, T) {
     let rho = math::hypot(state[state::X_O], state[state::Y_O]);
-    let phi = if rho > 0.0 {
+    let phi = if rho > T::constant(0.0) {
         math::atan2(state[state::Y_O], state[state::X_O])
     } else {
-        0.0
+        T::constant(0.0)
     };
     (rho, phi)
 }
 
 /// ρ, sin(θ − φ) and ξ = cos(θ − φ) from x_o, y_o and θ without computing φ:
 /// cos(θ − φ) = (x_o cos θ + y_o sin θ)/ρ and sin(θ − φ) = (x_o sin θ − y_o cos θ)/ρ.
-fn relative_heading(state: &State) -> (f64, f64, f64) {
+fn relative_heading<T: Real>(state: &State<T>) -> (T, T, T) {
     let (x, y) = (state[state::X_O], state[state::Y_O]);
     let rho = math::sqrt(x * x + y * y);
     let (sin_theta, cos_theta) = math::sin_cos(state[state::YAW]);
-    if rho > 0.0 {
+    if rho > T::constant(0.0) {
         (
             rho,
             (x * sin_theta - y * cos_theta) / rho,
             (x * cos_theta + y * sin_theta) / rho,
         )
     } else {
-        (0.0, sin_theta, cos_theta)
+        (T::constant(0.0), sin_theta, cos_theta)
     }
 }
 
@@ -157,43 +162,43 @@ pub const MAX_SOLVER_ITERATIONS: usize = 60;
 
 /// The two-level position controller of Section VI.
 #[derive(Clone, Debug, PartialEq)]
-pub struct PositionController<M = Model> {
+pub struct PositionController<M = Model, T = f64> {
     /// The model with its parameter-only values precomputed (the same
     /// numbers as the free functions, bit for bit, with less work per call).
     model: M,
-    gains: PositionGains,
-    pitch_max: f64,
-    yaw_input: f64,
-    pitch_reference: f64,
+    gains: PositionGains<T>,
+    pitch_max: T,
+    yaw_input: T,
+    pitch_reference: T,
     statistics: PositionStatistics,
 }
 
-impl PositionController {
+impl<T: Real> PositionController<Model<T>, T> {
     /// The controller on the paper's model; α_max must lie in (0, π/2).
     pub fn new(
-        params: Params,
-        gains: PositionGains,
-        pitch_max: f64,
-    ) -> Result<PositionController, ControlError> {
+        params: Params<T>,
+        gains: PositionGains<T>,
+        pitch_max: T,
+    ) -> Result<PositionController<Model<T>, T>, ControlError> {
         PositionController::with_model(Model::new(&params)?, gains, pitch_max)
     }
 }
 
-impl<M: Dynamics> PositionController<M> {
+impl<T: Real, M: Dynamics<T>> PositionController<M, T> {
     /// The controller on `model`; α_max must lie in (0, π/2).
     pub fn with_model(
         model: M,
-        gains: PositionGains,
-        pitch_max: f64,
-    ) -> Result<PositionController<M>, ControlError> {
+        gains: PositionGains<T>,
+        pitch_max: T,
+    ) -> Result<PositionController<M, T>, ControlError> {
         gains.validate()?;
         pitch_limit("alpha_max", pitch_max)?;
         Ok(PositionController {
             model,
             gains,
             pitch_max,
-            yaw_input: 0.0,
-            pitch_reference: 0.0,
+            yaw_input: T::constant(0.0),
+            pitch_reference: T::constant(0.0),
             statistics: PositionStatistics::default(),
         })
     }
@@ -206,17 +211,17 @@ impl<M: Dynamics> PositionController<M> {
 
     /// V_Σ of (74): k_Σ ρ² / (σ + cos(θ − φ)), m²/s².
     #[must_use]
-    pub fn potential(&self, state: &State) -> f64 {
+    pub fn potential(&self, state: &State<T>) -> T {
         let (rho, _, xi) = relative_heading(state);
         self.gains.k_sigma * rho * rho / (self.gains.sigma + xi)
     }
 
     /// V of (65): V_Σ + v²/2 + θ̇²/2.
     #[must_use]
-    pub fn lyapunov(&self, state: &State) -> f64 {
+    pub fn lyapunov(&self, state: &State<T>) -> T {
         self.potential(state)
-            + state[state::SPEED] * state[state::SPEED] / 2.0
-            + state[state::YAW_RATE] * state[state::YAW_RATE] / 2.0
+            + state[state::SPEED] * state[state::SPEED] / T::constant(2.0)
+            + state[state::YAW_RATE] * state[state::YAW_RATE] / T::constant(2.0)
     }
 
     /// The potential's terms of the higher level, in closed form ((75), (76)):
@@ -224,18 +229,21 @@ impl<M: Dynamics> PositionController<M> {
     /// ∂V_Σ/∂θ = k_Σ ρ² sin(θ−φ)/(σ+ξ)², and
     /// ∂V_Σ/∂ρ cos(θ−φ) + ∂V_Σ/∂φ sin(θ−φ)/ρ = k_Σ ρ (3ξ² + 2σξ − 1)/(σ+ξ)², ξ = cos(θ−φ).
     #[must_use]
-    pub fn potential_terms(&self, state: &State) -> (f64, f64) {
+    pub fn potential_terms(&self, state: &State<T>) -> (T, T) {
         let (rho, sin_relative, xi) = relative_heading(state);
         let (k, sigma) = (self.gains.k_sigma, self.gains.sigma);
         let denominator = (sigma + xi) * (sigma + xi);
         let d_theta = k * rho * rho * sin_relative / denominator; // (75)
-        let radial = k * rho * (3.0 * xi * xi + 2.0 * sigma * xi - 1.0) / denominator; // (76)
+        let radial = k
+            * rho
+            * (T::constant(3.0) * xi * xi + T::constant(2.0) * sigma * xi - T::constant(1.0))
+            / denominator; // (76)
         (d_theta, radial)
     }
 
     /// Solves (63) for α_r with the feasibility rule of Section VI-B, given the
     /// potential's radial term of (76); counts reductions of k_v and saturations.
-    fn pitch_reference_for(&mut self, state: &State, radial: f64) -> f64 {
+    fn pitch_reference_for(&mut self, state: &State<T>, radial: T) -> T {
         let (speed, yaw_rate) = (state[state::SPEED], state[state::YAW_RATE]);
         let demand = -radial; // (63) at k_v = 0.
         let limit = self.model.f_ss(self.pitch_max, yaw_rate).abs();
@@ -246,12 +254,12 @@ impl<M: Dynamics> PositionController<M> {
             // The largest k_v in [0, nominal] with |demand − k_v v| ≤ limit: the
             // limit of the paper's iterative reduction of k_v.
             self.statistics.reduced_k_v += 1;
-            let k_v = if speed > 0.0 {
+            let k_v = if speed > T::constant(0.0) {
                 (demand + limit) / speed
             } else {
                 (demand - limit) / speed
             };
-            demand - k_v.clamp(0.0, self.gains.k_v) * speed
+            demand - k_v.clamp(T::constant(0.0), self.gains.k_v) * speed
         } else {
             self.statistics.saturated += 1;
             return self.pitch_max.copysign(demand);
@@ -276,14 +284,14 @@ impl<M: Dynamics> PositionController<M> {
 /// (the last sample's α_r); counts a solve that reached the iteration cap and
 /// the most evaluations of one solve in `counts`. Both position controllers
 /// set their pitch reference with it.
-pub(crate) fn pitch_for_acceleration<M: Dynamics>(
+pub(crate) fn pitch_for_acceleration<T: Real, M: Dynamics<T>>(
     model: &M,
-    target: f64,
-    yaw_rate: f64,
-    pitch_max: f64,
-    guess: f64,
+    target: T,
+    yaw_rate: T,
+    pitch_max: T,
+    guess: T,
     (cap_reached, max_evaluations): (&mut usize, &mut usize),
-) -> f64 {
+) -> T {
     let solution = solve_monotone(
         |a| model.f_ss(a, yaw_rate) - target,
         -pitch_max,
@@ -299,9 +307,9 @@ pub(crate) fn pitch_for_acceleration<M: Dynamics>(
 
 /// The result of [`solve_monotone`].
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Solution {
+pub(crate) struct Solution<T = f64> {
     /// The root, or the midpoint of the last bracket at the cap.
-    pub(crate) root: f64,
+    pub(crate) root: T,
     /// How many times the function was evaluated.
     pub(crate) evaluations: usize,
     /// False when the iteration cap was reached.
@@ -313,8 +321,13 @@ pub(crate) struct Solution {
 /// that shrinks with every evaluation, with bisection whenever a secant step
 /// would leave it, at most [`MAX_SOLVER_ITERATIONS`] steps. From the last
 /// sample's α_r it takes three to five evaluations.
-pub(crate) fn solve_monotone(f: impl Fn(f64) -> f64, low: f64, high: f64, guess: f64) -> Solution {
-    let done = |root: f64, evaluations: usize| Solution {
+pub(crate) fn solve_monotone<T: Real>(
+    f: impl Fn(T) -> T,
+    low: T,
+    high: T,
+    guess: T,
+) -> Solution<T> {
+    let done = |root: T, evaluations: usize| Solution {
         root,
         evaluations,
         converged: true,
@@ -322,26 +335,26 @@ pub(crate) fn solve_monotone(f: impl Fn(f64) -> f64, low: f64, high: f64, guess:
     let (mut a, mut b) = (low, high);
     let mut x0 = guess.clamp(low, high);
     let mut f0 = f(x0);
-    if f0 == 0.0 {
+    if f0 == T::constant(0.0) {
         return done(x0, 1);
     }
-    if f0 < 0.0 {
+    if f0 < T::constant(0.0) {
         a = x0
     } else {
         b = x0
     }
-    let mut x1 = if f0 < 0.0 {
-        (x0 + 1e-4).min(high)
+    let mut x1 = if f0 < T::constant(0.0) {
+        (x0 + T::constant(1e-4)).min(high)
     } else {
-        (x0 - 1e-4).max(low)
+        (x0 - T::constant(1e-4)).max(low)
     };
     for iteration in 0..MAX_SOLVER_ITERATIONS {
         let f1 = f(x1);
         let evaluations = iteration + 2;
-        if f1 == 0.0 {
+        if f1 == T::constant(0.0) {
             return done(x1, evaluations);
         }
-        if f1 < 0.0 {
+        if f1 < T::constant(0.0) {
             a = a.max(x1)
         } else {
             b = b.min(x1)
@@ -349,32 +362,32 @@ pub(crate) fn solve_monotone(f: impl Fn(f64) -> f64, low: f64, high: f64, guess:
         let secant = if f1 != f0 {
             x1 - f1 * (x1 - x0) / (f1 - f0)
         } else {
-            f64::NAN
+            T::constant(f64::NAN)
         };
         let next = if secant > a && secant < b {
             secant
         } else {
-            (a + b) / 2.0
+            (a + b) / T::constant(2.0)
         };
-        if (next - x1).abs() < 1e-13 || b - a < 1e-13 {
+        if (next - x1).abs() < T::constant(1e-13) || b - a < T::constant(1e-13) {
             return done(next, evaluations);
         }
         (x0, f0, x1) = (x1, f1, next);
     }
     Solution {
-        root: (a + b) / 2.0,
+        root: (a + b) / T::constant(2.0),
         evaluations: MAX_SOLVER_ITERATIONS + 1,
         converged: false,
     }
 }
 
-impl<M: Dynamics> SampledController for PositionController<M> {
+impl<T: Real, M: Dynamics<T>> SampledController<T> for PositionController<M, T> {
     fn update(
         &mut self,
         time: f64,
-        state: &State,
-        period: f64,
-    ) -> Result<ControlOutput, ControlError> {
+        state: &State<T>,
+        period: T,
+    ) -> Result<ControlOutput<T>, ControlError> {
         check_measurement(time, state)?;
         check_period(period)?;
         let (pitch, pitch_rate, yaw_rate) = (
@@ -397,7 +410,7 @@ impl<M: Dynamics> SampledController for PositionController<M> {
         let w2 = -self.gains.k_av * pitch_rate - self.gains.k_a * (pitch - self.pitch_reference);
         let torques = self
             .model
-            .torques_from_w(state, &nalgebra::SVector::<f64, 2>::new(self.yaw_input, w2));
+            .torques_from_w(state, &nalgebra::SVector::<T, 2>::new(self.yaw_input, w2));
         if !torques.iter().all(|t| t.is_finite()) {
             return Err(ControlError::NonFiniteTorques { time });
         }
@@ -428,8 +441,8 @@ mod tests {
                 f(solution.root)
             );
         }
-        assert!((solve_monotone(|x| x - 5.0, -1.0, 1.0, 0.0).root - 1.0).abs() < 1e-12);
-        assert!((solve_monotone(|x| x + 5.0, -1.0, 1.0, 0.0).root + 1.0).abs() < 1e-12);
+        assert!((solve_monotone(|x: f64| x - 5.0, -1.0, 1.0, 0.0).root - 1.0).abs() < 1e-12);
+        assert!((solve_monotone(|x: f64| x + 5.0, -1.0, 1.0, 0.0).root + 1.0).abs() < 1e-12);
     }
 
     #[test]

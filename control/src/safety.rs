@@ -6,7 +6,7 @@
 use core::f64::consts::FRAC_PI_2;
 use core::fmt;
 
-use wip_dynamics::{state, State, Torques};
+use wip_dynamics::{state, Real, State, Torques};
 
 use crate::controller::{check_measurement, ControlError, SampledController};
 use crate::estimator::EstimateError;
@@ -112,35 +112,40 @@ pub struct SafetyCounts {
     pub faulted_samples: u64,
 }
 
-/// The output of one safety-layer update.
+/// The output of one safety-layer update, in the controller's float type.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SafeOutput {
+pub struct SafeOutput<T: Real = f64> {
     /// The torques to apply, N m: finite, within ±τ_max, zero when faulted.
-    pub torques: Torques,
+    pub torques: Torques<T>,
     /// The pitch reference α_r of the controller, rad (0 when faulted).
-    pub pitch_reference: f64,
+    pub pitch_reference: T,
     /// Whether a torque was saturated at this sample.
     pub saturated: bool,
     /// Whether a fault is latched (the torques are zero).
     pub faulted: bool,
 }
 
-/// A controller behind the safety layer.
+/// A controller behind the safety layer; `T` is the controller's float type
+/// (the limits are given in f64 and rounded once to `T`).
 #[derive(Clone, Debug, PartialEq)]
-pub struct SafetyLayer<C> {
+pub struct SafetyLayer<C, T: Real = f64> {
     controller: C,
     limits: SafetyLimits,
+    torque_limit: T,
+    tilt_limit: T,
     fault: Option<Fault>,
     counts: SafetyCounts,
 }
 
-impl<C: SampledController> SafetyLayer<C> {
+impl<T: Real, C: SampledController<T>> SafetyLayer<C, T> {
     /// The controller behind `limits`.
-    pub fn new(controller: C, limits: SafetyLimits) -> Result<SafetyLayer<C>, ControlError> {
+    pub fn new(controller: C, limits: SafetyLimits) -> Result<SafetyLayer<C, T>, ControlError> {
         limits.validate()?;
         Ok(SafetyLayer {
             controller,
             limits,
+            torque_limit: T::constant(limits.torque_limit),
+            tilt_limit: T::constant(limits.tilt_limit),
             fault: None,
             counts: SafetyCounts::default(),
         })
@@ -151,7 +156,7 @@ impl<C: SampledController> SafetyLayer<C> {
     /// sample, s. Never fails and never returns non-finite torques: a bad
     /// measurement, a tilt beyond the limit or a controller error latches a
     /// fault and the answer is zero torque until [`SafetyLayer::reset`].
-    pub fn update(&mut self, time: f64, measurement: &State, period: f64) -> SafeOutput {
+    pub fn update(&mut self, time: f64, measurement: &State<T>, period: T) -> SafeOutput<T> {
         self.counts.samples += 1;
         if self.fault.is_none() {
             match self.checked_update(time, measurement, period) {
@@ -169,11 +174,11 @@ impl<C: SampledController> SafetyLayer<C> {
     }
 
     /// The answer while a fault is latched: zero torque, counted.
-    fn faulted_output(&mut self) -> SafeOutput {
+    fn faulted_output(&mut self) -> SafeOutput<T> {
         self.counts.faulted_samples += 1;
         SafeOutput {
             torques: Torques::zeros(),
-            pitch_reference: 0.0,
+            pitch_reference: T::zero(),
             saturated: false,
             faulted: true,
         }
@@ -185,9 +190,9 @@ impl<C: SampledController> SafetyLayer<C> {
     pub fn update_estimated(
         &mut self,
         time: f64,
-        estimate: Result<State, EstimateError>,
-        period: f64,
-    ) -> SafeOutput {
+        estimate: Result<State<T>, EstimateError>,
+        period: T,
+    ) -> SafeOutput<T> {
         match estimate {
             Ok(measurement) => self.update(time, &measurement, period),
             Err(error) => {
@@ -203,15 +208,15 @@ impl<C: SampledController> SafetyLayer<C> {
     fn checked_update(
         &mut self,
         time: f64,
-        measurement: &State,
-        period: f64,
-    ) -> Result<SafeOutput, Fault> {
+        measurement: &State<T>,
+        period: T,
+    ) -> Result<SafeOutput<T>, Fault> {
         check_measurement(time, measurement).map_err(Fault::Controller)?;
         let pitch = measurement[state::PITCH];
-        if pitch.abs() > self.limits.tilt_limit {
+        if pitch.abs() > self.tilt_limit {
             return Err(Fault::Tilt {
                 time,
-                pitch,
+                pitch: pitch.to_f64(),
                 limit: self.limits.tilt_limit,
             });
         }
@@ -222,7 +227,7 @@ impl<C: SampledController> SafetyLayer<C> {
         if !output.torques.iter().all(|t| t.is_finite()) {
             return Err(Fault::Controller(ControlError::NonFiniteTorques { time }));
         }
-        let limit = self.limits.torque_limit;
+        let limit = self.torque_limit;
         let torques = output.torques.map(|t| t.clamp(-limit, limit));
         let saturated = torques != output.torques;
         if saturated {

@@ -3,7 +3,7 @@
 //! (43)–(44), and a higher level (54) that moves α_r, the "gas pedal", until
 //! the speed the vehicle settles to reaches v_d, inside the barrier of (51).
 
-use wip_dynamics::{state, Dynamics, Model, Params, State};
+use wip_dynamics::{state, Dynamics, Model, Params, Real, State};
 
 use crate::controller::{
     check_measurement, check_period, finite, non_negative, pitch_limit, positive, ControlError,
@@ -13,38 +13,38 @@ use crate::math;
 
 /// The gains of (50) and (54) and the slowdown factor of Section V-B.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct VelocityGains {
+pub struct VelocityGains<T = f64> {
     /// k_q of (50): heading stiffness, 1/s² (w₁ per rad of heading error).
-    pub k_q: f64,
+    pub k_q: T,
     /// k_qv of (50): heading damping, 1/s (w₁ per rad/s of yaw rate).
-    pub k_qv: f64,
+    pub k_qv: T,
     /// k_a of (50): pitch stiffness, 1/s² (w₂ per rad of pitch error).
-    pub k_a: f64,
+    pub k_a: T,
     /// k_av of (50): pitch damping, 1/s (w₂ per rad/s of pitch rate).
-    pub k_av: f64,
+    pub k_av: T,
     /// k_r of (54): decay of α_r, rad s/m (α̇_r per m/s² of f_ss).
-    pub k_r: f64,
+    pub k_r: T,
     /// k_v of (51), (54): weight of the speed error, 1/(m/s)² per rad⁴ scale.
-    pub k_v: f64,
+    pub k_v: T,
     /// k̂ of Section V-B: the right-hand side of (54) is multiplied by
     /// exp(−k̂ |α̇|), so k̂ is in s/rad (Table I) and multiplies the pitch rate.
-    pub k_hat: f64,
+    pub k_hat: T,
 }
 
-impl VelocityGains {
+impl<T: Real> VelocityGains<T> {
     /// The gains of Table I for the pitch limit α_m (rad): k_q = 100,
     /// k_qv = 5 (the OCR prints the first row as "k_av"), k_a = 1000, k_av = 50,
     /// k_r = 20, k_v = 10/α_m⁴, k̂ = 100.
     #[must_use]
-    pub fn table_i(pitch_limit: f64) -> VelocityGains {
+    pub fn table_i(pitch_limit: T) -> VelocityGains<T> {
         VelocityGains {
-            k_q: 100.0,
-            k_qv: 5.0,
-            k_a: 1000.0,
-            k_av: 50.0,
-            k_r: 20.0,
-            k_v: 10.0 / math::powi(pitch_limit, 4),
-            k_hat: 100.0,
+            k_q: T::constant(100.0),
+            k_qv: T::constant(5.0),
+            k_a: T::constant(1000.0),
+            k_av: T::constant(50.0),
+            k_r: T::constant(20.0),
+            k_v: T::constant(10.0) / math::powi(pitch_limit, 4),
+            k_hat: T::constant(100.0),
         }
     }
 
@@ -62,25 +62,25 @@ impl VelocityGains {
 
 /// The set-points of Section V: the heading speed v_d and the heading θ_d.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct VelocityTarget {
+pub struct VelocityTarget<T = f64> {
     /// v_d, m/s.
-    pub speed: f64,
+    pub speed: T,
     /// θ_d, rad.
-    pub heading: f64,
+    pub heading: T,
 }
 
 /// The two-level velocity controller of Section V, on the paper's model
 /// (`M = Model`, the default) or on any other [`Dynamics`], such as the
 /// general model of a geared robot.
 #[derive(Clone, Debug, PartialEq)]
-pub struct VelocityController<M = Model> {
+pub struct VelocityController<M = Model, T = f64> {
     /// The model with its parameter-only values precomputed (the same
     /// numbers as the free functions, bit for bit, with less work per call).
     model: M,
-    gains: VelocityGains,
-    pitch_limit: f64,
-    target: VelocityTarget,
-    pitch_reference: f64,
+    gains: VelocityGains<T>,
+    pitch_limit: T,
+    target: VelocityTarget<T>,
+    pitch_reference: T,
 }
 
 /// Below this |α_r| (rad), f_ss(α_r)/α_r is taken at this value instead: f_ss is
@@ -101,31 +101,31 @@ const MAX_REFERENCE_SUBSTEPS: usize = 1000;
 /// sub-step is dropped (α_r is held), which keeps α_r inside A_s.
 const MAX_HALVINGS: usize = 64;
 
-impl VelocityController {
+impl<T: Real> VelocityController<Model<T>, T> {
     /// The controller on the paper's model with α_r(t₀) = α(t₀), which must
     /// lie in A_s = {|α| < α_m} (note 1 of Section V).
     pub fn new(
-        params: Params,
-        gains: VelocityGains,
-        pitch_limit_rad: f64,
-        target: VelocityTarget,
-        initial_state: &State,
-    ) -> Result<VelocityController, ControlError> {
+        params: Params<T>,
+        gains: VelocityGains<T>,
+        pitch_limit_rad: T,
+        target: VelocityTarget<T>,
+        initial_state: &State<T>,
+    ) -> Result<VelocityController<Model<T>, T>, ControlError> {
         let model = Model::new(&params)?;
         VelocityController::with_model(model, gains, pitch_limit_rad, target, initial_state)
     }
 }
 
-impl<M: Dynamics> VelocityController<M> {
+impl<T: Real, M: Dynamics<T>> VelocityController<M, T> {
     /// The controller on `model`, with α_r(t₀) = α(t₀), which must lie in
     /// A_s = {|α| < α_m} (note 1 of Section V).
     pub fn with_model(
         model: M,
-        gains: VelocityGains,
-        pitch_limit_rad: f64,
-        target: VelocityTarget,
-        initial_state: &State,
-    ) -> Result<VelocityController<M>, ControlError> {
+        gains: VelocityGains<T>,
+        pitch_limit_rad: T,
+        target: VelocityTarget<T>,
+        initial_state: &State<T>,
+    ) -> Result<VelocityController<M, T>, ControlError> {
         gains.validate()?;
         pitch_limit("alpha_m", pitch_limit_rad)?;
         finite("v_d", target.speed)?;
@@ -134,7 +134,7 @@ impl<M: Dynamics> VelocityController<M> {
         if !(pitch.abs() < pitch_limit_rad) {
             return Err(ControlError::PitchOutOfRange {
                 time: 0.0,
-                pitch,
+                pitch: pitch.to_f64(),
                 accepted: "|α(t₀)| < α_m (A_s of Section V)",
             });
         }
@@ -149,7 +149,7 @@ impl<M: Dynamics> VelocityController<M> {
 
     /// The current pitch reference α_r, rad.
     #[must_use]
-    pub fn pitch_reference(&self) -> f64 {
+    pub fn pitch_reference(&self) -> T {
         self.pitch_reference
     }
 
@@ -157,30 +157,26 @@ impl<M: Dynamics> VelocityController<M> {
     /// zero. By (46), z₇ = g₁[5] v − g₁[6] α̇ does not depend on w₂, so when
     /// α̇ → 0 at the present pitch, v → z₇ / g₁[5] = v − (g₁[6]/g₁[5]) α̇.
     #[must_use]
-    pub fn settled_speed(&self, state: &State) -> f64 {
+    pub fn settled_speed(&self, state: &State<T>) -> T {
         let (g1_pitch, g1_speed) = self.model.g1_pitch_and_speed(state[state::PITCH]);
         state[state::SPEED] - g1_speed / g1_pitch * state[state::PITCH_RATE]
     }
 
     /// f_ss(α_r)/α_r, with the limit (56) at α_r = 0.
-    fn steady_slope(&self, pitch_reference: f64) -> f64 {
-        let at = if pitch_reference.abs() < SMALL_PITCH {
-            SMALL_PITCH
+    fn steady_slope(&self, pitch_reference: T) -> T {
+        let small = T::constant(SMALL_PITCH);
+        let at = if pitch_reference.abs() < small {
+            small
         } else {
             pitch_reference
         };
-        self.model.f_ss(at, 0.0) / at
+        self.model.f_ss(at, T::constant(0.0)) / at
     }
 
     /// dα_r/dt of (54), multiplied by exp(−k̂ |α̇|):
     /// α̇_r = e^{−k̂|α̇|} (−k_r f_ss(α_r) − k_v (α_m² − α_r²)² (v_ss − v_d) f_ss(α_r)/α_r).
     #[must_use]
-    pub fn pitch_reference_rate(
-        &self,
-        pitch_reference: f64,
-        settled_speed: f64,
-        pitch_rate: f64,
-    ) -> f64 {
+    pub fn pitch_reference_rate(&self, pitch_reference: T, settled_speed: T, pitch_rate: T) -> T {
         let g = &self.gains;
         let slope = self.steady_slope(pitch_reference);
         let barrier = self.pitch_limit * self.pitch_limit - pitch_reference * pitch_reference;
@@ -194,25 +190,26 @@ impl<M: Dynamics> VelocityController<M> {
     /// sub-step that would leave A_s (which the exact flow never does, by the
     /// barrier of (51)) is halved, at most [`MAX_HALVINGS`] times, and
     /// dropped if it still would.
-    fn advance_reference(&mut self, settled_speed: f64, pitch_rate: f64, period: f64) {
-        let substeps =
-            (math::ceil(period / REFERENCE_SUBSTEP) as usize).clamp(1, MAX_REFERENCE_SUBSTEPS);
-        let h = period / substeps as f64;
-        let rate = |a: f64| self.pitch_reference_rate(a, settled_speed, pitch_rate);
+    fn advance_reference(&mut self, settled_speed: T, pitch_rate: T, period: T) {
+        let substeps = (math::ceil(period / T::constant(REFERENCE_SUBSTEP)).to_f64() as usize)
+            .clamp(1, MAX_REFERENCE_SUBSTEPS);
+        let h = period / T::constant(substeps as f64);
+        let rate = |a: T| self.pitch_reference_rate(a, settled_speed, pitch_rate);
         let mut a = self.pitch_reference;
         for _ in 0..substeps {
             let k1 = rate(a);
-            let k2 = rate(a + h / 2.0 * k1);
-            let k3 = rate(a + h / 2.0 * k2);
+            let k2 = rate(a + h / T::constant(2.0) * k1);
+            let k3 = rate(a + h / T::constant(2.0) * k2);
             let k4 = rate(a + h * k3);
-            let mut step = h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+            let mut step =
+                h / T::constant(6.0) * (k1 + T::constant(2.0) * k2 + T::constant(2.0) * k3 + k4);
             let mut halvings = 0;
             while !((a + step).abs() < self.pitch_limit) || !step.is_finite() {
                 halvings += 1;
                 step = if step.is_finite() && halvings <= MAX_HALVINGS {
-                    step / 2.0
+                    step / T::constant(2.0)
                 } else {
-                    0.0
+                    T::constant(0.0)
                 };
             }
             a += step;
@@ -221,13 +218,13 @@ impl<M: Dynamics> VelocityController<M> {
     }
 }
 
-impl<M: Dynamics> SampledController for VelocityController<M> {
+impl<T: Real, M: Dynamics<T>> SampledController<T> for VelocityController<M, T> {
     fn update(
         &mut self,
         time: f64,
-        state: &State,
-        period: f64,
-    ) -> Result<ControlOutput, ControlError> {
+        state: &State<T>,
+        period: T,
+    ) -> Result<ControlOutput<T>, ControlError> {
         check_measurement(time, state)?;
         check_period(period)?;
         let (theta, pitch, pitch_rate, yaw_rate) = (
@@ -243,7 +240,7 @@ impl<M: Dynamics> SampledController for VelocityController<M> {
         let w2 = -g.k_av * pitch_rate - g.k_a * (pitch - pitch_reference);
         let torques = self
             .model
-            .torques_from_w(state, &nalgebra::SVector::<f64, 2>::new(w1, w2));
+            .torques_from_w(state, &nalgebra::SVector::<T, 2>::new(w1, w2));
         if !torques.iter().all(|t| t.is_finite()) {
             return Err(ControlError::NonFiniteTorques { time });
         }

@@ -113,7 +113,7 @@ fn adaptation_removes_the_offset_a_gyro_bias_leaves() {
 
 #[test]
 fn body_frame_coordinates_satisfy_rho_squared_and_the_kinematics_of_p1() {
-    let state = State::from([1.2, -0.7, 0.9, 0.0, 0.0, 0.4, 0.3]);
+    let state: State = State::from([1.2, -0.7, 0.9, 0.0, 0.0, 0.4, 0.3]);
     let (d, l) = body_frame(&state);
     let rho = polar(&state).0;
     assert!((d * d + l * l - rho * rho).abs() < 1e-12);
