@@ -93,6 +93,7 @@ pub fn simulate(arguments: &SimulateScenario) -> Result<(), String> {
         arguments.ignore_rotor,
     )?;
     set_gains(&mut scenario, arguments.gains.as_deref())?;
+    scenario.set_precision(arguments.precision);
     if let Some(rate) = arguments.output_rate {
         scenario.set_output_rate(rate).map_err(|e| e.to_string())?;
     }
@@ -187,6 +188,7 @@ pub fn study(arguments: &Robustness) -> Result<(), String> {
         arguments.ignore_rotor,
     )?;
     set_gains(&mut scenario, arguments.gains.as_deref())?;
+    scenario.set_precision(arguments.precision);
     let study = Study {
         scenario,
         trials,

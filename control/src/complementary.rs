@@ -59,6 +59,21 @@ impl<T: Real> Default for ComplementarySettings<T> {
     }
 }
 
+impl<T: Real> ComplementarySettings<T> {
+    /// The settings in another precision, each value rounded once (to
+    /// nearest into f32).
+    #[must_use]
+    pub fn cast<U: Real>(&self) -> ComplementarySettings<U> {
+        ComplementarySettings {
+            time_constant: wip_dynamics::real::convert(self.time_constant),
+            estimate_bias: self.estimate_bias,
+            compensate_acceleration: self.compensate_acceleration,
+            speed_time_constant: wip_dynamics::real::convert(self.speed_time_constant),
+            encoders: self.encoders,
+        }
+    }
+}
+
 /// The complementary filter (see the module documentation).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ComplementaryFilter<T = f64> {

@@ -40,6 +40,7 @@
 //! innovation or a non-positive innovation variance is an [`EstimateError`].
 
 use nalgebra::{SMatrix, SVector};
+use wip_dynamics::real::convert;
 use wip_dynamics::{input, state, Dynamics, ImuMount, Model, Params, Real, State, Torques};
 
 use crate::estimator::{
@@ -120,6 +121,28 @@ pub struct EkfSettings<T = f64> {
     /// The initial standard deviations of [α, α̇, v, θ̇, b_x, b_y, b_z, τ_d] (> 0;
     /// ψ's is one count).
     pub initial_std: [T; 8],
+}
+
+impl<T: Real> EkfSettings<T> {
+    /// The settings in another precision, each value rounded once (to
+    /// nearest into f32).
+    #[must_use]
+    pub fn cast<U: Real>(&self) -> EkfSettings<U> {
+        let c = convert::<T, U>;
+        EkfSettings {
+            mount: self.mount.cast(),
+            gyro_noise: c(self.gyro_noise),
+            accelerometer_noise: c(self.accelerometer_noise),
+            gyro_full_scale: c(self.gyro_full_scale),
+            accelerometer_full_scale: c(self.accelerometer_full_scale),
+            encoders: self.encoders,
+            acceleration_noise: self.acceleration_noise.map(c),
+            bias_random_walk: c(self.bias_random_walk),
+            torque_random_walk: c(self.torque_random_walk),
+            encoder_heading_std: c(self.encoder_heading_std),
+            initial_std: self.initial_std.map(c),
+        }
+    }
 }
 
 /// The EKF (see the module documentation), on the paper's model (`M =

@@ -3,6 +3,7 @@
 //! input w₁ by (62) and the pitch reference α_r by solving (63) on the monotone
 //! f_ss(α, θ̇) of (61), with V_Σ of (74); a lower level (79) tracks α_r.
 
+use wip_dynamics::real::convert;
 use wip_dynamics::{f_ss, state, Dynamics, Model, Params, Real, State};
 
 use crate::controller::{
@@ -29,6 +30,23 @@ pub struct PositionGains<T = f64> {
     pub sigma: T,
     /// ε of Section VI-D: the higher level runs only when |α̇| ≤ ε, rad/s.
     pub epsilon: T,
+}
+
+impl<T: Real> PositionGains<T> {
+    /// The same in another precision, each field rounded once (to nearest
+    /// into f32).
+    #[must_use]
+    pub fn cast<U: Real>(&self) -> PositionGains<U> {
+        PositionGains {
+            k_a: convert(self.k_a),
+            k_av: convert(self.k_av),
+            k_w: convert(self.k_w),
+            k_v: convert(self.k_v),
+            k_sigma: convert(self.k_sigma),
+            sigma: convert(self.sigma),
+            epsilon: convert(self.epsilon),
+        }
+    }
 }
 
 impl<T: Real> PositionGains<T> {

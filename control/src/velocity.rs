@@ -3,6 +3,7 @@
 //! (43)–(44), and a higher level (54) that moves α_r, the "gas pedal", until
 //! the speed the vehicle settles to reaches v_d, inside the barrier of (51).
 
+use wip_dynamics::real::convert;
 use wip_dynamics::{state, Dynamics, Model, Params, Real, State};
 
 use crate::controller::{
@@ -29,6 +30,23 @@ pub struct VelocityGains<T = f64> {
     /// k̂ of Section V-B: the right-hand side of (54) is multiplied by
     /// exp(−k̂ |α̇|), so k̂ is in s/rad (Table I) and multiplies the pitch rate.
     pub k_hat: T,
+}
+
+impl<T: Real> VelocityGains<T> {
+    /// The same in another precision, each field rounded once (to nearest
+    /// into f32).
+    #[must_use]
+    pub fn cast<U: Real>(&self) -> VelocityGains<U> {
+        VelocityGains {
+            k_q: convert(self.k_q),
+            k_qv: convert(self.k_qv),
+            k_a: convert(self.k_a),
+            k_av: convert(self.k_av),
+            k_r: convert(self.k_r),
+            k_v: convert(self.k_v),
+            k_hat: convert(self.k_hat),
+        }
+    }
 }
 
 impl<T: Real> VelocityGains<T> {
@@ -67,6 +85,18 @@ pub struct VelocityTarget<T = f64> {
     pub speed: T,
     /// θ_d, rad.
     pub heading: T,
+}
+
+impl<T: Real> VelocityTarget<T> {
+    /// The same in another precision, each field rounded once (to nearest
+    /// into f32).
+    #[must_use]
+    pub fn cast<U: Real>(&self) -> VelocityTarget<U> {
+        VelocityTarget {
+            speed: convert(self.speed),
+            heading: convert(self.heading),
+        }
+    }
 }
 
 /// The two-level velocity controller of Section V, on the paper's model

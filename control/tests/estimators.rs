@@ -199,3 +199,102 @@ fn a_reading_at_full_scale_is_not_used() {
         b.update(&without, &u, 1e-3).unwrap()
     );
 }
+
+/// An f32 estimator fed from the f64 sensors: the reading, the torques and
+/// the period rounded to f32, the estimate back exactly.
+struct SinglePrecision<E>(E);
+
+impl<E: Estimator<f32>> Estimator for SinglePrecision<E> {
+    fn update(
+        &mut self,
+        reading: &wip_control::estimator::SensorReading,
+        applied: &Torques,
+        period: f64,
+    ) -> Result<wip_control::estimator::Estimate, EstimateError> {
+        let imu = reading.imu.map(|r| wip_dynamics::ImuReading {
+            angular_velocity: r.angular_velocity.map(|v| v as f32),
+            specific_force: r.specific_force.map(|v| v as f32),
+        });
+        let estimate = self.0.update(
+            &wip_control::estimator::SensorReading {
+                imu,
+                encoder_counts: reading.encoder_counts,
+            },
+            &applied.map(|v| v as f32),
+            period as f32,
+        )?;
+        Ok(wip_control::estimator::Estimate {
+            state: estimate.state.map(f64::from),
+            gyro_bias: estimate.gyro_bias.map(f64::from),
+        })
+    }
+}
+
+#[test]
+fn both_estimators_in_f32_track_as_in_f64_and_the_f32_covariance_stays_symmetric_and_positive() {
+    let params = Params::table_i();
+    let model = wip_dynamics::Model::new(&params).unwrap().cast::<f32>();
+    let start = moving_start().map(|v| v as f32);
+    let mut ekf = SinglePrecision(
+        Ekf::with_model(model, ekf_settings().cast::<f32>(), &start, [0, 0]).unwrap(),
+    );
+    let (ekf_pitch, ekf_yaw) = track(&mut ekf, 5000);
+    let settings: ComplementarySettings<f32> = ComplementarySettings {
+        encoders: ENCODERS,
+        ..ComplementarySettings::default()
+    };
+    let mut filter = SinglePrecision(
+        ComplementaryFilter::new(&params.cast::<f32>(), settings, &start, [0, 0]).unwrap(),
+    );
+    let (filter_pitch, filter_yaw) = track(&mut filter, 5000);
+    println!(
+        "f32, exact sensors, 5 s: EKF max pitch error {:.4}°, yaw error {:.2e} rad; complementary {:.4}°, {:.2e} rad",
+        ekf_pitch.to_degrees(),
+        ekf_yaw,
+        filter_pitch.to_degrees(),
+        filter_yaw
+    );
+    // The bounds of the f64 test above.
+    assert!(ekf_pitch.to_degrees() < 0.2, "{}", ekf_pitch.to_degrees());
+    assert!(
+        filter_pitch.to_degrees() < 3.0,
+        "{}",
+        filter_pitch.to_degrees()
+    );
+    assert!(ekf_yaw.abs() < 0.01 && filter_yaw.abs() < 0.01);
+    let p = ekf.0.covariance();
+    assert_eq!(*p, p.transpose());
+    let widened: Vec<f64> = p.iter().map(|v| f64::from(*v)).collect();
+    assert!(is_positive_definite(&widened, p.nrows()));
+}
+
+#[test]
+fn the_safety_layer_in_f32_saturates_and_trips_as_in_f64() {
+    let params = Params::table_i().cast::<f32>();
+    let upright = State::zeros().map(|v: f64| v as f32);
+    let controller = VelocityController::new(
+        params,
+        VelocityGains::table_i(0.35f32),
+        0.35,
+        VelocityTarget {
+            speed: 1.0f32,
+            heading: 0.0,
+        },
+        &upright,
+    )
+    .unwrap();
+    let limits = SafetyLimits {
+        torque_limit: 1.0,
+        tilt_limit: 0.3,
+    };
+    let mut safe: SafetyLayer<_, f32> = SafetyLayer::new(controller, limits).unwrap();
+    let mut leaning = upright;
+    leaning[state::PITCH] = 0.2;
+    let output = safe.update(0.0, &leaning, 1e-3);
+    assert!(output.saturated && !output.faulted);
+    assert!(output.torques.iter().all(|t| t.abs() <= 1.0));
+    leaning[state::PITCH] = 0.31;
+    let output = safe.update(1e-3, &leaning, 1e-3);
+    assert!(output.faulted && output.torques == Torques::<f32>::zeros());
+    assert!(matches!(safe.fault(), Some(Fault::Tilt { .. })));
+}

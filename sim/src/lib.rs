@@ -7,6 +7,7 @@
 //! - [`plant`]: the robot as simulated: motor limit, noise, delays, friction,
 //!   mismatch.
 //! - [`simulate`]: the closed loop with zero-order hold.
+//! - [`precision`]: the controller in f64 or f32 (`SinglePrecision`).
 //! - [`scenario`]: scenarios: their types, the built-in Figs. 3, 4, 7 and the
 //!   TOML file format.
 //! - [`run`]: running a scenario and its metrics.
@@ -18,6 +19,7 @@
 
 pub mod integrate;
 pub mod plant;
+pub mod precision;
 pub mod robot;
 pub mod run;
 pub mod scenario;

@@ -14,6 +14,7 @@ use wip_control::velocity::{VelocityController, VelocityTarget};
 use wip_dynamics::{state, State};
 
 use crate::plant::{Imperfections, PARAMETER_NAMES};
+use crate::precision::{Precision, SinglePrecision};
 use crate::scenario::{ControllerKind, ControllerSpec, Run, Scenario};
 use crate::sensors::EstimatorKind;
 use crate::simulate::{Sample, SimulationError, Trajectory, STATE_NAMES};
@@ -625,15 +626,32 @@ pub fn run_observed_until(
         } => {
             let controller =
                 VelocityController::with_model(model, gains, alpha_m, target, &run.initial)?;
-            let (trajectory, metrics) = velocity_loop(
-                run,
-                controller,
-                target,
-                with_traces,
-                (&mut extremes, &mut traces),
-                &mut observe,
-                stop,
-            )?;
+            let (trajectory, metrics) = match simulation.precision {
+                Precision::F64 => velocity_loop(
+                    run,
+                    controller,
+                    target,
+                    with_traces,
+                    (&mut extremes, &mut traces),
+                    &mut observe,
+                    stop,
+                )?,
+                Precision::F32 => velocity_loop(
+                    run,
+                    SinglePrecision::new(VelocityController::with_model(
+                        model.cast::<f32>(),
+                        gains.cast(),
+                        alpha_m as f32,
+                        target.cast(),
+                        &run.initial.map(|value| value as f32),
+                    )?),
+                    target,
+                    with_traces,
+                    (&mut extremes, &mut traces),
+                    &mut observe,
+                    stop,
+                )?,
+            };
             (
                 trajectory,
                 None,
@@ -660,15 +678,27 @@ pub fn run_observed_until(
                 simulation.sample_period,
             )?
             .with_torque_limit(torque_limit)?;
-            let (trajectory, metrics) = velocity_loop(
-                run,
-                controller,
-                target,
-                with_traces,
-                (&mut extremes, &mut traces),
-                &mut observe,
-                stop,
-            )?;
+            // In f32 the gain designed in f64 is applied in f32.
+            let (trajectory, metrics) = match simulation.precision {
+                Precision::F64 => velocity_loop(
+                    run,
+                    controller,
+                    target,
+                    with_traces,
+                    (&mut extremes, &mut traces),
+                    &mut observe,
+                    stop,
+                )?,
+                Precision::F32 => velocity_loop(
+                    run,
+                    SinglePrecision::new(controller.cast::<f32>()),
+                    target,
+                    with_traces,
+                    (&mut extremes, &mut traces),
+                    &mut observe,
+                    stop,
+                )?,
+            };
             (
                 trajectory,
                 None,
@@ -682,17 +712,40 @@ pub fn run_observed_until(
             rho_max,
         } => {
             let controller = PositionController::with_model(model, gains, alpha_max)?;
-            // V of (65) depends on the gains and the state only.
+            // V of (65) depends on the gains and the state only: it is
+            // evaluated in f64 whatever the controller's precision.
             let potential = controller.clone();
-            let (trajectory, lyapunov, safe) = position_loop(
-                run,
-                controller,
-                |x| potential.lyapunov(x),
-                with_traces,
-                (&mut extremes, &mut traces, &mut approach),
-                &mut observe,
-                stop,
-            )?;
+            let (trajectory, lyapunov, statistics) = match simulation.precision {
+                Precision::F64 => {
+                    let (trajectory, lyapunov, safe) = position_loop(
+                        run,
+                        controller,
+                        |x| potential.lyapunov(x),
+                        with_traces,
+                        (&mut extremes, &mut traces, &mut approach),
+                        &mut observe,
+                        stop,
+                    )?;
+                    (trajectory, lyapunov, safe.controller().statistics())
+                }
+                Precision::F32 => {
+                    let single = PositionController::with_model(
+                        model.cast::<f32>(),
+                        gains.cast(),
+                        alpha_max as f32,
+                    )?;
+                    let (trajectory, lyapunov, safe) = position_loop(
+                        run,
+                        SinglePrecision::new(single),
+                        |x| potential.lyapunov(x),
+                        with_traces,
+                        (&mut extremes, &mut traces, &mut approach),
+                        &mut observe,
+                        stop,
+                    )?;
+                    (trajectory, lyapunov, safe.controller().inner().statistics())
+                }
+            };
             let PositionStatistics {
                 updates,
                 holds,
@@ -700,7 +753,7 @@ pub fn run_observed_until(
                 saturated,
                 solver_cap_reached,
                 max_solver_evaluations,
-            } = safe.controller().statistics();
+            } = statistics;
             let first = lyapunov[0];
             let last = lyapunov[lyapunov.len() - 1];
             let rho = approach.metrics();
@@ -734,28 +787,63 @@ pub fn run_observed_until(
         }
         ControllerSpec::Parking { gains, alpha_max } => {
             let controller = ParkingController::with_model(model, gains, alpha_max)?;
-            // W depends on the gains and the state only.
+            // W depends on the gains and the state only: it is evaluated in
+            // f64 whatever the controller's precision.
             let potential = controller.clone();
-            let (trajectory, lyapunov, safe) = position_loop(
-                run,
-                controller,
-                |x| potential.lyapunov(x),
-                with_traces,
-                (&mut extremes, &mut traces, &mut approach),
-                &mut observe,
-                stop,
-            )?;
+            let (trajectory, lyapunov, statistics, offset) = match simulation.precision {
+                Precision::F64 => {
+                    let (trajectory, lyapunov, safe) = position_loop(
+                        run,
+                        controller,
+                        |x| potential.lyapunov(x),
+                        with_traces,
+                        (&mut extremes, &mut traces, &mut approach),
+                        &mut observe,
+                        stop,
+                    )?;
+                    let inner = safe.controller();
+                    (
+                        trajectory,
+                        lyapunov,
+                        inner.statistics(),
+                        inner.acceleration_offset(),
+                    )
+                }
+                Precision::F32 => {
+                    let single = ParkingController::with_model(
+                        model.cast::<f32>(),
+                        gains.cast(),
+                        alpha_max as f32,
+                    )?;
+                    let (trajectory, lyapunov, safe) = position_loop(
+                        run,
+                        SinglePrecision::new(single),
+                        |x| potential.lyapunov(x),
+                        with_traces,
+                        (&mut extremes, &mut traces, &mut approach),
+                        &mut observe,
+                        stop,
+                    )?;
+                    let inner = safe.controller().inner();
+                    (
+                        trajectory,
+                        lyapunov,
+                        inner.statistics(),
+                        f64::from(inner.acceleration_offset()),
+                    )
+                }
+            };
             let ParkingStatistics {
                 updates,
                 saturated,
                 offset_at_bound,
                 solver_cap_reached,
                 max_solver_evaluations,
-            } = safe.controller().statistics();
+            } = statistics;
             let parking = ParkingMetrics {
                 lyapunov_initial: lyapunov[0],
                 lyapunov_final: lyapunov[lyapunov.len() - 1],
-                acceleration_offset_final: safe.controller().acceleration_offset(),
+                acceleration_offset_final: offset,
                 updates,
                 saturated,
                 offset_at_bound,

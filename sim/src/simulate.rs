@@ -6,6 +6,7 @@
 use core::fmt;
 use std::collections::VecDeque;
 
+use crate::precision::Precision;
 use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
@@ -64,6 +65,8 @@ pub struct Simulation {
     /// What feeds the controller: the true state plus `imperfections.noise`
     /// (`Truth`, the default), or an estimator on the sensors.
     pub estimator: EstimatorKind,
+    /// The float type the controller computes in (f64 by default).
+    pub precision: Precision,
 }
 
 /// What an estimator made of the sensors at one sample, beside the truth.
@@ -218,6 +221,7 @@ impl Simulation {
             output_stride: 1,
             sensors: SensorConfig::default(),
             estimator: EstimatorKind::Truth,
+            precision: Precision::F64,
         }
     }
 

@@ -80,6 +80,18 @@ impl Study {
 /// The overlay's conditions and, when an estimator runs, the estimator and
 /// the sensors.
 fn describe_conditions(study: &Study) -> String {
+    let conditions = describe_sensing(study);
+    match study.scenario.runs.first() {
+        Some(run) if run.simulation.precision == wip_sim::precision::Precision::F32 => {
+            format!("{conditions}; controllers in f32")
+        }
+        _ => conditions,
+    }
+}
+
+/// The overlay's conditions and, when an estimator runs, the estimator and
+/// the sensors.
+fn describe_sensing(study: &Study) -> String {
     let overlay = describe_overlay(&study.effective_overlay(), &study.initial_spread);
     let Some(run) = study.scenario.runs.first() else {
         return overlay;

@@ -314,6 +314,13 @@ impl Scenario {
         Ok(())
     }
 
+    /// Runs every run's controller in `precision` (the plant stays in f64).
+    pub fn set_precision(&mut self, precision: crate::precision::Precision) {
+        for run in &mut self.runs {
+            run.simulation.precision = precision;
+        }
+    }
+
     /// Runs every run on `robot`: its parameters (the plant's, before any
     /// mismatch), its drive and its IMU mount. Where the robot's parameters
     /// differ from the run's, a position law's k_Σ is chosen again by the rule
