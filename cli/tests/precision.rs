@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{scratch, wip};
+use common::{files, scratch, wip};
 use wip_dynamics::state;
 use wip_sim::precision::Precision;
 use wip_sim::run::run_scenario;
@@ -51,6 +51,11 @@ fn every_figures_claim_holds_with_f32_controllers_in_the_ideal_runs() {
         let (held, trials) = successes(&stdout);
         assert!(trials > 0, "{stdout}");
         assert_eq!(held, trials, "{figure} in f32: {stdout}");
+        assert!(
+            files(&out).contains(&"robustness.json".to_string()),
+            "{:?}",
+            files(&out)
+        );
         let report = std::fs::read_to_string(out.join("robustness.json")).unwrap();
         assert!(
             report.contains("controllers in f32"),
