@@ -10,7 +10,7 @@ for precision in f64 f32; do
   features=""
   if [ "$precision" = f32 ]; then features="--features single"; fi
   target_dir="target/$precision"
-  cargo build --release --offline --quiet $features --target-dir "$target_dir"
+  cargo build --release --locked --quiet $features --target-dir "$target_dir"
   library="$target_dir/release/libfirmware_size.a"
   own=$(size "$library" | awk '$6 ~ /^firmware_size-/ {text += $1} END {print text}')
   builtins=$(size "$library" | awk '$6 ~ /^compiler_builtins-/ {text += $1} END {print text}')

@@ -1,10 +1,12 @@
 //! One estimator update on a reading of the default sensors (an MPU-6050 0.3 m
 //! above the axle, 1024-count encoders) at Fig. 4's start, in one criterion
 //! run: the EKF on the emitted model beside the complementary filter, the
-//! estimator a hobby robot would otherwise run.
+//! estimator a hobby robot would otherwise run; each also in f32 (through
+//! `SinglePrecisionEstimator`, whose conversions are counted).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use wip_dynamics::{State, Torques};
+use wip_sim::precision::Precision;
 use wip_sim::scenario::fig4;
 use wip_sim::sensors::{build_estimator, EstimatorKind, SensorConfig, SensorSuite};
 
@@ -19,10 +21,20 @@ fn estimators(c: &mut Criterion) {
     let counts = suite.counts(&state);
     let reading = suite.read(0.0, &state, &torques);
     let mut group = c.benchmark_group("estimator_update");
-    for kind in [EstimatorKind::Ekf, EstimatorKind::Complementary] {
-        let mut estimator = build_estimator(kind, &model, &config, 1000.0, &state, counts)
-            .expect("the default sensors build both estimators");
-        group.bench_function(kind.name(), |b| {
+    for (kind, precision) in [
+        (EstimatorKind::Ekf, Precision::F64),
+        (EstimatorKind::Ekf, Precision::F32),
+        (EstimatorKind::Complementary, Precision::F64),
+        (EstimatorKind::Complementary, Precision::F32),
+    ] {
+        let mut estimator =
+            build_estimator(kind, precision, &model, &config, 1000.0, &state, counts)
+                .expect("the default sensors build both estimators");
+        let name = match precision {
+            Precision::F64 => kind.name().to_string(),
+            Precision::F32 => format!("{} f32", kind.name()),
+        };
+        group.bench_function(name, |b| {
             b.iter(|| {
                 black_box(
                     estimator

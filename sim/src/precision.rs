@@ -3,13 +3,16 @@
 //! sensors and the safety layer's bookkeeping stay in f64; with f32 the
 //! controller is built on the design model cast to f32 (its parameter-only
 //! values computed in f64 and rounded once), its gains and set-points rounded
-//! once, and every update runs in f32 on the measurement rounded to f32.
+//! once, and every update runs in f32 on the measurement rounded to f32. An
+//! estimator in the loop runs in f32 too, on the sensors' readings rounded to
+//! f32.
 
 use core::fmt;
 use core::str::FromStr;
 
 use wip_control::controller::{ControlError, ControlOutput, SampledController};
-use wip_dynamics::State;
+use wip_control::estimator::{Estimate, EstimateError, Estimator, SensorReading};
+use wip_dynamics::{ImuReading, State, Torques};
 
 /// The float type the controller computes in.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -84,6 +87,46 @@ impl<C: SampledController<f32>> SampledController for SinglePrecision<C> {
         Ok(ControlOutput {
             torques: output.torques.map(f64::from),
             pitch_reference: f64::from(output.pitch_reference),
+        })
+    }
+}
+
+/// An f32 estimator in the f64 loop: the reading, the torques and the period
+/// rounded to f32 at each sample, the estimate back exactly.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SinglePrecisionEstimator<E> {
+    inner: E,
+}
+
+impl<E> SinglePrecisionEstimator<E> {
+    /// Wraps `estimator`.
+    pub fn new(estimator: E) -> SinglePrecisionEstimator<E> {
+        SinglePrecisionEstimator { inner: estimator }
+    }
+}
+
+impl<E: Estimator<f32>> Estimator for SinglePrecisionEstimator<E> {
+    fn update(
+        &mut self,
+        reading: &SensorReading,
+        applied: &Torques,
+        period: f64,
+    ) -> Result<Estimate, EstimateError> {
+        let imu = reading.imu.map(|r| ImuReading {
+            angular_velocity: r.angular_velocity.map(|v| v as f32),
+            specific_force: r.specific_force.map(|v| v as f32),
+        });
+        let estimate = self.inner.update(
+            &SensorReading {
+                imu,
+                encoder_counts: reading.encoder_counts,
+            },
+            &applied.map(|v| v as f32),
+            period as f32,
+        )?;
+        Ok(Estimate {
+            state: estimate.state.map(f64::from),
+            gyro_bias: estimate.gyro_bias.map(f64::from),
         })
     }
 }

@@ -22,6 +22,8 @@ use rand_distr::{Distribution, StandardNormal};
 use wip_control::estimator::SensorReading;
 use wip_dynamics::{state, AnyModel, Dynamics, ImuMount, ImuReading, State, Torques};
 
+use crate::precision::{Precision, SinglePrecisionEstimator};
+
 /// Degrees to radians.
 pub const DEGREE: f64 = std::f64::consts::PI / 180.0;
 /// Standard gravity, m/s², for the datasheet's g and µg.
@@ -339,9 +341,12 @@ pub const EKF_INITIAL_TORQUE_STD: f64 = 1.0;
 /// The estimator of `kind` for a robot whose controller knows `model`, with
 /// the sensors `config` read at `control_rate` Hz, starting at `initial` with
 /// the encoders at `counts`. Its settings come from the sensors' own figures
-/// (what the robot's designer reads in the datasheets).
+/// (what the robot's designer reads in the datasheets). In f32 the estimator
+/// is built on the model cast to f32 with its settings rounded once, and fed
+/// through [`SinglePrecisionEstimator`].
 pub fn build_estimator(
     kind: EstimatorKind,
+    precision: Precision,
     model: &AnyModel,
     config: &SensorConfig,
     control_rate: f64,
@@ -366,12 +371,20 @@ pub fn build_estimator(
                 encoders,
                 ..ComplementarySettings::default()
             };
-            Ok(Box::new(ComplementaryFilter::new(
-                &model.general_params().paper(),
-                settings,
-                initial,
-                counts,
-            )?))
+            let params = model.general_params().paper();
+            Ok(match precision {
+                Precision::F64 => Box::new(ComplementaryFilter::new(
+                    &params, settings, initial, counts,
+                )?),
+                Precision::F32 => {
+                    Box::new(SinglePrecisionEstimator::new(ComplementaryFilter::new(
+                        &params.cast::<f32>(),
+                        settings.cast(),
+                        &initial.map(|v| v as f32),
+                        counts,
+                    )?))
+                }
+            })
         }
         EstimatorKind::Ekf => {
             let accelerometer = config.accelerometer_sample_std(rate);
@@ -399,9 +412,15 @@ pub fn build_estimator(
                     EKF_INITIAL_TORQUE_STD,
                 ],
             };
-            Ok(Box::new(Ekf::with_model(
-                *model, settings, initial, counts,
-            )?))
+            Ok(match precision {
+                Precision::F64 => Box::new(Ekf::with_model(*model, settings, initial, counts)?),
+                Precision::F32 => Box::new(SinglePrecisionEstimator::new(Ekf::with_model(
+                    model.cast::<f32>(),
+                    settings.cast(),
+                    &initial.map(|v| v as f32),
+                    counts,
+                )?)),
+            })
         }
     }
 }

@@ -609,6 +609,7 @@ impl Observer {
         ));
         let estimator = build_estimator(
             simulation.estimator,
+            simulation.precision,
             &simulation.design_model()?,
             &simulation.sensors,
             1.0 / period,
