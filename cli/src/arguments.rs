@@ -91,7 +91,7 @@ pub struct SimulateScenario {
     /// What feeds the controller: the true state plus noise (truth), or an estimator on the sensors.
     #[arg(long, value_name = "NAME", value_enum, default_value_t = Estimator::Truth)]
     pub estimator: Estimator,
-    /// The float type the controllers compute in: f64, or f32 as on a single-precision FPU (the plant stays in f64).
+    /// The float type the controllers and the estimator compute in: f64, or f32 as on a single-precision FPU (the plant stays in f64).
     #[arg(long, value_name = "TYPE", default_value = "f64")]
     pub precision: wip_sim::precision::Precision,
     /// A robot file (robots/*.toml): every run on that robot's parameters, drive and IMU mount.
@@ -176,7 +176,7 @@ pub struct Robustness {
     /// What feeds the controller in every trial (the sensors' noise is seeded per trial).
     #[arg(long, value_name = "NAME", value_enum, default_value_t = Estimator::Truth)]
     pub estimator: Estimator,
-    /// The float type the controllers compute in, in every trial: f64, or f32 as on a single-precision FPU (the plant stays in f64).
+    /// The float type the controllers and the estimator compute in, in every trial: f64, or f32 as on a single-precision FPU (the plant stays in f64).
     #[arg(long, value_name = "TYPE", default_value = "f64")]
     pub precision: wip_sim::precision::Precision,
     /// A robot file (robots/*.toml): every trial on that robot's parameters, drive and IMU mount.

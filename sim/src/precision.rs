@@ -1,6 +1,6 @@
 //! The controller's float type in a run: f64 (the default) or f32, as on a
 //! microcontroller whose FPU is single precision only. The plant, the
-//! sensors and the safety layer's bookkeeping stay in f64; with f32 the
+//! sensors and the simulator's safety layer stay in f64; with f32 the
 //! controller is built on the design model cast to f32 (its parameter-only
 //! values computed in f64 and rounded once), its gains and set-points rounded
 //! once, and every update runs in f32 on the measurement rounded to f32. An

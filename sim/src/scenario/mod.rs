@@ -314,7 +314,8 @@ impl Scenario {
         Ok(())
     }
 
-    /// Runs every run's controller in `precision` (the plant stays in f64).
+    /// Runs every run's controller and estimator in `precision` (the plant
+    /// stays in f64).
     pub fn set_precision(&mut self, precision: crate::precision::Precision) {
         for run in &mut self.runs {
             run.simulation.precision = precision;
