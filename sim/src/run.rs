@@ -11,7 +11,7 @@ use wip_control::parking::{ParkingController, ParkingStatistics};
 use wip_control::position::{polar, PositionController, PositionStatistics};
 use wip_control::safety::{SafetyLayer, SafetyLimits};
 use wip_control::velocity::{VelocityController, VelocityTarget};
-use wip_dynamics::{state, State};
+use wip_dynamics::{state, Real, State};
 
 use crate::plant::{Imperfections, PARAMETER_NAMES};
 use crate::precision::{Precision, SinglePrecision};
@@ -501,6 +501,44 @@ fn named_state(state: &State) -> std::collections::BTreeMap<&'static str, f64> {
         .collect()
 }
 
+/// One closed loop, `$closed_loop(run, controller, arguments…)`, on the
+/// run's controller in the simulation's precision: the `f64:` controller, or
+/// the `f32:` one (the same controller built in f32) behind
+/// [`SinglePrecision`]. Only the chosen precision's expression is evaluated.
+/// With `=> |computed| report`, the loop returns its safety layer last and
+/// `report` is evaluated on the controller that computed (in f32 the f32
+/// controller itself, not its wrapper), in place of the safety layer.
+macro_rules! in_precision {
+    (
+        $precision:expr,
+        $closed_loop:ident($run:expr, f64: $double:expr, f32: $single:expr $(, $argument:expr)*)
+    ) => {
+        match $precision {
+            Precision::F64 => $closed_loop($run, $double $(, $argument)*)?,
+            Precision::F32 => $closed_loop($run, SinglePrecision::new($single) $(, $argument)*)?,
+        }
+    };
+    (
+        $precision:expr,
+        $closed_loop:ident($run:expr, f64: $double:expr, f32: $single:expr $(, $argument:expr)*)
+            => |$computed:ident| $report:expr
+    ) => {
+        match $precision {
+            Precision::F64 => {
+                let (trajectory, lyapunov, safe) = $closed_loop($run, $double $(, $argument)*)?;
+                let $computed = safe.controller();
+                (trajectory, lyapunov, $report)
+            }
+            Precision::F32 => {
+                let (trajectory, lyapunov, safe) =
+                    $closed_loop($run, SinglePrecision::new($single) $(, $argument)*)?;
+                let $computed = safe.controller().inner();
+                (trajectory, lyapunov, $report)
+            }
+        }
+    };
+}
+
 /// The closed loop of a position controller (the paper's or the parking
 /// law) with ρ's approach metrics; `lyapunov` is its Lyapunov function, traced
 /// and returned at every kept sample. Returns the safety layer too, whose
@@ -626,32 +664,25 @@ pub fn run_observed_until(
         } => {
             let controller =
                 VelocityController::with_model(model, gains, alpha_m, target, &run.initial)?;
-            let (trajectory, metrics) = match simulation.precision {
-                Precision::F64 => velocity_loop(
+            let (trajectory, metrics) = in_precision!(
+                simulation.precision,
+                velocity_loop(
                     run,
-                    controller,
-                    target,
-                    with_traces,
-                    (&mut extremes, &mut traces),
-                    &mut observe,
-                    stop,
-                )?,
-                Precision::F32 => velocity_loop(
-                    run,
-                    SinglePrecision::new(VelocityController::with_model(
+                    f64: controller,
+                    f32: VelocityController::with_model(
                         model.cast::<f32>(),
                         gains.cast(),
                         alpha_m as f32,
                         target.cast(),
                         &run.initial.map(|value| value as f32),
-                    )?),
+                    )?,
                     target,
                     with_traces,
                     (&mut extremes, &mut traces),
                     &mut observe,
-                    stop,
-                )?,
-            };
+                    stop
+                )
+            );
             (
                 trajectory,
                 None,
@@ -679,26 +710,19 @@ pub fn run_observed_until(
             )?
             .with_torque_limit(torque_limit)?;
             // In f32 the gain designed in f64 is applied in f32.
-            let (trajectory, metrics) = match simulation.precision {
-                Precision::F64 => velocity_loop(
+            let (trajectory, metrics) = in_precision!(
+                simulation.precision,
+                velocity_loop(
                     run,
-                    controller,
+                    f64: controller,
+                    f32: controller.cast::<f32>(),
                     target,
                     with_traces,
                     (&mut extremes, &mut traces),
                     &mut observe,
-                    stop,
-                )?,
-                Precision::F32 => velocity_loop(
-                    run,
-                    SinglePrecision::new(controller.cast::<f32>()),
-                    target,
-                    with_traces,
-                    (&mut extremes, &mut traces),
-                    &mut observe,
-                    stop,
-                )?,
-            };
+                    stop
+                )
+            );
             (
                 trajectory,
                 None,
@@ -715,37 +739,23 @@ pub fn run_observed_until(
             // V of (65) depends on the gains and the state only: it is
             // evaluated in f64 whatever the controller's precision.
             let potential = controller.clone();
-            let (trajectory, lyapunov, statistics) = match simulation.precision {
-                Precision::F64 => {
-                    let (trajectory, lyapunov, safe) = position_loop(
-                        run,
-                        controller,
-                        |x| potential.lyapunov(x),
-                        with_traces,
-                        (&mut extremes, &mut traces, &mut approach),
-                        &mut observe,
-                        stop,
-                    )?;
-                    (trajectory, lyapunov, safe.controller().statistics())
-                }
-                Precision::F32 => {
-                    let single = PositionController::with_model(
+            let (trajectory, lyapunov, statistics) = in_precision!(
+                simulation.precision,
+                position_loop(
+                    run,
+                    f64: controller,
+                    f32: PositionController::with_model(
                         model.cast::<f32>(),
                         gains.cast(),
                         alpha_max as f32,
-                    )?;
-                    let (trajectory, lyapunov, safe) = position_loop(
-                        run,
-                        SinglePrecision::new(single),
-                        |x| potential.lyapunov(x),
-                        with_traces,
-                        (&mut extremes, &mut traces, &mut approach),
-                        &mut observe,
-                        stop,
-                    )?;
-                    (trajectory, lyapunov, safe.controller().inner().statistics())
-                }
-            };
+                    )?,
+                    |x| potential.lyapunov(x),
+                    with_traces,
+                    (&mut extremes, &mut traces, &mut approach),
+                    &mut observe,
+                    stop
+                ) => |computed| computed.statistics()
+            );
             let PositionStatistics {
                 updates,
                 holds,
@@ -790,49 +800,23 @@ pub fn run_observed_until(
             // W depends on the gains and the state only: it is evaluated in
             // f64 whatever the controller's precision.
             let potential = controller.clone();
-            let (trajectory, lyapunov, statistics, offset) = match simulation.precision {
-                Precision::F64 => {
-                    let (trajectory, lyapunov, safe) = position_loop(
-                        run,
-                        controller,
-                        |x| potential.lyapunov(x),
-                        with_traces,
-                        (&mut extremes, &mut traces, &mut approach),
-                        &mut observe,
-                        stop,
-                    )?;
-                    let inner = safe.controller();
-                    (
-                        trajectory,
-                        lyapunov,
-                        inner.statistics(),
-                        inner.acceleration_offset(),
-                    )
-                }
-                Precision::F32 => {
-                    let single = ParkingController::with_model(
+            let (trajectory, lyapunov, (statistics, offset)) = in_precision!(
+                simulation.precision,
+                position_loop(
+                    run,
+                    f64: controller,
+                    f32: ParkingController::with_model(
                         model.cast::<f32>(),
                         gains.cast(),
                         alpha_max as f32,
-                    )?;
-                    let (trajectory, lyapunov, safe) = position_loop(
-                        run,
-                        SinglePrecision::new(single),
-                        |x| potential.lyapunov(x),
-                        with_traces,
-                        (&mut extremes, &mut traces, &mut approach),
-                        &mut observe,
-                        stop,
-                    )?;
-                    let inner = safe.controller().inner();
-                    (
-                        trajectory,
-                        lyapunov,
-                        inner.statistics(),
-                        f64::from(inner.acceleration_offset()),
-                    )
-                }
-            };
+                    )?,
+                    |x| potential.lyapunov(x),
+                    with_traces,
+                    (&mut extremes, &mut traces, &mut approach),
+                    &mut observe,
+                    stop
+                ) => |computed| (computed.statistics(), computed.acceleration_offset().to_f64())
+            );
             let ParkingStatistics {
                 updates,
                 saturated,
