@@ -70,19 +70,16 @@ fn track(estimator: &mut dyn Estimator, samples: usize) -> (f64, f64) {
     (worst, yaw_error)
 }
 
-#[test]
-fn both_estimators_track_a_wobbling_robot_on_exact_sensors() {
-    let params = Params::table_i();
-    let mut ekf = Ekf::new(&params, ekf_settings(), &moving_start(), [0, 0]).unwrap();
-    let (ekf_pitch, ekf_yaw) = track(&mut ekf, 5000);
-    let settings = ComplementarySettings {
-        encoders: ENCODERS,
-        ..ComplementarySettings::default()
-    };
-    let mut filter = ComplementaryFilter::new(&params, settings, &moving_start(), [0, 0]).unwrap();
-    let (filter_pitch, filter_yaw) = track(&mut filter, 5000);
+/// The largest pitch errors (rad) of the EKF and the complementary filter
+/// on exact sensors over 5 s, and their final yaw errors (rad), are within
+/// the bounds both estimators meet in either precision.
+fn assert_both_track(
+    precision: &str,
+    (ekf_pitch, ekf_yaw): (f64, f64),
+    (filter_pitch, filter_yaw): (f64, f64),
+) {
     println!(
-        "exact sensors, 5 s: EKF max pitch error {:.4}°, yaw error {:.2e} rad; complementary {:.4}°, {:.2e} rad",
+        "{precision}, exact sensors, 5 s: EKF max pitch error {:.4}°, yaw error {:.2e} rad; complementary {:.4}°, {:.2e} rad",
         ekf_pitch.to_degrees(),
         ekf_yaw,
         filter_pitch.to_degrees(),
@@ -96,6 +93,20 @@ fn both_estimators_track_a_wobbling_robot_on_exact_sensors() {
     );
     // Odometry: one count of 1024 at R = 0.25 m and b = 0.3 m is 4.6e-3 rad of yaw.
     assert!(ekf_yaw.abs() < 0.01 && filter_yaw.abs() < 0.01);
+}
+
+#[test]
+fn both_estimators_track_a_wobbling_robot_on_exact_sensors() {
+    let params = Params::table_i();
+    let mut ekf = Ekf::new(&params, ekf_settings(), &moving_start(), [0, 0]).unwrap();
+    let (ekf_pitch, ekf_yaw) = track(&mut ekf, 5000);
+    let settings = ComplementarySettings {
+        encoders: ENCODERS,
+        ..ComplementarySettings::default()
+    };
+    let mut filter = ComplementaryFilter::new(&params, settings, &moving_start(), [0, 0]).unwrap();
+    let (filter_pitch, filter_yaw) = track(&mut filter, 5000);
+    assert_both_track("f64", (ekf_pitch, ekf_yaw), (filter_pitch, filter_yaw));
     // The covariance stayed symmetric and positive definite.
     let p = ekf.covariance();
     assert_eq!(*p, p.transpose());
@@ -247,21 +258,8 @@ fn both_estimators_in_f32_track_as_in_f64_and_the_f32_covariance_stays_symmetric
         ComplementaryFilter::new(&params.cast::<f32>(), settings, &start, [0, 0]).unwrap(),
     );
     let (filter_pitch, filter_yaw) = track(&mut filter, 5000);
-    println!(
-        "f32, exact sensors, 5 s: EKF max pitch error {:.4}°, yaw error {:.2e} rad; complementary {:.4}°, {:.2e} rad",
-        ekf_pitch.to_degrees(),
-        ekf_yaw,
-        filter_pitch.to_degrees(),
-        filter_yaw
-    );
     // The bounds of the f64 test above.
-    assert!(ekf_pitch.to_degrees() < 0.2, "{}", ekf_pitch.to_degrees());
-    assert!(
-        filter_pitch.to_degrees() < 3.0,
-        "{}",
-        filter_pitch.to_degrees()
-    );
-    assert!(ekf_yaw.abs() < 0.01 && filter_yaw.abs() < 0.01);
+    assert_both_track("f32", (ekf_pitch, ekf_yaw), (filter_pitch, filter_yaw));
     let p = ekf.0.covariance();
     assert_eq!(*p, p.transpose());
     let widened: Vec<f64> = p.iter().map(|v| f64::from(*v)).collect();

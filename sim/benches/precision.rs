@@ -15,7 +15,9 @@ use wip_control::position::PositionController;
 use wip_control::safety::{SafetyLayer, SafetyLimits};
 use wip_control::velocity::VelocityController;
 use wip_dynamics::{Model, State};
-use wip_sim::scenario::{fig3, fig7, ControllerSpec, LQR_PITCH_LIMIT};
+use wip_sim::scenario::LQR_PITCH_LIMIT;
+
+mod common;
 
 /// Benchmarks `update` of an f64 controller and of its f32 twin at `state`.
 fn pair<A: SampledController<f64>, B: SampledController<f32>>(
@@ -45,24 +47,15 @@ fn pair<A: SampledController<f64>, B: SampledController<f32>>(
 }
 
 fn precision(c: &mut Criterion) {
-    let fig3 = fig3().runs.remove(1);
-    let fig7 = fig7().runs.remove(0);
-    let ControllerSpec::Velocity {
-        gains,
+    let common::Setups {
+        fig3,
+        fig7,
+        velocity_gains: gains,
         alpha_m,
         target,
-    } = fig3.controller
-    else {
-        unreachable!("fig3 is a velocity run")
-    };
-    let ControllerSpec::Position {
-        gains: position_gains,
+        position_gains,
         alpha_max,
-        ..
-    } = fig7.controller
-    else {
-        unreachable!("fig7 is a position run")
-    };
+    } = common::setups();
     let model = Model::new(&fig3.simulation.params.paper()).unwrap();
     let model7 = Model::new(&fig7.simulation.params.paper()).unwrap();
     let (x3, x7) = (fig3.initial, fig7.initial);

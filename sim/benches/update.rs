@@ -14,27 +14,20 @@ use wip_control::position::PositionController;
 use wip_control::safety::{SafetyLayer, SafetyLimits};
 use wip_control::velocity::VelocityController;
 use wip_dynamics::general;
-use wip_sim::scenario::{fig3, fig7, ControllerSpec, LQR_PITCH_LIMIT};
+use wip_sim::scenario::LQR_PITCH_LIMIT;
+
+mod common;
 
 fn update(c: &mut Criterion) {
-    let fig3 = fig3().runs.remove(1);
-    let fig7 = fig7().runs.remove(0);
-    let ControllerSpec::Velocity {
-        gains,
+    let common::Setups {
+        fig3,
+        fig7,
+        velocity_gains: gains,
         alpha_m,
         target,
-    } = fig3.controller
-    else {
-        unreachable!("fig3 is a velocity run")
-    };
-    let ControllerSpec::Position {
-        gains: position_gains,
+        position_gains,
         alpha_max,
-        ..
-    } = fig7.controller
-    else {
-        unreachable!("fig7 is a position run")
-    };
+    } = common::setups();
     let mut velocity = VelocityController::new(
         fig3.simulation.params.paper(),
         gains,
