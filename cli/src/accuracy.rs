@@ -29,6 +29,7 @@ use std::path::{Path, PathBuf};
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
+use wip_dynamics::real::convert;
 use wip_dynamics::{state, AnyModel, Dynamics, ImuMount, Motor, Real, State, Torques};
 use wip_sim::robot::{robot_from_toml, Drive, Robot};
 
@@ -87,16 +88,18 @@ struct Sample<T: Real> {
     equilibrium: State<T>,
 }
 
-impl Sample<f64> {
+impl<T: Real> Sample<T> {
+    /// The sample in another precision: rounded to nearest into f32, exact
+    /// back into f64.
     fn cast<U: Real>(&self) -> Sample<U> {
-        let c = |m: &Torques<f64>| m.map(U::constant);
+        let c = |m: &Torques<T>| m.map(convert);
         Sample {
-            state: self.state.map(U::constant),
+            state: self.state.map(convert),
             torques: c(&self.torques),
             w: c(&self.w),
             v: c(&self.v),
             voltages: c(&self.voltages),
-            equilibrium: self.equilibrium.map(U::constant),
+            equilibrium: self.equilibrium.map(convert),
         }
     }
 }
@@ -278,7 +281,7 @@ pub fn measure(states: usize, seed: u64) -> Result<Vec<FunctionAccuracy>, String
         for _ in 0..states {
             let drawn = sample(&mut generator, &robot, motor.supply_voltage);
             let s32 = drawn.cast::<f32>();
-            let s64 = s32.cast_back();
+            let s64 = s32.cast::<f64>();
             rows[0].push((
                 evaluate(&single, &mount32, &motor32, &s32)?,
                 evaluate(&reference_rounded, &mount64, &motor64, &s64)?,
@@ -289,7 +292,13 @@ pub fn measure(states: usize, seed: u64) -> Result<Vec<FunctionAccuracy>, String
             ));
             states_used.push(s64);
         }
-        for (route, name) in rows.iter().zip(["f32 precompute", "f64 precompute"]) {
+        // Each route's reference parameters: the rounded ones for the f32
+        // precompute, those given for the f64 precompute.
+        let routes = [
+            ("f32 precompute", rounded_params.cast::<f64>()),
+            ("f64 precompute", robot.params),
+        ];
+        for (route, (name, params)) in rows.iter().zip(routes) {
             for (function, (function_name, count)) in FUNCTIONS.iter().enumerate() {
                 results.push(summarize(
                     route,
@@ -314,11 +323,6 @@ pub fn measure(states: usize, seed: u64) -> Result<Vec<FunctionAccuracy>, String
                     },
                 )?);
                 let last = results.len() - 1;
-                let params = if name == "f32 precompute" {
-                    rounded_params.cast::<f64>()
-                } else {
-                    robot.params
-                };
                 results[last].sensitivity_epsilon = sensitivity(
                     &results[last],
                     function,
@@ -393,20 +397,6 @@ fn sensitivity(
         largest = largest.max(change);
     }
     Ok(largest)
-}
-
-impl Sample<f32> {
-    fn cast_back(&self) -> Sample<f64> {
-        let c = |m: &Torques<f32>| m.map(f64::from);
-        Sample {
-            state: self.state.map(f64::from),
-            torques: c(&self.torques),
-            w: c(&self.w),
-            v: c(&self.v),
-            voltages: c(&self.voltages),
-            equilibrium: self.equilibrium.map(f64::from),
-        }
-    }
 }
 
 /// One function's errors over the sample.

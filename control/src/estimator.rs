@@ -217,7 +217,7 @@ impl<T: Real> Odometry<T> {
         // The wheels turn by the relative angle plus the body's pitch change.
         let pitch_change = pitch - self.pitch;
         let distance = self.radius * (T::constant(0.5) * (right + left) + pitch_change);
-        let (sin, cos) = crate::math::sin_cos(T::constant(0.5) * (self.heading + heading));
+        let (sin, cos) = (T::constant(0.5) * (self.heading + heading)).sin_cos();
         self.x += distance * cos;
         self.y += distance * sin;
         self.heading = heading;
@@ -243,7 +243,7 @@ pub fn speed_and_yaw_rate<T: Real>(params: &Params<T>, rates: [T; 2], pitch_rate
 /// (−g sin α, 0, g cos α), so α = atan2(−f_x, f_z).
 #[must_use]
 pub fn accelerometer_tilt<T: Real>(reading: &ImuReading<T>) -> T {
-    crate::math::atan2(-reading.specific_force[0], reading.specific_force[2])
+    (-reading.specific_force[0]).atan2(reading.specific_force[2])
 }
 
 pub(crate) fn check_estimate<T: Real>(estimate: &Estimate<T>) -> Result<(), EstimateError> {

@@ -18,6 +18,11 @@
 //! - [`ekf`]: an extended Kalman filter on the emitted dynamics and IMU model.
 //! - [`safety`]: the safety layer every controller runs behind: torque
 //!   saturation per wheel, a latched tilt trip, and counts.
+//!
+//! Every controller and estimator is generic over `wip_dynamics::Real` (f64 by
+//! default, or f32). Their float functions (`sqrt`, `exp`, `sin_cos`, …) are
+//! nalgebra's `RealField` methods: std's with the `std` feature, so that the
+//! simulator reproduces earlier runs bit for bit, and libm's without it.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 // Range checks are written `!(x < limit)` on purpose: they reject NaN too.
@@ -29,7 +34,6 @@ pub mod ekf;
 pub mod estimator;
 pub mod lqr;
 pub mod lqr_velocity;
-mod math;
 pub mod parking;
 pub mod position;
 pub mod safety;

@@ -364,10 +364,7 @@ impl<T: Real> LqrVelocityController<T> {
         let c = convert::<T, U>;
         LqrVelocityController {
             gain: self.gain.map(c),
-            target: crate::velocity::VelocityTarget {
-                speed: c(self.target.speed),
-                heading: c(self.target.heading),
-            },
+            target: self.target.cast(),
             acceleration_limit: c(self.acceleration_limit),
             jerk_limit: c(self.jerk_limit),
             feedforward_pitch: c(self.feedforward_pitch),
@@ -394,7 +391,7 @@ impl<T: Real> LqrVelocityController<T> {
         let previous = self.acceleration_reference;
         let ahead = remaining - previous * period;
         let wanted = if ahead * remaining > T::constant(0.0) {
-            let braking = crate::math::sqrt(T::constant(2.0) * self.jerk_limit * ahead.abs());
+            let braking = (T::constant(2.0) * self.jerk_limit * ahead.abs()).sqrt();
             braking.min(self.acceleration_limit).copysign(remaining)
         } else {
             T::constant(0.0)

@@ -134,7 +134,6 @@ use crate::controller::{
     check_measurement, check_period, non_negative, pitch_limit, positive, ControlError,
     ControlOutput, SampledController,
 };
-use crate::math;
 use crate::position::pitch_for_acceleration;
 
 /// The gains of the parking law; units on every field.
@@ -255,7 +254,7 @@ impl<T: Real> ParkingGains<T> {
         positive("pitch_filter", self.pitch_filter)?;
         // The filter feeds the lower level, so it must be slower than it: at
         // most the lower level's natural frequency √k_a.
-        if self.pitch_filter > math::sqrt(self.k_a) {
+        if self.pitch_filter > self.k_a.sqrt() {
             return Err(ControlError::InvalidSetting {
                 name: "pitch_filter",
                 value: self.pitch_filter.to_f64(),
@@ -279,7 +278,7 @@ impl<T: Real> ParkingGains<T> {
 /// O in the robot's frame: (d, l), d along the heading and l across it (P1).
 #[must_use]
 pub fn body_frame<T: Real>(state: &State<T>) -> (T, T) {
-    let (sin_theta, cos_theta) = math::sin_cos(state[state::YAW]);
+    let (sin_theta, cos_theta) = state[state::YAW].sin_cos();
     let (x, y) = (state[state::X_O], state[state::Y_O]);
     (x * cos_theta + y * sin_theta, x * sin_theta - y * cos_theta)
 }
@@ -405,7 +404,7 @@ impl<T: Real, M: Dynamics<T>> ParkingController<M, T> {
         let (along, across) = body_frame(state);
         let yaw_rate = state[state::YAW_RATE];
         let scaled = g.approach_rate * along / g.max_speed;
-        let root = math::sqrt(T::constant(1.0) + scaled * scaled);
+        let root = (T::constant(1.0) + scaled * scaled).sqrt();
         let along_rate = speed - yaw_rate * across; // (P1)
         let across_rate = yaw_rate * along; // (P1)
                                             // s(d) and s′(d) = k_ρ / (1 + (k_ρ d / v_max)²)^(3/2).
@@ -423,7 +422,7 @@ impl<T: Real, M: Dynamics<T>> ParkingController<M, T> {
             * (along * along - across * across + g.fade_radius * g.fade_radius)
             / (denominator * denominator);
         let pull = T::constant(1.0)
-            / math::sqrt(T::constant(1.0) + squared / (g.distance_scale * g.distance_scale));
+            / (T::constant(1.0) + squared / (g.distance_scale * g.distance_scale)).sqrt();
         References {
             speed: reference_speed,
             speed_derivative: -slope * along_rate,
@@ -444,9 +443,7 @@ impl<T: Real, M: Dynamics<T>> ParkingController<M, T> {
         let scale = g.distance_scale * g.distance_scale;
         let speed_error = state[state::SPEED] - r.speed;
         let yaw_error = state[state::YAW_RATE] - r.yaw_rate;
-        g.distance_weight
-            * scale
-            * (math::sqrt(T::constant(1.0) + squared / scale) - T::constant(1.0))
+        g.distance_weight * scale * ((T::constant(1.0) + squared / scale).sqrt() - T::constant(1.0))
             + speed_error * speed_error / T::constant(2.0)
             + yaw_error * yaw_error / T::constant(2.0)
     }
@@ -476,7 +473,7 @@ impl<T: Real, M: Dynamics<T>> SampledController<T> for ParkingController<M, T> {
         let (g15, g16) = self.model.g1_pitch_and_speed(pitch);
         let pitch_speed = g16 / g15 * pitch_rate;
         let speed = state[state::SPEED] - pitch_speed + self.filtered_pitch_speed;
-        let blend = T::constant(1.0) - math::exp(-g.speed_filter * period);
+        let blend = T::constant(1.0) - (-g.speed_filter * period).exp();
         self.filtered_pitch_speed += blend * (pitch_speed - self.filtered_pitch_speed);
         let r = self.references(state, speed);
         let speed_error = speed - r.speed;
@@ -528,7 +525,7 @@ impl<T: Real, M: Dynamics<T>> SampledController<T> for ParkingController<M, T> {
         // e(t) = (e₀ + (ė₀ + ω_s e₀) t) e^(−ω_s t).
         let error = smoothed - self.pitch_reference;
         let slope = smoothed_rate + omega * error;
-        let decay = math::exp(-omega * period);
+        let decay = (-omega * period).exp();
         self.smoothed_pitch = Some((
             self.pitch_reference + (error + slope * period) * decay,
             (smoothed_rate - omega * slope * period) * decay,

@@ -10,7 +10,6 @@ use crate::controller::{
     check_measurement, check_period, non_negative, pitch_limit, positive, ControlError,
     ControlOutput, SampledController,
 };
-use crate::math;
 
 /// The gains of (62), (63), (74) and (79), and the pitch-rate threshold ε.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -47,9 +46,7 @@ impl<T: Real> PositionGains<T> {
             epsilon: convert(self.epsilon),
         }
     }
-}
 
-impl<T: Real> PositionGains<T> {
     /// Table II's gains (k_a = 828.42, k_av = 46.05, k_w = 0.2, nominal
     /// k_v = 0.6, ε = 0.001 rad/s) with the k_Σ and σ of (74), which the paper
     /// leaves open.
@@ -125,9 +122,9 @@ pub fn largest_feasible_k_sigma_for<T: Real, M: Dynamics<T>>(
 /// ρ̇ = v cos(θ − φ) and φ̇ = v sin(θ − φ)/ρ as in (60). φ = 0 at ρ = 0.
 #[must_use]
 pub fn polar<T: Real>(state: &State<T>) -> (T, T) {
-    let rho = math::hypot(state[state::X_O], state[state::Y_O]);
+    let rho = state[state::X_O].hypot(state[state::Y_O]);
     let phi = if rho > T::constant(0.0) {
-        math::atan2(state[state::Y_O], state[state::X_O])
+        state[state::Y_O].atan2(state[state::X_O])
     } else {
         T::constant(0.0)
     };
@@ -138,8 +135,8 @@ pub fn polar<T: Real>(state: &State<T>) -> (T, T) {
 /// cos(θ − φ) = (x_o cos θ + y_o sin θ)/ρ and sin(θ − φ) = (x_o sin θ − y_o cos θ)/ρ.
 fn relative_heading<T: Real>(state: &State<T>) -> (T, T, T) {
     let (x, y) = (state[state::X_O], state[state::Y_O]);
-    let rho = math::sqrt(x * x + y * y);
-    let (sin_theta, cos_theta) = math::sin_cos(state[state::YAW]);
+    let rho = (x * x + y * y).sqrt();
+    let (sin_theta, cos_theta) = state[state::YAW].sin_cos();
     if rho > T::constant(0.0) {
         (
             rho,

@@ -10,7 +10,6 @@ use crate::controller::{
     check_measurement, check_period, finite, non_negative, pitch_limit, positive, ControlError,
     ControlOutput, SampledController,
 };
-use crate::math;
 
 /// The gains of (50) and (54) and the slowdown factor of Section V-B.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -47,9 +46,7 @@ impl<T: Real> VelocityGains<T> {
             k_hat: convert(self.k_hat),
         }
     }
-}
 
-impl<T: Real> VelocityGains<T> {
     /// The gains of Table I for the pitch limit α_m (rad): k_q = 100,
     /// k_qv = 5 (the OCR prints the first row as "k_av"), k_a = 1000, k_av = 50,
     /// k_r = 20, k_v = 10/α_m⁴, k̂ = 100.
@@ -61,7 +58,7 @@ impl<T: Real> VelocityGains<T> {
             k_a: T::constant(1000.0),
             k_av: T::constant(50.0),
             k_r: T::constant(20.0),
-            k_v: T::constant(10.0) / math::powi(pitch_limit, 4),
+            k_v: T::constant(10.0) / pitch_limit.powi(4),
             k_hat: T::constant(100.0),
         }
     }
@@ -212,7 +209,7 @@ impl<T: Real, M: Dynamics<T>> VelocityController<M, T> {
         let barrier = self.pitch_limit * self.pitch_limit - pitch_reference * pitch_reference;
         let rate = -g.k_r * slope * pitch_reference
             - g.k_v * barrier * barrier * (settled_speed - self.target.speed) * slope;
-        math::exp(-g.k_hat * pitch_rate.abs()) * rate
+        (-g.k_hat * pitch_rate.abs()).exp() * rate
     }
 
     /// Advances α_r over `period` by RK4 with the measured v_ss and α̇ held, in
@@ -221,7 +218,7 @@ impl<T: Real, M: Dynamics<T>> VelocityController<M, T> {
     /// barrier of (51)) is halved, at most [`MAX_HALVINGS`] times, and
     /// dropped if it still would.
     fn advance_reference(&mut self, settled_speed: T, pitch_rate: T, period: T) {
-        let substeps = (math::ceil(period / T::constant(REFERENCE_SUBSTEP)).to_f64() as usize)
+        let substeps = ((period / T::constant(REFERENCE_SUBSTEP)).ceil().to_f64() as usize)
             .clamp(1, MAX_REFERENCE_SUBSTEPS);
         let h = period / T::constant(substeps as f64);
         let rate = |a: T| self.pitch_reference_rate(a, settled_speed, pitch_rate);

@@ -97,6 +97,15 @@ impl<T: Real> ImuReading<T> {
         let (w, f) = (self.angular_velocity, self.specific_force);
         [w[0], w[1], w[2], f[0], f[1], f[2]]
     }
+
+    /// The reading in another precision (rounded to nearest into f32).
+    #[must_use]
+    pub fn cast<U: Real>(&self) -> ImuReading<U> {
+        ImuReading {
+            angular_velocity: self.angular_velocity.map(convert),
+            specific_force: self.specific_force.map(convert),
+        }
+    }
 }
 
 /// The state entries of the `imu_derivatives` kernel's first block of

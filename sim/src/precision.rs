@@ -12,7 +12,7 @@ use core::str::FromStr;
 
 use wip_control::controller::{ControlError, ControlOutput, SampledController};
 use wip_control::estimator::{Estimate, EstimateError, Estimator, SensorReading};
-use wip_dynamics::{ImuReading, State, Torques};
+use wip_dynamics::{State, Torques};
 
 /// The float type the controller computes in.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -112,13 +112,9 @@ impl<E: Estimator<f32>> Estimator for SinglePrecisionEstimator<E> {
         applied: &Torques,
         period: f64,
     ) -> Result<Estimate, EstimateError> {
-        let imu = reading.imu.map(|r| ImuReading {
-            angular_velocity: r.angular_velocity.map(|v| v as f32),
-            specific_force: r.specific_force.map(|v| v as f32),
-        });
         let estimate = self.inner.update(
             &SensorReading {
-                imu,
+                imu: reading.imu.map(|r| r.cast()),
                 encoder_counts: reading.encoder_counts,
             },
             &applied.map(|v| v as f32),

@@ -77,8 +77,8 @@ impl Study {
     }
 }
 
-/// The overlay's conditions and, when an estimator runs, the estimator and
-/// the sensors.
+/// The overlay's conditions, the estimator and the sensors when one runs
+/// ([`describe_sensing`]), and the controllers' precision when it is f32.
 fn describe_conditions(study: &Study) -> String {
     let conditions = describe_sensing(study);
     match study.scenario.runs.first() {
