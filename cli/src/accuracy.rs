@@ -49,7 +49,7 @@ const ROBOTS: [(&str, &str); 2] = [
     ("balboa", include_str!("../../robots/balboa.toml")),
 ];
 
-/// The public functions measured, in the order of [`evaluate`]'s outputs,
+/// The public functions measured, in the order of `evaluate`'s outputs,
 /// with each one's number of outputs.
 pub const FUNCTIONS: [(&str, usize); 19] = [
     ("f2", 3),

@@ -82,10 +82,10 @@ pub struct SimulateScenario {
     /// CSV rows per second, in (0, sample_rate] Hz; default the scenario's, at most 200 Hz.
     #[arg(long, value_name = "HZ", value_parser = rate)]
     pub output_rate: Option<f64>,
-    /// A TOML file whose [safety] and [imperfections] tables apply to every run.
+    /// A TOML file whose `[safety]` and `[imperfections]` tables apply to every run.
     #[arg(long, value_name = "FILE")]
     pub imperfections: Option<PathBuf>,
-    /// A TOML file whose [sensors] table describes the IMU and the encoders (default: an MPU-6050 0.3 m above the axle, 1024 counts per revolution).
+    /// A TOML file whose `[sensors]` table describes the IMU and the encoders (default: an MPU-6050 0.3 m above the axle, 1024 counts per revolution).
     #[arg(long, value_name = "FILE")]
     pub sensors: Option<PathBuf>,
     /// What feeds the controller: the true state plus noise (truth), or an estimator on the sensors.
@@ -100,7 +100,7 @@ pub struct SimulateScenario {
     /// With --robot: design the controllers and estimators with J_r = 0 while the plant keeps the robot's rotor.
     #[arg(long, requires = "robot")]
     pub ignore_rotor: bool,
-    /// A gains file (written by `wip tune`): its [velocity], [lqr], [position] and [parking] tables set those controllers' gains in every run.
+    /// A gains file (written by `wip tune`): its `[velocity]`, `[lqr]`, `[position]` and `[parking]` tables set those controllers' gains in every run.
     #[arg(long, value_name = "FILE")]
     pub gains: Option<PathBuf>,
 }
@@ -167,10 +167,10 @@ pub struct Robustness {
     /// Run the k-th of n slices of the trials (1 <= k <= n) and write its rows with a manifest.
     #[arg(long, value_name = "k/n", value_parser = shard)]
     pub shard: Option<Shard>,
-    /// A TOML file whose [safety], [imperfections] and [robustness] tables apply to every trial.
+    /// A TOML file whose `[safety]`, `[imperfections]` and `[robustness]` tables apply to every trial.
     #[arg(long, value_name = "FILE")]
     pub imperfections: Option<PathBuf>,
-    /// A TOML file whose [sensors] table describes the IMU and the encoders of every trial.
+    /// A TOML file whose `[sensors]` table describes the IMU and the encoders of every trial.
     #[arg(long, value_name = "FILE")]
     pub sensors: Option<PathBuf>,
     /// What feeds the controller in every trial (the sensors' noise is seeded per trial).
@@ -185,7 +185,7 @@ pub struct Robustness {
     /// With --robot: design the controllers and estimators with J_r = 0 while the plant keeps the robot's rotor.
     #[arg(long, requires = "robot")]
     pub ignore_rotor: bool,
-    /// A gains file (written by `wip tune`): its [velocity], [lqr], [position] and [parking] tables set those controllers' gains in every run.
+    /// A gains file (written by `wip tune`): its `[velocity]`, `[lqr]`, `[position]` and `[parking]` tables set those controllers' gains in every run.
     #[arg(long, value_name = "FILE")]
     pub gains: Option<PathBuf>,
     /// Run the figure under each imperfection of cli/scenarios/realistic.toml alone, then all together, and write effects.csv, .json and .png.
@@ -236,10 +236,10 @@ pub struct Tune {
     /// Trials per setup of the report's fresh seed (tuned against default), from 1 to 100000.
     #[arg(long, value_name = "T", default_value_t = 500, value_parser = whole::<1, 100_000>)]
     pub report_trials: usize,
-    /// A TOML file whose [safety], [imperfections] and [robustness] tables apply to every trial.
+    /// A TOML file whose `[safety]`, `[imperfections]` and `[robustness]` tables apply to every trial.
     #[arg(long, value_name = "FILE")]
     pub imperfections: Option<PathBuf>,
-    /// A TOML file whose [bounds] table names the gains to tune, each `gain = [low, high]`.
+    /// A TOML file whose `[bounds]` table names the gains to tune, each `gain = [low, high]`.
     #[arg(long, value_name = "FILE")]
     pub bounds: Option<PathBuf>,
     /// A robot file (robots/*.toml): every trial on that robot's parameters, drive and IMU mount.

@@ -181,8 +181,8 @@ impl<T: Real, M: Dynamics<T>> VelocityController<M, T> {
     }
 
     /// v_ss: the heading speed the vehicle settles to once the pitch rate is
-    /// zero. By (46), z₇ = g₁[5] v − g₁[6] α̇ does not depend on w₂, so when
-    /// α̇ → 0 at the present pitch, v → z₇ / g₁[5] = v − (g₁[6]/g₁[5]) α̇.
+    /// zero. By (46), z₇ = g₁\[5\] v − g₁\[6\] α̇ does not depend on w₂, so when
+    /// α̇ → 0 at the present pitch, v → z₇ / g₁\[5\] = v − (g₁\[6\]/g₁\[5\]) α̇.
     #[must_use]
     pub fn settled_speed(&self, state: &State<T>) -> T {
         let (g1_pitch, g1_speed) = self.model.g1_pitch_and_speed(state[state::PITCH]);

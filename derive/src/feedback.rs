@@ -1,7 +1,7 @@
 //! The partial feedback linearization's helper expressions that the controllers
 //! need, derived from the model (paper model, Sections III–V).
 //!
-//! - g₁[5], g₁[6] of (26)–(27): the pitch and speed accelerations per unit v₁
+//! - g₁\[5\], g₁\[6\] of (26)–(27): the pitch and speed accelerations per unit v₁
 //!   after the feedback (23).
 //! - The inverse feedback maps: (w₁, w₂) → (v₁, v₂) of (33)–(34) and
 //!   (v₁, v₂) → (τ_r, τ_l) of (23).
@@ -19,9 +19,9 @@ use crate::variables::{Var, ALPHA_DOT, B, R, V_1, V_2, W_1, W_2};
 /// The helper expressions of the feedback linearization.
 #[derive(Clone, Debug)]
 pub struct Feedback {
-    /// g₁[5] of (26), after the feedback (23).
+    /// g₁\[5\] of (26), after the feedback (23).
     pub g1_5: Expr,
-    /// g₁[6] of (27), after the feedback (23).
+    /// g₁\[6\] of (27), after the feedback (23).
     pub g1_6: Expr,
     /// v₁ as a function of the state and w₂, from (34).
     pub v1_of_w: Expr,

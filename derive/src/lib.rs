@@ -14,7 +14,7 @@
 //!   types ([`evaluation::Instruction`], [`evaluation::Slot`]), for the code generator.
 //! - [`model`]: kinematics, energies, Euler–Lagrange, constraints, the reduction
 //!   (11) and the input-affine form (13) ([`model::derive`]).
-//! - [`feedback`]: g₁[5], g₁[6] of (26)–(27), the inverse feedback maps of (23),
+//! - [`feedback`]: g₁\[5\], g₁\[6\] of (26)–(27), the inverse feedback maps of (23),
 //!   (33)–(34) and f_ss of (61), with an exact proof that they linearize.
 //! - [`lie`]: Jacobians, Lie derivatives and Lie brackets of vector fields.
 //! - [`proofs`]: exact identities: `A S = 0`, energy balance.

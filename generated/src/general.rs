@@ -3,15 +3,15 @@
 //! rotor (axial inertia J_r, fixed in the body along the axle) drives the
 //! wheel through a gear of ratio N; the paper model is c_x = I_xz = J_r = 0,
 //! N = 1. The rotor turns at α̇ + N (φ̇ − α̇), so it adds N² J_r to the wheels'
-//! inertia and also couples the pitch to the wheels: g₁[5] gains 2 J_r N and
-//! g₁[6] gains −2 R J_r (1 − N) (VERIFICATION.md, `general.V.*`). The input
+//! inertia and also couples the pitch to the wheels: g₁\[5\] gains 2 J_r N and
+//! g₁\[6\] gains −2 R J_r (1 − N) (VERIFICATION.md, `general.V.*`). The input
 //! is still the torque at the wheel, so E of (6) is unchanged.
 //!
 //! The same functions as the crate root, derived and verified the same way
 //! (`general.*` in VERIFICATION.md). What changes: with c_x ≠ 0 the body
 //! balances at the pitch [`upright_pitch`] (tan α = −c_x/c_z), not at
 //! α = 0; the feedback (23) and the maps (33)–(34) still linearize θ and α
-//! exactly (g₁ and g₂ keep the form (24)–(25)), but g₁[5] and g₁[6] gain
+//! exactly (g₁ and g₂ keep the form (24)–(25)), but g₁\[5\] and g₁\[6\] gain
 //! terms in c_x sin α and I_xz, and f_ss (61) is no longer odd in α nor zero
 //! at α = 0 (it is zero at the upright pitch), so the controllers' use of
 //! f_ss(0) = 0 does not carry over unchanged.

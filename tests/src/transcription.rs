@@ -5,11 +5,11 @@
 //! it against the generated code, so the corrections are checked too.
 //!
 //! Corrections to the printed text (OCR reading in brackets):
-//! - (83) g₁[5]: the printed "2M_wR² + 2M_wR²" is "2M_wR² + 2I_wa", as in (26) and (84).
-//! - (83) g₁[6]: the entry carries a minus sign, as in (27) and (84).
-//! - (83) g₁[7]: the garbled "Rω/G_α" is Rb/G_α, the negative of (84).
-//! - (87) f₂[1]: the gravity term is divided by D_α like the other two.
-//! - (88) f₂[2]: the text lacks the pitch-rate term
+//! - (83) g₁\[5\]: the printed "2M_wR² + 2M_wR²" is "2M_wR² + 2I_wa", as in (26) and (84).
+//! - (83) g₁\[6\]: the entry carries a minus sign, as in (27) and (84).
+//! - (83) g₁\[7\]: the garbled "Rω/G_α" is Rb/G_α, the negative of (84).
+//! - (87) f₂\[1\]: the gravity term is divided by D_α like the other two.
+//! - (88) f₂\[2\]: the text lacks the pitch-rate term
 //!   −(M_b R² c_z I_yy + M_b² R² c_z³) sin α α̇² / D_α.
 
 use wip_dynamics::{Params, State};

@@ -1,7 +1,7 @@
 //! The general model (c_x ≠ 0, I_xz ≠ 0, geared rotors J_r, N): which claims
 //! of Sections III–VI still hold. The same exact checks run on it; the
 //! transcriptions of the paper-model expressions (26)–(27) are left out, since
-//! the general g₁[5] and g₁[6] gain the terms −M_b R c_x sin α + 2 J_r N and
+//! the general g₁\[5\] and g₁\[6\] gain the terms −M_b R c_x sin α + 2 J_r N and
 //! M_b R (R c_x sin α − c_x²) − 2 R J_r (1 − N).
 
 use wip_derive::feedback::{derive_feedback, Feedback};
@@ -80,8 +80,8 @@ pub fn quadratic_in_u(e: &Expr) -> Result<Option<[Expr; 3]>, AlgebraError> {
     Ok(rest.is_zero().then_some([q2, q1, q0]))
 }
 
-/// The corrected sign claims of Section V for the general model: g₁[5] and
-/// g₁[6] gain −M_b R c_x sin α and −M_b R² c_x sin α + M_b R c_x², so the
+/// The corrected sign claims of Section V for the general model: g₁\[5\] and
+/// g₁\[6\] gain −M_b R c_x sin α and −M_b R² c_x sin α + M_b R c_x², so the
 /// paper's conditions on c_z alone no longer decide their signs. Each check
 /// proves that (1 + u²) times the expression is the stated quadratic in u; a
 /// quadratic q₂u² + q₁u + q₀ with q₀, q₂ > 0 is positive for every u > 0 when

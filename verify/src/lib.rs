@@ -8,7 +8,7 @@
 //!   relative degrees.
 //! - [`section4`]: (32)–(45): the feedback to (w₁, w₂), the coordinates φ_i,
 //!   z = T(x) and the Jacobian's determinant, the transformed dynamics.
-//! - [`section5`]: (46)–(49), (55), (56), (61), the signs of g₁[5], g₁[6].
+//! - [`section5`]: (46)–(49), (55), (56), (61), the signs of g₁\[5\], g₁\[6\].
 //! - [`controllers`]: (50)–(79): the lower-level laws, the Lyapunov algebra of
 //!   the velocity controller, the polar kinematics and Propositions 1 and 2.
 //! - [`general`]: the Section III–IV checks on the general model (c_x, I_xz).

@@ -38,21 +38,21 @@ pub const EQ_80_D_ALPHA: &str = "M_b^2*cos(alpha)^2*c_z^2*R^2 + ((-M_b^2 - 2*M_w
 /// (81): G_α. The OCR puts the equation number inside the formula; dropped.
 pub const EQ_81_G_ALPHA: &str = "(-M_b*c_z^2 + I_zz - I_xx)*R^2*cos(alpha)^2 + (M_b*c_z^2 + I_xx + 2*I_wd + 2*b^2*M_w)*R^2 + 2*b^2*I_wa";
 
-/// (83): g₁[5] over D_α, as printed ("2M_wR² + 2M_wR²" is printed twice).
+/// (83): g₁\[5\] over D_α, as printed ("2M_wR² + 2M_wR²" is printed twice).
 pub const EQ_83_G1_5_NUMERATOR: &str = "M_b*R^2 + 2*M_w*R^2 + 2*M_w*R^2 + M_b*cos(alpha)*c_z*R";
-/// (83): g₁[6] over D_α, as printed (no leading minus sign).
+/// (83): g₁\[6\] over D_α, as printed (no leading minus sign).
 pub const EQ_83_G1_6_NUMERATOR: &str = "R*(M_b*cos(alpha)*c_z*R + I_yy + M_b*c_z^2)";
-/// (83): g₁[7] over G_α. The OCR reads "Rω", which is no symbol of the model;
+/// (83): g₁\[7\] over G_α. The OCR reads "Rω", which is no symbol of the model;
 /// the reading transcribed beside it is "Rb".
 pub const EQ_83_G1_7_NUMERATOR_OCR: &str = "R*omega";
-/// The reading of (83) g₁[7]'s numerator.
+/// The reading of (83) g₁\[7\]'s numerator.
 pub const EQ_83_G1_7_NUMERATOR_READING: &str = "R*b";
 
-/// (84): g₂[5] over D_α.
+/// (84): g₂\[5\] over D_α.
 pub const EQ_84_G2_5_NUMERATOR: &str = "M_b*R^2 + 2*M_w*R^2 + 2*I_wa + M_b*cos(alpha)*c_z*R";
-/// (84): g₂[6] over D_α.
+/// (84): g₂\[6\] over D_α.
 pub const EQ_84_G2_6_NUMERATOR: &str = "-R*(M_b*cos(alpha)*c_z*R + I_yy + M_b*c_z^2)";
-/// (84): g₂[7] over G_α.
+/// (84): g₂\[7\] over G_α.
 pub const EQ_84_G2_7_NUMERATOR: &str = "-R*b";
 
 /// (85): H̄. The OCR writes "1/2M_b R^2 I_zz", read as (1/2) M_b R² I_zz.
@@ -62,26 +62,26 @@ pub const EQ_85_H_BAR: &str = "1/2*M_b*R^2*I_zz + I_wa*I_zz - M_w*R^2*I_xx - I_w
 /// (…) sin α + (…) sin 3α with the two groups as printed.
 pub const EQ_86_K_ALPHA_TIMES_4_D_ALPHA: &str = "(-4*I_yy*M_b*R^2*c_z - 3*R^2*M_b^2*c_z^3 + M_b*R^2*c_z*(I_xx - I_zz))*sin(alpha) + (M_b*R^2*c_z*(I_xx - I_zz) + R^2*M_b^2*c_z^3)*sin(3*alpha)";
 
-/// (87): f₂[1], the θ̇² part (labelled f₂₁^θ̇; the OCR garbles the labels), with
+/// (87): f₂\[1\], the θ̇² part (labelled f₂₁^θ̇; the OCR garbles the labels), with
 /// `H` for H̄ and `D` for D_α.
 pub const EQ_87_F21_THETA_DOT: &str = "sin(2*alpha)*theta_dot^2*H/D";
-/// (87): f₂[1], the α̇² part (its underbrace label is garbled).
+/// (87): f₂\[1\], the α̇² part (its underbrace label is garbled).
 pub const EQ_87_ALPHA_DOT_PART: &str = "1/2*M_b^2*c_z^2*R^2*sin(2*alpha)*alpha_dot^2/D";
-/// (87): f₂[1], the gravity part (labelled f₂₁^α), as printed: no denominator.
+/// (87): f₂\[1\], the gravity part (labelled f₂₁^α), as printed: no denominator.
 pub const EQ_87_F21_ALPHA: &str =
     "1/2*(-2*M_b^2*R^2*c_z - 4*I_wa*M_b*c_z - 4*M_w*R^2*M_b*c_z)*g*sin(alpha)";
 
-/// (88): f₂[2], the θ̇² part (labelled f₂₂^θ̇), with `K` for K_α.
+/// (88): f₂\[2\], the θ̇² part (labelled f₂₂^θ̇), with `K` for K_α.
 pub const EQ_88_F22_THETA_DOT: &str = "K*theta_dot^2";
-/// (88): f₂[2], the gravity part (labelled f₂₂^α).
+/// (88): f₂\[2\], the gravity part (labelled f₂₂^α).
 pub const EQ_88_F22_ALPHA: &str = "1/2*M_b^2*c_z^2*R^2*g*sin(2*alpha)/D";
 
-/// (89): f₂[3], with `G` for G_α.
+/// (89): f₂\[3\], with `G` for G_α.
 pub const EQ_89_F2_3: &str = "(-(I_xx - I_zz)*R^2 - M_b*c_z^2*R^2)*sin(2*alpha)*alpha_dot*theta_dot/G - sin(alpha)*R^2*M_b*c_z*v*theta_dot/G";
 
-/// (26): g₁[5] after the feedback (23) (x₄ = α).
+/// (26): g₁\[5\] after the feedback (23) (x₄ = α).
 pub const EQ_26_G1_5: &str = "M_b*R^2 + 2*M_w*R^2 + 2*I_wa + M_b*cos(alpha)*c_z*R";
-/// (27): g₁[6] after the feedback (23).
+/// (27): g₁\[6\] after the feedback (23).
 pub const EQ_27_G1_6: &str = "-R*(M_b*cos(alpha)*c_z*R + I_yy + M_b*c_z^2)";
 
 /// (30): η₇ as printed, (0 0 0 0 0 1 1)ᵀ.

@@ -1,5 +1,5 @@
 //! The paper's claims at one robot's parameters (`cargo xtask audit --robot
-//! FILE`): the general model's g₁[5], g₁[6] and f_ss of (61) with the
+//! FILE`): the general model's g₁\[5\], g₁\[6\] and f_ss of (61) with the
 //! robot's numbers substituted as exact rationals (the decimal each number is
 //! written in), so that each verdict is a proof for that robot, not a sample.
 //! The numeric claims (f_ss's range, the largest feasible α_r) are xtask's,

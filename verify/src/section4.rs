@@ -5,8 +5,8 @@
 //! determinant of its Jacobian in closed form, and the transformed dynamics
 //! (43)–(45) component by component. Every check is an exact identity.
 //!
-//! The printed right-hand sides are written in terms of g₁[5], g₁[6], f₂[i] and
-//! their derivatives; each is built here from the derived g₁[5], g₁[6], f₂ with
+//! The printed right-hand sides are written in terms of g₁\[5\], g₁\[6\], f₂\[i\] and
+//! their derivatives; each is built here from the derived g₁\[5\], g₁\[6\], f₂ with
 //! the printed structure, and compared with what the derivation gives.
 
 use wip_derive::feedback::Feedback;
@@ -31,7 +31,7 @@ pub fn closed_loop_in_w(
         .collect())
 }
 
-/// φ₃ of (41): −x₅ g₁[6] + x₆ g₁[5].
+/// φ₃ of (41): −x₅ g₁\[6\] + x₆ g₁\[5\].
 pub fn phi_3(feedback: &Feedback) -> Result<Expr, AlgebraError> {
     Ok(&(&Expr::var(V) * &feedback.g1_5) - &(&Expr::var(ALPHA_DOT) * &feedback.g1_6))
 }

@@ -1,4 +1,4 @@
-//! Sections V and VI: the signs of g₁[5] and g₁[6] on the operating range and
+//! Sections V and VI: the signs of g₁\[5\] and g₁\[6\] on the operating range and
 //! the exact condition on c_z for each, the speed (46), Γ of (47), the speed's
 //! rate (48), f_ss of (49) and (61) in closed form, its oddness and
 //! monotonicity, the sign property (55) and the limit (56).

@@ -237,7 +237,7 @@ f32). The position (x_o, y_o) may\nmove: f and g do not depend on it, so a strai
         },
         Wrapper {
             name: "g1_pitch_and_speed",
-            doc: "(g₁[5], g₁[6]) of (26)–(27) at pitch α: α̈ and v̇ per unit v₁ after (23).",
+            doc: "(g₁\\[5\\], g₁\\[6\\]) of (26)–(27) at pitch α: α̈ and v̇ per unit v₁ after (23).",
             inputs: quote!(alpha: T),
             output: quote!((T, T)),
             body: |call| {
@@ -394,7 +394,7 @@ f32). The position (x_o, y_o) may\nmove: f and g do not depend on it, so a strai
         },
         Wrapper {
             name: "imu_jacobians",
-            doc: "The exact Jacobians (∂h/∂x, ∂h/∂u) of the IMU's reading h = [angular\nvelocity; specific force] of [`imu`] at (x, u).\n\nThe reading's symbolic derivatives by the state and by the reduced\naccelerations ν̇ are emitted as a kernel; the chain rule through the\ndynamics' own Jacobians (see [`jacobians`]) gives\n∂h/∂x = ∂h/∂x|ν̇ + ∂h/∂ν̇ ∂ν̇/∂x and ∂h/∂u = ∂h/∂ν̇ ∂ν̇/∂u.",
+            doc: "The exact Jacobians (∂h/∂x, ∂h/∂u) of the IMU's reading h = [angular\nvelocity; specific force] of `imu` at (x, u).\n\nThe reading's symbolic derivatives by the state and by the reduced\naccelerations ν̇ are emitted as a kernel; the chain rule through the\ndynamics' own Jacobians (see `jacobians`) gives\n∂h/∂x = ∂h/∂x|ν̇ + ∂h/∂ν̇ ∂ν̇/∂x and ∂h/∂u = ∂h/∂ν̇ ∂ν̇/∂u.",
             inputs: quote!(mount: &ImuMount<T>, x: &State<T>, u: &Torques<T>),
             output: quote!((SMatrix<T, 6, 7>, SMatrix<T, 6, 2>)),
             body: |call| {
@@ -831,8 +831,8 @@ fn argument_names(inputs: &TokenStream) -> Result<Vec<Ident>, String> {
         .collect()
 }
 
-/// `generated/src/gen/dynamics.rs`: the [`Dynamics`] trait that both models'
-/// `Model` implement, one method per wrapper, and [`AnyModel`], either model
+/// `generated/src/gen/dynamics.rs`: the `Dynamics` trait that both models'
+/// `Model` implement, one method per wrapper, and `AnyModel`, either model
 /// chosen at run time.
 pub fn dynamics_rs() -> Result<TokenStream, String> {
     let mut declarations = Vec::new();

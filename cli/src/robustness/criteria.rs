@@ -1,5 +1,5 @@
 //! What counts as success for each setup of a study: the [`Criterion`], and
-//! the [`Judge`] that checks a run against it one sample at a time.
+//! the `Judge` that checks a run against it one sample at a time.
 
 use wip_dynamics::state;
 use wip_sim::scenario::Run;

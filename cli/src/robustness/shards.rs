@@ -17,7 +17,7 @@ pub(crate) fn study_error(message: impl Into<String>) -> StudyError {
     }
 }
 
-/// Parses a row of `robustness.csv` written by [`csv_row`] for `header`.
+/// Parses a row of `robustness.csv` written by `csv_row` for `header`.
 pub fn parse_row(line: &str, header: &Header) -> Result<TrialRow, StudyError> {
     let fields: Vec<&str> = line.split(',').collect();
     if fields.len() != 7 + METRIC_COUNT {

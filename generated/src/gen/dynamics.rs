@@ -58,7 +58,7 @@ pub trait Dynamics<T: Real = f64> {
     fn d_alpha(&self, alpha: T) -> T;
     /// G_α(α) of (81).
     fn g_alpha(&self, alpha: T) -> T;
-    /// (g₁[5], g₁[6]) of (26)–(27) at pitch α: α̈ and v̇ per unit v₁ after (23).
+    /// (g₁\[5\], g₁\[6\]) of (26)–(27) at pitch α: α̈ and v̇ per unit v₁ after (23).
     fn g1_pitch_and_speed(&self, alpha: T) -> (T, T);
     /// f_ss(α, θ̇) of (61): the steady heading acceleration at pitch α and yaw rate θ̇.
     fn f_ss(&self, alpha: T, theta_dot: T) -> T;
@@ -86,11 +86,11 @@ pub trait Dynamics<T: Real = f64> {
     /// reads (0, 0, 0) and (0, 0, g).
     fn imu(&self, mount: &ImuMount<T>, x: &State<T>, u: &Torques<T>) -> ImuReading<T>;
     /// The exact Jacobians (∂h/∂x, ∂h/∂u) of the IMU's reading h = [angular
-    /// velocity; specific force] of [`imu`] at (x, u).
+    /// velocity; specific force] of `imu` at (x, u).
     ///
     /// The reading's symbolic derivatives by the state and by the reduced
     /// accelerations ν̇ are emitted as a kernel; the chain rule through the
-    /// dynamics' own Jacobians (see [`jacobians`]) gives
+    /// dynamics' own Jacobians (see `jacobians`) gives
     /// ∂h/∂x = ∂h/∂x|ν̇ + ∂h/∂ν̇ ∂ν̇/∂x and ∂h/∂u = ∂h/∂ν̇ ∂ν̇/∂u.
     fn imu_jacobians(
         &self,

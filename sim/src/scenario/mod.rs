@@ -1,7 +1,7 @@
 //! Scenarios: what a run is (its simulation, initial state, controller and
 //! safety layer) and a named set of runs. The built-in runs that reproduce the
 //! paper's Figs. 3, 4 and 7 are in [`builtin`], the TOML file format of user
-//! scenarios and overlays in [`file`]. Every value is checked before anything
+//! scenarios and overlays in [`file`](mod@file). Every value is checked before anything
 //! runs; an error names the key, its value and the accepted range.
 
 pub mod builtin;

@@ -538,7 +538,7 @@ pub fn g_alpha<T: Real>(p: &Params<T>, alpha: T) -> T {
     let (sin_alpha, cos_alpha) = sin_cos(alpha);
     kernels::g_alpha(p, sin_alpha, cos_alpha)[0]
 }
-/// (g₁[5], g₁[6]) of (26)–(27) at pitch α: α̈ and v̇ per unit v₁ after (23).
+/// (g₁\[5\], g₁\[6\]) of (26)–(27) at pitch α: α̈ and v̇ per unit v₁ after (23).
 #[must_use]
 pub fn g1_pitch_and_speed<T: Real>(p: &Params<T>, alpha: T) -> (T, T) {
     let (sin_alpha, cos_alpha) = sin_cos(alpha);
@@ -689,11 +689,11 @@ pub fn imu<T: Real>(
     )
 }
 /// The exact Jacobians (∂h/∂x, ∂h/∂u) of the IMU's reading h = [angular
-/// velocity; specific force] of [`imu`] at (x, u).
+/// velocity; specific force] of `imu` at (x, u).
 ///
 /// The reading's symbolic derivatives by the state and by the reduced
 /// accelerations ν̇ are emitted as a kernel; the chain rule through the
-/// dynamics' own Jacobians (see [`jacobians`]) gives
+/// dynamics' own Jacobians (see `jacobians`) gives
 /// ∂h/∂x = ∂h/∂x|ν̇ + ∂h/∂ν̇ ∂ν̇/∂x and ∂h/∂u = ∂h/∂ν̇ ∂ν̇/∂u.
 #[must_use]
 pub fn imu_jacobians<T: Real>(
