@@ -141,9 +141,75 @@ impl VariableMap {
 }
 
 /// An exact expression in canonical form (see the module documentation).
-#[derive(Clone, PartialEq, Eq)]
+#[derive(Clone)]
 pub struct Expr {
     rational: RationalFunction,
+    /// The floating-point form [`Expr::evaluate`] sums, made at its first
+    /// call and kept with the expression (and its clones), so that an oracle
+    /// evaluating one expression at many points converts it once.
+    floating: OnceLock<Arc<FloatingForm>>,
+}
+
+impl PartialEq for Expr {
+    fn eq(&self, other: &Expr) -> bool {
+        self.rational == other.rational
+    }
+}
+
+impl Eq for Expr {}
+
+/// A polynomial's terms with their integer coefficients rounded once to the
+/// nearest f64 (through their exact decimal spelling, which Rust's parser
+/// rounds correctly), each with the (variable, power) pairs of its non-zero
+/// powers.
+#[derive(Debug)]
+struct FloatingPolynomial {
+    terms: Vec<(f64, Vec<(usize, i32)>)>,
+}
+
+impl FloatingPolynomial {
+    fn new(p: &Poly) -> FloatingPolynomial {
+        let terms = (0..p.nterms())
+            .map(|i| {
+                let coefficient = p.coefficients[i]
+                    .to_string()
+                    .parse::<f64>()
+                    .unwrap_or(f64::NAN);
+                let powers = p
+                    .exponents(i)
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, power)| **power > 0)
+                    .map(|(variable, power)| (variable, i32::from(*power)))
+                    .collect();
+                (coefficient, powers)
+            })
+            .collect();
+        FloatingPolynomial { terms }
+    }
+
+    /// Σ coefficient · Π x^power, term by term.
+    fn evaluate(&self, point: &[f64]) -> f64 {
+        self.terms
+            .iter()
+            .map(|(coefficient, powers)| {
+                powers
+                    .iter()
+                    .fold(*coefficient, |product, (variable, power)| {
+                        product * point[*variable].powi(*power)
+                    })
+            })
+            .sum()
+    }
+}
+
+/// The floating-point form of an expression: its numerator and denominator,
+/// and the variables it depends on.
+#[derive(Debug)]
+struct FloatingForm {
+    numerator: FloatingPolynomial,
+    denominator: FloatingPolynomial,
+    variables: Vec<Var>,
 }
 
 impl fmt::Debug for Expr {
@@ -292,7 +358,10 @@ impl Expr {
             }
         }
         let rational = RationalFunction::from_num_den(numerator, denominator, &Z, true);
-        Expr { rational }
+        Expr {
+            rational,
+            floating: OnceLock::new(),
+        }
     }
 
     fn from_poly(p: Poly) -> Expr {
@@ -596,7 +665,9 @@ impl Expr {
 
     /// Evaluates in floating point. Angles are given as angles (their sine and
     /// cosine are computed); every other variable the expression contains must
-    /// have a value, or the error names it.
+    /// have a value, or the error names it. The numerator and the denominator
+    /// are summed term by term, with the integer coefficients rounded to f64
+    /// at the first call and kept for the next.
     pub fn evaluate(&self, values: &BTreeMap<Argument, f64>) -> Result<f64, AlgebraError> {
         let mut point = vec![0.0f64; COUNT];
         let mut given = [false; COUNT];
@@ -614,15 +685,17 @@ impl Expr {
                 }
             }
         }
-        for v in Var::all() {
-            if self.depends_on(v) && !given[v.index()] {
-                return Err(AlgebraError::MissingValue(v.name().to_string()));
-            }
+        let form = self.floating.get_or_init(|| {
+            Arc::new(FloatingForm {
+                numerator: FloatingPolynomial::new(&self.rational.numerator),
+                denominator: FloatingPolynomial::new(&self.rational.denominator),
+                variables: Var::all().filter(|v| self.depends_on(*v)).collect(),
+            })
+        });
+        if let Some(missing) = form.variables.iter().find(|v| !given[v.index()]) {
+            return Err(AlgebraError::MissingValue(missing.name().to_string()));
         }
-        let to_f64 = |c: &Integer| c.to_string().parse::<f64>().unwrap_or(f64::NAN);
-        let n = self.rational.numerator.evaluate(to_f64, &point);
-        let d = self.rational.denominator.evaluate(to_f64, &point);
-        Ok(n / d)
+        Ok(form.numerator.evaluate(&point) / form.denominator.evaluate(&point))
     }
 }
 
@@ -790,6 +863,7 @@ impl std::ops::Neg for &Expr {
     fn neg(self) -> Expr {
         Expr {
             rational: -self.rational.clone(),
+            floating: OnceLock::new(),
         }
     }
 }

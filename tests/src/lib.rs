@@ -2,9 +2,13 @@
 //!
 //! Symbolica without a license key allows one Symbolica thread per user at a
 //! time; a second concurrent one aborts the process. Every test that touches it
-//! holds [`symbolica_lock`], so the tests of one binary never overlap even when
-//! the harness runs several threads, and cargo runs test binaries one after
-//! another. `.cargo/config.toml` also sets `RUST_TEST_THREADS=1`.
+//! holds [`symbolica_lock`], so that its uses never overlap while the harness
+//! runs the other tests (the numeric oracles, the property tests) on other
+//! threads; cargo runs test binaries one after another.
+//!
+//! The models are derived once per test binary ([`paper`], [`general`] and
+//! their feedback maps), under the lock, and shared by every test that reads
+//! them; a test that mutates a model mutates its own clone.
 
 pub mod before_rotors;
 pub mod numeric;
@@ -12,15 +16,52 @@ pub mod oracle;
 pub mod sampling;
 pub mod transcription;
 
-use std::sync::{Mutex, MutexGuard};
+use std::sync::{Mutex, MutexGuard, OnceLock};
+
+use wip_derive::feedback::{derive_feedback, Feedback};
+use wip_derive::{derive, DerivedModel, Variant};
 
 static SYMBOLICA: Mutex<()> = Mutex::new(());
 
+/// The proof that this thread holds the Symbolica lock: the shared models are
+/// read through it, so that their first derivation is serialised too.
+pub struct SymbolicaGuard {
+    _guard: MutexGuard<'static, ()>,
+}
+
 /// Serialises every use of Symbolica within one test binary.
-pub fn symbolica_lock() -> MutexGuard<'static, ()> {
+pub fn symbolica_lock() -> SymbolicaGuard {
     // A test that panicked while holding the lock leaves no Symbolica state
     // behind that later tests depend on, so a poisoned lock is still usable.
-    SYMBOLICA
-        .lock()
-        .unwrap_or_else(|poisoned| poisoned.into_inner())
+    SymbolicaGuard {
+        _guard: SYMBOLICA
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner()),
+    }
+}
+
+/// The paper model, derived once per test binary.
+pub fn paper(_lock: &SymbolicaGuard) -> &'static DerivedModel {
+    static MODEL: OnceLock<DerivedModel> = OnceLock::new();
+    MODEL.get_or_init(|| derive(Variant::Paper).expect("the paper model derives"))
+}
+
+/// The general model, derived once per test binary.
+pub fn general(_lock: &SymbolicaGuard) -> &'static DerivedModel {
+    static MODEL: OnceLock<DerivedModel> = OnceLock::new();
+    MODEL.get_or_init(|| derive(Variant::General).expect("the general model derives"))
+}
+
+/// The paper model's feedback maps, derived once per test binary.
+pub fn paper_feedback(lock: &SymbolicaGuard) -> &'static Feedback {
+    static FEEDBACK: OnceLock<Feedback> = OnceLock::new();
+    FEEDBACK.get_or_init(|| derive_feedback(paper(lock)).expect("the feedback maps derive"))
+}
+
+/// The general model's feedback maps, derived once per test binary.
+pub fn general_feedback(lock: &SymbolicaGuard) -> &'static Feedback {
+    static FEEDBACK: OnceLock<Feedback> = OnceLock::new();
+    FEEDBACK.get_or_init(|| {
+        derive_feedback(general(lock)).expect("the general model's feedback maps derive")
+    })
 }

@@ -9,8 +9,8 @@ use wip_derive::variables::{
     Argument, Var, ALPHA, ALPHA_DOT, COS_ALPHA, C_X, C_Z, G, GEAR_RATIO, I_WA, I_XZ, I_YY, M_B,
     M_W, R, ROTOR_INERTIA, TAU_L, TAU_R, THETA, THETA_DOT, V,
 };
-use wip_derive::{derive, derive_with_energies, DerivedModel, Expr, Matrix, Variant};
-use wip_tests::symbolica_lock;
+use wip_derive::{derive_with_energies, DerivedModel, Expr, Matrix, Variant};
+use wip_tests::{symbolica_lock, SymbolicaGuard};
 
 fn parse(text: &str) -> Expr {
     Expr::parse(text).unwrap_or_else(|e| panic!("cannot parse `{text}`: {e}"))
@@ -24,12 +24,14 @@ fn parse_matrix(rows: &[&[&str]]) -> Matrix {
     )
 }
 
-fn paper() -> DerivedModel {
-    derive(Variant::Paper).expect("the paper model derives")
+/// A copy of the paper model, derived once per test binary.
+fn paper(lock: &SymbolicaGuard) -> DerivedModel {
+    wip_tests::paper(lock).clone()
 }
 
-fn general() -> DerivedModel {
-    derive(Variant::General).expect("the general model derives")
+/// A copy of the general model, derived once per test binary.
+fn general(lock: &SymbolicaGuard) -> DerivedModel {
+    wip_tests::general(lock).clone()
 }
 
 #[test]
@@ -62,7 +64,7 @@ fn canonical_form_rejects_expressions_outside_its_class() {
 
 #[test]
 fn eq_6_input_matrix_matches_printed() {
-    let _guard = symbolica_lock();
+    let guard = symbolica_lock();
     // (6), as printed.
     let printed = parse_matrix(&[
         &["0", "0"],
@@ -72,7 +74,7 @@ fn eq_6_input_matrix_matches_printed() {
         &["1", "0"],
         &["0", "1"],
     ]);
-    for model in [paper(), general()] {
+    for model in [paper(&guard), general(&guard)] {
         assert!(
             model.input_matrix.equals(&printed),
             "{:?}",
@@ -83,19 +85,19 @@ fn eq_6_input_matrix_matches_printed() {
 
 #[test]
 fn eq_7_constraint_matrix_matches_printed() {
-    let _guard = symbolica_lock();
+    let guard = symbolica_lock();
     // (7), as printed.
     let printed = parse_matrix(&[
         &["-sin(theta)", "cos(theta)", "0", "0", "0", "0"],
         &["cos(theta)", "sin(theta)", "b", "0", "-R", "0"],
         &["cos(theta)", "sin(theta)", "-b", "0", "0", "-R"],
     ]);
-    assert!(paper().constraint_matrix.equals(&printed));
+    assert!(paper(&guard).constraint_matrix.equals(&printed));
 }
 
 #[test]
 fn eq_8_null_space_matches_printed() {
-    let _guard = symbolica_lock();
+    let guard = symbolica_lock();
     // (8), as printed.
     let printed = parse_matrix(&[
         &["0", "cos(theta)", "0"],
@@ -105,21 +107,21 @@ fn eq_8_null_space_matches_printed() {
         &["0", "1/R", "b/R"],
         &["0", "1/R", "-b/R"],
     ]);
-    assert!(paper().null_space.equals(&printed));
+    assert!(paper(&guard).null_space.equals(&printed));
 }
 
 #[test]
 fn eq_8_null_space_is_annihilated_by_the_constraints() {
-    let _guard = symbolica_lock();
-    for model in [paper(), general()] {
+    let guard = symbolica_lock();
+    for model in [paper(&guard), general(&guard)] {
         assert!(constraint_times_null_space(&model).is_zero());
     }
 }
 
 #[test]
 fn eq_8_constraint_product_detects_a_perturbed_null_space() {
-    let _guard = symbolica_lock();
-    let model = paper();
+    let guard = symbolica_lock();
+    let model = paper(&guard);
     // Mutation: the right wheel's rate (v + b θ̇)/R becomes (v + 2 b θ̇)/R.
     let mut wrong = model.clone();
     wrong.null_space.set(4, 2, parse("2*b/R"));
@@ -130,13 +132,13 @@ fn eq_8_constraint_product_detects_a_perturbed_null_space() {
 
 #[test]
 fn eq_80_d_alpha_matches_printed_with_sign_convention() {
-    let _guard = symbolica_lock();
+    let guard = symbolica_lock();
     // (80), as printed.
     let printed = parse(
         "M_b^2*cos(alpha)^2*c_z^2*R^2 + ((-M_b^2 - 2*M_w*M_b)*c_z^2 - 2*I_yy*M_w - I_yy*M_b)*R^2 \
          - 2*M_b*c_z^2*I_wa - 2*I_yy*I_wa",
     );
-    let model = paper();
+    let model = paper(&guard);
     // The convention: D_α = −R² det of the (α̇, v) block of Sᵀ M S.
     assert!(
         model.d_alpha.equals(&printed),
@@ -154,12 +156,12 @@ fn eq_80_d_alpha_matches_printed_with_sign_convention() {
 
 #[test]
 fn eq_81_g_alpha_matches_printed() {
-    let _guard = symbolica_lock();
+    let guard = symbolica_lock();
     // (81), as printed.
     let printed = parse(
         "(-M_b*c_z^2 + I_zz - I_xx)*R^2*cos(alpha)^2 + (M_b*c_z^2 + I_xx + 2*I_wd + 2*b^2*M_w)*R^2 + 2*b^2*I_wa",
     );
-    let model = paper();
+    let model = paper(&guard);
     // The convention: G_α = R² (Sᵀ M S)_{θ̇θ̇}.
     assert!(
         model.g_alpha.equals(&printed),
@@ -170,8 +172,8 @@ fn eq_81_g_alpha_matches_printed() {
 
 #[test]
 fn reduced_mass_matrix_is_block_diagonal_in_both_models() {
-    let _guard = symbolica_lock();
-    for model in [paper(), general()] {
+    let guard = symbolica_lock();
+    for model in [paper(&guard), general(&guard)] {
         let m = &model.reduced_mass_matrix;
         assert!(m.is_symmetric());
         assert!(m.get(0, 2).is_zero() && m.get(1, 2).is_zero());
@@ -183,8 +185,8 @@ fn reduced_mass_matrix_is_block_diagonal_in_both_models() {
 
 #[test]
 fn energy_balance_holds_exactly_in_both_models() {
-    let _guard = symbolica_lock();
-    for model in [paper(), general()] {
+    let guard = symbolica_lock();
+    for model in [paper(&guard), general(&guard)] {
         let residual = energy_balance_residual(&model).unwrap();
         assert!(
             residual.is_zero(),
@@ -197,8 +199,8 @@ fn energy_balance_holds_exactly_in_both_models() {
 
 #[test]
 fn energy_balance_detects_a_perturbed_drift_term() {
-    let _guard = symbolica_lock();
-    let mut model = paper();
+    let guard = symbolica_lock();
+    let mut model = paper(&guard);
     // Mutation: one extra term in f₂[1] (the pitch acceleration).
     let perturbed = model.drift.get(4, 0) + &parse("M_b*g*sin(alpha)/(I_yy + M_b*c_z^2)");
     model.drift.set(4, 0, perturbed);
@@ -207,8 +209,8 @@ fn energy_balance_detects_a_perturbed_drift_term() {
 
 #[test]
 fn energy_balance_detects_a_perturbed_input_field() {
-    let _guard = symbolica_lock();
-    let mut model = general();
+    let guard = symbolica_lock();
+    let mut model = general(&guard);
     // Mutation: the yaw acceleration per unit τ_l gets the wrong sign.
     let flipped = -model.input_fields.get(6, 1);
     model.input_fields.set(6, 1, flipped);
@@ -217,8 +219,8 @@ fn energy_balance_detects_a_perturbed_input_field() {
 
 #[test]
 fn energy_balance_detects_a_wrong_motor_power() {
-    let _guard = symbolica_lock();
-    let mut model = paper();
+    let guard = symbolica_lock();
+    let mut model = paper(&guard);
     // Mutation: forgetting that the motors sit on the pitching body (no −α̇).
     model.motor_power_of_state = parse("tau_r*(v + b*theta_dot)/R + tau_l*(v - b*theta_dot)/R");
     assert!(!energy_balance_residual(&model).unwrap().is_zero());
@@ -226,8 +228,8 @@ fn energy_balance_detects_a_wrong_motor_power() {
 
 #[test]
 fn energy_is_conserved_without_torque() {
-    let _guard = symbolica_lock();
-    let model = paper();
+    let guard = symbolica_lock();
+    let model = paper(&guard);
     let rate = rate_along_dynamics(&model, &model.total_energy_of_state).unwrap();
     let unforced = rate
         .substitute(&[(TAU_R, &Expr::zero()), (TAU_L, &Expr::zero())])
@@ -237,8 +239,8 @@ fn energy_is_conserved_without_torque() {
 
 #[test]
 fn eq_2_and_eq_3_differences_are_recorded() {
-    let _guard = symbolica_lock();
-    let model = paper();
+    let guard = symbolica_lock();
+    let model = paper(&guard);
     let comparisons = compare_energies(&model).unwrap();
     let verdict = |claim: &str| {
         comparisons
@@ -264,8 +266,8 @@ fn eq_2_and_eq_3_differences_are_recorded() {
 
 #[test]
 fn eq_3_printed_wheel_energy_gives_same_dynamics() {
-    let _guard = symbolica_lock();
-    let model = paper();
+    let guard = symbolica_lock();
+    let model = paper(&guard);
     // The printed translational energy of (3) in place of the derived one.
     let printed_translational = parse("M_w*R^2*(phi_r_dot^2 + phi_l_dot^2)/2");
     let with_printed = derive_with_energies(Variant::Paper, |e| {
@@ -285,8 +287,8 @@ fn eq_3_printed_wheel_energy_gives_same_dynamics() {
 
 #[test]
 fn general_model_specialises_to_the_paper_model() {
-    let _guard = symbolica_lock();
-    let (paper, general) = (paper(), general());
+    let guard = symbolica_lock();
+    let (paper, general) = (paper(&guard), general(&guard));
     let (zero, one) = (Expr::zero(), Expr::one());
     let specialise = |e: &Expr| {
         e.substitute(&[
@@ -326,20 +328,20 @@ fn general_model_specialises_to_the_paper_model() {
 
 #[test]
 fn body_angular_velocity_is_the_yaw_and_pitch_rates_in_the_body_frame() {
-    let _guard = symbolica_lock();
+    let guard = symbolica_lock();
     // Computed from Rᵀ Ṙ; here compared with the textbook result.
     let expected = Matrix::column(vec![
         parse("-theta_dot*sin(alpha)"),
         parse("alpha_dot"),
         parse("theta_dot*cos(alpha)"),
     ]);
-    assert!(paper().body_angular_velocity.equals(&expected));
+    assert!(paper(&guard).body_angular_velocity.equals(&expected));
 }
 
 #[test]
 fn f1_is_the_kinematics_of_eq_15_with_rates() {
-    let _guard = symbolica_lock();
-    let model = paper();
+    let guard = symbolica_lock();
+    let model = paper(&guard);
     // (15) prints (cos θ v, sin θ v, θ, α); the derivation gives the rates θ̇, α̇.
     let expected = Matrix::column(vec![
         parse("cos(theta)*v"),
@@ -353,8 +355,8 @@ fn f1_is_the_kinematics_of_eq_15_with_rates() {
 #[test]
 fn numeric_cross_check_of_the_pitch_acceleration_at_a_point() {
     // Numbers are a cross-check of the exact proofs, never the proof.
-    let _guard = symbolica_lock();
-    let model = paper();
+    let guard = symbolica_lock();
+    let model = paper(&guard);
     // Table I from the model description, and a state at rest.
     let mut values: std::collections::BTreeMap<Argument, f64> = wip_derive::variables::parameters()
         .filter(|(p, _)| !p.general_only)

@@ -1,10 +1,10 @@
 //! The helper expressions of the feedback linearization: exact checks.
 
-use wip_derive::feedback::{derive_feedback, linearization_residuals, prove_linearization};
+use wip_derive::feedback::{linearization_residuals, prove_linearization};
 use wip_derive::variables::{
     Argument, ALPHA, ALPHA_DOT, C_Z, G, I_WA, I_YY, M_B, M_W, R, THETA_DOT, V,
 };
-use wip_derive::{derive, Expr, Variant};
+use wip_derive::Expr;
 use wip_tests::symbolica_lock;
 
 fn parse(text: &str) -> Expr {
@@ -13,9 +13,8 @@ fn parse(text: &str) -> Expr {
 
 #[test]
 fn eq_26_and_eq_27_follow_from_the_feedback_of_eq_23() {
-    let _guard = symbolica_lock();
-    let model = derive(Variant::Paper).unwrap();
-    let feedback = derive_feedback(&model).unwrap();
+    let guard = symbolica_lock();
+    let feedback = wip_tests::paper_feedback(&guard);
     // (26) and (27), as printed (x₄ = α).
     assert!(feedback.g1_5.equals(&parse(
         "M_b*R^2 + 2*M_w*R^2 + 2*I_wa + M_b*cos(alpha)*c_z*R"
@@ -27,23 +26,22 @@ fn eq_26_and_eq_27_follow_from_the_feedback_of_eq_23() {
 
 #[test]
 fn eq_33_34_and_eq_23_inverse_maps_linearize_pitch_and_yaw() {
-    let _guard = symbolica_lock();
-    let model = derive(Variant::Paper).unwrap();
-    let feedback = derive_feedback(&model).unwrap();
-    prove_linearization(&model, &feedback).unwrap();
+    let guard = symbolica_lock();
+    let model = wip_tests::paper(&guard);
+    let feedback = wip_tests::paper_feedback(&guard);
+    prove_linearization(model, feedback).unwrap();
     // Mutation: a wrong sign in the yaw part of (23) breaks the linearization.
     let mut wrong = feedback.clone();
     std::mem::swap(&mut wrong.tau_r_of_w, &mut wrong.tau_l_of_w);
-    let (yaw, pitch) = linearization_residuals(&model, &wrong).unwrap();
+    let (yaw, pitch) = linearization_residuals(model, &wrong).unwrap();
     assert!(!yaw.is_zero());
     assert!(pitch.is_zero());
 }
 
 #[test]
 fn eq_61_f_ss_is_odd_in_alpha_and_reduces_to_eq_49_without_yaw_rate() {
-    let _guard = symbolica_lock();
-    let model = derive(Variant::Paper).unwrap();
-    let feedback = derive_feedback(&model).unwrap();
+    let guard = symbolica_lock();
+    let feedback = wip_tests::paper_feedback(&guard);
     let f_ss = &feedback.f_ss;
     assert!(!f_ss.depends_on(ALPHA_DOT) && !f_ss.depends_on(V));
     assert!(f_ss.depends_on(THETA_DOT));

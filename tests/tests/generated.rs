@@ -6,31 +6,29 @@ use std::collections::BTreeMap;
 
 use nalgebra::SVector;
 use proptest::prelude::*;
-use wip_derive::feedback::{derive_feedback, Feedback};
+use wip_derive::feedback::Feedback;
 use wip_derive::variables::{Argument, Var, INPUTS, TAU_L, TAU_R, V_1, V_2, W_1, W_2};
-use wip_derive::{derive, DerivedModel, Variant};
+use wip_derive::DerivedModel;
 use wip_dynamics::general::Params as GeneralParams;
 use wip_dynamics::{Params, State};
 use wip_tests::numeric;
 use wip_tests::oracle::{self, evaluate, WorstCase};
 use wip_tests::sampling::Sampler;
-use wip_tests::symbolica_lock;
+use wip_tests::{symbolica_lock, SymbolicaGuard};
 
 /// The values of the model's variables at a parameter set and a state.
 fn values(p: &Params, x: &State, extra: &[(Var, f64)]) -> BTreeMap<Argument, f64> {
     oracle::values(&GeneralParams::from(*p), x, extra)
 }
 
-fn derived() -> (DerivedModel, Feedback) {
-    let model = derive(Variant::Paper).expect("the paper model derives");
-    let feedback = derive_feedback(&model).expect("the feedback maps derive");
-    (model, feedback)
+fn derived(lock: &SymbolicaGuard) -> (&'static DerivedModel, &'static Feedback) {
+    (wip_tests::paper(lock), wip_tests::paper_feedback(lock))
 }
 
 #[test]
 fn generated_functions_equal_symbolica_evaluation_at_1000_random_points() {
-    let _guard = symbolica_lock();
-    let (model, feedback) = derived();
+    let guard = symbolica_lock();
+    let (model, feedback) = derived(&guard);
     let mut sampler = Sampler::new(2005);
     let mut worst = WorstCase::new();
     for _ in 0..1000 {

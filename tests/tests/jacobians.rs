@@ -8,10 +8,9 @@ use std::collections::BTreeMap;
 
 use nalgebra::{SMatrix, SVector};
 use proptest::prelude::*;
-use wip_derive::feedback::derive_feedback;
 use wip_derive::lie::jacobian;
 use wip_derive::variables::{Argument, INPUTS, STATE, TAU_L, TAU_R, W_1, W_2};
-use wip_derive::{derive, DerivedModel, Expr, Matrix, Variant};
+use wip_derive::{DerivedModel, Expr, Matrix};
 use wip_dynamics::general::Params as GeneralParams;
 use wip_dynamics::{LinearizeError, Model, Params, State, Torques};
 use wip_tests::numeric;
@@ -48,9 +47,9 @@ fn random_input(sampler: &mut Sampler) -> Torques {
 
 #[test]
 fn jacobians_and_model_methods_equal_symbolica_evaluation_at_1000_random_points() {
-    let _guard = symbolica_lock();
-    let model = derive(Variant::Paper).unwrap();
-    let (by_state, by_input) = symbolic_jacobians(&model);
+    let guard = symbolica_lock();
+    let model = wip_tests::paper(&guard);
+    let (by_state, by_input) = symbolic_jacobians(model);
     let mut sampler = Sampler::new(2026);
     let mut worst = WorstCase::new();
     for _ in 0..1000 {
@@ -92,11 +91,11 @@ fn jacobians_and_model_methods_equal_symbolica_evaluation_at_1000_random_points(
 
 #[test]
 fn general_model_equals_symbolica_evaluation_at_1000_random_points() {
-    let _guard = symbolica_lock();
-    let model = derive(Variant::General).unwrap();
-    let feedback = derive_feedback(&model).unwrap();
-    let (by_state, by_input) = symbolic_jacobians(&model);
-    let column = derivative_column(&model);
+    let guard = symbolica_lock();
+    let model = wip_tests::general(&guard);
+    let feedback = wip_tests::general_feedback(&guard);
+    let (by_state, by_input) = symbolic_jacobians(model);
+    let column = derivative_column(model);
     let mut sampler = Sampler::new(1957);
     let mut worst = WorstCase::new();
     for _ in 0..1000 {
@@ -186,9 +185,9 @@ fn general_model_equals_symbolica_evaluation_at_1000_random_points() {
 fn the_symbolica_oracle_catches_a_wrong_product_of_inertia() {
     // The comparison above can fail: the general Jacobians at I_xz against
     // Symbolica's at I_xz + 1 % differ far beyond its tolerance.
-    let _guard = symbolica_lock();
-    let model = derive(Variant::General).unwrap();
-    let (by_state, _) = symbolic_jacobians(&model);
+    let guard = symbolica_lock();
+    let model = wip_tests::general(&guard);
+    let (by_state, _) = symbolic_jacobians(model);
     let mut sampler = Sampler::new(3);
     let p = sampler.general_params();
     let x = sampler.state();

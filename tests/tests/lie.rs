@@ -2,7 +2,7 @@
 
 use wip_derive::lie::{jacobian, lie_bracket, lie_derivative};
 use wip_derive::model::STATE;
-use wip_derive::{derive, Expr, Matrix, Variant};
+use wip_derive::{Expr, Matrix};
 use wip_tests::symbolica_lock;
 
 fn column(model: &wip_derive::DerivedModel, j: usize) -> Matrix {
@@ -11,9 +11,9 @@ fn column(model: &wip_derive::DerivedModel, j: usize) -> Matrix {
 
 #[test]
 fn lie_bracket_is_antisymmetric_on_the_model_fields() {
-    let _guard = symbolica_lock();
-    let model = derive(Variant::Paper).unwrap();
-    let (f, g1) = (&model.drift, &column(&model, 0));
+    let guard = symbolica_lock();
+    let model = wip_tests::paper(&guard);
+    let (f, g1) = (&model.drift, &column(model, 0));
     let forward = lie_bracket(f, g1, &STATE);
     let backward = lie_bracket(g1, f, &STATE);
     assert!(forward.add(&backward).is_zero());
@@ -22,9 +22,9 @@ fn lie_bracket_is_antisymmetric_on_the_model_fields() {
 
 #[test]
 fn input_fields_commute_after_the_feedback_of_eq_23() {
-    let _guard = symbolica_lock();
-    let model = derive(Variant::Paper).unwrap();
-    let (g1, g2) = (column(&model, 0), column(&model, 1));
+    let guard = symbolica_lock();
+    let model = wip_tests::paper(&guard);
+    let (g1, g2) = (column(model, 0), column(model, 1));
     // (23): v₁ = (u₁ + u₂)/D_α, v₂ = (u₁ − u₂) R b / G_α, so u = ½(D_α v₁ + G_α v₂/(R b), D_α v₁ − G_α v₂/(R b)).
     let half = Expr::ratio(1, 2).unwrap();
     let rb = Expr::parse("R*b").unwrap();
@@ -48,8 +48,8 @@ fn input_fields_commute_after_the_feedback_of_eq_23() {
 
 #[test]
 fn lie_derivative_of_the_pitch_along_f_is_the_pitch_rate() {
-    let _guard = symbolica_lock();
-    let model = derive(Variant::Paper).unwrap();
+    let guard = symbolica_lock();
+    let model = wip_tests::paper(&guard);
     let pitch = Expr::parse("sin(alpha)").unwrap();
     let rate = lie_derivative(&pitch, &model.drift, &STATE);
     assert!(rate.equals(&Expr::parse("cos(alpha)*alpha_dot").unwrap()));

@@ -8,7 +8,7 @@ use proptest::prelude::*;
 use wip_derive::lie::jacobian;
 use wip_derive::sensors::{derive_sensors, with_dynamics};
 use wip_derive::variables::{D_X, D_Z, INPUTS, STATE, TAU_L, TAU_R};
-use wip_derive::{derive, Matrix, Variant};
+use wip_derive::Matrix;
 use wip_dynamics::general::Params as GeneralParams;
 use wip_dynamics::{state, ImuMount, Model, State, Torques};
 use wip_tests::numeric;
@@ -120,15 +120,15 @@ fn imu_with_geared_rotors_equals_the_rigid_body_derivation_at_1000_random_points
 
 #[test]
 fn imu_and_its_jacobians_equal_symbolica_evaluation_at_200_random_points() {
-    let _guard = symbolica_lock();
-    let model = derive(Variant::Paper).unwrap();
-    let sensors = derive_sensors(&model).unwrap();
+    let guard = symbolica_lock();
+    let model = wip_tests::paper(&guard);
+    let sensors = derive_sensors(model).unwrap();
     let entries: Vec<_> = sensors
         .angular_velocity
         .entries()
         .iter()
         .chain(sensors.specific_force.entries())
-        .map(|e| with_dynamics(&model, e).unwrap())
+        .map(|e| with_dynamics(model, e).unwrap())
         .collect();
     let column = Matrix::column(entries);
     let (by_state, by_input) = (jacobian(&column, &STATE), jacobian(&column, &INPUTS));
@@ -252,9 +252,9 @@ proptest! {
 
 #[test]
 fn sensor_checks_hold_and_fail_on_a_mutated_body_rate() {
-    let _guard = symbolica_lock();
-    let model = derive(Variant::Paper).unwrap();
-    let checks = wip_verify::sensors::checks(&model).unwrap();
+    let guard = symbolica_lock();
+    let model = wip_tests::paper(&guard);
+    let checks = wip_verify::sensors::checks(model).unwrap();
     assert_eq!(checks.len(), 6);
     for check in &checks {
         assert_eq!(check.verdict, wip_verify::Verdict::Matches, "{}", check.id);

@@ -9,8 +9,8 @@
 
 use std::collections::BTreeMap;
 
-use wip_derive::{derive, Expr, Matrix, Variant};
-use wip_tests::symbolica_lock;
+use wip_derive::{Expr, Matrix, Variant};
+use wip_tests::{symbolica_lock, SymbolicaGuard};
 
 type Snapshot = BTreeMap<String, Vec<String>>;
 
@@ -37,8 +37,11 @@ fn add_matrix(out: &mut Snapshot, name: &str, m: &Matrix) {
     }
 }
 
-fn model_snapshot(variant: Variant) -> Snapshot {
-    let model = derive(variant).expect("the model derives");
+fn model_snapshot(lock: &SymbolicaGuard, variant: Variant) -> Snapshot {
+    let model = match variant {
+        Variant::Paper => wip_tests::paper(lock),
+        Variant::General => wip_tests::general(lock),
+    };
     let mut out = BTreeMap::new();
     add_matrix(&mut out, "M", &model.mass_matrix);
     add_matrix(&mut out, "V", &model.velocity_terms);
@@ -52,12 +55,12 @@ fn model_snapshot(variant: Variant) -> Snapshot {
 
 #[test]
 fn paper_model_snapshot() {
-    let _guard = symbolica_lock();
-    insta::assert_yaml_snapshot!("paper_model", model_snapshot(Variant::Paper));
+    let guard = symbolica_lock();
+    insta::assert_yaml_snapshot!("paper_model", model_snapshot(&guard, Variant::Paper));
 }
 
 #[test]
 fn general_model_snapshot() {
-    let _guard = symbolica_lock();
-    insta::assert_yaml_snapshot!("general_model", model_snapshot(Variant::General));
+    let guard = symbolica_lock();
+    insta::assert_yaml_snapshot!("general_model", model_snapshot(&guard, Variant::General));
 }

@@ -3,11 +3,10 @@
 
 use std::sync::OnceLock;
 
-use wip_derive::feedback::derive_feedback;
 use wip_derive::lie::lie_bracket;
 use wip_derive::model::STATE;
 use wip_derive::variables::{COS_THETA, SIN_THETA, THETA_DOT, V, X_O, Y_O};
-use wip_derive::{derive, Expr, Variant};
+use wip_derive::Expr;
 use wip_tests::symbolica_lock;
 use wip_verify::check::{Alternative, Claim};
 use wip_verify::{verify_model, Check, Verdict, Verification};
@@ -15,10 +14,10 @@ use wip_verify::{verify_model, Check, Verdict, Verification};
 fn verification() -> &'static Verification {
     static RESULT: OnceLock<Verification> = OnceLock::new();
     RESULT.get_or_init(|| {
-        let _guard = symbolica_lock();
-        let model = derive(Variant::Paper).expect("the paper model derives");
-        let feedback = derive_feedback(&model).expect("the feedback maps derive");
-        verify_model(&model, &feedback).expect("every check runs")
+        let guard = symbolica_lock();
+        let model = wip_tests::paper(&guard);
+        let feedback = wip_tests::paper_feedback(&guard);
+        verify_model(model, feedback).expect("every check runs")
     })
 }
 
@@ -196,8 +195,8 @@ fn no_required_check_fails() {
 
 #[test]
 fn mutation_of_a_transcription_changes_the_verdict() {
-    let _guard = symbolica_lock();
-    let model = derive(Variant::Paper).unwrap();
+    let guard = symbolica_lock();
+    let model = wip_tests::paper(&guard);
     // (84) g2[5] with one term perturbed (2 I_wa becomes 3 I_wa): no longer a match.
     let text = format!(
         "(M_b*R^2 + 2*M_w*R^2 + 3*I_wa + M_b*cos(alpha)*c_z*R)/({})",
@@ -230,23 +229,23 @@ fn mutation_of_a_transcription_changes_the_verdict() {
 
 #[test]
 fn mutation_of_a_derived_entry_changes_the_verdict() {
-    let _guard = symbolica_lock();
-    let mut model = derive(Variant::Paper).unwrap();
-    let feedback = derive_feedback(&model).unwrap();
+    let guard = symbolica_lock();
+    let mut model = wip_tests::paper(&guard).clone();
+    let feedback = wip_tests::paper_feedback(&guard);
     // One term of the derived g2[6] perturbed.
     let perturbed = model.input_fields.get(5, 1) + &Expr::parse("I_wa").unwrap();
     model.input_fields.set(5, 1, perturbed);
-    let v = verify_model(&model, &feedback).unwrap();
+    let v = verify_model(&model, feedback).unwrap();
     let c = v.checks.iter().find(|c| c.id == "eq84.g2.6").unwrap();
     assert_eq!(c.verdict, Verdict::Fails);
 }
 
 #[test]
 fn mutation_of_a_bracket_changes_the_rank() {
-    let _guard = symbolica_lock();
-    let model = derive(Variant::Paper).unwrap();
-    let feedback = derive_feedback(&model).unwrap();
-    let (g1, _) = wip_verify::section3::feedback_fields(&feedback);
+    let guard = symbolica_lock();
+    let model = wip_tests::paper(&guard);
+    let feedback = wip_tests::paper_feedback(&guard);
+    let (g1, _) = wip_verify::section3::feedback_fields(feedback);
     let f_g1 = lie_bracket(&model.drift, &g1, &STATE);
     let bracket = lie_bracket(&g1, &f_g1, &STATE);
     let point = wip_verify::section3::rational_point().unwrap();
@@ -367,19 +366,19 @@ fn signs_of_g1_5_and_g1_6_hold_under_a_condition_on_c_z() {
 
 #[test]
 fn mutation_a_perturbed_g1_5_breaks_the_feedback_33_34() {
-    let _guard = symbolica_lock();
-    let model = derive(Variant::Paper).expect("the paper model derives");
-    let mut feedback = derive_feedback(&model).expect("the feedback maps derive");
+    let guard = symbolica_lock();
+    let model = wip_tests::paper(&guard);
+    let mut feedback = wip_tests::paper_feedback(&guard).clone();
     // One term of g1[5] doubled: M_b R c_z cos(alpha) appears twice.
     feedback.g1_5 = &feedback.g1_5 + &Expr::parse("M_b*R*c_z*cos(alpha)").unwrap();
-    let checks = wip_verify::section4::checks(&model, &feedback).expect("the checks run");
+    let checks = wip_verify::section4::checks(model, &feedback).expect("the checks run");
     let feedback_check = checks.iter().find(|c| c.id == "eq33_34.feedback").unwrap();
     assert_eq!(
         feedback_check.verdict,
         Verdict::Fails,
         "{feedback_check:#?}"
     );
-    let section_5 = wip_verify::section5::checks(&model, &feedback).expect("the checks run");
+    let section_5 = wip_verify::section5::checks(model, &feedback).expect("the checks run");
     let steady = section_5.iter().find(|c| c.id == "eq49.f_ss").unwrap();
     assert_eq!(steady.verdict, Verdict::Fails, "{steady:#?}");
 }
@@ -401,9 +400,9 @@ fn mutation_the_positivity_certificate_rejects_a_negative_coefficient() {
 
 #[test]
 fn general_model_keeps_the_structural_claims_of_sections_iii_and_iv() {
-    let _guard = symbolica_lock();
-    let general = derive(Variant::General).expect("the general model derives");
-    let checks = wip_verify::general::checks(&general).expect("the checks run");
+    let guard = symbolica_lock();
+    let general = wip_tests::general(&guard);
+    let checks = wip_verify::general::checks(general).expect("the checks run");
     for c in &checks {
         println!("{} {:?}", c.id, c.verdict);
     }
@@ -465,10 +464,9 @@ fn general_model_keeps_the_structural_claims_of_sections_iii_and_iv() {
 fn general_sign_conditions_fail_for_expressions_without_the_c_x_terms() {
     // The stated quadratics in u carry the terms in c_x; the paper model's
     // g1[5] and g1[6] lack them, so the same checks must fail there.
-    let _guard = symbolica_lock();
-    let model = derive(Variant::Paper).unwrap();
-    let feedback = derive_feedback(&model).unwrap();
-    let checks = wip_verify::general::sign_conditions(&feedback).unwrap();
+    let guard = symbolica_lock();
+    let feedback = wip_tests::paper_feedback(&guard);
+    let checks = wip_verify::general::sign_conditions(feedback).unwrap();
     assert_eq!(checks.len(), 2);
     for c in checks {
         assert_eq!(c.verdict, Verdict::Fails, "{c:#?}");
@@ -587,11 +585,11 @@ fn every_equation_of_sections_v_and_vi_is_checked() {
 
 #[test]
 fn mutation_a_negated_f_ss_breaks_the_sign_claims_of_57_and_73() {
-    let _guard = symbolica_lock();
-    let model = derive(Variant::Paper).expect("the paper model derives");
-    let mut feedback = derive_feedback(&model).expect("the feedback maps derive");
+    let guard = symbolica_lock();
+    let model = wip_tests::paper(&guard);
+    let mut feedback = wip_tests::paper_feedback(&guard).clone();
     feedback.f_ss = -&feedback.f_ss;
-    let checks = wip_verify::controllers::checks(&model, &feedback).expect("the checks run");
+    let checks = wip_verify::controllers::checks(model, &feedback).expect("the checks run");
     for id in ["eq57.nonpositive", "eq73.reference_pitch", "eq58.limit_set"] {
         let c = checks.iter().find(|c| c.id == id).unwrap();
         assert_eq!(c.verdict, Verdict::Fails, "{c:#?}");
