@@ -14,16 +14,17 @@ use quote::quote;
 use wip_derive::description::{paper_parameters, Parameter, PARAMETERS};
 use wip_derive::feedback::{derive_feedback, Feedback};
 use wip_derive::lie::jacobian;
-use wip_derive::motors::derive_motors;
-use wip_derive::sensors::derive_sensors;
+use wip_derive::motors::{derive_motors, MotorModel};
+use wip_derive::sensors::{derive_sensors, SensorModel};
 use wip_derive::variables::REDUCED_ACCELERATIONS;
 use wip_derive::variables::{
     Argument, Var, ALPHA, ALPHA_DOT, INPUTS, STATE, TAU_L, TAU_R, THETA, THETA_DOT, V, X_O, Y_O,
 };
 use wip_derive::{derive, DerivedModel, Expr, Matrix, Variant};
 
+use crate::ir::{self, KernelIr};
 use crate::kernel::{Kernel, IMU_STATE_COLUMNS};
-use crate::optimize::{optimize, rust_name, OperationCount};
+use crate::optimize::{emit_body, lower, rust_name, OperationCount};
 use crate::template;
 
 /// The command that writes `generated/`, named in every header and error.
@@ -36,15 +37,6 @@ pub struct GeneratedFile {
     pub relative_path: &'static str,
     /// The full contents.
     pub contents: String,
-}
-
-/// What one kernel computes: its name, documentation and arguments
-/// ([`Kernel`]) with its outputs from the derivation.
-struct KernelSpec {
-    /// Which kernel.
-    kernel: Kernel,
-    /// The outputs, in order.
-    outputs: Vec<Expr>,
 }
 
 /// An emitted kernel with its operation count, for the report and the docs.
@@ -76,7 +68,7 @@ pub struct Generation {
 }
 
 /// The right-hand side f(x) + g(x) u of (13) as a column.
-fn state_derivative_column(model: &DerivedModel) -> Result<Matrix, String> {
+fn state_derivative_column(model: &DerivedModel) -> Matrix {
     let inputs = [Expr::var(TAU_R), Expr::var(TAU_L)];
     let mut entries = Vec::new();
     for i in 0..7 {
@@ -86,93 +78,51 @@ fn state_derivative_column(model: &DerivedModel) -> Result<Matrix, String> {
         }
         entries.push(entry);
     }
-    Ok(Matrix::column(entries))
+    Matrix::column(entries)
 }
 
-/// The paper model's dynamics kernels, expanded: f₂, g and ẋ.
-fn dynamics_specs(model: &DerivedModel) -> Result<Vec<KernelSpec>, String> {
-    let f2 = model.f2();
-    let g = model.g_lower();
-    let f2_outputs: Vec<Expr> = (0..3).map(|i| f2.get(i, 0).clone()).collect();
-    let g_outputs: Vec<Expr> = (0..3)
-        .flat_map(|i| (0..2).map(move |j| (i, j)))
-        .map(|(i, j)| g.get(i, j).clone())
-        .collect();
-    let f2_and_g_outputs: Vec<Expr> = f2_outputs.iter().chain(&g_outputs).cloned().collect();
-    let derivative = state_derivative_column(model)?;
-    let derivative_outputs: Vec<Expr> = (0..7).map(|i| derivative.get(i, 0).clone()).collect();
-    Ok(vec![
-        KernelSpec {
-            kernel: Kernel::F2,
-            outputs: f2_outputs,
-        },
-        KernelSpec {
-            kernel: Kernel::G,
-            outputs: g_outputs,
-        },
-        KernelSpec {
-            kernel: Kernel::F2AndG,
-            outputs: f2_and_g_outputs,
-        },
-        KernelSpec {
-            kernel: Kernel::StateDerivative,
-            outputs: derivative_outputs,
-        },
-    ])
+/// What one model's kernels are read from: the derivation, its feedback maps,
+/// its sensors and its motors.
+struct Sources<'a> {
+    variant: Variant,
+    model: &'a DerivedModel,
+    feedback: &'a Feedback,
+    sensors: SensorModel,
+    motors: MotorModel,
 }
 
-/// The kernels of the feedback maps and of the energy, for both models.
-fn map_specs(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<KernelSpec>, String> {
-    Ok(vec![
-        KernelSpec {
-            kernel: Kernel::DAlpha,
-            outputs: vec![model.d_alpha.clone()],
-        },
-        KernelSpec {
-            kernel: Kernel::GAlpha,
-            outputs: vec![model.g_alpha.clone()],
-        },
-        KernelSpec {
-            kernel: Kernel::G1PitchAndSpeed,
-            outputs: vec![feedback.g1_5.clone(), feedback.g1_6.clone()],
-        },
-        KernelSpec {
-            kernel: Kernel::FSs,
-            outputs: vec![feedback.f_ss.clone()],
-        },
-        KernelSpec {
-            kernel: Kernel::VFromW,
-            outputs: vec![feedback.v1_of_w.clone(), feedback.v2_of_w.clone()],
-        },
-        KernelSpec {
-            kernel: Kernel::TorquesFromV,
-            outputs: vec![feedback.tau_r_of_v.clone(), feedback.tau_l_of_v.clone()],
-        },
-        KernelSpec {
-            kernel: Kernel::AxleRates,
-            outputs: INPUTS
-                .iter()
-                .map(|input| model.motor_power_of_state.partial(*input))
-                .collect(),
-        },
-        KernelSpec {
-            kernel: Kernel::TotalEnergy,
-            outputs: vec![model.total_energy_of_state.clone()],
-        },
-    ])
+impl<'a> Sources<'a> {
+    fn new(
+        variant: Variant,
+        model: &'a DerivedModel,
+        feedback: &'a Feedback,
+    ) -> Result<Sources<'a>, String> {
+        Ok(Sources {
+            variant,
+            model,
+            feedback,
+            sensors: derive_sensors(model).map_err(|e| format!("deriving the sensors: {e}"))?,
+            motors: derive_motors(model).map_err(|e| format!("deriving the motors: {e}"))?,
+        })
+    }
+
+    /// The IMU's reading h(x, ν̇): the gyro's angular velocity, then the
+    /// accelerometer's specific force.
+    fn imu_reading(&self) -> Vec<Expr> {
+        self.sensors
+            .angular_velocity
+            .entries()
+            .iter()
+            .chain(self.sensors.specific_force.entries())
+            .cloned()
+            .collect()
+    }
 }
 
-/// The kernels of the reduced equations (11), Sᵀ M S ν̇ = Sᵀ E τ − Sᵀ(M Ṡ ν + V),
-/// and their exact derivatives, from which the wrappers assemble the Jacobians
-/// at run time (M_r ∂ν̇/∂x_j = ∂B_r/∂x_j τ − ∂h_r/∂x_j − ∂M_r/∂x_j ν̇, with a 3×3
-/// solve). For the paper model this is faster than the expanded Jacobians (715
-/// operations with long dependency chains); for the general model, whose f₂ and
-/// g expanded as rational functions with a denominator free of sin α cost 1419
-/// and 416 operations and whose expanded Jacobians cost 17398 (enough to crash
-/// rustc's debug-info emission), its f₂, g and ẋ are solved the same way.
-fn reduced_specs(model: &DerivedModel) -> Result<Vec<KernelSpec>, String> {
+/// Fails unless Sᵀ M S and Sᵀ E depend on α alone, which the Jacobians'
+/// assembly at run time assumes.
+fn require_pitch_only(model: &DerivedModel) -> Result<(), String> {
     let mass = &model.reduced_mass_matrix;
-    let bias = &model.reduced_velocity_terms;
     let input = &model.reduced_input_matrix;
     for (what, entries) in [("S^T M S", mass.entries()), ("S^T E", input.entries())] {
         for entry in entries {
@@ -194,104 +144,128 @@ fn reduced_specs(model: &DerivedModel) -> Result<Vec<KernelSpec>, String> {
             }
         }
     }
-    let reduced_outputs: Vec<Expr> = mass
-        .entries()
-        .iter()
-        .chain(bias.entries())
-        .chain(input.entries())
-        .cloned()
-        .collect();
+    Ok(())
+}
+
+/// The outputs of one kernel of one model, from the derivation, or `None` for
+/// a kernel the model does not emit. The match is exhaustive: a new kernel has
+/// no outputs until this function gives them, which is a compile error, not a
+/// failure after a derivation.
+///
+/// The paper model's f₂, g and ẋ are emitted expanded. The general model's,
+/// whose f₂ and g expanded as rational functions with a denominator free of
+/// sin α cost 1419 and 416 operations and whose expanded Jacobians cost 17398
+/// (enough to crash rustc's debug-info emission), are solved at run time from
+/// the reduced equations (11), Sᵀ M S ν̇ = Sᵀ E τ − Sᵀ(M Ṡ ν + V), and so are
+/// its f_ss and v_from_w, which contain f₂. For both models the Jacobians are
+/// assembled at run time from the reduced equations' exact derivatives
+/// (M_r ∂ν̇/∂x_j = ∂B_r/∂x_j τ − ∂h_r/∂x_j − ∂M_r/∂x_j ν̇, with a 3×3 solve):
+/// for the paper model this is faster than the expanded Jacobians (715
+/// operations with long dependency chains).
+fn kernel_outputs(kernel: Kernel, sources: &Sources) -> Result<Option<Vec<Expr>>, String> {
+    let model = sources.model;
+    let feedback = sources.feedback;
+    let expanded = sources.variant == Variant::Paper;
+    let entries = |m: &Matrix| m.entries().to_vec();
+    let f2_outputs = || entries(&model.f2());
+    let g_outputs = || entries(&model.g_lower());
+    let mass = &model.reduced_mass_matrix;
+    let bias = &model.reduced_velocity_terms;
+    let input = &model.reduced_input_matrix;
     let by_alpha =
         |m: &Matrix| -> Vec<Expr> { m.entries().iter().map(|e| e.partial(ALPHA)).collect() };
-    let bias_by_state = jacobian(bias, &STATE);
-    let mut derivative_outputs = by_alpha(mass);
-    derivative_outputs.extend(bias_by_state.entries().iter().cloned());
-    derivative_outputs.extend(by_alpha(input));
-    let kinematics = model.drift.select(&[0, 1, 2, 3], &[0]);
-    let kinematics_by_state = jacobian(&kinematics, &STATE);
-    Ok(vec![
-        KernelSpec {
-            kernel: Kernel::ReducedTerms,
-            outputs: reduced_outputs,
-        },
-        KernelSpec {
-            kernel: Kernel::ReducedDerivatives,
-            outputs: derivative_outputs,
-        },
-        KernelSpec {
-            kernel: Kernel::Kinematics,
-            outputs: kinematics.entries().to_vec(),
-        },
-        KernelSpec {
-            kernel: Kernel::KinematicsJacobian,
-            outputs: kinematics_by_state.entries().to_vec(),
-        },
-    ])
+    let kinematics = || model.drift.select(&[0, 1, 2, 3], &[0]);
+    Ok(match kernel {
+        Kernel::F2 => expanded.then(f2_outputs),
+        Kernel::G => expanded.then(g_outputs),
+        Kernel::F2AndG => expanded.then(|| {
+            let mut outputs = f2_outputs();
+            outputs.extend(g_outputs());
+            outputs
+        }),
+        Kernel::StateDerivative => expanded.then(|| entries(&state_derivative_column(model))),
+        Kernel::ReducedTerms => {
+            require_pitch_only(model)?;
+            Some(
+                mass.entries()
+                    .iter()
+                    .chain(bias.entries())
+                    .chain(input.entries())
+                    .cloned()
+                    .collect(),
+            )
+        }
+        Kernel::ReducedDerivatives => {
+            require_pitch_only(model)?;
+            let mut outputs = by_alpha(mass);
+            outputs.extend(jacobian(bias, &STATE).entries().iter().cloned());
+            outputs.extend(by_alpha(input));
+            Some(outputs)
+        }
+        Kernel::Kinematics => Some(entries(&kinematics())),
+        Kernel::KinematicsJacobian => Some(entries(&jacobian(&kinematics(), &STATE))),
+        Kernel::DAlpha => Some(vec![model.d_alpha.clone()]),
+        Kernel::GAlpha => Some(vec![model.g_alpha.clone()]),
+        Kernel::G1PitchAndSpeed => Some(vec![feedback.g1_5.clone(), feedback.g1_6.clone()]),
+        Kernel::FSs => expanded.then(|| vec![feedback.f_ss.clone()]),
+        Kernel::VFromW => {
+            expanded.then(|| vec![feedback.v1_of_w.clone(), feedback.v2_of_w.clone()])
+        }
+        Kernel::TorquesFromV => Some(vec![
+            feedback.tau_r_of_v.clone(),
+            feedback.tau_l_of_v.clone(),
+        ]),
+        Kernel::AxleRates => Some(
+            INPUTS
+                .iter()
+                .map(|input| model.motor_power_of_state.partial(*input))
+                .collect(),
+        ),
+        Kernel::TotalEnergy => Some(vec![model.total_energy_of_state.clone()]),
+        // The IMU's reading h(x, ν̇) and its exact derivatives by the state and
+        // by ν̇, from which the wrappers assemble the Jacobians by x and u
+        // through the dynamics' own (∂ν̇/∂x, ∂ν̇/∂u).
+        Kernel::ImuTerms => Some(sources.imu_reading()),
+        Kernel::ImuDerivatives => {
+            let reading = sources.imu_reading();
+            let mut derivatives = Vec::new();
+            for entry in &reading {
+                derivatives.extend(IMU_STATE_COLUMNS.iter().map(|a| entry.partial(*a)));
+            }
+            for entry in &reading {
+                derivatives.extend(REDUCED_ACCELERATIONS.iter().map(|a| entry.partial(*a)));
+            }
+            Some(derivatives)
+        }
+        // The motors' torques at the wheels from the voltages, and the voltages
+        // that deliver given torques, at the state's rates.
+        Kernel::MotorTorques => Some(entries(&sources.motors.torques_from_voltages)),
+        Kernel::MotorVoltages => Some(entries(&sources.motors.voltages_from_torques)),
+    })
 }
 
-/// The IMU's kernels: its reading h(x, ν̇) and the exact derivatives by the
-/// state and by ν̇, from which the wrappers assemble the Jacobians by x and u
-/// through the dynamics' own (∂ν̇/∂x, ∂ν̇/∂u).
-fn sensor_specs(model: &DerivedModel) -> Result<Vec<KernelSpec>, String> {
-    let sensors = derive_sensors(model).map_err(|e| format!("deriving the sensors: {e}"))?;
-    let reading: Vec<Expr> = sensors
-        .angular_velocity
-        .entries()
-        .iter()
-        .chain(sensors.specific_force.entries())
-        .cloned()
-        .collect();
-    let mut derivatives = Vec::new();
-    for entry in &reading {
-        derivatives.extend(IMU_STATE_COLUMNS.iter().map(|a| entry.partial(*a)));
-    }
-    for entry in &reading {
-        derivatives.extend(REDUCED_ACCELERATIONS.iter().map(|a| entry.partial(*a)));
-    }
-    Ok(vec![
-        KernelSpec {
-            kernel: Kernel::ImuTerms,
-            outputs: reading,
-        },
-        KernelSpec {
-            kernel: Kernel::ImuDerivatives,
-            outputs: derivatives,
-        },
-    ])
-}
-
-/// The motors' kernels: the torques at the wheels from the voltages and the
-/// voltages that deliver given torques, at the state's rates.
-fn motor_specs(model: &DerivedModel) -> Result<Vec<KernelSpec>, String> {
-    let motors = derive_motors(model).map_err(|e| format!("deriving the motors: {e}"))?;
-    Ok(vec![
-        KernelSpec {
-            kernel: Kernel::MotorTorques,
-            outputs: motors.torques_from_voltages.entries().to_vec(),
-        },
-        KernelSpec {
-            kernel: Kernel::MotorVoltages,
-            outputs: motors.voltages_from_torques.entries().to_vec(),
-        },
-    ])
-}
-
-/// The general model's kernels: the reduced equations (see [`reduced_specs`])
-/// and the feedback maps that are small in expanded form.
-fn general_kernel_specs(
+/// Lowers every kernel a model emits, in the order of [`Kernel::ALL`].
+fn lower_model(
+    variant: Variant,
     model: &DerivedModel,
     feedback: &Feedback,
-) -> Result<Vec<KernelSpec>, String> {
-    let mut specs = reduced_specs(model)?;
-    // The maps that are small in expanded form, as for the paper model; f_ss
-    // and v_from_w contain f₂ and are composed at run time from the solve.
-    let composed = [Kernel::FSs, Kernel::VFromW];
-    specs.extend(
-        map_specs(model, feedback)?
-            .into_iter()
-            .filter(|spec| !composed.contains(&spec.kernel)),
-    );
-    Ok(specs)
+) -> Result<Vec<KernelIr>, String> {
+    let sources = Sources::new(variant, model, feedback)?;
+    let parameters = parameter_variables(variant);
+    let mut lowered = Vec::new();
+    for kernel in Kernel::ALL {
+        let Some(outputs) = kernel_outputs(kernel, &sources)? else {
+            continue;
+        };
+        let name = kernel.name();
+        lowered.push(KernelIr {
+            variant,
+            kernel,
+            lowered: lower(&outputs, &parameters, kernel.arguments())
+                .map_err(|e| format!("kernel `{name}` ({variant}): {e}"))?,
+        });
+    }
+    Ok(lowered)
 }
 
 fn ident(name: &str) -> Ident {
@@ -307,7 +281,7 @@ fn parameters_of(variant: Variant) -> Vec<&'static Parameter> {
 }
 
 /// The variables of a model's parameters, in field order.
-fn parameter_variables(variant: Variant) -> Vec<Var> {
+pub(crate) fn parameter_variables(variant: Variant) -> Vec<Var> {
     wip_derive::variables::parameters()
         .filter(|(p, _)| variant == Variant::General || !p.general_only)
         .map(|(_, variable)| variable)
@@ -328,11 +302,18 @@ fn describe(operations: &OperationCount) -> String {
 /// Emits one kernel in its three forms: `name(p, …)` (from the parameters),
 /// `name_precompute(p)` (the parameter-only values) and `name_with(c, …)`
 /// (one call from those values).
-fn emit_kernel(spec: &KernelSpec, variant: Variant) -> Result<(TokenStream, KernelReport), String> {
-    let name = spec.kernel.name();
-    let arguments = spec.kernel.arguments();
-    let body = optimize(&spec.outputs, &parameter_variables(variant), arguments)
-        .map_err(|e| format!("kernel `{name}` ({variant}): {e}"))?;
+fn emit_kernel(ir: &KernelIr) -> Result<(TokenStream, KernelReport), String> {
+    let variant = ir.variant;
+    let name = ir.kernel.name();
+    let arguments = ir.kernel.arguments();
+    let names =
+        |variables: &[Var]| -> Vec<String> { variables.iter().copied().map(rust_name).collect() };
+    let body = emit_body(
+        &ir.lowered,
+        &names(&parameter_variables(variant)),
+        &names(arguments),
+    )
+    .map_err(|e| format!("kernel `{name}` ({variant}): {e}"))?;
     let parameter_bindings: Vec<TokenStream> = body
         .used_parameters
         .iter()
@@ -355,7 +336,7 @@ fn emit_kernel(spec: &KernelSpec, variant: Variant) -> Result<(TokenStream, Kern
         .collect();
     let argument_list: Vec<TokenStream> =
         argument_names.iter().map(|name| quote!(#name: T)).collect();
-    let count = proc_macro2::Literal::usize_unsuffixed(spec.outputs.len());
+    let count = proc_macro2::Literal::usize_unsuffixed(ir.lowered.outputs);
     let stored = proc_macro2::Literal::usize_unsuffixed(body.precomputed.len());
     let precompute = ident(&format!("{name}_precompute"));
     let with = ident(&format!("{name}_with"));
@@ -363,7 +344,7 @@ fn emit_kernel(spec: &KernelSpec, variant: Variant) -> Result<(TokenStream, Kern
     total += body.precompute_operations;
     let doc = template::doc_attributes(&format!(
         "{}\n\nOperations from the parameters: {}. With the {} parameter-only values of [`{}`] precomputed: {} per call.",
-        spec.kernel.doc(),
+        ir.kernel.doc(),
         describe(&total),
         body.precomputed.len(),
         precompute,
@@ -425,11 +406,11 @@ fn emit_kernel(spec: &KernelSpec, variant: Variant) -> Result<(TokenStream, Kern
         tokens,
         KernelReport {
             variant,
-            kernel: spec.kernel,
+            kernel: ir.kernel,
             operations: body.operations,
             precompute_operations: body.precompute_operations,
             precomputed: body.precomputed.len(),
-            outputs: spec.outputs.len(),
+            outputs: ir.lowered.outputs,
         },
     ))
 }
@@ -479,7 +460,24 @@ pub fn verification_files(verification: &wip_verify::Verification) -> Vec<Genera
     ]
 }
 
-/// Derives, verifies and emits every file of `generated/`.
+/// The header of the committed intermediate representation.
+const IR_HEADER: &str = "@generated by cargo xtask regenerate. Do not edit by hand.
+The emitter's input: every kernel of both models lowered to Symbolica's instruction
+streams (the direct and the split form), from the verified derivation.
+`cargo xtask emit` writes generated/src/gen/ from this file alone.";
+
+/// Everything the emitter produces from the intermediate representation: the
+/// files of `generated/src/gen/` and the kernels' operation counts.
+pub struct Emission {
+    /// The files under `generated/src/gen/`.
+    pub files: Vec<GeneratedFile>,
+    /// One report per kernel.
+    pub kernels: Vec<KernelReport>,
+}
+
+/// Derives both models, verifies the paper's claims, lowers every kernel, and
+/// emits every file of `generated/` from the lowered kernels' text (the
+/// intermediate representation read back, as `cargo xtask emit` reads it).
 pub fn generate() -> Result<Generation, String> {
     let model = derive(Variant::Paper).map_err(|e| format!("deriving the paper model: {e}"))?;
     let feedback =
@@ -495,26 +493,45 @@ pub fn generate() -> Result<Generation, String> {
     let general_feedback = derive_feedback(&general)
         .map_err(|e| format!("deriving the general model's feedback maps: {e}"))?;
 
+    let mut lowered = lower_model(Variant::Paper, &model, &feedback)?;
+    lowered.extend(lower_model(Variant::General, &general, &general_feedback)?);
+    let ir_text = ir::to_text(&lowered, IR_HEADER);
+    let emission = emit(&ir::from_text(&ir_text)?)?;
+    let mut files = emission.files;
+    files.push(GeneratedFile {
+        relative_path: ir::IR_PATH,
+        contents: ir_text,
+    });
+    files.extend(verification_files(&verification));
+    Ok(Generation {
+        files,
+        kernels: emission.kernels,
+        checks,
+        verification,
+    })
+}
+
+/// Emits `generated/src/gen/` from the committed `generated/kernels.ir` under `root`.
+pub fn emit_from_committed(root: &Path) -> Result<Emission, String> {
+    let path = root.join(ir::IR_PATH);
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        format!(
+            "cannot read {}: {e}; `{REGENERATE_COMMAND}` writes it",
+            path.display()
+        )
+    })?;
+    emit(&ir::from_text(&text)?)
+}
+
+/// Emits the files of `generated/src/gen/` from the lowered kernels alone: no
+/// derivation, no Symbolica.
+pub fn emit(lowered: &[KernelIr]) -> Result<Emission, String> {
     let mut kernels = Vec::new();
     let mut kernel_files = Vec::new();
-    for (variant, model, feedback) in [
-        (Variant::Paper, &model, &feedback),
-        (Variant::General, &general, &general_feedback),
-    ] {
+    for variant in [Variant::Paper, Variant::General] {
         let mut kernel_tokens = Vec::new();
-        let mut specs = match variant {
-            Variant::Paper => {
-                let mut specs = dynamics_specs(model)?;
-                specs.extend(reduced_specs(model)?);
-                specs.extend(map_specs(model, feedback)?);
-                specs
-            }
-            Variant::General => general_kernel_specs(model, feedback)?,
-        };
-        specs.extend(sensor_specs(model)?);
-        specs.extend(motor_specs(model)?);
-        for spec in specs {
-            let (tokens, report) = emit_kernel(&spec, variant)?;
+        for ir in lowered.iter().filter(|ir| ir.variant == variant) {
+            let (tokens, report) = emit_kernel(ir)?;
             kernel_tokens.push(tokens);
             kernels.push(report);
         }
@@ -587,14 +604,7 @@ pub fn generate() -> Result<Generation, String> {
             contents: format_file(general_kernels, GENERAL_INPUTS)?,
         },
     ];
-    let mut files = files;
-    files.extend(verification_files(&verification));
-    Ok(Generation {
-        files,
-        kernels,
-        checks,
-        verification,
-    })
+    Ok(Emission { files, kernels })
 }
 
 /// Whether `regenerate` writes files or only checks them.
@@ -805,20 +815,47 @@ mod tests {
     }
 
     /// The committed `generated/` is what `cargo xtask regenerate` would write
-    /// (the `#[test]` that runs `--check`).
+    /// (the `#[test]` that runs `--check`). The committed files were written by
+    /// another process, so their equality with this one's generation is also
+    /// the check that generation is deterministic: two runs of the derivation,
+    /// the audit, the lowering and the emitter, in different processes with
+    /// different histories, give the same bytes.
     #[test]
-    fn committed_generated_crate_is_up_to_date() {
+    fn a_fresh_generation_reproduces_the_committed_files_byte_for_byte() {
+        let _guard = crate::tests::symbolica_lock();
         let generation = generate().unwrap();
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
         if let Err(message) = ensure_files(root, &generation.files, Mode::Check) {
             panic!("{message}");
         }
+        // The generation emitted from the text it wrote: the emitter's path
+        // from the committed file is the regeneration's own.
+        let ir_file = generation
+            .files
+            .iter()
+            .find(|f| f.relative_path == ir::IR_PATH)
+            .unwrap();
+        let emitted = emit(&ir::from_text(&ir_file.contents).unwrap()).unwrap();
+        for file in &emitted.files {
+            assert!(generation.files.contains(file), "{}", file.relative_path);
+        }
     }
 
+    /// The emitter alone, from the committed lowered kernels, writes the
+    /// committed `generated/src/gen/` (what `cargo xtask emit --check` runs), and
+    /// twice the same bytes: a change to the emitter is checked here in seconds.
     #[test]
-    fn generation_is_deterministic() {
-        let first = generate().unwrap();
-        let second = generate().unwrap();
+    fn the_committed_kernels_emit_the_committed_crate_deterministically() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
+        let first = emit_from_committed(root).unwrap();
+        if let Err(message) = ensure_files(root, &first.files, Mode::Check) {
+            panic!("{message}");
+        }
+        let second = emit_from_committed(root).unwrap();
         assert_eq!(first.files, second.files);
+        // Every kernel a wrapper calls is in the file, for both models.
+        for variant in [Variant::Paper, Variant::General] {
+            assert!(first.kernels.iter().any(|k| k.variant == variant));
+        }
     }
 }

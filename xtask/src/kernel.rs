@@ -12,9 +12,25 @@ use wip_derive::variables::{
     TORQUE_CONSTANT, V, VOLTAGE_L, VOLTAGE_R, V_1, V_2, V_DOT, W_1, W_2, X_O, Y_O,
 };
 
-/// One kernel of the emitted crate.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Kernel {
+/// Declares [`Kernel`] and [`Kernel::ALL`] from one list, so that the list
+/// holds every kernel once, in declaration order.
+macro_rules! kernels {
+    ($($(#[$doc:meta])* $name:ident,)*) => {
+        /// One kernel of the emitted crate.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+        pub enum Kernel {
+            $($(#[$doc])* $name,)*
+        }
+
+        impl Kernel {
+            /// Every kernel, in declaration order: the order of the emitted
+            /// files (a model emits those the derivation gives outputs for).
+            pub const ALL: [Kernel; [$(Kernel::$name),*].len()] = [$(Kernel::$name),*];
+        }
+    };
+}
+
+kernels! {
     /// f₂ of (14).
     F2,
     /// Rows 5–7 of g of (13).
@@ -35,7 +51,7 @@ pub enum Kernel {
     DAlpha,
     /// G_α of (81).
     GAlpha,
-    /// g₁[5] and g₁[6] of (26)–(27).
+    /// g₁\[5\] and g₁\[6\] of (26)–(27).
     G1PitchAndSpeed,
     /// f_ss of (61).
     FSs,
@@ -280,4 +296,17 @@ pub fn default_binding(var: Var) -> Option<TokenStream> {
             let constant = proc_macro2::Ident::new(constant, proc_macro2::Span::call_site());
             quote!(u[input::#constant])
         })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_kernel_has_its_own_name() {
+        let mut names: Vec<&str> = Kernel::ALL.iter().map(|k| k.name()).collect();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), Kernel::ALL.len(), "two kernels share a name");
+    }
 }

@@ -6,6 +6,9 @@
 //! - `regenerate [--check]`: derive, verify, then emit the crate `wip-dynamics`
 //!   under `generated/` ([`codegen`]); `--check` writes nothing and fails on
 //!   stale output.
+//! - `emit [--check]`: only the emitter, from the committed lowered kernels
+//!   (`generated/kernels.ir`, [`ir`]) to `generated/src/gen/`, in seconds and
+//!   without Symbolica: the loop of a change to the emitter.
 //! - `audit --robot FILE`: the paper's claims at one robot's parameters
 //!   ([`audit`]).
 //!
@@ -14,6 +17,7 @@
 
 mod audit;
 mod codegen;
+mod ir;
 mod kernel;
 mod optimize;
 mod template;
@@ -29,6 +33,7 @@ use wip_derive::{derive, DerivedModel, Matrix, Variant};
 const USAGE: &str = "usage: cargo xtask derive [--markdown PATH]
        cargo xtask verify [--check]
        cargo xtask regenerate [--check]
+       cargo xtask emit [--check]
        cargo xtask peer-expressions --out PATH
        cargo xtask audit --robot FILE
 
@@ -39,6 +44,8 @@ tasks:
               generated/VERIFICATION.md and generated/verification.json (--check: write nothing)
   regenerate  derive, verify, then emit the crate wip-dynamics under generated/;
               with --check, write nothing and fail if generated/ is stale
+  emit        only the emitter: write generated/src/gen/ from the committed lowered kernels
+              (generated/kernels.ir) without deriving, in seconds (--check: write nothing)
   peer-expressions  write the paper model's f and g of (13) as text, one
               `name = expression` per line, for the SymPy peer of the benchmarks
               (peers/sympy/sympy_peer.py)
@@ -87,6 +94,10 @@ fn run(arguments: &[String]) -> Result<(), TaskError> {
             let mode = parse_regenerate_flags(rest, "verify")?;
             task_verify(mode)
         }
+        "emit" => {
+            let mode = parse_regenerate_flags(rest, "emit")?;
+            task_emit(mode)
+        }
         "peer-expressions" => {
             let path = match rest {
                 [flag, path] if flag == "--out" => PathBuf::from(path),
@@ -110,7 +121,7 @@ fn run(arguments: &[String]) -> Result<(), TaskError> {
             Ok(())
         }
         other => Err(TaskError::Usage(format!(
-            "unknown task `{other}` (accepted: derive, verify, regenerate, peer-expressions, audit)"
+            "unknown task `{other}` (accepted: derive, verify, regenerate, emit, peer-expressions, audit)"
         ))),
     }
 }
@@ -216,6 +227,23 @@ fn task_peer_expressions(path: &Path) -> Result<(), TaskError> {
     Ok(())
 }
 
+/// Emits `generated/src/gen/` from the committed lowered kernels alone.
+fn task_emit(mode: codegen::Mode) -> Result<(), TaskError> {
+    let root = workspace_root();
+    let emission = codegen::emit_from_committed(&root).map_err(failed)?;
+    print_written(codegen::ensure_files(&root, &emission.files, mode).map_err(failed)?);
+    Ok(())
+}
+
+fn print_written(written: Vec<PathBuf>) {
+    if written.is_empty() {
+        println!("generated/ is up to date");
+    }
+    for path in written {
+        println!("wrote {}", path.display());
+    }
+}
+
 fn task_regenerate(mode: codegen::Mode) -> Result<(), TaskError> {
     let generation = codegen::generate().map_err(failed)?;
     print_verification(&generation.verification);
@@ -251,15 +279,9 @@ fn task_regenerate(mode: codegen::Mode) -> Result<(), TaskError> {
         totals[0].total(),
         totals[1].total()
     );
-    let root = workspace_root();
-    match codegen::ensure_files(&root, &generation.files, mode).map_err(failed)? {
-        written if written.is_empty() => println!("generated/ is up to date"),
-        written => {
-            for path in written {
-                println!("wrote {}", path.display());
-            }
-        }
-    }
+    print_written(
+        codegen::ensure_files(&workspace_root(), &generation.files, mode).map_err(failed)?,
+    );
     Ok(())
 }
 
@@ -458,12 +480,25 @@ fn write_atomically(path: &Path, contents: &str) -> Result<(), TaskError> {
 mod tests {
     use super::*;
 
+    /// Serialises the tests that touch Symbolica: its restricted mode allows
+    /// one Symbolica thread at a time, and the other tests of this binary run
+    /// in parallel.
+    pub(crate) fn symbolica_lock() -> std::sync::MutexGuard<'static, ()> {
+        static SYMBOLICA: std::sync::Mutex<()> = std::sync::Mutex::new(());
+        // A test that panicked while holding the lock leaves no state behind
+        // that later tests depend on.
+        SYMBOLICA
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
     fn strings(items: &[&str]) -> Vec<String> {
         items.iter().map(|s| s.to_string()).collect()
     }
 
     #[test]
     fn audit_refuses_a_bad_robot_file_before_deriving_anything() {
+        let _guard = symbolica_lock();
         // Usage errors (exit 2) name the file or the key; none reaches Symbolica.
         match run(&strings(&["audit", "--robot", "no-such-robot.toml"])) {
             Err(TaskError::Usage(message)) => assert!(message.contains("no-such-robot.toml")),

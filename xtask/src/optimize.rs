@@ -20,6 +20,8 @@ use wip_derive::evaluation::{
 };
 use wip_derive::{Expr, Var};
 
+use crate::ir::{LoweredKernel, SplitStreams};
+
 /// The operations of an emitted kernel, counted as binary floating-point operations.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct OperationCount {
@@ -221,16 +223,18 @@ impl Emitter<'_> {
     }
 }
 
-/// Optimizes a list of expressions over the named parameters and arguments
-/// into Rust statements, with the parameter-only values split off.
+/// Lowers a kernel's exact outputs to the instruction streams of both forms
+/// the emitter chooses between (the direct one, and the split one of
+/// [`lower_split`]): the derivation's part of a kernel, written to the
+/// committed intermediate representation.
 ///
 /// Every variable an expression contains must be among the inputs; otherwise
 /// an error names it.
-pub fn optimize(
+pub fn lower(
     outputs: &[Expr],
     parameters: &[Var],
     arguments: &[Var],
-) -> Result<OptimizedBody, String> {
+) -> Result<LoweredKernel, String> {
     let input_variables: Vec<Var> = parameters.iter().chain(arguments).copied().collect();
     for (index, output) in outputs.iter().enumerate() {
         for variable in Var::all() {
@@ -241,18 +245,31 @@ pub fn optimize(
             }
         }
     }
-    let names =
-        |variables: &[Var]| -> Vec<String> { variables.iter().copied().map(rust_name).collect() };
-    let inputs = names(&input_variables);
-    let stream = instruction_stream(outputs, &input_variables).map_err(|e| e.to_string())?;
-    let direct = emit(&stream, outputs.len(), &inputs, parameters.len(), "t")?;
-    let split = optimize_split(
-        outputs,
-        parameters,
-        arguments,
-        &names(parameters),
-        &names(arguments),
+    let direct = instruction_stream(outputs, &input_variables).map_err(|e| e.to_string())?;
+    Ok(LoweredKernel {
+        outputs: outputs.len(),
+        direct,
+        split: lower_split(outputs, parameters, arguments)?,
+    })
+}
+
+/// Emits a lowered kernel over the named parameters and arguments as Rust
+/// statements, with the parameter-only values split off: whichever of its two
+/// forms leaves less work per call.
+pub fn emit_body(
+    lowered: &LoweredKernel,
+    parameters: &[String],
+    arguments: &[String],
+) -> Result<OptimizedBody, String> {
+    let inputs: Vec<String> = parameters.iter().chain(arguments).cloned().collect();
+    let direct = emit(
+        &lowered.direct,
+        lowered.outputs,
+        &inputs,
+        parameters.len(),
+        "t",
     )?;
+    let split = emit_split(lowered, parameters, arguments)?;
     // The form with less work per call.
     Ok(if split.operations.total() < direct.operations.total() {
         split
@@ -266,13 +283,11 @@ pub fn optimize(
 /// parameters only; the coefficients are optimized together as one
 /// precomputation, and the per-call evaluator sees them as inputs `k_j`, so
 /// that a call is a short polynomial in the arguments.
-fn optimize_split(
+fn lower_split(
     outputs: &[Expr],
     parameter_variables: &[Var],
     argument_variables: &[Var],
-    parameters: &[String],
-    arguments: &[String],
-) -> Result<OptimizedBody, String> {
+) -> Result<SplitStreams, String> {
     let is_constant = |e: &Expr| !Var::all().any(|v| e.depends_on(v));
     let mut coefficients: Vec<Expr> = Vec::new();
     let mut coefficient_of = |e: &Expr| -> Coefficient {
@@ -311,23 +326,48 @@ fn optimize_split(
     let precomputation = if coefficients.is_empty() {
         None
     } else {
-        let stream =
-            instruction_stream(&coefficients, parameter_variables).map_err(|e| e.to_string())?;
-        Some(emit(
-            &stream,
-            coefficients.len(),
-            parameters,
-            parameters.len(),
-            "p",
-        )?)
+        Some(instruction_stream(&coefficients, parameter_variables).map_err(|e| e.to_string())?)
     };
     // One call: the arguments and the k_j.
-    let k_names: Vec<String> = (0..coefficients.len()).map(|j| format!("k_{j}")).collect();
+    let call = split_instruction_stream(&call_outputs, coefficients.len(), argument_variables)
+        .map_err(|e| e.to_string())?;
+    Ok(SplitStreams {
+        coefficients: coefficients.len(),
+        precomputation,
+        call,
+    })
+}
+
+/// Emits the split form of a lowered kernel.
+fn emit_split(
+    lowered: &LoweredKernel,
+    parameters: &[String],
+    arguments: &[String],
+) -> Result<OptimizedBody, String> {
+    let split = &lowered.split;
+    let precomputation = split
+        .precomputation
+        .as_ref()
+        .map(|stream| {
+            emit(
+                stream,
+                split.coefficients,
+                parameters,
+                parameters.len(),
+                "p",
+            )
+        })
+        .transpose()?;
+    let k_names: Vec<String> = (0..split.coefficients).map(|j| format!("k_{j}")).collect();
     let mut call_names: Vec<String> = k_names.clone();
     call_names.extend(arguments.iter().cloned());
-    let stream = split_instruction_stream(&call_outputs, k_names.len(), argument_variables)
-        .map_err(|e| e.to_string())?;
-    let call = emit(&stream, outputs.len(), &call_names, k_names.len(), "t")?;
+    let call = emit(
+        &split.call,
+        lowered.outputs,
+        &call_names,
+        k_names.len(),
+        "t",
+    )?;
     let mut precompute_statements = Vec::new();
     let mut precompute_operations = call.precompute_operations;
     let mut used_parameters = Vec::new();
