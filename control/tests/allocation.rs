@@ -1,6 +1,8 @@
 //! Every controller of the crate, behind its safety layer, runs a whole
 //! closed loop without one heap allocation in `update`: a counting global
-//! allocator sees every allocation of this test binary.
+//! allocator sees every allocation of this test binary, and counts each on
+//! the thread that makes it, so that a test reads its own thread's count
+//! while the harness runs the others beside it.
 //!
 //! The plant is integrated here by a small RK4 on `wip-dynamics` (the
 //! simulator lives in `wip-sim`), at the built-in rates of Figs. 3 and 7.
@@ -8,8 +10,8 @@
 mod common;
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::f64::consts::PI;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use wip_control::controller::SampledController;
 use wip_control::lqr_velocity::{LqrVelocityController, LqrWeights};
@@ -24,23 +26,38 @@ use wip_dynamics::{general, state_derivative, Params, State, Torques};
 /// Counts allocations and reallocations, then defers to the system allocator.
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    /// The allocations and reallocations this thread has made. A `const`
+    /// initializer and no destructor: reading it never allocates.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+/// Counts one allocation on the calling thread (none during its teardown,
+/// when its counter is gone).
+fn count_one() {
+    let _ = ALLOCATIONS.try_with(|count| count.set(count.get() + 1));
+}
+
+/// The calling thread's allocations so far.
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 // SAFETY: every call is forwarded unchanged to `System`, which upholds the
 // `GlobalAlloc` contract; the counter has no effect on the memory handed out.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count_one();
         // SAFETY: forwarded with the caller's layout.
         unsafe { System.alloc(layout) }
     }
     unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count_one();
         // SAFETY: forwarded with the caller's layout.
         unsafe { System.alloc_zeroed(layout) }
     }
     unsafe fn realloc(&self, pointer: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count_one();
         // SAFETY: forwarded with the caller's pointer, layout and size.
         unsafe { System.realloc(pointer, layout, new_size) }
     }
@@ -91,9 +108,9 @@ fn allocations_on_plant<C: SampledController>(
     let mut state = initial;
     let mut inside = 0;
     for index in 0..samples {
-        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        let before = allocations();
         let output = controller.update(index as f64 * period, &state, period);
-        inside += ALLOCATIONS.load(Ordering::SeqCst) - before;
+        inside += allocations() - before;
         assert!(!output.faulted, "sample {index}: {:?}", controller.fault());
         state = rk4(plant, &state, &output.torques, period);
     }
@@ -178,10 +195,10 @@ fn no_controller_allocates_in_update() {
     assert_eq!(count, 0);
 
     // The counter works: an allocation between two readings is seen.
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     let boxed = std::hint::black_box(Box::new(samples));
     assert!(
-        ALLOCATIONS.load(Ordering::SeqCst) > before,
+        allocations() > before,
         "the counting allocator saw no allocation of {boxed}"
     );
 }
@@ -261,9 +278,9 @@ fn no_estimator_allocates_in_5000_updates() {
         for _ in 0..5000 {
             robot.step(&u, period);
             let reading = robot.read(&u);
-            let before = ALLOCATIONS.load(Ordering::SeqCst);
+            let before = allocations();
             let estimate = estimator.update(&reading, &u, period);
-            inside += ALLOCATIONS.load(Ordering::SeqCst) - before;
+            inside += allocations() - before;
             let x = estimate.unwrap().state;
             let balance =
                 120.0 * x[wip_dynamics::state::PITCH] + 20.0 * x[wip_dynamics::state::PITCH_RATE];
