@@ -244,11 +244,6 @@ impl<'a> Lines<'a> {
         }
     }
 
-    fn peek_is(&mut self, keyword: &str) -> bool {
-        self.skip_comments();
-        matches!(self.lines.peek(), Some((_, line)) if line.split_whitespace().next() == Some(keyword))
-    }
-
     /// The count after `name` in `words` (`… name N …`).
     fn count(&self, words: &[&str], name: &str) -> Result<usize, String> {
         let position = words
@@ -423,14 +418,12 @@ pub fn from_text(text: &str) -> Result<Vec<KernelIr>, String> {
         let split_words = lines.expect("split")?;
         let coefficients = lines.count(&split_words, "coefficients")?;
         let (_, _, call_inputs) = input_counts(variant, kernel, coefficients);
-        let precomputation = if lines.peek_is("stream") && coefficients > 0 {
+        // A split form with coefficients computes them first; one without has none.
+        let precomputation = if coefficients > 0 {
             Some(lines.stream("precomputation", parameters, coefficients)?)
         } else {
             None
         };
-        if coefficients > 0 && precomputation.is_none() {
-            return Err(lines.error("a split form with coefficients needs a precomputation stream"));
-        }
         let call = lines.stream("call", call_inputs, outputs)?;
         kernels.push(KernelIr {
             variant,
