@@ -10,6 +10,8 @@
 //!   description's order.
 //! - [`algebra`]: the canonical simplifier and exact zero test ([`algebra::Expr`]).
 //! - [`matrix`]: small dense matrices of exact expressions.
+//! - [`exclusive`]: one Symbolica thread at a time in a process of several
+//!   threads ([`exclusive::symbolica_lock`]), as restricted mode requires.
 //! - [`evaluation`]: Symbolica's evaluator as an instruction stream of our own
 //!   types ([`evaluation::Instruction`], [`evaluation::Slot`]), for the code generator.
 //! - [`model`]: kinematics, energies, Euler–Lagrange, constraints, the reduction
@@ -25,6 +27,7 @@
 pub mod algebra;
 pub mod description;
 pub mod evaluation;
+pub mod exclusive;
 pub mod feedback;
 pub mod lie;
 pub mod matrix;

@@ -2,7 +2,8 @@
 //!
 //! Symbolica without a license key allows one Symbolica thread per user at a
 //! time; a second concurrent one aborts the process. Every test that touches it
-//! holds [`symbolica_lock`], so that its uses never overlap while the harness
+//! holds [`symbolica_lock`], which also waits for the thread of the last
+//! test that held it to end, so that its uses never overlap while the harness
 //! runs the other tests (the numeric oracles, the property tests) on other
 //! threads; cargo runs test binaries one after another.
 //!
@@ -16,27 +17,22 @@ pub mod oracle;
 pub mod sampling;
 pub mod transcription;
 
-use std::sync::{Mutex, MutexGuard, OnceLock};
+use std::sync::OnceLock;
 
 use wip_derive::feedback::{derive_feedback, Feedback};
 use wip_derive::{derive, DerivedModel, Variant};
 
-static SYMBOLICA: Mutex<()> = Mutex::new(());
-
 /// The proof that this thread holds the Symbolica lock: the shared models are
 /// read through it, so that their first derivation is serialised too.
 pub struct SymbolicaGuard {
-    _guard: MutexGuard<'static, ()>,
+    _lock: wip_derive::exclusive::SymbolicaLock,
 }
 
-/// Serialises every use of Symbolica within one test binary.
+/// Serialises every use of Symbolica within one test binary, the end of the
+/// last holder's thread included (see [`wip_derive::exclusive`]).
 pub fn symbolica_lock() -> SymbolicaGuard {
-    // A test that panicked while holding the lock leaves no Symbolica state
-    // behind that later tests depend on, so a poisoned lock is still usable.
     SymbolicaGuard {
-        _guard: SYMBOLICA
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner()),
+        _lock: wip_derive::exclusive::symbolica_lock(),
     }
 }
 

@@ -483,13 +483,8 @@ mod tests {
     /// Serialises the tests that touch Symbolica: its restricted mode allows
     /// one Symbolica thread at a time, and the other tests of this binary run
     /// in parallel.
-    pub(crate) fn symbolica_lock() -> std::sync::MutexGuard<'static, ()> {
-        static SYMBOLICA: std::sync::Mutex<()> = std::sync::Mutex::new(());
-        // A test that panicked while holding the lock leaves no state behind
-        // that later tests depend on.
-        SYMBOLICA
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner())
+    pub(crate) fn symbolica_lock() -> wip_derive::exclusive::SymbolicaLock {
+        wip_derive::exclusive::symbolica_lock()
     }
 
     fn strings(items: &[&str]) -> Vec<String> {
