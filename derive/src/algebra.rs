@@ -357,7 +357,16 @@ impl Expr {
                 denominator = reduce_angle(&(denominator * &conjugate), sine, cosine);
             }
         }
-        let rational = RationalFunction::from_num_den(numerator, denominator, &Z, true);
+        Expr::from_canonical(RationalFunction::from_num_den(
+            numerator,
+            denominator,
+            &Z,
+            true,
+        ))
+    }
+
+    /// An expression from a rational function already in canonical form.
+    fn from_canonical(rational: RationalFunction) -> Expr {
         Expr {
             rational,
             floating: OnceLock::new(),
@@ -861,10 +870,7 @@ binary_operator!(Mul, mul, *);
 impl std::ops::Neg for &Expr {
     type Output = Expr;
     fn neg(self) -> Expr {
-        Expr {
-            rational: -self.rational.clone(),
-            floating: OnceLock::new(),
-        }
+        Expr::from_canonical(-self.rational.clone())
     }
 }
 

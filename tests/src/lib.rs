@@ -22,40 +22,31 @@ use std::sync::OnceLock;
 use wip_derive::feedback::{derive_feedback, Feedback};
 use wip_derive::{derive, DerivedModel, Variant};
 
-/// The proof that this thread holds the Symbolica lock: the shared models are
-/// read through it, so that their first derivation is serialised too.
-pub struct SymbolicaGuard {
-    _lock: wip_derive::exclusive::SymbolicaLock,
-}
-
 /// Serialises every use of Symbolica within one test binary, the end of the
-/// last holder's thread included (see [`wip_derive::exclusive`]).
-pub fn symbolica_lock() -> SymbolicaGuard {
-    SymbolicaGuard {
-        _lock: wip_derive::exclusive::symbolica_lock(),
-    }
-}
+/// last holder's thread included; the shared models below are read through
+/// the lock it returns, so that their first derivation is serialised too.
+pub use wip_derive::exclusive::{symbolica_lock, SymbolicaLock};
 
 /// The paper model, derived once per test binary.
-pub fn paper(_lock: &SymbolicaGuard) -> &'static DerivedModel {
+pub fn paper(_lock: &SymbolicaLock) -> &'static DerivedModel {
     static MODEL: OnceLock<DerivedModel> = OnceLock::new();
     MODEL.get_or_init(|| derive(Variant::Paper).expect("the paper model derives"))
 }
 
 /// The general model, derived once per test binary.
-pub fn general(_lock: &SymbolicaGuard) -> &'static DerivedModel {
+pub fn general(_lock: &SymbolicaLock) -> &'static DerivedModel {
     static MODEL: OnceLock<DerivedModel> = OnceLock::new();
     MODEL.get_or_init(|| derive(Variant::General).expect("the general model derives"))
 }
 
 /// The paper model's feedback maps, derived once per test binary.
-pub fn paper_feedback(lock: &SymbolicaGuard) -> &'static Feedback {
+pub fn paper_feedback(lock: &SymbolicaLock) -> &'static Feedback {
     static FEEDBACK: OnceLock<Feedback> = OnceLock::new();
     FEEDBACK.get_or_init(|| derive_feedback(paper(lock)).expect("the feedback maps derive"))
 }
 
 /// The general model's feedback maps, derived once per test binary.
-pub fn general_feedback(lock: &SymbolicaGuard) -> &'static Feedback {
+pub fn general_feedback(lock: &SymbolicaLock) -> &'static Feedback {
     static FEEDBACK: OnceLock<Feedback> = OnceLock::new();
     FEEDBACK.get_or_init(|| {
         derive_feedback(general(lock)).expect("the general model's feedback maps derive")

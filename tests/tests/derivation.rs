@@ -10,7 +10,7 @@ use wip_derive::variables::{
     M_W, R, ROTOR_INERTIA, TAU_L, TAU_R, THETA, THETA_DOT, V,
 };
 use wip_derive::{derive_with_energies, DerivedModel, Expr, Matrix, Variant};
-use wip_tests::{symbolica_lock, SymbolicaGuard};
+use wip_tests::{symbolica_lock, SymbolicaLock};
 
 fn parse(text: &str) -> Expr {
     Expr::parse(text).unwrap_or_else(|e| panic!("cannot parse `{text}`: {e}"))
@@ -25,12 +25,12 @@ fn parse_matrix(rows: &[&[&str]]) -> Matrix {
 }
 
 /// A copy of the paper model, derived once per test binary.
-fn paper(lock: &SymbolicaGuard) -> DerivedModel {
+fn paper(lock: &SymbolicaLock) -> DerivedModel {
     wip_tests::paper(lock).clone()
 }
 
 /// A copy of the general model, derived once per test binary.
-fn general(lock: &SymbolicaGuard) -> DerivedModel {
+fn general(lock: &SymbolicaLock) -> DerivedModel {
     wip_tests::general(lock).clone()
 }
 

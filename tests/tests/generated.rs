@@ -14,14 +14,14 @@ use wip_dynamics::{Params, State};
 use wip_tests::numeric;
 use wip_tests::oracle::{self, evaluate, WorstCase};
 use wip_tests::sampling::Sampler;
-use wip_tests::{symbolica_lock, SymbolicaGuard};
+use wip_tests::{symbolica_lock, SymbolicaLock};
 
 /// The values of the model's variables at a parameter set and a state.
 fn values(p: &Params, x: &State, extra: &[(Var, f64)]) -> BTreeMap<Argument, f64> {
     oracle::values(&GeneralParams::from(*p), x, extra)
 }
 
-fn derived(lock: &SymbolicaGuard) -> (&'static DerivedModel, &'static Feedback) {
+fn derived(lock: &SymbolicaLock) -> (&'static DerivedModel, &'static Feedback) {
     (wip_tests::paper(lock), wip_tests::paper_feedback(lock))
 }
 

@@ -10,7 +10,7 @@
 use std::collections::BTreeMap;
 
 use wip_derive::{Expr, Matrix, Variant};
-use wip_tests::{symbolica_lock, SymbolicaGuard};
+use wip_tests::{symbolica_lock, SymbolicaLock};
 
 type Snapshot = BTreeMap<String, Vec<String>>;
 
@@ -37,7 +37,7 @@ fn add_matrix(out: &mut Snapshot, name: &str, m: &Matrix) {
     }
 }
 
-fn model_snapshot(lock: &SymbolicaGuard, variant: Variant) -> Snapshot {
+fn model_snapshot(lock: &SymbolicaLock, variant: Variant) -> Snapshot {
     let model = match variant {
         Variant::Paper => wip_tests::paper(lock),
         Variant::General => wip_tests::general(lock),

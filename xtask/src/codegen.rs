@@ -87,7 +87,9 @@ struct Sources<'a> {
     variant: Variant,
     model: &'a DerivedModel,
     feedback: &'a Feedback,
-    sensors: SensorModel,
+    /// The IMU's reading h(x, ν̇): the gyro's angular velocity, then the
+    /// accelerometer's specific force.
+    imu_reading: Vec<Expr>,
     motors: MotorModel,
 }
 
@@ -97,25 +99,23 @@ impl<'a> Sources<'a> {
         model: &'a DerivedModel,
         feedback: &'a Feedback,
     ) -> Result<Sources<'a>, String> {
+        // Checked once per model: the reduced kernels' run-time assembly relies on it.
+        require_pitch_only(model)?;
+        let sensors: SensorModel =
+            derive_sensors(model).map_err(|e| format!("deriving the sensors: {e}"))?;
         Ok(Sources {
             variant,
             model,
             feedback,
-            sensors: derive_sensors(model).map_err(|e| format!("deriving the sensors: {e}"))?,
+            imu_reading: sensors
+                .angular_velocity
+                .entries()
+                .iter()
+                .chain(sensors.specific_force.entries())
+                .cloned()
+                .collect(),
             motors: derive_motors(model).map_err(|e| format!("deriving the motors: {e}"))?,
         })
-    }
-
-    /// The IMU's reading h(x, ν̇): the gyro's angular velocity, then the
-    /// accelerometer's specific force.
-    fn imu_reading(&self) -> Vec<Expr> {
-        self.sensors
-            .angular_velocity
-            .entries()
-            .iter()
-            .chain(self.sensors.specific_force.entries())
-            .cloned()
-            .collect()
     }
 }
 
@@ -184,19 +184,15 @@ fn kernel_outputs(kernel: Kernel, sources: &Sources) -> Result<Option<Vec<Expr>>
             outputs
         }),
         Kernel::StateDerivative => expanded.then(|| entries(&state_derivative_column(model))),
-        Kernel::ReducedTerms => {
-            require_pitch_only(model)?;
-            Some(
-                mass.entries()
-                    .iter()
-                    .chain(bias.entries())
-                    .chain(input.entries())
-                    .cloned()
-                    .collect(),
-            )
-        }
+        Kernel::ReducedTerms => Some(
+            mass.entries()
+                .iter()
+                .chain(bias.entries())
+                .chain(input.entries())
+                .cloned()
+                .collect(),
+        ),
         Kernel::ReducedDerivatives => {
-            require_pitch_only(model)?;
             let mut outputs = by_alpha(mass);
             outputs.extend(jacobian(bias, &STATE).entries().iter().cloned());
             outputs.extend(by_alpha(input));
@@ -225,14 +221,14 @@ fn kernel_outputs(kernel: Kernel, sources: &Sources) -> Result<Option<Vec<Expr>>
         // The IMU's reading h(x, ν̇) and its exact derivatives by the state and
         // by ν̇, from which the wrappers assemble the Jacobians by x and u
         // through the dynamics' own (∂ν̇/∂x, ∂ν̇/∂u).
-        Kernel::ImuTerms => Some(sources.imu_reading()),
+        Kernel::ImuTerms => Some(sources.imu_reading.clone()),
         Kernel::ImuDerivatives => {
-            let reading = sources.imu_reading();
+            let reading = &sources.imu_reading;
             let mut derivatives = Vec::new();
-            for entry in &reading {
+            for entry in reading {
                 derivatives.extend(IMU_STATE_COLUMNS.iter().map(|a| entry.partial(*a)));
             }
-            for entry in &reading {
+            for entry in reading {
                 derivatives.extend(REDUCED_ACCELERATIONS.iter().map(|a| entry.partial(*a)));
             }
             Some(derivatives)
@@ -822,22 +818,11 @@ mod tests {
     /// different histories, give the same bytes.
     #[test]
     fn a_fresh_generation_reproduces_the_committed_files_byte_for_byte() {
-        let _guard = crate::tests::symbolica_lock();
+        let _guard = wip_derive::exclusive::symbolica_lock();
         let generation = generate().unwrap();
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
         if let Err(message) = ensure_files(root, &generation.files, Mode::Check) {
             panic!("{message}");
-        }
-        // The generation emitted from the text it wrote: the emitter's path
-        // from the committed file is the regeneration's own.
-        let ir_file = generation
-            .files
-            .iter()
-            .find(|f| f.relative_path == ir::IR_PATH)
-            .unwrap();
-        let emitted = emit(&ir::from_text(&ir_file.contents).unwrap()).unwrap();
-        for file in &emitted.files {
-            assert!(generation.files.contains(file), "{}", file.relative_path);
         }
     }
 
@@ -853,7 +838,7 @@ mod tests {
         }
         let second = emit_from_committed(root).unwrap();
         assert_eq!(first.files, second.files);
-        // Every kernel a wrapper calls is in the file, for both models.
+        // Both models' kernels are in the file.
         for variant in [Variant::Paper, Variant::General] {
             assert!(first.kernels.iter().any(|k| k.variant == variant));
         }

@@ -480,20 +480,15 @@ fn write_atomically(path: &Path, contents: &str) -> Result<(), TaskError> {
 mod tests {
     use super::*;
 
-    /// Serialises the tests that touch Symbolica: its restricted mode allows
-    /// one Symbolica thread at a time, and the other tests of this binary run
-    /// in parallel.
-    pub(crate) fn symbolica_lock() -> wip_derive::exclusive::SymbolicaLock {
-        wip_derive::exclusive::symbolica_lock()
-    }
-
     fn strings(items: &[&str]) -> Vec<String> {
         items.iter().map(|s| s.to_string()).collect()
     }
 
     #[test]
     fn audit_refuses_a_bad_robot_file_before_deriving_anything() {
-        let _guard = symbolica_lock();
+        // The other tests of this binary run in parallel; this one may reach
+        // Symbolica, which allows one thread at a time.
+        let _guard = wip_derive::exclusive::symbolica_lock();
         // Usage errors (exit 2) name the file or the key; none reaches Symbolica.
         match run(&strings(&["audit", "--robot", "no-such-robot.toml"])) {
             Err(TaskError::Usage(message)) => assert!(message.contains("no-such-robot.toml")),
