@@ -400,7 +400,7 @@ pub fn tune(arguments: &Tune) -> Result<(), String> {
         default_knobs, fresh_seed, knobs_from_file, scenarios_for, write_tuning, Objective, Report,
         Tuning,
     };
-    use wip_sim::scenario::ControllerKind;
+    use wip_sim::controller::ControllerKind;
     let kind = match arguments.controller {
         TunedController::Lqr => ControllerKind::Lqr,
         TunedController::Parking => ControllerKind::Parking,
@@ -408,7 +408,7 @@ pub fn tune(arguments: &Tune) -> Result<(), String> {
         TunedController::Position => ControllerKind::Position,
     };
     let accepted = scenarios_for(kind);
-    let controller = wip_sim::scenario::gains::table_name(kind);
+    let controller = kind.table();
     if !accepted.contains(&arguments.scenario.as_str()) {
         return Err(format!(
             "invalid scenario `{}` for `wip tune {controller}`: accepted values are {}",

@@ -12,8 +12,9 @@ use wip_dynamics::state;
 use plotters::prelude::*;
 use serde::Serialize;
 
+use wip_sim::controller::ControllerSpec;
 use wip_sim::run::{Metrics, RunResult};
-use wip_sim::scenario::{ControllerSpec, Scenario, OUTPUT_BUDGET_BYTES};
+use wip_sim::scenario::{Scenario, OUTPUT_BUDGET_BYTES};
 use wip_sim::trace::Quantity;
 
 /// The CSV header of every run.

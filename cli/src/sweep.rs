@@ -22,10 +22,10 @@ use crate::output::{
 };
 use crate::robustness::{controller_name, PAPER, PARKING};
 use crate::statistics::{csv_safe, spread};
+use wip_sim::controller::ControllerSpec;
 use wip_sim::run::run_observed;
 use wip_sim::scenario::{
-    fig7, position_gains, with_parking_law, ControllerSpec, Run, DEFAULT_SIGMA, FIG7_ALPHA_MAX,
-    RHO_MAX_FACTOR,
+    fig7, position_gains, with_parking_law, Run, DEFAULT_SIGMA, FIG7_ALPHA_MAX, RHO_MAX_FACTOR,
 };
 
 /// The horizon of each run, s.

@@ -30,8 +30,9 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
-use wip_sim::scenario::gains::{gain, table_name, GainsFile};
-use wip_sim::scenario::{ControllerKind, Scenario};
+use wip_sim::controller::ControllerKind;
+use wip_sim::scenario::gains::GainsFile;
+use wip_sim::scenario::Scenario;
 
 use crate::robustness::{wilson_interval, Progress, Shard, Study, TrialRow, METRICS};
 
@@ -117,62 +118,23 @@ pub fn scenarios_for(kind: ControllerKind) -> &'static [&'static str] {
     }
 }
 
-/// The gains tuned by default and their bounds, as factors of the default:
-/// the LQR's seven weights within 1/100 and 100 times (tolerances within
-/// 1/10 and 10 times); the parking law's lower level (k_a, k_av), outer
-/// gains and pitch filter within 1/10 and 10 times, the filter at most
-/// 25 rad/s (a filter above √k_a is refused, so such a candidate fails
-/// every trial); the paper's velocity controller's k_r, k_a and k_av (the
-/// issue's), and Table II's k_a, k_av, k_w and k_v, within 1/10 and 10 times.
+/// The gains tuned by default and their bounds: those of the controller's
+/// gain table (`wip_sim::controller`) that have a default search, within
+/// default/factor and default·factor, capped at the search's ceiling.
 #[must_use]
 pub fn default_knobs(scenario: &Scenario, kind: ControllerKind) -> Vec<Knob> {
     let Some(run) = scenario.runs.iter().find(|r| r.controller.kind() == kind) else {
         return Vec::new();
     };
-    let (names, factor): (&[&str], f64) = match kind {
-        ControllerKind::Lqr => (
-            &[
-                "heading_weight",
-                "pitch_weight",
-                "pitch_rate_weight",
-                "speed_weight",
-                "yaw_rate_weight",
-                "speed_integral_weight",
-                "torque_weight",
-            ],
-            100.0,
-        ),
-        ControllerKind::Parking => (
-            &[
-                "k_a",
-                "k_av",
-                "approach_rate",
-                "max_speed",
-                "turn_rate",
-                "speed_rate",
-                "distance_weight",
-                "yaw_rate",
-                "adaptation",
-                "pitch_filter",
-            ],
-            10.0,
-        ),
-        ControllerKind::Velocity => (&["k_r", "k_a", "k_av"], 10.0),
-        ControllerKind::Position => (&["k_a", "k_av", "k_w", "k_v"], 10.0),
-    };
-    names
-        .iter()
-        .filter_map(|name| {
-            let default = gain(&run.controller, name)?;
-            let mut high = default * factor;
-            if *name == "pitch_filter" {
-                high = high.min(25.0);
-            }
+    kind.default_tuning()
+        .into_iter()
+        .filter_map(|(name, search)| {
+            let default = run.controller.gain(name)?;
             Some(Knob {
-                name: (*name).to_string(),
+                name: name.to_string(),
                 default,
-                low: default / factor,
-                high,
+                low: default / search.factor,
+                high: (default * search.factor).min(search.ceiling),
             })
         })
         .collect()
@@ -204,19 +166,19 @@ pub fn knobs_from_file(
     let Some(run) = scenario.runs.iter().find(|r| r.controller.kind() == kind) else {
         return Err(tune_error("the scenario runs no such controller"));
     };
-    let table = table_name(kind);
+    let table = kind.table();
     if file.bounds.is_empty() {
         return Err(tune_error(format!(
             "{shown}: [bounds] names no gain: accepted is at least one of {}",
-            wip_sim::scenario::gains::gain_names(&run.controller).join(", ")
+            kind.gain_keys().join(", ")
         )));
     }
     let mut knobs = Vec::new();
     for (name, [low, high]) in file.bounds {
-        let Some(default) = gain(&run.controller, &name) else {
+        let Some(default) = run.controller.gain(&name) else {
             return Err(tune_error(format!(
                 "{shown}: unknown gain `bounds.{name}` for [{table}]: accepted keys are {}",
-                wip_sim::scenario::gains::gain_names(&run.controller).join(", ")
+                kind.gain_keys().join(", ")
             )));
         };
         if !(low.is_finite() && high.is_finite() && low > 0.0 && low < high) {
@@ -619,7 +581,7 @@ pub fn tuned_toml(tuning: &Tuning, values: &[f64], comment: &str) -> String {
         text.push_str(line);
         text.push('\n');
     }
-    text.push_str(&format!("[{}]\n", table_name(tuning.kind)));
+    text.push_str(&format!("[{}]\n", tuning.kind.table()));
     for (knob, value) in tuning.knobs.iter().zip(values) {
         text.push_str(&format!("{} = {value:?}\n", knob.name));
     }

@@ -121,9 +121,9 @@ fn bad_toml_values_exit_2_naming_the_value_and_range() {
         ("alpha0", STOP.replace("alpha = 0.1", "alpha = 1.6"), &["initial.alpha", "1.6", "π/2"]),
         ("alpha-m", STOP.replace("alpha_m = 0.3", "alpha_m = 1.7"), &["velocity.alpha_m", "1.7", "(0, π/2)"]),
         ("alpha0-above-m", STOP.replace("alpha = 0.1", "alpha = 0.35"), &["initial.alpha", "0.35", "velocity.alpha_m"]),
-        ("param", format!("{STOP}[params]\nm_b = -1.0\n"), &["`m_b` = -1", "finite and > 0"]),
+        ("param", format!("{STOP}[params]\nm_b = -1.0\n"), &["`params.m_b` = -1.0", "finite and > 0", "param.toml:12:1"]),
         ("method", format!("{STOP}[integrator]\nmethod = \"euler\"\n"), &["integrator.method", "euler", "rk4"]),
-        ("controller", STOP.replace("\"velocity\"", "\"speed\""), &["controller = \"speed\"", "unknown variant `speed`", "`position`"]),
+        ("controller", STOP.replace("\"velocity\"", "\"speed\""), &["controller.toml:2:14", "unknown variant `speed`", "`position`"]),
         (
             "alpha-max",
             "controller = \"position\"\nhorizon = 1.0\n[initial]\nrho = 1.0\n[position]\nalpha_max = 0.0\n".to_string(),

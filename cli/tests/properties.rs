@@ -138,9 +138,9 @@ fn check(text: &str, key: &str) -> Result<(), TestCaseError> {
     match from_toml(text, "random") {
         Err(error) => {
             prop_assert!(
-                error.message.contains(key),
+                error.to_string().contains(key),
                 "refused without naming `{key}`: {}\n{text}",
-                error.message
+                error
             );
         }
         Ok(scenario) => {

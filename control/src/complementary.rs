@@ -97,13 +97,7 @@ impl<T: Real> ComplementaryFilter<T> {
         initial: &State<T>,
         counts: [i64; 2],
     ) -> Result<ComplementaryFilter<T>, EstimateError> {
-        params
-            .validate()
-            .map_err(|e| EstimateError::InvalidSetting {
-                name: e.field,
-                value: e.value,
-                accepted: e.accepted,
-            })?;
+        params.validate().map_err(EstimateError::InvalidSetting)?;
         check_positive(
             "complementary.time_constant",
             settings.time_constant,

@@ -2,6 +2,7 @@
 //! its output, its errors, and the checks of settings and measurements.
 
 use core::fmt;
+use wip_dynamics::InvalidValue;
 
 use wip_dynamics::{state, ParamError, Real, State, Torques};
 
@@ -45,14 +46,7 @@ pub trait SampledController<T: Real = f64> {
 #[derive(Clone, Debug, PartialEq)]
 pub enum ControlError {
     /// A gain, limit, set-point or period outside its accepted range.
-    InvalidSetting {
-        /// Which setting.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-        /// The accepted range, in words.
-        accepted: &'static str,
-    },
+    InvalidSetting(InvalidValue),
     /// A component of the measurement is not finite.
     NonFiniteMeasurement {
         /// The time, s.
@@ -83,11 +77,11 @@ pub enum ControlError {
 impl fmt::Display for ControlError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ControlError::InvalidSetting {
+            ControlError::InvalidSetting(InvalidValue {
                 name,
                 value,
                 accepted,
-            } => {
+            }) => {
                 write!(
                     f,
                     "invalid controller setting `{name}` = {value}: accepted values are {accepted}"
@@ -121,11 +115,7 @@ impl core::error::Error for ControlError {}
 
 impl From<ParamError> for ControlError {
     fn from(e: ParamError) -> ControlError {
-        ControlError::InvalidSetting {
-            name: e.field,
-            value: e.value,
-            accepted: e.accepted,
-        }
+        ControlError::InvalidSetting(e)
     }
 }
 
@@ -159,11 +149,11 @@ pub(crate) fn check_period<T: Real>(period: T) -> Result<(), ControlError> {
     if period.is_finite() && period > 0.0 {
         Ok(())
     } else {
-        Err(ControlError::InvalidSetting {
+        Err(ControlError::InvalidSetting(InvalidValue {
             name: "period",
             value: period,
             accepted: "finite and > 0 s",
-        })
+        }))
     }
 }
 
@@ -173,11 +163,11 @@ pub(crate) fn positive<T: Real>(name: &'static str, value: T) -> Result<(), Cont
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(ControlError::InvalidSetting {
+        Err(ControlError::InvalidSetting(InvalidValue {
             name,
             value,
             accepted: "finite and > 0",
-        })
+        }))
     }
 }
 
@@ -187,11 +177,11 @@ pub(crate) fn non_negative<T: Real>(name: &'static str, value: T) -> Result<(), 
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
-        Err(ControlError::InvalidSetting {
+        Err(ControlError::InvalidSetting(InvalidValue {
             name,
             value,
             accepted: "finite and >= 0",
-        })
+        }))
     }
 }
 
@@ -201,11 +191,11 @@ pub(crate) fn finite<T: Real>(name: &'static str, value: T) -> Result<(), Contro
     if value.is_finite() {
         Ok(())
     } else {
-        Err(ControlError::InvalidSetting {
+        Err(ControlError::InvalidSetting(InvalidValue {
             name,
             value,
             accepted: "finite",
-        })
+        }))
     }
 }
 
@@ -215,10 +205,10 @@ pub(crate) fn pitch_limit<T: Real>(name: &'static str, value: T) -> Result<(), C
     if value.is_finite() && value > 0.0 && value < core::f64::consts::FRAC_PI_2 {
         Ok(())
     } else {
-        Err(ControlError::InvalidSetting {
+        Err(ControlError::InvalidSetting(InvalidValue {
             name,
             value,
             accepted: "in (0, π/2) rad",
-        })
+        }))
     }
 }

@@ -41,6 +41,7 @@
 
 use nalgebra::{SMatrix, SVector};
 use wip_dynamics::real::convert;
+use wip_dynamics::InvalidValue;
 use wip_dynamics::{input, state, Dynamics, ImuMount, Model, Params, Real, State, Torques};
 
 use crate::estimator::{
@@ -171,11 +172,7 @@ impl<T: Real> Ekf<Model<T>, T> {
         initial: &State<T>,
         counts: [i64; 2],
     ) -> Result<Ekf<Model<T>, T>, EstimateError> {
-        let model = Model::new(params).map_err(|e| EstimateError::InvalidSetting {
-            name: e.field,
-            value: e.value,
-            accepted: e.accepted,
-        })?;
+        let model = Model::new(params).map_err(EstimateError::InvalidSetting)?;
         Ekf::with_model(model, settings, initial, counts)
     }
 }
@@ -191,15 +188,15 @@ impl<T: Real, M: Dynamics<T>> Ekf<M, T> {
     ) -> Result<Ekf<M, T>, EstimateError> {
         let params = model.general_params().paper();
         ImuMount::new(settings.mount.x.to_f64(), settings.mount.z.to_f64()).map_err(|e| {
-            EstimateError::InvalidSetting {
-                name: if e.field == "x" {
+            EstimateError::InvalidSetting(InvalidValue {
+                name: if e.name == "x" {
                     "ekf.mount.x"
                 } else {
                     "ekf.mount.z"
                 },
                 value: e.value,
                 accepted: "finite, within 10 m of the axle",
-            }
+            })
         })?;
         check_positive(
             "ekf.gyro_noise",

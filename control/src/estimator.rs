@@ -10,6 +10,7 @@
 
 use core::f64::consts::TAU;
 use core::fmt;
+use wip_dynamics::InvalidValue;
 
 use wip_dynamics::{state, ImuReading, Params, Real, State, Torques};
 
@@ -28,14 +29,7 @@ pub struct SensorReading<T: Real = f64> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum EstimateError {
     /// A setting outside its accepted range.
-    InvalidSetting {
-        /// The setting.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-        /// The accepted range, in words.
-        accepted: &'static str,
-    },
+    InvalidSetting(InvalidValue),
     /// A measurement's innovation (the reading minus its prediction) is not
     /// finite: a reading or the estimate is NaN or infinite.
     NonFiniteInnovation {
@@ -64,11 +58,11 @@ pub enum EstimateError {
 impl fmt::Display for EstimateError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            EstimateError::InvalidSetting {
+            EstimateError::InvalidSetting(InvalidValue {
                 name,
                 value,
                 accepted,
-            } => write!(
+            }) => write!(
                 f,
                 "invalid estimator setting `{name}` = {value}: accepted values are {accepted}"
             ),
@@ -133,11 +127,11 @@ impl Encoders {
     /// Checks the resolution.
     pub fn validate(&self) -> Result<(), EstimateError> {
         if self.counts_per_revolution == 0 {
-            return Err(EstimateError::InvalidSetting {
+            return Err(EstimateError::InvalidSetting(InvalidValue {
                 name: "encoders.counts_per_revolution",
                 value: 0.0,
                 accepted: "a whole number >= 1",
-            });
+            }));
         }
         Ok(())
     }
@@ -274,10 +268,10 @@ pub(crate) fn check_positive<T: Real>(
     if value.is_finite() && value > T::constant(0.0) {
         Ok(())
     } else {
-        Err(EstimateError::InvalidSetting {
+        Err(EstimateError::InvalidSetting(InvalidValue {
             name,
             value: value.to_f64(),
             accepted,
-        })
+        }))
     }
 }

@@ -38,6 +38,7 @@
 
 use nalgebra::{SMatrix, SVector};
 use wip_dynamics::real::convert;
+use wip_dynamics::InvalidValue;
 use wip_dynamics::{state, Dynamics, Model, Params, Real, State};
 
 use crate::controller::{
@@ -191,11 +192,11 @@ impl LqrVelocityController {
             let valid =
                 value.is_finite() && (value > 0.0 || (name != "lqr.torque" && value == 0.0));
             if !valid {
-                return Err(ControlError::InvalidSetting {
+                return Err(ControlError::InvalidSetting(InvalidValue {
                     name,
                     value,
                     accepted,
-                });
+                }));
             }
         }
         for (name, value) in [
@@ -203,28 +204,30 @@ impl LqrVelocityController {
             ("target.heading", target.heading),
         ] {
             if !value.is_finite() {
-                return Err(ControlError::InvalidSetting {
+                return Err(ControlError::InvalidSetting(InvalidValue {
                     name,
                     value,
                     accepted: "finite",
-                });
+                }));
             }
         }
         if !(pitch_limit > 0.0 && pitch_limit < core::f64::consts::FRAC_PI_2) {
-            return Err(ControlError::InvalidSetting {
+            return Err(ControlError::InvalidSetting(InvalidValue {
                 name: "lqr.pitch_limit",
                 value: pitch_limit,
                 accepted: "in (0, pi/2) rad",
-            });
+            }));
         }
         let mut straight = State::zeros();
         straight[state::SPEED] = target.speed;
         let (a, b) = model
             .linearize(&straight, &SVector::<f64, 2>::zeros())
-            .map_err(|_| ControlError::InvalidSetting {
-                name: "target.speed",
-                value: target.speed,
-                accepted: "a speed at which straight motion is an equilibrium",
+            .map_err(|_| {
+                ControlError::InvalidSetting(InvalidValue {
+                    name: "target.speed",
+                    value: target.speed,
+                    accepted: "a speed at which straight motion is an equilibrium",
+                })
             })?;
         // z = [θ, α, α̇, v, θ̇, ∫(v − v_ref)].
         let mut a_z = SMatrix::<f64, 6, 6>::zeros();
@@ -238,12 +241,13 @@ impl LqrVelocityController {
             }
         }
         a_z[(5, 3)] = 1.0;
-        let (a_d, b_d) =
-            discretize(&a_z, &b_z, period).map_err(|_| ControlError::InvalidSetting {
+        let (a_d, b_d) = discretize(&a_z, &b_z, period).map_err(|_| {
+            ControlError::InvalidSetting(InvalidValue {
                 name: "period",
                 value: period,
                 accepted: "finite and > 0 s",
-            })?;
+            })
+        })?;
         let q = SMatrix::<f64, 6, 6>::from_diagonal(&SVector::<f64, 6>::from([
             weights.heading,
             weights.pitch,
@@ -267,11 +271,11 @@ impl LqrVelocityController {
         let determinant = pitch_by_lean * speed_by_torque - pitch_by_torque * speed_by_lean;
         let feedforward = [-pitch_by_torque / determinant, pitch_by_lean / determinant];
         if !(determinant != 0.0 && feedforward.iter().all(|x| x.is_finite())) {
-            return Err(ControlError::InvalidSetting {
+            return Err(ControlError::InvalidSetting(InvalidValue {
                 name: "c_z",
                 value: model.general_params().c_z,
                 accepted: "a robot whose lean can hold a steady acceleration (the ramp's 2x2 system is singular)",
-            });
+            }));
         }
         let acceleration_limit = model.f_ss(PITCH_MARGIN * pitch_limit, 0.0).abs();
         Ok(LqrVelocityController {
@@ -301,11 +305,11 @@ impl<T: Real> LqrVelocityController<T> {
         torque_limit: T,
     ) -> Result<LqrVelocityController<T>, ControlError> {
         if !(torque_limit > T::constant(0.0)) {
-            return Err(ControlError::InvalidSetting {
+            return Err(ControlError::InvalidSetting(InvalidValue {
                 name: "lqr.torque_limit",
                 value: torque_limit.to_f64(),
                 accepted: "> 0 N m (inf for no limit)",
-            });
+            }));
         }
         self.torque_limit = torque_limit;
         // The ramp's own torque stays within a share of the limit.

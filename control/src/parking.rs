@@ -128,6 +128,7 @@
 
 use nalgebra::SVector;
 use wip_dynamics::real::convert;
+use wip_dynamics::InvalidValue;
 use wip_dynamics::{state, Dynamics, Model, Params, Real, State};
 
 use crate::controller::{
@@ -255,21 +256,21 @@ impl<T: Real> ParkingGains<T> {
         // The filter feeds the lower level, so it must be slower than it: at
         // most the lower level's natural frequency √k_a.
         if self.pitch_filter > self.k_a.sqrt() {
-            return Err(ControlError::InvalidSetting {
+            return Err(ControlError::InvalidSetting(InvalidValue {
                 name: "pitch_filter",
                 value: self.pitch_filter.to_f64(),
                 accepted: "in (0, sqrt(k_a)] rad/s (the lower level's natural frequency)",
-            });
+            }));
         }
         if !(self.max_offset_fraction.is_finite()
             && self.max_offset_fraction >= T::constant(0.0)
             && self.max_offset_fraction < T::constant(1.0))
         {
-            return Err(ControlError::InvalidSetting {
+            return Err(ControlError::InvalidSetting(InvalidValue {
                 name: "max_offset_fraction",
                 value: self.max_offset_fraction.to_f64(),
                 accepted: "in [0, 1)",
-            });
+            }));
         }
         Ok(())
     }
@@ -363,12 +364,12 @@ impl<T: Real, M: Dynamics<T>> ParkingController<M, T> {
         pitch_limit("alpha_max", pitch_max)?;
         let acceleration_limit = model.f_ss(pitch_max, T::constant(0.0));
         if !(acceleration_limit.is_finite() && acceleration_limit > T::constant(0.0)) {
-            return Err(ControlError::InvalidSetting {
+            return Err(ControlError::InvalidSetting(InvalidValue {
                 name: "c_z",
                 value: model.general_params().c_z.to_f64(),
                 accepted:
                     "> 0 m (f_ss(α_max, 0) must be positive for the pitch to accelerate the robot)",
-            });
+            }));
         }
         Ok(ParkingController {
             model,

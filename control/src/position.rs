@@ -4,6 +4,7 @@
 //! f_ss(α, θ̇) of (61), with V_Σ of (74); a lower level (79) tracks α_r.
 
 use wip_dynamics::real::convert;
+use wip_dynamics::InvalidValue;
 use wip_dynamics::{f_ss, state, Dynamics, Model, Params, Real, State};
 
 use crate::controller::{
@@ -71,11 +72,11 @@ impl<T: Real> PositionGains<T> {
         non_negative("k_v", self.k_v)?;
         positive("k_sigma", self.k_sigma)?;
         if !(self.sigma.is_finite() && self.sigma > T::constant(1.0)) {
-            return Err(ControlError::InvalidSetting {
+            return Err(ControlError::InvalidSetting(InvalidValue {
                 name: "sigma",
                 value: self.sigma.to_f64(),
                 accepted: "finite and > 1",
-            });
+            }));
         }
         positive("epsilon", self.epsilon)
     }

@@ -5,6 +5,7 @@
 
 use core::f64::consts::FRAC_PI_2;
 use core::fmt;
+use wip_dynamics::InvalidValue;
 
 use wip_dynamics::{state, Real, State, Torques};
 
@@ -31,18 +32,18 @@ impl SafetyLimits {
     /// Checks both limits; the error names the first invalid one.
     pub fn validate(&self) -> Result<(), ControlError> {
         if !(self.torque_limit > 0.0) {
-            return Err(ControlError::InvalidSetting {
+            return Err(ControlError::InvalidSetting(InvalidValue {
                 name: "torque_limit",
                 value: self.torque_limit,
                 accepted: "> 0 N m (inf for no limit)",
-            });
+            }));
         }
         if !(self.tilt_limit > 0.0 && self.tilt_limit <= FRAC_PI_2) {
-            return Err(ControlError::InvalidSetting {
+            return Err(ControlError::InvalidSetting(InvalidValue {
                 name: "tilt_limit",
                 value: self.tilt_limit,
                 accepted: "in (0, π/2] rad",
-            });
+            }));
         }
         Ok(())
     }

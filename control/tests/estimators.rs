@@ -5,6 +5,7 @@
 mod common;
 
 use std::f64::consts::PI;
+use wip_dynamics::InvalidValue;
 
 use common::{ekf_settings, Robot, ENCODERS};
 use wip_control::complementary::{ComplementaryFilter, ComplementarySettings};
@@ -162,10 +163,10 @@ fn non_finite_settings_and_torques_are_errors_never_nan_estimates() {
     settings.initial_std[0] = f64::NAN;
     assert!(matches!(
         Ekf::new(&params, settings, &initial, [0, 0]),
-        Err(EstimateError::InvalidSetting {
+        Err(EstimateError::InvalidSetting(InvalidValue {
             name: "ekf.initial_std",
             ..
-        })
+        }))
     ));
     let robot = Robot::new(params, initial);
     let reading = robot.read(&Torques::zeros());

@@ -4,6 +4,7 @@
 
 use nalgebra::SMatrix;
 use wip_control::lqr::{discrete_lqr, discrete_lqr_within, discretize, LqrError};
+use wip_dynamics::InvalidValue;
 
 #[allow(clippy::type_complexity)]
 mod fixtures {
@@ -246,10 +247,10 @@ fn the_lqr_velocity_controller_rejects_bad_settings_by_name() {
     assert!(
         matches!(
             error,
-            ControlError::InvalidSetting {
+            ControlError::InvalidSetting(InvalidValue {
                 name: "lqr.torque",
                 ..
-            }
+            })
         ),
         "{error:?}"
     );

@@ -2,6 +2,7 @@
 //! reset, bad measurements, and the counts a caller reads.
 
 use std::f64::consts::PI;
+use wip_dynamics::InvalidValue;
 
 use wip_control::controller::{ControlError, ControlOutput, SampledController};
 use wip_control::safety::{Fault, SafetyLayer, SafetyLimits};
@@ -155,7 +156,9 @@ fn bad_limits_and_periods_are_errors_naming_the_value() {
         ),
     ] {
         match SafetyLayer::new(Fixed(Torques::zeros()), limits) {
-            Err(ControlError::InvalidSetting { name: got, .. }) => assert_eq!(got, name),
+            Err(ControlError::InvalidSetting(InvalidValue { name: got, .. })) => {
+                assert_eq!(got, name)
+            }
             other => panic!("{limits:?}: expected an error, got {other:?}"),
         }
     }
@@ -175,7 +178,10 @@ fn bad_limits_and_periods_are_errors_naming_the_value() {
         assert!(
             matches!(
                 controller.update(0.0, &upright(), period),
-                Err(ControlError::InvalidSetting { name: "period", .. })
+                Err(ControlError::InvalidSetting(InvalidValue {
+                    name: "period",
+                    ..
+                }))
             ),
             "{period}"
         );

@@ -46,5 +46,7 @@ pub use gen::kernels;
 pub use gen::paper::*;
 pub use motor::{Motor, MotorError, Voltages};
 pub use real::Real;
-pub use runtime::{LinearizeError, ParamError, State, Torques, EQUILIBRIUM_TOLERANCE};
+pub use runtime::{
+    InvalidValue, LinearizeError, ParamError, State, Torques, EQUILIBRIUM_TOLERANCE,
+};
 pub use sensors::{ImuMount, ImuReading, MountError};

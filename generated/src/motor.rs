@@ -4,8 +4,6 @@
 //! (`torques_from_voltages`, `voltages_from_torques`, for both models; the
 //! paper model drives its wheels directly, N = 1). Written by hand.
 
-use core::fmt;
-
 use nalgebra::SVector;
 
 use crate::real::{convert, Real};
@@ -28,28 +26,7 @@ pub struct Motor<T = f64> {
 }
 
 /// A motor constant out of its range.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MotorError {
-    /// The field's name.
-    pub field: &'static str,
-    /// The value given.
-    pub value: f64,
-    /// The accepted range, in words.
-    pub accepted: &'static str,
-}
-
-impl fmt::Display for MotorError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "motor constant `{}` = {} is out of range: accepted {}",
-            self.field, self.value, self.accepted
-        )
-    }
-}
-
-#[cfg(feature = "std")]
-impl std::error::Error for MotorError {}
+pub type MotorError = crate::InvalidValue;
 
 /// The largest accepted supply voltage, V (a 48 V e-scooter battery is
 /// about the largest a balancing robot carries).
@@ -76,14 +53,14 @@ impl Motor {
 
     /// Checks each field's range.
     pub fn validate(&self) -> Result<(), MotorError> {
-        for (field, value) in [
+        for (name, value) in [
             ("resistance", self.resistance),
             ("torque_constant", self.torque_constant),
             ("back_emf_constant", self.back_emf_constant),
         ] {
             if !(value.is_finite() && value > 0.0) {
                 return Err(MotorError {
-                    field,
+                    name,
                     value,
                     accepted: "finite and > 0",
                 });
@@ -94,7 +71,7 @@ impl Motor {
             && self.supply_voltage <= MAX_SUPPLY_VOLTAGE)
         {
             return Err(MotorError {
-                field: "supply_voltage",
+                name: "supply_voltage",
                 value: self.supply_voltage,
                 accepted: "finite, > 0 and <= 1000 V",
             });

@@ -10,26 +10,30 @@ use nalgebra::{SMatrix, SVector};
 use crate::real::Real;
 use crate::STATE_NAMES;
 
-/// A parameter outside its accepted range.
+/// A value outside its accepted range: a parameter, a motor constant, a gain
+/// or a setting, named by its field. Every crate of the runtime and the
+/// simulator reports a bad number with this one type.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ParamError {
-    /// The field of the parameter type that is invalid.
-    pub field: &'static str,
+pub struct InvalidValue {
+    /// The field (or setting) that is invalid.
+    pub name: &'static str,
     /// Its value.
     pub value: f64,
     /// The accepted range, in words.
     pub accepted: &'static str,
 }
-impl fmt::Display for ParamError {
+impl fmt::Display for InvalidValue {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "invalid parameter `{}` = {}: accepted values are {}",
-            self.field, self.value, self.accepted
+            "invalid value `{}` = {}: accepted values are {}",
+            self.name, self.value, self.accepted
         )
     }
 }
-impl core::error::Error for ParamError {}
+impl core::error::Error for InvalidValue {}
+/// A parameter outside its accepted range.
+pub type ParamError = InvalidValue;
 /// The state x = [x_o, y_o, θ, α, α̇, v, θ̇] of (12): position of O (m), yaw θ
 /// (rad), pitch α (rad), pitch rate (rad/s), heading speed (m/s), yaw rate (rad/s).
 pub type State<T = f64> = SVector<T, 7>;

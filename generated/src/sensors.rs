@@ -5,8 +5,6 @@
 //! Axes of the body frame B: x forward, y along the axle toward the left
 //! wheel, z along the body from O, the axle's midpoint; α > 0 leans forward.
 
-use core::fmt;
-
 use nalgebra::{SMatrix, Vector3};
 
 use crate::real::{convert, Real};
@@ -25,34 +23,20 @@ pub struct ImuMount<T = f64> {
 /// The accepted magnitude of a mount coordinate, m.
 pub const MAX_MOUNT_DISTANCE: f64 = 10.0;
 
-/// A mount coordinate outside its accepted range.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MountError {
-    /// The coordinate (`x` or `z`).
-    pub field: &'static str,
-    /// Its value, m.
-    pub value: f64,
-}
-
-impl fmt::Display for MountError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "invalid IMU mount `{}` = {} m: accepted values are finite, with |{}| <= {} m",
-            self.field, self.value, self.field, MAX_MOUNT_DISTANCE
-        )
-    }
-}
-
-impl core::error::Error for MountError {}
+/// An IMU mount coordinate (`x` or `z`) out of its range.
+pub type MountError = crate::InvalidValue;
 
 impl ImuMount {
     /// A mount at (x, 0, z) in B, m; each coordinate finite and within
     /// [`MAX_MOUNT_DISTANCE`] of O.
     pub fn new(x: f64, z: f64) -> Result<ImuMount, MountError> {
-        for (field, value) in [("x", x), ("z", z)] {
+        for (name, value) in [("x", x), ("z", z)] {
             if !(value.is_finite() && value.abs() <= MAX_MOUNT_DISTANCE) {
-                return Err(MountError { field, value });
+                return Err(MountError {
+                    name,
+                    value,
+                    accepted: "finite, within 10 m of the axle",
+                });
             }
         }
         Ok(ImuMount { x, z })

@@ -6,6 +6,7 @@
 //! constant over a sample, zero-order hold, by closing over its output).
 
 use core::fmt;
+use wip_dynamics::InvalidValue;
 
 use nalgebra::SVector;
 
@@ -13,14 +14,7 @@ use nalgebra::SVector;
 #[derive(Clone, Debug, PartialEq)]
 pub enum IntegrateError<const N: usize> {
     /// A tolerance or step setting outside its accepted range.
-    InvalidSetting {
-        /// Which setting.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-        /// The accepted range, in words.
-        accepted: &'static str,
-    },
+    InvalidSetting(InvalidValue),
     /// The state stopped being finite.
     Diverged {
         /// The time at which it happened, s.
@@ -40,11 +34,11 @@ pub enum IntegrateError<const N: usize> {
 impl<const N: usize> fmt::Display for IntegrateError<N> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            IntegrateError::InvalidSetting {
+            IntegrateError::InvalidSetting(InvalidValue {
                 name,
                 value,
                 accepted,
-            } => {
+            }) => {
                 write!(
                     f,
                     "invalid integrator setting `{name}` = {value}: accepted values are {accepted}"
@@ -94,11 +88,11 @@ pub fn rk4<const N: usize>(
     step: f64,
 ) -> Result<SVector<f64, N>, IntegrateError<N>> {
     if !(step.is_finite() && step > 0.0) {
-        return Err(IntegrateError::InvalidSetting {
+        return Err(IntegrateError::InvalidSetting(InvalidValue {
             name: "step",
             value: step,
             accepted: "finite and > 0 s",
-        });
+        }));
     }
     let mut time = start;
     let mut x = state;
@@ -194,26 +188,26 @@ impl DormandPrince {
             ("absolute_tolerance", self.absolute_tolerance),
         ] {
             if !(value.is_finite() && value > 0.0 && value < 1.0) {
-                return Err(IntegrateError::InvalidSetting {
+                return Err(IntegrateError::InvalidSetting(InvalidValue {
                     name,
                     value,
                     accepted: "in (0, 1)",
-                });
+                }));
             }
         }
         if !(self.max_step.is_finite() && self.max_step > 0.0) {
-            return Err(IntegrateError::InvalidSetting {
+            return Err(IntegrateError::InvalidSetting(InvalidValue {
                 name: "max_step",
                 value: self.max_step,
                 accepted: "finite and > 0 s",
-            });
+            }));
         }
         if !(self.min_step.is_finite() && self.min_step > 0.0 && self.min_step <= self.max_step) {
-            return Err(IntegrateError::InvalidSetting {
+            return Err(IntegrateError::InvalidSetting(InvalidValue {
                 name: "min_step",
                 value: self.min_step,
                 accepted: "finite, > 0 s and <= max_step",
-            });
+            }));
         }
         Ok(())
     }

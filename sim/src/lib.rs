@@ -17,6 +17,9 @@
 // Range checks are written `!(x < limit)` on purpose: they reject NaN too.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod claim;
+pub mod controller;
+pub mod input;
 pub mod integrate;
 pub mod plant;
 pub mod precision;

@@ -20,8 +20,8 @@ use serde::Deserialize;
 use wip_dynamics::general::{is_paper_model, Params};
 use wip_dynamics::{ImuMount, Motor};
 
+use crate::input::{InputError, InputFile};
 pub use crate::plant::Drive;
-use crate::scenario::ScenarioError;
 
 /// A robot: its name, parameters, drive and IMU mount.
 #[derive(Clone, Debug, PartialEq)]
@@ -96,30 +96,40 @@ struct ImuTable {
     z: f64,
 }
 
-fn invalid(key: &str, value: f64, accepted: &str) -> ScenarioError {
-    crate::scenario::error(format!(
-        "invalid value `{key}` = {value}: accepted values are {accepted}"
-    ))
+const KIND: &str = "robot file";
+
+fn invalid(key: &str, value: f64, accepted: &str) -> InputError {
+    InputError::invalid(key, value, accepted)
 }
 
 /// Reads a robot file; the error names the file and the key.
-pub fn robot_from_file(path: &Path) -> Result<Robot, ScenarioError> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        crate::scenario::error(format!("cannot read robot file {}: {e}", path.display()))
-    })?;
-    robot_from_toml(&text)
-        .map_err(|e| crate::scenario::error(format!("robot file {}: {e}", path.display())))
+pub fn robot_from_file(path: &Path) -> Result<Robot, InputError> {
+    let text = InputFile::read(KIND, path)?;
+    robot_from_input(&InputFile::new(
+        KIND,
+        Some(&path.display().to_string()),
+        &text,
+    ))
 }
 
 /// Parses a robot file's text.
-pub fn robot_from_toml(text: &str) -> Result<Robot, ScenarioError> {
-    let file: RobotFile =
-        toml::from_str(text).map_err(|e| crate::scenario::error(e.message().to_string()))?;
+pub fn robot_from_toml(text: &str) -> Result<Robot, InputError> {
+    robot_from_input(&InputFile::new(KIND, None, text))
+}
+
+fn robot_from_input(input: &InputFile<'_>) -> Result<Robot, InputError> {
+    let file: RobotFile = input.deserialize()?;
+    robot(file).map_err(|e| input.locate(e))
+}
+
+fn robot(file: RobotFile) -> Result<Robot, InputError> {
     let name = file.robot.name.trim();
     if name.is_empty() || name.len() > 64 {
-        return Err(crate::scenario::error(format!(
-            "invalid value `robot.name` = {name:?}: accepted values are 1 to 64 bytes"
-        )));
+        return Err(InputError::invalid(
+            "robot.name",
+            format!("{name:?}"),
+            "1 to 64 bytes",
+        ));
     }
     let name = name.to_string();
     let t = &file.parameters;
@@ -144,7 +154,8 @@ pub fn robot_from_toml(text: &str) -> Result<Robot, ScenarioError> {
     let drive = match (file.robot.drive.as_str(), file.motor) {
         ("torque", None) => Drive::Torque,
         ("torque", Some(_)) => {
-            return Err(crate::scenario::error(
+            return Err(InputError::conflict(
+                "motor",
                 "a [motor] table with `robot.drive` = \"torque\": the motors' electrical model applies only to a voltage-driven robot; set drive = \"voltage\" or remove [motor]",
             ))
         }
@@ -155,28 +166,26 @@ pub fn robot_from_toml(text: &str) -> Result<Robot, ScenarioError> {
                 m.back_emf_constant,
                 m.supply_voltage,
             )
-            .map_err(|e| invalid(&format!("motor.{}", e.field), e.value, e.accepted))?;
+            .map_err(|e| InputError::from_invalid_value("motor", e))?;
             check_motor(&motor)?;
             Drive::Voltage(motor)
         }
         ("voltage", None) => {
-            return Err(crate::scenario::error(
+            return Err(InputError::missing(
+                "robot.drive",
                 "`robot.drive` = \"voltage\" needs a [motor] table (resistance, torque_constant, back_emf_constant, supply_voltage)",
             ))
         }
         (other, _) => {
-            return Err(crate::scenario::error(format!(
-                "invalid value `robot.drive` = {other:?}: accepted values are \"torque\" and \"voltage\""
-            )))
+            return Err(InputError::invalid(
+                "robot.drive",
+                format!("{other:?}"),
+                "\"torque\" and \"voltage\"",
+            ))
         }
     };
-    let imu = ImuMount::new(file.imu.x, file.imu.z).map_err(|e| {
-        invalid(
-            &format!("imu.{}", e.field),
-            e.value,
-            "finite, within 10 m of the axle",
-        )
-    })?;
+    let imu = ImuMount::new(file.imu.x, file.imu.z)
+        .map_err(|e| InputError::from_invalid_value("imu", e))?;
     Ok(Robot {
         name,
         params,
@@ -190,9 +199,8 @@ pub fn robot_from_toml(text: &str) -> Result<Robot, ScenarioError> {
 /// inequalities), then c_x within 10 m, J_r in [0, 1e6] kg m² and
 /// 1e-3 ≤ |N| ≤ 1e4, then `general::Params::validate` (a positive-definite
 /// inertia tensor, I_xz² < I_xx I_zz).
-pub fn check_robot_params(params: &Params) -> Result<(), ScenarioError> {
-    crate::scenario::file::check_physical(&params.paper())
-        .map_err(|e| crate::scenario::error(e.to_string().replace("`params.", "`parameters.")))?;
+pub fn check_robot_params(params: &Params) -> Result<(), InputError> {
+    check_physical(&params.paper()).map_err(|e| e.under("parameters"))?;
     if !(params.c_x.is_finite() && params.c_x.abs() <= 10.0) {
         return Err(invalid("parameters.c_x", params.c_x, "in [-10, 10] m"));
     }
@@ -212,12 +220,12 @@ pub fn check_robot_params(params: &Params) -> Result<(), ScenarioError> {
     }
     params
         .validate()
-        .map_err(|e| invalid(&format!("parameters.{}", e.field), e.value, e.accepted))
+        .map_err(|e| InputError::from_invalid_value("parameters", e))
 }
 
 /// The motor's physical ranges: R_m in [1e-4, 1e4] Ω, k_t and k_e in
 /// [1e-6, 100] (N m/A, V s/rad), the supply in (0, 1000] V.
-fn check_motor(motor: &Motor) -> Result<(), ScenarioError> {
+fn check_motor(motor: &Motor) -> Result<(), InputError> {
     for (key, value, (low, high), accepted) in [
         (
             "motor.resistance",
@@ -240,6 +248,78 @@ fn check_motor(motor: &Motor) -> Result<(), ScenarioError> {
     ] {
         if !(low..=high).contains(&value) {
             return Err(invalid(key, value, accepted));
+        }
+    }
+    Ok(())
+}
+
+/// Checks the paper's parameters of a rigid robot (errors name the bare
+/// field; the caller puts it under its table): each in its physical range, and the
+/// principal moments of inertia of the body and of each wheel satisfying the
+/// triangle inequality (no moment exceeds the sum of the other two).
+///
+/// The ranges (why): masses in [1e-3, 1e4] kg, from a 1 g micro-robot to a
+/// 10 t vehicle; lengths (R, b, c_z) in [1e-3, 10] m, from a millimetre to a
+/// body 10 m tall; moments of inertia in [1e-9, 1e6] kg m², the products of
+/// those masses and lengths squared; g in [0, 100] m/s², from free fall to ten
+/// times the Earth's. Outside them the model's terms span so many orders of
+/// magnitude that the controllers' gains and the integrator's steps stop
+/// meaning anything physical.
+pub fn check_physical(params: &wip_dynamics::Params) -> Result<(), InputError> {
+    let ranges: [(&str, f64, (f64, f64), &str); 11] = [
+        ("m_b", params.m_b, (1e-3, 1e4), "in [1e-3, 1e4] kg"),
+        ("m_w", params.m_w, (1e-3, 1e4), "in [1e-3, 1e4] kg"),
+        ("r", params.r, (1e-3, 10.0), "in [1e-3, 10] m"),
+        ("c_z", params.c_z, (1e-3, 10.0), "in [1e-3, 10] m"),
+        ("b", params.b, (1e-3, 10.0), "in [1e-3, 10] m"),
+        ("i_xx", params.i_xx, (1e-9, 1e6), "in [1e-9, 1e6] kg m²"),
+        ("i_yy", params.i_yy, (1e-9, 1e6), "in [1e-9, 1e6] kg m²"),
+        ("i_zz", params.i_zz, (1e-9, 1e6), "in [1e-9, 1e6] kg m²"),
+        ("i_wa", params.i_wa, (1e-9, 1e6), "in [1e-9, 1e6] kg m²"),
+        ("i_wd", params.i_wd, (1e-9, 1e6), "in [1e-9, 1e6] kg m²"),
+        ("g", params.g, (0.0, 100.0), "in [0, 100] m/s²"),
+    ];
+    for (key, value, (low, high), accepted) in ranges {
+        if !(low..=high).contains(&value) {
+            return Err(InputError::invalid(
+                key,
+                value,
+                format!("{accepted} (physical ranges: see `check_physical`)"),
+            ));
+        }
+    }
+    // The paper's Table I rounds I_wa = 0.15625 and I_wd = 0.078125 to four
+    // digits, which breaks I_wa <= 2 I_wd by 0.06 %: a tolerance of 0.1 %
+    // accepts that rounding and nothing a rigid body cannot be by more.
+    let slack = 1.0 + 1e-3;
+    let body = [
+        (
+            "i_xx",
+            params.i_xx,
+            params.i_yy + params.i_zz,
+            "i_yy + i_zz",
+        ),
+        (
+            "i_yy",
+            params.i_yy,
+            params.i_xx + params.i_zz,
+            "i_xx + i_zz",
+        ),
+        (
+            "i_zz",
+            params.i_zz,
+            params.i_xx + params.i_yy,
+            "i_xx + i_yy",
+        ),
+        ("i_wa", params.i_wa, 2.0 * params.i_wd, "2 i_wd"),
+    ];
+    for (key, value, sum, of) in body {
+        if value > sum * slack {
+            return Err(InputError::invalid(
+                key,
+                value,
+                format!("<= {of} = {sum} kg m² (no rigid body has a principal moment of inertia above the sum of the other two)"),
+            ));
         }
     }
     Ok(())

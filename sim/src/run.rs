@@ -13,17 +13,14 @@ use wip_control::safety::{SafetyLayer, SafetyLimits};
 use wip_control::velocity::{VelocityController, VelocityTarget};
 use wip_dynamics::{state, Real, State};
 
+use crate::claim::{HEADING_BAND, SPEED_BAND};
+use crate::controller::{ControllerKind, ControllerSpec};
 use crate::plant::{Imperfections, PARAMETER_NAMES};
 use crate::precision::{Precision, SinglePrecision};
-use crate::scenario::{ControllerKind, ControllerSpec, Run, Scenario};
+use crate::scenario::{Run, Scenario};
 use crate::sensors::EstimatorKind;
 use crate::simulate::{Sample, SimulationError, Trajectory, STATE_NAMES};
 use crate::trace::Traces;
-
-/// The band of |v − v_d| for the speed settling time, m/s.
-pub const SPEED_BAND: f64 = 0.05;
-/// The band of |θ − θ_d| for the heading settling time, rad.
-pub const HEADING_BAND: f64 = 0.01;
 
 /// A run that completed (to the horizon, or to a fault of the safety layer),
 /// with its kept samples and metrics.

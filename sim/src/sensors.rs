@@ -15,6 +15,7 @@
 //! the density times √(rate/2), the Nyquist band of the IMU's rate.
 
 use std::f64::consts::TAU;
+use wip_dynamics::InvalidValue;
 
 use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -121,13 +122,17 @@ impl SensorConfig {
 
     /// Checks every value; the error names the `[sensors]` key, its value (in
     /// SI units) and the accepted range.
-    pub fn validate(&self, control_rate: f64) -> Result<(), (String, f64, &'static str)> {
-        let bad = |name: &str, value: f64, accepted: &'static str| {
-            Err((format!("sensors.{name}"), value, accepted))
+    pub fn validate(&self, control_rate: f64) -> Result<(), InvalidValue> {
+        let bad = |name: &'static str, value: f64, accepted: &'static str| {
+            Err(InvalidValue {
+                name,
+                value,
+                accepted,
+            })
         };
         if let Err(e) = ImuMount::new(self.mount.x, self.mount.z) {
             return bad(
-                if e.field == "x" {
+                if e.name == "x" {
                     "imu.mount_x"
                 } else {
                     "imu.mount_z"
@@ -361,11 +366,13 @@ pub fn build_estimator(
     };
     let rate = config.imu_rate_for(control_rate);
     match kind {
-        EstimatorKind::Truth => Err(wip_control::estimator::EstimateError::InvalidSetting {
-            name: "estimator",
-            value: f64::NAN,
-            accepted: "complementary or ekf (truth reads no sensors)",
-        }),
+        EstimatorKind::Truth => Err(wip_control::estimator::EstimateError::InvalidSetting(
+            InvalidValue {
+                name: "estimator",
+                value: f64::NAN,
+                accepted: "complementary or ekf (truth reads no sensors)",
+            },
+        )),
         EstimatorKind::Complementary => {
             let settings = ComplementarySettings {
                 encoders,

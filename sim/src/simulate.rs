@@ -14,6 +14,7 @@ use wip_control::controller::{ControlError, SampledController};
 use wip_control::estimator::{EstimateError, Estimator, SensorReading};
 use wip_control::safety::{Fault, SafeOutput, SafetyCounts, SafetyLayer};
 use wip_dynamics::general::Params as GeneralParams;
+use wip_dynamics::InvalidValue;
 use wip_dynamics::{state, AnyModel, State, Torques};
 
 use crate::integrate::{rk4, DormandPrince, IntegrateError};
@@ -118,12 +119,11 @@ pub struct Trajectory {
 pub enum SimulationError {
     /// A simulation setting outside its accepted range.
     InvalidSetting {
-        /// Which setting (its TOML key where it has one).
-        name: String,
-        /// Its value.
-        value: f64,
-        /// The accepted range, in words.
-        accepted: &'static str,
+        /// The table of the setting's TOML key (`imperfections.noise`), or
+        /// `""` at the top level.
+        table: &'static str,
+        /// The setting, named by its key within the table.
+        setting: InvalidValue,
     },
     /// The controller refused its settings.
     Control(ControlError),
@@ -154,8 +154,10 @@ pub enum SimulationError {
 impl fmt::Display for SimulationError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            SimulationError::InvalidSetting { name, value, accepted } => {
-                write!(f, "invalid simulation setting `{name}` = {value}: accepted values are {accepted}")
+            SimulationError::InvalidSetting { table, setting } => {
+                let InvalidValue { name, value, accepted } = setting;
+                let dot = if table.is_empty() { "" } else { "." };
+                write!(f, "invalid simulation setting `{table}{dot}{name}` = {value}: accepted values are {accepted}")
             }
             SimulationError::Control(error) => write!(f, "{error}"),
             SimulationError::Diverged { time, state, reason } => write!(
@@ -193,12 +195,19 @@ pub const MAX_SAMPLES: usize = 10_000_000;
 /// full model take about a minute on one core.
 pub const MAX_INTEGRATION_STEPS: u64 = 100_000_000;
 
-fn invalid(name: impl Into<String>, value: f64, accepted: &'static str) -> SimulationError {
-    SimulationError::InvalidSetting {
-        name: name.into(),
-        value,
-        accepted,
-    }
+fn invalid(name: &'static str, value: f64, accepted: &'static str) -> SimulationError {
+    invalid_in(
+        "",
+        InvalidValue {
+            name,
+            value,
+            accepted,
+        },
+    )
+}
+
+fn invalid_in(table: &'static str, setting: InvalidValue) -> SimulationError {
+    SimulationError::InvalidSetting { table, setting }
 }
 
 impl Simulation {
@@ -240,7 +249,7 @@ impl Simulation {
             i.friction,
             self.drive,
         )
-        .map_err(|e| invalid(format!("plant.{}", e.field), e.value, e.accepted))
+        .map_err(|e| invalid_in("plant", e))
     }
 
     /// The parameters the controllers and estimators are designed with.
@@ -251,13 +260,12 @@ impl Simulation {
 
     /// The model the controllers and estimators are designed with.
     pub fn design_model(&self) -> Result<AnyModel, SimulationError> {
-        AnyModel::new(&self.design_params())
-            .map_err(|e| invalid(format!("design.{}", e.field), e.value, e.accepted))
+        AnyModel::new(&self.design_params()).map_err(|e| invalid_in("design", e))
     }
 
     /// Checks the settings; the error names the first invalid one.
     pub fn validate(&self) -> Result<(), SimulationError> {
-        let from_param = |e: wip_dynamics::ParamError| invalid(e.field, e.value, e.accepted);
+        let from_param = |e: wip_dynamics::ParamError| invalid_in("", e);
         self.params.validate().map_err(from_param)?;
         if !(self.sample_period > 0.0 && self.sample_period <= 1.0) {
             return Err(invalid("sample_period", self.sample_period, "in (0, 1] s"));
@@ -285,10 +293,13 @@ impl Simulation {
         }
         for (name, value) in STATE_NAMES.iter().zip(i.noise.std_dev) {
             if !(value.is_finite() && value >= 0.0) {
-                return Err(invalid(
-                    format!("imperfections.noise.{name}"),
-                    value,
-                    "finite and >= 0",
+                return Err(invalid_in(
+                    "imperfections.noise",
+                    InvalidValue {
+                        name,
+                        value,
+                        accepted: "finite and >= 0",
+                    },
                 ));
             }
         }
@@ -337,24 +348,25 @@ impl Simulation {
         }
         for (name, scale) in crate::plant::PARAMETER_NAMES.iter().zip(i.plant_scale) {
             if !(scale.is_finite() && scale > 0.0) {
-                return Err(invalid(
-                    format!("imperfections.plant_scale.{name}"),
-                    scale,
-                    "finite and > 0",
+                return Err(invalid_in(
+                    "imperfections.plant_scale",
+                    InvalidValue {
+                        name,
+                        value: scale,
+                        accepted: "finite and > 0",
+                    },
                 ));
             }
         }
         self.plant()?;
         self.design_model()?;
         if let Drive::Voltage(motor) = self.drive {
-            motor
-                .validate()
-                .map_err(|e| invalid(format!("motor.{}", e.field), e.value, e.accepted))?;
+            motor.validate().map_err(|e| invalid_in("motor", e))?;
         }
         if self.estimator != EstimatorKind::Truth {
             self.sensors
                 .validate(1.0 / self.sample_period)
-                .map_err(|(name, value, accepted)| invalid(name, value, accepted))?;
+                .map_err(|e| invalid_in("sensors", e))?;
         }
         match self.integrator {
             Integrator::Rk4 { step } if !(step.is_finite() && step > 0.0) => {
@@ -617,11 +629,7 @@ impl Observer {
             suite.counts(initial),
         )
         .map_err(|error| match error {
-            EstimateError::InvalidSetting {
-                name,
-                value,
-                accepted,
-            } => invalid(name, value, accepted),
+            EstimateError::InvalidSetting(setting) => invalid_in("", setting),
             EstimateError::NonFiniteEstimate { name, value } => invalid(name, value, "finite"),
             EstimateError::NonFiniteInnovation { measurement, value } => {
                 invalid(measurement, value, "finite")
@@ -725,10 +733,13 @@ impl Sensor {
         {
             if std_dev > 0.0 {
                 *slot = Some(Normal::new(0.0, std_dev).map_err(|_| {
-                    invalid(
-                        format!("imperfections.noise.{name}"),
-                        std_dev,
-                        "finite and >= 0",
+                    invalid_in(
+                        "imperfections.noise",
+                        InvalidValue {
+                            name,
+                            value: std_dev,
+                            accepted: "finite and >= 0",
+                        },
                     )
                 })?);
             }
@@ -760,11 +771,7 @@ impl Sensor {
 /// start of the interval, reported when the integrator gives none.
 fn integration_error(error: IntegrateError<7>, state: &State) -> SimulationError {
     match error {
-        IntegrateError::InvalidSetting {
-            name,
-            value,
-            accepted,
-        } => invalid(name, value, accepted),
+        IntegrateError::InvalidSetting(setting) => invalid_in("", setting),
         IntegrateError::Diverged { time, state } => SimulationError::Diverged {
             time,
             state,

@@ -7,9 +7,10 @@ use nalgebra::SVector;
 use wip_control::position::{largest_feasible_k_sigma, polar, radial_factor_bound};
 use wip_control::velocity::{VelocityController, VelocityGains, VelocityTarget};
 use wip_dynamics::{f_ss, state, state_derivative, torques_from_w, Params, State};
+use wip_sim::controller::{ControllerKind, ControllerSpec};
 use wip_sim::integrate::DormandPrince;
 use wip_sim::run::{run, run_scenario, RunResult};
-use wip_sim::scenario::{fig3, fig4, fig7, lqr, ControllerKind, ControllerSpec};
+use wip_sim::scenario::{fig3, fig4, fig7, lqr};
 use wip_sim::simulate::Integrator;
 
 fn pitch_limit(result: &RunResult) -> f64 {

@@ -83,8 +83,11 @@ fn an_imu_slower_than_the_loop_is_read_at_its_rate_and_a_faster_one_refused() {
     );
     sensors.imu_rate = Some(2000.0);
     match run(&with_sensing(setup, EstimatorKind::Ekf, sensors)) {
-        Err(SimulationError::InvalidSetting { name, value, .. }) => {
-            assert_eq!((name.as_str(), value), ("sensors.imu.rate", 2000.0));
+        Err(SimulationError::InvalidSetting { table, setting }) => {
+            assert_eq!(
+                (table, setting.name, setting.value),
+                ("sensors", "imu.rate", 2000.0)
+            );
         }
         other => panic!("{other:?}"),
     }

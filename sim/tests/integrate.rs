@@ -2,6 +2,7 @@
 //! conservation at zero torque, and errors on bad settings and divergence.
 
 use nalgebra::SVector;
+use wip_dynamics::InvalidValue;
 use wip_dynamics::{state_derivative, total_energy, Params, State};
 use wip_sim::integrate::{rk4, DormandPrince, IntegrateError};
 
@@ -60,7 +61,9 @@ fn rk4_and_dormand_prince_reach_their_orders_on_an_oscillator() {
 fn bad_settings_are_named() {
     let x0 = tumbling_start();
     match DormandPrince::with_tolerance(0.0).integrate(&mut free_motion(), 0.0, x0, 1.0) {
-        Err(IntegrateError::InvalidSetting { name, .. }) => assert_eq!(name, "relative_tolerance"),
+        Err(IntegrateError::InvalidSetting(InvalidValue { name, .. })) => {
+            assert_eq!(name, "relative_tolerance")
+        }
         other => panic!("{other:?}"),
     }
     let error = rk4(&mut free_motion(), 0.0, x0, 1.0, -0.1).unwrap_err();

@@ -6,8 +6,9 @@ use wip_control::controller::SampledController;
 use wip_control::parking::{body_frame, ParkingController, ParkingGains};
 use wip_control::position::polar;
 use wip_dynamics::{state, Params, State};
+use wip_sim::controller::ControllerSpec;
 use wip_sim::run::{run, run_scenario, RunResult};
-use wip_sim::scenario::{position, ControllerSpec, FIG7_ALPHA_MAX};
+use wip_sim::scenario::{position, FIG7_ALPHA_MAX};
 
 fn by_name<'a>(results: &'a [RunResult], name: &str) -> &'a RunResult {
     results.iter().find(|r| r.run.name == name).unwrap()

@@ -193,7 +193,7 @@ fn validate_rejects_each_invalid_field_by_name() {
                 }
             }
             let error = p.validate().expect_err(name);
-            assert_eq!(error.field, name);
+            assert_eq!(error.name, name);
             let message = error.to_string();
             assert!(
                 message.contains(&format!("`{name}`")) && message.contains("accepted"),

@@ -331,20 +331,20 @@ fn model_new_and_general_validate_reject_bad_parameters_by_name() {
         ..Params::table_i()
     };
     let error = Model::new(&bad).unwrap_err();
-    assert_eq!(error.field, "c_z");
+    assert_eq!(error.name, "c_z");
     let general = GeneralParams {
         i_xz: 3.0,
         ..GeneralParams::table_i()
     };
     let error = general.validate().unwrap_err();
-    assert_eq!(error.field, "i_xz");
+    assert_eq!(error.name, "i_xz");
     assert!(error.to_string().contains("positive-definite"), "{error}");
     let nan = GeneralParams {
         c_x: f64::NAN,
         ..GeneralParams::table_i()
     };
     assert_eq!(
-        wip_dynamics::general::Model::new(&nan).unwrap_err().field,
+        wip_dynamics::general::Model::new(&nan).unwrap_err().name,
         "c_x"
     );
     assert_eq!(

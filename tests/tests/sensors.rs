@@ -243,7 +243,7 @@ proptest! {
             Ok(mount) => prop_assert!(accepted && mount.x == x),
             Err(error) => {
                 prop_assert!(!accepted);
-                prop_assert_eq!(error.field, "x");
+                prop_assert_eq!(error.name, "x");
                 prop_assert!(error.to_string().contains("accepted values are finite"));
             }
         }

@@ -512,7 +512,7 @@ fn params_type(parameters: &[&Parameter], flavor: Flavor) -> TokenStream {
             };
             quote! {
                 if !(#accepted) {
-                    return Err(ParamError { field: #name, value: p.#field, accepted: #words });
+                    return Err(ParamError { name: #name, value: p.#field, accepted: #words });
                 }
             }
         })
@@ -556,7 +556,7 @@ fn params_type(parameters: &[&Parameter], flavor: Flavor) -> TokenStream {
             quote! {
                 if p.i_xz * p.i_xz >= p.i_xx * p.i_zz {
                     return Err(ParamError {
-                        field: "i_xz",
+                        name: "i_xz",
                         value: p.i_xz,
                         accepted: "finite with i_xz^2 < i_xx i_zz (a positive-definite inertia tensor)",
                     });

@@ -8,7 +8,7 @@ use wip_sim::simulate::{Sample, SimulationError};
 /// What counts as success for one setup: the run's own claim, set by the
 /// scenario (the built-in figures' claims, or a scenario file's `[claim]`
 /// table and its defaults), never by the scenario's name.
-pub use wip_sim::scenario::Claim as Criterion;
+pub use wip_sim::claim::Claim as Criterion;
 
 /// The criterion of a run: its claim.
 #[must_use]

@@ -36,9 +36,10 @@ pub mod shards;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use wip_dynamics::state;
+use wip_sim::controller::ControllerSpec;
 use wip_sim::plant::PARAMETER_NAMES;
 use wip_sim::run::{run_observed_until, RunResult};
-use wip_sim::scenario::{lqr_twin, parking_twin, ControllerSpec, Overlay, Run, Scenario};
+use wip_sim::scenario::{lqr_twin, parking_twin, Overlay, Run, Scenario};
 use wip_sim::simulate::SimulationError;
 
 use crate::statistics::{csv_safe, distinct};

@@ -118,77 +118,77 @@ impl<T: Real> Params<T> {
         let p = self.cast::<f64>();
         if !(p.m_b.is_finite() && p.m_b > 0.0) {
             return Err(ParamError {
-                field: "m_b",
+                name: "m_b",
                 value: p.m_b,
                 accepted: "finite and > 0",
             });
         }
         if !(p.m_w.is_finite() && p.m_w > 0.0) {
             return Err(ParamError {
-                field: "m_w",
+                name: "m_w",
                 value: p.m_w,
                 accepted: "finite and > 0",
             });
         }
         if !(p.r.is_finite() && p.r > 0.0) {
             return Err(ParamError {
-                field: "r",
+                name: "r",
                 value: p.r,
                 accepted: "finite and > 0",
             });
         }
         if !(p.c_z.is_finite() && p.c_z > 0.0) {
             return Err(ParamError {
-                field: "c_z",
+                name: "c_z",
                 value: p.c_z,
                 accepted: "finite and > 0",
             });
         }
         if !(p.b.is_finite() && p.b > 0.0) {
             return Err(ParamError {
-                field: "b",
+                name: "b",
                 value: p.b,
                 accepted: "finite and > 0",
             });
         }
         if !(p.i_xx.is_finite() && p.i_xx > 0.0) {
             return Err(ParamError {
-                field: "i_xx",
+                name: "i_xx",
                 value: p.i_xx,
                 accepted: "finite and > 0",
             });
         }
         if !(p.i_yy.is_finite() && p.i_yy > 0.0) {
             return Err(ParamError {
-                field: "i_yy",
+                name: "i_yy",
                 value: p.i_yy,
                 accepted: "finite and > 0",
             });
         }
         if !(p.i_zz.is_finite() && p.i_zz > 0.0) {
             return Err(ParamError {
-                field: "i_zz",
+                name: "i_zz",
                 value: p.i_zz,
                 accepted: "finite and > 0",
             });
         }
         if !(p.i_wa.is_finite() && p.i_wa > 0.0) {
             return Err(ParamError {
-                field: "i_wa",
+                name: "i_wa",
                 value: p.i_wa,
                 accepted: "finite and > 0",
             });
         }
         if !(p.i_wd.is_finite() && p.i_wd > 0.0) {
             return Err(ParamError {
-                field: "i_wd",
+                name: "i_wd",
                 value: p.i_wd,
                 accepted: "finite and > 0",
             });
         }
         if !(p.g.is_finite() && p.g >= 0.0) {
             return Err(ParamError {
-                field: "g",
+                name: "g",
                 value: p.g,
                 accepted: "finite and >= 0",
             });

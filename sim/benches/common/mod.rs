@@ -3,7 +3,8 @@
 
 use wip_control::position::PositionGains;
 use wip_control::velocity::{VelocityGains, VelocityTarget};
-use wip_sim::scenario::{fig3, fig7, ControllerSpec, Run};
+use wip_sim::controller::ControllerSpec;
+use wip_sim::scenario::{fig3, fig7, Run};
 
 /// The Fig. 3 run (its second, `alpha_m` = 0.35) and the Fig. 7 run, with
 /// the settings of their controllers.

@@ -12,10 +12,11 @@ use wip_control::velocity::{VelocityGains, VelocityTarget};
 use wip_dynamics::{Params, State};
 
 use super::{
-    error, output_stride, Claim, ControllerSpec, Run, Scenario, ScenarioError, BUILT_IN,
-    DEFAULT_OUTPUT_RATE, DEFAULT_SIGMA, POSITION_SAMPLE_RATE, RHO_MAX_FACTOR, VELOCITY_SAMPLE_RATE,
+    output_stride, Run, Scenario, ScenarioError, DEFAULT_OUTPUT_RATE, DEFAULT_SIGMA,
+    POSITION_SAMPLE_RATE, RHO_MAX_FACTOR, VELOCITY_SAMPLE_RATE,
 };
-use crate::run::{HEADING_BAND, SPEED_BAND};
+use crate::claim::{Claim, HEADING_BAND, SPEED_BAND};
+use crate::controller::ControllerSpec;
 use crate::simulate::{Integrator, Simulation};
 
 /// A simulation at `rate` Hz with one RK4 step per sample, writing at most
@@ -302,9 +303,8 @@ pub fn built_in(name: &str) -> Result<Scenario, ScenarioError> {
         "fig7" => Ok(fig7()),
         "lqr" => Ok(lqr()),
         "position" => Ok(position()),
-        other => Err(error(format!(
-            "unknown scenario `{other}`: accepted values are {} or a path to a .toml file",
-            BUILT_IN.join(", ")
-        ))),
+        other => Err(ScenarioError::UnknownScenario {
+            name: other.to_string(),
+        }),
     }
 }

@@ -9,32 +9,33 @@ pub mod file;
 pub mod gains;
 pub mod sensors_file;
 
-use core::f64::consts::PI;
 use core::fmt;
-use std::path::Path;
 
-use serde::{Deserialize, Serialize};
-
-use wip_control::lqr_velocity::LqrWeights;
-use wip_control::parking::ParkingGains;
-use wip_control::position::{largest_feasible_k_sigma_for, PositionGains};
+use wip_control::controller::ControlError;
+use wip_control::position::largest_feasible_k_sigma_for;
 use wip_control::safety::SafetyLimits;
-use wip_control::velocity::{VelocityGains, VelocityTarget};
 use wip_dynamics::general::Params as GeneralParams;
 use wip_dynamics::{AnyModel, State};
 
-use crate::plant::Imperfections;
+use crate::claim::Claim;
+use crate::controller::ControllerSpec;
+use crate::input::{check_range, InputError};
+use crate::plant::{Drive, Imperfections};
 use crate::robot::Robot;
 use crate::sensors::{EstimatorKind, SensorConfig};
-use crate::simulate::Simulation;
+use crate::simulate::{Simulation, SimulationError};
 
 pub use builtin::{
     built_in, fig3, fig4, fig7, lqr, lqr_twin, parking_twin, position, position_gains,
     with_parking_law, FIG7_ALPHA_MAX, LQR_PITCH_LIMIT,
 };
-pub use file::{from_toml, overlay_from_file, overlay_from_toml};
+pub use file::{from_toml, overlay_from_file, overlay_from_toml, resolve};
 pub use gains::{gains_from_file, GainsFile};
 pub use sensors_file::{sensors_from_file, sensors_from_toml};
+
+/// The largest speed a scenario may start at or command, m/s: faster than any
+/// wheeled inverted pendulum (a Segway's top speed is 5.6 m/s).
+pub const MAX_SPEED: f64 = 100.0;
 
 /// The names of the built-in scenarios.
 pub const BUILT_IN: [&str; 5] = ["fig3", "fig4", "fig7", "lqr", "position"];
@@ -74,91 +75,6 @@ pub const OUTPUT_BUDGET_BYTES: u64 = 512 * 1024 * 1024;
 /// separators.
 pub const MAX_ROW_BYTES: u64 = 11 * 25;
 
-/// Which controller a run uses, with its settings.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum ControllerSpec {
-    /// The velocity controller of Section V.
-    Velocity {
-        /// Gains of (50), (54).
-        gains: VelocityGains,
-        /// α_m, rad.
-        alpha_m: f64,
-        /// v_d and θ_d.
-        target: VelocityTarget,
-    },
-    /// The LQR baseline (`wip_control::lqr_velocity`).
-    Lqr {
-        /// The weights of Q and R.
-        weights: LqrWeights,
-        /// The pitch bound α_lim whose f_ss limits the speed reference's
-        /// acceleration, rad.
-        pitch_limit: f64,
-        /// v_d and θ_d.
-        target: VelocityTarget,
-    },
-    /// The position controller of Section VI.
-    Position {
-        /// Gains of (62), (63), (74), (79).
-        gains: PositionGains,
-        /// α_max, rad.
-        alpha_max: f64,
-        /// ρ_m used to choose k_Σ, m.
-        rho_max: f64,
-    },
-    /// The parking law (`wip_control::parking`).
-    Parking {
-        /// Its gains.
-        gains: ParkingGains,
-        /// α_max, rad.
-        alpha_max: f64,
-    },
-}
-
-/// What a run claims, and a study judges it by: the figure's own claim for
-/// the built-in scenarios, the `[claim]` table (or its defaults by the
-/// controller's kind) for a scenario file.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Claim {
-    /// |v − v_d| ≤ speed_band and |θ − θ_d| ≤ heading_band at every sample from `from` s on.
-    Velocity {
-        /// v_d, m/s.
-        speed: f64,
-        /// θ_d, rad; `None` when the heading is not part of the claim.
-        heading: Option<f64>,
-        /// From this time on, s.
-        from: f64,
-        /// m/s.
-        speed_band: f64,
-        /// rad.
-        heading_band: f64,
-    },
-    /// ρ at the end ≤ `rho_bound` m with |α| ≤ `pitch_bound` rad throughout.
-    Position {
-        /// m.
-        rho_bound: f64,
-        /// rad.
-        pitch_bound: f64,
-    },
-}
-
-impl Claim {
-    /// The claim in words, as written to `robustness.json`.
-    #[must_use]
-    pub fn describe(&self) -> String {
-        match self {
-            Claim::Velocity { speed, heading: Some(heading), from, speed_band, heading_band } => format!(
-                "|v - {speed}| <= {speed_band} m/s and |theta - {heading}| <= {heading_band} rad at every sample from {from} s on; no fall, divergence or fault"
-            ),
-            Claim::Velocity { speed, heading: None, from, speed_band, .. } => {
-                format!("|v - {speed}| <= {speed_band} m/s at every sample from {from} s on; no fall, divergence or fault")
-            }
-            Claim::Position { rho_bound, pitch_bound } => format!(
-                "rho at the end <= {rho_bound} m and |alpha| <= {pitch_bound} rad throughout; no fall, divergence or fault"
-            ),
-        }
-    }
-}
-
 /// One closed-loop run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Run {
@@ -189,25 +105,108 @@ pub struct Scenario {
     pub runs: Vec<Run>,
 }
 
-/// A scenario that cannot be built: unknown name, unreadable or malformed file,
-/// unknown key, or a value out of range.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct ScenarioError {
-    /// What is wrong, naming the value and the accepted range.
-    pub message: String,
+/// A scenario that cannot be built as asked.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ScenarioError {
+    /// A value, key or table of an input file or a flag.
+    Input(InputError),
+    /// A name that is neither a built-in scenario nor a `.toml` file.
+    UnknownScenario {
+        /// The name as given.
+        name: String,
+    },
+    /// A run whose simulation settings are refused.
+    Simulation {
+        /// The run.
+        run: String,
+        /// The robot it was set on, if any.
+        robot: Option<String>,
+        /// Why.
+        error: Box<SimulationError>,
+    },
+    /// A run whose controller refuses its gains (or, for the LQR, its design).
+    Controller {
+        /// The run.
+        run: String,
+        /// The controller's table (`velocity`, …).
+        table: &'static str,
+        /// Why.
+        error: Box<ControlError>,
+    },
+    /// A run whose target speed the robot cannot hold (see
+    /// [`Run::largest_holdable_speed`]).
+    Unholdable {
+        /// The run.
+        run: String,
+        /// The robot it was set on, if any.
+        robot: Option<String>,
+        /// The target speed, m/s.
+        speed: f64,
+        /// The largest speed it can hold, m/s.
+        largest: f64,
+        /// The axle's viscous friction, N m s/rad.
+        viscous: f64,
+        /// The axle's Coulomb friction, N m.
+        coulomb: f64,
+        /// Whether the motors are voltage-driven (their back-EMF limits too).
+        voltage_drive: bool,
+    },
+    /// A scenario whose CSV output would exceed [`OUTPUT_BUDGET_BYTES`].
+    OutputBudget {
+        /// The scenario.
+        scenario: String,
+        /// The estimate, bytes.
+        estimate: u64,
+    },
 }
 
 impl fmt::Display for ScenarioError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.message)
+        let on = |robot: &Option<String>| {
+            robot
+                .as_ref()
+                .map_or(String::new(), |robot| format!("on robot `{robot}`: "))
+        };
+        match self {
+            ScenarioError::Input(error) => write!(f, "{error}"),
+            ScenarioError::UnknownScenario { name } => write!(
+                f,
+                "unknown scenario `{name}`: accepted values are {} or a path to a .toml file",
+                BUILT_IN.join(", ")
+            ),
+            ScenarioError::Simulation { run, robot, error } => {
+                write!(f, "{}run `{run}`: {error}", on(robot))
+            }
+            ScenarioError::Controller { run, table, error } => {
+                write!(f, "run `{run}`: [{table}]: {error}")
+            }
+            ScenarioError::Unholdable { run, robot, speed, largest, viscous, coulomb, voltage_drive } => {
+                let limit = if *voltage_drive {
+                    "the torque limit or what the motors give at the supply voltage against their back-EMF"
+                } else {
+                    "the torque limit"
+                };
+                write!(
+                    f,
+                    "{}run `{run}`: the target speed {speed} m/s cannot be held: the axle friction (viscous {viscous} N m s/rad, Coulomb {coulomb} N m) needs more than {limit}; accepted are speeds up to {largest} m/s",
+                    on(robot)
+                )
+            }
+            ScenarioError::OutputBudget { scenario, estimate } => write!(
+                f,
+                "the output of `{scenario}` would be about {} MB of CSV, over the budget of {} MB: lower `output_rate` (or --output-rate HZ), the horizon or the sample rate",
+                estimate / 1_000_000,
+                OUTPUT_BUDGET_BYTES / 1_000_000
+            ),
+        }
     }
 }
 
 impl std::error::Error for ScenarioError {}
 
-pub(crate) fn error(message: impl Into<String>) -> ScenarioError {
-    ScenarioError {
-        message: message.into(),
+impl From<InputError> for ScenarioError {
+    fn from(error: InputError) -> Self {
+        ScenarioError::Input(error)
     }
 }
 
@@ -216,34 +215,6 @@ pub(crate) fn error(message: impl Into<String>) -> ScenarioError {
 #[must_use]
 pub fn output_stride(sample_rate: f64, output_rate: f64) -> usize {
     (sample_rate / output_rate).round().max(1.0) as usize
-}
-
-/// The kind of a run's controller: the `controller` key of a scenario file
-/// and of `summary.json`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ControllerKind {
-    /// The velocity controller of Section V.
-    Velocity,
-    /// The LQR baseline.
-    Lqr,
-    /// The position controller of Section VI.
-    Position,
-    /// The parking law.
-    Parking,
-}
-
-impl ControllerSpec {
-    /// Which kind of controller this is.
-    #[must_use]
-    pub fn kind(&self) -> ControllerKind {
-        match self {
-            ControllerSpec::Velocity { .. } => ControllerKind::Velocity,
-            ControllerSpec::Lqr { .. } => ControllerKind::Lqr,
-            ControllerSpec::Position { .. } => ControllerKind::Position,
-            ControllerSpec::Parking { .. } => ControllerKind::Parking,
-        }
-    }
 }
 
 impl Scenario {
@@ -269,12 +240,10 @@ impl Scenario {
     pub fn check_output_budget(&self) -> Result<(), ScenarioError> {
         let estimate = self.estimated_output_bytes();
         if estimate > OUTPUT_BUDGET_BYTES {
-            return Err(error(format!(
-                "the output of `{}` would be about {} MB of CSV, over the budget of {} MB: lower `output_rate` (or --output-rate HZ), the horizon or the sample rate",
-                self.name,
-                estimate / 1_000_000,
-                OUTPUT_BUDGET_BYTES / 1_000_000
-            )));
+            return Err(ScenarioError::OutputBudget {
+                scenario: self.name.clone(),
+                estimate,
+            });
         }
         Ok(())
     }
@@ -309,7 +278,11 @@ impl Scenario {
             run.simulation.estimator = estimator;
             run.simulation
                 .validate()
-                .map_err(|e| error(format!("run `{}`: {e}", run.name)))?;
+                .map_err(|error| ScenarioError::Simulation {
+                    run: run.name.clone(),
+                    robot: None,
+                    error: Box::new(error),
+                })?;
         }
         Ok(())
     }
@@ -336,7 +309,7 @@ impl Scenario {
             ..robot.params
         });
         let model = AnyModel::new(&design.unwrap_or(robot.params))
-            .map_err(|e| error(format!("robot: {e}")))?;
+            .map_err(|e| InputError::from_invalid_value("parameters", e))?;
         for run in &mut self.runs {
             if run.simulation.params != robot.params {
                 if let ControllerSpec::Position {
@@ -353,11 +326,34 @@ impl Scenario {
             run.simulation.design = design;
             run.simulation.drive = robot.drive;
             run.simulation.sensors.mount = robot.imu;
+            let on_robot = Some(robot.name.clone());
             run.simulation
                 .validate()
-                .map_err(|e| error(format!("run `{}` on robot `{}`: {e}", run.name, robot.name)))?;
-            run.check_target()
-                .map_err(|e| error(format!("on robot `{}`: {e}", robot.name)))?;
+                .map_err(|error| ScenarioError::Simulation {
+                    run: run.name.clone(),
+                    robot: on_robot.clone(),
+                    error: Box::new(error),
+                })?;
+            run.check_target().map_err(|error| match error {
+                ScenarioError::Unholdable {
+                    run,
+                    speed,
+                    largest,
+                    viscous,
+                    coulomb,
+                    voltage_drive,
+                    ..
+                } => ScenarioError::Unholdable {
+                    run,
+                    robot: on_robot.clone(),
+                    speed,
+                    largest,
+                    viscous,
+                    coulomb,
+                    voltage_drive,
+                },
+                other => other,
+            })?;
         }
         Ok(())
     }
@@ -373,7 +369,11 @@ impl Scenario {
             }
             run.simulation
                 .validate()
-                .map_err(|e| error(format!("run `{}`: {e}", run.name)))?;
+                .map_err(|error| ScenarioError::Simulation {
+                    run: run.name.clone(),
+                    robot: None,
+                    error: Box::new(error),
+                })?;
             run.check_target()?;
         }
         Ok(())
@@ -404,8 +404,8 @@ impl Run {
             f64::INFINITY
         };
         match self.simulation.drive {
-            crate::plant::Drive::Torque => speed,
-            crate::plant::Drive::Voltage(motor) => {
+            Drive::Torque => speed,
+            Drive::Voltage(motor) => {
                 let n = plant.gear_ratio;
                 let stall = motor.stall_torque(n);
                 let damping = motor.back_emf_damping(n);
@@ -426,19 +426,16 @@ impl Run {
         };
         let largest = self.largest_holdable_speed();
         if target.speed.abs() > largest {
-            let limit = match self.simulation.drive {
-                crate::plant::Drive::Torque => "the torque limit",
-                crate::plant::Drive::Voltage(_) => {
-                    "the torque limit or what the motors give at the supply voltage against their back-EMF"
-                }
-            };
-            return Err(error(format!(
-                "run `{}`: the target speed {} m/s cannot be held: the axle friction (viscous {} N m s/rad, Coulomb {} N m) needs more than {limit}; accepted are speeds up to {largest} m/s",
-                self.name,
-                target.speed,
-                self.simulation.imperfections.friction.viscous,
-                self.simulation.imperfections.friction.coulomb
-            )));
+            let friction = self.simulation.imperfections.friction;
+            return Err(ScenarioError::Unholdable {
+                run: self.name.clone(),
+                robot: None,
+                speed: target.speed,
+                largest,
+                viscous: friction.viscous,
+                coulomb: friction.coulomb,
+                voltage_drive: matches!(self.simulation.drive, Drive::Voltage(_)),
+            });
         }
         Ok(())
     }
@@ -454,48 +451,4 @@ pub struct Overlay {
     /// `[robustness] initial_spread`: half-widths of a uniform spread of the
     /// initial state, per state (zero where not given).
     pub initial_spread: [f64; 7],
-}
-
-/// A value in its accepted range, or an error naming the key, the value and the range.
-pub(crate) fn check_range(
-    name: &str,
-    value: f64,
-    ok: bool,
-    accepted: &str,
-) -> Result<f64, ScenarioError> {
-    if ok && value.is_finite() {
-        Ok(value)
-    } else {
-        Err(error(format!(
-            "invalid value `{name}` = {value}: accepted values are {accepted}"
-        )))
-    }
-}
-
-/// A pitch limit: in (0, π/2) rad.
-pub(crate) fn check_pitch_limit(name: &str, value: f64) -> Result<f64, ScenarioError> {
-    check_range(
-        name,
-        value,
-        value > 0.0 && value < PI / 2.0,
-        "in (0, π/2) rad",
-    )
-}
-
-/// A scenario from `fig3`, `fig4`, `fig7`, `lqr`, `position` or the path of a `.toml` file.
-pub fn resolve(argument: &str) -> Result<Scenario, ScenarioError> {
-    if BUILT_IN.contains(&argument) {
-        return built_in(argument);
-    }
-    let path = Path::new(argument);
-    if path.extension().and_then(|e| e.to_str()) != Some("toml") {
-        return built_in(argument);
-    }
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| error(format!("cannot read scenario file `{argument}`: {e}")))?;
-    let stem = path
-        .file_stem()
-        .and_then(|s| s.to_str())
-        .unwrap_or("scenario");
-    from_toml(&text, stem).map_err(|e| error(format!("{argument}: {}", e.message)))
 }

@@ -10,7 +10,7 @@ use serde::Deserialize;
 use wip_dynamics::sensors::MAX_MOUNT_DISTANCE;
 use wip_dynamics::ImuMount;
 
-use super::{check_range, error, ScenarioError};
+use crate::input::{check_range, InputError, InputFile};
 use crate::sensors::{SensorConfig, DEGREE, STANDARD_GRAVITY};
 
 #[derive(Deserialize)]
@@ -65,7 +65,7 @@ struct EncodersFile {
 const MAX_GYRO_BIAS: f64 = 200.0;
 const MAX_ACCELEROMETER_BIAS: f64 = 500.0;
 
-fn non_negative(name: &str, value: f64, unit: &str) -> Result<f64, ScenarioError> {
+fn non_negative(name: &str, value: f64, unit: &str) -> Result<f64, InputError> {
     check_range(
         name,
         value,
@@ -74,7 +74,7 @@ fn non_negative(name: &str, value: f64, unit: &str) -> Result<f64, ScenarioError
     )
 }
 
-fn positive(name: &str, value: f64, unit: &str) -> Result<f64, ScenarioError> {
+fn positive(name: &str, value: f64, unit: &str) -> Result<f64, InputError> {
     check_range(
         name,
         value,
@@ -83,7 +83,7 @@ fn positive(name: &str, value: f64, unit: &str) -> Result<f64, ScenarioError> {
     )
 }
 
-fn bias(name: &str, values: [f64; 3], bound: f64, unit: &str) -> Result<[f64; 3], ScenarioError> {
+fn bias(name: &str, values: [f64; 3], bound: f64, unit: &str) -> Result<[f64; 3], InputError> {
     for value in values {
         check_range(
             name,
@@ -96,14 +96,18 @@ fn bias(name: &str, values: [f64; 3], bound: f64, unit: &str) -> Result<[f64; 3]
 }
 
 /// Parses the text of a sensors file.
-pub fn sensors_from_toml(text: &str) -> Result<SensorConfig, ScenarioError> {
-    let document: SensorsDocument = toml::from_str(text).map_err(|e| {
-        error(format!(
-            "malformed sensors file: {}",
-            e.to_string().trim_end()
-        ))
-    })?;
-    let file = document.sensors;
+pub fn sensors_from_toml(text: &str) -> Result<SensorConfig, InputError> {
+    sensors_from_input(&InputFile::new(KIND, None, text))
+}
+
+const KIND: &str = "sensors file";
+
+fn sensors_from_input(input: &InputFile<'_>) -> Result<SensorConfig, InputError> {
+    let document: SensorsDocument = input.deserialize()?;
+    sensors(document.sensors).map_err(|e| input.locate(e))
+}
+
+fn sensors(file: SensorsFile) -> Result<SensorConfig, InputError> {
     let mut config = SensorConfig::default();
     if let Some(seed) = file.seed {
         config.seed = seed;
@@ -112,10 +116,11 @@ pub fn sensors_from_toml(text: &str) -> Result<SensorConfig, ScenarioError> {
         let mount_x = imu.mount_x.unwrap_or(config.mount.x);
         let mount_z = imu.mount_z.unwrap_or(config.mount.z);
         config.mount = ImuMount::new(mount_x, mount_z).map_err(|e| {
-            error(format!(
-                "invalid value `sensors.imu.mount_{}` = {}: accepted values are finite, within ±{MAX_MOUNT_DISTANCE} m of the axle",
-                e.field, e.value
-            ))
+            InputError::invalid(
+                format!("sensors.imu.mount_{}", e.name),
+                e.value,
+                format!("finite, within ±{MAX_MOUNT_DISTANCE} m of the axle"),
+            )
         })?;
         if let Some(rate) = imu.rate {
             config.imu_rate = Some(positive("sensors.imu.rate", rate, "Hz")?);
@@ -162,9 +167,11 @@ pub fn sensors_from_toml(text: &str) -> Result<SensorConfig, ScenarioError> {
     if let Some(encoders) = file.encoders {
         if let Some(counts) = encoders.counts_per_revolution {
             if !(1..=1_000_000).contains(&counts) {
-                return Err(error(format!(
-                    "invalid value `sensors.encoders.counts_per_revolution` = {counts}: accepted values are whole numbers in [1, 1000000]"
-                )));
+                return Err(InputError::invalid(
+                    "sensors.encoders.counts_per_revolution",
+                    counts,
+                    "whole numbers in [1, 1000000]",
+                ));
             }
             config.counts_per_revolution = counts as u32;
         }
@@ -173,9 +180,11 @@ pub fn sensors_from_toml(text: &str) -> Result<SensorConfig, ScenarioError> {
 }
 
 /// Reads a sensors file (a `[sensors]` table only).
-pub fn sensors_from_file(path: &Path) -> Result<SensorConfig, ScenarioError> {
-    let shown = path.display();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| error(format!("cannot read sensors file `{shown}`: {e}")))?;
-    sensors_from_toml(&text).map_err(|e| error(format!("{shown}: {}", e.message)))
+pub fn sensors_from_file(path: &Path) -> Result<SensorConfig, InputError> {
+    let text = InputFile::read(KIND, path)?;
+    sensors_from_input(&InputFile::new(
+        KIND,
+        Some(&path.display().to_string()),
+        &text,
+    ))
 }
