@@ -13,7 +13,8 @@ use plotters::prelude::*;
 use serde::Serialize;
 
 use wip_sim::controller::ControllerSpec;
-use wip_sim::run::{Metrics, RunResult};
+use wip_sim::metrics::Metrics;
+use wip_sim::run::RunResult;
 use wip_sim::scenario::{Scenario, OUTPUT_BUDGET_BYTES};
 use wip_sim::trace::Quantity;
 

@@ -21,6 +21,7 @@ pub mod claim;
 pub mod controller;
 pub mod input;
 pub mod integrate;
+pub mod metrics;
 pub mod plant;
 pub mod precision;
 pub mod robot;

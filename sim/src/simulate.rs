@@ -283,6 +283,23 @@ impl Simulation {
         if self.output_stride == 0 {
             return Err(invalid("output_stride", 0.0, "a whole number >= 1"));
         }
+        self.validate_imperfections()?;
+        self.plant()?;
+        self.design_model()?;
+        if let Drive::Voltage(motor) = self.drive {
+            motor.validate().map_err(|e| invalid_in("motor", e))?;
+        }
+        if self.estimator != EstimatorKind::Truth {
+            self.sensors
+                .validate(1.0 / self.sample_period)
+                .map_err(|e| invalid_in("sensors", e))?;
+        }
+        self.validate_integrator()
+    }
+
+    /// Checks the imperfections' values (the plant's, which a file
+    /// overlay or a study may have set directly).
+    fn validate_imperfections(&self) -> Result<(), SimulationError> {
         let i = &self.imperfections;
         if !(i.motor_torque_limit > 0.0) {
             return Err(invalid(
@@ -358,16 +375,11 @@ impl Simulation {
                 ));
             }
         }
-        self.plant()?;
-        self.design_model()?;
-        if let Drive::Voltage(motor) = self.drive {
-            motor.validate().map_err(|e| invalid_in("motor", e))?;
-        }
-        if self.estimator != EstimatorKind::Truth {
-            self.sensors
-                .validate(1.0 / self.sample_period)
-                .map_err(|e| invalid_in("sensors", e))?;
-        }
+        Ok(())
+    }
+
+    /// Checks the integrator's settings and its work bound.
+    fn validate_integrator(&self) -> Result<(), SimulationError> {
         match self.integrator {
             Integrator::Rk4 { step } if !(step.is_finite() && step > 0.0) => {
                 Err(invalid("integrator.step", step, "finite and > 0 s"))

@@ -13,7 +13,7 @@ fn with_sensing(mut run: Run, estimator: EstimatorKind, sensors: SensorConfig) -
     run
 }
 
-fn estimation(result: &RunResult) -> wip_sim::run::EstimationMetrics {
+fn estimation(result: &RunResult) -> wip_sim::metrics::EstimationMetrics {
     result
         .metrics
         .estimation
