@@ -394,12 +394,10 @@ pub fn sweep(arguments: &PositionSweep) -> Result<(), String> {
     Ok(())
 }
 
-/// `wip tune <controller> <scenario> --out DIR …`.
-pub fn tune(arguments: &Tune) -> Result<(), String> {
-    use wip_cli::tune::{
-        default_knobs, fresh_seed, knobs_from_file, scenarios_for, write_tuning, Objective, Report,
-        Tuning,
-    };
+/// The tuning `wip tune` runs: its study, knobs and objective, every input
+/// checked; with the threads and the study's conditions in words.
+fn tuning_of(arguments: &Tune) -> Result<(wip_cli::tune::Tuning, usize, String), String> {
+    use wip_cli::tune::{default_knobs, knobs_from_file, scenarios_for, Objective, Tuning};
     use wip_sim::controller::ControllerKind;
     let kind = match arguments.controller {
         TunedController::Lqr => ControllerKind::Lqr,
@@ -466,6 +464,15 @@ pub fn tune(arguments: &Tune) -> Result<(), String> {
         objective,
         budget: arguments.budget,
     };
+    Ok((tuning, threads, conditions))
+}
+
+/// `wip tune <controller> <scenario> --out DIR …`.
+pub fn tune(arguments: &Tune) -> Result<(), String> {
+    use wip_cli::tune::{fresh_seed, write_tuning, Report};
+    let (tuning, threads, conditions) = tuning_of(arguments)?;
+    let controller = tuning.kind.table();
+    let objective = tuning.objective;
     // The default, the budget's evaluations, and the two on fresh trials.
     let bar = progress_bar(arguments.budget + 3, "evaluations");
     signals::install();
@@ -509,7 +516,24 @@ pub fn tune(arguments: &Tune) -> Result<(), String> {
         wall_time_s: elapsed,
         threads,
     };
-    let comment = format!(
+    let comment = tuning_comment(arguments, &report);
+    let written = write_tuning(&arguments.out, &tuning, &tuned, &report, &comment)
+        .map_err(|e| e.to_string())?;
+    report_tuning(arguments, &report, tuned.evaluations.len(), &written);
+    Ok(())
+}
+
+/// The comment at the head of `tuned.toml`: what was tuned, how, and the
+/// estimates on fresh trials.
+fn tuning_comment(arguments: &Tune, report: &wip_cli::tune::Report) -> String {
+    let (controller, objective, threads, elapsed, fresh) = (
+        &report.controller,
+        report.objective,
+        report.threads,
+        report.wall_time_s,
+        report.fresh_seed,
+    );
+    format!(
         "wip tune {controller} {}: {:?} minimized subject to every setup's lower Wilson bound >= 0.95,\n{} evaluations of {} trials per setup, seed {}, {} threads, {elapsed:.1} s.\nOn {} fresh trials per setup (seed {fresh}): default {:.6} (lower bound {:.3}), tuned {:.6} (lower bound {:.3}).",
         arguments.scenario,
         objective,
@@ -522,15 +546,23 @@ pub fn tune(arguments: &Tune) -> Result<(), String> {
         report.default_estimate.lower_bound(),
         report.tuned_estimate.metric,
         report.tuned_estimate.lower_bound(),
-    );
-    let written = write_tuning(&arguments.out, &tuning, &tuned, &report, &comment)
-        .map_err(|e| e.to_string())?;
+    )
+}
+
+/// The line `wip tune` prints when it is done.
+fn report_tuning(
+    arguments: &Tune,
+    report: &wip_cli::tune::Report,
+    evaluations: usize,
+    written: &[std::path::PathBuf],
+) {
+    let (controller, threads, elapsed) = (&report.controller, report.threads, report.wall_time_s);
     let mut stdout = std::io::stdout().lock();
     let _ = writeln!(
         stdout,
         "tune {controller} {}: {} evaluations in {elapsed:.1} s on {threads} threads; on fresh trials the default {:.4} ({}/{}, lower bound {:.3}), tuned {:.4} ({}/{}, lower bound {:.3}): {:.2}x; wrote {}",
         arguments.scenario,
-        tuned.evaluations.len(),
+        evaluations,
         report.default_estimate.metric,
         report.default_estimate.successes(),
         report.default_estimate.trials(),
@@ -542,7 +574,6 @@ pub fn tune(arguments: &Tune) -> Result<(), String> {
         report.improvement,
         written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
     );
-    Ok(())
 }
 
 /// `wip accuracy`: every public function of both models in f32 against f64.

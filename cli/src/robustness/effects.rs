@@ -20,8 +20,10 @@ use wip_control::safety::SafetyLimits;
 use wip_sim::plant::{Friction, Imperfections, Noise};
 use wip_sim::scenario::{overlay_from_toml, Overlay};
 
-use super::report::{cells, Cell, Header};
-use super::shards::{study_error, Shard, StudyError};
+use super::report::{cells, Cell};
+use super::rows::{study_error, StudyError};
+use super::shards::Shard;
+use super::study::Header;
 use super::{Progress, Study, TrialRow};
 use crate::output::OutputError;
 

@@ -7,36 +7,10 @@ use serde::Serialize;
 use wip_sim::scenario::Overlay;
 
 use super::criteria::{criterion_for, main_metric_name};
-use super::shards::StudyError;
-use super::{controller_name, Study, TrialRow, METRICS};
+use super::rows::{rows_csv, StudyError, CSV_FILE};
+use super::study::{controller_name, Header, Study, TrialRow, METRICS};
 use crate::output::OutputError;
 use crate::statistics::{distinct, spread, wilson_interval, Spread};
-
-/// Everything of a study but its rows: what `robustness.json` says besides
-/// the cells, and what shards must agree on to be merged.
-#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
-pub struct Header {
-    /// The scenario's name.
-    pub scenario: String,
-    /// The study's seed.
-    pub seed: u64,
-    /// Trials per cell.
-    pub trials_per_cell: usize,
-    /// The levels δ, per cent.
-    pub levels: Vec<f64>,
-    /// The controllers.
-    pub controllers: Vec<String>,
-    /// The setups (the scenario's runs), in order.
-    pub setups: Vec<String>,
-    /// The success criterion of each controller and setup ("paper fig7",
-    /// "parking fig7"), in words.
-    pub criteria: BTreeMap<String, String>,
-    /// What `main_metric` is.
-    pub main_metric: String,
-    /// The safety layer and imperfections of every trial, in words ("none"
-    /// when off), and the initial spread.
-    pub conditions: String,
-}
 
 impl Study {
     /// The study's header.
@@ -155,30 +129,6 @@ fn describe_overlay(overlay: &Overlay, spread: &[f64; 7]) -> String {
     }
 }
 
-/// The header line of `robustness.csv`.
-#[must_use]
-pub fn csv_header() -> String {
-    format!(
-        "controller,level,trial,seed,success,reason,setup,{}",
-        METRICS.join(",")
-    )
-}
-
-/// One row of `robustness.csv`; numbers in Rust's shortest round-trip form,
-/// so that a row read back prints the same.
-#[must_use]
-pub fn csv_row(row: &TrialRow) -> String {
-    let mut line = format!(
-        "{},{},{},{},{},{},{}",
-        row.controller, row.level, row.id.trial, row.seed, row.success, row.reason, row.setup
-    );
-    for value in row.metrics {
-        line.push(',');
-        line.push_str(&value.to_string());
-    }
-    line
-}
-
 /// One cell of `robustness.json`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Cell {
@@ -274,23 +224,7 @@ pub fn report_json(header: &Header, rows: &[TrialRow]) -> String {
     text
 }
 
-/// `robustness.csv`: the header and the rows, sorted in the study's order.
-#[must_use]
-pub fn rows_csv(rows: &[TrialRow]) -> String {
-    let mut sorted: Vec<&TrialRow> = rows.iter().collect();
-    sorted.sort_by_key(|r| (r.id, r.controller.clone()));
-    let mut text = csv_header();
-    text.push('\n');
-    for row in sorted {
-        text.push_str(&csv_row(row));
-        text.push('\n');
-    }
-    text
-}
-
-/// The file names of a study's outputs.
-pub const CSV_FILE: &str = "robustness.csv";
-/// The summary.
+/// The file names of a study's outputs: the summary.
 pub const JSON_FILE: &str = "robustness.json";
 /// The figure.
 pub const PNG_FILE: &str = "robustness.png";

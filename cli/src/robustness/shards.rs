@@ -3,65 +3,8 @@
 
 use serde::Serialize;
 
-use super::report::{csv_header, rows_csv, Header, CSV_FILE};
-use super::{TrialId, TrialRow, METRIC_COUNT};
-use crate::output::OutputError;
-
-/// A study's file that could not be read, merged or written: the same error
-/// as the simulator's outputs, naming the file, the value and the range.
-pub type StudyError = OutputError;
-
-pub(crate) fn study_error(message: impl Into<String>) -> StudyError {
-    OutputError {
-        message: message.into(),
-    }
-}
-
-/// Parses a row of `robustness.csv` written by `csv_row` for `header`.
-pub fn parse_row(line: &str, header: &Header) -> Result<TrialRow, StudyError> {
-    let fields: Vec<&str> = line.split(',').collect();
-    if fields.len() != 7 + METRIC_COUNT {
-        return Err(study_error(format!(
-            "a row has {} fields, not {}: {line}",
-            fields.len(),
-            7 + METRIC_COUNT
-        )));
-    }
-    let bad = |what: &str| study_error(format!("a row has an invalid {what}: {line}"));
-    let level: f64 = fields[1].parse().map_err(|_| bad("level"))?;
-    let level_index = header
-        .levels
-        .iter()
-        .position(|l| *l == level)
-        .ok_or_else(|| bad("level"))?;
-    let trial: usize = fields[2].parse().map_err(|_| bad("trial"))?;
-    let setup = header
-        .setups
-        .iter()
-        .position(|s| s == fields[6])
-        .ok_or_else(|| bad("setup"))?;
-    if trial >= header.trials_per_cell {
-        return Err(bad("trial"));
-    }
-    let mut metrics = [f64::NAN; METRIC_COUNT];
-    for (slot, text) in metrics.iter_mut().zip(&fields[7..]) {
-        *slot = text.parse().map_err(|_| bad("metric"))?;
-    }
-    Ok(TrialRow {
-        id: TrialId {
-            setup,
-            level: level_index,
-            trial,
-        },
-        controller: fields[0].to_string(),
-        setup: fields[6].to_string(),
-        level,
-        seed: fields[3].parse().map_err(|_| bad("seed"))?,
-        success: fields[4].parse().map_err(|_| bad("success"))?,
-        reason: fields[5].to_string(),
-        metrics,
-    })
-}
+use super::rows::{csv_header, parse_row, rows_csv, study_error, StudyError, CSV_FILE};
+use super::study::{Header, TrialRow};
 
 /// The k-th of n deterministic slices of a study's trials (k from 1): trial
 /// number i of the study's order belongs to slice i mod n + 1.
@@ -155,20 +98,7 @@ pub fn read_shards(dirs: &[std::path::PathBuf]) -> Result<(Header, Vec<TrialRow>
     let mut rows = Vec::new();
     let mut identities = std::collections::BTreeSet::new();
     for dir in dirs {
-        let manifest_path = dir.join(SHARD_FILE);
-        let text = std::fs::read_to_string(&manifest_path).map_err(|e| {
-            study_error(format!(
-                "cannot read `{}`: {e} (is `{}` the --out of a `--shard k/n` run?)",
-                manifest_path.display(),
-                dir.display()
-            ))
-        })?;
-        let manifest: ShardManifest = serde_json::from_str(&text).map_err(|e| {
-            study_error(format!(
-                "`{}` is not a shard manifest: {e}",
-                manifest_path.display()
-            ))
-        })?;
+        let (manifest, manifest_path) = read_manifest(dir)?;
         match &header {
             None => header = Some(manifest.header.clone()),
             Some(h) if *h != manifest.header => {
@@ -196,70 +126,108 @@ pub fn read_shards(dirs: &[std::path::PathBuf]) -> Result<(Header, Vec<TrialRow>
             )));
         }
         seen.push(shard);
-        let csv_path = dir.join(CSV_FILE);
-        let text = std::fs::read_to_string(&csv_path)
-            .map_err(|e| study_error(format!("cannot read `{}`: {e}", csv_path.display())))?;
-        if digest(text.as_bytes()) != manifest.digest {
-            return Err(study_error(format!(
-                "`{}` is not the file its shard wrote: its SHA-256 differs from the manifest's",
-                csv_path.display()
-            )));
-        }
-        let mut lines = text.lines();
-        if lines.next() != Some(csv_header().as_str()) {
-            return Err(study_error(format!(
-                "`{}` does not start with the header of robustness.csv",
-                csv_path.display()
-            )));
-        }
-        let before = rows.len();
-        for line in lines {
-            let row = parse_row(line, h)
-                .map_err(|e| study_error(format!("{}: {}", csv_path.display(), e.message)))?;
-            let index = study_index(h, &row).ok_or_else(|| {
-                study_error(format!(
-                    "{}: a row names controller `{}`, which the study does not run (accepted: {})",
-                    csv_path.display(),
-                    row.controller,
-                    h.controllers.join(", ")
-                ))
-            })?;
-            if index % shard.count != shard.index - 1 {
-                return Err(study_error(format!(
-                    "{}: the row of {} {} at level {} trial {} belongs to shard {}/{}, not {}/{}",
-                    csv_path.display(),
-                    row.controller,
-                    row.setup,
-                    row.level,
-                    row.id.trial,
-                    index % shard.count + 1,
-                    shard.count,
-                    shard.index,
-                    shard.count
-                )));
-            }
-            if !identities.insert(index) {
-                return Err(study_error(format!(
-                    "{}: the row of {} {} at level {} trial {} is given twice",
-                    csv_path.display(),
-                    row.controller,
-                    row.setup,
-                    row.level,
-                    row.id.trial
-                )));
-            }
-            rows.push(row);
-        }
-        if rows.len() - before != manifest.rows {
-            return Err(study_error(format!(
-                "`{}` holds {} rows, its manifest says {}",
-                csv_path.display(),
-                rows.len() - before,
-                manifest.rows
-            )));
-        }
+        rows.extend(read_shard_rows(dir, h, &manifest, &mut identities)?);
     }
     let header = header.ok_or_else(|| study_error("no shard directory given"))?;
+    check_complete(&header, &seen, rows.len())?;
+    Ok((header, rows))
+}
+
+/// A shard's manifest, and its path.
+fn read_manifest(dir: &std::path::Path) -> Result<(ShardManifest, std::path::PathBuf), StudyError> {
+    let manifest_path = dir.join(SHARD_FILE);
+    let text = std::fs::read_to_string(&manifest_path).map_err(|e| {
+        study_error(format!(
+            "cannot read `{}`: {e} (is `{}` the --out of a `--shard k/n` run?)",
+            manifest_path.display(),
+            dir.display()
+        ))
+    })?;
+    let manifest: ShardManifest = serde_json::from_str(&text).map_err(|e| {
+        study_error(format!(
+            "`{}` is not a shard manifest: {e}",
+            manifest_path.display()
+        ))
+    })?;
+    Ok((manifest, manifest_path))
+}
+
+/// A shard's rows: the file its manifest names (by digest), its header, and
+/// every row a trial of this shard that no other shard gave.
+fn read_shard_rows(
+    dir: &std::path::Path,
+    h: &Header,
+    manifest: &ShardManifest,
+    identities: &mut std::collections::BTreeSet<usize>,
+) -> Result<Vec<TrialRow>, StudyError> {
+    let shard = manifest.shard;
+    let mut rows = Vec::new();
+    let csv_path = dir.join(CSV_FILE);
+    let text = std::fs::read_to_string(&csv_path)
+        .map_err(|e| study_error(format!("cannot read `{}`: {e}", csv_path.display())))?;
+    if digest(text.as_bytes()) != manifest.digest {
+        return Err(study_error(format!(
+            "`{}` is not the file its shard wrote: its SHA-256 differs from the manifest's",
+            csv_path.display()
+        )));
+    }
+    let mut lines = text.lines();
+    if lines.next() != Some(csv_header().as_str()) {
+        return Err(study_error(format!(
+            "`{}` does not start with the header of robustness.csv",
+            csv_path.display()
+        )));
+    }
+    for line in lines {
+        let row = parse_row(line, h)
+            .map_err(|e| study_error(format!("{}: {}", csv_path.display(), e.message)))?;
+        let index = study_index(h, &row).ok_or_else(|| {
+            study_error(format!(
+                "{}: a row names controller `{}`, which the study does not run (accepted: {})",
+                csv_path.display(),
+                row.controller,
+                h.controllers.join(", ")
+            ))
+        })?;
+        if index % shard.count != shard.index - 1 {
+            return Err(study_error(format!(
+                "{}: the row of {} {} at level {} trial {} belongs to shard {}/{}, not {}/{}",
+                csv_path.display(),
+                row.controller,
+                row.setup,
+                row.level,
+                row.id.trial,
+                index % shard.count + 1,
+                shard.count,
+                shard.index,
+                shard.count
+            )));
+        }
+        if !identities.insert(index) {
+            return Err(study_error(format!(
+                "{}: the row of {} {} at level {} trial {} is given twice",
+                csv_path.display(),
+                row.controller,
+                row.setup,
+                row.level,
+                row.id.trial
+            )));
+        }
+        rows.push(row);
+    }
+    if rows.len() != manifest.rows {
+        return Err(study_error(format!(
+            "`{}` holds {} rows, its manifest says {}",
+            csv_path.display(),
+            rows.len(),
+            manifest.rows
+        )));
+    }
+    Ok(rows)
+}
+
+/// Every shard of the count given, and every trial of the study.
+fn check_complete(header: &Header, seen: &[Shard], rows: usize) -> Result<(), StudyError> {
     let count = seen.first().map_or(0, |s| s.count);
     if seen.len() != count {
         let missing: Vec<String> = (1..=count)
@@ -271,14 +239,14 @@ pub fn read_shards(dirs: &[std::path::PathBuf]) -> Result<(Header, Vec<TrialRow>
             missing.join(", ")
         )));
     }
-    let total = study_size(&header);
-    if rows.len() != total {
+    let total = study_size(header);
+    if rows != total {
         return Err(study_error(format!(
             "the shards hold {} rows, the study has {total} trials",
-            rows.len()
+            rows
         )));
     }
-    Ok((header, rows))
+    Ok(())
 }
 
 /// The number of trials of a study: controllers × setups × levels × trials.
