@@ -366,6 +366,187 @@ pub fn derive_with_energies(
     variant: Variant,
     adjust: impl FnOnce(&mut Energies),
 ) -> Result<DerivedModel, DeriveError> {
+    let Bodies {
+        energies,
+        body_angular_velocity,
+        body_center_of_mass_velocity,
+        right,
+        left,
+        gear_ratio,
+        y_v,
+        body_spatial_angular_velocity,
+    } = bodies(variant)?;
+    let mut energies = energies;
+    adjust(&mut energies);
+    let yaw = rotation_about_z(THETA);
+    let wheel_relative_rate = |wheel: &Wheel| {
+        dot(
+            &y_v,
+            &wheel
+                .spatial_angular_velocity
+                .sub(&body_spatial_angular_velocity),
+        )
+    };
+    // The input τ_i is the torque at the wheel, the gear's output. The motor
+    // applies τ_i / N to its rotor, and the body the reaction; an ideal gear
+    // does no work, so the motor's power is its torque on the rotor times the
+    // rotor's rate relative to the body, τ_i / N · N y_v · (ω_wheel − ω_body).
+    let motor_power = |tau: Var, wheel: &Wheel| -> Result<Expr, DeriveError> {
+        let rotor_torque = var(tau).checked_div(&gear_ratio)?;
+        Ok(&rotor_torque * &(&gear_ratio * &wheel_relative_rate(wheel)))
+    };
+    let motor_power = &motor_power(TAU_R, &right)? + &motor_power(TAU_L, &left)?;
+
+    let (mass_matrix, velocity_terms) = euler_lagrange(&energies)?;
+    // The generalized forces of the motors: Q_i = ∂P/∂q̇_i = (E τ)_i.
+    let input_matrix = Matrix::from_fn(6, 2, |i, j| {
+        motor_power.partial(COORDINATES[i].rate).partial(INPUTS[j])
+    });
+
+    let constraint_matrix = no_slip(&right, &left)?;
+    let x_v = yaw.mul(&unit(0));
+    let null_space = derive_null_space(&constraint_matrix, &x_v)?;
+    require(
+        constraint_matrix.mul(&null_space).is_zero(),
+        "A(q) S(q) = 0",
+    )?;
+
+    // The reduction (11): premultiply by Sᵀ, with q̇ = S ν.
+    let nu = Matrix::column(REDUCED_VELOCITIES.map(var).to_vec());
+    let on_constraints = |e: &Expr| restrict_to_constraints(&null_space, e);
+
+    let s_transpose = null_space.transpose();
+    let reduced_mass_matrix = s_transpose.mul(&mass_matrix).mul(&null_space);
+    let reduced_input_matrix = s_transpose.mul(&input_matrix);
+    let null_space_rate = time_derivative_matrix(&null_space).try_map(on_constraints)?;
+    let velocity_terms_on_constraints = velocity_terms.try_map(on_constraints)?;
+    let reduced_velocity_terms = s_transpose.mul(
+        &mass_matrix
+            .mul(&null_space_rate)
+            .mul(&nu)
+            .add(&velocity_terms_on_constraints),
+    );
+    check_reduced_mass_matrix(&reduced_mass_matrix)?;
+    let r_squared = var(R).pow(2);
+    let d_alpha = -&(&r_squared * &reduced_mass_matrix.select(&[0, 1], &[0, 1]).determinant());
+    let g_alpha = &r_squared * reduced_mass_matrix.get(2, 2);
+
+    let (drift, input_fields) = state_space(
+        &reduced_mass_matrix,
+        &reduced_input_matrix,
+        &reduced_velocity_terms,
+        &null_space,
+        &nu,
+    )?;
+
+    let total_energy_of_state = on_constraints(&energies.total())?;
+    let motor_power_of_state = on_constraints(&motor_power)?;
+
+    Ok(DerivedModel {
+        variant,
+        body_angular_velocity,
+        body_center_of_mass_velocity,
+        energies,
+        motor_power,
+        mass_matrix,
+        velocity_terms,
+        input_matrix,
+        constraint_matrix,
+        null_space,
+        reduced_mass_matrix,
+        reduced_input_matrix,
+        reduced_velocity_terms,
+        d_alpha,
+        g_alpha,
+        drift,
+        input_fields,
+        total_energy_of_state,
+        motor_power_of_state,
+    })
+}
+
+/// S(q)ᵀ M S(q) depends on α only (not on the position, the heading or the
+/// wheels' angles), and the yaw rate decouples from (pitch rate, speed): the
+/// block structure that makes D_α and G_α the determinants of (80), (81).
+fn check_reduced_mass_matrix(reduced_mass_matrix: &Matrix) -> Result<(), DeriveError> {
+    let free = [
+        Argument::Var(X_O),
+        Argument::Var(Y_O),
+        Argument::Angle(THETA),
+        Argument::Angle(PHI_R),
+        Argument::Angle(PHI_L),
+    ];
+    for coordinate in free {
+        require(
+            reduced_mass_matrix
+                .entries()
+                .iter()
+                .all(|e| !e.depends_on(coordinate)),
+            &format!("S^T M S does not depend on {}", coordinate.name()),
+        )?;
+    }
+
+    // The block structure that makes D_α and G_α the determinants of (80), (81).
+    require(
+        reduced_mass_matrix.get(0, 2).is_zero() && reduced_mass_matrix.get(1, 2).is_zero(),
+        "S^T M S is block diagonal: the yaw rate decouples from (pitch rate, speed)",
+    )?;
+    Ok(())
+}
+
+/// The state-space form (12): the drift f and the input fields g of ẋ = f + g τ,
+/// from ν̇ = (SᵀMS)⁻¹ (SᵀE τ − Sᵀ(M Ṡ ν + V)) and the kinematics q̇ = S ν.
+fn state_space(
+    reduced_mass_matrix: &Matrix,
+    reduced_input_matrix: &Matrix,
+    reduced_velocity_terms: &Matrix,
+    null_space: &Matrix,
+    nu: &Matrix,
+) -> Result<(Matrix, Matrix), DeriveError> {
+    let right_hand_sides = Matrix::from_fn(3, 3, |i, j| {
+        if j < 2 {
+            reduced_input_matrix.get(i, j).clone()
+        } else {
+            -reduced_velocity_terms.get(i, 0)
+        }
+    });
+    let solution = reduced_mass_matrix.solve(&right_hand_sides)?;
+
+    let kinematic = null_space.select(&[0, 1, 2, 3], &[0, 1, 2]).mul(nu);
+    let drift = Matrix::from_fn(7, 1, |i, _| {
+        if i < 4 {
+            kinematic.get(i, 0).clone()
+        } else {
+            solution.get(i - 4, 2).clone()
+        }
+    });
+    let input_fields = Matrix::from_fn(7, 2, |i, j| {
+        if i < 4 {
+            Expr::zero()
+        } else {
+            solution.get(i - 4, j).clone()
+        }
+    });
+    Ok((drift, input_fields))
+}
+
+/// The robot's bodies as derived: their energies, the body's velocities,
+/// the two wheels, the gear ratio and the axle.
+struct Bodies {
+    energies: Energies,
+    body_angular_velocity: Matrix,
+    body_center_of_mass_velocity: Matrix,
+    right: Wheel,
+    left: Wheel,
+    gear_ratio: Expr,
+    /// The axle's direction y_v.
+    y_v: Matrix,
+    /// The body's angular velocity in the ground frame.
+    body_spatial_angular_velocity: Matrix,
+}
+
+/// The energies of the body, the wheels and the rotors (Section II).
+fn bodies(variant: Variant) -> Result<Bodies, DeriveError> {
     let half = Expr::ratio(1, 2)?;
 
     // The body: orientation, angular velocity (from Rᵀ Ṙ), centre-of-mass velocity.
@@ -421,20 +602,21 @@ pub fn derive_with_energies(
         wheels_potential: &right.potential + &left.potential,
         rotors_rotational: &rotor_energy(&right) + &rotor_energy(&left),
     };
-    let mut energies = energies;
-    adjust(&mut energies);
+    Ok(Bodies {
+        energies,
+        body_angular_velocity,
+        body_center_of_mass_velocity,
+        right,
+        left,
+        gear_ratio,
+        y_v,
+        body_spatial_angular_velocity,
+    })
+}
 
-    // The input τ_i is the torque at the wheel, the gear's output. The motor
-    // applies τ_i / N to its rotor, and the body the reaction; an ideal gear
-    // does no work, so the motor's power is its torque on the rotor times the
-    // rotor's rate relative to the body, τ_i / N · N y_v · (ω_wheel − ω_body).
-    let motor_power = |tau: Var, wheel: &Wheel| -> Result<Expr, DeriveError> {
-        let rotor_torque = var(tau).checked_div(&gear_ratio)?;
-        Ok(&rotor_torque * &(&gear_ratio * &wheel_relative_rate(wheel)))
-    };
-    let motor_power = &motor_power(TAU_R, &right)? + &motor_power(TAU_L, &left)?;
-
-    // Euler–Lagrange: d/dt ∂L/∂q̇ − ∂L/∂q = M q̈ + V.
+/// Euler–Lagrange: d/dt ∂L/∂q̇ − ∂L/∂q = M q̈ + V, with M(q) and V(q, q̇)
+/// read off the Lagrangian and the identity proven.
+fn euler_lagrange(energies: &Energies) -> Result<(Matrix, Matrix), DeriveError> {
     let lagrangian = energies.lagrangian();
     let momenta: Vec<Expr> = COORDINATES
         .iter()
@@ -465,13 +647,15 @@ pub fn derive_with_energies(
         )?;
     }
 
-    // The generalized forces of the motors: Q_i = ∂P/∂q̇_i = (E τ)_i.
-    let input_matrix = Matrix::from_fn(6, 2, |i, j| {
-        motor_power.partial(COORDINATES[i].rate).partial(INPUTS[j])
-    });
+    Ok((mass_matrix, velocity_terms))
+}
 
-    // No slip: the contact points have zero velocity. Along y_v (lateral) both
-    // wheels give the same constraint; along x_v each wheel gives one.
+/// No slip: the contact points have zero velocity. Along y_v (lateral) both
+/// wheels give the same constraint; along x_v each wheel gives one. Returns
+/// A(q) of A(q) q̇ = 0.
+fn no_slip(right: &Wheel, left: &Wheel) -> Result<Matrix, DeriveError> {
+    let yaw = rotation_about_z(THETA);
+    let y_v = yaw.mul(&unit(1));
     let x_v = yaw.mul(&unit(0));
     let lateral_right = dot(&y_v, &right.contact_velocity);
     let lateral_left = dot(&y_v, &left.contact_velocity);
@@ -489,106 +673,9 @@ pub fn derive_with_energies(
         dot(&x_v, &right.contact_velocity),
         dot(&x_v, &left.contact_velocity),
     ];
-    let constraint_matrix =
-        Matrix::from_fn(3, 6, |i, j| constraints[i].partial(COORDINATES[j].rate));
-
-    let null_space = derive_null_space(&constraint_matrix, &x_v)?;
-    require(
-        constraint_matrix.mul(&null_space).is_zero(),
-        "A(q) S(q) = 0",
-    )?;
-
-    // The reduction (11): premultiply by Sᵀ, with q̇ = S ν.
-    let nu = Matrix::column(REDUCED_VELOCITIES.map(var).to_vec());
-    let on_constraints = |e: &Expr| restrict_to_constraints(&null_space, e);
-
-    let s_transpose = null_space.transpose();
-    let reduced_mass_matrix = s_transpose.mul(&mass_matrix).mul(&null_space);
-    let reduced_input_matrix = s_transpose.mul(&input_matrix);
-    let null_space_rate = time_derivative_matrix(&null_space).try_map(on_constraints)?;
-    let velocity_terms_on_constraints = velocity_terms.try_map(on_constraints)?;
-    let reduced_velocity_terms = s_transpose.mul(
-        &mass_matrix
-            .mul(&null_space_rate)
-            .mul(&nu)
-            .add(&velocity_terms_on_constraints),
-    );
-    let free = [
-        Argument::Var(X_O),
-        Argument::Var(Y_O),
-        Argument::Angle(THETA),
-        Argument::Angle(PHI_R),
-        Argument::Angle(PHI_L),
-    ];
-    for coordinate in free {
-        require(
-            reduced_mass_matrix
-                .entries()
-                .iter()
-                .all(|e| !e.depends_on(coordinate)),
-            &format!("S^T M S does not depend on {}", coordinate.name()),
-        )?;
-    }
-
-    // The block structure that makes D_α and G_α the determinants of (80), (81).
-    require(
-        reduced_mass_matrix.get(0, 2).is_zero() && reduced_mass_matrix.get(1, 2).is_zero(),
-        "S^T M S is block diagonal: the yaw rate decouples from (pitch rate, speed)",
-    )?;
-    let r_squared = var(R).pow(2);
-    let d_alpha = -&(&r_squared * &reduced_mass_matrix.select(&[0, 1], &[0, 1]).determinant());
-    let g_alpha = &r_squared * reduced_mass_matrix.get(2, 2);
-
-    // ν̇ = (SᵀMS)⁻¹ (SᵀE τ − Sᵀ(M Ṡ ν + V)).
-    let right_hand_sides = Matrix::from_fn(3, 3, |i, j| {
-        if j < 2 {
-            reduced_input_matrix.get(i, j).clone()
-        } else {
-            -reduced_velocity_terms.get(i, 0)
-        }
-    });
-    let solution = reduced_mass_matrix.solve(&right_hand_sides)?;
-
-    let kinematic = null_space.select(&[0, 1, 2, 3], &[0, 1, 2]).mul(&nu);
-    let drift = Matrix::from_fn(7, 1, |i, _| {
-        if i < 4 {
-            kinematic.get(i, 0).clone()
-        } else {
-            solution.get(i - 4, 2).clone()
-        }
-    });
-    let input_fields = Matrix::from_fn(7, 2, |i, j| {
-        if i < 4 {
-            Expr::zero()
-        } else {
-            solution.get(i - 4, j).clone()
-        }
-    });
-
-    let total_energy_of_state = on_constraints(&energies.total())?;
-    let motor_power_of_state = on_constraints(&motor_power)?;
-
-    Ok(DerivedModel {
-        variant,
-        body_angular_velocity,
-        body_center_of_mass_velocity,
-        energies,
-        motor_power,
-        mass_matrix,
-        velocity_terms,
-        input_matrix,
-        constraint_matrix,
-        null_space,
-        reduced_mass_matrix,
-        reduced_input_matrix,
-        reduced_velocity_terms,
-        d_alpha,
-        g_alpha,
-        drift,
-        input_fields,
-        total_energy_of_state,
-        motor_power_of_state,
-    })
+    Ok(Matrix::from_fn(3, 6, |i, j| {
+        constraints[i].partial(COORDINATES[j].rate)
+    }))
 }
 
 /// Solves the constraints for q̇ given ν = (α̇, v, θ̇), where v is the speed of O

@@ -23,7 +23,7 @@ use wip_derive::variables::{
 use wip_derive::{derive, DerivedModel, Expr, Matrix, Variant};
 
 use crate::ir::{self, KernelIr};
-use crate::kernel::{Kernel, IMU_STATE_COLUMNS};
+use crate::kernel::{parameter_variables, Kernel, IMU_STATE_COLUMNS};
 use crate::optimize::{emit_body, lower, rust_name, OperationCount};
 use crate::template;
 
@@ -274,14 +274,6 @@ fn parameters_of(variant: Variant) -> Vec<&'static Parameter> {
         Variant::Paper => paper_parameters().collect(),
         Variant::General => PARAMETERS.iter().collect(),
     }
-}
-
-/// The variables of a model's parameters, in field order.
-pub(crate) fn parameter_variables(variant: Variant) -> Vec<Var> {
-    wip_derive::variables::parameters()
-        .filter(|(p, _)| variant == Variant::General || !p.general_only)
-        .map(|(_, variable)| variable)
-        .collect()
 }
 
 fn describe(operations: &OperationCount) -> String {

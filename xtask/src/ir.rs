@@ -78,7 +78,7 @@ pub struct KernelIr {
 /// count and the kernel's arguments: the text records them, and the parser
 /// refuses a stream whose count disagrees.
 fn input_counts(variant: Variant, kernel: Kernel, coefficients: usize) -> (usize, usize, usize) {
-    let parameters = crate::codegen::parameter_variables(variant).len();
+    let parameters = crate::kernel::parameter_variables(variant).len();
     let arguments = kernel.arguments().len();
     (parameters + arguments, parameters, coefficients + arguments)
 }

@@ -6,6 +6,7 @@
 
 use proc_macro2::TokenStream;
 use quote::quote;
+use wip_derive::model::Variant;
 use wip_derive::variables::{
     Argument, Var, ALPHA, ALPHA_DDOT, ALPHA_DOT, BACK_EMF_CONSTANT, COS_ALPHA, COS_THETA, D_X, D_Z,
     RESISTANCE, SIN_ALPHA, SIN_THETA, STATE, TAU_L, TAU_R, THETA, THETA_DDOT, THETA_DOT,
@@ -296,6 +297,14 @@ pub fn default_binding(var: Var) -> Option<TokenStream> {
             let constant = proc_macro2::Ident::new(constant, proc_macro2::Span::call_site());
             quote!(u[input::#constant])
         })
+}
+
+/// The variables of a model's parameters, in field order.
+pub(crate) fn parameter_variables(variant: Variant) -> Vec<Var> {
+    wip_derive::variables::parameters()
+        .filter(|(p, _)| variant == Variant::General || !p.general_only)
+        .map(|(_, variable)| variable)
+        .collect()
 }
 
 #[cfg(test)]

@@ -396,6 +396,97 @@ fn emit_split(
     })
 }
 
+impl Emitter<'_> {
+    /// The expression of one arithmetic instruction (`None` for an
+    /// assignment), counting its operations into `count`.
+    fn expression<'i>(
+        &mut self,
+        instruction: &'i Instruction,
+        context: Context,
+        count: &mut OperationCount,
+    ) -> Result<Option<(&'i Slot, TokenStream)>, String> {
+        let constant_value = |slot: &Slot, emitter: &Emitter| -> Option<f64> {
+            match slot {
+                Slot::Constant(i) => emitter.constants.get(*i).copied(),
+                _ => None,
+            }
+        };
+        let emitter = self;
+        Ok(Some(match instruction {
+            Instruction::Add {
+                destination,
+                arguments,
+            } => {
+                let terms = arguments
+                    .iter()
+                    .map(|a| emitter.read(a, context))
+                    .collect::<Result<Vec<_>, _>>()?;
+                count.additions += terms.len().saturating_sub(1);
+                (destination, sum_of(&terms))
+            }
+            Instruction::Mul {
+                destination,
+                arguments,
+            } => {
+                let mut sign_negative = false;
+                let mut factors = Vec::new();
+                for argument in arguments {
+                    let constant = constant_value(argument, emitter);
+                    if constant == Some(-1.0) {
+                        sign_negative = !sign_negative;
+                    } else if constant != Some(1.0) {
+                        factors.push(emitter.read(argument, context)?);
+                    }
+                }
+                if factors.is_empty() {
+                    factors.push(float_literal(1.0)?);
+                }
+                count.multiplications += factors.len() - 1;
+                let single = factors.len() == 1;
+                let product = product_of(&factors);
+                if sign_negative {
+                    count.negations += 1;
+                    if single {
+                        (destination, quote!(-#product))
+                    } else {
+                        (destination, quote!(-(#product)))
+                    }
+                } else {
+                    (destination, product)
+                }
+            }
+            Instruction::Pow {
+                destination,
+                base,
+                exponent,
+            } => {
+                let base = emitter.read(base, context)?;
+                let exponent = *exponent;
+                if exponent == 0 {
+                    (destination, float_literal(1.0)?)
+                } else {
+                    let magnitude = exponent.unsigned_abs() as usize;
+                    let factors = vec![base; magnitude];
+                    count.multiplications += magnitude - 1;
+                    let product = if magnitude == 1 {
+                        product_of(&factors)
+                    } else {
+                        let p = product_of(&factors);
+                        quote!((#p))
+                    };
+                    if exponent < 0 {
+                        count.divisions += 1;
+                        (destination, quote!(T::one() / #product))
+                    } else {
+                        (destination, product)
+                    }
+                }
+            }
+            Instruction::Assign { .. } => return Ok(None),
+        }))
+    }
+}
+
 /// Turns an instruction stream with `output_count` outputs over the inputs
 /// `names` (the first `parameter_count` of them parameters) into statements;
 /// temporaries are named `{prefix}0`, `{prefix}1`, ….
@@ -451,83 +542,9 @@ fn emit(
         } else {
             &mut operations
         };
-        let constant_value = |slot: &Slot, emitter: &Emitter| -> Option<f64> {
-            match slot {
-                Slot::Constant(i) => emitter.constants.get(*i).copied(),
-                _ => None,
-            }
-        };
-        let (destination, expression) = match instruction {
-            Instruction::Add {
-                destination,
-                arguments,
-            } => {
-                let terms = arguments
-                    .iter()
-                    .map(|a| emitter.read(a, context))
-                    .collect::<Result<Vec<_>, _>>()?;
-                count.additions += terms.len().saturating_sub(1);
-                (destination, sum_of(&terms))
-            }
-            Instruction::Mul {
-                destination,
-                arguments,
-            } => {
-                let mut sign_negative = false;
-                let mut factors = Vec::new();
-                for argument in arguments {
-                    let constant = constant_value(argument, &emitter);
-                    if constant == Some(-1.0) {
-                        sign_negative = !sign_negative;
-                    } else if constant != Some(1.0) {
-                        factors.push(emitter.read(argument, context)?);
-                    }
-                }
-                if factors.is_empty() {
-                    factors.push(float_literal(1.0)?);
-                }
-                count.multiplications += factors.len() - 1;
-                let single = factors.len() == 1;
-                let product = product_of(&factors);
-                if sign_negative {
-                    count.negations += 1;
-                    if single {
-                        (destination, quote!(-#product))
-                    } else {
-                        (destination, quote!(-(#product)))
-                    }
-                } else {
-                    (destination, product)
-                }
-            }
-            Instruction::Pow {
-                destination,
-                base,
-                exponent,
-            } => {
-                let base = emitter.read(base, context)?;
-                let exponent = *exponent;
-                if exponent == 0 {
-                    (destination, float_literal(1.0)?)
-                } else {
-                    let magnitude = exponent.unsigned_abs() as usize;
-                    let factors = vec![base; magnitude];
-                    count.multiplications += magnitude - 1;
-                    let product = if magnitude == 1 {
-                        product_of(&factors)
-                    } else {
-                        let p = product_of(&factors);
-                        quote!((#p))
-                    };
-                    if exponent < 0 {
-                        count.divisions += 1;
-                        (destination, quote!(T::one() / #product))
-                    } else {
-                        (destination, product)
-                    }
-                }
-            }
-            Instruction::Assign { .. } => continue,
+        let Some((destination, expression)) = emitter.expression(instruction, context, count)?
+        else {
+            continue;
         };
         let name = ident(&format!("{prefix}{next_temporary}"));
         next_temporary += 1;
