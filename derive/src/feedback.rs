@@ -12,8 +12,9 @@
 //! `θ̈ = w₁` and `α̈ = w₂`, as (43)–(44) claim.
 
 use crate::algebra::{AlgebraError, Expr};
+use crate::error::DeriveError;
 use crate::matrix::Matrix;
-use crate::model::{DeriveError, DerivedModel};
+use crate::model::DerivedModel;
 use crate::variables::{Var, ALPHA_DOT, B, R, V_1, V_2, W_1, W_2};
 
 /// The helper expressions of the feedback linearization.

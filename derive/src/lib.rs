@@ -26,9 +26,11 @@
 
 pub mod algebra;
 pub mod description;
+pub mod error;
 pub mod evaluation;
 pub mod exclusive;
 pub mod feedback;
+pub mod kinematics;
 pub mod lie;
 pub mod matrix;
 pub mod model;
@@ -39,6 +41,7 @@ pub mod sensors;
 pub mod variables;
 
 pub use algebra::{AlgebraError, Expr};
+pub use error::DeriveError;
 pub use matrix::Matrix;
-pub use model::{derive, derive_with_energies, DeriveError, DerivedModel, Energies, Variant};
+pub use model::{derive, derive_with_energies, DerivedModel, Energies, Variant};
 pub use variables::{Angle, Argument, Coordinate, Var};

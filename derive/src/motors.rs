@@ -18,8 +18,9 @@
 //! the motors' power.
 
 use crate::algebra::Expr;
+use crate::error::DeriveError;
 use crate::matrix::Matrix;
-use crate::model::{DeriveError, DerivedModel, Variant};
+use crate::model::{DerivedModel, Variant};
 use crate::variables::{
     Var, BACK_EMF_CONSTANT, GEAR_RATIO, INPUTS, RESISTANCE, TORQUE_CONSTANT, VOLTAGE_L, VOLTAGE_R,
 };

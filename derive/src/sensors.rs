@@ -16,11 +16,10 @@
 //! rates on the manifold are the rows of S for φ_r, φ_l minus the row for α.
 
 use crate::algebra::{AlgebraError, Expr};
+use crate::error::{require, DeriveError};
+use crate::kinematics::{rotation_about_y, rotation_about_z, time_derivative_matrix};
 use crate::matrix::Matrix;
-use crate::model::{
-    position_of_o, require, restrict_to_constraints, rotation_about_y, rotation_about_z,
-    time_derivative_matrix, DeriveError, DerivedModel,
-};
+use crate::model::{position_of_o, restrict_to_constraints, DerivedModel};
 use crate::variables::{
     Argument, Var, ALPHA, ALPHA_DOT, COORDINATES, D_X, D_Z, G, INPUTS, PHI_L_DOT, PHI_R_DOT,
     REDUCED_ACCELERATIONS, REDUCED_VELOCITIES, THETA, X_O, Y_O,

@@ -18,6 +18,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod claim;
+pub mod closed_loop;
 pub mod controller;
 pub mod input;
 pub mod integrate;

@@ -1,25 +1,23 @@
-//! The closed-loop simulator: the plant of [`crate::plant`] (the full 7-state
-//! model of `wip-dynamics`, with its imperfections) under a controller behind
-//! its [`SafetyLayer`], sampled at a fixed period with zero-order hold and
-//! integrated by fixed-step RK4 or adaptive Dormand–Prince.
+//! A closed-loop simulation, as data: the plant of [`crate::plant`] (the full
+//! 7-state model of `wip-dynamics`, with its imperfections), the sample
+//! period, the horizon and the integrator (fixed-step RK4 or adaptive
+//! Dormand–Prince), the sensors and estimator, and every setting's check;
+//! the samples and the trajectory a run produces, and its error. The loop
+//! itself, a controller behind its safety layer with zero-order hold, is
+//! [`crate::closed_loop`].
 
 use core::fmt;
-use std::collections::VecDeque;
 
 use crate::precision::Precision;
-use rand_chacha::rand_core::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, Normal};
-use wip_control::controller::{ControlError, SampledController};
-use wip_control::estimator::{EstimateError, Estimator, SensorReading};
-use wip_control::safety::{Fault, SafeOutput, SafetyCounts, SafetyLayer};
+use wip_control::controller::ControlError;
+use wip_control::safety::{Fault, SafetyCounts};
 use wip_dynamics::general::Params as GeneralParams;
 use wip_dynamics::InvalidValue;
-use wip_dynamics::{state, AnyModel, State, Torques};
+use wip_dynamics::{AnyModel, State, Torques};
 
-use crate::integrate::{rk4, DormandPrince, IntegrateError};
+use crate::integrate::{DormandPrince, IntegrateError};
 use crate::plant::{Drive, Imperfections, Plant};
-use crate::sensors::{build_estimator, EstimatorKind, SensorConfig, SensorSuite};
+use crate::sensors::{EstimatorKind, SensorConfig};
 
 pub use wip_control::controller::STATE_NAMES;
 
@@ -195,7 +193,7 @@ pub const MAX_SAMPLES: usize = 10_000_000;
 /// full model take about a minute on one core.
 pub const MAX_INTEGRATION_STEPS: u64 = 100_000_000;
 
-fn invalid(name: &'static str, value: f64, accepted: &'static str) -> SimulationError {
+pub(crate) fn invalid(name: &'static str, value: f64, accepted: &'static str) -> SimulationError {
     invalid_in(
         "",
         InvalidValue {
@@ -206,7 +204,7 @@ fn invalid(name: &'static str, value: f64, accepted: &'static str) -> Simulation
     )
 }
 
-fn invalid_in(table: &'static str, setting: InvalidValue) -> SimulationError {
+pub(crate) fn invalid_in(table: &'static str, setting: InvalidValue) -> SimulationError {
     SimulationError::InvalidSetting { table, setting }
 }
 
@@ -400,388 +398,11 @@ impl Simulation {
             Integrator::Rk4 { .. } => Ok(()),
         }
     }
-
-    /// Runs the closed loop from `initial` over the horizon. `observe` sees
-    /// every sample, in order; the trajectory keeps every `output_stride`-th
-    /// one and the last. A fault of the safety layer ends the run there (the
-    /// motors are off; the robot is down).
-    pub fn run<C: SampledController>(
-        &self,
-        controller: &mut SafetyLayer<C>,
-        initial: State,
-        observe: impl FnMut(&Sample),
-    ) -> Result<Trajectory, SimulationError> {
-        self.run_until(controller, initial, observe, &|| false)
-    }
-
-    /// [`Simulation::run`], checking `stop` before every sample: when it
-    /// returns true the run ends with [`SimulationError::Interrupted`].
-    pub fn run_until<C: SampledController>(
-        &self,
-        controller: &mut SafetyLayer<C>,
-        initial: State,
-        mut observe: impl FnMut(&Sample),
-        stop: &dyn Fn() -> bool,
-    ) -> Result<Trajectory, SimulationError> {
-        self.validate()?;
-        if let Some(bad) = initial.iter().position(|v| !v.is_finite()) {
-            return Err(invalid(STATE_NAMES[bad], initial[bad], "finite"));
-        }
-        if !(initial[state::PITCH].abs() < core::f64::consts::FRAC_PI_2) {
-            return Err(invalid("alpha", initial[state::PITCH], "|α(t₀)| < π/2 rad"));
-        }
-        let plant = self.plant()?;
-        let imperfections = &self.imperfections;
-        let count = self.sample_count();
-        let period = self.horizon / count as f64;
-        let mut observer = Observer::new(self, &plant, &initial, period)?;
-        let mut samples = Vec::with_capacity(count / self.output_stride + 2);
-        let mut keep = |sample: Sample, last: bool, samples: &mut Vec<Sample>, index: usize| {
-            observe(&sample);
-            if last || index.is_multiple_of(self.output_stride) {
-                samples.push(sample);
-            }
-        };
-        let mut state = initial;
-        let mut applied = Torques::zeros();
-        let mut steps = 0u64;
-        let mut estimate = None;
-        for index in 0..count {
-            let time = index as f64 * period;
-            if stop() {
-                return Err(SimulationError::Interrupted { time });
-            }
-            if steps > MAX_INTEGRATION_STEPS {
-                return Err(SimulationError::WorkLimit { time, steps });
-            }
-            let (command, pitch_reference, saturated) =
-                match observer.step(controller, time, &state, &plant, &applied, period, index) {
-                    Some((output, view)) => {
-                        estimate = view.or(estimate);
-                        if output.faulted {
-                            let sample = Sample {
-                                time,
-                                state,
-                                torques: Torques::zeros(),
-                                pitch_reference: 0.0,
-                                saturated: false,
-                                estimate,
-                            };
-                            keep(sample, true, &mut samples, index);
-                            return Ok(Trajectory {
-                                samples,
-                                fault: controller.fault().cloned(),
-                                safety: controller.counts(),
-                            });
-                        }
-                        (output.torques, output.pitch_reference, output.saturated)
-                    }
-                    None => (Torques::zeros(), 0.0, false),
-                };
-            let motor = plant.drive_input(&command, &state);
-            keep(
-                Sample {
-                    time,
-                    state,
-                    torques: plant.motor_torques(&state, &motor),
-                    pitch_reference,
-                    saturated,
-                    estimate,
-                },
-                false,
-                &mut samples,
-                index,
-            );
-            let delay_time = imperfections.computation_delay;
-            if delay_time > 0.0 {
-                state = self.hold(&plant, &state, &applied, time, delay_time, &mut steps)?;
-                state = self.hold(
-                    &plant,
-                    &state,
-                    &motor,
-                    time + delay_time,
-                    period - delay_time,
-                    &mut steps,
-                )?;
-            } else {
-                state = self.hold(&plant, &state, &motor, time, period, &mut steps)?;
-            }
-            applied = motor;
-            if !(state[state::PITCH].abs() < core::f64::consts::FRAC_PI_2) {
-                return Err(SimulationError::Diverged {
-                    time: time + period,
-                    state,
-                    reason: "the body fell: |α| reached π/2".to_string(),
-                });
-            }
-        }
-        let last = samples
-            .last()
-            .map_or((Torques::zeros(), 0.0), |s| (s.torques, s.pitch_reference));
-        let end = Sample {
-            time: self.horizon,
-            state,
-            torques: last.0,
-            pitch_reference: last.1,
-            saturated: false,
-            estimate,
-        };
-        keep(end, true, &mut samples, count);
-        Ok(Trajectory {
-            samples,
-            fault: None,
-            safety: controller.counts(),
-        })
-    }
-
-    /// Integrates the plant over `duration` with the motor torques held,
-    /// adding the integration steps it took to `steps`.
-    fn hold(
-        &self,
-        plant: &Plant,
-        state: &State,
-        torques: &Torques,
-        time: f64,
-        duration: f64,
-        steps: &mut u64,
-    ) -> Result<State, SimulationError> {
-        let plant = *plant;
-        let held = *torques;
-        let mut rhs = move |_: f64, x: &State| plant.derivative(x, &held);
-        let result = match self.integrator {
-            Integrator::Rk4 { step } => {
-                let count = (duration / step).ceil().max(1.0);
-                *steps += count as u64;
-                rk4(&mut rhs, time, *state, time + duration, duration / count)
-            }
-            Integrator::DormandPrince(dp) => dp
-                .integrate(&mut rhs, time, *state, time + duration)
-                .map(|(x, statistics)| {
-                    *steps += (statistics.accepted + statistics.rejected) as u64;
-                    x
-                }),
-        };
-        result.map_err(|error| match error {
-            // Name the first rate that is not finite at the last finite state:
-            // the quantity that diverged, not only that something did.
-            IntegrateError::Diverged { time, state } => {
-                let rate = plant.derivative(&state, &held);
-                let reason = match STATE_NAMES
-                    .iter()
-                    .zip(rate.iter())
-                    .find(|(_, value)| !value.is_finite())
-                {
-                    Some((name, value)) => format!(
-                        "d({name})/dt = {value} at the last finite state: the state stopped being finite"
-                    ),
-                    None => "the state stopped being finite within one step".to_string(),
-                };
-                SimulationError::Diverged {
-                    time,
-                    state,
-                    reason,
-                }
-            }
-            other => integration_error(other, state),
-        })
-    }
-}
-
-/// What turns the plant's state into the controller's input at each sample:
-/// the true state plus noise, or the sensors through an estimator; either way
-/// behind the measurement delay.
-enum Observer {
-    Truth {
-        sensor: Box<Sensor>,
-        pending: VecDeque<State>,
-        delay: usize,
-    },
-    Estimated {
-        suite: Box<SensorSuite>,
-        estimator: Box<dyn Estimator>,
-        /// The readings not yet delivered, each with the command that acted
-        /// over the period that ended when it was taken.
-        pending: VecDeque<(SensorReading, Torques)>,
-        delay: usize,
-        command: Torques,
-        /// The state the estimator starts from: the first reading, taken at
-        /// the instant it was built, is answered with it (no time has passed).
-        start: Option<State>,
-    },
-}
-
-impl Observer {
-    fn new(
-        simulation: &Simulation,
-        plant: &Plant,
-        initial: &State,
-        period: f64,
-    ) -> Result<Observer, SimulationError> {
-        let delay = simulation.imperfections.measurement_delay_samples;
-        if simulation.estimator == EstimatorKind::Truth {
-            return Ok(Observer::Truth {
-                sensor: Box::new(Sensor::new(&simulation.imperfections)?),
-                pending: VecDeque::with_capacity(delay + 1),
-                delay,
-            });
-        }
-        let suite = Box::new(SensorSuite::new(
-            &simulation.sensors,
-            &plant.model,
-            1.0 / period,
-            initial,
-        ));
-        let estimator = build_estimator(
-            simulation.estimator,
-            simulation.precision,
-            &simulation.design_model()?,
-            &simulation.sensors,
-            1.0 / period,
-            initial,
-            suite.counts(initial),
-        )
-        .map_err(|error| match error {
-            EstimateError::InvalidSetting(setting) => invalid_in("", setting),
-            EstimateError::NonFiniteEstimate { name, value } => invalid(name, value, "finite"),
-            EstimateError::NonFiniteInnovation { measurement, value } => {
-                invalid(measurement, value, "finite")
-            }
-            EstimateError::SingularInnovation {
-                measurement,
-                variance,
-            } => invalid(measurement, variance, "finite and > 0"),
-        })?;
-        Ok(Observer::Estimated {
-            suite,
-            estimator,
-            pending: VecDeque::with_capacity(delay + 1),
-            delay,
-            command: Torques::zeros(),
-            start: Some(*initial),
-        })
-    }
-
-    /// One sample: the safety layer's output once a measurement has arrived
-    /// (`None` before, while the delay fills), with the estimator's view.
-    #[allow(clippy::too_many_arguments)]
-    fn step<C: SampledController>(
-        &mut self,
-        controller: &mut SafetyLayer<C>,
-        time: f64,
-        state: &State,
-        plant: &Plant,
-        applied: &Torques,
-        period: f64,
-        index: usize,
-    ) -> Option<(SafeOutput, Option<EstimateSample>)> {
-        match self {
-            Observer::Truth {
-                sensor,
-                pending,
-                delay,
-            } => {
-                pending.push_back(sensor.measure(state));
-                if pending.len() > *delay {
-                    let measurement = pending.pop_front().unwrap_or(*state);
-                    Some((controller.update(time, &measurement, period), None))
-                } else {
-                    None
-                }
-            }
-            Observer::Estimated {
-                suite,
-                estimator,
-                pending,
-                delay,
-                command,
-                start,
-            } => {
-                if index > 0 {
-                    suite.advance(state, period);
-                }
-                // The torques acting between body and wheels now: the motors'
-                // (held from the last sample) and the axle friction's.
-                let acting = plant.motor_torques(state, applied) + plant.friction_torques(state);
-                pending.push_back((suite.read(time, state, &acting), *command));
-                if pending.len() <= *delay {
-                    return None;
-                }
-                let (reading, acted) = pending.pop_front()?;
-                let estimate = match start.take() {
-                    Some(initial) => Ok(wip_control::estimator::Estimate {
-                        state: initial,
-                        gyro_bias: [0.0; 3],
-                    }),
-                    None => estimator.update(&reading, &acted, period),
-                };
-                let view = estimate.as_ref().ok().map(|e| EstimateSample {
-                    state: e.state,
-                    pitch_gyro_bias: e.gyro_bias[1],
-                    true_pitch_gyro_bias: suite.gyro_bias()[1],
-                });
-                let output = controller.update_estimated(time, estimate.map(|e| e.state), period);
-                *command = output.torques;
-                Some((output, view))
-            }
-        }
-    }
-}
-
-/// The sensor: the true state plus noise and bias, from a seeded generator.
-struct Sensor {
-    generator: ChaCha8Rng,
-    normals: [Option<Normal<f64>>; 7],
-    bias: f64,
-    exact: bool,
-}
-
-impl Sensor {
-    fn new(imperfections: &Imperfections) -> Result<Sensor, SimulationError> {
-        let noise = &imperfections.noise;
-        let mut normals = [None; 7];
-        for (slot, (name, std_dev)) in normals
-            .iter_mut()
-            .zip(STATE_NAMES.iter().zip(noise.std_dev))
-        {
-            if std_dev > 0.0 {
-                *slot = Some(Normal::new(0.0, std_dev).map_err(|_| {
-                    invalid_in(
-                        "imperfections.noise",
-                        InvalidValue {
-                            name,
-                            value: std_dev,
-                            accepted: "finite and >= 0",
-                        },
-                    )
-                })?);
-            }
-        }
-        Ok(Sensor {
-            generator: ChaCha8Rng::seed_from_u64(noise.seed),
-            normals,
-            bias: noise.pitch_rate_bias,
-            exact: noise.is_off(),
-        })
-    }
-
-    fn measure(&mut self, state: &State) -> State {
-        if self.exact {
-            return *state;
-        }
-        let mut measured = *state;
-        for (value, normal) in measured.iter_mut().zip(&self.normals) {
-            if let Some(normal) = normal {
-                *value += normal.sample(&mut self.generator);
-            }
-        }
-        measured[state::PITCH_RATE] += self.bias;
-        measured
-    }
 }
 
 /// The simulation error for an integrator's error; `state` is the state at the
 /// start of the interval, reported when the integrator gives none.
-fn integration_error(error: IntegrateError<7>, state: &State) -> SimulationError {
+pub(crate) fn integration_error(error: IntegrateError<7>, state: &State) -> SimulationError {
     match error {
         IntegrateError::InvalidSetting(setting) => invalid_in("", setting),
         IntegrateError::Diverged { time, state } => SimulationError::Diverged {
