@@ -26,7 +26,7 @@ use crate::real::Real;
 /// tan α = −c_x/c_z: the upright equilibrium of the general model.
 #[must_use]
 pub fn upright_pitch<T: Real>(p: &Params<T>) -> T {
-    (-p.c_x).arctangent2(p.c_z)
+    crate::runtime::upright_pitch(p.c_x, p.c_z)
 }
 
 impl<T: Real> crate::AnyModel<T> {

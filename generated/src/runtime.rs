@@ -213,3 +213,11 @@ pub(crate) fn cos<T: Real>(angle: T) -> T {
 pub(crate) fn sin_cos<T: Real>(angle: T) -> (T, T) {
     angle.sine_cosine()
 }
+
+/// The pitch at which a centre of mass at (c_x, 0, c_z) in the body frame is
+/// straight above the axle, tan α = −c_x/c_z (the general model's upright
+/// equilibrium; 0 for the paper model).
+#[must_use]
+pub fn upright_pitch<T: Real>(c_x: T, c_z: T) -> T {
+    (-c_x).arctangent2(c_z)
+}

@@ -17,6 +17,7 @@
 
 mod audit;
 mod codegen;
+mod files;
 mod ir;
 mod kernel;
 mod optimize;
@@ -148,11 +149,11 @@ fn parse_derive_flags(flags: &[String]) -> Result<PathBuf, TaskError> {
     Ok(markdown)
 }
 
-fn parse_regenerate_flags(flags: &[String], task: &str) -> Result<codegen::Mode, TaskError> {
-    let mut mode = codegen::Mode::Write;
+fn parse_regenerate_flags(flags: &[String], task: &str) -> Result<files::Mode, TaskError> {
+    let mut mode = files::Mode::Write;
     for flag in flags {
         match flag.as_str() {
-            "--check" => mode = codegen::Mode::Check,
+            "--check" => mode = files::Mode::Check,
             other => {
                 return Err(TaskError::Usage(format!(
                     "unknown flag `{other}` for `{task}` (accepted: --check)"
@@ -184,13 +185,13 @@ fn print_verification(verification: &wip_verify::Verification) {
     );
 }
 
-fn task_verify(mode: codegen::Mode) -> Result<(), TaskError> {
+fn task_verify(mode: files::Mode) -> Result<(), TaskError> {
     // Only the audit: no kernels are optimized or emitted.
     let verification = wip_verify::verify().map_err(failed)?;
     print_verification(&verification);
     codegen::require_verified(&verification).map_err(failed)?;
     let reports = codegen::verification_files(&verification);
-    for path in codegen::ensure_files(&workspace_root(), &reports, mode).map_err(failed)? {
+    for path in files::ensure_files(&workspace_root(), &reports, mode).map_err(failed)? {
         println!("wrote {}", path.display());
     }
     Ok(())
@@ -228,10 +229,10 @@ fn task_peer_expressions(path: &Path) -> Result<(), TaskError> {
 }
 
 /// Emits `generated/src/gen/` from the committed lowered kernels alone.
-fn task_emit(mode: codegen::Mode) -> Result<(), TaskError> {
+fn task_emit(mode: files::Mode) -> Result<(), TaskError> {
     let root = workspace_root();
     let emission = codegen::emit_from_committed(&root).map_err(failed)?;
-    print_written(codegen::ensure_files(&root, &emission.files, mode).map_err(failed)?);
+    print_written(files::ensure_files(&root, &emission.files, mode).map_err(failed)?);
     Ok(())
 }
 
@@ -244,7 +245,7 @@ fn print_written(written: Vec<PathBuf>) {
     }
 }
 
-fn task_regenerate(mode: codegen::Mode) -> Result<(), TaskError> {
+fn task_regenerate(mode: files::Mode) -> Result<(), TaskError> {
     let generation = codegen::generate().map_err(failed)?;
     print_verification(&generation.verification);
     println!("verified before emission:");
@@ -279,9 +280,7 @@ fn task_regenerate(mode: codegen::Mode) -> Result<(), TaskError> {
         totals[0].total(),
         totals[1].total()
     );
-    print_written(
-        codegen::ensure_files(&workspace_root(), &generation.files, mode).map_err(failed)?,
-    );
+    print_written(files::ensure_files(&workspace_root(), &generation.files, mode).map_err(failed)?);
     Ok(())
 }
 

@@ -19,7 +19,7 @@ pub trait Dynamics<T: Real = f64> {
     fn upright_pitch(&self) -> T;
     /// The parameters as the general model's (the paper model's with
     /// c_x = I_xz = J_r = 0, N = 1).
-    fn general_params(&self) -> crate::general::Params<T>;
+    fn general_params(&self) -> crate::gen::general::Params<T>;
     /// f₂(x): rows 5–7 of the drift f of (13), i.e. [α̈, v̇, θ̈] at zero torque.
     fn f2(&self, x: &State<T>) -> SVector<T, 3>;
     /// Rows 5–7 of g(x) of (13); columns τ_r and τ_l.
@@ -134,7 +134,7 @@ pub enum AnyModel<T: Real = f64> {
     /// The paper's model.
     Paper(crate::Model<T>),
     /// The general model.
-    General(crate::general::Model<T>),
+    General(crate::gen::general::Model<T>),
 }
 impl<T: Real> AnyModel<T> {
     /// The model in another precision (see [`crate::Model::cast`]).
@@ -153,7 +153,7 @@ impl<T: Real> Dynamics<T> for AnyModel<T> {
             AnyModel::General(model) => model.upright_pitch(),
         }
     }
-    fn general_params(&self) -> crate::general::Params<T> {
+    fn general_params(&self) -> crate::gen::general::Params<T> {
         match self {
             AnyModel::Paper(model) => model.general_params(),
             AnyModel::General(model) => model.general_params(),

@@ -13,7 +13,7 @@
 //! Every kernel is generic over the float type `T: Real` (f64 or f32); each
 //! constant is written in f64 and rounded once to `T` by `T::constant`.
 #![allow(clippy::all, clippy::pedantic)]
-use crate::Params;
+use super::paper_params::Params;
 use crate::Real;
 /// f₂ of (14): rows 5–7 of the drift f of (13), `[α̈, v̇, θ̈]` at zero torque.
 ///

@@ -9,3 +9,4 @@ pub mod dynamics;
 pub mod general;
 pub mod kernels;
 pub mod paper;
+pub mod paper_params;

@@ -12,9 +12,9 @@
 //! Proposition 1, ξ = cos(θ − φ) in (77)–(78). Where a claim needs the sign of
 //! f_ss, it is taken from the derived f_ss of (49) (the property (55)).
 //!
-//! - [`context`]: the shared symbols and algebra, computed once;
-//! - [`velocity`]: Section V's checks;
-//! - [`position`]: Section VI's checks.
+//! - `context`: the shared symbols and algebra, computed once;
+//! - `velocity`: Section V's checks;
+//! - `position`: Section VI's checks.
 
 mod context;
 mod position;

@@ -5,7 +5,7 @@
 //! `generated/src/runtime.rs`.
 //!
 //! Every public function is written once here, as a body that calls kernels
-//! through a [`KernelCall`]; the emitter instantiates it twice: as a free
+//! through a [`KernelCall`](wrappers::KernelCall); the emitter instantiates it twice: as a free
 //! function taking `&Params` (the kernel computes its parameter-only values on
 //! every call) and as a method of `Model` (the values were computed once, by
 //! `Model::new`). A body names a kernel by its [`Kernel`], and the call's
@@ -77,7 +77,7 @@ pub fn dynamics_rs() -> Result<TokenStream, String> {
             fn upright_pitch(&self) -> T;
             /// The parameters as the general model's (the paper model's with
             /// c_x = I_xz = J_r = 0, N = 1).
-            fn general_params(&self) -> crate::general::Params<T>;
+            fn general_params(&self) -> crate::gen::general::Params<T>;
             #(#declarations)*
         }
 
@@ -92,7 +92,7 @@ pub fn dynamics_rs() -> Result<TokenStream, String> {
             /// The paper's model.
             Paper(crate::Model<T>),
             /// The general model.
-            General(crate::general::Model<T>),
+            General(crate::gen::general::Model<T>),
         }
 
         impl<T: Real> AnyModel<T> {
@@ -113,7 +113,7 @@ pub fn dynamics_rs() -> Result<TokenStream, String> {
                     AnyModel::General(model) => model.upright_pitch(),
                 }
             }
-            fn general_params(&self) -> crate::general::Params<T> {
+            fn general_params(&self) -> crate::gen::general::Params<T> {
                 match self {
                     AnyModel::Paper(model) => model.general_params(),
                     AnyModel::General(model) => model.general_params(),
@@ -136,6 +136,7 @@ pub fn gen_mod_rs() -> TokenStream {
         pub mod general;
         pub mod kernels;
         pub mod paper;
+        pub mod paper_params;
     }
 }
 
@@ -182,11 +183,7 @@ fn index_modules() -> Result<TokenStream, String> {
 
 /// `generated/src/gen/paper.rs`: the paper model's parameters, index names,
 /// free functions and `Model`.
-pub fn paper_rs(
-    parameters: &[&Parameter],
-    precomputed: &BTreeMap<Kernel, usize>,
-) -> Result<TokenStream, String> {
-    let params = params_type(parameters, Variant::Paper);
+pub fn paper_rs(precomputed: &BTreeMap<Kernel, usize>) -> Result<TokenStream, String> {
     let functions = functions_and_model(Variant::Paper, precomputed)?;
     let indices = index_modules()?;
     Ok(quote! {
@@ -204,7 +201,7 @@ pub fn paper_rs(
         use crate::real::convert;
         use crate::{LinearizeError, ParamError, Real, State, Torques};
 
-        #params
+        pub use super::paper_params::Params;
 
         #indices
 
@@ -213,12 +210,51 @@ pub fn paper_rs(
 }
 
 /// `generated/src/gen/general/mod.rs`.
-pub fn general_rs(
-    parameters: &[&Parameter],
-    precomputed: &BTreeMap<Kernel, usize>,
-) -> Result<TokenStream, String> {
-    let params = params_type(parameters, Variant::General);
+pub fn general_rs(precomputed: &BTreeMap<Kernel, usize>) -> Result<TokenStream, String> {
     let functions = functions_and_model(Variant::General, precomputed)?;
+    Ok(quote! {
+        //! The general model's free functions and `Model`, emitted;
+        //! `wip_dynamics::general` re-exports them beside the hand-written parts.
+        #![cfg_attr(rustfmt, rustfmt_skip)]
+
+        #[rustfmt::skip]
+        pub mod kernels;
+        #[rustfmt::skip]
+        pub mod params;
+
+        use nalgebra::{SMatrix, SVector};
+
+        use crate::runtime::{assemble_jacobians, check_equilibrium, check_finite, rate, reduced, reduced_accelerations, sin_cos, solve};
+        use crate::motor::{Motor, Voltages};
+        use crate::sensors::{assemble_imu_jacobians, ImuMount, ImuReading};
+        use crate::real::convert;
+        use crate::{input, state, LinearizeError, ParamError, Real, State, Torques};
+
+        pub use params::Params;
+
+        #functions
+    })
+}
+
+/// `generated/src/gen/paper_params.rs`: the paper model's parameter type.
+pub fn paper_params_rs(parameters: &[&Parameter]) -> TokenStream {
+    let params = params_type(parameters, Variant::Paper);
+    quote! {
+        //! The paper model's parameter type `Params`, from the parameter
+        //! description.
+        #![cfg_attr(rustfmt, rustfmt_skip)]
+
+        use crate::real::convert;
+        use crate::{ParamError, Real};
+
+        #params
+    }
+}
+
+/// `generated/src/gen/general/params.rs`: the general model's parameter
+/// type, and its conversions from and to the paper model's.
+pub fn general_params_rs(parameters: &[&Parameter]) -> TokenStream {
+    let params = params_type(parameters, Variant::General);
     let paper_fields: Vec<TokenStream> = parameters
         .iter()
         .filter(|p| !p.general_only)
@@ -238,28 +274,21 @@ pub fn general_rs(
             quote!(#field: T::constant(#value),)
         })
         .collect();
-    Ok(quote! {
-        //! The general model's parameters, free functions and `Model`, emitted;
-        //! `wip_dynamics::general` re-exports them beside the hand-written parts.
+    quote! {
+        //! The general model's parameter type `Params`, from the parameter
+        //! description, and its conversions from and to the paper model's.
         #![cfg_attr(rustfmt, rustfmt_skip)]
 
-        #[rustfmt::skip]
-        pub mod kernels;
-
-        use nalgebra::{SMatrix, SVector};
-
-        use crate::runtime::{assemble_jacobians, check_equilibrium, check_finite, rate, reduced, reduced_accelerations, sin_cos, solve};
-        use crate::motor::{Motor, Voltages};
-        use crate::sensors::{assemble_imu_jacobians, ImuMount, ImuReading};
+        use crate::gen::paper_params::Params as PaperParams;
         use crate::real::convert;
-        use crate::{input, state, LinearizeError, ParamError, Real, State, Torques};
+        use crate::{ParamError, Real};
 
         #params
 
-        impl<T: Real> From<crate::Params<T>> for Params<T> {
+        impl<T: Real> From<PaperParams<T>> for Params<T> {
             /// The paper model's parameters with c_x = I_xz = 0 and a direct
             /// drive without rotor (J_r = 0, N = 1).
-            fn from(p: crate::Params<T>) -> Params<T> {
+            fn from(p: PaperParams<T>) -> Params<T> {
                 Params { #(#paper_fields)* #(#implied_fields)* }
             }
         }
@@ -267,12 +296,10 @@ pub fn general_rs(
         impl<T: Real> Params<T> {
             /// The paper model's part: every field but c_x, I_xz, J_r and N.
             #[must_use]
-            pub fn paper(&self) -> crate::Params<T> {
+            pub fn paper(&self) -> PaperParams<T> {
                 let p = self;
-                crate::Params { #(#paper_fields)* }
+                PaperParams { #(#paper_fields)* }
             }
         }
-
-        #functions
-    })
+    }
 }

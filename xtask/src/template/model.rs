@@ -167,11 +167,11 @@ fn trait_extras(variant: Variant) -> TokenStream {
     match variant {
         Variant::Paper => quote! {
             fn upright_pitch(&self) -> T { T::zero() }
-            fn general_params(&self) -> crate::general::Params<T> { crate::general::Params::from(self.params) }
+            fn general_params(&self) -> crate::gen::general::Params<T> { crate::gen::general::Params::from(self.params) }
         },
         Variant::General => quote! {
-            fn upright_pitch(&self) -> T { crate::general::upright_pitch(&self.params) }
-            fn general_params(&self) -> crate::general::Params<T> { self.params }
+            fn upright_pitch(&self) -> T { crate::runtime::upright_pitch(self.params.c_x, self.params.c_z) }
+            fn general_params(&self) -> Params<T> { self.params }
         },
     }
 }

@@ -11,7 +11,7 @@ use crate::kernel::Kernel;
 
 /// How a wrapper body calls a kernel: `call(kernel, bindings)` returns the
 /// call's tokens. Each of the kernel's arguments is passed as its
-/// [`default_binding`] unless `bindings` gives it other tokens.
+/// [`default_binding`](crate::kernel::default_binding) unless `bindings` gives it other tokens.
 pub type KernelCall<'a> = &'a dyn Fn(Kernel, &[(Var, TokenStream)]) -> TokenStream;
 
 /// A body: the tokens of a public function's body, calling kernels.

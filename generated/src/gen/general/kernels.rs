@@ -13,7 +13,7 @@
 //! Every kernel is generic over the float type `T: Real` (f64 or f32); each
 //! constant is written in f64 and rounded once to `T` by `T::constant`.
 #![allow(clippy::all, clippy::pedantic)]
-use crate::general::Params;
+use super::params::Params;
 use crate::Real;
 /// The reduced equations (11), Sᵀ M S ν̇ = Sᵀ E τ − Sᵀ(M Ṡ ν + V), ν = [α̇, v, θ̇]: `Sᵀ M S` (3×3, row by row), `Sᵀ(M Ṡ ν + V)` (3) and `Sᵀ E` (3×2, row by row).
 ///
