@@ -6,7 +6,7 @@
 //!
 //! - [`accuracy`]: the emitted dynamics in f32 against f64 (`wip accuracy`).
 //! - [`arguments`]: the command line, parsed by clap.
-//! - [`output`]: a scenario's CSV, `summary.json` and PNG figure.
+//! - [`output`]: a scenario's files (CSV rows, `summary.json`, written atomically) and figures.
 //! - [`robustness`]: the study of `wip robustness` and `wip robustness-merge`.
 //! - [`sweep`]: both position laws from many starts (`wip simulate position-sweep`).
 //! - [`tune`]: robust gain tuning by CMA-ES (`wip tune`).

@@ -1,6 +1,10 @@
 //! The `wip` command line: outputs of a built-in figure and of a TOML scenario,
 //! and exit code 2 with a message naming the value for every kind of bad input,
 //! with nothing written.
+//!
+//! Why one file of over 700 lines: each test runs the command end to end and
+//! checks what a user sees; one binary links the runner once, and the tests
+//! share its helpers (`common`) and the scenario texts below.
 
 mod common;
 

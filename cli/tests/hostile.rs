@@ -6,6 +6,10 @@
 //!
 //! `WIP_BIN=path cargo test -p wip-cli --test hostile` runs the same cases
 //! against another build of `wip` (an older one, to see which cases it fails).
+//!
+//! Why one file of over 700 lines: most of it is the table of cases, one per
+//! line or group; kept in one test binary, every case runs against one build
+//! of `wip` and one runner, and a new case is a line added here.
 
 mod common;
 

@@ -71,7 +71,7 @@ fn tune_refuses_bad_input_naming_the_value_and_the_accepted_range() {
             "--bounds",
             unknown.to_str().unwrap(),
         ],
-        &["bounds.k_q", "approach_rate"],
+        &["bounds.k_q", "approach_rate", "bounds.toml:2:1"],
     );
     let empty = file("bounds.toml", "[bounds]\n");
     refused(

@@ -18,6 +18,12 @@
 //! `sin² + cos² = 1` if and only if their canonical forms are identical, and an
 //! expression is zero if and only if its canonical numerator is the zero
 //! polynomial. This is an exact proof, not a numerical test.
+//!
+//! Why one file of over 700 lines: it holds one type, [`Expr`], whose
+//! invariant (the canonical form above) every constructor, operation and
+//! rewriting rule here must keep; split across files, each part would have to
+//! reach into the representation of the others. It is also the only place
+//! that speaks Symbolica's polynomial API.
 
 use std::collections::BTreeMap;
 use std::fmt;

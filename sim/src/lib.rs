@@ -3,14 +3,27 @@
 //! robot's imperfections, and computes each run's metrics. The `wip` command,
 //! its files, figures and studies are the crate `wip-cli`.
 //!
-//! - [`integrate`]: fixed-step RK4 and adaptive Dormand–Prince 5(4).
+//! Data, below execution (no module imports one that imports it back):
+//! - [`input`]: input files' errors (key, value as written, accepted range,
+//!   line and column).
+//! - [`controller`]: which controller a run uses, and one gain table per
+//!   controller that every file naming gains reads.
+//! - [`claim`]: what a run claims, and its default bands.
 //! - [`plant`]: the robot as simulated: motor limit, noise, delays, friction,
-//!   mismatch.
-//! - [`simulate`]: the closed loop with zero-order hold.
+//!   mismatch, drive.
+//! - [`robot`]: a robot file, and the physical checks of a robot.
+//! - [`sensors`]: the IMU and encoders simulated, and the estimators on them.
 //! - [`precision`]: the controller in f64 or f32 (`SinglePrecision`).
-//! - [`scenario`]: scenarios: their types, the built-in Figs. 3, 4, 7 and the
-//!   TOML file format.
-//! - [`run`]: running a scenario and its metrics.
+//! - [`simulate`]: a simulation's settings and their checks, its samples.
+//! - [`scenario`]: scenarios: their types, the built-in Figs. 3, 4, 7, and
+//!   the scenario, overlay, gains and sensors files.
+//! - [`metrics`]: a run's metrics and their observers.
+//!
+//! Execution:
+//! - [`integrate`]: fixed-step RK4 and adaptive Dormand–Prince 5(4).
+//! - [`closed_loop`]: the closed loop with zero-order hold behind the safety
+//!   layer.
+//! - [`run`]: one runner per controller, and a scenario's runs.
 //! - [`trace`]: the figures' curves at the figures' resolution, kept while a
 //!   run goes (the figures themselves are drawn by `wip-cli`).
 

@@ -171,3 +171,38 @@ fn every_gain_key_is_documented_in_the_example_scenario() {
         }
     }
 }
+
+#[test]
+fn a_robot_files_parameter_is_named_under_its_own_table_and_located() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../robots/table-i.toml"
+    ))
+    .expect("the Table I robot file");
+    let (line, _) = text
+        .lines()
+        .enumerate()
+        .find(|(_, l)| l.trim_start().starts_with("m_b"))
+        .expect("an m_b line");
+    let edited: String = text
+        .lines()
+        .map(|l| {
+            if l.trim_start().starts_with("m_b") {
+                "m_b = 2e5".to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let error = wip_sim::robot::robot_from_toml(&edited).expect_err("a body of 200 t");
+    assert_eq!(error.key.as_deref(), Some("parameters.m_b"), "{error}");
+    assert_eq!(error.location.map(|l| l.line), Some(line + 1), "{error}");
+    match &*error.problem {
+        Problem::Invalid { written, accepted } => {
+            assert_eq!(written, "2e5");
+            assert!(accepted.contains("[1e-3, 1e4] kg"), "{accepted}");
+        }
+        other => panic!("{other:?}"),
+    }
+}

@@ -3,6 +3,8 @@
 //! Tasks:
 //! - `derive`: derive both models, print them readably, and write
 //!   `target/wipsym/derived-model.md` (LaTeX in Markdown).
+//! - `verify [--check]`: derive and check every claim of the paper, writing
+//!   `generated/VERIFICATION.md` and `generated/verification.json`.
 //! - `regenerate [--check]`: derive, verify, then emit the crate `wip-dynamics`
 //!   under `generated/` ([`codegen`]); `--check` writes nothing and fails on
 //!   stale output.
@@ -11,6 +13,12 @@
 //!   without Symbolica: the loop of a change to the emitter.
 //! - `audit --robot FILE`: the paper's claims at one robot's parameters
 //!   ([`audit`]).
+//!
+//! Modules: [`codegen`] (the generation: sources, lowering, emission),
+//! [`optimize`] (Symbolica's instruction stream lowered, then printed as Rust),
+//! [`ir`] (the committed lowered kernels), [`kernel`] (the kernels, named
+//! once), [`template`] (the emitted public functions and types), [`files`]
+//! (writing on change, atomically, or checking).
 //!
 //! Symbolica prints its restricted-mode banner on standard output, so anything
 //! meant for tools is written to files, never to standard output.

@@ -7,6 +7,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 use wip_sim::controller::ControllerKind;
+use wip_sim::input::{InputError, InputFile};
 use wip_sim::scenario::Scenario;
 
 /// One tuned gain: its name (a key of the gains file's table), its default
@@ -87,37 +88,37 @@ pub fn knobs_from_file(
     scenario: &Scenario,
     kind: ControllerKind,
 ) -> Result<Vec<Knob>, TuneError> {
-    let shown = path.display();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| tune_error(format!("cannot read bounds file `{shown}`: {e}")))?;
-    let file: BoundsFile = toml::from_str(&text).map_err(|e| {
-        tune_error(format!(
-            "{shown}: malformed bounds file: {}",
-            e.to_string().trim_end()
-        ))
-    })?;
+    const KIND: &str = "bounds file";
+    let failed = |e: InputError| tune_error(e.to_string());
+    let text = InputFile::read(KIND, path).map_err(failed)?;
+    let input = InputFile::new(KIND, Some(&path.display().to_string()), &text);
+    let file: BoundsFile = input.deserialize().map_err(failed)?;
     let Some(run) = scenario.runs.iter().find(|r| r.controller.kind() == kind) else {
         return Err(tune_error("the scenario runs no such controller"));
     };
-    let table = kind.table();
     if file.bounds.is_empty() {
-        return Err(tune_error(format!(
-            "{shown}: [bounds] names no gain: accepted is at least one of {}",
-            kind.gain_keys().join(", ")
-        )));
+        return Err(failed(input.locate(InputError::missing(
+            "bounds",
+            format!(
+                "[bounds] names no gain: accepted is at least one of {}",
+                kind.gain_keys().join(", ")
+            ),
+        ))));
     }
     let mut knobs = Vec::new();
     for (name, [low, high]) in file.bounds {
+        let key = format!("bounds.{name}");
         let Some(default) = run.controller.gain(&name) else {
-            return Err(tune_error(format!(
-                "{shown}: unknown gain `bounds.{name}` for [{table}]: accepted keys are {}",
-                kind.gain_keys().join(", ")
-            )));
+            return Err(failed(
+                input.locate(InputError::unknown_key(key, kind.gain_keys())),
+            ));
         };
         if !(low.is_finite() && high.is_finite() && low > 0.0 && low < high) {
-            return Err(tune_error(format!(
-                "{shown}: invalid bounds `bounds.{name}` = [{low}, {high}]: accepted are finite bounds with 0 < low < high (the search is over the logarithm)"
-            )));
+            return Err(failed(input.locate(InputError::invalid(
+                key,
+                format!("[{low}, {high}]"),
+                "finite bounds with 0 < low < high (the search is over the logarithm)",
+            ))));
         }
         knobs.push(Knob {
             name,
