@@ -10,17 +10,22 @@
 //!   description's order.
 //! - [`algebra`]: the canonical simplifier and exact zero test ([`algebra::Expr`]).
 //! - [`matrix`]: small dense matrices of exact expressions.
+//! - [`kinematics`]: rotations, time derivatives by the chain rule, angular
+//!   velocity from Rᵀ Ṙ, and the vector products.
+//! - [`error`]: the derivation's error ([`DeriveError`]).
 //! - [`exclusive`]: one Symbolica thread at a time in a process of several
 //!   threads ([`exclusive::symbolica_lock`]), as restricted mode requires.
 //! - [`evaluation`]: Symbolica's evaluator as an instruction stream of our own
 //!   types ([`evaluation::Instruction`], [`evaluation::Slot`]), for the code generator.
-//! - [`model`]: kinematics, energies, Euler–Lagrange, constraints, the reduction
-//!   (11) and the input-affine form (13) ([`model::derive`]).
+//! - [`model`]: the bodies' energies, Euler–Lagrange, the no-slip constraints,
+//!   the reduction (11) and the input-affine form (13) ([`model::derive`]).
 //! - [`feedback`]: g₁\[5\], g₁\[6\] of (26)–(27), the inverse feedback maps of (23),
 //!   (33)–(34) and f_ss of (61), with an exact proof that they linearize.
 //! - [`lie`]: Jacobians, Lie derivatives and Lie brackets of vector fields.
 //! - [`proofs`]: exact identities: `A S = 0`, energy balance.
 //! - [`printed`]: the printed energies (2), (3) compared with the derivation.
+//! - [`motors`]: the DC motors' model, from voltages to torques through the
+//!   gears ([`motors::derive_motors`]).
 //! - [`sensors`]: the IMU's and the encoders' measurement model, derived from
 //!   the body's kinematics ([`sensors::derive_sensors`]).
 

@@ -261,14 +261,8 @@ pub fn derive_with_energies(
     let mut energies = energies;
     adjust(&mut energies);
     let yaw = rotation_about_z(THETA);
-    let wheel_relative_rate = |wheel: &Wheel| {
-        dot(
-            &y_v,
-            &wheel
-                .spatial_angular_velocity
-                .sub(&body_spatial_angular_velocity),
-        )
-    };
+    let wheel_relative_rate =
+        |wheel: &Wheel| relative_axle_rate(&y_v, &body_spatial_angular_velocity, wheel);
     // The input τ_i is the torque at the wheel, the gear's output. The motor
     // applies τ_i / N to its rotor, and the body the reaction; an ideal gear
     // does no work, so the motor's power is its torque on the rotor times the
@@ -463,14 +457,8 @@ fn bodies(variant: Variant) -> Result<Bodies, DeriveError> {
         Variant::General => (var(ROTOR_INERTIA), var(GEAR_RATIO)),
     };
     let body_axle_rate = dot(&y_v, &body_spatial_angular_velocity);
-    let wheel_relative_rate = |wheel: &Wheel| {
-        dot(
-            &y_v,
-            &wheel
-                .spatial_angular_velocity
-                .sub(&body_spatial_angular_velocity),
-        )
-    };
+    let wheel_relative_rate =
+        |wheel: &Wheel| relative_axle_rate(&y_v, &body_spatial_angular_velocity, wheel);
     let rotor_energy = |wheel: &Wheel| {
         let rotor_rate = &body_axle_rate + &(&gear_ratio * &wheel_relative_rate(wheel));
         &(&half * &rotor_inertia) * &rotor_rate.pow(2)
@@ -494,6 +482,17 @@ fn bodies(variant: Variant) -> Result<Bodies, DeriveError> {
         y_v,
         body_spatial_angular_velocity,
     })
+}
+
+/// A wheel's rate about the axle y_v relative to the body,
+/// y_v · (ω_wheel − ω_body), both angular velocities in the ground frame.
+fn relative_axle_rate(y_v: &Matrix, body_spatial_angular_velocity: &Matrix, wheel: &Wheel) -> Expr {
+    dot(
+        y_v,
+        &wheel
+            .spatial_angular_velocity
+            .sub(body_spatial_angular_velocity),
+    )
 }
 
 /// Euler–Lagrange: d/dt ∂L/∂q̇ − ∂L/∂q = M q̈ + V, with M(q) and V(q, q̇)
