@@ -162,12 +162,11 @@ impl InputError {
 
 impl fmt::Display for InputError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if let Some(path) = &self.path {
-            write!(f, "{path}")?;
-            if let Some(Location { line, column }) = self.location {
-                write!(f, ":{line}:{column}")?;
-            }
-            f.write_str(": ")?;
+        match (&self.path, self.location) {
+            (Some(path), Some(Location { line, column })) => write!(f, "{path}:{line}:{column}: ")?,
+            (Some(path), None) => write!(f, "{path}: ")?,
+            (None, Some(Location { line, column })) => write!(f, "line {line}, column {column}: ")?,
+            (None, None) => {}
         }
         let key = self.key.as_deref().unwrap_or("");
         let kind = self.file_kind.unwrap_or("input");

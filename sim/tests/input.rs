@@ -31,7 +31,10 @@ fn a_value_out_of_range_is_located_and_shown_as_written() {
         other => panic!("{other:?}"),
     }
     let shown = error.to_string();
-    assert!(shown.contains("invalid value `horizon` = -2.50"), "{shown}");
+    assert!(
+        shown.starts_with("line 2, column 1: invalid value `horizon` = -2.50"),
+        "{shown}"
+    );
 }
 
 #[test]
