@@ -250,18 +250,14 @@ impl<'a> InputFile<'a> {
                 error.location = Some(self.location_of(span.start));
                 error.key = self.key_at(span.start);
             }
-            self.attach(error)
+            self.locate(error)
         })
     }
 
     /// The error with this file's kind and path, and where its key has no
     /// location yet, the key's line and column and its value as written.
     #[must_use]
-    pub fn locate(&self, error: InputError) -> InputError {
-        self.attach(error)
-    }
-
-    fn attach(&self, mut error: InputError) -> InputError {
+    pub fn locate(&self, mut error: InputError) -> InputError {
         error.file_kind = Some(self.kind);
         error.path.clone_from(&self.path);
         if error.location.is_none() {

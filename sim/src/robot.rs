@@ -98,10 +98,6 @@ struct ImuTable {
 
 const KIND: &str = "robot file";
 
-fn invalid(key: &str, value: f64, accepted: &str) -> InputError {
-    InputError::invalid(key, value, accepted)
-}
-
 /// Reads a robot file; the error names the file and the key.
 pub fn robot_from_file(path: &Path) -> Result<Robot, InputError> {
     let text = InputFile::read(KIND, path)?;
@@ -202,17 +198,21 @@ fn robot(file: RobotFile) -> Result<Robot, InputError> {
 pub fn check_robot_params(params: &Params) -> Result<(), InputError> {
     check_physical(&params.paper()).map_err(|e| e.under("parameters"))?;
     if !(params.c_x.is_finite() && params.c_x.abs() <= 10.0) {
-        return Err(invalid("parameters.c_x", params.c_x, "in [-10, 10] m"));
+        return Err(InputError::invalid(
+            "parameters.c_x",
+            params.c_x,
+            "in [-10, 10] m",
+        ));
     }
     if !(params.rotor_inertia.is_finite() && (0.0..=1e6).contains(&params.rotor_inertia)) {
-        return Err(invalid(
+        return Err(InputError::invalid(
             "parameters.rotor_inertia",
             params.rotor_inertia,
             "in [0, 1e6] kg m²",
         ));
     }
     if !(params.gear_ratio.is_finite() && (1e-3..=1e4).contains(&params.gear_ratio.abs())) {
-        return Err(invalid(
+        return Err(InputError::invalid(
             "parameters.gear_ratio",
             params.gear_ratio,
             "1e-3 <= |N| <= 1e4 (negative if the gear reverses; never 0)",
@@ -247,7 +247,7 @@ fn check_motor(motor: &Motor) -> Result<(), InputError> {
         ),
     ] {
         if !(low..=high).contains(&value) {
-            return Err(invalid(key, value, accepted));
+            return Err(InputError::invalid(key, value, accepted));
         }
     }
     Ok(())

@@ -204,6 +204,19 @@ impl fmt::Display for ScenarioError {
 
 impl std::error::Error for ScenarioError {}
 
+impl ScenarioError {
+    /// The same error, said of a run on the robot `name` where it is about a run.
+    #[must_use]
+    pub fn on_robot(mut self, name: &str) -> Self {
+        if let ScenarioError::Simulation { robot, .. } | ScenarioError::Unholdable { robot, .. } =
+            &mut self
+        {
+            *robot = Some(name.to_string());
+        }
+        self
+    }
+}
+
 impl From<InputError> for ScenarioError {
     fn from(error: InputError) -> Self {
         ScenarioError::Input(error)
@@ -326,34 +339,16 @@ impl Scenario {
             run.simulation.design = design;
             run.simulation.drive = robot.drive;
             run.simulation.sensors.mount = robot.imu;
-            let on_robot = Some(robot.name.clone());
-            run.simulation
-                .validate()
-                .map_err(|error| ScenarioError::Simulation {
+            run.simulation.validate().map_err(|error| {
+                ScenarioError::Simulation {
                     run: run.name.clone(),
-                    robot: on_robot.clone(),
+                    robot: None,
                     error: Box::new(error),
-                })?;
-            run.check_target().map_err(|error| match error {
-                ScenarioError::Unholdable {
-                    run,
-                    speed,
-                    largest,
-                    viscous,
-                    coulomb,
-                    voltage_drive,
-                    ..
-                } => ScenarioError::Unholdable {
-                    run,
-                    robot: on_robot.clone(),
-                    speed,
-                    largest,
-                    viscous,
-                    coulomb,
-                    voltage_drive,
-                },
-                other => other,
+                }
+                .on_robot(&robot.name)
             })?;
+            run.check_target()
+                .map_err(|error| error.on_robot(&robot.name))?;
         }
         Ok(())
     }

@@ -204,10 +204,9 @@ fn position(
         "finite and > 0 m",
     )?;
     let mut gains = position_gains(params, alpha_max, sigma, rho_max);
-    // σ is a setting of the table and a field of the gains: the table's
-    // `sigma` above is the one in force.
+    // σ is also a key of the gain table; taken above as a setting (the
+    // default gains depend on it), it is no longer among the gains' keys.
     table.gains(POSITION_GAINS, &mut gains)?;
-    gains.sigma = sigma;
     gains
         .validate()
         .map_err(|e| control_error("position", &e))?;
