@@ -248,6 +248,15 @@ pub struct Tune {
     /// With --robot: design the controllers with J_r = 0 while the plant keeps the robot's rotor.
     #[arg(long, requires = "robot")]
     pub ignore_rotor: bool,
+    /// A TOML file whose `[sensors]` table describes the IMU and the encoders of every trial (needs an estimator that reads them).
+    #[arg(long, value_name = "FILE")]
+    pub sensors: Option<PathBuf>,
+    /// What feeds the controller in every trial of the search: tune with the estimator the robot runs (the report judges the gains with each).
+    #[arg(long, value_name = "NAME", value_enum, default_value_t = Estimator::Truth)]
+    pub estimator: Estimator,
+    /// The float type the controllers and the estimator compute in, in every trial: f64, or f32 as on a single-precision FPU.
+    #[arg(long, value_name = "TYPE", default_value = "f64")]
+    pub precision: wip_sim::precision::Precision,
     /// What is minimized, subject to every setup's lower Wilson bound >= 0.95.
     #[arg(long, value_name = "NAME", value_enum, default_value_t = TuneObjective::Effort)]
     pub objective: TuneObjective,

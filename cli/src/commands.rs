@@ -429,6 +429,19 @@ fn tuning_of(arguments: &Tune) -> Result<(wip_cli::tune::Tuning, usize, String),
         arguments.ignore_rotor,
     )?;
     scenario.runs.retain(|r| r.controller.kind() == kind);
+    set_sensing(
+        &mut scenario,
+        arguments.sensors.as_deref(),
+        arguments.estimator,
+    )?;
+    if let Some(path) = &arguments.robot {
+        // The robot's IMU mount, not the sensors file's default one.
+        let robot = wip_sim::robot::robot_from_file(path).map_err(|e| e.to_string())?;
+        for run in &mut scenario.runs {
+            run.simulation.sensors.mount = robot.imu;
+        }
+    }
+    scenario.set_precision(arguments.precision);
     let knobs = match &arguments.bounds {
         Some(path) => knobs_from_file(path, &scenario, kind).map_err(|e| e.to_string())?,
         None => default_knobs(&scenario, kind),
@@ -467,14 +480,35 @@ fn tuning_of(arguments: &Tune) -> Result<(wip_cli::tune::Tuning, usize, String),
     Ok((tuning, threads, conditions))
 }
 
+/// How a command that ran to its end ends: its files are written either way,
+/// and a failure (exit code 3) says what did not hold.
+pub enum Ran {
+    /// What was asked for holds.
+    Passed,
+    /// The files are written, but what was asked for does not hold: the
+    /// message says what.
+    Failed(String),
+}
+
+/// The estimators the report judges tuned gains with, in this order.
+const JUDGED_ESTIMATORS: [wip_sim::sensors::EstimatorKind; 3] = [
+    wip_sim::sensors::EstimatorKind::Truth,
+    wip_sim::sensors::EstimatorKind::Complementary,
+    wip_sim::sensors::EstimatorKind::Ekf,
+];
+
 /// `wip tune <controller> <scenario> --out DIR …`.
-pub fn tune(arguments: &Tune) -> Result<(), String> {
-    use wip_cli::tune::{fresh_seed, write_tuning, Report};
+pub fn tune(arguments: &Tune) -> Result<Ran, String> {
+    use wip_cli::tune::{fresh_seed, improvement, write_tuning, EstimatorJudgement, Report};
     let (tuning, threads, conditions) = tuning_of(arguments)?;
     let controller = tuning.kind.table();
     let objective = tuning.objective;
-    // The default, the budget's evaluations, and the two on fresh trials.
-    let bar = progress_bar(arguments.budget + 3, "evaluations");
+    // The default, the budget's evaluations, and two on fresh trials with
+    // each estimator.
+    let bar = progress_bar(
+        arguments.budget + 1 + 2 * JUDGED_ESTIMATORS.len(),
+        "evaluations",
+    );
     signals::install();
     let started = Instant::now();
     let tick = || bar.inc(1);
@@ -486,16 +520,31 @@ pub fn tune(arguments: &Tune) -> Result<(), String> {
         .ok_or_else(interrupted)?;
     let fresh = fresh_seed(arguments.seed);
     let defaults: Vec<f64> = tuned.evaluations[0].values.clone();
-    let default_estimate = tuning
-        .estimate(&defaults, fresh, arguments.report_trials, threads, &stop)
-        .map_err(|e| e.to_string())?
-        .ok_or_else(interrupted)?;
-    tick();
-    let tuned_estimate = tuning
-        .estimate(&tuned.best, fresh, arguments.report_trials, threads, &stop)
-        .map_err(|e| e.to_string())?
-        .ok_or_else(interrupted)?;
-    tick();
+    let mut by_estimator = Vec::new();
+    for estimator in JUDGED_ESTIMATORS {
+        let judged = tuning
+            .with_estimator(estimator)
+            .map_err(|e| e.to_string())?;
+        let judge = |values: &[f64]| {
+            let estimate = judged
+                .estimate(values, fresh, arguments.report_trials, threads, &stop)
+                .map_err(|e| e.to_string())?
+                .ok_or_else(interrupted);
+            tick();
+            estimate
+        };
+        by_estimator.push(EstimatorJudgement {
+            estimator: estimator.name().to_string(),
+            default_estimate: judge(&defaults)?,
+            tuned_estimate: judge(&tuned.best)?,
+        });
+    }
+    let searched = by_estimator
+        .iter()
+        .find(|j| j.estimator == tuning.estimator().name())
+        .cloned()
+        .ok_or("the search's estimator was not judged")?;
+    let (default_estimate, tuned_estimate) = (searched.default_estimate, searched.tuned_estimate);
     bar.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
     let report = Report {
@@ -510,22 +559,42 @@ pub fn tune(arguments: &Tune) -> Result<(), String> {
         conditions,
         knobs: tuning.knobs.clone(),
         tuned: tuned.best.clone(),
-        improvement: default_estimate.metric / tuned_estimate.metric,
+        estimator: tuning.estimator().name().to_string(),
+        precision: arguments.precision.to_string(),
+        feasible: tuned.feasible,
+        improvement: improvement(default_estimate.metric, tuned_estimate.metric),
         default_estimate,
         tuned_estimate,
+        by_estimator,
         wall_time_s: elapsed,
         threads,
     };
-    let comment = tuning_comment(arguments, &report);
+    let comment = tuning_comment(arguments, &report, tuned.evaluations.len());
     let written = write_tuning(&arguments.out, &tuning, &tuned, &report, &comment)
         .map_err(|e| e.to_string())?;
     report_tuning(arguments, &report, tuned.evaluations.len(), &written);
-    Ok(())
+    if tuned.feasible {
+        Ok(Ran::Passed)
+    } else {
+        let best = tuned
+            .evaluations
+            .iter()
+            .filter(|e| e.values == tuned.best)
+            .map(|e| format!("{}/{} trials held", e.successes, e.trials))
+            .next()
+            .unwrap_or_default();
+        Ok(Ran::Failed(format!(
+            "no candidate of {} evaluations met the constraint (every setup's lower Wilson bound >= {} and no fewer successes than the default): `{}` holds the closest candidate ({best}), not gains to use",
+            tuned.evaluations.len(),
+            wip_cli::tune::REQUIRED_LOWER_BOUND,
+            wip_cli::tune::TUNED_FILE,
+        )))
+    }
 }
 
 /// The comment at the head of `tuned.toml`: what was tuned, how, and the
-/// estimates on fresh trials.
-fn tuning_comment(arguments: &Tune, report: &wip_cli::tune::Report) -> String {
+/// estimates on fresh trials. `evaluations` counts the default's.
+fn tuning_comment(arguments: &Tune, report: &wip_cli::tune::Report, evaluations: usize) -> String {
     let (controller, objective, threads, elapsed, fresh) = (
         &report.controller,
         report.objective,
@@ -533,23 +602,52 @@ fn tuning_comment(arguments: &Tune, report: &wip_cli::tune::Report) -> String {
         report.wall_time_s,
         report.fresh_seed,
     );
-    format!(
-        "wip tune {controller} {}: {:?} minimized subject to every setup's lower Wilson bound >= 0.95,\n{} evaluations of {} trials per setup, seed {}, {} threads, {elapsed:.1} s.\nOn {} fresh trials per setup (seed {fresh}): default {:.6} (lower bound {:.3}), tuned {:.6} (lower bound {:.3}).",
+    let mut text = String::new();
+    if !report.feasible {
+        text.push_str("NOT FEASIBLE: no candidate met the constraint; these are the closest candidate's gains, not gains to use.\n");
+    }
+    text.push_str(&format!(
+        "wip tune {controller} {}: {:?} minimized subject to every setup's lower Wilson bound >= 0.95,\n{evaluations} evaluations (the default and {} candidates) of {} trials per setup, seed {}, {} threads, {elapsed:.1} s.\nEstimator {}, controllers in {}; {}.\nOn {} fresh trials per setup (seed {fresh}):",
         arguments.scenario,
         objective,
-        arguments.budget,
+        evaluations.saturating_sub(1),
         arguments.trials,
         arguments.seed,
         threads,
+        report.estimator,
+        report.precision,
+        report.conditions,
         arguments.report_trials,
-        report.default_estimate.metric,
-        report.default_estimate.lower_bound(),
-        report.tuned_estimate.metric,
-        report.tuned_estimate.lower_bound(),
-    )
+    ));
+    for judgement in &report.by_estimator {
+        text.push_str(&format!(
+            "\n  {}: default {} ({}/{} held, lower bound {:.3}), tuned {} ({}/{} held, lower bound {:.3})",
+            judgement.estimator,
+            significant(judgement.default_estimate.metric),
+            judgement.default_estimate.successes(),
+            judgement.default_estimate.trials(),
+            judgement.default_estimate.lower_bound(),
+            significant(judgement.tuned_estimate.metric),
+            judgement.tuned_estimate.successes(),
+            judgement.tuned_estimate.trials(),
+            judgement.tuned_estimate.lower_bound(),
+        ));
+    }
+    text
 }
 
-/// The line `wip tune` prints when it is done.
+/// A metric with six significant digits; "none" for a metric that is not
+/// finite (a failed trial's).
+fn significant(value: f64) -> String {
+    if value.is_finite() {
+        wip_cli::output::significant(value, 6)
+    } else {
+        "none (a trial failed)".to_string()
+    }
+}
+
+/// The line `wip tune` prints when it is done. `evaluations` counts the
+/// default's.
 fn report_tuning(
     arguments: &Tune,
     report: &wip_cli::tune::Report,
@@ -560,20 +658,26 @@ fn report_tuning(
     let mut stdout = std::io::stdout().lock();
     let _ = writeln!(
         stdout,
-        "tune {controller} {}: {} evaluations in {elapsed:.1} s on {threads} threads; on fresh trials the default {:.4} ({}/{}, lower bound {:.3}), tuned {:.4} ({}/{}, lower bound {:.3}): {:.2}x; wrote {}",
+        "tune {controller} {}: {evaluations} evaluations (the default and {} candidates) in {elapsed:.1} s on {threads} threads, estimator {}; on fresh trials the default {} ({}/{}, lower bound {:.3}), {} {} ({}/{}, lower bound {:.3}){}",
         arguments.scenario,
-        evaluations,
-        report.default_estimate.metric,
+        evaluations.saturating_sub(1),
+        report.estimator,
+        significant(report.default_estimate.metric),
         report.default_estimate.successes(),
         report.default_estimate.trials(),
         report.default_estimate.lower_bound(),
-        report.tuned_estimate.metric,
+        if report.feasible { "tuned" } else { "the closest infeasible candidate" },
+        significant(report.tuned_estimate.metric),
         report.tuned_estimate.successes(),
         report.tuned_estimate.trials(),
         report.tuned_estimate.lower_bound(),
-        report.improvement,
-        written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+        report
+            .improvement
+            .map_or(String::new(), |x| format!(": {x:.2}x")),
     );
+    for path in written {
+        let _ = writeln!(stdout, "wrote {}", path.display());
+    }
 }
 
 /// `wip accuracy`: every public function of both models in f32 against f64.

@@ -45,15 +45,23 @@ fn main() -> ExitCode {
         Command::Simulate(Simulate {
             sweep: Some(SimulateCommand::PositionSweep(sweep)),
             ..
-        }) => commands::sweep(&sweep),
-        Command::Simulate(Simulate { scenario, .. }) => commands::simulate(&scenario),
-        Command::Robustness(study) => commands::study(&study),
-        Command::RobustnessMerge(merge) => commands::merge(&merge),
+        }) => commands::sweep(&sweep).map(|()| commands::Ran::Passed),
+        Command::Simulate(Simulate { scenario, .. }) => {
+            commands::simulate(&scenario).map(|()| commands::Ran::Passed)
+        }
+        Command::Robustness(study) => commands::study(&study).map(|()| commands::Ran::Passed),
+        Command::RobustnessMerge(merge) => commands::merge(&merge).map(|()| commands::Ran::Passed),
         Command::Tune(tune) => commands::tune(&tune),
-        Command::Accuracy(accuracy) => commands::accuracy(&accuracy),
+        Command::Accuracy(accuracy) => {
+            commands::accuracy(&accuracy).map(|()| commands::Ran::Passed)
+        }
     };
     match outcome {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(commands::Ran::Passed) => ExitCode::SUCCESS,
+        Ok(commands::Ran::Failed(message)) => {
+            let _ = writeln!(std::io::stderr(), "failed: {message}");
+            ExitCode::from(3)
+        }
         Err(message) => {
             let _ = writeln!(std::io::stderr(), "error: {message}");
             ExitCode::from(2)

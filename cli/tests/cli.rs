@@ -462,7 +462,7 @@ torque_weight = 0.01
     );
     assert_eq!(code, 2, "{stderr}");
     assert!(
-        stderr.contains("lqr.torque") && stderr.contains("-1"),
+        stderr.contains("[lqr]") && stderr.contains("`torque_weight`") && stderr.contains("-1"),
         "{stderr}"
     );
     assert!(written.is_empty(), "{written:?}");

@@ -212,7 +212,7 @@ fn a_gains_file_sets_a_controller_and_refuses_unknown_or_invalid_gains() {
             "--gains",
             bad_weight.to_str().unwrap(),
         ],
-        &["lqr.torque", "-1"],
+        &["[lqr]", "torque_weight", "-1"],
     );
 }
 

@@ -84,13 +84,13 @@ impl fmt::Display for ControlError {
             }) => {
                 write!(
                     f,
-                    "invalid controller setting `{name}` = {value}: accepted values are {accepted}"
+                    "invalid controller setting `{name}` = {value:?}: accepted values are {accepted}"
                 )
             }
             ControlError::NonFiniteMeasurement { time, name, value } => {
                 write!(
                     f,
-                    "the measured `{name}` = {value} at t = {time} s is not finite"
+                    "the measured `{name}` = {value:?} at t = {time} s is not finite"
                 )
             }
             ControlError::PitchOutOfRange {
@@ -157,30 +157,38 @@ pub(crate) fn check_period<T: Real>(period: T) -> Result<(), ControlError> {
     }
 }
 
-/// Checks that `value` is finite and strictly positive.
+/// The largest gain or setting a controller accepts, in SI units: no loop a
+/// robot runs needs more (Table I's largest gain is k_a = 1000 1/s²), and
+/// beyond it the products of a control law lose the precision of f32 and
+/// reach its overflow within a few multiplications (k_r = 10³⁰⁰ gives
+/// infinite torques).
+pub const MAX_SETTING: f64 = 1e9;
+
+/// Checks that `value` is finite, strictly positive and at most
+/// [`MAX_SETTING`].
 pub(crate) fn positive<T: Real>(name: &'static str, value: T) -> Result<(), ControlError> {
     let value = value.to_f64();
-    if value.is_finite() && value > 0.0 {
+    if value.is_finite() && value > 0.0 && value <= MAX_SETTING {
         Ok(())
     } else {
         Err(ControlError::InvalidSetting(InvalidValue {
             name,
             value,
-            accepted: "finite and > 0",
+            accepted: "finite, > 0 and at most 1e9",
         }))
     }
 }
 
-/// Checks that `value` is finite and not negative.
+/// Checks that `value` is finite, not negative and at most [`MAX_SETTING`].
 pub(crate) fn non_negative<T: Real>(name: &'static str, value: T) -> Result<(), ControlError> {
     let value = value.to_f64();
-    if value.is_finite() && value >= 0.0 {
+    if value.is_finite() && value >= 0.0 && value <= MAX_SETTING {
         Ok(())
     } else {
         Err(ControlError::InvalidSetting(InvalidValue {
             name,
             value,
-            accepted: "finite and >= 0",
+            accepted: "finite, >= 0 and at most 1e9",
         }))
     }
 }

@@ -64,11 +64,11 @@ impl fmt::Display for EstimateError {
                 accepted,
             }) => write!(
                 f,
-                "invalid estimator setting `{name}` = {value}: accepted values are {accepted}"
+                "invalid estimator setting `{name}` = {value:?}: accepted values are {accepted}"
             ),
             EstimateError::NonFiniteInnovation { measurement, value } => write!(
                 f,
-                "the innovation of `{measurement}` is {value}, not finite"
+                "the innovation of `{measurement}` is {value:?}, not finite"
             ),
             EstimateError::SingularInnovation {
                 measurement,
@@ -78,7 +78,7 @@ impl fmt::Display for EstimateError {
                 "the innovation variance of `{measurement}` is {variance}: accepted values are finite and > 0"
             ),
             EstimateError::NonFiniteEstimate { name, value } => {
-                write!(f, "the estimate of `{name}` is {value}, not finite")
+                write!(f, "the estimate of `{name}` is {value:?}, not finite")
             }
         }
     }

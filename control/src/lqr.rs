@@ -105,7 +105,7 @@ impl core::fmt::Display for LqrError {
                 value,
             } => write!(
                 f,
-                "`{matrix}[{row}][{column}]` = {value}: accepted values are finite"
+                "`{matrix}[{row}][{column}]` = {value:?}: accepted values are finite"
             ),
             LqrError::NotSymmetric { matrix } => write!(f, "`{matrix}` is not symmetric"),
             LqrError::InputWeightNotPositiveDefinite { pivot } => write!(
@@ -129,7 +129,7 @@ impl core::fmt::Display for LqrError {
                 "no stabilizing solution: (A, B) is not stabilizable or (A, Q) has an unobservable mode on the unit circle (DARE residual {residual:e}, closed loop stable: {closed_loop_stable})"
             ),
             LqrError::InvalidPeriod { dt } => {
-                write!(f, "the period `dt` = {dt}: accepted values are finite and > 0")
+                write!(f, "the period `dt` = {dt:?}: accepted values are finite and > 0")
             }
         }
     }

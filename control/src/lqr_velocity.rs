@@ -127,13 +127,13 @@ impl LqrWeights {
 
     fn as_array(&self) -> [(&'static str, f64); 7] {
         [
-            ("lqr.heading", self.heading),
-            ("lqr.pitch", self.pitch),
-            ("lqr.pitch_rate", self.pitch_rate),
-            ("lqr.speed", self.speed),
-            ("lqr.yaw_rate", self.yaw_rate),
-            ("lqr.speed_integral", self.speed_integral),
-            ("lqr.torque", self.torque),
+            ("heading_weight", self.heading),
+            ("pitch_weight", self.pitch),
+            ("pitch_rate_weight", self.pitch_rate),
+            ("speed_weight", self.speed),
+            ("yaw_rate_weight", self.yaw_rate),
+            ("speed_integral_weight", self.speed_integral),
+            ("torque_weight", self.torque),
         ]
     }
 }
@@ -184,13 +184,14 @@ impl LqrVelocityController {
     ) -> Result<LqrVelocityController, ControlError> {
         check_period(period)?;
         for (name, value) in weights.as_array() {
-            let accepted = if name == "lqr.torque" {
-                "finite and > 0"
+            let accepted = if name == "torque_weight" {
+                "finite, > 0 and at most 1e9"
             } else {
-                "finite and >= 0"
+                "finite, >= 0 and at most 1e9"
             };
-            let valid =
-                value.is_finite() && (value > 0.0 || (name != "lqr.torque" && value == 0.0));
+            let valid = value.is_finite()
+                && value <= crate::controller::MAX_SETTING
+                && (value > 0.0 || (name != "torque_weight" && value == 0.0));
             if !valid {
                 return Err(ControlError::InvalidSetting(InvalidValue {
                     name,
@@ -306,7 +307,7 @@ impl<T: Real> LqrVelocityController<T> {
     ) -> Result<LqrVelocityController<T>, ControlError> {
         if !(torque_limit > T::constant(0.0)) {
             return Err(ControlError::InvalidSetting(InvalidValue {
-                name: "lqr.torque_limit",
+                name: "torque_weight_limit",
                 value: torque_limit.to_f64(),
                 accepted: "> 0 N m (inf for no limit)",
             }));

@@ -215,8 +215,12 @@ impl<T: Real, M: Dynamics<T>> VelocityController<M, T> {
     /// Advances α_r over `period` by RK4 with the measured v_ss and α̇ held, in
     /// at most [`MAX_REFERENCE_SUBSTEPS`] equal sub-steps of about 1 ms. A
     /// sub-step that would leave A_s (which the exact flow never does, by the
-    /// barrier of (51)) is halved, at most [`MAX_HALVINGS`] times, and
-    /// dropped if it still would.
+    /// barrier of (51)) is halved, at most [`MAX_HALVINGS`] times; if it
+    /// still would (a far target speed makes the flow stiff: RK4's inner
+    /// stages then land outside A_s), the sub-step pursues at the limit
+    /// instead of giving up: an Euler step in the direction of the rate at
+    /// α_r, at most half the way to the barrier. So α_r always moves toward
+    /// where (54) sends it and never leaves A_s.
     fn advance_reference(&mut self, settled_speed: T, pitch_rate: T, period: T) {
         let substeps = ((period / T::constant(REFERENCE_SUBSTEP)).ceil().to_f64() as usize)
             .clamp(1, MAX_REFERENCE_SUBSTEPS);
@@ -233,15 +237,34 @@ impl<T: Real, M: Dynamics<T>> VelocityController<M, T> {
             let mut halvings = 0;
             while !((a + step).abs() < self.pitch_limit) || !step.is_finite() {
                 halvings += 1;
-                step = if step.is_finite() && halvings <= MAX_HALVINGS {
-                    step / T::constant(2.0)
+                if step.is_finite() && halvings <= MAX_HALVINGS {
+                    step = step / T::constant(2.0);
                 } else {
-                    T::constant(0.0)
-                };
+                    step = self.pursuit_step(a, k1, h);
+                    break;
+                }
             }
             a += step;
         }
         self.pitch_reference = a;
+    }
+}
+
+impl<T: Real, M: Dynamics<T>> VelocityController<M, T> {
+    /// The sub-step of α_r when RK4's cannot stay inside A_s: `h` times the
+    /// rate at `a` (`rate`), at most half the way from `a` to the barrier on
+    /// the rate's side; zero when the rate is not finite.
+    fn pursuit_step(&self, a: T, rate: T, h: T) -> T {
+        if !rate.is_finite() {
+            return T::constant(0.0);
+        }
+        let half = T::constant(0.5);
+        let step = h * rate;
+        if rate > T::constant(0.0) {
+            step.min((self.pitch_limit - a) * half)
+        } else {
+            step.max((-self.pitch_limit - a) * half)
+        }
     }
 }
 

@@ -248,7 +248,7 @@ fn the_lqr_velocity_controller_rejects_bad_settings_by_name() {
         matches!(
             error,
             ControlError::InvalidSetting(InvalidValue {
-                name: "lqr.torque",
+                name: "torque_weight",
                 ..
             })
         ),

@@ -26,7 +26,7 @@ impl fmt::Display for InvalidValue {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "invalid value `{}` = {}: accepted values are {}",
+            "invalid value `{}` = {:?}: accepted values are {}",
             self.name, self.value, self.accepted
         )
     }
@@ -69,7 +69,7 @@ impl fmt::Display for LinearizeError {
             LinearizeError::NonFinite { name, value } => {
                 write!(
                     f,
-                    "cannot linearize: `{name}` = {value}: accepted values are finite"
+                    "cannot linearize: `{name}` = {value:?}: accepted values are finite"
                 )
             }
             LinearizeError::NotAnEquilibrium {

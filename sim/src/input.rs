@@ -97,7 +97,7 @@ impl InputError {
         Self::new(
             Some(key.into()),
             Problem::Invalid {
-                written: written.to_string(),
+                written: compact_number(written.to_string()),
                 accepted: accepted.into(),
             },
         )
@@ -160,8 +160,50 @@ impl InputError {
     }
 }
 
+/// A number printed by `Display` (every digit: 1e-300 as 300 of them) in
+/// Rust's shorter `Debug` form (`1e-300`); any other text as it is.
+fn compact_number(text: String) -> String {
+    match text.parse::<f64>() {
+        Ok(value) if text.len() > 20 => format!("{value:?}"),
+        _ => text,
+    }
+}
+
+/// `text` with every control character escaped (`\n`, `\u{1b}`), so that
+/// text echoed from an input file or a path cannot forge a line of output
+/// or send a terminal escape.
+#[must_use]
+pub fn printable(text: &str) -> String {
+    if !text.chars().any(char::is_control) {
+        return text.to_string();
+    }
+    text.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}
+
 impl fmt::Display for InputError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mut text = String::new();
+        self.write(&mut text)?;
+        // A malformed file's message spans lines (the parser shows the line
+        // and a caret); every other control character is escaped.
+        let lines: Vec<String> = text.split('\n').map(printable).collect();
+        match &*self.problem {
+            Problem::Malformed { .. } => f.write_str(&lines.join("\n")),
+            _ => f.write_str(&printable(&text)),
+        }
+    }
+}
+
+impl InputError {
+    fn write(&self, f: &mut impl fmt::Write) -> fmt::Result {
         match (&self.path, self.location) {
             (Some(path), Some(Location { line, column })) => write!(f, "{path}:{line}:{column}: ")?,
             (Some(path), None) => write!(f, "{path}: ")?,
@@ -333,4 +375,30 @@ impl<'a> InputFile<'a> {
         let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
         Location { line, column }
     }
+}
+
+/// Deserializes an array of exactly `N` numbers: more or fewer is refused
+/// (serde's fixed-size arrays would drop extra elements without a word).
+/// Use with `#[serde(deserialize_with = "exactly")]`.
+pub fn exactly<'de, D, const N: usize>(deserializer: D) -> Result<[f64; N], D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    let values: Vec<f64> = serde::Deserialize::deserialize(deserializer)?;
+    let found = values.len();
+    values.try_into().map_err(|_| {
+        serde::de::Error::custom(format!(
+            "an array of exactly {N} numbers, found {found} numbers"
+        ))
+    })
+}
+
+/// [`exactly`] for an optional key (use with `#[serde(default)]`).
+pub fn exactly_optional<'de, D, const N: usize>(
+    deserializer: D,
+) -> Result<Option<[f64; N]>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    exactly(deserializer).map(Some)
 }

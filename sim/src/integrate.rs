@@ -41,7 +41,7 @@ impl<const N: usize> fmt::Display for IntegrateError<N> {
             }) => {
                 write!(
                     f,
-                    "invalid integrator setting `{name}` = {value}: accepted values are {accepted}"
+                    "invalid integrator setting `{name}` = {value:?}: accepted values are {accepted}"
                 )
             }
             IntegrateError::Diverged { time, state } => {

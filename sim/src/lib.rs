@@ -18,6 +18,7 @@
 //! - [`scenario`]: scenarios: their types, the built-in Figs. 3, 4, 7, and
 //!   the scenario, overlay, gains and sensors files.
 //! - [`metrics`]: a run's metrics and their observers.
+//! - [`number`]: numbers as printed: significant digits.
 //!
 //! Execution:
 //! - [`integrate`]: fixed-step RK4 and adaptive Dormand–Prince 5(4).
@@ -36,6 +37,7 @@ pub mod controller;
 pub mod input;
 pub mod integrate;
 pub mod metrics;
+pub mod number;
 pub mod plant;
 pub mod precision;
 pub mod robot;

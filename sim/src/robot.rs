@@ -120,11 +120,14 @@ fn robot_from_input(input: &InputFile<'_>) -> Result<Robot, InputError> {
 
 fn robot(file: RobotFile) -> Result<Robot, InputError> {
     let name = file.robot.name.trim();
-    if name.is_empty() || name.len() > 64 {
+    // The name is echoed into messages, labels and files: a control
+    // character (a newline, an ANSI escape) could forge a line or repaint
+    // the terminal.
+    if name.is_empty() || name.len() > 64 || name.chars().any(char::is_control) {
         return Err(InputError::invalid(
             "robot.name",
             format!("{name:?}"),
-            "1 to 64 bytes",
+            "1 to 64 bytes without control characters (no newline, tab or escape)",
         ));
     }
     let name = name.to_string();

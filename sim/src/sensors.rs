@@ -120,7 +120,8 @@ impl SensorConfig {
         self.accelerometer_noise_density * (0.5 * rate).sqrt()
     }
 
-    /// Checks every value; the error names the `[sensors]` key, its value (in
+    /// Checks every value (the IMU's rate at least [`MIN_IMU_RATE`]); the
+    /// error names the `[sensors]` key, its value (in
     /// SI units) and the accepted range.
     pub fn validate(&self, control_rate: f64) -> Result<(), InvalidValue> {
         let bad = |name: &'static str, value: f64, accepted: &'static str| {
@@ -142,11 +143,11 @@ impl SensorConfig {
             );
         }
         if let Some(rate) = self.imu_rate {
-            if !(rate.is_finite() && rate > 0.0 && rate <= control_rate * (1.0 + 1e-12)) {
+            if !(rate.is_finite() && rate >= MIN_IMU_RATE && rate <= control_rate * (1.0 + 1e-12)) {
                 return bad(
                     "imu.rate",
                     rate,
-                    "> 0 Hz and at most the controller's sample rate",
+                    "at least 20 Hz (a balancing robot's pitch falls within a fraction of a second, which a slower IMU cannot follow) and at most the controller's sample rate",
                 );
             }
         }
@@ -329,6 +330,11 @@ impl SensorSuite {
 /// accelerometer's predicted reading is off by what the model does not know
 /// (friction, masses and inertias known to a few per cent), m/s² per sample.
 pub const EKF_ACCELEROMETER_MODEL_ERROR: f64 = 0.05;
+
+/// The slowest IMU accepted, Hz: a balancing robot's pitch falls within a
+/// fraction of a second (Table I's time constant √(c_z/g) is 0.16 s), and an
+/// IMU read less often than 20 times a second cannot follow it.
+pub const MIN_IMU_RATE: f64 = 20.0;
 
 /// The EKF's model error in [α̈, v̇, θ̈] as white-noise densities.
 pub const EKF_ACCELERATION_NOISE: [f64; 3] = [1.0, 0.1, 0.3];

@@ -155,7 +155,7 @@ impl fmt::Display for SimulationError {
             SimulationError::InvalidSetting { table, setting } => {
                 let InvalidValue { name, value, accepted } = setting;
                 let dot = if table.is_empty() { "" } else { "." };
-                write!(f, "invalid simulation setting `{table}{dot}{name}` = {value}: accepted values are {accepted}")
+                write!(f, "invalid simulation setting `{table}{dot}{name}` = {value:?}: accepted values are {accepted}")
             }
             SimulationError::Control(error) => write!(f, "{error}"),
             SimulationError::Diverged { time, state, reason } => write!(

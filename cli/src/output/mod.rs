@@ -66,3 +66,5 @@ pub fn write_outputs_within(
     ));
     write_files_atomically(dir, files)
 }
+
+pub use wip_sim::number::significant;

@@ -128,7 +128,7 @@ impl Study {
         for (value, name) in self.initial_spread.iter().zip(wip_dynamics::STATE_NAMES) {
             if !(value.is_finite() && *value >= 0.0) {
                 return Err(study_error(format!(
-                    "invalid value `robustness.initial_spread.{name}` = {value}: accepted values are finite and >= 0"
+                    "invalid value `robustness.initial_spread.{name}` = {value:?}: accepted values are finite and >= 0"
                 )));
             }
         }

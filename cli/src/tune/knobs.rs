@@ -16,7 +16,8 @@ use wip_sim::scenario::Scenario;
 pub struct Knob {
     /// The gain's key.
     pub name: String,
-    /// The default, where the search starts (clamped into the bounds).
+    /// The controller's default: evaluation 0, what the report calls the
+    /// default (the search starts at it clamped into the bounds).
     pub default: f64,
     /// The lower bound.
     pub low: f64,
@@ -77,8 +78,13 @@ pub fn default_knobs(scenario: &Scenario, kind: ControllerKind) -> Vec<Knob> {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct BoundsFile {
-    bounds: BTreeMap<String, [f64; 2]>,
+    bounds: BTreeMap<String, Bound>,
 }
+
+/// One gain's `[low, high]`: exactly two numbers.
+#[derive(Deserialize)]
+#[serde(transparent)]
+struct Bound(#[serde(deserialize_with = "wip_sim::input::exactly")] [f64; 2]);
 
 /// Reads a bounds file: a `[bounds]` table of `gain = [low, high]`, the gains
 /// to tune (only these) and their bounds, 0 < low < high, each a gain of the
@@ -106,7 +112,7 @@ pub fn knobs_from_file(
         ))));
     }
     let mut knobs = Vec::new();
-    for (name, [low, high]) in file.bounds {
+    for (name, Bound([low, high])) in file.bounds {
         let key = format!("bounds.{name}");
         let Some(default) = run.controller.gain(&name) else {
             return Err(failed(

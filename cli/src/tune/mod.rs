@@ -70,8 +70,13 @@ pub struct Tuning {
 pub struct Tuned {
     /// Every evaluation, the default's first (index 0).
     pub evaluations: Vec<Evaluation>,
-    /// The best feasible gains found (the default's if none beat it).
+    /// The best feasible gains found (the default's if none beat it), or,
+    /// when no evaluation was feasible, the candidate of the smallest
+    /// objective (the smallest shortfall).
     pub best: Vec<f64>,
+    /// Whether `best` is feasible. When it is not, nothing met the
+    /// constraint, and `wip tune` says so and exits with code 3.
+    pub feasible: bool,
 }
 
 impl Tuning {
@@ -133,11 +138,11 @@ impl Tuning {
         tick: &dyn Fn(),
         stop: &(dyn Fn() -> bool + Sync),
     ) -> Result<Option<Tuned>, TuneError> {
-        let defaults: Vec<f64> = self
-            .knobs
-            .iter()
-            .map(|k| k.default.clamp(k.low, k.high))
-            .collect();
+        // Evaluation 0 is the controller's default itself, even where it
+        // lies outside the bounds: it is what the tuned gains must beat, and
+        // what the report calls the default. The search starts at it clamped
+        // into the bounds.
+        let defaults: Vec<f64> = self.knobs.iter().map(|k| k.default).collect();
         let Some(first) = self.estimate(&defaults, seed, self.study.trials, threads, stop)? else {
             return Ok(None);
         };
@@ -220,12 +225,27 @@ impl Tuning {
             return Ok(None);
         }
         evaluations.truncate(self.budget + 1);
-        let best = evaluations
+        let by_objective = |a: &&Evaluation, b: &&Evaluation| a.objective.total_cmp(&b.objective);
+        let (best, feasible) = match evaluations
             .iter()
             .filter(|e| e.feasible)
-            .min_by(|a, b| a.objective.total_cmp(&b.objective))
-            .map_or(defaults, |e| e.values.clone());
-        Ok(Some(Tuned { evaluations, best }))
+            .min_by(by_objective)
+        {
+            Some(e) => (e.values.clone(), true),
+            // Nothing met the constraint: keep the candidate closest to it.
+            None => (
+                evaluations
+                    .iter()
+                    .min_by(by_objective)
+                    .map_or(defaults, |e| e.values.clone()),
+                false,
+            ),
+        };
+        Ok(Some(Tuned {
+            evaluations,
+            best,
+            feasible,
+        }))
     }
 }
 
@@ -321,16 +341,75 @@ pub struct Report {
     pub knobs: Vec<Knob>,
     /// The tuned gains, in the order of the knobs.
     pub tuned: Vec<f64>,
+    /// What fed the controller in the search's trials (and in
+    /// `default_estimate` and `tuned_estimate`).
+    pub estimator: String,
+    /// The float type the controllers and estimator computed in.
+    pub precision: String,
+    /// Whether any evaluation met the constraint. When none did, `tuned` is
+    /// the candidate closest to it (the smallest shortfall), not gains to use.
+    pub feasible: bool,
     /// The default on the fresh trials.
     pub default_estimate: Estimate,
     /// The tuned gains on the fresh trials.
     pub tuned_estimate: Estimate,
-    /// default metric / tuned metric, on the fresh trials.
-    pub improvement: f64,
+    /// default metric / tuned metric, on the fresh trials; `null` when
+    /// either is not finite (a metric of a failed trial counts as infinite).
+    pub improvement: Option<f64>,
+    /// The default and the tuned gains on the same fresh trials with each
+    /// estimator (the sensors of the search, the default sensors for an
+    /// estimator the search did not run).
+    pub by_estimator: Vec<EstimatorJudgement>,
     /// Seconds the tuning took, and the threads.
     pub wall_time_s: f64,
     /// Threads.
     pub threads: usize,
+}
+
+/// The default and the tuned gains with one estimator on the fresh trials.
+#[derive(Clone, Debug, Serialize)]
+pub struct EstimatorJudgement {
+    /// What fed the controller: truth, complementary or ekf.
+    pub estimator: String,
+    /// The default gains.
+    pub default_estimate: Estimate,
+    /// The tuned gains.
+    pub tuned_estimate: Estimate,
+}
+
+impl Tuning {
+    /// The same tuning with `estimator` feeding every run (the sensors kept).
+    pub fn with_estimator(
+        &self,
+        estimator: wip_sim::sensors::EstimatorKind,
+    ) -> Result<Tuning, TuneError> {
+        let mut tuning = self.clone();
+        tuning
+            .study
+            .scenario
+            .set_sensing(None, estimator)
+            .map_err(|e| tune_error(e.to_string()))?;
+        Ok(tuning)
+    }
+
+    /// The estimator of the tuned runs.
+    #[must_use]
+    pub fn estimator(&self) -> wip_sim::sensors::EstimatorKind {
+        self.study
+            .scenario
+            .runs
+            .first()
+            .map_or(wip_sim::sensors::EstimatorKind::Truth, |r| {
+                r.simulation.estimator
+            })
+    }
+}
+
+/// default metric / tuned metric, when both are finite and the tuned one
+/// positive.
+#[must_use]
+pub fn improvement(default: f64, tuned: f64) -> Option<f64> {
+    (default.is_finite() && tuned.is_finite() && tuned > 0.0).then(|| default / tuned)
 }
 
 /// Writes `tuned.toml`, `convergence.csv`, `convergence.png` and

@@ -20,6 +20,7 @@ use wip_dynamics::{AnyModel, State};
 use crate::claim::Claim;
 use crate::controller::ControllerSpec;
 use crate::input::{check_range, InputError};
+use crate::number::significant;
 use crate::plant::{Drive, Imperfections};
 use crate::robot::Robot;
 use crate::sensors::{EstimatorKind, SensorConfig};
@@ -181,14 +182,17 @@ impl fmt::Display for ScenarioError {
                 write!(f, "run `{run}`: [{table}]: {error}")
             }
             ScenarioError::Unholdable { run, robot, speed, largest, viscous, coulomb, voltage_drive } => {
-                let limit = if *voltage_drive {
-                    "the torque limit or what the motors give at the supply voltage against their back-EMF"
-                } else {
-                    "the torque limit"
+                let (speed, largest) = (significant(*speed, 4), significant(*largest, 4));
+                // What holds the speed back: the friction only when there is
+                // some, and the back-EMF only on a voltage drive.
+                let cause = match (*viscous > 0.0 || *coulomb > 0.0, *voltage_drive) {
+                    (true, true) => format!("the axle friction (viscous {} N m s/rad, Coulomb {} N m) and the motors' back-EMF need more than the torque limit or the supply voltage gives", significant(*viscous, 4), significant(*coulomb, 4)),
+                    (true, false) => format!("the axle friction (viscous {} N m s/rad, Coulomb {} N m) needs more than the torque limit", significant(*viscous, 4), significant(*coulomb, 4)),
+                    (false, _) => "the motors' back-EMF leaves no torque at that wheel speed from the supply voltage".to_string(),
                 };
                 write!(
                     f,
-                    "{}run `{run}`: the target speed {speed} m/s cannot be held: the axle friction (viscous {viscous} N m s/rad, Coulomb {coulomb} N m) needs more than {limit}; accepted are speeds up to {largest} m/s",
+                    "{}run `{run}`: the target speed {speed} m/s cannot be held: {cause}; accepted are speeds up to {largest} m/s",
                     on(robot)
                 )
             }
@@ -323,6 +327,7 @@ impl Scenario {
         });
         let model = AnyModel::new(&design.unwrap_or(robot.params))
             .map_err(|e| InputError::from_invalid_value("parameters", e))?;
+        self.collapse_parameter_setups(robot);
         for run in &mut self.runs {
             if run.simulation.params != robot.params {
                 if let ControllerSpec::Position {
@@ -351,6 +356,75 @@ impl Scenario {
                 .map_err(|error| error.on_robot(&robot.name))?;
         }
         Ok(())
+    }
+
+    /// Runs that differ only in their parameters (Fig. 3's c_z = R and
+    /// c_z = 3R) would be the same run on one robot: each such group becomes
+    /// its first run, named by the group's common name and labelled with the
+    /// robot's values of the parameters that told them apart (`c_z = 0.045
+    /// m`), so that no run on the robot is labelled with a parameter it does
+    /// not have.
+    fn collapse_parameter_setups(&mut self, robot: &Robot) {
+        let same_but_parameters = |a: &Run, b: &Run| {
+            let mut b = b.clone();
+            b.name.clone_from(&a.name);
+            b.label.clone_from(&a.label);
+            b.simulation.params = a.simulation.params;
+            if let (
+                ControllerSpec::Position { gains: ga, .. },
+                ControllerSpec::Position { gains: gb, .. },
+            ) = (&a.controller, &mut b.controller)
+            {
+                // Chosen again for the robot below: it follows the parameters.
+                gb.k_sigma = ga.k_sigma;
+            }
+            *a == b
+        };
+        let mut kept: Vec<Run> = Vec::new();
+        let mut groups: Vec<Vec<Run>> = Vec::new();
+        for run in self.runs.drain(..) {
+            match kept.iter().position(|k| same_but_parameters(k, &run)) {
+                Some(i) => groups[i].push(run),
+                None => {
+                    kept.push(run.clone());
+                    groups.push(vec![run]);
+                }
+            }
+        }
+        for (run, group) in kept.iter_mut().zip(&groups) {
+            if group.len() < 2 {
+                continue;
+            }
+            let first = group[0].simulation.params.fields();
+            let differing: Vec<String> = robot
+                .params
+                .fields()
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| {
+                    group
+                        .iter()
+                        .any(|r| r.simulation.params.fields()[*i].1 != first[*i].1)
+                })
+                .map(|(_, (name, value))| format!("{name} = {}", robot_value(*value)))
+                .collect();
+            let name = common_prefix(group.iter().map(|r| r.name.as_str()));
+            let label = common_prefix(group.iter().map(|r| r.label.as_str()));
+            run.name = name.trim_end_matches(['-', '_']).to_string();
+            let mut label = label.trim_end();
+            if let Some(head) = label.strip_suffix('=') {
+                // "c_z =" or "LQR, c_z =": the values below name the parameter.
+                let head = head.trim_end();
+                label = head.rfind([' ', ',']).map_or("", |i| &head[..i]);
+            }
+            let label = label.trim_end_matches([',', ' ']);
+            run.label = if label.is_empty() {
+                differing.join(", ")
+            } else {
+                format!("{label}, {}", differing.join(", "))
+            };
+        }
+        self.runs = kept;
     }
 
     /// Applies the safety limits and the imperfections of an overlay to every run.
@@ -446,4 +520,25 @@ pub struct Overlay {
     /// `[robustness] initial_spread`: half-widths of a uniform spread of the
     /// initial state, per state (zero where not given).
     pub initial_spread: [f64; 7],
+}
+
+/// A robot's parameter as a label shows it: four significant digits.
+fn robot_value(value: f64) -> String {
+    crate::number::significant(value, 4)
+}
+
+/// The longest common prefix of `texts`, cut at a character boundary.
+fn common_prefix<'a>(mut texts: impl Iterator<Item = &'a str>) -> String {
+    let Some(first) = texts.next() else {
+        return String::new();
+    };
+    let mut end = first.len();
+    for text in texts {
+        end = first[..end]
+            .char_indices()
+            .zip(text.chars())
+            .find(|((_, a), b)| a != b)
+            .map_or(end.min(text.len()), |((i, _), _)| i);
+    }
+    first[..end].to_string()
 }

@@ -41,6 +41,7 @@ struct ImuFile {
 #[serde(deny_unknown_fields)]
 struct GyroFile {
     noise_density: Option<f64>,
+    #[serde(default, deserialize_with = "crate::input::exactly_optional")]
     bias: Option<[f64; 3]>,
     bias_random_walk: Option<f64>,
     full_scale: Option<f64>,
@@ -50,6 +51,7 @@ struct GyroFile {
 #[serde(deny_unknown_fields)]
 struct AccelerometerFile {
     noise_density: Option<f64>,
+    #[serde(default, deserialize_with = "crate::input::exactly_optional")]
     bias: Option<[f64; 3]>,
     full_scale: Option<f64>,
 }
