@@ -10,7 +10,6 @@ use wip_cli::robustness::{
     STUDY_SCENARIOS,
 };
 use wip_cli::signals;
-use wip_sim::run::run_scenario_until;
 use wip_sim::scenario::{gains_from_file, overlay_from_file, resolve, sensors_from_file, Overlay};
 use wip_sim::simulate::SimulationError;
 
@@ -71,8 +70,63 @@ fn set_gains(
         .map_err(|e| format!("{}: {e}", path.display()))
 }
 
+/// Runs every run of `scenario` until one falls or diverges: the results of
+/// the runs before it, and the failed run with its samples up to the failure
+/// (at the output rate, and the state it failed in). Any other error (bad
+/// settings, an interruption) is returned: nothing is written then.
+fn run_until_failure(
+    scenario: &wip_sim::scenario::Scenario,
+) -> Result<
+    (
+        Vec<wip_sim::run::RunResult>,
+        Option<wip_cli::output::FailedRun>,
+    ),
+    String,
+> {
+    use wip_sim::run::run_observed_until;
+    let mut results = Vec::new();
+    for run in &scenario.runs {
+        let stride = run.simulation.output_stride.max(1);
+        let mut kept: Vec<wip_sim::simulate::Sample> = Vec::new();
+        let mut index = 0usize;
+        let outcome = run_observed_until(
+            run,
+            true,
+            |sample| {
+                if index.is_multiple_of(stride) {
+                    kept.push(*sample);
+                }
+                index += 1;
+            },
+            &signals::interrupted,
+        );
+        match outcome {
+            Ok(result) => results.push(result),
+            Err(SimulationError::Diverged {
+                time,
+                state,
+                reason,
+            }) => {
+                let failure = wip_cli::output::FailedRun {
+                    run: run.name.clone(),
+                    time_s: time,
+                    cause: reason,
+                    final_state: state,
+                    samples: kept,
+                };
+                return Ok((results, Some(failure)));
+            }
+            Err(SimulationError::Interrupted { .. }) => {
+                return Err("interrupted: nothing was written".to_string())
+            }
+            Err(e) => return Err(format!("run `{}`: {e}", run.name)),
+        }
+    }
+    Ok((results, None))
+}
+
 /// `wip simulate <scenario> --out DIR …`.
-pub fn simulate(arguments: &SimulateScenario) -> Result<(), String> {
+pub fn simulate(arguments: &SimulateScenario) -> Result<Ran, String> {
     // clap requires both unless a subcommand was given.
     let (Some(scenario), Some(out)) = (&arguments.scenario, &arguments.out) else {
         return Err("`wip simulate` needs a scenario and `--out DIR`".to_string());
@@ -100,11 +154,28 @@ pub fn simulate(arguments: &SimulateScenario) -> Result<(), String> {
     scenario.check_output_budget().map_err(|e| e.to_string())?;
     check_writable(out).map_err(|e| e.to_string())?;
     signals::install();
-    let results =
-        run_scenario_until(&scenario, &signals::interrupted).map_err(|(name, e)| match e {
-            SimulationError::Interrupted { .. } => "interrupted: nothing was written".to_string(),
-            e => format!("run `{name}`: {e}"),
-        })?;
+    let (results, failure) = run_until_failure(&scenario)?;
+    if let Some(failure) = failure {
+        let written = wip_cli::output::write_failure(out, &scenario, &results, &failure)
+            .map_err(|e| e.to_string())?;
+        let mut stdout = std::io::stdout().lock();
+        for path in &written {
+            let _ = writeln!(stdout, "wrote {}", path.display());
+        }
+        return Ok(Ran::Failed(format!(
+            "run `{}` {} at t = {} s: {}; its samples up to then are in `{}`, the cause in `{}`",
+            failure.run,
+            if failure.cause.contains("fell") {
+                "fell"
+            } else {
+                "failed"
+            },
+            wip_cli::output::significant(failure.time_s, 6),
+            failure.cause,
+            out.join(format!("{}.csv", failure.run)).display(),
+            out.join("summary.json").display()
+        )));
+    }
     let written = write_outputs(out, &scenario, &results).map_err(|e| e.to_string())?;
     // The report goes to stdout; a closed pipe (`wip … | head -1`) is not an error.
     let mut stdout = std::io::stdout().lock();
@@ -153,7 +224,7 @@ pub fn simulate(arguments: &SimulateScenario) -> Result<(), String> {
     for path in written {
         let _ = writeln!(stdout, "wrote {}", path.display());
     }
-    Ok(())
+    Ok(Ran::Passed)
 }
 
 /// `wip robustness <scenario> --trials N --seed S --out DIR …`.
@@ -566,6 +637,7 @@ pub fn tune(arguments: &Tune) -> Result<Ran, String> {
         default_estimate,
         tuned_estimate,
         by_estimator,
+        configuration: wip_sim::configuration::Configuration::of(&tuning.study.scenario),
         wall_time_s: elapsed,
         threads,
     };
@@ -607,7 +679,7 @@ fn tuning_comment(arguments: &Tune, report: &wip_cli::tune::Report, evaluations:
         text.push_str("NOT FEASIBLE: no candidate met the constraint; these are the closest candidate's gains, not gains to use.\n");
     }
     text.push_str(&format!(
-        "wip tune {controller} {}: {:?} minimized subject to every setup's lower Wilson bound >= 0.95,\n{evaluations} evaluations (the default and {} candidates) of {} trials per setup, seed {}, {} threads, {elapsed:.1} s.\nEstimator {}, controllers in {}; {}.\nOn {} fresh trials per setup (seed {fresh}):",
+        "wip tune {controller} {}: {:?} minimized subject to every setup's lower Wilson bound >= 0.95,\n{evaluations} evaluations (the default and {} candidates) of {} trials per setup, seed {}, {} threads, {elapsed:.1} s.\nEstimator {}, controllers in {}; {}.\nConfiguration digest {} (report.json holds the configuration).\nOn {} fresh trials per setup (seed {fresh}):",
         arguments.scenario,
         objective,
         evaluations.saturating_sub(1),
@@ -617,6 +689,7 @@ fn tuning_comment(arguments: &Tune, report: &wip_cli::tune::Report, evaluations:
         report.estimator,
         report.precision,
         report.conditions,
+        report.configuration.digest,
         arguments.report_trials,
     ));
     for judgement in &report.by_estimator {

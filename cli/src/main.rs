@@ -46,9 +46,7 @@ fn main() -> ExitCode {
             sweep: Some(SimulateCommand::PositionSweep(sweep)),
             ..
         }) => commands::sweep(&sweep).map(|()| commands::Ran::Passed),
-        Command::Simulate(Simulate { scenario, .. }) => {
-            commands::simulate(&scenario).map(|()| commands::Ran::Passed)
-        }
+        Command::Simulate(Simulate { scenario, .. }) => commands::simulate(&scenario),
         Command::Robustness(study) => commands::study(&study).map(|()| commands::Ran::Passed),
         Command::RobustnessMerge(merge) => commands::merge(&merge).map(|()| commands::Ran::Passed),
         Command::Tune(tune) => commands::tune(&tune),

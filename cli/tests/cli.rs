@@ -148,19 +148,19 @@ fn bad_toml_values_exit_2_naming_the_value_and_range() {
 }
 
 #[test]
-fn a_diverging_run_exits_2_with_time_and_state_and_writes_nothing() {
+fn a_run_that_falls_exits_3_and_writes_its_samples_up_to_the_fall_and_the_cause() {
     // A pitch loop far too stiff for a 20 Hz sample rate: the sampled loop is
     // unstable and the body falls.
     let toml = STOP
         .replace("alpha_m = 0.3", "alpha_m = 0.3\nk_a = 100000.0")
         .replace("horizon = 2.0", "horizon = 5.0\nsample_rate = 20.0");
     let (code, stderr, files) = run_toml("falls", &toml);
-    assert_eq!(code, 2, "{stderr}");
+    assert_eq!(code, 3, "{stderr}");
     assert!(
-        stderr.contains("diverged at t = ") && stderr.contains("state [x_o, y_o, θ, α, α̇, v, θ̇]"),
+        stderr.contains("failed: run `falls` ") && stderr.contains(" at t = "),
         "{stderr}"
     );
-    assert!(files.is_empty(), "left {files:?}");
+    assert_eq!(files, ["falls.csv", "summary.json"], "{stderr}");
 }
 
 #[test]
@@ -462,7 +462,9 @@ torque_weight = 0.01
     );
     assert_eq!(code, 2, "{stderr}");
     assert!(
-        stderr.contains("[lqr]") && stderr.contains("`torque_weight`") && stderr.contains("-1"),
+        stderr.contains("torque_weight")
+            && stderr.contains("-1")
+            && !stderr.contains("lqr.torque`"),
         "{stderr}"
     );
     assert!(written.is_empty(), "{written:?}");

@@ -86,6 +86,13 @@ enum Outcome {
     Written(&'static [&'static str]),
     /// Exit 2, every needle in stderr, nothing in `--out`.
     Refused(Vec<String>),
+    /// Exit 3 (it ran, and what was asked for did not hold), every needle
+    /// in stderr, and exactly these files in `--out`.
+    Failed(&'static [&'static str], Vec<String>),
+}
+
+fn failed(files: &'static [&'static str], needles: &[&str]) -> Outcome {
+    Outcome::Failed(files, needles.iter().map(|s| s.to_string()).collect())
 }
 
 fn refused(needles: &[&str]) -> Outcome {
@@ -690,6 +697,24 @@ fn run_case(case: &Case) -> Result<(), String> {
                 ));
             }
         }
+        Outcome::Failed(expected, needles) => {
+            if code != 3 {
+                return Err(format!("expected exit 3: {shown}"));
+            }
+            for needle in needles {
+                if !stderr.contains(needle.as_str()) {
+                    return Err(format!("`{needle}` not named: {shown}"));
+                }
+            }
+            let mut expected: Vec<String> = expected.iter().map(|s| s.to_string()).collect();
+            expected.sort();
+            if files(&out) != expected {
+                return Err(format!(
+                    "wrote {:?}, expected {expected:?}: {shown}",
+                    files(&out)
+                ));
+            }
+        }
         Outcome::Refused(needles) => {
             if code != 2 {
                 return Err(format!("expected exit 2: {shown}"));
@@ -898,6 +923,177 @@ fn every_hostile_sensors_file_or_estimator_flag_is_refused_naming_it() {
 fn every_hostile_input_is_refused_naming_it_or_written_whole() {
     let cases = cases();
     assert!(cases.len() >= 100, "only {} cases", cases.len());
+    let failures: Vec<String> = cases.iter().filter_map(|c| run_case(c).err()).collect();
+    assert!(
+        failures.is_empty(),
+        "{} of {} cases failed:\n{}",
+        failures.len(),
+        cases.len(),
+        failures.join("\n")
+    );
+}
+
+/// The paper's robot file with `from` replaced by `to` (the case fails if
+/// `from` is not in it).
+fn robot_file(from: &str, to: &str) -> String {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots/table-i.toml");
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    assert!(
+        text.contains(from),
+        "`{from}` is not in robots/table-i.toml"
+    );
+    text.replacen(from, to, 1)
+}
+
+fn arguments(list: &[&str]) -> Vec<String> {
+    list.iter().map(|s| s.to_string()).collect()
+}
+
+/// The second round: every defect class of the hostile report, each case
+/// the input that reproduced it (`{file}` is the case's file).
+fn second_round_cases() -> Vec<Case> {
+    let on_robot = |name: &str, text: String, outcome: Outcome| Case {
+        name: name.to_string(),
+        file: Some(text),
+        arguments: arguments(&["simulate", "fig3", "--robot", "{file}", "--out", "{out}"]),
+        outcome,
+    };
+    let mut cases = vec![
+        // A: absurd but finite results.
+        on_robot(
+            "A: c_x = 10 m ends as an implausible run, not at -51 344 m/s",
+            robot_file("c_x = 0.0", "c_x = 10.0"),
+            failed(
+                &["fig3-cz.csv", "summary.json"],
+                &["implausible", "fig3-cz"],
+            ),
+        ),
+        simulate_file(
+            "A: k_r = 1e300",
+            &with(velocity(), "velocity", "k_r", "1e300"),
+            refused(&["velocity.k_r", "1e9"]),
+        ),
+        simulate_file(
+            "A: a position law's rho_max of 1e-300 m is refused, not a k_sigma of 1e299",
+            &with(position(), "position", "rho_max", "1e-300"),
+            refused(&["position.rho_max", "rho(0) = 1 m"]),
+        ),
+        Case {
+            name: "A: an IMU at 1e-300 Hz".to_string(),
+            file: Some("[sensors.imu]\nrate = 1e-300\n".to_string()),
+            arguments: arguments(&[
+                "simulate",
+                "fig4",
+                "--sensors",
+                "{file}",
+                "--estimator",
+                "ekf",
+                "--out",
+                "{out}",
+            ]),
+            outcome: refused(&["sensors.imu.rate", "1e-300", "20 Hz"]),
+        },
+        // E: malformed input.
+        Case {
+            name: "E: a bias of four elements".to_string(),
+            file: Some("[sensors.gyro]\nbias = [0.5, 0.5, 0.5, 5.0]\n".to_string()),
+            arguments: arguments(&[
+                "simulate",
+                "fig4",
+                "--sensors",
+                "{file}",
+                "--estimator",
+                "ekf",
+                "--out",
+                "{out}",
+            ]),
+            outcome: refused(&["sensors.gyro.bias", "exactly 3", "found 4"]),
+        },
+        Case {
+            name: "E: a bound of three elements".to_string(),
+            file: Some("[bounds]\nk_a = [1, 2, 3]\n".to_string()),
+            arguments: arguments(&[
+                "tune", "velocity", "fig3", "--bounds", "{file}", "--budget", "1", "--trials",
+                "73", "--out", "{out}",
+            ]),
+            outcome: refused(&["bounds.k_a", "exactly 2", "found 3"]),
+        },
+        on_robot(
+            "E: a newline in a robot's name (a forged `wrote` line)",
+            robot_file("name = \"", "name = \"x\\nwrote /etc/passwd "),
+            refused(&["robot.name", "control characters"]),
+        ),
+        on_robot(
+            "E: an ANSI escape in a robot's name",
+            robot_file("name = \"", "name = \"\\u001b[31m"),
+            refused(&["robot.name", "control characters"]),
+        ),
+        // J: messages.
+        Case {
+            name: "J: an LQR weight named by its key".to_string(),
+            file: Some("[lqr]\ntorque_weight = -1\n".to_string()),
+            arguments: arguments(&["simulate", "lqr", "--gains", "{file}", "--out", "{out}"]),
+            outcome: refused(&["[lqr]", "`torque_weight`"]),
+        },
+    ];
+    // D: nothing feasible. Motors of 0.1 N m cannot hold Table I: every
+    // trial falls within a second, for every candidate.
+    cases.push(Case {
+        name: "D: a tuning with no feasible candidate exits 3 and keeps the closest".to_string(),
+        file: Some("[imperfections]\nmotor_torque_limit = 0.1\n".to_string()),
+        arguments: arguments(&[
+            "tune",
+            "velocity",
+            "fig3",
+            "--imperfections",
+            "{file}",
+            "--budget",
+            "2",
+            "--trials",
+            "73",
+            "--report-trials",
+            "2",
+            "--out",
+            "{out}",
+        ]),
+        outcome: failed(
+            &[
+                "convergence.csv",
+                "convergence.png",
+                "report.json",
+                "tuned.toml",
+            ],
+            &[
+                "no candidate of 3 evaluations met the constraint",
+                "not gains to use",
+            ],
+        ),
+    });
+    // C: an empty shard.
+    cases.push(command(
+        "C: --shard 3/3 of a study of 2 trials",
+        &[
+            "robustness",
+            "fig7",
+            "--trials",
+            "1",
+            "--seed",
+            "1",
+            "--levels",
+            "0",
+            "--shard",
+            "3/3",
+            "--out",
+            "{out}",
+        ],
+        refused(&["--shard 3/3", "n <= 2"]),
+    ));
+    cases
+}
+
+#[test]
+fn every_defect_class_of_the_second_round_is_refused_or_fails_whole() {
+    let cases = second_round_cases();
     let failures: Vec<String> = cases.iter().filter_map(|c| run_case(c).err()).collect();
     assert!(
         failures.is_empty(),

@@ -25,24 +25,40 @@ fn simulate(scenario: &str, extra: &[&str], tag: &str) -> PathBuf {
 
 #[test]
 fn the_table_i_robot_files_reproduce_the_built_in_runs_byte_for_byte() {
-    // Each built-in run against the robot file with its c_z.
+    // Each built-in run against the robot file with its c_z. On one robot,
+    // Fig. 3's two set-ups (c_z = R and 3R) are one run, `fig3-cz`.
     for (scenario, file, csvs) in [
-        ("fig3", "table-i.toml", &["fig3-cz-R.csv"][..]),
-        ("fig3", "table-i-cz-3R.toml", &["fig3-cz-3R.csv"][..]),
+        (
+            "fig3",
+            "table-i.toml",
+            &[("fig3-cz-R.csv", "fig3-cz.csv")][..],
+        ),
+        (
+            "fig3",
+            "table-i-cz-3R.toml",
+            &[("fig3-cz-3R.csv", "fig3-cz.csv")][..],
+        ),
         (
             "fig4",
             "table-i.toml",
-            &["fig4-am-20.csv", "fig4-am-45.csv"][..],
+            &[
+                ("fig4-am-20.csv", "fig4-am-20.csv"),
+                ("fig4-am-45.csv", "fig4-am-45.csv"),
+            ][..],
         ),
-        ("fig7", "table-i-cz-2R.toml", &["fig7.csv"][..]),
+        (
+            "fig7",
+            "table-i-cz-2R.toml",
+            &[("fig7.csv", "fig7.csv")][..],
+        ),
     ] {
         let plain = simulate(scenario, &[], "plain");
         let path = robot(file);
         let with_robot = simulate(scenario, &["--robot", path.to_str().unwrap()], "robot");
-        for csv in csvs {
-            let a = std::fs::read(plain.join(csv)).unwrap();
-            let b = std::fs::read(with_robot.join(csv)).unwrap();
-            assert!(a == b, "{scenario} {csv} differs through {file}");
+        for (plain_csv, robot_csv) in csvs {
+            let a = std::fs::read(plain.join(plain_csv)).unwrap();
+            let b = std::fs::read(with_robot.join(robot_csv)).unwrap();
+            assert!(a == b, "{scenario} {plain_csv} differs through {file}");
         }
     }
     // And a robot that is not Table I changes the run: the test can fail.
@@ -51,8 +67,20 @@ fn the_table_i_robot_files_reproduce_the_built_in_runs_byte_for_byte() {
     let other = simulate("fig3", &["--robot", path.to_str().unwrap()], "other");
     assert_ne!(
         std::fs::read(plain.join("fig3-cz-R.csv")).unwrap(),
-        std::fs::read(other.join("fig3-cz-R.csv")).unwrap()
+        std::fs::read(other.join("fig3-cz.csv")).unwrap()
     );
+}
+
+#[test]
+fn a_robot_labels_the_runs_it_merges_with_its_own_values() {
+    // Fig. 3 on one robot: one run, labelled with the robot's c_z, never
+    // "c_z = 3R" for a robot whose c_z is R.
+    let path = robot("table-i.toml");
+    let out = simulate("fig3", &["--robot", path.to_str().unwrap()], "labels");
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    assert!(!summary.contains("3R"), "{summary}");
+    assert!(summary.contains("\"c_z = 0.25\""), "{summary}");
+    assert!(!out.join("fig3-cz-R.csv").exists());
 }
 
 /// The paper's robot file with `from` replaced by `to`.

@@ -182,7 +182,7 @@ pub(crate) fn positive<T: Real>(name: &'static str, value: T) -> Result<(), Cont
 /// Checks that `value` is finite, not negative and at most [`MAX_SETTING`].
 pub(crate) fn non_negative<T: Real>(name: &'static str, value: T) -> Result<(), ControlError> {
     let value = value.to_f64();
-    if value.is_finite() && value >= 0.0 && value <= MAX_SETTING {
+    if value.is_finite() && (0.0..=MAX_SETTING).contains(&value) {
         Ok(())
     } else {
         Err(ControlError::InvalidSetting(InvalidValue {

@@ -307,7 +307,7 @@ impl<T: Real> LqrVelocityController<T> {
     ) -> Result<LqrVelocityController<T>, ControlError> {
         if !(torque_limit > T::constant(0.0)) {
             return Err(ControlError::InvalidSetting(InvalidValue {
-                name: "torque_weight_limit",
+                name: "lqr.torque_limit",
                 value: torque_limit.to_f64(),
                 accepted: "> 0 N m (inf for no limit)",
             }));

@@ -104,7 +104,10 @@ pub fn largest_feasible_k_sigma<T: Real>(
     sigma: T,
     rho_max: T,
 ) -> T {
-    f_ss(params, pitch_max, T::constant(0.0)) / (rho_max * radial_factor_bound(sigma))
+    let largest =
+        f_ss(params, pitch_max, T::constant(0.0)) / (rho_max * radial_factor_bound(sigma));
+    // As in `largest_feasible_k_sigma_for`: capped at the largest setting.
+    largest.min(T::constant(crate::controller::MAX_SETTING))
 }
 
 /// [`largest_feasible_k_sigma`] on any model (f_max = f_ss(α_max, 0) of
@@ -116,7 +119,11 @@ pub fn largest_feasible_k_sigma_for<T: Real, M: Dynamics<T>>(
     sigma: T,
     rho_max: T,
 ) -> T {
-    model.f_ss(pitch_max, T::constant(0.0)) / (rho_max * radial_factor_bound(sigma))
+    let largest = model.f_ss(pitch_max, T::constant(0.0)) / (rho_max * radial_factor_bound(sigma));
+    // A start at (or next to) the goal makes ρ_max tiny and the rule's k_Σ
+    // grow without bound: every k_Σ up to it is feasible, so the largest
+    // accepted setting is.
+    largest.min(T::constant(crate::controller::MAX_SETTING))
 }
 
 /// The polar coordinates (ρ, φ) of O (59): ρ = |O|, φ its polar angle, so that

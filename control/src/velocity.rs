@@ -238,7 +238,7 @@ impl<T: Real, M: Dynamics<T>> VelocityController<M, T> {
             while !((a + step).abs() < self.pitch_limit) || !step.is_finite() {
                 halvings += 1;
                 if step.is_finite() && halvings <= MAX_HALVINGS {
-                    step = step / T::constant(2.0);
+                    step /= T::constant(2.0);
                 } else {
                     step = self.pursuit_step(a, k1, h);
                     break;

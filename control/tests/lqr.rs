@@ -259,7 +259,10 @@ fn the_lqr_velocity_controller_rejects_bad_settings_by_name() {
         ..weights
     };
     let error = LqrVelocityController::new(&p, bad, target, 0.3, 1e-3).unwrap_err();
-    assert!(error.to_string().contains("`lqr.pitch` = -1"), "{error}");
+    assert!(
+        error.to_string().contains("`pitch_weight` = -1.0"),
+        "{error}"
+    );
     let error = LqrVelocityController::new(&p, weights, target, 2.0, 1e-3).unwrap_err();
     assert!(error.to_string().contains("lqr.pitch_limit"), "{error}");
     let error = LqrVelocityController::new(&p, weights, target, 0.3, 0.0).unwrap_err();

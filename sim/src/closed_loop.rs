@@ -57,6 +57,7 @@ impl Simulation {
         let count = self.sample_count();
         let period = self.horizon / count as f64;
         let mut observer = Observer::new(self, &plant, &initial, period)?;
+        let plausibility = Plausibility::of(self);
         let mut samples = Vec::with_capacity(count / self.output_stride + 2);
         let mut keep = |sample: Sample, last: bool, samples: &mut Vec<Sample>, index: usize| {
             observe(&sample);
@@ -136,6 +137,13 @@ impl Simulation {
                     reason: "the body fell: |α| reached π/2".to_string(),
                 });
             }
+            if let Some(reason) = plausibility.check(&state, &plant.motor_torques(&state, &motor)) {
+                return Err(SimulationError::Diverged {
+                    time: time + period,
+                    state,
+                    reason,
+                });
+            }
         }
         let last = samples
             .last()
@@ -206,6 +214,61 @@ impl Simulation {
             }
             other => integration_error(other, state),
         })
+    }
+}
+
+/// The plausibility monitor: bounds no real wheeled inverted pendulum
+/// passes, so that a run whose model or controller is wrong for its robot
+/// (a centre of mass 10 m off the axle) ends as a failure naming what went
+/// wrong, not as a finite but absurd result.
+#[derive(Clone, Copy, Debug)]
+pub struct Plausibility {
+    /// The largest |v|, m/s.
+    pub speed: f64,
+    /// The largest |τ| of a wheel, N m.
+    pub torque: f64,
+}
+
+/// The torque bound of a torque drive, in units of the robot's weight times
+/// its wheels' radius, (m_b + 2 m_w) g R: 100 times what lifts the whole
+/// robot by its wheels. Table I's figures peak at 187 N m, 1.7 such units;
+/// a voltage drive is bounded by its motors already.
+pub const PLAUSIBLE_TORQUE_IN_WEIGHT_RADII: f64 = 100.0;
+
+impl Plausibility {
+    /// The bounds of `simulation`'s robot: its speed [`crate::scenario::MAX_SPEED`],
+    /// its torque the smaller of its drive's limit and
+    /// [`PLAUSIBLE_TORQUE_IN_WEIGHT_RADII`] weight radii.
+    #[must_use]
+    pub fn of(simulation: &Simulation) -> Plausibility {
+        let p = &simulation.params;
+        let weight_radius = (p.m_b + 2.0 * p.m_w) * p.g * p.r;
+        Plausibility {
+            speed: crate::scenario::MAX_SPEED,
+            torque: PLAUSIBLE_TORQUE_IN_WEIGHT_RADII * weight_radius,
+        }
+    }
+
+    /// Why `state` and the applied `torques` are implausible, if they are.
+    #[must_use]
+    pub fn check(&self, state: &State, torques: &Torques) -> Option<String> {
+        let speed = state[state::SPEED];
+        if !(speed.abs() <= self.speed) {
+            return Some(format!(
+                "implausible: |v| = {} m/s, over {} m/s, faster than any wheeled robot (the model, its parameters or the controller is wrong for this robot)",
+                crate::number::significant(speed.abs(), 4),
+                self.speed
+            ));
+        }
+        let torque = torques.iter().fold(0.0_f64, |m, t| m.max(t.abs()));
+        if !(torque <= self.torque) {
+            return Some(format!(
+                "implausible: |τ| = {} N m, over {} N m, 100 times the robot's weight times its wheels' radius (the model, its parameters or the controller is wrong for this robot)",
+                crate::number::significant(torque, 4),
+                crate::number::significant(self.torque, 4)
+            ));
+        }
+        None
     }
 }
 

@@ -19,6 +19,7 @@
 //!   the scenario, overlay, gains and sensors files.
 //! - [`metrics`]: a run's metrics and their observers.
 //! - [`number`]: numbers as printed: significant digits.
+//! - [`configuration`]: what ran, as every output records it, and its digest.
 //!
 //! Execution:
 //! - [`integrate`]: fixed-step RK4 and adaptive Dormand–Prince 5(4).
@@ -33,6 +34,7 @@
 
 pub mod claim;
 pub mod closed_loop;
+pub mod configuration;
 pub mod controller;
 pub mod input;
 pub mod integrate;

@@ -11,9 +11,11 @@ use wip_dynamics::state;
 
 use serde::Serialize;
 
+use wip_sim::configuration::Configuration;
 use wip_sim::metrics::Metrics;
 use wip_sim::run::RunResult;
 use wip_sim::scenario::{Scenario, OUTPUT_BUDGET_BYTES};
+use wip_sim::simulate::Sample;
 /// The CSV header of every run.
 pub const CSV_HEADER: &str = "t,x_o,y_o,theta,alpha,alpha_dot,v,theta_dot,tau_r,tau_l,alpha_r";
 
@@ -55,19 +57,27 @@ pub fn csv(result: &RunResult) -> String {
 /// budget): the text stops growing, and the call fails, as soon as it would
 /// pass the budget, whatever the length of its numbers.
 pub fn csv_within(result: &RunResult, budget: &mut u64) -> Result<String, OutputError> {
+    samples_csv_within(&result.run.name, &result.samples, budget)
+}
+
+/// [`csv_within`] of the samples of run `name`.
+pub fn samples_csv_within(
+    name: &str,
+    samples: &[Sample],
+    budget: &mut u64,
+) -> Result<String, OutputError> {
     let over = |written: usize| {
         OutputError {
         message: format!(
-            "the CSV of run `{}` passes the output budget after {written} bytes (the budget is {} MB of CSV in all): lower `output_rate` (or --output-rate HZ) or the horizon; nothing was written",
-            result.run.name,
+            "the CSV of run `{name}` passes the output budget after {written} bytes (the budget is {} MB of CSV in all): lower `output_rate` (or --output-rate HZ) or the horizon; nothing was written",
             OUTPUT_BUDGET_BYTES / 1_000_000
         ),
     }
     };
-    let mut text = String::with_capacity(result.samples.len().min(1 << 20) * 160);
+    let mut text = String::with_capacity(samples.len().min(1 << 20) * 160);
     text.push_str(CSV_HEADER);
     text.push('\n');
-    for s in &result.samples {
+    for s in samples {
         if text.len() as u64 > *budget {
             return Err(over(text.len()));
         }
@@ -101,20 +111,120 @@ struct Summary<'a> {
     scenario: &'a str,
     title: &'a str,
     runs: Vec<&'a Metrics>,
+    configuration: Configuration,
 }
 
-/// `summary.json`: the scenario's name and each run's [`Metrics`].
+/// `summary.json`: the scenario's name, each run's [`Metrics`] and the
+/// configuration that made them ([`Configuration`], with its digest).
 #[must_use]
 pub fn summary_json(scenario: &Scenario, results: &[RunResult]) -> String {
     let summary = Summary {
         scenario: &scenario.name,
         title: &scenario.title,
         runs: results.iter().map(|r| &r.metrics).collect(),
+        configuration: Configuration::of(scenario),
     };
     let mut text = serde_json::to_string_pretty(&summary)
         .unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
     text.push('\n');
     text
+}
+
+/// A run that fell or diverged: its samples up to then, and why.
+#[derive(Clone, Debug)]
+pub struct FailedRun {
+    /// The run's name.
+    pub run: String,
+    /// When it failed, s.
+    pub time_s: f64,
+    /// Why, in words ("the body fell: |α| reached π/2", "implausible: …").
+    pub cause: String,
+    /// The state it failed in, [x_o, y_o, θ, α, α̇, v, θ̇].
+    pub final_state: wip_dynamics::State,
+    /// Its samples at the output rate up to the failure.
+    pub samples: Vec<Sample>,
+}
+
+#[derive(Serialize)]
+struct FailedSummary<'a> {
+    scenario: &'a str,
+    title: &'a str,
+    /// The runs that completed before the failed one.
+    runs: Vec<&'a Metrics>,
+    failed_run: FailedRunSummary<'a>,
+    configuration: Configuration,
+}
+
+#[derive(Serialize)]
+struct FailedRunSummary<'a> {
+    name: &'a str,
+    time_s: f64,
+    cause: &'a str,
+    final_state: std::collections::BTreeMap<&'static str, f64>,
+    max_abs_alpha_rad: f64,
+    max_abs_torque_nm: f64,
+}
+
+/// Writes what a scenario whose run `failure` fell or diverged leaves: the
+/// CSVs of the runs before it, the failed run's CSV up to the failure (its
+/// last row the state it failed in), and `summary.json` with their metrics,
+/// the cause and the configuration; atomically, as [`write_files_atomically`].
+pub fn write_failure(
+    dir: &Path,
+    scenario: &Scenario,
+    results: &[RunResult],
+    failure: &FailedRun,
+) -> Result<Vec<PathBuf>, OutputError> {
+    let mut budget = OUTPUT_BUDGET_BYTES;
+    let mut files: Vec<(String, Writer<'_>)> = Vec::new();
+    for result in results {
+        files.push((
+            format!("{}.csv", result.run.name),
+            bytes_writer(csv_within(result, &mut budget)?.into_bytes()),
+        ));
+    }
+    let mut samples = failure.samples.clone();
+    if let Some(last) = samples.last().copied() {
+        samples.push(Sample {
+            time: failure.time_s,
+            state: failure.final_state,
+            ..last
+        });
+    }
+    files.push((
+        format!("{}.csv", failure.run),
+        bytes_writer(samples_csv_within(&failure.run, &samples, &mut budget)?.into_bytes()),
+    ));
+    let summary = FailedSummary {
+        scenario: &scenario.name,
+        title: &scenario.title,
+        runs: results.iter().map(|r| &r.metrics).collect(),
+        failed_run: FailedRunSummary {
+            name: &failure.run,
+            time_s: failure.time_s,
+            cause: &failure.cause,
+            final_state: wip_sim::simulate::STATE_NAMES
+                .iter()
+                .copied()
+                .zip(failure.final_state.iter().copied())
+                .collect(),
+            max_abs_alpha_rad: samples
+                .iter()
+                .map(|s| s.state[state::PITCH].abs())
+                .fold(0.0, f64::max),
+            max_abs_torque_nm: samples
+                .iter()
+                .flat_map(|s| s.torques.iter().map(|t| t.abs()).collect::<Vec<_>>())
+                .fold(0.0, f64::max),
+        },
+        configuration: Configuration::of(scenario),
+    };
+    let mut json = serde_json::to_string_pretty(&summary).map_err(|e| OutputError {
+        message: format!("cannot write summary.json: {e}"),
+    })?;
+    json.push('\n');
+    files.push(("summary.json".to_string(), bytes_writer(json.into_bytes())));
+    write_files_atomically(dir, files)
 }
 
 /// Writes one file at the path it is given (a hidden temporary).

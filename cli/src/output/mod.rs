@@ -19,8 +19,8 @@ use files::summary_json;
 
 pub use figures::{lighter, panel, rate_panel, register_font, Curve, RateSeries, RUN_COLORS};
 pub use files::{
-    bytes_writer, check_writable, csv, csv_within, write_files_atomically, OutputError, Writer,
-    CSV_HEADER,
+    bytes_writer, check_writable, csv, csv_within, samples_csv_within, write_failure,
+    write_files_atomically, FailedRun, OutputError, Writer, CSV_HEADER,
 };
 
 /// Writes every output of a scenario into `dir` (the CSVs, the figure, then

@@ -118,6 +118,15 @@ impl Study {
             ));
         }
         let size = self.shard_size(shard);
+        if shard.count > self.total_trials() {
+            return Err(study_error(format!(
+                "invalid value `--shard {}/{}`: the study has {} trials, so accepted are k/n with n <= {} (a slice of no trial would be an empty shard)",
+                shard.index,
+                shard.count,
+                self.total_trials(),
+                self.total_trials()
+            )));
+        }
         if size > MAX_TRIALS_PER_RUN {
             return Err(study_error(format!(
                 "the study has {} trials and this run would hold {size}: accepted are at most {MAX_TRIALS_PER_RUN} per run; split it with --shard k/n, k/n with n >= {}",

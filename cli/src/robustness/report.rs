@@ -47,6 +47,13 @@ impl Study {
             criteria,
             main_metric: main.to_string(),
             conditions: describe_conditions(self),
+            configuration: {
+                // The nominal runs with the study's overlay applied: what a
+                // trial draws around.
+                let mut scenario = self.scenario.clone();
+                let _ = scenario.apply(&self.overlay);
+                wip_sim::configuration::Configuration::of(&scenario)
+            },
         }
     }
 }

@@ -102,7 +102,7 @@ pub fn read_shards(dirs: &[std::path::PathBuf]) -> Result<(Header, Vec<TrialRow>
         match &header {
             None => header = Some(manifest.header.clone()),
             Some(h) if *h != manifest.header => {
-                return Err(study_error(format!("`{}` belongs to another study (scenario, seed, trials, levels or conditions differ)", dir.display())))
+                return Err(study_error(format!("`{}` belongs to another study (scenario, seed, trials, levels, conditions or configuration differ: the robot, drive, gains, sensors, estimator or precision; configuration digests {} and {})", dir.display(), h.configuration.digest, manifest.header.configuration.digest)))
             }
             Some(_) => {}
         }

@@ -173,4 +173,8 @@ pub struct Header {
     /// The safety layer and imperfections of every trial, in words ("none"
     /// when off), and the initial spread.
     pub conditions: String,
+    /// Every run's full configuration (the robot, drive, gains, sensors,
+    /// estimator, precision, imperfections) before a trial's draws, and its
+    /// digest: shards merge only when theirs are equal.
+    pub configuration: wip_sim::configuration::Configuration,
 }

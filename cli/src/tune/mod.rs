@@ -276,7 +276,46 @@ pub fn tuned_toml(tuning: &Tuning, values: &[f64], comment: &str) -> String {
     for (knob, value) in tuning.knobs.iter().zip(values) {
         text.push_str(&format!("{} = {value:?}\n", knob.name));
     }
+    if let Some(tuned_for) = tuning.tuned_for() {
+        text.push_str(&format!(
+            "\n# The robot these gains were tuned for: they are refused on another.\n[tuned_for]\nrobot = {}\nm_b = {:?}\nm_w = {:?}\nr = {:?}\nb = {:?}\n",
+            toml_string(&tuned_for.robot),
+            tuned_for.m_b,
+            tuned_for.m_w,
+            tuned_for.r,
+            tuned_for.b
+        ));
+    }
     text
+}
+
+/// `text` as a TOML basic string (quotes and backslashes escaped; a robot's
+/// name has no control character).
+fn toml_string(text: &str) -> String {
+    format!(
+        "\"{}\"",
+        wip_sim::input::printable(text)
+            .replace('\\', "\\\\")
+            .replace('"', "\\\"")
+    )
+}
+
+impl Tuning {
+    /// The robot the tuned runs are on, as `[tuned_for]` records it.
+    #[must_use]
+    pub fn tuned_for(&self) -> Option<wip_sim::scenario::gains::TunedFor> {
+        let run = self.study.scenario.runs.first()?;
+        let robot = self
+            .study
+            .scenario
+            .robot
+            .clone()
+            .unwrap_or_else(|| "Table I (the paper's robot)".to_string());
+        Some(wip_sim::scenario::gains::TunedFor::of(
+            &robot,
+            &run.simulation.params,
+        ))
+    }
 }
 
 /// `convergence.csv`: every evaluation and the best feasible objective so far.
@@ -360,6 +399,8 @@ pub struct Report {
     /// estimator (the sensors of the search, the default sensors for an
     /// estimator the search did not run).
     pub by_estimator: Vec<EstimatorJudgement>,
+    /// Every tuned run's configuration (the default gains), and its digest.
+    pub configuration: wip_sim::configuration::Configuration,
     /// Seconds the tuning took, and the threads.
     pub wall_time_s: f64,
     /// Threads.

@@ -91,6 +91,7 @@ pub fn fig3() -> Scenario {
         name: "fig3".into(),
         title: "Fig. 3: stop command v_d = 0, θ_d = π/6, α_m = 20°".into(),
         runs,
+        robot: None,
     }
 }
 
@@ -152,6 +153,7 @@ pub fn lqr() -> Scenario {
         name: "lqr".into(),
         title: "The LQR baseline beside the paper's controller: Fig. 3 and Fig. 4 set-ups".into(),
         runs,
+        robot: None,
     }
 }
 
@@ -195,6 +197,7 @@ pub fn fig4() -> Scenario {
         name: "fig4".into(),
         title: "Fig. 4: step command v_d = 7 m/s, θ_d = π/6".into(),
         runs,
+        robot: None,
     }
 }
 
@@ -241,6 +244,7 @@ pub fn fig7() -> Scenario {
         name: "fig7".into(),
         title: "Fig. 7: position stabilization to the origin".into(),
         runs: vec![run],
+        robot: None,
     }
 }
 
@@ -292,6 +296,7 @@ pub fn position() -> Scenario {
         title: "Position stabilization from Fig. 7's start: the paper's law and the parking law"
             .into(),
         runs: vec![paper, new],
+        robot: None,
     }
 }
 

@@ -35,6 +35,55 @@ pub struct GainsFile {
     /// The parking law.
     #[serde(default)]
     pub parking: BTreeMap<String, f64>,
+    /// The robot the gains were tuned for (written by `wip tune`): gains
+    /// tuned for one robot are refused on another.
+    #[serde(default)]
+    pub tuned_for: Option<TunedFor>,
+}
+
+/// `[tuned_for]`: the robot a gains file was tuned for, by what a builder
+/// weighs and measures: its masses and its wheels' radius and track. Gains
+/// are refused on a run whose robot differs in any of them (by more than
+/// one part in 10⁶): a pitch loop tuned for a 0.3 kg robot does not hold a
+/// 35 kg one.
+#[derive(Clone, Debug, PartialEq, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TunedFor {
+    /// The robot's name, or where its parameters came from.
+    pub robot: String,
+    /// The body's mass, kg.
+    pub m_b: f64,
+    /// A wheel's mass, kg.
+    pub m_w: f64,
+    /// The wheels' radius, m.
+    pub r: f64,
+    /// Half the track, m.
+    pub b: f64,
+}
+
+impl TunedFor {
+    /// The robot of `params`, named `robot`.
+    #[must_use]
+    pub fn of(robot: &str, params: &wip_dynamics::general::Params) -> TunedFor {
+        TunedFor {
+            robot: robot.to_string(),
+            m_b: params.m_b,
+            m_w: params.m_w,
+            r: params.r,
+            b: params.b,
+        }
+    }
+
+    /// Whether `params` is the same robot (every one of the four within one
+    /// part in 10⁶).
+    #[must_use]
+    pub fn matches(&self, params: &wip_dynamics::general::Params) -> bool {
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-6 * a.abs().max(b.abs());
+        close(self.m_b, params.m_b)
+            && close(self.m_w, params.m_w)
+            && close(self.r, params.r)
+            && close(self.b, params.b)
+    }
 }
 
 impl GainsFile {
@@ -148,6 +197,21 @@ impl Scenario {
             }
             let mut used = false;
             for run in self.runs.iter_mut().filter(|r| r.controller.kind() == kind) {
+                if let Some(tuned_for) = &file.tuned_for {
+                    let p = &run.simulation.params;
+                    if !tuned_for.matches(p) {
+                        return Err(InputError::conflict(
+                            "tuned_for",
+                            format!(
+                                "the gains were tuned for robot `{}` (m_b = {} kg, m_w = {} kg, r = {} m, b = {} m), but run `{}` is on a robot with m_b = {} kg, m_w = {} kg, r = {} m, b = {} m: tune for this robot (`wip tune … --robot FILE`), or delete the [tuned_for] table to apply them anyway",
+                                crate::input::printable(&tuned_for.robot),
+                                tuned_for.m_b, tuned_for.m_w, tuned_for.r, tuned_for.b,
+                                run.name, p.m_b, p.m_w, p.r, p.b
+                            ),
+                        )
+                        .into());
+                    }
+                }
                 set_gains(&mut run.controller, values)?;
                 check_controller(run)?;
                 used = true;

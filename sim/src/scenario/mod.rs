@@ -104,6 +104,9 @@ pub struct Scenario {
     pub title: String,
     /// The runs.
     pub runs: Vec<Run>,
+    /// The name of the robot file's robot every run is on (`set_robot`);
+    /// `None` for the scenario's own parameters.
+    pub robot: Option<String>,
 }
 
 /// A scenario that cannot be built as asked.
@@ -328,6 +331,7 @@ impl Scenario {
         let model = AnyModel::new(&design.unwrap_or(robot.params))
             .map_err(|e| InputError::from_invalid_value("parameters", e))?;
         self.collapse_parameter_setups(robot);
+        self.robot = Some(robot.name.clone());
         for run in &mut self.runs {
             if run.simulation.params != robot.params {
                 if let ControllerSpec::Position {

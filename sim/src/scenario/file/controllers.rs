@@ -197,11 +197,16 @@ fn position(
     let rho_max = table
         .number("rho_max")?
         .unwrap_or((RHO_MAX_FACTOR * rho0).max(f64::MIN_POSITIVE));
+    // The rule of (77) keeps k_Σ feasible for ρ ≤ ρ_max: a ρ_max below the
+    // start's distance designs the law for a robot that is not there.
     let rho_max = check_range(
         "position.rho_max",
         rho_max,
-        rho_max > 0.0,
-        "finite and > 0 m",
+        rho_max > 0.0 && rho_max >= rho0 && rho_max <= 1e4,
+        &format!(
+            "finite, > 0 m, at least the start's distance rho(0) = {} m (the rule of (77) holds k_sigma feasible for rho <= rho_max) and at most 10 km",
+            crate::number::significant(rho0, 6)
+        ),
     )?;
     let mut gains = position_gains(params, alpha_max, sigma, rho_max);
     // σ is also a key of the gain table; taken above as a setting (the

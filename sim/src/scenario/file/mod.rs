@@ -199,6 +199,7 @@ fn scenario(mut file: ScenarioFile, default_name: &str) -> Result<Scenario, Scen
         name: name.clone(),
         title: name,
         runs: vec![run],
+        robot: None,
     })
 }
 
