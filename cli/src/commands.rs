@@ -50,9 +50,23 @@ fn set_robot(
         return Ok(());
     };
     let robot = wip_sim::robot::robot_from_file(path).map_err(|e| e.to_string())?;
+    warn_about(path, &robot);
     scenario
         .set_robot(&robot, ignore_rotor)
         .map_err(|e| e.to_string())
+}
+
+/// Prints on stderr what looks wrong in a robot file for the robot's own
+/// size and mass (`Robot::concerns`): possible values, likely unit slips.
+fn warn_about(path: &std::path::Path, robot: &wip_sim::robot::Robot) {
+    let mut stderr = std::io::stderr().lock();
+    for concern in robot.concerns() {
+        let _ = writeln!(
+            stderr,
+            "warning: {}: {concern}",
+            wip_sim::input::printable(&path.display().to_string())
+        );
+    }
 }
 
 /// Sets the gains of `--gains FILE`, if given, on every run of the

@@ -609,3 +609,52 @@ fn a_study_judges_a_file_by_its_claim_not_by_its_name() {
     assert!(report.contains("from 0.9 s on"), "{report}");
     assert!(!report.contains("from 20 s on"), "{report}");
 }
+
+#[test]
+fn the_ekf_holds_when_the_gyro_gets_better_in_f64_and_f32() {
+    // A perfect gyro (noise 0) and a nearly perfect one (1e-6 °/s/√Hz) must
+    // not make the EKF trust it beyond its quantization, its model and its
+    // arithmetic: the LQR holds Fig. 3 at c_z = 3R with it as with the
+    // datasheet's 0.005, in f64 and in f32.
+    let root = scratch("ekf-noise");
+    for noise in ["0.0", "1e-6", "0.005"] {
+        let sensors = root.join(format!("gyro-{noise}.toml"));
+        std::fs::write(
+            &sensors,
+            format!("[sensors.gyro]\nnoise_density = {noise}\n"),
+        )
+        .unwrap();
+        for precision in ["f64", "f32"] {
+            let out = root.join(format!("{noise}-{precision}"));
+            let (code, _, stderr) = wip(&[
+                "robustness",
+                "fig3",
+                "--levels",
+                "0",
+                "--trials",
+                "2",
+                "--seed",
+                "3",
+                "--sensors",
+                sensors.to_str().unwrap(),
+                "--estimator",
+                "ekf",
+                "--precision",
+                precision,
+                "--out",
+                out.to_str().unwrap(),
+            ]);
+            assert_eq!(code, 0, "{noise} {precision}: {stderr}");
+            let report: serde_json::Value =
+                serde_json::from_slice(&read(&out, "robustness.json")).unwrap();
+            for cell in report["cells"].as_array().unwrap() {
+                if cell["controller"] == "lqr" {
+                    assert_eq!(
+                        cell["successes"], cell["trials"],
+                        "noise {noise}, {precision}: {cell}"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -36,7 +36,9 @@
 //! P − k pᵀ − p kᵀ + s k kᵀ with p = P h and s = hᵀ P h + r (equal for every
 //! gain k, not only the optimal one), on the upper triangle and mirrored, so
 //! that the covariance stays exactly symmetric (the prediction, F P Fᵀ, is
-//! symmetrized after it). A non-finite
+//! symmetrized after it). No measurement variance is taken below 1024 ε of
+//! the predicted reading's variance, so that the rounding of that update
+//! cannot make the covariance indefinite in f32. A non-finite
 //! innovation or a non-positive innovation variance is an [`EstimateError`].
 
 use nalgebra::{SMatrix, SVector};
@@ -48,6 +50,11 @@ use crate::estimator::{
     check_estimate, check_positive, Encoders, Estimate, EstimateError, Estimator, Odometry,
     SensorReading,
 };
+
+/// The least measurement variance, in machine epsilons of the predicted
+/// reading's variance hᵀ P h (see `Ekf::correct`): 1024 ε, 1.2·10⁻⁴ in f32
+/// and 2.3·10⁻¹³ in f64.
+const ARITHMETIC_TRUST: f64 = 1024.0;
 
 /// A reading within this fraction of the full scale counts as saturated.
 const SATURATION_MARGIN: f64 = 1e-3;
@@ -371,7 +378,15 @@ impl<T: Real, M: Dynamics<T>> Ekf<M, T> {
             });
         }
         let p = self.covariance * h;
-        let s = h.dot(&p) + variance;
+        let predicted = h.dot(&p);
+        // The arithmetic's floor: a measurement is never trusted beyond
+        // ARITHMETIC_TRUST ε of the prediction's own variance, so that the
+        // update shrinks the covariance along h by at most that factor and
+        // the rank-two update's rounding (ε of P's entries) cannot make it
+        // indefinite, in f32 as in f64.
+        let floor = predicted * T::constant(ARITHMETIC_TRUST * T::EPSILON);
+        let variance = if variance > floor { variance } else { floor };
+        let s = predicted + variance;
         if !(s.is_finite() && s > T::constant(0.0)) {
             return Err(EstimateError::SingularInnovation {
                 measurement,

@@ -17,6 +17,8 @@
 use std::path::Path;
 
 use serde::Deserialize;
+
+use crate::number::significant;
 use wip_dynamics::general::{is_paper_model, Params};
 use wip_dynamics::{ImuMount, Motor};
 
@@ -41,6 +43,56 @@ impl Robot {
     #[must_use]
     pub fn is_paper_model(&self) -> bool {
         is_paper_model(&self.params)
+    }
+
+    /// The body's height as its inertia and centre of mass tell it, m: the
+    /// larger of 2 c_z (a centre of mass halfway up) and the height of a
+    /// uniform box with the body's largest moment, √(12 I_max/m_b).
+    #[must_use]
+    pub fn body_height(&self) -> f64 {
+        let p = &self.params;
+        let largest = p.i_xx.max(p.i_yy).max(p.i_zz);
+        (2.0 * p.c_z.abs()).max((12.0 * largest / p.m_b).sqrt())
+    }
+
+    /// What looks wrong for this robot's own size and mass (a value that is
+    /// possible, but more likely a unit slip): the IMU mounted farther from
+    /// the axle than twice the body's height, a wheel whose I_wa is below a
+    /// quarter of m_w r² (a diameter typed as the radius, or grams as
+    /// kilograms), a wheel heavier than the body. Each in words, naming the
+    /// key, its value and why; empty when nothing does.
+    #[must_use]
+    pub fn concerns(&self) -> Vec<String> {
+        let p = &self.params;
+        let mut concerns = Vec::new();
+        let height = self.body_height();
+        let mount = self.imu.x.hypot(self.imu.z);
+        if mount > 2.0 * height + p.r {
+            concerns.push(format!(
+                "the IMU is mounted {} m from the axle (imu.x = {}, imu.z = {}), more than twice the body's height of about {} m (from c_z and its inertia): centimetres typed as metres?",
+                significant(mount, 3),
+                significant(self.imu.x, 3),
+                significant(self.imu.z, 3),
+                significant(height, 3)
+            ));
+        }
+        let rim = p.m_w * p.r * p.r;
+        if p.i_wa < 0.25 * rim {
+            concerns.push(format!(
+                "parameters.i_wa = {} kg m² is {} m_w r²: a wheel has 0.5 (a solid disc) to 1 (a ring); is parameters.r = {} m the diameter, or i_wa in g m²?",
+                significant(p.i_wa, 3),
+                significant(p.i_wa / rim, 2),
+                significant(p.r, 3)
+            ));
+        }
+        if p.m_w > p.m_b {
+            concerns.push(format!(
+                "a wheel (parameters.m_w = {} kg) is heavier than the body (parameters.m_b = {} kg): is m_b the body without its wheels, in kilograms?",
+                significant(p.m_w, 3),
+                significant(p.m_b, 3)
+            ));
+        }
+        concerns
     }
 }
 
@@ -227,7 +279,8 @@ pub fn check_robot_params(params: &Params) -> Result<(), InputError> {
 }
 
 /// The motor's physical ranges: R_m in [1e-4, 1e4] Ω, k_t and k_e in
-/// [1e-6, 100] (N m/A, V s/rad), the supply in (0, 1000] V.
+/// [1e-6, 100] (N m/A, V s/rad), the supply in (0, 1000] V, and k_t at most
+/// [`MOTOR_CONSTANT_TOLERANCE`] k_e.
 fn check_motor(motor: &Motor) -> Result<(), InputError> {
     for (key, value, (low, high), accepted) in [
         (
@@ -253,8 +306,29 @@ fn check_motor(motor: &Motor) -> Result<(), InputError> {
             return Err(InputError::invalid(key, value, accepted));
         }
     }
+    // Power: a motor draws V I and gives τ ω = k_t I ω, with V ≥ k_e ω, so it
+    // gives more than it draws when k_t > k_e (in SI the two are one
+    // constant, N m/A = V s/rad); a datasheet's k_t, measured at the output
+    // through the gearbox's losses, is below k_e. The tolerance of 10 % is for
+    // the datasheets' rounding.
+    let ratio = motor.torque_constant / motor.back_emf_constant;
+    if ratio > MOTOR_CONSTANT_TOLERANCE {
+        return Err(InputError::invalid(
+            "motor.torque_constant",
+            motor.torque_constant,
+            format!(
+                "at most {MOTOR_CONSTANT_TOLERANCE} × back_emf_constant = {} N m/A (it is {} times it: a motor with k_t > k_e would give more power than it draws; in SI both are the same constant, k_t ≤ k_e once the gearbox's losses are in)",
+                crate::number::significant(MOTOR_CONSTANT_TOLERANCE * motor.back_emf_constant, 4),
+                crate::number::significant(ratio, 3)
+            ),
+        ));
+    }
     Ok(())
 }
+
+/// The largest k_t/k_e accepted: 1 for an ideal motor, 10 % over for the
+/// rounding of datasheets' figures.
+pub const MOTOR_CONSTANT_TOLERANCE: f64 = 1.1;
 
 /// Checks the paper's parameters of a rigid robot (errors name the bare
 /// field; the caller puts it under its table): each in its physical range, and the
@@ -322,6 +396,38 @@ pub fn check_physical(params: &wip_dynamics::Params) -> Result<(), InputError> {
                 key,
                 value,
                 format!("<= {of} = {sum} kg m² (no rigid body has a principal moment of inertia above the sum of the other two)"),
+            ));
+        }
+    }
+    // Inertias follow from masses and sizes. A wheel's axial moment is at
+    // most m_w R², all of its mass on the rim; the body's moments about its
+    // centre of mass are at most m_b (10 m)², a radius of gyration of the
+    // largest length accepted (a body 10 m tall).
+    let rim = params.m_w * params.r * params.r;
+    if params.i_wa > rim * slack {
+        return Err(InputError::invalid(
+            "i_wa",
+            params.i_wa,
+            format!(
+                "<= m_w r² = {} kg m² (a wheel's axial moment of inertia is at most its mass at its rim: a solid disc has m_w r²/2, a thin ring m_w r²)",
+                crate::number::significant(rim, 4)
+            ),
+        ));
+    }
+    let largest_body = params.m_b * 100.0;
+    for (key, value) in [
+        ("i_xx", params.i_xx),
+        ("i_yy", params.i_yy),
+        ("i_zz", params.i_zz),
+    ] {
+        if value > largest_body {
+            return Err(InputError::invalid(
+                key,
+                value,
+                format!(
+                    "<= m_b (10 m)² = {} kg m² (a radius of gyration above 10 m, the longest length accepted, is no robot's)",
+                    crate::number::significant(largest_body, 4)
+                ),
             ));
         }
     }

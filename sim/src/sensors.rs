@@ -336,6 +336,32 @@ pub const EKF_ACCELEROMETER_MODEL_ERROR: f64 = 0.05;
 /// IMU read less often than 20 times a second cannot follow it.
 pub const MIN_IMU_RATE: f64 = 20.0;
 
+/// The least standard deviation the EKF gives a gyro sample, rad/s, for
+/// what its model of the reading leaves out: 0.03 °/s, an MPU-6050's
+/// sensitivity to linear acceleration (0.1 °/s/g) at 0.3 g of the robot's
+/// own accelerations. A gyro better than that is trusted no more than that
+/// (the datasheet's noise at 200 Hz, 0.05 °/s, is above it).
+pub const EKF_GYRO_MODEL_ERROR: f64 = 5e-4;
+
+/// The bits of the IMU's converter (the MPU-6050's 16).
+pub const IMU_BITS: i32 = 16;
+
+/// The standard deviation the EKF gives one gyro sample at `rate` Hz, rad/s:
+/// the datasheet's noise, but never below what the reading's quantization
+/// (its full scale over 2¹⁵ steps, uniform within one: LSB/√12) and the
+/// model of the reading ([`EKF_GYRO_MODEL_ERROR`]) allow. A filter that
+/// trusts a perfect gyro perfectly drives its covariance to zero along the
+/// pitch rate, where the rounding of f32 makes it indefinite.
+#[must_use]
+pub fn ekf_gyro_noise(config: &SensorConfig, rate: f64) -> f64 {
+    let step = config.gyro_full_scale / f64::from(1_i32 << (IMU_BITS - 1));
+    let quantization = step / 12.0_f64.sqrt();
+    config
+        .gyro_sample_std(rate)
+        .max(quantization)
+        .max(EKF_GYRO_MODEL_ERROR)
+}
+
 /// The EKF's model error in [α̈, v̇, θ̈] as white-noise densities.
 pub const EKF_ACCELERATION_NOISE: [f64; 3] = [1.0, 0.1, 0.3];
 
@@ -403,7 +429,7 @@ pub fn build_estimator(
             let accelerometer = config.accelerometer_sample_std(rate);
             let settings = EkfSettings {
                 mount: config.mount,
-                gyro_noise: config.gyro_sample_std(rate).max(1e-6),
+                gyro_noise: ekf_gyro_noise(config, rate),
                 accelerometer_noise: (accelerometer * accelerometer
                     + EKF_ACCELEROMETER_MODEL_ERROR * EKF_ACCELEROMETER_MODEL_ERROR)
                     .sqrt(),

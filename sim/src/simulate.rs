@@ -112,6 +112,11 @@ pub struct Trajectory {
     pub safety: SafetyCounts,
 }
 
+/// The largest step · decay rate at which the fixed-step RK4 is used on a
+/// damped drive: below RK4's stability limit on the negative real axis
+/// (2.785), with a margin for the coupling with the body.
+pub const RK4_STABLE_STEP_RATE: f64 = 2.5;
+
 /// A simulation that could not complete.
 #[derive(Clone, Debug, PartialEq)]
 pub enum SimulationError {
@@ -142,6 +147,17 @@ pub enum SimulationError {
         /// The steps taken by then.
         steps: u64,
     },
+    /// The motors' back-EMF damps the wheels faster than the fixed-step
+    /// integrator can follow: RK4 would diverge and the run would end as a
+    /// fall that is the arithmetic's, not the robot's.
+    StiffDrive {
+        /// The motors' resistance, Ω.
+        resistance: f64,
+        /// The back-EMF's time constant on the wheel, J/d, s.
+        time_constant: f64,
+        /// The integrator's step, s.
+        step: f64,
+    },
     /// The run was stopped from outside (Ctrl-C or SIGTERM).
     Interrupted {
         /// The time reached, s.
@@ -166,6 +182,12 @@ impl fmt::Display for SimulationError {
             SimulationError::WorkLimit { time, steps } => write!(
                 f,
                 "the integrator took {steps} steps by t = {time} s, over the limit of {MAX_INTEGRATION_STEPS} steps per run: raise `integrator.tolerance`"
+            ),
+            SimulationError::StiffDrive { resistance, time_constant, step } => write!(
+                f,
+                "invalid value `motor.resistance` = {resistance:?} Ω: the motors' back-EMF damps each wheel with a time constant J/d = {} s (d = N² k_t k_e/R_m, J = I_wa + N² J_r), below the integrator's step of {step:?} s over {RK4_STABLE_STEP_RATE}, where RK4 diverges: check R_m (an ohmmeter reads it across the motor's terminals), or lower `integrator.step` to at most {} s",
+                crate::number::significant(*time_constant, 3),
+                crate::number::significant(time_constant * RK4_STABLE_STEP_RATE, 3)
             ),
             SimulationError::Interrupted { time } => write!(f, "interrupted at t = {time} s"),
         }
@@ -286,6 +308,7 @@ impl Simulation {
         self.design_model()?;
         if let Drive::Voltage(motor) = self.drive {
             motor.validate().map_err(|e| invalid_in("motor", e))?;
+            self.check_drive_stiffness(&motor)?;
         }
         if self.estimator != EstimatorKind::Truth {
             self.sensors
@@ -377,6 +400,32 @@ impl Simulation {
     }
 
     /// Checks the integrator's settings and its work bound.
+    /// Refuses a drive whose back-EMF damping is too stiff for the RK4 step:
+    /// on a wheel of axial inertia J = I_wa + N² J_r (the least inertia the
+    /// damping d = N² k_t k_e/R_m acts on), the damped rate decays at d/J, and
+    /// RK4 is stable on a real decay only while step · d/J stays below
+    /// [`RK4_STABLE_STEP_RATE`] (its stability interval on the negative real
+    /// axis reaches −2.785). The adaptive integrator shortens its steps by
+    /// itself.
+    fn check_drive_stiffness(&self, motor: &wip_dynamics::Motor) -> Result<(), SimulationError> {
+        let Integrator::Rk4 { step } = self.integrator else {
+            return Ok(());
+        };
+        let plant = self.imperfections.plant_params(&self.params);
+        let n = plant.gear_ratio;
+        let inertia = plant.i_wa + n * n * plant.rotor_inertia;
+        let damping = motor.back_emf_damping(n);
+        let time_constant = inertia / damping;
+        if step > RK4_STABLE_STEP_RATE * time_constant {
+            return Err(SimulationError::StiffDrive {
+                resistance: motor.resistance,
+                time_constant,
+                step,
+            });
+        }
+        Ok(())
+    }
+
     fn validate_integrator(&self) -> Result<(), SimulationError> {
         match self.integrator {
             Integrator::Rk4 { step } if !(step.is_finite() && step > 0.0) => {

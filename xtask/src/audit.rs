@@ -161,6 +161,17 @@ fn report(robot: &Robot) -> Result<String, TaskError> {
         2.0 * p.rotor_inertia * (p.gear_ratio - 1.0),
         p.i_yy + p.m_b * p.c_z * p.c_z
     );
+    let _ = writeln!(
+        report,
+        "- The IMU: mounted at x = {} m, z = {} m in the body frame from the axle's midpoint ({} m from it; the body is about {} m tall by its c_z and inertia).",
+        robot.imu.x,
+        robot.imu.z,
+        wip_sim::number::significant(robot.imu.x.hypot(robot.imu.z), 3),
+        wip_sim::number::significant(robot.body_height(), 3)
+    );
+    for concern in robot.concerns() {
+        let _ = writeln!(report, "- **Looks wrong:** {concern}");
+    }
     match robot.drive {
         Drive::Torque => {
             let _ = writeln!(

@@ -30,6 +30,9 @@ pub(crate) fn failure_reason(error: &SimulationError) -> String {
         SimulationError::Diverged { time, reason, .. } if reason.contains("fell") => {
             format!("fell: at t = {time} s")
         }
+        SimulationError::Diverged { time, reason, .. } if reason.starts_with("implausible") => {
+            format!("{reason} at t = {time} s")
+        }
         SimulationError::Diverged { time, reason, .. } => {
             format!("diverged: {reason} at t = {time} s")
         }
@@ -37,6 +40,7 @@ pub(crate) fn failure_reason(error: &SimulationError) -> String {
         SimulationError::InvalidSetting { .. } => format!("invalid trial: {error}"),
         SimulationError::WorkLimit { .. } => format!("work limit: {error}"),
         SimulationError::Interrupted { .. } => format!("interrupted: {error}"),
+        SimulationError::StiffDrive { .. } => format!("invalid trial: {error}"),
     }
 }
 
