@@ -197,6 +197,7 @@ fn evaluate<T: Real, M: Dynamics<T>>(
 }
 
 /// At one sample, every function's outputs in f32 (as f64) and in f64.
+/// The outputs of f32 and of its reference, per function.
 type Evaluation = (Vec<Vec<f64>>, Vec<Vec<f64>>);
 
 /// One function's accuracy on one robot, by one way of building the f32 model.
@@ -235,9 +236,6 @@ pub struct FunctionAccuracy {
     pub share_above_bound: f64,
     /// The largest error normwise: |y₃₂ − y₆₄| over the output's RMS, ε_f32.
     pub worst_normwise_epsilon: f64,
-    /// The index of the worst sample.
-    #[serde(skip)]
-    worst_sample: usize,
 }
 
 /// Every function of both robots at `states` seeded random states, in both
@@ -273,65 +271,121 @@ pub fn measure(states: usize, seed: u64) -> Result<Vec<FunctionAccuracy>, String
         };
         let (mount32, motor32) = (robot.imu.cast::<f32>(), motor.cast::<f32>());
         let (mount64, motor64) = (mount32.cast::<f64>(), motor32.cast::<f64>());
-        let mut generator = ChaCha8Rng::seed_from_u64(seed.wrapping_add(index as u64));
-        // (f32 precompute, f64 precompute): per function, per state, the
-        // outputs of f32 and of the reference.
-        let mut rows: [Vec<Evaluation>; 2] = [Vec::new(), Vec::new()];
-        let mut states_used = Vec::with_capacity(states);
-        for _ in 0..states {
-            let drawn = sample(&mut generator, &robot, motor.supply_voltage);
-            let s32 = drawn.cast::<f32>();
-            let s64 = s32.cast::<f64>();
-            rows[0].push((
-                evaluate(&single, &mount32, &motor32, &s32)?,
-                evaluate(&reference_rounded, &mount64, &motor64, &s64)?,
-            ));
-            rows[1].push((
-                evaluate(&cast, &mount32, &motor32, &s32)?,
-                evaluate(&reference, &mount64, &motor64, &s64)?,
-            ));
-            states_used.push(s64);
+        let robot_seed = seed.wrapping_add(index as u64);
+        // Every pass draws the same states again from the seed: nothing is
+        // held per state, so the memory does not grow with `states`.
+        let each_state = |visit: &mut dyn FnMut(
+            usize,
+            &Sample<f64>,
+            [Evaluation; 2],
+        ) -> Result<(), String>|
+         -> Result<(), String> {
+            let mut generator = ChaCha8Rng::seed_from_u64(robot_seed);
+            for index in 0..states {
+                let drawn = sample(&mut generator, &robot, motor.supply_voltage);
+                let s32 = drawn.cast::<f32>();
+                let s64 = s32.cast::<f64>();
+                // (f32 precompute, f64 precompute): per function, the outputs
+                // of f32 and of the reference.
+                let routes = [
+                    (
+                        evaluate(&single, &mount32, &motor32, &s32)?,
+                        evaluate(&reference_rounded, &mount64, &motor64, &s64)?,
+                    ),
+                    (
+                        evaluate(&cast, &mount32, &motor32, &s32)?,
+                        evaluate(&reference, &mount64, &motor64, &s64)?,
+                    ),
+                ];
+                visit(index, &s64, routes)?;
+            }
+            Ok(())
+        };
+        let mut summaries: Vec<Vec<Summary>> = (0..2)
+            .map(|_| {
+                FUNCTIONS
+                    .iter()
+                    .map(|(_, count)| Summary::new(*count))
+                    .collect()
+            })
+            .collect();
+        // Pass 1: each output's RMS, for its floor.
+        each_state(&mut |_, _, routes| {
+            for (route, evaluation) in summaries.iter_mut().zip(&routes) {
+                for (function, summary) in route.iter_mut().enumerate() {
+                    summary.add_square(&evaluation.1[function], FUNCTIONS[function].0)?;
+                }
+            }
+            Ok(())
+        })?;
+        for summary in summaries.iter_mut().flatten() {
+            summary.set_floors(states);
         }
+        // Pass 2: the worst errors, the share above the bound and a histogram
+        // of each state's largest error, which brackets the median.
+        each_state(&mut |_, drawn, routes| {
+            for (route, evaluation) in summaries.iter_mut().zip(&routes) {
+                for (function, summary) in route.iter_mut().enumerate() {
+                    let largest = summary.errors(
+                        &evaluation.0[function],
+                        &evaluation.1[function],
+                        FUNCTIONS[function].0 == "linearize",
+                        drawn,
+                    );
+                    summary.histogram.add(largest);
+                }
+            }
+            Ok(())
+        })?;
+        for summary in summaries.iter_mut().flatten() {
+            summary.histogram.bracket_median(states);
+        }
+        // Pass 3: the exact median, from the values in its bin alone.
+        each_state(&mut |_, _, routes| {
+            for (route, evaluation) in summaries.iter_mut().zip(&routes) {
+                for (function, summary) in route.iter_mut().enumerate() {
+                    let largest =
+                        summary.largest_error(&evaluation.0[function], &evaluation.1[function]);
+                    summary.histogram.collect(largest);
+                }
+            }
+            Ok(())
+        })?;
         // Each route's reference parameters: the rounded ones for the f32
         // precompute, those given for the f64 precompute.
         let routes = [
             ("f32 precompute", rounded_params.cast::<f64>()),
             ("f64 precompute", robot.params),
         ];
-        for (route, (name, params)) in rows.iter().zip(routes) {
-            for (function, (function_name, count)) in FUNCTIONS.iter().enumerate() {
-                results.push(summarize(
-                    route,
-                    &states_used,
-                    function,
-                    *count,
-                    FunctionAccuracy {
-                        robot: (*robot_name).to_string(),
-                        model: model_name.to_string(),
-                        function: (*function_name).to_string(),
-                        precompute: name.to_string(),
-                        median_epsilon: 0.0,
-                        worst_epsilon: 0.0,
-                        worst_output: 0,
-                        worst_state: [0.0; 7],
-                        worst_reference: 0.0,
-                        worst_floor: 0.0,
-                        sensitivity_epsilon: 0.0,
-                        share_above_bound: 0.0,
-                        worst_normwise_epsilon: 0.0,
-                        worst_sample: 0,
-                    },
-                )?);
-                let last = results.len() - 1;
-                results[last].sensitivity_epsilon = sensitivity(
-                    &results[last],
+        for (route, (name, params)) in summaries.into_iter().zip(routes) {
+            for (function, (summary, (function_name, _))) in
+                route.into_iter().zip(FUNCTIONS).enumerate()
+            {
+                let mut result = FunctionAccuracy {
+                    robot: (*robot_name).to_string(),
+                    model: model_name.to_string(),
+                    function: function_name.to_string(),
+                    precompute: name.to_string(),
+                    median_epsilon: summary.histogram.median(),
+                    worst_epsilon: summary.worst_epsilon,
+                    worst_output: summary.worst_output,
+                    worst_state: summary.worst_state,
+                    worst_reference: summary.worst_reference,
+                    worst_floor: summary.worst_floor,
+                    sensitivity_epsilon: 0.0,
+                    share_above_bound: summary.above_bound as f64 / states as f64,
+                    worst_normwise_epsilon: summary.worst_normwise_epsilon,
+                };
+                result.sensitivity_epsilon = sensitivity(
+                    &result,
                     function,
                     &params,
                     &mount64,
                     &motor64,
-                    &states_used[results[last].worst_sample],
+                    &summary.worst_drawn,
                     seed,
                 )?;
+                results.push(result);
             }
         }
     }
@@ -399,84 +453,212 @@ fn sensitivity(
     Ok(largest)
 }
 
-/// One function's errors over the sample.
-fn summarize(
-    route: &[Evaluation],
-    states: &[Sample<f64>],
-    function: usize,
-    count: usize,
-    mut result: FunctionAccuracy,
-) -> Result<FunctionAccuracy, String> {
-    let mut squares = vec![0.0; count];
-    for (_, reference) in route {
-        let outputs = &reference[function];
-        if outputs.len() != count {
-            return Err(format!(
-                "`{}` gave {} outputs, expected {count}",
-                result.function,
-                outputs.len()
-            ));
-        }
-        for (square, value) in squares.iter_mut().zip(outputs) {
-            *square += value * value;
+/// One function's errors over the sample, accumulated a state at a time.
+struct Summary {
+    /// Per output, the sum of the reference's squares, then its floor.
+    squares: Vec<f64>,
+    floors: Vec<f64>,
+    worst_epsilon: f64,
+    worst_output: usize,
+    worst_state: [f64; 7],
+    worst_reference: f64,
+    worst_floor: f64,
+    worst_drawn: Sample<f64>,
+    worst_normwise_epsilon: f64,
+    above_bound: usize,
+    histogram: MedianHistogram,
+}
+
+impl Summary {
+    fn new(count: usize) -> Summary {
+        Summary {
+            squares: vec![0.0; count],
+            floors: vec![0.0; count],
+            worst_epsilon: 0.0,
+            worst_output: 0,
+            worst_state: [0.0; 7],
+            worst_reference: 0.0,
+            worst_floor: 0.0,
+            worst_drawn: Sample {
+                state: State::zeros(),
+                torques: Torques::zeros(),
+                w: Torques::zeros(),
+                v: Torques::zeros(),
+                voltages: Torques::zeros(),
+                equilibrium: State::zeros(),
+            },
+            worst_normwise_epsilon: 0.0,
+            above_bound: 0,
+            histogram: MedianHistogram::new(),
         }
     }
-    let floors: Vec<f64> = squares
-        .iter()
-        .map(|s| FLOOR_FRACTION * (s / route.len() as f64).sqrt())
-        .collect();
-    let mut per_state = Vec::with_capacity(route.len());
-    for (index, (single, reference)) in route.iter().enumerate() {
-        let mut largest = 0.0f64;
-        for (output, ((y32, y64), floor)) in single[function]
+
+    fn add_square(&mut self, reference: &[f64], function: &str) -> Result<(), String> {
+        if reference.len() != self.squares.len() {
+            return Err(format!(
+                "`{function}` gave {} outputs, expected {}",
+                reference.len(),
+                self.squares.len()
+            ));
+        }
+        for (square, value) in self.squares.iter_mut().zip(reference) {
+            *square += value * value;
+        }
+        Ok(())
+    }
+
+    fn set_floors(&mut self, states: usize) {
+        self.floors = self
+            .squares
             .iter()
-            .zip(&reference[function])
-            .zip(&floors)
-            .enumerate()
-        {
-            let error = if *floor == 0.0 {
-                // A structural zero: any nonzero f32 value is an infinite error.
-                if *y32 == 0.0 {
-                    0.0
-                } else {
-                    f64::INFINITY
-                }
+            .map(|s| FLOOR_FRACTION * (s / states as f64).sqrt())
+            .collect();
+    }
+
+    /// The error of one output, ε_f32 (a structural zero's nonzero f32 value
+    /// and NaN are infinite).
+    fn error(y32: f64, y64: f64, floor: f64) -> f64 {
+        let error = if floor == 0.0 {
+            if y32 == 0.0 {
+                0.0
             } else {
-                (y32 - y64).abs() / y64.abs().max(*floor) / f64::from(f32::EPSILON)
-            };
-            let error = if error.is_nan() { f64::INFINITY } else { error };
+                f64::INFINITY
+            }
+        } else {
+            (y32 - y64).abs() / y64.abs().max(floor) / f64::from(f32::EPSILON)
+        };
+        if error.is_nan() {
+            f64::INFINITY
+        } else {
+            error
+        }
+    }
+
+    /// The largest error over the outputs at one state.
+    fn largest_error(&self, single: &[f64], reference: &[f64]) -> f64 {
+        single
+            .iter()
+            .zip(reference)
+            .zip(&self.floors)
+            .map(|((y32, y64), floor)| Summary::error(*y32, *y64, *floor))
+            .fold(0.0, f64::max)
+    }
+
+    /// Adds one state's errors to the worst and the share above the bound;
+    /// returns the state's largest error.
+    fn errors(
+        &mut self,
+        single: &[f64],
+        reference: &[f64],
+        at_equilibrium: bool,
+        drawn: &Sample<f64>,
+    ) -> f64 {
+        let mut largest = 0.0f64;
+        for (output, ((y32, y64), floor)) in
+            single.iter().zip(reference).zip(&self.floors).enumerate()
+        {
+            let error = Summary::error(*y32, *y64, *floor);
             if *floor > 0.0 {
                 let normwise =
                     (y32 - y64).abs() / (floor / FLOOR_FRACTION) / f64::from(f32::EPSILON);
-                result.worst_normwise_epsilon = result.worst_normwise_epsilon.max(normwise);
+                self.worst_normwise_epsilon = self.worst_normwise_epsilon.max(normwise);
             }
-            if error > largest {
-                largest = error;
-            }
-            if error > result.worst_epsilon {
-                result.worst_epsilon = error;
-                result.worst_output = output;
-                let state = if result.function == "linearize" {
-                    states[index].equilibrium
+            largest = largest.max(error);
+            if error > self.worst_epsilon {
+                self.worst_epsilon = error;
+                self.worst_output = output;
+                let state = if at_equilibrium {
+                    drawn.equilibrium
                 } else {
-                    states[index].state
+                    drawn.state
                 };
-                result.worst_state = core::array::from_fn(|i| state[i]);
-                result.worst_reference = *y64;
-                result.worst_floor = *floor;
-                result.worst_sample = index;
+                self.worst_state = core::array::from_fn(|i| state[i]);
+                self.worst_reference = *y64;
+                self.worst_floor = *floor;
+                self.worst_drawn = *drawn;
             }
         }
-        per_state.push(largest);
+        if !(largest <= BOUND_IN_EPSILON) {
+            self.above_bound += 1;
+        }
+        largest
     }
-    result.share_above_bound = per_state
-        .iter()
-        .filter(|e| !(**e <= BOUND_IN_EPSILON))
-        .count() as f64
-        / per_state.len() as f64;
-    per_state.sort_by(f64::total_cmp);
-    result.median_epsilon = per_state[per_state.len() / 2];
-    Ok(result)
+}
+
+/// Bins per octave of the median's histogram.
+const BINS_PER_OCTAVE: f64 = 256.0;
+/// The octaves it spans, 2⁻⁶⁴ to 2⁶⁴ ε (values beyond fall in its end bins).
+const OCTAVES: f64 = 128.0;
+
+/// The exact median of a stream seen twice, in bounded memory: the first
+/// time every value is counted in a logarithmic histogram (zero and infinity
+/// in bins of their own), which finds the bin that holds the median; the
+/// second time only the values of that bin are kept, and the median is
+/// selected among them. The median is the element at index n/2 of the sorted
+/// values, as a sort of every value would give it.
+struct MedianHistogram {
+    counts: Vec<u64>,
+    /// The median's bin and how many values lie below it.
+    bracket: Option<(usize, u64)>,
+    kept: Vec<f64>,
+}
+
+impl MedianHistogram {
+    fn new() -> MedianHistogram {
+        MedianHistogram {
+            counts: vec![0; (OCTAVES * BINS_PER_OCTAVE) as usize + 2],
+            bracket: None,
+            kept: Vec::new(),
+        }
+    }
+
+    fn bin(&self, value: f64) -> usize {
+        let last = self.counts.len() - 1;
+        if value == 0.0 {
+            0
+        } else if !value.is_finite() {
+            last
+        } else {
+            let position = ((value.log2() + OCTAVES / 2.0) * BINS_PER_OCTAVE).floor();
+            1 + position.clamp(0.0, (last - 2) as f64) as usize
+        }
+    }
+
+    fn add(&mut self, value: f64) {
+        let bin = self.bin(value);
+        self.counts[bin] += 1;
+    }
+
+    fn bracket_median(&mut self, states: usize) {
+        let rank = (states / 2) as u64;
+        let mut below = 0;
+        for (bin, count) in self.counts.iter().enumerate() {
+            if below + count > rank {
+                self.bracket = Some((bin, below));
+                return;
+            }
+            below += count;
+        }
+    }
+
+    fn collect(&mut self, value: f64) {
+        if let Some((bin, _)) = self.bracket {
+            if self.bin(value) == bin {
+                self.kept.push(value);
+            }
+        }
+    }
+
+    fn median(&self) -> f64 {
+        let Some((_, below)) = self.bracket else {
+            return f64::NAN;
+        };
+        let total: u64 = self.counts.iter().sum();
+        let rank = usize::try_from(total / 2 - below).unwrap_or(0);
+        let mut kept = self.kept.clone();
+        kept.sort_by(f64::total_cmp);
+        kept.get(rank).copied().unwrap_or(f64::NAN)
+    }
 }
 
 /// The results as a Markdown table: one row per function, the worst and
@@ -584,4 +766,41 @@ pub fn write_accuracy(
         ],
     )
     .map_err(|e| e.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::MedianHistogram;
+
+    #[test]
+    fn the_streamed_median_is_the_sorted_median_exactly() {
+        // Values spread over many octaves, with zeros, infinities and ties.
+        let mut state = 0x1234_5678_u64;
+        let mut values: Vec<f64> = (0..10_001)
+            .map(|i| {
+                state = state
+                    .wrapping_mul(6_364_136_223_846_793_005)
+                    .wrapping_add(1);
+                match i % 97 {
+                    0 => 0.0,
+                    1 => f64::INFINITY,
+                    2 => 0.5,
+                    _ => ((state >> 11) as f64 / (1u64 << 53) as f64) * 2f64.powi((i % 40) - 20),
+                }
+            })
+            .collect();
+        let mut histogram = MedianHistogram::new();
+        values.iter().for_each(|v| histogram.add(*v));
+        histogram.bracket_median(values.len());
+        values.iter().for_each(|v| histogram.collect(*v));
+        let streamed = histogram.median();
+        values.sort_by(f64::total_cmp);
+        assert_eq!(streamed, values[values.len() / 2]);
+        // And it keeps only the median's bin, not the stream.
+        assert!(
+            histogram.kept.len() < values.len() / 20,
+            "{}",
+            histogram.kept.len()
+        );
+    }
 }

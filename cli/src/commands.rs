@@ -354,8 +354,11 @@ fn progress_bar(total: usize, units: &str) -> indicatif::ProgressBar {
 
 /// `wip robustness <scenario> --effects`: every effect's study, one table.
 fn effects_study(base: &Study, threads: usize, out: &std::path::Path) -> Result<(), String> {
-    use wip_cli::robustness::effects::{effects, run_effects, total_trials, write_effects};
-    let list = effects().map_err(|e| e.to_string())?;
+    use wip_cli::robustness::effects::{
+        effects_scaled, run_effects, torque_scale, total_trials, write_effects,
+    };
+    // The effects are the robot's own: its torques, its friction.
+    let list = effects_scaled(torque_scale(base)).map_err(|e| e.to_string())?;
     let total = total_trials(base, &list);
     let bar = progress_bar(total, "trials");
     signals::install();

@@ -40,7 +40,19 @@ pub fn wilson_interval(successes: usize, trials: usize) -> (f64, f64) {
     let denominator = 1.0 + z * z / n;
     let center = (p + z * z / (2.0 * n)) / denominator;
     let half = z * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt() / denominator;
-    ((center - half).max(0.0), (center + half).min(1.0))
+    // At the ends the bound is 0 or 1 exactly (center − half cancels to a
+    // rounding error, 3.5·10⁻¹⁸, not to 0).
+    let low = if successes == 0 {
+        0.0
+    } else {
+        (center - half).max(0.0)
+    };
+    let high = if successes == trials {
+        1.0
+    } else {
+        (center + half).min(1.0)
+    };
+    (low, high)
 }
 
 /// Median and worst (largest) of the finite values.

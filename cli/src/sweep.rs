@@ -20,6 +20,7 @@ use crate::output::{
     bytes_writer, panel, register_font, write_files_atomically, Curve, OutputError, Writer,
     RUN_COLORS,
 };
+use crate::robustness::rows::csv_number;
 use crate::robustness::{controller_name, PAPER, PARKING};
 use crate::statistics::{csv_safe, spread};
 use wip_sim::controller::ControllerSpec;
@@ -273,9 +274,9 @@ fn csv(rows: &[SweepRow]) -> String {
                     ",{},{},{},{},{},{}",
                     r.reached,
                     r.below_5_cm_from_s.map_or(String::new(), |t| t.to_string()),
-                    r.rho_final,
-                    r.max_abs_alpha,
-                    r.max_abs_torque,
+                    csv_number(r.rho_final),
+                    csv_number(r.max_abs_alpha),
+                    csv_number(r.max_abs_torque),
                     r.failure
                 )),
                 None => text.push_str(",,,,,,"),

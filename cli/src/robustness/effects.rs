@@ -21,7 +21,7 @@ use wip_sim::plant::{Friction, Imperfections, Noise};
 use wip_sim::scenario::{overlay_from_toml, Overlay};
 
 use super::report::{cells, Cell};
-use super::rows::{study_error, StudyError};
+use super::rows::{csv_number, study_error, StudyError};
 use super::shards::Shard;
 use super::study::Header;
 use super::{Progress, Study, TrialRow};
@@ -51,14 +51,78 @@ pub struct Effect {
     pub level: f64,
 }
 
-/// The effects, in the table's order, from the realistic overlay.
+/// The torque the realistic overlay's limits are set against: Table I's
+/// robot, whose first torque effect is 80 N m.
+pub const TABLE_I_TORQUE: f64 = 80.0;
+
+/// The torque scale of the robot of `study`'s first run, against Table I's
+/// [`TABLE_I_TORQUE`]: for a voltage drive its motors' stall torque at the
+/// wheel, N k_t V_s/R_m, over 80 N m; for a torque drive its weight times
+/// its wheels' radius, (m_b + 2 m_w) g R, over Table I's (110.4 N m), which
+/// is 1 for Table I at any c_z.
+#[must_use]
+pub fn torque_scale(study: &Study) -> f64 {
+    let Some(run) = study.scenario.runs.first() else {
+        return 1.0;
+    };
+    let p = &run.simulation.params;
+    match run.simulation.drive {
+        wip_sim::plant::Drive::Voltage(motor) => motor.stall_torque(p.gear_ratio) / TABLE_I_TORQUE,
+        wip_sim::plant::Drive::Torque => {
+            let table_i = wip_dynamics::general::Params::table_i();
+            let weight_radius =
+                |q: &wip_dynamics::general::Params| (q.m_b + 2.0 * q.m_w) * q.g * q.r;
+            weight_radius(p) / weight_radius(&table_i)
+        }
+    }
+}
+
+/// A torque of Table I's effects on a robot of torque scale `scale`.
+fn scaled_torque(torque: f64, scale: f64) -> f64 {
+    if scale == 1.0 {
+        torque
+    } else {
+        torque * scale
+    }
+}
+
+/// A torque as an effect's name shows it.
+fn torque_name(torque: f64) -> String {
+    format!("{} N m", crate::output::significant(torque, 3))
+}
+
+/// The effects, in the table's order, from the realistic overlay, for
+/// Table I's robot (`effects_scaled(1.0)`).
 pub fn effects() -> Result<Vec<Effect>, StudyError> {
+    effects_scaled(1.0)
+}
+
+/// The effects of a robot whose torques are `scale` times Table I's (see
+/// [`torque_scale`]): its torque limits at 80, 40 and 20 N m times `scale`
+/// (all of its stall torque, a half and a quarter, on a voltage drive) and
+/// the realistic set's friction and limits scaled alike, each effect named
+/// and described by the values it sets.
+pub fn effects_scaled(scale: f64) -> Result<Vec<Effect>, StudyError> {
+    if !(scale.is_finite() && scale > 0.0) {
+        return Err(study_error(format!(
+            "the robot's torque scale is {scale:?}: accepted values are finite and > 0"
+        )));
+    }
     let realistic = overlay_from_toml(REALISTIC_TOML, "cli/scenarios/realistic.toml")
         .map_err(|e| study_error(e.to_string()))?;
-    let (Some(safety), Some(all)) = (realistic.safety, realistic.imperfections) else {
+    let (Some(mut safety), Some(mut all)) = (realistic.safety, realistic.imperfections) else {
         return Err(study_error(
             "the embedded realistic overlay lacks [safety] or [imperfections]",
         ));
+    };
+    safety.torque_limit = scaled_torque(safety.torque_limit, scale);
+    all.motor_torque_limit = scaled_torque(all.motor_torque_limit, scale);
+    all.friction.viscous = scaled_torque(all.friction.viscous, scale);
+    all.friction.coulomb = scaled_torque(all.friction.coulomb, scale);
+    let realistic = Overlay {
+        safety: Some(safety),
+        imperfections: Some(all),
+        ..realistic
     };
     let alone = |name: &str, description: String, imperfections: Imperfections| Effect {
         name: name.to_string(),
@@ -77,10 +141,12 @@ pub fn effects() -> Result<Vec<Effect>, StudyError> {
         level: 0.0,
     }];
     for limit in [80.0, 40.0, 20.0] {
+        let limit = scaled_torque(limit, scale);
         list.push(Effect {
-            name: format!("{limit} N m"),
+            name: torque_name(limit),
             description: format!(
-                "the motors' torque limit and the safety layer's saturation at {limit} N m per wheel"
+                "the motors' torque limit and the safety layer's saturation at {} per wheel",
+                torque_name(limit)
             ),
             overlay: Overlay {
                 safety: Some(SafetyLimits {
@@ -149,7 +215,9 @@ pub fn effects() -> Result<Vec<Effect>, StudyError> {
     list.push(alone(
         "friction",
         format!(
-            "axle friction: viscous {viscous} N m s/rad, Coulomb {coulomb} N m (rate {coulomb_rate} rad/s)"
+            "axle friction: viscous {} N m s/rad, Coulomb {} N m (rate {coulomb_rate} rad/s)",
+            crate::output::significant(viscous, 6),
+            crate::output::significant(coulomb, 6)
         ),
         Imperfections {
             friction: all.friction,
@@ -274,10 +342,10 @@ pub fn effects_csv(header: &Header, table: &[EffectCell], list: &[Effect]) -> St
             c.success_rate,
             c.ci95[0],
             c.ci95[1],
-            main_median,
-            main_worst,
-            torque_worst,
-            effort_median,
+            csv_number(main_median),
+            csv_number(main_worst),
+            csv_number(torque_worst),
+            csv_number(effort_median),
             failures.join("; ")
         ));
     }

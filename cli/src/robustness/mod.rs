@@ -54,7 +54,7 @@ pub use rows::{csv_header, csv_row, parse_row, rows_csv, StudyError, CSV_FILE};
 pub use shards::{read_shards, write_shard, Shard, ShardManifest, SHARD_FILE};
 pub use study::{
     controller_name, trial_seed, with_baselines, Header, Study, TrialId, TrialRow, DEFAULT_LEVELS,
-    LQR, MAX_TRIALS_PER_RUN, METRICS, PAPER, PARKING, STUDY_SCENARIOS,
+    LQR, MAX_PLANT_REDRAWS, MAX_TRIALS_PER_RUN, METRICS, PAPER, PARKING, STUDY_SCENARIOS,
 };
 use study::{symmetric, METRIC_COUNT};
 
@@ -171,6 +171,16 @@ impl Study {
     /// overlay; every sample is observed, but only the first and last kept.
     #[must_use]
     pub fn trial_run(&self, id: TrialId) -> (Run, u64) {
+        let (run, seed, _) = self.trial_run_redrawn(id);
+        (run, seed)
+    }
+
+    /// [`Study::trial_run`], and how many draws of the plant it took: a draw
+    /// that is no valid robot (the plant refuses its parameters) is drawn
+    /// again from the same stream, at most [`MAX_PLANT_REDRAWS`] times; a
+    /// trial whose first draw is valid is the same as without redrawing.
+    #[must_use]
+    pub fn trial_run_redrawn(&self, id: TrialId) -> (Run, u64, u32) {
         // Runs of one setup (the paper's controller and its baseline share the
         // setup's name) draw the same plant, initial state and noise: a paired
         // comparison.
@@ -194,13 +204,26 @@ impl Study {
             .imperfections
             .unwrap_or(run.simulation.imperfections);
         let delta = self.levels[id.level] / 100.0;
-        // One draw per field, g's included, so that the stream does not
-        // depend on which fields are uncertain.
-        for (scale, name) in imperfections.plant_scale.iter_mut().zip(PARAMETER_NAMES) {
-            let factor = 1.0 + delta * symmetric(&mut generator);
-            if name != "g" {
-                *scale *= factor;
+        let nominal = imperfections.plant_scale;
+        let mut redraws = 0;
+        loop {
+            // One draw per field, g's included, so that the stream does not
+            // depend on which fields are uncertain.
+            imperfections.plant_scale = nominal;
+            for (scale, name) in imperfections.plant_scale.iter_mut().zip(PARAMETER_NAMES) {
+                let factor = 1.0 + delta * symmetric(&mut generator);
+                if name != "g" {
+                    *scale *= factor;
+                }
             }
+            let drawn = wip_sim::simulate::Simulation {
+                imperfections,
+                ..run.simulation.clone()
+            };
+            if delta == 0.0 || drawn.plant().is_ok() || redraws >= MAX_PLANT_REDRAWS {
+                break;
+            }
+            redraws += 1;
         }
         if !imperfections.noise.is_off() {
             imperfections.noise.seed = seed;
@@ -215,25 +238,25 @@ impl Study {
         }
         run.simulation.imperfections = imperfections;
         run.simulation.output_stride = usize::MAX;
-        (run, seed)
+        (run, seed, redraws)
     }
 
     /// Runs one trial.
     #[must_use]
     pub fn run_trial(&self, id: TrialId) -> TrialRow {
-        let (seed, judge, outcome) = self.simulate_trial(id, &|| false);
-        self.row(id, seed, &judge, outcome)
+        let (seed, redraws, judge, outcome) = self.simulate_trial(id, &|| false);
+        self.row(id, seed, redraws, &judge, outcome)
     }
 
     /// Runs one trial, checking `stop` before every sample; `None` when it
     /// was stopped.
     #[must_use]
     pub fn run_trial_until(&self, id: TrialId, stop: &dyn Fn() -> bool) -> Option<TrialRow> {
-        let (seed, judge, outcome) = self.simulate_trial(id, stop);
+        let (seed, redraws, judge, outcome) = self.simulate_trial(id, stop);
         if let Err(SimulationError::Interrupted { .. }) = outcome {
             return None;
         }
-        Some(self.row(id, seed, &judge, outcome))
+        Some(self.row(id, seed, redraws, &judge, outcome))
     }
 
     /// The closed loop of one trial, judged sample by sample against its
@@ -242,12 +265,12 @@ impl Study {
         &self,
         id: TrialId,
         stop: &dyn Fn() -> bool,
-    ) -> (u64, Judge, Result<RunResult, SimulationError>) {
-        let (run, seed) = self.trial_run(id);
+    ) -> (u64, u32, Judge, Result<RunResult, SimulationError>) {
+        let (run, seed, redraws) = self.trial_run_redrawn(id);
         let criterion = criterion_for(&self.scenario.runs[id.setup]);
         let mut judge = Judge::new(&criterion);
         let outcome = run_observed_until(&run, false, |s| judge.observe(s), stop);
-        (seed, judge, outcome)
+        (seed, redraws, judge, outcome)
     }
 
     /// The row of a trial from its outcome.
@@ -255,6 +278,7 @@ impl Study {
         &self,
         id: TrialId,
         seed: u64,
+        redraws: u32,
         judge: &Judge,
         outcome: Result<RunResult, SimulationError>,
     ) -> TrialRow {
@@ -287,6 +311,7 @@ impl Study {
                     rho_final,
                     below_5_cm,
                     settling,
+                    0.0,
                 ];
                 match &m.fault {
                     Some(fault) => {
@@ -298,6 +323,7 @@ impl Study {
                 }
             }
         };
+        metrics[METRIC_COUNT - 1] = f64::from(redraws);
         // A row names its setup by its index among the distinct setup names
         // (the header's `setups`), as `parse_row` reads it back: the runs of
         // one setup under different controllers share it, so that unsharded

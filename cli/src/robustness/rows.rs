@@ -33,7 +33,7 @@ pub fn csv_row(row: &TrialRow) -> String {
     );
     for value in row.metrics {
         line.push(',');
-        line.push_str(&value.to_string());
+        line.push_str(&csv_number(value));
     }
     line
 }
@@ -82,7 +82,11 @@ pub fn parse_row(line: &str, header: &Header) -> Result<TrialRow, StudyError> {
     }
     let mut metrics = [f64::NAN; METRIC_COUNT];
     for (slot, text) in metrics.iter_mut().zip(&fields[7..]) {
-        *slot = text.parse().map_err(|_| bad("metric"))?;
+        *slot = if text.is_empty() {
+            f64::NAN
+        } else {
+            text.parse().map_err(|_| bad("metric"))?
+        };
     }
     Ok(TrialRow {
         id: TrialId {
@@ -98,4 +102,17 @@ pub fn parse_row(line: &str, header: &Header) -> Result<TrialRow, StudyError> {
         reason: fields[5].to_string(),
         metrics,
     })
+}
+
+/// A number as every CSV of `wip` writes it: Rust's shortest round-trip
+/// form, and an empty field for a value that does not exist (a time never
+/// reached, a failed trial's metric, an infinite or undefined value), as
+/// JSON writes `null`. No CSV holds `NaN` or `inf`.
+#[must_use]
+pub fn csv_number(value: f64) -> String {
+    if value.is_finite() {
+        value.to_string()
+    } else {
+        String::new()
+    }
 }

@@ -97,12 +97,16 @@ pub struct TrialRow {
     pub metrics: [f64; METRIC_COUNT],
 }
 
-pub(crate) const METRIC_COUNT: usize = 9;
+pub(crate) const METRIC_COUNT: usize = 10;
 
 /// The metric columns of `robustness.csv`, after `setup`. `settling_time_s`
 /// is, for a velocity run, the later of the times from which v and θ stay in
 /// their bands (Fig. 3's 0.05 m/s and 0.01 rad) to the end, and for a
-/// position run the time from which ρ stays below 5 cm; NaN when never.
+/// position run the time from which ρ stays below 5 cm; empty when never.
+/// `plant_redraws` counts the draws of the plant that were not a valid robot
+/// (an inertia drawn past the sum of the other two) and were drawn again
+/// before the trial ran: an invalid draw is never counted as the
+/// controller's failure.
 pub const METRICS: [&str; METRIC_COUNT] = [
     "main_metric",
     "end_time_s",
@@ -113,6 +117,7 @@ pub const METRICS: [&str; METRIC_COUNT] = [
     "rho_final_m",
     "below_5_cm_from_s",
     "settling_time_s",
+    "plant_redraws",
 ];
 
 /// SplitMix64: a well-mixed 64-bit hash step, so that nearby identities give
@@ -138,6 +143,10 @@ pub fn trial_seed(seed: u64, id: TrialId) -> u64 {
 pub(super) fn symmetric(generator: &mut ChaCha8Rng) -> f64 {
     (generator.next_u64() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
 }
+
+/// The most draws of a trial's plant that are not a valid robot before the
+/// last is kept (and the trial fails naming why).
+pub const MAX_PLANT_REDRAWS: u32 = 100;
 
 /// The most trials one study run (a whole study or one shard) may hold: a
 /// million rows, about 300 MB in memory. A larger study runs as shards

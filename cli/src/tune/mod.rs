@@ -334,12 +334,20 @@ pub fn convergence_csv(tuning: &Tuning, evaluations: &[Evaluation]) -> String {
         if e.feasible {
             best = best.min(e.objective);
         }
+        let number = crate::robustness::rows::csv_number;
         text.push_str(&format!(
             "{},{},{},{},{},{},{},{}",
-            e.index, e.objective, best, e.feasible, e.lower_bound, e.successes, e.trials, e.metric
+            e.index,
+            number(e.objective),
+            number(best),
+            e.feasible,
+            number(e.lower_bound),
+            e.successes,
+            e.trials,
+            number(e.metric)
         ));
         for value in &e.values {
-            text.push_str(&format!(",{value}"));
+            text.push_str(&format!(",{}", number(*value)));
         }
         text.push('\n');
     }
