@@ -200,6 +200,10 @@ fn evaluate<T: Real, M: Dynamics<T>>(
 /// The outputs of f32 and of its reference, per function.
 type Evaluation = (Vec<Vec<f64>>, Vec<Vec<f64>>);
 
+/// What a pass over the states does with each: its index, its sample and
+/// both routes' evaluations.
+type Visit<'a> = dyn FnMut(usize, &Sample<f64>, [Evaluation; 2]) -> Result<(), String> + 'a;
+
 /// One function's accuracy on one robot, by one way of building the f32 model.
 #[derive(Clone, Debug, Serialize)]
 pub struct FunctionAccuracy {
@@ -274,12 +278,7 @@ pub fn measure(states: usize, seed: u64) -> Result<Vec<FunctionAccuracy>, String
         let robot_seed = seed.wrapping_add(index as u64);
         // Every pass draws the same states again from the seed: nothing is
         // held per state, so the memory does not grow with `states`.
-        let each_state = |visit: &mut dyn FnMut(
-            usize,
-            &Sample<f64>,
-            [Evaluation; 2],
-        ) -> Result<(), String>|
-         -> Result<(), String> {
+        let each_state = |visit: &mut Visit<'_>| -> Result<(), String> {
             let mut generator = ChaCha8Rng::seed_from_u64(robot_seed);
             for index in 0..states {
                 let drawn = sample(&mut generator, &robot, motor.supply_voltage);

@@ -218,7 +218,7 @@ impl Study {
             }
             let drawn = wip_sim::simulate::Simulation {
                 imperfections,
-                ..run.simulation.clone()
+                ..run.simulation
             };
             if delta == 0.0 || drawn.plant().is_ok() || redraws >= MAX_PLANT_REDRAWS {
                 break;
