@@ -230,8 +230,8 @@ pub struct Tune {
     /// The tuning seed (the trials' draws and CMA-ES's), a whole number from 0 to 2^64 - 1.
     #[arg(long, value_name = "S", default_value_t = 1, value_parser = seed)]
     pub seed: u64,
-    /// Trials per setup of every evaluation, from 1 to 100000.
-    #[arg(long, value_name = "T", default_value_t = 100, value_parser = whole::<1, 100_000>)]
+    /// Trials per setup of every evaluation, from 73 (the fewest whose lower Wilson bound can reach 0.95, with every trial a success) to 100000.
+    #[arg(long, value_name = "T", default_value_t = 100, value_parser = whole::<FEWEST_TUNING_TRIALS, 100_000>)]
     pub trials: usize,
     /// Trials per setup of the report's fresh seed (tuned against default), from 1 to 100000.
     #[arg(long, value_name = "T", default_value_t = 500, value_parser = whole::<1, 100_000>)]
@@ -278,6 +278,11 @@ pub struct RobustnessMerge {
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
 }
+
+/// The fewest trials per setup `wip tune` accepts: with fewer, even every
+/// trial a success gives a lower Wilson bound below 0.95, so no candidate
+/// could be feasible (`wip_cli::tune::fewest_trials`, checked by a test).
+pub const FEWEST_TUNING_TRIALS: u64 = 73;
 
 /// A whole number from `LOW` to `HIGH`.
 pub fn whole<const LOW: u64, const HIGH: u64>(text: &str) -> Result<usize, String> {

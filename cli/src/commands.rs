@@ -172,7 +172,7 @@ pub fn simulate(arguments: &SimulateScenario) -> Result<Ran, String> {
     if let Some(failure) = failure {
         let written = wip_cli::output::write_failure(out, &scenario, &results, &failure)
             .map_err(|e| e.to_string())?;
-        let mut stdout = std::io::stdout().lock();
+        let mut stdout = ReportOut;
         for path in &written {
             let _ = writeln!(stdout, "wrote {}", path.display());
         }
@@ -192,7 +192,7 @@ pub fn simulate(arguments: &SimulateScenario) -> Result<Ran, String> {
     }
     let written = write_outputs(out, &scenario, &results).map_err(|e| e.to_string())?;
     // The report goes to stdout; a closed pipe (`wip … | head -1`) is not an error.
-    let mut stdout = std::io::stdout().lock();
+    let mut stdout = ReportOut;
     for result in &results {
         let m = &result.metrics;
         let mut line = format!(
@@ -203,7 +203,11 @@ pub fn simulate(arguments: &SimulateScenario) -> Result<Ran, String> {
             m.max_abs_alpha_rad.to_degrees()
         );
         if m.max_abs_torque_nm > 0.0 {
-            line += &format!(", max |τ| = {:.2} N m", m.max_abs_torque_nm);
+            // Significant digits: a small robot's torques are hundredths.
+            line += &format!(
+                ", max |τ| = {} N m",
+                wip_cli::output::significant(m.max_abs_torque_nm, 3)
+            );
         }
         if m.saturated_samples > 0 {
             line += &format!(", {} saturated samples", m.saturated_samples);
@@ -322,7 +326,7 @@ pub fn study(arguments: &Robustness) -> Result<(), String> {
     }
     .map_err(|e| e.to_string())?;
     let successes = rows.iter().filter(|r| r.success).count();
-    let mut stdout = std::io::stdout().lock();
+    let mut stdout = ReportOut;
     let _ = writeln!(
         stdout,
         "robustness {}: {} trials (shard {}/{}) on {threads} threads in {elapsed:.2} s ({:.0} trials/s), {successes} successes; wrote {}",
@@ -382,7 +386,7 @@ fn effects_study(base: &Study, threads: usize, out: &std::path::Path) -> Result<
     let elapsed = started.elapsed().as_secs_f64();
     let written = write_effects(out, &header, &table, &list).map_err(|e| e.to_string())?;
     let successes: usize = table.iter().map(|c| c.cell.successes).sum();
-    let mut stdout = std::io::stdout().lock();
+    let mut stdout = ReportOut;
     let _ = writeln!(
         stdout,
         "robustness {} --effects: {} effects, {total} trials on {threads} threads in {elapsed:.2} s, {successes} successes; wrote {}",
@@ -419,7 +423,7 @@ pub fn merge(arguments: &RobustnessMerge) -> Result<(), String> {
     check_writable(out).map_err(|e| e.to_string())?;
     let written = write_study(out, &header, &rows).map_err(|e| e.to_string())?;
     let _ = writeln!(
-        std::io::stdout().lock(),
+        ReportOut,
         "robustness-merge {}: {} trials from {} shards; wrote {}",
         header.scenario,
         rows.len(),
@@ -446,7 +450,7 @@ pub fn sweep(arguments: &PositionSweep) -> Result<(), String> {
     let starts = starts(seed, count);
     let rows = run_sweep(&starts, threads).map_err(|e| e.to_string())?;
     let written = write_sweep(out, seed, count, &rows).map_err(|e| e.to_string())?;
-    let mut stdout = std::io::stdout().lock();
+    let mut stdout = ReportOut;
     for s in summarize(&rows) {
         let worst = s.worst.as_ref().map_or(String::new(), |w| {
             format!(
@@ -566,6 +570,42 @@ fn tuning_of(arguments: &Tune) -> Result<(wip_cli::tune::Tuning, usize, String),
         budget: arguments.budget,
     };
     Ok((tuning, threads, conditions))
+}
+
+/// The first failure to write the report to standard output, if any.
+static STDOUT_FAILURE: std::sync::Mutex<Option<String>> = std::sync::Mutex::new(None);
+
+/// Standard output for a command's report. A closed pipe (`wip … | head -1`)
+/// is not an error; any other failure to write (standard output sent to a
+/// full disk) is remembered, and the command then ends with exit code 2
+/// ([`stdout_failure`]) instead of losing its report without a word.
+struct ReportOut;
+
+impl std::io::Write for ReportOut {
+    fn write(&mut self, buffer: &[u8]) -> std::io::Result<usize> {
+        let mut out = std::io::stdout().lock();
+        match out.write_all(buffer).and_then(|()| out.flush()) {
+            Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+                if let Ok(mut failure) = STDOUT_FAILURE.lock() {
+                    failure.get_or_insert_with(|| e.to_string());
+                }
+            }
+            _ => {}
+        }
+        Ok(buffer.len())
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// Why the report could not be written to standard output, if it could not.
+pub fn stdout_failure() -> Option<String> {
+    STDOUT_FAILURE
+        .lock()
+        .ok()
+        .and_then(|failure| failure.clone())
 }
 
 /// How a command that ran to its end ends: its files are written either way,
@@ -745,7 +785,7 @@ fn report_tuning(
     written: &[std::path::PathBuf],
 ) {
     let (controller, threads, elapsed) = (&report.controller, report.threads, report.wall_time_s);
-    let mut stdout = std::io::stdout().lock();
+    let mut stdout = ReportOut;
     let _ = writeln!(
         stdout,
         "tune {controller} {}: {evaluations} evaluations (the default and {} candidates) in {elapsed:.1} s on {threads} threads, estimator {}; on fresh trials the default {} ({}/{}, lower bound {:.3}), {} {} ({}/{}, lower bound {:.3}){}",
@@ -778,7 +818,7 @@ pub fn accuracy(arguments: &wip_cli::arguments::Accuracy) -> Result<(), String> 
     let begun = Instant::now();
     let results = measure(arguments.states, arguments.seed)?;
     let written = write_accuracy(&arguments.out, arguments.states, arguments.seed, &results)?;
-    let mut stdout = std::io::stdout().lock();
+    let mut stdout = ReportOut;
     let _ = write!(stdout, "{}", markdown(&results));
     let over: Vec<String> = results
         .iter()

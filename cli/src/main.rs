@@ -54,6 +54,13 @@ fn main() -> ExitCode {
             commands::accuracy(&accuracy).map(|()| commands::Ran::Passed)
         }
     };
+    if let (Ok(_), Some(failure)) = (&outcome, commands::stdout_failure()) {
+        let _ = writeln!(
+            std::io::stderr(),
+            "error: cannot write the report to standard output: {failure} (the files are written)"
+        );
+        return ExitCode::from(2);
+    }
     match outcome {
         Ok(commands::Ran::Passed) => ExitCode::SUCCESS,
         Ok(commands::Ran::Failed(message)) => {

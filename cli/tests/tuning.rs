@@ -49,7 +49,7 @@ fn tune_refuses_bad_input_naming_the_value_and_the_accepted_range() {
     refused(&["tune", "lqr", "fig7"], &["fig7", "fig3, fig4"]);
     refused(
         &["tune", "parking", "fig7", "--trials", "20"],
-        &["--trials 20", "at least 73"],
+        &["--trials <T>", "20", "from 73 to 100000"],
     );
     let inverted = file("bounds.toml", "[bounds]\nmax_speed = [0.5, 0.1]\n");
     refused(

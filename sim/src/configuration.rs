@@ -66,6 +66,9 @@ pub struct RunConfiguration {
     pub integrator: String,
     /// What the run claims.
     pub claim: String,
+    /// The bound of the claim's main metric: the speed band (m/s) of a
+    /// velocity claim, the bound on ρ at the end (m) of a position claim.
+    pub claim_threshold: f64,
 }
 
 fn parameters(params: &wip_dynamics::general::Params) -> BTreeMap<String, f64> {
@@ -108,6 +111,10 @@ impl RunConfiguration {
             safety: format!("{:?}", run.safety),
             integrator: format!("{:?}", simulation.integrator),
             claim: format!("{:?}", run.claim),
+            claim_threshold: match run.claim {
+                crate::claim::Claim::Velocity { speed_band, .. } => speed_band,
+                crate::claim::Claim::Position { rho_bound, .. } => rho_bound,
+            },
         }
     }
 }

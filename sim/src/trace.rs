@@ -56,14 +56,14 @@ impl Quantity {
     fn of(self, sample: &Sample, lyapunov: f64) -> f64 {
         match self {
             Quantity::Speed => sample.state[state::SPEED],
-            Quantity::Heading => sample.state[state::YAW],
+            Quantity::Heading => sample.state[state::YAW].to_degrees(),
             Quantity::Pitch => sample.state[state::PITCH].to_degrees(),
             Quantity::PitchReference => sample.pitch_reference.to_degrees(),
             Quantity::TorqueRight => sample.torques[0],
             Quantity::TorqueLeft => sample.torques[1],
             Quantity::Distance => polar(&sample.state).0,
             Quantity::Lyapunov => lyapunov,
-            Quantity::YawRate => sample.state[state::YAW_RATE],
+            Quantity::YawRate => sample.state[state::YAW_RATE].to_degrees(),
             Quantity::LogDistance => polar(&sample.state).0.max(1e-9).log10(),
             Quantity::EstimatedPitch => sample
                 .estimate

@@ -81,36 +81,122 @@ pub fn panel(
     y_label: &str,
     curves: &[Curve],
 ) -> Result<(), OutputError> {
+    panel_with(area, caption, x_label, y_label, curves, false, None)
+}
+
+/// A tick's label: four significant digits, and never "-0" (a tick at a
+/// rounding error from zero is zero).
+fn tick(value: f64, span: f64) -> String {
+    let value = if value.abs() <= 1e-9 * span.abs() {
+        0.0
+    } else {
+        value
+    };
+    let text = crate::output::significant(value, 4);
+    if text == "-0" {
+        "0".to_string()
+    } else {
+        text
+    }
+}
+
+/// The corner of a panel whose quarter holds the fewest of `curves`' points,
+/// for the legend: it covers as little of the data as the panel allows.
+fn emptiest_corner(curves: &[Curve], x: (f64, f64), y: (f64, f64)) -> SeriesLabelPosition {
+    let corners = [
+        (SeriesLabelPosition::UpperRight, true, true),
+        (SeriesLabelPosition::UpperLeft, false, true),
+        (SeriesLabelPosition::LowerRight, true, false),
+        (SeriesLabelPosition::LowerLeft, false, false),
+    ];
+    let in_corner = |(px, py): (f64, f64), right: bool, upper: bool| {
+        let u = (px - x.0) / (x.1 - x.0);
+        let v = (py - y.0) / (y.1 - y.0);
+        (if right { u > 0.55 } else { u < 0.45 }) && (if upper { v > 0.6 } else { v < 0.4 })
+    };
+    let mut best = (SeriesLabelPosition::UpperRight, usize::MAX);
+    for (position, right, upper) in corners {
+        let count = curves
+            .iter()
+            .flat_map(|c| c.points.iter())
+            .filter(|p| in_corner(**p, right, upper))
+            .count();
+        if count < best.1 {
+            best = (position, count);
+        }
+    }
+    best.0
+}
+
+/// [`panel`]; with `equal_axes` one metre is as long on both axes (a path);
+/// with `categories`, x is a category's index and the ticks name them.
+pub fn panel_with(
+    area: &Area<'_>,
+    caption: &str,
+    x_label: &str,
+    y_label: &str,
+    curves: &[Curve],
+    equal_axes: bool,
+    categories: Option<&[String]>,
+) -> Result<(), OutputError> {
     let fail = |e: String| OutputError {
         message: format!("cannot draw the panel `{caption}`: {e}"),
     };
-    let (x0, x1) = bounds(curves.iter().flat_map(|c| c.points.iter().map(|p| p.0)));
-    let (y0, y1) = bounds(curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)));
+    let (mut x0, mut x1) = match categories {
+        Some(names) => (-0.5, names.len() as f64 - 0.5),
+        None => bounds(curves.iter().flat_map(|c| c.points.iter().map(|p| p.0))),
+    };
+    let (mut y0, mut y1) = bounds(curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)));
+    let (label_x, label_y) = (42u32, 70u32);
+    if equal_axes {
+        // The plotting area in pixels (the caption and the label areas
+        // taken off), and each axis widened about its centre to one scale.
+        let (width, height) = area.dim_in_pixel();
+        let width = f64::from(width.saturating_sub(label_y + 24)).max(1.0);
+        let height = f64::from(height.saturating_sub(label_x + 24 + 30)).max(1.0);
+        let scale = ((x1 - x0) / width).max((y1 - y0) / height);
+        let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+        (x0, x1) = (cx - 0.5 * scale * width, cx + 0.5 * scale * width);
+        (y0, y1) = (cy - 0.5 * scale * height, cy + 0.5 * scale * height);
+    }
     let mut chart = ChartBuilder::on(area)
         .caption(caption, ("sans-serif", 22))
         .margin(12)
-        .x_label_area_size(42)
-        .y_label_area_size(70)
+        .x_label_area_size(label_x)
+        .y_label_area_size(label_y)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|e| fail(e.to_string()))?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
+    let (x_span, y_span) = (x1 - x0, y1 - y0);
+    let x_tick = move |v: &f64| match categories {
+        Some(names) if (v - v.round()).abs() < 1e-6 && v.round() >= 0.0 => {
+            names.get(v.round() as usize).cloned().unwrap_or_default()
+        }
+        Some(_) => String::new(),
+        None => tick(*v, x_span),
+    };
+    let y_tick = move |v: &f64| tick(*v, y_span);
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(x_label)
         .y_desc(y_label)
+        .x_label_formatter(&x_tick)
+        .y_label_formatter(&y_tick)
         .label_style(("sans-serif", 15))
-        .axis_desc_style(("sans-serif", 17))
-        .draw()
-        .map_err(|e| fail(e.to_string()))?;
+        .axis_desc_style(("sans-serif", 17));
+    if let Some(names) = categories {
+        mesh.x_labels(names.len() + 1).disable_x_mesh();
+    }
+    mesh.draw().map_err(|e| fail(e.to_string()))?;
     for curve in curves {
         let color = curve.color;
         let series = if curve.width == 0 {
             chart
-                .draw_series(
-                    curve
-                        .points
-                        .iter()
-                        .map(|p| Circle::new(*p, 2, color.filled())),
-                )
+                .draw_series(curve.points.iter().map(|p| {
+                    Circle::new(
+                        *p,
+                        if curve.points.len() <= 2 { 7 } else { 2 },
+                        color.filled(),
+                    )
+                }))
                 .map_err(|e| fail(e.to_string()))?
         } else {
             chart
@@ -120,16 +206,22 @@ pub fn panel(
                 ))
                 .map_err(|e| fail(e.to_string()))?
         };
-        series.label(curve.label.clone()).legend(move |(x, y)| {
-            PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(3))
-        });
+        if curve.width == 0 {
+            series
+                .label(curve.label.clone())
+                .legend(move |(x, y)| Circle::new((x + 11, y), 4, color.filled()));
+        } else {
+            series.label(curve.label.clone()).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(3))
+            });
+        }
     }
     chart
         .configure_series_labels()
         .label_font(("sans-serif", 15))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
+        .position(emptiest_corner(curves, (x0, x1), (y0, y1)))
         .draw()
         .map_err(|e| fail(e.to_string()))?;
     Ok(())
@@ -369,7 +461,7 @@ const SPEED: Panel = panel_of(
 const HEADING: Panel = panel_of(
     "heading θ",
     "t (s)",
-    "θ (rad)",
+    "θ (degrees)",
     Plot::PerRun(Quantity::Heading),
 );
 const TORQUES: Panel = panel_of("motor torques", "t (s)", "N m", Plot::Torques);
@@ -423,12 +515,17 @@ const PARKING_LAYOUT: Layout = Layout {
         panel_of(
             "yaw rate θ̇",
             "t (s)",
-            "θ̇ (rad/s)",
+            "θ̇ (degrees/s)",
             Plot::PerRun(Quantity::YawRate),
         ),
         TORQUES,
     ],
 };
+
+/// The start's marker on a path.
+const BLACK_MARKER: RGBColor = RGBColor(20, 20, 20);
+/// The goal's marker on a path.
+const GOAL_MARKER: RGBColor = RGBColor(214, 39, 40);
 
 /// The curves of one panel.
 fn curves(results: &[RunResult], plot: Plot) -> Vec<Curve> {
@@ -441,9 +538,30 @@ fn curves(results: &[RunResult], plot: Plot) -> Vec<Curve> {
     };
     let runs = results.iter().enumerate();
     match plot {
-        Plot::Path => runs
-            .map(|(i, r)| curve(r.run.label.clone(), color(i), 2, r.traces.path().to_vec()))
-            .collect(),
+        Plot::Path => {
+            let mut list: Vec<Curve> = runs
+                .map(|(i, r)| curve(r.run.label.clone(), color(i), 2, r.traces.path().to_vec()))
+                .collect();
+            // The start (every run's, one marker when they share it) and the
+            // goal, the origin.
+            let starts: Vec<(f64, f64)> = results
+                .iter()
+                .filter_map(|r| r.traces.path().first().copied())
+                .fold(Vec::new(), |mut list, p| {
+                    if !list.contains(&p) {
+                        list.push(p);
+                    }
+                    list
+                });
+            list.push(curve("start".into(), BLACK_MARKER, 0, starts));
+            list.push(curve(
+                "goal (the origin)".into(),
+                GOAL_MARKER,
+                0,
+                vec![(0.0, 0.0)],
+            ));
+            list
+        }
         Plot::PerRun(quantity) => runs
             .map(|(i, r)| curve(r.run.label.clone(), color(i), 2, series(r, quantity)))
             .collect(),
@@ -522,12 +640,14 @@ pub(super) fn draw_figure(
         .map_err(|e| fail(e.to_string()))?;
     let areas = root.split_evenly(layout.grid);
     for (area, panel_spec) in areas.iter().zip(layout.panels) {
-        panel(
+        panel_with(
             area,
             panel_spec.title,
             panel_spec.x_label,
             panel_spec.y_label,
             &curves(results, panel_spec.plot),
+            matches!(panel_spec.plot, Plot::Path),
+            None,
         )?;
     }
     root.present().map_err(|e| fail(e.to_string()))

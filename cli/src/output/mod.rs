@@ -17,7 +17,9 @@ use wip_sim::scenario::{Scenario, OUTPUT_BUDGET_BYTES};
 use figures::{draw_estimation, draw_figure};
 use files::summary_json;
 
-pub use figures::{lighter, panel, rate_panel, register_font, Curve, RateSeries, RUN_COLORS};
+pub use figures::{
+    lighter, panel, panel_with, rate_panel, register_font, Curve, RateSeries, RUN_COLORS,
+};
 pub use files::{
     bytes_writer, check_writable, csv, csv_within, samples_csv_within, write_failure,
     write_files_atomically, FailedRun, OutputError, Writer, CSV_HEADER,

@@ -270,7 +270,7 @@ fn draw_study(
 ) -> Result<(), OutputError> {
     use plotters::prelude::*;
 
-    use crate::output::{panel, rate_panel, register_font, Curve, RateSeries, RUN_COLORS};
+    use crate::output::{rate_panel, register_font, Curve, RateSeries, RUN_COLORS};
     register_font()?;
     let fail = |e: String| OutputError {
         message: format!("cannot draw `{}`: {e}", path.display()),
@@ -305,7 +305,17 @@ fn draw_study(
         .map(|w| w[1] - w[0])
         .fold(f64::INFINITY, f64::min)
         .min(10.0);
-    let width = if step.is_finite() { step * 0.6 } else { 1.0 };
+    // With one level the x axis names the controllers and set-ups instead
+    // of spreading them around that δ.
+    let single = header.levels.len() == 1;
+    let names: Vec<String> = groups.iter().map(|(c, s)| format!("{c} {s}")).collect();
+    let width = if single {
+        0.0
+    } else if step.is_finite() {
+        step * 0.6
+    } else {
+        1.0
+    };
     for (g, (controller, setup)) in groups.iter().enumerate() {
         let color = RUN_COLORS[g % RUN_COLORS.len()];
         let label = format!("{controller} {setup}");
@@ -315,7 +325,10 @@ fn draw_study(
             points: cells
                 .iter()
                 .filter(|c| &c.controller == controller && &c.setup == setup)
-                .map(|c| (c.level, c.success_rate, c.ci95[0], c.ci95[1]))
+                .map(|c| {
+                    let x = if single { g as f64 } else { c.level };
+                    (x, c.success_rate, c.ci95[0], c.ci95[1])
+                })
                 .collect(),
         });
         let offset = (g as f64 + 0.5) / groups.len() as f64 - 0.5;
@@ -326,10 +339,12 @@ fn draw_study(
             })
             .map(|r| {
                 let jitter = (r.id.trial as f64 + 0.5) / header.trials_per_cell as f64 - 0.5;
-                (
-                    r.level + width * (offset + jitter / groups.len() as f64),
-                    r.metrics[0].max(1e-15).log10(),
-                )
+                let x = if single {
+                    g as f64 + 0.6 * jitter
+                } else {
+                    r.level + width * (offset + jitter / groups.len() as f64)
+                };
+                (x, r.metrics[0].max(1e-15).log10())
             })
             .collect();
         spread.push(Curve {
@@ -339,20 +354,75 @@ fn draw_study(
             points,
         });
     }
+    let (x_label, spread_label) = if single {
+        (
+            format!("controller and set-up, δ = {} %", header.levels[0]),
+            format!(
+                "controller and set-up, δ = {} %, trials spread",
+                header.levels[0]
+            ),
+        )
+    } else {
+        (
+            "uncertainty δ (%)".to_string(),
+            "uncertainty δ (%), trials spread".to_string(),
+        )
+    };
     rate_panel(
         &areas[0],
         "success rate with its Wilson 95 % interval",
-        "uncertainty δ (%)",
+        &x_label,
         &rates,
-        None,
+        single.then_some(names.as_slice()),
         width,
     )?;
-    panel(
+    // The claim's threshold on the main metric, a line across the panel
+    // for each distinct one among the set-ups.
+    let (x0, x1) = if single {
+        (-0.5, names.len() as f64 - 0.5)
+    } else {
+        let low = header.levels.iter().copied().fold(f64::INFINITY, f64::min);
+        let high = header
+            .levels
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        (low - 0.5 * width, high + 0.5 * width)
+    };
+    let mut thresholds: Vec<(f64, Vec<String>)> = Vec::new();
+    for run in &header.configuration.runs {
+        let owner = format!("{} {}", run.controller, run.name);
+        match thresholds
+            .iter_mut()
+            .find(|(t, _)| *t == run.claim_threshold)
+        {
+            Some((_, owners)) => owners.push(owner),
+            None if run.claim_threshold > 0.0 => {
+                thresholds.push((run.claim_threshold, vec![owner]))
+            }
+            None => {}
+        }
+    }
+    for (threshold, owners) in thresholds {
+        spread.push(Curve {
+            label: format!(
+                "claim's threshold {} ({})",
+                crate::output::significant(threshold, 3),
+                owners.join(", ")
+            ),
+            color: RGBColor(90, 90, 90),
+            width: 2,
+            points: vec![(x0, threshold.log10()), (x1, threshold.log10())],
+        });
+    }
+    crate::output::panel_with(
         &areas[1],
         &format!("log10 of the main metric: {}", header.main_metric),
-        "uncertainty δ (%), trials spread",
+        &spread_label,
         "log10",
         &spread,
+        false,
+        single.then_some(names.as_slice()),
     )?;
     root.present().map_err(|e| fail(e.to_string()))
 }

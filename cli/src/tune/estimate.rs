@@ -213,3 +213,14 @@ impl Estimate {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_fewest_trials_of_the_command_line_are_the_fewest_that_can_be_feasible() {
+        assert_eq!(
+            super::fewest_trials() as u64,
+            crate::arguments::FEWEST_TUNING_TRIALS
+        );
+    }
+}
