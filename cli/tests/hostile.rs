@@ -936,12 +936,16 @@ fn every_hostile_input_is_refused_naming_it_or_written_whole() {
 /// The paper's robot file with `from` replaced by `to` (the case fails if
 /// `from` is not in it).
 fn robot_file(from: &str, to: &str) -> String {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots/table-i.toml");
+    edited_robot("table-i.toml", from, to)
+}
+
+/// A robot file of `robots/` with `from` replaced by `to`.
+fn edited_robot(name: &str, from: &str, to: &str) -> String {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../robots")
+        .join(name);
     let text = std::fs::read_to_string(path).unwrap_or_default();
-    assert!(
-        text.contains(from),
-        "`{from}` is not in robots/table-i.toml"
-    );
+    assert!(text.contains(from), "`{from}` is not in robots/{name}");
     text.replacen(from, to, 1)
 }
 
@@ -1036,6 +1040,83 @@ fn second_round_cases() -> Vec<Case> {
             outcome: refused(&["[lqr]", "`torque_weight`"]),
         },
     ];
+    let on_balboa = |name: &str, from: &str, to: &str, outcome: Outcome| Case {
+        name: name.to_string(),
+        file: Some(edited_robot("balboa.toml", from, to)),
+        arguments: arguments(&["simulate", "fig3", "--robot", "{file}", "--out", "{out}"]),
+        outcome,
+    };
+    cases.extend([
+        // B: impossible robots.
+        on_robot(
+            "B: a wheel's I_wa above m_w r²",
+            robot_file("i_wa = 0.1563\ni_wd = 0.0781", "i_wa = 1.0e6\ni_wd = 1.0e6"),
+            refused(&["parameters.i_wa", "m_w r²"]),
+        ),
+        on_robot(
+            "B: a body's inertia of 1e6 kg m² on 35 kg",
+            robot_file(
+                "i_xx = 2.1073\ni_yy = 1.8229\ni_zz = 0.649",
+                "i_xx = 1.0e6\ni_yy = 1.0e6\ni_zz = 1.0e6",
+            ),
+            refused(&["parameters.i_xx", "m_b (10 m)²"]),
+        ),
+        on_balboa(
+            "B: k_t = 50 with k_e = 0.001, more power out than in",
+            "torque_constant = 1.29e-3",
+            "torque_constant = 50.0",
+            refused(&["motor.torque_constant", "back_emf_constant"]),
+        ),
+        on_balboa(
+            "L: k_t 20 times k_e (a unit slip the audit called sound)",
+            "torque_constant = 1.29e-3",
+            "torque_constant = 3.34e-2",
+            refused(&["motor.torque_constant"]),
+        ),
+        // J: a stiff drive is refused naming R_m, not reported as a fall.
+        on_balboa(
+            "J: a motor resistance of 1e-4 Ω",
+            "resistance = 3.75",
+            "resistance = 1e-4",
+            refused(&["motor.resistance", "0.0001", "integrator.step"]),
+        ),
+        on_robot(
+            "J: a robot file's type error names its key and line",
+            robot_file("m_b = 35.0", "m_b = \"35\""),
+            refused(&["parameters.m_b", "invalid type"]),
+        ),
+        Case {
+            name: "J: a speed the back-EMF cannot reach blames the back-EMF, not zero friction"
+                .to_string(),
+            file: Some(edited_robot("balboa.toml", "x = 0.0", "x = 0.0")),
+            arguments: arguments(&["simulate", "fig4", "--robot", "{file}", "--out", "{out}"]),
+            outcome: refused(&["back-EMF", "1.564 m/s"]),
+        },
+        // E: a scenario's [params] and a robot file.
+        Case {
+            name: "E: a scenario's [params] with --robot".to_string(),
+            file: Some(render(&with(velocity(), "params", "m_b", "30.0"))),
+            arguments: arguments(&[
+                "simulate",
+                "{file}",
+                "--robot",
+                "../robots/table-i.toml",
+                "--out",
+                "{out}",
+            ]),
+            outcome: refused(&["[params]", "--robot"]),
+        },
+        // G: gains tuned for another robot.
+        Case {
+            name: "G: gains tuned for the Balboa applied to Table I".to_string(),
+            file: Some(
+                "[velocity]\nk_a = 500.0\n\n[tuned_for]\nrobot = \"Balboa\"\nm_b = 0.32\nm_w = 0.02\nr = 0.04\nb = 0.05\n"
+                    .to_string(),
+            ),
+            arguments: arguments(&["simulate", "fig3", "--gains", "{file}", "--out", "{out}"]),
+            outcome: refused(&["tuned for robot `Balboa`", "m_b = 35 kg"]),
+        },
+    ]);
     // D: nothing feasible. Motors of 0.1 N m cannot hold Table I: every
     // trial falls within a second, for every candidate.
     cases.push(Case {
@@ -1101,5 +1182,215 @@ fn every_defect_class_of_the_second_round_is_refused_or_fails_whole() {
         failures.len(),
         cases.len(),
         failures.join("\n")
+    );
+}
+
+/// Runs `wip` and returns (exit code, stderr); the arguments' `{out}` is
+/// `out`.
+fn run_in(out: &Path, list: &[&str]) -> (i32, String) {
+    let list: Vec<String> = list
+        .iter()
+        .map(|a| a.replace("{out}", out.to_str().unwrap_or("")))
+        .collect();
+    let list: Vec<&str> = list.iter().map(String::as_str).collect();
+    let (code, _, stderr) = wip(&list);
+    (code, stderr)
+}
+
+#[test]
+fn a_far_speed_target_is_pursued_at_the_barrier_not_given_up() {
+    // [velocity] speed = 50 left Table I standing still for the whole run.
+    let dir = scratch("far-speed");
+    let file = dir.join("far.toml");
+    std::fs::write(
+        &file,
+        "controller = \"velocity\"\nhorizon = 30.0\n[velocity]\nspeed = 50.0\nheading = 0.0\nalpha_m = 0.3\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let (code, stderr) = run_in(
+        &out,
+        &["simulate", file.to_str().unwrap(), "--out", "{out}"],
+    );
+    assert_eq!(code, 0, "{stderr}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let v = summary["runs"][0]["final_state"]["v"].as_f64().unwrap();
+    assert!(v > 20.0, "final v = {v} m/s");
+}
+
+#[test]
+fn shards_of_different_robots_do_not_merge_and_effects_are_the_robots_own() {
+    let dir = scratch("robot-shards");
+    let shard = |name: &str, extra: &[&str], k: &str| {
+        let out = dir.join(name);
+        let mut list = vec![
+            "robustness",
+            "fig7",
+            "--trials",
+            "2",
+            "--seed",
+            "1",
+            "--levels",
+            "0",
+            "--shard",
+            k,
+            "--out",
+            "{out}",
+        ];
+        list.extend_from_slice(extra);
+        let (code, stderr) = run_in(&out, &list);
+        assert_eq!(code, 0, "{stderr}");
+        out
+    };
+    let table_i = shard("table-i", &[], "1/2");
+    let balboa = shard("balboa", &["--robot", "../robots/balboa.toml"], "2/2");
+    let merged = dir.join("merged");
+    let (code, stderr) = run_in(
+        &merged,
+        &[
+            "robustness-merge",
+            table_i.to_str().unwrap(),
+            balboa.to_str().unwrap(),
+            "--out",
+            "{out}",
+        ],
+    );
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("configuration digests"), "{stderr}");
+    assert!(files(&merged).is_empty());
+    // The effects of the Balboa are its own torques, named by their values.
+    let effects = dir.join("effects");
+    let (code, stderr) = run_in(
+        &effects,
+        &[
+            "robustness",
+            "fig7",
+            "--effects",
+            "--trials",
+            "1",
+            "--seed",
+            "1",
+            "--robot",
+            "../robots/balboa.toml",
+            "--out",
+            "{out}",
+        ],
+    );
+    assert_eq!(code, 0, "{stderr}");
+    let json = std::fs::read_to_string(effects.join("effects.json")).unwrap();
+    assert!(
+        json.contains("0.273 N m") && !json.contains("\"80 N m\""),
+        "{json}"
+    );
+}
+
+#[test]
+fn every_output_records_its_configuration_and_no_csv_holds_nan_or_inf() {
+    let dir = scratch("provenance");
+    let sim = dir.join("sim");
+    let (code, stderr) = run_in(
+        &sim,
+        &[
+            "simulate",
+            "fig7",
+            "--robot",
+            "../robots/balboa.toml",
+            "--estimator",
+            "ekf",
+            "--out",
+            "{out}",
+        ],
+    );
+    assert_eq!(code, 0, "{stderr}");
+    let summary = std::fs::read_to_string(sim.join("summary.json")).unwrap();
+    for needle in [
+        "\"configuration\"",
+        "\"digest\"",
+        "Pololu Balboa",
+        "\"estimator\": \"ekf\"",
+        "\"gains\"",
+    ] {
+        assert!(summary.contains(needle), "`{needle}` not in summary.json");
+    }
+    let study = dir.join("study");
+    let (code, stderr) = run_in(
+        &study,
+        &[
+            "robustness",
+            "fig7",
+            "--trials",
+            "2",
+            "--seed",
+            "1",
+            "--levels",
+            "0",
+            "--out",
+            "{out}",
+        ],
+    );
+    assert_eq!(code, 0, "{stderr}");
+    let csv = std::fs::read_to_string(study.join("robustness.csv")).unwrap();
+    let json = std::fs::read_to_string(study.join("robustness.json")).unwrap();
+    assert!(json.contains("\"configuration\""));
+    let tuned = dir.join("tune");
+    let (code, stderr) = run_in(
+        &tuned,
+        &[
+            "tune",
+            "position",
+            "fig7",
+            "--budget",
+            "1",
+            "--trials",
+            "73",
+            "--report-trials",
+            "2",
+            "--out",
+            "{out}",
+        ],
+    );
+    assert_eq!(code, 0, "{stderr}");
+    let convergence = std::fs::read_to_string(tuned.join("convergence.csv")).unwrap();
+    let report = std::fs::read_to_string(tuned.join("report.json")).unwrap();
+    let toml = std::fs::read_to_string(tuned.join("tuned.toml")).unwrap();
+    assert!(report.contains("\"by_estimator\"") && report.contains("\"configuration\""));
+    assert!(
+        toml.contains("[tuned_for]") && toml.contains("Configuration digest"),
+        "{toml}"
+    );
+    for (name, text) in [("robustness.csv", &csv), ("convergence.csv", &convergence)] {
+        for field in text.lines().flat_map(|l| l.split(',')) {
+            let lower = field.to_ascii_lowercase();
+            assert!(
+                lower != "nan" && lower != "inf" && lower != "-inf",
+                "{name} holds `{field}`"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_robot_whose_values_look_wrong_for_its_size_is_warned_about() {
+    // An IMU mount of 6 m on a robot of a few hundred grams: centimetres
+    // typed as metres.
+    let dir = scratch("looks-wrong");
+    let file = dir.join("robot.toml");
+    std::fs::write(&file, edited_robot("balboa.toml", "\nz = 0.04", "\nz = 6.0")).unwrap();
+    let out = dir.join("out");
+    let (code, stderr) = run_in(
+        &out,
+        &[
+            "simulate",
+            "fig7",
+            "--robot",
+            file.to_str().unwrap(),
+            "--out",
+            "{out}",
+        ],
+    );
+    assert!(
+        stderr.contains("warning:") && stderr.contains("IMU"),
+        "exit {code}: {stderr}"
     );
 }

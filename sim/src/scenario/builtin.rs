@@ -92,6 +92,7 @@ pub fn fig3() -> Scenario {
         title: "Fig. 3: stop command v_d = 0, θ_d = π/6, α_m = 20°".into(),
         runs,
         robot: None,
+        parameters_from_file: false,
     }
 }
 
@@ -154,6 +155,7 @@ pub fn lqr() -> Scenario {
         title: "The LQR baseline beside the paper's controller: Fig. 3 and Fig. 4 set-ups".into(),
         runs,
         robot: None,
+        parameters_from_file: false,
     }
 }
 
@@ -198,6 +200,7 @@ pub fn fig4() -> Scenario {
         title: "Fig. 4: step command v_d = 7 m/s, θ_d = π/6".into(),
         runs,
         robot: None,
+        parameters_from_file: false,
     }
 }
 
@@ -245,6 +248,7 @@ pub fn fig7() -> Scenario {
         title: "Fig. 7: position stabilization to the origin".into(),
         runs: vec![run],
         robot: None,
+        parameters_from_file: false,
     }
 }
 
@@ -297,6 +301,7 @@ pub fn position() -> Scenario {
             .into(),
         runs: vec![paper, new],
         robot: None,
+        parameters_from_file: false,
     }
 }
 

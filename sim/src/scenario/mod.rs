@@ -107,6 +107,9 @@ pub struct Scenario {
     /// The name of the robot file's robot every run is on (`set_robot`);
     /// `None` for the scenario's own parameters.
     pub robot: Option<String>,
+    /// Whether a scenario file's `[params]` table set the parameters: a
+    /// robot file (`set_robot`) would replace them, and is refused then.
+    pub parameters_from_file: bool,
 }
 
 /// A scenario that cannot be built as asked.
@@ -330,6 +333,16 @@ impl Scenario {
         });
         let model = AnyModel::new(&design.unwrap_or(robot.params))
             .map_err(|e| InputError::from_invalid_value("parameters", e))?;
+        if self.parameters_from_file {
+            return Err(InputError::conflict(
+                "params",
+                format!(
+                    "scenario `{}` sets the robot's parameters in its [params] table, and --robot would replace them all without a word: give one of the two (a robot file holds every parameter)",
+                    self.name
+                ),
+            )
+            .into());
+        }
         self.collapse_parameter_setups(robot);
         self.robot = Some(robot.name.clone());
         for run in &mut self.runs {

@@ -152,6 +152,7 @@ fn scenario(mut file: ScenarioFile, default_name: &str) -> Result<Scenario, Scen
         (1.0..=1e6).contains(&rate),
         "in [1, 1e6] Hz",
     )?;
+    let parameters_from_file = file.params.is_some();
     let params = params(file.params.as_ref())?;
     let initial = initial(file.initial.take().unwrap_or_default())?;
     let integrator = integrator(file.integrator.take(), rate)?;
@@ -200,6 +201,7 @@ fn scenario(mut file: ScenarioFile, default_name: &str) -> Result<Scenario, Scen
         title: name,
         runs: vec![run],
         robot: None,
+        parameters_from_file,
     })
 }
 
