@@ -8,7 +8,7 @@
 //! wip robustness-merge DIR... --out DIR
 //! wip tune <lqr|parking|velocity|position> <fig3|fig4|fig7> --out DIR
 //!     [--budget N] [--seed S] [--trials T] [--imperfections FILE] [--bounds FILE]
-//!     [--objective effort|settling] [--threads T]
+//!     [--sensors FILE] [--estimator E] [--precision P] [--objective effort|settling] [--threads T]
 //! wip accuracy --out DIR [--states N] [--seed S]
 //! ```
 //!
@@ -17,10 +17,12 @@
 //! does is in `commands.rs` and in this crate's README.
 //!
 //! Exit codes: 0 on success (a run that the safety layer stopped with a fault
-//! succeeds: the fault is reported), 2 on bad input (an unknown scenario,
-//! flag or key, a malformed file, a value out of range, an unwritable `--out`,
-//! an output over the budget) or a failed run (divergence, with its time and
-//! state). Nothing is written unless every run succeeds.
+//! succeeds: the fault is reported); 2 on bad input (an unknown scenario,
+//! flag or key, a malformed file, a value out of range, an impossible robot,
+//! an unwritable `--out` or standard output, an output over the budget) or an
+//! interruption, with nothing written; 3 when the command ran and wrote its
+//! files but what was asked for does not hold (a run fell or failed: its
+//! samples up to then and the cause; `wip tune` found no feasible candidate).
 
 use std::io::Write as _;
 use std::process::ExitCode;

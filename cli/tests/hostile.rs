@@ -1376,7 +1376,11 @@ fn a_robot_whose_values_look_wrong_for_its_size_is_warned_about() {
     // typed as metres.
     let dir = scratch("looks-wrong");
     let file = dir.join("robot.toml");
-    std::fs::write(&file, edited_robot("balboa.toml", "\nz = 0.04", "\nz = 6.0")).unwrap();
+    std::fs::write(
+        &file,
+        edited_robot("balboa.toml", "\nz = 0.04", "\nz = 6.0"),
+    )
+    .unwrap();
     let out = dir.join("out");
     let (code, stderr) = run_in(
         &out,
