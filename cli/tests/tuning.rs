@@ -310,3 +310,33 @@ fn the_committed_tuned_gains_files_are_accepted_by_simulate() {
         assert!(out.join("summary.json").exists(), "{name}");
     }
 }
+
+#[test]
+fn the_default_a_tuning_reports_is_the_controllers_own_even_outside_the_bounds() {
+    // Table II's k_a is 828 1/s²: bounds of [10, 20] exclude it. Evaluation 0
+    // and the report's default are 828 itself, not 20.
+    let bounds = file("bounds.toml", "[bounds]\nk_a = [10.0, 20.0]\n");
+    let (code, stderr, out) = run(&[
+        "tune",
+        "position",
+        "fig7",
+        "--bounds",
+        bounds.to_str().unwrap(),
+        "--budget",
+        "1",
+        "--trials",
+        "73",
+        "--report-trials",
+        "1",
+    ]);
+    assert!(code == 0 || code == 3, "{stderr}");
+    let convergence = std::fs::read_to_string(out.join("convergence.csv")).unwrap();
+    let first = convergence.lines().nth(1).unwrap();
+    let k_a: f64 = first.rsplit(',').next().unwrap().parse().unwrap();
+    assert!((k_a - 828.0).abs() < 1.0, "evaluation 0: {first}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let default = report["knobs"][0]["default"].as_f64().unwrap();
+    assert!((default - 828.0).abs() < 1.0, "{default}");
+    assert_eq!(report["by_estimator"].as_array().unwrap().len(), 3);
+}
