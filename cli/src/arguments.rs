@@ -85,15 +85,8 @@ pub struct SimulateScenario {
     /// A TOML file whose `[safety]` and `[imperfections]` tables apply to every run.
     #[arg(long, value_name = "FILE")]
     pub imperfections: Option<PathBuf>,
-    /// A TOML file whose `[sensors]` table describes the IMU and the encoders (default: an MPU-6050 0.3 m above the axle, 1024 counts per revolution).
-    #[arg(long, value_name = "FILE")]
-    pub sensors: Option<PathBuf>,
-    /// What feeds the controller: the true state plus noise (truth), or an estimator on the sensors.
-    #[arg(long, value_name = "NAME", value_enum, default_value_t = Estimator::Truth)]
-    pub estimator: Estimator,
-    /// The float type the controllers and the estimator compute in: f64, or f32 as on a single-precision FPU (the plant stays in f64).
-    #[arg(long, value_name = "TYPE", default_value = "f64")]
-    pub precision: wip_sim::precision::Precision,
+    #[command(flatten)]
+    pub sensing: Sensing,
     /// A robot file (robots/*.toml): every run on that robot's parameters, drive and IMU mount.
     #[arg(long, value_name = "FILE")]
     pub robot: Option<PathBuf>,
@@ -103,6 +96,23 @@ pub struct SimulateScenario {
     /// A gains file (written by `wip tune`): its `[velocity]`, `[lqr]`, `[position]` and `[parking]` tables set those controllers' gains in every run.
     #[arg(long, value_name = "FILE")]
     pub gains: Option<PathBuf>,
+}
+
+/// What feeds the controllers of every run or trial: the sensors, the
+/// estimator on them, and the float type they compute in. `wip simulate`,
+/// `wip robustness` and `wip tune` take it alike (a study and a tuning seed
+/// each trial's sensor noise).
+#[derive(Args, Clone, Debug)]
+pub struct Sensing {
+    /// A TOML file whose `[sensors]` table describes the IMU and the encoders (default: an MPU-6050 0.3 m above the axle, 1024 counts per revolution); it needs an estimator that reads them.
+    #[arg(long, value_name = "FILE")]
+    pub sensors: Option<PathBuf>,
+    /// What feeds the controller: the true state plus noise (truth), or an estimator on the sensors (tune with the one the robot runs).
+    #[arg(long, value_name = "NAME", value_enum, default_value_t = Estimator::Truth)]
+    pub estimator: Estimator,
+    /// The float type the controllers and the estimator compute in: f64, or f32 as on a single-precision FPU (the plant stays in f64).
+    #[arg(long, value_name = "TYPE", default_value = "f64")]
+    pub precision: wip_sim::precision::Precision,
 }
 
 /// The estimators `--estimator` accepts.
@@ -170,15 +180,8 @@ pub struct Robustness {
     /// A TOML file whose `[safety]`, `[imperfections]` and `[robustness]` tables apply to every trial.
     #[arg(long, value_name = "FILE")]
     pub imperfections: Option<PathBuf>,
-    /// A TOML file whose `[sensors]` table describes the IMU and the encoders of every trial.
-    #[arg(long, value_name = "FILE")]
-    pub sensors: Option<PathBuf>,
-    /// What feeds the controller in every trial (the sensors' noise is seeded per trial).
-    #[arg(long, value_name = "NAME", value_enum, default_value_t = Estimator::Truth)]
-    pub estimator: Estimator,
-    /// The float type the controllers and the estimator compute in, in every trial: f64, or f32 as on a single-precision FPU (the plant stays in f64).
-    #[arg(long, value_name = "TYPE", default_value = "f64")]
-    pub precision: wip_sim::precision::Precision,
+    #[command(flatten)]
+    pub sensing: Sensing,
     /// A robot file (robots/*.toml): every trial on that robot's parameters, drive and IMU mount.
     #[arg(long, value_name = "FILE")]
     pub robot: Option<PathBuf>,
@@ -248,15 +251,8 @@ pub struct Tune {
     /// With --robot: design the controllers with J_r = 0 while the plant keeps the robot's rotor.
     #[arg(long, requires = "robot")]
     pub ignore_rotor: bool,
-    /// A TOML file whose `[sensors]` table describes the IMU and the encoders of every trial (needs an estimator that reads them).
-    #[arg(long, value_name = "FILE")]
-    pub sensors: Option<PathBuf>,
-    /// What feeds the controller in every trial of the search: tune with the estimator the robot runs (the report judges the gains with each).
-    #[arg(long, value_name = "NAME", value_enum, default_value_t = Estimator::Truth)]
-    pub estimator: Estimator,
-    /// The float type the controllers and the estimator compute in, in every trial: f64, or f32 as on a single-precision FPU.
-    #[arg(long, value_name = "TYPE", default_value = "f64")]
-    pub precision: wip_sim::precision::Precision,
+    #[command(flatten)]
+    pub sensing: Sensing,
     /// What is minimized, subject to every setup's lower Wilson bound >= 0.95.
     #[arg(long, value_name = "NAME", value_enum, default_value_t = TuneObjective::Effort)]
     pub objective: TuneObjective,

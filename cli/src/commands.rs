@@ -152,8 +152,8 @@ pub fn simulate(arguments: &SimulateScenario) -> Result<Ran, String> {
     }
     set_sensing(
         &mut scenario,
-        arguments.sensors.as_deref(),
-        arguments.estimator,
+        arguments.sensing.sensors.as_deref(),
+        arguments.sensing.estimator,
     )?;
     set_robot(
         &mut scenario,
@@ -161,7 +161,7 @@ pub fn simulate(arguments: &SimulateScenario) -> Result<Ran, String> {
         arguments.ignore_rotor,
     )?;
     set_gains(&mut scenario, arguments.gains.as_deref())?;
-    scenario.set_precision(arguments.precision);
+    scenario.set_precision(arguments.sensing.precision);
     if let Some(rate) = arguments.output_rate {
         scenario.set_output_rate(rate).map_err(|e| e.to_string())?;
     }
@@ -258,8 +258,8 @@ pub fn study(arguments: &Robustness) -> Result<(), String> {
     let mut scenario = resolve(&arguments.scenario).map_err(|e| e.to_string())?;
     set_sensing(
         &mut scenario,
-        arguments.sensors.as_deref(),
-        arguments.estimator,
+        arguments.sensing.sensors.as_deref(),
+        arguments.sensing.estimator,
     )?;
     let (trials, seed, out) = (arguments.trials, arguments.seed, &arguments.out);
     let shard = arguments.shard.unwrap_or(Shard::ALL);
@@ -277,7 +277,7 @@ pub fn study(arguments: &Robustness) -> Result<(), String> {
         arguments.ignore_rotor,
     )?;
     set_gains(&mut scenario, arguments.gains.as_deref())?;
-    scenario.set_precision(arguments.precision);
+    scenario.set_precision(arguments.sensing.precision);
     let study = Study {
         scenario,
         trials,
@@ -523,8 +523,8 @@ fn tuning_of(arguments: &Tune) -> Result<(wip_cli::tune::Tuning, usize, String),
     scenario.runs.retain(|r| r.controller.kind() == kind);
     set_sensing(
         &mut scenario,
-        arguments.sensors.as_deref(),
-        arguments.estimator,
+        arguments.sensing.sensors.as_deref(),
+        arguments.sensing.estimator,
     )?;
     if let Some(path) = &arguments.robot {
         // The robot's IMU mount, not the sensors file's default one.
@@ -533,7 +533,7 @@ fn tuning_of(arguments: &Tune) -> Result<(wip_cli::tune::Tuning, usize, String),
             run.simulation.sensors.mount = robot.imu;
         }
     }
-    scenario.set_precision(arguments.precision);
+    scenario.set_precision(arguments.sensing.precision);
     let knobs = match &arguments.bounds {
         Some(path) => knobs_from_file(path, &scenario, kind).map_err(|e| e.to_string())?,
         None => default_knobs(&scenario, kind),
@@ -688,7 +688,7 @@ pub fn tune(arguments: &Tune) -> Result<Ran, String> {
         knobs: tuning.knobs.clone(),
         tuned: tuned.best.clone(),
         estimator: tuning.estimator().name().to_string(),
-        precision: arguments.precision.to_string(),
+        precision: arguments.sensing.precision.to_string(),
         feasible: tuned.feasible,
         improvement: improvement(default_estimate.metric, tuned_estimate.metric),
         default_estimate,

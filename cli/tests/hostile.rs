@@ -653,6 +653,20 @@ fn cases() -> Vec<Case> {
     cases
 }
 
+/// Whether `out` holds exactly the files `expected`.
+fn wrote_exactly(out: &Path, expected: &[&str], shown: &str) -> Result<(), String> {
+    let mut expected: Vec<String> = expected.iter().map(|s| s.to_string()).collect();
+    expected.sort();
+    if files(out) == expected {
+        Ok(())
+    } else {
+        Err(format!(
+            "wrote {:?}, expected {expected:?}: {shown}",
+            files(out)
+        ))
+    }
+}
+
 fn run_case(case: &Case) -> Result<(), String> {
     let dir = scratch("hostile");
     let file = dir.join("scenario.toml");
@@ -688,14 +702,7 @@ fn run_case(case: &Case) -> Result<(), String> {
             if code != 0 {
                 return Err(format!("expected exit 0: {shown}"));
             }
-            let mut expected: Vec<String> = expected.iter().map(|s| s.to_string()).collect();
-            expected.sort();
-            if files(&out) != expected {
-                return Err(format!(
-                    "wrote {:?}, expected {expected:?}: {shown}",
-                    files(&out)
-                ));
-            }
+            wrote_exactly(&out, expected, &shown)?;
         }
         Outcome::Failed(expected, needles) => {
             if code != 3 {
@@ -706,14 +713,7 @@ fn run_case(case: &Case) -> Result<(), String> {
                     return Err(format!("`{needle}` not named: {shown}"));
                 }
             }
-            let mut expected: Vec<String> = expected.iter().map(|s| s.to_string()).collect();
-            expected.sort();
-            if files(&out) != expected {
-                return Err(format!(
-                    "wrote {:?}, expected {expected:?}: {shown}",
-                    files(&out)
-                ));
-            }
+            wrote_exactly(&out, expected, &shown)?;
         }
         Outcome::Refused(needles) => {
             if code != 2 {
@@ -909,28 +909,14 @@ fn sensor_cases() -> Vec<Case> {
 #[test]
 fn every_hostile_sensors_file_or_estimator_flag_is_refused_naming_it() {
     let cases = sensor_cases();
-    let failures: Vec<String> = cases.iter().filter_map(|c| run_case(c).err()).collect();
-    assert!(
-        failures.is_empty(),
-        "{} of {} cases failed:\n{}",
-        failures.len(),
-        cases.len(),
-        failures.join("\n")
-    );
+    assert_all_hold(&cases);
 }
 
 #[test]
 fn every_hostile_input_is_refused_naming_it_or_written_whole() {
     let cases = cases();
     assert!(cases.len() >= 100, "only {} cases", cases.len());
-    let failures: Vec<String> = cases.iter().filter_map(|c| run_case(c).err()).collect();
-    assert!(
-        failures.is_empty(),
-        "{} of {} cases failed:\n{}",
-        failures.len(),
-        cases.len(),
-        failures.join("\n")
-    );
+    assert_all_hold(&cases);
 }
 
 /// The paper's robot file with `from` replaced by `to` (the case fails if
@@ -951,6 +937,25 @@ fn edited_robot(name: &str, from: &str, to: &str) -> String {
 
 fn arguments(list: &[&str]) -> Vec<String> {
     list.iter().map(|s| s.to_string()).collect()
+}
+
+/// `wip simulate fig4` with the EKF on the sensors file `text`.
+fn on_sensors(name: &str, text: &str, outcome: Outcome) -> Case {
+    Case {
+        name: name.to_string(),
+        file: Some(text.to_string()),
+        arguments: arguments(&[
+            "simulate",
+            "fig4",
+            "--sensors",
+            "{file}",
+            "--estimator",
+            "ekf",
+            "--out",
+            "{out}",
+        ]),
+        outcome,
+    }
 }
 
 /// The second round: every defect class of the hostile report, each case
@@ -982,37 +987,17 @@ fn second_round_cases() -> Vec<Case> {
             &with(position(), "position", "rho_max", "1e-300"),
             refused(&["position.rho_max", "rho(0) = 1 m"]),
         ),
-        Case {
-            name: "A: an IMU at 1e-300 Hz".to_string(),
-            file: Some("[sensors.imu]\nrate = 1e-300\n".to_string()),
-            arguments: arguments(&[
-                "simulate",
-                "fig4",
-                "--sensors",
-                "{file}",
-                "--estimator",
-                "ekf",
-                "--out",
-                "{out}",
-            ]),
-            outcome: refused(&["sensors.imu.rate", "1e-300", "20 Hz"]),
-        },
+        on_sensors(
+            "A: an IMU at 1e-300 Hz",
+            "[sensors.imu]\nrate = 1e-300\n",
+            refused(&["sensors.imu.rate", "1e-300", "20 Hz"]),
+        ),
         // E: malformed input.
-        Case {
-            name: "E: a bias of four elements".to_string(),
-            file: Some("[sensors.gyro]\nbias = [0.5, 0.5, 0.5, 5.0]\n".to_string()),
-            arguments: arguments(&[
-                "simulate",
-                "fig4",
-                "--sensors",
-                "{file}",
-                "--estimator",
-                "ekf",
-                "--out",
-                "{out}",
-            ]),
-            outcome: refused(&["sensors.gyro.bias", "exactly 3", "found 4"]),
-        },
+        on_sensors(
+            "E: a bias of four elements",
+            "[sensors.gyro]\nbias = [0.5, 0.5, 0.5, 5.0]\n",
+            refused(&["sensors.gyro.bias", "exactly 3", "found 4"]),
+        ),
         Case {
             name: "E: a bound of three elements".to_string(),
             file: Some("[bounds]\nk_a = [1, 2, 3]\n".to_string()),
@@ -1175,14 +1160,7 @@ fn second_round_cases() -> Vec<Case> {
 #[test]
 fn every_defect_class_of_the_second_round_is_refused_or_fails_whole() {
     let cases = second_round_cases();
-    let failures: Vec<String> = cases.iter().filter_map(|c| run_case(c).err()).collect();
-    assert!(
-        failures.is_empty(),
-        "{} of {} cases failed:\n{}",
-        failures.len(),
-        cases.len(),
-        failures.join("\n")
-    );
+    assert_all_hold(&cases);
 }
 
 /// Runs `wip` and returns (exit code, stderr); the arguments' `{out}` is
@@ -1396,5 +1374,17 @@ fn a_robot_whose_values_look_wrong_for_its_size_is_warned_about() {
     assert!(
         stderr.contains("warning:") && stderr.contains("IMU"),
         "exit {code}: {stderr}"
+    );
+}
+
+/// Runs every case; fails listing each that did not end as it must.
+fn assert_all_hold(cases: &[Case]) {
+    let failures: Vec<String> = cases.iter().filter_map(|c| run_case(c).err()).collect();
+    assert!(
+        failures.is_empty(),
+        "{} of {} cases failed:\n{}",
+        failures.len(),
+        cases.len(),
+        failures.join("\n")
     );
 }

@@ -54,15 +54,7 @@ pub struct ShardManifest {
     pub digest: String,
 }
 
-/// The SHA-256 of `bytes`, in lowercase hexadecimal.
-#[must_use]
-pub fn digest(bytes: &[u8]) -> String {
-    use sha2::{Digest, Sha256};
-    Sha256::digest(bytes)
-        .iter()
-        .map(|byte| format!("{byte:02x}"))
-        .collect()
-}
+pub use wip_sim::configuration::digest;
 
 /// Writes one shard's files into `dir`, atomically: its rows and its manifest.
 pub fn write_shard(
