@@ -658,3 +658,43 @@ fn the_ekf_holds_when_the_gyro_gets_better_in_f64_and_f32() {
         }
     }
 }
+
+#[test]
+fn a_drawn_plant_that_is_no_valid_robot_is_drawn_again_not_counted_as_a_failure() {
+    // I_xz at 99 % of √(I_xx I_zz): at ±20 % about half the draws break
+    // I_xz² < I_xx I_zz, a plant no rigid body has.
+    let mut scenario = built_in("fig7").unwrap();
+    for run in &mut scenario.runs {
+        let p = &mut run.simulation.params;
+        p.i_xz = 0.99 * (p.i_xx * p.i_zz).sqrt();
+    }
+    let study = Study {
+        scenario,
+        trials: 12,
+        seed: 3,
+        levels: vec![20.0],
+        overlay: Overlay::default(),
+        initial_spread: [0.0; 7],
+    };
+    let mut redrawn = 0;
+    for trial in 0..study.trials {
+        let id = wip_cli::robustness::TrialId {
+            setup: 0,
+            level: 0,
+            trial,
+        };
+        let (run, _, redraws) = study.trial_run_redrawn(id);
+        assert!(
+            run.simulation.plant().is_ok(),
+            "trial {trial}: an invalid plant ran"
+        );
+        redrawn += redraws;
+        let row = study.run_trial(id);
+        assert!(!row.reason.contains("invalid trial"), "{}", row.reason);
+        assert_eq!(row.metrics[9], f64::from(redraws));
+    }
+    assert!(
+        redrawn > 0,
+        "no draw was invalid: the test would not see a redraw"
+    );
+}
