@@ -340,3 +340,44 @@ fn the_default_a_tuning_reports_is_the_controllers_own_even_outside_the_bounds()
     assert!((default - 828.0).abs() < 1.0, "{default}");
     assert_eq!(report["by_estimator"].as_array().unwrap().len(), 3);
 }
+
+#[test]
+fn the_shipped_lqr_gains_hold_fig3_with_the_ekf_in_the_loop() {
+    // Tuned with the EKF and the default sensors in the loop: on trials of a
+    // seed the tuning never saw, with the realistic imperfections, they hold
+    // both set-ups. (The LQR weights tuned on the true state held c_z = 3R
+    // in about a third of such trials.)
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let gains = root.join("scenarios/tuned/lqr-fig3-realistic.toml");
+    let imperfections = root.join("scenarios/realistic.toml");
+    let (code, stderr, out) = run(&[
+        "robustness",
+        "fig3",
+        "--levels",
+        "0",
+        "--trials",
+        "20",
+        "--seed",
+        "77",
+        "--imperfections",
+        imperfections.to_str().unwrap(),
+        "--estimator",
+        "ekf",
+        "--gains",
+        gains.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("robustness.json")).unwrap())
+            .unwrap();
+    let lqr: Vec<&serde_json::Value> = report["cells"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| c["controller"] == "lqr")
+        .collect();
+    assert_eq!(lqr.len(), 2);
+    for cell in lqr {
+        assert_eq!(cell["successes"], cell["trials"], "{cell}");
+    }
+}
