@@ -506,33 +506,21 @@ fn tuning_of(arguments: &Tune) -> Result<(wip_cli::tune::Tuning, usize, String),
             accepted.join(", ")
         ));
     }
-    let fewest = wip_cli::tune::fewest_trials();
-    if arguments.trials < fewest {
-        return Err(format!(
-            "invalid value `--trials {}`: accepted values are at least {fewest}, the fewest trials whose lower Wilson bound can reach {} (all successes)",
-            arguments.trials,
-            wip_cli::tune::REQUIRED_LOWER_BOUND
-        ));
-    }
+    // `--trials` is at least the fewest that can be feasible: clap's parser
+    // refuses fewer (`arguments::FEWEST_TUNING_TRIALS`).
     let mut scenario = with_baselines(resolve(&arguments.scenario).map_err(|e| e.to_string())?);
+    // The sensors first: the robot's IMU mount replaces the sensors file's.
+    set_sensing(
+        &mut scenario,
+        arguments.sensing.sensors.as_deref(),
+        arguments.sensing.estimator,
+    )?;
     set_robot(
         &mut scenario,
         arguments.robot.as_deref(),
         arguments.ignore_rotor,
     )?;
     scenario.runs.retain(|r| r.controller.kind() == kind);
-    set_sensing(
-        &mut scenario,
-        arguments.sensing.sensors.as_deref(),
-        arguments.sensing.estimator,
-    )?;
-    if let Some(path) = &arguments.robot {
-        // The robot's IMU mount, not the sensors file's default one.
-        let robot = wip_sim::robot::robot_from_file(path).map_err(|e| e.to_string())?;
-        for run in &mut scenario.runs {
-            run.simulation.sensors.mount = robot.imu;
-        }
-    }
     scenario.set_precision(arguments.sensing.precision);
     let knobs = match &arguments.bounds {
         Some(path) => knobs_from_file(path, &scenario, kind).map_err(|e| e.to_string())?,
@@ -753,11 +741,11 @@ fn tuning_comment(arguments: &Tune, report: &wip_cli::tune::Report, evaluations:
         text.push_str(&format!(
             "\n  {}: default {} ({}/{} held, lower bound {:.3}), tuned {} ({}/{} held, lower bound {:.3})",
             judgement.estimator,
-            significant(judgement.default_estimate.metric),
+            metric_text(judgement.default_estimate.metric),
             judgement.default_estimate.successes(),
             judgement.default_estimate.trials(),
             judgement.default_estimate.lower_bound(),
-            significant(judgement.tuned_estimate.metric),
+            metric_text(judgement.tuned_estimate.metric),
             judgement.tuned_estimate.successes(),
             judgement.tuned_estimate.trials(),
             judgement.tuned_estimate.lower_bound(),
@@ -768,7 +756,7 @@ fn tuning_comment(arguments: &Tune, report: &wip_cli::tune::Report, evaluations:
 
 /// A metric with six significant digits; "none" for a metric that is not
 /// finite (a failed trial's).
-fn significant(value: f64) -> String {
+fn metric_text(value: f64) -> String {
     if value.is_finite() {
         wip_cli::output::significant(value, 6)
     } else {
@@ -792,12 +780,12 @@ fn report_tuning(
         arguments.scenario,
         evaluations.saturating_sub(1),
         report.estimator,
-        significant(report.default_estimate.metric),
+        metric_text(report.default_estimate.metric),
         report.default_estimate.successes(),
         report.default_estimate.trials(),
         report.default_estimate.lower_bound(),
         if report.feasible { "tuned" } else { "the closest infeasible candidate" },
-        significant(report.tuned_estimate.metric),
+        metric_text(report.tuned_estimate.metric),
         report.tuned_estimate.successes(),
         report.tuned_estimate.trials(),
         report.tuned_estimate.lower_bound(),

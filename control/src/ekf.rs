@@ -385,7 +385,7 @@ impl<T: Real, M: Dynamics<T>> Ekf<M, T> {
         // the rank-two update's rounding (ε of P's entries) cannot make it
         // indefinite, in f32 as in f64.
         let floor = predicted * T::constant(ARITHMETIC_TRUST * T::EPSILON);
-        let variance = if variance > floor { variance } else { floor };
+        let variance = variance.max(floor);
         let s = predicted + variance;
         if !(s.is_finite() && s > T::constant(0.0)) {
             return Err(EstimateError::SingularInnovation {

@@ -102,11 +102,12 @@ impl Simulation {
                     None => (Torques::zeros(), 0.0, false),
                 };
             let motor = plant.drive_input(&command, &state);
+            let torques = plant.motor_torques(&state, &motor);
             keep(
                 Sample {
                     time,
                     state,
-                    torques: plant.motor_torques(&state, &motor),
+                    torques,
                     pitch_reference,
                     saturated,
                     estimate,
@@ -137,7 +138,8 @@ impl Simulation {
                     reason: "the body fell: |α| reached π/2".to_string(),
                 });
             }
-            if let Some(reason) = plausibility.check(&state, &plant.motor_torques(&state, &motor)) {
+            // The new state's speed and the torques applied over the step.
+            if let Some(reason) = plausibility.check(&state, &torques) {
                 return Err(SimulationError::Diverged {
                     time: time + period,
                     state,

@@ -77,15 +77,6 @@ pub fn torque_scale(study: &Study) -> f64 {
     }
 }
 
-/// A torque of Table I's effects on a robot of torque scale `scale`.
-fn scaled_torque(torque: f64, scale: f64) -> f64 {
-    if scale == 1.0 {
-        torque
-    } else {
-        torque * scale
-    }
-}
-
 /// A torque as an effect's name shows it.
 fn torque_name(torque: f64) -> String {
     format!("{} N m", crate::output::significant(torque, 3))
@@ -115,10 +106,10 @@ pub fn effects_scaled(scale: f64) -> Result<Vec<Effect>, StudyError> {
             "the embedded realistic overlay lacks [safety] or [imperfections]",
         ));
     };
-    safety.torque_limit = scaled_torque(safety.torque_limit, scale);
-    all.motor_torque_limit = scaled_torque(all.motor_torque_limit, scale);
-    all.friction.viscous = scaled_torque(all.friction.viscous, scale);
-    all.friction.coulomb = scaled_torque(all.friction.coulomb, scale);
+    safety.torque_limit *= scale;
+    all.motor_torque_limit *= scale;
+    all.friction.viscous *= scale;
+    all.friction.coulomb *= scale;
     let realistic = Overlay {
         safety: Some(safety),
         imperfections: Some(all),
@@ -141,7 +132,8 @@ pub fn effects_scaled(scale: f64) -> Result<Vec<Effect>, StudyError> {
         level: 0.0,
     }];
     for limit in [80.0, 40.0, 20.0] {
-        let limit = scaled_torque(limit, scale);
+        // Exact at scale 1 (Table I): x · 1 = x.
+        let limit = limit * scale;
         list.push(Effect {
             name: torque_name(limit),
             description: format!(

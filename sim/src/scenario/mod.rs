@@ -423,7 +423,7 @@ impl Scenario {
                         .iter()
                         .any(|r| r.simulation.params.fields()[*i].1 != first[*i].1)
                 })
-                .map(|(_, (name, value))| format!("{name} = {}", robot_value(*value)))
+                .map(|(_, (name, value))| format!("{name} = {}", significant(*value, 4)))
                 .collect();
             let name = common_prefix(group.iter().map(|r| r.name.as_str()));
             let label = common_prefix(group.iter().map(|r| r.label.as_str()));
@@ -537,11 +537,6 @@ pub struct Overlay {
     /// `[robustness] initial_spread`: half-widths of a uniform spread of the
     /// initial state, per state (zero where not given).
     pub initial_spread: [f64; 7],
-}
-
-/// A robot's parameter as a label shows it: four significant digits.
-fn robot_value(value: f64) -> String {
-    crate::number::significant(value, 4)
 }
 
 /// The longest common prefix of `texts`, cut at a character boundary.
