@@ -42,6 +42,7 @@ pub mod model;
 pub mod motors;
 pub mod printed;
 pub mod proofs;
+pub mod regressor;
 pub mod sensors;
 pub mod variables;
 

@@ -327,6 +327,27 @@ variables! {
     TORQUE_CONSTANT = "torque_constant";
     /// A motor's back-EMF constant k_e (V s/rad), at the rotor.
     BACK_EMF_CONSTANT = "back_emf_constant";
+    /// The body's first moment about O along x, h_x = M_b c_x (kg m): a
+    /// parameter of the regressor, in which the equations are linear.
+    FIRST_MOMENT_X = "h_x";
+    /// The body's first moment about O along z, h_z = M_b c_z (kg m).
+    FIRST_MOMENT_Z = "h_z";
+    /// The body's moment of inertia about O's x axis, I_xx + M_b c_z² (kg m²).
+    AXLE_INERTIA_XX = "I_xx_O";
+    /// The body's moment of inertia about the axle, I_yy + M_b (c_x² + c_z²) (kg m²).
+    AXLE_INERTIA_YY = "I_yy_O";
+    /// The body's moment of inertia about O's z axis, I_zz + M_b c_x² (kg m²).
+    AXLE_INERTIA_ZZ = "I_zz_O";
+    /// The body's product of inertia about O, I_xz + M_b c_x c_z (kg m²).
+    AXLE_INERTIA_XZ = "I_xz_O";
+    /// The axle's viscous friction c_v (N m s/rad) at each wheel.
+    VISCOUS_FRICTION = "c_v";
+    /// The axle's Coulomb friction c_c (N m) at each wheel.
+    COULOMB_FRICTION = "c_c";
+    /// The right axle's Coulomb friction direction, a smooth sign of its relative rate.
+    FRICTION_SIGN_R = "s_r";
+    /// The left axle's Coulomb friction direction.
+    FRICTION_SIGN_L = "s_l";
     }
     audit {
     /// The parking law's gain k_ρ.

@@ -19,6 +19,8 @@
 //!   give the reading of an IMU on the body and its exact Jacobians.
 //! - [`kernels`]: the optimized kernels behind them, taking sines and
 //!   cosines, each in three forms (`name`, `name_precompute`, `name_with`).
+//! - [`regressor`]: the regressor Y(x, ν̇) with Y π = Sᵀ E τ, its standard
+//!   parameters and its exact null space, for identification.
 //! - [`real`]: every function and type is generic over [`Real`], f64 (the
 //!   default: `Params`, `State`, `Model` mean the f64 forms) or f32, for a
 //!   microcontroller whose FPU is single precision only.
@@ -38,6 +40,7 @@ mod gen;
 pub mod general;
 pub mod motor;
 pub mod real;
+pub mod regressor;
 mod runtime;
 pub mod sensors;
 

@@ -12,6 +12,7 @@
 //! - [`controllers`]: (50)–(79): the lower-level laws, the Lyapunov algebra of
 //!   the velocity controller, the polar kinematics and Propositions 1 and 2.
 //! - [`general`]: the Section III–IV checks on the general model (c_x, I_xz).
+//! - [`regressor`]: the regressor of the reduced equations and its base parameters.
 //! - [`sensors`]: the IMU's and the encoders' measurement model (`sensors.*`).
 //! - [`prerequisites`]: the exact checks `cargo xtask regenerate` runs first.
 //! - [`report`]: `verification.json` and `VERIFICATION.md`.
@@ -24,6 +25,7 @@ pub mod motors;
 pub mod paper;
 pub mod parking;
 pub mod prerequisites;
+pub mod regressor;
 pub mod report;
 pub mod robot;
 pub mod section2;
@@ -47,6 +49,8 @@ pub struct Verification {
     pub lie: LieSummary,
     /// The linearizations and their controllability.
     pub linearization: linearization::LinearizationSummary,
+    /// The regressor's base parameters and identifiability, as the report's section.
+    pub regressor: String,
 }
 
 impl Verification {
@@ -88,6 +92,7 @@ pub fn verify_model(model: &DerivedModel, feedback: &Feedback) -> Result<Verific
         checks,
         lie,
         linearization,
+        regressor: String::new(),
     })
 }
 
@@ -101,6 +106,9 @@ pub fn verify_models(
     let mut verification = verify_model(paper, feedback)?;
     verification.checks.extend(general::checks(general)?);
     verification.checks.extend(motors::checks(general)?);
+    let (checks, text) = regressor::checks(paper, general)?;
+    verification.checks.extend(checks);
+    verification.regressor = text;
     Ok(verification)
 }
 

@@ -76,6 +76,7 @@ pub fn to_markdown(v: &Verification) -> String {
     push_summary_and_errata(&mut out, v);
     push_lie_and_linearization(&mut out, v);
     push_general_model(&mut out, v);
+    out.push_str(&v.regressor);
     push_all_checks(&mut out, v);
     out
 }

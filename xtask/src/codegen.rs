@@ -17,6 +17,7 @@ use wip_derive::description::{paper_parameters, Parameter, PARAMETERS};
 use wip_derive::feedback::{derive_feedback, Feedback};
 use wip_derive::lie::jacobian;
 use wip_derive::motors::{derive_motors, MotorModel};
+use wip_derive::regressor::{derive_regressor, reduce, Regressor};
 use wip_derive::sensors::{derive_sensors, SensorModel};
 use wip_derive::variables::REDUCED_ACCELERATIONS;
 use wip_derive::variables::{
@@ -81,6 +82,9 @@ struct Sources<'a> {
     /// accelerometer's specific force.
     imu_reading: Vec<Expr>,
     motors: MotorModel,
+    /// The general model's regressor and its null space with nothing known
+    /// (one row per dependent column); the paper model's is not emitted.
+    regressor: Option<(Regressor, Matrix)>,
 }
 
 impl<'a> Sources<'a> {
@@ -105,8 +109,31 @@ impl<'a> Sources<'a> {
                 .cloned()
                 .collect(),
             motors: derive_motors(model).map_err(|e| format!("deriving the motors: {e}"))?,
+            regressor: match variant {
+                Variant::Paper => None,
+                Variant::General => Some(regressor_and_null_space(model)?),
+            },
         })
     }
+}
+
+/// The regressor and the rows n of its exact null space (Y n = 0), one per
+/// dependent column d: n = e_d − Σ β_b e_b, from the reduction with nothing known.
+fn regressor_and_null_space(model: &DerivedModel) -> Result<(Regressor, Matrix), String> {
+    let regressor = derive_regressor(model).map_err(|e| format!("deriving the regressor: {e}"))?;
+    let reduction = reduce(&regressor, &[]).map_err(|e| format!("reducing the regressor: {e}"))?;
+    let columns = regressor.parameters.len();
+    let index = |p: Var| regressor.parameters.iter().position(|q| *q == p);
+    let mut null_space = Matrix::zeros(reduction.dependencies.len(), columns);
+    for (row, (dependent, coefficients)) in reduction.dependencies.iter().enumerate() {
+        let d = index(*dependent).ok_or("a dependent column is not a column")?;
+        null_space.set(row, d, Expr::one());
+        for (base, beta) in reduction.base.iter().zip(coefficients) {
+            let b = index(base.pivot).ok_or("a base column is not a column")?;
+            null_space.set(row, b, -beta);
+        }
+    }
+    Ok((regressor, null_space))
 }
 
 /// Fails unless Sᵀ M S and Sᵀ E depend on α alone, which the Jacobians'
@@ -227,6 +254,15 @@ fn kernel_outputs(kernel: Kernel, sources: &Sources) -> Result<Option<Vec<Expr>>
         // that deliver given torques, at the state's rates.
         Kernel::MotorTorques => Some(entries(&sources.motors.torques_from_voltages)),
         Kernel::MotorVoltages => Some(entries(&sources.motors.voltages_from_torques)),
+        Kernel::Regressor => sources.regressor.as_ref().map(|(regressor, _)| {
+            let mut outputs = entries(&regressor.columns);
+            outputs.extend(entries(&regressor.input));
+            outputs
+        }),
+        Kernel::RegressorNullSpace => sources
+            .regressor
+            .as_ref()
+            .map(|(_, null_space)| entries(null_space)),
     })
 }
 

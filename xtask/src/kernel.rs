@@ -7,6 +7,7 @@
 use proc_macro2::TokenStream;
 use quote::quote;
 use wip_derive::model::Variant;
+use wip_derive::regressor::REGRESSOR_ARGUMENTS;
 use wip_derive::variables::{
     Argument, Var, ALPHA, ALPHA_DDOT, ALPHA_DOT, BACK_EMF_CONSTANT, COS_ALPHA, COS_THETA, D_X, D_Z,
     RESISTANCE, SIN_ALPHA, SIN_THETA, STATE, TAU_L, TAU_R, THETA, THETA_DDOT, THETA_DOT,
@@ -72,6 +73,10 @@ kernels! {
     MotorTorques,
     /// The motors' voltages that deliver torques at the wheels.
     MotorVoltages,
+    /// The regressor Y(x, ν̇) of the reduced equations and Sᵀ E.
+    Regressor,
+    /// The exact null space of the regressor's columns.
+    RegressorNullSpace,
 }
 
 /// The motors' constants, as the `Motor` argument binds them.
@@ -124,6 +129,8 @@ impl Kernel {
             Kernel::ImuDerivatives => "imu_derivatives",
             Kernel::MotorTorques => "motor_torques",
             Kernel::MotorVoltages => "motor_voltages",
+            Kernel::Regressor => "regressor",
+            Kernel::RegressorNullSpace => "regressor_null_space",
         }
     }
 
@@ -149,6 +156,8 @@ impl Kernel {
             Kernel::ImuTerms => "The reading of an IMU fixed to the body at (d_x, 0, d_z) in the body frame B, from the state and the reduced accelerations ν̇ = (α̈, v̇, θ̈): `[ω_x, ω_y, ω_z, f_x, f_y, f_z]`, the gyro's angular velocity (rad/s) and the accelerometer's specific force (m/s²) in B, derived by `wip_derive::sensors`.",
             Kernel::ImuDerivatives => "The exact partial derivatives of `imu_terms`' six outputs: by (α, α̇, v, θ̇) (6×4, row by row), then by ν̇ = (α̈, v̇, θ̈) (6×3, row by row).",
             Kernel::MotorTorques => "`[τ_r, τ_l]`, the torques at the wheels from the motors' voltages: τ = N k_t (V − k_e N (φ̇ − α̇))/R_m, derived by `wip_derive::motors` (inductance neglected).",
+            Kernel::Regressor => "The regressor of the reduced equations (11) with the axle friction, derived by `wip_derive::regressor`: Y (3×13, row by row; rows pitch, speed, yaw; columns the standard parameters h_z, I_yy_O, I_zz_O, I_xx_O, h_x, I_xz_O, M_b, M_w, I_wa, I_wd, J_r, c_v, c_c), then Sᵀ E (3×2, row by row), with Y π = Sᵀ E τ exactly. `s_r`, `s_l` are the Coulomb friction's smooth signs of the wheels' relative rates.",
+            Kernel::RegressorNullSpace => "The exact null space of the regressor's columns with nothing known, one row of 13 per dependent column (M_w, I_wa, I_wd): Y n = 0 for every row n, proven by `wip_derive::regressor::reduce`.",
             Kernel::MotorVoltages => "`[V_r, V_l]`, the motors' voltages that deliver the torques τ at the wheels at the current rates: V = R_m τ/(N k_t) + k_e N (φ̇ − α̇), derived by `wip_derive::motors`.",
         }
     }
@@ -173,6 +182,8 @@ impl Kernel {
             Kernel::VFromW => &[SIN_ALPHA, COS_ALPHA, ALPHA_DOT, V, THETA_DOT, W_1, W_2],
             Kernel::TorquesFromV => &[SIN_ALPHA, COS_ALPHA, V_1, V_2],
             Kernel::ImuTerms | Kernel::ImuDerivatives => IMU_ARGUMENTS,
+            Kernel::Regressor => &REGRESSOR_ARGUMENTS,
+            Kernel::RegressorNullSpace => &[],
             Kernel::MotorTorques => &[
                 SIN_ALPHA,
                 COS_ALPHA,

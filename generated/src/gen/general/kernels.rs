@@ -1593,3 +1593,286 @@ pub fn motor_voltages_with<T: Real>(
     let t19 = t12 * t18;
     [t13, t19]
 }
+/// The regressor of the reduced equations (11) with the axle friction, derived by `wip_derive::regressor`: Y (3×13, row by row; rows pitch, speed, yaw; columns the standard parameters h_z, I_yy_O, I_zz_O, I_xx_O, h_x, I_xz_O, M_b, M_w, I_wa, I_wd, J_r, c_v, c_c), then Sᵀ E (3×2, row by row), with Y π = Sᵀ E τ exactly. `s_r`, `s_l` are the Coulomb friction's smooth signs of the wheels' relative rates.
+///
+/// Operations from the parameters: 20 additions, 72 multiplications, 2 divisions, 6 negations (100 in all). With the 15 parameter-only values of [`regressor_precompute`] precomputed: 17 additions, 56 multiplications, 0 divisions, 4 negations (77 in all) per call.
+#[inline]
+#[must_use]
+pub fn regressor<T: Real>(
+    p: &Params<T>,
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    alpha_ddot: T,
+    v_dot: T,
+    theta_ddot: T,
+    s_r: T,
+    s_l: T,
+) -> [T; 45] {
+    regressor_with(
+        &regressor_precompute(p),
+        sin_alpha,
+        cos_alpha,
+        alpha_dot,
+        v,
+        theta_dot,
+        alpha_ddot,
+        v_dot,
+        theta_ddot,
+        s_r,
+        s_l,
+    )
+}
+/// The parameter-only values of [`regressor`], for [`regressor_with`]: 3 additions, 16 multiplications, 2 divisions, 2 negations (23 in all).
+#[inline]
+#[must_use]
+pub fn regressor_precompute<T: Real>(p: &Params<T>) -> [T; 15] {
+    let r = p.r;
+    let b = p.b;
+    let g = p.g;
+    let gear_ratio = p.gear_ratio;
+    let p0 = -g;
+    let p1 = gear_ratio * T::constant(-2.0);
+    let p2 = T::constant(2.0) + p1;
+    let p3 = gear_ratio * p2;
+    let p4 = gear_ratio * T::constant(2.0);
+    let p5 = T::constant(-4.0) + p4;
+    let p6 = gear_ratio * p5;
+    let p7 = T::constant(2.0) + p6;
+    let p8 = r * p7;
+    let p9 = r * T::constant(2.0);
+    let p10 = r * r;
+    let p11 = gear_ratio * gear_ratio;
+    let p12 = T::constant(2.0) * p11;
+    let p13 = r * p3;
+    let p14 = r * T::constant(-2.0);
+    let p15 = b * b;
+    let p16 = T::constant(2.0) * p15;
+    let p17 = p11 * p16;
+    let p18 = -b;
+    let k_0 = p0;
+    let k_1 = p3;
+    let k_2 = p8;
+    let k_3 = r;
+    let k_4 = p9;
+    let k_5 = p10;
+    let k_6 = p12;
+    let k_7 = p13;
+    let k_8 = p14;
+    let k_9 = p16;
+    let k_10 = p17;
+    let k_11 = p18;
+    let k_12 = b;
+    let t14 = T::one() / k_3;
+    let t35 = T::one() / k_5;
+    let t75 = k_12 * t14;
+    let t76 = k_11 * t14;
+    [k_0, k_2, k_1, t14, k_4, t35, k_7, k_6, k_8, k_9, k_10, k_12, k_11, t75, t76]
+}
+/// [`regressor`] from the values of [`regressor_precompute`]: 17 additions, 56 multiplications, 0 divisions, 4 negations (77 in all).
+#[inline]
+#[must_use]
+pub fn regressor_with<T: Real>(
+    c: &[T; 15],
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    alpha_ddot: T,
+    v_dot: T,
+    theta_ddot: T,
+    s_r: T,
+    s_l: T,
+) -> [T; 45] {
+    let t0 = c[0] * sin_alpha;
+    let t1 = cos_alpha * v_dot;
+    let t2 = t0 + t1;
+    let t3 = theta_dot * theta_dot;
+    let t4 = cos_alpha * t3;
+    let t5 = sin_alpha * t4;
+    let t6 = -sin_alpha;
+    let t7 = t4 * t6;
+    let t8 = v_dot * t6;
+    let t9 = c[0] * cos_alpha;
+    let t10 = t8 + t9;
+    let t11 = cos_alpha * cos_alpha;
+    let t12 = T::constant(-2.0) * t3 * t11;
+    let t13 = t3 + t12;
+    let t15 = c[1] * alpha_ddot;
+    let t16 = c[2] * v_dot;
+    let t17 = t15 + t16;
+    let t18 = c[3] * t17;
+    let t19 = c[4] * alpha_dot;
+    let t20 = v * T::constant(-2.0);
+    let t21 = t19 + t20;
+    let t22 = c[3] * t21;
+    let t23 = s_r + s_l;
+    let t24 = -t23;
+    let t25 = alpha_dot * alpha_dot;
+    let t26 = t3 + t25;
+    let t27 = t6 * t26;
+    let t28 = cos_alpha * alpha_ddot;
+    let t29 = t27 + t28;
+    let t30 = sin_alpha * alpha_ddot;
+    let t31 = cos_alpha * t26;
+    let t32 = t30 + t31;
+    let t33 = -t32;
+    let t34 = v_dot * T::constant(2.0);
+    let t36 = t34 * c[5];
+    let t37 = c[6] * alpha_ddot;
+    let t38 = c[7] * v_dot;
+    let t39 = t37 + t38;
+    let t40 = c[5] * t39;
+    let t41 = c[8] * alpha_dot;
+    let t42 = v * T::constant(2.0);
+    let t43 = t41 + t42;
+    let t44 = c[5] * t43;
+    let t45 = c[3] * t23;
+    let t46 = v * theta_dot;
+    let t47 = sin_alpha * t46;
+    let t48 = alpha_dot * theta_dot;
+    let t49 = T::constant(-2.0) * t48;
+    let t50 = sin_alpha * t49;
+    let t51 = cos_alpha * theta_ddot;
+    let t52 = t50 + t51;
+    let t53 = cos_alpha * t52;
+    let t54 = sin_alpha * T::constant(2.0) * t48;
+    let t55 = -t51;
+    let t56 = t54 + t55;
+    let t57 = cos_alpha * t56;
+    let t58 = theta_ddot + t57;
+    let t59 = cos_alpha * t46;
+    let t60 = theta_ddot * T::constant(2.0);
+    let t61 = sin_alpha * t60;
+    let t62 = cos_alpha * T::constant(4.0) * t48;
+    let t63 = t61 + t62;
+    let t64 = cos_alpha * t63;
+    let t65 = t49 + t64;
+    let t66 = c[9] * theta_ddot;
+    let t67 = theta_ddot * c[5];
+    let t68 = c[9] * t67;
+    let t69 = c[10] * t67;
+    let t70 = c[9] * theta_dot * c[5];
+    let t71 = c[11] * s_r;
+    let t72 = c[12] * s_l;
+    let t73 = t71 + t72;
+    let t74 = c[3] * t73;
+    [
+        t2,
+        alpha_ddot,
+        t5,
+        t7,
+        t10,
+        t13,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        t18,
+        t22,
+        t24,
+        t29,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        t33,
+        T::constant(0.0),
+        v_dot,
+        t34,
+        t36,
+        T::constant(0.0),
+        t40,
+        t44,
+        t45,
+        t47,
+        T::constant(0.0),
+        t53,
+        t58,
+        t59,
+        t65,
+        T::constant(0.0),
+        t66,
+        t68,
+        t60,
+        t69,
+        t70,
+        t74,
+        T::constant(-1.0),
+        T::constant(-1.0),
+        c[3],
+        c[3],
+        c[13],
+        c[14],
+    ]
+}
+/// The exact null space of the regressor's columns with nothing known, one row of 13 per dependent column (M_w, I_wa, I_wd): Y n = 0 for every row n, proven by `wip_derive::regressor::reduce`.
+///
+/// Operations from the parameters: 0 additions, 5 multiplications, 1 divisions, 0 negations (6 in all). With the 3 parameter-only values of [`regressor_null_space_precompute`] precomputed: 0 additions, 0 multiplications, 0 divisions, 0 negations (0 in all) per call.
+#[inline]
+#[must_use]
+pub fn regressor_null_space<T: Real>(p: &Params<T>) -> [T; 39] {
+    regressor_null_space_with(&regressor_null_space_precompute(p))
+}
+/// The parameter-only values of [`regressor_null_space`], for [`regressor_null_space_with`]: 0 additions, 5 multiplications, 1 divisions, 0 negations (6 in all).
+#[inline]
+#[must_use]
+pub fn regressor_null_space_precompute<T: Real>(p: &Params<T>) -> [T; 3] {
+    let r = p.r;
+    let b = p.b;
+    let t0 = b * b;
+    let t1 = T::constant(-2.0) * t0;
+    let t2 = r * r;
+    let t3 = T::one() / t2;
+    let t4 = T::constant(-2.0) * t3;
+    let t5 = t0 * t4;
+    [t1, t5, t4]
+}
+/// [`regressor_null_space`] from the values of [`regressor_null_space_precompute`]: 0 additions, 0 multiplications, 0 divisions, 0 negations (0 in all).
+#[inline]
+#[must_use]
+pub fn regressor_null_space_with<T: Real>(c: &[T; 3]) -> [T; 39] {
+    [
+        T::constant(0.0),
+        T::constant(0.0),
+        c[0],
+        c[0],
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(-2.0),
+        T::constant(1.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        c[1],
+        c[1],
+        T::constant(0.0),
+        T::constant(0.0),
+        c[2],
+        T::constant(0.0),
+        T::constant(1.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(-2.0),
+        T::constant(-2.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(1.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+    ]
+}
