@@ -37,6 +37,50 @@ pub enum Command {
     Tune(Tune),
     /// Measure the emitted dynamics in f32 against f64 at random states.
     Accuracy(Accuracy),
+    /// Identify a robot's parameters from its sensor logs: robot.toml, identification.json, fit.png.
+    Identify(Identify),
+    /// Write speed and yaw-rate references that excite every base parameter: a CSV and a scenario.
+    Excite(Excite),
+}
+
+/// The arguments of `wip identify`.
+#[derive(Args, Debug)]
+pub struct Identify {
+    /// The known file: what a scale, a ruler and a datasheet give (TOML).
+    #[arg(long, value_name = "FILE")]
+    pub known: PathBuf,
+    /// A sensor log (CSV, as `wip simulate --log` writes); repeat for several.
+    #[arg(long, value_name = "LOG", required = true)]
+    pub log: Vec<PathBuf>,
+    /// A log to validate on (never fitted): prediction errors one sample and 0.5 s ahead.
+    #[arg(long, value_name = "LOG")]
+    pub validate: Option<PathBuf>,
+    /// The directory the files are written to (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// The low-pass filter's cutoff, Hz, applied alike to every signal before differencing.
+    #[arg(long, value_name = "HZ", default_value_t = 10.0, value_parser = positive)]
+    pub cutoff: f64,
+    /// The Coulomb friction's smoothing rate ω_c of tanh(ω/ω_c), rad/s.
+    #[arg(long, value_name = "RAD_PER_S", default_value_t = 0.1, value_parser = positive)]
+    pub coulomb_rate: f64,
+}
+
+/// The arguments of `wip excite`.
+#[derive(Args, Debug)]
+pub struct Excite {
+    /// The known file (TOML, as for `wip identify`).
+    #[arg(long, value_name = "FILE")]
+    pub known: PathBuf,
+    /// The directory the files are written to (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// The references' length, s, from 10 to 3600.
+    #[arg(long, value_name = "S", default_value_t = 60.0, value_parser = positive)]
+    pub duration: f64,
+    /// The largest speed reference, m/s (default: what the robot's size allows).
+    #[arg(long, value_name = "M_PER_S", value_parser = positive)]
+    pub max_speed: Option<f64>,
 }
 
 /// The arguments of `wip accuracy`.
@@ -96,6 +140,11 @@ pub struct SimulateScenario {
     /// A gains file (written by `wip tune`): its `[velocity]`, `[lqr]`, `[position]` and `[parking]` tables set those controllers' gains in every run.
     #[arg(long, value_name = "FILE")]
     pub gains: Option<PathBuf>,
+    /// Also write each run's sensor log, `DIR/<run>.log.csv`: the simulated
+    /// IMU and encoders (`--sensors`) and the commands, one row per control
+    /// sample, as a firmware should record it for `wip identify`.
+    #[arg(long)]
+    pub log: bool,
 }
 
 /// What feeds the controllers of every run or trial: the sensors, the
@@ -300,6 +349,14 @@ pub fn seed(text: &str) -> Result<u64, String> {
 pub fn rate(text: &str) -> Result<f64, String> {
     text.parse()
         .map_err(|_| "accepted values are a number in (0, sample_rate] Hz".to_string())
+}
+
+/// A finite number > 0.
+pub fn positive(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err("accepted values are a finite number > 0".to_string()),
+    }
 }
 
 /// The uncertainty levels of `--levels`, per cent.

@@ -4,7 +4,7 @@
 use std::io::{IsTerminal as _, Write as _};
 use std::time::Instant;
 
-use wip_cli::output::{check_writable, write_outputs};
+use wip_cli::output::{check_writable, write_outputs_with_logs};
 use wip_cli::robustness::{
     read_shards, with_baselines, write_shard, write_study, Progress, Shard, Study, DEFAULT_LEVELS,
     STUDY_SCENARIOS,
@@ -88,20 +88,20 @@ fn set_gains(
 /// the runs before it, and the failed run with its samples up to the failure
 /// (at the output rate, and the state it failed in). Any other error (bad
 /// settings, an interruption) is returned: nothing is written then.
-fn run_until_failure(
-    scenario: &wip_sim::scenario::Scenario,
-) -> Result<
-    (
-        Vec<wip_sim::run::RunResult>,
-        Option<wip_cli::output::FailedRun>,
-    ),
-    String,
-> {
+type RunOutcome = (
+    Vec<wip_sim::run::RunResult>,
+    Option<wip_cli::output::FailedRun>,
+    Vec<(String, String)>,
+);
+
+fn run_until_failure(scenario: &wip_sim::scenario::Scenario) -> Result<RunOutcome, String> {
     use wip_sim::run::run_observed_until;
     let mut results = Vec::new();
+    let mut logs = Vec::new();
     for run in &scenario.runs {
         let stride = run.simulation.output_stride.max(1);
         let mut kept: Vec<wip_sim::simulate::Sample> = Vec::new();
+        let mut log = Vec::new();
         let mut index = 0usize;
         let outcome = run_observed_until(
             run,
@@ -110,10 +110,19 @@ fn run_until_failure(
                 if index.is_multiple_of(stride) {
                     kept.push(*sample);
                 }
+                if let Some(row) = sample.log {
+                    log.push(row);
+                }
                 index += 1;
             },
             &signals::interrupted,
         );
+        if run.simulation.log_sensors {
+            logs.push((
+                format!("{}.log.csv", run.name),
+                wip_sim::sensor_log::to_csv(&log),
+            ));
+        }
         match outcome {
             Ok(result) => results.push(result),
             Err(SimulationError::Diverged {
@@ -128,7 +137,7 @@ fn run_until_failure(
                     final_state: state,
                     samples: kept,
                 };
-                return Ok((results, Some(failure)));
+                return Ok((results, Some(failure), logs));
             }
             Err(SimulationError::Interrupted { .. }) => {
                 return Err("interrupted: nothing was written".to_string())
@@ -136,7 +145,26 @@ fn run_until_failure(
             Err(e) => return Err(format!("run `{}`: {e}", run.name)),
         }
     }
-    Ok((results, None))
+    Ok((results, None, logs))
+}
+
+/// The most rows the sensor logs of one `wip simulate --log` hold in all:
+/// about 100 bytes each, 200 MB.
+const MAX_LOG_ROWS: usize = 2_000_000;
+
+/// Refuses logs larger than [`MAX_LOG_ROWS`] before anything runs.
+fn check_log_size(scenario: &wip_sim::scenario::Scenario) -> Result<(), String> {
+    let rows: usize = scenario
+        .runs
+        .iter()
+        .map(|run| run.simulation.sample_count())
+        .sum();
+    if rows > MAX_LOG_ROWS {
+        return Err(format!(
+            "--log: the runs have {rows} control samples in all, one log row each; accepted: at most {MAX_LOG_ROWS} (shorten the horizon or lower the control rate)"
+        ));
+    }
+    Ok(())
 }
 
 /// `wip simulate <scenario> --out DIR …`.
@@ -162,15 +190,19 @@ pub fn simulate(arguments: &SimulateScenario) -> Result<Ran, String> {
     )?;
     set_gains(&mut scenario, arguments.gains.as_deref())?;
     scenario.set_precision(arguments.sensing.precision);
+    scenario.set_log_sensors(arguments.log);
+    if arguments.log {
+        check_log_size(&scenario)?;
+    }
     if let Some(rate) = arguments.output_rate {
         scenario.set_output_rate(rate).map_err(|e| e.to_string())?;
     }
     scenario.check_output_budget().map_err(|e| e.to_string())?;
     check_writable(out).map_err(|e| e.to_string())?;
     signals::install();
-    let (results, failure) = run_until_failure(&scenario)?;
+    let (results, failure, logs) = run_until_failure(&scenario)?;
     if let Some(failure) = failure {
-        let written = wip_cli::output::write_failure(out, &scenario, &results, &failure)
+        let written = wip_cli::output::write_failure(out, &scenario, &results, &failure, &logs)
             .map_err(|e| e.to_string())?;
         let mut stdout = ReportOut;
         for path in &written {
@@ -190,7 +222,8 @@ pub fn simulate(arguments: &SimulateScenario) -> Result<Ran, String> {
             out.join("summary.json").display()
         )));
     }
-    let written = write_outputs(out, &scenario, &results).map_err(|e| e.to_string())?;
+    let written =
+        write_outputs_with_logs(out, &scenario, &results, &logs).map_err(|e| e.to_string())?;
     // The report goes to stdout; a closed pipe (`wip … | head -1`) is not an error.
     let mut stdout = ReportOut;
     for result in &results {
@@ -830,6 +863,80 @@ pub fn accuracy(arguments: &wip_cli::arguments::Accuracy) -> Result<(), String> 
         }
     );
     for path in written {
+        let _ = writeln!(stdout, "wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// `wip identify --known FILE --log LOG … --out DIR`.
+pub fn identify(arguments: &wip_cli::arguments::Identify) -> Result<Ran, String> {
+    use wip_cli::identify::reconstruct::Filtering;
+    use wip_cli::identify::{identify, write_identification, Settings};
+    check_writable(&arguments.out).map_err(|e| e.to_string())?;
+    let settings = Settings {
+        known: arguments.known.clone(),
+        logs: arguments.log.clone(),
+        validate: arguments.validate.clone(),
+        filtering: Filtering {
+            cutoff: arguments.cutoff,
+            coulomb_rate: arguments.coulomb_rate,
+        },
+    };
+    let identification = identify(&settings).map_err(|e| e.to_string())?;
+    signals::install();
+    let written =
+        write_identification(&arguments.out, &identification).map_err(|e| e.to_string())?;
+    let mut stdout = ReportOut;
+    for b in &identification.base {
+        let _ = writeln!(
+            stdout,
+            "{} = {} ± {}{}",
+            b.combination,
+            wip_cli::output::significant(b.value, 5),
+            wip_cli::output::significant(b.sigma, 2),
+            if b.excited {
+                ""
+            } else {
+                " (not excited: held)"
+            }
+        );
+    }
+    for p in &identification.physical {
+        let _ = writeln!(
+            stdout,
+            "{} = {} ({})",
+            p.key,
+            wip_cli::output::significant(p.value, 5),
+            p.source
+        );
+    }
+    for message in &identification.messages {
+        let _ = writeln!(std::io::stderr(), "note: {message}");
+    }
+    for path in &written {
+        let _ = writeln!(stdout, "wrote {}", path.display());
+    }
+    match &identification.scale_note {
+        Some(note) => Ok(Ran::Failed(note.clone())),
+        None if identification.robot_toml.is_none() => Ok(Ran::Failed(
+            "the identified robot is not a valid robot file: robot.toml is not written (identification.json says why)".to_string(),
+        )),
+        None => Ok(Ran::Passed),
+    }
+}
+
+/// `wip excite --known FILE --out DIR`.
+pub fn excite(arguments: &wip_cli::arguments::Excite) -> Result<(), String> {
+    check_writable(&arguments.out).map_err(|e| e.to_string())?;
+    signals::install();
+    let written = wip_cli::identify::excite::excite(
+        &arguments.known,
+        &arguments.out,
+        arguments.duration,
+        arguments.max_speed,
+    )?;
+    let mut stdout = ReportOut;
+    for path in &written {
         let _ = writeln!(stdout, "wrote {}", path.display());
     }
     Ok(())

@@ -21,6 +21,7 @@
 
 pub mod accuracy;
 pub mod arguments;
+pub mod identify;
 pub mod output;
 pub mod robustness;
 pub mod signals;

@@ -55,6 +55,8 @@ fn main() -> ExitCode {
         Command::Accuracy(accuracy) => {
             commands::accuracy(&accuracy).map(|()| commands::Ran::Passed)
         }
+        Command::Identify(identify) => commands::identify(&identify),
+        Command::Excite(excite) => commands::excite(&excite).map(|()| commands::Ran::Passed),
     };
     if let (Ok(_), Some(failure)) = (&outcome, commands::stdout_failure()) {
         let _ = writeln!(

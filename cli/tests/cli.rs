@@ -614,11 +614,11 @@ fn the_output_budget_bounds_the_bytes_written_whatever_the_length_of_the_rows() 
     );
     let dir = scratch("budget");
     // A budget just below the bytes the CSV needs: refused, nothing written.
-    let error = write_outputs_within(&dir, &scenario, &results, bytes - 1).unwrap_err();
+    let error = write_outputs_within(&dir, &scenario, &results, &[], bytes - 1).unwrap_err();
     assert!(error.message.contains("output budget"), "{}", error.message);
     assert!(files(&dir).is_empty(), "{:?}", files(&dir));
     // Exactly the bytes it needs: the whole set.
-    write_outputs_within(&dir, &scenario, &results, bytes).unwrap();
+    write_outputs_within(&dir, &scenario, &results, &[], bytes).unwrap();
     assert_eq!(files(&dir), ["long.csv", "long.png", "summary.json"]);
 }
 

@@ -384,6 +384,28 @@ impl<T: Real> LqrVelocityController<T> {
 }
 
 impl<T: Real> LqrVelocityController<T> {
+    /// Replaces the target (v_d, θ_d): the speed reference moves toward the
+    /// new v_d within the same acceleration and jerk limits. A target that is
+    /// not finite is refused and the old one kept.
+    pub fn set_target(
+        &mut self,
+        target: crate::velocity::VelocityTarget<T>,
+    ) -> Result<(), ControlError> {
+        if !(target.speed.is_finite() && target.heading.is_finite()) {
+            return Err(ControlError::InvalidSetting(InvalidValue {
+                name: "target",
+                value: if target.speed.is_finite() {
+                    target.heading.to_f64()
+                } else {
+                    target.speed.to_f64()
+                },
+                accepted: "finite",
+            }));
+        }
+        self.target = target;
+        Ok(())
+    }
+
     /// Moves the speed reference one sample toward v_d. The acceleration
     /// moves at most j T toward the braking rule's sign(e) min(a_max,
     /// √(2 j |e′|)), with e = v_d − v_ref and e′ = e − a_ref T what will

@@ -16,6 +16,7 @@ use wip_dynamics::{state, State, Torques};
 
 use crate::integrate::{rk4, IntegrateError};
 use crate::plant::{Imperfections, Plant};
+use crate::sensor_log::LogRow;
 use crate::sensors::{build_estimator, EstimatorKind, SensorSuite};
 use crate::simulate::{
     integration_error, invalid, invalid_in, EstimateSample, Integrator, Sample, Simulation,
@@ -69,6 +70,12 @@ impl Simulation {
         let mut applied = Torques::zeros();
         let mut steps = 0u64;
         let mut estimate = None;
+        // The log's sensors: a suite of their own, seeded as the estimator's,
+        // read in the same order, so that they read what it reads.
+        let mut logger = self
+            .log_sensors
+            .then(|| SensorSuite::new(&self.sensors, &plant.model, 1.0 / period, &initial));
+        let mut last_imu = None;
         for index in 0..count {
             let time = index as f64 * period;
             if stop() {
@@ -77,6 +84,25 @@ impl Simulation {
             if steps > MAX_INTEGRATION_STEPS {
                 return Err(SimulationError::WorkLimit { time, steps });
             }
+            let reading = logger.as_mut().map(|suite| {
+                if index > 0 {
+                    suite.advance(&state, period);
+                }
+                let acting = plant.motor_torques(&state, &applied) + plant.friction_torques(&state);
+                let reading = suite.read(time, &state, &acting);
+                let imu = reading.imu.or(last_imu);
+                last_imu = imu;
+                (imu, reading.encoder_counts)
+            });
+            let log_row = |command: &Torques| {
+                reading.map(|(imu, counts)| LogRow {
+                    time,
+                    gyro: imu.map_or([0.0; 3], |r| r.angular_velocity.into()),
+                    accelerometer: imu.map_or([0.0; 3], |r| r.specific_force.into()),
+                    counts,
+                    command: [command[0], command[1]],
+                })
+            };
             let (command, pitch_reference, saturated) =
                 match observer.step(controller, time, &state, &plant, &applied, period, index) {
                     Some((output, view)) => {
@@ -89,6 +115,7 @@ impl Simulation {
                                 pitch_reference: 0.0,
                                 saturated: false,
                                 estimate,
+                                log: log_row(&Torques::zeros()),
                             };
                             keep(sample, true, &mut samples, index);
                             return Ok(Trajectory {
@@ -111,6 +138,7 @@ impl Simulation {
                     pitch_reference,
                     saturated,
                     estimate,
+                    log: log_row(&motor),
                 },
                 false,
                 &mut samples,
@@ -157,6 +185,7 @@ impl Simulation {
             pitch_reference: last.1,
             saturated: false,
             estimate,
+            log: None,
         };
         keep(end, true, &mut samples, count);
         Ok(Trajectory {

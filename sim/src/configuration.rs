@@ -64,6 +64,9 @@ pub struct RunConfiguration {
     pub safety: String,
     /// The integrator.
     pub integrator: String,
+    /// The schedule of references the LQR baseline follows, with its digest.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub references: Option<String>,
     /// What the run claims.
     pub claim: String,
     /// The bound of the claim's main metric: the speed band (m/s) of a
@@ -110,6 +113,7 @@ impl RunConfiguration {
             imperfections: format!("{:?}", simulation.imperfections),
             safety: format!("{:?}", run.safety),
             integrator: format!("{:?}", simulation.integrator),
+            references: simulation.references.map(|r| r.source.clone()),
             claim: format!("{:?}", run.claim),
             claim_threshold: match run.claim {
                 crate::claim::Claim::Velocity { speed_band, .. } => speed_band,

@@ -12,7 +12,10 @@
 //! - [`plant`]: the robot as simulated: motor limit, noise, delays, friction,
 //!   mismatch, drive.
 //! - [`robot`]: a robot file, and the physical checks of a robot.
+//! - [`sensor_log`]: a robot's sensor log (the CSV a firmware records and
+//!   `wip identify` reads).
 //! - [`sensors`]: the IMU and encoders simulated, and the estimators on them.
+//! - [`references`]: a schedule of speed and yaw-rate references (`wip excite`).
 //! - [`precision`]: the controller in f64 or f32 (`SinglePrecision`).
 //! - [`simulate`]: a simulation's settings and their checks, its samples.
 //! - [`scenario`]: scenarios: their types, the built-in Figs. 3, 4, 7, and
@@ -42,9 +45,11 @@ pub mod metrics;
 pub mod number;
 pub mod plant;
 pub mod precision;
+pub mod references;
 pub mod robot;
 pub mod run;
 pub mod scenario;
+pub mod sensor_log;
 pub mod sensors;
 pub mod simulate;
 pub mod trace;

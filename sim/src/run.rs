@@ -307,6 +307,32 @@ fn velocity_run<O: FnMut(&Sample)>(
     })
 }
 
+/// The LQR baseline following a schedule of references, when there is one:
+/// before each sample its target becomes the schedule's speed and heading.
+struct Scheduled<T: Real> {
+    inner: LqrVelocityController<T>,
+    references: Option<&'static crate::references::References>,
+}
+
+impl<T: Real> SampledController<T> for Scheduled<T> {
+    fn update(
+        &mut self,
+        time: f64,
+        measurement: &State<T>,
+        period: T,
+    ) -> Result<wip_control::controller::ControlOutput<T>, wip_control::controller::ControlError>
+    {
+        if let Some(references) = self.references {
+            let (speed, heading) = references.at(time);
+            self.inner.set_target(VelocityTarget {
+                speed: T::constant(speed),
+                heading: T::constant(heading),
+            })?;
+        }
+        self.inner.update(time, measurement, period)
+    }
+}
+
 /// The LQR baseline.
 fn lqr_run<O: FnMut(&Sample)>(
     run: &Run,
@@ -332,9 +358,16 @@ fn lqr_run<O: FnMut(&Sample)>(
     )?
     .with_torque_limit(torque_limit)?;
     // In f32 the gain designed in f64 is applied in f32.
+    let references = simulation.references;
     let (trajectory, metrics) = in_precision!(
         simulation.precision,
-        velocity_loop(run, f64: controller, f32: controller.cast::<f32>(), target, o)
+        velocity_loop(
+            run,
+            f64: Scheduled { inner: controller.clone(), references },
+            f32: Scheduled { inner: controller.cast::<f32>(), references },
+            target,
+            o
+        )
     );
     Ok(ClosedLoop {
         trajectory,

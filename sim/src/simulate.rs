@@ -66,6 +66,12 @@ pub struct Simulation {
     pub estimator: EstimatorKind,
     /// The float type the controller computes in (f64 by default).
     pub precision: Precision,
+    /// Whether each sample records the sensors' log row
+    /// ([`Sample::log`], the simulated sensors of `sensors`).
+    pub log_sensors: bool,
+    /// A schedule of speed and heading references the LQR baseline follows
+    /// instead of its fixed target.
+    pub references: Option<&'static crate::references::References>,
 }
 
 /// What an estimator made of the sensors at one sample, beside the truth.
@@ -98,6 +104,8 @@ pub struct Sample {
     /// The estimator's view at this sample, when an estimator runs and has
     /// had its first reading.
     pub estimate: Option<EstimateSample>,
+    /// The sensors' log row at this sample, when the simulation logs them.
+    pub log: Option<crate::sensor_log::LogRow>,
 }
 
 /// How a run ended.
@@ -251,6 +259,8 @@ impl Simulation {
             sensors: SensorConfig::default(),
             estimator: EstimatorKind::Truth,
             precision: Precision::F64,
+            log_sensors: false,
+            references: None,
         }
     }
 

@@ -174,9 +174,13 @@ pub fn write_failure(
     scenario: &Scenario,
     results: &[RunResult],
     failure: &FailedRun,
+    logs: &[(String, String)],
 ) -> Result<Vec<PathBuf>, OutputError> {
     let mut budget = OUTPUT_BUDGET_BYTES;
     let mut files: Vec<(String, Writer<'_>)> = Vec::new();
+    for (name, text) in logs {
+        files.push((name.clone(), bytes_writer(text.clone().into_bytes())));
+    }
     for result in results {
         files.push((
             format!("{}.csv", result.run.name),

@@ -32,7 +32,17 @@ pub fn write_outputs(
     scenario: &Scenario,
     results: &[RunResult],
 ) -> Result<Vec<PathBuf>, OutputError> {
-    write_outputs_within(dir, scenario, results, OUTPUT_BUDGET_BYTES)
+    write_outputs_within(dir, scenario, results, &[], OUTPUT_BUDGET_BYTES)
+}
+
+/// [`write_outputs`] with the runs' sensor logs (file name, text) beside them.
+pub fn write_outputs_with_logs(
+    dir: &Path,
+    scenario: &Scenario,
+    results: &[RunResult],
+    logs: &[(String, String)],
+) -> Result<Vec<PathBuf>, OutputError> {
+    write_outputs_within(dir, scenario, results, logs, OUTPUT_BUDGET_BYTES)
 }
 
 /// [`write_outputs`] with a budget of `budget` bytes of CSV in all: it bounds
@@ -42,6 +52,7 @@ pub fn write_outputs_within(
     dir: &Path,
     scenario: &Scenario,
     results: &[RunResult],
+    logs: &[(String, String)],
     budget: u64,
 ) -> Result<Vec<PathBuf>, OutputError> {
     let mut files: Vec<(String, Writer<'_>)> = Vec::new();
@@ -51,6 +62,9 @@ pub fn write_outputs_within(
             format!("{}.csv", result.run.name),
             bytes_writer(csv_within(result, &mut budget)?.into_bytes()),
         ));
+    }
+    for (name, text) in logs {
+        files.push((name.clone(), bytes_writer(text.clone().into_bytes())));
     }
     files.push((
         format!("{}.png", scenario.name),

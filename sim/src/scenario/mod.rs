@@ -312,6 +312,14 @@ impl Scenario {
 
     /// Runs every run's controller and estimator in `precision` (the plant
     /// stays in f64).
+    /// Makes every run record its sensors' log ([`crate::sensor_log`]).
+    pub fn set_log_sensors(&mut self, log: bool) {
+        for run in &mut self.runs {
+            run.simulation.log_sensors = log;
+        }
+    }
+
+    /// Runs every run's controller in `precision`.
     pub fn set_precision(&mut self, precision: crate::precision::Precision) {
         for run in &mut self.runs {
             run.simulation.precision = precision;

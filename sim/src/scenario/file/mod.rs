@@ -60,6 +60,9 @@ struct ScenarioFile {
     safety: Option<SafetyFile>,
     imperfections: Option<ImperfectionsFile>,
     claim: Option<ClaimFile>,
+    /// A schedule of speed and yaw-rate references (CSV, relative to this
+    /// file) that the LQR baseline follows instead of its fixed target.
+    references: Option<String>,
 }
 
 #[derive(Deserialize, Default)]
@@ -100,27 +103,36 @@ pub fn resolve(argument: &str) -> Result<Scenario, ScenarioError> {
         .file_stem()
         .and_then(|s| s.to_str())
         .unwrap_or("scenario");
-    scenario_from_input(&InputFile::new(KIND, Some(argument), &text), stem)
+    scenario_from_input(
+        &InputFile::new(KIND, Some(argument), &text),
+        stem,
+        path.parent(),
+    )
 }
 
 /// A scenario from TOML text; `default_name` names it when the file has no `name`.
 pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioError> {
-    scenario_from_input(&InputFile::new(KIND, None, text), default_name)
+    scenario_from_input(&InputFile::new(KIND, None, text), default_name, None)
 }
 
 fn scenario_from_input(
     input: &InputFile<'_>,
     default_name: &str,
+    base: Option<&Path>,
 ) -> Result<Scenario, ScenarioError> {
     let file: ScenarioFile = input.deserialize()?;
-    scenario(file, default_name).map_err(|error| match error {
+    scenario(file, default_name, base).map_err(|error| match error {
         ScenarioError::Input(error) => ScenarioError::Input(input.locate(error)),
         other => other,
     })
 }
 
 /// The scenario of a file: its one run, checked key by key.
-fn scenario(mut file: ScenarioFile, default_name: &str) -> Result<Scenario, ScenarioError> {
+fn scenario(
+    mut file: ScenarioFile,
+    default_name: &str,
+    base: Option<&Path>,
+) -> Result<Scenario, ScenarioError> {
     let name = file.name.take().unwrap_or_else(|| default_name.to_string());
     if name.is_empty()
         || !name
@@ -183,6 +195,24 @@ fn scenario(mut file: ScenarioFile, default_name: &str) -> Result<Scenario, Scen
             robot: None,
             error: Box::new(error),
         })?;
+    if let Some(references) = file.references.take() {
+        if file.controller != ControllerKind::Lqr {
+            return Err(InputError::conflict(
+                "references",
+                "a schedule of references is followed by the LQR baseline only: set controller = \"lqr\"",
+            )
+            .into());
+        }
+        let path = base.map_or_else(
+            || Path::new(&references).to_path_buf(),
+            |b| b.join(&references),
+        );
+        let schedule = crate::references::References::from_file(&path)
+            .map_err(|e| InputError::invalid("references", format!("{references:?}"), e))?;
+        // A schedule is read once per scenario and lives as long as the
+        // process (the simulation is a plain value copied into every trial).
+        simulation.references = Some(Box::leak(Box::new(schedule)));
+    }
     let table = controller_table(&mut file)?;
     let controller = controller(table, &params, &initial, rate)?;
     let claim = claim_of(file.claim.take(), &controller, horizon, &initial)?;

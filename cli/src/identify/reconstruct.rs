@@ -1,0 +1,613 @@
+//! The robot's motion reconstructed from its sensor log, as a careful
+//! engineer does it offline: the log resampled on a uniform grid, every
+//! signal low-passed forward and backward (zero phase) with the same
+//! filter, the speeds from the encoders and the gyro, the pitch from the
+//! integrated gyro with its bias and drift fitted to the motion-compensated
+//! accelerometer over the whole log (so a log that starts while the robot
+//! already balances is not mistaken for a still one), and the accelerations
+//! by differencing the filtered rates.
+//!
+//! Every quantity of the regression is taken at the middle of a grid cell,
+//! where the command held over that cell acts: the rates are the means of
+//! the cell's ends, the accelerations their difference over the cell.
+
+use wip_dynamics::general::Params;
+use wip_dynamics::kernels as paper_kernels;
+
+use super::known::Known;
+use super::IdentifyError;
+use wip_sim::sensor_log::LogRow;
+
+/// The reconstruction's settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Filtering {
+    /// The low-pass filter's cutoff, Hz.
+    pub cutoff: f64,
+    /// The Coulomb friction's smoothing rate ω_c, rad/s: its direction is tanh(ω/ω_c).
+    pub coulomb_rate: f64,
+}
+
+/// The crossover below which the accelerometer corrects the integrated
+/// gyro's pitch, Hz.
+pub const PITCH_CROSSOVER: f64 = 0.2;
+
+/// A stretch of the log dropped because a sensor sat at its full scale.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Saturation {
+    /// The channel (`gyro_y`, `acc_x`, …).
+    pub channel: &'static str,
+    /// From, s.
+    pub from_s: f64,
+    /// To, s.
+    pub to_s: f64,
+    /// The value it sat at.
+    pub value: f64,
+}
+
+/// The reconstructed motion at the middles of the grid's cells.
+#[derive(Clone, Debug)]
+pub struct Motion {
+    /// The grid's period, s.
+    pub period: f64,
+    /// The cells' middle times, s.
+    pub time: Vec<f64>,
+    /// α, rad.
+    pub pitch: Vec<f64>,
+    /// α̇, rad/s.
+    pub pitch_rate: Vec<f64>,
+    /// v, m/s.
+    pub speed: Vec<f64>,
+    /// θ̇, rad/s.
+    pub yaw_rate: Vec<f64>,
+    /// (α̈, v̇, θ̈).
+    pub acceleration: Vec<[f64; 3]>,
+    /// Each wheel's rate relative to the body, rad/s.
+    pub axle_rates: Vec<[f64; 2]>,
+    /// The command filtered as the motion, [right, left].
+    pub command: Vec<[f64; 2]>,
+    /// The command as logged (held over the cell).
+    pub raw_command: Vec<[f64; 2]>,
+    /// Whether the cell enters the regression (not near a saturated
+    /// stretch or the log's ends, where the filter has no data).
+    pub usable: Vec<bool>,
+    /// The gyro's bias, rad/s: x and z from their mean against the
+    /// reconstructed motion, y at the log's middle from the pitch fit.
+    pub gyro_bias: [f64; 3],
+    /// The y gyro bias's drift, rad/s².
+    pub gyro_bias_drift: f64,
+    /// The RMS of the accelerometer's pitch against the fitted pitch, rad.
+    pub accelerometer_pitch_rms: f64,
+    /// The stretches dropped.
+    pub saturations: Vec<Saturation>,
+}
+
+/// A second-order Butterworth low-pass section (bilinear transform, the
+/// cutoff prewarped), run forward then backward: zero phase, fourth order in
+/// magnitude.
+struct Butterworth {
+    b: [f64; 3],
+    a: [f64; 2],
+}
+
+impl Butterworth {
+    fn new(cutoff: f64, rate: f64) -> Butterworth {
+        let k = (core::f64::consts::PI * cutoff / rate).tan();
+        let q = core::f64::consts::FRAC_1_SQRT_2;
+        let norm = 1.0 / (1.0 + k / q + k * k);
+        let b0 = k * k * norm;
+        Butterworth {
+            b: [b0, 2.0 * b0, b0],
+            a: [2.0 * (k * k - 1.0) * norm, (1.0 - k / q + k * k) * norm],
+        }
+    }
+
+    fn pass(&self, x: &[f64]) -> Vec<f64> {
+        // Started at rest at the first value, so that a constant passes unchanged.
+        let first = x.first().copied().unwrap_or(0.0);
+        let (mut x1, mut x2, mut y1, mut y2) = (first, first, first, first);
+        x.iter()
+            .map(|&x0| {
+                let y0 = self.b[0] * x0 + self.b[1] * x1 + self.b[2] * x2
+                    - self.a[0] * y1
+                    - self.a[1] * y2;
+                (x2, x1, y2, y1) = (x1, x0, y1, y0);
+                y0
+            })
+            .collect()
+    }
+
+    /// Zero-phase filtering: forward, then backward, the ends padded by
+    /// odd reflection so that a ramp passes through.
+    fn zero_phase(&self, x: &[f64], pad: usize) -> Vec<f64> {
+        let n = x.len();
+        if n < 2 {
+            return x.to_vec();
+        }
+        let pad = pad.min(n - 1);
+        let mut extended = Vec::with_capacity(n + 2 * pad);
+        for i in (1..=pad).rev() {
+            extended.push(2.0 * x[0] - x[i]);
+        }
+        extended.extend_from_slice(x);
+        for i in 1..=pad {
+            extended.push(2.0 * x[n - 1] - x[n - 1 - i]);
+        }
+        let forward = self.pass(&extended);
+        let mut backward: Vec<f64> = forward.into_iter().rev().collect();
+        backward = self.pass(&backward);
+        backward.reverse();
+        backward[pad..pad + n].to_vec()
+    }
+}
+
+/// The median of positive steps.
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
+}
+
+/// Linear interpolation of `values` (at `times`) at `at`, with the index
+/// hint advanced monotonically.
+fn interpolate(times: &[f64], values: &[f64], at: f64, hint: &mut usize) -> f64 {
+    while *hint + 1 < times.len() - 1 && times[*hint + 1] <= at {
+        *hint += 1;
+    }
+    let (t0, t1) = (times[*hint], times[*hint + 1]);
+    let w = ((at - t0) / (t1 - t0)).clamp(0.0, 1.0);
+    values[*hint] * (1.0 - w) + values[*hint + 1] * w
+}
+
+/// The channels that a sensor can saturate, with their readings.
+fn channels(rows: &[LogRow]) -> [(&'static str, Vec<f64>); 6] {
+    let get = |f: fn(&LogRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
+    [
+        ("gyro_x", get(|r| r.gyro[0])),
+        ("gyro_y", get(|r| r.gyro[1])),
+        ("gyro_z", get(|r| r.gyro[2])),
+        ("acc_x", get(|r| r.accelerometer[0])),
+        ("acc_y", get(|r| r.accelerometer[1])),
+        ("acc_z", get(|r| r.accelerometer[2])),
+    ]
+}
+
+/// The stretches where a channel sits at its largest magnitude for three
+/// rows or more: a sensor at its full scale (a real motion does not stay
+/// exactly at its extreme).
+fn saturations(rows: &[LogRow]) -> Vec<Saturation> {
+    let mut out = Vec::new();
+    for (channel, values) in channels(rows) {
+        let peak = values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        if peak == 0.0 {
+            continue;
+        }
+        let mut k = 0;
+        while k < values.len() {
+            if values[k].abs() >= peak {
+                let start = k;
+                while k < values.len() && values[k].abs() >= peak {
+                    k += 1;
+                }
+                if k - start >= 3 {
+                    out.push(Saturation {
+                        channel,
+                        from_s: rows[start].time,
+                        to_s: rows[k - 1].time,
+                        value: values[start],
+                    });
+                }
+            } else {
+                k += 1;
+            }
+        }
+    }
+    out
+}
+
+/// The fewest rows and seconds a log needs for a filter at `cutoff` Hz: ten
+/// of the filter's time constants of data past its edges at each end.
+pub fn shortest_log(cutoff: f64) -> f64 {
+    (40.0 / cutoff).max(2.0)
+}
+
+/// Reconstructs the motion of one log.
+pub fn reconstruct(
+    rows: &[LogRow],
+    known: &Known,
+    filtering: &Filtering,
+    model: &Params,
+    log: &str,
+) -> Result<Motion, IdentifyError> {
+    let bad = |message: String| IdentifyError::Input(format!("log `{log}`: {message}"));
+    let needed = shortest_log(filtering.cutoff);
+    if rows.len() < 3 || rows[rows.len() - 1].time - rows[0].time < needed {
+        let span = if rows.len() < 2 {
+            0.0
+        } else {
+            rows[rows.len() - 1].time - rows[0].time
+        };
+        return Err(bad(format!(
+            "{} rows spanning {span} s; a filter at {} Hz needs at least {needed} s of log (lower --cutoff or log longer)",
+            rows.len(),
+            filtering.cutoff
+        )));
+    }
+    let steps: Vec<f64> = rows.windows(2).map(|w| w[1].time - w[0].time).collect();
+    let period = median(steps);
+    let rate = 1.0 / period;
+    if filtering.cutoff >= rate / 4.0 {
+        return Err(bad(format!(
+            "--cutoff {} Hz is not below a quarter of the log's rate ({} Hz): accepted below {} Hz",
+            filtering.cutoff,
+            rate,
+            rate / 4.0
+        )));
+    }
+    // The encoders: a jump of more than a quarter revolution between rows
+    // is no wheel's motion (a wrong counts_per_revolution, or a glitch).
+    let per_count = core::f64::consts::TAU / f64::from(known.counts_per_revolution);
+    for (k, w) in rows.windows(2).enumerate() {
+        for side in 0..2 {
+            let jump = (w[1].counts[side] - w[0].counts[side]).unsigned_abs() as f64;
+            if jump * per_count > core::f64::consts::FRAC_PI_2 {
+                return Err(bad(format!(
+                    "line {}: enc_{} jumps by {jump} counts in one row, more than a quarter revolution at encoders.counts_per_revolution = {} (is the known file's count right?)",
+                    k + 3,
+                    if side == 0 { "right" } else { "left" },
+                    known.counts_per_revolution
+                )));
+            }
+        }
+    }
+    if let super::known::KnownDrive::Voltage(motor) = known.drive {
+        for (k, r) in rows.iter().enumerate() {
+            for (side, value) in r.command.iter().enumerate() {
+                if value.abs() > 1.05 * motor.supply_voltage {
+                    return Err(bad(format!(
+                        "line {}: u_{} = {value} V exceeds the known supply of {} V (motor.supply_voltage): the log's commands contradict the known file",
+                        k + 2,
+                        if side == 0 { "right" } else { "left" },
+                        motor.supply_voltage
+                    )));
+                }
+            }
+        }
+    }
+
+    // The uniform grid over the log.
+    let t0 = rows[0].time;
+    let count = ((rows[rows.len() - 1].time - t0) / period).floor() as usize + 1;
+    let times: Vec<f64> = rows.iter().map(|r| r.time).collect();
+    let grid: Vec<f64> = (0..count).map(|k| t0 + k as f64 * period).collect();
+    let on_grid = |values: &[f64]| -> Vec<f64> {
+        let mut hint = 0;
+        grid.iter()
+            .map(|&t| interpolate(&times, values, t, &mut hint))
+            .collect()
+    };
+    let column = |f: &dyn Fn(&LogRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
+    let held = |side: usize| -> Vec<f64> {
+        // A command holds from its row's t until the next row.
+        let mut k = 0;
+        grid.iter()
+            .map(|&t| {
+                while k + 1 < rows.len() && rows[k + 1].time <= t + 1e-12 * period {
+                    k += 1;
+                }
+                rows[k].command[side]
+            })
+            .collect()
+    };
+    let filter = Butterworth::new(filtering.cutoff, rate);
+    let pad = (3.0 * rate / filtering.cutoff).ceil() as usize;
+    let smooth = |x: &[f64]| filter.zero_phase(x, pad);
+
+    let gyro: Vec<Vec<f64>> = (0..3)
+        .map(|axis| on_grid(&column(&|r: &LogRow| r.gyro[axis])))
+        .collect();
+    let accelerometer: Vec<Vec<f64>> = (0..3)
+        .map(|axis| smooth(&on_grid(&column(&|r: &LogRow| r.accelerometer[axis]))))
+        .collect();
+    let wheel: Vec<Vec<f64>> = (0..2)
+        .map(|side| {
+            smooth(&on_grid(&column(&|r: &LogRow| {
+                r.counts[side] as f64 * per_count
+            })))
+        })
+        .collect();
+    let raw_command: Vec<[f64; 2]> = {
+        let (right, left) = (held(0), held(1));
+        right.iter().zip(&left).map(|(r, l)| [*r, *l]).collect()
+    };
+    let command_filtered: Vec<Vec<f64>> = (0..2)
+        .map(|side| smooth(&raw_command.iter().map(|c| c[side]).collect::<Vec<_>>()))
+        .collect();
+    let pitch_rate_raw = gyro[1].clone();
+    let pitch_rate_filtered = smooth(&pitch_rate_raw);
+
+    // The integrated gyro, G(t) = ∫ gyro_y dt (the trapezoid rule).
+    let mut integral = vec![0.0; count];
+    for k in 1..count {
+        integral[k] = integral[k - 1] + 0.5 * (pitch_rate_raw[k] + pitch_rate_raw[k - 1]) * period;
+    }
+    let (r, b) = (model.r, model.b);
+    let mid = |x: &[f64], k: usize| 0.5 * (x[k] + x[k + 1]);
+    let cells = count - 1;
+    let duration = grid[count - 1] - grid[0];
+    let centre = 0.5 * duration;
+
+    // The wheels' relative rates and the kinematics at the cells' middles.
+    let axle_rates: Vec<[f64; 2]> = (0..cells)
+        .map(|k| {
+            [
+                (wheel[0][k + 1] - wheel[0][k]) / period,
+                (wheel[1][k + 1] - wheel[1][k]) / period,
+            ]
+        })
+        .collect();
+    // The rates at the grid's points, for the accelerations (central differences).
+    let wheel_rate_at = |side: usize, k: usize| -> f64 {
+        let (lo, hi) = (k.saturating_sub(1), (k + 1).min(count - 1));
+        (wheel[side][hi] - wheel[side][lo]) / ((hi - lo) as f64 * period)
+    };
+
+    // The pitch: α = α₀ + G(t) − b₀ (t − t_c) − b₁ (t − t_c)²/2, fitted to
+    // the accelerometer's pitch with the motion's accelerations removed.
+    let mut coefficients = [0.0, 0.0, 0.0];
+    // A first guess from the raw accelerometer.
+    let tilt = |k: usize| accelerometer[0][k].atan2(accelerometer[2][k]);
+    let mut accelerometer_pitch: Vec<f64> = (0..count).map(|k| -tilt(k)).collect();
+    let mut pitch: Vec<f64> = vec![0.0; count];
+    let mut rms = 0.0;
+    let g = model.g;
+    // Then the gyro's slow wander (a bias's random walk) that a quadratic
+    // cannot follow: the pitch corrected by the accelerometer's below a
+    // crossover of 0.2 Hz, where its noise (averaged) and the encoders'
+    // differenced speed (in its motion compensation) are small.
+    let slow = Butterworth::new(PITCH_CROSSOVER.min(filtering.cutoff / 4.0), rate);
+    let slow_pad = (3.0 * rate / PITCH_CROSSOVER).ceil() as usize;
+    let mut correction = vec![0.0; count];
+    let mut correction_rate = vec![0.0; count];
+    for iteration in 0..7 {
+        if iteration < 4 {
+            coefficients = fit_pitch(&grid, &integral, &accelerometer_pitch, centre)?;
+        } else {
+            let difference: Vec<f64> = (0..count)
+                .map(|k| accelerometer_pitch[k] - pitch[k] + correction[k])
+                .collect();
+            correction = slow.zero_phase(&difference, slow_pad);
+            correction_rate = (0..count)
+                .map(|k| {
+                    let (lo, hi) = (k.saturating_sub(1), (k + 1).min(count - 1));
+                    (correction[hi] - correction[lo]) / ((hi - lo) as f64 * period)
+                })
+                .collect();
+        }
+        for k in 0..count {
+            let s = grid[k] - grid[0] - centre;
+            pitch[k] =
+                coefficients[0] + integral[k] - coefficients[1] * s - 0.5 * coefficients[2] * s * s
+                    + correction[k];
+        }
+        let pitch_rate: Vec<f64> = (0..count)
+            .map(|k| {
+                pitch_rate_filtered[k]
+                    - coefficients[1]
+                    - coefficients[2] * (grid[k] - grid[0] - centre)
+                    + correction_rate[k]
+            })
+            .collect();
+        // The motion at the grid's points for the accelerometer's model.
+        let speed_at =
+            |k: usize| r * (0.5 * (wheel_rate_at(0, k) + wheel_rate_at(1, k)) + pitch_rate[k]);
+        let yaw_at = |k: usize| r * (wheel_rate_at(0, k) - wheel_rate_at(1, k)) / (2.0 * b);
+        let mut squares = 0.0;
+        for k in 0..count {
+            let (lo, hi) = (k.saturating_sub(1), (k + 1).min(count - 1));
+            let span = (hi - lo) as f64 * period;
+            let accelerations = [
+                (pitch_rate[hi] - pitch_rate[lo]) / span,
+                (speed_at(hi) - speed_at(lo)) / span,
+                (yaw_at(hi) - yaw_at(lo)) / span,
+            ];
+            let (sine, cosine) = pitch[k].sin_cos();
+            let predicted = paper_kernels::imu_terms(
+                &paper_params(g),
+                sine,
+                cosine,
+                pitch_rate[k],
+                speed_at(k),
+                yaw_at(k),
+                accelerations[0],
+                accelerations[1],
+                accelerations[2],
+                known.imu.0,
+                known.imu.1,
+            );
+            let predicted_tilt = predicted[3].atan2(predicted[5]);
+            let error = wrap(predicted_tilt - tilt(k));
+            accelerometer_pitch[k] = pitch[k] + error;
+            squares += error * error;
+        }
+        rms = (squares / count as f64).sqrt();
+    }
+    // An accelerometer whose reading the known mount cannot explain: the
+    // known file contradicts the log.
+    if rms > 0.2 {
+        return Err(bad(format!(
+            "the accelerometer's pitch differs from the gyro's by {} rad RMS after the fit: the known mount (imu.x = {}, imu.z = {}) or the log's axes do not match the robot (x forward, y left, z up the body)",
+            wip_cli_number(rms),
+            known.imu.0,
+            known.imu.1
+        )));
+    }
+    let pitch_rate_grid: Vec<f64> = (0..count)
+        .map(|k| {
+            pitch_rate_filtered[k]
+                - coefficients[1]
+                - coefficients[2] * (grid[k] - grid[0] - centre)
+                + correction_rate[k]
+        })
+        .collect();
+    let speed_grid: Vec<f64> = (0..count)
+        .map(|k| r * (0.5 * (wheel_rate_at(0, k) + wheel_rate_at(1, k)) + pitch_rate_grid[k]))
+        .collect();
+    let encoder_yaw: Vec<f64> = (0..count)
+        .map(|k| r * (wheel_rate_at(0, k) - wheel_rate_at(1, k)) / (2.0 * b))
+        .collect();
+    // The yaw rate from the gyro, θ̇ = ω_z cos α − ω_x sin α (the body's
+    // angular velocity in B is (−θ̇ sin α, α̇, θ̇ cos α)), its x and z biases
+    // fitted to the encoders' yaw rate over the whole log: the gyro's noise
+    // is far below the encoders' quantization differenced.
+    let gyro_x = smooth(&gyro[0]);
+    let gyro_z = smooth(&gyro[2]);
+    let (bias_x, bias_z) = {
+        let mut normal = nalgebra::Matrix2::<f64>::zeros();
+        let mut right = nalgebra::Vector2::<f64>::zeros();
+        for k in 0..count {
+            let (sine, cosine) = pitch[k].sin_cos();
+            let row = nalgebra::Vector2::new(-sine, cosine);
+            let y = gyro_z[k] * cosine - gyro_x[k] * sine - encoder_yaw[k];
+            normal += row * row.transpose();
+            right += row * y;
+        }
+        // b_x is seen only through sin α: regularized toward zero.
+        normal[(0, 0)] += 1e-6 * count as f64;
+        normal[(1, 1)] += 1e-12 * count as f64;
+        let solved = normal.lu().solve(&right).unwrap_or_default();
+        (solved[0], solved[1])
+    };
+    let yaw_grid: Vec<f64> = (0..count)
+        .map(|k| {
+            let (sine, cosine) = pitch[k].sin_cos();
+            (gyro_z[k] - bias_z) * cosine - (gyro_x[k] - bias_x) * sine
+        })
+        .collect();
+    let central = |x: &[f64], k: usize| {
+        let (lo, hi) = (k.saturating_sub(1), (k + 1).min(count - 1));
+        (x[hi] - x[lo]) / ((hi - lo) as f64 * period)
+    };
+    // The heading acceleration: the accelerometer's (its reading is linear
+    // in ν̇: v̇ solved from f_x and f_z with α̈ and θ̈ from the gyro) above
+    // 0.5 Hz, the encoders' speed differenced below, so that neither the
+    // accelerometer's bias nor the encoders' quantization enters.
+    let accelerometer_speed_rate: Vec<f64> = (0..count)
+        .map(|k| {
+            let (sine, cosine) = pitch[k].sin_cos();
+            let reading = |v_dot: f64| {
+                paper_kernels::imu_terms(
+                    &paper_params(g),
+                    sine,
+                    cosine,
+                    pitch_rate_grid[k],
+                    speed_grid[k],
+                    yaw_grid[k],
+                    central(&pitch_rate_grid, k),
+                    v_dot,
+                    central(&yaw_grid, k),
+                    known.imu.0,
+                    known.imu.1,
+                )
+            };
+            let (zero, one) = (reading(0.0), reading(1.0));
+            let (ax, az) = (one[3] - zero[3], one[5] - zero[5]);
+            let (rx, rz) = (accelerometer[0][k] - zero[3], accelerometer[2][k] - zero[5]);
+            (ax * rx + az * rz) / (ax * ax + az * az)
+        })
+        .collect();
+    let encoder_speed_rate: Vec<f64> = (0..count).map(|k| central(&speed_grid, k)).collect();
+    let crossover = Butterworth::new(0.5_f64.min(filtering.cutoff / 4.0), rate);
+    let slow_pad = (3.0 * rate / 0.5).ceil() as usize;
+    let slow_encoder = crossover.zero_phase(&encoder_speed_rate, slow_pad);
+    let slow_accelerometer = crossover.zero_phase(&accelerometer_speed_rate, slow_pad);
+    let speed_rate_grid: Vec<f64> = (0..count)
+        .map(|k| slow_encoder[k] + accelerometer_speed_rate[k] - slow_accelerometer[k])
+        .collect();
+
+    let motion_saturations = saturations(rows);
+    let mut motion = Motion {
+        period,
+        time: (0..cells).map(|k| grid[k] + 0.5 * period).collect(),
+        pitch: (0..cells).map(|k| mid(&pitch, k)).collect(),
+        pitch_rate: (0..cells).map(|k| mid(&pitch_rate_grid, k)).collect(),
+        speed: (0..cells).map(|k| mid(&speed_grid, k)).collect(),
+        yaw_rate: (0..cells).map(|k| mid(&yaw_grid, k)).collect(),
+        acceleration: (0..cells)
+            .map(|k| {
+                [
+                    (pitch_rate_grid[k + 1] - pitch_rate_grid[k]) / period,
+                    0.5 * (speed_rate_grid[k] + speed_rate_grid[k + 1]),
+                    (yaw_grid[k + 1] - yaw_grid[k]) / period,
+                ]
+            })
+            .collect(),
+        axle_rates,
+        command: (0..cells)
+            .map(|k| [command_filtered[0][k], command_filtered[1][k]])
+            .collect(),
+        raw_command: raw_command[..cells].to_vec(),
+        usable: vec![true; cells],
+        gyro_bias: [bias_x, coefficients[1], bias_z],
+        gyro_bias_drift: coefficients[2],
+        accelerometer_pitch_rms: rms,
+        saturations: motion_saturations,
+    };
+    // The filter's edges and the saturated stretches (with the filter's
+    // reach around them) are dropped.
+    let reach = 3.0 / filtering.cutoff;
+    for k in 0..cells {
+        let t = motion.time[k];
+        let near_edge = t - grid[0] < reach || grid[count - 1] - t < reach;
+        let near_saturation = motion
+            .saturations
+            .iter()
+            .any(|s| t > s.from_s - reach && t < s.to_s + reach);
+        motion.usable[k] = !(near_edge || near_saturation);
+    }
+    if !motion.usable.iter().any(|u| *u) {
+        return Err(bad(
+            "no stretch of the log is usable: every sample is within the filter's reach of a saturated stretch or of the log's ends".to_string(),
+        ));
+    }
+    Ok(motion)
+}
+
+fn wip_cli_number(value: f64) -> String {
+    wip_sim::number::significant(value, 3)
+}
+
+/// An angle wrapped to (−π, π].
+fn wrap(angle: f64) -> f64 {
+    let tau = core::f64::consts::TAU;
+    angle - tau * ((angle + core::f64::consts::PI) / tau).floor()
+}
+
+/// The paper model's parameters with only g set: the IMU's kernel uses g
+/// and the mount alone.
+fn paper_params(g: f64) -> wip_dynamics::Params {
+    let mut p = wip_dynamics::Params::table_i();
+    p.g = g;
+    p
+}
+
+/// Least squares for (α₀, b₀, b₁) in α_acc − G = α₀ − b₀ s − b₁ s²/2,
+/// s = t − t_c.
+fn fit_pitch(
+    grid: &[f64],
+    integral: &[f64],
+    accelerometer_pitch: &[f64],
+    centre: f64,
+) -> Result<[f64; 3], IdentifyError> {
+    let mut normal = nalgebra::Matrix3::<f64>::zeros();
+    let mut right = nalgebra::Vector3::<f64>::zeros();
+    for k in 0..grid.len() {
+        let s = grid[k] - grid[0] - centre;
+        let row = nalgebra::Vector3::new(1.0, -s, -0.5 * s * s);
+        let y = accelerometer_pitch[k] - integral[k];
+        normal += row * row.transpose();
+        right += row * y;
+    }
+    let solution = normal.lu().solve(&right).ok_or_else(|| {
+        IdentifyError::Input("the pitch fit is singular: the log is too short".into())
+    })?;
+    Ok([solution[0], solution[1], solution[2]])
+}
