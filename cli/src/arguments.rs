@@ -41,6 +41,34 @@ pub enum Command {
     Identify(Identify),
     /// Write speed and yaw-rate references that excite every base parameter: a CSV and a scenario.
     Excite(Excite),
+    /// Identify random robots from their simulated logs and judge it against the truth.
+    IdentifyStudy(IdentifyStudy),
+}
+
+/// The arguments of `wip identify-study`.
+#[derive(Args, Debug)]
+pub struct IdentifyStudy {
+    /// The directory the files are written to (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Random robots, from 2 to 1000 (half with a torque drive, half geared in volts).
+    #[arg(long, value_name = "N", default_value_t = 100, value_parser = whole::<2, 1000>)]
+    pub robots: usize,
+    /// Trials per robot and design in the payoff, from 1 to 1000.
+    #[arg(long, value_name = "N", default_value_t = 20, value_parser = whole::<1, 1000>)]
+    pub trials: usize,
+    /// The excitation's length, s, from 20 to 600.
+    #[arg(long, value_name = "S", default_value_t = 60.0, value_parser = positive)]
+    pub duration: f64,
+    /// The seed, a whole number from 0 to 2^64 - 1.
+    #[arg(long, value_name = "S", default_value_t = 2026, value_parser = seed)]
+    pub seed: u64,
+    /// Worker threads (default: every core).
+    #[arg(long, value_name = "N", value_parser = whole::<1, 1024>)]
+    pub threads: Option<usize>,
+    /// Log the excitation with ideal sensors (no noise, bias or quantization): the method's floor.
+    #[arg(long)]
+    pub ideal_sensors: bool,
 }
 
 /// The arguments of `wip identify`.

@@ -872,7 +872,6 @@ pub fn accuracy(arguments: &wip_cli::arguments::Accuracy) -> Result<(), String> 
 pub fn identify(arguments: &wip_cli::arguments::Identify) -> Result<Ran, String> {
     use wip_cli::identify::reconstruct::Filtering;
     use wip_cli::identify::{identify, write_identification, Settings};
-    check_writable(&arguments.out).map_err(|e| e.to_string())?;
     let settings = Settings {
         known: arguments.known.clone(),
         logs: arguments.log.clone(),
@@ -883,6 +882,8 @@ pub fn identify(arguments: &wip_cli::arguments::Identify) -> Result<Ran, String>
         },
     };
     let identification = identify(&settings).map_err(|e| e.to_string())?;
+    // Only now, every input checked: a bad one leaves no directory behind.
+    check_writable(&arguments.out).map_err(|e| e.to_string())?;
     signals::install();
     let written =
         write_identification(&arguments.out, &identification).map_err(|e| e.to_string())?;
@@ -927,7 +928,6 @@ pub fn identify(arguments: &wip_cli::arguments::Identify) -> Result<Ran, String>
 
 /// `wip excite --known FILE --out DIR`.
 pub fn excite(arguments: &wip_cli::arguments::Excite) -> Result<(), String> {
-    check_writable(&arguments.out).map_err(|e| e.to_string())?;
     signals::install();
     let written = wip_cli::identify::excite::excite(
         &arguments.known,
@@ -940,4 +940,176 @@ pub fn excite(arguments: &wip_cli::arguments::Excite) -> Result<(), String> {
         let _ = writeln!(stdout, "wrote {}", path.display());
     }
     Ok(())
+}
+
+/// `wip identify-study --out DIR …`.
+pub fn identify_study(arguments: &wip_cli::arguments::IdentifyStudy) -> Result<Ran, String> {
+    use rayon::prelude::*;
+    use wip_cli::identify::study::{
+        draw, guess, identify_robot, payoff, summarize, summarize_payoff, Failed,
+    };
+    if !(20.0..=600.0).contains(&arguments.duration) {
+        return Err(format!(
+            "--duration {}: accepted from 20 to 600 s",
+            arguments.duration
+        ));
+    }
+    check_writable(&arguments.out).map_err(|e| e.to_string())?;
+    signals::install();
+    let threads = arguments
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| e.to_string())?;
+    let outcomes: Vec<_> = pool.install(|| {
+        (0..arguments.robots)
+            .into_par_iter()
+            .map(|index| {
+                let drawn = draw(arguments.seed, index);
+                if signals::interrupted() {
+                    return Err(Failed {
+                        robot: index,
+                        reason: "interrupted".into(),
+                    });
+                }
+                let outcome = identify_robot(&drawn, arguments.duration, arguments.ideal_sensors)
+                    .map_err(|reason| Failed {
+                    robot: index,
+                    reason,
+                })?;
+                if let Some(why) = &outcome.no_robot {
+                    eprintln!("robot {index}: no identified robot: {why}");
+                }
+                let mut designs = vec![("truth", drawn.robot.params)];
+                if let Some(identified) = outcome.identified {
+                    designs.push(("identified", identified));
+                }
+                designs.push(("guess", guess(&drawn, arguments.seed)));
+                let payoffs = payoff(&drawn, &designs, arguments.trials, arguments.seed).map_err(
+                    |reason| Failed {
+                        robot: index,
+                        reason,
+                    },
+                )?;
+                Ok((outcome.compared, payoffs))
+            })
+            .collect()
+    });
+    if signals::interrupted() {
+        return Err("interrupted: nothing was written".into());
+    }
+    let mut compared = Vec::new();
+    let mut payoffs = Vec::new();
+    let mut failed = Vec::new();
+    for outcome in outcomes {
+        match outcome {
+            Ok((c, p)) => {
+                compared.extend(c);
+                payoffs.extend(p);
+            }
+            Err(f) => failed.push(f),
+        }
+    }
+    let parameters = summarize(&compared);
+    let designs = summarize_payoff(&payoffs);
+    #[derive(serde::Serialize)]
+    struct Report<'a> {
+        robots: usize,
+        ideal_sensors: bool,
+        trials_per_design: usize,
+        duration_s: f64,
+        seed: u64,
+        parameters: &'a [wip_cli::identify::study::ParameterSummary],
+        payoff: &'a [wip_cli::identify::study::PayoffSummary],
+        failed: &'a [Failed],
+        version: &'static str,
+    }
+    let report = Report {
+        robots: arguments.robots,
+        ideal_sensors: arguments.ideal_sensors,
+        trials_per_design: arguments.trials,
+        duration_s: arguments.duration,
+        seed: arguments.seed,
+        parameters: &parameters,
+        payoff: &designs,
+        failed: &failed,
+        version: env!("CARGO_PKG_VERSION"),
+    };
+    let mut json = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
+    json.push('\n');
+    let mut csv = String::from("robot,drive,parameter,truth,estimate,sigma,relative_error,well_excited,within_three_sigma\n");
+    for c in &compared {
+        csv += &format!(
+            "{},{},{},{},{},{},{},{},{}\n",
+            c.robot,
+            c.drive,
+            c.parameter,
+            c.truth,
+            c.estimate,
+            c.sigma,
+            c.relative_error,
+            c.well_excited,
+            c.within_three_sigma
+        );
+    }
+    let mut payoff_csv = String::from("robot,design,successes,trials,ekf_pitch_error_rms_deg\n");
+    for p in &payoffs {
+        payoff_csv += &format!(
+            "{},{},{},{},{}\n",
+            p.robot,
+            p.design,
+            p.successes,
+            p.trials,
+            p.ekf_pitch_error_rms_deg
+                .map_or(String::new(), |v| v.to_string())
+        );
+    }
+    let files: Vec<(String, wip_cli::output::Writer<'_>)> = vec![
+        (
+            "parameters.csv".into(),
+            wip_cli::output::bytes_writer(csv.into_bytes()),
+        ),
+        (
+            "payoff.csv".into(),
+            wip_cli::output::bytes_writer(payoff_csv.into_bytes()),
+        ),
+        (
+            "identify-study.json".into(),
+            wip_cli::output::bytes_writer(json.into_bytes()),
+        ),
+    ];
+    let written = wip_cli::output::write_files_atomically(&arguments.out, files)
+        .map_err(|e| e.to_string())?;
+    let mut stdout = ReportOut;
+    for p in &parameters {
+        let show = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{:.2} %", 100.0 * v));
+        let _ = writeln!(
+            stdout,
+            "{} {}: {} of {} well excited; error median {}, worst {}; truth within 3 sigma {}",
+            p.drive,
+            p.parameter,
+            p.well_excited,
+            p.identified,
+            show(p.median_error),
+            show(p.worst_error),
+            show(p.coverage_three_sigma)
+        );
+    }
+    for d in &designs {
+        let _ = writeln!(
+            stdout,
+            "LQR designed on the {}: {} of {} trials hold (Wilson {:.3} to {:.3}); where the guess fails: {} of {}; EKF pitch error median {} deg",
+            d.design, d.successes, d.trials, d.wilson.0, d.wilson.1, d.where_guess_fails.0, d.where_guess_fails.1,
+            d.median_ekf_pitch_error_deg.map_or("-".to_string(), |v| wip_cli::output::significant(v, 3))
+        );
+    }
+    for f in &failed {
+        let _ = writeln!(stdout, "robot {}: {}", f.robot, f.reason);
+    }
+    for path in &written {
+        let _ = writeln!(stdout, "wrote {}", path.display());
+    }
+    Ok(Ran::Passed)
 }

@@ -57,6 +57,7 @@ fn main() -> ExitCode {
         }
         Command::Identify(identify) => commands::identify(&identify),
         Command::Excite(excite) => commands::excite(&excite).map(|()| commands::Ran::Passed),
+        Command::IdentifyStudy(study) => commands::identify_study(&study),
     };
     if let (Ok(_), Some(failure)) = (&outcome, commands::stdout_failure()) {
         let _ = writeln!(

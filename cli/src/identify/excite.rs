@@ -207,6 +207,7 @@ pub fn excite(
     };
     let mut json = serde_json::to_string_pretty(&excitation).map_err(|e| e.to_string())?;
     json.push('\n');
+    crate::output::check_writable(out).map_err(|e| e.to_string())?;
     let files: Vec<(String, Writer<'_>)> = vec![
         ("references.csv".into(), bytes_writer(csv.into_bytes())),
         ("excite.toml".into(), bytes_writer(scenario.into_bytes())),

@@ -209,7 +209,7 @@ fn known(file: KnownFile) -> Result<Known, InputError> {
     if p["m_w"] > p["m_b"] {
         return Err(InputError::conflict(
             "parameters.m_w",
-            format!("a wheel of {} kg heavier than the body of {} kg: is m_b the body without its wheels, in kilograms?", p["m_w"], p["m_b"]),
+            format!("parameters.m_w = {} kg, a wheel heavier than the body (parameters.m_b = {} kg): is m_b the body without its wheels, in kilograms?", p["m_w"], p["m_b"]),
         ));
     }
     if let Some(i_wa) = p.get("i_wa") {
@@ -217,7 +217,7 @@ fn known(file: KnownFile) -> Result<Known, InputError> {
         if *i_wa > rim {
             return Err(InputError::conflict(
                 "parameters.i_wa",
-                format!("i_wa = {i_wa} kg m² exceeds m_w r² = {rim} kg m², a wheel's largest (all its mass at the rim)"),
+                format!("parameters.i_wa = {i_wa} kg m² exceeds m_w r² = {rim} kg m², a wheel's largest (all its mass at the rim)"),
             ));
         }
     }
@@ -247,7 +247,7 @@ fn known(file: KnownFile) -> Result<Known, InputError> {
         ("torque", Some(_)) => {
             return Err(InputError::conflict(
                 "motor",
-                "a [motor] table with `robot.drive` = \"torque\": the log's commands are torques; set drive = \"voltage\" or remove [motor]",
+                "[motor] with `robot.drive` = \"torque\": the log's commands are torques; set drive = \"voltage\" or remove [motor]",
             ))
         }
         ("voltage", Some(m)) => {

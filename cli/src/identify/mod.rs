@@ -16,8 +16,9 @@ pub mod known;
 pub mod reconstruct;
 pub mod regression;
 mod report;
+pub mod study;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use wip_dynamics::general::Params;
 use wip_dynamics::regressor::{column, PARAMETER_COUNT};
@@ -198,9 +199,9 @@ type StandardFunction = Box<dyn Fn(&[f64; PARAMETER_COUNT]) -> f64>;
 
 /// The physical consistency constraints on the base values of `structure`
 /// (the masses known): I_yy ≥ 0; the body's I_xx + 2 I_wd and I_zz + 2 I_wd
-/// ≥ 0; the triangle inequalities of the body's inertia, which the split of
-/// I_wd leaves unchanged for two of them and bounds for the third; 0 ≤ I_wa
-/// ≤ m_w r²; J_r ≥ 0; c_v, c_c ≥ 0. A constraint on parameters that are all
+/// ≥ 0 with I_wd at its smallest, I_wa/2 (a thin disc; the wheel's own
+/// triangle inequality); the triangle inequalities of the body's inertia;
+/// 0.1 m_w r² ≤ I_wa ≤ m_w r² (a wheel's mass between its hub and its rim); J_r ≥ 0; c_v, c_c ≥ 0. A constraint on parameters that are all
 /// known or held is left out (nothing could move to meet it).
 fn constraints(
     known: &Known,
@@ -225,11 +226,16 @@ fn constraints(
         };
         let m = known.required("m_b");
         let rim = known.required("m_w") * known.required("r").powi(2);
+        // The body's moments with I_wd split off at its smallest, half of
+        // I_wa (a thin disc), when the known file does not give it: the
+        // split that leaves the body the most room.
+        let wheel_diameter = known.get("i_wd");
         let moments = move |s: &[f64; PARAMETER_COUNT]| {
             let (hx, hz) = (s[column::H_X], s[column::H_Z]);
+            let split = 2.0 * wheel_diameter.unwrap_or(0.5 * s[column::I_WA]);
             let yy = s[column::I_YY_O] - (hx * hx + hz * hz) / m;
-            let xx = s[column::I_XX_O] - hz * hz / m;
-            let zz = s[column::I_ZZ_O] - hx * hx / m;
+            let xx = s[column::I_XX_O] - hz * hz / m - split;
+            let zz = s[column::I_ZZ_O] - hx * hx / m - split;
             (xx, yy, zz)
         };
         let mut add = |name: &str, involved: &[usize], f: StandardFunction| {
@@ -248,13 +254,13 @@ fn constraints(
             Box::new(move |s| moments(s).1),
         );
         add(
-            "i_xx + 2 i_wd >= 0",
-            &[I_XX_O, H_Z],
+            "i_xx >= 0 (i_wd = i_wa/2)",
+            &[I_XX_O, H_Z, I_WA],
             Box::new(move |s| moments(s).0),
         );
         add(
-            "i_zz + 2 i_wd >= 0",
-            &[I_ZZ_O, H_X],
+            "i_zz >= 0 (i_wd = i_wa/2)",
+            &[I_ZZ_O, H_X, I_WA],
             Box::new(move |s| moments(s).2),
         );
         add(
@@ -281,7 +287,11 @@ fn constraints(
                 x + z - y
             }),
         );
-        add("i_wa >= 0", &[I_WA], Box::new(|s| s[I_WA]));
+        add(
+            "i_wa >= 0.1 m_w r^2",
+            &[I_WA],
+            Box::new(move |s| s[I_WA] - 0.1 * rim),
+        );
         add("i_wa <= m_w r^2", &[I_WA], Box::new(move |s| rim - s[I_WA]));
         add(
             "rotor_inertia >= 0",
@@ -302,22 +312,6 @@ fn constraints(
     }
 }
 
-/// Reads and reconstructs a log.
-fn motion_of(path: &Path, known: &Known, filtering: &Filtering) -> Result<Motion, IdentifyError> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        IdentifyError::Input(format!("cannot read the log `{}`: {e}", path.display()))
-    })?;
-    let rows = wip_sim::sensor_log::parse(&text)
-        .map_err(|e| IdentifyError::Input(format!("log `{}`: {e}", path.display())))?;
-    reconstruct::reconstruct(
-        &rows,
-        known,
-        filtering,
-        &geometry(known),
-        &path.display().to_string(),
-    )
-}
-
 /// The motors' gain N k_t/R_m of a voltage drive, when both are known; 1 for
 /// a torque drive.
 fn drive_gain(known: &Known) -> Option<f64> {
@@ -332,6 +326,31 @@ fn drive_gain(known: &Known) -> Option<f64> {
 pub fn identify(settings: &Settings) -> Result<Identification, IdentifyError> {
     let known =
         known::known_from_file(&settings.known).map_err(|e| IdentifyError::Input(e.to_string()))?;
+    let read = |path: &PathBuf| -> Result<Vec<wip_sim::sensor_log::LogRow>, IdentifyError> {
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            IdentifyError::Input(format!("cannot read the log `{}`: {e}", path.display()))
+        })?;
+        wip_sim::sensor_log::parse(&text)
+            .map_err(|e| IdentifyError::Input(format!("log `{}`: {e}", path.display())))
+    };
+    let logs = settings
+        .logs
+        .iter()
+        .map(read)
+        .collect::<Result<Vec<_>, _>>()?;
+    let validation = settings.validate.as_ref().map(read).transpose()?;
+    identify_rows(&known, settings, &logs, validation.as_deref())
+}
+
+/// [`identify`] on logs already read: `logs` in the order of
+/// `settings.logs`, `validation` the rows of `settings.validate`.
+pub fn identify_rows(
+    known: &Known,
+    settings: &Settings,
+    logs: &[Vec<wip_sim::sensor_log::LogRow>],
+    validation: Option<&[wip_sim::sensor_log::LogRow]>,
+) -> Result<Identification, IdentifyError> {
+    let known = known.clone();
     let f = &settings.filtering;
     if !(f.cutoff.is_finite() && f.cutoff > 0.0) {
         return Err(IdentifyError::Input(format!(
@@ -345,18 +364,22 @@ pub fn identify(settings: &Settings) -> Result<Identification, IdentifyError> {
             f.coulomb_rate
         )));
     }
-    let motions: Vec<Motion> = settings
-        .logs
+    let name = |k: usize| {
+        settings
+            .logs
+            .get(k)
+            .map_or_else(|| format!("log {}", k + 1), |p| p.display().to_string())
+    };
+    let motions: Vec<Motion> = logs
         .iter()
-        .map(|path| motion_of(path, &known, f))
+        .enumerate()
+        .map(|(k, rows)| reconstruct::reconstruct(rows, &known, f, &geometry(&known), &name(k)))
         .collect::<Result<_, _>>()?;
-    let validation_motion = settings
-        .validate
-        .as_ref()
-        .map(|path| motion_of(path, &known, f))
+    let validation_motion = validation
+        .map(|rows| reconstruct::reconstruct(rows, &known, f, &geometry(&known), "validation"))
         .transpose()?;
     // A log that moves less than its sensors' noise excites nothing.
-    for (motion, path) in motions.iter().zip(&settings.logs) {
+    for (k, motion) in motions.iter().enumerate() {
         let spread = |x: &[f64]| {
             let mean = x.iter().sum::<f64>() / x.len() as f64;
             (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / x.len() as f64).sqrt()
@@ -372,7 +395,7 @@ pub fn identify(settings: &Settings) -> Result<Identification, IdentifyError> {
         if pitch_rate < 1e-3 && speed < 1e-3 || command == 0.0 {
             return Err(IdentifyError::Input(format!(
                 "log `{}` excites nothing: the pitch rate varies by {} rad/s, the speed by {} m/s and the command by {} (RMS about their means); drive the robot (`wip excite` writes references that excite every base parameter)",
-                path.display(),
+                name(k),
                 wip_sim::number::significant(pitch_rate, 3),
                 wip_sim::number::significant(speed, 3),
                 wip_sim::number::significant(command, 3)
@@ -383,7 +406,7 @@ pub fn identify(settings: &Settings) -> Result<Identification, IdentifyError> {
     let scaled = gain.is_none();
     let params = geometry(&known);
     let structure = regression::structure(&params, known_standard(&known, scaled));
-    let data = regression::data(&params, &motions, gain.unwrap_or(1.0), f.coulomb_rate);
+    let data = regression::data(&params, &motions, gain.unwrap_or(1.0));
     let defaults = prior_standard(&known);
     let consistency = constraints(&known, defaults);
     let fit = if scaled {

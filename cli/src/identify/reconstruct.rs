@@ -63,6 +63,12 @@ pub struct Motion {
     pub acceleration: Vec<[f64; 3]>,
     /// Each wheel's rate relative to the body, rad/s.
     pub axle_rates: Vec<[f64; 2]>,
+    /// The Coulomb friction's direction tanh(ω/ω_c) of each wheel's relative
+    /// rate, computed at the grid's points and then filtered as the command
+    /// is: the friction's torque is a sharp function of the rate, and the
+    /// filtered command holds the filtered torque, not the torque of the
+    /// filtered rate.
+    pub friction_signs: Vec<[f64; 2]>,
     /// The command filtered as the motion, [right, left].
     pub command: Vec<[f64; 2]>,
     /// The command as logged (held over the cell).
@@ -177,7 +183,14 @@ fn saturations(rows: &[LogRow]) -> Vec<Saturation> {
     let mut out = Vec::new();
     for (channel, values) in channels(rows) {
         let peak = values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        if peak == 0.0 {
+        let (low, high) = values
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+                (l.min(*v), h.max(*v))
+            });
+        // A channel that never changes (a sensor off, or a log at rest
+        // without noise) has no full scale to sit at.
+        if peak == 0.0 || high == low {
             continue;
         }
         let mut k = 0;
@@ -321,7 +334,46 @@ pub fn reconstruct(
     let command_filtered: Vec<Vec<f64>> = (0..2)
         .map(|side| smooth(&raw_command.iter().map(|c| c[side]).collect::<Vec<_>>()))
         .collect();
-    let pitch_rate_raw = gyro[1].clone();
+    // Where the pitch gyro sat at its full scale its integral is lost: the
+    // reading is bridged linearly across the stretch, and the pitch after it
+    // gets an offset of its own in the fit (a segment per stretch).
+    let gyro_saturations: Vec<(f64, f64)> = saturations(rows)
+        .into_iter()
+        .filter(|s| s.channel == "gyro_y")
+        .map(|s| (s.from_s, s.to_s))
+        .collect();
+    let mut segment = vec![0usize; count];
+    let mut inside = vec![false; count];
+    for k in 0..count {
+        let t = grid[k];
+        segment[k] = gyro_saturations.iter().filter(|(_, to)| t > *to).count();
+        inside[k] = gyro_saturations
+            .iter()
+            .any(|(from, to)| t >= *from - period && t <= *to + period);
+    }
+    let mut pitch_rate_raw = gyro[1].clone();
+    let mut k = 0;
+    while k < count {
+        if inside[k] {
+            let start = k;
+            while k < count && inside[k] {
+                k += 1;
+            }
+            let before = if start > 0 {
+                pitch_rate_raw[start - 1]
+            } else {
+                0.0
+            };
+            let after = if k < count { pitch_rate_raw[k] } else { before };
+            let span = (k - start + 1) as f64;
+            for (i, value) in pitch_rate_raw[start..k].iter_mut().enumerate() {
+                let w = (i + 1) as f64 / span;
+                *value = before * (1.0 - w) + after * w;
+            }
+        } else {
+            k += 1;
+        }
+    }
     let pitch_rate_filtered = smooth(&pitch_rate_raw);
 
     // The integrated gyro, G(t) = ∫ gyro_y dt (the trapezoid rule).
@@ -335,15 +387,7 @@ pub fn reconstruct(
     let duration = grid[count - 1] - grid[0];
     let centre = 0.5 * duration;
 
-    // The wheels' relative rates and the kinematics at the cells' middles.
-    let axle_rates: Vec<[f64; 2]> = (0..cells)
-        .map(|k| {
-            [
-                (wheel[0][k + 1] - wheel[0][k]) / period,
-                (wheel[1][k + 1] - wheel[1][k]) / period,
-            ]
-        })
-        .collect();
+    // The kinematics at the cells' middles.
     // The rates at the grid's points, for the accelerations (central differences).
     let wheel_rate_at = |side: usize, k: usize| -> f64 {
         let (lo, hi) = (k.saturating_sub(1), (k + 1).min(count - 1));
@@ -353,6 +397,7 @@ pub fn reconstruct(
     // The pitch: α = α₀ + G(t) − b₀ (t − t_c) − b₁ (t − t_c)²/2, fitted to
     // the accelerometer's pitch with the motion's accelerations removed.
     let mut coefficients = [0.0, 0.0, 0.0];
+    let mut offsets = vec![0.0; gyro_saturations.len() + 1];
     // A first guess from the raw accelerometer.
     let tilt = |k: usize| accelerometer[0][k].atan2(accelerometer[2][k]);
     let mut accelerometer_pitch: Vec<f64> = (0..count).map(|k| -tilt(k)).collect();
@@ -369,7 +414,14 @@ pub fn reconstruct(
     let mut correction_rate = vec![0.0; count];
     for iteration in 0..7 {
         if iteration < 4 {
-            coefficients = fit_pitch(&grid, &integral, &accelerometer_pitch, centre)?;
+            (offsets, coefficients[1], coefficients[2]) = fit_pitch(
+                &grid,
+                &integral,
+                &accelerometer_pitch,
+                centre,
+                &segment,
+                &inside,
+            )?;
         } else {
             let difference: Vec<f64> = (0..count)
                 .map(|k| accelerometer_pitch[k] - pitch[k] + correction[k])
@@ -384,9 +436,10 @@ pub fn reconstruct(
         }
         for k in 0..count {
             let s = grid[k] - grid[0] - centre;
-            pitch[k] =
-                coefficients[0] + integral[k] - coefficients[1] * s - 0.5 * coefficients[2] * s * s
-                    + correction[k];
+            pitch[k] = offsets[segment[k]] + integral[k]
+                - coefficients[1] * s
+                - 0.5 * coefficients[2] * s * s
+                + correction[k];
         }
         let pitch_rate: Vec<f64> = (0..count)
             .map(|k| {
@@ -430,16 +483,6 @@ pub fn reconstruct(
         }
         rms = (squares / count as f64).sqrt();
     }
-    // An accelerometer whose reading the known mount cannot explain: the
-    // known file contradicts the log.
-    if rms > 0.2 {
-        return Err(bad(format!(
-            "the accelerometer's pitch differs from the gyro's by {} rad RMS after the fit: the known mount (imu.x = {}, imu.z = {}) or the log's axes do not match the robot (x forward, y left, z up the body)",
-            wip_cli_number(rms),
-            known.imu.0,
-            known.imu.1
-        )));
-    }
     let pitch_rate_grid: Vec<f64> = (0..count)
         .map(|k| {
             pitch_rate_filtered[k]
@@ -482,6 +525,44 @@ pub fn reconstruct(
             (gyro_z[k] - bias_z) * cosine - (gyro_x[k] - bias_x) * sine
         })
         .collect();
+    // The encoders' yaw rate against the gyro's: a wrong
+    // counts_per_revolution, r or b scales one against the other.
+    let (cross, own, gyro_power) = (0..count).fold((0.0, 0.0, 0.0), |(c, o, p), k| {
+        (
+            c + yaw_grid[k] * encoder_yaw[k],
+            o + encoder_yaw[k] * encoder_yaw[k],
+            p + yaw_grid[k] * yaw_grid[k],
+        )
+    });
+    let gyro_rms = (gyro_power / count as f64).sqrt();
+    let encoder_rms = (own / count as f64).sqrt();
+    if gyro_rms.max(encoder_rms) > 0.02 {
+        let ratio = if own > 0.0 {
+            cross / own
+        } else {
+            f64::INFINITY
+        };
+        if !(0.8..=1.25).contains(&ratio) {
+            return Err(bad(format!(
+                "the encoders' yaw rate (RMS {} rad/s) and the gyro's (RMS {} rad/s) disagree by a factor of {}: encoders.counts_per_revolution = {}, parameters.r or parameters.b does not match the log",
+                wip_cli_number(encoder_rms),
+                wip_cli_number(gyro_rms),
+                wip_cli_number(1.0 / ratio),
+                known.counts_per_revolution
+            )));
+        }
+    }
+    // An accelerometer whose reading the known mount cannot explain: the
+    // known file contradicts the log.
+    if rms > 0.2 {
+        return Err(bad(format!(
+            "the accelerometer's pitch differs from the gyro's by {} rad RMS after the fit: the known mount (imu.x = {}, imu.z = {}) or the log's axes do not match the robot (x forward, y left, z up the body)",
+            wip_cli_number(rms),
+            known.imu.0,
+            known.imu.1
+        )));
+    }
+
     let central = |x: &[f64], k: usize| {
         let (lo, hi) = (k.saturating_sub(1), (k + 1).min(count - 1));
         (x[hi] - x[lo]) / ((hi - lo) as f64 * period)
@@ -519,8 +600,44 @@ pub fn reconstruct(
     let slow_pad = (3.0 * rate / 0.5).ceil() as usize;
     let slow_encoder = crossover.zero_phase(&encoder_speed_rate, slow_pad);
     let slow_accelerometer = crossover.zero_phase(&accelerometer_speed_rate, slow_pad);
-    let speed_rate_grid: Vec<f64> = (0..count)
-        .map(|k| slow_encoder[k] + accelerometer_speed_rate[k] - slow_accelerometer[k])
+    // The speed likewise: the encoders' below the crossover, the
+    // accelerometer's integrated above it; the wheels' relative rates from
+    // it and the gyro's rates, φ̇ − α̇ = (v ± b θ̇)/r − α̇ (the encoders'
+    // quantization differenced would make the friction's direction, and a
+    // voltage drive's back-EMF, noisy where they matter, near zero rate).
+    let mut integrated = vec![0.0; count];
+    for k in 1..count {
+        integrated[k] = integrated[k - 1]
+            + 0.5 * (accelerometer_speed_rate[k] + accelerometer_speed_rate[k - 1]) * period;
+    }
+    let slow_speed = crossover.zero_phase(&speed_grid, slow_pad);
+    let slow_integrated = crossover.zero_phase(&integrated, slow_pad);
+    let fused_speed: Vec<f64> = (0..count)
+        .map(|k| slow_speed[k] + integrated[k] - slow_integrated[k])
+        .collect();
+    let relative_rate = |side: usize, k: usize| {
+        let turn = if side == 0 {
+            b * yaw_grid[k]
+        } else {
+            -b * yaw_grid[k]
+        };
+        (fused_speed[k] + turn) / r - pitch_rate_grid[k]
+    };
+    let axle_rates: Vec<[f64; 2]> = (0..cells)
+        .map(|k| {
+            [
+                0.5 * (relative_rate(0, k) + relative_rate(0, k + 1)),
+                0.5 * (relative_rate(1, k) + relative_rate(1, k + 1)),
+            ]
+        })
+        .collect();
+    let signs: Vec<Vec<f64>> = (0..2)
+        .map(|side| {
+            let raw: Vec<f64> = (0..cells)
+                .map(|k| (axle_rates[k][side] / filtering.coulomb_rate).tanh())
+                .collect();
+            smooth(&raw)
+        })
         .collect();
 
     let motion_saturations = saturations(rows);
@@ -529,18 +646,24 @@ pub fn reconstruct(
         time: (0..cells).map(|k| grid[k] + 0.5 * period).collect(),
         pitch: (0..cells).map(|k| mid(&pitch, k)).collect(),
         pitch_rate: (0..cells).map(|k| mid(&pitch_rate_grid, k)).collect(),
-        speed: (0..cells).map(|k| mid(&speed_grid, k)).collect(),
+        speed: (0..cells).map(|k| mid(&fused_speed, k)).collect(),
         yaw_rate: (0..cells).map(|k| mid(&yaw_grid, k)).collect(),
         acceleration: (0..cells)
             .map(|k| {
                 [
                     (pitch_rate_grid[k + 1] - pitch_rate_grid[k]) / period,
-                    0.5 * (speed_rate_grid[k] + speed_rate_grid[k + 1]),
+                    // The accelerometer at t_{k+1} read the acceleration under
+                    // this cell's command (a reading is taken before its
+                    // row's command acts); the encoders' slow part is smooth.
+                    0.5 * (slow_encoder[k] + slow_encoder[k + 1])
+                        + 0.5 * (accelerometer_speed_rate[k] + accelerometer_speed_rate[k + 1])
+                        - 0.5 * (slow_accelerometer[k] + slow_accelerometer[k + 1]),
                     (yaw_grid[k + 1] - yaw_grid[k]) / period,
                 ]
             })
             .collect(),
         axle_rates,
+        friction_signs: (0..cells).map(|k| [signs[0][k], signs[1][k]]).collect(),
         command: (0..cells)
             .map(|k| [command_filtered[0][k], command_filtered[1][k]])
             .collect(),
@@ -589,25 +712,42 @@ fn paper_params(g: f64) -> wip_dynamics::Params {
     p
 }
 
-/// Least squares for (α₀, b₀, b₁) in α_acc − G = α₀ − b₀ s − b₁ s²/2,
-/// s = t − t_c.
+/// Least squares for the offsets α₀ (one per segment between saturated
+/// stretches of the pitch gyro) and the bias (b₀, b₁) in
+/// α_acc − G = α₀ − b₀ s − b₁ s²/2, s = t − t_c, the stretches left out.
 fn fit_pitch(
     grid: &[f64],
     integral: &[f64],
     accelerometer_pitch: &[f64],
     centre: f64,
-) -> Result<[f64; 3], IdentifyError> {
-    let mut normal = nalgebra::Matrix3::<f64>::zeros();
-    let mut right = nalgebra::Vector3::<f64>::zeros();
+    segment: &[usize],
+    inside: &[bool],
+) -> Result<(Vec<f64>, f64, f64), IdentifyError> {
+    let segments = segment.iter().copied().max().unwrap_or(0) + 1;
+    let n = segments + 2;
+    let mut normal = nalgebra::DMatrix::<f64>::zeros(n, n);
+    let mut right = nalgebra::DVector::<f64>::zeros(n);
     for k in 0..grid.len() {
+        if inside[k] {
+            continue;
+        }
         let s = grid[k] - grid[0] - centre;
-        let row = nalgebra::Vector3::new(1.0, -s, -0.5 * s * s);
+        let mut row = nalgebra::DVector::<f64>::zeros(n);
+        row[segment[k]] = 1.0;
+        row[segments] = -s;
+        row[segments + 1] = -0.5 * s * s;
         let y = accelerometer_pitch[k] - integral[k];
-        normal += row * row.transpose();
-        right += row * y;
+        normal += &row * row.transpose();
+        right += &row * y;
     }
     let solution = normal.lu().solve(&right).ok_or_else(|| {
-        IdentifyError::Input("the pitch fit is singular: the log is too short".into())
+        IdentifyError::Input(
+            "the pitch fit is singular: a stretch between saturations is too short".into(),
+        )
     })?;
-    Ok([solution[0], solution[1], solution[2]])
+    Ok((
+        (0..segments).map(|i| solution[i]).collect(),
+        solution[segments],
+        solution[segments + 1],
+    ))
 }

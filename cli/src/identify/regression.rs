@@ -10,10 +10,11 @@
 //! - A base parameter the logs do not excite (its scaled column within 10⁻⁷
 //!   of the others' span) is named and held at its stated default.
 //! - Weights: each equation (pitch, speed, yaw) by the inverse variance of
-//!   its residual, in two passes; the standard errors are scaled by each
-//!   equation's integrated autocorrelation time (the filter makes the
-//!   residuals correlated over a few samples, and ignoring it would make the
-//!   intervals too narrow).
+//!   its residual, in two passes; the covariance is the sandwich A⁻¹ S A⁻¹
+//!   with S from batch means over blocks of twice the residuals' longest
+//!   integrated autocorrelation time (the filter makes the residuals
+//!   correlated over many samples, and ignoring it would make the intervals
+//!   far too narrow).
 //! - Consistency: the estimate minimizes the weighted squares subject to
 //!   positive inertias (I_yy ≥ 0 and the body's other moments), the
 //!   triangle inequalities, 0 ≤ I_wa ≤ m_w r², J_r ≥ 0 and non-negative
@@ -128,7 +129,7 @@ pub struct Data {
 
 /// The rows of the regression from the logs' motions. `gain` multiplies
 /// the command (the motors' N k_t/R_m of a voltage drive; 1 for torques).
-pub fn data(params: &Params, motions: &[Motion], gain: f64, coulomb_rate: f64) -> Data {
+pub fn data(params: &Params, motions: &[Motion], gain: f64) -> Data {
     let mut data = Data {
         rows: [Vec::new(), Vec::new(), Vec::new()],
         input: [Vec::new(), Vec::new(), Vec::new()],
@@ -148,11 +149,7 @@ pub fn data(params: &Params, motions: &[Motion], gain: f64, coulomb_rate: f64) -
                 motion.speed[k],
                 motion.yaw_rate[k],
             ]);
-            let rates = motion.axle_rates[k];
-            let signs = [
-                (rates[0] / coulomb_rate).tanh(),
-                (rates[1] / coulomb_rate).tanh(),
-            ];
+            let signs = motion.friction_signs[k];
             let r = regressor(params, &x, &motion.acceleration[k], &signs);
             let u = nalgebra::Vector2::new(motion.command[k][0], motion.command[k][1]) * gain;
             let e = r.input * u;
@@ -468,15 +465,43 @@ pub fn solve(
                         tau[e] = correlation_time(&residual[e], &breaks);
                         per_equation[e].2 = tau[e];
                     }
-                    // The covariance with each equation's weight divided by its
-                    // correlation time.
-                    let corrected = [
-                        pass_weights[0] / tau[0],
-                        pass_weights[1] / tau[1],
-                        pass_weights[2] / tau[2],
-                    ];
-                    let (normal, _) = normal_equations(data, &structure, &held, &corrected);
-                    covariance = normal.try_inverse().unwrap_or(covariance);
+                    // The covariance by the sandwich A⁻¹ S A⁻¹ with S from
+                    // batch means: the weighted scores summed over blocks of
+                    // twice the longest correlation time (within one log),
+                    // so that correlated residuals, across samples and
+                    // across the three equations, count as what they are.
+                    let (normal, _) = normal_equations(data, &structure, &held, &pass_weights);
+                    let block = (2.0 * tau.iter().fold(1.0_f64, |m, t| m.max(*t)))
+                        .round()
+                        .max(1.0) as usize;
+                    let columns: Vec<usize> = structure
+                        .base
+                        .iter()
+                        .copied()
+                        .filter(|b| !held.iter().any(|(h, _)| h == b))
+                        .collect();
+                    let n = columns.len();
+                    let mut meat = DMatrix::<f64>::zeros(n, n);
+                    let mut sum = DVector::<f64>::zeros(n);
+                    let mut in_block = 0;
+                    for k in 0..count {
+                        if in_block == block || breaks.contains(&k) {
+                            meat += &sum * sum.transpose();
+                            sum.fill(0.0);
+                            in_block = 0;
+                        }
+                        for e in 0..3 {
+                            let w = pass_weights[e] * residual[e][k];
+                            for (a, c) in columns.iter().enumerate() {
+                                sum[a] += w * data.rows[e][k][*c];
+                            }
+                        }
+                        in_block += 1;
+                    }
+                    meat += &sum * sum.transpose();
+                    if let Some(inverse) = normal.try_inverse() {
+                        covariance = &inverse * meat * &inverse;
+                    }
                     break;
                 }
             }
@@ -629,4 +654,46 @@ fn constrain(
 #[must_use]
 pub fn name(column_index: usize) -> &'static str {
     PARAMETERS[column_index].key
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use wip_dynamics::regressor::column;
+
+    #[test]
+    fn with_the_masses_known_the_wheels_diameter_inertia_is_the_one_dependent_column() {
+        // As the exact reduction of VERIFICATION.md proves: I_wd enters only
+        // as i_xx_o + 2 i_wd and i_zz_o + 2 i_wd.
+        let mut known = [f64::NAN; PARAMETER_COUNT];
+        known[column::M_B] = 0.32;
+        known[column::M_W] = 0.02;
+        let mut params = Params::table_i();
+        params.gear_ratio = 110.25;
+        let s = structure(&params, known);
+        assert_eq!(s.base.len(), 10);
+        assert_eq!(s.dependent.len(), 1);
+        let (d, beta) = &s.dependent[0];
+        assert_eq!(*d, column::I_WD);
+        for (k, b) in s.base.iter().enumerate() {
+            let expected = if *b == column::I_XX_O || *b == column::I_ZZ_O {
+                2.0
+            } else {
+                0.0
+            };
+            assert!(
+                (beta[k] - expected).abs() < 1e-9,
+                "{}: {}",
+                PARAMETERS[*b].key,
+                beta[k]
+            );
+        }
+        // With nothing known the masses and I_wa depend too (three in all).
+        assert_eq!(
+            structure(&params, [f64::NAN; PARAMETER_COUNT])
+                .dependent
+                .len(),
+            3
+        );
+    }
 }

@@ -243,8 +243,8 @@ fn value_of(physical: &Physical, key: &str) -> f64 {
 }
 
 /// The defaults of the unidentifiable split: I_wd (when it is a dependent
-/// column and not known) at half the identified I_wa, within what keeps the
-/// body's inertia consistent.
+/// column and not known) at half the identified I_wa, the smallest a wheel
+/// allows (a thin disc), which the constraints kept the body consistent with.
 fn split_defaults(
     fit: &Fit,
     known: &Known,
@@ -258,18 +258,8 @@ fn split_defaults(
         .any(|(d, _)| *d == column::I_WD)
         && known.get("i_wd").is_none()
     {
-        let first = physical_of_fit(fit, known, &{
-            let mut zero = *defaults;
-            zero[column::I_WD] = 0.0;
-            zero
-        });
-        let p = &first.params;
-        // With I_wd = 0, p.i_xx and p.i_zz hold I + 2 I_wd.
-        let room = [p.i_xx / 2.0, p.i_zz / 2.0, (p.i_xx + p.i_zz - p.i_yy) / 4.0]
-            .into_iter()
-            .fold(f64::INFINITY, f64::min)
-            .max(0.0);
-        out[column::I_WD] = (0.5 * p.i_wa.max(0.0)).min(room);
+        let standard = fit.standard(&fit.values, defaults);
+        out[column::I_WD] = 0.5 * standard[column::I_WA].max(0.0);
     }
     out
 }
