@@ -69,6 +69,9 @@ pub struct IdentifyStudy {
     /// Log the excitation with ideal sensors (no noise, bias or quantization): the method's floor.
     #[arg(long)]
     pub ideal_sensors: bool,
+    /// The identification's low-pass cutoff, Hz (as `wip identify --cutoff`).
+    #[arg(long, value_name = "HZ", default_value_t = 10.0, value_parser = positive)]
+    pub cutoff: f64,
 }
 
 /// The arguments of `wip identify`.

@@ -974,8 +974,13 @@ pub fn identify_study(arguments: &wip_cli::arguments::IdentifyStudy) -> Result<R
                         reason: "interrupted".into(),
                     });
                 }
-                let outcome = identify_robot(&drawn, arguments.duration, arguments.ideal_sensors)
-                    .map_err(|reason| Failed {
+                let outcome = identify_robot(
+                    &drawn,
+                    arguments.duration,
+                    arguments.ideal_sensors,
+                    arguments.cutoff,
+                )
+                .map_err(|reason| Failed {
                     robot: index,
                     reason,
                 })?;
@@ -1018,6 +1023,7 @@ pub fn identify_study(arguments: &wip_cli::arguments::IdentifyStudy) -> Result<R
     struct Report<'a> {
         robots: usize,
         ideal_sensors: bool,
+        cutoff_hz: f64,
         trials_per_design: usize,
         duration_s: f64,
         seed: u64,
@@ -1029,6 +1035,7 @@ pub fn identify_study(arguments: &wip_cli::arguments::IdentifyStudy) -> Result<R
     let report = Report {
         robots: arguments.robots,
         ideal_sensors: arguments.ideal_sensors,
+        cutoff_hz: arguments.cutoff,
         trials_per_design: arguments.trials,
         duration_s: arguments.duration,
         seed: arguments.seed,

@@ -258,7 +258,12 @@ fn torque_weight(p: &Params) -> f64 {
 /// Drives, logs, identifies and compares one robot.
 /// With `ideal` the sensors have no noise, bias or quantization (a million
 /// counts per revolution): what the method does with perfect data.
-pub fn identify_robot(drawn: &Drawn, duration: f64, ideal: bool) -> Result<Outcome, String> {
+pub fn identify_robot(
+    drawn: &Drawn,
+    duration: f64,
+    ideal: bool,
+    cutoff: f64,
+) -> Result<Outcome, String> {
     let known = known_of(drawn, ideal);
     let scenario = excitation_scenario(drawn, &known, duration, ideal)?;
     let run = &scenario.runs[0];
@@ -270,7 +275,7 @@ pub fn identify_robot(drawn: &Drawn, duration: f64, ideal: bool) -> Result<Outco
         logs: vec![std::path::PathBuf::from("(simulated)")],
         validate: None,
         filtering: Filtering {
-            cutoff: 10.0,
+            cutoff,
             coulomb_rate: 0.1,
         },
     };
