@@ -65,6 +65,33 @@ fn identification(out: &Path) -> serde_json::Value {
 #[test]
 fn identify_recovers_table_i_from_a_log_driven_by_wip_excite() {
     let (known, log) = excited();
+    // A second, shorter excitation (other references) to validate on.
+    let dir = scratch("identify-validation");
+    let references = dir.join("references");
+    let (code, _, err) = wip(&[
+        "excite",
+        "--known",
+        known.to_str().unwrap(),
+        "--out",
+        references.to_str().unwrap(),
+        "--duration",
+        "20",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let logs = dir.join("logs");
+    let (code, _, err) = wip(&[
+        "simulate",
+        references.join("excite.toml").to_str().unwrap(),
+        "--robot",
+        &robot_file(),
+        "--estimator",
+        "ekf",
+        "--log",
+        "--out",
+        logs.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let validation_log = logs.join("excite.log.csv");
     let out = scratch("identify-table-i").join("out");
     let (code, stdout, err) = wip(&[
         "identify",
@@ -72,11 +99,23 @@ fn identify_recovers_table_i_from_a_log_driven_by_wip_excite() {
         known.to_str().unwrap(),
         "--log",
         log.to_str().unwrap(),
+        "--validate",
+        validation_log.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{stdout}\n{err}");
     let report = identification(&out);
+    // One sample ahead the identified model predicts every channel within
+    // 5 % of its spread on a log it never saw.
+    let one_step = report["validation"]["one_step"].as_array().unwrap();
+    assert!(
+        one_step
+            .iter()
+            .all(|e| e.as_f64().is_some_and(|e| e < 0.05)),
+        "{}",
+        report["validation"]
+    );
     let physical = report["physical"].as_array().unwrap();
     let value = |key: &str| physical.iter().find(|p| p["key"] == key).unwrap();
     for (key, truth, tolerance) in [
@@ -169,6 +208,24 @@ fn a_saturated_stretch_is_dropped_and_reported() {
     assert_eq!(saturations.as_array().unwrap().len(), 1, "{saturations}");
 }
 
+/// `wip identify` on `known` and `log` exits 2 with `expected` in its
+/// message and writes nothing.
+fn refused(dir: &Path, case: &str, known: &Path, log: &Path, expected: &str) {
+    let out = dir.join(format!("out-{}", case.replace(' ', "-")));
+    let (code, _, err) = wip(&[
+        "identify",
+        "--known",
+        known.to_str().unwrap(),
+        "--log",
+        log.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{case}: {err}");
+    assert!(err.contains(expected), "{case}: {err}");
+    assert!(!out.exists(), "{case}: something was written");
+}
+
 #[test]
 fn bad_logs_and_known_files_exit_2_naming_the_row_or_key_with_nothing_written() {
     let (known, log) = excited();
@@ -227,20 +284,9 @@ fn bad_logs_and_known_files_exit_2_naming_the_row_or_key_with_nothing_written() 
     ];
     for (case, text, expected) in &logs {
         let path = write(&dir, "bad.csv", text);
-        let out = dir.join(format!("out-{}", case.replace(' ', "-")));
-        let (code, _, err) = wip(&[
-            "identify",
-            "--known",
-            known.to_str().unwrap(),
-            "--log",
-            path.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]);
-        assert_eq!(code, 2, "{case}: {err}");
-        assert!(err.contains(expected), "{case}: {err}");
-        assert!(!out.exists(), "{case}: something was written");
+        refused(&dir, case, known, &path, expected);
     }
+
     let knowns: Vec<(&str, String, &str)> = vec![
         (
             "a mount 20 m away",
@@ -282,19 +328,7 @@ fn bad_logs_and_known_files_exit_2_naming_the_row_or_key_with_nothing_written() 
     ];
     for (case, text, expected) in &knowns {
         let path = write(&dir, "known-bad.toml", text);
-        let out = dir.join(format!("out-{}", case.replace(' ', "-")));
-        let (code, _, err) = wip(&[
-            "identify",
-            "--known",
-            path.to_str().unwrap(),
-            "--log",
-            log.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]);
-        assert_eq!(code, 2, "{case}: {err}");
-        assert!(err.contains(expected), "{case}: {err}");
-        assert!(!out.exists(), "{case}: something was written");
+        refused(&dir, case, &path, log, expected);
     }
 }
 

@@ -201,7 +201,8 @@ type StandardFunction = Box<dyn Fn(&[f64; PARAMETER_COUNT]) -> f64>;
 /// (the masses known): I_yy ≥ 0; the body's I_xx + 2 I_wd and I_zz + 2 I_wd
 /// ≥ 0 with I_wd at its smallest, I_wa/2 (a thin disc; the wheel's own
 /// triangle inequality); the triangle inequalities of the body's inertia;
-/// 0.1 m_w r² ≤ I_wa ≤ m_w r² (a wheel's mass between its hub and its rim); J_r ≥ 0; c_v, c_c ≥ 0. A constraint on parameters that are all
+/// I_xz² ≤ I_xx I_zz (a positive inertia tensor); 0.1 m_w r² ≤ I_wa ≤ m_w r²
+/// (a wheel's mass between its hub and its rim); J_r ≥ 0; c_v, c_c ≥ 0. A constraint on parameters that are all
 /// known or held is left out (nothing could move to meet it).
 fn constraints(
     known: &Known,
@@ -291,6 +292,15 @@ fn constraints(
             "i_wa >= 0.1 m_w r^2",
             &[I_WA],
             Box::new(move |s| s[I_WA] - 0.1 * rim),
+        );
+        add(
+            "i_xz^2 <= i_xx i_zz",
+            &[I_XZ_O, I_XX_O, I_ZZ_O, H_X, H_Z, I_WA],
+            Box::new(move |s| {
+                let (x, _, z) = moments(s);
+                let xz = s[I_XZ_O] - s[H_X] * s[H_Z] / m;
+                x * z - xz * xz
+            }),
         );
         add("i_wa <= m_w r^2", &[I_WA], Box::new(move |s| rim - s[I_WA]));
         add(

@@ -412,6 +412,18 @@ pub fn reconstruct(
     let slow_pad = (3.0 * rate / PITCH_CROSSOVER).ceil() as usize;
     let mut correction = vec![0.0; count];
     let mut correction_rate = vec![0.0; count];
+    // The pitch rate: the filtered gyro less its fitted bias and drift, plus
+    // the accelerometer's slow correction.
+    let rate_of = |coefficients: &[f64; 3], correction_rate: &[f64]| -> Vec<f64> {
+        (0..count)
+            .map(|k| {
+                pitch_rate_filtered[k]
+                    - coefficients[1]
+                    - coefficients[2] * (grid[k] - grid[0] - centre)
+                    + correction_rate[k]
+            })
+            .collect()
+    };
     for iteration in 0..7 {
         if iteration < 4 {
             (offsets, coefficients[1], coefficients[2]) = fit_pitch(
@@ -441,14 +453,7 @@ pub fn reconstruct(
                 - 0.5 * coefficients[2] * s * s
                 + correction[k];
         }
-        let pitch_rate: Vec<f64> = (0..count)
-            .map(|k| {
-                pitch_rate_filtered[k]
-                    - coefficients[1]
-                    - coefficients[2] * (grid[k] - grid[0] - centre)
-                    + correction_rate[k]
-            })
-            .collect();
+        let pitch_rate = rate_of(&coefficients, &correction_rate);
         // The motion at the grid's points for the accelerometer's model.
         let speed_at =
             |k: usize| r * (0.5 * (wheel_rate_at(0, k) + wheel_rate_at(1, k)) + pitch_rate[k]);
@@ -483,14 +488,7 @@ pub fn reconstruct(
         }
         rms = (squares / count as f64).sqrt();
     }
-    let pitch_rate_grid: Vec<f64> = (0..count)
-        .map(|k| {
-            pitch_rate_filtered[k]
-                - coefficients[1]
-                - coefficients[2] * (grid[k] - grid[0] - centre)
-                + correction_rate[k]
-        })
-        .collect();
+    let pitch_rate_grid = rate_of(&coefficients, &correction_rate);
     let speed_grid: Vec<f64> = (0..count)
         .map(|k| r * (0.5 * (wheel_rate_at(0, k) + wheel_rate_at(1, k)) + pitch_rate_grid[k]))
         .collect();
@@ -563,6 +561,17 @@ pub fn reconstruct(
         )));
     }
 
+    // A reading at t_k is the acceleration just before the row's command
+    // acts: the end of the cell before, whose mean pitch and yaw
+    // accelerations are the backward differences.
+    let backward = |x: &[f64], k: usize| {
+        let lo = k.saturating_sub(1);
+        if lo == k {
+            (x[(k + 1).min(count - 1)] - x[k]) / period
+        } else {
+            (x[k] - x[lo]) / period
+        }
+    };
     let central = |x: &[f64], k: usize| {
         let (lo, hi) = (k.saturating_sub(1), (k + 1).min(count - 1));
         (x[hi] - x[lo]) / ((hi - lo) as f64 * period)
@@ -582,9 +591,9 @@ pub fn reconstruct(
                     pitch_rate_grid[k],
                     speed_grid[k],
                     yaw_grid[k],
-                    central(&pitch_rate_grid, k),
+                    backward(&pitch_rate_grid, k),
                     v_dot,
-                    central(&yaw_grid, k),
+                    backward(&yaw_grid, k),
                     known.imu.0,
                     known.imu.1,
                 )
@@ -652,12 +661,11 @@ pub fn reconstruct(
             .map(|k| {
                 [
                     (pitch_rate_grid[k + 1] - pitch_rate_grid[k]) / period,
-                    // The accelerometer at t_{k+1} read the acceleration under
-                    // this cell's command (a reading is taken before its
-                    // row's command acts); the encoders' slow part is smooth.
-                    0.5 * (slow_encoder[k] + slow_encoder[k + 1])
-                        + 0.5 * (accelerometer_speed_rate[k] + accelerometer_speed_rate[k + 1])
-                        - 0.5 * (slow_accelerometer[k] + slow_accelerometer[k + 1]),
+                    // The accelerometer at t_{k+1} read the acceleration at the
+                    // end of this cell, under its command; the encoders' slow
+                    // part is smooth.
+                    0.5 * (slow_encoder[k] + slow_encoder[k + 1]) + accelerometer_speed_rate[k + 1]
+                        - slow_accelerometer[k + 1],
                     (yaw_grid[k + 1] - yaw_grid[k]) / period,
                 ]
             })

@@ -234,6 +234,16 @@ impl Fit {
     }
 }
 
+/// The base columns that are not held, in order.
+fn free_columns(structure: &Structure, held: &[(usize, f64)]) -> Vec<usize> {
+    structure
+        .base
+        .iter()
+        .copied()
+        .filter(|b| !held.iter().any(|(h, _)| h == b))
+        .collect()
+}
+
 /// The weighted normal equations of `data` on the base columns, the known
 /// and not-excited columns moved to the right side.
 fn normal_equations(
@@ -242,12 +252,7 @@ fn normal_equations(
     held: &[(usize, f64)],
     weights: &[f64; 3],
 ) -> (DMatrix<f64>, DVector<f64>) {
-    let columns: Vec<usize> = structure
-        .base
-        .iter()
-        .copied()
-        .filter(|b| !held.iter().any(|(h, _)| h == b))
-        .collect();
+    let columns = free_columns(structure, held);
     let n = columns.len();
     let mut normal = DMatrix::<f64>::zeros(n, n);
     let mut right = DVector::<f64>::zeros(n);
@@ -413,12 +418,7 @@ pub fn solve(
                 if n > 0 && smallest < 1e-14 * eigen.eigenvalues.amax() {
                     // The weakest direction's largest component is held.
                     let vector = eigen.eigenvectors.column(index);
-                    let columns: Vec<usize> = structure
-                        .base
-                        .iter()
-                        .copied()
-                        .filter(|b| !held.iter().any(|(h, _)| h == b))
-                        .collect();
+                    let columns = free_columns(&structure, &held);
                     // Of the parameters that make up the direction (a component
                     // within a third of the largest), the latest in the columns'
                     // order is held: the least physical of them (J_r before I_wa).
@@ -474,12 +474,7 @@ pub fn solve(
                     let block = (2.0 * tau.iter().fold(1.0_f64, |m, t| m.max(*t)))
                         .round()
                         .max(1.0) as usize;
-                    let columns: Vec<usize> = structure
-                        .base
-                        .iter()
-                        .copied()
-                        .filter(|b| !held.iter().any(|(h, _)| h == b))
-                        .collect();
+                    let columns = free_columns(&structure, &held);
                     let n = columns.len();
                     let mut meat = DMatrix::<f64>::zeros(n, n);
                     let mut sum = DVector::<f64>::zeros(n);
