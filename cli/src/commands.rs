@@ -887,6 +887,18 @@ pub fn identify(arguments: &wip_cli::arguments::Identify) -> Result<Ran, String>
     signals::install();
     let written =
         write_identification(&arguments.out, &identification).map_err(|e| e.to_string())?;
+    // A robot file of an earlier identification in the same directory would
+    // now stand beside a report that has none: it goes.
+    let stale = arguments.out.join("robot.toml");
+    if identification.robot_toml.is_none() && stale.exists() {
+        std::fs::remove_file(&stale)
+            .map_err(|e| format!("cannot remove the earlier `{}`: {e}", stale.display()))?;
+        let _ = writeln!(
+            std::io::stderr(),
+            "note: removed the earlier {} (this identification writes no robot file)",
+            stale.display()
+        );
+    }
     let mut stdout = ReportOut;
     for b in &identification.base {
         let _ = writeln!(

@@ -163,6 +163,10 @@ fn a_voltage_drive_without_the_motors_resistance_is_identified_only_up_to_one_fa
             ),
     );
     let out = dir.join("out");
+    // A robot file left by an earlier identification in the same directory.
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("robot.toml"), "stale").unwrap();
+
     let (code, _, err) = wip(&[
         "identify",
         "--known",
