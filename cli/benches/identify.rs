@@ -5,36 +5,20 @@
 //! (reconstruction, regression, constraints, report) from rows in memory.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use wip_cli::identify::excite::{limits, references};
+use std::path::Path;
+
 use wip_cli::identify::known::known_from_file;
 use wip_cli::identify::reconstruct::Filtering;
+use wip_cli::identify::study::excitation_log;
 use wip_cli::identify::{identify_rows, Settings};
 use wip_sim::sensor_log::LogRow;
-use wip_sim::sensors::EstimatorKind;
 
 fn balboa_log() -> (wip_cli::identify::known::Known, Vec<LogRow>) {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
-    let known = known_from_file(std::path::Path::new(&format!(
-        "{root}/robots/balboa-known.toml"
-    )))
-    .unwrap();
-    let robot = wip_sim::robot::robot_from_file(std::path::Path::new(&format!(
-        "{root}/robots/balboa.toml"
-    )))
-    .unwrap();
-    let rows = references(&limits(&known, None), 60.0);
-    let schedule: &'static wip_sim::references::References = Box::leak(Box::new(
-        wip_sim::references::References::new("bench".into(), &rows).unwrap(),
-    ));
-    let text = "controller = \"lqr\"\nhorizon = 60.0\nsample_rate = 500.0\noutput_rate = 10.0\n[lqr]\nspeed = 0.0\nheading = 0.0\n";
-    let mut scenario = wip_sim::scenario::file::from_toml(text, "bench").unwrap();
-    scenario.set_robot(&robot, false).unwrap();
-    let run = &mut scenario.runs[0];
-    run.simulation.references = Some(schedule);
-    run.simulation.estimator = EstimatorKind::Ekf;
-    run.simulation.log_sensors = true;
-    let mut log = Vec::new();
-    wip_sim::run::run_observed_until(run, false, |s| log.extend(s.log), &|| false).unwrap();
+    let known = known_from_file(Path::new(&format!("{root}/robots/balboa-known.toml"))).unwrap();
+    let robot =
+        wip_sim::robot::robot_from_file(Path::new(&format!("{root}/robots/balboa.toml"))).unwrap();
+    let log = excitation_log(&robot, (0.0, 0.0), &known, 60.0, false).unwrap();
     (known, log)
 }
 

@@ -22,51 +22,10 @@ fn robot_file() -> String {
     format!("{}/../robots/table-i.toml", env!("CARGO_MANIFEST_DIR"))
 }
 
-/// An excited log of Table I's robot with the default sensors and the EKF,
-/// made once: (the known file, the log).
-fn excited() -> &'static (PathBuf, PathBuf) {
-    static LOG: OnceLock<(PathBuf, PathBuf)> = OnceLock::new();
-    LOG.get_or_init(|| {
-        let dir = scratch("identify-excited");
-        let known = write(&dir, "known.toml", KNOWN_TABLE_I);
-        let references = dir.join("references");
-        let (code, _, err) = wip(&[
-            "excite",
-            "--known",
-            known.to_str().unwrap(),
-            "--out",
-            references.to_str().unwrap(),
-            "--duration",
-            "40",
-        ]);
-        assert_eq!(code, 0, "{err}");
-        let logs = dir.join("logs");
-        let (code, _, err) = wip(&[
-            "simulate",
-            references.join("excite.toml").to_str().unwrap(),
-            "--robot",
-            &robot_file(),
-            "--estimator",
-            "ekf",
-            "--log",
-            "--out",
-            logs.to_str().unwrap(),
-        ]);
-        assert_eq!(code, 0, "{err}");
-        (known, logs.join("excite.log.csv"))
-    })
-}
-
-fn identification(out: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(out.join("identification.json")).unwrap())
-        .unwrap()
-}
-
-#[test]
-fn identify_recovers_table_i_from_a_log_driven_by_wip_excite() {
-    let (known, log) = excited();
-    // A second, shorter excitation (other references) to validate on.
-    let dir = scratch("identify-validation");
+/// `wip excite` for `known` over `duration` s, then `wip simulate` of its
+/// scenario on Table I's robot with the default sensors, the EKF and
+/// `--log`, in `dir`: the log's path.
+fn excite_and_log(dir: &Path, known: &Path, duration: &str) -> PathBuf {
     let references = dir.join("references");
     let (code, _, err) = wip(&[
         "excite",
@@ -75,7 +34,7 @@ fn identify_recovers_table_i_from_a_log_driven_by_wip_excite() {
         "--out",
         references.to_str().unwrap(),
         "--duration",
-        "20",
+        duration,
     ]);
     assert_eq!(code, 0, "{err}");
     let logs = dir.join("logs");
@@ -91,7 +50,30 @@ fn identify_recovers_table_i_from_a_log_driven_by_wip_excite() {
         logs.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
-    let validation_log = logs.join("excite.log.csv");
+    logs.join("excite.log.csv")
+}
+
+/// An excited log of Table I's robot, made once: (the known file, the log).
+fn excited() -> &'static (PathBuf, PathBuf) {
+    static LOG: OnceLock<(PathBuf, PathBuf)> = OnceLock::new();
+    LOG.get_or_init(|| {
+        let dir = scratch("identify-excited");
+        let known = write(&dir, "known.toml", KNOWN_TABLE_I);
+        let log = excite_and_log(&dir, &known, "40");
+        (known, log)
+    })
+}
+
+fn identification(out: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(out.join("identification.json")).unwrap())
+        .unwrap()
+}
+
+#[test]
+fn identify_recovers_table_i_from_a_log_driven_by_wip_excite() {
+    let (known, log) = excited();
+    // A second, shorter excitation (other references) to validate on.
+    let validation_log = excite_and_log(&scratch("identify-validation"), known, "20");
     let out = scratch("identify-table-i").join("out");
     let (code, stdout, err) = wip(&[
         "identify",

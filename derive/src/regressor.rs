@@ -370,51 +370,14 @@ pub fn reduce(regressor: &Regressor, known: &[Var]) -> Result<Reduction, DeriveE
             .ok_or_else(|| DeriveError::PropertyFails(format!("{} is not a column", p.name())))
     };
     let points = sample_points(unknown.len().div_ceil(2) + 3)?;
-    // The sampled matrix: three rows per point, one column per unknown.
-    let mut rows: Vec<Vec<Expr>> = Vec::new();
     let unknown_columns: Vec<Matrix> = unknown
         .iter()
         .map(|p| column_of(*p))
         .collect::<Result<_, _>>()?;
-    for point in &points {
-        let replacements: Vec<(Var, &Expr)> = point.iter().map(|(v, e)| (*v, e)).collect();
-        let evaluated: Vec<Vec<Expr>> = unknown_columns
-            .iter()
-            .map(|c| {
-                (0..3)
-                    .map(|i| c.get(i, 0).substitute(&replacements))
-                    .collect::<Result<Vec<_>, _>>()
-            })
-            .collect::<Result<_, _>>()?;
-        for i in 0..3 {
-            rows.push(evaluated.iter().map(|c| c[i].clone()).collect());
-        }
-    }
     // Exact reduced row echelon form, columns in preference order.
     let width = unknown.len();
-    let mut pivots: Vec<usize> = Vec::new();
-    let mut next_row = 0;
-    for column in 0..width {
-        let Some(found) = (next_row..rows.len()).find(|&r| !rows[r][column].is_zero()) else {
-            continue;
-        };
-        rows.swap(next_row, found);
-        let pivot = rows[next_row][column].clone();
-        for entry in rows[next_row].iter_mut() {
-            *entry = entry.checked_div(&pivot)?;
-        }
-        let pivot_row = rows[next_row].clone();
-        for (r, row) in rows.iter_mut().enumerate() {
-            if r != next_row && !row[column].is_zero() {
-                let factor = row[column].clone();
-                for (entry, p) in row.iter_mut().zip(&pivot_row) {
-                    *entry = &*entry - &(&factor * p);
-                }
-            }
-        }
-        pivots.push(column);
-        next_row += 1;
-    }
+    let mut rows = sampled(&unknown_columns, &points)?;
+    let pivots = row_reduce(&mut rows)?;
     let mut dependencies = Vec::new();
     for d in (0..width).filter(|c| !pivots.contains(c)) {
         let coefficients: Vec<Expr> = (0..pivots.len()).map(|r| rows[r][d].clone()).collect();
@@ -455,7 +418,7 @@ pub fn reduce(regressor: &Regressor, known: &[Var]) -> Result<Reduction, DeriveE
         if let Some(column) = regressor.column(*p) {
             let mut stacked = unknown_columns.clone();
             stacked.push(column);
-            let rank_with = sampled_rank(&stacked, &points)?;
+            let rank_with = row_reduce(&mut sampled(&stacked, &points)?)?.len();
             if rank_with == pivots.len() {
                 absorbed_known.push(*p);
             }
@@ -470,8 +433,9 @@ pub fn reduce(regressor: &Regressor, known: &[Var]) -> Result<Reduction, DeriveE
     })
 }
 
-/// The rank of columns sampled at the points (exactly).
-fn sampled_rank(columns: &[Matrix], points: &[Vec<(Var, Expr)>]) -> Result<usize, DeriveError> {
+/// The columns evaluated at the points: three rows per point (the
+/// equations), one entry per column.
+fn sampled(columns: &[Matrix], points: &[Vec<(Var, Expr)>]) -> Result<Vec<Vec<Expr>>, DeriveError> {
     let mut rows: Vec<Vec<Expr>> = Vec::new();
     for point in points {
         let replacements: Vec<(Var, &Expr)> = point.iter().map(|(v, e)| (*v, e)).collect();
@@ -484,26 +448,36 @@ fn sampled_rank(columns: &[Matrix], points: &[Vec<(Var, Expr)>]) -> Result<usize
             );
         }
     }
-    let width = columns.len();
-    let mut rank = 0;
+    Ok(rows)
+}
+
+/// Reduces `rows` to reduced row echelon form in place, exactly, the
+/// columns taken in order; returns the pivot columns.
+fn row_reduce(rows: &mut [Vec<Expr>]) -> Result<Vec<usize>, DeriveError> {
+    let width = rows.first().map_or(0, Vec::len);
+    let mut pivots: Vec<usize> = Vec::new();
     for column in 0..width {
-        let Some(found) = (rank..rows.len()).find(|&r| !rows[r][column].is_zero()) else {
+        let next = pivots.len();
+        let Some(found) = (next..rows.len()).find(|&r| !rows[r][column].is_zero()) else {
             continue;
         };
-        rows.swap(rank, found);
-        let pivot = rows[rank][column].clone();
-        let pivot_row = rows[rank].clone();
-        for row in rows.iter_mut().skip(rank + 1) {
-            if !row[column].is_zero() {
-                let factor = row[column].checked_div(&pivot)?;
+        rows.swap(next, found);
+        let pivot = rows[next][column].clone();
+        for entry in rows[next].iter_mut() {
+            *entry = entry.checked_div(&pivot)?;
+        }
+        let pivot_row = rows[next].clone();
+        for (r, row) in rows.iter_mut().enumerate() {
+            if r != next && !row[column].is_zero() {
+                let factor = row[column].clone();
                 for (entry, p) in row.iter_mut().zip(&pivot_row) {
                     *entry = &*entry - &(&factor * p);
                 }
             }
         }
-        rank += 1;
+        pivots.push(column);
     }
-    Ok(rank)
+    Ok(pivots)
 }
 
 /// Whether a physical parameter is identifiable given the reduction: every

@@ -70,10 +70,9 @@ impl Simulation {
         let mut applied = Torques::zeros();
         let mut steps = 0u64;
         let mut estimate = None;
-        // The log's sensors: a suite of their own, seeded as the estimator's,
-        // read in the same order, so that they read what it reads.
-        let mut logger = self
-            .log_sensors
+        // The log's sensors: the estimator's own readings, or where the
+        // controller reads the true state, a suite of their own.
+        let mut logger = (self.log_sensors && self.estimator == EstimatorKind::Truth)
             .then(|| SensorSuite::new(&self.sensors, &plant.model, 1.0 / period, &initial));
         let mut last_imu = None;
         for index in 0..count {
@@ -84,12 +83,21 @@ impl Simulation {
             if steps > MAX_INTEGRATION_STEPS {
                 return Err(SimulationError::WorkLimit { time, steps });
             }
-            let reading = logger.as_mut().map(|suite| {
-                if index > 0 {
-                    suite.advance(&state, period);
+            let stepped = observer.step(controller, time, &state, &plant, &applied, period, index);
+            let reading = match logger.as_mut() {
+                Some(suite) => {
+                    if index > 0 {
+                        suite.advance(&state, period);
+                    }
+                    let acting =
+                        plant.motor_torques(&state, &applied) + plant.friction_torques(&state);
+                    Some(suite.read(time, &state, &acting))
                 }
-                let acting = plant.motor_torques(&state, &applied) + plant.friction_torques(&state);
-                let reading = suite.read(time, &state, &acting);
+                None if self.log_sensors => observer.latest_reading(),
+                None => None,
+            }
+            .map(|reading| {
+                // An IMU slower than the loop: its latest reading holds.
                 let imu = reading.imu.or(last_imu);
                 last_imu = imu;
                 (imu, reading.encoder_counts)
@@ -103,31 +111,30 @@ impl Simulation {
                     command: [command[0], command[1]],
                 })
             };
-            let (command, pitch_reference, saturated) =
-                match observer.step(controller, time, &state, &plant, &applied, period, index) {
-                    Some((output, view)) => {
-                        estimate = view.or(estimate);
-                        if output.faulted {
-                            let sample = Sample {
-                                time,
-                                state,
-                                torques: Torques::zeros(),
-                                pitch_reference: 0.0,
-                                saturated: false,
-                                estimate,
-                                log: log_row(&Torques::zeros()),
-                            };
-                            keep(sample, true, &mut samples, index);
-                            return Ok(Trajectory {
-                                samples,
-                                fault: controller.fault().cloned(),
-                                safety: controller.counts(),
-                            });
-                        }
-                        (output.torques, output.pitch_reference, output.saturated)
+            let (command, pitch_reference, saturated) = match stepped {
+                Some((output, view)) => {
+                    estimate = view.or(estimate);
+                    if output.faulted {
+                        let sample = Sample {
+                            time,
+                            state,
+                            torques: Torques::zeros(),
+                            pitch_reference: 0.0,
+                            saturated: false,
+                            estimate,
+                            log: log_row(&Torques::zeros()),
+                        };
+                        keep(sample, true, &mut samples, index);
+                        return Ok(Trajectory {
+                            samples,
+                            fault: controller.fault().cloned(),
+                            safety: controller.counts(),
+                        });
                     }
-                    None => (Torques::zeros(), 0.0, false),
-                };
+                    (output.torques, output.pitch_reference, output.saturated)
+                }
+                None => (Torques::zeros(), 0.0, false),
+            };
             let motor = plant.drive_input(&command, &state);
             let torques = plant.motor_torques(&state, &motor);
             keep(
@@ -323,6 +330,8 @@ enum Observer {
         /// The state the estimator starts from: the first reading, taken at
         /// the instant it was built, is answered with it (no time has passed).
         start: Option<State>,
+        /// The reading taken at the latest sample (for the sensor log).
+        latest: Option<SensorReading>,
     },
 }
 
@@ -374,7 +383,17 @@ impl Observer {
             delay,
             command: Torques::zeros(),
             start: Some(*initial),
+            latest: None,
         })
+    }
+
+    /// The sensors' reading at the latest sample, when the observer reads
+    /// sensors (an estimator runs).
+    fn latest_reading(&self) -> Option<SensorReading> {
+        match self {
+            Observer::Truth { .. } => None,
+            Observer::Estimated { latest, .. } => *latest,
+        }
     }
 
     /// One sample: the safety layer's output once a measurement has arrived
@@ -411,6 +430,7 @@ impl Observer {
                 delay,
                 command,
                 start,
+                latest,
             } => {
                 if index > 0 {
                     suite.advance(state, period);
@@ -418,7 +438,9 @@ impl Observer {
                 // The torques acting between body and wheels now: the motors'
                 // (held from the last sample) and the axle friction's.
                 let acting = plant.motor_torques(state, applied) + plant.friction_torques(state);
-                pending.push_back((suite.read(time, state, &acting), *command));
+                let reading = suite.read(time, state, &acting);
+                *latest = Some(reading);
+                pending.push_back((reading, *command));
                 if pending.len() <= *delay {
                     return None;
                 }

@@ -170,11 +170,12 @@ fn robot_from_input(input: &InputFile<'_>) -> Result<Robot, InputError> {
     robot(file).map_err(|e| input.locate(e))
 }
 
-fn robot(file: RobotFile) -> Result<Robot, InputError> {
-    let name = file.robot.name.trim();
-    // The name is echoed into messages, labels and files: a control
-    // character (a newline, an ANSI escape) could forge a line or repaint
-    // the terminal.
+/// A robot's `robot.name`, trimmed: 1 to 64 bytes without control
+/// characters. The name is echoed into messages, labels and files: a control
+/// character (a newline, an ANSI escape) could forge a line or repaint the
+/// terminal.
+pub fn robot_name(name: &str) -> Result<String, InputError> {
+    let name = name.trim();
     if name.is_empty() || name.len() > 64 || name.chars().any(char::is_control) {
         return Err(InputError::invalid(
             "robot.name",
@@ -182,7 +183,11 @@ fn robot(file: RobotFile) -> Result<Robot, InputError> {
             "1 to 64 bytes without control characters (no newline, tab or escape)",
         ));
     }
-    let name = name.to_string();
+    Ok(name.to_string())
+}
+
+fn robot(file: RobotFile) -> Result<Robot, InputError> {
+    let name = robot_name(&file.robot.name)?;
     let t = &file.parameters;
     let params = Params {
         m_b: t.m_b,

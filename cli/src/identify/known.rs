@@ -174,14 +174,7 @@ pub fn known_from_toml(text: &str) -> Result<Known, InputError> {
 }
 
 fn known(file: KnownFile) -> Result<Known, InputError> {
-    let name = file.robot.name.trim().to_string();
-    if name.is_empty() || name.len() > 64 || name.chars().any(char::is_control) {
-        return Err(InputError::invalid(
-            "robot.name",
-            format!("{name:?}"),
-            "1 to 64 bytes without control characters",
-        ));
-    }
+    let name = wip_sim::robot::robot_name(&file.robot.name)?;
     for (key, value) in &file.parameters {
         let Some((_, low, high)) = PARAMETER_KEYS.iter().find(|(k, _, _)| k == key) else {
             return Err(InputError::unknown_key(

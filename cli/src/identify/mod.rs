@@ -204,27 +204,15 @@ type StandardFunction = Box<dyn Fn(&[f64; PARAMETER_COUNT]) -> f64>;
 /// I_xz² ≤ I_xx I_zz (a positive inertia tensor); 0.1 m_w r² ≤ I_wa ≤ m_w r²
 /// (a wheel's mass between its hub and its rim); J_r ≥ 0; c_v, c_c ≥ 0. A constraint on parameters that are all
 /// known or held is left out (nothing could move to meet it).
-fn constraints(
-    known: &Known,
-    defaults: [f64; PARAMETER_COUNT],
-) -> impl Fn(&Structure) -> Vec<Constraint> {
+fn constraints(known: &Known) -> impl Fn(&Structure) -> Vec<Constraint> {
     let known = known.clone();
     move |structure: &Structure| {
         let mut out: Vec<Constraint> = Vec::new();
+        // The dependent parameters at zero: their share stays in the base
+        // values (I_xx_O + 2 I_wd …), which is what is constrained.
         let structure_for = structure.clone();
-        let standard = move |values: &[f64]| -> [f64; PARAMETER_COUNT] {
-            let mut full = structure_for.known;
-            for (k, b) in structure_for.base.iter().enumerate() {
-                full[*b] = values[k];
-            }
-            // The dependent parameters at zero: their share stays in the
-            // base values (I_xx_O + 2 I_wd …), which is what is constrained.
-            for (d, _) in &structure_for.dependent {
-                full[*d] = 0.0;
-            }
-            let _ = defaults;
-            full
-        };
+        let standard =
+            move |values: &[f64]| structure_for.standard(values, &[0.0; PARAMETER_COUNT]);
         let m = known.required("m_b");
         let rim = known.required("m_w") * known.required("r").powi(2);
         // The body's moments with I_wd split off at its smallest, half of
@@ -418,7 +406,7 @@ pub fn identify_rows(
     let structure = regression::structure(&params, known_standard(&known, scaled));
     let data = regression::data(&params, &motions, gain.unwrap_or(1.0));
     let defaults = prior_standard(&known);
-    let consistency = constraints(&known, defaults);
+    let consistency = constraints(&known);
     let fit = if scaled {
         regression::solve(&data, structure, &defaults, &|_| Vec::new())?
     } else {

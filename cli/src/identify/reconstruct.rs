@@ -337,8 +337,9 @@ pub fn reconstruct(
     // Where the pitch gyro sat at its full scale its integral is lost: the
     // reading is bridged linearly across the stretch, and the pitch after it
     // gets an offset of its own in the fit (a segment per stretch).
-    let gyro_saturations: Vec<(f64, f64)> = saturations(rows)
-        .into_iter()
+    let motion_saturations = saturations(rows);
+    let gyro_saturations: Vec<(f64, f64)> = motion_saturations
+        .iter()
         .filter(|s| s.channel == "gyro_y")
         .map(|s| (s.from_s, s.to_s))
         .collect();
@@ -649,7 +650,6 @@ pub fn reconstruct(
         })
         .collect();
 
-    let motion_saturations = saturations(rows);
     let mut motion = Motion {
         period,
         time: (0..cells).map(|k| grid[k] + 0.5 * period).collect(),

@@ -116,6 +116,30 @@ pub fn structure(params: &Params, known: [f64; PARAMETER_COUNT]) -> Structure {
     }
 }
 
+impl Structure {
+    /// The standard parameters of base values `values`: known ones as
+    /// known, each dependent one at `defaults`, each base one its value less
+    /// the dependents' share.
+    #[must_use]
+    pub fn standard(
+        &self,
+        values: &[f64],
+        defaults: &[f64; PARAMETER_COUNT],
+    ) -> [f64; PARAMETER_COUNT] {
+        let mut full = self.known;
+        for (k, b) in self.base.iter().enumerate() {
+            full[*b] = values[k];
+        }
+        for (d, beta) in &self.dependent {
+            full[*d] = defaults[*d];
+            for (k, b) in self.base.iter().enumerate() {
+                full[*b] -= beta[k] * defaults[*d];
+            }
+        }
+        full
+    }
+}
+
 /// The regression's data: three rows per usable sample.
 #[derive(Clone, Debug)]
 pub struct Data {
@@ -210,27 +234,14 @@ impl Fit {
                 .sum::<f64>()
     }
 
-    /// The standard parameters of base values `values`: known ones as
-    /// known, each dependent one at `defaults`, each base one its value less
-    /// the dependents' share.
+    /// The standard parameters of base values `values` ([`Structure::standard`]).
     #[must_use]
     pub fn standard(
         &self,
         values: &[f64],
         defaults: &[f64; PARAMETER_COUNT],
     ) -> [f64; PARAMETER_COUNT] {
-        let s = &self.structure;
-        let mut full = s.known;
-        for (k, b) in s.base.iter().enumerate() {
-            full[*b] = values[k];
-        }
-        for (d, beta) in &s.dependent {
-            full[*d] = defaults[*d];
-            for (k, b) in s.base.iter().enumerate() {
-                full[*b] -= beta[k] * defaults[*d];
-            }
-        }
-        full
+        self.structure.standard(values, defaults)
     }
 }
 

@@ -657,26 +657,20 @@ pub(super) fn validate(
             return validation;
         }
     };
-    let (viscous, coulomb, rate) = (
-        identified.viscous,
-        identified.coulomb,
-        filtering.coulomb_rate,
-    );
-    let derivative = |x: &State, u: &[f64; 2]| -> State {
-        let omega = model.axle_rates(x);
-        let motor = Torques::new(u[0], u[1]) * gain;
-        let friction = Torques::new(
-            -viscous * omega[0] - coulomb * (omega[0] / rate).tanh(),
-            -viscous * omega[1] - coulomb * (omega[1] / rate).tanh(),
-        );
-        model.state_derivative(x, &(motor + friction))
+    // The identified robot as the simulator's plant: the motors' torque (or
+    // their volts times the gain) and the axle friction of `wip_sim::plant`.
+    let friction = wip_sim::plant::Friction {
+        viscous: identified.viscous,
+        coulomb: identified.coulomb,
+        coulomb_rate: filtering.coulomb_rate,
     };
     let rk4 = |x: &State, u: &[f64; 2], h: f64| -> State {
-        let k1 = derivative(x, u);
-        let k2 = derivative(&(x + k1 * (0.5 * h)), u);
-        let k3 = derivative(&(x + k2 * (0.5 * h)), u);
-        let k4 = derivative(&(x + k3 * h), u);
-        x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
+        let mut derivative = |_: f64, x: &State| {
+            let acting =
+                Torques::new(u[0], u[1]) * gain + model.axle_rates(x).map(|w| friction.torque(w));
+            model.state_derivative(x, &acting)
+        };
+        wip_sim::integrate::rk4_step(&mut derivative, 0.0, x, h)
     };
     let state_at = |k: usize| {
         State::from_column_slice(&[

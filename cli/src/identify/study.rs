@@ -209,27 +209,26 @@ pub struct Outcome {
 
 /// The excitation scenario of a robot, with its references, on the robot.
 fn excitation_scenario(
-    drawn: &Drawn,
+    robot: &Robot,
+    friction: (f64, f64),
     known: &Known,
     duration: f64,
     ideal: bool,
 ) -> Result<wip_sim::scenario::Scenario, String> {
     let limits = super::excite::limits(known, None);
     let rows = super::excite::references(&limits, duration);
-    let references = wip_sim::references::References::new(
-        format!("wip excite for robot {}", drawn.index),
-        &rows,
-    )?;
+    let references =
+        wip_sim::references::References::new(format!("wip excite for {}", robot.name), &rows)?;
     let text = format!(
         "name = \"excite\"\ncontroller = \"lqr\"\nhorizon = {duration}\nsample_rate = 500.0\noutput_rate = 10.0\n[lqr]\nspeed = 0.0\nheading = 0.0\ntorque_weight = {}\n[imperfections.friction]\nviscous = {}\ncoulomb = {}\ncoulomb_rate = 0.1\n",
-        torque_weight(&drawn.robot.params),
-        drawn.friction.0,
-        drawn.friction.1
+        torque_weight(&robot.params),
+        friction.0,
+        friction.1
     );
     let mut scenario =
         wip_sim::scenario::file::from_toml(&text, "excite").map_err(|e| e.to_string())?;
     scenario
-        .set_robot(&drawn.robot, false)
+        .set_robot(robot, false)
         .map_err(|e| e.to_string())?;
     let leaked: &'static wip_sim::references::References = Box::leak(Box::new(references));
     for run in &mut scenario.runs {
@@ -246,6 +245,24 @@ fn excitation_scenario(
         }
     }
     Ok(scenario)
+}
+
+/// The sensor log of `robot` (with the axle friction `friction`, (c_v,
+/// c_c)) driven by `wip excite`'s references for `known` over `duration`
+/// s, the LQR baseline following them, the default sensors (or ideal ones)
+/// read by the EKF.
+pub fn excitation_log(
+    robot: &Robot,
+    friction: (f64, f64),
+    known: &Known,
+    duration: f64,
+    ideal: bool,
+) -> Result<Vec<LogRow>, String> {
+    let scenario = excitation_scenario(robot, friction, known, duration, ideal)?;
+    let mut rows: Vec<LogRow> = Vec::new();
+    wip_sim::run::run_observed_until(&scenario.runs[0], false, |s| rows.extend(s.log), &|| false)
+        .map_err(|e| format!("the excitation run failed: {e}"))?;
+    Ok(rows)
 }
 
 /// Bryson's rule for the LQR's torque weight on a robot: the largest
@@ -265,11 +282,7 @@ pub fn identify_robot(
     cutoff: f64,
 ) -> Result<Outcome, String> {
     let known = known_of(drawn, ideal);
-    let scenario = excitation_scenario(drawn, &known, duration, ideal)?;
-    let run = &scenario.runs[0];
-    let mut rows: Vec<LogRow> = Vec::new();
-    wip_sim::run::run_observed_until(run, false, |s| rows.extend(s.log), &|| false)
-        .map_err(|e| format!("the excitation run failed: {e}"))?;
+    let rows = excitation_log(&drawn.robot, drawn.friction, &known, duration, ideal)?;
     let settings = Settings {
         known: std::path::PathBuf::from("(drawn)"),
         logs: vec![std::path::PathBuf::from("(simulated)")],
