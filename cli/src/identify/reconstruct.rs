@@ -123,20 +123,44 @@ impl Butterworth {
     }
 
     /// Zero-phase filtering: forward, then backward, the ends padded by
-    /// odd reflection so that a ramp passes through.
+    /// odd reflection so that a ramp passes through: about the end's value
+    /// on a line fitted to the first (last) quarter of the padding, so that
+    /// one noisy end sample does not pin the filtered signal over the
+    /// filter's reach.
     fn zero_phase(&self, x: &[f64], pad: usize) -> Vec<f64> {
         let n = x.len();
         if n < 2 {
             return x.to_vec();
         }
         let pad = pad.min(n - 1);
+        let window = (pad / 4).clamp(1, n - 1) + 1;
+        // The value at the end of the line fitted to `values` (index 0 the end).
+        let pivot = |values: &mut dyn Iterator<Item = f64>| {
+            let (mut s0, mut s1, mut s2, mut sy, mut sxy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+            for (i, y) in values.enumerate() {
+                let t = i as f64;
+                s0 += 1.0;
+                s1 += t;
+                s2 += t * t;
+                sy += y;
+                sxy += t * y;
+            }
+            let determinant = s0 * s2 - s1 * s1;
+            if determinant.abs() < 1e-12 {
+                sy / s0
+            } else {
+                (s2 * sy - s1 * sxy) / determinant
+            }
+        };
+        let first = pivot(&mut x[..window].iter().copied());
+        let last = pivot(&mut x[n - window..].iter().rev().copied());
         let mut extended = Vec::with_capacity(n + 2 * pad);
         for i in (1..=pad).rev() {
-            extended.push(2.0 * x[0] - x[i]);
+            extended.push(2.0 * first - x[i]);
         }
         extended.extend_from_slice(x);
         for i in 1..=pad {
-            extended.push(2.0 * x[n - 1] - x[n - 1 - i]);
+            extended.push(2.0 * last - x[n - 1 - i]);
         }
         let forward = self.pass(&extended);
         let mut backward: Vec<f64> = forward.into_iter().rev().collect();
@@ -299,11 +323,14 @@ pub fn reconstruct(
     };
     let column = |f: &dyn Fn(&LogRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
     let held = |side: usize| -> Vec<f64> {
-        // A command holds from its row's t until the next row.
+        // A command holds from its row's t until the next row. A row's time
+        // as written (a decimal) and the grid's (t₀ + k T) differ by
+        // rounding: within a millionth of the period they are the same
+        // instant, or the command would act a sample late.
         let mut k = 0;
         grid.iter()
             .map(|&t| {
-                while k + 1 < rows.len() && rows[k + 1].time <= t + 1e-12 * period {
+                while k + 1 < rows.len() && rows[k + 1].time <= t + 1e-6 * period {
                     k += 1;
                 }
                 rows[k].command[side]
