@@ -70,7 +70,7 @@ pub struct IdentifyStudy {
     #[arg(long)]
     pub ideal_sensors: bool,
     /// The identification's low-pass cutoff, Hz (as `wip identify --cutoff`).
-    #[arg(long, value_name = "HZ", default_value_t = 10.0, value_parser = positive)]
+    #[arg(long, value_name = "HZ", default_value_t = 5.0, value_parser = positive)]
     pub cutoff: f64,
 }
 
@@ -89,8 +89,8 @@ pub struct Identify {
     /// The directory the files are written to (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
-    /// The low-pass filter's cutoff, Hz, applied alike to every signal before differencing.
-    #[arg(long, value_name = "HZ", default_value_t = 10.0, value_parser = positive)]
+    /// The low-pass filter's cutoff, Hz, applied alike to both sides of the regression.
+    #[arg(long, value_name = "HZ", default_value_t = 5.0, value_parser = positive)]
     pub cutoff: f64,
     /// The Coulomb friction's smoothing rate ω_c of tanh(ω/ω_c), rad/s.
     #[arg(long, value_name = "RAD_PER_S", default_value_t = 0.1, value_parser = positive)]

@@ -100,17 +100,20 @@ fn identify_recovers_table_i_from_a_log_driven_by_wip_excite() {
     );
     let physical = report["physical"].as_array().unwrap();
     let value = |key: &str| physical.iter().find(|p| p["key"] == key).unwrap();
+    // Each within its tolerance of Table I's value and within 3 σ of it.
     for (key, truth, tolerance) in [
-        ("c_z", 0.25, 0.02),
-        ("i_yy", 1.8229, 0.03),
-        ("i_wa", 0.1563, 0.08),
+        ("c_z", 0.25, 0.005),
+        ("i_yy", 1.8229, 0.005),
+        ("i_wa", 0.1563, 0.02),
     ] {
         let p = value(key);
         let estimate = p["value"].as_f64().unwrap();
+        let sigma = p["sigma"].as_f64().unwrap();
         assert_eq!(p["status"], "identified", "{key}: {p}");
         assert!(
-            ((estimate - truth) / truth).abs() < tolerance,
-            "{key} = {estimate}, truth {truth}"
+            ((estimate - truth) / truth).abs() < tolerance
+                && (estimate - truth).abs() < 3.0 * sigma,
+            "{key} = {estimate} ± {sigma}, truth {truth}"
         );
     }
     // I_xx and I_zz are identifiable only with I_wd, which is not.
@@ -356,4 +359,29 @@ fn excite_refuses_a_duration_outside_its_range_and_writes_a_scenario_the_simulat
     assert!(rows
         .iter()
         .all(|r| r[1].abs() <= 1.0 + 1e-9 && r[2].abs() <= 1.5 + 1e-9));
+}
+
+#[test]
+fn with_ideal_sensors_the_momentum_form_recovers_random_robots_of_both_drives_exactly() {
+    // The regression in momentum form needs no acceleration and no sample
+    // inside a cell: with noise-free sensors it is exact up to the grid's
+    // discretization, for a torque drive and for a geared voltage drive
+    // (robot 1 of the study: the back-EMF damps within 0.02–0.2 s).
+    for index in [0, 1] {
+        let drawn = wip_cli::identify::study::draw(2026, index);
+        let outcome = wip_cli::identify::study::identify_robot(&drawn, 30.0, true, 5.0).unwrap();
+        for compared in &outcome.compared {
+            if ["c_z", "i_yy"].contains(&compared.parameter.as_str())
+                || compared.parameter == "rotor_inertia"
+            {
+                assert!(
+                    compared.relative_error.abs() < 2e-3,
+                    "robot {index} ({}): {} off by {}",
+                    drawn.drive,
+                    compared.parameter,
+                    compared.relative_error
+                );
+            }
+        }
+    }
 }

@@ -2,17 +2,22 @@
 //!
 //! The known file ([`known`]) gives what a builder measures; each log
 //! ([`wip_sim::sensor_log`]) is reconstructed into the motion
-//! ([`reconstruct`]); the emitted regressor turns the motion into rows of
-//! `Y π = Sᵀ E u`, solved in the base parameters of the known set by
-//! weighted least squares with physical consistency by constraint
-//! ([`regression`]). The outputs: a complete robot file with each
-//! identified value's ± σ, `identification.json` (every base and physical
-//! parameter, the friction, the biases, the fit per equation, the
-//! configuration), `fit.png`, and with `--validate` the prediction errors
-//! on a log the fit never saw.
+//! ([`reconstruct`]); the emitted regressor, in momentum form, turns the
+//! motion into rows of `Y π = Sᵀ E u` that need no acceleration, solved in
+//! the base parameters of the known set by weighted least squares with
+//! physical consistency by constraint ([`regression`]), in two passes (the
+//! second corrects the accelerometer's sampling at the commands' jumps with
+//! the first's model), the sensors' noise's bias compensated by
+//! simulation–extrapolation on noisier copies of the logs ([`noise`]). The
+//! outputs: a complete robot file with each identified value's ± σ,
+//! `identification.json` (every base and physical parameter, the friction,
+//! the biases, the noise, the fit per equation, the configuration),
+//! `fit.png`, and with `--validate` the prediction errors on a log the fit
+//! never saw.
 
 pub mod excite;
 pub mod known;
+pub mod noise;
 pub mod reconstruct;
 pub mod regression;
 mod report;
@@ -340,6 +345,11 @@ pub fn identify(settings: &Settings) -> Result<Identification, IdentifyError> {
     identify_rows(&known, settings, &logs, validation.as_deref())
 }
 
+/// How many copies of the logs with as much noise again the noise's bias
+/// is measured on ([`noise`]): each adds its own random error to the
+/// compensation, a quarter of the estimate's variance at four.
+pub const NOISIER_COPIES: usize = 4;
+
 /// [`identify`] on logs already read: `logs` in the order of
 /// `settings.logs`, `validation` the rows of `settings.validate`.
 pub fn identify_rows(
@@ -400,18 +410,67 @@ pub fn identify_rows(
             )));
         }
     }
+    // The logs again with as much noise once more, for the noise's bias; a
+    // copy whose reconstruction fails (its noise pushing a check over) is
+    // left out.
+    let noise: Vec<noise::NoiseLevels> = logs.iter().map(|rows| noise::estimate(rows)).collect();
+    let copy_of = |copy: usize| -> Option<Vec<Motion>> {
+        logs.iter()
+            .enumerate()
+            .map(|(k, rows)| {
+                let seed = 0x5EED_0000 + 1000 * copy as u64 + k as u64;
+                let noisy = noise::perturbed(rows, &noise[k], seed);
+                reconstruct::reconstruct(&noisy, &known, f, &geometry(&known), &name(k))
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .ok()
+    };
+    // The copies are independent: each on a thread of its own.
+    let noisier_motions: Vec<Vec<Motion>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..NOISIER_COPIES)
+            .map(|copy| scope.spawn(move || copy_of(copy)))
+            .collect();
+        handles
+            .into_iter()
+            .filter_map(|h| h.join().ok().flatten())
+            .collect()
+    });
     let gain = drive_gain(&known);
     let scaled = gain.is_none();
     let params = geometry(&known);
     let structure = regression::structure(&params, known_standard(&known, scaled));
-    let data = regression::data(&params, &motions, gain.unwrap_or(1.0));
+    let build = |estimate: Option<&[f64; PARAMETER_COUNT]>| {
+        let mut data = regression::data(&params, &motions, gain.unwrap_or(1.0), estimate);
+        data.noisier = std::thread::scope(|scope| {
+            let handles: Vec<_> = noisier_motions
+                .iter()
+                .map(|m| {
+                    let params = &params;
+                    scope.spawn(move || regression::data(params, m, gain.unwrap_or(1.0), estimate))
+                })
+                .collect();
+            handles
+                .into_iter()
+                .filter_map(|h| h.join().ok())
+                .collect::<Vec<_>>()
+        });
+        data.noisier.retain(|d| d.at == data.at);
+        data
+    };
     let defaults = prior_standard(&known);
     let consistency = constraints(&known);
-    let fit = if scaled {
-        regression::solve(&data, structure, &defaults, &|_| Vec::new())?
-    } else {
-        regression::solve(&data, structure, &defaults, &consistency)?
+    let solve = |data: &regression::Data| {
+        if scaled {
+            regression::solve(data, structure.clone(), &defaults, &|_| Vec::new())
+        } else {
+            regression::solve(data, structure.clone(), &defaults, &consistency)
+        }
     };
+    // Two passes: the second with the accelerometer's jumps at the
+    // commands' changes taken from the first's estimate.
+    let first = solve(&build(None))?;
+    let data = build(Some(&first.standard(&first.values, &defaults)));
+    let fit = solve(&data)?;
     if fit
         .structure
         .base
@@ -435,7 +494,7 @@ pub fn identify_rows(
         _ => None,
     };
     Ok(report::identification(
-        &known, settings, fit, &data, &defaults, gain, validation, &motions,
+        &known, settings, fit, &data, &defaults, gain, validation, &motions, &noise,
     ))
 }
 

@@ -1,15 +1,17 @@
 //! The robot's motion reconstructed from its sensor log, as a careful
-//! engineer does it offline: the log resampled on a uniform grid, every
-//! signal low-passed forward and backward (zero phase) with the same
-//! filter, the speeds from the encoders and the gyro, the pitch from the
-//! integrated gyro with its bias and drift fitted to the motion-compensated
-//! accelerometer over the whole log (so a log that starts while the robot
-//! already balances is not mistaken for a still one), and the accelerations
-//! by differencing the filtered rates.
+//! engineer does it offline: the log resampled on a uniform grid; the pitch
+//! from the integrated gyro with its bias and drift fitted to the
+//! motion-compensated accelerometer over the whole log (so a log that
+//! starts while the robot already balances is not mistaken for a still
+//! one); the yaw rate from the gyro; the speed from the accelerometer
+//! integrated in momentum form (no acceleration enters it), the encoders'
+//! below 0.5 Hz.
 //!
-//! Every quantity of the regression is taken at the middle of a grid cell,
-//! where the command held over that cell acts: the rates are the means of
-//! the cell's ends, the accelerations their difference over the cell.
+//! The regression takes the motion at the grid's points ([`Points`]), as
+//! the sensors give it there, unfiltered: it filters what it builds from
+//! them, and the command, once and alike. The cells' means ([`Motion`]'s
+//! own fields, low-passed) serve the validation's predictions and the
+//! report.
 
 use wip_dynamics::general::Params;
 use wip_dynamics::kernels as paper_kernels;
@@ -59,16 +61,6 @@ pub struct Motion {
     pub speed: Vec<f64>,
     /// θ̇, rad/s.
     pub yaw_rate: Vec<f64>,
-    /// (α̈, v̇, θ̈).
-    pub acceleration: Vec<[f64; 3]>,
-    /// Each wheel's rate relative to the body, rad/s.
-    pub axle_rates: Vec<[f64; 2]>,
-    /// The Coulomb friction's direction tanh(ω/ω_c) of each wheel's relative
-    /// rate, computed at the grid's points and then filtered as the command
-    /// is: the friction's torque is a sharp function of the rate, and the
-    /// filtered command holds the filtered torque, not the torque of the
-    /// filtered rate.
-    pub friction_signs: Vec<[f64; 2]>,
     /// The command filtered as the motion, [right, left].
     pub command: Vec<[f64; 2]>,
     /// The command as logged (held over the cell).
@@ -85,11 +77,133 @@ pub struct Motion {
     pub accelerometer_pitch_rms: f64,
     /// The stretches dropped.
     pub saturations: Vec<Saturation>,
+    /// The motion at the grid's points, unfiltered, for the regression in
+    /// momentum form.
+    pub points: Points,
+}
+
+/// The motion at the grid's points t_k, as the sensors give it there
+/// (not low-passed): the regression's momentum form filters the
+/// momentum's columns once, as it does the command.
+#[derive(Clone, Debug)]
+pub struct Points {
+    /// α, rad.
+    pub pitch: Vec<f64>,
+    /// α̇, rad/s: the gyro less its fitted bias.
+    pub pitch_rate: Vec<f64>,
+    /// v, m/s: the encoders' below the crossover, the accelerometer's
+    /// integrated (the trapezoid rule) above it.
+    pub speed: Vec<f64>,
+    /// θ̇, rad/s, from the gyro.
+    pub yaw_rate: Vec<f64>,
+    /// Each wheel's angle relative to the body from its encoder, rad,
+    /// [right, left].
+    pub wheel_angles: Vec<[f64; 2]>,
+    /// The command held from t_k until t_{k+1}, [right, left].
+    pub command: Vec<[f64; 2]>,
+    /// The accelerometer's integral that the speed comes from.
+    pub strapdown: Strapdown,
+    /// The Coulomb friction's smoothing rate ω_c, rad/s.
+    pub coulomb_rate: f64,
+    /// The filter both sides of the regression pass through.
+    pub smoother: Smoother,
+}
+
+/// The speed from the accelerometer in momentum form: its reading (x and z)
+/// is f = A(α) ν̇ + c(α, ν) = d/dt (A ν) − α̇ (∂A/∂α) ν + c, so
+/// A(α_k) ν_k = A(α_0) ν_0 + ∫ (f − c + α̇ (∂A/∂α) ν) dt, solved for v with
+/// α̇ and θ̇ from the gyro; the encoders' speed below the crossover.
+///
+/// A reading at t_k is taken before the row's command acts: the left limit
+/// of f, which jumps at t_k by A ΔM⁻¹ B Δu. The trapezoid rule over the
+/// cell after t_k needs the right limit, so [`Strapdown::speed`] takes the
+/// jumps (from the model at an estimate); without them the speed is late
+/// by half a step in its command-driven part.
+#[derive(Clone, Debug)]
+pub struct Strapdown {
+    period: f64,
+    start: [f64; 2],
+    /// f − c + α̇ (∂A/∂α) ν at each point (the reading's left limit).
+    integrand: Vec<[f64; 2]>,
+    /// A(α) (α̇, 0, θ̇) at each point.
+    others: Vec<[f64; 2]>,
+    /// A(α) at each point: the reading's coefficients on (α̈, v̇, θ̈).
+    pub gain: Vec<[[f64; 3]; 2]>,
+    /// The encoders' speed at each point (their quantization differenced).
+    encoder_speed: Vec<f64>,
+    crossover: Smoother,
+}
+
+impl Strapdown {
+    /// The speed at the grid's points; `jumps`, where given, is each
+    /// reading's jump at its point (right limit less left).
+    #[must_use]
+    pub fn speed(&self, jumps: Option<&[[f64; 2]]>) -> Vec<f64> {
+        let count = self.integrand.len();
+        let mut integral = vec![self.start; count];
+        for k in 1..count {
+            let jump = jumps.map_or([0.0; 2], |j| j[k - 1]);
+            for axis in 0..2 {
+                integral[k][axis] = integral[k - 1][axis]
+                    + 0.5
+                        * (self.integrand[k][axis] + self.integrand[k - 1][axis] + jump[axis])
+                        * self.period;
+            }
+        }
+        // The integral's drift (the readings' bias integrated), per axis:
+        // the slow part of what the encoders' speed leaves unexplained.
+        let unexplained: Vec<Vec<f64>> = (0..2)
+            .map(|axis| {
+                let x: Vec<f64> = (0..count)
+                    .map(|k| {
+                        integral[k][axis]
+                            - self.others[k][axis]
+                            - self.gain[k][axis][1] * self.encoder_speed[k]
+                    })
+                    .collect();
+                self.crossover.apply(&x)
+            })
+            .collect();
+        (0..count)
+            .map(|k| {
+                let unit = [self.gain[k][0][1], self.gain[k][1][1]];
+                let target = [0, 1]
+                    .map(|axis| integral[k][axis] - self.others[k][axis] - unexplained[axis][k]);
+                (unit[0] * target[0] + unit[1] * target[1])
+                    / (unit[0] * unit[0] + unit[1] * unit[1])
+            })
+            .collect()
+    }
+}
+
+/// The zero-phase low-pass filter of the reconstruction, with its padding.
+#[derive(Clone, Copy, Debug)]
+pub struct Smoother {
+    filter: Butterworth,
+    pad: usize,
+}
+
+impl Smoother {
+    /// The filter at `cutoff` Hz for samples at `rate` Hz.
+    #[must_use]
+    pub fn new(cutoff: f64, rate: f64) -> Smoother {
+        Smoother {
+            filter: Butterworth::new(cutoff, rate),
+            pad: (3.0 * rate / cutoff).ceil() as usize,
+        }
+    }
+
+    /// `x` filtered forward and backward.
+    #[must_use]
+    pub fn apply(&self, x: &[f64]) -> Vec<f64> {
+        self.filter.zero_phase(x, self.pad)
+    }
 }
 
 /// A second-order Butterworth low-pass section (bilinear transform, the
 /// cutoff prewarped), run forward then backward: zero phase, fourth order in
 /// magnitude.
+#[derive(Clone, Copy, Debug)]
 struct Butterworth {
     b: [f64; 3],
     a: [f64; 2],
@@ -600,10 +714,6 @@ pub fn reconstruct(
             (x[k] - x[lo]) / period
         }
     };
-    let central = |x: &[f64], k: usize| {
-        let (lo, hi) = (k.saturating_sub(1), (k + 1).min(count - 1));
-        (x[hi] - x[lo]) / ((hi - lo) as f64 * period)
-    };
     // The heading acceleration: the accelerometer's (its reading is linear
     // in ν̇: v̇ solved from f_x and f_z with α̈ and θ̈ from the gyro) above
     // 0.5 Hz, the encoders' speed differenced below, so that neither the
@@ -632,11 +742,8 @@ pub fn reconstruct(
             (ax * rx + az * rz) / (ax * ax + az * az)
         })
         .collect();
-    let encoder_speed_rate: Vec<f64> = (0..count).map(|k| central(&speed_grid, k)).collect();
     let crossover = Butterworth::new(0.5_f64.min(filtering.cutoff / 4.0), rate);
     let slow_pad = (3.0 * rate / 0.5).ceil() as usize;
-    let slow_encoder = crossover.zero_phase(&encoder_speed_rate, slow_pad);
-    let slow_accelerometer = crossover.zero_phase(&accelerometer_speed_rate, slow_pad);
     // The speed likewise: the encoders' below the crossover, the
     // accelerometer's integrated above it; the wheels' relative rates from
     // it and the gyro's rates, φ̇ − α̇ = (v ± b θ̇)/r − α̇ (the encoders'
@@ -652,30 +759,108 @@ pub fn reconstruct(
     let fused_speed: Vec<f64> = (0..count)
         .map(|k| slow_speed[k] + integrated[k] - slow_integrated[k])
         .collect();
-    let relative_rate = |side: usize, k: usize| {
-        let turn = if side == 0 {
-            b * yaw_grid[k]
-        } else {
-            -b * yaw_grid[k]
-        };
-        (fused_speed[k] + turn) / r - pitch_rate_grid[k]
-    };
-    let axle_rates: Vec<[f64; 2]> = (0..cells)
+    // The motion at the grid's points as the sensors give it there: the
+    // gyro's rates less their biases, and the speed fused from the encoders
+    // and the accelerometer's unfiltered reading (its integral by the
+    // trapezoid rule, whose cells are smooth between the commands' jumps).
+    let pitch_rate_points: Vec<f64> = (0..count)
         .map(|k| {
-            [
-                0.5 * (relative_rate(0, k) + relative_rate(0, k + 1)),
-                0.5 * (relative_rate(1, k) + relative_rate(1, k + 1)),
-            ]
+            pitch_rate_raw[k] - coefficients[1] - coefficients[2] * (grid[k] - grid[0] - centre)
+                + correction_rate[k]
         })
         .collect();
-    let signs: Vec<Vec<f64>> = (0..2)
-        .map(|side| {
-            let raw: Vec<f64> = (0..cells)
-                .map(|k| (axle_rates[k][side] / filtering.coulomb_rate).tanh())
-                .collect();
-            smooth(&raw)
+    let yaw_points: Vec<f64> = (0..count)
+        .map(|k| {
+            let (sine, cosine) = pitch[k].sin_cos();
+            (gyro[2][k] - bias_z) * cosine - (gyro[0][k] - bias_x) * sine
         })
         .collect();
+    let raw_accelerometer: Vec<Vec<f64>> = [0, 2]
+        .iter()
+        .map(|&axis| on_grid(&column(&|r: &LogRow| r.accelerometer[axis])))
+        .collect();
+    // The accelerometer's reading f = A(α) ν̇ + c(α, ν) (x and z) is
+    // integrated in momentum form, f = d/dt (A ν) − α̇ (∂A/∂α) ν + c, so
+    // that no acceleration enters: A(α_k) ν_k = ∫ (f − c + α̇ (∂A/∂α) ν) dt,
+    // solved for v with α̇ and θ̇ from the gyro.
+    let reading_at = |pitch: f64, nu: [f64; 3], nu_dot: [f64; 3]| -> [f64; 2] {
+        let (sine, cosine) = pitch.sin_cos();
+        let f = paper_kernels::imu_terms(
+            &paper_params(g),
+            sine,
+            cosine,
+            nu[0],
+            nu[1],
+            nu[2],
+            nu_dot[0],
+            nu_dot[1],
+            nu_dot[2],
+            known.imu.0,
+            known.imu.1,
+        );
+        [f[3], f[5]]
+    };
+    let rest_at = |pitch: f64, nu: [f64; 3]| -> [f64; 2] { reading_at(pitch, nu, [0.0; 3]) };
+    let momentum_at = |pitch: f64, nu: [f64; 3]| -> [f64; 2] {
+        let (with, rest) = (reading_at(pitch, nu, nu), rest_at(pitch, nu));
+        [with[0] - rest[0], with[1] - rest[1]]
+    };
+    let integrand: Vec<[f64; 2]> = (0..count)
+        .map(|k| {
+            let nu = [pitch_rate_points[k], fused_speed[k], yaw_points[k]];
+            let rest = rest_at(pitch[k], nu);
+            let h = 1e-6;
+            let (up, down) = (momentum_at(pitch[k] + h, nu), momentum_at(pitch[k] - h, nu));
+            [0, 1].map(|axis| {
+                raw_accelerometer[axis][k] - rest[axis]
+                    + nu[0] * (up[axis] - down[axis]) / (2.0 * h)
+            })
+        })
+        .collect();
+    let strapdown = Strapdown {
+        period,
+        start: momentum_at(
+            pitch[0],
+            [pitch_rate_points[0], speed_grid[0], yaw_points[0]],
+        ),
+        integrand,
+        others: (0..count)
+            .map(|k| momentum_at(pitch[k], [pitch_rate_points[k], 0.0, yaw_points[k]]))
+            .collect(),
+        gain: (0..count)
+            .map(|k| {
+                let column = |j: usize| {
+                    let mut nu = [0.0; 3];
+                    nu[j] = 1.0;
+                    momentum_at(pitch[k], nu)
+                };
+                let (a, b, c) = (column(0), column(1), column(2));
+                [[a[0], b[0], c[0]], [a[1], b[1], c[1]]]
+            })
+            .collect(),
+        encoder_speed: speed_grid.clone(),
+        crossover: Smoother {
+            filter: crossover,
+            pad: slow_pad,
+        },
+    };
+    let points = Points {
+        pitch: pitch.clone(),
+        pitch_rate: pitch_rate_points,
+        speed: strapdown.speed(None),
+        strapdown,
+        yaw_rate: yaw_points,
+        wheel_angles: {
+            let (right, left) = (
+                on_grid(&column(&|r: &LogRow| r.counts[0] as f64 * per_count)),
+                on_grid(&column(&|r: &LogRow| r.counts[1] as f64 * per_count)),
+            );
+            right.iter().zip(&left).map(|(r, l)| [*r, *l]).collect()
+        },
+        command: raw_command.clone(),
+        coulomb_rate: filtering.coulomb_rate,
+        smoother: Smoother::new(filtering.cutoff, rate),
+    };
 
     let mut motion = Motion {
         period,
@@ -684,21 +869,6 @@ pub fn reconstruct(
         pitch_rate: (0..cells).map(|k| mid(&pitch_rate_grid, k)).collect(),
         speed: (0..cells).map(|k| mid(&fused_speed, k)).collect(),
         yaw_rate: (0..cells).map(|k| mid(&yaw_grid, k)).collect(),
-        acceleration: (0..cells)
-            .map(|k| {
-                [
-                    (pitch_rate_grid[k + 1] - pitch_rate_grid[k]) / period,
-                    // The accelerometer at t_{k+1} read the acceleration at the
-                    // end of this cell, under its command; the encoders' slow
-                    // part is smooth.
-                    0.5 * (slow_encoder[k] + slow_encoder[k + 1]) + accelerometer_speed_rate[k + 1]
-                        - slow_accelerometer[k + 1],
-                    (yaw_grid[k + 1] - yaw_grid[k]) / period,
-                ]
-            })
-            .collect(),
-        axle_rates,
-        friction_signs: (0..cells).map(|k| [signs[0][k], signs[1][k]]).collect(),
         command: (0..cells)
             .map(|k| [command_filtered[0][k], command_filtered[1][k]])
             .collect(),
@@ -708,6 +878,7 @@ pub fn reconstruct(
         gyro_bias_drift: coefficients[2],
         accelerometer_pitch_rms: rms,
         saturations: motion_saturations,
+        points,
     };
     // The filter's edges and the saturated stretches (with the filter's
     // reach around them) are dropped.

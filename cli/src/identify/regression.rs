@@ -2,6 +2,19 @@
 //! of the known set, with standard errors and physical consistency by
 //! constraint.
 //!
+//! - The rows ([`data`]): the equations in momentum form,
+//!   d/dt (P(α, ν) π) + Q(α, ν) π = Sᵀ E u, both sides through the same
+//!   zero-phase low-pass filter F. Since F commutes with d/dt, a cell's row
+//!   is the filtered momentum's difference over the cell plus the filtered
+//!   rest's mean, and its input side the filtered held command: exact for
+//!   any motion inside the cell, the back-EMF's fast settling of a voltage
+//!   drive included, with no acceleration estimated. The viscous column's
+//!   cell mean is the encoders' angle differenced.
+//! - The noise's bias: noise in the columns (the accelerometer's above
+//!   all, integrated into the speed) biases least squares toward zero. The
+//!   normal equations of copies of the logs with as much noise again hold
+//!   that bias twice; 2 N₀ − N₁ holds none to first order
+//!   (simulation–extrapolation).
 //! - The base parameters: the unidentifiable directions are the exact null
 //!   space of `wip_dynamics::regressor::null_space` restricted to the
 //!   unknown columns (the combinations that vanish on the known ones); each
@@ -26,7 +39,7 @@
 
 use nalgebra::{DMatrix, DVector};
 use wip_dynamics::general::Params;
-use wip_dynamics::regressor::{null_space, regressor, PARAMETERS, PARAMETER_COUNT};
+use wip_dynamics::regressor::{column, null_space, regressor, PARAMETERS, PARAMETER_COUNT};
 use wip_dynamics::State;
 
 use super::reconstruct::Motion;
@@ -149,46 +162,176 @@ pub struct Data {
     pub input: [Vec<f64>; 3],
     /// The sample's time and its log, per row.
     pub at: Vec<(usize, f64)>,
+    /// The same rows from copies of the logs with as much noise again
+    /// (`noise::perturbed`), for the compensation of the noise's bias; empty
+    /// for none.
+    pub noisier: Vec<Data>,
 }
 
-/// The rows of the regression from the logs' motions. `gain` multiplies
-/// the command (the motors' N k_t/R_m of a voltage drive; 1 for torques).
-pub fn data(params: &Params, motions: &[Motion], gain: f64) -> Data {
+/// The rows of the regression in momentum form, from the logs' motions at
+/// their grid's points: the equations Y(x, ν̇) π = Sᵀ E u are
+/// d/dt (P(α, ν) π) + Q(α, ν) π = Sᵀ E u, with P = M(α) ν the generalized
+/// momentum's columns and Q = Y(x, 0) − α̇ ∂P/∂α the rest; both sides pass
+/// through the same low-pass filter F, and d/dt F(P) needs no
+/// acceleration: F commutes with d/dt. The command, held over each cell,
+/// filtered on the grid acts at the cell's middle, where the state side is
+/// taken (the filtered momentum's difference over the cell, the filtered
+/// rest's mean).
+pub fn data(
+    params: &Params,
+    motions: &[Motion],
+    gain: f64,
+    estimate: Option<&[f64; PARAMETER_COUNT]>,
+) -> Data {
     let mut data = Data {
         rows: [Vec::new(), Vec::new(), Vec::new()],
         input: [Vec::new(), Vec::new(), Vec::new()],
         at: Vec::new(),
+        noisier: Vec::new(),
     };
     for (log, motion) in motions.iter().enumerate() {
+        let points = &motion.points;
+        let count = points.pitch.len();
+        // The accelerometer's jumps at the commands' changes, from the model
+        // at the estimate: Δf = A M(α)⁻¹ B Δu.
+        let speed = match estimate {
+            None => points.speed.clone(),
+            Some(pi) => {
+                let pi = nalgebra::SVector::<f64, PARAMETER_COUNT>::from_column_slice(pi);
+                let jumps: Vec<[f64; 2]> = (0..count)
+                    .map(|k| {
+                        if k == 0 {
+                            return [0.0; 2];
+                        }
+                        let alpha = points.pitch[k];
+                        let mut mass = nalgebra::Matrix3::<f64>::zeros();
+                        let mut input_matrix = nalgebra::Matrix3x2::<f64>::zeros();
+                        for j in 0..3 {
+                            let mut unit = [0.0; 3];
+                            unit[j] = 1.0;
+                            let (p, _, b) = momentum_columns(params, alpha, &unit, &[0.0; 2]);
+                            mass.set_column(j, &(p * pi));
+                            input_matrix = b;
+                        }
+                        let du = nalgebra::Vector2::new(
+                            points.command[k][0] - points.command[k - 1][0],
+                            points.command[k][1] - points.command[k - 1][1],
+                        ) * gain;
+                        let Some(inverse) = mass.try_inverse() else {
+                            return [0.0; 2];
+                        };
+                        let nu_dot = inverse * (input_matrix * du);
+                        let a = &points.strapdown.gain[k];
+                        [0, 1].map(|axis| (0..3).map(|j| a[axis][j] * nu_dot[j]).sum())
+                    })
+                    .collect();
+                points.strapdown.speed(Some(&jumps))
+            }
+        };
+        let mut momentum = vec![vec![0.0; count]; 3 * PARAMETER_COUNT];
+        let mut rest = vec![vec![0.0; count]; 3 * PARAMETER_COUNT];
+        let smoother = &points.smoother;
+        // The viscous friction's column is linear in the wheels' relative
+        // rates, C ω: its mean over a cell is C Δφ/T, the encoders' angles
+        // differenced, with no speed reconstructed.
+        let viscous_of = |omega: [f64; 2]| {
+            let nu = [
+                0.0,
+                0.5 * params.r * (omega[0] + omega[1]),
+                0.5 * params.r * (omega[0] - omega[1]) / params.b,
+            ];
+            momentum_columns(params, 0.0, &nu, &[0.0; 2])
+                .1
+                .column(column::VISCOUS)
+                .into_owned()
+        };
+        let (right, left) = (viscous_of([1.0, 0.0]), viscous_of([0.0, 1.0]));
+        let angles: Vec<Vec<f64>> = (0..2)
+            .map(|side| {
+                smoother.apply(
+                    &points
+                        .wheel_angles
+                        .iter()
+                        .map(|a| a[side])
+                        .collect::<Vec<_>>(),
+                )
+            })
+            .collect();
+        let mut input = vec![vec![0.0; count]; 3];
+        for k in 0..count {
+            let nu = [points.pitch_rate[k], speed[k], points.yaw_rate[k]];
+            let relative = |side: f64| (nu[1] + side * params.b * nu[2]) / params.r - nu[0];
+            let signs = [relative(1.0), relative(-1.0)].map(|w| (w / points.coulomb_rate).tanh());
+            let (p, q, input_matrix) = momentum_columns(params, points.pitch[k], &nu, &signs);
+            let u = nalgebra::Vector2::new(points.command[k][0], points.command[k][1]) * gain;
+            let e = input_matrix * u;
+            for i in 0..3 {
+                for j in 0..PARAMETER_COUNT {
+                    momentum[i * PARAMETER_COUNT + j][k] = p[(i, j)];
+                    rest[i * PARAMETER_COUNT + j][k] = q[(i, j)];
+                }
+                input[i][k] = e[i];
+            }
+        }
+        // A column that is zero throughout (most are, in some equation)
+        // stays zero filtered.
+        let filtered = |x: &Vec<f64>| {
+            if x.iter().all(|v| *v == 0.0) {
+                x.clone()
+            } else {
+                smoother.apply(x)
+            }
+        };
+        let momentum: Vec<Vec<f64>> = momentum.iter().map(filtered).collect();
+        let rest: Vec<Vec<f64>> = rest.iter().map(filtered).collect();
+        let input: Vec<Vec<f64>> = input.iter().map(|x| smoother.apply(x)).collect();
         for k in 0..motion.time.len() {
-            if !motion.usable[k] {
+            if !motion.usable[k] || k + 1 >= count {
                 continue;
             }
-            let x = State::from_column_slice(&[
-                0.0,
-                0.0,
-                0.0,
-                motion.pitch[k],
-                motion.pitch_rate[k],
-                motion.speed[k],
-                motion.yaw_rate[k],
-            ]);
-            let signs = motion.friction_signs[k];
-            let r = regressor(params, &x, &motion.acceleration[k], &signs);
-            let u = nalgebra::Vector2::new(motion.command[k][0], motion.command[k][1]) * gain;
-            let e = r.input * u;
             for i in 0..3 {
                 let mut row = [0.0; PARAMETER_COUNT];
                 for (j, entry) in row.iter_mut().enumerate() {
-                    *entry = r.columns[(i, j)];
+                    let c = i * PARAMETER_COUNT + j;
+                    *entry = (momentum[c][k + 1] - momentum[c][k]) / motion.period
+                        + 0.5 * (rest[c][k] + rest[c][k + 1]);
                 }
+                let rate = |side: usize| (angles[side][k + 1] - angles[side][k]) / motion.period;
+                row[column::VISCOUS] = right[i] * rate(0) + left[i] * rate(1);
                 data.rows[i].push(row);
-                data.input[i].push(e[i]);
+                data.input[i].push(input[i][k]);
             }
             data.at.push((log, motion.time[k]));
         }
     }
     data
+}
+
+/// The momentum form's columns at pitch α and speeds ν = (α̇, v, θ̇):
+/// P = M(α) ν, with Y(x, ν̇) = M(α) ν̇ + Y(x, 0); Q = Y(x, 0) − α̇ ∂P/∂α,
+/// so that Y(x, ν̇) = d/dt P + Q along any motion; and the input matrix.
+pub fn momentum_columns(
+    params: &Params,
+    pitch: f64,
+    nu: &[f64; 3],
+    signs: &[f64; 2],
+) -> (
+    nalgebra::SMatrix<f64, 3, PARAMETER_COUNT>,
+    nalgebra::SMatrix<f64, 3, PARAMETER_COUNT>,
+    nalgebra::Matrix3x2<f64>,
+) {
+    let zero = [0.0; 3];
+    let state = |pitch: f64| State::from_column_slice(&[0.0, 0.0, 0.0, pitch, nu[0], nu[1], nu[2]]);
+    let p_of = |pitch: f64| {
+        let x = state(pitch);
+        regressor(params, &x, nu, &[0.0; 2]).columns
+            - regressor(params, &x, &zero, &[0.0; 2]).columns
+    };
+    let h = 1e-6;
+    let p = p_of(pitch);
+    let dp = (p_of(pitch + h) - p_of(pitch - h)) / (2.0 * h);
+    let at_rest = regressor(params, &state(pitch), &zero, signs);
+    (p, at_rest.columns - dp * nu[0], at_rest.input)
 }
 
 /// The result of the regression.
@@ -258,6 +401,35 @@ fn free_columns(structure: &Structure, held: &[(usize, f64)]) -> Vec<usize> {
 /// The weighted normal equations of `data` on the base columns, the known
 /// and not-excited columns moved to the right side.
 fn normal_equations(
+    data: &Data,
+    structure: &Structure,
+    held: &[(usize, f64)],
+    weights: &[f64; 3],
+) -> (DMatrix<f64>, DVector<f64>) {
+    let (normal, right) = plain_normal_equations(data, structure, held, weights);
+    if data.noisier.is_empty() {
+        return (normal, right);
+    }
+    // Simulation–extrapolation: the noisier copies' normal equations, N₁,
+    // hold the noise's share twice; 2 N₀ − N₁ none (to first order in the
+    // noise's variance), where it stays positive definite.
+    let copies = data.noisier.len() as f64;
+    let mut noisier_normal = DMatrix::<f64>::zeros(normal.nrows(), normal.ncols());
+    let mut noisier_right = DVector::<f64>::zeros(right.len());
+    for copy in &data.noisier {
+        let (n, r) = plain_normal_equations(copy, structure, held, weights);
+        noisier_normal += n / copies;
+        noisier_right += r / copies;
+    }
+    let compensated = &normal * 2.0 - noisier_normal;
+    if compensated.clone().cholesky().is_some() {
+        (compensated, &right * 2.0 - noisier_right)
+    } else {
+        (normal, right)
+    }
+}
+
+fn plain_normal_equations(
     data: &Data,
     structure: &Structure,
     held: &[(usize, f64)],
@@ -665,7 +837,45 @@ pub fn name(column_index: usize) -> &'static str {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use wip_dynamics::regressor::column;
+
+    #[test]
+    fn the_momentum_form_is_the_regressor_along_any_motion() {
+        let mut params = Params::table_i();
+        params.gear_ratio = 30.0;
+        let motion = |t: f64| {
+            (
+                0.3 * (2.0 * t).sin(),
+                [
+                    0.6 * (2.0 * t).cos(),
+                    0.5 * (1.3 * t).cos(),
+                    0.4 * (0.7 * t).sin(),
+                ],
+                [
+                    -1.2 * (2.0 * t).sin(),
+                    -0.65 * (1.3 * t).sin(),
+                    0.28 * (0.7 * t).cos(),
+                ],
+            )
+        };
+        let signs = [0.3, -0.7];
+        for t in [0.1, 0.4, 1.7] {
+            let (pitch, nu, nu_dot) = motion(t);
+            let h = 1e-5;
+            let p_at = |t: f64| {
+                let (pitch, nu, _) = motion(t);
+                momentum_columns(&params, pitch, &nu, &signs).0
+            };
+            let (_, q, _) = momentum_columns(&params, pitch, &nu, &signs);
+            let derived = (p_at(t + h) - p_at(t - h)) / (2.0 * h) + q;
+            let x = State::from_column_slice(&[0.0, 0.0, 0.0, pitch, nu[0], nu[1], nu[2]]);
+            let direct = regressor(&params, &x, &nu_dot, &signs).columns;
+            let error = (derived - direct).amax();
+            assert!(
+                error < 1e-6 * (1.0 + direct.amax()),
+                "t = {t}: {error}\n{derived}\n{direct}"
+            );
+        }
+    }
 
     #[test]
     fn with_the_masses_known_the_wheels_diameter_inertia_is_the_one_dependent_column() {

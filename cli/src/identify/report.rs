@@ -86,6 +86,9 @@ pub struct LogReport {
     pub samples_dropped: usize,
     /// The saturated stretches dropped.
     pub saturations: Vec<Saturation>,
+    /// The gyro's and the accelerometer's white noise per sample, as
+    /// estimated from the log, that the noise's bias was compensated for.
+    pub noise: super::noise::NoiseLevels,
 }
 
 /// Prediction errors on a log the fit never saw.
@@ -297,6 +300,7 @@ pub(super) fn identification(
     gain: Option<f64>,
     validation: Option<Validation>,
     motions: &[Motion],
+    noise: &[super::noise::NoiseLevels],
 ) -> Identification {
     let scale_fixed = gain.is_some();
     let mut messages = Vec::new();
@@ -527,7 +531,8 @@ pub(super) fn identification(
     let logs = motions
         .iter()
         .zip(&settings.logs)
-        .map(|(m, path)| LogReport {
+        .enumerate()
+        .map(|(k, (m, path))| LogReport {
             path: path.display().to_string(),
             gyro_bias: m.gyro_bias,
             gyro_bias_drift: m.gyro_bias_drift,
@@ -535,6 +540,7 @@ pub(super) fn identification(
             samples_used: m.usable.iter().filter(|u| **u).count(),
             samples_dropped: m.usable.iter().filter(|u| !**u).count(),
             saturations: m.saturations.clone(),
+            noise: noise[k],
         })
         .collect();
     let configuration = IdentifyConfiguration {
