@@ -37,8 +37,8 @@ use crate::variables::{
     Var, ALPHA_DDOT, ALPHA_DOT, AXLE_INERTIA_XX, AXLE_INERTIA_XZ, AXLE_INERTIA_YY, AXLE_INERTIA_ZZ,
     BACK_EMF_CONSTANT, COS_ALPHA, COULOMB_FRICTION, C_X, C_Z, FIRST_MOMENT_X, FIRST_MOMENT_Z,
     FRICTION_SIGN_L, FRICTION_SIGN_R, GEAR_RATIO, INPUTS, I_WA, I_WD, I_XX, I_XZ, I_YY, I_ZZ, M_B,
-    M_W, REDUCED_ACCELERATIONS, RESISTANCE, ROTOR_INERTIA, SIN_ALPHA, THETA_DDOT, THETA_DOT,
-    TORQUE_CONSTANT, V, VISCOUS_FRICTION, VOLTAGE_L, VOLTAGE_R, V_DOT,
+    M_W, REDUCED_ACCELERATIONS, REDUCED_VELOCITIES, RESISTANCE, ROTOR_INERTIA, SIN_ALPHA,
+    THETA_DDOT, THETA_DOT, TORQUE_CONSTANT, V, VISCOUS_FRICTION, VOLTAGE_L, VOLTAGE_R, V_DOT,
 };
 
 fn var(variable: Var) -> Expr {
@@ -88,6 +88,18 @@ pub const REGRESSOR_ARGUMENTS: [Var; 10] = [
     ALPHA_DDOT,
     V_DOT,
     THETA_DDOT,
+    FRICTION_SIGN_R,
+    FRICTION_SIGN_L,
+];
+
+/// The variables the momentum form's columns depend on: the pitch's sine
+/// and cosine, the reduced rates, the friction signs (no acceleration).
+pub const MOMENTUM_ARGUMENTS: [Var; 7] = [
+    SIN_ALPHA,
+    COS_ALPHA,
+    ALPHA_DOT,
+    V,
+    THETA_DOT,
     FRICTION_SIGN_R,
     FRICTION_SIGN_L,
 ];
@@ -246,6 +258,64 @@ pub fn physical_value(regressor: &Regressor, m: &Matrix) -> Result<Matrix, Deriv
         .map(|(v, e)| (*v, e))
         .collect();
     Ok(m.try_map(|e| e.substitute(&replacements))?)
+}
+
+/// The regressor in momentum form: `Y(x, ν̇) = d/dt P(α, ν) + Q(α, ν, s)`
+/// along every motion, so that a regression needs no acceleration (filtered
+/// alike, both sides commute with d/dt).
+#[derive(Clone, Debug)]
+pub struct MomentumForm {
+    /// P = Σ_k (∂Y/∂ν̇_k) ν_k, 3 × len(π): the generalized momentum M(α) ν's
+    /// columns.
+    pub momentum: Matrix,
+    /// Q = Y|_{ν̇ = 0} − α̇ dP/dα, 3 × len(π) (dP/dα = cos α ∂P/∂sin α −
+    /// sin α ∂P/∂cos α).
+    pub rest: Matrix,
+}
+
+/// The pitch's derivative of an expression in sin α and cos α.
+fn pitch_derivative(e: &Expr) -> Expr {
+    &(&var(COS_ALPHA) * &e.partial(SIN_ALPHA)) - &(&var(SIN_ALPHA) * &e.partial(COS_ALPHA))
+}
+
+/// Derives the momentum form of a regressor and proves it: P and Q are free
+/// of the accelerations ν̇, and `Y − (dP/dα α̇ + Σ_k ∂P/∂ν_k ν̇_k) − Q ≡ 0`,
+/// the time derivative of P taken by the chain rule along any motion
+/// (d sin α/dt = α̇ cos α, d cos α/dt = −α̇ sin α).
+pub fn momentum_form(regressor: &Regressor) -> Result<MomentumForm, DeriveError> {
+    let accelerations = REDUCED_ACCELERATIONS;
+    let velocities = REDUCED_VELOCITIES;
+    let momentum = regressor.columns.map(|entry| {
+        accelerations
+            .iter()
+            .zip(velocities.iter())
+            .fold(Expr::zero(), |sum, (a, v)| {
+                &sum + &(&entry.partial(*a) * &var(*v))
+            })
+    });
+    let zero = Expr::zero();
+    let at_rest: Vec<(Var, &Expr)> = accelerations.iter().map(|a| (*a, &zero)).collect();
+    let without_accelerations = regressor.columns.try_map(|e| e.substitute(&at_rest))?;
+    let rest = without_accelerations.sub(&momentum.map(|p| &pitch_derivative(p) * &var(ALPHA_DOT)));
+    for entry in momentum.entries().iter().chain(rest.entries()) {
+        require(
+            accelerations.iter().all(|a| !entry.depends_on(*a)),
+            "the momentum form's P and Q are free of the accelerations",
+        )?;
+    }
+    let derivative = momentum.map(|p| {
+        velocities
+            .iter()
+            .zip(accelerations.iter())
+            .fold(&pitch_derivative(p) * &var(ALPHA_DOT), |sum, (v, a)| {
+                &sum + &(&p.partial(*v) * &var(*a))
+            })
+    });
+    require(
+        regressor.columns.sub(&derivative).sub(&rest).is_zero(),
+        "the regressor is d/dt P + Q along every motion",
+    )?;
+    Ok(MomentumForm { momentum, rest })
 }
 
 /// The voltage drive's identity: with τ = G (V − N k_e ω), G = N k_t/R_m,
@@ -543,5 +613,37 @@ mod tests {
             let motors = crate::motors::derive_motors(&model).unwrap();
             voltage_drive_identity(&regressor, &motors).unwrap();
         }
+    }
+}
+
+#[cfg(test)]
+mod momentum_tests {
+    use super::*;
+    use crate::exclusive::symbolica_lock;
+
+    #[test]
+    fn the_momentum_form_holds_and_a_regressor_not_affine_in_the_accelerations_is_refused() {
+        let _guard = symbolica_lock();
+        let model = crate::derive(Variant::General).unwrap();
+        let regressor = derive_regressor(&model).unwrap();
+        let form = momentum_form(&regressor).unwrap();
+        // The momentum of the heading equation's mass column: M_b v and
+        // M_b c_z cos α α̇ (h_z's), so P is not trivially zero.
+        assert!(!form.momentum.is_zero() && !form.rest.is_zero());
+        // A column with a term quadratic in an acceleration has no momentum
+        // form of this shape: refused.
+        let mut mutated = regressor.clone();
+        let entry = mutated.columns.get(1, 0).clone();
+        mutated
+            .columns
+            .set(1, 0, &entry + &(&var(V_DOT) * &var(V_DOT)));
+        assert!(momentum_form(&mutated).is_err());
+        // So is a mass column whose coefficient depends on a rate.
+        let mut mutated = regressor.clone();
+        let entry = mutated.columns.get(0, 1).clone();
+        mutated
+            .columns
+            .set(0, 1, &entry + &(&var(V) * &var(ALPHA_DDOT)));
+        assert!(momentum_form(&mutated).is_err());
     }
 }

@@ -176,6 +176,42 @@ pub fn regressor<T: Real>(
     }
 }
 
+/// The regressor in momentum form at one sample: along every motion,
+/// `Y(x, ν̇) = d/dt momentum + rest`, so that a regression that filters both
+/// (and the input side alike) needs no acceleration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MomentumRows<T: Real = f64> {
+    /// P = M(α) ν: the generalized momentum's columns.
+    pub momentum: SMatrix<T, 3, PARAMETER_COUNT>,
+    /// Q = Y(x, 0) − α̇ dP/dα.
+    pub rest: SMatrix<T, 3, PARAMETER_COUNT>,
+}
+
+/// The regressor in momentum form at the state x with the Coulomb
+/// friction's smooth signs `friction_signs`.
+#[must_use]
+pub fn momentum_regressor<T: Real>(
+    p: &Params<T>,
+    x: &State<T>,
+    friction_signs: &[T; 2],
+) -> MomentumRows<T> {
+    let (sin_alpha, cos_alpha) = crate::runtime::sin_cos(x[state::PITCH]);
+    let o = kernels::momentum_regressor(
+        p,
+        sin_alpha,
+        cos_alpha,
+        x[state::PITCH_RATE],
+        x[state::SPEED],
+        x[state::YAW_RATE],
+        friction_signs[0],
+        friction_signs[1],
+    );
+    MomentumRows {
+        momentum: SMatrix::from_row_slice(&o[..3 * PARAMETER_COUNT]),
+        rest: SMatrix::from_row_slice(&o[3 * PARAMETER_COUNT..]),
+    }
+}
+
 /// The exact dependencies among the columns with nothing known, one row n
 /// per dependent column (m_w, i_wa, i_wd): `Y n = 0` at every state. With a
 /// set of known parameters, the unidentifiable directions are the
@@ -232,6 +268,40 @@ mod tests {
             i_xz: 1.0e-5,
             rotor_inertia: 2.0e-8,
             gear_ratio: 110.25,
+        }
+    }
+
+    #[test]
+    fn the_momentum_form_differentiated_along_a_motion_is_the_regressor() {
+        let p = robot();
+        let signs = [0.4, -0.8];
+        // An arbitrary smooth motion: (α, α̇, v, θ̇) and their rates.
+        let motion = |t: f64| {
+            let x = State::from_column_slice(&[
+                0.0,
+                0.0,
+                0.0,
+                0.3 * (2.0 * t).sin(),
+                0.6 * (2.0 * t).cos(),
+                0.5 * (1.3 * t).cos(),
+                0.4 * (0.7 * t).sin(),
+            ]);
+            let acceleration = [
+                -1.2 * (2.0 * t).sin(),
+                -0.65 * (1.3 * t).sin(),
+                0.28 * (0.7 * t).cos(),
+            ];
+            (x, acceleration)
+        };
+        for t in [0.1, 0.4, 1.7] {
+            let (x, acceleration) = motion(t);
+            let h = 1e-5;
+            let momentum = |t: f64| momentum_regressor(&p, &motion(t).0, &signs).momentum;
+            let derived = (momentum(t + h) - momentum(t - h)) / (2.0 * h)
+                + momentum_regressor(&p, &x, &signs).rest;
+            let direct = regressor(&p, &x, &acceleration, &signs).columns;
+            let error = (derived - direct).amax();
+            assert!(error < 1e-7 * (1.0 + direct.amax()), "t = {t}: {error}");
         }
     }
 

@@ -97,32 +97,54 @@ fn identities(regressor: &Regressor, model: &DerivedModel) -> Result<Vec<Check>,
             )
             .required(),
     );
+    let momentum = wip_derive::regressor::momentum_form(regressor);
+    out.push(exact_identity(
+        &format!("regressor.{variant}.momentum_form"),
+        &format!("{variant} model: Y(x, nu') = d/dt P(alpha, nu) + Q(alpha, nu, s) along every motion, P = M(alpha) nu the momentum's columns and Q = Y(x, 0) - alpha' dP/dalpha, both free of the accelerations (the regression of `wip identify` needs none)"),
+        momentum.as_ref().map(|form| {
+            format!(
+                "Y - dP/dt - Q = 0 exactly; P has {} nonzero entries of {}",
+                form.momentum.entries().iter().filter(|e| !e.is_zero()).count(),
+                form.momentum.entries().len()
+            )
+        }),
+    ));
     let motors = derive_motors(model).map_err(|e| e.to_string())?;
     let voltage = wip_derive::regressor::voltage_drive_identity(regressor, &motors);
-    let id = format!("regressor.{variant}.voltage_drive");
-    let claim = format!("{variant} model: with tau = (N k_t/R_m)(V - N k_e omega), the equations over N k_t/R_m are Y pi' = S^T E V, pi' = pi R_m/(N k_t) with c_v + N^2 k_t k_e/R_m");
-    out.push(
-        Claim {
-            id: &id,
-            equation: EQUATION,
-            claim: &claim,
-            printed: "",
-        }
-        .statement(
-            match &voltage {
-                Ok((gain, damping)) => format!(
-                    "gain {}, back-EMF damping {}",
-                    gain.readable(),
-                    damping.readable()
-                ),
-                Err(e) => e.to_string(),
-            },
-            voltage.is_ok(),
-            Method::Exact,
-        )
-        .required(),
-    );
+    out.push(exact_identity(
+        &format!("regressor.{variant}.voltage_drive"),
+        &format!("{variant} model: with tau = (N k_t/R_m)(V - N k_e omega), the equations over N k_t/R_m are Y pi' = S^T E V, pi' = pi R_m/(N k_t) with c_v + N^2 k_t k_e/R_m"),
+        voltage.as_ref().map(|(gain, damping)| {
+            format!(
+                "gain {}, back-EMF damping {}",
+                gain.readable(),
+                damping.readable()
+            )
+        }),
+    ));
     Ok(out)
+}
+
+/// A required exact check of an identity the derivation proves (`Ok` with
+/// what it found) or refuses (`Err`).
+fn exact_identity(
+    id: &str,
+    claim: &str,
+    proof: Result<String, &wip_derive::error::DeriveError>,
+) -> Check {
+    let holds = proof.is_ok();
+    Claim {
+        id,
+        equation: EQUATION,
+        claim,
+        printed: "",
+    }
+    .statement(
+        proof.unwrap_or_else(|e| e.to_string()),
+        holds,
+        Method::Exact,
+    )
+    .required()
 }
 
 fn base_check(regressor: &Regressor, reduction: &Reduction, label: &str) -> Check {

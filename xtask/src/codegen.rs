@@ -17,7 +17,7 @@ use wip_derive::description::{paper_parameters, Parameter, PARAMETERS};
 use wip_derive::feedback::{derive_feedback, Feedback};
 use wip_derive::lie::jacobian;
 use wip_derive::motors::{derive_motors, MotorModel};
-use wip_derive::regressor::{derive_regressor, reduce, Regressor};
+use wip_derive::regressor::{derive_regressor, momentum_form, reduce, MomentumForm, Regressor};
 use wip_derive::sensors::{derive_sensors, SensorModel};
 use wip_derive::variables::REDUCED_ACCELERATIONS;
 use wip_derive::variables::{
@@ -85,6 +85,8 @@ struct Sources<'a> {
     /// The general model's regressor and its null space with nothing known
     /// (one row per dependent column); the paper model's is not emitted.
     regressor: Option<(Regressor, Matrix)>,
+    /// The general model's regressor in momentum form.
+    momentum: Option<MomentumForm>,
 }
 
 impl<'a> Sources<'a> {
@@ -97,6 +99,15 @@ impl<'a> Sources<'a> {
         require_pitch_only(model)?;
         let sensors: SensorModel =
             derive_sensors(model).map_err(|e| format!("deriving the sensors: {e}"))?;
+        let regressor = match variant {
+            Variant::Paper => None,
+            Variant::General => Some(regressor_and_null_space(model)?),
+        };
+        let momentum = regressor
+            .as_ref()
+            .map(|(r, _)| momentum_form(r))
+            .transpose()
+            .map_err(|e| format!("deriving the momentum form: {e}"))?;
         Ok(Sources {
             variant,
             model,
@@ -109,10 +120,8 @@ impl<'a> Sources<'a> {
                 .cloned()
                 .collect(),
             motors: derive_motors(model).map_err(|e| format!("deriving the motors: {e}"))?,
-            regressor: match variant {
-                Variant::Paper => None,
-                Variant::General => Some(regressor_and_null_space(model)?),
-            },
+            regressor,
+            momentum,
         })
     }
 }
@@ -263,6 +272,11 @@ fn kernel_outputs(kernel: Kernel, sources: &Sources) -> Result<Option<Vec<Expr>>
             .regressor
             .as_ref()
             .map(|(_, null_space)| entries(null_space)),
+        Kernel::MomentumRegressor => sources.momentum.as_ref().map(|form| {
+            let mut outputs = entries(&form.momentum);
+            outputs.extend(entries(&form.rest));
+            outputs
+        }),
     })
 }
 

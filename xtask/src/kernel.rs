@@ -7,7 +7,7 @@
 use proc_macro2::TokenStream;
 use quote::quote;
 use wip_derive::model::Variant;
-use wip_derive::regressor::REGRESSOR_ARGUMENTS;
+use wip_derive::regressor::{MOMENTUM_ARGUMENTS, REGRESSOR_ARGUMENTS};
 use wip_derive::variables::{
     Argument, Var, ALPHA, ALPHA_DDOT, ALPHA_DOT, BACK_EMF_CONSTANT, COS_ALPHA, COS_THETA, D_X, D_Z,
     RESISTANCE, SIN_ALPHA, SIN_THETA, STATE, TAU_L, TAU_R, THETA, THETA_DDOT, THETA_DOT,
@@ -77,6 +77,8 @@ kernels! {
     Regressor,
     /// The exact null space of the regressor's columns.
     RegressorNullSpace,
+    /// The regressor in momentum form, P(α, ν) and Q(α, ν, s).
+    MomentumRegressor,
 }
 
 /// The motors' constants, as the `Motor` argument binds them.
@@ -131,6 +133,7 @@ impl Kernel {
             Kernel::MotorVoltages => "motor_voltages",
             Kernel::Regressor => "regressor",
             Kernel::RegressorNullSpace => "regressor_null_space",
+            Kernel::MomentumRegressor => "momentum_regressor",
         }
     }
 
@@ -158,6 +161,7 @@ impl Kernel {
             Kernel::MotorTorques => "`[τ_r, τ_l]`, the torques at the wheels from the motors' voltages: τ = N k_t (V − k_e N (φ̇ − α̇))/R_m, derived by `wip_derive::motors` (inductance neglected).",
             Kernel::Regressor => "The regressor of the reduced equations (11) with the axle friction, derived by `wip_derive::regressor`: Y (3×13, row by row; rows pitch, speed, yaw; columns the standard parameters h_z, I_yy_O, I_zz_O, I_xx_O, h_x, I_xz_O, M_b, M_w, I_wa, I_wd, J_r, c_v, c_c), then Sᵀ E (3×2, row by row), with Y π = Sᵀ E τ exactly. `s_r`, `s_l` are the Coulomb friction's smooth signs of the wheels' relative rates.",
             Kernel::RegressorNullSpace => "The exact null space of the regressor's columns with nothing known, one row of 13 per dependent column (M_w, I_wa, I_wd): Y n = 0 for every row n, proven by `wip_derive::regressor::reduce`.",
+            Kernel::MomentumRegressor => "The regressor in momentum form, derived by `wip_derive::regressor::momentum_form`: P (3×13, row by row), the columns of the generalized momentum M(α) ν, then Q (3×13, row by row), with Y(x, ν̇) = d/dt P + Q along every motion exactly (d sin α/dt = α̇ cos α): a regression filters both and needs no acceleration. Rows and columns as `regressor`'s.",
             Kernel::MotorVoltages => "`[V_r, V_l]`, the motors' voltages that deliver the torques τ at the wheels at the current rates: V = R_m τ/(N k_t) + k_e N (φ̇ − α̇), derived by `wip_derive::motors`.",
         }
     }
@@ -184,6 +188,7 @@ impl Kernel {
             Kernel::ImuTerms | Kernel::ImuDerivatives => IMU_ARGUMENTS,
             Kernel::Regressor => &REGRESSOR_ARGUMENTS,
             Kernel::RegressorNullSpace => &[],
+            Kernel::MomentumRegressor => &MOMENTUM_ARGUMENTS,
             Kernel::MotorTorques => &[
                 SIN_ALPHA,
                 COS_ALPHA,

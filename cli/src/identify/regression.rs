@@ -39,7 +39,9 @@
 
 use nalgebra::{DMatrix, DVector};
 use wip_dynamics::general::Params;
-use wip_dynamics::regressor::{column, null_space, regressor, PARAMETERS, PARAMETER_COUNT};
+use wip_dynamics::regressor::{
+    column, momentum_regressor, null_space, regressor, PARAMETERS, PARAMETER_COUNT,
+};
 use wip_dynamics::State;
 
 use super::reconstruct::Motion;
@@ -307,9 +309,10 @@ pub fn data(
     data
 }
 
-/// The momentum form's columns at pitch α and speeds ν = (α̇, v, θ̇):
-/// P = M(α) ν, with Y(x, ν̇) = M(α) ν̇ + Y(x, 0); Q = Y(x, 0) − α̇ ∂P/∂α,
-/// so that Y(x, ν̇) = d/dt P + Q along any motion; and the input matrix.
+/// The momentum form's columns at pitch α and speeds ν = (α̇, v, θ̇)
+/// (`wip_dynamics::regressor::momentum_regressor`: P = M(α) ν and
+/// Q = Y(x, 0) − α̇ dP/dα, with Y(x, ν̇) = d/dt P + Q along any motion), and
+/// the input matrix Sᵀ E.
 pub fn momentum_columns(
     params: &Params,
     pitch: f64,
@@ -320,18 +323,10 @@ pub fn momentum_columns(
     nalgebra::SMatrix<f64, 3, PARAMETER_COUNT>,
     nalgebra::Matrix3x2<f64>,
 ) {
-    let zero = [0.0; 3];
-    let state = |pitch: f64| State::from_column_slice(&[0.0, 0.0, 0.0, pitch, nu[0], nu[1], nu[2]]);
-    let p_of = |pitch: f64| {
-        let x = state(pitch);
-        regressor(params, &x, nu, &[0.0; 2]).columns
-            - regressor(params, &x, &zero, &[0.0; 2]).columns
-    };
-    let h = 1e-6;
-    let p = p_of(pitch);
-    let dp = (p_of(pitch + h) - p_of(pitch - h)) / (2.0 * h);
-    let at_rest = regressor(params, &state(pitch), &zero, signs);
-    (p, at_rest.columns - dp * nu[0], at_rest.input)
+    let x = State::from_column_slice(&[0.0, 0.0, 0.0, pitch, nu[0], nu[1], nu[2]]);
+    let rows = momentum_regressor(params, &x, signs);
+    let input = regressor(params, &x, &[0.0; 3], signs).input;
+    (rows.momentum, rows.rest, input)
 }
 
 /// The result of the regression.
@@ -837,45 +832,6 @@ pub fn name(column_index: usize) -> &'static str {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn the_momentum_form_is_the_regressor_along_any_motion() {
-        let mut params = Params::table_i();
-        params.gear_ratio = 30.0;
-        let motion = |t: f64| {
-            (
-                0.3 * (2.0 * t).sin(),
-                [
-                    0.6 * (2.0 * t).cos(),
-                    0.5 * (1.3 * t).cos(),
-                    0.4 * (0.7 * t).sin(),
-                ],
-                [
-                    -1.2 * (2.0 * t).sin(),
-                    -0.65 * (1.3 * t).sin(),
-                    0.28 * (0.7 * t).cos(),
-                ],
-            )
-        };
-        let signs = [0.3, -0.7];
-        for t in [0.1, 0.4, 1.7] {
-            let (pitch, nu, nu_dot) = motion(t);
-            let h = 1e-5;
-            let p_at = |t: f64| {
-                let (pitch, nu, _) = motion(t);
-                momentum_columns(&params, pitch, &nu, &signs).0
-            };
-            let (_, q, _) = momentum_columns(&params, pitch, &nu, &signs);
-            let derived = (p_at(t + h) - p_at(t - h)) / (2.0 * h) + q;
-            let x = State::from_column_slice(&[0.0, 0.0, 0.0, pitch, nu[0], nu[1], nu[2]]);
-            let direct = regressor(&params, &x, &nu_dot, &signs).columns;
-            let error = (derived - direct).amax();
-            assert!(
-                error < 1e-6 * (1.0 + direct.amax()),
-                "t = {t}: {error}\n{derived}\n{direct}"
-            );
-        }
-    }
 
     #[test]
     fn with_the_masses_known_the_wheels_diameter_inertia_is_the_one_dependent_column() {

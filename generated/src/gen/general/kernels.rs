@@ -1876,3 +1876,223 @@ pub fn regressor_null_space_with<T: Real>(c: &[T; 3]) -> [T; 39] {
         T::constant(0.0),
     ]
 }
+/// The regressor in momentum form, derived by `wip_derive::regressor::momentum_form`: P (3×13, row by row), the columns of the generalized momentum M(α) ν, then Q (3×13, row by row), with Y(x, ν̇) = d/dt P + Q along every motion exactly (d sin α/dt = α̇ cos α): a regression filters both and needs no acceleration. Rows and columns as `regressor`'s.
+///
+/// Operations from the parameters: 13 additions, 58 multiplications, 2 divisions, 6 negations (79 in all). With the 13 parameter-only values of [`momentum_regressor_precompute`] precomputed: 10 additions, 44 multiplications, 0 divisions, 4 negations (58 in all) per call.
+#[inline]
+#[must_use]
+pub fn momentum_regressor<T: Real>(
+    p: &Params<T>,
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    s_r: T,
+    s_l: T,
+) -> [T; 78] {
+    momentum_regressor_with(
+        &momentum_regressor_precompute(p),
+        sin_alpha,
+        cos_alpha,
+        alpha_dot,
+        v,
+        theta_dot,
+        s_r,
+        s_l,
+    )
+}
+/// The parameter-only values of [`momentum_regressor`], for [`momentum_regressor_with`]: 3 additions, 14 multiplications, 2 divisions, 2 negations (21 in all).
+#[inline]
+#[must_use]
+pub fn momentum_regressor_precompute<T: Real>(p: &Params<T>) -> [T; 13] {
+    let r = p.r;
+    let b = p.b;
+    let g = p.g;
+    let gear_ratio = p.gear_ratio;
+    let p0 = gear_ratio * T::constant(-2.0);
+    let p1 = T::constant(2.0) + p0;
+    let p2 = gear_ratio * p1;
+    let p3 = gear_ratio * T::constant(2.0);
+    let p4 = T::constant(-4.0) + p3;
+    let p5 = gear_ratio * p4;
+    let p6 = T::constant(2.0) + p5;
+    let p7 = r * p6;
+    let p8 = r * r;
+    let p9 = gear_ratio * gear_ratio;
+    let p10 = T::constant(2.0) * p9;
+    let p11 = r * p2;
+    let p12 = b * b;
+    let p13 = T::constant(2.0) * p12;
+    let p14 = p9 * p13;
+    let p15 = -g;
+    let p16 = r * T::constant(2.0);
+    let p17 = r * T::constant(-2.0);
+    let p18 = -b;
+    let k_0 = p2;
+    let k_1 = p7;
+    let k_2 = r;
+    let k_3 = p8;
+    let k_4 = p10;
+    let k_5 = p11;
+    let k_6 = p13;
+    let k_7 = p14;
+    let k_8 = p15;
+    let k_9 = p16;
+    let k_10 = p17;
+    let k_11 = p18;
+    let k_12 = b;
+    let t3 = T::one() / k_2;
+    let t11 = T::one() / k_3;
+    [k_1, k_0, t3, t11, k_5, k_4, k_6, k_7, k_8, k_9, k_10, k_12, k_11]
+}
+/// [`momentum_regressor`] from the values of [`momentum_regressor_precompute`]: 10 additions, 44 multiplications, 0 divisions, 4 negations (58 in all).
+#[inline]
+#[must_use]
+pub fn momentum_regressor_with<T: Real>(
+    c: &[T; 13],
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    s_r: T,
+    s_l: T,
+) -> [T; 78] {
+    let t0 = cos_alpha * v;
+    let t1 = -sin_alpha;
+    let t2 = v * t1;
+    let t4 = c[0] * alpha_dot;
+    let t5 = c[1] * v;
+    let t6 = t4 + t5;
+    let t7 = c[2] * t6;
+    let t8 = cos_alpha * alpha_dot;
+    let t9 = alpha_dot * t1;
+    let t10 = v * T::constant(2.0);
+    let t12 = t10 * c[3];
+    let t13 = c[4] * alpha_dot;
+    let t14 = c[5] * v;
+    let t15 = t13 + t14;
+    let t16 = c[3] * t15;
+    let t17 = cos_alpha * cos_alpha;
+    let t18 = theta_dot * t17;
+    let t19 = -t18;
+    let t20 = theta_dot + t19;
+    let t21 = theta_dot * T::constant(2.0);
+    let t22 = sin_alpha * cos_alpha * t21;
+    let t23 = c[6] * theta_dot;
+    let t24 = theta_dot * c[3];
+    let t25 = c[6] * t24;
+    let t26 = c[7] * t24;
+    let t27 = sin_alpha * v;
+    let t28 = alpha_dot * t27;
+    let t29 = c[8] * sin_alpha;
+    let t30 = t28 + t29;
+    let t31 = theta_dot * theta_dot;
+    let t32 = cos_alpha * t31;
+    let t33 = sin_alpha * t32;
+    let t34 = t1 * t32;
+    let t35 = alpha_dot * t0;
+    let t36 = c[8] * cos_alpha;
+    let t37 = t35 + t36;
+    let t38 = T::constant(-2.0) * t17 * t31;
+    let t39 = t31 + t38;
+    let t40 = c[9] * alpha_dot;
+    let t41 = v * T::constant(-2.0);
+    let t42 = t40 + t41;
+    let t43 = c[2] * t42;
+    let t44 = s_r + s_l;
+    let t45 = -t44;
+    let t46 = t1 * t31;
+    let t47 = -t32;
+    let t48 = c[10] * alpha_dot;
+    let t49 = t10 + t48;
+    let t50 = c[3] * t49;
+    let t51 = c[2] * t44;
+    let t52 = theta_dot * t27;
+    let t53 = theta_dot * t0;
+    let t54 = c[11] * s_r;
+    let t55 = c[12] * s_l;
+    let t56 = t54 + t55;
+    let t57 = c[2] * t56;
+    [
+        t0,
+        alpha_dot,
+        T::constant(0.0),
+        T::constant(0.0),
+        t2,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        t7,
+        T::constant(0.0),
+        T::constant(0.0),
+        t8,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        t9,
+        T::constant(0.0),
+        v,
+        t10,
+        t12,
+        T::constant(0.0),
+        t16,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        t18,
+        t20,
+        T::constant(0.0),
+        t22,
+        T::constant(0.0),
+        t23,
+        t25,
+        t21,
+        t26,
+        T::constant(0.0),
+        T::constant(0.0),
+        t30,
+        T::constant(0.0),
+        t33,
+        t34,
+        t37,
+        t39,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        t43,
+        t45,
+        t46,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        t47,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        t50,
+        t51,
+        t52,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        t53,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        t25,
+        t57,
+    ]
+}
