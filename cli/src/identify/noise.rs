@@ -25,21 +25,20 @@ pub struct NoiseLevels {
     pub accelerometer: [f64; 3],
 }
 
-/// The standard deviation of a channel's white noise: its second
-/// differences, less their regression on what the command's jumps make of
-/// them, have variance 6 σ². A jump of the command at t_k steps the
-/// accelerations (so an accelerometer's reading, taken under the row
-/// before's command, by the command's second difference a row earlier) and
-/// kinks the rates (the gyro's reading, and the accelerometer's between
-/// jumps, by the command's first difference): both, for the two wheels'
-/// sum and difference.
+/// The standard deviation of a channel's white noise: its second divided
+/// differences (steps h₁ before a row and h₂ after, as the loop jitters),
+/// `h₁ f_{k+1} − (h₁ + h₂) f_k + h₂ f_{k−1}`, cancel the motion's linear
+/// part and hold the noise with variance σ² (h₁² + (h₁ + h₂)² + h₂²), less
+/// their regression on what the command's jumps make of them. A jump of the
+/// command at t_k steps the accelerations (so an accelerometer's reading,
+/// taken under the row before's command, by h₁ Δu_k − h₂ Δu_{k−1}) and kinks
+/// the rates (the gyro's reading, and the accelerometer's between jumps, by
+/// h₁ h₂ Δu_k): both, for the two wheels' sum and difference.
 fn white_noise(rows: &[LogRow], channel: &dyn Fn(&LogRow) -> f64) -> f64 {
     let n = rows.len();
     if n < 8 {
         return 0.0;
     }
-    let second = |f: &dyn Fn(usize) -> f64, k: usize| f(k + 1) - 2.0 * f(k) + f(k - 1);
-    let first = |f: &dyn Fn(usize) -> f64, k: usize| f(k) - f(k - 1);
     let value = |k: usize| channel(&rows[k]);
     let sum = |k: usize| rows[k].command[0] + rows[k].command[1];
     let difference = |k: usize| rows[k].command[0] - rows[k].command[1];
@@ -48,13 +47,18 @@ fn white_noise(rows: &[LogRow], channel: &dyn Fn(&LogRow) -> f64) -> f64 {
     let mut own = 0.0;
     let mut count = 0.0;
     for k in 2..n - 1 {
-        let y = second(&value, k);
-        let x = nalgebra::Vector4::new(
-            second(&sum, k - 1),
-            second(&difference, k - 1),
-            first(&sum, k),
-            first(&difference, k),
+        let (h1, h2) = (
+            rows[k].time - rows[k - 1].time,
+            rows[k + 1].time - rows[k].time,
         );
+        let scale = (h1 * h1 + (h1 + h2) * (h1 + h2) + h2 * h2).sqrt();
+        let y = (h1 * value(k + 1) - (h1 + h2) * value(k) + h2 * value(k - 1)) / scale;
+        let step = |u: &dyn Fn(usize) -> f64| {
+            (h1 * (u(k) - u(k - 1)) - h2 * (u(k - 1) - u(k - 2))) / scale
+        };
+        let kink = |u: &dyn Fn(usize) -> f64| h1 * h2 * (u(k) - u(k - 1)) / scale;
+        let x =
+            nalgebra::Vector4::new(step(&sum), step(&difference), kink(&sum), kink(&difference));
         normal += x * x.transpose();
         right += x * y;
         own += y * y;
@@ -66,7 +70,7 @@ fn white_noise(rows: &[LogRow], channel: &dyn Fn(&LogRow) -> f64) -> f64 {
     let explained = normal
         .pseudo_inverse(1e-12 * normal.amax().max(1e-300))
         .map_or(0.0, |inverse| (right.transpose() * inverse * right)[(0, 0)]);
-    ((own - explained).max(0.0) / (6.0 * count)).sqrt()
+    ((own - explained).max(0.0) / count).sqrt()
 }
 
 /// The noise of the log's gyro and accelerometer.
@@ -130,10 +134,16 @@ mod tests {
     use super::*;
 
     fn log(noise: f64, seed: u64) -> Vec<LogRow> {
+        jittered(noise, seed, 0.0)
+    }
+
+    /// A log whose rows come every 2 ms ± `jitter` (uniform).
+    fn jittered(noise: f64, seed: u64, jitter: f64) -> Vec<LogRow> {
         let mut generator = ChaCha8Rng::seed_from_u64(seed);
+        let mut clock = ChaCha8Rng::seed_from_u64(seed + 100);
         (0..20_000)
             .map(|k| {
-                let t = k as f64 * 0.002;
+                let t = k as f64 * 0.002 + jitter * (2.0 * uniform(&mut clock) - 1.0);
                 // A motion and a jumping command the estimate must not count
                 // as noise; the reading at a row is taken under the command
                 // of the row before.
@@ -172,6 +182,16 @@ mod tests {
             quiet.gyro[1] < 1e-4 && quiet.accelerometer[0] < 1e-3,
             "{quiet:?}"
         );
+    }
+
+    #[test]
+    fn the_noise_estimate_holds_when_the_loop_jitters() {
+        // ± 0.4 ms on a 2 ms loop: the motion's slope no longer cancels in
+        // plain second differences; in divided ones it does.
+        let levels = estimate(&jittered(5e-4, 4, 4e-4));
+        for value in [levels.gyro[1], levels.accelerometer[0]] {
+            assert!((value / 5e-4 - 1.0).abs() < 0.05, "{levels:?}");
+        }
     }
 
     #[test]
