@@ -194,6 +194,10 @@ pub struct IdentifyConfiguration {
     pub cutoff_hz: f64,
     /// ω_c, rad/s.
     pub coulomb_rate: f64,
+    /// The noisier copies of the logs the noise's bias was measured on
+    /// (of [`super::NOISIER_COPIES`]: a copy whose reconstruction failed is
+    /// left out).
+    pub noisier_copies: usize,
     /// The version of wip.
     pub version: &'static str,
 }
@@ -554,6 +558,7 @@ pub(super) fn identification(
         validate: settings.validate.as_ref().map(|p| p.display().to_string()),
         cutoff_hz: settings.filtering.cutoff,
         coulomb_rate: settings.filtering.coulomb_rate,
+        noisier_copies: data.noisier.len(),
         version: env!("CARGO_PKG_VERSION"),
     };
     Identification {
