@@ -69,14 +69,19 @@ mod tests {
     fn the_next_thread_waits_until_the_last_holder_has_ended() {
         let first_ended = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
         let flag = first_ended.clone();
+        // The second thread starts only once the first has held and released
+        // the lock: other tests of this harness take it too, and a timed
+        // start would let the second win a race against the first for it.
+        let (released, first_released) = std::sync::mpsc::channel();
         let first = std::thread::spawn(move || {
             let lock = symbolica_lock();
             drop(lock);
+            released.send(()).unwrap();
             // The lock is free, but this thread lives on for a while.
             std::thread::sleep(Duration::from_millis(200));
             flag.store(true, std::sync::atomic::Ordering::SeqCst);
         });
-        std::thread::sleep(Duration::from_millis(50));
+        first_released.recv().unwrap();
         let second = std::thread::spawn(move || {
             let _lock = symbolica_lock();
             first_ended.load(std::sync::atomic::Ordering::SeqCst)
