@@ -16,6 +16,8 @@
 //! - [`complementary`]: the complementary filter (the hobby baseline, built
 //!   with care).
 //! - [`ekf`]: an extended Kalman filter on the emitted dynamics and IMU model.
+//! - [`motor_map`]: the firmware's map from wanted motor voltages to PWM
+//!   duties, with dead-zone inversion and supply-voltage compensation.
 //! - [`safety`]: the safety layer every controller runs behind: torque
 //!   saturation per wheel, a latched tilt trip, and counts.
 //!
@@ -34,6 +36,7 @@ pub mod ekf;
 pub mod estimator;
 pub mod lqr;
 pub mod lqr_velocity;
+pub mod motor_map;
 pub mod parking;
 pub mod position;
 pub mod safety;

@@ -15,7 +15,9 @@ use wip_dynamics::InvalidValue;
 use wip_dynamics::{state, State, Torques};
 
 use crate::integrate::{rk4, IntegrateError};
-use crate::plant::{Imperfections, Plant};
+use nalgebra::SVector;
+
+use crate::plant::{DriverOutput, Imperfections, LoopTiming, Plant, PowerState};
 use crate::sensor_log::LogRow;
 use crate::sensors::{build_estimator, EstimatorKind, SensorSuite};
 use crate::simulate::{
@@ -67,27 +69,65 @@ impl Simulation {
             }
         };
         let mut state = initial;
-        let mut applied = Torques::zeros();
+        let mut power = plant.initial_power();
+        // What the driver holds: nothing until the first command.
+        let mut held = DriverOutput {
+            input: Torques::zeros(),
+            duties: [0.0; 2],
+            supply: power.measured_supply,
+        };
         let mut steps = 0u64;
         let mut estimate = None;
+        let mut timing = Timing::new(&imperfections.timing, imperfections.noise.seed);
+        let mut overruns = 0u64;
         // The log's sensors: the estimator's own readings, or where the
         // controller reads the true state, a suite of their own.
-        let mut logger = (self.log_sensors && self.estimator == EstimatorKind::Truth)
-            .then(|| SensorSuite::new(&self.sensors, &plant.model, 1.0 / period, &initial));
+        let rotation = imperfections.imu_rotation_matrix();
+        let mut logger = (self.log_sensors && self.estimator == EstimatorKind::Truth).then(|| {
+            SensorSuite::new(&self.sensors, &plant.model, 1.0 / period, &initial)
+                .with_rotation(rotation)
+        });
         let mut last_imu = None;
+        let mut last_instant = 0.0;
         for index in 0..count {
-            let time = index as f64 * period;
+            let nominal = index as f64 * period;
             if stop() {
-                return Err(SimulationError::Interrupted { time });
+                return Err(SimulationError::Interrupted { time: nominal });
             }
             if steps > MAX_INTEGRATION_STEPS {
-                return Err(SimulationError::WorkLimit { time, steps });
+                return Err(SimulationError::WorkLimit {
+                    time: nominal,
+                    steps,
+                });
             }
-            let stepped = observer.step(controller, time, &state, &plant, &applied, period, index);
+            // A late sample: the old command acts until it is taken.
+            let lateness = timing.lateness();
+            if lateness > 0.0 {
+                state = self.hold(
+                    &plant, &state, &held, &mut power, nominal, lateness, &mut steps,
+                )?;
+            }
+            let time = nominal + lateness;
+            let elapsed = time - last_instant;
+            last_instant = time;
+            let applied = held.input;
+            let stepped = observer.step(
+                controller,
+                Instant {
+                    nominal,
+                    time,
+                    elapsed,
+                },
+                &state,
+                &plant,
+                &applied,
+                period,
+                index,
+            );
             let reading = match logger.as_mut() {
                 Some(suite) => {
                     if index > 0 {
-                        suite.advance(&state, period);
+                        suite.advance(&state, elapsed);
                     }
                     let acting =
                         plant.motor_torques(&state, &applied) + plant.friction_torques(&state);
@@ -123,20 +163,29 @@ impl Simulation {
                             saturated: false,
                             estimate,
                             log: log_row(&Torques::zeros()),
+                            supply: held.supply,
                         };
                         keep(sample, true, &mut samples, index);
                         return Ok(Trajectory {
                             samples,
                             fault: controller.fault().cloned(),
                             safety: controller.counts(),
+                            overruns,
+                            charge_drawn: power.drawn,
                         });
                     }
                     (output.torques, output.pitch_reference, output.saturated)
                 }
                 None => (Torques::zeros(), 0.0, false),
             };
-            let motor = plant.drive_input(&command, &state);
-            let torques = plant.motor_torques(&state, &motor);
+            let mut output = plant.drive(&command, &state, &power);
+            // An overrun: the command missed its deadline; the old one holds.
+            if timing.overrun() {
+                overruns += 1;
+                output = held;
+            }
+            power.measured_supply = output.supply;
+            let torques = plant.motor_torques(&state, &output.input);
             keep(
                 Sample {
                     time,
@@ -145,30 +194,43 @@ impl Simulation {
                     pitch_reference,
                     saturated,
                     estimate,
-                    log: log_row(&motor),
+                    log: log_row(&output.input),
+                    supply: output.supply,
                 },
                 false,
                 &mut samples,
                 index,
             );
             let delay_time = imperfections.computation_delay;
+            let next = nominal + period;
             if delay_time > 0.0 {
-                state = self.hold(&plant, &state, &applied, time, delay_time, &mut steps)?;
+                state = self.hold(
+                    &plant, &state, &held, &mut power, time, delay_time, &mut steps,
+                )?;
                 state = self.hold(
                     &plant,
                     &state,
-                    &motor,
+                    &output,
+                    &mut power,
                     time + delay_time,
-                    period - delay_time,
+                    next - (time + delay_time),
                     &mut steps,
                 )?;
             } else {
-                state = self.hold(&plant, &state, &motor, time, period, &mut steps)?;
+                state = self.hold(
+                    &plant,
+                    &state,
+                    &output,
+                    &mut power,
+                    time,
+                    next - time,
+                    &mut steps,
+                )?;
             }
-            applied = motor;
+            held = output;
             if !(state[state::PITCH].abs() < core::f64::consts::FRAC_PI_2) {
                 return Err(SimulationError::Diverged {
-                    time: time + period,
+                    time: next,
                     state,
                     reason: "the body fell: |α| reached π/2".to_string(),
                 });
@@ -176,7 +238,7 @@ impl Simulation {
             // The new state's speed and the torques applied over the step.
             if let Some(reason) = plausibility.check(&state, &torques) {
                 return Err(SimulationError::Diverged {
-                    time: time + period,
+                    time: next,
                     state,
                     reason,
                 });
@@ -193,18 +255,88 @@ impl Simulation {
             saturated: false,
             estimate,
             log: None,
+            supply: held.supply,
         };
         keep(end, true, &mut samples, count);
         Ok(Trajectory {
             samples,
             fault: None,
             safety: controller.counts(),
+            overruns,
+            charge_drawn: power.drawn,
         })
+    }
+
+    /// Integrates the plant over `duration` with the driver holding `output`,
+    /// adding the integration steps it took to `steps` and, with a battery,
+    /// the charge the driver drew to `power`.
+    #[allow(clippy::too_many_arguments)]
+    fn hold(
+        &self,
+        plant: &Plant,
+        state: &State,
+        output: &DriverOutput,
+        power: &mut PowerState,
+        time: f64,
+        duration: f64,
+        steps: &mut u64,
+    ) -> Result<State, SimulationError> {
+        if plant.battery.is_none() {
+            return self.hold_torques(plant, state, &output.input, time, duration, steps);
+        }
+        // The plant and the charge drawn, integrated together.
+        let (plant_copy, held) = (*plant, *output);
+        let mut rhs = move |_: f64, x: &SVector<f64, 8>| {
+            let body: State = x.fixed_rows::<7>(0).into_owned();
+            let rate = plant_copy.derivative(&body, &held.input);
+            let mut out = SVector::<f64, 8>::zeros();
+            out.fixed_rows_mut::<7>(0).copy_from(&rate);
+            out[7] = plant_copy.battery_current(&body, &held);
+            out
+        };
+        let mut start = SVector::<f64, 8>::zeros();
+        start.fixed_rows_mut::<7>(0).copy_from(state);
+        start[7] = power.drawn;
+        let result = self.integrate(&mut rhs, time, start, duration, steps);
+        match result {
+            Ok(x) => {
+                power.drawn = x[7];
+                Ok(x.fixed_rows::<7>(0).into_owned())
+            }
+            // The plant's own integration names what diverged.
+            Err(_) => self.hold_torques(plant, state, &output.input, time, duration, steps),
+        }
+    }
+
+    /// Integrates `rhs` from `time` over `duration` with the simulation's
+    /// integrator, adding its steps to `steps`.
+    fn integrate<const N: usize>(
+        &self,
+        rhs: &mut impl FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+        time: f64,
+        state: SVector<f64, N>,
+        duration: f64,
+        steps: &mut u64,
+    ) -> Result<SVector<f64, N>, IntegrateError<N>> {
+        match self.integrator {
+            Integrator::Rk4 { step } => {
+                let count = (duration / step).ceil().max(1.0);
+                *steps += count as u64;
+                rk4(rhs, time, state, time + duration, duration / count)
+            }
+            Integrator::DormandPrince(dp) => {
+                dp.integrate(rhs, time, state, time + duration)
+                    .map(|(x, statistics)| {
+                        *steps += (statistics.accepted + statistics.rejected) as u64;
+                        x
+                    })
+            }
+        }
     }
 
     /// Integrates the plant over `duration` with the motor torques held,
     /// adding the integration steps it took to `steps`.
-    fn hold(
+    fn hold_torques(
         &self,
         plant: &Plant,
         state: &State,
@@ -216,19 +348,7 @@ impl Simulation {
         let plant = *plant;
         let held = *torques;
         let mut rhs = move |_: f64, x: &State| plant.derivative(x, &held);
-        let result = match self.integrator {
-            Integrator::Rk4 { step } => {
-                let count = (duration / step).ceil().max(1.0);
-                *steps += count as u64;
-                rk4(&mut rhs, time, *state, time + duration, duration / count)
-            }
-            Integrator::DormandPrince(dp) => dp
-                .integrate(&mut rhs, time, *state, time + duration)
-                .map(|(x, statistics)| {
-                    *steps += (statistics.accepted + statistics.rejected) as u64;
-                    x
-                }),
-        };
+        let result = self.integrate(&mut rhs, time, *state, duration, steps);
         result.map_err(|error| match error {
             // Name the first rate that is not finite at the last finite state:
             // the quantity that diverged, not only that something did.
@@ -350,12 +470,10 @@ impl Observer {
                 delay,
             });
         }
-        let suite = Box::new(SensorSuite::new(
-            &simulation.sensors,
-            &plant.model,
-            1.0 / period,
-            initial,
-        ));
+        let suite = Box::new(
+            SensorSuite::new(&simulation.sensors, &plant.model, 1.0 / period, initial)
+                .with_rotation(simulation.imperfections.imu_rotation_matrix()),
+        );
         let estimator = build_estimator(
             simulation.estimator,
             simulation.precision,
@@ -402,7 +520,7 @@ impl Observer {
     fn step<C: SampledController>(
         &mut self,
         controller: &mut SafetyLayer<C>,
-        time: f64,
+        instant: Instant,
         state: &State,
         plant: &Plant,
         applied: &Torques,
@@ -418,7 +536,10 @@ impl Observer {
                 pending.push_back(sensor.measure(state));
                 if pending.len() > *delay {
                     let measurement = pending.pop_front().unwrap_or(*state);
-                    Some((controller.update(time, &measurement, period), None))
+                    Some((
+                        controller.update(instant.nominal, &measurement, period),
+                        None,
+                    ))
                 } else {
                     None
                 }
@@ -433,12 +554,12 @@ impl Observer {
                 latest,
             } => {
                 if index > 0 {
-                    suite.advance(state, period);
+                    suite.advance(state, instant.elapsed);
                 }
                 // The torques acting between body and wheels now: the motors'
                 // (held from the last sample) and the axle friction's.
                 let acting = plant.motor_torques(state, applied) + plant.friction_torques(state);
-                let reading = suite.read(time, state, &acting);
+                let reading = suite.read(instant.time, state, &acting);
                 *latest = Some(reading);
                 pending.push_back((reading, *command));
                 if pending.len() <= *delay {
@@ -457,11 +578,62 @@ impl Observer {
                     pitch_gyro_bias: e.gyro_bias[1],
                     true_pitch_gyro_bias: suite.gyro_bias()[1],
                 });
-                let output = controller.update_estimated(time, estimate.map(|e| e.state), period);
+                let output =
+                    controller.update_estimated(instant.nominal, estimate.map(|e| e.state), period);
                 *command = output.torques;
                 Some((output, view))
             }
         }
+    }
+}
+
+/// A sample's instant: when the controller believes it is (`nominal`, k T),
+/// when it is taken (`time`, late by the loop's jitter), and the time since
+/// the previous one was taken.
+#[derive(Clone, Copy, Debug)]
+struct Instant {
+    nominal: f64,
+    time: f64,
+    elapsed: f64,
+}
+
+/// The loop's timing: each sample's lateness and whether its command is lost,
+/// from a generator of its own (seeded from the noise's seed), so that
+/// turning the timing on changes no other draw.
+struct Timing {
+    settings: LoopTiming,
+    generator: ChaCha8Rng,
+}
+
+/// Mixed into the noise's seed for the timing's generator ("timing").
+const TIMING_SEED: u64 = 0x7469_6d69_6e67;
+
+impl Timing {
+    fn new(settings: &LoopTiming, seed: u64) -> Timing {
+        Timing {
+            settings: *settings,
+            generator: ChaCha8Rng::seed_from_u64(seed ^ TIMING_SEED),
+        }
+    }
+
+    /// A draw uniform in [0, 1): the top 53 bits of the next word.
+    fn uniform(&mut self) -> f64 {
+        use rand_chacha::rand_core::RngCore;
+        (self.generator.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// This sample's lateness, s, uniform in [0, jitter).
+    fn lateness(&mut self) -> f64 {
+        if self.settings.jitter > 0.0 {
+            self.settings.jitter * self.uniform()
+        } else {
+            0.0
+        }
+    }
+
+    /// Whether this sample's command misses its deadline.
+    fn overrun(&mut self) -> bool {
+        self.settings.overrun_rate > 0.0 && self.uniform() < self.settings.overrun_rate
     }
 }
 

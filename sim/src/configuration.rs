@@ -60,6 +60,10 @@ pub struct RunConfiguration {
     pub sensors: String,
     /// The imperfections (noise, bias, delays, limits, friction, mismatch).
     pub imperfections: String,
+    /// What the firmware does about the dead zone and the supply, when it
+    /// does anything.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub compensation: Option<String>,
     /// The safety layer's limits.
     pub safety: String,
     /// The integrator.
@@ -111,6 +115,8 @@ impl RunConfiguration {
                 .collect(),
             sensors: format!("{:?}", simulation.sensors),
             imperfections: format!("{:?}", simulation.imperfections),
+            compensation: (simulation.compensation != crate::power::Compensation::default())
+                .then(|| format!("{:?}", simulation.compensation)),
             safety: format!("{:?}", run.safety),
             integrator: format!("{:?}", simulation.integrator),
             references: simulation.references.map(|r| r.source.clone()),

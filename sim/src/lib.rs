@@ -44,6 +44,7 @@ pub mod integrate;
 pub mod metrics;
 pub mod number;
 pub mod plant;
+pub mod power;
 pub mod precision;
 pub mod references;
 pub mod robot;

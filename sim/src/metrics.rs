@@ -45,6 +45,16 @@ pub struct Metrics {
     pub saturated_samples: u64,
     /// Faults latched by the safety layer (a fault ends the run).
     pub faults: u64,
+    /// Samples whose command missed its deadline (loop timing's overruns).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub overruns: u64,
+    /// The charge drawn from the battery, C (with a battery).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub charge_drawn_c: Option<f64>,
+    /// The lowest terminal voltage of the battery at a sample, V (with a
+    /// battery).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_supply_v: Option<f64>,
     /// The fault, in words, if any.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub fault: Option<String>,
@@ -326,6 +336,25 @@ pub struct ImperfectionSettings {
     pub friction_coulomb_rate: f64,
     /// The plant's parameters as factors of the controller's, by field.
     pub plant_scale: std::collections::BTreeMap<&'static str, f64>,
+    /// The plant's c_x less the design's, m (when not 0).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub center_of_mass_offset_m: Option<f64>,
+    /// The driver's dead zone, as given (when on).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dead_zone: Option<String>,
+    /// The battery, every field (when there is one).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub battery: Option<String>,
+    /// The loop's jitter, s, and overrun rate (when either is on).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub loop_timing: Option<[f64; 2]>,
+    /// The IMU's roll, pitch and yaw on the body, rad (when rotated).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub imu_rotation_rad: Option<[f64; 3]>,
+}
+
+fn is_zero(value: &u64) -> bool {
+    *value == 0
 }
 
 fn finite_or_none(value: f64) -> Option<f64> {
@@ -355,6 +384,13 @@ impl ImperfectionSettings {
             friction_coulomb: i.friction.coulomb,
             friction_coulomb_rate: i.friction.coulomb_rate,
             plant_scale: PARAMETER_NAMES.iter().copied().zip(i.plant_scale).collect(),
+            center_of_mass_offset_m: (i.center_of_mass_offset != 0.0)
+                .then_some(i.center_of_mass_offset),
+            dead_zone: (i.dead_zone != crate::plant::DeadZoneSetting::Off)
+                .then(|| format!("{:?}", i.dead_zone)),
+            battery: i.battery.map(|b| format!("{b:?}")),
+            loop_timing: (!i.timing.is_off()).then_some([i.timing.jitter, i.timing.overrun_rate]),
+            imu_rotation_rad: (i.imu_rotation != [0.0; 3]).then_some(i.imu_rotation),
         }
     }
 }

@@ -14,7 +14,15 @@
 //! - Axle friction: at each wheel a torque −c_v ω − c_c tanh(ω/ω_c) opposes
 //!   the wheel's rate ω = φ̇ − α̇ relative to the body.
 //! - Model mismatch: the plant's parameters are the controller's times a
-//!   factor per field.
+//!   factor per field; the balance point: the plant's centre of mass
+//!   `center_of_mass_offset` forward of the design's (c_x ≠ 0 while the
+//!   controller assumes c_x = 0).
+//! - The driver's dead zone and the battery ([`crate::power`]), and what the
+//!   firmware does about them ([`Compensation`]).
+//! - Loop timing ([`LoopTiming`]): each sample taken late by a uniform
+//!   jitter, and overruns: a sample whose command misses its deadline, the
+//!   old one held over the period.
+//! - The IMU's rotation on the body (`imu_rotation`), read by the sensors.
 //! - Drive: the paper's robot applies the commanded torques (a current-
 //!   controlled driver); a voltage-driven robot's driver converts each torque
 //!   command into the voltage that delivers it at the sample's axle rates,
@@ -33,8 +41,11 @@
 //! energy balance proven in `wip-derive` (dE/dt = τ · ω) then gives
 //! dE/dt = (τ + τ_f) · ω, which `tests/imperfections.rs` measures.
 
+use wip_control::motor_map::{DeadZone, MotorMap};
 use wip_dynamics::general::Params as GeneralParams;
 use wip_dynamics::{AnyModel, Dynamics, Motor, ParamError, Params, State, Torques};
+
+pub use crate::power::{Battery, Compensation, DeadZoneSetting};
 
 /// How the robot's motors are commanded.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -113,7 +124,50 @@ pub struct Imperfections {
     /// The plant's parameters as factors of the controller's, in the order of
     /// [`PARAMETER_NAMES`]; all 1 = no mismatch.
     pub plant_scale: [f64; 11],
+    /// The plant's c_x minus the design's, m, in [−0.5 c_z, 0.5 c_z]: a
+    /// balance point the controller does not know.
+    pub center_of_mass_offset: f64,
+    /// The motor driver's dead zone.
+    pub dead_zone: DeadZoneSetting,
+    /// The battery, for a voltage drive; `None`: a stiff supply at the
+    /// motor's `supply_voltage`.
+    pub battery: Option<Battery>,
+    /// The control loop's timing.
+    pub timing: LoopTiming,
+    /// The IMU's axes on the body: roll, pitch and yaw, rad, each in
+    /// [−π, π]; the sensor's axes are B's rotated by R_z(yaw) R_y(pitch)
+    /// R_x(roll), and it reads Rᵀ of what it would read aligned.
+    pub imu_rotation: [f64; 3],
 }
+
+/// The control loop's timing on a microcontroller: each sample is taken
+/// late by a delay drawn uniformly from [0, `jitter`) (the controller still
+/// assumes the nominal period), and with probability `overrun_rate` a
+/// sample's command misses its deadline: the old command is held over the
+/// period (the controller and estimator did update).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LoopTiming {
+    /// The largest lateness of a sample, s, in [0, period − computation
+    /// delay).
+    pub jitter: f64,
+    /// The fraction of samples whose command is lost, in [0, 0.5].
+    pub overrun_rate: f64,
+}
+
+impl LoopTiming {
+    /// Whether the loop runs exactly on time.
+    #[must_use]
+    pub fn is_off(&self) -> bool {
+        self.jitter == 0.0 && self.overrun_rate == 0.0
+    }
+}
+
+/// The largest overrun rate accepted: a loop that misses one deadline in two
+/// is no longer the loop its gains were designed for.
+pub const MAX_OVERRUN_RATE: f64 = 0.5;
+
+/// The largest balance-point offset accepted, as a fraction of c_z.
+pub const MAX_CENTER_OF_MASS_OFFSET: f64 = 0.5;
 
 impl Default for Imperfections {
     fn default() -> Imperfections {
@@ -124,6 +178,11 @@ impl Default for Imperfections {
             computation_delay: 0.0,
             friction: Friction::default(),
             plant_scale: [1.0; 11],
+            center_of_mass_offset: 0.0,
+            dead_zone: DeadZoneSetting::Off,
+            battery: None,
+            timing: LoopTiming::default(),
+            imu_rotation: [0.0; 3],
         }
     }
 }
@@ -145,14 +204,25 @@ impl Imperfections {
     }
 
     /// The plant's parameters for a controller designed with `params`: the
-    /// paper model's eleven fields scaled; c_x, I_xz, J_r and N as designed.
+    /// paper model's eleven fields scaled, c_x moved by
+    /// `center_of_mass_offset`; I_xz, J_r and N as designed.
     #[must_use]
     pub fn plant_params(&self, params: &GeneralParams) -> GeneralParams {
         let mut plant = *params;
         for ((_, field), scale) in plant.fields_mut().into_iter().zip(self.plant_scale) {
             *field *= scale;
         }
+        plant.c_x += self.center_of_mass_offset;
         plant
+    }
+
+    /// The IMU's rotation matrix R = R_z(yaw) R_y(pitch) R_x(roll), or `None`
+    /// when aligned.
+    #[must_use]
+    pub fn imu_rotation_matrix(&self) -> Option<nalgebra::Matrix3<f64>> {
+        let [roll, pitch, yaw] = self.imu_rotation;
+        (self.imu_rotation != [0.0; 3])
+            .then(|| *nalgebra::Rotation3::from_euler_angles(roll, pitch, yaw).matrix())
     }
 }
 
@@ -170,6 +240,37 @@ pub struct Plant {
     pub friction: Friction,
     /// How its motors are commanded.
     pub drive: Drive,
+    /// Its driver's dead zone, in the driver's unit (duty for a voltage
+    /// drive, N m for a torque drive).
+    pub dead_zone: Option<DeadZone>,
+    /// Its battery (a voltage drive only).
+    pub battery: Option<Battery>,
+    /// What its firmware does about the dead zone and the supply.
+    pub compensation: Compensation,
+}
+
+/// The power path between two samples: the charge drawn so far and the
+/// supply the firmware measured at the last sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PowerState {
+    /// The charge drawn from the battery since the start, C.
+    pub drawn: f64,
+    /// The terminal voltage at the last sample, V (the firmware's ADC).
+    pub measured_supply: f64,
+}
+
+/// What the driver holds over a sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DriverOutput {
+    /// The held input: the torques (torque drive) or the voltages at the
+    /// motors' terminals (voltage drive).
+    pub input: Torques,
+    /// The duties the driver delivers (after its dead zone), each in
+    /// [−1, 1]; a voltage drive only (0 for a torque drive).
+    pub duties: [f64; 2],
+    /// The supply's terminal voltage over the sample, V (a voltage drive
+    /// only; 0 for a torque drive).
+    pub supply: f64,
 }
 
 impl Plant {
@@ -186,7 +287,153 @@ impl Plant {
             motor_torque_limit,
             friction,
             drive,
+            dead_zone: None,
+            battery: None,
+            compensation: Compensation::default(),
         })
+    }
+
+    /// The plant with its power path: the driver's dead zone, the battery and
+    /// the firmware's compensation.
+    #[must_use]
+    pub fn with_power(
+        mut self,
+        dead_zone: Option<DeadZone>,
+        battery: Option<Battery>,
+        compensation: Compensation,
+    ) -> Plant {
+        self.dead_zone = dead_zone;
+        self.battery = battery;
+        self.compensation = compensation;
+        self
+    }
+
+    /// Whether the power path is ideal (no dead zone, no battery), where
+    /// [`Plant::drive`] is [`Plant::drive_input`].
+    #[must_use]
+    pub fn ideal_power(&self) -> bool {
+        self.dead_zone.is_none() && self.battery.is_none()
+    }
+
+    /// The power path at the start: nothing drawn, the battery's open-circuit
+    /// voltage measured (the motor's supply without a battery).
+    #[must_use]
+    pub fn initial_power(&self) -> PowerState {
+        let measured_supply = match (&self.battery, &self.drive) {
+            (Some(battery), _) => battery.open_circuit_voltage(0.0),
+            (None, Drive::Voltage(motor)) => motor.supply_voltage,
+            (None, Drive::Torque) => 0.0,
+        };
+        PowerState {
+            drawn: 0.0,
+            measured_supply,
+        }
+    }
+
+    /// Each motor's back-EMF at `state`, V: N k_e ω.
+    #[must_use]
+    pub fn back_emfs(&self, motor: &Motor, state: &State) -> [f64; 2] {
+        let gear = self.params.gear_ratio;
+        let rates = self.model.axle_rates(state);
+        [
+            gear * motor.back_emf_constant * rates[0],
+            gear * motor.back_emf_constant * rates[1],
+        ]
+    }
+
+    /// The current the driver draws from the battery at `state` while it
+    /// holds `output`, A: Σ δ_j (V_j − e_j)/R_m (0 for a torque drive).
+    #[must_use]
+    pub fn battery_current(&self, state: &State, output: &DriverOutput) -> f64 {
+        match self.drive {
+            Drive::Torque => 0.0,
+            Drive::Voltage(motor) => {
+                let emfs = self.back_emfs(&motor, state);
+                (0..2)
+                    .map(|j| output.duties[j] * (output.input[j] - emfs[j]) / motor.resistance)
+                    .sum()
+            }
+        }
+    }
+
+    /// What the driver holds over the next sample for a torque command at
+    /// `state` with the power path at `power`: the firmware's motor map (the
+    /// torques' voltages, duties against the nominal or the measured
+    /// supply, the dead zone undone if compensated), the driver's dead zone,
+    /// and the battery's terminal voltage at the sample's currents. With an
+    /// ideal power path, [`Plant::drive_input`].
+    #[must_use]
+    pub fn drive(&self, command: &Torques, state: &State, power: &PowerState) -> DriverOutput {
+        let compensated = self.dead_zone.filter(|_| self.compensation.dead_zone);
+        match self.drive {
+            Drive::Voltage(motor) if !self.ideal_power() => {
+                let torques = self.applied(command);
+                let wanted = self.model.voltages_from_torques(&motor, state, &torques);
+                let map = MotorMap {
+                    nominal_supply: motor.supply_voltage,
+                    compensate_supply: self.compensation.supply,
+                    dead_zone: compensated,
+                };
+                // The measured supply is a terminal voltage the battery
+                // kept above zero (see below); the nominal one otherwise.
+                let commanded = map
+                    .duties(&wanted, power.measured_supply)
+                    .unwrap_or_else(|_| {
+                        MotorMap {
+                            compensate_supply: false,
+                            ..map
+                        }
+                        .duties(&wanted, motor.supply_voltage)
+                        .unwrap_or([0.0; 2])
+                    });
+                let duties = match &self.dead_zone {
+                    Some(zone) => commanded.map(|d| zone.apply(d)),
+                    None => commanded,
+                };
+                let supply = match &self.battery {
+                    Some(battery) => battery
+                        .terminal_voltage(
+                            battery.open_circuit_voltage(power.drawn),
+                            &duties,
+                            &self.back_emfs(&motor, state),
+                            motor.resistance,
+                        )
+                        .max(0.0),
+                    None => motor.supply_voltage,
+                };
+                DriverOutput {
+                    input: Torques::new(duties[0] * supply, duties[1] * supply),
+                    duties,
+                    supply,
+                }
+            }
+            Drive::Voltage(motor) => {
+                let input = self.drive_input(command, state);
+                DriverOutput {
+                    input,
+                    duties: [
+                        input[0] / motor.supply_voltage,
+                        input[1] / motor.supply_voltage,
+                    ],
+                    supply: motor.supply_voltage,
+                }
+            }
+            Drive::Torque => {
+                let limit = self.motor_torque_limit;
+                let mut torques = self.applied(command);
+                if let Some(zone) = compensated {
+                    torques = torques.map(|t| zone.invert(t).clamp(-limit, limit));
+                }
+                if let Some(zone) = &self.dead_zone {
+                    torques = torques.map(|t| zone.apply(t));
+                }
+                DriverOutput {
+                    input: torques,
+                    duties: [0.0; 2],
+                    supply: 0.0,
+                }
+            }
+        }
     }
 
     /// The torques the motors apply for a command under a torque drive:

@@ -258,6 +258,17 @@ pub fn run_observed_until(
         control_effort: extremes.effort,
         saturated_samples: trajectory.safety.saturated_samples,
         faults: trajectory.safety.faults,
+        overruns: trajectory.overruns,
+        charge_drawn_c: simulation
+            .imperfections
+            .battery
+            .map(|_| trajectory.charge_drawn),
+        min_supply_v: simulation.imperfections.battery.map(|_| {
+            samples
+                .iter()
+                .map(|s| s.supply)
+                .fold(f64::INFINITY, f64::min)
+        }),
         fault: trajectory.fault.map(|f| f.to_string()),
         safety: SafetySettings::of(&run.safety),
         imperfections: ImperfectionSettings::of(&simulation.imperfections),

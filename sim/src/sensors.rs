@@ -208,6 +208,8 @@ pub struct SensorSuite {
     last_speed: f64,
     /// The relative angle at start, per wheel, so that the counts start at 0.
     offset: [f64; 2],
+    /// The IMU's axes on the body, when rotated: it reads Rᵀ of B's values.
+    rotation: Option<nalgebra::Matrix3<f64>>,
 }
 
 impl SensorSuite {
@@ -236,9 +238,18 @@ impl SensorSuite {
             path: 0.0,
             last_speed: initial[state::SPEED],
             offset: [0.0; 2],
+            rotation: None,
         };
         suite.offset = suite.relative_angles(initial);
         suite
+    }
+
+    /// The suite with its IMU mounted rotated by `rotation` (B's axes to the
+    /// sensor's; `None`: aligned with B).
+    #[must_use]
+    pub fn with_rotation(mut self, rotation: Option<nalgebra::Matrix3<f64>>) -> SensorSuite {
+        self.rotation = rotation;
+        self
     }
 
     /// The gyro's true bias now, rad/s.
@@ -298,7 +309,12 @@ impl SensorSuite {
     }
 
     fn imu(&mut self, x: &State, acting: &Torques) -> ImuReading {
-        let exact = self.plant.imu(&self.config.mount, x, acting);
+        let mut exact = self.plant.imu(&self.config.mount, x, acting);
+        if let Some(rotation) = &self.rotation {
+            // The same vectors in the sensor's axes.
+            exact.angular_velocity = rotation.transpose() * exact.angular_velocity;
+            exact.specific_force = rotation.transpose() * exact.specific_force;
+        }
         let mut reading = exact;
         let (gyro_full, accelerometer_full) = (
             self.config.gyro_full_scale,

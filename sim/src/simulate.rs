@@ -72,6 +72,9 @@ pub struct Simulation {
     /// A schedule of speed and heading references the LQR baseline follows
     /// instead of its fixed target.
     pub references: Option<&'static crate::references::References>,
+    /// What the firmware does about the driver's dead zone and the supply
+    /// (both off by default).
+    pub compensation: crate::power::Compensation,
 }
 
 /// What an estimator made of the sensors at one sample, beside the truth.
@@ -106,6 +109,9 @@ pub struct Sample {
     pub estimate: Option<EstimateSample>,
     /// The sensors' log row at this sample, when the simulation logs them.
     pub log: Option<crate::sensor_log::LogRow>,
+    /// The supply's terminal voltage over the sample, V (a voltage drive's;
+    /// 0 for a torque drive).
+    pub supply: f64,
 }
 
 /// How a run ended.
@@ -118,6 +124,10 @@ pub struct Trajectory {
     pub fault: Option<Fault>,
     /// The safety layer's counts at the end.
     pub safety: SafetyCounts,
+    /// The samples whose command missed its deadline (the old one held).
+    pub overruns: u64,
+    /// The charge drawn from the battery by the end, C (0 without one).
+    pub charge_drawn: f64,
 }
 
 /// The largest step · decay rate at which the fixed-step RK4 is used on a
@@ -261,6 +271,10 @@ impl Simulation {
             precision: Precision::F64,
             log_sensors: false,
             references: None,
+            compensation: crate::power::Compensation {
+                dead_zone: false,
+                supply: false,
+            },
         }
     }
 
@@ -273,13 +287,18 @@ impl Simulation {
     /// The plant: the parameters with the mismatch applied, the motors, friction.
     pub fn plant(&self) -> Result<Plant, SimulationError> {
         let i = &self.imperfections;
-        Plant::new(
+        let dead_zone = i
+            .dead_zone
+            .resolve(&self.drive, i.motor_torque_limit)
+            .map_err(|e| invalid_in("imperfections.dead_zone", e))?;
+        Ok(Plant::new(
             i.plant_params(&self.params),
             i.motor_torque_limit,
             i.friction,
             self.drive,
         )
-        .map_err(|e| invalid_in("plant", e))
+        .map_err(|e| invalid_in("plant", e))?
+        .with_power(dead_zone, i.battery, self.compensation))
     }
 
     /// The parameters the controllers and estimators are designed with.
@@ -402,6 +421,53 @@ impl Simulation {
                         name,
                         value: scale,
                         accepted: "finite and > 0",
+                    },
+                ));
+            }
+        }
+        let c_z = self.params.c_z * i.plant_scale[3];
+        if !(i.center_of_mass_offset.abs() <= crate::plant::MAX_CENTER_OF_MASS_OFFSET * c_z) {
+            return Err(invalid(
+                "imperfections.center_of_mass_offset",
+                i.center_of_mass_offset,
+                "in [-0.5 c_z, 0.5 c_z] m (the plant's c_x less the design's)",
+            ));
+        }
+        if let Some(battery) = &i.battery {
+            battery
+                .validate()
+                .map_err(|e| invalid_in("imperfections.battery", e))?;
+            if self.drive == Drive::Torque {
+                return Err(invalid(
+                    "imperfections.battery",
+                    battery.full_voltage,
+                    "only with a voltage drive (a robot file's [motor]): a torque drive's current loop absorbs the supply's sag",
+                ));
+            }
+        }
+        let t = &i.timing;
+        if !(t.jitter >= 0.0 && t.jitter + i.computation_delay < self.sample_period) {
+            return Err(invalid(
+                "imperfections.loop_timing.jitter",
+                t.jitter,
+                "in [0, sample period - computation_delay) s",
+            ));
+        }
+        if !(t.overrun_rate >= 0.0 && t.overrun_rate <= crate::plant::MAX_OVERRUN_RATE) {
+            return Err(invalid(
+                "imperfections.loop_timing.overrun_rate",
+                t.overrun_rate,
+                "in [0, 0.5] (a fraction of the samples)",
+            ));
+        }
+        for (name, angle) in ["roll", "pitch", "yaw"].into_iter().zip(i.imu_rotation) {
+            if !(angle.abs() <= core::f64::consts::PI) {
+                return Err(invalid_in(
+                    "imperfections.imu_rotation",
+                    InvalidValue {
+                        name,
+                        value: angle,
+                        accepted: "in [-π, π] rad",
                     },
                 ));
             }

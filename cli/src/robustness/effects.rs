@@ -121,6 +121,7 @@ pub fn effects_scaled(scale: f64) -> Result<Vec<Effect>, StudyError> {
         overlay: Overlay {
             safety: None,
             imperfections: Some(imperfections),
+            compensation: None,
             initial_spread: [0.0; 7],
         },
         level: 0.0,
@@ -149,6 +150,7 @@ pub fn effects_scaled(scale: f64) -> Result<Vec<Effect>, StudyError> {
                     motor_torque_limit: limit,
                     ..Imperfections::default()
                 }),
+                compensation: None,
                 initial_spread: [0.0; 7],
             },
             level: 0.0,

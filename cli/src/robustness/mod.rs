@@ -74,6 +74,11 @@ impl Study {
         Overlay {
             safety: self.overlay.safety.or(own_safety),
             imperfections: self.overlay.imperfections.or(own_imperfections),
+            compensation: self.overlay.compensation.or_else(|| {
+                first
+                    .map(|r| r.simulation.compensation)
+                    .filter(|c| *c != wip_sim::power::Compensation::default())
+            }),
             initial_spread: self.overlay.initial_spread,
         }
     }

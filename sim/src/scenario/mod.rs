@@ -461,6 +461,9 @@ impl Scenario {
             if let Some(imperfections) = overlay.imperfections {
                 run.simulation.imperfections = imperfections;
             }
+            if let Some(compensation) = overlay.compensation {
+                run.simulation.compensation = compensation;
+            }
             run.simulation
                 .validate()
                 .map_err(|error| ScenarioError::Simulation {
@@ -542,6 +545,8 @@ pub struct Overlay {
     pub safety: Option<SafetyLimits>,
     /// The `[imperfections]` table, if given.
     pub imperfections: Option<Imperfections>,
+    /// The `[compensation]` table, if given.
+    pub compensation: Option<crate::power::Compensation>,
     /// `[robustness] initial_spread`: half-widths of a uniform spread of the
     /// initial state, per state (zero where not given).
     pub initial_spread: [f64; 7],

@@ -35,7 +35,10 @@ use crate::robot::check_physical;
 use crate::simulate::{Integrator, Simulation, STATE_NAMES};
 use claim::{claim_of, ClaimFile};
 use controllers::{controller, ControllerTable};
-use overlay::{parse_imperfections, parse_safety, set_by_name, ImperfectionsFile, SafetyFile};
+use overlay::{
+    parse_compensation, parse_imperfections, parse_safety, set_by_name, CompensationFile,
+    ImperfectionsFile, SafetyFile,
+};
 
 pub use overlay::{overlay_from_file, overlay_from_toml};
 
@@ -59,6 +62,7 @@ struct ScenarioFile {
     integrator: Option<IntegratorFile>,
     safety: Option<SafetyFile>,
     imperfections: Option<ImperfectionsFile>,
+    compensation: Option<CompensationFile>,
     claim: Option<ClaimFile>,
     /// A schedule of speed and yaw-rate references (CSV, relative to this
     /// file) that the LQR baseline follows instead of its fixed target.
@@ -187,6 +191,9 @@ fn scenario(
         .unwrap_or(SafetyLimits::OFF);
     if let Some(imperfections) = file.imperfections.take() {
         simulation.imperfections = parse_imperfections(imperfections)?;
+    }
+    if let Some(compensation) = file.compensation.take() {
+        simulation.compensation = parse_compensation(compensation);
     }
     simulation
         .validate()

@@ -11,7 +11,11 @@ use wip_control::safety::SafetyLimits;
 
 use super::super::Overlay;
 use crate::input::{check_range, InputError, InputFile};
-use crate::plant::{Friction, Imperfections, Noise, PARAMETER_NAMES};
+use crate::plant::{
+    Battery, Compensation, DeadZoneSetting, Friction, Imperfections, LoopTiming, Noise,
+    MAX_OVERRUN_RATE, PARAMETER_NAMES,
+};
+use crate::power::MAX_DEAD_ZONE_FRACTION;
 use crate::simulate::{MAX_MEASUREMENT_DELAY, STATE_NAMES};
 
 #[derive(Deserialize)]
@@ -19,7 +23,24 @@ use crate::simulate::{MAX_MEASUREMENT_DELAY, STATE_NAMES};
 struct OverlayFile {
     safety: Option<SafetyFile>,
     imperfections: Option<ImperfectionsFile>,
+    compensation: Option<CompensationFile>,
     robustness: Option<RobustnessFile>,
+}
+
+/// The `[compensation]` table: what the firmware does about the driver's
+/// dead zone and the battery's sag.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct CompensationFile {
+    dead_zone: Option<bool>,
+    supply: Option<bool>,
+}
+
+pub(super) fn parse_compensation(file: CompensationFile) -> Compensation {
+    Compensation {
+        dead_zone: file.dead_zone.unwrap_or(false),
+        supply: file.supply.unwrap_or(false),
+    }
 }
 
 /// The `[robustness]` table of an overlay file (read by `wip robustness`;
@@ -48,6 +69,44 @@ pub(super) struct ImperfectionsFile {
     noise: Option<BTreeMap<String, f64>>,
     friction: Option<FrictionFile>,
     plant_scale: Option<BTreeMap<String, f64>>,
+    center_of_mass_offset: Option<f64>,
+    dead_zone: Option<DeadZoneFile>,
+    battery: Option<BatteryFile>,
+    loop_timing: Option<LoopTimingFile>,
+    imu_rotation: Option<RotationFile>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DeadZoneFile {
+    fraction: Option<f64>,
+    volts: Option<f64>,
+    torque: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BatteryFile {
+    full_voltage: f64,
+    empty_voltage: f64,
+    capacity: f64,
+    internal_resistance: f64,
+    initial_charge: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LoopTimingFile {
+    jitter: Option<f64>,
+    overrun_rate: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RotationFile {
+    roll: Option<f64>,
+    pitch: Option<f64>,
+    yaw: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -77,6 +136,7 @@ pub fn overlay_from_toml(text: &str, shown: &str) -> Result<Overlay, InputError>
 fn overlay(file: OverlayFile) -> Result<Overlay, InputError> {
     let safety = file.safety.map(parse_safety).transpose()?;
     let imperfections = file.imperfections.map(parse_imperfections).transpose()?;
+    let compensation = file.compensation.map(parse_compensation);
     let mut initial_spread = [0.0; 7];
     if let Some(table) = file.robustness.and_then(|r| r.initial_spread) {
         let [x_o, y_o, theta, alpha, alpha_dot, v, theta_dot] = &mut initial_spread;
@@ -96,6 +156,7 @@ fn overlay(file: OverlayFile) -> Result<Overlay, InputError> {
     Ok(Overlay {
         safety,
         imperfections,
+        compensation,
         initial_spread,
     })
 }
@@ -261,5 +322,107 @@ pub(super) fn parse_imperfections(file: ImperfectionsFile) -> Result<Imperfectio
             )?;
         }
     }
+    if let Some(offset) = file.center_of_mass_offset {
+        // Its range in c_z is checked with the robot (the simulation's check).
+        imperfections.center_of_mass_offset = check_range(
+            "imperfections.center_of_mass_offset",
+            offset,
+            true,
+            "finite, in [-0.5 c_z, 0.5 c_z] m",
+        )?;
+    }
+    if let Some(zone) = file.dead_zone {
+        imperfections.dead_zone = parse_dead_zone(zone)?;
+    }
+    if let Some(b) = file.battery {
+        let battery = Battery {
+            full_voltage: b.full_voltage,
+            empty_voltage: b.empty_voltage,
+            capacity: b.capacity,
+            internal_resistance: b.internal_resistance,
+            initial_charge: b.initial_charge.unwrap_or(1.0),
+        };
+        battery.validate().map_err(|e| {
+            InputError::invalid(
+                format!("imperfections.battery.{}", e.name),
+                e.value,
+                e.accepted,
+            )
+        })?;
+        imperfections.battery = Some(battery);
+    }
+    if let Some(timing) = file.loop_timing {
+        let jitter = timing.jitter.unwrap_or(0.0);
+        let overrun_rate = timing.overrun_rate.unwrap_or(0.0);
+        check_range(
+            "imperfections.loop_timing.jitter",
+            jitter,
+            jitter >= 0.0,
+            "finite, in [0, 1/sample_rate - computation_delay) s",
+        )?;
+        check_range(
+            "imperfections.loop_timing.overrun_rate",
+            overrun_rate,
+            (0.0..=MAX_OVERRUN_RATE).contains(&overrun_rate),
+            "in [0, 0.5] (a fraction of the samples)",
+        )?;
+        imperfections.timing = LoopTiming {
+            jitter,
+            overrun_rate,
+        };
+    }
+    if let Some(rotation) = file.imu_rotation {
+        let angles = [rotation.roll, rotation.pitch, rotation.yaw].map(|a| a.unwrap_or(0.0));
+        for (name, angle) in ["roll", "pitch", "yaw"].iter().zip(angles) {
+            check_range(
+                &format!("imperfections.imu_rotation.{name}"),
+                angle,
+                angle.abs() <= PI,
+                "in [-π, π] rad",
+            )?;
+        }
+        imperfections.imu_rotation = angles;
+    }
     Ok(imperfections)
+}
+
+/// A `[imperfections.dead_zone]` table: exactly one of `fraction` (of the
+/// driver's full scale), `volts` (a voltage drive's) and `torque` (a torque
+/// drive's, N m). Which drive it applies to is the simulation's check.
+fn parse_dead_zone(zone: DeadZoneFile) -> Result<DeadZoneSetting, InputError> {
+    let given = [zone.fraction, zone.volts, zone.torque];
+    let accepted = "exactly one of fraction (of the driver's full scale, in [0, 0.6]), volts (V) and torque (N m)";
+    if given.iter().flatten().count() != 1 {
+        return Err(InputError::invalid(
+            "imperfections.dead_zone",
+            given.iter().flatten().count() as f64,
+            accepted,
+        ));
+    }
+    if let Some(fraction) = zone.fraction {
+        check_range(
+            "imperfections.dead_zone.fraction",
+            fraction,
+            (0.0..=MAX_DEAD_ZONE_FRACTION).contains(&fraction),
+            "in [0, 0.6] of the driver's full scale",
+        )?;
+        return Ok(DeadZoneSetting::Fraction(fraction));
+    }
+    if let Some(volts) = zone.volts {
+        check_range(
+            "imperfections.dead_zone.volts",
+            volts,
+            volts >= 0.0,
+            "finite, in [0, 0.6 supply_voltage] V",
+        )?;
+        return Ok(DeadZoneSetting::Volts(volts));
+    }
+    let torque = zone.torque.unwrap_or(0.0);
+    check_range(
+        "imperfections.dead_zone.torque",
+        torque,
+        torque >= 0.0,
+        "finite, in [0, 0.6 motor_torque_limit] N m",
+    )?;
+    Ok(DeadZoneSetting::Torque(torque))
 }

@@ -1,0 +1,335 @@
+//! The imperfections of a builder's robot, each against a check of its own:
+//! the driver's dead zone and the firmware's inverse of it, the battery's
+//! charge against the integral of the current the windings carry, the
+//! loop's jitter and overruns, a rotated IMU, and a balance point the
+//! controller does not know.
+
+use std::path::Path;
+
+use wip_dynamics::{state, Dynamics, State, Torques};
+use wip_sim::integrate::rk4;
+use wip_sim::plant::{
+    Battery, Compensation, DeadZoneSetting, Drive, LoopTiming, Plant, PowerState,
+};
+use wip_sim::robot::{robot_from_file, Robot};
+use wip_sim::run::run;
+use wip_sim::scenario::{from_toml, Run};
+use wip_sim::sensors::SensorSuite;
+
+fn balboa() -> Robot {
+    robot_from_file(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots/balboa.toml")).unwrap()
+}
+
+/// The LQR baseline's run on Balboa (a voltage drive) over `horizon` s at
+/// 500 Hz, every sample kept, from a small tilt to 0.3 m/s; its torque weight
+/// by Bryson's rule on half of m_b g c_z.
+fn balboa_lqr(horizon: f64) -> Run {
+    let robot = balboa();
+    let p = &robot.params;
+    let largest = 0.5 * p.m_b * p.g * p.c_z;
+    let text = format!(
+        "controller = \"lqr\"\nhorizon = {horizon}\nsample_rate = 500.0\noutput_rate = 500.0\n[initial]\nalpha = 0.05\n[lqr]\nspeed = 0.3\nheading = 0.0\ntorque_weight = {}\n",
+        1.0 / (largest * largest)
+    );
+    let mut scenario = from_toml(&text, "builder").unwrap();
+    scenario.set_robot(&robot, false).unwrap();
+    scenario.runs.remove(0)
+}
+
+fn battery() -> Battery {
+    Battery {
+        full_voltage: 8.4,
+        empty_voltage: 6.6,
+        capacity: 0.0005,
+        internal_resistance: 0.3,
+        initial_charge: 0.8,
+    }
+}
+
+#[test]
+fn the_batterys_charge_drawn_is_the_integral_of_the_current_its_windings_carry() {
+    let mut with_battery = balboa_lqr(2.0);
+    with_battery.simulation.imperfections.battery = Some(battery());
+    with_battery.simulation.log_sensors = true;
+    let result = run(&with_battery).unwrap();
+    let simulation = &with_battery.simulation;
+    let plant = simulation.plant().unwrap();
+    let Drive::Voltage(motor) = plant.drive else {
+        panic!("Balboa is a voltage drive")
+    };
+    let gear = plant.params.gear_ratio;
+    let period = simulation.sample_period;
+    // Independently: over each sample, the plant integrated from the sample's
+    // state with the voltages the log says the driver held, and the battery's
+    // current Σ δ_j i_j with i_j from the emitted motor model's torque,
+    // τ_j / (N k_t), by Simpson's rule on 64 sub-steps.
+    let samples = &result.samples;
+    let mut charge = 0.0;
+    for pair in samples.windows(2) {
+        let (sample, next) = (&pair[0], &pair[1]);
+        let volts = sample.log.unwrap().command;
+        let volts = Torques::new(volts[0], volts[1]);
+        let duties = [volts[0] / sample.supply, volts[1] / sample.supply];
+        let current = |x: &State| {
+            let torques = plant.model.torques_from_voltages(&motor, x, &volts);
+            (0..2)
+                .map(|j| duties[j] * torques[j] / (gear * motor.torque_constant))
+                .sum::<f64>()
+        };
+        let steps = 64;
+        let h = period / f64::from(steps);
+        let mut x = sample.state;
+        let mut rhs = |_: f64, y: &State| plant.derivative(y, &volts);
+        for k in 0..steps {
+            let t = f64::from(k) * h;
+            let mid = rk4(&mut rhs, t, x, t + 0.5 * h, 0.5 * h).unwrap();
+            let end = rk4(&mut rhs, t + 0.5 * h, mid, t + h, 0.5 * h).unwrap();
+            charge += h / 6.0 * (current(&x) + 4.0 * current(&mid) + current(&end));
+            x = end;
+        }
+        assert!(
+            (x - next.state).norm() < 1e-6,
+            "the held voltages do not reproduce the next sample: {x} vs {}",
+            next.state
+        );
+    }
+    let drawn = result.metrics.charge_drawn_c.unwrap();
+    println!("charge drawn {drawn:.6e} C, integrated independently {charge:.6e} C");
+    assert!(drawn.abs() > 1e-4, "the run drew no charge: {drawn}");
+    assert!(
+        (drawn - charge).abs() <= 1e-6 * drawn.abs(),
+        "the battery's charge {drawn} differs from the current's integral {charge}"
+    );
+    // The terminal voltage sagged below the open-circuit voltage at the
+    // start while the motors drew current, and stayed positive.
+    let b = battery();
+    let lowest = result.metrics.min_supply_v.unwrap();
+    assert!(
+        lowest < b.open_circuit_voltage(0.0) && lowest > 0.0,
+        "{lowest}"
+    );
+}
+
+#[test]
+fn a_sagging_battery_lowers_the_voltage_delivered_and_supply_compensation_restores_it() {
+    let robot = balboa();
+    let mut simulation = balboa_lqr(0.1).simulation;
+    let battery = Battery {
+        initial_charge: 0.05,
+        ..battery()
+    };
+    simulation.imperfections.battery = Some(battery);
+    let state = State::zeros();
+    let command = Torques::new(0.02, 0.02);
+    let Drive::Voltage(motor) = robot.drive else {
+        panic!("Balboa is a voltage drive")
+    };
+    let ideal = Plant::new(
+        simulation.params,
+        f64::INFINITY,
+        Default::default(),
+        robot.drive,
+    )
+    .unwrap();
+    let wanted = ideal.drive_input(&command, &state);
+    let plant = simulation.plant().unwrap();
+    let measured = battery.open_circuit_voltage(0.0);
+    let power = PowerState {
+        drawn: 0.0,
+        measured_supply: measured,
+    };
+    let plain = plant.drive(&command, &state, &power);
+    // At rest the windings carry (δ V)/R_m; the terminal voltage sags.
+    assert!(plain.supply < measured);
+    let ratio = plain.input[0] / wanted[0];
+    println!(
+        "nearly flat battery: {:.3} V of {:.3} V nominal; delivered {ratio:.3} of the wanted voltage",
+        plain.supply, motor.supply_voltage
+    );
+    assert!((ratio - plain.supply / motor.supply_voltage).abs() < 1e-12);
+    let compensated = plant.with_power(
+        None,
+        Some(battery),
+        Compensation {
+            dead_zone: false,
+            supply: true,
+        },
+    );
+    let power = PowerState {
+        drawn: 0.0,
+        measured_supply: plain.supply,
+    };
+    let output = compensated.drive(&command, &state, &power);
+    // Against the supply measured a sample earlier, the voltage the motors
+    // get is the wanted one but for the further sag its own larger duty
+    // causes: within 0.1 %, where the plain map lost the battery's sag.
+    let compensated_error = (output.input[0] / wanted[0] - 1.0).abs();
+    let plain_error = (ratio - 1.0).abs();
+    println!("delivered/wanted - 1: {plain_error:.3e} plain, {compensated_error:.3e} compensated");
+    assert!(compensated_error < 1e-3, "{compensated_error}");
+    assert!(compensated_error < 0.01 * plain_error);
+}
+
+#[test]
+fn a_dead_zone_swallows_small_commands_and_the_firmwares_inverse_delivers_them() {
+    let robot = balboa();
+    let simulation = balboa_lqr(0.1).simulation;
+    let state = {
+        let mut x = State::zeros();
+        x[state::SPEED] = 0.1;
+        x[state::PITCH_RATE] = -0.3;
+        x
+    };
+    for compensate in [false, true] {
+        let mut with_zone = simulation;
+        with_zone.imperfections.dead_zone = DeadZoneSetting::Fraction(0.3);
+        with_zone.compensation.dead_zone = compensate;
+        let plant = with_zone.plant().unwrap();
+        let ideal = Plant::new(
+            simulation.params,
+            f64::INFINITY,
+            Default::default(),
+            robot.drive,
+        )
+        .unwrap();
+        let power = plant.initial_power();
+        for command in [0.001, 0.005, -0.01, 0.03] {
+            let command = Torques::new(command, -command);
+            let output = plant.drive(&command, &state, &power);
+            // What the motors deliver, through the emitted motor model.
+            let delivered = plant.motor_torques(&state, &output.input);
+            let wanted = ideal.motor_torques(&state, &ideal.drive_input(&command, &state));
+            let duties = ideal.drive_input(&command, &state) / 7.2_f64.max(1e-9);
+            if compensate {
+                assert!(
+                    (delivered - wanted).norm() < 1e-9 * (1.0 + wanted.norm()),
+                    "{delivered} vs {wanted}"
+                );
+            } else if duties.iter().all(|d| d.abs() < 0.3 * 0.5) {
+                // Well inside the dead zone, the driver delivers nothing.
+                assert_eq!(output.duties, [0.0; 2], "duties {duties}");
+            }
+        }
+    }
+    // A torque drive: the same in N m.
+    let mut torque = simulation;
+    torque.drive = Drive::Torque;
+    torque.imperfections.motor_torque_limit = 0.1;
+    torque.imperfections.dead_zone = DeadZoneSetting::Torque(0.02);
+    let plant = torque.plant().unwrap();
+    let power = plant.initial_power();
+    let small = plant.drive(&Torques::new(0.019, -0.01), &state, &power);
+    assert_eq!(small.input, Torques::zeros());
+    let big = plant.drive(&Torques::new(0.1, -0.06), &state, &power);
+    assert!((big.input[0] - 0.1).abs() < 1e-15);
+    assert!((big.input[1] + (0.06 - 0.02) * 0.1 / 0.08).abs() < 1e-15);
+    torque.compensation.dead_zone = true;
+    let plant = torque.plant().unwrap();
+    let restored = plant.drive(&Torques::new(0.019, -0.06), &state, &power);
+    assert!((restored.input - Torques::new(0.019, -0.06)).norm() < 1e-15);
+}
+
+#[test]
+fn jitter_delays_each_sample_within_its_bound_and_overruns_hold_the_old_command() {
+    let mut timed = balboa_lqr(4.0);
+    let period = timed.simulation.sample_period;
+    let jitter = 0.4 * period;
+    timed.simulation.imperfections.timing = LoopTiming {
+        jitter,
+        overrun_rate: 0.1,
+    };
+    let result = run(&timed).unwrap();
+    let samples = &result.samples[..result.samples.len() - 1];
+    let mut late = 0.0_f64;
+    for (k, sample) in samples.iter().enumerate() {
+        let lateness = sample.time - k as f64 * period;
+        assert!(
+            (-1e-12..jitter).contains(&lateness),
+            "sample {k} is {lateness} s late"
+        );
+        late = late.max(lateness);
+    }
+    assert!(
+        late > 0.9 * jitter,
+        "the latest sample is only {late} s late"
+    );
+    // Overruns: Binomial(n, 0.1) within 5 standard deviations.
+    let n = samples.len() as f64;
+    let overruns = result.metrics.overruns as f64;
+    let sd = (n * 0.1 * 0.9).sqrt();
+    println!("{overruns} overruns of {n} samples, latest sample {late:.2e} s late");
+    assert!((overruns - 0.1 * n).abs() < 5.0 * sd, "{overruns} of {n}");
+    // The robot still balances with this loop, and a run without the timing
+    // differs from it.
+    let untimed = run(&balboa_lqr(4.0)).unwrap();
+    let (a, b) = (
+        result.samples.last().unwrap().state,
+        untimed.samples.last().unwrap().state,
+    );
+    assert!((a - b).norm() > 1e-9);
+    assert!(a[state::PITCH].abs() < 0.2);
+}
+
+#[test]
+fn a_rotated_imu_reads_the_same_vectors_in_its_own_axes() {
+    let robot = balboa();
+    let model = wip_dynamics::AnyModel::new(&robot.params).unwrap();
+    let mut config = wip_sim::sensors::SensorConfig {
+        gyro_noise_density: 0.0,
+        gyro_bias: [0.0; 3],
+        gyro_bias_random_walk: 0.0,
+        accelerometer_noise_density: 0.0,
+        ..Default::default()
+    };
+    config.mount = robot.imu;
+    let mut x = State::zeros();
+    x[state::PITCH] = 0.1;
+    x[state::PITCH_RATE] = 0.4;
+    x[state::YAW_RATE] = 0.7;
+    let acting = Torques::new(0.01, -0.02);
+    let read = |rotation| {
+        let mut suite = SensorSuite::new(&config, &model, 500.0, &x).with_rotation(rotation);
+        suite.read(0.0, &x, &acting).imu.unwrap()
+    };
+    let aligned = read(None);
+    // Upside down about x: y and z reversed.
+    let flipped = read(Some(
+        *nalgebra::Rotation3::from_euler_angles(std::f64::consts::PI, 0.0, 0.0).matrix(),
+    ));
+    for axis in 0..3 {
+        let sign = if axis == 0 { 1.0 } else { -1.0 };
+        assert!((flipped.specific_force[axis] - sign * aligned.specific_force[axis]).abs() < 1e-12);
+        assert!(
+            (flipped.angular_velocity[axis] - sign * aligned.angular_velocity[axis]).abs() < 1e-12
+        );
+    }
+    // Tilted 2° in pitch: the accelerometer's tilt atan2(−f_x, f_z) moves by
+    // 2°, and every reading keeps its length.
+    let tilt = 2f64.to_radians();
+    let tilted = read(Some(
+        *nalgebra::Rotation3::from_euler_angles(0.0, tilt, 0.0).matrix(),
+    ));
+    let angle = |f: &nalgebra::Vector3<f64>| (-f[0]).atan2(f[2]);
+    let moved = angle(&tilted.specific_force) - angle(&aligned.specific_force);
+    assert!((moved.abs() - tilt).abs() < 1e-12, "moved {moved}");
+    assert!((tilted.specific_force.norm() - aligned.specific_force.norm()).abs() < 1e-12);
+}
+
+#[test]
+fn a_centre_of_mass_off_the_axle_moves_the_plants_balance_point() {
+    let mut simulation = balboa_lqr(0.1).simulation;
+    let offset = 0.2 * simulation.params.c_z;
+    simulation.imperfections.center_of_mass_offset = offset;
+    let plant = simulation.plant().unwrap();
+    assert_eq!(plant.params.c_x, simulation.params.c_x + offset);
+    // The plant rests where tan α = −c_x/c_z, not at α = 0.
+    let balance = (-offset / simulation.params.c_z).atan();
+    let mut x = State::zeros();
+    x[state::PITCH] = balance;
+    let rest = plant.model.state_derivative(&x, &Torques::zeros());
+    assert!(rest.norm() < 1e-9, "{rest}");
+    let upright = plant
+        .model
+        .state_derivative(&State::zeros(), &Torques::zeros());
+    assert!(upright[state::PITCH_RATE].abs() > 1.0);
+}
