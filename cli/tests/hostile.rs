@@ -1157,6 +1157,145 @@ fn second_round_cases() -> Vec<Case> {
     cases
 }
 
+/// The builder's imperfections and the firmware's compensations, each key
+/// out of its range or on a drive it does not apply to (Table I is a torque
+/// drive; Balboa a voltage drive).
+fn builder_cases() -> Vec<Case> {
+    let mut cases = Vec::new();
+    let table_i = [
+        (
+            "imperfections.dead_zone",
+            "fraction",
+            "0.9",
+            vec!["dead_zone.fraction", "0.6"],
+        ),
+        (
+            "imperfections.dead_zone",
+            "torque",
+            "-1.0",
+            vec!["dead_zone.torque"],
+        ),
+        (
+            "imperfections.dead_zone",
+            "volts",
+            "1.0",
+            vec!["dead_zone.volts", "voltage drive"],
+        ),
+        (
+            "imperfections.dead_zone",
+            "fraction",
+            "0.1",
+            vec!["dead_zone.fraction", "motor_torque_limit"],
+        ),
+        (
+            "imperfections.loop_timing",
+            "jitter",
+            "0.001",
+            vec!["loop_timing.jitter", "sample period"],
+        ),
+        (
+            "imperfections.loop_timing",
+            "jitter",
+            "-1e-4",
+            vec!["loop_timing.jitter"],
+        ),
+        (
+            "imperfections.loop_timing",
+            "overrun_rate",
+            "0.7",
+            vec!["overrun_rate", "0.5"],
+        ),
+        (
+            "imperfections.imu_rotation",
+            "pitch",
+            "4.0",
+            vec!["imu_rotation.pitch", "π"],
+        ),
+        ("imperfections.imu_rotation", "tilt", "0.1", vec!["tilt"]),
+        (
+            "imperfections",
+            "center_of_mass_offset",
+            "0.2",
+            vec!["center_of_mass_offset", "c_z"],
+        ),
+        (
+            "imperfections",
+            "center_of_mass_offset",
+            "nan",
+            vec!["center_of_mass_offset"],
+        ),
+        ("compensation", "dead_zone", "1.0", vec!["dead_zone"]),
+        ("compensation", "trim", "true", vec!["trim"]),
+    ];
+    for (table, key, value, needles) in table_i {
+        let needles: Vec<&str> = needles.to_vec();
+        cases.push(simulate_file(
+            format!("{table}.{key} = {value}"),
+            &with(velocity(), table, key, value),
+            refused(&needles),
+        ));
+    }
+    // Two units for one dead zone.
+    cases.push(simulate_file(
+        "a dead zone in two units",
+        &with(
+            with(velocity(), "imperfections.dead_zone", "torque", "1.0"),
+            "imperfections.dead_zone",
+            "fraction",
+            "0.1",
+        ),
+        refused(&["imperfections.dead_zone", "exactly one"]),
+    ));
+    // A battery: on a torque drive, out of its ranges, and incomplete.
+    let battery = |full: &str, empty: &str, capacity: &str| {
+        let lines = with(velocity(), "imperfections.battery", "full_voltage", full);
+        let lines = with(lines, "imperfections.battery", "empty_voltage", empty);
+        let lines = with(lines, "imperfections.battery", "capacity", capacity);
+        with(lines, "imperfections.battery", "internal_resistance", "0.2")
+    };
+    cases.push(simulate_file(
+        "a battery on a torque drive",
+        &battery("8.4", "6.6", "2.0"),
+        refused(&["imperfections.battery", "voltage drive"]),
+    ));
+    cases.push(simulate_file(
+        "a battery empty above full",
+        &battery("8.4", "9.0", "2.0"),
+        refused(&["battery.empty_voltage", "full_voltage"]),
+    ));
+    cases.push(simulate_file(
+        "a battery of no capacity",
+        &battery("8.4", "6.6", "0.0"),
+        refused(&["battery.capacity"]),
+    ));
+    cases.push(simulate_file(
+        "a battery without its resistance",
+        &without(
+            battery("8.4", "6.6", "2.0"),
+            "imperfections.battery",
+            "internal_resistance",
+        ),
+        refused(&["internal_resistance"]),
+    ));
+    cases.push(simulate_file(
+        "a battery charged over full",
+        &with(
+            battery("8.4", "6.6", "2.0"),
+            "imperfections.battery",
+            "initial_charge",
+            "1.5",
+        ),
+        refused(&["battery.initial_charge"]),
+    ));
+    cases
+}
+
+#[test]
+fn every_builder_imperfection_out_of_range_is_refused_naming_it() {
+    let cases = builder_cases();
+    assert_all_hold(&cases);
+}
+
 #[test]
 fn every_defect_class_of_the_second_round_is_refused_or_fails_whole() {
     let cases = second_round_cases();
