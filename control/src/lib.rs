@@ -13,6 +13,8 @@
 //! - [`lqr_velocity`]: the LQR baseline velocity controller.
 //! - [`estimator`]: the [`estimator::Estimator`] trait every controller can
 //!   sit on, the sensors' reading, the odometry.
+//! - [`imu_calibration`]: the IMU's orientation on the body from one still
+//!   reading and one short motion.
 //! - [`complementary`]: the complementary filter (the hobby baseline, built
 //!   with care).
 //! - [`ekf`]: an extended Kalman filter on the emitted dynamics and IMU model.
@@ -34,6 +36,7 @@ pub mod complementary;
 pub mod controller;
 pub mod ekf;
 pub mod estimator;
+pub mod imu_calibration;
 pub mod lqr;
 pub mod lqr_velocity;
 pub mod motor_map;

@@ -333,3 +333,68 @@ fn a_centre_of_mass_off_the_axle_moves_the_plants_balance_point() {
         .state_derivative(&State::zeros(), &Torques::zeros());
     assert!(upright[state::PITCH_RATE].abs() > 1.0);
 }
+
+#[test]
+fn the_imu_calibration_finds_a_mount_rotation_from_the_simulated_mpu_6050() {
+    // The sensors' defaults: the MPU-6050's noise, 0.5 °/s of gyro bias on
+    // every axis, its bias random walk and 16-bit readings.
+    let robot = balboa();
+    let model = wip_dynamics::AnyModel::new(&robot.params).unwrap();
+    let mut config = wip_sim::sensors::SensorConfig::default();
+    config.mount = robot.imu;
+    let rate = 500.0;
+    let period = 1.0 / rate;
+    let mut worst = 0.0_f64;
+    for (roll, pitch, yaw) in [
+        (0.0, 2f64.to_radians(), 0.0),
+        (3f64.to_radians(), -2f64.to_radians(), 5f64.to_radians()),
+        (std::f64::consts::PI, 0.0, 0.0),
+        (0.0, 0.0, std::f64::consts::FRAC_PI_2),
+        (0.0, 0.0, std::f64::consts::PI),
+    ] {
+        let mount = *nalgebra::Rotation3::from_euler_angles(roll, pitch, yaw).matrix();
+        let mut suite =
+            SensorSuite::new(&config, &model, rate, &State::zeros()).with_rotation(Some(mount));
+        let (mut force, mut still_rate, mut forward) = (
+            nalgebra::Vector3::zeros(),
+            nalgebra::Vector3::zeros(),
+            nalgebra::Vector3::zeros(),
+        );
+        // One second still and upright, then half a second tipping forward
+        // along α = 0.15 (1 − cos(2π t)) / 2 (the body's own dynamics do not
+        // matter to the gyro; the torques hold it on that path).
+        let still = 500;
+        for k in 0..still + 250 {
+            let t = f64::from(k) * period;
+            let mut x = State::zeros();
+            if k >= still {
+                let s = f64::from(k - still) * period;
+                x[state::PITCH] = 0.075 * (1.0 - (std::f64::consts::TAU * s).cos());
+                x[state::PITCH_RATE] =
+                    0.075 * std::f64::consts::TAU * (std::f64::consts::TAU * s).sin();
+            }
+            if k > 0 {
+                suite.advance(&x, period);
+            }
+            let reading = suite.read(t, &x, &Torques::zeros()).imu.unwrap();
+            if k < still {
+                force += reading.specific_force / f64::from(still);
+                still_rate += reading.angular_velocity / f64::from(still);
+            } else {
+                forward += reading.angular_velocity / 250.0;
+            }
+        }
+        let found = wip_control::imu_calibration::imu_orientation(
+            &force,
+            &still_rate,
+            &forward,
+            robot.params.g,
+        )
+        .unwrap();
+        // The angle of the rotation between the found and the true mount.
+        let error = nalgebra::Rotation3::from_matrix(&(found * mount.transpose())).angle();
+        worst = worst.max(error);
+    }
+    println!("worst orientation error {:.3}°", worst.to_degrees());
+    assert!(worst < 0.2f64.to_radians(), "{}°", worst.to_degrees());
+}
