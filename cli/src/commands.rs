@@ -392,10 +392,23 @@ fn progress_bar(total: usize, units: &str) -> indicatif::ProgressBar {
 /// `wip robustness <scenario> --effects`: every effect's study, one table.
 fn effects_study(base: &Study, threads: usize, out: &std::path::Path) -> Result<(), String> {
     use wip_cli::robustness::effects::{
-        effects_scaled, run_effects, torque_scale, total_trials, write_effects,
+        builder_effects, effects_scaled, run_effects, torque_scale, total_trials, write_effects,
     };
-    // The effects are the robot's own: its torques, its friction.
-    let list = effects_scaled(torque_scale(base)).map_err(|e| e.to_string())?;
+    // The effects are the robot's own: its torques, its friction, its drive.
+    let scale = torque_scale(base);
+    let mut list = effects_scaled(scale).map_err(|e| e.to_string())?;
+    if let Some(run) = base.scenario.runs.first() {
+        let simulation = &run.simulation;
+        list.extend(
+            builder_effects(
+                &simulation.drive,
+                scale,
+                simulation.sample_period,
+                simulation.design_params().c_z,
+            )
+            .map_err(|e| e.to_string())?,
+        );
+    }
     let total = total_trials(base, &list);
     let bar = progress_bar(total, "trials");
     signals::install();

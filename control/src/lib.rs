@@ -11,6 +11,8 @@
 //! - [`lqr`]: discrete-time LQR (`discrete_lqr`, by structured doubling) and
 //!   the zero-order-hold `discretize`.
 //! - [`lqr_velocity`]: the LQR baseline velocity controller.
+//! - [`balance`]: the balance point found online (a slow estimate of the
+//!   pitch the design must add to the measured one).
 //! - [`estimator`]: the [`estimator::Estimator`] trait every controller can
 //!   sit on, the sensors' reading, the odometry.
 //! - [`imu_calibration`]: the IMU's orientation on the body from one still
@@ -32,6 +34,7 @@
 // Range checks are written `!(x < limit)` on purpose: they reject NaN too.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod balance;
 pub mod complementary;
 pub mod controller;
 pub mod ekf;

@@ -172,6 +172,7 @@ impl Simulation {
                             safety: controller.counts(),
                             overruns,
                             charge_drawn: power.drawn,
+                            balance_offset: observer.balance_offset(),
                         });
                     }
                     (output.torques, output.pitch_reference, output.saturated)
@@ -264,6 +265,7 @@ impl Simulation {
             safety: controller.counts(),
             overruns,
             charge_drawn: power.drawn,
+            balance_offset: observer.balance_offset(),
         })
     }
 
@@ -438,6 +440,7 @@ enum Observer {
         sensor: Box<Sensor>,
         pending: VecDeque<State>,
         delay: usize,
+        balance: Option<Balance>,
     },
     Estimated {
         suite: Box<SensorSuite>,
@@ -452,8 +455,12 @@ enum Observer {
         start: Option<State>,
         /// The reading taken at the latest sample (for the sensor log).
         latest: Option<SensorReading>,
+        balance: Option<Balance>,
     },
 }
+
+/// The balance-point estimate on the design model.
+type Balance = wip_control::balance::BalancePoint<wip_dynamics::AnyModel>;
 
 impl Observer {
     fn new(
@@ -463,11 +470,20 @@ impl Observer {
         period: f64,
     ) -> Result<Observer, SimulationError> {
         let delay = simulation.imperfections.measurement_delay_samples;
+        let balance = if simulation.compensation.balance_point {
+            Some(
+                Balance::new(simulation.design_model()?, Default::default())
+                    .map_err(|e| invalid_in("compensation", e))?,
+            )
+        } else {
+            None
+        };
         if simulation.estimator == EstimatorKind::Truth {
             return Ok(Observer::Truth {
                 sensor: Box::new(Sensor::new(&simulation.imperfections)?),
                 pending: VecDeque::with_capacity(delay + 1),
                 delay,
+                balance,
             });
         }
         let suite = Box::new(
@@ -502,7 +518,17 @@ impl Observer {
             command: Torques::zeros(),
             start: Some(*initial),
             latest: None,
+            balance,
         })
+    }
+
+    /// The balance-point estimate's correction now, rad, when it runs.
+    fn balance_offset(&self) -> Option<f64> {
+        match self {
+            Observer::Truth { balance, .. } | Observer::Estimated { balance, .. } => {
+                balance.as_ref().map(Balance::offset)
+            }
+        }
     }
 
     /// The sensors' reading at the latest sample, when the observer reads
@@ -532,10 +558,14 @@ impl Observer {
                 sensor,
                 pending,
                 delay,
+                balance,
             } => {
                 pending.push_back(sensor.measure(state));
                 if pending.len() > *delay {
-                    let measurement = pending.pop_front().unwrap_or(*state);
+                    let mut measurement = pending.pop_front().unwrap_or(*state);
+                    if let Some(balance) = balance {
+                        measurement = balance.correct(&measurement, period);
+                    }
                     Some((
                         controller.update(instant.nominal, &measurement, period),
                         None,
@@ -552,6 +582,7 @@ impl Observer {
                 command,
                 start,
                 latest,
+                balance,
             } => {
                 if index > 0 {
                     suite.advance(state, instant.elapsed);
@@ -578,8 +609,11 @@ impl Observer {
                     pitch_gyro_bias: e.gyro_bias[1],
                     true_pitch_gyro_bias: suite.gyro_bias()[1],
                 });
-                let output =
-                    controller.update_estimated(instant.nominal, estimate.map(|e| e.state), period);
+                let corrected = estimate.map(|e| match balance {
+                    Some(balance) => balance.correct(&e.state, period),
+                    None => e.state,
+                });
+                let output = controller.update_estimated(instant.nominal, corrected, period);
                 *command = output.torques;
                 Some((output, view))
             }
@@ -637,11 +671,13 @@ impl Timing {
     }
 }
 
-/// The sensor: the true state plus noise and bias, from a seeded generator.
+/// The sensor: the true state plus noise and bias, from a seeded generator,
+/// and the IMU's pitch on the body as an offset of the pitch.
 struct Sensor {
     generator: ChaCha8Rng,
     normals: [Option<Normal<f64>>; 7],
     bias: f64,
+    pitch_offset: f64,
     exact: bool,
 }
 
@@ -666,11 +702,15 @@ impl Sensor {
                 })?);
             }
         }
+        // The IMU's pitch on the body: the pitch it measures is the body's
+        // less it (its accelerometer's tilt in its own axes).
+        let pitch_offset = -imperfections.imu_rotation[1];
         Ok(Sensor {
             generator: ChaCha8Rng::seed_from_u64(noise.seed),
             normals,
             bias: noise.pitch_rate_bias,
-            exact: noise.is_off(),
+            pitch_offset,
+            exact: noise.is_off() && pitch_offset == 0.0,
         })
     }
 
@@ -685,6 +725,7 @@ impl Sensor {
             }
         }
         measured[state::PITCH_RATE] += self.bias;
+        measured[state::PITCH] += self.pitch_offset;
         measured
     }
 }

@@ -55,6 +55,10 @@ pub struct Metrics {
     /// battery).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub min_supply_v: Option<f64>,
+    /// The balance-point estimate's correction of the pitch at the end, rad
+    /// (when it runs).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub balance_offset_rad: Option<f64>,
     /// The fault, in words, if any.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub fault: Option<String>,

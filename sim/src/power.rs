@@ -234,6 +234,9 @@ pub struct Compensation {
     /// voltage of the previous sample, an ADC reading) instead of the
     /// nominal one.
     pub supply: bool,
+    /// The balance point estimated online (`wip_control::balance`, its
+    /// default settings) and the controller's measured pitch corrected by it.
+    pub balance_point: bool,
 }
 
 #[cfg(test)]

@@ -259,6 +259,7 @@ pub fn run_observed_until(
         saturated_samples: trajectory.safety.saturated_samples,
         faults: trajectory.safety.faults,
         overruns: trajectory.overruns,
+        balance_offset_rad: trajectory.balance_offset,
         charge_drawn_c: simulation
             .imperfections
             .battery

@@ -128,6 +128,9 @@ pub struct Trajectory {
     pub overruns: u64,
     /// The charge drawn from the battery by the end, C (0 without one).
     pub charge_drawn: f64,
+    /// The balance-point estimate's correction at the end, rad (when it
+    /// runs).
+    pub balance_offset: Option<f64>,
 }
 
 /// The largest step · decay rate at which the fixed-step RK4 is used on a
@@ -271,10 +274,7 @@ impl Simulation {
             precision: Precision::F64,
             log_sensors: false,
             references: None,
-            compensation: crate::power::Compensation {
-                dead_zone: false,
-                supply: false,
-            },
+            compensation: crate::power::Compensation::default(),
         }
     }
 

@@ -151,8 +151,8 @@ fn a_sagging_battery_lowers_the_voltage_delivered_and_supply_compensation_restor
         None,
         Some(battery),
         Compensation {
-            dead_zone: false,
             supply: true,
+            ..Compensation::default()
         },
     );
     let power = PowerState {
@@ -340,8 +340,10 @@ fn the_imu_calibration_finds_a_mount_rotation_from_the_simulated_mpu_6050() {
     // every axis, its bias random walk and 16-bit readings.
     let robot = balboa();
     let model = wip_dynamics::AnyModel::new(&robot.params).unwrap();
-    let mut config = wip_sim::sensors::SensorConfig::default();
-    config.mount = robot.imu;
+    let config = wip_sim::sensors::SensorConfig {
+        mount: robot.imu,
+        ..Default::default()
+    };
     let rate = 500.0;
     let period = 1.0 / rate;
     let mut worst = 0.0_f64;
@@ -397,4 +399,45 @@ fn the_imu_calibration_finds_a_mount_rotation_from_the_simulated_mpu_6050() {
     }
     println!("worst orientation error {:.3}°", worst.to_degrees());
     assert!(worst < 0.2f64.to_radians(), "{}°", worst.to_degrees());
+}
+
+#[test]
+fn fig7_with_the_centre_of_mass_a_centimetre_off_parks_only_with_the_balance_point_estimate() {
+    use wip_sim::scenario::{fig7, parking_twin};
+    let paper = fig7().runs.remove(0);
+    let parking = parking_twin(&paper).unwrap();
+    let end = |mut run: Run, estimate: bool| {
+        run.simulation.imperfections.center_of_mass_offset = 0.01;
+        run.simulation.compensation.balance_point = estimate;
+        let result = wip_sim::run::run(&run).unwrap();
+        let last = result.samples.last().unwrap().state;
+        (
+            last[state::X_O].hypot(last[state::Y_O]),
+            result.metrics.balance_offset_rad,
+        )
+    };
+    let (drifted, _) = end(parking.clone(), false);
+    let (parked, offset) = end(parking.clone(), true);
+    let (paper_drifted, _) = end(paper.clone(), false);
+    let (paper_estimated, _) = end(paper.clone(), true);
+    // The balance the plant has: tan α = −c_x/c_z.
+    let balance = (-0.01 / parking.simulation.params.c_z).atan();
+    let offset = offset.unwrap();
+    println!(
+        "c_x = 1 cm (balance at {:.3}°): parking law rho(35 s) {drifted:.4} m without the estimate, {parked:.2e} m with it (estimate {:.3}°); paper law {paper_drifted:.3} m without, {paper_estimated:.3} m with",
+        balance.to_degrees(),
+        offset.to_degrees()
+    );
+    // The parking law's claim: ρ(35 s) ≤ 0.01 m.
+    assert!(
+        drifted > 0.01,
+        "the offset did not make it drift: {drifted}"
+    );
+    assert!(parked <= 0.01, "with the estimate it ends {parked} m away");
+    // The estimate found the balance: the corrected pitch is the body's less
+    // its balance, within 5 % of the balance.
+    assert!(
+        (offset + balance).abs() < 0.05 * balance.abs(),
+        "estimate {offset} rad against a balance at {balance} rad"
+    );
 }

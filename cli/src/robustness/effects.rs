@@ -230,6 +230,212 @@ pub fn effects_scaled(scale: f64) -> Result<Vec<Effect>, StudyError> {
     Ok(list)
 }
 
+/// The builder's imperfections of a robot of `drive` whose torques are
+/// `scale` times Table I's (see [`torque_scale`]), its design's c_z being
+/// `c_z`, each alone and all together with the realistic set, without and
+/// with the firmware's compensations:
+/// - the driver's dead zone: 20 % of the duty for a voltage drive (hobby
+///   H-bridges and gearmotors: 5–40 %), 5 % of the motors' limit for a
+///   torque drive (a hub motor's cogging and current-loop offset);
+/// - the battery (a voltage drive): a pack of 7/6 of the motors' supply when
+///   full and 11/12 at its cut-off (8.4 and 6.6 V for a 7.2 V supply, a 2S
+///   lithium pack's), 0.25 Ω, a quarter charged: the last quarter of a
+///   discharge, 19 % below full;
+/// - the loop's timing: each sample up to a quarter period late, 1 % of the
+///   commands lost;
+/// - the IMU pitched 2° on the body;
+/// - the balance point: c_x = c_z tan 2°, which the design takes as 0.
+pub fn builder_effects(
+    drive: &wip_sim::plant::Drive,
+    scale: f64,
+    sample_period: f64,
+    c_z: f64,
+) -> Result<Vec<Effect>, StudyError> {
+    use wip_sim::plant::{Battery, Compensation, DeadZoneSetting, LoopTiming};
+    let realistic = effects_scaled(scale)?
+        .into_iter()
+        .find(|e| e.name == "realistic")
+        .ok_or_else(|| study_error("the realistic effect is missing"))?
+        .overlay;
+    let Some(all) = realistic.imperfections else {
+        return Err(study_error("the realistic overlay lacks [imperfections]"));
+    };
+    let voltage = matches!(drive, wip_sim::plant::Drive::Voltage(_));
+    let tilt = 2f64.to_radians();
+    let (dead_zone, dead_zone_name) = if voltage {
+        (DeadZoneSetting::Fraction(0.2), "20 % of the duty")
+    } else {
+        (DeadZoneSetting::Fraction(0.05), "5 % of the motors' limit")
+    };
+    let battery = match drive {
+        wip_sim::plant::Drive::Voltage(motor) => Some(Battery {
+            full_voltage: motor.supply_voltage * 7.0 / 6.0,
+            empty_voltage: motor.supply_voltage * 11.0 / 12.0,
+            capacity: 1.0,
+            internal_resistance: 0.25,
+            initial_charge: 0.25,
+        }),
+        wip_sim::plant::Drive::Torque => None,
+    };
+    let timing = LoopTiming {
+        jitter: 0.25 * sample_period,
+        overrun_rate: 0.01,
+    };
+    let offset = c_z * tilt.tan();
+    let alone = |name: &str, description: String, imperfections: Imperfections| Effect {
+        name: name.to_string(),
+        description,
+        overlay: Overlay {
+            safety: None,
+            imperfections: Some(imperfections),
+            compensation: None,
+            initial_spread: [0.0; 7],
+        },
+        level: 0.0,
+    };
+    let mut list = vec![alone(
+        "dead zone",
+        format!("the driver's dead zone: {dead_zone_name}"),
+        Imperfections {
+            dead_zone,
+            // A torque drive's dead zone is a fraction of its limit.
+            motor_torque_limit: if voltage {
+                f64::INFINITY
+            } else {
+                all.motor_torque_limit
+            },
+            ..Imperfections::default()
+        },
+    )];
+    if let Some(battery) = battery {
+        list.push(alone(
+            "battery",
+            format!(
+                "a battery of {} V full, {} V empty, {} Ω, {} % charged",
+                crate::output::significant(battery.full_voltage, 3),
+                crate::output::significant(battery.empty_voltage, 3),
+                battery.internal_resistance,
+                battery.initial_charge * 100.0
+            ),
+            Imperfections {
+                battery: Some(battery),
+                ..Imperfections::default()
+            },
+        ));
+    }
+    list.push(alone(
+        "loop timing",
+        format!(
+            "each sample up to {} s late, {} % of the commands lost",
+            crate::output::significant(timing.jitter, 3),
+            timing.overrun_rate * 100.0
+        ),
+        Imperfections {
+            timing,
+            ..Imperfections::default()
+        },
+    ));
+    list.push(alone(
+        "IMU tilt",
+        "the IMU pitched 2° on the body".to_string(),
+        Imperfections {
+            imu_rotation: [0.0, tilt, 0.0],
+            ..Imperfections::default()
+        },
+    ));
+    list.push(alone(
+        "balance point",
+        format!(
+            "the centre of mass {} m forward of the design's (c_z tan 2°)",
+            crate::output::significant(offset, 3)
+        ),
+        Imperfections {
+            center_of_mass_offset: offset,
+            ..Imperfections::default()
+        },
+    ));
+    // Each compensation against the imperfection it answers.
+    let answered =
+        |name: &str, description: &str, of: &Effect, compensation: Compensation| Effect {
+            name: name.to_string(),
+            description: format!("{}, with {description}", of.description),
+            overlay: Overlay {
+                compensation: Some(compensation),
+                ..of.overlay
+            },
+            level: 0.0,
+        };
+    let alone_effects = list.clone();
+    for of in &alone_effects {
+        let (name, description, compensation) = match of.name.as_str() {
+            "dead zone" => (
+                "dead zone + inverse",
+                "the firmware's dead-zone inverse",
+                Compensation {
+                    dead_zone: true,
+                    ..Compensation::default()
+                },
+            ),
+            "battery" => (
+                "battery + supply",
+                "the duties against the measured supply",
+                Compensation {
+                    supply: true,
+                    ..Compensation::default()
+                },
+            ),
+            "IMU tilt" | "balance point" => (
+                if of.name == "IMU tilt" {
+                    "IMU tilt + estimate"
+                } else {
+                    "balance point + estimate"
+                },
+                "the balance-point estimate",
+                Compensation {
+                    balance_point: true,
+                    ..Compensation::default()
+                },
+            ),
+            _ => continue,
+        };
+        list.push(answered(name, description, of, compensation));
+    }
+    let builder = Imperfections {
+        dead_zone,
+        battery,
+        timing,
+        imu_rotation: [0.0, tilt, 0.0],
+        center_of_mass_offset: offset,
+        ..all
+    };
+    list.push(Effect {
+        name: "builder".into(),
+        description: "the realistic set and every imperfection above together".into(),
+        overlay: Overlay {
+            imperfections: Some(builder),
+            compensation: None,
+            ..realistic
+        },
+        level: 0.0,
+    });
+    list.push(Effect {
+        name: "compensated".into(),
+        description:
+            "the builder set with the firmware's dead-zone inverse and supply compensation".into(),
+        overlay: Overlay {
+            imperfections: Some(builder),
+            compensation: Some(Compensation {
+                dead_zone: true,
+                supply: true,
+                balance_point: true,
+            }),
+            ..realistic
+        },
+        level: 0.0,
+    });
+    Ok(list)
+}
+
 /// The study of one effect: `base`'s scenario, trials and seed under the
 /// effect's overlay at its level.
 #[must_use]

@@ -242,6 +242,9 @@ impl Study {
             }
         }
         run.simulation.imperfections = imperfections;
+        if let Some(compensation) = self.overlay.compensation {
+            run.simulation.compensation = compensation;
+        }
         run.simulation.output_stride = usize::MAX;
         (run, seed, redraws)
     }

@@ -2,6 +2,7 @@
 //! `robustness.csv`, the cells of `robustness.json`, and `robustness.png`.
 
 use std::collections::BTreeMap;
+use wip_sim::plant::Imperfections;
 
 use serde::Serialize;
 use wip_sim::scenario::Overlay;
@@ -124,6 +125,26 @@ fn describe_overlay(overlay: &Overlay, spread: &[f64; 7]) -> String {
             i.friction.coulomb,
             i.friction.coulomb_rate,
             i.plant_scale
+        ));
+        let builder = Imperfections {
+            dead_zone: i.dead_zone,
+            battery: i.battery,
+            timing: i.timing,
+            imu_rotation: i.imu_rotation,
+            center_of_mass_offset: i.center_of_mass_offset,
+            ..Imperfections::default()
+        };
+        if !builder.is_off() {
+            parts.push(format!(
+                "dead_zone {:?}, battery {:?}, loop_timing {:?}, imu_rotation {:?} rad, center_of_mass_offset {} m",
+                i.dead_zone, i.battery, i.timing, i.imu_rotation, i.center_of_mass_offset
+            ));
+        }
+    }
+    if let Some(c) = overlay.compensation {
+        parts.push(format!(
+            "compensation: dead_zone {}, supply {}, balance_point {}",
+            c.dead_zone, c.supply, c.balance_point
         ));
     }
     if spread.iter().any(|s| *s != 0.0) {

@@ -34,12 +34,14 @@ struct OverlayFile {
 pub(super) struct CompensationFile {
     dead_zone: Option<bool>,
     supply: Option<bool>,
+    balance_point: Option<bool>,
 }
 
 pub(super) fn parse_compensation(file: CompensationFile) -> Compensation {
     Compensation {
         dead_zone: file.dead_zone.unwrap_or(false),
         supply: file.supply.unwrap_or(false),
+        balance_point: file.balance_point.unwrap_or(false),
     }
 }
 
