@@ -271,7 +271,7 @@ pub struct Robustness {
     /// A gains file (written by `wip tune`): its `[velocity]`, `[lqr]`, `[position]` and `[parking]` tables set those controllers' gains in every run.
     #[arg(long, value_name = "FILE")]
     pub gains: Option<PathBuf>,
-    /// Run the figure under each imperfection of cli/scenarios/realistic.toml alone, then all together, and write effects.csv, .json and .png.
+    /// Run the figure under each imperfection of cli/scenarios/realistic.toml and of builder-realistic.toml alone (the latter also with its compensation), then all together, and write effects.csv, .json and .png.
     #[arg(long, conflicts_with_all = ["levels", "imperfections", "shard"])]
     pub effects: bool,
 }

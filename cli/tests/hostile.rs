@@ -1400,6 +1400,12 @@ fn shards_of_different_robots_do_not_merge_and_effects_are_the_robots_own() {
         json.contains("0.273 N m") && !json.contains("\"80 N m\""),
         "{json}"
     );
+    // A voltage drive's effects hold its battery, scaled by its supply
+    // (7.2 V: 8.4 V full, 6.6 V empty).
+    assert!(
+        json.contains("a battery of 8.4 V full, 6.6 V empty"),
+        "{json}"
+    );
 }
 
 #[test]

@@ -231,8 +231,10 @@ fn the_effects_study_writes_one_table_of_every_effect_and_controller() {
     assert_eq!(files(&out), ["effects.csv", "effects.json", "effects.png"]);
     let csv = std::fs::read_to_string(out.join("effects.csv")).unwrap();
     let rows: Vec<&str> = csv.lines().skip(1).collect();
-    // 13 effects for each of the paper's position law and the parking law.
-    assert_eq!(rows.len(), 2 * 13, "{csv}");
+    // 22 effects for each of the paper's position law and the parking law:
+    // the realistic set's 13 and the builder's 9 (Table I is a torque
+    // drive: no battery).
+    assert_eq!(rows.len(), 2 * 22, "{csv}");
     for effect in [
         "ideal",
         "80 N m",
@@ -247,6 +249,15 @@ fn the_effects_study_writes_one_table_of_every_effect_and_controller() {
         "±20 %",
         "friction",
         "realistic",
+        "dead zone",
+        "loop timing",
+        "IMU tilt",
+        "balance point",
+        "dead zone + inverse",
+        "IMU tilt + estimate",
+        "balance point + estimate",
+        "builder",
+        "compensated",
     ] {
         let matching = rows
             .iter()
@@ -263,8 +274,8 @@ fn the_effects_study_writes_one_table_of_every_effect_and_controller() {
     assert_eq!(bias.split(',').nth(5), Some("0"), "{bias}");
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("effects.json")).unwrap()).unwrap();
-    assert_eq!(json["effects"].as_array().unwrap().len(), 13);
-    assert_eq!(json["cells"].as_array().unwrap().len(), 26);
+    assert_eq!(json["effects"].as_array().unwrap().len(), 22);
+    assert_eq!(json["cells"].as_array().unwrap().len(), 44);
     refused(
         &[
             "robustness",

@@ -9,8 +9,13 @@
 //! parameter mismatch of ±5, ±10 and ±20 % (the study's level δ: every
 //! parameter but g drawn per trial), the axle friction, and the realistic set
 //! itself; "ideal" first, for reference. No effect but the realistic set has
-//! the tilt trip. Every effect's study runs with the same seed, so that the
-//! trials of one cell and the next share their draws.
+//! the tilt trip. Then the builder's imperfections ([`builder_effects`],
+//! `cli/scenarios/builder-realistic.toml` at Table I's scale): the driver's
+//! dead zone, the battery (a voltage drive), the loop's timing, the IMU
+//! pitched 2° and the balance point c_z tan 2° off, each alone and with the
+//! firmware's compensation of it, and all of them with the realistic set,
+//! without and with every compensation. Every effect's study runs with the
+//! same seed, so that the trials of one cell and the next share their draws.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -684,4 +689,50 @@ fn draw_effects(
         rate_panel(area, setup, "", &series, Some(&names), 0.5)?;
     }
     root.present().map_err(|e| fail(e.to_string()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The builder's set of the effects, at Table I's scale, is the
+    /// overlay file `cli/scenarios/builder-realistic.toml` (to its rounding
+    /// of 2° and c_z tan 2°).
+    #[test]
+    fn the_builder_effect_at_table_i_is_the_builder_realistic_overlay() {
+        let file = overlay_from_toml(
+            include_str!("../../scenarios/builder-realistic.toml"),
+            "cli/scenarios/builder-realistic.toml",
+        )
+        .unwrap();
+        let list = builder_effects(&wip_sim::plant::Drive::Torque, 1.0, 0.001, 0.25).unwrap();
+        let builder = list.iter().find(|e| e.name == "builder").unwrap();
+        let (from_code, from_file) = (
+            builder.overlay.imperfections.unwrap(),
+            file.imperfections.unwrap(),
+        );
+        assert!((from_code.imu_rotation[1] - from_file.imu_rotation[1]).abs() < 1e-5);
+        assert!((from_code.center_of_mass_offset - from_file.center_of_mass_offset).abs() < 1e-6);
+        let rounded = Imperfections {
+            imu_rotation: from_file.imu_rotation,
+            center_of_mass_offset: from_file.center_of_mass_offset,
+            ..from_code
+        };
+        assert_eq!(rounded, from_file);
+        assert_eq!(builder.overlay.safety, file.safety);
+        // Its compensated twin differs only by the compensations.
+        let compensated = list.iter().find(|e| e.name == "compensated").unwrap();
+        assert_eq!(
+            compensated.overlay.imperfections,
+            builder.overlay.imperfections
+        );
+        assert_eq!(
+            compensated.overlay.compensation,
+            Some(wip_sim::plant::Compensation {
+                dead_zone: true,
+                supply: true,
+                balance_point: true,
+            })
+        );
+    }
 }
