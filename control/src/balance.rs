@@ -174,6 +174,37 @@ mod tests {
         }
     }
 
+    /// A robot resting at a balance point 2° off the design's: its state is
+    /// constant, so Δm = 0 and the estimate must move until the design's F
+    /// vanishes at the corrected pitch.
+    fn converges_on_a_robot_at_rest_off_its_design_balance<T: Real>(tolerance: f64) {
+        let model = Model::<f64>::new(&Params::table_i()).unwrap().cast::<T>();
+        let mut estimate = BalancePoint::new(model, BalanceSettings::default()).unwrap();
+        let balance = 2f64.to_radians();
+        let mut x = State::<T>::zeros();
+        x[state::PITCH] = T::constant(balance);
+        let period = T::constant(0.002);
+        let mut corrected = x;
+        // 60 s: eighteen time constants of k = 0.3/s (e^-18 of the error left).
+        for _ in 0..30_000 {
+            corrected = estimate.correct(&x, period);
+        }
+        let offset = estimate.offset().to_f64();
+        assert!(
+            (offset + balance).abs() < tolerance,
+            "{}: estimate {offset} against {}",
+            T::NAME,
+            -balance
+        );
+        assert!(corrected[state::PITCH].to_f64().abs() < tolerance);
+    }
+
+    #[test]
+    fn the_estimate_finds_a_balance_point_off_the_design_in_f64_and_f32() {
+        converges_on_a_robot_at_rest_off_its_design_balance::<f64>(1e-6);
+        converges_on_a_robot_at_rest_off_its_design_balance::<f32>(1e-4);
+    }
+
     #[test]
     fn settings_out_of_range_are_refused_by_name() {
         let model = Model::<f64>::new(&Params::table_i()).unwrap();

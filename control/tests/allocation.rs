@@ -290,3 +290,37 @@ fn no_estimator_allocates_in_5000_updates() {
         assert_eq!(inside, 0, "{name}");
     }
 }
+
+#[test]
+fn the_firmware_compensations_do_not_allocate() {
+    use wip_control::balance::{BalancePoint, BalanceSettings};
+    use wip_control::imu_calibration::imu_orientation;
+    use wip_control::motor_map::{DeadZone, MotorMap};
+
+    let model = wip_dynamics::Model::new(&Params::table_i()).unwrap();
+    let mut balance = BalancePoint::new(model, BalanceSettings::default()).unwrap();
+    let map = MotorMap {
+        nominal_supply: 7.2,
+        compensate_supply: true,
+        dead_zone: Some(DeadZone::new(0.2, 1.0).unwrap()),
+    };
+    let mut x = State::from([0.0, 0.0, 0.0, 0.05, 0.1, 0.3, 0.0]);
+    let before = allocations();
+    let mut sum = 0.0;
+    for k in 0..5000 {
+        x[wip_dynamics::state::PITCH] = 0.05 * (f64::from(k) * 1e-3).sin();
+        let corrected = balance.correct(&x, 1e-3);
+        let duties = map.duties(&Torques::new(corrected[3], -1.0), 6.9).unwrap();
+        let rotation = imu_orientation(
+            &nalgebra::Vector3::new(0.1, 0.0, 9.8),
+            &nalgebra::Vector3::zeros(),
+            &nalgebra::Vector3::new(0.0, 0.5, 0.01),
+            9.81,
+        )
+        .unwrap();
+        sum += duties[0] + rotation[(0, 0)];
+    }
+    let inside = allocations() - before;
+    assert!(sum.is_finite());
+    assert_eq!(inside, 0);
+}
