@@ -287,6 +287,8 @@ pub enum TunedController {
     Velocity,
     /// The paper's position controller of Section VI: Table II's k_a, k_av, k_w, k_v (fig7).
     Position,
+    /// The cascaded PID's loop gains (fig3, fig4).
+    Cascade,
 }
 
 /// What `wip tune` minimizes.
@@ -304,7 +306,7 @@ pub struct Tune {
     /// The controller whose gains are tuned.
     #[arg(value_name = "CONTROLLER", value_enum)]
     pub controller: TunedController,
-    /// The built-in scenario whose setups it is tuned on: fig3 or fig4 (lqr, velocity), fig7 (parking, position).
+    /// The built-in scenario whose setups it is tuned on: fig3 or fig4 (lqr, velocity, cascade), fig7 (parking, position).
     #[arg(value_name = "SCENARIO")]
     pub scenario: String,
     /// Objective evaluations of the search, from 1 to 100000.

@@ -542,6 +542,7 @@ fn tuning_of(arguments: &Tune) -> Result<(wip_cli::tune::Tuning, usize, String),
         TunedController::Parking => ControllerKind::Parking,
         TunedController::Velocity => ControllerKind::Velocity,
         TunedController::Position => ControllerKind::Position,
+        TunedController::Cascade => ControllerKind::Cascade,
     };
     let accepted = scenarios_for(kind);
     let controller = kind.table();

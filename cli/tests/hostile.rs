@@ -1213,6 +1213,12 @@ fn builder_cases() -> Vec<Case> {
         ),
         ("imperfections.imu_rotation", "tilt", "0.1", vec!["tilt"]),
         (
+            "imperfections.imu_rotation",
+            "yaw",
+            "3.14",
+            vec!["imu_rotation.yaw", "estimator"],
+        ),
+        (
             "imperfections",
             "center_of_mass_offset",
             "0.2",

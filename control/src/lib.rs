@@ -13,6 +13,8 @@
 //! - [`lqr_velocity`]: the LQR baseline velocity controller.
 //! - [`balance`]: the balance point found online (a slow estimate of the
 //!   pitch the design must add to the measured one).
+//! - [`cascade`]: the cascaded PID hobby firmwares run (speed PI outside,
+//!   angle PID inside, heading PD beside), with anti-windup and limits.
 //! - [`estimator`]: the [`estimator::Estimator`] trait every controller can
 //!   sit on, the sensors' reading, the odometry.
 //! - [`imu_calibration`]: the IMU's orientation on the body from one still
@@ -35,6 +37,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod balance;
+pub mod cascade;
 pub mod complementary;
 pub mod controller;
 pub mod ekf;

@@ -6,6 +6,7 @@
 //! controller adds its gains in one place.
 
 use serde::{Deserialize, Serialize};
+use wip_control::cascade::CascadeGains;
 use wip_control::lqr_velocity::LqrWeights;
 use wip_control::parking::ParkingGains;
 use wip_control::position::PositionGains;
@@ -51,6 +52,17 @@ pub enum ControllerSpec {
         /// α_max, rad.
         alpha_max: f64,
     },
+    /// The cascaded PID of hobby firmwares (`wip_control::cascade`).
+    Cascade {
+        /// Its gains and limits: [`CascadeGains::for_model`] of the design's
+        /// parameters but for those the user set.
+        gains: CascadeGains,
+        /// Which of [`CASCADE_GAINS`] the user set (bit k: the k-th), kept
+        /// when the robot changes; the others follow the robot.
+        set_by_user: u32,
+        /// v_d and θ_d.
+        target: VelocityTarget,
+    },
 }
 
 /// The kind of a run's controller: the `controller` key of a scenario file
@@ -66,6 +78,8 @@ pub enum ControllerKind {
     Position,
     /// The parking law.
     Parking,
+    /// The cascaded PID.
+    Cascade,
 }
 
 impl ControllerSpec {
@@ -77,21 +91,24 @@ impl ControllerSpec {
             ControllerSpec::Lqr { .. } => ControllerKind::Lqr,
             ControllerSpec::Position { .. } => ControllerKind::Position,
             ControllerSpec::Parking { .. } => ControllerKind::Parking,
+            ControllerSpec::Cascade { .. } => ControllerKind::Cascade,
         }
     }
 }
 
 impl ControllerKind {
     /// Every kind, in the order of the tables of a gains file.
-    pub const ALL: [ControllerKind; 4] = [
+    pub const ALL: [ControllerKind; 5] = [
         ControllerKind::Velocity,
         ControllerKind::Lqr,
         ControllerKind::Position,
         ControllerKind::Parking,
+        ControllerKind::Cascade,
     ];
 
     /// The name of its table in scenario and gains files (`velocity`, `lqr`,
-    /// `position`, `parking`), which is also its `controller` value.
+    /// `position`, `parking`, `cascade`), which is also its `controller`
+    /// value.
     #[must_use]
     pub fn table(self) -> &'static str {
         match self {
@@ -99,6 +116,7 @@ impl ControllerKind {
             ControllerKind::Lqr => "lqr",
             ControllerKind::Position => "position",
             ControllerKind::Parking => "parking",
+            ControllerKind::Cascade => "cascade",
         }
     }
 
@@ -110,6 +128,7 @@ impl ControllerKind {
             ControllerKind::Lqr => keys(LQR_WEIGHTS),
             ControllerKind::Position => keys(POSITION_GAINS),
             ControllerKind::Parking => keys(PARKING_GAINS),
+            ControllerKind::Cascade => keys(CASCADE_GAINS),
         }
     }
 
@@ -128,6 +147,7 @@ impl ControllerKind {
             ControllerKind::Lqr => tuned(LQR_WEIGHTS),
             ControllerKind::Position => tuned(POSITION_GAINS),
             ControllerKind::Parking => tuned(PARKING_GAINS),
+            ControllerKind::Cascade => tuned(CASCADE_GAINS),
         }
     }
 }
@@ -369,6 +389,78 @@ pub const PARKING_GAINS: &[Gain<ParkingGains>] = &[
     },
 ];
 
+/// The cascaded PID: `wip tune` searches its loops' proportional and
+/// derivative gains and the speed loop's integral gain within 1/10 and 10
+/// times the robot's defaults; the angle loop's integral gain (0 by default)
+/// and the limits only where a bounds file names them.
+pub const CASCADE_GAINS: &[Gain<CascadeGains>] = &[
+    Gain {
+        key: "angle_p",
+        field: |g| &mut g.angle_p,
+        search: TENFOLD,
+    },
+    Gain {
+        key: "angle_d",
+        field: |g| &mut g.angle_d,
+        search: TENFOLD,
+    },
+    Gain {
+        key: "speed_p",
+        field: |g| &mut g.speed_p,
+        search: TENFOLD,
+    },
+    Gain {
+        key: "speed_i",
+        field: |g| &mut g.speed_i,
+        search: TENFOLD,
+    },
+    Gain {
+        key: "heading_p",
+        field: |g| &mut g.heading_p,
+        search: TENFOLD,
+    },
+    Gain {
+        key: "heading_d",
+        field: |g| &mut g.heading_d,
+        search: TENFOLD,
+    },
+    Gain {
+        key: "angle_i",
+        field: |g| &mut g.angle_i,
+        search: None,
+    },
+    Gain {
+        key: "speed_filter",
+        field: |g| &mut g.speed_filter,
+        search: None,
+    },
+    Gain {
+        key: "torque_limit",
+        field: |g| &mut g.torque_limit,
+        search: None,
+    },
+];
+
+/// The cascade's gains for the robot `params` with the pitch reference
+/// limited to `pitch_limit`: [`CascadeGains::for_model`], then the gains of
+/// `user` whose bit is set in `set_by_user`.
+#[must_use]
+pub fn cascade_gains(
+    params: &wip_dynamics::Params,
+    pitch_limit: f64,
+    user: &CascadeGains,
+    set_by_user: u32,
+) -> CascadeGains {
+    let mut gains = CascadeGains::for_model(params, pitch_limit);
+    let mut given = *user;
+    for (k, gain) in CASCADE_GAINS.iter().enumerate() {
+        if set_by_user & (1 << k) != 0 {
+            *(gain.field)(&mut gains) = *(gain.field)(&mut given);
+        }
+    }
+    gains
+}
+
 /// Sets `key` of `gains` from `table`; `false` if the table has no such key.
 fn set_in<G>(table: &[Gain<G>], gains: &mut G, key: &str, value: f64) -> bool {
     match table.iter().find(|gain| gain.key == key) {
@@ -398,6 +490,7 @@ impl ControllerSpec {
             ControllerSpec::Lqr { weights, .. } => get_in(LQR_WEIGHTS, weights, key),
             ControllerSpec::Position { gains, .. } => get_in(POSITION_GAINS, gains, key),
             ControllerSpec::Parking { gains, .. } => get_in(PARKING_GAINS, gains, key),
+            ControllerSpec::Cascade { gains, .. } => get_in(CASCADE_GAINS, gains, key),
         }
     }
 
@@ -417,6 +510,14 @@ impl ControllerSpec {
             ControllerSpec::Lqr { weights, .. } => set_in(LQR_WEIGHTS, weights, key, value),
             ControllerSpec::Position { gains, .. } => set_in(POSITION_GAINS, gains, key, value),
             ControllerSpec::Parking { gains, .. } => set_in(PARKING_GAINS, gains, key, value),
+            ControllerSpec::Cascade {
+                gains, set_by_user, ..
+            } => {
+                if let Some(k) = CASCADE_GAINS.iter().position(|gain| gain.key == key) {
+                    *set_by_user |= 1 << k;
+                }
+                set_in(CASCADE_GAINS, gains, key, value)
+            }
         };
         if known {
             Ok(())

@@ -4,6 +4,7 @@
 //! function (65)). Metrics are computed from every sample, whatever the
 //! output rate.
 
+use wip_control::cascade::{CascadeController, CascadeGains, CascadeTarget};
 use wip_control::controller::SampledController;
 use wip_control::lqr_velocity::{LqrVelocityController, LqrWeights};
 use wip_control::parking::{ParkingController, ParkingGains, ParkingStatistics};
@@ -229,6 +230,9 @@ pub fn run_observed_until(
         ControllerSpec::Parking { gains, alpha_max } => {
             parking_run(run, model, gains, alpha_max, &mut observers)?
         }
+        ControllerSpec::Cascade { gains, target, .. } => {
+            cascade_run(run, gains, target, &mut observers)?
+        }
     };
     let Observers {
         extremes, traces, ..
@@ -386,6 +390,48 @@ fn lqr_run<O: FnMut(&Sample)>(
         lyapunov: None,
         of_controller: ControllerMetrics::Velocity { velocity: metrics },
         pitch_limit,
+    })
+}
+
+/// The cascaded PID (`wip_control::cascade`).
+fn cascade_run<O: FnMut(&Sample)>(
+    run: &Run,
+    gains: CascadeGains,
+    target: VelocityTarget,
+    o: &mut Observers<'_, O>,
+) -> Result<ClosedLoop, SimulationError> {
+    let simulation = &run.simulation;
+    // Its output limit is the wheels' torque limit where that is lower (a
+    // firmware limits its PWM to what the driver delivers), so that its
+    // integrators stop where the motors do.
+    let gains = CascadeGains {
+        torque_limit: gains
+            .torque_limit
+            .min(run.safety.torque_limit)
+            .min(simulation.imperfections.motor_torque_limit),
+        ..gains
+    };
+    let cascade_target = CascadeTarget {
+        speed: target.speed,
+        heading: target.heading,
+    };
+    let controller = CascadeController::new(gains, cascade_target)?;
+    let single = CascadeController::new(
+        gains.cast::<f32>(),
+        CascadeTarget {
+            speed: target.speed as f32,
+            heading: target.heading as f32,
+        },
+    )?;
+    let (trajectory, metrics) = in_precision!(
+        simulation.precision,
+        velocity_loop(run, f64: controller, f32: single, target, o)
+    );
+    Ok(ClosedLoop {
+        trajectory,
+        lyapunov: None,
+        of_controller: ControllerMetrics::Velocity { velocity: metrics },
+        pitch_limit: gains.pitch_limit,
     })
 }
 

@@ -471,6 +471,18 @@ impl Simulation {
                     },
                 ));
             }
+            // Without sensors only the pitch acts (as an offset of the
+            // measured pitch): a roll or yaw would silently do nothing.
+            if name != "pitch" && angle != 0.0 && self.estimator == EstimatorKind::Truth {
+                return Err(invalid_in(
+                    "imperfections.imu_rotation",
+                    InvalidValue {
+                        name,
+                        value: angle,
+                        accepted: "0 with the true state as the measurement (only `pitch` acts there); a roll or yaw needs an estimator that reads the IMU (--estimator complementary or ekf)",
+                    },
+                ));
+            }
         }
         Ok(())
     }

@@ -17,6 +17,7 @@ fn pitch_limit(result: &RunResult) -> f64 {
     match result.run.controller {
         ControllerSpec::Velocity { alpha_m, .. } => alpha_m,
         ControllerSpec::Lqr { pitch_limit, .. } => pitch_limit,
+        ControllerSpec::Cascade { gains, .. } => gains.pitch_limit,
         ControllerSpec::Position { alpha_max, .. } | ControllerSpec::Parking { alpha_max, .. } => {
             alpha_max
         }

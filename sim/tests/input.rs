@@ -110,7 +110,15 @@ fn every_gain_of_every_table_sets_its_own_field() {
     let scenarios = ["fig3", "lqr", "fig7", "position"];
     let mut seen = BTreeSet::new();
     for name in scenarios {
-        for run in built_in(name).expect("a built-in scenario").runs {
+        let mut runs = built_in(name).expect("a built-in scenario").runs;
+        // The cascaded PID has no built-in scenario of its own: the twin of
+        // each velocity run (the studies' baseline).
+        let twins: Vec<_> = runs
+            .iter()
+            .filter_map(wip_sim::scenario::cascade_twin)
+            .collect();
+        runs.extend(twins);
+        for run in runs {
             let kind = run.controller.kind();
             if !seen.insert(format!("{kind:?}")) {
                 continue;
@@ -142,7 +150,7 @@ fn every_gain_of_every_table_sets_its_own_field() {
                 .is_err());
         }
     }
-    assert_eq!(seen.len(), 4, "every controller kind checked: {seen:?}");
+    assert_eq!(seen.len(), 5, "every controller kind checked: {seen:?}");
 }
 
 #[test]

@@ -8,7 +8,7 @@ use rand_chacha::rand_core::RngCore;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 use wip_sim::controller::ControllerSpec;
-use wip_sim::scenario::{lqr_twin, parking_twin, Overlay, Run, Scenario};
+use wip_sim::scenario::{cascade_twin, lqr_twin, parking_twin, Overlay, Run, Scenario};
 
 /// The uncertainty levels of a study unless told otherwise, per cent.
 pub const DEFAULT_LEVELS: [f64; 5] = [0.0, 5.0, 10.0, 20.0, 30.0];
@@ -22,6 +22,9 @@ pub const LQR: &str = "lqr";
 /// The name of the parking law (`wip_control::parking`).
 pub const PARKING: &str = "parking";
 
+/// The name of the cascaded PID (`wip_control::cascade`).
+pub const CASCADE: &str = "cascade";
+
 /// The study's name of a run's controller.
 #[must_use]
 pub fn controller_name(spec: &ControllerSpec) -> &'static str {
@@ -29,20 +32,22 @@ pub fn controller_name(spec: &ControllerSpec) -> &'static str {
         ControllerSpec::Velocity { .. } | ControllerSpec::Position { .. } => PAPER,
         ControllerSpec::Lqr { .. } => LQR,
         ControllerSpec::Parking { .. } => PARKING,
+        ControllerSpec::Cascade { .. } => CASCADE,
     }
 }
 
 /// The scenario with every controller that applies to each of its setups:
-/// each run of the paper's velocity controller gets its [`lqr_twin`] and each
-/// run of its position controller its [`parking_twin`], of the same name (the
-/// same setup).
+/// each run of the paper's velocity controller gets its [`lqr_twin`] and its
+/// [`cascade_twin`] and each run of its position controller its
+/// [`parking_twin`], of the same name (the same setup).
 #[must_use]
 pub fn with_baselines(mut scenario: Scenario) -> Scenario {
-    let twins: Vec<Run> = scenario
+    let mut twins: Vec<Run> = scenario
         .runs
         .iter()
         .filter_map(|run| lqr_twin(run).or_else(|| parking_twin(run)))
         .collect();
+    twins.extend(scenario.runs.iter().filter_map(cascade_twin));
     scenario.runs.extend(twins);
     scenario
 }

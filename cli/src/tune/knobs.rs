@@ -48,7 +48,9 @@ pub(super) fn tune_error(message: impl Into<String>) -> TuneError {
 #[must_use]
 pub fn scenarios_for(kind: ControllerKind) -> &'static [&'static str] {
     match kind {
-        ControllerKind::Velocity | ControllerKind::Lqr => &["fig3", "fig4"],
+        ControllerKind::Velocity | ControllerKind::Lqr | ControllerKind::Cascade => {
+            &["fig3", "fig4"]
+        }
         ControllerKind::Position | ControllerKind::Parking => &["fig7"],
     }
 }

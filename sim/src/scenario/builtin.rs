@@ -121,6 +121,32 @@ pub fn lqr_twin(run: &Run) -> Option<Run> {
     Some(twin)
 }
 
+/// The cascaded-PID twin of a run of the paper's velocity controller: the
+/// same setup, the cascade with the gains of its robot
+/// ([`wip_control::cascade::CascadeGains::for_model`] of the design's
+/// parameters) and the run's α_m as its pitch-reference limit; `None` for any
+/// other controller.
+#[must_use]
+pub fn cascade_twin(run: &Run) -> Option<Run> {
+    let ControllerSpec::Velocity {
+        alpha_m, target, ..
+    } = run.controller
+    else {
+        return None;
+    };
+    let mut twin = run.clone();
+    twin.label = format!("cascaded PID, {}", run.label);
+    twin.controller = ControllerSpec::Cascade {
+        gains: wip_control::cascade::CascadeGains::for_model(
+            &run.simulation.design_params().paper(),
+            alpha_m,
+        ),
+        set_by_user: 0,
+        target,
+    };
+    Some(twin)
+}
+
 /// The LQR baseline beside the paper's controller on Fig. 3's and Fig. 4's
 /// set-ups (same initial states, targets, horizons and sample rate): runs
 /// `fig3-cz-R`, `lqr-fig3-cz-R`, `fig3-cz-3R`, `lqr-fig3-cz-3R`, `fig4-am-20`,

@@ -35,6 +35,9 @@ pub struct GainsFile {
     /// The parking law.
     #[serde(default)]
     pub parking: BTreeMap<String, f64>,
+    /// The cascaded PID.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub cascade: BTreeMap<String, f64>,
     /// The robot the gains were tuned for (written by `wip tune`): gains
     /// tuned for one robot are refused on another.
     #[serde(default)]
@@ -95,6 +98,7 @@ impl GainsFile {
             ControllerKind::Lqr => &self.lqr,
             ControllerKind::Position => &self.position,
             ControllerKind::Parking => &self.parking,
+            ControllerKind::Cascade => &self.cascade,
         }
     }
 
@@ -105,6 +109,7 @@ impl GainsFile {
             ControllerKind::Lqr => &mut self.lqr,
             ControllerKind::Position => &mut self.position,
             ControllerKind::Parking => &mut self.parking,
+            ControllerKind::Cascade => &mut self.cascade,
         }
     }
 }
@@ -159,6 +164,7 @@ pub fn check_controller(run: &Run) -> Result<(), ScenarioError> {
         ControllerSpec::Velocity { gains, .. } => gains.validate().map_err(named),
         ControllerSpec::Position { gains, .. } => gains.validate().map_err(named),
         ControllerSpec::Parking { gains, .. } => gains.validate().map_err(named),
+        ControllerSpec::Cascade { gains, .. } => gains.validate().map_err(named),
         ControllerSpec::Lqr {
             weights,
             pitch_limit,

@@ -27,8 +27,8 @@ use crate::sensors::{EstimatorKind, SensorConfig};
 use crate::simulate::{Simulation, SimulationError};
 
 pub use builtin::{
-    built_in, fig3, fig4, fig7, lqr, lqr_twin, parking_twin, position, position_gains,
-    with_parking_law, FIG7_ALPHA_MAX, LQR_PITCH_LIMIT,
+    built_in, cascade_twin, fig3, fig4, fig7, lqr, lqr_twin, parking_twin, position,
+    position_gains, with_parking_law, FIG7_ALPHA_MAX, LQR_PITCH_LIMIT,
 };
 pub use file::{from_toml, overlay_from_file, overlay_from_toml, resolve};
 pub use gains::{gains_from_file, GainsFile};
@@ -365,6 +365,19 @@ impl Scenario {
                         largest_feasible_k_sigma_for(&model, *alpha_max, gains.sigma, *rho_max);
                 }
             }
+            // The cascade's gains not set by the user are the robot's own.
+            if let ControllerSpec::Cascade {
+                gains, set_by_user, ..
+            } = &mut run.controller
+            {
+                let design = design.unwrap_or(robot.params).paper();
+                *gains = crate::controller::cascade_gains(
+                    &design,
+                    gains.pitch_limit,
+                    gains,
+                    *set_by_user,
+                );
+            }
             run.simulation.params = robot.params;
             run.simulation.design = design;
             run.simulation.drive = robot.drive;
@@ -516,8 +529,9 @@ impl Run {
     /// Refuses a target speed the robot cannot hold (see
     /// [`Run::largest_holdable_speed`]), naming the largest feasible one.
     pub fn check_target(&self) -> Result<(), ScenarioError> {
-        let (ControllerSpec::Velocity { target, .. } | ControllerSpec::Lqr { target, .. }) =
-            self.controller
+        let (ControllerSpec::Velocity { target, .. }
+        | ControllerSpec::Lqr { target, .. }
+        | ControllerSpec::Cascade { target, .. }) = self.controller
         else {
             return Ok(());
         };

@@ -43,7 +43,9 @@ pub(super) fn claim_of(
         rho_bound: None,
     });
     match controller {
-        ControllerSpec::Velocity { target, .. } | ControllerSpec::Lqr { target, .. } => {
+        ControllerSpec::Velocity { target, .. }
+        | ControllerSpec::Lqr { target, .. }
+        | ControllerSpec::Cascade { target, .. } => {
             if table.rho_bound.is_some() {
                 return Err(InputError::conflict(
                     "claim.rho_bound",

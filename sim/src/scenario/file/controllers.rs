@@ -1,5 +1,5 @@
-//! A scenario file's controller tables, `[velocity]`, `[lqr]`, `[position]`
-//! and `[parking]`: one parser per controller. Each table has its settings
+//! A scenario file's controller tables, `[velocity]`, `[lqr]`, `[position]`,
+//! `[parking]` and `[cascade]`: one parser per controller. Each table has its settings
 //! (the targets and limits named here) and any of its controller's gains,
 //! named by the controller's gain table (`crate::controller`); any other key
 //! is refused, naming the accepted ones.
@@ -14,10 +14,11 @@ use wip_dynamics::{state, Params, State};
 use super::super::builtin::position_gains;
 use super::super::{DEFAULT_SIGMA, LQR_PITCH_LIMIT, MAX_SPEED, RHO_MAX_FACTOR};
 use crate::controller::{
-    ControllerKind, ControllerSpec, Gain, LQR_WEIGHTS, PARKING_GAINS, POSITION_GAINS,
-    VELOCITY_GAINS,
+    ControllerKind, ControllerSpec, Gain, CASCADE_GAINS, LQR_WEIGHTS, PARKING_GAINS,
+    POSITION_GAINS, VELOCITY_GAINS,
 };
 use crate::input::{check_range, InputError};
+use wip_control::cascade::CascadeGains;
 
 /// A controller's table as read: its keys and values, taken one by one.
 pub(super) struct ControllerTable {
@@ -36,6 +37,7 @@ impl ControllerTable {
             ControllerKind::Lqr => (&["speed", "heading", "pitch_limit"], "speed, heading"),
             ControllerKind::Position => (&["alpha_max", "sigma", "rho_max"], "alpha_max"),
             ControllerKind::Parking => (&["alpha_max"], "alpha_max"),
+            ControllerKind::Cascade => (&["speed", "heading", "pitch_limit"], "speed, heading"),
         };
         ControllerTable {
             kind,
@@ -114,7 +116,42 @@ pub(super) fn controller(
         ControllerKind::Lqr => lqr(table, params, rate),
         ControllerKind::Position => position(table, params, initial),
         ControllerKind::Parking => parking(table, *params),
+        ControllerKind::Cascade => cascade(table, params),
     }
+}
+
+fn cascade(mut table: ControllerTable, params: &Params) -> Result<ControllerSpec, InputError> {
+    let speed = table.required("speed")?;
+    let heading = table.required("heading")?;
+    let pitch_limit = table.number("pitch_limit")?.unwrap_or(LQR_PITCH_LIMIT);
+    let pitch_limit = check_pitch_limit("cascade.pitch_limit", pitch_limit)?;
+    // The gains the file sets, kept when the robot changes; the others are
+    // the robot's own (`CascadeGains::for_model`).
+    let set_by_user = CASCADE_GAINS
+        .iter()
+        .enumerate()
+        .filter(|(_, gain)| table.values.contains_key(gain.key))
+        .fold(0u32, |mask, (k, _)| mask | (1 << k));
+    let mut gains = CascadeGains::for_model(params, pitch_limit);
+    table.gains(CASCADE_GAINS, &mut gains)?;
+    gains.validate().map_err(|e| control_error("cascade", &e))?;
+    let speed = check_range(
+        "cascade.speed",
+        speed,
+        speed.abs() <= MAX_SPEED,
+        "in [-100, 100] m/s",
+    )?;
+    let heading = check_range(
+        "cascade.heading",
+        heading,
+        heading.abs() <= 1e3,
+        "in [-1e3, 1e3] rad",
+    )?;
+    Ok(ControllerSpec::Cascade {
+        gains,
+        set_by_user,
+        target: VelocityTarget { speed, heading },
+    })
 }
 
 fn velocity(mut table: ControllerTable, initial: &State) -> Result<ControllerSpec, InputError> {

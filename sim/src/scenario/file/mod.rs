@@ -59,6 +59,7 @@ struct ScenarioFile {
     lqr: Option<toml::Table>,
     position: Option<toml::Table>,
     parking: Option<toml::Table>,
+    cascade: Option<toml::Table>,
     integrator: Option<IntegratorFile>,
     safety: Option<SafetyFile>,
     imperfections: Option<ImperfectionsFile>,
@@ -387,6 +388,7 @@ fn controller_table(file: &mut ScenarioFile) -> Result<ControllerTable, InputErr
         (ControllerKind::Lqr, file.lqr.take()),
         (ControllerKind::Position, file.position.take()),
         (ControllerKind::Parking, file.parking.take()),
+        (ControllerKind::Cascade, file.cascade.take()),
     ];
     for (kind, table) in &tables {
         if table.is_some() && *kind != chosen {
@@ -406,6 +408,9 @@ fn controller_table(file: &mut ScenarioFile) -> Result<ControllerTable, InputErr
             "controller = \"position\" needs a [position] table (alpha_max)"
         }
         ControllerKind::Parking => "controller = \"parking\" needs a [parking] table (alpha_max)",
+        ControllerKind::Cascade => {
+            "controller = \"cascade\" needs a [cascade] table (speed, heading)"
+        }
     };
     let values = tables
         .iter_mut()
