@@ -75,7 +75,7 @@ impl<T: Real> CascadeGains<T> {
     pub fn for_model(p: &wip_dynamics::Params, pitch_limit: f64) -> CascadeGains<T> {
         let stiffness = p.m_b * p.g * p.c_z;
         let inertia = p.i_yy + p.m_b * p.c_z * p.c_z;
-        let angle_rate = 2.0 * (p.g / p.c_z).sqrt();
+        let angle_rate = 2.0 * libm::sqrt(p.g / p.c_z);
         let speed_rate = angle_rate / 10.0;
         let yaw_inertia =
             p.i_zz + 2.0 * (p.i_wd + p.m_w * p.b * p.b) + 2.0 * p.i_wa * p.b * p.b / (p.r * p.r);
