@@ -441,3 +441,30 @@ fn fig7_with_the_centre_of_mass_a_centimetre_off_parks_only_with_the_balance_poi
         "estimate {offset} rad against a balance at {balance} rad"
     );
 }
+
+#[test]
+fn the_cascades_twins_of_fig3_collapse_to_one_run_on_a_robot_with_its_own_gains() {
+    use wip_sim::controller::{ControllerKind, ControllerSpec};
+    use wip_sim::scenario::{cascade_twin, fig3};
+    let mut scenario = fig3();
+    let twins: Vec<Run> = scenario.runs.iter().filter_map(cascade_twin).collect();
+    scenario.runs.extend(twins);
+    let robot = balboa();
+    scenario.set_robot(&robot, false).unwrap();
+    let cascades: Vec<&Run> = scenario
+        .runs
+        .iter()
+        .filter(|r| r.controller.kind() == ControllerKind::Cascade)
+        .collect();
+    let names: Vec<&str> = cascades.iter().map(|r| r.name.as_str()).collect();
+    assert_eq!(names, ["fig3-cz"], "{names:?}");
+    // Its gains are the robot's own, not Table I's.
+    let ControllerSpec::Cascade { gains, .. } = cascades[0].controller else {
+        unreachable!()
+    };
+    let own = wip_control::cascade::CascadeGains::<f64>::for_model(
+        &robot.params.paper(),
+        gains.pitch_limit,
+    );
+    assert_eq!(gains, own);
+}

@@ -416,6 +416,33 @@ impl Scenario {
                 // Chosen again for the robot below: it follows the parameters.
                 gb.k_sigma = ga.k_sigma;
             }
+            if let (
+                ControllerSpec::Cascade {
+                    gains: ga,
+                    set_by_user: sa,
+                    ..
+                },
+                ControllerSpec::Cascade {
+                    gains: gb,
+                    set_by_user: sb,
+                    ..
+                },
+            ) = (&a.controller, &mut b.controller)
+            {
+                // The gains the user did not set follow the parameters (and
+                // are chosen again for the robot below); those set must agree.
+                let mut user_a = *ga;
+                let mut user_b = *gb;
+                let agree = sa == sb
+                    && crate::controller::CASCADE_GAINS
+                        .iter()
+                        .enumerate()
+                        .filter(|(k, _)| sa & (1 << k) != 0)
+                        .all(|(_, gain)| *(gain.field)(&mut user_a) == *(gain.field)(&mut user_b));
+                if agree {
+                    *gb = *ga;
+                }
+            }
             *a == b
         };
         let mut kept: Vec<Run> = Vec::new();
