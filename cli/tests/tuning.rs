@@ -314,6 +314,10 @@ fn the_committed_tuned_gains_files_are_accepted_by_simulate() {
         ("parking-fig7-realistic.toml", "position"),
         ("velocity-fig3-realistic.toml", "fig3"),
         ("position-fig7-realistic.toml", "fig7"),
+        (
+            "cascade-fig3-realistic.toml",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/cascade.toml"),
+        ),
     ] {
         let path = dir.join(name);
         let (code, stderr, out) = run(&["simulate", scenario, "--gains", path.to_str().unwrap()]);
