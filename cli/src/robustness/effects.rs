@@ -651,7 +651,10 @@ fn draw_effects(
         message: format!("cannot draw `{}`: {e}", path.display()),
     };
     let height = 60 + 380 * header.setups.len().max(1) as u32;
-    let root = BitMapBackend::new(path, (1800, height)).into_drawing_area();
+    // Wide enough that the effects' names ("balance point + estimate") do
+    // not overlap: about 180 pixels each.
+    let width = (180 * list.len() as u32 + 160).max(1800);
+    let root = BitMapBackend::new(path, (width, height)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
     let title = format!(
         "One effect at a time: {} ({} trials per cell, success rate with its Wilson 95 % interval)",
