@@ -28,8 +28,9 @@
 //! that the speed's noise enters β̂ once (k σ_v/F_α), not once per sample.
 //! The controller is given the measurement with its pitch corrected by β̂.
 //!
-//! Generic over [`Real`] and the model; no allocation; two evaluations of
-//! f₂ and six of g₁ per update.
+//! Generic over [`Real`] and the model; no allocation; per update four
+//! evaluations of f₂ and twelve of g₁ (F at the corrected pitch, at ± a
+//! step for F_α, and again at the updated correction for the next sample).
 
 use wip_dynamics::{state, Dynamics, InvalidValue, Real, State};
 

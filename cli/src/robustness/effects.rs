@@ -87,6 +87,22 @@ fn torque_name(torque: f64) -> String {
     format!("{} N m", crate::output::significant(torque, 3))
 }
 
+/// An effect of one set of imperfections alone: no safety layer, no
+/// compensation, no spread of the initial state, at level 0.
+fn alone(name: &str, description: String, imperfections: Imperfections) -> Effect {
+    Effect {
+        name: name.to_string(),
+        description,
+        overlay: Overlay {
+            safety: None,
+            imperfections: Some(imperfections),
+            compensation: None,
+            initial_spread: [0.0; 7],
+        },
+        level: 0.0,
+    }
+}
+
 /// The effects, in the table's order, from the realistic overlay, for
 /// Table I's robot (`effects_scaled(1.0)`).
 pub fn effects() -> Result<Vec<Effect>, StudyError> {
@@ -119,17 +135,6 @@ pub fn effects_scaled(scale: f64) -> Result<Vec<Effect>, StudyError> {
         safety: Some(safety),
         imperfections: Some(all),
         ..realistic
-    };
-    let alone = |name: &str, description: String, imperfections: Imperfections| Effect {
-        name: name.to_string(),
-        description,
-        overlay: Overlay {
-            safety: None,
-            imperfections: Some(imperfections),
-            compensation: None,
-            initial_spread: [0.0; 7],
-        },
-        level: 0.0,
     };
     let mut list = vec![Effect {
         name: "ideal".into(),
@@ -287,17 +292,6 @@ pub fn builder_effects(
         overrun_rate: 0.01,
     };
     let offset = c_z * tilt.tan();
-    let alone = |name: &str, description: String, imperfections: Imperfections| Effect {
-        name: name.to_string(),
-        description,
-        overlay: Overlay {
-            safety: None,
-            imperfections: Some(imperfections),
-            compensation: None,
-            initial_spread: [0.0; 7],
-        },
-        level: 0.0,
-    };
     let mut list = vec![alone(
         "dead zone",
         format!("the driver's dead zone: {dead_zone_name}"),
