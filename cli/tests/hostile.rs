@@ -1232,6 +1232,18 @@ fn builder_cases() -> Vec<Case> {
         ),
         ("compensation", "dead_zone", "1.0", vec!["dead_zone"]),
         ("compensation", "trim", "true", vec!["trim"]),
+        (
+            "imperfections.backlash",
+            "play",
+            "0.5",
+            vec!["backlash.play", "0.2"],
+        ),
+        (
+            "imperfections.backlash",
+            "play",
+            "0.03",
+            vec!["imperfections.backlash.play", "geared robot"],
+        ),
     ];
     for (table, key, value, needles) in table_i {
         let needles: Vec<&str> = needles.to_vec();
@@ -1259,6 +1271,34 @@ fn builder_cases() -> Vec<Case> {
         let lines = with(lines, "imperfections.battery", "capacity", capacity);
         with(lines, "imperfections.battery", "internal_resistance", "0.2")
     };
+    // The gears' play: its contact and damping out of range.
+    let backlash = |key: &'static str, value: &'static str| {
+        with(
+            with(velocity(), "imperfections.backlash", "play", "0.03"),
+            "imperfections.backlash",
+            key,
+            value,
+        )
+    };
+    cases.push(simulate_file(
+        "a gear's contact above 2 kHz",
+        &backlash("contact_frequency", "5000.0"),
+        refused(&["backlash.contact_frequency", "2000"]),
+    ));
+    cases.push(simulate_file(
+        "a gear's damping ratio above 1",
+        &backlash("damping_ratio", "1.5"),
+        refused(&["backlash.damping_ratio", "[0, 1]"]),
+    ));
+    cases.push(simulate_file(
+        "a gear's play without its angle",
+        &without(
+            backlash("damping_ratio", "0.1"),
+            "imperfections.backlash",
+            "play",
+        ),
+        refused(&["play"]),
+    ));
     cases.push(simulate_file(
         "a battery on a torque drive",
         &battery("8.4", "6.6", "2.0"),

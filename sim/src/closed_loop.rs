@@ -17,7 +17,7 @@ use wip_dynamics::{state, State, Torques};
 use crate::integrate::{rk4, IntegrateError};
 use nalgebra::SVector;
 
-use crate::plant::{DriverOutput, Imperfections, LoopTiming, Plant, PowerState};
+use crate::plant::{DriverOutput, Gear, GearState, Imperfections, LoopTiming, Plant, PowerState};
 use crate::sensor_log::LogRow;
 use crate::sensors::{build_estimator, EstimatorKind, SensorSuite};
 use crate::simulate::{
@@ -69,6 +69,7 @@ impl Simulation {
             }
         };
         let mut state = initial;
+        let mut rotors = plant.initial_gear(&initial);
         let mut power = plant.initial_power();
         // What the driver holds: nothing until the first command.
         let mut held = DriverOutput {
@@ -104,7 +105,14 @@ impl Simulation {
             let lateness = timing.lateness();
             if lateness > 0.0 {
                 state = self.hold(
-                    &plant, &state, &held, &mut power, nominal, lateness, &mut steps,
+                    &plant,
+                    &state,
+                    &mut rotors,
+                    &held,
+                    &mut power,
+                    nominal,
+                    lateness,
+                    &mut steps,
                 )?;
             }
             let time = nominal + lateness;
@@ -119,6 +127,7 @@ impl Simulation {
                     elapsed,
                 },
                 &state,
+                rotors.as_ref(),
                 &plant,
                 &applied,
                 period,
@@ -129,9 +138,14 @@ impl Simulation {
                     if index > 0 {
                         suite.advance(&state, elapsed);
                     }
-                    let acting =
-                        plant.motor_torques(&state, &applied) + plant.friction_torques(&state);
-                    Some(suite.read(time, &state, &acting))
+                    Some(read_sensors(
+                        suite,
+                        &plant,
+                        time,
+                        &state,
+                        rotors.as_ref(),
+                        &applied,
+                    ))
                 }
                 None if self.log_sensors => observer.latest_reading(),
                 None => None,
@@ -179,14 +193,14 @@ impl Simulation {
                 }
                 None => (Torques::zeros(), 0.0, false),
             };
-            let mut output = plant.drive(&command, &state, &power);
+            let mut output = plant.drive(&command, &state, rotors.as_ref(), &power);
             // An overrun: the command missed its deadline; the old one holds.
             if timing.overrun() {
                 overruns += 1;
                 output = held;
             }
             power.measured_supply = output.supply;
-            let torques = plant.motor_torques(&state, &output.input);
+            let torques = plant.wheel_torques(&state, rotors.as_ref(), &output.input);
             keep(
                 Sample {
                     time,
@@ -206,11 +220,19 @@ impl Simulation {
             let next = nominal + period;
             if delay_time > 0.0 {
                 state = self.hold(
-                    &plant, &state, &held, &mut power, time, delay_time, &mut steps,
+                    &plant,
+                    &state,
+                    &mut rotors,
+                    &held,
+                    &mut power,
+                    time,
+                    delay_time,
+                    &mut steps,
                 )?;
                 state = self.hold(
                     &plant,
                     &state,
+                    &mut rotors,
                     &output,
                     &mut power,
                     time + delay_time,
@@ -221,6 +243,7 @@ impl Simulation {
                 state = self.hold(
                     &plant,
                     &state,
+                    &mut rotors,
                     &output,
                     &mut power,
                     time,
@@ -277,12 +300,18 @@ impl Simulation {
         &self,
         plant: &Plant,
         state: &State,
+        rotors: &mut Option<GearState>,
         output: &DriverOutput,
         power: &mut PowerState,
         time: f64,
         duration: f64,
         steps: &mut u64,
     ) -> Result<State, SimulationError> {
+        if let (Some(gear), Some(inside)) = (plant.gear, rotors.as_mut()) {
+            return self.hold_geared(
+                plant, &gear, state, inside, output, power, time, duration, steps,
+            );
+        }
         if plant.battery.is_none() {
             return self.hold_torques(plant, state, &output.input, time, duration, steps);
         }
@@ -293,7 +322,7 @@ impl Simulation {
             let rate = plant_copy.derivative(&body, &held.input);
             let mut out = SVector::<f64, 8>::zeros();
             out.fixed_rows_mut::<7>(0).copy_from(&rate);
-            out[7] = plant_copy.battery_current(&body, &held);
+            out[7] = plant_copy.battery_current(&body, None, &held);
             out
         };
         let mut start = SVector::<f64, 8>::zeros();
@@ -307,6 +336,80 @@ impl Simulation {
             }
             // The plant's own integration names what diverged.
             Err(_) => self.hold_torques(plant, state, &output.input, time, duration, steps),
+        }
+    }
+
+    /// [`Simulation::hold`] for a plant with its gears' play: the robot, its
+    /// rotors (lead and rate per wheel) and the charge drawn, integrated
+    /// together. A fixed-step integrator takes at least
+    /// [`STEPS_PER_CONTACT_PERIOD`] steps per period of the teeth's contact.
+    #[allow(clippy::too_many_arguments)]
+    fn hold_geared(
+        &self,
+        plant: &Plant,
+        gear: &Gear,
+        state: &State,
+        rotors: &mut GearState,
+        output: &DriverOutput,
+        power: &mut PowerState,
+        time: f64,
+        duration: f64,
+        steps: &mut u64,
+    ) -> Result<State, SimulationError> {
+        let (plant_copy, gear_copy, held) = (*plant, *gear, *output);
+        let mut rhs = move |_: f64, x: &SVector<f64, 12>| {
+            let body: State = x.fixed_rows::<7>(0).into_owned();
+            let inside = GearState {
+                lead: [x[7], x[8]],
+                rotor_rate: [x[9], x[10]],
+            };
+            let rates = plant_copy.geared_rates(&gear_copy, &body, &inside, &held.input);
+            let mut out = SVector::<f64, 12>::zeros();
+            out.fixed_rows_mut::<7>(0).copy_from(&rates.state);
+            out[7] = rates.lead[0];
+            out[8] = rates.lead[1];
+            out[9] = rates.rotor_rate[0];
+            out[10] = rates.rotor_rate[1];
+            out[11] = plant_copy.battery_current(&body, Some(&inside), &held);
+            out
+        };
+        let mut start = SVector::<f64, 12>::zeros();
+        start.fixed_rows_mut::<7>(0).copy_from(state);
+        start[7] = rotors.lead[0];
+        start[8] = rotors.lead[1];
+        start[9] = rotors.rotor_rate[0];
+        start[10] = rotors.rotor_rate[1];
+        start[11] = power.drawn;
+        let contact_step = 1.0 / (STEPS_PER_CONTACT_PERIOD * gear.contact_frequency());
+        let result = match self.integrator {
+            Integrator::Rk4 { step } => {
+                let step = step.min(contact_step);
+                let count = (duration / step).ceil().max(1.0);
+                *steps += count as u64;
+                rk4(&mut rhs, time, start, time + duration, duration / count)
+            }
+            Integrator::DormandPrince(_) => self.integrate(&mut rhs, time, start, duration, steps),
+        };
+        match result {
+            Ok(x) => {
+                *rotors = GearState {
+                    lead: [x[7], x[8]],
+                    rotor_rate: [x[9], x[10]],
+                };
+                power.drawn = x[11];
+                Ok(x.fixed_rows::<7>(0).into_owned())
+            }
+            Err(IntegrateError::Diverged { time, state: last }) => Err(SimulationError::Diverged {
+                time,
+                state: last.fixed_rows::<7>(0).into_owned(),
+                reason: "the robot with its gears' play stopped being finite".to_string(),
+            }),
+            Err(IntegrateError::InvalidSetting(setting)) => Err(invalid_in("", setting)),
+            Err(IntegrateError::StepTooSmall { time, step }) => Err(SimulationError::Diverged {
+                time,
+                state: *state,
+                reason: format!("the adaptive step fell to {step:e} s"),
+            }),
         }
     }
 
@@ -548,6 +651,7 @@ impl Observer {
         controller: &mut SafetyLayer<C>,
         instant: Instant,
         state: &State,
+        rotors: Option<&GearState>,
         plant: &Plant,
         applied: &Torques,
         period: f64,
@@ -587,10 +691,7 @@ impl Observer {
                 if index > 0 {
                     suite.advance(state, instant.elapsed);
                 }
-                // The torques acting between body and wheels now: the motors'
-                // (held from the last sample) and the axle friction's.
-                let acting = plant.motor_torques(state, applied) + plant.friction_torques(state);
-                let reading = suite.read(instant.time, state, &acting);
+                let reading = read_sensors(suite, plant, instant.time, state, rotors, applied);
                 *latest = Some(reading);
                 pending.push_back((reading, *command));
                 if pending.len() <= *delay {
@@ -617,6 +718,33 @@ impl Observer {
                 *command = output.torques;
                 Some((output, view))
             }
+        }
+    }
+}
+
+/// The fewest fixed steps per period of the gears' contact oscillation.
+pub const STEPS_PER_CONTACT_PERIOD: f64 = 20.0;
+
+/// The sensors' reading at `time` of the plant in `state` while the driver
+/// holds `applied`: under the torques acting between body and wheels (the
+/// motors', held from the last sample, and the axle friction's), or with
+/// the gears' play at the accelerations of the robot with its rotors.
+fn read_sensors(
+    suite: &mut SensorSuite,
+    plant: &Plant,
+    time: f64,
+    state: &State,
+    rotors: Option<&GearState>,
+    applied: &Torques,
+) -> SensorReading {
+    match (&plant.gear, rotors) {
+        (Some(gear), Some(inside)) => {
+            let rates = plant.geared_rates(gear, state, inside, applied);
+            suite.read_accelerated(time, state, &rates.accelerations)
+        }
+        _ => {
+            let acting = plant.motor_torques(state, applied) + plant.friction_torques(state);
+            suite.read(time, state, &acting)
         }
     }
 }

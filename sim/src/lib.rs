@@ -9,6 +9,7 @@
 //! - [`controller`]: which controller a run uses, and one gain table per
 //!   controller that every file naming gains reads.
 //! - [`claim`]: what a run claims, and its default bands.
+//! - [`backlash`]: the gears' play, the rotors as states of their own.
 //! - [`plant`]: the robot as simulated: motor limit, noise, delays, friction,
 //!   mismatch, drive.
 //! - [`robot`]: a robot file, and the physical checks of a robot.
@@ -35,6 +36,7 @@
 // Range checks are written `!(x < limit)` on purpose: they reject NaN too.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod backlash;
 pub mod claim;
 pub mod closed_loop;
 pub mod configuration;

@@ -355,6 +355,9 @@ pub struct ImperfectionSettings {
     /// The IMU's roll, pitch and yaw on the body, rad (when rotated).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub imu_rotation_rad: Option<[f64; 3]>,
+    /// The gears' backlash, every field (when on).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub backlash: Option<String>,
 }
 
 fn is_zero(value: &u64) -> bool {
@@ -395,6 +398,7 @@ impl ImperfectionSettings {
             battery: i.battery.map(|b| format!("{b:?}")),
             loop_timing: (!i.timing.is_off()).then_some([i.timing.jitter, i.timing.overrun_rate]),
             imu_rotation_rad: (i.imu_rotation != [0.0; 3]).then_some(i.imu_rotation),
+            backlash: i.backlash.map(|b| format!("{b:?}")),
         }
     }
 }

@@ -45,6 +45,7 @@ use wip_control::motor_map::{DeadZone, MotorMap};
 use wip_dynamics::general::Params as GeneralParams;
 use wip_dynamics::{AnyModel, Dynamics, Motor, ParamError, Params, State, Torques};
 
+pub use crate::backlash::{Backlash, Gear, GearState, GearedRates};
 pub use crate::power::{Battery, Compensation, DeadZoneSetting};
 
 /// How the robot's motors are commanded.
@@ -138,6 +139,8 @@ pub struct Imperfections {
     /// [−π, π]; the sensor's axes are B's rotated by R_z(yaw) R_y(pitch)
     /// R_x(roll), and it reads Rᵀ of what it would read aligned.
     pub imu_rotation: [f64; 3],
+    /// The gears' backlash (a geared robot with its rotors' inertia only).
+    pub backlash: Option<Backlash>,
 }
 
 /// The control loop's timing on a microcontroller: each sample is taken
@@ -183,6 +186,7 @@ impl Default for Imperfections {
             battery: None,
             timing: LoopTiming::default(),
             imu_rotation: [0.0; 3],
+            backlash: None,
         }
     }
 }
@@ -247,6 +251,8 @@ pub struct Plant {
     pub battery: Option<Battery>,
     /// What its firmware does about the dead zone and the supply.
     pub compensation: Compensation,
+    /// Its gears with their play: the rotors are states of their own.
+    pub gear: Option<Gear>,
 }
 
 /// The power path between two samples: the charge drawn so far and the
@@ -290,7 +296,65 @@ impl Plant {
             dead_zone: None,
             battery: None,
             compensation: Compensation::default(),
+            gear: None,
         })
+    }
+
+    /// The plant with its gears' play (`None`: rigid gears).
+    #[must_use]
+    pub fn with_gear(mut self, gear: Option<Gear>) -> Plant {
+        self.gear = gear;
+        self
+    }
+
+    /// The rotors' state at the start: centred in their gaps, turning with
+    /// their wheels (`None` with rigid gears).
+    #[must_use]
+    pub fn initial_gear(&self, state: &State) -> Option<GearState> {
+        self.gear.as_ref().map(|gear| gear.centred(state))
+    }
+
+    /// The torque each motor applies to its rotor, N m, while the driver
+    /// holds `input`: k_t (V − k_e ω)/R_m (voltage drive), or the commanded
+    /// wheel torque over N (torque drive).
+    #[must_use]
+    pub fn rotor_torques(&self, gear: &Gear, rotors: &GearState, input: &Torques) -> [f64; 2] {
+        match self.drive {
+            Drive::Torque => [input[0] / gear.ratio, input[1] / gear.ratio],
+            Drive::Voltage(motor) => [0, 1].map(|j| {
+                motor.torque_constant * (input[j] - motor.back_emf_constant * rotors.rotor_rate[j])
+                    / motor.resistance
+            }),
+        }
+    }
+
+    /// The rates of the robot and its rotors with its gears' play, the
+    /// driver holding `input`, with friction.
+    #[must_use]
+    pub fn geared_rates(
+        &self,
+        gear: &Gear,
+        state: &State,
+        rotors: &GearState,
+        input: &Torques,
+    ) -> GearedRates {
+        let rotor_torques = self.rotor_torques(gear, rotors, input);
+        gear.rates(state, rotors, &rotor_torques, &self.friction_torques(state))
+    }
+
+    /// The torques acting at the wheels from the motors while the driver
+    /// holds `input`, N m: through the gears' play when they have one.
+    #[must_use]
+    pub fn wheel_torques(
+        &self,
+        state: &State,
+        rotors: Option<&GearState>,
+        input: &Torques,
+    ) -> Torques {
+        match (&self.gear, rotors) {
+            (Some(gear), Some(rotors)) => gear.wheel_torques(state, rotors),
+            _ => self.motor_torques(state, input),
+        }
     }
 
     /// The plant with its power path: the driver's dead zone, the battery and
@@ -330,9 +394,13 @@ impl Plant {
         }
     }
 
-    /// Each motor's back-EMF at `state`, V: N k_e ω.
+    /// Each motor's back-EMF at `state`, V: k_e times its rotor's rate
+    /// (N (φ̇ − α̇) with rigid gears, the rotor's own inside the play).
     #[must_use]
-    pub fn back_emfs(&self, motor: &Motor, state: &State) -> [f64; 2] {
+    pub fn back_emfs(&self, motor: &Motor, state: &State, rotors: Option<&GearState>) -> [f64; 2] {
+        if let Some(rotors) = rotors.filter(|_| self.gear.is_some()) {
+            return rotors.rotor_rate.map(|rate| motor.back_emf_constant * rate);
+        }
         let gear = self.params.gear_ratio;
         let rates = self.model.axle_rates(state);
         [
@@ -344,11 +412,16 @@ impl Plant {
     /// The current the driver draws from the battery at `state` while it
     /// holds `output`, A: Σ δ_j (V_j − e_j)/R_m (0 for a torque drive).
     #[must_use]
-    pub fn battery_current(&self, state: &State, output: &DriverOutput) -> f64 {
+    pub fn battery_current(
+        &self,
+        state: &State,
+        rotors: Option<&GearState>,
+        output: &DriverOutput,
+    ) -> f64 {
         match self.drive {
             Drive::Torque => 0.0,
             Drive::Voltage(motor) => {
-                let emfs = self.back_emfs(&motor, state);
+                let emfs = self.back_emfs(&motor, state, rotors);
                 (0..2)
                     .map(|j| output.duties[j] * (output.input[j] - emfs[j]) / motor.resistance)
                     .sum()
@@ -363,7 +436,13 @@ impl Plant {
     /// and the battery's terminal voltage at the sample's currents. With an
     /// ideal power path, [`Plant::drive_input`].
     #[must_use]
-    pub fn drive(&self, command: &Torques, state: &State, power: &PowerState) -> DriverOutput {
+    pub fn drive(
+        &self,
+        command: &Torques,
+        state: &State,
+        rotors: Option<&GearState>,
+        power: &PowerState,
+    ) -> DriverOutput {
         let compensated = self.dead_zone.filter(|_| self.compensation.dead_zone);
         match self.drive {
             Drive::Voltage(motor) if !self.ideal_power() => {
@@ -395,7 +474,7 @@ impl Plant {
                         .terminal_voltage(
                             battery.open_circuit_voltage(power.drawn),
                             &duties,
-                            &self.back_emfs(&motor, state),
+                            &self.back_emfs(&motor, state, rotors),
                             motor.resistance,
                         )
                         .max(0.0),

@@ -308,8 +308,52 @@ impl SensorSuite {
         }
     }
 
+    /// [`SensorSuite::read`] with the reduced accelerations ν̇ = [α̈, v̇, θ̈]
+    /// given (a plant whose accelerations are not those of the model under
+    /// wheel torques: the gears' play, whose rotors' reaction acts on the
+    /// body).
+    pub fn read_accelerated(
+        &mut self,
+        time: f64,
+        x: &State,
+        accelerations: &nalgebra::Vector3<f64>,
+    ) -> SensorReading {
+        let imu_reading = if time + 1e-12 >= self.next_imu_time {
+            self.next_imu_time += self.imu_period;
+            let params = self.plant.general_params();
+            let (sin_alpha, cos_alpha) = x[state::PITCH].sin_cos();
+            let terms = wip_dynamics::general::kernels::imu_terms(
+                &params,
+                sin_alpha,
+                cos_alpha,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+                accelerations[0],
+                accelerations[1],
+                accelerations[2],
+                self.config.mount.x,
+                self.config.mount.z,
+            );
+            Some(self.corrupt(ImuReading::from_terms(&terms)))
+        } else {
+            None
+        };
+        SensorReading {
+            imu: imu_reading,
+            encoder_counts: self.quantize(x),
+        }
+    }
+
     fn imu(&mut self, x: &State, acting: &Torques) -> ImuReading {
-        let mut exact = self.plant.imu(&self.config.mount, x, acting);
+        let exact = self.plant.imu(&self.config.mount, x, acting);
+        self.corrupt(exact)
+    }
+
+    /// The exact reading as the sensor reports it: in its own axes, with its
+    /// bias, its drift, its noise and its full scale.
+    fn corrupt(&mut self, exact: ImuReading) -> ImuReading {
+        let mut exact = exact;
         if let Some(rotation) = &self.rotation {
             // The same vectors in the sensor's axes.
             exact.angular_velocity = rotation.transpose() * exact.angular_velocity;

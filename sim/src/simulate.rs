@@ -291,14 +291,18 @@ impl Simulation {
             .dead_zone
             .resolve(&self.drive, i.motor_torque_limit)
             .map_err(|e| invalid_in("imperfections.dead_zone", e))?;
-        Ok(Plant::new(
-            i.plant_params(&self.params),
-            i.motor_torque_limit,
-            i.friction,
-            self.drive,
+        let params = i.plant_params(&self.params);
+        let gear = i
+            .backlash
+            .map(|backlash| backlash.gear(&params))
+            .transpose()
+            .map_err(|e| invalid_in("imperfections.backlash", e))?;
+        Ok(
+            Plant::new(params, i.motor_torque_limit, i.friction, self.drive)
+                .map_err(|e| invalid_in("plant", e))?
+                .with_power(dead_zone, i.battery, self.compensation)
+                .with_gear(gear),
         )
-        .map_err(|e| invalid_in("plant", e))?
-        .with_power(dead_zone, i.battery, self.compensation))
     }
 
     /// The parameters the controllers and estimators are designed with.

@@ -138,7 +138,7 @@ fn a_sagging_battery_lowers_the_voltage_delivered_and_supply_compensation_restor
         drawn: 0.0,
         measured_supply: measured,
     };
-    let plain = plant.drive(&command, &state, &power);
+    let plain = plant.drive(&command, &state, None, &power);
     // At rest the windings carry (δ V)/R_m; the terminal voltage sags.
     assert!(plain.supply < measured);
     let ratio = plain.input[0] / wanted[0];
@@ -159,7 +159,7 @@ fn a_sagging_battery_lowers_the_voltage_delivered_and_supply_compensation_restor
         drawn: 0.0,
         measured_supply: plain.supply,
     };
-    let output = compensated.drive(&command, &state, &power);
+    let output = compensated.drive(&command, &state, None, &power);
     // Against the supply measured a sample earlier, the voltage the motors
     // get is the wanted one but for the further sag its own larger duty
     // causes: within 0.1 %, where the plain map lost the battery's sag.
@@ -195,7 +195,7 @@ fn a_dead_zone_swallows_small_commands_and_the_firmwares_inverse_delivers_them()
         let power = plant.initial_power();
         for command in [0.001, 0.005, -0.01, 0.03] {
             let command = Torques::new(command, -command);
-            let output = plant.drive(&command, &state, &power);
+            let output = plant.drive(&command, &state, None, &power);
             // What the motors deliver, through the emitted motor model.
             let delivered = plant.motor_torques(&state, &output.input);
             let wanted = ideal.motor_torques(&state, &ideal.drive_input(&command, &state));
@@ -218,14 +218,14 @@ fn a_dead_zone_swallows_small_commands_and_the_firmwares_inverse_delivers_them()
     torque.imperfections.dead_zone = DeadZoneSetting::Torque(0.02);
     let plant = torque.plant().unwrap();
     let power = plant.initial_power();
-    let small = plant.drive(&Torques::new(0.019, -0.01), &state, &power);
+    let small = plant.drive(&Torques::new(0.019, -0.01), &state, None, &power);
     assert_eq!(small.input, Torques::zeros());
-    let big = plant.drive(&Torques::new(0.1, -0.06), &state, &power);
+    let big = plant.drive(&Torques::new(0.1, -0.06), &state, None, &power);
     assert!((big.input[0] - 0.1).abs() < 1e-15);
     assert!((big.input[1] + (0.06 - 0.02) * 0.1 / 0.08).abs() < 1e-15);
     torque.compensation.dead_zone = true;
     let plant = torque.plant().unwrap();
-    let restored = plant.drive(&Torques::new(0.019, -0.06), &state, &power);
+    let restored = plant.drive(&Torques::new(0.019, -0.06), &state, None, &power);
     assert!((restored.input - Torques::new(0.019, -0.06)).norm() < 1e-15);
 }
 

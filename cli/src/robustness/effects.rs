@@ -254,14 +254,18 @@ pub fn effects_scaled(scale: f64) -> Result<Vec<Effect>, StudyError> {
 /// - the loop's timing: each sample up to a quarter period late, 1 % of the
 ///   commands lost;
 /// - the IMU pitched 2° on the body;
-/// - the balance point: c_x = c_z tan 2°, which the design takes as 0.
+/// - the balance point: c_x = c_z tan 2°, which the design takes as 0;
+/// - the gears' backlash (a geared robot with its rotors' inertia, `geared`):
+///   2° of play at the wheel, the teeth's contact at 50 Hz, damping ratio
+///   0.1 (a small plastic gear train's; a direct drive has no gear).
 pub fn builder_effects(
     drive: &wip_sim::plant::Drive,
     scale: f64,
     sample_period: f64,
     c_z: f64,
+    geared: bool,
 ) -> Result<Vec<Effect>, StudyError> {
-    use wip_sim::plant::{Battery, Compensation, DeadZoneSetting, LoopTiming};
+    use wip_sim::plant::{Backlash, Battery, Compensation, DeadZoneSetting, LoopTiming};
     let realistic = effects_scaled(scale)?
         .into_iter()
         .find(|e| e.name == "realistic")
@@ -353,6 +357,21 @@ pub fn builder_effects(
             ..Imperfections::default()
         },
     ));
+    let backlash = geared.then_some(Backlash {
+        play: 2f64.to_radians(),
+        contact_frequency: wip_sim::backlash::DEFAULT_CONTACT_FREQUENCY,
+        damping_ratio: wip_sim::backlash::DEFAULT_DAMPING_RATIO,
+    });
+    if let Some(backlash) = backlash {
+        list.push(alone(
+            "backlash",
+            "2° of play in each wheel's gear, the teeth's contact at 50 Hz".to_string(),
+            Imperfections {
+                backlash: Some(backlash),
+                ..Imperfections::default()
+            },
+        ));
+    }
     // Each compensation against the imperfection it answers.
     let answered =
         |name: &str, description: &str, of: &Effect, compensation: Compensation| Effect {
@@ -405,6 +424,7 @@ pub fn builder_effects(
         timing,
         imu_rotation: [0.0, tilt, 0.0],
         center_of_mass_offset: offset,
+        backlash,
         ..all
     };
     list.push(Effect {
@@ -702,7 +722,8 @@ mod tests {
             "cli/scenarios/builder-realistic.toml",
         )
         .unwrap();
-        let list = builder_effects(&wip_sim::plant::Drive::Torque, 1.0, 0.001, 0.25).unwrap();
+        let list =
+            builder_effects(&wip_sim::plant::Drive::Torque, 1.0, 0.001, 0.25, false).unwrap();
         let builder = list.iter().find(|e| e.name == "builder").unwrap();
         let (from_code, from_file) = (
             builder.overlay.imperfections.unwrap(),

@@ -132,12 +132,13 @@ fn describe_overlay(overlay: &Overlay, spread: &[f64; 7]) -> String {
             timing: i.timing,
             imu_rotation: i.imu_rotation,
             center_of_mass_offset: i.center_of_mass_offset,
+            backlash: i.backlash,
             ..Imperfections::default()
         };
         if !builder.is_off() {
             parts.push(format!(
-                "dead_zone {:?}, battery {:?}, loop_timing {:?}, imu_rotation {:?} rad, center_of_mass_offset {} m",
-                i.dead_zone, i.battery, i.timing, i.imu_rotation, i.center_of_mass_offset
+                "dead_zone {:?}, battery {:?}, loop_timing {:?}, imu_rotation {:?} rad, center_of_mass_offset {} m, backlash {:?}",
+                i.dead_zone, i.battery, i.timing, i.imu_rotation, i.center_of_mass_offset, i.backlash
             ));
         }
     }

@@ -10,6 +10,7 @@ use serde::Deserialize;
 use wip_control::safety::SafetyLimits;
 
 use super::super::Overlay;
+use crate::backlash::{Backlash, DEFAULT_CONTACT_FREQUENCY, DEFAULT_DAMPING_RATIO};
 use crate::input::{check_range, InputError, InputFile};
 use crate::plant::{
     Battery, Compensation, DeadZoneSetting, Friction, Imperfections, LoopTiming, Noise,
@@ -76,6 +77,15 @@ pub(super) struct ImperfectionsFile {
     battery: Option<BatteryFile>,
     loop_timing: Option<LoopTimingFile>,
     imu_rotation: Option<RotationFile>,
+    backlash: Option<BacklashFile>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BacklashFile {
+    play: f64,
+    contact_frequency: Option<f64>,
+    damping_ratio: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -384,6 +394,22 @@ pub(super) fn parse_imperfections(file: ImperfectionsFile) -> Result<Imperfectio
             )?;
         }
         imperfections.imu_rotation = angles;
+    }
+    if let Some(b) = file.backlash {
+        let backlash = Backlash {
+            play: b.play,
+            contact_frequency: b.contact_frequency.unwrap_or(DEFAULT_CONTACT_FREQUENCY),
+            damping_ratio: b.damping_ratio.unwrap_or(DEFAULT_DAMPING_RATIO),
+        };
+        // Whether the robot has a gear and rotors is the simulation's check.
+        backlash.validate().map_err(|e| {
+            InputError::invalid(
+                format!("imperfections.backlash.{}", e.name),
+                e.value,
+                e.accepted,
+            )
+        })?;
+        imperfections.backlash = Some(backlash);
     }
     Ok(imperfections)
 }
