@@ -227,8 +227,8 @@ fn bad_imperfections_exit_2_naming_the_key_and_range() {
         ),
         (
             "unknown",
-            "[imperfections]\nbacklash = 0.1\n",
-            &["unknown field `backlash`"],
+            "[imperfections]\ngear_slop = 0.1\n",
+            &["unknown field `gear_slop`"],
         ),
         (
             "compute",

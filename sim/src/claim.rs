@@ -26,7 +26,9 @@ pub enum Claim {
         /// rad.
         heading_band: f64,
     },
-    /// ρ at the end ≤ `rho_bound` m with |α| ≤ `pitch_bound` rad throughout.
+    /// ρ at the end ≤ `rho_bound` m with |α − α₀| ≤ `pitch_bound` rad
+    /// throughout, α₀ the plant's upright pitch (tan α₀ = −c_x/c_z; 0 for
+    /// the paper's robot).
     Position {
         /// m.
         rho_bound: f64,
@@ -47,7 +49,7 @@ impl Claim {
                 format!("|v - {speed}| <= {speed_band} m/s at every sample from {from} s on; no fall, divergence or fault")
             }
             Claim::Position { rho_bound, pitch_bound } => format!(
-                "rho at the end <= {rho_bound} m and |alpha| <= {pitch_bound} rad throughout; no fall, divergence or fault"
+                "rho at the end <= {rho_bound} m and |alpha - alpha_0| <= {pitch_bound} rad throughout (alpha_0 the plant's upright pitch, 0 when c_x = 0); no fall, divergence or fault"
             ),
         }
     }

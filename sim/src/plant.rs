@@ -443,6 +443,14 @@ impl Plant {
         rotors: Option<&GearState>,
         power: &PowerState,
     ) -> DriverOutput {
+        // The friction fed forward: the command plus what friction takes.
+        let with_friction;
+        let command = if self.compensation.friction && !self.friction.is_off() {
+            with_friction = *command - self.friction_torques(state);
+            &with_friction
+        } else {
+            command
+        };
         let compensated = self.dead_zone.filter(|_| self.compensation.dead_zone);
         match self.drive {
             Drive::Voltage(motor) if !self.ideal_power() => {

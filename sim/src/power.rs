@@ -237,6 +237,11 @@ pub struct Compensation {
     /// The balance point estimated online (`wip_control::balance`, its
     /// default settings) and the controller's measured pitch corrected by it.
     pub balance_point: bool,
+    /// The axle friction fed forward: the firmware adds c_v ω + c_c
+    /// tanh(ω/ω_c) at the encoders' axle rates to each command, with the
+    /// friction `wip identify` fits from the robot's log (here the plant's
+    /// own).
+    pub friction: bool,
 }
 
 #[cfg(test)]

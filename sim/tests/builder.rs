@@ -468,3 +468,78 @@ fn the_cascades_twins_of_fig3_collapse_to_one_run_on_a_robot_with_its_own_gains(
     );
     assert_eq!(gains, own);
 }
+
+#[test]
+fn friction_fed_forward_delivers_the_command_net_of_the_axle_friction_on_both_drives() {
+    let friction = wip_sim::plant::Friction {
+        viscous: 3e-4,
+        coulomb: 2e-3,
+        coulomb_rate: 0.05,
+    };
+    let state = {
+        let mut x = State::zeros();
+        x[state::SPEED] = 0.1;
+        x[state::PITCH_RATE] = -0.3;
+        x
+    };
+    let robot = balboa();
+    for drive in [Drive::Torque, robot.drive] {
+        let plant = |friction_fed_forward: bool| {
+            Plant::new(robot.params, f64::INFINITY, friction, drive)
+                .unwrap()
+                .with_power(
+                    None,
+                    None,
+                    Compensation {
+                        friction: friction_fed_forward,
+                        ..Compensation::default()
+                    },
+                )
+        };
+        for command in [0.004, -0.01, 0.03] {
+            let command = Torques::new(command, -0.5 * command);
+            // What acts between body and wheels: the motors' and the friction's.
+            let acting = |plant: &Plant| {
+                let output = plant.drive(&command, &state, None, &plant.initial_power());
+                plant.motor_torques(&state, &output.input) + plant.friction_torques(&state)
+            };
+            let fed = acting(&plant(true));
+            let plain = acting(&plant(false));
+            assert!(
+                (fed - command).norm() < 1e-12,
+                "{drive:?}: with the feed-forward {fed:?} for {command:?}"
+            );
+            assert!(
+                (plain - command).norm() > 1e-3,
+                "{drive:?}: friction takes its share without it: {plain:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_parking_law_hunts_around_its_goal_on_a_geared_robots_friction_and_parks_with_the_feed_forward(
+) {
+    let robot = balboa();
+    let text = "controller = \"parking\"\nhorizon = 35.0\nsample_rate = 200.0\n[initial]\nrho = 2.5\nphi = -1.0471975511965976\nv = 0.25\ntheta_dot = 0.1\n[parking]\nalpha_max = 0.08726646259971647\n";
+    let mut scenario = from_toml(text, "parking").unwrap();
+    scenario.set_robot(&robot, false).unwrap();
+    // The realistic set's friction at the Balboa's scale (its stall torque's
+    // share of Table I's motors).
+    let mut plain = scenario.runs.remove(0);
+    plain.simulation.imperfections.friction = wip_sim::plant::Friction {
+        viscous: 3.4e-4,
+        coulomb: 2.05e-3,
+        coulomb_rate: 0.05,
+    };
+    let mut fed = plain.clone();
+    fed.simulation.compensation.friction = true;
+    let rho = |setup: &Run| {
+        let result = run(setup).unwrap();
+        let x = result.samples.last().unwrap().state;
+        x[0].hypot(x[1])
+    };
+    let (hunting, parked) = (rho(&plain), rho(&fed));
+    assert!(hunting > 0.01, "friction alone: {hunting} m");
+    assert!(parked < 1e-4, "with the feed-forward: {parked} m");
+}

@@ -50,20 +50,37 @@ pub(crate) struct Judge {
     worst_speed: f64,
     worst_heading: f64,
     max_abs_pitch: f64,
+    balance: f64,
 }
 
 impl Judge {
-    pub(crate) fn new(criterion: &Criterion) -> Judge {
+    /// The judge of a run whose plant stands upright at the pitch `balance`
+    /// (rad; tan α₀ = −c_x/c_z, 0 for the paper's robot): a position
+    /// claim's pitch bound holds the pitch's excursion from it, the lean
+    /// that a robot whose centre of mass is off its axle needs to stand
+    /// still being no excursion.
+    pub(crate) fn new(criterion: &Criterion, balance: f64) -> Judge {
         Judge {
             criterion: *criterion,
             worst_speed: 0.0,
             worst_heading: 0.0,
             max_abs_pitch: 0.0,
+            balance,
         }
     }
 
+    /// The plant's upright pitch of `run`, rad.
+    pub(crate) fn balance_of(run: &Run) -> f64 {
+        let simulation = &run.simulation;
+        wip_dynamics::general::upright_pitch(
+            &simulation.imperfections.plant_params(&simulation.params),
+        )
+    }
+
     pub(crate) fn observe(&mut self, sample: &Sample) {
-        self.max_abs_pitch = self.max_abs_pitch.max(sample.state[state::PITCH].abs());
+        self.max_abs_pitch = self
+            .max_abs_pitch
+            .max((sample.state[state::PITCH] - self.balance).abs());
         if let Criterion::Velocity {
             speed,
             heading,
@@ -129,12 +146,55 @@ impl Judge {
                 } else if self.max_abs_pitch > pitch_bound {
                     (
                         false,
-                        format!("criterion: |alpha| reached {} rad", self.max_abs_pitch),
+                        format!(
+                            "criterion: |alpha - alpha_0| reached {} rad (alpha_0 = {} rad, the plant's upright pitch)",
+                            self.max_abs_pitch, self.balance
+                        ),
                     )
                 } else {
                     (true, String::new())
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(pitch: f64) -> Sample {
+        let mut state = wip_dynamics::State::zeros();
+        state[state::PITCH] = pitch;
+        Sample {
+            time: 0.0,
+            state,
+            torques: wip_dynamics::Torques::zeros(),
+            pitch_reference: 0.0,
+            saturated: false,
+            estimate: None,
+            log: None,
+            supply: 0.0,
+        }
+    }
+
+    #[test]
+    fn a_position_claims_pitch_bound_holds_the_excursion_from_the_plants_upright_pitch() {
+        let criterion = Criterion::Position {
+            rho_bound: 0.01,
+            pitch_bound: 0.087,
+        };
+        let balance = -0.035;
+        // 0.08 rad beyond the balance point, 0.115 rad from vertical: held.
+        let mut leaning = Judge::new(&criterion, balance);
+        leaning.observe(&sample(balance - 0.08));
+        assert!(leaning.verdict(0.005).0);
+        // 0.09 rad the other way, 0.055 rad from vertical: an excursion
+        // past the bound.
+        let mut past = Judge::new(&criterion, balance);
+        past.observe(&sample(balance + 0.09));
+        let (held, reason) = past.verdict(0.005);
+        assert!(!held);
+        assert!(reason.contains("alpha_0"), "{reason}");
     }
 }

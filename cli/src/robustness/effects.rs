@@ -440,13 +440,14 @@ pub fn builder_effects(
     list.push(Effect {
         name: "compensated".into(),
         description:
-            "the builder set with the firmware's dead-zone inverse and supply compensation".into(),
+            "the builder set with the firmware's dead-zone inverse, supply compensation, balance-point estimate and friction feed-forward".into(),
         overlay: Overlay {
             imperfections: Some(builder),
             compensation: Some(Compensation {
                 dead_zone: true,
                 supply: true,
                 balance_point: true,
+                friction: true,
             }),
             ..realistic
         },
@@ -750,6 +751,7 @@ mod tests {
                 dead_zone: true,
                 supply: true,
                 balance_point: true,
+                friction: true,
             })
         );
     }

@@ -276,7 +276,7 @@ impl Study {
     ) -> (u64, u32, Judge, Result<RunResult, SimulationError>) {
         let (run, seed, redraws) = self.trial_run_redrawn(id);
         let criterion = criterion_for(&self.scenario.runs[id.setup]);
-        let mut judge = Judge::new(&criterion);
+        let mut judge = Judge::new(&criterion, Judge::balance_of(&run));
         let outcome = run_observed_until(&run, false, |s| judge.observe(s), stop);
         (seed, redraws, judge, outcome)
     }

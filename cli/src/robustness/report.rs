@@ -144,8 +144,8 @@ fn describe_overlay(overlay: &Overlay, spread: &[f64; 7]) -> String {
     }
     if let Some(c) = overlay.compensation {
         parts.push(format!(
-            "compensation: dead_zone {}, supply {}, balance_point {}",
-            c.dead_zone, c.supply, c.balance_point
+            "compensation: dead_zone {}, supply {}, balance_point {}, friction {}",
+            c.dead_zone, c.supply, c.balance_point, c.friction
         ));
     }
     if spread.iter().any(|s| *s != 0.0) {

@@ -36,6 +36,7 @@ pub(super) struct CompensationFile {
     dead_zone: Option<bool>,
     supply: Option<bool>,
     balance_point: Option<bool>,
+    friction: Option<bool>,
 }
 
 pub(super) fn parse_compensation(file: CompensationFile) -> Compensation {
@@ -43,6 +44,7 @@ pub(super) fn parse_compensation(file: CompensationFile) -> Compensation {
         dead_zone: file.dead_zone.unwrap_or(false),
         supply: file.supply.unwrap_or(false),
         balance_point: file.balance_point.unwrap_or(false),
+        friction: file.friction.unwrap_or(false),
     }
 }
 
