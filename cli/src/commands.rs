@@ -174,10 +174,12 @@ pub fn simulate(arguments: &SimulateScenario) -> Result<Ran, String> {
         return Err("`wip simulate` needs a scenario and `--out DIR`".to_string());
     };
     let mut scenario = resolve(scenario).map_err(|e| e.to_string())?;
-    if let Some(file) = &arguments.imperfections {
-        let overlay = overlay_from_file(file).map_err(|e| e.to_string())?;
-        scenario.apply(&overlay).map_err(|e| e.to_string())?;
-    }
+    // The overlay is checked on the robot it runs on: a battery or a gear's
+    // play needs the robot's drive and gear, not Table I's.
+    let overlay = match &arguments.imperfections {
+        Some(file) => Some(overlay_from_file(file).map_err(|e| e.to_string())?),
+        None => None,
+    };
     set_sensing(
         &mut scenario,
         arguments.sensing.sensors.as_deref(),
@@ -188,6 +190,9 @@ pub fn simulate(arguments: &SimulateScenario) -> Result<Ran, String> {
         arguments.robot.as_deref(),
         arguments.ignore_rotor,
     )?;
+    if let Some(overlay) = &overlay {
+        scenario.apply(overlay).map_err(|e| e.to_string())?;
+    }
     set_gains(&mut scenario, arguments.gains.as_deref())?;
     scenario.set_precision(arguments.sensing.precision);
     scenario.set_log_sensors(arguments.log);

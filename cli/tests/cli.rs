@@ -379,6 +379,56 @@ fn the_imperfections_flag_applies_to_a_built_in_figure_and_is_reported() {
 }
 
 #[test]
+fn an_overlay_of_a_geared_voltage_robot_applies_with_its_robot_file_and_is_recorded() {
+    let balboa = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/balboa.toml");
+    let dir = scratch("geared-overlay");
+    // A battery and a gear's play: neither applies to Table I, both to the
+    // Balboa the run is on.
+    let overlay = dir.join("geared.toml");
+    std::fs::write(
+        &overlay,
+        "[imperfections.battery]\nfull_voltage = 8.4\nempty_voltage = 6.6\ncapacity = 1.0\ninternal_resistance = 0.25\n[imperfections.backlash]\nplay = 0.0349\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let (code, _, stderr) = wip(&[
+        "simulate",
+        "fig3",
+        "--robot",
+        balboa,
+        "--imperfections",
+        overlay.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let recorded = &summary["runs"][0]["imperfections"];
+    assert!(
+        recorded["battery"].as_str().unwrap().contains("8.4"),
+        "{recorded}"
+    );
+    assert!(
+        recorded["backlash"].as_str().unwrap().contains("0.0349"),
+        "{recorded}"
+    );
+    // On Table I the same overlay is refused, naming the key and why.
+    let table_i = dir.join("table-i");
+    let (code, _, stderr) = wip(&[
+        "simulate",
+        "fig3",
+        "--imperfections",
+        overlay.to_str().unwrap(),
+        "--out",
+        table_i.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("imperfections.battery"), "{stderr}");
+    assert!(files(&table_i).is_empty());
+}
+
+#[test]
 fn the_documented_scenario_with_every_imperfection_on_runs() {
     let example = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/imperfect.toml");
     let out = scratch("imperfect");
