@@ -27,6 +27,8 @@
 //! - A TOML velocity scenario: |v − v_d| ≤ 0.05 m/s and |θ − θ_d| ≤ 0.01 rad
 //!   over the last 10 % of the horizon; a TOML position scenario: ρ at the
 //!   end ≤ 0.2 ρ(t₀) with |α| ≤ α_max throughout.
+//! - Every pitch bound holds the pitch's excursion from the plant's upright
+//!   pitch α₀ (tan α₀ = −c_x/c_z, 0 for the paper's robot): |α − α₀|.
 
 pub mod criteria;
 pub mod effects;
