@@ -396,3 +396,56 @@ fn the_shipped_lqr_gains_hold_fig3_with_the_ekf_in_the_loop() {
         assert_eq!(cell["successes"], cell["trials"], "{cell}");
     }
 }
+
+#[test]
+fn the_balboas_lqr_weights_hold_fig3_through_its_gears_play_where_the_defaults_do_not() {
+    // The play and the realistic friction at the Balboa's scale, the friction
+    // fed forward: the default weights (Table I's torque tolerance) fail every
+    // trial, the Balboa's hold every one.
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let balboa = root.join("../robots/balboa.toml");
+    let gains = root.join("scenarios/balboa-lqr.toml");
+    let overlay = file(
+        "play.toml",
+        "[imperfections]\nseed = 1\n[imperfections.friction]\nviscous = 0.00034\ncoulomb = 0.00205\ncoulomb_rate = 0.05\n[imperfections.backlash]\nplay = 0.0349\n[compensation]\nfriction = true\n",
+    );
+    let lqr_successes = |with_gains: bool| {
+        let mut arguments = vec![
+            "robustness",
+            "fig3",
+            "--robot",
+            balboa.to_str().unwrap(),
+            "--imperfections",
+            overlay.to_str().unwrap(),
+            "--levels",
+            "0",
+            "--trials",
+            "20",
+            "--seed",
+            "77",
+        ];
+        if with_gains {
+            arguments.extend(["--gains", gains.to_str().unwrap()]);
+        }
+        let (code, stderr, out) = run(&arguments);
+        assert_eq!(code, 0, "{stderr}");
+        let report: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("robustness.json")).unwrap())
+                .unwrap();
+        report["cells"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["controller"] == "lqr")
+            .unwrap()["successes"]
+            .as_u64()
+            .unwrap()
+    };
+    assert_eq!(lqr_successes(false), 0);
+    assert_eq!(lqr_successes(true), 20);
+    // On another robot the weights are refused, naming the robot.
+    refused(
+        &["simulate", "lqr", "--gains", gains.to_str().unwrap()],
+        &["Balboa"],
+    );
+}
