@@ -410,10 +410,9 @@ fn effects_study(base: &Study, threads: usize, out: &std::path::Path) -> Result<
                 scale,
                 simulation.sample_period,
                 simulation.design_params().c_z,
-                {
-                    let p = simulation.imperfections.plant_params(&simulation.params);
-                    p.gear_ratio.abs() > 1.0 && p.rotor_inertia > 0.0
-                },
+                wip_sim::plant::Backlash::applies_to(
+                    &simulation.imperfections.plant_params(&simulation.params),
+                ),
             )
             .map_err(|e| e.to_string())?,
         );

@@ -28,9 +28,9 @@
 //! Σ ½ k (|δ_j| − play/2)₊² changes only by the motors', the friction's and
 //! the tooth damper's power, which `tests/builder.rs` measures.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Matrix3x2, SVector, Vector3};
 use wip_dynamics::general::{kernels, Params as GeneralParams};
-use wip_dynamics::{state, AnyModel, Dynamics, InvalidValue, ParamError, State, Torques};
+use wip_dynamics::{state, AnyModel, Dynamics, InvalidValue, State, Torques};
 
 /// The largest play accepted, rad at the wheel (11.5°): a gearbox looser
 /// than that is broken, not worn.
@@ -90,6 +90,13 @@ impl Backlash {
         Ok(())
     }
 
+    /// Whether the robot `params` has a gear to play: a gear (|N| > 1)
+    /// turning a rotor of its own inertia (J_r > 0).
+    #[must_use]
+    pub fn applies_to(params: &GeneralParams) -> bool {
+        params.gear_ratio.abs() > 1.0 && params.rotor_inertia > 0.0
+    }
+
     /// The gear of the robot `params` with this backlash; the error names
     /// what the robot lacks: a gear (|N| > 1) and a rotor (J_r > 0).
     pub fn gear(&self, params: &GeneralParams) -> Result<Gear, InvalidValue> {
@@ -116,7 +123,7 @@ impl Backlash {
         let stiffness = omega * omega * reflected;
         let mut decoupled_params = *params;
         decoupled_params.rotor_inertia = 0.0;
-        let decoupled = AnyModel::new(&decoupled_params).map_err(|e: ParamError| e)?;
+        let decoupled = AnyModel::new(&decoupled_params)?;
         Ok(Gear {
             play: self.play,
             stiffness,
@@ -157,6 +164,36 @@ pub struct GearState {
     pub rotor_rate: [f64; 2],
 }
 
+/// The robot's state and its rotors' as one vector, the order the
+/// integrators take: [x; δ_r, δ_l; ω_r, ω_l].
+pub type GearedState = SVector<f64, 11>;
+
+impl GearState {
+    /// The robot's state `x` and these rotors as one [`GearedState`].
+    #[must_use]
+    pub fn pack(&self, x: &State) -> GearedState {
+        let mut out = GearedState::zeros();
+        out.fixed_rows_mut::<7>(0).copy_from(x);
+        out[7] = self.lead[0];
+        out[8] = self.lead[1];
+        out[9] = self.rotor_rate[0];
+        out[10] = self.rotor_rate[1];
+        out
+    }
+
+    /// The robot's state and its rotors from a [`GearedState`].
+    #[must_use]
+    pub fn unpack(y: &GearedState) -> (State, GearState) {
+        (
+            y.fixed_rows::<7>(0).into_owned(),
+            GearState {
+                lead: [y[7], y[8]],
+                rotor_rate: [y[9], y[10]],
+            },
+        )
+    }
+}
+
 /// The time derivative of the plant with its gears.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GearedRates {
@@ -168,6 +205,18 @@ pub struct GearedRates {
     pub rotor_rate: [f64; 2],
     /// ν̇ = [α̈, v̇, θ̈] (what the IMU reads).
     pub accelerations: Vector3<f64>,
+}
+
+impl GearedRates {
+    /// The rates in the order of [`GearedState`].
+    #[must_use]
+    pub fn packed(&self) -> GearedState {
+        GearState {
+            lead: self.lead,
+            rotor_rate: self.rotor_rate,
+        }
+        .pack(&self.state)
+    }
 }
 
 impl Gear {
@@ -221,21 +270,27 @@ impl Gear {
     /// The leads' rates δ̇ = ω/N − (φ̇ − α̇) at the state.
     #[must_use]
     pub fn lead_rates(&self, x: &State, gear: &GearState) -> [f64; 2] {
-        let rates = self.decoupled.axle_rates(x);
-        [
-            gear.rotor_rate[0] / self.ratio - rates[0],
-            gear.rotor_rate[1] / self.ratio - rates[1],
-        ]
+        self.lead_rates_at(&self.decoupled.axle_rates(x), gear)
+    }
+
+    /// The leads' rates at the wheels' rates relative to the body
+    /// `axle_rates` (φ̇ − α̇ per wheel).
+    fn lead_rates_at(&self, axle_rates: &Torques, gear: &GearState) -> [f64; 2] {
+        [0, 1].map(|j| gear.rotor_rate[j] / self.ratio - axle_rates[j])
+    }
+
+    /// The torques the teeth transmit at the leads and their rates, N m.
+    fn contact_torques(&self, gear: &GearState, lead_rates: &[f64; 2]) -> Torques {
+        Torques::new(
+            self.contact_torque(gear.lead[0], lead_rates[0]),
+            self.contact_torque(gear.lead[1], lead_rates[1]),
+        )
     }
 
     /// The torques the gears transmit to the wheels, N m.
     #[must_use]
     pub fn wheel_torques(&self, x: &State, gear: &GearState) -> Torques {
-        let lead_rates = self.lead_rates(x, gear);
-        Torques::new(
-            self.contact_torque(gear.lead[0], lead_rates[0]),
-            self.contact_torque(gear.lead[1], lead_rates[1]),
-        )
+        self.contact_torques(gear, &self.lead_rates(x, gear))
     }
 
     /// The rates of the robot and its rotors under the motors' torques on
@@ -249,25 +304,26 @@ impl Gear {
         rotor_torques: &[f64; 2],
         friction: &Torques,
     ) -> GearedRates {
-        let lead_rates = self.lead_rates(x, gear);
-        let wheel = Torques::new(
-            self.contact_torque(gear.lead[0], lead_rates[0]),
-            self.contact_torque(gear.lead[1], lead_rates[1]),
-        );
         // The reduced terms of the robot without rotors: M (row by row), h
-        // and B (row by row).
+        // and B (row by row); the wheels' rates relative to the body are
+        // Bᵀ ν.
         let (sin_alpha, cos_alpha) = x[state::PITCH].sin_cos();
+        let (pitch_rate, speed, yaw_rate) =
+            (x[state::PITCH_RATE], x[state::SPEED], x[state::YAW_RATE]);
         let terms = kernels::reduced_terms(
             &self.decoupled_params,
             sin_alpha,
             cos_alpha,
-            x[state::PITCH_RATE],
-            x[state::SPEED],
-            x[state::YAW_RATE],
+            pitch_rate,
+            speed,
+            yaw_rate,
         );
         let mass = Matrix3::from_row_slice(&terms[0..9]);
         let bias = Vector3::new(terms[9], terms[10], terms[11]);
-        let input = nalgebra::Matrix3x2::from_row_slice(&terms[12..18]);
+        let input = Matrix3x2::from_row_slice(&terms[12..18]);
+        let axle_rates = input.transpose() * Vector3::new(pitch_rate, speed, yaw_rate);
+        let lead_rates = self.lead_rates_at(&axle_rates, gear);
+        let wheel = self.contact_torques(gear, &lead_rates);
         // Each rotor's net torque, J_r (α̈ + ω̇): its reaction acts on the
         // body's pitch.
         let net = [
@@ -280,12 +336,26 @@ impl Gear {
             .lu()
             .solve(&force)
             .unwrap_or_else(|| Vector3::repeat(f64::NAN));
-        // The kinematic rows from the model's own derivative (they do not
-        // depend on the torques), the dynamic rows from the solve above.
-        let mut rates = self.decoupled.state_derivative(x, &Torques::zeros());
-        rates[state::PITCH_RATE] = accelerations[0];
-        rates[state::SPEED] = accelerations[1];
-        rates[state::YAW_RATE] = accelerations[2];
+        // The kinematic rows q̇ = S ν (9), the dynamic rows from the solve
+        // above.
+        let (sin_theta, cos_theta) = x[state::YAW].sin_cos();
+        let [x_o, y_o, yaw, pitch] = kernels::kinematics(
+            &self.decoupled_params,
+            sin_theta,
+            cos_theta,
+            pitch_rate,
+            speed,
+            yaw_rate,
+        );
+        let rates = State::from_column_slice(&[
+            x_o,
+            y_o,
+            yaw,
+            pitch,
+            accelerations[0],
+            accelerations[1],
+            accelerations[2],
+        ]);
         let pitch_acceleration = accelerations[0];
         GearedRates {
             state: rates,

@@ -17,7 +17,9 @@ use wip_dynamics::{state, State, Torques};
 use crate::integrate::{rk4, IntegrateError};
 use nalgebra::SVector;
 
-use crate::plant::{DriverOutput, Gear, GearState, Imperfections, LoopTiming, Plant, PowerState};
+use crate::plant::{
+    DriverOutput, Gear, GearState, GearedState, Imperfections, LoopTiming, Plant, PowerState,
+};
 use crate::sensor_log::LogRow;
 use crate::sensors::{build_estimator, EstimatorKind, SensorSuite};
 use crate::simulate::{
@@ -358,59 +360,30 @@ impl Simulation {
     ) -> Result<State, SimulationError> {
         let (plant_copy, gear_copy, held) = (*plant, *gear, *output);
         let mut rhs = move |_: f64, x: &SVector<f64, 12>| {
-            let body: State = x.fixed_rows::<7>(0).into_owned();
-            let inside = GearState {
-                lead: [x[7], x[8]],
-                rotor_rate: [x[9], x[10]],
-            };
+            let geared: GearedState = x.fixed_rows::<11>(0).into_owned();
+            let (body, inside) = GearState::unpack(&geared);
             let rates = plant_copy.geared_rates(&gear_copy, &body, &inside, &held.input);
             let mut out = SVector::<f64, 12>::zeros();
-            out.fixed_rows_mut::<7>(0).copy_from(&rates.state);
-            out[7] = rates.lead[0];
-            out[8] = rates.lead[1];
-            out[9] = rates.rotor_rate[0];
-            out[10] = rates.rotor_rate[1];
+            out.fixed_rows_mut::<11>(0).copy_from(&rates.packed());
             out[11] = plant_copy.battery_current(&body, Some(&inside), &held);
             out
         };
         let mut start = SVector::<f64, 12>::zeros();
-        start.fixed_rows_mut::<7>(0).copy_from(state);
-        start[7] = rotors.lead[0];
-        start[8] = rotors.lead[1];
-        start[9] = rotors.rotor_rate[0];
-        start[10] = rotors.rotor_rate[1];
+        start.fixed_rows_mut::<11>(0).copy_from(&rotors.pack(state));
         start[11] = power.drawn;
         let contact_step = 1.0 / (STEPS_PER_CONTACT_PERIOD * gear.contact_frequency());
-        let result = match self.integrator {
-            Integrator::Rk4 { step } => {
-                let step = step.min(contact_step);
-                let count = (duration / step).ceil().max(1.0);
-                *steps += count as u64;
-                rk4(&mut rhs, time, start, time + duration, duration / count)
-            }
-            Integrator::DormandPrince(_) => self.integrate(&mut rhs, time, start, duration, steps),
-        };
-        match result {
-            Ok(x) => {
-                *rotors = GearState {
-                    lead: [x[7], x[8]],
-                    rotor_rate: [x[9], x[10]],
-                };
-                power.drawn = x[11];
-                Ok(x.fixed_rows::<7>(0).into_owned())
-            }
-            Err(IntegrateError::Diverged { time, state: last }) => Err(SimulationError::Diverged {
-                time,
-                state: last.fixed_rows::<7>(0).into_owned(),
-                reason: "the robot with its gears' play stopped being finite".to_string(),
-            }),
-            Err(IntegrateError::InvalidSetting(setting)) => Err(invalid_in("", setting)),
-            Err(IntegrateError::StepTooSmall { time, step }) => Err(SimulationError::Diverged {
-                time,
-                state: *state,
-                reason: format!("the adaptive step fell to {step:e} s"),
-            }),
-        }
+        let x = self
+            .integrate_within(&mut rhs, time, start, duration, steps, contact_step)
+            .map_err(|error| {
+                integration_error(
+                    error.map_state(|x| x.fixed_rows::<7>(0).into_owned()),
+                    state,
+                )
+            })?;
+        let (body, inside) = GearState::unpack(&x.fixed_rows::<11>(0).into_owned());
+        *rotors = inside;
+        power.drawn = x[11];
+        Ok(body)
     }
 
     /// Integrates `rhs` from `time` over `duration` with the simulation's
@@ -423,8 +396,23 @@ impl Simulation {
         duration: f64,
         steps: &mut u64,
     ) -> Result<SVector<f64, N>, IntegrateError<N>> {
+        self.integrate_within(rhs, time, state, duration, steps, f64::INFINITY)
+    }
+
+    /// [`Simulation::integrate`] with a fixed step of at most `largest_step`
+    /// (the adaptive integrator chooses its own).
+    fn integrate_within<const N: usize>(
+        &self,
+        rhs: &mut impl FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+        time: f64,
+        state: SVector<f64, N>,
+        duration: f64,
+        steps: &mut u64,
+        largest_step: f64,
+    ) -> Result<SVector<f64, N>, IntegrateError<N>> {
         match self.integrator {
             Integrator::Rk4 { step } => {
+                let step = step.min(largest_step);
                 let count = (duration / step).ceil().max(1.0);
                 *steps += count as u64;
                 rk4(rhs, time, state, time + duration, duration / count)

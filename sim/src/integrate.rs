@@ -31,6 +31,26 @@ pub enum IntegrateError<const N: usize> {
     },
 }
 
+impl<const N: usize> IntegrateError<N> {
+    /// The same error with its last state mapped by `f` (a part of a larger
+    /// state integrated together).
+    pub fn map_state<const M: usize>(
+        self,
+        f: impl FnOnce(SVector<f64, N>) -> SVector<f64, M>,
+    ) -> IntegrateError<M> {
+        match self {
+            IntegrateError::InvalidSetting(setting) => IntegrateError::InvalidSetting(setting),
+            IntegrateError::Diverged { time, state } => IntegrateError::Diverged {
+                time,
+                state: f(state),
+            },
+            IntegrateError::StepTooSmall { time, step } => {
+                IntegrateError::StepTooSmall { time, step }
+            }
+        }
+    }
+}
+
 impl<const N: usize> fmt::Display for IntegrateError<N> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {

@@ -45,7 +45,7 @@ use wip_control::motor_map::{DeadZone, MotorMap};
 use wip_dynamics::general::Params as GeneralParams;
 use wip_dynamics::{AnyModel, Dynamics, Motor, ParamError, Params, State, Torques};
 
-pub use crate::backlash::{Backlash, Gear, GearState, GearedRates};
+pub use crate::backlash::{Backlash, Gear, GearState, GearedRates, GearedState};
 pub use crate::power::{Battery, Compensation, DeadZoneSetting};
 
 /// How the robot's motors are commanded.
@@ -444,12 +444,10 @@ impl Plant {
         power: &PowerState,
     ) -> DriverOutput {
         // The friction fed forward: the command plus what friction takes.
-        let with_friction;
-        let command = if self.compensation.friction && !self.friction.is_off() {
-            with_friction = *command - self.friction_torques(state);
-            &with_friction
+        let command = &if self.compensation.friction && !self.friction.is_off() {
+            *command - self.friction_torques(state)
         } else {
-            command
+            *command
         };
         let compensated = self.dead_zone.filter(|_| self.compensation.dead_zone);
         match self.drive {

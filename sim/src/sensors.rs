@@ -296,16 +296,9 @@ impl SensorSuite {
     /// The reading at `time` of the plant in state `x` under the torques that
     /// act between body and wheels (`acting`: the motors' and the friction's).
     pub fn read(&mut self, time: f64, x: &State, acting: &Torques) -> SensorReading {
-        let imu_reading = if time + 1e-12 >= self.next_imu_time {
-            self.next_imu_time += self.imu_period;
-            Some(self.imu(x, acting))
-        } else {
-            None
-        };
-        SensorReading {
-            imu: imu_reading,
-            encoder_counts: self.quantize(x),
-        }
+        self.reading(time, x, |suite| {
+            suite.plant.imu(&suite.config.mount, x, acting)
+        })
     }
 
     /// [`SensorSuite::read`] with the reduced accelerations ν̇ = [α̈, v̇, θ̈]
@@ -318,12 +311,10 @@ impl SensorSuite {
         x: &State,
         accelerations: &nalgebra::Vector3<f64>,
     ) -> SensorReading {
-        let imu_reading = if time + 1e-12 >= self.next_imu_time {
-            self.next_imu_time += self.imu_period;
-            let params = self.plant.general_params();
+        self.reading(time, x, |suite| {
             let (sin_alpha, cos_alpha) = x[state::PITCH].sin_cos();
-            let terms = wip_dynamics::general::kernels::imu_terms(
-                &params,
+            ImuReading::from_terms(&wip_dynamics::general::kernels::imu_terms(
+                &suite.plant.general_params(),
                 sin_alpha,
                 cos_alpha,
                 x[state::PITCH_RATE],
@@ -332,10 +323,24 @@ impl SensorSuite {
                 accelerations[0],
                 accelerations[1],
                 accelerations[2],
-                self.config.mount.x,
-                self.config.mount.z,
-            );
-            Some(self.corrupt(ImuReading::from_terms(&terms)))
+                suite.config.mount.x,
+                suite.config.mount.z,
+            ))
+        })
+    }
+
+    /// The encoders' counts at `x`, and the IMU's reading of `exact` (its
+    /// exact reading) when one is due at `time`.
+    fn reading(
+        &mut self,
+        time: f64,
+        x: &State,
+        exact: impl FnOnce(&SensorSuite) -> ImuReading,
+    ) -> SensorReading {
+        let imu_reading = if time + 1e-12 >= self.next_imu_time {
+            self.next_imu_time += self.imu_period;
+            let reading = exact(self);
+            Some(self.corrupt(reading))
         } else {
             None
         };
@@ -343,11 +348,6 @@ impl SensorSuite {
             imu: imu_reading,
             encoder_counts: self.quantize(x),
         }
-    }
-
-    fn imu(&mut self, x: &State, acting: &Torques) -> ImuReading {
-        let exact = self.plant.imu(&self.config.mount, x, acting);
-        self.corrupt(exact)
     }
 
     /// The exact reading as the sensor reports it: in its own axes, with its

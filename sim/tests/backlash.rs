@@ -9,7 +9,7 @@ use std::path::Path;
 use nalgebra::SVector;
 use wip_dynamics::{state, Dynamics, State, Torques};
 use wip_sim::integrate::rk4;
-use wip_sim::plant::{Backlash, Drive, Friction, Gear, GearState, Plant};
+use wip_sim::plant::{Backlash, Drive, Friction, Gear, GearState, GearedState, Plant};
 use wip_sim::robot::{robot_from_file, Robot};
 use wip_sim::run::run;
 use wip_sim::scenario::from_toml;
@@ -27,27 +27,6 @@ fn balboa_plant(backlash: &Backlash, friction: Friction) -> (Plant, Gear) {
         .unwrap()
         .with_gear(Some(gear));
     (plant, gear)
-}
-
-/// The robot's state and its rotors' as one vector: [x; δ_r, δ_l; ω_r, ω_l].
-fn pack(x: &State, rotors: &GearState) -> SVector<f64, 11> {
-    let mut out = SVector::<f64, 11>::zeros();
-    out.fixed_rows_mut::<7>(0).copy_from(x);
-    out[7] = rotors.lead[0];
-    out[8] = rotors.lead[1];
-    out[9] = rotors.rotor_rate[0];
-    out[10] = rotors.rotor_rate[1];
-    out
-}
-
-fn unpack(y: &SVector<f64, 11>) -> (State, GearState) {
-    (
-        y.fixed_rows::<7>(0).into_owned(),
-        GearState {
-            lead: [y[7], y[8]],
-            rotor_rate: [y[9], y[10]],
-        },
-    )
 }
 
 /// A start with the right tooth in contact, the left rotor inside its gap,
@@ -70,22 +49,16 @@ fn without_losses_the_energy_of_the_robot_its_rotors_and_its_teeth_is_conserved(
     };
     let (_, gear) = balboa_plant(&backlash, Friction::default());
     let (x, rotors) = start(&gear);
-    let energy = |y: &SVector<f64, 11>| {
-        let (x, rotors) = unpack(y);
+    let energy = |y: &GearedState| {
+        let (x, rotors) = GearState::unpack(y);
         gear.total_energy(&x, &rotors)
     };
-    let mut rhs = |_: f64, y: &SVector<f64, 11>| {
-        let (x, rotors) = unpack(y);
+    let mut rhs = |_: f64, y: &GearedState| {
+        let (x, rotors) = GearState::unpack(y);
         let rates = gear.rates(&x, &rotors, &[0.0; 2], &Torques::zeros());
-        pack(
-            &rates.state,
-            &GearState {
-                lead: rates.lead,
-                rotor_rate: rates.rotor_rate,
-            },
-        )
+        rates.packed()
     };
-    let y0 = pack(&x, &rotors);
+    let y0 = rotors.pack(&x);
     let (e0, kinetic) = (energy(&y0), {
         let decoupled = gear.decoupled.total_energy(&x);
         let resting = gear.decoupled.total_energy(&State::from_column_slice(&[
@@ -141,12 +114,9 @@ fn the_energy_changes_by_the_motors_the_frictions_and_the_teeth_dampers_power() 
     // The state and the work done on it: the motors' on their rotors
     // (τ_m ω, the stator on the body), the friction's at the axles
     // (τ_f (φ̇ − α̇)) and the dampers' (dissipated).
+    let split = |y: &SVector<f64, 12>| GearState::unpack(&y.fixed_rows::<11>(0).into_owned());
     let mut rhs = |_: f64, y: &SVector<f64, 12>| {
-        let x: State = y.fixed_rows::<7>(0).into_owned();
-        let rotors = GearState {
-            lead: [y[7], y[8]],
-            rotor_rate: [y[9], y[10]],
-        };
+        let (x, rotors) = split(y);
         let rates = plant.geared_rates(&gear, &x, &rotors, &volts);
         let motors: f64 = (0..2)
             .map(|j| {
@@ -158,33 +128,21 @@ fn the_energy_changes_by_the_motors_the_frictions_and_the_teeth_dampers_power() 
         let axle = gear.decoupled.axle_rates(&x);
         let friction_power: f64 = (0..2).map(|j| friction.torque(axle[j]) * axle[j]).sum();
         let mut out = SVector::<f64, 12>::zeros();
-        out.fixed_rows_mut::<7>(0).copy_from(&rates.state);
-        out[7] = rates.lead[0];
-        out[8] = rates.lead[1];
-        out[9] = rates.rotor_rate[0];
-        out[10] = rates.rotor_rate[1];
+        out.fixed_rows_mut::<11>(0).copy_from(&rates.packed());
         out[11] = motors + friction_power - gear.damper_power(&x, &rotors);
         out
     };
     let mut y = SVector::<f64, 12>::zeros();
-    y.fixed_rows_mut::<11>(0).copy_from(&pack(&x, &rotors));
+    y.fixed_rows_mut::<11>(0).copy_from(&rotors.pack(&x));
     let e0 = gear.total_energy(&x, &rotors);
     let mut dissipated = 0.0;
     let step = 1e-5;
     for k in 0..8_000 {
         y = rk4(&mut rhs, k as f64 * step, y, (k + 1) as f64 * step, step).unwrap();
-        let x: State = y.fixed_rows::<7>(0).into_owned();
-        let rotors = GearState {
-            lead: [y[7], y[8]],
-            rotor_rate: [y[9], y[10]],
-        };
+        let (x, rotors) = split(&y);
         dissipated += gear.damper_power(&x, &rotors) * step;
     }
-    let x: State = y.fixed_rows::<7>(0).into_owned();
-    let rotors = GearState {
-        lead: [y[7], y[8]],
-        rotor_rate: [y[9], y[10]],
-    };
+    let (x, rotors) = split(&y);
     let change = gear.total_energy(&x, &rotors) - e0;
     assert!(dissipated > 1e-6, "the dampers worked: {dissipated:e} J");
     assert!(
@@ -212,16 +170,10 @@ fn a_tight_stiff_gear_moves_the_robot_as_the_general_models_rigid_gear() {
     let volts = Torques::new(1.0, 0.6);
     let x0 = State::from_column_slice(&[0.0, 0.0, 0.0, 0.02, 0.0, 0.0, 0.0]);
     let mut rigid_rhs = |_: f64, x: &State| rigid.derivative(x, &volts);
-    let mut geared_rhs = |_: f64, y: &SVector<f64, 11>| {
-        let (x, rotors) = unpack(y);
+    let mut geared_rhs = |_: f64, y: &GearedState| {
+        let (x, rotors) = GearState::unpack(y);
         let rates = plant.geared_rates(&gear, &x, &rotors, &volts);
-        pack(
-            &rates.state,
-            &GearState {
-                lead: rates.lead,
-                rotor_rate: rates.rotor_rate,
-            },
-        )
+        rates.packed()
     };
     let step = 2e-6;
     let count = 50_000;
@@ -229,12 +181,12 @@ fn a_tight_stiff_gear_moves_the_robot_as_the_general_models_rigid_gear() {
     let geared_end = rk4(
         &mut geared_rhs,
         0.0,
-        pack(&x0, &gear.centred(&x0)),
+        gear.centred(&x0).pack(&x0),
         count as f64 * step,
         step,
     )
     .unwrap();
-    let (geared_x, _) = unpack(&geared_end);
+    let (geared_x, _) = GearState::unpack(&geared_end);
     // Over 0.1 s the robot moved and tipped: the two agree to a small
     // fraction of that.
     let moved = (rigid_end - x0).norm();

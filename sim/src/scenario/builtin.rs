@@ -105,20 +105,11 @@ pub const LQR_PITCH_LIMIT: f64 = PI / 9.0;
 /// other controller.
 #[must_use]
 pub fn lqr_twin(run: &Run) -> Option<Run> {
-    let ControllerSpec::Velocity {
-        alpha_m, target, ..
-    } = run.controller
-    else {
-        return None;
-    };
-    let mut twin = run.clone();
-    twin.label = format!("LQR, {}", run.label);
-    twin.controller = ControllerSpec::Lqr {
+    velocity_twin(run, "LQR", |alpha_m, target| ControllerSpec::Lqr {
         weights: LqrWeights::default_weights(),
         pitch_limit: alpha_m,
         target,
-    };
-    Some(twin)
+    })
 }
 
 /// The cascaded-PID twin of a run of the paper's velocity controller: the
@@ -128,6 +119,26 @@ pub fn lqr_twin(run: &Run) -> Option<Run> {
 /// other controller.
 #[must_use]
 pub fn cascade_twin(run: &Run) -> Option<Run> {
+    velocity_twin(run, "cascaded PID", |alpha_m, target| {
+        ControllerSpec::Cascade {
+            gains: wip_control::cascade::CascadeGains::for_model(
+                &run.simulation.design_params().paper(),
+                alpha_m,
+            ),
+            set_by_user: 0,
+            target,
+        }
+    })
+}
+
+/// The run of the paper's velocity controller with its controller replaced
+/// by `controller(α_m, target)`, labelled `name, <its label>`; `None` for any
+/// other controller.
+fn velocity_twin(
+    run: &Run,
+    name: &str,
+    controller: impl FnOnce(f64, VelocityTarget) -> ControllerSpec,
+) -> Option<Run> {
     let ControllerSpec::Velocity {
         alpha_m, target, ..
     } = run.controller
@@ -135,15 +146,8 @@ pub fn cascade_twin(run: &Run) -> Option<Run> {
         return None;
     };
     let mut twin = run.clone();
-    twin.label = format!("cascaded PID, {}", run.label);
-    twin.controller = ControllerSpec::Cascade {
-        gains: wip_control::cascade::CascadeGains::for_model(
-            &run.simulation.design_params().paper(),
-            alpha_m,
-        ),
-        set_by_user: 0,
-        target,
-    };
+    twin.label = format!("{name}, {}", run.label);
+    twin.controller = controller(alpha_m, target);
     Some(twin)
 }
 
