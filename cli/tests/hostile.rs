@@ -1071,10 +1071,19 @@ fn second_round_cases() -> Vec<Case> {
             refused(&["parameters.m_b", "invalid type"]),
         ),
         Case {
+            // A scenario file's speeds are the user's (a built-in one is
+            // scaled to the robot).
             name: "J: a speed the back-EMF cannot reach blames the back-EMF, not zero friction"
                 .to_string(),
-            file: Some(edited_robot("balboa.toml", "x = 0.0", "x = 0.0")),
-            arguments: arguments(&["simulate", "fig4", "--robot", "{file}", "--out", "{out}"]),
+            file: Some(render(&with(velocity(), "velocity", "speed", "7.0"))),
+            arguments: arguments(&[
+                "simulate",
+                "{file}",
+                "--robot",
+                "../robots/balboa.toml",
+                "--out",
+                "{out}",
+            ]),
             outcome: refused(&["back-EMF", "1.564 m/s"]),
         },
         // E: a scenario's [params] and a robot file.

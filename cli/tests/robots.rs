@@ -51,6 +51,13 @@ fn the_table_i_robot_files_reproduce_the_built_in_runs_byte_for_byte() {
             "table-i-cz-2R.toml",
             &[("fig7.csv", "fig7.csv")][..],
         ),
+        // The LQR's default weights, scaled to a robot, are Table I's on
+        // Table I's robot.
+        (
+            "lqr",
+            "table-i.toml",
+            &[("lqr-fig3-cz-R.csv", "lqr-fig3-cz.csv")][..],
+        ),
     ] {
         let plain = simulate(scenario, &[], "plain");
         let path = robot(file);
@@ -69,6 +76,29 @@ fn the_table_i_robot_files_reproduce_the_built_in_runs_byte_for_byte() {
         std::fs::read(plain.join("fig3-cz-R.csv")).unwrap(),
         std::fs::read(other.join("fig3-cz.csv")).unwrap()
     );
+}
+
+#[test]
+fn every_built_in_scenario_runs_scaled_on_a_small_geared_robot() {
+    // The Balboa and a 0.5 kg robot on 30:1 gearmotors: Fig. 4's 7 m/s, Fig.
+    // 7's 2.5 m and Table I's LQR tolerances would not fit them unscaled.
+    for file in ["balboa.toml", "small-gearmotor.toml"] {
+        let path = robot(file);
+        for scenario in ["fig3", "fig4", "fig7", "lqr", "position"] {
+            let out = simulate(scenario, &["--robot", path.to_str().unwrap()], "scaled");
+            let summary: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
+                    .unwrap();
+            let scaled = summary["configuration"]["scaled_to_robot"]
+                .as_array()
+                .unwrap_or_else(|| panic!("{scenario} on {file}: no scaled_to_robot"));
+            assert!(!scaled.is_empty());
+            for run in scaled {
+                let length = run["length"].as_f64().unwrap();
+                assert!(length < 0.2, "{scenario} on {file}: {run}");
+            }
+        }
+    }
 }
 
 #[test]

@@ -398,18 +398,22 @@ fn the_shipped_lqr_gains_hold_fig3_with_the_ekf_in_the_loop() {
 }
 
 #[test]
-fn the_balboas_lqr_weights_hold_fig3_through_its_gears_play_where_the_defaults_do_not() {
+fn the_balboas_lqr_weights_hold_fig3_through_its_gears_play_where_table_is_do_not() {
     // The play and the realistic friction at the Balboa's scale, the friction
-    // fed forward: the default weights (Table I's torque tolerance) fail every
-    // trial, the Balboa's hold every one.
+    // fed forward: Table I's weights (a torque tolerance of 10 N m) fail every
+    // trial, balboa-lqr.toml's (22 mN m) hold every one.
     let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let balboa = root.join("../robots/balboa.toml");
     let gains = root.join("scenarios/balboa-lqr.toml");
+    let table_i = file(
+        "table-i-lqr.toml",
+        "[lqr]\nheading_weight = 1.0\npitch_weight = 100.0\npitch_rate_weight = 4.0\nspeed_weight = 11.11111111111111\nyaw_rate_weight = 4.0\nspeed_integral_weight = 0.1111111111111111\ntorque_weight = 0.01\n",
+    );
     let overlay = file(
         "play.toml",
         "[imperfections]\nseed = 1\n[imperfections.friction]\nviscous = 0.00034\ncoulomb = 0.00205\ncoulomb_rate = 0.05\n[imperfections.backlash]\nplay = 0.0349\n[compensation]\nfriction = true\n",
     );
-    let lqr_successes = |with_gains: bool| {
+    let lqr_successes = |with_gains: &std::path::Path| {
         let mut arguments = vec![
             "robustness",
             "fig3",
@@ -424,9 +428,7 @@ fn the_balboas_lqr_weights_hold_fig3_through_its_gears_play_where_the_defaults_d
             "--seed",
             "77",
         ];
-        if with_gains {
-            arguments.extend(["--gains", gains.to_str().unwrap()]);
-        }
+        arguments.extend(["--gains", with_gains.to_str().unwrap()]);
         let (code, stderr, out) = run(&arguments);
         assert_eq!(code, 0, "{stderr}");
         let report: serde_json::Value =
@@ -441,8 +443,8 @@ fn the_balboas_lqr_weights_hold_fig3_through_its_gears_play_where_the_defaults_d
             .as_u64()
             .unwrap()
     };
-    assert_eq!(lqr_successes(false), 0);
-    assert_eq!(lqr_successes(true), 20);
+    assert_eq!(lqr_successes(&table_i), 0);
+    assert_eq!(lqr_successes(&gains), 20);
     // On another robot the weights are refused, naming the robot.
     refused(
         &["simulate", "lqr", "--gains", gains.to_str().unwrap()],

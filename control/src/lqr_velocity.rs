@@ -125,7 +125,28 @@ impl LqrWeights {
         }
     }
 
-    fn as_array(&self) -> [(&'static str, f64); 7] {
+    /// [`LqrWeights::default_weights`] for a robot of another size: Bryson's
+    /// rule at the default tolerances with the speed's times `speed`, the
+    /// rates' times `rate`, the speed integral's times `length` and the
+    /// torque's times `torque` (the angles' kept). With every factor 1, the
+    /// default weights exactly.
+    #[must_use]
+    pub fn scaled(length: f64, speed: f64, rate: f64, torque: f64) -> LqrWeights {
+        let inverse_square = |x: f64| 1.0 / (x * x);
+        LqrWeights {
+            heading: inverse_square(1.0),
+            pitch: inverse_square(0.1),
+            pitch_rate: inverse_square(0.5 * rate),
+            speed: inverse_square(0.3 * speed),
+            yaw_rate: inverse_square(0.5 * rate),
+            speed_integral: inverse_square(3.0 * length),
+            torque: inverse_square(10.0 * torque),
+        }
+    }
+
+    /// Each weight with its key in a gains file's `[lqr]` table.
+    #[must_use]
+    pub fn as_array(&self) -> [(&'static str, f64); 7] {
         [
             ("heading_weight", self.heading),
             ("pitch_weight", self.pitch),

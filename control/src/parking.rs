@@ -213,6 +213,28 @@ impl ParkingGains<f64> {
             pitch_filter: 5.0,
         }
     }
+
+    /// [`ParkingGains::default_gains`] for a robot of another size: the
+    /// reference speed's bound times `speed`, the radii times `length`, the
+    /// approach's, turning's, speed's and yaw's rates times `rate` and the
+    /// distance's weight times `rate`² (the pitch loop's gains, the
+    /// adaptation, the bound of δ̂ and the filters kept). With every factor
+    /// 1, the defaults exactly.
+    #[must_use]
+    pub fn scaled(length: f64, speed: f64, rate: f64) -> ParkingGains {
+        let defaults = ParkingGains::default_gains();
+        ParkingGains {
+            approach_rate: defaults.approach_rate * rate,
+            max_speed: defaults.max_speed * speed,
+            turn_rate: defaults.turn_rate * rate,
+            fade_radius: defaults.fade_radius * length,
+            speed_rate: defaults.speed_rate * rate,
+            distance_weight: defaults.distance_weight * rate * rate,
+            distance_scale: defaults.distance_scale * length,
+            yaw_rate: defaults.yaw_rate * rate,
+            ..defaults
+        }
+    }
 }
 
 impl<T: Real> ParkingGains<T> {

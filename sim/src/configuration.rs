@@ -21,6 +21,10 @@ pub struct Configuration {
     pub estimator: String,
     /// The float type the controllers and estimators computed in.
     pub precision: String,
+    /// How the built-in scenario was scaled to the robot, run by run, when
+    /// it was (see `wip_sim::scenario::RobotScaling`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scaled_to_robot: Option<Vec<ScaledRun>>,
     /// Every run.
     pub runs: Vec<RunConfiguration>,
     /// The SHA-256, in hexadecimal, of every run's complete settings (every
@@ -129,6 +133,16 @@ impl RunConfiguration {
     }
 }
 
+/// One run's scaling to the robot.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ScaledRun {
+    /// The run.
+    pub run: String,
+    /// Its factors.
+    #[serde(flatten)]
+    pub scaling: crate::scenario::RobotScaling,
+}
+
 impl Configuration {
     /// The configuration of every run of `scenario`.
     #[must_use]
@@ -142,6 +156,14 @@ impl Configuration {
             estimator: runs.first().map_or_else(String::new, |r| r.estimator.clone()),
             precision: runs.first().map_or_else(String::new, |r| r.precision.clone()),
             digest: digest(format!("{:?}", scenario.runs).as_bytes()),
+            scaled_to_robot: scenario.scaling.as_ref().map(|runs| {
+                runs.iter()
+                    .map(|(run, scaling)| ScaledRun {
+                        run: run.clone(),
+                        scaling: *scaling,
+                    })
+                    .collect()
+            }),
             runs,
         }
     }

@@ -361,10 +361,7 @@ fn lqr_run<O: FnMut(&Sample)>(
     let simulation = &run.simulation;
     // The design knows the wheels' torque limit: the safety layer's or the
     // motors', whichever is lower.
-    let torque_limit = run
-        .safety
-        .torque_limit
-        .min(simulation.imperfections.motor_torque_limit);
+    let torque_limit = run.controller_torque_limit();
     let controller = LqrVelocityController::with_model(
         model,
         weights,
@@ -405,10 +402,7 @@ fn cascade_run<O: FnMut(&Sample)>(
     // firmware limits its PWM to what the driver delivers), so that its
     // integrators stop where the motors do.
     let gains = CascadeGains {
-        torque_limit: gains
-            .torque_limit
-            .min(run.safety.torque_limit)
-            .min(simulation.imperfections.motor_torque_limit),
+        torque_limit: gains.torque_limit.min(run.controller_torque_limit()),
         ..gains
     };
     let cascade_target = CascadeTarget {

@@ -93,6 +93,8 @@ pub fn fig3() -> Scenario {
         runs,
         robot: None,
         parameters_from_file: false,
+        scale_to_robot: true,
+        scaling: None,
     }
 }
 
@@ -186,6 +188,8 @@ pub fn lqr() -> Scenario {
         runs,
         robot: None,
         parameters_from_file: false,
+        scale_to_robot: true,
+        scaling: None,
     }
 }
 
@@ -231,6 +235,8 @@ pub fn fig4() -> Scenario {
         runs,
         robot: None,
         parameters_from_file: false,
+        scale_to_robot: true,
+        scaling: None,
     }
 }
 
@@ -279,6 +285,8 @@ pub fn fig7() -> Scenario {
         runs: vec![run],
         robot: None,
         parameters_from_file: false,
+        scale_to_robot: true,
+        scaling: None,
     }
 }
 
@@ -332,6 +340,8 @@ pub fn position() -> Scenario {
         runs: vec![paper, new],
         robot: None,
         parameters_from_file: false,
+        scale_to_robot: true,
+        scaling: None,
     }
 }
 

@@ -110,6 +110,100 @@ pub struct Scenario {
     /// Whether a scenario file's `[params]` table set the parameters: a
     /// robot file (`set_robot`) would replace them, and is refused then.
     pub parameters_from_file: bool,
+    /// Whether `set_robot` scales the scenario to the robot (the built-in
+    /// scenarios, written at Table I's scale; a file's are the user's own).
+    pub scale_to_robot: bool,
+    /// How `set_robot` scaled each run, by run name, when it did.
+    pub scaling: Option<Vec<(String, RobotScaling)>>,
+}
+
+/// How a built-in scenario's run, written for Table I's 35 kg robot, becomes
+/// its analogue on another robot (`Scenario::set_robot`): every length,
+/// speed, rate and torque of its set-up, its claim and its controllers'
+/// default tolerances, times the factor of its kind. Angles (pitch bounds,
+/// headings) and times are kept. On Table I's own parameters every factor
+/// is 1 and the run is unchanged.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RobotScaling {
+    /// Lengths (the start's position, ρ's bounds, the parking law's radii):
+    /// the robot's wheel radius over Table I's, r / 0.25 m.
+    pub length: f64,
+    /// Speeds (targets, the start's speed, the controllers' speed
+    /// tolerances; the claims' speed bands are kept, since a robot's sensors
+    /// resolve its speed in m/s whatever its size): √length (a pendulum's speeds scale
+    /// as the square root of its size), lowered where needed so that the
+    /// run's largest speed is at most half the speed the robot can hold.
+    pub speed: f64,
+    /// Rates (the start's yaw rate, the controllers' rate tolerances and
+    /// rates): speed over length.
+    pub rate: f64,
+    /// Torques (the LQR's torque tolerance, Table I's 10 N m times this):
+    /// by Bryson's rule on the wheels' torque limit where there is one (a
+    /// voltage drive's stall torque), [`TORQUE_TOLERANCE_SHARE`] of it; on a
+    /// robot without one, the body's gravity torque per radian, m_b g c_z,
+    /// over Table I's at c_z = R (35 × 9.81 × 0.25 N m).
+    pub torque: f64,
+    /// The largest speed the robot holds, m/s (`None` where nothing limits
+    /// it).
+    pub top_speed: Option<f64>,
+    /// The largest lean the run's controllers may take, rad: the lean whose
+    /// gravity torque m_b g c_z sin α is [`LEAN_TORQUE_SHARE`] of what the
+    /// two wheels' torque limit gives (the rest left to control), where that
+    /// is below π/2 (`None` where nothing limits it). A pitch bound above it
+    /// (α_m, α_max, the LQR's and the cascade's) is lowered to it.
+    pub pitch_limit: Option<f64>,
+}
+
+/// The LQR's torque tolerance on a robot with a torque limit, as a share of
+/// it (see [`RobotScaling::torque`]). Measured on Fig. 3 with the realistic
+/// set and the EKF (`docs/results.md`): on the Balboa, tolerances of 6 % to
+/// 17 % of its stall torque let the sensors' noise drive speed wobbles past
+/// the band (0 or 1 of 30 trials hold), 37 % and 50 % hold 30 of 30; on a
+/// 0.5 kg robot of 30:1 gearmotors 22 % holds none, 44 % all.
+pub const TORQUE_TOLERANCE_SHARE: f64 = 0.5;
+
+/// The share of the wheels' torque limit a scaled run's steadiest lean may
+/// take (see [`RobotScaling::pitch_limit`]).
+pub const LEAN_TORQUE_SHARE: f64 = 0.7;
+
+impl RobotScaling {
+    /// The scaling of `run`, already on `robot`'s parameters and drive.
+    #[must_use]
+    pub fn of(run: &Run, robot: &GeneralParams) -> RobotScaling {
+        let table_i = wip_dynamics::Params::table_i();
+        let length = robot.r / table_i.r;
+        let torque_limit = run.torque_limit();
+        let torque = if torque_limit.is_finite() {
+            TORQUE_TOLERANCE_SHARE * torque_limit / 10.0
+        } else {
+            (robot.m_b * robot.g * robot.c_z) / (table_i.m_b * table_i.g * table_i.c_z)
+        };
+        let top_speed = run.largest_holdable_speed();
+        let fastest = run.largest_speed();
+        let mut speed = length.sqrt();
+        if fastest > 0.0 && fastest * speed > 0.5 * top_speed {
+            speed = 0.5 * top_speed / fastest;
+        }
+        let lean = LEAN_TORQUE_SHARE * 2.0 * torque_limit / (robot.m_b * robot.g * robot.c_z);
+        RobotScaling {
+            length,
+            speed,
+            rate: speed / length,
+            torque,
+            top_speed: Some(top_speed).filter(|speed| speed.is_finite()),
+            pitch_limit: (lean < 1.0).then(|| lean.asin()),
+        }
+    }
+
+    /// Whether every factor is 1 (Table I's own robot).
+    #[must_use]
+    pub fn is_identity(&self) -> bool {
+        self.length == 1.0
+            && self.speed == 1.0
+            && self.rate == 1.0
+            && self.torque == 1.0
+            && self.pitch_limit.is_none()
+    }
 }
 
 /// A scenario that cannot be built as asked.
@@ -353,8 +447,32 @@ impl Scenario {
         }
         self.collapse_parameter_setups(robot);
         self.robot = Some(robot.name.clone());
+        let changed: Vec<bool> = self
+            .runs
+            .iter()
+            .map(|run| run.simulation.params != robot.params)
+            .collect();
         for run in &mut self.runs {
-            if run.simulation.params != robot.params {
+            run.simulation.params = robot.params;
+            run.simulation.design = design;
+            run.simulation.drive = robot.drive;
+            run.simulation.sensors.mount = robot.imu;
+        }
+        if self.scale_to_robot {
+            let mut scalings = Vec::with_capacity(self.runs.len());
+            for run in &mut self.runs {
+                let scaling = RobotScaling::of(run, &robot.params);
+                if !scaling.is_identity() {
+                    run.scale(&scaling);
+                }
+                scalings.push((run.name.clone(), scaling));
+            }
+            if scalings.iter().any(|(_, s)| !s.is_identity()) {
+                self.scaling = Some(scalings);
+            }
+        }
+        for (run, changed) in self.runs.iter_mut().zip(changed) {
+            if changed {
                 if let ControllerSpec::Position {
                     gains,
                     alpha_max,
@@ -378,10 +496,6 @@ impl Scenario {
                     *set_by_user,
                 );
             }
-            run.simulation.params = robot.params;
-            run.simulation.design = design;
-            run.simulation.drive = robot.drive;
-            run.simulation.sensors.mount = robot.imu;
             run.simulation.validate().map_err(|error| {
                 ScenarioError::Simulation {
                     run: run.name.clone(),
@@ -549,6 +663,129 @@ impl Run {
                 let back_emf_limited =
                     (plant.r * (stall - friction.coulomb) / (damping + friction.viscous)).max(0.0);
                 speed.min(back_emf_limited)
+            }
+        }
+    }
+
+    /// The wheels' torque limit the controllers are designed with, N m (∞
+    /// for none): the safety layer's or the motors', whichever is lower (the
+    /// LQR's anti-windup, the cascade's output limit).
+    #[must_use]
+    pub fn controller_torque_limit(&self) -> f64 {
+        self.safety
+            .torque_limit
+            .min(self.simulation.imperfections.motor_torque_limit)
+    }
+
+    /// Each wheel's torque limit, N m (∞ for none): the safety layer's, the
+    /// motors', and for a voltage drive the stall torque.
+    #[must_use]
+    pub fn torque_limit(&self) -> f64 {
+        let limit = self.controller_torque_limit();
+        match self.simulation.drive {
+            Drive::Torque => limit,
+            Drive::Voltage(motor) => {
+                limit.min(motor.stall_torque(self.simulation.params.gear_ratio))
+            }
+        }
+    }
+
+    /// The largest speed of the run's set-up, m/s: its start's, its target's
+    /// and, for the parking law, its reference speed's bound.
+    #[must_use]
+    pub fn largest_speed(&self) -> f64 {
+        let start = self.initial[wip_dynamics::state::SPEED].abs();
+        match &self.controller {
+            ControllerSpec::Velocity { target, .. }
+            | ControllerSpec::Lqr { target, .. }
+            | ControllerSpec::Cascade { target, .. } => start.max(target.speed.abs()),
+            ControllerSpec::Position { .. } | ControllerSpec::Parking { .. } => start,
+        }
+    }
+
+    /// The run scaled to a robot by `scaling` (see [`RobotScaling`]): the
+    /// start's position, speed and yaw rate; the targets; ρ's bounds; the
+    /// claim's speed and Fig. 7's ρ bound (the speed bands and the parking
+    /// law's 1 cm kept); the pitch bounds
+    /// where the motors cannot hold them; the LQR's and the parking law's
+    /// default tolerances (a gains file, applied after, sets its own).
+    pub fn scale(&mut self, scaling: &RobotScaling) {
+        use wip_dynamics::state;
+        let RobotScaling {
+            length,
+            speed,
+            rate,
+            torque,
+            ..
+        } = *scaling;
+        self.initial[state::X_O] *= length;
+        self.initial[state::Y_O] *= length;
+        self.initial[state::SPEED] *= speed;
+        self.initial[state::YAW_RATE] *= rate;
+        let lean = |bound: &mut f64| {
+            if let Some(limit) = scaling.pitch_limit {
+                *bound = bound.min(limit);
+            }
+        };
+        match &mut self.controller {
+            ControllerSpec::Velocity {
+                gains,
+                alpha_m,
+                target,
+            } => {
+                target.speed *= speed;
+                let before = *alpha_m;
+                lean(alpha_m);
+                // Table I's gains follow α_m (k_v of (51)).
+                if *gains == wip_control::velocity::VelocityGains::table_i(before) {
+                    *gains = wip_control::velocity::VelocityGains::table_i(*alpha_m);
+                }
+            }
+            ControllerSpec::Cascade { gains, target, .. } => {
+                target.speed *= speed;
+                lean(&mut gains.pitch_limit);
+            }
+            ControllerSpec::Lqr {
+                weights,
+                target,
+                pitch_limit,
+            } => {
+                target.speed *= speed;
+                lean(pitch_limit);
+                if *weights == wip_control::lqr_velocity::LqrWeights::default_weights() {
+                    *weights =
+                        wip_control::lqr_velocity::LqrWeights::scaled(length, speed, rate, torque);
+                }
+            }
+            ControllerSpec::Position {
+                rho_max, alpha_max, ..
+            } => {
+                // Table II's gains are kept; k_Σ is chosen again for the
+                // robot at the scaled ρ_m.
+                *rho_max *= length;
+                lean(alpha_max);
+            }
+            ControllerSpec::Parking { gains, alpha_max } => {
+                lean(alpha_max);
+                if *gains == wip_control::parking::ParkingGains::default_gains() {
+                    *gains = wip_control::parking::ParkingGains::scaled(length, speed, rate);
+                }
+            }
+        }
+        match &mut self.claim {
+            Claim::Velocity { speed: claimed, .. } => *claimed *= speed,
+            Claim::Position {
+                rho_bound,
+                pitch_bound,
+            } => {
+                // Fig. 7's bound is a share of its start's distance; the
+                // parking law's, a parked robot within 1 cm, is kept, as the
+                // speed bands are: the sensors resolve a position in metres
+                // whatever the robot's size.
+                if !matches!(self.controller, ControllerSpec::Parking { .. }) {
+                    *rho_bound *= length;
+                }
+                lean(pitch_bound);
             }
         }
     }

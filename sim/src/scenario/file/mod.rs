@@ -240,6 +240,9 @@ fn scenario(
         runs: vec![run],
         robot: None,
         parameters_from_file,
+        // A file's speeds and distances are the user's own.
+        scale_to_robot: false,
+        scaling: None,
     })
 }
 
