@@ -24,6 +24,8 @@
 //! - [`ekf`]: an extended Kalman filter on the emitted dynamics and IMU model.
 //! - [`motor_map`]: the firmware's map from wanted motor voltages to PWM
 //!   duties, with dead-zone inversion and supply-voltage compensation.
+//! - [`firmware`]: what a firmware runs at each sample: the estimator, the
+//!   controller and its safety layer in one value.
 //! - [`safety`]: the safety layer every controller runs behind: torque
 //!   saturation per wheel, a latched tilt trip, and counts.
 //!
@@ -42,6 +44,7 @@ pub mod complementary;
 pub mod controller;
 pub mod ekf;
 pub mod estimator;
+pub mod firmware;
 pub mod imu_calibration;
 pub mod lqr;
 pub mod lqr_velocity;

@@ -294,6 +294,109 @@ impl Simulation {
         })
     }
 
+    /// The closed loop with its firmware outside the simulator: each sample,
+    /// the sensors' reading (as [`Simulation::run`] reads them, from the same
+    /// seeded noise) goes to `firmware` with the period, and the wheel
+    /// torques it answers drive the plant until the next sample. What a test
+    /// of an exported firmware library runs (`wip export`, driven from C).
+    /// Returns, per sample, the time, the state and the torques the wheels
+    /// received from it, and last the state at the horizon.
+    ///
+    /// Only a loop whose timing is ideal is run this way: a simulation with
+    /// measurement or computation delays, a jittering loop or the gears'
+    /// play is refused, as is one without an estimator.
+    pub fn run_external(
+        &self,
+        initial: State,
+        firmware: &mut dyn FnMut(&SensorReading, f64) -> Result<Torques, String>,
+    ) -> Result<(Vec<ExternalSample>, State), SimulationError> {
+        self.validate()?;
+        let imperfections = &self.imperfections;
+        if self.estimator == EstimatorKind::Truth {
+            return Err(invalid(
+                "estimator",
+                f64::NAN,
+                "complementary or ekf: an external firmware reads sensors",
+            ));
+        }
+        if imperfections.measurement_delay_samples > 0
+            || imperfections.computation_delay > 0.0
+            || imperfections.timing != LoopTiming::default()
+        {
+            return Err(invalid(
+                "imperfections",
+                f64::NAN,
+                "no measurement or computation delay and an ideal loop timing for an external firmware",
+            ));
+        }
+        let plant = self.plant()?;
+        if plant.gear.is_some() {
+            return Err(invalid(
+                "backlash",
+                f64::NAN,
+                "no gear play for an external firmware",
+            ));
+        }
+        let count = self.sample_count();
+        let period = self.horizon / count as f64;
+        let mut suite = SensorSuite::new(&self.sensors, &plant.model, 1.0 / period, &initial)
+            .with_rotation(imperfections.imu_rotation_matrix());
+        let mut state = initial;
+        let mut rotors = None;
+        let mut power = plant.initial_power();
+        let mut held = DriverOutput {
+            input: Torques::zeros(),
+            duties: [0.0; 2],
+            supply: power.measured_supply,
+        };
+        let mut steps = 0u64;
+        let mut last_instant = 0.0;
+        let mut torques_by_sample = Vec::with_capacity(count);
+        for index in 0..count {
+            let time = index as f64 * period;
+            let elapsed = time - last_instant;
+            last_instant = time;
+            if index > 0 {
+                suite.advance(&state, elapsed);
+            }
+            let reading = read_sensors(&mut suite, &plant, time, &state, None, &held.input);
+            let command =
+                firmware(&reading, period).map_err(|reason| SimulationError::Diverged {
+                    time,
+                    state,
+                    reason: format!("the external firmware failed: {reason}"),
+                })?;
+            let output = plant.drive(&command, &state, None, &power);
+            power.measured_supply = output.supply;
+            torques_by_sample.push((
+                time,
+                state,
+                plant.wheel_torques(&state, None, &output.input),
+            ));
+            // As `run_until` steps: to the next nominal instant.
+            let next = time + period;
+            state = self.hold(
+                &plant,
+                &state,
+                &mut rotors,
+                &output,
+                &mut power,
+                time,
+                next - time,
+                &mut steps,
+            )?;
+            held = output;
+            if !(state[state::PITCH].abs() < core::f64::consts::FRAC_PI_2) {
+                return Err(SimulationError::Diverged {
+                    time: next,
+                    state,
+                    reason: "the body fell: |α| reached π/2".to_string(),
+                });
+            }
+        }
+        Ok((torques_by_sample, state))
+    }
+
     /// Integrates the plant over `duration` with the driver holding `output`,
     /// adding the integration steps it took to `steps` and, with a battery,
     /// the charge the driver drew to `power`.
@@ -709,6 +812,10 @@ impl Observer {
         }
     }
 }
+
+/// One sample of [`Simulation::run_external`]: the time, s, the state, and
+/// the torques the wheels received from it, N m.
+pub type ExternalSample = (f64, State, Torques);
 
 /// The fewest fixed steps per period of the gears' contact oscillation.
 pub const STEPS_PER_CONTACT_PERIOD: f64 = 20.0;

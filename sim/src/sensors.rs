@@ -435,12 +435,61 @@ pub const EKF_ENCODER_HEADING_STD: f64 = 0.05;
 /// The EKF's initial standard deviation of τ_d, N m.
 pub const EKF_INITIAL_TORQUE_STD: f64 = 1.0;
 
+/// The complementary filter's settings for the sensors `config`: its
+/// defaults with the encoders' resolution.
+#[must_use]
+pub fn complementary_settings(
+    config: &SensorConfig,
+) -> wip_control::complementary::ComplementarySettings {
+    wip_control::complementary::ComplementarySettings {
+        encoders: wip_control::estimator::Encoders {
+            counts_per_revolution: config.counts_per_revolution,
+        },
+        ..Default::default()
+    }
+}
+
+/// The EKF's settings for the sensors `config` read by a loop at
+/// `control_rate` Hz: from the sensors' own figures (what the robot's
+/// designer reads in the datasheets).
+#[must_use]
+pub fn ekf_settings(config: &SensorConfig, control_rate: f64) -> wip_control::ekf::EkfSettings {
+    let rate = config.imu_rate_for(control_rate);
+    let accelerometer = config.accelerometer_sample_std(rate);
+    wip_control::ekf::EkfSettings {
+        mount: config.mount,
+        gyro_noise: ekf_gyro_noise(config, rate),
+        accelerometer_noise: (accelerometer * accelerometer
+            + EKF_ACCELEROMETER_MODEL_ERROR * EKF_ACCELEROMETER_MODEL_ERROR)
+            .sqrt(),
+        gyro_full_scale: config.gyro_full_scale,
+        accelerometer_full_scale: config.accelerometer_full_scale,
+        encoders: wip_control::estimator::Encoders {
+            counts_per_revolution: config.counts_per_revolution,
+        },
+        acceleration_noise: EKF_ACCELERATION_NOISE,
+        bias_random_walk: config.gyro_bias_random_walk.max(1e-5),
+        torque_random_walk: EKF_TORQUE_RANDOM_WALK,
+        encoder_heading_std: EKF_ENCODER_HEADING_STD,
+        initial_std: [
+            2.0 * DEGREE,
+            0.05,
+            0.05,
+            0.05,
+            DEGREE,
+            DEGREE,
+            DEGREE,
+            EKF_INITIAL_TORQUE_STD,
+        ],
+    }
+}
+
 /// The estimator of `kind` for a robot whose controller knows `model`, with
 /// the sensors `config` read at `control_rate` Hz, starting at `initial` with
-/// the encoders at `counts`. Its settings come from the sensors' own figures
-/// (what the robot's designer reads in the datasheets). In f32 the estimator
-/// is built on the model cast to f32 with its settings rounded once, and fed
-/// through [`SinglePrecisionEstimator`].
+/// the encoders at `counts`: on [`complementary_settings`] or
+/// [`ekf_settings`]. In f32 the estimator is built on the model cast to f32
+/// with its settings rounded once, and fed through
+/// [`SinglePrecisionEstimator`].
 pub fn build_estimator(
     kind: EstimatorKind,
     precision: Precision,
@@ -450,13 +499,8 @@ pub fn build_estimator(
     initial: &State,
     counts: [i64; 2],
 ) -> Result<Box<dyn wip_control::estimator::Estimator>, wip_control::estimator::EstimateError> {
-    use wip_control::complementary::{ComplementaryFilter, ComplementarySettings};
-    use wip_control::ekf::{Ekf, EkfSettings};
-    use wip_control::estimator::Encoders;
-    let encoders = Encoders {
-        counts_per_revolution: config.counts_per_revolution,
-    };
-    let rate = config.imu_rate_for(control_rate);
+    use wip_control::complementary::ComplementaryFilter;
+    use wip_control::ekf::Ekf;
     match kind {
         EstimatorKind::Truth => Err(wip_control::estimator::EstimateError::InvalidSetting(
             InvalidValue {
@@ -466,10 +510,7 @@ pub fn build_estimator(
             },
         )),
         EstimatorKind::Complementary => {
-            let settings = ComplementarySettings {
-                encoders,
-                ..ComplementarySettings::default()
-            };
+            let settings = complementary_settings(config);
             let params = model.general_params().paper();
             Ok(match precision {
                 Precision::F64 => Box::new(ComplementaryFilter::new(
@@ -486,31 +527,7 @@ pub fn build_estimator(
             })
         }
         EstimatorKind::Ekf => {
-            let accelerometer = config.accelerometer_sample_std(rate);
-            let settings = EkfSettings {
-                mount: config.mount,
-                gyro_noise: ekf_gyro_noise(config, rate),
-                accelerometer_noise: (accelerometer * accelerometer
-                    + EKF_ACCELEROMETER_MODEL_ERROR * EKF_ACCELEROMETER_MODEL_ERROR)
-                    .sqrt(),
-                gyro_full_scale: config.gyro_full_scale,
-                accelerometer_full_scale: config.accelerometer_full_scale,
-                encoders,
-                acceleration_noise: EKF_ACCELERATION_NOISE,
-                bias_random_walk: config.gyro_bias_random_walk.max(1e-5),
-                torque_random_walk: EKF_TORQUE_RANDOM_WALK,
-                encoder_heading_std: EKF_ENCODER_HEADING_STD,
-                initial_std: [
-                    2.0 * DEGREE,
-                    0.05,
-                    0.05,
-                    0.05,
-                    DEGREE,
-                    DEGREE,
-                    DEGREE,
-                    EKF_INITIAL_TORQUE_STD,
-                ],
-            };
+            let settings = ekf_settings(config, control_rate);
             Ok(match precision {
                 Precision::F64 => Box::new(Ekf::with_model(*model, settings, initial, counts)?),
                 Precision::F32 => Box::new(SinglePrecisionEstimator::new(Ekf::with_model(
