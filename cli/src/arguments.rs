@@ -43,6 +43,91 @@ pub enum Command {
     Excite(Excite),
     /// Identify random robots from their simulated logs and judge it against the truth.
     IdentifyStudy(IdentifyStudy),
+    /// Write the gains a firmware applies for one controller on a robot: K, feedforward, PID gains in hobby units, the torque-to-duty map.
+    #[command(allow_negative_numbers = true)]
+    Gains(Gains),
+    /// Build the C library a robot's firmware links for one controller: libwip_firmware.a, wip_firmware.h, example.c.
+    #[command(allow_negative_numbers = true)]
+    Export(Export),
+}
+
+/// The controllers `wip export --controller` accepts.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ExportedController {
+    /// The paper's velocity controller of Section V (default scenario fig3).
+    Velocity,
+    /// The LQR baseline velocity controller (default scenario lqr).
+    Lqr,
+    /// The paper's position controller of Section VI (default scenario fig7).
+    Position,
+    /// The parking law (default scenario position, its run position-new).
+    Parking,
+    /// The cascaded PID of hobby firmwares (default scenario cli/scenarios/cascade.toml).
+    Cascade,
+}
+
+/// The estimators a firmware runs (`wip export --estimator`).
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FirmwareEstimator {
+    /// The complementary filter.
+    Complementary,
+    /// The extended Kalman filter.
+    Ekf,
+}
+
+/// The run a firmware's controller runs in (`wip gains`, `wip export`).
+#[derive(Args, Debug)]
+pub struct FirmwareRun {
+    /// The controller.
+    #[arg(long, value_name = "NAME", value_enum)]
+    pub controller: ExportedController,
+    /// The scenario whose first run of that controller is taken: a built-in one or a TOML file (default: the controller's, see --controller).
+    #[arg(long, value_name = "SCENARIO")]
+    pub scenario: Option<String>,
+    /// A robot file (robots/*.toml): the run on that robot's parameters, drive and IMU mount, at its scale.
+    #[arg(long, value_name = "FILE")]
+    pub robot: Option<PathBuf>,
+    /// A gains file (written by `wip tune`): its table for the controller sets the gains; gains tuned for another robot are refused.
+    #[arg(long, value_name = "FILE")]
+    pub gains: Option<PathBuf>,
+}
+
+/// The arguments of `wip gains`.
+#[derive(Args, Debug)]
+pub struct Gains {
+    #[command(flatten)]
+    pub run: FirmwareRun,
+    /// The file the report is written to (TOML); standard output without it.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+}
+
+/// The arguments of `wip export`.
+#[derive(Args, Debug)]
+pub struct Export {
+    #[command(flatten)]
+    pub run: FirmwareRun,
+    /// A TOML file whose `[sensors]` table describes the IMU and the encoders (default: an MPU-6050 0.3 m above the axle, 1024 counts per revolution).
+    #[arg(long, value_name = "FILE")]
+    pub sensors: Option<PathBuf>,
+    /// The estimator the firmware runs on the sensors.
+    #[arg(long, value_name = "NAME", value_enum, default_value_t = FirmwareEstimator::Ekf)]
+    pub estimator: FirmwareEstimator,
+    /// The float type the firmware computes in: f64, or f32 for a single-precision FPU (a Cortex-M4F).
+    #[arg(long, value_name = "TYPE", default_value = "f64")]
+    pub precision: wip_sim::precision::Precision,
+    /// A target triple to build for (thumbv7em-none-eabihf for a Cortex-M4F, once rustup has it); default the host's.
+    #[arg(long, value_name = "TRIPLE")]
+    pub target: Option<String>,
+    /// The firmware's tilt trip, rad, in (0, π/2]: past it the motors are cut (a run whose own trip is lower keeps its own).
+    #[arg(long, value_name = "RAD", default_value_t = 0.5, value_parser = tilt)]
+    pub tilt_limit: f64,
+    /// Link std: for a controller that runs on Linux (a Raspberry Pi); its float functions are then the simulator's, bit for bit.
+    #[arg(long)]
+    pub with_std: bool,
+    /// The directory the files are written to (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
 }
 
 /// The arguments of `wip identify-study`.
@@ -382,6 +467,14 @@ pub fn seed(text: &str) -> Result<u64, String> {
 pub fn rate(text: &str) -> Result<f64, String> {
     text.parse()
         .map_err(|_| "accepted values are a number in (0, sample_rate] Hz".to_string())
+}
+
+/// A tilt limit: a number in (0, π/2] rad.
+pub fn tilt(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(v) if v > 0.0 && v <= std::f64::consts::FRAC_PI_2 => Ok(v),
+        _ => Err("accepted values are a number in (0, π/2] rad".to_string()),
+    }
 }
 
 /// A finite number > 0.

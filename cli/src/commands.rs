@@ -1154,3 +1154,112 @@ pub fn identify_study(arguments: &wip_cli::arguments::IdentifyStudy) -> Result<R
     }
     Ok(Ran::Passed)
 }
+
+/// The scenario a firmware's controller runs in (`wip gains`, `wip export`):
+/// `scenario`, or the controller's own (fig3, lqr, fig7, position,
+/// cascade.toml), on the robot, with the gains, the sensors, the estimator
+/// and the precision given.
+fn firmware_scenario(
+    run: &wip_cli::arguments::FirmwareRun,
+    sensors: Option<&std::path::Path>,
+    estimator: Estimator,
+    precision: wip_sim::precision::Precision,
+) -> Result<
+    (
+        wip_sim::scenario::Scenario,
+        wip_sim::controller::ControllerKind,
+    ),
+    String,
+> {
+    use wip_cli::arguments::ExportedController;
+    use wip_sim::controller::ControllerKind;
+    let (kind, default_scenario) = match run.controller {
+        ExportedController::Velocity => (ControllerKind::Velocity, "fig3".to_string()),
+        ExportedController::Lqr => (ControllerKind::Lqr, "lqr".to_string()),
+        ExportedController::Position => (ControllerKind::Position, "fig7".to_string()),
+        ExportedController::Parking => (ControllerKind::Parking, "position".to_string()),
+        ExportedController::Cascade => (
+            ControllerKind::Cascade,
+            concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/cascade.toml").to_string(),
+        ),
+    };
+    let name = run.scenario.clone().unwrap_or(default_scenario);
+    let mut scenario = resolve(&name).map_err(|e| e.to_string())?;
+    set_sensing(&mut scenario, sensors, estimator)?;
+    set_robot(&mut scenario, run.robot.as_deref(), false)?;
+    set_gains(&mut scenario, run.gains.as_deref())?;
+    scenario.set_precision(precision);
+    Ok((scenario, kind))
+}
+
+/// `wip gains`: the report of what the firmware applies, to `--out` or
+/// standard output.
+pub fn gains(arguments: &wip_cli::arguments::Gains) -> Result<(), String> {
+    let (scenario, kind) = firmware_scenario(
+        &arguments.run,
+        None,
+        Estimator::Truth,
+        wip_sim::precision::Precision::F64,
+    )?;
+    let run = wip_cli::export::run_of(&scenario, kind)?;
+    let report = wip_cli::gains::report(&scenario, run)?;
+    let mut stdout = ReportOut;
+    match &arguments.out {
+        Some(path) => {
+            let dir = match path.parent() {
+                Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
+                _ => std::path::PathBuf::from("."),
+            };
+            let Some(name) = path.file_name().and_then(|n| n.to_str()) else {
+                return Err(format!("--out {}: not a file name", path.display()));
+            };
+            let written = wip_cli::output::write_files_atomically(
+                &dir,
+                vec![(
+                    name.to_string(),
+                    wip_cli::output::bytes_writer(report.into_bytes()),
+                )],
+            )
+            .map_err(|e| e.to_string())?;
+            for path in &written {
+                let _ = writeln!(stdout, "wrote {}", path.display());
+            }
+        }
+        None => {
+            let _ = write!(stdout, "{report}");
+        }
+    }
+    Ok(())
+}
+
+/// `wip export`: the controller's run of its scenario on the robot, with
+/// the gains and the sensors given, built into the C library.
+pub fn export(arguments: &wip_cli::arguments::Export) -> Result<(), String> {
+    use wip_cli::arguments::FirmwareEstimator;
+    let estimator = match arguments.estimator {
+        FirmwareEstimator::Complementary => Estimator::Complementary,
+        FirmwareEstimator::Ekf => Estimator::Ekf,
+    };
+    let (scenario, controller) = firmware_scenario(
+        &arguments.run,
+        arguments.sensors.as_deref(),
+        estimator,
+        arguments.precision,
+    )?;
+    signals::install();
+    let written = wip_cli::export::export(
+        &scenario,
+        &wip_cli::export::ExportRequest {
+            controller,
+            out: arguments.out.clone(),
+            target: arguments.target.clone(),
+            with_std: arguments.with_std,
+            tilt_limit: arguments.tilt_limit,
+        },
+    )?;
+    let mut stdout = ReportOut;
+    for path in &written {
+        let _ = writeln!(stdout, "wrote {}", path.display());
+    }
+    Ok(())
+}

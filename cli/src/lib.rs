@@ -6,6 +6,8 @@
 //!
 //! - [`accuracy`]: the emitted dynamics in f32 against f64 (`wip accuracy`).
 //! - [`arguments`]: the command line, parsed by clap.
+//! - [`export`] and [`export_header`]: the C library a firmware links (`wip export`).
+//! - [`gains`]: what a firmware applies (`wip gains`).
 //! - [`output`]: a scenario's files (CSV rows, `summary.json`, written atomically) and figures.
 //! - [`robustness`]: the study of `wip robustness` and `wip robustness-merge`.
 //! - [`sweep`]: both position laws from many starts (`wip simulate position-sweep`).
@@ -21,6 +23,9 @@
 
 pub mod accuracy;
 pub mod arguments;
+pub mod export;
+pub mod export_header;
+pub mod gains;
 pub mod identify;
 pub mod output;
 pub mod robustness;

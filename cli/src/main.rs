@@ -10,6 +10,9 @@
 //!     [--budget N] [--seed S] [--trials T] [--imperfections FILE] [--bounds FILE]
 //!     [--sensors FILE] [--estimator E] [--precision P] [--objective effort|settling] [--threads T]
 //! wip accuracy --out DIR [--states N] [--seed S]
+//! wip gains --controller C [--scenario S] [--robot FILE] [--gains FILE] [--out FILE]
+//! wip export --controller C [--scenario S] [--robot FILE] [--gains FILE]
+//!     [--sensors FILE] [--estimator E] [--precision P] [--target T] --out DIR
 //! ```
 //!
 //! The arguments are parsed by clap, so `wip --help`, `wip <command> --help`
@@ -58,6 +61,8 @@ fn main() -> ExitCode {
         Command::Identify(identify) => commands::identify(&identify),
         Command::Excite(excite) => commands::excite(&excite).map(|()| commands::Ran::Passed),
         Command::IdentifyStudy(study) => commands::identify_study(&study),
+        Command::Gains(gains) => commands::gains(&gains).map(|()| commands::Ran::Passed),
+        Command::Export(export) => commands::export(&export).map(|()| commands::Ran::Passed),
     };
     if let (Ok(_), Some(failure)) = (&outcome, commands::stdout_failure()) {
         let _ = writeln!(
