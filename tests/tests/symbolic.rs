@@ -13,6 +13,8 @@ mod generated;
 mod jacobians;
 #[path = "lie.rs"]
 mod lie;
+#[path = "prose.rs"]
+mod prose;
 #[path = "sensors.rs"]
 mod sensors;
 #[path = "snapshots.rs"]

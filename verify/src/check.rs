@@ -44,6 +44,15 @@ pub enum Method {
     ExactSign,
     /// A rank in exact rational arithmetic.
     ExactRank,
+    /// Units: the powers of seconds and radians of a printed symbol against
+    /// the unit a table gives it.
+    Dimensions,
+    /// In floating point, at stated values (a table's, or a grid's), with the
+    /// values and the margin in the derived text.
+    Numeric,
+    /// On the simulator's run of a figure's set-up, measured as the derived
+    /// text states.
+    Simulation,
 }
 
 impl Method {
@@ -53,6 +62,9 @@ impl Method {
             Method::Exact => "exact",
             Method::ExactSign => "exact-sign",
             Method::ExactRank => "exact-rank",
+            Method::Dimensions => "dimensions",
+            Method::Numeric => "numeric",
+            Method::Simulation => "simulation",
         }
     }
 }

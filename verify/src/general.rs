@@ -43,6 +43,8 @@ pub fn checks(general: &DerivedModel) -> Result<Vec<Check>, String> {
     let controllers = crate::controllers::checks(general, &feedback).map_err(|e| {
         format!("the Section V-VI controller checks on the general model cannot run: {e}")
     })?;
+    let prose = crate::prose::model::checks(general, &feedback)
+        .map_err(|e| format!("the prose checks on the general model cannot run: {e}"))?;
     let sign_conditions = sign_conditions(&feedback)
         .map_err(|e| format!("the general model's sign conditions cannot be derived: {e}"))?;
     Ok(section_2
@@ -51,6 +53,7 @@ pub fn checks(general: &DerivedModel) -> Result<Vec<Check>, String> {
         .chain(section_4)
         .chain(section_5)
         .chain(controllers)
+        .chain(prose)
         .filter(|c| c.id != "eq26.g1_5" && c.id != "eq27.g1_6")
         .map(|mut c| {
             c.id = format!("general.{}", c.id);

@@ -14,6 +14,8 @@
 //! - [`general`]: the Section III–IV checks on the general model (c_x, I_xz).
 //! - [`regressor`]: the regressor of the reduced equations and its base parameters.
 //! - [`sensors`]: the IMU's and the encoders' measurement model (`sensors.*`).
+//! - [`prose`]: every sentence of Sections II–VI, the appendix, the captions
+//!   and the tables, with its checks (`prose.*`) or why it has none.
 //! - [`prerequisites`]: the exact checks `cargo xtask regenerate` runs first.
 //! - [`report`]: `verification.json` and `VERIFICATION.md`.
 
@@ -25,6 +27,7 @@ pub mod motors;
 pub mod paper;
 pub mod parking;
 pub mod prerequisites;
+pub mod prose;
 pub mod regressor;
 pub mod report;
 pub mod robot;
@@ -86,6 +89,8 @@ pub fn verify_model(model: &DerivedModel, feedback: &Feedback) -> Result<Verific
         parking::checks().map_err(|e| format!("the parking law's checks cannot run: {e}"))?,
     );
     checks.extend(sensors::checks(model)?);
+    checks.extend(prose::model::checks(model, feedback)?);
+    checks.extend(prose::text::checks(&lie)?);
     let linearization = linearization::summarize(model)
         .map_err(|e| format!("the linearization cannot be checked: {e}"))?;
     Ok(Verification {
@@ -96,14 +101,18 @@ pub fn verify_model(model: &DerivedModel, feedback: &Feedback) -> Result<Verific
     })
 }
 
-/// Runs every check on the paper model and its feedback maps, then the Section
-/// III–IV checks on the general model (ids `general.*`, never required).
+/// Runs every check on the paper model and its feedback maps, the figures'
+/// claims on the simulator's runs, then the Section II–VI checks on the
+/// general model (ids `general.*`, never required).
 pub fn verify_models(
     paper: &DerivedModel,
     feedback: &Feedback,
     general: &DerivedModel,
 ) -> Result<Verification, String> {
     let mut verification = verify_model(paper, feedback)?;
+    verification
+        .checks
+        .extend(prose::figures::checks(feedback)?);
     verification.checks.extend(general::checks(general)?);
     verification.checks.extend(motors::checks(general)?);
     let (checks, text) = regressor::checks(paper, general)?;

@@ -122,3 +122,6 @@ pub const EQ_56_LIMIT: &str = "M_b*R*c_z*g/(M_b*R^2 + 2*M_w*R^2 + c_z*R*M_b + 2*
 pub const EQ_15_F1_OCR: [&str; 4] = ["cos(theta)*v", "sin(theta)*v", "theta", "alpha"];
 /// The reading of (15): (v cos θ, v sin θ, θ̇, α̇)ᵀ.
 pub const EQ_15_F1_READING: [&str; 4] = ["cos(theta)*v", "sin(theta)*v", "theta_dot", "alpha_dot"];
+
+/// (6): the input vector τ, as printed: the second entry's subscript is lost.
+pub const EQ_6_TAU: [&str; 2] = ["tau_r", "tau"];

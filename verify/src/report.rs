@@ -4,6 +4,7 @@ use serde_json::{json, Value};
 
 use crate::check::{Check, Verdict};
 use crate::linearization::LinearizationCase;
+use crate::prose::{self, Assessment, SENTENCES};
 use crate::section3::LieSummary;
 use crate::Verification;
 
@@ -45,6 +46,41 @@ fn linearization_case_json(c: &LinearizationCase) -> Value {
     })
 }
 
+/// The prose inventory: its counts and every sentence with its checks'
+/// verdicts or its reason.
+fn prose_json(v: &Verification) -> Value {
+    let counts = prose::counts(&v.checks);
+    let sentences: Vec<Value> = SENTENCES
+        .iter()
+        .map(|s| match s.assessment {
+            Assessment::Checked { checks, note } => json!({
+                "section": s.section,
+                "place": s.place,
+                "printed": s.printed,
+                "checks": checks.iter().map(|id| json!({
+                    "id": id,
+                    "verdict": v.checks.iter().find(|c| c.id == *id).map(|c| c.verdict.as_str()),
+                })).collect::<Vec<_>>(),
+                "note": (!note.is_empty()).then_some(note),
+            }),
+            Assessment::NotCheckable { reason, why } => json!({
+                "section": s.section,
+                "place": s.place,
+                "printed": s.printed,
+                "not_checkable": reason.as_str(),
+                "why": why,
+            }),
+        })
+        .collect();
+    json!({
+        "read": counts.read,
+        "checkable": counts.checkable,
+        "checked": counts.checked,
+        "not_checkable": counts.not_checkable.iter().map(|(r, n)| json!({"reason": r.as_str(), "sentences": n})).collect::<Vec<_>>(),
+        "sentences": sentences,
+    })
+}
+
 /// What the two ranks mean, next to Section III's accessibility (one text for
 /// both reports).
 pub const LINEARIZATION_MEANING: &str = "Section III shows the nonlinear system strongly accessible (the involutive closure is R^7). Its linearization at rest is not controllable: the lateral position y_o is a first-order invariant (a sideways step needs a turn, a drive and a turn back, a second-order motion), as for every nonholonomic vehicle, so by Brockett's condition no continuous time-invariant state feedback makes the full state at rest asymptotically stable, and a linear regulator at rest can stabilize at most the other six states. Moving straight at v != 0, y_o' = v theta couples the lateral position to the heading and the linearization is controllable (rank 7).";
@@ -54,6 +90,7 @@ pub fn to_json(v: &Verification) -> String {
     let value = json!({
         "generated_by": "cargo xtask verify (also run by cargo xtask regenerate); do not edit by hand",
         "checks": v.checks.iter().map(check_json).collect::<Vec<_>>(),
+        "prose": prose_json(v),
         "lie": lie_json(&v.lie),
         "linearization": {
             "upright_rest": linearization_case_json(&v.linearization.upright_rest),
@@ -77,6 +114,7 @@ pub fn to_markdown(v: &Verification) -> String {
     push_lie_and_linearization(&mut out, v);
     push_general_model(&mut out, v);
     out.push_str(&v.regressor);
+    push_prose(&mut out, v);
     push_all_checks(&mut out, v);
     out
 }
@@ -102,6 +140,21 @@ fn push_summary_and_errata(out: &mut String, v: &Verification) {
         count(Verdict::Differs),
         count(Verdict::Ocr),
         count(Verdict::Fails)
+    ));
+    let counts = prose::counts(&v.checks);
+    out.push_str(&format!(
+        "The prose: {} sentences and table rows of Sections II–VI, the appendix, the captions of Figs. 1–7 and Tables I–II read (the OCR text has no Table III); {} state something checkable and {} of them are decided by the checks below ({} `prose.*` checks beside the equations'); {} state nothing checkable: {}. Each is listed under \"The prose\".\n\n",
+        counts.read,
+        counts.checkable,
+        counts.checked,
+        counts.prose_checks,
+        counts.read - counts.checkable,
+        counts
+            .not_checkable
+            .iter()
+            .map(|(r, n)| format!("{n} {}", r.as_str()))
+            .collect::<Vec<_>>()
+            .join(", ")
     ));
     out.push_str(
         "## Errata\n\n| id | equation | claim | verdict | correction |\n|---|---|---|---|---|\n",
@@ -221,6 +274,45 @@ fn push_general_model(out: &mut String, v: &Verification) {
             }
             out.push('\n');
         }
+    }
+}
+
+/// The prose inventory: every sentence, where it is, and its checks with
+/// their verdicts, or why it states nothing checkable.
+fn push_prose(out: &mut String, v: &Verification) {
+    out.push_str("\n## The prose\n\nEvery sentence of Sections II–VI, the appendix, the captions and the tables, as printed (the OCR text; ` […] ` joins what a figure or a column break splits), with the checks that decide it or the reason it states nothing checkable. A check's id links the sentence to its row below; `prose.*` checks read their sentence (its numbers, its assignments, the symbols it names), so altering the sentence alters the check.\n\n| section | where | sentence | checks (verdict) or reason |\n|---|---|---|---|\n");
+    for s in SENTENCES {
+        let decided = match s.assessment {
+            Assessment::Checked { checks, note } => {
+                let listed = checks
+                    .iter()
+                    .map(|id| {
+                        let verdict = v
+                            .checks
+                            .iter()
+                            .find(|c| c.id == *id)
+                            .map_or("not run", |c| c.verdict.as_str());
+                        format!("`{id}` ({verdict})")
+                    })
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                if note.is_empty() {
+                    listed
+                } else {
+                    format!("{listed}; {note}")
+                }
+            }
+            Assessment::NotCheckable { reason, why } => {
+                format!("not checkable, {}: {why}", reason.as_str())
+            }
+        };
+        out.push_str(&format!(
+            "| {} | {} | {} | {} |\n",
+            s.section,
+            s.place,
+            cell(s.printed),
+            cell(&decided)
+        ));
     }
 }
 
