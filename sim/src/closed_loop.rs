@@ -254,13 +254,7 @@ impl Simulation {
                 )?;
             }
             held = output;
-            if !(state[state::PITCH].abs() < core::f64::consts::FRAC_PI_2) {
-                return Err(SimulationError::Diverged {
-                    time: next,
-                    state,
-                    reason: "the body fell: |α| reached π/2".to_string(),
-                });
-            }
+            stood(&state, next)?;
             // The new state's speed and the torques applied over the step.
             if let Some(reason) = plausibility.check(&state, &torques) {
                 return Err(SimulationError::Diverged {
@@ -386,13 +380,7 @@ impl Simulation {
                 &mut steps,
             )?;
             held = output;
-            if !(state[state::PITCH].abs() < core::f64::consts::FRAC_PI_2) {
-                return Err(SimulationError::Diverged {
-                    time: next,
-                    state,
-                    reason: "the body fell: |α| reached π/2".to_string(),
-                });
-            }
+            stood(&state, next)?;
         }
         Ok((torques_by_sample, state))
     }
@@ -950,5 +938,19 @@ impl Sensor {
         measured[state::PITCH_RATE] += self.bias;
         measured[state::PITCH] += self.pitch_offset;
         measured
+    }
+}
+
+/// The body fell when |α| reached π/2 (or the pitch is not a number): the
+/// error both closed loops return at `time`.
+fn stood(state: &State, time: f64) -> Result<(), SimulationError> {
+    if state[state::PITCH].abs() < core::f64::consts::FRAC_PI_2 {
+        Ok(())
+    } else {
+        Err(SimulationError::Diverged {
+            time,
+            state: *state,
+            reason: "the body fell: |α| reached π/2".to_string(),
+        })
     }
 }

@@ -31,7 +31,7 @@ fn affine_in_cos_alpha(e: &Expr) -> Result<Option<(Expr, Expr)>, AlgebraError> {
 
 /// Whether `e` is positive for every positive value of every variable, with
 /// c_z of either sign (c_z is a signed offset: Fig. 2 draws negative values).
-fn positive_for_either_sign_of_c_z(e: &Expr) -> Result<bool, AlgebraError> {
+pub(crate) fn positive_for_either_sign_of_c_z(e: &Expr) -> Result<bool, AlgebraError> {
     let flipped = e.substitute(&[(C_Z, &-&Expr::var(C_Z))])?;
     Ok(e.is_positive_for_positive_variables() && flipped.is_positive_for_positive_variables())
 }

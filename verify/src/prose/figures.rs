@@ -7,7 +7,6 @@
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
-use wip_derive::description::PARAMETERS;
 use wip_derive::feedback::Feedback;
 use wip_derive::variables::{parameters, Argument, ALPHA, C_Z, R, THETA_DOT};
 use wip_derive::Expr;
@@ -17,26 +16,9 @@ use wip_sim::run::run;
 use wip_sim::scenario::{builtin, Run};
 use wip_sim::simulate::Sample;
 
-use super::text::{row, row_number};
-use super::{reading, sentence_of};
-use crate::check::{Check, Claim, Method, Verdict};
-
-fn text(e: impl std::fmt::Display) -> String {
-    e.to_string()
-}
-
-fn claim(
-    id: &'static str,
-    section: &'static str,
-    words: &'static str,
-) -> Result<Claim<'static>, String> {
-    Ok(Claim {
-        id,
-        equation: section,
-        claim: words,
-        printed: sentence_of(id)?.printed,
-    })
-}
+use super::text::row_number;
+use super::{claim, message, reading, sentence_of};
+use crate::check::{Check, Method, Verdict};
 
 /// Three significant digits.
 fn s3(x: f64) -> String {
@@ -66,13 +48,12 @@ impl<'a> SteadyAcceleration<'a> {
         self.values.insert(Argument::Var(C_Z), c_z_over_r * r);
         self.values.insert(Argument::Angle(ALPHA), alpha);
         self.values.insert(Argument::Var(THETA_DOT), yaw_rate);
-        self.f_ss.evaluate(&self.values).map_err(text)
+        self.f_ss.evaluate(&self.values).map_err(message)
     }
 }
 
 /// Every figure and table check (the paper model's f_ss).
 pub fn checks(feedback: &Feedback) -> Result<Vec<Check>, String> {
-    let _ = PARAMETERS;
     let mut f_ss = SteadyAcceleration::new(feedback);
     let fig3 = runs(&builtin::fig3())?;
     let fig4 = runs(&builtin::fig4())?;
@@ -593,7 +574,6 @@ fn compare(
 ) -> Result<bool, String> {
     let printed = row_number(table, index)?;
     let same = (printed - value).abs() <= 1e-9 * value.abs().max(1.0);
-    let _ = row(table, index)?;
     out.push(format!("{label} {printed} (simulator {value}): {same}"));
     Ok(same)
 }

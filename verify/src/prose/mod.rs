@@ -18,7 +18,7 @@ pub mod model;
 pub mod reading;
 pub mod text;
 
-use crate::check::Check;
+use crate::check::{Check, Claim};
 
 pub use inventory::SENTENCES;
 
@@ -100,6 +100,26 @@ pub fn sentence_of(check: &str) -> Result<&'static Sentence, String> {
         .iter()
         .find(|s| matches!(s.assessment, Assessment::Checked { checks, .. } if checks.contains(&check)))
         .ok_or_else(|| format!("the prose inventory has no sentence for the check {check}"))
+}
+
+/// An error's text, for the prose checks' `Result<_, String>`.
+pub(crate) fn message(e: impl std::fmt::Display) -> String {
+    e.to_string()
+}
+
+/// A claim of the prose: `id`'s sentence, as the inventory holds it, with the
+/// section it is in and the claim in words.
+pub(crate) fn claim(
+    id: &'static str,
+    section: &'static str,
+    words: &'static str,
+) -> Result<Claim<'static>, String> {
+    Ok(Claim {
+        id,
+        equation: section,
+        claim: words,
+        printed: sentence_of(id)?.printed,
+    })
 }
 
 /// The inventory's counts, as the report's summary states them.

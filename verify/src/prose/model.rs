@@ -4,31 +4,14 @@
 use wip_derive::feedback::Feedback;
 use wip_derive::lie::lie_bracket;
 use wip_derive::variables::{
-    Argument, ALPHA, ALPHA_DOT, B, COORDINATES, COS_ALPHA, COS_THETA, C_Z, PHI_L, PHI_R, R,
-    SIN_ALPHA, SIN_THETA, STATE, THETA, THETA_DOT, V,
+    Argument, ALPHA, ALPHA_DOT, COORDINATES, COS_ALPHA, COS_THETA, PHI_L, PHI_R, SIN_ALPHA,
+    SIN_THETA, STATE, THETA, THETA_DOT, V, W_2,
 };
 use wip_derive::{DerivedModel, Expr, Matrix};
 
-use super::{reading, sentence_of};
+use super::{claim, message, reading, sentence_of};
 use crate::check::{Check, Claim, Method, Verdict};
-
-fn text(e: impl std::fmt::Display) -> String {
-    e.to_string()
-}
-
-/// A claim of the prose: `id`'s sentence, as the inventory holds it.
-fn claim(
-    id: &'static str,
-    section: &'static str,
-    words: &'static str,
-) -> Result<Claim<'static>, String> {
-    Ok(Claim {
-        id,
-        equation: section,
-        claim: words,
-        printed: sentence_of(id)?.printed,
-    })
-}
+use crate::section5::positive_for_either_sign_of_c_z;
 
 /// Every exact prose check on `model`.
 pub fn checks(model: &DerivedModel, feedback: &Feedback) -> Result<Vec<Check>, String> {
@@ -117,16 +100,16 @@ pub fn steady_state(
     printed: &str,
     target: Target,
 ) -> Result<Check, String> {
-    let f2_1 = model.drift.get(4, 0);
-    let f2_2 = model.drift.get(5, 0);
-    let ratio = feedback.g1_6.checked_div(&feedback.g1_5).map_err(text)?;
-    // (48) with w₂ = 0.
-    let rate = f2_2 - &(f2_1 * &ratio);
+    // v̇ of (48): the closed loop's speed row in w, at w₂ = 0.
+    let in_w = crate::section4::closed_loop_in_w(model, feedback).map_err(message)?;
+    let rate = in_w[5]
+        .substitute(&[(W_2, &Expr::zero())])
+        .map_err(message)?;
     let wanted = match target {
         Target::WithoutYaw => feedback
             .f_ss
             .substitute(&[(THETA_DOT, &Expr::zero())])
-            .map_err(text)?,
+            .map_err(message)?,
         Target::WithYaw => feedback.f_ss.clone(),
     };
     let gives = |assignments: &[(&str, i64)]| -> Result<Option<Expr>, String> {
@@ -134,7 +117,7 @@ pub fn steady_state(
             return Ok(None);
         };
         let pairs: Vec<_> = pairs.iter().map(|(v, e)| (*v, e)).collect();
-        rate.substitute(&pairs).map(Some).map_err(text)
+        rate.substitute(&pairs).map(Some).map_err(message)
     };
     let as_printed = reading::assignments(printed);
     let restored: Vec<(&str, i64)> = as_printed
@@ -200,7 +183,7 @@ fn wheel_angles(model: &DerivedModel) -> Result<Check, String> {
     let s = &model.null_space;
     let nu = [Expr::var(ALPHA_DOT), Expr::var(V), Expr::var(THETA_DOT)];
     let rate = |row: usize| (0..3).fold(Expr::zero(), |sum, j| &sum + &(s.get(row, j) * &nu[j]));
-    let parse = |t: &str| Expr::parse(t).map_err(text);
+    let parse = |t: &str| Expr::parse(t).map_err(message);
     let right = rate(4).equals(&parse("(v + b*theta_dot)/R")?);
     let left = rate(5).equals(&parse("(v - b*theta_dot)/R")?);
     let reduced = model.drift.rows() == 7;
@@ -275,10 +258,10 @@ fn constraints(model: &DerivedModel) -> Result<Check, String> {
     let b23 = lie_bracket(&s2, &s3, &coordinates);
     let b223 = lie_bracket(&s2, &b23, &coordinates);
     let b323 = lie_bracket(&s3, &b23, &coordinates);
-    let point = crate::section3::rational_point().map_err(text)?;
+    let point = crate::section3::rational_point().map_err(message)?;
     let rank =
         crate::section3::exact_rank(&[&s1, &s2, &s3, &b12, &b13, &b23, &b223, &b323], &point)
-            .map_err(text)?;
+            .map_err(message)?;
     let holds = constant && rank == 5;
     Ok(claim(
         "prose.constraints",
@@ -341,12 +324,6 @@ fn functions_of_pitch(feedback: &Feedback) -> Result<Check, String> {
     ))
 }
 
-/// Whether `e` is positive for all positive parameters, with c_z of either sign.
-fn positive_for_either_sign_of_c_z(e: &Expr) -> Result<bool, String> {
-    let flipped = e.substitute(&[(C_Z, &-&Expr::var(C_Z))]).map_err(text)?;
-    Ok(e.is_positive_for_positive_variables() && flipped.is_positive_for_positive_variables())
-}
-
 /// Section V, note 2: g₁\[5\] and g₁\[6\] at the horizontal body (cos α = 0,
 /// sin α = ±1) keep their signs for every robot.
 fn horizontal_limit(feedback: &Feedback) -> Result<Check, String> {
@@ -355,12 +332,12 @@ fn horizontal_limit(feedback: &Feedback) -> Result<Check, String> {
     for sine in [1, -1] {
         let at = |e: &Expr| {
             e.substitute(&[(SIN_ALPHA, &Expr::int(sine)), (COS_ALPHA, &Expr::zero())])
-                .map_err(text)
+                .map_err(message)
         };
         let g5 = at(&feedback.g1_5)?;
         let minus_g6 = -&at(&feedback.g1_6)?;
-        holds &=
-            positive_for_either_sign_of_c_z(&g5)? && positive_for_either_sign_of_c_z(&minus_g6)?;
+        holds &= positive_for_either_sign_of_c_z(&g5).map_err(message)?
+            && positive_for_either_sign_of_c_z(&minus_g6).map_err(message)?;
         values.push(format!(
             "sin(alpha) = {sine}: g1[5] = {}, -g1[6] = {}",
             g5.canonical_string(),
@@ -385,7 +362,7 @@ fn horizontal_limit(feedback: &Feedback) -> Result<Check, String> {
 /// linear in (α̇, v) with factors bounded in α, so it is bounded when they are
 /// and goes to 0 with them.
 fn internal_coordinate(feedback: &Feedback) -> Result<Check, String> {
-    let phi_3 = &(&-&Expr::var(ALPHA_DOT) * &feedback.g1_6) + &(&Expr::var(V) * &feedback.g1_5);
+    let phi_3 = crate::section4::phi_3(feedback).map_err(message)?;
     let euler = &phi_3
         - &(&(&Expr::var(ALPHA_DOT) * &phi_3.partial(ALPHA_DOT))
             + &(&Expr::var(V) * &phi_3.partial(V)));
@@ -393,7 +370,7 @@ fn internal_coordinate(feedback: &Feedback) -> Result<Check, String> {
         && phi_3.partial(ALPHA_DOT).partial(ALPHA_DOT).is_zero()
         && phi_3.partial(V).partial(V).is_zero();
     let bounded = |e: &Expr| -> Result<bool, String> {
-        let denominator = e.numerator().checked_div(e).map_err(text)?;
+        let denominator = e.numerator().checked_div(e).map_err(message)?;
         Ok(!denominator.depends_on(SIN_ALPHA) && !denominator.depends_on(COS_ALPHA))
     };
     let factors = bounded(&feedback.g1_5)? && bounded(&feedback.g1_6)?;
@@ -449,7 +426,7 @@ fn in_place_rotation(model: &DerivedModel) -> Result<Check, String> {
             (ALPHA_DOT, &Expr::zero()),
             (V, &Expr::zero()),
         ])
-        .map_err(text)
+        .map_err(message)
     };
     let rows = [0, 1, 3, 4, 5, 6];
     let mut zero = Vec::new();
@@ -485,7 +462,6 @@ fn brockett(model: &DerivedModel) -> Result<Check, String> {
     let inputs_free = (0..2)
         .all(|i| model.input_fields.get(i, 0).is_zero() && model.input_fields.get(i, 1).is_zero());
     let holds = x_rate && y_rate && inputs_free;
-    let _ = (B, R);
     Ok(claim(
         "prose.brockett",
         "VI",

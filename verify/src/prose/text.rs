@@ -9,27 +9,10 @@ use wip_derive::variables::audit::{
 use wip_derive::variables::{ALPHA_DOT, TAU_L, THETA_DOT};
 use wip_derive::Expr;
 
-use super::{reading, sentence_of, Sentence, SENTENCES};
+use super::{claim, message, reading, sentence_of, Sentence, SENTENCES};
 use crate::check::{transcribed, Alternative, Check, Claim, Method, Verdict};
 use crate::paper::EQ_6_TAU;
 use crate::section3::LieSummary;
-
-fn text(e: impl std::fmt::Display) -> String {
-    e.to_string()
-}
-
-fn claim(
-    id: &'static str,
-    section: &'static str,
-    words: &'static str,
-) -> Result<Claim<'static>, String> {
-    Ok(Claim {
-        id,
-        equation: section,
-        claim: words,
-        printed: sentence_of(id)?.printed,
-    })
-}
 
 /// The rows of a table, in order (the first row is the title's line).
 pub fn table_rows(table: &str) -> Vec<&'static Sentence> {
@@ -218,7 +201,7 @@ fn cross_reference() -> Result<Check, String> {
 /// (6): τ = (τ_r, τ) as printed; the derivation's inputs are (τ_r, τ_l).
 fn torque_vector() -> Result<Check, String> {
     let printed = Expr::parse(EQ_6_TAU[1]).ok();
-    let reading = transcribed("eq6.tau", "tau_l").map_err(text)?;
+    let reading = transcribed("eq6.tau", "tau_l").map_err(message)?;
     let mut check = claim(
         "prose.torque_vector",
         "II",
@@ -264,7 +247,7 @@ fn nonincreasing(lie: &LieSummary, printed: &str) -> Result<Check, String> {
 fn gains_set_the_pace() -> Result<Check, String> {
     let var = Expr::var;
     let gap = &(&var(ALPHA_M) * &var(ALPHA_M)) - &(&var(ALPHA_R) * &var(ALPHA_R));
-    let ratio = var(F_SS).checked_div(&var(ALPHA_R)).map_err(text)?;
+    let ratio = var(F_SS).checked_div(&var(ALPHA_R)).map_err(message)?;
     let rate = &-&(&var(K_R) * &var(F_SS))
         - &(&(&(&var(K_V) * &gap.pow(2)) * &(&var(V_SS) - &var(V_D))) * &ratio);
     let euler = &rate - &(&(&var(K_R) * &rate.partial(K_R)) + &(&var(K_V) * &rate.partial(K_V)));
@@ -429,7 +412,7 @@ fn lower_level_rest() -> Result<Check, String> {
     let w_2 = &-&(&var(K_AV) * &var(ALPHA_DOT)) - &(&var(K_A) * &var(E_TRACK));
     let at_rest = |w: &Expr| {
         w.substitute(&[(THETA_DOT, &Expr::zero()), (ALPHA_DOT, &Expr::zero())])
-            .map_err(text)
+            .map_err(message)
     };
     let (r1, r2) = (at_rest(&w_1)?, at_rest(&w_2)?);
     // At rest w = 0; w is -k e with k > 0, so e = 0.
