@@ -348,6 +348,10 @@ variables! {
     FRICTION_SIGN_R = "s_r";
     /// The left axle's Coulomb friction direction.
     FRICTION_SIGN_L = "s_l";
+    /// 1 − cos α, the pitch's versine: what a kernel reads instead of cos α
+    /// where the canonical form's 1 − cos² α (for sin² α) would cancel near
+    /// the upright; the caller computes it as sin² α/(1 + cos α) there.
+    VERSINE_ALPHA = "versine_alpha";
     }
     audit {
     /// The parking law's gain k_ρ.

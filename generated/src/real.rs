@@ -29,6 +29,9 @@ pub trait Real: nalgebra::RealField + Copy {
     /// The sine and cosine from one range reduction (libm's `sincos`, with
     /// and without `std`).
     fn sine_cosine(self) -> (Self, Self);
+    /// The cosine from libm, with and without `std` (faster than glibc's
+    /// `cos` on x86-64 Linux, and the same function everywhere).
+    fn cosine(self) -> Self;
     /// atan2(self, x) from libm, with and without `std`.
     fn arctangent2(self, x: Self) -> Self;
 }
@@ -48,6 +51,11 @@ impl Real for f64 {
     #[inline]
     fn sine_cosine(self) -> (f64, f64) {
         libm::sincos(self)
+    }
+
+    #[inline]
+    fn cosine(self) -> f64 {
+        libm::cos(self)
     }
     #[inline]
     fn arctangent2(self, x: f64) -> f64 {
@@ -72,6 +80,11 @@ impl Real for f32 {
     #[inline]
     fn sine_cosine(self) -> (f32, f32) {
         libm::sincosf(self)
+    }
+
+    #[inline]
+    fn cosine(self) -> f32 {
+        libm::cosf(self)
     }
     #[inline]
     fn arctangent2(self, x: f32) -> f32 {

@@ -136,13 +136,10 @@ pub(crate) fn reduced<T: Real>(o: &[T; 18]) -> Reduced<T> {
         input: SMatrix::<T, 3, 2>::from_fn(|i, j| o[12 + 2 * i + j]),
     }
 }
-/// M_r⁻¹ rhs, by the adjugate (M_r is symmetric positive definite, the
-/// kinetic energy's matrix, for parameters that pass `Params::validate`;
-/// otherwise the result may be infinite or NaN).
-pub(crate) fn solve<T: Real, const C: usize>(
-    m: &SMatrix<T, 3, 3>,
-    rhs: &SMatrix<T, 3, C>,
-) -> SMatrix<T, 3, C> {
+/// M_r⁻¹ by the adjugate (M_r is symmetric positive definite, the kinetic
+/// energy's matrix, for parameters that pass `Params::validate`; otherwise
+/// the result may be infinite or NaN).
+pub(crate) fn inverse<T: Real>(m: &SMatrix<T, 3, 3>) -> SMatrix<T, 3, 3> {
     let cofactor = |i: usize, j: usize| {
         let (r0, r1) = ((i + 1) % 3, (i + 2) % 3);
         let (c0, c1) = ((j + 1) % 3, (j + 2) % 3);
@@ -151,8 +148,14 @@ pub(crate) fn solve<T: Real, const C: usize>(
     let determinant =
         m[(0, 0)] * cofactor(0, 0) + m[(0, 1)] * cofactor(0, 1) + m[(0, 2)] * cofactor(0, 2);
     let reciprocal = T::one() / determinant;
-    let inverse = SMatrix::<T, 3, 3>::from_fn(|i, j| cofactor(j, i) * reciprocal);
-    inverse * rhs
+    SMatrix::<T, 3, 3>::from_fn(|i, j| cofactor(j, i) * reciprocal)
+}
+/// M_r⁻¹ rhs (see [`inverse`]).
+pub(crate) fn solve<T: Real, const C: usize>(
+    m: &SMatrix<T, 3, 3>,
+    rhs: &SMatrix<T, 3, C>,
+) -> SMatrix<T, 3, C> {
+    inverse(m) * rhs
 }
 /// ν̇ = M_r⁻¹ (B_r τ − h_r), the reduced accelerations [α̈, v̇, θ̈] of (11).
 pub(crate) fn reduced_accelerations<T: Real>(r: &Reduced<T>, u: &Torques<T>) -> [T; 3] {
@@ -162,6 +165,10 @@ pub(crate) fn reduced_accelerations<T: Real>(r: &Reduced<T>, u: &Torques<T>) -> 
 /// ẋ of (13) from the kinematic rows and the reduced equations.
 pub(crate) fn rate<T: Real>(kinematics: &[T; 4], r: &Reduced<T>, u: &Torques<T>) -> State<T> {
     let acceleration = solve(&r.mass, &(r.input * u - r.bias));
+    stack_rate(kinematics, &acceleration)
+}
+/// ẋ from its kinematic rows and ν̇.
+fn stack_rate<T: Real>(kinematics: &[T; 4], acceleration: &SVector<T, 3>) -> State<T> {
     State::<T>::from_fn(|i, _| {
         if i < 4 {
             kinematics[i]
@@ -180,7 +187,48 @@ pub(crate) fn assemble_jacobians<T: Real>(
     kinematics: &[T; 28],
     u: &Torques<T>,
 ) -> (SMatrix<T, 7, 7>, SMatrix<T, 7, 2>) {
-    let acceleration = solve(&r.mass, &(r.input * u - r.bias));
+    let (_, a, b) = jacobians_and_accelerations(r, d, kinematics, u);
+    (a, b)
+}
+/// ẋ with (∂ẋ/∂x, ∂ẋ/∂u), M_r inverted once for all three (see
+/// [`assemble_jacobians`]).
+pub(crate) fn assemble_rate_and_jacobians<T: Real>(
+    r: &Reduced<T>,
+    d: &[T; 36],
+    kinematics_rows: &[T; 4],
+    kinematics: &[T; 28],
+    u: &Torques<T>,
+) -> (State<T>, SMatrix<T, 7, 7>, SMatrix<T, 7, 2>) {
+    let (acceleration, a, b) = jacobians_and_accelerations(r, d, kinematics, u);
+    (stack_rate(kinematics_rows, &acceleration), a, b)
+}
+/// ẋ, ν̇ and (∂ẋ/∂x, ∂ẋ/∂u), M_r inverted once for all (see
+/// [`assemble_jacobians`]).
+#[allow(clippy::type_complexity)]
+pub(crate) fn assemble_rate_accelerations_and_jacobians<T: Real>(
+    r: &Reduced<T>,
+    d: &[T; 36],
+    kinematics_rows: &[T; 4],
+    kinematics: &[T; 28],
+    u: &Torques<T>,
+) -> (State<T>, [T; 3], SMatrix<T, 7, 7>, SMatrix<T, 7, 2>) {
+    let (acceleration, a, b) = jacobians_and_accelerations(r, d, kinematics, u);
+    (
+        stack_rate(kinematics_rows, &acceleration),
+        [acceleration[0], acceleration[1], acceleration[2]],
+        a,
+        b,
+    )
+}
+/// ν̇ and the Jacobians of ẋ, from one inverse of M_r.
+fn jacobians_and_accelerations<T: Real>(
+    r: &Reduced<T>,
+    d: &[T; 36],
+    kinematics: &[T; 28],
+    u: &Torques<T>,
+) -> (SVector<T, 3>, SMatrix<T, 7, 7>, SMatrix<T, 7, 2>) {
+    let inverse = inverse(&r.mass);
+    let acceleration = inverse * (r.input * u - r.bias);
     let mass_by_alpha = SMatrix::<T, 3, 3>::from_fn(|i, j| d[3 * i + j]);
     let bias_by_state = SMatrix::<T, 3, 7>::from_fn(|i, j| d[9 + 7 * i + j]);
     let input_by_alpha = SMatrix::<T, 3, 2>::from_fn(|i, j| d[30 + 2 * i + j]);
@@ -189,9 +237,10 @@ pub(crate) fn assemble_jacobians<T: Real>(
     for i in 0..3 {
         rhs[(i, 3)] += alpha_terms[i];
     }
-    let lower = solve(&r.mass, &rhs);
-    let input = solve(&r.mass, &r.input);
+    let lower = inverse * rhs;
+    let input = inverse * r.input;
     (
+        acceleration,
         SMatrix::<T, 7, 7>::from_fn(|i, j| {
             if i < 4 {
                 kinematics[7 * i + j]
@@ -202,16 +251,28 @@ pub(crate) fn assemble_jacobians<T: Real>(
         SMatrix::<T, 7, 2>::from_fn(|i, j| if i < 4 { T::zero() } else { input[(i - 4, j)] }),
     )
 }
-/// The cosine: std's with std, libm's without (nalgebra's `RealField`).
+/// The cosine: libm's, with and without std (see [`Real::cosine`]).
 #[inline]
 pub(crate) fn cos<T: Real>(angle: T) -> T {
-    angle.cos()
+    angle.cosine()
 }
 /// libm's `sincos` with and without std: one range reduction for both
 /// (std's `sin_cos` makes two calls).
 #[inline]
 pub(crate) fn sin_cos<T: Real>(angle: T) -> (T, T) {
     angle.sine_cosine()
+}
+
+/// 1 − cos α from sin α and cos α without cancellation: sin² α/(1 + cos α)
+/// where cos α > 0 (near the upright, where 1 − cos α would lose the digits
+/// of a small angle), 1 − cos α elsewhere.
+#[inline]
+pub(crate) fn versine<T: Real>(sine: T, cosine: T) -> T {
+    if cosine > T::zero() {
+        sine * sine / (T::one() + cosine)
+    } else {
+        T::one() - cosine
+    }
 }
 
 /// The pitch at which a centre of mass at (c_x, 0, c_z) in the body frame is

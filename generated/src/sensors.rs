@@ -92,14 +92,45 @@ impl<T: Real> ImuReading<T> {
     }
 }
 
-/// The state entries of the `imu_derivatives` kernel's first block of
-/// columns, in order.
+/// The state entries of the `imu_and_jacobians` kernel's block of
+/// derivatives by the state, in order.
 const IMU_STATE_COLUMNS: [usize; 4] = [
     state::PITCH,
     state::PITCH_RATE,
     state::SPEED,
     state::YAW_RATE,
 ];
+
+/// (h, ∂h/∂x, ∂h/∂u) from the `imu_and_jacobians` kernel's outputs: the
+/// numerators of the reading (the gyro's rows, then the accelerometer's),
+/// their derivatives by (α, α̇, v, θ̇) (6×4, row by row) and by u (6×2, row by
+/// row), then the accelerometer's denominators δ and their ∂δ/∂α. Each of
+/// its rows is f = n/δ, ∂f/∂α = (∂n/∂α − f ∂δ/∂α)/δ and ∂f/∂y = (∂n/∂y)/δ
+/// for every other y; the reading depends on neither x_o, y_o nor θ.
+pub(crate) fn assemble_imu_and_jacobians<T: Real>(
+    o: &[T; 48],
+) -> (ImuReading<T>, SMatrix<T, 6, 7>, SMatrix<T, 6, 2>) {
+    let mut reading = [o[0], o[1], o[2], o[3], o[4], o[5]];
+    let mut by_state = SMatrix::<T, 6, 7>::zeros();
+    let mut by_input = SMatrix::<T, 6, 2>::from_fn(|i, j| o[30 + 2 * i + j]);
+    for i in 0..6 {
+        for (k, column) in IMU_STATE_COLUMNS.iter().enumerate() {
+            by_state[(i, *column)] = o[6 + 4 * i + k];
+        }
+    }
+    for i in 3..6 {
+        let reciprocal = T::one() / o[39 + i];
+        reading[i] = o[i] * reciprocal;
+        by_state[(i, state::PITCH)] -= reading[i] * o[42 + i];
+        for column in IMU_STATE_COLUMNS {
+            by_state[(i, column)] *= reciprocal;
+        }
+        for j in 0..2 {
+            by_input[(i, j)] *= reciprocal;
+        }
+    }
+    (ImuReading::from_terms(&reading), by_state, by_input)
+}
 
 /// (∂h/∂x, ∂h/∂u) from the reading's derivatives (`imu_derivatives`: by
 /// (α, α̇, v, θ̇), then by ν̇) and the dynamics' Jacobians (A, B): by the

@@ -60,9 +60,22 @@ fn jacobians_and_model_methods_equal_symbolica_evaluation_at_1000_random_points(
         let (a, b) = wip_dynamics::jacobians(&p, &x, &u);
         worst.matrices("d(x')/dx", &a, &evaluate_matrix(&by_state, &at));
         worst.matrices("d(x')/du", &b, &evaluate_matrix(&by_input, &at));
+        // The composed kernel: the same Jacobians, and x' to rounding.
+        let (rate, a_composed, b_composed) =
+            wip_dynamics::state_derivative_and_jacobians(&p, &x, &u);
+        assert_eq!((a_composed, b_composed), (a, b));
+        worst.matrices(
+            "x' of state_derivative_and_jacobians",
+            &rate,
+            &wip_dynamics::state_derivative(&p, &x, &u),
+        );
         // The Model path computes the same operations in the same order.
         let m = Model::new(&p).unwrap();
         assert_eq!(m.jacobians(&x, &u), (a, b));
+        assert_eq!(
+            m.state_derivative_and_jacobians(&x, &u),
+            (rate, a_composed, b_composed)
+        );
         assert_eq!(m.f2(&x), wip_dynamics::f2(&p, &x));
         assert_eq!(m.g(&x), wip_dynamics::g(&p, &x));
         assert_eq!(m.f2_and_g(&x), wip_dynamics::f2_and_g(&p, &x));
@@ -168,6 +181,10 @@ fn general_model_equals_symbolica_evaluation_at_1000_random_points() {
         let m = wip_dynamics::general::Model::new(&p).unwrap();
         assert_eq!(m.jacobians(&x, &u), (a, b));
         assert_eq!(m.state_derivative(&x, &u), rate);
+        // The composed kernel solves the same equations in the same order.
+        let composed = wip_dynamics::general::state_derivative_and_jacobians(&p, &x, &u);
+        assert_eq!(composed, (rate, a, b));
+        assert_eq!(m.state_derivative_and_jacobians(&x, &u), composed);
     }
     println!(
         "general model, largest relative difference from Symbolica over 1000 points: {:e} ({})",

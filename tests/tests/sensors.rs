@@ -1,4 +1,5 @@
-//! The IMU's emitted reading and Jacobians (`imu`, `imu_jacobians`) checked
+//! The IMU's emitted reading and Jacobians (`imu`, `imu_jacobians`,
+//! `imu_and_jacobians`) checked
 //! three ways, like the dynamics: against Symbolica's evaluation of the derived
 //! measurement model, against the independent rigid-body derivation of
 //! `wip_tests::numeric` (differentiated by dual numbers), and by property tests.
@@ -49,28 +50,34 @@ fn imu_against_the_rigid_body_oracle(
         let mount = random_mount(&mut sampler);
         let m = [mount.x, mount.z];
         // Half the points on the paper model, half on the general one.
-        let (value, (by_state, by_input), oracle) = if index % 2 == 0 {
+        let (value, (by_state, by_input), composed, oracle) = if index % 2 == 0 {
             let paper = GeneralParams::from(p);
             (
                 wip_dynamics::imu(&p, &mount, &x, &u),
                 wip_dynamics::imu_jacobians(&p, &mount, &x, &u),
+                wip_dynamics::imu_and_jacobians(&p, &mount, &x, &u),
                 paper,
             )
         } else {
             (
                 wip_dynamics::general::imu(&general, &mount, &x, &u),
                 wip_dynamics::general::imu_jacobians(&general, &mount, &x, &u),
+                wip_dynamics::general::imu_and_jacobians(&general, &mount, &x, &u),
                 general,
             )
         };
+        let expected = numeric::general_imu_reading(&oracle, m, &x, &u);
+        reading.matrices("imu", &reading_vector(&value), &expected);
         reading.matrices(
-            "imu",
-            &reading_vector(&value),
-            &numeric::general_imu_reading(&oracle, m, &x, &u),
+            "imu_and_jacobians' reading",
+            &reading_vector(&composed.0),
+            &expected,
         );
         let (a, b) = numeric::general_imu_jacobians(&oracle, m, &x, &u);
         jacobians.matrices("dh/dx", &by_state, &a);
         jacobians.matrices("dh/du", &by_input, &b);
+        // imu_jacobians is imu_and_jacobians without the reading.
+        assert_eq!((composed.1, composed.2), (by_state, by_input));
     }
     (reading, jacobians)
 }
@@ -152,9 +159,17 @@ fn imu_and_its_jacobians_equal_symbolica_evaluation_at_200_random_points() {
         let (h_x, h_u) = wip_dynamics::imu_jacobians(&p, &mount, &x, &u);
         worst.matrices("dh/dx", &h_x, &a);
         worst.matrices("dh/du", &h_u, &b);
+        let composed = wip_dynamics::imu_and_jacobians(&p, &mount, &x, &u);
+        worst.matrices(
+            "imu_and_jacobians' reading",
+            &reading_vector(&composed.0),
+            &reference,
+        );
+        assert_eq!((composed.1, composed.2), (h_x, h_u));
         let model = Model::new(&p).unwrap();
         assert_eq!(model.imu(&mount, &x, &u), reading);
         assert_eq!(model.imu_jacobians(&mount, &x, &u), (h_x, h_u));
+        assert_eq!(model.imu_and_jacobians(&mount, &x, &u), composed);
     }
     println!(
         "imu against Symbolica, 200 points: {:e} ({})",

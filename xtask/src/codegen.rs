@@ -18,10 +18,11 @@ use wip_derive::feedback::{derive_feedback, Feedback};
 use wip_derive::lie::jacobian;
 use wip_derive::motors::{derive_motors, MotorModel};
 use wip_derive::regressor::{derive_regressor, momentum_form, reduce, MomentumForm, Regressor};
-use wip_derive::sensors::{derive_sensors, SensorModel};
+use wip_derive::sensors::{derive_sensors, with_dynamics, SensorModel};
 use wip_derive::variables::REDUCED_ACCELERATIONS;
 use wip_derive::variables::{
-    Argument, Var, ALPHA, ALPHA_DOT, INPUTS, STATE, TAU_L, TAU_R, THETA, THETA_DOT, V, X_O, Y_O,
+    Argument, Var, ALPHA, ALPHA_DOT, COS_ALPHA, INPUTS, STATE, TAU_L, TAU_R, THETA, THETA_DOT, V,
+    VERSINE_ALPHA, X_O, Y_O,
 };
 use wip_derive::{derive, DerivedModel, Expr, Matrix, Variant};
 
@@ -81,6 +82,9 @@ struct Sources<'a> {
     /// The IMU's reading h(x, ν̇): the gyro's angular velocity, then the
     /// accelerometer's specific force.
     imu_reading: Vec<Expr>,
+    /// The same reading through the dynamics, h(x, u), ν̇ = f₂(x) + g(x) u
+    /// substituted.
+    imu_reading_of_torques: Vec<Expr>,
     motors: MotorModel,
     /// The general model's regressor and its null space with nothing known
     /// (one row per dependent column); the paper model's is not emitted.
@@ -108,17 +112,24 @@ impl<'a> Sources<'a> {
             .map(|(r, _)| momentum_form(r))
             .transpose()
             .map_err(|e| format!("deriving the momentum form: {e}"))?;
+        let imu_reading: Vec<Expr> = sensors
+            .angular_velocity
+            .entries()
+            .iter()
+            .chain(sensors.specific_force.entries())
+            .cloned()
+            .collect();
+        let imu_reading_of_torques = imu_reading
+            .iter()
+            .map(|e| with_dynamics(model, e))
+            .collect::<Result<Vec<Expr>, _>>()
+            .map_err(|e| format!("the IMU's reading through the dynamics: {e}"))?;
         Ok(Sources {
             variant,
             model,
             feedback,
-            imu_reading: sensors
-                .angular_velocity
-                .entries()
-                .iter()
-                .chain(sensors.specific_force.entries())
-                .cloned()
-                .collect(),
+            imu_reading,
+            imu_reading_of_torques,
             motors: derive_motors(model).map_err(|e| format!("deriving the motors: {e}"))?,
             regressor,
             momentum,
@@ -143,6 +154,52 @@ fn regressor_and_null_space(model: &DerivedModel) -> Result<(Regressor, Matrix),
         }
     }
     Ok((regressor, null_space))
+}
+
+/// Expressions of sin α and cos α rewritten in sin α and the versine
+/// 1 − cos α: the canonical form writes sin² α as 1 − cos² α, which near the
+/// upright cancels in rounding; in the versine it is 2 versine − versine²,
+/// the 1s cancelled exactly here.
+fn in_versine(outputs: &[Expr]) -> Result<Vec<Expr>, String> {
+    let versine = &Expr::one() - &Expr::var(VERSINE_ALPHA);
+    outputs
+        .iter()
+        .map(|e| e.substitute(&[(COS_ALPHA, &versine)]))
+        .collect::<Result<Vec<Expr>, _>>()
+        .map_err(|e| format!("an expression in the versine: {e}"))
+}
+
+/// The IMU's reading through the dynamics as numerators and denominators:
+/// the gyro's three rows themselves (they do not depend on the
+/// accelerations), then the accelerometer's three rows as n/δ, each n a
+/// polynomial and each δ a function of α alone (a factor of det(Sᵀ M S)).
+/// Fails if a denominator depends on anything but α.
+fn imu_numerators(sources: &Sources) -> Result<(Vec<Expr>, Vec<Expr>), String> {
+    let mut numerators = Vec::new();
+    let mut denominators = Vec::new();
+    for (i, entry) in sources.imu_reading_of_torques.iter().enumerate() {
+        if i < 3 {
+            numerators.push(entry.clone());
+            continue;
+        }
+        let denominator = entry.denominator();
+        for argument in IMU_STATE_COLUMNS
+            .iter()
+            .skip(1)
+            .copied()
+            .chain(INPUTS.iter().map(|v| Argument::Var(*v)))
+        {
+            if denominator.depends_on(argument) {
+                return Err(format!(
+                    "the IMU's row {i} has a denominator in `{}`",
+                    argument.name()
+                ));
+            }
+        }
+        numerators.push(entry.numerator());
+        denominators.push(denominator);
+    }
+    Ok((numerators, denominators))
 }
 
 /// Fails unless Sᵀ M S and Sᵀ E depend on α alone, which the Jacobians'
@@ -257,7 +314,28 @@ fn kernel_outputs(kernel: Kernel, sources: &Sources) -> Result<Option<Vec<Expr>>
             for entry in reading {
                 derivatives.extend(REDUCED_ACCELERATIONS.iter().map(|a| entry.partial(*a)));
             }
-            Some(derivatives)
+            Some(in_versine(&derivatives)?)
+        }
+        // The reading with ν̇ = f₂ + g u substituted, then differentiated: the
+        // composed derivative, in which the terms the chain rule would add
+        // and cancel in rounding are cancelled exactly. The accelerometer's
+        // rows are emitted as their numerators over δ = det(Sᵀ M S), a
+        // function of α alone, with δ and ∂δ/∂α after them: expanded over the
+        // general model's parameters the quotients and their derivatives cost
+        // hundreds of thousands of operations to precompute.
+        Kernel::ImuAndJacobians if !expanded => None,
+        Kernel::ImuAndJacobians => {
+            let (numerators, denominators) = imu_numerators(sources)?;
+            let mut outputs = numerators.clone();
+            for entry in &numerators {
+                outputs.extend(IMU_STATE_COLUMNS.iter().map(|a| entry.partial(*a)));
+            }
+            for entry in &numerators {
+                outputs.extend(INPUTS.iter().map(|input| entry.partial(*input)));
+            }
+            outputs.extend(denominators.iter().cloned());
+            outputs.extend(denominators.iter().map(|d| d.partial(ALPHA)));
+            Some(in_versine(&outputs)?)
         }
         // The motors' torques at the wheels from the voltages, and the voltages
         // that deliver given torques, at the state's rates.

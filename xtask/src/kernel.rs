@@ -11,7 +11,7 @@ use wip_derive::regressor::{MOMENTUM_ARGUMENTS, REGRESSOR_ARGUMENTS};
 use wip_derive::variables::{
     Argument, Var, ALPHA, ALPHA_DDOT, ALPHA_DOT, BACK_EMF_CONSTANT, COS_ALPHA, COS_THETA, D_X, D_Z,
     RESISTANCE, SIN_ALPHA, SIN_THETA, STATE, TAU_L, TAU_R, THETA, THETA_DDOT, THETA_DOT,
-    TORQUE_CONSTANT, V, VOLTAGE_L, VOLTAGE_R, V_1, V_2, V_DOT, W_1, W_2, X_O, Y_O,
+    TORQUE_CONSTANT, V, VERSINE_ALPHA, VOLTAGE_L, VOLTAGE_R, V_1, V_2, V_DOT, W_1, W_2, X_O, Y_O,
 };
 
 /// Declares [`Kernel`] and [`Kernel::ALL`] from one list, so that the list
@@ -69,6 +69,8 @@ kernels! {
     ImuTerms,
     /// The exact derivatives of the IMU's reading.
     ImuDerivatives,
+    /// The IMU's reading through the dynamics and its exact Jacobians.
+    ImuAndJacobians,
     /// The torques at the wheels from the motors' voltages.
     MotorTorques,
     /// The motors' voltages that deliver torques at the wheels.
@@ -129,6 +131,7 @@ impl Kernel {
             Kernel::TotalEnergy => "total_energy",
             Kernel::ImuTerms => "imu_terms",
             Kernel::ImuDerivatives => "imu_derivatives",
+            Kernel::ImuAndJacobians => "imu_and_jacobians",
             Kernel::MotorTorques => "motor_torques",
             Kernel::MotorVoltages => "motor_voltages",
             Kernel::Regressor => "regressor",
@@ -157,7 +160,8 @@ impl Kernel {
             Kernel::AxleRates => "`[ω_r, ω_l]`: each wheel's rate relative to the body about the axle, φ̇ − α̇, as a function of the state: the coefficients of τ_r and τ_l in the motors' power Eᵀ S ν. A torque acting between the body and a wheel (a motor's, or axle friction's) has exactly this power per N m.",
             Kernel::TotalEnergy => "The total energy T + U of the state, with the potential energy measured from the ground.",
             Kernel::ImuTerms => "The reading of an IMU fixed to the body at (d_x, 0, d_z) in the body frame B, from the state and the reduced accelerations ν̇ = (α̈, v̇, θ̈): `[ω_x, ω_y, ω_z, f_x, f_y, f_z]`, the gyro's angular velocity (rad/s) and the accelerometer's specific force (m/s²) in B, derived by `wip_derive::sensors`.",
-            Kernel::ImuDerivatives => "The exact partial derivatives of `imu_terms`' six outputs: by (α, α̇, v, θ̇) (6×4, row by row), then by ν̇ = (α̈, v̇, θ̈) (6×3, row by row).",
+            Kernel::ImuDerivatives => "The exact partial derivatives of `imu_terms`' six outputs: by (α, α̇, v, θ̇) (6×4, row by row), then by ν̇ = (α̈, v̇, θ̈) (6×3, row by row); written in sin α and the versine 1 − cos α, so that the 1 − cos² α of sin² α cancels exactly instead of in rounding near the upright.",
+            Kernel::ImuAndJacobians => "The IMU's reading h(x, u) = h(x, f₂(x) + g(x) u), the reduced accelerations of (13) substituted into `imu_terms`' six outputs symbolically, and its exact derivatives, as numerators: the gyro's rows ω themselves, the accelerometer's rows f_i = n_i/δ_i, each δ_i a function of α alone. Returns `[ω, n (6), their derivatives by (α, α̇, v, θ̇) (6×4, row by row), by (τ_r, τ_l) (6×2, row by row), δ (3), ∂δ/∂α (3)]`; ∂f_i = (∂n_i − f_i ∂δ_i)/δ_i. Composed before it is differentiated, so that the gravity and inertial terms which cancel between ∂h/∂x|ν̇ and ∂h/∂ν̇ ∂ν̇/∂x cancel exactly in the derivation instead of in rounding; written in sin α and the versine 1 − cos α instead of cos α, so that the 1 − cos² α of sin² α cancels exactly too, instead of in rounding near the upright.",
             Kernel::MotorTorques => "`[τ_r, τ_l]`, the torques at the wheels from the motors' voltages: τ = N k_t (V − k_e N (φ̇ − α̇))/R_m, derived by `wip_derive::motors` (inductance neglected).",
             Kernel::Regressor => "The regressor of the reduced equations (11) with the axle friction, derived by `wip_derive::regressor`: Y (3×13, row by row; rows pitch, speed, yaw; columns the standard parameters h_z, I_yy_O, I_zz_O, I_xx_O, h_x, I_xz_O, M_b, M_w, I_wa, I_wd, J_r, c_v, c_c), then Sᵀ E (3×2, row by row), with Y π = Sᵀ E τ exactly. `s_r`, `s_l` are the Coulomb friction's smooth signs of the wheels' relative rates.",
             Kernel::RegressorNullSpace => "The exact null space of the regressor's columns with nothing known, one row of 13 per dependent column (M_w, I_wa, I_wd): Y n = 0 for every row n, proven by `wip_derive::regressor::reduce`.",
@@ -185,7 +189,30 @@ impl Kernel {
             Kernel::FSs => &[SIN_ALPHA, COS_ALPHA, THETA_DOT],
             Kernel::VFromW => &[SIN_ALPHA, COS_ALPHA, ALPHA_DOT, V, THETA_DOT, W_1, W_2],
             Kernel::TorquesFromV => &[SIN_ALPHA, COS_ALPHA, V_1, V_2],
-            Kernel::ImuTerms | Kernel::ImuDerivatives => IMU_ARGUMENTS,
+            Kernel::ImuTerms => IMU_ARGUMENTS,
+            Kernel::ImuDerivatives => &[
+                SIN_ALPHA,
+                VERSINE_ALPHA,
+                ALPHA_DOT,
+                V,
+                THETA_DOT,
+                ALPHA_DDOT,
+                V_DOT,
+                THETA_DDOT,
+                D_X,
+                D_Z,
+            ],
+            Kernel::ImuAndJacobians => &[
+                SIN_ALPHA,
+                VERSINE_ALPHA,
+                ALPHA_DOT,
+                V,
+                THETA_DOT,
+                TAU_R,
+                TAU_L,
+                D_X,
+                D_Z,
+            ],
             Kernel::Regressor => &REGRESSOR_ARGUMENTS,
             Kernel::RegressorNullSpace => &[],
             Kernel::MomentumRegressor => &MOMENTUM_ARGUMENTS,
@@ -279,6 +306,7 @@ pub fn default_binding(var: Var) -> Option<TokenStream> {
     let locals = [
         (SIN_ALPHA, quote!(sin_alpha)),
         (COS_ALPHA, quote!(cos_alpha)),
+        (VERSINE_ALPHA, quote!(versine_alpha)),
         (SIN_THETA, quote!(sin_theta)),
         (COS_THETA, quote!(cos_theta)),
         (W_1, quote!(w[0])),

@@ -40,6 +40,16 @@ pub trait Dynamics<T: Real = f64> {
         x: &State<T>,
         u: &Torques<T>,
     ) -> (SMatrix<T, 7, 7>, SMatrix<T, 7, 2>);
+    /// ẋ = f(x) + g(x) u of (13) with its exact Jacobians (∂ẋ/∂x, ∂ẋ/∂u) at
+    /// (x, u), in one pass: the reduced equations (11) are evaluated once and
+    /// M_r inverted once for ν̇ = M_r⁻¹ (B_r τ − h_r), for ∂ν̇/∂x (see `jacobians`)
+    /// and for ∂ν̇/∂u = M_r⁻¹ B_r. What an estimator's prediction needs; ẋ agrees
+    /// with `state_derivative`'s to rounding.
+    fn state_derivative_and_jacobians(
+        &self,
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> (State<T>, SMatrix<T, 7, 7>, SMatrix<T, 7, 2>);
     /// The linearization (A, B) = (∂ẋ/∂x, ∂ẋ/∂u) at an equilibrium (x_eq, u_eq).
     ///
     /// The state must be an equilibrium of every row but the position's: θ̇, α̇,
@@ -88,16 +98,31 @@ pub trait Dynamics<T: Real = f64> {
     /// The exact Jacobians (∂h/∂x, ∂h/∂u) of the IMU's reading h = [angular
     /// velocity; specific force] of `imu` at (x, u).
     ///
-    /// The reading's symbolic derivatives by the state and by the reduced
-    /// accelerations ν̇ are emitted as a kernel; the chain rule through the
-    /// dynamics' own Jacobians (see `jacobians`) gives
-    /// ∂h/∂x = ∂h/∂x|ν̇ + ∂h/∂ν̇ ∂ν̇/∂x and ∂h/∂u = ∂h/∂ν̇ ∂ν̇/∂u.
+    /// The paper model's reading with the dynamics ν̇ = f₂(x) + g(x) u
+    /// substituted is differentiated symbolically and emitted as one kernel (see
+    /// `imu_and_jacobians`, which returns the reading too): the gravity and
+    /// inertial terms that the chain rule ∂h/∂x|ν̇ + ∂h/∂ν̇ ∂ν̇/∂x would add and
+    /// cancel in rounding cancel in the derivation. The general model's,
+    /// whose composed kernel would cost some 15 000 operations to precompute,
+    /// is that chain rule, through the reading's symbolic derivatives and the
+    /// dynamics' own Jacobians (see `jacobians`).
     fn imu_jacobians(
         &self,
         mount: &ImuMount<T>,
         x: &State<T>,
         u: &Torques<T>,
     ) -> (SMatrix<T, 6, 7>, SMatrix<T, 6, 2>);
+    /// The IMU's reading h(x, u) of `imu` with its exact Jacobians (∂h/∂x,
+    /// ∂h/∂u), from one kernel: the reading with the dynamics ν̇ = f₂(x) + g(x) u
+    /// substituted, differentiated symbolically. What an estimator's correction
+    /// needs, in one pass: it costs less than `imu` and `imu_jacobians` called
+    /// apart, and its reading agrees with `imu`'s to rounding.
+    fn imu_and_jacobians(
+        &self,
+        mount: &ImuMount<T>,
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> (ImuReading<T>, SMatrix<T, 6, 7>, SMatrix<T, 6, 2>);
     /// The total energy of the state, J, with the potential energy measured
     /// from the ground (the wheels' centres at height R).
     fn total_energy(&self, x: &State<T>) -> T;
@@ -193,6 +218,16 @@ impl<T: Real> Dynamics<T> for AnyModel<T> {
             AnyModel::General(model) => model.jacobians(x, u),
         }
     }
+    fn state_derivative_and_jacobians(
+        &self,
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> (State<T>, SMatrix<T, 7, 7>, SMatrix<T, 7, 2>) {
+        match self {
+            AnyModel::Paper(model) => model.state_derivative_and_jacobians(x, u),
+            AnyModel::General(model) => model.state_derivative_and_jacobians(x, u),
+        }
+    }
     fn linearize(
         &self,
         x_eq: &State<T>,
@@ -266,6 +301,17 @@ impl<T: Real> Dynamics<T> for AnyModel<T> {
         match self {
             AnyModel::Paper(model) => model.imu_jacobians(mount, x, u),
             AnyModel::General(model) => model.imu_jacobians(mount, x, u),
+        }
+    }
+    fn imu_and_jacobians(
+        &self,
+        mount: &ImuMount<T>,
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> (ImuReading<T>, SMatrix<T, 6, 7>, SMatrix<T, 6, 2>) {
+        match self {
+            AnyModel::Paper(model) => model.imu_and_jacobians(mount, x, u),
+            AnyModel::General(model) => model.imu_and_jacobians(mount, x, u),
         }
     }
     fn total_energy(&self, x: &State<T>) -> T {

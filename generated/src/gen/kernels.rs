@@ -1831,15 +1831,15 @@ pub fn imu_terms_with<T: Real>(
     let t39 = t27 + t28 + t32 + t38;
     [t0, alpha_dot, t1, t16, t26, t39]
 }
-/// The exact partial derivatives of `imu_terms`' six outputs: by (α, α̇, v, θ̇) (6×4, row by row), then by ν̇ = (α̈, v̇, θ̈) (6×3, row by row).
+/// The exact partial derivatives of `imu_terms`' six outputs: by (α, α̇, v, θ̇) (6×4, row by row), then by ν̇ = (α̈, v̇, θ̈) (6×3, row by row); written in sin α and the versine 1 − cos α, so that the 1 − cos² α of sin² α cancels exactly instead of in rounding near the upright.
 ///
-/// Operations from the parameters: 15 additions, 37 multiplications, 0 divisions, 4 negations (56 in all). With the 1 parameter-only values of [`imu_derivatives_precompute`] precomputed: 15 additions, 37 multiplications, 0 divisions, 3 negations (55 in all) per call.
+/// Operations from the parameters: 25 additions, 40 multiplications, 0 divisions, 5 negations (70 in all). With the 2 parameter-only values of [`imu_derivatives_precompute`] precomputed: 25 additions, 40 multiplications, 0 divisions, 4 negations (69 in all) per call.
 #[inline]
 #[must_use]
 pub fn imu_derivatives<T: Real>(
     p: &Params<T>,
     sin_alpha: T,
-    cos_alpha: T,
+    versine_alpha: T,
     alpha_dot: T,
     v: T,
     theta_dot: T,
@@ -1852,7 +1852,7 @@ pub fn imu_derivatives<T: Real>(
     imu_derivatives_with(
         &imu_derivatives_precompute(p),
         sin_alpha,
-        cos_alpha,
+        versine_alpha,
         alpha_dot,
         v,
         theta_dot,
@@ -1866,19 +1866,20 @@ pub fn imu_derivatives<T: Real>(
 /// The parameter-only values of [`imu_derivatives`], for [`imu_derivatives_with`]: 0 additions, 0 multiplications, 0 divisions, 1 negations (1 in all).
 #[inline]
 #[must_use]
-pub fn imu_derivatives_precompute<T: Real>(p: &Params<T>) -> [T; 1] {
+pub fn imu_derivatives_precompute<T: Real>(p: &Params<T>) -> [T; 2] {
     let g = p.g;
     let p0 = -g;
     let k_0 = p0;
-    [k_0]
+    let k_1 = g;
+    [k_1, k_0]
 }
-/// [`imu_derivatives`] from the values of [`imu_derivatives_precompute`]: 15 additions, 37 multiplications, 0 divisions, 3 negations (55 in all).
+/// [`imu_derivatives`] from the values of [`imu_derivatives_precompute`]: 25 additions, 40 multiplications, 0 divisions, 4 negations (69 in all).
 #[inline]
 #[must_use]
 pub fn imu_derivatives_with<T: Real>(
-    c: &[T; 1],
+    c: &[T; 2],
     sin_alpha: T,
-    cos_alpha: T,
+    versine_alpha: T,
     alpha_dot: T,
     v: T,
     theta_dot: T,
@@ -1888,79 +1889,93 @@ pub fn imu_derivatives_with<T: Real>(
     d_x: T,
     d_z: T,
 ) -> [T; 42] {
-    let t0 = -(cos_alpha * theta_dot);
-    let t1 = -sin_alpha;
-    let t2 = theta_dot * t1;
-    let t3 = v_dot * t1;
-    let t4 = c[0] * cos_alpha;
-    let t5 = theta_dot * theta_dot;
-    let t6 = sin_alpha * d_x;
-    let t7 = T::constant(2.0) * t6;
-    let t8 = cos_alpha * d_z;
-    let t9 = T::constant(-2.0) * t8;
-    let t10 = t7 + t9;
-    let t11 = cos_alpha * t10;
-    let t12 = d_z + t11;
-    let t13 = t5 * t12;
-    let t14 = t3 + t4 + t13;
-    let t15 = alpha_dot * T::constant(-2.0);
-    let t16 = d_x * t15;
-    let t17 = sin_alpha * d_z;
-    let t18 = cos_alpha * d_x;
-    let t19 = t17 + t18;
-    let t20 = cos_alpha * T::constant(-2.0);
-    let t21 = t19 * t20;
-    let t22 = theta_dot * t21;
-    let t23 = theta_ddot * d_x * t1;
-    let t24 = theta_ddot * t8;
-    let t25 = alpha_dot * t17;
-    let t26 = alpha_dot * t18;
-    let t27 = t25 + t26;
-    let t28 = theta_dot * T::constant(-2.0) * t27;
-    let t29 = t23 + t24 + t28;
-    let t30 = T::constant(-2.0) * t6;
-    let t31 = T::constant(2.0) * t8;
-    let t32 = t30 + t31;
-    let t33 = theta_dot * t32;
-    let t34 = t6 * t15;
-    let t35 = alpha_dot * t31;
-    let t36 = v + t34 + t35;
-    let t37 = c[0] * sin_alpha;
-    let t38 = cos_alpha * v_dot;
-    let t39 = d_x + t21;
-    let t40 = t5 * t39;
-    let t41 = t37 + t38 + t40;
-    let t42 = d_z * T::constant(-2.0);
-    let t43 = alpha_dot * t42;
-    let t44 = cos_alpha * t32;
-    let t45 = t42 + t44;
-    let t46 = theta_dot * t45;
-    let t47 = -d_x;
+    let t0 = versine_alpha + T::constant(-1.0);
+    let t1 = theta_dot * t0;
+    let t2 = -sin_alpha;
+    let t3 = theta_dot * t2;
+    let t4 = -versine_alpha;
+    let t5 = T::constant(1.0) + t4;
+    let t6 = v_dot * t2;
+    let t7 = c[0] * versine_alpha;
+    let t8 = theta_dot * theta_dot;
+    let t9 = versine_alpha * T::constant(-2.0);
+    let t10 = T::constant(2.0) + t9;
+    let t11 = sin_alpha * d_x;
+    let t12 = t10 * t11;
+    let t13 = T::constant(4.0) + t9;
+    let t14 = versine_alpha * t13;
+    let t15 = T::constant(-1.0) + t14;
+    let t16 = d_z * t15;
+    let t17 = t12 + t16;
+    let t18 = t8 * t17;
+    let t19 = c[1] + t6 + t7 + t18;
+    let t20 = alpha_dot * T::constant(-2.0);
+    let t21 = d_x * t20;
+    let t22 = versine_alpha * T::constant(2.0);
+    let t23 = T::constant(-2.0) + t22;
+    let t24 = sin_alpha * d_z;
+    let t25 = t23 * t24;
+    let t26 = T::constant(-2.0) + t14;
+    let t27 = d_x * t26;
+    let t28 = t25 + t27;
+    let t29 = theta_dot * t28;
+    let t30 = -theta_ddot;
+    let t31 = t11 * t30;
+    let t32 = t20 * t24;
+    let t33 = alpha_dot * d_x * t23;
+    let t34 = t32 + t33;
+    let t35 = theta_dot * t34;
+    let t36 = versine_alpha * t30;
+    let t37 = theta_ddot + t36;
+    let t38 = d_z * t37;
+    let t39 = t31 + t35 + t38;
+    let t40 = T::constant(-2.0) * t11;
+    let t41 = d_z * t10;
+    let t42 = t40 + t41;
+    let t43 = theta_dot * t42;
+    let t44 = t11 * t20;
+    let t45 = alpha_dot * t41;
+    let t46 = v + t44 + t45;
+    let t47 = c[1] * sin_alpha;
+    let t48 = v_dot * t5;
+    let t49 = d_x * t15;
+    let t50 = t25 + t49;
+    let t51 = t8 * t50;
+    let t52 = t47 + t48 + t51;
+    let t53 = d_z * t20;
+    let t54 = t11 * t23;
+    let t55 = T::constant(-4.0) + t22;
+    let t56 = versine_alpha * d_z * t55;
+    let t57 = t54 + t56;
+    let t58 = theta_dot * t57;
+    let t59 = d_x * t5;
+    let t60 = t24 + t59;
+    let t61 = -d_x;
     [
-        t0,
-        T::constant(0.0),
-        T::constant(0.0),
         t1,
-        T::constant(0.0),
-        T::constant(1.0),
         T::constant(0.0),
         T::constant(0.0),
         t2,
         T::constant(0.0),
+        T::constant(1.0),
         T::constant(0.0),
-        cos_alpha,
-        t14,
-        t16,
         T::constant(0.0),
-        t22,
+        t3,
+        T::constant(0.0),
+        T::constant(0.0),
+        t5,
+        t19,
+        t21,
+        T::constant(0.0),
         t29,
-        t33,
-        theta_dot,
-        t36,
-        t41,
+        t39,
         t43,
-        T::constant(0.0),
+        theta_dot,
         t46,
+        t52,
+        t53,
+        T::constant(0.0),
+        t58,
         T::constant(0.0),
         T::constant(0.0),
         T::constant(0.0),
@@ -1971,14 +1986,1079 @@ pub fn imu_derivatives_with<T: Real>(
         T::constant(0.0),
         T::constant(0.0),
         d_z,
-        cos_alpha,
+        t5,
         T::constant(0.0),
         T::constant(0.0),
         T::constant(0.0),
-        t19,
-        t47,
+        t60,
+        t61,
         sin_alpha,
         T::constant(0.0),
+    ]
+}
+/// The IMU's reading h(x, u) = h(x, f₂(x) + g(x) u), the reduced accelerations of (13) substituted into `imu_terms`' six outputs symbolically, and its exact derivatives, as numerators: the gyro's rows ω themselves, the accelerometer's rows f_i = n_i/δ_i, each δ_i a function of α alone. Returns `[ω, n (6), their derivatives by (α, α̇, v, θ̇) (6×4, row by row), by (τ_r, τ_l) (6×2, row by row), δ (3), ∂δ/∂α (3)]`; ∂f_i = (∂n_i − f_i ∂δ_i)/δ_i. Composed before it is differentiated, so that the gravity and inertial terms which cancel between ∂h/∂x|ν̇ and ∂h/∂ν̇ ∂ν̇/∂x cancel exactly in the derivation instead of in rounding; written in sin α and the versine 1 − cos α instead of cos α, so that the 1 − cos² α of sin² α cancels exactly too, instead of in rounding near the upright.
+///
+/// Operations from the parameters: 347 additions, 509 multiplications, 0 divisions, 13 negations (869 in all). With the 87 parameter-only values of [`imu_and_jacobians_precompute`] precomputed: 183 additions, 267 multiplications, 0 divisions, 4 negations (454 in all) per call.
+#[inline]
+#[must_use]
+pub fn imu_and_jacobians<T: Real>(
+    p: &Params<T>,
+    sin_alpha: T,
+    versine_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    tau_r: T,
+    tau_l: T,
+    d_x: T,
+    d_z: T,
+) -> [T; 48] {
+    imu_and_jacobians_with(
+        &imu_and_jacobians_precompute(p),
+        sin_alpha,
+        versine_alpha,
+        alpha_dot,
+        v,
+        theta_dot,
+        tau_r,
+        tau_l,
+        d_x,
+        d_z,
+    )
+}
+/// The parameter-only values of [`imu_and_jacobians`], for [`imu_and_jacobians_with`]: 164 additions, 242 multiplications, 0 divisions, 9 negations (415 in all).
+#[inline]
+#[must_use]
+pub fn imu_and_jacobians_precompute<T: Real>(p: &Params<T>) -> [T; 87] {
+    let m_b = p.m_b;
+    let m_w = p.m_w;
+    let r = p.r;
+    let c_z = p.c_z;
+    let b = p.b;
+    let i_xx = p.i_xx;
+    let i_yy = p.i_yy;
+    let i_zz = p.i_zz;
+    let i_wa = p.i_wa;
+    let i_wd = p.i_wd;
+    let g = p.g;
+    let p0 = m_b * c_z;
+    let p1 = r * p0;
+    let p2 = c_z * c_z;
+    let p3 = m_b * p2;
+    let p4 = i_yy + p3;
+    let p5 = p1 + p4;
+    let p6 = -r;
+    let p7 = p5 * p6;
+    let p8 = m_b * r;
+    let p9 = p0 + p8;
+    let p10 = r * p9;
+    let p11 = r * r;
+    let p12 = m_w * p11;
+    let p13 = i_wa + p12;
+    let p14 = T::constant(2.0) * p13;
+    let p15 = p10 + p14;
+    let p16 = m_b * i_yy;
+    let p17 = p11 * p16;
+    let p18 = i_wa * p3;
+    let p19 = p4 * p12;
+    let p20 = i_yy * i_wa;
+    let p21 = p18 + p19 + p20;
+    let p22 = T::constant(2.0) * p21;
+    let p23 = p17 + p22;
+    let p24 = T::constant(2.0) * p1;
+    let p25 = p4 + p24;
+    let p26 = r * p25;
+    let p27 = p0 * p6;
+    let p28 = T::constant(-4.0) * p21;
+    let p29 = T::constant(-2.0) * p16;
+    let p30 = m_b * m_b;
+    let p31 = p2 * p30;
+    let p32 = T::constant(2.0) * p31;
+    let p33 = p29 + p32;
+    let p34 = p11 * p33;
+    let p35 = p28 + p34;
+    let p36 = T::constant(2.0) * p11;
+    let p37 = p31 * p36;
+    let p38 = c_z * p11;
+    let p39 = m_b * p38;
+    let p40 = -p39;
+    let p41 = T::constant(-5.0) * p31;
+    let p42 = p16 + p41;
+    let p43 = p11 * p42;
+    let p44 = p22 + p43;
+    let p45 = -p11;
+    let p46 = p31 * p45;
+    let p47 = T::constant(4.0) * p11;
+    let p48 = p31 * p47;
+    let p49 = i_wa * g;
+    let p50 = p3 * p49;
+    let p51 = g * p3;
+    let p52 = i_yy * g;
+    let p53 = p51 + p52;
+    let p54 = p12 * p53;
+    let p55 = g * p20;
+    let p56 = p50 + p54 + p55;
+    let p57 = T::constant(2.0) * p56;
+    let p58 = g * p16;
+    let p59 = g * p31;
+    let p60 = p58 + p59;
+    let p61 = p11 * p60;
+    let p62 = p57 + p61;
+    let p63 = m_w * g * p39;
+    let p64 = p0 * p49;
+    let p65 = p63 + p64;
+    let p66 = T::constant(-2.0) * p65;
+    let p67 = g * p30;
+    let p68 = p38 * p67;
+    let p69 = -p68;
+    let p70 = p66 + p69;
+    let p71 = -p16;
+    let p72 = -i_zz;
+    let p73 = i_xx + p72;
+    let p74 = m_b * p73;
+    let p75 = p71 + p74;
+    let p76 = p38 * p75;
+    let p77 = i_xx * T::constant(-2.0);
+    let p78 = i_yy + i_zz;
+    let p79 = T::constant(2.0) * p78;
+    let p80 = p77 + p79;
+    let p81 = p12 * p80;
+    let p82 = T::constant(2.0) * p20;
+    let p83 = i_zz * T::constant(2.0);
+    let p84 = p77 + p83;
+    let p85 = i_wa * p84;
+    let p86 = -i_xx;
+    let p87 = i_zz + p86;
+    let p88 = m_b * p87;
+    let p89 = p16 + p88;
+    let p90 = p11 * p89;
+    let p91 = p81 + p82 + p85 + p90;
+    let p92 = p16 + p31;
+    let p93 = p38 * p92;
+    let p94 = -p93;
+    let p95 = p11 * p31;
+    let p96 = i_xx * T::constant(-3.0);
+    let p97 = i_zz * T::constant(3.0);
+    let p98 = p96 + p97;
+    let p99 = m_b * p98;
+    let p100 = T::constant(-2.0) * p31;
+    let p101 = p16 + p99 + p100;
+    let p102 = p38 * p101;
+    let p103 = i_xx * T::constant(2.0);
+    let p104 = T::constant(-2.0) * p78;
+    let p105 = p103 + p104;
+    let p106 = p12 * p105;
+    let p107 = T::constant(-2.0) * p20;
+    let p108 = i_zz * T::constant(-2.0);
+    let p109 = p103 + p108;
+    let p110 = i_wa * p109;
+    let p111 = p32 + p75;
+    let p112 = p11 * p111;
+    let p113 = p106 + p107 + p110 + p112;
+    let p114 = i_xx * T::constant(3.0);
+    let p115 = i_zz * T::constant(-3.0);
+    let p116 = p114 + p115;
+    let p117 = m_b * p116;
+    let p118 = T::constant(3.0) * p31;
+    let p119 = p117 + p118;
+    let p120 = p38 * p119;
+    let p121 = T::constant(-3.0) * p95;
+    let p122 = -p31;
+    let p123 = p88 + p122;
+    let p124 = p38 * p123;
+    let p125 = r * b;
+    let p126 = b * p6;
+    let p127 = b * b;
+    let p128 = p12 * p127;
+    let p129 = i_wa * p127;
+    let p130 = p128 + p129;
+    let p131 = T::constant(-2.0) * p130;
+    let p132 = i_wd * T::constant(-2.0);
+    let p133 = p72 + p132;
+    let p134 = p11 * p133;
+    let p135 = p131 + p134;
+    let p136 = T::constant(-4.0) * p130;
+    let p137 = i_wd * T::constant(-4.0);
+    let p138 = p108 + p137;
+    let p139 = p11 * p138;
+    let p140 = p136 + p139;
+    let p141 = i_xx + p3;
+    let p142 = T::constant(-2.0) * p141;
+    let p143 = p83 + p142;
+    let p144 = p11 * p143;
+    let p145 = T::constant(2.0) * p39;
+    let p146 = T::constant(4.0) * p130;
+    let p147 = i_wd * T::constant(4.0);
+    let p148 = p83 + p147;
+    let p149 = p11 * p148;
+    let p150 = p146 + p149;
+    let p151 = p3 + p73;
+    let p152 = p11 * p151;
+    let p153 = T::constant(2.0) * p141;
+    let p154 = p147 + p153;
+    let p155 = p11 * p154;
+    let p156 = p146 + p155;
+    let p157 = p45 * p58;
+    let p158 = T::constant(-2.0) * p56;
+    let p159 = p157 + p158;
+    let p160 = p6 * p9;
+    let p161 = T::constant(-2.0) * p13;
+    let p162 = p160 + p161;
+    let p163 = p11 * p58;
+    let p164 = p57 + p163;
+    let p165 = m_b * p109;
+    let p166 = p29 + p165;
+    let p167 = p38 * p166;
+    let p168 = p16 * p36;
+    let p169 = T::constant(4.0) * p21;
+    let p170 = p168 + p169;
+    let p171 = T::constant(-2.0) * p93;
+    let p172 = i_xx * T::constant(-5.0);
+    let p173 = i_zz * T::constant(5.0);
+    let p174 = p172 + p173;
+    let p175 = m_b * p174;
+    let p176 = T::constant(-4.0) * p31;
+    let p177 = p16 + p175 + p176;
+    let p178 = p38 * p177;
+    let p179 = T::constant(-2.0) * p21;
+    let p180 = T::constant(4.0) * p31;
+    let p181 = p71 + p180;
+    let p182 = p11 * p181;
+    let p183 = p179 + p182;
+    let p184 = i_xx * T::constant(4.0);
+    let p185 = i_zz * T::constant(-4.0);
+    let p186 = p184 + p185;
+    let p187 = m_b * p186;
+    let p188 = p180 + p187;
+    let p189 = p38 * p188;
+    let p190 = T::constant(-4.0) * p95;
+    let p191 = T::constant(2.0) * p65;
+    let p192 = p68 + p191;
+    let p193 = T::constant(4.0) * p18;
+    let p194 = T::constant(4.0) * p3;
+    let p195 = i_xx + i_yy;
+    let p196 = T::constant(2.0) * p195;
+    let p197 = p108 + p194 + p196;
+    let p198 = p12 * p197;
+    let p199 = p16 + p74;
+    let p200 = p11 * p199;
+    let p201 = p82 + p110 + p193 + p198 + p200;
+    let p202 = T::constant(-4.0) * p18;
+    let p203 = T::constant(-4.0) * p3;
+    let p204 = T::constant(-2.0) * p195;
+    let p205 = p83 + p203 + p204;
+    let p206 = p12 * p205;
+    let p207 = p32 + p71 + p88;
+    let p208 = p11 * p207;
+    let p209 = p85 + p107 + p202 + p206 + p208;
+    let p210 = p45 * p60;
+    let p211 = p158 + p210;
+    let p212 = T::constant(4.0) * p16;
+    let p213 = i_xx * T::constant(-10.0);
+    let p214 = i_zz * T::constant(10.0);
+    let p215 = p213 + p214;
+    let p216 = m_b * p215;
+    let p217 = T::constant(-6.0) * p31;
+    let p218 = p212 + p216 + p217;
+    let p219 = p38 * p218;
+    let p220 = i_xx * T::constant(8.0);
+    let p221 = T::constant(-8.0) * p78;
+    let p222 = p220 + p221;
+    let p223 = p12 * p222;
+    let p224 = T::constant(-8.0) * p20;
+    let p225 = i_zz * T::constant(-8.0);
+    let p226 = p220 + p225;
+    let p227 = i_wa * p226;
+    let p228 = T::constant(-4.0) * p16;
+    let p229 = T::constant(6.0) * p31;
+    let p230 = p228 + p229;
+    let p231 = p187 + p230;
+    let p232 = p11 * p231;
+    let p233 = p223 + p224 + p227 + p232;
+    let p234 = T::constant(4.0) * p93;
+    let p235 = i_xx * T::constant(21.0);
+    let p236 = i_zz * T::constant(-21.0);
+    let p237 = p235 + p236;
+    let p238 = m_b * p237;
+    let p239 = T::constant(19.0) * p31;
+    let p240 = p29 + p238 + p239;
+    let p241 = p38 * p240;
+    let p242 = i_xx * T::constant(-4.0);
+    let p243 = T::constant(4.0) * p78;
+    let p244 = p242 + p243;
+    let p245 = p12 * p244;
+    let p246 = T::constant(4.0) * p20;
+    let p247 = i_zz * T::constant(4.0);
+    let p248 = p242 + p247;
+    let p249 = i_wa * p248;
+    let p250 = T::constant(2.0) * p16;
+    let p251 = m_b * p84;
+    let p252 = T::constant(-19.0) * p31;
+    let p253 = p250 + p252;
+    let p254 = p251 + p253;
+    let p255 = p11 * p254;
+    let p256 = p246 + p249;
+    let p257 = p245 + p256;
+    let p258 = p255 + p257;
+    let p259 = i_xx * T::constant(-16.0);
+    let p260 = i_zz * T::constant(16.0);
+    let p261 = p259 + p260;
+    let p262 = m_b * p261;
+    let p263 = T::constant(-16.0) * p31;
+    let p264 = p262 + p263;
+    let p265 = p38 * p264;
+    let p266 = T::constant(16.0) * p95;
+    let p267 = T::constant(-2.0) * p39;
+    let p268 = T::constant(-10.0) * p31;
+    let p269 = p250 + p268;
+    let p270 = p11 * p269;
+    let p271 = p169 + p270;
+    let p272 = T::constant(-2.0) * p95;
+    let p273 = T::constant(12.0) * p95;
+    let p274 = T::constant(2.0) * p93;
+    let p275 = T::constant(-8.0) * p21;
+    let p276 = p180 + p228;
+    let p277 = p11 * p276;
+    let p278 = p275 + p277;
+    let p279 = T::constant(8.0) * p95;
+    let p280 = p250 + p251;
+    let p281 = p11 * p280;
+    let p282 = p257 + p281;
+    let p283 = i_xx * T::constant(-6.0);
+    let p284 = i_zz * T::constant(6.0);
+    let p285 = p283 + p284;
+    let p286 = m_b * p285;
+    let p287 = p176 + p250 + p286;
+    let p288 = p38 * p287;
+    let p289 = T::constant(-4.0) * p78;
+    let p290 = p184 + p289;
+    let p291 = p12 * p290;
+    let p292 = T::constant(-4.0) * p20;
+    let p293 = i_wa * p186;
+    let p294 = p29 + p180;
+    let p295 = p165 + p294;
+    let p296 = p11 * p295;
+    let p297 = p291 + p292 + p293 + p296;
+    let p298 = i_xx * T::constant(6.0);
+    let p299 = i_zz * T::constant(-6.0);
+    let p300 = p298 + p299;
+    let p301 = m_b * p300;
+    let p302 = p229 + p301;
+    let p303 = p38 * p302;
+    let p304 = T::constant(-6.0) * p95;
+    let p305 = p100 + p251;
+    let p306 = p38 * p305;
+    let p307 = T::constant(-4.0) * p39;
+    let p308 = p137 + p142;
+    let p309 = p11 * p308;
+    let p310 = p136 + p309;
+    let p311 = p108 + p153;
+    let p312 = p11 * p311;
+    let p313 = T::constant(4.0) * p1;
+    let p314 = p4 + p313;
+    let p315 = r * p314;
+    let p316 = T::constant(-16.0) * p18;
+    let p317 = T::constant(-16.0) * p3;
+    let p318 = i_zz * T::constant(8.0);
+    let p319 = T::constant(-8.0) * p195;
+    let p320 = p317 + p318 + p319;
+    let p321 = p12 * p320;
+    let p322 = i_xx * T::constant(-8.0);
+    let p323 = p318 + p322;
+    let p324 = i_wa * p323;
+    let p325 = m_b * p248;
+    let p326 = p230 + p325;
+    let p327 = p11 * p326;
+    let p328 = p224 + p316 + p321 + p324 + p327;
+    let p329 = T::constant(8.0) * p18;
+    let p330 = T::constant(8.0) * p3;
+    let p331 = T::constant(4.0) * p195;
+    let p332 = p185 + p330 + p331;
+    let p333 = p12 * p332;
+    let p334 = p165 + p253;
+    let p335 = p11 * p334;
+    let p336 = p329 + p333;
+    let p337 = p246 + p293;
+    let p338 = p336 + p337;
+    let p339 = p335 + p338;
+    let p340 = T::constant(-8.0) * p31;
+    let p341 = p216 + p250 + p340;
+    let p342 = p38 * p341;
+    let p343 = T::constant(8.0) * p31;
+    let p344 = p29 + p343;
+    let p345 = p11 * p344;
+    let p346 = p28 + p345;
+    let p347 = i_xx * T::constant(12.0);
+    let p348 = i_zz * T::constant(-12.0);
+    let p349 = p347 + p348;
+    let p350 = m_b * p349;
+    let p351 = T::constant(12.0) * p31;
+    let p352 = p350 + p351;
+    let p353 = p38 * p352;
+    let p354 = T::constant(-12.0) * p95;
+    let p355 = p176 + p325;
+    let p356 = p38 * p355;
+    let p357 = T::constant(-4.0) * p93;
+    let p358 = p187 + p228;
+    let p359 = p38 * p358;
+    let p360 = p16 * p47;
+    let p361 = T::constant(8.0) * p21;
+    let p362 = p360 + p361;
+    let p363 = m_b * p226;
+    let p364 = p343 + p363;
+    let p365 = p38 * p364;
+    let p366 = T::constant(-8.0) * p95;
+    let p367 = p165 + p250;
+    let p368 = p11 * p367;
+    let p369 = p338 + p368;
+    let p370 = T::constant(-8.0) * p18;
+    let p371 = T::constant(-8.0) * p3;
+    let p372 = T::constant(-4.0) * p195;
+    let p373 = p247 + p371 + p372;
+    let p374 = p12 * p373;
+    let p375 = p251 + p294;
+    let p376 = p11 * p375;
+    let p377 = p249 + p292 + p370 + p374 + p376;
+    let p378 = p16 * p45;
+    let p379 = p179 + p378;
+    let k_0 = p7;
+    let k_1 = p15;
+    let k_2 = p23;
+    let k_3 = p26;
+    let k_4 = p27;
+    let k_5 = p35;
+    let k_6 = p37;
+    let k_7 = p40;
+    let k_8 = p44;
+    let k_9 = p46;
+    let k_10 = p48;
+    let k_11 = p62;
+    let k_12 = p70;
+    let k_13 = p76;
+    let k_14 = p91;
+    let k_15 = p94;
+    let k_16 = p95;
+    let k_17 = p102;
+    let k_18 = p113;
+    let k_19 = p93;
+    let k_20 = p120;
+    let k_21 = p121;
+    let k_22 = p124;
+    let k_23 = p125;
+    let k_24 = p126;
+    let k_25 = p135;
+    let k_26 = p140;
+    let k_27 = p144;
+    let k_28 = p145;
+    let k_29 = p150;
+    let k_30 = p152;
+    let k_31 = p39;
+    let k_32 = p156;
+    let k_33 = p159;
+    let k_34 = p162;
+    let k_35 = p164;
+    let k_36 = p1;
+    let k_37 = p167;
+    let k_38 = p170;
+    let k_39 = p171;
+    let k_40 = p178;
+    let k_41 = p183;
+    let k_42 = p189;
+    let k_43 = p190;
+    let k_44 = p192;
+    let k_45 = p201;
+    let k_46 = p209;
+    let k_47 = p211;
+    let k_48 = p219;
+    let k_49 = p233;
+    let k_50 = p234;
+    let k_51 = p241;
+    let k_52 = p258;
+    let k_53 = p265;
+    let k_54 = p266;
+    let k_55 = p267;
+    let k_56 = p271;
+    let k_57 = p272;
+    let k_58 = p273;
+    let k_59 = p274;
+    let k_60 = p278;
+    let k_61 = p279;
+    let k_62 = p282;
+    let k_63 = p288;
+    let k_64 = p297;
+    let k_65 = p303;
+    let k_66 = p304;
+    let k_67 = p306;
+    let k_68 = p307;
+    let k_69 = p310;
+    let k_70 = p312;
+    let k_71 = p315;
+    let k_72 = p328;
+    let k_73 = p339;
+    let k_74 = p342;
+    let k_75 = p346;
+    let k_76 = p353;
+    let k_77 = p354;
+    let k_78 = p356;
+    let k_79 = p357;
+    let k_80 = p359;
+    let k_81 = p362;
+    let k_82 = p365;
+    let k_83 = p366;
+    let k_84 = p369;
+    let k_85 = p377;
+    let k_86 = p379;
+    [
+        k_16,
+        k_12,
+        k_15,
+        k_11,
+        k_0,
+        k_1,
+        k_9,
+        k_19,
+        k_3,
+        k_4,
+        k_7,
+        k_22,
+        k_10,
+        k_21,
+        k_20,
+        k_8,
+        k_18,
+        k_17,
+        k_5,
+        k_6,
+        k_14,
+        k_13,
+        k_2,
+        k_24,
+        k_23,
+        k_32,
+        k_31,
+        k_26,
+        k_25,
+        k_30,
+        k_27,
+        k_29,
+        k_28,
+        k_44,
+        k_45,
+        k_34,
+        k_36,
+        k_43,
+        k_42,
+        k_41,
+        k_40,
+        k_46,
+        k_38,
+        k_37,
+        k_39,
+        k_35,
+        k_33,
+        k_55,
+        k_57,
+        k_54,
+        k_53,
+        k_58,
+        k_52,
+        k_51,
+        k_56,
+        k_49,
+        k_48,
+        k_50,
+        k_47,
+        k_59,
+        k_62,
+        k_64,
+        k_63,
+        k_60,
+        k_66,
+        k_65,
+        k_67,
+        k_61,
+        k_70,
+        k_69,
+        k_68,
+        k_71,
+        k_78,
+        k_77,
+        k_76,
+        k_73,
+        k_75,
+        k_74,
+        k_72,
+        k_79,
+        k_84,
+        k_85,
+        k_81,
+        k_80,
+        k_83,
+        k_82,
+        k_86,
+    ]
+}
+/// [`imu_and_jacobians`] from the values of [`imu_and_jacobians_precompute`]: 183 additions, 267 multiplications, 0 divisions, 4 negations (454 in all).
+#[inline]
+#[must_use]
+pub fn imu_and_jacobians_with<T: Real>(
+    c: &[T; 87],
+    sin_alpha: T,
+    versine_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    tau_r: T,
+    tau_l: T,
+    d_x: T,
+    d_z: T,
+) -> [T; 48] {
+    let t0 = -theta_dot;
+    let t1 = sin_alpha * t0;
+    let t2 = versine_alpha * theta_dot;
+    let t3 = -t2;
+    let t4 = theta_dot + t3;
+    let t5 = alpha_dot * alpha_dot;
+    let t6 = c[0] * t5;
+    let t7 = c[1] + t6;
+    let t8 = d_z * t7;
+    let t9 = c[2] * t5;
+    let t10 = t8 + t9;
+    let t11 = c[3] + t10;
+    let t12 = sin_alpha * t11;
+    let t13 = c[4] * tau_r;
+    let t14 = c[4] * tau_l;
+    let t15 = c[5] * tau_r;
+    let t16 = c[5] * tau_l;
+    let t17 = t15 + t16;
+    let t18 = d_z * t17;
+    let t19 = d_z * t5;
+    let t20 = c[6] * t19;
+    let t21 = c[7] * t5;
+    let t22 = t20 + t21;
+    let t23 = sin_alpha * t22;
+    let t24 = c[8] * tau_r;
+    let t25 = c[8] * tau_l;
+    let t26 = c[9] * tau_r;
+    let t27 = c[9] * tau_l;
+    let t28 = t26 + t27;
+    let t29 = d_z * t28;
+    let t30 = c[10] * tau_r;
+    let t31 = c[10] * tau_l;
+    let t32 = theta_dot * theta_dot;
+    let t33 = versine_alpha * d_x;
+    let t34 = t32 * t33;
+    let t35 = c[6] * t34;
+    let t36 = c[0] * d_z;
+    let t37 = c[11] + t36;
+    let t38 = sin_alpha * t37;
+    let t39 = c[12] * d_x;
+    let t40 = t38 + t39;
+    let t41 = t32 * t40;
+    let t42 = t35 + t41;
+    let t43 = versine_alpha * t42;
+    let t44 = c[13] * d_z;
+    let t45 = c[14] + t44;
+    let t46 = sin_alpha * t45;
+    let t47 = c[15] * d_x;
+    let t48 = t46 + t47;
+    let t49 = t32 * t48;
+    let t50 = d_x * t5;
+    let t51 = c[6] * t50;
+    let t52 = t30 + t31 + t43 + t49 + t51;
+    let t53 = versine_alpha * t52;
+    let t54 = c[16] * d_z;
+    let t55 = c[17] + t54;
+    let t56 = sin_alpha * t55;
+    let t57 = c[18] * d_x;
+    let t58 = t56 + t57;
+    let t59 = t32 * t58;
+    let t60 = c[19] * t50;
+    let t61 = t29 + t60;
+    let t62 = t24 + t25;
+    let t63 = t61 + t62;
+    let t64 = t23 + t53 + t59 + t63;
+    let t65 = versine_alpha * t64;
+    let t66 = c[20] * d_z;
+    let t67 = c[21] + t66;
+    let t68 = sin_alpha * t67;
+    let t69 = c[22] * d_x;
+    let t70 = t68 + t69;
+    let t71 = t32 * t70;
+    let t72 = c[22] * t50;
+    let t73 = t13 + t14;
+    let t74 = t12 + t18 + t65 + t71 + t72 + t73;
+    let t75 = c[23] * tau_r;
+    let t76 = c[24] * tau_l;
+    let t77 = t75 + t76;
+    let t78 = sin_alpha * d_z;
+    let t79 = t77 * t78;
+    let t80 = c[25] * alpha_dot;
+    let t81 = c[26] * v;
+    let t82 = t80 + t81;
+    let t83 = sin_alpha * d_x;
+    let t84 = t82 * t83;
+    let t85 = alpha_dot * d_z;
+    let t86 = c[27] * t85;
+    let t87 = c[28] * v;
+    let t88 = t86 + t87;
+    let t89 = t84 + t88;
+    let t90 = theta_dot * t89;
+    let t91 = d_x * t77;
+    let t92 = v * d_z;
+    let t93 = c[10] * t92;
+    let t94 = c[29] * v;
+    let t95 = t93 + t94;
+    let t96 = t2 * t95;
+    let t97 = c[10] * t83;
+    let t98 = v * t97;
+    let t99 = c[30] * v;
+    let t100 = c[31] * alpha_dot;
+    let t101 = c[32] * v;
+    let t102 = t100 + t101;
+    let t103 = d_z * t102;
+    let t104 = t99 + t103;
+    let t105 = t98 + t104;
+    let t106 = theta_dot * t105;
+    let t107 = c[24] * tau_r;
+    let t108 = c[23] * tau_l;
+    let t109 = t107 + t108;
+    let t110 = d_x * t109;
+    let t111 = t96 + t106 + t110;
+    let t112 = versine_alpha * t111;
+    let t113 = t79 + t90 + t91 + t112;
+    let t114 = c[6] * t5;
+    let t115 = c[33] + t114;
+    let t116 = d_x * t115;
+    let t117 = t73 + t116;
+    let t118 = sin_alpha * t117;
+    let t119 = c[34] * t32 * t83;
+    let t120 = c[35] * tau_r;
+    let t121 = c[35] * tau_l;
+    let t122 = t120 + t121;
+    let t123 = d_x * t122;
+    let t124 = c[26] * tau_r;
+    let t125 = c[26] * tau_l;
+    let t126 = c[0] * t50;
+    let t127 = t124 + t125 + t126;
+    let t128 = sin_alpha * t127;
+    let t129 = c[36] * tau_r;
+    let t130 = c[36] * tau_l;
+    let t131 = t129 + t130;
+    let t132 = d_x * t131;
+    let t133 = versine_alpha * t32;
+    let t134 = t37 * t133;
+    let t135 = c[0] * t83;
+    let t136 = c[37] * d_z;
+    let t137 = c[38] + t136;
+    let t138 = t135 + t137;
+    let t139 = t32 * t138;
+    let t140 = t134 + t139;
+    let t141 = versine_alpha * t140;
+    let t142 = c[13] * t83;
+    let t143 = c[39] * d_z;
+    let t144 = c[40] + t142 + t143;
+    let t145 = t32 * t144;
+    let t146 = t22 + t141 + t145;
+    let t147 = versine_alpha * t146;
+    let t148 = c[41] * t83;
+    let t149 = c[42] * d_z;
+    let t150 = c[43] + t149;
+    let t151 = t148 + t150;
+    let t152 = t32 * t151;
+    let t153 = c[19] * t19;
+    let t154 = c[44] * t5;
+    let t155 = t153 + t154;
+    let t156 = c[45] + t132;
+    let t157 = t155 + t156;
+    let t158 = t128 + t147 + t152 + t157;
+    let t159 = versine_alpha * t158;
+    let t160 = c[22] * t19;
+    let t161 = c[46] + t118 + t119 + t123 + t159 + t160;
+    let t162 = t0 + t2;
+    let t163 = -sin_alpha;
+    let t164 = -versine_alpha;
+    let t165 = T::constant(1.0) + t164;
+    let t166 = sin_alpha * t63;
+    let t167 = c[47] * tau_r;
+    let t168 = c[47] * tau_l;
+    let t169 = c[48] * t50;
+    let t170 = t168 + t169;
+    let t171 = t167 + t170;
+    let t172 = sin_alpha * t171;
+    let t173 = c[37] * t5;
+    let t174 = c[33] + t173;
+    let t175 = d_z * t174;
+    let t176 = t133 * t137;
+    let t177 = c[37] * t83;
+    let t178 = c[49] * d_z;
+    let t179 = c[50] + t177 + t178;
+    let t180 = t32 * t179;
+    let t181 = t176 + t180;
+    let t182 = versine_alpha * t181;
+    let t183 = c[51] * t83;
+    let t184 = c[52] * d_z;
+    let t185 = c[53] + t183 + t184;
+    let t186 = t32 * t185;
+    let t187 = t155 + t182 + t186;
+    let t188 = versine_alpha * t187;
+    let t189 = c[54] * t83;
+    let t190 = c[55] * d_z;
+    let t191 = c[56] + t189 + t190;
+    let t192 = t32 * t191;
+    let t193 = c[57] * t5;
+    let t194 = c[58] + t172 + t175 + t188 + t192 + t193;
+    let t195 = versine_alpha * t194;
+    let t196 = c[18] * t83;
+    let t197 = t67 + t196;
+    let t198 = t32 * t197;
+    let t199 = t11 + t166 + t195 + t198;
+    let t200 = c[19] * t85;
+    let t201 = c[44] * alpha_dot;
+    let t202 = t200 + t201;
+    let t203 = sin_alpha * t202;
+    let t204 = alpha_dot * d_x;
+    let t205 = c[42] * t204;
+    let t206 = c[48] * t85;
+    let t207 = c[59] * alpha_dot;
+    let t208 = t206 + t207;
+    let t209 = sin_alpha * t208;
+    let t210 = c[48] * alpha_dot;
+    let t211 = t33 * t210;
+    let t212 = c[12] * t204;
+    let t213 = t209 + t211 + t212;
+    let t214 = versine_alpha * t213;
+    let t215 = t203 + t205 + t214;
+    let t216 = c[60] * d_z;
+    let t217 = c[43] + t216;
+    let t218 = sin_alpha * t217;
+    let t219 = c[42] * d_x;
+    let t220 = t218 + t219;
+    let t221 = theta_dot * t220;
+    let t222 = c[61] * d_z;
+    let t223 = c[62] + t222;
+    let t224 = sin_alpha * t223;
+    let t225 = c[63] * d_x;
+    let t226 = t224 + t225;
+    let t227 = theta_dot * t226;
+    let t228 = c[64] * d_z;
+    let t229 = c[65] + t228;
+    let t230 = sin_alpha * t229;
+    let t231 = c[54] * d_x;
+    let t232 = t230 + t231;
+    let t233 = theta_dot * t232;
+    let t234 = d_x * t2;
+    let t235 = c[48] * t234;
+    let t236 = c[19] * d_z;
+    let t237 = c[66] + t236;
+    let t238 = sin_alpha * t237;
+    let t239 = c[67] * d_x;
+    let t240 = t238 + t239;
+    let t241 = theta_dot * t240;
+    let t242 = t235 + t241;
+    let t243 = versine_alpha * t242;
+    let t244 = t233 + t243;
+    let t245 = versine_alpha * t244;
+    let t246 = t227 + t245;
+    let t247 = versine_alpha * t246;
+    let t248 = t221 + t247;
+    let t249 = t83 * t109;
+    let t250 = sin_alpha * t104;
+    let t251 = d_x * t82;
+    let t252 = t250 + t251;
+    let t253 = theta_dot * t252;
+    let t254 = d_z * t77;
+    let t255 = t101 * t234;
+    let t256 = c[47] * t92;
+    let t257 = c[68] * v;
+    let t258 = t256 + t257;
+    let t259 = sin_alpha * t258;
+    let t260 = c[69] * alpha_dot;
+    let t261 = c[70] * v;
+    let t262 = t260 + t261;
+    let t263 = d_x * t262;
+    let t264 = t259 + t263;
+    let t265 = theta_dot * t264;
+    let t266 = d_z * t109;
+    let t267 = t255 + t265 + t266;
+    let t268 = versine_alpha * t267;
+    let t269 = t249 + t253 + t254 + t268;
+    let t270 = c[31] * d_z * t2;
+    let t271 = c[25] * t83;
+    let t272 = c[27] * d_z;
+    let t273 = t271 + t272;
+    let t274 = theta_dot * t273;
+    let t275 = t270 + t274;
+    let t276 = c[26] * t83;
+    let t277 = c[28] + t276;
+    let t278 = theta_dot * t277;
+    let t279 = c[10] * d_z;
+    let t280 = c[29] + t279;
+    let t281 = t2 * t280;
+    let t282 = c[32] * d_z;
+    let t283 = c[30] + t97 + t282;
+    let t284 = theta_dot * t283;
+    let t285 = t281 + t284;
+    let t286 = versine_alpha * t285;
+    let t287 = t278 + t286;
+    let t288 = versine_alpha * t95;
+    let t289 = t105 + t288;
+    let t290 = versine_alpha * t289;
+    let t291 = t89 + t290;
+    let t292 = sin_alpha * t157;
+    let t293 = c[48] * t19;
+    let t294 = c[59] * t5;
+    let t295 = t293 + t294;
+    let t296 = sin_alpha * t295;
+    let t297 = c[71] * tau_r;
+    let t298 = c[71] * tau_l;
+    let t299 = c[12] * t5;
+    let t300 = c[1] + t299;
+    let t301 = d_x * t300;
+    let t302 = c[37] * t34;
+    let t303 = c[12] * d_z;
+    let t304 = c[72] + t303;
+    let t305 = sin_alpha * t304;
+    let t306 = c[49] * d_x;
+    let t307 = t305 + t306;
+    let t308 = t32 * t307;
+    let t309 = t302 + t308;
+    let t310 = versine_alpha * t309;
+    let t311 = c[73] * d_z;
+    let t312 = c[74] + t311;
+    let t313 = sin_alpha * t312;
+    let t314 = c[75] * d_x;
+    let t315 = t313 + t314;
+    let t316 = t32 * t315;
+    let t317 = t171 + t310 + t316;
+    let t318 = versine_alpha * t317;
+    let t319 = c[76] * d_z;
+    let t320 = c[77] + t319;
+    let t321 = sin_alpha * t320;
+    let t322 = c[78] * d_x;
+    let t323 = t321 + t322;
+    let t324 = t32 * t323;
+    let t325 = t296 + t297 + t298 + t301 + t318 + t324;
+    let t326 = versine_alpha * t325;
+    let t327 = sin_alpha * t150;
+    let t328 = c[34] * d_x;
+    let t329 = t327 + t328;
+    let t330 = t32 * t329;
+    let t331 = t117 + t292 + t326 + t330;
+    let t332 = t83 * t210;
+    let t333 = c[42] * t85;
+    let t334 = c[19] * t83;
+    let t335 = alpha_dot * t334;
+    let t336 = c[12] * t85;
+    let t337 = c[79] * alpha_dot;
+    let t338 = versine_alpha * t208;
+    let t339 = t335 + t336 + t337 + t338;
+    let t340 = versine_alpha * t339;
+    let t341 = t332 + t333 + t340;
+    let t342 = c[80] * theta_dot * t83;
+    let t343 = c[81] * t83;
+    let t344 = c[82] * d_z;
+    let t345 = c[83] + t343 + t344;
+    let t346 = theta_dot * t345;
+    let t347 = c[64] * t83;
+    let t348 = t320 + t347;
+    let t349 = theta_dot * t348;
+    let t350 = t2 * t237;
+    let t351 = c[84] * d_z;
+    let t352 = c[85] + t334 + t351;
+    let t353 = theta_dot * t352;
+    let t354 = t350 + t353;
+    let t355 = versine_alpha * t354;
+    let t356 = t349 + t355;
+    let t357 = versine_alpha * t356;
+    let t358 = t346 + t357;
+    let t359 = versine_alpha * t358;
+    let t360 = t342 + t359;
+    let t361 = c[5] * d_z;
+    let t362 = c[9] * d_z;
+    let t363 = c[10] * versine_alpha;
+    let t364 = c[8] + t362 + t363;
+    let t365 = versine_alpha * t364;
+    let t366 = c[4] + t361 + t365;
+    let t367 = c[23] * t78;
+    let t368 = c[24] * t33;
+    let t369 = c[23] * d_x;
+    let t370 = t367 + t368 + t369;
+    let t371 = c[24] * t78;
+    let t372 = c[23] * t33;
+    let t373 = c[24] * d_x;
+    let t374 = t371 + t372 + t373;
+    let t375 = c[4] * sin_alpha;
+    let t376 = c[35] * d_x;
+    let t377 = c[26] * sin_alpha;
+    let t378 = c[36] * d_x;
+    let t379 = t377 + t378;
+    let t380 = versine_alpha * t379;
+    let t381 = t375 + t376 + t380;
+    let t382 = c[0] * versine_alpha;
+    let t383 = c[48] + t382;
+    let t384 = versine_alpha * t383;
+    let t385 = c[86] + t384;
+    let t386 = c[29] * versine_alpha;
+    let t387 = c[30] + t386;
+    let t388 = versine_alpha * t387;
+    let t389 = c[28] + t388;
+    let t390 = sin_alpha * versine_alpha;
+    let t391 = c[19] * t390;
+    let t392 = c[48] * sin_alpha;
+    let t393 = t391 + t392;
+    let t394 = c[68] * t390;
+    let t395 = c[30] * sin_alpha;
+    let t396 = t394 + t395;
+    [
+        t1,
+        alpha_dot,
+        t4,
+        t74,
+        t113,
+        t161,
+        t162,
+        T::constant(0.0),
+        T::constant(0.0),
+        t163,
+        T::constant(0.0),
+        T::constant(1.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        t1,
+        T::constant(0.0),
+        T::constant(0.0),
+        t165,
+        t199,
+        t215,
+        T::constant(0.0),
+        t248,
+        t269,
+        t275,
+        t287,
+        t291,
+        t331,
+        t341,
+        T::constant(0.0),
+        t360,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        t366,
+        t366,
+        t370,
+        t374,
+        t381,
+        t381,
+        t385,
+        t389,
+        t385,
+        t393,
+        t396,
+        t393,
     ]
 }
 /// `[τ_r, τ_l]`, the torques at the wheels from the motors' voltages: τ = N k_t (V − k_e N (φ̇ − α̇))/R_m, derived by `wip_derive::motors` (inductance neglected).

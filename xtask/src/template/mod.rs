@@ -195,9 +195,9 @@ pub fn paper_rs(precomputed: &BTreeMap<Kernel, usize>) -> Result<TokenStream, St
         use nalgebra::{SMatrix, SVector};
 
         use super::kernels;
-        use crate::runtime::{assemble_jacobians, check_equilibrium, check_finite, cos, rate, reduced, reduced_accelerations, sin_cos};
+        use crate::runtime::{assemble_jacobians, assemble_rate_and_jacobians, check_equilibrium, check_finite, cos, rate, reduced, sin_cos, versine};
         use crate::motor::{Motor, Voltages};
-        use crate::sensors::{assemble_imu_jacobians, ImuMount, ImuReading};
+        use crate::sensors::{assemble_imu_and_jacobians, ImuMount, ImuReading};
         use crate::real::convert;
         use crate::{LinearizeError, ParamError, Real, State, Torques};
 
@@ -224,7 +224,7 @@ pub fn general_rs(precomputed: &BTreeMap<Kernel, usize>) -> Result<TokenStream, 
 
         use nalgebra::{SMatrix, SVector};
 
-        use crate::runtime::{assemble_jacobians, check_equilibrium, check_finite, rate, reduced, reduced_accelerations, sin_cos, solve};
+        use crate::runtime::{assemble_jacobians, assemble_rate_accelerations_and_jacobians, assemble_rate_and_jacobians, check_equilibrium, check_finite, rate, reduced, reduced_accelerations, sin_cos, solve, versine};
         use crate::motor::{Motor, Voltages};
         use crate::sensors::{assemble_imu_jacobians, ImuMount, ImuReading};
         use crate::real::convert;

@@ -159,6 +159,24 @@ pub(super) fn wrappers() -> Vec<Wrapper> {
             general: None,
         },
         Wrapper {
+            name: "state_derivative_and_jacobians",
+            doc: "ẋ = f(x) + g(x) u of (13) with its exact Jacobians (∂ẋ/∂x, ∂ẋ/∂u) at\n(x, u), in one pass: the reduced equations (11) are evaluated once and\nM_r inverted once for ν̇ = M_r⁻¹ (B_r τ − h_r), for ∂ν̇/∂x (see `jacobians`)\nand for ∂ν̇/∂u = M_r⁻¹ B_r. What an estimator's prediction needs; ẋ agrees\nwith `state_derivative`'s to rounding.",
+            inputs: quote!(x: &State<T>, u: &Torques<T>),
+            output: quote!((State<T>, SMatrix<T, 7, 7>, SMatrix<T, 7, 2>)),
+            body: |call| {
+                    let r = k(call, Kernel::ReducedTerms, &[]);
+                    let d = k(call, Kernel::ReducedDerivatives, &[]);
+                    let q = k(call, Kernel::Kinematics, &[]);
+                    let j = k(call, Kernel::KinematicsJacobian, &[]);
+                    quote! {
+                        let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
+                        let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
+                        assemble_rate_and_jacobians(&reduced(&#r), &#d, &#q, &#j, u)
+                    }
+            },
+            general: None,
+        },
+        Wrapper {
             name: "linearize",
             doc: "The linearization (A, B) = (∂ẋ/∂x, ∂ẋ/∂u) at an equilibrium (x_eq, u_eq).\n\nThe state must be an equilibrium of every row but the position's: θ̇, α̇,\nα̈, v̇ and θ̈ within [`Real::EQUILIBRIUM_TOLERANCE`] (1e-9 in f64, 1e-4 in
 f32). The position (x_o, y_o) may\nmove: f and g do not depend on it, so a straight motion at constant speed\n(θ̇ = 0, v ≠ 0) is a relative equilibrium whose linearization is the same\nat every point of its path. Otherwise the error names the first row that is\nnot at rest and its residual.",
@@ -369,24 +387,66 @@ f32). The position (x_o, y_o) may\nmove: f and g do not depend on it, so a strai
         },
         Wrapper {
             name: "imu_jacobians",
-            doc: "The exact Jacobians (∂h/∂x, ∂h/∂u) of the IMU's reading h = [angular\nvelocity; specific force] of `imu` at (x, u).\n\nThe reading's symbolic derivatives by the state and by the reduced\naccelerations ν̇ are emitted as a kernel; the chain rule through the\ndynamics' own Jacobians (see `jacobians`) gives\n∂h/∂x = ∂h/∂x|ν̇ + ∂h/∂ν̇ ∂ν̇/∂x and ∂h/∂u = ∂h/∂ν̇ ∂ν̇/∂u.",
+            doc: "The exact Jacobians (∂h/∂x, ∂h/∂u) of the IMU's reading h = [angular\nvelocity; specific force] of `imu` at (x, u).\n\nThe paper model's reading with the dynamics ν̇ = f₂(x) + g(x) u\nsubstituted is differentiated symbolically and emitted as one kernel (see\n`imu_and_jacobians`, which returns the reading too): the gravity and\ninertial terms that the chain rule ∂h/∂x|ν̇ + ∂h/∂ν̇ ∂ν̇/∂x would add and\ncancel in rounding cancel in the derivation. The general model's,\nwhose composed kernel would cost some 15 000 operations to precompute,\nis that chain rule, through the reading's symbolic derivatives and the\ndynamics' own Jacobians (see `jacobians`).",
             inputs: quote!(mount: &ImuMount<T>, x: &State<T>, u: &Torques<T>),
             output: quote!((SMatrix<T, 6, 7>, SMatrix<T, 6, 2>)),
             body: |call| {
-                let r = k(call, Kernel::ReducedTerms, &[]);
-                let d = k(call, Kernel::ReducedDerivatives, &[]);
-                let q = k(call, Kernel::KinematicsJacobian, &[]);
-                let h = k(call, Kernel::ImuDerivatives, &[]);
+                let o = k(call, Kernel::ImuAndJacobians, &[]);
                 quote! {
-                    let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
                     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-                    let r = reduced(&#r);
-                    let acceleration = reduced_accelerations(&r, u);
-                    let (a, b) = assemble_jacobians(&r, &#d, &#q, u);
-                    assemble_imu_jacobians(&#h, &a, &b)
+                    let versine_alpha = versine(sin_alpha, cos_alpha);
+                    let (_, by_state, by_input) = assemble_imu_and_jacobians(&#o);
+                    (by_state, by_input)
                 }
             },
-            general: None,
+            general: Some(
+                |call| {
+                    let r = k(call, Kernel::ReducedTerms, &[]);
+                    let d = k(call, Kernel::ReducedDerivatives, &[]);
+                    let q = k(call, Kernel::KinematicsJacobian, &[]);
+                    let h = k(call, Kernel::ImuDerivatives, &[]);
+                    quote! {
+                        let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
+                        let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
+                        let versine_alpha = versine(sin_alpha, cos_alpha);
+                        let r = reduced(&#r);
+                        let (_, acceleration, a, b) = assemble_rate_accelerations_and_jacobians(&r, &#d, &[T::zero(); 4], &#q, u);
+                        assemble_imu_jacobians(&#h, &a, &b)
+                    }
+                },
+            ),
+        },
+        Wrapper {
+            name: "imu_and_jacobians",
+            doc: "The IMU's reading h(x, u) of `imu` with its exact Jacobians (∂h/∂x,\n∂h/∂u), from one kernel: the reading with the dynamics ν̇ = f₂(x) + g(x) u\nsubstituted, differentiated symbolically. What an estimator's correction\nneeds, in one pass: it costs less than `imu` and `imu_jacobians` called\napart, and its reading agrees with `imu`'s to rounding.",
+            inputs: quote!(mount: &ImuMount<T>, x: &State<T>, u: &Torques<T>),
+            output: quote!((ImuReading<T>, SMatrix<T, 6, 7>, SMatrix<T, 6, 2>)),
+            body: |call| {
+                let o = k(call, Kernel::ImuAndJacobians, &[]);
+                quote! {
+                    let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
+                    let versine_alpha = versine(sin_alpha, cos_alpha);
+                    assemble_imu_and_jacobians(&#o)
+                }
+            },
+            general: Some(
+                |call| {
+                    let r = k(call, Kernel::ReducedTerms, &[]);
+                    let d = k(call, Kernel::ReducedDerivatives, &[]);
+                    let q = k(call, Kernel::KinematicsJacobian, &[]);
+                    let terms = k(call, Kernel::ImuTerms, &[]);
+                    let h = k(call, Kernel::ImuDerivatives, &[]);
+                    quote! {
+                        let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
+                        let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
+                        let versine_alpha = versine(sin_alpha, cos_alpha);
+                        let r = reduced(&#r);
+                        let (_, acceleration, a, b) = assemble_rate_accelerations_and_jacobians(&r, &#d, &[T::zero(); 4], &#q, u);
+                        let (by_state, by_input) = assemble_imu_jacobians(&#h, &a, &b);
+                        (ImuReading::<T>::from_terms(&#terms), by_state, by_input)
+                    }
+                },
+            ),
         },
         Wrapper {
             name: "total_energy",

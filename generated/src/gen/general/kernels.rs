@@ -1262,15 +1262,15 @@ pub fn imu_terms_with<T: Real>(
     let t39 = t27 + t28 + t32 + t38;
     [t0, alpha_dot, t1, t16, t26, t39]
 }
-/// The exact partial derivatives of `imu_terms`' six outputs: by (α, α̇, v, θ̇) (6×4, row by row), then by ν̇ = (α̈, v̇, θ̈) (6×3, row by row).
+/// The exact partial derivatives of `imu_terms`' six outputs: by (α, α̇, v, θ̇) (6×4, row by row), then by ν̇ = (α̈, v̇, θ̈) (6×3, row by row); written in sin α and the versine 1 − cos α, so that the 1 − cos² α of sin² α cancels exactly instead of in rounding near the upright.
 ///
-/// Operations from the parameters: 15 additions, 37 multiplications, 0 divisions, 4 negations (56 in all). With the 1 parameter-only values of [`imu_derivatives_precompute`] precomputed: 15 additions, 37 multiplications, 0 divisions, 3 negations (55 in all) per call.
+/// Operations from the parameters: 25 additions, 40 multiplications, 0 divisions, 5 negations (70 in all). With the 2 parameter-only values of [`imu_derivatives_precompute`] precomputed: 25 additions, 40 multiplications, 0 divisions, 4 negations (69 in all) per call.
 #[inline]
 #[must_use]
 pub fn imu_derivatives<T: Real>(
     p: &Params<T>,
     sin_alpha: T,
-    cos_alpha: T,
+    versine_alpha: T,
     alpha_dot: T,
     v: T,
     theta_dot: T,
@@ -1283,7 +1283,7 @@ pub fn imu_derivatives<T: Real>(
     imu_derivatives_with(
         &imu_derivatives_precompute(p),
         sin_alpha,
-        cos_alpha,
+        versine_alpha,
         alpha_dot,
         v,
         theta_dot,
@@ -1297,19 +1297,20 @@ pub fn imu_derivatives<T: Real>(
 /// The parameter-only values of [`imu_derivatives`], for [`imu_derivatives_with`]: 0 additions, 0 multiplications, 0 divisions, 1 negations (1 in all).
 #[inline]
 #[must_use]
-pub fn imu_derivatives_precompute<T: Real>(p: &Params<T>) -> [T; 1] {
+pub fn imu_derivatives_precompute<T: Real>(p: &Params<T>) -> [T; 2] {
     let g = p.g;
     let p0 = -g;
     let k_0 = p0;
-    [k_0]
+    let k_1 = g;
+    [k_1, k_0]
 }
-/// [`imu_derivatives`] from the values of [`imu_derivatives_precompute`]: 15 additions, 37 multiplications, 0 divisions, 3 negations (55 in all).
+/// [`imu_derivatives`] from the values of [`imu_derivatives_precompute`]: 25 additions, 40 multiplications, 0 divisions, 4 negations (69 in all).
 #[inline]
 #[must_use]
 pub fn imu_derivatives_with<T: Real>(
-    c: &[T; 1],
+    c: &[T; 2],
     sin_alpha: T,
-    cos_alpha: T,
+    versine_alpha: T,
     alpha_dot: T,
     v: T,
     theta_dot: T,
@@ -1319,79 +1320,93 @@ pub fn imu_derivatives_with<T: Real>(
     d_x: T,
     d_z: T,
 ) -> [T; 42] {
-    let t0 = -(cos_alpha * theta_dot);
-    let t1 = -sin_alpha;
-    let t2 = theta_dot * t1;
-    let t3 = v_dot * t1;
-    let t4 = c[0] * cos_alpha;
-    let t5 = theta_dot * theta_dot;
-    let t6 = sin_alpha * d_x;
-    let t7 = T::constant(2.0) * t6;
-    let t8 = cos_alpha * d_z;
-    let t9 = T::constant(-2.0) * t8;
-    let t10 = t7 + t9;
-    let t11 = cos_alpha * t10;
-    let t12 = d_z + t11;
-    let t13 = t5 * t12;
-    let t14 = t3 + t4 + t13;
-    let t15 = alpha_dot * T::constant(-2.0);
-    let t16 = d_x * t15;
-    let t17 = sin_alpha * d_z;
-    let t18 = cos_alpha * d_x;
-    let t19 = t17 + t18;
-    let t20 = cos_alpha * T::constant(-2.0);
-    let t21 = t19 * t20;
-    let t22 = theta_dot * t21;
-    let t23 = theta_ddot * d_x * t1;
-    let t24 = theta_ddot * t8;
-    let t25 = alpha_dot * t17;
-    let t26 = alpha_dot * t18;
-    let t27 = t25 + t26;
-    let t28 = theta_dot * T::constant(-2.0) * t27;
-    let t29 = t23 + t24 + t28;
-    let t30 = T::constant(-2.0) * t6;
-    let t31 = T::constant(2.0) * t8;
-    let t32 = t30 + t31;
-    let t33 = theta_dot * t32;
-    let t34 = t6 * t15;
-    let t35 = alpha_dot * t31;
-    let t36 = v + t34 + t35;
-    let t37 = c[0] * sin_alpha;
-    let t38 = cos_alpha * v_dot;
-    let t39 = d_x + t21;
-    let t40 = t5 * t39;
-    let t41 = t37 + t38 + t40;
-    let t42 = d_z * T::constant(-2.0);
-    let t43 = alpha_dot * t42;
-    let t44 = cos_alpha * t32;
-    let t45 = t42 + t44;
-    let t46 = theta_dot * t45;
-    let t47 = -d_x;
+    let t0 = versine_alpha + T::constant(-1.0);
+    let t1 = theta_dot * t0;
+    let t2 = -sin_alpha;
+    let t3 = theta_dot * t2;
+    let t4 = -versine_alpha;
+    let t5 = T::constant(1.0) + t4;
+    let t6 = v_dot * t2;
+    let t7 = c[0] * versine_alpha;
+    let t8 = theta_dot * theta_dot;
+    let t9 = versine_alpha * T::constant(-2.0);
+    let t10 = T::constant(2.0) + t9;
+    let t11 = sin_alpha * d_x;
+    let t12 = t10 * t11;
+    let t13 = T::constant(4.0) + t9;
+    let t14 = versine_alpha * t13;
+    let t15 = T::constant(-1.0) + t14;
+    let t16 = d_z * t15;
+    let t17 = t12 + t16;
+    let t18 = t8 * t17;
+    let t19 = c[1] + t6 + t7 + t18;
+    let t20 = alpha_dot * T::constant(-2.0);
+    let t21 = d_x * t20;
+    let t22 = versine_alpha * T::constant(2.0);
+    let t23 = T::constant(-2.0) + t22;
+    let t24 = sin_alpha * d_z;
+    let t25 = t23 * t24;
+    let t26 = T::constant(-2.0) + t14;
+    let t27 = d_x * t26;
+    let t28 = t25 + t27;
+    let t29 = theta_dot * t28;
+    let t30 = -theta_ddot;
+    let t31 = t11 * t30;
+    let t32 = t20 * t24;
+    let t33 = alpha_dot * d_x * t23;
+    let t34 = t32 + t33;
+    let t35 = theta_dot * t34;
+    let t36 = versine_alpha * t30;
+    let t37 = theta_ddot + t36;
+    let t38 = d_z * t37;
+    let t39 = t31 + t35 + t38;
+    let t40 = T::constant(-2.0) * t11;
+    let t41 = d_z * t10;
+    let t42 = t40 + t41;
+    let t43 = theta_dot * t42;
+    let t44 = t11 * t20;
+    let t45 = alpha_dot * t41;
+    let t46 = v + t44 + t45;
+    let t47 = c[1] * sin_alpha;
+    let t48 = v_dot * t5;
+    let t49 = d_x * t15;
+    let t50 = t25 + t49;
+    let t51 = t8 * t50;
+    let t52 = t47 + t48 + t51;
+    let t53 = d_z * t20;
+    let t54 = t11 * t23;
+    let t55 = T::constant(-4.0) + t22;
+    let t56 = versine_alpha * d_z * t55;
+    let t57 = t54 + t56;
+    let t58 = theta_dot * t57;
+    let t59 = d_x * t5;
+    let t60 = t24 + t59;
+    let t61 = -d_x;
     [
-        t0,
-        T::constant(0.0),
-        T::constant(0.0),
         t1,
-        T::constant(0.0),
-        T::constant(1.0),
         T::constant(0.0),
         T::constant(0.0),
         t2,
         T::constant(0.0),
+        T::constant(1.0),
         T::constant(0.0),
-        cos_alpha,
-        t14,
-        t16,
         T::constant(0.0),
-        t22,
+        t3,
+        T::constant(0.0),
+        T::constant(0.0),
+        t5,
+        t19,
+        t21,
+        T::constant(0.0),
         t29,
-        t33,
-        theta_dot,
-        t36,
-        t41,
+        t39,
         t43,
-        T::constant(0.0),
+        theta_dot,
         t46,
+        t52,
+        t53,
+        T::constant(0.0),
+        t58,
         T::constant(0.0),
         T::constant(0.0),
         T::constant(0.0),
@@ -1402,12 +1417,12 @@ pub fn imu_derivatives_with<T: Real>(
         T::constant(0.0),
         T::constant(0.0),
         d_z,
-        cos_alpha,
+        t5,
         T::constant(0.0),
         T::constant(0.0),
         T::constant(0.0),
-        t19,
-        t47,
+        t60,
+        t61,
         sin_alpha,
         T::constant(0.0),
     ]

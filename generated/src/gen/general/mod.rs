@@ -10,8 +10,9 @@ pub mod kernels;
 pub mod params;
 use nalgebra::{SMatrix, SVector};
 use crate::runtime::{
-    assemble_jacobians, check_equilibrium, check_finite, rate, reduced,
-    reduced_accelerations, sin_cos, solve,
+    assemble_jacobians, assemble_rate_accelerations_and_jacobians,
+    assemble_rate_and_jacobians, check_equilibrium, check_finite, rate, reduced,
+    reduced_accelerations, sin_cos, solve, versine,
 };
 use crate::motor::{Motor, Voltages};
 use crate::sensors::{assemble_imu_jacobians, ImuMount, ImuReading};
@@ -139,6 +140,57 @@ pub fn jacobians<T: Real>(
             p,
             sin_alpha,
             cos_alpha,
+            x[state::PITCH_RATE],
+            x[state::SPEED],
+            x[state::YAW_RATE],
+        ),
+        &kernels::kinematics_jacobian(
+            p,
+            sin_theta,
+            cos_theta,
+            x[state::PITCH_RATE],
+            x[state::SPEED],
+            x[state::YAW_RATE],
+        ),
+        u,
+    )
+}
+/// ẋ = f(x) + g(x) u of (13) with its exact Jacobians (∂ẋ/∂x, ∂ẋ/∂u) at
+/// (x, u), in one pass: the reduced equations (11) are evaluated once and
+/// M_r inverted once for ν̇ = M_r⁻¹ (B_r τ − h_r), for ∂ν̇/∂x (see `jacobians`)
+/// and for ∂ν̇/∂u = M_r⁻¹ B_r. What an estimator's prediction needs; ẋ agrees
+/// with `state_derivative`'s to rounding.
+#[must_use]
+pub fn state_derivative_and_jacobians<T: Real>(
+    p: &Params<T>,
+    x: &State<T>,
+    u: &Torques<T>,
+) -> (State<T>, SMatrix<T, 7, 7>, SMatrix<T, 7, 2>) {
+    let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
+    let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
+    assemble_rate_and_jacobians(
+        &reduced(
+            &kernels::reduced_terms(
+                p,
+                sin_alpha,
+                cos_alpha,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+            ),
+        ),
+        &kernels::reduced_derivatives(
+            p,
+            sin_alpha,
+            cos_alpha,
+            x[state::PITCH_RATE],
+            x[state::SPEED],
+            x[state::YAW_RATE],
+        ),
+        &kernels::kinematics(
+            p,
+            sin_theta,
+            cos_theta,
             x[state::PITCH_RATE],
             x[state::SPEED],
             x[state::YAW_RATE],
@@ -383,10 +435,14 @@ pub fn imu<T: Real>(
 /// The exact Jacobians (∂h/∂x, ∂h/∂u) of the IMU's reading h = [angular
 /// velocity; specific force] of `imu` at (x, u).
 ///
-/// The reading's symbolic derivatives by the state and by the reduced
-/// accelerations ν̇ are emitted as a kernel; the chain rule through the
-/// dynamics' own Jacobians (see `jacobians`) gives
-/// ∂h/∂x = ∂h/∂x|ν̇ + ∂h/∂ν̇ ∂ν̇/∂x and ∂h/∂u = ∂h/∂ν̇ ∂ν̇/∂u.
+/// The paper model's reading with the dynamics ν̇ = f₂(x) + g(x) u
+/// substituted is differentiated symbolically and emitted as one kernel (see
+/// `imu_and_jacobians`, which returns the reading too): the gravity and
+/// inertial terms that the chain rule ∂h/∂x|ν̇ + ∂h/∂ν̇ ∂ν̇/∂x would add and
+/// cancel in rounding cancel in the derivation. The general model's,
+/// whose composed kernel would cost some 15 000 operations to precompute,
+/// is that chain rule, through the reading's symbolic derivatives and the
+/// dynamics' own Jacobians (see `jacobians`).
 #[must_use]
 pub fn imu_jacobians<T: Real>(
     p: &Params<T>,
@@ -396,6 +452,7 @@ pub fn imu_jacobians<T: Real>(
 ) -> (SMatrix<T, 6, 7>, SMatrix<T, 6, 2>) {
     let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
+    let versine_alpha = versine(sin_alpha, cos_alpha);
     let r = reduced(
         &kernels::reduced_terms(
             p,
@@ -406,8 +463,7 @@ pub fn imu_jacobians<T: Real>(
             x[state::YAW_RATE],
         ),
     );
-    let acceleration = reduced_accelerations(&r, u);
-    let (a, b) = assemble_jacobians(
+    let (_, acceleration, a, b) = assemble_rate_accelerations_and_jacobians(
         &r,
         &kernels::reduced_derivatives(
             p,
@@ -417,6 +473,7 @@ pub fn imu_jacobians<T: Real>(
             x[state::SPEED],
             x[state::YAW_RATE],
         ),
+        &[T::zero(); 4],
         &kernels::kinematics_jacobian(
             p,
             sin_theta,
@@ -431,7 +488,7 @@ pub fn imu_jacobians<T: Real>(
         &kernels::imu_derivatives(
             p,
             sin_alpha,
-            cos_alpha,
+            versine_alpha,
             x[state::PITCH_RATE],
             x[state::SPEED],
             x[state::YAW_RATE],
@@ -443,6 +500,91 @@ pub fn imu_jacobians<T: Real>(
         ),
         &a,
         &b,
+    )
+}
+/// The IMU's reading h(x, u) of `imu` with its exact Jacobians (∂h/∂x,
+/// ∂h/∂u), from one kernel: the reading with the dynamics ν̇ = f₂(x) + g(x) u
+/// substituted, differentiated symbolically. What an estimator's correction
+/// needs, in one pass: it costs less than `imu` and `imu_jacobians` called
+/// apart, and its reading agrees with `imu`'s to rounding.
+#[must_use]
+pub fn imu_and_jacobians<T: Real>(
+    p: &Params<T>,
+    mount: &ImuMount<T>,
+    x: &State<T>,
+    u: &Torques<T>,
+) -> (ImuReading<T>, SMatrix<T, 6, 7>, SMatrix<T, 6, 2>) {
+    let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
+    let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
+    let versine_alpha = versine(sin_alpha, cos_alpha);
+    let r = reduced(
+        &kernels::reduced_terms(
+            p,
+            sin_alpha,
+            cos_alpha,
+            x[state::PITCH_RATE],
+            x[state::SPEED],
+            x[state::YAW_RATE],
+        ),
+    );
+    let (_, acceleration, a, b) = assemble_rate_accelerations_and_jacobians(
+        &r,
+        &kernels::reduced_derivatives(
+            p,
+            sin_alpha,
+            cos_alpha,
+            x[state::PITCH_RATE],
+            x[state::SPEED],
+            x[state::YAW_RATE],
+        ),
+        &[T::zero(); 4],
+        &kernels::kinematics_jacobian(
+            p,
+            sin_theta,
+            cos_theta,
+            x[state::PITCH_RATE],
+            x[state::SPEED],
+            x[state::YAW_RATE],
+        ),
+        u,
+    );
+    let (by_state, by_input) = assemble_imu_jacobians(
+        &kernels::imu_derivatives(
+            p,
+            sin_alpha,
+            versine_alpha,
+            x[state::PITCH_RATE],
+            x[state::SPEED],
+            x[state::YAW_RATE],
+            acceleration[0],
+            acceleration[1],
+            acceleration[2],
+            mount.x,
+            mount.z,
+        ),
+        &a,
+        &b,
+    );
+    (
+        ImuReading::<
+            T,
+        >::from_terms(
+            &kernels::imu_terms(
+                p,
+                sin_alpha,
+                cos_alpha,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+                acceleration[0],
+                acceleration[1],
+                acceleration[2],
+                mount.x,
+                mount.z,
+            ),
+        ),
+        by_state,
+        by_input,
     )
 }
 /// The total energy of the state, J, with the potential energy measured
@@ -542,7 +684,7 @@ pub struct Model<T: Real = f64> {
     torques_from_v: [T; 12],
     axle_rates: [T; 4],
     imu_terms: [T; 1],
-    imu_derivatives: [T; 1],
+    imu_derivatives: [T; 2],
     total_energy: [T; 12],
     motor_torques: [T; 6],
     motor_voltages: [T; 6],
@@ -706,6 +848,53 @@ impl<T: Real> Model<T> {
                 &self.reduced_derivatives,
                 sin_alpha,
                 cos_alpha,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+            ),
+            &kernels::kinematics_jacobian_with(
+                &self.kinematics_jacobian,
+                sin_theta,
+                cos_theta,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+            ),
+            u,
+        )
+    }
+    /// [`state_derivative_and_jacobians`] with the parameter-only values precomputed.
+    #[must_use]
+    pub fn state_derivative_and_jacobians(
+        &self,
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> (State<T>, SMatrix<T, 7, 7>, SMatrix<T, 7, 2>) {
+        let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
+        let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
+        assemble_rate_and_jacobians(
+            &reduced(
+                &kernels::reduced_terms_with(
+                    &self.reduced_terms,
+                    sin_alpha,
+                    cos_alpha,
+                    x[state::PITCH_RATE],
+                    x[state::SPEED],
+                    x[state::YAW_RATE],
+                ),
+            ),
+            &kernels::reduced_derivatives_with(
+                &self.reduced_derivatives,
+                sin_alpha,
+                cos_alpha,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+            ),
+            &kernels::kinematics_with(
+                &self.kinematics,
+                sin_theta,
+                cos_theta,
                 x[state::PITCH_RATE],
                 x[state::SPEED],
                 x[state::YAW_RATE],
@@ -969,6 +1158,7 @@ impl<T: Real> Model<T> {
     ) -> (SMatrix<T, 6, 7>, SMatrix<T, 6, 2>) {
         let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
+        let versine_alpha = versine(sin_alpha, cos_alpha);
         let r = reduced(
             &kernels::reduced_terms_with(
                 &self.reduced_terms,
@@ -979,8 +1169,7 @@ impl<T: Real> Model<T> {
                 x[state::YAW_RATE],
             ),
         );
-        let acceleration = reduced_accelerations(&r, u);
-        let (a, b) = assemble_jacobians(
+        let (_, acceleration, a, b) = assemble_rate_accelerations_and_jacobians(
             &r,
             &kernels::reduced_derivatives_with(
                 &self.reduced_derivatives,
@@ -990,6 +1179,7 @@ impl<T: Real> Model<T> {
                 x[state::SPEED],
                 x[state::YAW_RATE],
             ),
+            &[T::zero(); 4],
             &kernels::kinematics_jacobian_with(
                 &self.kinematics_jacobian,
                 sin_theta,
@@ -1004,7 +1194,7 @@ impl<T: Real> Model<T> {
             &kernels::imu_derivatives_with(
                 &self.imu_derivatives,
                 sin_alpha,
-                cos_alpha,
+                versine_alpha,
                 x[state::PITCH_RATE],
                 x[state::SPEED],
                 x[state::YAW_RATE],
@@ -1016,6 +1206,87 @@ impl<T: Real> Model<T> {
             ),
             &a,
             &b,
+        )
+    }
+    /// [`imu_and_jacobians`] with the parameter-only values precomputed.
+    #[must_use]
+    pub fn imu_and_jacobians(
+        &self,
+        mount: &ImuMount<T>,
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> (ImuReading<T>, SMatrix<T, 6, 7>, SMatrix<T, 6, 2>) {
+        let (sin_theta, cos_theta) = sin_cos(x[state::YAW]);
+        let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
+        let versine_alpha = versine(sin_alpha, cos_alpha);
+        let r = reduced(
+            &kernels::reduced_terms_with(
+                &self.reduced_terms,
+                sin_alpha,
+                cos_alpha,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+            ),
+        );
+        let (_, acceleration, a, b) = assemble_rate_accelerations_and_jacobians(
+            &r,
+            &kernels::reduced_derivatives_with(
+                &self.reduced_derivatives,
+                sin_alpha,
+                cos_alpha,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+            ),
+            &[T::zero(); 4],
+            &kernels::kinematics_jacobian_with(
+                &self.kinematics_jacobian,
+                sin_theta,
+                cos_theta,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+            ),
+            u,
+        );
+        let (by_state, by_input) = assemble_imu_jacobians(
+            &kernels::imu_derivatives_with(
+                &self.imu_derivatives,
+                sin_alpha,
+                versine_alpha,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+                acceleration[0],
+                acceleration[1],
+                acceleration[2],
+                mount.x,
+                mount.z,
+            ),
+            &a,
+            &b,
+        );
+        (
+            ImuReading::<
+                T,
+            >::from_terms(
+                &kernels::imu_terms_with(
+                    &self.imu_terms,
+                    sin_alpha,
+                    cos_alpha,
+                    x[state::PITCH_RATE],
+                    x[state::SPEED],
+                    x[state::YAW_RATE],
+                    acceleration[0],
+                    acceleration[1],
+                    acceleration[2],
+                    mount.x,
+                    mount.z,
+                ),
+            ),
+            by_state,
+            by_input,
         )
     }
     /// [`total_energy`] with the parameter-only values precomputed.
@@ -1112,6 +1383,13 @@ impl<T: Real> crate::Dynamics<T> for Model<T> {
     ) -> (SMatrix<T, 7, 7>, SMatrix<T, 7, 2>) {
         Model::jacobians(self, x, u)
     }
+    fn state_derivative_and_jacobians(
+        &self,
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> (State<T>, SMatrix<T, 7, 7>, SMatrix<T, 7, 2>) {
+        Model::state_derivative_and_jacobians(self, x, u)
+    }
     fn linearize(
         &self,
         x_eq: &State<T>,
@@ -1153,6 +1431,14 @@ impl<T: Real> crate::Dynamics<T> for Model<T> {
         u: &Torques<T>,
     ) -> (SMatrix<T, 6, 7>, SMatrix<T, 6, 2>) {
         Model::imu_jacobians(self, mount, x, u)
+    }
+    fn imu_and_jacobians(
+        &self,
+        mount: &ImuMount<T>,
+        x: &State<T>,
+        u: &Torques<T>,
+    ) -> (ImuReading<T>, SMatrix<T, 6, 7>, SMatrix<T, 6, 2>) {
+        Model::imu_and_jacobians(self, mount, x, u)
     }
     fn total_energy(&self, x: &State<T>) -> T {
         Model::total_energy(self, x)
