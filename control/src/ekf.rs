@@ -1,6 +1,6 @@
 //! An extended Kalman filter on the emitted model: the prediction runs the
-//! derived dynamics (`state_derivative`, `jacobians`), the correction the
-//! derived measurement model (`imu`, `imu_jacobians`, `axle_rates`), so that
+//! derived dynamics, the correction the derived measurement model (the IMU's
+//! reading and its Jacobians, `axle_rates`), so that
 //! the accelerometer's reading of the robot's own acceleration (false tilt),
 //! of the body's rotation at the mount, and of the torques is predicted
 //! exactly instead of filtered away.
@@ -30,15 +30,19 @@
 //! absorb every error of the model (friction, the mismatch of the masses and
 //! inertias) as a bias. A robot calibrates it at start-up instead.
 //!
-//! The measurements are processed one scalar at a time (their noises are
-//! independent); each update is the Joseph form
-//! P⁺ = (I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ, evaluated as the rank-two update
-//! P − k pᵀ − p kᵀ + s k kᵀ with p = P h and s = hᵀ P h + r (equal for every
-//! gain k, not only the optimal one), on the upper triangle and mirrored, so
-//! that the covariance stays exactly symmetric (the prediction, F P Fᵀ, is
-//! symmetrized after it). No measurement variance is taken below 1024 ε of
-//! the predicted reading's variance, so that the rounding of that update
-//! cannot make the covariance indefinite in f32. A non-finite
+//! The prediction calls `state_derivative_and_jacobians` once (ẋ, ∂ẋ/∂x and
+//! ∂ẋ/∂u from one evaluation of the reduced equations) and the correction
+//! `imu_and_jacobians` once (the reading and its Jacobians from one composed
+//! kernel). The covariance is propagated as F P Fᵀ through the six rows the
+//! transition changes, on the upper triangle and mirrored. The measurements
+//! are processed one scalar at a time (their noises are independent), each
+//! over the non-zero entries of its row h: with p = P h and s = hᵀ P h + r,
+//! the update P⁺ = P − p pᵀ/s (the Joseph form's value for the optimal gain)
+//! is evaluated as P − w wᵀ with w = p/√s, whose entries w_i w_j and w_j w_i
+//! are the same number, so that the covariance stays exactly symmetric. No
+//! measurement variance is taken below 1024 ε of the predicted reading's
+//! variance, so that the update shrinks P along h by at most that factor and
+//! its rounding cannot make the covariance indefinite in f32. A non-finite
 //! innovation or a non-positive innovation variance is an [`EstimateError`].
 
 use nalgebra::{SMatrix, SVector};
@@ -302,8 +306,7 @@ impl<T: Real, M: Dynamics<T>> Ekf<M, T> {
     fn predict(&mut self, applied: &Torques<T>, period: T) {
         let x = self.full_state(&self.z);
         let acting = self.acting(applied);
-        let rate = self.model.state_derivative(&x, &acting);
-        let (a, b) = self.model.jacobians(&x, &acting);
+        let (rate, a, b) = self.model.state_derivative_and_jacobians(&x, &acting);
         // The transition F = I + E, E non-zero in the rows of α, α̇, v, θ̇ and
         // ψ only, over the columns of α, α̇, v, θ̇ and τ_d.
         let mut step = [[T::constant(0.0); 5]; 6];
@@ -334,22 +337,21 @@ impl<T: Real, M: Dynamics<T>> Ekf<M, T> {
         self.z[ANGLE] += angle_step;
         let heading_step = T::constant(0.5) * period * (yaw_rate_before + self.z[3]);
         self.z[HEADING] += heading_step;
-        let mut noise = Covariance::zeros();
+        propagate(&mut self.covariance, &step);
         // White-noise accelerations: the pitch and its rate get the discrete
         // model's (dt³/3, dt²/2, dt) blocks; the speed and the yaw rate dt.
         let pitch = square(self.settings.acceleration_noise[0]);
-        noise[(0, 0)] = pitch * period * period * period / T::constant(3.0);
-        noise[(0, 1)] = pitch * period * period / T::constant(2.0);
-        noise[(1, 0)] = noise[(0, 1)];
-        noise[(1, 1)] = pitch * period;
-        noise[(2, 2)] = square(self.settings.acceleration_noise[1]) * period;
-        noise[(3, 3)] = square(self.settings.acceleration_noise[2]) * period;
+        let cross = pitch * period * period / T::constant(2.0);
+        self.covariance[(0, 0)] += pitch * period * period * period / T::constant(3.0);
+        self.covariance[(0, 1)] += cross;
+        self.covariance[(1, 0)] += cross;
+        self.covariance[(1, 1)] += pitch * period;
+        self.covariance[(2, 2)] += square(self.settings.acceleration_noise[1]) * period;
+        self.covariance[(3, 3)] += square(self.settings.acceleration_noise[2]) * period;
         for i in 4..TORQUE {
-            noise[(i, i)] = square(self.settings.bias_random_walk) * period;
+            self.covariance[(i, i)] += square(self.settings.bias_random_walk) * period;
         }
-        noise[(TORQUE, TORQUE)] = square(self.settings.torque_random_walk) * period;
-        self.covariance = propagate(&self.covariance, &step) + noise;
-        self.symmetrize();
+        self.covariance[(TORQUE, TORQUE)] += square(self.settings.torque_random_walk) * period;
     }
 
     /// ψ̇ = v/R − α̇ at the filter's state.
@@ -357,18 +359,15 @@ impl<T: Real, M: Dynamics<T>> Ekf<M, T> {
         (0..4).fold(T::zero(), |sum, k| sum + self.angle_row[k] * self.z[k])
     }
 
-    fn symmetrize(&mut self) {
-        let transpose = self.covariance.transpose();
-        self.covariance = (self.covariance + transpose) * T::constant(0.5);
-    }
-
-    /// One scalar measurement: the innovation `innovation`, its row `h` and its
-    /// noise variance `variance`, in the Joseph form.
-    fn correct(
+    /// One scalar measurement: the innovation `innovation`, its row h (the
+    /// entries `values` at the filter's states `columns`, in increasing order;
+    /// every other entry zero) and its noise variance `variance`.
+    fn correct<const N: usize>(
         &mut self,
         measurement: &'static str,
         innovation: T,
-        h: &Vector<T>,
+        columns: [usize; N],
+        values: [T; N],
         variance: T,
     ) -> Result<(), EstimateError> {
         if !innovation.is_finite() {
@@ -377,12 +376,22 @@ impl<T: Real, M: Dynamics<T>> Ekf<M, T> {
                 value: innovation.to_f64(),
             });
         }
-        let p = self.covariance * h;
-        let predicted = h.dot(&p);
+        // p = P h over h's non-zero entries only (a gyro's row is zero at
+        // α̇ or v, and some are zero at α).
+        let mut p = Vector::zeros();
+        let mut predicted = T::constant(0.0);
+        for (column, value) in columns.iter().zip(values) {
+            if value != T::constant(0.0) {
+                p += self.covariance.column(*column) * value;
+            }
+        }
+        for (column, value) in columns.iter().zip(values) {
+            predicted += p[*column] * value;
+        }
         // The arithmetic's floor: a measurement is never trusted beyond
         // ARITHMETIC_TRUST ε of the prediction's own variance, so that the
         // update shrinks the covariance along h by at most that factor and
-        // the rank-two update's rounding (ε of P's entries) cannot make it
+        // the update's rounding (ε of P's entries) cannot make it
         // indefinite, in f32 as in f64.
         let floor = predicted * T::constant(ARITHMETIC_TRUST * T::EPSILON);
         let variance = variance.max(floor);
@@ -393,15 +402,22 @@ impl<T: Real, M: Dynamics<T>> Ekf<M, T> {
                 variance: s.to_f64(),
             });
         }
-        let k = p / s;
-        self.z += k * innovation;
-        // The Joseph form's rank-two update, on the upper triangle, mirrored:
-        // the covariance stays exactly symmetric.
-        for i in 0..EKF_STATES {
-            for j in i..EKF_STATES {
-                let entry = self.covariance[(i, j)] - k[i] * p[j] - p[i] * k[j] + s * k[i] * k[j];
-                self.covariance[(i, j)] = entry;
-                self.covariance[(j, i)] = entry;
+        // One division and one square root, not one per state.
+        let reciprocal = T::constant(1.0) / s;
+        self.z += p * (innovation * reciprocal);
+        // P − p pᵀ/s as P − w wᵀ with w = p/√s: each entry's product w_i w_j
+        // is the same number as its mirror's, so the covariance stays exactly
+        // symmetric, and the update runs down whole columns.
+        let w = p * reciprocal.sqrt();
+        let w = w.as_slice();
+        for (column, scale) in self
+            .covariance
+            .as_mut_slice()
+            .chunks_exact_mut(EKF_STATES)
+            .zip(w)
+        {
+            for (entry, wi) in column.iter_mut().zip(w) {
+                *entry -= *wi * *scale;
             }
         }
         Ok(())
@@ -418,33 +434,36 @@ fn mean_angle<T: Real>(counts: [i64; 2], quantum: T) -> T {
     T::constant(0.5 * (counts[0] + counts[1]) as f64 + 0.5) * quantum
 }
 
-/// F P Fᵀ for F = I + E with E non-zero in the rows [`STEP_ROWS`] over the
-/// columns [`STEP_COLUMNS`] (`step[i][j]`): 2 × 300 products instead of the
-/// 2 × 1000 of two dense 10×10 products.
-fn propagate<T: Real>(p: &Covariance<T>, step: &[[T; 5]; 6]) -> Covariance<T> {
-    // F P = P + E P: the rows of STEP_ROWS change.
-    let mut fp = *p;
-    for (row, entries) in STEP_ROWS.iter().zip(step) {
+/// P ← F P Fᵀ for F = I + E with E non-zero in the rows [`STEP_ROWS`] over
+/// the columns [`STEP_COLUMNS`] (`step[i][j]`), in place: two products of
+/// 300 (E P from five rows of P, then (F P) Eᵀ from five of its columns),
+/// instead of the 2 × 1000 of two dense 10×10 products.
+fn propagate<T: Real>(p: &mut Covariance<T>, step: &[[T; 5]; 6]) {
+    let e = SMatrix::<T, 6, 5>::from_fn(|r, k| step[r][k]);
+    // F P = P + E P: the rows of STEP_ROWS change, from the rows of
+    // STEP_COLUMNS before they do.
+    let rows_before = SMatrix::<T, 5, EKF_STATES>::from_fn(|k, j| p[(STEP_COLUMNS[k], j)]);
+    let e_p = e * rows_before;
+    for (r, row) in STEP_ROWS.iter().enumerate() {
         for j in 0..EKF_STATES {
-            let mut sum = T::constant(0.0);
-            for (e, column) in entries.iter().zip(STEP_COLUMNS) {
-                sum += *e * p[(column, j)];
-            }
-            fp[(*row, j)] += sum;
+            p[(*row, j)] += e_p[(r, j)];
         }
     }
-    // (F P) Fᵀ = F P + (F P) Eᵀ: the columns of STEP_ROWS change.
-    let mut out = fp;
+    // (F P) Fᵀ = F P + (F P) Eᵀ: the columns of STEP_ROWS change, from the
+    // columns of STEP_COLUMNS before they do; the upper triangle is kept
+    // and mirrored, so that the result is exactly symmetric.
+    let columns_before = SMatrix::<T, EKF_STATES, 5>::from_fn(|i, k| p[(i, STEP_COLUMNS[k])]);
+    let f_p_e = columns_before * e.transpose();
+    for (r, row) in STEP_ROWS.iter().enumerate() {
+        for i in 0..EKF_STATES {
+            p[(i, *row)] += f_p_e[(i, r)];
+        }
+    }
     for i in 0..EKF_STATES {
-        for (row, entries) in STEP_ROWS.iter().zip(step) {
-            let mut sum = T::constant(0.0);
-            for (e, column) in entries.iter().zip(STEP_COLUMNS) {
-                sum += fp[(i, column)] * *e;
-            }
-            out[(i, *row)] += sum;
+        for j in 0..i {
+            p[(i, j)] = p[(j, i)];
         }
     }
-    out
 }
 
 impl<T: Real, M: Dynamics<T>> Estimator<T> for Ekf<M, T> {
@@ -460,49 +479,56 @@ impl<T: Real, M: Dynamics<T>> Estimator<T> for Ekf<M, T> {
         if let Some(imu) = &reading.imu {
             let mount = self.settings.mount;
             let acting = self.acting(applied);
-            let predicted = self.model.imu(&mount, &x, &acting).to_array();
-            let (by_state, by_input) = self.model.imu_jacobians(&mount, &x, &acting);
+            let (predicted, by_state, by_input) = self.model.imu_and_jacobians(&mount, &x, &acting);
+            let predicted = predicted.to_array();
             let measured = imu.to_array();
             // The rows are linearized once, at the prediction.
             let bias = [self.z[4], self.z[5], self.z[6]];
             for i in 0..6 {
-                let mut h = Vector::zeros();
-                for (k, column) in STATE_OF_FILTER.iter().enumerate() {
-                    h[k] = by_state[(i, *column)];
-                }
-                h[TORQUE] = by_input[(i, 0)] + by_input[(i, 1)];
-                let (expected, variance, full_scale) = if i < 3 {
-                    h[4 + i] = T::constant(1.0);
-                    (
-                        predicted[i] + bias[i],
-                        square(self.settings.gyro_noise),
-                        self.settings.gyro_full_scale,
-                    )
-                } else {
-                    (
-                        predicted[i],
-                        square(self.settings.accelerometer_noise),
-                        self.settings.accelerometer_full_scale,
-                    )
-                };
                 // A saturated reading says only that the truth is beyond the
                 // full scale: it is not used (a NaN still is, and fails).
+                let full_scale = if i < 3 {
+                    self.settings.gyro_full_scale
+                } else {
+                    self.settings.accelerometer_full_scale
+                };
                 if measured[i].abs() >= full_scale * T::constant(1.0 - SATURATION_MARGIN) {
                     continue;
                 }
-                self.correct(MEASUREMENT_NAMES[i], measured[i] - expected, &h, variance)?;
+                let mut row = [T::constant(0.0); 5];
+                for (entry, column) in row.iter_mut().zip(STATE_OF_FILTER) {
+                    *entry = by_state[(i, column)];
+                }
+                let torque = by_input[(i, 0)] + by_input[(i, 1)];
+                let name = MEASUREMENT_NAMES[i];
+                if i < 3 {
+                    let variance = square(self.settings.gyro_noise);
+                    let innovation = measured[i] - (predicted[i] + bias[i]);
+                    let values = [row[0], row[1], row[2], row[3], T::constant(1.0), torque];
+                    self.correct(
+                        name,
+                        innovation,
+                        [0, 1, 2, 3, 4 + i, TORQUE],
+                        values,
+                        variance,
+                    )?;
+                } else {
+                    let variance = square(self.settings.accelerometer_noise);
+                    let innovation = measured[i] - predicted[i];
+                    let values = [row[0], row[1], row[2], row[3], torque];
+                    self.correct(name, innovation, [0, 1, 2, 3, TORQUE], values, variance)?;
+                }
             }
         }
         let quantum = T::constant(self.settings.encoders.radians_per_count());
         // The mean angle: each count's floor leaves an error uniform on
         // [0, Δ), centred by half a count, variance Δ²/12 per wheel.
-        let mut h = Vector::zeros();
-        h[ANGLE] = T::constant(1.0);
         let measured = mean_angle(reading.encoder_counts, quantum);
         self.correct(
             MEASUREMENT_NAMES[6],
             measured - self.z[ANGLE],
-            &h,
+            [ANGLE],
+            [T::constant(1.0)],
             quantum * quantum / T::constant(24.0),
         )?;
         // The encoders' heading: R (ψ_r − ψ_l)/2b from the start, its
@@ -510,13 +536,12 @@ impl<T: Real, M: Dynamics<T>> Estimator<T> for Ekf<M, T> {
         let (origin, difference, scale) = self.heading_origin;
         let counted = reading.encoder_counts[0] - reading.encoder_counts[1] - difference;
         let encoder_heading = origin + scale * T::constant(counted as f64) * quantum;
-        let mut h = Vector::zeros();
-        h[HEADING] = T::constant(1.0);
         let quantization = scale * quantum;
         self.correct(
             MEASUREMENT_NAMES[7],
             encoder_heading - self.z[HEADING],
-            &h,
+            [HEADING],
+            [T::constant(1.0)],
             square(self.settings.encoder_heading_std)
                 + quantization * quantization / T::constant(6.0),
         )?;
@@ -552,7 +577,13 @@ mod tests {
         let m = Covariance::from_fn(|i, j| 1.0 / (1.0 + i as f64 + j as f64));
         let p = m * m.transpose();
         let dense = f * p * f.transpose();
-        let fast = propagate(&p, &step);
+        let mut fast = p;
+        propagate(&mut fast, &step);
+        assert_eq!(
+            fast,
+            fast.transpose(),
+            "the propagated covariance is exactly symmetric"
+        );
         assert!(
             (dense - fast).amax() <= 1e-15 * dense.amax(),
             "{}",

@@ -90,6 +90,8 @@ fn precision(c: &mut Criterion) {
         bench!("f2_and_g", |m, i| m.f2_and_g(&i.x));
         bench!("state_derivative", |m, i| m.state_derivative(&i.x, &i.u));
         bench!("jacobians", |m, i| m.jacobians(&i.x, &i.u));
+        bench!("state_derivative_and_jacobians", |m, i| m
+            .state_derivative_and_jacobians(&i.x, &i.u));
         bench!("linearize", |m, i| m
             .linearize(&i.equilibrium, &Torques::zeros()));
         bench!("d_alpha", |m, i| m.d_alpha(i.x[3]));
@@ -103,6 +105,8 @@ fn precision(c: &mut Criterion) {
         bench!("imu", |m, i| m.imu(&i.mount, &i.x, &i.u));
         bench!("imu_jacobians", |m, i| m
             .imu_jacobians(&i.mount, &i.x, &i.u));
+        bench!("imu_and_jacobians", |m, i| m
+            .imu_and_jacobians(&i.mount, &i.x, &i.u));
         bench!("total_energy", |m, i| m.total_energy(&i.x));
         bench!("torques_from_voltages", |m, i| m
             .torques_from_voltages(&i.motor, &i.x, &i.w));

@@ -7,7 +7,10 @@
 //! - [`jacobians_by_dual_numbers`]: the Jacobians of ẋ by forward-mode
 //!   automatic differentiation with num-dual's `jacobian` (one pass with
 //!   nine-direction dual vectors) through SymPy's ẋ.
+//! - [`ekf::SeparateKernelsEkf`]: the EKF's update as it was before the
+//!   composed kernels, the peer of `wip_control::ekf::Ekf`.
 
+pub mod ekf;
 pub mod sympy;
 
 use nalgebra::SMatrix;

@@ -144,3 +144,58 @@ fn the_documented_sensors_file_holds_the_defaults() {
     assert_eq!(parsed.counts_per_revolution, defaults.counts_per_revolution);
     assert_eq!(parsed.seed, defaults.seed);
 }
+
+#[test]
+fn the_ekf_on_composed_kernels_estimates_fig4_as_its_update_with_separate_kernels_did() {
+    use wip_control::ekf::Ekf;
+    use wip_control::estimator::Estimator;
+    use wip_dynamics::AnyModel;
+    use wip_peers::ekf::SeparateKernelsEkf;
+    use wip_sim::sensors::{ekf_settings, SensorSuite};
+    // Both filters read the same simulated sensors along the closed loop of
+    // each Fig. 4 run (the EKF in the loop), sample by sample.
+    let sensors = SensorConfig::default();
+    let mut largest: f64 = 0.0;
+    for setup in fig4().runs {
+        let setup = with_sensing(setup, EstimatorKind::Ekf, sensors);
+        let mut samples = Vec::new();
+        wip_sim::run::run_observed(&setup, false, |sample| {
+            samples.push((sample.time, sample.state, sample.torques))
+        })
+        .unwrap();
+        let simulation = &setup.simulation;
+        let model = AnyModel::new(&simulation.params).unwrap();
+        let rate = 1.0 / simulation.sample_period;
+        let start = samples[0].1;
+        let mut suite = SensorSuite::new(&sensors, &model, rate, &start);
+        let counts = suite.counts(&start);
+        let settings = ekf_settings(&sensors, rate);
+        let mut composed = Ekf::with_model(model, settings, &start, counts).unwrap();
+        let mut separate = SeparateKernelsEkf::with_model(model, settings, &start, counts);
+        for (time, state, torques) in &samples {
+            let reading = suite.read(*time, state, torques);
+            let a = composed
+                .update(&reading, torques, simulation.sample_period)
+                .unwrap();
+            let b = separate
+                .update(&reading, torques, simulation.sample_period)
+                .unwrap();
+            for i in 3..7 {
+                let difference = (a.state[i] - b.state[i]).abs();
+                let scale = b.state[i].abs().max(1e-3);
+                largest = largest.max(difference / scale);
+            }
+            for k in 0..3 {
+                largest = largest.max((a.gyro_bias[k] - b.gyro_bias[k]).abs() / 1e-3);
+            }
+        }
+        println!(
+            "{}: {} samples, largest difference of the estimates so far {largest:.3e} (relative, floor 1e-3)",
+            setup.name,
+            samples.len()
+        );
+    }
+    // Rounding only: the two updates differ in the order of their
+    // arithmetic, not in what they compute.
+    assert!(largest <= 1e-9, "{largest:e}");
+}
