@@ -51,12 +51,13 @@ const ROBOTS: [(&str, &str); 2] = [
 
 /// The public functions measured, in the order of `evaluate`'s outputs,
 /// with each one's number of outputs.
-pub const FUNCTIONS: [(&str, usize); 19] = [
+pub const FUNCTIONS: [(&str, usize); 21] = [
     ("f2", 3),
     ("g", 6),
     ("f2_and_g", 9),
     ("state_derivative", 7),
     ("jacobians", 63),
+    ("state_derivative_and_jacobians", 70),
     ("linearize", 63),
     ("d_alpha", 1),
     ("g_alpha", 1),
@@ -68,6 +69,7 @@ pub const FUNCTIONS: [(&str, usize); 19] = [
     ("axle_rates", 2),
     ("imu", 6),
     ("imu_jacobians", 54),
+    ("imu_and_jacobians", 60),
     ("total_energy", 1),
     ("torques_from_voltages", 2),
     ("voltages_from_torques", 2),
@@ -164,6 +166,8 @@ fn evaluate<T: Real, M: Dynamics<T>>(
         .map_err(|e| format!("linearize in {}: {e}", T::NAME))?;
     let (pitch, speed) = model.g1_pitch_and_speed(alpha);
     let (h_x, h_u) = model.imu_jacobians(mount, x, u);
+    let (rate, a_composed, b_composed) = model.state_derivative_and_jacobians(x, u);
+    let (reading, h_x_composed, h_u_composed) = model.imu_and_jacobians(mount, x, u);
     let joined = |m: &[T], n: &[T]| {
         let mut all = f(m);
         all.extend(f(n));
@@ -177,6 +181,11 @@ fn evaluate<T: Real, M: Dynamics<T>>(
         f2_and_g,
         f(model.state_derivative(x, u).as_slice()),
         joined(a.as_slice(), b.as_slice()),
+        {
+            let mut all = f(rate.as_slice());
+            all.extend(joined(a_composed.as_slice(), b_composed.as_slice()));
+            all
+        },
         joined(a_eq.as_slice(), b_eq.as_slice()),
         f(&[model.d_alpha(alpha)]),
         f(&[model.g_alpha(alpha)]),
@@ -188,6 +197,11 @@ fn evaluate<T: Real, M: Dynamics<T>>(
         f(model.axle_rates(x).as_slice()),
         f(&model.imu(mount, x, u).to_array()),
         joined(h_x.as_slice(), h_u.as_slice()),
+        {
+            let mut all = f(&reading.to_array());
+            all.extend(joined(h_x_composed.as_slice(), h_u_composed.as_slice()));
+            all
+        },
         f(&[model.total_energy(x)]),
         f(model
             .torques_from_voltages(motor, x, &s.voltages)
@@ -240,6 +254,8 @@ pub struct FunctionAccuracy {
     pub share_above_bound: f64,
     /// The largest error normwise: |y₃₂ − y₆₄| over the output's RMS, ε_f32.
     pub worst_normwise_epsilon: f64,
+    /// The output at which the normwise error is largest.
+    pub worst_normwise_output: usize,
 }
 
 /// Every function of both robots at `states` seeded random states, in both
@@ -374,6 +390,7 @@ pub fn measure(states: usize, seed: u64) -> Result<Vec<FunctionAccuracy>, String
                     sensitivity_epsilon: 0.0,
                     share_above_bound: summary.above_bound as f64 / states as f64,
                     worst_normwise_epsilon: summary.worst_normwise_epsilon,
+                    worst_normwise_output: summary.worst_normwise_output,
                 };
                 result.sensitivity_epsilon = sensitivity(
                     &result,
@@ -464,6 +481,7 @@ struct Summary {
     worst_floor: f64,
     worst_drawn: Sample<f64>,
     worst_normwise_epsilon: f64,
+    worst_normwise_output: usize,
     above_bound: usize,
     histogram: MedianHistogram,
 }
@@ -487,6 +505,7 @@ impl Summary {
                 equilibrium: State::zeros(),
             },
             worst_normwise_epsilon: 0.0,
+            worst_normwise_output: 0,
             above_bound: 0,
             histogram: MedianHistogram::new(),
         }
@@ -560,7 +579,10 @@ impl Summary {
             if *floor > 0.0 {
                 let normwise =
                     (y32 - y64).abs() / (floor / FLOOR_FRACTION) / f64::from(f32::EPSILON);
-                self.worst_normwise_epsilon = self.worst_normwise_epsilon.max(normwise);
+                if normwise > self.worst_normwise_epsilon {
+                    self.worst_normwise_epsilon = normwise;
+                    self.worst_normwise_output = output;
+                }
             }
             largest = largest.max(error);
             if error > self.worst_epsilon {

@@ -7,14 +7,6 @@ use wip_cli::accuracy::{measure, FunctionAccuracy, BOUND_IN_EPSILON, FUNCTIONS};
 const STATES: usize = 5000;
 const SEED: u64 = 2026;
 
-/// The one function whose f32 error is not the function's own conditioning:
-/// the IMU's Jacobians on the Balboa are assembled by the chain rule
-/// (∂h/∂x|ν̇ + ∂h/∂ν̇ ∂ν̇/∂x), whose two terms cancel where the exact result
-/// is small and well conditioned.
-fn is_named_exception(r: &FunctionAccuracy) -> bool {
-    r.function == "imu_jacobians"
-}
-
 /// The study, run once for every test of this file.
 fn results() -> Vec<FunctionAccuracy> {
     static RESULTS: std::sync::OnceLock<Vec<FunctionAccuracy>> = std::sync::OnceLock::new();
@@ -53,7 +45,7 @@ fn worst_error_is_within_64_epsilon_or_within_16_times_the_functions_own_roundin
         let within_bound = r.worst_epsilon <= BOUND_IN_EPSILON;
         let conditioning = r.worst_epsilon <= 16.0 * r.sensitivity_epsilon;
         assert!(
-            within_bound || conditioning || is_named_exception(&r),
+            within_bound || conditioning,
             "{} {} ({}): worst {} eps at output {} (f64 {}, floor {}), sensitivity {} eps",
             r.robot,
             r.function,
@@ -68,18 +60,39 @@ fn worst_error_is_within_64_epsilon_or_within_16_times_the_functions_own_roundin
 }
 
 #[test]
-fn normwise_error_of_every_function_but_the_imu_jacobians_is_within_64_epsilon() {
+fn normwise_error_of_every_function_is_within_64_epsilon() {
     for r in results() {
-        if is_named_exception(&r) {
-            continue;
-        }
         assert!(
             r.worst_normwise_epsilon <= BOUND_IN_EPSILON,
-            "{} {} ({}): normwise {} eps",
+            "{} {} ({}): normwise {} eps at output {}",
             r.robot,
             r.function,
             r.precompute,
-            r.worst_normwise_epsilon
+            r.worst_normwise_epsilon,
+            r.worst_normwise_output
+        );
+    }
+}
+
+#[test]
+fn the_imu_jacobians_are_within_64_epsilon_or_4_times_their_rounding_sensitivity() {
+    // Composed before they are differentiated (the paper model) and written
+    // in the versine (both models), the IMU's Jacobians no longer carry the
+    // chain rule's or 1 − cos² α's cancellation: their worst error is their
+    // own conditioning.
+    for r in results() {
+        if !r.function.starts_with("imu_") {
+            continue;
+        }
+        assert!(
+            r.worst_epsilon <= BOUND_IN_EPSILON || r.worst_epsilon <= 4.0 * r.sensitivity_epsilon,
+            "{} {} ({}): worst {} eps at output {}, sensitivity {} eps",
+            r.robot,
+            r.function,
+            r.precompute,
+            r.worst_epsilon,
+            r.worst_output,
+            r.sensitivity_epsilon
         );
     }
 }
