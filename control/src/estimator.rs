@@ -240,7 +240,9 @@ pub fn accelerometer_tilt<T: Real>(reading: &ImuReading<T>) -> T {
     (-reading.specific_force[0]).atan2(reading.specific_force[2])
 }
 
-pub(crate) fn check_estimate<T: Real>(estimate: &Estimate<T>) -> Result<(), EstimateError> {
+/// Fails with [`EstimateError::NonFiniteEstimate`] naming the first
+/// non-finite entry of an estimate (its state, then its gyro bias).
+pub fn check_estimate<T: Real>(estimate: &Estimate<T>) -> Result<(), EstimateError> {
     for (name, value) in wip_dynamics::STATE_NAMES.iter().zip(estimate.state.iter()) {
         if !value.is_finite() {
             return Err(EstimateError::NonFiniteEstimate {
@@ -260,7 +262,9 @@ pub(crate) fn check_estimate<T: Real>(estimate: &Estimate<T>) -> Result<(), Esti
     Ok(())
 }
 
-pub(crate) fn check_positive<T: Real>(
+/// Fails with [`EstimateError::InvalidSetting`] naming `name` unless
+/// `value` is finite and positive (`accepted` says so in the error).
+pub fn check_positive<T: Real>(
     name: &'static str,
     value: T,
     accepted: &'static str,

@@ -202,26 +202,9 @@ pub(crate) fn assemble_rate_and_jacobians<T: Real>(
     let (acceleration, a, b) = jacobians_and_accelerations(r, d, kinematics, u);
     (stack_rate(kinematics_rows, &acceleration), a, b)
 }
-/// ẋ, ν̇ and (∂ẋ/∂x, ∂ẋ/∂u), M_r inverted once for all (see
+/// ν̇ and the Jacobians (∂ẋ/∂x, ∂ẋ/∂u), from one inverse of M_r (see
 /// [`assemble_jacobians`]).
-#[allow(clippy::type_complexity)]
-pub(crate) fn assemble_rate_accelerations_and_jacobians<T: Real>(
-    r: &Reduced<T>,
-    d: &[T; 36],
-    kinematics_rows: &[T; 4],
-    kinematics: &[T; 28],
-    u: &Torques<T>,
-) -> (State<T>, [T; 3], SMatrix<T, 7, 7>, SMatrix<T, 7, 2>) {
-    let (acceleration, a, b) = jacobians_and_accelerations(r, d, kinematics, u);
-    (
-        stack_rate(kinematics_rows, &acceleration),
-        [acceleration[0], acceleration[1], acceleration[2]],
-        a,
-        b,
-    )
-}
-/// ν̇ and the Jacobians of ẋ, from one inverse of M_r.
-fn jacobians_and_accelerations<T: Real>(
+pub(crate) fn jacobians_and_accelerations<T: Real>(
     r: &Reduced<T>,
     d: &[T; 36],
     kinematics: &[T; 28],

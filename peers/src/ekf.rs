@@ -10,7 +10,9 @@
 
 use nalgebra::{SMatrix, SVector};
 use wip_control::ekf::{EkfSettings, EKF_STATES, MEASUREMENT_NAMES};
-use wip_control::estimator::{Estimate, EstimateError, Estimator, Odometry, SensorReading};
+use wip_control::estimator::{
+    check_estimate, check_positive, Estimate, EstimateError, Estimator, Odometry, SensorReading,
+};
 use wip_dynamics::{input, state, Dynamics, Real, State, Torques};
 
 const ARITHMETIC_TRUST: f64 = 1024.0;
@@ -31,42 +33,6 @@ const STATE_OF_FILTER: [usize; 4] = [
 
 fn square<T: Real>(x: T) -> T {
     x * x
-}
-
-fn check_positive<T: Real>(
-    name: &'static str,
-    value: T,
-    accepted: &'static str,
-) -> Result<(), EstimateError> {
-    if value.is_finite() && value > T::constant(0.0) {
-        Ok(())
-    } else {
-        Err(EstimateError::InvalidSetting(wip_dynamics::InvalidValue {
-            name,
-            value: value.to_f64(),
-            accepted,
-        }))
-    }
-}
-
-fn check_estimate<T: Real>(estimate: &Estimate<T>) -> Result<(), EstimateError> {
-    for (name, value) in wip_dynamics::STATE_NAMES.iter().zip(estimate.state.iter()) {
-        if !value.is_finite() {
-            return Err(EstimateError::NonFiniteEstimate {
-                name,
-                value: value.to_f64(),
-            });
-        }
-    }
-    for value in estimate.gyro_bias {
-        if !value.is_finite() {
-            return Err(EstimateError::NonFiniteEstimate {
-                name: "gyro_bias",
-                value: value.to_f64(),
-            });
-        }
-    }
-    Ok(())
 }
 
 /// The EKF as it was (see the module documentation), on any [`Dynamics`].

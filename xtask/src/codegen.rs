@@ -82,9 +82,6 @@ struct Sources<'a> {
     /// The IMU's reading h(x, ν̇): the gyro's angular velocity, then the
     /// accelerometer's specific force.
     imu_reading: Vec<Expr>,
-    /// The same reading through the dynamics, h(x, u), ν̇ = f₂(x) + g(x) u
-    /// substituted.
-    imu_reading_of_torques: Vec<Expr>,
     motors: MotorModel,
     /// The general model's regressor and its null space with nothing known
     /// (one row per dependent column); the paper model's is not emitted.
@@ -119,17 +116,11 @@ impl<'a> Sources<'a> {
             .chain(sensors.specific_force.entries())
             .cloned()
             .collect();
-        let imu_reading_of_torques = imu_reading
-            .iter()
-            .map(|e| with_dynamics(model, e))
-            .collect::<Result<Vec<Expr>, _>>()
-            .map_err(|e| format!("the IMU's reading through the dynamics: {e}"))?;
         Ok(Sources {
             variant,
             model,
             feedback,
             imu_reading,
-            imu_reading_of_torques,
             motors: derive_motors(model).map_err(|e| format!("deriving the motors: {e}"))?,
             regressor,
             momentum,
@@ -177,7 +168,10 @@ fn in_versine(outputs: &[Expr]) -> Result<Vec<Expr>, String> {
 fn imu_numerators(sources: &Sources) -> Result<(Vec<Expr>, Vec<Expr>), String> {
     let mut numerators = Vec::new();
     let mut denominators = Vec::new();
-    for (i, entry) in sources.imu_reading_of_torques.iter().enumerate() {
+    for (i, entry) in sources.imu_reading.iter().enumerate() {
+        // The reading through the dynamics: ν̇ = f₂(x) + g(x) u substituted.
+        let entry = &with_dynamics(sources.model, entry)
+            .map_err(|e| format!("the IMU's reading through the dynamics: {e}"))?;
         if i < 3 {
             numerators.push(entry.clone());
             continue;

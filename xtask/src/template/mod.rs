@@ -224,7 +224,7 @@ pub fn general_rs(precomputed: &BTreeMap<Kernel, usize>) -> Result<TokenStream, 
 
         use nalgebra::{SMatrix, SVector};
 
-        use crate::runtime::{assemble_jacobians, assemble_rate_accelerations_and_jacobians, assemble_rate_and_jacobians, check_equilibrium, check_finite, rate, reduced, reduced_accelerations, sin_cos, solve, versine};
+        use crate::runtime::{assemble_jacobians, assemble_rate_and_jacobians, check_equilibrium, check_finite, jacobians_and_accelerations, rate, reduced, reduced_accelerations, sin_cos, solve, versine};
         use crate::motor::{Motor, Voltages};
         use crate::sensors::{assemble_imu_jacobians, ImuMount, ImuReading};
         use crate::real::convert;

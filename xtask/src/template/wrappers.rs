@@ -410,7 +410,7 @@ f32). The position (x_o, y_o) may\nmove: f and g do not depend on it, so a strai
                         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
                         let versine_alpha = versine(sin_alpha, cos_alpha);
                         let r = reduced(&#r);
-                        let (_, acceleration, a, b) = assemble_rate_accelerations_and_jacobians(&r, &#d, &[T::zero(); 4], &#q, u);
+                        let (acceleration, a, b) = jacobians_and_accelerations(&r, &#d, &#q, u);
                         assemble_imu_jacobians(&#h, &a, &b)
                     }
                 },
@@ -441,7 +441,7 @@ f32). The position (x_o, y_o) may\nmove: f and g do not depend on it, so a strai
                         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
                         let versine_alpha = versine(sin_alpha, cos_alpha);
                         let r = reduced(&#r);
-                        let (_, acceleration, a, b) = assemble_rate_accelerations_and_jacobians(&r, &#d, &[T::zero(); 4], &#q, u);
+                        let (acceleration, a, b) = jacobians_and_accelerations(&r, &#d, &#q, u);
                         let (by_state, by_input) = assemble_imu_jacobians(&#h, &a, &b);
                         (ImuReading::<T>::from_terms(&#terms), by_state, by_input)
                     }

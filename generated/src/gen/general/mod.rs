@@ -10,9 +10,9 @@ pub mod kernels;
 pub mod params;
 use nalgebra::{SMatrix, SVector};
 use crate::runtime::{
-    assemble_jacobians, assemble_rate_accelerations_and_jacobians,
-    assemble_rate_and_jacobians, check_equilibrium, check_finite, rate, reduced,
-    reduced_accelerations, sin_cos, solve, versine,
+    assemble_jacobians, assemble_rate_and_jacobians, check_equilibrium, check_finite,
+    jacobians_and_accelerations, rate, reduced, reduced_accelerations, sin_cos, solve,
+    versine,
 };
 use crate::motor::{Motor, Voltages};
 use crate::sensors::{assemble_imu_jacobians, ImuMount, ImuReading};
@@ -463,7 +463,7 @@ pub fn imu_jacobians<T: Real>(
             x[state::YAW_RATE],
         ),
     );
-    let (_, acceleration, a, b) = assemble_rate_accelerations_and_jacobians(
+    let (acceleration, a, b) = jacobians_and_accelerations(
         &r,
         &kernels::reduced_derivatives(
             p,
@@ -473,7 +473,6 @@ pub fn imu_jacobians<T: Real>(
             x[state::SPEED],
             x[state::YAW_RATE],
         ),
-        &[T::zero(); 4],
         &kernels::kinematics_jacobian(
             p,
             sin_theta,
@@ -527,7 +526,7 @@ pub fn imu_and_jacobians<T: Real>(
             x[state::YAW_RATE],
         ),
     );
-    let (_, acceleration, a, b) = assemble_rate_accelerations_and_jacobians(
+    let (acceleration, a, b) = jacobians_and_accelerations(
         &r,
         &kernels::reduced_derivatives(
             p,
@@ -537,7 +536,6 @@ pub fn imu_and_jacobians<T: Real>(
             x[state::SPEED],
             x[state::YAW_RATE],
         ),
-        &[T::zero(); 4],
         &kernels::kinematics_jacobian(
             p,
             sin_theta,
@@ -1169,7 +1167,7 @@ impl<T: Real> Model<T> {
                 x[state::YAW_RATE],
             ),
         );
-        let (_, acceleration, a, b) = assemble_rate_accelerations_and_jacobians(
+        let (acceleration, a, b) = jacobians_and_accelerations(
             &r,
             &kernels::reduced_derivatives_with(
                 &self.reduced_derivatives,
@@ -1179,7 +1177,6 @@ impl<T: Real> Model<T> {
                 x[state::SPEED],
                 x[state::YAW_RATE],
             ),
-            &[T::zero(); 4],
             &kernels::kinematics_jacobian_with(
                 &self.kinematics_jacobian,
                 sin_theta,
@@ -1229,7 +1226,7 @@ impl<T: Real> Model<T> {
                 x[state::YAW_RATE],
             ),
         );
-        let (_, acceleration, a, b) = assemble_rate_accelerations_and_jacobians(
+        let (acceleration, a, b) = jacobians_and_accelerations(
             &r,
             &kernels::reduced_derivatives_with(
                 &self.reduced_derivatives,
@@ -1239,7 +1236,6 @@ impl<T: Real> Model<T> {
                 x[state::SPEED],
                 x[state::YAW_RATE],
             ),
-            &[T::zero(); 4],
             &kernels::kinematics_jacobian_with(
                 &self.kinematics_jacobian,
                 sin_theta,
