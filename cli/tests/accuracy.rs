@@ -77,9 +77,9 @@ fn normwise_error_of_every_function_is_within_64_epsilon() {
 #[test]
 fn the_imu_jacobians_are_within_64_epsilon_or_4_times_their_rounding_sensitivity() {
     // Composed before they are differentiated (the paper model) and written
-    // in the versine (both models), the IMU's Jacobians no longer carry the
-    // chain rule's or 1 − cos² α's cancellation: their worst error is their
-    // own conditioning.
+    // in the versine near the upright (both models), the IMU's Jacobians no
+    // longer carry the chain rule's or 1 − cos² α's cancellation: their worst
+    // error is their own conditioning.
     for r in results() {
         if !r.function.starts_with("imu_") {
             continue;
@@ -95,6 +95,33 @@ fn the_imu_jacobians_are_within_64_epsilon_or_4_times_their_rounding_sensitivity
             r.sensitivity_epsilon
         );
     }
+}
+
+#[test]
+fn the_paper_models_imu_jacobians_are_within_30_epsilon_normwise() {
+    // Its composed kernel is evaluated in the versine within 25.8° of the
+    // upright and in cos α beyond, each form where it does not cancel: in the
+    // versine alone the Jacobians' normwise error reached 43 eps at 1e5 states
+    // (at the tilted body's ∂f_x/∂θ̇).
+    let mut checked = 0;
+    for r in results() {
+        if r.model != "paper"
+            || !["imu_jacobians", "imu_and_jacobians"].contains(&r.function.as_str())
+        {
+            continue;
+        }
+        checked += 1;
+        assert!(
+            r.worst_normwise_epsilon <= 30.0,
+            "{} {} ({}): normwise {} eps at output {}",
+            r.robot,
+            r.function,
+            r.precompute,
+            r.worst_normwise_epsilon,
+            r.worst_normwise_output
+        );
+    }
+    assert_eq!(checked, 4, "both functions, both precomputes");
 }
 
 #[test]

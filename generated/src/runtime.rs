@@ -258,6 +258,22 @@ pub(crate) fn versine<T: Real>(sine: T, cosine: T) -> T {
     }
 }
 
+/// Whether the paper model's composed IMU kernel is evaluated in sin α and
+/// the versine (`imu_and_jacobians`) rather than in sin α and cos α (its
+/// twin `imu_and_jacobians_tilted`): for cos α ≥ 0.9, within 25.8° of the
+/// upright. Near the upright the versine cancels the 1 − cos² α of sin² α
+/// exactly; tilted further, its powers (1 − versine)ᵏ, expanded, cancel in
+/// rounding as cos α does not. Both evaluate the same exact expressions.
+/// (`wip accuracy`, 10⁵ states of Table I in f32: the largest normwise error
+/// of the IMU's Jacobians 18.7 ε this way, 43.3 ε in the versine alone.) The
+/// general model's `imu_derivatives` stays in the versine at every pitch:
+/// in cos α beyond 25.8° the Balboa's largest normwise error grew, from
+/// 31.1 ε to 32.7 ε.
+#[inline]
+pub(crate) fn near_upright<T: Real>(cosine: T) -> bool {
+    cosine >= T::constant(0.9)
+}
+
 /// The pitch at which a centre of mass at (c_x, 0, c_z) in the body frame is
 /// straight above the axle, tan α = −c_x/c_z (the general model's upright
 /// equilibrium; 0 for the paper model).

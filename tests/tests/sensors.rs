@@ -141,9 +141,15 @@ fn imu_and_its_jacobians_equal_symbolica_evaluation_at_200_random_points() {
     let (by_state, by_input) = (jacobian(&column, &STATE), jacobian(&column, &INPUTS));
     let mut sampler = Sampler::new(2023);
     let mut worst = WorstCase::new();
+    // The composed kernel has two forms, in the versine within 25.8° of the
+    // upright (cos α ≥ 0.9) and in cos α beyond: the points cover both.
+    let mut near_upright = 0;
     for _ in 0..200 {
         let p = sampler.params();
         let x = sampler.state();
+        if x[state::PITCH].cos() >= 0.9 {
+            near_upright += 1;
+        }
         let u = random_input(&mut sampler);
         let mount = random_mount(&mut sampler);
         let at = values(
@@ -172,8 +178,12 @@ fn imu_and_its_jacobians_equal_symbolica_evaluation_at_200_random_points() {
         assert_eq!(model.imu_and_jacobians(&mount, &x, &u), composed);
     }
     println!(
-        "imu against Symbolica, 200 points: {:e} ({})",
+        "imu against Symbolica, 200 points ({near_upright} within 25.8 degrees of the upright): {:e} ({})",
         worst.relative, worst.what
+    );
+    assert!(
+        (20..=180).contains(&near_upright),
+        "{near_upright} of 200 points near the upright: both forms must be checked"
     );
     assert!(
         worst.relative <= 1e-9,

@@ -224,6 +224,37 @@ fn require_pitch_only(model: &DerivedModel) -> Result<(), String> {
     Ok(())
 }
 
+/// The IMU's reading h(x, ν̇) and its exact derivatives by the state and by
+/// ν̇, from which the wrappers assemble the Jacobians by x and u through the
+/// dynamics' own (∂ν̇/∂x, ∂ν̇/∂u); in sin α and cos α.
+fn imu_derivatives(sources: &Sources) -> Vec<Expr> {
+    let reading = &sources.imu_reading;
+    let mut derivatives = Vec::new();
+    for entry in reading {
+        derivatives.extend(IMU_STATE_COLUMNS.iter().map(|a| entry.partial(*a)));
+    }
+    for entry in reading {
+        derivatives.extend(REDUCED_ACCELERATIONS.iter().map(|a| entry.partial(*a)));
+    }
+    derivatives
+}
+
+/// The composed kernel's outputs (see [`Kernel::ImuAndJacobians`]'s doc), in
+/// sin α and cos α.
+fn imu_and_jacobians(sources: &Sources) -> Result<Vec<Expr>, String> {
+    let (numerators, denominators) = imu_numerators(sources)?;
+    let mut outputs = numerators.clone();
+    for entry in &numerators {
+        outputs.extend(IMU_STATE_COLUMNS.iter().map(|a| entry.partial(*a)));
+    }
+    for entry in &numerators {
+        outputs.extend(INPUTS.iter().map(|input| entry.partial(*input)));
+    }
+    outputs.extend(denominators.iter().cloned());
+    outputs.extend(denominators.iter().map(|d| d.partial(ALPHA)));
+    Ok(outputs)
+}
+
 /// The outputs of one kernel of one model, from the derivation, or `None` for
 /// a kernel the model does not emit. The match is exhaustive: a new kernel has
 /// no outputs until this function gives them, which is a compile error, not a
@@ -299,17 +330,7 @@ fn kernel_outputs(kernel: Kernel, sources: &Sources) -> Result<Option<Vec<Expr>>
         // by ν̇, from which the wrappers assemble the Jacobians by x and u
         // through the dynamics' own (∂ν̇/∂x, ∂ν̇/∂u).
         Kernel::ImuTerms => Some(sources.imu_reading.clone()),
-        Kernel::ImuDerivatives => {
-            let reading = &sources.imu_reading;
-            let mut derivatives = Vec::new();
-            for entry in reading {
-                derivatives.extend(IMU_STATE_COLUMNS.iter().map(|a| entry.partial(*a)));
-            }
-            for entry in reading {
-                derivatives.extend(REDUCED_ACCELERATIONS.iter().map(|a| entry.partial(*a)));
-            }
-            Some(in_versine(&derivatives)?)
-        }
+        Kernel::ImuDerivatives => Some(in_versine(&imu_derivatives(sources))?),
         // The reading with ν̇ = f₂ + g u substituted, then differentiated: the
         // composed derivative, in which the terms the chain rule would add
         // and cancel in rounding are cancelled exactly. The accelerometer's
@@ -317,20 +338,9 @@ fn kernel_outputs(kernel: Kernel, sources: &Sources) -> Result<Option<Vec<Expr>>
         // function of α alone, with δ and ∂δ/∂α after them: expanded over the
         // general model's parameters the quotients and their derivatives cost
         // hundreds of thousands of operations to precompute.
-        Kernel::ImuAndJacobians if !expanded => None,
-        Kernel::ImuAndJacobians => {
-            let (numerators, denominators) = imu_numerators(sources)?;
-            let mut outputs = numerators.clone();
-            for entry in &numerators {
-                outputs.extend(IMU_STATE_COLUMNS.iter().map(|a| entry.partial(*a)));
-            }
-            for entry in &numerators {
-                outputs.extend(INPUTS.iter().map(|input| entry.partial(*input)));
-            }
-            outputs.extend(denominators.iter().cloned());
-            outputs.extend(denominators.iter().map(|d| d.partial(ALPHA)));
-            Some(in_versine(&outputs)?)
-        }
+        Kernel::ImuAndJacobians | Kernel::ImuAndJacobiansTilted if !expanded => None,
+        Kernel::ImuAndJacobians => Some(in_versine(&imu_and_jacobians(sources)?)?),
+        Kernel::ImuAndJacobiansTilted => Some(imu_and_jacobians(sources)?),
         // The motors' torques at the wheels from the voltages, and the voltages
         // that deliver given torques, at the state's rates.
         Kernel::MotorTorques => Some(entries(&sources.motors.torques_from_voltages)),

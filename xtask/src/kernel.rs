@@ -67,10 +67,14 @@ kernels! {
     TotalEnergy,
     /// The IMU's reading from the state and the reduced accelerations.
     ImuTerms,
-    /// The exact derivatives of the IMU's reading.
+    /// The exact derivatives of the IMU's reading, in sin α and the versine.
     ImuDerivatives,
-    /// The IMU's reading through the dynamics and its exact Jacobians.
+    /// The IMU's reading through the dynamics and its exact Jacobians, in
+    /// sin α and the versine.
     ImuAndJacobians,
+    /// The IMU's reading through the dynamics and its exact Jacobians, in
+    /// sin α and cos α.
+    ImuAndJacobiansTilted,
     /// The torques at the wheels from the motors' voltages.
     MotorTorques,
     /// The motors' voltages that deliver torques at the wheels.
@@ -132,6 +136,7 @@ impl Kernel {
             Kernel::ImuTerms => "imu_terms",
             Kernel::ImuDerivatives => "imu_derivatives",
             Kernel::ImuAndJacobians => "imu_and_jacobians",
+            Kernel::ImuAndJacobiansTilted => "imu_and_jacobians_tilted",
             Kernel::MotorTorques => "motor_torques",
             Kernel::MotorVoltages => "motor_voltages",
             Kernel::Regressor => "regressor",
@@ -161,7 +166,8 @@ impl Kernel {
             Kernel::TotalEnergy => "The total energy T + U of the state, with the potential energy measured from the ground.",
             Kernel::ImuTerms => "The reading of an IMU fixed to the body at (d_x, 0, d_z) in the body frame B, from the state and the reduced accelerations ν̇ = (α̈, v̇, θ̈): `[ω_x, ω_y, ω_z, f_x, f_y, f_z]`, the gyro's angular velocity (rad/s) and the accelerometer's specific force (m/s²) in B, derived by `wip_derive::sensors`.",
             Kernel::ImuDerivatives => "The exact partial derivatives of `imu_terms`' six outputs: by (α, α̇, v, θ̇) (6×4, row by row), then by ν̇ = (α̈, v̇, θ̈) (6×3, row by row); written in sin α and the versine 1 − cos α, so that the 1 − cos² α of sin² α cancels exactly instead of in rounding near the upright.",
-            Kernel::ImuAndJacobians => "The IMU's reading h(x, u) = h(x, f₂(x) + g(x) u), the reduced accelerations of (13) substituted into `imu_terms`' six outputs symbolically, and its exact derivatives, as numerators: the gyro's rows ω themselves, the accelerometer's rows f_i = n_i/δ_i, each δ_i a function of α alone. Returns `[ω, n (6), their derivatives by (α, α̇, v, θ̇) (6×4, row by row), by (τ_r, τ_l) (6×2, row by row), δ (3), ∂δ/∂α (3)]`; ∂f_i = (∂n_i − f_i ∂δ_i)/δ_i. Composed before it is differentiated, so that the gravity and inertial terms which cancel between ∂h/∂x|ν̇ and ∂h/∂ν̇ ∂ν̇/∂x cancel exactly in the derivation instead of in rounding; written in sin α and the versine 1 − cos α instead of cos α, so that the 1 − cos² α of sin² α cancels exactly too, instead of in rounding near the upright.",
+            Kernel::ImuAndJacobians => "The IMU's reading h(x, u) = h(x, f₂(x) + g(x) u), the reduced accelerations of (13) substituted into `imu_terms`' six outputs symbolically, and its exact derivatives, as numerators: the gyro's rows ω themselves, the accelerometer's rows f_i = n_i/δ_i, each δ_i a function of α alone. Returns `[ω, n (6), their derivatives by (α, α̇, v, θ̇) (6×4, row by row), by (τ_r, τ_l) (6×2, row by row), δ (3), ∂δ/∂α (3)]`; ∂f_i = (∂n_i − f_i ∂δ_i)/δ_i. Composed before it is differentiated, so that the gravity and inertial terms which cancel between ∂h/∂x|ν̇ and ∂h/∂ν̇ ∂ν̇/∂x cancel exactly in the derivation instead of in rounding; written in sin α and the versine 1 − cos α instead of cos α, so that the 1 − cos² α of sin² α cancels exactly too, instead of in rounding near the upright. For the body near the upright (cos α ≥ 0.9); beyond, `imu_and_jacobians_tilted`.",
+            Kernel::ImuAndJacobiansTilted => "`imu_and_jacobians` written in sin α and cos α, for the tilted body (cos α < 0.9): there the versine's powers (1 − versine)ᵏ, expanded, would cancel in rounding as cos α does not.",
             Kernel::MotorTorques => "`[τ_r, τ_l]`, the torques at the wheels from the motors' voltages: τ = N k_t (V − k_e N (φ̇ − α̇))/R_m, derived by `wip_derive::motors` (inductance neglected).",
             Kernel::Regressor => "The regressor of the reduced equations (11) with the axle friction, derived by `wip_derive::regressor`: Y (3×13, row by row; rows pitch, speed, yaw; columns the standard parameters h_z, I_yy_O, I_zz_O, I_xx_O, h_x, I_xz_O, M_b, M_w, I_wa, I_wd, J_r, c_v, c_c), then Sᵀ E (3×2, row by row), with Y π = Sᵀ E τ exactly. `s_r`, `s_l` are the Coulomb friction's smooth signs of the wheels' relative rates.",
             Kernel::RegressorNullSpace => "The exact null space of the regressor's columns with nothing known, one row of 13 per dependent column (M_w, I_wa, I_wd): Y n = 0 for every row n, proven by `wip_derive::regressor::reduce`.",
@@ -212,6 +218,9 @@ impl Kernel {
                 TAU_L,
                 D_X,
                 D_Z,
+            ],
+            Kernel::ImuAndJacobiansTilted => &[
+                SIN_ALPHA, COS_ALPHA, ALPHA_DOT, V, THETA_DOT, TAU_R, TAU_L, D_X, D_Z,
             ],
             Kernel::Regressor => &REGRESSOR_ARGUMENTS,
             Kernel::RegressorNullSpace => &[],

@@ -1996,7 +1996,7 @@ pub fn imu_derivatives_with<T: Real>(
         T::constant(0.0),
     ]
 }
-/// The IMU's reading h(x, u) = h(x, f₂(x) + g(x) u), the reduced accelerations of (13) substituted into `imu_terms`' six outputs symbolically, and its exact derivatives, as numerators: the gyro's rows ω themselves, the accelerometer's rows f_i = n_i/δ_i, each δ_i a function of α alone. Returns `[ω, n (6), their derivatives by (α, α̇, v, θ̇) (6×4, row by row), by (τ_r, τ_l) (6×2, row by row), δ (3), ∂δ/∂α (3)]`; ∂f_i = (∂n_i − f_i ∂δ_i)/δ_i. Composed before it is differentiated, so that the gravity and inertial terms which cancel between ∂h/∂x|ν̇ and ∂h/∂ν̇ ∂ν̇/∂x cancel exactly in the derivation instead of in rounding; written in sin α and the versine 1 − cos α instead of cos α, so that the 1 − cos² α of sin² α cancels exactly too, instead of in rounding near the upright.
+/// The IMU's reading h(x, u) = h(x, f₂(x) + g(x) u), the reduced accelerations of (13) substituted into `imu_terms`' six outputs symbolically, and its exact derivatives, as numerators: the gyro's rows ω themselves, the accelerometer's rows f_i = n_i/δ_i, each δ_i a function of α alone. Returns `[ω, n (6), their derivatives by (α, α̇, v, θ̇) (6×4, row by row), by (τ_r, τ_l) (6×2, row by row), δ (3), ∂δ/∂α (3)]`; ∂f_i = (∂n_i − f_i ∂δ_i)/δ_i. Composed before it is differentiated, so that the gravity and inertial terms which cancel between ∂h/∂x|ν̇ and ∂h/∂ν̇ ∂ν̇/∂x cancel exactly in the derivation instead of in rounding; written in sin α and the versine 1 − cos α instead of cos α, so that the 1 − cos² α of sin² α cancels exactly too, instead of in rounding near the upright. For the body near the upright (cos α ≥ 0.9); beyond, `imu_and_jacobians_tilted`.
 ///
 /// Operations from the parameters: 347 additions, 509 multiplications, 0 divisions, 13 negations (869 in all). With the 87 parameter-only values of [`imu_and_jacobians_precompute`] precomputed: 183 additions, 267 multiplications, 0 divisions, 4 negations (454 in all) per call.
 #[inline]
@@ -3059,6 +3059,766 @@ pub fn imu_and_jacobians_with<T: Real>(
         t393,
         t396,
         t393,
+    ]
+}
+/// `imu_and_jacobians` written in sin α and cos α, for the tilted body (cos α < 0.9): there the versine's powers (1 − versine)ᵏ, expanded, would cancel in rounding as cos α does not.
+///
+/// Operations from the parameters: 225 additions, 352 multiplications, 0 divisions, 16 negations (593 in all). With the 57 parameter-only values of [`imu_and_jacobians_tilted_precompute`] precomputed: 124 additions, 205 multiplications, 0 divisions, 3 negations (332 in all) per call.
+#[inline]
+#[must_use]
+pub fn imu_and_jacobians_tilted<T: Real>(
+    p: &Params<T>,
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    tau_r: T,
+    tau_l: T,
+    d_x: T,
+    d_z: T,
+) -> [T; 48] {
+    imu_and_jacobians_tilted_with(
+        &imu_and_jacobians_tilted_precompute(p),
+        sin_alpha,
+        cos_alpha,
+        alpha_dot,
+        v,
+        theta_dot,
+        tau_r,
+        tau_l,
+        d_x,
+        d_z,
+    )
+}
+/// The parameter-only values of [`imu_and_jacobians_tilted`], for [`imu_and_jacobians_tilted_with`]: 101 additions, 147 multiplications, 0 divisions, 13 negations (261 in all).
+#[inline]
+#[must_use]
+pub fn imu_and_jacobians_tilted_precompute<T: Real>(p: &Params<T>) -> [T; 57] {
+    let m_b = p.m_b;
+    let m_w = p.m_w;
+    let r = p.r;
+    let c_z = p.c_z;
+    let b = p.b;
+    let i_xx = p.i_xx;
+    let i_yy = p.i_yy;
+    let i_zz = p.i_zz;
+    let i_wa = p.i_wa;
+    let i_wd = p.i_wd;
+    let g = p.g;
+    let p0 = r * r;
+    let p1 = m_b * p0;
+    let p2 = m_w * p0;
+    let p3 = i_wa + p2;
+    let p4 = T::constant(2.0) * p3;
+    let p5 = p1 + p4;
+    let p6 = c_z * c_z;
+    let p7 = m_b * p6;
+    let p8 = i_wa * p7;
+    let p9 = i_yy + p7;
+    let p10 = p2 * p9;
+    let p11 = i_yy * i_wa;
+    let p12 = p8 + p10 + p11;
+    let p13 = T::constant(2.0) * p12;
+    let p14 = m_b * i_yy;
+    let p15 = m_b * m_b;
+    let p16 = p6 * p15;
+    let p17 = p14 + p16;
+    let p18 = p0 * p17;
+    let p19 = p13 + p18;
+    let p20 = -r;
+    let p21 = p9 * p20;
+    let p22 = m_b * c_z;
+    let p23 = r * p22;
+    let p24 = c_z * p0;
+    let p25 = m_b * p24;
+    let p26 = -p25;
+    let p27 = p0 * p16;
+    let p28 = -p27;
+    let p29 = i_wa * g;
+    let p30 = p7 * p29;
+    let p31 = g * p7;
+    let p32 = i_yy * g;
+    let p33 = p31 + p32;
+    let p34 = p2 * p33;
+    let p35 = i_wa * p32;
+    let p36 = p30 + p34 + p35;
+    let p37 = T::constant(2.0) * p36;
+    let p38 = m_b * g;
+    let p39 = i_yy * p38;
+    let p40 = g * p16;
+    let p41 = p39 + p40;
+    let p42 = p0 * p41;
+    let p43 = p37 + p42;
+    let p44 = m_w * p24 * p38;
+    let p45 = p22 * p29;
+    let p46 = p44 + p45;
+    let p47 = T::constant(-2.0) * p46;
+    let p48 = g * p15;
+    let p49 = p24 * p48;
+    let p50 = -p49;
+    let p51 = p47 + p50;
+    let p52 = -p17;
+    let p53 = p24 * p52;
+    let p54 = i_xx * T::constant(-2.0);
+    let p55 = i_yy + i_zz;
+    let p56 = T::constant(2.0) * p55;
+    let p57 = p54 + p56;
+    let p58 = p2 * p57;
+    let p59 = T::constant(2.0) * p11;
+    let p60 = i_zz * T::constant(2.0);
+    let p61 = p54 + p60;
+    let p62 = i_wa * p61;
+    let p63 = -i_xx;
+    let p64 = i_zz + p63;
+    let p65 = m_b * p64;
+    let p66 = p17 + p65;
+    let p67 = p0 * p66;
+    let p68 = p58 + p59 + p62 + p67;
+    let p69 = -i_zz;
+    let p70 = i_xx + p69;
+    let p71 = m_b * p70;
+    let p72 = p16 + p71;
+    let p73 = p24 * p72;
+    let p74 = b * b;
+    let p75 = p2 * p74;
+    let p76 = i_wa * p74;
+    let p77 = p75 + p76;
+    let p78 = T::constant(-2.0) * p77;
+    let p79 = i_wd * T::constant(-2.0);
+    let p80 = i_xx + p7;
+    let p81 = -p80;
+    let p82 = p79 + p81;
+    let p83 = p0 * p82;
+    let p84 = p78 + p83;
+    let p85 = r * b;
+    let p86 = b * p20;
+    let p87 = T::constant(-4.0) * p77;
+    let p88 = i_zz * T::constant(-2.0);
+    let p89 = i_wd * T::constant(-4.0);
+    let p90 = p88 + p89;
+    let p91 = p0 * p90;
+    let p92 = p87 + p91;
+    let p93 = p7 + p70;
+    let p94 = p0 * p93;
+    let p95 = T::constant(4.0) * p77;
+    let p96 = i_wd * T::constant(4.0);
+    let p97 = T::constant(2.0) * p80;
+    let p98 = p96 + p97;
+    let p99 = p0 * p98;
+    let p100 = p95 + p99;
+    let p101 = -p1;
+    let p102 = T::constant(-2.0) * p3;
+    let p103 = p101 + p102;
+    let p104 = p1 * p32;
+    let p105 = -p104;
+    let p106 = T::constant(-2.0) * p36;
+    let p107 = p105 + p106;
+    let p108 = p20 * p22;
+    let p109 = T::constant(2.0) * p16;
+    let p110 = p14 + p71 + p109;
+    let p111 = p24 * p110;
+    let p112 = T::constant(-2.0) * p12;
+    let p113 = -p14;
+    let p114 = T::constant(-2.0) * p16;
+    let p115 = p113 + p114;
+    let p116 = p0 * p115;
+    let p117 = p112 + p116;
+    let p118 = p17 * p24;
+    let p119 = -p16;
+    let p120 = p65 + p119;
+    let p121 = p24 * p120;
+    let p122 = T::constant(2.0) * p46;
+    let p123 = p49 + p122;
+    let p124 = T::constant(4.0) * p8;
+    let p125 = T::constant(4.0) * p7;
+    let p126 = i_xx + i_yy;
+    let p127 = T::constant(2.0) * p126;
+    let p128 = p88 + p125 + p127;
+    let p129 = p2 * p128;
+    let p130 = i_xx * T::constant(2.0);
+    let p131 = p88 + p130;
+    let p132 = i_wa * p131;
+    let p133 = p17 + p71;
+    let p134 = p0 * p133;
+    let p135 = p59 + p124 + p129 + p132 + p134;
+    let p136 = T::constant(-2.0) * p55;
+    let p137 = p130 + p136;
+    let p138 = p2 * p137;
+    let p139 = T::constant(-2.0) * p11;
+    let p140 = p52 + p71;
+    let p141 = p0 * p140;
+    let p142 = p132 + p138 + p139 + p141;
+    let p143 = T::constant(-2.0) * p14;
+    let p144 = i_xx * T::constant(-3.0);
+    let p145 = i_zz * T::constant(3.0);
+    let p146 = p144 + p145;
+    let p147 = m_b * p146;
+    let p148 = T::constant(-5.0) * p16;
+    let p149 = p143 + p147 + p148;
+    let p150 = p24 * p149;
+    let p151 = i_xx * T::constant(-4.0);
+    let p152 = T::constant(4.0) * p55;
+    let p153 = p151 + p152;
+    let p154 = p2 * p153;
+    let p155 = T::constant(4.0) * p11;
+    let p156 = i_zz * T::constant(4.0);
+    let p157 = p151 + p156;
+    let p158 = i_wa * p157;
+    let p159 = T::constant(2.0) * p14;
+    let p160 = m_b * p61;
+    let p161 = T::constant(5.0) * p16;
+    let p162 = p159 + p160 + p161;
+    let p163 = p0 * p162;
+    let p164 = p155 + p158;
+    let p165 = p154 + p164;
+    let p166 = p163 + p165;
+    let p167 = T::constant(-2.0) * p118;
+    let p168 = T::constant(2.0) * p27;
+    let p169 = i_xx * T::constant(4.0);
+    let p170 = i_zz * T::constant(-4.0);
+    let p171 = p169 + p170;
+    let p172 = m_b * p171;
+    let p173 = T::constant(4.0) * p16;
+    let p174 = p172 + p173;
+    let p175 = p24 * p174;
+    let p176 = T::constant(-4.0) * p27;
+    let p177 = r * p9;
+    let p178 = T::constant(2.0) * p25;
+    let p179 = T::constant(-4.0) * p12;
+    let p180 = T::constant(-2.0) * p18;
+    let p181 = p179 + p180;
+    let p182 = T::constant(4.0) * p27;
+    let p183 = T::constant(4.0) * p12;
+    let p184 = T::constant(2.0) * p18;
+    let p185 = p183 + p184;
+    let p186 = T::constant(-2.0) * p27;
+    let p187 = T::constant(2.0) * p17;
+    let p188 = p160 + p187;
+    let p189 = p0 * p188;
+    let p190 = p165 + p189;
+    let p191 = m_b * p131;
+    let p192 = p109 + p191;
+    let p193 = p24 * p192;
+    let p194 = p60 + p96;
+    let p195 = p0 * p194;
+    let p196 = p95 + p195;
+    let p197 = T::constant(-2.0) * p80;
+    let p198 = p60 + p197;
+    let p199 = p0 * p198;
+    let p200 = T::constant(-4.0) * p8;
+    let p201 = T::constant(-4.0) * p7;
+    let p202 = T::constant(-2.0) * p126;
+    let p203 = p60 + p201 + p202;
+    let p204 = p2 * p203;
+    let p205 = p52 + p65;
+    let p206 = p0 * p205;
+    let p207 = p62 + p139 + p200 + p204 + p206;
+    let p208 = T::constant(-2.0) * p25;
+    let p209 = T::constant(8.0) * p8;
+    let p210 = T::constant(8.0) * p7;
+    let p211 = T::constant(4.0) * p126;
+    let p212 = p170 + p210 + p211;
+    let p213 = p2 * p212;
+    let p214 = i_wa * p171;
+    let p215 = p159 + p191;
+    let p216 = p161 + p215;
+    let p217 = p0 * p216;
+    let p218 = p213 + p214;
+    let p219 = p155 + p209;
+    let p220 = p218 + p219;
+    let p221 = p217 + p220;
+    let p222 = p37 + p104;
+    let p223 = T::constant(-4.0) * p16;
+    let p224 = p143 + p223;
+    let p225 = p160 + p224;
+    let p226 = p24 * p225;
+    let p227 = p159 + p173;
+    let p228 = p0 * p227;
+    let p229 = p183 + p228;
+    let p230 = p24 * p187;
+    let p231 = p173 + p215;
+    let p232 = p24 * p231;
+    let p233 = p0 * p224;
+    let p234 = p179 + p233;
+    let p235 = p114 + p160;
+    let p236 = p24 * p235;
+    let p237 = p187 + p191;
+    let p238 = p0 * p237;
+    let p239 = p220 + p238;
+    let p240 = -p18;
+    let p241 = p112 + p240;
+    let k_0 = p5;
+    let k_1 = p19;
+    let k_2 = p21;
+    let k_3 = p23;
+    let k_4 = p26;
+    let k_5 = p28;
+    let k_6 = p43;
+    let k_7 = p51;
+    let k_8 = p53;
+    let k_9 = p68;
+    let k_10 = p27;
+    let k_11 = p73;
+    let k_12 = p84;
+    let k_13 = p25;
+    let k_14 = p85;
+    let k_15 = p86;
+    let k_16 = p92;
+    let k_17 = p94;
+    let k_18 = p100;
+    let k_19 = p103;
+    let k_20 = p107;
+    let k_21 = p108;
+    let k_22 = p111;
+    let k_23 = p117;
+    let k_24 = p118;
+    let k_25 = p121;
+    let k_26 = p123;
+    let k_27 = p135;
+    let k_28 = p142;
+    let k_29 = p150;
+    let k_30 = p166;
+    let k_31 = p167;
+    let k_32 = p168;
+    let k_33 = p175;
+    let k_34 = p176;
+    let k_35 = p177;
+    let k_36 = p178;
+    let k_37 = p181;
+    let k_38 = p182;
+    let k_39 = p185;
+    let k_40 = p186;
+    let k_41 = p190;
+    let k_42 = p193;
+    let k_43 = p196;
+    let k_44 = p199;
+    let k_45 = p207;
+    let k_46 = p208;
+    let k_47 = p221;
+    let k_48 = p222;
+    let k_49 = p226;
+    let k_50 = p229;
+    let k_51 = p230;
+    let k_52 = p232;
+    let k_53 = p234;
+    let k_54 = p236;
+    let k_55 = p239;
+    let k_56 = p241;
+    [
+        k_7,
+        k_6,
+        k_9,
+        k_8,
+        k_10,
+        k_5,
+        k_11,
+        k_4,
+        k_1,
+        k_2,
+        k_3,
+        k_0,
+        k_18,
+        k_15,
+        k_14,
+        k_13,
+        k_17,
+        k_16,
+        k_12,
+        k_26,
+        k_27,
+        k_25,
+        k_23,
+        k_22,
+        k_24,
+        k_21,
+        k_20,
+        k_19,
+        k_35,
+        k_36,
+        k_37,
+        k_32,
+        k_38,
+        k_34,
+        k_33,
+        k_30,
+        k_29,
+        k_31,
+        k_28,
+        k_40,
+        k_39,
+        k_41,
+        k_42,
+        k_43,
+        k_44,
+        k_48,
+        k_50,
+        k_49,
+        k_46,
+        k_47,
+        k_45,
+        k_51,
+        k_55,
+        k_54,
+        k_53,
+        k_52,
+        k_56,
+    ]
+}
+/// [`imu_and_jacobians_tilted`] from the values of [`imu_and_jacobians_tilted_precompute`]: 124 additions, 205 multiplications, 0 divisions, 3 negations (332 in all).
+#[inline]
+#[must_use]
+pub fn imu_and_jacobians_tilted_with<T: Real>(
+    c: &[T; 57],
+    sin_alpha: T,
+    cos_alpha: T,
+    alpha_dot: T,
+    v: T,
+    theta_dot: T,
+    tau_r: T,
+    tau_l: T,
+    d_x: T,
+    d_z: T,
+) -> [T; 48] {
+    let t0 = sin_alpha * theta_dot;
+    let t1 = -t0;
+    let t2 = cos_alpha * theta_dot;
+    let t3 = c[0] * d_z;
+    let t4 = c[1] + t3;
+    let t5 = sin_alpha * t4;
+    let t6 = theta_dot * theta_dot;
+    let t7 = c[2] * d_z;
+    let t8 = c[3] + t7;
+    let t9 = t6 * t8;
+    let t10 = alpha_dot * alpha_dot;
+    let t11 = d_z * t10;
+    let t12 = c[4] * t11;
+    let t13 = c[3] * t10;
+    let t14 = t9 + t12 + t13;
+    let t15 = sin_alpha * t14;
+    let t16 = c[5] * d_z;
+    let t17 = c[6] + t16;
+    let t18 = sin_alpha * t6;
+    let t19 = t17 * t18;
+    let t20 = d_x * t6;
+    let t21 = cos_alpha * t20;
+    let t22 = c[5] * t21;
+    let t23 = t19 + t22;
+    let t24 = cos_alpha * t23;
+    let t25 = c[7] * tau_r;
+    let t26 = c[7] * tau_l;
+    let t27 = c[8] * t20;
+    let t28 = d_x * t10;
+    let t29 = c[5] * t28;
+    let t30 = t26 + t29;
+    let t31 = t25 + t30;
+    let t32 = t24 + t27 + t31;
+    let t33 = cos_alpha * t32;
+    let t34 = c[9] * tau_r;
+    let t35 = c[9] * tau_l;
+    let t36 = c[10] * tau_r;
+    let t37 = c[10] * tau_l;
+    let t38 = t36 + t37;
+    let t39 = d_z * t38;
+    let t40 = t34 + t35;
+    let t41 = t15 + t33 + t39 + t40;
+    let t42 = cos_alpha * t41;
+    let t43 = c[11] * tau_r;
+    let t44 = c[11] * tau_l;
+    let t45 = t43 + t44;
+    let t46 = d_z * t45;
+    let t47 = c[8] * t28;
+    let t48 = t5 + t42 + t46 + t47;
+    let t49 = theta_dot * d_x;
+    let t50 = c[12] * alpha_dot;
+    let t51 = t49 * t50;
+    let t52 = c[13] * tau_r;
+    let t53 = c[14] * tau_l;
+    let t54 = t52 + t53;
+    let t55 = d_z * t54;
+    let t56 = t51 + t55;
+    let t57 = sin_alpha * t56;
+    let t58 = c[15] * v;
+    let t59 = sin_alpha * t49;
+    let t60 = t58 * t59;
+    let t61 = v * d_z;
+    let t62 = c[7] * t61;
+    let t63 = c[16] * v;
+    let t64 = t62 + t63;
+    let t65 = t2 * t64;
+    let t66 = alpha_dot * d_z;
+    let t67 = theta_dot * t66;
+    let t68 = c[17] * t67;
+    let t69 = d_x * t54;
+    let t70 = t60 + t65 + t68 + t69;
+    let t71 = cos_alpha * t70;
+    let t72 = c[15] * t61;
+    let t73 = c[18] * v;
+    let t74 = t72 + t73;
+    let t75 = theta_dot * t74;
+    let t76 = t57 + t71 + t75;
+    let t77 = c[19] * d_x;
+    let t78 = t40 + t77;
+    let t79 = sin_alpha * t78;
+    let t80 = c[20] * t20;
+    let t81 = t31 + t80;
+    let t82 = sin_alpha * t81;
+    let t83 = sin_alpha * d_x;
+    let t84 = t6 * t83;
+    let t85 = c[5] * t84;
+    let t86 = c[4] * d_z;
+    let t87 = c[21] + t86;
+    let t88 = cos_alpha * t6;
+    let t89 = t87 * t88;
+    let t90 = t85 + t89;
+    let t91 = cos_alpha * t90;
+    let t92 = c[22] * d_z;
+    let t93 = c[23] + t92;
+    let t94 = t6 * t93;
+    let t95 = c[5] * t11;
+    let t96 = c[24] * t10;
+    let t97 = t95 + t96;
+    let t98 = t91 + t94 + t97;
+    let t99 = cos_alpha * t98;
+    let t100 = c[25] * tau_r;
+    let t101 = c[25] * tau_l;
+    let t102 = t100 + t101;
+    let t103 = d_x * t102;
+    let t104 = c[26] + t82 + t99 + t103;
+    let t105 = cos_alpha * t104;
+    let t106 = c[27] * tau_r;
+    let t107 = c[27] * tau_l;
+    let t108 = t106 + t107;
+    let t109 = d_x * t108;
+    let t110 = c[8] * d_z;
+    let t111 = c[3] + t110;
+    let t112 = t6 * t111;
+    let t113 = c[8] * t11;
+    let t114 = t13 + t79 + t105 + t109 + t112 + t113;
+    let t115 = -t2;
+    let t116 = -sin_alpha;
+    let t117 = c[28] * tau_r;
+    let t118 = c[28] * tau_l;
+    let t119 = d_z * t102;
+    let t120 = t117 + t118 + t119;
+    let t121 = sin_alpha * t120;
+    let t122 = c[29] * tau_r;
+    let t123 = c[29] * tau_l;
+    let t124 = c[30] * t20;
+    let t125 = c[31] * t28;
+    let t126 = t122 + t123 + t124 + t125;
+    let t127 = sin_alpha * t126;
+    let t128 = c[32] * t84;
+    let t129 = c[33] * d_z;
+    let t130 = c[34] + t129;
+    let t131 = t88 * t130;
+    let t132 = t128 + t131;
+    let t133 = cos_alpha * t132;
+    let t134 = c[35] * d_z;
+    let t135 = c[36] + t134;
+    let t136 = t6 * t135;
+    let t137 = c[31] * t11;
+    let t138 = c[37] * t10;
+    let t139 = t137 + t138;
+    let t140 = t133 + t136 + t139;
+    let t141 = cos_alpha * t140;
+    let t142 = t4 + t127 + t141;
+    let t143 = cos_alpha * t142;
+    let t144 = c[38] * d_z;
+    let t145 = c[24] + t144;
+    let t146 = t6 * t145;
+    let t147 = t97 + t121 + t143 + t146;
+    let t148 = c[31] * t66;
+    let t149 = c[37] * alpha_dot;
+    let t150 = t148 + t149;
+    let t151 = sin_alpha * t150;
+    let t152 = cos_alpha * d_x;
+    let t153 = c[39] * alpha_dot;
+    let t154 = t152 * t153;
+    let t155 = t151 + t154;
+    let t156 = cos_alpha * t155;
+    let t157 = c[40] * alpha_dot * d_x;
+    let t158 = t156 + t157;
+    let t159 = c[41] * d_z;
+    let t160 = c[37] + t159;
+    let t161 = t0 * t160;
+    let t162 = c[39] * d_z;
+    let t163 = c[42] + t162;
+    let t164 = t0 * t163;
+    let t165 = c[39] * cos_alpha;
+    let t166 = t49 * t165;
+    let t167 = t164 + t166;
+    let t168 = cos_alpha * t167;
+    let t169 = c[40] * t49;
+    let t170 = t168 + t169;
+    let t171 = cos_alpha * t170;
+    let t172 = t161 + t171;
+    let t173 = cos_alpha * t172;
+    let t174 = c[43] * t67;
+    let t175 = c[14] * tau_r;
+    let t176 = c[13] * tau_l;
+    let t177 = t175 + t176;
+    let t178 = d_x * t177;
+    let t179 = t174 + t178;
+    let t180 = sin_alpha * t179;
+    let t181 = c[29] * t61;
+    let t182 = c[44] * v;
+    let t183 = t181 + t182;
+    let t184 = t0 * t183;
+    let t185 = v * t49;
+    let t186 = c[29] * cos_alpha * t185;
+    let t187 = t56 + t184 + t186;
+    let t188 = cos_alpha * t187;
+    let t189 = c[7] * t185;
+    let t190 = t180 + t188 + t189;
+    let t191 = c[12] * t59;
+    let t192 = c[17] * d_z * t2;
+    let t193 = t191 + t192;
+    let t194 = c[15] * t59;
+    let t195 = c[7] * d_z;
+    let t196 = c[16] + t195;
+    let t197 = t2 * t196;
+    let t198 = t194 + t197;
+    let t199 = cos_alpha * t198;
+    let t200 = c[15] * d_z;
+    let t201 = c[18] + t200;
+    let t202 = theta_dot * t201;
+    let t203 = t199 + t202;
+    let t204 = t50 * t83;
+    let t205 = t58 * t83;
+    let t206 = cos_alpha * t64;
+    let t207 = c[17] * t66;
+    let t208 = t205 + t206 + t207;
+    let t209 = cos_alpha * t208;
+    let t210 = t74 + t204 + t209;
+    let t211 = d_x * t38;
+    let t212 = c[45] + t211;
+    let t213 = sin_alpha * t212;
+    let t214 = c[46] * d_z;
+    let t215 = c[47] + t214;
+    let t216 = t6 * t215;
+    let t217 = t139 + t216;
+    let t218 = sin_alpha * t217;
+    let t219 = t18 * t130;
+    let t220 = c[33] * t21;
+    let t221 = t219 + t220;
+    let t222 = cos_alpha * t221;
+    let t223 = c[48] * tau_r;
+    let t224 = c[48] * tau_l;
+    let t225 = c[49] * t20;
+    let t226 = c[39] * t28;
+    let t227 = t222 + t223 + t224 + t225 + t226;
+    let t228 = cos_alpha * t227;
+    let t229 = t78 + t218 + t228;
+    let t230 = cos_alpha * t229;
+    let t231 = c[15] * tau_r;
+    let t232 = c[15] * tau_l;
+    let t233 = c[50] * t20;
+    let t234 = c[4] * t28;
+    let t235 = t213 + t230 + t231 + t232 + t233 + t234;
+    let t236 = t83 * t153;
+    let t237 = c[39] * t66;
+    let t238 = c[51] * alpha_dot;
+    let t239 = t237 + t238;
+    let t240 = cos_alpha * t239;
+    let t241 = t236 + t240;
+    let t242 = cos_alpha * t241;
+    let t243 = c[40] * t66;
+    let t244 = t149 + t242 + t243;
+    let t245 = c[52] * t59;
+    let t246 = c[39] * t59;
+    let t247 = c[31] * d_z;
+    let t248 = c[53] + t247;
+    let t249 = t2 * t248;
+    let t250 = t246 + t249;
+    let t251 = cos_alpha * t250;
+    let t252 = c[54] * d_z;
+    let t253 = c[55] + t252;
+    let t254 = theta_dot * t253;
+    let t255 = t251 + t254;
+    let t256 = cos_alpha * t255;
+    let t257 = t245 + t256;
+    let t258 = cos_alpha * t257;
+    let t259 = c[40] * d_z;
+    let t260 = c[37] + t259;
+    let t261 = theta_dot * t260;
+    let t262 = t258 + t261;
+    let t263 = c[7] * cos_alpha;
+    let t264 = c[10] * d_z;
+    let t265 = c[9] + t263 + t264;
+    let t266 = cos_alpha * t265;
+    let t267 = c[11] * d_z;
+    let t268 = t266 + t267;
+    let t269 = sin_alpha * d_z;
+    let t270 = c[13] * t269;
+    let t271 = c[13] * t152;
+    let t272 = t270 + t271;
+    let t273 = c[14] * t269;
+    let t274 = c[14] * t152;
+    let t275 = t273 + t274;
+    let t276 = c[9] * sin_alpha;
+    let t277 = c[7] * sin_alpha;
+    let t278 = c[25] * d_x;
+    let t279 = t277 + t278;
+    let t280 = cos_alpha * t279;
+    let t281 = c[27] * d_x;
+    let t282 = t276 + t280 + t281;
+    let t283 = cos_alpha * cos_alpha;
+    let t284 = c[4] * t283;
+    let t285 = c[56] + t284;
+    let t286 = c[16] * t283;
+    let t287 = c[18] + t286;
+    let t288 = sin_alpha * t165;
+    let t289 = c[44] * sin_alpha * cos_alpha;
+    [
+        t1,
+        alpha_dot,
+        t2,
+        t48,
+        t76,
+        t114,
+        t115,
+        T::constant(0.0),
+        T::constant(0.0),
+        t116,
+        T::constant(0.0),
+        T::constant(1.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        t1,
+        T::constant(0.0),
+        T::constant(0.0),
+        cos_alpha,
+        t147,
+        t158,
+        T::constant(0.0),
+        t173,
+        t190,
+        t193,
+        t203,
+        t210,
+        t235,
+        t244,
+        T::constant(0.0),
+        t262,
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        T::constant(0.0),
+        t268,
+        t268,
+        t272,
+        t275,
+        t282,
+        t282,
+        t285,
+        t287,
+        t285,
+        t288,
+        t289,
+        t288,
     ]
 }
 /// `[τ_r, τ_l]`, the torques at the wheels from the motors' voltages: τ = N k_t (V − k_e N (φ̇ − α̇))/R_m, derived by `wip_derive::motors` (inductance neglected).

@@ -9,7 +9,7 @@ use nalgebra::{SMatrix, SVector};
 use super::kernels;
 use crate::runtime::{
     assemble_jacobians, assemble_rate_and_jacobians, check_equilibrium, check_finite,
-    cos, rate, reduced, sin_cos, versine,
+    cos, near_upright, rate, reduced, sin_cos, versine,
 };
 use crate::motor::{Motor, Voltages};
 use crate::sensors::{assemble_imu_and_jacobians, ImuMount, ImuReading};
@@ -446,9 +446,9 @@ pub fn imu_jacobians<T: Real>(
     u: &Torques<T>,
 ) -> (SMatrix<T, 6, 7>, SMatrix<T, 6, 2>) {
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-    let versine_alpha = versine(sin_alpha, cos_alpha);
-    let (_, by_state, by_input) = assemble_imu_and_jacobians(
-        &kernels::imu_and_jacobians(
+    let o = if near_upright(cos_alpha) {
+        let versine_alpha = versine(sin_alpha, cos_alpha);
+        kernels::imu_and_jacobians(
             p,
             sin_alpha,
             versine_alpha,
@@ -459,8 +459,22 @@ pub fn imu_jacobians<T: Real>(
             u[input::LEFT],
             mount.x,
             mount.z,
-        ),
-    );
+        )
+    } else {
+        kernels::imu_and_jacobians_tilted(
+            p,
+            sin_alpha,
+            cos_alpha,
+            x[state::PITCH_RATE],
+            x[state::SPEED],
+            x[state::YAW_RATE],
+            u[input::RIGHT],
+            u[input::LEFT],
+            mount.x,
+            mount.z,
+        )
+    };
+    let (_, by_state, by_input) = assemble_imu_and_jacobians(&o);
     (by_state, by_input)
 }
 /// The IMU's reading h(x, u) of `imu` with its exact Jacobians (∂h/∂x,
@@ -476,9 +490,9 @@ pub fn imu_and_jacobians<T: Real>(
     u: &Torques<T>,
 ) -> (ImuReading<T>, SMatrix<T, 6, 7>, SMatrix<T, 6, 2>) {
     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-    let versine_alpha = versine(sin_alpha, cos_alpha);
-    assemble_imu_and_jacobians(
-        &kernels::imu_and_jacobians(
+    let o = if near_upright(cos_alpha) {
+        let versine_alpha = versine(sin_alpha, cos_alpha);
+        kernels::imu_and_jacobians(
             p,
             sin_alpha,
             versine_alpha,
@@ -489,8 +503,22 @@ pub fn imu_and_jacobians<T: Real>(
             u[input::LEFT],
             mount.x,
             mount.z,
-        ),
-    )
+        )
+    } else {
+        kernels::imu_and_jacobians_tilted(
+            p,
+            sin_alpha,
+            cos_alpha,
+            x[state::PITCH_RATE],
+            x[state::SPEED],
+            x[state::YAW_RATE],
+            u[input::RIGHT],
+            u[input::LEFT],
+            mount.x,
+            mount.z,
+        )
+    };
+    assemble_imu_and_jacobians(&o)
 }
 /// The total energy of the state, J, with the potential energy measured
 /// from the ground (the wheels' centres at height R).
@@ -596,6 +624,7 @@ pub struct Model<T: Real = f64> {
     axle_rates: [T; 4],
     imu_terms: [T; 1],
     imu_and_jacobians: [T; 87],
+    imu_and_jacobians_tilted: [T; 57],
     total_energy: [T; 8],
     motor_torques: [T; 4],
     motor_voltages: [T; 5],
@@ -624,6 +653,7 @@ impl<T: Real> Model<T> {
             axle_rates: kernels::axle_rates_precompute(p),
             imu_terms: kernels::imu_terms_precompute(p),
             imu_and_jacobians: kernels::imu_and_jacobians_precompute(p),
+            imu_and_jacobians_tilted: kernels::imu_and_jacobians_tilted_precompute(p),
             total_energy: kernels::total_energy_precompute(p),
             motor_torques: kernels::motor_torques_precompute(p),
             motor_voltages: kernels::motor_voltages_precompute(p),
@@ -658,6 +688,7 @@ impl<T: Real> Model<T> {
             axle_rates: self.axle_rates.map(convert),
             imu_terms: self.imu_terms.map(convert),
             imu_and_jacobians: self.imu_and_jacobians.map(convert),
+            imu_and_jacobians_tilted: self.imu_and_jacobians_tilted.map(convert),
             total_energy: self.total_energy.map(convert),
             motor_torques: self.motor_torques.map(convert),
             motor_voltages: self.motor_voltages.map(convert),
@@ -1022,9 +1053,9 @@ impl<T: Real> Model<T> {
         u: &Torques<T>,
     ) -> (SMatrix<T, 6, 7>, SMatrix<T, 6, 2>) {
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-        let versine_alpha = versine(sin_alpha, cos_alpha);
-        let (_, by_state, by_input) = assemble_imu_and_jacobians(
-            &kernels::imu_and_jacobians_with(
+        let o = if near_upright(cos_alpha) {
+            let versine_alpha = versine(sin_alpha, cos_alpha);
+            kernels::imu_and_jacobians_with(
                 &self.imu_and_jacobians,
                 sin_alpha,
                 versine_alpha,
@@ -1035,8 +1066,22 @@ impl<T: Real> Model<T> {
                 u[input::LEFT],
                 mount.x,
                 mount.z,
-            ),
-        );
+            )
+        } else {
+            kernels::imu_and_jacobians_tilted_with(
+                &self.imu_and_jacobians_tilted,
+                sin_alpha,
+                cos_alpha,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+                u[input::RIGHT],
+                u[input::LEFT],
+                mount.x,
+                mount.z,
+            )
+        };
+        let (_, by_state, by_input) = assemble_imu_and_jacobians(&o);
         (by_state, by_input)
     }
     /// [`imu_and_jacobians`] with the parameter-only values precomputed.
@@ -1048,9 +1093,9 @@ impl<T: Real> Model<T> {
         u: &Torques<T>,
     ) -> (ImuReading<T>, SMatrix<T, 6, 7>, SMatrix<T, 6, 2>) {
         let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-        let versine_alpha = versine(sin_alpha, cos_alpha);
-        assemble_imu_and_jacobians(
-            &kernels::imu_and_jacobians_with(
+        let o = if near_upright(cos_alpha) {
+            let versine_alpha = versine(sin_alpha, cos_alpha);
+            kernels::imu_and_jacobians_with(
                 &self.imu_and_jacobians,
                 sin_alpha,
                 versine_alpha,
@@ -1061,8 +1106,22 @@ impl<T: Real> Model<T> {
                 u[input::LEFT],
                 mount.x,
                 mount.z,
-            ),
-        )
+            )
+        } else {
+            kernels::imu_and_jacobians_tilted_with(
+                &self.imu_and_jacobians_tilted,
+                sin_alpha,
+                cos_alpha,
+                x[state::PITCH_RATE],
+                x[state::SPEED],
+                x[state::YAW_RATE],
+                u[input::RIGHT],
+                u[input::LEFT],
+                mount.x,
+                mount.z,
+            )
+        };
+        assemble_imu_and_jacobians(&o)
     }
     /// [`total_energy`] with the parameter-only values precomputed.
     #[must_use]

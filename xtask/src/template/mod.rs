@@ -195,7 +195,7 @@ pub fn paper_rs(precomputed: &BTreeMap<Kernel, usize>) -> Result<TokenStream, St
         use nalgebra::{SMatrix, SVector};
 
         use super::kernels;
-        use crate::runtime::{assemble_jacobians, assemble_rate_and_jacobians, check_equilibrium, check_finite, cos, rate, reduced, sin_cos, versine};
+        use crate::runtime::{assemble_jacobians, assemble_rate_and_jacobians, check_equilibrium, check_finite, cos, near_upright, rate, reduced, sin_cos, versine};
         use crate::motor::{Motor, Voltages};
         use crate::sensors::{assemble_imu_and_jacobians, ImuMount, ImuReading};
         use crate::real::convert;

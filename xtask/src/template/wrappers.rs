@@ -392,10 +392,16 @@ f32). The position (x_o, y_o) may\nmove: f and g do not depend on it, so a strai
             output: quote!((SMatrix<T, 6, 7>, SMatrix<T, 6, 2>)),
             body: |call| {
                 let o = k(call, Kernel::ImuAndJacobians, &[]);
+                let tilted = k(call, Kernel::ImuAndJacobiansTilted, &[]);
                 quote! {
                     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-                    let versine_alpha = versine(sin_alpha, cos_alpha);
-                    let (_, by_state, by_input) = assemble_imu_and_jacobians(&#o);
+                    let o = if near_upright(cos_alpha) {
+                        let versine_alpha = versine(sin_alpha, cos_alpha);
+                        #o
+                    } else {
+                        #tilted
+                    };
+                    let (_, by_state, by_input) = assemble_imu_and_jacobians(&o);
                     (by_state, by_input)
                 }
             },
@@ -423,10 +429,16 @@ f32). The position (x_o, y_o) may\nmove: f and g do not depend on it, so a strai
             output: quote!((ImuReading<T>, SMatrix<T, 6, 7>, SMatrix<T, 6, 2>)),
             body: |call| {
                 let o = k(call, Kernel::ImuAndJacobians, &[]);
+                let tilted = k(call, Kernel::ImuAndJacobiansTilted, &[]);
                 quote! {
                     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-                    let versine_alpha = versine(sin_alpha, cos_alpha);
-                    assemble_imu_and_jacobians(&#o)
+                    let o = if near_upright(cos_alpha) {
+                        let versine_alpha = versine(sin_alpha, cos_alpha);
+                        #o
+                    } else {
+                        #tilted
+                    };
+                    assemble_imu_and_jacobians(&o)
                 }
             },
             general: Some(
