@@ -222,11 +222,13 @@ fn reproduces(
     let (c, c_last) = with_c_firmware(&run, &program);
     let (rust, rust_last) = in_rust(&run);
     let (difference, largest) = largest_difference(&c, &rust);
+    let identical = c.iter().zip(&rust).take_while(|(a, b)| a == b).count();
     eprintln!(
-        "{scenario} ({controller}, {}, {}): {} samples, largest torque difference {difference:e} N m of {largest} N m; final states {c_last:?} and {rust_last:?}",
+        "{scenario} ({controller}, {}, {}): {} samples, bit for bit for the first {:.3} s, largest torque difference {difference:e} N m of {largest} N m; final states {c_last:?} and {rust_last:?}",
         precision.name(),
         if with_std { "std" } else { "no_std" },
-        c.len()
+        c.len(),
+        identical as f64 * run.simulation.sample_period
     );
     match agreement {
         Agreement::Exact => assert!(

@@ -269,7 +269,7 @@ fn task_regenerate(mode: files::Mode) -> Result<(), TaskError> {
         full += kernel.precompute_operations;
         let o = kernel.operations;
         println!(
-            "  {:<8} {:<24} {:>2} outputs: {:>5} = {:>4} add {:>4} mul {:>3} div {:>3} neg per call ({} precomputed)",
+            "  {:<8} {:<24} {:>2} outputs: {:>5} from the parameters; per call {:>4} add {:>4} mul {:>3} div {:>3} neg ({} precomputed)",
             kernel.variant.name(),
             kernel.kernel.name(),
             kernel.outputs,
