@@ -34,7 +34,8 @@
 //! ∂ẋ/∂u from one evaluation of the reduced equations) and the correction
 //! `imu_and_jacobians` once (the reading and its Jacobians from one composed
 //! kernel). The covariance is propagated as F P Fᵀ through the six rows the
-//! transition changes, on the upper triangle and mirrored. The measurements
+//! transition changes, skipping E's zero entries (F = I + E; its kinematic
+//! rows have one or two), on the upper triangle and mirrored. The measurements
 //! are processed one scalar at a time (their noises are independent), each
 //! over the non-zero entries of its row h: with p = P h and s = hᵀ P h + r,
 //! the update P⁺ = P − p pᵀ/s (the Joseph form's value for the optimal gain)
@@ -378,13 +379,18 @@ impl<T: Real, M: Dynamics<T>> Ekf<M, T> {
         }
         // p = P h over h's non-zero entries only (a gyro's row is zero at
         // α̇ or v, and some are zero at α).
-        let mut p = Vector::zeros();
-        let mut predicted = T::constant(0.0);
+        let zero = T::constant(0.0);
+        let mut p = [zero; EKF_STATES];
+        let entries = self.covariance.as_slice();
         for (column, value) in columns.iter().zip(values) {
-            if value != T::constant(0.0) {
-                p += self.covariance.column(*column) * value;
+            if value != zero {
+                let start = *column * EKF_STATES;
+                for (pi, entry) in p.iter_mut().zip(&entries[start..start + EKF_STATES]) {
+                    *pi += *entry * value;
+                }
             }
         }
+        let mut predicted = zero;
         for (column, value) in columns.iter().zip(values) {
             predicted += p[*column] * value;
         }
@@ -404,20 +410,26 @@ impl<T: Real, M: Dynamics<T>> Ekf<M, T> {
         }
         // One division and one square root, not one per state.
         let reciprocal = T::constant(1.0) / s;
-        self.z += p * (innovation * reciprocal);
-        // P − p pᵀ/s as P − w wᵀ with w = p/√s: each entry's product w_i w_j
-        // is the same number as its mirror's, so the covariance stays exactly
-        // symmetric, and the update runs down whole columns.
-        let w = p * reciprocal.sqrt();
-        let w = w.as_slice();
-        for (column, scale) in self
+        let gain = innovation * reciprocal;
+        for (zi, pi) in self.z.iter_mut().zip(&p) {
+            *zi += *pi * gain;
+        }
+        // P − p pᵀ/s as P − w wᵀ with w = p/√s: an entry's product w_i w_j is
+        // the same number as its mirror's w_j w_i, so that the covariance
+        // stays exactly symmetric, and the update runs down whole columns.
+        let root = reciprocal.sqrt();
+        let mut w = [zero; EKF_STATES];
+        for (wi, pi) in w.iter_mut().zip(&p) {
+            *wi = *pi * root;
+        }
+        for (column, wj) in self
             .covariance
             .as_mut_slice()
             .chunks_exact_mut(EKF_STATES)
-            .zip(w)
+            .zip(&w)
         {
-            for (entry, wi) in column.iter_mut().zip(w) {
-                *entry -= *wi * *scale;
+            for (entry, wi) in column.iter_mut().zip(&w) {
+                *entry -= *wi * *wj;
             }
         }
         Ok(())
@@ -435,33 +447,73 @@ fn mean_angle<T: Real>(counts: [i64; 2], quantum: T) -> T {
 }
 
 /// P ← F P Fᵀ for F = I + E with E non-zero in the rows [`STEP_ROWS`] over
-/// the columns [`STEP_COLUMNS`] (`step[i][j]`), in place: two products of
-/// 300 (E P from five rows of P, then (F P) Eᵀ from five of its columns),
-/// instead of the 2 × 1000 of two dense 10×10 products.
+/// the columns [`STEP_COLUMNS`] (`step[i][j]`), in place: F P = P + E P
+/// changes the rows STEP_ROWS, then (F P) Fᵀ = F P + (F P) Eᵀ the columns
+/// STEP_ROWS, of which only the upper triangle is computed and then mirrored,
+/// so that the result is exactly symmetric. E's zero entries are skipped
+/// (its rows of α, ψ and θ have one or two non-zero entries), each sum runs
+/// over E's columns in order: of the order of 350 multiplications instead of
+/// the 2 × 1000 of two dense 10×10 products, and bit for bit the dense
+/// products' result.
 fn propagate<T: Real>(p: &mut Covariance<T>, step: &[[T; 5]; 6]) {
-    let e = SMatrix::<T, 6, 5>::from_fn(|r, k| step[r][k]);
-    // F P = P + E P: the rows of STEP_ROWS change, from the rows of
-    // STEP_COLUMNS before they do.
-    let rows_before = SMatrix::<T, 5, EKF_STATES>::from_fn(|k, j| p[(STEP_COLUMNS[k], j)]);
-    let e_p = e * rows_before;
-    for (r, row) in STEP_ROWS.iter().enumerate() {
-        for j in 0..EKF_STATES {
-            p[(*row, j)] += e_p[(r, j)];
+    let zero = T::constant(0.0);
+    let entries = p.as_mut_slice();
+    // G = E P over the rows STEP_ROWS: row r is Σ_k E[r][k] P[STEP_COLUMNS[k], ·],
+    // and by symmetry P's row STEP_COLUMNS[k] is its column, stored contiguously.
+    let mut g = [[zero; EKF_STATES]; 6];
+    for (g_row, e_row) in g.iter_mut().zip(step) {
+        let mut first = true;
+        for (e, column) in e_row.iter().zip(STEP_COLUMNS) {
+            if *e == zero {
+                continue;
+            }
+            let start = column * EKF_STATES;
+            for (gi, pi) in g_row.iter_mut().zip(&entries[start..start + EKF_STATES]) {
+                *gi = if first { *e * *pi } else { *gi + *e * *pi };
+            }
+            first = false;
         }
     }
-    // (F P) Fᵀ = F P + (F P) Eᵀ: the columns of STEP_ROWS change, from the
-    // columns of STEP_COLUMNS before they do; the upper triangle is kept
-    // and mirrored, so that the result is exactly symmetric.
-    let columns_before = SMatrix::<T, EKF_STATES, 5>::from_fn(|i, k| p[(i, STEP_COLUMNS[k])]);
-    let f_p_e = columns_before * e.transpose();
-    for (r, row) in STEP_ROWS.iter().enumerate() {
-        for i in 0..EKF_STATES {
-            p[(i, *row)] += f_p_e[(i, r)];
+    // F P: the rows STEP_ROWS, every column.
+    for (g_row, row) in g.iter().zip(STEP_ROWS) {
+        for (j, gj) in g_row.iter().enumerate() {
+            entries[j * EKF_STATES + row] += *gj;
         }
     }
-    for i in 0..EKF_STATES {
-        for j in 0..i {
-            p[(i, j)] = p[(j, i)];
+    // (F P) Eᵀ over the columns STEP_ROWS, entries (i, row) with i ≤ row,
+    // all from F P before any of them is added.
+    let mut h = [[zero; EKF_STATES]; 6];
+    for ((h_column, e_row), row) in h.iter_mut().zip(step).zip(STEP_ROWS) {
+        let mut first = true;
+        for (e, column) in e_row.iter().zip(STEP_COLUMNS) {
+            if *e == zero {
+                continue;
+            }
+            let start = column * EKF_STATES;
+            for (hi, pi) in h_column[..=row]
+                .iter_mut()
+                .zip(&entries[start..=start + row])
+            {
+                *hi = if first { *pi * *e } else { *hi + *pi * *e };
+            }
+            first = false;
+        }
+    }
+    for (h_column, row) in h.iter().zip(STEP_ROWS) {
+        let start = row * EKF_STATES;
+        for (entry, hi) in entries[start..=start + row].iter_mut().zip(h_column) {
+            *entry += *hi;
+        }
+    }
+    mirror(p);
+}
+
+/// Copies the upper triangle of `p` onto its lower one, so that `p` is
+/// exactly symmetric.
+fn mirror<T: Real>(p: &mut Covariance<T>) {
+    for j in 0..EKF_STATES {
+        for i in 0..j {
+            p[(j, i)] = p[(i, j)];
         }
     }
 }
@@ -475,6 +527,25 @@ impl<T: Real, M: Dynamics<T>> Estimator<T> for Ekf<M, T> {
     ) -> Result<Estimate<T>, EstimateError> {
         check_positive("period", period, "finite and > 0 s")?;
         self.predict(applied, period);
+        self.correct_all(reading, applied)?;
+        self.odometry
+            .advance_to_heading(reading.encoder_counts, self.z[0], self.z[HEADING]);
+        let estimate = Estimate {
+            state: self.full_state(&self.z),
+            gyro_bias: [self.z[4], self.z[5], self.z[6]],
+        };
+        check_estimate(&estimate)?;
+        Ok(estimate)
+    }
+}
+
+impl<T: Real, M: Dynamics<T>> Ekf<M, T> {
+    /// The corrections of one update by `reading`, with the torques `applied`.
+    fn correct_all(
+        &mut self,
+        reading: &SensorReading<T>,
+        applied: &Torques<T>,
+    ) -> Result<(), EstimateError> {
         let x = self.full_state(&self.z);
         if let Some(imu) = &reading.imu {
             let mount = self.settings.mount;
@@ -544,21 +615,65 @@ impl<T: Real, M: Dynamics<T>> Estimator<T> for Ekf<M, T> {
             [T::constant(1.0)],
             square(self.settings.encoder_heading_std)
                 + quantization * quantization / T::constant(6.0),
-        )?;
-        self.odometry
-            .advance_to_heading(reading.encoder_counts, self.z[0], self.z[HEADING]);
-        let estimate = Estimate {
-            state: self.full_state(&self.z),
-            gyro_bias: [self.z[4], self.z[5], self.z[6]],
-        };
-        check_estimate(&estimate)?;
-        Ok(estimate)
+        )
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// F P Fᵀ as two dense products of nalgebra, P + E P then (F P) + (F P) Eᵀ,
+    /// mirrored: what `propagate` computes without E's zeros.
+    fn two_dense_products<T: Real>(p: &mut Covariance<T>, step: &[[T; 5]; 6]) {
+        let e = SMatrix::<T, 6, 5>::from_fn(|r, k| step[r][k]);
+        let rows_before = SMatrix::<T, 5, EKF_STATES>::from_fn(|k, j| p[(STEP_COLUMNS[k], j)]);
+        let e_p = e * rows_before;
+        for (r, row) in STEP_ROWS.iter().enumerate() {
+            for j in 0..EKF_STATES {
+                p[(*row, j)] += e_p[(r, j)];
+            }
+        }
+        let columns_before = SMatrix::<T, EKF_STATES, 5>::from_fn(|i, k| p[(i, STEP_COLUMNS[k])]);
+        let f_p_e = columns_before * e.transpose();
+        for (r, row) in STEP_ROWS.iter().enumerate() {
+            for i in 0..EKF_STATES {
+                p[(i, *row)] += f_p_e[(i, r)];
+            }
+        }
+        mirror(p);
+    }
+
+    fn bit_for_bit<T: Real>() {
+        // E in the filter's pattern: α's row one entry, ψ's two, θ's one; the
+        // rows of α̇, v and θ̇ full but for a zero.
+        let mut step = [[T::constant(0.0); 5]; 6];
+        for (i, row) in step.iter_mut().enumerate().skip(1).take(3) {
+            for (j, e) in row.iter_mut().enumerate() {
+                *e = T::constant(0.013 * (1.0 + i as f64) - 0.0031 * j as f64);
+            }
+        }
+        step[2][3] = T::constant(0.0);
+        step[0][1] = T::constant(0.001);
+        step[4][1] = T::constant(-0.001);
+        step[4][2] = T::constant(0.001 / 0.07);
+        step[5][3] = T::constant(0.001);
+        let m = Covariance::<T>::from_fn(|i, j| {
+            T::constant(1.0 / (1.0 + i as f64 + j as f64) + 0.1 * ((i * 7 + j * 3) % 5) as f64)
+        });
+        let p = m * m.transpose();
+        let mut reference = p;
+        two_dense_products(&mut reference, &step);
+        let mut fast = p;
+        propagate(&mut fast, &step);
+        assert_eq!(fast, reference);
+    }
+
+    #[test]
+    fn propagate_is_bit_for_bit_the_two_dense_products_it_replaces_in_f64_and_f32() {
+        bit_for_bit::<f64>();
+        bit_for_bit::<f32>();
+    }
 
     #[test]
     fn propagate_equals_the_dense_product() {
