@@ -379,18 +379,13 @@ impl<T: Real, M: Dynamics<T>> Ekf<M, T> {
         }
         // p = P h over h's non-zero entries only (a gyro's row is zero at
         // α̇ or v, and some are zero at α).
-        let zero = T::constant(0.0);
-        let mut p = [zero; EKF_STATES];
-        let entries = self.covariance.as_slice();
+        let mut p = Vector::zeros();
+        let mut predicted = T::constant(0.0);
         for (column, value) in columns.iter().zip(values) {
-            if value != zero {
-                let start = *column * EKF_STATES;
-                for (pi, entry) in p.iter_mut().zip(&entries[start..start + EKF_STATES]) {
-                    *pi += *entry * value;
-                }
+            if value != T::constant(0.0) {
+                p += self.covariance.column(*column) * value;
             }
         }
-        let mut predicted = zero;
         for (column, value) in columns.iter().zip(values) {
             predicted += p[*column] * value;
         }
@@ -410,26 +405,20 @@ impl<T: Real, M: Dynamics<T>> Ekf<M, T> {
         }
         // One division and one square root, not one per state.
         let reciprocal = T::constant(1.0) / s;
-        let gain = innovation * reciprocal;
-        for (zi, pi) in self.z.iter_mut().zip(&p) {
-            *zi += *pi * gain;
-        }
-        // P − p pᵀ/s as P − w wᵀ with w = p/√s: an entry's product w_i w_j is
-        // the same number as its mirror's w_j w_i, so that the covariance
-        // stays exactly symmetric, and the update runs down whole columns.
-        let root = reciprocal.sqrt();
-        let mut w = [zero; EKF_STATES];
-        for (wi, pi) in w.iter_mut().zip(&p) {
-            *wi = *pi * root;
-        }
-        for (column, wj) in self
+        self.z += p * (innovation * reciprocal);
+        // P − p pᵀ/s as P − w wᵀ with w = p/√s: each entry's product w_i w_j
+        // is the same number as its mirror's, so the covariance stays exactly
+        // symmetric, and the update runs down whole columns.
+        let w = p * reciprocal.sqrt();
+        let w = w.as_slice();
+        for (column, scale) in self
             .covariance
             .as_mut_slice()
             .chunks_exact_mut(EKF_STATES)
-            .zip(&w)
+            .zip(w)
         {
-            for (entry, wi) in column.iter_mut().zip(&w) {
-                *entry -= *wi * *wj;
+            for (entry, wi) in column.iter_mut().zip(w) {
+                *entry -= *wi * *scale;
             }
         }
         Ok(())
@@ -527,25 +516,6 @@ impl<T: Real, M: Dynamics<T>> Estimator<T> for Ekf<M, T> {
     ) -> Result<Estimate<T>, EstimateError> {
         check_positive("period", period, "finite and > 0 s")?;
         self.predict(applied, period);
-        self.correct_all(reading, applied)?;
-        self.odometry
-            .advance_to_heading(reading.encoder_counts, self.z[0], self.z[HEADING]);
-        let estimate = Estimate {
-            state: self.full_state(&self.z),
-            gyro_bias: [self.z[4], self.z[5], self.z[6]],
-        };
-        check_estimate(&estimate)?;
-        Ok(estimate)
-    }
-}
-
-impl<T: Real, M: Dynamics<T>> Ekf<M, T> {
-    /// The corrections of one update by `reading`, with the torques `applied`.
-    fn correct_all(
-        &mut self,
-        reading: &SensorReading<T>,
-        applied: &Torques<T>,
-    ) -> Result<(), EstimateError> {
         let x = self.full_state(&self.z);
         if let Some(imu) = &reading.imu {
             let mount = self.settings.mount;
@@ -615,7 +585,15 @@ impl<T: Real, M: Dynamics<T>> Ekf<M, T> {
             [T::constant(1.0)],
             square(self.settings.encoder_heading_std)
                 + quantization * quantization / T::constant(6.0),
-        )
+        )?;
+        self.odometry
+            .advance_to_heading(reading.encoder_counts, self.z[0], self.z[HEADING]);
+        let estimate = Estimate {
+            state: self.full_state(&self.z),
+            gyro_bias: [self.z[4], self.z[5], self.z[6]],
+        };
+        check_estimate(&estimate)?;
+        Ok(estimate)
     }
 }
 

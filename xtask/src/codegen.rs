@@ -88,6 +88,10 @@ struct Sources<'a> {
     regressor: Option<(Regressor, Matrix)>,
     /// The general model's regressor in momentum form.
     momentum: Option<MomentumForm>,
+    /// The paper model's composed IMU kernel's outputs in sin α and cos α
+    /// (see [`imu_and_jacobians`]), derived once for both of its forms; the
+    /// general model's is not emitted.
+    composed_imu: Option<Vec<Expr>>,
 }
 
 impl<'a> Sources<'a> {
@@ -116,6 +120,10 @@ impl<'a> Sources<'a> {
             .chain(sensors.specific_force.entries())
             .cloned()
             .collect();
+        let composed_imu = match variant {
+            Variant::Paper => Some(imu_and_jacobians(model, &imu_reading)?),
+            Variant::General => None,
+        };
         Ok(Sources {
             variant,
             model,
@@ -124,6 +132,7 @@ impl<'a> Sources<'a> {
             motors: derive_motors(model).map_err(|e| format!("deriving the motors: {e}"))?,
             regressor,
             momentum,
+            composed_imu,
         })
     }
 }
@@ -165,12 +174,15 @@ fn in_versine(outputs: &[Expr]) -> Result<Vec<Expr>, String> {
 /// accelerations), then the accelerometer's three rows as n/δ, each n a
 /// polynomial and each δ a function of α alone (a factor of det(Sᵀ M S)).
 /// Fails if a denominator depends on anything but α.
-fn imu_numerators(sources: &Sources) -> Result<(Vec<Expr>, Vec<Expr>), String> {
+fn imu_numerators(
+    model: &DerivedModel,
+    imu_reading: &[Expr],
+) -> Result<(Vec<Expr>, Vec<Expr>), String> {
     let mut numerators = Vec::new();
     let mut denominators = Vec::new();
-    for (i, entry) in sources.imu_reading.iter().enumerate() {
+    for (i, entry) in imu_reading.iter().enumerate() {
         // The reading through the dynamics: ν̇ = f₂(x) + g(x) u substituted.
-        let entry = &with_dynamics(sources.model, entry)
+        let entry = &with_dynamics(model, entry)
             .map_err(|e| format!("the IMU's reading through the dynamics: {e}"))?;
         if i < 3 {
             numerators.push(entry.clone());
@@ -241,8 +253,8 @@ fn imu_derivatives(sources: &Sources) -> Vec<Expr> {
 
 /// The composed kernel's outputs (see [`Kernel::ImuAndJacobians`]'s doc), in
 /// sin α and cos α.
-fn imu_and_jacobians(sources: &Sources) -> Result<Vec<Expr>, String> {
-    let (numerators, denominators) = imu_numerators(sources)?;
+fn imu_and_jacobians(model: &DerivedModel, imu_reading: &[Expr]) -> Result<Vec<Expr>, String> {
+    let (numerators, denominators) = imu_numerators(model, imu_reading)?;
     let mut outputs = numerators.clone();
     for entry in &numerators {
         outputs.extend(IMU_STATE_COLUMNS.iter().map(|a| entry.partial(*a)));
@@ -338,9 +350,12 @@ fn kernel_outputs(kernel: Kernel, sources: &Sources) -> Result<Option<Vec<Expr>>
         // function of α alone, with δ and ∂δ/∂α after them: expanded over the
         // general model's parameters the quotients and their derivatives cost
         // hundreds of thousands of operations to precompute.
-        Kernel::ImuAndJacobians | Kernel::ImuAndJacobiansTilted if !expanded => None,
-        Kernel::ImuAndJacobians => Some(in_versine(&imu_and_jacobians(sources)?)?),
-        Kernel::ImuAndJacobiansTilted => Some(imu_and_jacobians(sources)?),
+        Kernel::ImuAndJacobians => sources
+            .composed_imu
+            .as_deref()
+            .map(in_versine)
+            .transpose()?,
+        Kernel::ImuAndJacobiansTilted => sources.composed_imu.clone(),
         // The motors' torques at the wheels from the voltages, and the voltages
         // that deliver given torques, at the state's rates.
         Kernel::MotorTorques => Some(entries(&sources.motors.torques_from_voltages)),

@@ -34,6 +34,21 @@ fn k(call: KernelCall, kernel: Kernel, bindings: &[(Var, TokenStream)]) -> Token
     call(kernel, bindings)
 }
 
+/// The paper model's composed IMU kernel at the state's pitch: in the versine
+/// near the upright, in cos α tilted beyond (`runtime::near_upright`).
+fn composed_imu(call: KernelCall) -> TokenStream {
+    let upright = k(call, Kernel::ImuAndJacobians, &[]);
+    let tilted = k(call, Kernel::ImuAndJacobiansTilted, &[]);
+    quote! {
+        if near_upright(cos_alpha) {
+            let versine_alpha = versine(sin_alpha, cos_alpha);
+            #upright
+        } else {
+            #tilted
+        }
+    }
+}
+
 pub(super) fn wrappers() -> Vec<Wrapper> {
     vec![
         Wrapper {
@@ -391,16 +406,10 @@ f32). The position (x_o, y_o) may\nmove: f and g do not depend on it, so a strai
             inputs: quote!(mount: &ImuMount<T>, x: &State<T>, u: &Torques<T>),
             output: quote!((SMatrix<T, 6, 7>, SMatrix<T, 6, 2>)),
             body: |call| {
-                let o = k(call, Kernel::ImuAndJacobians, &[]);
-                let tilted = k(call, Kernel::ImuAndJacobiansTilted, &[]);
+                let o = composed_imu(call);
                 quote! {
                     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-                    let o = if near_upright(cos_alpha) {
-                        let versine_alpha = versine(sin_alpha, cos_alpha);
-                        #o
-                    } else {
-                        #tilted
-                    };
+                    let o = #o;
                     let (_, by_state, by_input) = assemble_imu_and_jacobians(&o);
                     (by_state, by_input)
                 }
@@ -428,16 +437,10 @@ f32). The position (x_o, y_o) may\nmove: f and g do not depend on it, so a strai
             inputs: quote!(mount: &ImuMount<T>, x: &State<T>, u: &Torques<T>),
             output: quote!((ImuReading<T>, SMatrix<T, 6, 7>, SMatrix<T, 6, 2>)),
             body: |call| {
-                let o = k(call, Kernel::ImuAndJacobians, &[]);
-                let tilted = k(call, Kernel::ImuAndJacobiansTilted, &[]);
+                let o = composed_imu(call);
                 quote! {
                     let (sin_alpha, cos_alpha) = sin_cos(x[state::PITCH]);
-                    let o = if near_upright(cos_alpha) {
-                        let versine_alpha = versine(sin_alpha, cos_alpha);
-                        #o
-                    } else {
-                        #tilted
-                    };
+                    let o = #o;
                     assemble_imu_and_jacobians(&o)
                 }
             },
