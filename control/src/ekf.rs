@@ -379,13 +379,16 @@ impl<T: Real, M: Dynamics<T>> Ekf<M, T> {
         }
         // p = P h over h's non-zero entries only (a gyro's row is zero at
         // α̇ or v, and some are zero at α).
-        let mut p = Vector::zeros();
-        let mut predicted = T::constant(0.0);
+        let zero = T::constant(0.0);
+        let mut p = [zero; EKF_STATES];
         for (column, value) in columns.iter().zip(values) {
-            if value != T::constant(0.0) {
-                p += self.covariance.column(*column) * value;
+            if value != zero {
+                for (pi, entry) in p.iter_mut().zip(&self.covariance.data.0[*column]) {
+                    *pi += *entry * value;
+                }
             }
         }
+        let mut predicted = zero;
         for (column, value) in columns.iter().zip(values) {
             predicted += p[*column] * value;
         }
@@ -405,19 +408,17 @@ impl<T: Real, M: Dynamics<T>> Ekf<M, T> {
         }
         // One division and one square root, not one per state.
         let reciprocal = T::constant(1.0) / s;
-        self.z += p * (innovation * reciprocal);
+        let gain = innovation * reciprocal;
+        for (zi, pi) in self.z.iter_mut().zip(&p) {
+            *zi += *pi * gain;
+        }
         // P − p pᵀ/s as P − w wᵀ with w = p/√s: each entry's product w_i w_j
         // is the same number as its mirror's, so the covariance stays exactly
         // symmetric, and the update runs down whole columns.
-        let w = p * reciprocal.sqrt();
-        let w = w.as_slice();
-        for (column, scale) in self
-            .covariance
-            .as_mut_slice()
-            .chunks_exact_mut(EKF_STATES)
-            .zip(w)
-        {
-            for (entry, wi) in column.iter_mut().zip(w) {
+        let root = reciprocal.sqrt();
+        let w = p.map(|pi| pi * root);
+        for (column, scale) in self.covariance.data.0.iter_mut().zip(&w) {
+            for (entry, wi) in column.iter_mut().zip(&w) {
                 *entry -= *wi * *scale;
             }
         }
@@ -446,51 +447,43 @@ fn mean_angle<T: Real>(counts: [i64; 2], quantum: T) -> T {
 /// products' result.
 fn propagate<T: Real>(p: &mut Covariance<T>, step: &[[T; 5]; 6]) {
     let zero = T::constant(0.0);
-    let entries = p.as_mut_slice();
+    // P's columns, P[(i, j)] being `columns[j][i]`.
+    let columns = &mut p.data.0;
     // G = E P over the rows STEP_ROWS: row r is Σ_k E[r][k] P[STEP_COLUMNS[k], ·],
-    // and by symmetry P's row STEP_COLUMNS[k] is its column, stored contiguously.
+    // and by symmetry P's row STEP_COLUMNS[k] is its column. Each sum starts
+    // from zero, which leaves its first term's value unchanged.
     let mut g = [[zero; EKF_STATES]; 6];
     for (g_row, e_row) in g.iter_mut().zip(step) {
-        let mut first = true;
         for (e, column) in e_row.iter().zip(STEP_COLUMNS) {
-            if *e == zero {
-                continue;
+            if *e != zero {
+                for (gi, pi) in g_row.iter_mut().zip(&columns[column]) {
+                    *gi += *e * *pi;
+                }
             }
-            let start = column * EKF_STATES;
-            for (gi, pi) in g_row.iter_mut().zip(&entries[start..start + EKF_STATES]) {
-                *gi = if first { *e * *pi } else { *gi + *e * *pi };
-            }
-            first = false;
         }
     }
     // F P: the rows STEP_ROWS, every column.
     for (g_row, row) in g.iter().zip(STEP_ROWS) {
-        for (j, gj) in g_row.iter().enumerate() {
-            entries[j * EKF_STATES + row] += *gj;
+        for (column, gj) in columns.iter_mut().zip(g_row) {
+            column[row] += *gj;
         }
     }
-    // (F P) Eᵀ over the columns STEP_ROWS, entries (i, row) with i ≤ row,
-    // all from F P before any of them is added.
+    // (F P) Eᵀ over the columns STEP_ROWS, all from F P before any of them is
+    // added. Only their entries (i, row) with i ≤ row are kept: the mirror
+    // overwrites the others, which are computed only because whole columns
+    // vectorize.
     let mut h = [[zero; EKF_STATES]; 6];
-    for ((h_column, e_row), row) in h.iter_mut().zip(step).zip(STEP_ROWS) {
-        let mut first = true;
+    for (h_column, e_row) in h.iter_mut().zip(step) {
         for (e, column) in e_row.iter().zip(STEP_COLUMNS) {
-            if *e == zero {
-                continue;
+            if *e != zero {
+                for (hi, pi) in h_column.iter_mut().zip(&columns[column]) {
+                    *hi += *pi * *e;
+                }
             }
-            let start = column * EKF_STATES;
-            for (hi, pi) in h_column[..=row]
-                .iter_mut()
-                .zip(&entries[start..=start + row])
-            {
-                *hi = if first { *pi * *e } else { *hi + *pi * *e };
-            }
-            first = false;
         }
     }
     for (h_column, row) in h.iter().zip(STEP_ROWS) {
-        let start = row * EKF_STATES;
-        for (entry, hi) in entries[start..=start + row].iter_mut().zip(h_column) {
+        for (entry, hi) in columns[row].iter_mut().zip(h_column) {
             *entry += *hi;
         }
     }
@@ -500,9 +493,12 @@ fn propagate<T: Real>(p: &mut Covariance<T>, step: &[[T; 5]; 6]) {
 /// Copies the upper triangle of `p` onto its lower one, so that `p` is
 /// exactly symmetric.
 fn mirror<T: Real>(p: &mut Covariance<T>) {
-    for j in 0..EKF_STATES {
-        for i in 0..j {
-            p[(j, i)] = p[(i, j)];
+    let columns = &mut p.data.0;
+    for j in 1..EKF_STATES {
+        let (before, rest) = columns.split_at_mut(j);
+        // P[(j, i)] = P[(i, j)] for i < j.
+        for (column_i, p_ij) in before.iter_mut().zip(&rest[0]) {
+            column_i[j] = *p_ij;
         }
     }
 }
