@@ -1,5 +1,5 @@
 //! One estimator update on a reading of the default sensors (an MPU-6050 0.3 m
-//! above the axle, 1024-count encoders) at Fig. 4's start, in one criterion
+//! above the axle, 1024-count encoders) of Fig. 4's robot at a moving state, in one criterion
 //! run: the EKF on the emitted model beside the complementary filter, the
 //! estimator a hobby robot would otherwise run, and beside the EKF's update as
 //! it was before the composed kernels (`wip_peers::ekf`, the same filter
@@ -9,29 +9,22 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use wip_control::estimator::Estimator;
-use wip_dynamics::{State, Torques};
-use wip_peers::ekf::SeparateKernelsEkf;
 use wip_sim::precision::Precision;
-use wip_sim::scenario::fig4;
-use wip_sim::sensors::{build_estimator, ekf_settings, EstimatorKind, SensorConfig, SensorSuite};
+use wip_sim::sensors::EstimatorKind;
+
+#[path = "setup/estimators.rs"]
+mod setup;
 
 fn estimators(c: &mut Criterion) {
-    let run = fig4().runs.remove(0);
-    let model = wip_dynamics::AnyModel::new(&run.simulation.params).unwrap();
-    let config = SensorConfig::default();
-    // A moving state: 2 m/s, leaning 3 degrees, pitching and turning.
-    let state = State::from([0.0, 0.0, 0.0, 0.05, 0.1, 2.0, 0.2]);
-    let torques = Torques::new(5.0, 4.0);
-    let mut suite = SensorSuite::new(&config, &model, 1000.0, &state);
-    let counts = suite.counts(&state);
-    let reading = suite.read(0.0, &state, &torques);
+    let setup = setup::EstimatorSetup::new().expect("Fig. 4's robot is a valid model");
+    let (reading, torques) = (setup.reading, setup.torques);
+    let period = 1.0 / setup::CONTROL_RATE;
     let mut group = c.benchmark_group("estimator_update");
-    let mut peer =
-        SeparateKernelsEkf::with_model(model, ekf_settings(&config, 1000.0), &state, counts);
+    let mut peer = setup.separate_kernels_ekf();
     group.bench_function("ekf, separate kernels (the update as it was)", |b| {
         b.iter(|| {
             black_box(
-                peer.update(black_box(&reading), black_box(&torques), 1e-3)
+                peer.update(black_box(&reading), black_box(&torques), period)
                     .ok(),
             )
         })
@@ -42,9 +35,9 @@ fn estimators(c: &mut Criterion) {
         (EstimatorKind::Complementary, Precision::F64),
         (EstimatorKind::Complementary, Precision::F32),
     ] {
-        let mut estimator =
-            build_estimator(kind, precision, &model, &config, 1000.0, &state, counts)
-                .expect("the default sensors build both estimators");
+        let mut estimator = setup
+            .estimator(kind, precision)
+            .expect("the default sensors build both estimators");
         let name = match precision {
             Precision::F64 => kind.name().to_string(),
             Precision::F32 => format!("{} f32", kind.name()),
@@ -53,7 +46,7 @@ fn estimators(c: &mut Criterion) {
             b.iter(|| {
                 black_box(
                     estimator
-                        .update(black_box(&reading), black_box(&torques), 1e-3)
+                        .update(black_box(&reading), black_box(&torques), period)
                         .ok(),
                 )
             })

@@ -15,11 +15,11 @@ use std::hint::black_box;
 use std::process::ExitCode;
 
 use wip_control::estimator::Estimator;
-use wip_dynamics::{State, Torques};
-use wip_peers::ekf::SeparateKernelsEkf;
 use wip_sim::precision::Precision;
-use wip_sim::scenario::fig4;
-use wip_sim::sensors::{build_estimator, ekf_settings, EstimatorKind, SensorConfig, SensorSuite};
+use wip_sim::sensors::EstimatorKind;
+
+#[path = "../benches/setup/estimators.rs"]
+mod setup;
 
 const ESTIMATORS: &str = "ekf, ekf-f32, ekf-separate-kernels or complementary";
 
@@ -39,33 +39,15 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    let run = fig4().runs.remove(0);
-    let model = match wip_dynamics::AnyModel::new(&run.simulation.params) {
-        Ok(model) => model,
-        Err(e) => {
-            eprintln!("Fig. 4's robot: {e}");
-            return ExitCode::FAILURE;
-        }
+    let Some(setup) = setup::EstimatorSetup::new() else {
+        eprintln!("Fig. 4's robot is not a valid model");
+        return ExitCode::FAILURE;
     };
-    let config = SensorConfig::default();
-    // The benchmark's state: 2 m/s, leaning 3 degrees, pitching and turning.
-    let state = State::from([0.0, 0.0, 0.0, 0.05, 0.1, 2.0, 0.2]);
-    let torques = Torques::new(5.0, 4.0);
-    let mut suite = SensorSuite::new(&config, &model, 1000.0, &state);
-    let counts = suite.counts(&state);
-    let reading = suite.read(0.0, &state, &torques);
-    let built =
-        |kind, precision| build_estimator(kind, precision, &model, &config, 1000.0, &state, counts);
-    let estimator: Result<Box<dyn Estimator<f64>>, _> = match name {
-        "ekf" => built(EstimatorKind::Ekf, Precision::F64),
-        "ekf-f32" => built(EstimatorKind::Ekf, Precision::F32),
-        "complementary" => built(EstimatorKind::Complementary, Precision::F64),
-        "ekf-separate-kernels" => Ok(Box::new(SeparateKernelsEkf::with_model(
-            model,
-            ekf_settings(&config, 1000.0),
-            &state,
-            counts,
-        )) as Box<dyn Estimator<f64>>),
+    let estimator = match name {
+        "ekf" => setup.estimator(EstimatorKind::Ekf, Precision::F64),
+        "ekf-f32" => setup.estimator(EstimatorKind::Ekf, Precision::F32),
+        "complementary" => setup.estimator(EstimatorKind::Complementary, Precision::F64),
+        "ekf-separate-kernels" => Ok(Box::new(setup.separate_kernels_ekf()) as Box<dyn Estimator>),
         _ => {
             eprintln!("ESTIMATOR is {name:?}: {ESTIMATORS} is accepted");
             return ExitCode::FAILURE;
@@ -78,11 +60,13 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
+    let (reading, torques) = (setup.reading, setup.torques);
+    let period = 1.0 / setup::CONTROL_RATE;
     let mut last = None;
     for _ in 0..updates {
         last = black_box(
             estimator
-                .update(black_box(&reading), black_box(&torques), 1e-3)
+                .update(black_box(&reading), black_box(&torques), period)
                 .ok(),
         );
     }
