@@ -439,29 +439,20 @@ fn mean_angle<T: Real>(counts: [i64; 2], quantum: T) -> T {
 /// P ← F P Fᵀ for F = I + E with E non-zero in the rows [`STEP_ROWS`] over
 /// the columns [`STEP_COLUMNS`] (`step[i][j]`), in place: F P = P + E P
 /// changes the rows STEP_ROWS, then (F P) Fᵀ = F P + (F P) Eᵀ the columns
-/// STEP_ROWS, of which only the upper triangle is computed and then mirrored,
-/// so that the result is exactly symmetric. E's zero entries are skipped
-/// (its rows of α, ψ and θ have one or two non-zero entries), each sum runs
-/// over E's columns in order: of the order of 350 multiplications instead of
+/// STEP_ROWS, of which only the upper triangle is kept and then mirrored, so
+/// that the result is exactly symmetric. Both products combine whole columns
+/// ([`combine_columns`]), skipping E's zero entries (its rows of α, ψ and θ
+/// have one or two non-zero entries): about 380 multiplications instead of
 /// the 2 × 1000 of two dense 10×10 products, and bit for bit the dense
 /// products' result.
 fn propagate<T: Real>(p: &mut Covariance<T>, step: &[[T; 5]; 6]) {
-    let zero = T::constant(0.0);
     // P's columns, P[(i, j)] being `columns[j][i]`.
     let columns = &mut p.data.0;
-    // G = E P over the rows STEP_ROWS: row r is Σ_k E[r][k] P[STEP_COLUMNS[k], ·],
-    // and by symmetry P's row STEP_COLUMNS[k] is its column. Each sum starts
-    // from zero, which leaves its first term's value unchanged.
+    // G = E P over the rows STEP_ROWS: by symmetry P's row STEP_COLUMNS[k]
+    // is its column.
+    let zero = T::constant(0.0);
     let mut g = [[zero; EKF_STATES]; 6];
-    for (g_row, e_row) in g.iter_mut().zip(step) {
-        for (e, column) in e_row.iter().zip(STEP_COLUMNS) {
-            if *e != zero {
-                for (gi, pi) in g_row.iter_mut().zip(&columns[column]) {
-                    *gi += *e * *pi;
-                }
-            }
-        }
-    }
+    combine_columns(&mut g, columns, step);
     // F P: the rows STEP_ROWS, every column.
     for (g_row, row) in g.iter().zip(STEP_ROWS) {
         for (column, gj) in columns.iter_mut().zip(g_row) {
@@ -473,21 +464,37 @@ fn propagate<T: Real>(p: &mut Covariance<T>, step: &[[T; 5]; 6]) {
     // overwrites the others, which are computed only because whole columns
     // vectorize.
     let mut h = [[zero; EKF_STATES]; 6];
-    for (h_column, e_row) in h.iter_mut().zip(step) {
-        for (e, column) in e_row.iter().zip(STEP_COLUMNS) {
-            if *e != zero {
-                for (hi, pi) in h_column.iter_mut().zip(&columns[column]) {
-                    *hi += *pi * *e;
-                }
-            }
-        }
-    }
+    combine_columns(&mut h, columns, step);
     for (h_column, row) in h.iter().zip(STEP_ROWS) {
         for (entry, hi) in columns[row].iter_mut().zip(h_column) {
             *entry += *hi;
         }
     }
     mirror(p);
+}
+
+/// Adds to each row r of `sums` Σ_k E[r][k] c_k, c_k the column
+/// `columns[STEP_COLUMNS[k]]`, skipping E's zero entries, in the order of k.
+/// Called on zeros, each sum is bit for bit a dense product's (a sum that
+/// starts from zero keeps its first term's value). Inlined always: left to
+/// the compiler, the update takes about 150 instructions more (callgrind,
+/// `examples/estimator_loop.rs`).
+#[inline(always)]
+fn combine_columns<T: Real>(
+    sums: &mut [[T; EKF_STATES]; 6],
+    columns: &[[T; EKF_STATES]; EKF_STATES],
+    step: &[[T; 5]; 6],
+) {
+    let zero = T::constant(0.0);
+    for (sum, e_row) in sums.iter_mut().zip(step) {
+        for (e, column) in e_row.iter().zip(STEP_COLUMNS) {
+            if *e != zero {
+                for (entry, c) in sum.iter_mut().zip(&columns[column]) {
+                    *entry += *e * *c;
+                }
+            }
+        }
+    }
 }
 
 /// Copies the upper triangle of `p` onto its lower one, so that `p` is
